@@ -1,0 +1,22 @@
+# lrc::offline: import, validation, encoding, reference solver, baking. Uses Eigen.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(tinyobjloader REQUIRED)
+
+file(GLOB lrc_offline_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(lrc_offline ${lrc_offline_sources})
+add_library(lrc::offline ALIAS lrc_offline)
+target_compile_features(lrc_offline PUBLIC cxx_std_17)
+target_include_directories(lrc_offline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/runtime/src)
+target_link_libraries(lrc_offline PUBLIC lrc::runtime Eigen3::Eigen
+  PRIVATE nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF lrc_warnings)
+
+foreach(tool lrc-bake lrc-morph)
+  string(REPLACE "-" "_" source ${tool})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/${source}.cpp)
+    add_executable(${tool} tools/${source}.cpp)
+    target_link_libraries(${tool} PRIVATE lrc::offline lrc_warnings)
+  endif()
+endforeach()

@@ -1,0 +1,36 @@
+// Mesh import: OBJ, OFF, PLY (ASCII, binary little-endian), glTF 2.0 (.gltf, .glb).
+//
+// Importers only parse; they throw Error on anything they cannot read (truncated
+// files, counts that lie, out-of-range or zero indices, NaN/Inf coordinates), with
+// the line or byte offset in the message. Topological checks (manifoldness,
+// orientation, zero-area faces) are validate_mesh()'s job (validate.hpp).
+// Polygons with more than 3 corners are fan-triangulated (a warning says so).
+#pragma once
+
+#include "lrc/offline/mesh.hpp"
+
+#include <cstddef>
+#include <string>
+
+namespace lrc::offline {
+
+enum class MeshFormat { obj, off, ply, gltf, glb };
+
+struct ImportOptions {
+  int gltf_mesh = 0;  // which glTF mesh (every triangle primitive of it is imported)
+};
+
+// Format from the extension (case-insensitive); throws Error for unknown ones.
+MeshFormat mesh_format_from_path(const std::string& path);
+
+ImportedMesh import_mesh_file(const std::string& path, const ImportOptions& options = {});
+// `name` is used in messages only. A .gltf read from memory cannot reference
+// external buffers (data: URIs only); import_mesh_file resolves them beside the file.
+ImportedMesh import_mesh_memory(const void* data, size_t size, MeshFormat format,
+                                const std::string& name = "<memory>", const ImportOptions& options = {});
+
+// Writes an OBJ (v and f lines, 1-based), atomically (temp file + rename).
+void write_obj_file(const std::string& path, const std::vector<Eigen::Vector3d>& positions,
+                    const std::vector<Face>& faces);
+
+}  // namespace lrc::offline

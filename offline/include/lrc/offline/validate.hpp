@@ -1,0 +1,33 @@
+// Mesh validation: everything that makes a mesh unfit for LRC encoding, each
+// problem naming the element (face index, vertex index, edge as a vertex pair).
+#pragma once
+
+#include "lrc/offline/mesh.hpp"
+
+#include <string>
+#include <vector>
+
+namespace lrc::offline {
+
+struct MeshReport {
+  size_t vertices = 0;             // in the file
+  size_t referenced_vertices = 0;  // used by some face
+  size_t faces = 0;
+  size_t edges = 0;
+  size_t boundary_edges = 0;
+  size_t boundary_loops = 0;
+  size_t components = 0;           // over referenced vertices, connected through faces
+  bool manifold = false;           // no non-manifold edge or vertex and consistently oriented
+  std::vector<std::string> problems;  // each makes the mesh unbakeable
+  std::vector<std::string> warnings;  // e.g. unreferenced vertices (kept out of the deformation)
+  bool ok() const { return problems.empty(); }
+};
+
+// Checks: empty mesh; face indices out of range or repeated within a face;
+// NaN/Inf coordinates; zero-area faces; non-manifold edges (3+ faces, or the same
+// directed edge twice); inconsistent orientation between neighbouring faces;
+// non-manifold (bowtie) vertices whose faces form more than one fan. Lists are
+// capped (first 20 of each kind, then "... and N more").
+MeshReport validate_mesh(const Mesh& mesh);
+
+}  // namespace lrc::offline

@@ -1,0 +1,190 @@
+// lrc runtime: per-frame detail-preserving handle deformation with Linear
+// Rotation-invariant Coordinates (Lipman, Sorkine, Levin, Cohen-Or 2005).
+//
+// This header is the manual. The runtime depends on nothing but the C++ standard
+// library headers <cstddef>/<cstdint>, builds with -fno-exceptions -fno-rtti, and
+// never allocates, throws or locks on the per-frame path.
+//
+// Life of an asset:
+//   1. lrc-bake (offline) writes an .lrc asset: the mesh, and per region of
+//      interest (ROI) the Cholesky factor of its free-vertex Laplacian and one
+//      harmonic weight field per gameplay handle (docs/format.md).
+//   2. load_asset() checks every byte of it (header, section table, checksum,
+//      counts, factor structure) and copies it into ONE allocation made through
+//      the caller's Allocator. After a successful load every job can trust it.
+//      A loaded Asset is immutable: share it between any number of instances
+//      and threads.
+//   3. Each frame, per instance: fill one HandleTransform per handle of the asset
+//      (asset_handle_count(), in asset order; find_handle() maps names), then
+//      run a PoseJob with a caller-owned workspace of pose_workspace_size() bytes.
+//      It writes positions and normals of every render vertex.
+//
+// Failure tiers: bad data and bad per-frame input return a Status (never a
+// crash); misuse that no data can cause (e.g. a null Asset where the contract
+// says non-null) is also reported as Status::invalid_argument.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace lrc {
+
+// The asset format version this runtime reads. Older or newer assets are rejected
+// with Status::unsupported_version: rebake them with the matching lrc-bake.
+constexpr uint32_t kFormatVersion = 1;
+
+enum class Status : int32_t {
+  ok = 0,
+  invalid_argument,      // null pointer, zero size, count mismatch in a call
+  out_of_memory,         // the Allocator returned null
+  io_error,              // load_asset_file: file missing or unreadable
+  truncated,             // the buffer ends before the header or a section does
+  bad_magic,             // not an lrc asset
+  unsupported_version,   // format version differs from kFormatVersion: rebake
+  bad_byte_order,        // written on a machine of the other byte order
+  bad_header,            // header fields inconsistent (sizes, flags, settings)
+  bad_section_table,     // section missing, duplicated, misaligned, overlapping or out of range
+  checksum_mismatch,     // bytes changed after baking
+  bad_mesh,              // face or render-map index out of range, non-finite rest data
+  bad_roi,               // ROI tables inconsistent (vertex maps, adjacency, handles, weights)
+  bad_factor,            // Cholesky factor not strictly lower triangular with positive diagonal, or indices out of range
+  workspace_too_small,   // PoseJob: workspace smaller than pose_workspace_size()
+  output_too_small,      // PoseJob: output vertex count below asset_render_vertex_count()
+  bad_transform,         // PoseJob: NaN/Inf or singular/absurd handle transform; outputs untouched
+};
+
+// A short English description of a status ("checksum mismatch: ...").
+const char* status_message(Status status);
+
+// Optional allocator hook for load_asset(). allocate must return memory aligned
+// to at least `alignment` (a power of two <= 64) or null. When no allocator is
+// given, aligned operator new/delete are used.
+struct Allocator {
+  void* (*allocate)(size_t size, size_t alignment, void* user) = nullptr;
+  void (*deallocate)(void* pointer, void* user) = nullptr;
+  void* user = nullptr;
+};
+
+struct Asset;  // opaque, immutable after load
+
+// Validates `data[0, size)` and copies it into one allocation. On success *out
+// owns the asset (release with destroy_asset); on failure *out is null and
+// nothing is leaked. `data` may be freed right after the call.
+Status load_asset(const void* data, size_t size, Asset** out, const Allocator* allocator = nullptr);
+// Reads a whole file and calls load_asset(). Uses the allocator for the
+// temporary file buffer as well.
+Status load_asset_file(const char* path, Asset** out, const Allocator* allocator = nullptr);
+void destroy_asset(Asset* asset);  // null is fine
+
+// Asset queries. All take a loaded, non-null asset.
+uint32_t asset_vertex_count(const Asset* asset);         // welded (topological) vertices
+uint32_t asset_render_vertex_count(const Asset* asset);  // vertices of the render mesh (>= welded when split at seams)
+uint32_t asset_face_count(const Asset* asset);           // triangles
+uint32_t asset_roi_count(const Asset* asset);
+uint32_t asset_handle_count(const Asset* asset);         // over all ROIs, in asset order
+bool asset_is_double(const Asset* asset);                // baked with --precision double
+
+// Render topology: 3 * asset_face_count() render-vertex indices, CCW.
+const uint32_t* asset_render_indices(const Asset* asset);
+// Render vertex r -> welded vertex (asset_render_vertex_count() entries).
+const uint32_t* asset_render_to_vertex(const Asset* asset);
+// Rest positions of the welded vertices, xyz (asset_vertex_count() * 3 floats;
+// for double assets converted once at load time).
+const float* asset_rest_positions(const Asset* asset);
+
+struct RoiInfo {
+  const char* name;          // NUL-terminated, lives as long as the asset
+  uint32_t vertex_count;     // region vertices (free + fixed + handle)
+  uint32_t free_count;       // unknowns of the solve
+  uint32_t handle_begin;     // first handle of this ROI in asset order
+  uint32_t handle_count;
+  uint64_t factor_nonzeros;
+};
+struct HandleInfo {
+  const char* name;          // NUL-terminated
+  uint32_t roi;              // owning ROI
+  uint32_t vertex_count;
+  float pivot[3];            // p in x_h = A (x_h_rest - p) + p + t
+  const uint32_t* vertices;  // welded vertex indices of the handle
+};
+Status asset_roi_info(const Asset* asset, uint32_t roi, RoiInfo* out);
+Status asset_handle_info(const Asset* asset, uint32_t handle, HandleInfo* out);
+// "roi/handle" -> handle index in asset order, or -1 when absent.
+int32_t find_handle(const Asset* asset, const char* roi_slash_handle);
+
+// One gameplay handle's transform for this frame.
+// Frames: F_h = A F_h_rest. Positions: x_h = A (x_h_rest - pivot) + pivot + translation.
+// `rotation_vector` (axis * angle in radians) is consulted only by Blend::rotation
+// and only when `has_rotation_vector` is set: it lets one step rotate by more than
+// 180 degrees (a matrix cannot say 315 degrees). The helpers below keep A and the
+// rotation vector consistent.
+struct HandleTransform {
+  float linear[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // A, row-major
+  float translation[3] = {0, 0, 0};
+  float rotation_vector[3] = {0, 0, 0};
+  float scale = 1.0f;                // uniform scale folded into A by the helpers
+  bool has_rotation_vector = false;
+};
+
+HandleTransform transform_identity();
+// A = scale * R(axis, angle); axis need not be unit length (non-zero).
+HandleTransform transform_axis_angle(const float axis[3], float angle_radians, float scale = 1.0f,
+                                     const float translation[3] = nullptr);
+// Unit quaternion (x, y, z, w); normalized inside.
+HandleTransform transform_quaternion(const float quaternion_xyzw[4], float scale = 1.0f,
+                                     const float translation[3] = nullptr);
+// Any 3x3 linear map, row-major; Blend::rotation takes its polar rotation (<= 180 degrees).
+HandleTransform transform_matrix(const float linear_row_major[9], const float translation[3] = nullptr);
+
+enum class Blend : uint32_t {
+  // The paper's method: per-vertex frame transform M_i = I + sum_k s_ik (A_k - I),
+  // followed by nearest-rotation normalization when every handle's A is a rotation.
+  linear = 0,
+  // Rotation-aware: M_i = exp(sum_k s_ik log R_k) times the linearly blended
+  // stretch. Spreads a bend evenly (no kink at large angles), takes > 180 degrees.
+  rotation = 1,
+};
+
+enum class Normalize : uint32_t {
+  automatic = 0,  // polar-normalize in Blend::linear when every A is a rotation (the paper's Sec. 4)
+  never = 1,      // keep the raw linear frames (the pipeline is then linear in A and t)
+  always = 2,     // polar-normalize every vertex transform
+};
+
+// Bytes of caller workspace a PoseJob on `asset` needs (independent of the frame).
+size_t pose_workspace_size(const Asset* asset);
+constexpr size_t kWorkspaceAlignment = 64;
+
+// Output vertex buffer: interleaved or separate, `stride` in bytes (>= 12).
+// Render vertex r's position goes to (char*)positions + r * position_stride.
+// normals may be null (then normal_stride is ignored).
+struct VertexOutput {
+  float* positions = nullptr;
+  size_t position_stride = 3 * sizeof(float);
+  float* normals = nullptr;
+  size_t normal_stride = 3 * sizeof(float);
+  size_t vertex_count = 0;  // capacity in render vertices, >= asset_render_vertex_count()
+};
+
+// The per-frame job: const inputs, mutable outputs, caller-owned workspace.
+// run() validates (validate()), then per ROI blends the handle transforms into
+// per-vertex transforms M_i (lrc-math.md §4b), normalizes, builds the position
+// right-hand side and runs forward/back substitution with the ROI's Cholesky
+// factor; finally writes every render vertex (positions outside all ROIs are the
+// rest positions) and area-weighted normals. No allocation, no exceptions.
+// On any error the outputs are left untouched.
+struct PoseJob {
+  const Asset* asset = nullptr;
+  const HandleTransform* handles = nullptr;  // asset_handle_count() entries
+  size_t handle_count = 0;
+  Blend blend = Blend::linear;
+  Normalize normalize = Normalize::automatic;
+  void* workspace = nullptr;                 // kWorkspaceAlignment-aligned
+  size_t workspace_size = 0;
+  VertexOutput output;
+
+  Status validate() const;
+  Status run() const;
+};
+
+}  // namespace lrc

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package lrc needs to build, test, fuzz and run the demo.
+# Idempotent: safe to run again; does nothing slow when everything is present.
+set -euo pipefail
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  clang libclang-rt-14-dev llvm
+  libeigen3-dev doctest-dev nlohmann-json3-dev libtinyobjloader-dev libtinygltf-dev libstb-dev
+  libglm-dev glslang-tools libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
+  libglfw3-dev libpng-dev xvfb xauth
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  sudo_cmd=""
+  [[ $(id -u) -ne 0 ]] && sudo_cmd="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo_cmd apt-get update -qq
+  $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

@@ -1,0 +1,27 @@
+find_package(doctest REQUIRED)
+
+# Real meshes from ../shared/meshes (never committed); tests skip with a message when absent.
+set(LRC_SHARED_MESHES "${PROJECT_SOURCE_DIR}/../shared/meshes" CACHE PATH "Folder of the shared test meshes")
+
+add_library(lrc_test_support STATIC support/test_main.cpp support/test_support.cpp)
+target_include_directories(lrc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lrc_test_support PUBLIC doctest::doctest lrc::runtime lrc_warnings)
+target_compile_definitions(lrc_test_support PUBLIC
+  LRC_SHARED_MESHES="${LRC_SHARED_MESHES}" LRC_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  LRC_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+# Runtime tests link only the runtime (plus the offline baker to make assets when offline is built).
+file(GLOB runtime_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/*.cpp)
+file(GLOB offline_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/offline/*.cpp)
+if(LRC_BUILD_OFFLINE)
+  add_executable(lrc_tests ${runtime_tests} ${offline_tests})
+  target_link_libraries(lrc_tests PRIVATE lrc_test_support lrc::offline)
+  target_include_directories(lrc_tests PRIVATE ${PROJECT_SOURCE_DIR}/offline/src ${PROJECT_SOURCE_DIR}/runtime/src)
+  add_test(NAME lrc_tests COMMAND lrc_tests --no-intro=true --force-colors=false)
+  set_tests_properties(lrc_tests PROPERTIES ENVIRONMENT "LRC_BUILD_DIR=${PROJECT_BINARY_DIR}")
+endif()
+
+file(GLOB demo_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/demo/*.cmake)
+foreach(t ${demo_tests})
+  include(${t})
+endforeach()
