@@ -1,0 +1,41 @@
+// The paper's full two-system reconstruction in double precision (lrc-math.md
+// §2-3; paper Eq. 1 and Eq. 5): first the 3n x 3n frame system K_F, then the
+// position system 2L x = b. This is the reference that the runtime's one-factor
+// path (§4b) must match, and the solver behind exact reconstruction and shape
+// interpolation (where transitions do not come from one rest frame field).
+#pragma once
+
+#include "lrc/offline/encoding.hpp"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace lrc::offline {
+
+struct ReferenceProblem {
+  // Per vertex: 1 = unknown. Every other vertex adjacent to an unknown one is a
+  // constraint whose frame and position are read from `frames` / `positions`.
+  std::vector<uint8_t> is_free;
+  std::vector<Eigen::Matrix3d> frames;     // in: constrained frames; out: solved frames of free vertices
+  std::vector<Eigen::Vector3d> positions;  // in: constrained positions; out: solved positions of free vertices
+  // Replace each solved frame by its nearest rotation before the position step
+  // (paper Sec. 4: needed for rotations beyond a few tens of degrees).
+  bool normalize_frames = false;
+};
+
+// Solves both systems on the free vertices. `coords` are per ring entry of
+// `topology` and `transitions` per topology.edges entry (R_ij for i < j).
+// Throws Error when a free component has no constrained neighbour (singular).
+void solve_reference(const Topology& topology, const std::vector<Eigen::Vector3d>& coords,
+                     const std::vector<Eigen::Matrix3d>& transitions, ReferenceProblem& problem);
+
+// Nearest rotation (polar factor with det +1) of a 3x3 matrix, via SVD.
+Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m);
+
+// Exact reconstruction (paper Theorems 3.2/3.3): fixes vertex `anchor`'s frame and
+// position and solves for everything else in its connected component. Returns
+// positions (unreferenced vertices and other components keep `mesh`'s positions).
+std::vector<Eigen::Vector3d> reconstruct_from_anchor(const Mesh& mesh, const Encoding& encoding, uint32_t anchor);
+
+}  // namespace lrc::offline
