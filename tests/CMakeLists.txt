@@ -4,6 +4,10 @@ find_package(doctest REQUIRED)
 set(LRC_SHARED_MESHES "${PROJECT_SOURCE_DIR}/../shared/meshes" CACHE PATH "Folder of the shared test meshes")
 
 add_library(lrc_test_support STATIC support/test_main.cpp support/test_support.cpp)
+if(LRC_BUILD_OFFLINE)
+  target_sources(lrc_test_support PRIVATE support/pose_harness.cpp)
+  target_link_libraries(lrc_test_support PUBLIC lrc::offline)
+endif()
 target_include_directories(lrc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lrc_test_support PUBLIC doctest::doctest lrc::runtime lrc_warnings)
 target_compile_definitions(lrc_test_support PUBLIC

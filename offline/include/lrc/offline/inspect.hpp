@@ -1,0 +1,24 @@
+// The asset-pipeline lint behind `lrc-bake --inspect`: validation plus the
+// one-frame exact-reconstruction check (lrc-math.md §6 check 2) per component.
+#pragma once
+
+#include "lrc/offline/mesh.hpp"
+#include "lrc/offline/validate.hpp"
+
+#include <string>
+
+namespace lrc::offline {
+
+struct Inspection {
+  MeshReport report;
+  // Max vertex error of the reconstruction from one fixed frame and position per
+  // component, over the bounding-box diagonal; negative when not computed (invalid mesh).
+  double reconstruction_error = -1;
+  bool bakeable() const { return report.ok() && reconstruction_error >= 0 && reconstruction_error < 1e-6; }
+};
+
+Inspection inspect_mesh(const Mesh& mesh);
+std::string inspection_json(const Inspection& inspection, const std::string& path);
+std::string inspection_text(const Inspection& inspection, const std::string& path);
+
+}  // namespace lrc::offline

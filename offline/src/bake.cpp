@@ -1,0 +1,313 @@
+#include "lrc/offline/bake.hpp"
+
+#include "lrc/format.hpp"
+
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCholesky>
+
+#include <cstdio>
+#include <cstring>
+#include <ostream>
+#include <unistd.h>
+
+namespace lrc::offline {
+
+namespace {
+
+using Sparse = Eigen::SparseMatrix<double>;
+
+// One ROI's baked data in ROI-local indexing: free vertices in elimination order, then constrained.
+struct BakedRoi {
+  RoiBakeStats stats;
+  std::vector<uint32_t> region_map;
+  std::vector<uint32_t> constraint_source;  // global handle index or kNoHandle
+  std::vector<uint32_t> adjacency_begin, adjacency;
+  std::vector<uint32_t> factor_columns, factor_rows;
+  std::vector<double> factor_values;
+  std::vector<double> weights;              // free x handles, row-major
+};
+
+BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo, uint32_t first_handle, std::vector<std::string>& warnings) {
+  const RoiRoles roles = classify_roi(spec, mesh, topo);
+  warnings.insert(warnings.end(), roles.warnings.begin(), roles.warnings.end());
+  BakedRoi b;
+  const size_t n = mesh.positions.size();
+
+  // Free vertices (natural order first), then the fill-reducing order.
+  std::vector<uint32_t> free_vertices;
+  for (uint32_t v : spec.region)
+    if (roles.role[v] == RoiRoles::free) free_vertices.push_back(v);
+  const int nf = int(free_vertices.size());
+  std::vector<int> natural_index(n, -1);
+  for (int k = 0; k < nf; ++k) natural_index[free_vertices[k]] = k;
+
+  // L_ff: the uniform Laplacian on the free vertices; the diagonal counts every edge,
+  // including those to constrained vertices (lrc-math.md §2).
+  std::vector<Eigen::Triplet<double>> triplets;
+  for (int k = 0; k < nf; ++k) {
+    const uint32_t v = free_vertices[k];
+    triplets.emplace_back(k, k, double(topo.degree(v)));
+    for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e)
+      if (natural_index[topo.ring[e]] >= 0) triplets.emplace_back(k, natural_index[topo.ring[e]], -1.0);
+  }
+  Sparse lap(nf, nf);
+  lap.setFromTriplets(triplets.begin(), triplets.end());
+
+  // AMD ordering: perm.indices()[new] = old (Eigen's convention for P^-1).
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm;
+  Eigen::AMDOrdering<int> amd;
+  amd(lap, perm);
+  std::vector<int> new_of_old(nf);
+  for (int k = 0; k < nf; ++k) new_of_old[perm.indices()[k]] = k;
+
+  // ROI-local indexing: free in elimination order, then fixed, then handle vertices.
+  b.region_map.resize(nf);
+  for (int k = 0; k < nf; ++k) b.region_map[k] = free_vertices[perm.indices()[k]];
+  std::vector<int64_t> local(n, -1);
+  for (int k = 0; k < nf; ++k) local[b.region_map[k]] = k;
+  for (uint32_t v : spec.region)
+    if (roles.role[v] == RoiRoles::fixed) local[v] = int64_t(b.region_map.size()), b.region_map.push_back(v), b.constraint_source.push_back(format::kNoHandle);
+  for (size_t h = 0; h < spec.handles.size(); ++h)
+    for (uint32_t v : spec.handles[h].vertices)
+      local[v] = int64_t(b.region_map.size()), b.region_map.push_back(v), b.constraint_source.push_back(first_handle + uint32_t(h));
+
+  // Permuted Laplacian and its Cholesky factor L L^T (exported as flat CSC arrays).
+  std::vector<Eigen::Triplet<double>> permuted;
+  for (int c = 0; c < lap.outerSize(); ++c)
+    for (Sparse::InnerIterator it(lap, c); it; ++it) permuted.emplace_back(new_of_old[it.row()], new_of_old[it.col()], it.value());
+  Sparse lp(nf, nf);
+  lp.setFromTriplets(permuted.begin(), permuted.end());
+  Eigen::SimplicialLLT<Sparse, Eigen::Lower, Eigen::NaturalOrdering<int>> llt(lp);
+  if (llt.info() != Eigen::Success) throw Error("ROI \"" + spec.name + "\": Cholesky factorization failed (the free-vertex Laplacian is not positive definite)");
+  const Sparse& l = llt.matrixL().nestedExpression();
+  b.factor_columns.push_back(0);
+  for (int c = 0; c < nf; ++c) {
+    // Diagonal first, then strictly increasing rows below it: the runtime's contract.
+    std::vector<std::pair<int, double>> column;
+    for (Sparse::InnerIterator it(l, c); it; ++it)
+      if (it.row() >= c) column.emplace_back(int(it.row()), it.value());
+    std::sort(column.begin(), column.end());
+    if (column.empty() || column[0].first != c || !(column[0].second > 0))
+      throw Error("ROI \"" + spec.name + "\": Cholesky factor has no positive diagonal in column " + std::to_string(c));
+    for (const auto& [row, value] : column) b.factor_rows.push_back(uint32_t(row)), b.factor_values.push_back(value);
+    b.factor_columns.push_back(uint32_t(b.factor_rows.size()));
+  }
+
+  // Adjacency of the free vertices in local indices (every neighbour is in the region).
+  b.adjacency_begin.push_back(0);
+  for (int k = 0; k < nf; ++k) {
+    const uint32_t v = b.region_map[k];
+    for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e) b.adjacency.push_back(uint32_t(local[topo.ring[e]]));
+    b.adjacency_begin.push_back(uint32_t(b.adjacency.size()));
+  }
+
+  // Harmonic weight field per handle (§4b.1): s = 1 on the handle, 0 on the fixed
+  // set and the other handles: L_ff s = (number of neighbours in the handle).
+  const size_t nh = spec.handles.size();
+  b.weights.assign(size_t(nf) * nh, 0.0);
+  for (size_t h = 0; h < nh; ++h) {
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nf);
+    for (int k = 0; k < nf; ++k) {
+      const uint32_t v = b.region_map[k];
+      for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e) rhs[k] += roles.handle_of[topo.ring[e]] == int32_t(h);
+    }
+    const Eigen::VectorXd s = llt.solve(rhs);
+    for (int k = 0; k < nf; ++k) b.weights[size_t(k) * nh + h] = std::min(1.0, std::max(0.0, s[k]));  // [0,1] by the maximum principle; clamp round-off
+  }
+
+  b.stats.name = spec.name;
+  b.stats.vertices = b.region_map.size();
+  b.stats.free = size_t(nf);
+  b.stats.fixed = roles.fixed_count;
+  b.stats.handle_vertices = roles.handle_vertex_count;
+  b.stats.handles = nh;
+  b.stats.factor_nonzeros = b.factor_rows.size();
+  return b;
+}
+
+// Little-endian byte sink with 64-byte aligned sections.
+struct Writer {
+  std::vector<uint8_t> bytes;
+  std::vector<format::SectionEntry> table;
+  void pad() {
+    while (bytes.size() % format::kSectionAlignment) bytes.push_back(0);
+  }
+  void raw(const void* p, size_t n) {
+    const uint8_t* b = static_cast<const uint8_t*>(p);
+    bytes.insert(bytes.end(), b, b + n);
+  }
+  void begin(uint32_t tag) {
+    pad();
+    table.push_back({tag, format::kSectionAlignment, bytes.size(), 0});
+  }
+  void end() { table.back().size = bytes.size() - table.back().offset; }
+  template <class T>
+  void array(uint32_t tag, const std::vector<T>& v) {
+    begin(tag);
+    raw(v.data(), v.size() * sizeof(T));
+    end();
+  }
+  void scalars(uint32_t tag, const std::vector<double>& v, bool as_double) {
+    begin(tag);
+    if (as_double) {
+      raw(v.data(), v.size() * sizeof(double));
+    } else {
+      for (double d : v) {
+        const float f = static_cast<float>(d);
+        raw(&f, sizeof f);
+      }
+    }
+    end();
+  }
+};
+
+void copy_name(char (&dst)[format::kNameCapacity], const std::string& name) {
+  std::memset(dst, 0, sizeof dst);
+  std::memcpy(dst, name.data(), std::min(name.size(), sizeof dst - 1));
+}
+
+}  // namespace
+
+BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const Topology& topo, const std::vector<RoiSpec>& specs,
+                      const BakeOptions& options) {
+  static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the asset writer emits host-order (little-endian) arrays");
+  if (specs.empty()) throw Error("no ROI to bake");
+  if (mesh.positions.size() > 0xFFFFFFF0u) throw Error("mesh too large for 32-bit indices");
+  RenderTopology render = render_in;
+  if (render.render_to_vertex.empty()) {
+    render.render_to_vertex.resize(mesh.positions.size());
+    for (uint32_t i = 0; i < render.render_to_vertex.size(); ++i) render.render_to_vertex[i] = i;
+    render.faces = mesh.faces;
+  }
+  if (render.faces.size() != mesh.faces.size()) throw Error("render topology has a different face count than the mesh");
+  const bool as_double = options.precision == Precision::double_precision;
+  const size_t scalar = as_double ? 8 : 4;
+
+  BakeResult result;
+  std::vector<BakedRoi> baked;
+  uint32_t handle_count = 0;
+  for (const RoiSpec& spec : specs) {
+    if (options.progress) *options.progress << "  ROI \"" << spec.name << "\": ordering and factoring...\n" << std::flush;
+    baked.push_back(bake_roi(spec, mesh, topo, handle_count, result.warnings));
+    handle_count += uint32_t(spec.handles.size());
+  }
+
+  format::Counts counts{};
+  counts.vertex_count = uint32_t(mesh.positions.size());
+  counts.render_vertex_count = uint32_t(render.render_to_vertex.size());
+  counts.face_count = uint32_t(mesh.faces.size());
+  counts.roi_count = uint32_t(specs.size());
+  counts.handle_count = handle_count;
+
+  std::vector<format::RoiRecord> roi_records;
+  std::vector<format::HandleRecord> handle_records;
+  std::vector<uint32_t> handle_vertices, region_map, constraint_source, adjacency_begin, adjacency, factor_columns, factor_rows;
+  std::vector<double> factor_values, weights;
+  for (size_t r = 0; r < specs.size(); ++r) {
+    const BakedRoi& b = baked[r];
+    format::RoiRecord rec{};
+    copy_name(rec.name, specs[r].name);
+    rec.vertex_count = uint32_t(b.region_map.size());
+    rec.free_count = uint32_t(b.stats.free);
+    rec.region_begin = uint32_t(region_map.size());
+    rec.constraint_begin = uint32_t(constraint_source.size());
+    rec.handle_begin = uint32_t(handle_records.size());
+    rec.handle_count = uint32_t(specs[r].handles.size());
+    rec.free_begin = counts.free_total;
+    rec.adjacency_begin = adjacency.size();
+    rec.factor_begin = factor_rows.size();
+    rec.weight_begin = weights.size();
+    roi_records.push_back(rec);
+    const RoiRoles roles = classify_roi(specs[r], mesh, topo);  // pivots with defaults resolved
+    for (size_t h = 0; h < specs[r].handles.size(); ++h) {
+      format::HandleRecord hr{};
+      copy_name(hr.name, specs[r].handles[h].name);
+      hr.roi = uint32_t(r);
+      hr.vertex_begin = uint32_t(handle_vertices.size());
+      hr.vertex_count = uint32_t(specs[r].handles[h].vertices.size());
+      for (int k = 0; k < 3; ++k) hr.pivot[k] = roles.pivots[h][k];
+      handle_records.push_back(hr);
+      handle_vertices.insert(handle_vertices.end(), specs[r].handles[h].vertices.begin(), specs[r].handles[h].vertices.end());
+    }
+    region_map.insert(region_map.end(), b.region_map.begin(), b.region_map.end());
+    constraint_source.insert(constraint_source.end(), b.constraint_source.begin(), b.constraint_source.end());
+    adjacency_begin.insert(adjacency_begin.end(), b.adjacency_begin.begin(), b.adjacency_begin.end());
+    adjacency.insert(adjacency.end(), b.adjacency.begin(), b.adjacency.end());
+    factor_columns.insert(factor_columns.end(), b.factor_columns.begin(), b.factor_columns.end());
+    factor_rows.insert(factor_rows.end(), b.factor_rows.begin(), b.factor_rows.end());
+    factor_values.insert(factor_values.end(), b.factor_values.begin(), b.factor_values.end());
+    weights.insert(weights.end(), b.weights.begin(), b.weights.end());
+    counts.free_total += rec.free_count;
+
+    RoiBakeStats stats = b.stats;
+    stats.bytes = 4 * (b.region_map.size() + b.constraint_source.size() + b.adjacency_begin.size() + b.adjacency.size() +
+                       b.factor_columns.size() + b.factor_rows.size()) +
+                  scalar * (b.factor_values.size() + b.weights.size()) + sizeof(format::RoiRecord) +
+                  specs[r].handles.size() * sizeof(format::HandleRecord);
+    result.rois.push_back(stats);
+  }
+  counts.handle_vertex_total = uint32_t(handle_vertices.size());
+  counts.region_vertex_total = uint32_t(region_map.size());
+  counts.adjacency_total = adjacency.size();
+  counts.factor_nonzeros = factor_rows.size();
+  counts.weight_total = weights.size();
+
+  std::vector<double> rest(3 * mesh.positions.size());
+  for (size_t i = 0; i < mesh.positions.size(); ++i)
+    for (int k = 0; k < 3; ++k) rest[3 * i + k] = mesh.positions[i][k];
+  std::vector<uint32_t> render_faces;
+  for (const Face& f : render.faces) render_faces.insert(render_faces.end(), f.begin(), f.end());
+
+  Writer w;
+  w.bytes.resize(sizeof(format::Header) + format::kSectionCount * sizeof(format::SectionEntry), 0);
+  w.begin(format::kCounts);
+  w.raw(&counts, sizeof counts);
+  w.end();
+  w.scalars(format::kRestPositions, rest, as_double);
+  w.array(format::kRenderMap, render.render_to_vertex);
+  w.array(format::kRenderFaces, render_faces);
+  w.array(format::kRois, roi_records);
+  w.array(format::kHandles, handle_records);
+  w.array(format::kHandleVertices, handle_vertices);
+  w.array(format::kRegionMap, region_map);
+  w.array(format::kConstraintSource, constraint_source);
+  w.array(format::kAdjacencyBegin, adjacency_begin);
+  w.array(format::kAdjacency, adjacency);
+  w.array(format::kFactorColumns, factor_columns);
+  w.array(format::kFactorRows, factor_rows);
+  w.scalars(format::kFactorValues, factor_values, as_double);
+  w.scalars(format::kWeights, weights, as_double);
+  w.pad();
+  if (w.table.size() != format::kSectionCount) throw Error("internal: section count mismatch");
+  std::memcpy(w.bytes.data() + sizeof(format::Header), w.table.data(), w.table.size() * sizeof(format::SectionEntry));
+
+  format::Header h{};
+  std::memcpy(h.magic, format::kMagic, sizeof h.magic);
+  h.version = format::kVersion;
+  h.byte_order = format::kByteOrderMark;
+  h.header_size = sizeof(format::Header);
+  h.section_count = format::kSectionCount;
+  h.file_size = w.bytes.size();
+  h.scalar_size = uint32_t(scalar);
+  h.index_size = 4;
+  h.settings_fingerprint = format::settings_fingerprint(h.scalar_size, h.index_size);
+  h.checksum = format::crc32(w.bytes.data() + sizeof h, w.bytes.size() - sizeof h);
+  std::memcpy(w.bytes.data(), &h, sizeof h);
+  result.bytes = std::move(w.bytes);
+  return result;
+}
+
+void write_file_atomically(const std::string& path, const std::vector<uint8_t>& bytes) {
+  const std::string temp = path + ".tmp-" + std::to_string(::getpid());
+  std::FILE* f = std::fopen(temp.c_str(), "wb");
+  if (!f) throw Error(path + ": cannot create " + temp);
+  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  const bool flushed = std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
+  const bool closed = std::fclose(f) == 0;
+  if (!written || !flushed || !closed || std::rename(temp.c_str(), path.c_str()) != 0) {
+    std::remove(temp.c_str());
+    throw Error(path + ": write failed (nothing was written)");
+  }
+}
+
+}  // namespace lrc::offline

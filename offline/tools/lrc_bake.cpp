@@ -1,0 +1,108 @@
+// lrc-bake: mesh + ROI spec -> .lrc asset; --inspect: the asset-pipeline lint.
+#include "lrc/offline/bake.hpp"
+#include "lrc/offline/import.hpp"
+#include "lrc/offline/inspect.hpp"
+#include "lrc/offline/roi_spec.hpp"
+#include "lrc/offline/topology.hpp"
+#include "lrc/offline/validate.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <string>
+
+namespace {
+
+const char* kUsage =
+    "usage: lrc-bake MESH (--spec SPEC.json | --sel FILE.sel) -o ASSET.lrc [--precision float|double] [--quiet]\n"
+    "       lrc-bake --inspect MESH [--json]\n"
+    "MESH: .obj .off .ply .gltf .glb. See docs/roi-spec.md for the spec and docs/format.md for the asset.\n";
+
+int usage_error(const std::string& message) {
+  std::cerr << "lrc-bake: " << message << "\n" << kUsage;
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace lrc::offline;
+  std::string mesh_path, spec_path, sel_path, out_path;
+  bool inspect = false, json = false, quiet = false;
+  BakeOptions options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* flag) -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(std::string(flag) + " needs a value");
+      return argv[++i];
+    };
+    try {
+      if (a == "--spec") spec_path = value("--spec");
+      else if (a == "--sel") sel_path = value("--sel");
+      else if (a == "-o" || a == "--output") out_path = value("-o");
+      else if (a == "--inspect") inspect = true;
+      else if (a == "--json") json = true;
+      else if (a == "--quiet") quiet = true;
+      else if (a == "--precision") {
+        const std::string p = value("--precision");
+        if (p == "float") options.precision = Precision::single;
+        else if (p == "double") options.precision = Precision::double_precision;
+        else return usage_error("--precision must be float or double, not \"" + p + "\"");
+      } else if (a == "-h" || a == "--help") {
+        std::cout << kUsage;
+        return 0;
+      } else if (!a.empty() && a[0] == '-') return usage_error("unknown option " + a);
+      else if (mesh_path.empty()) mesh_path = a;
+      else return usage_error("unexpected argument " + a);
+    } catch (const std::invalid_argument& e) {
+      return usage_error(e.what());
+    }
+  }
+  if (mesh_path.empty()) return usage_error("no mesh given");
+
+  try {
+    const ImportedMesh imported = import_mesh_file(mesh_path);
+    if (inspect) {
+      const Inspection in = inspect_mesh(imported.mesh);
+      std::cout << (json ? inspection_json(in, mesh_path) : inspection_text(in, mesh_path));
+      return in.bakeable() ? 0 : 1;
+    }
+    if (out_path.empty()) return usage_error("no output given (-o ASSET.lrc)");
+    if (spec_path.empty() == sel_path.empty()) return usage_error("give exactly one of --spec and --sel");
+    const auto t0 = std::chrono::steady_clock::now();
+    const MeshReport report = validate_mesh(imported.mesh);
+    if (!report.ok()) {
+      std::cerr << "lrc-bake: " << mesh_path << " cannot be baked:\n";
+      for (const auto& p : report.problems) std::cerr << "  " << p << "\n";
+      return 1;
+    }
+    for (const auto& w : imported.warnings) std::cerr << "lrc-bake: warning: " << w << "\n";
+    for (const auto& w : report.warnings) std::cerr << "lrc-bake: warning: " << w << "\n";
+    const bool big = imported.mesh.positions.size() > 50000;
+    if (big && !quiet) options.progress = &std::cerr;
+    if (options.progress) std::cerr << "lrc-bake: " << mesh_path << ": building topology...\n";
+    const Topology topo = build_topology(imported.mesh);
+    const std::vector<RoiSpec> rois = spec_path.empty() ? std::vector<RoiSpec>{read_sel_file(sel_path, imported.mesh)}
+                                                        : read_roi_spec_file(spec_path, imported.mesh, topo);
+    const BakeResult result = bake_asset(imported.mesh, imported.render, topo, rois, options);
+    for (const auto& w : result.warnings) std::cerr << "lrc-bake: warning: " << w << "\n";
+    write_file_atomically(out_path, result.bytes);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!quiet) {
+      for (const auto& r : result.rois)
+        std::printf("ROI %-16s %7zu vertices %7zu free %6zu fixed %6zu handle (%zu handles) %9zu factor nonzeros %10zu bytes (%.0f B/vertex)\n",
+                    r.name.c_str(), r.vertices, r.free, r.fixed, r.handle_vertices, r.handles, r.factor_nonzeros, r.bytes,
+                    double(r.bytes) / double(r.vertices));
+      std::printf("wrote %s: %zu bytes, %zu vertices, %zu faces, %zu ROIs, baked in %.3f s\n", out_path.c_str(), result.bytes.size(),
+                  imported.mesh.positions.size(), imported.mesh.faces.size(), result.rois.size(), seconds);
+    }
+    return 0;
+  } catch (const Error& e) {
+    std::cerr << "lrc-bake: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "lrc-bake: unexpected failure: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,36 @@
+// The loaded asset: one allocation holding this struct, a copy of the file and
+// (for double assets) float rest positions. Every pointer below points into that
+// allocation and was checked by load_asset() before the struct was published.
+#pragma once
+
+#include "lrc/format.hpp"
+#include "lrc/lrc.hpp"
+
+namespace lrc {
+
+struct Asset {
+  Allocator allocator;
+  void* allocation;
+  size_t allocation_size;
+
+  const format::Counts* counts;
+  bool is_double;
+  const void* rest_positions;       // scalar[3 * vertex_count]
+  const float* rest_positions_f32;  // float copy (points at rest_positions for float assets)
+  const uint32_t* render_map;
+  const uint32_t* render_faces;
+  const format::RoiRecord* rois;
+  const format::HandleRecord* handles;
+  const uint32_t* handle_vertices;
+  const uint32_t* region_map;
+  const uint32_t* constraint_source;
+  const uint32_t* adjacency_begin;
+  const uint32_t* adjacency;
+  const uint32_t* factor_columns;
+  const uint32_t* factor_rows;
+  const void* factor_values;        // scalar[factor_nonzeros]
+  const void* weights;              // scalar[weight_total]
+  uint32_t max_region_vertices;     // largest RoiRecord::vertex_count (workspace sizing)
+};
+
+}  // namespace lrc

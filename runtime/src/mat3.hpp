@@ -1,0 +1,114 @@
+// Small fixed-size 3x3 math for the per-frame path: row-major arrays, no
+// allocation, no dependency. Templated on the asset's scalar type.
+#pragma once
+
+#include <cmath>
+
+namespace lrc::detail {
+
+template <class T>
+struct Mat3 {
+  T m[9];
+  T& operator()(int r, int c) { return m[3 * r + c]; }
+  T operator()(int r, int c) const { return m[3 * r + c]; }
+  static Mat3 identity() { return {{1, 0, 0, 0, 1, 0, 0, 0, 1}}; }
+};
+
+template <class T>
+Mat3<T> mul(const Mat3<T>& a, const Mat3<T>& b) {
+  Mat3<T> r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r(i, j) = a(i, 0) * b(0, j) + a(i, 1) * b(1, j) + a(i, 2) * b(2, j);
+  return r;
+}
+
+template <class T>
+Mat3<T> transpose(const Mat3<T>& a) {
+  return {{a.m[0], a.m[3], a.m[6], a.m[1], a.m[4], a.m[7], a.m[2], a.m[5], a.m[8]}};
+}
+
+// Cofactor matrix: cof(A) = det(A) A^{-T}.
+template <class T>
+Mat3<T> cofactor(const Mat3<T>& a) {
+  return {{a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1), a(1, 2) * a(2, 0) - a(1, 0) * a(2, 2), a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0),
+           a(0, 2) * a(2, 1) - a(0, 1) * a(2, 2), a(0, 0) * a(2, 2) - a(0, 2) * a(2, 0), a(0, 1) * a(2, 0) - a(0, 0) * a(2, 1),
+           a(0, 1) * a(1, 2) - a(0, 2) * a(1, 1), a(0, 2) * a(1, 0) - a(0, 0) * a(1, 2), a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0)}};
+}
+
+template <class T>
+T determinant(const Mat3<T>& a) {
+  return a(0, 0) * (a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1)) - a(0, 1) * (a(1, 0) * a(2, 2) - a(1, 2) * a(2, 0)) +
+         a(0, 2) * (a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0));
+}
+
+// Nearest orthogonal matrix (polar factor) by Newton's iteration X <- (g X + (g X)^{-T}) / 2
+// with Higham's determinant scaling g = |det X|^{-1/3} on the first steps. Converges
+// quadratically; blended frame transforms are close to rotations, so it takes 3-5
+// steps where a general SVD costs an order of magnitude more (lrc-math.md §4).
+// Returns false (leaving `x` as the last iterate) when X is numerically singular.
+template <class T>
+bool polar_rotation(Mat3<T>& x) {
+  const T tolerance = sizeof(T) == 4 ? T(1e-6) : T(1e-13);
+  for (int iteration = 0; iteration < 12; ++iteration) {
+    const Mat3<T> c = cofactor(x);
+    const T det = x(0, 0) * c(0, 0) + x(0, 1) * c(0, 1) + x(0, 2) * c(0, 2);
+    if (!(std::fabs(det) > T(1e-30))) return false;
+    const T g = iteration < 3 ? T(1) / std::cbrt(std::fabs(det)) : T(1);
+    const T a = T(0.5) * g, b = T(0.5) / (g * det);
+    T change = 0;
+    for (int k = 0; k < 9; ++k) {
+      const T next = a * x.m[k] + b * c.m[k];
+      change += std::fabs(next - x.m[k]);
+      x.m[k] = next;
+    }
+    if (change < tolerance) return true;
+  }
+  return true;
+}
+
+// exp of the skew matrix of w (Rodrigues): rotation by |w| about w.
+template <class T>
+Mat3<T> rotation_from_vector(const T w[3]) {
+  const T t2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+  T s, c;  // sin(t)/t and (1 - cos t)/t^2, with their series near 0
+  if (t2 < T(1e-10)) {
+    s = T(1) - t2 / T(6);
+    c = T(0.5) - t2 / T(24);
+  } else {
+    const T t = std::sqrt(t2);
+    s = std::sin(t) / t;
+    c = (T(1) - std::cos(t)) / t2;
+  }
+  const T x = w[0], y = w[1], z = w[2];
+  return {{T(1) - c * (y * y + z * z), c * x * y - s * z, c * x * z + s * y,
+           c * x * y + s * z, T(1) - c * (x * x + z * z), c * y * z - s * x,
+           c * x * z - s * y, c * y * z + s * x, T(1) - c * (x * x + y * y)}};
+}
+
+// log of a rotation matrix as a rotation vector (angle in [0, pi]), via the
+// quaternion (Shepperd's method: stable near 180 degrees, unlike acos of the trace).
+template <class T>
+void rotation_to_vector(const Mat3<T>& r, T w_out[3]) {
+  const T tr = r(0, 0) + r(1, 1) + r(2, 2);
+  T q[4];  // x, y, z, w
+  if (tr > r(0, 0) && tr > r(1, 1) && tr > r(2, 2)) {
+    const T s = std::sqrt(T(1) + tr) * 2;
+    q[3] = s / 4, q[0] = (r(2, 1) - r(1, 2)) / s, q[1] = (r(0, 2) - r(2, 0)) / s, q[2] = (r(1, 0) - r(0, 1)) / s;
+  } else if (r(0, 0) > r(1, 1) && r(0, 0) > r(2, 2)) {
+    const T s = std::sqrt(T(1) + r(0, 0) - r(1, 1) - r(2, 2)) * 2;
+    q[3] = (r(2, 1) - r(1, 2)) / s, q[0] = s / 4, q[1] = (r(0, 1) + r(1, 0)) / s, q[2] = (r(0, 2) + r(2, 0)) / s;
+  } else if (r(1, 1) > r(2, 2)) {
+    const T s = std::sqrt(T(1) + r(1, 1) - r(0, 0) - r(2, 2)) * 2;
+    q[3] = (r(0, 2) - r(2, 0)) / s, q[0] = (r(0, 1) + r(1, 0)) / s, q[1] = s / 4, q[2] = (r(1, 2) + r(2, 1)) / s;
+  } else {
+    const T s = std::sqrt(T(1) + r(2, 2) - r(0, 0) - r(1, 1)) * 2;
+    q[3] = (r(1, 0) - r(0, 1)) / s, q[0] = (r(0, 2) + r(2, 0)) / s, q[1] = (r(1, 2) + r(2, 1)) / s, q[2] = s / 4;
+  }
+  if (q[3] < 0)
+    for (T& v : q) v = -v;
+  const T vn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+  const T scale = vn < T(1e-12) ? T(2) : T(2) * std::atan2(vn, q[3]) / vn;
+  for (int k = 0; k < 3; ++k) w_out[k] = q[k] * scale;
+}
+
+}  // namespace lrc::detail

@@ -1,0 +1,310 @@
+// The per-frame job (lrc-math.md §4 and §4b). On a baked mesh the paper's frame
+// system (Eq. 1) is the scalar Laplacian problem for a per-vertex transform M_i
+// with F_i = M_i F_i_rest, solved once at bake time as one harmonic weight field
+// per handle: M_i = I + sum_k s_ik (A_k - I). So per frame and ROI:
+//   1. M_i from the weights (blend mode), nearest-rotation normalization;
+//   2. the position right-hand side of 2 L x = b (Eq. 5 with t_ij = M_i e_ij):
+//      b_i = -sum_j (M_i + M_j) e_ij + 2 sum_{j constrained} x_j;
+//   3. forward and back substitution with the ROI's Cholesky factor L L^T = L_ff;
+// then area-weighted normals and the scatter to every render vertex.
+// Nothing here allocates; the workspace layout is fixed by pose_workspace_size().
+#include "asset_impl.hpp"
+#include "mat3.hpp"
+
+#include <cmath>
+#include <cstring>
+
+namespace lrc {
+
+namespace {
+
+using detail::Mat3;
+
+constexpr size_t align64(size_t v) { return (v + 63) / 64 * 64; }
+
+// Per-handle data derived once per frame.
+template <class T>
+struct HandleFrame {
+  Mat3<T> a;        // the frame transform of the handle's vertices (A, or exp(w) S in rotation mode)
+  Mat3<T> delta;    // linear: A - I; rotation: S - I (stretch)
+  T w[3];           // rotation vector (rotation mode)
+  T pivot[3];
+  T translation[3];
+};
+
+struct Layout {
+  size_t positions, normals, transforms, local_positions, handles, total;
+};
+
+Layout layout_for(const Asset* a) {
+  const size_t scalar = a->is_double ? 8 : 4;
+  const size_t n = a->counts->vertex_count, nv = a->max_region_vertices, nh = a->counts->handle_count;
+  const size_t handle_bytes = a->is_double ? sizeof(HandleFrame<double>) : sizeof(HandleFrame<float>);
+  Layout l;
+  l.positions = 0;
+  l.normals = l.positions + align64(3 * n * sizeof(float));
+  l.transforms = l.normals + align64(3 * n * sizeof(float));
+  l.local_positions = l.transforms + align64(9 * nv * scalar);
+  l.handles = l.local_positions + align64(3 * nv * scalar);
+  l.total = l.handles + align64(nh * handle_bytes);
+  return l;
+}
+
+bool finite(float v) { return std::isfinite(v); }
+
+// Rejects NaN/Inf and absurd or singular maps before anything is written.
+Status check_transform(const HandleTransform& h) {
+  for (float v : h.linear)
+    if (!finite(v) || std::fabs(v) > 1e4f) return Status::bad_transform;
+  for (float v : h.translation)
+    if (!finite(v) || std::fabs(v) > 1e7f) return Status::bad_transform;
+  if (h.has_rotation_vector) {
+    for (float v : h.rotation_vector)
+      if (!finite(v) || std::fabs(v) > 1e3f) return Status::bad_transform;
+    if (!finite(h.scale) || !(h.scale > 1e-4f) || h.scale > 1e4f) return Status::bad_transform;
+  }
+  Mat3<double> m;
+  for (int k = 0; k < 9; ++k) m.m[k] = h.linear[k];
+  const double det = detail::determinant(m);
+  double norm2 = 0;
+  for (double v : m.m) norm2 += v * v;
+  // Singular relative to its size (|det| vs |A|^3), or mirrored: frames would flip.
+  if (!(det > 1e-9 * norm2 * std::sqrt(norm2))) return Status::bad_transform;
+  return Status::ok;
+}
+
+bool is_rotation(const HandleTransform& h) {
+  Mat3<double> m;
+  for (int k = 0; k < 9; ++k) m.m[k] = h.linear[k];
+  const Mat3<double> g = detail::mul(detail::transpose(m), m);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      if (std::fabs(g(r, c) - (r == c ? 1.0 : 0.0)) > 1e-3) return false;
+  return detail::determinant(m) > 0;
+}
+
+template <class T>
+void prepare_handles(const PoseJob& job, HandleFrame<T>* out) {
+  const Asset* a = job.asset;
+  for (uint32_t k = 0; k < a->counts->handle_count; ++k) {
+    const HandleTransform& h = job.handles[k];
+    HandleFrame<T>& f = out[k];
+    Mat3<double> m;
+    for (int i = 0; i < 9; ++i) m.m[i] = h.linear[i];
+    for (int i = 0; i < 3; ++i) {
+      f.pivot[i] = T(a->handles[k].pivot[i]);
+      f.translation[i] = T(h.translation[i]);
+    }
+    if (job.blend == Blend::linear) {
+      for (int i = 0; i < 9; ++i) f.a.m[i] = T(m.m[i]), f.delta.m[i] = T(m.m[i] - (i % 4 == 0 ? 1.0 : 0.0));
+      f.w[0] = f.w[1] = f.w[2] = 0;
+      continue;
+    }
+    // Rotation mode: A = R S. The rotation vector comes from the caller when given
+    // (so 315 degrees stays 315), else from the polar rotation of A (<= 180 degrees).
+    Mat3<double> r = m;
+    detail::polar_rotation(r);
+    double w[3];
+    if (h.has_rotation_vector)
+      for (int i = 0; i < 3; ++i) w[i] = h.rotation_vector[i];
+    else
+      detail::rotation_to_vector(r, w);
+    const Mat3<double> s = detail::mul(detail::transpose(r), m);
+    for (int i = 0; i < 9; ++i) f.a.m[i] = T(m.m[i]), f.delta.m[i] = T(s.m[i] - (i % 4 == 0 ? 1.0 : 0.0));
+    for (int i = 0; i < 3; ++i) f.w[i] = T(w[i]);
+  }
+}
+
+template <class T>
+void solve_roi(const PoseJob& job, uint32_t roi_index, const Layout& layout, bool normalize, float* positions) {
+  const Asset* a = job.asset;
+  const format::RoiRecord& roi = a->rois[roi_index];
+  uint8_t* ws = static_cast<uint8_t*>(job.workspace);
+  Mat3<T>* m = reinterpret_cast<Mat3<T>*>(ws + layout.transforms);
+  T* x = reinterpret_cast<T*>(ws + layout.local_positions);
+  const HandleFrame<T>* hf = reinterpret_cast<const HandleFrame<T>*>(ws + layout.handles) + roi.handle_begin;
+  const uint32_t* map = a->region_map + roi.region_begin;
+  const uint32_t* source = a->constraint_source + roi.constraint_begin;
+  const T* rest = static_cast<const T*>(a->rest_positions);
+  const T* weights = static_cast<const T*>(a->weights) + roi.weight_begin;
+  const uint32_t nf = roi.free_count, nv = roi.vertex_count, nh = roi.handle_count;
+
+  // Constrained vertices: the fixed boundary keeps its rest frame and position,
+  // handle vertices follow x = A (x_rest - p) + p + t with frames A F_rest.
+  for (uint32_t k = nf; k < nv; ++k) {
+    const T* xr = rest + 3 * size_t(map[k]);
+    const uint32_t s = source[k - nf];
+    if (s == format::kNoHandle) {
+      m[k] = Mat3<T>::identity();
+      for (int i = 0; i < 3; ++i) x[3 * k + i] = 0;
+      continue;
+    }
+    const HandleFrame<T>& h = hf[s - roi.handle_begin];
+    const Mat3<T>& A = h.a;  // in rotation mode too: exp(w) S equals A for the handle itself
+    m[k] = A;
+    const T d[3] = {xr[0] - h.pivot[0], xr[1] - h.pivot[1], xr[2] - h.pivot[2]};
+    for (int i = 0; i < 3; ++i)  // displacement of A (x_rest - p) + p + t from x_rest
+      x[3 * k + i] = A(i, 0) * d[0] + A(i, 1) * d[1] + A(i, 2) * d[2] - d[i] + h.translation[i];
+  }
+
+  // Free vertices: blend the handle transforms with the harmonic weights (§4b.1).
+  for (uint32_t k = 0; k < nf; ++k) {
+    const T* s = weights + size_t(k) * nh;
+    Mat3<T> mk;
+    if (job.blend == Blend::linear) {
+      mk = Mat3<T>::identity();
+      for (uint32_t j = 0; j < nh; ++j)
+        for (int i = 0; i < 9; ++i) mk.m[i] += s[j] * hf[j].delta.m[i];
+    } else {
+      T w[3] = {0, 0, 0};
+      Mat3<T> stretch = Mat3<T>::identity();
+      for (uint32_t j = 0; j < nh; ++j) {
+        for (int i = 0; i < 3; ++i) w[i] += s[j] * hf[j].w[i];
+        for (int i = 0; i < 9; ++i) stretch.m[i] += s[j] * hf[j].delta.m[i];
+      }
+      mk = detail::mul(detail::rotation_from_vector(w), stretch);
+    }
+    if (normalize) detail::polar_rotation(mk);  // commutes with F_rest (§4b.2)
+    m[k] = mk;
+  }
+
+  // Right-hand side of L_ff x_f = b / 2 (the factor is of L, the matrix of Eq. 5 is 2L),
+  // written for the displacement x - x_rest: the rest pose satisfies the system with
+  // M = I, so subtracting it leaves b_i = -sum_j (M_i + M_j - 2I) e_ij + 2 sum_c d_c.
+  // Float round-off then scales with the deformation, not with the coordinates, and
+  // the identity edit is exact.
+  const uint32_t* adj_begin = a->adjacency_begin + roi.free_begin + roi_index;
+  const uint32_t* adj = a->adjacency + roi.adjacency_begin;
+  for (uint32_t k = 0; k < nf; ++k) {
+    const T* xi = rest + 3 * size_t(map[k]);
+    T b[3] = {0, 0, 0};
+    for (uint32_t e = adj_begin[k]; e < adj_begin[k + 1]; ++e) {
+      const uint32_t j = adj[e];
+      const T* xj = rest + 3 * size_t(map[j]);
+      const T d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+      T s[9];
+      for (int i = 0; i < 9; ++i) s[i] = m[k].m[i] + m[j].m[i] - (i % 4 == 0 ? T(2) : T(0));
+      for (int i = 0; i < 3; ++i) b[i] -= s[3 * i] * d[0] + s[3 * i + 1] * d[1] + s[3 * i + 2] * d[2];
+      if (j >= nf)
+        for (int i = 0; i < 3; ++i) b[i] += 2 * x[3 * j + i];
+    }
+    for (int i = 0; i < 3; ++i) x[3 * k + i] = T(0.5) * b[i];
+  }
+
+  // Forward (L y = b) and back (L^T z = y) substitution, 3 right-hand sides at once.
+  const uint32_t* col = a->factor_columns + roi.free_begin + roi_index;
+  const uint32_t* row = a->factor_rows + roi.factor_begin;
+  const T* val = static_cast<const T*>(a->factor_values) + roi.factor_begin;
+  for (uint32_t c = 0; c < nf; ++c) {
+    const uint32_t begin = col[c], end = col[c + 1];
+    const T inv = T(1) / val[begin];
+    const T y0 = x[3 * c] * inv, y1 = x[3 * c + 1] * inv, y2 = x[3 * c + 2] * inv;
+    x[3 * c] = y0, x[3 * c + 1] = y1, x[3 * c + 2] = y2;
+    for (uint32_t e = begin + 1; e < end; ++e) {
+      T* xr = x + 3 * size_t(row[e]);
+      const T l = val[e];
+      xr[0] -= l * y0, xr[1] -= l * y1, xr[2] -= l * y2;
+    }
+  }
+  for (uint32_t c = nf; c-- > 0;) {
+    const uint32_t begin = col[c], end = col[c + 1];
+    T s0 = x[3 * c], s1 = x[3 * c + 1], s2 = x[3 * c + 2];
+    for (uint32_t e = begin + 1; e < end; ++e) {
+      const T* xr = x + 3 * size_t(row[e]);
+      const T l = val[e];
+      s0 -= l * xr[0], s1 -= l * xr[1], s2 -= l * xr[2];
+    }
+    const T inv = T(1) / val[begin];
+    x[3 * c] = s0 * inv, x[3 * c + 1] = s1 * inv, x[3 * c + 2] = s2 * inv;
+  }
+
+  for (uint32_t k = 0; k < nv; ++k) {
+    const T* xr = rest + 3 * size_t(map[k]);
+    for (int i = 0; i < 3; ++i) positions[3 * size_t(map[k]) + i] = static_cast<float>(xr[i] + x[3 * k + i]);
+  }
+}
+
+template <class T>
+void run_typed(const PoseJob& job, const Layout& layout, bool normalize) {
+  const Asset* a = job.asset;
+  uint8_t* ws = static_cast<uint8_t*>(job.workspace);
+  float* positions = reinterpret_cast<float*>(ws + layout.positions);
+  float* normals = reinterpret_cast<float*>(ws + layout.normals);
+  const size_t n = a->counts->vertex_count;
+  std::memcpy(positions, a->rest_positions_f32, 3 * n * sizeof(float));
+  prepare_handles<T>(job, reinterpret_cast<HandleFrame<T>*>(ws + layout.handles));
+  for (uint32_t r = 0; r < a->counts->roi_count; ++r) solve_roi<T>(job, r, layout, normalize, positions);
+
+  // Area-weighted normals of the deformed welded mesh (lrc-math.md §1).
+  std::memset(normals, 0, 3 * n * sizeof(float));
+  const uint32_t* faces = a->render_faces;
+  const uint32_t* to_vertex = a->render_map;
+  for (uint32_t f = 0; f < a->counts->face_count; ++f) {
+    const uint32_t v0 = to_vertex[faces[3 * f]], v1 = to_vertex[faces[3 * f + 1]], v2 = to_vertex[faces[3 * f + 2]];
+    const float* p0 = positions + 3 * size_t(v0);
+    const float* p1 = positions + 3 * size_t(v1);
+    const float* p2 = positions + 3 * size_t(v2);
+    const float e1[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
+    const float e2[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
+    const float c[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    const uint32_t corners[3] = {v0, v1, v2};
+    for (uint32_t v : corners)
+      for (int i = 0; i < 3; ++i) normals[3 * size_t(v) + i] += c[i];
+  }
+
+  // Scatter to every render vertex (welded vertices split at seams share a value).
+  const VertexOutput& out = job.output;
+  for (uint32_t r = 0; r < a->counts->render_vertex_count; ++r) {
+    const uint32_t v = to_vertex[r];
+    float* p = reinterpret_cast<float*>(reinterpret_cast<char*>(out.positions) + r * out.position_stride);
+    std::memcpy(p, positions + 3 * size_t(v), 3 * sizeof(float));
+    if (out.normals) {
+      const float* s = normals + 3 * size_t(v);
+      const float len2 = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
+      const float inv = len2 > 0 ? 1.0f / std::sqrt(len2) : 0.0f;
+      float* q = reinterpret_cast<float*>(reinterpret_cast<char*>(out.normals) + r * out.normal_stride);
+      q[0] = s[0] * inv, q[1] = s[1] * inv, q[2] = s[2] * inv;
+    }
+  }
+}
+
+}  // namespace
+
+size_t pose_workspace_size(const Asset* asset) { return asset ? layout_for(asset).total : 0; }
+
+Status PoseJob::validate() const {
+  if (!asset || !workspace || !output.positions) return Status::invalid_argument;
+  if (handle_count != asset->counts->handle_count || (handle_count && !handles)) return Status::invalid_argument;
+  if (blend != Blend::linear && blend != Blend::rotation) return Status::invalid_argument;
+  if (normalize != Normalize::automatic && normalize != Normalize::never && normalize != Normalize::always)
+    return Status::invalid_argument;
+  if (reinterpret_cast<uintptr_t>(workspace) % kWorkspaceAlignment) return Status::invalid_argument;
+  if (workspace_size < layout_for(asset).total) return Status::workspace_too_small;
+  if (output.vertex_count < asset->counts->render_vertex_count) return Status::output_too_small;
+  if (output.position_stride < 3 * sizeof(float) || (output.normals && output.normal_stride < 3 * sizeof(float)))
+    return Status::invalid_argument;
+  for (size_t k = 0; k < handle_count; ++k) {
+    const Status s = check_transform(handles[k]);
+    if (s != Status::ok) return s;
+  }
+  return Status::ok;
+}
+
+Status PoseJob::run() const {
+  const Status s = validate();
+  if (s != Status::ok) return s;
+  bool normalize_frames = normalize == Normalize::always;
+  if (normalize == Normalize::automatic && blend == Blend::linear) {
+    // The paper normalizes rigid edits only: scale and shear must survive.
+    normalize_frames = true;
+    for (size_t k = 0; k < handle_count; ++k) normalize_frames = normalize_frames && is_rotation(handles[k]);
+  }
+  const Layout layout = layout_for(asset);
+  if (asset->is_double)
+    run_typed<double>(*this, layout, normalize_frames);
+  else
+    run_typed<float>(*this, layout, normalize_frames);
+  return Status::ok;
+}
+
+}  // namespace lrc

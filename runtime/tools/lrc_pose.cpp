@@ -1,0 +1,238 @@
+// lrc-pose: pose a baked asset with handle transforms and write an OBJ, using
+// only the runtime (the way an engine would). --repeat N measures the per-frame job.
+#include "lrc/lrc.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace {
+
+const char* kUsage =
+    "usage: lrc-pose ASSET.lrc [--handle ROI/HANDLE (--rotate ax,ay,az,deg | --matrix m00,...,m22 | --def FILE.def)\n"
+    "                [--scale s] [--translate x,y,z]]... [--blend linear|rotation] [--normalize auto|never|always]\n"
+    "                -o OUT.obj [--repeat N]\n"
+    "Each transform flag applies to the preceding --handle. --def reads a 4x4 row-major matrix M\n"
+    "(column vectors: A = M's 3x3, t = M's last column, pivot 0: the handle's baked pivot is compensated).\n";
+
+[[noreturn]] void die(const std::string& message) {
+  std::fprintf(stderr, "lrc-pose: %s\n", message.c_str());
+  std::exit(message.rfind("usage", 0) == 0 ? 2 : 1);
+}
+
+std::vector<double> numbers(const std::string& text, size_t count, const char* flag) {
+  std::vector<double> out;
+  const char* p = text.c_str();
+  while (*p) {
+    char* end = nullptr;
+    const double v = std::strtod(p, &end);
+    if (end == p || !std::isfinite(v)) die(std::string(flag) + ": \"" + text + "\" is not a list of " + std::to_string(count) + " numbers");
+    out.push_back(v);
+    p = end;
+    if (*p == ',') ++p;
+  }
+  if (out.size() != count) die(std::string(flag) + ": expected " + std::to_string(count) + " comma-separated numbers, got " + std::to_string(out.size()));
+  return out;
+}
+
+std::vector<double> read_def(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  if (!f) die(path + ": cannot open");
+  std::vector<double> m;
+  char line[512];
+  while (std::fgets(line, sizeof line, f)) {
+    if (line[0] == '#') continue;
+    const char* p = line;
+    for (;;) {
+      char* end = nullptr;
+      const double v = std::strtod(p, &end);
+      if (end == p) break;
+      m.push_back(v);
+      p = end;
+    }
+  }
+  std::fclose(f);
+  if (m.size() != 16) die(path + ": expected a 4x4 matrix (16 numbers), found " + std::to_string(m.size()));
+  return m;
+}
+
+struct Edit {
+  int handle = -1;
+  double linear[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  double axis[3] = {0, 0, 1};
+  double degrees = 0;
+  bool axis_angle = false, absolute_def = false;
+  double scale = 1;
+  double translate[3] = {0, 0, 0};
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string asset_path, out_path;
+  std::vector<Edit> edits;
+  lrc::Blend blend = lrc::Blend::linear;
+  lrc::Normalize normalize = lrc::Normalize::automatic;
+  int repeat = 0;
+  lrc::Asset* asset = nullptr;
+  std::vector<std::string> handle_names;
+
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) die("usage: " + a + " needs a value");
+      return argv[++i];
+    };
+    auto current = [&]() -> Edit& {
+      if (edits.empty()) die("usage: " + a + " must follow a --handle");
+      return edits.back();
+    };
+    if (a == "--handle") {
+      edits.emplace_back();
+      handle_names.push_back(value());
+    } else if (a == "--rotate") {
+      const auto v = numbers(value(), 4, "--rotate");
+      Edit& e = current();
+      e.axis_angle = true;
+      std::copy(v.begin(), v.begin() + 3, e.axis);
+      e.degrees = v[3];
+    } else if (a == "--matrix") {
+      const auto v = numbers(value(), 9, "--matrix");
+      std::copy(v.begin(), v.end(), current().linear);
+    } else if (a == "--def") {
+      const auto m = read_def(value());
+      Edit& e = current();
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) e.linear[3 * r + c] = m[4 * r + c];
+      for (int r = 0; r < 3; ++r) e.translate[r] = m[4 * r + 3];
+      e.absolute_def = true;
+    } else if (a == "--scale") {
+      current().scale = numbers(value(), 1, "--scale")[0];
+    } else if (a == "--translate") {
+      const auto v = numbers(value(), 3, "--translate");
+      std::copy(v.begin(), v.end(), current().translate);
+    } else if (a == "--blend") {
+      const std::string b = value();
+      if (b == "linear") blend = lrc::Blend::linear;
+      else if (b == "rotation") blend = lrc::Blend::rotation;
+      else die("usage: --blend must be linear or rotation");
+    } else if (a == "--normalize") {
+      const std::string b = value();
+      if (b == "auto") normalize = lrc::Normalize::automatic;
+      else if (b == "never") normalize = lrc::Normalize::never;
+      else if (b == "always") normalize = lrc::Normalize::always;
+      else die("usage: --normalize must be auto, never or always");
+    } else if (a == "-o") {
+      out_path = value();
+    } else if (a == "--repeat") {
+      repeat = std::atoi(value().c_str());
+      if (repeat < 1) die("usage: --repeat needs a positive count");
+    } else if (a == "-h" || a == "--help") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else if (!a.empty() && a[0] == '-') {
+      die("usage: unknown option " + a + "\n" + kUsage);
+    } else if (asset_path.empty()) {
+      asset_path = a;
+    } else {
+      die("usage: unexpected argument " + a);
+    }
+  }
+  if (asset_path.empty() || out_path.empty()) die(std::string("usage: an asset and -o OUT.obj are required\n") + kUsage);
+
+  const lrc::Status st = lrc::load_asset_file(asset_path.c_str(), &asset);
+  if (st != lrc::Status::ok) die(asset_path + ": " + lrc::status_message(st));
+
+  std::vector<lrc::HandleTransform> transforms(lrc::asset_handle_count(asset));
+  for (size_t k = 0; k < edits.size(); ++k) {
+    Edit& e = edits[k];
+    e.handle = lrc::find_handle(asset, handle_names[k].c_str());
+    if (e.handle < 0) {
+      std::string known;
+      for (uint32_t h = 0; h < lrc::asset_handle_count(asset); ++h) {
+        lrc::HandleInfo info;
+        lrc::RoiInfo roi;
+        lrc::asset_handle_info(asset, h, &info);
+        lrc::asset_roi_info(asset, info.roi, &roi);
+        known += std::string(known.empty() ? "" : ", ") + roi.name + "/" + info.name;
+      }
+      die("no handle \"" + handle_names[k] + "\" in " + asset_path + " (it has: " + known + ")");
+    }
+    lrc::HandleInfo info;
+    lrc::asset_handle_info(asset, uint32_t(e.handle), &info);
+    lrc::HandleTransform& t = transforms[size_t(e.handle)];
+    if (e.axis_angle) {
+      const float axis[3] = {float(e.axis[0]), float(e.axis[1]), float(e.axis[2])};
+      t = lrc::transform_axis_angle(axis, float(e.degrees * 3.14159265358979323846 / 180.0), float(e.scale));
+    } else {
+      float m[9];
+      for (int i = 0; i < 9; ++i) m[i] = float(e.linear[i] * e.scale);
+      t = lrc::transform_matrix(m);
+    }
+    for (int i = 0; i < 3; ++i) t.translation[i] = float(e.translate[i]);
+    if (e.absolute_def) {
+      // x -> A x + t about the origin equals A (x - p) + p + t' with t' = t + A p - p.
+      for (int r = 0; r < 3; ++r) {
+        double ap = 0;
+        for (int c = 0; c < 3; ++c) ap += double(t.linear[3 * r + c]) * info.pivot[c];
+        t.translation[r] = float(e.translate[r] + ap - info.pivot[r]);
+      }
+    }
+  }
+
+  const uint32_t render_count = lrc::asset_render_vertex_count(asset);
+  std::vector<float> positions(3 * size_t(render_count)), normals(3 * size_t(render_count));
+  const size_t ws_size = lrc::pose_workspace_size(asset);
+  void* workspace = std::aligned_alloc(lrc::kWorkspaceAlignment, (ws_size + 63) / 64 * 64);
+  lrc::PoseJob job;
+  job.asset = asset;
+  job.handles = transforms.data();
+  job.handle_count = transforms.size();
+  job.blend = blend;
+  job.normalize = normalize;
+  job.workspace = workspace;
+  job.workspace_size = ws_size;
+  job.output.positions = positions.data();
+  job.output.normals = normals.data();
+  job.output.vertex_count = render_count;
+
+  std::vector<double> times;
+  const int runs = std::max(1, repeat);
+  for (int r = 0; r < runs; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const lrc::Status s = job.run();
+    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    if (s != lrc::Status::ok) die(std::string("pose failed: ") + lrc::status_message(s));
+  }
+  if (repeat) {
+    std::sort(times.begin(), times.end());
+    std::printf("per-frame median: %.4f ms (%d runs, %u render vertices)\n", times[times.size() / 2], runs, render_count);
+  }
+
+  // Write every welded vertex in its original order with the faces (OBJ, 1-based).
+  const uint32_t n = lrc::asset_vertex_count(asset);
+  std::vector<float> welded(3 * size_t(n));
+  const uint32_t* to_vertex = lrc::asset_render_to_vertex(asset);
+  for (uint32_t r = 0; r < render_count; ++r) std::memcpy(&welded[3 * size_t(to_vertex[r])], &positions[3 * size_t(r)], 12);
+  const std::string temp = out_path + ".tmp";
+  std::FILE* f = std::fopen(temp.c_str(), "w");
+  if (!f) die(out_path + ": cannot create");
+  bool ok = true;
+  for (uint32_t i = 0; i < n; ++i) ok &= std::fprintf(f, "v %.9g %.9g %.9g\n", welded[3 * i], welded[3 * i + 1], welded[3 * i + 2]) > 0;
+  const uint32_t* idx = lrc::asset_render_indices(asset);
+  for (uint32_t t = 0; t < lrc::asset_face_count(asset); ++t)
+    ok &= std::fprintf(f, "f %u %u %u\n", to_vertex[idx[3 * t]] + 1, to_vertex[idx[3 * t + 1]] + 1, to_vertex[idx[3 * t + 2]] + 1) > 0;
+  ok &= std::fclose(f) == 0;
+  if (!ok || std::rename(temp.c_str(), out_path.c_str()) != 0) {
+    std::remove(temp.c_str());
+    die(out_path + ": write failed");
+  }
+  std::free(workspace);
+  lrc::destroy_asset(asset);
+  return 0;
+}
