@@ -28,6 +28,10 @@ struct MeshReport {
 // directed edge twice); inconsistent orientation between neighbouring faces;
 // non-manifold (bowtie) vertices whose faces form more than one fan. Lists are
 // capped (first 20 of each kind, then "... and N more").
+// Orientation is checked per directed edge: each directed edge used by two or more
+// faces is one problem (a 4-face edge can count twice, once per direction).
+// A face is zero-area when its area <= 1e-14 * bounding_box_diagonal^2.
+// Faces with bad indices are left out of the edge, fan and component statistics.
 MeshReport validate_mesh(const Mesh& mesh);
 
 }  // namespace lrc::offline

@@ -1,0 +1,114 @@
+// Import dispatch (format from the extension, whole-file reading) and the atomic
+// OBJ writer. The parsers themselves live in import_obj/off/ply/gltf.cpp.
+#include "lrc/offline/import.hpp"
+
+#include "import_common.hpp"
+#include "import_formats.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace lrc::offline {
+
+MeshFormat mesh_format_from_path(const std::string& path) {
+  const size_t slash = path.find_last_of("/\\");
+  const size_t dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+    throw Error(path + ": unknown mesh format (no file extension; expected .obj, .off, .ply, .gltf or .glb)");
+  std::string ext = path.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == "obj") return MeshFormat::obj;
+  if (ext == "off") return MeshFormat::off;
+  if (ext == "ply") return MeshFormat::ply;
+  if (ext == "gltf") return MeshFormat::gltf;
+  if (ext == "glb") return MeshFormat::glb;
+  throw Error(path + ": unknown mesh format '." + ext + "' (expected .obj, .off, .ply, .gltf or .glb)");
+}
+
+namespace {
+
+std::string directory_of(const std::string& path) {
+  const size_t slash = path.find_last_of("/\\");
+  return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
+}
+
+ImportedMesh import_bytes(std::string_view bytes, MeshFormat format, const std::string& name,
+                          const std::string& base_dir, const ImportOptions& options) {
+  switch (format) {
+    case MeshFormat::obj: return detail::import_obj(bytes, name);
+    case MeshFormat::off: return detail::import_off(bytes, name);
+    case MeshFormat::ply: return detail::import_ply(bytes, name);
+    case MeshFormat::gltf: return detail::import_gltf(bytes, false, name, base_dir, options.gltf_mesh);
+    case MeshFormat::glb: return detail::import_gltf(bytes, true, name, base_dir, options.gltf_mesh);
+  }
+  throw Error(name + ": unknown mesh format");
+}
+
+}  // namespace
+
+ImportedMesh import_mesh_file(const std::string& path, const ImportOptions& options) {
+  const MeshFormat format = mesh_format_from_path(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open (" + std::strerror(errno) + ")");
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw Error(path + ": read error");
+  return import_bytes(bytes, format, path, directory_of(path), options);
+}
+
+ImportedMesh import_mesh_memory(const void* data, size_t size, MeshFormat format, const std::string& name,
+                                const ImportOptions& options) {
+  const std::string_view bytes(static_cast<const char*>(data), data ? size : 0);
+  return import_bytes(bytes, format, name, std::string(), options);
+}
+
+void write_obj_file(const std::string& path, const std::vector<Eigen::Vector3d>& positions,
+                    const std::vector<Face>& faces) {
+  // Refuse to write a file that could not be read back.
+  for (size_t v = 0; v < positions.size(); ++v)
+    if (!detail::is_finite(positions[v]))
+      throw Error(path + ": cannot write: vertex " + std::to_string(v) + " has a non-finite coordinate");
+  for (size_t f = 0; f < faces.size(); ++f)
+    for (uint32_t index : faces[f])
+      if (index >= positions.size())
+        throw Error(path + ": cannot write: face " + std::to_string(f) + " index " + std::to_string(index) +
+                    " out of range (" + std::to_string(positions.size()) + " vertices)");
+
+  // Temp file beside the target, then rename: readers never see a half-written file.
+  std::string temp = path + ".tmp-XXXXXX";
+  const int fd = mkstemp(temp.data());
+  if (fd < 0) throw Error(path + ": cannot create temporary file (" + std::strerror(errno) + ")");
+  ::fchmod(fd, 0644);  // mkstemp makes it 0600; the mesh is an ordinary file
+  FILE* out = fdopen(fd, "w");
+  if (!out) {
+    const int err = errno;
+    ::close(fd);
+    std::remove(temp.c_str());
+    throw Error(path + ": cannot open temporary file (" + std::strerror(err) + ")");
+  }
+  bool ok = true;
+  for (const auto& p : positions) ok = ok && std::fprintf(out, "v %.17g %.17g %.17g\n", p.x(), p.y(), p.z()) > 0;
+  for (const auto& f : faces) ok = ok && std::fprintf(out, "f %u %u %u\n", f[0] + 1, f[1] + 1, f[2] + 1) > 0;
+  ok = std::fflush(out) == 0 && ok;
+  const int write_errno = errno;
+  ok = std::fclose(out) == 0 && ok;
+  if (!ok) {
+    std::remove(temp.c_str());
+    throw Error(path + ": write failed (" + std::strerror(write_errno) + ")");
+  }
+  if (std::rename(temp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    std::remove(temp.c_str());
+    throw Error(path + ": cannot rename temporary file into place (" + std::strerror(err) + ")");
+  }
+}
+
+}  // namespace lrc::offline
