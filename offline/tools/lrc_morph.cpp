@@ -1,0 +1,164 @@
+// lrc-morph: rotation-aware in-betweens of two poses with identical connectivity
+// (paper Sec. 4.1; docs/morph.md).
+//
+//   lrc-morph A B --t T -o out.obj
+//   lrc-morph A B --steps N -o frames/out_%d.obj     (t = k/(N-1), k = 0..N-1)
+#include "lrc/offline/import.hpp"
+#include "lrc/offline/morph.hpp"
+#include "lrc/offline/validate.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+using namespace lrc::offline;
+
+namespace {
+
+const char* const kUsage =
+    "usage: lrc-morph A B (--t T | --steps N) -o OUT [--linear] [--anchor V]\n"
+    "  A, B       two poses with identical connectivity (OBJ, OFF, PLY, glTF/GLB)\n"
+    "  --t T      one in-between at t = T (0: A, 1: B rigidly aligned to A)\n"
+    "  --steps N  N in-betweens at t = k/(N-1), k = 0..N-1 (N >= 2); OUT is a pattern\n"
+    "             with %d or {} for k (zero-padded to 3 digits), else _NNN is inserted\n"
+    "             before the extension\n"
+    "  -o OUT     output OBJ (written atomically)\n"
+    "  --linear   write the linear interpolation of positions instead (for comparison)\n"
+    "  --anchor V anchor vertex (default: nearest the centroid; one-component meshes)\n";
+
+struct Args {
+  std::string a, b, out;
+  double t = 0;
+  int steps = 0;  // 0: single --t
+  bool has_t = false, linear = false;
+  long anchor = -1;
+};
+
+[[noreturn]] void usage_error(const std::string& message) {
+  std::cerr << "lrc-morph: " << message << "\n" << kUsage;
+  std::exit(2);
+}
+
+double parse_double(const std::string& flag, const std::string& s) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || *end != '\0' || !std::isfinite(v)) usage_error(flag + " expects a finite number, got '" + s + "'");
+  return v;
+}
+
+long parse_long(const std::string& flag, const std::string& s) {
+  char* end = nullptr;
+  const long v = std::strtol(s.c_str(), &end, 10);
+  if (s.empty() || *end != '\0') usage_error(flag + " expects an integer, got '" + s + "'");
+  return v;
+}
+
+Args parse(int argc, char** argv) {
+  Args args;
+  std::vector<std::string> positional;
+  for (int k = 1; k < argc; ++k) {
+    const std::string s = argv[k];
+    auto value = [&]() -> std::string {
+      if (k + 1 >= argc) usage_error(s + " needs a value");
+      return argv[++k];
+    };
+    if (s == "-h" || s == "--help") {
+      std::cout << kUsage;
+      std::exit(0);
+    } else if (s == "--t" || s == "-t") {
+      args.t = parse_double(s, value());
+      args.has_t = true;
+    } else if (s == "--steps") {
+      const long n = parse_long(s, value());
+      if (n < 2 || n > 100000) usage_error("--steps expects 2..100000, got " + std::to_string(n));
+      args.steps = static_cast<int>(n);
+    } else if (s == "-o" || s == "--output") {
+      args.out = value();
+    } else if (s == "--linear") {
+      args.linear = true;
+    } else if (s == "--anchor") {
+      args.anchor = parse_long(s, value());
+      if (args.anchor < 0) usage_error("--anchor expects a vertex index >= 0");
+    } else if (s.size() > 1 && s[0] == '-') {
+      usage_error("unknown option '" + s + "'");
+    } else {
+      positional.push_back(s);
+    }
+  }
+  if (positional.size() != 2) usage_error("expected two input meshes A and B, got " + std::to_string(positional.size()));
+  if (args.has_t == (args.steps > 0)) usage_error("give exactly one of --t T and --steps N");
+  if (args.out.empty()) usage_error("missing -o OUT");
+  args.a = positional[0];
+  args.b = positional[1];
+  return args;
+}
+
+// Output path of in-between k: %d or {} replaced by k (3 digits), else _NNN before
+// the extension (or at the end).
+std::string output_path(const std::string& pattern, int k) {
+  char number[32];
+  std::snprintf(number, sizeof number, "%03d", k);
+  for (const std::string token : {"%d", "{}"}) {
+    const size_t at = pattern.find(token);
+    if (at != std::string::npos) return pattern.substr(0, at) + number + pattern.substr(at + token.size());
+  }
+  const size_t slash = pattern.find_last_of("/\\");
+  const size_t dot = pattern.find_last_of('.');
+  const size_t insert = dot != std::string::npos && (slash == std::string::npos || dot > slash) ? dot : pattern.size();
+  return pattern.substr(0, insert) + "_" + number + pattern.substr(insert);
+}
+
+Mesh load(const std::string& path) {
+  ImportedMesh im = import_mesh_file(path);
+  for (const auto& w : im.warnings) std::cerr << "lrc-morph: " << path << ": warning: " << w << "\n";
+  const MeshReport report = validate_mesh(im.mesh);
+  for (const auto& w : report.warnings) std::cerr << "lrc-morph: " << path << ": warning: " << w << "\n";
+  if (!report.ok()) {
+    std::string message = path + " cannot be interpolated (" + std::to_string(report.problems.size()) + " problem" +
+                          (report.problems.size() == 1 ? "" : "s") + "):";
+    for (const auto& p : report.problems) message += "\n  " + p;
+    throw Error(message);
+  }
+  return std::move(im.mesh);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = parse(argc, argv);
+  try {
+    using clock = std::chrono::steady_clock;
+    const Mesh a = load(args.a), b = load(args.b);
+    MorphOptions options;
+    if (args.anchor >= 0) options.anchors = {static_cast<uint32_t>(args.anchor)};
+    const auto prepare_start = clock::now();
+    Morph morph(a, b, options);
+    const double prepare_ms = std::chrono::duration<double, std::milli>(clock::now() - prepare_start).count();
+    std::printf("prepared %zu vertices, %zu faces in %.1f ms (anchor vertex %u)\n", a.positions.size(), a.faces.size(),
+                prepare_ms, morph.anchors().empty() ? 0u : morph.anchors()[0]);
+    if (args.has_t && (args.t < 0 || args.t > 1)) std::fprintf(stderr, "lrc-morph: note: t = %g extrapolates beyond A and B\n", args.t);
+
+    const int count = args.steps > 0 ? args.steps : 1;
+    double total_ms = 0;
+    for (int k = 0; k < count; ++k) {
+      const double t = args.steps > 0 ? double(k) / (count - 1) : args.t;
+      const auto start = clock::now();
+      const std::vector<Eigen::Vector3d> x = args.linear ? morph.linear(t) : morph.at(t);
+      const double ms = std::chrono::duration<double, std::milli>(clock::now() - start).count();
+      total_ms += ms;
+      const std::string path = args.steps > 0 ? output_path(args.out, k) : args.out;
+      write_obj_file(path, x, morph.faces());
+      std::printf("in-between %d/%d (t=%.3f): %.1f ms -> %s\n", k + 1, count, t, ms, path.c_str());
+    }
+    if (count > 1) std::printf("mean %.1f ms per in-between\n", total_ms / count);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "lrc-morph: error: " << e.what() << "\n";
+    return 1;
+  }
+}
