@@ -1,0 +1,65 @@
+# lrc-demo (Vulkan 1.2 + GLFW) and lrc-make-samples (procedural sample characters).
+find_package(Vulkan REQUIRED)
+find_package(glfw3 3.3 REQUIRED)
+find_package(PNG REQUIRED)
+find_program(LRC_GLSLANG_VALIDATOR NAMES glslangValidator HINTS ${Vulkan_GLSLANG_VALIDATOR_EXECUTABLE} REQUIRED)
+
+# Shaders: shaders/NAME.STAGE.glsl -> SPIR-V headers (embedded in the binary), one target.
+set(lrc_shader_dir ${PROJECT_SOURCE_DIR}/shaders)
+set(lrc_shader_out ${CMAKE_CURRENT_BINARY_DIR}/shaders)
+file(MAKE_DIRECTORY ${lrc_shader_out})
+set(lrc_shader_headers)
+foreach(shader mesh.vert mesh.frag)
+  string(REPLACE "." "_" var ${shader})
+  set(out ${lrc_shader_out}/${shader}.spv.h)
+  add_custom_command(OUTPUT ${out}
+    COMMAND ${LRC_GLSLANG_VALIDATOR} -V --target-env vulkan1.2 -I${lrc_shader_dir} --vn ${var}_spv
+            -o ${out} ${lrc_shader_dir}/${shader}.glsl
+    DEPENDS ${lrc_shader_dir}/${shader}.glsl ${lrc_shader_dir}/shared_layout.h
+    COMMENT "glslangValidator ${shader}.glsl"
+    VERBATIM)
+  list(APPEND lrc_shader_headers ${out})
+endforeach()
+add_custom_target(lrc_shaders DEPENDS ${lrc_shader_headers})
+
+add_executable(lrc-make-samples make_samples.cpp)
+target_compile_features(lrc-make-samples PRIVATE cxx_std_17)
+target_link_libraries(lrc-make-samples PRIVATE lrc_warnings)
+
+# Samples: OBJ + spec JSON at build time, baked to .lrc when lrc-bake exists.
+set(LRC_SAMPLES_DIR ${CMAKE_BINARY_DIR}/samples)
+set(lrc_sample_names creature cactus figure)
+set(lrc_sample_sources)
+foreach(name ${lrc_sample_names})
+  list(APPEND lrc_sample_sources ${LRC_SAMPLES_DIR}/${name}.obj ${LRC_SAMPLES_DIR}/${name}.json)
+endforeach()
+add_custom_command(OUTPUT ${lrc_sample_sources}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${LRC_SAMPLES_DIR}
+  COMMAND lrc-make-samples ${LRC_SAMPLES_DIR}
+  DEPENDS lrc-make-samples
+  COMMENT "lrc-make-samples ${LRC_SAMPLES_DIR}"
+  VERBATIM)
+set(lrc_sample_outputs ${lrc_sample_sources})
+if(TARGET lrc-bake)
+  foreach(name ${lrc_sample_names})
+    add_custom_command(OUTPUT ${LRC_SAMPLES_DIR}/${name}.lrc
+      COMMAND lrc-bake ${LRC_SAMPLES_DIR}/${name}.obj --spec ${LRC_SAMPLES_DIR}/${name}.json -o ${LRC_SAMPLES_DIR}/${name}.lrc
+      DEPENDS lrc-bake ${LRC_SAMPLES_DIR}/${name}.obj ${LRC_SAMPLES_DIR}/${name}.json
+      COMMENT "lrc-bake ${name}"
+      VERBATIM)
+    list(APPEND lrc_sample_outputs ${LRC_SAMPLES_DIR}/${name}.lrc)
+  endforeach()
+endif()
+add_custom_target(lrc_samples ALL DEPENDS ${lrc_sample_outputs})
+
+add_executable(lrc-demo main.cpp vulkan_context.cpp renderer.cpp swapchain.cpp scenes.cpp camera.cpp png_write.cpp)
+add_dependencies(lrc-demo lrc_shaders)
+target_compile_features(lrc-demo PRIVATE cxx_std_17)
+target_include_directories(lrc-demo PRIVATE ${lrc_shader_out} ${lrc_shader_dir})
+target_compile_definitions(lrc-demo PRIVATE GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS
+  LRC_SAMPLES_DIR="${LRC_SAMPLES_DIR}")
+target_link_libraries(lrc-demo PRIVATE lrc::runtime Vulkan::Vulkan glfw PNG::PNG lrc_warnings)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  # Vulkan structs are initialised niagara-style: {VK_STRUCTURE_TYPE_...} zero-fills the rest.
+  target_compile_options(lrc-demo PRIVATE -Wno-missing-field-initializers)
+endif()

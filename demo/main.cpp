@@ -1,0 +1,681 @@
+// lrc-demo: bendable characters driven by gameplay handles (Vulkan 1.2).
+//
+//   lrc-demo [ASSET.lrc] [--scene NAME|ASSET.lrc] [--samples DIR] [--validate] [--linear]
+//   lrc-demo --headless --frames N --size WxH --out DIR [--scene NAME|ASSET.lrc] [--dt S] [--validate]
+//
+// Every frame: animate_scene() fills one lrc::HandleTransform per handle, then
+// lrc::PoseJob writes positions + normals of every render vertex straight into the
+// host-visible vertex buffer of this frame in flight (the GPU may still read the
+// other one), then one indexed draw. See docs/demo.md.
+#include "camera.h"
+#include "png_write.h"
+#include "renderer.h"
+#include "scenes.h"
+#include "swapchain.h"
+#include "vulkan_context.h"
+
+#include <GLFW/glfw3.h>
+
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#ifndef LRC_SAMPLES_DIR
+#define LRC_SAMPLES_DIR "samples"
+#endif
+
+namespace {
+
+struct Options {
+  bool headless = false;
+  bool validate = false;
+  bool wireframe = false;
+  bool linear = false;
+  bool inject_validation_error = false;  // test hook: proves the messenger counts errors
+  int frames = 8;
+  bool frames_given = false;  // windowed: quit after `frames` frames (smoke tests)
+  uint32_t width = 1280, height = 800;
+  float dt = 0.25f;
+  std::string out = "frames";
+  std::string scene = "creature";  // sample name or path to an .lrc
+  std::string samples = LRC_SAMPLES_DIR;
+};
+
+void usage() {
+  std::fprintf(stderr,
+               "usage: lrc-demo [ASSET.lrc] [--scene NAME|ASSET.lrc] [--samples DIR] [--validate] [--linear]\n"
+               "       lrc-demo --headless --frames N --size WxH --out DIR [--scene NAME|ASSET.lrc] [--dt S]\n"
+               "                [--validate] [--wireframe] [--linear]\n"
+               "scenes: creature, cactus, figure (baked into %s)\n",
+               LRC_SAMPLES_DIR);
+}
+
+bool ends_with(const std::string& s, const char* suffix) {
+  size_t n = std::strlen(suffix);
+  return s.size() >= n && s.compare(s.size() - n, n, suffix) == 0;
+}
+
+bool parse_options(int argc, char** argv, Options& o) {
+#ifndef NDEBUG
+  o.validate = true;  // validation on in debug builds
+#endif
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    auto next = [&](const char* what) -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "lrc-demo: %s needs %s\n", a.c_str(), what);
+        return nullptr;
+      }
+      return argv[++i];
+    };
+    const char* v = nullptr;
+    if (a == "--headless") o.headless = true;
+    else if (a == "--validate") o.validate = true;
+    else if (a == "--wireframe") o.wireframe = true;
+    else if (a == "--linear") o.linear = true;
+    else if (a == "--inject-validation-error") o.inject_validation_error = true;
+    else if (a == "--frames") {
+      if (!(v = next("a count"))) return false;
+      o.frames = std::atoi(v);
+      o.frames_given = true;
+      if (o.frames < 1) return false;
+    } else if (a == "--size") {
+      if (!(v = next("WxH"))) return false;
+      unsigned w = 0, h = 0;
+      if (std::sscanf(v, "%ux%u", &w, &h) != 2 || w < 16 || h < 16 || w > 8192 || h > 8192) {
+        std::fprintf(stderr, "lrc-demo: bad --size %s (want WxH, 16..8192)\n", v);
+        return false;
+      }
+      o.width = w;
+      o.height = h;
+    } else if (a == "--out") {
+      if (!(v = next("a folder"))) return false;
+      o.out = v;
+    } else if (a == "--scene") {
+      if (!(v = next("a scene name or .lrc path"))) return false;
+      o.scene = v;
+    } else if (a == "--samples") {
+      if (!(v = next("a folder"))) return false;
+      o.samples = v;
+    } else if (a == "--dt") {
+      if (!(v = next("seconds"))) return false;
+      o.dt = float(std::atof(v));
+    } else if (a == "-h" || a == "--help") {
+      return false;
+    } else if (!a.empty() && a[0] != '-') {
+      o.scene = a;
+    } else {
+      std::fprintf(stderr, "lrc-demo: unknown option %s\n", a.c_str());
+      return false;
+    }
+  }
+  return true;
+}
+
+struct SceneEntry {
+  std::string name, path;
+};
+
+SceneEntry resolve_scene(const Options& o, const std::string& scene) {
+  if (ends_with(scene, ".lrc")) {
+    std::string base = scene.substr(scene.find_last_of('/') == std::string::npos ? 0 : scene.find_last_of('/') + 1);
+    return {base.substr(0, base.size() - 4), scene};
+  }
+  return {scene, o.samples + "/" + scene + ".lrc"};
+}
+
+gpu::MeshConstants make_constants(const Scene& scene, const Camera& camera) {
+  gpu::MeshConstants c = {};
+  c.view_projection = camera_projection(camera) * camera_view(camera);
+  c.camera_position = glm::vec4(camera_eye(camera), 1.0f);
+  c.base_color = glm::vec4(scene.base_color, 1.0f);
+  c.accent_color = glm::vec4(scene.accent_color, 0.0f);
+  // Key light from the upper front-right of the camera (follows the orbit), plus ambient.
+  glm::vec3 eye_dir = glm::normalize(camera_eye(camera) - camera.target);
+  glm::vec3 right = glm::normalize(glm::cross(glm::vec3(0, 1, 0), eye_dir));
+  glm::vec3 light = glm::normalize(eye_dir * 0.7f + right * 0.5f + glm::vec3(0, 0.9f, 0));
+  c.light_direction = glm::vec4(light, 0.6f);
+  return c;
+}
+
+void set_clear_color(Renderer& renderer) {
+  // Neutral grey-blue (linear), about sRGB (119, 122, 130).
+  renderer.clear_color[0] = float(LRC_BACKGROUND_R);
+  renderer.clear_color[1] = float(LRC_BACKGROUND_G);
+  renderer.clear_color[2] = float(LRC_BACKGROUND_B);
+  renderer.clear_color[3] = 1.0f;
+}
+
+int finish_validation(const VulkanContext& ctx, const ValidationStats& stats) {
+  if (!ctx.validation) return 0;
+  if (stats.warnings || stats.errors) {
+    std::fprintf(stderr, "lrc-demo: validation reported %d warning(s) and %d error(s)\n", stats.warnings, stats.errors);
+    return 3;
+  }
+  std::printf("lrc-demo: validation clean (0 warnings, 0 errors)\n");
+  return 0;
+}
+
+// ---------------------------------------------------------------------------
+// Headless: offscreen VkImage render targets, copy to a host buffer, PNG frames.
+// ---------------------------------------------------------------------------
+int run_headless(const Options& o) {
+  std::error_code ec;
+  std::filesystem::create_directories(o.out, ec);
+  if (!std::filesystem::is_directory(o.out)) {
+    std::fprintf(stderr, "lrc-demo: cannot create output folder %s: %s\n", o.out.c_str(), ec.message().c_str());
+    return 1;
+  }
+  SceneEntry entry = resolve_scene(o, o.scene);
+  Scene scene;
+  std::string error;
+  if (!load_scene(scene, entry.path, entry.name, error)) {
+    std::fprintf(stderr, "lrc-demo: %s\n", error.c_str());
+    return 1;
+  }
+  if (o.linear) scene.blend = lrc::Blend::linear;
+
+  ValidationStats stats;
+  VulkanContext ctx;
+  char message[512];
+  if (!create_instance(ctx, nullptr, 0, o.validate, &stats, message, sizeof message) ||
+      !create_device(ctx, VK_NULL_HANDLE, message, sizeof message)) {
+    std::fprintf(stderr, "lrc-demo: Vulkan initialisation failed: %s\n", message);
+    destroy_context(ctx);
+    destroy_scene(scene);
+    return 2;
+  }
+  std::printf("lrc-demo: headless on %s, scene %s (%s)\n", ctx.properties.deviceName, entry.name.c_str(), entry.path.c_str());
+  if (o.inject_validation_error) {  // an invalid call on purpose (size 0 is VUID-VkBufferCreateInfo-size-00912)
+    VkBufferCreateInfo bad = {VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    bad.usage = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT;
+    VkBuffer buffer = VK_NULL_HANDLE;
+    if (vkCreateBuffer(ctx.device, &bad, nullptr, &buffer) == VK_SUCCESS && buffer) vkDestroyBuffer(ctx.device, buffer, nullptr);
+  }
+
+  Renderer renderer;
+  const VkFormat color_format = VK_FORMAT_R8G8B8A8_SRGB;  // PNG bytes are sRGB-encoded
+  create_renderer(ctx, renderer, color_format, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+  set_clear_color(renderer);
+  if (o.wireframe && !renderer.wireframe) std::fprintf(stderr, "lrc-demo: fillModeNonSolid unsupported, no wireframe\n");
+
+  uint32_t render_count = lrc::asset_render_vertex_count(scene.asset);
+  MeshBuffers mesh;
+  create_mesh_buffers(ctx, mesh, lrc::asset_render_indices(scene.asset), 3 * lrc::asset_face_count(scene.asset),
+                      scene.surface.data(), render_count);
+  MeshBuffers ground;
+  create_ground(ctx, ground, scene.centre.x, scene.centre.z, scene.radius, scene.floor_y, scene.footprint.x, scene.footprint.y);
+
+  VkExtent2D extent = {o.width, o.height};
+  struct Target {
+    Image color, depth;
+    VkFramebuffer framebuffer = VK_NULL_HANDLE;
+    Buffer readback;
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    VkFence fence = VK_NULL_HANDLE;
+    int pending_frame = -1;
+  } targets[kFramesInFlight];
+  for (Target& t : targets) {
+    create_image(ctx, t.color, extent.width, extent.height, color_format,
+                 VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, VK_IMAGE_ASPECT_COLOR_BIT);
+    create_image(ctx, t.depth, extent.width, extent.height, renderer.depth_format, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
+                 VK_IMAGE_ASPECT_DEPTH_BIT);
+    t.framebuffer = create_framebuffer(ctx, renderer, t.color.view, t.depth.view, extent);
+    create_buffer(ctx, t.readback, VkDeviceSize(extent.width) * extent.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+    VkCommandBufferAllocateInfo alloc = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    alloc.commandPool = ctx.command_pool;
+    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    alloc.commandBufferCount = 1;
+    VK_CHECK(vkAllocateCommandBuffers(ctx.device, &alloc, &t.cmd));
+    VkFenceCreateInfo fence_info = {VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    VK_CHECK(vkCreateFence(ctx.device, &fence_info, nullptr, &t.fence));
+  }
+
+  Camera camera;
+  camera.aspect = float(extent.width) / float(extent.height);
+  camera.yaw = 0.55f;
+  camera.pitch = 0.3f;
+  camera_frame(camera, scene.centre, scene.radius);
+  gpu::MeshConstants constants = make_constants(scene, camera);
+
+  // Where each handle sits in the rest frame (for the frame checker).
+  {
+    std::string path = o.out + "/handles.txt", tmp = path + ".tmp";
+    if (FILE* f = std::fopen(tmp.c_str(), "w")) {
+      for (const HandleState& h : scene.handles) {
+        glm::vec3 p = camera_project(constants.view_projection, h.rest_centroid, float(extent.width), float(extent.height));
+        std::fprintf(f, "%s %.1f %.1f\n", h.name.c_str(), p.x, p.y);
+      }
+      std::fclose(f);
+      std::rename(tmp.c_str(), path.c_str());
+    }
+  }
+
+  int failures = 0;
+  double solve_total = 0.0;
+  auto write_frame = [&](Target& t) {
+    VK_CHECK(vkWaitForFences(ctx.device, 1, &t.fence, VK_TRUE, UINT64_MAX));
+    VK_CHECK(vkResetFences(ctx.device, 1, &t.fence));
+    char name[64];
+    std::snprintf(name, sizeof name, "/frame_%04d.png", t.pending_frame);
+    if (!write_png_rgb((o.out + name).c_str(), extent.width, extent.height, static_cast<const uint8_t*>(t.readback.data)))
+      failures++;
+    t.pending_frame = -1;
+  };
+
+  for (int frame = 0; frame < o.frames; ++frame) {
+    int slot = frame % kFramesInFlight;
+    Target& t = targets[slot];
+    if (t.pending_frame >= 0) write_frame(t);  // the GPU is done with this slot's buffers
+
+    animate_scene(scene, frame * o.dt);
+    lrc::Status status = pose_scene(scene, static_cast<gpu::DrawVertex*>(mesh.vertices[slot].data), render_count);
+    if (status != lrc::Status::ok) {
+      std::fprintf(stderr, "lrc-demo: PoseJob failed at frame %d: %s\n", frame, lrc::status_message(status));
+      failures++;
+    }
+    solve_total += scene.solve_ms;
+
+    VK_CHECK(vkResetCommandBuffer(t.cmd, 0));
+    VkCommandBufferBeginInfo begin = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    VK_CHECK(vkBeginCommandBuffer(t.cmd, &begin));
+    record_mesh_pass(t.cmd, renderer, t.framebuffer, extent, mesh, &ground, slot, constants, o.wireframe);
+    // The render pass left the image in TRANSFER_SRC_OPTIMAL after a colour->transfer dependency.
+    VkBufferImageCopy region = {};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {extent.width, extent.height, 1};
+    vkCmdCopyImageToBuffer(t.cmd, t.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.readback.buffer, 1, &region);
+    VkBufferMemoryBarrier to_host = {VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER};
+    to_host.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    to_host.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    to_host.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    to_host.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    to_host.buffer = t.readback.buffer;
+    to_host.size = VK_WHOLE_SIZE;
+    vkCmdPipelineBarrier(t.cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 0, nullptr, 1, &to_host, 0, nullptr);
+    VK_CHECK(vkEndCommandBuffer(t.cmd));
+
+    VkSubmitInfo submit = {VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    submit.commandBufferCount = 1;
+    submit.pCommandBuffers = &t.cmd;
+    VK_CHECK(vkQueueSubmit(ctx.queue, 1, &submit, t.fence));
+    t.pending_frame = frame;
+  }
+  for (int k = 0; k < kFramesInFlight; ++k) {
+    Target& t = targets[(o.frames + k) % kFramesInFlight];
+    if (t.pending_frame >= 0) write_frame(t);
+  }
+  std::printf("lrc-demo: wrote %d frames to %s (%u render vertices, %u triangles, %u handles, mean solve %.3f ms)\n", o.frames,
+              o.out.c_str(), render_count, lrc::asset_face_count(scene.asset), lrc::asset_handle_count(scene.asset),
+              solve_total / o.frames);
+
+  VK_CHECK(vkDeviceWaitIdle(ctx.device));
+  for (Target& t : targets) {
+    vkDestroyFence(ctx.device, t.fence, nullptr);
+    vkFreeCommandBuffers(ctx.device, ctx.command_pool, 1, &t.cmd);
+    destroy_buffer(ctx, t.readback);
+    vkDestroyFramebuffer(ctx.device, t.framebuffer, nullptr);
+    destroy_image(ctx, t.depth);
+    destroy_image(ctx, t.color);
+  }
+  destroy_mesh_buffers(ctx, ground);
+  destroy_mesh_buffers(ctx, mesh);
+  destroy_renderer(ctx, renderer);
+  destroy_scene(scene);
+  int validation = finish_validation(ctx, stats);
+  destroy_context(ctx);
+  if (failures) return 1;
+  return validation;
+}
+
+// ---------------------------------------------------------------------------
+// Windowed: GLFW + swapchain, interactive handles.
+// ---------------------------------------------------------------------------
+struct Input {
+  bool resized = false;
+  double mouse_x = 0, mouse_y = 0;
+  bool orbiting = false;
+  int dragging = -1;       // handle index
+  float drag_depth = 0.0f;  // NDC depth of the dragged handle
+  int key_scene = -1;      // requested scene index
+  bool next_scene = false, toggle_wire = false, toggle_pause = false, toggle_blend = false, reset = false;
+  float scroll = 0.0f;
+  bool pressed = false, released = false;
+};
+
+void on_framebuffer_size(GLFWwindow* window, int, int) { static_cast<Input*>(glfwGetWindowUserPointer(window))->resized = true; }
+
+void on_key(GLFWwindow* window, int key, int, int action, int) {
+  if (action != GLFW_PRESS) return;
+  Input* in = static_cast<Input*>(glfwGetWindowUserPointer(window));
+  if (key >= GLFW_KEY_1 && key <= GLFW_KEY_9) in->key_scene = key - GLFW_KEY_1;
+  if (key == GLFW_KEY_N) in->next_scene = true;
+  if (key == GLFW_KEY_W) in->toggle_wire = true;
+  if (key == GLFW_KEY_SPACE) in->toggle_pause = true;
+  if (key == GLFW_KEY_B) in->toggle_blend = true;
+  if (key == GLFW_KEY_R) in->reset = true;
+  if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(window, GLFW_TRUE);
+}
+
+void on_mouse_button(GLFWwindow* window, int button, int action, int) {
+  Input* in = static_cast<Input*>(glfwGetWindowUserPointer(window));
+  if (button == GLFW_MOUSE_BUTTON_LEFT || button == GLFW_MOUSE_BUTTON_RIGHT) {
+    if (action == GLFW_PRESS) {
+      in->pressed = button == GLFW_MOUSE_BUTTON_LEFT;
+      in->orbiting = button == GLFW_MOUSE_BUTTON_RIGHT;
+    } else {
+      in->released = true;
+    }
+  }
+}
+
+void on_scroll(GLFWwindow* window, double, double dy) { static_cast<Input*>(glfwGetWindowUserPointer(window))->scroll += float(dy); }
+
+int run_windowed(const Options& o) {
+  std::vector<SceneEntry> entries;
+  int current = 0;
+  if (ends_with(o.scene, ".lrc")) entries.push_back(resolve_scene(o, o.scene));
+  for (const char* name : kSampleScenes) {
+    SceneEntry e = resolve_scene(o, name);
+    struct stat st;
+    if (stat(e.path.c_str(), &st) == 0) entries.push_back(e);
+    if (!ends_with(o.scene, ".lrc") && o.scene == name) current = int(entries.size()) - 1;
+  }
+  if (entries.empty()) {
+    std::fprintf(stderr, "lrc-demo: no scenes: pass an ASSET.lrc or build the samples into %s\n", o.samples.c_str());
+    return 1;
+  }
+  if (current < 0) current = 0;
+
+  if (!glfwInit()) {
+    std::fprintf(stderr, "lrc-demo: Vulkan initialisation failed: glfwInit failed (no display? try --headless)\n");
+    return 2;
+  }
+  if (!glfwVulkanSupported()) {
+    std::fprintf(stderr, "lrc-demo: Vulkan initialisation failed: GLFW found no Vulkan loader/ICD\n");
+    glfwTerminate();
+    return 2;
+  }
+  glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
+  GLFWwindow* window = glfwCreateWindow(int(o.width), int(o.height), "lrc-demo", nullptr, nullptr);
+  if (!window) {
+    std::fprintf(stderr, "lrc-demo: Vulkan initialisation failed: cannot create a window\n");
+    glfwTerminate();
+    return 2;
+  }
+  Input input;
+  glfwSetWindowUserPointer(window, &input);
+  glfwSetFramebufferSizeCallback(window, on_framebuffer_size);
+  glfwSetKeyCallback(window, on_key);
+  glfwSetMouseButtonCallback(window, on_mouse_button);
+  glfwSetScrollCallback(window, on_scroll);
+
+  ValidationStats stats;
+  VulkanContext ctx;
+  char message[512];
+  uint32_t ext_count = 0;
+  const char** exts = glfwGetRequiredInstanceExtensions(&ext_count);
+  VkSurfaceKHR surface = VK_NULL_HANDLE;
+  bool ok = create_instance(ctx, exts, ext_count, o.validate, &stats, message, sizeof message);
+  if (ok) {
+    VkResult r = glfwCreateWindowSurface(ctx.instance, window, nullptr, &surface);
+    if (r != VK_SUCCESS) {
+      std::snprintf(message, sizeof message, "glfwCreateWindowSurface failed: %s", vk_result_string(r));
+      ok = false;
+    }
+  }
+  if (ok) ok = create_device(ctx, surface, message, sizeof message);
+  if (!ok) {
+    std::fprintf(stderr, "lrc-demo: Vulkan initialisation failed: %s\n", message);
+    if (surface) vkDestroySurfaceKHR(ctx.instance, surface, nullptr);
+    destroy_context(ctx);
+    glfwDestroyWindow(window);
+    glfwTerminate();
+    return 2;
+  }
+
+  VkSurfaceFormatKHR surface_format = pick_surface_format(ctx, surface);
+  Renderer renderer;
+  create_renderer(ctx, renderer, surface_format.format, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
+  set_clear_color(renderer);
+  Swapchain swapchain;
+  int fb_w = 0, fb_h = 0;
+  glfwGetFramebufferSize(window, &fb_w, &fb_h);
+  create_swapchain(ctx, renderer, surface, surface_format, uint32_t(fb_w), uint32_t(fb_h), swapchain);
+
+  VkCommandBuffer cmds[kFramesInFlight];
+  VkFence fences[kFramesInFlight];
+  VkSemaphore acquired[kFramesInFlight];
+  {
+    VkCommandBufferAllocateInfo alloc = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    alloc.commandPool = ctx.command_pool;
+    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    alloc.commandBufferCount = kFramesInFlight;
+    VK_CHECK(vkAllocateCommandBuffers(ctx.device, &alloc, cmds));
+    for (int i = 0; i < kFramesInFlight; ++i) {
+      VkFenceCreateInfo fence_info = {VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+      fence_info.flags = VK_FENCE_CREATE_SIGNALED_BIT;
+      VK_CHECK(vkCreateFence(ctx.device, &fence_info, nullptr, &fences[i]));
+      VkSemaphoreCreateInfo sem_info = {VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+      VK_CHECK(vkCreateSemaphore(ctx.device, &sem_info, nullptr, &acquired[i]));
+    }
+  }
+
+  Scene scene;
+  MeshBuffers mesh, ground;
+  Camera camera;
+  auto load = [&](int index) -> bool {
+    VK_CHECK(vkDeviceWaitIdle(ctx.device));
+    destroy_mesh_buffers(ctx, mesh);
+    destroy_mesh_buffers(ctx, ground);
+    destroy_scene(scene);
+    std::string error;
+    if (!load_scene(scene, entries[index].path, entries[index].name, error)) {
+      std::fprintf(stderr, "lrc-demo: %s\n", error.c_str());
+      return false;
+    }
+    if (o.linear) scene.blend = lrc::Blend::linear;
+    create_mesh_buffers(ctx, mesh, lrc::asset_render_indices(scene.asset), 3 * lrc::asset_face_count(scene.asset),
+                        scene.surface.data(), lrc::asset_render_vertex_count(scene.asset));
+    create_ground(ctx, ground, scene.centre.x, scene.centre.z, scene.radius, scene.floor_y, scene.footprint.x, scene.footprint.y);
+    camera = Camera{};
+    camera.aspect = float(swapchain.extent.width) / float(std::max(1u, swapchain.extent.height));
+    camera.yaw = 0.55f;
+    camera.pitch = 0.3f;
+    camera_frame(camera, scene.centre, scene.radius);
+    current = index;
+    return true;
+  };
+  int exit_code = 0;
+  if (!load(current)) exit_code = 1;
+
+  bool wireframe = o.wireframe, paused = false;
+  double anim_time = 0.0, last = glfwGetTime(), title_time = 0.0, solve_accum = 0.0;
+  int solve_frames = 0;
+  uint64_t frame_index = 0;
+  while (exit_code == 0 && !glfwWindowShouldClose(window)) {
+    glfwPollEvents();
+    double now = glfwGetTime(), dt = now - last;
+    last = now;
+    if (!paused) anim_time += dt;
+
+    // Input.
+    if (input.key_scene >= 0 && input.key_scene < int(entries.size())) {
+      if (!load(input.key_scene)) exit_code = 1;
+      anim_time = 0.0;
+    }
+    if (input.next_scene) {
+      if (!load((current + 1) % int(entries.size()))) exit_code = 1;
+      anim_time = 0.0;
+    }
+    if (exit_code) break;
+    input.key_scene = -1;
+    input.next_scene = false;
+    if (input.toggle_wire) wireframe = !wireframe && renderer.wireframe;
+    if (input.toggle_pause) paused = !paused;
+    if (input.toggle_blend)
+      scene.blend = scene.blend == lrc::Blend::rotation ? lrc::Blend::linear : lrc::Blend::rotation;
+    if (input.reset) {
+      for (HandleState& h : scene.handles) h.user_controlled = false;
+      camera_frame(camera, scene.centre, scene.radius);
+    }
+    input.toggle_wire = input.toggle_pause = input.toggle_blend = input.reset = false;
+    if (input.scroll != 0.0f) camera_zoom(camera, input.scroll);
+    input.scroll = 0.0f;
+
+    double mx, my;
+    glfwGetCursorPos(window, &mx, &my);
+    int win_w, win_h;
+    glfwGetWindowSize(window, &win_w, &win_h);
+    float sx = win_w ? float(swapchain.extent.width) / float(win_w) : 1.0f;  // window -> framebuffer pixels
+    float sy = win_h ? float(swapchain.extent.height) / float(win_h) : 1.0f;
+    float px = float(mx) * sx, py = float(my) * sy;
+    glm::mat4 vp = camera_projection(camera) * camera_view(camera);
+    float fw = float(swapchain.extent.width), fh = float(swapchain.extent.height);
+    if (input.pressed) {
+      input.dragging = pick_handle(scene, vp, fw, fh, px, py, 40.0f * sx);
+      if (input.dragging >= 0) {
+        HandleState& h = scene.handles[input.dragging];
+        glm::vec3 p = handle_position(h);
+        input.drag_depth = camera_project(vp, p, fw, fh).z;
+        h.user_controlled = true;
+        h.user_target = p;
+      } else {
+        input.orbiting = true;  // left drag on empty space orbits too
+      }
+      input.pressed = false;
+    }
+    if (input.released) {
+      input.dragging = -1;
+      input.orbiting = false;
+      input.released = false;
+    }
+    if (input.dragging >= 0) {
+      scene.handles[input.dragging].user_target = camera_unproject(vp, px, py, input.drag_depth, fw, fh);
+    } else if (input.orbiting) {
+      camera_orbit(camera, float(mx - input.mouse_x), float(my - input.mouse_y));
+    }
+    input.mouse_x = mx;
+    input.mouse_y = my;
+
+    // Resize / minimise.
+    if (input.resized) {
+      glfwGetFramebufferSize(window, &fb_w, &fb_h);
+      while ((fb_w == 0 || fb_h == 0) && !glfwWindowShouldClose(window)) {
+        glfwWaitEvents();
+        glfwGetFramebufferSize(window, &fb_w, &fb_h);
+      }
+      VK_CHECK(vkDeviceWaitIdle(ctx.device));
+      create_swapchain(ctx, renderer, surface, surface_format, uint32_t(fb_w), uint32_t(fb_h), swapchain);
+      camera.aspect = float(swapchain.extent.width) / float(std::max(1u, swapchain.extent.height));
+      input.resized = false;
+      if (o.frames_given) std::printf("lrc-demo: swapchain recreated at %ux%u\n", swapchain.extent.width, swapchain.extent.height);
+    }
+
+    int slot = int(frame_index % kFramesInFlight);
+    VK_CHECK(vkWaitForFences(ctx.device, 1, &fences[slot], VK_TRUE, UINT64_MAX));
+    uint32_t image_index = 0;
+    VkResult acquire = vkAcquireNextImageKHR(ctx.device, swapchain.swapchain, UINT64_MAX, acquired[slot], VK_NULL_HANDLE, &image_index);
+    if (acquire == VK_ERROR_OUT_OF_DATE_KHR) {
+      input.resized = true;
+      continue;
+    }
+    if (acquire != VK_SUCCESS && acquire != VK_SUBOPTIMAL_KHR) VK_CHECK(acquire);
+    VK_CHECK(vkResetFences(ctx.device, 1, &fences[slot]));
+
+    // The engine part: handle transforms -> PoseJob -> this frame's vertex buffer.
+    animate_scene(scene, float(anim_time));
+    lrc::Status status =
+        pose_scene(scene, static_cast<gpu::DrawVertex*>(mesh.vertices[slot].data), lrc::asset_render_vertex_count(scene.asset));
+    if (status != lrc::Status::ok) std::fprintf(stderr, "lrc-demo: PoseJob: %s\n", lrc::status_message(status));
+    solve_accum += scene.solve_ms;
+    solve_frames++;
+
+    gpu::MeshConstants constants = make_constants(scene, camera);
+    VkCommandBuffer cmd = cmds[slot];
+    VK_CHECK(vkResetCommandBuffer(cmd, 0));
+    VkCommandBufferBeginInfo begin = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
+    record_mesh_pass(cmd, renderer, swapchain.framebuffers[image_index], swapchain.extent, mesh, &ground, slot, constants,
+                     wireframe);
+    VK_CHECK(vkEndCommandBuffer(cmd));
+
+    VkPipelineStageFlags wait_stage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+    VkSubmitInfo submit = {VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    submit.waitSemaphoreCount = 1;
+    submit.pWaitSemaphores = &acquired[slot];
+    submit.pWaitDstStageMask = &wait_stage;
+    submit.commandBufferCount = 1;
+    submit.pCommandBuffers = &cmd;
+    submit.signalSemaphoreCount = 1;
+    submit.pSignalSemaphores = &swapchain.render_done[image_index];
+    VK_CHECK(vkQueueSubmit(ctx.queue, 1, &submit, fences[slot]));
+    VkPresentInfoKHR present = {VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
+    present.waitSemaphoreCount = 1;
+    present.pWaitSemaphores = &swapchain.render_done[image_index];
+    present.swapchainCount = 1;
+    present.pSwapchains = &swapchain.swapchain;
+    present.pImageIndices = &image_index;
+    VkResult presented = vkQueuePresentKHR(ctx.queue, &present);
+    if (presented == VK_ERROR_OUT_OF_DATE_KHR || presented == VK_SUBOPTIMAL_KHR) input.resized = true;
+    else if (presented != VK_SUCCESS) VK_CHECK(presented);
+    frame_index++;
+    if (o.frames_given) {  // smoke test: resize once, switch scene once, then quit
+      if (frame_index == uint64_t(o.frames) / 3) glfwSetWindowSize(window, int(o.width) * 3 / 4, int(o.height) * 2 / 3);
+      if (frame_index == uint64_t(o.frames) * 2 / 3) input.next_scene = true;
+      if (frame_index >= uint64_t(o.frames)) glfwSetWindowShouldClose(window, GLFW_TRUE);
+    }
+
+    if (now - title_time > 0.25) {
+      char title[256];
+      std::snprintf(title, sizeof title,
+                    "lrc-demo | %s [%d/%zu] | %u verts, %u tris, %u handles | solve %.3f ms | blend %s%s%s | "
+                    "1-3/N scenes, drag handles, W wire, B blend, Space pause",
+                    scene.name.c_str(), current + 1, entries.size(), lrc::asset_render_vertex_count(scene.asset),
+                    lrc::asset_face_count(scene.asset), lrc::asset_handle_count(scene.asset),
+                    solve_frames ? solve_accum / solve_frames : 0.0, scene.blend == lrc::Blend::rotation ? "rotation" : "linear",
+                    wireframe ? " | wire" : "", paused ? " | paused" : "");
+      glfwSetWindowTitle(window, title);
+      title_time = now;
+      solve_accum = 0.0;
+      solve_frames = 0;
+    }
+  }
+
+  VK_CHECK(vkDeviceWaitIdle(ctx.device));
+  destroy_mesh_buffers(ctx, mesh);
+  destroy_mesh_buffers(ctx, ground);
+  destroy_scene(scene);
+  for (int i = 0; i < kFramesInFlight; ++i) {
+    vkDestroyFence(ctx.device, fences[i], nullptr);
+    vkDestroySemaphore(ctx.device, acquired[i], nullptr);
+  }
+  vkFreeCommandBuffers(ctx.device, ctx.command_pool, kFramesInFlight, cmds);
+  destroy_swapchain(ctx, swapchain);
+  destroy_renderer(ctx, renderer);
+  vkDestroySurfaceKHR(ctx.instance, surface, nullptr);
+  int validation = finish_validation(ctx, stats);
+  destroy_context(ctx);
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return exit_code ? exit_code : validation;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options options;
+  if (!parse_options(argc, argv, options)) {
+    usage();
+    return 2;
+  }
+  return options.headless ? run_headless(options) : run_windowed(options);
+}

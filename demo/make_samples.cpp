@@ -1,0 +1,514 @@
+// lrc-make-samples OUTDIR: writes the project's own procedural sample characters
+// as OBJ meshes plus lrc-bake ROI specs (no third-party mesh involved):
+//   creature.obj/.json  an octopus-like creature: body, eyes, six tentacles, a nodding head top
+//   cactus.obj/.json    a ribbed saguaro: column with a swaying top, two arms
+//   figure.obj/.json    a simple figure: torso, neck+head, two arms, two legs
+//
+// Every character is a set of closed, manifold, CCW-outward components (swept
+// tubes with rounded caps). A limb tube starts inside the body it hangs from, so
+// it looks attached; its ROI region is the part of the tube outside the body, whose
+// first ring is the fixed boundary (its neighbours outside the region stay at rest),
+// and its handle is the tip. Each handle's pivot is the limb root, so a rotation
+// about the pivot bends the limb. The program checks manifoldness, orientation
+// (positive volume) and ROI sanity before writing anything.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace {
+
+struct Vec3 {
+  double x = 0, y = 0, z = 0;
+};
+Vec3 operator+(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+Vec3 operator-(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+Vec3 operator*(Vec3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+double length(Vec3 a) { return std::sqrt(dot(a, a)); }
+Vec3 normalize(Vec3 a) { return a * (1.0 / length(a)); }
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Mesh {
+  std::vector<Vec3> positions;
+  std::vector<uint32_t> indices;  // CCW triangles
+};
+
+// A tube swept along a dense polyline; per-vertex arc length for selections.
+struct Tube {
+  uint32_t first = 0, end = 0;  // vertex range in the mesh
+  std::vector<double> arc;      // arc length of each vertex (index - first)
+  double length = 0;
+  std::vector<Vec3> line;       // centreline samples
+  std::vector<double> line_arc;
+  Vec3 at(double s) const {
+    for (size_t i = 1; i < line.size(); ++i)
+      if (line_arc[i] >= s || i + 1 == line.size()) {
+        double seg = line_arc[i] - line_arc[i - 1];
+        double u = seg > 0 ? (s - line_arc[i - 1]) / seg : 0;
+        u = u < 0 ? 0 : (u > 1 ? 1 : u);
+        return line[i - 1] + (line[i] - line[i - 1]) * u;
+      }
+    return line.back();
+  }
+};
+
+struct TubeParams {
+  std::vector<Vec3> line;                    // centreline, dense
+  std::function<double(double u)> radius;    // u = arc / length in [0, 1], before capping
+  int ring_size = 16;
+  int ribs = 0;            // radial ribs (cactus)
+  double rib_amplitude = 0;
+};
+
+// A straight centreline (built by push_back: GCC 12 warns falsely on vector = {a, b}).
+std::vector<Vec3> straight(Vec3 a, Vec3 b) {
+  std::vector<Vec3> line;
+  line.push_back(a);
+  line.push_back(b);
+  return line;
+}
+
+// Cubic Bezier chain sampled densely: points = p0, c0, c1, p1, c2, c3, p2, ...
+std::vector<Vec3> bezier(const std::vector<Vec3>& points, int samples_per_segment = 64) {
+  std::vector<Vec3> out;
+  for (size_t k = 0; k + 3 < points.size(); k += 3) {
+    for (int i = (k == 0 ? 0 : 1); i <= samples_per_segment; ++i) {
+      double t = double(i) / samples_per_segment, s = 1 - t;
+      out.push_back(points[k] * (s * s * s) + points[k + 1] * (3 * s * s * t) + points[k + 2] * (3 * s * t * t) +
+                    points[k + 3] * (t * t * t));
+    }
+  }
+  return out;
+}
+
+// Rings with parallel-transported frames; hemispherical caps (sampled by angle so
+// the triangles near the poles stay well shaped) closed by pole vertices.
+Tube add_tube(Mesh& mesh, const TubeParams& p) {
+  Tube tube;
+  tube.line = p.line;
+  tube.line_arc.push_back(0);
+  for (size_t i = 1; i < p.line.size(); ++i) tube.line_arc.push_back(tube.line_arc.back() + length(p.line[i] - p.line[i - 1]));
+  double L = tube.length = tube.line_arc.back();
+  auto base = [&](double s) { return p.radius(s / L); };
+  double c0 = base(0), c1 = base(L);
+  int m = p.ring_size;
+  // Ring arc positions: start cap by angle, body adaptively (spacing ~ circumference / m), end cap by angle.
+  std::vector<double> rings;
+  int cap_rings = m / 4 > 2 ? m / 4 : 2;
+  for (int i = 1; i < cap_rings; ++i) rings.push_back(c0 * (1 - std::cos(0.5 * kPi * i / cap_rings)));
+  double s = c0, body_end = L - c1;
+  std::vector<double> body;
+  while (s < body_end) {
+    body.push_back(s);
+    s += 2 * kPi * base(s) / m;
+  }
+  // Stretch the body samples so the last lands exactly on body_end.
+  if (body.size() >= 2) {
+    double scale = (body_end - c0) / (body.back() - c0);
+    for (double& b : body) b = c0 + (b - c0) * scale;
+  } else {
+    body = {0.5 * (c0 + body_end)};
+  }
+  rings.insert(rings.end(), body.begin(), body.end());
+  for (int i = cap_rings - 1; i >= 1; --i) rings.push_back(L - c1 * (1 - std::cos(0.5 * kPi * i / cap_rings)));
+
+  auto radius_at = [&](double a) {
+    double r = base(a);
+    if (a < c0) r *= std::sqrt(std::max(0.0, 1 - (c0 - a) * (c0 - a) / (c0 * c0)));
+    if (a > L - c1) r *= std::sqrt(std::max(0.0, 1 - (a - (L - c1)) * (a - (L - c1)) / (c1 * c1)));
+    return r;
+  };
+  auto tangent_at = [&](double a) {
+    double h = 1e-3 * L;
+    double a0 = a - h < 0 ? 0 : a - h, a1 = a + h > L ? L : a + h;
+    return normalize(tube.at(a1) - tube.at(a0));
+  };
+
+  tube.first = uint32_t(mesh.positions.size());
+  uint32_t start_pole = uint32_t(mesh.positions.size());
+  mesh.positions.push_back(tube.at(0));
+  tube.arc.push_back(0);
+  Vec3 t0 = tangent_at(0);
+  Vec3 helper = std::fabs(t0.y) < 0.9 ? Vec3{0, 1, 0} : Vec3{1, 0, 0};
+  Vec3 n = normalize(cross(helper, t0));
+  uint32_t first_ring = uint32_t(mesh.positions.size());
+  for (double a : rings) {
+    Vec3 t = tangent_at(a);
+    n = normalize(n - t * dot(n, t));  // parallel transport
+    Vec3 b = cross(t, n);              // (t, n, b) right-handed: n x b = t
+    Vec3 c = tube.at(a);
+    double r = radius_at(a);
+    for (int j = 0; j < m; ++j) {
+      double ang = 2 * kPi * j / m;
+      double rr = r * (1 + p.rib_amplitude * std::cos(p.ribs * ang));
+      mesh.positions.push_back(c + n * (rr * std::cos(ang)) + b * (rr * std::sin(ang)));
+      tube.arc.push_back(a);
+    }
+  }
+  uint32_t end_pole = uint32_t(mesh.positions.size());
+  mesh.positions.push_back(tube.at(L));
+  tube.arc.push_back(L);
+  tube.end = uint32_t(mesh.positions.size());
+
+  // Quad (a, b, c, d) between ring i (a, b) and ring i+1 (d, c): (b - a) x (c - b) = ring dir x tangent = outward.
+  uint32_t ring_count = uint32_t(rings.size());
+  auto v = [&](uint32_t ring, int j) { return first_ring + ring * m + uint32_t((j % m + m) % m); };
+  for (int j = 0; j < m; ++j) mesh.indices.insert(mesh.indices.end(), {start_pole, v(0, j + 1), v(0, j)});
+  for (uint32_t i = 0; i + 1 < ring_count; ++i)
+    for (int j = 0; j < m; ++j) {
+      uint32_t a = v(i, j), b = v(i, j + 1), c = v(i + 1, j + 1), d = v(i + 1, j);
+      mesh.indices.insert(mesh.indices.end(), {a, b, c, a, c, d});
+    }
+  for (int j = 0; j < m; ++j) mesh.indices.insert(mesh.indices.end(), {v(ring_count - 1, j), v(ring_count - 1, j + 1), end_pole});
+  return tube;
+}
+
+// Sphere = a straight tube whose caps meet.
+Tube add_sphere(Mesh& mesh, Vec3 centre, double r, Vec3 axis, int ring_size) {
+  Vec3 a = normalize(axis) * r;
+  TubeParams p;
+  p.line = straight(centre - a, centre + a);
+  p.radius = [r](double) { return r; };
+  p.ring_size = ring_size;
+  return add_tube(mesh, p);
+}
+
+struct Handle {
+  std::string name;
+  std::vector<uint32_t> vertices;
+  Vec3 pivot;
+};
+struct Roi {
+  std::string name;
+  std::vector<uint32_t> region;
+  std::vector<Handle> handles;
+};
+
+// A limb ROI: the tube part beyond `root_arc` (outside the body), handle = the last `tip` length.
+Roi limb_roi(const std::string& name, const Tube& tube, double root_arc, double tip, const std::string& handle_name) {
+  Roi roi;
+  roi.name = name;
+  Handle h;
+  h.name = handle_name;
+  h.pivot = tube.at(root_arc);
+  for (uint32_t i = tube.first; i < tube.end; ++i) {
+    double a = tube.arc[i - tube.first];
+    if (a >= root_arc) roi.region.push_back(i);
+    if (a >= tube.length - tip) h.vertices.push_back(i);
+  }
+  roi.handles.push_back(h);
+  return roi;
+}
+
+// First arc length where the tube's surface clears the body (signed distance > margin).
+double clear_arc(const Tube& tube, const std::function<double(double)>& radius_u, const std::function<double(Vec3)>& body_sdf,
+                 double margin) {
+  for (double s = 0; s < tube.length; s += 0.002)
+    if (body_sdf(tube.at(s)) > radius_u(s / tube.length) + margin) return s;
+  return tube.length * 0.3;
+}
+
+double capsule_sdf(Vec3 p, Vec3 a, Vec3 b, double r) {
+  Vec3 ab = b - a;
+  double t = dot(p - a, ab) / dot(ab, ab);
+  t = t < 0 ? 0 : (t > 1 ? 1 : t);
+  return length(p - (a + ab * t)) - r;
+}
+
+double smoothstep(double e0, double e1, double x) {
+  double t = (x - e0) / (e1 - e0);
+  t = t < 0 ? 0 : (t > 1 ? 1 : t);
+  return t * t * (3 - 2 * t);
+}
+
+struct Character {
+  std::string name;
+  Mesh mesh;
+  std::vector<Roi> rois;
+};
+
+// (a) Octopus-like creature: tentacles curl out from under the body; the head top nods.
+Character make_creature() {
+  Character c;
+  c.name = "creature";
+  Vec3 body_a{0, 0.75, 0}, body_b{0, 1.2, 0};
+  double body_r = 0.5;
+  TubeParams body;
+  body.line = straight(body_a - Vec3{0, body_r, 0}, body_b + Vec3{0, body_r, 0});
+  body.radius = [](double u) { return 0.5 - 0.06 * u; };
+  body.ring_size = 40;
+  Tube body_tube = add_tube(c.mesh, body);
+  auto body_sdf = [&](Vec3 p) { return capsule_sdf(p, body_a, body_b, body_r); };
+  // Eyes: two spheres poking out of the front (+z) below the head ROI.
+  for (int side = -1; side <= 1; side += 2) {
+    Vec3 centre{0.2 * side, 1.0, 0.43};
+    add_sphere(c.mesh, centre, 0.12, Vec3{0, 0, 1}, 16);
+  }
+  // Head top: region above y = 1.2, handle = the dome cap.
+  {
+    Roi roi;
+    roi.name = "head";
+    Handle h;
+    h.name = "top";
+    h.pivot = {0, 1.15, 0};
+    for (uint32_t i = body_tube.first; i < body_tube.end; ++i) {
+      double y = c.mesh.positions[i].y;
+      if (y > 1.15) roi.region.push_back(i);
+      if (y > 1.6) h.vertices.push_back(i);
+    }
+    roi.handles.push_back(h);
+    c.rois.push_back(roi);
+  }
+  const int tentacles = 6;
+  for (int k = 0; k < tentacles; ++k) {
+    double phi = 2 * kPi * (k + 0.5) / tentacles;
+    Vec3 d{std::cos(phi), 0, std::sin(phi)};
+    TubeParams t;
+    t.line = bezier({d * 0.15 + Vec3{0, 0.6, 0}, d * 0.55 + Vec3{0, 0.25, 0}, d * 0.9 + Vec3{0, 0.02, 0}, d * 1.25 + Vec3{0, 0.12, 0},
+                     d * 1.55 + Vec3{0, 0.2, 0}, d * 1.6 + Vec3{0, 0.45, 0}, d * 1.4 + Vec3{0, 0.5, 0}});
+    t.radius = [](double u) { return 0.13 - 0.085 * u; };
+    t.ring_size = 16;
+    Tube tube = add_tube(c.mesh, t);
+    double root = clear_arc(tube, t.radius, body_sdf, 0.02);
+    c.rois.push_back(limb_roi("tentacle" + std::to_string(k), tube, root, 0.25, "tip"));
+  }
+  return c;
+}
+
+// (b) Ribbed saguaro cactus: two arms; the column top sways above the arms.
+Character make_cactus() {
+  Character c;
+  c.name = "cactus";
+  TubeParams column;
+  column.line = straight({0, -0.1, 0}, {0, 2.3, 0});
+  column.radius = [](double u) { return 0.3 - 0.03 * u; };
+  column.ring_size = 48;
+  column.ribs = 12;
+  column.rib_amplitude = 0.06;
+  Tube column_tube = add_tube(c.mesh, column);
+  auto body_sdf = [](Vec3 p) { return capsule_sdf(p, {0, 0.2, 0}, {0, 2.0, 0}, 0.28); };
+  {
+    Roi roi;
+    roi.name = "top";
+    Handle h;
+    h.name = "crown";
+    h.pivot = {0, 1.45, 0};
+    for (uint32_t i = column_tube.first; i < column_tube.end; ++i) {
+      double y = c.mesh.positions[i].y;
+      if (y > 1.45) roi.region.push_back(i);
+      if (y > 2.05) h.vertices.push_back(i);
+    }
+    roi.handles.push_back(h);
+    c.rois.push_back(roi);
+  }
+  struct ArmDef {
+    const char* name;
+    double angle, height, out, rise;
+  };
+  const ArmDef arms[2] = {{"arm_right", 0.25, 0.75, 0.75, 0.75}, {"arm_left", kPi + 0.35, 1.05, 0.6, 0.55}};
+  for (const ArmDef& a : arms) {
+    Vec3 d{std::cos(a.angle), 0, std::sin(a.angle)};
+    Vec3 up{0, 1, 0};
+    TubeParams t;
+    Vec3 p0 = d * 0.05 + up * a.height;
+    Vec3 corner = d * a.out + up * a.height;
+    t.line = bezier({p0, d * 0.4 + up * a.height, corner - d * 0.05, corner + up * 0.25, corner + up * 0.4,
+                     corner + up * (a.rise * 0.7), corner + up * a.rise});
+    t.radius = [](double u) { return 0.15 - 0.02 * u; };
+    t.ring_size = 32;
+    t.ribs = 8;
+    t.rib_amplitude = 0.07;
+    Tube tube = add_tube(c.mesh, t);
+    double root = clear_arc(tube, t.radius, body_sdf, 0.03);
+    c.rois.push_back(limb_roi(a.name, tube, root, 0.25, "tip"));
+  }
+  return c;
+}
+
+// (c) Simple figure: torso, neck + head, arms (A-pose), legs.
+Character make_figure() {
+  Character c;
+  c.name = "figure";
+  Vec3 torso_a{0, 1.0, 0}, torso_b{0, 1.4, 0};
+  double torso_r = 0.2;
+  TubeParams torso;
+  torso.line = straight(torso_a - Vec3{0, torso_r, 0}, torso_b + Vec3{0, torso_r, 0});
+  torso.radius = [](double u) { return 0.19 + 0.03 * u; };
+  torso.ring_size = 32;
+  add_tube(c.mesh, torso);
+  auto body_sdf = [&](Vec3 p) { return capsule_sdf(p, torso_a, torso_b, torso_r); };
+  {
+    TubeParams head;
+    head.line = straight({0, 1.45, 0}, {0, 2.02, 0});
+    head.radius = [](double u) {
+      double s = u * 0.57;
+      return 0.06 + (0.15 - 0.06) * smoothstep(0.17, 0.31, s);
+    };
+    head.ring_size = 24;
+    Tube tube = add_tube(c.mesh, head);
+    Roi roi = limb_roi("head", tube, 0.17, 0.2, "crown");
+    roi.handles[0].pivot = {0, 1.62, 0};
+    c.rois.push_back(roi);
+  }
+  for (int side = -1; side <= 1; side += 2) {
+    double x = side;
+    TubeParams arm;
+    arm.line = bezier({{0.08 * x, 1.5, 0}, {0.35 * x, 1.52, 0}, {0.5 * x, 1.35, 0.02}, {0.6 * x, 1.12, 0.06},
+                       {0.66 * x, 1.0, 0.08}, {0.7 * x, 0.9, 0.08}, {0.72 * x, 0.82, 0.08}});
+    arm.radius = [](double u) { return 0.07 - 0.02 * u; };
+    arm.ring_size = 16;
+    Tube tube = add_tube(c.mesh, arm);
+    double root = clear_arc(tube, arm.radius, body_sdf, 0.0);
+    c.rois.push_back(limb_roi(side < 0 ? "arm_left" : "arm_right", tube, root, 0.15, "hand"));
+  }
+  for (int side = -1; side <= 1; side += 2) {
+    double x = side;
+    TubeParams leg;
+    leg.line = bezier({{0.1 * x, 0.95, 0}, {0.11 * x, 0.6, 0}, {0.12 * x, 0.35, 0.02}, {0.12 * x, 0.05, 0.0}});
+    leg.radius = [](double u) { return 0.09 - 0.025 * u; };
+    leg.ring_size = 16;
+    Tube tube = add_tube(c.mesh, leg);
+    double root = clear_arc(tube, leg.radius, body_sdf, 0.0);
+    c.rois.push_back(limb_roi(side < 0 ? "leg_left" : "leg_right", tube, root, 0.15, "foot"));
+  }
+  return c;
+}
+
+// Closed, manifold, consistently oriented, positive volume; ROIs disjoint with fixed vertices.
+bool check(const Character& c) {
+  std::map<std::pair<uint32_t, uint32_t>, int> edges;
+  const auto& idx = c.mesh.indices;
+  double volume = 0;
+  for (size_t f = 0; f < idx.size(); f += 3) {
+    for (int e = 0; e < 3; ++e) {
+      uint32_t a = idx[f + e], b = idx[f + (e + 1) % 3];
+      if (a == b) {
+        std::fprintf(stderr, "%s: degenerate face %zu\n", c.name.c_str(), f / 3);
+        return false;
+      }
+      edges[{a, b}]++;
+    }
+    Vec3 p0 = c.mesh.positions[idx[f]], p1 = c.mesh.positions[idx[f + 1]], p2 = c.mesh.positions[idx[f + 2]];
+    volume += dot(p0, cross(p1, p2)) / 6.0;
+    if (length(cross(p1 - p0, p2 - p0)) < 1e-12) {
+      std::fprintf(stderr, "%s: zero-area face %zu\n", c.name.c_str(), f / 3);
+      return false;
+    }
+  }
+  for (const auto& [e, n] : edges) {
+    auto twin = edges.find({e.second, e.first});
+    if (n != 1 || twin == edges.end() || twin->second != 1) {
+      std::fprintf(stderr, "%s: edge %u-%u is not manifold/consistently oriented\n", c.name.c_str(), e.first, e.second);
+      return false;
+    }
+  }
+  if (volume <= 0) {
+    std::fprintf(stderr, "%s: negative volume (inward orientation)\n", c.name.c_str());
+    return false;
+  }
+  std::vector<int> owner(c.mesh.positions.size(), -1);
+  for (size_t r = 0; r < c.rois.size(); ++r) {
+    for (uint32_t v : c.rois[r].region) {
+      if (owner[v] != -1) {
+        std::fprintf(stderr, "%s: ROIs overlap at vertex %u\n", c.name.c_str(), v);
+        return false;
+      }
+      owner[v] = int(r);
+    }
+  }
+  for (size_t r = 0; r < c.rois.size(); ++r) {
+    bool has_fixed = false;
+    for (size_t f = 0; f < idx.size() && !has_fixed; f += 3)
+      for (int e = 0; e < 3; ++e)
+        if (owner[idx[f + e]] == int(r) && owner[idx[f + (e + 1) % 3]] != int(r)) has_fixed = true;
+    for (const Handle& h : c.rois[r].handles)
+      if (h.vertices.empty()) {
+        std::fprintf(stderr, "%s: handle %s/%s is empty\n", c.name.c_str(), c.rois[r].name.c_str(), h.name.c_str());
+        return false;
+      }
+    if (!has_fixed) {
+      std::fprintf(stderr, "%s: ROI %s has no fixed boundary\n", c.name.c_str(), c.rois[r].name.c_str());
+      return false;
+    }
+  }
+  return true;
+}
+
+bool write_atomic(const std::string& path, const std::string& text) {
+  std::string tmp = path + ".tmp";
+  FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) return false;
+  bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  ok = (std::fclose(f) == 0) && ok;
+  if (ok) ok = std::rename(tmp.c_str(), path.c_str()) == 0;
+  if (!ok) std::remove(tmp.c_str());
+  return ok;
+}
+
+std::string obj_text(const Character& c) {
+  std::string s = "# lrc procedural sample '" + c.name + "' (lrc-make-samples)\n";
+  char line[128];
+  for (const Vec3& p : c.mesh.positions) {
+    std::snprintf(line, sizeof line, "v %.6f %.6f %.6f\n", p.x, p.y, p.z);
+    s += line;
+  }
+  for (size_t f = 0; f < c.mesh.indices.size(); f += 3) {
+    std::snprintf(line, sizeof line, "f %u %u %u\n", c.mesh.indices[f] + 1, c.mesh.indices[f + 1] + 1, c.mesh.indices[f + 2] + 1);
+    s += line;
+  }
+  return s;
+}
+
+std::string indices_json(const std::vector<uint32_t>& v) {
+  std::string s = "{\"indices\": [";
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + std::to_string(v[i]);
+  return s + "]}";
+}
+
+std::string spec_json(const Character& c) {
+  std::string s = "{\n  \"rois\": [\n";
+  char pivot[128];
+  for (size_t r = 0; r < c.rois.size(); ++r) {
+    const Roi& roi = c.rois[r];
+    s += "    {\"name\": \"" + roi.name + "\",\n     \"region\": " + indices_json(roi.region) + ",\n     \"handles\": [";
+    for (size_t h = 0; h < roi.handles.size(); ++h) {
+      const Handle& hd = roi.handles[h];
+      std::snprintf(pivot, sizeof pivot, "[%.6f, %.6f, %.6f]", hd.pivot.x, hd.pivot.y, hd.pivot.z);
+      s += std::string(h ? ", " : "") + "{\"name\": \"" + hd.name + "\", \"select\": " + indices_json(hd.vertices) +
+           ", \"pivot\": " + pivot + "}";
+    }
+    s += std::string("]}") + (r + 1 < c.rois.size() ? "," : "") + "\n";
+  }
+  return s + "  ]\n}\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: lrc-make-samples OUTDIR\n");
+    return 2;
+  }
+  std::string dir = argv[1];
+  Character characters[] = {make_creature(), make_cactus(), make_figure()};
+  for (const Character& c : characters) {
+    if (!check(c)) return 1;
+    std::string base = dir + "/" + c.name;
+    if (!write_atomic(base + ".obj", obj_text(c)) || !write_atomic(base + ".json", spec_json(c))) {
+      std::fprintf(stderr, "lrc-make-samples: cannot write %s.obj/.json (does %s exist?)\n", base.c_str(), dir.c_str());
+      return 1;
+    }
+    size_t handles = 0;
+    for (const Roi& r : c.rois) handles += r.handles.size();
+    std::printf("%s: %zu vertices, %zu triangles, %zu ROIs, %zu handles\n", c.name.c_str(), c.mesh.positions.size(),
+                c.mesh.indices.size() / 3, c.rois.size(), handles);
+  }
+  return 0;
+}

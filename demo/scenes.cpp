@@ -1,0 +1,263 @@
+#include "scenes.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+
+namespace {
+
+constexpr float kTwoPi = 6.28318530718f;
+
+// Shortest rotation taking unit-ish direction a to b.
+glm::quat rotation_between(glm::vec3 a, glm::vec3 b) {
+  a = glm::normalize(a);
+  b = glm::normalize(b);
+  float c = glm::dot(a, b);
+  if (c > 0.99999f) return glm::quat(1, 0, 0, 0);
+  if (c < -0.99999f) {
+    glm::vec3 axis = glm::cross(a, std::fabs(a.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0));
+    return glm::angleAxis(3.14159265f, glm::normalize(axis));
+  }
+  return glm::angleAxis(std::acos(c), glm::normalize(glm::cross(a, b)));
+}
+
+// Any unit vector perpendicular to d, preferring horizontal swing axes for vertical limbs.
+glm::vec3 perpendicular(glm::vec3 d) {
+  glm::vec3 axis = glm::cross(d, glm::vec3(0, 1, 0));
+  if (glm::length(axis) < 1e-3f * glm::length(d)) axis = glm::cross(d, glm::vec3(1, 0, 0));
+  return glm::normalize(axis);
+}
+
+bool starts_with(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
+
+// Gameplay-like motion per sample character; unknown assets get an oscillating
+// rotation about an axis perpendicular to pivot -> handle centroid.
+void assign_motion(Scene& scene) {
+  for (size_t i = 0; i < scene.handles.size(); ++i) {
+    HandleState& h = scene.handles[i];
+    Motion& m = h.motion;
+    glm::vec3 d = h.rest_centroid - h.pivot;
+    if (glm::length(d) < 1e-5f) d = h.rest_centroid - scene.centre;
+    if (glm::length(d) < 1e-5f) d = glm::vec3(0, 1, 0);
+    m.sway_axis = perpendicular(d);
+    m.phase = 1.3f * float(i);
+    const std::string& n = h.name;
+    if (scene.name == "creature") {
+      if (starts_with(n, "head/")) {  // nod and look around
+        m.sway_axis = glm::vec3(1, 0, 0);
+        m.sway_amplitude = 0.3f;
+        m.sway_frequency = 0.45f;
+        m.twist_amplitude = 0.5f;
+        m.twist_frequency = 0.3f;
+      } else if (n == "tentacle0/tip") {  // reach for a circling target
+        m.reach_radius = 0.35f;
+        m.reach_centre = glm::vec3(0.0f, 0.5f, 0.2f);
+        m.reach_axis = glm::normalize(d);
+        m.reach_frequency = 0.3f;
+      } else {  // sweep sideways along the floor, a wave travelling round the body
+        m.sway_axis = glm::vec3(0, 1, 0);
+        m.sway_amplitude = 0.55f;
+        m.sway_frequency = 0.55f;
+        m.twist_amplitude = 0.4f;
+      }
+    } else if (scene.name == "cactus") {
+      if (starts_with(n, "top/")) {  // wind sway
+        m.sway_axis = glm::vec3(0, 0, 1);
+        m.sway_amplitude = 0.3f;
+        m.sway_frequency = 0.35f;
+        m.twist_amplitude = 0.25f;
+      } else if (n == "arm_left/tip") {  // grab at a passing bird
+        m.reach_radius = 0.3f;
+        m.reach_centre = glm::vec3(0.0f, 0.15f, 0.25f);
+        m.reach_axis = glm::vec3(0, 1, 0);
+        m.reach_frequency = 0.3f;
+      } else {  // wave
+        m.sway_amplitude = 0.5f;
+        m.sway_frequency = 0.5f;
+        m.twist_amplitude = 0.6f;
+      }
+    } else if (scene.name == "figure") {
+      if (starts_with(n, "head/")) {  // look around, nod
+        m.sway_axis = glm::vec3(1, 0, 0);
+        m.sway_amplitude = 0.25f;
+        m.sway_frequency = 0.4f;
+        m.twist_amplitude = 0.8f;
+        m.twist_frequency = 0.25f;
+      } else if (n == "arm_right/hand") {  // reach up for a moving target
+        m.reach_radius = 0.22f;
+        m.reach_centre = glm::vec3(0.15f, 0.75f, 0.25f);
+        m.reach_axis = glm::vec3(0, 0, 1);
+        m.reach_frequency = 0.3f;
+      } else if (starts_with(n, "arm_")) {
+        m.sway_axis = glm::vec3(0, 0, 1);
+        m.sway_amplitude = 0.6f;
+        m.sway_frequency = 0.6f;
+      } else if (starts_with(n, "leg_")) {  // walk cycle: legs in antiphase
+        m.sway_axis = glm::vec3(1, 0, 0);
+        m.sway_amplitude = 0.45f;
+        m.sway_frequency = 0.7f;
+        m.phase = n == "leg_left/foot" ? 0.0f : 3.14159f;
+      }
+    } else {
+      m.sway_amplitude = 0.5f;
+      m.sway_frequency = 0.4f;
+    }
+  }
+}
+
+}  // namespace
+
+bool load_scene(Scene& scene, const std::string& path, const std::string& name, std::string& error) {
+  lrc::Status status = lrc::load_asset_file(path.c_str(), &scene.asset);
+  if (status != lrc::Status::ok) {
+    error = "cannot load " + path + ": " + lrc::status_message(status);
+    return false;
+  }
+  scene.name = name;
+  const lrc::Asset* asset = scene.asset;
+  uint32_t vertex_count = lrc::asset_vertex_count(asset);
+  uint32_t render_count = lrc::asset_render_vertex_count(asset);
+  const float* rest = lrc::asset_rest_positions(asset);
+
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (uint32_t v = 0; v < vertex_count; ++v) {
+    glm::vec3 p(rest[3 * v], rest[3 * v + 1], rest[3 * v + 2]);
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  scene.centre = 0.5f * (lo + hi);
+  scene.radius = 0.0f;
+  for (uint32_t v = 0; v < vertex_count; ++v)
+    scene.radius = std::max(scene.radius, glm::length(glm::vec3(rest[3 * v], rest[3 * v + 1], rest[3 * v + 2]) - scene.centre));
+  scene.radius = std::max(scene.radius * 1.08f, 1e-3f);  // room for bending
+
+  std::vector<float> is_handle(vertex_count, 0.0f);
+  uint32_t handle_count = lrc::asset_handle_count(asset);
+  scene.handles.resize(handle_count);
+  for (uint32_t i = 0; i < handle_count; ++i) {
+    HandleState& h = scene.handles[i];
+    lrc::asset_handle_info(asset, i, &h.info);
+    lrc::RoiInfo roi = {};
+    lrc::asset_roi_info(asset, h.info.roi, &roi);
+    h.name = std::string(roi.name ? roi.name : "?") + "/" + (h.info.name ? h.info.name : "?");
+    h.pivot = glm::vec3(h.info.pivot[0], h.info.pivot[1], h.info.pivot[2]);
+    glm::vec3 sum(0);
+    for (uint32_t k = 0; k < h.info.vertex_count; ++k) {
+      uint32_t v = h.info.vertices[k];
+      sum += glm::vec3(rest[3 * v], rest[3 * v + 1], rest[3 * v + 2]);
+      is_handle[v] = 1.0f;
+    }
+    h.rest_centroid = h.info.vertex_count ? sum / float(h.info.vertex_count) : h.pivot;
+  }
+  const uint32_t* render_to_vertex = lrc::asset_render_to_vertex(asset);
+  scene.surface.resize(render_count);
+  for (uint32_t r = 0; r < render_count; ++r) scene.surface[r] = {is_handle[render_to_vertex[r]], 0.0f, 0.0f, 0.0f};
+  scene.floor_y = lo.y;
+  scene.footprint = 0.5f * glm::vec2(hi.x - lo.x, hi.z - lo.z);
+
+  scene.transforms.assign(handle_count, lrc::transform_identity());
+  scene.workspace_size = (lrc::pose_workspace_size(asset) + lrc::kWorkspaceAlignment - 1) & ~(lrc::kWorkspaceAlignment - 1);
+  scene.workspace = scene.workspace_size ? ::operator new(scene.workspace_size, std::align_val_t(lrc::kWorkspaceAlignment)) : nullptr;
+
+  if (name == "creature") {
+    scene.base_color = glm::vec3(0.55f, 0.22f, 0.45f);
+    scene.accent_color = glm::vec3(0.95f, 0.65f, 0.2f);
+  } else if (name == "cactus") {
+    scene.base_color = glm::vec3(0.16f, 0.42f, 0.14f);
+    scene.accent_color = glm::vec3(0.85f, 0.35f, 0.5f);
+  } else if (name == "figure") {
+    scene.base_color = glm::vec3(0.25f, 0.4f, 0.7f);
+    scene.accent_color = glm::vec3(0.95f, 0.55f, 0.25f);
+  } else {
+    scene.base_color = glm::vec3(0.6f, 0.6f, 0.62f);
+    scene.accent_color = glm::vec3(0.9f, 0.45f, 0.2f);
+  }
+  assign_motion(scene);
+  return true;
+}
+
+void destroy_scene(Scene& scene) {
+  if (scene.workspace) ::operator delete(scene.workspace, std::align_val_t(lrc::kWorkspaceAlignment));
+  lrc::destroy_asset(scene.asset);
+  scene = Scene{};
+}
+
+void animate_scene(Scene& scene, float t) {
+  // Ease in over the first second so t = 0 is exactly the rest pose.
+  float ease = std::min(t, 1.0f);
+  ease = ease * ease * (3.0f - 2.0f * ease);
+  for (size_t i = 0; i < scene.handles.size(); ++i) {
+    HandleState& h = scene.handles[i];
+    const Motion& m = h.motion;
+    glm::vec3 d = h.rest_centroid - h.pivot;
+    float length = glm::length(d);
+    glm::vec3 axis = length > 1e-6f ? d / length : glm::vec3(0, 1, 0);
+    float twist = ease * m.twist_amplitude * std::sin(kTwoPi * m.twist_frequency * t + 0.7f * m.phase);
+    glm::quat q_twist = glm::angleAxis(twist, axis);
+
+    bool reach = h.user_controlled || m.reach_radius > 0.0f;
+    if (reach && length > 1e-6f) {
+      glm::vec3 target = h.user_target;
+      if (!h.user_controlled) {
+        glm::vec3 u = perpendicular(m.reach_axis), w = glm::cross(m.reach_axis, u);
+        float a = kTwoPi * m.reach_frequency * t;
+        glm::vec3 circle = m.reach_centre + m.reach_radius * (u * std::sin(a) + w * (1.0f - std::cos(a)));
+        target = h.rest_centroid + ease * circle;
+      }
+      // Keep the limb length plausible: the tip reaches, the limb neither tears nor crumples.
+      glm::vec3 to = target - h.pivot;
+      float reach_length = std::clamp(glm::length(to), 0.6f * length, 1.25f * length);
+      to = glm::length(to) > 1e-6f ? glm::normalize(to) * reach_length : d;
+      h.rotation = rotation_between(d, to) * q_twist;
+      // x = A (x_rest - pivot) + pivot + t: put the centroid on pivot + to.
+      h.translation = (h.pivot + to) - (h.rotation * d + h.pivot);
+    } else {
+      float sway = ease * m.sway_amplitude * std::sin(kTwoPi * m.sway_frequency * t + m.phase);
+      h.rotation = glm::angleAxis(sway, m.sway_axis) * q_twist;
+      h.translation = glm::vec3(0);
+    }
+    float q[4] = {h.rotation.x, h.rotation.y, h.rotation.z, h.rotation.w};
+    float tr[3] = {h.translation.x, h.translation.y, h.translation.z};
+    scene.transforms[i] = lrc::transform_quaternion(q, 1.0f, tr);
+  }
+}
+
+lrc::Status pose_scene(Scene& scene, gpu::DrawVertex* out, size_t capacity) {
+  lrc::PoseJob job;
+  job.asset = scene.asset;
+  job.handles = scene.transforms.data();
+  job.handle_count = scene.transforms.size();
+  job.blend = scene.blend;
+  job.workspace = scene.workspace;
+  job.workspace_size = scene.workspace_size;
+  job.output.positions = out->position;
+  job.output.position_stride = sizeof(gpu::DrawVertex);
+  job.output.normals = out->normal;
+  job.output.normal_stride = sizeof(gpu::DrawVertex);
+  job.output.vertex_count = capacity;
+  auto start = std::chrono::steady_clock::now();
+  lrc::Status status = job.run();
+  scene.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return status;
+}
+
+glm::vec3 handle_position(const HandleState& h) { return h.rotation * (h.rest_centroid - h.pivot) + h.pivot + h.translation; }
+
+int pick_handle(const Scene& scene, const glm::mat4& view_projection, float width, float height, float x, float y,
+                float max_pixels) {
+  int best = -1;
+  float best_d = max_pixels;
+  for (size_t i = 0; i < scene.handles.size(); ++i) {
+    glm::vec4 clip = view_projection * glm::vec4(handle_position(scene.handles[i]), 1.0f);
+    if (clip.w <= 0.0f) continue;
+    float px = (clip.x / clip.w * 0.5f + 0.5f) * width, py = (clip.y / clip.w * 0.5f + 0.5f) * height;
+    float d = std::hypot(px - x, py - y);
+    if (d < best_d) {
+      best_d = d;
+      best = int(i);
+    }
+  }
+  return best;
+}

@@ -1,0 +1,57 @@
+# Demo tests (included by tests/CMakeLists.txt): headless lrc-demo on lavapipe with
+# the Khronos validation layer (any warning/error makes lrc-demo exit non-zero),
+# then lrc_check_frames checks the PNGs: no blank frame, the bent frame differs
+# from the rest frame around a handle.
+if(TARGET lrc-demo AND TARGET lrc-bake)
+  find_package(PNG REQUIRED)
+  add_executable(lrc_check_frames ${CMAKE_CURRENT_LIST_DIR}/check_frames.cpp)
+  target_compile_features(lrc_check_frames PRIVATE cxx_std_17)
+  target_link_libraries(lrc_check_frames PRIVATE PNG::PNG lrc_warnings)
+
+  set(lrc_lavapipe_icd /usr/share/vulkan/icd.d/lvp_icd.x86_64.json)
+  if(NOT EXISTS ${lrc_lavapipe_icd})
+    file(GLOB lrc_lavapipe_candidates /usr/share/vulkan/icd.d/lvp_icd*.json /usr/local/share/vulkan/icd.d/lvp_icd*.json)
+    list(LENGTH lrc_lavapipe_candidates lrc_n)
+    if(lrc_n GREATER 0)
+      list(GET lrc_lavapipe_candidates 0 lrc_lavapipe_icd)
+    endif()
+  endif()
+  set(lrc_demo_env "VK_ICD_FILENAMES=${lrc_lavapipe_icd}" "VK_DRIVER_FILES=${lrc_lavapipe_icd}")
+
+  set(lrc_demo_frames 8)
+  foreach(scene creature cactus figure)
+    set(out ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/${scene})
+    add_test(NAME demo_headless_${scene}
+      COMMAND lrc-demo --headless --validate --frames ${lrc_demo_frames} --size 320x240 --dt 0.25 --scene ${scene}
+              --out ${out})
+    set_tests_properties(demo_headless_${scene} PROPERTIES ENVIRONMENT "${lrc_demo_env}"
+      FIXTURES_SETUP demo_frames_${scene} TIMEOUT 300
+      FAIL_REGULAR_EXPRESSION "validation (WARNING|ERROR)")
+    add_test(NAME demo_check_${scene} COMMAND lrc_check_frames ${out} --frames ${lrc_demo_frames})
+    set_tests_properties(demo_check_${scene} PROPERTIES FIXTURES_REQUIRED demo_frames_${scene})
+  endforeach()
+
+  # A Vulkan init failure must be a clear non-zero exit: point the loader at no driver.
+  set(lrc_no_icd ${CMAKE_CURRENT_BINARY_DIR}/no_such_icd.json)
+  add_test(NAME demo_no_vulkan_fails_cleanly
+    COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:lrc-demo>;--headless;--frames;1;--size;64x64;--scene;creature;--out;${CMAKE_CURRENT_BINARY_DIR}/demo_frames/none"
+            "-DEXPECT=Vulkan initialisation failed" -P ${CMAKE_CURRENT_LIST_DIR}/expect_failure.cmake)
+  set_tests_properties(demo_no_vulkan_fails_cleanly PROPERTIES
+    ENVIRONMENT "VK_ICD_FILENAMES=${lrc_no_icd};VK_DRIVER_FILES=${lrc_no_icd}")
+
+  # The messenger really counts: a deliberate invalid call must fail the run.
+  add_test(NAME demo_validation_counter_fails_run
+    COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:lrc-demo>;--headless;--validate;--inject-validation-error;--frames;1;--size;64x64;--scene;creature;--out;${CMAKE_CURRENT_BINARY_DIR}/demo_frames/inject"
+            "-DEXPECT=validation reported 0 warning\\(s\\) and 1 error" -P ${CMAKE_CURRENT_LIST_DIR}/expect_failure.cmake)
+  set_tests_properties(demo_validation_counter_fails_run PROPERTIES ENVIRONMENT "${lrc_demo_env}")
+
+  # Windowed smoke test on a virtual X server: swapchain, one resize, one scene switch.
+  find_program(LRC_XVFB_RUN xvfb-run)
+  if(LRC_XVFB_RUN)
+    add_test(NAME demo_windowed_smoke
+      COMMAND ${LRC_XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:lrc-demo> --validate --frames 60 --size 640x400
+              --scene cactus)
+    set_tests_properties(demo_windowed_smoke PROPERTIES ENVIRONMENT "${lrc_demo_env}" TIMEOUT 120
+      PASS_REGULAR_EXPRESSION "validation clean" FAIL_REGULAR_EXPRESSION "validation (WARNING|ERROR)|failed")
+  endif()
+endif()
