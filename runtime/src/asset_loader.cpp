@@ -35,11 +35,53 @@ bool name_ok(const char (&name)[format::kNameCapacity]) {
   return std::memchr(name, 0, format::kNameCapacity) != nullptr && name[0] != 0;
 }
 
+// Finite and small enough that float conversion and the per-frame arithmetic stay finite.
 template <class T>
-bool all_finite(const void* data, uint64_t count) {
+bool all_finite(const void* data, uint64_t count, T limit = T(1e15)) {
   const T* p = static_cast<const T*>(data);
   for (uint64_t i = 0; i < count; ++i)
-    if (!std::isfinite(p[i])) return false;
+    if (!(std::fabs(p[i]) <= limit)) return false;  // false for NaN too
+  return true;
+}
+
+// The factor must be the Cholesky factor of the ROI's free-vertex Laplacian
+// (degree on the diagonal, -1 per free neighbour), or the solve could amplify
+// without bound. Checking L L^T = L_ff exactly costs a factorization; a
+// deterministic probe vector v with L (L^T v) == L_ff v catches an inconsistent
+// factor at O(nonzeros). `scratch` holds 3 * free_count doubles.
+template <class T>
+bool factor_matches_laplacian(const Asset& a, const RoiRecord& roi, uint32_t roi_index, double* scratch) {
+  const uint32_t n = roi.free_count;
+  const uint32_t* cols = a.factor_columns + roi.free_begin + roi_index;
+  const uint32_t* rows = a.factor_rows + roi.factor_begin;
+  const T* vals = static_cast<const T*>(a.factor_values) + roi.factor_begin;
+  const uint32_t* adj_begin = a.adjacency_begin + roi.free_begin + roi_index;
+  const uint32_t* adj = a.adjacency + roi.adjacency_begin;
+  double* v = scratch;
+  double* w = scratch + n;
+  double* u = scratch + 2 * size_t(n);
+  uint32_t state = 0x9E3779B9u;
+  for (uint32_t k = 0; k < n; ++k) {
+    state = state * 1664525u + 1013904223u;
+    v[k] = 0.5 + double(state >> 8) / double(1u << 24);
+    u[k] = 0;
+  }
+  for (uint32_t c = 0; c < n; ++c) {  // w = L^T v: column c of L dotted with v
+    double sum = 0;
+    for (uint32_t e = cols[c]; e < cols[c + 1]; ++e) sum += double(vals[e]) * v[rows[e]];
+    w[c] = sum;
+  }
+  for (uint32_t c = 0; c < n; ++c)  // u = L w
+    for (uint32_t e = cols[c]; e < cols[c + 1]; ++e) u[rows[e]] += double(vals[e]) * w[c];
+  for (uint32_t k = 0; k < n; ++k) {
+    const uint32_t degree = adj_begin[k + 1] - adj_begin[k];
+    double lv = double(degree) * v[k];
+    for (uint32_t e = adj_begin[k]; e < adj_begin[k + 1]; ++e)
+      if (adj[e] < n) lv -= v[adj[e]];
+    // Rounding of a float factor perturbs each product by ~1e-7 * degree.
+    const double tolerance = (sizeof(T) == 4 ? 1e-4 : 1e-10) * (2.0 * degree + 1.0);
+    if (!(std::fabs(u[k] - lv) <= tolerance)) return false;
+  }
   return true;
 }
 
@@ -61,7 +103,7 @@ bool factor_diagonal_positive(const Asset& a, const RoiRecord& roi, uint32_t roi
 }
 
 // Checks one ROI's tables; the Counts-level sizes were checked already.
-Status check_roi(const Asset& a, uint32_t r, uint64_t& free_seen, uint64_t& region_seen, uint64_t& constraint_seen,
+Status check_roi(const Asset& a, uint32_t r, double* scratch, uint64_t& free_seen, uint64_t& region_seen, uint64_t& constraint_seen,
                  uint64_t& adjacency_seen, uint64_t& factor_seen, uint64_t& weight_seen, uint32_t& handle_seen) {
   const Counts& c = *a.counts;
   const RoiRecord& roi = a.rois[r];
@@ -116,6 +158,11 @@ Status check_roi(const Asset& a, uint32_t r, uint64_t& free_seen, uint64_t& regi
   }
   const bool diag_ok = a.is_double ? factor_diagonal_positive<double>(a, roi, r) : factor_diagonal_positive<float>(a, roi, r);
   if (!diag_ok) return Status::bad_factor;
+  const bool values_ok = a.is_double ? all_finite<double>(static_cast<const double*>(a.factor_values) + roi.factor_begin, nnz, 1e4)
+                                     : all_finite<float>(static_cast<const float*>(a.factor_values) + roi.factor_begin, nnz, 1e4f);
+  if (!values_ok) return Status::bad_factor;
+  const bool consistent = a.is_double ? factor_matches_laplacian<double>(a, roi, r, scratch) : factor_matches_laplacian<float>(a, roi, r, scratch);
+  if (!consistent) return Status::bad_factor;
 
   const uint64_t weights = uint64_t(roi.free_count) * roi.handle_count;
   if (weight_seen + weights > c.weight_total) return Status::bad_roi;
@@ -131,7 +178,7 @@ Status check_roi(const Asset& a, uint32_t r, uint64_t& free_seen, uint64_t& regi
 }
 
 // Validates `bytes` (aligned copy of the file) and fills the pointers of `a`.
-Status parse(const uint8_t* bytes, size_t size, Asset& a) {
+Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc) {
   using namespace format;
   if (size < sizeof(Header)) return Status::truncated;
   Header h;
@@ -185,6 +232,9 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a) {
   if (c.vertex_count == 0 || c.face_count == 0 || c.render_vertex_count < c.vertex_count || c.reserved != 0)
     return Status::bad_header;
   if (c.free_total > c.region_vertex_total || c.handle_count < c.roi_count) return Status::bad_header;
+  // Every counted element takes at least one byte: larger counts are lies, and
+  // rejecting them here keeps the size products below from overflowing.
+  if (c.adjacency_total > size || c.factor_nonzeros > size || c.weight_total > size) return Status::bad_section_table;
   // Each section's size follows exactly from the counts.
   const uint64_t expected[kSectionCount] = {
       sizeof(Counts),
@@ -238,7 +288,7 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a) {
         hr.reserved || hr.reserved1)
       return Status::bad_roi;
     for (double p : hr.pivot)
-      if (!std::isfinite(p)) return Status::bad_roi;
+      if (!(std::fabs(p) <= 1e15)) return Status::bad_roi;
     handle_vertices_seen += hr.vertex_count;
     if (handle_vertices_seen > c.handle_vertex_total) return Status::bad_roi;
   }
@@ -250,11 +300,21 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a) {
   uint64_t free_seen = 0, region_seen = 0, constraint_seen = 0, adjacency_seen = 0, factor_seen = 0, weight_seen = 0;
   uint32_t handle_seen = 0;
   a.max_region_vertices = 0;
+  uint32_t max_free = 0;
+  for (uint32_t r = 0; r < c.roi_count; ++r) max_free = a.rois[r].free_count > max_free ? a.rois[r].free_count : max_free;
+  if (max_free > c.free_total) return Status::bad_roi;
+  // Scratch for the factor probe, freed before returning (the asset itself stays one allocation).
+  double* scratch = static_cast<double*>(alloc.allocate(3 * sizeof(double) * (size_t(max_free) + 1), 64, alloc.user));
+  if (!scratch) return Status::out_of_memory;
   for (uint32_t r = 0; r < c.roi_count; ++r) {
-    const Status st = check_roi(a, r, free_seen, region_seen, constraint_seen, adjacency_seen, factor_seen, weight_seen, handle_seen);
-    if (st != Status::ok) return st;
+    const Status st = check_roi(a, r, scratch, free_seen, region_seen, constraint_seen, adjacency_seen, factor_seen, weight_seen, handle_seen);
+    if (st != Status::ok) {
+      alloc.deallocate(scratch, alloc.user);
+      return st;
+    }
     if (a.rois[r].vertex_count > a.max_region_vertices) a.max_region_vertices = a.rois[r].vertex_count;
   }
+  alloc.deallocate(scratch, alloc.user);
   if (free_seen != c.free_total || region_seen != c.region_vertex_total || adjacency_seen != c.adjacency_total ||
       factor_seen != c.factor_nonzeros || weight_seen != c.weight_total || handle_seen != c.handle_count)
     return Status::bad_roi;
@@ -290,7 +350,7 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   a->allocator = alloc;
   a->allocation = block;
   a->allocation_size = total;
-  const Status st = parse(bytes, size, *a);
+  const Status st = parse(bytes, size, *a, alloc);
   if (st != Status::ok) {
     a->~Asset();
     alloc.deallocate(block, alloc.user);

@@ -42,18 +42,26 @@ T determinant(const Mat3<T>& a) {
 }
 
 // Nearest orthogonal matrix (polar factor) by Newton's iteration X <- (g X + (g X)^{-T}) / 2
-// with Higham's determinant scaling g = |det X|^{-1/3} on the first steps. Converges
-// quadratically; blended frame transforms are close to rotations, so it takes 3-5
-// steps where a general SVD costs an order of magnitude more (lrc-math.md §4).
+// with Higham's Frobenius-norm scaling g = (|X^{-1}|_F / |X|_F)^{1/2} while far from
+// convergence (two square roots; no cube root). Converges quadratically; blended frame
+// transforms are close to rotations, so it takes 3-6 steps where a general SVD costs
+// an order of magnitude more (lrc-math.md §4). Once a step changes X by less than
+// sqrt(tolerance), one more step reaches the tolerance (quadratic convergence).
 // Returns false (leaving `x` as the last iterate) when X is numerically singular.
 template <class T>
 bool polar_rotation(Mat3<T>& x) {
-  const T tolerance = sizeof(T) == 4 ? T(1e-6) : T(1e-13);
-  for (int iteration = 0; iteration < 12; ++iteration) {
+  const T near = sizeof(T) == 4 ? T(3e-3) : T(1e-7);
+  bool last = false;
+  for (int iteration = 0; iteration < 16; ++iteration) {
     const Mat3<T> c = cofactor(x);
     const T det = x(0, 0) * c(0, 0) + x(0, 1) * c(0, 1) + x(0, 2) * c(0, 2);
     if (!(std::fabs(det) > T(1e-30))) return false;
-    const T g = iteration < 3 ? T(1) / std::cbrt(std::fabs(det)) : T(1);
+    T g = 1;
+    if (!last) {
+      T xx = 0, cc = 0;
+      for (int k = 0; k < 9; ++k) xx += x.m[k] * x.m[k], cc += c.m[k] * c.m[k];
+      g = std::sqrt(std::sqrt(cc / (det * det * xx)));  // |X^-1|_F = |cof X|_F / |det X|
+    }
     const T a = T(0.5) * g, b = T(0.5) / (g * det);
     T change = 0;
     for (int k = 0; k < 9; ++k) {
@@ -61,7 +69,8 @@ bool polar_rotation(Mat3<T>& x) {
       change += std::fabs(next - x.m[k]);
       x.m[k] = next;
     }
-    if (change < tolerance) return true;
+    if (last) return true;
+    last = change < near;
   }
   return true;
 }

@@ -9,6 +9,7 @@
 // then area-weighted normals and the scatter to every render vertex.
 // Nothing here allocates; the workspace layout is fixed by pose_workspace_size().
 #include "asset_impl.hpp"
+#include "cholesky_solve.hpp"
 #include "mat3.hpp"
 
 #include <cmath>
@@ -28,6 +29,9 @@ struct HandleFrame {
   Mat3<T> a;        // the frame transform of the handle's vertices (A, or exp(w) S in rotation mode)
   Mat3<T> delta;    // linear: A - I; rotation: S - I (stretch)
   T w[3];           // rotation vector (rotation mode)
+  bool has_axis;    // linear mode, A a rotation: its axis and angle below are set
+  T angle;          // rotation angle of A in [0, pi]
+  Mat3<T> axis_outer;  // n n^T for A's unit axis n
   T pivot[3];
   T translation[3];
 };
@@ -95,9 +99,22 @@ void prepare_handles(const PoseJob& job, HandleFrame<T>* out) {
       f.pivot[i] = T(a->handles[k].pivot[i]);
       f.translation[i] = T(h.translation[i]);
     }
+    f.has_axis = false;
     if (job.blend == Blend::linear) {
       for (int i = 0; i < 9; ++i) f.a.m[i] = T(m.m[i]), f.delta.m[i] = T(m.m[i] - (i % 4 == 0 ? 1.0 : 0.0));
       f.w[0] = f.w[1] = f.w[2] = 0;
+      if (is_rotation(h)) {
+        Mat3<double> r = m;
+        detail::polar_rotation(r);  // exact rotation before taking its log
+        double w[3];
+        detail::rotation_to_vector(r, w);
+        const double angle = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+        const double n[3] = {angle > 0 ? w[0] / angle : 1.0, angle > 0 ? w[1] / angle : 0.0, angle > 0 ? w[2] / angle : 0.0};
+        f.has_axis = true;
+        f.angle = T(angle);
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) f.axis_outer(i, j) = T(n[i] * n[j]);
+      }
       continue;
     }
     // Rotation mode: A = R S. The rotation vector comes from the caller when given
@@ -147,6 +164,26 @@ void solve_roi(const PoseJob& job, uint32_t roi_index, const Layout& layout, boo
       x[3 * k + i] = A(i, 0) * d[0] + A(i, 1) * d[1] + A(i, 2) * d[2] - d[i] + h.translation[i];
   }
 
+  // One rigid handle in linear mode (the common case): M = (1 - s) I + s R commutes
+  // with R, so its nearest rotation is closed-form (lrc-math.md §4b.4): the axis part
+  // n n^T stays, the rest is divided by rho = |(1 - s) + s e^{i theta}|, which is
+  // rotation by atan2(s sin theta, 1 - s + s cos theta). Newton's polar is the general path.
+  if (job.blend == Blend::linear && normalize && nh == 1 && hf[0].has_axis) {
+    const HandleFrame<T>& h = hf[0];
+    const T c = std::cos(h.angle), sn = std::sin(h.angle);
+    for (uint32_t k = 0; k < nf; ++k) {
+      const T s = weights[k];
+      const T re = 1 - s + s * c, im = s * sn;
+      const T rho = std::sqrt(re * re + im * im);
+      Mat3<T> mk;
+      for (int i = 0; i < 9; ++i) mk.m[i] = (i % 4 == 0 ? T(1) : T(0)) + s * h.delta.m[i];
+      if (rho > T(1e-6)) {
+        const T inv = T(1) / rho;
+        for (int i = 0; i < 9; ++i) mk.m[i] = h.axis_outer.m[i] + (mk.m[i] - h.axis_outer.m[i]) * inv;
+      }
+      m[k] = mk;
+    }
+  } else
   // Free vertices: blend the handle transforms with the harmonic weights (§4b.1).
   for (uint32_t k = 0; k < nf; ++k) {
     const T* s = weights + size_t(k) * nh;
@@ -175,48 +212,32 @@ void solve_roi(const PoseJob& job, uint32_t roi_index, const Layout& layout, boo
   // the identity edit is exact.
   const uint32_t* adj_begin = a->adjacency_begin + roi.free_begin + roi_index;
   const uint32_t* adj = a->adjacency + roi.adjacency_begin;
+  // Split -(M_k + M_j - 2I) e_kj into -(M_k - I) sum_j e_kj - sum_j (M_j - I) e_kj:
+  // one 3x3 product per vertex instead of one per edge.
   for (uint32_t k = 0; k < nf; ++k) {
     const T* xi = rest + 3 * size_t(map[k]);
-    T b[3] = {0, 0, 0};
+    T b[3] = {0, 0, 0}, sum[3] = {0, 0, 0};
     for (uint32_t e = adj_begin[k]; e < adj_begin[k + 1]; ++e) {
       const uint32_t j = adj[e];
       const T* xj = rest + 3 * size_t(map[j]);
       const T d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
-      T s[9];
-      for (int i = 0; i < 9; ++i) s[i] = m[k].m[i] + m[j].m[i] - (i % 4 == 0 ? T(2) : T(0));
-      for (int i = 0; i < 3; ++i) b[i] -= s[3 * i] * d[0] + s[3 * i + 1] * d[1] + s[3 * i + 2] * d[2];
+      const Mat3<T>& mj = m[j];
+      b[0] -= (mj.m[0] - 1) * d[0] + mj.m[1] * d[1] + mj.m[2] * d[2];
+      b[1] -= mj.m[3] * d[0] + (mj.m[4] - 1) * d[1] + mj.m[5] * d[2];
+      b[2] -= mj.m[6] * d[0] + mj.m[7] * d[1] + (mj.m[8] - 1) * d[2];
+      for (int i = 0; i < 3; ++i) sum[i] += d[i];
       if (j >= nf)
         for (int i = 0; i < 3; ++i) b[i] += 2 * x[3 * j + i];
     }
+    const Mat3<T>& mk = m[k];
+    b[0] -= (mk.m[0] - 1) * sum[0] + mk.m[1] * sum[1] + mk.m[2] * sum[2];
+    b[1] -= mk.m[3] * sum[0] + (mk.m[4] - 1) * sum[1] + mk.m[5] * sum[2];
+    b[2] -= mk.m[6] * sum[0] + mk.m[7] * sum[1] + (mk.m[8] - 1) * sum[2];
     for (int i = 0; i < 3; ++i) x[3 * k + i] = T(0.5) * b[i];
   }
 
-  // Forward (L y = b) and back (L^T z = y) substitution, 3 right-hand sides at once.
-  const uint32_t* col = a->factor_columns + roi.free_begin + roi_index;
-  const uint32_t* row = a->factor_rows + roi.factor_begin;
-  const T* val = static_cast<const T*>(a->factor_values) + roi.factor_begin;
-  for (uint32_t c = 0; c < nf; ++c) {
-    const uint32_t begin = col[c], end = col[c + 1];
-    const T inv = T(1) / val[begin];
-    const T y0 = x[3 * c] * inv, y1 = x[3 * c + 1] * inv, y2 = x[3 * c + 2] * inv;
-    x[3 * c] = y0, x[3 * c + 1] = y1, x[3 * c + 2] = y2;
-    for (uint32_t e = begin + 1; e < end; ++e) {
-      T* xr = x + 3 * size_t(row[e]);
-      const T l = val[e];
-      xr[0] -= l * y0, xr[1] -= l * y1, xr[2] -= l * y2;
-    }
-  }
-  for (uint32_t c = nf; c-- > 0;) {
-    const uint32_t begin = col[c], end = col[c + 1];
-    T s0 = x[3 * c], s1 = x[3 * c + 1], s2 = x[3 * c + 2];
-    for (uint32_t e = begin + 1; e < end; ++e) {
-      const T* xr = x + 3 * size_t(row[e]);
-      const T l = val[e];
-      s0 -= l * xr[0], s1 -= l * xr[1], s2 -= l * xr[2];
-    }
-    const T inv = T(1) / val[begin];
-    x[3 * c] = s0 * inv, x[3 * c + 1] = s1 * inv, x[3 * c + 2] = s2 * inv;
-  }
+  detail::cholesky_solve3(a->factor_columns + roi.free_begin + roi_index, a->factor_rows + roi.factor_begin,
+                          static_cast<const T*>(a->factor_values) + roi.factor_begin, nf, x);
 
   for (uint32_t k = 0; k < nv; ++k) {
     const T* xr = rest + 3 * size_t(map[k]);

@@ -1,0 +1,6 @@
+# Benchmarks (not tests): the runtime's per-frame job beside the paper's two-factor
+# pipeline solved with Eigen on the same ROI, and the solve's bytes-read bound.
+add_executable(lrc-bench-pose bench_pose.cpp)
+target_link_libraries(lrc-bench-pose PRIVATE lrc::offline lrc_warnings)
+target_include_directories(lrc-bench-pose PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
+target_compile_definitions(lrc-bench-pose PRIVATE LRC_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")

@@ -1,0 +1,259 @@
+// lrc-bench-pose: per-frame cost of the runtime (weights blend, normalization,
+// right-hand side, solve, normals and output) on ROIs of ~2k, ~10k and ~40k
+// vertices, printed beside (a) the paper's two-factor pipeline (K_F frames, then
+// positions) with Eigen's SimplicialLLT on the same ROI, measured in the same run,
+// and (b) the bytes-read bound of the factor at the streaming read bandwidth
+// measured in the same run. One thread. Usage: lrc-bench-pose [--frames N] [--quick]
+#include "asset_impl.hpp"
+#include "cholesky_solve.hpp"
+#include "lrc/lrc.hpp"
+#include "lrc/offline/bake.hpp"
+#include "lrc/offline/encoding.hpp"
+#include "lrc/offline/import.hpp"
+#include "lrc/offline/procedural.hpp"
+#include "lrc/offline/roi_spec.hpp"
+
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+using namespace lrc;
+using namespace lrc::offline;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double median_ms(int runs, const std::function<void()>& body) {
+  std::vector<double> t;
+  body();  // warm caches
+  for (int r = 0; r < runs; ++r) {
+    const auto t0 = Clock::now();
+    body();
+    t.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+// Single-core streaming read bandwidth (bytes/s): sum a buffer far larger than the caches.
+double read_bandwidth() {
+  const size_t n = size_t(64) << 20;  // 64 Mi floats = 256 MiB
+  std::vector<float> data(n, 1.0f);
+  volatile float sink = 0;
+  const double ms = median_ms(5, [&] {
+    float s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    for (size_t i = 0; i < n; i += 4) s0 += data[i], s1 += data[i + 1], s2 += data[i + 2], s3 += data[i + 3];
+    sink = s0 + s1 + s2 + s3;
+  });
+  (void)sink;
+  return double(n * sizeof(float)) / (ms * 1e-3);
+}
+
+struct Case {
+  std::string name;
+  Mesh mesh;
+  RoiSpec roi;
+};
+
+RoiSpec roi_above(const Mesh& mesh, int axis, double region_fraction, double handle_fraction) {
+  double lo = 1e300, hi = -1e300;
+  for (const auto& p : mesh.positions) lo = std::min(lo, p[axis]), hi = std::max(hi, p[axis]);
+  RoiSpec roi;
+  roi.name = "roi";
+  HandleSpec h;
+  h.name = "handle";
+  for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
+    const double f = (mesh.positions[v][axis] - lo) / (hi - lo);
+    if (f > 1 - region_fraction) roi.region.push_back(v);
+    if (f > 1 - handle_fraction) h.vertices.push_back(v);
+  }
+  roi.handles.push_back(h);
+  return roi;
+}
+
+// The paper's pipeline with two Eigen factors: K_F (3 nf x 3 nf, Eq. 1) and 2L (Eq. 5).
+struct TwoFactor {
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> frames, positions;
+  Eigen::SparseMatrix<double> frame_coupling;  // 3 nf x 3 nc: moves constrained frames to the right-hand side
+  std::vector<int> unknown, constrained;       // per vertex: index among free / constrained or -1
+  std::vector<uint32_t> free_vertices, constrained_vertices;
+};
+
+void build_two_factor(const Mesh& mesh, const Encoding& enc, const RoiRoles& roles, TwoFactor& f) {
+  const Topology& topo = enc.topology;
+  const size_t n = mesh.positions.size();
+  f.unknown.assign(n, -1);
+  f.constrained.assign(n, -1);
+  for (uint32_t v = 0; v < n; ++v) {
+    if (roles.role[v] == RoiRoles::free) f.unknown[v] = int(f.free_vertices.size()), f.free_vertices.push_back(v);
+    if (roles.role[v] == RoiRoles::fixed || roles.role[v] == RoiRoles::handle)
+      f.constrained[v] = int(f.constrained_vertices.size()), f.constrained_vertices.push_back(v);
+  }
+  const int nf = int(f.free_vertices.size()), nc = int(f.constrained_vertices.size());
+  std::vector<Eigen::Triplet<double>> k, c, l;
+  auto block = [](std::vector<Eigen::Triplet<double>>& t, int r, int col, const Eigen::Matrix3d& b) {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) t.emplace_back(3 * r + i, 3 * col + j, b(i, j));
+  };
+  for (size_t e = 0; e < topo.edges.size(); ++e) {
+    const uint32_t i = topo.edges[e][0], j = topo.edges[e][1];
+    const Eigen::Matrix3d& r = enc.transitions[e];
+    const int ui = f.unknown[i], uj = f.unknown[j];
+    if (ui >= 0) {
+      block(k, ui, ui, Eigen::Matrix3d::Identity());
+      if (uj >= 0) block(k, ui, uj, -r);
+      else if (f.constrained[j] >= 0) block(c, ui, f.constrained[j], r);
+    }
+    if (uj >= 0) {
+      block(k, uj, uj, Eigen::Matrix3d::Identity());
+      if (ui >= 0) block(k, uj, ui, -r.transpose());
+      else if (f.constrained[i] >= 0) block(c, uj, f.constrained[i], r.transpose());
+    }
+  }
+  for (int a = 0; a < nf; ++a) {
+    const uint32_t v = f.free_vertices[a];
+    l.emplace_back(a, a, 2.0 * topo.degree(v));
+    for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e)
+      if (f.unknown[topo.ring[e]] >= 0) l.emplace_back(a, f.unknown[topo.ring[e]], -2.0);
+  }
+  Eigen::SparseMatrix<double> km(3 * nf, 3 * nf), lm(nf, nf);
+  km.setFromTriplets(k.begin(), k.end());
+  lm.setFromTriplets(l.begin(), l.end());
+  f.frame_coupling.resize(3 * nf, 3 * nc);
+  f.frame_coupling.setFromTriplets(c.begin(), c.end());
+  f.frames.compute(km);
+  f.positions.compute(lm);
+}
+
+// One frame of the two-factor pipeline (no normalization): frames, then positions.
+void two_factor_frame(const TwoFactor& f, const Encoding& enc, const Mesh& mesh, const RoiRoles& roles, const Eigen::Matrix3d& a,
+                      const Eigen::Vector3d& t, Eigen::MatrixXd& fc, Eigen::MatrixXd& frames, Eigen::MatrixXd& xs,
+                      std::vector<Eigen::Matrix3d>& frame_of, std::vector<Eigen::Vector3d>& x_of) {
+  const Topology& topo = enc.topology;
+  for (size_t k = 0; k < f.constrained_vertices.size(); ++k) {
+    const uint32_t v = f.constrained_vertices[k];
+    const bool handle = roles.role[v] == RoiRoles::handle;
+    const Eigen::Matrix3d fr = handle ? Eigen::Matrix3d(a * enc.frames[v]) : enc.frames[v];
+    fc.block<3, 3>(3 * k, 0) = fr.transpose();
+    frame_of[v] = fr;
+    const Eigen::Vector3d& p = roles.pivots[0];
+    x_of[v] = handle ? Eigen::Vector3d(a * (mesh.positions[v] - p) + p + t) : mesh.positions[v];
+  }
+  frames = f.frames.solve(f.frame_coupling * fc);
+  for (size_t k = 0; k < f.free_vertices.size(); ++k) frame_of[f.free_vertices[k]] = frames.block<3, 3>(3 * k, 0).transpose();
+  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(Eigen::Index(f.free_vertices.size()), 3);
+  for (size_t k = 0; k < f.free_vertices.size(); ++k) {
+    const uint32_t i = f.free_vertices[k];
+    for (uint32_t e = topo.ring_begin[i]; e < topo.ring_begin[i + 1]; ++e) {
+      const uint32_t j = topo.ring[e];
+      const uint32_t back = topo.find_entry(j, i);
+      b.row(Eigen::Index(k)) += (frame_of[j] * enc.coords[back] - frame_of[i] * enc.coords[e]).transpose();
+      if (f.unknown[j] < 0) b.row(Eigen::Index(k)) += 2.0 * x_of[j].transpose();
+    }
+  }
+  xs = f.positions.solve(b);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int frames = 100;
+  bool quick = false;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--quick")) quick = true;
+  }
+  std::vector<Case> cases;
+  auto bar = [&](const char* name, int segments, int rings) {
+    Case c{name, make_bar(segments, rings, 0.1, 2.0), {}};
+    c.roi = roi_above(c.mesh, 2, 0.8, 0.04);
+    cases.push_back(std::move(c));
+  };
+  bar("bar-2k", 16, 160);
+  bar("bar-10k", 32, 400);
+  if (!quick) bar("bar-40k", 64, 800);
+  const std::string armadillo = std::string(LRC_SHARED_MESHES) + "/armadillo-43k.obj";
+  if (!quick && std::ifstream(armadillo)) {
+    Case c{"armadillo-43k", import_mesh_file(armadillo).mesh, {}};
+    c.roi = roi_above(c.mesh, 1, 0.93, 0.05);  // everything but the feet; the handle is the top (ears)
+    cases.push_back(std::move(c));
+  } else if (!quick) {
+    std::printf("(armadillo-43k skipped: %s is absent)\n", armadillo.c_str());
+  }
+
+  const double bandwidth = read_bandwidth();
+  std::printf("single-core streaming read bandwidth: %.1f GB/s\n\n", bandwidth / 1e9);
+  std::printf("| case | ROI vertices | free | factor nnz | asset B/ROI vertex | bake ms | lrc frame ms (1 rigid handle, linear, normalized) | lrc frame ms, no normalization | Eigen two-factor ms (no normalization) | ratio | lrc solve ms | bytes bound ms | solve / bound |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const Case& c : cases) {
+    const Topology topo = build_topology(c.mesh);
+    BakeResult baked;
+    const double bake_ms = median_ms(quick ? 1 : 3, [&] { baked = bake_asset(c.mesh, {}, topo, {c.roi}); });
+    Asset* asset = nullptr;
+    if (load_asset(baked.bytes.data(), baked.bytes.size(), &asset) != Status::ok) return 1;
+    const RoiBakeStats& st = baked.rois[0];
+
+    const size_t ws_size = pose_workspace_size(asset);
+    void* ws = std::aligned_alloc(64, (ws_size + 63) / 64 * 64);
+    std::vector<float> out(3 * size_t(asset_render_vertex_count(asset))), normals(out.size());
+    const float axis[3] = {1, 0, 0};
+    HandleTransform h = transform_axis_angle(axis, 1.0f);
+    h.translation[1] = -0.3f;
+    PoseJob job;
+    job.asset = asset;
+    job.handles = &h;
+    job.handle_count = 1;
+    job.workspace = ws;
+    job.workspace_size = ws_size;
+    job.output.positions = out.data();
+    job.output.normals = normals.data();
+    job.output.vertex_count = asset_render_vertex_count(asset);
+    const double frame_ms = median_ms(frames, [&] { job.run(); });
+    job.normalize = Normalize::never;
+    const double frame_raw_ms = median_ms(frames, [&] { job.run(); });
+
+    // The solve alone, on the same factor arrays the job uses.
+    const format::RoiRecord& roi = asset->rois[0];
+    std::vector<float> rhs(3 * size_t(roi.free_count), 1.0f), x(rhs.size());
+    const float* values = static_cast<const float*>(asset->factor_values);
+    const double solve_ms = median_ms(frames, [&] {
+      std::memcpy(x.data(), rhs.data(), rhs.size() * sizeof(float));
+      detail::cholesky_solve3(asset->factor_columns, asset->factor_rows, values, roi.free_count, x.data());
+    });
+    const double factor_bytes = double(st.factor_nonzeros) * (4 + 4) + double(roi.free_count + 1) * 4;
+    const double bound_ms = 2 * factor_bytes / bandwidth * 1e3;  // both passes stream the factor
+
+    // The paper's two-factor pipeline with Eigen on the same ROI.
+    const Encoding enc = encode(c.mesh, topo);
+    const RoiRoles roles = classify_roi(c.roi, c.mesh, topo);
+    TwoFactor two;
+    build_two_factor(c.mesh, enc, roles, two);
+    Eigen::MatrixXd fc(3 * Eigen::Index(two.constrained_vertices.size()), 3), fr, xs;
+    std::vector<Eigen::Matrix3d> frame_of(c.mesh.positions.size());
+    std::vector<Eigen::Vector3d> x_of(c.mesh.positions.size());
+    Eigen::Matrix3d a;
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) a(r, k) = h.linear[3 * r + k];
+    const double eigen_ms = median_ms(std::max(5, frames / 10), [&] {
+      two_factor_frame(two, enc, c.mesh, roles, a, Eigen::Vector3d(0, -0.3, 0), fc, fr, xs, frame_of, x_of);
+    });
+
+    std::printf("| %s | %zu | %zu | %zu | %.0f | %.1f | %.3f | %.3f | %.2f | %.3f | %.3f | %.3f | %.2f |\n", c.name.c_str(), st.vertices,
+                st.free, st.factor_nonzeros, double(st.bytes) / double(st.vertices), bake_ms, frame_ms, frame_raw_ms, eigen_ms,
+                frame_raw_ms / eigen_ms, solve_ms, bound_ms, solve_ms / bound_ms);
+    std::fflush(stdout);
+    std::free(ws);
+    destroy_asset(asset);
+  }
+  std::printf("\nratio = lrc frame without normalization / Eigen two-factor frame without normalization.\n");
+  return 0;
+}
