@@ -223,11 +223,12 @@ int main(int argc, char** argv) {
 
     // The solve alone, on the same factor arrays the job uses.
     const format::RoiRecord& roi = asset->rois[0];
-    std::vector<float> rhs(3 * size_t(roi.free_count), 1.0f), x(rhs.size());
+    std::vector<float> rhs(4 * size_t(roi.free_count), 1.0f);  // the runtime's padded float rows
+    float* x = static_cast<float*>(std::aligned_alloc(64, (rhs.size() * sizeof(float) + 63) / 64 * 64));
     const float* values = static_cast<const float*>(asset->factor_values);
     const double solve_ms = median_ms(frames, [&] {
-      std::memcpy(x.data(), rhs.data(), rhs.size() * sizeof(float));
-      detail::cholesky_solve3(asset->factor_columns, asset->factor_rows, values, roi.free_count, x.data());
+      std::memcpy(x, rhs.data(), rhs.size() * sizeof(float));
+      detail::cholesky_solve4(asset->factor_columns, asset->factor_rows, values, roi.free_count, x);
     });
     const double factor_bytes = double(st.factor_nonzeros) * (4 + 4) + double(roi.free_count + 1) * 4;
     const double bound_ms = 2 * factor_bytes / bandwidth * 1e3;  // both passes stream the factor
@@ -251,6 +252,7 @@ int main(int argc, char** argv) {
                 st.free, st.factor_nonzeros, double(st.bytes) / double(st.vertices), bake_ms, frame_ms, frame_raw_ms, eigen_ms,
                 frame_raw_ms / eigen_ms, solve_ms, bound_ms, solve_ms / bound_ms);
     std::fflush(stdout);
+    std::free(x);
     std::free(ws);
     destroy_asset(asset);
   }

@@ -8,6 +8,11 @@
 #include <cstddef>
 #include <cstdint>
 
+#if defined(__SSE2__) || defined(_M_X64)
+#include <emmintrin.h>
+#define LRC_SOLVE_SSE 1
+#endif
+
 namespace lrc::detail {
 
 template <class T>
@@ -45,6 +50,49 @@ void cholesky_solve3(const uint32_t* col, const uint32_t* row, const T* val, uin
     const T inv = T(1) / val[begin];
     x[3 * size_t(c)] = (a0 + b0) * inv, x[3 * size_t(c) + 1] = (a1 + b1) * inv, x[3 * size_t(c) + 2] = (a2 + b2) * inv;
   }
+}
+
+// Float variant on 4-lane rows (x, y, z, 0), 16-byte aligned: each factor entry is
+// one broadcast multiply and one vector subtract, which halves the instruction count
+// of the 3-lane scalar form and brings the solve to the factor's bytes-read bound
+// (docs/benchmarks.md). Plain C++ where SSE2 is absent.
+inline void cholesky_solve4(const uint32_t* col, const uint32_t* row, const float* val, uint32_t n, float* x) {
+#if LRC_SOLVE_SSE
+  for (uint32_t c = 0; c < n; ++c) {
+    const uint32_t begin = col[c], end = col[c + 1];
+    const __m128 y = _mm_mul_ps(_mm_load_ps(x + 4 * size_t(c)), _mm_set1_ps(1.0f / val[begin]));
+    _mm_store_ps(x + 4 * size_t(c), y);
+    for (uint32_t e = begin + 1; e < end; ++e) {
+      float* xr = x + 4 * size_t(row[e]);
+      _mm_store_ps(xr, _mm_sub_ps(_mm_load_ps(xr), _mm_mul_ps(_mm_set1_ps(val[e]), y)));
+    }
+  }
+  for (uint32_t c = n; c-- > 0;) {
+    const uint32_t begin = col[c], end = col[c + 1];
+    __m128 a = _mm_load_ps(x + 4 * size_t(c)), b = _mm_setzero_ps();
+    uint32_t e = begin + 1;
+    for (; e + 1 < end; e += 2) {
+      a = _mm_sub_ps(a, _mm_mul_ps(_mm_set1_ps(val[e]), _mm_load_ps(x + 4 * size_t(row[e]))));
+      b = _mm_sub_ps(b, _mm_mul_ps(_mm_set1_ps(val[e + 1]), _mm_load_ps(x + 4 * size_t(row[e + 1]))));
+    }
+    if (e < end) a = _mm_sub_ps(a, _mm_mul_ps(_mm_set1_ps(val[e]), _mm_load_ps(x + 4 * size_t(row[e]))));
+    _mm_store_ps(x + 4 * size_t(c), _mm_mul_ps(_mm_add_ps(a, b), _mm_set1_ps(1.0f / val[begin])));
+  }
+#else
+  for (uint32_t c = 0; c < n; ++c) {
+    const float inv = 1.0f / val[col[c]];
+    for (int i = 0; i < 4; ++i) x[4 * size_t(c) + i] *= inv;
+    for (uint32_t e = col[c] + 1; e < col[c + 1]; ++e)
+      for (int i = 0; i < 4; ++i) x[4 * size_t(row[e]) + i] -= val[e] * x[4 * size_t(c) + i];
+  }
+  for (uint32_t c = n; c-- > 0;) {
+    float s[4] = {x[4 * size_t(c)], x[4 * size_t(c) + 1], x[4 * size_t(c) + 2], x[4 * size_t(c) + 3]};
+    for (uint32_t e = col[c] + 1; e < col[c + 1]; ++e)
+      for (int i = 0; i < 4; ++i) s[i] -= val[e] * x[4 * size_t(row[e]) + i];
+    const float inv = 1.0f / val[col[c]];
+    for (int i = 0; i < 4; ++i) x[4 * size_t(c) + i] = s[i] * inv;
+  }
+#endif
 }
 
 }  // namespace lrc::detail

@@ -23,6 +23,11 @@ using detail::Mat3;
 
 constexpr size_t align64(size_t v) { return (v + 63) / 64 * 64; }
 
+// Lanes per vertex in the solve vector: float rows are padded to 4 for the SIMD
+// substitution (cholesky_solve4), double rows use the scalar 3-lane form.
+template <class T>
+constexpr int kLanes = sizeof(T) == 4 ? 4 : 3;
+
 // Per-handle data derived once per frame.
 template <class T>
 struct HandleFrame {
@@ -49,7 +54,7 @@ Layout layout_for(const Asset* a) {
   l.normals = l.positions + align64(3 * n * sizeof(float));
   l.transforms = l.normals + align64(3 * n * sizeof(float));
   l.local_positions = l.transforms + align64(9 * nv * scalar);
-  l.handles = l.local_positions + align64(3 * nv * scalar);
+  l.handles = l.local_positions + align64(4 * nv * scalar);
   l.total = l.handles + align64(nh * handle_bytes);
   return l;
 }
@@ -153,7 +158,7 @@ void solve_roi(const PoseJob& job, uint32_t roi_index, const Layout& layout, boo
     const uint32_t s = source[k - nf];
     if (s == format::kNoHandle) {
       m[k] = Mat3<T>::identity();
-      for (int i = 0; i < 3; ++i) x[3 * k + i] = 0;
+      for (int i = 0; i < kLanes<T>; ++i) x[kLanes<T> * k + i] = 0;
       continue;
     }
     const HandleFrame<T>& h = hf[s - roi.handle_begin];
@@ -161,7 +166,8 @@ void solve_roi(const PoseJob& job, uint32_t roi_index, const Layout& layout, boo
     m[k] = A;
     const T d[3] = {xr[0] - h.pivot[0], xr[1] - h.pivot[1], xr[2] - h.pivot[2]};
     for (int i = 0; i < 3; ++i)  // displacement of A (x_rest - p) + p + t from x_rest
-      x[3 * k + i] = A(i, 0) * d[0] + A(i, 1) * d[1] + A(i, 2) * d[2] - d[i] + h.translation[i];
+      x[kLanes<T> * k + i] = A(i, 0) * d[0] + A(i, 1) * d[1] + A(i, 2) * d[2] - d[i] + h.translation[i];
+    if (kLanes<T> == 4) x[kLanes<T> * k + 3] = 0;
   }
 
   // One rigid handle in linear mode (the common case): M = (1 - s) I + s R commutes
@@ -227,21 +233,27 @@ void solve_roi(const PoseJob& job, uint32_t roi_index, const Layout& layout, boo
       b[2] -= mj.m[6] * d[0] + mj.m[7] * d[1] + (mj.m[8] - 1) * d[2];
       for (int i = 0; i < 3; ++i) sum[i] += d[i];
       if (j >= nf)
-        for (int i = 0; i < 3; ++i) b[i] += 2 * x[3 * j + i];
+        for (int i = 0; i < 3; ++i) b[i] += 2 * x[kLanes<T> * j + i];
     }
     const Mat3<T>& mk = m[k];
     b[0] -= (mk.m[0] - 1) * sum[0] + mk.m[1] * sum[1] + mk.m[2] * sum[2];
     b[1] -= mk.m[3] * sum[0] + (mk.m[4] - 1) * sum[1] + mk.m[5] * sum[2];
     b[2] -= mk.m[6] * sum[0] + mk.m[7] * sum[1] + (mk.m[8] - 1) * sum[2];
-    for (int i = 0; i < 3; ++i) x[3 * k + i] = T(0.5) * b[i];
+    for (int i = 0; i < 3; ++i) x[kLanes<T> * k + i] = T(0.5) * b[i];
+    if (kLanes<T> == 4) x[kLanes<T> * k + 3] = 0;
   }
 
-  detail::cholesky_solve3(a->factor_columns + roi.free_begin + roi_index, a->factor_rows + roi.factor_begin,
-                          static_cast<const T*>(a->factor_values) + roi.factor_begin, nf, x);
+  const uint32_t* col = a->factor_columns + roi.free_begin + roi_index;
+  const uint32_t* row = a->factor_rows + roi.factor_begin;
+  const T* val = static_cast<const T*>(a->factor_values) + roi.factor_begin;
+  if constexpr (kLanes<T> == 4)
+    detail::cholesky_solve4(col, row, val, nf, x);
+  else
+    detail::cholesky_solve3(col, row, val, nf, x);
 
   for (uint32_t k = 0; k < nv; ++k) {
     const T* xr = rest + 3 * size_t(map[k]);
-    for (int i = 0; i < 3; ++i) positions[3 * size_t(map[k]) + i] = static_cast<float>(xr[i] + x[3 * k + i]);
+    for (int i = 0; i < 3; ++i) positions[3 * size_t(map[k]) + i] = static_cast<float>(xr[i] + x[kLanes<T> * k + i]);
   }
 }
 

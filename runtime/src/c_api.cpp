@@ -1,0 +1,229 @@
+// The C interface (lrc/lrc.h): a thin, allocation-free shim over lrc.hpp.
+// Types are converted field by field, never reinterpreted, except the opaque
+// asset handle. The static_asserts below pin the C enums and structs to the C++
+// ones so the two headers cannot drift apart silently.
+#include "lrc/lrc.h"
+#include "lrc/lrc.hpp"
+
+#include <cstddef>
+#include <cstring>
+#include <new>
+
+namespace {
+
+using lrc::Status;
+
+#define LRC_SAME_STATUS(c, cpp) static_assert(int(c) == int(Status::cpp), "lrc_status != lrc::Status: " #cpp)
+LRC_SAME_STATUS(LRC_STATUS_OK, ok);
+LRC_SAME_STATUS(LRC_STATUS_INVALID_ARGUMENT, invalid_argument);
+LRC_SAME_STATUS(LRC_STATUS_OUT_OF_MEMORY, out_of_memory);
+LRC_SAME_STATUS(LRC_STATUS_IO_ERROR, io_error);
+LRC_SAME_STATUS(LRC_STATUS_TRUNCATED, truncated);
+LRC_SAME_STATUS(LRC_STATUS_BAD_MAGIC, bad_magic);
+LRC_SAME_STATUS(LRC_STATUS_UNSUPPORTED_VERSION, unsupported_version);
+LRC_SAME_STATUS(LRC_STATUS_BAD_BYTE_ORDER, bad_byte_order);
+LRC_SAME_STATUS(LRC_STATUS_BAD_HEADER, bad_header);
+LRC_SAME_STATUS(LRC_STATUS_BAD_SECTION_TABLE, bad_section_table);
+LRC_SAME_STATUS(LRC_STATUS_CHECKSUM_MISMATCH, checksum_mismatch);
+LRC_SAME_STATUS(LRC_STATUS_BAD_MESH, bad_mesh);
+LRC_SAME_STATUS(LRC_STATUS_BAD_ROI, bad_roi);
+LRC_SAME_STATUS(LRC_STATUS_BAD_FACTOR, bad_factor);
+LRC_SAME_STATUS(LRC_STATUS_WORKSPACE_TOO_SMALL, workspace_too_small);
+LRC_SAME_STATUS(LRC_STATUS_OUTPUT_TOO_SMALL, output_too_small);
+LRC_SAME_STATUS(LRC_STATUS_BAD_TRANSFORM, bad_transform);
+#undef LRC_SAME_STATUS
+// bad_transform is the last lrc::Status; a new one must be added to lrc.h too.
+static_assert(sizeof(lrc_status) == sizeof(Status), "lrc_status must be 32-bit like lrc::Status");
+
+static_assert(int(LRC_BLEND_LINEAR) == int(lrc::Blend::linear) && int(LRC_BLEND_ROTATION) == int(lrc::Blend::rotation),
+              "lrc_blend != lrc::Blend");
+static_assert(int(LRC_NORMALIZE_AUTOMATIC) == int(lrc::Normalize::automatic) &&
+                  int(LRC_NORMALIZE_NEVER) == int(lrc::Normalize::never) &&
+                  int(LRC_NORMALIZE_ALWAYS) == int(lrc::Normalize::always),
+              "lrc_normalize != lrc::Normalize");
+static_assert(sizeof(lrc_blend) == 4 && sizeof(lrc_normalize) == 4, "C enums are 32-bit on supported ABIs");
+static_assert(LRC_FORMAT_VERSION == lrc::kFormatVersion, "LRC_FORMAT_VERSION != lrc::kFormatVersion");
+static_assert(LRC_WORKSPACE_ALIGNMENT == lrc::kWorkspaceAlignment, "LRC_WORKSPACE_ALIGNMENT != lrc::kWorkspaceAlignment");
+
+#define LRC_SAME_FIELD(c, cpp, field)                                                      \
+  static_assert(offsetof(c, field) == offsetof(cpp, field) &&                              \
+                    sizeof(static_cast<c*>(nullptr)->field) == sizeof(static_cast<cpp*>(nullptr)->field), \
+                #c "." #field " differs from " #cpp)
+static_assert(sizeof(bool) == sizeof(uint8_t), "lrc_handle_transform stores the bool as one byte");
+static_assert(sizeof(lrc_handle_transform) == sizeof(lrc::HandleTransform), "lrc_handle_transform size");
+static_assert(alignof(lrc_handle_transform) == alignof(lrc::HandleTransform), "lrc_handle_transform alignment");
+LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, linear);
+LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, translation);
+LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, rotation_vector);
+LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, scale);
+LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, has_rotation_vector);
+
+static_assert(sizeof(lrc_vertex_output) == sizeof(lrc::VertexOutput), "lrc_vertex_output size");
+LRC_SAME_FIELD(lrc_vertex_output, lrc::VertexOutput, positions);
+LRC_SAME_FIELD(lrc_vertex_output, lrc::VertexOutput, position_stride);
+LRC_SAME_FIELD(lrc_vertex_output, lrc::VertexOutput, normals);
+LRC_SAME_FIELD(lrc_vertex_output, lrc::VertexOutput, normal_stride);
+LRC_SAME_FIELD(lrc_vertex_output, lrc::VertexOutput, vertex_count);
+
+static_assert(sizeof(lrc_roi_info) == sizeof(lrc::RoiInfo), "lrc_roi_info size");
+LRC_SAME_FIELD(lrc_roi_info, lrc::RoiInfo, name);
+LRC_SAME_FIELD(lrc_roi_info, lrc::RoiInfo, factor_nonzeros);
+static_assert(sizeof(lrc_handle_info) == sizeof(lrc::HandleInfo), "lrc_handle_info size");
+LRC_SAME_FIELD(lrc_handle_info, lrc::HandleInfo, pivot);
+LRC_SAME_FIELD(lrc_handle_info, lrc::HandleInfo, vertices);
+static_assert(sizeof(lrc_allocator) == sizeof(lrc::Allocator), "lrc_allocator size");
+#undef LRC_SAME_FIELD
+
+lrc_status to_c(Status s) { return static_cast<lrc_status>(s); }
+const lrc::Asset* from_c(const lrc_asset* a) { return reinterpret_cast<const lrc::Asset*>(a); }
+
+constexpr size_t align64(size_t v) { return (v + 63) / 64 * 64; }
+
+// lrc_pose stages the converted handles after the C++ workspace, so the C++ job
+// reads genuine lrc::HandleTransform objects (a uint8_t flag is not a bool).
+size_t handle_stage_offset(const lrc::Asset* a) { return align64(lrc::pose_workspace_size(a)); }
+
+lrc_handle_transform to_c(const lrc::HandleTransform& h) {
+  lrc_handle_transform c;
+  std::memcpy(c.linear, h.linear, sizeof c.linear);
+  std::memcpy(c.translation, h.translation, sizeof c.translation);
+  std::memcpy(c.rotation_vector, h.rotation_vector, sizeof c.rotation_vector);
+  c.scale = h.scale;
+  c.has_rotation_vector = h.has_rotation_vector ? 1 : 0;
+  return c;
+}
+
+}  // namespace
+
+extern "C" {
+
+const char* lrc_status_message(lrc_status status) { return lrc::status_message(static_cast<Status>(status)); }
+
+lrc_status lrc_load_asset(const void* data, size_t size, lrc_asset** out, const lrc_allocator* allocator) {
+  lrc::Allocator a;
+  if (allocator) {
+    a.allocate = allocator->allocate;
+    a.deallocate = allocator->deallocate;
+    a.user = allocator->user;
+  }
+  lrc::Asset* asset = nullptr;
+  const Status s = lrc::load_asset(data, size, out ? &asset : nullptr, allocator ? &a : nullptr);
+  if (out) *out = reinterpret_cast<lrc_asset*>(asset);
+  return to_c(s);
+}
+
+lrc_status lrc_load_asset_file(const char* path, lrc_asset** out, const lrc_allocator* allocator) {
+  lrc::Allocator a;
+  if (allocator) {
+    a.allocate = allocator->allocate;
+    a.deallocate = allocator->deallocate;
+    a.user = allocator->user;
+  }
+  lrc::Asset* asset = nullptr;
+  const Status s = lrc::load_asset_file(path, out ? &asset : nullptr, allocator ? &a : nullptr);
+  if (out) *out = reinterpret_cast<lrc_asset*>(asset);
+  return to_c(s);
+}
+
+void lrc_destroy_asset(lrc_asset* asset) { lrc::destroy_asset(reinterpret_cast<lrc::Asset*>(asset)); }
+
+uint32_t lrc_asset_vertex_count(const lrc_asset* a) { return lrc::asset_vertex_count(from_c(a)); }
+uint32_t lrc_asset_render_vertex_count(const lrc_asset* a) { return lrc::asset_render_vertex_count(from_c(a)); }
+uint32_t lrc_asset_face_count(const lrc_asset* a) { return lrc::asset_face_count(from_c(a)); }
+uint32_t lrc_asset_roi_count(const lrc_asset* a) { return lrc::asset_roi_count(from_c(a)); }
+uint32_t lrc_asset_handle_count(const lrc_asset* a) { return lrc::asset_handle_count(from_c(a)); }
+int lrc_asset_is_double(const lrc_asset* a) { return lrc::asset_is_double(from_c(a)) ? 1 : 0; }
+const uint32_t* lrc_asset_render_indices(const lrc_asset* a) { return lrc::asset_render_indices(from_c(a)); }
+const uint32_t* lrc_asset_render_to_vertex(const lrc_asset* a) { return lrc::asset_render_to_vertex(from_c(a)); }
+const float* lrc_asset_rest_positions(const lrc_asset* a) { return lrc::asset_rest_positions(from_c(a)); }
+
+lrc_status lrc_asset_roi_info(const lrc_asset* a, uint32_t roi, lrc_roi_info* out) {
+  lrc::RoiInfo info{};
+  const Status s = lrc::asset_roi_info(from_c(a), roi, out ? &info : nullptr);
+  if (s == Status::ok) {
+    out->name = info.name;
+    out->vertex_count = info.vertex_count;
+    out->free_count = info.free_count;
+    out->handle_begin = info.handle_begin;
+    out->handle_count = info.handle_count;
+    out->factor_nonzeros = info.factor_nonzeros;
+  }
+  return to_c(s);
+}
+
+lrc_status lrc_asset_handle_info(const lrc_asset* a, uint32_t handle, lrc_handle_info* out) {
+  lrc::HandleInfo info{};
+  const Status s = lrc::asset_handle_info(from_c(a), handle, out ? &info : nullptr);
+  if (s == Status::ok) {
+    out->name = info.name;
+    out->roi = info.roi;
+    out->vertex_count = info.vertex_count;
+    for (int k = 0; k < 3; ++k) out->pivot[k] = info.pivot[k];
+    out->vertices = info.vertices;
+  }
+  return to_c(s);
+}
+
+int32_t lrc_find_handle(const lrc_asset* a, const char* roi_slash_handle) {
+  return lrc::find_handle(from_c(a), roi_slash_handle);
+}
+
+lrc_handle_transform lrc_transform_identity(void) { return to_c(lrc::transform_identity()); }
+lrc_handle_transform lrc_transform_axis_angle(const float axis[3], float angle_radians, float scale,
+                                              const float translation[3]) {
+  return to_c(lrc::transform_axis_angle(axis, angle_radians, scale, translation));
+}
+lrc_handle_transform lrc_transform_quaternion(const float q[4], float scale, const float translation[3]) {
+  return to_c(lrc::transform_quaternion(q, scale, translation));
+}
+lrc_handle_transform lrc_transform_matrix(const float linear[9], const float translation[3]) {
+  return to_c(lrc::transform_matrix(linear, translation));
+}
+
+size_t lrc_pose_workspace_size(const lrc_asset* a) {
+  const lrc::Asset* asset = from_c(a);
+  if (!asset) return 0;
+  return handle_stage_offset(asset) + align64(size_t(lrc::asset_handle_count(asset)) * sizeof(lrc::HandleTransform));
+}
+
+lrc_status lrc_pose(const lrc_pose_job* c) {
+  if (!c || !c->asset || !c->workspace) return LRC_STATUS_INVALID_ARGUMENT;
+  const lrc::Asset* asset = from_c(c->asset);
+  const size_t handle_count = lrc::asset_handle_count(asset);
+  if (c->handle_count != handle_count || (handle_count && !c->handles)) return LRC_STATUS_INVALID_ARGUMENT;
+  if (reinterpret_cast<uintptr_t>(c->workspace) % lrc::kWorkspaceAlignment) return LRC_STATUS_INVALID_ARGUMENT;
+  if (c->workspace_size < lrc_pose_workspace_size(c->asset)) return LRC_STATUS_WORKSPACE_TOO_SMALL;
+  for (size_t k = 0; k < handle_count; ++k)
+    if (c->handles[k].has_rotation_vector > 1) return LRC_STATUS_INVALID_ARGUMENT;
+
+  // Stage the handles in the workspace tail as real C++ objects (placement new:
+  // trivially destructible, no allocation); PoseJob::run validates the rest.
+  const size_t stage = handle_stage_offset(asset);
+  lrc::HandleTransform* handles = reinterpret_cast<lrc::HandleTransform*>(static_cast<char*>(c->workspace) + stage);
+  for (size_t k = 0; k < handle_count; ++k) {
+    const lrc_handle_transform& in = c->handles[k];
+    lrc::HandleTransform* h = new (handles + k) lrc::HandleTransform();
+    std::memcpy(h->linear, in.linear, sizeof h->linear);
+    std::memcpy(h->translation, in.translation, sizeof h->translation);
+    std::memcpy(h->rotation_vector, in.rotation_vector, sizeof h->rotation_vector);
+    h->scale = in.scale;
+    h->has_rotation_vector = in.has_rotation_vector != 0;
+  }
+
+  lrc::PoseJob job;
+  job.asset = asset;
+  job.handles = handle_count ? handles : nullptr;
+  job.handle_count = handle_count;
+  job.blend = static_cast<lrc::Blend>(c->blend);
+  job.normalize = static_cast<lrc::Normalize>(c->normalize);
+  job.workspace = c->workspace;
+  job.workspace_size = stage;  // the C++ part only: the staged handles must not be scratch
+  job.output.positions = c->output.positions;
+  job.output.position_stride = c->output.position_stride;
+  job.output.normals = c->output.normals;
+  job.output.normal_stride = c->output.normal_stride;
+  job.output.vertex_count = c->output.vertex_count;
+  return to_c(job.run());
+}
+
+}  // extern "C"
