@@ -33,6 +33,9 @@ set(lrc_sample_sources)
 foreach(name ${lrc_sample_names})
   list(APPEND lrc_sample_sources ${LRC_SAMPLES_DIR}/${name}.obj ${LRC_SAMPLES_DIR}/${name}.json)
 endforeach()
+# The morph pose pair (OBJ only): a straight bar and the same bar bent + twisted.
+set(lrc_morph_poses ${LRC_SAMPLES_DIR}/bar_straight.obj ${LRC_SAMPLES_DIR}/bar_bent.obj)
+list(APPEND lrc_sample_sources ${lrc_morph_poses})
 add_custom_command(OUTPUT ${lrc_sample_sources}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${LRC_SAMPLES_DIR}
   COMMAND lrc-make-samples ${LRC_SAMPLES_DIR}
@@ -50,9 +53,40 @@ if(TARGET lrc-bake)
     list(APPEND lrc_sample_outputs ${LRC_SAMPLES_DIR}/${name}.lrc)
   endforeach()
 endif()
+# The "morph" scene: lrc-morph in-betweens of the pose pair, rotation-aware
+# (samples/morph/rotation_NNN.obj) and linear for comparison (linear_NNN.obj).
+set(LRC_MORPH_STEPS 24)
+if(TARGET lrc-morph)
+  set(lrc_morph_dir ${LRC_SAMPLES_DIR}/morph)
+  foreach(kind rotation linear)
+    set(outputs)
+    math(EXPR last "${LRC_MORPH_STEPS} - 1")
+    foreach(k RANGE ${last})
+      string(LENGTH "${k}" digits)
+      set(number "${k}")
+      while(digits LESS 3)
+        set(number "0${number}")
+        math(EXPR digits "${digits} + 1")
+      endwhile()
+      list(APPEND outputs ${lrc_morph_dir}/${kind}_${number}.obj)
+    endforeach()
+    set(flags)
+    if(kind STREQUAL "linear")
+      set(flags --linear)
+    endif()
+    add_custom_command(OUTPUT ${outputs}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${lrc_morph_dir}
+      COMMAND lrc-morph ${lrc_morph_poses} --steps ${LRC_MORPH_STEPS} ${flags} -o ${lrc_morph_dir}/${kind}_%d.obj
+      DEPENDS lrc-morph ${lrc_morph_poses}
+      COMMENT "lrc-morph ${kind} in-betweens (${LRC_MORPH_STEPS} steps)"
+      VERBATIM)
+    list(APPEND lrc_sample_outputs ${outputs})
+  endforeach()
+endif()
 add_custom_target(lrc_samples ALL DEPENDS ${lrc_sample_outputs})
 
-add_executable(lrc-demo main.cpp vulkan_context.cpp renderer.cpp swapchain.cpp scenes.cpp camera.cpp png_write.cpp)
+add_executable(lrc-demo main.cpp vulkan_context.cpp renderer.cpp swapchain.cpp scenes.cpp morph_scene.cpp camera.cpp
+  png_write.cpp)
 add_dependencies(lrc-demo lrc_shaders)
 target_compile_features(lrc-demo PRIVATE cxx_std_17)
 target_include_directories(lrc-demo PRIVATE ${lrc_shader_out} ${lrc_shader_dir})

@@ -6,7 +6,8 @@
 // Every frame: animate_scene() fills one lrc::HandleTransform per handle, then
 // lrc::PoseJob writes positions + normals of every render vertex straight into the
 // host-visible vertex buffer of this frame in flight (the GPU may still read the
-// other one), then one indexed draw. See docs/demo.md.
+// other one), then one indexed draw. The "morph" scene instead plays back lrc-morph
+// in-betweens (demo/morph_scene.h). See docs/demo.md.
 #include "camera.h"
 #include "png_write.h"
 #include "renderer.h"
@@ -52,8 +53,8 @@ void usage() {
                "usage: lrc-demo [ASSET.lrc] [--scene NAME|ASSET.lrc] [--samples DIR] [--validate] [--linear]\n"
                "       lrc-demo --headless --frames N --size WxH --out DIR [--scene NAME|ASSET.lrc] [--dt S]\n"
                "                [--validate] [--wireframe] [--linear]\n"
-               "scenes: creature, cactus, figure (baked into %s)\n",
-               LRC_SAMPLES_DIR);
+               "scenes: creature, cactus, figure (baked into %s), morph (lrc-morph in-betweens in %s/morph)\n",
+               LRC_SAMPLES_DIR, LRC_SAMPLES_DIR);
 }
 
 bool ends_with(const std::string& s, const char* suffix) {
@@ -127,6 +128,7 @@ SceneEntry resolve_scene(const Options& o, const std::string& scene) {
     std::string base = scene.substr(scene.find_last_of('/') == std::string::npos ? 0 : scene.find_last_of('/') + 1);
     return {base.substr(0, base.size() - 4), scene};
   }
+  if (scene == kMorphScene) return {scene, o.samples + "/morph"};  // a folder of in-between OBJs
   return {scene, o.samples + "/" + scene + ".lrc"};
 }
 
@@ -205,10 +207,9 @@ int run_headless(const Options& o) {
   set_clear_color(renderer);
   if (o.wireframe && !renderer.wireframe) std::fprintf(stderr, "lrc-demo: fillModeNonSolid unsupported, no wireframe\n");
 
-  uint32_t render_count = lrc::asset_render_vertex_count(scene.asset);
+  uint32_t render_count = scene_vertex_count(scene);
   MeshBuffers mesh;
-  create_mesh_buffers(ctx, mesh, lrc::asset_render_indices(scene.asset), 3 * lrc::asset_face_count(scene.asset),
-                      scene.surface.data(), render_count);
+  create_mesh_buffers(ctx, mesh, scene_indices(scene), scene_index_count(scene), scene.surface.data(), render_count);
   MeshBuffers ground;
   create_ground(ctx, ground, scene.centre.x, scene.centre.z, scene.radius, scene.floor_y, scene.footprint.x, scene.footprint.y);
 
@@ -239,8 +240,8 @@ int run_headless(const Options& o) {
 
   Camera camera;
   camera.aspect = float(extent.width) / float(extent.height);
-  camera.yaw = 0.55f;
-  camera.pitch = 0.3f;
+  camera.yaw = scene.camera_yaw;
+  camera.pitch = scene.camera_pitch;
   camera_frame(camera, scene.centre, scene.radius);
   gpu::MeshConstants constants = make_constants(scene, camera);
 
@@ -313,8 +314,7 @@ int run_headless(const Options& o) {
     if (t.pending_frame >= 0) write_frame(t);
   }
   std::printf("lrc-demo: wrote %d frames to %s (%u render vertices, %u triangles, %u handles, mean solve %.3f ms)\n", o.frames,
-              o.out.c_str(), render_count, lrc::asset_face_count(scene.asset), lrc::asset_handle_count(scene.asset),
-              solve_total / o.frames);
+              o.out.c_str(), render_count, scene_index_count(scene) / 3, scene_handle_count(scene), solve_total / o.frames);
 
   VK_CHECK(vkDeviceWaitIdle(ctx.device));
   for (Target& t : targets) {
@@ -387,6 +387,12 @@ int run_windowed(const Options& o) {
     struct stat st;
     if (stat(e.path.c_str(), &st) == 0) entries.push_back(e);
     if (!ends_with(o.scene, ".lrc") && o.scene == name) current = int(entries.size()) - 1;
+  }
+  {  // the morph scene, when lrc-morph made its in-betweens
+    SceneEntry e = resolve_scene(o, kMorphScene);
+    struct stat st;
+    if (stat((e.path + "/rotation_000.obj").c_str(), &st) == 0) entries.push_back(e);
+    if (o.scene == kMorphScene) current = int(entries.size()) - 1;
   }
   if (entries.empty()) {
     std::fprintf(stderr, "lrc-demo: no scenes: pass an ASSET.lrc or build the samples into %s\n", o.samples.c_str());
@@ -482,13 +488,13 @@ int run_windowed(const Options& o) {
       return false;
     }
     if (o.linear) scene.blend = lrc::Blend::linear;
-    create_mesh_buffers(ctx, mesh, lrc::asset_render_indices(scene.asset), 3 * lrc::asset_face_count(scene.asset),
-                        scene.surface.data(), lrc::asset_render_vertex_count(scene.asset));
+    create_mesh_buffers(ctx, mesh, scene_indices(scene), scene_index_count(scene), scene.surface.data(),
+                        scene_vertex_count(scene));
     create_ground(ctx, ground, scene.centre.x, scene.centre.z, scene.radius, scene.floor_y, scene.footprint.x, scene.footprint.y);
     camera = Camera{};
     camera.aspect = float(swapchain.extent.width) / float(std::max(1u, swapchain.extent.height));
-    camera.yaw = 0.55f;
-    camera.pitch = 0.3f;
+    camera.yaw = scene.camera_yaw;
+    camera.pitch = scene.camera_pitch;
     camera_frame(camera, scene.centre, scene.radius);
     current = index;
     return true;
@@ -593,7 +599,7 @@ int run_windowed(const Options& o) {
     // The engine part: handle transforms -> PoseJob -> this frame's vertex buffer.
     animate_scene(scene, float(anim_time));
     lrc::Status status =
-        pose_scene(scene, static_cast<gpu::DrawVertex*>(mesh.vertices[slot].data), lrc::asset_render_vertex_count(scene.asset));
+        pose_scene(scene, static_cast<gpu::DrawVertex*>(mesh.vertices[slot].data), scene_vertex_count(scene));
     if (status != lrc::Status::ok) std::fprintf(stderr, "lrc-demo: PoseJob: %s\n", lrc::status_message(status));
     solve_accum += scene.solve_ms;
     solve_frames++;
@@ -635,14 +641,19 @@ int run_windowed(const Options& o) {
     }
 
     if (now - title_time > 0.25) {
-      char title[256];
+      char title[320], blend_label[96];
+      if (scene.is_morph())
+        std::snprintf(blend_label, sizeof blend_label, "t %.2f: rotation-aware (blue)%s", double(scene.morph.t),
+                      scene.morph.copies == 2 ? " vs linear (red)" : "");
+      else
+        std::snprintf(blend_label, sizeof blend_label, "blend %s", scene.blend == lrc::Blend::rotation ? "rotation" : "linear");
       std::snprintf(title, sizeof title,
-                    "lrc-demo | %s [%d/%zu] | %u verts, %u tris, %u handles | solve %.3f ms | blend %s%s%s | "
-                    "1-3/N scenes, drag handles, W wire, B blend, Space pause",
-                    scene.name.c_str(), current + 1, entries.size(), lrc::asset_render_vertex_count(scene.asset),
-                    lrc::asset_face_count(scene.asset), lrc::asset_handle_count(scene.asset),
-                    solve_frames ? solve_accum / solve_frames : 0.0, scene.blend == lrc::Blend::rotation ? "rotation" : "linear",
-                    wireframe ? " | wire" : "", paused ? " | paused" : "");
+                    "lrc-demo | %s [%d/%zu] | %u verts, %u tris, %u handles | %s %.3f ms | %s%s%s | "
+                    "1-4/N scenes, drag handles, W wire, B blend, Space pause",
+                    scene.name.c_str(), current + 1, entries.size(), scene_vertex_count(scene), scene_index_count(scene) / 3,
+                    scene_handle_count(scene), scene.is_morph() ? "playback" : "solve",
+                    solve_frames ? solve_accum / solve_frames : 0.0, blend_label, wireframe ? " | wire" : "",
+                    paused ? " | paused" : "");
       glfwSetWindowTitle(window, title);
       title_time = now;
       solve_accum = 0.0;

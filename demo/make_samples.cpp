@@ -3,6 +3,9 @@
 //   creature.obj/.json  an octopus-like creature: body, eyes, six tentacles, a nodding head top
 //   cactus.obj/.json    a ribbed saguaro: column with a swaying top, two arms
 //   figure.obj/.json    a simple figure: torso, neck+head, two arms, two legs
+//   bar_straight.obj    a capped flat bar, straight and upright    } a pose pair with identical
+//   bar_bent.obj        the same bar bent 180 degrees and twisted  } connectivity, for lrc-morph
+//                       180 degrees along its length (the demo's "morph" scene)
 //
 // Every character is a set of closed, manifold, CCW-outward components (swept
 // tubes with rounded caps). A limb tube starts inside the body it hangs from, so
@@ -11,6 +14,7 @@
 // and its handle is the tip. Each handle's pivot is the limb root, so a rotation
 // about the pivot bends the limb. The program checks manifoldness, orientation
 // (positive volume) and ROI sanity before writing anything.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -381,6 +385,49 @@ Character make_figure() {
   return c;
 }
 
+// (d) A morph pair: a flat capped bar (cross-section 3:1, wide along z), upright on
+// the floor, and the same vertices bent into a half circle in the xy plane and
+// twisted about the bar axis, both analytic (identical connectivity by construction).
+constexpr double kBarLength = 3.0, kBarRadius = 0.2;
+constexpr double kBarBend = kPi;   // total bend angle along the bar
+constexpr double kBarTwist = 2 * kPi;  // total twist angle along the bar (ends turn by +-180 degrees)
+
+Character make_bar_straight() {
+  Character c;
+  c.name = "bar_straight";
+  TubeParams bar;
+  bar.line = straight({0, -0.5 * kBarLength, 0}, {0, 0.5 * kBarLength, 0});
+  bar.radius = [](double) { return kBarRadius; };
+  bar.ring_size = 32;
+  bar.ribs = 2;  // r (1 + 0.5 cos 2a): half widths 0.3 along z, 0.1 along x
+  bar.rib_amplitude = 0.5;
+  add_tube(c.mesh, bar);
+  return c;
+}
+
+// Arc length s = y (centred), offset x: twist (x, z) by kBarTwist * s / L about the
+// axis, then wrap onto a circle of radius R = L / kBarBend about the z axis through
+// (R, 0, 0): the centreline stays unit speed and the cross-sections stay rigid.
+Character make_bar_bent(const Character& straight_bar) {
+  Character c = straight_bar;
+  c.name = "bar_bent";
+  const double R = kBarLength / kBarBend;
+  for (Vec3& p : c.mesh.positions) {
+    double s = p.y, tau = kBarTwist * s / kBarLength;
+    double x = p.x * std::cos(tau) - p.z * std::sin(tau), z = p.x * std::sin(tau) + p.z * std::cos(tau);
+    double a = s / R;
+    p = {R - (R - x) * std::cos(a), (R - x) * std::sin(a), z};
+  }
+  return c;
+}
+
+// Lifts a mesh so its lowest vertex is at y = 0.
+void stand_on_floor(Character& c) {
+  double lo = 1e30;
+  for (const Vec3& p : c.mesh.positions) lo = std::min(lo, p.y);
+  for (Vec3& p : c.mesh.positions) p.y -= lo;
+}
+
 // Closed, manifold, consistently oriented, positive volume; ROIs disjoint with fixed vertices.
 bool check(const Character& c) {
   std::map<std::pair<uint32_t, uint32_t>, int> edges;
@@ -509,6 +556,21 @@ int main(int argc, char** argv) {
     for (const Roi& r : c.rois) handles += r.handles.size();
     std::printf("%s: %zu vertices, %zu triangles, %zu ROIs, %zu handles\n", c.name.c_str(), c.mesh.positions.size(),
                 c.mesh.indices.size() / 3, c.rois.size(), handles);
+  }
+  // The morph pair: OBJ only (no ROI spec), same vertex order and faces.
+  Character bar_straight = make_bar_straight();
+  Character bar_bent = make_bar_bent(bar_straight);
+  stand_on_floor(bar_straight);
+  stand_on_floor(bar_bent);
+  for (const Character* c : {&bar_straight, &bar_bent}) {
+    if (!check(*c)) return 1;
+    std::string path = dir + "/" + c->name + ".obj";
+    if (!write_atomic(path, obj_text(*c))) {
+      std::fprintf(stderr, "lrc-make-samples: cannot write %s (does %s exist?)\n", path.c_str(), dir.c_str());
+      return 1;
+    }
+    std::printf("%s: %zu vertices, %zu triangles (morph pose)\n", c->name.c_str(), c->mesh.positions.size(),
+                c->mesh.indices.size() / 3);
   }
   return 0;
 }

@@ -109,7 +109,36 @@ void assign_motion(Scene& scene) {
 
 }  // namespace
 
+namespace {
+
+bool load_morph_scene(Scene& scene, const std::string& dir, std::string& error) {
+  if (!load_morph_clip(scene.morph, dir, error)) return false;
+  scene.name = kMorphScene;
+  const MorphClip& clip = scene.morph;
+  scene.centre = 0.5f * (clip.lo + clip.hi);
+  scene.radius = 0.0f;
+  for (const auto& frame : clip.frames)
+    for (const gpu::DrawVertex& v : frame)
+      scene.radius = std::max(scene.radius, glm::length(glm::vec3(v.position[0], v.position[1], v.position[2]) - scene.centre));
+  scene.radius = std::max(scene.radius * 1.02f, 1e-3f);
+  // Accent = 1 tints the linear-interpolation copy.
+  scene.surface.resize(clip.frames[0].size());
+  for (size_t v = 0; v < scene.surface.size(); ++v)
+    scene.surface[v] = {v < clip.copy_vertex_count ? 0.0f : 1.0f, 0.0f, 0.0f, 0.0f};
+  scene.floor_y = clip.lo.y;
+  scene.footprint = 0.5f * glm::vec2(clip.hi.x - clip.lo.x, clip.hi.z - clip.lo.z);
+  scene.base_color = glm::vec3(0.2f, 0.5f, 0.62f);     // rotation-aware
+  scene.accent_color = glm::vec3(0.78f, 0.36f, 0.28f);  // linear
+  scene.camera_yaw = 0.0f;
+  scene.camera_pitch = 0.12f;
+  morph_clip_animate(scene.morph, 0.0f);
+  return true;
+}
+
+}  // namespace
+
 bool load_scene(Scene& scene, const std::string& path, const std::string& name, std::string& error) {
+  if (name == kMorphScene) return load_morph_scene(scene, path, error);
   lrc::Status status = lrc::load_asset_file(path.c_str(), &scene.asset);
   if (status != lrc::Status::ok) {
     error = "cannot load " + path + ": " + lrc::status_message(status);
@@ -185,6 +214,10 @@ void destroy_scene(Scene& scene) {
 }
 
 void animate_scene(Scene& scene, float t) {
+  if (scene.is_morph()) {
+    morph_clip_animate(scene.morph, t);
+    return;
+  }
   // Ease in over the first second so t = 0 is exactly the rest pose.
   float ease = std::min(t, 1.0f);
   ease = ease * ease * (3.0f - 2.0f * ease);
@@ -225,6 +258,12 @@ void animate_scene(Scene& scene, float t) {
 }
 
 lrc::Status pose_scene(Scene& scene, gpu::DrawVertex* out, size_t capacity) {
+  if (scene.is_morph()) {
+    auto start = std::chrono::steady_clock::now();
+    bool ok = morph_clip_pose(scene.morph, out, capacity);
+    scene.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return ok ? lrc::Status::ok : lrc::Status::invalid_argument;
+  }
   lrc::PoseJob job;
   job.asset = scene.asset;
   job.handles = scene.transforms.data();
@@ -242,6 +281,17 @@ lrc::Status pose_scene(Scene& scene, gpu::DrawVertex* out, size_t capacity) {
   scene.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return status;
 }
+
+const uint32_t* scene_indices(const Scene& scene) {
+  return scene.is_morph() ? scene.morph.indices.data() : lrc::asset_render_indices(scene.asset);
+}
+uint32_t scene_index_count(const Scene& scene) {
+  return scene.is_morph() ? uint32_t(scene.morph.indices.size()) : 3 * lrc::asset_face_count(scene.asset);
+}
+uint32_t scene_vertex_count(const Scene& scene) {
+  return scene.is_morph() ? uint32_t(scene.morph.frames[0].size()) : lrc::asset_render_vertex_count(scene.asset);
+}
+uint32_t scene_handle_count(const Scene& scene) { return scene.is_morph() ? 0 : lrc::asset_handle_count(scene.asset); }
 
 glm::vec3 handle_position(const HandleState& h) { return h.rotation * (h.rest_centroid - h.pivot) + h.pivot + h.translation; }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "../shaders/shared_layout.h"
+#include "morph_scene.h"
 
 // What drives one handle: a sway (rotation about the pivot), a twist about the limb
 // axis, and optionally reaching for a moving target (the tip follows the target).
@@ -57,12 +58,18 @@ struct Scene {
   float radius = 1.0f;
   lrc::Blend blend = lrc::Blend::rotation;
   double solve_ms = 0.0;  // last PoseJob::run()
+  float camera_yaw = 0.55f, camera_pitch = 0.3f;  // initial view
+  MorphClip morph;  // the "morph" scene: no asset, an in-between sequence played back
+  bool is_morph() const { return !morph.frames.empty(); }
 };
 
 // The built-in sample characters (made by lrc-make-samples, baked by lrc-bake).
 constexpr const char* kSampleScenes[] = {"creature", "cactus", "figure"};
+// The shape-interpolation scene: `path` is the folder of lrc-morph in-betweens.
+constexpr const char* kMorphScene = "morph";
 
-// Loads `path`; `name` picks the motion set (a sample name, anything else gets the
+// Loads `path`; `name` == kMorphScene loads the morph folder `path` instead of an
+// asset; otherwise `name` picks the motion set (a sample name, anything else gets the
 // default motion). Returns false with a message in `error`.
 bool load_scene(Scene& scene, const std::string& path, const std::string& name, std::string& error);
 void destroy_scene(Scene& scene);
@@ -72,6 +79,11 @@ void animate_scene(Scene& scene, float t);
 lrc::Status pose_scene(Scene& scene, gpu::DrawVertex* out, size_t capacity);
 // Where handle h's centroid is this frame (handles move rigidly by their transform).
 glm::vec3 handle_position(const HandleState& h);
+// What to draw, for asset and morph scenes alike.
+const uint32_t* scene_indices(const Scene& scene);
+uint32_t scene_index_count(const Scene& scene);
+uint32_t scene_vertex_count(const Scene& scene);  // render vertices
+uint32_t scene_handle_count(const Scene& scene);
 // Index of the handle whose current position projects nearest to pixel (x, y), within max_pixels; -1 if none.
 int pick_handle(const Scene& scene, const glm::mat4& view_projection, float width, float height, float x, float y,
                 float max_pixels);

@@ -1,9 +1,11 @@
-// lrc_check_frames DIR --frames N: checks lrc-demo's headless output.
+// lrc_check_frames DIR --frames N [--changed]: checks lrc-demo's headless output.
 //   * every frame_XXXX.png exists, and is not blank: at least 2% of its pixels
 //     differ from the background (the corner pixel) and some pixel is lit
 //     (brighter than the background);
 //   * the last (bent) frame differs from frame 0 (the rest pose) around at least
-//     one handle: DIR/handles.txt lists each handle's rest position in pixels.
+//     one handle: DIR/handles.txt lists each handle's rest position in pixels;
+//   * with --changed (scenes without handles, e.g. the morph playback) instead: the
+//     last frame differs from frame 0 in at least 1% of the pixels.
 #include <png.h>
 
 #include <algorithm>
@@ -50,8 +52,9 @@ std::string frame_path(const std::string& dir, int i) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4 || std::string(argv[2]) != "--frames") {
-    std::fprintf(stderr, "usage: lrc_check_frames DIR --frames N\n");
+  bool changed_mode = argc == 5 && std::string(argv[4]) == "--changed";
+  if ((argc != 4 && !changed_mode) || std::string(argv[2]) != "--frames") {
+    std::fprintf(stderr, "usage: lrc_check_frames DIR --frames N [--changed]\n");
     return 2;
   }
   std::string dir = argv[1];
@@ -84,6 +87,24 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "check_frames: frame %d is blank (coverage %.3f, lit %zu)\n", i, coverage, lit);
       failures++;
     }
+  }
+
+  if (changed_mode) {
+    const Picture& first = pics[0];
+    const Picture& last = pics[frames - 1];
+    size_t changed = 0;
+    for (uint32_t y = 0; y < first.height; ++y)
+      for (uint32_t x = 0; x < first.width; ++x)
+        if (difference(first.at(x, y), last.at(x, y)) > 24) changed++;
+    double fraction = double(changed) / (double(first.width) * first.height);
+    std::printf("last frame: %.2f%% of the pixels differ from frame 0\n", 100 * fraction);
+    if (fraction < 0.01) {
+      std::fprintf(stderr, "check_frames: the last frame does not differ from frame 0\n");
+      failures++;
+    }
+    if (failures) return 1;
+    std::printf("check_frames: %d frames ok, the last differs from the first\n", frames);
+    return 0;
   }
 
   FILE* f = std::fopen((dir + "/handles.txt").c_str(), "r");

@@ -1,7 +1,8 @@
 # Demo tests (included by tests/CMakeLists.txt): headless lrc-demo on lavapipe with
 # the Khronos validation layer (any warning/error makes lrc-demo exit non-zero),
 # then lrc_check_frames checks the PNGs: no blank frame, the bent frame differs
-# from the rest frame around a handle.
+# from the rest frame around a handle (the morph scene: the last frame differs from
+# the first).
 if(TARGET lrc-demo AND TARGET lrc-bake)
   find_package(PNG REQUIRED)
   add_executable(lrc_check_frames ${CMAKE_CURRENT_LIST_DIR}/check_frames.cpp)
@@ -31,6 +32,29 @@ if(TARGET lrc-demo AND TARGET lrc-bake)
     set_tests_properties(demo_check_${scene} PROPERTIES FIXTURES_REQUIRED demo_frames_${scene})
   endforeach()
 
+  # The morph scene (lrc-morph in-betweens, played back): needs lrc-morph at build time.
+  # No handles: the checker checks that the last frame differs from the first.
+  if(TARGET lrc-morph)
+    set(out ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/morph)
+    add_test(NAME demo_headless_morph
+      COMMAND lrc-demo --headless --validate --frames ${lrc_demo_frames} --size 320x240 --dt 0.25 --scene morph
+              --out ${out})
+    set_tests_properties(demo_headless_morph PROPERTIES ENVIRONMENT "${lrc_demo_env}"
+      FIXTURES_SETUP demo_frames_morph TIMEOUT 300
+      FAIL_REGULAR_EXPRESSION "validation (WARNING|ERROR)")
+    add_test(NAME demo_check_morph COMMAND lrc_check_frames ${out} --frames ${lrc_demo_frames} --changed)
+    set_tests_properties(demo_check_morph PROPERTIES FIXTURES_REQUIRED demo_frames_morph)
+
+    # A malformed in-between is refused with a clear message (file:line).
+    set(bad ${CMAKE_CURRENT_BINARY_DIR}/demo_bad_morph)
+    file(MAKE_DIRECTORY ${bad}/morph)
+    file(WRITE ${bad}/morph/rotation_000.obj "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    file(WRITE ${bad}/morph/rotation_001.obj "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n")
+    add_test(NAME demo_morph_rejects_malformed_obj
+      COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:lrc-demo>;--headless;--frames;1;--size;64x64;--scene;morph;--samples;${bad};--out;${CMAKE_CURRENT_BINARY_DIR}/demo_frames/bad_morph"
+              "-DEXPECT=rotation_001.obj:4: face index 4 out of range" -P ${CMAKE_CURRENT_LIST_DIR}/expect_failure.cmake)
+  endif()
+
   # A Vulkan init failure must be a clear non-zero exit: point the loader at no driver.
   set(lrc_no_icd ${CMAKE_CURRENT_BINARY_DIR}/no_such_icd.json)
   add_test(NAME demo_no_vulkan_fails_cleanly
@@ -53,5 +77,12 @@ if(TARGET lrc-demo AND TARGET lrc-bake)
               --scene cactus)
     set_tests_properties(demo_windowed_smoke PROPERTIES ENVIRONMENT "${lrc_demo_env}" TIMEOUT 120
       PASS_REGULAR_EXPRESSION "validation clean" FAIL_REGULAR_EXPRESSION "validation (WARNING|ERROR)|failed")
+    if(TARGET lrc-morph)  # the morph playback in a window, then the switch to the next scene
+      add_test(NAME demo_windowed_smoke_morph
+        COMMAND ${LRC_XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:lrc-demo> --validate --frames 60 --size 640x400
+                --scene morph)
+      set_tests_properties(demo_windowed_smoke_morph PROPERTIES ENVIRONMENT "${lrc_demo_env}" TIMEOUT 120
+        PASS_REGULAR_EXPRESSION "validation clean" FAIL_REGULAR_EXPRESSION "validation (WARNING|ERROR)|failed")
+    endif()
   endif()
 endif()
