@@ -1,0 +1,240 @@
+/* lrc runtime, C interface: the same runtime as lrc/lrc.hpp for engines and
+ * languages that bind C. Usable from C99 and C++ (extern "C"). Every type and
+ * function mirrors one in lrc.hpp (lrc_x <-> lrc::x); lrc.hpp is the reference
+ * for the math, this header repeats the contracts a C caller needs.
+ *
+ * The runtime depends on nothing, never allocates, throws or locks on the
+ * per-frame path (lrc_pose), and reports every failure as an lrc_status.
+ *
+ * Life of an asset (see docs/runtime.md):
+ *   1. lrc-bake (offline) writes an .lrc asset.
+ *   2. lrc_load_asset() / lrc_load_asset_file() check every byte of it and copy it
+ *      into ONE allocation (through the optional lrc_allocator). A loaded asset is
+ *      immutable: share it between any number of instances and threads.
+ *   3. Each frame, per instance: fill one lrc_handle_transform per handle
+ *      (lrc_asset_handle_count(), asset order; lrc_find_handle() maps names) and
+ *      call lrc_pose() with a caller-owned workspace of lrc_pose_workspace_size()
+ *      bytes, LRC_WORKSPACE_ALIGNMENT-aligned. One workspace per instance (or per
+ *      thread): two concurrent lrc_pose() calls must not share a workspace.
+ *
+ * Unless a function says otherwise, an lrc_asset* argument must be a loaded,
+ * non-null asset; queries given null return 0 / NULL / -1 and never crash.
+ */
+#ifndef LRC_LRC_H
+#define LRC_LRC_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The asset format version this runtime reads (lrc::kFormatVersion). Other
+ * versions fail with LRC_STATUS_UNSUPPORTED_VERSION: rebake the asset. */
+#define LRC_FORMAT_VERSION 1u
+/* Required alignment of the lrc_pose() workspace, in bytes (lrc::kWorkspaceAlignment). */
+#define LRC_WORKSPACE_ALIGNMENT 64u
+
+/* Mirrors lrc::Status value for value (checked at compile time in c_api.cpp). */
+typedef enum lrc_status {
+  LRC_STATUS_OK = 0,
+  LRC_STATUS_INVALID_ARGUMENT = 1,     /* null pointer, zero size, count mismatch, bad enum value, misaligned workspace */
+  LRC_STATUS_OUT_OF_MEMORY = 2,        /* the allocator returned null */
+  LRC_STATUS_IO_ERROR = 3,             /* lrc_load_asset_file: file missing or unreadable */
+  LRC_STATUS_TRUNCATED = 4,            /* the buffer ends before the header or a section does */
+  LRC_STATUS_BAD_MAGIC = 5,            /* not an lrc asset */
+  LRC_STATUS_UNSUPPORTED_VERSION = 6,  /* format version differs from LRC_FORMAT_VERSION: rebake */
+  LRC_STATUS_BAD_BYTE_ORDER = 7,       /* written on a machine of the other byte order */
+  LRC_STATUS_BAD_HEADER = 8,           /* header fields inconsistent (sizes, flags, settings) */
+  LRC_STATUS_BAD_SECTION_TABLE = 9,    /* section missing, duplicated, misaligned, overlapping or out of range */
+  LRC_STATUS_CHECKSUM_MISMATCH = 10,   /* bytes changed after baking */
+  LRC_STATUS_BAD_MESH = 11,            /* face or render-map index out of range, non-finite rest data */
+  LRC_STATUS_BAD_ROI = 12,             /* ROI tables inconsistent */
+  LRC_STATUS_BAD_FACTOR = 13,          /* Cholesky factor malformed */
+  LRC_STATUS_WORKSPACE_TOO_SMALL = 14, /* lrc_pose: workspace_size < lrc_pose_workspace_size() */
+  LRC_STATUS_OUTPUT_TOO_SMALL = 15,    /* lrc_pose: output.vertex_count < lrc_asset_render_vertex_count() */
+  LRC_STATUS_BAD_TRANSFORM = 16,       /* lrc_pose: NaN/Inf, singular, mirrored or absurd handle transform */
+  LRC_STATUS_MAX_ENUM = 0x7fffffff     /* not a status: keeps the enum 32-bit (as in Vulkan) */
+} lrc_status;
+
+/* A short, static English description of a status; never null (unknown values
+ * give "unknown status"). */
+const char* lrc_status_message(lrc_status status);
+
+/* Optional allocator for loading. allocate(size, alignment, user) must return
+ * memory aligned to at least `alignment` (a power of two <= 64) or null;
+ * deallocate(pointer, user) releases it. Used only while loading and by
+ * lrc_destroy_asset() (the asset keeps a copy of this struct, not a pointer to
+ * it), never by lrc_pose(). When the lrc_allocator pointer is null, or either
+ * function is null, aligned operator new/delete are used. */
+typedef struct lrc_allocator {
+  void* (*allocate)(size_t size, size_t alignment, void* user);
+  void (*deallocate)(void* pointer, void* user);
+  void* user;
+} lrc_allocator;
+
+typedef struct lrc_asset lrc_asset; /* opaque, immutable after load */
+
+/* Validates data[0, size) and copies it into one allocation. On success *out
+ * owns the asset (release it with lrc_destroy_asset); on failure *out is set to
+ * null and nothing is leaked. `data` may be freed right after the call and
+ * needs no particular alignment. Safe on untrusted bytes: any corruption gives a
+ * status, never a crash.
+ * Returns LRC_STATUS_INVALID_ARGUMENT when out is null (nothing written), data
+ * is null or size is 0; LRC_STATUS_OUT_OF_MEMORY; or a format error
+ * (LRC_STATUS_TRUNCATED ... LRC_STATUS_BAD_FACTOR). */
+lrc_status lrc_load_asset(const void* data, size_t size, lrc_asset** out, const lrc_allocator* allocator);
+/* Reads the whole file at `path` (NUL-terminated, fopen encoding) and calls
+ * lrc_load_asset(). The temporary file buffer also goes through `allocator`.
+ * Adds LRC_STATUS_IO_ERROR (missing/unreadable) and LRC_STATUS_TRUNCATED (empty file). */
+lrc_status lrc_load_asset_file(const char* path, lrc_asset** out, const lrc_allocator* allocator);
+/* Releases an asset through the allocator it was loaded with. Null is fine. No
+ * lrc_pose() on it may be running. */
+void lrc_destroy_asset(lrc_asset* asset);
+
+/* Counts (0 for a null asset). */
+uint32_t lrc_asset_vertex_count(const lrc_asset* asset);        /* welded (topological) vertices */
+uint32_t lrc_asset_render_vertex_count(const lrc_asset* asset); /* render vertices (>= welded when split at seams) */
+uint32_t lrc_asset_face_count(const lrc_asset* asset);          /* triangles */
+uint32_t lrc_asset_roi_count(const lrc_asset* asset);
+uint32_t lrc_asset_handle_count(const lrc_asset* asset);        /* over all ROIs, in asset order */
+int lrc_asset_is_double(const lrc_asset* asset);                /* 1 when baked with --precision double, else 0 */
+
+/* Arrays owned by the asset, valid until lrc_destroy_asset (null for a null asset). */
+/* 3 * lrc_asset_face_count() render-vertex indices, counter-clockwise. */
+const uint32_t* lrc_asset_render_indices(const lrc_asset* asset);
+/* Render vertex r -> welded vertex; lrc_asset_render_vertex_count() entries. */
+const uint32_t* lrc_asset_render_to_vertex(const lrc_asset* asset);
+/* Rest positions of the welded vertices, xyz; 3 * lrc_asset_vertex_count() floats
+ * (double assets are converted once at load time). */
+const float* lrc_asset_rest_positions(const lrc_asset* asset);
+
+typedef struct lrc_roi_info {
+  const char* name;         /* NUL-terminated, lives as long as the asset */
+  uint32_t vertex_count;    /* region vertices (free + fixed + handle) */
+  uint32_t free_count;      /* unknowns of the solve */
+  uint32_t handle_begin;    /* first handle of this ROI in asset order */
+  uint32_t handle_count;
+  uint64_t factor_nonzeros;
+} lrc_roi_info;
+
+typedef struct lrc_handle_info {
+  const char* name;          /* NUL-terminated, lives as long as the asset */
+  uint32_t roi;              /* owning ROI */
+  uint32_t vertex_count;
+  float pivot[3];            /* p in x_h = A (x_h_rest - p) + p + t */
+  const uint32_t* vertices;  /* vertex_count welded vertex indices, owned by the asset */
+} lrc_handle_info;
+
+/* Fill *out for ROI `roi` < lrc_asset_roi_count() / handle `handle` <
+ * lrc_asset_handle_count(). LRC_STATUS_INVALID_ARGUMENT (out untouched) for a
+ * null asset or out, or an index out of range. */
+lrc_status lrc_asset_roi_info(const lrc_asset* asset, uint32_t roi, lrc_roi_info* out);
+lrc_status lrc_asset_handle_info(const lrc_asset* asset, uint32_t handle, lrc_handle_info* out);
+/* "roi/handle" -> handle index in asset order, or -1 when absent (or either
+ * argument is null). Linear in the handle count: look names up once, not per frame. */
+int32_t lrc_find_handle(const lrc_asset* asset, const char* roi_slash_handle);
+
+/* One handle's transform for this frame. Same size and field offsets as
+ * lrc::HandleTransform (checked in c_api.cpp).
+ * Frames: F_h = A F_h_rest. Positions: x_h = A (x_h_rest - pivot) + pivot + translation.
+ * rotation_vector (axis * angle, radians) is read only by LRC_BLEND_ROTATION and
+ * only when has_rotation_vector is 1: it lets one step rotate by more than 180
+ * degrees. Prefer the helpers below, which keep linear, rotation_vector and scale
+ * consistent; a zero-filled struct is NOT the identity (A = 0 is singular). */
+typedef struct lrc_handle_transform {
+  float linear[9];          /* A, row-major */
+  float translation[3];
+  float rotation_vector[3];
+  float scale;              /* uniform scale folded into A by the helpers */
+  uint8_t has_rotation_vector; /* 0 or 1; any other value makes lrc_pose() fail with LRC_STATUS_INVALID_ARGUMENT */
+} lrc_handle_transform;
+
+/* A = I, no translation. */
+lrc_handle_transform lrc_transform_identity(void);
+/* A = scale * R(axis, angle); axis need not be unit length. A zero or null axis
+ * yields NaN fields, so lrc_pose() reports LRC_STATUS_BAD_TRANSFORM.
+ * translation may be null (zero). */
+lrc_handle_transform lrc_transform_axis_angle(const float axis[3], float angle_radians, float scale,
+                                              const float translation[3]);
+/* Quaternion (x, y, z, w), normalized inside (must be non-null and non-zero);
+ * translation may be null. */
+lrc_handle_transform lrc_transform_quaternion(const float quaternion_xyzw[4], float scale,
+                                              const float translation[3]);
+/* Any 3x3 linear map, row-major (non-null); LRC_BLEND_ROTATION takes its polar
+ * rotation (<= 180 degrees). translation may be null. */
+lrc_handle_transform lrc_transform_matrix(const float linear_row_major[9], const float translation[3]);
+
+typedef enum lrc_blend {
+  /* The paper's method: M_i = I + sum_k s_ik (A_k - I), then nearest-rotation
+   * normalization when every A is a rotation (LRC_NORMALIZE_AUTOMATIC). */
+  LRC_BLEND_LINEAR = 0,
+  /* Rotation-aware: M_i = exp(sum_k s_ik log R_k) times the blended stretch.
+   * Even bends at large angles, accepts > 180 degrees via rotation_vector. */
+  LRC_BLEND_ROTATION = 1,
+  LRC_BLEND_MAX_ENUM = 0x7fffffff /* not a mode: keeps the enum 32-bit; any other value fails */
+} lrc_blend;
+
+typedef enum lrc_normalize {
+  LRC_NORMALIZE_AUTOMATIC = 0, /* polar-normalize in LRC_BLEND_LINEAR when every A is a rotation */
+  LRC_NORMALIZE_NEVER = 1,     /* keep the raw linear frames */
+  LRC_NORMALIZE_ALWAYS = 2,    /* polar-normalize every vertex transform */
+  LRC_NORMALIZE_MAX_ENUM = 0x7fffffff /* not a mode: keeps the enum 32-bit; any other value fails */
+} lrc_normalize;
+
+/* Bytes of workspace lrc_pose() needs for `asset`; fixed per asset (allocate it
+ * once per instance at spawn time). 0 for a null asset. It is slightly larger
+ * than lrc::pose_workspace_size() (the C call stages the handle array in it), so
+ * size C workspaces with this function. */
+size_t lrc_pose_workspace_size(const lrc_asset* asset);
+
+/* Output vertex buffer, interleaved or separate. Render vertex r's position goes
+ * to (char*)positions + r * position_stride (3 floats); same for normals (unit
+ * length, area-weighted). Strides are in bytes and must be >= 12: set them
+ * explicitly (a zero-initialized struct fails with LRC_STATUS_INVALID_ARGUMENT).
+ * normals may be null (normal_stride then ignored). vertex_count is the capacity
+ * in render vertices, >= lrc_asset_render_vertex_count(). Same layout as
+ * lrc::VertexOutput. */
+typedef struct lrc_vertex_output {
+  float* positions;
+  size_t position_stride;
+  float* normals;
+  size_t normal_stride;
+  size_t vertex_count;
+} lrc_vertex_output;
+
+/* The per-frame job (mirrors lrc::PoseJob). */
+typedef struct lrc_pose_job {
+  const lrc_asset* asset;              /* non-null */
+  const lrc_handle_transform* handles; /* handle_count entries, asset order; may be null only when handle_count is 0 */
+  size_t handle_count;                 /* must equal lrc_asset_handle_count() */
+  lrc_blend blend;
+  lrc_normalize normalize;
+  void* workspace;                     /* LRC_WORKSPACE_ALIGNMENT-aligned, caller-owned scratch; contents on return unspecified */
+  size_t workspace_size;               /* >= lrc_pose_workspace_size(asset) */
+  lrc_vertex_output output;
+} lrc_pose_job;
+
+/* Poses one instance: per ROI blends the handle transforms into per-vertex frames,
+ * solves for positions with the ROI's Cholesky factor, then writes every render
+ * vertex (vertices outside all ROIs get their rest positions) and normals.
+ * No allocation, no locks; reentrant for distinct workspaces and outputs.
+ * Returns LRC_STATUS_OK, or, with the outputs left untouched:
+ *   LRC_STATUS_INVALID_ARGUMENT   null job/asset/workspace/positions, handle_count
+ *                                 mismatch, null handles, has_rotation_vector not
+ *                                 0/1, bad blend/normalize value, misaligned
+ *                                 workspace, stride < 12;
+ *   LRC_STATUS_WORKSPACE_TOO_SMALL workspace_size < lrc_pose_workspace_size();
+ *   LRC_STATUS_OUTPUT_TOO_SMALL    output.vertex_count < render vertex count;
+ *   LRC_STATUS_BAD_TRANSFORM       a handle transform with NaN/Inf, |A_ij| > 1e4,
+ *                                  |t| > 1e7, det(A) <= 0 or near-singular.
+ * When several arguments are wrong, which of these statuses is returned is
+ * unspecified. */
+lrc_status lrc_pose(const lrc_pose_job* job);
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#endif /* LRC_LRC_H */

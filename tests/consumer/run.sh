@@ -1,0 +1,121 @@
+#!/usr/bin/env bash
+# Proves that engines can link the runtime the usual ways:
+#   (a) install BUILD_DIR, find_package(lrc) + lrc::runtime (C++ app and the C99 API test);
+#   (b) add_subdirectory(<repo> EXCLUDE_FROM_ALL) with everything but the runtime OFF;
+#   (c) every runtime/src/*.cpp compiles alone with -fno-exceptions -fno-rtti -Werror.
+# Usage: tests/consumer/run.sh BUILD_DIR   (a built top-level build with LRC_INSTALL ON)
+# Environment: LRC_JOBS (parallel jobs, default 2), LRC_KEEP_TMP=1 keeps the temp dir.
+# Last line: "consumer: N passed, M failed"; exit status non-zero on any failure.
+set -euo pipefail
+
+if [[ $# -ne 1 ]]; then
+  echo "usage: $0 BUILD_DIR" >&2
+  exit 2
+fi
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+build=$(cd "$1" && pwd)
+jobs=${LRC_JOBS:-2}
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/lrc-consumer.XXXXXX")
+passed=0
+
+cleanup() {
+  local rc=$?
+  if [[ $rc -ne 0 ]]; then
+    echo "consumer: FAILED (exit $rc); outputs kept in $tmp"
+    echo "consumer: $passed passed, 1 failed"
+  elif [[ ${LRC_KEEP_TMP:-0} != 1 ]]; then
+    rm -rf "$tmp"
+  fi
+  exit $rc
+}
+trap cleanup EXIT
+
+step() { echo; echo "== consumer: $*"; }
+run() { echo "+ $*" >&2; "$@"; }
+pass() { passed=$((passed + 1)); echo "ok: $*"; }
+
+generator=()
+if command -v ninja > /dev/null; then generator=(-G Ninja); fi
+build_type=(-DCMAKE_BUILD_TYPE=Release)
+echo "consumer: repo $root, build $build, temp $tmp"
+
+# ---------------------------------------------------------------- (a) install + find_package
+step "(a) install $build into $tmp/prefix"
+run cmake --install "$build" --prefix "$tmp/prefix" > "$tmp/install.log"
+for f in include/lrc/lrc.hpp include/lrc/lrc.h; do
+  [[ -f $tmp/prefix/$f ]] || { echo "missing after install: $f"; exit 1; }
+done
+config=$(find "$tmp/prefix" -name lrcConfig.cmake | head -n 1)
+[[ -n $config ]] || { echo "missing after install: lrcConfig.cmake"; exit 1; }
+[[ -f $(dirname "$config")/lrcTargets.cmake ]] || { echo "missing after install: lrcTargets.cmake"; exit 1; }
+pass "installed headers lrc.hpp, lrc.h and package ${config#"$tmp/prefix/"}"
+
+step "(a) configure and build the find_package consumer"
+run cmake -S "$here/find_package" -B "$tmp/find_package" "${generator[@]}" "${build_type[@]}" \
+  -DCMAKE_PREFIX_PATH="$tmp/prefix" > "$tmp/find_package.configure.log" || { cat "$tmp/find_package.configure.log"; exit 1; }
+run cmake --build "$tmp/find_package" -j "$jobs" || exit 1
+pass "find_package(lrc) consumer builds (C++ app and C99 c_api_test)"
+
+# Sample assets: the demo's cactus when it was built, and a strip baked here
+# (float and double) whenever lrc-bake was built, so this works with the demo off.
+assets=()
+if [[ -f $build/samples/cactus.lrc ]]; then assets+=("$build/samples/cactus.lrc"); fi
+if [[ -x $build/offline/lrc-bake ]]; then
+  step "bake a small strip with $build/offline/lrc-bake"
+  awk 'BEGIN { nx = 21; ny = 5; print "# lrc consumer test strip, 2 x 0.4";
+    for (j = 0; j < ny; j++) for (i = 0; i < nx; i++) printf "v %.4f %.4f 0\n", i * 0.1, j * 0.1;
+    for (j = 0; j < ny - 1; j++) for (i = 0; i < nx - 1; i++) {
+      a = j * nx + i + 1; b = a + 1; c = a + nx; d = c + 1;
+      printf "f %d %d %d\nf %d %d %d\n", a, b, d, a, d, c } }' > "$tmp/strip.obj"
+  cat > "$tmp/strip.json" <<'EOF'
+{"rois": [{"name": "tail",
+  "region": {"sphere": {"center": [2.0, 0.2, 0.0], "radius": 1.2}},
+  "handles": [{"name": "tip", "select": {"sphere": {"center": [2.0, 0.2, 0.0], "radius": 0.25}}}]}]}
+EOF
+  run "$build/offline/lrc-bake" "$tmp/strip.obj" --spec "$tmp/strip.json" -o "$tmp/strip.lrc" --quiet
+  run "$build/offline/lrc-bake" "$tmp/strip.obj" --spec "$tmp/strip.json" -o "$tmp/strip-double.lrc" \
+    --precision double --quiet
+  assets+=("$tmp/strip.lrc" "$tmp/strip-double.lrc")
+  pass "baked strip.lrc and strip-double.lrc"
+fi
+if [[ ${#assets[@]} -eq 0 ]]; then
+  echo "no sample asset: build the demo (samples/cactus.lrc) or the offline baker (offline/lrc-bake) in $build"
+  exit 1
+fi
+
+for asset in "${assets[@]}"; do
+  step "(a) run the consumers on $(basename "$asset")"
+  run "$tmp/find_package/app" "$asset"
+  pass "find_package app on $(basename "$asset")"
+  run "$tmp/find_package/c_api_test" "$asset" > "$tmp/c_api_test.log" || { cat "$tmp/c_api_test.log"; exit 1; }
+  tail -n 1 "$tmp/c_api_test.log"
+  tail -n 1 "$tmp/c_api_test.log" | grep -Eq '^[1-9][0-9]* passed, 0 failed$' || { cat "$tmp/c_api_test.log"; exit 1; }
+  pass "C API test on $(basename "$asset")"
+done
+
+# ---------------------------------------------------------------- (b) add_subdirectory
+step "(b) configure and build the add_subdirectory consumer (runtime only)"
+run cmake -S "$here/add_subdirectory" -B "$tmp/add_subdirectory" "${generator[@]}" "${build_type[@]}" \
+  -DLRC_SOURCE_DIR="$root" > "$tmp/add_subdirectory.configure.log" || { cat "$tmp/add_subdirectory.configure.log"; exit 1; }
+run cmake --build "$tmp/add_subdirectory" -j "$jobs" || exit 1
+pass "add_subdirectory consumer configures without any find_package() and builds"
+run "$tmp/add_subdirectory/app" "${assets[0]}"
+pass "add_subdirectory app on $(basename "${assets[0]}")"
+
+# ---------------------------------------------------------------- (c) no exceptions, no RTTI
+step "(c) compile each runtime source alone: g++ -std=c++17 -fno-exceptions -fno-rtti -Wall -Wextra -Werror"
+mkdir -p "$tmp/objects"
+count=0
+for source in "$root"/runtime/src/*.cpp; do
+  run g++ -std=c++17 -fno-exceptions -fno-rtti -Wall -Wextra -Werror -I "$root/runtime/include" \
+    -c "$source" -o "$tmp/objects/$(basename "$source" .cpp).o"
+  count=$((count + 1))
+done
+pass "$count runtime sources compile with exceptions and RTTI off"
+run gcc -std=c99 -Wall -Wextra -Wpedantic -Werror -I "$root/runtime/include" -fsyntax-only -x c "$root/runtime/include/lrc/lrc.h"
+run g++ -std=c++17 -Wall -Wextra -Wpedantic -Werror -I "$root/runtime/include" -fsyntax-only -x c++ "$root/runtime/include/lrc/lrc.h"
+pass "lrc.h is valid C99 and C++17 on its own"
+
+echo
+echo "consumer: $passed passed, 0 failed"
