@@ -31,6 +31,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   endif()
 endif()
 
+include(GNUInstallDirs)  # before runtime/: its install interface uses CMAKE_INSTALL_INCLUDEDIR
 add_subdirectory(runtime)
 if(LRC_BUILD_OFFLINE)
   add_subdirectory(offline)
@@ -50,7 +51,6 @@ if(LRC_BUILD_FUZZ AND EXISTS ${PROJECT_SOURCE_DIR}/fuzz/CMakeLists.txt)
 endif()
 
 if(LRC_INSTALL)
-  include(GNUInstallDirs)
   include(CMakePackageConfigHelpers)
   install(TARGETS lrc_runtime EXPORT lrcTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
