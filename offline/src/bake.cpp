@@ -1,6 +1,7 @@
 #include "lrc/offline/bake.hpp"
 
 #include "lrc/format.hpp"
+#include "lrc/offline/encoding.hpp"
 
 #include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
@@ -252,6 +253,41 @@ BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const T
   counts.factor_nonzeros = factor_rows.size();
   counts.weight_total = weights.size();
 
+  // Normals are recomputed per frame only on faces that can change (a free or
+  // handle corner); the other faces' contributions are baked (docs/format.md).
+  std::vector<uint8_t> movable(mesh.positions.size(), 0);
+  for (const BakedRoi& b : baked)
+    for (size_t k = 0; k < b.region_map.size(); ++k)
+      movable[b.region_map[k]] = k < b.stats.free || b.constraint_source[k - b.stats.free] != format::kNoHandle;
+  std::vector<uint32_t> dirty_faces, dirty_vertices;
+  std::vector<uint8_t> dirty(mesh.positions.size(), 0);
+  for (uint32_t f = 0; f < mesh.faces.size(); ++f) {
+    const Face& face = mesh.faces[f];
+    if (!movable[face[0]] && !movable[face[1]] && !movable[face[2]]) continue;
+    dirty_faces.push_back(f);
+    for (uint32_t v : face) dirty[v] = 1;
+  }
+  std::vector<int64_t> dirty_index(mesh.positions.size(), -1);
+  for (uint32_t v = 0; v < mesh.positions.size(); ++v)
+    if (dirty[v]) dirty_index[v] = int64_t(dirty_vertices.size()), dirty_vertices.push_back(v);
+  std::vector<double> dirty_static(3 * dirty_vertices.size(), 0.0);
+  size_t next_dirty = 0;
+  for (uint32_t f = 0; f < mesh.faces.size(); ++f) {
+    if (next_dirty < dirty_faces.size() && dirty_faces[next_dirty] == f) {
+      ++next_dirty;
+      continue;
+    }
+    const Face& face = mesh.faces[f];
+    const Eigen::Vector3d c = (mesh.positions[face[1]] - mesh.positions[face[0]]).cross(mesh.positions[face[2]] - mesh.positions[face[0]]);
+    for (uint32_t v : face)
+      if (dirty_index[v] >= 0)
+        for (int k = 0; k < 3; ++k) dirty_static[3 * size_t(dirty_index[v]) + k] += c[k];
+  }
+  std::vector<double> rest_normals;
+  for (const Eigen::Vector3d& nrm : area_weighted_normals(mesh.positions, mesh.faces)) rest_normals.insert(rest_normals.end(), {nrm.x(), nrm.y(), nrm.z()});
+  counts.dirty_face_count = uint32_t(dirty_faces.size());
+  counts.dirty_vertex_count = uint32_t(dirty_vertices.size());
+
   std::vector<double> rest(3 * mesh.positions.size());
   for (size_t i = 0; i < mesh.positions.size(); ++i)
     for (int k = 0; k < 3; ++k) rest[3 * i + k] = mesh.positions[i][k];
@@ -277,6 +313,10 @@ BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const T
   w.array(format::kFactorRows, factor_rows);
   w.scalars(format::kFactorValues, factor_values, as_double);
   w.scalars(format::kWeights, weights, as_double);
+  w.scalars(format::kRestNormals, rest_normals, false);
+  w.array(format::kDirtyFaces, dirty_faces);
+  w.array(format::kDirtyVertices, dirty_vertices);
+  w.scalars(format::kDirtyStatic, dirty_static, false);
   w.pad();
   if (w.table.size() != format::kSectionCount) throw Error("internal: section count mismatch");
   std::memcpy(w.bytes.data() + sizeof(format::Header), w.table.data(), w.table.size() * sizeof(format::SectionEntry));

@@ -30,6 +30,10 @@ struct Asset {
   const uint32_t* factor_rows;
   const void* factor_values;        // scalar[factor_nonzeros]
   const void* weights;              // scalar[weight_total]
+  const float* rest_normals;        // float[3 * vertex_count]
+  const uint32_t* dirty_faces;
+  const uint32_t* dirty_vertices;
+  const float* dirty_static;        // float[3 * dirty_vertex_count]
   uint32_t max_region_vertices;     // largest RoiRecord::vertex_count (workspace sizing)
 };
 

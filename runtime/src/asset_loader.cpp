@@ -3,6 +3,7 @@
 // the factor's structure. A checksum-valid but inconsistent file is still rejected.
 #include "asset_impl.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -177,6 +178,37 @@ Status check_roi(const Asset& a, uint32_t r, double* scratch, uint64_t& free_see
   return Status::ok;
 }
 
+// Marks per vertex: 1 movable (free or handle vertex of some ROI), 2 dirty vertex.
+Status check_dirty_sets(const Asset& a, uint8_t* mark, size_t mark_bytes) {
+  const Counts& c = *a.counts;
+  if (mark_bytes < c.vertex_count) return Status::out_of_memory;
+  std::memset(mark, 0, c.vertex_count);
+  for (uint32_t k = 0; k < c.dirty_vertex_count; ++k) mark[a.dirty_vertices[k]] = 2;
+  for (uint32_t r = 0; r < c.roi_count; ++r) {
+    const RoiRecord& roi = a.rois[r];
+    const uint32_t* map = a.region_map + roi.region_begin;
+    const uint32_t* source = a.constraint_source + roi.constraint_begin;
+    for (uint32_t k = 0; k < roi.vertex_count; ++k) {
+      const bool movable = k < roi.free_count || source[k - roi.free_count] != format::kNoHandle;
+      if (movable && mark[map[k]] != 2) return Status::bad_mesh;  // a movable vertex is always a dirty corner
+      if (movable) mark[map[k]] = 3;
+    }
+  }
+  uint32_t next_dirty = 0;
+  for (uint32_t f = 0; f < c.face_count; ++f) {
+    const bool listed = next_dirty < c.dirty_face_count && a.dirty_faces[next_dirty] == f;
+    next_dirty += listed;
+    bool moves = false, corners_dirty = true;
+    for (int i = 0; i < 3; ++i) {
+      const uint8_t m = mark[a.render_map[a.render_faces[3 * size_t(f) + i]]];
+      moves |= m == 3;
+      corners_dirty &= m >= 2;
+    }
+    if (moves != listed || (listed && !corners_dirty)) return Status::bad_mesh;
+  }
+  return Status::ok;
+}
+
 // Validates `bytes` (aligned copy of the file) and fills the pointers of `a`.
 Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc) {
   using namespace format;
@@ -202,7 +234,8 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc
 
   const uint32_t tags[kSectionCount] = {kCounts, kRestPositions, kRenderMap, kRenderFaces, kRois,
                                         kHandles, kHandleVertices, kRegionMap, kConstraintSource, kAdjacencyBegin,
-                                        kAdjacency, kFactorColumns, kFactorRows, kFactorValues, kWeights};
+                                        kAdjacency, kFactorColumns, kFactorRows, kFactorValues, kWeights,
+                                        kRestNormals, kDirtyFaces, kDirtyVertices, kDirtyStatic};
   const uint8_t* section[kSectionCount] = {};
   uint64_t section_size[kSectionCount] = {};
   for (uint32_t s = 0; s < h.section_count; ++s) {
@@ -229,8 +262,8 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc
   if (section_size[0] != sizeof(Counts)) return Status::bad_section_table;
   a.counts = reinterpret_cast<const Counts*>(section[0]);
   const Counts& c = *a.counts;
-  if (c.vertex_count == 0 || c.face_count == 0 || c.render_vertex_count < c.vertex_count || c.reserved != 0)
-    return Status::bad_header;
+  if (c.vertex_count == 0 || c.face_count == 0 || c.render_vertex_count < c.vertex_count) return Status::bad_header;
+  if (c.dirty_face_count > c.face_count || c.dirty_vertex_count > c.vertex_count) return Status::bad_header;
   if (c.free_total > c.region_vertex_total || c.handle_count < c.roi_count) return Status::bad_header;
   // Every counted element takes at least one byte: larger counts are lies, and
   // rejecting them here keeps the size products below from overflowing.
@@ -252,6 +285,10 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc
       4ull * c.factor_nonzeros,
       c.factor_nonzeros * scalar,
       c.weight_total * scalar,
+      12ull * c.vertex_count,
+      4ull * c.dirty_face_count,
+      4ull * c.dirty_vertex_count,
+      12ull * c.dirty_vertex_count,
   };
   for (uint32_t s = 0; s < kSectionCount; ++s)
     if (section_size[s] != expected[s]) return Status::bad_section_table;
@@ -270,6 +307,10 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc
   a.factor_rows = reinterpret_cast<const uint32_t*>(section[12]);
   a.factor_values = section[13];
   a.weights = section[14];
+  a.rest_normals = reinterpret_cast<const float*>(section[15]);
+  a.dirty_faces = reinterpret_cast<const uint32_t*>(section[16]);
+  a.dirty_vertices = reinterpret_cast<const uint32_t*>(section[17]);
+  a.dirty_static = reinterpret_cast<const float*>(section[18]);
 
   // Mesh data.
   const bool finite = a.is_double ? all_finite<double>(a.rest_positions, 3ull * c.vertex_count)
@@ -279,6 +320,12 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc
     if (a.render_map[r] >= c.vertex_count) return Status::bad_mesh;
   for (uint64_t k = 0; k < 3ull * c.face_count; ++k)
     if (a.render_faces[k] >= c.render_vertex_count) return Status::bad_mesh;
+  if (!all_finite<float>(a.rest_normals, 3ull * c.vertex_count, 1.5f) || !all_finite<float>(a.dirty_static, 3ull * c.dirty_vertex_count, 1e30f))
+    return Status::bad_mesh;
+  for (uint32_t k = 0; k < c.dirty_face_count; ++k)
+    if (a.dirty_faces[k] >= c.face_count || (k && a.dirty_faces[k] <= a.dirty_faces[k - 1])) return Status::bad_mesh;
+  for (uint32_t k = 0; k < c.dirty_vertex_count; ++k)
+    if (a.dirty_vertices[k] >= c.vertex_count || (k && a.dirty_vertices[k] <= a.dirty_vertices[k - 1])) return Status::bad_mesh;
 
   // Handles.
   uint64_t handle_vertices_seen = 0;
@@ -304,7 +351,8 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc
   for (uint32_t r = 0; r < c.roi_count; ++r) max_free = a.rois[r].free_count > max_free ? a.rois[r].free_count : max_free;
   if (max_free > c.free_total) return Status::bad_roi;
   // Scratch for the factor probe, freed before returning (the asset itself stays one allocation).
-  double* scratch = static_cast<double*>(alloc.allocate(3 * sizeof(double) * (size_t(max_free) + 1), 64, alloc.user));
+  const size_t scratch_bytes = std::max(3 * sizeof(double) * (size_t(max_free) + 1), size_t(c.vertex_count) + 64);
+  double* scratch = static_cast<double*>(alloc.allocate(scratch_bytes, 64, alloc.user));
   if (!scratch) return Status::out_of_memory;
   for (uint32_t r = 0; r < c.roi_count; ++r) {
     const Status st = check_roi(a, r, scratch, free_seen, region_seen, constraint_seen, adjacency_seen, factor_seen, weight_seen, handle_seen);
@@ -314,7 +362,11 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc
     }
     if (a.rois[r].vertex_count > a.max_region_vertices) a.max_region_vertices = a.rois[r].vertex_count;
   }
+  // Every face with a corner that can move must be dirty, and every corner of a
+  // dirty face a dirty vertex: otherwise a normal would be stale or read unset.
+  const Status dirty = check_dirty_sets(a, reinterpret_cast<uint8_t*>(scratch), scratch_bytes);
   alloc.deallocate(scratch, alloc.user);
+  if (dirty != Status::ok) return dirty;
   if (free_seen != c.free_total || region_seen != c.region_vertex_total || adjacency_seen != c.adjacency_total ||
       factor_seen != c.factor_nonzeros || weight_seen != c.weight_total || handle_seen != c.handle_count)
     return Status::bad_roi;

@@ -268,21 +268,34 @@ void run_typed(const PoseJob& job, const Layout& layout, bool normalize) {
   prepare_handles<T>(job, reinterpret_cast<HandleFrame<T>*>(ws + layout.handles));
   for (uint32_t r = 0; r < a->counts->roi_count; ++r) solve_roi<T>(job, r, layout, normalize, positions);
 
-  // Area-weighted normals of the deformed welded mesh (lrc-math.md §1).
-  std::memset(normals, 0, 3 * n * sizeof(float));
-  const uint32_t* faces = a->render_faces;
+  // Area-weighted normals of the deformed welded mesh (lrc-math.md §1), recomputed
+  // only where a vertex can move: rest normals elsewhere, and for the corners of the
+  // dirty faces the baked sum of their static faces plus the dirty faces' products.
   const uint32_t* to_vertex = a->render_map;
-  for (uint32_t f = 0; f < a->counts->face_count; ++f) {
-    const uint32_t v0 = to_vertex[faces[3 * f]], v1 = to_vertex[faces[3 * f + 1]], v2 = to_vertex[faces[3 * f + 2]];
-    const float* p0 = positions + 3 * size_t(v0);
-    const float* p1 = positions + 3 * size_t(v1);
-    const float* p2 = positions + 3 * size_t(v2);
-    const float e1[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
-    const float e2[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
-    const float c[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
-    const uint32_t corners[3] = {v0, v1, v2};
-    for (uint32_t v : corners)
-      for (int i = 0; i < 3; ++i) normals[3 * size_t(v) + i] += c[i];
+  if (job.output.normals) {
+    const uint32_t* faces = a->render_faces;
+    std::memcpy(normals, a->rest_normals, 3 * n * sizeof(float));
+    const uint32_t nd = a->counts->dirty_vertex_count;
+    for (uint32_t k = 0; k < nd; ++k) std::memcpy(normals + 3 * size_t(a->dirty_vertices[k]), a->dirty_static + 3 * size_t(k), 12);
+    for (uint32_t d = 0; d < a->counts->dirty_face_count; ++d) {
+      const uint32_t f = a->dirty_faces[d];
+      const uint32_t v0 = to_vertex[faces[3 * f]], v1 = to_vertex[faces[3 * f + 1]], v2 = to_vertex[faces[3 * f + 2]];
+      const float* p0 = positions + 3 * size_t(v0);
+      const float* p1 = positions + 3 * size_t(v1);
+      const float* p2 = positions + 3 * size_t(v2);
+      const float e1[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
+      const float e2[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
+      const float c[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+      const uint32_t corners[3] = {v0, v1, v2};
+      for (uint32_t v : corners)
+        for (int i = 0; i < 3; ++i) normals[3 * size_t(v) + i] += c[i];
+    }
+    for (uint32_t k = 0; k < nd; ++k) {
+      float* s = normals + 3 * size_t(a->dirty_vertices[k]);
+      const float len2 = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
+      const float inv = len2 > 0 ? 1.0f / std::sqrt(len2) : 0.0f;
+      s[0] *= inv, s[1] *= inv, s[2] *= inv;
+    }
   }
 
   // Scatter to every render vertex (welded vertices split at seams share a value).
@@ -291,13 +304,8 @@ void run_typed(const PoseJob& job, const Layout& layout, bool normalize) {
     const uint32_t v = to_vertex[r];
     float* p = reinterpret_cast<float*>(reinterpret_cast<char*>(out.positions) + r * out.position_stride);
     std::memcpy(p, positions + 3 * size_t(v), 3 * sizeof(float));
-    if (out.normals) {
-      const float* s = normals + 3 * size_t(v);
-      const float len2 = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
-      const float inv = len2 > 0 ? 1.0f / std::sqrt(len2) : 0.0f;
-      float* q = reinterpret_cast<float*>(reinterpret_cast<char*>(out.normals) + r * out.normal_stride);
-      q[0] = s[0] * inv, q[1] = s[1] * inv, q[2] = s[2] * inv;
-    }
+    if (out.normals)
+      std::memcpy(reinterpret_cast<char*>(out.normals) + r * out.normal_stride, normals + 3 * size_t(v), 3 * sizeof(float));
   }
 }
 

@@ -39,13 +39,6 @@ HandleTransform affine(const Eigen::Matrix3d& a, const Eigen::Vector3d& t) {
   return transform_matrix(m, tt);
 }
 
-Eigen::Matrix3d linear_of(const HandleTransform& h) {
-  Eigen::Matrix3d a;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) a(r, c) = h.linear[3 * r + c];
-  return a;
-}
-
 // Max and mean relative edge-length change over edges with an endpoint in `touch`.
 struct EdgeChange {
   double max = 0, mean = 0;
@@ -168,6 +161,21 @@ TEST_CASE("pose: several handles in one ROI and several ROIs match the reference
   MESSAGE("2 ROIs, 3 handles: max |runtime - reference| = " << err << " x bbox diagonal");
   CHECK(err <= 1e-5);
   CHECK(max_distance(runtime, b.mesh.positions) > 0.05 * diag);
+}
+
+TEST_CASE("pose: normals are the area-weighted normals of the posed mesh, also outside the ROI") {
+  // The ROI covers the middle of the bar only, so most faces keep their baked normals.
+  const offline::Mesh bar = offline::make_bar(16, 120, 0.1, 2.0);
+  const Baked b = bake_and_load(bar, {roi_where(bar, "mid", [](const Eigen::Vector3d& x) { return x.z() > 0.6 && x.z() < 1.4; },
+                                                [](const Eigen::Vector3d& x) { return x.z() > 1.3; })});
+  std::vector<Eigen::Vector3d> normals;
+  const auto x = pose(b.asset.get(), {rotation({1, 0, 0}, 0.9, {0, 0.2, 0})}, Blend::linear, Normalize::automatic, &normals);
+  const auto expected = offline::area_weighted_normals(x, bar.faces);
+  double worst = 0;
+  for (size_t i = 0; i < x.size(); ++i) worst = std::max(worst, (normals[i] - expected[i]).norm());
+  MESSAGE("max |runtime normal - area-weighted normal of the posed mesh| = " << worst);
+  CHECK(worst < 1e-5);
+  CHECK(max_distance(x, bar.positions) > 0.1);
 }
 
 TEST_CASE("pose: the survey cactus benchmark (cactus.sel / cactus.def) beats linear editing") {

@@ -69,8 +69,14 @@ enum SectionTag : uint32_t {
   kFactorRows = fourcc('F', 'R', 'O', 'W'),      // u32[factor_nonzeros]: row indices (ROI-local free index)
   kFactorValues = fourcc('F', 'V', 'A', 'L'),    // scalar[factor_nonzeros]
   kWeights = fourcc('W', 'G', 'H', 'T'),         // scalar[weight_total]: per ROI, free_count x handle_count, row-major
+  // Normals are recomputed per frame only where vertices can move:
+  kRestNormals = fourcc('R', 'N', 'R', 'M'),     // float[3 * vertex_count]: unit area-weighted rest normals
+  kDirtyFaces = fourcc('D', 'F', 'C', 'E'),      // u32[dirty_face_count]: faces with a free or handle corner, increasing
+  kDirtyVertices = fourcc('D', 'V', 'T', 'X'),   // u32[dirty_vertex_count]: the corners of those faces, increasing
+  kDirtyStatic = fourcc('D', 'S', 'U', 'M'),     // float[3 * dirty_vertex_count]: per dirty vertex, the (unnormalized)
+                                                 // normal sum of its faces that never move
 };
-constexpr uint32_t kSectionCount = 15;
+constexpr uint32_t kSectionCount = 19;
 
 struct Counts {
   uint32_t vertex_count;         // welded vertices
@@ -84,7 +90,8 @@ struct Counts {
   uint64_t adjacency_total;
   uint64_t factor_nonzeros;
   uint64_t weight_total;         // sum over ROIs of free_count * handle_count
-  uint64_t reserved;             // zero
+  uint32_t dirty_face_count;     // faces touching a vertex that can move
+  uint32_t dirty_vertex_count;   // vertices of those faces
 };
 static_assert(sizeof(Counts) == 64, "counts layout");
 
