@@ -370,9 +370,8 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc
   if (free_seen != c.free_total || region_seen != c.region_vertex_total || adjacency_seen != c.adjacency_total ||
       factor_seen != c.factor_nonzeros || weight_seen != c.weight_total || handle_seen != c.handle_count)
     return Status::bad_roi;
-  const bool values_ok = a.is_double ? all_finite<double>(a.factor_values, c.factor_nonzeros) && weights_ok<double>(a.weights, c.weight_total)
-                                     : all_finite<float>(a.factor_values, c.factor_nonzeros) && weights_ok<float>(a.weights, c.weight_total);
-  if (!values_ok) return Status::bad_factor;
+  const bool weights_in_range = a.is_double ? weights_ok<double>(a.weights, c.weight_total) : weights_ok<float>(a.weights, c.weight_total);
+  if (!weights_in_range) return Status::bad_roi;
   return Status::ok;
 }
 

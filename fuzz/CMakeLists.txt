@@ -1,0 +1,30 @@
+# libFuzzer targets (clang only). Configure the whole tree with the sanitizers,
+# e.g. scripts/run-fuzzers.sh:
+#   CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DLRC_BUILD_FUZZ=ON \
+#     -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined" ...
+# The libraries get the sanitizers and libFuzzer's coverage instrumentation
+# (fuzzer-no-link: without it libFuzzer sees no coverage inside lrc_runtime /
+# lrc_offline) from CMAKE_CXX_FLAGS; only the fuzz executables below add
+# -fsanitize=fuzzer (libFuzzer's main).
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "LRC_BUILD_FUZZ needs clang (libFuzzer): configure with CC=clang CXX=clang++")
+endif()
+
+function(lrc_fuzz_target name source)
+  add_executable(${name} ${source})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(${name} PRIVATE lrc_warnings ${ARGN})
+endfunction()
+
+lrc_fuzz_target(fuzz_asset_load fuzz_asset_load.cpp lrc::runtime)
+
+if(LRC_BUILD_OFFLINE)
+  foreach(format obj off ply gltf)
+    lrc_fuzz_target(fuzz_import_${format} fuzz_import.cpp lrc::offline)
+    target_compile_definitions(fuzz_import_${format} PRIVATE LRC_FUZZ_FORMAT_${format})
+  endforeach()
+  # Writes the asset seeds (a tiny float and double bake) for fuzz_asset_load's corpus.
+  add_executable(lrc_fuzz_make_asset_seeds make_asset_seeds.cpp)
+  target_link_libraries(lrc_fuzz_make_asset_seeds PRIVATE lrc::offline lrc_warnings)
+endif()

@@ -1,0 +1,326 @@
+// lrc-bake on bad inputs: a non-zero exit, a message naming the problem, no output
+// file (and an existing one left byte-identical). And deterministic bakes.
+#include "lrc/offline/import.hpp"
+#include "lrc/offline/procedural.hpp"
+
+#include <doctest/doctest.h>
+
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <dirent.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+const std::string kBake = LRC_BINARY_DIR "/offline/lrc-bake";
+
+std::string read_all(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+void write_all(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+bool exists(const std::string& path) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0;
+}
+std::string quote(const std::string& s) { return "'" + s + "'"; }
+
+// A temp folder removed (with its files) at the end.
+struct TempDir {
+  std::string path;
+  TempDir() {
+    char tmpl[] = "/tmp/lrc-bake-errors-XXXXXX";
+    REQUIRE(mkdtemp(tmpl) != nullptr);
+    path = tmpl;
+  }
+  ~TempDir() {
+    if (DIR* d = opendir(path.c_str())) {
+      while (dirent* e = readdir(d))
+        if (std::string(e->d_name) != "." && std::string(e->d_name) != "..") std::remove((path + "/" + e->d_name).c_str());
+      closedir(d);
+    }
+    rmdir(path.c_str());
+  }
+  std::string operator/(const std::string& name) const { return path + "/" + name; }
+  std::vector<std::string> files() const {
+    std::vector<std::string> out;
+    if (DIR* d = opendir(path.c_str())) {
+      while (dirent* e = readdir(d))
+        if (e->d_name[0] != '.') out.push_back(e->d_name);
+      closedir(d);
+    }
+    return out;
+  }
+};
+
+struct Run {
+  int code = -1;
+  std::string out, err;
+};
+
+Run bake(const TempDir& dir, const std::string& args) {
+  const std::string cmd = quote(kBake) + " " + args + " >" + quote(dir / "stdout.txt") + " 2>" + quote(dir / "stderr.txt");
+  const int status = std::system(cmd.c_str());
+  Run r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  r.out = read_all(dir / "stdout.txt");
+  r.err = read_all(dir / "stderr.txt");
+  std::remove((dir / "stdout.txt").c_str());
+  std::remove((dir / "stderr.txt").c_str());
+  return r;
+}
+
+// An OBJ from text lines.
+std::string obj(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const auto& l : lines) s += l + "\n";
+  return s;
+}
+
+// The valid mesh every spec case uses: a closed bar along +z, z in [0, 1].
+void write_bar(const TempDir& dir, const std::string& name) {
+  const lrc::offline::Mesh bar = lrc::offline::make_bar(8, 12, 0.1, 1.0);
+  lrc::offline::write_obj_file(dir / name, bar.positions, bar.faces);
+}
+
+// A spec ROI: region above z0 (sphere selection), handle near the top.
+const char* kGoodSpec = R"({"rois": [{"name": "bend", "region": {"sphere": {"center": [0, 0, 1], "radius": 0.6}},
+  "handles": [{"name": "tip", "select": {"sphere": {"center": [0, 0, 1], "radius": 0.15}}}]}]})";
+
+struct Case {
+  const char* what;
+  std::string mesh_name, mesh;   // mesh file written (empty name: the good bar)
+  std::string spec_name, spec;   // --spec (or --sel when the name ends in .sel)
+  std::vector<const char*> expect;  // stderr must contain one of these
+};
+
+void check_failure(const TempDir& dir, const Case& c) {
+  std::string mesh_path = dir / "bar.obj";
+  if (!c.mesh_name.empty()) {
+    mesh_path = dir / c.mesh_name;
+    write_all(mesh_path, c.mesh);
+  }
+  const std::string spec_path = dir / c.spec_name;
+  write_all(spec_path, c.spec);
+  const bool sel = c.spec_name.size() > 4 && c.spec_name.substr(c.spec_name.size() - 4) == ".sel";
+  const std::string args = quote(mesh_path) + (sel ? " --sel " : " --spec ") + quote(spec_path) + " -o ";
+  const std::string what = c.what;
+
+  // 1. No output exists before: none afterwards, and no temporary left behind.
+  const std::string out = dir / "out.lrc";
+  const std::vector<std::string> before = dir.files();
+  const Run r = bake(dir, args + quote(out));
+  CHECK_MESSAGE(r.code != 0, what << ": exit code 0");
+  CHECK_MESSAGE(r.code < 128, what << ": killed by a signal");
+  bool named = false;
+  for (const char* e : c.expect) named = named || r.err.find(e) != std::string::npos;
+  CHECK_MESSAGE(named, what << ": stderr does not name the problem: " << r.err);
+  CHECK_MESSAGE(!exists(out), what << ": output written");
+  CHECK_MESSAGE(dir.files() == before, what << ": files left behind in the output folder");
+
+  // 2. An existing output is left byte-identical.
+  const std::string previous = "previous asset contents\n";
+  write_all(out, previous);
+  const Run r2 = bake(dir, args + quote(out));
+  CHECK_MESSAGE(r2.code != 0, what << ": exit code 0 (existing output)");
+  CHECK_MESSAGE(read_all(out) == previous, what << ": existing output changed");
+  std::remove(out.c_str());
+  if (!c.mesh_name.empty()) std::remove(mesh_path.c_str());
+  std::remove(spec_path.c_str());
+}
+
+}  // namespace
+
+TEST_CASE("bake: lrc-bake exists and bakes the good input") {
+  REQUIRE_MESSAGE(exists(kBake), "lrc-bake not built at " << kBake);
+  TempDir dir;
+  write_bar(dir, "bar.obj");
+  write_all(dir / "spec.json", kGoodSpec);
+  const Run r = bake(dir, quote(dir / "bar.obj") + " --spec " + quote(dir / "spec.json") + " -o " + quote(dir / "out.lrc"));
+  CHECK_MESSAGE(r.code == 0, r.err);
+  CHECK(exists(dir / "out.lrc"));
+}
+
+TEST_CASE("bake: bad meshes are rejected with a message naming the problem and no output") {
+  REQUIRE(exists(kBake));
+  TempDir dir;
+  write_bar(dir, "bar.obj");
+  const std::string tri_spec = R"({"rois": [{"name": "r", "region": {"all": true}, "handles": [{"name": "h", "select": {"indices": [0]}}]}]})";
+  // A binary PLY whose header promises 4 vertices and 2 faces, cut inside the vertex data.
+  std::string ply = "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                    "element face 2\nproperty list uchar int vertex_indices\nend_header\n";
+  ply += std::string(20, '\0');
+  const std::vector<Case> cases = {
+      {"non-manifold edge (3 faces on edge 1-2)", "nm.obj",
+       obj({"v 0 0 0", "v 1 0 0", "v 0 1 0", "v 0 0 1", "v 1 1 1", "f 1 2 3", "f 2 1 4", "f 1 2 5"}), "s.json", tri_spec,
+       {"is shared by 3 faces"}},
+      {"bowtie vertex", "bowtie.obj", obj({"v 0 0 0", "v 1 0 0", "v 0 1 0", "v -1 0 0", "v 0 -1 0", "f 1 2 3", "f 1 4 5"}), "s.json",
+       tri_spec, {"separate fans"}},
+      {"inconsistent orientation", "flip.obj", obj({"v 0 0 0", "v 1 0 0", "v 0 1 0", "v 0 -1 0", "f 1 2 3", "f 1 2 4"}), "s.json",
+       tri_spec, {"inconsistent orientation"}},
+      {"zero-area face", "zero.obj", obj({"v 0 0 0", "v 1 0 0", "v 0 1 0", "v 0 2 0", "f 1 2 3", "f 3 2 4", "f 1 3 4"}), "s.json",
+       tri_spec, {"zero area"}},
+      {"NaN coordinate", "nan.obj", obj({"v 0 0 0", "v nan 0 0", "v 0 1 0", "f 1 2 3"}), "s.json", tri_spec,
+       {"non-finite", "malformed number"}},
+      {"out-of-range index", "range.obj", obj({"v 0 0 0", "v 1 0 0", "v 0 1 0", "f 1 2 9"}), "s.json", tri_spec, {"out of range"}},
+      {"empty mesh (no faces)", "empty.obj", "", "s.json", tri_spec, {"no faces", "empty"}},
+      {"vertices only", "points.obj", obj({"v 0 0 0", "v 1 0 0", "v 0 1 0"}), "s.json", tri_spec, {"no faces"}},
+      {"truncated binary PLY", "cut.ply", ply, "s.json", tri_spec, {"truncated", "unexpected end"}},
+      {"truncated ASCII PLY header", "cut2.ply", "ply\nformat ascii 1.0\nelement vertex 3\n", "s.json", tri_spec, {"end_header"}},
+  };
+  for (const Case& c : cases) check_failure(dir, c);
+}
+
+TEST_CASE("bake: bad ROI specs are rejected with a message naming the problem and no output") {
+  REQUIRE(exists(kBake));
+  TempDir dir;
+  write_bar(dir, "bar.obj");
+  const std::string region = R"({"sphere": {"center": [0, 0, 1], "radius": 0.6}})";
+  const std::string tip = R"({"name": "tip", "select": {"sphere": {"center": [0, 0, 1], "radius": 0.15}}})";
+  auto spec = [&](const std::string& rois) { return "{\"rois\": [" + rois + "]}"; };
+  auto roi = [&](const std::string& name, const std::string& reg, const std::string& handles, const std::string& extra = "") {
+    return "{\"name\": \"" + name + "\", \"region\": " + reg + ", \"handles\": [" + handles + "]" + extra + "}";
+  };
+  // Two disjoint bars, the second with no handle: its free vertices touch nothing constrained.
+  {
+    const lrc::offline::Mesh bar = lrc::offline::make_bar(8, 12, 0.1, 1.0);
+    std::vector<Eigen::Vector3d> p = bar.positions;
+    std::vector<lrc::offline::Face> f = bar.faces;
+    const uint32_t n = uint32_t(p.size());
+    for (const auto& x : bar.positions) p.push_back(x + Eigen::Vector3d(1, 0, 0));
+    for (const auto& face : bar.faces) f.push_back({face[0] + n, face[1] + n, face[2] + n});
+    lrc::offline::write_obj_file(dir / "two.obj", p, f);
+  }
+  const std::vector<Case> cases = {
+      {"unknown ROI key", "", "", "s.json", spec(roi("bend", region, tip, ", \"colour\": 1")), {"unknown key \"colour\""}},
+      {"unknown top-level key", "", "", "s.json", R"({"rois": [], "extra": 1})", {"unknown key \"extra\""}},
+      {"unknown selection key", "", "", "s.json", spec(roi("bend", R"({"box": [0, 1]})", tip)), {"unknown key \"box\""}},
+      {"unknown handle key", "", "", "s.json",
+       spec(roi("bend", region, R"({"name": "tip", "select": {"all": true}, "weight": 2})")), {"unknown key \"weight\""}},
+      {"two selection kinds", "", "", "s.json", spec(roi("bend", R"({"all": true, "indices": [1]})", tip)), {"exactly one of"}},
+      {"index out of range", "", "", "s.json", spec(roi("bend", region, R"({"name": "tip", "select": {"indices": [99999]}})")),
+       {"out of range"}},
+      {"negative index", "", "", "s.json", spec(roi("bend", region, R"({"name": "tip", "select": {"indices": [-1]}})")),
+       {"out of range", "not an integer", "indices[0]"}},
+      {"empty selection (sphere far away)", "", "", "s.json",
+       spec(roi("bend", region, R"({"name": "tip", "select": {"sphere": {"center": [9, 9, 9], "radius": 0.1}}})")),
+       {"selects no vertex"}},
+      {"empty index list", "", "", "s.json", spec(roi("bend", region, R"({"name": "tip", "select": {"indices": []}})")),
+       {"selects no vertex"}},
+      {"handle outside its region", "", "", "s.json",
+       spec(roi("bend", region, R"({"name": "foot", "select": {"sphere": {"center": [0, 0, 0], "radius": 0.15}}})")),
+       {"outside the region"}},
+      {"overlapping ROIs", "", "", "s.json", spec(roi("a", region, tip) + ", " + roi("b", region, tip)), {"overlap"}},
+      {"duplicate ROI names", "", "", "s.json",
+       spec(roi("same", region, tip) + ", " +
+            roi("same", R"({"sphere": {"center": [0, 0, 0], "radius": 0.3}})",
+                R"({"name": "foot", "select": {"sphere": {"center": [0, 0, 0], "radius": 0.1}}})")),
+       {"duplicate ROI name"}},
+      {"duplicate handle names", "", "", "s.json",
+       spec(roi("bend", region, std::string(tip) + ", " +
+                                    R"({"name": "tip", "select": {"sphere": {"center": [0, 0, 0.6], "radius": 0.12}}})")),
+       {"duplicate handle name"}},
+      {"vertex in two handles", "", "", "s.json",
+       spec(roi("bend", region, std::string(tip) + ", " +
+                                    R"({"name": "tip2", "select": {"sphere": {"center": [0, 0, 1], "radius": 0.15}}})")),
+       {"is in handles"}},
+      {"ROI name with a slash", "", "", "s.json", spec(roi("a/b", region, tip)), {"must be 1 to 47 characters"}},
+      {"missing handles", "", "", "s.json", spec("{\"name\": \"bend\", \"region\": " + region + "}"), {"handles"}},
+      {"empty rois", "", "", "s.json", R"({"rois": []})", {"non-empty \"rois\""}},
+      {"invalid JSON", "", "", "s.json", R"({"rois": [ {"name": "bend", )", {"invalid JSON"}},
+      {"not JSON at all", "", "", "s.json", "hello", {"invalid JSON"}},
+      {"negative sphere radius", "", "", "s.json",
+       spec(roi("bend", R"({"sphere": {"center": [0, 0, 1], "radius": -1}})", tip)), {"must be positive"}},
+      {"free component with no constrained vertex", "two.obj", read_all(dir / "two.obj"), "s.json",
+       spec(roi("both", R"({"all": true})", tip)), {"singular"}},
+      {"no free vertex", "", "", "s.json", spec(roi("bend", region, R"({"name": "all", "select": {"sphere": {"center": [0, 0, 1], "radius": 0.6}}})")),
+       {"no free vertex"}},
+      {"missing spec file", "", "", "s.json", "", {"invalid JSON", "cannot open", "empty"}},
+      // .sel files (one label per vertex: 0 fixed, 1 region, 2 handle)
+      {".sel with too few labels", "", "", "bad.sel", "0 1 2\n", {"labels for a mesh of"}},
+      {".sel with a bad label", "", "", "bad.sel", "# comment\n0 1 3\n", {"label \"3\""}},
+      {".sel with too many labels", "", "", "bad.sel", [] {
+         std::string s;
+         for (int k = 0; k < 2000; ++k) s += "1\n";
+         return s;
+       }(),
+       {"more labels than"}},
+      {".sel with no handle", "", "", "bad.sel", [] {
+         std::string s;
+         for (int k = 0; k < 8 * 12 + 2; ++k) s += k % 2 ? "1\n" : "0\n";
+         return s;
+       }(),
+       {"empty handle"}},
+  };
+  for (const Case& c : cases) check_failure(dir, c);
+}
+
+TEST_CASE("bake: usage errors exit non-zero without output") {
+  REQUIRE(exists(kBake));
+  TempDir dir;
+  write_bar(dir, "bar.obj");
+  write_all(dir / "spec.json", kGoodSpec);
+  const std::string base = quote(dir / "bar.obj") + " --spec " + quote(dir / "spec.json");
+  const struct {
+    std::string args;
+    const char* expect;
+  } cases[] = {
+      {base + " -o " + quote(dir / "out.lrc") + " --precision half", "--precision must be float or double"},
+      {base, "no output given"},
+      {quote(dir / "bar.obj") + " -o " + quote(dir / "out.lrc"), "exactly one of --spec and --sel"},
+      {base + " -o " + quote(dir / "out.lrc") + " --frobnicate", "unknown option"},
+      {quote(dir / "missing.obj") + " --spec " + quote(dir / "spec.json") + " -o " + quote(dir / "out.lrc"), "cannot open"},
+      {quote(dir / "bar.xyz") + " --spec " + quote(dir / "spec.json") + " -o " + quote(dir / "out.lrc"), "unknown mesh format"},
+      {base + " -o " + quote(dir / "no-such-dir/out.lrc"), "no-such-dir"},
+  };
+  for (const auto& c : cases) {
+    const Run r = bake(dir, c.args);
+    CHECK_MESSAGE(r.code != 0, c.args);
+    CHECK_MESSAGE(r.err.find(c.expect) != std::string::npos, c.args << ": " << r.err);
+    CHECK(!exists(dir / "out.lrc"));
+  }
+}
+
+TEST_CASE("bake: two bakes of the same input are byte-identical (float and double)") {
+  REQUIRE(exists(kBake));
+  TempDir dir;
+  write_bar(dir, "bar.obj");
+  write_all(dir / "spec.json", R"({"rois": [
+    {"name": "bend", "region": {"sphere": {"center": [0, 0, 1], "radius": 0.6}},
+     "handles": [{"name": "tip", "select": {"sphere": {"center": [0, 0, 1], "radius": 0.15}}},
+                 {"name": "side", "select": {"sphere": {"center": [0.1, 0, 0.7], "radius": 0.08}}, "pivot": [0, 0, 0.7]}]},
+    {"name": "foot", "region": {"sphere": {"center": [0, 0, 0], "radius": 0.3}},
+     "handles": [{"name": "base", "select": {"indices": [0]}}]}]})");
+  const std::string base = quote(dir / "bar.obj") + " --spec " + quote(dir / "spec.json") + " --quiet";
+  std::string first_float;
+  for (const char* precision : {"float", "double"}) {
+    const std::string args = base + " --precision " + precision + " -o ";
+    const Run a = bake(dir, args + quote(dir / "a.lrc"));
+    const Run b = bake(dir, args + quote(dir / "b.lrc"));
+    REQUIRE_MESSAGE(a.code == 0, a.err);
+    REQUIRE_MESSAGE(b.code == 0, b.err);
+    const std::string x = read_all(dir / "a.lrc"), y = read_all(dir / "b.lrc");
+    CHECK(x.size() > 64);
+    CHECK_MESSAGE(x == y, precision << ": two bakes differ");
+    // Re-baking over an existing output replaces it with the same bytes.
+    const Run c = bake(dir, args + quote(dir / "a.lrc"));
+    CHECK(c.code == 0);
+    CHECK(read_all(dir / "a.lrc") == x);
+    if (std::string(precision) == "float") first_float = x;
+    else CHECK(x != first_float);
+    std::remove((dir / "a.lrc").c_str());
+    std::remove((dir / "b.lrc").c_str());
+  }
+}
