@@ -11,9 +11,9 @@
 #include "lrc/offline/encoding.hpp"
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/procedural.hpp"
+#include "lrc/offline/reference_solver.hpp"
 #include "lrc/offline/roi_spec.hpp"
 
-#include <Eigen/SparseCholesky>
 
 #include <algorithm>
 #include <chrono>
@@ -78,89 +78,6 @@ RoiSpec roi_above(const Mesh& mesh, int axis, double region_fraction, double han
   }
   roi.handles.push_back(h);
   return roi;
-}
-
-// The paper's pipeline with two Eigen factors: K_F (3 nf x 3 nf, Eq. 1) and 2L (Eq. 5).
-struct TwoFactor {
-  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> frames, positions;
-  Eigen::SparseMatrix<double> frame_coupling;  // 3 nf x 3 nc: moves constrained frames to the right-hand side
-  std::vector<int> unknown, constrained;       // per vertex: index among free / constrained or -1
-  std::vector<uint32_t> free_vertices, constrained_vertices;
-};
-
-void build_two_factor(const Mesh& mesh, const Encoding& enc, const RoiRoles& roles, TwoFactor& f) {
-  const Topology& topo = enc.topology;
-  const size_t n = mesh.positions.size();
-  f.unknown.assign(n, -1);
-  f.constrained.assign(n, -1);
-  for (uint32_t v = 0; v < n; ++v) {
-    if (roles.role[v] == RoiRoles::free) f.unknown[v] = int(f.free_vertices.size()), f.free_vertices.push_back(v);
-    if (roles.role[v] == RoiRoles::fixed || roles.role[v] == RoiRoles::handle)
-      f.constrained[v] = int(f.constrained_vertices.size()), f.constrained_vertices.push_back(v);
-  }
-  const int nf = int(f.free_vertices.size()), nc = int(f.constrained_vertices.size());
-  std::vector<Eigen::Triplet<double>> k, c, l;
-  auto block = [](std::vector<Eigen::Triplet<double>>& t, int r, int col, const Eigen::Matrix3d& b) {
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) t.emplace_back(3 * r + i, 3 * col + j, b(i, j));
-  };
-  for (size_t e = 0; e < topo.edges.size(); ++e) {
-    const uint32_t i = topo.edges[e][0], j = topo.edges[e][1];
-    const Eigen::Matrix3d& r = enc.transitions[e];
-    const int ui = f.unknown[i], uj = f.unknown[j];
-    if (ui >= 0) {
-      block(k, ui, ui, Eigen::Matrix3d::Identity());
-      if (uj >= 0) block(k, ui, uj, -r);
-      else if (f.constrained[j] >= 0) block(c, ui, f.constrained[j], r);
-    }
-    if (uj >= 0) {
-      block(k, uj, uj, Eigen::Matrix3d::Identity());
-      if (ui >= 0) block(k, uj, ui, -r.transpose());
-      else if (f.constrained[i] >= 0) block(c, uj, f.constrained[i], r.transpose());
-    }
-  }
-  for (int a = 0; a < nf; ++a) {
-    const uint32_t v = f.free_vertices[a];
-    l.emplace_back(a, a, 2.0 * topo.degree(v));
-    for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e)
-      if (f.unknown[topo.ring[e]] >= 0) l.emplace_back(a, f.unknown[topo.ring[e]], -2.0);
-  }
-  Eigen::SparseMatrix<double> km(3 * nf, 3 * nf), lm(nf, nf);
-  km.setFromTriplets(k.begin(), k.end());
-  lm.setFromTriplets(l.begin(), l.end());
-  f.frame_coupling.resize(3 * nf, 3 * nc);
-  f.frame_coupling.setFromTriplets(c.begin(), c.end());
-  f.frames.compute(km);
-  f.positions.compute(lm);
-}
-
-// One frame of the two-factor pipeline (no normalization): frames, then positions.
-void two_factor_frame(const TwoFactor& f, const Encoding& enc, const Mesh& mesh, const RoiRoles& roles, const Eigen::Matrix3d& a,
-                      const Eigen::Vector3d& t, Eigen::MatrixXd& fc, Eigen::MatrixXd& frames, Eigen::MatrixXd& xs,
-                      std::vector<Eigen::Matrix3d>& frame_of, std::vector<Eigen::Vector3d>& x_of) {
-  const Topology& topo = enc.topology;
-  for (size_t k = 0; k < f.constrained_vertices.size(); ++k) {
-    const uint32_t v = f.constrained_vertices[k];
-    const bool handle = roles.role[v] == RoiRoles::handle;
-    const Eigen::Matrix3d fr = handle ? Eigen::Matrix3d(a * enc.frames[v]) : enc.frames[v];
-    fc.block<3, 3>(3 * k, 0) = fr.transpose();
-    frame_of[v] = fr;
-    const Eigen::Vector3d& p = roles.pivots[0];
-    x_of[v] = handle ? Eigen::Vector3d(a * (mesh.positions[v] - p) + p + t) : mesh.positions[v];
-  }
-  frames = f.frames.solve(f.frame_coupling * fc);
-  for (size_t k = 0; k < f.free_vertices.size(); ++k) frame_of[f.free_vertices[k]] = frames.block<3, 3>(3 * k, 0).transpose();
-  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(Eigen::Index(f.free_vertices.size()), 3);
-  for (size_t k = 0; k < f.free_vertices.size(); ++k) {
-    const uint32_t i = f.free_vertices[k];
-    for (uint32_t e = topo.ring_begin[i]; e < topo.ring_begin[i + 1]; ++e) {
-      const uint32_t j = topo.ring[e];
-      const uint32_t back = topo.find_entry(j, i);
-      b.row(Eigen::Index(k)) += (frame_of[j] * enc.coords[back] - frame_of[i] * enc.coords[e]).transpose();
-      if (f.unknown[j] < 0) b.row(Eigen::Index(k)) += 2.0 * x_of[j].transpose();
-    }
-  }
-  xs = f.positions.solve(b);
 }
 
 }  // namespace
@@ -233,19 +150,26 @@ int main(int argc, char** argv) {
     const double factor_bytes = double(st.factor_nonzeros) * (4 + 4) + double(roi.free_count + 1) * 4;
     const double bound_ms = 2 * factor_bytes / bandwidth * 1e3;  // both passes stream the factor
 
-    // The paper's two-factor pipeline with Eigen on the same ROI.
+    // The paper's two-factor pipeline with Eigen on the same ROI: the offline
+    // reference solver with K_F factored once (fixed transitions), then per frame
+    // the constraints, both right-hand sides and both substitutions.
     const Encoding enc = encode(c.mesh, topo);
     const RoiRoles roles = classify_roi(c.roi, c.mesh, topo);
-    TwoFactor two;
-    build_two_factor(c.mesh, enc, roles, two);
-    Eigen::MatrixXd fc(3 * Eigen::Index(two.constrained_vertices.size()), 3), fr, xs;
-    std::vector<Eigen::Matrix3d> frame_of(c.mesh.positions.size());
-    std::vector<Eigen::Vector3d> x_of(c.mesh.positions.size());
+    std::vector<uint8_t> is_free(c.mesh.positions.size());
+    for (size_t v = 0; v < is_free.size(); ++v) is_free[v] = roles.role[v] == RoiRoles::free;
+    ReferenceSolver two_factor(topo, is_free);
+    two_factor.set_transitions(enc.transitions);
     Eigen::Matrix3d a;
     for (int r = 0; r < 3; ++r)
       for (int k = 0; k < 3; ++k) a(r, k) = h.linear[3 * r + k];
+    std::vector<Eigen::Matrix3d> frame_of = enc.frames;
+    std::vector<Eigen::Vector3d> positions = c.mesh.positions;
+    const Eigen::Vector3d pivot = roles.pivots[0], t(0, -0.3, 0);
     const double eigen_ms = median_ms(std::max(5, frames / 10), [&] {
-      two_factor_frame(two, enc, c.mesh, roles, a, Eigen::Vector3d(0, -0.3, 0), fc, fr, xs, frame_of, x_of);
+      for (size_t v = 0; v < positions.size(); ++v)
+        if (roles.role[v] == RoiRoles::handle)
+          frame_of[v] = a * enc.frames[v], positions[v] = a * (c.mesh.positions[v] - pivot) + pivot + t;
+      two_factor.solve(enc.coords, frame_of, positions, false);
     });
 
     std::printf("| %s | %zu | %zu | %zu | %.0f | %.1f | %.3f | %.3f | %.2f | %.3f | %.3f | %.3f | %.2f |\n", c.name.c_str(), st.vertices,

@@ -17,7 +17,6 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
-#include <Eigen/SparseCholesky>
 
 #include <algorithm>
 #include <cmath>
@@ -28,8 +27,6 @@ namespace lrc::offline {
 
 namespace {
 
-using Sparse = Eigen::SparseMatrix<double>;
-using Triplet = Eigen::Triplet<double>;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr uint32_t kNone = UINT32_MAX;
@@ -218,38 +215,14 @@ struct Morph::Impl {
   std::vector<double> spin;  // per vertex: beta_i, B's frame is used as F_B Rz(beta_i)
   PolarForms forms_a, forms_b;
   std::vector<AxisAngle> transition_log;  // per edge: log(R_A^T R_B)
-  std::vector<uint32_t> back;             // per ring entry i->j: the entry j->i
 
   int component_count = 0;
   std::vector<int> component;  // per vertex, -1 when unreferenced
   std::vector<uint32_t> anchors;
   std::vector<AxisAngle> anchor_log;  // log(F_A^T R_align F_B) per anchor
 
-  std::vector<int> unknown;  // vertex -> unknown index (-1: anchor or unreferenced)
-  int count = 0;
-
-  // K_F with a fixed pattern: value offsets of each 3x3 block, one per block column
-  // (the three rows of a block column are consecutive in column-major storage).
-  Sparse kmat;
-  std::vector<std::array<int, 3>> diag_offset;             // per unknown
-  std::vector<std::array<int, 3>> ij_offset, ji_offset;    // per edge (-1: not both unknown)
-  Eigen::SimplicialLDLT<Sparse> frame_solver;
-  Eigen::SimplicialLDLT<Sparse> position_solver;
-
-  int offset(int row, int col) const {
-    const int* inner = kmat.innerIndexPtr();
-    const int begin = kmat.outerIndexPtr()[col], end = kmat.outerIndexPtr()[col + 1];
-    const int* it = std::lower_bound(inner + begin, inner + end, row);
-    return static_cast<int>(it - inner);
-  }
-  std::array<int, 3> block_offset(int ur, int uc) const {
-    return {offset(3 * ur, 3 * uc), offset(3 * ur, 3 * uc + 1), offset(3 * ur, 3 * uc + 2)};
-  }
-  void add_block(const std::array<int, 3>& off, const Eigen::Matrix3d& m) {
-    double* values = kmat.valuePtr();
-    for (int c = 0; c < 3; ++c)
-      for (int r = 0; r < 3; ++r) values[off[c] + r] += m(r, c);
-  }
+  // The paper's two systems on everything but the anchors; K_F is refactored per t.
+  std::unique_ptr<ReferenceSolver> solver;
 
   Impl(const Mesh& mesh_a, const Mesh& mesh_b, const MorphOptions& options);
   std::vector<Eigen::Vector3d> coords_at(double t) const;
@@ -295,10 +268,6 @@ Morph::Impl::Impl(const Mesh& mesh_a, const Mesh& mesh_b, const MorphOptions& op
     const Eigen::Matrix3d rb = spin_z(spin[i]).transpose() * enc_b.transitions[e] * spin_z(spin[j]);
     transition_log[e] = rotation_log(enc_a.transitions[e].transpose() * rb);
   }
-  back.resize(topo.ring.size());
-  for (size_t i = 0; i < n; ++i)
-    for (uint32_t e = topo.ring_begin[i]; e < topo.ring_begin[i + 1]; ++e)
-      back[e] = topo.find_entry(topo.ring[e], static_cast<uint32_t>(i));
 
   // One anchor per connected component (one fixed frame makes each component's K_F
   // definite: Theorem 3.2), by default the vertex nearest the component's centroid.
@@ -331,53 +300,9 @@ Morph::Impl::Impl(const Mesh& mesh_a, const Mesh& mesh_b, const MorphOptions& op
   for (uint32_t v : anchors)
     anchor_log.push_back(rotation_log(enc_a.frames[v].transpose() * align.rotation * enc_b.frames[v] * spin_z(spin[v])));
 
-  unknown.assign(n, -1);
-  for (size_t i = 0; i < n; ++i)
-    if (topo.referenced(i)) unknown[i] = count++;
-  for (uint32_t v : anchors) unknown[v] = -1;
-  count = 0;
-  for (size_t i = 0; i < n; ++i)
-    if (unknown[i] >= 0) unknown[i] = count++;
-  if (count == 0) return;
-
-  // K_F pattern: every entry of every block that solve_reference() could touch.
-  {
-    std::vector<Triplet> pattern;
-    auto block = [&](int r, int c) {
-      for (int x = 0; x < 3; ++x)
-        for (int y = 0; y < 3; ++y) pattern.emplace_back(3 * r + x, 3 * c + y, 0.0);
-    };
-    for (int u = 0; u < count; ++u) block(u, u);
-    for (const auto& edge : topo.edges) {
-      const int ui = unknown[edge[0]], uj = unknown[edge[1]];
-      if (ui >= 0 && uj >= 0) block(ui, uj), block(uj, ui);
-    }
-    kmat.resize(3 * count, 3 * count);
-    kmat.setFromTriplets(pattern.begin(), pattern.end());
-    kmat.makeCompressed();
-  }
-  diag_offset.resize(count);
-  for (int u = 0; u < count; ++u) diag_offset[u] = block_offset(u, u);
-  ij_offset.assign(topo.edges.size(), {-1, -1, -1});
-  ji_offset.assign(topo.edges.size(), {-1, -1, -1});
-  for (size_t e = 0; e < topo.edges.size(); ++e) {
-    const int ui = unknown[topo.edges[e][0]], uj = unknown[topo.edges[e][1]];
-    if (ui >= 0 && uj >= 0) ij_offset[e] = block_offset(ui, uj), ji_offset[e] = block_offset(uj, ui);
-  }
-  frame_solver.analyzePattern(kmat);
-
-  // Position system (Eq. 5): 2L on the unknowns, independent of t: factored once.
-  std::vector<Triplet> lx;
-  for (size_t i = 0; i < n; ++i) {
-    if (unknown[i] < 0) continue;
-    lx.emplace_back(unknown[i], unknown[i], 2.0 * topo.degree(i));
-    for (uint32_t e = topo.ring_begin[i]; e < topo.ring_begin[i + 1]; ++e)
-      if (unknown[topo.ring[e]] >= 0) lx.emplace_back(unknown[i], unknown[topo.ring[e]], -2.0);
-  }
-  Sparse lmat(count, count);
-  lmat.setFromTriplets(lx.begin(), lx.end());
-  position_solver.compute(lmat);
-  if (position_solver.info() != Eigen::Success) throw Error("position system: factorization failed");
+  std::vector<uint8_t> is_free = referenced;
+  for (uint32_t v : anchors) is_free[v] = 0;
+  solver = std::make_unique<ReferenceSolver>(topo, is_free);
 }
 
 std::vector<Eigen::Vector3d> Morph::Impl::coords_at(double t) const {
@@ -409,59 +334,16 @@ std::vector<Eigen::Vector3d> Morph::Impl::at(double t) {
   const Topology& topo = enc_a.topology;
   const size_t n = topo.vertex_count;
   const std::vector<Eigen::Vector3d> blend = linear(t);
-  if (count == 0) return blend;
+  if (solver->unknown_count() == 0) return blend;
 
   // Constraints: each anchor's frame on the SO(3) geodesic between A's and aligned
-  // B's, its position on the straight line (placement below fixes the rest).
+  // B's, its position on the straight line (placement below fixes the rest). Then
+  // the paper's two systems with the interpolated transitions and local coordinates.
   std::vector<Eigen::Matrix3d> frames(n, Eigen::Matrix3d::Identity());
   std::vector<Eigen::Vector3d> positions = blend;
   for (size_t k = 0; k < anchors.size(); ++k) frames[anchors[k]] = geodesic(enc_a.frames[anchors[k]], anchor_log[k], t);
-
-  // Step 1 (Eq. 1), assembled as solve_reference() does: unknown block u_i = F_i^T,
-  // residual u_j - R^T u_i per edge; three right-hand sides (the spatial rows of F).
-  const std::vector<Eigen::Matrix3d> transitions = transitions_at(t);
-  std::fill(kmat.valuePtr(), kmat.valuePtr() + kmat.nonZeros(), 0.0);
-  Eigen::MatrixXd bf = Eigen::MatrixXd::Zero(3 * count, 3);
-  for (size_t e = 0; e < topo.edges.size(); ++e) {
-    const uint32_t i = topo.edges[e][0], j = topo.edges[e][1];
-    const int ui = unknown[i], uj = unknown[j];
-    if (ui < 0 && uj < 0) continue;
-    const Eigen::Matrix3d& r = transitions[e];
-    if (ui >= 0) {
-      add_block(diag_offset[ui], r * r.transpose());
-      if (uj >= 0) add_block(ij_offset[e], -r);
-      else bf.block<3, 3>(3 * ui, 0) += r * frames[j].transpose();
-    }
-    if (uj >= 0) {
-      add_block(diag_offset[uj], Eigen::Matrix3d::Identity());
-      if (ui >= 0) add_block(ji_offset[e], -r.transpose());
-      else bf.block<3, 3>(3 * uj, 0) += r.transpose() * frames[i].transpose();
-    }
-  }
-  frame_solver.factorize(kmat);
-  if (frame_solver.info() != Eigen::Success) throw Error("frame system K_F: numeric factorization failed");
-  const Eigen::MatrixXd uf = frame_solver.solve(bf);
-  for (size_t i = 0; i < n; ++i)
-    if (unknown[i] >= 0) {
-      frames[i] = uf.block<3, 3>(3 * unknown[i], 0).transpose();
-      if (normalize_frames) frames[i] = nearest_rotation(frames[i]);
-    }
-
-  // Step 2 (Eq. 5) with the interpolated local coordinates: right-hand side only.
-  const std::vector<Eigen::Vector3d> coords = coords_at(t);
-  Eigen::MatrixXd bx = Eigen::MatrixXd::Zero(count, 3);
-  for (size_t i = 0; i < n; ++i) {
-    const int ui = unknown[i];
-    if (ui < 0) continue;
-    for (uint32_t e = topo.ring_begin[i]; e < topo.ring_begin[i + 1]; ++e) {
-      const uint32_t j = topo.ring[e];
-      bx.row(ui) += (frames[j] * coords[back[e]] - frames[i] * coords[e]).transpose();
-      if (unknown[j] < 0) bx.row(ui) += 2.0 * positions[j].transpose();
-    }
-  }
-  const Eigen::MatrixXd xs = position_solver.solve(bx);
-  for (size_t i = 0; i < n; ++i)
-    if (unknown[i] >= 0) positions[i] = xs.row(unknown[i]).transpose();
+  solver->set_transitions(transitions_at(t));
+  solver->solve(coords_at(t), frames, positions, normalize_frames);
 
   // Placement: each component rigidly onto the linear blend, which moves
   // continuously with t, so consecutive in-betweens do not jump. At t = 0 and 1 the

@@ -3,6 +3,8 @@
 #include <Eigen/SVD>
 #include <Eigen/SparseCholesky>
 
+#include <algorithm>
+#include <array>
 #include <string>
 
 namespace lrc::offline {
@@ -29,76 +31,155 @@ void factor_or_throw(Solver& solver, const Sparse& m, const char* what) {
 
 }  // namespace
 
-void solve_reference(const Topology& topo, const std::vector<Eigen::Vector3d>& coords,
-                     const std::vector<Eigen::Matrix3d>& transitions, ReferenceProblem& p) {
-  const size_t n = topo.vertex_count;
-  std::vector<int> unknown(n, -1);
+struct ReferenceSolver::Impl {
+  const Topology* topo = nullptr;
+  std::vector<int> unknown;    // vertex -> unknown index, -1 when constrained or unreferenced
+  std::vector<uint32_t> back;  // per ring entry i->j: the entry j->i
   int count = 0;
-  for (size_t i = 0; i < n; ++i)
-    if (p.is_free[i] && topo.referenced(i)) unknown[i] = count++;
-  if (count == 0) return;
+  // K_F with a fixed pattern: value offsets of each 3x3 block, one per block column
+  // (a block column's three rows are consecutive in column-major storage).
+  Sparse kmat;
+  std::vector<std::array<int, 3>> diag_offset;           // per unknown
+  std::vector<std::array<int, 3>> ij_offset, ji_offset;  // per edge (-1: not both unknown)
+  std::vector<Eigen::Matrix3d> transitions;
+  Eigen::SimplicialLDLT<Sparse> frame_solver, position_solver;
+  bool frames_factored = false;
 
-  // Step 1 (Eq. 1): E_F = sum_edges ||F_j - F_i R_ij||^2. Each spatial row of F is an
-  // independent right-hand side; unknown block u_i = F_i^T (3x3, one column per row).
-  std::vector<Triplet> kf;
-  Eigen::MatrixXd bf = Eigen::MatrixXd::Zero(3 * count, 3);
-  auto add_block = [&](int r, int c, const Eigen::Matrix3d& b) {
-    for (int a = 0; a < 3; ++a)
-      for (int d = 0; d < 3; ++d)
-        if (b(a, d) != 0) kf.emplace_back(3 * r + a, 3 * c + d, b(a, d));
+  int offset(int row, int col) const {
+    const int* inner = kmat.innerIndexPtr();
+    const int begin = kmat.outerIndexPtr()[col], end = kmat.outerIndexPtr()[col + 1];
+    return int(std::lower_bound(inner + begin, inner + end, row) - inner);
+  }
+  std::array<int, 3> block_offset(int ur, int uc) const {
+    return {offset(3 * ur, 3 * uc), offset(3 * ur, 3 * uc + 1), offset(3 * ur, 3 * uc + 2)};
+  }
+  void add_block(const std::array<int, 3>& off, const Eigen::Matrix3d& m) {
+    double* values = kmat.valuePtr();
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r) values[off[c] + r] += m(r, c);
+  }
+};
+
+ReferenceSolver::ReferenceSolver(const Topology& topo, const std::vector<uint8_t>& is_free) : impl_(new Impl) {
+  Impl& s = *impl_;
+  const size_t n = topo.vertex_count;
+  s.topo = &topo;
+  s.unknown.assign(n, -1);
+  for (size_t i = 0; i < n; ++i)
+    if (is_free[i] && topo.referenced(i)) s.unknown[i] = s.count++;
+  s.back.resize(topo.ring.size());
+  for (size_t i = 0; i < n; ++i)
+    for (uint32_t e = topo.ring_begin[i]; e < topo.ring_begin[i + 1]; ++e) s.back[e] = topo.find_entry(topo.ring[e], uint32_t(i));
+  if (s.count == 0) return;
+
+  // K_F pattern: the diagonal block of every unknown and both blocks of every edge
+  // between unknowns.
+  std::vector<Triplet> pattern;
+  auto block = [&](int r, int c) {
+    for (int x = 0; x < 3; ++x)
+      for (int y = 0; y < 3; ++y) pattern.emplace_back(3 * r + x, 3 * c + y, 0.0);
   };
+  for (int u = 0; u < s.count; ++u) block(u, u);
+  for (const auto& edge : topo.edges) {
+    const int ui = s.unknown[edge[0]], uj = s.unknown[edge[1]];
+    if (ui >= 0 && uj >= 0) block(ui, uj), block(uj, ui);
+  }
+  s.kmat.resize(3 * s.count, 3 * s.count);
+  s.kmat.setFromTriplets(pattern.begin(), pattern.end());
+  s.kmat.makeCompressed();
+  s.diag_offset.resize(s.count);
+  for (int u = 0; u < s.count; ++u) s.diag_offset[u] = s.block_offset(u, u);
+  s.ij_offset.assign(topo.edges.size(), {-1, -1, -1});
+  s.ji_offset.assign(topo.edges.size(), {-1, -1, -1});
+  for (size_t e = 0; e < topo.edges.size(); ++e) {
+    const int ui = s.unknown[topo.edges[e][0]], uj = s.unknown[topo.edges[e][1]];
+    if (ui >= 0 && uj >= 0) s.ij_offset[e] = s.block_offset(ui, uj), s.ji_offset[e] = s.block_offset(uj, ui);
+  }
+  s.frame_solver.analyzePattern(s.kmat);
+
+  // Step 2's matrix (Eq. 5): twice the uniform Laplacian on the unknowns.
+  std::vector<Triplet> lx;
+  for (size_t i = 0; i < n; ++i) {
+    if (s.unknown[i] < 0) continue;
+    lx.emplace_back(s.unknown[i], s.unknown[i], 2.0 * topo.degree(i));
+    for (uint32_t e = topo.ring_begin[i]; e < topo.ring_begin[i + 1]; ++e)
+      if (s.unknown[topo.ring[e]] >= 0) lx.emplace_back(s.unknown[i], s.unknown[topo.ring[e]], -2.0);
+  }
+  Sparse lmat(s.count, s.count);
+  lmat.setFromTriplets(lx.begin(), lx.end());
+  factor_or_throw(s.position_solver, lmat, "position system");
+}
+
+ReferenceSolver::~ReferenceSolver() = default;
+ReferenceSolver::ReferenceSolver(ReferenceSolver&&) noexcept = default;
+ReferenceSolver& ReferenceSolver::operator=(ReferenceSolver&&) noexcept = default;
+int ReferenceSolver::unknown_count() const { return impl_->count; }
+
+void ReferenceSolver::set_transitions(const std::vector<Eigen::Matrix3d>& transitions) {
+  Impl& s = *impl_;
+  const Topology& topo = *s.topo;
+  s.transitions = transitions;
+  if (s.count == 0) return;
+  // Step 1 (Eq. 1): E_F = sum_edges ||F_j - F_i R_ij||^2. Unknown block u_i = F_i^T;
+  // the residual u_j - R^T u_i has gradient (R R^T u_i - R u_j) for i, (u_j - R^T u_i) for j.
+  std::fill(s.kmat.valuePtr(), s.kmat.valuePtr() + s.kmat.nonZeros(), 0.0);
+  for (size_t e = 0; e < topo.edges.size(); ++e) {
+    const int ui = s.unknown[topo.edges[e][0]], uj = s.unknown[topo.edges[e][1]];
+    const Eigen::Matrix3d& r = transitions[e];
+    if (ui >= 0) s.add_block(s.diag_offset[ui], r * r.transpose());
+    if (uj >= 0) s.add_block(s.diag_offset[uj], Eigen::Matrix3d::Identity());
+    if (ui >= 0 && uj >= 0) s.add_block(s.ij_offset[e], -r), s.add_block(s.ji_offset[e], -r.transpose());
+  }
+  s.frame_solver.factorize(s.kmat);
+  if (s.frame_solver.info() != Eigen::Success)
+    throw Error("frame system K_F: the reduced system is singular (a free component has no constrained neighbour)");
+  s.frames_factored = true;
+}
+
+void ReferenceSolver::solve(const std::vector<Eigen::Vector3d>& coords, std::vector<Eigen::Matrix3d>& frames,
+                            std::vector<Eigen::Vector3d>& positions, bool normalize_frames) const {
+  const Impl& s = *impl_;
+  const Topology& topo = *s.topo;
+  if (s.count == 0) return;
+  if (!s.frames_factored) throw Error("ReferenceSolver::solve() before set_transitions()");
+  // Step 1: constrained neighbours move to the right-hand side (three columns, one
+  // per spatial row of F).
+  Eigen::MatrixXd bf = Eigen::MatrixXd::Zero(3 * s.count, 3);
   for (size_t e = 0; e < topo.edges.size(); ++e) {
     const uint32_t i = topo.edges[e][0], j = topo.edges[e][1];
-    const int ui = unknown[i], uj = unknown[j];
-    if (ui < 0 && uj < 0) continue;
-    const Eigen::Matrix3d& r = transitions[e];
-    // Residual u_j - R^T u_i: gradient (R R^T u_i - R u_j) for i, (u_j - R^T u_i) for j.
-    if (ui >= 0) {
-      add_block(ui, ui, r * r.transpose());
-      if (uj >= 0) add_block(ui, uj, -r);
-      else bf.block<3, 3>(3 * ui, 0) += r * p.frames[j].transpose();
-    }
-    if (uj >= 0) {
-      add_block(uj, uj, Eigen::Matrix3d::Identity());
-      if (ui >= 0) add_block(uj, ui, -r.transpose());
-      else bf.block<3, 3>(3 * uj, 0) += r.transpose() * p.frames[i].transpose();
-    }
+    const int ui = s.unknown[i], uj = s.unknown[j];
+    const Eigen::Matrix3d& r = s.transitions[e];
+    if (ui >= 0 && uj < 0) bf.block<3, 3>(3 * ui, 0) += r * frames[j].transpose();
+    if (uj >= 0 && ui < 0) bf.block<3, 3>(3 * uj, 0) += r.transpose() * frames[i].transpose();
   }
-  Sparse kmat(3 * count, 3 * count);
-  kmat.setFromTriplets(kf.begin(), kf.end());
-  Eigen::SimplicialLDLT<Sparse> frame_solver;
-  factor_or_throw(frame_solver, kmat, "frame system K_F");
-  const Eigen::MatrixXd uf = frame_solver.solve(bf);
-  for (size_t i = 0; i < n; ++i)
-    if (unknown[i] >= 0) {
-      p.frames[i] = uf.block<3, 3>(3 * unknown[i], 0).transpose();
-      if (p.normalize_frames) p.frames[i] = nearest_rotation(p.frames[i]);
+  const Eigen::MatrixXd uf = s.frame_solver.solve(bf);
+  for (size_t i = 0; i < topo.vertex_count; ++i)
+    if (s.unknown[i] >= 0) {
+      frames[i] = uf.block<3, 3>(3 * s.unknown[i], 0).transpose();
+      if (normalize_frames) frames[i] = nearest_rotation(frames[i]);
     }
 
-  // Step 2 (Eq. 5): sum over directed edges ||x_j - x_i - F_i c_ij||^2, matrix 2L.
-  std::vector<Triplet> lx;
-  Eigen::MatrixXd bx = Eigen::MatrixXd::Zero(count, 3);
-  for (size_t i = 0; i < n; ++i) {
-    if (unknown[i] < 0) continue;
-    const int ui = unknown[i];
-    lx.emplace_back(ui, ui, 2.0 * topo.degree(i));
+  // Step 2 (Eq. 5): sum over directed edges ||x_j - x_i - F_i c_ij||^2.
+  Eigen::MatrixXd bx = Eigen::MatrixXd::Zero(s.count, 3);
+  for (size_t i = 0; i < topo.vertex_count; ++i) {
+    const int ui = s.unknown[i];
+    if (ui < 0) continue;
     for (uint32_t e = topo.ring_begin[i]; e < topo.ring_begin[i + 1]; ++e) {
       const uint32_t j = topo.ring[e];
-      const uint32_t back = topo.find_entry(j, static_cast<uint32_t>(i));
-      const Eigen::Vector3d t_ij = p.frames[i] * coords[e];
-      const Eigen::Vector3d t_ji = p.frames[j] * coords[back];
-      bx.row(ui) += (t_ji - t_ij).transpose();
-      if (unknown[j] >= 0) lx.emplace_back(ui, unknown[j], -2.0);
-      else bx.row(ui) += 2.0 * p.positions[j].transpose();
+      bx.row(ui) += (frames[j] * coords[s.back[e]] - frames[i] * coords[e]).transpose();
+      if (s.unknown[j] < 0) bx.row(ui) += 2.0 * positions[j].transpose();
     }
   }
-  Sparse lmat(count, count);
-  lmat.setFromTriplets(lx.begin(), lx.end());
-  Eigen::SimplicialLDLT<Sparse> position_solver;
-  factor_or_throw(position_solver, lmat, "position system");
-  const Eigen::MatrixXd xs = position_solver.solve(bx);
-  for (size_t i = 0; i < n; ++i)
-    if (unknown[i] >= 0) p.positions[i] = xs.row(unknown[i]).transpose();
+  const Eigen::MatrixXd xs = s.position_solver.solve(bx);
+  for (size_t i = 0; i < topo.vertex_count; ++i)
+    if (s.unknown[i] >= 0) positions[i] = xs.row(s.unknown[i]).transpose();
+}
+
+void solve_reference(const Topology& topo, const std::vector<Eigen::Vector3d>& coords,
+                     const std::vector<Eigen::Matrix3d>& transitions, ReferenceProblem& p) {
+  ReferenceSolver solver(topo, p.is_free);
+  solver.set_transitions(transitions);
+  solver.solve(coords, p.frames, p.positions, p.normalize_frames);
 }
 
 std::vector<Eigen::Vector3d> reconstruct_from_anchor(const Mesh& mesh, const Encoding& enc, uint32_t anchor) {

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include <memory>
 #include <vector>
 
 namespace lrc::offline {
@@ -24,7 +25,33 @@ struct ReferenceProblem {
   bool normalize_frames = false;
 };
 
-// Solves both systems on the free vertices. `coords` are per ring entry of
+// The two systems on a fixed set of unknowns. The sparsity of K_F and the factor
+// of 2L depend only on the topology and the free set, so they are analysed and
+// factored once; set_transitions() refactors K_F numerically (shape interpolation
+// changes R_ij with t, an edit with fixed R_ij sets them once), solve() is two
+// right-hand sides and two substitutions. Free vertices used by no face are skipped.
+class ReferenceSolver {
+ public:
+  // Throws Error when a free component has no constrained neighbour (singular).
+  ReferenceSolver(const Topology& topology, const std::vector<uint8_t>& is_free);
+  ~ReferenceSolver();
+  ReferenceSolver(ReferenceSolver&&) noexcept;
+  ReferenceSolver& operator=(ReferenceSolver&&) noexcept;
+
+  // `transitions` per topology.edges entry (R_ij for i < j). Must precede solve().
+  void set_transitions(const std::vector<Eigen::Matrix3d>& transitions);
+  // frames / positions: in, the constrained vertices' values; out, the free ones'.
+  // `coords` per ring entry. normalize_frames: nearest rotation before step 2.
+  void solve(const std::vector<Eigen::Vector3d>& coords, std::vector<Eigen::Matrix3d>& frames,
+             std::vector<Eigen::Vector3d>& positions, bool normalize_frames) const;
+  int unknown_count() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Solves both systems on the free vertices (a ReferenceSolver used once). `coords` are per ring entry of
 // `topology` and `transitions` per topology.edges entry (R_ij for i < j).
 // Throws Error when a free component has no constrained neighbour (singular).
 void solve_reference(const Topology& topology, const std::vector<Eigen::Vector3d>& coords,
