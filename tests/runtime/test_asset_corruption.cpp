@@ -4,6 +4,7 @@
 // (style.md habit 5 and 9: "after a successful load, Run() can trust the data".)
 #include "lrc/format.hpp"
 #include "lrc/offline/procedural.hpp"
+#include "support/pose_buffers.hpp"
 #include "support/pose_harness.hpp"
 
 #include <doctest/doctest.h>
@@ -72,25 +73,11 @@ Status load(const std::vector<uint8_t>& bytes, AssetPtr* keep = nullptr) {
 
 // Poses an accepted asset once (random-ish handles) and checks the output is finite.
 bool pose_is_finite(const Asset* a) {
-  const size_t ws_size = (pose_workspace_size(a) + 63) / 64 * 64;
-  void* ws = std::aligned_alloc(kWorkspaceAlignment, ws_size ? ws_size : 64);
-  std::vector<float> p(3 * size_t(asset_render_vertex_count(a)) + 3), n(p.size());
+  PoseBuffers b(a);
   const float axis[3] = {1, 0.3f, 0.1f}, t[3] = {0.02f, 0.01f, 0};
-  std::vector<HandleTransform> h(asset_handle_count(a), transform_axis_angle(axis, 0.7f, 1.0f, t));
-  PoseJob job;
-  job.asset = a;
-  job.handles = h.data();
-  job.handle_count = h.size();
-  job.workspace = ws;
-  job.workspace_size = ws_size;
-  job.output.positions = p.data();
-  job.output.normals = n.data();
-  job.output.vertex_count = asset_render_vertex_count(a);
-  bool finite = job.run() == Status::ok;
-  job.blend = Blend::rotation;
-  finite = finite && job.run() == Status::ok;
-  for (size_t k = 0; k + 3 < p.size(); ++k) finite = finite && std::isfinite(p[k]) && std::isfinite(n[k]);
-  std::free(ws);
+  for (HandleTransform& h : b.handles) h = transform_axis_angle(axis, 0.7f, 1.0f, t);
+  bool finite = b.job().run() == Status::ok && b.job(Blend::rotation).run() == Status::ok;
+  for (size_t k = 0; k < b.positions.size(); ++k) finite = finite && std::isfinite(b.positions[k]) && std::isfinite(b.normals[k]);
   return finite;
 }
 

@@ -4,6 +4,7 @@
 #include "lrc/offline/encoding.hpp"
 #include "lrc/offline/procedural.hpp"
 #include "support/counting_allocator.hpp"
+#include "support/pose_buffers.hpp"
 #include "support/pose_harness.hpp"
 
 #include <doctest/doctest.h>
@@ -46,7 +47,7 @@ HandleTransform random_rigid(std::mt19937_64& rng, double diag) {
 
 TEST_CASE("soak: random edits on a 10k-vertex ROI stay finite, accurate, allocation-free and memory-flat") {
   const size_t frames = soak_frames();
-  const offline::Mesh bar = offline::make_bar(32, 320, 0.1, 2.0);
+  const offline::Mesh bar = offline::make_bar(32, 400, 0.1, 2.0);
   const double diag = offline::bounding_box_diagonal(bar.positions);
   std::vector<offline::RoiSpec> rois = {roi_where(bar, "bend", [](const Eigen::Vector3d& x) { return x.z() > 0.4; },
                                                   [](const Eigen::Vector3d& x) { return x.z() > 1.9; })};
@@ -56,20 +57,12 @@ TEST_CASE("soak: random edits on a 10k-vertex ROI stay finite, accurate, allocat
   REQUIRE(asset_roi_info(a, 0, &info) == Status::ok);
   const offline::Encoding enc = offline::encode(baked.mesh, baked.topology);
 
-  const size_t ws_size = pose_workspace_size(a);
-  void* ws = std::aligned_alloc(kWorkspaceAlignment, (ws_size + 63) / 64 * 64);
+  PoseBuffers buffers(a);
+  std::vector<HandleTransform>& handles = buffers.handles;
+  const std::vector<float>& positions = buffers.positions;
+  const std::vector<float>& normals = buffers.normals;
   const uint32_t render_count = asset_render_vertex_count(a);
-  std::vector<float> positions(3 * size_t(render_count)), normals(positions.size());
-  std::vector<HandleTransform> handles(asset_handle_count(a));
-  PoseJob job;
-  job.asset = a;
-  job.handles = handles.data();
-  job.handle_count = handles.size();
-  job.workspace = ws;
-  job.workspace_size = ws_size;
-  job.output.positions = positions.data();
-  job.output.normals = normals.data();
-  job.output.vertex_count = render_count;
+  const PoseJob job = buffers.job();
 
   std::mt19937_64 rng(20050801);
   uint64_t allocations = 0, failures = 0, non_finite_frames = 0, compared = 0;
@@ -102,12 +95,11 @@ TEST_CASE("soak: random edits on a 10k-vertex ROI stay finite, accurate, allocat
     }
     if (f + 1 == 1000) rss_at_1000 = resident_kib();
   }
-  std::free(ws);
   MESSAGE("soak: " << frames << " frames on a ROI of " << info.vertex_count << " vertices (" << info.free_count << " free, "
                    << info.factor_nonzeros << " factor nonzeros): " << 1e3 * pose_seconds / double(frames)
                    << " ms/frame, worst error " << worst << " x diagonal over " << compared << " comparisons, RSS "
                    << rss_at_1000 << " KiB at frame 1000, " << rss_end << " KiB at the end");
-  CHECK(info.vertex_count > 8000);
+  CHECK(info.vertex_count > 10000);
   CHECK(failures == 0);
   CHECK(non_finite_frames == 0);
   CHECK(allocations == 0);

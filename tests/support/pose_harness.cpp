@@ -1,10 +1,10 @@
 #include "support/pose_harness.hpp"
 
 #include "lrc/offline/reference_solver.hpp"
+#include "support/pose_buffers.hpp"
 
 #include <doctest/doctest.h>
 
-#include <cstdlib>
 
 namespace lrc::test {
 
@@ -25,28 +25,16 @@ Baked bake_and_load(const offline::Mesh& mesh, std::vector<offline::RoiSpec> roi
 
 std::vector<Eigen::Vector3d> pose(const Asset* asset, const std::vector<HandleTransform>& transforms, Blend blend,
                                   Normalize normalize, std::vector<Eigen::Vector3d>* normals_out) {
-  const size_t size = pose_workspace_size(asset);
-  void* ws = std::aligned_alloc(kWorkspaceAlignment, (size + 63) / 64 * 64);
-  const uint32_t count = asset_render_vertex_count(asset);
-  std::vector<float> p(3 * size_t(count)), nrm(3 * size_t(count));
-  PoseJob job;
-  job.asset = asset;
-  job.handles = transforms.data();
-  job.handle_count = transforms.size();
-  job.blend = blend;
-  job.normalize = normalize;
-  job.workspace = ws;
-  job.workspace_size = size;
-  job.output.positions = p.data();
-  job.output.normals = nrm.data();
-  job.output.vertex_count = count;
-  const Status s = job.run();
-  std::free(ws);
+  PoseBuffers buffers(asset);
+  buffers.handles = transforms;
+  const Status s = buffers.job(blend, normalize).run();
   REQUIRE_MESSAGE(s == Status::ok, status_message(s));
   std::vector<Eigen::Vector3d> out(asset_vertex_count(asset));
   const uint32_t* map = asset_render_to_vertex(asset);
   if (normals_out) normals_out->resize(out.size());
-  for (uint32_t r = 0; r < count; ++r) {
+  const std::vector<float>& p = buffers.positions;
+  const std::vector<float>& nrm = buffers.normals;
+  for (uint32_t r = 0; r < asset_render_vertex_count(asset); ++r) {
     out[map[r]] = Eigen::Vector3d(p[3 * r], p[3 * r + 1], p[3 * r + 2]);
     if (normals_out) (*normals_out)[map[r]] = Eigen::Vector3d(nrm[3 * r], nrm[3 * r + 1], nrm[3 * r + 2]);
   }
