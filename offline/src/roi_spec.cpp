@@ -110,7 +110,7 @@ std::vector<RoiSpec> parse_roi_spec(const std::string& text, const Mesh& mesh, c
   json doc;
   try {
     doc = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers that overflow
     fail(source, std::string("invalid JSON: ") + e.what());
   }
   only_keys(doc, source, {"rois"});

@@ -1,0 +1,51 @@
+// ROI spec parsing: selections resolve as documented (docs/roi-spec.md), and bad
+// specs are an Error naming the place (the lrc-bake CLI cases are in test_bake_errors.cpp).
+#include "lrc/offline/procedural.hpp"
+#include "lrc/offline/roi_spec.hpp"
+
+#include <doctest/doctest.h>
+
+#include <string>
+
+using namespace lrc::offline;
+
+namespace {
+
+std::string error_of(const std::string& json, const Mesh& mesh, const Topology& topo) {
+  try {
+    parse_roi_spec(json, mesh, topo, "spec.json");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("roi spec: selections resolve to the documented vertex sets") {
+  const Mesh grid = make_grid(6, 5);  // 7 x 6 vertices, vertex (i, j) = 7 j + i
+  const Topology topo = build_topology(grid);
+  const auto rois = parse_roi_spec(R"({"rois": [{"name": "r",
+      "region": {"rings": {"around": {"indices": [24]}, "count": 1}},
+      "handles": [{"name": "h", "select": {"indices": [24]}, "pivot": [1, 2, 3]}]}]})", grid, topo);
+  REQUIRE(rois.size() == 1);
+  CHECK(rois[0].region.size() == 7);  // vertex 24 and its 6 neighbours on the triangulated grid
+  CHECK(rois[0].handles[0].vertices == std::vector<uint32_t>{24});
+  CHECK(rois[0].handles[0].pivot->isApprox(Eigen::Vector3d(1, 2, 3)));
+  const auto all = parse_roi_spec(R"({"rois": [{"name": "all", "region": {"all": true},
+      "handles": [{"name": "c", "select": {"sphere": {"center": [0, 0, 0], "radius": 0.01}}}]}]})", grid, topo);
+  CHECK(all[0].region.size() == grid.positions.size());
+  CHECK(all[0].handles[0].vertices == std::vector<uint32_t>{0});
+}
+
+TEST_CASE("roi spec: malformed JSON, overflowing numbers and unknown keys are errors that say where") {
+  const Mesh grid = make_grid(6, 5);
+  const Topology topo = build_topology(grid);
+  // Found by fuzz_roi_spec: nlohmann reports number overflow as out_of_range, not parse_error.
+  CHECK(error_of(R"({"rois": [{"name": 1e99999}]})", grid, topo).find("invalid JSON") != std::string::npos);
+  CHECK(error_of("{", grid, topo).find("spec.json: invalid JSON") != std::string::npos);
+  CHECK(error_of(R"({"rois": [{"name": "a", "region": {"all": true}, "handles": [{"name": "h", "selct": {"all": true}}]}]})", grid, topo)
+            .find("rois[0].handles[0]: unknown key \"selct\"") != std::string::npos);
+  CHECK(error_of(R"({"rois": [{"name": "a", "region": {"indices": [420]}, "handles": []}]})", grid, topo)
+            .find("rois[0].region.indices[0]: vertex 420 out of range") != std::string::npos);
+}
