@@ -3,8 +3,9 @@
 // with F_i = M_i F_i_rest, solved once at bake time as one harmonic weight field
 // per handle: M_i = I + sum_k s_ik (A_k - I). So per frame and ROI:
 //   1. M_i from the weights (blend mode), nearest-rotation normalization;
-//   2. the position right-hand side of 2 L x = b (Eq. 5 with t_ij = M_i e_ij):
-//      b_i = -sum_j (M_i + M_j) e_ij + 2 sum_{j constrained} x_j;
+//   2. the position right-hand side of 2 L x = b (Eq. 5 with t_ij = M_i e_ij),
+//      b_i = -sum_j (M_i + M_j) e_ij + 2 sum_{j constrained} x_j, solved for the
+//      displacement from the rest pose (see the right-hand side below);
 //   3. forward and back substitution with the ROI's Cholesky factor L L^T = L_ff;
 // then area-weighted normals and the scatter to every render vertex.
 // Nothing here allocates; the workspace layout is fixed by pose_workspace_size().
