@@ -69,7 +69,9 @@ struct Asset;  // opaque, immutable after load
 
 // Validates `data[0, size)` and copies it into one allocation. On success *out
 // owns the asset (release with destroy_asset); on failure *out is null and
-// nothing is leaked. `data` may be freed right after the call.
+// nothing is leaked. `data` may be freed right after the call. Validation also
+// makes one temporary allocation (the factor check's scratch, about 24 bytes per
+// free vertex of the largest ROI), freed before the call returns.
 Status load_asset(const void* data, size_t size, Asset** out, const Allocator* allocator = nullptr);
 // Reads a whole file and calls load_asset(). Uses the allocator for the
 // temporary file buffer as well.
