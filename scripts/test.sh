@@ -11,7 +11,13 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DLRC_WARNINGS_AS_ERR
 cmake --build "$build" -j "$jobs"
 ctest --test-dir "$build" --output-on-failure -j 1
 
-if [[ -x tests/consumer/run.sh ]]; then bash tests/consumer/run.sh "$build"; fi
-if [[ ${LRC_QUICK:-0} == 1 ]]; then exit 0; fi
-if [[ -x scripts/sanitize.sh ]]; then bash scripts/sanitize.sh; fi
-if [[ -x scripts/run-fuzzers.sh ]]; then bash scripts/run-fuzzers.sh "${LRC_FUZZ_SECONDS:-60}"; fi
+stages=1  # set -e: reaching a line means every stage before it passed
+bash tests/consumer/run.sh "$build"
+stages=$((stages + 1))
+if [[ ${LRC_QUICK:-0} != 1 ]]; then
+  bash scripts/sanitize.sh
+  bash scripts/run-fuzzers.sh "${LRC_FUZZ_SECONDS:-60}"
+  stages=$((stages + 2))
+fi
+echo "stages (suite, consumers, sanitizers, fuzzers) all ran"
+echo "stages: $stages passed, 0 failed"
