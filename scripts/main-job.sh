@@ -28,8 +28,8 @@ if [[ -n ${DISPLAY:-}${WAYLAND_DISPLAY:-} ]]; then
 else
   out=${LRC_DEMO_OUT:-$build/demo-frames}
   echo "== no display: lrc-demo --headless, PNG frames into $out"
-  for scene in creature cactus figure; do
+  for scene in creature cactus figure morph; do
     "$build"/demo/lrc-demo --headless --frames 24 --size 800x600 --scene "$scene" --out "$out/$scene"
   done
-  ls "$out"/*/ | head -n 5
+  echo "PNG frames: $(ls "$out"/*/frame_*.png | wc -l) in $out/{creature,cactus,figure,morph}"
 fi
