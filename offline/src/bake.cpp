@@ -26,6 +26,7 @@ struct BakedRoi {
   std::vector<uint32_t> factor_columns, factor_rows;
   std::vector<double> factor_values;
   std::vector<double> weights;              // free x handles, row-major
+  std::vector<Eigen::Vector3d> pivots;      // per handle, defaults resolved
 };
 
 BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo, uint32_t first_handle, std::vector<std::string>& warnings) {
@@ -116,6 +117,7 @@ BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo, u
     for (int k = 0; k < nf; ++k) b.weights[size_t(k) * nh + h] = std::min(1.0, std::max(0.0, s[k]));  // [0,1] by the maximum principle; clamp round-off
   }
 
+  b.pivots = roles.pivots;
   b.stats.name = spec.name;
   b.stats.vertices = b.region_map.size();
   b.stats.free = size_t(nf);
@@ -219,14 +221,13 @@ BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const T
     rec.factor_begin = factor_rows.size();
     rec.weight_begin = weights.size();
     roi_records.push_back(rec);
-    const RoiRoles roles = classify_roi(specs[r], mesh, topo);  // pivots with defaults resolved
     for (size_t h = 0; h < specs[r].handles.size(); ++h) {
       format::HandleRecord hr{};
       copy_name(hr.name, specs[r].handles[h].name);
       hr.roi = uint32_t(r);
       hr.vertex_begin = uint32_t(handle_vertices.size());
       hr.vertex_count = uint32_t(specs[r].handles[h].vertices.size());
-      for (int k = 0; k < 3; ++k) hr.pivot[k] = roles.pivots[h][k];
+      for (int k = 0; k < 3; ++k) hr.pivot[k] = b.pivots[h][k];
       handle_records.push_back(hr);
       handle_vertices.insert(handle_vertices.end(), specs[r].handles[h].vertices.begin(), specs[r].handles[h].vertices.end());
     }
