@@ -211,6 +211,24 @@ Roi limb_roi(const std::string& name, const Tube& tube, double root_arc, double 
   return roi;
 }
 
+// The part of a vertical tube above `region_y` (pivot on the axis there); the handle
+// is everything above `handle_y`.
+Roi cap_roi(const std::string& name, const std::string& handle_name, const Mesh& mesh, const Tube& tube, double region_y,
+            double handle_y) {
+  Roi roi;
+  roi.name = name;
+  Handle h;
+  h.name = handle_name;
+  h.pivot = {0, region_y, 0};
+  for (uint32_t i = tube.first; i < tube.end; ++i) {
+    const double y = mesh.positions[i].y;
+    if (y > region_y) roi.region.push_back(i);
+    if (y > handle_y) h.vertices.push_back(i);
+  }
+  roi.handles.push_back(h);
+  return roi;
+}
+
 // First arc length where the tube's surface clears the body (signed distance > margin).
 double clear_arc(const Tube& tube, const std::function<double(double)>& radius_u, const std::function<double(Vec3)>& body_sdf,
                  double margin) {
@@ -256,20 +274,7 @@ Character make_creature() {
     add_sphere(c.mesh, centre, 0.12, Vec3{0, 0, 1}, 16);
   }
   // Head top: region above y = 1.2, handle = the dome cap.
-  {
-    Roi roi;
-    roi.name = "head";
-    Handle h;
-    h.name = "top";
-    h.pivot = {0, 1.15, 0};
-    for (uint32_t i = body_tube.first; i < body_tube.end; ++i) {
-      double y = c.mesh.positions[i].y;
-      if (y > 1.15) roi.region.push_back(i);
-      if (y > 1.6) h.vertices.push_back(i);
-    }
-    roi.handles.push_back(h);
-    c.rois.push_back(roi);
-  }
+  c.rois.push_back(cap_roi("head", "top", c.mesh, body_tube, 1.15, 1.6));
   const int tentacles = 6;
   for (int k = 0; k < tentacles; ++k) {
     double phi = 2 * kPi * (k + 0.5) / tentacles;
@@ -298,20 +303,7 @@ Character make_cactus() {
   column.rib_amplitude = 0.06;
   Tube column_tube = add_tube(c.mesh, column);
   auto body_sdf = [](Vec3 p) { return capsule_sdf(p, {0, 0.2, 0}, {0, 2.0, 0}, 0.28); };
-  {
-    Roi roi;
-    roi.name = "top";
-    Handle h;
-    h.name = "crown";
-    h.pivot = {0, 1.45, 0};
-    for (uint32_t i = column_tube.first; i < column_tube.end; ++i) {
-      double y = c.mesh.positions[i].y;
-      if (y > 1.45) roi.region.push_back(i);
-      if (y > 2.05) h.vertices.push_back(i);
-    }
-    roi.handles.push_back(h);
-    c.rois.push_back(roi);
-  }
+  c.rois.push_back(cap_roi("top", "crown", c.mesh, column_tube, 1.45, 2.05));
   struct ArmDef {
     const char* name;
     double angle, height, out, rise;
