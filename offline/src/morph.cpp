@@ -159,6 +159,37 @@ std::vector<double> spin_gauge(const Encoding& a, const Encoding& b) {
   return beta;
 }
 
+// Robust weights for the two least-squares systems (MorphOptions::coherence_angle).
+// theta_e, the angle of R_A^T R'_B, is how much edge e's frame transition changes
+// between the poses. A smooth deformation turns neighbouring frames alike, so it
+// changes each transition a little (the bar twisted by 180 degrees over 40 rings: 4.5
+// degrees per edge); where a pose is crumpled (cat-pose-01: 13% of its vertices have
+// an edge whose transition changes by more than 34 degrees, up to 170) the geodesic
+// R_ij(t) of neighbouring edges disagree, and in the unweighted solve that
+// disagreement spreads over the whole frame field and bends the smooth parts (the
+// cat's in-between grew by 8% in volume). The frame equation of edge e gets
+// exp(-(theta_e / angle)^2) and the position equations of vertex i (which use F_i)
+// the same function of the mean theta over i's ring, both plus a floor that keeps
+// the systems well conditioned. At t = 0 and t = 1 the forms are those of a mesh, both
+// systems are consistent and any positive weights give the same exact solution.
+ReferenceWeights coherence_weights(const Topology& topo, const std::vector<AxisAngle>& transition_log, double angle) {
+  ReferenceWeights w;
+  if (!(angle > 0) || !std::isfinite(angle)) return w;  // uniform: the paper's systems
+  constexpr double kFloor = 1e-3;
+  auto weight = [&](double theta) { return std::exp(-(theta / angle) * (theta / angle)) + kFloor; };
+  w.edge.resize(topo.edges.size());
+  for (size_t e = 0; e < topo.edges.size(); ++e) w.edge[e] = weight(transition_log[e].angle);
+  w.entry.resize(topo.ring.size());
+  for (size_t i = 0; i < topo.vertex_count; ++i) {
+    const uint32_t begin = topo.ring_begin[i], end = topo.ring_begin[i + 1];
+    if (begin == end) continue;
+    double sum = 0;
+    for (uint32_t e = begin; e < end; ++e) sum += transition_log[topo.ring_edge[e]].angle;
+    std::fill(w.entry.begin() + begin, w.entry.begin() + end, weight(sum / double(end - begin)));
+  }
+  return w;
+}
+
 // Connected components over referenced vertices (through ring edges); -1 elsewhere.
 std::vector<int> components(const Topology& topo, int& count) {
   std::vector<int> comp(topo.vertex_count, -1);
@@ -302,7 +333,7 @@ Morph::Impl::Impl(const Mesh& mesh_a, const Mesh& mesh_b, const MorphOptions& op
 
   std::vector<uint8_t> is_free = referenced;
   for (uint32_t v : anchors) is_free[v] = 0;
-  solver = std::make_unique<ReferenceSolver>(topo, is_free);
+  solver = std::make_unique<ReferenceSolver>(topo, is_free, coherence_weights(topo, transition_log, options.coherence_angle));
 }
 
 std::vector<Eigen::Vector3d> Morph::Impl::coords_at(double t) const {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <string>
 
 namespace lrc::offline {
@@ -42,9 +43,12 @@ struct ReferenceSolver::Impl {
   std::vector<std::array<int, 3>> diag_offset;           // per unknown
   std::vector<std::array<int, 3>> ij_offset, ji_offset;  // per edge (-1: not both unknown)
   std::vector<Eigen::Matrix3d> transitions;
+  std::vector<double> edge_weight, entry_weight;  // empty: 1
   Eigen::SimplicialLDLT<Sparse> frame_solver, position_solver;
   bool frames_factored = false;
 
+  double edge_w(size_t e) const { return edge_weight.empty() ? 1.0 : edge_weight[e]; }
+  double entry_w(size_t e) const { return entry_weight.empty() ? 1.0 : entry_weight[e]; }
   int offset(int row, int col) const {
     const int* inner = kmat.innerIndexPtr();
     const int begin = kmat.outerIndexPtr()[col], end = kmat.outerIndexPtr()[col + 1];
@@ -60,10 +64,25 @@ struct ReferenceSolver::Impl {
   }
 };
 
-ReferenceSolver::ReferenceSolver(const Topology& topo, const std::vector<uint8_t>& is_free) : impl_(new Impl) {
+ReferenceSolver::ReferenceSolver(const Topology& topo, const std::vector<uint8_t>& is_free, const ReferenceWeights& weights)
+    : impl_(new Impl) {
   Impl& s = *impl_;
   const size_t n = topo.vertex_count;
   s.topo = &topo;
+  if (!weights.edge.empty() && weights.edge.size() != topo.edges.size())
+    throw Error("ReferenceSolver: " + std::to_string(weights.edge.size()) + " edge weights for " + std::to_string(topo.edges.size()) + " edges");
+  if (!weights.entry.empty() && weights.entry.size() != topo.ring.size())
+    throw Error("ReferenceSolver: " + std::to_string(weights.entry.size()) + " ring entry weights for " + std::to_string(topo.ring.size()) + " entries");
+  auto check = [](const std::vector<double>& w, const char* what) {
+    for (size_t k = 0; k < w.size(); ++k)
+      if (!(w[k] > 0) || !std::isfinite(w[k]))
+        throw Error("ReferenceSolver: " + std::string(what) + " weight " + std::to_string(k) + " is " + std::to_string(w[k]) +
+                    " (weights must be positive and finite)");
+  };
+  check(weights.edge, "edge");
+  check(weights.entry, "ring entry");
+  s.edge_weight = weights.edge;
+  s.entry_weight = weights.entry;
   s.unknown.assign(n, -1);
   for (size_t i = 0; i < n; ++i)
     if (is_free[i] && topo.referenced(i)) s.unknown[i] = s.count++;
@@ -97,13 +116,16 @@ ReferenceSolver::ReferenceSolver(const Topology& topo, const std::vector<uint8_t
   }
   s.frame_solver.analyzePattern(s.kmat);
 
-  // Step 2's matrix (Eq. 5): twice the uniform Laplacian on the unknowns.
+  // Step 2's matrix (Eq. 5): twice the uniform Laplacian on the unknowns (with
+  // weights, edge ij counts w_ij + w_ji).
   std::vector<Triplet> lx;
   for (size_t i = 0; i < n; ++i) {
     if (s.unknown[i] < 0) continue;
-    lx.emplace_back(s.unknown[i], s.unknown[i], 2.0 * topo.degree(i));
-    for (uint32_t e = topo.ring_begin[i]; e < topo.ring_begin[i + 1]; ++e)
-      if (s.unknown[topo.ring[e]] >= 0) lx.emplace_back(s.unknown[i], s.unknown[topo.ring[e]], -2.0);
+    for (uint32_t e = topo.ring_begin[i]; e < topo.ring_begin[i + 1]; ++e) {
+      const double w = s.entry_w(e) + s.entry_w(s.back[e]);
+      lx.emplace_back(s.unknown[i], s.unknown[i], w);
+      if (s.unknown[topo.ring[e]] >= 0) lx.emplace_back(s.unknown[i], s.unknown[topo.ring[e]], -w);
+    }
   }
   Sparse lmat(s.count, s.count);
   lmat.setFromTriplets(lx.begin(), lx.end());
@@ -125,9 +147,9 @@ void ReferenceSolver::set_transitions(const std::vector<Eigen::Matrix3d>& transi
   std::fill(s.kmat.valuePtr(), s.kmat.valuePtr() + s.kmat.nonZeros(), 0.0);
   for (size_t e = 0; e < topo.edges.size(); ++e) {
     const int ui = s.unknown[topo.edges[e][0]], uj = s.unknown[topo.edges[e][1]];
-    const Eigen::Matrix3d& r = transitions[e];
-    if (ui >= 0) s.add_block(s.diag_offset[ui], r * r.transpose());
-    if (uj >= 0) s.add_block(s.diag_offset[uj], Eigen::Matrix3d::Identity());
+    const Eigen::Matrix3d r = s.edge_w(e) * transitions[e];
+    if (ui >= 0) s.add_block(s.diag_offset[ui], r * transitions[e].transpose());
+    if (uj >= 0) s.add_block(s.diag_offset[uj], s.edge_w(e) * Eigen::Matrix3d::Identity());
     if (ui >= 0 && uj >= 0) s.add_block(s.ij_offset[e], -r), s.add_block(s.ji_offset[e], -r.transpose());
   }
   s.frame_solver.factorize(s.kmat);
@@ -148,7 +170,7 @@ void ReferenceSolver::solve(const std::vector<Eigen::Vector3d>& coords, std::vec
   for (size_t e = 0; e < topo.edges.size(); ++e) {
     const uint32_t i = topo.edges[e][0], j = topo.edges[e][1];
     const int ui = s.unknown[i], uj = s.unknown[j];
-    const Eigen::Matrix3d& r = s.transitions[e];
+    const Eigen::Matrix3d r = s.edge_w(e) * s.transitions[e];
     if (ui >= 0 && uj < 0) bf.block<3, 3>(3 * ui, 0) += r * frames[j].transpose();
     if (uj >= 0 && ui < 0) bf.block<3, 3>(3 * uj, 0) += r.transpose() * frames[i].transpose();
   }
@@ -166,8 +188,9 @@ void ReferenceSolver::solve(const std::vector<Eigen::Vector3d>& coords, std::vec
     if (ui < 0) continue;
     for (uint32_t e = topo.ring_begin[i]; e < topo.ring_begin[i + 1]; ++e) {
       const uint32_t j = topo.ring[e];
-      bx.row(ui) += (frames[j] * coords[s.back[e]] - frames[i] * coords[e]).transpose();
-      if (s.unknown[j] < 0) bx.row(ui) += 2.0 * positions[j].transpose();
+      const double wij = s.entry_w(e), wji = s.entry_w(s.back[e]);
+      bx.row(ui) += (wji * frames[j] * coords[s.back[e]] - wij * frames[i] * coords[e]).transpose();
+      if (s.unknown[j] < 0) bx.row(ui) += (wij + wji) * positions[j].transpose();
     }
   }
   const Eigen::MatrixXd xs = s.position_solver.solve(bx);

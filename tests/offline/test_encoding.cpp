@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -135,4 +136,142 @@ TEST_CASE("reference solver: a ROI edit never moves vertices outside the ROI or 
   }
   CHECK(moved_outside == 0.0);
   CHECK(moved_inside > 0.05);  // the edit did something
+}
+
+namespace {
+
+// Rotation by a pseudo-random angle up to `max_angle` about a pseudo-random axis.
+Eigen::Matrix3d jitter(uint32_t& state, double max_angle) {
+  auto next = [&] {
+    state = state * 1664525u + 1013904223u;
+    return (state >> 8) * (1.0 / 16777216.0);  // [0, 1)
+  };
+  const Eigen::Vector3d axis(next() - 0.5, next() - 0.5, next() - 0.5);
+  return Eigen::AngleAxisd(max_angle * next(), axis.normalized()).toRotationMatrix();
+}
+
+}  // namespace
+
+TEST_CASE("reference solver: weighted systems are the weighted least-squares solutions (dense check)") {
+  // Independent truth: both energies written out row by row as dense least-squares
+  // problems, sqrt(w) times each residual, solved by Householder QR.
+  const Mesh mesh = make_uv_sphere(5, 7);
+  const Encoding enc = encode(mesh, build_topology(mesh));
+  const Topology& topo = enc.topology;
+  const size_t n = topo.vertex_count;
+  uint32_t state = 12345;
+  // Forms that belong to no mesh (as in shape interpolation): both systems inconsistent.
+  std::vector<Eigen::Matrix3d> transitions = enc.transitions;
+  for (auto& r : transitions) r = r * jitter(state, 0.3);
+  std::vector<Eigen::Vector3d> coords = enc.coords;
+  for (auto& c : coords) c = 1.1 * (jitter(state, 0.3) * c);
+  ReferenceWeights weights;
+  for (size_t e = 0; e < topo.edges.size(); ++e) weights.edge.push_back(0.05 + (e * 37 % 11) / 5.0);
+  for (size_t e = 0; e < topo.ring.size(); ++e) weights.entry.push_back(0.05 + (e * 53 % 13) / 4.0);
+
+  std::vector<uint8_t> is_free(n, 1);
+  is_free[0] = is_free[n / 2] = 0;  // two constrained vertices, with their own frames
+  std::vector<int> unknown(n, -1);
+  int count = 0;
+  for (size_t i = 0; i < n; ++i)
+    if (is_free[i]) unknown[i] = count++;
+  std::vector<Eigen::Matrix3d> frames(n, Eigen::Matrix3d::Identity());
+  frames[0] = enc.frames[0];
+  frames[n / 2] = jitter(state, 1.0) * enc.frames[n / 2];
+  std::vector<Eigen::Vector3d> positions(n, Eigen::Vector3d::Zero());
+  positions[0] = mesh.positions[0];
+  positions[n / 2] = mesh.positions[n / 2] + Eigen::Vector3d(0.1, 0, 0);
+
+  ReferenceSolver solver(topo, is_free, weights);
+  solver.set_transitions(transitions);
+  std::vector<Eigen::Matrix3d> solved_frames = frames;
+  std::vector<Eigen::Vector3d> solved_positions = positions;
+  solver.solve(coords, solved_frames, solved_positions, false);
+
+  // Frames: each spatial row u of F separates; residual sqrt(w) (u_j - R_ij^T u_i).
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3 * topo.edges.size(), 3 * count);
+  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(3 * topo.edges.size(), 3);
+  for (size_t e = 0; e < topo.edges.size(); ++e) {
+    const uint32_t i = topo.edges[e][0], j = topo.edges[e][1];
+    const double s = std::sqrt(weights.edge[e]);
+    const Eigen::Matrix3d rt = transitions[e].transpose();
+    if (unknown[j] >= 0) a.block<3, 3>(3 * e, 3 * unknown[j]) += s * Eigen::Matrix3d::Identity();
+    else b.block<3, 3>(3 * e, 0) -= s * frames[j].transpose();
+    if (unknown[i] >= 0) a.block<3, 3>(3 * e, 3 * unknown[i]) -= s * rt;
+    else b.block<3, 3>(3 * e, 0) += s * rt * frames[i].transpose();
+  }
+  const Eigen::MatrixXd u = a.householderQr().solve(b);
+  double frame_error = 0;
+  for (size_t i = 0; i < n; ++i)
+    if (unknown[i] >= 0) frame_error = std::max(frame_error, (u.block<3, 3>(3 * unknown[i], 0).transpose() - solved_frames[i]).norm());
+
+  // Positions, with the solver's frames: residual sqrt(w_ij) (x_j - x_i - F_i c_ij).
+  Eigen::MatrixXd ax = Eigen::MatrixXd::Zero(topo.ring.size(), count);
+  Eigen::MatrixXd bx = Eigen::MatrixXd::Zero(topo.ring.size(), 3);
+  for (size_t i = 0; i < n; ++i)
+    for (uint32_t e = topo.ring_begin[i]; e < topo.ring_begin[i + 1]; ++e) {
+      const uint32_t j = topo.ring[e];
+      const double s = std::sqrt(weights.entry[e]);
+      bx.row(e) = s * (solved_frames[i] * coords[e]).transpose();
+      if (unknown[j] >= 0) ax(e, unknown[j]) += s;
+      else bx.row(e) -= s * positions[j].transpose();
+      if (unknown[i] >= 0) ax(e, unknown[i]) -= s;
+      else bx.row(e) += s * positions[i].transpose();
+    }
+  const Eigen::MatrixXd xs = ax.householderQr().solve(bx);
+  double position_error = 0;
+  for (size_t i = 0; i < n; ++i)
+    if (unknown[i] >= 0) position_error = std::max(position_error, (xs.row(unknown[i]).transpose() - solved_positions[i]).norm());
+  MESSAGE("weighted solve vs dense least squares: frames " << frame_error << ", positions " << position_error);
+  CHECK(frame_error <= 1e-10);
+  CHECK(position_error <= 1e-10);
+
+  // The same problem unweighted differs (the weights do something), and the exact
+  // encoding is reproduced whatever the weights (both systems consistent).
+  ReferenceSolver uniform(topo, is_free);
+  uniform.set_transitions(transitions);
+  std::vector<Eigen::Matrix3d> uf = frames;
+  std::vector<Eigen::Vector3d> ux = positions;
+  uniform.solve(coords, uf, ux, false);
+  double differs = 0;
+  for (size_t i = 0; i < n; ++i) differs = std::max(differs, (ux[i] - solved_positions[i]).norm());
+  CHECK(differs > 1e-3);
+
+  std::vector<uint8_t> one_anchor(n, 1);
+  one_anchor[3] = 0;
+  ReferenceSolver exact(topo, one_anchor, weights);
+  exact.set_transitions(enc.transitions);
+  std::vector<Eigen::Matrix3d> ef(n, Eigen::Matrix3d::Identity());
+  ef[3] = enc.frames[3];
+  std::vector<Eigen::Vector3d> ex(n, Eigen::Vector3d::Zero());
+  ex[3] = mesh.positions[3];
+  exact.solve(enc.coords, ef, ex, false);
+  CHECK(max_error(ex, mesh.positions) / bounding_box_diagonal(mesh.positions) <= 1e-10);
+}
+
+TEST_CASE("reference solver: weights of the wrong count or not positive are an Error") {
+  const Mesh mesh = make_uv_sphere(5, 7);
+  const Topology topo = build_topology(mesh);
+  std::vector<uint8_t> is_free(topo.vertex_count, 1);
+  is_free[0] = 0;
+  auto message_of = [&](const ReferenceWeights& w) -> std::string {
+    try {
+      ReferenceSolver s(topo, is_free, w);
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return {};
+  };
+  ReferenceWeights short_edges;
+  short_edges.edge.assign(topo.edges.size() - 1, 1.0);
+  ReferenceWeights zero_entry;
+  zero_entry.entry.assign(topo.ring.size(), 1.0);
+  zero_entry.entry[4] = 0;
+  ReferenceWeights nan_edge;
+  nan_edge.edge.assign(topo.edges.size(), 1.0);
+  nan_edge.edge[2] = std::nan("");
+  CHECK(message_of(short_edges).find("edge weights for") != std::string::npos);
+  CHECK(message_of(zero_entry).find("positive") != std::string::npos);
+  CHECK(message_of(nan_edge).find("positive") != std::string::npos);
+  CHECK(message_of(ReferenceWeights{}).empty());
 }

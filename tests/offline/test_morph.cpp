@@ -140,6 +140,7 @@ TEST_CASE("morph: the in-between solver matches solve_reference() on the interpo
   const Mesh b = twisted(bar, 2.0, 1.5);
   MorphOptions options;
   options.normalize_frames = false;  // solve_reference() with the same setting
+  options.coherence_angle = 0;       // and its uniform weights (the weighted solver has its own test)
   Morph morph(bar, b, options);
   const double t = 0.4;
   const auto x = morph.at(t);
@@ -246,15 +247,33 @@ TEST_CASE("morph: real pose pairs keep edge lengths and volume better than linea
                    << " (max " << lrc.max << " vs " << linear.max << "); volume vs inputs' average LRC " << v_lrc * 100
                    << "% vs linear " << v_linear * 100 << "%");
     CHECK(lrc.mean <= 0.5 * linear.mean);
-    if (pair.a == "cat-reference.obj") {
-      // Known shortfall (docs/morph.md): cat-pose-01 is locally crumpled (146 fans
-      // fold, winding 0), the geodesic transitions there disagree around faces and
-      // the in-between comes out about 8% too large in volume. Reported, not fatal.
-      WARN(std::abs(v_lrc) <= 0.03);
-    } else {
-      CHECK(std::abs(v_lrc) <= 0.03);
-    }
+    CHECK(std::abs(v_lrc) <= 0.03);
   }
+}
+
+TEST_CASE("morph: coherence weights keep a crumpled pose from inflating the in-between (cat-pose-01)") {
+  // cat-pose-01 (a deformation-transfer output) is crumpled where the legs meet the
+  // body. With the paper's uniform least squares the disagreeing transitions there
+  // bend the smooth parts and the in-between grows by about 8% in volume; with the
+  // coherence weights (the default) the volume stays near the inputs' at every t.
+  const std::string path_a = lrc::test::shared_mesh("cat-reference.obj"), path_b = lrc::test::shared_mesh("cat-pose-01.obj");
+  if (path_a.empty() || path_b.empty()) return;
+  const Mesh a = load(path_a), b = load(path_b);
+  const double va = volume(a.positions, a.faces), vb = volume(b.positions, b.faces);
+  MorphOptions uniform;
+  uniform.coherence_angle = 0;
+  Morph weighted_morph(a, b), uniform_morph(a, b, uniform);
+  double worst_weighted = 0, worst_uniform = 0;
+  for (double t : {0.25, 0.5, 0.75}) {
+    const double v_ref = (1 - t) * va + t * vb;
+    worst_weighted = std::max(worst_weighted, std::abs(volume(weighted_morph.at(t), a.faces) / v_ref - 1));
+    worst_uniform = std::max(worst_uniform, std::abs(volume(uniform_morph.at(t), a.faces) / v_ref - 1));
+  }
+  MESSAGE("cat: worst volume change over t = 0.25, 0.5, 0.75: weighted " << worst_weighted * 100 << "%, uniform "
+                                                                         << worst_uniform * 100 << "%");
+  CHECK(worst_weighted <= 0.03);
+  CHECK(worst_uniform > 0.05);  // the weights are what fixes it
+  CHECK(rigid_error(uniform_morph.at(1), b.positions) <= 1e-8);
 }
 
 TEST_CASE("morph: different connectivity is an Error that says so") {

@@ -10,7 +10,9 @@
 // (unwrapped, so an interior vertex keeps its 2*pi); (a, b) are rebuilt from the
 // accumulated angle relative to the reference edge (B's frames spun about their
 // normals to best match A's: a gauge choice, exact at both ends). The transitions R_ij(t)
-// are the geodesic R_A exp(t log(R_A^T R_B)) on SO(3). docs/morph.md has the why.
+// are the geodesic R_A exp(t log(R_A^T R_B)) on SO(3); the two least-squares systems
+// weight each equation by how coherent its transition's change is with its
+// neighbours' (MorphOptions::coherence_angle). docs/morph.md has the why.
 #pragma once
 
 #include "lrc/offline/encoding.hpp"
@@ -42,6 +44,14 @@ struct MorphOptions {
   // Geodesically interpolated transitions are not exactly consistent around a face,
   // so the least-squares frames shrink slightly away from the anchor; this undoes it.
   bool normalize_frames = true;
+  // Robust weights (radians): the frame equation of an edge whose transition changes
+  // by theta between the poses is weighted exp(-(theta / coherence_angle)^2), a
+  // vertex's position equations by the same of its ring's mean theta (plus a floor
+  // of 1e-3). Smooth deformations change transitions by a few degrees per edge and
+  // keep weights near 1; crumpled regions of a pose (deformation-transfer output,
+  // scans) no longer bend the rest of the in-between. Exact at t = 0 and 1 whatever
+  // the value. 0 (or not finite): uniform weights, the paper's systems as written.
+  double coherence_angle = 0.3;
   // Anchor vertex per connected component: its frame and position are prescribed
   // (interpolated between the rigidly aligned inputs). Empty: for each component the
   // vertex nearest that component's centroid in A (ties: smallest index).

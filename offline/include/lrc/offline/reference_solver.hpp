@@ -25,6 +25,14 @@ struct ReferenceProblem {
   bool normalize_frames = false;
 };
 
+// Optional least-squares weights (empty: all 1). Any positive weights leave an exact
+// encoding's solution unchanged (both systems are then consistent); they decide how
+// disagreeing forms (shape interpolation) are traded off.
+struct ReferenceWeights {
+  std::vector<double> edge;   // per topology.edges entry: the frame equation F_j = F_i R_ij
+  std::vector<double> entry;  // per ring entry i->j: the position equation x_j - x_i = F_i c_ij
+};
+
 // The two systems on a fixed set of unknowns. The sparsity of K_F and the factor
 // of 2L depend only on the topology and the free set, so they are analysed and
 // factored once; set_transitions() refactors K_F numerically (shape interpolation
@@ -33,7 +41,8 @@ struct ReferenceProblem {
 class ReferenceSolver {
  public:
   // Throws Error when a free component has no constrained neighbour (singular).
-  ReferenceSolver(const Topology& topology, const std::vector<uint8_t>& is_free);
+  // Throws Error for weights of the wrong count or not positive and finite.
+  ReferenceSolver(const Topology& topology, const std::vector<uint8_t>& is_free, const ReferenceWeights& weights = {});
   ~ReferenceSolver();
   ReferenceSolver(ReferenceSolver&&) noexcept;
   ReferenceSolver& operator=(ReferenceSolver&&) noexcept;
