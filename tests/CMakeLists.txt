@@ -3,7 +3,7 @@ find_package(doctest REQUIRED)
 # Real meshes from ../shared/meshes (never committed); tests skip with a message when absent.
 set(LRC_SHARED_MESHES "${PROJECT_SOURCE_DIR}/../shared/meshes" CACHE PATH "Folder of the shared test meshes")
 
-add_library(lrc_test_support STATIC support/test_main.cpp support/test_support.cpp)
+add_library(lrc_test_support STATIC support/test_main.cpp support/test_support.cpp support/cli_run.cpp)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/support/counting_allocator.cpp)
   target_sources(lrc_test_support PRIVATE support/counting_allocator.cpp)
 endif()

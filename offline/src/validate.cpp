@@ -10,6 +10,7 @@
 #include "lrc/offline/validate.hpp"
 
 #include "import_common.hpp"
+#include "union_find.hpp"
 
 #include <algorithm>
 #include <tuple>
@@ -37,22 +38,6 @@ class CappedList {
   std::string kind_;
   std::vector<std::string> listed_;
   size_t count_ = 0;
-};
-
-class UnionFind {
- public:
-  explicit UnionFind(size_t n) {
-    parent_.reserve(n);
-    for (size_t i = 0; i < n; ++i) parent_.push_back(i);
-  }
-  size_t find(size_t x) {
-    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
-    return x;
-  }
-  void unite(size_t a, size_t b) { parent_[find(a)] = find(b); }
-
- private:
-  std::vector<size_t> parent_;
 };
 
 // One face's use of an undirected edge; `forward` when the face runs lo -> hi.

@@ -3,8 +3,10 @@
 //
 //   lrc-morph A B --t T -o out.obj
 //   lrc-morph A B --steps N -o frames/out_%d.obj     (t = k/(N-1), k = 0..N-1)
+//   lrc-morph A B --repair ...                        (topology repair planned on A)
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/morph.hpp"
+#include "lrc/offline/repair.hpp"
 #include "lrc/offline/validate.hpp"
 
 #include <chrono>
@@ -21,7 +23,8 @@ using namespace lrc::offline;
 namespace {
 
 const char* const kUsage =
-    "usage: lrc-morph A B (--t T | --steps N) -o OUT [--linear] [--anchor V]\n"
+    "usage: lrc-morph A B (--t T | --steps N) -o OUT [--linear] [--anchor V] [--repair]\n"
+    "                 [--coherence-angle RAD]\n"
     "  A, B       two poses with identical connectivity (OBJ, OFF, PLY, glTF/GLB)\n"
     "  --t T      one in-between at t = T (0: A, 1: B rigidly aligned to A)\n"
     "  --steps N  N in-betweens at t = k/(N-1), k = 0..N-1 (N >= 2); OUT is a pattern\n"
@@ -29,14 +32,24 @@ const char* const kUsage =
     "             before the extension\n"
     "  -o OUT     output OBJ (written atomically)\n"
     "  --linear   write the linear interpolation of positions instead (for comparison)\n"
-    "  --anchor V anchor vertex (default: nearest the centroid; one-component meshes)\n";
+    "  --anchor V anchor vertex (default: nearest the centroid; one-component meshes)\n"
+    "  --coherence-angle RAD\n"
+    "             robust weights: equations whose transition changes by theta between\n"
+    "             the poses count exp(-(theta/RAD)^2) (default 0.3; 0: the paper's\n"
+    "             uniform least squares; docs/morph.md)\n"
+    "  --repair   repair the topology first (duplicated faces, orientation, non-manifold\n"
+    "             vertices and edges), planned from A's faces and applied identically to\n"
+    "             A and B, one stderr line per kind of fix; split vertices are appended,\n"
+    "             so OUT then has the repaired vertex count (V in --anchor is a repaired\n"
+    "             index; the first |A| vertices keep their indices)\n";
 
 struct Args {
   std::string a, b, out;
   double t = 0;
   int steps = 0;  // 0: single --t
-  bool has_t = false, linear = false;
+  bool has_t = false, linear = false, repair = false;
   long anchor = -1;
+  double coherence_angle = MorphOptions{}.coherence_angle;
 };
 
 [[noreturn]] void usage_error(const std::string& message) {
@@ -81,6 +94,11 @@ Args parse(int argc, char** argv) {
       args.out = value();
     } else if (s == "--linear") {
       args.linear = true;
+    } else if (s == "--coherence-angle") {
+      args.coherence_angle = parse_double(s, value());
+      if (args.coherence_angle < 0) usage_error("--coherence-angle expects an angle >= 0 in radians");
+    } else if (s == "--repair") {
+      args.repair = true;
     } else if (s == "--anchor") {
       args.anchor = parse_long(s, value());
       if (args.anchor < 0) usage_error("--anchor expects a vertex index >= 0");
@@ -113,18 +131,46 @@ std::string output_path(const std::string& pattern, int k) {
   return pattern.substr(0, insert) + "_" + number + pattern.substr(insert);
 }
 
-Mesh load(const std::string& path) {
+Mesh import(const std::string& path) {
   ImportedMesh im = import_mesh_file(path);
   for (const auto& w : im.warnings) std::cerr << "lrc-morph: " << path << ": warning: " << w << "\n";
-  const MeshReport report = validate_mesh(im.mesh);
+  return std::move(im.mesh);
+}
+
+// Throws Error listing the problems unless validate_mesh() accepts `mesh`; `hint`
+// is appended to the message.
+void check(const std::string& path, const Mesh& mesh, const std::string& hint = {}) {
+  const MeshReport report = validate_mesh(mesh);
   for (const auto& w : report.warnings) std::cerr << "lrc-morph: " << path << ": warning: " << w << "\n";
   if (!report.ok()) {
     std::string message = path + " cannot be interpolated (" + std::to_string(report.problems.size()) + " problem" +
                           (report.problems.size() == 1 ? "" : "s") + "):";
     for (const auto& p : report.problems) message += "\n  " + p;
-    throw Error(message);
+    throw Error(message + hint);
   }
-  return std::move(im.mesh);
+}
+
+// --repair: one plan from A's connectivity, applied to both (docs/morph.md).
+void repair(const Args& args, Mesh& a, Mesh& b) {
+  const auto start = std::chrono::steady_clock::now();
+  MeshRepair plan;
+  try {
+    plan = plan_repair(a);
+  } catch (const Error& e) {
+    throw Error(args.a + ": " + e.what());
+  }
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  for (const auto& line : plan.actions) std::cerr << "lrc-morph: repair: " << line << "\n";
+  for (const auto& line : plan.notes) std::cerr << "lrc-morph: repair: note: " << line << "\n";
+  std::fprintf(stderr, "lrc-morph: repair: %s%zu -> %zu vertices, %zu -> %zu faces (planned in %.1f ms)\n",
+               plan.changed() ? "" : "nothing to repair; ", a.positions.size(), plan.source_vertex.size(), a.faces.size(),
+               plan.faces.size(), ms);
+  try {
+    b = apply_repair(plan, b);
+  } catch (const Error& e) {
+    throw Error(args.b + ": " + e.what() + " (the plan is made from A)");
+  }
+  a = apply_repair(plan, a);
 }
 
 }  // namespace
@@ -133,9 +179,19 @@ int main(int argc, char** argv) {
   const Args args = parse(argc, argv);
   try {
     using clock = std::chrono::steady_clock;
-    const Mesh a = load(args.a), b = load(args.b);
+    Mesh a = import(args.a);
+    const std::string hint =
+        "\n(--repair fixes duplicated faces, inconsistent orientation and non-manifold edges and vertices, the same way in both poses)";
+    if (!args.repair) check(args.a, a, hint);
+    Mesh b = import(args.b);
+    if (args.repair) {
+      repair(args, a, b);
+      check(args.a + " (repaired)", a);
+    }
+    check(args.b + (args.repair ? " (repaired)" : ""), b, args.repair ? "" : hint);
     MorphOptions options;
     if (args.anchor >= 0) options.anchors = {static_cast<uint32_t>(args.anchor)};
+    options.coherence_angle = args.coherence_angle;
     const auto prepare_start = clock::now();
     Morph morph(a, b, options);
     const double prepare_ms = std::chrono::duration<double, std::milli>(clock::now() - prepare_start).count();

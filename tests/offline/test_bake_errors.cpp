@@ -3,12 +3,9 @@
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/procedural.hpp"
 
-#include <doctest/doctest.h>
+#include "support/cli_run.hpp"
 
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <dirent.h>
-#include <unistd.h>
+#include <doctest/doctest.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -21,66 +18,13 @@ namespace {
 
 const std::string kBake = LRC_BINARY_DIR "/offline/lrc-bake";
 
-std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-void write_all(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
-bool exists(const std::string& path) {
-  struct stat st;
-  return ::stat(path.c_str(), &st) == 0;
-}
-std::string quote(const std::string& s) { return "'" + s + "'"; }
-
-// A temp folder removed (with its files) at the end.
-struct TempDir {
-  std::string path;
-  TempDir() {
-    char tmpl[] = "/tmp/lrc-bake-errors-XXXXXX";
-    REQUIRE(mkdtemp(tmpl) != nullptr);
-    path = tmpl;
-  }
-  ~TempDir() {
-    if (DIR* d = opendir(path.c_str())) {
-      while (dirent* e = readdir(d))
-        if (std::string(e->d_name) != "." && std::string(e->d_name) != "..") std::remove((path + "/" + e->d_name).c_str());
-      closedir(d);
-    }
-    rmdir(path.c_str());
-  }
-  std::string operator/(const std::string& name) const { return path + "/" + name; }
-  std::vector<std::string> files() const {
-    std::vector<std::string> out;
-    if (DIR* d = opendir(path.c_str())) {
-      while (dirent* e = readdir(d))
-        if (e->d_name[0] != '.') out.push_back(e->d_name);
-      closedir(d);
-    }
-    return out;
-  }
-};
-
-struct Run {
-  int code = -1;
-  std::string out, err;
-};
-
-Run bake(const TempDir& dir, const std::string& args) {
-  const std::string cmd = quote(kBake) + " " + args + " >" + quote(dir / "stdout.txt") + " 2>" + quote(dir / "stderr.txt");
-  const int status = std::system(cmd.c_str());
-  Run r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-  r.out = read_all(dir / "stdout.txt");
-  r.err = read_all(dir / "stderr.txt");
-  std::remove((dir / "stdout.txt").c_str());
-  std::remove((dir / "stderr.txt").c_str());
-  return r;
-}
+using lrc::test::quote;
+using lrc::test::TempDir;
+using Run = lrc::test::ToolRun;
+std::string read_all(const std::string& path) { return lrc::test::read_file(path); }
+void write_all(const std::string& path, const std::string& text) { lrc::test::write_file(path, text); }
+bool exists(const std::string& path) { return lrc::test::file_exists(path); }
+Run bake(const TempDir& dir, const std::string& args) { return lrc::test::run_tool(kBake, dir, args); }
 
 // An OBJ from text lines.
 std::string obj(const std::vector<std::string>& lines) {
