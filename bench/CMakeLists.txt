@@ -4,3 +4,8 @@ add_executable(lrc-bench-pose bench_pose.cpp)
 target_link_libraries(lrc-bench-pose PRIVATE lrc::offline lrc_warnings)
 target_include_directories(lrc-bench-pose PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
 target_compile_definitions(lrc-bench-pose PRIVATE LRC_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+
+# Shape interpolation: Morph::at beside both systems solved from scratch with Eigen.
+add_executable(lrc-bench-morph bench_morph.cpp)
+target_link_libraries(lrc-bench-morph PRIVATE lrc::offline lrc_warnings)
+target_compile_definitions(lrc-bench-morph PRIVATE LRC_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")

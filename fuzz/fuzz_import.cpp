@@ -1,9 +1,11 @@
 // libFuzzer target: one mesh importer on arbitrary bytes, then validation and,
-// for a valid mesh, topology. Importers report bad input by throwing
+// for a valid mesh, topology; then the topology repair (lrc-morph --repair) on
+// whatever was imported, and the same checks on its result. Importers report bad input by throwing
 // lrc::offline::Error only; any other exception escaping is a bug and crashes.
 // Built once per format: LRC_FUZZ_FORMAT_{obj,off,ply,gltf} (gltf: .glb when
 // the input starts with the binary glTF magic).
 #include "lrc/offline/import.hpp"
+#include "lrc/offline/repair.hpp"
 #include "lrc/offline/topology.hpp"
 #include "lrc/offline/validate.hpp"
 
@@ -35,6 +37,22 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (v >= imported.mesh.positions.size()) __builtin_trap();
     const MeshReport report = validate_mesh(imported.mesh);
     if (report.ok()) (void)build_topology(imported.mesh);
+
+    // The repair's contract: in-range indices and sources, no vertex split in a mesh
+    // that already validates (it may only be re-oriented), and `remaining` empty
+    // exactly when the repaired mesh validates.
+    const MeshRepair plan = plan_repair(imported.mesh);
+    const Mesh repaired = apply_repair(plan, imported.mesh);
+    if (repaired.positions.size() != plan.source_vertex.size()) __builtin_trap();
+    for (uint32_t v : plan.source_vertex)
+      if (v >= imported.mesh.positions.size()) __builtin_trap();
+    for (const Face& f : repaired.faces)
+      for (uint32_t v : f)
+        if (v >= repaired.positions.size()) __builtin_trap();
+    if (report.ok() && plan.new_vertices != 0) __builtin_trap();
+    const MeshReport after = validate_mesh(repaired);
+    if (after.ok() != plan.remaining.empty()) __builtin_trap();
+    if (after.ok()) (void)build_topology(repaired);
   } catch (const Error&) {
     // expected for bad input
   }
