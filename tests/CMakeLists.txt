@@ -22,7 +22,8 @@ file(GLOB runtime_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/*.
 file(GLOB offline_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/offline/*.cpp)
 if(LRC_BUILD_OFFLINE)
   add_executable(lrc_tests ${runtime_tests} ${offline_tests})
-  target_link_libraries(lrc_tests PRIVATE lrc_test_support lrc::offline)
+  find_package(TinyGLTF REQUIRED)  # an independent reader for the glTF export's tests
+  target_link_libraries(lrc_tests PRIVATE lrc_test_support lrc::offline TinyGLTF::TinyGLTF)
   target_include_directories(lrc_tests PRIVATE ${PROJECT_SOURCE_DIR}/offline/src ${PROJECT_SOURCE_DIR}/runtime/src)
   add_test(NAME lrc_tests COMMAND lrc_tests --no-intro=true --force-colors=false)
   set_tests_properties(lrc_tests PROPERTIES ENVIRONMENT "LRC_BUILD_DIR=${PROJECT_BINARY_DIR}")

@@ -4,11 +4,13 @@
 //   lrc-morph A B --t T -o out.obj
 //   lrc-morph A B --steps N -o frames/out_%d.obj     (t = k/(N-1), k = 0..N-1)
 //   lrc-morph A B --repair ...                        (topology repair planned on A)
+#include "lrc/offline/export_gltf.hpp"
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/morph.hpp"
 #include "lrc/offline/repair.hpp"
 #include "lrc/offline/validate.hpp"
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -24,13 +26,16 @@ namespace {
 
 const char* const kUsage =
     "usage: lrc-morph A B (--t T | --steps N) -o OUT [--linear] [--anchor V] [--repair]\n"
-    "                 [--coherence-angle RAD]\n"
+    "                 [--coherence-angle RAD] [--seconds S]\n"
     "  A, B       two poses with identical connectivity (OBJ, OFF, PLY, glTF/GLB)\n"
     "  --t T      one in-between at t = T (0: A, 1: B rigidly aligned to A)\n"
     "  --steps N  N in-betweens at t = k/(N-1), k = 0..N-1 (N >= 2); OUT is a pattern\n"
     "             with %d or {} for k (zero-padded to 3 digits), else _NNN is inserted\n"
     "             before the extension\n"
-    "  -o OUT     output OBJ (written atomically)\n"
+    "  -o OUT     output OBJ (written atomically); OUT ending in .glb: one glTF 2.0 file\n"
+    "             instead, the first in-between as the mesh, the others as morph targets,\n"
+    "             with an animation \"morph\" that plays them in order (no pattern)\n"
+    "  --seconds S  length of that animation (default 1)\n"
     "  --linear   write the linear interpolation of positions instead (for comparison)\n"
     "  --anchor V anchor vertex (default: nearest the centroid; one-component meshes)\n"
     "  --coherence-angle RAD\n"
@@ -50,7 +55,15 @@ struct Args {
   bool has_t = false, linear = false, repair = false;
   long anchor = -1;
   double coherence_angle = MorphOptions{}.coherence_angle;
+  double seconds = GltfMorphOptions{}.seconds;
 };
+
+bool ends_with_glb(const std::string& path) {
+  if (path.size() < 4) return false;
+  std::string ext = path.substr(path.size() - 4);
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".glb";
+}
 
 [[noreturn]] void usage_error(const std::string& message) {
   std::cerr << "lrc-morph: " << message << "\n" << kUsage;
@@ -97,6 +110,9 @@ Args parse(int argc, char** argv) {
     } else if (s == "--coherence-angle") {
       args.coherence_angle = parse_double(s, value());
       if (args.coherence_angle < 0) usage_error("--coherence-angle expects an angle >= 0 in radians");
+    } else if (s == "--seconds") {
+      args.seconds = parse_double(s, value());
+      if (!(args.seconds > 0)) usage_error("--seconds expects a positive number");
     } else if (s == "--repair") {
       args.repair = true;
     } else if (s == "--anchor") {
@@ -200,16 +216,36 @@ int main(int argc, char** argv) {
     if (args.has_t && (args.t < 0 || args.t > 1)) std::fprintf(stderr, "lrc-morph: note: t = %g extrapolates beyond A and B\n", args.t);
 
     const int count = args.steps > 0 ? args.steps : 1;
+    const bool glb = ends_with_glb(args.out);
+    std::vector<std::vector<Eigen::Vector3d>> poses;  // .glb: every in-between, written at the end
+    GltfMorphOptions gltf;
+    gltf.seconds = args.seconds;
     double total_ms = 0;
     for (int k = 0; k < count; ++k) {
       const double t = args.steps > 0 ? double(k) / (count - 1) : args.t;
       const auto start = clock::now();
-      const std::vector<Eigen::Vector3d> x = args.linear ? morph.linear(t) : morph.at(t);
+      std::vector<Eigen::Vector3d> x = args.linear ? morph.linear(t) : morph.at(t);
       const double ms = std::chrono::duration<double, std::milli>(clock::now() - start).count();
       total_ms += ms;
+      if (glb) {
+        char name[32];
+        std::snprintf(name, sizeof name, "t=%.4g", t);
+        gltf.names.push_back(name);
+        poses.push_back(std::move(x));
+        std::printf("in-between %d/%d (t=%.3f): %.1f ms\n", k + 1, count, t, ms);
+        continue;
+      }
       const std::string path = args.steps > 0 ? output_path(args.out, k) : args.out;
       write_obj_file(path, x, morph.faces());
       std::printf("in-between %d/%d (t=%.3f): %.1f ms -> %s\n", k + 1, count, t, ms, path.c_str());
+    }
+    if (glb) {
+      write_gltf_morph_file(args.out, poses, morph.faces(), gltf);
+      if (count == 1)
+        std::printf("wrote %s: one in-between (a plain mesh)\n", args.out.c_str());
+      else
+        std::printf("wrote %s: %d in-betweens (%d morph target%s, animation \"morph\" of %.3g s)\n", args.out.c_str(), count,
+                    count - 1, count == 2 ? "" : "s", args.seconds);
     }
     if (count > 1) std::printf("mean %.1f ms per in-between\n", total_ms / count);
     return 0;

@@ -1,6 +1,7 @@
 // lrc-morph as a user runs it: usage errors exit 2, bad pairs exit 1 naming the
 // problem with no output written, --steps writes every in-between, --repair makes a
 // pose pair with a fin morphable, --coherence-angle reaches the solver.
+#include "lrc/offline/export_gltf.hpp"
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/morph.hpp"
 #include "lrc/offline/procedural.hpp"
@@ -9,6 +10,7 @@
 #include <Eigen/Geometry>
 #include <doctest/doctest.h>
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -38,6 +40,13 @@ Mesh with_fin(Mesh m, size_t face) {
   m.faces.push_back({f[0], f[1], tip});
   m.faces.push_back({f[1], f[0], tip});
   return m;
+}
+
+// Meshes a and b as a.obj and b.obj in `dir`; returns the pair as lrc-morph's first two arguments.
+std::string write_pair(const TempDir& dir, const Mesh& a, const Mesh& b) {
+  write_obj_file(dir / "a.obj", a.positions, a.faces);
+  write_obj_file(dir / "b.obj", b.positions, b.faces);
+  return quote(dir / "a.obj") + " " + quote(dir / "b.obj");
 }
 
 double max_distance(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
@@ -95,9 +104,7 @@ TEST_CASE("lrc-morph: --steps writes every in-between, t = 0 and 1 are the input
   REQUIRE(lrc::test::file_exists(kMorph));
   TempDir dir("lrc-morph-cli");
   const Mesh a = twisted_bar(0), b = twisted_bar(2.0);
-  write_obj_file(dir / "a.obj", a.positions, a.faces);
-  write_obj_file(dir / "b.obj", b.positions, b.faces);
-  const auto r = morph_tool(dir, quote(dir / "a.obj") + " " + quote(dir / "b.obj") + " --steps 3 -o " + quote(dir / "m.obj"));
+  const auto r = morph_tool(dir, write_pair(dir, a, b) + " --steps 3 -o " + quote(dir / "m.obj"));
   INFO(r.err);
   REQUIRE(r.code == 0);
   CHECK(r.out.find("mean") != std::string::npos);
@@ -124,9 +131,7 @@ TEST_CASE("lrc-morph: --repair plans on A, applies to both and morphs") {
   REQUIRE(lrc::test::file_exists(kMorph));
   TempDir dir("lrc-morph-cli");
   const Mesh a = with_fin(twisted_bar(0), 20), b = with_fin(twisted_bar(1.0), 20);
-  write_obj_file(dir / "a.obj", a.positions, a.faces);
-  write_obj_file(dir / "b.obj", b.positions, b.faces);
-  const auto r = morph_tool(dir, quote(dir / "a.obj") + " " + quote(dir / "b.obj") + " --repair --t 0 -o " + quote(dir / "m.obj"));
+  const auto r = morph_tool(dir, write_pair(dir, a, b) + " --repair --t 0 -o " + quote(dir / "m.obj"));
   INFO(r.err);
   REQUIRE(r.code == 0);
   CHECK(r.err.find("repair: dropped 2 duplicated faces") != std::string::npos);
@@ -136,4 +141,30 @@ TEST_CASE("lrc-morph: --repair plans on A, applies to both and morphs") {
   REQUIRE(m.positions.size() == a.positions.size());  // the fin's tip stays (unreferenced)
   m.positions.pop_back();
   CHECK(max_distance(m.positions, clean.positions) <= 1e-12);
+}
+
+TEST_CASE("lrc-morph: OUT.glb is one glTF file holding every in-between") {
+  REQUIRE(lrc::test::file_exists(kMorph));
+  TempDir dir("lrc-morph-cli");
+  const Mesh a = twisted_bar(0), b = twisted_bar(2.0);
+  const auto r = morph_tool(dir, write_pair(dir, a, b) + " --steps 4 --seconds 3 -o " + quote(dir / "m.glb"));
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(r.out.find("4 in-betweens (3 morph targets") != std::string::npos);
+  CHECK(dir.files() == std::vector<std::string>{"a.obj", "b.obj", "m.glb"});
+  // The file is exactly what the library writes for the same in-betweens.
+  Morph morph(a, b);
+  std::vector<std::vector<Eigen::Vector3d>> poses;
+  GltfMorphOptions options;
+  options.seconds = 3;
+  for (int k = 0; k < 4; ++k) {
+    poses.push_back(morph.at(k / 3.0));
+    char name[32];
+    std::snprintf(name, sizeof name, "t=%.4g", k / 3.0);
+    options.names.push_back(name);
+  }
+  CHECK(lrc::test::read_file(dir / "m.glb") == std::string(reinterpret_cast<const char*>(gltf_morph_bytes(poses, a.faces, options).data()),
+                                                          gltf_morph_bytes(poses, a.faces, options).size()));
+  const Mesh base = import_mesh_file(dir / "m.glb").mesh;
+  CHECK(base.faces == a.faces);
 }

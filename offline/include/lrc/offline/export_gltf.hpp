@@ -1,0 +1,37 @@
+// A sequence of poses of one connectivity (lrc-morph's in-betweens) as one binary
+// glTF 2.0 file (.glb) that engines play natively: the first pose is the mesh, every
+// further pose a morph target (POSITION and NORMAL deltas), and an animation
+// "morph" whose weights channel walks through the targets in order with LINEAR
+// interpolation, so between two keys an engine blends two consecutive in-betweens.
+// Rotations stay rotations at the keys; between keys the blend is linear, so more
+// steps follow the rotating path more closely (docs/morph.md, "glTF output").
+#pragma once
+
+#include "lrc/offline/mesh.hpp"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lrc::offline {
+
+struct GltfMorphOptions {
+  double seconds = 1.0;             // animation length: key k at k / (poses - 1) * seconds
+  std::vector<std::string> names;   // optional per pose (mesh.extras.targetNames for poses 1..)
+};
+
+// The .glb bytes. Float32 positions and area-weighted unit normals (a vertex used
+// by no face gets (0, 0, 1)); uint32 indices. One pose: a plain mesh, no targets,
+// no animation. Throws Error for no pose, poses of different sizes, a face index out
+// of range, a non-finite coordinate or a non-positive or non-finite `seconds`.
+// Deterministic: the same input gives the same bytes.
+std::vector<uint8_t> gltf_morph_bytes(const std::vector<std::vector<Eigen::Vector3d>>& poses, const std::vector<Face>& faces,
+                                      const GltfMorphOptions& options = {});
+
+// gltf_morph_bytes() written atomically (temp file + rename).
+void write_gltf_morph_file(const std::string& path, const std::vector<std::vector<Eigen::Vector3d>>& poses,
+                           const std::vector<Face>& faces, const GltfMorphOptions& options = {});
+
+}  // namespace lrc::offline
