@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job (README's first command): build everything, bake the bundled
 # procedural characters (the build does it: build/samples/*.lrc), pose one with
-# lrc-pose, bake and pose a real mesh from ../shared/meshes when it is there, then
+# lrc-pose, bake and pose a real mesh from ../shared/meshes when it is there (and
+# morph the cat's two poses into a glTF), then
 # run the demo: windowed where there is a display, headless (PNG frames) otherwise.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,6 +21,11 @@ if [[ -f $meshes/cactus.off && -f $meshes/cactus.sel && -f $meshes/cactus.def ]]
   "$build"/offline/lrc-bake "$meshes"/cactus.off --sel "$meshes"/cactus.sel -o "$build"/cactus-survey.lrc
   "$build"/runtime/lrc-pose "$build"/cactus-survey.lrc --handle roi/handle --def "$meshes"/cactus.def \
     -o "$build"/cactus-survey-posed.obj --repeat 100
+fi
+
+if [[ -f $meshes/cat-reference.obj && -f $meshes/cat-pose-01.obj ]]; then
+  echo "== shape interpolation of Sumner's cat poses from $meshes: one glTF with 9 morph targets"
+  "$build"/offline/lrc-morph "$meshes"/cat-reference.obj "$meshes"/cat-pose-01.obj --steps 10 -o "$build"/cat-morph.glb
 fi
 
 if [[ -n ${DISPLAY:-}${WAYLAND_DISPLAY:-} ]]; then
