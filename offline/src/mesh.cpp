@@ -12,4 +12,8 @@ double bounding_box_diagonal(const std::vector<Eigen::Vector3d>& positions) {
   return (hi - lo).norm();
 }
 
+std::string face_string(const Face& f) {
+  return std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]);
+}
+
 }  // namespace lrc::offline

@@ -51,10 +51,6 @@ Eigen::Matrix3d geodesic(const Eigen::Matrix3d& r0, const AxisAngle& log, double
   return r0 * Eigen::AngleAxisd(t * log.angle, log.axis).toRotationMatrix();
 }
 
-std::string face_string(const Face& f) {
-  return std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]);
-}
-
 void require_same_connectivity(const Mesh& a, const Mesh& b) {
   if (same_connectivity(a, b)) return;
   std::string why;

@@ -387,13 +387,9 @@ Mesh apply_repair(const MeshRepair& plan, const Mesh& pose) {
     throw Error("repair plan does not fit: it was made for " + std::to_string(plan.original_faces.size()) +
                 " faces, the pose has " + std::to_string(pose.faces.size()));
   for (size_t f = 0; f < pose.faces.size(); ++f)
-    if (pose.faces[f] != plan.original_faces[f]) {
-      const Face& a = plan.original_faces[f];
-      const Face& b = pose.faces[f];
-      throw Error("repair plan does not fit: face " + std::to_string(f) + " is (" + std::to_string(b[0]) + " " +
-                  std::to_string(b[1]) + " " + std::to_string(b[2]) + "), the plan's is (" + std::to_string(a[0]) + " " +
-                  std::to_string(a[1]) + " " + std::to_string(a[2]) + ")");
-    }
+    if (pose.faces[f] != plan.original_faces[f])
+      throw Error("repair plan does not fit: face " + std::to_string(f) + " is (" + face_string(pose.faces[f]) +
+                  "), the plan's is (" + face_string(plan.original_faces[f]) + ")");
   Mesh out;
   out.positions.reserve(plan.source_vertex.size());
   for (uint32_t v : plan.source_vertex) out.positions.push_back(pose.positions[v]);

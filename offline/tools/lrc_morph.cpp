@@ -10,7 +10,6 @@
 #include "lrc/offline/repair.hpp"
 #include "lrc/offline/validate.hpp"
 
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -58,11 +57,13 @@ struct Args {
   double seconds = GltfMorphOptions{}.seconds;
 };
 
+// The importers' extension rule (case-insensitive); any other name is an OBJ.
 bool ends_with_glb(const std::string& path) {
-  if (path.size() < 4) return false;
-  std::string ext = path.substr(path.size() - 4);
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".glb";
+  try {
+    return mesh_format_from_path(path) == MeshFormat::glb;
+  } catch (const Error&) {
+    return false;
+  }
 }
 
 [[noreturn]] void usage_error(const std::string& message) {

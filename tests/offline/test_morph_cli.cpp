@@ -163,8 +163,8 @@ TEST_CASE("lrc-morph: OUT.glb is one glTF file holding every in-between") {
     std::snprintf(name, sizeof name, "t=%.4g", k / 3.0);
     options.names.push_back(name);
   }
-  CHECK(lrc::test::read_file(dir / "m.glb") == std::string(reinterpret_cast<const char*>(gltf_morph_bytes(poses, a.faces, options).data()),
-                                                          gltf_morph_bytes(poses, a.faces, options).size()));
+  const std::vector<uint8_t> expected = gltf_morph_bytes(poses, a.faces, options);
+  CHECK(lrc::test::read_file(dir / "m.glb") == std::string(expected.begin(), expected.end()));
   const Mesh base = import_mesh_file(dir / "m.glb").mesh;
   CHECK(base.faces == a.faces);
 }

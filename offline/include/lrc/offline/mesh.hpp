@@ -44,4 +44,7 @@ struct ImportedMesh {
 
 double bounding_box_diagonal(const std::vector<Eigen::Vector3d>& positions);
 
+// "a b c": a face's vertex indices, for messages.
+std::string face_string(const Face& f);
+
 }  // namespace lrc::offline
