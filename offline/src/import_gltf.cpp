@@ -16,6 +16,8 @@
 
 #include <climits>
 #include <cstring>
+#include <exception>
+#include <new>
 #include <unordered_map>
 
 namespace lrc::offline::detail {
@@ -162,11 +164,20 @@ ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string&
   if (base_dir.empty()) loader.SetFsCallbacks({no_file_exists, same_path, no_file_read, no_file_write, nullptr});
   tinygltf::Model model;
   std::string err, warn;
-  const bool loaded =
-      binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
-                                           static_cast<unsigned int>(bytes.size()), base_dir)
-             : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()),
-                                          base_dir);
+  bool loaded = false;
+  try {
+    loaded = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                                  static_cast<unsigned int>(bytes.size()), base_dir)
+                    : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(),
+                                                 static_cast<unsigned int>(bytes.size()), base_dir);
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {
+    // tinygltf 2.7 throws on some malformed files instead of reporting them (a GLB
+    // buffer with byteLength 0 reaches vector::at(0)); found by fuzz_import_gltf.
+    throw Error(name + ": cannot read glTF: malformed file (the glTF loader stopped with: " + e.what() +
+                ")");
+  }
   while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
   if (!loaded) {
     if (err.empty()) err = "unknown error";

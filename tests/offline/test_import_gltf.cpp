@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 
 #include <unistd.h>
 
@@ -82,9 +83,10 @@ class GltfBuilder {
     return doc.dump();
   }
 
-  std::string glb() {
+  // declared_length: the buffer's byteLength as written (default: the true size).
+  std::string glb(std::optional<size_t> declared_length = std::nullopt) {
     json doc = doc_;
-    doc["buffers"] = json::array({{{"byteLength", bin_.size()}}});
+    doc["buffers"] = json::array({{{"byteLength", declared_length.value_or(bin_.size())}}});
     std::string text = doc.dump();
     while (text.size() % 4) text.push_back(' ');
     std::string bin = bin_;
@@ -271,5 +273,11 @@ TEST_CASE("glTF import errors name the primitive, the vertex or the index") {
     const std::string glb = b.glb();
     CHECK(contains(import_error(glb.substr(0, glb.size() - 10), MeshFormat::glb, "e.glb"), "e.glb: cannot read glTF"));
     CHECK(contains(import_error("{ not json", MeshFormat::gltf, "e.gltf"), "e.gltf: cannot read glTF"));
+  }
+  {
+    // tinygltf 2.7 throws std::out_of_range on a GLB buffer of byteLength 0 (spec:
+    // at least 1) rather than reporting it; found by fuzz_import_gltf.
+    GltfBuilder b = two_primitives();
+    CHECK(contains(import_error(b.glb(0), MeshFormat::glb, "e.glb"), "e.glb: cannot read glTF: malformed file"));
   }
 }
