@@ -4,6 +4,7 @@
 #include "lrc/offline/procedural.hpp"
 #include "lrc/offline/reference_solver.hpp"
 #include "lrc/offline/topology.hpp"
+#include "support/pose_harness.hpp"
 
 #include <Eigen/Geometry>
 #include <doctest/doctest.h>
@@ -13,6 +14,7 @@
 #include <vector>
 
 using namespace lrc::offline;
+using lrc::test::max_distance;
 
 namespace {
 
@@ -32,12 +34,6 @@ Mesh moved(const Mesh& m, const Eigen::Matrix3d& r, const Eigen::Vector3d& t) {
   Mesh out = m;
   for (auto& p : out.positions) p = r * p + t;
   return out;
-}
-
-double max_error(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
-  double e = 0;
-  for (size_t i = 0; i < a.size(); ++i) e = std::max(e, (a[i] - b[i]).norm());
-  return e;
 }
 
 }  // namespace
@@ -95,7 +91,7 @@ TEST_CASE("reference solver: exact reconstruction from one frame and position (Â
     const double diag = bounding_box_diagonal(mesh.positions);
     for (uint32_t anchor : {0u, static_cast<uint32_t>(mesh.positions.size() / 2)}) {
       const auto x = reconstruct_from_anchor(mesh, enc, anchor);
-      const double err = max_error(x, mesh.positions) / diag;
+      const double err = max_distance(x, mesh.positions) / diag;
       MESSAGE(name << " (" << mesh.positions.size() << " vertices, anchor " << anchor << "): max error / bbox diagonal = " << err);
       CHECK(err <= 1e-9);
     }
@@ -246,7 +242,7 @@ TEST_CASE("reference solver: weighted systems are the weighted least-squares sol
   std::vector<Eigen::Vector3d> ex(n, Eigen::Vector3d::Zero());
   ex[3] = mesh.positions[3];
   exact.solve(enc.coords, ef, ex, false);
-  CHECK(max_error(ex, mesh.positions) / bounding_box_diagonal(mesh.positions) <= 1e-10);
+  CHECK(max_distance(ex, mesh.positions) / bounding_box_diagonal(mesh.positions) <= 1e-10);
 }
 
 TEST_CASE("reference solver: weights of the wrong count or not positive are an Error") {

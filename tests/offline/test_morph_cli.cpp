@@ -6,6 +6,7 @@
 #include "lrc/offline/morph.hpp"
 #include "lrc/offline/procedural.hpp"
 #include "support/cli_run.hpp"
+#include "support/pose_harness.hpp"
 
 #include <Eigen/Geometry>
 #include <doctest/doctest.h>
@@ -15,6 +16,7 @@
 #include <vector>
 
 using namespace lrc::offline;
+using lrc::test::max_distance;
 using lrc::test::quote;
 using lrc::test::TempDir;
 
@@ -47,12 +49,6 @@ std::string write_pair(const TempDir& dir, const Mesh& a, const Mesh& b) {
   write_obj_file(dir / "a.obj", a.positions, a.faces);
   write_obj_file(dir / "b.obj", b.positions, b.faces);
   return quote(dir / "a.obj") + " " + quote(dir / "b.obj");
-}
-
-double max_distance(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
-  double d = 0;
-  for (size_t i = 0; i < a.size(); ++i) d = std::max(d, (a[i] - b[i]).norm());
-  return d;
 }
 
 }  // namespace
