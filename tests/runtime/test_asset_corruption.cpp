@@ -19,6 +19,9 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <map>
+#include <sstream>
+#include <cstddef>
 #include <random>
 #include <string>
 
@@ -121,7 +124,6 @@ struct Edit {
 std::string name_of(Status s) { return status_message(s); }
 std::string kind(bool dbl) { return dbl ? "double" : "float"; }
 
-}  // namespace
 
 TEST_CASE("asset load: the unmodified float and double assets load, pose, and sealing is a no-op") {
   for (bool dbl : {false, true}) {
@@ -156,28 +158,99 @@ TEST_CASE("asset load: every truncated prefix is rejected (corrupt: truncation)"
   }
 }
 
-TEST_CASE("asset load: 10,000 random byte and bit corruptions are rejected (corrupt: random)") {
+// Where a byte of the file lies: the header, the section table, or a section (by tag).
+std::string region_of(const std::vector<uint8_t>& bytes, size_t at) {
+  if (at < sizeof(format::Header)) return "header";
+  if (at < sizeof(format::Header) + format::kSectionCount * sizeof(format::SectionEntry)) return "section table";
+  const auto* t = reinterpret_cast<const format::SectionEntry*>(bytes.data() + sizeof(format::Header));
+  for (uint32_t s = 0; s < format::kSectionCount; ++s)
+    if (at >= t[s].offset && at < t[s].offset + t[s].size) return std::string(reinterpret_cast<const char*>(&t[s].tag), 4);
+  return "padding";
+}
+
+// An accepted asset must pose to finite output, or refuse the job with a Status
+// (a per-frame guard), leaving the outputs untouched.
+bool poses_finite_or_refuses(const Asset* a) {
+  const float sentinel = 12345.0f;
+  PoseBuffers b(a, sentinel);
+  const float axis[3] = {1, 0.3f, 0.1f}, t[3] = {0.02f, 0.01f, 0};
+  for (HandleTransform& h : b.handles) h = transform_axis_angle(axis, 0.7f, 1.0f, t);
+  for (Blend blend : {Blend::linear, Blend::rotation}) {
+    const std::vector<float> before_p = b.positions, before_n = b.normals;
+    if (b.job(blend).run() != Status::ok) {
+      if (b.positions != before_p || b.normals != before_n) return false;
+      continue;
+    }
+    for (size_t k = 0; k < b.positions.size(); ++k)
+      if (!std::isfinite(b.positions[k]) || !std::isfinite(b.normals[k])) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("asset load: 10,000 random byte and bit corruptions, resealed, are rejected or pose finitely (corrupt: random)") {
+  // Each mutation is resealed (the checksum recomputed, as fuzz/fuzz_asset_load.cpp
+  // does), so the structural checks behind the checksum are what is tested; only a
+  // mutation of the checksum field itself is left unsealed. Mutations are spread
+  // evenly over the header, the section table and every section (not by byte
+  // count, which the factor and weights would dominate), so each check is reached.
+  // A single changed byte can leave the asset valid (a slightly different weight or
+  // factor value): then it must pose to finite output or refuse with a Status.
   std::mt19937_64 rng(0x1c0ffee);
+  constexpr int kTrials = 10000;
+  constexpr size_t kChecksumAt = offsetof(format::Header, checksum);
   for (bool dbl : {false, true}) {
     const std::vector<uint8_t>& bytes = baked(dbl).bytes;
+    // Byte ranges to mutate: [0] the header, [1] the table, then each section.
+    std::vector<std::pair<size_t, size_t>> ranges = {{0, sizeof(format::Header)},
+                                                     {sizeof(format::Header), format::kSectionCount * sizeof(format::SectionEntry)}};
+    const auto* table = reinterpret_cast<const format::SectionEntry*>(bytes.data() + sizeof(format::Header));
+    for (uint32_t s = 0; s < format::kSectionCount; ++s) ranges.emplace_back(size_t(table[s].offset), size_t(table[s].size));
     std::vector<uint8_t> m = bytes;
-    size_t accepted = 0, by_checksum = 0;
-    for (int trial = 0; trial < 10000; ++trial) {
-      const size_t at = size_t(rng() % bytes.size());
+    std::map<Status, int> by_status;
+    std::map<std::string, std::map<Status, int>> by_region;
+    int bad_pose = 0, checksum_trials = 0;
+    for (int trial = 0; trial < kTrials; ++trial) {
+      const auto& range = ranges[size_t(trial) % ranges.size()];
+      const size_t at = range.first + size_t(rng() % range.second);
       const uint8_t old = m[at];
-      if (trial % 2) m[at] = uint8_t(old ^ (1u << (rng() % 8)));        // one bit
-      else while (m[at] == old) m[at] = uint8_t(rng());                  // one byte, changed
+      if (trial % 2) m[at] = uint8_t(old ^ (1u << (rng() % 8)));  // one bit
+      else while (m[at] == old) m[at] = uint8_t(rng());            // one byte, changed
+      const bool in_checksum = at >= kChecksumAt && at < kChecksumAt + 4;
+      checksum_trials += in_checksum;
+      if (!in_checksum) reinterpret_cast<format::Header*>(m.data())->checksum = format::crc32(m.data() + sizeof(format::Header), m.size() - sizeof(format::Header));
       AssetPtr a;
       const Status s = load(m, &a);
-      by_checksum += s == Status::checksum_mismatch;
-      if (s == Status::ok) {
-        ++accepted;
-        CHECK_MESSAGE(pose_is_finite(a.get()), "accepted corruption at byte " << at << " poses to non-finite output");
+      ++by_status[s];
+      ++by_region[region_of(bytes, at)][s];
+      if (in_checksum) CHECK_MESSAGE(s == Status::checksum_mismatch, "checksum byte " << at << " changed: " << name_of(s));
+      if (s == Status::ok && !poses_finite_or_refuses(a.get())) {
+        ++bad_pose;
+        FAIL_CHECK(kind(dbl) << ": resealed corruption of byte " << at << " (" << region_of(bytes, at)
+                             << ") loads and poses to non-finite output");
       }
       m[at] = old;
+      std::memcpy(m.data(), bytes.data(), sizeof(format::Header));  // undo the reseal
     }
-    MESSAGE(kind(dbl) << ": " << by_checksum << " of 10000 caught by the checksum, " << accepted << " accepted");
-    CHECK(accepted == 0);
+    REQUIRE(m == bytes);
+    std::ostringstream report;
+    report << kind(dbl) << ": " << kTrials << " resealed corruptions:";
+    const auto short_name = [](Status s) { return s == Status::ok ? std::string("accepted") : name_of(s).substr(0, name_of(s).find(':')); };
+    for (const auto& [s, n] : by_status) report << " " << n << " " << short_name(s) << ",";
+    for (const auto& [region, counts] : by_region) {
+      report << "\n  " << region << ":";
+      for (const auto& [s, n] : counts) report << " " << n << " " << short_name(s) << ",";
+    }
+    MESSAGE(report.str());
+    CHECK(bad_pose == 0);
+    // The test can fail: every structural check must have caught some corruption
+    // (an unsealed mutation would make every one of these 0 but checksum_mismatch).
+    for (Status s : {Status::bad_magic, Status::unsupported_version, Status::bad_header, Status::bad_section_table,
+                     Status::truncated, Status::bad_mesh, Status::bad_roi, Status::bad_factor, Status::checksum_mismatch})
+      CHECK_MESSAGE(by_status[s] > 0, kind(dbl) << ": no corruption reached \"" << name_of(s) << "\"");
+    // Mutations outside the checksum field never fail the (recomputed) checksum.
+    CHECK(by_status[Status::checksum_mismatch] == checksum_trials);
   }
 }
 
@@ -190,7 +263,6 @@ TEST_CASE("asset load: checksum-valid structural corruptions give the documented
       const char* what;
       std::function<void(Edit&)> edit;
       Status expect;
-      Status also = Status::ok;  // a second acceptable status (documented ambiguity), ok = none
     };
     const uint32_t nan_bits = 0x7fc00000u;
     float fnan;
@@ -367,8 +439,6 @@ TEST_CASE("asset load: checksum-valid structural corruptions give the documented
         {"factor NaN off-diagonal", [](Edit& e) { e.set_scalar(kFactorValues, 1, std::nan("")); }, Status::bad_factor},
         {"factor Inf value",
          [](Edit& e) { e.set_scalar(kFactorValues, e.count<uint32_t>(kFactorRows) - 1, -HUGE_VAL); }, Status::bad_factor},
-        // Weights ([0, 1] by the maximum principle). lrc.hpp documents weights under
-        // bad_roi, the loader returns bad_factor: both accepted here (see docs/hardening.md).
         // Normals: baked rest normals and the dirty sets.
         {"rest normal of length 2", [](Edit& e) { e.at<float>(kRestNormals)[0] = 2.0f; }, Status::bad_mesh},
         {"rest normal NaN", [](Edit& e) { e.at<float>(kRestNormals)[4] = std::nanf(""); }, Status::bad_mesh},
@@ -378,6 +448,7 @@ TEST_CASE("asset load: checksum-valid structural corruptions give the documented
         {"dirty vertex out of range", [](Edit& e) { e.at<uint32_t>(kDirtyVertices)[e.counts().dirty_vertex_count - 1] = e.counts().vertex_count; }, Status::bad_mesh},
         {"smallest dirty vertex replaced by its predecessor (a corner left unset)", [](Edit& e) { e.at<uint32_t>(kDirtyVertices)[0] -= 1; }, Status::bad_mesh},
         {"dirty static sum Inf", [](Edit& e) { e.at<float>(kDirtyStatic)[0] = std::numeric_limits<float>::infinity(); }, Status::bad_mesh},
+        // Weights: in [0, 1] by the maximum principle (bad_roi, as lrc.hpp documents).
         {"weight 1.5", [](Edit& e) { e.set_scalar(kWeights, 3, 1.5); }, Status::bad_roi},
         {"weight -0.5", [](Edit& e) { e.set_scalar(kWeights, 0, -0.5); }, Status::bad_roi},
         {"weight NaN", [](Edit& e) { e.set_scalar(kWeights, 9, std::nan("")); }, Status::bad_roi},
@@ -389,8 +460,7 @@ TEST_CASE("asset load: checksum-valid structural corruptions give the documented
       REQUIRE_MESSAGE(m != bytes, std::string(c.what));
       AssetPtr a;
       const Status s = load(m, &a);
-      const bool good = s == c.expect || (c.also != Status::ok && s == c.also);
-      CHECK_MESSAGE(good, kind(dbl) << ": " << std::string(c.what) << ": got \"" << name_of(s) << "\", expected \""
+      CHECK_MESSAGE(s == c.expect, kind(dbl) << ": " << std::string(c.what) << ": got \"" << name_of(s) << "\", expected \""
                                                      << name_of(c.expect) << "\"");
       if (s == Status::ok) CHECK_MESSAGE(pose_is_finite(a.get()), std::string(c.what));
     }
