@@ -39,7 +39,7 @@ std::vector<std::string> shared_mesh_files() {
 TEST_CASE("shared meshes: invariance, exact reconstruction and seam on every valid real mesh") {
   const std::vector<std::string> files = shared_mesh_files();
   if (files.empty()) {
-    MESSAGE("skipped: ../shared/meshes (or $LRC_MESHES) is absent");
+    test::skip("../shared/meshes (or $LRC_MESHES) is absent");
     return;
   }
   size_t tested = 0;

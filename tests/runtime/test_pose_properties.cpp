@@ -1,5 +1,6 @@
 // lrc-math.md §6 checks 3-6 through the runtime, multiple handles and ROIs, the
 // survey's cactus benchmark, and the rotation-aware blend at 170 and 315 degrees.
+#include "lrc/offline/encoding.hpp"
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/procedural.hpp"
 #include "support/pose_harness.hpp"
@@ -179,6 +180,13 @@ TEST_CASE("pose: normals are the area-weighted normals of the posed mesh, also o
 }
 
 TEST_CASE("pose: the survey cactus benchmark (cactus.sel / cactus.def) beats linear editing") {
+  // Two independent truths for lrc's output: the paper's two-system reference
+  // solver on the same edit (everywhere), and the survey's own deformation
+  // (cactus-bent.off, Laplacian editing under the same .sel/.def), which must agree
+  // with ours wherever the .sel fixes the answer (label 2, the handle, moved by the
+  // .def; label 0, outside the region, at rest): that also proves the .def is read
+  // the way the survey meant it. (Our fixed ring, the region's label-1 vertices next
+  // to label 0, is free in the survey's solve, so it is not compared.)
   const std::string mesh_path = shared_mesh("cactus.off"), sel = shared_mesh("cactus.sel"), def = shared_mesh("cactus.def"),
                     bent = shared_mesh("cactus-bent.off");
   if (mesh_path.empty() || sel.empty() || def.empty() || bent.empty()) return;
@@ -197,26 +205,37 @@ TEST_CASE("pose: the survey cactus benchmark (cactus.sel / cactus.def) beats lin
   asset_handle_info(b.asset.get(), 0, &info);
   CHECK(info.pivot[0] == 0.0f);
   const Eigen::Matrix3d a = m.topLeftCorner<3, 3>();
-  const auto x = pose(b.asset.get(), {affine(a, m.topRightCorner<3, 1>())}, Blend::linear);
+  const HandleTransform edit = affine(a, m.topRightCorner<3, 1>());
+  // The .def's A is a rotation to 1e-3, so Normalize::automatic would polar-normalize
+  // too (lrc.hpp); say so explicitly, as the reference solver is told.
+  const auto x = pose(b.asset.get(), {edit}, Blend::linear, Normalize::always);
   const double diag = offline::bounding_box_diagonal(cactus.positions);
   const offline::RoiRoles roles = offline::classify_roi(b.rois[0], cactus, b.topology);
-  double handle_err = 0, fixed_moved = 0;
+  const std::vector<Eigen::Vector3d> survey_x = offline::import_mesh_file(bent).mesh.positions;
+  REQUIRE(survey_x.size() == x.size());
+  double handle_err = 0, fixed_moved = 0, constrained_vs_survey = 0;
   for (size_t i = 0; i < x.size(); ++i) {
     const Eigen::Vector3d target = a * cactus.positions[i] + m.topRightCorner<3, 1>();
     if (roles.role[i] == offline::RoiRoles::handle) handle_err = std::max(handle_err, (x[i] - target).norm());
     if (roles.role[i] == offline::RoiRoles::fixed || roles.role[i] == offline::RoiRoles::outside)
       fixed_moved = std::max(fixed_moved, (x[i] - cactus.positions[i]).norm());
+    if (roles.role[i] == offline::RoiRoles::handle || roles.role[i] == offline::RoiRoles::outside) constrained_vs_survey = std::max(constrained_vs_survey, (x[i] - survey_x[i]).norm());
   }
+  const offline::Encoding enc = offline::encode(b.mesh, b.topology);
+  const double vs_reference = max_distance(x, reference_pose(b, enc, {edit}, true)) / diag;
   // Edges touching the .sel's region (label 1: our free and fixed vertices).
   std::vector<uint8_t> touch(x.size(), 0);
   for (size_t i = 0; i < x.size(); ++i) touch[i] = roles.role[i] == offline::RoiRoles::free || roles.role[i] == offline::RoiRoles::fixed;
   const EdgeChange ours = edge_change(b.topology, cactus.positions, x, touch);
-  const EdgeChange survey = edge_change(b.topology, cactus.positions, offline::import_mesh_file(bent).mesh.positions, touch);
-  MESSAGE("cactus: handle error " << handle_err / diag << " x bbox, fixed moved " << fixed_moved << ", mean relative edge-length change "
-                                  << ours.mean << " (survey's linear editing: " << survey.mean << ")");
+  const EdgeChange survey = edge_change(b.topology, cactus.positions, survey_x, touch);
+  MESSAGE("cactus: handle error " << handle_err / diag << " x bbox, fixed moved " << fixed_moved << ", max |lrc - reference solver| "
+                                  << vs_reference << " x bbox, constrained vertices vs the survey's " << constrained_vs_survey / diag
+                                  << " x bbox, mean relative edge-length change " << ours.mean
+                                  << " (survey's linear editing: " << survey.mean << ")");
   CHECK(handle_err <= 1e-5 * diag);
   CHECK(fixed_moved <= 1e-6 * diag);
-  CHECK(std::fabs(survey.mean - 0.106) < 0.005);  // the figure the benchmark quotes
+  CHECK(vs_reference <= 1e-5);
+  CHECK(constrained_vs_survey <= 1e-5 * diag);
   CHECK(ours.mean <= 0.5 * survey.mean);
 }
 

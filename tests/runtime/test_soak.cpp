@@ -6,6 +6,7 @@
 #include "support/counting_allocator.hpp"
 #include "support/pose_buffers.hpp"
 #include "support/pose_harness.hpp"
+#include "support/test_support.hpp"
 
 #include <doctest/doctest.h>
 
@@ -114,6 +115,6 @@ TEST_CASE("soak: random edits on a 10k-vertex ROI stay finite, accurate, allocat
 #else
   constexpr bool kAsan = false;
 #endif
-  if (kAsan) MESSAGE("AddressSanitizer build: the flat-memory check is skipped");
+  if (kAsan) test::skip("AddressSanitizer build: the flat-memory check");
   else if (frames > 1000 && rss_at_1000 > 0) CHECK(rss_end < rss_at_1000 + 1024);
 }
