@@ -3,10 +3,8 @@ find_package(doctest REQUIRED)
 # Real meshes from ../shared/meshes (never committed); tests skip with a message when absent.
 set(LRC_SHARED_MESHES "${PROJECT_SOURCE_DIR}/../shared/meshes" CACHE PATH "Folder of the shared test meshes")
 
-add_library(lrc_test_support STATIC support/test_main.cpp support/test_support.cpp support/cli_run.cpp)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/support/counting_allocator.cpp)
-  target_sources(lrc_test_support PRIVATE support/counting_allocator.cpp)
-endif()
+add_library(lrc_test_support STATIC support/test_main.cpp support/test_support.cpp support/cli_run.cpp
+                                    support/counting_allocator.cpp)
 if(LRC_BUILD_OFFLINE)
   target_sources(lrc_test_support PRIVATE support/pose_harness.cpp)
   target_link_libraries(lrc_test_support PUBLIC lrc::offline)
@@ -21,9 +19,18 @@ target_compile_definitions(lrc_test_support PUBLIC
 file(GLOB runtime_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/*.cpp)
 file(GLOB offline_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/offline/*.cpp)
 if(LRC_BUILD_OFFLINE)
+  # The golden asset's recipe, shared by its test and by lrc_regenerate_golden: the
+  # separate, explicit step that rewrites tests/data (never run by ctest).
+  add_library(lrc_golden_bar STATIC support/golden_bar.cpp)
+  target_include_directories(lrc_golden_bar PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(lrc_golden_bar PUBLIC lrc::offline lrc::runtime lrc_warnings)
+  target_compile_definitions(lrc_golden_bar PUBLIC LRC_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  add_executable(lrc_regenerate_golden tools/regenerate_golden.cpp)
+  target_link_libraries(lrc_regenerate_golden PRIVATE lrc_golden_bar)
+
   add_executable(lrc_tests ${runtime_tests} ${offline_tests})
   find_package(TinyGLTF REQUIRED)  # an independent reader for the glTF export's tests
-  target_link_libraries(lrc_tests PRIVATE lrc_test_support lrc::offline TinyGLTF::TinyGLTF)
+  target_link_libraries(lrc_tests PRIVATE lrc_test_support lrc_golden_bar lrc::offline TinyGLTF::TinyGLTF)
   target_include_directories(lrc_tests PRIVATE ${PROJECT_SOURCE_DIR}/offline/src ${PROJECT_SOURCE_DIR}/runtime/src)
   add_test(NAME lrc_tests COMMAND lrc_tests --no-intro=true --force-colors=false)
   set_tests_properties(lrc_tests PROPERTIES ENVIRONMENT "LRC_BUILD_DIR=${PROJECT_BINARY_DIR}")
