@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The full test job (README's test command; .ci/run calls it): release build with
 # warnings as errors and the doctest/CTest suite, the runtime consumer projects,
-# then (unless LRC_QUICK=1) the sanitizer build and the fuzzers.
+# then (unless LRC_QUICK=1) the sanitizer build, the ThreadSanitizer stage
+# (concurrent jobs on one shared asset) and the fuzzers.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${LRC_JOBS:-$(nproc)}
@@ -16,8 +17,9 @@ bash tests/consumer/run.sh "$build"
 stages=$((stages + 1))
 if [[ ${LRC_QUICK:-0} != 1 ]]; then
   bash scripts/sanitize.sh
+  bash scripts/tsan.sh
   bash scripts/run-fuzzers.sh "${LRC_FUZZ_SECONDS:-60}"
-  stages=$((stages + 2))
+  stages=$((stages + 3))
 fi
-echo "stages (suite, consumers, sanitizers, fuzzers) all ran"
+echo "stages (suite, consumers, sanitizers, thread sanitizer, fuzzers) all ran"
 echo "stages: $stages passed, 0 failed"

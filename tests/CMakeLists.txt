@@ -1,4 +1,5 @@
 find_package(doctest REQUIRED)
+find_package(Threads REQUIRED)
 
 # Real meshes from ../shared/meshes (never committed); tests skip with a message when absent.
 set(LRC_SHARED_MESHES "${PROJECT_SOURCE_DIR}/../shared/meshes" CACHE PATH "Folder of the shared test meshes")
@@ -35,6 +36,12 @@ if(LRC_BUILD_OFFLINE)
   add_test(NAME lrc_tests COMMAND lrc_tests --no-intro=true --force-colors=false)
   set_tests_properties(lrc_tests PROPERTIES ENVIRONMENT "LRC_BUILD_DIR=${PROJECT_BINARY_DIR}")
 endif()
+
+# Concurrent PoseJobs on one shared asset. Runtime only (it poses the committed
+# golden asset), so scripts/tsan.sh can build just this under ThreadSanitizer.
+add_executable(lrc_thread_tests threads/test_concurrent_jobs.cpp)
+target_link_libraries(lrc_thread_tests PRIVATE lrc_test_support Threads::Threads)
+add_test(NAME lrc_thread_tests COMMAND lrc_thread_tests --no-intro=true --force-colors=false)
 
 file(GLOB demo_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/demo/*.cmake)
 foreach(t ${demo_tests})
