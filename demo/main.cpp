@@ -3,7 +3,7 @@
 //   lrc-demo [ASSET.lrc] [--scene NAME|ASSET.lrc] [--samples DIR] [--validate] [--linear]
 //   lrc-demo --headless --frames N --size WxH --out DIR [--scene NAME|ASSET.lrc] [--dt S] [--validate]
 //
-// Every frame: animate_scene() fills one lrc::HandleTransform per handle, then
+// Every frame: Scene::animate() fills one lrc::HandleTransform per handle, then
 // lrc::PoseJob writes positions + normals of every render vertex straight into the
 // host-visible vertex buffer of this frame in flight (the GPU may still read the
 // other one), then one indexed draw. The "morph" scene instead plays back lrc-morph
@@ -24,6 +24,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -164,6 +166,16 @@ int finish_validation(const VulkanContext& ctx, const ValidationStats& stats) {
   return 0;
 }
 
+// Test hook (--inject-validation-error): an invalid call on purpose, so the demo's
+// tests prove that the validation messenger counts errors (size 0 is
+// VUID-VkBufferCreateInfo-size-00912).
+void make_invalid_vulkan_call(const VulkanContext& ctx) {
+  VkBufferCreateInfo bad = {VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+  bad.usage = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT;
+  VkBuffer buffer = VK_NULL_HANDLE;
+  if (vkCreateBuffer(ctx.device, &bad, nullptr, &buffer) == VK_SUCCESS && buffer) vkDestroyBuffer(ctx.device, buffer, nullptr);
+}
+
 // ---------------------------------------------------------------------------
 // Headless: offscreen VkImage render targets, copy to a host buffer, PNG frames.
 // ---------------------------------------------------------------------------
@@ -175,13 +187,14 @@ int run_headless(const Options& o) {
     return 1;
   }
   SceneEntry entry = resolve_scene(o, o.scene);
-  Scene scene;
   std::string error;
-  if (!load_scene(scene, entry.path, entry.name, error)) {
+  std::unique_ptr<Scene> loaded = load_scene(entry.path, entry.name, error);
+  if (!loaded) {
     std::fprintf(stderr, "lrc-demo: %s\n", error.c_str());
     return 1;
   }
-  if (o.linear) scene.blend = lrc::Blend::linear;
+  Scene& scene = *loaded;
+  if (o.linear) scene.set_blend(lrc::Blend::linear);
 
   ValidationStats stats;
   VulkanContext ctx;
@@ -190,16 +203,10 @@ int run_headless(const Options& o) {
       !create_device(ctx, VK_NULL_HANDLE, message, sizeof message)) {
     std::fprintf(stderr, "lrc-demo: Vulkan initialisation failed: %s\n", message);
     destroy_context(ctx);
-    destroy_scene(scene);
     return 2;
   }
   std::printf("lrc-demo: headless on %s, scene %s (%s)\n", ctx.properties.deviceName, entry.name.c_str(), entry.path.c_str());
-  if (o.inject_validation_error) {  // an invalid call on purpose (size 0 is VUID-VkBufferCreateInfo-size-00912)
-    VkBufferCreateInfo bad = {VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
-    bad.usage = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT;
-    VkBuffer buffer = VK_NULL_HANDLE;
-    if (vkCreateBuffer(ctx.device, &bad, nullptr, &buffer) == VK_SUCCESS && buffer) vkDestroyBuffer(ctx.device, buffer, nullptr);
-  }
+  if (o.inject_validation_error) make_invalid_vulkan_call(ctx);
 
   Renderer renderer;
   const VkFormat color_format = VK_FORMAT_R8G8B8A8_SRGB;  // PNG bytes are sRGB-encoded
@@ -207,9 +214,9 @@ int run_headless(const Options& o) {
   set_clear_color(renderer);
   if (o.wireframe && !renderer.wireframe) std::fprintf(stderr, "lrc-demo: fillModeNonSolid unsupported, no wireframe\n");
 
-  uint32_t render_count = scene_vertex_count(scene);
+  uint32_t render_count = scene.vertex_count();
   MeshBuffers mesh;
-  create_mesh_buffers(ctx, mesh, scene_indices(scene), scene_index_count(scene), scene.surface.data(), render_count);
+  create_mesh_buffers(ctx, mesh, scene.indices(), scene.index_count(), scene.surface.data(), render_count);
   MeshBuffers ground;
   create_ground(ctx, ground, scene.centre.x, scene.centre.z, scene.radius, scene.floor_y, scene.footprint.x, scene.footprint.y);
 
@@ -275,13 +282,12 @@ int run_headless(const Options& o) {
     Target& t = targets[slot];
     if (t.pending_frame >= 0) write_frame(t);  // the GPU is done with this slot's buffers
 
-    animate_scene(scene, frame * o.dt);
-    lrc::Status status = pose_scene(scene, static_cast<gpu::DrawVertex*>(mesh.vertices[slot].data), render_count);
-    if (status != lrc::Status::ok) {
-      std::fprintf(stderr, "lrc-demo: PoseJob failed at frame %d: %s\n", frame, lrc::status_message(status));
+    scene.animate(frame * o.dt);
+    if (!scene.pose(static_cast<gpu::DrawVertex*>(mesh.vertices[slot].data), render_count, error)) {
+      std::fprintf(stderr, "lrc-demo: frame %d: %s\n", frame, error.c_str());
       failures++;
     }
-    solve_total += scene.solve_ms;
+    solve_total += scene.frame_ms;
 
     VK_CHECK(vkResetCommandBuffer(t.cmd, 0));
     VkCommandBufferBeginInfo begin = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
@@ -314,7 +320,7 @@ int run_headless(const Options& o) {
     if (t.pending_frame >= 0) write_frame(t);
   }
   std::printf("lrc-demo: wrote %d frames to %s (%u render vertices, %u triangles, %u handles, mean solve %.3f ms)\n", o.frames,
-              o.out.c_str(), render_count, scene_index_count(scene) / 3, scene_handle_count(scene), solve_total / o.frames);
+              o.out.c_str(), render_count, scene.index_count() / 3, unsigned(scene.handles.size()), solve_total / o.frames);
 
   VK_CHECK(vkDeviceWaitIdle(ctx.device));
   for (Target& t : targets) {
@@ -328,7 +334,6 @@ int run_headless(const Options& o) {
   destroy_mesh_buffers(ctx, ground);
   destroy_mesh_buffers(ctx, mesh);
   destroy_renderer(ctx, renderer);
-  destroy_scene(scene);
   int validation = finish_validation(ctx, stats);
   destroy_context(ctx);
   if (failures) return 1;
@@ -377,6 +382,29 @@ void on_mouse_button(GLFWwindow* window, int button, int action, int) {
 }
 
 void on_scroll(GLFWwindow* window, double, double dy) { static_cast<Input*>(glfwGetWindowUserPointer(window))->scroll += float(dy); }
+
+// What the windowed loop calls back; empty for an interactive run.
+struct FrameHooks {
+  std::function<void(uint64_t frames_done)> after_frame;
+  std::function<void(VkExtent2D extent)> swapchain_recreated;
+};
+
+// The windowed smoke test (--frames N, tests/demo/demo_tests.cmake): resize the
+// window once at N/3, switch to the next scene at 2N/3, quit after N frames, and
+// say when the swapchain was recreated.
+FrameHooks smoke_test_hooks(const Options& o, GLFWwindow* window, Input& input) {
+  FrameHooks hooks;
+  const uint64_t frames = uint64_t(o.frames);
+  hooks.after_frame = [=, &input](uint64_t done) {
+    if (done == frames / 3) glfwSetWindowSize(window, int(o.width) * 3 / 4, int(o.height) * 2 / 3);
+    if (done == frames * 2 / 3) input.next_scene = true;
+    if (done >= frames) glfwSetWindowShouldClose(window, GLFW_TRUE);
+  };
+  hooks.swapchain_recreated = [](VkExtent2D extent) {
+    std::printf("lrc-demo: swapchain recreated at %ux%u\n", extent.width, extent.height);
+  };
+  return hooks;
+}
 
 int run_windowed(const Options& o) {
   std::vector<SceneEntry> entries;
@@ -474,33 +502,34 @@ int run_windowed(const Options& o) {
     }
   }
 
-  Scene scene;
+  std::unique_ptr<Scene> scene;
   MeshBuffers mesh, ground;
   Camera camera;
   auto load = [&](int index) -> bool {
     VK_CHECK(vkDeviceWaitIdle(ctx.device));
     destroy_mesh_buffers(ctx, mesh);
     destroy_mesh_buffers(ctx, ground);
-    destroy_scene(scene);
+    scene.reset();
     std::string error;
-    if (!load_scene(scene, entries[index].path, entries[index].name, error)) {
+    if (!(scene = load_scene(entries[index].path, entries[index].name, error))) {
       std::fprintf(stderr, "lrc-demo: %s\n", error.c_str());
       return false;
     }
-    if (o.linear) scene.blend = lrc::Blend::linear;
-    create_mesh_buffers(ctx, mesh, scene_indices(scene), scene_index_count(scene), scene.surface.data(),
-                        scene_vertex_count(scene));
-    create_ground(ctx, ground, scene.centre.x, scene.centre.z, scene.radius, scene.floor_y, scene.footprint.x, scene.footprint.y);
+    if (o.linear) scene->set_blend(lrc::Blend::linear);
+    create_mesh_buffers(ctx, mesh, scene->indices(), scene->index_count(), scene->surface.data(), scene->vertex_count());
+    create_ground(ctx, ground, scene->centre.x, scene->centre.z, scene->radius, scene->floor_y, scene->footprint.x,
+                  scene->footprint.y);
     camera = Camera{};
     camera.aspect = float(swapchain.extent.width) / float(std::max(1u, swapchain.extent.height));
-    camera.yaw = scene.camera_yaw;
-    camera.pitch = scene.camera_pitch;
-    camera_frame(camera, scene.centre, scene.radius);
+    camera.yaw = scene->camera_yaw;
+    camera.pitch = scene->camera_pitch;
+    camera_frame(camera, scene->centre, scene->radius);
     current = index;
     return true;
   };
   int exit_code = 0;
   if (!load(current)) exit_code = 1;
+  const FrameHooks hooks = o.frames_given ? smoke_test_hooks(o, window, input) : FrameHooks{};
 
   bool wireframe = o.wireframe, paused = false;
   double anim_time = 0.0, last = glfwGetTime(), title_time = 0.0, solve_accum = 0.0;
@@ -526,11 +555,10 @@ int run_windowed(const Options& o) {
     input.next_scene = false;
     if (input.toggle_wire) wireframe = !wireframe && renderer.wireframe;
     if (input.toggle_pause) paused = !paused;
-    if (input.toggle_blend)
-      scene.blend = scene.blend == lrc::Blend::rotation ? lrc::Blend::linear : lrc::Blend::rotation;
+    if (input.toggle_blend) scene->toggle_blend();
     if (input.reset) {
-      for (HandleState& h : scene.handles) h.user_controlled = false;
-      camera_frame(camera, scene.centre, scene.radius);
+      for (HandleState& h : scene->handles) h.user_controlled = false;
+      camera_frame(camera, scene->centre, scene->radius);
     }
     input.toggle_wire = input.toggle_pause = input.toggle_blend = input.reset = false;
     if (input.scroll != 0.0f) camera_zoom(camera, input.scroll);
@@ -546,9 +574,9 @@ int run_windowed(const Options& o) {
     glm::mat4 vp = camera_projection(camera) * camera_view(camera);
     float fw = float(swapchain.extent.width), fh = float(swapchain.extent.height);
     if (input.pressed) {
-      input.dragging = pick_handle(scene, vp, fw, fh, px, py, 40.0f * sx);
+      input.dragging = pick_handle(*scene, vp, fw, fh, px, py, 40.0f * sx);
       if (input.dragging >= 0) {
-        HandleState& h = scene.handles[input.dragging];
+        HandleState& h = scene->handles[input.dragging];
         glm::vec3 p = handle_position(h);
         input.drag_depth = camera_project(vp, p, fw, fh).z;
         h.user_controlled = true;
@@ -564,7 +592,7 @@ int run_windowed(const Options& o) {
       input.released = false;
     }
     if (input.dragging >= 0) {
-      scene.handles[input.dragging].user_target = camera_unproject(vp, px, py, input.drag_depth, fw, fh);
+      scene->handles[input.dragging].user_target = camera_unproject(vp, px, py, input.drag_depth, fw, fh);
     } else if (input.orbiting) {
       camera_orbit(camera, float(mx - input.mouse_x), float(my - input.mouse_y));
     }
@@ -582,7 +610,7 @@ int run_windowed(const Options& o) {
       create_swapchain(ctx, renderer, surface, surface_format, uint32_t(fb_w), uint32_t(fb_h), swapchain);
       camera.aspect = float(swapchain.extent.width) / float(std::max(1u, swapchain.extent.height));
       input.resized = false;
-      if (o.frames_given) std::printf("lrc-demo: swapchain recreated at %ux%u\n", swapchain.extent.width, swapchain.extent.height);
+      if (hooks.swapchain_recreated) hooks.swapchain_recreated(swapchain.extent);
     }
 
     int slot = int(frame_index % kFramesInFlight);
@@ -597,14 +625,14 @@ int run_windowed(const Options& o) {
     VK_CHECK(vkResetFences(ctx.device, 1, &fences[slot]));
 
     // The engine part: handle transforms -> PoseJob -> this frame's vertex buffer.
-    animate_scene(scene, float(anim_time));
-    lrc::Status status =
-        pose_scene(scene, static_cast<gpu::DrawVertex*>(mesh.vertices[slot].data), scene_vertex_count(scene));
-    if (status != lrc::Status::ok) std::fprintf(stderr, "lrc-demo: PoseJob: %s\n", lrc::status_message(status));
-    solve_accum += scene.solve_ms;
+    scene->animate(float(anim_time));
+    std::string pose_error;
+    if (!scene->pose(static_cast<gpu::DrawVertex*>(mesh.vertices[slot].data), scene->vertex_count(), pose_error))
+      std::fprintf(stderr, "lrc-demo: %s\n", pose_error.c_str());
+    solve_accum += scene->frame_ms;
     solve_frames++;
 
-    gpu::MeshConstants constants = make_constants(scene, camera);
+    gpu::MeshConstants constants = make_constants(*scene, camera);
     VkCommandBuffer cmd = cmds[slot];
     VK_CHECK(vkResetCommandBuffer(cmd, 0));
     VkCommandBufferBeginInfo begin = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
@@ -634,25 +662,16 @@ int run_windowed(const Options& o) {
     if (presented == VK_ERROR_OUT_OF_DATE_KHR || presented == VK_SUBOPTIMAL_KHR) input.resized = true;
     else if (presented != VK_SUCCESS) VK_CHECK(presented);
     frame_index++;
-    if (o.frames_given) {  // smoke test: resize once, switch scene once, then quit
-      if (frame_index == uint64_t(o.frames) / 3) glfwSetWindowSize(window, int(o.width) * 3 / 4, int(o.height) * 2 / 3);
-      if (frame_index == uint64_t(o.frames) * 2 / 3) input.next_scene = true;
-      if (frame_index >= uint64_t(o.frames)) glfwSetWindowShouldClose(window, GLFW_TRUE);
-    }
+    if (hooks.after_frame) hooks.after_frame(frame_index);
 
     if (now - title_time > 0.25) {
-      char title[320], blend_label[96];
-      if (scene.is_morph())
-        std::snprintf(blend_label, sizeof blend_label, "t %.2f: rotation-aware (blue)%s", double(scene.morph.t),
-                      scene.morph.copies == 2 ? " vs linear (red)" : "");
-      else
-        std::snprintf(blend_label, sizeof blend_label, "blend %s", scene.blend == lrc::Blend::rotation ? "rotation" : "linear");
+      char title[320];
       std::snprintf(title, sizeof title,
                     "lrc-demo | %s [%d/%zu] | %u verts, %u tris, %u handles | %s %.3f ms | %s%s%s | "
                     "1-4/N scenes, drag handles, W wire, B blend, Space pause",
-                    scene.name.c_str(), current + 1, entries.size(), scene_vertex_count(scene), scene_index_count(scene) / 3,
-                    scene_handle_count(scene), scene.is_morph() ? "playback" : "solve",
-                    solve_frames ? solve_accum / solve_frames : 0.0, blend_label, wireframe ? " | wire" : "",
+                    scene->name.c_str(), current + 1, entries.size(), scene->vertex_count(), scene->index_count() / 3,
+                    unsigned(scene->handles.size()), scene->timing_label(), solve_frames ? solve_accum / solve_frames : 0.0,
+                    scene->state_label().c_str(), wireframe ? " | wire" : "",
                     paused ? " | paused" : "");
       glfwSetWindowTitle(window, title);
       title_time = now;
@@ -664,7 +683,7 @@ int run_windowed(const Options& o) {
   VK_CHECK(vkDeviceWaitIdle(ctx.device));
   destroy_mesh_buffers(ctx, mesh);
   destroy_mesh_buffers(ctx, ground);
-  destroy_scene(scene);
+  scene.reset();
   for (int i = 0; i < kFramesInFlight; ++i) {
     vkDestroyFence(ctx.device, fences[i], nullptr);
     vkDestroySemaphore(ctx.device, acquired[i], nullptr);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <new>
 
@@ -109,43 +110,63 @@ void assign_motion(Scene& scene) {
 
 }  // namespace
 
-namespace {
-
-bool load_morph_scene(Scene& scene, const std::string& dir, std::string& error) {
-  if (!load_morph_clip(scene.morph, dir, error)) return false;
-  scene.name = kMorphScene;
-  const MorphClip& clip = scene.morph;
-  scene.centre = 0.5f * (clip.lo + clip.hi);
-  scene.radius = 0.0f;
+std::unique_ptr<MorphScene> MorphScene::load(const std::string& dir, std::string& error) {
+  std::unique_ptr<MorphScene> scene(new MorphScene);
+  if (!load_morph_clip(scene->clip_, dir, error)) return nullptr;
+  scene->name = kMorphScene;
+  const MorphClip& clip = scene->clip_;
+  scene->centre = 0.5f * (clip.lo + clip.hi);
+  scene->radius = 0.0f;
   for (const auto& frame : clip.frames)
     for (const gpu::DrawVertex& v : frame)
-      scene.radius = std::max(scene.radius, glm::length(glm::vec3(v.position[0], v.position[1], v.position[2]) - scene.centre));
-  scene.radius = std::max(scene.radius * 1.02f, 1e-3f);
+      scene->radius = std::max(scene->radius, glm::length(glm::vec3(v.position[0], v.position[1], v.position[2]) - scene->centre));
+  scene->radius = std::max(scene->radius * 1.02f, 1e-3f);
   // Accent = 1 tints the linear-interpolation copy.
-  scene.surface.resize(clip.frames[0].size());
-  for (size_t v = 0; v < scene.surface.size(); ++v)
-    scene.surface[v] = {v < clip.copy_vertex_count ? 0.0f : 1.0f, 0.0f, 0.0f, 0.0f};
-  scene.floor_y = clip.lo.y;
-  scene.footprint = 0.5f * glm::vec2(clip.hi.x - clip.lo.x, clip.hi.z - clip.lo.z);
-  scene.base_color = glm::vec3(0.2f, 0.5f, 0.62f);     // rotation-aware
-  scene.accent_color = glm::vec3(0.78f, 0.36f, 0.28f);  // linear
-  scene.camera_yaw = 0.0f;
-  scene.camera_pitch = 0.12f;
-  morph_clip_animate(scene.morph, 0.0f);
+  scene->surface.resize(clip.frames[0].size());
+  for (size_t v = 0; v < scene->surface.size(); ++v)
+    scene->surface[v] = {v < clip.copy_vertex_count ? 0.0f : 1.0f, 0.0f, 0.0f, 0.0f};
+  scene->floor_y = clip.lo.y;
+  scene->footprint = 0.5f * glm::vec2(clip.hi.x - clip.lo.x, clip.hi.z - clip.lo.z);
+  scene->base_color = glm::vec3(0.2f, 0.5f, 0.62f);     // rotation-aware
+  scene->accent_color = glm::vec3(0.78f, 0.36f, 0.28f);  // linear
+  scene->camera_yaw = 0.0f;
+  scene->camera_pitch = 0.12f;
+  morph_clip_animate(scene->clip_, 0.0f);
+  return scene;
+}
+
+void MorphScene::animate(float t) { morph_clip_animate(clip_, t); }
+
+bool MorphScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error) {
+  if (capacity < clip_.frames[0].size()) {
+    error = "morph playback: the vertex buffer holds " + std::to_string(capacity) + " vertices, the in-betweens have " +
+            std::to_string(clip_.frames[0].size());
+    return false;
+  }
+  auto start = std::chrono::steady_clock::now();
+  if (!morph_clip_pose(clip_, out, capacity)) {
+    error = "morph playback: no in-betweens loaded";
+    return false;
+  }
+  frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return true;
 }
 
-}  // namespace
+std::string MorphScene::state_label() const {
+  char label[96];
+  std::snprintf(label, sizeof label, "t %.2f: rotation-aware (blue)%s", double(clip_.t), clip_.copies == 2 ? " vs linear (red)" : "");
+  return label;
+}
 
-bool load_scene(Scene& scene, const std::string& path, const std::string& name, std::string& error) {
-  if (name == kMorphScene) return load_morph_scene(scene, path, error);
-  lrc::Status status = lrc::load_asset_file(path.c_str(), &scene.asset);
+std::unique_ptr<AssetScene> AssetScene::load(const std::string& path, const std::string& motion, std::string& error) {
+  std::unique_ptr<AssetScene> scene(new AssetScene);
+  lrc::Status status = lrc::load_asset_file(path.c_str(), &scene->asset_);
   if (status != lrc::Status::ok) {
     error = "cannot load " + path + ": " + lrc::status_message(status);
-    return false;
+    return nullptr;
   }
-  scene.name = name;
-  const lrc::Asset* asset = scene.asset;
+  scene->name = motion;
+  const lrc::Asset* asset = scene->asset_;
   uint32_t vertex_count = lrc::asset_vertex_count(asset);
   uint32_t render_count = lrc::asset_render_vertex_count(asset);
   const float* rest = lrc::asset_rest_positions(asset);
@@ -156,17 +177,17 @@ bool load_scene(Scene& scene, const std::string& path, const std::string& name, 
     lo = glm::min(lo, p);
     hi = glm::max(hi, p);
   }
-  scene.centre = 0.5f * (lo + hi);
-  scene.radius = 0.0f;
+  scene->centre = 0.5f * (lo + hi);
+  scene->radius = 0.0f;
   for (uint32_t v = 0; v < vertex_count; ++v)
-    scene.radius = std::max(scene.radius, glm::length(glm::vec3(rest[3 * v], rest[3 * v + 1], rest[3 * v + 2]) - scene.centre));
-  scene.radius = std::max(scene.radius * 1.08f, 1e-3f);  // room for bending
+    scene->radius = std::max(scene->radius, glm::length(glm::vec3(rest[3 * v], rest[3 * v + 1], rest[3 * v + 2]) - scene->centre));
+  scene->radius = std::max(scene->radius * 1.08f, 1e-3f);  // room for bending
 
   std::vector<float> is_handle(vertex_count, 0.0f);
   uint32_t handle_count = lrc::asset_handle_count(asset);
-  scene.handles.resize(handle_count);
+  scene->handles.resize(handle_count);
   for (uint32_t i = 0; i < handle_count; ++i) {
-    HandleState& h = scene.handles[i];
+    HandleState& h = scene->handles[i];
     lrc::asset_handle_info(asset, i, &h.info);
     lrc::RoiInfo roi = {};
     lrc::asset_roi_info(asset, h.info.roi, &roi);
@@ -181,48 +202,49 @@ bool load_scene(Scene& scene, const std::string& path, const std::string& name, 
     h.rest_centroid = h.info.vertex_count ? sum / float(h.info.vertex_count) : h.pivot;
   }
   const uint32_t* render_to_vertex = lrc::asset_render_to_vertex(asset);
-  scene.surface.resize(render_count);
-  for (uint32_t r = 0; r < render_count; ++r) scene.surface[r] = {is_handle[render_to_vertex[r]], 0.0f, 0.0f, 0.0f};
-  scene.floor_y = lo.y;
-  scene.footprint = 0.5f * glm::vec2(hi.x - lo.x, hi.z - lo.z);
+  scene->surface.resize(render_count);
+  for (uint32_t r = 0; r < render_count; ++r) scene->surface[r] = {is_handle[render_to_vertex[r]], 0.0f, 0.0f, 0.0f};
+  scene->floor_y = lo.y;
+  scene->footprint = 0.5f * glm::vec2(hi.x - lo.x, hi.z - lo.z);
 
-  scene.transforms.assign(handle_count, lrc::transform_identity());
-  scene.workspace_size = (lrc::pose_workspace_size(asset) + lrc::kWorkspaceAlignment - 1) & ~(lrc::kWorkspaceAlignment - 1);
-  scene.workspace = scene.workspace_size ? ::operator new(scene.workspace_size, std::align_val_t(lrc::kWorkspaceAlignment)) : nullptr;
+  scene->transforms_.assign(handle_count, lrc::transform_identity());
+  scene->workspace_size_ = (lrc::pose_workspace_size(asset) + lrc::kWorkspaceAlignment - 1) & ~(lrc::kWorkspaceAlignment - 1);
+  scene->workspace_ =
+      scene->workspace_size_ ? ::operator new(scene->workspace_size_, std::align_val_t(lrc::kWorkspaceAlignment)) : nullptr;
 
-  if (name == "creature") {
-    scene.base_color = glm::vec3(0.55f, 0.22f, 0.45f);
-    scene.accent_color = glm::vec3(0.95f, 0.65f, 0.2f);
-  } else if (name == "cactus") {
-    scene.base_color = glm::vec3(0.16f, 0.42f, 0.14f);
-    scene.accent_color = glm::vec3(0.85f, 0.35f, 0.5f);
-  } else if (name == "figure") {
-    scene.base_color = glm::vec3(0.25f, 0.4f, 0.7f);
-    scene.accent_color = glm::vec3(0.95f, 0.55f, 0.25f);
+  if (motion == "creature") {
+    scene->base_color = glm::vec3(0.55f, 0.22f, 0.45f);
+    scene->accent_color = glm::vec3(0.95f, 0.65f, 0.2f);
+  } else if (motion == "cactus") {
+    scene->base_color = glm::vec3(0.16f, 0.42f, 0.14f);
+    scene->accent_color = glm::vec3(0.85f, 0.35f, 0.5f);
+  } else if (motion == "figure") {
+    scene->base_color = glm::vec3(0.25f, 0.4f, 0.7f);
+    scene->accent_color = glm::vec3(0.95f, 0.55f, 0.25f);
   } else {
-    scene.base_color = glm::vec3(0.6f, 0.6f, 0.62f);
-    scene.accent_color = glm::vec3(0.9f, 0.45f, 0.2f);
+    scene->base_color = glm::vec3(0.6f, 0.6f, 0.62f);
+    scene->accent_color = glm::vec3(0.9f, 0.45f, 0.2f);
   }
-  assign_motion(scene);
-  return true;
+  assign_motion(*scene);
+  return scene;
 }
 
-void destroy_scene(Scene& scene) {
-  if (scene.workspace) ::operator delete(scene.workspace, std::align_val_t(lrc::kWorkspaceAlignment));
-  lrc::destroy_asset(scene.asset);
-  scene = Scene{};
+AssetScene::~AssetScene() {
+  if (workspace_) ::operator delete(workspace_, std::align_val_t(lrc::kWorkspaceAlignment));
+  lrc::destroy_asset(asset_);
 }
 
-void animate_scene(Scene& scene, float t) {
-  if (scene.is_morph()) {
-    morph_clip_animate(scene.morph, t);
-    return;
-  }
+std::unique_ptr<Scene> load_scene(const std::string& path, const std::string& name, std::string& error) {
+  if (name == kMorphScene) return MorphScene::load(path, error);
+  return AssetScene::load(path, name, error);
+}
+
+void AssetScene::animate(float t) {
   // Ease in over the first second so t = 0 is exactly the rest pose.
   float ease = std::min(t, 1.0f);
   ease = ease * ease * (3.0f - 2.0f * ease);
-  for (size_t i = 0; i < scene.handles.size(); ++i) {
-    HandleState& h = scene.handles[i];
+  for (size_t i = 0; i < handles.size(); ++i) {
+    HandleState& h = handles[i];
     const Motion& m = h.motion;
     glm::vec3 d = h.rest_centroid - h.pivot;
     float length = glm::length(d);
@@ -253,24 +275,18 @@ void animate_scene(Scene& scene, float t) {
     }
     float q[4] = {h.rotation.x, h.rotation.y, h.rotation.z, h.rotation.w};
     float tr[3] = {h.translation.x, h.translation.y, h.translation.z};
-    scene.transforms[i] = lrc::transform_quaternion(q, 1.0f, tr);
+    transforms_[i] = lrc::transform_quaternion(q, 1.0f, tr);
   }
 }
 
-lrc::Status pose_scene(Scene& scene, gpu::DrawVertex* out, size_t capacity) {
-  if (scene.is_morph()) {
-    auto start = std::chrono::steady_clock::now();
-    bool ok = morph_clip_pose(scene.morph, out, capacity);
-    scene.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    return ok ? lrc::Status::ok : lrc::Status::invalid_argument;
-  }
+bool AssetScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error) {
   lrc::PoseJob job;
-  job.asset = scene.asset;
-  job.handles = scene.transforms.data();
-  job.handle_count = scene.transforms.size();
-  job.blend = scene.blend;
-  job.workspace = scene.workspace;
-  job.workspace_size = scene.workspace_size;
+  job.asset = asset_;
+  job.handles = transforms_.data();
+  job.handle_count = transforms_.size();
+  job.blend = blend_;
+  job.workspace = workspace_;
+  job.workspace_size = workspace_size_;
   job.output.positions = out->position;
   job.output.position_stride = sizeof(gpu::DrawVertex);
   job.output.normals = out->normal;
@@ -278,20 +294,18 @@ lrc::Status pose_scene(Scene& scene, gpu::DrawVertex* out, size_t capacity) {
   job.output.vertex_count = capacity;
   auto start = std::chrono::steady_clock::now();
   lrc::Status status = job.run();
-  scene.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  return status;
+  frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (status != lrc::Status::ok) error = std::string("PoseJob failed: ") + lrc::status_message(status);
+  return status == lrc::Status::ok;
 }
 
-const uint32_t* scene_indices(const Scene& scene) {
-  return scene.is_morph() ? scene.morph.indices.data() : lrc::asset_render_indices(scene.asset);
+const uint32_t* AssetScene::indices() const { return lrc::asset_render_indices(asset_); }
+uint32_t AssetScene::index_count() const { return 3 * lrc::asset_face_count(asset_); }
+uint32_t AssetScene::vertex_count() const { return lrc::asset_render_vertex_count(asset_); }
+void AssetScene::toggle_blend() { blend_ = blend_ == lrc::Blend::rotation ? lrc::Blend::linear : lrc::Blend::rotation; }
+std::string AssetScene::state_label() const {
+  return std::string("blend ") + (blend_ == lrc::Blend::rotation ? "rotation" : "linear");
 }
-uint32_t scene_index_count(const Scene& scene) {
-  return scene.is_morph() ? uint32_t(scene.morph.indices.size()) : 3 * lrc::asset_face_count(scene.asset);
-}
-uint32_t scene_vertex_count(const Scene& scene) {
-  return scene.is_morph() ? uint32_t(scene.morph.frames[0].size()) : lrc::asset_render_vertex_count(scene.asset);
-}
-uint32_t scene_handle_count(const Scene& scene) { return scene.is_morph() ? 0 : lrc::asset_handle_count(scene.asset); }
 
 glm::vec3 handle_position(const HandleState& h) { return h.rotation * (h.rest_centroid - h.pivot) + h.pivot + h.translation; }
 

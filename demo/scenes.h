@@ -1,7 +1,8 @@
-// A scene = one loaded lrc asset plus gameplay-like motion of its handles. This is
-// the part of the demo that uses lrc exactly as a game engine would: load the asset
-// once, fill one HandleTransform per handle each frame, run a PoseJob into the
-// vertex buffer the GPU will read.
+// A scene is what the demo draws: either one loaded lrc asset plus gameplay-like
+// motion of its handles (AssetScene: the part of the demo that uses lrc exactly as
+// a game engine would: load the asset once, fill one HandleTransform per handle
+// each frame, run a PoseJob into the vertex buffer the GPU will read), or the
+// lrc-morph in-betweens played back (MorphScene).
 #pragma once
 
 #include <lrc/lrc.hpp>
@@ -9,6 +10,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -42,13 +44,15 @@ struct HandleState {
   glm::vec3 translation = glm::vec3(0);
 };
 
-struct Scene {
+// What the renderer needs from a scene, asset-driven or played back: framing,
+// colours, the index buffer and, each frame, the vertices. The kind is chosen once,
+// at load (load_scene picks AssetScene or MorphScene); the main loop only calls
+// this interface and never asks which kind it has.
+class Scene {
+ public:
+  virtual ~Scene() = default;
   std::string name;
-  lrc::Asset* asset = nullptr;
-  std::vector<HandleState> handles;
-  std::vector<lrc::HandleTransform> transforms;  // asset order, filled by animate_scene
-  void* workspace = nullptr;                     // pose_workspace_size(), 64-byte aligned
-  size_t workspace_size = 0;
+  std::vector<HandleState> handles;              // draggable handles (none for the morph playback)
   std::vector<gpu::SurfaceVertex> surface;       // per render vertex: accent = 1 on handle vertices
   float floor_y = 0.0f;                          // lowest rest vertex: the ground height
   glm::vec2 footprint = glm::vec2(0.5f);         // rest xz half extents (contact shadow)
@@ -56,11 +60,66 @@ struct Scene {
   glm::vec3 accent_color = glm::vec3(0.9f, 0.4f, 0.2f);
   glm::vec3 centre = glm::vec3(0);  // framing sphere of the rest mesh (slightly enlarged)
   float radius = 1.0f;
-  lrc::Blend blend = lrc::Blend::rotation;
-  double solve_ms = 0.0;  // last PoseJob::run()
   float camera_yaw = 0.55f, camera_pitch = 0.3f;  // initial view
-  MorphClip morph;  // the "morph" scene: no asset, an in-between sequence played back
-  bool is_morph() const { return !morph.frames.empty(); }
+  double frame_ms = 0.0;  // the last pose(): the PoseJob, or the playback's blend
+
+  // Advances the motion to time `t` seconds (t = 0 is the rest pose).
+  virtual void animate(float t) = 0;
+  // Writes this frame's vertices (render-vertex order, DrawVertex layout) into `out`,
+  // timing it in frame_ms. False with `error` naming the problem (outputs then
+  // undefined for this frame).
+  virtual bool pose(gpu::DrawVertex* out, size_t capacity, std::string& error) = 0;
+  virtual const uint32_t* indices() const = 0;
+  virtual uint32_t index_count() const = 0;
+  virtual uint32_t vertex_count() const = 0;  // render vertices
+  // Blend of an lrc asset (no effect on a playback, which shows its own).
+  virtual void set_blend(lrc::Blend) {}
+  virtual void toggle_blend() {}
+  // For the title bar: "solve" or "playback", and what is shown ("blend rotation", "t 0.42: ...").
+  virtual const char* timing_label() const = 0;
+  virtual std::string state_label() const = 0;
+};
+
+// One loaded lrc asset plus gameplay-like motion of its handles.
+class AssetScene final : public Scene {
+ public:
+  // `motion` picks the motion set and colours (a sample name; anything else gets the default).
+  static std::unique_ptr<AssetScene> load(const std::string& path, const std::string& motion, std::string& error);
+  ~AssetScene() override;
+  void animate(float t) override;
+  bool pose(gpu::DrawVertex* out, size_t capacity, std::string& error) override;
+  const uint32_t* indices() const override;
+  uint32_t index_count() const override;
+  uint32_t vertex_count() const override;
+  void set_blend(lrc::Blend blend) override { blend_ = blend; }
+  void toggle_blend() override;
+  const char* timing_label() const override { return "solve"; }
+  std::string state_label() const override;
+
+ private:
+  AssetScene() = default;
+  lrc::Asset* asset_ = nullptr;
+  std::vector<lrc::HandleTransform> transforms_;  // asset order, filled by animate()
+  void* workspace_ = nullptr;                     // pose_workspace_size() bytes, 64-byte aligned
+  size_t workspace_size_ = 0;
+  lrc::Blend blend_ = lrc::Blend::rotation;
+};
+
+// The "morph" scene: lrc-morph in-betweens played back, no lrc asset involved.
+class MorphScene final : public Scene {
+ public:
+  static std::unique_ptr<MorphScene> load(const std::string& dir, std::string& error);
+  void animate(float t) override;
+  bool pose(gpu::DrawVertex* out, size_t capacity, std::string& error) override;
+  const uint32_t* indices() const override { return clip_.indices.data(); }
+  uint32_t index_count() const override { return uint32_t(clip_.indices.size()); }
+  uint32_t vertex_count() const override { return uint32_t(clip_.frames[0].size()); }
+  const char* timing_label() const override { return "playback"; }
+  std::string state_label() const override;
+
+ private:
+  MorphScene() = default;
+  MorphClip clip_;
 };
 
 // The built-in sample characters (made by lrc-make-samples, baked by lrc-bake).
@@ -68,22 +127,12 @@ constexpr const char* kSampleScenes[] = {"creature", "cactus", "figure"};
 // The shape-interpolation scene: `path` is the folder of lrc-morph in-betweens.
 constexpr const char* kMorphScene = "morph";
 
-// Loads `path`; `name` == kMorphScene loads the morph folder `path` instead of an
-// asset; otherwise `name` picks the motion set (a sample name, anything else gets the
-// default motion). Returns false with a message in `error`.
-bool load_scene(Scene& scene, const std::string& path, const std::string& name, std::string& error);
-void destroy_scene(Scene& scene);
-// Computes every handle's transform for time `t` seconds (t = 0 is the rest pose).
-void animate_scene(Scene& scene, float t);
-// Runs the PoseJob into `out` (render-vertex order, DrawVertex layout), timing it.
-lrc::Status pose_scene(Scene& scene, gpu::DrawVertex* out, size_t capacity);
+// `name` == kMorphScene: a MorphScene from the folder `path`; otherwise an
+// AssetScene from the asset `path` with the motion set `name`. Null with a message
+// in `error` on failure.
+std::unique_ptr<Scene> load_scene(const std::string& path, const std::string& name, std::string& error);
 // Where handle h's centroid is this frame (handles move rigidly by their transform).
 glm::vec3 handle_position(const HandleState& h);
-// What to draw, for asset and morph scenes alike.
-const uint32_t* scene_indices(const Scene& scene);
-uint32_t scene_index_count(const Scene& scene);
-uint32_t scene_vertex_count(const Scene& scene);  // render vertices
-uint32_t scene_handle_count(const Scene& scene);
 // Index of the handle whose current position projects nearest to pixel (x, y), within max_pixels; -1 if none.
 int pick_handle(const Scene& scene, const glm::mat4& view_projection, float width, float height, float x, float y,
                 float max_pixels);
