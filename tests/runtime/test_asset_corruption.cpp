@@ -245,7 +245,7 @@ TEST_CASE("asset load: 10,000 random byte and bit corruptions, resealed, are rej
     MESSAGE(report.str());
     CHECK(bad_pose == 0);
     // The test can fail: every structural check must have caught some corruption
-    // (an unsealed mutation would make every one of these 0 but checksum_mismatch).
+    // (without the reseal only the header's own checks and checksum_mismatch are reached).
     for (Status s : {Status::bad_magic, Status::unsupported_version, Status::bad_header, Status::bad_section_table,
                      Status::truncated, Status::bad_mesh, Status::bad_roi, Status::bad_factor, Status::checksum_mismatch})
       CHECK_MESSAGE(by_status[s] > 0, kind(dbl) << ": no corruption reached \"" << name_of(s) << "\"");
