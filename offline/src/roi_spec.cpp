@@ -1,5 +1,8 @@
 #include "lrc/offline/roi_spec.hpp"
 
+#include "lrc/format.hpp"
+#include "lrc/offline/validate.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -41,7 +44,36 @@ Eigen::Vector3d vec3(const json& j, const std::string& where) {
   return v;
 }
 
-std::vector<uint32_t> select(const json& j, const std::string& where, const Mesh& mesh, const Topology& topo) {
+// Nesting limits. The text is scanned before parsing so that no recursive code
+// (the JSON library's copy, dump and compare are recursive) ever sees a deep document;
+// select() recurses once per nested "rings" and is bounded separately.
+constexpr size_t kMaxJsonDepth = 64;
+constexpr int kMaxSelectionDepth = 16;
+
+// The deepest bracket nesting of `text` outside strings (stops counting past the limit).
+void check_nesting(const std::string& text, const std::string& source) {
+  size_t depth = 0;
+  bool in_string = false, escaped = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth)
+        fail(source, "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels (at byte " + std::to_string(i) + ")");
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
+std::vector<uint32_t> select(const json& j, const std::string& where, const Mesh& mesh, const Topology& topo, int depth = 0) {
+  if (depth > kMaxSelectionDepth)
+    fail(where, "selections nested deeper than " + std::to_string(kMaxSelectionDepth) + " levels of \"rings\"");
   only_keys(j, where, {"indices", "sphere", "rings", "all"});
   if (j.size() != 1) fail(where, "a selection has exactly one of indices, sphere, rings, all");
   const size_t n = mesh.positions.size();
@@ -74,9 +106,11 @@ std::vector<uint32_t> select(const json& j, const std::string& where, const Mesh
     if (!r.contains("around") || !r.contains("count") || !r["count"].is_number_integer() || r["count"].get<long long>() < 0)
       fail(where + ".rings", "needs \"around\": SELECTION and \"count\": k >= 0");
     std::vector<uint8_t> in(n, 0);
-    std::vector<uint32_t> front = select(r["around"], where + ".rings.around", mesh, topo);
+    std::vector<uint32_t> front = select(r["around"], where + ".rings.around", mesh, topo, depth + 1);
     for (uint32_t v : front) in[v] = 1;
-    for (long long ring = 0; ring < r["count"].get<long long>(); ++ring) {
+    // Each ring adds at least one new vertex or the front is empty: at most n rings do work.
+    const long long count = r["count"].get<long long>();
+    for (long long ring = 0; ring < count && !front.empty(); ++ring) {
       std::vector<uint32_t> next;
       for (uint32_t v : front)
         for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e)
@@ -99,14 +133,19 @@ std::vector<uint32_t> select(const json& j, const std::string& where, const Mesh
 std::string name_of(const json& j, const std::string& where) {
   if (!j.contains("name") || !j["name"].is_string()) fail(where, "needs a \"name\" string");
   const std::string name = j["name"].get<std::string>();
-  if (name.empty() || name.size() >= 48 || name.find('/') != std::string::npos)
-    fail(where + ".name", "\"" + name + "\" must be 1 to 47 characters without '/'");
+  // The asset stores names NUL-terminated in format::kNameCapacity bytes: a NUL inside
+  // would cut the name short ("a\u0000x" and "a\u0000y" would both load as "a").
+  if (name.find('\0') != std::string::npos)
+    fail(where + ".name", "contains a NUL character (\\u0000) at byte " + std::to_string(name.find('\0')));
+  if (name.empty() || name.size() >= format::kNameCapacity || name.find('/') != std::string::npos)
+    fail(where + ".name", "\"" + name + "\" must be 1 to " + std::to_string(format::kNameCapacity - 1) + " bytes without '/'");
   return name;
 }
 
 }  // namespace
 
 std::vector<RoiSpec> parse_roi_spec(const std::string& text, const Mesh& mesh, const Topology& topo, const std::string& source) {
+  check_nesting(text, source);
   json doc;
   try {
     doc = json::parse(text);
@@ -137,7 +176,11 @@ std::vector<RoiSpec> parse_roi_spec(const std::string& text, const Mesh& mesh, c
       if (!handle_names.insert(handle.name).second) fail(hw + ".name", "duplicate handle name \"" + handle.name + "\"");
       if (!jh.contains("select")) fail(hw, "needs a \"select\" selection");
       handle.vertices = select(jh["select"], hw + ".select", mesh, topo);
-      if (jh.contains("pivot")) handle.pivot = vec3(jh["pivot"], hw + ".pivot");
+      if (jh.contains("pivot")) {
+        handle.pivot = vec3(jh["pivot"], hw + ".pivot");
+        if (handle.pivot->cwiseAbs().maxCoeff() > kMaxCoordinate)
+          fail(hw + ".pivot", coordinate_limit_message(handle.pivot->cwiseAbs().maxCoeff()));
+      }
       roi.handles.push_back(std::move(handle));
     }
     rois.push_back(std::move(roi));

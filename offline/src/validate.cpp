@@ -13,6 +13,7 @@
 #include "union_find.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <tuple>
 
 namespace lrc::offline {
@@ -59,6 +60,12 @@ std::string face_list(const std::vector<EdgeUse>& uses, size_t begin, size_t end
 
 }  // namespace
 
+std::string coordinate_limit_message(double magnitude) {
+  char text[96];
+  std::snprintf(text, sizeof text, "a coordinate of magnitude %.6g, beyond the %g the runtime loads", magnitude, kMaxCoordinate);
+  return text;
+}
+
 MeshReport validate_mesh(const Mesh& mesh) {
   MeshReport report;
   report.vertices = mesh.positions.size();
@@ -72,8 +79,11 @@ MeshReport validate_mesh(const Mesh& mesh) {
   CappedList inconsistent("inconsistently oriented edges");
   CappedList non_manifold_vertices("non-manifold vertices");
 
+  CappedList too_large("vertices with coordinates beyond the runtime's limit");
   for (size_t v = 0; v < vertex_count; ++v)
     if (!detail::is_finite(mesh.positions[v])) non_finite.add("vertex " + std::to_string(v) + " has a non-finite coordinate");
+    else if (mesh.positions[v].cwiseAbs().maxCoeff() > kMaxCoordinate)
+      too_large.add("vertex " + std::to_string(v) + " has " + coordinate_limit_message(mesh.positions[v].cwiseAbs().maxCoeff()));
 
   // Index checks first: only well-formed faces enter the topology below.
   std::vector<uint32_t> good_faces;
@@ -194,7 +204,7 @@ MeshReport validate_mesh(const Mesh& mesh) {
   }
 
   if (mesh.faces.empty()) report.problems.push_back("mesh is empty: it has no faces");
-  for (const CappedList* list : {&non_finite, &out_of_range, &repeated, &zero_area, &non_manifold_edges, &inconsistent,
+  for (const CappedList* list : {&non_finite, &too_large, &out_of_range, &repeated, &zero_area, &non_manifold_edges, &inconsistent,
                                  &non_manifold_vertices})
     list->append_to(report.problems);
 

@@ -116,6 +116,8 @@ TEST_CASE("bake: bad meshes are rejected with a message naming the problem and n
        tri_spec, {"inconsistent orientation"}},
       {"zero-area face", "zero.obj", obj({"v 0 0 0", "v 1 0 0", "v 0 1 0", "v 0 2 0", "f 1 2 3", "f 3 2 4", "f 1 3 4"}), "s.json",
        tri_spec, {"zero area"}},
+      {"coordinate of 1e16 (the loader's limit is 1e15)", "huge.obj", obj({"v 0 0 0", "v 1e16 0 0", "v 0 1 0", "f 1 2 3"}), "s.json",
+       tri_spec, {"vertex 1 has a coordinate of magnitude"}},
       {"NaN coordinate", "nan.obj", obj({"v 0 0 0", "v nan 0 0", "v 0 1 0", "f 1 2 3"}), "s.json", tri_spec,
        {"non-finite", "malformed number"}},
       {"out-of-range index", "range.obj", obj({"v 0 0 0", "v 1 0 0", "v 0 1 0", "f 1 2 9"}), "s.json", tri_spec, {"out of range"}},
@@ -180,7 +182,19 @@ TEST_CASE("bake: bad ROI specs are rejected with a message naming the problem an
        spec(roi("bend", region, std::string(tip) + ", " +
                                     R"({"name": "tip2", "select": {"sphere": {"center": [0, 0, 1], "radius": 0.15}}})")),
        {"is in handles"}},
-      {"ROI name with a slash", "", "", "s.json", spec(roi("a/b", region, tip)), {"must be 1 to 47 characters"}},
+      {"ROI name with a slash", "", "", "s.json", spec(roi("a/b", region, tip)), {"must be 1 to 47 bytes"}},
+      // issue 10 item 7: what the runtime's loader refuses is refused here, naming the place.
+      {"handle named \\u0000", "", "", "s.json", spec(roi("bend", region, R"({"name": "\u0000", "select": {"all": true}})")),
+       {"handles[0].name: contains a NUL character"}},
+      {"handles that differ only after a NUL", "", "", "s.json",
+       spec(roi("bend", region, R"({"name": "a\u0000x", "select": {"sphere": {"center": [0, 0, 1], "radius": 0.15}}}, )"
+                                R"({"name": "a\u0000y", "select": {"sphere": {"center": [0, 0, 0.6], "radius": 0.12}}})")),
+       {"handles[0].name: contains a NUL character (\\u0000) at byte 1"}},
+      {"ROI name of 48 bytes", "", "", "s.json", spec(roi(std::string(48, 'r'), region, tip)), {"must be 1 to 47 bytes"}},
+      {"pivot beyond 1e15", "", "", "s.json",
+       spec(roi("bend", region, R"({"name": "tip", "select": {"sphere": {"center": [0, 0, 1], "radius": 0.15}}, "pivot": [1e16, 0, 0]})")),
+       {"handles[0].pivot: a coordinate of magnitude"}},
+
       {"missing handles", "", "", "s.json", spec("{\"name\": \"bend\", \"region\": " + region + "}"), {"handles"}},
       {"empty rois", "", "", "s.json", R"({"rois": []})", {"non-empty \"rois\""}},
       {"invalid JSON", "", "", "s.json", R"({"rois": [ {"name": "bend", )", {"invalid JSON"}},

@@ -9,6 +9,14 @@
 
 namespace lrc::offline {
 
+// The largest coordinate magnitude the runtime's loader accepts for rest positions
+// and handle pivots (runtime/src/asset_loader.cpp: all_finite's default limit and the
+// pivot check). The baker refuses larger values instead of writing an asset that
+// fails to load with bad_mesh / bad_roi.
+constexpr double kMaxCoordinate = 1e15;
+// "a coordinate of magnitude 1e+16, beyond the 1e+15 the runtime loads", for messages.
+std::string coordinate_limit_message(double magnitude);
+
 struct MeshReport {
   size_t vertices = 0;             // in the file
   size_t referenced_vertices = 0;  // used by some face
@@ -24,7 +32,7 @@ struct MeshReport {
 };
 
 // Checks: empty mesh; face indices out of range or repeated within a face;
-// NaN/Inf coordinates; zero-area faces; non-manifold edges (3+ faces, or the same
+// NaN/Inf coordinates or coordinates beyond kMaxCoordinate; zero-area faces; non-manifold edges (3+ faces, or the same
 // directed edge twice); inconsistent orientation between neighbouring faces;
 // non-manifold (bowtie) vertices whose faces form more than one fan. Lists are
 // capped (first 20 of each kind, then "... and N more").
