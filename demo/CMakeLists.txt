@@ -92,7 +92,7 @@ target_compile_features(lrc-demo PRIVATE cxx_std_17)
 target_include_directories(lrc-demo PRIVATE ${lrc_shader_out} ${lrc_shader_dir})
 target_compile_definitions(lrc-demo PRIVATE GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS
   LRC_SAMPLES_DIR="${LRC_SAMPLES_DIR}")
-target_link_libraries(lrc-demo PRIVATE lrc::runtime Vulkan::Vulkan glfw PNG::PNG lrc_warnings)
+target_link_libraries(lrc-demo PRIVATE lrc::runtime lrc_tool_support Vulkan::Vulkan glfw PNG::PNG lrc_warnings)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   # Vulkan structs are initialised niagara-style: {VK_STRUCTURE_TYPE_...} zero-fills the rest.
   target_compile_options(lrc-demo PRIVATE -Wno-missing-field-initializers)

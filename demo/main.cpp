@@ -8,6 +8,7 @@
 // host-visible vertex buffer of this frame in flight (the GPU may still read the
 // other one), then one indexed draw. The "morph" scene instead plays back lrc-morph
 // in-betweens (demo/morph_scene.h). See docs/demo.md.
+#include "atomic_file.hpp"
 #include "camera.h"
 #include "png_write.h"
 #include "renderer.h"
@@ -247,15 +248,15 @@ int run_headless(const Options& o) {
 
   // Where each handle sits in the rest frame (for the frame checker).
   {
-    std::string path = o.out + "/handles.txt", tmp = path + ".tmp";
-    if (FILE* f = std::fopen(tmp.c_str(), "w")) {
+    lrc::tools::AtomicFile handles_file(o.out + "/handles.txt");
+    if (FILE* f = handles_file.file()) {
       for (const HandleState& h : scene.handles) {
         glm::vec3 p = camera_project(constants.view_projection, h.rest_centroid, float(extent.width), float(extent.height));
         std::fprintf(f, "%s %.1f %.1f\n", h.name.c_str(), p.x, p.y);
       }
-      std::fclose(f);
-      std::rename(tmp.c_str(), path.c_str());
     }
+    const std::string problem = handles_file.file() ? handles_file.commit() : handles_file.error();
+    if (!problem.empty()) std::fprintf(stderr, "lrc-demo: %s\n", problem.c_str());
   }
 
   int failures = 0;

@@ -1,5 +1,7 @@
 #include "png_write.h"
 
+#include "atomic_file.hpp"
+
 #include <png.h>
 
 #include <csetjmp>
@@ -8,10 +10,10 @@
 #include <vector>
 
 bool write_png_rgb(const char* path, uint32_t width, uint32_t height, const uint8_t* rgba) {
-  std::string tmp = std::string(path) + ".tmp";
-  FILE* file = std::fopen(tmp.c_str(), "wb");
+  lrc::tools::AtomicFile out(path);
+  FILE* file = out.file();
   if (!file) {
-    std::fprintf(stderr, "lrc-demo: cannot open %s for writing\n", tmp.c_str());
+    std::fprintf(stderr, "lrc-demo: %s\n", out.error().c_str());
     return false;
   }
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
@@ -36,11 +38,11 @@ bool write_png_rgb(const char* path, uint32_t width, uint32_t height, const uint
     png_write_end(png, nullptr);
   }
   png_destroy_write_struct(png ? &png : nullptr, info ? &info : nullptr);
-  ok = (std::fclose(file) == 0) && ok;
-  if (ok) ok = std::rename(tmp.c_str(), path) == 0;
   if (!ok) {
-    std::remove(tmp.c_str());
-    std::fprintf(stderr, "lrc-demo: failed to write %s\n", path);
+    std::fprintf(stderr, "lrc-demo: failed to encode %s\n", path);
+    return false;  // out's destructor removes the temporary
   }
-  return ok;
+  const std::string problem = out.commit();
+  if (!problem.empty()) std::fprintf(stderr, "lrc-demo: %s\n", problem.c_str());
+  return problem.empty();
 }

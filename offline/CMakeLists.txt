@@ -9,14 +9,12 @@ add_library(lrc_offline ${lrc_offline_sources})
 add_library(lrc::offline ALIAS lrc_offline)
 target_compile_features(lrc_offline PUBLIC cxx_std_17)
 target_include_directories(lrc_offline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/runtime/src)
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(lrc_offline PUBLIC lrc::runtime Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF lrc_warnings)
+  PRIVATE nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF lrc_tool_support lrc_warnings)
 
 foreach(tool lrc-bake lrc-morph)
   string(REPLACE "-" "_" source ${tool})
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/${source}.cpp)
-    add_executable(${tool} tools/${source}.cpp)
-    target_link_libraries(${tool} PRIVATE lrc::offline lrc_warnings)
-  endif()
+  add_executable(${tool} tools/${source}.cpp)
+  target_link_libraries(${tool} PRIVATE lrc::offline lrc_tool_support lrc_warnings)
 endforeach()

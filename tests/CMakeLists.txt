@@ -3,10 +3,8 @@ find_package(doctest REQUIRED)
 # Real meshes from ../shared/meshes (never committed); tests skip with a message when absent.
 set(LRC_SHARED_MESHES "${PROJECT_SOURCE_DIR}/../shared/meshes" CACHE PATH "Folder of the shared test meshes")
 
-add_library(lrc_test_support STATIC support/test_main.cpp support/test_support.cpp support/cli_run.cpp)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/support/counting_allocator.cpp)
-  target_sources(lrc_test_support PRIVATE support/counting_allocator.cpp)
-endif()
+add_library(lrc_test_support STATIC support/test_main.cpp support/test_support.cpp support/cli_run.cpp
+  support/counting_allocator.cpp)
 if(LRC_BUILD_OFFLINE)
   target_sources(lrc_test_support PRIVATE support/pose_harness.cpp)
   target_link_libraries(lrc_test_support PUBLIC lrc::offline)
@@ -23,8 +21,10 @@ file(GLOB offline_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/offline/*.
 if(LRC_BUILD_OFFLINE)
   add_executable(lrc_tests ${runtime_tests} ${offline_tests})
   find_package(TinyGLTF REQUIRED)  # an independent reader for the glTF export's tests
-  target_link_libraries(lrc_tests PRIVATE lrc_test_support lrc::offline TinyGLTF::TinyGLTF)
-  target_include_directories(lrc_tests PRIVATE ${PROJECT_SOURCE_DIR}/offline/src ${PROJECT_SOURCE_DIR}/runtime/src)
+  target_link_libraries(lrc_tests PRIVATE lrc_test_support lrc::offline lrc_tool_support TinyGLTF::TinyGLTF)
+  # offline/src: tests of offline internals (import_common.hpp, ...). Not runtime/src: the
+  # runtime is tested through its public headers only (bench alone reads its internals).
+  target_include_directories(lrc_tests PRIVATE ${PROJECT_SOURCE_DIR}/offline/src)
   add_test(NAME lrc_tests COMMAND lrc_tests --no-intro=true --force-colors=false)
   set_tests_properties(lrc_tests PROPERTIES ENVIRONMENT "LRC_BUILD_DIR=${PROJECT_BINARY_DIR}")
 endif()

@@ -1,5 +1,7 @@
 #include "lrc/offline/bake.hpp"
 
+#include "atomic_file.hpp"
+
 #include "lrc/format.hpp"
 #include "lrc/offline/encoding.hpp"
 
@@ -9,7 +11,6 @@
 #include <cstdio>
 #include <cstring>
 #include <ostream>
-#include <unistd.h>
 
 namespace lrc::offline {
 
@@ -339,16 +340,8 @@ BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const T
 }
 
 void write_file_atomically(const std::string& path, const std::vector<uint8_t>& bytes) {
-  const std::string temp = path + ".tmp-" + std::to_string(::getpid());
-  std::FILE* f = std::fopen(temp.c_str(), "wb");
-  if (!f) throw Error(path + ": cannot create " + temp);
-  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  const bool flushed = std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
-  const bool closed = std::fclose(f) == 0;
-  if (!written || !flushed || !closed || std::rename(temp.c_str(), path.c_str()) != 0) {
-    std::remove(temp.c_str());
-    throw Error(path + ": write failed (nothing was written)");
-  }
+  const std::string problem = tools::write_file_atomically(path, bytes.data(), bytes.size());
+  if (!problem.empty()) throw Error(problem);
 }
 
 }  // namespace lrc::offline

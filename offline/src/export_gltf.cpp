@@ -107,6 +107,15 @@ void append_u32(std::vector<uint8_t>& out, uint32_t v) {
 
 }  // namespace
 
+uint64_t gltf_morph_size_lower_bound(uint64_t vertices, uint64_t faces, uint64_t poses) {
+  // Binary chunk: indices (12 per face), base positions and normals (24 per vertex),
+  // per target position and normal deltas (24 per vertex), key times (4 per pose) and
+  // weights (4 per pose and target); plus the 12-byte header and two chunk headers.
+  const long double targets = poses ? (long double)(poses - 1) : 0.0L;
+  const long double bytes = 12.0L * faces + 24.0L * vertices * (1.0L + targets) + 4.0L * poses * (1.0L + targets) + 28.0L;
+  return bytes >= 18446744073709551615.0L ? UINT64_MAX : uint64_t(bytes);
+}
+
 std::vector<uint8_t> gltf_morph_bytes(const std::vector<std::vector<Eigen::Vector3d>>& poses, const std::vector<Face>& faces,
                                       const GltfMorphOptions& options) {
   if (poses.empty()) throw Error("glTF export: no pose to write");

@@ -5,6 +5,8 @@
 #include "import_common.hpp"
 #include "import_formats.hpp"
 
+#include "atomic_file.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -82,33 +84,13 @@ void write_obj_file(const std::string& path, const std::vector<Eigen::Vector3d>&
         throw Error(path + ": cannot write: face " + std::to_string(f) + " index " + std::to_string(index) +
                     " out of range (" + std::to_string(positions.size()) + " vertices)");
 
-  // Temp file beside the target, then rename: readers never see a half-written file.
-  std::string temp = path + ".tmp-XXXXXX";
-  const int fd = mkstemp(temp.data());
-  if (fd < 0) throw Error(path + ": cannot create temporary file (" + std::strerror(errno) + ")");
-  ::fchmod(fd, 0644);  // mkstemp makes it 0600; the mesh is an ordinary file
-  FILE* out = fdopen(fd, "w");
-  if (!out) {
-    const int err = errno;
-    ::close(fd);
-    std::remove(temp.c_str());
-    throw Error(path + ": cannot open temporary file (" + std::strerror(err) + ")");
-  }
-  bool ok = true;
-  for (const auto& p : positions) ok = ok && std::fprintf(out, "v %.17g %.17g %.17g\n", p.x(), p.y(), p.z()) > 0;
-  for (const auto& f : faces) ok = ok && std::fprintf(out, "f %u %u %u\n", f[0] + 1, f[1] + 1, f[2] + 1) > 0;
-  ok = std::fflush(out) == 0 && ok;
-  const int write_errno = errno;
-  ok = std::fclose(out) == 0 && ok;
-  if (!ok) {
-    std::remove(temp.c_str());
-    throw Error(path + ": write failed (" + std::strerror(write_errno) + ")");
-  }
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    std::remove(temp.c_str());
-    throw Error(path + ": cannot rename temporary file into place (" + std::strerror(err) + ")");
-  }
+  // The one atomic writer (runtime/tools/atomic_file.hpp): readers never see a half-written file.
+  tools::AtomicFile out(path);
+  if (!out.file()) throw Error(out.error());
+  for (const auto& p : positions) std::fprintf(out.file(), "v %.17g %.17g %.17g\n", p.x(), p.y(), p.z());
+  for (const auto& f : faces) std::fprintf(out.file(), "f %u %u %u\n", f[0] + 1, f[1] + 1, f[2] + 1);
+  const std::string problem = out.commit();  // a failed fprintf sets the stream's error flag, which commit() checks
+  if (!problem.empty()) throw Error(problem);
 }
 
 }  // namespace lrc::offline

@@ -1,4 +1,6 @@
 // lrc-bake: mesh + ROI spec -> .lrc asset; --inspect: the asset-pipeline lint.
+#include "atomic_file.hpp"
+#include "lrc/lrc.hpp"
 #include "lrc/offline/bake.hpp"
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/inspect.hpp"
@@ -22,6 +24,26 @@ const char* kUsage =
 int usage_error(const std::string& message) {
   std::cerr << "lrc-bake: " << message << "\n" << kUsage;
   return 2;
+}
+
+// -o must not name an input: compared by device and inode, so "./m.obj" or a link to it match too.
+void refuse_output_over_inputs(const std::string& out_path, std::initializer_list<const std::string*> inputs) {
+  for (const std::string* in : inputs)
+    if (!in->empty() && lrc::tools::same_file(*in, out_path))
+      throw lrc::offline::Error("-o " + out_path + " is the input " + *in + ": refusing to overwrite it");
+}
+
+// The final proof that the runtime accepts the asset: the written temporary is loaded
+// with lrc::load_asset_file before it is renamed into place; a refusal keeps the old file.
+void write_verified_asset(const std::string& out_path, const std::vector<uint8_t>& bytes) {
+  const std::string problem = lrc::tools::write_file_atomically(out_path, bytes.data(), bytes.size(), [](const std::string& temp) {
+    lrc::Asset* asset = nullptr;
+    const lrc::Status status = lrc::load_asset_file(temp.c_str(), &asset);
+    lrc::destroy_asset(asset);
+    return status == lrc::Status::ok ? std::string()
+                                     : std::string("the runtime refuses the baked asset (") + lrc::status_message(status) + ")";
+  });
+  if (!problem.empty()) throw lrc::offline::Error(problem);
 }
 
 }  // namespace
@@ -70,6 +92,7 @@ int main(int argc, char** argv) {
     }
     if (out_path.empty()) return usage_error("no output given (-o ASSET.lrc)");
     if (spec_path.empty() == sel_path.empty()) return usage_error("give exactly one of --spec and --sel");
+    refuse_output_over_inputs(out_path, {&mesh_path, &spec_path, &sel_path});
     const auto t0 = std::chrono::steady_clock::now();
     const MeshReport report = validate_mesh(imported.mesh);
     if (!report.ok()) {
@@ -87,7 +110,7 @@ int main(int argc, char** argv) {
                                                         : read_roi_spec_file(spec_path, imported.mesh, topo);
     const BakeResult result = bake_asset(imported.mesh, imported.render, topo, rois, options);
     for (const auto& w : result.warnings) std::cerr << "lrc-bake: warning: " << w << "\n";
-    write_file_atomically(out_path, result.bytes);
+    write_verified_asset(out_path, result.bytes);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!quiet) {
       for (const auto& r : result.rois)

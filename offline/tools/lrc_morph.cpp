@@ -4,6 +4,7 @@
 //   lrc-morph A B --t T -o out.obj
 //   lrc-morph A B --steps N -o frames/out_%d.obj     (t = k/(N-1), k = 0..N-1)
 //   lrc-morph A B --repair ...                        (topology repair planned on A)
+#include "atomic_file.hpp"
 #include "lrc/offline/export_gltf.hpp"
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/morph.hpp"
@@ -190,12 +191,35 @@ void repair(const Args& args, Mesh& a, Mesh& b) {
   a = apply_repair(plan, a);
 }
 
+// Every output path (one per in-between for a pattern) must differ from A and B,
+// compared by device and inode: "./a.obj" or a link to A match too.
+void refuse_output_over_inputs(const Args& args, int count, bool glb) {
+  for (int k = 0; k < (glb ? 1 : count); ++k) {
+    const std::string path = args.steps > 0 && !glb ? output_path(args.out, k) : args.out;
+    for (const std::string* in : {&args.a, &args.b})
+      if (lrc::tools::same_file(*in, path)) throw Error("-o " + path + " is the input " + *in + ": refusing to overwrite it");
+  }
+}
+
+// A .glb holds every in-between: refuse before computing them when the file would
+// exceed GLB's 4 GiB (the poses would also take about twice that in memory).
+void refuse_oversized_glb(const Args& args, const Mesh& a, int count) {
+  const uint64_t bytes = gltf_morph_size_lower_bound(a.positions.size(), a.faces.size(), uint64_t(count));
+  if (bytes > 0xFFFFFFFFull)
+    throw Error(args.out + ": " + std::to_string(count) + " in-betweens of " + std::to_string(a.positions.size()) +
+                " vertices would make a GLB of at least " + std::to_string(bytes) +
+                " bytes, over the format's 4 GiB limit; use fewer --steps or OBJ output");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const Args args = parse(argc, argv);
   try {
     using clock = std::chrono::steady_clock;
+    const int count = args.steps > 0 ? args.steps : 1;
+    const bool glb = ends_with_glb(args.out);
+    refuse_output_over_inputs(args, count, glb);
     Mesh a = import(args.a);
     const std::string hint =
         "\n(--repair fixes duplicated faces, inconsistent orientation and non-manifold edges and vertices, the same way in both poses)";
@@ -206,6 +230,7 @@ int main(int argc, char** argv) {
       check(args.a + " (repaired)", a);
     }
     check(args.b + (args.repair ? " (repaired)" : ""), b, args.repair ? "" : hint);
+    if (glb) refuse_oversized_glb(args, a, count);
     MorphOptions options;
     if (args.anchor >= 0) options.anchors = {static_cast<uint32_t>(args.anchor)};
     options.coherence_angle = args.coherence_angle;
@@ -216,8 +241,6 @@ int main(int argc, char** argv) {
                 prepare_ms, morph.anchors().empty() ? 0u : morph.anchors()[0]);
     if (args.has_t && (args.t < 0 || args.t > 1)) std::fprintf(stderr, "lrc-morph: note: t = %g extrapolates beyond A and B\n", args.t);
 
-    const int count = args.steps > 0 ? args.steps : 1;
-    const bool glb = ends_with_glb(args.out);
     std::vector<std::vector<Eigen::Vector3d>> poses;  // .glb: every in-between, written at the end
     GltfMorphOptions gltf;
     gltf.seconds = args.seconds;

@@ -1,5 +1,6 @@
 // lrc-pose: pose a baked asset with handle transforms and write an OBJ, using
 // only the runtime (the way an engine would). --repeat N measures the per-frame job.
+#include "atomic_file.hpp"
 #include "lrc/lrc.hpp"
 
 #include <algorithm>
@@ -81,6 +82,7 @@ int main(int argc, char** argv) {
   int repeat = 0;
   lrc::Asset* asset = nullptr;
   std::vector<std::string> handle_names;
+  std::vector<std::string> inputs;  // every file read, which -o must not name
 
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -105,7 +107,8 @@ int main(int argc, char** argv) {
       const auto v = numbers(value(), 9, "--matrix");
       std::copy(v.begin(), v.end(), current().linear);
     } else if (a == "--def") {
-      const auto m = read_def(value());
+      inputs.push_back(value());
+      const auto m = read_def(inputs.back());
       Edit& e = current();
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) e.linear[3 * r + c] = m[4 * r + c];
@@ -144,6 +147,9 @@ int main(int argc, char** argv) {
     }
   }
   if (asset_path.empty() || out_path.empty()) die(std::string("usage: an asset and -o OUT.obj are required\n") + kUsage);
+  inputs.push_back(asset_path);
+  for (const std::string& in : inputs)
+    if (lrc::tools::same_file(in, out_path)) die("-o " + out_path + " is the input " + in + ": refusing to overwrite it");
 
   const lrc::Status st = lrc::load_asset_file(asset_path.c_str(), &asset);
   if (st != lrc::Status::ok) die(asset_path + ": " + lrc::status_message(st));
@@ -219,19 +225,14 @@ int main(int argc, char** argv) {
   std::vector<float> welded(3 * size_t(n));
   const uint32_t* to_vertex = lrc::asset_render_to_vertex(asset);
   for (uint32_t r = 0; r < render_count; ++r) std::memcpy(&welded[3 * size_t(to_vertex[r])], &positions[3 * size_t(r)], 12);
-  const std::string temp = out_path + ".tmp";
-  std::FILE* f = std::fopen(temp.c_str(), "w");
-  if (!f) die(out_path + ": cannot create");
-  bool ok = true;
-  for (uint32_t i = 0; i < n; ++i) ok &= std::fprintf(f, "v %.9g %.9g %.9g\n", welded[3 * i], welded[3 * i + 1], welded[3 * i + 2]) > 0;
+  lrc::tools::AtomicFile out(out_path);
+  if (!out.file()) die(out.error());
+  for (uint32_t i = 0; i < n; ++i) std::fprintf(out.file(), "v %.9g %.9g %.9g\n", welded[3 * i], welded[3 * i + 1], welded[3 * i + 2]);
   const uint32_t* idx = lrc::asset_render_indices(asset);
   for (uint32_t t = 0; t < lrc::asset_face_count(asset); ++t)
-    ok &= std::fprintf(f, "f %u %u %u\n", to_vertex[idx[3 * t]] + 1, to_vertex[idx[3 * t + 1]] + 1, to_vertex[idx[3 * t + 2]] + 1) > 0;
-  ok &= std::fclose(f) == 0;
-  if (!ok || std::rename(temp.c_str(), out_path.c_str()) != 0) {
-    std::remove(temp.c_str());
-    die(out_path + ": write failed");
-  }
+    std::fprintf(out.file(), "f %u %u %u\n", to_vertex[idx[3 * t]] + 1, to_vertex[idx[3 * t + 1]] + 1, to_vertex[idx[3 * t + 2]] + 1);
+  const std::string problem = out.commit();  // checks the stream's error flag: a failed fprintf fails here
+  if (!problem.empty()) die(problem);
   std::free(workspace);
   lrc::destroy_asset(asset);
   return 0;

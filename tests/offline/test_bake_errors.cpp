@@ -251,6 +251,24 @@ TEST_CASE("bake: usage errors exit non-zero without output") {
   }
 }
 
+TEST_CASE("bake: -o naming an input is refused, compared by file identity (issue 10 item 8)") {
+  REQUIRE(exists(kBake));
+  TempDir dir;
+  write_bar(dir, "bar.obj");
+  write_all(dir / "spec.json", kGoodSpec);
+  const std::string mesh_before = read_all(dir / "bar.obj"), spec_before = read_all(dir / "spec.json");
+  REQUIRE(system(("ln -s bar.obj " + quote(dir / "link.obj")).c_str()) == 0);
+  const std::string base = quote(dir / "bar.obj") + " --spec " + quote(dir / "spec.json") + " -o ";
+  for (const std::string& out : {dir / "bar.obj", dir / "spec.json", dir.path + "/./bar.obj", dir / "link.obj"}) {
+    const Run r = bake(dir, base + quote(out));
+    CHECK_MESSAGE(r.code == 1, out);
+    CHECK_MESSAGE(r.err.find("is the input") != std::string::npos, out << ": " << r.err);
+  }
+  CHECK(read_all(dir / "bar.obj") == mesh_before);
+  CHECK(read_all(dir / "spec.json") == spec_before);
+  CHECK(dir.files() == std::vector<std::string>{"bar.obj", "link.obj", "spec.json"});
+}
+
 TEST_CASE("bake: two bakes of the same input are byte-identical (float and double)") {
   REQUIRE(exists(kBake));
   TempDir dir;

@@ -11,7 +11,9 @@
 #include <Eigen/Geometry>
 #include <doctest/doctest.h>
 
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -163,4 +165,46 @@ TEST_CASE("lrc-morph: OUT.glb is one glTF file holding every in-between") {
   CHECK(lrc::test::read_file(dir / "m.glb") == std::string(expected.begin(), expected.end()));
   const Mesh base = import_mesh_file(dir / "m.glb").mesh;
   CHECK(base.faces == a.faces);
+}
+
+TEST_CASE("lrc-morph: -o naming A or B is refused, compared by file identity (issue 10 item 8)") {
+  REQUIRE(lrc::test::file_exists(kMorph));
+  TempDir dir("lrc-morph-cli");
+  const std::string pair = write_pair(dir, twisted_bar(0), twisted_bar(1));
+  const std::string a_before = lrc::test::read_file(dir / "a.obj"), b_before = lrc::test::read_file(dir / "b.obj");
+  // ./b.obj is B by inode, not by string; p_001.obj, a link to B, is the second output of the pattern p_%d.obj.
+  REQUIRE(std::system(("ln -s b.obj " + quote(dir / "p_001.obj")).c_str()) == 0);
+  for (const std::string& args : {" --t 0.5 -o " + quote(dir / "a.obj"), " --t 0.5 -o " + quote(dir.path + "/./b.obj"),
+                                  " --steps 3 -o " + quote(dir / "p_%d.obj")}) {
+    const auto r = morph_tool(dir, pair + args);
+    INFO(args << "\n" << r.err);
+    CHECK(r.code == 1);
+    CHECK(r.err.find("is the input") != std::string::npos);
+  }
+  CHECK(lrc::test::read_file(dir / "a.obj") == a_before);
+  CHECK(lrc::test::read_file(dir / "b.obj") == b_before);
+  CHECK(dir.files() == std::vector<std::string>{"a.obj", "b.obj", "p_001.obj"});  // checked before p_000.obj was written
+}
+
+TEST_CASE("lrc-morph: a .glb over 4 GiB is refused before any in-between is computed (issue 10 item 8)") {
+  REQUIRE(lrc::test::file_exists(kMorph));
+  TempDir dir("lrc-morph-cli");
+  const std::string pair = write_pair(dir, twisted_bar(0), twisted_bar(1));
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = morph_tool(dir, pair + " --steps 100000 -o " + quote(dir / "x.glb"));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  INFO(r.err);
+  CHECK(r.code == 1);
+  CHECK(r.err.find("over the format's 4 GiB limit") != std::string::npos);
+  CHECK(r.out.find("in-between") == std::string::npos);  // no pose was computed
+  CHECK(seconds < 10);  // it used to compute 100,000 poses first
+  CHECK(dir.files() == std::vector<std::string>{"a.obj", "b.obj"});
+  // The bound is what gltf_morph_bytes() writes without its JSON chunk.
+  const Mesh a = twisted_bar(0), b = twisted_bar(1);
+  const std::vector<std::vector<Eigen::Vector3d>> poses = {a.positions, b.positions, a.positions};
+  const uint64_t bound = gltf_morph_size_lower_bound(a.positions.size(), a.faces.size(), 3);
+  const size_t actual = gltf_morph_bytes(poses, a.faces).size();
+  CHECK(bound < actual);
+  CHECK(actual - bound < 4096);  // only the JSON chunk is left out
+  CHECK(gltf_morph_size_lower_bound(uint64_t(1) << 40, uint64_t(1) << 40, uint64_t(1) << 40) == UINT64_MAX);
 }

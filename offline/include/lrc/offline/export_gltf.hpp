@@ -30,6 +30,12 @@ struct GltfMorphOptions {
 std::vector<uint8_t> gltf_morph_bytes(const std::vector<std::vector<Eigen::Vector3d>>& poses, const std::vector<Face>& faces,
                                       const GltfMorphOptions& options = {});
 
+// The size in bytes of gltf_morph_bytes()' headers and binary chunk for `poses` poses
+// of `vertices` vertices and `faces` faces: a lower bound on the file (the JSON chunk
+// comes on top), computed without overflow (saturating at UINT64_MAX). Callers check it
+// against the GLB limit (UINT32_MAX) before computing the poses.
+uint64_t gltf_morph_size_lower_bound(uint64_t vertices, uint64_t faces, uint64_t poses);
+
 // gltf_morph_bytes() written atomically (temp file + rename).
 void write_gltf_morph_file(const std::string& path, const std::vector<std::vector<Eigen::Vector3d>>& poses,
                            const std::vector<Face>& faces, const GltfMorphOptions& options = {});
