@@ -52,19 +52,8 @@ Eigen::Matrix3d geodesic(const Eigen::Matrix3d& r0, const AxisAngle& log, double
 }
 
 void require_same_connectivity(const Mesh& a, const Mesh& b) {
-  if (same_connectivity(a, b)) return;
-  std::string why;
-  if (a.positions.size() != b.positions.size())
-    why = "A has " + std::to_string(a.positions.size()) + " vertices, B has " + std::to_string(b.positions.size());
-  else if (a.faces.size() != b.faces.size())
-    why = "A has " + std::to_string(a.faces.size()) + " faces, B has " + std::to_string(b.faces.size());
-  else
-    for (size_t f = 0; f < a.faces.size(); ++f)
-      if (a.faces[f] != b.faces[f]) {
-        why = "face " + std::to_string(f) + " is (" + face_string(a.faces[f]) + ") in A but (" + face_string(b.faces[f]) + ") in B";
-        break;
-      }
-  throw Error("different connectivity: " + why + " (shape interpolation needs identical vertex counts and face lists)");
+  const std::string why = connectivity_difference(a.positions.size(), a.faces, b.positions.size(), b.faces, "A", "B");
+  if (!why.empty()) throw Error("different connectivity: " + why + " (shape interpolation needs identical vertex counts and face lists)");
 }
 
 // Per ring entry of one pose: the first discrete form as (projected length, angle

@@ -5,6 +5,7 @@
 
 #include "union_find.hpp"
 
+#include "lrc/offline/topology.hpp"
 #include "lrc/offline/validate.hpp"
 
 #include <algorithm>
@@ -380,16 +381,9 @@ MeshRepair plan_repair(const Mesh& reference) {
 }
 
 Mesh apply_repair(const MeshRepair& plan, const Mesh& pose) {
-  if (pose.positions.size() != plan.original_vertex_count)
-    throw Error("repair plan does not fit: it was made for " + std::to_string(plan.original_vertex_count) +
-                " vertices, the pose has " + std::to_string(pose.positions.size()));
-  if (pose.faces.size() != plan.original_faces.size())
-    throw Error("repair plan does not fit: it was made for " + std::to_string(plan.original_faces.size()) +
-                " faces, the pose has " + std::to_string(pose.faces.size()));
-  for (size_t f = 0; f < pose.faces.size(); ++f)
-    if (pose.faces[f] != plan.original_faces[f])
-      throw Error("repair plan does not fit: face " + std::to_string(f) + " is (" + face_string(pose.faces[f]) +
-                  "), the plan's is (" + face_string(plan.original_faces[f]) + ")");
+  const std::string why = connectivity_difference(plan.original_vertex_count, plan.original_faces, pose.positions.size(), pose.faces,
+                                                  "the plan's mesh", "the pose");
+  if (!why.empty()) throw Error("repair plan does not fit: " + why);
   Mesh out;
   out.positions.reserve(plan.source_vertex.size());
   for (uint32_t v : plan.source_vertex) out.positions.push_back(pose.positions[v]);

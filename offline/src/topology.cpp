@@ -95,4 +95,17 @@ bool same_connectivity(const Mesh& a, const Mesh& b) {
   return a.positions.size() == b.positions.size() && a.faces == b.faces;
 }
 
+std::string connectivity_difference(size_t a_vertices, const std::vector<Face>& a_faces, size_t b_vertices,
+                                    const std::vector<Face>& b_faces, const std::string& a_name, const std::string& b_name) {
+  if (a_vertices != b_vertices)
+    return a_name + " has " + std::to_string(a_vertices) + " vertices, " + b_name + " has " + std::to_string(b_vertices);
+  if (a_faces.size() != b_faces.size())
+    return a_name + " has " + std::to_string(a_faces.size()) + " faces, " + b_name + " has " + std::to_string(b_faces.size());
+  for (size_t f = 0; f < a_faces.size(); ++f)
+    if (a_faces[f] != b_faces[f])
+      return "face " + std::to_string(f) + " is (" + face_string(a_faces[f]) + ") in " + a_name + " but (" + face_string(b_faces[f]) +
+             ") in " + b_name;
+  return "";
+}
+
 }  // namespace lrc::offline
