@@ -102,7 +102,7 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   }
   ::pthread_sigmask(SIG_SETMASK, &previous, nullptr);
   if (fd < 0) {
-    error_ = path_ + ": cannot create a temporary file in " + folder_of(path_) + " (" + std::strerror(saved_errno) + ")";
+    error_ = path_ + ": cannot create temporary file in " + folder_of(path_) + " (" + std::strerror(saved_errno) + ")";
     return;
   }
   // mkstemp makes the file 0600; give the result the mode a plain fopen would have.
