@@ -1,4 +1,4 @@
-# lrc-demo (Vulkan 1.2 + GLFW) and lrc-make-samples (procedural sample characters).
+# lrc-demo (Vulkan 1.2 + GLFW) and its samples (made by offline/'s lrc-make-samples, baked by lrc-bake).
 find_package(Vulkan REQUIRED)
 find_package(glfw3 3.3 REQUIRED)
 find_package(PNG REQUIRED)
@@ -22,12 +22,10 @@ foreach(shader mesh.vert mesh.frag)
 endforeach()
 add_custom_target(lrc_shaders DEPENDS ${lrc_shader_headers})
 
-add_executable(lrc-make-samples make_samples.cpp)
-target_compile_features(lrc-make-samples PRIVATE cxx_std_17)
-target_link_libraries(lrc-make-samples PRIVATE lrc_warnings)
-
-# Samples: OBJ + spec JSON at build time, baked to .lrc when lrc-bake exists.
+# Samples: OBJ + spec JSON at build time, baked to .lrc when lrc-bake exists. The
+# tools are offline/'s: without LRC_BUILD_OFFLINE the demo is built without samples.
 set(LRC_SAMPLES_DIR ${CMAKE_BINARY_DIR}/samples)
+if(TARGET lrc-make-samples)
 set(lrc_sample_names creature cactus figure)
 set(lrc_sample_sources)
 foreach(name ${lrc_sample_names})
@@ -84,6 +82,7 @@ if(TARGET lrc-morph)
   endforeach()
 endif()
 add_custom_target(lrc_samples ALL DEPENDS ${lrc_sample_outputs})
+endif()  # TARGET lrc-make-samples
 
 add_executable(lrc-demo main.cpp vulkan_context.cpp renderer.cpp swapchain.cpp scenes.cpp morph_scene.cpp camera.cpp
   png_write.cpp)

@@ -13,7 +13,8 @@ target_include_directories(lrc_offline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_link_libraries(lrc_offline PUBLIC lrc::runtime Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF lrc_tool_support lrc_warnings)
 
-foreach(tool lrc-bake lrc-morph)
+# lrc-make-samples: the project's procedural sample characters (demo/ bakes them at build time).
+foreach(tool lrc-bake lrc-morph lrc-make-samples)
   string(REPLACE "-" "_" source ${tool})
   add_executable(${tool} tools/${source}.cpp)
   target_link_libraries(${tool} PRIVATE lrc::offline lrc_tool_support lrc_warnings)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job (README's first command): build everything, bake the bundled
-# procedural characters (the build does it: build/samples/*.lrc), pose one with
+# procedural characters (the build does it with offline/'s lrc-make-samples and
+# lrc-bake: build/samples/*.lrc), pose one with
 # lrc-pose, bake and pose a real mesh from ../shared/meshes when it is there (and
 # morph the cat's two poses into a glTF), then
 # run the demo: windowed where there is a display, headless (PNG frames) otherwise.

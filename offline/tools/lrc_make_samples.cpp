@@ -12,37 +12,42 @@
 // it looks attached; its ROI region is the part of the tube outside the body, whose
 // first ring is the fixed boundary (its neighbours outside the region stay at rest),
 // and its handle is the tip. Each handle's pivot is the limb root, so a rotation
-// about the pivot bends the limb. The program checks manifoldness, orientation
-// (positive volume) and ROI sanity before writing anything.
+// about the pivot bends the limb. Before writing anything the program checks each
+// mesh with validate_mesh (manifold, consistently oriented, no zero-area face),
+// requires it closed with positive volume, and resolves each spec with the baker's own
+// parse_roi_spec / classify_roi (disjoint ROIs, a fixed boundary, anchored free vertices).
+//
+// Offline tool (it was demo/make_samples.cpp): offline's Mesh, validate_mesh, and the
+// one atomic writer. The arithmetic below is written component by component, in the
+// order the original used, so the samples (and the assets baked from them) stay
+// byte-identical; do not replace dot/cross/length with Eigen's reductions casually.
+#include "atomic_file.hpp"
+#include "lrc/offline/roi_spec.hpp"
+#include "lrc/offline/topology.hpp"
+#include "lrc/offline/validate.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
-#include <map>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace {
 
-struct Vec3 {
-  double x = 0, y = 0, z = 0;
-};
-Vec3 operator+(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-Vec3 operator-(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-Vec3 operator*(Vec3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-double length(Vec3 a) { return std::sqrt(dot(a, a)); }
-Vec3 normalize(Vec3 a) { return a * (1.0 / length(a)); }
+using lrc::offline::Face;
+using lrc::offline::Mesh;  // faces CCW seen from outside
+using Vec3 = Eigen::Vector3d;
+double dot(const Vec3& a, const Vec3& b) { return a.x() * b.x() + a.y() * b.y() + a.z() * b.z(); }
+Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a.y() * b.z() - a.z() * b.y(), a.z() * b.x() - a.x() * b.z(), a.x() * b.y() - a.y() * b.x()};
+}
+double length(const Vec3& a) { return std::sqrt(dot(a, a)); }
+Vec3 normalize(const Vec3& a) { return a * (1.0 / length(a)); }
 
 constexpr double kPi = 3.14159265358979323846;
-
-struct Mesh {
-  std::vector<Vec3> positions;
-  std::vector<uint32_t> indices;  // CCW triangles
-};
 
 // A tube swept along a dense polyline; per-vertex arc length for selections.
 struct Tube {
@@ -140,7 +145,7 @@ Tube add_tube(Mesh& mesh, const TubeParams& p) {
   mesh.positions.push_back(tube.at(0));
   tube.arc.push_back(0);
   Vec3 t0 = tangent_at(0);
-  Vec3 helper = std::fabs(t0.y) < 0.9 ? Vec3{0, 1, 0} : Vec3{1, 0, 0};
+  Vec3 helper = std::fabs(t0.y()) < 0.9 ? Vec3{0, 1, 0} : Vec3{1, 0, 0};
   Vec3 n = normalize(cross(helper, t0));
   uint32_t first_ring = uint32_t(mesh.positions.size());
   for (double a : rings) {
@@ -164,13 +169,14 @@ Tube add_tube(Mesh& mesh, const TubeParams& p) {
   // Quad (a, b, c, d) between ring i (a, b) and ring i+1 (d, c): (b - a) x (c - b) = ring dir x tangent = outward.
   uint32_t ring_count = uint32_t(rings.size());
   auto v = [&](uint32_t ring, int j) { return first_ring + ring * m + uint32_t((j % m + m) % m); };
-  for (int j = 0; j < m; ++j) mesh.indices.insert(mesh.indices.end(), {start_pole, v(0, j + 1), v(0, j)});
+  for (int j = 0; j < m; ++j) mesh.faces.push_back({start_pole, v(0, j + 1), v(0, j)});
   for (uint32_t i = 0; i + 1 < ring_count; ++i)
     for (int j = 0; j < m; ++j) {
       uint32_t a = v(i, j), b = v(i, j + 1), c = v(i + 1, j + 1), d = v(i + 1, j);
-      mesh.indices.insert(mesh.indices.end(), {a, b, c, a, c, d});
+      mesh.faces.push_back({a, b, c});
+      mesh.faces.push_back({a, c, d});
     }
-  for (int j = 0; j < m; ++j) mesh.indices.insert(mesh.indices.end(), {v(ring_count - 1, j), v(ring_count - 1, j + 1), end_pole});
+  for (int j = 0; j < m; ++j) mesh.faces.push_back({v(ring_count - 1, j), v(ring_count - 1, j + 1), end_pole});
   return tube;
 }
 
@@ -221,7 +227,7 @@ Roi cap_roi(const std::string& name, const std::string& handle_name, const Mesh&
   h.name = handle_name;
   h.pivot = {0, region_y, 0};
   for (uint32_t i = tube.first; i < tube.end; ++i) {
-    const double y = mesh.positions[i].y;
+    const double y = mesh.positions[i].y();
     if (y > region_y) roi.region.push_back(i);
     if (y > handle_y) h.vertices.push_back(i);
   }
@@ -405,8 +411,8 @@ Character make_bar_bent(const Character& straight_bar) {
   c.name = "bar_bent";
   const double R = kBarLength / kBarBend;
   for (Vec3& p : c.mesh.positions) {
-    double s = p.y, tau = kBarTwist * s / kBarLength;
-    double x = p.x * std::cos(tau) - p.z * std::sin(tau), z = p.x * std::sin(tau) + p.z * std::cos(tau);
+    double s = p.y(), tau = kBarTwist * s / kBarLength;
+    double x = p.x() * std::cos(tau) - p.z() * std::sin(tau), z = p.x() * std::sin(tau) + p.z() * std::cos(tau);
     double a = s / R;
     p = {R - (R - x) * std::cos(a), (R - x) * std::sin(a), z};
   }
@@ -416,90 +422,44 @@ Character make_bar_bent(const Character& straight_bar) {
 // Lifts a mesh so its lowest vertex is at y = 0.
 void stand_on_floor(Character& c) {
   double lo = 1e30;
-  for (const Vec3& p : c.mesh.positions) lo = std::min(lo, p.y);
-  for (Vec3& p : c.mesh.positions) p.y -= lo;
+  for (const Vec3& p : c.mesh.positions) lo = std::min(lo, p.y());
+  for (Vec3& p : c.mesh.positions) p.y() -= lo;
 }
 
-// Closed, manifold, consistently oriented, positive volume; ROIs disjoint with fixed vertices.
-bool check(const Character& c) {
-  std::map<std::pair<uint32_t, uint32_t>, int> edges;
-  const auto& idx = c.mesh.indices;
+// Closed (no boundary edge), manifold and consistently oriented (validate_mesh), with
+// positive volume (outward orientation). Returns "" or the first problem.
+std::string mesh_problem(const Character& c) {
+  const lrc::offline::MeshReport report = lrc::offline::validate_mesh(c.mesh);
+  if (!report.ok()) return report.problems.front();
+  if (report.boundary_edges) return std::to_string(report.boundary_edges) + " boundary edges (the sample must be closed)";
   double volume = 0;
-  for (size_t f = 0; f < idx.size(); f += 3) {
-    for (int e = 0; e < 3; ++e) {
-      uint32_t a = idx[f + e], b = idx[f + (e + 1) % 3];
-      if (a == b) {
-        std::fprintf(stderr, "%s: degenerate face %zu\n", c.name.c_str(), f / 3);
-        return false;
-      }
-      edges[{a, b}]++;
-    }
-    Vec3 p0 = c.mesh.positions[idx[f]], p1 = c.mesh.positions[idx[f + 1]], p2 = c.mesh.positions[idx[f + 2]];
-    volume += dot(p0, cross(p1, p2)) / 6.0;
-    if (length(cross(p1 - p0, p2 - p0)) < 1e-12) {
-      std::fprintf(stderr, "%s: zero-area face %zu\n", c.name.c_str(), f / 3);
-      return false;
-    }
-  }
-  for (const auto& [e, n] : edges) {
-    auto twin = edges.find({e.second, e.first});
-    if (n != 1 || twin == edges.end() || twin->second != 1) {
-      std::fprintf(stderr, "%s: edge %u-%u is not manifold/consistently oriented\n", c.name.c_str(), e.first, e.second);
-      return false;
-    }
-  }
-  if (volume <= 0) {
-    std::fprintf(stderr, "%s: negative volume (inward orientation)\n", c.name.c_str());
-    return false;
-  }
-  std::vector<int> owner(c.mesh.positions.size(), -1);
-  for (size_t r = 0; r < c.rois.size(); ++r) {
-    for (uint32_t v : c.rois[r].region) {
-      if (owner[v] != -1) {
-        std::fprintf(stderr, "%s: ROIs overlap at vertex %u\n", c.name.c_str(), v);
-        return false;
-      }
-      owner[v] = int(r);
-    }
-  }
-  for (size_t r = 0; r < c.rois.size(); ++r) {
-    bool has_fixed = false;
-    for (size_t f = 0; f < idx.size() && !has_fixed; f += 3)
-      for (int e = 0; e < 3; ++e)
-        if (owner[idx[f + e]] == int(r) && owner[idx[f + (e + 1) % 3]] != int(r)) has_fixed = true;
-    for (const Handle& h : c.rois[r].handles)
-      if (h.vertices.empty()) {
-        std::fprintf(stderr, "%s: handle %s/%s is empty\n", c.name.c_str(), c.rois[r].name.c_str(), h.name.c_str());
-        return false;
-      }
-    if (!has_fixed) {
-      std::fprintf(stderr, "%s: ROI %s has no fixed boundary\n", c.name.c_str(), c.rois[r].name.c_str());
-      return false;
-    }
-  }
-  return true;
+  for (const Face& f : c.mesh.faces) volume += dot(c.mesh.positions[f[0]], cross(c.mesh.positions[f[1]], c.mesh.positions[f[2]])) / 6.0;
+  if (volume <= 0) return "negative volume (inward orientation)";
+  return "";
 }
 
-bool write_atomic(const std::string& path, const std::string& text) {
-  std::string tmp = path + ".tmp";
-  FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) return false;
-  bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  ok = (std::fclose(f) == 0) && ok;
-  if (ok) ok = std::rename(tmp.c_str(), path.c_str()) == 0;
-  if (!ok) std::remove(tmp.c_str());
-  return ok;
+// The spec as lrc-bake will read it: parse_roi_spec (disjoint ROIs, valid selections)
+// and classify_roi (free vertices anchored), and every ROI has a fixed boundary.
+std::string spec_problem(const Character& c, const std::string& spec) {
+  try {
+    const lrc::offline::Topology topology = lrc::offline::build_topology(c.mesh);
+    for (const lrc::offline::RoiSpec& roi : lrc::offline::parse_roi_spec(spec, c.mesh, topology, c.name + ".json"))
+      if (lrc::offline::classify_roi(roi, c.mesh, topology).fixed_count == 0) return "ROI " + roi.name + " has no fixed boundary";
+  } catch (const lrc::offline::Error& e) {
+    return e.what();
+  }
+  return "";
 }
 
 std::string obj_text(const Character& c) {
   std::string s = "# lrc procedural sample '" + c.name + "' (lrc-make-samples)\n";
   char line[128];
   for (const Vec3& p : c.mesh.positions) {
-    std::snprintf(line, sizeof line, "v %.6f %.6f %.6f\n", p.x, p.y, p.z);
+    std::snprintf(line, sizeof line, "v %.6f %.6f %.6f\n", p.x(), p.y(), p.z());
     s += line;
   }
-  for (size_t f = 0; f < c.mesh.indices.size(); f += 3) {
-    std::snprintf(line, sizeof line, "f %u %u %u\n", c.mesh.indices[f] + 1, c.mesh.indices[f + 1] + 1, c.mesh.indices[f + 2] + 1);
+  for (const Face& f : c.mesh.faces) {
+    std::snprintf(line, sizeof line, "f %u %u %u\n", f[0] + 1, f[1] + 1, f[2] + 1);
     s += line;
   }
   return s;
@@ -519,13 +479,26 @@ std::string spec_json(const Character& c) {
     s += "    {\"name\": \"" + roi.name + "\",\n     \"region\": " + indices_json(roi.region) + ",\n     \"handles\": [";
     for (size_t h = 0; h < roi.handles.size(); ++h) {
       const Handle& hd = roi.handles[h];
-      std::snprintf(pivot, sizeof pivot, "[%.6f, %.6f, %.6f]", hd.pivot.x, hd.pivot.y, hd.pivot.z);
+      std::snprintf(pivot, sizeof pivot, "[%.6f, %.6f, %.6f]", hd.pivot.x(), hd.pivot.y(), hd.pivot.z());
       s += std::string(h ? ", " : "") + "{\"name\": \"" + hd.name + "\", \"select\": " + indices_json(hd.vertices) +
            ", \"pivot\": " + pivot + "}";
     }
     s += std::string("]}") + (r + 1 < c.rois.size() ? "," : "") + "\n";
   }
   return s + "  ]\n}\n";
+}
+
+
+// Writes `text` to `path` atomically; false (with a message) on failure.
+bool write_text(const std::string& path, const std::string& text) {
+  const std::string problem = lrc::tools::write_file_atomically(path, text.data(), text.size());
+  if (!problem.empty()) std::fprintf(stderr, "lrc-make-samples: %s\n", problem.c_str());
+  return problem.empty();
+}
+
+bool refuse(const Character& c, const std::string& problem) {
+  std::fprintf(stderr, "lrc-make-samples: %s: %s\n", c.name.c_str(), problem.c_str());
+  return false;
 }
 
 }  // namespace
@@ -538,16 +511,16 @@ int main(int argc, char** argv) {
   std::string dir = argv[1];
   Character characters[] = {make_creature(), make_cactus(), make_figure()};
   for (const Character& c : characters) {
-    if (!check(c)) return 1;
+    const std::string spec = spec_json(c);
+    std::string problem = mesh_problem(c);
+    if (problem.empty()) problem = spec_problem(c, spec);
+    if (!problem.empty()) return refuse(c, problem), 1;
     std::string base = dir + "/" + c.name;
-    if (!write_atomic(base + ".obj", obj_text(c)) || !write_atomic(base + ".json", spec_json(c))) {
-      std::fprintf(stderr, "lrc-make-samples: cannot write %s.obj/.json (does %s exist?)\n", base.c_str(), dir.c_str());
-      return 1;
-    }
+    if (!write_text(base + ".obj", obj_text(c)) || !write_text(base + ".json", spec)) return 1;
     size_t handles = 0;
     for (const Roi& r : c.rois) handles += r.handles.size();
     std::printf("%s: %zu vertices, %zu triangles, %zu ROIs, %zu handles\n", c.name.c_str(), c.mesh.positions.size(),
-                c.mesh.indices.size() / 3, c.rois.size(), handles);
+                c.mesh.faces.size(), c.rois.size(), handles);
   }
   // The morph pair: OBJ only (no ROI spec), same vertex order and faces.
   Character bar_straight = make_bar_straight();
@@ -555,14 +528,10 @@ int main(int argc, char** argv) {
   stand_on_floor(bar_straight);
   stand_on_floor(bar_bent);
   for (const Character* c : {&bar_straight, &bar_bent}) {
-    if (!check(*c)) return 1;
-    std::string path = dir + "/" + c->name + ".obj";
-    if (!write_atomic(path, obj_text(*c))) {
-      std::fprintf(stderr, "lrc-make-samples: cannot write %s (does %s exist?)\n", path.c_str(), dir.c_str());
-      return 1;
-    }
-    std::printf("%s: %zu vertices, %zu triangles (morph pose)\n", c->name.c_str(), c->mesh.positions.size(),
-                c->mesh.indices.size() / 3);
+    const std::string problem = mesh_problem(*c);
+    if (!problem.empty()) return refuse(*c, problem), 1;
+    if (!write_text(dir + "/" + c->name + ".obj", obj_text(*c))) return 1;
+    std::printf("%s: %zu vertices, %zu triangles (morph pose)\n", c->name.c_str(), c->mesh.positions.size(), c->mesh.faces.size());
   }
   return 0;
 }
