@@ -2,6 +2,8 @@
 # pipeline solved with Eigen on the same ROI, and the solve's bytes-read bound.
 add_executable(lrc-bench-pose bench_pose.cpp)
 target_link_libraries(lrc-bench-pose PRIVATE lrc::offline lrc_warnings)
+# runtime/src: the bench times the solve stages (cholesky_solve.hpp) on the asset internals
+# (asset_impl.hpp) directly; the only target that reads the runtime's private headers.
 target_include_directories(lrc-bench-pose PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
 target_compile_definitions(lrc-bench-pose PRIVATE LRC_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
 
