@@ -47,8 +47,14 @@ ImportedMesh import_bytes(std::string_view bytes, MeshFormat format, const std::
     case MeshFormat::obj: return detail::import_obj(bytes, name);
     case MeshFormat::off: return detail::import_off(bytes, name);
     case MeshFormat::ply: return detail::import_ply(bytes, name);
-    case MeshFormat::gltf: return detail::import_gltf(bytes, false, name, base_dir, options.gltf_mesh);
-    case MeshFormat::glb: return detail::import_gltf(bytes, true, name, base_dir, options.gltf_mesh);
+    case MeshFormat::gltf:
+    case MeshFormat::glb: {
+      // URIs resolve beside the file (or, from memory, in the named root) and must
+      // stay inside the resource root (default: that same folder).
+      const std::string& base = base_dir.empty() ? options.resource_root : base_dir;
+      const std::string& root = options.resource_root.empty() ? base_dir : options.resource_root;
+      return detail::import_gltf(bytes, format == MeshFormat::glb, name, base, root, options.gltf_mesh);
+    }
   }
   throw Error(name + ": unknown mesh format");
 }

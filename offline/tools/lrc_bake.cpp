@@ -17,7 +17,9 @@ namespace {
 const char* kUsage =
     "usage: lrc-bake MESH (--spec SPEC.json | --sel FILE.sel) -o ASSET.lrc [--precision float|double] [--quiet]\n"
     "       lrc-bake --inspect MESH [--json]\n"
-    "MESH: .obj .off .ply .gltf .glb. See docs/roi-spec.md for the spec and docs/format.md for the asset.\n";
+    "MESH: .obj .off .ply .gltf .glb. See docs/roi-spec.md for the spec and docs/format.md for the asset.\n"
+    "--resource-root DIR: a .gltf's buffer files may lie anywhere inside DIR (default: only inside the\n"
+    "  .gltf's own folder); absolute paths, '..' and links leading out, and non-regular files are refused.\n";
 
 int usage_error(const std::string& message) {
   std::cerr << "lrc-bake: " << message << "\n" << kUsage;
@@ -31,6 +33,7 @@ int main(int argc, char** argv) {
   std::string mesh_path, spec_path, sel_path, out_path;
   bool inspect = false, json = false, quiet = false;
   BakeOptions options;
+  ImportOptions import_options;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* flag) -> std::string {
@@ -44,6 +47,7 @@ int main(int argc, char** argv) {
       else if (a == "--inspect") inspect = true;
       else if (a == "--json") json = true;
       else if (a == "--quiet") quiet = true;
+      else if (a == "--resource-root") import_options.resource_root = value("--resource-root");
       else if (a == "--precision") {
         const std::string p = value("--precision");
         if (p == "float") options.precision = Precision::single;
@@ -62,7 +66,7 @@ int main(int argc, char** argv) {
   if (mesh_path.empty()) return usage_error("no mesh given");
 
   try {
-    const ImportedMesh imported = import_mesh_file(mesh_path);
+    const ImportedMesh imported = import_mesh_file(mesh_path, import_options);
     if (inspect) {
       const Inspection in = inspect_mesh(imported.mesh);
       std::cout << (json ? inspection_json(in, mesh_path) : inspection_text(in, mesh_path));

@@ -2,17 +2,25 @@
 // indexed and non-indexed primitives, every index type, welding, errors.
 #include "test_import_helpers.hpp"
 
+#include "support/cli_run.hpp"
+
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
 #include <array>
+#include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <limits>
 #include <optional>
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 using lrc::offline::Face;
@@ -75,6 +83,8 @@ class GltfBuilder {
   }
 
   void mesh(json primitives) { doc_["meshes"].push_back({{"primitives", std::move(primitives)}}); }
+  // Overwrites one value of the document, e.g. set("/bufferViews/0/byteOffset", ...).
+  void set(const std::string& pointer, json value) { doc_[json::json_pointer(pointer)] = std::move(value); }
   const std::string& bin() const { return bin_; }
 
   std::string gltf() {
@@ -108,6 +118,17 @@ class GltfBuilder {
   json doc_ = {{"asset", {{"version", "2.0"}}}, {"bufferViews", json::array()}, {"accessors", json::array()}, {"meshes", json::array()}};
   std::string bin_;
 };
+
+// import_error with options: the Error's message, or "<no error>".
+std::string import_error_with(const std::string& bytes, MeshFormat format, const std::string& name,
+                              const lrc::offline::ImportOptions& options) {
+  try {
+    lrc::offline::import_mesh_memory(bytes.data(), bytes.size(), format, name, options);
+  } catch (const lrc::offline::Error& e) {
+    return e.what();
+  }
+  return "<no error>";
+}
 
 const std::vector<Float3> square = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
 
@@ -200,12 +221,7 @@ TEST_CASE("glTF import: uint8 and uint32 indices, interleaved stride, strips and
   CHECK(contains(imported.warnings[0], "1 point/line primitive(s) skipped"));
 
   options.gltf_mesh = 2;
-  try {
-    lrc::offline::import_mesh_memory(glb.data(), glb.size(), MeshFormat::glb, "s.glb", options);
-    FAIL("expected an error");
-  } catch (const lrc::offline::Error& e) {
-    CHECK(contains(e.what(), "s.glb: glTF mesh 2 does not exist (file has 2 meshes)"));
-  }
+  CHECK(contains(import_error_with(glb, MeshFormat::glb, "s.glb", options), "s.glb: glTF mesh 2 does not exist (file has 2 meshes)"));
 }
 
 TEST_CASE("glTF import: a .gltf file's external buffer is read beside it") {
@@ -280,4 +296,258 @@ TEST_CASE("glTF import errors name the primitive, the vertex or the index") {
     GltfBuilder b = two_primitives();
     CHECK(contains(import_error(b.glb(0), MeshFormat::glb, "e.glb"), "e.glb: cannot read glTF: malformed file"));
   }
+}
+
+TEST_CASE("glTF import: extreme bufferView and accessor offsets, counts and strides are errors, never reads out of bounds") {
+  // issue 10 item 1: the bounds checks wrapped (offset + length, stride * (count - 1),
+  // accessor offset + needed), so these read heap memory before or after the buffer.
+  constexpr uint64_t max = std::numeric_limits<uint64_t>::max();
+  struct Case {
+    const char* what;
+    std::vector<std::pair<std::string, json>> edits;
+    const char* message;
+  };
+  const std::vector<Case> cases = {
+      {"view byteOffset 2^64-4096, byteLength 4096+48: the sum wraps to 48",
+       {{"/bufferViews/0/byteOffset", max - 4095}, {"/bufferViews/0/byteLength", 4096 + 48}},
+       "mesh 0 primitive 0 POSITION: buffer view 0 (byteOffset 18446744073709547520, byteLength 4144) runs past the end of buffer 0"},
+      {"view byteOffset 2^64-1, byteLength 1", {{"/bufferViews/0/byteOffset", max}, {"/bufferViews/0/byteLength", 1}},
+       "buffer view 0 (byteOffset 18446744073709551615, byteLength 1) runs past the end of buffer 0"},
+      {"view byteLength 2^64-1", {{"/bufferViews/0/byteLength", max}}, "buffer view 0 (byteOffset 0, byteLength 18446744073709551615) runs past"},
+      {"count 2^60+1 with byteStride 16: 16 * 2^60 wraps to 0",
+       {{"/bufferViews/0/byteStride", 16}, {"/accessors/0/count", (uint64_t(1) << 60) + 1}},
+       "mesh 0 primitive 0 POSITION: accessor 0 (1152921504606846977 elements, byteOffset 0, stride 16) runs past the end of its buffer view 0 (byteLength 48"},
+      {"count 2^64-1", {{"/accessors/0/count", max}}, "accessor 0 (18446744073709551615 elements, byteOffset 0, stride 12) runs past"},
+      {"accessor byteOffset 2^64-48: offset + 48 wraps to 0", {{"/accessors/0/byteOffset", max - 47}},
+       "accessor 0 (4 elements, byteOffset 18446744073709551568, stride 12) runs past the end of its buffer view 0"},
+      {"accessor byteOffset 2^64-1", {{"/accessors/0/byteOffset", max}}, "accessor 0 (4 elements, byteOffset 18446744073709551615"},
+      {"accessor byteOffset 4: one float short", {{"/accessors/0/byteOffset", 4}}, "accessor 0 (4 elements, byteOffset 4, stride 12) runs past"},
+      {"index accessor count 2^63 + byteOffset", {{"/accessors/1/count", uint64_t(1) << 63}, {"/accessors/1/byteOffset", max - 1}},
+       "mesh 0 primitive 0 indices: accessor 1 (9223372036854775808 elements, byteOffset 18446744073709551614"},
+      {"index view byteOffset 2^64-8", {{"/bufferViews/1/byteOffset", max - 7}, {"/bufferViews/1/byteLength", 20}},
+       "mesh 0 primitive 0 indices: buffer view 1 (byteOffset 18446744073709551608, byteLength 20) runs past the end of buffer 0"},
+      {"byteStride 4, smaller than a VEC3 of FLOAT", {{"/bufferViews/0/byteStride", 4}},
+       "buffer view 0 byteStride 4 is smaller than the 12-byte elements of accessor 0"},
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.what);
+    GltfBuilder b;
+    const int positions = b.positions(square);
+    const int indices = b.indices(std::vector<uint16_t>{0, 1, 2, 0, 2, 3});
+    b.mesh(json::array({{{"attributes", {{"POSITION", positions}}}, {"indices", indices}}}));
+    for (const auto& [pointer, value] : c.edits) b.set(pointer, value);
+    const std::string message = import_error(b.glb(), MeshFormat::glb, "x.glb");
+    CHECK_MESSAGE(message.rfind("x.glb: mesh 0 primitive 0 ", 0) == 0, message);
+    CHECK_MESSAGE(contains(message, c.message), message);
+    // The .gltf (data: URI) path goes through the same checks.
+    CHECK_MESSAGE(contains(import_error(b.gltf(), MeshFormat::gltf, "x.gltf"), c.message), c.what);
+  }
+  // The largest accessor that fits exactly is still read.
+  GltfBuilder b;
+  const std::string padded = std::string(4, '\0') + bytes_of(square);
+  const int positions = b.accessor(b.view(padded), 5126, 4, "VEC3", 4);
+  b.mesh(json::array({{{"attributes", {{"POSITION", positions}}}, {"indices", b.indices(std::vector<uint16_t>{0, 1, 2})}}}));
+  const auto imported = import_string(b.glb(), MeshFormat::glb);
+  REQUIRE(imported.mesh.positions.size() == 4);
+  CHECK(imported.mesh.positions[2] == Eigen::Vector3d(1, 1, 0));
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The URI tests' folder tree (removed at the end):
+//   ROOT/models/m.gltf        the glTF, its buffer URI as the case wants
+//   ROOT/models/square.bin    the true buffer
+//   ROOT/secret.bin           a valid buffer too, but outside the glTF's folder
+//   ROOT/buffers/square.bin   for --resource-root
+struct UriTree {
+  fs::path root, models;
+  GltfBuilder builder = two_primitives();
+
+  UriTree() {
+    std::string tmpl = (fs::temp_directory_path() / "lrc-gltf-uri-XXXXXX").string();
+    REQUIRE(::mkdtemp(tmpl.data()) != nullptr);
+    root = fs::canonical(tmpl);
+    models = root / "models";
+    fs::create_directories(models);
+    fs::create_directories(root / "buffers");
+    for (const fs::path& p : {models / "square.bin", root / "secret.bin", root / "buffers" / "square.bin"})
+      std::ofstream(p, std::ios::binary) << builder.bin();
+  }
+  ~UriTree() {
+    std::error_code ec;
+    fs::remove_all(root, ec);
+  }
+  UriTree(const UriTree&) = delete;
+  UriTree& operator=(const UriTree&) = delete;
+
+  // models/m.gltf with buffer 0 named by `uri` (and `images`, when given).
+  std::string document(const std::string& uri, const json& images = nullptr) const {
+    json doc = json::parse(GltfBuilder(builder).gltf());
+    doc["buffers"][0]["uri"] = uri;
+    if (!images.is_null()) doc["images"] = images;
+    return doc.dump();
+  }
+  std::string write(const std::string& uri, const json& images = nullptr) const {
+    const std::string path = (models / "m.gltf").string();
+    std::ofstream(path) << document(uri, images);
+    return path;
+  }
+};
+
+// The import's Error message ("<no error>" on success) and its warnings, on a worker
+// thread: a reader blocked in open() on one of `fifos` would hang the test, so after
+// 20 s the case fails and the FIFOs are opened for writing and closed (which releases
+// such a reader) until the import returns.
+struct Outcome {
+  std::string error = "<no error>";
+  std::vector<std::string> warnings;
+  size_t faces = 0;
+};
+
+Outcome import_guarded(const std::string& path, const lrc::offline::ImportOptions& options = {},
+                       const std::vector<fs::path>& fifos = {}) {
+  auto future = std::async(std::launch::async, [&] {
+    Outcome out;
+    try {
+      const auto imported = lrc::offline::import_mesh_file(path, options);
+      out.warnings = imported.warnings;
+      out.faces = imported.mesh.faces.size();
+    } catch (const lrc::offline::Error& e) {
+      out.error = e.what();
+    }
+    return out;
+  });
+  if (future.wait_for(std::chrono::seconds(20)) != std::future_status::ready) {
+    FAIL_CHECK("the import blocked (on a FIFO?) for 20 s");
+    do {  // release every blocked open, as often as it takes
+      for (const fs::path& fifo : fifos) {
+        const int fd = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
+        if (fd >= 0) ::close(fd);
+      }
+    } while (future.wait_for(std::chrono::milliseconds(100)) != std::future_status::ready);
+  }
+  return future.get();
+}
+
+std::string refused(const UriTree& tree, const std::string& uri, const std::string& why) {
+  return (tree.models / "m.gltf").string() + ": cannot read glTF: buffer 0 URI '" + uri + "': " + why;
+}
+
+}  // namespace
+
+TEST_CASE("glTF URIs: buffers resolve only inside the glTF's folder; the message names the URI, never a size") {
+  UriTree tree;
+  const std::string outside = "leads outside the resource root '" + tree.models.string() + "'";
+  const std::string link = "is a symbolic link that does not lead to a file inside the resource root";
+  const std::string not_regular = "is not a regular file (a folder, FIFO, socket or device is never read)";
+  fs::create_symlink(tree.root / "secret.bin", tree.models / "link.bin");        // to an existing file outside
+  fs::create_symlink("../missing.bin", tree.models / "dangling.bin");            // to nothing, outside
+  fs::create_symlink(tree.root, tree.models / "up");                             // a folder link leading out
+  fs::create_symlink("square.bin", tree.models / "alias.bin");                   // inside: followed
+  fs::create_directories(tree.models / "sub");
+  fs::create_directories(tree.models / "folder.bin");
+  REQUIRE(::mkfifo((tree.models / "fifo.bin").c_str(), 0600) == 0);
+  std::ofstream(tree.models / "long.bin", std::ios::binary) << tree.builder.bin() << std::string(600, 'x');
+
+  struct Case {
+    std::string uri, why;  // why empty: the import succeeds
+  };
+  const std::vector<Case> cases = {
+      {"square.bin", ""},
+      {"./square.bin", ""},
+      {"sub/../square.bin", ""},
+      {"alias.bin", ""},
+      {"square%2Ebin", ""},  // percent-decoded as tinygltf does
+      {"../secret.bin", outside},
+      {"../missing.bin", outside},  // same message: nothing says whether it exists
+      {"../../../../../../../../etc/passwd", outside},
+      {"%2e%2e/secret.bin", outside},
+      {"sub/../../secret.bin", outside},
+      {(tree.root / "secret.bin").string(), "absolute paths are refused (name the file relative to the glTF file)"},
+      {"/etc/passwd", "absolute paths are refused (name the file relative to the glTF file)"},
+      {"file:///etc/passwd", "is not a relative file path (only files inside the resource root are read)"},
+      {"link.bin", link},
+      {"dangling.bin", link},  // same message as an existing target
+      {"up/secret.bin", link},
+      {"fifo.bin", not_regular},
+      {"folder.bin", not_regular},
+      {"sub/", not_regular},
+      {"nothere.bin", "not found in the resource root"},
+      {"long.bin", "the file's size does not match the buffer's byteLength"},
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.uri);
+    const Outcome out = import_guarded(tree.write(c.uri), {}, {tree.models / "fifo.bin"});
+    if (c.why.empty()) {
+      CHECK(out.error == "<no error>");
+      CHECK(out.faces == 3);
+    } else {
+      CHECK(out.error == refused(tree, c.uri, c.why));
+      CHECK(!contains(out.error, "requestedBytes"));
+      CHECK(!contains(out.error, std::to_string(tree.builder.bin().size() + 600)));
+    }
+  }
+  // Nobody holds the FIFO open: opening it for writing without a reader fails.
+  const int fd = ::open((tree.models / "fifo.bin").c_str(), O_WRONLY | O_NONBLOCK);
+  CHECK(fd < 0);
+  if (fd >= 0) ::close(fd);
+}
+
+TEST_CASE("glTF URIs: image URIs are never read (a FIFO, a folder, a missing file, a path outside)") {
+  UriTree tree;
+  REQUIRE(::mkfifo((tree.models / "fifo.png").c_str(), 0600) == 0);
+  fs::create_directories(tree.models / "folder.png");
+  const json images = json::array({{{"uri", "fifo.png"}}, {{"uri", "folder.png"}}, {{"uri", "missing.png"}},
+                                   {{"uri", "../../../../etc/passwd"}}, {{"uri", "/dev/zero"}}});
+  const Outcome out = import_guarded(tree.write("square.bin", images), {}, {tree.models / "fifo.png"});
+  CHECK(out.error == "<no error>");
+  CHECK(out.faces == 3);
+  for (const std::string& w : out.warnings) {
+    CAPTURE(w);
+    CHECK(!contains(w, "File not found"));
+    CHECK(!contains(w, "image"));
+  }
+  const int fd = ::open((tree.models / "fifo.png").c_str(), O_WRONLY | O_NONBLOCK);
+  CHECK(fd < 0);  // ENXIO: the importer never opened it
+  if (fd >= 0) ::close(fd);
+}
+
+TEST_CASE("glTF URIs: ImportOptions::resource_root widens the folder; from memory it is where URIs resolve") {
+  UriTree tree;
+  const std::string path = tree.write("../buffers/square.bin");
+  CHECK(import_guarded(path).error ==
+        refused(tree, "../buffers/square.bin", "leads outside the resource root '" + tree.models.string() + "'"));
+  lrc::offline::ImportOptions options;
+  options.resource_root = tree.root.string();
+  CHECK(import_guarded(path, options).error == "<no error>");
+  CHECK(import_guarded(path, options).faces == 3);
+  // Still no way out of the wider root.
+  CHECK(contains(import_guarded(tree.write("../../etc/passwd"), options).error,
+                 "buffer 0 URI '../../etc/passwd': leads outside the resource root '" + tree.root.string() + "'"));
+  options.resource_root = (tree.root / "nothere").string();
+  CHECK(contains(import_guarded(path, options).error, "resource root '" + options.resource_root + "' is not an existing folder"));
+
+  // From memory, with a resource root: URIs resolve inside it, and stay inside it.
+  options.resource_root = tree.models.string();
+  const std::string doc = tree.document("square.bin");
+  CHECK(lrc::offline::import_mesh_memory(doc.data(), doc.size(), MeshFormat::gltf, "mem.gltf", options).mesh.faces.size() == 3);
+  CHECK(contains(import_error_with(tree.document("../secret.bin"), MeshFormat::gltf, "mem.gltf", options),
+                 "mem.gltf: cannot read glTF: buffer 0 URI '../secret.bin': leads outside the resource root"));
+}
+
+TEST_CASE("glTF URIs: lrc-bake --resource-root") {
+  const std::string bake = LRC_BINARY_DIR "/offline/lrc-bake";
+  REQUIRE(lrc::test::file_exists(bake));
+  UriTree tree;
+  lrc::test::TempDir scratch;
+  const std::string path = tree.write("../buffers/square.bin");
+  auto run = lrc::test::run_tool(bake, scratch, "--inspect " + lrc::test::quote(path));
+  CHECK(run.code == 1);
+  CHECK(contains(run.err, "buffer 0 URI '../buffers/square.bin': leads outside the resource root"));
+  run = lrc::test::run_tool(bake, scratch, "--inspect " + lrc::test::quote(path) + " --resource-root " + lrc::test::quote(tree.root.string()));
+  CHECK_MESSAGE(contains(run.out, ": 5 vertices (5 used), 3 faces"), run.out << run.err);
+  run = lrc::test::run_tool(bake, scratch, "--help");
+  CHECK(contains(run.out, "--resource-root DIR"));
 }

@@ -18,6 +18,12 @@ enum class MeshFormat { obj, off, ply, gltf, glb };
 
 struct ImportOptions {
   int gltf_mesh = 0;  // which glTF mesh (every triangle primitive of it is imported)
+  // glTF external buffer URIs resolve relative to the .gltf's folder and must name a
+  // regular file inside this folder (after following symbolic links); absolute
+  // paths, `..` escapes and links leading out are refused, so are FIFOs, directories
+  // and devices. Empty: the .gltf file's own folder (import_mesh_memory: no file is
+  // read at all). Image URIs are never read (images are unused).
+  std::string resource_root;
 };
 
 // Format from the extension (case-insensitive); throws Error for unknown ones.
@@ -25,7 +31,8 @@ MeshFormat mesh_format_from_path(const std::string& path);
 
 ImportedMesh import_mesh_file(const std::string& path, const ImportOptions& options = {});
 // `name` is used in messages only. A .gltf read from memory cannot reference
-// external buffers (data: URIs only); import_mesh_file resolves them beside the file.
+// external buffers (data: URIs only) unless options.resource_root is set: then its
+// URIs resolve inside that folder; import_mesh_file resolves them beside the file.
 ImportedMesh import_mesh_memory(const void* data, size_t size, MeshFormat format,
                                 const std::string& name = "<memory>", const ImportOptions& options = {});
 
