@@ -60,7 +60,9 @@ std::string inspection_json(const Inspection& in, const std::string& path) {
   else
     j["reconstruction_error"] = nullptr;
   j["bakeable"] = in.bakeable();
-  return j.dump(2) + "\n";
+  // File names (and the messages quoting them) are bytes, not necessarily UTF-8:
+  // invalid sequences become U+FFFD instead of making the JSON library throw.
+  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 std::string inspection_text(const Inspection& in, const std::string& path) {
