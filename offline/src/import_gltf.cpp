@@ -385,11 +385,29 @@ struct PositionBitsHash {
   }
 };
 
+// tinygltf 2.7 checks a GLB's BIN chunk as `json end + chunk length <= file length`,
+// forgetting the chunk's own 8-byte header, and then copies buffers out of it: up to
+// 8 bytes past the end of the input (found by fuzz_import_gltf's number mutator).
+void check_glb_bin_chunk(std::string_view bytes, const std::string& name) {
+  if (bytes.size() < 20) return;  // tinygltf refuses it
+  uint32_t length = 0, json_length = 0, bin_length = 0;
+  std::memcpy(&length, bytes.data() + 8, 4);
+  std::memcpy(&json_length, bytes.data() + 12, 4);
+  const uint64_t end = std::min<uint64_t>(length, bytes.size());
+  const uint64_t bin_header = 20ull + json_length;
+  if (bin_header + 8 > end) return;  // no BIN chunk, or one tinygltf refuses
+  std::memcpy(&bin_length, bytes.data() + bin_header, 4);
+  if (bin_header + 8 + bin_length > end)
+    throw Error(name + ": cannot read glTF: the GLB binary chunk (" + std::to_string(bin_length) + " bytes at byte " +
+                std::to_string(bin_header + 8) + ") runs past the end of the file (" + std::to_string(end) + " bytes)");
+}
+
 }  // namespace
 
 ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string& name, const std::string& base_dir,
                          const std::string& root, int mesh_index) {
   if (bytes.size() > UINT_MAX) throw Error(name + ": file too large for the glTF loader");
+  if (binary) check_glb_bin_chunk(bytes, name);
   GltfFiles files(bytes, binary, name, base_dir, root);
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(skip_image, nullptr);

@@ -296,6 +296,22 @@ TEST_CASE("glTF import errors name the primitive, the vertex or the index") {
     GltfBuilder b = two_primitives();
     CHECK(contains(import_error(b.glb(0), MeshFormat::glb, "e.glb"), "e.glb: cannot read glTF: malformed file"));
   }
+  {
+    // tinygltf 2.7 forgets the BIN chunk's 8-byte header when it checks the chunk
+    // against the file length and reads up to 8 bytes past the input (ASan, found by
+    // fuzz_import_gltf's number mutator): a GLB whose last 4 bytes are cut, with the
+    // total length in its header fixed up.
+    GltfBuilder b = two_primitives();
+    std::string glb = b.glb();
+    glb.resize(glb.size() - 4);
+    const uint32_t total = static_cast<uint32_t>(glb.size());
+    std::memcpy(&glb[8], &total, 4);
+    uint32_t json_length;
+    std::memcpy(&json_length, &glb[12], 4);
+    CHECK(import_error(glb, MeshFormat::glb, "e.glb") ==
+          "e.glb: cannot read glTF: the GLB binary chunk (" + std::to_string(b.bin().size()) + " bytes at byte " +
+              std::to_string(28 + json_length) + ") runs past the end of the file (" + std::to_string(total) + " bytes)");
+  }
 }
 
 TEST_CASE("glTF import: extreme bufferView and accessor offsets, counts and strides are errors, never reads out of bounds") {
