@@ -142,6 +142,7 @@ class GltfFiles {
   // The resolved path of a buffer URI, or empty (and error_ set).
   std::string resolve(const std::string& uri) {
     namespace fs = std::filesystem;
+    if (uri.empty()) return refuse(uri, "is empty");
     if (uri.find('\0') != std::string::npos) return refuse(uri, "contains a NUL byte");
     if (uri.find("://") != std::string::npos || uri.rfind("file:", 0) == 0)
       return refuse(uri, "is not a relative file path (only files inside the resource root are read)");
@@ -155,7 +156,7 @@ class GltfFiles {
       if (part.empty() || part == ".") continue;
       const fs::path next = current / part;
       struct stat st;
-      if (::lstat(next.c_str(), &st) != 0) return refuse(uri, "not found in the resource root");
+      if (::lstat(next.c_str(), &st) != 0) return refuse(uri, "not found (or not accessible) in the resource root");
       if (S_ISLNK(st.st_mode)) {
         std::error_code ec;
         const fs::path target = fs::canonical(next, ec);

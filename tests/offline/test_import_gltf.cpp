@@ -490,7 +490,8 @@ TEST_CASE("glTF URIs: buffers resolve only inside the glTF's folder; the message
       {"fifo.bin", not_regular},
       {"folder.bin", not_regular},
       {"sub/", not_regular},
-      {"nothere.bin", "not found in the resource root"},
+      {"nothere.bin", "not found (or not accessible) in the resource root"},
+      {"square.bin/x", "not found (or not accessible) in the resource root"},
       {"long.bin", "the file's size does not match the buffer's byteLength"},
   };
   for (const Case& c : cases) {
