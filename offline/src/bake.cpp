@@ -295,29 +295,35 @@ BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const T
   std::vector<uint32_t> render_faces;
   for (const Face& f : render.faces) render_faces.insert(render_faces.end(), f.begin(), f.end());
 
+  // Every section in format::kSections order, each checked against the table's size rule.
   Writer w;
   w.bytes.resize(sizeof(format::Header) + format::kSectionCount * sizeof(format::SectionEntry), 0);
-  w.begin(format::kCounts);
-  w.raw(&counts, sizeof counts);
-  w.end();
-  w.scalars(format::kRestPositions, rest, as_double);
-  w.array(format::kRenderMap, render.render_to_vertex);
-  w.array(format::kRenderFaces, render_faces);
-  w.array(format::kRois, roi_records);
-  w.array(format::kHandles, handle_records);
-  w.array(format::kHandleVertices, handle_vertices);
-  w.array(format::kRegionMap, region_map);
-  w.array(format::kConstraintSource, constraint_source);
-  w.array(format::kAdjacencyBegin, adjacency_begin);
-  w.array(format::kAdjacency, adjacency);
-  w.array(format::kFactorColumns, factor_columns);
-  w.array(format::kFactorRows, factor_rows);
-  w.scalars(format::kFactorValues, factor_values, as_double);
-  w.scalars(format::kWeights, weights, as_double);
-  w.scalars(format::kRestNormals, rest_normals, false);
-  w.array(format::kDirtyFaces, dirty_faces);
-  w.array(format::kDirtyVertices, dirty_vertices);
-  w.scalars(format::kDirtyStatic, dirty_static, false);
+  for (const format::SectionSpec& spec : format::kSections) {
+    using format::Section;
+    switch (spec.id) {
+      case Section::counts: w.begin(spec.tag), w.raw(&counts, sizeof counts), w.end(); break;
+      case Section::rest_positions: w.scalars(spec.tag, rest, as_double); break;
+      case Section::render_map: w.array(spec.tag, render.render_to_vertex); break;
+      case Section::render_faces: w.array(spec.tag, render_faces); break;
+      case Section::rois: w.array(spec.tag, roi_records); break;
+      case Section::handles: w.array(spec.tag, handle_records); break;
+      case Section::handle_vertices: w.array(spec.tag, handle_vertices); break;
+      case Section::region_map: w.array(spec.tag, region_map); break;
+      case Section::constraint_source: w.array(spec.tag, constraint_source); break;
+      case Section::adjacency_begin: w.array(spec.tag, adjacency_begin); break;
+      case Section::adjacency: w.array(spec.tag, adjacency); break;
+      case Section::factor_columns: w.array(spec.tag, factor_columns); break;
+      case Section::factor_rows: w.array(spec.tag, factor_rows); break;
+      case Section::factor_values: w.scalars(spec.tag, factor_values, as_double); break;
+      case Section::weights: w.scalars(spec.tag, weights, as_double); break;
+      case Section::rest_normals: w.scalars(spec.tag, rest_normals, false); break;
+      case Section::dirty_faces: w.array(spec.tag, dirty_faces); break;
+      case Section::dirty_vertices: w.array(spec.tag, dirty_vertices); break;
+      case Section::dirty_static: w.scalars(spec.tag, dirty_static, false); break;
+    }
+    if (w.table.empty() || w.table.back().tag != spec.tag || w.table.back().size != format::section_size(spec, counts, uint32_t(scalar)))
+      throw Error("internal: section " + std::to_string(uint32_t(spec.id)) + " does not match the format table's size rule");
+  }
   w.pad();
   if (w.table.size() != format::kSectionCount) throw Error("internal: section count mismatch");
   std::memcpy(w.bytes.data() + sizeof(format::Header), w.table.data(), w.table.size() * sizeof(format::SectionEntry));

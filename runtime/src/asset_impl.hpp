@@ -10,8 +10,7 @@ namespace lrc {
 
 struct Asset {
   Allocator allocator;
-  void* allocation;
-  size_t allocation_size;
+  void* allocation;  // the one block, released through `allocator`
 
   const format::Counts* counts;
   bool is_double;

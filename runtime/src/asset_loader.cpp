@@ -4,10 +4,13 @@
 #include "asset_impl.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <new>
+#include <type_traits>
 
 namespace lrc {
 
@@ -17,10 +20,13 @@ using format::Counts;
 using format::HandleRecord;
 using format::RoiRecord;
 
+// Every block is 64-aligned (the contract caps `alignment` at 64), so the
+// deallocation, which is not told the alignment, always matches the allocation.
+constexpr size_t kDefaultAlignment = 64;
 void* default_allocate(size_t size, size_t alignment, void*) {
-  return ::operator new(size, std::align_val_t(alignment), std::nothrow);
+  return ::operator new(size, std::align_val_t(alignment > kDefaultAlignment ? alignment : kDefaultAlignment), std::nothrow);
 }
-void default_deallocate(void* p, void*) { ::operator delete(p, std::align_val_t(64)); }
+void default_deallocate(void* p, void*) { ::operator delete(p, std::align_val_t(kDefaultAlignment)); }
 
 Allocator resolve(const Allocator* a) {
   if (a && a->allocate && a->deallocate) return *a;
@@ -29,6 +35,8 @@ Allocator resolve(const Allocator* a) {
   d.deallocate = default_deallocate;
   return d;
 }
+
+constexpr uint64_t kMaxAssetBytes = uint64_t(1) << 40;  // 1 TiB: larger inputs are refused before any allocation
 
 constexpr size_t align_up(size_t v, size_t a) { return (v + a - 1) / a * a; }
 
@@ -47,11 +55,14 @@ bool all_finite(const void* data, uint64_t count, T limit = T(1e15)) {
 
 // The factor must be the Cholesky factor of the ROI's free-vertex Laplacian
 // (degree on the diagonal, -1 per free neighbour), or the solve could amplify
-// without bound. Checking L L^T = L_ff exactly costs a factorization; a
-// deterministic probe vector v with L (L^T v) == L_ff v catches an inconsistent
-// factor at O(nonzeros). `scratch` holds 3 * free_count doubles.
+// without bound. Checking L L^T = L_ff exactly costs a factorization; instead
+// kProbes random vectors v, drawn at load time from `seed` (so a file cannot be
+// built orthogonal to them), must satisfy L (L^T v) == L_ff v, at O(nonzeros)
+// each. `scratch` holds 3 * free_count doubles.
+constexpr int kProbes = 3;
+
 template <class T>
-bool factor_matches_laplacian(const Asset& a, const RoiRecord& roi, uint32_t roi_index, double* scratch) {
+bool factor_matches_laplacian(const Asset& a, const RoiRecord& roi, uint32_t roi_index, uint64_t seed, double* scratch) {
   const uint32_t n = roi.free_count;
   const uint32_t* cols = a.factor_columns + roi.free_begin + roi_index;
   const uint32_t* rows = a.factor_rows + roi.factor_begin;
@@ -61,27 +72,60 @@ bool factor_matches_laplacian(const Asset& a, const RoiRecord& roi, uint32_t roi
   double* v = scratch;
   double* w = scratch + n;
   double* u = scratch + 2 * size_t(n);
-  uint32_t state = 0x9E3779B9u;
-  for (uint32_t k = 0; k < n; ++k) {
-    state = state * 1664525u + 1013904223u;
-    v[k] = 0.5 + double(state >> 8) / double(1u << 24);
-    u[k] = 0;
+  uint64_t state = seed | 1;  // xorshift64: never zero
+  for (int probe = 0; probe < kProbes; ++probe) {
+    for (uint32_t k = 0; k < n; ++k) {
+      state ^= state << 13, state ^= state >> 7, state ^= state << 17;
+      v[k] = double(int64_t(state >> 11) - (int64_t(1) << 52)) / double(int64_t(1) << 52);  // uniform in [-1, 1)
+      u[k] = 0;
+    }
+    for (uint32_t c = 0; c < n; ++c) {  // w = L^T v: column c of L dotted with v
+      double sum = 0;
+      for (uint32_t e = cols[c]; e < cols[c + 1]; ++e) sum += double(vals[e]) * v[rows[e]];
+      w[c] = sum;
+    }
+    for (uint32_t c = 0; c < n; ++c)  // u = L w
+      for (uint32_t e = cols[c]; e < cols[c + 1]; ++e) u[rows[e]] += double(vals[e]) * w[c];
+    for (uint32_t k = 0; k < n; ++k) {
+      const uint32_t degree = adj_begin[k + 1] - adj_begin[k];
+      double lv = double(degree) * v[k];
+      for (uint32_t e = adj_begin[k]; e < adj_begin[k + 1]; ++e)
+        if (adj[e] < n) lv -= v[adj[e]];
+      // Rounding of a float factor perturbs each product by ~1e-7 * degree.
+      const double tolerance = (sizeof(T) == 4 ? 1e-4 : 1e-10) * (2.0 * degree + 1.0);
+      if (!(std::fabs(u[k] - lv) <= tolerance)) return false;
+    }
   }
-  for (uint32_t c = 0; c < n; ++c) {  // w = L^T v: column c of L dotted with v
-    double sum = 0;
-    for (uint32_t e = cols[c]; e < cols[c + 1]; ++e) sum += double(vals[e]) * v[rows[e]];
-    w[c] = sum;
-  }
-  for (uint32_t c = 0; c < n; ++c)  // u = L w
-    for (uint32_t e = cols[c]; e < cols[c + 1]; ++e) u[rows[e]] += double(vals[e]) * w[c];
-  for (uint32_t k = 0; k < n; ++k) {
-    const uint32_t degree = adj_begin[k + 1] - adj_begin[k];
-    double lv = double(degree) * v[k];
-    for (uint32_t e = adj_begin[k]; e < adj_begin[k + 1]; ++e)
-      if (adj[e] < n) lv -= v[adj[e]];
-    // Rounding of a float factor perturbs each product by ~1e-7 * degree.
-    const double tolerance = (sizeof(T) == 4 ? 1e-4 : 1e-10) * (2.0 * degree + 1.0);
-    if (!(std::fabs(u[k] - lv) <= tolerance)) return false;
+  return true;
+}
+
+// Bounds on every pivot d_k = L_kk^2 that the factor of a genuine L_ff obeys.
+// L_ff (degree on the diagonal, -1 per free neighbour, the degree counting the
+// edges to constrained vertices too) is the Laplacian of the ROI grounded at its
+// constrained vertices, a symmetric M-matrix. With 1-based column k:
+//  * upper: d_k is the k-th diagonal of the Schur complement after eliminating
+//    columns 1..k-1, which only subtracts squares from the diagonal: d_k <= degree_k.
+//  * lower: d_k = 1 / (A_k^-1)_kk for the leading k x k block A_k, itself the
+//    Laplacian of vertices 1..k grounded at every other vertex. (A_k^-1)_kk is the
+//    effective resistance from k to ground (unit conductances), at most the length
+//    of any path from k to a vertex outside 1..k (Rayleigh monotonicity), and such
+//    a path has at most k edges. A path exists in every genuine bake: a free vertex
+//    with no path to a constrained one makes L_ff singular and the baker refuses
+//    to factor it. So d_k >= 1/k.
+// Slack for rounding: the factor is computed in double and stored as float at
+// worst (relative error ~1e-7 on L_kk); a factor of 2 on d_k dwarfs that, so the
+// checks are d_k >= 0.5 / k and d_k <= degree_k * (1 + 1e-4). A pivot of 1e-30
+// (issue 10: the NaN asset) fails the lower bound.
+template <class T>
+bool pivots_within_bounds(const Asset& a, const RoiRecord& roi, uint32_t roi_index) {
+  const uint32_t* cols = a.factor_columns + roi.free_begin + roi_index;
+  const uint32_t* adj_begin = a.adjacency_begin + roi.free_begin + roi_index;
+  const T* values = static_cast<const T*>(a.factor_values) + roi.factor_begin;
+  for (uint32_t c = 0; c < roi.free_count; ++c) {
+    const double l = double(values[cols[c]]);
+    const double d = l * l;
+    const double degree = double(adj_begin[c + 1] - adj_begin[c]);
+    if (!(l > 0 && d >= 0.5 / (double(c) + 1.0) && d <= degree * (1 + 1e-4))) return false;
   }
   return true;
 }
@@ -94,33 +138,34 @@ bool weights_ok(const void* data, uint64_t count) {
   return true;
 }
 
-template <class T>
-bool factor_diagonal_positive(const Asset& a, const RoiRecord& roi, uint32_t roi_index) {
-  const uint32_t* cols = a.factor_columns + roi.free_begin + roi_index;
-  const T* values = static_cast<const T*>(a.factor_values) + roi.factor_begin;
-  for (uint32_t c = 0; c < roi.free_count; ++c)
-    if (!(values[cols[c]] > T(0))) return false;
-  return true;
-}
+// Where the next ROI's slices of the shared tables must begin: ROIs are laid
+// out one after the other, so every *_begin continues the previous ROI.
+struct RoiCursor {
+  uint64_t free = 0, region = 0, constraint = 0, adjacency = 0, factor = 0, weight = 0;
+  uint32_t handle = 0;
+};
 
-// Checks one ROI's tables; the Counts-level sizes were checked already.
-Status check_roi(const Asset& a, uint32_t r, double* scratch, uint64_t& free_seen, uint64_t& region_seen, uint64_t& constraint_seen,
-                 uint64_t& adjacency_seen, uint64_t& factor_seen, uint64_t& weight_seen, uint32_t& handle_seen) {
+// The ROI's slice of the shared tables lies where the cursor says and inside the totals.
+Status check_roi_slices(const Asset& a, const RoiRecord& roi, const RoiCursor& at) {
   const Counts& c = *a.counts;
-  const RoiRecord& roi = a.rois[r];
   if (!name_ok(roi.name) || roi.reserved0 || roi.reserved1) return Status::bad_roi;
   if (roi.free_count == 0 || roi.free_count > roi.vertex_count) return Status::bad_roi;
-  // Tables are laid out ROI after ROI: every begin must continue the previous ROI.
-  if (roi.region_begin != region_seen || roi.free_begin != free_seen || roi.constraint_begin != constraint_seen ||
-      roi.adjacency_begin != adjacency_seen || roi.factor_begin != factor_seen || roi.weight_begin != weight_seen ||
-      roi.handle_begin != handle_seen)
+  if (roi.region_begin != at.region || roi.free_begin != at.free || roi.constraint_begin != at.constraint ||
+      roi.adjacency_begin != at.adjacency || roi.factor_begin != at.factor || roi.weight_begin != at.weight ||
+      roi.handle_begin != at.handle)
     return Status::bad_roi;
   const uint64_t constrained = roi.vertex_count - roi.free_count;
-  if (region_seen + roi.vertex_count > c.region_vertex_total || free_seen + roi.free_count > c.free_total ||
-      handle_seen + uint64_t(roi.handle_count) > c.handle_count || constraint_seen + constrained > c.region_vertex_total - c.free_total)
+  if (at.region + roi.vertex_count > c.region_vertex_total || at.free + roi.free_count > c.free_total ||
+      at.handle + uint64_t(roi.handle_count) > c.handle_count || at.constraint + constrained > c.region_vertex_total - c.free_total)
     return Status::bad_roi;
   if (roi.handle_count == 0 || constrained == 0) return Status::bad_roi;
+  return Status::ok;
+}
 
+// Region map, constraint sources, handle ownership and the free-vertex adjacency (CSR).
+Status check_roi_graph(const Asset& a, const RoiRecord& roi, uint32_t r, const RoiCursor& at) {
+  const Counts& c = *a.counts;
+  const uint64_t constrained = roi.vertex_count - roi.free_count;
   for (uint32_t k = 0; k < roi.vertex_count; ++k)
     if (a.region_map[roi.region_begin + k] >= c.vertex_count) return Status::bad_roi;
   for (uint64_t k = 0; k < constrained; ++k) {
@@ -129,69 +174,84 @@ Status check_roi(const Asset& a, uint32_t r, double* scratch, uint64_t& free_see
   }
   for (uint32_t h = roi.handle_begin; h < roi.handle_begin + roi.handle_count; ++h)
     if (a.handles[h].roi != r) return Status::bad_roi;
-
-  // Adjacency (CSR over the free vertices, ROI-local neighbour indices).
   const uint32_t* adj_begin = a.adjacency_begin + roi.free_begin + r;
   if (adj_begin[0] != 0) return Status::bad_roi;
   for (uint32_t k = 0; k < roi.free_count; ++k)
     if (adj_begin[k + 1] <= adj_begin[k]) return Status::bad_roi;  // every free vertex has neighbours
   const uint64_t adjacency_count = adj_begin[roi.free_count];
-  if (adjacency_seen + adjacency_count > c.adjacency_total) return Status::bad_roi;
+  if (at.adjacency + adjacency_count > c.adjacency_total) return Status::bad_roi;
   for (uint64_t e = 0; e < adjacency_count; ++e)
     if (a.adjacency[roi.adjacency_begin + e] >= roi.vertex_count) return Status::bad_roi;
   for (uint32_t k = 0; k < roi.free_count; ++k)
     for (uint32_t e = adj_begin[k]; e < adj_begin[k + 1]; ++e)
       if (a.adjacency[roi.adjacency_begin + e] == k) return Status::bad_roi;  // no self loops
+  return Status::ok;
+}
 
-  // Cholesky factor: CSC, strictly lower triangular below a leading diagonal entry
-  // per column, row indices strictly increasing and in range, positive diagonal.
+// Cholesky factor: CSC, a leading diagonal entry per column then strictly
+// increasing rows below it, in range; finite values; pivots within the bounds a
+// Laplacian factor obeys; L L^T = L_ff on random probes.
+Status check_roi_factor(const Asset& a, const RoiRecord& roi, uint32_t r, const RoiCursor& at, uint64_t seed, double* scratch) {
   const uint32_t* cols = a.factor_columns + roi.free_begin + r;
   if (cols[0] != 0) return Status::bad_factor;
   for (uint32_t k = 0; k < roi.free_count; ++k)
     if (cols[k + 1] <= cols[k] || cols[k + 1] - cols[k] > roi.free_count - k) return Status::bad_factor;
   const uint64_t nnz = cols[roi.free_count];
-  if (factor_seen + nnz > c.factor_nonzeros) return Status::bad_factor;
+  if (at.factor + nnz > a.counts->factor_nonzeros) return Status::bad_factor;
   const uint32_t* rows = a.factor_rows + roi.factor_begin;
   for (uint32_t k = 0; k < roi.free_count; ++k) {
     if (rows[cols[k]] != k) return Status::bad_factor;
     for (uint32_t e = cols[k] + 1; e < cols[k + 1]; ++e)
       if (rows[e] <= rows[e - 1] || rows[e] >= roi.free_count) return Status::bad_factor;
   }
-  const bool diag_ok = a.is_double ? factor_diagonal_positive<double>(a, roi, r) : factor_diagonal_positive<float>(a, roi, r);
-  if (!diag_ok) return Status::bad_factor;
   const bool values_ok = a.is_double ? all_finite<double>(static_cast<const double*>(a.factor_values) + roi.factor_begin, nnz, 1e4)
                                      : all_finite<float>(static_cast<const float*>(a.factor_values) + roi.factor_begin, nnz, 1e4f);
   if (!values_ok) return Status::bad_factor;
-  const bool consistent = a.is_double ? factor_matches_laplacian<double>(a, roi, r, scratch) : factor_matches_laplacian<float>(a, roi, r, scratch);
-  if (!consistent) return Status::bad_factor;
+  const bool pivots = a.is_double ? pivots_within_bounds<double>(a, roi, r) : pivots_within_bounds<float>(a, roi, r);
+  if (!pivots) return Status::bad_factor;
+  const bool consistent = a.is_double ? factor_matches_laplacian<double>(a, roi, r, seed, scratch)
+                                      : factor_matches_laplacian<float>(a, roi, r, seed, scratch);
+  return consistent ? Status::ok : Status::bad_factor;
+}
 
+// Checks one ROI's tables (the Counts-level sizes were checked already) and
+// advances the cursor past it.
+Status check_roi(const Asset& a, uint32_t r, uint64_t seed, double* scratch, RoiCursor& at) {
+  const RoiRecord& roi = a.rois[r];
+  Status st = check_roi_slices(a, roi, at);
+  if (st == Status::ok) st = check_roi_graph(a, roi, r, at);
+  if (st == Status::ok) st = check_roi_factor(a, roi, r, at, seed, scratch);
+  if (st != Status::ok) return st;
   const uint64_t weights = uint64_t(roi.free_count) * roi.handle_count;
-  if (weight_seen + weights > c.weight_total) return Status::bad_roi;
-
-  free_seen += roi.free_count;
-  region_seen += roi.vertex_count;
-  constraint_seen += constrained;
-  adjacency_seen += adjacency_count;
-  factor_seen += nnz;
-  weight_seen += weights;
-  handle_seen += roi.handle_count;
+  if (at.weight + weights > a.counts->weight_total) return Status::bad_roi;
+  at.free += roi.free_count;
+  at.region += roi.vertex_count;
+  at.constraint += roi.vertex_count - roi.free_count;
+  at.adjacency += a.adjacency_begin[roi.free_begin + r + roi.free_count];
+  at.factor += a.factor_columns[roi.free_begin + r + roi.free_count];
+  at.weight += weights;
+  at.handle += roi.handle_count;
   return Status::ok;
 }
 
-// Marks per vertex: 1 movable (free or handle vertex of some ROI), 2 dirty vertex.
+// Per-vertex flags: kDirty (listed in DVTX), kMovable (a free or handle vertex of some ROI).
+constexpr uint8_t kDirty = 1, kMovable = 2;
+
+// Every face with a corner that can move must be dirty, and every corner of a
+// dirty face a dirty vertex: otherwise a normal would be stale or read unset.
 Status check_dirty_sets(const Asset& a, uint8_t* mark, size_t mark_bytes) {
   const Counts& c = *a.counts;
   if (mark_bytes < c.vertex_count) return Status::out_of_memory;
   std::memset(mark, 0, c.vertex_count);
-  for (uint32_t k = 0; k < c.dirty_vertex_count; ++k) mark[a.dirty_vertices[k]] = 2;
+  for (uint32_t k = 0; k < c.dirty_vertex_count; ++k) mark[a.dirty_vertices[k]] = kDirty;
   for (uint32_t r = 0; r < c.roi_count; ++r) {
     const RoiRecord& roi = a.rois[r];
     const uint32_t* map = a.region_map + roi.region_begin;
     const uint32_t* source = a.constraint_source + roi.constraint_begin;
     for (uint32_t k = 0; k < roi.vertex_count; ++k) {
-      const bool movable = k < roi.free_count || source[k - roi.free_count] != format::kNoHandle;
-      if (movable && mark[map[k]] != 2) return Status::bad_mesh;  // a movable vertex is always a dirty corner
-      if (movable) mark[map[k]] = 3;
+      if (k >= roi.free_count && source[k - roi.free_count] == format::kNoHandle) continue;
+      if (!(mark[map[k]] & kDirty)) return Status::bad_mesh;  // a movable vertex is always a dirty corner
+      mark[map[k]] |= kMovable;
     }
   }
   uint32_t next_dirty = 0;
@@ -201,19 +261,18 @@ Status check_dirty_sets(const Asset& a, uint8_t* mark, size_t mark_bytes) {
     bool moves = false, corners_dirty = true;
     for (int i = 0; i < 3; ++i) {
       const uint8_t m = mark[a.render_map[a.render_faces[3 * size_t(f) + i]]];
-      moves |= m == 3;
-      corners_dirty &= m >= 2;
+      moves |= (m & kMovable) != 0;
+      corners_dirty &= (m & kDirty) != 0;
     }
     if (moves != listed || (listed && !corners_dirty)) return Status::bad_mesh;
   }
   return Status::ok;
 }
 
-// Validates `bytes` (aligned copy of the file) and fills the pointers of `a`.
-Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc) {
+// Magic, byte order, version, sizes, fingerprint, file size, checksum.
+Status check_header(const uint8_t* bytes, size_t size, format::Header& h) {
   using namespace format;
   if (size < sizeof(Header)) return Status::truncated;
-  Header h;
   std::memcpy(&h, bytes, sizeof h);
   if (std::memcmp(h.magic, kMagic, sizeof kMagic) != 0) return Status::bad_magic;
   if (h.byte_order != kByteOrderMark) return h.byte_order == 0x04030201u ? Status::bad_byte_order : Status::bad_header;
@@ -226,93 +285,91 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc
   if (h.file_size > size) return Status::truncated;
   if (h.file_size < size) return Status::bad_header;  // trailing bytes: not what the baker wrote
   if (h.section_count != kSectionCount) return Status::bad_section_table;
-  const uint64_t table_end = sizeof(Header) + uint64_t(h.section_count) * sizeof(SectionEntry);
-  if (table_end > size) return Status::truncated;
+  if (sizeof(Header) + uint64_t(h.section_count) * sizeof(SectionEntry) > size) return Status::truncated;
   if (crc32(bytes + sizeof(Header), size - sizeof(Header)) != h.checksum) return Status::checksum_mismatch;
-  a.is_double = h.scalar_size == 8;
-  const size_t scalar = h.scalar_size;
+  return Status::ok;
+}
 
-  const uint32_t tags[kSectionCount] = {kCounts, kRestPositions, kRenderMap, kRenderFaces, kRois,
-                                        kHandles, kHandleVertices, kRegionMap, kConstraintSource, kAdjacencyBegin,
-                                        kAdjacency, kFactorColumns, kFactorRows, kFactorValues, kWeights,
-                                        kRestNormals, kDirtyFaces, kDirtyVertices, kDirtyStatic};
-  const uint8_t* section[kSectionCount] = {};
-  uint64_t section_size[kSectionCount] = {};
+// Section table -> one pointer per format::Section (by tag, via format::kSections),
+// no overlaps, and every size exactly the table's size rule applied to the counts.
+struct SectionMap {
+  const uint8_t* at[format::kSectionCount] = {};
+  uint64_t size[format::kSectionCount] = {};
+};
+
+Status map_sections(const uint8_t* bytes, size_t size, const format::Header& h, SectionMap& m, const Counts*& counts) {
+  using namespace format;
+  const uint64_t table_end = sizeof(Header) + uint64_t(h.section_count) * sizeof(SectionEntry);
   for (uint32_t s = 0; s < h.section_count; ++s) {
     SectionEntry e;
     std::memcpy(&e, bytes + sizeof(Header) + s * sizeof(SectionEntry), sizeof e);
     if (e.alignment != kSectionAlignment || e.offset % kSectionAlignment || e.offset < table_end ||
         e.offset > size || e.size > size - e.offset)
       return Status::bad_section_table;
-    int slot = -1;
-    for (uint32_t t = 0; t < kSectionCount; ++t)
-      if (tags[t] == e.tag) slot = int(t);
-    if (slot < 0 || section[slot]) return Status::bad_section_table;  // unknown or duplicated
-    section[slot] = bytes + e.offset;
-    section_size[slot] = e.size;
+    const int slot = section_index(e.tag);
+    if (slot < 0 || m.at[slot]) return Status::bad_section_table;  // unknown or duplicated
+    m.at[slot] = bytes + e.offset;
+    m.size[slot] = e.size;
   }
-  // No two sections may overlap (sections are checked pairwise; the count is fixed and small).
+  // No two sections may overlap (checked pairwise; the count is fixed and small).
   for (uint32_t s = 0; s < kSectionCount; ++s)
-    for (uint32_t t = s + 1; t < kSectionCount; ++t) {
-      const uint8_t *a0 = section[s], *b0 = section[t];
-      if (a0 < b0 + section_size[t] && b0 < a0 + section_size[s] && section_size[s] && section_size[t])
+    for (uint32_t t = s + 1; t < kSectionCount; ++t)
+      if (m.at[s] < m.at[t] + m.size[t] && m.at[t] < m.at[s] + m.size[s] && m.size[s] && m.size[t])
         return Status::bad_section_table;
-    }
 
-  if (section_size[0] != sizeof(Counts)) return Status::bad_section_table;
-  a.counts = reinterpret_cast<const Counts*>(section[0]);
-  const Counts& c = *a.counts;
+  const uint32_t counts_slot = uint32_t(Section::counts);
+  if (m.size[counts_slot] != sizeof(Counts)) return Status::bad_section_table;
+  counts = reinterpret_cast<const Counts*>(m.at[counts_slot]);
+  const Counts& c = *counts;
   if (c.vertex_count == 0 || c.face_count == 0 || c.render_vertex_count < c.vertex_count) return Status::bad_header;
   if (c.dirty_face_count > c.face_count || c.dirty_vertex_count > c.vertex_count) return Status::bad_header;
   if (c.free_total > c.region_vertex_total || c.handle_count < c.roi_count) return Status::bad_header;
   // Every counted element takes at least one byte: larger counts are lies, and
-  // rejecting them here keeps the size products below from overflowing.
+  // rejecting them here keeps the size products from overflowing.
   if (c.adjacency_total > size || c.factor_nonzeros > size || c.weight_total > size) return Status::bad_section_table;
-  // Each section's size follows exactly from the counts.
-  const uint64_t expected[kSectionCount] = {
-      sizeof(Counts),
-      3ull * c.vertex_count * scalar,
-      4ull * c.render_vertex_count,
-      12ull * c.face_count,
-      uint64_t(sizeof(RoiRecord)) * c.roi_count,
-      uint64_t(sizeof(HandleRecord)) * c.handle_count,
-      4ull * c.handle_vertex_total,
-      4ull * c.region_vertex_total,
-      4ull * (uint64_t(c.region_vertex_total) - c.free_total),
-      4ull * (uint64_t(c.free_total) + c.roi_count),
-      4ull * c.adjacency_total,
-      4ull * (uint64_t(c.free_total) + c.roi_count),
-      4ull * c.factor_nonzeros,
-      c.factor_nonzeros * scalar,
-      c.weight_total * scalar,
-      12ull * c.vertex_count,
-      4ull * c.dirty_face_count,
-      4ull * c.dirty_vertex_count,
-      12ull * c.dirty_vertex_count,
-  };
-  for (uint32_t s = 0; s < kSectionCount; ++s)
-    if (section_size[s] != expected[s]) return Status::bad_section_table;
+  for (const SectionSpec& spec : kSections)
+    if (m.size[uint32_t(spec.id)] != section_size(spec, c, h.scalar_size)) return Status::bad_section_table;
+  return Status::ok;
+}
 
-  a.rest_positions = section[1];
-  a.render_map = reinterpret_cast<const uint32_t*>(section[2]);
-  a.render_faces = reinterpret_cast<const uint32_t*>(section[3]);
-  a.rois = reinterpret_cast<const RoiRecord*>(section[4]);
-  a.handles = reinterpret_cast<const HandleRecord*>(section[5]);
-  a.handle_vertices = reinterpret_cast<const uint32_t*>(section[6]);
-  a.region_map = reinterpret_cast<const uint32_t*>(section[7]);
-  a.constraint_source = reinterpret_cast<const uint32_t*>(section[8]);
-  a.adjacency_begin = reinterpret_cast<const uint32_t*>(section[9]);
-  a.adjacency = reinterpret_cast<const uint32_t*>(section[10]);
-  a.factor_columns = reinterpret_cast<const uint32_t*>(section[11]);
-  a.factor_rows = reinterpret_cast<const uint32_t*>(section[12]);
-  a.factor_values = section[13];
-  a.weights = section[14];
-  a.rest_normals = reinterpret_cast<const float*>(section[15]);
-  a.dirty_faces = reinterpret_cast<const uint32_t*>(section[16]);
-  a.dirty_vertices = reinterpret_cast<const uint32_t*>(section[17]);
-  a.dirty_static = reinterpret_cast<const float*>(section[18]);
+// The bytes of section S as T (void for scalar sections); the element size of T
+// must be the one the format table gives S, so a wrong binding does not compile.
+template <format::Section S, class T>
+const T* view(const SectionMap& m) {
+  constexpr format::Element e = format::spec(S).element;
+  if constexpr (std::is_void_v<T>) {
+    static_assert(e == format::Element::scalar, "void views are for scalar sections");
+  } else {
+    static_assert(e != format::Element::scalar && sizeof(T) == format::element_bytes(e, 0), "element type differs from the format table");
+  }
+  return reinterpret_cast<const T*>(m.at[uint32_t(S)]);
+}
 
-  // Mesh data.
+void bind_sections(const SectionMap& m, Asset& a) {
+  using format::Section;
+  a.rest_positions = view<Section::rest_positions, void>(m);
+  a.render_map = view<Section::render_map, uint32_t>(m);
+  a.render_faces = view<Section::render_faces, uint32_t>(m);
+  a.rois = view<Section::rois, RoiRecord>(m);
+  a.handles = view<Section::handles, HandleRecord>(m);
+  a.handle_vertices = view<Section::handle_vertices, uint32_t>(m);
+  a.region_map = view<Section::region_map, uint32_t>(m);
+  a.constraint_source = view<Section::constraint_source, uint32_t>(m);
+  a.adjacency_begin = view<Section::adjacency_begin, uint32_t>(m);
+  a.adjacency = view<Section::adjacency, uint32_t>(m);
+  a.factor_columns = view<Section::factor_columns, uint32_t>(m);
+  a.factor_rows = view<Section::factor_rows, uint32_t>(m);
+  a.factor_values = view<Section::factor_values, void>(m);
+  a.weights = view<Section::weights, void>(m);
+  a.rest_normals = view<Section::rest_normals, float>(m);
+  a.dirty_faces = view<Section::dirty_faces, uint32_t>(m);
+  a.dirty_vertices = view<Section::dirty_vertices, uint32_t>(m);
+  a.dirty_static = view<Section::dirty_static, float>(m);
+}
+
+// Rest data finite, render map and faces in range, dirty lists increasing, handle records.
+Status check_mesh(const Asset& a) {
+  const Counts& c = *a.counts;
   const bool finite = a.is_double ? all_finite<double>(a.rest_positions, 3ull * c.vertex_count)
                                   : all_finite<float>(a.rest_positions, 3ull * c.vertex_count);
   if (!finite) return Status::bad_mesh;
@@ -327,7 +384,6 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc
   for (uint32_t k = 0; k < c.dirty_vertex_count; ++k)
     if (a.dirty_vertices[k] >= c.vertex_count || (k && a.dirty_vertices[k] <= a.dirty_vertices[k - 1])) return Status::bad_mesh;
 
-  // Handles.
   uint64_t handle_vertices_seen = 0;
   for (uint32_t k = 0; k < c.handle_count; ++k) {
     const HandleRecord& hr = a.handles[k];
@@ -342,37 +398,63 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc
   if (handle_vertices_seen != c.handle_vertex_total) return Status::bad_roi;
   for (uint32_t k = 0; k < c.handle_vertex_total; ++k)
     if (a.handle_vertices[k] >= c.vertex_count) return Status::bad_roi;
+  return Status::ok;
+}
 
-  // ROIs, then totals must be used up exactly.
-  uint64_t free_seen = 0, region_seen = 0, constraint_seen = 0, adjacency_seen = 0, factor_seen = 0, weight_seen = 0;
-  uint32_t handle_seen = 0;
+// A seed the asset cannot predict: a process-wide counter, the buffer's address
+// and the clock, mixed (splitmix64). Not cryptographic; it only has to make the
+// probe vectors unknowable when the file was written.
+uint64_t probe_seed(const void* bytes) {
+  static std::atomic<uint64_t> counter{0};
+  uint64_t x = counter.fetch_add(1, std::memory_order_relaxed) * 0x9E3779B97F4A7C15ull;
+  x ^= uint64_t(reinterpret_cast<uintptr_t>(bytes));
+  x ^= uint64_t(std::chrono::steady_clock::now().time_since_epoch().count()) * 0xD1B54A32D192ED03ull;
+  x ^= x >> 30, x *= 0xBF58476D1CE4E5B9ull;
+  x ^= x >> 27, x *= 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+// Every ROI (checked in order with a cursor), the dirty sets, then the totals must be used up exactly.
+Status check_rois(Asset& a, const Allocator& alloc, uint64_t seed) {
+  const Counts& c = *a.counts;
   a.max_region_vertices = 0;
   uint32_t max_free = 0;
-  for (uint32_t r = 0; r < c.roi_count; ++r) max_free = a.rois[r].free_count > max_free ? a.rois[r].free_count : max_free;
+  for (uint32_t r = 0; r < c.roi_count; ++r) max_free = std::max(max_free, a.rois[r].free_count);
   if (max_free > c.free_total) return Status::bad_roi;
-  // Scratch for the factor probe, freed before returning (the asset itself stays one allocation).
+  // Scratch for the factor probes and the dirty marks, freed before returning
+  // (the asset itself stays one allocation).
   const size_t scratch_bytes = std::max(3 * sizeof(double) * (size_t(max_free) + 1), size_t(c.vertex_count) + 64);
   double* scratch = static_cast<double*>(alloc.allocate(scratch_bytes, 64, alloc.user));
   if (!scratch) return Status::out_of_memory;
-  for (uint32_t r = 0; r < c.roi_count; ++r) {
-    const Status st = check_roi(a, r, scratch, free_seen, region_seen, constraint_seen, adjacency_seen, factor_seen, weight_seen, handle_seen);
-    if (st != Status::ok) {
-      alloc.deallocate(scratch, alloc.user);
-      return st;
-    }
-    if (a.rois[r].vertex_count > a.max_region_vertices) a.max_region_vertices = a.rois[r].vertex_count;
+  RoiCursor at;
+  Status st = Status::ok;
+  for (uint32_t r = 0; r < c.roi_count && st == Status::ok; ++r) {
+    st = check_roi(a, r, seed + r, scratch, at);
+    a.max_region_vertices = std::max(a.max_region_vertices, a.rois[r].vertex_count);
   }
-  // Every face with a corner that can move must be dirty, and every corner of a
-  // dirty face a dirty vertex: otherwise a normal would be stale or read unset.
-  const Status dirty = check_dirty_sets(a, reinterpret_cast<uint8_t*>(scratch), scratch_bytes);
+  if (st == Status::ok) st = check_dirty_sets(a, reinterpret_cast<uint8_t*>(scratch), scratch_bytes);
   alloc.deallocate(scratch, alloc.user);
-  if (dirty != Status::ok) return dirty;
-  if (free_seen != c.free_total || region_seen != c.region_vertex_total || adjacency_seen != c.adjacency_total ||
-      factor_seen != c.factor_nonzeros || weight_seen != c.weight_total || handle_seen != c.handle_count)
+  if (st != Status::ok) return st;
+  if (at.free != c.free_total || at.region != c.region_vertex_total || at.adjacency != c.adjacency_total ||
+      at.factor != c.factor_nonzeros || at.weight != c.weight_total || at.handle != c.handle_count)
     return Status::bad_roi;
   const bool weights_in_range = a.is_double ? weights_ok<double>(a.weights, c.weight_total) : weights_ok<float>(a.weights, c.weight_total);
-  if (!weights_in_range) return Status::bad_roi;
-  return Status::ok;
+  return weights_in_range ? Status::ok : Status::bad_roi;
+}
+
+// Validates `bytes` (aligned copy of the file) and fills the pointers of `a`.
+Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc) {
+  format::Header h;
+  Status st = check_header(bytes, size, h);
+  if (st != Status::ok) return st;
+  a.is_double = h.scalar_size == 8;
+  SectionMap sections;
+  st = map_sections(bytes, size, h, sections, a.counts);
+  if (st != Status::ok) return st;
+  bind_sections(sections, a);
+  st = check_mesh(a);
+  if (st != Status::ok) return st;
+  return check_rois(a, alloc, probe_seed(bytes));
 }
 
 }  // namespace
@@ -381,15 +463,18 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   if (!out) return Status::invalid_argument;
   *out = nullptr;
   if (!data || size == 0) return Status::invalid_argument;
-  if (size > (size_t(1) << 40)) return Status::bad_header;
+  if (size > kMaxAssetBytes) return Status::bad_header;
   const Allocator alloc = resolve(allocator);
 
   // One allocation: [Asset | file bytes | float rest positions (double assets)].
   const size_t head = align_up(sizeof(Asset), 64);
   const size_t file_part = align_up(size, 64);
-  // The float copy's size is only known after parsing; reserve for the worst case
-  // a valid file of this size can need (3 floats per 24 bytes of double positions).
-  const size_t extra = align_up(size / 2 + 64, 64);
+  // Double assets get a float copy of the rest positions; its size is only known
+  // after parsing, so reserve the worst case a valid file of this size can need
+  // (3 floats per 24 bytes of double positions). Float assets need none.
+  format::Header peek{};
+  if (size >= sizeof peek) std::memcpy(&peek, data, sizeof peek);
+  const size_t extra = peek.scalar_size == 8 ? align_up(size / 2 + 64, 64) : 0;
   const size_t total = head + file_part + extra;
   void* block = alloc.allocate(total, 64, alloc.user);
   if (!block) return Status::out_of_memory;
@@ -400,14 +485,13 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   Asset* a = new (base) Asset();
   a->allocator = alloc;
   a->allocation = block;
-  a->allocation_size = total;
   const Status st = parse(bytes, size, *a, alloc);
   if (st != Status::ok) {
     a->~Asset();
     alloc.deallocate(block, alloc.user);
     return st;
   }
-  if (a->is_double) {
+  if (a->is_double) {  // parse() accepted scalar_size 8, so `extra` was reserved
     float* f = reinterpret_cast<float*>(bytes + file_part);
     const double* d = static_cast<const double*>(a->rest_positions);
     for (uint64_t k = 0; k < 3ull * a->counts->vertex_count; ++k) f[k] = static_cast<float>(d[k]);
@@ -425,11 +509,17 @@ Status load_asset_file(const char* path, Asset** out, const Allocator* allocator
   if (!path) return Status::invalid_argument;
   std::FILE* f = std::fopen(path, "rb");
   if (!f) return Status::io_error;
+  // fopen succeeds on a directory on POSIX, and its "length" from ftell is
+  // LONG_MAX: read one byte first (a directory fails with EISDIR), and never
+  // allocate for a length load_asset() would refuse anyway.
   Status st = Status::io_error;
-  if (std::fseek(f, 0, SEEK_END) == 0) {
+  const int first = std::fgetc(f);
+  if (first == EOF) {
+    st = std::ferror(f) ? Status::io_error : Status::truncated;  // unreadable, or an empty file
+  } else if (std::fseek(f, 0, SEEK_END) == 0) {
     const long length = std::ftell(f);
-    if (length == 0) st = Status::truncated;
-    if (length > 0 && std::fseek(f, 0, SEEK_SET) == 0) {
+    if (length > 0 && uint64_t(length) > kMaxAssetBytes) st = Status::bad_header;
+    if (length > 0 && uint64_t(length) <= kMaxAssetBytes && std::fseek(f, 0, SEEK_SET) == 0) {
       const Allocator alloc = resolve(allocator);
       void* buffer = alloc.allocate(size_t(length), 64, alloc.user);
       if (!buffer) {

@@ -31,8 +31,9 @@ LRC_SAME_STATUS(LRC_STATUS_BAD_FACTOR, bad_factor);
 LRC_SAME_STATUS(LRC_STATUS_WORKSPACE_TOO_SMALL, workspace_too_small);
 LRC_SAME_STATUS(LRC_STATUS_OUTPUT_TOO_SMALL, output_too_small);
 LRC_SAME_STATUS(LRC_STATUS_BAD_TRANSFORM, bad_transform);
+LRC_SAME_STATUS(LRC_STATUS_UNSTABLE_SOLVE, unstable_solve);
 #undef LRC_SAME_STATUS
-// bad_transform is the last lrc::Status; a new one must be added to lrc.h too.
+// unstable_solve is the last lrc::Status; a new one is appended (never inserted) here and in lrc.h.
 static_assert(sizeof(lrc_status) == sizeof(Status), "lrc_status must be 32-bit like lrc::Status");
 
 static_assert(int(LRC_BLEND_LINEAR) == int(lrc::Blend::linear) && int(LRC_BLEND_ROTATION) == int(lrc::Blend::rotation),
@@ -214,8 +215,14 @@ lrc_status lrc_pose(const lrc_pose_job* c) {
   job.asset = asset;
   job.handles = handle_count ? handles : nullptr;
   job.handle_count = handle_count;
-  job.blend = static_cast<lrc::Blend>(c->blend);
-  job.normalize = static_cast<lrc::Normalize>(c->normalize);
+  // The C enums may hold any 32-bit pattern: read them as integers and convert
+  // only values that name a mode (converting another one to the C enum type is UB).
+  uint32_t blend = 0, normalize = 0;
+  std::memcpy(&blend, &c->blend, sizeof blend);
+  std::memcpy(&normalize, &c->normalize, sizeof normalize);
+  if (blend > uint32_t(LRC_BLEND_ROTATION) || normalize > uint32_t(LRC_NORMALIZE_ALWAYS)) return LRC_STATUS_INVALID_ARGUMENT;
+  job.blend = static_cast<lrc::Blend>(blend);
+  job.normalize = static_cast<lrc::Normalize>(normalize);
   job.workspace = c->workspace;
   job.workspace_size = stage;  // the C++ part only: the staged handles must not be scratch
   job.output.positions = c->output.positions;

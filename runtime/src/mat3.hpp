@@ -45,33 +45,52 @@ T determinant(const Mat3<T>& a) {
 // with Higham's Frobenius-norm scaling g = (|X^{-1}|_F / |X|_F)^{1/2} while far from
 // convergence (two square roots; no cube root). Converges quadratically; blended frame
 // transforms are close to rotations, so it takes 3-6 steps where a general SVD costs
-// an order of magnitude more (lrc-math.md §4). Once a step changes X by less than
-// sqrt(tolerance), one more step reaches the tolerance (quadratic convergence).
-// Returns false (leaving `x` as the last iterate) when X is numerically singular.
+// an order of magnitude more. Once a step changes X by less than sqrt(tolerance),
+// one more step reaches the tolerance (quadratic convergence).
+// Scale-robust: the polar factor of c X (c > 0) is that of X, so X is first divided
+// by |X|_F, and g is formed as sqrt(sqrt(|cof X|^2 / |X|^2) / |det X|) without det^2
+// (which underflows in float for a 1e-6 scale: det 1e-18, det^2 1e-36). After the
+// first scaled step every singular value is >= 1, so nothing later under- or
+// overflows while |det X| of the normalized X is above kMinDet.
+// Returns false, leaving `x` unchanged, when X is zero, non-finite or numerically
+// singular (|det| of the normalized X below 1e-15 in float, 1e-30 in double).
 template <class T>
 bool polar_rotation(Mat3<T>& x) {
   const T near = sizeof(T) == 4 ? T(3e-3) : T(1e-7);
+  const T kMinDet = sizeof(T) == 4 ? T(1e-15) : T(1e-30);
+  T xx = 0;
+  for (int k = 0; k < 9; ++k) xx += x.m[k] * x.m[k];
+  if (!(xx > 0) || !std::isfinite(xx)) return false;
+  Mat3<T> y = x;
+  const T inv_norm = T(1) / std::sqrt(xx);
+  for (int k = 0; k < 9; ++k) y.m[k] *= inv_norm;
+  xx = 1;
   bool last = false;
   for (int iteration = 0; iteration < 16; ++iteration) {
-    const Mat3<T> c = cofactor(x);
-    const T det = x(0, 0) * c(0, 0) + x(0, 1) * c(0, 1) + x(0, 2) * c(0, 2);
-    if (!(std::fabs(det) > T(1e-30))) return false;
+    const Mat3<T> c = cofactor(y);
+    const T det = y(0, 0) * c(0, 0) + y(0, 1) * c(0, 1) + y(0, 2) * c(0, 2);
+    if (!(std::fabs(det) > kMinDet)) return false;
     T g = 1;
     if (!last) {
-      T xx = 0, cc = 0;
-      for (int k = 0; k < 9; ++k) xx += x.m[k] * x.m[k], cc += c.m[k] * c.m[k];
-      g = std::sqrt(std::sqrt(cc / (det * det * xx)));  // |X^-1|_F = |cof X|_F / |det X|
+      T cc = 0;
+      if (iteration > 0) {
+        xx = 0;
+        for (int k = 0; k < 9; ++k) xx += y.m[k] * y.m[k];
+      }
+      for (int k = 0; k < 9; ++k) cc += c.m[k] * c.m[k];
+      g = std::sqrt(std::sqrt(cc / xx) / std::fabs(det));  // |X^-1|_F / |X|_F = |cof X|_F / (|det X| |X|_F)
     }
     const T a = T(0.5) * g, b = T(0.5) / (g * det);
     T change = 0;
     for (int k = 0; k < 9; ++k) {
-      const T next = a * x.m[k] + b * c.m[k];
-      change += std::fabs(next - x.m[k]);
-      x.m[k] = next;
+      const T next = a * y.m[k] + b * c.m[k];
+      change += std::fabs(next - y.m[k]);
+      y.m[k] = next;
     }
-    if (last) return true;
+    if (last) break;
     last = change < near;
   }
+  x = y;
   return true;
 }
 

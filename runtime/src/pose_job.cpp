@@ -12,7 +12,9 @@
 #include "asset_impl.hpp"
 #include "cholesky_solve.hpp"
 #include "mat3.hpp"
+#include "solve_guard.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -62,22 +64,31 @@ Layout layout_for(const Asset* a) {
 
 bool finite(float v) { return std::isfinite(v); }
 
-// Rejects NaN/Inf and absurd or singular maps before anything is written.
+// The one rule for every handle transform, however it was made (matrix,
+// axis-angle, quaternion, C API): what PoseJob accepts is decided by A, the
+// translation and (when used) the rotation vector alone.
+//  * every entry finite; |A_ij| <= 1e4, |t_i| <= 1e7, |rotation_vector_i| <= 1e3;
+//  * det(A) > 0 (no mirror) and det(A) > 1e-9 |A|_F^3 (not singular relative to
+//    its size: bounds the conditioning, whatever the scale);
+//  * uniform scale |A|_F / sqrt(3) >= kMinScale = 1e-7 (a 1e-6 scale is accepted
+//    by every route; the polar is scale-invariant, see mat3.hpp).
+// HandleTransform::scale is not read: the helpers fold it into A.
+constexpr double kMinScale = 1e-7;
+
 Status check_transform(const HandleTransform& h) {
   for (float v : h.linear)
     if (!finite(v) || std::fabs(v) > 1e4f) return Status::bad_transform;
   for (float v : h.translation)
     if (!finite(v) || std::fabs(v) > 1e7f) return Status::bad_transform;
-  if (h.has_rotation_vector) {
+  if (h.has_rotation_vector)
     for (float v : h.rotation_vector)
       if (!finite(v) || std::fabs(v) > 1e3f) return Status::bad_transform;
-    if (!finite(h.scale) || !(h.scale > 1e-4f) || h.scale > 1e4f) return Status::bad_transform;
-  }
   Mat3<double> m;
   for (int k = 0; k < 9; ++k) m.m[k] = h.linear[k];
   const double det = detail::determinant(m);
   double norm2 = 0;
   for (double v : m.m) norm2 += v * v;
+  if (!(norm2 >= 3 * kMinScale * kMinScale)) return Status::bad_transform;
   // Singular relative to its size (|det| vs |A|^3), or mirrored: frames would flip.
   if (!(det > 1e-9 * norm2 * std::sqrt(norm2))) return Status::bad_transform;
   return Status::ok;
@@ -138,169 +149,230 @@ void prepare_handles(const PoseJob& job, HandleFrame<T>* out) {
   }
 }
 
+// One ROI's slice of the asset and of the workspace, for the solve's stages.
 template <class T>
-void solve_roi(const PoseJob& job, uint32_t roi_index, const Layout& layout, bool normalize, float* positions) {
-  const Asset* a = job.asset;
-  const format::RoiRecord& roi = a->rois[roi_index];
-  uint8_t* ws = static_cast<uint8_t*>(job.workspace);
-  Mat3<T>* m = reinterpret_cast<Mat3<T>*>(ws + layout.transforms);
-  T* x = reinterpret_cast<T*>(ws + layout.local_positions);
-  const HandleFrame<T>* hf = reinterpret_cast<const HandleFrame<T>*>(ws + layout.handles) + roi.handle_begin;
-  const uint32_t* map = a->region_map + roi.region_begin;
-  const uint32_t* source = a->constraint_source + roi.constraint_begin;
-  const T* rest = static_cast<const T*>(a->rest_positions);
-  const T* weights = static_cast<const T*>(a->weights) + roi.weight_begin;
-  const uint32_t nf = roi.free_count, nv = roi.vertex_count, nh = roi.handle_count;
+struct RoiSolve {
+  const format::RoiRecord& roi;
+  uint32_t index, nf, nv, nh;
+  const uint32_t* map;               // ROI-local -> welded vertex
+  const uint32_t* source;            // per constrained vertex: kNoHandle or handle index
+  const T* rest;                     // welded rest positions
+  const T* weights;                  // free_count x handle_count
+  const HandleFrame<T>* hf;          // this ROI's handles
+  const uint32_t* adj_begin;
+  const uint32_t* adj;
+  Mat3<T>* m;                        // per ROI-local vertex: frame transform M
+  T* x;                              // per ROI-local vertex: displacement from rest (kLanes<T> lanes)
 
-  // Constrained vertices: the fixed boundary keeps its rest frame and position,
-  // handle vertices follow x = A (x_rest - p) + p + t with frames A F_rest.
-  for (uint32_t k = nf; k < nv; ++k) {
-    const T* xr = rest + 3 * size_t(map[k]);
-    const uint32_t s = source[k - nf];
-    if (s == format::kNoHandle) {
-      m[k] = Mat3<T>::identity();
-      for (int i = 0; i < kLanes<T>; ++i) x[kLanes<T> * k + i] = 0;
+  RoiSolve(const PoseJob& job, uint32_t r, const Layout& layout)
+      : roi(job.asset->rois[r]), index(r), nf(roi.free_count), nv(roi.vertex_count), nh(roi.handle_count),
+        map(job.asset->region_map + roi.region_begin), source(job.asset->constraint_source + roi.constraint_begin),
+        rest(static_cast<const T*>(job.asset->rest_positions)),
+        weights(static_cast<const T*>(job.asset->weights) + roi.weight_begin),
+        hf(reinterpret_cast<const HandleFrame<T>*>(static_cast<uint8_t*>(job.workspace) + layout.handles) + roi.handle_begin),
+        adj_begin(job.asset->adjacency_begin + roi.free_begin + r), adj(job.asset->adjacency + roi.adjacency_begin),
+        m(reinterpret_cast<Mat3<T>*>(static_cast<uint8_t*>(job.workspace) + layout.transforms)),
+        x(reinterpret_cast<T*>(static_cast<uint8_t*>(job.workspace) + layout.local_positions)) {}
+};
+
+template <class T>
+T deviation2(const Mat3<T>& mk) {  // |M - I|_F^2
+  T s = 0;
+  for (int i = 0; i < 9; ++i) {
+    const T d = mk.m[i] - (i % 4 == 0 ? T(1) : T(0));
+    s += d * d;
+  }
+  return s;
+}
+
+// What the per-frame guard needs (squared): the largest handle displacement D,
+// edge length h and frame deviation sigma = max |M_i - I|_F over the ROI.
+template <class T>
+struct GuardInputs {
+  T displacement2 = 0, edge2 = 0, deviation2 = 0;
+};
+
+// Constrained vertices: the fixed boundary keeps its rest frame and position,
+// handle vertices follow x = A (x_rest - p) + p + t with frames A F_rest.
+template <class T>
+void constrain(const RoiSolve<T>& s, GuardInputs<T>& g) {
+  for (uint32_t k = s.nf; k < s.nv; ++k) {
+    const T* xr = s.rest + 3 * size_t(s.map[k]);
+    const uint32_t src = s.source[k - s.nf];
+    T* xk = s.x + kLanes<T> * size_t(k);
+    if (kLanes<T> == 4) xk[kLanes<T> - 1] = 0;
+    if (src == format::kNoHandle) {
+      s.m[k] = Mat3<T>::identity();
+      for (int i = 0; i < 3; ++i) xk[i] = 0;
       continue;
     }
-    const HandleFrame<T>& h = hf[s - roi.handle_begin];
+    const HandleFrame<T>& h = s.hf[src - s.roi.handle_begin];
     const Mat3<T>& A = h.a;  // in rotation mode too: exp(w) S equals A for the handle itself
-    m[k] = A;
+    s.m[k] = A;
     const T d[3] = {xr[0] - h.pivot[0], xr[1] - h.pivot[1], xr[2] - h.pivot[2]};
     for (int i = 0; i < 3; ++i)  // displacement of A (x_rest - p) + p + t from x_rest
-      x[kLanes<T> * k + i] = A(i, 0) * d[0] + A(i, 1) * d[1] + A(i, 2) * d[2] - d[i] + h.translation[i];
-    if (kLanes<T> == 4) x[kLanes<T> * k + 3] = 0;
+      xk[i] = A(i, 0) * d[0] + A(i, 1) * d[1] + A(i, 2) * d[2] - d[i] + h.translation[i];
+    g.displacement2 = std::max(g.displacement2, xk[0] * xk[0] + xk[1] * xk[1] + xk[2] * xk[2]);
+    g.deviation2 = std::max(g.deviation2, deviation2(A));
   }
+}
 
+// Free vertices' frame transforms M from the handle transforms and harmonic weights.
+template <class T>
+void blend(const PoseJob& job, const RoiSolve<T>& s, bool normalize) {
   // One rigid handle in linear mode (the common case): M = (1 - s) I + s R commutes
-  // with R, so its nearest rotation is closed-form (lrc-math.md §4b.4): the axis part
-  // n n^T stays, the rest is divided by rho = |(1 - s) + s e^{i theta}|, which is
-  // rotation by atan2(s sin theta, 1 - s + s cos theta). Newton's polar is the general path.
-  if (job.blend == Blend::linear && normalize && nh == 1 && hf[0].has_axis) {
-    const HandleFrame<T>& h = hf[0];
+  // with R, so its nearest rotation is closed-form: the axis part n n^T stays, the
+  // rest is divided by rho = |(1 - s) + s e^{i theta}|, which is rotation by
+  // atan2(s sin theta, 1 - s + s cos theta). Newton's polar is the general path.
+  if (job.blend == Blend::linear && normalize && s.nh == 1 && s.hf[0].has_axis) {
+    const HandleFrame<T>& h = s.hf[0];
     const T c = std::cos(h.angle), sn = std::sin(h.angle);
-    for (uint32_t k = 0; k < nf; ++k) {
-      const T s = weights[k];
-      const T re = 1 - s + s * c, im = s * sn;
+    for (uint32_t k = 0; k < s.nf; ++k) {
+      const T w = s.weights[k];
+      const T re = 1 - w + w * c, im = w * sn;
       const T rho = std::sqrt(re * re + im * im);
       Mat3<T> mk;
-      for (int i = 0; i < 9; ++i) mk.m[i] = (i % 4 == 0 ? T(1) : T(0)) + s * h.delta.m[i];
+      for (int i = 0; i < 9; ++i) mk.m[i] = (i % 4 == 0 ? T(1) : T(0)) + w * h.delta.m[i];
       if (rho > T(1e-6)) {
         const T inv = T(1) / rho;
         for (int i = 0; i < 9; ++i) mk.m[i] = h.axis_outer.m[i] + (mk.m[i] - h.axis_outer.m[i]) * inv;
       }
-      m[k] = mk;
+      s.m[k] = mk;
     }
-  } else
-  // Free vertices: blend the handle transforms with the harmonic weights (§4b.1).
-  for (uint32_t k = 0; k < nf; ++k) {
-    const T* s = weights + size_t(k) * nh;
+    return;
+  }
+  // General path: M_i = I + sum_k s_ik (A_k - I), or exp(sum_k s_ik w_k) times the blended stretch.
+  for (uint32_t k = 0; k < s.nf; ++k) {
+    const T* w = s.weights + size_t(k) * s.nh;
     Mat3<T> mk;
     if (job.blend == Blend::linear) {
       mk = Mat3<T>::identity();
-      for (uint32_t j = 0; j < nh; ++j)
-        for (int i = 0; i < 9; ++i) mk.m[i] += s[j] * hf[j].delta.m[i];
+      for (uint32_t j = 0; j < s.nh; ++j)
+        for (int i = 0; i < 9; ++i) mk.m[i] += w[j] * s.hf[j].delta.m[i];
     } else {
-      T w[3] = {0, 0, 0};
+      T rv[3] = {0, 0, 0};
       Mat3<T> stretch = Mat3<T>::identity();
-      for (uint32_t j = 0; j < nh; ++j) {
-        for (int i = 0; i < 3; ++i) w[i] += s[j] * hf[j].w[i];
-        for (int i = 0; i < 9; ++i) stretch.m[i] += s[j] * hf[j].delta.m[i];
+      for (uint32_t j = 0; j < s.nh; ++j) {
+        for (int i = 0; i < 3; ++i) rv[i] += w[j] * s.hf[j].w[i];
+        for (int i = 0; i < 9; ++i) stretch.m[i] += w[j] * s.hf[j].delta.m[i];
       }
-      mk = detail::mul(detail::rotation_from_vector(w), stretch);
+      mk = detail::mul(detail::rotation_from_vector(rv), stretch);
     }
-    if (normalize) detail::polar_rotation(mk);  // commutes with F_rest (§4b.2)
-    m[k] = mk;
+    if (normalize) detail::polar_rotation(mk);  // commutes with F_rest
+    s.m[k] = mk;
   }
+}
 
-  // Right-hand side of L_ff x_f = b / 2 (the factor is of L, the matrix of Eq. 5 is 2L),
-  // written for the displacement x - x_rest: the rest pose satisfies the system with
-  // M = I, so subtracting it leaves b_i = -sum_j (M_i + M_j - 2I) e_ij + 2 sum_c d_c.
-  // Float round-off then scales with the deformation, not with the coordinates, and
-  // the identity edit is exact.
-  const uint32_t* adj_begin = a->adjacency_begin + roi.free_begin + roi_index;
-  const uint32_t* adj = a->adjacency + roi.adjacency_begin;
-  // Split -(M_k + M_j - 2I) e_kj into -(M_k - I) sum_j e_kj - sum_j (M_j - I) e_kj:
-  // one 3x3 product per vertex instead of one per edge.
-  for (uint32_t k = 0; k < nf; ++k) {
-    const T* xi = rest + 3 * size_t(map[k]);
+// Right-hand side of L_ff x_f = b / 2 (the factor is of L, the matrix of Eq. 5 is 2L),
+// written for the displacement x - x_rest: the rest pose satisfies the system with
+// M = I, so subtracting it leaves b_i = -sum_j (M_i + M_j - 2I) e_ij + 2 sum_c d_c.
+// Float round-off then scales with the deformation, not with the coordinates, and
+// the identity edit is exact. -(M_k + M_j - 2I) e_kj is split into
+// -(M_k - I) sum_j e_kj - sum_j (M_j - I) e_kj: one 3x3 product per vertex, not per edge.
+template <class T>
+void rhs(const RoiSolve<T>& s, GuardInputs<T>& g) {
+  for (uint32_t k = 0; k < s.nf; ++k) {
+    const T* xi = s.rest + 3 * size_t(s.map[k]);
     T b[3] = {0, 0, 0}, sum[3] = {0, 0, 0};
-    for (uint32_t e = adj_begin[k]; e < adj_begin[k + 1]; ++e) {
-      const uint32_t j = adj[e];
-      const T* xj = rest + 3 * size_t(map[j]);
+    for (uint32_t e = s.adj_begin[k]; e < s.adj_begin[k + 1]; ++e) {
+      const uint32_t j = s.adj[e];
+      const T* xj = s.rest + 3 * size_t(s.map[j]);
       const T d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
-      const Mat3<T>& mj = m[j];
+      const Mat3<T>& mj = s.m[j];
       b[0] -= (mj.m[0] - 1) * d[0] + mj.m[1] * d[1] + mj.m[2] * d[2];
       b[1] -= mj.m[3] * d[0] + (mj.m[4] - 1) * d[1] + mj.m[5] * d[2];
       b[2] -= mj.m[6] * d[0] + mj.m[7] * d[1] + (mj.m[8] - 1) * d[2];
       for (int i = 0; i < 3; ++i) sum[i] += d[i];
-      if (j >= nf)
-        for (int i = 0; i < 3; ++i) b[i] += 2 * x[kLanes<T> * j + i];
+      g.edge2 = std::max(g.edge2, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      if (j >= s.nf)
+        for (int i = 0; i < 3; ++i) b[i] += 2 * s.x[kLanes<T> * j + i];
     }
-    const Mat3<T>& mk = m[k];
+    const Mat3<T>& mk = s.m[k];
+    g.deviation2 = std::max(g.deviation2, deviation2(mk));
     b[0] -= (mk.m[0] - 1) * sum[0] + mk.m[1] * sum[1] + mk.m[2] * sum[2];
     b[1] -= mk.m[3] * sum[0] + (mk.m[4] - 1) * sum[1] + mk.m[5] * sum[2];
     b[2] -= mk.m[6] * sum[0] + mk.m[7] * sum[1] + (mk.m[8] - 1) * sum[2];
-    for (int i = 0; i < 3; ++i) x[kLanes<T> * k + i] = T(0.5) * b[i];
-    if (kLanes<T> == 4) x[kLanes<T> * k + 3] = 0;
-  }
-
-  const uint32_t* col = a->factor_columns + roi.free_begin + roi_index;
-  const uint32_t* row = a->factor_rows + roi.factor_begin;
-  const T* val = static_cast<const T*>(a->factor_values) + roi.factor_begin;
-  if constexpr (kLanes<T> == 4)
-    detail::cholesky_solve4(col, row, val, nf, x);
-  else
-    detail::cholesky_solve3(col, row, val, nf, x);
-
-  for (uint32_t k = 0; k < nv; ++k) {
-    const T* xr = rest + 3 * size_t(map[k]);
-    for (int i = 0; i < 3; ++i) positions[3 * size_t(map[k]) + i] = static_cast<float>(xr[i] + x[kLanes<T> * k + i]);
+    for (int i = 0; i < 3; ++i) s.x[kLanes<T> * k + i] = T(0.5) * b[i];
+    if (kLanes<T> == 4) s.x[kLanes<T> * k + 3] = 0;
   }
 }
 
+// Forward and back substitution with the ROI's Cholesky factor L L^T = L_ff.
 template <class T>
-void run_typed(const PoseJob& job, const Layout& layout, bool normalize) {
-  const Asset* a = job.asset;
-  uint8_t* ws = static_cast<uint8_t*>(job.workspace);
-  float* positions = reinterpret_cast<float*>(ws + layout.positions);
-  float* normals = reinterpret_cast<float*>(ws + layout.normals);
-  const size_t n = a->counts->vertex_count;
-  std::memcpy(positions, a->rest_positions_f32, 3 * n * sizeof(float));
-  prepare_handles<T>(job, reinterpret_cast<HandleFrame<T>*>(ws + layout.handles));
-  for (uint32_t r = 0; r < a->counts->roi_count; ++r) solve_roi<T>(job, r, layout, normalize, positions);
+void substitute(const Asset* a, const RoiSolve<T>& s) {
+  const uint32_t* col = a->factor_columns + s.roi.free_begin + s.index;
+  const uint32_t* row = a->factor_rows + s.roi.factor_begin;
+  const T* val = static_cast<const T*>(a->factor_values) + s.roi.factor_begin;
+  if constexpr (kLanes<T> == 4)
+    detail::cholesky_solve4(col, row, val, s.nf, s.x);
+  else
+    detail::cholesky_solve3(col, row, val, s.nf, s.x);
+}
 
-  // Area-weighted normals of the deformed welded mesh (lrc-math.md §1), recomputed
-  // only where a vertex can move: rest normals elsewhere, and for the corners of the
-  // dirty faces the baked sum of their static faces plus the dirty faces' products.
-  const uint32_t* to_vertex = a->render_map;
-  if (job.output.normals) {
-    const uint32_t* faces = a->render_faces;
-    std::memcpy(normals, a->rest_normals, 3 * n * sizeof(float));
-    const uint32_t nd = a->counts->dirty_vertex_count;
-    for (uint32_t k = 0; k < nd; ++k) std::memcpy(normals + 3 * size_t(a->dirty_vertices[k]), a->dirty_static + 3 * size_t(k), 12);
-    for (uint32_t d = 0; d < a->counts->dirty_face_count; ++d) {
-      const uint32_t f = a->dirty_faces[d];
-      const uint32_t v0 = to_vertex[faces[3 * f]], v1 = to_vertex[faces[3 * f + 1]], v2 = to_vertex[faces[3 * f + 2]];
-      const float* p0 = positions + 3 * size_t(v0);
-      const float* p1 = positions + 3 * size_t(v1);
-      const float* p2 = positions + 3 * size_t(v2);
-      const float e1[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
-      const float e2[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
-      const float c[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
-      const uint32_t corners[3] = {v0, v1, v2};
-      for (uint32_t v : corners)
-        for (int i = 0; i < 3; ++i) normals[3 * size_t(v) + i] += c[i];
-    }
-    for (uint32_t k = 0; k < nd; ++k) {
-      float* s = normals + 3 * size_t(a->dirty_vertices[k]);
-      const float len2 = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
-      const float inv = len2 > 0 ? 1.0f / std::sqrt(len2) : 0.0f;
-      s[0] *= inv, s[1] *= inv, s[2] *= inv;
-    }
+template <class T>
+bool solution_plausible(const RoiSolve<T>& s, const GuardInputs<T>& g) {
+  return detail::displacements_plausible(s.x, kLanes<T>, s.nf, s.adj_begin[s.nf], double(g.displacement2), double(g.edge2),
+                                         double(g.deviation2));
+}
+
+// One ROI: constrain, blend, right-hand side, substitute, guard, then write the
+// ROI's welded positions into the workspace (outputs are written by the scatter).
+template <class T>
+Status solve_roi(const PoseJob& job, uint32_t roi_index, const Layout& layout, bool normalize, float* positions) {
+  const RoiSolve<T> s(job, roi_index, layout);
+  GuardInputs<T> g;
+  constrain(s, g);
+  blend(job, s, normalize);
+  rhs(s, g);
+  substitute(job.asset, s);
+  if (!solution_plausible(s, g)) return Status::unstable_solve;
+  for (uint32_t k = 0; k < s.nv; ++k) {
+    const T* xr = s.rest + 3 * size_t(s.map[k]);
+    for (int i = 0; i < 3; ++i) positions[3 * size_t(s.map[k]) + i] = static_cast<float>(xr[i] + s.x[kLanes<T> * k + i]);
   }
+  return Status::ok;
+}
 
-  // Scatter to every render vertex (welded vertices split at seams share a value).
-  const VertexOutput& out = job.output;
+// Area-weighted normals of the deformed welded mesh, recomputed only where a
+// vertex can move: rest normals elsewhere, and for the corners of the dirty faces
+// the baked sum of their static faces plus the dirty faces' products. Each sum is
+// divided by its largest component before the length is taken, so the result is
+// the same at any mesh scale (no underflow of |n|^2 at 1e-8, no overflow at 1e8).
+void deformed_normals(const Asset* a, const float* positions, float* normals) {
+  const uint32_t* to_vertex = a->render_map;
+  const uint32_t* faces = a->render_faces;
+  std::memcpy(normals, a->rest_normals, 3 * size_t(a->counts->vertex_count) * sizeof(float));
+  const uint32_t nd = a->counts->dirty_vertex_count;
+  for (uint32_t k = 0; k < nd; ++k) std::memcpy(normals + 3 * size_t(a->dirty_vertices[k]), a->dirty_static + 3 * size_t(k), 12);
+  for (uint32_t d = 0; d < a->counts->dirty_face_count; ++d) {
+    const uint32_t f = a->dirty_faces[d];
+    const uint32_t v0 = to_vertex[faces[3 * f]], v1 = to_vertex[faces[3 * f + 1]], v2 = to_vertex[faces[3 * f + 2]];
+    const float* p0 = positions + 3 * size_t(v0);
+    const float* p1 = positions + 3 * size_t(v1);
+    const float* p2 = positions + 3 * size_t(v2);
+    const float e1[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
+    const float e2[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
+    const float c[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    const uint32_t corners[3] = {v0, v1, v2};
+    for (uint32_t v : corners)
+      for (int i = 0; i < 3; ++i) normals[3 * size_t(v) + i] += c[i];
+  }
+  for (uint32_t k = 0; k < nd; ++k) {
+    float* s = normals + 3 * size_t(a->dirty_vertices[k]);
+    const float big = std::max(std::fabs(s[0]), std::max(std::fabs(s[1]), std::fabs(s[2])));
+    if (!(big > 0) || !std::isfinite(big)) {  // a degenerate (zero-area) neighbourhood: no direction
+      s[0] = s[1] = s[2] = 0;
+      continue;
+    }
+    const float x = s[0] / big, y = s[1] / big, z = s[2] / big;  // largest component +-1: |.|^2 in [1, 3]
+    const float inv = 1.0f / std::sqrt(x * x + y * y + z * z);
+    s[0] = x * inv, s[1] = y * inv, s[2] = z * inv;
+  }
+}
+
+// Scatter to every render vertex (welded vertices split at seams share a value).
+void scatter(const Asset* a, const float* positions, const float* normals, const VertexOutput& out) {
+  const uint32_t* to_vertex = a->render_map;
   for (uint32_t r = 0; r < a->counts->render_vertex_count; ++r) {
     const uint32_t v = to_vertex[r];
     float* p = reinterpret_cast<float*>(reinterpret_cast<char*>(out.positions) + r * out.position_stride);
@@ -308,6 +380,25 @@ void run_typed(const PoseJob& job, const Layout& layout, bool normalize) {
     if (out.normals)
       std::memcpy(reinterpret_cast<char*>(out.normals) + r * out.normal_stride, normals + 3 * size_t(v), 3 * sizeof(float));
   }
+}
+
+// Everything is computed in the workspace; the outputs are written only by the
+// final scatter, after every ROI's solve passed the guard.
+template <class T>
+Status run_typed(const PoseJob& job, const Layout& layout, bool normalize) {
+  const Asset* a = job.asset;
+  uint8_t* ws = static_cast<uint8_t*>(job.workspace);
+  float* positions = reinterpret_cast<float*>(ws + layout.positions);
+  float* normals = reinterpret_cast<float*>(ws + layout.normals);
+  std::memcpy(positions, a->rest_positions_f32, 3 * size_t(a->counts->vertex_count) * sizeof(float));
+  prepare_handles<T>(job, reinterpret_cast<HandleFrame<T>*>(ws + layout.handles));
+  for (uint32_t r = 0; r < a->counts->roi_count; ++r) {
+    const Status st = solve_roi<T>(job, r, layout, normalize, positions);
+    if (st != Status::ok) return st;
+  }
+  if (job.output.normals) deformed_normals(a, positions, normals);
+  scatter(a, positions, normals, job.output);
+  return Status::ok;
 }
 
 }  // namespace
@@ -342,11 +433,7 @@ Status PoseJob::run() const {
     for (size_t k = 0; k < handle_count; ++k) normalize_frames = normalize_frames && is_rotation(handles[k]);
   }
   const Layout layout = layout_for(asset);
-  if (asset->is_double)
-    run_typed<double>(*this, layout, normalize_frames);
-  else
-    run_typed<float>(*this, layout, normalize_frames);
-  return Status::ok;
+  return asset->is_double ? run_typed<double>(*this, layout, normalize_frames) : run_typed<float>(*this, layout, normalize_frames);
 }
 
 }  // namespace lrc

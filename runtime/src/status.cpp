@@ -20,7 +20,8 @@ const char* status_message(Status status) {
     case Status::bad_factor: return "bad Cholesky factor: not strictly lower triangular with a positive diagonal, or indices out of range";
     case Status::workspace_too_small: return "workspace too small: see pose_workspace_size()";
     case Status::output_too_small: return "output too small: fewer vertices than asset_render_vertex_count()";
-    case Status::bad_transform: return "bad handle transform: NaN/Inf, singular or absurd";
+    case Status::bad_transform: return "bad handle transform: NaN/Inf, singular, mirrored, or outside the accepted scale range";
+    case Status::unstable_solve: return "unstable solve: a ROI's result was non-finite or implausibly far from the rest pose (the asset's factor is not a Laplacian factor)";
   }
   return "unknown status";
 }

@@ -119,11 +119,11 @@ TEST_CASE("pose inputs: bad handle transforms give bad_transform and leave the o
     t = transform_axis_angle(axis, 0.5f);
     t.rotation_vector[2] = 1e9f;
     cases.push_back({"absurd rotation vector", t});
-    t = transform_axis_angle(axis, 0.5f);
-    t.scale = nan;
-    cases.push_back({"NaN scale with a rotation vector", t});
-    t.scale = 0;
-    cases.push_back({"zero scale with a rotation vector", t});
+    // The scale reaches the job only through A (HandleTransform::scale is not read).
+    cases.push_back({"NaN scale through transform_axis_angle", transform_axis_angle(axis, 0.5f, nan)});
+    cases.push_back({"zero scale through transform_axis_angle", transform_axis_angle(axis, 0.5f, 0.0f)});
+    cases.push_back({"1e-8 scale through transform_axis_angle (below the one scale floor)", transform_axis_angle(axis, 0.5f, 1e-8f)});
+    cases.push_back({"1e-8 scale through transform_matrix (the same floor)", with_linear({1e-8f, 0, 0, 0, 1e-8f, 0, 0, 0, 1e-8f})});
   }
   for (bool dbl : {false, true}) {
     const Asset* a = small_asset(dbl).asset.get();

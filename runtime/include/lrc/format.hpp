@@ -12,13 +12,15 @@
 // Cholesky factor's structure before anything uses them.
 #pragma once
 
+#include "lrc/lrc.hpp"
+
 #include <cstddef>
 #include <cstdint>
 
 namespace lrc::format {
 
 constexpr char kMagic[8] = {'L', 'R', 'C', 'A', 'S', 'S', 'E', 'T'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = lrc::kFormatVersion;  // one number: the runtime reads what this header describes
 constexpr uint32_t kByteOrderMark = 0x01020304u;
 constexpr uint32_t kSectionAlignment = 64;
 constexpr uint32_t kNameCapacity = 48;  // bytes, NUL-terminated within
@@ -52,7 +54,8 @@ constexpr uint32_t fourcc(char a, char b, char c, char d) {
   return uint32_t(uint8_t(a)) | uint32_t(uint8_t(b)) << 8 | uint32_t(uint8_t(c)) << 16 | uint32_t(uint8_t(d)) << 24;
 }
 
-// Every section is required exactly once; the order in the file is free.
+// Every section is required exactly once; the order in the file is free (the
+// baker writes them in kSections order below).
 enum SectionTag : uint32_t {
   kCounts = fourcc('C', 'N', 'T', 'S'),          // Counts
   kRestPositions = fourcc('R', 'P', 'O', 'S'),   // scalar[3 * vertex_count], welded rest positions
@@ -76,7 +79,6 @@ enum SectionTag : uint32_t {
   kDirtyStatic = fourcc('D', 'S', 'U', 'M'),     // float[3 * dirty_vertex_count]: per dirty vertex, the (unnormalized)
                                                  // normal sum of its faces that never move
 };
-constexpr uint32_t kSectionCount = 19;
 
 struct Counts {
   uint32_t vertex_count;         // welded vertices
@@ -127,6 +129,124 @@ struct HandleRecord {
   uint64_t reserved1;
 };
 static_assert(sizeof(HandleRecord) == 96, "handle record layout");
+
+// ---- The section table: the one description of the sections that the baker's
+// writer and the runtime's loader both walk (tag, size rule, destination). ----
+
+// Destination: which array a section is. The loader binds each Asset field by
+// this name (never by position in the file), the writer emits the array of the
+// same name; kSections[s].id == s.
+enum class Section : uint32_t {
+  counts, rest_positions, render_map, render_faces, rois, handles, handle_vertices, region_map, constraint_source,
+  adjacency_begin, adjacency, factor_columns, factor_rows, factor_values, weights, rest_normals, dirty_faces,
+  dirty_vertices, dirty_static,
+};
+constexpr uint32_t kSectionCount = 19;
+
+// Size rule, part 1: the bytes of one element.
+enum class Element : uint32_t {
+  u32,            // 4 bytes
+  f32,            // 4 bytes, always float
+  scalar,         // Header::scalar_size bytes (4 or 8)
+  counts,         // sizeof(Counts)
+  roi_record,     // sizeof(RoiRecord)
+  handle_record,  // sizeof(HandleRecord)
+};
+// Size rule, part 2: how many elements, from the COUNTS section.
+enum class Count : uint32_t {
+  one, vertex, render_vertex, face, roi, handle, handle_vertex, region_vertex,
+  constrained,     // region_vertex_total - free_total
+  free_plus_rois,  // free_total + roi_count (per ROI, free_count + 1 offsets)
+  adjacency, factor_nonzero, weight, dirty_face, dirty_vertex,
+};
+
+struct SectionSpec {
+  Section id;
+  uint32_t tag;
+  Element element;
+  uint32_t per_item;  // elements per counted item (3 for xyz, 3 indices per face)
+  Count count;
+};
+
+constexpr SectionSpec kSections[kSectionCount] = {
+    {Section::counts, kCounts, Element::counts, 1, Count::one},
+    {Section::rest_positions, kRestPositions, Element::scalar, 3, Count::vertex},
+    {Section::render_map, kRenderMap, Element::u32, 1, Count::render_vertex},
+    {Section::render_faces, kRenderFaces, Element::u32, 3, Count::face},
+    {Section::rois, kRois, Element::roi_record, 1, Count::roi},
+    {Section::handles, kHandles, Element::handle_record, 1, Count::handle},
+    {Section::handle_vertices, kHandleVertices, Element::u32, 1, Count::handle_vertex},
+    {Section::region_map, kRegionMap, Element::u32, 1, Count::region_vertex},
+    {Section::constraint_source, kConstraintSource, Element::u32, 1, Count::constrained},
+    {Section::adjacency_begin, kAdjacencyBegin, Element::u32, 1, Count::free_plus_rois},
+    {Section::adjacency, kAdjacency, Element::u32, 1, Count::adjacency},
+    {Section::factor_columns, kFactorColumns, Element::u32, 1, Count::free_plus_rois},
+    {Section::factor_rows, kFactorRows, Element::u32, 1, Count::factor_nonzero},
+    {Section::factor_values, kFactorValues, Element::scalar, 1, Count::factor_nonzero},
+    {Section::weights, kWeights, Element::scalar, 1, Count::weight},
+    {Section::rest_normals, kRestNormals, Element::f32, 3, Count::vertex},
+    {Section::dirty_faces, kDirtyFaces, Element::u32, 1, Count::dirty_face},
+    {Section::dirty_vertices, kDirtyVertices, Element::u32, 1, Count::dirty_vertex},
+    {Section::dirty_static, kDirtyStatic, Element::f32, 3, Count::dirty_vertex},
+};
+
+constexpr const SectionSpec& spec(Section s) { return kSections[uint32_t(s)]; }
+
+constexpr bool table_is_consistent() {
+  for (uint32_t s = 0; s < kSectionCount; ++s) {
+    if (uint32_t(kSections[s].id) != s) return false;
+    for (uint32_t t = s + 1; t < kSectionCount; ++t)
+      if (kSections[s].tag == kSections[t].tag) return false;
+  }
+  return true;
+}
+static_assert(table_is_consistent(), "kSections: ids in order, tags unique");
+
+// Index into kSections of a tag, or -1 for an unknown tag.
+constexpr int section_index(uint32_t tag) {
+  for (uint32_t s = 0; s < kSectionCount; ++s)
+    if (kSections[s].tag == tag) return int(s);
+  return -1;
+}
+
+constexpr uint64_t element_bytes(Element e, uint32_t scalar_size) {
+  switch (e) {
+    case Element::u32: return 4;
+    case Element::f32: return 4;
+    case Element::scalar: return scalar_size;
+    case Element::counts: return sizeof(Counts);
+    case Element::roi_record: return sizeof(RoiRecord);
+    case Element::handle_record: return sizeof(HandleRecord);
+  }
+  return 0;
+}
+
+constexpr uint64_t item_count(Count n, const Counts& c) {
+  switch (n) {
+    case Count::one: return 1;
+    case Count::vertex: return c.vertex_count;
+    case Count::render_vertex: return c.render_vertex_count;
+    case Count::face: return c.face_count;
+    case Count::roi: return c.roi_count;
+    case Count::handle: return c.handle_count;
+    case Count::handle_vertex: return c.handle_vertex_total;
+    case Count::region_vertex: return c.region_vertex_total;
+    case Count::constrained: return uint64_t(c.region_vertex_total) - c.free_total;  // free_total <= region_vertex_total checked first
+    case Count::free_plus_rois: return uint64_t(c.free_total) + c.roi_count;
+    case Count::adjacency: return c.adjacency_total;
+    case Count::factor_nonzero: return c.factor_nonzeros;
+    case Count::weight: return c.weight_total;
+    case Count::dirty_face: return c.dirty_face_count;
+    case Count::dirty_vertex: return c.dirty_vertex_count;
+  }
+  return 0;
+}
+
+// The exact byte size of a section. The 64-bit counts must be bounded first
+// (the loader caps them by the file size) so that the product cannot overflow.
+constexpr uint64_t section_size(const SectionSpec& s, const Counts& c, uint32_t scalar_size) {
+  return element_bytes(s.element, scalar_size) * s.per_item * item_count(s.count, c);
+}
 
 // CRC-32 (IEEE 802.3, reflected, as zlib's crc32) of `size` bytes, continuing `crc`.
 uint32_t crc32(const void* data, size_t size, uint32_t crc = 0);

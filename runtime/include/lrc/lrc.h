@@ -55,6 +55,7 @@ typedef enum lrc_status {
   LRC_STATUS_WORKSPACE_TOO_SMALL = 14, /* lrc_pose: workspace_size < lrc_pose_workspace_size() */
   LRC_STATUS_OUTPUT_TOO_SMALL = 15,    /* lrc_pose: output.vertex_count < lrc_asset_render_vertex_count() */
   LRC_STATUS_BAD_TRANSFORM = 16,       /* lrc_pose: NaN/Inf, singular, mirrored or absurd handle transform */
+  LRC_STATUS_UNSTABLE_SOLVE = 17,      /* lrc_pose: a ROI's solve gave a non-finite or implausibly large result */
   LRC_STATUS_MAX_ENUM = 0x7fffffff     /* not a status: keeps the enum 32-bit (as in Vulkan) */
 } lrc_status;
 

@@ -51,6 +51,7 @@ enum class Status : int32_t {
   workspace_too_small,   // PoseJob: workspace smaller than pose_workspace_size()
   output_too_small,      // PoseJob: output vertex count below asset_render_vertex_count()
   bad_transform,         // PoseJob: NaN/Inf or singular/absurd handle transform; outputs untouched
+  unstable_solve,        // PoseJob: a ROI's solve gave a non-finite or implausibly large result; outputs untouched
 };
 
 // A short English description of a status ("checksum mismatch: ...").
