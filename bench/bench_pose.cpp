@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
     const RoiBakeStats& st = baked.rois[0];
 
     const size_t ws_size = pose_workspace_size(asset);
-    void* ws = std::aligned_alloc(64, (ws_size + 63) / 64 * 64);
+    void* ws = std::aligned_alloc(64, ws_size);  // pose_workspace_size() is a multiple of 64
     std::vector<float> out(3 * size_t(asset_render_vertex_count(asset))), normals(out.size());
     const float axis[3] = {1, 0, 0};
     HandleTransform h = transform_axis_angle(axis, 1.0f);

@@ -16,7 +16,7 @@ namespace {
 void pose(const lrc::Asset* a, const uint8_t* data, size_t size) {
   using namespace lrc;
   const size_t ws_size = pose_workspace_size(a);
-  void* ws = std::aligned_alloc(kWorkspaceAlignment, (ws_size + 63) / 64 * 64 + 64);
+  void* ws = std::aligned_alloc(kWorkspaceAlignment, ws_size + 64);
   std::vector<float> out(6 * size_t(asset_render_vertex_count(a)) + 6);
   std::vector<HandleTransform> handles(asset_handle_count(a));
   const float axis[3] = {0.3f, 1.0f, 0.2f}, t[3] = {0.1f, 0.0f, -0.05f};

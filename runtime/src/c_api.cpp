@@ -1,13 +1,14 @@
 // The C interface (lrc/lrc.h): a thin, allocation-free shim over lrc.hpp.
-// Types are converted field by field, never reinterpreted, except the opaque
-// asset handle. The static_asserts below pin the C enums and structs to the C++
+// Types are converted field by field, except the opaque asset handle and the
+// handle-transform array, which has the C++ struct's exact layout (fixed-width
+// fields, checked below) and is passed through. The static_asserts below pin the C enums and structs to the C++
 // ones so the two headers cannot drift apart silently.
 #include "lrc/lrc.h"
 #include "lrc/lrc.hpp"
 
 #include <cstddef>
 #include <cstring>
-#include <new>
+#include <type_traits>
 
 namespace {
 
@@ -50,7 +51,9 @@ static_assert(LRC_WORKSPACE_ALIGNMENT == lrc::kWorkspaceAlignment, "LRC_WORKSPAC
   static_assert(offsetof(c, field) == offsetof(cpp, field) &&                              \
                     sizeof(static_cast<c*>(nullptr)->field) == sizeof(static_cast<cpp*>(nullptr)->field), \
                 #c "." #field " differs from " #cpp)
-static_assert(sizeof(bool) == sizeof(uint8_t), "lrc_handle_transform stores the bool as one byte");
+static_assert(std::is_standard_layout_v<lrc_handle_transform> && std::is_standard_layout_v<lrc::HandleTransform> &&
+                  std::is_trivially_copyable_v<lrc::HandleTransform>,
+              "lrc_handle_transform is passed to PoseJob as lrc::HandleTransform");
 static_assert(sizeof(lrc_handle_transform) == sizeof(lrc::HandleTransform), "lrc_handle_transform size");
 static_assert(alignof(lrc_handle_transform) == alignof(lrc::HandleTransform), "lrc_handle_transform alignment");
 LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, linear);
@@ -78,19 +81,10 @@ static_assert(sizeof(lrc_allocator) == sizeof(lrc::Allocator), "lrc_allocator si
 lrc_status to_c(Status s) { return static_cast<lrc_status>(s); }
 const lrc::Asset* from_c(const lrc_asset* a) { return reinterpret_cast<const lrc::Asset*>(a); }
 
-constexpr size_t align64(size_t v) { return (v + 63) / 64 * 64; }
-
-// lrc_pose stages the converted handles after the C++ workspace, so the C++ job
-// reads genuine lrc::HandleTransform objects (a uint8_t flag is not a bool).
-size_t handle_stage_offset(const lrc::Asset* a) { return align64(lrc::pose_workspace_size(a)); }
-
+// Same layout, field for field (the static_asserts above), both fixed-width.
 lrc_handle_transform to_c(const lrc::HandleTransform& h) {
   lrc_handle_transform c;
-  std::memcpy(c.linear, h.linear, sizeof c.linear);
-  std::memcpy(c.translation, h.translation, sizeof c.translation);
-  std::memcpy(c.rotation_vector, h.rotation_vector, sizeof c.rotation_vector);
-  c.scale = h.scale;
-  c.has_rotation_vector = h.has_rotation_vector ? 1 : 0;
+  std::memcpy(&c, &h, sizeof c);
   return c;
 }
 
@@ -181,50 +175,26 @@ lrc_handle_transform lrc_transform_matrix(const float linear[9], const float tra
   return to_c(lrc::transform_matrix(linear, translation));
 }
 
-size_t lrc_pose_workspace_size(const lrc_asset* a) {
-  const lrc::Asset* asset = from_c(a);
-  if (!asset) return 0;
-  return handle_stage_offset(asset) + align64(size_t(lrc::asset_handle_count(asset)) * sizeof(lrc::HandleTransform));
-}
+size_t lrc_pose_workspace_size(const lrc_asset* a) { return lrc::pose_workspace_size(from_c(a)); }
 
 lrc_status lrc_pose(const lrc_pose_job* c) {
-  if (!c || !c->asset || !c->workspace) return LRC_STATUS_INVALID_ARGUMENT;
-  const lrc::Asset* asset = from_c(c->asset);
-  const size_t handle_count = lrc::asset_handle_count(asset);
-  if (c->handle_count != handle_count || (handle_count && !c->handles)) return LRC_STATUS_INVALID_ARGUMENT;
-  if (reinterpret_cast<uintptr_t>(c->workspace) % lrc::kWorkspaceAlignment) return LRC_STATUS_INVALID_ARGUMENT;
-  if (c->workspace_size < lrc_pose_workspace_size(c->asset)) return LRC_STATUS_WORKSPACE_TOO_SMALL;
-  for (size_t k = 0; k < handle_count; ++k)
-    if (c->handles[k].has_rotation_vector > 1) return LRC_STATUS_INVALID_ARGUMENT;
-
-  // Stage the handles in the workspace tail as real C++ objects (placement new:
-  // trivially destructible, no allocation); PoseJob::run validates the rest.
-  const size_t stage = handle_stage_offset(asset);
-  lrc::HandleTransform* handles = reinterpret_cast<lrc::HandleTransform*>(static_cast<char*>(c->workspace) + stage);
-  for (size_t k = 0; k < handle_count; ++k) {
-    const lrc_handle_transform& in = c->handles[k];
-    lrc::HandleTransform* h = new (handles + k) lrc::HandleTransform();
-    std::memcpy(h->linear, in.linear, sizeof h->linear);
-    std::memcpy(h->translation, in.translation, sizeof h->translation);
-    std::memcpy(h->rotation_vector, in.rotation_vector, sizeof h->rotation_vector);
-    h->scale = in.scale;
-    h->has_rotation_vector = in.has_rotation_vector != 0;
-  }
-
-  lrc::PoseJob job;
-  job.asset = asset;
-  job.handles = handle_count ? handles : nullptr;
-  job.handle_count = handle_count;
+  if (!c || !c->asset) return LRC_STATUS_INVALID_ARGUMENT;
   // The C enums may hold any 32-bit pattern: read them as integers and convert
   // only values that name a mode (converting another one to the C enum type is UB).
   uint32_t blend = 0, normalize = 0;
   std::memcpy(&blend, &c->blend, sizeof blend);
   std::memcpy(&normalize, &c->normalize, sizeof normalize);
   if (blend > uint32_t(LRC_BLEND_ROTATION) || normalize > uint32_t(LRC_NORMALIZE_ALWAYS)) return LRC_STATUS_INVALID_ARGUMENT;
+  lrc::PoseJob job;
+  job.asset = from_c(c->asset);
+  // The handle array is passed through: lrc_handle_transform and lrc::HandleTransform
+  // are the same standard-layout struct (checked above); PoseJob validates every field.
+  job.handles = reinterpret_cast<const lrc::HandleTransform*>(c->handles);
+  job.handle_count = c->handle_count;
   job.blend = static_cast<lrc::Blend>(blend);
   job.normalize = static_cast<lrc::Normalize>(normalize);
   job.workspace = c->workspace;
-  job.workspace_size = stage;  // the C++ part only: the staged handles must not be scratch
+  job.workspace_size = c->workspace_size;
   job.output.positions = c->output.positions;
   job.output.position_stride = c->output.position_stride;
   job.output.normals = c->output.normals;

@@ -416,6 +416,8 @@ Status PoseJob::validate() const {
   if (output.vertex_count < asset->counts->render_vertex_count) return Status::output_too_small;
   if (output.position_stride < 3 * sizeof(float) || (output.normals && output.normal_stride < 3 * sizeof(float)))
     return Status::invalid_argument;
+  for (size_t k = 0; k < handle_count; ++k)
+    if (handles[k].has_rotation_vector > 1) return Status::invalid_argument;
   for (size_t k = 0; k < handle_count; ++k) {
     const Status s = check_transform(handles[k]);
     if (s != Status::ok) return s;

@@ -111,7 +111,7 @@ TEST_CASE("no allocation: PoseJob::run() allocates nothing over 100 frames") {
     REQUIRE(asset_roi_count(a) == 2);
     REQUIRE(asset_handle_count(a) == 3);
     const size_t ws_size = pose_workspace_size(a);
-    void* ws = std::aligned_alloc(kWorkspaceAlignment, (ws_size + 63) / 64 * 64);
+    void* ws = std::aligned_alloc(kWorkspaceAlignment, ws_size);
     std::vector<float> interleaved(6 * size_t(asset_render_vertex_count(a)));
     std::mt19937 rng(7);
     // Every frame's transforms prepared up front: nothing but run() in the scope.

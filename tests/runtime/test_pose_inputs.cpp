@@ -44,7 +44,7 @@ struct Frame {
   std::vector<uint8_t> positions, normals;
   std::vector<HandleTransform> handles;
   explicit Frame(const Asset* a)
-      : asset(a), ws_size(pose_workspace_size(a)), ws(std::aligned_alloc(kWorkspaceAlignment, (ws_size + 63) / 64 * 64 + 64)),
+      : asset(a), ws_size(pose_workspace_size(a)), ws(std::aligned_alloc(kWorkspaceAlignment, ws_size + 64)),
         positions(12 * size_t(asset_render_vertex_count(a)) + 64, kSentinel), normals(positions.size(), kSentinel),
         handles(asset_handle_count(a)) {}
   ~Frame() { std::free(ws); }

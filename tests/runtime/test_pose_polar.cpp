@@ -190,3 +190,16 @@ TEST_CASE("normals: unit length at tiny (1e-8) and huge (1e8, 1e12) mesh scales"
     }
   }
 }
+
+TEST_CASE("workspace: pose_workspace_size() is a multiple of the alignment and the C size is the same") {
+  const Baked b = ring_handle_bar(1.0, offline::Precision::single);
+  const size_t size = pose_workspace_size(b.asset.get());
+  CHECK(size > 0);
+  CHECK(size % kWorkspaceAlignment == 0);
+  CHECK(lrc_pose_workspace_size(reinterpret_cast<const lrc_asset*>(b.asset.get())) == size);
+  // has_rotation_vector is a fixed-width 0/1 flag in both APIs: 2 is invalid_argument.
+  PoseBuffers p(b.asset.get(), 7.0f);
+  p.handles[0].has_rotation_vector = 2;
+  CHECK(p.job().run() == Status::invalid_argument);
+  for (float f : p.positions) REQUIRE(f == 7.0f);
+}

@@ -20,7 +20,7 @@ struct PoseBuffers {
   explicit PoseBuffers(const Asset* a, float fill = 0.0f)
       : asset(a),
         workspace_size(pose_workspace_size(a)),
-        workspace(std::aligned_alloc(kWorkspaceAlignment, (workspace_size + 63) / 64 * 64 + 64)),
+        workspace(std::aligned_alloc(kWorkspaceAlignment, workspace_size + 64)),
         handles(asset_handle_count(a)),
         positions(3 * size_t(asset_render_vertex_count(a)), fill),
         normals(positions.size(), fill) {}

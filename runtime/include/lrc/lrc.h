@@ -148,19 +148,21 @@ typedef struct lrc_handle_transform {
   float linear[9];          /* A, row-major */
   float translation[3];
   float rotation_vector[3];
-  float scale;              /* uniform scale folded into A by the helpers */
+  float scale;              /* informational: the uniform scale the helpers folded into A; lrc_pose never reads it */
   uint8_t has_rotation_vector; /* 0 or 1; any other value makes lrc_pose() fail with LRC_STATUS_INVALID_ARGUMENT */
 } lrc_handle_transform;
 
 /* A = I, no translation. */
 lrc_handle_transform lrc_transform_identity(void);
-/* A = scale * R(axis, angle); axis need not be unit length. A zero or null axis
- * yields NaN fields, so lrc_pose() reports LRC_STATUS_BAD_TRANSFORM.
+/* A = scale * R(axis, angle); axis need not be unit length. A zero, null or
+ * non-finite axis yields NaN fields, so lrc_pose() reports LRC_STATUS_BAD_TRANSFORM
+ * (there is no finer status for it).
  * translation may be null (zero). */
 lrc_handle_transform lrc_transform_axis_angle(const float axis[3], float angle_radians, float scale,
                                               const float translation[3]);
-/* Quaternion (x, y, z, w), normalized inside (must be non-null and non-zero);
- * translation may be null. */
+/* Quaternion (x, y, z, w), normalized inside; a null, zero, NaN or Inf quaternion
+ * yields NaN fields, so lrc_pose() reports LRC_STATUS_BAD_TRANSFORM (never a silent
+ * identity). translation may be null. */
 lrc_handle_transform lrc_transform_quaternion(const float quaternion_xyzw[4], float scale,
                                               const float translation[3]);
 /* Any 3x3 linear map, row-major (non-null); LRC_BLEND_ROTATION takes its polar
@@ -185,9 +187,9 @@ typedef enum lrc_normalize {
 } lrc_normalize;
 
 /* Bytes of workspace lrc_pose() needs for `asset`; fixed per asset (allocate it
- * once per instance at spawn time). 0 for a null asset. It is slightly larger
- * than lrc::pose_workspace_size() (the C call stages the handle array in it), so
- * size C workspaces with this function. */
+ * once per instance at spawn time). 0 for a null asset. Equal to
+ * lrc::pose_workspace_size() and already a multiple of LRC_WORKSPACE_ALIGNMENT
+ * (no rounding needed before an aligned allocation). */
 size_t lrc_pose_workspace_size(const lrc_asset* asset);
 
 /* Output vertex buffer, interleaved or separate. Render vertex r's position goes
@@ -229,7 +231,11 @@ typedef struct lrc_pose_job {
  *   LRC_STATUS_WORKSPACE_TOO_SMALL workspace_size < lrc_pose_workspace_size();
  *   LRC_STATUS_OUTPUT_TOO_SMALL    output.vertex_count < render vertex count;
  *   LRC_STATUS_BAD_TRANSFORM       a handle transform with NaN/Inf, |A_ij| > 1e4,
- *                                  |t| > 1e7, det(A) <= 0 or near-singular.
+ *                                  |t| > 1e7, det(A) <= 0 or near-singular,
+ *                                  uniform scale |A|_F/sqrt(3) < 1e-7 (the same
+ *                                  rule for every helper; see lrc.hpp);
+ *   LRC_STATUS_UNSTABLE_SOLVE      a ROI's solve was non-finite or beyond the
+ *                                  bound a genuine factor obeys.
  * When several arguments are wrong, which of these statuses is returned is
  * unspecified. */
 lrc_status lrc_pose(const lrc_pose_job* job);

@@ -79,7 +79,7 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
 Status load_asset_file(const char* path, Asset** out, const Allocator* allocator = nullptr);
 void destroy_asset(Asset* asset);  // null is fine
 
-// Asset queries. All take a loaded, non-null asset.
+// Asset queries. A null asset gives 0 (counts), false or null (arrays), as in lrc.h.
 uint32_t asset_vertex_count(const Asset* asset);         // welded (topological) vertices
 uint32_t asset_render_vertex_count(const Asset* asset);  // vertices of the render mesh (>= welded when split at seams)
 uint32_t asset_face_count(const Asset* asset);           // triangles
@@ -118,22 +118,33 @@ int32_t find_handle(const Asset* asset, const char* roi_slash_handle);
 // One gameplay handle's transform for this frame.
 // Frames: F_h = A F_h_rest. Positions: x_h = A (x_h_rest - pivot) + pivot + translation.
 // `rotation_vector` (axis * angle in radians) is consulted only by Blend::rotation
-// and only when `has_rotation_vector` is set: it lets one step rotate by more than
+// and only when `has_rotation_vector` is 1: it lets one step rotate by more than
 // 180 degrees (a matrix cannot say 315 degrees). The helpers below keep A and the
-// rotation vector consistent.
+// rotation vector consistent. Same layout as the C lrc_handle_transform (the C
+// API passes an array of those straight through).
+//
+// What PoseJob accepts (one rule, whichever helper or field filled the struct;
+// otherwise Status::bad_transform): every value finite; |A_ij| <= 1e4;
+// |translation_i| <= 1e7; |rotation_vector_i| <= 1e3 when it is used;
+// det(A) > 1e-9 |A|_F^3 (no mirror, not near-singular for its size); and the
+// uniform scale |A|_F / sqrt(3) >= 1e-7. has_rotation_vector other than 0 or 1 is
+// Status::invalid_argument.
 struct HandleTransform {
   float linear[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // A, row-major
   float translation[3] = {0, 0, 0};
   float rotation_vector[3] = {0, 0, 0};
-  float scale = 1.0f;                // uniform scale folded into A by the helpers
-  bool has_rotation_vector = false;
+  float scale = 1.0f;                // informational: the uniform scale the helpers folded into A; never read
+  uint8_t has_rotation_vector = 0;   // 0 or 1 (fixed width: the C struct is the same)
 };
 
 HandleTransform transform_identity();
-// A = scale * R(axis, angle); axis need not be unit length (non-zero).
+// A = scale * R(axis, angle); axis need not be unit length. A zero, null or
+// non-finite axis gives NaN fields, so PoseJob reports bad_transform (Status has
+// no finer value: check the axis before the call to tell the cases apart).
 HandleTransform transform_axis_angle(const float axis[3], float angle_radians, float scale = 1.0f,
                                      const float translation[3] = nullptr);
-// Unit quaternion (x, y, z, w); normalized inside.
+// Quaternion (x, y, z, w), normalized inside. A null, zero, NaN or Inf quaternion
+// gives NaN fields, so PoseJob reports bad_transform (never a silent identity).
 HandleTransform transform_quaternion(const float quaternion_xyzw[4], float scale = 1.0f,
                                      const float translation[3] = nullptr);
 // Any 3x3 linear map, row-major; Blend::rotation takes its polar rotation (<= 180 degrees).
@@ -154,7 +165,9 @@ enum class Normalize : uint32_t {
   always = 2,     // polar-normalize every vertex transform
 };
 
-// Bytes of caller workspace a PoseJob on `asset` needs (independent of the frame).
+// Bytes of caller workspace a PoseJob on `asset` needs (independent of the frame;
+// 0 for a null asset). Already a multiple of kWorkspaceAlignment: pass it to an
+// aligned allocator as is, no rounding needed.
 size_t pose_workspace_size(const Asset* asset);
 constexpr size_t kWorkspaceAlignment = 64;
 
@@ -171,11 +184,13 @@ struct VertexOutput {
 
 // The per-frame job: const inputs, mutable outputs, caller-owned workspace.
 // run() validates (validate()), then per ROI blends the handle transforms into
-// per-vertex transforms M_i (lrc-math.md §4b), normalizes, builds the position
-// right-hand side and runs forward/back substitution with the ROI's Cholesky
-// factor; finally writes every render vertex (positions outside all ROIs are the
-// rest positions) and area-weighted normals. No allocation, no exceptions.
-// On any error the outputs are left untouched.
+// per-vertex transforms M_i = I + sum_k s_ik (A_k - I) (s: the baked harmonic
+// weights), normalizes, builds the position right-hand side and runs forward/back
+// substitution with the ROI's Cholesky factor, and checks the result (finite and
+// within a bound a genuine factor cannot exceed, else Status::unstable_solve);
+// everything is computed in the workspace. Only then does it write every render
+// vertex (positions outside all ROIs are the rest positions) and area-weighted
+// normals. No allocation, no exceptions. On any error the outputs are left untouched.
 struct PoseJob {
   const Asset* asset = nullptr;
   const HandleTransform* handles = nullptr;  // asset_handle_count() entries
