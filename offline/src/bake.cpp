@@ -29,7 +29,19 @@ struct BakedRoi {
   std::vector<Eigen::Vector3d> pivots;      // per handle, defaults resolved
 };
 
-BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo, uint32_t first_handle, std::vector<std::string>& warnings) {
+// Reports a stage to the caller's progress callback, if any.
+struct Progress {
+  const BakeOptions& options;
+  size_t roi_count, total_vertices, done_vertices = 0;
+  void report(const char* stage, size_t roi, const std::string* name) const {
+    if (!options.progress) return;
+    const double fraction = total_vertices ? double(done_vertices) / double(total_vertices) : 0.0;
+    options.progress(BakeProgress{stage, roi, roi_count, name, fraction});
+  }
+};
+
+BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo, uint32_t first_handle, std::vector<std::string>& warnings,
+                  const Progress& progress, size_t roi_index) {
   const RoiRoles roles = classify_roi(spec, mesh, topo);
   warnings.insert(warnings.end(), roles.warnings.begin(), roles.warnings.end());
   BakedRoi b;
@@ -103,6 +115,7 @@ BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo, u
     b.adjacency_begin.push_back(uint32_t(b.adjacency.size()));
   }
 
+  progress.report("weights", roi_index, &spec.name);
   // Harmonic weight field per handle (§4b.1): s = 1 on the handle, 0 on the fixed
   // set and the other handles: L_ff s = (number of neighbours in the handle).
   const size_t nh = spec.handles.size();
@@ -189,10 +202,13 @@ BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const T
   BakeResult result;
   std::vector<BakedRoi> baked;
   uint32_t handle_count = 0;
-  for (const RoiSpec& spec : specs) {
-    if (options.progress) *options.progress << "  ROI \"" << spec.name << "\": ordering and factoring...\n" << std::flush;
-    baked.push_back(bake_roi(spec, mesh, topo, handle_count, result.warnings));
-    handle_count += uint32_t(spec.handles.size());
+  Progress progress{options, specs.size(), 0};
+  for (const RoiSpec& spec : specs) progress.total_vertices += spec.region.size();
+  for (size_t r = 0; r < specs.size(); ++r) {
+    progress.report("factoring", r, &specs[r].name);
+    baked.push_back(bake_roi(specs[r], mesh, topo, handle_count, result.warnings, progress, r));
+    handle_count += uint32_t(specs[r].handles.size());
+    progress.done_vertices += specs[r].region.size();
   }
 
   format::Counts counts{};
@@ -254,6 +270,7 @@ BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const T
   counts.factor_nonzeros = factor_rows.size();
   counts.weight_total = weights.size();
 
+  progress.report("normals", specs.size(), nullptr);
   // Normals are recomputed per frame only on faces that can change (a free or
   // handle corner); the other faces' contributions are baked (docs/format.md).
   std::vector<uint8_t> movable(mesh.positions.size(), 0);
@@ -295,6 +312,7 @@ BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const T
   std::vector<uint32_t> render_faces;
   for (const Face& f : render.faces) render_faces.insert(render_faces.end(), f.begin(), f.end());
 
+  progress.report("writing", specs.size(), nullptr);
   // Every section in format::kSections order, each checked against the table's size rule.
   Writer w;
   w.bytes.resize(sizeof(format::Header) + format::kSectionCount * sizeof(format::SectionEntry), 0);

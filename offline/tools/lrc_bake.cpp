@@ -79,9 +79,17 @@ int main(int argc, char** argv) {
     }
     for (const auto& w : imported.warnings) std::cerr << "lrc-bake: warning: " << w << "\n";
     for (const auto& w : report.warnings) std::cerr << "lrc-bake: warning: " << w << "\n";
-    const bool big = imported.mesh.positions.size() > 50000;
-    if (big && !quiet) options.progress = &std::cerr;
-    if (options.progress) std::cerr << "lrc-bake: " << mesh_path << ": building topology...\n";
+    if (!quiet && imported.mesh.positions.size() > 50000) std::cerr << "lrc-bake: " << mesh_path << ": building topology...\n";
+    if (!quiet)  // progress to stderr, only once the bake has taken more than 2 s
+      options.progress = [t0](const BakeProgress& p) {
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (seconds < 2.0) return;
+        if (p.roi_name)
+          std::fprintf(stderr, "lrc-bake: %3.0f%% ROI %zu/%zu \"%s\": %s... (%.1f s)\n", 100 * p.fraction, p.roi + 1, p.roi_count,
+                       p.roi_name->c_str(), p.stage, seconds);
+        else
+          std::fprintf(stderr, "lrc-bake: %3.0f%% %s... (%.1f s)\n", 100 * p.fraction, p.stage, seconds);
+      };
     const Topology topo = build_topology(imported.mesh);
     const std::vector<RoiSpec> rois = spec_path.empty() ? std::vector<RoiSpec>{read_sel_file(sel_path, imported.mesh)}
                                                         : read_roi_spec_file(spec_path, imported.mesh, topo);

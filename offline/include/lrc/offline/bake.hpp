@@ -7,7 +7,7 @@
 #include "lrc/offline/topology.hpp"
 
 #include <cstdint>
-#include <iosfwd>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -15,9 +15,23 @@ namespace lrc::offline {
 
 enum class Precision { single, double_precision };
 
+// A bake stage has begun. Per-ROI stages: "factoring" (ordering and Cholesky),
+// "weights" (one solve per handle); then the whole-asset stages "normals" and
+// "writing". `fraction` is the share of the bake done so far, by region vertices
+// (0 at the first report, nondecreasing).
+struct BakeProgress {
+  const char* stage;
+  size_t roi;               // ROI index; roi_count for the whole-asset stages
+  size_t roi_count;
+  const std::string* roi_name;  // null for the whole-asset stages
+  double fraction;
+};
+
 struct BakeOptions {
   Precision precision = Precision::single;
-  std::ostream* progress = nullptr;  // stage messages (lrc-bake prints them for meshes over ~50k vertices)
+  // Called at the start of every stage when set (lrc-bake prints them to stderr
+  // once a bake has run for more than 2 s).
+  std::function<void(const BakeProgress&)> progress;
 };
 
 struct RoiBakeStats {
