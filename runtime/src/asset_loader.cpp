@@ -251,6 +251,7 @@ Status check_dirty_sets(const Asset& a, uint8_t* mark, size_t mark_bytes) {
     for (uint32_t k = 0; k < roi.vertex_count; ++k) {
       if (k >= roi.free_count && source[k - roi.free_count] == format::kNoHandle) continue;
       if (!(mark[map[k]] & kDirty)) return Status::bad_mesh;  // a movable vertex is always a dirty corner
+      if (mark[map[k]] & kMovable) return Status::bad_mesh;   // movable in two ROIs: two solves would write it
       mark[map[k]] |= kMovable;
     }
   }

@@ -187,3 +187,35 @@ TEST_CASE("pose guard: genuine extreme edits on a genuine asset pass the guard")
         }
   }
 }
+
+TEST_CASE("asset load: a vertex movable in two ROIs is refused (bad_mesh)") {
+  // Two solves would both write it. ROI 1's first free vertex is remapped onto
+  // ROI 0's first free vertex (a dirty vertex, so only this check can see it).
+  static const offline::Mesh bar = offline::make_bar(6, 16, 0.1, 1.0);
+  const Baked b = bake_and_load(
+      bar, {roi_where(bar, "low", [](const Eigen::Vector3d& x) { return x.z() < 0.3; }, [](const Eigen::Vector3d& x) { return x.z() < 0.05; }),
+            roi_where(bar, "high", [](const Eigen::Vector3d& x) { return x.z() > 0.6; }, [](const Eigen::Vector3d& x) { return x.z() > 0.95; })});
+  for (bool edit : {false, true}) {
+    std::vector<uint8_t> bytes = b.bytes;
+    const auto* rois = section<format::RoiRecord>(bytes, format::kRois);
+    uint32_t* map = section<uint32_t>(bytes, format::kRegionMap);
+    if (edit) {
+      // A free vertex of ROI 1 whose neighbours are all free: its own faces keep a
+      // moving corner, so the dirty-face lists stay consistent without it.
+      const uint32_t* adj_begin = section<uint32_t>(bytes, format::kAdjacencyBegin) + rois[1].free_begin + 1;
+      const uint32_t* adj = section<uint32_t>(bytes, format::kAdjacency) + rois[1].adjacency_begin;
+      uint32_t pick = rois[1].free_count;
+      for (uint32_t k = 0; k < rois[1].free_count && pick == rois[1].free_count; ++k) {
+        bool interior = true;
+        for (uint32_t e = adj_begin[k]; e < adj_begin[k + 1]; ++e) interior = interior && adj[e] < rois[1].free_count;
+        if (interior) pick = k;
+      }
+      REQUIRE(pick < rois[1].free_count);
+      map[rois[1].region_begin + pick] = map[rois[0].region_begin];
+    }
+    reseal(bytes);
+    Asset* a = nullptr;
+    CHECK(load_asset(bytes.data(), bytes.size(), &a) == (edit ? Status::bad_mesh : Status::ok));
+    destroy_asset(a);
+  }
+}
