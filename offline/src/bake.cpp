@@ -183,13 +183,8 @@ void copy_name(char (&dst)[format::kNameCapacity], const std::string& name) {
   std::memcpy(dst, name.data(), std::min(name.size(), sizeof dst - 1));
 }
 
-}  // namespace
-
-BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const Topology& topo, const std::vector<RoiSpec>& specs,
-                      const BakeOptions& options) {
-  static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the asset writer emits host-order (little-endian) arrays");
-  if (specs.empty()) throw Error("no ROI to bake");
-  if (mesh.positions.size() > 0xFFFFFFF0u) throw Error("mesh too large for 32-bit indices");
+// The render topology the asset stores: the caller's, or one render vertex per welded vertex.
+RenderTopology render_topology_for(const Mesh& mesh, const RenderTopology& render_in) {
   RenderTopology render = render_in;
   if (render.render_to_vertex.empty()) {
     render.render_to_vertex.resize(mesh.positions.size());
@@ -197,102 +192,130 @@ BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const T
     render.faces = mesh.faces;
   }
   if (render.faces.size() != mesh.faces.size()) throw Error("render topology has a different face count than the mesh");
-  const bool as_double = options.precision == Precision::double_precision;
-  const size_t scalar = as_double ? 8 : 4;
+  return render;
+}
 
-  BakeResult result;
+// Every ROI's factor and weights, in spec order; handles are numbered across ROIs.
+std::vector<BakedRoi> bake_rois(const Mesh& mesh, const Topology& topo, const std::vector<RoiSpec>& specs, Progress& progress,
+                                std::vector<std::string>& warnings) {
   std::vector<BakedRoi> baked;
   uint32_t handle_count = 0;
-  Progress progress{options, specs.size(), 0};
-  for (const RoiSpec& spec : specs) progress.total_vertices += spec.region.size();
   for (size_t r = 0; r < specs.size(); ++r) {
     progress.report("factoring", r, &specs[r].name);
-    baked.push_back(bake_roi(specs[r], mesh, topo, handle_count, result.warnings, progress, r));
+    baked.push_back(bake_roi(specs[r], mesh, topo, handle_count, warnings, progress, r));
     handle_count += uint32_t(specs[r].handles.size());
     progress.done_vertices += specs[r].region.size();
   }
+  return baked;
+}
 
+// The per-ROI arrays concatenated into the asset's shared sections, with the records
+// that index them.
+struct AssetTables {
   format::Counts counts{};
-  counts.vertex_count = uint32_t(mesh.positions.size());
-  counts.render_vertex_count = uint32_t(render.render_to_vertex.size());
-  counts.face_count = uint32_t(mesh.faces.size());
-  counts.roi_count = uint32_t(specs.size());
-  counts.handle_count = handle_count;
-
   std::vector<format::RoiRecord> roi_records;
   std::vector<format::HandleRecord> handle_records;
   std::vector<uint32_t> handle_vertices, region_map, constraint_source, adjacency_begin, adjacency, factor_columns, factor_rows;
   std::vector<double> factor_values, weights;
+};
+
+template <class T>
+void append(std::vector<T>& to, const std::vector<T>& from) {
+  to.insert(to.end(), from.begin(), from.end());
+}
+
+// Bytes one ROI adds to the asset (its records and its share of the shared arrays).
+size_t roi_bytes(const BakedRoi& b, size_t handle_count, size_t scalar) {
+  return 4 * (b.region_map.size() + b.constraint_source.size() + b.adjacency_begin.size() + b.adjacency.size() +
+              b.factor_columns.size() + b.factor_rows.size()) +
+         scalar * (b.factor_values.size() + b.weights.size()) + sizeof(format::RoiRecord) + handle_count * sizeof(format::HandleRecord);
+}
+
+AssetTables assemble_tables(const Mesh& mesh, const RenderTopology& render, const std::vector<RoiSpec>& specs,
+                            const std::vector<BakedRoi>& baked, size_t scalar, std::vector<RoiBakeStats>& stats) {
+  AssetTables t;
+  t.counts.vertex_count = uint32_t(mesh.positions.size());
+  t.counts.render_vertex_count = uint32_t(render.render_to_vertex.size());
+  t.counts.face_count = uint32_t(mesh.faces.size());
+  t.counts.roi_count = uint32_t(specs.size());
   for (size_t r = 0; r < specs.size(); ++r) {
     const BakedRoi& b = baked[r];
     format::RoiRecord rec{};
     copy_name(rec.name, specs[r].name);
     rec.vertex_count = uint32_t(b.region_map.size());
     rec.free_count = uint32_t(b.stats.free);
-    rec.region_begin = uint32_t(region_map.size());
-    rec.constraint_begin = uint32_t(constraint_source.size());
-    rec.handle_begin = uint32_t(handle_records.size());
+    rec.region_begin = uint32_t(t.region_map.size());
+    rec.constraint_begin = uint32_t(t.constraint_source.size());
+    rec.handle_begin = uint32_t(t.handle_records.size());
     rec.handle_count = uint32_t(specs[r].handles.size());
-    rec.free_begin = counts.free_total;
-    rec.adjacency_begin = adjacency.size();
-    rec.factor_begin = factor_rows.size();
-    rec.weight_begin = weights.size();
-    roi_records.push_back(rec);
+    rec.free_begin = t.counts.free_total;
+    rec.adjacency_begin = t.adjacency.size();
+    rec.factor_begin = t.factor_rows.size();
+    rec.weight_begin = t.weights.size();
+    t.roi_records.push_back(rec);
     for (size_t h = 0; h < specs[r].handles.size(); ++h) {
       format::HandleRecord hr{};
       copy_name(hr.name, specs[r].handles[h].name);
       hr.roi = uint32_t(r);
-      hr.vertex_begin = uint32_t(handle_vertices.size());
+      hr.vertex_begin = uint32_t(t.handle_vertices.size());
       hr.vertex_count = uint32_t(specs[r].handles[h].vertices.size());
       for (int k = 0; k < 3; ++k) hr.pivot[k] = b.pivots[h][k];
-      handle_records.push_back(hr);
-      handle_vertices.insert(handle_vertices.end(), specs[r].handles[h].vertices.begin(), specs[r].handles[h].vertices.end());
+      t.handle_records.push_back(hr);
+      append(t.handle_vertices, specs[r].handles[h].vertices);
     }
-    region_map.insert(region_map.end(), b.region_map.begin(), b.region_map.end());
-    constraint_source.insert(constraint_source.end(), b.constraint_source.begin(), b.constraint_source.end());
-    adjacency_begin.insert(adjacency_begin.end(), b.adjacency_begin.begin(), b.adjacency_begin.end());
-    adjacency.insert(adjacency.end(), b.adjacency.begin(), b.adjacency.end());
-    factor_columns.insert(factor_columns.end(), b.factor_columns.begin(), b.factor_columns.end());
-    factor_rows.insert(factor_rows.end(), b.factor_rows.begin(), b.factor_rows.end());
-    factor_values.insert(factor_values.end(), b.factor_values.begin(), b.factor_values.end());
-    weights.insert(weights.end(), b.weights.begin(), b.weights.end());
-    counts.free_total += rec.free_count;
+    append(t.region_map, b.region_map);
+    append(t.constraint_source, b.constraint_source);
+    append(t.adjacency_begin, b.adjacency_begin);
+    append(t.adjacency, b.adjacency);
+    append(t.factor_columns, b.factor_columns);
+    append(t.factor_rows, b.factor_rows);
+    append(t.factor_values, b.factor_values);
+    append(t.weights, b.weights);
+    t.counts.free_total += rec.free_count;
 
-    RoiBakeStats stats = b.stats;
-    stats.bytes = 4 * (b.region_map.size() + b.constraint_source.size() + b.adjacency_begin.size() + b.adjacency.size() +
-                       b.factor_columns.size() + b.factor_rows.size()) +
-                  scalar * (b.factor_values.size() + b.weights.size()) + sizeof(format::RoiRecord) +
-                  specs[r].handles.size() * sizeof(format::HandleRecord);
-    result.rois.push_back(stats);
+    RoiBakeStats roi_stats = b.stats;
+    roi_stats.bytes = roi_bytes(b, specs[r].handles.size(), scalar);
+    stats.push_back(roi_stats);
   }
-  counts.handle_vertex_total = uint32_t(handle_vertices.size());
-  counts.region_vertex_total = uint32_t(region_map.size());
-  counts.adjacency_total = adjacency.size();
-  counts.factor_nonzeros = factor_rows.size();
-  counts.weight_total = weights.size();
+  t.counts.handle_count = uint32_t(t.handle_records.size());
+  t.counts.handle_vertex_total = uint32_t(t.handle_vertices.size());
+  t.counts.region_vertex_total = uint32_t(t.region_map.size());
+  t.counts.adjacency_total = t.adjacency.size();
+  t.counts.factor_nonzeros = t.factor_rows.size();
+  t.counts.weight_total = t.weights.size();
+  return t;
+}
 
-  progress.report("normals", specs.size(), nullptr);
-  // Normals are recomputed per frame only on faces that can change (a free or
-  // handle corner); the other faces' contributions are baked (docs/format.md).
+// What the runtime needs to recompute normals only where vertices can move: the rest
+// normals, the faces with a free or handle corner, their corners, and per corner the
+// baked normal sum of its faces that never move (docs/format.md). Completes the
+// dirty counts of COUNTS.
+struct NormalSets {
+  std::vector<double> rest_normals;
+  std::vector<uint32_t> dirty_faces, dirty_vertices;
+  std::vector<double> dirty_static;
+};
+
+NormalSets bake_normal_sets(const Mesh& mesh, const std::vector<BakedRoi>& baked, format::Counts& counts) {
+  NormalSets n;
   std::vector<uint8_t> movable(mesh.positions.size(), 0);
   for (const BakedRoi& b : baked)
     for (size_t k = 0; k < b.region_map.size(); ++k)
       movable[b.region_map[k]] = k < b.stats.free || b.constraint_source[k - b.stats.free] != format::kNoHandle;
-  std::vector<uint32_t> dirty_faces, dirty_vertices;
   std::vector<uint8_t> dirty(mesh.positions.size(), 0);
   for (uint32_t f = 0; f < mesh.faces.size(); ++f) {
     const Face& face = mesh.faces[f];
     if (!movable[face[0]] && !movable[face[1]] && !movable[face[2]]) continue;
-    dirty_faces.push_back(f);
+    n.dirty_faces.push_back(f);
     for (uint32_t v : face) dirty[v] = 1;
   }
   std::vector<int64_t> dirty_index(mesh.positions.size(), -1);
   for (uint32_t v = 0; v < mesh.positions.size(); ++v)
-    if (dirty[v]) dirty_index[v] = int64_t(dirty_vertices.size()), dirty_vertices.push_back(v);
-  std::vector<double> dirty_static(3 * dirty_vertices.size(), 0.0);
+    if (dirty[v]) dirty_index[v] = int64_t(n.dirty_vertices.size()), n.dirty_vertices.push_back(v);
+  n.dirty_static.assign(3 * n.dirty_vertices.size(), 0.0);
   size_t next_dirty = 0;
   for (uint32_t f = 0; f < mesh.faces.size(); ++f) {
-    if (next_dirty < dirty_faces.size() && dirty_faces[next_dirty] == f) {
+    if (next_dirty < n.dirty_faces.size() && n.dirty_faces[next_dirty] == f) {
       ++next_dirty;
       continue;
     }
@@ -300,47 +323,51 @@ BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const T
     const Eigen::Vector3d c = (mesh.positions[face[1]] - mesh.positions[face[0]]).cross(mesh.positions[face[2]] - mesh.positions[face[0]]);
     for (uint32_t v : face)
       if (dirty_index[v] >= 0)
-        for (int k = 0; k < 3; ++k) dirty_static[3 * size_t(dirty_index[v]) + k] += c[k];
+        for (int k = 0; k < 3; ++k) n.dirty_static[3 * size_t(dirty_index[v]) + k] += c[k];
   }
-  std::vector<double> rest_normals;
-  for (const Eigen::Vector3d& nrm : area_weighted_normals(mesh.positions, mesh.faces)) rest_normals.insert(rest_normals.end(), {nrm.x(), nrm.y(), nrm.z()});
-  counts.dirty_face_count = uint32_t(dirty_faces.size());
-  counts.dirty_vertex_count = uint32_t(dirty_vertices.size());
+  for (const Eigen::Vector3d& nrm : area_weighted_normals(mesh.positions, mesh.faces)) n.rest_normals.insert(n.rest_normals.end(), {nrm.x(), nrm.y(), nrm.z()});
+  counts.dirty_face_count = uint32_t(n.dirty_faces.size());
+  counts.dirty_vertex_count = uint32_t(n.dirty_vertices.size());
+  return n;
+}
 
+// Every section in format::kSections order, each checked against the table's size
+// rule, then the header with its checksum.
+std::vector<uint8_t> write_asset(const Mesh& mesh, const RenderTopology& render, const AssetTables& t, const NormalSets& n,
+                                 bool as_double) {
+  const uint32_t scalar = as_double ? 8 : 4;
   std::vector<double> rest(3 * mesh.positions.size());
   for (size_t i = 0; i < mesh.positions.size(); ++i)
     for (int k = 0; k < 3; ++k) rest[3 * i + k] = mesh.positions[i][k];
   std::vector<uint32_t> render_faces;
   for (const Face& f : render.faces) render_faces.insert(render_faces.end(), f.begin(), f.end());
 
-  progress.report("writing", specs.size(), nullptr);
-  // Every section in format::kSections order, each checked against the table's size rule.
   Writer w;
   w.bytes.resize(sizeof(format::Header) + format::kSectionCount * sizeof(format::SectionEntry), 0);
   for (const format::SectionSpec& spec : format::kSections) {
     using format::Section;
     switch (spec.id) {
-      case Section::counts: w.begin(spec.tag), w.raw(&counts, sizeof counts), w.end(); break;
+      case Section::counts: w.begin(spec.tag), w.raw(&t.counts, sizeof t.counts), w.end(); break;
       case Section::rest_positions: w.scalars(spec.tag, rest, as_double); break;
       case Section::render_map: w.array(spec.tag, render.render_to_vertex); break;
       case Section::render_faces: w.array(spec.tag, render_faces); break;
-      case Section::rois: w.array(spec.tag, roi_records); break;
-      case Section::handles: w.array(spec.tag, handle_records); break;
-      case Section::handle_vertices: w.array(spec.tag, handle_vertices); break;
-      case Section::region_map: w.array(spec.tag, region_map); break;
-      case Section::constraint_source: w.array(spec.tag, constraint_source); break;
-      case Section::adjacency_begin: w.array(spec.tag, adjacency_begin); break;
-      case Section::adjacency: w.array(spec.tag, adjacency); break;
-      case Section::factor_columns: w.array(spec.tag, factor_columns); break;
-      case Section::factor_rows: w.array(spec.tag, factor_rows); break;
-      case Section::factor_values: w.scalars(spec.tag, factor_values, as_double); break;
-      case Section::weights: w.scalars(spec.tag, weights, as_double); break;
-      case Section::rest_normals: w.scalars(spec.tag, rest_normals, false); break;
-      case Section::dirty_faces: w.array(spec.tag, dirty_faces); break;
-      case Section::dirty_vertices: w.array(spec.tag, dirty_vertices); break;
-      case Section::dirty_static: w.scalars(spec.tag, dirty_static, false); break;
+      case Section::rois: w.array(spec.tag, t.roi_records); break;
+      case Section::handles: w.array(spec.tag, t.handle_records); break;
+      case Section::handle_vertices: w.array(spec.tag, t.handle_vertices); break;
+      case Section::region_map: w.array(spec.tag, t.region_map); break;
+      case Section::constraint_source: w.array(spec.tag, t.constraint_source); break;
+      case Section::adjacency_begin: w.array(spec.tag, t.adjacency_begin); break;
+      case Section::adjacency: w.array(spec.tag, t.adjacency); break;
+      case Section::factor_columns: w.array(spec.tag, t.factor_columns); break;
+      case Section::factor_rows: w.array(spec.tag, t.factor_rows); break;
+      case Section::factor_values: w.scalars(spec.tag, t.factor_values, as_double); break;
+      case Section::weights: w.scalars(spec.tag, t.weights, as_double); break;
+      case Section::rest_normals: w.scalars(spec.tag, n.rest_normals, false); break;
+      case Section::dirty_faces: w.array(spec.tag, n.dirty_faces); break;
+      case Section::dirty_vertices: w.array(spec.tag, n.dirty_vertices); break;
+      case Section::dirty_static: w.scalars(spec.tag, n.dirty_static, false); break;
     }
-    if (w.table.empty() || w.table.back().tag != spec.tag || w.table.back().size != format::section_size(spec, counts, uint32_t(scalar)))
+    if (w.table.empty() || w.table.back().tag != spec.tag || w.table.back().size != format::section_size(spec, t.counts, scalar))
       throw Error("internal: section " + std::to_string(uint32_t(spec.id)) + " does not match the format table's size rule");
   }
   w.pad();
@@ -354,12 +381,33 @@ BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const T
   h.header_size = sizeof(format::Header);
   h.section_count = format::kSectionCount;
   h.file_size = w.bytes.size();
-  h.scalar_size = uint32_t(scalar);
+  h.scalar_size = scalar;
   h.index_size = 4;
   h.settings_fingerprint = format::settings_fingerprint(h.scalar_size, h.index_size);
   h.checksum = format::crc32(w.bytes.data() + sizeof h, w.bytes.size() - sizeof h);
   std::memcpy(w.bytes.data(), &h, sizeof h);
-  result.bytes = std::move(w.bytes);
+  return std::move(w.bytes);
+}
+
+}  // namespace
+
+BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const Topology& topo, const std::vector<RoiSpec>& specs,
+                      const BakeOptions& options) {
+  static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the asset writer emits host-order (little-endian) arrays");
+  if (specs.empty()) throw Error("no ROI to bake");
+  if (mesh.positions.size() > 0xFFFFFFF0u) throw Error("mesh too large for 32-bit indices");
+  const RenderTopology render = render_topology_for(mesh, render_in);
+  const bool as_double = options.precision == Precision::double_precision;
+
+  BakeResult result;
+  Progress progress{options, specs.size(), 0};
+  for (const RoiSpec& spec : specs) progress.total_vertices += spec.region.size();
+  const std::vector<BakedRoi> baked = bake_rois(mesh, topo, specs, progress, result.warnings);
+  AssetTables tables = assemble_tables(mesh, render, specs, baked, as_double ? 8 : 4, result.rois);
+  progress.report("normals", specs.size(), nullptr);
+  const NormalSets normals = bake_normal_sets(mesh, baked, tables.counts);
+  progress.report("writing", specs.size(), nullptr);
+  result.bytes = write_asset(mesh, render, tables, normals, as_double);
   return result;
 }
 
