@@ -57,6 +57,9 @@ LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, translation);
 LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, rotation_vector);
 LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, scale);
 LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, has_rotation_vector);
+LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, position_only);
+static_assert(LRC_MAX_ITERATIONS == lrc::kMaxIterations && LRC_RECOMMENDED_ITERATIONS == lrc::kRecommendedIterations,
+              "LRC_*_ITERATIONS != lrc::k*Iterations");
 
 static_assert(sizeof(lrc_vertex_output) == sizeof(lrc::VertexOutput), "lrc_vertex_output size");
 LRC_SAME_FIELD(lrc_vertex_output, lrc::VertexOutput, positions);
@@ -90,6 +93,7 @@ lrc_handle_transform to_c(const lrc::HandleTransform& h) {
   std::memcpy(c.rotation_vector, h.rotation_vector, sizeof c.rotation_vector);
   c.scale = h.scale;
   c.has_rotation_vector = h.has_rotation_vector ? 1 : 0;
+  c.position_only = h.position_only ? 1 : 0;
   return c;
 }
 
@@ -194,7 +198,7 @@ lrc_status lrc_pose(const lrc_pose_job* c) {
   if (reinterpret_cast<uintptr_t>(c->workspace) % lrc::kWorkspaceAlignment) return LRC_STATUS_INVALID_ARGUMENT;
   if (c->workspace_size < lrc_pose_workspace_size(c->asset)) return LRC_STATUS_WORKSPACE_TOO_SMALL;
   for (size_t k = 0; k < handle_count; ++k)
-    if (c->handles[k].has_rotation_vector > 1) return LRC_STATUS_INVALID_ARGUMENT;
+    if (c->handles[k].has_rotation_vector > 1 || c->handles[k].position_only > 1) return LRC_STATUS_INVALID_ARGUMENT;
 
   // Stage the handles in the workspace tail as real C++ objects (placement new:
   // trivially destructible, no allocation); PoseJob::run validates the rest.
@@ -208,6 +212,7 @@ lrc_status lrc_pose(const lrc_pose_job* c) {
     std::memcpy(h->rotation_vector, in.rotation_vector, sizeof h->rotation_vector);
     h->scale = in.scale;
     h->has_rotation_vector = in.has_rotation_vector != 0;
+    h->position_only = in.position_only != 0;
   }
 
   lrc::PoseJob job;
@@ -223,6 +228,7 @@ lrc_status lrc_pose(const lrc_pose_job* c) {
   job.output.normals = c->output.normals;
   job.output.normal_stride = c->output.normal_stride;
   job.output.vertex_count = c->output.vertex_count;
+  job.iterations = c->iterations;
   return to_c(job.run());
 }
 

@@ -9,6 +9,7 @@
 //   3. forward and back substitution with the ROI's Cholesky factor L L^T = L_ff;
 // then area-weighted normals and the scatter to every render vertex.
 // Nothing here allocates; the workspace layout is fixed by pose_workspace_size().
+#include "arap_refine.hpp"
 #include "asset_impl.hpp"
 #include "cholesky_solve.hpp"
 #include "mat3.hpp"
@@ -43,7 +44,7 @@ struct HandleFrame {
 };
 
 struct Layout {
-  size_t positions, normals, transforms, local_positions, handles, total;
+  size_t positions, normals, transforms, local_positions, handles, refine, total;
 };
 
 Layout layout_for(const Asset* a) {
@@ -56,7 +57,9 @@ Layout layout_for(const Asset* a) {
   l.transforms = l.normals + align64(3 * n * sizeof(float));
   l.local_positions = l.transforms + align64(9 * nv * scalar);
   l.handles = l.local_positions + align64(4 * nv * scalar);
-  l.total = l.handles + align64(nh * handle_bytes);
+  l.refine = l.handles + align64(nh * handle_bytes);
+  const size_t refine_bytes = a->is_double ? sizeof(detail::RefineHandle<double>) : sizeof(detail::RefineHandle<float>);
+  l.total = l.refine + align64(nh * refine_bytes);
   return l;
 }
 
@@ -64,6 +67,9 @@ bool finite(float v) { return std::isfinite(v); }
 
 // Rejects NaN/Inf and absurd or singular maps before anything is written.
 Status check_transform(const HandleTransform& h) {
+  for (float v : h.translation)
+    if (!finite(v) || std::fabs(v) > 1e7f) return Status::bad_transform;
+  if (h.position_only) return Status::ok;  // its A is inferred (PoseJob::iterations)
   for (float v : h.linear)
     if (!finite(v) || std::fabs(v) > 1e4f) return Status::bad_transform;
   for (float v : h.translation)
@@ -84,6 +90,7 @@ Status check_transform(const HandleTransform& h) {
 }
 
 bool is_rotation(const HandleTransform& h) {
+  if (h.position_only) return true;  // its A is a fitted rotation
   Mat3<double> m;
   for (int k = 0; k < 9; ++k) m.m[k] = h.linear[k];
   const Mat3<double> g = detail::mul(detail::transpose(m), m);
@@ -94,10 +101,38 @@ bool is_rotation(const HandleTransform& h) {
 }
 
 template <class T>
+detail::RoiView<T> roi_view(const Asset* a, uint32_t roi_index) {
+  const format::RoiRecord& roi = a->rois[roi_index];
+  return {roi.free_count, roi.vertex_count, roi.handle_begin, roi.handle_count, a->region_map + roi.region_begin,
+          a->constraint_source + roi.constraint_begin, a->adjacency_begin + roi.free_begin + roi_index,
+          a->adjacency + roi.adjacency_begin, a->factor_columns + roi.free_begin + roi_index, a->factor_rows + roi.factor_begin,
+          static_cast<const T*>(a->factor_values) + roi.factor_begin, static_cast<const T*>(a->rest_positions)};
+}
+
+// A position-only handle's transform for the LRC solve: its linear part is the
+// swing of the fixed boundary's centroid-to-pivot direction onto the target's
+// (arap_refine.hpp), a rotation, so the one-shot result bends towards the target.
+template <class T>
+Mat3<double> swing_of(const Asset* a, const format::HandleRecord& rec, const HandleTransform& h) {
+  T c[3];
+  if (!detail::fixed_centroid(roi_view<T>(a, rec.roi), c)) return Mat3<double>::identity();
+  const double centroid[3] = {c[0], c[1], c[2]}, t[3] = {h.translation[0], h.translation[1], h.translation[2]};
+  return detail::initial_swing(centroid, rec.pivot, t);
+}
+
+HandleTransform position_only_transform(const Asset* a, uint32_t k, const HandleTransform& h) {
+  HandleTransform out = h;
+  out.has_rotation_vector = false;
+  const Mat3<double> r = a->is_double ? swing_of<double>(a, a->handles[k], h) : swing_of<float>(a, a->handles[k], h);
+  for (int i = 0; i < 9; ++i) out.linear[i] = float(r.m[i]);
+  return out;
+}
+
+template <class T>
 void prepare_handles(const PoseJob& job, HandleFrame<T>* out) {
   const Asset* a = job.asset;
   for (uint32_t k = 0; k < a->counts->handle_count; ++k) {
-    const HandleTransform& h = job.handles[k];
+    const HandleTransform h = job.handles[k].position_only ? position_only_transform(a, k, job.handles[k]) : job.handles[k];
     HandleFrame<T>& f = out[k];
     Mat3<double> m;
     for (int i = 0; i < 9; ++i) m.m[i] = h.linear[i];
@@ -252,6 +287,17 @@ void solve_roi(const PoseJob& job, uint32_t roi_index, const Layout& layout, boo
   else
     detail::cholesky_solve3(col, row, val, nf, x);
 
+  // As-rigid-as-possible refinement from the LRC solution (lrc-math.md §4c).
+  if (job.iterations > 0) {
+    detail::RefineHandle<T>* rh = reinterpret_cast<detail::RefineHandle<T>*>(ws + layout.refine);
+    for (uint32_t j = 0; j < nh; ++j) {
+      rh[j].a = hf[j].a;
+      for (int i = 0; i < 3; ++i) rh[j].pivot[i] = hf[j].pivot[i], rh[j].translation[i] = hf[j].translation[i];
+      rh[j].position_only = job.handles[roi.handle_begin + j].position_only;
+    }
+    detail::refine<T, kLanes<T>>(roi_view<T>(a, roi_index), rh, int(job.iterations), normalize, m, x);
+  }
+
   for (uint32_t k = 0; k < nv; ++k) {
     const T* xr = rest + 3 * size_t(map[k]);
     for (int i = 0; i < 3; ++i) positions[3 * size_t(map[k]) + i] = static_cast<float>(xr[i] + x[kLanes<T> * k + i]);
@@ -320,6 +366,7 @@ Status PoseJob::validate() const {
   if (blend != Blend::linear && blend != Blend::rotation) return Status::invalid_argument;
   if (normalize != Normalize::automatic && normalize != Normalize::never && normalize != Normalize::always)
     return Status::invalid_argument;
+  if (iterations > kMaxIterations) return Status::invalid_argument;
   if (reinterpret_cast<uintptr_t>(workspace) % kWorkspaceAlignment) return Status::invalid_argument;
   if (workspace_size < layout_for(asset).total) return Status::workspace_too_small;
   if (output.vertex_count < asset->counts->render_vertex_count) return Status::output_too_small;

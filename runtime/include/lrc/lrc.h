@@ -149,6 +149,12 @@ typedef struct lrc_handle_transform {
   float rotation_vector[3];
   float scale;              /* uniform scale folded into A by the helpers */
   uint8_t has_rotation_vector; /* 0 or 1; any other value makes lrc_pose() fail with LRC_STATUS_INVALID_ARGUMENT */
+  /* 0 or 1 (other values: LRC_STATUS_INVALID_ARGUMENT). 1: only the position is
+   * given (linear and rotation_vector ignored); the handle keeps its rest shape,
+   * its pivot goes to pivot + translation and its rotation is inferred (see
+   * lrc::HandleTransform::position_only). Added after has_rotation_vector in the
+   * struct's former padding: the size is unchanged and the helpers set it to 0. */
+  uint8_t position_only;
 } lrc_handle_transform;
 
 /* A = I, no translation. */
@@ -214,7 +220,14 @@ typedef struct lrc_pose_job {
   void* workspace;                     /* LRC_WORKSPACE_ALIGNMENT-aligned, caller-owned scratch; contents on return unspecified */
   size_t workspace_size;               /* >= lrc_pose_workspace_size(asset) */
   lrc_vertex_output output;
+  /* As-rigid-as-possible refinement iterations after the LRC solve (0: the
+   * paper's one-shot result, bit for bit; at most LRC_MAX_ITERATIONS, else
+   * LRC_STATUS_INVALID_ARGUMENT). Appended to the struct: zero-initialize it. */
+  uint32_t iterations;
 } lrc_pose_job;
+
+#define LRC_MAX_ITERATIONS 1000u
+#define LRC_RECOMMENDED_ITERATIONS 3u
 
 /* Poses one instance: per ROI blends the handle transforms into per-vertex frames,
  * solves for positions with the ROI's Cholesky factor, then writes every render

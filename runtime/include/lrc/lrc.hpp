@@ -126,6 +126,13 @@ struct HandleTransform {
   float rotation_vector[3] = {0, 0, 0};
   float scale = 1.0f;                // uniform scale folded into A by the helpers
   bool has_rotation_vector = false;
+  // Only the position is given: `linear` and `rotation_vector` are ignored, the
+  // handle keeps its rest shape rigidly and its pivot goes to pivot + translation.
+  // Its rotation is inferred: for the LRC solve, the swing that carries the
+  // direction from the ROI's fixed-boundary centroid to the pivot onto the
+  // direction to the target; then, each refinement iteration (PoseJob::iterations),
+  // the best rotation about the pivot fitting the handle's one-ring.
+  bool position_only = false;
 };
 
 HandleTransform transform_identity();
@@ -152,6 +159,10 @@ enum class Normalize : uint32_t {
   never = 1,      // keep the raw linear frames (the pipeline is then linear in A and t)
   always = 2,     // polar-normalize every vertex transform
 };
+
+// PoseJob::iterations: at most this many; the recommended count is kRecommendedIterations.
+constexpr uint32_t kMaxIterations = 1000;
+constexpr uint32_t kRecommendedIterations = 3;
 
 // Bytes of caller workspace a PoseJob on `asset` needs (independent of the frame).
 size_t pose_workspace_size(const Asset* asset);
@@ -184,6 +195,12 @@ struct PoseJob {
   void* workspace = nullptr;                 // kWorkspaceAlignment-aligned
   size_t workspace_size = 0;
   VertexOutput output;
+  // As-rigid-as-possible refinement (lrc-math.md §4c): after the LRC solve, this
+  // many local/global iterations on the ROI's baked factor (0: the paper's
+  // one-shot result, bit for bit; at most kMaxIterations). Each iteration fits a
+  // rotation to every free vertex's edge fan (3x3 polar), refits position-only
+  // handles, rebuilds the right-hand side and substitutes again (docs/runtime.md).
+  uint32_t iterations = 0;
 
   Status validate() const;
   Status run() const;

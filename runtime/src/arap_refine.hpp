@@ -1,0 +1,266 @@
+// As-rigid-as-possible refinement on the baked factor (lrc-math.md §4c). The LRC
+// solve is ARAP's global step with the normalized frames as the rotations, so k
+// local/global alternations need nothing new in the asset:
+//   local:  per free vertex, R_i <- the rotation fitting its rest edge fan to the
+//           current one, i.e. maximizing tr(R^T S_i) with the edge-fan covariance
+//           S_i = sum_j (x_j - x_i) e_ij^T, warm-started from R_i (fit_rotation);
+//           position-only handles refit their rotation to their one-ring and are
+//           placed again;
+//   global: the position right-hand side with M_i := R_i, then the same forward
+//           and back substitution with the ROI's factor of L_ff.
+// Each step lowers the ARAP energy (the rotation step only accepts improvements,
+// the global step is its exact minimizer), so refinement is monotone.
+//
+// Everything works on the runtime's solve vector: per ROI vertex k the displacement
+// d_k = x_k - x_k_rest in `L` lanes (4 for float, 3 for double), free vertices first.
+// No allocation; the caller owns every buffer.
+#pragma once
+
+#include "cholesky_solve.hpp"
+#include "lrc/format.hpp"
+#include "mat3.hpp"
+
+#include <cmath>
+#include <cstdint>
+
+namespace lrc::detail {
+
+// Rotation-fit steps per local step (fit_rotation): per free vertex, and per
+// position-only handle (one per handle, so it can afford to converge).
+constexpr int kRotationSteps = 1;
+constexpr int kHandleRotationSteps = 16;
+
+// One ROI as the refinement reads it (pointers into the loaded asset, ROI-local).
+template <class T>
+struct RoiView {
+  uint32_t free_count, vertex_count;
+  uint32_t handle_begin, handle_count;  // the ROI's handles in asset order
+  const uint32_t* region_map;           // ROI vertex -> welded vertex
+  const uint32_t* constraint_source;    // per constrained vertex: global handle index or kNoHandle
+  const uint32_t* adjacency_begin;      // free_count + 1 entries
+  const uint32_t* adjacency;
+  const uint32_t* factor_columns;
+  const uint32_t* factor_rows;
+  const T* factor_values;
+  const T* rest;                        // welded rest positions, xyz
+};
+
+// Per handle of the ROI: the placement x = A (x_rest - p) + p + t. For a
+// position-only handle A is the fitted rotation, rewritten by each iteration.
+template <class T>
+struct RefineHandle {
+  Mat3<T> a;
+  T pivot[3];
+  T translation[3];
+  bool position_only;
+  Mat3<T> covariance;  // scratch of the ring fit
+};
+
+// The rotation carrying direction `from` onto direction `to` about their common
+// normal (identity when either is ~0 or they agree; half a turn when opposite).
+template <class T>
+Mat3<T> swing_rotation(const T from[3], const T to[3]) {
+  const T a2 = from[0] * from[0] + from[1] * from[1] + from[2] * from[2];
+  const T b2 = to[0] * to[0] + to[1] * to[1] + to[2] * to[2];
+  if (!(a2 > T(1e-30)) || !(b2 > T(1e-30))) return Mat3<T>::identity();
+  const T inv = T(1) / std::sqrt(a2 * b2);
+  const T c[3] = {from[1] * to[2] - from[2] * to[1], from[2] * to[0] - from[0] * to[2], from[0] * to[1] - from[1] * to[0]};
+  const T sn = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]) * inv;
+  const T cs = (from[0] * to[0] + from[1] * to[1] + from[2] * to[2]) * inv;
+  const T angle = std::atan2(sn, cs);
+  if (sn < T(1e-7)) {
+    if (cs > 0) return Mat3<T>::identity();
+    // Opposite: half a turn about an axis perpendicular to `from`.
+    const int k = std::fabs(from[0]) < std::fabs(from[1]) ? 0 : 1;
+    T e[3] = {0, 0, 0};
+    e[k] = 1;
+    T p[3] = {from[1] * e[2] - from[2] * e[1], from[2] * e[0] - from[0] * e[2], from[0] * e[1] - from[1] * e[0]};
+    const T pn = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    for (T& v : p) v *= angle / pn;
+    return rotation_from_vector(p);
+  }
+  const T cn = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+  const T w[3] = {c[0] / cn * angle, c[1] / cn * angle, c[2] / cn * angle};
+  return rotation_from_vector(w);
+}
+
+// Rest centroid of the ROI's fixed boundary (its constrained vertices of no handle).
+// False when the ROI has none (every constraint is a handle).
+template <class T>
+bool fixed_centroid(const RoiView<T>& roi, T out[3]) {
+  T s[3] = {0, 0, 0};
+  uint32_t count = 0;
+  for (uint32_t k = roi.free_count; k < roi.vertex_count; ++k) {
+    if (roi.constraint_source[k - roi.free_count] != format::kNoHandle) continue;
+    const T* xr = roi.rest + 3 * size_t(roi.region_map[k]);
+    for (int i = 0; i < 3; ++i) s[i] += xr[i];
+    ++count;
+  }
+  if (!count) return false;
+  for (int i = 0; i < 3; ++i) out[i] = s[i] / T(count);
+  return true;
+}
+
+// The k = 0 rotation of a position-only handle: the swing of (p - c_fixed) onto
+// (p + t - c_fixed), c_fixed the fixed boundary's rest centroid. Identity for t = 0.
+template <class T>
+Mat3<T> initial_swing(const T centroid[3], const T pivot[3], const T translation[3]) {
+  const T from[3] = {pivot[0] - centroid[0], pivot[1] - centroid[1], pivot[2] - centroid[2]};
+  const T to[3] = {from[0] + translation[0], from[1] + translation[1], from[2] + translation[2]};
+  return swing_rotation(from, to);
+}
+
+// The rotation step of the local step, warm-started from the current rotation r
+// (Mueller et al. 2016, "A robust method to extract the rotational part of
+// deformations"): r <- Cay(w) r with the torque step w = sum_c r_c x s_c /
+// |sum_c r_c . s_c| (columns of r and s), Cay the Cayley map (an exact rotation, no
+// trigonometry). Each step is kept only when it raises tr(r^T s), i.e. lowers the
+// vertex's ARAP energy, so the alternation stays monotone; its fixed points are the
+// stationary points of tr(r^T s), ARAP's (r^T s symmetric). Unlike a polar
+// decomposition of s it needs no inverse: flat fans (s of rank 2) are fine.
+// About 80 flops per step against ~5 Newton steps of a polar factor.
+template <class T>
+void fit_rotation(const Mat3<T>& s, Mat3<T>& r, int steps) {
+  T trace = 0;
+  for (int c = 0; c < 3; ++c) trace += r(0, c) * s(0, c) + r(1, c) * s(1, c) + r(2, c) * s(2, c);
+  for (int step = 0; step < steps; ++step) {
+    T tau[3] = {0, 0, 0};
+    for (int c = 0; c < 3; ++c) {
+      tau[0] += r(1, c) * s(2, c) - r(2, c) * s(1, c);
+      tau[1] += r(2, c) * s(0, c) - r(0, c) * s(2, c);
+      tau[2] += r(0, c) * s(1, c) - r(1, c) * s(0, c);
+    }
+    const T inv = T(0.5) / (std::fabs(trace) + T(1e-30));
+    const T v[3] = {tau[0] * inv, tau[1] * inv, tau[2] * inv};  // half the step: Cay(w) with w = 2 v
+    const T vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    if (!(vv > T(1e-14))) return;  // converged (or NaN: keep r)
+    const T f = T(2) / (T(1) + vv);
+    // Cay = I + f (V + V^2), V = skew(v), V^2 = v v^T - |v|^2 I.
+    const Mat3<T> cay{{T(1) + f * (v[0] * v[0] - vv), f * (v[0] * v[1] - v[2]), f * (v[0] * v[2] + v[1]),
+                       f * (v[1] * v[0] + v[2]), T(1) + f * (v[1] * v[1] - vv), f * (v[1] * v[2] - v[0]),
+                       f * (v[2] * v[0] - v[1]), f * (v[2] * v[1] + v[0]), T(1) + f * (v[2] * v[2] - vv)}};
+    const Mat3<T> next = mul(cay, r);
+    T next_trace = 0;
+    for (int c = 0; c < 3; ++c) next_trace += next(0, c) * s(0, c) + next(1, c) * s(1, c) + next(2, c) * s(2, c);
+    if (!(next_trace > trace)) return;
+    r = next, trace = next_trace;
+  }
+}
+
+// Constrained vertices' transforms and displacements: identity and 0 on the fixed
+// set, A and A (x_rest - p) + p + t - x_rest on a handle's vertices. With
+// `position_only_only`, only the vertices of position-only handles are rewritten.
+template <class T, int L>
+void place_constrained(const RoiView<T>& roi, const RefineHandle<T>* handles, Mat3<T>* m, T* d, bool position_only_only) {
+  for (uint32_t k = roi.free_count; k < roi.vertex_count; ++k) {
+    const uint32_t s = roi.constraint_source[k - roi.free_count];
+    T* dk = d + L * size_t(k);
+    if (s == format::kNoHandle) {
+      if (position_only_only) continue;
+      m[k] = Mat3<T>::identity();
+      for (int i = 0; i < L; ++i) dk[i] = 0;
+      continue;
+    }
+    const RefineHandle<T>& h = handles[s - roi.handle_begin];
+    if (position_only_only && !h.position_only) continue;
+    const T* xr = roi.rest + 3 * size_t(roi.region_map[k]);
+    const T r[3] = {xr[0] - h.pivot[0], xr[1] - h.pivot[1], xr[2] - h.pivot[2]};
+    m[k] = h.a;
+    for (int i = 0; i < 3; ++i) dk[i] = h.a(i, 0) * r[0] + h.a(i, 1) * r[1] + h.a(i, 2) * r[2] - r[i] + h.translation[i];
+    if (L == 4) dk[3] = 0;
+  }
+}
+
+// Local step over the free vertices: m[k] <- fit_rotation(S_k) from m[k]. When
+// `handles` has position-only handles, their ring covariances are accumulated in
+// the same pass (each edge from a free vertex k to a vertex of the handle adds
+// (x_k - p - t)(x_k_rest - p)^T) and their rotations refitted.
+template <class T, int L>
+void local_step(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handles, Mat3<T>* m, const T* d) {
+  if (fit_handles)
+    for (uint32_t h = 0; h < roi.handle_count; ++h) {
+      handles[h].covariance = Mat3<T>{{0, 0, 0, 0, 0, 0, 0, 0, 0}};
+    }
+  for (uint32_t k = 0; k < roi.free_count; ++k) {
+    const T* xi = roi.rest + 3 * size_t(roi.region_map[k]);
+    const T* di = d + L * size_t(k);
+    Mat3<T> s{{0, 0, 0, 0, 0, 0, 0, 0, 0}};
+    for (uint32_t e = roi.adjacency_begin[k]; e < roi.adjacency_begin[k + 1]; ++e) {
+      const uint32_t j = roi.adjacency[e];
+      const T* xj = roi.rest + 3 * size_t(roi.region_map[j]);
+      const T* dj = d + L * size_t(j);
+      const T r[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+      const T c[3] = {r[0] + dj[0] - di[0], r[1] + dj[1] - di[1], r[2] + dj[2] - di[2]};
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) s.m[3 * a + b] += c[a] * r[b];
+      if (fit_handles && j >= roi.free_count) {
+        const uint32_t src = roi.constraint_source[j - roi.free_count];
+        if (src == format::kNoHandle) continue;
+        RefineHandle<T>& h = handles[src - roi.handle_begin];
+        if (!h.position_only) continue;
+        const T q[3] = {xi[0] - h.pivot[0], xi[1] - h.pivot[1], xi[2] - h.pivot[2]};
+        const T p[3] = {q[0] + di[0] - h.translation[0], q[1] + di[1] - h.translation[1], q[2] + di[2] - h.translation[2]};
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b) h.covariance.m[3 * a + b] += p[a] * q[b];
+      }
+    }
+    fit_rotation(s, m[k], kRotationSteps);
+  }
+  if (fit_handles)
+    for (uint32_t h = 0; h < roi.handle_count; ++h)
+      if (handles[h].position_only) fit_rotation(handles[h].covariance, handles[h].a, kHandleRotationSteps);
+}
+
+// Global step: the right-hand side of L_ff d_f = b / 2 for the displacement,
+// b_i = -sum_j (M_i + M_j - 2I) e_ij + 2 sum_{j constrained} d_j (lrc-math.md §4b.3),
+// written into the free rows of d; then the substitution with the ROI's factor.
+template <class T, int L>
+void global_step(const RoiView<T>& roi, const Mat3<T>* m, T* d) {
+  for (uint32_t k = 0; k < roi.free_count; ++k) {
+    const T* xi = roi.rest + 3 * size_t(roi.region_map[k]);
+    T b[3] = {0, 0, 0}, sum[3] = {0, 0, 0};
+    for (uint32_t e = roi.adjacency_begin[k]; e < roi.adjacency_begin[k + 1]; ++e) {
+      const uint32_t j = roi.adjacency[e];
+      const T* xj = roi.rest + 3 * size_t(roi.region_map[j]);
+      const T r[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+      const Mat3<T>& mj = m[j];
+      b[0] -= (mj.m[0] - 1) * r[0] + mj.m[1] * r[1] + mj.m[2] * r[2];
+      b[1] -= mj.m[3] * r[0] + (mj.m[4] - 1) * r[1] + mj.m[5] * r[2];
+      b[2] -= mj.m[6] * r[0] + mj.m[7] * r[1] + (mj.m[8] - 1) * r[2];
+      for (int i = 0; i < 3; ++i) sum[i] += r[i];
+      if (j >= roi.free_count)
+        for (int i = 0; i < 3; ++i) b[i] += 2 * d[L * size_t(j) + i];
+    }
+    const Mat3<T>& mk = m[k];
+    b[0] -= (mk.m[0] - 1) * sum[0] + mk.m[1] * sum[1] + mk.m[2] * sum[2];
+    b[1] -= mk.m[3] * sum[0] + (mk.m[4] - 1) * sum[1] + mk.m[5] * sum[2];
+    b[2] -= mk.m[6] * sum[0] + mk.m[7] * sum[1] + (mk.m[8] - 1) * sum[2];
+    for (int i = 0; i < 3; ++i) d[L * size_t(k) + i] = T(0.5) * b[i];
+    if (L == 4) d[L * size_t(k) + 3] = 0;
+  }
+  if constexpr (L == 4)
+    cholesky_solve4(roi.factor_columns, roi.factor_rows, roi.factor_values, roi.free_count, d);
+  else
+    cholesky_solve3(roi.factor_columns, roi.factor_rows, roi.factor_values, roi.free_count, d);
+}
+
+// `iterations` local/global alternations from the current (d, m): m holds the
+// transforms of the last solve (the warm start of the rotation fit) and of the
+// constrained vertices, d the displacements of every ROI vertex. `rotations`: the
+// free vertices' m are rotations already (normalized frames); else they are
+// replaced by their polar rotation first (identity where singular).
+template <class T, int L>
+void refine(const RoiView<T>& roi, RefineHandle<T>* handles, int iterations, bool rotations, Mat3<T>* m, T* d) {
+  if (!rotations && iterations > 0)
+    for (uint32_t k = 0; k < roi.free_count; ++k)
+      if (!polar_rotation(m[k]) || !(determinant(m[k]) > 0)) m[k] = Mat3<T>::identity();
+  bool any_position_only = false;
+  for (uint32_t h = 0; h < roi.handle_count; ++h) any_position_only = any_position_only || handles[h].position_only;
+  for (int it = 0; it < iterations; ++it) {
+    local_step<T, L>(roi, handles, any_position_only, m, d);
+    if (any_position_only) place_constrained<T, L>(roi, handles, m, d, true);
+    global_step<T, L>(roi, m, d);
+  }
+}
+
+}  // namespace lrc::detail

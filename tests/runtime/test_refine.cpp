@@ -1,0 +1,309 @@
+// As-rigid-as-possible refinement (PoseJob::iterations) and position-only handles,
+// checked against the independent double-precision oracle (offline/arap_reference).
+#include "lrc/lrc.h"
+#include "lrc/offline/arap_reference.hpp"
+#include "lrc/offline/import.hpp"
+#include "lrc/offline/procedural.hpp"
+#include "support/counting_allocator.hpp"
+#include "support/pose_buffers.hpp"
+#include "support/pose_harness.hpp"
+#include "support/test_support.hpp"
+
+#include <doctest/doctest.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+using namespace lrc;
+using namespace lrc::test;
+
+namespace {
+
+// Poses with `k` refinement iterations; welded positions in vertex order.
+std::vector<Eigen::Vector3d> refined(const Asset* a, const std::vector<HandleTransform>& handles, uint32_t k,
+                                     Blend blend = Blend::linear) {
+  PoseBuffers b(a);
+  b.handles = handles;
+  PoseJob job = b.job(blend);
+  job.iterations = k;
+  const Status s = job.run();
+  REQUIRE_MESSAGE(s == Status::ok, status_message(s));
+  std::vector<Eigen::Vector3d> out(asset_vertex_count(a));
+  const uint32_t* map = asset_render_to_vertex(a);
+  for (uint32_t r = 0; r < asset_render_vertex_count(a); ++r)
+    out[map[r]] = Eigen::Vector3d(b.positions[3 * r], b.positions[3 * r + 1], b.positions[3 * r + 2]);
+  return out;
+}
+
+HandleTransform rotation_about_x(double degrees) {
+  const float axis[3] = {1, 0, 0};
+  return transform_axis_angle(axis, float(degrees * M_PI / 180));
+}
+
+offline::ArapHandleInput oracle_input(const HandleTransform& h) {
+  offline::ArapHandleInput in;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) in.linear(r, c) = h.linear[3 * r + c];
+  in.translation = Eigen::Vector3d(h.translation[0], h.translation[1], h.translation[2]);
+  in.position_only = h.position_only;
+  return in;
+}
+
+// A bar whose ROI is its upper 70% with the top as handle, pivot at the ROI's root.
+offline::RoiSpec bar_roi(const offline::Mesh& bar, double pivot_z) {
+  offline::RoiSpec roi = roi_where(bar, "bend", [](const Eigen::Vector3d& x) { return x.z() > 0.3; },
+                                   [](const Eigen::Vector3d& x) { return x.z() > 0.95; });
+  roi.handles[0].pivot = Eigen::Vector3d(0, 0, pivot_z);
+  return roi;
+}
+
+Eigen::Vector3d fixed_centroid(const offline::RoiRoles& roles, const offline::Mesh& mesh) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  size_t n = 0;
+  for (size_t v = 0; v < mesh.positions.size(); ++v)
+    if (roles.role[v] == offline::RoiRoles::fixed) c += mesh.positions[v], ++n;
+  return c / double(n);
+}
+
+// The armadillo-14k's left arm (x < -0.17 above the legs), the hand as handle.
+offline::RoiSpec armadillo_arm(const offline::Mesh& m) {
+  offline::RoiSpec roi;
+  roi.name = "arm";
+  offline::HandleSpec h;
+  h.name = "hand";
+  for (uint32_t v = 0; v < m.positions.size(); ++v) {
+    const Eigen::Vector3d& p = m.positions[v];
+    if (p.x() < -0.17 && p.y() > -0.1) roi.region.push_back(v);
+    if (p.x() < -0.37 && p.y() > -0.1) h.vertices.push_back(v);
+  }
+  roi.handles.push_back(h);
+  return roi;
+}
+
+}  // namespace
+
+TEST_CASE("refine: iterations = 0 is today's one-shot result bit for bit, whatever ran before in the workspace") {
+  const offline::Mesh bar = offline::make_bar(10, 40, 0.1, 1.0);
+  for (offline::Precision precision : {offline::Precision::single, offline::Precision::double_precision}) {
+    const Baked b = bake_and_load(bar, {bar_roi(bar, 0.3)}, precision);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(-1, 1);
+    for (int trial = 0; trial < 6; ++trial) {
+      const float axis[3] = {u(rng), u(rng), u(rng)};
+      const float t[3] = {0.2f * u(rng), 0.2f * u(rng), 0.2f * u(rng)};
+      const HandleTransform h = transform_axis_angle(axis, 2 * u(rng), trial % 2 ? 1.0f : 1.1f, t);
+      for (Blend blend : {Blend::linear, Blend::rotation}) {
+        PoseBuffers fresh(b.asset.get()), reused(b.asset.get());
+        fresh.handles = reused.handles = {h};
+        REQUIRE(fresh.job(blend).run() == Status::ok);
+        PoseJob dirty = reused.job(blend);
+        dirty.iterations = 4;
+        REQUIRE(dirty.run() == Status::ok);
+        REQUIRE(reused.job(blend).run() == Status::ok);  // iterations = 0 by default
+        CHECK(std::memcmp(fresh.positions.data(), reused.positions.data(), fresh.positions.size() * sizeof(float)) == 0);
+        CHECK(std::memcmp(fresh.normals.data(), reused.normals.data(), fresh.normals.size() * sizeof(float)) == 0);
+        // The paper's reference still holds for k = 0 (same call as the reference tests).
+        CHECK(max_distance(pose(b.asset.get(), {h}, blend), refined(b.asset.get(), {h}, 0, blend)) == 0.0);
+      }
+    }
+  }
+}
+
+TEST_CASE("refine: each iteration lowers the oracle's ARAP energy and the result approaches its fixed point") {
+  struct Case {
+    std::string name;
+    offline::Mesh mesh;
+    offline::RoiSpec roi;
+    HandleTransform h;
+  };
+  std::vector<Case> cases;
+  {
+    const offline::Mesh bar = offline::make_bar(12, 60, 0.1, 1.0);
+    cases.push_back({"bar 90 deg", bar, bar_roi(bar, 0.3), rotation_about_x(90)});
+  }
+  const std::string armadillo = shared_mesh("armadillo-14k.obj");
+  if (!armadillo.empty()) {
+    const offline::Mesh m = offline::import_mesh_file(armadillo).mesh;
+    offline::RoiSpec roi = armadillo_arm(m);
+    const offline::RoiRoles roles = offline::classify_roi(roi, m, offline::build_topology(m));
+    roi.handles[0].pivot = fixed_centroid(roles, m);  // the shoulder
+    const float axis[3] = {0, 0, 1};
+    cases.push_back({"armadillo-14k arm 60 deg", m, roi, transform_axis_angle(axis, float(-60 * M_PI / 180))});
+  }
+  for (const Case& c : cases) {
+    for (offline::Precision precision : {offline::Precision::single, offline::Precision::double_precision}) {
+      const Baked b = bake_and_load(c.mesh, {c.roi}, precision);
+      const std::string label = c.name + (precision == offline::Precision::single ? " (float)" : " (double)");
+      const offline::ArapReference oracle(c.mesh, b.topology, c.roi);
+      const std::vector<offline::ArapHandleInput> in = {oracle_input(c.h)};
+      offline::ArapOptions options;
+      options.max_iterations = 3000;
+      options.tolerance = 1e-13;
+      const std::vector<Eigen::Vector3d> start = refined(b.asset.get(), {c.h}, 0);
+      const offline::ArapSolution converged = oracle.solve(in, options, &start);  // from the same warm start
+      const double scale = offline::bounding_box_diagonal(c.mesh.positions);
+      double previous_energy = 1e300, previous_distance = 1e300;
+      const double e0 = oracle.energy(refined(b.asset.get(), {c.h}, 0), in);
+      for (uint32_t k : {0u, 1u, 2u, 3u, 5u, 10u, 20u, 50u, 100u}) {
+        const std::vector<Eigen::Vector3d> x = refined(b.asset.get(), {c.h}, k);
+        const double e = oracle.energy(x, in);
+        const double d = max_distance(x, converged.positions) / scale;
+        MESSAGE(label << ": k = " << k << ": energy "
+                       << e << " (converged " << converged.energy.back() << "), max distance to the fixed point " << d << " x bbox");
+        // Monotone up to float round-off of the positions (relative 1e-6 of the one-shot energy).
+        CHECK(e <= previous_energy + 1e-6 * e0);
+        CHECK(e >= converged.energy.back() * (1 - 1e-6) - 1e-9 * e0);
+        if (k >= 10) CHECK(d <= previous_distance * 1.001 + 1e-6);
+        previous_energy = e, previous_distance = d;
+      }
+      CHECK(previous_energy < 1.2 * converged.energy.back() + 1e-9 * e0);
+      CHECK(previous_energy < 0.9 * e0);
+      // The fixed point is reached: after 100 iterations much closer than the warm start.
+      CHECK(previous_distance < 0.25 * max_distance(start, converged.positions) / scale);
+    }
+  }
+}
+
+TEST_CASE("refine: a position-only handle given a zero translation stays at rest") {
+  const offline::Mesh bar = offline::make_bar(10, 40, 0.1, 1.0);
+  const Baked b = bake_and_load(bar, {bar_roi(bar, 1.0)});
+  HandleTransform h = rotation_about_x(70);  // ignored: only the position is given
+  h.position_only = true;
+  for (uint32_t k : {0u, 1u, 3u, 10u}) {
+    const double moved = max_distance(refined(b.asset.get(), {h}, k), bar.positions);
+    MESSAGE("k = " << k << ": max displacement " << moved);
+    CHECK(moved < 1e-5);
+  }
+}
+
+TEST_CASE("refine: a reachable position-only target bends like the rigid swing") {
+  const offline::Mesh bar = offline::make_bar(12, 60, 0.1, 1.0);
+  const offline::RoiSpec roi = bar_roi(bar, 1.0);  // pivot at the top, on the axis
+  const Baked b = bake_and_load(bar, {roi});
+  const offline::RoiRoles roles = offline::classify_roi(roi, bar, b.topology);
+  const Eigen::Vector3d c = fixed_centroid(roles, bar), p = roles.pivots[0];
+  for (double degrees : {45.0, 90.0}) {
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(degrees * M_PI / 180, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    const Eigen::Vector3d t = r * (p - c) + c - p;
+    const float tt[3] = {float(t.x()), float(t.y()), float(t.z())};
+    const float axis[3] = {1, 0, 0};
+    const HandleTransform swing = transform_axis_angle(axis, float(degrees * M_PI / 180), 1.0f, tt);
+    HandleTransform target;
+    std::memcpy(target.translation, tt, sizeof tt);
+    target.position_only = true;
+    // k = 0: the inferred rotation is that swing, so the one-shot result is the rigid swing's.
+    CHECK(max_distance(refined(b.asset.get(), {target}, 0), refined(b.asset.get(), {swing}, 0)) < 1e-4);
+    for (uint32_t k : {kRecommendedIterations, 10u}) {
+      const auto d_target = offline::edge_distortion(b.topology, roles, bar.positions, refined(b.asset.get(), {target}, k));
+      const auto d_swing = offline::edge_distortion(b.topology, roles, bar.positions, refined(b.asset.get(), {swing}, k));
+      MESSAGE(degrees << " deg, k = " << k << ": position-only " << d_target.mean << " / " << d_target.max << ", rigid swing "
+                      << d_swing.mean << " / " << d_swing.max);
+      CHECK(d_target.mean <= 1.25 * d_swing.mean + 1e-4);
+      CHECK(d_target.max <= 1.25 * d_swing.max + 1e-3);
+    }
+  }
+}
+
+TEST_CASE("refine: the survey cactus refined is not worse than one-shot") {
+  const std::string off = shared_mesh("cactus.off"), sel = shared_mesh("cactus.sel"), def = shared_mesh("cactus.def");
+  if (off.empty() || sel.empty() || def.empty()) return;
+  const offline::Mesh m = offline::import_mesh_file(off).mesh;
+  const offline::RoiSpec roi = offline::read_sel_file(sel, m);
+  const Baked b = bake_and_load(m, {roi});
+  // cactus.def: the benchmark's 4x4 handle matrix (rotation about the origin + translation).
+  const double matrix[12] = {0.999641, 0.021031, 0.016579, -0.019322, -0.022776, 0.342021, 0.939416, -0.134331,
+                             0.014087, -0.939457, 0.342378, 0.821073};
+  HandleTransform h;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) h.linear[3 * r + c] = float(matrix[4 * r + c]);
+    h.translation[r] = float(matrix[4 * r + 3]);
+  }
+  const offline::RoiRoles roles = offline::classify_roi(roi, m, b.topology);
+  const offline::ArapReference oracle(m, b.topology, roi);
+  const auto one_shot = refined(b.asset.get(), {h}, 0);
+  const auto d0 = offline::edge_distortion(b.topology, roles, m.positions, one_shot);
+  const double e0 = oracle.energy(one_shot, {oracle_input(h)});
+  for (uint32_t k : {1u, kRecommendedIterations, 10u}) {
+    const auto x = refined(b.asset.get(), {h}, k);
+    const auto d = offline::edge_distortion(b.topology, roles, m.positions, x);
+    const double e = oracle.energy(x, {oracle_input(h)});
+    MESSAGE("cactus k = " << k << ": edge change " << d.mean << " / " << d.max << " (one-shot " << d0.mean << " / " << d0.max
+                          << "), energy " << e << " (one-shot " << e0 << ")");
+    CHECK(e <= e0);
+    CHECK(d.mean <= d0.mean * 1.02);
+  }
+}
+
+TEST_CASE("refine: PoseJob with iterations and position-only handles allocates nothing") {
+  const offline::Mesh bar = offline::make_bar(10, 40, 0.1, 1.0);
+  for (offline::Precision precision : {offline::Precision::single, offline::Precision::double_precision}) {
+    const Baked b = bake_and_load(bar, {bar_roi(bar, 1.0)}, precision);
+    PoseBuffers buffers(b.asset.get());
+    HandleTransform target;
+    target.translation[1] = 0.3f;
+    target.position_only = true;
+    buffers.handles = {target};
+    PoseJob job = buffers.job();
+    job.iterations = 5;
+    AllocationCounts counts;
+    Status s = Status::ok;
+    {
+      CountingScope scope;
+      for (int f = 0; f < 10; ++f) {
+        target.translation[2] = -0.01f * float(f);
+        buffers.handles[0] = target;
+        s = job.run();
+      }
+      counts = scope.counts();
+    }
+    CHECK(s == Status::ok);
+    CHECK(counts.allocations == 0);
+  }
+}
+
+TEST_CASE("refine: bad iteration counts are rejected; the C API passes iterations and position_only through") {
+  const offline::Mesh bar = offline::make_bar(8, 30, 0.1, 1.0);
+  const Baked b = bake_and_load(bar, {bar_roi(bar, 1.0)});
+  PoseBuffers cpp(b.asset.get());
+  HandleTransform target;
+  target.translation[1] = 0.25f;
+  target.position_only = true;
+  cpp.handles = {target};
+  PoseJob job = cpp.job();
+  job.iterations = kMaxIterations + 1;
+  std::vector<float> before = cpp.positions;
+  CHECK(job.run() == Status::invalid_argument);
+  CHECK(cpp.positions == before);
+  job.iterations = kRecommendedIterations;
+  REQUIRE(job.run() == Status::ok);
+
+  const lrc_asset* ca = reinterpret_cast<const lrc_asset*>(b.asset.get());
+  const size_t ws_size = lrc_pose_workspace_size(ca);
+  void* ws = std::aligned_alloc(LRC_WORKSPACE_ALIGNMENT, (ws_size + 63) / 64 * 64);
+  std::vector<float> out(cpp.positions.size());
+  lrc_handle_transform h = lrc_transform_identity();
+  CHECK(h.position_only == 0);
+  h.translation[1] = 0.25f;
+  h.position_only = 1;
+  lrc_pose_job c{};
+  c.asset = ca;
+  c.handles = &h;
+  c.handle_count = 1;
+  c.workspace = ws;
+  c.workspace_size = ws_size;
+  c.output.positions = out.data();
+  c.output.position_stride = 12;
+  c.output.vertex_count = asset_render_vertex_count(b.asset.get());
+  c.iterations = LRC_RECOMMENDED_ITERATIONS;
+  CHECK(lrc_pose(&c) == LRC_STATUS_OK);
+  CHECK(out == cpp.positions);
+  h.position_only = 2;
+  CHECK(lrc_pose(&c) == LRC_STATUS_INVALID_ARGUMENT);
+  h.position_only = 1;
+  c.iterations = LRC_MAX_ITERATIONS + 1;
+  CHECK(lrc_pose(&c) == LRC_STATUS_INVALID_ARGUMENT);
+  std::free(ws);
+}
