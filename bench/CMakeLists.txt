@@ -9,3 +9,19 @@ target_compile_definitions(lrc-bench-pose PRIVATE LRC_SHARED_MESHES="${PROJECT_S
 add_executable(lrc-bench-morph bench_morph.cpp)
 target_link_libraries(lrc-bench-morph PRIVATE lrc::offline lrc_warnings)
 target_compile_definitions(lrc-bench-morph PRIVATE LRC_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+
+# As-rigid-as-possible refinement beside CGAL's Surface_mesh_deformation (ARAP, 10
+# iterations) on the same ROIs. CGAL (Debian: libcgal-dev, header-only) is a
+# bench-only dependency: without it the bench still runs, without the CGAL rows.
+find_package(TinyGLTF REQUIRED)  # the bench reads cesium-man's skin weights itself
+find_package(CGAL QUIET)
+add_executable(lrc-bench-arap bench_arap.cpp)
+target_link_libraries(lrc-bench-arap PRIVATE lrc::offline TinyGLTF::TinyGLTF lrc_warnings)
+target_compile_definitions(lrc-bench-arap PRIVATE LRC_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+if(CGAL_FOUND)
+  target_link_libraries(lrc-bench-arap PRIVATE CGAL::CGAL)
+  target_compile_definitions(lrc-bench-arap PRIVATE LRC_HAVE_CGAL=1 CGAL_EIGEN3_ENABLED=1)
+else()
+  message(STATUS "CGAL not found: lrc-bench-arap is built without the CGAL comparison")
+  target_compile_definitions(lrc-bench-arap PRIVATE LRC_HAVE_CGAL=0)
+endif()

@@ -1,0 +1,386 @@
+// lrc-bench-arap: the runtime's as-rigid-as-possible refinement (PoseJob::iterations,
+// position-only handles) beside CGAL's Surface_mesh_deformation (ORIGINAL_ARAP,
+// 10 iterations) on the same ROIs and constraints, in the same run. Prints the
+// mean / max relative edge-length change over the ROI's edges (edges with a free
+// end; arap_reference.hpp) and the per-frame time, one thread.
+//
+// Cases (docs/benchmarks.md):
+//   cesium-man.glb, left arm from its skin weights (read with tinygltf: the
+//     vertices with weight >= 0.5 on Skeleton_arm_joint_L__4_/__3_/__2_; the handle
+//     is those with weight >= 0.5 on the last, the hand), rotated rigidly by 30 and
+//     60 degrees about the shoulder joint (its bind position from the inverse bind
+//     matrix) about the axis perpendicular to the arm and the model's up (+y... the
+//     mesh axis least aligned with the arm);
+//   armadillo-14k.obj, left arm (x < -0.17, y > -0.1; handle x < -0.37), the hand
+//     given a position only: targets on the swing of the hand about the fixed
+//     boundary's centroid by 45, 60 and 90 degrees (reachable);
+//   bars of ~2k, ~10k, ~40k ROI vertices bent 60 degrees (timing at the recommended k).
+// CGAL gets the same region as its ROI and the fixed set plus the handle as
+// control vertices (position-only handles: the handle translated, CGAL cannot
+// infer a handle's rotation). Its default weights for ARAP are cotangent weights.
+// Times are medians of this thread's CPU time (CLOCK_THREAD_CPUTIME_ID).
+// Usage: lrc-bench-arap [--frames N] [--quick] [--case NAME-PART]
+#include "lrc/lrc.hpp"
+#include "lrc/offline/arap_reference.hpp"
+#include "lrc/offline/bake.hpp"
+#include "lrc/offline/import.hpp"
+#include "lrc/offline/procedural.hpp"
+#include "lrc/offline/roi_spec.hpp"
+
+#if LRC_HAVE_CGAL
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_deformation.h>
+#endif
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <time.h>
+
+using namespace lrc;
+using namespace lrc::offline;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// This thread's CPU time: on a shared machine, time spent descheduled is not counted.
+double thread_ms() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
+double median_ms(int runs, const std::function<void()>& body) {
+  std::vector<double> t;
+  body();
+  for (int r = 0; r < runs; ++r) {
+    const double t0 = thread_ms();
+    body();
+    t.push_back(thread_ms() - t0);
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+struct Target {
+  std::string name;
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // about the handle's pivot
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  bool position_only = false;
+};
+
+struct Case {
+  std::string name;
+  Mesh mesh;
+  RoiSpec roi;  // one handle, pivot set
+  std::vector<Target> targets;
+};
+
+// Reads component `c` of element `i` of an accessor as double (float, normalized or plain integers).
+double accessor_value(const tinygltf::Model& m, int accessor, size_t i, int c) {
+  const tinygltf::Accessor& a = m.accessors[size_t(accessor)];
+  const tinygltf::BufferView& v = m.bufferViews[size_t(a.bufferView)];
+  const int comps = tinygltf::GetNumComponentsInType(uint32_t(a.type));
+  const int size = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
+  const size_t stride = v.byteStride ? v.byteStride : size_t(comps * size);
+  const unsigned char* p = m.buffers[size_t(v.buffer)].data.data() + v.byteOffset + a.byteOffset + i * stride + size_t(c * size);
+  switch (a.componentType) {
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p, 4); return f; }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return a.normalized ? *p / 255.0 : *p;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t s; std::memcpy(&s, p, 2); return a.normalized ? s / 65535.0 : s; }
+    default: throw Error("accessor " + std::to_string(accessor) + ": unsupported component type");
+  }
+}
+
+Eigen::Matrix3d axis_angle(const Eigen::Vector3d& axis, double degrees) {
+  return Eigen::AngleAxisd(degrees * M_PI / 180, axis.normalized()).toRotationMatrix();
+}
+
+Eigen::Vector3d least_aligned_axis(const Eigen::Vector3d& d) {
+  int k = 0;
+  for (int i = 1; i < 3; ++i)
+    if (std::fabs(d[i]) < std::fabs(d[k])) k = i;
+  return Eigen::Vector3d::Unit(k);
+}
+
+bool cesium_case(const std::string& path, Case& c) {
+  if (!std::ifstream(path)) return false;
+  const ImportedMesh imported = import_mesh_file(path);
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  if (!loader.LoadBinaryFromFile(&model, &err, &warn, path)) throw Error(path + ": " + err);
+  const tinygltf::Skin& skin = model.skins.at(0);
+  auto joint = [&](const char* name) {
+    for (size_t j = 0; j < skin.joints.size(); ++j)
+      if (model.nodes[size_t(skin.joints[j])].name == name) return int(j);
+    throw Error(path + ": no joint " + name);
+  };
+  const int shoulder = joint("Skeleton_arm_joint_L__4_"), elbow = joint("Skeleton_arm_joint_L__3_"), hand = joint("Skeleton_arm_joint_L__2_");
+  const tinygltf::Primitive& prim = model.meshes.at(0).primitives.at(0);
+  const int joints = prim.attributes.at("JOINTS_0"), weights = prim.attributes.at("WEIGHTS_0");
+  const size_t n = imported.mesh.positions.size();
+  std::vector<double> arm(n, 0.0), at_hand(n, 0.0);
+  for (size_t r = 0; r < imported.render.render_to_vertex.size(); ++r) {
+    double a = 0, h = 0;
+    for (int k = 0; k < 4; ++k) {
+      const int j = int(accessor_value(model, joints, r, k));
+      const double w = accessor_value(model, weights, r, k);
+      if (j == shoulder || j == elbow || j == hand) a += w;
+      if (j == hand) h += w;
+    }
+    const uint32_t v = imported.render.render_to_vertex[r];
+    arm[v] = std::max(arm[v], a), at_hand[v] = std::max(at_hand[v], h);
+  }
+  // The shoulder's bind position: the translation of its inverse bind matrix's inverse.
+  Eigen::Matrix4d ibm;
+  for (int col = 0; col < 4; ++col)
+    for (int row = 0; row < 4; ++row) ibm(row, col) = accessor_value(model, skin.inverseBindMatrices, size_t(shoulder), 4 * col + row);
+  const Eigen::Vector3d pivot = ibm.inverse().block<3, 1>(0, 3);
+  c.name = "cesium-man left arm";
+  c.mesh = imported.mesh;
+  c.roi.name = "arm";
+  HandleSpec h;
+  h.name = "hand";
+  Eigen::Vector3d hand_centroid = Eigen::Vector3d::Zero();
+  for (uint32_t v = 0; v < n; ++v) {
+    if (arm[v] >= 0.5) c.roi.region.push_back(v);
+    if (arm[v] >= 0.5 && at_hand[v] >= 0.5) h.vertices.push_back(v), hand_centroid += c.mesh.positions[v];
+  }
+  hand_centroid /= double(h.vertices.size());
+  h.pivot = pivot;
+  c.roi.handles.push_back(h);
+  const Eigen::Vector3d arm_dir = hand_centroid - pivot;
+  const Eigen::Vector3d axis = arm_dir.cross(least_aligned_axis(arm_dir));
+  for (double deg : {30.0, 60.0}) c.targets.push_back({std::to_string(int(deg)) + " deg about the shoulder", axis_angle(axis, deg), Eigen::Vector3d::Zero(), false});
+  return true;
+}
+
+bool armadillo_case(const std::string& path, Case& c) {
+  if (!std::ifstream(path)) return false;
+  c.name = "armadillo-14k left arm, position only";
+  c.mesh = import_mesh_file(path).mesh;
+  c.roi.name = "arm";
+  HandleSpec h;
+  h.name = "hand";
+  for (uint32_t v = 0; v < c.mesh.positions.size(); ++v) {
+    const Eigen::Vector3d& p = c.mesh.positions[v];
+    if (p.x() < -0.17 && p.y() > -0.1) c.roi.region.push_back(v);
+    if (p.x() < -0.37 && p.y() > -0.1) h.vertices.push_back(v);
+  }
+  c.roi.handles.push_back(h);
+  // Reachable targets: the hand's pivot swung about the fixed boundary's centroid.
+  const Topology topo = build_topology(c.mesh);
+  const RoiRoles roles = classify_roi(c.roi, c.mesh, topo);
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  size_t count = 0;
+  for (uint32_t v = 0; v < c.mesh.positions.size(); ++v)
+    if (roles.role[v] == RoiRoles::fixed) centroid += c.mesh.positions[v], ++count;
+  centroid /= double(count);
+  const Eigen::Vector3d p = roles.pivots[0];
+  const struct { const char* name; Eigen::Vector3d axis; double deg; } swings[] = {
+      {"45 deg up", Eigen::Vector3d::UnitZ(), -45}, {"60 deg forward", Eigen::Vector3d::UnitY(), 60}, {"90 deg up", Eigen::Vector3d::UnitZ(), -90}};
+  for (const auto& s : swings) {
+    const Eigen::Vector3d target = axis_angle(s.axis, s.deg) * (p - centroid) + centroid;
+    c.targets.push_back({s.name, Eigen::Matrix3d::Identity(), target - p, true});
+  }
+  return true;
+}
+
+Case bar_case(const char* name, int segments, int rings) {
+  Case c{name, make_bar(segments, rings, 0.1, 2.0), {}, {}};
+  double lo = 1e300, hi = -1e300;
+  for (const auto& p : c.mesh.positions) lo = std::min(lo, p.z()), hi = std::max(hi, p.z());
+  c.roi.name = "roi";
+  HandleSpec h;
+  h.name = "handle";
+  for (uint32_t v = 0; v < c.mesh.positions.size(); ++v) {
+    const double f = (c.mesh.positions[v].z() - lo) / (hi - lo);
+    if (f > 0.2) c.roi.region.push_back(v);
+    if (f > 0.96) h.vertices.push_back(v);
+  }
+  h.pivot = Eigen::Vector3d(0, 0, lo + 0.2 * (hi - lo));  // the root of the ROI: a rigid swing of the handle about it
+  c.roi.handles.push_back(h);
+  c.targets.push_back({"60 deg", axis_angle(Eigen::Vector3d::UnitX(), 60), Eigen::Vector3d::Zero(), false});
+  return c;
+}
+
+#if LRC_HAVE_CGAL
+using Kernel = CGAL::Simple_cartesian<double>;
+using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
+using Deformation = CGAL::Surface_mesh_deformation<SurfaceMesh, CGAL::Default, CGAL::Default, CGAL::ORIGINAL_ARAP>;
+#endif
+
+struct Row {
+  std::string what;
+  EdgeDistortion d;
+  double ms = 0, energy = 0;
+};
+
+void print(const Row& r) {
+  std::printf("| %s | %.3f / %.2f | %.3f | %.4g |\n", r.what.c_str(), r.d.mean, r.d.max, r.ms, r.energy);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int frames = 50;
+  bool quick = false;
+  std::string only;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--quick")) quick = true;
+    else if (!std::strcmp(argv[i], "--case") && i + 1 < argc) only = argv[++i];
+  }
+  std::vector<Case> cases;
+  const std::string shared = LRC_SHARED_MESHES;
+  Case c;
+  if (cesium_case(shared + "/cesium-man.glb", c)) cases.push_back(std::move(c));
+  else std::printf("(cesium-man skipped: %s/cesium-man.glb is absent)\n", shared.c_str());
+  Case a;
+  if (armadillo_case(shared + "/armadillo-14k.obj", a)) cases.push_back(std::move(a));
+  else std::printf("(armadillo-14k skipped: %s/armadillo-14k.obj is absent)\n", shared.c_str());
+  cases.push_back(bar_case("bar-2k", 16, 160));
+  cases.push_back(bar_case("bar-10k", 32, 400));
+  if (!quick) cases.push_back(bar_case("bar-40k", 64, 800));
+  const std::vector<uint32_t> ks = {1, 2, 3, 5, 10};
+
+  for (const Case& cs : cases) {
+    if (!only.empty() && cs.name.find(only) == std::string::npos) continue;
+    const Topology topo = build_topology(cs.mesh);
+    const BakeResult baked = bake_asset(cs.mesh, {}, topo, {cs.roi});
+    Asset* asset = nullptr;
+    if (load_asset(baked.bytes.data(), baked.bytes.size(), &asset) != Status::ok) return 1;
+    const ArapReference oracle(cs.mesh, topo, cs.roi);
+    const RoiRoles& roles = oracle.roles();
+    std::printf("\n### %s: ROI %zu vertices (%zu free, %zu fixed, %zu handle)\n\n", cs.name.c_str(), baked.rois[0].vertices,
+                baked.rois[0].free, baked.rois[0].fixed, baked.rois[0].handle_vertices);
+    const bool is_bar = cs.name.rfind("bar", 0) == 0;
+
+    const size_t ws_size = pose_workspace_size(asset);
+    void* ws = std::aligned_alloc(64, (ws_size + 63) / 64 * 64);
+    const uint32_t nr = asset_render_vertex_count(asset);
+    std::vector<float> out(3 * size_t(nr)), normals(out.size());
+    const uint32_t* to_vertex = asset_render_to_vertex(asset);
+    auto welded = [&] {
+      std::vector<Eigen::Vector3d> x = cs.mesh.positions;
+      for (uint32_t r = 0; r < nr; ++r) x[to_vertex[r]] = Eigen::Vector3d(out[3 * r], out[3 * r + 1], out[3 * r + 2]);
+      return x;
+    };
+    for (const Target& t : cs.targets) {
+      std::printf("%s, %s:\n\n| method | edge change mean / max | frame ms | ARAP energy (uniform) |\n|---|---|---|---|\n", cs.name.c_str(), t.name.c_str());
+      std::vector<ArapHandleInput> in(1);
+      in[0].linear = t.rotation;
+      in[0].translation = t.translation;
+      in[0].position_only = t.position_only;
+      HandleTransform h;
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) h.linear[3 * r + k] = float(t.rotation(r, k));
+      for (int i = 0; i < 3; ++i) h.translation[i] = float(t.translation[i]);
+      PoseJob job;
+      job.asset = asset;
+      job.handles = &h;
+      job.handle_count = 1;
+      job.workspace = ws;
+      job.workspace_size = ws_size;
+      job.output.positions = out.data();
+      job.output.normals = normals.data();
+      job.output.vertex_count = nr;
+      auto measure = [&](const std::string& what, uint32_t k, bool position_only) {
+        h.position_only = position_only;
+        job.iterations = k;
+        Row row{what, {}, median_ms(frames, [&] { job.run(); }), 0};
+        const std::vector<Eigen::Vector3d> x = welded();
+        row.d = edge_distortion(topo, roles, cs.mesh.positions, x);
+        std::vector<ArapHandleInput> e = in;
+        if (!position_only && t.position_only) e[0].position_only = false;  // the rest orientation is the handle's rotation
+        row.energy = oracle.energy(x, e);
+        print(row);
+      };
+      if (t.position_only) measure("lrc today (translation only, A = I)", 0, false);
+      measure(t.position_only ? "lrc one-shot, position-only (swing)" : "lrc one-shot", 0, t.position_only);
+      for (uint32_t k : ks) {
+        if (is_bar && k != 1 && k != kRecommendedIterations && k != 10) continue;
+        measure("lrc refined k=" + std::to_string(k), k, t.position_only);
+      }
+
+#if LRC_HAVE_CGAL
+      {
+        SurfaceMesh sm;
+        std::vector<SurfaceMesh::Vertex_index> vd;
+        for (const auto& p : cs.mesh.positions) vd.push_back(sm.add_vertex(Kernel::Point_3(p.x(), p.y(), p.z())));
+        for (const Face& f : cs.mesh.faces) sm.add_face(vd[f[0]], vd[f[1]], vd[f[2]]);
+        Deformation def(sm);
+        std::vector<SurfaceMesh::Vertex_index> roi, control;
+        for (uint32_t v = 0; v < cs.mesh.positions.size(); ++v) {
+          if (roles.role[v] == RoiRoles::outside) continue;
+          roi.push_back(vd[v]);
+          if (roles.role[v] != RoiRoles::free) control.push_back(vd[v]);
+        }
+        def.insert_roi_vertices(roi.begin(), roi.end());
+        def.insert_control_vertices(control.begin(), control.end());
+        const auto t_pre = Clock::now();
+        if (!def.preprocess()) std::printf("(CGAL preprocess failed)\n");
+        const double pre_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_pre).count();
+        const Eigen::Vector3d pivot = roles.pivots[0];
+        auto set_targets = [&] {
+          for (uint32_t v = 0; v < cs.mesh.positions.size(); ++v) {
+            if (roles.role[v] != RoiRoles::handle) continue;
+            const Eigen::Vector3d x = t.rotation * (cs.mesh.positions[v] - pivot) + pivot + t.translation;
+            def.set_target_position(vd[v], Kernel::Point_3(x.x(), x.y(), x.z()));
+          }
+        };
+        Row row{"CGAL ARAP x10 (cotangent)", {}, 0, 0};
+        row.ms = median_ms(std::max(3, frames / 10), [&] {
+          def.reset();
+          set_targets();
+          def.deform(10, 0.0);
+        });
+        std::vector<Eigen::Vector3d> x = cs.mesh.positions;
+        for (uint32_t v = 0; v < x.size(); ++v) {
+          const auto& p = sm.point(vd[v]);
+          x[v] = Eigen::Vector3d(p.x(), p.y(), p.z());
+        }
+        row.d = edge_distortion(topo, roles, cs.mesh.positions, x);
+        std::vector<ArapHandleInput> e = in;
+        e[0].position_only = false;
+        row.energy = oracle.energy(x, e);
+        print(row);
+        std::printf("| (CGAL preprocess, once) | | %.1f | |\n", pre_ms);
+      }
+#endif
+      if (!is_bar || !quick) {
+        ArapOptions options;
+        options.max_iterations = is_bar ? 200 : 2000;
+        const auto t0 = Clock::now();
+        const ArapSolution sol = oracle.solve(in, options);
+        const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+        Row row{"oracle (double, uniform) " + std::to_string(sol.iterations) + " iterations" + (sol.converged ? ", converged" : ""),
+                edge_distortion(topo, roles, cs.mesh.positions, sol.positions), ms, sol.energy.back()};
+        print(row);
+        if (!is_bar) {
+          const ArapReference cot(cs.mesh, topo, cs.roi, ArapWeights::cotangent);
+          ArapOptions o3;
+          o3.max_iterations = 3;
+          const ArapSolution s3 = cot.solve(in, o3);
+          print({"oracle (double, cotangent) 3 iterations", edge_distortion(topo, roles, cs.mesh.positions, s3.positions), 0, 0});
+        }
+      }
+      std::printf("\n");
+    }
+    std::free(ws);
+    destroy_asset(asset);
+  }
+  return 0;
+}
