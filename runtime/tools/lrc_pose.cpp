@@ -15,10 +15,13 @@ namespace {
 
 const char* kUsage =
     "usage: lrc-pose ASSET.lrc [--handle ROI/HANDLE (--rotate ax,ay,az,deg | --matrix m00,...,m22 | --def FILE.def)\n"
-    "                [--scale s] [--translate x,y,z]]... [--blend linear|rotation] [--normalize auto|never|always]\n"
-    "                -o OUT.obj [--repeat N]\n"
+    "                [--scale s] [--translate x,y,z] [--free-rotation]]... [--blend linear|rotation]\n"
+    "                [--normalize auto|never|always] [--refine | --iterations N] -o OUT.obj [--repeat N]\n"
     "Each transform flag applies to the preceding --handle. --def reads a 4x4 row-major matrix M\n"
-    "(column vectors: A = M's 3x3, t = M's last column, pivot 0: the handle's baked pivot is compensated).\n";
+    "(column vectors: A = M's 3x3, t = M's last column, pivot 0: the handle's baked pivot is compensated).\n"
+    "--free-rotation: only the handle's position is given (where its pivot goes: --translate, or the\n"
+    "--def's image of the pivot); its rotation is inferred. --refine: as-rigid-as-possible refinement\n"
+    "with the recommended iteration count; --iterations N: N iterations (0: the paper's one-shot result).\n";
 
 [[noreturn]] void die(const std::string& message) {
   std::fprintf(stderr, "lrc-pose: %s\n", message.c_str());
@@ -66,7 +69,7 @@ struct Edit {
   double linear[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   double axis[3] = {0, 0, 1};
   double degrees = 0;
-  bool axis_angle = false, absolute_def = false;
+  bool axis_angle = false, absolute_def = false, free_rotation = false;
   double scale = 1;
   double translate[3] = {0, 0, 0};
 };
@@ -79,6 +82,7 @@ int main(int argc, char** argv) {
   lrc::Blend blend = lrc::Blend::linear;
   lrc::Normalize normalize = lrc::Normalize::automatic;
   int repeat = 0;
+  uint32_t iterations = 0;
   lrc::Asset* asset = nullptr;
   std::vector<std::string> handle_names;
 
@@ -116,6 +120,17 @@ int main(int argc, char** argv) {
     } else if (a == "--translate") {
       const auto v = numbers(value(), 3, "--translate");
       std::copy(v.begin(), v.end(), current().translate);
+    } else if (a == "--free-rotation") {
+      current().free_rotation = true;
+    } else if (a == "--refine") {
+      iterations = lrc::kRecommendedIterations;
+    } else if (a == "--iterations") {
+      const std::string v = value();
+      char* end = nullptr;
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end || n < 0 || n > long(lrc::kMaxIterations))
+        die("usage: --iterations needs a count from 0 to " + std::to_string(lrc::kMaxIterations) + ", got \"" + v + "\"");
+      iterations = uint32_t(n);
     } else if (a == "--blend") {
       const std::string b = value();
       if (b == "linear") blend = lrc::Blend::linear;
@@ -183,6 +198,7 @@ int main(int argc, char** argv) {
         t.translation[r] = float(e.translate[r] + ap - info.pivot[r]);
       }
     }
+    t.position_only = e.free_rotation;
   }
 
   const uint32_t render_count = lrc::asset_render_vertex_count(asset);
@@ -195,6 +211,7 @@ int main(int argc, char** argv) {
   job.handle_count = transforms.size();
   job.blend = blend;
   job.normalize = normalize;
+  job.iterations = iterations;
   job.workspace = workspace;
   job.workspace_size = ws_size;
   job.output.positions = positions.data();
