@@ -113,6 +113,8 @@ Eigen::Vector3d least_aligned_axis(const Eigen::Vector3d& d) {
   return Eigen::Vector3d::Unit(k);
 }
 
+const double kArmWeight = std::getenv("ARM_WEIGHT") ? std::atof(std::getenv("ARM_WEIGHT")) : 0.5;
+
 bool cesium_case(const std::string& path, Case& c) {
   if (!std::ifstream(path)) return false;
   const ImportedMesh imported = import_mesh_file(path);
@@ -154,8 +156,8 @@ bool cesium_case(const std::string& path, Case& c) {
   h.name = "hand";
   Eigen::Vector3d hand_centroid = Eigen::Vector3d::Zero();
   for (uint32_t v = 0; v < n; ++v) {
-    if (arm[v] >= 0.5) c.roi.region.push_back(v);
-    if (arm[v] >= 0.5 && at_hand[v] >= 0.5) h.vertices.push_back(v), hand_centroid += c.mesh.positions[v];
+    if (arm[v] >= kArmWeight) c.roi.region.push_back(v);
+    if (arm[v] >= kArmWeight && at_hand[v] >= 0.5) h.vertices.push_back(v), hand_centroid += c.mesh.positions[v];
   }
   hand_centroid /= double(h.vertices.size());
   h.pivot = pivot;
@@ -371,10 +373,13 @@ int main(int argc, char** argv) {
         print(row);
         if (!is_bar) {
           const ArapReference cot(cs.mesh, topo, cs.roi, ArapWeights::cotangent);
-          ArapOptions o3;
-          o3.max_iterations = 3;
-          const ArapSolution s3 = cot.solve(in, o3);
-          print({"oracle (double, cotangent) 3 iterations", edge_distortion(topo, roles, cs.mesh.positions, s3.positions), 0, 0});
+          for (int iterations : {3, 10, 2000}) {
+            ArapOptions o;
+            o.max_iterations = iterations;
+            const ArapSolution sc = cot.solve(in, o);
+            print({"oracle (double, cotangent, from rest) " + std::to_string(sc.iterations) + " iterations" + (sc.converged ? ", converged" : ""),
+                   edge_distortion(topo, roles, cs.mesh.positions, sc.positions), 0, 0});
+          }
         }
       }
       std::printf("\n");
