@@ -26,8 +26,11 @@
 namespace lrc::detail {
 
 // Rotation-fit steps per local step (fit_rotation): per free vertex, and per
-// position-only handle (one per handle, so it can afford to converge).
-constexpr int kRotationSteps = 1;
+// position-only handle (one per handle, so it can afford to converge). Measured on
+// the armadillo arm pulled by position (docs/benchmarks.md): at k = 3, 1 / 2 / 3
+// steps reach ARAP energies 0.0233 / 0.0207 / 0.0198 (an exact polar step: 0.0188)
+// for ~14% more time from 1 to 3; 3 steps at k = 3 match 1 step at k = 5.
+constexpr int kRotationSteps = 3;
 constexpr int kHandleRotationSteps = 16;
 
 // One ROI as the refinement reads it (pointers into the loaded asset, ROI-local).
@@ -133,7 +136,7 @@ void fit_rotation(const Mat3<T>& s, Mat3<T>& r, int steps) {
     const T inv = T(0.5) / (std::fabs(trace) + T(1e-30));
     const T v[3] = {tau[0] * inv, tau[1] * inv, tau[2] * inv};  // half the step: Cay(w) with w = 2 v
     const T vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-    if (!(vv > T(1e-14))) return;  // converged (or NaN: keep r)
+    if (!(vv > T(1e-12))) return;  // converged to ~1e-6 rad (or NaN: keep r)
     const T f = T(2) / (T(1) + vv);
     // Cay = I + f (V + V^2), V = skew(v), V^2 = v v^T - |v|^2 I.
     const Mat3<T> cay{{T(1) + f * (v[0] * v[0] - vv), f * (v[0] * v[1] - v[2]), f * (v[0] * v[2] + v[1]),
