@@ -32,6 +32,9 @@ namespace lrc::detail {
 // for ~14% more time from 1 to 3; 3 steps at k = 3 match 1 step at k = 5.
 constexpr int kRotationSteps = 3;
 constexpr int kHandleRotationSteps = 16;
+// Vertices per lane-parallel rotation fit: one SSE register of floats, two of doubles.
+template <class T>
+constexpr int kBatch = sizeof(T) == 4 ? 8 : 4;
 
 // One ROI as the refinement reads it (pointers into the loaded asset, ROI-local).
 template <class T>
@@ -133,7 +136,7 @@ void fit_rotation(const Mat3<T>& s, Mat3<T>& r, int steps) {
       tau[1] += r(2, c) * s(0, c) - r(0, c) * s(2, c);
       tau[2] += r(0, c) * s(1, c) - r(1, c) * s(0, c);
     }
-    const T inv = T(0.5) / (std::fabs(trace) + T(1e-30));
+    const T inv = T(0.5) / (std::fabs(trace) + T(1e-3) * (std::fabs(tau[0]) + std::fabs(tau[1]) + std::fabs(tau[2])) + T(1e-30));
     const T v[3] = {tau[0] * inv, tau[1] * inv, tau[2] * inv};  // half the step: Cay(w) with w = 2 v
     const T vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
     if (!(vv > T(1e-12))) return;  // converged to ~1e-6 rad (or NaN: keep r)
@@ -148,6 +151,45 @@ void fit_rotation(const Mat3<T>& s, Mat3<T>& r, int steps) {
     if (!(next_trace > trace)) return;
     r = next, trace = next_trace;
   }
+}
+
+// fit_rotation on W vertices at once, structure of arrays (entry i of lane l:
+// s[i][l], row-major 3x3), written so that the compiler vectorizes over the lanes:
+// no early exit, a lane that has converged or would not improve keeps its r.
+template <class T, int W>
+void fit_rotations(const T (&s)[9][W], T (&r)[9][W], int steps) {
+  T trace[W];
+  for (int l = 0; l < W; ++l) {
+    T t = 0;
+    for (int i = 0; i < 9; ++i) t += r[i][l] * s[i][l];  // tr(r^T s)
+    trace[l] = t;
+  }
+  for (int step = 0; step < steps; ++step)
+    for (int l = 0; l < W; ++l) {
+      T tau[3] = {0, 0, 0};
+      for (int c = 0; c < 3; ++c) {
+        tau[0] += r[3 + c][l] * s[6 + c][l] - r[6 + c][l] * s[3 + c][l];
+        tau[1] += r[6 + c][l] * s[c][l] - r[c][l] * s[6 + c][l];
+        tau[2] += r[c][l] * s[3 + c][l] - r[3 + c][l] * s[c][l];
+      }
+      // |w| <= 1e3 even where tr(r^T s) ~ 0, so nothing below overflows (finite s in, finite r out).
+      const T inv = T(0.5) / (std::fabs(trace[l]) + T(1e-3) * (std::fabs(tau[0]) + std::fabs(tau[1]) + std::fabs(tau[2])) + T(1e-30));
+      const T v0 = tau[0] * inv, v1 = tau[1] * inv, v2 = tau[2] * inv;
+      const T vv = v0 * v0 + v1 * v1 + v2 * v2;
+      const T f = T(2) / (T(1) + vv);
+      const T cay[9] = {T(1) + f * (v0 * v0 - vv), f * (v0 * v1 - v2), f * (v0 * v2 + v1),
+                        f * (v1 * v0 + v2), T(1) + f * (v1 * v1 - vv), f * (v1 * v2 - v0),
+                        f * (v2 * v0 - v1), f * (v2 * v1 + v0), T(1) + f * (v2 * v2 - vv)};
+      T next[9];
+      for (int i = 0; i < 3; ++i)
+        for (int c = 0; c < 3; ++c) next[3 * i + c] = cay[3 * i] * r[c][l] + cay[3 * i + 1] * r[3 + c][l] + cay[3 * i + 2] * r[6 + c][l];
+      T next_trace = 0;
+      for (int i = 0; i < 9; ++i) next_trace += next[i] * s[i][l];
+      // A blend per lane (a = 0 or 1, no branch, so the lanes vectorize).
+      const T a = T((vv > T(1e-12)) & (next_trace > trace[l]));
+      for (int i = 0; i < 9; ++i) r[i][l] += a * (next[i] - r[i][l]);
+      trace[l] += a * (next_trace - trace[l]);
+    }
 }
 
 // Constrained vertices' transforms and displacements: identity and 0 on the fixed
@@ -181,22 +223,27 @@ void place_constrained(const RoiView<T>& roi, const RefineHandle<T>* handles, Ma
 template <class T, int L>
 void local_step(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handles, Mat3<T>* m, const T* d) {
   if (fit_handles)
-    for (uint32_t h = 0; h < roi.handle_count; ++h) {
-      handles[h].covariance = Mat3<T>{{0, 0, 0, 0, 0, 0, 0, 0, 0}};
-    }
-  for (uint32_t k = 0; k < roi.free_count; ++k) {
-    const T* xi = roi.rest + 3 * size_t(roi.region_map[k]);
-    const T* di = d + L * size_t(k);
-    Mat3<T> s{{0, 0, 0, 0, 0, 0, 0, 0, 0}};
-    for (uint32_t e = roi.adjacency_begin[k]; e < roi.adjacency_begin[k + 1]; ++e) {
-      const uint32_t j = roi.adjacency[e];
-      const T* xj = roi.rest + 3 * size_t(roi.region_map[j]);
-      const T* dj = d + L * size_t(j);
-      const T r[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
-      const T c[3] = {r[0] + dj[0] - di[0], r[1] + dj[1] - di[1], r[2] + dj[2] - di[2]};
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) s.m[3 * a + b] += c[a] * r[b];
-      if (fit_handles && j >= roi.free_count) {
+    for (uint32_t h = 0; h < roi.handle_count; ++h) handles[h].covariance = Mat3<T>{{0, 0, 0, 0, 0, 0, 0, 0, 0}};
+  // The covariances of W vertices at a time, then their rotations in one lane-parallel
+  // fit. A short last batch repeats its first vertex in the unused lanes (not written back).
+  constexpr int W = kBatch<T>;
+  T sb[9][W], rb[9][W];
+  for (uint32_t first = 0; first < roi.free_count; first += W) {
+    const uint32_t lanes = roi.free_count - first < uint32_t(W) ? roi.free_count - first : uint32_t(W);
+    for (uint32_t l = 0; l < uint32_t(W); ++l) {
+      const uint32_t k = first + (l < lanes ? l : 0);
+      const T* xi = roi.rest + 3 * size_t(roi.region_map[k]);
+      const T* di = d + L * size_t(k);
+      Mat3<T> s{{0, 0, 0, 0, 0, 0, 0, 0, 0}};
+      for (uint32_t e = roi.adjacency_begin[k]; e < roi.adjacency_begin[k + 1]; ++e) {
+        const uint32_t j = roi.adjacency[e];
+        const T* xj = roi.rest + 3 * size_t(roi.region_map[j]);
+        const T* dj = d + L * size_t(j);
+        const T r[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+        const T c[3] = {r[0] + dj[0] - di[0], r[1] + dj[1] - di[1], r[2] + dj[2] - di[2]};
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b) s.m[3 * a + b] += c[a] * r[b];
+        if (!fit_handles || j < roi.free_count || l >= lanes) continue;
         const uint32_t src = roi.constraint_source[j - roi.free_count];
         if (src == format::kNoHandle) continue;
         RefineHandle<T>& h = handles[src - roi.handle_begin];
@@ -206,8 +253,11 @@ void local_step(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handle
         for (int a = 0; a < 3; ++a)
           for (int b = 0; b < 3; ++b) h.covariance.m[3 * a + b] += p[a] * q[b];
       }
+      for (int i = 0; i < 9; ++i) sb[i][l] = s.m[i], rb[i][l] = m[k].m[i];
     }
-    fit_rotation(s, m[k], kRotationSteps);
+    fit_rotations<T, W>(sb, rb, kRotationSteps);
+    for (uint32_t l = 0; l < lanes; ++l)
+      for (int i = 0; i < 9; ++i) m[first + l].m[i] = rb[i][l];
   }
   if (fit_handles)
     for (uint32_t h = 0; h < roi.handle_count; ++h)
