@@ -4,6 +4,7 @@
 #include "lrc/offline/arap_reference.hpp"
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/procedural.hpp"
+#include "support/cli_run.hpp"
 #include "support/counting_allocator.hpp"
 #include "support/pose_buffers.hpp"
 #include "support/pose_harness.hpp"
@@ -16,6 +17,7 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <sstream>
 
 using namespace lrc;
 using namespace lrc::test;
@@ -306,4 +308,75 @@ TEST_CASE("refine: bad iteration counts are rejected; the C API passes iteration
   c.iterations = LRC_MAX_ITERATIONS + 1;
   CHECK(lrc_pose(&c) == LRC_STATUS_INVALID_ARGUMENT);
   std::free(ws);
+}
+
+TEST_CASE("refine: an armadillo arm pulled by position only, at the recommended k, is at most as distorted as CGAL ARAP x10") {
+  const std::string path = shared_mesh("armadillo-14k.obj");
+  if (path.empty()) return;
+  const offline::Mesh m = offline::import_mesh_file(path).mesh;
+  const offline::RoiSpec roi = armadillo_arm(m);
+  const Baked b = bake_and_load(m, {roi});
+  const offline::RoiRoles roles = offline::classify_roi(roi, m, b.topology);
+  const Eigen::Vector3d c = fixed_centroid(roles, m), p = roles.pivots[0];
+  // CGAL 5.5 Surface_mesh_deformation (ORIGINAL_ARAP, cotangent, 10 iterations) on the
+  // same ROI and constraints, the hand translated: measured by lrc-bench-arap
+  // (docs/benchmarks.md), mean / max relative edge-length change.
+  const struct {
+    const char* name;
+    Eigen::Vector3d axis;
+    double degrees, cgal_mean, cgal_max;
+  } targets[] = {{"45 deg up", Eigen::Vector3d::UnitZ(), -45, 0.077, 0.43},
+                 {"60 deg forward", Eigen::Vector3d::UnitY(), 60, 0.075, 0.85},
+                 {"90 deg up", Eigen::Vector3d::UnitZ(), -90, 0.096, 0.65}};
+  for (const auto& t : targets) {
+    const Eigen::Vector3d target = Eigen::AngleAxisd(t.degrees * M_PI / 180, t.axis) * (p - c) + c;
+    HandleTransform h;
+    for (int i = 0; i < 3; ++i) h.translation[i] = float(target[i] - p[i]);
+    h.position_only = true;
+    const auto d = offline::edge_distortion(b.topology, roles, m.positions, refined(b.asset.get(), {h}, kRecommendedIterations));
+    MESSAGE(std::string(t.name) << ": k = " << kRecommendedIterations << ": " << d.mean << " / " << d.max << " (CGAL ARAP x10 " << t.cgal_mean
+                   << " / " << t.cgal_max << ")");
+    CHECK(d.mean <= t.cgal_mean);
+    CHECK(d.max <= 1.25 * t.cgal_max);
+  }
+}
+
+TEST_CASE("refine: lrc-pose --free-rotation --refine and --iterations pose like the job") {
+  const std::string tool = LRC_BINARY_DIR "/runtime/lrc-pose";
+  if (!file_exists(tool)) {
+    MESSAGE("skipped: " << tool << " is not built");
+    return;
+  }
+  const offline::Mesh bar = offline::make_bar(8, 30, 0.1, 1.0);
+  const Baked b = bake_and_load(bar, {bar_roi(bar, 1.0)});
+  TempDir dir("lrc-refine-cli");
+  write_file(dir / "bar.lrc", std::string(b.bytes.begin(), b.bytes.end()));
+  auto obj_positions = [](const std::string& text) {
+    std::vector<Eigen::Vector3d> out;
+    std::istringstream in(text);
+    std::string tag;
+    for (std::string line; std::getline(in, line);) {
+      std::istringstream l(line);
+      double x, y, z;
+      if (l >> tag && tag == "v" && l >> x >> y >> z) out.emplace_back(x, y, z);
+    }
+    return out;
+  };
+  HandleTransform target;
+  target.translation[1] = 0.25f;
+  target.position_only = true;
+  struct {
+    std::string args;
+    uint32_t k;
+  } runs[] = {{"--free-rotation --refine", kRecommendedIterations}, {"--free-rotation --iterations 2", 2}};
+  for (const auto& r : runs) {
+    const ToolRun run = run_tool(tool, dir, quote(dir / "bar.lrc") + " --handle bend/tip --translate 0,0.25,0 " + r.args + " -o " + quote(dir / "out.obj"));
+    REQUIRE_MESSAGE(run.code == 0, run.err);
+    const std::vector<Eigen::Vector3d> got = obj_positions(read_file(dir / "out.obj"));
+    REQUIRE(got.size() == bar.positions.size());
+    CHECK(max_distance(got, refined(b.asset.get(), {target}, r.k)) < 1e-5);
+  }
+  const ToolRun bad = run_tool(tool, dir, quote(dir / "bar.lrc") + " --iterations -1 -o " + quote(dir / "out.obj"));
+  CHECK(bad.code == 2);
+  CHECK(bad.err.find("--iterations") != std::string::npos);
 }

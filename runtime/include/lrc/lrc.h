@@ -227,7 +227,7 @@ typedef struct lrc_pose_job {
 } lrc_pose_job;
 
 #define LRC_MAX_ITERATIONS 1000u
-#define LRC_RECOMMENDED_ITERATIONS 3u
+#define LRC_RECOMMENDED_ITERATIONS 5u
 
 /* Poses one instance: per ROI blends the handle transforms into per-vertex frames,
  * solves for positions with the ROI's Cholesky factor, then writes every render

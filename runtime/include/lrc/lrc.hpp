@@ -162,7 +162,7 @@ enum class Normalize : uint32_t {
 
 // PoseJob::iterations: at most this many; the recommended count is kRecommendedIterations.
 constexpr uint32_t kMaxIterations = 1000;
-constexpr uint32_t kRecommendedIterations = 3;
+constexpr uint32_t kRecommendedIterations = 5;
 
 // Bytes of caller workspace a PoseJob on `asset` needs (independent of the frame).
 size_t pose_workspace_size(const Asset* asset);
