@@ -208,7 +208,7 @@ std::unique_ptr<AssetScene> AssetScene::load(const std::string& path, const std:
   scene->footprint = 0.5f * glm::vec2(hi.x - lo.x, hi.z - lo.z);
 
   scene->transforms_.assign(handle_count, lrc::transform_identity());
-  scene->workspace_size_ = (lrc::pose_workspace_size(asset) + lrc::kWorkspaceAlignment - 1) & ~(lrc::kWorkspaceAlignment - 1);
+  scene->workspace_size_ = lrc::pose_workspace_size(asset);  // already a multiple of kWorkspaceAlignment
   scene->workspace_ =
       scene->workspace_size_ ? ::operator new(scene->workspace_size_, std::align_val_t(lrc::kWorkspaceAlignment)) : nullptr;
 

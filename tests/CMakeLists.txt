@@ -32,9 +32,10 @@ if(LRC_BUILD_OFFLINE)
   add_executable(lrc_tests ${runtime_tests} ${offline_tests})
   find_package(TinyGLTF REQUIRED)  # an independent reader for the glTF export's tests
   target_link_libraries(lrc_tests PRIVATE lrc_test_support lrc_golden_bar lrc::offline lrc_tool_support TinyGLTF::TinyGLTF)
-  # offline/src: tests of offline internals (import_common.hpp, ...). Not runtime/src: the
-  # runtime is tested through its public headers only (bench alone reads its internals).
-  target_include_directories(lrc_tests PRIVATE ${PROJECT_SOURCE_DIR}/offline/src)
+  # offline/src and runtime/src: unit tests of internals (import_common.hpp; the runtime's
+  # polar decomposition in mat3.hpp and its per-frame solve guard in solve_guard.hpp).
+  # Everything else is tested through the public headers.
+  target_include_directories(lrc_tests PRIVATE ${PROJECT_SOURCE_DIR}/offline/src ${PROJECT_SOURCE_DIR}/runtime/src)
   add_test(NAME lrc_tests COMMAND lrc_tests --no-intro=true --force-colors=false)
   set_tests_properties(lrc_tests PROPERTIES ENVIRONMENT "LRC_BUILD_DIR=${PROJECT_BINARY_DIR}")
 endif()

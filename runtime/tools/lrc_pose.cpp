@@ -194,7 +194,7 @@ int main(int argc, char** argv) {
   const uint32_t render_count = lrc::asset_render_vertex_count(asset);
   std::vector<float> positions(3 * size_t(render_count)), normals(3 * size_t(render_count));
   const size_t ws_size = lrc::pose_workspace_size(asset);
-  void* workspace = std::aligned_alloc(lrc::kWorkspaceAlignment, (ws_size + 63) / 64 * 64);
+  void* workspace = std::aligned_alloc(lrc::kWorkspaceAlignment, ws_size);  // a multiple of 64, as aligned_alloc needs
   lrc::PoseJob job;
   job.asset = asset;
   job.handles = transforms.data();
