@@ -1,4 +1,6 @@
 // lrc-bake: mesh + ROI spec -> .lrc asset; --inspect: the asset-pipeline lint.
+#include "atomic_file.hpp"
+#include "lrc/lrc.hpp"
 #include "lrc/offline/bake.hpp"
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/inspect.hpp"
@@ -17,11 +19,33 @@ namespace {
 const char* kUsage =
     "usage: lrc-bake MESH (--spec SPEC.json | --sel FILE.sel) -o ASSET.lrc [--precision float|double] [--quiet]\n"
     "       lrc-bake --inspect MESH [--json]\n"
-    "MESH: .obj .off .ply .gltf .glb. See docs/roi-spec.md for the spec and docs/format.md for the asset.\n";
+    "MESH: .obj .off .ply .gltf .glb. See docs/roi-spec.md for the spec and docs/format.md for the asset.\n"
+    "--resource-root DIR: a .gltf's buffer files may lie anywhere inside DIR (default: only inside the\n"
+    "  .gltf's own folder); absolute paths, '..' and links leading out, and non-regular files are refused.\n";
 
 int usage_error(const std::string& message) {
   std::cerr << "lrc-bake: " << message << "\n" << kUsage;
   return 2;
+}
+
+// -o must not name an input: compared by device and inode, so "./m.obj" or a link to it match too.
+void refuse_output_over_inputs(const std::string& out_path, std::initializer_list<const std::string*> inputs) {
+  for (const std::string* in : inputs)
+    if (!in->empty() && lrc::tools::same_file(*in, out_path))
+      throw lrc::offline::Error("-o " + out_path + " is the input " + *in + ": refusing to overwrite it");
+}
+
+// The final proof that the runtime accepts the asset: the written temporary is loaded
+// with lrc::load_asset_file before it is renamed into place; a refusal keeps the old file.
+void write_verified_asset(const std::string& out_path, const std::vector<uint8_t>& bytes) {
+  const std::string problem = lrc::tools::write_file_atomically(out_path, bytes.data(), bytes.size(), [](const std::string& temp) {
+    lrc::Asset* asset = nullptr;
+    const lrc::Status status = lrc::load_asset_file(temp.c_str(), &asset);
+    lrc::destroy_asset(asset);
+    return status == lrc::Status::ok ? std::string()
+                                     : std::string("the runtime refuses the baked asset (") + lrc::status_message(status) + ")";
+  });
+  if (!problem.empty()) throw lrc::offline::Error(problem);
 }
 
 }  // namespace
@@ -31,6 +55,7 @@ int main(int argc, char** argv) {
   std::string mesh_path, spec_path, sel_path, out_path;
   bool inspect = false, json = false, quiet = false;
   BakeOptions options;
+  ImportOptions import_options;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* flag) -> std::string {
@@ -44,6 +69,7 @@ int main(int argc, char** argv) {
       else if (a == "--inspect") inspect = true;
       else if (a == "--json") json = true;
       else if (a == "--quiet") quiet = true;
+      else if (a == "--resource-root") import_options.resource_root = value("--resource-root");
       else if (a == "--precision") {
         const std::string p = value("--precision");
         if (p == "float") options.precision = Precision::single;
@@ -62,7 +88,7 @@ int main(int argc, char** argv) {
   if (mesh_path.empty()) return usage_error("no mesh given");
 
   try {
-    const ImportedMesh imported = import_mesh_file(mesh_path);
+    const ImportedMesh imported = import_mesh_file(mesh_path, import_options);
     if (inspect) {
       const Inspection in = inspect_mesh(imported.mesh);
       std::cout << (json ? inspection_json(in, mesh_path) : inspection_text(in, mesh_path));
@@ -70,6 +96,7 @@ int main(int argc, char** argv) {
     }
     if (out_path.empty()) return usage_error("no output given (-o ASSET.lrc)");
     if (spec_path.empty() == sel_path.empty()) return usage_error("give exactly one of --spec and --sel");
+    refuse_output_over_inputs(out_path, {&mesh_path, &spec_path, &sel_path});
     const auto t0 = std::chrono::steady_clock::now();
     const MeshReport report = validate_mesh(imported.mesh);
     if (!report.ok()) {
@@ -79,15 +106,23 @@ int main(int argc, char** argv) {
     }
     for (const auto& w : imported.warnings) std::cerr << "lrc-bake: warning: " << w << "\n";
     for (const auto& w : report.warnings) std::cerr << "lrc-bake: warning: " << w << "\n";
-    const bool big = imported.mesh.positions.size() > 50000;
-    if (big && !quiet) options.progress = &std::cerr;
-    if (options.progress) std::cerr << "lrc-bake: " << mesh_path << ": building topology...\n";
+    if (!quiet && imported.mesh.positions.size() > 50000) std::cerr << "lrc-bake: " << mesh_path << ": building topology...\n";
+    if (!quiet)  // progress to stderr, only once the bake has taken more than 2 s
+      options.progress = [t0](const BakeProgress& p) {
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (seconds < 2.0) return;
+        if (p.roi_name)
+          std::fprintf(stderr, "lrc-bake: %3.0f%% ROI %zu/%zu \"%s\": %s... (%.1f s)\n", 100 * p.fraction, p.roi + 1, p.roi_count,
+                       p.roi_name->c_str(), p.stage, seconds);
+        else
+          std::fprintf(stderr, "lrc-bake: %3.0f%% %s... (%.1f s)\n", 100 * p.fraction, p.stage, seconds);
+      };
     const Topology topo = build_topology(imported.mesh);
     const std::vector<RoiSpec> rois = spec_path.empty() ? std::vector<RoiSpec>{read_sel_file(sel_path, imported.mesh)}
                                                         : read_roi_spec_file(spec_path, imported.mesh, topo);
     const BakeResult result = bake_asset(imported.mesh, imported.render, topo, rois, options);
     for (const auto& w : result.warnings) std::cerr << "lrc-bake: warning: " << w << "\n";
-    write_file_atomically(out_path, result.bytes);
+    write_verified_asset(out_path, result.bytes);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!quiet) {
       for (const auto& r : result.rois)

@@ -7,7 +7,8 @@
 //           position-only handles refit their rotation to their one-ring and are
 //           placed again;
 //   global: the position right-hand side with M_i := R_i, then the same forward
-//           and back substitution with the ROI's factor of L_ff.
+//           and back substitution with the ROI's factor of L_ff (pose_job.cpp's
+//           rhs() and substitute(): this file has the local step only).
 // Each step lowers the ARAP energy (the rotation step only accepts improvements,
 // the global step is its exact minimizer), so refinement is monotone.
 //
@@ -16,7 +17,6 @@
 // No allocation; the caller owns every buffer.
 #pragma once
 
-#include "cholesky_solve.hpp"
 #include "lrc/format.hpp"
 #include "mat3.hpp"
 
@@ -45,9 +45,6 @@ struct RoiView {
   const uint32_t* constraint_source;    // per constrained vertex: global handle index or kNoHandle
   const uint32_t* adjacency_begin;      // free_count + 1 entries
   const uint32_t* adjacency;
-  const uint32_t* factor_columns;
-  const uint32_t* factor_rows;
-  const T* factor_values;
   const T* rest;                        // welded rest positions, xyz
 };
 
@@ -264,56 +261,14 @@ void local_step(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handle
       if (handles[h].position_only) fit_rotation(handles[h].covariance, handles[h].a, kHandleRotationSteps);
 }
 
-// Global step: the right-hand side of L_ff d_f = b / 2 for the displacement,
-// b_i = -sum_j (M_i + M_j - 2I) e_ij + 2 sum_{j constrained} d_j (lrc-math.md §4b.3),
-// written into the free rows of d; then the substitution with the ROI's factor.
-template <class T, int L>
-void global_step(const RoiView<T>& roi, const Mat3<T>* m, T* d) {
-  for (uint32_t k = 0; k < roi.free_count; ++k) {
-    const T* xi = roi.rest + 3 * size_t(roi.region_map[k]);
-    T b[3] = {0, 0, 0}, sum[3] = {0, 0, 0};
-    for (uint32_t e = roi.adjacency_begin[k]; e < roi.adjacency_begin[k + 1]; ++e) {
-      const uint32_t j = roi.adjacency[e];
-      const T* xj = roi.rest + 3 * size_t(roi.region_map[j]);
-      const T r[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
-      const Mat3<T>& mj = m[j];
-      b[0] -= (mj.m[0] - 1) * r[0] + mj.m[1] * r[1] + mj.m[2] * r[2];
-      b[1] -= mj.m[3] * r[0] + (mj.m[4] - 1) * r[1] + mj.m[5] * r[2];
-      b[2] -= mj.m[6] * r[0] + mj.m[7] * r[1] + (mj.m[8] - 1) * r[2];
-      for (int i = 0; i < 3; ++i) sum[i] += r[i];
-      if (j >= roi.free_count)
-        for (int i = 0; i < 3; ++i) b[i] += 2 * d[L * size_t(j) + i];
-    }
-    const Mat3<T>& mk = m[k];
-    b[0] -= (mk.m[0] - 1) * sum[0] + mk.m[1] * sum[1] + mk.m[2] * sum[2];
-    b[1] -= mk.m[3] * sum[0] + (mk.m[4] - 1) * sum[1] + mk.m[5] * sum[2];
-    b[2] -= mk.m[6] * sum[0] + mk.m[7] * sum[1] + (mk.m[8] - 1) * sum[2];
-    for (int i = 0; i < 3; ++i) d[L * size_t(k) + i] = T(0.5) * b[i];
-    if (L == 4) d[L * size_t(k) + 3] = 0;
-  }
-  if constexpr (L == 4)
-    cholesky_solve4(roi.factor_columns, roi.factor_rows, roi.factor_values, roi.free_count, d);
-  else
-    cholesky_solve3(roi.factor_columns, roi.factor_rows, roi.factor_values, roi.free_count, d);
-}
-
-// `iterations` local/global alternations from the current (d, m): m holds the
-// transforms of the last solve (the warm start of the rotation fit) and of the
-// constrained vertices, d the displacements of every ROI vertex. `rotations`: the
-// free vertices' m are rotations already (normalized frames); else they are
-// replaced by their polar rotation first (identity where singular).
-template <class T, int L>
-void refine(const RoiView<T>& roi, RefineHandle<T>* handles, int iterations, bool rotations, Mat3<T>* m, T* d) {
-  if (!rotations && iterations > 0)
-    for (uint32_t k = 0; k < roi.free_count; ++k)
-      if (!polar_rotation(m[k]) || !(determinant(m[k]) > 0)) m[k] = Mat3<T>::identity();
-  bool any_position_only = false;
-  for (uint32_t h = 0; h < roi.handle_count; ++h) any_position_only = any_position_only || handles[h].position_only;
-  for (int it = 0; it < iterations; ++it) {
-    local_step<T, L>(roi, handles, any_position_only, m, d);
-    if (any_position_only) place_constrained<T, L>(roi, handles, m, d, true);
-    global_step<T, L>(roi, m, d);
-  }
+// Before the first iteration: the free vertices' m must be rotations (the rotation
+// fit's warm start). They are when the job normalized its frames; else each is
+// replaced by its polar rotation (identity where singular or mirrored).
+template <class T>
+void start_rotations(const RoiView<T>& roi, bool rotations, Mat3<T>* m) {
+  if (rotations) return;
+  for (uint32_t k = 0; k < roi.free_count; ++k)
+    if (!polar_rotation(m[k]) || !(determinant(m[k]) > 0)) m[k] = Mat3<T>::identity();
 }
 
 }  // namespace lrc::detail
