@@ -9,12 +9,12 @@
 //     vertices with weight >= 0.5 on Skeleton_arm_joint_L__4_/__3_/__2_; the handle
 //     is those with weight >= 0.5 on the last, the hand), rotated rigidly by 30 and
 //     60 degrees about the shoulder joint (its bind position from the inverse bind
-//     matrix) about the axis perpendicular to the arm and the model's up (+y... the
-//     mesh axis least aligned with the arm);
+//     matrix), about the axis perpendicular to the arm (shoulder to hand centroid)
+//     and to the coordinate axis least aligned with it;
 //   armadillo-14k.obj, left arm (x < -0.17, y > -0.1; handle x < -0.37), the hand
 //     given a position only: targets on the swing of the hand about the fixed
 //     boundary's centroid by 45, 60 and 90 degrees (reachable);
-//   bars of ~2k, ~10k, ~40k ROI vertices bent 60 degrees (timing at the recommended k).
+//   bars of ~2k, ~10k, ~40k ROI vertices bent 60 degrees (k = 1, the recommended k, 10).
 // CGAL gets the same region as its ROI and the fixed set plus the handle as
 // control vertices (position-only handles: the handle translated, CGAL cannot
 // infer a handle's rotation). Its default weights for ARAP are cotangent weights.

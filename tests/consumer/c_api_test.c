@@ -281,6 +281,20 @@ int main(int argc, char** argv) {
     }
     printf("rotated handle 0 by 0.6 rad about z: a handle vertex moved %g\n", (double)moved);
     CHECK(moved > 0);
+    /* Refinement and a position-only handle: fields a zero-filled job and the helpers leave at 0. */
+    CHECK(transforms[0].position_only == 0);
+    job.iterations = LRC_RECOMMENDED_ITERATIONS;
+    CHECK_STATUS(lrc_pose(&job), LRC_STATUS_OK);
+    transforms[0].position_only = 1;
+    transforms[0].translation[1] = 0.05f;
+    CHECK_STATUS(lrc_pose(&job), LRC_STATUS_OK);
+    CHECK(all_finite(positions, 3u * render_vertices));
+    transforms[0].position_only = 2;
+    CHECK_STATUS(lrc_pose(&job), LRC_STATUS_INVALID_ARGUMENT);
+    transforms[0].position_only = 0;
+    job.iterations = LRC_MAX_ITERATIONS + 1;
+    CHECK_STATUS(lrc_pose(&job), LRC_STATUS_INVALID_ARGUMENT);
+    job.iterations = 0;
     CHECK(total_allocations == 0); /* lrc_pose never touches the allocator */
   }
 
