@@ -61,6 +61,9 @@ LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, translation);
 LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, rotation_vector);
 LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, scale);
 LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, has_rotation_vector);
+LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, position_only);
+static_assert(LRC_MAX_ITERATIONS == lrc::kMaxIterations && LRC_RECOMMENDED_ITERATIONS == lrc::kRecommendedIterations,
+              "LRC_*_ITERATIONS != lrc::k*Iterations");
 
 static_assert(sizeof(lrc_vertex_output) == sizeof(lrc::VertexOutput), "lrc_vertex_output size");
 LRC_SAME_FIELD(lrc_vertex_output, lrc::VertexOutput, positions);
@@ -200,6 +203,7 @@ lrc_status lrc_pose(const lrc_pose_job* c) {
   job.output.normals = c->output.normals;
   job.output.normal_stride = c->output.normal_stride;
   job.output.vertex_count = c->output.vertex_count;
+  job.iterations = c->iterations;
   return to_c(job.run());
 }
 

@@ -7,8 +7,11 @@
 //      b_i = -sum_j (M_i + M_j) e_ij + 2 sum_{j constrained} x_j, solved for the
 //      displacement from the rest pose (see the right-hand side below);
 //   3. forward and back substitution with the ROI's Cholesky factor L L^T = L_ff;
+//   4. with PoseJob::iterations, that many as-rigid-as-possible iterations on the
+//      same factor (lrc-math.md §4c; arap_refine.hpp), guarded like the first solve;
 // then area-weighted normals and the scatter to every render vertex.
 // Nothing here allocates; the workspace layout is fixed by pose_workspace_size().
+#include "arap_refine.hpp"
 #include "asset_impl.hpp"
 #include "cholesky_solve.hpp"
 #include "mat3.hpp"
@@ -45,7 +48,7 @@ struct HandleFrame {
 };
 
 struct Layout {
-  size_t positions, normals, transforms, local_positions, handles, total;
+  size_t positions, normals, transforms, local_positions, handles, refine, total;
 };
 
 Layout layout_for(const Asset* a) {
@@ -58,7 +61,9 @@ Layout layout_for(const Asset* a) {
   l.transforms = l.normals + align64(3 * n * sizeof(float));
   l.local_positions = l.transforms + align64(9 * nv * scalar);
   l.handles = l.local_positions + align64(4 * nv * scalar);
-  l.total = l.handles + align64(nh * handle_bytes);
+  l.refine = l.handles + align64(nh * handle_bytes);
+  const size_t refine_bytes = a->is_double ? sizeof(detail::RefineHandle<double>) : sizeof(detail::RefineHandle<float>);
+  l.total = l.refine + align64(nh * refine_bytes);
   return l;
 }
 
@@ -72,14 +77,16 @@ bool finite(float v) { return std::isfinite(v); }
 //    its size: bounds the conditioning, whatever the scale);
 //  * uniform scale |A|_F / sqrt(3) >= kMinScale = 1e-7 (a 1e-6 scale is accepted
 //    by every route; the polar is scale-invariant, see mat3.hpp).
-// HandleTransform::scale is not read: the helpers fold it into A.
+// HandleTransform::scale is not read: the helpers fold it into A. A position-only
+// handle is checked on its translation alone (its A is inferred).
 constexpr double kMinScale = 1e-7;
 
 Status check_transform(const HandleTransform& h) {
-  for (float v : h.linear)
-    if (!finite(v) || std::fabs(v) > 1e4f) return Status::bad_transform;
   for (float v : h.translation)
     if (!finite(v) || std::fabs(v) > 1e7f) return Status::bad_transform;
+  if (h.position_only) return Status::ok;
+  for (float v : h.linear)
+    if (!finite(v) || std::fabs(v) > 1e4f) return Status::bad_transform;
   if (h.has_rotation_vector)
     for (float v : h.rotation_vector)
       if (!finite(v) || std::fabs(v) > 1e3f) return Status::bad_transform;
@@ -95,6 +102,7 @@ Status check_transform(const HandleTransform& h) {
 }
 
 bool is_rotation(const HandleTransform& h) {
+  if (h.position_only) return true;  // its A is a fitted rotation
   Mat3<double> m;
   for (int k = 0; k < 9; ++k) m.m[k] = h.linear[k];
   const Mat3<double> g = detail::mul(detail::transpose(m), m);
@@ -104,11 +112,39 @@ bool is_rotation(const HandleTransform& h) {
   return detail::determinant(m) > 0;
 }
 
+// One ROI as the refinement reads it (arap_refine.hpp).
+template <class T>
+detail::RoiView<T> roi_view(const Asset* a, uint32_t roi_index) {
+  const format::RoiRecord& roi = a->rois[roi_index];
+  return {roi.free_count, roi.vertex_count, roi.handle_begin, roi.handle_count, a->region_map + roi.region_begin,
+          a->constraint_source + roi.constraint_begin, a->adjacency_begin + roi.free_begin + roi_index,
+          a->adjacency + roi.adjacency_begin, static_cast<const T*>(a->rest_positions)};
+}
+
+template <class T>
+Mat3<double> swing_of(const Asset* a, const format::HandleRecord& rec, const HandleTransform& h) {
+  T c[3];
+  if (!detail::fixed_centroid(roi_view<T>(a, rec.roi), c)) return Mat3<double>::identity();
+  const double centroid[3] = {c[0], c[1], c[2]}, t[3] = {h.translation[0], h.translation[1], h.translation[2]};
+  return detail::initial_swing(centroid, rec.pivot, t);
+}
+
+// A position-only handle's transform for the LRC solve: its linear part is the
+// swing of the fixed boundary's centroid-to-pivot direction onto the target's
+// (arap_refine.hpp), a rotation, so the one-shot result bends towards the target.
+HandleTransform position_only_transform(const Asset* a, uint32_t k, const HandleTransform& h) {
+  HandleTransform out = h;
+  out.has_rotation_vector = 0;
+  const Mat3<double> r = a->is_double ? swing_of<double>(a, a->handles[k], h) : swing_of<float>(a, a->handles[k], h);
+  for (int i = 0; i < 9; ++i) out.linear[i] = float(r.m[i]);
+  return out;
+}
+
 template <class T>
 void prepare_handles(const PoseJob& job, HandleFrame<T>* out) {
   const Asset* a = job.asset;
   for (uint32_t k = 0; k < a->counts->handle_count; ++k) {
-    const HandleTransform& h = job.handles[k];
+    const HandleTransform h = job.handles[k].position_only ? position_only_transform(a, k, job.handles[k]) : job.handles[k];
     HandleFrame<T>& f = out[k];
     Mat3<double> m;
     for (int i = 0; i < 9; ++i) m.m[i] = h.linear[i];
@@ -315,6 +351,38 @@ bool solution_plausible(const RoiSolve<T>& s, const GuardInputs<T>& g) {
                                          double(g.deviation2));
 }
 
+// As-rigid-as-possible refinement from the LRC solution (lrc-math.md §4c): each
+// iteration fits the free vertices' rotations (and position-only handles') to the
+// current solution (arap_refine.hpp), places the position-only handles again, then
+// the same right-hand side and substitution with M := R, and the same guard.
+template <class T>
+Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout, bool normalize) {
+  detail::RefineHandle<T>* rh = reinterpret_cast<detail::RefineHandle<T>*>(static_cast<uint8_t*>(job.workspace) + layout.refine);
+  bool any_position_only = false;
+  for (uint32_t j = 0; j < s.nh; ++j) {
+    rh[j].a = s.hf[j].a;
+    for (int i = 0; i < 3; ++i) rh[j].pivot[i] = s.hf[j].pivot[i], rh[j].translation[i] = s.hf[j].translation[i];
+    rh[j].position_only = job.handles[s.roi.handle_begin + j].position_only != 0;
+    any_position_only = any_position_only || rh[j].position_only;
+  }
+  const detail::RoiView<T> view = roi_view<T>(job.asset, s.index);
+  detail::start_rotations<T>(view, normalize, s.m);
+  for (uint32_t it = 0; it < job.iterations; ++it) {
+    detail::local_step<T, kLanes<T>>(view, rh, any_position_only, s.m, s.x);
+    GuardInputs<T> g;
+    if (any_position_only) detail::place_constrained<T, kLanes<T>>(view, rh, s.m, s.x, true);
+    for (uint32_t k = s.nf; k < s.nv; ++k) {  // the guard's constrained inputs, as constrain() takes them
+      const T* xk = s.x + kLanes<T> * size_t(k);
+      g.displacement2 = std::max(g.displacement2, xk[0] * xk[0] + xk[1] * xk[1] + xk[2] * xk[2]);
+      g.deviation2 = std::max(g.deviation2, deviation2(s.m[k]));
+    }
+    rhs(s, g);
+    substitute(job.asset, s);
+    if (!solution_plausible(s, g)) return Status::unstable_solve;
+  }
+  return Status::ok;
+}
+
 // One ROI: constrain, blend, right-hand side, substitute, guard, then write the
 // ROI's welded positions into the workspace (outputs are written by the scatter).
 template <class T>
@@ -326,6 +394,10 @@ Status solve_roi(const PoseJob& job, uint32_t roi_index, const Layout& layout, b
   rhs(s, g);
   substitute(job.asset, s);
   if (!solution_plausible(s, g)) return Status::unstable_solve;
+  if (job.iterations > 0) {
+    const Status st = refine_roi(job, s, layout, normalize);
+    if (st != Status::ok) return st;
+  }
   for (uint32_t k = 0; k < s.nv; ++k) {
     const T* xr = s.rest + 3 * size_t(s.map[k]);
     for (int i = 0; i < 3; ++i) positions[3 * size_t(s.map[k]) + i] = static_cast<float>(xr[i] + s.x[kLanes<T> * k + i]);
@@ -411,13 +483,14 @@ Status PoseJob::validate() const {
   if (blend != Blend::linear && blend != Blend::rotation) return Status::invalid_argument;
   if (normalize != Normalize::automatic && normalize != Normalize::never && normalize != Normalize::always)
     return Status::invalid_argument;
+  if (iterations > kMaxIterations) return Status::invalid_argument;
   if (reinterpret_cast<uintptr_t>(workspace) % kWorkspaceAlignment) return Status::invalid_argument;
   if (workspace_size < layout_for(asset).total) return Status::workspace_too_small;
   if (output.vertex_count < asset->counts->render_vertex_count) return Status::output_too_small;
   if (output.position_stride < 3 * sizeof(float) || (output.normals && output.normal_stride < 3 * sizeof(float)))
     return Status::invalid_argument;
   for (size_t k = 0; k < handle_count; ++k)
-    if (handles[k].has_rotation_vector > 1) return Status::invalid_argument;
+    if (handles[k].has_rotation_vector > 1 || handles[k].position_only > 1) return Status::invalid_argument;
   for (size_t k = 0; k < handle_count; ++k) {
     const Status s = check_transform(handles[k]);
     if (s != Status::ok) return s;

@@ -135,6 +135,14 @@ struct HandleTransform {
   float rotation_vector[3] = {0, 0, 0};
   float scale = 1.0f;                // informational: the uniform scale the helpers folded into A; never read
   uint8_t has_rotation_vector = 0;   // 0 or 1 (fixed width: the C struct is the same)
+  // 0 or 1 (else Status::invalid_argument). 1: only the position is given:
+  // `linear` and `rotation_vector` are ignored (and not checked), the handle keeps
+  // its rest shape rigidly and its pivot goes to pivot + translation. Its rotation
+  // is inferred: for the LRC solve, the swing that carries the direction from the
+  // ROI's fixed-boundary centroid to the pivot onto the direction to the target;
+  // then, each refinement iteration (PoseJob::iterations), the best rotation about
+  // the pivot fitting the handle's one-ring. Use it with iterations > 0.
+  uint8_t position_only = 0;
 };
 
 HandleTransform transform_identity();
@@ -164,6 +172,10 @@ enum class Normalize : uint32_t {
   never = 1,      // keep the raw linear frames (the pipeline is then linear in A and t)
   always = 2,     // polar-normalize every vertex transform
 };
+
+// PoseJob::iterations: at most this many; the recommended count is kRecommendedIterations.
+constexpr uint32_t kMaxIterations = 1000;
+constexpr uint32_t kRecommendedIterations = 5;
 
 // Bytes of caller workspace a PoseJob on `asset` needs (independent of the frame;
 // 0 for a null asset). Already a multiple of kWorkspaceAlignment: pass it to an
@@ -200,6 +212,12 @@ struct PoseJob {
   void* workspace = nullptr;                 // kWorkspaceAlignment-aligned
   size_t workspace_size = 0;
   VertexOutput output;
+  // As-rigid-as-possible refinement (lrc-math.md §4c): after the LRC solve, this
+  // many local/global iterations on the ROI's baked factor (0: the paper's
+  // one-shot result, bit for bit; at most kMaxIterations). Each iteration fits a
+  // rotation to every free vertex's edge fan, refits position-only handles,
+  // rebuilds the right-hand side and substitutes again (docs/runtime.md).
+  uint32_t iterations = 0;
 
   Status validate() const;
   Status run() const;
