@@ -65,4 +65,10 @@ if(LRC_INSTALL)
     COMPATIBILITY SameMinorVersion)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/lrcConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/lrcConfigVersion.cmake
     DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lrc)
+  # The asset-pipeline tools, whichever were built (LRC_BUILD_OFFLINE, LRC_BUILD_TOOLS).
+  foreach(tool lrc-bake lrc-pose lrc-morph)
+    if(TARGET ${tool})
+      install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    endif()
+  endforeach()
 endif()

@@ -1,7 +1,7 @@
 # Benchmarks (not tests): the runtime's per-frame job beside the paper's two-factor
 # pipeline solved with Eigen on the same ROI, and the solve's bytes-read bound.
 add_executable(lrc-bench-pose bench_pose.cpp)
-target_link_libraries(lrc-bench-pose PRIVATE lrc::offline lrc_warnings)
+target_link_libraries(lrc-bench-pose PRIVATE lrc::offline lrc_tool_support lrc_warnings)
 # runtime/src: the bench times the solve stages (cholesky_solve.hpp) on the asset internals
 # (asset_impl.hpp) directly; the only target that reads the runtime's private headers.
 target_include_directories(lrc-bench-pose PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
@@ -9,5 +9,5 @@ target_compile_definitions(lrc-bench-pose PRIVATE LRC_SHARED_MESHES="${PROJECT_S
 
 # Shape interpolation: Morph::at beside both systems solved from scratch with Eigen.
 add_executable(lrc-bench-morph bench_morph.cpp)
-target_link_libraries(lrc-bench-morph PRIVATE lrc::offline lrc_warnings)
+target_link_libraries(lrc-bench-morph PRIVATE lrc::offline lrc_tool_support lrc_warnings)
 target_compile_definitions(lrc-bench-morph PRIVATE LRC_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")

@@ -9,6 +9,7 @@
 #include "lrc/offline/morph.hpp"
 #include "lrc/offline/reference_solver.hpp"
 #include "lrc/offline/repair.hpp"
+#include "tool_cli.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -84,6 +85,9 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) steps = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--quick")) quick = true;
+    else if (!std::strcmp(argv[i], "--version")) return std::fputs(lrc::tools::version_line("lrc-bench-morph").c_str(), stdout), 0;
+    else if (!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help"))
+      return std::puts("usage: lrc-bench-morph [--steps N] [--quick] | --help | --version"), 0;
     else {
       std::fprintf(stderr, "usage: lrc-bench-morph [--steps N] [--quick]\n");
       return 2;

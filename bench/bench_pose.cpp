@@ -13,6 +13,7 @@
 #include "lrc/offline/procedural.hpp"
 #include "lrc/offline/reference_solver.hpp"
 #include "lrc/offline/roi_spec.hpp"
+#include "tool_cli.hpp"
 
 
 #include <algorithm>
@@ -82,12 +83,17 @@ RoiSpec roi_above(const Mesh& mesh, int axis, double region_fraction, double han
 
 }  // namespace
 
+const char* const kBenchPoseUsage = "usage: lrc-bench-pose [--frames N] [--quick] | --help | --version";
+
 int main(int argc, char** argv) {
   int frames = 100;
   bool quick = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--quick")) quick = true;
+    else if (!std::strcmp(argv[i], "--version")) return std::fputs(lrc::tools::version_line("lrc-bench-pose").c_str(), stdout), 0;
+    else if (!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help")) return std::puts(kBenchPoseUsage), 0;
+    else return std::fprintf(stderr, "lrc-bench-pose: unknown argument %s\n%s\n", argv[i], kBenchPoseUsage), 2;
   }
   std::vector<Case> cases;
   auto bar = [&](const char* name, int segments, int rings) {

@@ -14,6 +14,7 @@
 #include "renderer.h"
 #include "scenes.h"
 #include "swapchain.h"
+#include "tool_cli.hpp"
 #include "vulkan_context.h"
 
 #include <GLFW/glfw3.h>
@@ -51,11 +52,13 @@ struct Options {
   std::string samples = LRC_SAMPLES_DIR;
 };
 
-void usage() {
-  std::fprintf(stderr,
+// To stdout for --help (exit 0), to stderr after a usage error (exit 2).
+void usage(std::FILE* to) {
+  std::fprintf(to,
                "usage: lrc-demo [ASSET.lrc] [--scene NAME|ASSET.lrc] [--samples DIR] [--validate] [--linear]\n"
                "       lrc-demo --headless --frames N --size WxH --out DIR [--scene NAME|ASSET.lrc] [--dt S]\n"
                "                [--validate] [--wireframe] [--linear]\n"
+               "       lrc-demo --help | --version\n"
                "scenes: creature, cactus, figure (baked into %s), morph (lrc-morph in-betweens in %s/morph)\n",
                LRC_SAMPLES_DIR, LRC_SAMPLES_DIR);
 }
@@ -65,7 +68,10 @@ bool ends_with(const std::string& s, const char* suffix) {
   return s.size() >= n && s.compare(s.size() - n, n, suffix) == 0;
 }
 
-bool parse_options(int argc, char** argv, Options& o) {
+// What parse_options() found: options to run with, a usage error, or --help/--version answered.
+enum class Parsed { run, usage_error, answered };
+
+Parsed parse_options(int argc, char** argv, Options& o) {
 #ifndef NDEBUG
   o.validate = true;  // validation on in debug builds
 #endif
@@ -85,41 +91,45 @@ bool parse_options(int argc, char** argv, Options& o) {
     else if (a == "--linear") o.linear = true;
     else if (a == "--inject-validation-error") o.inject_validation_error = true;
     else if (a == "--frames") {
-      if (!(v = next("a count"))) return false;
+      if (!(v = next("a count"))) return Parsed::usage_error;
       o.frames = std::atoi(v);
       o.frames_given = true;
-      if (o.frames < 1) return false;
+      if (o.frames < 1) return Parsed::usage_error;
     } else if (a == "--size") {
-      if (!(v = next("WxH"))) return false;
+      if (!(v = next("WxH"))) return Parsed::usage_error;
       unsigned w = 0, h = 0;
       if (std::sscanf(v, "%ux%u", &w, &h) != 2 || w < 16 || h < 16 || w > 8192 || h > 8192) {
         std::fprintf(stderr, "lrc-demo: bad --size %s (want WxH, 16..8192)\n", v);
-        return false;
+        return Parsed::usage_error;
       }
       o.width = w;
       o.height = h;
     } else if (a == "--out") {
-      if (!(v = next("a folder"))) return false;
+      if (!(v = next("a folder"))) return Parsed::usage_error;
       o.out = v;
     } else if (a == "--scene") {
-      if (!(v = next("a scene name or .lrc path"))) return false;
+      if (!(v = next("a scene name or .lrc path"))) return Parsed::usage_error;
       o.scene = v;
     } else if (a == "--samples") {
-      if (!(v = next("a folder"))) return false;
+      if (!(v = next("a folder"))) return Parsed::usage_error;
       o.samples = v;
     } else if (a == "--dt") {
-      if (!(v = next("seconds"))) return false;
+      if (!(v = next("seconds"))) return Parsed::usage_error;
       o.dt = float(std::atof(v));
     } else if (a == "-h" || a == "--help") {
-      return false;
+      usage(stdout);
+      return Parsed::answered;
+    } else if (a == "--version") {
+      std::fputs(lrc::tools::version_line("lrc-demo").c_str(), stdout);
+      return Parsed::answered;
     } else if (!a.empty() && a[0] != '-') {
       o.scene = a;
     } else {
       std::fprintf(stderr, "lrc-demo: unknown option %s\n", a.c_str());
-      return false;
+      return Parsed::usage_error;
     }
   }
-  return true;
+  return Parsed::run;
 }
 
 struct SceneEntry {
@@ -704,8 +714,10 @@ int run_windowed(const Options& o) {
 
 int main(int argc, char** argv) {
   Options options;
-  if (!parse_options(argc, argv, options)) {
-    usage();
+  const Parsed parsed = parse_options(argc, argv, options);
+  if (parsed == Parsed::answered) return 0;
+  if (parsed == Parsed::usage_error) {
+    usage(stderr);
     return 2;
   }
   return options.headless ? run_headless(options) : run_windowed(options);

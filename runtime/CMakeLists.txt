@@ -5,6 +5,9 @@ add_library(lrc::runtime ALIAS lrc_runtime)
 set_target_properties(lrc_runtime PROPERTIES EXPORT_NAME runtime OUTPUT_NAME lrc_runtime
   POSITION_INDEPENDENT_CODE ON)
 target_compile_features(lrc_runtime PUBLIC cxx_std_17)
+# lrc::version() reports the project version; only version.cpp sees it.
+set_source_files_properties(src/version.cpp PROPERTIES COMPILE_DEFINITIONS
+  "LRC_VERSION_MAJOR=${PROJECT_VERSION_MAJOR};LRC_VERSION_MINOR=${PROJECT_VERSION_MINOR};LRC_VERSION_PATCH=${PROJECT_VERSION_PATCH}")
 target_include_directories(lrc_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -17,7 +20,7 @@ endif()
 # not linked by lrc_runtime. offline/ (its tools and lrc_offline), the demo and the
 # tests link it too; an engine that builds only the runtime does not configure it.
 if(LRC_BUILD_TOOLS OR LRC_BUILD_OFFLINE OR LRC_BUILD_DEMO)
-  add_library(lrc_tool_support STATIC tools/atomic_file.cpp)
+  add_library(lrc_tool_support STATIC tools/atomic_file.cpp tools/ply_write.cpp)
   target_compile_features(lrc_tool_support PUBLIC cxx_std_17)
   target_include_directories(lrc_tool_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
   target_link_libraries(lrc_tool_support PRIVATE lrc_warnings)

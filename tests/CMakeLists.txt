@@ -14,7 +14,7 @@ target_include_directories(lrc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lrc_test_support PUBLIC doctest::doctest lrc::runtime lrc_warnings)
 target_compile_definitions(lrc_test_support PUBLIC
   LRC_SHARED_MESHES="${LRC_SHARED_MESHES}" LRC_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  LRC_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  LRC_BINARY_DIR="${PROJECT_BINARY_DIR}" LRC_PROJECT_VERSION="${PROJECT_VERSION}")
 
 # Runtime tests link only the runtime (plus the offline baker to make assets when offline is built).
 file(GLOB runtime_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/*.cpp)

@@ -42,6 +42,12 @@ Inspection inspect_mesh(const Mesh& mesh) {
   return out;
 }
 
+Inspection inspect_mesh(const ImportedMesh& imported) {
+  Inspection out = inspect_mesh(imported.mesh);
+  out.report.warnings.insert(out.report.warnings.begin(), imported.warnings.begin(), imported.warnings.end());
+  return out;
+}
+
 std::string inspection_json(const Inspection& in, const std::string& path) {
   nlohmann::ordered_json j;
   j["file"] = path;

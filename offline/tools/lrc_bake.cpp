@@ -7,11 +7,13 @@
 #include "lrc/offline/roi_spec.hpp"
 #include "lrc/offline/topology.hpp"
 #include "lrc/offline/validate.hpp"
+#include "tool_cli.hpp"
 
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <iterator>
 #include <string>
 
 namespace {
@@ -19,6 +21,8 @@ namespace {
 const char* kUsage =
     "usage: lrc-bake MESH (--spec SPEC.json | --sel FILE.sel) -o ASSET.lrc [--precision float|double] [--quiet]\n"
     "       lrc-bake --inspect MESH [--json]\n"
+    "       lrc-bake --help | --version\n"
+    "SPEC.json or FILE.sel '-': read from stdin (for scripts).\n"
     "MESH: .obj .off .ply .gltf .glb. See docs/roi-spec.md for the spec and docs/format.md for the asset.\n"
     "--resource-root DIR: a .gltf's buffer files may lie anywhere inside DIR (default: only inside the\n"
     "  .gltf's own folder); absolute paths, '..' and links leading out, and non-regular files are refused.\n";
@@ -78,6 +82,9 @@ int main(int argc, char** argv) {
       } else if (a == "-h" || a == "--help") {
         std::cout << kUsage;
         return 0;
+      } else if (a == "--version") {
+        std::cout << lrc::tools::version_line("lrc-bake");
+        return 0;
       } else if (!a.empty() && a[0] == '-') return usage_error("unknown option " + a);
       else if (mesh_path.empty()) mesh_path = a;
       else return usage_error("unexpected argument " + a);
@@ -90,13 +97,17 @@ int main(int argc, char** argv) {
   try {
     const ImportedMesh imported = import_mesh_file(mesh_path, import_options);
     if (inspect) {
-      const Inspection in = inspect_mesh(imported.mesh);
+      const Inspection in = inspect_mesh(imported);  // with the importer's warnings, as the bake prints them
       std::cout << (json ? inspection_json(in, mesh_path) : inspection_text(in, mesh_path));
       return in.bakeable() ? 0 : 1;
     }
     if (out_path.empty()) return usage_error("no output given (-o ASSET.lrc)");
     if (spec_path.empty() == sel_path.empty()) return usage_error("give exactly one of --spec and --sel");
-    refuse_output_over_inputs(out_path, {&mesh_path, &spec_path, &sel_path});
+    // '-' is stdin, read whole here, before any work; it names no file -o could overwrite.
+    std::string stdin_text;
+    if (spec_path == "-" || sel_path == "-") stdin_text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
+    const std::string no_file;
+    refuse_output_over_inputs(out_path, {&mesh_path, spec_path == "-" ? &no_file : &spec_path, sel_path == "-" ? &no_file : &sel_path});
     const auto t0 = std::chrono::steady_clock::now();
     const MeshReport report = validate_mesh(imported.mesh);
     if (!report.ok()) {
@@ -118,8 +129,11 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "lrc-bake: %3.0f%% %s... (%.1f s)\n", 100 * p.fraction, p.stage, seconds);
       };
     const Topology topo = build_topology(imported.mesh);
-    const std::vector<RoiSpec> rois = spec_path.empty() ? std::vector<RoiSpec>{read_sel_file(sel_path, imported.mesh)}
-                                                        : read_roi_spec_file(spec_path, imported.mesh, topo);
+    std::vector<RoiSpec> rois;
+    if (sel_path == "-") rois = {parse_sel(stdin_text, imported.mesh, "<stdin>")};
+    else if (!sel_path.empty()) rois = {read_sel_file(sel_path, imported.mesh)};
+    else if (spec_path == "-") rois = parse_roi_spec(stdin_text, imported.mesh, topo, "<stdin>");
+    else rois = read_roi_spec_file(spec_path, imported.mesh, topo);
     const BakeResult result = bake_asset(imported.mesh, imported.render, topo, rois, options);
     for (const auto& w : result.warnings) std::cerr << "lrc-bake: warning: " << w << "\n";
     write_verified_asset(out_path, result.bytes);

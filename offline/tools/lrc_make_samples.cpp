@@ -25,11 +25,13 @@
 #include "lrc/offline/roi_spec.hpp"
 #include "lrc/offline/topology.hpp"
 #include "lrc/offline/validate.hpp"
+#include "tool_cli.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <string>
 #include <utility>
@@ -504,8 +506,11 @@ bool refuse(const Character& c, const std::string& problem) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: lrc-make-samples OUTDIR\n");
+  const char* const usage = "usage: lrc-make-samples OUTDIR | --help | --version\n";
+  if (argc == 2 && (!std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "--help"))) return std::fputs(usage, stdout), 0;
+  if (argc == 2 && !std::strcmp(argv[1], "--version")) return std::fputs(lrc::tools::version_line("lrc-make-samples").c_str(), stdout), 0;
+  if (argc != 2 || argv[1][0] == '-') {
+    std::fprintf(stderr, "%s", usage);
     return 2;
   }
   std::string dir = argv[1];

@@ -5,11 +5,14 @@
 //   lrc-morph A B --steps N -o frames/out_%d.obj     (t = k/(N-1), k = 0..N-1)
 //   lrc-morph A B --repair ...                        (topology repair planned on A)
 #include "atomic_file.hpp"
+#include "lrc/offline/encoding.hpp"
 #include "lrc/offline/export_gltf.hpp"
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/morph.hpp"
 #include "lrc/offline/repair.hpp"
 #include "lrc/offline/validate.hpp"
+#include "ply_write.hpp"
+#include "tool_cli.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -27,15 +30,18 @@ namespace {
 const char* const kUsage =
     "usage: lrc-morph A B (--t T | --steps N) -o OUT [--linear] [--anchor V] [--repair]\n"
     "                 [--coherence-angle RAD] [--seconds S]\n"
+    "       lrc-morph --help | --version\n"
     "  A, B       two poses with identical connectivity (OBJ, OFF, PLY, glTF/GLB)\n"
     "  --t T      one in-between at t = T (0: A, 1: B rigidly aligned to A)\n"
     "  --steps N  N in-betweens at t = k/(N-1), k = 0..N-1 (N >= 2); OUT is a pattern\n"
     "             with %d or {} for k (zero-padded to 3 digits), else _NNN is inserted\n"
     "             before the extension\n"
-    "  -o OUT     output OBJ (written atomically); OUT ending in .glb: one glTF 2.0 file\n"
+    "  -o OUT     output by extension, written atomically: .obj (v and f), .ply (binary\n"
+    "             little-endian, positions, area-weighted normals, faces); .glb: one glTF 2.0 file\n"
     "             instead, the first in-between as the mesh, the others as morph targets,\n"
     "             with an animation \"morph\" that plays them in order (no pattern)\n"
     "  --seconds S  length of that animation (default 1)\n"
+    "             Any other extension (.gltf too: use .glb) is refused with exit 2.\n"
     "  --linear   write the linear interpolation of positions instead (for comparison)\n"
     "  --anchor V anchor vertex (default: nearest the centroid; one-component meshes)\n"
     "  --coherence-angle RAD\n"
@@ -57,15 +63,6 @@ struct Args {
   double coherence_angle = MorphOptions{}.coherence_angle;
   double seconds = GltfMorphOptions{}.seconds;
 };
-
-// The importers' extension rule (case-insensitive); any other name is an OBJ.
-bool ends_with_glb(const std::string& path) {
-  try {
-    return mesh_format_from_path(path) == MeshFormat::glb;
-  } catch (const Error&) {
-    return false;
-  }
-}
 
 [[noreturn]] void usage_error(const std::string& message) {
   std::cerr << "lrc-morph: " << message << "\n" << kUsage;
@@ -98,6 +95,9 @@ Args parse(int argc, char** argv) {
     if (s == "-h" || s == "--help") {
       std::cout << kUsage;
       std::exit(0);
+    } else if (s == "--version") {
+      std::cout << lrc::tools::version_line("lrc-morph");
+      std::exit(0);
     } else if (s == "--t" || s == "-t") {
       args.t = parse_double(s, value());
       args.has_t = true;
@@ -129,6 +129,12 @@ Args parse(int argc, char** argv) {
   if (positional.size() != 2) usage_error("expected two input meshes A and B, got " + std::to_string(positional.size()));
   if (args.has_t == (args.steps > 0)) usage_error("give exactly one of --t T and --steps N");
   if (args.out.empty()) usage_error("missing -o OUT");
+  // The output format comes from OUT's extension (case-insensitive), decided before any work.
+  const std::string ext = lrc::tools::lower_extension(args.out);
+  if (ext == "gltf") usage_error("-o " + args.out + ": .gltf output is not supported; write .glb (the same glTF 2.0 content in one binary file)");
+  if (ext != "obj" && ext != "ply" && ext != "glb")
+    usage_error("-o " + args.out + ": lrc-morph writes .obj, .ply or .glb, not " +
+                (ext.empty() ? std::string("a name without extension") : "." + ext));
   args.a = positional[0];
   args.b = positional[1];
   return args;
@@ -151,7 +157,8 @@ std::string output_path(const std::string& pattern, int k) {
 
 Mesh import(const std::string& path) {
   ImportedMesh im = import_mesh_file(path);
-  for (const auto& w : im.warnings) std::cerr << "lrc-morph: " << path << ": warning: " << w << "\n";
+  // The importers' warnings already start with the file name: one prefix, as lrc-bake prints them.
+  for (const auto& w : im.warnings) std::cerr << "lrc-morph: warning: " << w << "\n";
   return std::move(im.mesh);
 }
 
@@ -211,6 +218,19 @@ void refuse_oversized_glb(const Args& args, const Mesh& a, int count) {
                 " bytes, over the format's 4 GiB limit; use fewer --steps or OBJ output");
 }
 
+// One in-between as PLY: float positions, area-weighted unit normals (lrc-bake's rule), faces.
+void write_ply(const std::string& path, const std::vector<Eigen::Vector3d>& x, const std::vector<Face>& faces) {
+  const std::vector<Eigen::Vector3d> n = area_weighted_normals(x, faces);
+  std::vector<float> positions(3 * x.size()), normals(3 * x.size());
+  for (size_t v = 0; v < x.size(); ++v)
+    for (int c = 0; c < 3; ++c) positions[3 * v + size_t(c)] = float(x[v][c]), normals[3 * v + size_t(c)] = float(n[v][c]);
+  std::vector<uint32_t> indices;
+  indices.reserve(3 * faces.size());
+  for (const Face& f : faces) indices.insert(indices.end(), f.begin(), f.end());
+  const std::string problem = lrc::tools::write_ply_file(path, positions.data(), normals.data(), x.size(), indices.data(), faces.size());
+  if (!problem.empty()) throw Error(problem);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -218,7 +238,8 @@ int main(int argc, char** argv) {
   try {
     using clock = std::chrono::steady_clock;
     const int count = args.steps > 0 ? args.steps : 1;
-    const bool glb = ends_with_glb(args.out);
+    const std::string format = lrc::tools::lower_extension(args.out);  // obj, ply or glb (checked in parse())
+    const bool glb = format == "glb";
     refuse_output_over_inputs(args, count, glb);
     Mesh a = import(args.a);
     const std::string hint =
@@ -260,7 +281,10 @@ int main(int argc, char** argv) {
         continue;
       }
       const std::string path = args.steps > 0 ? output_path(args.out, k) : args.out;
-      write_obj_file(path, x, morph.faces());
+      if (format == "ply")
+        write_ply(path, x, morph.faces());
+      else
+        write_obj_file(path, x, morph.faces());
       std::printf("in-between %d/%d (t=%.3f): %.1f ms -> %s\n", k + 1, count, t, ms, path.c_str());
     }
     if (glb) {

@@ -204,3 +204,10 @@ lrc_status lrc_pose(const lrc_pose_job* c) {
 }
 
 }  // extern "C"
+
+extern "C" {
+
+uint32_t lrc_version(void) { return lrc::version(); }
+const char* lrc_version_string(void) { return lrc::version_string(); }
+
+}  // extern "C"

@@ -2,6 +2,8 @@
 // only the runtime (the way an engine would). --repeat N measures the per-frame job.
 #include "atomic_file.hpp"
 #include "lrc/lrc.hpp"
+#include "ply_write.hpp"
+#include "tool_cli.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -17,7 +19,10 @@ namespace {
 const char* kUsage =
     "usage: lrc-pose ASSET.lrc [--handle ROI/HANDLE (--rotate ax,ay,az,deg | --matrix m00,...,m22 | --def FILE.def)\n"
     "                [--scale s] [--translate x,y,z]]... [--blend linear|rotation] [--normalize auto|never|always]\n"
-    "                -o OUT.obj [--repeat N]\n"
+    "                -o OUT.obj|OUT.ply [--repeat N]\n"
+    "       lrc-pose --help | --version\n"
+    "-o by extension: .obj (welded vertices, v and f), .ply (binary little-endian, one vertex per render\n"
+    "vertex with position and normal, so normal seams stay split); any other extension is refused (exit 2).\n"
     "Each transform flag applies to the preceding --handle. --def reads a 4x4 row-major matrix M\n"
     "(column vectors: A = M's 3x3, t = M's last column, pivot 0: the handle's baked pivot is compensated).\n";
 
@@ -98,7 +103,14 @@ int main(int argc, char** argv) {
       edits.emplace_back();
       handle_names.push_back(value());
     } else if (a == "--rotate") {
-      const auto v = numbers(value(), 4, "--rotate");
+      const std::string text = value();
+      const auto v = numbers(text, 4, "--rotate");
+      // Named here: the runtime only says bad_transform for a zero axis (lrc.hpp).
+      const float axis[3] = {float(v[0]), float(v[1]), float(v[2])};
+      const float length_squared = axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2];
+      if (!(length_squared > 0) || !std::isfinite(length_squared))
+        die("usage: --rotate: the axis " + text.substr(0, text.find_last_of(',')) + " has " +
+            (length_squared > 0 ? "an overflowing length" : "zero length") + " (ax,ay,az must be a nonzero direction)");
       Edit& e = current();
       e.axis_angle = true;
       std::copy(v.begin(), v.begin() + 3, e.axis);
@@ -138,6 +150,9 @@ int main(int argc, char** argv) {
     } else if (a == "-h" || a == "--help") {
       std::fputs(kUsage, stdout);
       return 0;
+    } else if (a == "--version") {
+      std::fputs(lrc::tools::version_line("lrc-pose").c_str(), stdout);
+      return 0;
     } else if (!a.empty() && a[0] == '-') {
       die("usage: unknown option " + a + "\n" + kUsage);
     } else if (asset_path.empty()) {
@@ -150,6 +165,13 @@ int main(int argc, char** argv) {
   inputs.push_back(asset_path);
   for (const std::string& in : inputs)
     if (lrc::tools::same_file(in, out_path)) die("-o " + out_path + " is the input " + in + ": refusing to overwrite it");
+  // The format comes from -o's extension, decided before any work
+  // (after the refusal to overwrite an input, the more specific message).
+  const std::string out_format = lrc::tools::lower_extension(out_path);
+  if (out_format != "obj" && out_format != "ply")
+    die("usage: -o " + out_path + ": lrc-pose writes .obj or .ply, not " +
+        (out_format.empty() ? std::string("a name without extension") : "." + out_format) +
+        (out_format == "glb" || out_format == "gltf" ? " (a posed glTF needs the source glTF, which an asset does not keep)" : ""));
 
   const lrc::Status st = lrc::load_asset_file(asset_path.c_str(), &asset);
   if (st != lrc::Status::ok) die(asset_path + ": " + lrc::status_message(st));
@@ -218,6 +240,15 @@ int main(int argc, char** argv) {
   if (repeat) {
     std::sort(times.begin(), times.end());
     std::printf("per-frame median: %.4f ms (%d runs, %u render vertices)\n", times[times.size() / 2], runs, render_count);
+  }
+
+  if (out_format == "ply") {
+    const std::string problem = lrc::tools::write_ply_file(out_path, positions.data(), normals.data(), render_count,
+                                                           lrc::asset_render_indices(asset), lrc::asset_face_count(asset));
+    if (!problem.empty()) die(problem);
+    std::free(workspace);
+    lrc::destroy_asset(asset);
+    return 0;
   }
 
   // Write every welded vertex in its original order with the faces (OBJ, 1-based).

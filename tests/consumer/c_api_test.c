@@ -94,6 +94,19 @@ int main(int argc, char** argv) {
   }
   path = argv[1];
 
+  /* The release version: the packed number and the string agree, and match the
+   * installed package's version when the build says which (find_package consumer). */
+  {
+    char text[32];
+    const uint32_t v = lrc_version();
+    CHECK(lrc_version_string() != NULL);
+    sprintf(text, "%u.%u.%u", (unsigned)(v / 10000u), (unsigned)(v / 100u % 100u), (unsigned)(v % 100u));
+    CHECK(strcmp(text, lrc_version_string()) == 0);
+#ifdef LRC_EXPECTED_VERSION
+    CHECK(strcmp(LRC_EXPECTED_VERSION, lrc_version_string()) == 0);
+#endif
+  }
+
   /* Status messages: every value has one, unknown values too. */
   for (k = 0; k <= (size_t)LRC_STATUS_BAD_TRANSFORM; ++k) CHECK(lrc_status_message((lrc_status)k) != NULL);
   CHECK(strcmp(lrc_status_message(LRC_STATUS_OK), "ok") == 0);

@@ -51,6 +51,16 @@ config=$(find "$tmp/prefix" -name lrcConfig.cmake | head -n 1)
 [[ -f $(dirname "$config")/lrcTargets.cmake ]] || { echo "missing after install: lrcTargets.cmake"; exit 1; }
 pass "installed headers lrc.hpp, lrc.h and package ${config#"$tmp/prefix/"}"
 
+# The pipeline tools come with the package whenever they were built (top-level install rules).
+for tool in lrc-bake lrc-pose lrc-morph; do
+  built=$(find "$build/offline" "$build/runtime" -maxdepth 1 -name "$tool" -type f 2> /dev/null | head -n 1)
+  [[ -n $built ]] || { echo "note: $tool was not built in $build: not expected in the prefix"; continue; }
+  [[ -x $tmp/prefix/bin/$tool ]] || { echo "missing after install: bin/$tool"; exit 1; }
+  version=$(run "$tmp/prefix/bin/$tool" --version)
+  [[ $version =~ ^$tool\ [0-9]+\.[0-9]+\.[0-9]+\ \(asset\ format\ [0-9]+\)$ ]] || { echo "bin/$tool --version printed: $version"; exit 1; }
+  pass "installed bin/$tool: $version"
+done
+
 step "(a) configure and build the find_package consumer"
 run cmake -S "$here/find_package" -B "$tmp/find_package" "${generator[@]}" "${build_type[@]}" \
   -DCMAKE_PREFIX_PATH="$tmp/prefix" > "$tmp/find_package.configure.log" || { cat "$tmp/find_package.configure.log"; exit 1; }
@@ -108,8 +118,9 @@ step "(c) compile each runtime source alone: g++ -std=c++17 -fno-exceptions -fno
 mkdir -p "$tmp/objects"
 count=0
 for source in "$root"/runtime/src/*.cpp; do
+  # version.cpp gets the project version from CMake; any value proves it compiles alone.
   run g++ -std=c++17 -fno-exceptions -fno-rtti -Wall -Wextra -Werror -I "$root/runtime/include" \
-    -c "$source" -o "$tmp/objects/$(basename "$source" .cpp).o"
+    -DLRC_VERSION_MAJOR=0 -DLRC_VERSION_MINOR=0 -DLRC_VERSION_PATCH=0 -c "$source" -o "$tmp/objects/$(basename "$source" .cpp).o"
   count=$((count + 1))
 done
 pass "$count runtime sources compile with exceptions and RTTI off"

@@ -33,6 +33,10 @@ extern "C" {
 /* The asset format version this runtime reads (lrc::kFormatVersion). Other
  * versions fail with LRC_STATUS_UNSUPPORTED_VERSION: rebake the asset. */
 #define LRC_FORMAT_VERSION 1u
+/* The runtime's release version (lrc::version()): major * 10000 + minor * 100 +
+ * patch (0.1.0 -> 100); lrc_version_string(): the same as text ("0.1.0", static). */
+uint32_t lrc_version(void);
+const char* lrc_version_string(void);
 /* Required alignment of the lrc_pose() workspace, in bytes (lrc::kWorkspaceAlignment). */
 #define LRC_WORKSPACE_ALIGNMENT 64u
 

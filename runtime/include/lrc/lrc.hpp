@@ -33,6 +33,12 @@ namespace lrc {
 // with Status::unsupported_version: rebake them with the matching lrc-bake.
 constexpr uint32_t kFormatVersion = 1;
 
+// The runtime's release version (the CMake project version, e.g. 0.1.0), packed as
+// major * 10000 + minor * 100 + patch (0.1.0 -> 100), and as text ("0.1.0"; static,
+// never null). Distinct from kFormatVersion: a release may keep the asset format.
+uint32_t version();
+const char* version_string();
+
 enum class Status : int32_t {
   ok = 0,
   invalid_argument,      // null pointer, zero size, count mismatch in a call

@@ -17,6 +17,8 @@ if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(c_api_test PRIVATE -Wall -Wextra -Wpedantic -Werror)
 endif()
 target_link_libraries(c_api_test PRIVATE lrc::runtime)
+# lrc_version() must report the version of the package found (lrcConfigVersion.cmake).
+target_compile_definitions(c_api_test PRIVATE LRC_EXPECTED_VERSION="${lrc_VERSION}")
 find_library(LRC_CONSUMER_LIBM m)
 if(LRC_CONSUMER_LIBM)
   target_link_libraries(c_api_test PRIVATE ${LRC_CONSUMER_LIBM})

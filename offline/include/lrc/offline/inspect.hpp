@@ -2,6 +2,7 @@
 // one-frame exact-reconstruction check (lrc-math.md §6 check 2) per component.
 #pragma once
 
+#include "lrc/offline/import.hpp"
 #include "lrc/offline/mesh.hpp"
 #include "lrc/offline/validate.hpp"
 
@@ -18,6 +19,9 @@ struct Inspection {
 };
 
 Inspection inspect_mesh(const Mesh& mesh);
+// The same for an imported file, whose report.warnings then start with the importer's
+// warnings (imported.warnings, in order): every warning lrc-bake prints before baking.
+Inspection inspect_mesh(const ImportedMesh& imported);
 std::string inspection_json(const Inspection& inspection, const std::string& path);
 std::string inspection_text(const Inspection& inspection, const std::string& path);
 
