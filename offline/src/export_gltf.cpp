@@ -203,4 +203,44 @@ void write_gltf_morph_file(const std::string& path, const std::vector<std::vecto
   write_file_atomically(path, gltf_morph_bytes(poses, faces, options));
 }
 
+namespace {
+
+uint32_t read_u32(const std::vector<uint8_t>& bytes, size_t at) {
+  return uint32_t(bytes[at]) | uint32_t(bytes[at + 1]) << 8 | uint32_t(bytes[at + 2]) << 16 | uint32_t(bytes[at + 3]) << 24;
+}
+
+std::string base64(const uint8_t* data, size_t size) {
+  static const char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((size + 2) / 3 * 4);
+  for (size_t i = 0; i < size; i += 3) {
+    const uint32_t chunk = uint32_t(data[i]) << 16 | (i + 1 < size ? uint32_t(data[i + 1]) << 8 : 0u) | (i + 2 < size ? uint32_t(data[i + 2]) : 0u);
+    out.push_back(kDigits[chunk >> 18 & 63]);
+    out.push_back(kDigits[chunk >> 12 & 63]);
+    out.push_back(i + 1 < size ? kDigits[chunk >> 6 & 63] : '=');
+    out.push_back(i + 2 < size ? kDigits[chunk & 63] : '=');
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string gltf_morph_text(const std::vector<std::vector<Eigen::Vector3d>>& poses, const std::vector<Face>& faces,
+                            const GltfMorphOptions& options) {
+  // Unpacks the GLB written just above (its layout is ours: header, JSON chunk, BIN chunk).
+  const std::vector<uint8_t> glb = gltf_morph_bytes(poses, faces, options);
+  const size_t json_size = read_u32(glb, 12);
+  const size_t bin_at = 20 + json_size;
+  const size_t bin_size = read_u32(glb, bin_at);
+  json doc = json::parse(glb.begin() + 20, glb.begin() + std::ptrdiff_t(bin_at));
+  doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(glb.data() + bin_at + 8, bin_size);
+  return doc.dump(1, ' ') + "\n";
+}
+
+void write_gltf_morph_text_file(const std::string& path, const std::vector<std::vector<Eigen::Vector3d>>& poses,
+                                const std::vector<Face>& faces, const GltfMorphOptions& options) {
+  const std::string text = gltf_morph_text(poses, faces, options);
+  write_file_atomically(path, std::vector<uint8_t>(text.begin(), text.end()));
+}
+
 }  // namespace lrc::offline

@@ -40,8 +40,9 @@ const char* const kUsage =
     "             little-endian, positions, area-weighted normals, faces); .glb: one glTF 2.0 file\n"
     "             instead, the first in-between as the mesh, the others as morph targets,\n"
     "             with an animation \"morph\" that plays them in order (no pattern)\n"
+    "             (.gltf: the same as JSON text, the buffer embedded as a base64 data: URI).\n"
+    "             Any other extension is refused with exit 2.\n"
     "  --seconds S  length of that animation (default 1)\n"
-    "             Any other extension (.gltf too: use .glb) is refused with exit 2.\n"
     "  --linear   write the linear interpolation of positions instead (for comparison)\n"
     "  --anchor V anchor vertex (default: nearest the centroid; one-component meshes)\n"
     "  --coherence-angle RAD\n"
@@ -131,9 +132,8 @@ Args parse(int argc, char** argv) {
   if (args.out.empty()) usage_error("missing -o OUT");
   // The output format comes from OUT's extension (case-insensitive), decided before any work.
   const std::string ext = lrc::tools::lower_extension(args.out);
-  if (ext == "gltf") usage_error("-o " + args.out + ": .gltf output is not supported; write .glb (the same glTF 2.0 content in one binary file)");
-  if (ext != "obj" && ext != "ply" && ext != "glb")
-    usage_error("-o " + args.out + ": lrc-morph writes .obj, .ply or .glb, not " +
+  if (ext != "obj" && ext != "ply" && ext != "glb" && ext != "gltf")
+    usage_error("-o " + args.out + ": lrc-morph writes .obj, .ply, .glb or .gltf, not " +
                 (ext.empty() ? std::string("a name without extension") : "." + ext));
   args.a = positional[0];
   args.b = positional[1];
@@ -238,8 +238,8 @@ int main(int argc, char** argv) {
   try {
     using clock = std::chrono::steady_clock;
     const int count = args.steps > 0 ? args.steps : 1;
-    const std::string format = lrc::tools::lower_extension(args.out);  // obj, ply or glb (checked in parse())
-    const bool glb = format == "glb";
+    const std::string format = lrc::tools::lower_extension(args.out);  // obj, ply, glb or gltf (checked in parse())
+    const bool glb = format == "glb" || format == "gltf";  // one glTF file for all in-betweens
     refuse_output_over_inputs(args, count, glb);
     Mesh a = import(args.a);
     const std::string hint =
@@ -288,7 +288,10 @@ int main(int argc, char** argv) {
       std::printf("in-between %d/%d (t=%.3f): %.1f ms -> %s\n", k + 1, count, t, ms, path.c_str());
     }
     if (glb) {
-      write_gltf_morph_file(args.out, poses, morph.faces(), gltf);
+      if (format == "gltf")
+        write_gltf_morph_text_file(args.out, poses, morph.faces(), gltf);
+      else
+        write_gltf_morph_file(args.out, poses, morph.faces(), gltf);
       if (count == 1)
         std::printf("wrote %s: one in-between (a plain mesh)\n", args.out.c_str());
       else

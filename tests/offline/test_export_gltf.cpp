@@ -49,15 +49,21 @@ tinygltf::Model load(const std::vector<uint8_t>& bytes) {
   return model;
 }
 
+// In-betweens at `ts` of `a` and `a` twisted about z by `angle` per unit of z.
+std::vector<std::vector<Eigen::Vector3d>> twisted_in_betweens(const Mesh& a, double angle, std::initializer_list<double> ts) {
+  Mesh b = a;
+  for (auto& p : b.positions) p = Eigen::AngleAxisd(angle * p.z(), Eigen::Vector3d::UnitZ()) * p;
+  Morph morph(a, b);
+  std::vector<std::vector<Eigen::Vector3d>> poses;
+  for (double t : ts) poses.push_back(morph.at(t));
+  return poses;
+}
+
 }  // namespace
 
 TEST_CASE("glTF export: in-betweens become morph targets with an animation that plays them") {
   const Mesh a = make_bar(8, 16, 0.1, 1.0);
-  Mesh b = a;
-  for (auto& p : b.positions) p = Eigen::AngleAxisd(2.0 * p.z(), Eigen::Vector3d::UnitZ()) * p;
-  Morph morph(a, b);
-  std::vector<std::vector<Eigen::Vector3d>> poses;
-  for (double t : {0.0, 0.5, 1.0}) poses.push_back(morph.at(t));
+  const std::vector<std::vector<Eigen::Vector3d>> poses = twisted_in_betweens(a, 2.0, {0.0, 0.5, 1.0});
   GltfMorphOptions options;
   options.seconds = 2.0;
   options.names = {"t=0", "t=0.5", "t=1"};
@@ -154,4 +160,32 @@ TEST_CASE("glTF export: one pose is a plain mesh; bad input is an Error that nam
   CHECK(message_of({bar.positions}, out_of_range, 1).find("face 7 index 999") != std::string::npos);
   CHECK(message_of({bar.positions, bar.positions}, bar.faces, 0).find("seconds") != std::string::npos);
   CHECK(message_of({bar.positions, bar.positions}, bar.faces, 1).empty());
+}
+
+TEST_CASE("glTF export: the .gltf text variant is the GLB's JSON with the buffer embedded as base64") {
+  const Mesh a = make_bar(4, 6, 0.1, 1.0);
+  // 4 poses: the buffer size exercises base64 padding
+  const std::vector<std::vector<Eigen::Vector3d>> poses = twisted_in_betweens(a, 1.0, {0.0, 1.0 / 3, 2.0 / 3, 1.0});
+  const std::vector<uint8_t> glb = gltf_morph_bytes(poses, a.faces);
+  const std::string text = gltf_morph_text(poses, a.faces);
+  CHECK(text == gltf_morph_text(poses, a.faces));  // deterministic
+  REQUIRE(text.find("\"uri\": \"data:application/octet-stream;base64,") != std::string::npos);
+  tinygltf::TinyGLTF loader;
+  tinygltf::Model from_text;
+  std::string err, warn;
+  const bool ok = loader.LoadASCIIFromString(&from_text, &err, &warn, text.data(), static_cast<unsigned>(text.size()), "");
+  INFO(err << warn);
+  REQUIRE(ok);
+  const tinygltf::Model from_glb = load(glb);
+  REQUIRE(from_text.buffers.size() == 1);
+  CHECK(from_text.buffers[0].data == from_glb.buffers[0].data);  // the same bytes, decoded
+  CHECK(from_text.accessors.size() == from_glb.accessors.size());
+  CHECK(from_text.meshes[0].primitives[0].targets.size() == 3);
+  CHECK(from_text.animations.size() == 1);
+  // lrc's own importer reads it too (data: URIs need no file): the base mesh is pose 0.
+  const ImportedMesh imported = import_mesh_memory(text.data(), text.size(), MeshFormat::gltf, "morph.gltf");
+  REQUIRE(imported.mesh.positions.size() == a.positions.size());
+  double d = 0;
+  for (size_t v = 0; v < a.positions.size(); ++v) d = std::max(d, (imported.mesh.positions[v] - poses[0][v]).norm());
+  CHECK(d < 1e-6);
 }

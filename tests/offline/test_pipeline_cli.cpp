@@ -251,8 +251,7 @@ TEST_CASE("pipeline: lrc-pose and lrc-morph refuse an unsupported -o extension w
     const char* out;
   };
   for (const Case& c : {Case{&kPose, &pose, "posed.glb"}, Case{&kPose, &pose, "posed.gltf"}, Case{&kPose, &pose, "posed.stl"},
-                        Case{&kPose, &pose, "posed"}, Case{&kPose, &pose, "posed.obj.txt"}, Case{&kMorph, &morph, "mid.gltf"},
-                        Case{&kMorph, &morph, "mid.stl"}, Case{&kMorph, &morph, "mid"}, Case{&kMorph, &steps, "f_%d.off"}}) {
+                        Case{&kPose, &pose, "posed"}, Case{&kPose, &pose, "posed.obj.txt"}, Case{&kMorph, &morph, "mid.stl"}, Case{&kMorph, &morph, "mid"}, Case{&kMorph, &steps, "f_%d.off"}}) {
     CAPTURE(c.out);
     const ToolRun run = lrc::test::run_tool(*c.tool, dir, *c.args + quote(dir / c.out));
     CHECK(run.code == 2);
@@ -305,4 +304,22 @@ TEST_CASE("pipeline: -o NAME.ply writes a binary PLY with positions, normals and
     for (size_t v = 0; v < a.mesh.positions.size(); ++v) d = std::max(d, (a.mesh.positions[v] - b.mesh.positions[v]).norm());
     CHECK(d < 1e-6);
   }
+}
+
+TEST_CASE("pipeline: lrc-morph -o NAME.gltf writes the glTF as text with the buffer embedded, not OBJ") {
+  TempDir dir;
+  bake_bar_from_stdin(dir);
+  const std::string pair = quote(dir / "bar.obj") + " " + quote(dir / "bar.obj") + " --steps 3 -o ";
+  const ToolRun gltf = lrc::test::run_tool(kMorph, dir, pair + quote(dir / "mid.gltf"));
+  REQUIRE_MESSAGE(gltf.code == 0, gltf.err);
+  const ToolRun glb = lrc::test::run_tool(kMorph, dir, pair + quote(dir / "mid.glb"));
+  REQUIRE_MESSAGE(glb.code == 0, glb.err);
+  const nlohmann::json j = nlohmann::json::parse(lrc::test::read_file(dir / "mid.gltf"));
+  CHECK(j["asset"]["version"] == "2.0");
+  CHECK(j["buffers"][0]["uri"].get<std::string>().rfind("data:application/octet-stream;base64,", 0) == 0);
+  CHECK(j["meshes"][0]["primitives"][0]["targets"].size() == 2);
+  const auto from_text = lrc::offline::import_mesh_file(dir / "mid.gltf");
+  const auto from_binary = lrc::offline::import_mesh_file(dir / "mid.glb");
+  CHECK(from_text.mesh.positions == from_binary.mesh.positions);
+  CHECK(from_text.mesh.faces == from_binary.mesh.faces);
 }
