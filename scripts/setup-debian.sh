@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package lrc needs to build, test, fuzz and run the demo.
+# Installs every Debian 12 package lrc needs to build, test, fuzz, cross-build for ARM
+# (scripts/cross-arm.sh) and run the demo.
 # Idempotent: safe to run again; does nothing slow when everything is present.
 set -euo pipefail
 packages=(
@@ -8,6 +9,7 @@ packages=(
   libeigen3-dev doctest-dev nlohmann-json3-dev libtinyobjloader-dev libtinygltf-dev libstb-dev
   libglm-dev glslang-tools libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   libglfw3-dev libpng-dev xvfb xauth
+  g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user
 )
 missing=()
 for p in "${packages[@]}"; do

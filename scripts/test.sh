@@ -2,7 +2,9 @@
 # The full test job (README's test command; .ci/run calls it): release build with
 # warnings as errors and the doctest/CTest suite, the runtime consumer projects,
 # then (unless LRC_QUICK=1) the sanitizer build, the ThreadSanitizer stage
-# (concurrent jobs on one shared asset) and the fuzzers.
+# (concurrent jobs on one shared asset), the ARM stage (the runtime and its
+# runtime-only tests cross-built for aarch64 and armhf, run under qemu-user) and
+# the fuzzers.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${LRC_JOBS:-$(nproc)}
@@ -18,8 +20,9 @@ stages=$((stages + 1))
 if [[ ${LRC_QUICK:-0} != 1 ]]; then
   bash scripts/sanitize.sh
   bash scripts/tsan.sh
+  bash scripts/cross-arm.sh
   bash scripts/run-fuzzers.sh "${LRC_FUZZ_SECONDS:-60}"
-  stages=$((stages + 3))
+  stages=$((stages + 4))
 fi
-echo "stages (suite, consumers, sanitizers, thread sanitizer, fuzzers) all ran"
+echo "stages (suite, consumers, sanitizers, thread sanitizer, ARM cross, fuzzers) all ran"
 echo "stages: $stages passed, 0 failed"

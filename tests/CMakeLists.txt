@@ -16,6 +16,10 @@ target_compile_definitions(lrc_test_support PUBLIC
   LRC_SHARED_MESHES="${LRC_SHARED_MESHES}" LRC_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   LRC_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
+# The golden asset's pinned pose (runtime only: paths, the pinned edit, the pose file).
+add_library(lrc_golden_pose STATIC support/golden_pose.cpp)
+target_link_libraries(lrc_golden_pose PUBLIC lrc_test_support)
+
 # Runtime tests link only the runtime (plus the offline baker to make assets when offline is built).
 file(GLOB runtime_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/*.cpp)
 file(GLOB offline_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/offline/*.cpp)
@@ -24,7 +28,7 @@ if(LRC_BUILD_OFFLINE)
   # separate, explicit step that rewrites tests/data (never run by ctest).
   add_library(lrc_golden_bar STATIC support/golden_bar.cpp)
   target_include_directories(lrc_golden_bar PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(lrc_golden_bar PUBLIC lrc::offline lrc::runtime lrc_warnings)
+  target_link_libraries(lrc_golden_bar PUBLIC lrc_golden_pose lrc::offline lrc::runtime lrc_warnings)
   target_compile_definitions(lrc_golden_bar PUBLIC LRC_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_executable(lrc_regenerate_golden tools/regenerate_golden.cpp)
   target_link_libraries(lrc_regenerate_golden PRIVATE lrc_golden_bar)
@@ -39,6 +43,16 @@ if(LRC_BUILD_OFFLINE)
   add_test(NAME lrc_tests COMMAND lrc_tests --no-intro=true --force-colors=false)
   set_tests_properties(lrc_tests PROPERTIES ENVIRONMENT "LRC_BUILD_DIR=${PROJECT_BINARY_DIR}")
 endif()
+
+# Tests that need only the runtime and tests/data, so every build runs them, the
+# aarch64 and armhf cross builds under qemu-user included (scripts/cross-arm.sh): the
+# golden asset posed to its pinned x86 positions, the solve kernel against double.
+# runtime/src: the kernel's header (cholesky_solve.hpp).
+file(GLOB portable_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/portable/*.cpp)
+add_executable(lrc_portable_tests ${portable_tests})
+target_link_libraries(lrc_portable_tests PRIVATE lrc_golden_pose)
+target_include_directories(lrc_portable_tests PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
+add_test(NAME lrc_portable_tests COMMAND lrc_portable_tests --no-intro=true --force-colors=false)
 
 # Concurrent PoseJobs on one shared asset. Runtime only (it poses the committed
 # golden asset), so scripts/tsan.sh can build just this under ThreadSanitizer.
