@@ -15,8 +15,9 @@
 // f4_* helpers below (one broadcast multiply, then one subtract, per factor entry;
 // two accumulators in the back substitution), so they round alike: the scalar and
 // the 32-bit NEON kernels reproduce x86's bits. AArch64 compilers contract the
-// multiply and subtract into one fused fmls under their default -ffp-contract,
-// which moves the last bit of some results (docs/runtime.md, "Targets").
+// multiply and subtract into one fused fmls under their default -ffp-contract (and
+// the rest of the job's arithmetic likewise), which moves the last bit of some
+// results (docs/runtime.md, "Targets").
 #if defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2)
 #include <emmintrin.h>
 #define LRC_SOLVE_SSE 1
