@@ -9,7 +9,7 @@
 #   lrc_thread_tests    concurrent jobs on one shared asset, bit-equal to one thread;
 #   c_api_test          the C99 consumer test (tests/consumer) on the golden asset.
 # It also checks the machine code: the aarch64 library's solve uses NEON vector
-# arithmetic (fmul/fsub on .4s), the armhf one none (no NEON q registers).
+# arithmetic (fmul/fmls on .4s), the armhf one none (no NEON q registers).
 # Packages: g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user (setup-debian.sh).
 #   scripts/cross-arm.sh [aarch64|armhf ...]      (default: both)
 # Env: LRC_CROSS_BUILD (build folder prefix, default build-cross), LRC_CROSS_JOBS (default 2),
