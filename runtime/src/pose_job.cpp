@@ -454,6 +454,26 @@ void scatter(const Asset* a, const float* positions, const float* normals, const
   }
 }
 
+// A ROI whose handles are all exactly at rest (A = I, t = 0, no rotation vector)
+// has the rest pose as its exact solution in every mode: the displacement system's
+// right-hand side is zero, and so is every refinement step's (the rest pose is the
+// ARAP energy's minimum). Its vertices keep the rest positions copied at the start,
+// so an idle ROI costs nothing but that copy (and its dirty normals).
+bool roi_at_rest(const PoseJob& job, const format::RoiRecord& roi) {
+  for (uint32_t j = 0; j < roi.handle_count; ++j) {
+    const HandleTransform& h = job.handles[roi.handle_begin + j];
+    for (int i = 0; i < 3; ++i)
+      if (h.translation[i] != 0.0f) return false;
+    if (h.position_only) continue;  // linear and rotation_vector are ignored
+    for (int i = 0; i < 9; ++i)
+      if (h.linear[i] != (i % 4 == 0 ? 1.0f : 0.0f)) return false;
+    if (h.has_rotation_vector)
+      for (float w : h.rotation_vector)
+        if (w != 0.0f) return false;
+  }
+  return true;
+}
+
 // Everything is computed in the workspace; the outputs are written only by the
 // final scatter, after every ROI's solve passed the guard.
 template <class T>
@@ -465,6 +485,7 @@ Status run_typed(const PoseJob& job, const Layout& layout, bool normalize) {
   std::memcpy(positions, a->rest_positions_f32, 3 * size_t(a->counts->vertex_count) * sizeof(float));
   prepare_handles<T>(job, reinterpret_cast<HandleFrame<T>*>(ws + layout.handles));
   for (uint32_t r = 0; r < a->counts->roi_count; ++r) {
+    if (roi_at_rest(job, a->rois[r])) continue;
     const Status st = solve_roi<T>(job, r, layout, normalize, positions);
     if (st != Status::ok) return st;
   }
