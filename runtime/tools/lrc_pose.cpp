@@ -1,8 +1,10 @@
 // lrc-pose: pose a baked asset with handle transforms and write an OBJ, using
-// only the runtime (the way an engine would). --repeat N measures the per-frame job.
+// only the runtime (the way an engine would). --repeat N measures the per-frame job;
+// --instances N --threads T measures a crowd of N instances posed by T threads.
 #include "atomic_file.hpp"
 #include "lrc/lrc.hpp"
 #include "ply_write.hpp"
+#include "pose_crowd.hpp"
 #include "tool_cli.hpp"
 
 #include <algorithm>
@@ -20,6 +22,7 @@ const char* kUsage =
     "usage: lrc-pose ASSET.lrc [--handle ROI/HANDLE (--rotate ax,ay,az,deg | --matrix m00,...,m22 | --def FILE.def)\n"
     "                [--scale s] [--translate x,y,z] [--free-rotation]]... [--blend linear|rotation]\n"
     "                [--normalize auto|never|always] [--refine | --iterations N] -o OUT.obj|OUT.ply [--repeat N]\n"
+    "                [--instances N [--threads T]]\n"
     "       lrc-pose --help | --version\n"
     "-o by extension: .obj (welded vertices, v and f), .ply (binary little-endian, one vertex per render\n"
     "vertex with position and normal, so normal seams stay split); any other extension is refused (exit 2).\n"
@@ -27,7 +30,9 @@ const char* kUsage =
     "(column vectors: A = M's 3x3, t = M's last column, pivot 0: the handle's baked pivot is compensated).\n"
     "--free-rotation: only the handle's position is given (where its pivot goes: --translate, or the\n"
     "--def's image of the pivot); its rotation is inferred. --refine: as-rigid-as-possible refinement\n"
-    "with the recommended iteration count; --iterations N: N iterations (0: the paper's one-shot result).\n";
+    "with the recommended iteration count; --iterations N: N iterations (0: the paper's one-shot result).\n"
+    "--instances N --threads T: every frame poses N instances (each its own workspace and output) on\n"
+    "T threads sharing the asset; the median is per frame for all N; -o gets instance 0.\n";
 
 [[noreturn]] void die(const std::string& message) {
   std::fprintf(stderr, "lrc-pose: %s\n", message.c_str());
@@ -88,6 +93,7 @@ int main(int argc, char** argv) {
   lrc::Blend blend = lrc::Blend::linear;
   lrc::Normalize normalize = lrc::Normalize::automatic;
   int repeat = 0;
+  int instances = 1, threads = 1;
   uint32_t iterations = 0;
   lrc::Asset* asset = nullptr;
   std::vector<std::string> handle_names;
@@ -159,6 +165,12 @@ int main(int argc, char** argv) {
       else die("usage: --normalize must be auto, never or always");
     } else if (a == "-o") {
       out_path = value();
+    } else if (a == "--instances") {
+      instances = std::atoi(value().c_str());
+      if (instances < 1 || instances > 100000) die("usage: --instances needs a count from 1 to 100000");
+    } else if (a == "--threads") {
+      threads = std::atoi(value().c_str());
+      if (threads < 1 || threads > 256) die("usage: --threads needs a count from 1 to 256");
     } else if (a == "--repeat") {
       repeat = std::atoi(value().c_str());
       if (repeat < 1) die("usage: --repeat needs a positive count");
@@ -248,15 +260,28 @@ int main(int argc, char** argv) {
 
   std::vector<double> times;
   const int runs = std::max(1, repeat);
-  for (int r = 0; r < runs; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const lrc::Status s = job.run();
-    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    if (s != lrc::Status::ok) die(std::string("pose failed: ") + lrc::status_message(s));
+  if (instances == 1 && threads == 1) {
+    for (int r = 0; r < runs; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const lrc::Status s = job.run();
+      times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      if (s != lrc::Status::ok) die(std::string("pose failed: ") + lrc::status_message(s));
+    }
+  } else {
+    lrc::tools::PoseCrowd crowd(job, uint32_t(instances), uint32_t(threads));
+    for (int r = 0; r < runs; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const lrc::Status s = crowd.frame();
+      times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      if (s != lrc::Status::ok) die(std::string("pose failed: ") + lrc::status_message(s));
+    }
+    positions = crowd.positions(0);
+    normals = crowd.normals(0);
   }
   if (repeat) {
     std::sort(times.begin(), times.end());
-    std::printf("per-frame median: %.4f ms (%d runs, %u render vertices)\n", times[times.size() / 2], runs, render_count);
+    std::printf("per-frame median: %.4f ms (%d runs, %d instances on %d threads, %u render vertices each)\n", times[times.size() / 2],
+                runs, instances, threads, render_count);
   }
 
   if (out_format == "ply") {

@@ -1,0 +1,72 @@
+#include "pose_crowd.hpp"
+
+#include <cstdlib>
+
+namespace lrc::tools {
+
+PoseCrowd::PoseCrowd(const PoseJob& prototype, uint32_t instances, uint32_t threads)
+    : instances_(instances), thread_count_(threads < 1 ? 1 : threads) {
+  const uint32_t render_count = asset_render_vertex_count(prototype.asset);
+  const size_t ws_size = pose_workspace_size(prototype.asset);  // a multiple of 64, as aligned_alloc needs
+  for (Instance& in : instances_) {
+    in.workspace = std::aligned_alloc(kWorkspaceAlignment, ws_size);
+    in.positions.assign(3 * size_t(render_count), 0.0f);
+    in.normals.assign(3 * size_t(render_count), 0.0f);
+    in.job = prototype;
+    in.job.workspace = in.workspace;
+    in.job.workspace_size = in.workspace ? ws_size : 0;
+    in.job.output = {in.positions.data(), 3 * sizeof(float), in.normals.data(), 3 * sizeof(float), render_count};
+  }
+  for (uint32_t t = 1; t < thread_count_; ++t) workers_.emplace_back([this, t] { worker(t); });
+}
+
+PoseCrowd::~PoseCrowd() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    quit_ = true;
+  }
+  start_.notify_all();
+  for (std::thread& w : workers_) w.join();
+  for (Instance& in : instances_) std::free(in.workspace);
+}
+
+Status PoseCrowd::run_share(uint32_t thread) {
+  Status first = Status::ok;
+  for (size_t i = thread; i < instances_.size(); i += thread_count_) {
+    const Status s = instances_[i].job.run();
+    if (first == Status::ok) first = s;
+  }
+  return first;
+}
+
+void PoseCrowd::worker(uint32_t thread) {
+  uint64_t seen = 0;
+  for (;;) {
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      start_.wait(lock, [&] { return quit_ || generation_ != seen; });
+      if (quit_) return;
+      seen = generation_;
+    }
+    const Status s = run_share(thread);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (status_ == Status::ok) status_ = s;
+    if (--pending_ == 0) done_.notify_one();
+  }
+}
+
+Status PoseCrowd::frame() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    status_ = Status::ok;
+    pending_ = thread_count_ - 1;
+    ++generation_;
+  }
+  start_.notify_all();
+  const Status mine = run_share(0);
+  std::unique_lock<std::mutex> lock(mutex_);
+  done_.wait(lock, [&] { return pending_ == 0; });
+  return mine != Status::ok ? mine : status_;
+}
+
+}  // namespace lrc::tools

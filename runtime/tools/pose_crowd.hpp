@@ -1,0 +1,51 @@
+// A crowd for lrc-pose --instances N --threads T: N instances of one asset, each
+// with its own workspace and output buffers (as an engine keeps them), posed every
+// frame by T threads that share the loaded asset read-only. The threads persist
+// across frames (no spawn per frame); instance i runs on thread i % T.
+#pragma once
+
+#include "lrc/lrc.hpp"
+
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace lrc::tools {
+
+class PoseCrowd {
+ public:
+  // `prototype` gives the asset, the transforms and the modes; its workspace and
+  // outputs are ignored: every instance gets its own.
+  PoseCrowd(const PoseJob& prototype, uint32_t instances, uint32_t threads);
+  ~PoseCrowd();
+  PoseCrowd(const PoseCrowd&) = delete;
+  PoseCrowd& operator=(const PoseCrowd&) = delete;
+
+  // Poses every instance once; the first failing Status, or ok.
+  Status frame();
+  const std::vector<float>& positions(uint32_t instance) const { return instances_[instance].positions; }
+  const std::vector<float>& normals(uint32_t instance) const { return instances_[instance].normals; }
+
+ private:
+  struct Instance {
+    void* workspace = nullptr;
+    std::vector<float> positions, normals;
+    PoseJob job;
+  };
+  Status run_share(uint32_t thread);
+  void worker(uint32_t thread);
+
+  std::vector<Instance> instances_;
+  uint32_t thread_count_;
+  std::vector<std::thread> workers_;  // threads 1..T-1; the caller of frame() is thread 0
+  std::mutex mutex_;
+  std::condition_variable start_, done_;
+  uint64_t generation_ = 0;
+  uint32_t pending_ = 0;
+  bool quit_ = false;
+  Status status_ = Status::ok;
+};
+
+}  // namespace lrc::tools
