@@ -200,3 +200,26 @@ TEST_CASE("PLY import errors: ASCII counts that lie, indices, numbers, headers")
   msg = import_error("OFF\n", MeshFormat::ply, "a.ply");
   CHECK(contains(msg, "not a PLY file"));
 }
+
+TEST_CASE("PLY import: an element without properties is skipped whatever its count (fuzz_import_ply timeout)" *
+          doctest::timeout(2.0)) {
+  // Found by fuzz_import_ply in CI: a binary element with no properties and a count of
+  // 4,000,000,188 took 11 s to walk, item by item, through nothing.
+  for (const char* format : {"binary_little_endian", "ascii"}) {
+    CAPTURE(format);
+    std::string ply = std::string("ply\nformat ") + format +
+                      " 1.0\nelement nothing 4000000188\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    if (std::string(format) == "ascii") {
+      ply += "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    } else {
+      for (float v : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) put<float>(ply, v);
+      put<uint8_t>(ply, 3);
+      for (int32_t i : {0, 1, 2}) put<int32_t>(ply, i);
+    }
+    const auto imported = import_string(ply, MeshFormat::ply);
+    CHECK(imported.mesh.positions.size() == 3);
+    REQUIRE(imported.mesh.faces.size() == 1);
+    CHECK(imported.mesh.faces[0] == Face{0, 1, 2});
+  }
+}
