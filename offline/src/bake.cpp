@@ -342,10 +342,13 @@ std::vector<uint8_t> write_asset(const Mesh& mesh, const RenderTopology& render,
   std::vector<uint32_t> render_faces;
   for (const Face& f : render.faces) render_faces.insert(render_faces.end(), f.begin(), f.end());
 
+  // Sections are written from offset 0, then moved behind the header and the
+  // table once the number of sections (required + the optional ones this bake
+  // has) is known: the table takes exactly the entries written.
   Writer w;
-  w.bytes.resize(sizeof(format::Header) + format::kSectionCount * sizeof(format::SectionEntry), 0);
   for (const format::SectionSpec& spec : format::kSections) {
     using format::Section;
+    const size_t written_before = w.table.size();
     switch (spec.id) {
       case Section::counts: w.begin(spec.tag), w.raw(&t.counts, sizeof t.counts), w.end(); break;
       case Section::rest_positions: w.scalars(spec.tag, rest, as_double); break;
@@ -367,19 +370,29 @@ std::vector<uint8_t> write_asset(const Mesh& mesh, const RenderTopology& render,
       case Section::dirty_vertices: w.array(spec.tag, n.dirty_vertices); break;
       case Section::dirty_static: w.scalars(spec.tag, n.dirty_static, false); break;
     }
-    if (w.table.empty() || w.table.back().tag != spec.tag || w.table.back().size != format::section_size(spec, t.counts, scalar))
+    // An optional section is written only when the bake has its feature.
+    const bool written = w.table.size() == written_before + 1;
+    if (!written && w.table.size() == written_before && spec.presence == format::Presence::optional) continue;
+    const bool size_ok = spec.count == format::Count::declared ? w.table.back().size > 0
+                                                               : w.table.back().size == format::section_size(spec, t.counts, scalar);
+    if (!written || w.table.back().tag != spec.tag || !size_ok || (w.table.back().size == 0 && spec.presence == format::Presence::optional))
       throw Error("internal: section " + std::to_string(uint32_t(spec.id)) + " does not match the format table's size rule");
   }
   w.pad();
-  if (w.table.size() != format::kSectionCount) throw Error("internal: section count mismatch");
-  std::memcpy(w.bytes.data() + sizeof(format::Header), w.table.data(), w.table.size() * sizeof(format::SectionEntry));
+  if (w.table.size() < format::kRequiredSectionCount) throw Error("internal: section count mismatch");
+  const size_t table_bytes = w.table.size() * sizeof(format::SectionEntry);
+  const size_t prefix = (sizeof(format::Header) + table_bytes + format::kSectionAlignment - 1) / format::kSectionAlignment *
+                        format::kSectionAlignment;
+  for (format::SectionEntry& e : w.table) e.offset += prefix;
+  w.bytes.insert(w.bytes.begin(), prefix, 0);
+  std::memcpy(w.bytes.data() + sizeof(format::Header), w.table.data(), table_bytes);
 
   format::Header h{};
   std::memcpy(h.magic, format::kMagic, sizeof h.magic);
   h.version = format::kVersion;
   h.byte_order = format::kByteOrderMark;
   h.header_size = sizeof(format::Header);
-  h.section_count = format::kSectionCount;
+  h.section_count = uint32_t(w.table.size());
   h.file_size = w.bytes.size();
   h.scalar_size = scalar;
   h.index_size = 4;

@@ -285,7 +285,7 @@ Status check_header(const uint8_t* bytes, size_t size, format::Header& h) {
   if (h.settings_fingerprint != settings_fingerprint(h.scalar_size, h.index_size)) return Status::bad_header;
   if (h.file_size > size) return Status::truncated;
   if (h.file_size < size) return Status::bad_header;  // trailing bytes: not what the baker wrote
-  if (h.section_count != kSectionCount) return Status::bad_section_table;
+  if (h.section_count < kRequiredSectionCount || h.section_count > kSectionCount) return Status::bad_section_table;
   if (sizeof(Header) + uint64_t(h.section_count) * sizeof(SectionEntry) > size) return Status::truncated;
   if (crc32(bytes + sizeof(Header), size - sizeof(Header)) != h.checksum) return Status::checksum_mismatch;
   return Status::ok;
@@ -328,8 +328,20 @@ Status map_sections(const uint8_t* bytes, size_t size, const format::Header& h, 
   // Every counted element takes at least one byte: larger counts are lies, and
   // rejecting them here keeps the size products from overflowing.
   if (c.adjacency_total > size || c.factor_nonzeros > size || c.weight_total > size) return Status::bad_section_table;
-  for (const SectionSpec& spec : kSections)
-    if (m.size[uint32_t(spec.id)] != section_size(spec, c, h.scalar_size)) return Status::bad_section_table;
+  for (const SectionSpec& spec : kSections) {
+    const uint32_t slot = uint32_t(spec.id);
+    if (!m.at[slot]) {
+      if (spec.presence == Presence::required) return Status::bad_section_table;  // missing
+      continue;                                                                   // absent feature
+    }
+    if (spec.count == Count::declared) {
+      const uint64_t element = element_bytes(spec.element, h.scalar_size) * spec.per_item;
+      if (m.size[slot] == 0 || m.size[slot] % element) return Status::bad_section_table;
+    } else if (m.size[slot] != section_size(spec, c, h.scalar_size) ||
+               (spec.presence == Presence::optional && m.size[slot] == 0)) {
+      return Status::bad_section_table;  // an optional section is written only with content
+    }
+  }
   return Status::ok;
 }
 

@@ -91,7 +91,7 @@ struct Edit {
   format::Header& header() { return *reinterpret_cast<format::Header*>(b.data()); }
   format::SectionEntry& entry(uint32_t tag) {
     auto* t = reinterpret_cast<format::SectionEntry*>(b.data() + sizeof(format::Header));
-    for (uint32_t s = 0; s < format::kSectionCount; ++s)
+    for (uint32_t s = 0; s < header().section_count; ++s)
       if (t[s].tag == tag) return t[s];
     FAIL("section not found");
     return t[0];
@@ -161,9 +161,10 @@ TEST_CASE("asset load: every truncated prefix is rejected (corrupt: truncation)"
 // Where a byte of the file lies: the header, the section table, or a section (by tag).
 std::string region_of(const std::vector<uint8_t>& bytes, size_t at) {
   if (at < sizeof(format::Header)) return "header";
-  if (at < sizeof(format::Header) + format::kSectionCount * sizeof(format::SectionEntry)) return "section table";
+  const uint32_t sections = reinterpret_cast<const format::Header*>(bytes.data())->section_count;
+  if (at < sizeof(format::Header) + sections * sizeof(format::SectionEntry)) return "section table";
   const auto* t = reinterpret_cast<const format::SectionEntry*>(bytes.data() + sizeof(format::Header));
-  for (uint32_t s = 0; s < format::kSectionCount; ++s)
+  for (uint32_t s = 0; s < sections; ++s)
     if (at >= t[s].offset && at < t[s].offset + t[s].size) return std::string(reinterpret_cast<const char*>(&t[s].tag), 4);
   return "padding";
 }
@@ -203,10 +204,11 @@ TEST_CASE("asset load: 10,000 random byte and bit corruptions, resealed, are rej
   for (bool dbl : {false, true}) {
     const std::vector<uint8_t>& bytes = baked(dbl).bytes;
     // Byte ranges to mutate: [0] the header, [1] the table, then each section.
+    const uint32_t sections = reinterpret_cast<const format::Header*>(bytes.data())->section_count;
     std::vector<std::pair<size_t, size_t>> ranges = {{0, sizeof(format::Header)},
-                                                     {sizeof(format::Header), format::kSectionCount * sizeof(format::SectionEntry)}};
+                                                     {sizeof(format::Header), sections * sizeof(format::SectionEntry)}};
     const auto* table = reinterpret_cast<const format::SectionEntry*>(bytes.data() + sizeof(format::Header));
-    for (uint32_t s = 0; s < format::kSectionCount; ++s) ranges.emplace_back(size_t(table[s].offset), size_t(table[s].size));
+    for (uint32_t s = 0; s < sections; ++s) ranges.emplace_back(size_t(table[s].offset), size_t(table[s].size));
     std::vector<uint8_t> m = bytes;
     std::map<Status, int> by_status;
     std::map<std::string, std::map<Status, int>> by_region;
@@ -289,8 +291,10 @@ TEST_CASE("asset load: checksum-valid structural corruptions give the documented
         {"file_size larger than the buffer", [](Edit& e) { e.header().file_size += 64; }, Status::truncated},
         {"file_size smaller than the buffer", [](Edit& e) { e.header().file_size -= 1; }, Status::bad_header},
         {"trailing bytes", [](Edit& e) { e.b.resize(e.b.size() + 64, 0); }, Status::bad_header},
-        {"section_count - 1", [](Edit& e) { e.header().section_count = kSectionCount - 1; }, Status::bad_section_table},
-        {"section_count + 1", [](Edit& e) { e.header().section_count = kSectionCount + 1; }, Status::bad_section_table},
+        {"section_count below the required sections", [](Edit& e) { e.header().section_count = kRequiredSectionCount - 1; }, Status::bad_section_table},
+        {"section_count above every known section", [](Edit& e) { e.header().section_count = kSectionCount + 1; }, Status::bad_section_table},
+        {"section_count one more than written", [](Edit& e) { e.header().section_count += 1; }, Status::bad_section_table},
+        {"a required section's entry renamed to an unknown tag", [](Edit& e) { e.entry(kWeights).tag = fourcc('Z', 'Z', 'Z', 'Z'); }, Status::bad_section_table},
         // Section table.
         {"misaligned section offset", [](Edit& e) { e.entry(kRenderMap).offset += 4; }, Status::bad_section_table},
         {"section offset past the end", [](Edit& e) { e.entry(kWeights).offset = e.b.size() + 64; }, Status::bad_section_table},

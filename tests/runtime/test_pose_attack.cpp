@@ -37,7 +37,7 @@ const Baked& bar_asset(bool dbl) {
 template <class T>
 T* section(std::vector<uint8_t>& b, uint32_t tag) {
   const auto* table = reinterpret_cast<const format::SectionEntry*>(b.data() + sizeof(format::Header));
-  for (uint32_t s = 0; s < format::kSectionCount; ++s)
+  for (uint32_t s = 0; s < reinterpret_cast<const format::Header*>(b.data())->section_count; ++s)
     if (table[s].tag == tag) return reinterpret_cast<T*>(b.data() + table[s].offset);
   FAIL("section not found");
   return nullptr;

@@ -54,8 +54,9 @@ constexpr uint32_t fourcc(char a, char b, char c, char d) {
   return uint32_t(uint8_t(a)) | uint32_t(uint8_t(b)) << 8 | uint32_t(uint8_t(c)) << 16 | uint32_t(uint8_t(d)) << 24;
 }
 
-// Every section is required exactly once; the order in the file is free (the
-// baker writes them in kSections order below).
+// A required section appears exactly once; an optional one (Presence::optional in
+// kSections) at most once, and only when the bake has its feature (never empty).
+// The order in the file is free (the baker writes them in kSections order below).
 enum SectionTag : uint32_t {
   kCounts = fourcc('C', 'N', 'T', 'S'),          // Counts
   kRestPositions = fourcc('R', 'P', 'O', 'S'),   // scalar[3 * vertex_count], welded rest positions
@@ -141,7 +142,6 @@ enum class Section : uint32_t {
   adjacency_begin, adjacency, factor_columns, factor_rows, factor_values, weights, rest_normals, dirty_faces,
   dirty_vertices, dirty_static,
 };
-constexpr uint32_t kSectionCount = 19;
 
 // Size rule, part 1: the bytes of one element.
 enum class Element : uint32_t {
@@ -158,7 +158,15 @@ enum class Count : uint32_t {
   constrained,     // region_vertex_total - free_total
   free_plus_rois,  // free_total + roi_count (per ROI, free_count + 1 offsets)
   adjacency, factor_nonzero, weight, dirty_face, dirty_vertex,
+  // The section describes its own size (e.g. it starts with its own header); the
+  // loader only checks that it is a non-empty multiple of the element size, and
+  // the feature's own check validates the contents before anything uses them.
+  declared,
 };
+
+// Optional sections carry features a bake may not have (skeletons, render
+// attributes, edge weights): absent, the runtime behaves as before the feature.
+enum class Presence : uint32_t { required, optional };
 
 struct SectionSpec {
   Section id;
@@ -166,9 +174,10 @@ struct SectionSpec {
   Element element;
   uint32_t per_item;  // elements per counted item (3 for xyz, 3 indices per face)
   Count count;
+  Presence presence = Presence::required;
 };
 
-constexpr SectionSpec kSections[kSectionCount] = {
+constexpr SectionSpec kSections[] = {
     {Section::counts, kCounts, Element::counts, 1, Count::one},
     {Section::rest_positions, kRestPositions, Element::scalar, 3, Count::vertex},
     {Section::render_map, kRenderMap, Element::u32, 1, Count::render_vertex},
@@ -189,6 +198,15 @@ constexpr SectionSpec kSections[kSectionCount] = {
     {Section::dirty_vertices, kDirtyVertices, Element::u32, 1, Count::dirty_vertex},
     {Section::dirty_static, kDirtyStatic, Element::f32, 3, Count::dirty_vertex},
 };
+
+constexpr uint32_t kSectionCount = sizeof(kSections) / sizeof(kSections[0]);
+
+constexpr uint32_t required_section_count() {
+  uint32_t n = 0;
+  for (const SectionSpec& s : kSections) n += s.presence == Presence::required;
+  return n;
+}
+constexpr uint32_t kRequiredSectionCount = required_section_count();
 
 constexpr const SectionSpec& spec(Section s) { return kSections[uint32_t(s)]; }
 
@@ -238,12 +256,14 @@ constexpr uint64_t item_count(Count n, const Counts& c) {
     case Count::weight: return c.weight_total;
     case Count::dirty_face: return c.dirty_face_count;
     case Count::dirty_vertex: return c.dirty_vertex_count;
+    case Count::declared: return 0;  // not a rule: see Count::declared
   }
   return 0;
 }
 
-// The exact byte size of a section. The 64-bit counts must be bounded first
-// (the loader caps them by the file size) so that the product cannot overflow.
+// The exact byte size of a section (not defined for Count::declared). The 64-bit
+// counts must be bounded first (the loader caps them by the file size) so that
+// the product cannot overflow.
 constexpr uint64_t section_size(const SectionSpec& s, const Counts& c, uint32_t scalar_size) {
   return element_bytes(s.element, scalar_size) * s.per_item * item_count(s.count, c);
 }

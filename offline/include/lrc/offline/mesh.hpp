@@ -5,6 +5,8 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 
+#include "lrc/offline/skin.hpp"
+
 #include <array>
 #include <cstdint>
 #include <stdexcept>
@@ -39,6 +41,7 @@ struct RenderTopology {
 struct ImportedMesh {
   Mesh mesh;
   RenderTopology render;
+  Rig rig;  // a skinned glTF mesh's skeleton, weights and clips; empty otherwise
   std::vector<std::string> warnings;  // e.g. polygons triangulated, attributes ignored
 };
 
