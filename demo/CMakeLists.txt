@@ -84,7 +84,7 @@ endif()
 add_custom_target(lrc_samples ALL DEPENDS ${lrc_sample_outputs})
 endif()  # TARGET lrc-make-samples
 
-add_executable(lrc-demo main.cpp vulkan_context.cpp renderer.cpp swapchain.cpp scenes.cpp morph_scene.cpp camera.cpp
+add_executable(lrc-demo main.cpp vulkan_context.cpp renderer.cpp swapchain.cpp scenes.cpp morph_scene.cpp camera.cpp drag.cpp
   png_write.cpp)
 add_dependencies(lrc-demo lrc_shaders)
 target_compile_features(lrc-demo PRIVATE cxx_std_17)

@@ -1,7 +1,8 @@
 // lrc-demo: bendable characters driven by gameplay handles (Vulkan 1.2).
 //
-//   lrc-demo [ASSET.lrc] [--scene NAME|ASSET.lrc] [--samples DIR] [--validate] [--linear]
+//   lrc-demo [ASSET.lrc] [--scene NAME|ASSET.lrc] [--samples DIR] [--validate] [--linear] [--iterations K]
 //   lrc-demo --headless --frames N --size WxH --out DIR [--scene NAME|ASSET.lrc] [--dt S] [--validate]
+//            [--iterations K] [--drag HANDLE --to X,Y]
 //
 // Every frame: Scene::animate() fills one lrc::HandleTransform per handle, then
 // lrc::PoseJob writes positions + normals of every render vertex straight into the
@@ -10,6 +11,7 @@
 // in-betweens (demo/morph_scene.h). See docs/demo.md.
 #include "atomic_file.hpp"
 #include "camera.h"
+#include "drag.h"
 #include "png_write.h"
 #include "renderer.h"
 #include "scenes.h"
@@ -21,6 +23,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -50,17 +53,30 @@ struct Options {
   std::string out = "frames";
   std::string scene = "creature";  // sample name or path to an .lrc
   std::string samples = LRC_SAMPLES_DIR;
+  uint32_t iterations = lrc::kRecommendedIterations;  // PoseJob::iterations (0: one-shot)
+  std::string drag_handle;                             // headless scripted drag: "roi/handle"
+  glm::vec2 drag_to = glm::vec2(0);                    // ... to this pixel
+  bool drag_to_given = false;
 };
+
+// A press picks the handle nearest to the cursor within this many (framebuffer) pixels.
+constexpr float kPickPixels = 40.0f;
 
 // To stdout for --help (exit 0), to stderr after a usage error (exit 2).
 void usage(std::FILE* to) {
   std::fprintf(to,
                "usage: lrc-demo [ASSET.lrc] [--scene NAME|ASSET.lrc] [--samples DIR] [--validate] [--linear]\n"
+               "                [--iterations K]\n"
                "       lrc-demo --headless --frames N --size WxH --out DIR [--scene NAME|ASSET.lrc] [--dt S]\n"
-               "                [--validate] [--wireframe] [--linear]\n"
+               "                [--validate] [--wireframe] [--linear] [--iterations K] [--drag HANDLE --to X,Y]\n"
                "       lrc-demo --help | --version\n"
-               "scenes: creature, cactus, figure (baked into %s), morph (lrc-morph in-betweens in %s/morph)\n",
-               LRC_SAMPLES_DIR, LRC_SAMPLES_DIR);
+               "scenes: creature, cactus, figure (baked into %s), morph (lrc-morph in-betweens in %s/morph)\n"
+               "--iterations K  as-rigid-as-possible refinement iterations per frame (default %u, 0 = one-shot)\n"
+               "--drag HANDLE --to X,Y  headless: after frame 0, press on the handle's pivot and drag it to\n"
+               "                pixel X,Y (reached on the last frame) as a position-only handle\n"
+               "keys: left-drag a handle (position only), drag elsewhere/right-drag orbit, wheel zoom,\n"
+               "      1-9/N scene, I refinement on/off, B blend, W wireframe, Space pause, R release handles, Esc quit\n",
+               LRC_SAMPLES_DIR, LRC_SAMPLES_DIR, unsigned(lrc::kRecommendedIterations));
 }
 
 bool ends_with(const std::string& s, const char* suffix) {
@@ -116,6 +132,28 @@ Parsed parse_options(int argc, char** argv, Options& o) {
     } else if (a == "--dt") {
       if (!(v = next("seconds"))) return Parsed::usage_error;
       o.dt = float(std::atof(v));
+    } else if (a == "--iterations") {
+      if (!(v = next("a count"))) return Parsed::usage_error;
+      char* end = nullptr;
+      const long k = std::strtol(v, &end, 10);
+      if (end == v || *end || k < 0 || k > long(lrc::kMaxIterations)) {
+        std::fprintf(stderr, "lrc-demo: bad --iterations %s (want 0..%u)\n", v, unsigned(lrc::kMaxIterations));
+        return Parsed::usage_error;
+      }
+      o.iterations = uint32_t(k);
+    } else if (a == "--drag") {
+      if (!(v = next("a handle name (ROI/HANDLE)"))) return Parsed::usage_error;
+      o.drag_handle = v;
+    } else if (a == "--to") {
+      if (!(v = next("X,Y pixels"))) return Parsed::usage_error;
+      float x = 0, y = 0;
+      char tail = 0;
+      if (std::sscanf(v, "%f,%f%c", &x, &y, &tail) != 2 || !std::isfinite(x) || !std::isfinite(y)) {
+        std::fprintf(stderr, "lrc-demo: bad --to %s (want X,Y in pixels)\n", v);
+        return Parsed::usage_error;
+      }
+      o.drag_to = glm::vec2(x, y);
+      o.drag_to_given = true;
     } else if (a == "-h" || a == "--help") {
       usage(stdout);
       return Parsed::answered;
@@ -128,6 +166,14 @@ Parsed parse_options(int argc, char** argv, Options& o) {
       std::fprintf(stderr, "lrc-demo: unknown option %s\n", a.c_str());
       return Parsed::usage_error;
     }
+  }
+  if (!o.drag_handle.empty() != o.drag_to_given) {
+    std::fprintf(stderr, "lrc-demo: --drag HANDLE and --to X,Y go together\n");
+    return Parsed::usage_error;
+  }
+  if (!o.drag_handle.empty() && (!o.headless || o.frames < 2)) {
+    std::fprintf(stderr, "lrc-demo: --drag is a headless script: it needs --headless and --frames 2 or more\n");
+    return Parsed::usage_error;
   }
   return Parsed::run;
 }
@@ -187,6 +233,41 @@ void make_invalid_vulkan_call(const VulkanContext& ctx) {
   if (vkCreateBuffer(ctx.device, &bad, nullptr, &buffer) == VK_SUCCESS && buffer) vkDestroyBuffer(ctx.device, buffer, nullptr);
 }
 
+// The scripted drag's outcome, for the frame checker (lrc_check_frames --drag):
+// the pixels pressed and aimed at, where the position target (pivot + t) and the
+// posed handle centroid project, how far t left the drag plane, and how rigidly
+// the PoseJob output carried the handle about the target (max over its vertices
+// of | |x - (p + t)| - |x_rest - p| |); lengths relative to the framing radius.
+bool write_drag_report(const std::string& path, const Scene& scene, const Drag& drag, glm::vec2 press, glm::vec2 target,
+                       const glm::mat4& vp, float width, float height, float radius) {
+  const HandleState& h = scene.handles[size_t(drag.handle)];
+  const glm::vec3 goal = h.pivot + h.drag_translation;
+  float rigid = 0.0f;
+  glm::vec3 centroid(0);
+  for (size_t k = 0; k < h.posed_vertices.size(); ++k) {
+    rigid = std::max(rigid, std::fabs(glm::length(h.posed_vertices[k] - goal) - glm::length(h.rest_vertices[k] - h.pivot)));
+    centroid += h.posed_vertices[k] / float(h.posed_vertices.size());
+  }
+  const glm::vec3 pivot_px = camera_project(vp, goal, width, height);
+  const glm::vec3 centroid_px = camera_project(vp, centroid, width, height);
+  const glm::vec3 rest_px = camera_project(vp, h.rest_centroid, width, height);
+  const float depth = glm::dot(h.drag_translation - drag.start_translation, drag.plane_normal);
+  lrc::tools::AtomicFile file(path);
+  if (FILE* f = file.file()) {
+    std::fprintf(f, "handle %s\npress %.2f %.2f\ntarget %.2f %.2f\npivot %.2f %.2f\ndepth %.3g\nrigid %.3g\n", h.name.c_str(),
+                 double(press.x), double(press.y), double(target.x), double(target.y), double(pivot_px.x), double(pivot_px.y),
+                 double(depth / radius), double(rigid / radius));
+    std::fprintf(f, "rest_centroid %.2f %.2f\ncentroid %.2f %.2f\n", double(rest_px.x), double(rest_px.y), double(centroid_px.x),
+                 double(centroid_px.y));
+  }
+  const std::string problem = file.file() ? file.commit() : file.error();
+  if (!problem.empty()) std::fprintf(stderr, "lrc-demo: %s\n", problem.c_str());
+  std::printf("lrc-demo: dragged %s from (%.1f, %.1f) to (%.1f, %.1f): its pivot is at (%.1f, %.1f), its centroid at (%.1f, %.1f)\n",
+              h.name.c_str(), double(press.x), double(press.y), double(target.x), double(target.y), double(pivot_px.x),
+              double(pivot_px.y), double(centroid_px.x), double(centroid_px.y));
+  return problem.empty();
+}
+
 // ---------------------------------------------------------------------------
 // Headless: offscreen VkImage render targets, copy to a host buffer, PNG frames.
 // ---------------------------------------------------------------------------
@@ -206,6 +287,20 @@ int run_headless(const Options& o) {
   }
   Scene& scene = *loaded;
   if (o.linear) scene.set_blend(lrc::Blend::linear);
+  scene.set_iterations(o.iterations);
+  int drag_handle = -1;  // the scripted drag's handle
+  if (!o.drag_handle.empty()) {
+    std::string names;
+    for (size_t i = 0; i < scene.handles.size(); ++i) {
+      if (scene.handles[i].name == o.drag_handle) drag_handle = int(i);
+      names += (names.empty() ? "" : ", ") + scene.handles[i].name;
+    }
+    if (drag_handle < 0) {
+      std::fprintf(stderr, "lrc-demo: --drag %s: scene %s has no such handle (it has: %s)\n", o.drag_handle.c_str(),
+                   entry.name.c_str(), names.empty() ? "none" : names.c_str());
+      return 1;
+    }
+  }
 
   ValidationStats stats;
   VulkanContext ctx;
@@ -262,6 +357,8 @@ int run_headless(const Options& o) {
   camera.pitch = scene.camera_pitch;
   camera_frame(camera, scene.centre, scene.radius);
   gpu::MeshConstants constants = make_constants(scene, camera);
+  const glm::vec3 view_direction = glm::normalize(camera.target - camera_eye(camera));
+  const float view_w = float(extent.width), view_h = float(extent.height);
 
   // Where each handle sits in the rest frame (for the frame checker).
   {
@@ -278,6 +375,8 @@ int run_headless(const Options& o) {
 
   int failures = 0;
   double solve_total = 0.0;
+  Drag drag;
+  glm::vec2 drag_press(0);
   auto write_frame = [&](Target& t) {
     VK_CHECK(vkWaitForFences(ctx.device, 1, &t.fence, VK_TRUE, UINT64_MAX));
     VK_CHECK(vkResetFences(ctx.device, 1, &t.fence));
@@ -292,6 +391,26 @@ int run_headless(const Options& o) {
     int slot = frame % kFramesInFlight;
     Target& t = targets[slot];
     if (t.pending_frame >= 0) write_frame(t);  // the GPU is done with this slot's buffers
+
+    // The scripted drag, through the same calls as the mouse: pressed after frame 0
+    // on the handle's pivot, then the cursor moves straight to --to, reached on the
+    // last frame.
+    if (drag_handle >= 0 && frame == 1) {
+      const glm::vec3 p = camera_project(constants.view_projection, handle_pivot(scene.handles[size_t(drag_handle)]), view_w, view_h);
+      drag_press = glm::vec2(p.x, p.y);
+      if (!start_drag(scene, drag, constants.view_projection, view_direction, view_w, view_h, p.x, p.y, kPickPixels) ||
+          drag.handle != drag_handle) {
+        std::fprintf(stderr, "lrc-demo: --drag %s: a press on its pivot at (%.1f, %.1f) picks %s\n", o.drag_handle.c_str(),
+                     double(p.x), double(p.y), drag.handle < 0 ? "no handle" : scene.handles[size_t(drag.handle)].name.c_str());
+        failures++;
+        drag_handle = -1;
+        end_drag(drag);
+      }
+    }
+    if (drag_handle >= 0 && frame >= 1) {
+      const glm::vec2 cursor = drag_press + (o.drag_to - drag_press) * (float(frame) / float(o.frames - 1));
+      move_drag(scene, drag, constants.view_projection, view_w, view_h, cursor.x, cursor.y);
+    }
 
     scene.animate(frame * o.dt);
     if (!scene.pose(static_cast<gpu::DrawVertex*>(mesh.vertices[slot].data), render_count, error)) {
@@ -330,8 +449,12 @@ int run_headless(const Options& o) {
     Target& t = targets[(o.frames + k) % kFramesInFlight];
     if (t.pending_frame >= 0) write_frame(t);
   }
-  std::printf("lrc-demo: wrote %d frames to %s (%u render vertices, %u triangles, %u handles, mean solve %.3f ms)\n", o.frames,
-              o.out.c_str(), render_count, scene.index_count() / 3, unsigned(scene.handles.size()), solve_total / o.frames);
+  std::printf("lrc-demo: wrote %d frames to %s (%u render vertices, %u triangles, %u handles, mean solve %.3f ms, %s)\n",
+              o.frames, o.out.c_str(), render_count, scene.index_count() / 3, unsigned(scene.handles.size()),
+              solve_total / o.frames, scene.state_label().c_str());
+  if (drag_handle >= 0 && !write_drag_report(o.out + "/drag.txt", scene, drag, drag_press, o.drag_to, constants.view_projection,
+                                             view_w, view_h, scene.radius))
+    failures++;
 
   VK_CHECK(vkDeviceWaitIdle(ctx.device));
   for (Target& t : targets) {
@@ -358,10 +481,10 @@ struct Input {
   bool resized = false;
   double mouse_x = 0, mouse_y = 0;
   bool orbiting = false;
-  int dragging = -1;       // handle index
-  float drag_depth = 0.0f;  // NDC depth of the dragged handle
+  Drag drag;               // the handle being dragged (drag.handle = -1: none)
   int key_scene = -1;      // requested scene index
   bool next_scene = false, toggle_wire = false, toggle_pause = false, toggle_blend = false, reset = false;
+  bool toggle_refine = false;
   float scroll = 0.0f;
   bool pressed = false, released = false;
 };
@@ -376,6 +499,7 @@ void on_key(GLFWwindow* window, int key, int, int action, int) {
   if (key == GLFW_KEY_W) in->toggle_wire = true;
   if (key == GLFW_KEY_SPACE) in->toggle_pause = true;
   if (key == GLFW_KEY_B) in->toggle_blend = true;
+  if (key == GLFW_KEY_I) in->toggle_refine = true;
   if (key == GLFW_KEY_R) in->reset = true;
   if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(window, GLFW_TRUE);
 }
@@ -400,13 +524,14 @@ struct FrameHooks {
   std::function<void(VkExtent2D extent)> swapchain_recreated;
 };
 
-// The windowed smoke test (--frames N, tests/demo/demo_tests.cmake): resize the
-// window once at N/3, switch to the next scene at 2N/3, quit after N frames, and
-// say when the swapchain was recreated.
+// The windowed smoke test (--frames N, tests/demo/demo_tests.cmake): toggle
+// refinement at N/6 (and back at N/2), resize the window once at N/3, switch to the
+// next scene at 2N/3, quit after N frames, and say when the swapchain was recreated.
 FrameHooks smoke_test_hooks(const Options& o, GLFWwindow* window, Input& input) {
   FrameHooks hooks;
   const uint64_t frames = uint64_t(o.frames);
   hooks.after_frame = [=, &input](uint64_t done) {
+    if (done == frames / 6 || done == frames / 2) input.toggle_refine = true;
     if (done == frames / 3) glfwSetWindowSize(window, int(o.width) * 3 / 4, int(o.height) * 2 / 3);
     if (done == frames * 2 / 3) input.next_scene = true;
     if (done >= frames) glfwSetWindowShouldClose(window, GLFW_TRUE);
@@ -527,6 +652,8 @@ int run_windowed(const Options& o) {
       return false;
     }
     if (o.linear) scene->set_blend(lrc::Blend::linear);
+    scene->set_iterations(o.iterations);
+    end_drag(input.drag);
     create_mesh_buffers(ctx, mesh, scene->indices(), scene->index_count(), scene->surface.data(), scene->vertex_count());
     create_ground(ctx, ground, scene->centre.x, scene->centre.z, scene->radius, scene->floor_y, scene->footprint.x,
                   scene->footprint.y);
@@ -567,11 +694,13 @@ int run_windowed(const Options& o) {
     if (input.toggle_wire) wireframe = !wireframe && renderer.wireframe;
     if (input.toggle_pause) paused = !paused;
     if (input.toggle_blend) scene->toggle_blend();
+    if (input.toggle_refine) scene->toggle_refinement();
     if (input.reset) {
-      for (HandleState& h : scene->handles) h.user_controlled = false;
+      for (HandleState& h : scene->handles) h.dragged = false;
+      end_drag(input.drag);
       camera_frame(camera, scene->centre, scene->radius);
     }
-    input.toggle_wire = input.toggle_pause = input.toggle_blend = input.reset = false;
+    input.toggle_wire = input.toggle_pause = input.toggle_blend = input.reset = input.toggle_refine = false;
     if (input.scroll != 0.0f) camera_zoom(camera, input.scroll);
     input.scroll = 0.0f;
 
@@ -585,25 +714,18 @@ int run_windowed(const Options& o) {
     glm::mat4 vp = camera_projection(camera) * camera_view(camera);
     float fw = float(swapchain.extent.width), fh = float(swapchain.extent.height);
     if (input.pressed) {
-      input.dragging = pick_handle(*scene, vp, fw, fh, px, py, 40.0f * sx);
-      if (input.dragging >= 0) {
-        HandleState& h = scene->handles[input.dragging];
-        glm::vec3 p = handle_position(h);
-        input.drag_depth = camera_project(vp, p, fw, fh).z;
-        h.user_controlled = true;
-        h.user_target = p;
-      } else {
+      const glm::vec3 view_direction = glm::normalize(camera.target - camera_eye(camera));
+      if (!start_drag(*scene, input.drag, vp, view_direction, fw, fh, px, py, kPickPixels * sx))
         input.orbiting = true;  // left drag on empty space orbits too
-      }
       input.pressed = false;
     }
     if (input.released) {
-      input.dragging = -1;
+      end_drag(input.drag);  // the handle stays where it was left
       input.orbiting = false;
       input.released = false;
     }
-    if (input.dragging >= 0) {
-      scene->handles[input.dragging].user_target = camera_unproject(vp, px, py, input.drag_depth, fw, fh);
+    if (input.drag.handle >= 0) {
+      move_drag(*scene, input.drag, vp, fw, fh, px, py);
     } else if (input.orbiting) {
       camera_orbit(camera, float(mx - input.mouse_x), float(my - input.mouse_y));
     }
@@ -679,7 +801,7 @@ int run_windowed(const Options& o) {
       char title[320];
       std::snprintf(title, sizeof title,
                     "lrc-demo | %s [%d/%zu] | %u verts, %u tris, %u handles | %s %.3f ms | %s%s%s | "
-                    "1-4/N scenes, drag handles, W wire, B blend, Space pause",
+                    "1-4/N scenes, drag handles, I refine, W wire, B blend, Space pause, R release",
                     scene->name.c_str(), current + 1, entries.size(), scene->vertex_count(), scene->index_count() / 3,
                     unsigned(scene->handles.size()), scene->timing_label(), solve_frames ? solve_accum / solve_frames : 0.0,
                     scene->state_label().c_str(), wireframe ? " | wire" : "",

@@ -196,12 +196,19 @@ std::unique_ptr<AssetScene> AssetScene::load(const std::string& path, const std:
     glm::vec3 sum(0);
     for (uint32_t k = 0; k < h.info.vertex_count; ++k) {
       uint32_t v = h.info.vertices[k];
-      sum += glm::vec3(rest[3 * v], rest[3 * v + 1], rest[3 * v + 2]);
+      h.rest_vertices.push_back(glm::vec3(rest[3 * v], rest[3 * v + 1], rest[3 * v + 2]));
+      sum += h.rest_vertices.back();
       is_handle[v] = 1.0f;
     }
     h.rest_centroid = h.info.vertex_count ? sum / float(h.info.vertex_count) : h.pivot;
+    h.posed_vertices = h.rest_vertices;
   }
   const uint32_t* render_to_vertex = lrc::asset_render_to_vertex(asset);
+  // One render vertex per welded vertex (the first one), to read handle vertices back.
+  std::vector<uint32_t> first_render(vertex_count, 0);
+  for (uint32_t r = render_count; r-- > 0;) first_render[render_to_vertex[r]] = r;
+  for (HandleState& h : scene->handles)
+    for (uint32_t k = 0; k < h.info.vertex_count; ++k) h.render_vertices.push_back(first_render[h.info.vertices[k]]);
   scene->surface.resize(render_count);
   for (uint32_t r = 0; r < render_count; ++r) scene->surface[r] = {is_handle[render_to_vertex[r]], 0.0f, 0.0f, 0.0f};
   scene->floor_y = lo.y;
@@ -245,6 +252,14 @@ void AssetScene::animate(float t) {
   ease = ease * ease * (3.0f - 2.0f * ease);
   for (size_t i = 0; i < handles.size(); ++i) {
     HandleState& h = handles[i];
+    if (h.dragged) {  // position only: the runtime infers the rotation
+      lrc::HandleTransform& x = transforms_[i] = lrc::transform_identity();
+      x.position_only = 1;
+      for (int c = 0; c < 3; ++c) x.translation[c] = h.drag_translation[c];
+      h.rotation = glm::quat(1, 0, 0, 0);
+      h.translation = h.drag_translation;
+      continue;
+    }
     const Motion& m = h.motion;
     glm::vec3 d = h.rest_centroid - h.pivot;
     float length = glm::length(d);
@@ -252,15 +267,11 @@ void AssetScene::animate(float t) {
     float twist = ease * m.twist_amplitude * std::sin(kTwoPi * m.twist_frequency * t + 0.7f * m.phase);
     glm::quat q_twist = glm::angleAxis(twist, axis);
 
-    bool reach = h.user_controlled || m.reach_radius > 0.0f;
-    if (reach && length > 1e-6f) {
-      glm::vec3 target = h.user_target;
-      if (!h.user_controlled) {
-        glm::vec3 u = perpendicular(m.reach_axis), w = glm::cross(m.reach_axis, u);
-        float a = kTwoPi * m.reach_frequency * t;
-        glm::vec3 circle = m.reach_centre + m.reach_radius * (u * std::sin(a) + w * (1.0f - std::cos(a)));
-        target = h.rest_centroid + ease * circle;
-      }
+    if (m.reach_radius > 0.0f && length > 1e-6f) {
+      glm::vec3 u = perpendicular(m.reach_axis), w = glm::cross(m.reach_axis, u);
+      float a = kTwoPi * m.reach_frequency * t;
+      glm::vec3 circle = m.reach_centre + m.reach_radius * (u * std::sin(a) + w * (1.0f - std::cos(a)));
+      glm::vec3 target = h.rest_centroid + ease * circle;
       // Keep the limb length plausible: the tip reaches, the limb neither tears nor crumples.
       glm::vec3 to = target - h.pivot;
       float reach_length = std::clamp(glm::length(to), 0.6f * length, 1.25f * length);
@@ -285,6 +296,7 @@ bool AssetScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error)
   job.handles = transforms_.data();
   job.handle_count = transforms_.size();
   job.blend = blend_;
+  job.iterations = iterations();
   job.workspace = workspace_;
   job.workspace_size = workspace_size_;
   job.output.positions = out->position;
@@ -295,33 +307,32 @@ bool AssetScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error)
   auto start = std::chrono::steady_clock::now();
   lrc::Status status = job.run();
   frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  if (status != lrc::Status::ok) error = std::string("PoseJob failed: ") + lrc::status_message(status);
-  return status == lrc::Status::ok;
+  if (status != lrc::Status::ok) {
+    error = std::string("PoseJob failed: ") + lrc::status_message(status);
+    return false;
+  }
+  for (HandleState& h : handles)  // where the handles went, for picking
+    for (size_t k = 0; k < h.render_vertices.size(); ++k) {
+      const float* p = out[h.render_vertices[k]].position;
+      h.posed_vertices[k] = glm::vec3(p[0], p[1], p[2]);
+    }
+  return true;
 }
 
 const uint32_t* AssetScene::indices() const { return lrc::asset_render_indices(asset_); }
 uint32_t AssetScene::index_count() const { return 3 * lrc::asset_face_count(asset_); }
 uint32_t AssetScene::vertex_count() const { return lrc::asset_render_vertex_count(asset_); }
 void AssetScene::toggle_blend() { blend_ = blend_ == lrc::Blend::rotation ? lrc::Blend::linear : lrc::Blend::rotation; }
+void AssetScene::set_iterations(uint32_t iterations) {
+  // 0 turns refinement off; the toggle then brings back the recommended count.
+  refine_ = iterations > 0;
+  iterations_ = iterations > 0 ? iterations : lrc::kRecommendedIterations;
+}
 std::string AssetScene::state_label() const {
-  return std::string("blend ") + (blend_ == lrc::Blend::rotation ? "rotation" : "linear");
+  char label[96];
+  if (iterations() > 0) std::snprintf(label, sizeof label, "blend %s | refine %u it", blend_ == lrc::Blend::rotation ? "rotation" : "linear", iterations());
+  else std::snprintf(label, sizeof label, "blend %s | one-shot", blend_ == lrc::Blend::rotation ? "rotation" : "linear");
+  return label;
 }
 
-glm::vec3 handle_position(const HandleState& h) { return h.rotation * (h.rest_centroid - h.pivot) + h.pivot + h.translation; }
-
-int pick_handle(const Scene& scene, const glm::mat4& view_projection, float width, float height, float x, float y,
-                float max_pixels) {
-  int best = -1;
-  float best_d = max_pixels;
-  for (size_t i = 0; i < scene.handles.size(); ++i) {
-    glm::vec4 clip = view_projection * glm::vec4(handle_position(scene.handles[i]), 1.0f);
-    if (clip.w <= 0.0f) continue;
-    float px = (clip.x / clip.w * 0.5f + 0.5f) * width, py = (clip.y / clip.w * 0.5f + 0.5f) * height;
-    float d = std::hypot(px - x, py - y);
-    if (d < best_d) {
-      best_d = d;
-      best = int(i);
-    }
-  }
-  return best;
-}
+glm::vec3 handle_pivot(const HandleState& h) { return h.pivot + h.translation; }

@@ -38,10 +38,18 @@ struct HandleState {
   glm::vec3 pivot = glm::vec3(0);
   glm::vec3 rest_centroid = glm::vec3(0);  // of the handle's rest vertices
   Motion motion;
-  bool user_controlled = false;  // dragged in the window: reach for user_target
-  glm::vec3 user_target = glm::vec3(0);
-  glm::quat rotation = glm::quat(1, 0, 0, 0);  // this frame's A
-  glm::vec3 translation = glm::vec3(0);
+  // Dragged with the mouse (demo/drag.h): a position-only handle
+  // (HandleTransform::position_only), its pivot at pivot + drag_translation; the
+  // runtime infers its rotation. Stays so after the release, until R.
+  bool dragged = false;
+  glm::vec3 drag_translation = glm::vec3(0);
+  glm::quat rotation = glm::quat(1, 0, 0, 0);  // this frame's A (not known to the demo while dragged)
+  glm::vec3 translation = glm::vec3(0);        // this frame's t: the pivot is at pivot + translation
+  // The handle's vertices: rest positions, one render vertex each, and where the
+  // last pose() put them (read back from the PoseJob output, for picking).
+  std::vector<glm::vec3> rest_vertices;
+  std::vector<uint32_t> render_vertices;
+  std::vector<glm::vec3> posed_vertices;
 };
 
 // What the renderer needs from a scene, asset-driven or played back: framing,
@@ -75,6 +83,10 @@ class Scene {
   // Blend of an lrc asset (no effect on a playback, which shows its own).
   virtual void set_blend(lrc::Blend) {}
   virtual void toggle_blend() {}
+  // PoseJob::iterations (as-rigid-as-possible refinement; 0 = the one-shot solve)
+  // and the toggle between that count and 0 (no effect on a playback).
+  virtual void set_iterations(uint32_t) {}
+  virtual void toggle_refinement() {}
   // For the title bar: "solve" or "playback", and what is shown ("blend rotation", "t 0.42: ...").
   virtual const char* timing_label() const = 0;
   virtual std::string state_label() const = 0;
@@ -93,6 +105,9 @@ class AssetScene final : public Scene {
   uint32_t vertex_count() const override;
   void set_blend(lrc::Blend blend) override { blend_ = blend; }
   void toggle_blend() override;
+  void set_iterations(uint32_t iterations) override;
+  void toggle_refinement() override { refine_ = !refine_; }
+  uint32_t iterations() const { return refine_ ? iterations_ : 0; }
   const char* timing_label() const override { return "solve"; }
   std::string state_label() const override;
 
@@ -103,6 +118,8 @@ class AssetScene final : public Scene {
   void* workspace_ = nullptr;                     // pose_workspace_size() bytes, 64-byte aligned
   size_t workspace_size_ = 0;
   lrc::Blend blend_ = lrc::Blend::rotation;
+  uint32_t iterations_ = lrc::kRecommendedIterations;  // when refinement is on
+  bool refine_ = true;
 };
 
 // The "morph" scene: lrc-morph in-betweens played back, no lrc asset involved.
@@ -131,8 +148,5 @@ constexpr const char* kMorphScene = "morph";
 // AssetScene from the asset `path` with the motion set `name`. Null with a message
 // in `error` on failure.
 std::unique_ptr<Scene> load_scene(const std::string& path, const std::string& name, std::string& error);
-// Where handle h's centroid is this frame (handles move rigidly by their transform).
-glm::vec3 handle_position(const HandleState& h);
-// Index of the handle whose current position projects nearest to pixel (x, y), within max_pixels; -1 if none.
-int pick_handle(const Scene& scene, const glm::mat4& view_projection, float width, float height, float x, float y,
-                float max_pixels);
+// Where handle h's pivot is this frame: pivot + translation (x_h = A (x_rest - p) + p + t).
+glm::vec3 handle_pivot(const HandleState& h);

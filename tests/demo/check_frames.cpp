@@ -1,17 +1,28 @@
-// lrc_check_frames DIR --frames N [--changed]: checks lrc-demo's headless output.
+// lrc_check_frames DIR --frames N [--changed] [--drag] [--differs OTHER_DIR]: checks
+// lrc-demo's headless output.
 //   * every frame_XXXX.png exists, and is not blank: at least 2% of its pixels
 //     differ from the background (the corner pixel) and some pixel is lit
 //     (brighter than the background);
 //   * the last (bent) frame differs from frame 0 (the rest pose) around at least
 //     one handle: DIR/handles.txt lists each handle's rest position in pixels;
 //   * with --changed (scenes without handles, e.g. the morph playback) instead: the
-//     last frame differs from frame 0 in at least 1% of the pixels.
+//     last frame differs from frame 0 in at least 1% of the pixels;
+//   * with --drag (a run with --drag HANDLE --to X,Y), DIR/drag.txt: the dragged
+//     handle's position target (pivot + t) projects within 1 pixel of the --to
+//     pixel, t stayed in the plane facing the camera, the PoseJob output carried
+//     the handle rigidly about that target (so the pivot landed there), the handle
+//     moved on screen, the last frame differs from the rest frame around the
+//     handle's rest and posed centroids, and not around the other handles (the
+//     drag moves its own limb only: run it with --dt 0);
+//   * with --differs OTHER_DIR: the last frame differs from OTHER_DIR's last frame
+//     in at least 0.2% of the pixels (e.g. refined against one-shot).
 #include <png.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -49,12 +60,134 @@ std::string frame_path(const std::string& dir, int i) {
   return dir + name;
 }
 
+// Pixels within `radius` of (cx, cy) whose colour differs between a and b, and how many were looked at.
+size_t changed_around(const Picture& a, const Picture& b, float cx, float cy, int radius, size_t& window) {
+  size_t changed = 0;
+  window = 0;
+  for (int y = int(cy) - radius; y <= int(cy) + radius; ++y)
+    for (int x = int(cx) - radius; x <= int(cx) + radius; ++x) {
+      if (x < 0 || y < 0 || x >= int(a.width) || y >= int(a.height)) continue;
+      window++;
+      if (difference(a.at(x, y), b.at(x, y)) > 24) changed++;
+    }
+  return changed;
+}
+
+struct HandleMark {
+  std::string name;
+  float x = 0, y = 0;
+};
+
+// DIR/drag.txt: "key value..." lines; the numbers of each key.
+bool read_drag(const std::string& path, std::string& handle, std::map<std::string, std::vector<float>>& values) {
+  FILE* f = std::fopen(path.c_str(), "r");
+  if (!f) {
+    std::fprintf(stderr, "check_frames: %s missing\n", path.c_str());
+    return false;
+  }
+  char line[512];
+  while (std::fgets(line, sizeof line, f)) {
+    char key[64], rest[448];
+    if (std::sscanf(line, "%63s %447[^\n]", key, rest) != 2) continue;
+    if (std::string(key) == "handle") {
+      handle = rest;
+      continue;
+    }
+    std::vector<float>& v = values[key];
+    float a = 0, b = 0;
+    int n = std::sscanf(rest, "%f %f", &a, &b);
+    if (n >= 1) v.push_back(a);
+    if (n >= 2) v.push_back(b);
+  }
+  std::fclose(f);
+  return true;
+}
+
+// The --drag checks (see the top of the file); the number of failures.
+int check_drag(const std::string& dir, const Picture& rest, const Picture& last, const std::vector<HandleMark>& marks,
+               int radius) {
+  std::string handle;
+  std::map<std::string, std::vector<float>> v;
+  if (!read_drag(dir + "/drag.txt", handle, v)) return 1;
+  for (const char* key : {"target", "pivot", "rest_centroid", "centroid"})
+    if (v[key].size() != 2) {
+      std::fprintf(stderr, "check_frames: drag.txt has no \"%s X Y\" line\n", key);
+      return 1;
+    }
+  for (const char* key : {"depth", "rigid"})
+    if (v[key].size() != 1) {
+      std::fprintf(stderr, "check_frames: drag.txt has no \"%s VALUE\" line\n", key);
+      return 1;
+    }
+  int failures = 0;
+  const float miss = std::hypot(v["pivot"][0] - v["target"][0], v["pivot"][1] - v["target"][1]);
+  std::printf("drag %s: pivot target %.2f px from the cursor, depth %.2g, rigid %.2g\n", handle.c_str(), double(miss),
+              double(v["depth"][0]), double(v["rigid"][0]));
+  if (!(miss <= 1.0f)) {
+    std::fprintf(stderr, "check_frames: the dragged pivot is %.2f px from the cursor\n", double(miss));
+    failures++;
+  }
+  if (!(std::fabs(v["depth"][0]) <= 1e-4f)) {
+    std::fprintf(stderr, "check_frames: the drag left the plane facing the camera (depth %g)\n", double(v["depth"][0]));
+    failures++;
+  }
+  if (!(v["rigid"][0] <= 1e-4f)) {
+    std::fprintf(stderr, "check_frames: the posed handle is not rigid about its target pivot (%g)\n", double(v["rigid"][0]));
+    failures++;
+  }
+  const float moved = std::hypot(v["centroid"][0] - v["rest_centroid"][0], v["centroid"][1] - v["rest_centroid"][1]);
+  std::printf("drag %s: centroid moved %.1f px\n", handle.c_str(), double(moved));
+  if (!(moved >= 5.0f)) {
+    std::fprintf(stderr, "check_frames: the dragged handle moved only %.1f px\n", double(moved));
+    failures++;
+  }
+  const float spots[2][2] = {{v["rest_centroid"][0], v["rest_centroid"][1]}, {v["centroid"][0], v["centroid"][1]}};
+  for (const auto& spot : spots) {
+    size_t window = 0;
+    const size_t changed = changed_around(rest, last, spot[0], spot[1], radius, window);
+    std::printf("drag %s: around (%.0f, %.0f) %zu of %zu pixels changed\n", handle.c_str(), double(spot[0]), double(spot[1]),
+                changed, window);
+    if (!(window && changed >= std::max<size_t>(8, window / 20))) {
+      std::fprintf(stderr, "check_frames: the last frame hardly differs from the rest frame around (%.0f, %.0f)\n",
+                   double(spot[0]), double(spot[1]));
+      failures++;
+    }
+  }
+  // The other handles stay at rest (with --dt 0): their neighbourhoods do not change,
+  // unless the dragged limb passes through them.
+  for (const HandleMark& m : marks) {
+    if (m.name == handle) continue;
+    bool near_drag = false;
+    for (const auto& spot : spots) near_drag = near_drag || std::hypot(m.x - spot[0], m.y - spot[1]) < 3.0f * radius;
+    near_drag = near_drag || std::hypot(m.x - v["target"][0], m.y - v["target"][1]) < 3.0f * radius;
+    if (near_drag) continue;
+    size_t window = 0;
+    const size_t changed = changed_around(rest, last, m.x, m.y, radius, window);
+    std::printf("drag %s: other handle %s at (%.0f, %.0f): %zu of %zu pixels changed\n", handle.c_str(), m.name.c_str(),
+                double(m.x), double(m.y), changed, window);
+    if (changed > window / 100) {
+      std::fprintf(stderr, "check_frames: the drag of %s changed the frame around %s\n", handle.c_str(), m.name.c_str());
+      failures++;
+    }
+  }
+  return failures;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool changed_mode = argc == 5 && std::string(argv[4]) == "--changed";
-  if ((argc != 4 && !changed_mode) || std::string(argv[2]) != "--frames") {
-    std::fprintf(stderr, "usage: lrc_check_frames DIR --frames N [--changed]\n");
+  bool changed_mode = false, drag_mode = false;
+  std::string other;
+  bool usage_error = argc < 4 || std::string(argv[2]) != "--frames";
+  for (int i = 4; i < argc && !usage_error; ++i) {
+    const std::string a = argv[i];
+    if (a == "--changed") changed_mode = true;
+    else if (a == "--drag") drag_mode = true;
+    else if (a == "--differs" && i + 1 < argc) other = argv[++i];
+    else usage_error = true;
+  }
+  if (usage_error) {
+    std::fprintf(stderr, "usage: lrc_check_frames DIR --frames N [--changed] [--drag] [--differs OTHER_DIR]\n");
     return 2;
   }
   std::string dir = argv[1];
@@ -89,6 +222,26 @@ int main(int argc, char** argv) {
     }
   }
 
+  if (!other.empty()) {
+    Picture theirs;
+    if (!read_png(frame_path(other, frames - 1), theirs)) return 1;
+    const Picture& ours = pics[frames - 1];
+    if (theirs.width != ours.width || theirs.height != ours.height) {
+      std::fprintf(stderr, "check_frames: %s has another frame size\n", other.c_str());
+      return 1;
+    }
+    size_t changed = 0;
+    for (uint32_t y = 0; y < ours.height; ++y)
+      for (uint32_t x = 0; x < ours.width; ++x)
+        if (difference(ours.at(x, y), theirs.at(x, y)) > 24) changed++;
+    const double fraction = double(changed) / (double(ours.width) * ours.height);
+    std::printf("last frame: %.2f%% of the pixels differ from %s's\n", 100 * fraction, other.c_str());
+    if (fraction < 0.002) {
+      std::fprintf(stderr, "check_frames: the last frame does not differ from %s's\n", other.c_str());
+      failures++;
+    }
+  }
+
   if (changed_mode) {
     const Picture& first = pics[0];
     const Picture& last = pics[frames - 1];
@@ -119,15 +272,12 @@ int main(int argc, char** argv) {
   float hx, hy;
   int handles = 0, moved = 0;
   size_t total_changed = 0;
+  std::vector<HandleMark> marks;
   while (std::fscanf(f, "%255s %f %f", name, &hx, &hy) == 3) {
     handles++;
-    size_t changed = 0, window = 0;
-    for (int y = int(hy) - radius; y <= int(hy) + radius; ++y)
-      for (int x = int(hx) - radius; x <= int(hx) + radius; ++x) {
-        if (x < 0 || y < 0 || x >= int(rest.width) || y >= int(rest.height)) continue;
-        window++;
-        if (difference(rest.at(x, y), bent.at(x, y)) > 24) changed++;
-      }
+    marks.push_back({name, hx, hy});
+    size_t window = 0;
+    const size_t changed = changed_around(rest, bent, hx, hy, radius, window);
     std::printf("handle %s at (%.0f, %.0f): %zu of %zu pixels changed\n", name, hx, hy, changed, window);
     total_changed += changed;
     if (window && changed >= std::max<size_t>(8, window / 50)) moved++;
@@ -140,7 +290,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "check_frames: the last frame does not differ from the rest frame around any handle\n");
     failures++;
   }
+  if (drag_mode) failures += check_drag(dir, rest, bent, marks, radius);
   if (failures) return 1;
-  std::printf("check_frames: %d frames ok, %d of %d handles visibly moved\n", frames, moved, handles);
+  std::printf("check_frames: %d frames ok, %d of %d handles visibly moved%s\n", frames, moved, handles,
+              drag_mode ? ", the drag landed" : "");
   return 0;
 }

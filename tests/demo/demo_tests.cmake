@@ -32,6 +32,38 @@ if(TARGET lrc-demo AND TARGET lrc-bake)
     set_tests_properties(demo_check_${scene} PROPERTIES FIXTURES_REQUIRED demo_frames_${scene})
   endforeach()
 
+  # The scripted mouse drag (--drag HANDLE --to X,Y: the same pick -> ray -> plane ->
+  # translation path as the mouse) of the cactus's right arm as a position-only
+  # handle, the other handles at rest (--dt 0), refined (the default) and one-shot:
+  # the pivot lands under the cursor, the handle stays rigid about it, the frame
+  # changes around the arm only, and refined and one-shot frames differ.
+  foreach(mode refined oneshot)
+    set(out ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/drag_${mode})
+    set(iterations)
+    if(mode STREQUAL "oneshot")
+      set(iterations --iterations 0)
+    endif()
+    add_test(NAME demo_headless_drag_${mode}
+      COMMAND lrc-demo --headless --validate --frames 4 --size 320x240 --dt 0 --scene cactus
+              --drag arm_right/tip --to 215,130 ${iterations} --out ${out})
+    set_tests_properties(demo_headless_drag_${mode} PROPERTIES ENVIRONMENT "${lrc_demo_env}"
+      FIXTURES_SETUP demo_frames_drag_${mode} TIMEOUT 300
+      FAIL_REGULAR_EXPRESSION "validation (WARNING|ERROR)|failed")
+    add_test(NAME demo_check_drag_${mode} COMMAND lrc_check_frames ${out} --frames 4 --drag)
+    set_tests_properties(demo_check_drag_${mode} PROPERTIES FIXTURES_REQUIRED demo_frames_drag_${mode})
+  endforeach()
+  add_test(NAME demo_check_refined_differs_from_oneshot
+    COMMAND lrc_check_frames ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/drag_refined --frames 4
+            --differs ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/drag_oneshot)
+  set_tests_properties(demo_check_refined_differs_from_oneshot PROPERTIES
+    FIXTURES_REQUIRED "demo_frames_drag_refined;demo_frames_drag_oneshot")
+  # A handle the scene does not have is refused, naming the ones it has.
+  add_test(NAME demo_drag_rejects_unknown_handle
+    COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:lrc-demo>;--headless;--frames;2;--size;64x64;--scene;cactus;--drag;arm/nope;--to;1,1;--out;${CMAKE_CURRENT_BINARY_DIR}/demo_frames/drag_bad"
+            "-DEXPECT=--drag arm/nope: scene cactus has no such handle \\(it has: top/crown, arm_right/tip, arm_left/tip\\)"
+            -P ${CMAKE_CURRENT_LIST_DIR}/expect_failure.cmake)
+  set_tests_properties(demo_drag_rejects_unknown_handle PROPERTIES ENVIRONMENT "${lrc_demo_env}")
+
   # The morph scene (lrc-morph in-betweens, played back): needs lrc-morph at build time.
   # No handles: the checker checks that the last frame differs from the first.
   if(TARGET lrc-morph)
