@@ -2,7 +2,7 @@
 //
 //   lrc-demo [ASSET.lrc] [--scene NAME|ASSET.lrc] [--samples DIR] [--validate] [--linear] [--iterations K]
 //   lrc-demo --headless --frames N --size WxH --out DIR [--scene NAME|ASSET.lrc] [--dt S] [--validate]
-//            [--iterations K] [--drag HANDLE --to X,Y]
+//            [--iterations K] [--drag HANDLE --to X,Y [--grab pivot|vertex]]
 //
 // Every frame: Scene::animate() fills one lrc::HandleTransform per handle, then
 // lrc::PoseJob writes positions + normals of every render vertex straight into the
@@ -57,6 +57,7 @@ struct Options {
   std::string drag_handle;                             // headless scripted drag: "roi/handle"
   glm::vec2 drag_to = glm::vec2(0);                    // ... to this pixel
   bool drag_to_given = false;
+  bool drag_vertex = false;                            // --grab vertex: press on a handle vertex, not the pivot
 };
 
 // A press picks the handle nearest to the cursor within this many (framebuffer) pixels.
@@ -68,12 +69,14 @@ void usage(std::FILE* to) {
                "usage: lrc-demo [ASSET.lrc] [--scene NAME|ASSET.lrc] [--samples DIR] [--validate] [--linear]\n"
                "                [--iterations K]\n"
                "       lrc-demo --headless --frames N --size WxH --out DIR [--scene NAME|ASSET.lrc] [--dt S]\n"
-               "                [--validate] [--wireframe] [--linear] [--iterations K] [--drag HANDLE --to X,Y]\n"
+               "                [--validate] [--wireframe] [--linear] [--iterations K]\n"
+               "                [--drag HANDLE --to X,Y [--grab pivot|vertex]]\n"
                "       lrc-demo --help | --version\n"
                "scenes: creature, cactus, figure (baked into %s), morph (lrc-morph in-betweens in %s/morph)\n"
                "--iterations K  as-rigid-as-possible refinement iterations per frame (default %u, 0 = one-shot)\n"
-               "--drag HANDLE --to X,Y  headless: after frame 0, press on the handle's pivot and drag it to\n"
-               "                pixel X,Y (reached on the last frame) as a position-only handle\n"
+               "--drag HANDLE --to X,Y  headless: after frame 0, press on the handle's pivot (--grab vertex:\n"
+               "                on its vertex nearest the middle of the handle on screen) and drag it to pixel X,Y\n"
+               "                (reached at frame N/2, then held) as a position-only handle\n"
                "keys: left-drag a handle (position only), drag elsewhere/right-drag orbit, wheel zoom,\n"
                "      1-9/N scene, I refinement on/off, B blend, W wireframe, Space pause, R release handles, Esc quit\n",
                LRC_SAMPLES_DIR, LRC_SAMPLES_DIR, unsigned(lrc::kRecommendedIterations));
@@ -154,6 +157,13 @@ Parsed parse_options(int argc, char** argv, Options& o) {
       }
       o.drag_to = glm::vec2(x, y);
       o.drag_to_given = true;
+    } else if (a == "--grab") {
+      if (!(v = next("pivot or vertex"))) return Parsed::usage_error;
+      if (std::strcmp(v, "pivot") != 0 && std::strcmp(v, "vertex") != 0) {
+        std::fprintf(stderr, "lrc-demo: bad --grab %s (want pivot or vertex)\n", v);
+        return Parsed::usage_error;
+      }
+      o.drag_vertex = std::strcmp(v, "vertex") == 0;
     } else if (a == "-h" || a == "--help") {
       usage(stdout);
       return Parsed::answered;
@@ -249,22 +259,29 @@ bool write_drag_report(const std::string& path, const Scene& scene, const Drag& 
     centroid += h.posed_vertices[k] / float(h.posed_vertices.size());
   }
   const glm::vec3 pivot_px = camera_project(vp, goal, width, height);
+  const glm::vec3 grabbed = grabbed_point(scene, drag);
+  const glm::vec3 grabbed_px = camera_project(vp, grabbed, width, height);
   const glm::vec3 centroid_px = camera_project(vp, centroid, width, height);
   const glm::vec3 rest_px = camera_project(vp, h.rest_centroid, width, height);
-  const float depth = glm::dot(h.drag_translation - drag.start_translation, drag.plane_normal);
+  const float depth = glm::dot(grabbed - drag.plane_point, drag.plane_normal);
   lrc::tools::AtomicFile file(path);
   if (FILE* f = file.file()) {
     std::fprintf(f, "handle %s\npress %.2f %.2f\ntarget %.2f %.2f\npivot %.2f %.2f\ndepth %.3g\nrigid %.3g\n", h.name.c_str(),
                  double(press.x), double(press.y), double(target.x), double(target.y), double(pivot_px.x), double(pivot_px.y),
                  double(depth / radius), double(rigid / radius));
+    if (drag.vertex >= 0) std::fprintf(f, "grab vertex %d\n", drag.vertex);
+    else std::fprintf(f, "grab pivot\n");
+    std::fprintf(f, "grabbed %.2f %.2f\n", double(grabbed_px.x), double(grabbed_px.y));
     std::fprintf(f, "rest_centroid %.2f %.2f\ncentroid %.2f %.2f\n", double(rest_px.x), double(rest_px.y), double(centroid_px.x),
                  double(centroid_px.y));
   }
   const std::string problem = file.file() ? file.commit() : file.error();
   if (!problem.empty()) std::fprintf(stderr, "lrc-demo: %s\n", problem.c_str());
-  std::printf("lrc-demo: dragged %s from (%.1f, %.1f) to (%.1f, %.1f): its pivot is at (%.1f, %.1f), its centroid at (%.1f, %.1f)\n",
-              h.name.c_str(), double(press.x), double(press.y), double(target.x), double(target.y), double(pivot_px.x),
-              double(pivot_px.y), double(centroid_px.x), double(centroid_px.y));
+  std::printf("lrc-demo: dragged %s by its %s from (%.1f, %.1f) to (%.1f, %.1f): the %s is at (%.1f, %.1f), the pivot at "
+              "(%.1f, %.1f), the centroid at (%.1f, %.1f)\n",
+              h.name.c_str(), drag.vertex >= 0 ? "vertex" : "pivot", double(press.x), double(press.y), double(target.x),
+              double(target.y), drag.vertex >= 0 ? "vertex" : "pivot", double(grabbed_px.x), double(grabbed_px.y),
+              double(pivot_px.x), double(pivot_px.y), double(centroid_px.x), double(centroid_px.y));
   return problem.empty();
 }
 
@@ -393,10 +410,22 @@ int run_headless(const Options& o) {
     if (t.pending_frame >= 0) write_frame(t);  // the GPU is done with this slot's buffers
 
     // The scripted drag, through the same calls as the mouse: pressed after frame 0
-    // on the handle's pivot, then the cursor moves straight to --to, reached on the
-    // last frame.
+    // on the handle's pivot (or its vertex nearest the handle's middle on screen),
+    // then the cursor moves straight to --to, reached at frame N/2 and held there.
     if (drag_handle >= 0 && frame == 1) {
-      const glm::vec3 p = camera_project(constants.view_projection, handle_pivot(scene.handles[size_t(drag_handle)]), view_w, view_h);
+      const HandleState& h = scene.handles[size_t(drag_handle)];
+      glm::vec3 p = camera_project(constants.view_projection, handle_pivot(h), view_w, view_h);
+      if (o.drag_vertex && !h.posed_vertices.empty()) {
+        glm::vec3 middle(0);
+        for (const glm::vec3& x : h.posed_vertices) middle += x / float(h.posed_vertices.size());
+        const glm::vec3 m = camera_project(constants.view_projection, middle, view_w, view_h);
+        float best = 1e30f;
+        for (const glm::vec3& x : h.posed_vertices) {
+          const glm::vec3 q = camera_project(constants.view_projection, x, view_w, view_h);
+          const float d = std::hypot(q.x - m.x, q.y - m.y);
+          if (d < best) best = d, p = q;
+        }
+      }
       drag_press = glm::vec2(p.x, p.y);
       if (!start_drag(scene, drag, constants.view_projection, view_direction, view_w, view_h, p.x, p.y, kPickPixels) ||
           drag.handle != drag_handle) {
@@ -408,7 +437,8 @@ int run_headless(const Options& o) {
       }
     }
     if (drag_handle >= 0 && frame >= 1) {
-      const glm::vec2 cursor = drag_press + (o.drag_to - drag_press) * (float(frame) / float(o.frames - 1));
+      const int reach = std::max(1, o.frames / 2);
+      const glm::vec2 cursor = drag_press + (o.drag_to - drag_press) * (float(std::min(frame, reach)) / float(reach));
       move_drag(scene, drag, constants.view_projection, view_w, view_h, cursor.x, cursor.y);
     }
 

@@ -7,10 +7,11 @@
 //     one handle: DIR/handles.txt lists each handle's rest position in pixels;
 //   * with --changed (scenes without handles, e.g. the morph playback) instead: the
 //     last frame differs from frame 0 in at least 1% of the pixels;
-//   * with --drag (a run with --drag HANDLE --to X,Y), DIR/drag.txt: the dragged
-//     handle's position target (pivot + t) projects within 1 pixel of the --to
-//     pixel, t stayed in the plane facing the camera, the PoseJob output carried
-//     the handle rigidly about that target (so the pivot landed there), the handle
+//   * with --drag (a run with --drag HANDLE --to X,Y), DIR/drag.txt: the grabbed
+//     point (the pivot target pivot + t, or the grabbed vertex as posed) projects
+//     within 1 pixel of the --to pixel and stayed in the plane facing the camera,
+//     the PoseJob output carried the handle rigidly about its pivot target (so the
+//     pivot landed where the translation said), the handle
 //     moved on screen, the last frame differs from the rest frame around the
 //     handle's rest and posed centroids, and not around the other handles (the
 //     drag moves its own limb only: run it with --dt 0);
@@ -109,7 +110,7 @@ int check_drag(const std::string& dir, const Picture& rest, const Picture& last,
   std::string handle;
   std::map<std::string, std::vector<float>> v;
   if (!read_drag(dir + "/drag.txt", handle, v)) return 1;
-  for (const char* key : {"target", "pivot", "rest_centroid", "centroid"})
+  for (const char* key : {"target", "pivot", "grabbed", "rest_centroid", "centroid"})
     if (v[key].size() != 2) {
       std::fprintf(stderr, "check_frames: drag.txt has no \"%s X Y\" line\n", key);
       return 1;
@@ -120,11 +121,11 @@ int check_drag(const std::string& dir, const Picture& rest, const Picture& last,
       return 1;
     }
   int failures = 0;
-  const float miss = std::hypot(v["pivot"][0] - v["target"][0], v["pivot"][1] - v["target"][1]);
-  std::printf("drag %s: pivot target %.2f px from the cursor, depth %.2g, rigid %.2g\n", handle.c_str(), double(miss),
+  const float miss = std::hypot(v["grabbed"][0] - v["target"][0], v["grabbed"][1] - v["target"][1]);
+  std::printf("drag %s: the grabbed point is %.2f px from the cursor, depth %.2g, rigid %.2g\n", handle.c_str(), double(miss),
               double(v["depth"][0]), double(v["rigid"][0]));
   if (!(miss <= 1.0f)) {
-    std::fprintf(stderr, "check_frames: the dragged pivot is %.2f px from the cursor\n", double(miss));
+    std::fprintf(stderr, "check_frames: the grabbed point is %.2f px from the cursor\n", double(miss));
     failures++;
   }
   if (!(std::fabs(v["depth"][0]) <= 1e-4f)) {

@@ -34,29 +34,41 @@ if(TARGET lrc-demo AND TARGET lrc-bake)
 
   # The scripted mouse drag (--drag HANDLE --to X,Y: the same pick -> ray -> plane ->
   # translation path as the mouse) of the cactus's right arm as a position-only
-  # handle, the other handles at rest (--dt 0), refined (the default) and one-shot:
-  # the pivot lands under the cursor, the handle stays rigid about it, the frame
-  # changes around the arm only, and refined and one-shot frames differ.
-  foreach(mode refined oneshot)
+  # handle, the other handles at rest (--dt 0), refined (the default) and one-shot,
+  # grabbed by its pivot and by a vertex (closed loop, 24 frames to settle): the
+  # grabbed point lands under the cursor, the handle stays rigid about its pivot
+  # target, the frame changes around the arm only, and refined and one-shot
+  # frames differ.
+  foreach(mode refined oneshot vertex_refined vertex_oneshot)
     set(out ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/drag_${mode})
-    set(iterations)
-    if(mode STREQUAL "oneshot")
-      set(iterations --iterations 0)
+    set(args --frames 4 --to 215,130)
+    if(mode MATCHES "vertex")
+      set(args --frames 24 --to 240,85 --grab vertex)
     endif()
+    if(mode MATCHES "oneshot")
+      list(APPEND args --iterations 0)
+    endif()
+    list(GET args 1 frames)
     add_test(NAME demo_headless_drag_${mode}
-      COMMAND lrc-demo --headless --validate --frames 4 --size 320x240 --dt 0 --scene cactus
-              --drag arm_right/tip --to 215,130 ${iterations} --out ${out})
+      COMMAND lrc-demo --headless --validate --size 320x240 --dt 0 --scene cactus --drag arm_right/tip ${args}
+              --out ${out})
     set_tests_properties(demo_headless_drag_${mode} PROPERTIES ENVIRONMENT "${lrc_demo_env}"
       FIXTURES_SETUP demo_frames_drag_${mode} TIMEOUT 300
       FAIL_REGULAR_EXPRESSION "validation (WARNING|ERROR)|failed")
-    add_test(NAME demo_check_drag_${mode} COMMAND lrc_check_frames ${out} --frames 4 --drag)
+    add_test(NAME demo_check_drag_${mode} COMMAND lrc_check_frames ${out} --frames ${frames} --drag)
     set_tests_properties(demo_check_drag_${mode} PROPERTIES FIXTURES_REQUIRED demo_frames_drag_${mode})
   endforeach()
-  add_test(NAME demo_check_refined_differs_from_oneshot
-    COMMAND lrc_check_frames ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/drag_refined --frames 4
-            --differs ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/drag_oneshot)
-  set_tests_properties(demo_check_refined_differs_from_oneshot PROPERTIES
-    FIXTURES_REQUIRED "demo_frames_drag_refined;demo_frames_drag_oneshot")
+  foreach(grab "" vertex_)
+    set(frames 4)
+    if(grab STREQUAL "vertex_")
+      set(frames 24)
+    endif()
+    add_test(NAME demo_check_${grab}refined_differs_from_oneshot
+      COMMAND lrc_check_frames ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/drag_${grab}refined --frames ${frames}
+              --differs ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/drag_${grab}oneshot)
+    set_tests_properties(demo_check_${grab}refined_differs_from_oneshot PROPERTIES
+      FIXTURES_REQUIRED "demo_frames_drag_${grab}refined;demo_frames_drag_${grab}oneshot")
+  endforeach()
   # A handle the scene does not have is refused, naming the ones it has.
   add_test(NAME demo_drag_rejects_unknown_handle
     COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:lrc-demo>;--headless;--frames;2;--size;64x64;--scene;cactus;--drag;arm/nope;--to;1,1;--out;${CMAKE_CURRENT_BINARY_DIR}/demo_frames/drag_bad"
