@@ -515,6 +515,9 @@ struct Input {
   int key_scene = -1;      // requested scene index
   bool next_scene = false, toggle_wire = false, toggle_pause = false, toggle_blend = false, reset = false;
   bool toggle_refine = false;
+  // The smoke test's scripted mouse (FrameHooks): press on handle 0's pivot, move, release.
+  bool script_press = false, script_cursor = false;
+  double script_x = 0, script_y = 0;
   float scroll = 0.0f;
   bool pressed = false, released = false;
 };
@@ -555,13 +558,19 @@ struct FrameHooks {
 };
 
 // The windowed smoke test (--frames N, tests/demo/demo_tests.cmake): toggle
-// refinement at N/6 (and back at N/2), resize the window once at N/3, switch to the
-// next scene at 2N/3, quit after N frames, and say when the swapchain was recreated.
+// refinement at N/6 (and back at N/2), press the (scripted) mouse on handle 0's
+// pivot at N/4, move it 3 window pixels right per frame for 10 frames and release
+// it (the loop reports where the pivot landed), resize the window once at N/3,
+// switch to the next scene at 2N/3, quit after N frames, and say when the swapchain
+// was recreated.
 FrameHooks smoke_test_hooks(const Options& o, GLFWwindow* window, Input& input) {
   FrameHooks hooks;
   const uint64_t frames = uint64_t(o.frames);
   hooks.after_frame = [=, &input](uint64_t done) {
     if (done == frames / 6 || done == frames / 2) input.toggle_refine = true;
+    if (done == frames / 4) input.script_press = true;
+    if (input.script_cursor && done > frames / 4 && done <= frames / 4 + 10) input.script_x += 3.0;
+    if (input.script_cursor && done == frames / 4 + 12) input.released = true;
     if (done == frames / 3) glfwSetWindowSize(window, int(o.width) * 3 / 4, int(o.height) * 2 / 3);
     if (done == frames * 2 / 3) input.next_scene = true;
     if (done >= frames) glfwSetWindowShouldClose(window, GLFW_TRUE);
@@ -740,16 +749,35 @@ int run_windowed(const Options& o) {
     glfwGetWindowSize(window, &win_w, &win_h);
     float sx = win_w ? float(swapchain.extent.width) / float(win_w) : 1.0f;  // window -> framebuffer pixels
     float sy = win_h ? float(swapchain.extent.height) / float(win_h) : 1.0f;
-    float px = float(mx) * sx, py = float(my) * sy;
     glm::mat4 vp = camera_projection(camera) * camera_view(camera);
     float fw = float(swapchain.extent.width), fh = float(swapchain.extent.height);
+    if (input.script_press && !scene->handles.empty()) {  // the smoke test's press on handle 0's pivot
+      const glm::vec3 p = camera_project(vp, handle_pivot(scene->handles[0]), fw, fh);
+      input.script_x = double(p.x / sx);
+      input.script_y = double(p.y / sy);
+      input.script_cursor = input.pressed = true;
+    }
+    input.script_press = false;
+    if (input.script_cursor) {
+      mx = input.script_x;
+      my = input.script_y;
+    }
+    float px = float(mx) * sx, py = float(my) * sy;
     if (input.pressed) {
       const glm::vec3 view_direction = glm::normalize(camera.target - camera_eye(camera));
       if (!start_drag(*scene, input.drag, vp, view_direction, fw, fh, px, py, kPickPixels * sx))
         input.orbiting = true;  // left drag on empty space orbits too
       input.pressed = false;
     }
+    if (input.released && input.script_cursor && input.drag.handle >= 0) {  // the smoke test's drag: report it
+      const HandleState& h = scene->handles[size_t(input.drag.handle)];
+      const glm::vec3 p = camera_project(vp, handle_pivot(h), fw, fh);
+      const bool landed = std::hypot(p.x - px, p.y - py) <= 1.0f;
+      std::printf("lrc-demo: windowed drag of %s %s: its pivot at (%.1f, %.1f), the cursor at (%.1f, %.1f)\n", h.name.c_str(),
+                  landed ? "landed" : "failed", double(p.x), double(p.y), double(px), double(py));
+    }
     if (input.released) {
+      input.script_cursor = false;
       end_drag(input.drag);  // the handle stays where it was left
       input.orbiting = false;
       input.released = false;

@@ -113,14 +113,17 @@ if(TARGET lrc-demo AND TARGET lrc-bake)
             "-DEXPECT=validation reported 0 warning\\(s\\) and 1 error" -P ${CMAKE_CURRENT_LIST_DIR}/expect_failure.cmake)
   set_tests_properties(demo_validation_counter_fails_run PROPERTIES ENVIRONMENT "${lrc_demo_env}")
 
-  # Windowed smoke test on a virtual X server: swapchain, one resize, one scene switch.
+  # Windowed smoke test on a virtual X server: swapchain, refinement toggled, a
+  # scripted mouse drag of a handle's pivot (it must land under the cursor), one
+  # resize, one scene switch.
   find_program(LRC_XVFB_RUN xvfb-run)
   if(LRC_XVFB_RUN)
     add_test(NAME demo_windowed_smoke
       COMMAND ${LRC_XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:lrc-demo> --validate --frames 60 --size 640x400
               --scene cactus)
     set_tests_properties(demo_windowed_smoke PROPERTIES ENVIRONMENT "${lrc_demo_env}" TIMEOUT 120
-      PASS_REGULAR_EXPRESSION "validation clean" FAIL_REGULAR_EXPRESSION "validation (WARNING|ERROR)|failed")
+      PASS_REGULAR_EXPRESSION "windowed drag of top/crown landed.*validation clean"
+      FAIL_REGULAR_EXPRESSION "validation (WARNING|ERROR)|failed")
     if(TARGET lrc-morph)  # the morph playback in a window, then the switch to the next scene
       add_test(NAME demo_windowed_smoke_morph
         COMMAND ${LRC_XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:lrc-demo> --validate --frames 60 --size 640x400
