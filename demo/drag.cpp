@@ -56,6 +56,7 @@ bool intersect(const Ray& ray, glm::vec3 point, glm::vec3 normal, glm::vec3& hit
 bool start_drag(Scene& scene, Drag& drag, const glm::mat4& view_projection, glm::vec3 view_direction, float width,
                 float height, float px, float py, float max_pixels) {
   drag = Drag{};
+  scene.read_back_handles();  // where the last pose put every handle
   int vertex = -1;
   const int picked = pick_handle(scene, view_projection, width, height, px, py, max_pixels, &vertex);
   if (picked < 0) return false;

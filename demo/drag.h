@@ -24,8 +24,8 @@ struct Ray {
 Ray pixel_ray(const glm::mat4& view_projection, float px, float py, float width, float height);
 
 // The handle with a candidate point (its current pivot, or one of its vertices as
-// the last pose() left them) projecting nearest to pixel (px, py), within
-// max_pixels; -1 if none. *vertex (when not null): that vertex's index in the
+// the last pose() left them; start_drag reads them back first) projecting nearest
+// to pixel (px, py), within max_pixels; -1 if none. *vertex (when not null): that vertex's index in the
 // handle's vertex list, or -1 when the pivot was nearest.
 int pick_handle(const Scene& scene, const glm::mat4& view_projection, float width, float height, float px, float py,
                 float max_pixels, int* vertex = nullptr);

@@ -413,6 +413,7 @@ int run_headless(const Options& o) {
     // on the handle's pivot (or its vertex nearest the handle's middle on screen),
     // then the cursor moves straight to --to, reached at frame N/2 and held there.
     if (drag_handle >= 0 && frame == 1) {
+      scene.read_back_handles();
       const HandleState& h = scene.handles[size_t(drag_handle)];
       glm::vec3 p = camera_project(constants.view_projection, handle_pivot(h), view_w, view_h);
       if (o.drag_vertex && !h.posed_vertices.empty()) {

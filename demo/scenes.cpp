@@ -311,12 +311,22 @@ bool AssetScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error)
     error = std::string("PoseJob failed: ") + lrc::status_message(status);
     return false;
   }
-  for (HandleState& h : handles)  // where the handles went, for picking
-    for (size_t k = 0; k < h.render_vertices.size(); ++k) {
-      const float* p = out[h.render_vertices[k]].position;
-      h.posed_vertices[k] = glm::vec3(p[0], p[1], p[2]);
-    }
+  last_output_ = out;
+  for (HandleState& h : handles)  // where a dragged handle went, for the drag's closed loop
+    if (h.dragged) read_back(h, out);
   return true;
+}
+
+void AssetScene::read_back(HandleState& h, const gpu::DrawVertex* out) {
+  for (size_t k = 0; k < h.render_vertices.size(); ++k) {
+    const float* p = out[h.render_vertices[k]].position;
+    h.posed_vertices[k] = glm::vec3(p[0], p[1], p[2]);
+  }
+}
+
+void AssetScene::read_back_handles() {
+  if (last_output_)
+    for (HandleState& h : handles) read_back(h, last_output_);
 }
 
 const uint32_t* AssetScene::indices() const { return lrc::asset_render_indices(asset_); }

@@ -46,7 +46,8 @@ struct HandleState {
   glm::quat rotation = glm::quat(1, 0, 0, 0);  // this frame's A (not known to the demo while dragged)
   glm::vec3 translation = glm::vec3(0);        // this frame's t: the pivot is at pivot + translation
   // The handle's vertices: rest positions, one render vertex each, and where the
-  // last pose() put them (read back from the PoseJob output, for picking).
+  // last pose() put them (read back from the PoseJob output: every frame while
+  // dragged, for the closed loop; for all handles by read_back_handles(), at a press).
   std::vector<glm::vec3> rest_vertices;
   std::vector<uint32_t> render_vertices;
   std::vector<glm::vec3> posed_vertices;
@@ -87,6 +88,9 @@ class Scene {
   // and the toggle between that count and 0 (no effect on a playback).
   virtual void set_iterations(uint32_t) {}
   virtual void toggle_refinement() {}
+  // Refreshes every handle's posed_vertices from the last pose()'s output (the
+  // vertex buffer may be uncached: done once per press, not per frame).
+  virtual void read_back_handles() {}
   // For the title bar: "solve" or "playback", and what is shown ("blend rotation", "t 0.42: ...").
   virtual const char* timing_label() const = 0;
   virtual std::string state_label() const = 0;
@@ -108,17 +112,20 @@ class AssetScene final : public Scene {
   void set_iterations(uint32_t iterations) override;
   void toggle_refinement() override { refine_ = !refine_; }
   uint32_t iterations() const { return refine_ ? iterations_ : 0; }
+  void read_back_handles() override;
   const char* timing_label() const override { return "solve"; }
   std::string state_label() const override;
 
  private:
   AssetScene() = default;
+  static void read_back(HandleState& h, const gpu::DrawVertex* out);
   lrc::Asset* asset_ = nullptr;
   std::vector<lrc::HandleTransform> transforms_;  // asset order, filled by animate()
   void* workspace_ = nullptr;                     // pose_workspace_size() bytes, 64-byte aligned
   size_t workspace_size_ = 0;
   lrc::Blend blend_ = lrc::Blend::rotation;
   uint32_t iterations_ = lrc::kRecommendedIterations;  // when refinement is on
+  const gpu::DrawVertex* last_output_ = nullptr;      // the last successful pose()'s vertices
   bool refine_ = true;
 };
 
