@@ -32,6 +32,50 @@ if(TARGET lrc-demo AND TARGET lrc-bake)
     set_tests_properties(demo_check_${scene} PROPERTIES FIXTURES_REQUIRED demo_frames_${scene})
   endforeach()
 
+  # The scripted mouse drag (--drag HANDLE --to X,Y: the same pick -> ray -> plane ->
+  # translation path as the mouse) of the cactus's right arm as a position-only
+  # handle, the other handles at rest (--dt 0), refined (the default) and one-shot,
+  # grabbed by its pivot and by a vertex (closed loop, 24 frames to settle): the
+  # grabbed point lands under the cursor, the handle stays rigid about its pivot
+  # target, the frame changes around the arm only, and refined and one-shot
+  # frames differ.
+  foreach(mode refined oneshot vertex_refined vertex_oneshot)
+    set(out ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/drag_${mode})
+    set(args --frames 4 --to 215,130)
+    if(mode MATCHES "vertex")
+      set(args --frames 24 --to 240,85 --grab vertex)
+    endif()
+    if(mode MATCHES "oneshot")
+      list(APPEND args --iterations 0)
+    endif()
+    list(GET args 1 frames)
+    add_test(NAME demo_headless_drag_${mode}
+      COMMAND lrc-demo --headless --validate --size 320x240 --dt 0 --scene cactus --drag arm_right/tip ${args}
+              --out ${out})
+    set_tests_properties(demo_headless_drag_${mode} PROPERTIES ENVIRONMENT "${lrc_demo_env}"
+      FIXTURES_SETUP demo_frames_drag_${mode} TIMEOUT 300
+      FAIL_REGULAR_EXPRESSION "validation (WARNING|ERROR)|failed")
+    add_test(NAME demo_check_drag_${mode} COMMAND lrc_check_frames ${out} --frames ${frames} --drag)
+    set_tests_properties(demo_check_drag_${mode} PROPERTIES FIXTURES_REQUIRED demo_frames_drag_${mode})
+  endforeach()
+  foreach(grab "" vertex_)
+    set(frames 4)
+    if(grab STREQUAL "vertex_")
+      set(frames 24)
+    endif()
+    add_test(NAME demo_check_${grab}refined_differs_from_oneshot
+      COMMAND lrc_check_frames ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/drag_${grab}refined --frames ${frames}
+              --differs ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/drag_${grab}oneshot)
+    set_tests_properties(demo_check_${grab}refined_differs_from_oneshot PROPERTIES
+      FIXTURES_REQUIRED "demo_frames_drag_${grab}refined;demo_frames_drag_${grab}oneshot")
+  endforeach()
+  # A handle the scene does not have is refused, naming the ones it has.
+  add_test(NAME demo_drag_rejects_unknown_handle
+    COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:lrc-demo>;--headless;--frames;2;--size;64x64;--scene;cactus;--drag;arm/nope;--to;1,1;--out;${CMAKE_CURRENT_BINARY_DIR}/demo_frames/drag_bad"
+            "-DEXPECT=--drag arm/nope: scene cactus has no such handle \\(it has: top/crown, arm_right/tip, arm_left/tip\\)"
+            -P ${CMAKE_CURRENT_LIST_DIR}/expect_failure.cmake)
+  set_tests_properties(demo_drag_rejects_unknown_handle PROPERTIES ENVIRONMENT "${lrc_demo_env}")
+
   # The morph scene (lrc-morph in-betweens, played back): needs lrc-morph at build time.
   # No handles: the checker checks that the last frame differs from the first.
   if(TARGET lrc-morph)
@@ -69,14 +113,17 @@ if(TARGET lrc-demo AND TARGET lrc-bake)
             "-DEXPECT=validation reported 0 warning\\(s\\) and 1 error" -P ${CMAKE_CURRENT_LIST_DIR}/expect_failure.cmake)
   set_tests_properties(demo_validation_counter_fails_run PROPERTIES ENVIRONMENT "${lrc_demo_env}")
 
-  # Windowed smoke test on a virtual X server: swapchain, one resize, one scene switch.
+  # Windowed smoke test on a virtual X server: swapchain, refinement toggled, a
+  # scripted mouse drag of a handle's pivot (it must land under the cursor), one
+  # resize, one scene switch.
   find_program(LRC_XVFB_RUN xvfb-run)
   if(LRC_XVFB_RUN)
     add_test(NAME demo_windowed_smoke
       COMMAND ${LRC_XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:lrc-demo> --validate --frames 60 --size 640x400
               --scene cactus)
     set_tests_properties(demo_windowed_smoke PROPERTIES ENVIRONMENT "${lrc_demo_env}" TIMEOUT 120
-      PASS_REGULAR_EXPRESSION "validation clean" FAIL_REGULAR_EXPRESSION "validation (WARNING|ERROR)|failed")
+      PASS_REGULAR_EXPRESSION "windowed drag of top/crown landed.*validation clean"
+      FAIL_REGULAR_EXPRESSION "validation (WARNING|ERROR)|failed")
     if(TARGET lrc-morph)  # the morph playback in a window, then the switch to the next scene
       add_test(NAME demo_windowed_smoke_morph
         COMMAND ${LRC_XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:lrc-demo> --validate --frames 60 --size 640x400
