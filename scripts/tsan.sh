@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# ThreadSanitizer stage: builds only the runtime and the concurrent-jobs test
+# ThreadSanitizer stage: builds only the runtime and the thread tests
 # (tests/threads/test_concurrent_jobs.cpp: several PoseJobs on one shared asset,
-# per-thread workspaces) with clang -fsanitize=thread in build-tsan, and runs it.
+# per-thread workspaces; tests/threads/test_split_threads.cpp: one instance's ROIs
+# solved concurrently through PoseJob::solve_roi in one workspace) with clang
+# -fsanitize=thread in build-tsan, and runs them.
 # Any data race the jobs make fails the stage (halt_on_error). About a minute.
 #   scripts/tsan.sh
 # Env: LRC_TSAN_BUILD (default build-tsan), LRC_TSAN_JOBS (ninja -j, default 2).

@@ -32,6 +32,9 @@ if(LRC_BUILD_OFFLINE)
   target_compile_definitions(lrc_golden_bar PUBLIC LRC_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_executable(lrc_regenerate_golden tools/regenerate_golden.cpp)
   target_link_libraries(lrc_regenerate_golden PRIVATE lrc_golden_bar)
+  # Writes tests/data/split-bar-v1.lrc, the thread tests' three-ROI fixture (never run by ctest).
+  add_executable(lrc_make_split_bar tools/make_split_bar.cpp)
+  target_link_libraries(lrc_make_split_bar PRIVATE lrc_golden_bar)
 
   add_executable(lrc_tests ${runtime_tests} ${offline_tests})
   find_package(TinyGLTF REQUIRED)  # an independent reader for the glTF export's tests
@@ -56,7 +59,8 @@ add_test(NAME lrc_portable_tests COMMAND lrc_portable_tests --no-intro=true --fo
 
 # Concurrent PoseJobs on one shared asset. Runtime only (it poses the committed
 # golden asset), so scripts/tsan.sh can build just this under ThreadSanitizer.
-add_executable(lrc_thread_tests threads/test_concurrent_jobs.cpp)
+file(GLOB thread_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/threads/*.cpp)
+add_executable(lrc_thread_tests ${thread_tests})
 target_link_libraries(lrc_thread_tests PRIVATE lrc_test_support Threads::Threads)
 add_test(NAME lrc_thread_tests COMMAND lrc_thread_tests --no-intro=true --force-colors=false)
 

@@ -180,31 +180,48 @@ lrc_handle_transform lrc_transform_matrix(const float linear[9], const float tra
 
 size_t lrc_pose_workspace_size(const lrc_asset* a) { return lrc::pose_workspace_size(from_c(a)); }
 
-lrc_status lrc_pose(const lrc_pose_job* c) {
-  if (!c || !c->asset) return LRC_STATUS_INVALID_ARGUMENT;
+// The C job as a PoseJob; false when an enum holds a value that names no mode.
+static bool to_job(const lrc_pose_job* c, lrc::PoseJob* job) {
+  if (!c || !c->asset) return false;
   // The C enums may hold any 32-bit pattern: read them as integers and convert
   // only values that name a mode (converting another one to the C enum type is UB).
   uint32_t blend = 0, normalize = 0;
   std::memcpy(&blend, &c->blend, sizeof blend);
   std::memcpy(&normalize, &c->normalize, sizeof normalize);
-  if (blend > uint32_t(LRC_BLEND_ROTATION) || normalize > uint32_t(LRC_NORMALIZE_ALWAYS)) return LRC_STATUS_INVALID_ARGUMENT;
-  lrc::PoseJob job;
-  job.asset = from_c(c->asset);
+  if (blend > uint32_t(LRC_BLEND_ROTATION) || normalize > uint32_t(LRC_NORMALIZE_ALWAYS)) return false;
+  job->asset = from_c(c->asset);
   // The handle array is passed through: lrc_handle_transform and lrc::HandleTransform
   // are the same standard-layout struct (checked above); PoseJob validates every field.
-  job.handles = reinterpret_cast<const lrc::HandleTransform*>(c->handles);
-  job.handle_count = c->handle_count;
-  job.blend = static_cast<lrc::Blend>(blend);
-  job.normalize = static_cast<lrc::Normalize>(normalize);
-  job.workspace = c->workspace;
-  job.workspace_size = c->workspace_size;
-  job.output.positions = c->output.positions;
-  job.output.position_stride = c->output.position_stride;
-  job.output.normals = c->output.normals;
-  job.output.normal_stride = c->output.normal_stride;
-  job.output.vertex_count = c->output.vertex_count;
-  job.iterations = c->iterations;
-  return to_c(job.run());
+  job->handles = reinterpret_cast<const lrc::HandleTransform*>(c->handles);
+  job->handle_count = c->handle_count;
+  job->blend = static_cast<lrc::Blend>(blend);
+  job->normalize = static_cast<lrc::Normalize>(normalize);
+  job->workspace = c->workspace;
+  job->workspace_size = c->workspace_size;
+  job->output.positions = c->output.positions;
+  job->output.position_stride = c->output.position_stride;
+  job->output.normals = c->output.normals;
+  job->output.normal_stride = c->output.normal_stride;
+  job->output.vertex_count = c->output.vertex_count;
+  job->iterations = c->iterations;
+  return true;
+}
+
+lrc_status lrc_pose(const lrc_pose_job* c) {
+  lrc::PoseJob job;
+  return to_job(c, &job) ? to_c(job.run()) : LRC_STATUS_INVALID_ARGUMENT;
+}
+lrc_status lrc_pose_begin(const lrc_pose_job* c) {
+  lrc::PoseJob job;
+  return to_job(c, &job) ? to_c(job.begin()) : LRC_STATUS_INVALID_ARGUMENT;
+}
+lrc_status lrc_pose_solve_roi(const lrc_pose_job* c, uint32_t roi) {
+  lrc::PoseJob job;
+  return to_job(c, &job) ? to_c(job.solve_roi(roi)) : LRC_STATUS_INVALID_ARGUMENT;
+}
+lrc_status lrc_pose_finish(const lrc_pose_job* c) {
+  lrc::PoseJob job;
+  return to_job(c, &job) ? to_c(job.finish()) : LRC_STATUS_INVALID_ARGUMENT;
 }
 
 }  // extern "C"

@@ -47,25 +47,68 @@ struct HandleFrame {
   T translation[3];
 };
 
+// The workspace (fixed per asset; pose_workspace_size()). Every ROI has its own
+// slice of the solve scratch, so distinct ROIs of one instance can be solved at the
+// same time (PoseJob::solve_roi), and its displacements stay there until finish():
+//   frame     the frame record: a begin() mark, the normalization decision and one
+//             state word per ROI (pending, idle, or the Status its solve returned);
+//   handles   HandleFrame per handle, refine: RefineHandle per handle (a ROI's
+//             handles are its own range);
+//   x         per ROI: displacements, kLanes<T> per region vertex (kept to finish());
+//   m         per ROI: frame transforms M, 9 per region vertex (dead after its solve).
+// finish() needs the welded positions and normals (12 bytes each per vertex) only
+// after every solve, so they alias `m`, which is sized to hold them when the ROIs
+// cover less than two thirds of the mesh. Float assets: 16 + 36 = 52 bytes per
+// region vertex (the float positions and normals fit in the 36), plus the frame
+// record and the per-handle data.
 struct Layout {
-  size_t positions, normals, transforms, local_positions, handles, refine, total;
+  size_t frame, handles, refine, x, m, positions, normals, total;
 };
 
+struct FrameRecord {
+  uint32_t mark;       // kFrameMark between begin() and a successful finish()
+  uint32_t normalize;  // 0/1: the frames are polar-normalized this frame
+};                     // then one state word per ROI
+constexpr uint32_t kFrameMark = 0x4c524346u;  // "LRCF"
+constexpr uint32_t kRoiPending = 0xfffffffeu;  // begin() ran, solve_roi() did not yet
+constexpr uint32_t kRoiIdle = 0xfffffffdu;     // solved: all handles at rest, the rest pose stands
+
+size_t scalar_bytes(const Asset* a) { return a->is_double ? 8 : 4; }
+size_t x_slice_bytes(const Asset* a, uint32_t r) {
+  return align64(size_t(a->is_double ? kLanes<double> : kLanes<float>) * scalar_bytes(a) * a->rois[r].vertex_count);
+}
+size_t m_slice_bytes(const Asset* a, uint32_t r) { return align64(9 * scalar_bytes(a) * a->rois[r].vertex_count); }
+
 Layout layout_for(const Asset* a) {
-  const size_t scalar = a->is_double ? 8 : 4;
-  const size_t n = a->counts->vertex_count, nv = a->max_region_vertices, nh = a->counts->handle_count;
+  const size_t n = a->counts->vertex_count, nh = a->counts->handle_count, nr = a->counts->roi_count;
   const size_t handle_bytes = a->is_double ? sizeof(HandleFrame<double>) : sizeof(HandleFrame<float>);
-  Layout l;
-  l.positions = 0;
-  l.normals = l.positions + align64(3 * n * sizeof(float));
-  l.transforms = l.normals + align64(3 * n * sizeof(float));
-  l.local_positions = l.transforms + align64(9 * nv * scalar);
-  l.handles = l.local_positions + align64(4 * nv * scalar);
-  l.refine = l.handles + align64(nh * handle_bytes);
   const size_t refine_bytes = a->is_double ? sizeof(detail::RefineHandle<double>) : sizeof(detail::RefineHandle<float>);
-  l.total = l.refine + align64(nh * refine_bytes);
+  size_t x_bytes = 0, m_bytes = 0;
+  for (uint32_t r = 0; r < nr; ++r) x_bytes += x_slice_bytes(a, r), m_bytes += m_slice_bytes(a, r);
+  Layout l;
+  l.frame = 0;
+  l.handles = l.frame + align64(sizeof(FrameRecord) + nr * sizeof(uint32_t));
+  l.refine = l.handles + align64(nh * handle_bytes);
+  l.x = l.refine + align64(nh * refine_bytes);
+  l.m = l.x + x_bytes;
+  l.positions = l.m;
+  l.normals = l.positions + align64(3 * n * sizeof(float));
+  l.total = l.m + std::max(m_bytes, l.normals - l.positions + align64(3 * n * sizeof(float)));
   return l;
 }
+
+// ROI r's slices of x and m.
+struct RoiSlices {
+  size_t x, m;
+};
+RoiSlices slices_for(const Asset* a, const Layout& l, uint32_t roi) {
+  RoiSlices s{l.x, l.m};
+  for (uint32_t r = 0; r < roi; ++r) s.x += x_slice_bytes(a, r), s.m += m_slice_bytes(a, r);
+  return s;
+}
+
+FrameRecord* frame_record(const PoseJob& job) { return static_cast<FrameRecord*>(job.workspace); }
+uint32_t* roi_states(const PoseJob& job) { return reinterpret_cast<uint32_t*>(static_cast<uint8_t*>(job.workspace) + sizeof(FrameRecord)); }
 
 bool finite(float v) { return std::isfinite(v); }
 
@@ -141,9 +184,9 @@ HandleTransform position_only_transform(const Asset* a, uint32_t k, const Handle
 }
 
 template <class T>
-void prepare_handles(const PoseJob& job, HandleFrame<T>* out) {
+void prepare_handles(const PoseJob& job, uint32_t first, uint32_t end, HandleFrame<T>* out) {
   const Asset* a = job.asset;
-  for (uint32_t k = 0; k < a->counts->handle_count; ++k) {
+  for (uint32_t k = first; k < end; ++k) {
     const HandleTransform h = job.handles[k].position_only ? position_only_transform(a, k, job.handles[k]) : job.handles[k];
     HandleFrame<T>& f = out[k];
     Mat3<double> m;
@@ -200,15 +243,15 @@ struct RoiSolve {
   Mat3<T>* m;                        // per ROI-local vertex: frame transform M
   T* x;                              // per ROI-local vertex: displacement from rest (kLanes<T> lanes)
 
-  RoiSolve(const PoseJob& job, uint32_t r, const Layout& layout)
+  RoiSolve(const PoseJob& job, uint32_t r, const Layout& layout, const RoiSlices& slices)
       : roi(job.asset->rois[r]), index(r), nf(roi.free_count), nv(roi.vertex_count), nh(roi.handle_count),
         map(job.asset->region_map + roi.region_begin), source(job.asset->constraint_source + roi.constraint_begin),
         rest(static_cast<const T*>(job.asset->rest_positions)),
         weights(static_cast<const T*>(job.asset->weights) + roi.weight_begin),
         hf(reinterpret_cast<const HandleFrame<T>*>(static_cast<uint8_t*>(job.workspace) + layout.handles) + roi.handle_begin),
         adj_begin(job.asset->adjacency_begin + roi.free_begin + r), adj(job.asset->adjacency + roi.adjacency_begin),
-        m(reinterpret_cast<Mat3<T>*>(static_cast<uint8_t*>(job.workspace) + layout.transforms)),
-        x(reinterpret_cast<T*>(static_cast<uint8_t*>(job.workspace) + layout.local_positions)) {}
+        m(reinterpret_cast<Mat3<T>*>(static_cast<uint8_t*>(job.workspace) + slices.m)),
+        x(reinterpret_cast<T*>(static_cast<uint8_t*>(job.workspace) + slices.x)) {}
 };
 
 template <class T>
@@ -357,7 +400,8 @@ bool solution_plausible(const RoiSolve<T>& s, const GuardInputs<T>& g) {
 // the same right-hand side and substitution with M := R, and the same guard.
 template <class T>
 Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout, bool normalize) {
-  detail::RefineHandle<T>* rh = reinterpret_cast<detail::RefineHandle<T>*>(static_cast<uint8_t*>(job.workspace) + layout.refine);
+  detail::RefineHandle<T>* rh =
+      reinterpret_cast<detail::RefineHandle<T>*>(static_cast<uint8_t*>(job.workspace) + layout.refine) + s.roi.handle_begin;
   bool any_position_only = false;
   for (uint32_t j = 0; j < s.nh; ++j) {
     rh[j].a = s.hf[j].a;
@@ -383,26 +427,43 @@ Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout
   return Status::ok;
 }
 
-// One ROI: constrain, blend, right-hand side, substitute, guard, then write the
-// ROI's welded positions into the workspace (outputs are written by the scatter).
+// One ROI: its handles' frames, constrain, blend, right-hand side, substitute,
+// guard (and the refinement). The displacements stay in the ROI's x slice for
+// finish(); nothing outside the ROI's slices and handle range is written.
 template <class T>
-Status solve_roi(const PoseJob& job, uint32_t roi_index, const Layout& layout, bool normalize, float* positions) {
-  const RoiSolve<T> s(job, roi_index, layout);
+Status solve_roi_typed(const PoseJob& job, uint32_t roi_index, const Layout& layout, bool normalize) {
+  const format::RoiRecord& roi = job.asset->rois[roi_index];
+  prepare_handles<T>(job, roi.handle_begin, roi.handle_begin + roi.handle_count,
+                     reinterpret_cast<HandleFrame<T>*>(static_cast<uint8_t*>(job.workspace) + layout.handles));
+  const RoiSolve<T> s(job, roi_index, layout, slices_for(job.asset, layout, roi_index));
   GuardInputs<T> g;
   constrain(s, g);
   blend(job, s, normalize);
   rhs(s, g);
   substitute(job.asset, s);
   if (!solution_plausible(s, g)) return Status::unstable_solve;
-  if (job.iterations > 0) {
-    const Status st = refine_roi(job, s, layout, normalize);
-    if (st != Status::ok) return st;
-  }
-  for (uint32_t k = 0; k < s.nv; ++k) {
-    const T* xr = s.rest + 3 * size_t(s.map[k]);
-    for (int i = 0; i < 3; ++i) positions[3 * size_t(s.map[k]) + i] = static_cast<float>(xr[i] + s.x[kLanes<T> * k + i]);
-  }
+  if (job.iterations > 0) return refine_roi(job, s, layout, normalize);
   return Status::ok;
+}
+
+// The solved ROIs' welded positions, rest + displacement, in ROI order (where
+// ROIs share a vertex, the later one's value stands, as it always has).
+template <class T>
+void gather_positions(const PoseJob& job, const Layout& layout, float* positions) {
+  const Asset* a = job.asset;
+  const uint32_t* state = roi_states(job);
+  std::memcpy(positions, a->rest_positions_f32, 3 * size_t(a->counts->vertex_count) * sizeof(float));
+  const T* rest = static_cast<const T*>(a->rest_positions);
+  for (uint32_t r = 0; r < a->counts->roi_count; ++r) {
+    if (state[r] == kRoiIdle) continue;
+    const format::RoiRecord& roi = a->rois[r];
+    const uint32_t* map = a->region_map + roi.region_begin;
+    const T* x = reinterpret_cast<const T*>(static_cast<const uint8_t*>(job.workspace) + slices_for(a, layout, r).x);
+    for (uint32_t k = 0; k < roi.vertex_count; ++k) {
+      const T* xr = rest + 3 * size_t(map[k]);
+      for (int i = 0; i < 3; ++i) positions[3 * size_t(map[k]) + i] = static_cast<float>(xr[i] + x[kLanes<T> * k + i]);
+    }
+  }
 }
 
 // Area-weighted normals of the deformed welded mesh, recomputed only where a
@@ -474,23 +535,13 @@ bool roi_at_rest(const PoseJob& job, const format::RoiRecord& roi) {
   return true;
 }
 
-// Everything is computed in the workspace; the outputs are written only by the
-// final scatter, after every ROI's solve passed the guard.
-template <class T>
-Status run_typed(const PoseJob& job, const Layout& layout, bool normalize) {
-  const Asset* a = job.asset;
-  uint8_t* ws = static_cast<uint8_t*>(job.workspace);
-  float* positions = reinterpret_cast<float*>(ws + layout.positions);
-  float* normals = reinterpret_cast<float*>(ws + layout.normals);
-  std::memcpy(positions, a->rest_positions_f32, 3 * size_t(a->counts->vertex_count) * sizeof(float));
-  prepare_handles<T>(job, reinterpret_cast<HandleFrame<T>*>(ws + layout.handles));
-  for (uint32_t r = 0; r < a->counts->roi_count; ++r) {
-    if (roi_at_rest(job, a->rois[r])) continue;
-    const Status st = solve_roi<T>(job, r, layout, normalize, positions);
-    if (st != Status::ok) return st;
-  }
-  if (job.output.normals) deformed_normals(a, positions, normals);
-  scatter(a, positions, normals, job.output);
+// What solve_roi() and finish() need of the job before they touch the workspace:
+// an asset, a workspace of the asset's size, aligned, holding begin()'s mark.
+Status check_frame(const PoseJob& job) {
+  if (!job.asset || !job.workspace) return Status::invalid_argument;
+  if (reinterpret_cast<uintptr_t>(job.workspace) % kWorkspaceAlignment) return Status::invalid_argument;
+  if (job.workspace_size < layout_for(job.asset).total) return Status::workspace_too_small;
+  if (frame_record(job)->mark != kFrameMark) return Status::invalid_argument;  // no begin() since the last finish()
   return Status::ok;
 }
 
@@ -519,17 +570,79 @@ Status PoseJob::validate() const {
   return Status::ok;
 }
 
-Status PoseJob::run() const {
+Status PoseJob::begin() const {
   const Status s = validate();
-  if (s != Status::ok) return s;
+  const bool workspace_usable = asset && workspace && reinterpret_cast<uintptr_t>(workspace) % kWorkspaceAlignment == 0 &&
+                                workspace_size >= layout_for(asset).total;
+  if (!workspace_usable) return s;
+  FrameRecord* frame = frame_record(*this);
+  if (s != Status::ok) {
+    frame->mark = 0;  // a refused frame: solve_roi() and finish() refuse until the next begin()
+    return s;
+  }
   bool normalize_frames = normalize == Normalize::always;
   if (normalize == Normalize::automatic && blend == Blend::linear) {
     // The paper normalizes rigid edits only: scale and shear must survive.
     normalize_frames = true;
     for (size_t k = 0; k < handle_count; ++k) normalize_frames = normalize_frames && is_rotation(handles[k]);
   }
+  frame->mark = kFrameMark;
+  frame->normalize = normalize_frames ? 1 : 0;
+  uint32_t* state = roi_states(*this);
+  for (uint32_t r = 0; r < asset->counts->roi_count; ++r) state[r] = kRoiPending;
+  return Status::ok;
+}
+
+Status PoseJob::solve_roi(uint32_t roi) const {
+  const Status s = check_frame(*this);
+  if (s != Status::ok) return s;
+  if (roi >= asset->counts->roi_count) return Status::invalid_argument;
+  const FrameRecord* frame = frame_record(*this);
+  uint32_t* state = roi_states(*this);
+  if (state[roi] != kRoiPending) return Status::invalid_argument;  // solved twice in one frame
+  Status st = Status::ok;
+  if (roi_at_rest(*this, asset->rois[roi])) {
+    state[roi] = kRoiIdle;
+    return st;
+  }
   const Layout layout = layout_for(asset);
-  return asset->is_double ? run_typed<double>(*this, layout, normalize_frames) : run_typed<float>(*this, layout, normalize_frames);
+  st = asset->is_double ? solve_roi_typed<double>(*this, roi, layout, frame->normalize != 0)
+                        : solve_roi_typed<float>(*this, roi, layout, frame->normalize != 0);
+  state[roi] = static_cast<uint32_t>(st);
+  return st;
+}
+
+Status PoseJob::finish() const {
+  const Status s = check_frame(*this);
+  if (s != Status::ok) return s;
+  if (output.vertex_count < asset->counts->render_vertex_count) return Status::output_too_small;
+  if (!output.positions || output.position_stride < 3 * sizeof(float) || (output.normals && output.normal_stride < 3 * sizeof(float)))
+    return Status::invalid_argument;
+  const uint32_t* state = roi_states(*this);
+  for (uint32_t r = 0; r < asset->counts->roi_count; ++r) {
+    if (state[r] == kRoiPending) return Status::invalid_argument;  // a ROI was not solved this frame
+    if (state[r] != kRoiIdle && state[r] != static_cast<uint32_t>(Status::ok))
+      return static_cast<Status>(state[r]);  // a ROI's solve failed: the outputs stay untouched
+  }
+  const Layout layout = layout_for(asset);
+  uint8_t* ws = static_cast<uint8_t*>(workspace);
+  float* positions = reinterpret_cast<float*>(ws + layout.positions);
+  float* normals = reinterpret_cast<float*>(ws + layout.normals);
+  if (asset->is_double)
+    gather_positions<double>(*this, layout, positions);
+  else
+    gather_positions<float>(*this, layout, positions);
+  if (output.normals) deformed_normals(asset, positions, normals);
+  scatter(asset, positions, normals, output);
+  frame_record(*this)->mark = 0;  // consumed: the next frame starts with begin()
+  return Status::ok;
+}
+
+// The single job: the split job's three steps on one thread, in ROI order.
+Status PoseJob::run() const {
+  Status s = begin();
+  for (uint32_t r = 0; s == Status::ok && r < asset->counts->roi_count; ++r) s = solve_roi(r);
+  return s == Status::ok ? finish() : s;
 }
 
 }  // namespace lrc

@@ -279,6 +279,20 @@ int main(int argc, char** argv) {
       CHECK(all_finite(positions, 3u * render_vertices) && all_finite(normals, 3u * render_vertices));
     }
     job.blend = LRC_BLEND_LINEAR;
+    { /* The split job (begin, every ROI, finish) writes lrc_pose's bytes. */
+      float* expect = (float*)malloc(sizeof(float) * 3 * render_vertices);
+      uint32_t r, rois = lrc_asset_roi_count(asset);
+      CHECK_STATUS(lrc_pose(&job), LRC_STATUS_OK);
+      memcpy(expect, positions, sizeof(float) * 3 * render_vertices);
+      memset(positions, 0, sizeof(float) * 3 * render_vertices);
+      CHECK_STATUS(lrc_pose_begin(&job), LRC_STATUS_OK);
+      for (r = rois; r-- > 0;) CHECK_STATUS(lrc_pose_solve_roi(&job, r), LRC_STATUS_OK);
+      CHECK_STATUS(lrc_pose_solve_roi(&job, rois), LRC_STATUS_INVALID_ARGUMENT);
+      CHECK_STATUS(lrc_pose_finish(&job), LRC_STATUS_OK);
+      CHECK(memcmp(expect, positions, sizeof(float) * 3 * render_vertices) == 0);
+      CHECK_STATUS(lrc_pose_finish(&job), LRC_STATUS_INVALID_ARGUMENT); /* a frame starts with lrc_pose_begin */
+      free(expect);
+    }
     for (k = 0; k < render_vertices; ++k) {
       float n = sqrtf(normals[3 * k] * normals[3 * k] + normals[3 * k + 1] * normals[3 * k + 1] + normals[3 * k + 2] * normals[3 * k + 2]);
       unit_normals = unit_normals && fabsf(n - 1) < 1e-3f;

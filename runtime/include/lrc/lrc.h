@@ -257,6 +257,30 @@ typedef struct lrc_pose_job {
  * unspecified. */
 lrc_status lrc_pose(const lrc_pose_job* job);
 
+/* The split job (lrc::PoseJob::begin/solve_roi/finish): lrc_pose() as
+ * 1 + lrc_asset_roi_count() + 1 tasks on one workspace, bit for bit the same.
+ *   lrc_pose_begin      validates the job (lrc_pose()'s statuses) and marks every
+ *                       ROI pending in the workspace;
+ *   lrc_pose_solve_roi  ROI `roi`'s solve in its own slice of the workspace
+ *                       (nothing when all its handles are at rest);
+ *   lrc_pose_finish     refuses unless lrc_pose_begin succeeded and every ROI's
+ *                       lrc_pose_solve_roi returned LRC_STATUS_OK since; then
+ *                       writes positions and normals (the only step that does).
+ * lrc_pose_begin happens-before every lrc_pose_solve_roi, and those happen-before
+ * lrc_pose_finish (the caller's job system orders them; no locks, no allocation).
+ * May run at the same time: lrc_pose_solve_roi of DISTINCT ROIs of one job (one
+ * workspace), and any calls on distinct workspaces and outputs sharing one asset.
+ * The job (and its handles) must not change between begin and finish.
+ * Errors: LRC_STATUS_INVALID_ARGUMENT for a roi out of range, a call without a
+ * successful lrc_pose_begin, a ROI solved twice in a frame, or lrc_pose_finish
+ * with a ROI not solved; lrc_pose_finish returns a failed ROI's status
+ * (LRC_STATUS_UNSTABLE_SOLVE) when one failed. On any error the outputs are
+ * untouched. After a successful lrc_pose_finish the next frame starts with
+ * lrc_pose_begin. */
+lrc_status lrc_pose_begin(const lrc_pose_job* job);
+lrc_status lrc_pose_solve_roi(const lrc_pose_job* job, uint32_t roi);
+lrc_status lrc_pose_finish(const lrc_pose_job* job);
+
 #ifdef __cplusplus
 } /* extern "C" */
 #endif

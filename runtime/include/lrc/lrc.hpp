@@ -184,7 +184,9 @@ constexpr uint32_t kMaxIterations = 1000;
 constexpr uint32_t kRecommendedIterations = 5;
 
 // Bytes of caller workspace a PoseJob on `asset` needs (independent of the frame;
-// 0 for a null asset). Already a multiple of kWorkspaceAlignment: pass it to an
+// 0 for a null asset): per ROI vertex its displacement and frame transform (52
+// bytes for float assets, 96 for double; the welded positions and normals that
+// finish() needs reuse the transforms' bytes), plus a little per handle and ROI. Already a multiple of kWorkspaceAlignment: pass it to an
 // aligned allocator as is, no rounding needed.
 size_t pose_workspace_size(const Asset* asset);
 constexpr size_t kWorkspaceAlignment = 64;
@@ -226,7 +228,39 @@ struct PoseJob {
   uint32_t iterations = 0;
 
   Status validate() const;
+  // The single job: begin(), solve_roi(r) for every ROI in order, finish() (the
+  // first error stops it and is returned).
   Status run() const;
+
+  // The split job, for an engine's job system: the same frame as run(), bit for
+  // bit, as 1 + asset_roi_count() + 1 tasks on one workspace:
+  //   begin()        validate(), then marks every ROI pending in the workspace;
+  //   solve_roi(r)   ROI r's solve (or nothing, when all its handles are at rest),
+  //                  in ROI r's own slice of the workspace; records its Status there;
+  //   finish()       refuses unless begin() ran and every ROI's solve_roi() returned
+  //                  ok since; then the welded positions, normals and the scatter to
+  //                  `output`, the only step that writes the outputs.
+  // Ordering: begin() happens-before every solve_roi(), and every solve_roi()
+  // happens-before finish() (the job system's dependencies give this; the runtime
+  // takes no lock and allocates nothing). What may run at the same time:
+  //   * solve_roi() of DISTINCT ROIs of one instance (one job, one workspace), on
+  //     any threads; never two calls with the same ROI, and never begin()/finish()
+  //     of that workspace alongside anything else on it;
+  //   * any calls of jobs on distinct workspaces and outputs, sharing one Asset
+  //     and (read-only) one handle array.
+  // The job's fields (and the handle array's contents) must not change between
+  // begin() and finish(). Errors: begin() returns what validate() returns; a
+  // refused begin() makes solve_roi() and finish() refuse (invalid_argument) until
+  // the next successful begin(). solve_roi(r) returns invalid_argument for r out of
+  // range, without a begin() or when r was already solved this frame, and
+  // unstable_solve when its guard fails. finish() returns invalid_argument when a
+  // ROI was not solved (or without begin()), the failed ROI's Status (the lowest
+  // failing ROI) when one failed, output_too_small / invalid_argument for a bad
+  // `output`; on every error the outputs are untouched. After a successful
+  // finish() the next frame starts with begin() again (a second finish() refuses).
+  Status begin() const;
+  Status solve_roi(uint32_t roi) const;
+  Status finish() const;
 };
 
 }  // namespace lrc
