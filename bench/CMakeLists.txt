@@ -27,3 +27,11 @@ else()
   message(STATUS "CGAL not found: lrc-bench-arap is built without the CGAL comparison")
   target_compile_definitions(lrc-bench-arap PRIVATE LRC_HAVE_CGAL=0)
 endif()
+
+# Crowds (issue 15): N instances on 1..T threads (tools::PoseCrowd, as lrc-pose
+# --instances/--threads), and the batched multi-instance substitution prototype.
+find_package(Threads REQUIRED)
+add_executable(lrc-bench-crowd bench_crowd.cpp ${PROJECT_SOURCE_DIR}/runtime/tools/pose_crowd.cpp)
+target_link_libraries(lrc-bench-crowd PRIVATE lrc::offline lrc_tool_support lrc_warnings Threads::Threads)
+target_include_directories(lrc-bench-crowd PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src ${PROJECT_SOURCE_DIR}/runtime/tools)
+target_compile_definitions(lrc-bench-crowd PRIVATE LRC_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")

@@ -5,6 +5,7 @@
 // and (b) the bytes-read bound of the factor at the streaming read bandwidth
 // measured in the same run. One thread. Usage: lrc-bench-pose [--frames N] [--quick]
 #include "asset_impl.hpp"
+#include "bench_util.hpp"
 #include "cholesky_solve.hpp"
 #include "lrc/lrc.hpp"
 #include "lrc/offline/bake.hpp"
@@ -29,21 +30,10 @@
 
 using namespace lrc;
 using namespace lrc::offline;
-using Clock = std::chrono::steady_clock;
+using lrc::bench::median_ms;
+using lrc::bench::roi_above;
 
 namespace {
-
-double median_ms(int runs, const std::function<void()>& body) {
-  std::vector<double> t;
-  body();  // warm caches
-  for (int r = 0; r < runs; ++r) {
-    const auto t0 = Clock::now();
-    body();
-    t.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
-}
 
 // Single-core streaming read bandwidth (bytes/s): sum a buffer far larger than the caches.
 double read_bandwidth() {
@@ -64,22 +54,6 @@ struct Case {
   Mesh mesh;
   RoiSpec roi;
 };
-
-RoiSpec roi_above(const Mesh& mesh, int axis, double region_fraction, double handle_fraction) {
-  double lo = 1e300, hi = -1e300;
-  for (const auto& p : mesh.positions) lo = std::min(lo, p[axis]), hi = std::max(hi, p[axis]);
-  RoiSpec roi;
-  roi.name = "roi";
-  HandleSpec h;
-  h.name = "handle";
-  for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
-    const double f = (mesh.positions[v][axis] - lo) / (hi - lo);
-    if (f > 1 - region_fraction) roi.region.push_back(v);
-    if (f > 1 - handle_fraction) h.vertices.push_back(v);
-  }
-  roi.handles.push_back(h);
-  return roi;
-}
 
 }  // namespace
 

@@ -223,6 +223,20 @@ lrc_status lrc_pose_finish(const lrc_pose_job* c) {
   lrc::PoseJob job;
   return to_job(c, &job) ? to_c(job.finish()) : LRC_STATUS_INVALID_ARGUMENT;
 }
+lrc_status lrc_pose_solve_roi_batch(const lrc_pose_job* c, uint32_t count, uint32_t roi) {
+  if (count && !c) return LRC_STATUS_INVALID_ARGUMENT;
+  lrc_status first = LRC_STATUS_OK;
+  for (uint32_t base = 0; base < count; base += 8) {  // the runtime's batch width: no allocation
+    lrc::PoseJob jobs[8];
+    uint32_t n = 0;
+    for (uint32_t i = base; i < count && i < base + 8; ++i)
+      if (to_job(c + i, &jobs[n])) ++n;
+      else if (first == LRC_STATUS_OK) first = LRC_STATUS_INVALID_ARGUMENT;
+    const lrc_status s = to_c(lrc::PoseJob::solve_roi_batch(jobs, n, roi));
+    if (first == LRC_STATUS_OK) first = s;
+  }
+  return first;
+}
 
 }  // extern "C"
 

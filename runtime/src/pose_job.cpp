@@ -13,7 +13,7 @@
 // Nothing here allocates; the workspace layout is fixed by pose_workspace_size().
 #include "arap_refine.hpp"
 #include "asset_impl.hpp"
-#include "cholesky_solve.hpp"
+#include "cholesky_solve_batch.hpp"
 #include "mat3.hpp"
 #include "solve_guard.hpp"
 
@@ -72,6 +72,7 @@ struct FrameRecord {
 constexpr uint32_t kFrameMark = 0x4c524346u;  // "LRCF"
 constexpr uint32_t kRoiPending = 0xfffffffeu;  // begin() ran, solve_roi() did not yet
 constexpr uint32_t kRoiIdle = 0xfffffffdu;     // solved: all handles at rest, the rest pose stands
+constexpr uint32_t kRoiBusy = 0xfffffffcu;     // inside solve_roi_batch()
 
 size_t scalar_bytes(const Asset* a) { return a->is_double ? 8 : 4; }
 size_t x_slice_bytes(const Asset* a, uint32_t r) {
@@ -427,23 +428,37 @@ Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout
   return Status::ok;
 }
 
-// One ROI: its handles' frames, constrain, blend, right-hand side, substitute,
-// guard (and the refinement). The displacements stay in the ROI's x slice for
-// finish(); nothing outside the ROI's slices and handle range is written.
+// One ROI, before the substitution: its handles' frames, constrain, blend, the
+// right-hand side (in the ROI's x slice). Nothing outside the ROI's slices and
+// handle range is written.
 template <class T>
-Status solve_roi_typed(const PoseJob& job, uint32_t roi_index, const Layout& layout, bool normalize) {
+RoiSolve<T> roi_rhs(const PoseJob& job, uint32_t roi_index, const Layout& layout, bool normalize, GuardInputs<T>& g) {
   const format::RoiRecord& roi = job.asset->rois[roi_index];
   prepare_handles<T>(job, roi.handle_begin, roi.handle_begin + roi.handle_count,
                      reinterpret_cast<HandleFrame<T>*>(static_cast<uint8_t*>(job.workspace) + layout.handles));
   const RoiSolve<T> s(job, roi_index, layout, slices_for(job.asset, layout, roi_index));
-  GuardInputs<T> g;
   constrain(s, g);
   blend(job, s, normalize);
   rhs(s, g);
-  substitute(job.asset, s);
+  return s;
+}
+
+// After the substitution: the guard, then the refinement. The displacements stay
+// in the ROI's x slice for finish().
+template <class T>
+Status roi_after_substitution(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout, bool normalize,
+                              const GuardInputs<T>& g) {
   if (!solution_plausible(s, g)) return Status::unstable_solve;
   if (job.iterations > 0) return refine_roi(job, s, layout, normalize);
   return Status::ok;
+}
+
+template <class T>
+Status solve_roi_typed(const PoseJob& job, uint32_t roi_index, const Layout& layout, bool normalize) {
+  GuardInputs<T> g;
+  const RoiSolve<T> s = roi_rhs<T>(job, roi_index, layout, normalize, g);
+  substitute(job.asset, s);
+  return roi_after_substitution(job, s, layout, normalize, g);
 }
 
 // The solved ROIs' welded positions, rest + displacement, in ROI order (where
@@ -610,6 +625,67 @@ Status PoseJob::solve_roi(uint32_t roi) const {
                         : solve_roi_typed<float>(*this, roi, layout, frame->normalize != 0);
   state[roi] = static_cast<uint32_t>(st);
   return st;
+}
+
+namespace {
+
+// ROI `roi` of several float jobs: each job's right-hand side, then one batched
+// substitution (cholesky_solve_batch.hpp: the factor read once per 8 jobs), then
+// each job's guard and refinement. The same bits as solve_roi() per job.
+Status solve_roi_batch_float(const PoseJob* jobs, uint32_t count, uint32_t roi) {
+  constexpr uint32_t kChunk = 8;
+  const Asset* a = jobs[0].asset;
+  const Layout layout = layout_for(a);
+  const format::RoiRecord& rec = a->rois[roi];
+  Status first = Status::ok;
+  for (uint32_t base = 0; base < count; base += kChunk) {
+    const uint32_t end = std::min(count, base + kChunk);
+    uint32_t active[kChunk], na = 0;
+    float* x[kChunk];
+    GuardInputs<float> g[kChunk];
+    for (uint32_t i = base; i < end; ++i) {
+      const PoseJob& job = jobs[i];
+      uint32_t* state = roi_states(job);
+      Status s = job.asset != a ? Status::invalid_argument : check_frame(job);
+      if (s == Status::ok && state[roi] != kRoiPending) s = Status::invalid_argument;  // solved twice, or a workspace twice in the batch
+      if (s != Status::ok) {
+        if (first == Status::ok) first = s;
+        continue;
+      }
+      if (roi_at_rest(job, rec)) {
+        state[roi] = kRoiIdle;
+        continue;
+      }
+      state[roi] = kRoiBusy;
+      x[na] = roi_rhs<float>(job, roi, layout, frame_record(job)->normalize != 0, g[na]).x;
+      active[na++] = i;
+    }
+    detail::cholesky_solve4_many(a->factor_columns + rec.free_begin + roi, a->factor_rows + rec.factor_begin,
+                                 static_cast<const float*>(a->factor_values) + rec.factor_begin, rec.free_count, x, na);
+    for (uint32_t k = 0; k < na; ++k) {
+      const PoseJob& job = jobs[active[k]];
+      const RoiSolve<float> s(job, roi, layout, slices_for(a, layout, roi));
+      const Status st = roi_after_substitution(job, s, layout, frame_record(job)->normalize != 0, g[k]);
+      roi_states(job)[roi] = static_cast<uint32_t>(st);
+      if (first == Status::ok) first = st;
+    }
+  }
+  return first;
+}
+
+}  // namespace
+
+Status PoseJob::solve_roi_batch(const PoseJob* jobs, uint32_t count, uint32_t roi) {
+  if (count == 0) return Status::ok;
+  if (!jobs || !jobs[0].asset) return Status::invalid_argument;
+  if (roi >= jobs[0].asset->counts->roi_count) return Status::invalid_argument;
+  if (!jobs[0].asset->is_double) return solve_roi_batch_float(jobs, count, roi);
+  Status first = Status::ok;  // double assets: one job after the other
+  for (uint32_t i = 0; i < count; ++i) {
+    const Status s = jobs[i].asset != jobs[0].asset ? Status::invalid_argument : jobs[i].solve_roi(roi);
+    if (first == Status::ok) first = s;
+  }
+  return first;
 }
 
 Status PoseJob::finish() const {

@@ -22,7 +22,7 @@ const char* kUsage =
     "usage: lrc-pose ASSET.lrc [--handle ROI/HANDLE (--rotate ax,ay,az,deg | --matrix m00,...,m22 | --def FILE.def)\n"
     "                [--scale s] [--translate x,y,z] [--free-rotation]]... [--blend linear|rotation]\n"
     "                [--normalize auto|never|always] [--refine | --iterations N] -o OUT.obj|OUT.ply [--repeat N]\n"
-    "                [--instances N [--threads T]]\n"
+    "                [--instances N [--threads T] [--batch]]\n"
     "       lrc-pose --help | --version\n"
     "-o by extension: .obj (welded vertices, v and f), .ply (binary little-endian, one vertex per render\n"
     "vertex with position and normal, so normal seams stay split); any other extension is refused (exit 2).\n"
@@ -32,7 +32,8 @@ const char* kUsage =
     "--def's image of the pivot); its rotation is inferred. --refine: as-rigid-as-possible refinement\n"
     "with the recommended iteration count; --iterations N: N iterations (0: the paper's one-shot result).\n"
     "--instances N --threads T: every frame poses N instances (each its own workspace and output) on\n"
-    "T threads sharing the asset; the median is per frame for all N; -o gets instance 0.\n";
+    "T threads sharing the asset; the median is per frame for all N; -o gets instance 0. --batch: each\n"
+    "thread solves its instances' ROIs 8 at a time in one pass over the factor (PoseJob::solve_roi_batch).\n";
 
 [[noreturn]] void die(const std::string& message) {
   std::fprintf(stderr, "lrc-pose: %s\n", message.c_str());
@@ -94,6 +95,7 @@ int main(int argc, char** argv) {
   lrc::Normalize normalize = lrc::Normalize::automatic;
   int repeat = 0;
   int instances = 1, threads = 1;
+  bool batch = false;
   uint32_t iterations = 0;
   lrc::Asset* asset = nullptr;
   std::vector<std::string> handle_names;
@@ -171,6 +173,8 @@ int main(int argc, char** argv) {
     } else if (a == "--threads") {
       threads = std::atoi(value().c_str());
       if (threads < 1 || threads > 256) die("usage: --threads needs a count from 1 to 256");
+    } else if (a == "--batch") {
+      batch = true;
     } else if (a == "--repeat") {
       repeat = std::atoi(value().c_str());
       if (repeat < 1) die("usage: --repeat needs a positive count");
@@ -260,7 +264,7 @@ int main(int argc, char** argv) {
 
   std::vector<double> times;
   const int runs = std::max(1, repeat);
-  if (instances == 1 && threads == 1) {
+  if (instances == 1 && threads == 1 && !batch) {
     for (int r = 0; r < runs; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
       const lrc::Status s = job.run();
@@ -268,7 +272,7 @@ int main(int argc, char** argv) {
       if (s != lrc::Status::ok) die(std::string("pose failed: ") + lrc::status_message(s));
     }
   } else {
-    lrc::tools::PoseCrowd crowd(job, uint32_t(instances), uint32_t(threads));
+    lrc::tools::PoseCrowd crowd(job, uint32_t(instances), uint32_t(threads), batch);
     for (int r = 0; r < runs; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
       const lrc::Status s = crowd.frame();
@@ -280,8 +284,8 @@ int main(int argc, char** argv) {
   }
   if (repeat) {
     std::sort(times.begin(), times.end());
-    std::printf("per-frame median: %.4f ms (%d runs, %d instances on %d threads, %u render vertices each)\n", times[times.size() / 2],
-                runs, instances, threads, render_count);
+    std::printf("per-frame median: %.4f ms (%d runs, %d instances on %d threads%s, %u render vertices each)\n", times[times.size() / 2],
+                runs, instances, threads, batch ? ", batched" : "", render_count);
   }
 
   if (out_format == "ply") {

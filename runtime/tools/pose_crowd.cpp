@@ -4,8 +4,8 @@
 
 namespace lrc::tools {
 
-PoseCrowd::PoseCrowd(const PoseJob& prototype, uint32_t instances, uint32_t threads)
-    : instances_(instances), thread_count_(threads < 1 ? 1 : threads) {
+PoseCrowd::PoseCrowd(const PoseJob& prototype, uint32_t instances, uint32_t threads, bool batch)
+    : instances_(instances), thread_count_(threads < 1 ? 1 : threads), batch_(batch) {
   const uint32_t render_count = asset_render_vertex_count(prototype.asset);
   const size_t ws_size = pose_workspace_size(prototype.asset);  // a multiple of 64, as aligned_alloc needs
   for (Instance& in : instances_) {
@@ -31,10 +31,29 @@ PoseCrowd::~PoseCrowd() {
 }
 
 Status PoseCrowd::run_share(uint32_t thread) {
+  if (batch_) return run_share_batched(thread);
   Status first = Status::ok;
   for (size_t i = thread; i < instances_.size(); i += thread_count_) {
     const Status s = instances_[i].job.run();
     if (first == Status::ok) first = s;
+  }
+  return first;
+}
+
+Status PoseCrowd::run_share_batched(uint32_t thread) {
+  constexpr size_t kGroup = 8;  // PoseJob::solve_roi_batch's width
+  Status first = Status::ok;
+  auto note = [&](Status s) {
+    if (first == Status::ok) first = s;
+  };
+  const uint32_t rois = asset_roi_count(instances_[0].job.asset);
+  for (size_t i0 = thread; i0 < instances_.size(); i0 += kGroup * thread_count_) {
+    PoseJob group[kGroup];
+    uint32_t n = 0;
+    for (size_t i = i0; i < instances_.size() && n < kGroup; i += thread_count_) group[n++] = instances_[i].job;
+    for (uint32_t k = 0; k < n; ++k) note(group[k].begin());
+    for (uint32_t r = 0; r < rois; ++r) note(PoseJob::solve_roi_batch(group, n, r));
+    for (uint32_t k = 0; k < n; ++k) note(group[k].finish());
   }
   return first;
 }

@@ -1,7 +1,10 @@
 // A crowd for lrc-pose --instances N --threads T: N instances of one asset, each
 // with its own workspace and output buffers (as an engine keeps them), posed every
 // frame by T threads that share the loaded asset read-only. The threads persist
-// across frames (no spawn per frame); instance i runs on thread i % T.
+// across frames (no spawn per frame); instance i runs on thread i % T. With
+// `batch`, each thread poses its instances in groups of 8 as split jobs: begin()
+// each, PoseJob::solve_roi_batch() per ROI (one pass over the factor per group),
+// finish() each: the same bytes as run().
 #pragma once
 
 #include "lrc/lrc.hpp"
@@ -18,7 +21,7 @@ class PoseCrowd {
  public:
   // `prototype` gives the asset, the transforms and the modes; its workspace and
   // outputs are ignored: every instance gets its own.
-  PoseCrowd(const PoseJob& prototype, uint32_t instances, uint32_t threads);
+  PoseCrowd(const PoseJob& prototype, uint32_t instances, uint32_t threads, bool batch = false);
   ~PoseCrowd();
   PoseCrowd(const PoseCrowd&) = delete;
   PoseCrowd& operator=(const PoseCrowd&) = delete;
@@ -35,10 +38,12 @@ class PoseCrowd {
     PoseJob job;
   };
   Status run_share(uint32_t thread);
+  Status run_share_batched(uint32_t thread);
   void worker(uint32_t thread);
 
   std::vector<Instance> instances_;
   uint32_t thread_count_;
+  bool batch_;
   std::vector<std::thread> workers_;  // threads 1..T-1; the caller of frame() is thread 0
   std::mutex mutex_;
   std::condition_variable start_, done_;

@@ -41,7 +41,7 @@ const Tool kTools[] = {
     {"lrc-bake", "/offline/lrc-bake", true},          {"lrc-pose", "/runtime/lrc-pose", true},
     {"lrc-morph", "/offline/lrc-morph", true},        {"lrc-make-samples", "/offline/lrc-make-samples", true},
     {"lrc-demo", "/demo/lrc-demo", false},            {"lrc-bench-pose", "/bench/lrc-bench-pose", false},
-    {"lrc-bench-morph", "/bench/lrc-bench-morph", false},
+    {"lrc-bench-morph", "/bench/lrc-bench-morph", false},          {"lrc-bench-crowd", "/bench/lrc-bench-crowd", false},
 };
 
 std::vector<std::string> lines(const std::string& text) {

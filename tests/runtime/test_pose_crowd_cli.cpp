@@ -1,5 +1,6 @@
 // lrc-pose --instances N --threads T: N instances posed per frame by T threads on
 // one shared asset give every instance the single job's bytes (instance 0 is written).
+// --batch (ROIs solved 8 instances at a time, PoseJob::solve_roi_batch) too.
 #include <doctest/doctest.h>
 
 #include "lrc/offline/procedural.hpp"
@@ -21,7 +22,8 @@ TEST_CASE("lrc-pose: --instances N --threads T writes the single job's output an
   const std::string edit = quote(dir / "bar.lrc") + " --handle bend/tip --rotate 1,0,0,50 --translate 0,-0.1,0 --refine";
   const ToolRun single = run_tool(tool, dir, edit + " -o " + quote(dir / "one.obj"));
   REQUIRE_MESSAGE(single.code == 0, single.err);
-  for (const char* crowd : {"--instances 5 --threads 2", "--instances 3 --threads 3", "--instances 1 --threads 2"}) {
+  for (const char* crowd : {"--instances 5 --threads 2", "--instances 3 --threads 3", "--instances 1 --threads 2",
+                            "--instances 19 --threads 2 --batch", "--instances 1 --batch"}) {
     CAPTURE(crowd);
     const ToolRun run = run_tool(tool, dir, edit + " " + crowd + " --repeat 4 -o " + quote(dir / "crowd.obj"));
     REQUIRE_MESSAGE(run.code == 0, run.err);

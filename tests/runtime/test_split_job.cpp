@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <string>
 
 using namespace lrc;
@@ -268,4 +269,78 @@ TEST_CASE("workspace: under 60 bytes per ROI vertex on armadillo-43k (one whole-
   PoseBuffers p(a);  // and it poses in that workspace
   set_edit(p, 0, false);
   CHECK(p.job().run() == Status::ok);
+}
+
+TEST_CASE("batch job: solve_roi_batch over 11 instances (modes, iterations and an idle one mixed) writes each run()'s bytes") {
+  for (const offline::Precision precision : {offline::Precision::single, offline::Precision::double_precision}) {
+    const Baked b = three_roi_bar(precision);
+    const Asset* a = b.asset.get();
+    CAPTURE(asset_is_double(a));
+    constexpr int kInstances = 11;  // a chunk of 8 and one of 3 (batches of 2 and 1)
+    std::vector<std::unique_ptr<PoseBuffers>> single, batch;
+    std::vector<PoseJob> jobs;
+    for (int i = 0; i < kInstances; ++i) {
+      single.push_back(std::make_unique<PoseBuffers>(a));
+      batch.push_back(std::make_unique<PoseBuffers>(a, -5.0f));
+      set_edit(*single.back(), i, i % 3 == 2);
+      if (i == 4) single.back()->handles[2] = transform_identity();  // ROI "middle" (handles 2, 3) partly at rest
+      if (i == 6) single.back()->handles[0] = transform_identity();  // ROI "top" idle for instance 6
+      batch.back()->handles = single.back()->handles;
+      const Blend blend = i % 2 ? Blend::rotation : Blend::linear;
+      PoseJob j1 = single.back()->job(blend);
+      j1.iterations = uint32_t(i % 4 == 1 ? 3 : 0);
+      REQUIRE(j1.run() == Status::ok);
+      jobs.push_back(batch.back()->job(blend));
+      jobs.back().iterations = j1.iterations;
+      REQUIRE(jobs.back().begin() == Status::ok);
+    }
+    for (uint32_t r = 0; r < asset_roi_count(a); ++r) REQUIRE(PoseJob::solve_roi_batch(jobs.data(), kInstances, r) == Status::ok);
+    for (int i = 0; i < kInstances; ++i) {
+      CAPTURE(i);
+      REQUIRE(jobs[size_t(i)].finish() == Status::ok);
+      CHECK(batch[size_t(i)]->positions == single[size_t(i)]->positions);
+      CHECK(batch[size_t(i)]->normals == single[size_t(i)]->normals);
+    }
+  }
+}
+
+TEST_CASE("batch job: a job of another asset, a workspace twice, a ROI already solved: that job refused, the others solved") {
+  const Baked b = three_roi_bar(), other = three_roi_bar();
+  const Asset* a = b.asset.get();
+  PoseBuffers p0(a), p1(a), p2(other.asset.get()), expect(a);
+  for (PoseBuffers* p : {&p0, &p1, &p2, &expect}) set_edit(*p, 1, false);
+  REQUIRE(expect.job().run() == Status::ok);
+  const PoseJob j0 = p0.job(), j1 = p1.job(), j2 = p2.job();
+  for (const PoseJob& j : {j0, j1, j2}) REQUIRE(j.begin() == Status::ok);
+  REQUIRE(j1.solve_roi(0) == Status::ok);
+  const PoseJob batch[] = {j0, j0, j1, j2};
+  CHECK(PoseJob::solve_roi_batch(batch, 4, 0) == Status::invalid_argument);  // j0 twice, j1 solved, j2 another asset
+  CHECK(j2.solve_roi(0) == Status::ok);  // j2's state was left pending
+  CHECK(PoseJob::solve_roi_batch(batch, 4, 3) == Status::invalid_argument);  // ROI out of range
+  CHECK(PoseJob::solve_roi_batch(nullptr, 1, 0) == Status::invalid_argument);
+  CHECK(PoseJob::solve_roi_batch(nullptr, 0, 0) == Status::ok);
+  const PoseJob rest[] = {j0, j1};
+  REQUIRE(PoseJob::solve_roi_batch(rest, 2, 1) == Status::ok);
+  REQUIRE(PoseJob::solve_roi_batch(rest, 2, 2) == Status::ok);
+  REQUIRE(j0.finish() == Status::ok);
+  REQUIRE(j1.finish() == Status::ok);
+  CHECK(p0.positions == expect.positions);
+  CHECK(p1.positions == expect.positions);
+  // The C mirror: two C jobs in one call.
+  lrc_pose_job c[2] = {};
+  for (int i = 0; i < 2; ++i) {
+    PoseBuffers& p = i ? p1 : p0;
+    c[i].asset = reinterpret_cast<const lrc_asset*>(a);
+    c[i].handles = reinterpret_cast<const lrc_handle_transform*>(p.handles.data());
+    c[i].handle_count = p.handles.size();
+    c[i].workspace = p.workspace;
+    c[i].workspace_size = p.workspace_size;
+    c[i].output = {p.positions.data(), 12, p.normals.data(), 12, p.positions.size() / 3};
+    std::fill(p.positions.begin(), p.positions.end(), 0.0f);
+    REQUIRE(lrc_pose_begin(&c[i]) == LRC_STATUS_OK);
+  }
+  for (uint32_t r = 0; r < 3; ++r) REQUIRE(lrc_pose_solve_roi_batch(c, 2, r) == LRC_STATUS_OK);
+  for (int i = 0; i < 2; ++i) REQUIRE(lrc_pose_finish(&c[i]) == LRC_STATUS_OK);
+  CHECK(p0.positions == expect.positions);
+  CHECK(p1.positions == expect.positions);
 }

@@ -1,6 +1,7 @@
 // The split job on threads (lrc.hpp, PoseJob::begin/solve_roi/finish): one
 // instance's ROIs solved at the same time on several threads in one workspace,
-// and several instances split that way side by side on one shared asset. Every
+// and several instances split that way side by side on one shared asset (their
+// ROIs one task each, or one PoseJob::solve_roi_batch task per ROI). Every
 // frame must write exactly the bytes run() gives on one thread. Runtime only: it
 // poses the committed three-ROI fixture tests/data/split-bar-v1.lrc (written by
 // tests/tools/make_split_bar.cpp), so scripts/tsan.sh runs it under
@@ -103,7 +104,7 @@ TEST_CASE("split job threads: one instance's ROIs solved concurrently in one wor
   CHECK(mismatches == 0);
 }
 
-TEST_CASE("split job threads: several instances, each split over threads, on one shared asset") {
+TEST_CASE("split job threads: several instances, each split over threads (per ROI, or batched per ROI), on one shared asset") {
   const Loaded loaded;
   const Asset* asset = loaded.asset;
   const uint32_t rois = asset_roi_count(asset);
@@ -127,8 +128,13 @@ TEST_CASE("split job threads: several instances, each split over threads, on one
     threads.emplace_back([&] {
       for (int frame = 0; frame < kFrames; ++frame) {
         barrier.arrive();
-        for (uint32_t task; (task = next.fetch_add(1)) < kInstances * rois;)
-          if (jobs[task / rois].solve_roi(task % rois) != Status::ok) failures.fetch_add(1);
+        if (frame % 2 == 0) {  // one task per (instance, ROI)
+          for (uint32_t task; (task = next.fetch_add(1)) < kInstances * rois;)
+            if (jobs[task / rois].solve_roi(task % rois) != Status::ok) failures.fetch_add(1);
+        } else {  // one batch task per ROI, over both instances
+          for (uint32_t r; (r = next.fetch_add(1)) < rois;)
+            if (PoseJob::solve_roi_batch(jobs.data(), kInstances, r) != Status::ok) failures.fetch_add(1);
+        }
         barrier.arrive();
       }
     });

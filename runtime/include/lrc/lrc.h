@@ -281,6 +281,12 @@ lrc_status lrc_pose_begin(const lrc_pose_job* job);
 lrc_status lrc_pose_solve_roi(const lrc_pose_job* job, uint32_t roi);
 lrc_status lrc_pose_finish(const lrc_pose_job* job);
 
+/* The batch job (lrc::PoseJob::solve_roi_batch): lrc_pose_solve_roi(&jobs[i], roi)
+ * for each of `count` jobs of one asset (each begun, distinct workspaces), the
+ * same bits, with float assets' substitution done for up to 8 jobs per pass over
+ * the ROI's factor. Returns the first failing job's status, or LRC_STATUS_OK. */
+lrc_status lrc_pose_solve_roi_batch(const lrc_pose_job* jobs, uint32_t count, uint32_t roi);
+
 #ifdef __cplusplus
 } /* extern "C" */
 #endif

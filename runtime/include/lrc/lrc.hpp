@@ -261,6 +261,18 @@ struct PoseJob {
   Status begin() const;
   Status solve_roi(uint32_t roi) const;
   Status finish() const;
+
+  // The batch job: jobs[i].solve_roi(roi) for every i, with the same bits and the
+  // same Status recorded in each workspace, but for float assets the substitution
+  // of up to 8 jobs is one pass over ROI roi's factor (each factor entry read once
+  // for their 3 x 8 right-hand sides; docs/benchmarks.md). For crowds: instances of
+  // one asset, each with its own job, handles, modes and workspace (begun), none
+  // in the batch twice. Refinement iterations (PoseJob::iterations) then run per
+  // job; double assets are solved one job after the other. Returns the first
+  // failing job's Status (invalid_argument for a job of another asset, not begun
+  // or with ROI roi already solved; that job's workspace is left as it was), or ok.
+  // May run beside solve_roi()/solve_roi_batch() of other ROIs of the same jobs.
+  static Status solve_roi_batch(const PoseJob* jobs, uint32_t count, uint32_t roi);
 };
 
 }  // namespace lrc
