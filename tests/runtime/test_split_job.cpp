@@ -8,6 +8,7 @@
 #include "lrc/lrc.h"
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/procedural.hpp"
+#include "support/cli_run.hpp"
 #include "support/pose_buffers.hpp"
 #include "support/pose_harness.hpp"
 #include "support/test_support.hpp"
@@ -343,4 +344,25 @@ TEST_CASE("batch job: a job of another asset, a workspace twice, a ROI already s
   for (int i = 0; i < 2; ++i) REQUIRE(lrc_pose_finish(&c[i]) == LRC_STATUS_OK);
   CHECK(p0.positions == expect.positions);
   CHECK(p1.positions == expect.positions);
+}
+
+TEST_CASE("split job: the creature and figure samples (lrc-make-samples) split give run()'s bytes, with and without refinement") {
+  for (const char* name : {"creature", "figure"}) {
+    CAPTURE(name);
+    const std::string path = std::string(LRC_BINARY_DIR) + "/samples/" + name + ".lrc";
+    if (!file_exists(path)) {
+      skip(path + " absent (made by the build's samples step)");
+      continue;
+    }
+    Asset* loaded = nullptr;
+    REQUIRE(load_asset_file(path.c_str(), &loaded) == Status::ok);
+    const AssetPtr asset(loaded);
+    REQUIRE(asset_roi_count(loaded) > 1);
+    for (const Mode& m : kModes) {
+      CAPTURE(int(m.blend));
+      CAPTURE(m.iterations);
+      CAPTURE(m.position_only);
+      check_split_matches_run(loaded, 1, m);
+    }
+  }
 }
