@@ -3,7 +3,8 @@
 // vertices, printed beside (a) the paper's two-factor pipeline (K_F frames, then
 // positions) with Eigen's SimplicialLLT on the same ROI, measured in the same run,
 // and (b) the bytes-read bound of the factor at the streaming read bandwidth
-// measured in the same run. One thread. Usage: lrc-bench-pose [--frames N] [--quick]
+// measured in the same run, each ROI baked with AMD and with METIS nested
+// dissection. One thread. Usage: lrc-bench-pose [--frames N] [--quick] [--case NAME-PART] [--order ...]
 #include "asset_impl.hpp"
 #include "cholesky_solve.hpp"
 #include "lrc/lrc.hpp"
@@ -17,11 +18,11 @@
 
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <functional>
 #include <string>
@@ -29,20 +30,51 @@
 
 using namespace lrc;
 using namespace lrc::offline;
-using Clock = std::chrono::steady_clock;
 
 namespace {
+
+// The thread's CPU time (not wall time), so that being descheduled on a shared
+// machine does not count; on an idle machine the two agree.
+double thread_ms() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
+}
 
 double median_ms(int runs, const std::function<void()>& body) {
   std::vector<double> t;
   body();  // warm caches
   for (int r = 0; r < runs; ++r) {
-    const auto t0 = Clock::now();
+    const double t0 = thread_ms();
     body();
-    t.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    t.push_back(thread_ms() - t0);
   }
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
+}
+
+// Median of `runs` timings of each body, the bodies taking turns in blocks of 10
+// runs (the first of each block, which finds the other body's data in the caches,
+// is not timed), so that load changes during the run fall on every body alike while
+// each is timed warm, as it is frame after frame in a game.
+std::vector<double> interleaved_medians_ms(int runs, const std::vector<std::function<void()>>& bodies) {
+  constexpr int kBlock = 10;
+  std::vector<std::vector<double>> t(bodies.size());
+  for (int done = 0; done < runs; done += kBlock)
+    for (size_t b = 0; b < bodies.size(); ++b) {
+      bodies[b]();  // warm caches
+      for (int r = done; r < std::min(runs, done + kBlock); ++r) {
+        const double t0 = thread_ms();
+        bodies[b]();
+        t[b].push_back(thread_ms() - t0);
+      }
+    }
+  std::vector<double> medians;
+  for (std::vector<double>& times : t) {
+    std::sort(times.begin(), times.end());
+    medians.push_back(times[times.size() / 2]);
+  }
+  return medians;
 }
 
 // Single-core streaming read bandwidth (bytes/s): sum a buffer far larger than the caches.
@@ -83,17 +115,34 @@ RoiSpec roi_above(const Mesh& mesh, int axis, double region_fraction, double han
 
 }  // namespace
 
-const char* const kBenchPoseUsage = "usage: lrc-bench-pose [--frames N] [--quick] | --help | --version";
+const char* const kBenchPoseUsage =
+    "usage: lrc-bench-pose [--frames N] [--quick] [--case NAME-PART] [--order amd|nd|both] [--no-eigen] | --help | --version";
 
 int main(int argc, char** argv) {
   int frames = 100;
   bool quick = false;
+  std::string only_case, order = "both";
+  bool with_eigen = true;  // --no-eigen: skip the two-factor baseline (e.g. for a quick run under a cache simulator)
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--case") && i + 1 < argc) only_case = argv[++i];
+    else if (!std::strcmp(argv[i], "--order") && i + 1 < argc) order = argv[++i];
+    else if (!std::strcmp(argv[i], "--no-eigen")) with_eigen = false;
     else if (!std::strcmp(argv[i], "--quick")) quick = true;
     else if (!std::strcmp(argv[i], "--version")) return std::fputs(lrc::tools::version_line("lrc-bench-pose").c_str(), stdout), 0;
     else if (!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help")) return std::puts(kBenchPoseUsage), 0;
     else return std::fprintf(stderr, "lrc-bench-pose: unknown argument %s\n%s\n", argv[i], kBenchPoseUsage), 2;
+  }
+  // Each case baked with AMD and with METIS nested dissection (BakeOptions::ordering),
+  // both timed in the same run.
+  std::vector<std::pair<const char*, Ordering>> orderings;
+  if (order == "amd" || order == "both") orderings.emplace_back("AMD", Ordering::amd);
+  if (order == "nd" || order == "both") orderings.emplace_back("METIS ND", Ordering::nested_dissection);
+  if (orderings.empty()) return std::fprintf(stderr, "lrc-bench-pose: --order takes amd, nd or both\n%s\n", kBenchPoseUsage), 2;
+  if (orderings.back().second == Ordering::nested_dissection && !nested_dissection_available()) {
+    std::printf("(METIS nested dissection rows skipped: lrc::offline was built without METIS)\n");
+    orderings.pop_back();
+    if (orderings.empty()) return 1;
   }
   std::vector<Case> cases;
   auto bar = [&](const char* name, int segments, int rings) {
@@ -115,76 +164,102 @@ int main(int argc, char** argv) {
 
   const double bandwidth = read_bandwidth();
   std::printf("single-core streaming read bandwidth: %.1f GB/s\n\n", bandwidth / 1e9);
-  std::printf("| case | ROI vertices | free | factor nnz | asset B/ROI vertex | bake ms | lrc frame ms (1 rigid handle, linear, normalized) | lrc frame ms, no normalization | Eigen two-factor ms (no normalization) | ratio | lrc solve ms | bytes bound ms | solve / bound |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| case | order | ROI vertices | free | factor nnz | asset B/ROI vertex | bake ms | lrc frame ms (1 rigid handle, linear, normalized) | lrc frame ms, no normalization | Eigen two-factor ms (no normalization) | ratio | lrc solve ms | bytes bound ms | solve / bound |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  const float axis[3] = {1, 0, 0};
+  HandleTransform h = transform_axis_angle(axis, 1.0f);
+  h.translation[1] = -0.3f;
   for (const Case& c : cases) {
+    if (!only_case.empty() && c.name.find(only_case) == std::string::npos) continue;
     const Topology topo = build_topology(c.mesh);
-    BakeResult baked;
-    const double bake_ms = median_ms(quick ? 1 : 3, [&] { baked = bake_asset(c.mesh, {}, topo, {c.roi}); });
-    Asset* asset = nullptr;
-    if (load_asset(baked.bytes.data(), baked.bytes.size(), &asset) != Status::ok) return 1;
-    const RoiBakeStats& st = baked.rois[0];
-
-    const size_t ws_size = pose_workspace_size(asset);
-    void* ws = std::aligned_alloc(64, ws_size);  // pose_workspace_size() is a multiple of 64
-    std::vector<float> out(3 * size_t(asset_render_vertex_count(asset))), normals(out.size());
-    const float axis[3] = {1, 0, 0};
-    HandleTransform h = transform_axis_angle(axis, 1.0f);
-    h.translation[1] = -0.3f;
-    PoseJob job;
-    job.asset = asset;
-    job.handles = &h;
-    job.handle_count = 1;
-    job.workspace = ws;
-    job.workspace_size = ws_size;
-    job.output.positions = out.data();
-    job.output.normals = normals.data();
-    job.output.vertex_count = asset_render_vertex_count(asset);
-    const double frame_ms = median_ms(frames, [&] { job.run(); });
-    job.normalize = Normalize::never;
-    const double frame_raw_ms = median_ms(frames, [&] { job.run(); });
-
-    // The solve alone, on the same factor arrays the job uses.
-    const format::RoiRecord& roi = asset->rois[0];
-    std::vector<float> rhs(4 * size_t(roi.free_count), 1.0f);  // the runtime's padded float rows
-    float* x = static_cast<float*>(std::aligned_alloc(64, (rhs.size() * sizeof(float) + 63) / 64 * 64));
-    const float* values = static_cast<const float*>(asset->factor_values);
-    const double solve_ms = median_ms(frames, [&] {
-      std::memcpy(x, rhs.data(), rhs.size() * sizeof(float));
-      detail::cholesky_solve4(asset->factor_columns, asset->factor_rows, values, roi.free_count, x);
-    });
-    const double factor_bytes = double(st.factor_nonzeros) * (4 + 4) + double(roi.free_count + 1) * 4;
-    const double bound_ms = 2 * factor_bytes / bandwidth * 1e3;  // both passes stream the factor
 
     // The paper's two-factor pipeline with Eigen on the same ROI: the offline
     // reference solver with K_F factored once (fixed transitions), then per frame
     // the constraints, both right-hand sides and both substitutions.
-    const Encoding enc = encode(c.mesh, topo);
     const RoiRoles roles = classify_roi(c.roi, c.mesh, topo);
-    std::vector<uint8_t> is_free(c.mesh.positions.size());
-    for (size_t v = 0; v < is_free.size(); ++v) is_free[v] = roles.role[v] == RoiRoles::free;
-    ReferenceSolver two_factor(topo, is_free);
-    two_factor.set_transitions(enc.transitions);
-    Eigen::Matrix3d a;
-    for (int r = 0; r < 3; ++r)
-      for (int k = 0; k < 3; ++k) a(r, k) = h.linear[3 * r + k];
-    std::vector<Eigen::Matrix3d> frame_of = enc.frames;
-    std::vector<Eigen::Vector3d> positions = c.mesh.positions;
-    const Eigen::Vector3d pivot = roles.pivots[0], t(0, -0.3, 0);
-    const double eigen_ms = median_ms(std::max(5, frames / 10), [&] {
-      for (size_t v = 0; v < positions.size(); ++v)
-        if (roles.role[v] == RoiRoles::handle)
-          frame_of[v] = a * enc.frames[v], positions[v] = a * (c.mesh.positions[v] - pivot) + pivot + t;
-      two_factor.solve(enc.coords, frame_of, positions, false);
+    const auto two_factor_ms = [&] {
+      const Encoding enc = encode(c.mesh, topo);
+      std::vector<uint8_t> is_free(c.mesh.positions.size());
+      for (size_t v = 0; v < is_free.size(); ++v) is_free[v] = roles.role[v] == RoiRoles::free;
+      ReferenceSolver two_factor(topo, is_free);
+      two_factor.set_transitions(enc.transitions);
+      Eigen::Matrix3d a;
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) a(r, k) = h.linear[3 * r + k];
+      std::vector<Eigen::Matrix3d> frame_of = enc.frames;
+      std::vector<Eigen::Vector3d> positions = c.mesh.positions;
+      const Eigen::Vector3d pivot = roles.pivots[0], t(0, -0.3, 0);
+      return median_ms(std::max(5, frames / 10), [&] {
+        for (size_t v = 0; v < positions.size(); ++v)
+          if (roles.role[v] == RoiRoles::handle)
+            frame_of[v] = a * enc.frames[v], positions[v] = a * (c.mesh.positions[v] - pivot) + pivot + t;
+        two_factor.solve(enc.coords, frame_of, positions, false);
+      });
+    };
+    const double eigen_ms = with_eigen ? two_factor_ms() : std::nan("");
+
+    // One variant per ordering, all baked first, then timed frame by frame in turn, so
+    // that a change of machine load in the run falls on every variant alike.
+    struct Variant {
+      const char* name;
+      BakeResult baked;
+      double bake_ms = 0;
+      Asset* asset = nullptr;
+      void* ws = nullptr;
+      float* x = nullptr;
+      std::vector<float> out, normals, rhs;
+      PoseJob job;
+    };
+    std::vector<Variant> variants(orderings.size());
+    for (size_t o = 0; o < orderings.size(); ++o) {
+      Variant& v = variants[o];
+      v.name = orderings[o].first;
+      BakeOptions options;
+      options.ordering = orderings[o].second;
+      v.bake_ms = median_ms(quick ? 1 : 3, [&] { v.baked = bake_asset(c.mesh, {}, topo, {c.roi}, options); });
+      if (load_asset(v.baked.bytes.data(), v.baked.bytes.size(), &v.asset) != Status::ok) return 1;
+      const size_t ws_size = pose_workspace_size(v.asset);
+      v.ws = std::aligned_alloc(64, ws_size);  // pose_workspace_size() is a multiple of 64
+      v.out.resize(3 * size_t(asset_render_vertex_count(v.asset)));
+      v.normals.resize(v.out.size());
+      v.job.asset = v.asset;
+      v.job.handles = &h;
+      v.job.handle_count = 1;
+      v.job.workspace = v.ws;
+      v.job.workspace_size = ws_size;
+      v.job.output.positions = v.out.data();
+      v.job.output.normals = v.normals.data();
+      v.job.output.vertex_count = asset_render_vertex_count(v.asset);
+      v.rhs.assign(4 * size_t(v.asset->rois[0].free_count), 1.0f);  // the runtime's padded float rows
+      v.x = static_cast<float*>(std::aligned_alloc(64, (v.rhs.size() * sizeof(float) + 63) / 64 * 64));
+    }
+    const auto timed = [&](const std::function<void(Variant&)>& body) {
+      std::vector<std::function<void()>> bodies;
+      for (Variant& v : variants) bodies.push_back([&body, &v] { body(v); });
+      return interleaved_medians_ms(frames, bodies);
+    };
+    const std::vector<double> frame_ms = timed([](Variant& v) { v.job.normalize = Normalize::automatic, v.job.run(); });
+    const std::vector<double> frame_raw_ms = timed([](Variant& v) { v.job.normalize = Normalize::never, v.job.run(); });
+    // The solve alone, on the same factor arrays the job uses.
+    const std::vector<double> solve_ms = timed([](Variant& v) {
+      std::memcpy(v.x, v.rhs.data(), v.rhs.size() * sizeof(float));
+      detail::cholesky_solve4(v.asset->factor_columns, v.asset->factor_rows, static_cast<const float*>(v.asset->factor_values),
+                              v.asset->rois[0].free_count, v.x);
     });
 
-    std::printf("| %s | %zu | %zu | %zu | %.0f | %.1f | %.3f | %.3f | %.2f | %.3f | %.3f | %.3f | %.2f |\n", c.name.c_str(), st.vertices,
-                st.free, st.factor_nonzeros, double(st.bytes) / double(st.vertices), bake_ms, frame_ms, frame_raw_ms, eigen_ms,
-                frame_raw_ms / eigen_ms, solve_ms, bound_ms, solve_ms / bound_ms);
-    std::fflush(stdout);
-    std::free(x);
-    std::free(ws);
-    destroy_asset(asset);
+    for (size_t o = 0; o < variants.size(); ++o) {
+      Variant& v = variants[o];
+      const RoiBakeStats& st = v.baked.rois[0];
+      const double factor_bytes = double(st.factor_nonzeros) * (4 + 4) + double(st.free + 1) * 4;
+      const double bound_ms = 2 * factor_bytes / bandwidth * 1e3;  // both passes stream the factor
+      std::printf("| %s | %s | %zu | %zu | %zu | %.0f | %.1f | %.3f | %.3f | %.2f | %.3f | %.3f | %.3f | %.2f |\n", c.name.c_str(),
+                  v.name, st.vertices, st.free, st.factor_nonzeros, double(st.bytes) / double(st.vertices), v.bake_ms, frame_ms[o],
+                  frame_raw_ms[o], eigen_ms, frame_raw_ms[o] / eigen_ms, solve_ms[o], bound_ms, solve_ms[o] / bound_ms);
+      std::fflush(stdout);
+      std::free(v.x);
+      std::free(v.ws);
+      destroy_asset(v.asset);
+    }
   }
   std::printf("\nratio = lrc frame without normalization / Eigen two-factor frame without normalization.\n");
   return 0;

@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   clang libclang-rt-14-dev llvm
-  libeigen3-dev doctest-dev nlohmann-json3-dev libtinyobjloader-dev libtinygltf-dev libstb-dev libcgal-dev
+  libeigen3-dev libmetis-dev doctest-dev nlohmann-json3-dev libtinyobjloader-dev libtinygltf-dev libstb-dev libcgal-dev
   libglm-dev glslang-tools libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   libglfw3-dev libpng-dev xvfb xauth
   g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user

@@ -7,6 +7,9 @@
 
 #include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
+#if LRC_HAVE_METIS
+#include <metis.h>
+#endif
 
 #include <cstdio>
 #include <cstring>
@@ -41,8 +44,50 @@ struct Progress {
   }
 };
 
-BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo, uint32_t first_handle, std::vector<std::string>& warnings,
-                  const Progress& progress, size_t roi_index) {
+#if LRC_HAVE_METIS
+// METIS nested dissection of the free-vertex graph: perm[new] = old. Each separator
+// is numbered after the two parts it splits, so every subtree of the elimination
+// tree is a contiguous, spatially compact run of indices. METIS is deterministic for
+// a given graph (fixed seed).
+std::vector<int> nested_dissection(const Sparse& lap, const std::string& roi_name) {
+  std::vector<idx_t> xadj(1, 0), adjncy;
+  for (int c = 0; c < lap.outerSize(); ++c) {
+    for (Sparse::InnerIterator it(lap, c); it; ++it)
+      if (it.row() != c) adjncy.push_back(idx_t(it.row()));
+    xadj.push_back(idx_t(adjncy.size()));
+  }
+  idx_t n = idx_t(lap.rows());
+  if (adjncy.empty()) {  // no free-free edge (or no free vertex): the factor is diagonal in any order
+    std::vector<int> identity(static_cast<size_t>(n));
+    for (idx_t k = 0; k < n; ++k) identity[size_t(k)] = int(k);
+    return identity;
+  }
+  idx_t options[METIS_NOPTIONS];
+  METIS_SetDefaultOptions(options);
+  options[METIS_OPTION_NUMBERING] = 0;
+  std::vector<idx_t> perm(static_cast<size_t>(n)), iperm(static_cast<size_t>(n));
+  if (METIS_NodeND(&n, xadj.data(), adjncy.data(), nullptr, options, perm.data(), iperm.data()) != METIS_OK)
+    throw Error("ROI \"" + roi_name + "\": METIS nested dissection failed");
+  return std::vector<int>(perm.begin(), perm.end());
+}
+#else
+std::vector<int> nested_dissection(const Sparse&, const std::string&) {
+  throw Error("nested dissection ordering: this build of lrc::offline has no METIS (Debian: libmetis-dev)");
+}
+#endif
+
+// The elimination order of the free vertices (perm[new] = old), as BakeOptions::ordering says.
+std::vector<int> elimination_order(const Sparse& lap, Ordering ordering, const std::string& roi_name) {
+  if (ordering == Ordering::nested_dissection) return nested_dissection(lap, roi_name);
+  // AMD: perm.indices()[new] = old (Eigen's convention for P^-1).
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm;
+  Eigen::AMDOrdering<int> amd;
+  amd(lap, perm);
+  return std::vector<int>(perm.indices().data(), perm.indices().data() + perm.size());
+}
+
+BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo, uint32_t first_handle, Ordering ordering,
+                  std::vector<std::string>& warnings, const Progress& progress, size_t roi_index) {
   const RoiRoles roles = classify_roi(spec, mesh, topo);
   warnings.insert(warnings.end(), roles.warnings.begin(), roles.warnings.end());
   BakedRoi b;
@@ -68,16 +113,13 @@ BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo, u
   Sparse lap(nf, nf);
   lap.setFromTriplets(triplets.begin(), triplets.end());
 
-  // AMD ordering: perm.indices()[new] = old (Eigen's convention for P^-1).
-  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm;
-  Eigen::AMDOrdering<int> amd;
-  amd(lap, perm);
+  const std::vector<int> order = elimination_order(lap, ordering, spec.name);
   std::vector<int> new_of_old(nf);
-  for (int k = 0; k < nf; ++k) new_of_old[perm.indices()[k]] = k;
+  for (int k = 0; k < nf; ++k) new_of_old[order[k]] = k;
 
   // ROI-local indexing: free in elimination order, then fixed, then handle vertices.
   b.region_map.resize(nf);
-  for (int k = 0; k < nf; ++k) b.region_map[k] = free_vertices[perm.indices()[k]];
+  for (int k = 0; k < nf; ++k) b.region_map[k] = free_vertices[order[k]];
   std::vector<int64_t> local(n, -1);
   for (int k = 0; k < nf; ++k) local[b.region_map[k]] = k;
   for (uint32_t v : spec.region)
@@ -196,13 +238,13 @@ RenderTopology render_topology_for(const Mesh& mesh, const RenderTopology& rende
 }
 
 // Every ROI's factor and weights, in spec order; handles are numbered across ROIs.
-std::vector<BakedRoi> bake_rois(const Mesh& mesh, const Topology& topo, const std::vector<RoiSpec>& specs, Progress& progress,
-                                std::vector<std::string>& warnings) {
+std::vector<BakedRoi> bake_rois(const Mesh& mesh, const Topology& topo, const std::vector<RoiSpec>& specs, Ordering ordering,
+                                Progress& progress, std::vector<std::string>& warnings) {
   std::vector<BakedRoi> baked;
   uint32_t handle_count = 0;
   for (size_t r = 0; r < specs.size(); ++r) {
     progress.report("factoring", r, &specs[r].name);
-    baked.push_back(bake_roi(specs[r], mesh, topo, handle_count, warnings, progress, r));
+    baked.push_back(bake_roi(specs[r], mesh, topo, handle_count, ordering, warnings, progress, r));
     handle_count += uint32_t(specs[r].handles.size());
     progress.done_vertices += specs[r].region.size();
   }
@@ -391,6 +433,8 @@ std::vector<uint8_t> write_asset(const Mesh& mesh, const RenderTopology& render,
 
 }  // namespace
 
+bool nested_dissection_available() { return LRC_HAVE_METIS != 0; }
+
 BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const Topology& topo, const std::vector<RoiSpec>& specs,
                       const BakeOptions& options) {
   static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the asset writer emits host-order (little-endian) arrays");
@@ -402,7 +446,7 @@ BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const T
   BakeResult result;
   Progress progress{options, specs.size(), 0};
   for (const RoiSpec& spec : specs) progress.total_vertices += spec.region.size();
-  const std::vector<BakedRoi> baked = bake_rois(mesh, topo, specs, progress, result.warnings);
+  const std::vector<BakedRoi> baked = bake_rois(mesh, topo, specs, options.ordering, progress, result.warnings);
   AssetTables tables = assemble_tables(mesh, render, specs, baked, as_double ? 8 : 4, result.rois);
   progress.report("normals", specs.size(), nullptr);
   const NormalSets normals = bake_normal_sets(mesh, baked, tables.counts);

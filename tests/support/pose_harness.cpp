@@ -9,12 +9,16 @@
 namespace lrc::test {
 
 Baked bake_and_load(const offline::Mesh& mesh, std::vector<offline::RoiSpec> rois, offline::Precision precision) {
+  offline::BakeOptions options;
+  options.precision = precision;
+  return bake_and_load(mesh, std::move(rois), options);
+}
+
+Baked bake_and_load(const offline::Mesh& mesh, std::vector<offline::RoiSpec> rois, const offline::BakeOptions& options) {
   Baked b;
   b.mesh = mesh;
   b.topology = offline::build_topology(mesh);
   b.rois = std::move(rois);
-  offline::BakeOptions options;
-  options.precision = precision;
   b.bytes = offline::bake_asset(mesh, {}, b.topology, b.rois, options).bytes;
   Asset* a = nullptr;
   const Status s = load_asset(b.bytes.data(), b.bytes.size(), &a);

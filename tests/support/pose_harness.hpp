@@ -28,6 +28,7 @@ struct Baked {
 
 Baked bake_and_load(const offline::Mesh& mesh, std::vector<offline::RoiSpec> rois,
                     offline::Precision precision = offline::Precision::single);
+Baked bake_and_load(const offline::Mesh& mesh, std::vector<offline::RoiSpec> rois, const offline::BakeOptions& options);
 
 // Runs one PoseJob and returns the welded positions (double) in vertex order.
 std::vector<Eigen::Vector3d> pose(const Asset* asset, const std::vector<HandleTransform>& transforms,

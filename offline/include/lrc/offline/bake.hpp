@@ -27,8 +27,19 @@ struct BakeProgress {
   double fraction;
 };
 
+// The fill-reducing elimination order of each ROI's free vertices, which is also
+// the ROI-local order the runtime stores and sweeps them in. AMD (Eigen's) is the
+// default: on the project's meshes METIS nested dissection gives the same fill
+// (within 1%) and no faster frame (docs/benchmarks.md, "Internal order"). It is
+// kept for that comparison, in builds that found METIS (nested_dissection_available();
+// otherwise bake_asset() throws). The posed result does not depend on the order
+// beyond float round-off.
+enum class Ordering { amd, nested_dissection };
+bool nested_dissection_available();
+
 struct BakeOptions {
   Precision precision = Precision::single;
+  Ordering ordering = Ordering::amd;
   // Called at the start of every stage when set (lrc-bake prints them to stderr
   // once a bake has run for more than 2 s).
   std::function<void(const BakeProgress&)> progress;
