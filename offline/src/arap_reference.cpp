@@ -51,8 +51,8 @@ std::vector<double> arap_edge_weights(const Mesh& mesh, const Topology& topo, Ar
   size_t count = 0;
   for (double v : w)
     if (v > 0) sum += v, ++count;
-  const double floor = kMinCotangentWeight * (count ? sum / double(count) : 1.0);
-  for (double& v : w) v = std::max(v, floor);
+  const double mean = count ? sum / double(count) : 1.0;
+  for (double& v : w) v = std::min(std::max(v, kMinCotangentWeight * mean), kMaxCotangentWeight * mean);
   return w;
 }
 

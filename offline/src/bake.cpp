@@ -3,6 +3,7 @@
 #include "atomic_file.hpp"
 
 #include "lrc/format.hpp"
+#include "lrc/offline/arap_reference.hpp"
 #include "lrc/offline/encoding.hpp"
 
 #include <Eigen/OrderingMethods>
@@ -24,6 +25,7 @@ struct BakedRoi {
   std::vector<uint32_t> region_map;
   std::vector<uint32_t> constraint_source;  // global handle index or kNoHandle
   std::vector<uint32_t> adjacency_begin, adjacency;
+  std::vector<double> edge_weights;         // parallel to adjacency (cotangent bakes only)
   std::vector<uint32_t> factor_columns, factor_rows;
   std::vector<double> factor_values;
   std::vector<double> weights;              // free x handles, row-major
@@ -41,8 +43,10 @@ struct Progress {
   }
 };
 
-BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo, uint32_t first_handle, std::vector<std::string>& warnings,
-                  const Progress& progress, size_t roi_index) {
+// `edge_weight`: per topology edge w_ij, as stored in the asset (rounded to its
+// scalar), or empty for the uniform Laplacian (w = 1, no EWGT section).
+BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo, const std::vector<double>& edge_weight,
+                  uint32_t first_handle, std::vector<std::string>& warnings, const Progress& progress, size_t roi_index) {
   const RoiRoles roles = classify_roi(spec, mesh, topo);
   warnings.insert(warnings.end(), roles.warnings.begin(), roles.warnings.end());
   BakedRoi b;
@@ -56,14 +60,18 @@ BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo, u
   std::vector<int> natural_index(n, -1);
   for (int k = 0; k < nf; ++k) natural_index[free_vertices[k]] = k;
 
-  // L_ff: the uniform Laplacian on the free vertices; the diagonal counts every edge,
-  // including those to constrained vertices (lrc-math.md §2).
+  // L_ff: the (weighted) Laplacian on the free vertices; the diagonal counts every
+  // edge, including those to constrained vertices (lrc-math.md §2).
+  const auto w_of = [&](uint32_t entry) { return edge_weight.empty() ? 1.0 : edge_weight[topo.ring_edge[entry]]; };
   std::vector<Eigen::Triplet<double>> triplets;
   for (int k = 0; k < nf; ++k) {
     const uint32_t v = free_vertices[k];
-    triplets.emplace_back(k, k, double(topo.degree(v)));
-    for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e)
-      if (natural_index[topo.ring[e]] >= 0) triplets.emplace_back(k, natural_index[topo.ring[e]], -1.0);
+    double diagonal = 0;
+    for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e) {
+      diagonal += w_of(e);
+      if (natural_index[topo.ring[e]] >= 0) triplets.emplace_back(k, natural_index[topo.ring[e]], -w_of(e));
+    }
+    triplets.emplace_back(k, k, edge_weight.empty() ? double(topo.degree(v)) : diagonal);
   }
   Sparse lap(nf, nf);
   lap.setFromTriplets(triplets.begin(), triplets.end());
@@ -112,20 +120,24 @@ BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo, u
   b.adjacency_begin.push_back(0);
   for (int k = 0; k < nf; ++k) {
     const uint32_t v = b.region_map[k];
-    for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e) b.adjacency.push_back(uint32_t(local[topo.ring[e]]));
+    for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e) {
+      b.adjacency.push_back(uint32_t(local[topo.ring[e]]));
+      if (!edge_weight.empty()) b.edge_weights.push_back(w_of(e));
+    }
     b.adjacency_begin.push_back(uint32_t(b.adjacency.size()));
   }
 
   progress.report("weights", roi_index, &spec.name);
   // Harmonic weight field per handle (§4b.1): s = 1 on the handle, 0 on the fixed
-  // set and the other handles: L_ff s = (number of neighbours in the handle).
+  // set and the other handles: L_ff s = (weight of the edges into the handle).
   const size_t nh = spec.handles.size();
   b.weights.assign(size_t(nf) * nh, 0.0);
   for (size_t h = 0; h < nh; ++h) {
     Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nf);
     for (int k = 0; k < nf; ++k) {
       const uint32_t v = b.region_map[k];
-      for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e) rhs[k] += roles.handle_of[topo.ring[e]] == int32_t(h);
+      for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e)
+        if (roles.handle_of[topo.ring[e]] == int32_t(h)) rhs[k] += w_of(e);
     }
     const Eigen::VectorXd s = llt.solve(rhs);
     for (int k = 0; k < nf; ++k) b.weights[size_t(k) * nh + h] = std::min(1.0, std::max(0.0, s[k]));  // [0,1] by the maximum principle; clamp round-off
@@ -198,11 +210,19 @@ RenderTopology render_topology_for(const Mesh& mesh, const RenderTopology& rende
 // Every ROI's factor and weights, in spec order; handles are numbered across ROIs.
 std::vector<BakedRoi> bake_rois(const Mesh& mesh, const Topology& topo, const std::vector<RoiSpec>& specs, Progress& progress,
                                 std::vector<std::string>& warnings) {
+  // Edge weights as the asset stores them (rounded to its scalar), so that the
+  // factor, the weights and the runtime's right-hand side use the same numbers.
+  std::vector<double> edge_weight;
+  if (progress.options.weights == LaplacianWeights::cotangent) {
+    edge_weight = arap_edge_weights(mesh, topo, ArapWeights::cotangent);
+    if (progress.options.precision == Precision::single)
+      for (double& w : edge_weight) w = double(float(w));
+  }
   std::vector<BakedRoi> baked;
   uint32_t handle_count = 0;
   for (size_t r = 0; r < specs.size(); ++r) {
     progress.report("factoring", r, &specs[r].name);
-    baked.push_back(bake_roi(specs[r], mesh, topo, handle_count, warnings, progress, r));
+    baked.push_back(bake_roi(specs[r], mesh, topo, edge_weight, handle_count, warnings, progress, r));
     handle_count += uint32_t(specs[r].handles.size());
     progress.done_vertices += specs[r].region.size();
   }
@@ -216,7 +236,7 @@ struct AssetTables {
   std::vector<format::RoiRecord> roi_records;
   std::vector<format::HandleRecord> handle_records;
   std::vector<uint32_t> handle_vertices, region_map, constraint_source, adjacency_begin, adjacency, factor_columns, factor_rows;
-  std::vector<double> factor_values, weights;
+  std::vector<double> factor_values, weights, edge_weights;
 };
 
 template <class T>
@@ -228,7 +248,7 @@ void append(std::vector<T>& to, const std::vector<T>& from) {
 size_t roi_bytes(const BakedRoi& b, size_t handle_count, size_t scalar) {
   return 4 * (b.region_map.size() + b.constraint_source.size() + b.adjacency_begin.size() + b.adjacency.size() +
               b.factor_columns.size() + b.factor_rows.size()) +
-         scalar * (b.factor_values.size() + b.weights.size()) + sizeof(format::RoiRecord) + handle_count * sizeof(format::HandleRecord);
+         scalar * (b.factor_values.size() + b.weights.size() + b.edge_weights.size()) + sizeof(format::RoiRecord) + handle_count * sizeof(format::HandleRecord);
 }
 
 AssetTables assemble_tables(const Mesh& mesh, const RenderTopology& render, const std::vector<RoiSpec>& specs,
@@ -267,6 +287,7 @@ AssetTables assemble_tables(const Mesh& mesh, const RenderTopology& render, cons
     append(t.constraint_source, b.constraint_source);
     append(t.adjacency_begin, b.adjacency_begin);
     append(t.adjacency, b.adjacency);
+    append(t.edge_weights, b.edge_weights);
     append(t.factor_columns, b.factor_columns);
     append(t.factor_rows, b.factor_rows);
     append(t.factor_values, b.factor_values);
@@ -369,6 +390,9 @@ std::vector<uint8_t> write_asset(const Mesh& mesh, const RenderTopology& render,
       case Section::dirty_faces: w.array(spec.tag, n.dirty_faces); break;
       case Section::dirty_vertices: w.array(spec.tag, n.dirty_vertices); break;
       case Section::dirty_static: w.scalars(spec.tag, n.dirty_static, false); break;
+      case Section::edge_weights:
+        if (!t.edge_weights.empty()) w.scalars(spec.tag, t.edge_weights, as_double);
+        break;
     }
     // An optional section is written only when the bake has its feature.
     const bool written = w.table.size() == written_before + 1;

@@ -19,13 +19,17 @@
 namespace {
 
 const char* kUsage =
-    "usage: lrc-bake MESH (--spec SPEC.json | --sel FILE.sel) -o ASSET.lrc [--precision float|double] [--quiet]\n"
+    "usage: lrc-bake MESH (--spec SPEC.json | --sel FILE.sel) -o ASSET.lrc [--precision float|double]\n"
+    "                [--weights uniform|cotangent] [--quiet]\n"
     "       lrc-bake --inspect MESH [--json]\n"
     "       lrc-bake --help | --version\n"
     "SPEC.json or FILE.sel '-': read from stdin (for scripts).\n"
     "MESH: .obj .off .ply .gltf .glb. See docs/roi-spec.md for the spec and docs/format.md for the asset.\n"
     "--resource-root DIR: a .gltf's buffer files may lie anywhere inside DIR (default: only inside the\n"
-    "  .gltf's own folder); absolute paths, '..' and links leading out, and non-regular files are refused.\n";
+    "  .gltf's own folder); absolute paths, '..' and links leading out, and non-regular files are refused.\n"
+    "--weights uniform|cotangent: the Laplacian's edge weights (default uniform, the paper's). cotangent:\n"
+    "  (cot a + cot b) / 2, clamped to [1e-3, 1e3] x the mean; better on irregular (low-poly) meshes, with\n"
+    "  PoseJob::iterations (lrc-pose --refine) above all; the asset gains the EWGT section (docs/format.md).\n";
 
 int usage_error(const std::string& message) {
   std::cerr << "lrc-bake: " << message << "\n" << kUsage;
@@ -79,6 +83,11 @@ int main(int argc, char** argv) {
         if (p == "float") options.precision = Precision::single;
         else if (p == "double") options.precision = Precision::double_precision;
         else return usage_error("--precision must be float or double, not \"" + p + "\"");
+      } else if (a == "--weights") {
+        const std::string w = value("--weights");
+        if (w == "uniform") options.weights = LaplacianWeights::uniform;
+        else if (w == "cotangent") options.weights = LaplacianWeights::cotangent;
+        else return usage_error("--weights must be uniform or cotangent, not \"" + w + "\"");
       } else if (a == "-h" || a == "--help") {
         std::cout << kUsage;
         return 0;

@@ -45,6 +45,7 @@ struct RoiView {
   const uint32_t* constraint_source;    // per constrained vertex: global handle index or kNoHandle
   const uint32_t* adjacency_begin;      // free_count + 1 entries
   const uint32_t* adjacency;
+  const T* edge_weights;                // parallel to adjacency; null: uniform (w = 1)
   const T* rest;                        // welded rest positions, xyz
 };
 
@@ -213,12 +214,13 @@ void place_constrained(const RoiView<T>& roi, const RefineHandle<T>* handles, Ma
   }
 }
 
-// Local step over the free vertices: m[k] <- fit_rotation(S_k) from m[k]. When
+// Local step over the free vertices: m[k] <- fit_rotation(S_k) from m[k], with the
+// weighted covariance S_k = sum_j w_kj (x_j - x_k) e_kj^T (w = 1 without EWGT). When
 // `handles` has position-only handles, their ring covariances are accumulated in
 // the same pass (each edge from a free vertex k to a vertex of the handle adds
 // (x_k - p - t)(x_k_rest - p)^T) and their rotations refitted.
-template <class T, int L>
-void local_step(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handles, Mat3<T>* m, const T* d) {
+template <class T, int L, bool Weighted>
+void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handles, Mat3<T>* m, const T* d) {
   if (fit_handles)
     for (uint32_t h = 0; h < roi.handle_count; ++h) handles[h].covariance = Mat3<T>{{0, 0, 0, 0, 0, 0, 0, 0, 0}};
   // The covariances of W vertices at a time, then their rotations in one lane-parallel
@@ -237,7 +239,9 @@ void local_step(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handle
         const T* xj = roi.rest + 3 * size_t(roi.region_map[j]);
         const T* dj = d + L * size_t(j);
         const T r[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
-        const T c[3] = {r[0] + dj[0] - di[0], r[1] + dj[1] - di[1], r[2] + dj[2] - di[2]};
+        T c[3] = {r[0] + dj[0] - di[0], r[1] + dj[1] - di[1], r[2] + dj[2] - di[2]};
+        if constexpr (Weighted)
+          for (T& ci : c) ci *= roi.edge_weights[e];
         for (int a = 0; a < 3; ++a)
           for (int b = 0; b < 3; ++b) s.m[3 * a + b] += c[a] * r[b];
         if (!fit_handles || j < roi.free_count || l >= lanes) continue;
@@ -259,6 +263,14 @@ void local_step(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handle
   if (fit_handles)
     for (uint32_t h = 0; h < roi.handle_count; ++h)
       if (handles[h].position_only) fit_rotation(handles[h].covariance, handles[h].a, kHandleRotationSteps);
+}
+
+template <class T, int L>
+void local_step(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handles, Mat3<T>* m, const T* d) {
+  if (roi.edge_weights)
+    local_step_impl<T, L, true>(roi, handles, fit_handles, m, d);
+  else
+    local_step_impl<T, L, false>(roi, handles, fit_handles, m, d);
 }
 
 // Before the first iteration: the free vertices' m must be rotations (the rotation

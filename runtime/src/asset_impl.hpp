@@ -34,6 +34,7 @@ struct Asset {
   const uint32_t* dirty_vertices;
   const float* dirty_static;        // float[3 * dirty_vertex_count]
   uint32_t max_region_vertices;     // largest RoiRecord::vertex_count (workspace sizing)
+  const void* edge_weights;         // scalar[adjacency_total], parallel to adjacency; null: uniform (w = 1)
 };
 
 }  // namespace lrc

@@ -69,6 +69,7 @@ bool factor_matches_laplacian(const Asset& a, const RoiRecord& roi, uint32_t roi
   const T* vals = static_cast<const T*>(a.factor_values) + roi.factor_begin;
   const uint32_t* adj_begin = a.adjacency_begin + roi.free_begin + roi_index;
   const uint32_t* adj = a.adjacency + roi.adjacency_begin;
+  const T* edge_w = a.edge_weights ? static_cast<const T*>(a.edge_weights) + roi.adjacency_begin : nullptr;
   double* v = scratch;
   double* w = scratch + n;
   double* u = scratch + 2 * size_t(n);
@@ -87,10 +88,13 @@ bool factor_matches_laplacian(const Asset& a, const RoiRecord& roi, uint32_t roi
     for (uint32_t c = 0; c < n; ++c)  // u = L w
       for (uint32_t e = cols[c]; e < cols[c + 1]; ++e) u[rows[e]] += double(vals[e]) * w[c];
     for (uint32_t k = 0; k < n; ++k) {
-      const uint32_t degree = adj_begin[k + 1] - adj_begin[k];
-      double lv = double(degree) * v[k];
-      for (uint32_t e = adj_begin[k]; e < adj_begin[k + 1]; ++e)
-        if (adj[e] < n) lv -= v[adj[e]];
+      double degree = 0, lv = 0;  // the (weighted) degree, and (L_ff v)_k less its diagonal term
+      for (uint32_t e = adj_begin[k]; e < adj_begin[k + 1]; ++e) {
+        const double wk = edge_w ? double(edge_w[e]) : 1.0;
+        degree += wk;
+        if (adj[e] < n) lv -= wk * v[adj[e]];
+      }
+      lv += degree * v[k];
       // Rounding of a float factor perturbs each product by ~1e-7 * degree.
       const double tolerance = (sizeof(T) == 4 ? 1e-4 : 1e-10) * (2.0 * degree + 1.0);
       if (!(std::fabs(u[k] - lv) <= tolerance)) return false;
@@ -116,18 +120,43 @@ bool factor_matches_laplacian(const Asset& a, const RoiRecord& roi, uint32_t roi
 // worst (relative error ~1e-7 on L_kk); a factor of 2 on d_k dwarfs that, so the
 // checks are d_k >= 0.5 / k and d_k <= degree_k * (1 + 1e-4). A pivot of 1e-30
 // (issue 10: the NaN asset) fails the lower bound.
+// With edge weights (EWGT) the same argument holds with conductances w_ij: the
+// degree is the weighted degree sum_j w_ij, and a path of at most k edges has
+// resistance at most k / w_min (w_min: the ROI's smallest weight), so d_k >= w_min / k.
 template <class T>
-bool pivots_within_bounds(const Asset& a, const RoiRecord& roi, uint32_t roi_index) {
+bool pivots_within_bounds(const Asset& a, const RoiRecord& roi, uint32_t roi_index, double w_min) {
   const uint32_t* cols = a.factor_columns + roi.free_begin + roi_index;
   const uint32_t* adj_begin = a.adjacency_begin + roi.free_begin + roi_index;
   const T* values = static_cast<const T*>(a.factor_values) + roi.factor_begin;
+  const T* edge_w = a.edge_weights ? static_cast<const T*>(a.edge_weights) + roi.adjacency_begin : nullptr;
   for (uint32_t c = 0; c < roi.free_count; ++c) {
     const double l = double(values[cols[c]]);
     const double d = l * l;
-    const double degree = double(adj_begin[c + 1] - adj_begin[c]);
-    if (!(l > 0 && d >= 0.5 / (double(c) + 1.0) && d <= degree * (1 + 1e-4))) return false;
+    double degree = double(adj_begin[c + 1] - adj_begin[c]);
+    if (edge_w) {
+      degree = 0;
+      for (uint32_t e = adj_begin[c]; e < adj_begin[c + 1]; ++e) degree += double(edge_w[e]);
+    }
+    if (!(l > 0 && d >= 0.5 * w_min / (double(c) + 1.0) && d <= degree * (1 + 1e-4))) return false;
   }
   return true;
+}
+
+// The ROI's edge weights (EWGT): finite, in (0, kMaxEdgeWeight], spread at most
+// kMaxEdgeWeightSpread. Writes the smallest to `w_min` (1 without the section).
+template <class T>
+bool edge_weights_ok(const Asset& a, const RoiRecord& roi, uint64_t count, double& w_min) {
+  w_min = 1;
+  if (!a.edge_weights) return true;
+  const T* w = static_cast<const T*>(a.edge_weights) + roi.adjacency_begin;
+  double lo = format::kMaxEdgeWeight, hi = 0;
+  for (uint64_t e = 0; e < count; ++e) {
+    const double v = double(w[e]);
+    if (!(v > 0 && v <= format::kMaxEdgeWeight)) return false;  // false for NaN too
+    lo = std::min(lo, v), hi = std::max(hi, v);
+  }
+  w_min = lo;
+  return hi <= format::kMaxEdgeWeightSpread * lo;
 }
 
 template <class T>
@@ -207,7 +236,12 @@ Status check_roi_factor(const Asset& a, const RoiRecord& roi, uint32_t r, const 
   const bool values_ok = a.is_double ? all_finite<double>(static_cast<const double*>(a.factor_values) + roi.factor_begin, nnz, 1e4)
                                      : all_finite<float>(static_cast<const float*>(a.factor_values) + roi.factor_begin, nnz, 1e4f);
   if (!values_ok) return Status::bad_factor;
-  const bool pivots = a.is_double ? pivots_within_bounds<double>(a, roi, r) : pivots_within_bounds<float>(a, roi, r);
+  double w_min = 1;
+  const uint64_t adjacency_count = a.adjacency_begin[roi.free_begin + r + roi.free_count];
+  const bool weights = a.is_double ? edge_weights_ok<double>(a, roi, adjacency_count, w_min)
+                                   : edge_weights_ok<float>(a, roi, adjacency_count, w_min);
+  if (!weights) return Status::bad_factor;
+  const bool pivots = a.is_double ? pivots_within_bounds<double>(a, roi, r, w_min) : pivots_within_bounds<float>(a, roi, r, w_min);
   if (!pivots) return Status::bad_factor;
   const bool consistent = a.is_double ? factor_matches_laplacian<double>(a, roi, r, seed, scratch)
                                       : factor_matches_laplacian<float>(a, roi, r, seed, scratch);
@@ -378,6 +412,7 @@ void bind_sections(const SectionMap& m, Asset& a) {
   a.dirty_faces = view<Section::dirty_faces, uint32_t>(m);
   a.dirty_vertices = view<Section::dirty_vertices, uint32_t>(m);
   a.dirty_static = view<Section::dirty_static, float>(m);
+  a.edge_weights = view<Section::edge_weights, void>(m);  // null when absent
 }
 
 // Rest data finite, render map and faces in range, dirty lists increasing, handle records.

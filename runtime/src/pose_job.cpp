@@ -118,7 +118,9 @@ detail::RoiView<T> roi_view(const Asset* a, uint32_t roi_index) {
   const format::RoiRecord& roi = a->rois[roi_index];
   return {roi.free_count, roi.vertex_count, roi.handle_begin, roi.handle_count, a->region_map + roi.region_begin,
           a->constraint_source + roi.constraint_begin, a->adjacency_begin + roi.free_begin + roi_index,
-          a->adjacency + roi.adjacency_begin, static_cast<const T*>(a->rest_positions)};
+          a->adjacency + roi.adjacency_begin,
+          a->edge_weights ? static_cast<const T*>(a->edge_weights) + roi.adjacency_begin : nullptr,
+          static_cast<const T*>(a->rest_positions)};
 }
 
 template <class T>
@@ -197,6 +199,7 @@ struct RoiSolve {
   const HandleFrame<T>* hf;          // this ROI's handles
   const uint32_t* adj_begin;
   const uint32_t* adj;
+  const T* edge_w;                   // parallel to adj; null: uniform weights
   Mat3<T>* m;                        // per ROI-local vertex: frame transform M
   T* x;                              // per ROI-local vertex: displacement from rest (kLanes<T> lanes)
 
@@ -207,6 +210,7 @@ struct RoiSolve {
         weights(static_cast<const T*>(job.asset->weights) + roi.weight_begin),
         hf(reinterpret_cast<const HandleFrame<T>*>(static_cast<uint8_t*>(job.workspace) + layout.handles) + roi.handle_begin),
         adj_begin(job.asset->adjacency_begin + roi.free_begin + r), adj(job.asset->adjacency + roi.adjacency_begin),
+        edge_w(job.asset->edge_weights ? static_cast<const T*>(job.asset->edge_weights) + roi.adjacency_begin : nullptr),
         m(reinterpret_cast<Mat3<T>*>(static_cast<uint8_t*>(job.workspace) + layout.transforms)),
         x(reinterpret_cast<T*>(static_cast<uint8_t*>(job.workspace) + layout.local_positions)) {}
 };
@@ -305,23 +309,29 @@ void blend(const PoseJob& job, const RoiSolve<T>& s, bool normalize) {
 // Float round-off then scales with the deformation, not with the coordinates, and
 // the identity edit is exact. -(M_k + M_j - 2I) e_kj is split into
 // -(M_k - I) sum_j e_kj - sum_j (M_j - I) e_kj: one 3x3 product per vertex, not per edge.
-template <class T>
-void rhs(const RoiSolve<T>& s, GuardInputs<T>& g) {
+// With edge weights (EWGT) every edge term is scaled by w_kj (the factor is of the
+// weighted L_ff): b_k = -sum_j w_kj (M_k + M_j - 2I) e_kj + 2 sum_c w_kc d_c.
+template <class T, bool Weighted>
+void rhs_impl(const RoiSolve<T>& s, GuardInputs<T>& g) {
   for (uint32_t k = 0; k < s.nf; ++k) {
     const T* xi = s.rest + 3 * size_t(s.map[k]);
     T b[3] = {0, 0, 0}, sum[3] = {0, 0, 0};
     for (uint32_t e = s.adj_begin[k]; e < s.adj_begin[k + 1]; ++e) {
       const uint32_t j = s.adj[e];
       const T* xj = s.rest + 3 * size_t(s.map[j]);
-      const T d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+      T d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+      g.edge2 = std::max(g.edge2, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      if constexpr (Weighted)
+        for (T& di : d) di *= s.edge_w[e];
       const Mat3<T>& mj = s.m[j];
       b[0] -= (mj.m[0] - 1) * d[0] + mj.m[1] * d[1] + mj.m[2] * d[2];
       b[1] -= mj.m[3] * d[0] + (mj.m[4] - 1) * d[1] + mj.m[5] * d[2];
       b[2] -= mj.m[6] * d[0] + mj.m[7] * d[1] + (mj.m[8] - 1) * d[2];
       for (int i = 0; i < 3; ++i) sum[i] += d[i];
-      g.edge2 = std::max(g.edge2, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-      if (j >= s.nf)
-        for (int i = 0; i < 3; ++i) b[i] += 2 * s.x[kLanes<T> * j + i];
+      if (j >= s.nf) {
+        const T w2 = Weighted ? 2 * s.edge_w[e] : T(2);
+        for (int i = 0; i < 3; ++i) b[i] += w2 * s.x[kLanes<T> * j + i];
+      }
     }
     const Mat3<T>& mk = s.m[k];
     g.deviation2 = std::max(g.deviation2, deviation2(mk));
@@ -331,6 +341,14 @@ void rhs(const RoiSolve<T>& s, GuardInputs<T>& g) {
     for (int i = 0; i < 3; ++i) s.x[kLanes<T> * k + i] = T(0.5) * b[i];
     if (kLanes<T> == 4) s.x[kLanes<T> * k + 3] = 0;
   }
+}
+
+template <class T>
+void rhs(const RoiSolve<T>& s, GuardInputs<T>& g) {
+  if (s.edge_w)
+    rhs_impl<T, true>(s, g);
+  else
+    rhs_impl<T, false>(s, g);
 }
 
 // Forward and back substitution with the ROI's Cholesky factor L L^T = L_ff.

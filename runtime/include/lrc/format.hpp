@@ -79,7 +79,16 @@ enum SectionTag : uint32_t {
   kDirtyVertices = fourcc('D', 'V', 'T', 'X'),   // u32[dirty_vertex_count]: the corners of those faces, increasing
   kDirtyStatic = fourcc('D', 'S', 'U', 'M'),     // float[3 * dirty_vertex_count]: per dirty vertex, the (unnormalized)
                                                  // normal sum of its faces that never move
+  // Optional: present only in bakes with Laplacian edge weights (lrc-bake --weights cotangent).
+  kEdgeWeights = fourcc('E', 'W', 'G', 'T'),     // scalar[adjacency_total]: per ADJI entry i -> j, w_ij (symmetric, > 0);
+                                                 // absent: every w_ij = 1 (the paper's uniform Laplacian)
 };
+
+// Bounds on EWGT that the loader enforces (the baker's clamps keep well inside):
+// every weight finite and in (0, kMaxEdgeWeight], and per ROI the largest at most
+// kMaxEdgeWeightSpread times the smallest (bounds the Laplacian's conditioning).
+constexpr double kMaxEdgeWeight = 1e6;
+constexpr double kMaxEdgeWeightSpread = 1e7;
 
 struct Counts {
   uint32_t vertex_count;         // welded vertices
@@ -141,6 +150,7 @@ enum class Section : uint32_t {
   counts, rest_positions, render_map, render_faces, rois, handles, handle_vertices, region_map, constraint_source,
   adjacency_begin, adjacency, factor_columns, factor_rows, factor_values, weights, rest_normals, dirty_faces,
   dirty_vertices, dirty_static,
+  edge_weights,
 };
 
 // Size rule, part 1: the bytes of one element.
@@ -197,6 +207,7 @@ constexpr SectionSpec kSections[] = {
     {Section::dirty_faces, kDirtyFaces, Element::u32, 1, Count::dirty_face},
     {Section::dirty_vertices, kDirtyVertices, Element::u32, 1, Count::dirty_vertex},
     {Section::dirty_static, kDirtyStatic, Element::f32, 3, Count::dirty_vertex},
+    {Section::edge_weights, kEdgeWeights, Element::scalar, 1, Count::adjacency, Presence::optional},
 };
 
 constexpr uint32_t kSectionCount = sizeof(kSections) / sizeof(kSections[0]);

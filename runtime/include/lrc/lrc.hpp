@@ -92,6 +92,7 @@ uint32_t asset_face_count(const Asset* asset);           // triangles
 uint32_t asset_roi_count(const Asset* asset);
 uint32_t asset_handle_count(const Asset* asset);         // over all ROIs, in asset order
 bool asset_is_double(const Asset* asset);                // baked with --precision double
+bool asset_has_edge_weights(const Asset* asset);         // baked with --weights cotangent (EWGT section)
 
 // Render topology: 3 * asset_face_count() render-vertex indices, CCW.
 const uint32_t* asset_render_indices(const Asset* asset);

@@ -33,11 +33,16 @@ namespace lrc::offline {
 
 enum class ArapWeights {
   uniform,    // w_ij = 1: the paper's Laplacian, the factor the runtime bakes
-  cotangent,  // w_ij = (cot a + cot b) / 2 of the angles opposite the edge, clamped to >= kMinCotangentWeight
+  cotangent,  // w_ij = (cot a + cot b) / 2 of the angles opposite the edge, clamped to [kMin, kMax]CotangentWeight
 };
 // Clamp of the cotangent weights (times the mean positive weight): obtuse angles
-// make them negative, which would break the energy's convexity.
+// make them negative or zero, which would break the energy's convexity and the
+// Laplacian's positive definiteness (the baked factor must stay SPD, an M-matrix);
+// sliver triangles make them huge (cot of a ~0 angle), which would wreck its
+// conditioning. The spread max/min <= 1e6 stays inside the loader's bound
+// (format::kMaxEdgeWeightSpread).
 constexpr double kMinCotangentWeight = 1e-3;
+constexpr double kMaxCotangentWeight = 1e3;
 
 // Per-edge weights (per topology.edges entry) of the chosen kind.
 std::vector<double> arap_edge_weights(const Mesh& mesh, const Topology& topology, ArapWeights weights);

@@ -15,6 +15,14 @@ namespace lrc::offline {
 
 enum class Precision { single, double_precision };
 
+// The Laplacian's edge weights w_ij (lrc-bake --weights): the paper's uniform
+// weights (w = 1, no EWGT section: the asset is byte-identical to one baked before
+// the option existed), or cotangent weights (cot a + cot b) / 2, clamped to
+// [1e-3, 1e3] times the mesh's mean positive weight (arap_edge_weights(); docs/math-notes.md).
+// They weight the factor, the harmonic weight solve, the position right-hand side
+// and the ARAP refinement alike.
+enum class LaplacianWeights { uniform, cotangent };
+
 // A bake stage has begun. Per-ROI stages: "factoring" (ordering and Cholesky),
 // "weights" (one solve per handle); then the whole-asset stages "normals" and
 // "writing". `fraction` is the share of the bake done so far, by region vertices
@@ -29,6 +37,7 @@ struct BakeProgress {
 
 struct BakeOptions {
   Precision precision = Precision::single;
+  LaplacianWeights weights = LaplacianWeights::uniform;
   // Called at the start of every stage when set (lrc-bake prints them to stderr
   // once a bake has run for more than 2 s).
   std::function<void(const BakeProgress&)> progress;
