@@ -15,6 +15,7 @@
 //     given a position only: targets on the swing of the hand about the fixed
 //     boundary's centroid by 45, 60 and 90 degrees (reachable);
 //   bars of ~2k, ~10k, ~40k ROI vertices bent 60 degrees (k = 1, the recommended k, 10).
+// Every lrc row is measured on a uniform bake and a cotangent bake (lrc-bake --weights).
 // CGAL gets the same region as its ROI and the fixed set plus the handle as
 // control vertices (position-only handles: the handle translated, CGAL cannot
 // infer a handle's rotation). Its default weights for ARAP are cotangent weights.
@@ -26,6 +27,7 @@
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/procedural.hpp"
 #include "lrc/offline/roi_spec.hpp"
+#include "cesium_arm.hpp"
 
 #if LRC_HAVE_CGAL
 #include <CGAL/Simple_cartesian.h>
@@ -49,6 +51,7 @@
 
 using namespace lrc;
 using namespace lrc::offline;
+using lrc::bench::axis_angle;
 using Clock = std::chrono::steady_clock;
 
 namespace {
@@ -86,85 +89,15 @@ struct Case {
   std::vector<Target> targets;
 };
 
-// Reads component `c` of element `i` of an accessor as double (float, normalized or plain integers).
-double accessor_value(const tinygltf::Model& m, int accessor, size_t i, int c) {
-  const tinygltf::Accessor& a = m.accessors[size_t(accessor)];
-  const tinygltf::BufferView& v = m.bufferViews[size_t(a.bufferView)];
-  const int comps = tinygltf::GetNumComponentsInType(uint32_t(a.type));
-  const int size = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
-  const size_t stride = v.byteStride ? v.byteStride : size_t(comps * size);
-  const unsigned char* p = m.buffers[size_t(v.buffer)].data.data() + v.byteOffset + a.byteOffset + i * stride + size_t(c * size);
-  switch (a.componentType) {
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p, 4); return f; }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return a.normalized ? *p / 255.0 : *p;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t s; std::memcpy(&s, p, 2); return a.normalized ? s / 65535.0 : s; }
-    default: throw Error("accessor " + std::to_string(accessor) + ": unsupported component type");
-  }
-}
-
-Eigen::Matrix3d axis_angle(const Eigen::Vector3d& axis, double degrees) {
-  return Eigen::AngleAxisd(degrees * M_PI / 180, axis.normalized()).toRotationMatrix();
-}
-
-Eigen::Vector3d least_aligned_axis(const Eigen::Vector3d& d) {
-  int k = 0;
-  for (int i = 1; i < 3; ++i)
-    if (std::fabs(d[i]) < std::fabs(d[k])) k = i;
-  return Eigen::Vector3d::Unit(k);
-}
-
 const double kArmWeight = std::getenv("ARM_WEIGHT") ? std::atof(std::getenv("ARM_WEIGHT")) : 0.5;
 
 bool cesium_case(const std::string& path, Case& c) {
-  if (!std::ifstream(path)) return false;
-  const ImportedMesh imported = import_mesh_file(path);
-  tinygltf::Model model;
-  tinygltf::TinyGLTF loader;
-  std::string err, warn;
-  if (!loader.LoadBinaryFromFile(&model, &err, &warn, path)) throw Error(path + ": " + err);
-  const tinygltf::Skin& skin = model.skins.at(0);
-  auto joint = [&](const char* name) {
-    for (size_t j = 0; j < skin.joints.size(); ++j)
-      if (model.nodes[size_t(skin.joints[j])].name == name) return int(j);
-    throw Error(path + ": no joint " + name);
-  };
-  const int shoulder = joint("Skeleton_arm_joint_L__4_"), elbow = joint("Skeleton_arm_joint_L__3_"), hand = joint("Skeleton_arm_joint_L__2_");
-  const tinygltf::Primitive& prim = model.meshes.at(0).primitives.at(0);
-  const int joints = prim.attributes.at("JOINTS_0"), weights = prim.attributes.at("WEIGHTS_0");
-  const size_t n = imported.mesh.positions.size();
-  std::vector<double> arm(n, 0.0), at_hand(n, 0.0);
-  for (size_t r = 0; r < imported.render.render_to_vertex.size(); ++r) {
-    double a = 0, h = 0;
-    for (int k = 0; k < 4; ++k) {
-      const int j = int(accessor_value(model, joints, r, k));
-      const double w = accessor_value(model, weights, r, k);
-      if (j == shoulder || j == elbow || j == hand) a += w;
-      if (j == hand) h += w;
-    }
-    const uint32_t v = imported.render.render_to_vertex[r];
-    arm[v] = std::max(arm[v], a), at_hand[v] = std::max(at_hand[v], h);
-  }
-  // The shoulder's bind position: the translation of its inverse bind matrix's inverse.
-  Eigen::Matrix4d ibm;
-  for (int col = 0; col < 4; ++col)
-    for (int row = 0; row < 4; ++row) ibm(row, col) = accessor_value(model, skin.inverseBindMatrices, size_t(shoulder), 4 * col + row);
-  const Eigen::Vector3d pivot = ibm.inverse().block<3, 1>(0, 3);
+  lrc::bench::CesiumArm arm;
+  if (!lrc::bench::cesium_arm(path, arm, kArmWeight)) return false;
   c.name = "cesium-man left arm";
-  c.mesh = imported.mesh;
-  c.roi.name = "arm";
-  HandleSpec h;
-  h.name = "hand";
-  Eigen::Vector3d hand_centroid = Eigen::Vector3d::Zero();
-  for (uint32_t v = 0; v < n; ++v) {
-    if (arm[v] >= kArmWeight) c.roi.region.push_back(v);
-    if (arm[v] >= kArmWeight && at_hand[v] >= 0.5) h.vertices.push_back(v), hand_centroid += c.mesh.positions[v];
-  }
-  hand_centroid /= double(h.vertices.size());
-  h.pivot = pivot;
-  c.roi.handles.push_back(h);
-  const Eigen::Vector3d arm_dir = hand_centroid - pivot;
-  const Eigen::Vector3d axis = arm_dir.cross(least_aligned_axis(arm_dir));
-  for (double deg : {30.0, 60.0}) c.targets.push_back({std::to_string(int(deg)) + " deg about the shoulder", axis_angle(axis, deg), Eigen::Vector3d::Zero(), false});
+  c.mesh = std::move(arm.mesh);
+  c.roi = std::move(arm.roi);
+  for (double deg : {30.0, 60.0}) c.targets.push_back({std::to_string(int(deg)) + " deg about the shoulder", axis_angle(arm.axis, deg), Eigen::Vector3d::Zero(), false});
   return true;
 }
 
@@ -261,9 +194,17 @@ int main(int argc, char** argv) {
   for (const Case& cs : cases) {
     if (!only.empty() && cs.name.find(only) == std::string::npos) continue;
     const Topology topo = build_topology(cs.mesh);
-    const BakeResult baked = bake_asset(cs.mesh, {}, topo, {cs.roi});
-    Asset* asset = nullptr;
-    if (load_asset(baked.bytes.data(), baked.bytes.size(), &asset) != Status::ok) return 1;
+    // One asset per Laplacian weighting (lrc-bake --weights uniform / cotangent).
+    Asset* assets[2] = {nullptr, nullptr};
+    const char* weight_names[2] = {"uniform", "cotangent"};
+    BakeResult baked;
+    for (int w = 0; w < 2; ++w) {
+      BakeOptions options;
+      options.weights = w ? LaplacianWeights::cotangent : LaplacianWeights::uniform;
+      baked = bake_asset(cs.mesh, {}, topo, {cs.roi}, options);
+      if (load_asset(baked.bytes.data(), baked.bytes.size(), &assets[w]) != Status::ok) return 1;
+    }
+    Asset* asset = assets[0];
     const ArapReference oracle(cs.mesh, topo, cs.roi);
     const RoiRoles& roles = oracle.roles();
     std::printf("\n### %s: ROI %zu vertices (%zu free, %zu fixed, %zu handle)\n\n", cs.name.c_str(), baked.rois[0].vertices,
@@ -301,6 +242,7 @@ int main(int argc, char** argv) {
       job.output.vertex_count = nr;
       auto measure = [&](const std::string& what, uint32_t k, bool position_only) {
         h.position_only = position_only;
+        job.asset = asset;
         job.iterations = k;
         Row row{what, {}, median_ms(frames, [&] { job.run(); }), 0};
         const std::vector<Eigen::Vector3d> x = welded();
@@ -310,12 +252,17 @@ int main(int argc, char** argv) {
         row.energy = oracle.energy(x, e);
         print(row);
       };
-      if (t.position_only) measure("lrc today (translation only, A = I)", 0, false);
-      measure(t.position_only ? "lrc one-shot, position-only (swing)" : "lrc one-shot", 0, t.position_only);
-      for (uint32_t k : ks) {
-        if (is_bar && k != 1 && k != kRecommendedIterations && k != 10) continue;
-        measure("lrc refined k=" + std::to_string(k), k, t.position_only);
+      for (int w = 0; w < 2; ++w) {
+        asset = assets[w];
+        const std::string tag = std::string(" (") + weight_names[w] + ")";
+        if (t.position_only && w == 0) measure("lrc today (translation only, A = I)" + tag, 0, false);
+        measure((t.position_only ? "lrc one-shot, position-only (swing)" : "lrc one-shot") + tag, 0, t.position_only);
+        for (uint32_t k : ks) {
+          if (is_bar && k != 1 && k != kRecommendedIterations && k != 10) continue;
+          measure("lrc refined k=" + std::to_string(k) + tag, k, t.position_only);
+        }
       }
+      asset = assets[0];
 
 #if LRC_HAVE_CGAL
       {
@@ -385,7 +332,7 @@ int main(int argc, char** argv) {
       std::printf("\n");
     }
     std::free(ws);
-    destroy_asset(asset);
+    for (Asset* loaded : assets) destroy_asset(loaded);
   }
   return 0;
 }
