@@ -363,9 +363,13 @@ void substitute(const Asset* a, const RoiSolve<T>& s) {
     detail::cholesky_solve3(col, row, val, s.nf, s.x);
 }
 
+// With edge weights the guard's energy argument (solve_guard.hpp) carries a factor
+// w_max / w_min under its square root: bounded by the loader's spread limit.
 template <class T>
 bool solution_plausible(const RoiSolve<T>& s, const GuardInputs<T>& g) {
-  return detail::displacements_plausible(s.x, kLanes<T>, s.nf, s.adj_begin[s.nf], double(g.displacement2), double(g.edge2),
+  const uint64_t entries = s.adj_begin[s.nf];
+  const uint64_t effective = s.edge_w ? entries * uint64_t(format::kMaxEdgeWeightSpread) : entries;
+  return detail::displacements_plausible(s.x, kLanes<T>, s.nf, effective, double(g.displacement2), double(g.edge2),
                                          double(g.deviation2));
 }
 

@@ -8,6 +8,7 @@
 #include "support/counting_allocator.hpp"
 #include "support/pose_buffers.hpp"
 #include "support/pose_harness.hpp"
+#include "support/pose_refined.hpp"
 #include "support/test_support.hpp"
 
 #include <doctest/doctest.h>
@@ -27,17 +28,7 @@ namespace {
 // Poses with `k` refinement iterations; welded positions in vertex order.
 std::vector<Eigen::Vector3d> refined(const Asset* a, const std::vector<HandleTransform>& handles, uint32_t k,
                                      Blend blend = Blend::linear) {
-  PoseBuffers b(a);
-  b.handles = handles;
-  PoseJob job = b.job(blend);
-  job.iterations = k;
-  const Status s = job.run();
-  REQUIRE_MESSAGE(s == Status::ok, status_message(s));
-  std::vector<Eigen::Vector3d> out(asset_vertex_count(a));
-  const uint32_t* map = asset_render_to_vertex(a);
-  for (uint32_t r = 0; r < asset_render_vertex_count(a); ++r)
-    out[map[r]] = Eigen::Vector3d(b.positions[3 * r], b.positions[3 * r + 1], b.positions[3 * r + 2]);
-  return out;
+  return pose_refined(a, handles, k, blend);
 }
 
 HandleTransform rotation_about_x(double degrees) {

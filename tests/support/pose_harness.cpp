@@ -1,4 +1,5 @@
 #include "support/pose_harness.hpp"
+#include "support/pose_refined.hpp"
 
 #include "lrc/offline/reference_solver.hpp"
 #include "support/pose_buffers.hpp"
@@ -9,12 +10,18 @@
 namespace lrc::test {
 
 Baked bake_and_load(const offline::Mesh& mesh, std::vector<offline::RoiSpec> rois, offline::Precision precision) {
+  return bake_and_load(mesh, std::move(rois), precision, offline::LaplacianWeights::uniform);
+}
+
+Baked bake_and_load(const offline::Mesh& mesh, std::vector<offline::RoiSpec> rois, offline::Precision precision,
+                    offline::LaplacianWeights weights) {
   Baked b;
   b.mesh = mesh;
   b.topology = offline::build_topology(mesh);
   b.rois = std::move(rois);
   offline::BakeOptions options;
   options.precision = precision;
+  options.weights = weights;
   b.bytes = offline::bake_asset(mesh, {}, b.topology, b.rois, options).bytes;
   Asset* a = nullptr;
   const Status s = load_asset(b.bytes.data(), b.bytes.size(), &a);
@@ -38,6 +45,20 @@ std::vector<Eigen::Vector3d> pose(const Asset* asset, const std::vector<HandleTr
     out[map[r]] = Eigen::Vector3d(p[3 * r], p[3 * r + 1], p[3 * r + 2]);
     if (normals_out) (*normals_out)[map[r]] = Eigen::Vector3d(nrm[3 * r], nrm[3 * r + 1], nrm[3 * r + 2]);
   }
+  return out;
+}
+
+std::vector<Eigen::Vector3d> pose_refined(const Asset* a, const std::vector<HandleTransform>& handles, uint32_t iterations, Blend blend) {
+  PoseBuffers b(a);
+  b.handles = handles;
+  PoseJob job = b.job(blend);
+  job.iterations = iterations;
+  const Status s = job.run();
+  REQUIRE_MESSAGE(s == Status::ok, status_message(s));
+  std::vector<Eigen::Vector3d> out(asset_vertex_count(a));
+  const uint32_t* map = asset_render_to_vertex(a);
+  for (uint32_t r = 0; r < asset_render_vertex_count(a); ++r)
+    out[map[r]] = Eigen::Vector3d(b.positions[3 * r], b.positions[3 * r + 1], b.positions[3 * r + 2]);
   return out;
 }
 
