@@ -3,14 +3,18 @@
 // includes the header; no TINYGLTF_IMPLEMENTATION is compiled here.
 //
 // Every triangle primitive (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN) of the chosen
-// mesh is imported, with POSITION as stored: node transforms, skins and morph
-// targets are not applied. Render vertices are the glTF vertices concatenated
-// over the primitives. The welded Mesh merges render vertices whose float
-// POSITION values are bitwise equal (so 0.0 and -0.0 stay apart; exporters split
+// mesh is imported, placed as a viewer displays it (docs/skins.md): once per scene
+// node instancing it, in that node's world transform; a skinned mesh once, as its
+// skin evaluated at the joints' rest transforms (and its skeleton, weights and
+// clips fill ImportedMesh::rig). Morph targets are not applied. Render vertices
+// are the glTF vertices concatenated over the primitives, instance after instance.
+// The welded Mesh merges render vertices of one instance whose float POSITION
+// values (as stored) are bitwise equal (so 0.0 and -0.0 stay apart; exporters split
 // seams by copying the vertex, which keeps the bits), numbered in the order they
 // first appear in the render vertex list.
 #include "import_common.hpp"
 #include "import_formats.hpp"
+#include "lrc/offline/animation.hpp"
 
 #include <tiny_gltf.h>
 
@@ -19,6 +23,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <climits>
+#include <cmath>
 #include <cstring>
 #include <exception>
 #include <filesystem>
@@ -373,8 +378,9 @@ std::vector<Face> primitive_triangles(const std::vector<uint32_t>& corners, int 
   return triangles;
 }
 
+// A render vertex's POSITION bits and its instance (bits[3]): the welding key.
 struct PositionBits {
-  uint32_t bits[3];
+  uint32_t bits[4];
   bool operator==(const PositionBits& o) const { return std::memcmp(bits, o.bits, sizeof bits) == 0; }
 };
 
@@ -401,6 +407,530 @@ void check_glb_bin_chunk(std::string_view bytes, const std::string& name) {
   if (bin_header + 8 + bin_length > end)
     throw Error(name + ": cannot read glTF: the GLB binary chunk (" + std::to_string(bin_length) + " bytes at byte " +
                 std::to_string(bin_header + 8) + ") runs past the end of the file (" + std::to_string(end) + " bytes)");
+}
+
+
+// ---- Node hierarchy, skins and animations (docs/skins.md) -----------------------
+
+// A node's local transform: its matrix, or T * R * S.
+JointTransform node_trs(const tinygltf::Node& node, size_t index, const GltfReader& reader);
+
+Eigen::Matrix4d node_matrix(const tinygltf::Node& node, size_t index, const GltfReader& reader) {
+  const std::string what = "node " + std::to_string(index);
+  if (node.matrix.empty()) return node_trs(node, index, reader).matrix();
+  if (node.matrix.size() != 16) reader.fail(what + ": matrix has " + std::to_string(node.matrix.size()) + " values (expected 16)");
+  Eigen::Matrix4d m;
+  for (int i = 0; i < 16; ++i) m(i % 4, i / 4) = node.matrix[size_t(i)];  // column-major
+  if (!m.allFinite()) reader.fail(what + ": matrix has a non-finite value");
+  return m;
+}
+
+JointTransform node_trs(const tinygltf::Node& node, size_t index, const GltfReader& reader) {
+  const std::string what = "node " + std::to_string(index);
+  JointTransform t;
+  if (!node.matrix.empty()) {
+    // A TRS node written as a matrix: decomposed (scale signs folded into x when det < 0).
+    const Eigen::Matrix4d m = node_matrix(node, index, reader);
+    Eigen::Matrix3d linear = m.topLeftCorner<3, 3>();
+    t.translation = m.topRightCorner<3, 1>();
+    for (int c = 0; c < 3; ++c) t.scale[c] = linear.col(c).norm();
+    if (linear.determinant() < 0) t.scale[0] = -t.scale[0];
+    if (!(t.scale.cwiseAbs().minCoeff() > 0)) reader.fail(what + ": matrix is singular (a zero scale)");
+    const Eigen::Matrix3d rotation = linear * t.scale.cwiseInverse().asDiagonal();
+    if (!(rotation.transpose() * rotation).isApprox(Eigen::Matrix3d::Identity(), 1e-5))
+      reader.fail(what + ": matrix is not a translation * rotation * scale (it shears); joints need TRS transforms");
+    t.rotation = Eigen::Quaterniond(rotation).normalized();
+    return t;
+  }
+  if (!node.translation.empty()) {
+    if (node.translation.size() != 3) reader.fail(what + ": translation needs 3 values");
+    t.translation = Eigen::Vector3d(node.translation[0], node.translation[1], node.translation[2]);
+  }
+  if (!node.rotation.empty()) {
+    if (node.rotation.size() != 4) reader.fail(what + ": rotation needs 4 values (x, y, z, w)");
+    t.rotation = Eigen::Quaterniond(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);
+    if (!t.rotation.coeffs().allFinite() || !(t.rotation.norm() > 0)) reader.fail(what + ": rotation is not a unit quaternion");
+    t.rotation.normalize();
+  }
+  if (!node.scale.empty()) {
+    if (node.scale.size() != 3) reader.fail(what + ": scale needs 3 values");
+    t.scale = Eigen::Vector3d(node.scale[0], node.scale[1], node.scale[2]);
+  }
+  if (!t.translation.allFinite() || !t.scale.allFinite()) reader.fail(what + ": non-finite translation or scale");
+  return t;
+}
+
+// Every node's parent and world matrix (nodes outside the scene included), and the
+// scene's nodes in depth-first order.
+struct NodeGraph {
+  std::vector<int> parent;             // -1: a root
+  std::vector<Eigen::Matrix4d> world;
+  std::vector<int> scene_order;        // the scene's nodes, depth first, children in file order
+};
+
+NodeGraph node_graph(const tinygltf::Model& model, const GltfReader& reader) {
+  const size_t n = model.nodes.size();
+  NodeGraph g;
+  g.parent.assign(n, -1);
+  for (size_t i = 0; i < n; ++i)
+    for (int c : model.nodes[i].children) {
+      if (c < 0 || size_t(c) >= n) reader.fail("node " + std::to_string(i) + ": child " + std::to_string(c) + " does not exist");
+      if (g.parent[size_t(c)] >= 0)
+        reader.fail("node " + std::to_string(c) + " has two parents (nodes " + std::to_string(g.parent[size_t(c)]) + " and " +
+                    std::to_string(i) + ")");
+      g.parent[size_t(c)] = int(i);
+    }
+  // Parents before children (a breadth-first walk from the roots); a node never
+  // reached sits on a cycle.
+  std::vector<int> order;
+  for (size_t i = 0; i < n; ++i)
+    if (g.parent[i] < 0) order.push_back(int(i));
+  for (size_t k = 0; k < order.size(); ++k)
+    for (int c : model.nodes[size_t(order[k])].children) order.push_back(c);
+  if (order.size() != n) {
+    std::vector<uint8_t> reached(n, 0);
+    for (int v : order) reached[size_t(v)] = 1;
+    const size_t first = size_t(std::find(reached.begin(), reached.end(), 0) - reached.begin());
+    reader.fail("the node hierarchy has a cycle through node " + std::to_string(first));
+  }
+  g.world.assign(n, Eigen::Matrix4d::Identity());
+  for (int v : order) {
+    const Eigen::Matrix4d local = node_matrix(model.nodes[size_t(v)], size_t(v), reader);
+    g.world[size_t(v)] = g.parent[size_t(v)] < 0 ? local : Eigen::Matrix4d(g.world[size_t(g.parent[size_t(v)])] * local);
+  }
+  // The scene: the default one, else scene 0, else every root node.
+  std::vector<int> roots;
+  if (!model.scenes.empty()) {
+    const size_t s = model.defaultScene >= 0 && size_t(model.defaultScene) < model.scenes.size() ? size_t(model.defaultScene) : 0;
+    for (int r : model.scenes[s].nodes) {
+      if (r < 0 || size_t(r) >= n) reader.fail("scene " + std::to_string(s) + ": node " + std::to_string(r) + " does not exist");
+      if (g.parent[size_t(r)] >= 0) reader.fail("scene " + std::to_string(s) + ": node " + std::to_string(r) + " is not a root node");
+      roots.push_back(r);
+    }
+  } else {
+    for (size_t i = 0; i < n; ++i)
+      if (g.parent[i] < 0) roots.push_back(int(i));
+  }
+  std::vector<uint8_t> seen(n, 0);
+  std::vector<int> stack(roots.rbegin(), roots.rend());
+  while (!stack.empty()) {
+    const int v = stack.back();
+    stack.pop_back();
+    if (seen[size_t(v)]) reader.fail("scene lists node " + std::to_string(v) + " twice");
+    seen[size_t(v)] = 1;
+    g.scene_order.push_back(v);
+    const std::vector<int>& children = model.nodes[size_t(v)].children;
+    for (auto it = children.rbegin(); it != children.rend(); ++it) stack.push_back(*it);
+  }
+  return g;
+}
+
+// Where the chosen mesh is placed: every scene node instancing it, in scene order.
+// A skinned instance is imported alone (the first one); a mesh no node instances is
+// imported as stored.
+struct MeshInstance {
+  int node = -1;
+  int skin = -1;
+  Eigen::Matrix4d world = Eigen::Matrix4d::Identity();
+};
+
+std::vector<MeshInstance> mesh_instances(const tinygltf::Model& model, const NodeGraph& graph, int mesh_index,
+                                         const std::string& name, std::vector<std::string>& warnings) {
+  std::vector<MeshInstance> all;
+  for (int v : graph.scene_order) {
+    const tinygltf::Node& node = model.nodes[size_t(v)];
+    if (node.mesh != mesh_index) continue;
+    MeshInstance instance{v, node.skin, graph.world[size_t(v)]};
+    if (instance.skin >= 0 && size_t(instance.skin) >= model.skins.size())
+      throw Error(name + ": node " + std::to_string(v) + ": skin " + std::to_string(instance.skin) + " does not exist");
+    all.push_back(instance);
+  }
+  if (all.empty()) {
+    if (!model.nodes.empty())
+      warnings.push_back(name + ": no node of the scene instances mesh " + std::to_string(mesh_index) +
+                         ": imported as stored (no node transform)");
+    return {MeshInstance{}};
+  }
+  const auto skinned = std::find_if(all.begin(), all.end(), [](const MeshInstance& i) { return i.skin >= 0; });
+  if (skinned == all.end()) return all;
+  if (all.size() > 1)
+    warnings.push_back(name + ": mesh " + std::to_string(mesh_index) + " is instanced by " + std::to_string(all.size()) +
+                       " nodes; only the skinned node " + std::to_string(skinned->node) + " is imported");
+  return {*skinned};
+}
+
+std::string node_name(const tinygltf::Model& model, int node) {
+  const std::string& n = model.nodes[size_t(node)].name;
+  return n.empty() ? "joint" + std::to_string(node) : n;
+}
+
+// The skin's skeleton: its joints, plus any node on the path between two of them
+// (so every joint's parent is a joint), plus, when the roots sit under different
+// transforms, every ancestor of the roots. Parents before children, otherwise in
+// the skin's order. skin_to_joint maps the skin's joint indices (JOINTS_n values).
+struct SkinSkeleton {
+  Skeleton skeleton;
+  std::vector<uint32_t> skin_to_joint;
+  std::vector<int> node_to_joint;  // per node, -1: not in the skeleton
+};
+
+SkinSkeleton read_skeleton(const tinygltf::Model& model, const NodeGraph& graph, int skin_index, const GltfReader& reader) {
+  const tinygltf::Skin& skin = model.skins[size_t(skin_index)];
+  const std::string what = "skin " + std::to_string(skin_index);
+  const size_t n = model.nodes.size();
+  if (skin.joints.empty()) reader.fail(what + " has no joints");
+  std::vector<uint8_t> member(n, 0);  // 1: a joint of the skin, 2: added
+  for (size_t k = 0; k < skin.joints.size(); ++k) {
+    const int node = skin.joints[k];
+    if (node < 0 || size_t(node) >= n)
+      reader.fail(what + ": joint " + std::to_string(k) + " names node " + std::to_string(node) + ", which does not exist");
+    if (member[size_t(node)]) reader.fail(what + ": node " + std::to_string(node) + " is listed twice in joints");
+    member[size_t(node)] = 1;
+  }
+  for (int node : skin.joints) {  // nodes between two joints
+    std::vector<int> path;
+    for (int a = graph.parent[size_t(node)]; a >= 0; a = graph.parent[size_t(a)]) {
+      if (member[size_t(a)]) {
+        for (int p : path) member[size_t(p)] = 2;
+        break;
+      }
+      path.push_back(a);
+    }
+  }
+  const auto roots_of = [&] {
+    std::vector<int> roots;
+    for (size_t v = 0; v < n; ++v)
+      if (member[v] && (graph.parent[v] < 0 || !member[size_t(graph.parent[v])])) roots.push_back(int(v));
+    return roots;
+  };
+  const auto above = [&](int root) -> Eigen::Matrix4d {
+    return graph.parent[size_t(root)] < 0 ? Eigen::Matrix4d::Identity() : graph.world[size_t(graph.parent[size_t(root)])];
+  };
+  std::vector<int> roots = roots_of();
+  Eigen::Matrix4d above_roots = above(roots[0]);
+  const bool shared = std::all_of(roots.begin(), roots.end(), [&](int r) {
+    return (above(r) - above_roots).cwiseAbs().maxCoeff() <= 1e-12 * std::max(1.0, above_roots.cwiseAbs().maxCoeff());
+  });
+  if (!shared) {
+    for (int r : roots)
+      for (int a = graph.parent[size_t(r)]; a >= 0; a = graph.parent[size_t(a)]) member[size_t(a)] = 2;
+    above_roots = Eigen::Matrix4d::Identity();
+  }
+  // Emission order: the skin's joints in order, each after its not yet emitted
+  // ancestors; then (only when every skin joint is emitted) nothing is left.
+  SkinSkeleton out;
+  out.node_to_joint.assign(n, -1);
+  std::vector<int> order;
+  for (int node : skin.joints) {
+    std::vector<int> chain;
+    for (int a = node; a >= 0 && member[size_t(a)] && out.node_to_joint[size_t(a)] < 0; a = graph.parent[size_t(a)]) chain.push_back(a);
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+      out.node_to_joint[size_t(*it)] = int(order.size());
+      order.push_back(*it);
+    }
+  }
+  // Inverse bind matrices: MAT4 of FLOAT, one per joint; identity when absent.
+  std::vector<Eigen::Matrix4d> inverse_bind(skin.joints.size(), Eigen::Matrix4d::Identity());
+  if (skin.inverseBindMatrices >= 0) {
+    const std::string ibm = what + " inverseBindMatrices";
+    const tinygltf::Accessor& accessor = reader.accessor(skin.inverseBindMatrices, ibm);
+    if (accessor.type != TINYGLTF_TYPE_MAT4 || accessor.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
+      reader.fail(ibm + ": must be MAT4 of FLOAT");
+    const AccessorData data = reader.view(skin.inverseBindMatrices, 16 * sizeof(float), ibm);
+    if (data.count < skin.joints.size())
+      reader.fail(ibm + ": " + std::to_string(data.count) + " matrices for " + std::to_string(skin.joints.size()) + " joints");
+    for (size_t k = 0; k < skin.joints.size(); ++k) {
+      float m[16];
+      std::memcpy(m, data.data + k * data.stride, sizeof m);
+      for (int i = 0; i < 16; ++i) inverse_bind[k](i % 4, i / 4) = double(m[i]);
+      if (!inverse_bind[k].allFinite()) reader.fail(ibm + ": matrix " + std::to_string(k) + " has a non-finite value");
+    }
+  }
+  out.skin_to_joint.resize(skin.joints.size());
+  for (size_t k = 0; k < skin.joints.size(); ++k) out.skin_to_joint[k] = uint32_t(out.node_to_joint[size_t(skin.joints[k])]);
+  Skeleton& skeleton = out.skeleton;
+  skeleton.above_roots = above_roots;
+  for (int node : order) {
+    Joint joint;
+    joint.name = node_name(model, node);
+    const int p = graph.parent[size_t(node)];
+    joint.parent = p >= 0 ? out.node_to_joint[size_t(p)] : -1;
+    joint.rest = node_trs(model.nodes[size_t(node)], size_t(node), reader);
+    skeleton.joints.push_back(joint);
+  }
+  for (size_t k = 0; k < skin.joints.size(); ++k) skeleton.joints[out.skin_to_joint[k]].inverse_bind = inverse_bind[k];
+  return out;
+}
+
+// Per file vertex (the mesh's primitives concatenated), its joint influences in
+// skeleton joints, merged, sorted, zero weights dropped and renormalized.
+struct PrimitiveRange {
+  size_t primitive = 0, offset = 0, count = 0;
+};
+
+SkinWeights read_influences(const GltfReader& reader, const tinygltf::Mesh& mesh, int mesh_index,
+                            const std::vector<PrimitiveRange>& ranges, const SkinSkeleton& skin, const std::string& name,
+                            std::vector<std::string>& warnings) {
+  SkinWeights out;
+  out.begin.push_back(0);
+  size_t off_sum = 0;
+  std::string first_off_sum;
+  for (const PrimitiveRange& range : ranges) {
+    const tinygltf::Primitive& primitive = mesh.primitives[range.primitive];
+    const std::string what = "mesh " + std::to_string(mesh_index) + " primitive " + std::to_string(range.primitive);
+    std::vector<std::vector<std::pair<uint32_t, double>>> influences(range.count);
+    for (int set = 0;; ++set) {
+      const auto joints = primitive.attributes.find("JOINTS_" + std::to_string(set));
+      const auto weights = primitive.attributes.find("WEIGHTS_" + std::to_string(set));
+      if (joints == primitive.attributes.end() && weights == primitive.attributes.end()) {
+        if (set == 0) reader.fail(what + ": the mesh is skinned but the primitive has no JOINTS_0/WEIGHTS_0");
+        break;
+      }
+      const std::string js = what + " JOINTS_" + std::to_string(set), ws = what + " WEIGHTS_" + std::to_string(set);
+      if (joints == primitive.attributes.end()) reader.fail(ws + " has no matching JOINTS_" + std::to_string(set));
+      if (weights == primitive.attributes.end()) reader.fail(js + " has no matching WEIGHTS_" + std::to_string(set));
+      const tinygltf::Accessor& ja = reader.accessor(joints->second, js);
+      const tinygltf::Accessor& wa = reader.accessor(weights->second, ws);
+      const size_t jsize = ja.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1
+                           : ja.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
+                                                                                         : 0;
+      if (ja.type != TINYGLTF_TYPE_VEC4 || jsize == 0) reader.fail(js + ": must be VEC4 of UNSIGNED_BYTE or UNSIGNED_SHORT");
+      const size_t wsize = wa.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT                             ? 4
+                           : wa.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && wa.normalized  ? 1
+                           : wa.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT && wa.normalized ? 2
+                                                                                                           : 0;
+      if (wa.type != TINYGLTF_TYPE_VEC4 || wsize == 0)
+        reader.fail(ws + ": must be VEC4 of FLOAT, or of normalized UNSIGNED_BYTE or UNSIGNED_SHORT");
+      const AccessorData jd = reader.view(joints->second, 4 * jsize, js);
+      const AccessorData wd = reader.view(weights->second, 4 * wsize, ws);
+      if (jd.count != range.count || wd.count != range.count)
+        reader.fail(what + ": JOINTS_" + std::to_string(set) + "/WEIGHTS_" + std::to_string(set) + " have " + std::to_string(jd.count) +
+                    "/" + std::to_string(wd.count) + " elements for " + std::to_string(range.count) + " vertices");
+      for (size_t v = 0; v < range.count; ++v)
+        for (size_t c = 0; c < 4; ++c) {
+          const uint32_t joint = load_index(jd.data + v * jd.stride + c * jsize, ja.componentType);
+          double w = 0;
+          const unsigned char* p = wd.data + v * wd.stride + c * wsize;
+          if (wsize == 4) {
+            float f;
+            std::memcpy(&f, p, 4);
+            w = double(f);
+          } else {
+            w = double(load_index(p, wa.componentType)) / (wsize == 1 ? 255.0 : 65535.0);
+          }
+          if (!std::isfinite(w) || w < 0)
+            reader.fail(ws + ": vertex " + std::to_string(v) + " has weight " + std::to_string(w) + " (weights must be finite and >= 0)");
+          if (w == 0) continue;
+          if (joint >= skin.skin_to_joint.size())
+            reader.fail(js + ": vertex " + std::to_string(v) + " names joint " + std::to_string(joint) + " (the skin has " +
+                        std::to_string(skin.skin_to_joint.size()) + " joints)");
+          influences[v].emplace_back(skin.skin_to_joint[joint], w);
+        }
+    }
+    for (size_t v = 0; v < range.count; ++v) {
+      auto& list = influences[v];
+      std::sort(list.begin(), list.end());
+      double sum = 0;
+      size_t kept = 0;
+      for (size_t i = 0; i < list.size(); ++i) {
+        sum += list[i].second;
+        if (kept && list[kept - 1].first == list[i].first) list[kept - 1].second += list[i].second;
+        else list[kept++] = list[i];
+      }
+      list.resize(kept);
+      if (!(sum > 0)) reader.fail(what + ": vertex " + std::to_string(v) + " has all-zero skin weights (it follows no joint)");
+      if (std::abs(sum - 1) > 1e-3 && off_sum++ == 0)
+        first_off_sum = what + " vertex " + std::to_string(v) + ": " + std::to_string(sum);
+      for (const auto& [joint, w] : list) {
+        out.joint.push_back(joint);
+        out.weight.push_back(w / sum);
+      }
+      out.begin.push_back(uint32_t(out.joint.size()));
+    }
+  }
+  if (off_sum)
+    warnings.push_back(name + ": " + std::to_string(off_sum) + " vertices' skin weights do not sum to 1 (first: " + first_off_sum +
+                       "); renormalized");
+  return out;
+}
+
+// Values of a float (or, where `normalized_ok`, normalized integer) accessor of
+// `width` components, as doubles.
+std::vector<double> read_values(const GltfReader& reader, int index, int type, size_t width, bool normalized_ok,
+                                const std::string& what) {
+  const tinygltf::Accessor& a = reader.accessor(index, what);
+  size_t size = 0;
+  double scale = 1;
+  bool is_signed = false;
+  switch (a.componentType) {
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: size = 4; break;
+    case TINYGLTF_COMPONENT_TYPE_BYTE: size = 1, scale = 127, is_signed = true; break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: size = 1, scale = 255; break;
+    case TINYGLTF_COMPONENT_TYPE_SHORT: size = 2, scale = 32767, is_signed = true; break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: size = 2, scale = 65535; break;
+    default: break;
+  }
+  if (a.type != type || size == 0 || (size != 4 && !(normalized_ok && a.normalized)))
+    reader.fail(what + ": accessor " + std::to_string(index) + " has the wrong type (expected " + std::to_string(width) +
+                " FLOAT components" + (normalized_ok ? ", or normalized integers" : "") + ")");
+  const AccessorData data = reader.view(index, width * size, what);
+  std::vector<double> out(data.count * width);
+  for (size_t e = 0; e < data.count; ++e)
+    for (size_t c = 0; c < width; ++c) {
+      const unsigned char* p = data.data + e * data.stride + c * size;
+      double v = 0;
+      if (size == 4) {
+        float f;
+        std::memcpy(&f, p, 4);
+        v = double(f);
+      } else if (is_signed) {
+        const int32_t raw = size == 1 ? int32_t(int8_t(*p)) : int32_t(int16_t(load_index(p, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT)));
+        v = std::max(double(raw) / scale, -1.0);
+      } else {
+        v = double(load_index(p, a.componentType)) / scale;
+      }
+      if (!std::isfinite(v)) reader.fail(what + ": element " + std::to_string(e) + " has a non-finite value");
+      out[e * width + c] = v;
+    }
+  return out;
+}
+
+std::vector<Animation> read_animations(const tinygltf::Model& model, const GltfReader& reader, const std::vector<int>& node_to_joint,
+                                       const std::string& name, std::vector<std::string>& warnings) {
+  std::vector<Animation> out;
+  for (size_t a = 0; a < model.animations.size(); ++a) {
+    const tinygltf::Animation& ga = model.animations[a];
+    Animation animation;
+    animation.name = ga.name.empty() ? "animation" + std::to_string(a) : ga.name;
+    size_t off_skeleton = 0, morph = 0;
+    for (size_t c = 0; c < ga.channels.size(); ++c) {
+      const tinygltf::AnimationChannel& gc = ga.channels[c];
+      const std::string what = "animation " + std::to_string(a) + " channel " + std::to_string(c);
+      if (gc.target_path == "weights") {
+        ++morph;
+        continue;
+      }
+      if (gc.target_node < 0 || size_t(gc.target_node) >= node_to_joint.size() || node_to_joint[size_t(gc.target_node)] < 0) {
+        ++off_skeleton;
+        continue;
+      }
+      AnimationChannel channel;
+      channel.joint = uint32_t(node_to_joint[size_t(gc.target_node)]);
+      size_t width = 3;
+      int type = TINYGLTF_TYPE_VEC3;
+      if (gc.target_path == "translation") channel.path = ChannelPath::translation;
+      else if (gc.target_path == "scale") channel.path = ChannelPath::scale;
+      else if (gc.target_path == "rotation") channel.path = ChannelPath::rotation, width = 4, type = TINYGLTF_TYPE_VEC4;
+      else reader.fail(what + ": unknown target path \"" + gc.target_path + "\"");
+      if (gc.sampler < 0 || size_t(gc.sampler) >= ga.samplers.size())
+        reader.fail(what + ": sampler " + std::to_string(gc.sampler) + " does not exist");
+      const tinygltf::AnimationSampler& sampler = ga.samplers[size_t(gc.sampler)];
+      if (sampler.interpolation.empty() || sampler.interpolation == "LINEAR") channel.interpolation = Interpolation::linear;
+      else if (sampler.interpolation == "STEP") channel.interpolation = Interpolation::step;
+      else if (sampler.interpolation == "CUBICSPLINE") channel.interpolation = Interpolation::cubic_spline;
+      else reader.fail(what + ": unknown interpolation \"" + sampler.interpolation + "\"");
+      channel.times = read_values(reader, sampler.input, TINYGLTF_TYPE_SCALAR, 1, false, what + " input");
+      if (channel.times.empty()) reader.fail(what + ": no keys");
+      for (size_t k = 1; k < channel.times.size(); ++k)
+        if (channel.times[k] < channel.times[k - 1])
+          reader.fail(what + ": key " + std::to_string(k) + " time " + std::to_string(channel.times[k]) + " is before key " +
+                      std::to_string(k - 1) + "'s " + std::to_string(channel.times[k - 1]) + " (times must increase)");
+      channel.values = read_values(reader, sampler.output, type, width, channel.path == ChannelPath::rotation, what + " output");
+      const size_t per_key = (channel.interpolation == Interpolation::cubic_spline ? 3 : 1) * width;
+      if (channel.values.size() != channel.times.size() * per_key)
+        reader.fail(what + ": " + std::to_string(channel.values.size() / width) + " output values for " +
+                    std::to_string(channel.times.size()) + " keys (" + sampler.interpolation + ")");
+      animation.duration = std::max(animation.duration, channel.times.back());
+      animation.channels.push_back(std::move(channel));
+    }
+    if (off_skeleton)
+      warnings.push_back(name + ": animation \"" + animation.name + "\": " + std::to_string(off_skeleton) +
+                         " channel(s) on nodes outside the skin's skeleton skipped");
+    if (morph) warnings.push_back(name + ": animation \"" + animation.name + "\": " + std::to_string(morph) + " morph-weight channel(s) skipped");
+    if (!animation.channels.empty()) out.push_back(std::move(animation));
+  }
+  return out;
+}
+
+// The render vertices of every instance (their faces appended after the first
+// instance's), welded per instance by POSITION bits; positions placed by the node's
+// world matrix, or for a skinned mesh by the skin at the rest pose, and the rig.
+void place_and_weld(const tinygltf::Model& model, const GltfReader& reader, int mesh_index, const std::vector<PrimitiveRange>& ranges,
+                    const std::vector<Eigen::Vector3f>& file_positions, const std::vector<MeshInstance>& instances,
+                    const NodeGraph& graph, const std::string& name, ImportedMesh& result) {
+  const size_t file_count = file_positions.size();
+  if (file_count && instances.size() > (UINT32_MAX - 1) / file_count)
+    reader.fail("mesh " + std::to_string(mesh_index) + ": more than 2^32 vertices over its " + std::to_string(instances.size()) + " instances");
+  const size_t file_faces = result.render.faces.size();
+  for (size_t k = 1; k < instances.size(); ++k)
+    for (size_t f = 0; f < file_faces; ++f) {
+      Face face = result.render.faces[f];
+      for (uint32_t& index : face) index += uint32_t(k * file_count);
+      result.render.faces.push_back(face);
+    }
+  std::unordered_map<PositionBits, uint32_t, PositionBitsHash> welded;
+  std::vector<uint32_t> first;  // per welded vertex: its first render vertex
+  result.render.render_to_vertex.reserve(instances.size() * file_count);
+  for (size_t k = 0; k < instances.size(); ++k)
+    for (size_t r = 0; r < file_count; ++r) {
+      PositionBits key;
+      std::memcpy(key.bits, file_positions[r].data(), 3 * sizeof(uint32_t));
+      key.bits[3] = uint32_t(k);
+      const auto [it, added] = welded.emplace(key, static_cast<uint32_t>(first.size()));
+      if (added) first.push_back(uint32_t(k * file_count + r));
+      result.render.render_to_vertex.push_back(it->second);
+    }
+  std::vector<Eigen::Vector3d>& positions = result.mesh.positions;
+  const bool skinned = instances[0].skin >= 0;
+  if (!skinned) {
+    positions.resize(first.size());
+    for (size_t v = 0; v < first.size(); ++v) {
+      const MeshInstance& instance = instances[first[v] / file_count];
+      positions[v] = (instance.world * file_positions[first[v] % file_count].cast<double>().homogeneous()).head<3>();
+      if (!positions[v].allFinite())
+        reader.fail("node " + std::to_string(instance.node) + ": its world transform makes vertex " + std::to_string(first[v] % file_count) +
+                    " non-finite");
+    }
+    if (!model.animations.empty()) result.warnings.push_back(name + ": animations ignored (mesh " + std::to_string(mesh_index) + " is not skinned)");
+    return;
+  }
+  const SkinSkeleton skin = read_skeleton(model, graph, instances[0].skin, reader);
+  const tinygltf::Mesh& mesh = model.meshes[size_t(mesh_index)];
+  const SkinWeights file_weights = read_influences(reader, mesh, mesh_index, ranges, skin, name, result.warnings);
+  Rig& rig = result.rig;
+  rig.skeleton = skin.skeleton;
+  rig.weights.begin.push_back(0);
+  for (uint32_t r : first) {
+    for (uint32_t i = file_weights.begin[r]; i < file_weights.begin[r + 1]; ++i) {
+      rig.weights.joint.push_back(file_weights.joint[i]);
+      rig.weights.weight.push_back(file_weights.weight[i]);
+    }
+    rig.weights.begin.push_back(uint32_t(rig.weights.joint.size()));
+    rig.bind_positions.push_back(file_positions[r].cast<double>());
+  }
+  // Welded file vertices should agree on their weights; the first one's are used.
+  size_t disagree = 0;
+  std::string example;
+  for (size_t r = 0; r < file_count; ++r) {
+    const uint32_t v = result.render.render_to_vertex[r], f = first[v];
+    if (f == r) continue;
+    bool same = file_weights.begin[r + 1] - file_weights.begin[r] == file_weights.begin[f + 1] - file_weights.begin[f];
+    for (uint32_t i = 0; same && i < file_weights.begin[r + 1] - file_weights.begin[r]; ++i)
+      same = file_weights.joint[file_weights.begin[r] + i] == file_weights.joint[file_weights.begin[f] + i] &&
+             std::abs(file_weights.weight[file_weights.begin[r] + i] - file_weights.weight[file_weights.begin[f] + i]) <= 1e-4;
+    if (!same && disagree++ == 0)
+      example = "render vertices " + std::to_string(f) + " and " + std::to_string(r) + " (welded vertex " + std::to_string(v) + ")";
+  }
+  if (disagree)
+    result.warnings.push_back(name + ": " + std::to_string(disagree) + " render vertices welded by position have other skin weights than " +
+                              "the first render vertex at that position (first: " + example + "); the first one's weights are used");
+  positions = linear_blend_skinning(rig.bind_positions, rig.weights, skinning_matrices(rig.skeleton, rig.skeleton.rest_world()));
+  for (size_t v = 0; v < positions.size(); ++v)
+    if (!positions[v].allFinite()) reader.fail("skinned rest position of welded vertex " + std::to_string(v) + " is not finite");
+  rig.animations = read_animations(model, reader, skin.node_to_joint, name, result.warnings);
+  if (model.skins.size() > 1)
+    result.warnings.push_back(name + ": the file has " + std::to_string(model.skins.size()) + " skins; only skin " +
+                              std::to_string(instances[0].skin) + " (of node " + std::to_string(instances[0].node) + ") is imported");
 }
 
 }  // namespace
@@ -447,6 +977,9 @@ ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string&
   const GltfReader reader(model, name);
 
   ImportedMesh result;
+  const NodeGraph graph = node_graph(model, reader);
+  const std::vector<MeshInstance> instances = mesh_instances(model, graph, mesh_index, name, result.warnings);
+  std::vector<PrimitiveRange> primitive_ranges;
   std::vector<Eigen::Vector3f> render_positions;
   size_t skipped = 0, with_targets = 0;
   for (size_t p = 0; p < gltf_mesh.primitives.size(); ++p) {
@@ -467,6 +1000,7 @@ ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string&
 
     const size_t offset = render_positions.size();
     if (data.count > UINT32_MAX - offset) reader.fail(what + ": more than 2^32 vertices in the mesh");
+    primitive_ranges.push_back({p, offset, data.count});
     for (size_t v = 0; v < data.count; ++v) {
       Eigen::Vector3f point;
       std::memcpy(point.data(), data.data + v * data.stride, 3 * sizeof(float));
@@ -482,15 +1016,7 @@ ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string&
   if (result.render.faces.empty())
     throw Error(name + ": no faces (glTF mesh " + std::to_string(mesh_index) + " has no triangles)");
 
-  std::unordered_map<PositionBits, uint32_t, PositionBitsHash> welded;
-  result.render.render_to_vertex.reserve(render_positions.size());
-  for (const Eigen::Vector3f& point : render_positions) {
-    PositionBits key;
-    std::memcpy(key.bits, point.data(), sizeof key.bits);
-    const auto [it, added] = welded.emplace(key, static_cast<uint32_t>(result.mesh.positions.size()));
-    if (added) result.mesh.positions.push_back(point.cast<double>());
-    result.render.render_to_vertex.push_back(it->second);
-  }
+  place_and_weld(model, reader, mesh_index, primitive_ranges, render_positions, instances, graph, name, result);
   result.mesh.faces.reserve(result.render.faces.size());
   for (const Face& face : result.render.faces)
     result.mesh.faces.push_back({result.render.render_to_vertex[face[0]], result.render.render_to_vertex[face[1]],
@@ -498,7 +1024,6 @@ ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string&
 
   if (skipped) result.warnings.push_back(name + ": " + std::to_string(skipped) + " point/line primitive(s) skipped");
   if (with_targets) result.warnings.push_back(name + ": morph targets ignored (POSITION used as stored)");
-  if (!model.skins.empty()) result.warnings.push_back(name + ": skin ignored (POSITION used as stored, bind pose)");
   if (!warn.empty()) result.warnings.push_back(name + ": glTF loader: " + warn);
   return result;
 }

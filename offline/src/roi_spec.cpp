@@ -1,6 +1,7 @@
 #include "lrc/offline/roi_spec.hpp"
 
 #include "lrc/format.hpp"
+#include "lrc/offline/rig.hpp"
 #include "lrc/offline/validate.hpp"
 
 #include <nlohmann/json.hpp>
@@ -71,11 +72,31 @@ void check_nesting(const std::string& text, const std::string& source) {
   }
 }
 
-std::vector<uint32_t> select(const json& j, const std::string& where, const Mesh& mesh, const Topology& topo, int depth = 0) {
+// {"joint": "NAME", "min_weight": w}: the vertices weighted at least w on the joint
+// (docs/skins.md; min_weight defaults to the rig's default core weight).
+std::vector<uint32_t> select_joint(const json& j, const std::string& where, const Topology& topo, const Rig* rig) {
+  only_keys(j, where, {"joint", "min_weight"});
+  if (!j["joint"].is_string()) fail(where + ".joint", "expected a joint name string");
+  const std::string joint = j["joint"].get<std::string>();
+  double min_weight = SkinRigOptions{}.core_weight;
+  if (j.contains("min_weight")) {
+    if (!j["min_weight"].is_number()) fail(where + ".min_weight", "expected a number in (0, 1]");
+    min_weight = j["min_weight"].get<double>();
+    if (!(min_weight > 0 && min_weight <= 1)) fail(where + ".min_weight", "must be in (0, 1]");
+  }
+  if (!rig || rig->empty()) fail(where, "joint \"" + joint + "\": the mesh has no skin (joint selections need a skinned glTF mesh)");
+  std::vector<uint32_t> out = select_by_joint(*rig, topo, joint, min_weight, where);
+  if (out.empty()) fail(where, "joint \"" + joint + "\" has no vertex weighted >= " + std::to_string(min_weight));
+  return out;
+}
+
+std::vector<uint32_t> select(const json& j, const std::string& where, const Mesh& mesh, const Topology& topo, const Rig* rig,
+                             int depth = 0) {
   if (depth > kMaxSelectionDepth)
     fail(where, "selections nested deeper than " + std::to_string(kMaxSelectionDepth) + " levels of \"rings\"");
+  if (j.is_object() && j.contains("joint")) return select_joint(j, where, topo, rig);
   only_keys(j, where, {"indices", "sphere", "rings", "all"});
-  if (j.size() != 1) fail(where, "a selection has exactly one of indices, sphere, rings, all");
+  if (j.size() != 1) fail(where, "a selection has exactly one of indices, sphere, rings, all, joint");
   const size_t n = mesh.positions.size();
   std::vector<uint32_t> out;
   if (j.contains("indices")) {
@@ -106,7 +127,7 @@ std::vector<uint32_t> select(const json& j, const std::string& where, const Mesh
     if (!r.contains("around") || !r.contains("count") || !r["count"].is_number_integer() || r["count"].get<long long>() < 0)
       fail(where + ".rings", "needs \"around\": SELECTION and \"count\": k >= 0");
     std::vector<uint8_t> in(n, 0);
-    std::vector<uint32_t> front = select(r["around"], where + ".rings.around", mesh, topo, depth + 1);
+    std::vector<uint32_t> front = select(r["around"], where + ".rings.around", mesh, topo, rig, depth + 1);
     for (uint32_t v : front) in[v] = 1;
     // Each ring adds at least one new vertex or the front is empty: at most n rings do work.
     const long long count = r["count"].get<long long>();
@@ -144,7 +165,8 @@ std::string name_of(const json& j, const std::string& where) {
 
 }  // namespace
 
-std::vector<RoiSpec> parse_roi_spec(const std::string& text, const Mesh& mesh, const Topology& topo, const std::string& source) {
+std::vector<RoiSpec> parse_roi_spec(const std::string& text, const Mesh& mesh, const Topology& topo, const std::string& source,
+                                    const Rig* rig) {
   check_nesting(text, source);
   json doc;
   try {
@@ -164,7 +186,7 @@ std::vector<RoiSpec> parse_roi_spec(const std::string& text, const Mesh& mesh, c
     roi.name = name_of(jr, where);
     if (!roi_names.insert(roi.name).second) fail(where + ".name", "duplicate ROI name \"" + roi.name + "\"");
     if (!jr.contains("region")) fail(where, "needs a \"region\" selection");
-    roi.region = select(jr["region"], where + ".region", mesh, topo);
+    roi.region = select(jr["region"], where + ".region", mesh, topo, rig);
     if (!jr.contains("handles") || !jr["handles"].is_array() || jr["handles"].empty()) fail(where, "needs a non-empty \"handles\" array");
     std::set<std::string> handle_names;
     for (size_t h = 0; h < jr["handles"].size(); ++h) {
@@ -175,7 +197,7 @@ std::vector<RoiSpec> parse_roi_spec(const std::string& text, const Mesh& mesh, c
       handle.name = name_of(jh, hw);
       if (!handle_names.insert(handle.name).second) fail(hw + ".name", "duplicate handle name \"" + handle.name + "\"");
       if (!jh.contains("select")) fail(hw, "needs a \"select\" selection");
-      handle.vertices = select(jh["select"], hw + ".select", mesh, topo);
+      handle.vertices = select(jh["select"], hw + ".select", mesh, topo, rig);
       if (jh.contains("pivot")) {
         handle.pivot = vec3(jh["pivot"], hw + ".pivot");
         if (handle.pivot->cwiseAbs().maxCoeff() > kMaxCoordinate)
@@ -197,8 +219,8 @@ std::vector<RoiSpec> parse_roi_spec(const std::string& text, const Mesh& mesh, c
   return rois;
 }
 
-std::vector<RoiSpec> read_roi_spec_file(const std::string& path, const Mesh& mesh, const Topology& topo) {
-  return parse_roi_spec(read_text(path), mesh, topo, path);
+std::vector<RoiSpec> read_roi_spec_file(const std::string& path, const Mesh& mesh, const Topology& topo, const Rig* rig) {
+  return parse_roi_spec(read_text(path), mesh, topo, path, rig);
 }
 
 RoiSpec parse_sel(const std::string& text, const Mesh& mesh, const std::string& source) {

@@ -4,6 +4,7 @@
 #include "lrc/offline/bake.hpp"
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/inspect.hpp"
+#include "lrc/offline/rig.hpp"
 #include "lrc/offline/roi_spec.hpp"
 #include "lrc/offline/topology.hpp"
 #include "lrc/offline/validate.hpp"
@@ -19,13 +20,16 @@
 namespace {
 
 const char* kUsage =
-    "usage: lrc-bake MESH (--spec SPEC.json | --sel FILE.sel) -o ASSET.lrc [--precision float|double] [--quiet]\n"
+    "usage: lrc-bake MESH (--spec SPEC.json | --sel FILE.sel | --rig skin [--core-weight W]) -o ASSET.lrc\n"
+    "                [--precision float|double] [--quiet]\n"
     "       lrc-bake --inspect MESH [--json]\n"
     "       lrc-bake --help | --version\n"
     "SPEC.json or FILE.sel '-': read from stdin (for scripts).\n"
     "MESH: .obj .off .ply .gltf .glb. See docs/roi-spec.md for the spec and docs/format.md for the asset.\n"
     "--resource-root DIR: a .gltf's buffer files may lie anywhere inside DIR (default: only inside the\n"
-    "  .gltf's own folder); absolute paths, '..' and links leading out, and non-regular files are refused.\n";
+    "  .gltf's own folder); absolute paths, '..' and links leading out, and non-regular files are refused.\n"
+    "--rig skin: handles from a skinned glTF mesh (docs/skins.md): one per joint whose core (vertices\n"
+    "  weighted >= W on it, --core-weight, default 0.9) has at least 3 vertices, named by the joint.\n";
 
 int usage_error(const std::string& message) {
   std::cerr << "lrc-bake: " << message << "\n" << kUsage;
@@ -56,7 +60,8 @@ void write_verified_asset(const std::string& out_path, const std::vector<uint8_t
 
 int main(int argc, char** argv) {
   using namespace lrc::offline;
-  std::string mesh_path, spec_path, sel_path, out_path;
+  std::string mesh_path, spec_path, sel_path, out_path, rig_mode;
+  SkinRigOptions rig_options;
   bool inspect = false, json = false, quiet = false;
   BakeOptions options;
   ImportOptions import_options;
@@ -70,7 +75,16 @@ int main(int argc, char** argv) {
       if (a == "--spec") spec_path = value("--spec");
       else if (a == "--sel") sel_path = value("--sel");
       else if (a == "-o" || a == "--output") out_path = value("-o");
-      else if (a == "--inspect") inspect = true;
+      else if (a == "--rig") {
+        rig_mode = value("--rig");
+        if (rig_mode != "skin") return usage_error("--rig must be skin, not \"" + rig_mode + "\"");
+      } else if (a == "--core-weight") {
+        const std::string w = value("--core-weight");
+        char* end = nullptr;
+        rig_options.core_weight = std::strtod(w.c_str(), &end);
+        if (w.empty() || *end != '\0' || !(rig_options.core_weight > 0 && rig_options.core_weight <= 1))
+          return usage_error("--core-weight must be a number in (0, 1], not \"" + w + "\"");
+      } else if (a == "--inspect") inspect = true;
       else if (a == "--json") json = true;
       else if (a == "--quiet") quiet = true;
       else if (a == "--resource-root") import_options.resource_root = value("--resource-root");
@@ -102,7 +116,8 @@ int main(int argc, char** argv) {
       return in.bakeable() ? 0 : 1;
     }
     if (out_path.empty()) return usage_error("no output given (-o ASSET.lrc)");
-    if (spec_path.empty() == sel_path.empty()) return usage_error("give exactly one of --spec and --sel");
+    if (int(!spec_path.empty()) + int(!sel_path.empty()) + int(!rig_mode.empty()) != 1)
+      return usage_error("give exactly one of --spec and --sel, or --rig skin (a spec can also select by joint)");
     // '-' is stdin, read whole here, before any work; it names no file -o could overwrite.
     std::string stdin_text;
     if (spec_path == "-" || sel_path == "-") stdin_text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
@@ -132,8 +147,17 @@ int main(int argc, char** argv) {
     std::vector<RoiSpec> rois;
     if (sel_path == "-") rois = {parse_sel(stdin_text, imported.mesh, "<stdin>")};
     else if (!sel_path.empty()) rois = {read_sel_file(sel_path, imported.mesh)};
-    else if (spec_path == "-") rois = parse_roi_spec(stdin_text, imported.mesh, topo, "<stdin>");
-    else rois = read_roi_spec_file(spec_path, imported.mesh, topo);
+    else if (spec_path == "-") rois = parse_roi_spec(stdin_text, imported.mesh, topo, "<stdin>", &imported.rig);
+    else if (!spec_path.empty()) rois = read_roi_spec_file(spec_path, imported.mesh, topo, &imported.rig);
+    else {
+      if (imported.rig.empty()) throw Error(mesh_path + ": --rig skin: the mesh has no skin (a skinned glTF mesh is needed)");
+      SkinRigReport rig_report;
+      rois = {rig_from_skin(imported.mesh, topo, imported.rig, rig_options, &rig_report)};
+      for (const auto& w : rig_report.warnings) std::cerr << "lrc-bake: warning: " << mesh_path << ": --rig skin: " << w << "\n";
+      if (!quiet)
+        std::printf("rig from skin: %zu joints, %zu handles (core weight %g), %zu handle vertices, %zu free\n", rig_report.joints,
+                    rig_report.handles, rig_options.core_weight, rig_report.handle_vertices, rig_report.free_vertices);
+    }
     const BakeResult result = bake_asset(imported.mesh, imported.render, topo, rois, options);
     for (const auto& w : result.warnings) std::cerr << "lrc-bake: warning: " << w << "\n";
     write_verified_asset(out_path, result.bytes);

@@ -147,10 +147,12 @@ TEST_CASE("pipeline: lrc-bake --inspect fox.glb reports the importer warnings th
   REQUIRE(lrc::test::file_exists(kBake));
   TempDir dir;
   const lrc::offline::ImportedMesh imported = lrc::offline::import_mesh_file(fox);
-  REQUIRE_FALSE(imported.warnings.empty());  // the skin, at least: what made "warnings": [] wrong
+  // (Before issue 14 the fox warned "skin ignored"; it now imports without warnings,
+  // so the list must be reported exactly: the same count, each warning once.)
   const ToolRun json = lrc::test::run_tool(kBake, dir, "--inspect " + quote(fox) + " --json");
   REQUIRE_MESSAGE(json.code == 0, json.err);
   const std::vector<std::string> reported = nlohmann::json::parse(json.out)["warnings"].get<std::vector<std::string>>();
+  CHECK(reported.size() == imported.warnings.size());
   for (const std::string& w : imported.warnings) CHECK(std::count(reported.begin(), reported.end(), w) == 1);
   const ToolRun text = lrc::test::run_tool(kBake, dir, "--inspect " + quote(fox));
   for (const std::string& w : imported.warnings) CHECK(text.out.find("  warning: " + w + "\n") != std::string::npos);

@@ -25,9 +25,12 @@ struct RoiSpec {
 
 // Parses and resolves a JSON spec against the mesh. Throws Error naming the
 // problem and where ("spec.json: rois[0].handles[1].select: sphere selects no vertex").
+// `rig`: the mesh's skin (ImportedMesh::rig), for {"joint": ...} selections; without
+// one (or empty) such a selection is an error naming the joint.
 std::vector<RoiSpec> parse_roi_spec(const std::string& json_text, const Mesh& mesh, const Topology& topology,
-                                    const std::string& source_name = "spec");
-std::vector<RoiSpec> read_roi_spec_file(const std::string& path, const Mesh& mesh, const Topology& topology);
+                                    const std::string& source_name = "spec", const Rig* rig = nullptr);
+std::vector<RoiSpec> read_roi_spec_file(const std::string& path, const Mesh& mesh, const Topology& topology,
+                                        const Rig* rig = nullptr);
 
 // The survey benchmark's .sel: '#' comments, then one integer per vertex
 // (0 fixed, 1 region, 2 handle). One ROI "roi" (labels 1 and 2) with one handle

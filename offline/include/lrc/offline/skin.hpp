@@ -70,6 +70,10 @@ struct Rig {
   Skeleton skeleton;
   SkinWeights weights;
   std::vector<Animation> animations;
+  // Per welded vertex: POSITION as the file stores it (the bind pose the inverse bind
+  // matrices refer to), for linear blend skinning (animation.hpp). The mesh's own
+  // positions are the rest pose: the skin evaluated at the joints' rest transforms.
+  std::vector<Eigen::Vector3d> bind_positions;
   bool empty() const { return skeleton.joints.empty(); }
 };
 

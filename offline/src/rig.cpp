@@ -1,0 +1,141 @@
+#include "lrc/offline/rig.hpp"
+
+#include "lrc/format.hpp"
+
+#include <algorithm>
+#include <map>
+
+namespace lrc::offline {
+
+namespace {
+
+void check_joint_names(const Skeleton& skeleton) {
+  std::map<std::string, size_t> seen;
+  for (size_t j = 0; j < skeleton.joints.size(); ++j) {
+    const std::string& name = skeleton.joints[j].name;
+    if (name.empty() || name.size() >= format::kNameCapacity || name.find('/') != std::string::npos ||
+        name.find('\0') != std::string::npos)
+      throw Error("joint " + std::to_string(j) + " \"" + name + "\": a handle name must be 1 to " +
+                  std::to_string(format::kNameCapacity - 1) + " bytes without '/' or NUL (it has " + std::to_string(name.size()) +
+                  " bytes); rename the joint in the file");
+    const auto [it, added] = seen.emplace(name, j);
+    if (!added)
+      throw Error("joints " + std::to_string(it->second) + " and " + std::to_string(j) + " share the name \"" + name +
+                  "\" (handles are named by joint): rename one in the file");
+  }
+}
+
+void check_weights(const Rig& rig, size_t vertex_count) {
+  if (rig.empty()) throw Error("the mesh has no skin (no glTF skin on the imported mesh's node)");
+  if (rig.weights.begin.size() != vertex_count + 1)
+    throw Error("the skin weights cover " + std::to_string(rig.weights.begin.empty() ? 0 : rig.weights.begin.size() - 1) +
+                " vertices, the mesh has " + std::to_string(vertex_count));
+}
+
+}  // namespace
+
+std::vector<uint32_t> select_by_joint(const Rig& rig, const Topology& topology, const std::string& joint, double min_weight,
+                                      const std::string& where) {
+  if (rig.empty()) throw Error(where + ": joint \"" + joint + "\": the mesh has no skin (joint selections need a skinned glTF mesh)");
+  const size_t n = topology.ring_begin.size() - 1;
+  check_weights(rig, n);
+  const auto found = std::find_if(rig.skeleton.joints.begin(), rig.skeleton.joints.end(), [&](const Joint& j) { return j.name == joint; });
+  if (found == rig.skeleton.joints.end()) {
+    std::string names;
+    for (size_t j = 0; j < rig.skeleton.joints.size() && j < 8; ++j) names += (j ? ", " : "") + rig.skeleton.joints[j].name;
+    if (rig.skeleton.joints.size() > 8) names += ", ...";
+    throw Error(where + ": no joint named \"" + joint + "\" in the skin (joints: " + names + ")");
+  }
+  const uint32_t index = uint32_t(found - rig.skeleton.joints.begin());
+  std::vector<uint32_t> out;
+  for (size_t v = 0; v < n; ++v) {
+    if (!topology.referenced(v)) continue;
+    for (uint32_t i = rig.weights.begin[v]; i < rig.weights.begin[v + 1]; ++i)
+      if (rig.weights.joint[i] == index && rig.weights.weight[i] >= min_weight) out.push_back(uint32_t(v));
+  }
+  return out;
+}
+
+RoiSpec rig_from_skin(const Mesh& mesh, const Topology& topology, const Rig& rig, const SkinRigOptions& options,
+                      SkinRigReport* report) {
+  const size_t n = mesh.positions.size();
+  check_weights(rig, n);
+  if (!(options.core_weight > 0 && options.core_weight <= 1))
+    throw Error("core weight " + std::to_string(options.core_weight) + " is not in (0, 1]");
+  const Skeleton& skeleton = rig.skeleton;
+  check_joint_names(skeleton);
+  const size_t joints = skeleton.joints.size();
+  SkinRigReport local;
+  SkinRigReport& out = report ? *report : local;
+  out = SkinRigReport{};
+  out.joints = joints;
+
+  // Each vertex's strongest joint (ties: the lower index) and its weight.
+  std::vector<int32_t> strongest(n, -1);
+  std::vector<double> strength(n, 0);
+  for (size_t v = 0; v < n; ++v)
+    for (uint32_t i = rig.weights.begin[v]; i < rig.weights.begin[v + 1]; ++i)
+      if (rig.weights.weight[i] > strength[v]) strength[v] = rig.weights.weight[i], strongest[v] = int32_t(rig.weights.joint[i]);
+  std::vector<std::vector<uint32_t>> core(joints);
+  for (size_t v = 0; v < n; ++v)
+    if (topology.referenced(v) && strongest[v] >= 0 && strength[v] >= options.core_weight) core[size_t(strongest[v])].push_back(uint32_t(v));
+  size_t dropped = 0, dropped_vertices = 0;
+  for (std::vector<uint32_t>& c : core)
+    if (!c.empty() && c.size() < options.min_core_vertices) ++dropped, dropped_vertices += c.size(), c.clear();
+  if (dropped)
+    out.warnings.push_back(std::to_string(dropped) + " joint core(s) smaller than " + std::to_string(options.min_core_vertices) +
+                           " vertices make no handle (" + std::to_string(dropped_vertices) + " vertices left free)");
+
+  // Components without a core vertex: anchored by their most strongly weighted vertex.
+  std::vector<uint8_t> in_core(n, 0);
+  for (const auto& c : core)
+    for (uint32_t v : c) in_core[v] = 1;
+  std::vector<uint8_t> seen(n, 0);
+  size_t anchored = 0;
+  for (size_t start = 0; start < n; ++start) {
+    if (seen[start] || !topology.referenced(start)) continue;
+    std::vector<uint32_t> stack = {uint32_t(start)}, component;
+    seen[start] = 1;
+    bool has_core = false;
+    while (!stack.empty()) {
+      const uint32_t v = stack.back();
+      stack.pop_back();
+      component.push_back(v);
+      has_core |= in_core[v] != 0;
+      for (uint32_t e = topology.ring_begin[v]; e < topology.ring_begin[v + 1]; ++e)
+        if (!seen[topology.ring[e]]) seen[topology.ring[e]] = 1, stack.push_back(topology.ring[e]);
+    }
+    if (has_core) continue;
+    uint32_t best = component[0];
+    for (uint32_t v : component)
+      if (strength[v] > strength[best] || (strength[v] == strength[best] && v < best)) best = v;
+    if (strongest[best] < 0) throw Error("vertex " + std::to_string(best) + " has no skin weight");
+    std::vector<uint32_t>& c = core[size_t(strongest[best])];
+    c.insert(std::upper_bound(c.begin(), c.end(), best), best);
+    ++anchored;
+  }
+  if (anchored)
+    out.warnings.push_back(std::to_string(anchored) + " connected component(s) have no vertex weighted >= " +
+                           std::to_string(options.core_weight) + " on one joint: each follows its most strongly weighted vertex's joint");
+
+  RoiSpec roi;
+  roi.name = "skin";
+  for (size_t v = 0; v < n; ++v)
+    if (topology.referenced(v)) roi.region.push_back(uint32_t(v));
+  const std::vector<Eigen::Matrix4d> world = skeleton.rest_world();
+  for (size_t j = 0; j < joints; ++j) {
+    if (core[j].empty()) continue;
+    HandleSpec h;
+    h.name = skeleton.joints[j].name;
+    h.vertices = core[j];
+    h.pivot = Eigen::Vector3d(world[j].topRightCorner<3, 1>());
+    out.handle_vertices += h.vertices.size();
+    roi.handles.push_back(std::move(h));
+  }
+  if (roi.handles.empty()) throw Error("no joint has a core (every vertex's weights are below the core weight)");
+  out.handles = roi.handles.size();
+  out.free_vertices = roi.region.size() - out.handle_vertices;
+  return roi;
+}
+
+}  // namespace lrc::offline
