@@ -290,6 +290,62 @@ TEST_CASE("glTF skin: weights that do not sum to 1 warn and are renormalized; al
   }
 }
 
+TEST_CASE("glTF skin: a non-joint node between two joints joins the skeleton; a second instance of a skinned mesh is dropped") {
+  TwoJoint t;
+  tinygltf::Model& model = t.b.model;
+  const int mid = t.b.node("mid", {t.tip});
+  model.nodes[size_t(mid)].translation = {0, 0, 1};
+  model.nodes[size_t(t.root)].children = {mid};
+  const int copy = t.b.node("copy");
+  model.nodes[size_t(copy)].mesh = 0;
+  model.nodes[size_t(copy)].skin = 0;
+  model.scenes[0].nodes.push_back(copy);
+  const ImportedMesh m = import_glb(t.b.glb());
+  const auto& joints = m.rig.skeleton.joints;
+  REQUIRE(joints.size() == 3);
+  CHECK(joints[0].name == "root");
+  CHECK(joints[1].name == "mid");
+  CHECK(joints[1].parent == 0);
+  CHECK(joints[1].inverse_bind == Eigen::Matrix4d::Identity());
+  CHECK(joints[2].name == "tip");
+  CHECK(joints[2].parent == 1);
+  CHECK(m.mesh.positions.size() == 6);
+  CHECK(has_warning(m, "mesh 0 is instanced by 2 nodes; only the skinned node " + std::to_string(t.mesh_node) + " is imported"));
+  // The tip's rest world moved up by 1 in z: a vertex fully on tip follows.
+  CHECK((m.mesh.positions[4] - Eigen::Vector3d(1, 1, 6)).norm() < 1e-12);
+}
+
+TEST_CASE("glTF skin: render vertices welded by position with other weights warn; the first one's weights are used") {
+  TwoJoint t;
+  tinygltf::Model& model = t.b.model;
+  // Vertex 6: a copy of vertex 2 (x = 1, y = 0), weighted on root only, used by face 2.
+  std::vector<float> positions = kStrip;
+  positions.insert(positions.end(), {1, 0, 0});
+  std::vector<uint16_t> faces = kStripFaces;
+  faces[6] = 6;
+  tinygltf::Primitive& p = model.meshes[0].primitives[0];
+  p.attributes["POSITION"] = t.b.floats(positions, TINYGLTF_TYPE_VEC3, 3);
+  p.indices = t.b.accessor(faces, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR, faces.size());
+  std::vector<uint8_t> joints0(28, 0), weights0(28, 0);
+  std::memcpy(joints0.data(), t.attribute("JOINTS_0"), 24);
+  std::memcpy(weights0.data(), t.attribute("WEIGHTS_0"), 24);
+  joints0[24] = 1;  // skin joint 1 = root
+  weights0[24] = 255;
+  std::vector<uint16_t> joints1(28, 0);
+  std::vector<float> weights1(28, 0);
+  std::memcpy(weights1.data(), t.attribute("WEIGHTS_1"), 24 * sizeof(float));
+  p.attributes["JOINTS_0"] = t.b.accessor(joints0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, 7);
+  p.attributes["WEIGHTS_0"] = t.b.accessor(weights0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, 7, true);
+  p.attributes["JOINTS_1"] = t.b.accessor(joints1, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, 7);
+  p.attributes["WEIGHTS_1"] = t.b.floats(weights1, TINYGLTF_TYPE_VEC4, 4);
+  const ImportedMesh m = import_glb(t.b.glb());
+  REQUIRE(m.mesh.positions.size() == 6);
+  CHECK(m.render.render_to_vertex[6] == 2);
+  CHECK(has_warning(m, "1 render vertices welded by position have other skin weights than the first render vertex at that position "
+                       "(first: render vertices 2 and 6 (welded vertex 2))"));
+  CHECK(m.rig.weights.begin[3] - m.rig.weights.begin[2] == 2);  // vertex 2's own two influences
+}
+
 TEST_CASE("glTF skin: animations on joints are read as stored; other channels warn and are skipped") {
   TwoJoint t;
   tinygltf::Model& model = t.b.model;
