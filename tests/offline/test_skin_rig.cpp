@@ -263,3 +263,20 @@ TEST_CASE("rig from skin: joint names too long for the asset, or shared by two j
     CHECK(contains(e.what(), "the mesh has no skin"));
   }
 }
+
+TEST_CASE("lrc-bake --rig: a mesh without a skin is an error; --rig takes only skin; --rig and --spec exclude each other") {
+  const std::string bake = LRC_BINARY_DIR "/offline/lrc-bake";
+  lrc::test::TempDir dir;
+  lrc::test::write_file(dir / "t.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  const std::string obj = lrc::test::quote(dir / "t.obj"), out = " -o " + lrc::test::quote(dir / "t.lrc");
+  auto run = lrc::test::run_tool(bake, dir, obj + " --rig skin" + out);
+  CHECK(run.code == 1);
+  CHECK(contains(run.err, "t.obj: --rig skin: the mesh has no skin"));
+  run = lrc::test::run_tool(bake, dir, obj + " --rig bones" + out);
+  CHECK(run.code == 2);
+  CHECK(contains(run.err, "--rig must be skin, not \"bones\""));
+  run = lrc::test::run_tool(bake, dir, obj + " --rig skin --spec s.json" + out);
+  CHECK(run.code == 2);
+  CHECK(contains(run.err, "give exactly one of --spec and --sel, or --rig skin"));
+  CHECK(!lrc::test::file_exists(dir / "t.lrc"));
+}
