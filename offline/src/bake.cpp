@@ -8,6 +8,7 @@
 #include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <ostream>
@@ -333,8 +334,101 @@ NormalSets bake_normal_sets(const Mesh& mesh, const std::vector<BakedRoi>& baked
 
 // Every section in format::kSections order, each checked against the table's size
 // rule, then the header with its checksum.
+// The optional skeleton sections (docs/format.md "Skeleton"), empty without a rig.
+struct SkeletonTables {
+  std::vector<uint8_t> skeleton;  // SKEL: SkeletonHeader + JointRecord[]
+  std::vector<uint32_t> skin;     // SKIN: begins, joints, weights (f32 bits)
+};
+
+void copy_matrix(double (&dst)[16], const Eigen::Matrix4d& m) {
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) dst[4 * r + c] = m(r, c);
+}
+
+// The rig's skeleton in the asset's form, each joint linked to the first handle
+// of the same name (handle names are unique per ROI; a name in several ROIs
+// links the first and warns).
+SkeletonTables bake_skeleton(const Rig& rig, const Mesh& mesh, const std::vector<format::HandleRecord>& handles,
+                             std::vector<std::string>& warnings) {
+  SkeletonTables s;
+  const Skeleton& sk = rig.skeleton;
+  if (sk.joints.size() > 4096) throw Error("rig: " + std::to_string(sk.joints.size()) + " joints (the asset holds at most 4096)");
+  format::SkeletonHeader h{};
+  h.joint_count = uint32_t(sk.joints.size());
+  Eigen::Matrix4d above = sk.above_roots;
+  above.row(3) << 0, 0, 0, 1;
+  copy_matrix(h.above_roots, above);
+  std::vector<format::JointRecord> records(sk.joints.size());
+  std::vector<Eigen::Matrix4d> world(sk.joints.size());
+  for (size_t j = 0; j < sk.joints.size(); ++j) {
+    const Joint& joint = sk.joints[j];
+    const std::string where = "rig: joint " + std::to_string(j) + " "" + joint.name + """;
+    if (joint.name.empty() || joint.name.size() >= format::kNameCapacity || joint.name.find('\0') != std::string::npos)
+      throw Error(where + ": a joint name must be 1 to " + std::to_string(format::kNameCapacity - 1) + " bytes without NUL");
+    for (size_t k = 0; k < j; ++k)
+      if (sk.joints[k].name == joint.name) throw Error(where + ": the name is also joint " + std::to_string(k) + "'s (names must be unique)");
+    if (joint.parent >= int32_t(j) || joint.parent < -1) throw Error(where + ": parent " + std::to_string(joint.parent) + " does not come before it");
+    const double qn = joint.rest.rotation.norm();
+    if (!(qn > 0) || !std::isfinite(qn)) throw Error(where + ": the rest rotation is not a quaternion");
+    format::JointRecord& r = records[j];
+    copy_name(r.name, joint.name);
+    r.parent = joint.parent < 0 ? format::kNoJoint : uint32_t(joint.parent);
+    r.handle = format::kNoHandle;
+    for (uint32_t hi = 0; hi < handles.size(); ++hi) {
+      if (std::strcmp(handles[hi].name, r.name) != 0) continue;
+      if (r.handle == format::kNoHandle) r.handle = hi;
+      else warnings.push_back(where + ": several handles have its name; it drives the first (handle " + std::to_string(r.handle) + ")");
+    }
+    JointTransform rest = joint.rest;
+    rest.rotation.coeffs() /= qn;
+    for (int k = 0; k < 3; ++k) {
+      r.rest_translation[k] = rest.translation[k];
+      r.rest_scale[k] = rest.scale[k];
+    }
+    const Eigen::Vector4d q = rest.rotation.coeffs();  // x, y, z, w
+    for (int k = 0; k < 4; ++k) r.rest_rotation[k] = q[k];
+    Eigen::Matrix4d ib = joint.inverse_bind;
+    ib.row(3) << 0, 0, 0, 1;
+    copy_matrix(r.inverse_bind, ib);
+    world[j] = (joint.parent < 0 ? above : world[size_t(joint.parent)]) * rest.matrix();
+    copy_matrix(r.rest_world, world[j]);
+  }
+  const SkinWeights& sw = rig.weights;
+  if (!sw.begin.empty()) {
+    const size_t n = mesh.positions.size();
+    if (sw.begin.size() != n + 1 || sw.begin[0] != 0 || sw.begin[n] != sw.joint.size() || sw.weight.size() != sw.joint.size())
+      throw Error("rig: skin weights for " + std::to_string(sw.begin.size() ? sw.begin.size() - 1 : 0) + " vertices, the mesh has " +
+                  std::to_string(n));
+    s.skin.assign(sw.begin.begin(), sw.begin.end());
+    s.skin.insert(s.skin.end(), sw.joint.begin(), sw.joint.end());
+    for (size_t v = 0; v < n; ++v) {
+      double sum = 0;
+      for (uint32_t e = sw.begin[v]; e < sw.begin[v + 1]; ++e) sum += sw.weight[e];
+      if (sw.begin[v + 1] <= sw.begin[v] || !(std::fabs(sum - 1) <= 1e-3))
+        throw Error("rig: vertex " + std::to_string(v) + " has " + std::to_string(sw.begin[v + 1] - sw.begin[v]) +
+                    " influences summing to " + std::to_string(sum) + " (needs at least one, summing to 1)");
+      for (uint32_t e = sw.begin[v]; e < sw.begin[v + 1]; ++e)
+        if (sw.joint[e] >= sk.joints.size() || (e > sw.begin[v] && sw.joint[e] <= sw.joint[e - 1]) || !(sw.weight[e] >= 0 && sw.weight[e] <= 1))
+          throw Error("rig: vertex " + std::to_string(v) + ": influence " + std::to_string(e - sw.begin[v]) +
+                      " (joint " + std::to_string(sw.joint[e]) + ", weight " + std::to_string(sw.weight[e]) +
+                      ") is out of range or out of joint order");
+    }
+    for (double w : sw.weight) {
+      uint32_t bits;
+      const float f = float(w);
+      std::memcpy(&bits, &f, sizeof bits);
+      s.skin.push_back(bits);
+    }
+    h.influence_total = uint32_t(sw.joint.size());
+  }
+  s.skeleton.resize(sizeof h + records.size() * sizeof(format::JointRecord));
+  std::memcpy(s.skeleton.data(), &h, sizeof h);
+  std::memcpy(s.skeleton.data() + sizeof h, records.data(), records.size() * sizeof(format::JointRecord));
+  return s;
+}
+
 std::vector<uint8_t> write_asset(const Mesh& mesh, const RenderTopology& render, const AssetTables& t, const NormalSets& n,
-                                 bool as_double) {
+                                 const SkeletonTables& skeleton, bool as_double) {
   const uint32_t scalar = as_double ? 8 : 4;
   std::vector<double> rest(3 * mesh.positions.size());
   for (size_t i = 0; i < mesh.positions.size(); ++i)
@@ -369,6 +463,12 @@ std::vector<uint8_t> write_asset(const Mesh& mesh, const RenderTopology& render,
       case Section::dirty_faces: w.array(spec.tag, n.dirty_faces); break;
       case Section::dirty_vertices: w.array(spec.tag, n.dirty_vertices); break;
       case Section::dirty_static: w.scalars(spec.tag, n.dirty_static, false); break;
+      case Section::skeleton:
+        if (!skeleton.skeleton.empty()) w.array(spec.tag, skeleton.skeleton);
+        break;
+      case Section::skin_weights:
+        if (!skeleton.skin.empty()) w.array(spec.tag, skeleton.skin);
+        break;
     }
     // An optional section is written only when the bake has its feature.
     const bool written = w.table.size() == written_before + 1;
@@ -420,7 +520,10 @@ BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const T
   progress.report("normals", specs.size(), nullptr);
   const NormalSets normals = bake_normal_sets(mesh, baked, tables.counts);
   progress.report("writing", specs.size(), nullptr);
-  result.bytes = write_asset(mesh, render, tables, normals, as_double);
+  const SkeletonTables skeleton = options.rig && !options.rig->empty()
+                                      ? bake_skeleton(*options.rig, mesh, tables.handle_records, result.warnings)
+                                      : SkeletonTables{};
+  result.bytes = write_asset(mesh, render, tables, normals, skeleton, as_double);
   return result;
 }
 

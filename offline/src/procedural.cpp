@@ -92,4 +92,65 @@ Mesh make_bar(int segments, int rings, double radius, double length) {
   return m;
 }
 
+namespace {
+double smoothstep(double a, double b, double x) {
+  const double t = std::fmin(1.0, std::fmax(0.0, (x - a) / (b - a)));
+  return t * t * (3 - 2 * t);
+}
+}  // namespace
+
+SkinnedSample make_skinned_arm() {
+  SkinnedSample s;
+  const int rings = int(std::lround(kArmLength / 0.04)) + 1;
+  s.mesh = make_bar(24, rings, kArmRadius, kArmLength);
+  const Eigen::Vector3d lift(0, 1, 0);
+  for (Eigen::Vector3d& p : s.mesh.positions) p += lift;
+
+  Skeleton& sk = s.rig.skeleton;
+  sk.above_roots = Eigen::Matrix4d::Identity();
+  sk.above_roots.topRightCorner<3, 1>() = lift;
+  const Eigen::Vector3d bone = Eigen::Vector3d::UnitZ();
+  Joint shoulder, elbow, wrist;
+  shoulder.name = "shoulder";
+  elbow.name = "elbow";
+  elbow.parent = 0;
+  elbow.rest.translation = kArmElbow * bone;
+  elbow.rest.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 2, bone));
+  wrist.name = "wrist";
+  wrist.parent = 1;
+  wrist.rest.translation = (kArmWrist - kArmElbow) * bone;
+  wrist.rest.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(-kPi / 2, bone));
+  sk.joints = {shoulder, elbow, wrist};
+  const std::vector<Eigen::Matrix4d> world = sk.rest_world();
+  for (size_t j = 0; j < sk.joints.size(); ++j) sk.joints[j].inverse_bind = world[j].inverse();
+
+  // Weights by the height z along the bone (the cap centres included).
+  SkinWeights& w = s.rig.weights;
+  w.begin.push_back(0);
+  std::vector<std::vector<uint32_t>> core(3);
+  for (uint32_t v = 0; v < s.mesh.positions.size(); ++v) {
+    const double z = s.mesh.positions[v].z();
+    const double to_elbow = smoothstep(kArmElbow - kArmElbowZone, kArmElbow + kArmElbowZone, z);
+    const double to_wrist = smoothstep(kArmWrist - kArmWristZone, kArmWrist + kArmWristZone, z);
+    const double weights[3] = {1 - to_elbow, to_elbow * (1 - to_wrist), to_wrist};
+    for (uint32_t j = 0; j < 3; ++j) {
+      if (weights[j] > 0) w.joint.push_back(j), w.weight.push_back(weights[j]);
+      if (weights[j] >= kArmCoreWeight) core[j].push_back(v);
+    }
+    w.begin.push_back(uint32_t(w.joint.size()));
+  }
+  RoiSpec roi;
+  roi.name = "arm";
+  for (uint32_t v = 0; v < s.mesh.positions.size(); ++v) roi.region.push_back(v);
+  for (size_t j = 0; j < 3; ++j) {
+    HandleSpec h;
+    h.name = sk.joints[j].name;
+    h.vertices = core[j];
+    h.pivot = Eigen::Vector3d(world[j].topRightCorner<3, 1>());
+    roi.handles.push_back(h);
+  }
+  s.rois.push_back(roi);
+  return s;
+}
+
 }  // namespace lrc::offline

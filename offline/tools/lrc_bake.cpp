@@ -134,6 +134,7 @@ int main(int argc, char** argv) {
     else if (!sel_path.empty()) rois = {read_sel_file(sel_path, imported.mesh)};
     else if (spec_path == "-") rois = parse_roi_spec(stdin_text, imported.mesh, topo, "<stdin>");
     else rois = read_roi_spec_file(spec_path, imported.mesh, topo);
+    options.rig = &imported.rig;  // a skinned mesh keeps its skeleton in the asset
     const BakeResult result = bake_asset(imported.mesh, imported.render, topo, rois, options);
     for (const auto& w : result.warnings) std::cerr << "lrc-bake: warning: " << w << "\n";
     write_verified_asset(out_path, result.bytes);

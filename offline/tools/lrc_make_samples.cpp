@@ -6,6 +6,9 @@
 //   bar_straight.obj    a capped flat bar, straight and upright    } a pose pair with identical
 //   bar_bent.obj        the same bar bent 180 degrees and twisted  } connectivity, for lrc-morph
 //                       180 degrees along its length (the demo's "morph" scene)
+//   arm.obj, arm.lrc    a skinned arm (shoulder, elbow, wrist; procedural.hpp's
+//                       make_skinned_arm), baked with its skeleton and skin weights:
+//                       its rig is not expressible in OBJ + JSON, so it is baked here
 //
 // Every character is a set of closed, manifold, CCW-outward components (swept
 // tubes with rounded caps). A limb tube starts inside the body it hangs from, so
@@ -22,6 +25,8 @@
 // order the original used, so the samples (and the assets baked from them) stay
 // byte-identical; do not replace dot/cross/length with Eigen's reductions casually.
 #include "atomic_file.hpp"
+#include "lrc/offline/bake.hpp"
+#include "lrc/offline/procedural.hpp"
 #include "lrc/offline/roi_spec.hpp"
 #include "lrc/offline/topology.hpp"
 #include "lrc/offline/validate.hpp"
@@ -537,6 +542,27 @@ int main(int argc, char** argv) {
     if (!problem.empty()) return refuse(*c, problem), 1;
     if (!write_text(dir + "/" + c->name + ".obj", obj_text(*c))) return 1;
     std::printf("%s: %zu vertices, %zu triangles (morph pose)\n", c->name.c_str(), c->mesh.positions.size(), c->mesh.faces.size());
+  }
+  // The skinned sample, baked with its rig (the runtime's skeleton API drives it).
+  try {
+    const lrc::offline::SkinnedSample arm = lrc::offline::make_skinned_arm();
+    Character arm_character;
+    arm_character.name = "arm";
+    arm_character.mesh = arm.mesh;
+    const std::string problem = mesh_problem(arm_character);
+    if (!problem.empty()) return refuse(arm_character, problem), 1;
+    lrc::offline::BakeOptions options;
+    options.rig = &arm.rig;
+    const lrc::offline::BakeResult baked =
+        lrc::offline::bake_asset(arm.mesh, {}, lrc::offline::build_topology(arm.mesh), arm.rois, options);
+    if (!write_text(dir + "/arm.obj", obj_text(arm_character))) return 1;
+    const std::string written = lrc::tools::write_file_atomically(dir + "/arm.lrc", baked.bytes.data(), baked.bytes.size());
+    if (!written.empty()) return refuse(arm_character, written), 1;
+    std::printf("arm: %zu vertices, %zu triangles, %zu joints, %zu handles (skinned, arm.lrc)\n", arm.mesh.positions.size(),
+                arm.mesh.faces.size(), arm.rig.skeleton.joints.size(), arm.rois[0].handles.size());
+  } catch (const lrc::offline::Error& e) {
+    std::fprintf(stderr, "lrc-make-samples: arm: %s\n", e.what());
+    return 1;
   }
   return 0;
 }

@@ -34,6 +34,17 @@ struct Asset {
   const uint32_t* dirty_vertices;
   const float* dirty_static;        // float[3 * dirty_vertex_count]
   uint32_t max_region_vertices;     // largest RoiRecord::vertex_count (workspace sizing)
+  // Optional skeleton (SKEL, SKIN): null / 0 when the bake has none.
+  const format::SkeletonHeader* skeleton;
+  const format::JointRecord* joints;
+  uint32_t joint_count;
+  const uint32_t* skin_begin;       // vertex_count + 1 offsets (null without SKIN)
+  const uint32_t* skin_joint;       // influence_total joint indices
+  const float* skin_weight;         // influence_total weights
 };
+
+// Checks the skeleton sections (skeleton_check.cpp) and binds them into `a`; the
+// mesh and handles must be checked first. Absent sections (null) are fine.
+Status check_skeleton(Asset& a, const uint8_t* skel, uint64_t skel_size, const uint8_t* skin, uint64_t skin_size);
 
 }  // namespace lrc

@@ -467,7 +467,11 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc
   bind_sections(sections, a);
   st = check_mesh(a);
   if (st != Status::ok) return st;
-  return check_rois(a, alloc, probe_seed(bytes));
+  st = check_rois(a, alloc, probe_seed(bytes));
+  if (st != Status::ok) return st;
+  using format::Section;
+  return check_skeleton(a, sections.at[uint32_t(Section::skeleton)], sections.size[uint32_t(Section::skeleton)],
+                        sections.at[uint32_t(Section::skin_weights)], sections.size[uint32_t(Section::skin_weights)]);
 }
 
 }  // namespace

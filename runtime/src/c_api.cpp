@@ -33,6 +33,7 @@ LRC_SAME_STATUS(LRC_STATUS_WORKSPACE_TOO_SMALL, workspace_too_small);
 LRC_SAME_STATUS(LRC_STATUS_OUTPUT_TOO_SMALL, output_too_small);
 LRC_SAME_STATUS(LRC_STATUS_BAD_TRANSFORM, bad_transform);
 LRC_SAME_STATUS(LRC_STATUS_UNSTABLE_SOLVE, unstable_solve);
+LRC_SAME_STATUS(LRC_STATUS_BAD_SKELETON, bad_skeleton);
 #undef LRC_SAME_STATUS
 // unstable_solve is the last lrc::Status; a new one is appended (never inserted) here and in lrc.h.
 static_assert(sizeof(lrc_status) == sizeof(Status), "lrc_status must be 32-bit like lrc::Status");
@@ -79,6 +80,14 @@ static_assert(sizeof(lrc_handle_info) == sizeof(lrc::HandleInfo), "lrc_handle_in
 LRC_SAME_FIELD(lrc_handle_info, lrc::HandleInfo, pivot);
 LRC_SAME_FIELD(lrc_handle_info, lrc::HandleInfo, vertices);
 static_assert(sizeof(lrc_allocator) == sizeof(lrc::Allocator), "lrc_allocator size");
+static_assert(sizeof(lrc_joint_local) == sizeof(lrc::JointLocal), "lrc_joint_local size");
+LRC_SAME_FIELD(lrc_joint_local, lrc::JointLocal, rotation);
+LRC_SAME_FIELD(lrc_joint_local, lrc::JointLocal, scale);
+static_assert(sizeof(lrc_joint_info) == sizeof(lrc::JointInfo), "lrc_joint_info size");
+LRC_SAME_FIELD(lrc_joint_info, lrc::JointInfo, handle);
+LRC_SAME_FIELD(lrc_joint_info, lrc::JointInfo, rest);
+LRC_SAME_FIELD(lrc_joint_info, lrc::JointInfo, inverse_bind);
+LRC_SAME_FIELD(lrc_joint_info, lrc::JointInfo, rest_world);
 #undef LRC_SAME_FIELD
 
 lrc_status to_c(Status s) { return static_cast<lrc_status>(s); }
@@ -205,6 +214,42 @@ lrc_status lrc_pose(const lrc_pose_job* c) {
   job.output.vertex_count = c->output.vertex_count;
   job.iterations = c->iterations;
   return to_c(job.run());
+}
+
+uint32_t lrc_asset_joint_count(const lrc_asset* a) { return lrc::asset_joint_count(from_c(a)); }
+int32_t lrc_find_joint(const lrc_asset* a, const char* name) { return lrc::find_joint(from_c(a), name); }
+
+// The joint structs have the same layout as the C++ ones (checked above): passed through.
+lrc_status lrc_asset_joint_info(const lrc_asset* a, uint32_t joint, lrc_joint_info* out) {
+  return to_c(lrc::asset_joint_info(from_c(a), joint, reinterpret_cast<lrc::JointInfo*>(out)));
+}
+lrc_status lrc_joint_rest_locals(const lrc_asset* a, lrc_joint_local* out, size_t count) {
+  return to_c(lrc::joint_rest_locals(from_c(a), reinterpret_cast<lrc::JointLocal*>(out), count));
+}
+lrc_status lrc_joint_world_matrices(const lrc_asset* a, const lrc_joint_local* locals, size_t joint_count, float* world_out) {
+  return to_c(lrc::joint_world_matrices(from_c(a), reinterpret_cast<const lrc::JointLocal*>(locals), joint_count, world_out));
+}
+lrc_status lrc_handle_transforms_from_joint_worlds(const lrc_asset* a, const float* worlds, size_t joint_count,
+                                                   lrc_handle_transform* handles, size_t handle_count) {
+  return to_c(lrc::handle_transforms_from_joint_worlds(from_c(a), worlds, joint_count, reinterpret_cast<lrc::HandleTransform*>(handles),
+                                                       handle_count));
+}
+lrc_status lrc_handle_transforms_from_joints(const lrc_asset* a, const lrc_joint_local* locals, size_t joint_count, float* world_out,
+                                             float* rotation_vectors_out, lrc_handle_transform* handles, size_t handle_count) {
+  return to_c(lrc::handle_transforms_from_joints(from_c(a), reinterpret_cast<const lrc::JointLocal*>(locals), joint_count, world_out,
+                                                 rotation_vectors_out, reinterpret_cast<lrc::HandleTransform*>(handles), handle_count));
+}
+size_t lrc_skin_workspace_size(const lrc_asset* a) { return lrc::skin_workspace_size(from_c(a)); }
+lrc_status lrc_skin_linear_blend(const lrc_asset* a, const float* worlds, size_t joint_count, void* workspace, size_t workspace_size,
+                                 const lrc_vertex_output* output) {
+  if (!output) return LRC_STATUS_INVALID_ARGUMENT;
+  lrc::VertexOutput out;
+  out.positions = output->positions;
+  out.position_stride = output->position_stride;
+  out.normals = output->normals;
+  out.normal_stride = output->normal_stride;
+  out.vertex_count = output->vertex_count;
+  return to_c(lrc::skin_linear_blend(from_c(a), worlds, joint_count, workspace, workspace_size, out));
 }
 
 }  // extern "C"

@@ -22,6 +22,7 @@ const char* status_message(Status status) {
     case Status::output_too_small: return "output too small: fewer vertices than asset_render_vertex_count()";
     case Status::bad_transform: return "bad handle transform: NaN/Inf, singular, mirrored, or outside the accepted scale range";
     case Status::unstable_solve: return "unstable solve: a ROI's result was non-finite or implausibly far from the rest pose (the asset's factor is not a Laplacian factor)";
+    case Status::bad_skeleton: return "bad skeleton: joint names, parents, rest transforms, handle links or skin influences are inconsistent";
   }
   return "unknown status";
 }

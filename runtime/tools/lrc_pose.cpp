@@ -22,7 +22,7 @@ const char* kUsage =
     "usage: lrc-pose ASSET.lrc [--handle ROI/HANDLE (--rotate ax,ay,az,deg | --matrix m00,...,m22 | --def FILE.def)\n"
     "                [--scale s] [--translate x,y,z] [--free-rotation]]... [--blend linear|rotation]\n"
     "                [--normalize auto|never|always] [--refine | --iterations N] -o OUT.obj|OUT.ply [--repeat N]\n"
-    "                [--instances N [--threads T]]\n"
+    "                [--instances N [--threads T]] [--joint NAME --rotate ax,ay,az,deg]... [--skinning lrc|lbs]\n"
     "       lrc-pose --help | --version\n"
     "-o by extension: .obj (welded vertices, v and f), .ply (binary little-endian, one vertex per render\n"
     "vertex with position and normal, so normal seams stay split); any other extension is refused (exit 2).\n"
@@ -32,7 +32,14 @@ const char* kUsage =
     "--def's image of the pivot); its rotation is inferred. --refine: as-rigid-as-possible refinement\n"
     "with the recommended iteration count; --iterations N: N iterations (0: the paper's one-shot result).\n"
     "--instances N --threads T: every frame poses N instances (each its own workspace and output) on\n"
-    "T threads sharing the asset; the median is per frame for all N; -o gets instance 0.\n";
+    "T threads sharing the asset; the median is per frame for all N; -o gets instance 0.\n"
+    "--joint NAME --rotate ax,ay,az,deg (a skinned asset): the joint's local rotation becomes\n"
+    "rest_rotation * R(axis, deg), the axis in the joint's own frame; its descendants follow and the\n"
+    "handles the joints drive get their transforms from the joints (lrc::handle_transforms_from_joints;\n"
+    "--blend defaults to rotation then). Several --joint flags compose, in order. --handle edits\n"
+    "given as well override the joints' transforms for those handles. With no --handle and no --joint\n"
+    "the output is the rest pose. --skinning lbs: linear blend skinning of the same joint pose (the\n"
+    "asset's skin weights) instead of lrc, for comparison.\n";
 
 [[noreturn]] void die(const std::string& message) {
   std::fprintf(stderr, "lrc-pose: %s\n", message.c_str());
@@ -75,6 +82,25 @@ std::vector<double> read_def(const std::string& path) {
   return m;
 }
 
+struct JointEdit {
+  std::string name;
+  double axis[3] = {0, 0, 1};
+  double degrees = 0;
+  bool has_rotation = false;
+};
+
+// local rotation (x, y, z, w) = local * R(axis, degrees), in double.
+void apply_joint_rotation(lrc::JointLocal& local, const JointEdit& e) {
+  const double n = std::sqrt(e.axis[0] * e.axis[0] + e.axis[1] * e.axis[1] + e.axis[2] * e.axis[2]);
+  const double h = e.degrees * 3.14159265358979323846 / 360.0;
+  const double r[4] = {e.axis[0] / n * std::sin(h), e.axis[1] / n * std::sin(h), e.axis[2] / n * std::sin(h), std::cos(h)};
+  const double a[4] = {local.rotation[0], local.rotation[1], local.rotation[2], local.rotation[3]};
+  local.rotation[0] = float(a[3] * r[0] + a[0] * r[3] + a[1] * r[2] - a[2] * r[1]);
+  local.rotation[1] = float(a[3] * r[1] - a[0] * r[2] + a[1] * r[3] + a[2] * r[0]);
+  local.rotation[2] = float(a[3] * r[2] + a[0] * r[1] - a[1] * r[0] + a[2] * r[3]);
+  local.rotation[3] = float(a[3] * r[3] - a[0] * r[0] - a[1] * r[1] - a[2] * r[2]);
+}
+
 struct Edit {
   int handle = -1;
   double linear[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
@@ -90,6 +116,9 @@ struct Edit {
 int main(int argc, char** argv) {
   std::string asset_path, out_path;
   std::vector<Edit> edits;
+  std::vector<JointEdit> joint_edits;
+  bool last_is_joint = false;  // the target of the next --rotate
+  bool blend_given = false, lbs = false;
   lrc::Blend blend = lrc::Blend::linear;
   lrc::Normalize normalize = lrc::Normalize::automatic;
   int repeat = 0;
@@ -106,12 +135,32 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     auto current = [&]() -> Edit& {
-      if (edits.empty()) die("usage: " + a + " must follow a --handle");
+      if (edits.empty() || last_is_joint) die("usage: " + a + " must follow a --handle" + (last_is_joint ? " (a --joint takes --rotate only)" : ""));
       return edits.back();
     };
     if (a == "--handle") {
       edits.emplace_back();
       handle_names.push_back(value());
+      last_is_joint = false;
+    } else if (a == "--joint") {
+      joint_edits.emplace_back();
+      joint_edits.back().name = value();
+      last_is_joint = true;
+    } else if (a == "--rotate" && last_is_joint) {
+      const std::string text = value();
+      const auto v = numbers(text, 4, "--rotate");
+      if (!(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] > 0))
+        die("usage: --rotate: the axis " + text.substr(0, text.find_last_of(',')) + " has zero length (ax,ay,az must be a nonzero direction)");
+      JointEdit& e = joint_edits.back();
+      if (e.has_rotation) die("usage: --joint " + e.name + " has two --rotate (give --joint again to compose)");
+      std::copy(v.begin(), v.begin() + 3, e.axis);
+      e.degrees = v[3];
+      e.has_rotation = true;
+    } else if (a == "--skinning") {
+      const std::string k = value();
+      if (k == "lbs") lbs = true;
+      else if (k == "lrc") lbs = false;
+      else die("usage: --skinning must be lrc or lbs, not \"" + k + "\"");
     } else if (a == "--rotate") {
       const std::string text = value();
       const auto v = numbers(text, 4, "--rotate");
@@ -154,6 +203,7 @@ int main(int argc, char** argv) {
       iterations = uint32_t(n);
     } else if (a == "--blend") {
       const std::string b = value();
+      blend_given = true;
       if (b == "linear") blend = lrc::Blend::linear;
       else if (b == "rotation") blend = lrc::Blend::rotation;
       else die("usage: --blend must be linear or rotation");
@@ -204,6 +254,33 @@ int main(int argc, char** argv) {
   if (st != lrc::Status::ok) die(asset_path + ": " + lrc::status_message(st));
 
   std::vector<lrc::HandleTransform> transforms(lrc::asset_handle_count(asset));
+  // The joint pose: rest locals, each --joint's rotation applied in order; the
+  // driven handles' transforms from it (the --handle edits below override them).
+  const uint32_t joint_count = lrc::asset_joint_count(asset);
+  std::vector<lrc::JointLocal> locals(joint_count);
+  std::vector<float> joint_worlds(16 * size_t(joint_count)), rotation_vectors(3 * size_t(joint_count));
+  if (!joint_edits.empty() || lbs) {
+    if (joint_count == 0) die(asset_path + ": the asset has no skeleton (bake a skinned mesh to use --joint or --skinning lbs)");
+    lrc::joint_rest_locals(asset, locals.data(), locals.size());
+    for (const JointEdit& e : joint_edits) {
+      if (!e.has_rotation) die("usage: --joint " + e.name + " needs a --rotate ax,ay,az,deg");
+      const int32_t j = lrc::find_joint(asset, e.name.c_str());
+      if (j < 0) {
+        std::string known;
+        for (uint32_t k = 0; k < joint_count; ++k) {
+          lrc::JointInfo info;
+          lrc::asset_joint_info(asset, k, &info);
+          known += std::string(known.empty() ? "" : ", ") + info.name;
+        }
+        die("no joint \"" + e.name + "\" in " + asset_path + " (it has: " + known + ")");
+      }
+      apply_joint_rotation(locals[size_t(j)], e);
+    }
+    const lrc::Status js = lrc::handle_transforms_from_joints(asset, locals.data(), locals.size(), joint_worlds.data(),
+                                                              rotation_vectors.data(), transforms.data(), transforms.size());
+    if (js != lrc::Status::ok) die(std::string("joint pose failed: ") + lrc::status_message(js));
+    if (!blend_given) blend = lrc::Blend::rotation;  // twists beyond 180 degrees need it
+  }
   for (size_t k = 0; k < edits.size(); ++k) {
     Edit& e = edits[k];
     e.handle = lrc::find_handle(asset, handle_names[k].c_str());
@@ -260,7 +337,20 @@ int main(int argc, char** argv) {
 
   std::vector<double> times;
   const int runs = std::max(1, repeat);
-  if (instances == 1 && threads == 1) {
+  if (lbs) {
+    if (instances != 1 || threads != 1) die("usage: --skinning lbs poses one instance (no --instances/--threads)");
+    if (!edits.empty()) die("usage: --skinning lbs poses the joints: --handle edits have no meaning there");
+    const size_t skin_size = lrc::skin_workspace_size(asset);
+    if (skin_size == 0) die(asset_path + ": the asset has a skeleton but no skin weights (--skinning lbs needs them)");
+    void* skin_workspace = std::aligned_alloc(lrc::kWorkspaceAlignment, skin_size);
+    for (int r = 0; r < runs; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const lrc::Status s = lrc::skin_linear_blend(asset, joint_worlds.data(), joint_count, skin_workspace, skin_size, job.output);
+      times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      if (s != lrc::Status::ok) die(std::string("linear blend skinning failed: ") + lrc::status_message(s));
+    }
+    std::free(skin_workspace);
+  } else if (instances == 1 && threads == 1) {
     for (int r = 0; r < runs; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
       const lrc::Status s = job.run();

@@ -79,6 +79,10 @@ enum SectionTag : uint32_t {
   kDirtyVertices = fourcc('D', 'V', 'T', 'X'),   // u32[dirty_vertex_count]: the corners of those faces, increasing
   kDirtyStatic = fourcc('D', 'S', 'U', 'M'),     // float[3 * dirty_vertex_count]: per dirty vertex, the (unnormalized)
                                                  // normal sum of its faces that never move
+  // Optional: the skeleton of a skinned asset (docs/format.md "Skeleton").
+  kSkeleton = fourcc('S', 'K', 'E', 'L'),        // SkeletonHeader, then JointRecord[joint_count]
+  kSkinWeights = fourcc('S', 'K', 'I', 'N'),     // u32[vertex_count + 1] begins, u32[influence_total] joints,
+                                                 // f32[influence_total] weights (needs SKEL)
 };
 
 struct Counts {
@@ -131,6 +135,32 @@ struct HandleRecord {
 };
 static_assert(sizeof(HandleRecord) == 96, "handle record layout");
 
+// ---- Skeleton (optional SKEL and SKIN sections; docs/format.md "Skeleton") ----
+// World space is the rest positions' space: a joint's rest world matrix maps its
+// local frame into the space where RPOS lives. Matrices are 4x4, row-major, affine
+// (last row 0 0 0 1), always double whatever the scalar size.
+constexpr uint32_t kNoJoint = 0xFFFFFFFFu;  // parent of a root joint
+
+struct SkeletonHeader {
+  uint32_t joint_count;      // >= 1; the section is sizeof(SkeletonHeader) + joint_count * sizeof(JointRecord) bytes
+  uint32_t influence_total;  // entries of SKIN (0 exactly when SKIN is absent)
+  uint32_t reserved[2];      // zero
+  double above_roots[16];    // fixed world transform above the roots: rest world of a root = above_roots * local
+};
+static_assert(sizeof(SkeletonHeader) == 144, "skeleton header layout");
+
+struct JointRecord {
+  char name[kNameCapacity];  // NUL-terminated, non-empty, unique within the skeleton
+  uint32_t parent;           // kNoJoint (a root) or a smaller joint index: parents before children
+  uint32_t handle;           // the handle this joint drives (global index), or kNoHandle
+  double rest_translation[3];
+  double rest_rotation[4];   // unit quaternion x, y, z, w
+  double rest_scale[3];      // positive
+  double inverse_bind[16];   // the skin's inverse bind matrix (kept for the engine; the runtime does not use it)
+  double rest_world[16];     // parent's rest_world (above_roots for a root) * T * R * S, checked at load
+};
+static_assert(sizeof(JointRecord) == 392, "joint record layout");
+
 // ---- The section table: the one description of the sections that the baker's
 // writer and the runtime's loader both walk (tag, size rule, destination). ----
 
@@ -140,7 +170,7 @@ static_assert(sizeof(HandleRecord) == 96, "handle record layout");
 enum class Section : uint32_t {
   counts, rest_positions, render_map, render_faces, rois, handles, handle_vertices, region_map, constraint_source,
   adjacency_begin, adjacency, factor_columns, factor_rows, factor_values, weights, rest_normals, dirty_faces,
-  dirty_vertices, dirty_static,
+  dirty_vertices, dirty_static, skeleton, skin_weights,
 };
 
 // Size rule, part 1: the bytes of one element.
@@ -197,6 +227,8 @@ constexpr SectionSpec kSections[] = {
     {Section::dirty_faces, kDirtyFaces, Element::u32, 1, Count::dirty_face},
     {Section::dirty_vertices, kDirtyVertices, Element::u32, 1, Count::dirty_vertex},
     {Section::dirty_static, kDirtyStatic, Element::f32, 3, Count::dirty_vertex},
+    {Section::skeleton, kSkeleton, Element::u32, 1, Count::declared, Presence::optional},
+    {Section::skin_weights, kSkinWeights, Element::u32, 1, Count::declared, Presence::optional},
 };
 
 constexpr uint32_t kSectionCount = sizeof(kSections) / sizeof(kSections[0]);

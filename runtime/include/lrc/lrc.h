@@ -60,6 +60,7 @@ typedef enum lrc_status {
   LRC_STATUS_OUTPUT_TOO_SMALL = 15,    /* lrc_pose: output.vertex_count < lrc_asset_render_vertex_count() */
   LRC_STATUS_BAD_TRANSFORM = 16,       /* lrc_pose: NaN/Inf, singular, mirrored or absurd handle transform */
   LRC_STATUS_UNSTABLE_SOLVE = 17,      /* lrc_pose: a ROI's solve gave a non-finite or implausibly large result */
+  LRC_STATUS_BAD_SKELETON = 18,        /* skeleton or skin-weight sections inconsistent */
   LRC_STATUS_MAX_ENUM = 0x7fffffff     /* not a status: keeps the enum 32-bit (as in Vulkan) */
 } lrc_status;
 
@@ -256,6 +257,45 @@ typedef struct lrc_pose_job {
  * When several arguments are wrong, which of these statuses is returned is
  * unspecified. */
 lrc_status lrc_pose(const lrc_pose_job* job);
+
+/* ---- Skeleton of a skinned asset (mirrors lrc.hpp; docs/runtime.md "Skeleton") ----
+ * Matrices are 4x4 floats, column-major (m[4 * column + row]), in the rest positions'
+ * world space. Allocation-free; on an error the handles and vertex outputs are untouched. */
+typedef struct lrc_joint_local {
+  float translation[3];
+  float rotation[4]; /* quaternion x, y, z, w; normalized inside */
+  float scale[3];
+} lrc_joint_local;
+
+typedef struct lrc_joint_info {
+  const char* name;       /* NUL-terminated, lives as long as the asset */
+  int32_t parent;         /* -1 for a root, else a smaller index */
+  int32_t handle;         /* the handle the joint drives, -1 when none */
+  lrc_joint_local rest;   /* rest local transform */
+  float inverse_bind[16]; /* column-major */
+  float rest_world[16];   /* column-major */
+} lrc_joint_info;
+
+uint32_t lrc_asset_joint_count(const lrc_asset* asset); /* 0 without a skeleton */
+lrc_status lrc_asset_joint_info(const lrc_asset* asset, uint32_t joint, lrc_joint_info* out);
+int32_t lrc_find_joint(const lrc_asset* asset, const char* name); /* -1 when absent */
+lrc_status lrc_joint_rest_locals(const lrc_asset* asset, lrc_joint_local* out, size_t count);
+/* Forward kinematics: 16 floats per joint into world_out. */
+lrc_status lrc_joint_world_matrices(const lrc_asset* asset, const lrc_joint_local* locals, size_t joint_count, float* world_out);
+/* D = W_j W_j_rest^-1 per driven handle; principal rotation vectors (<= 180 degrees). */
+lrc_status lrc_handle_transforms_from_joint_worlds(const lrc_asset* asset, const float* joint_worlds, size_t joint_count,
+                                                   lrc_handle_transform* handles, size_t handle_count);
+/* Forward kinematics plus handle transforms whose rotation vectors go beyond 180 degrees
+ * (from the locals' quaternions, sign kept); 16 floats per joint into world_out, 3 into
+ * rotation_vectors_out. */
+lrc_status lrc_handle_transforms_from_joints(const lrc_asset* asset, const lrc_joint_local* locals, size_t joint_count,
+                                             float* world_out, float* rotation_vectors_out, lrc_handle_transform* handles,
+                                             size_t handle_count);
+/* Linear blend skinning for comparison; workspace of lrc_skin_workspace_size() bytes,
+ * LRC_WORKSPACE_ALIGNMENT-aligned (0: the asset has no skin weights). */
+size_t lrc_skin_workspace_size(const lrc_asset* asset);
+lrc_status lrc_skin_linear_blend(const lrc_asset* asset, const float* joint_worlds, size_t joint_count, void* workspace,
+                                 size_t workspace_size, const lrc_vertex_output* output);
 
 #ifdef __cplusplus
 } /* extern "C" */

@@ -58,6 +58,7 @@ enum class Status : int32_t {
   output_too_small,      // PoseJob: output vertex count below asset_render_vertex_count()
   bad_transform,         // PoseJob: NaN/Inf or singular/absurd handle transform; outputs untouched
   unstable_solve,        // PoseJob: a ROI's solve gave a non-finite or implausibly large result; outputs untouched
+  bad_skeleton,          // skeleton or skin-weight sections inconsistent (names, parents, transforms, influences)
 };
 
 // A short English description of a status ("checksum mismatch: ...").
@@ -228,5 +229,82 @@ struct PoseJob {
   Status validate() const;
   Status run() const;
 };
+
+// ---- Skeleton of a skinned asset (docs/runtime.md "Skeleton") ----
+// A skinned bake keeps the character's skeleton (the optional SKEL section) and
+// the skin weights of every welded vertex (SKIN). World space is the space of the
+// rest positions (what a viewer displays); joint world matrices live in it.
+// Matrices in this API are 4x4, column-major as glTF and most engines store them
+// (m[4 * column + row]; the translation is m[12..14]), affine.
+// All calls below are allocation-free and write nothing on an error.
+
+// A joint's local transform: world = parent_world * T * R * S (glTF node order).
+struct JointLocal {
+  float translation[3] = {0, 0, 0};
+  float rotation[4] = {0, 0, 0, 1};  // quaternion x, y, z, w; normalized inside
+  float scale[3] = {1, 1, 1};
+};
+
+struct JointInfo {
+  const char* name;         // NUL-terminated, lives as long as the asset
+  int32_t parent;           // -1 for a root; always smaller than the joint's own index
+  int32_t handle;           // the handle the joint drives (asset order), -1 when none
+  JointLocal rest;          // the rest local transform
+  float inverse_bind[16];   // the skin's inverse bind matrix (column-major), for the engine's own skinning
+  float rest_world[16];     // rest world matrix (column-major)
+};
+
+// Joint count (0 for an asset without skeleton or a null asset).
+uint32_t asset_joint_count(const Asset* asset);
+Status asset_joint_info(const Asset* asset, uint32_t joint, JointInfo* out);
+// Joint index by name, or -1 when absent.
+int32_t find_joint(const Asset* asset, const char* name);
+// The fixed world matrix above the skeleton's roots (column-major; identity when
+// the skin has no non-joint ancestors). Status::invalid_argument without skeleton.
+Status asset_skeleton_above_roots(const Asset* asset, float out[16]);
+// The rest local transforms of every joint (count must be asset_joint_count()).
+Status joint_rest_locals(const Asset* asset, JointLocal* out, size_t count);
+
+// Forward kinematics: `locals` (asset_joint_count() entries) -> joint world
+// matrices, 16 floats per joint (column-major), computed in double from the
+// stored hierarchy and above_roots. Status::bad_transform for a non-finite value,
+// a zero quaternion or a scale not in (0, 1e4].
+Status joint_world_matrices(const Asset* asset, const JointLocal* locals, size_t joint_count, float* world_out);
+
+// Handle transforms from the engine's joint world matrices (16 floats per joint,
+// column-major): for each handle driven by joint j, D = W_j * W_j_rest^-1,
+// A = D's linear part, translation = D(pivot) - pivot, and the rotation vector of
+// D's rotation with angle in [0, 180] degrees (has_rotation_vector = 1). Handles no
+// joint drives are left as they are. A matrix cannot tell 270 degrees from -90:
+// for twists beyond 180 use handle_transforms_from_joints.
+Status handle_transforms_from_joint_worlds(const Asset* asset, const float* joint_worlds, size_t joint_count,
+                                           HandleTransform* handles, size_t handle_count);
+
+// Forward kinematics and handle transforms from joint local transforms, with
+// rotation vectors that go beyond 180 degrees. Writes the joint world matrices
+// (16 floats per joint) and, per joint, the world rotation vector of its delta
+// D_j = W_j W_j_rest^-1 (3 floats per joint), then the driven handles as above.
+// The rotation vector of joint j: its local delta q_rest^-1 q (the rotation applied
+// after the rest rotation) as a rotation vector whose angle 2 atan2(|v|, w) lies in
+// [0, 360) degrees: the quaternion's sign is kept, not canonicalized, so q and -q
+// are different deltas (270 degrees is not -90). In world axes that is
+// c_j = R(W_j_rest) * local vector, carried by the parent's delta: the estimate
+// r_p + R(D_p) c_j, with r_p the parent's vector (zero above a root). The stored
+// vector is the rotation vector of D_j's rotation (so it agrees with A exactly)
+// nearest that estimate, among theta n + 2 pi k n. Exact for twists about one axis
+// along the chain; for mixed bends within 180 degrees it is the principal vector.
+Status handle_transforms_from_joints(const Asset* asset, const JointLocal* locals, size_t joint_count, float* world_out,
+                                     float* rotation_vectors_out, HandleTransform* handles, size_t handle_count);
+
+// Linear blend skinning of the rest positions, the engines' classic method, for
+// comparison: x = sum_j w_j D_j x_rest, n = normalize(sum_j w_j A_j n_rest), with
+// D_j = W_j W_j_rest^-1 from the joint world matrices and the skin weights of the
+// asset (SKIN). This equals glTF skinning sum_j w_j W_j IB_j v_bind when the rest
+// pose is the bind pose. Needs skin_workspace_size() bytes of 64-aligned
+// workspace; writes every render vertex. Status::invalid_argument when the asset
+// has no skin weights.
+size_t skin_workspace_size(const Asset* asset);
+Status skin_linear_blend(const Asset* asset, const float* joint_worlds, size_t joint_count, void* workspace,
+                         size_t workspace_size, const VertexOutput& output);
 
 }  // namespace lrc

@@ -4,6 +4,7 @@
 
 #include "lrc/offline/mesh.hpp"
 #include "lrc/offline/roi_spec.hpp"
+#include "lrc/offline/skin.hpp"
 #include "lrc/offline/topology.hpp"
 
 #include <cstdint>
@@ -32,6 +33,12 @@ struct BakeOptions {
   // Called at the start of every stage when set (lrc-bake prints them to stderr
   // once a bake has run for more than 2 s).
   std::function<void(const BakeProgress&)> progress;
+  // A skinned mesh's rig (ImportedMesh::rig), or null: when set and not empty, the
+  // asset keeps its skeleton (SKEL: names, parents, rest local transforms, inverse
+  // bind matrices, above_roots, and per joint the handle of the same name, if any)
+  // and, when the rig has weights, every welded vertex's influences (SKIN).
+  // Not owned; must outlive the bake_asset() call.
+  const Rig* rig = nullptr;
 };
 
 struct RoiBakeStats {

@@ -1,0 +1,143 @@
+// Double-precision affine transforms and quaternions for the skeleton helpers
+// (skeleton.cpp) and the skeleton section checks (skeleton_check.cpp). No
+// allocation, no dependency.
+#pragma once
+
+#include <cmath>
+
+namespace lrc::detail {
+
+// An affine map x -> L x + t as a 3x4 row-major matrix: m[4 * r + c], column 3 is t.
+struct Affine {
+  double m[12];
+  static Affine identity() { return {{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0}}; }
+};
+
+inline Affine mul(const Affine& a, const Affine& b) {
+  Affine r;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 4; ++j)
+      r.m[4 * i + j] = a.m[4 * i] * b.m[j] + a.m[4 * i + 1] * b.m[4 + j] + a.m[4 * i + 2] * b.m[8 + j];
+    r.m[4 * i + 3] += a.m[4 * i + 3];
+  }
+  return r;
+}
+
+inline double linear_det(const Affine& a) {
+  const double* m = a.m;
+  return m[0] * (m[5] * m[10] - m[6] * m[9]) - m[1] * (m[4] * m[10] - m[6] * m[8]) + m[2] * (m[4] * m[9] - m[5] * m[8]);
+}
+
+inline double linear_norm(const Affine& a) {
+  double s = 0;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) s += a.m[4 * r + c] * a.m[4 * r + c];
+  return std::sqrt(s);
+}
+
+// Inverse of an invertible affine map (the caller checks the determinant).
+inline Affine inverse(const Affine& a) {
+  const double* m = a.m;
+  const double inv_det = 1.0 / linear_det(a);
+  Affine r;
+  r.m[0] = (m[5] * m[10] - m[6] * m[9]) * inv_det;
+  r.m[1] = (m[2] * m[9] - m[1] * m[10]) * inv_det;
+  r.m[2] = (m[1] * m[6] - m[2] * m[5]) * inv_det;
+  r.m[4] = (m[6] * m[8] - m[4] * m[10]) * inv_det;
+  r.m[5] = (m[0] * m[10] - m[2] * m[8]) * inv_det;
+  r.m[6] = (m[2] * m[4] - m[0] * m[6]) * inv_det;
+  r.m[8] = (m[4] * m[9] - m[5] * m[8]) * inv_det;
+  r.m[9] = (m[1] * m[8] - m[0] * m[9]) * inv_det;
+  r.m[10] = (m[0] * m[5] - m[1] * m[4]) * inv_det;
+  for (int i = 0; i < 3; ++i) r.m[4 * i + 3] = -(r.m[4 * i] * m[3] + r.m[4 * i + 1] * m[7] + r.m[4 * i + 2] * m[11]);
+  return r;
+}
+
+// T * R(q) * S with q = (x, y, z, w) of unit length.
+inline Affine from_trs(const double t[3], const double q[4], const double s[3]) {
+  const double x = q[0], y = q[1], z = q[2], w = q[3];
+  const double r[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - z * w),     2 * (x * z + y * w),
+                       2 * (x * y + z * w),     1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
+                       2 * (x * z - y * w),     2 * (y * z + x * w),     1 - 2 * (x * x + y * y)};
+  Affine a;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) a.m[4 * i + j] = r[3 * i + j] * s[j];
+    a.m[4 * i + 3] = t[i];
+  }
+  return a;
+}
+
+// Row-major 4x4 (the file's matrices) <-> Affine; column-major 4x4 float (the API's).
+inline Affine from_row_major4(const double m[16]) {
+  Affine a;
+  for (int k = 0; k < 12; ++k) a.m[k] = m[k];
+  return a;
+}
+inline void to_column_major4(const Affine& a, float out[16]) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) out[4 * c + r] = float(a.m[4 * r + c]);
+  out[3] = out[7] = out[11] = 0;
+  out[15] = 1;
+}
+inline Affine from_column_major4(const float m[16]) {
+  Affine a;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) a.m[4 * r + c] = double(m[4 * c + r]);
+  return a;
+}
+
+inline void quat_mul(const double a[4], const double b[4], double out[4]) {
+  const double x = a[3] * b[0] + a[0] * b[3] + a[1] * b[2] - a[2] * b[1];
+  const double y = a[3] * b[1] - a[0] * b[2] + a[1] * b[3] + a[2] * b[0];
+  const double z = a[3] * b[2] + a[0] * b[1] - a[1] * b[0] + a[2] * b[3];
+  const double w = a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2];
+  out[0] = x, out[1] = y, out[2] = z, out[3] = w;
+}
+
+// Rotation vector of a unit quaternion with the sign kept: angle 2 atan2(|v|, w)
+// in [0, 2 pi), so q and -q give angles theta and 2 pi - theta about opposite axes.
+inline void quat_to_rotation_vector_unwrapped(const double q[4], double out[3]) {
+  const double v = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+  if (!(v > 1e-300)) {
+    out[0] = out[1] = out[2] = 0;  // w = +1: no rotation; w = -1 (a full turn) is also the identity delta
+    return;
+  }
+  const double angle = 2.0 * std::atan2(v, q[3]);
+  for (int k = 0; k < 3; ++k) out[k] = q[k] / v * angle;
+}
+
+// Principal rotation vector (angle in [0, pi]) of a 3x3 rotation given row-major
+// as r[3 * i + j]; tolerant of slight non-orthogonality (Shepperd's method).
+inline void rotation_matrix_to_vector(const double r[9], double out[3]) {
+  double q[4];
+  const double tr = r[0] + r[4] + r[8];
+  if (tr > r[0] && tr > r[4] && tr > r[8]) {
+    const double s = std::sqrt(1.0 + tr) * 2;
+    q[3] = 0.25 * s, q[0] = (r[7] - r[5]) / s, q[1] = (r[2] - r[6]) / s, q[2] = (r[3] - r[1]) / s;
+  } else if (r[0] >= r[4] && r[0] >= r[8]) {
+    const double s = std::sqrt(std::fmax(1.0 + r[0] - r[4] - r[8], 1e-300)) * 2;
+    q[3] = (r[7] - r[5]) / s, q[0] = 0.25 * s, q[1] = (r[1] + r[3]) / s, q[2] = (r[2] + r[6]) / s;
+  } else if (r[4] >= r[8]) {
+    const double s = std::sqrt(std::fmax(1.0 + r[4] - r[0] - r[8], 1e-300)) * 2;
+    q[3] = (r[2] - r[6]) / s, q[0] = (r[1] + r[3]) / s, q[1] = 0.25 * s, q[2] = (r[5] + r[7]) / s;
+  } else {
+    const double s = std::sqrt(std::fmax(1.0 + r[8] - r[0] - r[4], 1e-300)) * 2;
+    q[3] = (r[3] - r[1]) / s, q[0] = (r[2] + r[6]) / s, q[1] = (r[5] + r[7]) / s, q[2] = 0.25 * s;
+  }
+  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  for (double& c : q) c /= n;
+  if (q[3] < 0)
+    for (double& c : q) c = -c;
+  quat_to_rotation_vector_unwrapped(q, out);
+}
+
+// The rotation part of an affine map's linear part: divided by the cube root of
+// its determinant (exact for a rotation times a uniform scale), row-major 3x3.
+inline void rotation_part(const Affine& a, double r[9]) {
+  const double det = linear_det(a);
+  const double inv = det > 0 ? 1.0 / std::cbrt(det) : 1.0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r[3 * i + j] = a.m[4 * i + j] * inv;
+}
+
+}  // namespace lrc::detail
