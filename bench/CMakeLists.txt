@@ -27,3 +27,8 @@ else()
   message(STATUS "CGAL not found: lrc-bench-arap is built without the CGAL comparison")
   target_compile_definitions(lrc-bench-arap PRIVATE LRC_HAVE_CGAL=0)
 endif()
+
+# Skinned characters: lrc (handles from joints, Blend::rotation) beside the runtime's
+# linear blend skinning on the same frames, on the procedural skinned arm.
+add_executable(lrc-bench-skin bench_skin.cpp)
+target_link_libraries(lrc-bench-skin PRIVATE lrc::offline lrc_warnings)

@@ -338,7 +338,71 @@ NormalSets bake_normal_sets(const Mesh& mesh, const std::vector<BakedRoi>& baked
 struct SkeletonTables {
   std::vector<uint8_t> skeleton;  // SKEL: SkeletonHeader + JointRecord[]
   std::vector<uint32_t> skin;     // SKIN: begins, joints, weights (f32 bits)
+  std::vector<uint8_t> animations;  // ANIM: header, clips, channels, times, values
 };
+
+// The rig's clips in the asset's form (docs/format.md "Animations"); the keys are
+// checked here as the loader will, so a bad clip names itself at bake time.
+std::vector<uint8_t> bake_animations(const Rig& rig) {
+  format::AnimationHeader h{};
+  std::vector<format::ClipRecord> clips;
+  std::vector<format::ChannelRecord> channels;
+  std::vector<double> times, values;
+  for (size_t c = 0; c < rig.animations.size(); ++c) {
+    const Animation& a = rig.animations[c];
+    const std::string where = "rig: animation " + std::to_string(c) + " \"" + a.name + "\"";
+    if (a.name.empty() || a.name.size() >= format::kNameCapacity || a.name.find('\0') != std::string::npos)
+      throw Error(where + ": a clip name must be 1 to " + std::to_string(format::kNameCapacity - 1) + " bytes without NUL");
+    for (size_t k = 0; k < c; ++k)
+      if (rig.animations[k].name == a.name) throw Error(where + ": the name is also animation " + std::to_string(k) + "'s");
+    if (a.channels.empty()) throw Error(where + ": no channel");
+    format::ClipRecord r{};
+    copy_name(r.name, a.name);
+    r.channel_begin = uint32_t(channels.size());
+    r.channel_count = uint32_t(a.channels.size());
+    double duration = 0;
+    for (const AnimationChannel& ch : a.channels)
+      if (!ch.times.empty()) duration = std::max(duration, ch.times.back());
+    r.duration = duration;
+    clips.push_back(r);
+    for (size_t k = 0; k < a.channels.size(); ++k) {
+      const AnimationChannel& ch = a.channels[k];
+      const std::string at = where + " channel " + std::to_string(k);
+      if (ch.joint >= rig.skeleton.joints.size()) throw Error(at + ": joint " + std::to_string(ch.joint) + " out of range");
+      const size_t per_key = (ch.path == ChannelPath::rotation ? 4 : 3) * (ch.interpolation == Interpolation::cubic_spline ? 3 : 1);
+      if (ch.times.empty() || ch.values.size() != ch.times.size() * per_key)
+        throw Error(at + ": " + std::to_string(ch.times.size()) + " keys with " + std::to_string(ch.values.size()) + " values (needs " +
+                    std::to_string(per_key) + " per key, at least one key)");
+      for (size_t t = 0; t < ch.times.size(); ++t)
+        if (!(ch.times[t] >= 0 && ch.times[t] <= 1e7) || (t && !(ch.times[t] > ch.times[t - 1])))
+          throw Error(at + ": key " + std::to_string(t) + " time " + std::to_string(ch.times[t]) + " is not increasing and non-negative");
+      for (double v : ch.values)
+        if (!(std::fabs(v) <= 1e7)) throw Error(at + ": a key value is not finite (or beyond 1e7)");
+      format::ChannelRecord cr{};
+      cr.joint = ch.joint;
+      cr.path = uint32_t(ch.path);
+      cr.interpolation = uint32_t(ch.interpolation);
+      cr.key_count = uint32_t(ch.times.size());
+      cr.key_begin = uint32_t(times.size());
+      cr.value_begin = uint32_t(values.size());
+      channels.push_back(cr);
+      times.insert(times.end(), ch.times.begin(), ch.times.end());
+      values.insert(values.end(), ch.values.begin(), ch.values.end());
+    }
+  }
+  h.clip_count = uint32_t(clips.size());
+  h.channel_count = uint32_t(channels.size());
+  h.key_count = uint32_t(times.size());
+  h.value_count = uint32_t(values.size());
+  std::vector<uint8_t> out(sizeof h);
+  std::memcpy(out.data(), &h, sizeof h);
+  auto put = [&out](const void* p, size_t n) { out.insert(out.end(), static_cast<const uint8_t*>(p), static_cast<const uint8_t*>(p) + n); };
+  put(clips.data(), clips.size() * sizeof(format::ClipRecord));
+  put(channels.data(), channels.size() * sizeof(format::ChannelRecord));
+  put(times.data(), times.size() * sizeof(double));
+  put(values.data(), values.size() * sizeof(double));
+  return out;
+}
 
 void copy_matrix(double (&dst)[16], const Eigen::Matrix4d& m) {
   for (int r = 0; r < 4; ++r)
@@ -421,6 +485,7 @@ SkeletonTables bake_skeleton(const Rig& rig, const Mesh& mesh, const std::vector
     }
     h.influence_total = uint32_t(sw.joint.size());
   }
+  if (!rig.animations.empty()) s.animations = bake_animations(rig);
   s.skeleton.resize(sizeof h + records.size() * sizeof(format::JointRecord));
   std::memcpy(s.skeleton.data(), &h, sizeof h);
   std::memcpy(s.skeleton.data() + sizeof h, records.data(), records.size() * sizeof(format::JointRecord));
@@ -468,6 +533,9 @@ std::vector<uint8_t> write_asset(const Mesh& mesh, const RenderTopology& render,
         break;
       case Section::skin_weights:
         if (!skeleton.skin.empty()) w.array(spec.tag, skeleton.skin);
+        break;
+      case Section::animations:
+        if (!skeleton.animations.empty()) w.array(spec.tag, skeleton.animations);
         break;
     }
     // An optional section is written only when the bake has its feature.

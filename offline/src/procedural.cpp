@@ -101,7 +101,7 @@ double smoothstep(double a, double b, double x) {
 
 SkinnedSample make_skinned_arm() {
   SkinnedSample s;
-  const int rings = int(std::lround(kArmLength / 0.04)) + 1;
+  const int rings = int(std::lround(kArmLength / kArmRingStep)) + 1;
   s.mesh = make_bar(24, rings, kArmRadius, kArmLength);
   const Eigen::Vector3d lift(0, 1, 0);
   for (Eigen::Vector3d& p : s.mesh.positions) p += lift;
@@ -139,6 +139,50 @@ SkinnedSample make_skinned_arm() {
     }
     w.begin.push_back(uint32_t(w.joint.size()));
   }
+  // Two clips. "twist": the wrist twists about the forearm's bone to 135 then 270 degrees
+  // (LINEAR, keys at 0, 1, 2 s). "wave": the shoulder swings about x (CUBICSPLINE,
+  // zero tangents, keys at 0, 1, 2 s: 0, 40, 0 degrees) and the wrist's translation
+  // steps out by 0.1 along the bone at 1 s (STEP).
+  auto rotation_key = [](const Eigen::Quaterniond& rest, const Eigen::Vector3d& axis, double degrees) {
+    const Eigen::Quaterniond q = rest * Eigen::Quaterniond(Eigen::AngleAxisd(degrees * kPi / 180, axis));
+    return std::vector<double>{q.x(), q.y(), q.z(), q.w()};
+  };
+  Animation twist;
+  twist.name = "twist";
+  AnimationChannel turn;
+  turn.joint = 2;
+  turn.path = ChannelPath::rotation;
+  turn.times = {0, 1, 2};
+  for (double deg : {0.0, 135.0, 270.0}) {
+    const std::vector<double> q = rotation_key(sk.joints[2].rest.rotation, bone, deg);
+    turn.values.insert(turn.values.end(), q.begin(), q.end());
+  }
+  twist.channels = {turn};
+  twist.duration = 2;
+  Animation wave;
+  wave.name = "wave";
+  AnimationChannel swing;
+  swing.joint = 0;
+  swing.path = ChannelPath::rotation;
+  swing.interpolation = Interpolation::cubic_spline;
+  swing.times = {0, 1, 2};
+  for (double deg : {0.0, 40.0, 0.0}) {
+    const std::vector<double> q = rotation_key(sk.joints[0].rest.rotation, Eigen::Vector3d::UnitX(), deg);
+    swing.values.insert(swing.values.end(), 4, 0.0);  // in-tangent
+    swing.values.insert(swing.values.end(), q.begin(), q.end());
+    swing.values.insert(swing.values.end(), 4, 0.0);  // out-tangent
+  }
+  AnimationChannel reach;
+  reach.joint = 2;
+  reach.path = ChannelPath::translation;
+  reach.interpolation = Interpolation::step;
+  reach.times = {0, 1};
+  const Eigen::Vector3d t0 = sk.joints[2].rest.translation, t1 = t0 + 0.1 * bone;
+  reach.values = {t0.x(), t0.y(), t0.z(), t1.x(), t1.y(), t1.z()};
+  wave.channels = {swing, reach};
+  wave.duration = 2;
+  s.rig.animations = {twist, wave};
+
   RoiSpec roi;
   roi.name = "arm";
   for (uint32_t v = 0; v < s.mesh.positions.size(); ++v) roi.region.push_back(v);

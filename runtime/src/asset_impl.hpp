@@ -41,10 +41,18 @@ struct Asset {
   const uint32_t* skin_begin;       // vertex_count + 1 offsets (null without SKIN)
   const uint32_t* skin_joint;       // influence_total joint indices
   const float* skin_weight;         // influence_total weights
+  // Optional animation clips (ANIM, needs SKEL): null / 0 when the bake has none.
+  const format::AnimationHeader* animation;
+  const format::ClipRecord* clips;
+  const format::ChannelRecord* channels;
+  const double* key_times;
+  const double* key_values;
 };
 
 // Checks the skeleton sections (skeleton_check.cpp) and binds them into `a`; the
 // mesh and handles must be checked first. Absent sections (null) are fine.
 Status check_skeleton(Asset& a, const uint8_t* skel, uint64_t skel_size, const uint8_t* skin, uint64_t skin_size);
+// Checks the animation section (animation.cpp) after the skeleton and binds it.
+Status check_animations(Asset& a, const uint8_t* anim, uint64_t anim_size);
 
 }  // namespace lrc

@@ -470,8 +470,10 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc
   st = check_rois(a, alloc, probe_seed(bytes));
   if (st != Status::ok) return st;
   using format::Section;
-  return check_skeleton(a, sections.at[uint32_t(Section::skeleton)], sections.size[uint32_t(Section::skeleton)],
-                        sections.at[uint32_t(Section::skin_weights)], sections.size[uint32_t(Section::skin_weights)]);
+  st = check_skeleton(a, sections.at[uint32_t(Section::skeleton)], sections.size[uint32_t(Section::skeleton)],
+                      sections.at[uint32_t(Section::skin_weights)], sections.size[uint32_t(Section::skin_weights)]);
+  if (st != Status::ok) return st;
+  return check_animations(a, sections.at[uint32_t(Section::animations)], sections.size[uint32_t(Section::animations)]);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // fields, checked below) and is passed through. The static_asserts below pin the C enums and structs to the C++
 // ones so the two headers cannot drift apart silently.
 #include "lrc/lrc.h"
+#include "lrc/animation.hpp"
 #include "lrc/lrc.hpp"
 
 #include <cstddef>
@@ -88,6 +89,9 @@ LRC_SAME_FIELD(lrc_joint_info, lrc::JointInfo, handle);
 LRC_SAME_FIELD(lrc_joint_info, lrc::JointInfo, rest);
 LRC_SAME_FIELD(lrc_joint_info, lrc::JointInfo, inverse_bind);
 LRC_SAME_FIELD(lrc_joint_info, lrc::JointInfo, rest_world);
+static_assert(sizeof(lrc_animation_info) == sizeof(lrc::AnimationInfo), "lrc_animation_info size");
+LRC_SAME_FIELD(lrc_animation_info, lrc::AnimationInfo, duration);
+LRC_SAME_FIELD(lrc_animation_info, lrc::AnimationInfo, channel_count);
 #undef LRC_SAME_FIELD
 
 lrc_status to_c(Status s) { return static_cast<lrc_status>(s); }
@@ -238,6 +242,14 @@ lrc_status lrc_handle_transforms_from_joints(const lrc_asset* a, const lrc_joint
                                              float* rotation_vectors_out, lrc_handle_transform* handles, size_t handle_count) {
   return to_c(lrc::handle_transforms_from_joints(from_c(a), reinterpret_cast<const lrc::JointLocal*>(locals), joint_count, world_out,
                                                  rotation_vectors_out, reinterpret_cast<lrc::HandleTransform*>(handles), handle_count));
+}
+uint32_t lrc_asset_animation_count(const lrc_asset* a) { return lrc::asset_animation_count(from_c(a)); }
+lrc_status lrc_asset_animation_info(const lrc_asset* a, uint32_t clip, lrc_animation_info* out) {
+  return to_c(lrc::asset_animation_info(from_c(a), clip, reinterpret_cast<lrc::AnimationInfo*>(out)));
+}
+int32_t lrc_find_animation(const lrc_asset* a, const char* name) { return lrc::find_animation(from_c(a), name); }
+lrc_status lrc_sample_animation(const lrc_asset* a, uint32_t clip, float time, lrc_joint_local* locals, size_t joint_count) {
+  return to_c(lrc::sample_animation(from_c(a), clip, time, reinterpret_cast<lrc::JointLocal*>(locals), joint_count));
 }
 size_t lrc_skin_workspace_size(const lrc_asset* a) { return lrc::skin_workspace_size(from_c(a)); }
 lrc_status lrc_skin_linear_blend(const lrc_asset* a, const float* worlds, size_t joint_count, void* workspace, size_t workspace_size,

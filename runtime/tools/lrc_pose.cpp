@@ -2,6 +2,7 @@
 // only the runtime (the way an engine would). --repeat N measures the per-frame job;
 // --instances N --threads T measures a crowd of N instances posed by T threads.
 #include "atomic_file.hpp"
+#include "lrc/animation.hpp"
 #include "lrc/lrc.hpp"
 #include "ply_write.hpp"
 #include "pose_crowd.hpp"
@@ -23,6 +24,7 @@ const char* kUsage =
     "                [--scale s] [--translate x,y,z] [--free-rotation]]... [--blend linear|rotation]\n"
     "                [--normalize auto|never|always] [--refine | --iterations N] -o OUT.obj|OUT.ply [--repeat N]\n"
     "                [--instances N [--threads T]] [--joint NAME --rotate ax,ay,az,deg]... [--skinning lrc|lbs]\n"
+    "                [--animation CLIP --time T]\n"
     "       lrc-pose --help | --version\n"
     "-o by extension: .obj (welded vertices, v and f), .ply (binary little-endian, one vertex per render\n"
     "vertex with position and normal, so normal seams stay split); any other extension is refused (exit 2).\n"
@@ -39,7 +41,8 @@ const char* kUsage =
     "--blend defaults to rotation then). Several --joint flags compose, in order. --handle edits\n"
     "given as well override the joints' transforms for those handles. With no --handle and no --joint\n"
     "the output is the rest pose. --skinning lbs: linear blend skinning of the same joint pose (the\n"
-    "asset's skin weights) instead of lrc, for comparison.\n";
+    "asset's skin weights) instead of lrc, for comparison. --animation CLIP --time T: the joints take\n"
+    "the baked clip's pose at T seconds (held at the ends), then the --joint edits apply on top.\n";
 
 [[noreturn]] void die(const std::string& message) {
   std::fprintf(stderr, "lrc-pose: %s\n", message.c_str());
@@ -119,6 +122,8 @@ int main(int argc, char** argv) {
   std::vector<JointEdit> joint_edits;
   bool last_is_joint = false;  // the target of the next --rotate
   bool blend_given = false, lbs = false;
+  std::string animation;
+  double animation_time = std::nan("");
   lrc::Blend blend = lrc::Blend::linear;
   lrc::Normalize normalize = lrc::Normalize::automatic;
   int repeat = 0;
@@ -156,6 +161,10 @@ int main(int argc, char** argv) {
       std::copy(v.begin(), v.begin() + 3, e.axis);
       e.degrees = v[3];
       e.has_rotation = true;
+    } else if (a == "--animation") {
+      animation = value();
+    } else if (a == "--time") {
+      animation_time = numbers(value(), 1, "--time")[0];
     } else if (a == "--skinning") {
       const std::string k = value();
       if (k == "lbs") lbs = true;
@@ -259,9 +268,25 @@ int main(int argc, char** argv) {
   const uint32_t joint_count = lrc::asset_joint_count(asset);
   std::vector<lrc::JointLocal> locals(joint_count);
   std::vector<float> joint_worlds(16 * size_t(joint_count)), rotation_vectors(3 * size_t(joint_count));
-  if (!joint_edits.empty() || lbs) {
-    if (joint_count == 0) die(asset_path + ": the asset has no skeleton (bake a skinned mesh to use --joint or --skinning lbs)");
+  if (animation.empty() != std::isnan(animation_time)) die("usage: --animation CLIP and --time T go together");
+  if (!joint_edits.empty() || lbs || !animation.empty()) {
+    if (joint_count == 0)
+      die(asset_path + ": the asset has no skeleton (bake a skinned mesh to use --joint, --animation or --skinning lbs)");
     lrc::joint_rest_locals(asset, locals.data(), locals.size());
+    if (!animation.empty()) {
+      const int32_t clip = lrc::find_animation(asset, animation.c_str());
+      if (clip < 0) {
+        std::string known;
+        for (uint32_t k = 0; k < lrc::asset_animation_count(asset); ++k) {
+          lrc::AnimationInfo info;
+          lrc::asset_animation_info(asset, k, &info);
+          known += std::string(known.empty() ? "" : ", ") + info.name;
+        }
+        die("no animation \"" + animation + "\" in " + asset_path + (known.empty() ? " (it has none)" : " (it has: " + known + ")"));
+      }
+      const lrc::Status as = lrc::sample_animation(asset, uint32_t(clip), float(animation_time), locals.data(), locals.size());
+      if (as != lrc::Status::ok) die(std::string("animation sampling failed: ") + lrc::status_message(as));
+    }
     for (const JointEdit& e : joint_edits) {
       if (!e.has_rotation) die("usage: --joint " + e.name + " needs a --rotate ax,ay,az,deg");
       const int32_t j = lrc::find_joint(asset, e.name.c_str());

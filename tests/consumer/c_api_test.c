@@ -206,6 +206,16 @@ int main(int argc, char** argv) {
     CHECK(lrc_find_handle(asset, "noslash") == -1);
     CHECK(lrc_find_handle(asset, NULL) == -1 && lrc_find_handle(NULL, "a/b") == -1);
   }
+  { /* The skeleton API on an asset without a skeleton: empty, refused by name. */
+    lrc_joint_info ji;
+    lrc_joint_local jl;
+    float world[16];
+    memset(&jl, 0, sizeof jl);
+    CHECK(lrc_asset_joint_count(asset) == 0 && lrc_find_joint(asset, "elbow") == -1);
+    CHECK_STATUS(lrc_asset_joint_info(asset, 0, &ji), LRC_STATUS_INVALID_ARGUMENT);
+    CHECK_STATUS(lrc_joint_world_matrices(asset, &jl, 1, world), LRC_STATUS_INVALID_ARGUMENT);
+    CHECK(lrc_skin_workspace_size(asset) == 0 && lrc_asset_animation_count(asset) == 0 && lrc_find_animation(asset, "Walk") == -1);
+  }
 
   /* Transform helpers. */
   {

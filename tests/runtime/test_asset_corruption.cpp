@@ -4,6 +4,7 @@
 // (style.md habit 5 and 9: "after a successful load, Run() can trust the data".)
 #include "lrc/format.hpp"
 #include "lrc/offline/procedural.hpp"
+#include "support/asset_edit.hpp"
 #include "support/pose_buffers.hpp"
 #include "support/pose_harness.hpp"
 
@@ -85,17 +86,8 @@ bool pose_is_finite(const Asset* a) {
 }
 
 // A mutable view of an asset's header, section table and sections.
-struct Edit {
-  std::vector<uint8_t> b;
-  explicit Edit(const std::vector<uint8_t>& bytes) : b(bytes) {}
-  format::Header& header() { return *reinterpret_cast<format::Header*>(b.data()); }
-  format::SectionEntry& entry(uint32_t tag) {
-    auto* t = reinterpret_cast<format::SectionEntry*>(b.data() + sizeof(format::Header));
-    for (uint32_t s = 0; s < header().section_count; ++s)
-      if (t[s].tag == tag) return t[s];
-    FAIL("section not found");
-    return t[0];
-  }
+struct Edit : AssetEdit {
+  using AssetEdit::AssetEdit;
   int entry_index(uint32_t tag) { return int(&entry(tag) - reinterpret_cast<format::SectionEntry*>(b.data() + sizeof(format::Header))); }
   template <class T>
   T* at(uint32_t tag) {
@@ -114,11 +106,6 @@ struct Edit {
     else at<float>(tag)[index] = float(v);
   }
   double scalar(uint32_t tag, size_t index) { return is_double() ? at<double>(tag)[index] : at<float>(tag)[index]; }
-  // Recompute the checksum so that only the structural checks can catch the edit.
-  std::vector<uint8_t>& seal() {
-    header().checksum = format::crc32(b.data() + sizeof(format::Header), b.size() - sizeof(format::Header));
-    return b;
-  }
 };
 
 std::string name_of(Status s) { return status_message(s); }

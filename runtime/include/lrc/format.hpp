@@ -83,6 +83,7 @@ enum SectionTag : uint32_t {
   kSkeleton = fourcc('S', 'K', 'E', 'L'),        // SkeletonHeader, then JointRecord[joint_count]
   kSkinWeights = fourcc('S', 'K', 'I', 'N'),     // u32[vertex_count + 1] begins, u32[influence_total] joints,
                                                  // f32[influence_total] weights (needs SKEL)
+  kAnimations = fourcc('A', 'N', 'I', 'M'),      // AnimationHeader, ClipRecord[], ChannelRecord[], f64 times[], f64 values[] (needs SKEL)
 };
 
 struct Counts {
@@ -161,6 +162,40 @@ struct JointRecord {
 };
 static_assert(sizeof(JointRecord) == 392, "joint record layout");
 
+// ---- Animation clips (optional ANIM section; docs/format.md "Animations") ----
+// Keys as glTF stores them, per channel on one joint's translation, rotation
+// (quaternion x, y, z, w) or scale; cubic-spline keys hold in-tangent, value,
+// out-tangent. The section: AnimationHeader, ClipRecord[clip_count],
+// ChannelRecord[channel_count], double times[key_count], double values[value_count].
+struct AnimationHeader {
+  uint32_t clip_count;     // >= 1
+  uint32_t channel_count;  // sum over clips
+  uint32_t key_count;      // sum over channels
+  uint32_t value_count;    // sum over channels of key_count * components * (3 for cubic spline, else 1)
+};
+static_assert(sizeof(AnimationHeader) == 16, "animation header layout");
+
+struct ClipRecord {
+  char name[kNameCapacity];  // NUL-terminated, non-empty, unique
+  uint32_t channel_begin;    // the previous clips' channels
+  uint32_t channel_count;    // >= 1
+  double duration;           // the largest key time of its channels, seconds
+};
+static_assert(sizeof(ClipRecord) == 64, "clip record layout");
+
+enum class ChannelPath : uint32_t { translation = 0, rotation = 1, scale = 2 };
+enum class Interpolation : uint32_t { linear = 0, step = 1, cubic_spline = 2 };
+
+struct ChannelRecord {
+  uint32_t joint;          // < joint_count
+  uint32_t path;           // ChannelPath
+  uint32_t interpolation;  // Interpolation
+  uint32_t key_count;      // >= 1 (>= 2 not required: one key holds its value)
+  uint32_t key_begin;      // into times: the previous channels' keys
+  uint32_t value_begin;    // into values: the previous channels' values
+};
+static_assert(sizeof(ChannelRecord) == 24, "channel record layout");
+
 // ---- The section table: the one description of the sections that the baker's
 // writer and the runtime's loader both walk (tag, size rule, destination). ----
 
@@ -170,7 +205,7 @@ static_assert(sizeof(JointRecord) == 392, "joint record layout");
 enum class Section : uint32_t {
   counts, rest_positions, render_map, render_faces, rois, handles, handle_vertices, region_map, constraint_source,
   adjacency_begin, adjacency, factor_columns, factor_rows, factor_values, weights, rest_normals, dirty_faces,
-  dirty_vertices, dirty_static, skeleton, skin_weights,
+  dirty_vertices, dirty_static, skeleton, skin_weights, animations,
 };
 
 // Size rule, part 1: the bytes of one element.
@@ -229,6 +264,7 @@ constexpr SectionSpec kSections[] = {
     {Section::dirty_static, kDirtyStatic, Element::f32, 3, Count::dirty_vertex},
     {Section::skeleton, kSkeleton, Element::u32, 1, Count::declared, Presence::optional},
     {Section::skin_weights, kSkinWeights, Element::u32, 1, Count::declared, Presence::optional},
+    {Section::animations, kAnimations, Element::u32, 1, Count::declared, Presence::optional},
 };
 
 constexpr uint32_t kSectionCount = sizeof(kSections) / sizeof(kSections[0]);

@@ -297,6 +297,18 @@ size_t lrc_skin_workspace_size(const lrc_asset* asset);
 lrc_status lrc_skin_linear_blend(const lrc_asset* asset, const float* joint_worlds, size_t joint_count, void* workspace,
                                  size_t workspace_size, const lrc_vertex_output* output);
 
+/* Animation clips (mirrors lrc/animation.hpp). */
+typedef struct lrc_animation_info {
+  const char* name;
+  float duration; /* seconds */
+  uint32_t channel_count;
+} lrc_animation_info;
+uint32_t lrc_asset_animation_count(const lrc_asset* asset);
+lrc_status lrc_asset_animation_info(const lrc_asset* asset, uint32_t clip, lrc_animation_info* out);
+int32_t lrc_find_animation(const lrc_asset* asset, const char* name);
+/* Overwrites the clip's animated channels of locals (lrc_asset_joint_count() entries) at time seconds. */
+lrc_status lrc_sample_animation(const lrc_asset* asset, uint32_t clip, float time, lrc_joint_local* locals, size_t joint_count);
+
 #ifdef __cplusplus
 } /* extern "C" */
 #endif

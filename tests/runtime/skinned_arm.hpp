@@ -1,0 +1,126 @@
+// The procedural skinned arm (offline/procedural.hpp), baked with its rig and
+// loaded, shared by the skeleton tests; plus the geometric measures they use.
+#pragma once
+
+#include "lrc/lrc.hpp"
+#include "lrc/offline/bake.hpp"
+#include "lrc/offline/procedural.hpp"
+#include "support/pose_buffers.hpp"
+#include "support/pose_harness.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace lrc::test {
+
+struct BakedArm {
+  offline::SkinnedSample sample;
+  std::vector<uint8_t> bytes;
+  AssetPtr asset;
+};
+
+inline BakedArm bake_arm(offline::Precision precision = offline::Precision::single) {
+  BakedArm b;
+  b.sample = offline::make_skinned_arm();
+  offline::BakeOptions options;
+  options.precision = precision;
+  options.rig = &b.sample.rig;
+  b.bytes = offline::bake_asset(b.sample.mesh, {}, offline::build_topology(b.sample.mesh), b.sample.rois, options).bytes;
+  Asset* a = nullptr;
+  REQUIRE(load_asset(b.bytes.data(), b.bytes.size(), &a) == Status::ok);
+  b.asset.reset(a);
+  return b;
+}
+
+inline const BakedArm& arm() {
+  static const BakedArm b = bake_arm();
+  return b;
+}
+
+// Caller-side buffers for one skeleton pose: locals, worlds, rotation vectors, handles.
+struct SkeletonPose {
+  const Asset* asset;
+  std::vector<JointLocal> locals;
+  std::vector<float> worlds, rotation_vectors;
+  std::vector<HandleTransform> handles;
+  explicit SkeletonPose(const Asset* a)
+      : asset(a), locals(asset_joint_count(a)), worlds(16 * locals.size()), rotation_vectors(3 * locals.size()),
+        handles(asset_handle_count(a)) {
+    REQUIRE(joint_rest_locals(a, locals.data(), locals.size()) == Status::ok);
+  }
+  // local rotation = rest rotation * R(axis, degrees), the axis in the joint's frame.
+  void rotate(const char* joint, double ax, double ay, double az, double degrees) {
+    const int32_t j = find_joint(asset, joint);
+    REQUIRE(j >= 0);
+    const double n = std::sqrt(ax * ax + ay * ay + az * az), h = degrees * 3.14159265358979323846 / 360.0;
+    const double r[4] = {ax / n * std::sin(h), ay / n * std::sin(h), az / n * std::sin(h), std::cos(h)};
+    float* q = locals[size_t(j)].rotation;
+    const double a[4] = {q[0], q[1], q[2], q[3]};
+    const double out[4] = {a[3] * r[0] + a[0] * r[3] + a[1] * r[2] - a[2] * r[1], a[3] * r[1] - a[0] * r[2] + a[1] * r[3] + a[2] * r[0],
+                           a[3] * r[2] + a[0] * r[1] - a[1] * r[0] + a[2] * r[3], a[3] * r[3] - a[0] * r[0] - a[1] * r[1] - a[2] * r[2]};
+    for (int k = 0; k < 4; ++k) q[k] = float(out[k]);
+  }
+  Status solve() {
+    return handle_transforms_from_joints(asset, locals.data(), locals.size(), worlds.data(), rotation_vectors.data(), handles.data(),
+                                         handles.size());
+  }
+  std::vector<Eigen::Vector3d> lrc(Blend blend = Blend::rotation, uint32_t iterations = 0) {
+    REQUIRE(solve() == Status::ok);
+    if (iterations == 0) return pose(asset, handles, blend);
+    PoseBuffers b(asset);
+    b.handles = handles;
+    PoseJob job = b.job(blend);
+    job.iterations = iterations;
+    REQUIRE(job.run() == Status::ok);
+    std::vector<Eigen::Vector3d> x(asset_vertex_count(asset));
+    const uint32_t* map = asset_render_to_vertex(asset);
+    for (uint32_t r = 0; r < asset_render_vertex_count(asset); ++r) x[map[r]] = Eigen::Vector3d(b.positions[3 * r], b.positions[3 * r + 1], b.positions[3 * r + 2]);
+    return x;
+  }
+  std::vector<Eigen::Vector3d> lbs() {
+    REQUIRE(solve() == Status::ok);
+    const uint32_t n = asset_render_vertex_count(asset);
+    std::vector<float> p(3 * size_t(n)), nr(3 * size_t(n));
+    const size_t ws = skin_workspace_size(asset);
+    void* w = std::aligned_alloc(kWorkspaceAlignment, ws);
+    VertexOutput out;
+    out.positions = p.data();
+    out.normals = nr.data();
+    out.vertex_count = n;
+    const Status s = skin_linear_blend(asset, worlds.data(), locals.size(), w, ws, out);
+    std::free(w);
+    REQUIRE(s == Status::ok);
+    std::vector<Eigen::Vector3d> x(asset_vertex_count(asset));
+    const uint32_t* map = asset_render_to_vertex(asset);
+    for (uint32_t r = 0; r < n; ++r) x[map[r]] = Eigen::Vector3d(p[3 * r], p[3 * r + 1], p[3 * r + 2]);
+    return x;
+  }
+};
+
+// The "v x y z" lines of an OBJ text (lrc-pose's output), in order.
+inline std::vector<Eigen::Vector3d> obj_positions(const std::string& text) {
+  std::vector<Eigen::Vector3d> x;
+  std::istringstream s(text);
+  for (std::string line; std::getline(s, line);) {
+    if (line.rfind("v ", 0) != 0) continue;
+    std::istringstream l(line.substr(2));
+    Eigen::Vector3d p;
+    l >> p.x() >> p.y() >> p.z();
+    x.push_back(p);
+  }
+  return x;
+}
+
+// Signed volume of a closed mesh.
+inline double volume(const std::vector<Eigen::Vector3d>& x, const std::vector<offline::Face>& faces) {
+  double v = 0;
+  for (const offline::Face& f : faces) v += x[f[0]].dot(x[f[1]].cross(x[f[2]])) / 6.0;
+  return v;
+}
+
+}  // namespace lrc::test
