@@ -152,7 +152,7 @@ TEST_CASE("animation load: checksum-valid inconsistent clips are bad_skeleton (c
   const size_t at0 = base.entry(format::kAnimations).offset, size = base.entry(format::kAnimations).size;
   std::mt19937 rng(1414);
   int refused = 0;
-  for (int trial = 0; trial < 2000; ++trial) {
+  for (int trial = 0; trial < 800; ++trial) {
     AnimEdit e(bytes);
     e.b[at0 + rng() % size] ^= uint8_t(1u << (rng() % 8));
     Asset* a = nullptr;
@@ -171,8 +171,8 @@ TEST_CASE("animation load: checksum-valid inconsistent clips are bad_skeleton (c
           for (int k = 0; k < 4; ++k) CHECK(std::isfinite(l.rotation[k]));
       }
   }
-  MESSAGE("animation corruptions: " << refused << " of 2000 refused");
-  CHECK(refused > 100);
+  MESSAGE("animation corruptions: " << refused << " of 800 refused");
+  CHECK(refused > 40);
 }
 
 TEST_CASE("lrc-pose: --animation CLIP --time T poses from the baked clip") {

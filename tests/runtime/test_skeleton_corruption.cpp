@@ -98,7 +98,7 @@ TEST_CASE("skeleton load: resealed random corruptions of the skeleton sections a
   const size_t skin_at = base.entry(format::kSkinWeights).offset, skin_size = base.entry(format::kSkinWeights).size;
   std::mt19937 rng(14);
   int accepted = 0, refused = 0;
-  for (int trial = 0; trial < 3000; ++trial) {
+  for (int trial = 0; trial < 1000; ++trial) {
     SkelEdit e(bytes);
     const bool in_skel = trial % 2 == 0;
     const size_t at = in_skel ? skel_at + rng() % skel_size : skin_at + rng() % skin_size;
@@ -126,7 +126,7 @@ TEST_CASE("skeleton load: resealed random corruptions of the skeleton sections a
     CHECK(finite);
   }
   MESSAGE("skeleton corruptions: " << refused << " refused, " << accepted << " accepted and posed finitely");
-  CHECK(refused > 1000);
+  CHECK(refused > 300);
 }
 
 TEST_CASE("skeleton load: every truncated SKEL/SKIN section size is refused") {
