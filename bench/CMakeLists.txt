@@ -35,3 +35,7 @@ add_executable(lrc-bench-crowd bench_crowd.cpp ${PROJECT_SOURCE_DIR}/runtime/too
 target_link_libraries(lrc-bench-crowd PRIVATE lrc::offline lrc_tool_support lrc_warnings Threads::Threads)
 target_include_directories(lrc-bench-crowd PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src ${PROJECT_SOURCE_DIR}/runtime/tools)
 target_compile_definitions(lrc-bench-crowd PRIVATE LRC_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+# Skinned characters: lrc (handles from joints, Blend::rotation) beside the runtime's
+# linear blend skinning on the same frames, on the procedural skinned arm.
+add_executable(lrc-bench-skin bench_skin.cpp)
+target_link_libraries(lrc-bench-skin PRIVATE lrc::offline lrc_warnings)

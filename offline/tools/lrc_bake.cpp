@@ -166,6 +166,7 @@ int main(int argc, char** argv) {
         std::printf("rig from skin: %zu joints, %zu handles (core weight %g), %zu handle vertices, %zu free\n", rig_report.joints,
                     rig_report.handles, rig_options.core_weight, rig_report.handle_vertices, rig_report.free_vertices);
     }
+    options.rig = &imported.rig;  // a skinned mesh keeps its skeleton in the asset
     const BakeResult result = bake_asset(imported.mesh, imported.render, topo, rois, options);
     for (const auto& w : result.warnings) std::cerr << "lrc-bake: warning: " << w << "\n";
     write_verified_asset(out_path, result.bytes);

@@ -82,6 +82,11 @@ enum SectionTag : uint32_t {
   // Optional: present only in bakes with Laplacian edge weights (lrc-bake --weights cotangent).
   kEdgeWeights = fourcc('E', 'W', 'G', 'T'),     // scalar[adjacency_total]: per ADJI entry i -> j, w_ij (symmetric, > 0);
                                                  // absent: every w_ij = 1 (the paper's uniform Laplacian)
+  // Optional: the skeleton of a skinned asset (docs/format.md "Skeleton").
+  kSkeleton = fourcc('S', 'K', 'E', 'L'),        // SkeletonHeader, then JointRecord[joint_count]
+  kSkinWeights = fourcc('S', 'K', 'I', 'N'),     // u32[vertex_count + 1] begins, u32[influence_total] joints,
+                                                 // f32[influence_total] weights (needs SKEL)
+  kAnimations = fourcc('A', 'N', 'I', 'M'),      // AnimationHeader, ClipRecord[], ChannelRecord[], f64 times[], f64 values[] (needs SKEL)
 };
 
 // Bounds on EWGT that the loader enforces (the baker's clamps keep well inside):
@@ -140,6 +145,66 @@ struct HandleRecord {
 };
 static_assert(sizeof(HandleRecord) == 96, "handle record layout");
 
+// ---- Skeleton (optional SKEL and SKIN sections; docs/format.md "Skeleton") ----
+// World space is the rest positions' space: a joint's rest world matrix maps its
+// local frame into the space where RPOS lives. Matrices are 4x4, row-major, affine
+// (last row 0 0 0 1), always double whatever the scalar size.
+constexpr uint32_t kNoJoint = 0xFFFFFFFFu;  // parent of a root joint
+
+struct SkeletonHeader {
+  uint32_t joint_count;      // >= 1; the section is sizeof(SkeletonHeader) + joint_count * sizeof(JointRecord) bytes
+  uint32_t influence_total;  // entries of SKIN (0 exactly when SKIN is absent)
+  uint32_t reserved[2];      // zero
+  double above_roots[16];    // fixed world transform above the roots: rest world of a root = above_roots * local
+};
+static_assert(sizeof(SkeletonHeader) == 144, "skeleton header layout");
+
+struct JointRecord {
+  char name[kNameCapacity];  // NUL-terminated, non-empty, unique within the skeleton
+  uint32_t parent;           // kNoJoint (a root) or a smaller joint index: parents before children
+  uint32_t handle;           // the handle this joint drives (global index), or kNoHandle
+  double rest_translation[3];
+  double rest_rotation[4];   // unit quaternion x, y, z, w
+  double rest_scale[3];      // positive
+  double inverse_bind[16];   // the skin's inverse bind matrix (kept for the engine; the runtime does not use it)
+  double rest_world[16];     // parent's rest_world (above_roots for a root) * T * R * S, checked at load
+};
+static_assert(sizeof(JointRecord) == 392, "joint record layout");
+
+// ---- Animation clips (optional ANIM section; docs/format.md "Animations") ----
+// Keys as glTF stores them, per channel on one joint's translation, rotation
+// (quaternion x, y, z, w) or scale; cubic-spline keys hold in-tangent, value,
+// out-tangent. The section: AnimationHeader, ClipRecord[clip_count],
+// ChannelRecord[channel_count], double times[key_count], double values[value_count].
+struct AnimationHeader {
+  uint32_t clip_count;     // >= 1
+  uint32_t channel_count;  // sum over clips
+  uint32_t key_count;      // sum over channels
+  uint32_t value_count;    // sum over channels of key_count * components * (3 for cubic spline, else 1)
+};
+static_assert(sizeof(AnimationHeader) == 16, "animation header layout");
+
+struct ClipRecord {
+  char name[kNameCapacity];  // NUL-terminated, non-empty, unique
+  uint32_t channel_begin;    // the previous clips' channels
+  uint32_t channel_count;    // >= 1
+  double duration;           // the largest key time of its channels, seconds
+};
+static_assert(sizeof(ClipRecord) == 64, "clip record layout");
+
+enum class ChannelPath : uint32_t { translation = 0, rotation = 1, scale = 2 };
+enum class Interpolation : uint32_t { linear = 0, step = 1, cubic_spline = 2 };
+
+struct ChannelRecord {
+  uint32_t joint;          // < joint_count
+  uint32_t path;           // ChannelPath
+  uint32_t interpolation;  // Interpolation
+  uint32_t key_count;      // >= 1 (>= 2 not required: one key holds its value)
+  uint32_t key_begin;      // into times: the previous channels' keys
+  uint32_t value_begin;    // into values: the previous channels' values
+};
+static_assert(sizeof(ChannelRecord) == 24, "channel record layout");
+
 // ---- The section table: the one description of the sections that the baker's
 // writer and the runtime's loader both walk (tag, size rule, destination). ----
 
@@ -150,7 +215,7 @@ enum class Section : uint32_t {
   counts, rest_positions, render_map, render_faces, rois, handles, handle_vertices, region_map, constraint_source,
   adjacency_begin, adjacency, factor_columns, factor_rows, factor_values, weights, rest_normals, dirty_faces,
   dirty_vertices, dirty_static,
-  edge_weights,
+  edge_weights, skeleton, skin_weights, animations,
 };
 
 // Size rule, part 1: the bytes of one element.
@@ -208,6 +273,9 @@ constexpr SectionSpec kSections[] = {
     {Section::dirty_vertices, kDirtyVertices, Element::u32, 1, Count::dirty_vertex},
     {Section::dirty_static, kDirtyStatic, Element::f32, 3, Count::dirty_vertex},
     {Section::edge_weights, kEdgeWeights, Element::scalar, 1, Count::adjacency, Presence::optional},
+    {Section::skeleton, kSkeleton, Element::u32, 1, Count::declared, Presence::optional},
+    {Section::skin_weights, kSkinWeights, Element::u32, 1, Count::declared, Presence::optional},
+    {Section::animations, kAnimations, Element::u32, 1, Count::declared, Presence::optional},
 };
 
 constexpr uint32_t kSectionCount = sizeof(kSections) / sizeof(kSections[0]);
