@@ -331,10 +331,124 @@ NormalSets bake_normal_sets(const Mesh& mesh, const std::vector<BakedRoi>& baked
   return n;
 }
 
+// The optional render-attribute sections (docs/format.md): UV sets, normal groups
+// (only when the authored normals split a welded vertex), rest tangents
+// orthonormalized against the rest normal the runtime computes for their group.
+struct RenderSections {
+  std::vector<float> uvs;         // set-major
+  std::vector<uint32_t> groups;   // the whole kNormalGroups section, floats as bits
+  std::vector<float> tangents;
+};
+
+// The groups renumbered densely in first-appearance order; empty when every
+// welded vertex has exactly one group (the welded-vertex normals are the same thing).
+std::vector<uint32_t> compact_groups(const std::vector<uint32_t>& groups, const RenderTopology& render, size_t vertex_count) {
+  std::vector<uint32_t> out(groups.size());
+  std::vector<int64_t> dense;
+  std::vector<int64_t> group_vertex;  // the welded vertex of each dense group
+  std::vector<uint8_t> vertex_seen(vertex_count, 0);
+  bool split = false;
+  for (size_t r = 0; r < groups.size(); ++r) {
+    if (groups[r] >= dense.size()) dense.resize(size_t(groups[r]) + 1, -1);
+    int64_t& d = dense[groups[r]];
+    const uint32_t v = render.render_to_vertex[r];
+    if (d < 0) {
+      d = int64_t(group_vertex.size());
+      group_vertex.push_back(v);
+      split = split || vertex_seen[v];
+      vertex_seen[v] = 1;
+    } else if (group_vertex[size_t(d)] != v) {
+      throw Error("normal group " + std::to_string(groups[r]) + " spans welded vertices " + std::to_string(group_vertex[size_t(d)]) + " and " +
+                  std::to_string(v));
+    }
+    out[r] = uint32_t(d);
+  }
+  return split ? out : std::vector<uint32_t>();
+}
+
+template <class T>
+void append_bits(std::vector<uint32_t>& to, const T& value) {
+  static_assert(sizeof(T) == 4, "32-bit values");
+  uint32_t bits;
+  std::memcpy(&bits, &value, 4);
+  to.push_back(bits);
+}
+
+RenderSections bake_render_sections(const Mesh& mesh, const RenderTopology& render, const RenderAttributes& attributes,
+                                    const NormalSets& normals) {
+  RenderSections out;
+  const size_t nr = render.render_to_vertex.size();
+  if (attributes.uv_sets.size() > format::kMaxUvSets)
+    throw Error(std::to_string(attributes.uv_sets.size()) + " UV sets (an asset holds at most " + std::to_string(format::kMaxUvSets) + ")");
+  for (size_t set = 0; set < attributes.uv_sets.size(); ++set) {
+    if (attributes.uv_sets[set].size() != nr)
+      throw Error("UV set " + std::to_string(set) + " has " + std::to_string(attributes.uv_sets[set].size()) + " entries for " +
+                  std::to_string(nr) + " render vertices");
+    for (const Eigen::Vector2f& uv : attributes.uv_sets[set]) out.uvs.insert(out.uvs.end(), {uv.x(), uv.y()});
+  }
+  if (!attributes.normal_groups.empty() && attributes.normal_groups.size() != nr) throw Error("normal groups do not cover the render vertices");
+  if (!attributes.tangents.empty() && attributes.tangents.size() != nr) throw Error("tangents do not cover the render vertices");
+  const std::vector<uint32_t> group = attributes.normal_groups.empty() ? std::vector<uint32_t>()
+                                                                       : compact_groups(attributes.normal_groups, render, mesh.positions.size());
+
+  // Rest normal of every group: area-weighted over the faces with a corner in it.
+  std::vector<Eigen::Vector3d> rest;
+  if (!group.empty()) {
+    const uint32_t group_count = *std::max_element(group.begin(), group.end()) + 1;
+    std::vector<Eigen::Vector3d> sum(group_count, Eigen::Vector3d::Zero()), fixed_sum(group_count, Eigen::Vector3d::Zero());
+    std::vector<uint8_t> dirty(group_count, 0);
+    size_t next_dirty = 0;
+    for (uint32_t f = 0; f < render.faces.size(); ++f) {
+      const Face& face = mesh.faces[f];
+      const Eigen::Vector3d c = (mesh.positions[face[1]] - mesh.positions[face[0]]).cross(mesh.positions[face[2]] - mesh.positions[face[0]]);
+      const bool is_dirty = next_dirty < normals.dirty_faces.size() && normals.dirty_faces[next_dirty] == f;
+      next_dirty += is_dirty;
+      for (uint32_t r : render.faces[f]) {
+        sum[group[r]] += c;
+        if (is_dirty) dirty[group[r]] = 1;
+        else fixed_sum[group[r]] += c;
+      }
+    }
+    for (const Eigen::Vector3d& g : sum) rest.push_back(g.norm() > 0 ? Eigen::Vector3d(g.normalized()) : Eigen::Vector3d::Zero());
+    format::NormalGroupsHeader h{};
+    h.group_count = group_count;
+    for (uint8_t d : dirty) h.dirty_group_count += d;
+    out.groups.resize(sizeof h / 4);
+    std::memcpy(out.groups.data(), &h, sizeof h);
+    out.groups.insert(out.groups.end(), group.begin(), group.end());
+    for (const Eigen::Vector3d& g : rest)
+      for (int k = 0; k < 3; ++k) append_bits(out.groups, float(g[k]));
+    for (uint32_t g = 0; g < group_count; ++g)
+      if (dirty[g]) out.groups.push_back(g);
+    for (uint32_t g = 0; g < group_count; ++g)
+      if (dirty[g])
+        for (int k = 0; k < 3; ++k) append_bits(out.groups, float(fixed_sum[g][k]));
+  }
+
+  // Tangents: Gram-Schmidt against the group's (or welded vertex's) rest normal, so
+  // that an undeformed pose gives them back; a degenerate one becomes any unit
+  // vector perpendicular to the normal.
+  for (size_t r = 0; r < attributes.tangents.size(); ++r) {
+    const Eigen::Vector4f& t4 = attributes.tangents[r];
+    const size_t v = render.render_to_vertex[r];
+    const Eigen::Vector3d n = group.empty() ? Eigen::Vector3d(normals.rest_normals[3 * v], normals.rest_normals[3 * v + 1], normals.rest_normals[3 * v + 2])
+                                            : rest[group[r]];
+    Eigen::Vector3d t = t4.head<3>().cast<double>();
+    t -= n.dot(t) * n;
+    if (!(t.norm() > 1e-6)) {
+      t = n.unitOrthogonal();
+      if (!(n.norm() > 0)) t = Eigen::Vector3d::UnitX();
+    }
+    t.normalize();
+    out.tangents.insert(out.tangents.end(), {float(t.x()), float(t.y()), float(t.z()), t4.w() < 0 ? -1.0f : 1.0f});
+  }
+  return out;
+}
+
 // Every section in format::kSections order, each checked against the table's size
 // rule, then the header with its checksum.
 std::vector<uint8_t> write_asset(const Mesh& mesh, const RenderTopology& render, const AssetTables& t, const NormalSets& n,
-                                 bool as_double) {
+                                 const RenderSections& rs, bool as_double) {
   const uint32_t scalar = as_double ? 8 : 4;
   std::vector<double> rest(3 * mesh.positions.size());
   for (size_t i = 0; i < mesh.positions.size(); ++i)
@@ -369,6 +483,9 @@ std::vector<uint8_t> write_asset(const Mesh& mesh, const RenderTopology& render,
       case Section::dirty_faces: w.array(spec.tag, n.dirty_faces); break;
       case Section::dirty_vertices: w.array(spec.tag, n.dirty_vertices); break;
       case Section::dirty_static: w.scalars(spec.tag, n.dirty_static, false); break;
+      case Section::render_uvs: if (!rs.uvs.empty()) w.array(spec.tag, rs.uvs); break;
+      case Section::normal_groups: if (!rs.groups.empty()) w.array(spec.tag, rs.groups); break;
+      case Section::rest_tangents: if (!rs.tangents.empty()) w.array(spec.tag, rs.tangents); break;
     }
     // An optional section is written only when the bake has its feature.
     const bool written = w.table.size() == written_before + 1;
@@ -406,6 +523,11 @@ std::vector<uint8_t> write_asset(const Mesh& mesh, const RenderTopology& render,
 
 BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const Topology& topo, const std::vector<RoiSpec>& specs,
                       const BakeOptions& options) {
+  return bake_asset(mesh, render_in, RenderAttributes{}, topo, specs, options);
+}
+
+BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const RenderAttributes& attributes, const Topology& topo,
+                      const std::vector<RoiSpec>& specs, const BakeOptions& options) {
   static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the asset writer emits host-order (little-endian) arrays");
   if (specs.empty()) throw Error("no ROI to bake");
   if (mesh.positions.size() > 0xFFFFFFF0u) throw Error("mesh too large for 32-bit indices");
@@ -420,7 +542,8 @@ BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const T
   progress.report("normals", specs.size(), nullptr);
   const NormalSets normals = bake_normal_sets(mesh, baked, tables.counts);
   progress.report("writing", specs.size(), nullptr);
-  result.bytes = write_asset(mesh, render, tables, normals, as_double);
+  const RenderSections render_sections = bake_render_sections(mesh, render, attributes, normals);
+  result.bytes = write_asset(mesh, render, tables, normals, render_sections, as_double);
   return result;
 }
 

@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <climits>
+#include <cmath>
 #include <cstring>
 #include <exception>
 #include <filesystem>
@@ -403,6 +404,133 @@ void check_glb_bin_chunk(std::string_view bytes, const std::string& name) {
                 std::to_string(bin_header + 8) + ") runs past the end of the file (" + std::to_string(end) + " bytes)");
 }
 
+// ---- Render attributes, per primitive (TEXCOORD_n, NORMAL, TANGENT) ----
+
+// One primitive's render attributes, indexed like its POSITION accessor.
+struct PrimitiveAttributes {
+  size_t vertex_begin = 0, vertex_count = 0;  // in the concatenated render vertex list
+  size_t face_begin = 0, face_end = 0;        // in RenderTopology::faces
+  std::vector<std::vector<Eigen::Vector2f>> uv_sets;
+  std::vector<Eigen::Vector3f> normals;   // empty: no NORMAL, flat-shaded by glTF's definition
+  std::vector<Eigen::Vector4f> tangents;  // empty: no TANGENT
+};
+
+// `components` floats per element of accessor `index`: FLOAT, or (for texture
+// coordinates, as glTF allows) normalized UNSIGNED_BYTE / UNSIGNED_SHORT.
+std::vector<float> read_floats(const GltfReader& reader, int index, int type, int components, bool allow_normalized, size_t count,
+                               const std::string& what) {
+  const tinygltf::Accessor& accessor = reader.accessor(index, what);
+  if (accessor.type != type) reader.fail(what + ": accessor " + std::to_string(index) + " has the wrong type (VEC" + std::to_string(components) + " expected)");
+  size_t size = 4;
+  if (accessor.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && allow_normalized && accessor.normalized) size = 1;
+  else if (accessor.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT && allow_normalized && accessor.normalized) size = 2;
+  else if (accessor.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
+    reader.fail(what + ": component type " + std::to_string(accessor.componentType) + " is not supported (FLOAT" +
+                (allow_normalized ? ", or normalized UNSIGNED_BYTE/UNSIGNED_SHORT)" : ")"));
+  const AccessorData data = reader.view(index, size * size_t(components), what);
+  if (data.count != count)
+    reader.fail(what + ": " + std::to_string(data.count) + " elements, but POSITION has " + std::to_string(count));
+  std::vector<float> out(count * size_t(components));
+  for (size_t v = 0; v < count; ++v)
+    for (int c = 0; c < components; ++c) {
+      const unsigned char* p = data.data + v * data.stride + size_t(c) * size;
+      float value = 0;
+      if (size == 4) std::memcpy(&value, p, 4);
+      else if (size == 2) { uint16_t u; std::memcpy(&u, p, 2); value = float(u) / 65535.0f; }
+      else value = float(*p) / 255.0f;
+      if (!std::isfinite(value)) reader.fail(what + ": vertex " + std::to_string(v) + " has a non-finite value");
+      out[v * size_t(components) + size_t(c)] = value;
+    }
+  return out;
+}
+
+PrimitiveAttributes read_primitive_attributes(const GltfReader& reader, const tinygltf::Primitive& primitive, size_t count,
+                                              const std::string& what) {
+  PrimitiveAttributes out;
+  out.vertex_count = count;
+  for (int set = 0;; ++set) {
+    const auto found = primitive.attributes.find("TEXCOORD_" + std::to_string(set));
+    if (found == primitive.attributes.end()) break;
+    const std::vector<float> f = read_floats(reader, found->second, TINYGLTF_TYPE_VEC2, 2, true, count, what + " TEXCOORD_" + std::to_string(set));
+    std::vector<Eigen::Vector2f>& uv = out.uv_sets.emplace_back(count);
+    for (size_t v = 0; v < count; ++v) uv[v] = {f[2 * v], f[2 * v + 1]};
+  }
+  const auto normal = primitive.attributes.find("NORMAL");
+  if (normal != primitive.attributes.end()) {
+    const std::vector<float> f = read_floats(reader, normal->second, TINYGLTF_TYPE_VEC3, 3, false, count, what + " NORMAL");
+    out.normals.resize(count);
+    for (size_t v = 0; v < count; ++v) out.normals[v] = {f[3 * v], f[3 * v + 1], f[3 * v + 2]};
+  }
+  const auto tangent = primitive.attributes.find("TANGENT");
+  if (tangent != primitive.attributes.end()) {
+    const std::vector<float> f = read_floats(reader, tangent->second, TINYGLTF_TYPE_VEC4, 4, false, count, what + " TANGENT");
+    out.tangents.resize(count);
+    for (size_t v = 0; v < count; ++v) {
+      out.tangents[v] = {f[4 * v], f[4 * v + 1], f[4 * v + 2], f[4 * v + 3]};
+      if (std::fabs(std::fabs(f[4 * v + 3]) - 1.0f) > 1e-3f)
+        reader.fail(what + " TANGENT: vertex " + std::to_string(v) + " has handedness w = " + std::to_string(f[4 * v + 3]) + " (glTF requires +1 or -1)");
+    }
+  }
+  return out;
+}
+
+// Per render vertex (after the flat split) its authored normal (NaN x: none) and
+// whether it is a flat-shaded corner (a group of its own).
+struct AuthoredNormals {
+  std::vector<Eigen::Vector3f> normals;
+  std::vector<uint8_t> flat;
+};
+
+// Builds the render attributes of every primitive and splits the corners of
+// flat-shaded primitives (no NORMAL) into render vertices of their own, so each
+// face corner can carry its face's normal. Runs after the welding, so the welded
+// mesh is the same as without attributes; rewrites the render topology only.
+AuthoredNormals apply_primitive_attributes(const std::vector<PrimitiveAttributes>& prims, RenderTopology& render, RenderAttributes& out,
+                                           std::vector<std::string>& warnings, const std::string& name) {
+  size_t sets = 0;
+  bool all_tangents = !prims.empty(), any_tangents = false, any_uv_missing = false;
+  for (const PrimitiveAttributes& p : prims) {
+    sets = std::max(sets, p.uv_sets.size());
+    all_tangents = all_tangents && !p.tangents.empty();
+    any_tangents = any_tangents || !p.tangents.empty();
+  }
+  for (const PrimitiveAttributes& p : prims) any_uv_missing = any_uv_missing || p.uv_sets.size() < sets;
+  if (any_uv_missing) warnings.push_back(name + ": some primitives lack TEXCOORD sets others have: their texture coordinates are 0");
+  if (any_tangents && !all_tangents) warnings.push_back(name + ": TANGENT ignored (not every primitive has it)");
+  std::vector<uint32_t> new_map;
+  std::vector<Face> new_faces;
+  AuthoredNormals authored;
+  out.uv_sets.assign(sets, {});
+  const auto push = [&](const PrimitiveAttributes& p, size_t v, bool flat) {
+    new_map.push_back(render.render_to_vertex[p.vertex_begin + v]);
+    for (size_t s = 0; s < sets; ++s) out.uv_sets[s].push_back(s < p.uv_sets.size() ? p.uv_sets[s][v] : Eigen::Vector2f::Zero());
+    if (all_tangents) out.tangents.push_back(p.tangents[v]);
+    authored.normals.push_back(flat ? Eigen::Vector3f::Constant(std::nanf("")) : p.normals[v]);
+    authored.flat.push_back(flat);
+    return uint32_t(new_map.size() - 1);
+  };
+  for (const PrimitiveAttributes& p : prims) {
+    if (!p.normals.empty()) {
+      const uint32_t begin = uint32_t(new_map.size());
+      for (size_t v = 0; v < p.vertex_count; ++v) push(p, v, false);
+      for (size_t f = p.face_begin; f < p.face_end; ++f) {
+        Face face = render.faces[f];
+        for (uint32_t& c : face) c = c - uint32_t(p.vertex_begin) + begin;
+        new_faces.push_back(face);
+      }
+      continue;
+    }
+    for (size_t f = p.face_begin; f < p.face_end; ++f) {  // flat: one render vertex per corner
+      Face face;
+      for (int c = 0; c < 3; ++c) face[c] = push(p, render.faces[f][c] - p.vertex_begin, true);
+      new_faces.push_back(face);
+    }
+  }
+  render.render_to_vertex = std::move(new_map);
+  render.faces = std::move(new_faces);
+  return authored;
+}
+
 }  // namespace
 
 ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string& name, const std::string& base_dir,
@@ -448,6 +576,7 @@ ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string&
 
   ImportedMesh result;
   std::vector<Eigen::Vector3f> render_positions;
+  std::vector<PrimitiveAttributes> primitive_attributes;
   size_t skipped = 0, with_targets = 0;
   for (size_t p = 0; p < gltf_mesh.primitives.size(); ++p) {
     const tinygltf::Primitive& primitive = gltf_mesh.primitives[p];
@@ -473,11 +602,15 @@ ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string&
       if (!point.allFinite()) reader.fail(what + ": vertex " + std::to_string(v) + " has a non-finite coordinate");
       render_positions.push_back(point);
     }
+    PrimitiveAttributes& attributes = primitive_attributes.emplace_back(read_primitive_attributes(reader, primitive, data.count, what));
+    attributes.vertex_begin = offset;
+    attributes.face_begin = result.render.faces.size();
     const std::vector<uint32_t> corners = primitive_indices(reader, primitive, data.count, what);
     for (Face face : primitive_triangles(corners, mode, reader, what)) {
       for (uint32_t& index : face) index += static_cast<uint32_t>(offset);
       result.render.faces.push_back(face);
     }
+    attributes.face_end = result.render.faces.size();
   }
   if (result.render.faces.empty())
     throw Error(name + ": no faces (glTF mesh " + std::to_string(mesh_index) + " has no triangles)");
@@ -495,6 +628,9 @@ ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string&
   for (const Face& face : result.render.faces)
     result.mesh.faces.push_back({result.render.render_to_vertex[face[0]], result.render.render_to_vertex[face[1]],
                                  result.render.render_to_vertex[face[2]]});
+
+  const AuthoredNormals authored = apply_primitive_attributes(primitive_attributes, result.render, result.attributes, result.warnings, name);
+  result.attributes.normal_groups = normal_groups_from(result.render.render_to_vertex, authored.normals, authored.flat);
 
   if (skipped) result.warnings.push_back(name + ": " + std::to_string(skipped) + " point/line primitive(s) skipped");
   if (with_targets) result.warnings.push_back(name + ": morph targets ignored (POSITION used as stored)");

@@ -11,6 +11,7 @@
 #include "import_text.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 namespace lrc::offline::detail {
@@ -73,9 +74,16 @@ class ObjParser {
       parse_vertex(tokens, line_number);
     } else if (keyword == "vt") {
       check_numbers(tokens, 1, "texture coordinate", line_number);
+      const float u = float(*parse_double(tokens[1])), v = tokens.size() > 2 ? float(*parse_double(tokens[2])) : 0.0f;
+      if (!std::isfinite(u) || !std::isfinite(v))
+        fail(line_number, "texture coordinate " + std::to_string(texcoord_count_ + 1) + " is not finite");
+      texcoords_.emplace_back(u, v);
       ++texcoord_count_;
     } else if (keyword == "vn") {
       check_numbers(tokens, 3, "normal", line_number);
+      const Eigen::Vector3f n(float(*parse_double(tokens[1])), float(*parse_double(tokens[2])), float(*parse_double(tokens[3])));
+      if (!n.allFinite()) fail(line_number, "normal " + std::to_string(normal_count_ + 1) + " is not finite");
+      normals_.push_back(n);
       ++normal_count_;
     } else if (keyword == "f") {
       parse_face(tokens, line_number);
@@ -191,6 +199,7 @@ class ObjParser {
     }
     // Without seams every vertex has one render vertex: keep the file's numbering.
     if (!seams) result.render = identity_render(result.mesh);
+    result.attributes = render_attributes(keys_of_vertex, result.render, seams);
 
     if (triangulated) result.warnings.push_back(name_ + ": " + triangulation_warning(triangulated));
     for (const auto& [keyword, count] : ignored_)
@@ -199,8 +208,35 @@ class ObjParser {
     return result;
   }
 
+  // vt and vn of every render vertex: UVs when any corner has a vt, normal groups
+  // when any corner has a vn (a corner without one is smooth over its vertex).
+  RenderAttributes render_attributes(const std::vector<std::vector<std::pair<Corner, uint32_t>>>& keys_of_vertex,
+                                     const RenderTopology& render, bool seams) const {
+    RenderAttributes out;
+    const size_t count = render.render_to_vertex.size();
+    std::vector<Corner> corner_of(count);
+    for (uint32_t v = 0; v < keys_of_vertex.size(); ++v)
+      for (const auto& [corner, r] : keys_of_vertex[v]) corner_of[seams ? r : v] = corner;
+    bool any_vt = false, any_vn = false;
+    for (const Corner& c : corner_of) any_vt = any_vt || c.vt >= 0, any_vn = any_vn || c.vn >= 0;
+    if (any_vt) {
+      out.uv_sets.emplace_back(count, Eigen::Vector2f::Zero());
+      for (size_t r = 0; r < count; ++r)
+        if (corner_of[r].vt >= 0) out.uv_sets[0][r] = texcoords_[size_t(corner_of[r].vt)];
+    }
+    if (any_vn) {
+      std::vector<Eigen::Vector3f> normals(count, Eigen::Vector3f::Constant(std::nanf("")));
+      for (size_t r = 0; r < count; ++r)
+        if (corner_of[r].vn >= 0) normals[r] = normals_[size_t(corner_of[r].vn)];
+      out.normal_groups = normal_groups_from(render.render_to_vertex, normals, {});
+    }
+    return out;
+  }
+
   std::string_view text_;
   const std::string& name_;
+  std::vector<Eigen::Vector2f> texcoords_;
+  std::vector<Eigen::Vector3f> normals_;
   std::vector<Eigen::Vector3d> positions_;
   size_t texcoord_count_ = 0;
   size_t normal_count_ = 0;

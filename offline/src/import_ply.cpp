@@ -225,6 +225,7 @@ struct Layout {
   const Element* vertex = nullptr;
   const Element* face = nullptr;
   int x = -1, y = -1, z = -1;  // property positions within the vertex element
+  int u = -1, v = -1;           // texture coordinate (u/v, s/t or texture_u/texture_v), when present
   int indices = -1;             // the face element's index list
 };
 
@@ -240,7 +241,13 @@ Layout find_layout(const Header& header, const std::string& name) {
     const Property& property = layout.vertex->properties[p];
     int* slot = property.name == "x" ? &layout.x : property.name == "y" ? &layout.y : property.name == "z" ? &layout.z : nullptr;
     if (slot && !property.is_list) *slot = static_cast<int>(p);
+    const std::string& n = property.name;
+    int* uv = n == "u" || n == "s" || n == "texture_u" || n == "texture_s" ? &layout.u
+              : n == "v" || n == "t" || n == "texture_v" || n == "texture_t" ? &layout.v
+                                                                               : nullptr;
+    if (uv && !property.is_list && *uv < 0) *uv = static_cast<int>(p);
   }
+  if ((layout.u < 0) != (layout.v < 0)) layout.u = layout.v = -1;  // half a coordinate pair: not a UV
   if (layout.x < 0 || layout.y < 0 || layout.z < 0) throw Error(name + ": PLY vertex element lacks an x, y or z property");
   for (size_t p = 0; p < layout.face->properties.size(); ++p) {
     const Property& property = layout.face->properties[p];
@@ -260,7 +267,9 @@ ImportedMesh read_body(Body& body, const Header& header, const Layout& layout, s
   const size_t vertex_count = layout.vertex->count;
   size_t triangulated = 0;
   std::vector<uint32_t> polygon;
-  double xyz[3] = {0, 0, 0};
+  double xyz[3] = {0, 0, 0}, uv[2] = {0, 0};
+  const bool has_uv = layout.u >= 0;
+  if (has_uv) result.attributes.uv_sets.emplace_back();
   for (const Element& element : header.elements) {
     const bool is_vertex = &element == layout.vertex;
     const bool is_face = &element == layout.face;
@@ -278,6 +287,8 @@ ImportedMesh read_body(Body& body, const Header& header, const Layout& layout, s
           if (is_vertex && position == layout.x) xyz[0] = value;
           if (is_vertex && position == layout.y) xyz[1] = value;
           if (is_vertex && position == layout.z) xyz[2] = value;
+          if (is_vertex && position == layout.u) uv[0] = value;
+          if (is_vertex && position == layout.v) uv[1] = value;
           continue;
         }
         const double count = body.value(property.count_type);
@@ -301,6 +312,11 @@ ImportedMesh read_body(Body& body, const Header& header, const Layout& layout, s
         const Eigen::Vector3d point(xyz[0], xyz[1], xyz[2]);
         if (!is_finite(point)) throw Error(body.where() + ": vertex " + std::to_string(item) + " has a non-finite coordinate");
         result.mesh.positions.push_back(point);
+        if (has_uv) {
+          const Eigen::Vector2f t{float(uv[0]), float(uv[1])};
+          if (!t.allFinite()) throw Error(body.where() + ": vertex " + std::to_string(item) + " has a non-finite texture coordinate");
+          result.attributes.uv_sets[0].push_back(t);
+        }
       }
       if (is_face) {
         if (polygon.size() > 3) ++triangulated;

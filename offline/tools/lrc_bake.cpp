@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
     else if (!sel_path.empty()) rois = {read_sel_file(sel_path, imported.mesh)};
     else if (spec_path == "-") rois = parse_roi_spec(stdin_text, imported.mesh, topo, "<stdin>");
     else rois = read_roi_spec_file(spec_path, imported.mesh, topo);
-    const BakeResult result = bake_asset(imported.mesh, imported.render, topo, rois, options);
+    const BakeResult result = bake_asset(imported.mesh, imported.render, imported.attributes, topo, rois, options);
     for (const auto& w : result.warnings) std::cerr << "lrc-bake: warning: " << w << "\n";
     write_verified_asset(out_path, result.bytes);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -34,6 +34,16 @@ struct Asset {
   const uint32_t* dirty_vertices;
   const float* dirty_static;        // float[3 * dirty_vertex_count]
   uint32_t max_region_vertices;     // largest RoiRecord::vertex_count (workspace sizing)
+  // Render attributes (optional sections; null / 0 when absent).
+  uint32_t uv_set_count;
+  const float* render_uvs;          // float[2 * render_vertex_count * uv_set_count], set-major
+  uint32_t group_count;             // normal groups (0: one per welded vertex, the rest_normals/dirty_* path)
+  uint32_t dirty_group_count;
+  const uint32_t* normal_group;     // u32[render_vertex_count]
+  const float* group_rest_normals;  // float[3 * group_count]
+  const uint32_t* dirty_groups;     // u32[dirty_group_count], increasing
+  const float* group_static;        // float[3 * dirty_group_count]
+  const float* rest_tangents;       // float[4 * render_vertex_count]
 };
 
 }  // namespace lrc

@@ -414,6 +414,97 @@ Status check_mesh(const Asset& a) {
   return Status::ok;
 }
 
+// ---- Render attributes (optional sections) ----
+
+// UV sets: a whole number of sets of 2 floats per render vertex, at most
+// kMaxUvSets, every value finite and below 1e7 in magnitude.
+Status check_render_uvs(Asset& a, const SectionMap& m) {
+  const uint32_t slot = uint32_t(format::Section::render_uvs);
+  if (!m.at[slot]) return Status::ok;
+  const uint64_t per_set = 8ull * a.counts->render_vertex_count;
+  if (m.size[slot] % per_set || m.size[slot] / per_set > format::kMaxUvSets) return Status::bad_section_table;
+  a.uv_set_count = uint32_t(m.size[slot] / per_set);
+  a.render_uvs = reinterpret_cast<const float*>(m.at[slot]);
+  return all_finite<float>(a.render_uvs, 2ull * a.counts->render_vertex_count * a.uv_set_count, 1e7f) ? Status::ok : Status::bad_mesh;
+}
+
+// Rest tangents: unit xyz (within 1e-3) and w exactly +1 or -1.
+Status check_rest_tangents(Asset& a, const SectionMap& m) {
+  const uint32_t slot = uint32_t(format::Section::rest_tangents);
+  if (!m.at[slot]) return Status::ok;
+  const float* t = reinterpret_cast<const float*>(m.at[slot]);
+  for (uint32_t r = 0; r < a.counts->render_vertex_count; ++r, t += 4) {
+    const float len2 = t[0] * t[0] + t[1] * t[1] + t[2] * t[2];
+    if (!(std::fabs(len2 - 1.0f) <= 2e-3f) || (t[3] != 1.0f && t[3] != -1.0f)) return Status::bad_mesh;
+  }
+  a.rest_tangents = reinterpret_cast<const float*>(m.at[slot]);
+  return Status::ok;
+}
+
+// Normal groups: the size the header implies; every render vertex's group in
+// range, every group used and within one welded vertex; rest normals finite and
+// at most unit; dirty groups increasing and in range, and every group with a
+// corner in a dirty face among them (else its normal would be stale or left
+// unnormalized); static sums finite. `alloc` gives the scratch (4 bytes per group).
+Status check_normal_groups(Asset& a, const SectionMap& m, const Allocator& alloc) {
+  const uint32_t slot = uint32_t(format::Section::normal_groups);
+  if (!m.at[slot]) return Status::ok;
+  const Counts& c = *a.counts;
+  format::NormalGroupsHeader h;
+  if (m.size[slot] < sizeof h) return Status::bad_section_table;
+  std::memcpy(&h, m.at[slot], sizeof h);
+  for (uint32_t r : h.reserved)
+    if (r) return Status::bad_mesh;
+  if (h.group_count == 0 || h.group_count > c.render_vertex_count || h.dirty_group_count > h.group_count) return Status::bad_mesh;
+  const uint64_t expected = sizeof h + 4ull * c.render_vertex_count + 12ull * h.group_count + 16ull * h.dirty_group_count;
+  if (m.size[slot] != expected) return Status::bad_section_table;
+  const uint32_t* group = reinterpret_cast<const uint32_t*>(m.at[slot] + sizeof h);
+  const float* rest = reinterpret_cast<const float*>(group + c.render_vertex_count);
+  const uint32_t* dirty = reinterpret_cast<const uint32_t*>(rest + 3ull * h.group_count);
+  const float* fixed_sum = reinterpret_cast<const float*>(dirty + h.dirty_group_count);
+  if (!all_finite<float>(rest, 3ull * h.group_count, 1.5f) || !all_finite<float>(fixed_sum, 3ull * h.dirty_group_count, 1e30f))
+    return Status::bad_mesh;
+  for (uint32_t k = 0; k < h.dirty_group_count; ++k)
+    if (dirty[k] >= h.group_count || (k && dirty[k] <= dirty[k - 1])) return Status::bad_mesh;
+  constexpr uint32_t kUnseen = 0xFFFFFFFFu;  // the render map is checked to be below vertex_count <= 0xFFFFFFF0
+  uint32_t* owner = static_cast<uint32_t*>(alloc.allocate(4 * size_t(h.group_count), 64, alloc.user));
+  if (!owner) return Status::out_of_memory;
+  Status st = Status::ok;
+  for (uint32_t g = 0; g < h.group_count; ++g) owner[g] = kUnseen;
+  for (uint32_t r = 0; r < c.render_vertex_count && st == Status::ok; ++r) {
+    const uint32_t g = group[r];
+    if (g >= h.group_count) st = Status::bad_mesh;
+    else if (owner[g] == kUnseen) owner[g] = a.render_map[r];
+    else if (owner[g] != a.render_map[r]) st = Status::bad_mesh;  // a group spans two welded vertices
+  }
+  for (uint32_t g = 0; g < h.group_count && st == Status::ok; ++g)
+    if (owner[g] == kUnseen) st = Status::bad_mesh;  // an empty group
+  // The scratch again, as dirty marks: 0 clean, 1 listed.
+  if (st == Status::ok) {
+    for (uint32_t g = 0; g < h.group_count; ++g) owner[g] = 0;
+    for (uint32_t k = 0; k < h.dirty_group_count; ++k) owner[dirty[k]] = 1;
+    for (uint32_t d = 0; d < c.dirty_face_count && st == Status::ok; ++d)
+      for (int i = 0; i < 3; ++i)
+        if (!owner[group[a.render_faces[3 * size_t(a.dirty_faces[d]) + i]]]) st = Status::bad_mesh;
+  }
+  alloc.deallocate(owner, alloc.user);
+  if (st != Status::ok) return st;
+  a.group_count = h.group_count;
+  a.dirty_group_count = h.dirty_group_count;
+  a.normal_group = group;
+  a.group_rest_normals = rest;
+  a.dirty_groups = dirty;
+  a.group_static = fixed_sum;
+  return Status::ok;
+}
+
+Status check_render_attributes(Asset& a, const SectionMap& m, const Allocator& alloc) {
+  Status st = check_render_uvs(a, m);
+  if (st == Status::ok) st = check_rest_tangents(a, m);
+  if (st == Status::ok) st = check_normal_groups(a, m, alloc);
+  return st;
+}
+
 // A seed the asset cannot predict: a process-wide counter, the buffer's address
 // and the clock, mixed (splitmix64). Not cryptographic; it only has to make the
 // probe vectors unknowable when the file was written.
@@ -467,7 +558,9 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc
   bind_sections(sections, a);
   st = check_mesh(a);
   if (st != Status::ok) return st;
-  return check_rois(a, alloc, probe_seed(bytes));
+  st = check_rois(a, alloc, probe_seed(bytes));
+  if (st != Status::ok) return st;
+  return check_render_attributes(a, sections, alloc);
 }
 
 }  // namespace

@@ -13,6 +13,13 @@ bool asset_is_double(const Asset* a) { return a && a->is_double; }
 const uint32_t* asset_render_indices(const Asset* a) { return a ? a->render_faces : nullptr; }
 const uint32_t* asset_render_to_vertex(const Asset* a) { return a ? a->render_map : nullptr; }
 const float* asset_rest_positions(const Asset* a) { return a ? a->rest_positions_f32 : nullptr; }
+uint32_t asset_uv_set_count(const Asset* a) { return a ? a->uv_set_count : 0; }
+const float* asset_render_uvs(const Asset* a, uint32_t set) {
+  return a && set < a->uv_set_count ? a->render_uvs + 2 * size_t(a->counts->render_vertex_count) * set : nullptr;
+}
+bool asset_has_tangents(const Asset* a) { return a && a->rest_tangents; }
+const float* asset_rest_tangents(const Asset* a) { return a ? a->rest_tangents : nullptr; }
+const uint32_t* asset_normal_groups(const Asset* a) { return a ? a->normal_group : nullptr; }
 
 Status asset_roi_info(const Asset* a, uint32_t roi, RoiInfo* out) {
   if (!a || !out || roi >= a->counts->roi_count) return Status::invalid_argument;

@@ -71,6 +71,8 @@ LRC_SAME_FIELD(lrc_vertex_output, lrc::VertexOutput, position_stride);
 LRC_SAME_FIELD(lrc_vertex_output, lrc::VertexOutput, normals);
 LRC_SAME_FIELD(lrc_vertex_output, lrc::VertexOutput, normal_stride);
 LRC_SAME_FIELD(lrc_vertex_output, lrc::VertexOutput, vertex_count);
+LRC_SAME_FIELD(lrc_vertex_output, lrc::VertexOutput, tangents);
+LRC_SAME_FIELD(lrc_vertex_output, lrc::VertexOutput, tangent_stride);
 
 static_assert(sizeof(lrc_roi_info) == sizeof(lrc::RoiInfo), "lrc_roi_info size");
 LRC_SAME_FIELD(lrc_roi_info, lrc::RoiInfo, name);
@@ -134,6 +136,11 @@ int lrc_asset_is_double(const lrc_asset* a) { return lrc::asset_is_double(from_c
 const uint32_t* lrc_asset_render_indices(const lrc_asset* a) { return lrc::asset_render_indices(from_c(a)); }
 const uint32_t* lrc_asset_render_to_vertex(const lrc_asset* a) { return lrc::asset_render_to_vertex(from_c(a)); }
 const float* lrc_asset_rest_positions(const lrc_asset* a) { return lrc::asset_rest_positions(from_c(a)); }
+uint32_t lrc_asset_uv_set_count(const lrc_asset* a) { return lrc::asset_uv_set_count(from_c(a)); }
+const float* lrc_asset_render_uvs(const lrc_asset* a, uint32_t set) { return lrc::asset_render_uvs(from_c(a), set); }
+int lrc_asset_has_tangents(const lrc_asset* a) { return lrc::asset_has_tangents(from_c(a)) ? 1 : 0; }
+const float* lrc_asset_rest_tangents(const lrc_asset* a) { return lrc::asset_rest_tangents(from_c(a)); }
+const uint32_t* lrc_asset_normal_groups(const lrc_asset* a) { return lrc::asset_normal_groups(from_c(a)); }
 
 lrc_status lrc_asset_roi_info(const lrc_asset* a, uint32_t roi, lrc_roi_info* out) {
   lrc::RoiInfo info{};
@@ -203,6 +210,8 @@ lrc_status lrc_pose(const lrc_pose_job* c) {
   job.output.normals = c->output.normals;
   job.output.normal_stride = c->output.normal_stride;
   job.output.vertex_count = c->output.vertex_count;
+  job.output.tangents = c->output.tangents;
+  job.output.tangent_stride = c->output.tangent_stride;
   job.iterations = c->iterations;
   return to_c(job.run());
 }

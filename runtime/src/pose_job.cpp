@@ -48,7 +48,7 @@ struct HandleFrame {
 };
 
 struct Layout {
-  size_t positions, normals, transforms, local_positions, handles, refine, total;
+  size_t positions, normals, transforms, local_positions, handles, refine, group_normals, frames, total;
 };
 
 Layout layout_for(const Asset* a) {
@@ -63,7 +63,9 @@ Layout layout_for(const Asset* a) {
   l.handles = l.local_positions + align64(4 * nv * scalar);
   l.refine = l.handles + align64(nh * handle_bytes);
   const size_t refine_bytes = a->is_double ? sizeof(detail::RefineHandle<double>) : sizeof(detail::RefineHandle<float>);
-  l.total = l.refine + align64(nh * refine_bytes);
+  l.group_normals = l.refine + align64(nh * refine_bytes);
+  l.frames = l.group_normals + align64(3 * size_t(a->group_count) * sizeof(float));  // split normals: one per group
+  l.total = l.frames + (a->rest_tangents ? align64(9 * n * sizeof(float)) : 0);      // tangents: a rotation per welded vertex
   return l;
 }
 
@@ -383,10 +385,24 @@ Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout
   return Status::ok;
 }
 
+// The rotation of every movable vertex of the ROI (free: its solved frame
+// transform M_i, or the refinement's rotation; handle: A), polar-normalized, for
+// the tangent output. Fixed vertices keep the identity written before the solves.
+template <class T>
+void store_frames(const RoiSolve<T>& s, bool normalized, float* frames) {
+  for (uint32_t k = 0; k < s.nv; ++k) {
+    if (k >= s.nf && s.source[k - s.nf] == format::kNoHandle) continue;
+    Mat3<T> r = s.m[k];
+    if (!normalized || k >= s.nf) detail::polar_rotation(r);
+    float* f = frames + 9 * size_t(s.map[k]);
+    for (int i = 0; i < 9; ++i) f[i] = float(r.m[i]);
+  }
+}
+
 // One ROI: constrain, blend, right-hand side, substitute, guard, then write the
 // ROI's welded positions into the workspace (outputs are written by the scatter).
 template <class T>
-Status solve_roi(const PoseJob& job, uint32_t roi_index, const Layout& layout, bool normalize, float* positions) {
+Status solve_roi(const PoseJob& job, uint32_t roi_index, const Layout& layout, bool normalize, float* positions, float* frames) {
   const RoiSolve<T> s(job, roi_index, layout);
   GuardInputs<T> g;
   constrain(s, g);
@@ -402,7 +418,21 @@ Status solve_roi(const PoseJob& job, uint32_t roi_index, const Layout& layout, b
     const T* xr = s.rest + 3 * size_t(s.map[k]);
     for (int i = 0; i < 3; ++i) positions[3 * size_t(s.map[k]) + i] = static_cast<float>(xr[i] + s.x[kLanes<T> * k + i]);
   }
+  if (frames) store_frames(s, normalize || job.iterations > 0, frames);
   return Status::ok;
+}
+
+// A normal sum divided by its largest component (so |.|^2 is in [1, 3]), then made
+// unit: the same at any mesh scale; zero for a degenerate (zero-area) neighbourhood.
+void normalize_sum(float* s) {
+  const float big = std::max(std::fabs(s[0]), std::max(std::fabs(s[1]), std::fabs(s[2])));
+  if (!(big > 0) || !std::isfinite(big)) {
+    s[0] = s[1] = s[2] = 0;
+    return;
+  }
+  const float x = s[0] / big, y = s[1] / big, z = s[2] / big;
+  const float inv = 1.0f / std::sqrt(x * x + y * y + z * z);
+  s[0] = x * inv, s[1] = y * inv, s[2] = z * inv;
 }
 
 // Area-weighted normals of the deformed welded mesh, recomputed only where a
@@ -429,28 +459,73 @@ void deformed_normals(const Asset* a, const float* positions, float* normals) {
     for (uint32_t v : corners)
       for (int i = 0; i < 3; ++i) normals[3 * size_t(v) + i] += c[i];
   }
-  for (uint32_t k = 0; k < nd; ++k) {
-    float* s = normals + 3 * size_t(a->dirty_vertices[k]);
-    const float big = std::max(std::fabs(s[0]), std::max(std::fabs(s[1]), std::fabs(s[2])));
-    if (!(big > 0) || !std::isfinite(big)) {  // a degenerate (zero-area) neighbourhood: no direction
-      s[0] = s[1] = s[2] = 0;
-      continue;
-    }
-    const float x = s[0] / big, y = s[1] / big, z = s[2] / big;  // largest component +-1: |.|^2 in [1, 3]
-    const float inv = 1.0f / std::sqrt(x * x + y * y + z * z);
-    s[0] = x * inv, s[1] = y * inv, s[2] = z * inv;
-  }
+  for (uint32_t k = 0; k < nd; ++k) normalize_sum(normals + 3 * size_t(a->dirty_vertices[k]));
 }
 
-// Scatter to every render vertex (welded vertices split at seams share a value).
-void scatter(const Asset* a, const float* positions, const float* normals, const VertexOutput& out) {
+// Split normals (assets with a normal-group section): one area-weighted normal per
+// group over the faces with a corner in it, so hard edges and flat faces stay so.
+// As in deformed_normals, only the groups with a corner in a dirty face are
+// recomputed: their baked static sum plus the dirty faces' products, each face
+// added to the group of each of its three render corners.
+void deformed_group_normals(const Asset* a, const float* positions, float* groups) {
+  const uint32_t* to_vertex = a->render_map;
+  const uint32_t* faces = a->render_faces;
+  std::memcpy(groups, a->group_rest_normals, 3 * size_t(a->group_count) * sizeof(float));
+  for (uint32_t k = 0; k < a->dirty_group_count; ++k) std::memcpy(groups + 3 * size_t(a->dirty_groups[k]), a->group_static + 3 * size_t(k), 12);
+  for (uint32_t d = 0; d < a->counts->dirty_face_count; ++d) {
+    const uint32_t* f = faces + 3 * size_t(a->dirty_faces[d]);
+    const float* p0 = positions + 3 * size_t(to_vertex[f[0]]);
+    const float* p1 = positions + 3 * size_t(to_vertex[f[1]]);
+    const float* p2 = positions + 3 * size_t(to_vertex[f[2]]);
+    const float e1[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
+    const float e2[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
+    const float c[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    for (int corner = 0; corner < 3; ++corner) {
+      float* g = groups + 3 * size_t(a->normal_group[f[corner]]);
+      for (int i = 0; i < 3; ++i) g[i] += c[i];
+    }
+  }
+  for (uint32_t k = 0; k < a->dirty_group_count; ++k) normalize_sum(groups + 3 * size_t(a->dirty_groups[k]));
+}
+
+// Where render vertex r's normal is: normals[3 * index[r]] (index: the normal
+// groups, or the render map for welded normals).
+struct NormalSource {
+  const float* normals;
+  const uint32_t* index;
+};
+
+// Scatter to every render vertex (welded vertices split at seams share a position).
+void scatter(const Asset* a, const float* positions, const NormalSource& n, const VertexOutput& out) {
   const uint32_t* to_vertex = a->render_map;
   for (uint32_t r = 0; r < a->counts->render_vertex_count; ++r) {
     const uint32_t v = to_vertex[r];
     float* p = reinterpret_cast<float*>(reinterpret_cast<char*>(out.positions) + r * out.position_stride);
     std::memcpy(p, positions + 3 * size_t(v), 3 * sizeof(float));
     if (out.normals)
-      std::memcpy(reinterpret_cast<char*>(out.normals) + r * out.normal_stride, normals + 3 * size_t(v), 3 * sizeof(float));
+      std::memcpy(reinterpret_cast<char*>(out.normals) + r * out.normal_stride, n.normals + 3 * size_t(n.index[r]), 3 * sizeof(float));
+  }
+}
+
+// Posed tangents: the rest tangent rotated by its welded vertex's frame rotation,
+// made orthogonal to the posed normal (Gram-Schmidt) and unit; w is kept. A
+// tangent parallel to the normal (possible only under extreme deformation) falls
+// back to the rotated tangent unprojected.
+void posed_tangents(const Asset* a, const float* frames, const NormalSource& n, const VertexOutput& out) {
+  for (uint32_t r = 0; r < a->counts->render_vertex_count; ++r) {
+    const float* t = a->rest_tangents + 4 * size_t(r);
+    const float* m = frames + 9 * size_t(a->render_map[r]);
+    const float* nr = n.normals + 3 * size_t(n.index[r]);
+    float x[3] = {m[0] * t[0] + m[1] * t[1] + m[2] * t[2], m[3] * t[0] + m[4] * t[1] + m[5] * t[2], m[6] * t[0] + m[7] * t[1] + m[8] * t[2]};
+    const float d = nr[0] * x[0] + nr[1] * x[1] + nr[2] * x[2];
+    const float y[3] = {x[0] - d * nr[0], x[1] - d * nr[1], x[2] - d * nr[2]};
+    const float len2 = y[0] * y[0] + y[1] * y[1] + y[2] * y[2];
+    if (len2 > 1e-12f) {
+      const float inv = 1.0f / std::sqrt(len2);
+      for (int i = 0; i < 3; ++i) x[i] = y[i] * inv;
+    }
+    float* o = reinterpret_cast<float*>(reinterpret_cast<char*>(out.tangents) + r * out.tangent_stride);
+    o[0] = x[0], o[1] = x[1], o[2] = x[2], o[3] = t[3];
   }
 }
 
@@ -483,14 +558,27 @@ Status run_typed(const PoseJob& job, const Layout& layout, bool normalize) {
   float* positions = reinterpret_cast<float*>(ws + layout.positions);
   float* normals = reinterpret_cast<float*>(ws + layout.normals);
   std::memcpy(positions, a->rest_positions_f32, 3 * size_t(a->counts->vertex_count) * sizeof(float));
+  float* frames = job.output.tangents ? reinterpret_cast<float*>(ws + layout.frames) : nullptr;
+  if (frames)  // identity for every vertex a solve does not move
+    for (uint32_t v = 0; v < a->counts->vertex_count; ++v)
+      for (int i = 0; i < 9; ++i) frames[9 * size_t(v) + i] = i % 4 == 0 ? 1.0f : 0.0f;
   prepare_handles<T>(job, reinterpret_cast<HandleFrame<T>*>(ws + layout.handles));
   for (uint32_t r = 0; r < a->counts->roi_count; ++r) {
     if (roi_at_rest(job, a->rois[r])) continue;
-    const Status st = solve_roi<T>(job, r, layout, normalize, positions);
+    const Status st = solve_roi<T>(job, r, layout, normalize, positions, frames);
     if (st != Status::ok) return st;
   }
-  if (job.output.normals) deformed_normals(a, positions, normals);
-  scatter(a, positions, normals, job.output);
+  NormalSource source{normals, a->render_map};
+  if (job.output.normals || frames) {
+    if (a->group_count) {
+      source = {reinterpret_cast<float*>(ws + layout.group_normals), a->normal_group};
+      deformed_group_normals(a, positions, reinterpret_cast<float*>(ws + layout.group_normals));
+    } else {
+      deformed_normals(a, positions, normals);
+    }
+  }
+  scatter(a, positions, source, job.output);
+  if (frames) posed_tangents(a, frames, source, job.output);
   return Status::ok;
 }
 
@@ -510,6 +598,7 @@ Status PoseJob::validate() const {
   if (output.vertex_count < asset->counts->render_vertex_count) return Status::output_too_small;
   if (output.position_stride < 3 * sizeof(float) || (output.normals && output.normal_stride < 3 * sizeof(float)))
     return Status::invalid_argument;
+  if (output.tangents && (!asset->rest_tangents || output.tangent_stride < 4 * sizeof(float))) return Status::invalid_argument;
   for (size_t k = 0; k < handle_count; ++k)
     if (handles[k].has_rotation_vector > 1 || handles[k].position_only > 1) return Status::invalid_argument;
   for (size_t k = 0; k < handle_count; ++k) {

@@ -24,8 +24,9 @@ const char* kUsage =
     "                [--normalize auto|never|always] [--refine | --iterations N] -o OUT.obj|OUT.ply [--repeat N]\n"
     "                [--instances N [--threads T]]\n"
     "       lrc-pose --help | --version\n"
-    "-o by extension: .obj (welded vertices, v and f), .ply (binary little-endian, one vertex per render\n"
-    "vertex with position and normal, so normal seams stay split); any other extension is refused (exit 2).\n"
+    "-o by extension: .obj (welded vertices v, per render vertex vt (UV set 0, when baked) and vn, faces\n"
+    "f v/vt/vn in render topology: seams and hard edges stay split), .ply (binary little-endian, one vertex\n"
+    "per render vertex with position, normal and, when baked, u v); any other extension is refused (exit 2).\n"
     "Each transform flag applies to the preceding --handle. --def reads a 4x4 row-major matrix M\n"
     "(column vectors: A = M's 3x3, t = M's last column, pivot 0: the handle's baked pivot is compensated).\n"
     "--free-rotation: only the handle's position is given (where its pivot goes: --translate, or the\n"
@@ -286,14 +287,18 @@ int main(int argc, char** argv) {
 
   if (out_format == "ply") {
     const std::string problem = lrc::tools::write_ply_file(out_path, positions.data(), normals.data(), render_count,
-                                                           lrc::asset_render_indices(asset), lrc::asset_face_count(asset));
+                                                           lrc::asset_render_indices(asset), lrc::asset_face_count(asset),
+                                                           lrc::asset_render_uvs(asset, 0));
     if (!problem.empty()) die(problem);
     std::free(workspace);
     lrc::destroy_asset(asset);
     return 0;
   }
 
-  // Write every welded vertex in its original order with the faces (OBJ, 1-based).
+  // OBJ: every welded vertex in its original order (v), then per render vertex its
+  // UV of set 0 (vt, when the asset has UVs) and its posed normal (vn), and the
+  // faces in render topology (f v/vt/vn, 1-based): re-importing gives back the
+  // positions, the UVs and the seam structure (one render vertex per distinct triple).
   const uint32_t n = lrc::asset_vertex_count(asset);
   std::vector<float> welded(3 * size_t(n));
   const uint32_t* to_vertex = lrc::asset_render_to_vertex(asset);
@@ -301,9 +306,21 @@ int main(int argc, char** argv) {
   lrc::tools::AtomicFile out(out_path);
   if (!out.file()) die(out.error());
   for (uint32_t i = 0; i < n; ++i) std::fprintf(out.file(), "v %.9g %.9g %.9g\n", welded[3 * i], welded[3 * i + 1], welded[3 * i + 2]);
+  const float* uv = lrc::asset_render_uvs(asset, 0);
+  if (uv)
+    for (uint32_t r = 0; r < render_count; ++r) std::fprintf(out.file(), "vt %.9g %.9g\n", uv[2 * r], uv[2 * r + 1]);
+  for (uint32_t r = 0; r < render_count; ++r)
+    std::fprintf(out.file(), "vn %.9g %.9g %.9g\n", normals[3 * size_t(r)], normals[3 * size_t(r) + 1], normals[3 * size_t(r) + 2]);
   const uint32_t* idx = lrc::asset_render_indices(asset);
-  for (uint32_t t = 0; t < lrc::asset_face_count(asset); ++t)
-    std::fprintf(out.file(), "f %u %u %u\n", to_vertex[idx[3 * t]] + 1, to_vertex[idx[3 * t + 1]] + 1, to_vertex[idx[3 * t + 2]] + 1);
+  for (uint32_t t = 0; t < lrc::asset_face_count(asset); ++t) {
+    std::fputc('f', out.file());
+    for (int c = 0; c < 3; ++c) {
+      const uint32_t r = idx[3 * t + c];
+      if (uv) std::fprintf(out.file(), " %u/%u/%u", to_vertex[r] + 1, r + 1, r + 1);
+      else std::fprintf(out.file(), " %u//%u", to_vertex[r] + 1, r + 1);
+    }
+    std::fputc('\n', out.file());
+  }
   const std::string problem = out.commit();  // checks the stream's error flag: a failed fprintf fails here
   if (!problem.empty()) die(problem);
   std::free(workspace);

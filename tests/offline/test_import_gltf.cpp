@@ -18,6 +18,7 @@
 #include <future>
 #include <limits>
 #include <optional>
+#include <set>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -149,11 +150,13 @@ GltfBuilder two_primitives() {
 TEST_CASE("glTF import: .gltf with a data: URI, indexed and non-indexed primitives, welded by position") {
   GltfBuilder b = two_primitives();
   const auto imported = import_string(b.gltf(), MeshFormat::gltf, "t.gltf");
-  CHECK(imported.render.render_to_vertex == std::vector<uint32_t>{0, 1, 2, 3, 2, 3, 4});
+  // No NORMAL: flat-shaded by glTF's definition, so every face corner is a render
+  // vertex of its own (the welded mesh is unchanged).
+  CHECK(imported.render.render_to_vertex == std::vector<uint32_t>{0, 1, 2, 0, 2, 3, 2, 3, 4});
   REQUIRE(imported.render.faces.size() == 3);
   CHECK(imported.render.faces[0] == Face{0, 1, 2});
-  CHECK(imported.render.faces[1] == Face{0, 2, 3});
-  CHECK(imported.render.faces[2] == Face{4, 5, 6});
+  CHECK(imported.render.faces[1] == Face{3, 4, 5});
+  CHECK(imported.render.faces[2] == Face{6, 7, 8});
   REQUIRE(imported.mesh.positions.size() == 5);
   CHECK(imported.mesh.positions[4] == Eigen::Vector3d(0.5, 2, 0));
   REQUIRE(imported.mesh.faces.size() == 3);
@@ -208,7 +211,7 @@ TEST_CASE("glTF import: uint8 and uint32 indices, interleaved stride, strips and
   const std::string glb = b.glb();
 
   auto imported = import_string(glb, MeshFormat::glb);
-  CHECK(imported.render.faces == std::vector<Face>{{0, 1, 2}, {4, 6, 7}});
+  CHECK(imported.render.faces == std::vector<Face>{{0, 1, 2}, {3, 4, 5}});  // no NORMAL: one render vertex per corner
   CHECK(imported.mesh.faces == std::vector<Face>{{0, 1, 2}, {0, 2, 3}});
   CHECK(imported.mesh.positions.size() == 4);
 
@@ -567,4 +570,31 @@ TEST_CASE("glTF URIs: lrc-bake --resource-root") {
   CHECK_MESSAGE(contains(run.out, ": 5 vertices (5 used), 3 faces"), run.out << run.err);
   run = lrc::test::run_tool(bake, scratch, "--help");
   CHECK(contains(run.out, "--resource-root DIR"));
+}
+
+TEST_CASE("glTF import: NORMAL, TEXCOORD_0/1 and TANGENT per render vertex; a split normal is its own group") {
+  GltfBuilder b;
+  // A square as two triangles; vertices 2 and 4 share a position but not a normal (a hard edge).
+  const int positions = b.positions({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {1, 1, 0}});
+  const int normals = b.positions({{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 1, 0}});
+  const std::vector<float> uv0 = {0, 0, 1, 0, 1, 1, 0, 1, 0.5f, 0.5f}, uv1 = {0, 0, 2, 0, 2, 2, 0, 2, 1, 1};
+  const std::vector<float> tangents = {1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, -1, 1, 0, 0, 1, 1, 0, 0, 1};
+  const auto bytes = [](const std::vector<float>& v) { return std::string(reinterpret_cast<const char*>(v.data()), v.size() * 4); };
+  const int t0 = b.accessor(b.view(bytes(uv0)), 5126, 5, "VEC2");
+  const int t1 = b.accessor(b.view(bytes(uv1)), 5126, 5, "VEC2");
+  const int tan = b.accessor(b.view(bytes(tangents)), 5126, 5, "VEC4");
+  const int indices = b.indices(std::vector<uint16_t>{0, 1, 2, 0, 4, 3});
+  b.mesh(json::array({{{"attributes", {{"POSITION", positions}, {"NORMAL", normals}, {"TEXCOORD_0", t0}, {"TEXCOORD_1", t1}, {"TANGENT", tan}}},
+                       {"indices", indices}}}));
+  const auto imported = import_string(b.gltf(), MeshFormat::gltf, "t.gltf");
+  CHECK(imported.render.render_to_vertex == std::vector<uint32_t>{0, 1, 2, 3, 2});  // indexed as stored: NORMAL present
+  REQUIRE(imported.attributes.uv_sets.size() == 2);
+  CHECK(imported.attributes.uv_sets[0][4] == Eigen::Vector2f(0.5f, 0.5f));
+  CHECK(imported.attributes.uv_sets[1][2] == Eigen::Vector2f(2, 2));
+  REQUIRE(imported.attributes.tangents.size() == 5);
+  CHECK(imported.attributes.tangents[2].w() == -1.0f);
+  const auto& g = imported.attributes.normal_groups;
+  REQUIRE(g.size() == 5);
+  CHECK(g[2] != g[4]);  // one welded vertex, two authored normals
+  CHECK(std::set<uint32_t>(g.begin(), g.end()).size() == 5);
 }

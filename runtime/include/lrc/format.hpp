@@ -79,7 +79,28 @@ enum SectionTag : uint32_t {
   kDirtyVertices = fourcc('D', 'V', 'T', 'X'),   // u32[dirty_vertex_count]: the corners of those faces, increasing
   kDirtyStatic = fourcc('D', 'S', 'U', 'M'),     // float[3 * dirty_vertex_count]: per dirty vertex, the (unnormalized)
                                                  // normal sum of its faces that never move
+  // Render attributes (optional, per render vertex; docs/format.md):
+  kRenderUvs = fourcc('R', 'U', 'V', 'S'),       // float[2 * render_vertex_count * sets]: UV sets, set-major
+  kNormalGroups = fourcc('N', 'G', 'R', 'P'),    // NormalGroupsHeader, then the group tables (declared size)
+  kRestTangents = fourcc('R', 'T', 'A', 'N'),    // float[4 * render_vertex_count]: unit xyz, w = +-1 handedness
 };
+
+// UV sets in one asset at most (glTF TEXCOORD_0..7).
+constexpr uint32_t kMaxUvSets = 8;
+
+// The normal-group section (kNormalGroups): this header, then
+//   u32   group[render_vertex_count]       render vertex -> normal group
+//   float rest[3 * group_count]            unit area-weighted rest normal of each group
+//   u32   dirty[dirty_group_count]         increasing: the groups with a corner in a dirty face
+//   float dirty_static[3 * dirty_group_count]  per dirty group, the unnormalized normal sum of its faces that never move
+// A group's faces are the faces with a corner in one of its render vertices; all
+// render vertices of a group map to one welded vertex.
+struct NormalGroupsHeader {
+  uint32_t group_count;
+  uint32_t dirty_group_count;
+  uint32_t reserved[14];  // zero
+};
+static_assert(sizeof(NormalGroupsHeader) == 64, "normal groups header layout");
 
 struct Counts {
   uint32_t vertex_count;         // welded vertices
@@ -141,6 +162,7 @@ enum class Section : uint32_t {
   counts, rest_positions, render_map, render_faces, rois, handles, handle_vertices, region_map, constraint_source,
   adjacency_begin, adjacency, factor_columns, factor_rows, factor_values, weights, rest_normals, dirty_faces,
   dirty_vertices, dirty_static,
+  render_uvs, normal_groups, rest_tangents,  // render attributes (optional)
 };
 
 // Size rule, part 1: the bytes of one element.
@@ -197,6 +219,11 @@ constexpr SectionSpec kSections[] = {
     {Section::dirty_faces, kDirtyFaces, Element::u32, 1, Count::dirty_face},
     {Section::dirty_vertices, kDirtyVertices, Element::u32, 1, Count::dirty_vertex},
     {Section::dirty_static, kDirtyStatic, Element::f32, 3, Count::dirty_vertex},
+    // Render attributes: UV sets (a multiple of 2 * render_vertex_count floats, checked
+    // by the loader), normal groups (their own header), rest tangents.
+    {Section::render_uvs, kRenderUvs, Element::f32, 2, Count::declared, Presence::optional},
+    {Section::normal_groups, kNormalGroups, Element::u32, 1, Count::declared, Presence::optional},
+    {Section::rest_tangents, kRestTangents, Element::f32, 4, Count::render_vertex, Presence::optional},
 };
 
 constexpr uint32_t kSectionCount = sizeof(kSections) / sizeof(kSections[0]);

@@ -114,6 +114,15 @@ const uint32_t* lrc_asset_render_to_vertex(const lrc_asset* asset);
 /* Rest positions of the welded vertices, xyz; 3 * lrc_asset_vertex_count() floats
  * (double assets are converted once at load time). */
 const float* lrc_asset_rest_positions(const lrc_asset* asset);
+/* Render attributes (mirror lrc::asset_uv_set_count and the others): UV sets (0
+ * when none); set s as 2 floats per render vertex (null for s out of range);
+ * 1 when the asset has rest tangents (4 floats per render vertex, w = +-1);
+ * normal group per render vertex, or null when smooth over every welded vertex. */
+uint32_t lrc_asset_uv_set_count(const lrc_asset* asset);
+const float* lrc_asset_render_uvs(const lrc_asset* asset, uint32_t set);
+int lrc_asset_has_tangents(const lrc_asset* asset);
+const float* lrc_asset_rest_tangents(const lrc_asset* asset);
+const uint32_t* lrc_asset_normal_groups(const lrc_asset* asset);
 
 typedef struct lrc_roi_info {
   const char* name;         /* NUL-terminated, lives as long as the asset */
@@ -207,14 +216,19 @@ size_t lrc_pose_workspace_size(const lrc_asset* asset);
  * length, area-weighted). Strides are in bytes and must be >= 12: set them
  * explicitly (a zero-initialized struct fails with LRC_STATUS_INVALID_ARGUMENT).
  * normals may be null (normal_stride then ignored). vertex_count is the capacity
- * in render vertices, >= lrc_asset_render_vertex_count(). Same layout as
- * lrc::VertexOutput. */
+ * in render vertices, >= lrc_asset_render_vertex_count(). tangents (opt-in:
+ * null, the zero-initialized value, computes none) takes 4 floats per render
+ * vertex (xyz, w handedness), tangent_stride >= 16, and only on an asset with
+ * tangents (lrc_asset_has_tangents), else LRC_STATUS_INVALID_ARGUMENT. Same
+ * layout as lrc::VertexOutput. */
 typedef struct lrc_vertex_output {
   float* positions;
   size_t position_stride;
   float* normals;
   size_t normal_stride;
   size_t vertex_count;
+  float* tangents;
+  size_t tangent_stride;
 } lrc_vertex_output;
 
 /* The per-frame job (mirrors lrc::PoseJob). */

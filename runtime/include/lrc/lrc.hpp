@@ -101,6 +101,20 @@ const uint32_t* asset_render_to_vertex(const Asset* asset);
 // for double assets converted once at load time).
 const float* asset_rest_positions(const Asset* asset);
 
+// Render attributes (optional: baked when the source file has them).
+// UV sets: 0 when none. asset_render_uvs(asset, s) points at set s, 2 floats (u, v,
+// as the file stores them) per render vertex; null for s >= asset_uv_set_count().
+uint32_t asset_uv_set_count(const Asset* asset);
+const float* asset_render_uvs(const Asset* asset, uint32_t set);
+// Rest tangents (glTF TANGENT): 4 floats per render vertex, unit xyz orthogonal to
+// the rest normal, w = +1 or -1 (handedness: bitangent = w * cross(normal, tangent)).
+// Null when the asset has none; then VertexOutput::tangents must stay null.
+bool asset_has_tangents(const Asset* asset);
+const float* asset_rest_tangents(const Asset* asset);
+// Normal groups (render vertices sharing one normal): asset_render_vertex_count()
+// entries, or null when every welded vertex is one group (smooth shading).
+const uint32_t* asset_normal_groups(const Asset* asset);
+
 struct RoiInfo {
   const char* name;          // NUL-terminated, lives as long as the asset
   uint32_t vertex_count;     // region vertices (free + fixed + handle)
@@ -191,13 +205,21 @@ constexpr size_t kWorkspaceAlignment = 64;
 
 // Output vertex buffer: interleaved or separate, `stride` in bytes (>= 12).
 // Render vertex r's position goes to (char*)positions + r * position_stride.
-// normals may be null (then normal_stride is ignored).
+// normals may be null (then normal_stride is ignored). Normals are area-weighted
+// per normal group: hard edges and flat-shaded faces of the source stay so.
+// tangents (opt-in, null by default: then nothing is computed for them) takes 4
+// floats per render vertex (xyz, w = the rest handedness), stride >= 16; only for
+// an asset with tangents (asset_has_tangents(), else Status::invalid_argument).
+// Each is the rest tangent rotated by its vertex's solved frame rotation (the
+// polar rotation of M_i), then made orthogonal to the posed normal (Gram-Schmidt).
 struct VertexOutput {
   float* positions = nullptr;
   size_t position_stride = 3 * sizeof(float);
   float* normals = nullptr;
   size_t normal_stride = 3 * sizeof(float);
   size_t vertex_count = 0;  // capacity in render vertices, >= asset_render_vertex_count()
+  float* tangents = nullptr;
+  size_t tangent_stride = 4 * sizeof(float);
 };
 
 // The per-frame job: const inputs, mutable outputs, caller-owned workspace.

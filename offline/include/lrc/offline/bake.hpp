@@ -51,6 +51,11 @@ struct BakeResult {
 // render faces are the mesh faces). Deterministic: identical inputs give identical bytes.
 BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render, const Topology& topology,
                       const std::vector<RoiSpec>& rois, const BakeOptions& options = {});
+// The same with render attributes (UV sets, normal groups, tangents; each empty
+// or one entry per render vertex): the asset gets their optional sections. With
+// empty attributes the bytes are exactly the overload's above.
+BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render, const RenderAttributes& attributes, const Topology& topology,
+                      const std::vector<RoiSpec>& rois, const BakeOptions& options = {});
 
 // Writes `bytes` to `path` through a temporary file in the same folder and a
 // rename, so readers never see a partial file and a failure leaves nothing behind.

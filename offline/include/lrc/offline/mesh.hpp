@@ -38,9 +38,36 @@ struct RenderTopology {
   std::vector<Face> faces;
 };
 
+// What rendering needs per render vertex, beyond the position (all optional; an
+// empty vector means the file has none). Indexed like RenderTopology::render_to_vertex.
+struct RenderAttributes {
+  // Texture coordinates, every set the file has (glTF TEXCOORD_0, _1, ...; OBJ vt;
+  // PLY u/v or s/t), as stored: no V flip.
+  std::vector<std::vector<Eigen::Vector2f>> uv_sets;
+  // Normal group of each render vertex: render vertices of one welded vertex with
+  // the same authored normal share a group (UV seams stay smooth); a different
+  // authored normal is a hard edge; a flat-shaded face's corners (glTF primitive
+  // without NORMAL) are groups of their own. Per frame the runtime writes one
+  // area-weighted normal per group over the faces with a corner in it. Empty:
+  // one group per welded vertex (smooth everywhere).
+  std::vector<uint32_t> normal_groups;
+  // Rest tangents (glTF TANGENT): xyz and w = handedness (+1 or -1).
+  std::vector<Eigen::Vector4f> tangents;
+
+  bool empty() const { return uv_sets.empty() && normal_groups.empty() && tangents.empty(); }
+};
+
+// Groups render vertices by (welded vertex, authored normal): `normals` holds per
+// render vertex its authored normal, or NaN in x for "none" (smooth), and
+// `own_group` (may be empty) marks render vertices that get a group of their own
+// (flat-shaded corners). Groups are numbered in first-appearance order.
+std::vector<uint32_t> normal_groups_from(const std::vector<uint32_t>& render_to_vertex, const std::vector<Eigen::Vector3f>& normals,
+                                         const std::vector<uint8_t>& own_group);
+
 struct ImportedMesh {
   Mesh mesh;
   RenderTopology render;
+  RenderAttributes attributes;  // UVs, normal split, tangents of the render vertices
   Rig rig;  // a skinned glTF mesh's skeleton, weights and clips; empty otherwise
   std::vector<std::string> warnings;  // e.g. polygons triangulated, attributes ignored
 };
