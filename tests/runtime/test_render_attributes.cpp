@@ -3,6 +3,7 @@
 // by the solved frames and orthonormal to the posed normal, UVs queryable; an asset
 // without attributes keeps its bytes; corrupted attribute sections are rejected.
 #include "lrc/format.hpp"
+#include "lrc/lrc.h"
 #include "lrc/offline/bake.hpp"
 #include "lrc/offline/procedural.hpp"
 #include "support/pose_buffers.hpp"
@@ -196,6 +197,14 @@ TEST_CASE("render attributes: tangents: rest at identity, orthonormal to the pos
     CHECK(uv[2 * r] == tb.attributes.uv_sets[0][r].x());
     CHECK(uv[2 * r + 1] == tb.attributes.uv_sets[0][r].y());
   }
+  // The C API mirrors the queries.
+  const lrc_asset* ca = reinterpret_cast<const lrc_asset*>(a);
+  CHECK(lrc_asset_uv_set_count(ca) == 1);
+  CHECK(lrc_asset_render_uvs(ca, 0) == uv);
+  CHECK(lrc_asset_render_uvs(ca, 1) == nullptr);
+  CHECK(lrc_asset_has_tangents(ca) == 1);
+  CHECK(lrc_asset_rest_tangents(ca) == asset_rest_tangents(a));
+  CHECK(lrc_asset_normal_groups(ca) == nullptr);  // smooth: no split
   const float* rest = asset_rest_tangents(a);
   const Posed idle = run_pose(a, transform_identity(), true);
   double worst_rest = 0;
