@@ -1,4 +1,5 @@
-// Writes tiny valid assets (float and double, 2 ROIs, 3 handles) as seeds for
+// Writes tiny valid assets (float and double, 2 ROIs, 3 handles; one with render
+// attributes) as seeds for
 // fuzz_asset_load: make_asset_seeds OUTPUT_DIR.
 #include "lrc/offline/bake.hpp"
 #include "lrc/offline/procedural.hpp"
@@ -39,6 +40,27 @@ int main(int argc, char** argv) {
       write_file_atomically(path, r.bytes);
       std::printf("%s: %zu bytes\n", path.c_str(), r.bytes.size());
     }
+    // With render attributes (UVs, flat-shaded normal groups, tangents): the
+    // optional sections' checks get fuzzed too.
+    RenderTopology render;
+    RenderAttributes attributes;
+    attributes.uv_sets.emplace_back();
+    for (const Face& f : bar.faces) {
+      Face rf;
+      for (int c = 0; c < 3; ++c) {
+        rf[c] = uint32_t(render.render_to_vertex.size());
+        render.render_to_vertex.push_back(f[c]);
+        attributes.normal_groups.push_back(rf[c]);
+        const Eigen::Vector3d& x = bar.positions[f[c]];
+        attributes.uv_sets[0].emplace_back(float(x.x()), float(x.z()));
+        attributes.tangents.emplace_back(1.0f, 0.0f, 0.0f, c == 0 ? -1.0f : 1.0f);
+      }
+      render.faces.push_back(rf);
+    }
+    const BakeResult r = bake_asset(bar, render, attributes, topo, rois);
+    const std::string path = std::string(argv[1]) + "/bar-attributes.lrc";
+    write_file_atomically(path, r.bytes);
+    std::printf("%s: %zu bytes\n", path.c_str(), r.bytes.size());
   } catch (const Error& e) {
     std::fprintf(stderr, "make_asset_seeds: %s\n", e.what());
     return 1;
