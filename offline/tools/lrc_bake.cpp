@@ -167,7 +167,7 @@ int main(int argc, char** argv) {
                     rig_report.handles, rig_options.core_weight, rig_report.handle_vertices, rig_report.free_vertices);
     }
     options.rig = &imported.rig;  // a skinned mesh keeps its skeleton in the asset
-    const BakeResult result = bake_asset(imported.mesh, imported.render, topo, rois, options);
+    const BakeResult result = bake_asset(imported.mesh, imported.render, imported.attributes, topo, rois, options);
     for (const auto& w : result.warnings) std::cerr << "lrc-bake: warning: " << w << "\n";
     write_verified_asset(out_path, result.bytes);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -62,7 +62,7 @@ struct HandleFrame {
 // region vertex (the float positions and normals fit in the 36), plus the frame
 // record and the per-handle data.
 struct Layout {
-  size_t frame, handles, refine, x, m, positions, normals, total;
+  size_t frame, handles, refine, x, m, positions, normals, group_normals, frames, total;
 };
 
 struct FrameRecord {
@@ -95,6 +95,11 @@ Layout layout_for(const Asset* a) {
   l.positions = l.m;
   l.normals = l.positions + align64(3 * n * sizeof(float));
   l.total = l.m + std::max(m_bytes, l.normals - l.positions + align64(3 * n * sizeof(float)));
+  // Split normals (one per normal group) and the tangent frames (a rotation per
+  // welded vertex, written by the solves, read by finish()) live after the rest.
+  l.group_normals = l.total;
+  l.frames = l.group_normals + align64(3 * size_t(a->group_count) * sizeof(float));
+  l.total = l.frames + (a->rest_tangents ? align64(9 * n * sizeof(float)) : 0);
   return l;
 }
 
@@ -450,6 +455,26 @@ Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout
   return Status::ok;
 }
 
+// The rotation of every movable vertex of the ROI (free: its solved frame
+// transform M_i, or the refinement's rotation; handle: A), polar-normalized, for
+// the tangent output. Fixed vertices keep the identity written before the solves.
+template <class T>
+void store_frames(const RoiSolve<T>& s, bool normalized, float* frames) {
+  for (uint32_t k = 0; k < s.nv; ++k) {
+    if (k >= s.nf && s.source[k - s.nf] == format::kNoHandle) continue;
+    Mat3<T> r = s.m[k];
+    if (!normalized || k >= s.nf) detail::polar_rotation(r);
+    float* f = frames + 9 * size_t(s.map[k]);
+    for (int i = 0; i < 9; ++i) f[i] = float(r.m[i]);
+  }
+}
+
+// The tangent frames of the workspace when this job writes tangents, else null.
+float* tangent_frames(const PoseJob& job, const Layout& layout) {
+  if (!job.output.tangents || !job.asset->rest_tangents) return nullptr;
+  return reinterpret_cast<float*>(static_cast<uint8_t*>(job.workspace) + layout.frames);
+}
+
 // One ROI, before the substitution: its handles' frames, constrain, blend, the
 // right-hand side (in the ROI's x slice). Nothing outside the ROI's slices and
 // handle range is written.
@@ -471,7 +496,11 @@ template <class T>
 Status roi_after_substitution(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout, bool normalize,
                               const GuardInputs<T>& g) {
   if (!solution_plausible(s, g)) return Status::unstable_solve;
-  if (job.iterations > 0) return refine_roi(job, s, layout, normalize);
+  if (job.iterations > 0) {
+    const Status st = refine_roi(job, s, layout, normalize);
+    if (st != Status::ok) return st;
+  }
+  if (float* frames = tangent_frames(job, layout)) store_frames(s, normalize || job.iterations > 0, frames);
   return Status::ok;
 }
 
@@ -503,6 +532,19 @@ void gather_positions(const PoseJob& job, const Layout& layout, float* positions
   }
 }
 
+// A normal sum divided by its largest component (so |.|^2 is in [1, 3]), then made
+// unit: the same at any mesh scale; zero for a degenerate (zero-area) neighbourhood.
+void normalize_sum(float* s) {
+  const float big = std::max(std::fabs(s[0]), std::max(std::fabs(s[1]), std::fabs(s[2])));
+  if (!(big > 0) || !std::isfinite(big)) {
+    s[0] = s[1] = s[2] = 0;
+    return;
+  }
+  const float x = s[0] / big, y = s[1] / big, z = s[2] / big;
+  const float inv = 1.0f / std::sqrt(x * x + y * y + z * z);
+  s[0] = x * inv, s[1] = y * inv, s[2] = z * inv;
+}
+
 // Area-weighted normals of the deformed welded mesh, recomputed only where a
 // vertex can move: rest normals elsewhere, and for the corners of the dirty faces
 // the baked sum of their static faces plus the dirty faces' products. Each sum is
@@ -527,28 +569,73 @@ void deformed_normals(const Asset* a, const float* positions, float* normals) {
     for (uint32_t v : corners)
       for (int i = 0; i < 3; ++i) normals[3 * size_t(v) + i] += c[i];
   }
-  for (uint32_t k = 0; k < nd; ++k) {
-    float* s = normals + 3 * size_t(a->dirty_vertices[k]);
-    const float big = std::max(std::fabs(s[0]), std::max(std::fabs(s[1]), std::fabs(s[2])));
-    if (!(big > 0) || !std::isfinite(big)) {  // a degenerate (zero-area) neighbourhood: no direction
-      s[0] = s[1] = s[2] = 0;
-      continue;
-    }
-    const float x = s[0] / big, y = s[1] / big, z = s[2] / big;  // largest component +-1: |.|^2 in [1, 3]
-    const float inv = 1.0f / std::sqrt(x * x + y * y + z * z);
-    s[0] = x * inv, s[1] = y * inv, s[2] = z * inv;
-  }
+  for (uint32_t k = 0; k < nd; ++k) normalize_sum(normals + 3 * size_t(a->dirty_vertices[k]));
 }
 
-// Scatter to every render vertex (welded vertices split at seams share a value).
-void scatter(const Asset* a, const float* positions, const float* normals, const VertexOutput& out) {
+// Split normals (assets with a normal-group section): one area-weighted normal per
+// group over the faces with a corner in it, so hard edges and flat faces stay so.
+// As in deformed_normals, only the groups with a corner in a dirty face are
+// recomputed: their baked static sum plus the dirty faces' products, each face
+// added to the group of each of its three render corners.
+void deformed_group_normals(const Asset* a, const float* positions, float* groups) {
+  const uint32_t* to_vertex = a->render_map;
+  const uint32_t* faces = a->render_faces;
+  std::memcpy(groups, a->group_rest_normals, 3 * size_t(a->group_count) * sizeof(float));
+  for (uint32_t k = 0; k < a->dirty_group_count; ++k) std::memcpy(groups + 3 * size_t(a->dirty_groups[k]), a->group_static + 3 * size_t(k), 12);
+  for (uint32_t d = 0; d < a->counts->dirty_face_count; ++d) {
+    const uint32_t* f = faces + 3 * size_t(a->dirty_faces[d]);
+    const float* p0 = positions + 3 * size_t(to_vertex[f[0]]);
+    const float* p1 = positions + 3 * size_t(to_vertex[f[1]]);
+    const float* p2 = positions + 3 * size_t(to_vertex[f[2]]);
+    const float e1[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
+    const float e2[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
+    const float c[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    for (int corner = 0; corner < 3; ++corner) {
+      float* g = groups + 3 * size_t(a->normal_group[f[corner]]);
+      for (int i = 0; i < 3; ++i) g[i] += c[i];
+    }
+  }
+  for (uint32_t k = 0; k < a->dirty_group_count; ++k) normalize_sum(groups + 3 * size_t(a->dirty_groups[k]));
+}
+
+// Where render vertex r's normal is: normals[3 * index[r]] (index: the normal
+// groups, or the render map for welded normals).
+struct NormalSource {
+  const float* normals;
+  const uint32_t* index;
+};
+
+// Scatter to every render vertex (welded vertices split at seams share a position).
+void scatter(const Asset* a, const float* positions, const NormalSource& n, const VertexOutput& out) {
   const uint32_t* to_vertex = a->render_map;
   for (uint32_t r = 0; r < a->counts->render_vertex_count; ++r) {
     const uint32_t v = to_vertex[r];
     float* p = reinterpret_cast<float*>(reinterpret_cast<char*>(out.positions) + r * out.position_stride);
     std::memcpy(p, positions + 3 * size_t(v), 3 * sizeof(float));
     if (out.normals)
-      std::memcpy(reinterpret_cast<char*>(out.normals) + r * out.normal_stride, normals + 3 * size_t(v), 3 * sizeof(float));
+      std::memcpy(reinterpret_cast<char*>(out.normals) + r * out.normal_stride, n.normals + 3 * size_t(n.index[r]), 3 * sizeof(float));
+  }
+}
+
+// Posed tangents: the rest tangent rotated by its welded vertex's frame rotation,
+// made orthogonal to the posed normal (Gram-Schmidt) and unit; w is kept. A
+// tangent parallel to the normal (possible only under extreme deformation) falls
+// back to the rotated tangent unprojected.
+void posed_tangents(const Asset* a, const float* frames, const NormalSource& n, const VertexOutput& out) {
+  for (uint32_t r = 0; r < a->counts->render_vertex_count; ++r) {
+    const float* t = a->rest_tangents + 4 * size_t(r);
+    const float* m = frames + 9 * size_t(a->render_map[r]);
+    const float* nr = n.normals + 3 * size_t(n.index[r]);
+    float x[3] = {m[0] * t[0] + m[1] * t[1] + m[2] * t[2], m[3] * t[0] + m[4] * t[1] + m[5] * t[2], m[6] * t[0] + m[7] * t[1] + m[8] * t[2]};
+    const float d = nr[0] * x[0] + nr[1] * x[1] + nr[2] * x[2];
+    const float y[3] = {x[0] - d * nr[0], x[1] - d * nr[1], x[2] - d * nr[2]};
+    const float len2 = y[0] * y[0] + y[1] * y[1] + y[2] * y[2];
+    if (len2 > 1e-12f) {
+      const float inv = 1.0f / std::sqrt(len2);
+      for (int i = 0; i < 3; ++i) x[i] = y[i] * inv;
+    }
+    float* o = reinterpret_cast<float*>(reinterpret_cast<char*>(out.tangents) + r * out.tangent_stride);
+    o[0] = x[0], o[1] = x[1], o[2] = x[2], o[3] = t[3];
   }
 }
 
@@ -598,6 +685,7 @@ Status PoseJob::validate() const {
   if (output.vertex_count < asset->counts->render_vertex_count) return Status::output_too_small;
   if (output.position_stride < 3 * sizeof(float) || (output.normals && output.normal_stride < 3 * sizeof(float)))
     return Status::invalid_argument;
+  if (output.tangents && (!asset->rest_tangents || output.tangent_stride < 4 * sizeof(float))) return Status::invalid_argument;
   for (size_t k = 0; k < handle_count; ++k)
     if (handles[k].has_rotation_vector > 1 || handles[k].position_only > 1) return Status::invalid_argument;
   for (size_t k = 0; k < handle_count; ++k) {
@@ -627,6 +715,9 @@ Status PoseJob::begin() const {
   frame->normalize = normalize_frames ? 1 : 0;
   uint32_t* state = roi_states(*this);
   for (uint32_t r = 0; r < asset->counts->roi_count; ++r) state[r] = kRoiPending;
+  if (float* frames = tangent_frames(*this, layout_for(asset)))  // identity for every vertex a solve does not move
+    for (uint32_t v = 0; v < asset->counts->vertex_count; ++v)
+      for (int i = 0; i < 9; ++i) frames[9 * size_t(v) + i] = i % 4 == 0 ? 1.0f : 0.0f;
   return Status::ok;
 }
 
@@ -716,6 +807,7 @@ Status PoseJob::finish() const {
   if (output.vertex_count < asset->counts->render_vertex_count) return Status::output_too_small;
   if (!output.positions || output.position_stride < 3 * sizeof(float) || (output.normals && output.normal_stride < 3 * sizeof(float)))
     return Status::invalid_argument;
+  if (output.tangents && (!asset->rest_tangents || output.tangent_stride < 4 * sizeof(float))) return Status::invalid_argument;
   const uint32_t* state = roi_states(*this);
   for (uint32_t r = 0; r < asset->counts->roi_count; ++r) {
     if (state[r] == kRoiPending) return Status::invalid_argument;  // a ROI was not solved this frame
@@ -730,8 +822,18 @@ Status PoseJob::finish() const {
     gather_positions<double>(*this, layout, positions);
   else
     gather_positions<float>(*this, layout, positions);
-  if (output.normals) deformed_normals(asset, positions, normals);
-  scatter(asset, positions, normals, output);
+  float* frames = tangent_frames(*this, layout);
+  NormalSource source{normals, asset->render_map};
+  if (output.normals || frames) {
+    if (asset->group_count) {
+      source = {reinterpret_cast<float*>(ws + layout.group_normals), asset->normal_group};
+      deformed_group_normals(asset, positions, reinterpret_cast<float*>(ws + layout.group_normals));
+    } else {
+      deformed_normals(asset, positions, normals);
+    }
+  }
+  scatter(asset, positions, source, output);
+  if (frames) posed_tangents(asset, frames, source, output);
   frame_record(*this)->mark = 0;  // consumed: the next frame starts with begin()
   return Status::ok;
 }

@@ -157,7 +157,10 @@ struct TwoJoint {
 
 TEST_CASE("glTF nodes: an unskinned mesh is imported in the world transform of every node instancing it") {
   ModelBuilder b;
-  const int mesh = strip_mesh(b);
+  // With NORMAL (smooth shading), so the render vertices are the file's (a primitive
+  // without NORMAL is flat: one render vertex per face corner).
+  const std::vector<float> up = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+  const int mesh = strip_mesh(b, {{"NORMAL", b.floats(up, TINYGLTF_TYPE_VEC3, 3)}});
   const int child = b.node("child");
   b.model.nodes[size_t(child)].mesh = mesh;
   b.model.nodes[size_t(child)].translation = {0, 0, 3};

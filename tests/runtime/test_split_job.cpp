@@ -218,7 +218,7 @@ TEST_CASE("split job: the C mirror (lrc_pose_begin / lrc_pose_solve_roi / lrc_po
     c.normalize = LRC_NORMALIZE_AUTOMATIC;
     c.workspace = p.workspace;
     c.workspace_size = p.workspace_size;
-    c.output = {p.positions.data(), 12, p.normals.data(), 12, p.positions.size() / 3};
+    c.output = {p.positions.data(), 12, p.normals.data(), 12, p.positions.size() / 3, nullptr, 0};
     c.iterations = 2;
     return c;
   };
@@ -336,7 +336,7 @@ TEST_CASE("batch job: a job of another asset, a workspace twice, a ROI already s
     c[i].handle_count = p.handles.size();
     c[i].workspace = p.workspace;
     c[i].workspace_size = p.workspace_size;
-    c[i].output = {p.positions.data(), 12, p.normals.data(), 12, p.positions.size() / 3};
+    c[i].output = {p.positions.data(), 12, p.normals.data(), 12, p.positions.size() / 3, nullptr, 0};
     std::fill(p.positions.begin(), p.positions.end(), 0.0f);
     REQUIRE(lrc_pose_begin(&c[i]) == LRC_STATUS_OK);
   }

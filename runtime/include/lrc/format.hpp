@@ -87,6 +87,10 @@ enum SectionTag : uint32_t {
   kSkinWeights = fourcc('S', 'K', 'I', 'N'),     // u32[vertex_count + 1] begins, u32[influence_total] joints,
                                                  // f32[influence_total] weights (needs SKEL)
   kAnimations = fourcc('A', 'N', 'I', 'M'),      // AnimationHeader, ClipRecord[], ChannelRecord[], f64 times[], f64 values[] (needs SKEL)
+  // Render attributes (optional, per render vertex; docs/format.md):
+  kRenderUvs = fourcc('R', 'U', 'V', 'S'),       // float[2 * render_vertex_count * sets]: UV sets, set-major
+  kNormalGroups = fourcc('N', 'G', 'R', 'P'),    // NormalGroupsHeader, then the group tables (declared size)
+  kRestTangents = fourcc('R', 'T', 'A', 'N'),    // float[4 * render_vertex_count]: unit xyz, w = +-1 handedness
 };
 
 // Bounds on EWGT that the loader enforces (the baker's clamps keep well inside):
@@ -94,6 +98,23 @@ enum SectionTag : uint32_t {
 // kMaxEdgeWeightSpread times the smallest (bounds the Laplacian's conditioning).
 constexpr double kMaxEdgeWeight = 1e6;
 constexpr double kMaxEdgeWeightSpread = 1e7;
+
+// UV sets in one asset at most (glTF TEXCOORD_0..7).
+constexpr uint32_t kMaxUvSets = 8;
+
+// The normal-group section (kNormalGroups): this header, then
+//   u32   group[render_vertex_count]       render vertex -> normal group
+//   float rest[3 * group_count]            unit area-weighted rest normal of each group
+//   u32   dirty[dirty_group_count]         increasing: the groups with a corner in a dirty face
+//   float dirty_static[3 * dirty_group_count]  per dirty group, the unnormalized normal sum of its faces that never move
+// A group's faces are the faces with a corner in one of its render vertices; all
+// render vertices of a group map to one welded vertex.
+struct NormalGroupsHeader {
+  uint32_t group_count;
+  uint32_t dirty_group_count;
+  uint32_t reserved[14];  // zero
+};
+static_assert(sizeof(NormalGroupsHeader) == 64, "normal groups header layout");
 
 struct Counts {
   uint32_t vertex_count;         // welded vertices
@@ -216,6 +237,7 @@ enum class Section : uint32_t {
   adjacency_begin, adjacency, factor_columns, factor_rows, factor_values, weights, rest_normals, dirty_faces,
   dirty_vertices, dirty_static,
   edge_weights, skeleton, skin_weights, animations,
+  render_uvs, normal_groups, rest_tangents,  // render attributes (optional)
 };
 
 // Size rule, part 1: the bytes of one element.
@@ -276,6 +298,11 @@ constexpr SectionSpec kSections[] = {
     {Section::skeleton, kSkeleton, Element::u32, 1, Count::declared, Presence::optional},
     {Section::skin_weights, kSkinWeights, Element::u32, 1, Count::declared, Presence::optional},
     {Section::animations, kAnimations, Element::u32, 1, Count::declared, Presence::optional},
+    // Render attributes: UV sets (a multiple of 2 * render_vertex_count floats, checked
+    // by the loader), normal groups (their own header), rest tangents.
+    {Section::render_uvs, kRenderUvs, Element::f32, 2, Count::declared, Presence::optional},
+    {Section::normal_groups, kNormalGroups, Element::u32, 1, Count::declared, Presence::optional},
+    {Section::rest_tangents, kRestTangents, Element::f32, 4, Count::render_vertex, Presence::optional},
 };
 
 constexpr uint32_t kSectionCount = sizeof(kSections) / sizeof(kSections[0]);
