@@ -202,6 +202,19 @@ lrc_handle_transform lrc_transform_matrix(const float linear[9], const float tra
 size_t lrc_pose_workspace_size(const lrc_asset* a) { return lrc::pose_workspace_size(from_c(a)); }
 
 // The C job as a PoseJob; false when an enum holds a value that names no mode.
+// The C vertex output as the C++ one (every field, tangents included).
+static lrc::VertexOutput to_output(const lrc_vertex_output& c) {
+  lrc::VertexOutput out;
+  out.positions = c.positions;
+  out.position_stride = c.position_stride;
+  out.normals = c.normals;
+  out.normal_stride = c.normal_stride;
+  out.vertex_count = c.vertex_count;
+  out.tangents = c.tangents;
+  out.tangent_stride = c.tangent_stride;
+  return out;
+}
+
 static bool to_job(const lrc_pose_job* c, lrc::PoseJob* job) {
   if (!c || !c->asset) return false;
   // The C enums may hold any 32-bit pattern: read them as integers and convert
@@ -219,13 +232,7 @@ static bool to_job(const lrc_pose_job* c, lrc::PoseJob* job) {
   job->normalize = static_cast<lrc::Normalize>(normalize);
   job->workspace = c->workspace;
   job->workspace_size = c->workspace_size;
-  job->output.positions = c->output.positions;
-  job->output.position_stride = c->output.position_stride;
-  job->output.normals = c->output.normals;
-  job->output.normal_stride = c->output.normal_stride;
-  job->output.vertex_count = c->output.vertex_count;
-  job->output.tangents = c->output.tangents;
-  job->output.tangent_stride = c->output.tangent_stride;
+  job->output = to_output(c->output);
   job->iterations = c->iterations;
   return true;
 }
@@ -296,13 +303,7 @@ size_t lrc_skin_workspace_size(const lrc_asset* a) { return lrc::skin_workspace_
 lrc_status lrc_skin_linear_blend(const lrc_asset* a, const float* worlds, size_t joint_count, void* workspace, size_t workspace_size,
                                  const lrc_vertex_output* output) {
   if (!output) return LRC_STATUS_INVALID_ARGUMENT;
-  lrc::VertexOutput out;
-  out.positions = output->positions;
-  out.position_stride = output->position_stride;
-  out.normals = output->normals;
-  out.normal_stride = output->normal_stride;
-  out.vertex_count = output->vertex_count;
-  return to_c(lrc::skin_linear_blend(from_c(a), worlds, joint_count, workspace, workspace_size, out));
+  return to_c(lrc::skin_linear_blend(from_c(a), worlds, joint_count, workspace, workspace_size, to_output(*output)));
 }
 
 }  // extern "C"
