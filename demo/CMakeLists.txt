@@ -34,6 +34,8 @@ endforeach()
 # The morph pose pair (OBJ only): a straight bar and the same bar bent + twisted.
 set(lrc_morph_poses ${LRC_SAMPLES_DIR}/bar_straight.obj ${LRC_SAMPLES_DIR}/bar_bent.obj)
 list(APPEND lrc_sample_sources ${lrc_morph_poses})
+# The skinned arm: lrc-make-samples bakes it itself (its rig is not OBJ + JSON).
+list(APPEND lrc_sample_sources ${LRC_SAMPLES_DIR}/arm.obj ${LRC_SAMPLES_DIR}/arm.lrc)
 add_custom_command(OUTPUT ${lrc_sample_sources}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${LRC_SAMPLES_DIR}
   COMMAND lrc-make-samples ${LRC_SAMPLES_DIR}

@@ -1,8 +1,9 @@
 // lrc-demo: bendable characters driven by gameplay handles (Vulkan 1.2).
 //
 //   lrc-demo [ASSET.lrc] [--scene NAME|ASSET.lrc] [--samples DIR] [--validate] [--linear] [--iterations K]
+//            [--clip NAME] [--skinning both|lrc|lbs]
 //   lrc-demo --headless --frames N --size WxH --out DIR [--scene NAME|ASSET.lrc] [--dt S] [--validate]
-//            [--iterations K] [--drag HANDLE --to X,Y [--grab pivot|vertex]]
+//            [--iterations K] [--clip NAME] [--skinning both|lrc|lbs] [--drag HANDLE --to X,Y [--grab pivot|vertex]]
 //
 // Every frame: Scene::animate() fills one lrc::HandleTransform per handle, then
 // lrc::PoseJob writes positions + normals of every render vertex straight into the
@@ -58,6 +59,7 @@ struct Options {
   glm::vec2 drag_to = glm::vec2(0);                    // ... to this pixel
   bool drag_to_given = false;
   bool drag_vertex = false;                            // --grab vertex: press on a handle vertex, not the pivot
+  SceneOptions scene_options;                          // --clip, --skinning (skinned assets)
 };
 
 // A press picks the handle nearest to the cursor within this many (framebuffer) pixels.
@@ -67,13 +69,18 @@ constexpr float kPickPixels = 40.0f;
 void usage(std::FILE* to) {
   std::fprintf(to,
                "usage: lrc-demo [ASSET.lrc] [--scene NAME|ASSET.lrc] [--samples DIR] [--validate] [--linear]\n"
-               "                [--iterations K]\n"
+               "                [--iterations K] [--clip NAME] [--skinning both|lrc|lbs]\n"
                "       lrc-demo --headless --frames N --size WxH --out DIR [--scene NAME|ASSET.lrc] [--dt S]\n"
-               "                [--validate] [--wireframe] [--linear] [--iterations K]\n"
-               "                [--drag HANDLE --to X,Y [--grab pivot|vertex]]\n"
+               "                [--validate] [--wireframe] [--linear] [--iterations K] [--clip NAME]\n"
+               "                [--skinning both|lrc|lbs] [--drag HANDLE --to X,Y [--grab pivot|vertex]]\n"
                "       lrc-demo --help | --version\n"
-               "scenes: creature, cactus, figure (baked into %s), morph (lrc-morph in-betweens in %s/morph)\n"
+               "scenes: creature, cactus, figure, arm (skinned; baked into %s), morph (lrc-morph in-betweens in\n"
+               "        %s/morph), or any ASSET.lrc, e.g. a skinned glTF baked with lrc-bake CHAR.glb --rig skin\n"
                "--iterations K  as-rigid-as-possible refinement iterations per frame (default %u, 0 = one-shot)\n"
+               "--clip NAME     skinned asset: play this baked clip (default: its first; looped), through the\n"
+               "                runtime's sampler, forward kinematics and handle transforms from joints\n"
+               "--skinning V    skinned asset: both (default: lrc, and linear blend skinning of the same pose\n"
+               "                beside it), lrc or lbs (one of them alone, in the same place)\n"
                "--drag HANDLE --to X,Y  headless: after frame 0, press on the handle's pivot (--grab vertex:\n"
                "                on its vertex nearest the middle of the handle on screen) and drag it to pixel X,Y\n"
                "                (reached at frame N/2, then held) as a position-only handle\n"
@@ -144,6 +151,19 @@ Parsed parse_options(int argc, char** argv, Options& o) {
         return Parsed::usage_error;
       }
       o.iterations = uint32_t(k);
+    } else if (a == "--clip") {
+      if (!(v = next("a clip name"))) return Parsed::usage_error;
+      o.scene_options.clip = v;
+    } else if (a == "--skinning") {
+      if (!(v = next("both, lrc or lbs"))) return Parsed::usage_error;
+      const std::string view = v;
+      if (view == "both") o.scene_options.skin_view = SkinView::both;
+      else if (view == "lrc") o.scene_options.skin_view = SkinView::lrc;
+      else if (view == "lbs") o.scene_options.skin_view = SkinView::lbs;
+      else {
+        std::fprintf(stderr, "lrc-demo: bad --skinning %s (want both, lrc or lbs)\n", v);
+        return Parsed::usage_error;
+      }
     } else if (a == "--drag") {
       if (!(v = next("a handle name (ROI/HANDLE)"))) return Parsed::usage_error;
       o.drag_handle = v;
@@ -297,7 +317,7 @@ int run_headless(const Options& o) {
   }
   SceneEntry entry = resolve_scene(o, o.scene);
   std::string error;
-  std::unique_ptr<Scene> loaded = load_scene(entry.path, entry.name, error);
+  std::unique_ptr<Scene> loaded = load_scene(entry.path, entry.name, o.scene_options, error);
   if (!loaded) {
     std::fprintf(stderr, "lrc-demo: %s\n", error.c_str());
     return 1;
@@ -687,7 +707,10 @@ int run_windowed(const Options& o) {
     destroy_mesh_buffers(ctx, ground);
     scene.reset();
     std::string error;
-    if (!(scene = load_scene(entries[index].path, entries[index].name, error))) {
+    // --clip names a clip of the scene asked for; the other scenes play their defaults.
+    SceneOptions options = o.scene_options;
+    if (entries[index].path != resolve_scene(o, o.scene).path) options.clip.clear();
+    if (!(scene = load_scene(entries[index].path, entries[index].name, options, error))) {
       std::fprintf(stderr, "lrc-demo: %s\n", error.c_str());
       return false;
     }
@@ -860,7 +883,7 @@ int run_windowed(const Options& o) {
       char title[320];
       std::snprintf(title, sizeof title,
                     "lrc-demo | %s [%d/%zu] | %u verts, %u tris, %u handles | %s %.3f ms | %s%s%s | "
-                    "1-4/N scenes, drag handles, I refine, W wire, B blend, Space pause, R release",
+                    "1-5/N scenes, drag handles, I refine, W wire, B blend, Space pause, R release",
                     scene->name.c_str(), current + 1, entries.size(), scene->vertex_count(), scene->index_count() / 3,
                     unsigned(scene->handles.size()), scene->timing_label(), solve_frames ? solve_accum / solve_frames : 0.0,
                     scene->state_label().c_str(), wireframe ? " | wire" : "",

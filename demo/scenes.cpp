@@ -1,5 +1,7 @@
 #include "scenes.h"
 
+#include <lrc/animation.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -29,6 +31,16 @@ glm::vec3 perpendicular(glm::vec3 d) {
   glm::vec3 axis = glm::cross(d, glm::vec3(0, 1, 0));
   if (glm::length(axis) < 1e-3f * glm::length(d)) axis = glm::cross(d, glm::vec3(1, 0, 0));
   return glm::normalize(axis);
+}
+
+// A dragged handle: position only (its pivot at pivot + drag_translation), the
+// runtime infers the rotation.
+void drag_transform(HandleState& h, lrc::HandleTransform& x) {
+  x = lrc::transform_identity();
+  x.position_only = 1;
+  for (int c = 0; c < 3; ++c) x.translation[c] = h.drag_translation[c];
+  h.rotation = glm::quat(1, 0, 0, 0);
+  h.translation = h.drag_translation;
 }
 
 bool starts_with(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
@@ -158,7 +170,8 @@ std::string MorphScene::state_label() const {
   return label;
 }
 
-std::unique_ptr<AssetScene> AssetScene::load(const std::string& path, const std::string& motion, std::string& error) {
+std::unique_ptr<AssetScene> AssetScene::load(const std::string& path, const std::string& motion, const SceneOptions& options,
+                                             std::string& error) {
   std::unique_ptr<AssetScene> scene(new AssetScene);
   lrc::Status status = lrc::load_asset_file(path.c_str(), &scene->asset_);
   if (status != lrc::Status::ok) {
@@ -233,31 +246,161 @@ std::unique_ptr<AssetScene> AssetScene::load(const std::string& path, const std:
     scene->accent_color = glm::vec3(0.9f, 0.45f, 0.2f);
   }
   assign_motion(*scene);
+  if (lrc::asset_joint_count(asset) > 0) {
+    if (!scene->setup_skinning(options, error)) return nullptr;
+  } else if (!options.clip.empty()) {
+    error = path + " has no skeleton, so no clip " + options.clip + " (bake a skinned glTF with lrc-bake --rig skin)";
+    return nullptr;
+  }
   return scene;
+}
+
+bool AssetScene::setup_skinning(const SceneOptions& options, std::string& error) {
+  const uint32_t joint_count = lrc::asset_joint_count(asset_);
+  skin_workspace_size_ = lrc::skin_workspace_size(asset_);
+  if (skin_workspace_size_ == 0) {
+    error = "the asset has a skeleton but no skin weights (SKIN section): rebake it with lrc-bake --rig skin";
+    return false;
+  }
+  skinned_ = true;
+  view_ = options.skin_view;
+  const uint32_t clip_count = lrc::asset_animation_count(asset_);
+  if (!options.clip.empty() || clip_count > 0) {
+    clip_ = options.clip.empty() ? 0 : lrc::find_animation(asset_, options.clip.c_str());
+    if (clip_ < 0) {
+      std::string names;
+      for (uint32_t c = 0; c < clip_count; ++c) {
+        lrc::AnimationInfo info = {};
+        lrc::asset_animation_info(asset_, c, &info);
+        names += std::string(names.empty() ? "" : ", ") + info.name;
+      }
+      error = "--clip " + options.clip + ": the asset has no such clip (it has: " + (names.empty() ? "none" : names) + ")";
+      return false;
+    }
+    lrc::AnimationInfo info = {};
+    lrc::asset_animation_info(asset_, uint32_t(clip_), &info);
+    clip_name_ = info.name;
+    clip_duration_ = info.duration;
+  }
+  rest_locals_.resize(joint_count);
+  lrc::joint_rest_locals(asset_, rest_locals_.data(), joint_count);
+  locals_ = rest_locals_;
+  joint_worlds_.assign(16 * size_t(joint_count), 0.0f);
+  rotation_vectors_.assign(3 * size_t(joint_count), 0.0f);
+  skin_workspace_ = ::operator new(skin_workspace_size_, std::align_val_t(lrc::kWorkspaceAlignment));
+
+  // Stripes around the skinned arm's bone (along z, through the rest centroid) make
+  // its twist visible; other characters keep the handle tint.
+  if (name == "arm") {
+    const float* rest = lrc::asset_rest_positions(asset_);
+    const uint32_t* render_to_vertex = lrc::asset_render_to_vertex(asset_);
+    glm::vec2 axis(0);
+    for (uint32_t v = 0; v < lrc::asset_vertex_count(asset_); ++v) axis += glm::vec2(rest[3 * v], rest[3 * v + 1]);
+    axis /= float(std::max(1u, lrc::asset_vertex_count(asset_)));
+    for (size_t r = 0; r < surface.size(); ++r) {
+      const float* p = rest + 3 * render_to_vertex[r];
+      const float angle = std::atan2(p[1] - axis.y, p[0] - axis.x);
+      surface[r].accent = std::fmod(angle / kTwoPi * 6.0f + 6.5f, 2.0f) < 1.0f ? 1.0f : 0.0f;
+    }
+    base_color = glm::vec3(0.72f, 0.62f, 0.5f);
+    accent_color = glm::vec3(0.25f, 0.35f, 0.6f);
+    camera_yaw = 1.5707963f;
+  }
+  if (view_ != SkinView::both) return true;
+
+  // Both: the lrc result where the asset is, its linear-blend-skinning copy beside
+  // it along the screen's right (or, for a long horizontal mesh, above it).
+  const glm::vec3 right(std::cos(camera_yaw), 0.0f, -std::sin(camera_yaw));
+  const float* rest = lrc::asset_rest_positions(asset_);
+  float lo_r = 1e30f, hi_r = -1e30f, lo_y = 1e30f, hi_y = -1e30f;
+  for (uint32_t v = 0; v < lrc::asset_vertex_count(asset_); ++v) {
+    const glm::vec3 p(rest[3 * v], rest[3 * v + 1], rest[3 * v + 2]);
+    lo_r = std::min(lo_r, glm::dot(p, right));
+    hi_r = std::max(hi_r, glm::dot(p, right));
+    lo_y = std::min(lo_y, p.y);
+    hi_y = std::max(hi_y, p.y);
+  }
+  const float width = hi_r - lo_r, height = hi_y - lo_y;
+  if (width <= 2.5f * height) {
+    lbs_offset_ = right * (1.25f * width + 0.1f * height);
+  } else {
+    lbs_offset_ = glm::vec3(0, 1.6f * height + 0.05f * width, 0);
+    lbs_side_ = "above";
+  }
+  centre += 0.5f * lbs_offset_;
+  radius += 0.5f * glm::length(lbs_offset_);
+  copies_ = 2;
+  const uint32_t render_count = lrc::asset_render_vertex_count(asset_);
+  const uint32_t* indices = lrc::asset_render_indices(asset_);
+  const uint32_t index_count = 3 * lrc::asset_face_count(asset_);
+  copy_indices_.assign(indices, indices + index_count);
+  for (uint32_t k = 0; k < index_count; ++k) copy_indices_.push_back(indices[k] + render_count);
+  surface.resize(2 * size_t(render_count));
+  std::copy(surface.begin(), surface.begin() + render_count, surface.begin() + render_count);
+  if (lbs_offset_.y == 0.0f) footprint.x += 0.5f * glm::length(lbs_offset_);
+  return true;
 }
 
 AssetScene::~AssetScene() {
   if (workspace_) ::operator delete(workspace_, std::align_val_t(lrc::kWorkspaceAlignment));
+  if (skin_workspace_) ::operator delete(skin_workspace_, std::align_val_t(lrc::kWorkspaceAlignment));
   lrc::destroy_asset(asset_);
 }
 
-std::unique_ptr<Scene> load_scene(const std::string& path, const std::string& name, std::string& error) {
+std::unique_ptr<Scene> load_scene(const std::string& path, const std::string& name, const SceneOptions& options,
+                                  std::string& error) {
   if (name == kMorphScene) return MorphScene::load(path, error);
-  return AssetScene::load(path, name, error);
+  return AssetScene::load(path, name, options, error);
+}
+
+// The engine's animation system, through the runtime: the clip's joint locals at
+// t (looped), or without a clip a procedural bend of every driving joint about
+// its local x axis and a twist about its local y (0 at t = 0); then forward
+// kinematics and the handle transforms (rotation vectors beyond 180 degrees).
+void AssetScene::animate_skeleton(float t) {
+  std::copy(rest_locals_.begin(), rest_locals_.end(), locals_.begin());
+  animate_status_ = lrc::Status::ok;
+  if (clip_ >= 0) {
+    clip_time_ = clip_duration_ > 0.0f ? std::fmod(t, clip_duration_) : 0.0f;
+    animate_status_ = lrc::sample_animation(asset_, uint32_t(clip_), clip_time_, locals_.data(), locals_.size());
+  } else {
+    clip_time_ = t;
+    const float ease = std::min(t, 1.0f);
+    for (size_t j = 0; j < locals_.size(); ++j) {
+      lrc::JointInfo info = {};
+      lrc::asset_joint_info(asset_, uint32_t(j), &info);
+      if (info.handle < 0 || info.parent < 0) continue;
+      const float bend = ease * 0.5f * std::sin(kTwoPi * 0.4f * t + 1.3f * float(j));
+      const float twist = ease * 1.5f * std::sin(kTwoPi * 0.25f * t);
+      const float* r = locals_[j].rotation;
+      const glm::quat q = glm::quat(r[3], r[0], r[1], r[2]) * glm::angleAxis(bend, glm::vec3(1, 0, 0)) *
+                          glm::angleAxis(twist, glm::vec3(0, 1, 0));
+      locals_[j].rotation[0] = q.x, locals_[j].rotation[1] = q.y, locals_[j].rotation[2] = q.z, locals_[j].rotation[3] = q.w;
+    }
+  }
+  if (animate_status_ == lrc::Status::ok)
+    animate_status_ = lrc::handle_transforms_from_joints(asset_, locals_.data(), locals_.size(), joint_worlds_.data(),
+                                                         rotation_vectors_.data(), transforms_.data(), transforms_.size());
+  for (size_t i = 0; i < handles.size(); ++i) {
+    HandleState& h = handles[i];
+    if (h.dragged) {
+      drag_transform(h, transforms_[i]);
+      continue;
+    }
+    h.rotation = glm::quat(1, 0, 0, 0);  // not needed by the demo: the joints give A
+    h.translation = glm::vec3(transforms_[i].translation[0], transforms_[i].translation[1], transforms_[i].translation[2]);
+  }
 }
 
 void AssetScene::animate(float t) {
+  if (skinned_) return animate_skeleton(t);
   // Ease in over the first second so t = 0 is exactly the rest pose.
   float ease = std::min(t, 1.0f);
   ease = ease * ease * (3.0f - 2.0f * ease);
   for (size_t i = 0; i < handles.size(); ++i) {
     HandleState& h = handles[i];
-    if (h.dragged) {  // position only: the runtime infers the rotation
-      lrc::HandleTransform& x = transforms_[i] = lrc::transform_identity();
-      x.position_only = 1;
-      for (int c = 0; c < 3; ++c) x.translation[c] = h.drag_translation[c];
-      h.rotation = glm::quat(1, 0, 0, 0);
-      h.translation = h.drag_translation;
+    if (h.dragged) {
+      drag_transform(h, transforms_[i]);
       continue;
     }
     const Motion& m = h.motion;
@@ -291,6 +434,44 @@ void AssetScene::animate(float t) {
 }
 
 bool AssetScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error) {
+  const size_t render_count = lrc::asset_render_vertex_count(asset_);
+  if (skinned_) {
+    if (animate_status_ != lrc::Status::ok) {
+      error = std::string("clip sampling / handle transforms from joints failed: ") + lrc::status_message(animate_status_);
+      return false;
+    }
+    if (capacity < copies_ * render_count) {
+      error = "the vertex buffer holds " + std::to_string(capacity) + " vertices, the scene draws " +
+              std::to_string(copies_ * render_count);
+      return false;
+    }
+    frame_ms = 0.0;
+    if (view_ != SkinView::lrc) {  // linear blend skinning of the same joint world matrices
+      gpu::DrawVertex* target = view_ == SkinView::both ? out + render_count : out;
+      lrc::VertexOutput output;
+      output.positions = target->position;
+      output.position_stride = sizeof(gpu::DrawVertex);
+      output.normals = target->normal;
+      output.normal_stride = sizeof(gpu::DrawVertex);
+      output.vertex_count = render_count;
+      auto start = std::chrono::steady_clock::now();
+      const lrc::Status status = lrc::skin_linear_blend(asset_, joint_worlds_.data(), locals_.size(), skin_workspace_,
+                                                        skin_workspace_size_, output);
+      lbs_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      if (status != lrc::Status::ok) {
+        error = std::string("skin_linear_blend failed: ") + lrc::status_message(status);
+        return false;
+      }
+      if (view_ == SkinView::both)
+        for (size_t r = 0; r < render_count; ++r)
+          for (int c = 0; c < 3; ++c) target[r].position[c] += lbs_offset_[c];
+      if (view_ == SkinView::lbs) {
+        last_output_ = out;
+        return true;
+      }
+    }
+    capacity = render_count;
+  }
   lrc::PoseJob job;
   job.asset = asset_;
   job.handles = transforms_.data();
@@ -329,9 +510,9 @@ void AssetScene::read_back_handles() {
     for (HandleState& h : handles) read_back(h, last_output_);
 }
 
-const uint32_t* AssetScene::indices() const { return lrc::asset_render_indices(asset_); }
-uint32_t AssetScene::index_count() const { return 3 * lrc::asset_face_count(asset_); }
-uint32_t AssetScene::vertex_count() const { return lrc::asset_render_vertex_count(asset_); }
+const uint32_t* AssetScene::indices() const { return copies_ > 1 ? copy_indices_.data() : lrc::asset_render_indices(asset_); }
+uint32_t AssetScene::index_count() const { return copies_ * 3 * lrc::asset_face_count(asset_); }
+uint32_t AssetScene::vertex_count() const { return copies_ * lrc::asset_render_vertex_count(asset_); }
 void AssetScene::toggle_blend() { blend_ = blend_ == lrc::Blend::rotation ? lrc::Blend::linear : lrc::Blend::rotation; }
 void AssetScene::set_iterations(uint32_t iterations) {
   // 0 turns refinement off; the toggle then brings back the recommended count.
@@ -339,7 +520,18 @@ void AssetScene::set_iterations(uint32_t iterations) {
   iterations_ = iterations > 0 ? iterations : lrc::kRecommendedIterations;
 }
 std::string AssetScene::state_label() const {
-  char label[96];
+  char label[256];
+  if (skinned_) {
+    char clip[96];
+    if (clip_ >= 0) std::snprintf(clip, sizeof clip, "clip %s %.2f/%.2f s", clip_name_.c_str(), double(clip_time_), double(clip_duration_));
+    else std::snprintf(clip, sizeof clip, "no clip: procedural bend + twist");
+    const char* refine = iterations() > 0 ? "refine" : "one-shot";
+    if (view_ == SkinView::both)
+      std::snprintf(label, sizeof label, "%s | lrc (%s %u it) beside LBS (%s, %.3f ms)", clip, refine, iterations(), lbs_side_, lbs_ms_);
+    else if (view_ == SkinView::lrc) std::snprintf(label, sizeof label, "%s | lrc only (%s %u it)", clip, refine, iterations());
+    else std::snprintf(label, sizeof label, "%s | LBS only (%.3f ms)", clip, lbs_ms_);
+    return label;
+  }
   if (iterations() > 0) std::snprintf(label, sizeof label, "blend %s | refine %u it", blend_ == lrc::Blend::rotation ? "rotation" : "linear", iterations());
   else std::snprintf(label, sizeof label, "blend %s | one-shot", blend_ == lrc::Blend::rotation ? "rotation" : "linear");
   return label;

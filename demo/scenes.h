@@ -96,11 +96,27 @@ class Scene {
   virtual std::string state_label() const = 0;
 };
 
-// One loaded lrc asset plus gameplay-like motion of its handles.
+// What a skinned asset (one with a skeleton and skin weights, lrc-bake --rig skin)
+// shows: lrc beside linear blend skinning of the same pose, or one of them alone.
+enum class SkinView { both, lrc, lbs };
+
+// Load-time choices the command line makes.
+struct SceneOptions {
+  std::string clip;                   // skinned assets: the clip to play (empty: the first one)
+  SkinView skin_view = SkinView::both;
+};
+
+// One loaded lrc asset plus gameplay-like motion of its handles. A skinned asset
+// plays its baked clips instead, as an engine's animation system drives it: per
+// frame the runtime's sampler (sample_animation) gives the joint locals, then
+// handle_transforms_from_joints (forward kinematics + handle transforms with
+// rotation vectors), the PoseJob, and skin_linear_blend of the same joint world
+// matrices for the linear-blend-skinning copy drawn beside it (docs/demo.md).
 class AssetScene final : public Scene {
  public:
   // `motion` picks the motion set and colours (a sample name; anything else gets the default).
-  static std::unique_ptr<AssetScene> load(const std::string& path, const std::string& motion, std::string& error);
+  static std::unique_ptr<AssetScene> load(const std::string& path, const std::string& motion, const SceneOptions& options,
+                                          std::string& error);
   ~AssetScene() override;
   void animate(float t) override;
   bool pose(gpu::DrawVertex* out, size_t capacity, std::string& error) override;
@@ -119,6 +135,8 @@ class AssetScene final : public Scene {
  private:
   AssetScene() = default;
   static void read_back(HandleState& h, const gpu::DrawVertex* out);
+  bool setup_skinning(const SceneOptions& options, std::string& error);
+  void animate_skeleton(float t);
   lrc::Asset* asset_ = nullptr;
   std::vector<lrc::HandleTransform> transforms_;  // asset order, filled by animate()
   void* workspace_ = nullptr;                     // pose_workspace_size() bytes, 64-byte aligned
@@ -127,6 +145,23 @@ class AssetScene final : public Scene {
   uint32_t iterations_ = lrc::kRecommendedIterations;  // when refinement is on
   const gpu::DrawVertex* last_output_ = nullptr;      // the last successful pose()'s vertices
   bool refine_ = true;
+
+  // Skinned playback (asset_joint_count() > 0 and skin weights).
+  bool skinned_ = false;
+  SkinView view_ = SkinView::both;
+  int32_t clip_ = -1;  // -1: the asset has no clip, the joints bend procedurally
+  std::string clip_name_;
+  float clip_duration_ = 0.0f, clip_time_ = 0.0f;
+  std::vector<lrc::JointLocal> rest_locals_, locals_;
+  std::vector<float> joint_worlds_, rotation_vectors_;
+  void* skin_workspace_ = nullptr;  // skin_workspace_size() bytes, 64-byte aligned
+  size_t skin_workspace_size_ = 0;
+  lrc::Status animate_status_ = lrc::Status::ok;  // the last animate()'s runtime calls
+  uint32_t copies_ = 1;                          // 2: lrc, then the LBS copy shifted by lbs_offset_
+  std::vector<uint32_t> copy_indices_;           // render indices of both copies
+  glm::vec3 lbs_offset_ = glm::vec3(0);
+  const char* lbs_side_ = "right";
+  double lbs_ms_ = 0.0;
 };
 
 // The "morph" scene: lrc-morph in-betweens played back, no lrc asset involved.
@@ -147,13 +182,15 @@ class MorphScene final : public Scene {
 };
 
 // The built-in sample characters (made by lrc-make-samples, baked by lrc-bake).
-constexpr const char* kSampleScenes[] = {"creature", "cactus", "figure"};
+// "arm" is the skinned sample (lrc-make-samples bakes it with its skeleton and clips).
+constexpr const char* kSampleScenes[] = {"creature", "cactus", "figure", "arm"};
 // The shape-interpolation scene: `path` is the folder of lrc-morph in-betweens.
 constexpr const char* kMorphScene = "morph";
 
 // `name` == kMorphScene: a MorphScene from the folder `path`; otherwise an
 // AssetScene from the asset `path` with the motion set `name`. Null with a message
-// in `error` on failure.
-std::unique_ptr<Scene> load_scene(const std::string& path, const std::string& name, std::string& error);
+// in `error` on failure (e.g. options.clip names no clip of the asset).
+std::unique_ptr<Scene> load_scene(const std::string& path, const std::string& name, const SceneOptions& options,
+                                  std::string& error);
 // Where handle h's pivot is this frame: pivot + translation (x_h = A (x_rest - p) + p + t).
 glm::vec3 handle_pivot(const HandleState& h);

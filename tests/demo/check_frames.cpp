@@ -1,4 +1,5 @@
-// lrc_check_frames DIR --frames N [--changed] [--drag] [--differs OTHER_DIR]: checks
+// lrc_check_frames DIR --frames N [--changed] [--drag] [--differs OTHER_DIR]
+//                  [--against OTHER_DIR --at A+B [--calm C]]: checks
 // lrc-demo's headless output.
 //   * every frame_XXXX.png exists, and is not blank: at least 2% of its pixels
 //     differ from the background (the corner pixel) and some pixel is lit
@@ -16,7 +17,13 @@
 //     handle's rest and posed centroids, and not around the other handles (the
 //     drag moves its own limb only: run it with --dt 0);
 //   * with --differs OTHER_DIR: the last frame differs from OTHER_DIR's last frame
-//     in at least 0.2% of the pixels (e.g. refined against one-shot).
+//     in at least 0.2% of the pixels (e.g. refined against one-shot);
+//   * with --against OTHER_DIR --at A+B [--calm C] (the same scene and camera drawn
+//     two ways, e.g. a skinned clip by lrc and by linear blend skinning): frame 0
+//     (the rest pose) of both is the same picture (at most 0.2% of the pixels
+//     differ), the last frames differ in at least 5% of a window around the midpoint
+//     of handles A and B (DIR/handles.txt: where the twist is), and, with --calm,
+//     in at most 1% of the window around handle C (where both are at rest).
 #include <png.h>
 
 #include <algorithm>
@@ -174,21 +181,87 @@ int check_drag(const std::string& dir, const Picture& rest, const Picture& last,
   return failures;
 }
 
+size_t changed_pixels(const Picture& a, const Picture& b) {
+  size_t changed = 0;
+  for (uint32_t y = 0; y < a.height; ++y)
+    for (uint32_t x = 0; x < a.width; ++x)
+      if (difference(a.at(x, y), b.at(x, y)) > 24) changed++;
+  return changed;
+}
+
+const HandleMark* find_mark(const std::vector<HandleMark>& marks, const std::string& name) {
+  for (const HandleMark& m : marks)
+    if (m.name == name) return &m;
+  std::fprintf(stderr, "check_frames: handles.txt has no handle %s\n", name.c_str());
+  return nullptr;
+}
+
+// The --against checks (see the top of the file); the number of failures.
+int check_against(const std::string& other, const std::string& at, const std::string& calm, const std::vector<Picture>& pics,
+                  const std::vector<HandleMark>& marks, int radius) {
+  Picture rest, last;
+  const int frames = int(pics.size());
+  if (!read_png(frame_path(other, 0), rest) || !read_png(frame_path(other, frames - 1), last)) return 1;
+  if (rest.width != pics[0].width || rest.height != pics[0].height || last.width != rest.width || last.height != rest.height) {
+    std::fprintf(stderr, "check_frames: %s has another frame size\n", other.c_str());
+    return 1;
+  }
+  int failures = 0;
+  const double rest_fraction = double(changed_pixels(pics[0], rest)) / (double(rest.width) * rest.height);
+  std::printf("against %s: frame 0 differs in %.3f%% of the pixels\n", other.c_str(), 100 * rest_fraction);
+  if (rest_fraction > 0.002) {
+    std::fprintf(stderr, "check_frames: frame 0 (the rest pose) differs from %s's\n", other.c_str());
+    failures++;
+  }
+  const size_t plus = at.find('+');
+  const HandleMark* a = find_mark(marks, at.substr(0, plus));
+  const HandleMark* b = plus == std::string::npos ? nullptr : find_mark(marks, at.substr(plus + 1));
+  if (!a || !b) return failures + 1;
+  size_t window = 0;
+  const float mx = 0.5f * (a->x + b->x), my = 0.5f * (a->y + b->y);
+  const size_t changed = changed_around(pics[frames - 1], last, mx, my, radius, window);
+  std::printf("against %s: between %s and %s, around (%.0f, %.0f), %zu of %zu pixels differ in the last frame\n", other.c_str(),
+              a->name.c_str(), b->name.c_str(), double(mx), double(my), changed, window);
+  if (!(window && changed >= window / 20)) {
+    std::fprintf(stderr, "check_frames: the last frame hardly differs from %s's between %s and %s\n", other.c_str(),
+                 a->name.c_str(), b->name.c_str());
+    failures++;
+  }
+  if (!calm.empty()) {
+    const HandleMark* c = find_mark(marks, calm);
+    if (!c) return failures + 1;
+    const size_t calm_changed = changed_around(pics[frames - 1], last, c->x, c->y, radius, window);
+    std::printf("against %s: around %s, %zu of %zu pixels differ in the last frame\n", other.c_str(), c->name.c_str(),
+                calm_changed, window);
+    if (calm_changed > window / 100) {
+      std::fprintf(stderr, "check_frames: the last frame differs from %s's around %s too\n", other.c_str(), c->name.c_str());
+      failures++;
+    }
+  }
+  return failures;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   bool changed_mode = false, drag_mode = false;
-  std::string other;
+  std::string other, against, at, calm;
   bool usage_error = argc < 4 || std::string(argv[2]) != "--frames";
   for (int i = 4; i < argc && !usage_error; ++i) {
     const std::string a = argv[i];
     if (a == "--changed") changed_mode = true;
     else if (a == "--drag") drag_mode = true;
     else if (a == "--differs" && i + 1 < argc) other = argv[++i];
+    else if (a == "--against" && i + 1 < argc) against = argv[++i];
+    else if (a == "--at" && i + 1 < argc) at = argv[++i];
+    else if (a == "--calm" && i + 1 < argc) calm = argv[++i];
     else usage_error = true;
   }
+  if (against.empty() != at.empty() || (against.empty() && !calm.empty())) usage_error = true;
   if (usage_error) {
-    std::fprintf(stderr, "usage: lrc_check_frames DIR --frames N [--changed] [--drag] [--differs OTHER_DIR]\n");
+    std::fprintf(stderr,
+                 "usage: lrc_check_frames DIR --frames N [--changed] [--drag] [--differs OTHER_DIR]\n"
+                 "                        [--against OTHER_DIR --at A+B [--calm C]]\n");
     return 2;
   }
   std::string dir = argv[1];
@@ -231,10 +304,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "check_frames: %s has another frame size\n", other.c_str());
       return 1;
     }
-    size_t changed = 0;
-    for (uint32_t y = 0; y < ours.height; ++y)
-      for (uint32_t x = 0; x < ours.width; ++x)
-        if (difference(ours.at(x, y), theirs.at(x, y)) > 24) changed++;
+    const size_t changed = changed_pixels(ours, theirs);
     const double fraction = double(changed) / (double(ours.width) * ours.height);
     std::printf("last frame: %.2f%% of the pixels differ from %s's\n", 100 * fraction, other.c_str());
     if (fraction < 0.002) {
@@ -246,10 +316,7 @@ int main(int argc, char** argv) {
   if (changed_mode) {
     const Picture& first = pics[0];
     const Picture& last = pics[frames - 1];
-    size_t changed = 0;
-    for (uint32_t y = 0; y < first.height; ++y)
-      for (uint32_t x = 0; x < first.width; ++x)
-        if (difference(first.at(x, y), last.at(x, y)) > 24) changed++;
+    const size_t changed = changed_pixels(first, last);
     double fraction = double(changed) / (double(first.width) * first.height);
     std::printf("last frame: %.2f%% of the pixels differ from frame 0\n", 100 * fraction);
     if (fraction < 0.01) {
@@ -292,8 +359,9 @@ int main(int argc, char** argv) {
     failures++;
   }
   if (drag_mode) failures += check_drag(dir, rest, bent, marks, radius);
+  if (!against.empty()) failures += check_against(against, at, calm, pics, marks, radius);
   if (failures) return 1;
-  std::printf("check_frames: %d frames ok, %d of %d handles visibly moved%s\n", frames, moved, handles,
-              drag_mode ? ", the drag landed" : "");
+  std::printf("check_frames: %d frames ok, %d of %d handles visibly moved%s%s\n", frames, moved, handles,
+              drag_mode ? ", the drag landed" : "", against.empty() ? "" : ", the two ways differ where they should");
   return 0;
 }

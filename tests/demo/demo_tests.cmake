@@ -20,17 +20,45 @@ if(TARGET lrc-demo AND TARGET lrc-bake)
   set(lrc_demo_env "VK_ICD_FILENAMES=${lrc_lavapipe_icd}" "VK_DRIVER_FILES=${lrc_lavapipe_icd}")
 
   set(lrc_demo_frames 8)
-  foreach(scene creature cactus figure)
-    set(out ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/${scene})
-    add_test(NAME demo_headless_${scene}
-      COMMAND lrc-demo --headless --validate --frames ${lrc_demo_frames} --size 320x240 --dt 0.25 --scene ${scene}
-              --out ${out})
-    set_tests_properties(demo_headless_${scene} PROPERTIES ENVIRONMENT "${lrc_demo_env}"
-      FIXTURES_SETUP demo_frames_${scene} TIMEOUT 300
+  # demo_headless_ID (8 frames 0.25 s apart at 320x240 into demo_frames/ID, validation
+  # clean) with the scene ARGS, and demo_check_ID (lrc_check_frames) on its frames.
+  function(lrc_demo_run id)
+    set(out ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/${id})
+    add_test(NAME demo_headless_${id}
+      COMMAND lrc-demo --headless --validate --frames ${lrc_demo_frames} --size 320x240 --dt 0.25 ${ARGN} --out ${out})
+    set_tests_properties(demo_headless_${id} PROPERTIES ENVIRONMENT "${lrc_demo_env}"
+      FIXTURES_SETUP demo_frames_${id} TIMEOUT 300
       FAIL_REGULAR_EXPRESSION "validation (WARNING|ERROR)")
-    add_test(NAME demo_check_${scene} COMMAND lrc_check_frames ${out} --frames ${lrc_demo_frames})
-    set_tests_properties(demo_check_${scene} PROPERTIES FIXTURES_REQUIRED demo_frames_${scene})
+    add_test(NAME demo_check_${id} COMMAND lrc_check_frames ${out} --frames ${lrc_demo_frames})
+    set_tests_properties(demo_check_${id} PROPERTIES FIXTURES_REQUIRED demo_frames_${id})
+  endfunction()
+  foreach(scene creature cactus figure)
+    lrc_demo_run(${scene} --scene ${scene})
   endforeach()
+
+  # The skinned arm (lrc-make-samples bakes it with its skeleton and its clips "twist"
+  # and "wave"): the "twist" clip (the wrist to 135 then 270 degrees about the
+  # forearm) played as an engine plays it, through the runtime's sampler, forward
+  # kinematics, handle transforms from joints and the PoseJob, lrc beside linear
+  # blend skinning (both), and each alone in the same place (lrc, lbs). Frames
+  # 0.25 s apart: the last (1.75 s, 236 degrees) differs from frame 0 around a
+  # handle (the stripes turn); the lrc and LBS runs draw the same rest frame, and
+  # their last frames differ between the elbow and wrist cores (the wrist's blend
+  # zone, where LBS candy-wraps) but not around the shoulder (at rest in both).
+  foreach(view both lrc lbs)
+    lrc_demo_run(arm_${view} --scene arm --clip twist --skinning ${view})
+  endforeach()
+  add_test(NAME demo_check_arm_lbs_differs_at_the_twist
+    COMMAND lrc_check_frames ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/arm_lrc --frames ${lrc_demo_frames}
+            --against ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/arm_lbs --at arm/elbow+arm/wrist --calm arm/shoulder)
+  set_tests_properties(demo_check_arm_lbs_differs_at_the_twist PROPERTIES
+    FIXTURES_REQUIRED "demo_frames_arm_lrc;demo_frames_arm_lbs")
+  # A clip the asset lacks is refused, naming the clips it has.
+  add_test(NAME demo_rejects_unknown_clip
+    COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:lrc-demo>;--headless;--frames;2;--size;64x64;--scene;arm;--clip;nope;--out;${CMAKE_CURRENT_BINARY_DIR}/demo_frames/clip_bad"
+            "-DEXPECT=--clip nope: the asset has no such clip \\(it has: twist, wave\\)"
+            -P ${CMAKE_CURRENT_LIST_DIR}/expect_failure.cmake)
+  set_tests_properties(demo_rejects_unknown_clip PROPERTIES ENVIRONMENT "${lrc_demo_env}")
 
   # The scripted mouse drag (--drag HANDLE --to X,Y: the same pick -> ray -> plane ->
   # translation path as the mouse) of the cactus's right arm as a position-only
