@@ -306,6 +306,14 @@ bool AssetScene::setup_skinning(const SceneOptions& options, std::string& error)
     accent_color = glm::vec3(0.25f, 0.35f, 0.6f);
     camera_yaw = 1.5707963f;
   }
+  {  // the LBS copy's normal groups (render vertex -> group)
+    const uint32_t render_count = lrc::asset_render_vertex_count(asset_);
+    const uint32_t* groups = lrc::asset_normal_groups(asset_);
+    const uint32_t* group_of = groups ? groups : lrc::asset_render_to_vertex(asset_);
+    normal_group_.assign(group_of, group_of + render_count);
+    lbs_vertices_.resize(render_count);
+    group_normals_.assign(render_count ? *std::max_element(normal_group_.begin(), normal_group_.end()) + 1 : 0, glm::vec3(0));
+  }
   if (view_ != SkinView::both) return true;
 
   // Both: the lrc result where the asset is, its linear-blend-skinning copy beside
@@ -447,11 +455,11 @@ bool AssetScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error)
     }
     frame_ms = 0.0;
     if (view_ != SkinView::lrc) {  // linear blend skinning of the same joint world matrices
-      gpu::DrawVertex* target = view_ == SkinView::both ? out + render_count : out;
+      gpu::DrawVertex* target = lbs_vertices_.data();  // cached memory: the normals read it back
       lrc::VertexOutput output;
       output.positions = target->position;
       output.position_stride = sizeof(gpu::DrawVertex);
-      output.normals = target->normal;
+      output.normals = nullptr;  // per normal group from the skinned positions, below
       output.normal_stride = sizeof(gpu::DrawVertex);
       output.vertex_count = render_count;
       auto start = std::chrono::steady_clock::now();
@@ -462,9 +470,28 @@ bool AssetScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error)
         error = std::string("skin_linear_blend failed: ") + lrc::status_message(status);
         return false;
       }
-      if (view_ == SkinView::both)
-        for (size_t r = 0; r < render_count; ++r)
-          for (int c = 0; c < 3; ++c) target[r].position[c] += lbs_offset_[c];
+      const glm::vec3 offset = view_ == SkinView::both ? lbs_offset_ : glm::vec3(0);
+      {
+        std::fill(group_normals_.begin(), group_normals_.end(), glm::vec3(0));
+        const uint32_t* tri = lrc::asset_render_indices(asset_);
+        for (uint32_t f = 0; f < lrc::asset_face_count(asset_); ++f, tri += 3) {
+          const float* a = target[tri[0]].position;
+          const float* b = target[tri[1]].position;
+          const float* c = target[tri[2]].position;
+          const glm::vec3 pa(a[0], a[1], a[2]);
+          const glm::vec3 n = glm::cross(glm::vec3(b[0], b[1], b[2]) - pa, glm::vec3(c[0], c[1], c[2]) - pa);
+          for (int k = 0; k < 3; ++k) group_normals_[normal_group_[tri[k]]] += n;
+        }
+        for (size_t r = 0; r < render_count; ++r) {
+          const glm::vec3 n = group_normals_[normal_group_[r]];
+          const float length = glm::length(n);
+          for (int c = 0; c < 3; ++c) {
+            target[r].position[c] += offset[c];
+            target[r].normal[c] = length > 0.0f ? n[c] / length : 0.0f;
+          }
+        }
+      }
+      std::copy(lbs_vertices_.begin(), lbs_vertices_.end(), view_ == SkinView::both ? out + render_count : out);
       if (view_ == SkinView::lbs) {
         last_output_ = out;
         return true;

@@ -160,6 +160,12 @@ class AssetScene final : public Scene {
   uint32_t copies_ = 1;                          // 2: lrc, then the LBS copy shifted by lbs_offset_
   std::vector<uint32_t> copy_indices_;           // render indices of both copies
   glm::vec3 lbs_offset_ = glm::vec3(0);
+  // The LBS copy's normals: area-weighted per normal group from its posed positions,
+  // as the PoseJob computes lrc's (skin_linear_blend rotates the welded rest normals,
+  // which would smooth a flat-shaded character).
+  std::vector<uint32_t> normal_group_;  // per render vertex
+  std::vector<glm::vec3> group_normals_;
+  std::vector<gpu::DrawVertex> lbs_vertices_;  // skinned here, then copied into the vertex buffer
   const char* lbs_side_ = "right";
   double lbs_ms_ = 0.0;
 };
