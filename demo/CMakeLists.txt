@@ -86,14 +86,19 @@ endif()
 add_custom_target(lrc_samples ALL DEPENDS ${lrc_sample_outputs})
 endif()  # TARGET lrc-make-samples
 
+# tinygltf (Debian's shared library, which decodes images with libstb) for the
+# engine-side material load of --source CHAR.glb (material.cpp).
+find_package(TinyGLTF REQUIRED)
+find_package(nlohmann_json REQUIRED)
 add_executable(lrc-demo main.cpp vulkan_context.cpp renderer.cpp swapchain.cpp scenes.cpp morph_scene.cpp camera.cpp drag.cpp
-  png_write.cpp)
+  png_write.cpp material.cpp)
 add_dependencies(lrc-demo lrc_shaders)
 target_compile_features(lrc-demo PRIVATE cxx_std_17)
 target_include_directories(lrc-demo PRIVATE ${lrc_shader_out} ${lrc_shader_dir})
 target_compile_definitions(lrc-demo PRIVATE GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS
   LRC_SAMPLES_DIR="${LRC_SAMPLES_DIR}")
-target_link_libraries(lrc-demo PRIVATE lrc::runtime lrc_tool_support Vulkan::Vulkan glfw PNG::PNG lrc_warnings)
+target_link_libraries(lrc-demo PRIVATE lrc::runtime lrc_tool_support Vulkan::Vulkan glfw PNG::PNG TinyGLTF::TinyGLTF
+  nlohmann_json::nlohmann_json lrc_warnings)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   # Vulkan structs are initialised niagara-style: {VK_STRUCTURE_TYPE_...} zero-fills the rest.
   target_compile_options(lrc-demo PRIVATE -Wno-missing-field-initializers)

@@ -69,10 +69,10 @@ constexpr float kPickPixels = 40.0f;
 void usage(std::FILE* to) {
   std::fprintf(to,
                "usage: lrc-demo [ASSET.lrc] [--scene NAME|ASSET.lrc] [--samples DIR] [--validate] [--linear]\n"
-               "                [--iterations K] [--clip NAME] [--skinning both|lrc|lbs]\n"
+               "                [--iterations K] [--clip NAME] [--skinning both|lrc|lbs] [--source CHAR.glb]\n"
                "       lrc-demo --headless --frames N --size WxH --out DIR [--scene NAME|ASSET.lrc] [--dt S]\n"
                "                [--validate] [--wireframe] [--linear] [--iterations K] [--clip NAME]\n"
-               "                [--skinning both|lrc|lbs] [--drag HANDLE --to X,Y [--grab pivot|vertex]]\n"
+               "                [--skinning both|lrc|lbs] [--source CHAR.glb] [--drag HANDLE --to X,Y [--grab pivot|vertex]]\n"
                "       lrc-demo --help | --version\n"
                "scenes: creature, cactus, figure, arm (skinned; baked into %s), morph (lrc-morph in-betweens in\n"
                "        %s/morph), or any ASSET.lrc, e.g. a skinned glTF baked with lrc-bake CHAR.glb --rig skin\n"
@@ -81,6 +81,8 @@ void usage(std::FILE* to) {
                "                runtime's sampler, forward kinematics and handle transforms from joints\n"
                "--skinning V    skinned asset: both (default: lrc, and linear blend skinning of the same pose\n"
                "                beside it), lrc or lbs (one of them alone, in the same place)\n"
+               "--source F      the glTF the asset was baked from: draw its material's base colour (texture\n"
+               "                with the asset's UVs, baseColorFactor), as an engine loads materials itself\n"
                "--drag HANDLE --to X,Y  headless: after frame 0, press on the handle's pivot (--grab vertex:\n"
                "                on its vertex nearest the middle of the handle on screen) and drag it to pixel X,Y\n"
                "                (reached at frame N/2, then held) as a position-only handle\n"
@@ -154,6 +156,9 @@ Parsed parse_options(int argc, char** argv, Options& o) {
     } else if (a == "--clip") {
       if (!(v = next("a clip name"))) return Parsed::usage_error;
       o.scene_options.clip = v;
+    } else if (a == "--source") {
+      if (!(v = next("the .glb/.gltf the asset was baked from"))) return Parsed::usage_error;
+      o.scene_options.source = v;
     } else if (a == "--skinning") {
       if (!(v = next("both, lrc or lbs"))) return Parsed::usage_error;
       const std::string view = v;
@@ -360,6 +365,8 @@ int run_headless(const Options& o) {
   uint32_t render_count = scene.vertex_count();
   MeshBuffers mesh;
   create_mesh_buffers(ctx, mesh, scene.indices(), scene.index_count(), scene.surface.data(), render_count);
+  if (const BaseColor& m = scene.material; m.width)
+    create_texture(ctx, renderer, mesh.texture, m.rgba.data(), m.width, m.height, m.repeat_u, m.repeat_v);
   MeshBuffers ground;
   create_ground(ctx, ground, scene.centre.x, scene.centre.z, scene.radius, scene.floor_y, scene.footprint.x, scene.footprint.y);
 
@@ -707,9 +714,9 @@ int run_windowed(const Options& o) {
     destroy_mesh_buffers(ctx, ground);
     scene.reset();
     std::string error;
-    // --clip names a clip of the scene asked for; the other scenes play their defaults.
+    // --clip and --source belong to the scene asked for; the other scenes play their defaults.
     SceneOptions options = o.scene_options;
-    if (entries[index].path != resolve_scene(o, o.scene).path) options.clip.clear();
+    if (entries[index].path != resolve_scene(o, o.scene).path) options.clip.clear(), options.source.clear();
     if (!(scene = load_scene(entries[index].path, entries[index].name, options, error))) {
       std::fprintf(stderr, "lrc-demo: %s\n", error.c_str());
       return false;
@@ -718,6 +725,8 @@ int run_windowed(const Options& o) {
     scene->set_iterations(o.iterations);
     end_drag(input.drag);
     create_mesh_buffers(ctx, mesh, scene->indices(), scene->index_count(), scene->surface.data(), scene->vertex_count());
+    if (const BaseColor& m = scene->material; m.width)
+      create_texture(ctx, renderer, mesh.texture, m.rgba.data(), m.width, m.height, m.repeat_u, m.repeat_v);
     create_ground(ctx, ground, scene->centre.x, scene->centre.z, scene->radius, scene->floor_y, scene->footprint.x,
                   scene->footprint.y);
     camera = Camera{};

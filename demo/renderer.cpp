@@ -98,14 +98,15 @@ static VkPipeline create_mesh_pipeline(VkDevice device, VkRenderPass pass, VkPip
 
   VkVertexInputBindingDescription bindings[2] = {{0, sizeof(gpu::DrawVertex), VK_VERTEX_INPUT_RATE_VERTEX},
                                                  {1, sizeof(gpu::SurfaceVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
-  VkVertexInputAttributeDescription attributes[3] = {
+  VkVertexInputAttributeDescription attributes[4] = {
       {LRC_LOCATION_POSITION, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(gpu::DrawVertex, position)},
       {LRC_LOCATION_NORMAL, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(gpu::DrawVertex, normal)},
-      {LRC_LOCATION_SURFACE, 1, VK_FORMAT_R32G32B32A32_SFLOAT, 0}};
+      {LRC_LOCATION_SURFACE, 1, VK_FORMAT_R32G32B32A32_SFLOAT, 0},
+      {LRC_LOCATION_UV, 1, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(gpu::SurfaceVertex, u)}};
   VkPipelineVertexInputStateCreateInfo vertex_input = {VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
   vertex_input.vertexBindingDescriptionCount = 2;
   vertex_input.pVertexBindingDescriptions = bindings;
-  vertex_input.vertexAttributeDescriptionCount = 3;
+  vertex_input.vertexAttributeDescriptionCount = 4;
   vertex_input.pVertexAttributeDescriptions = attributes;
 
   VkPipelineInputAssemblyStateCreateInfo input_assembly = {VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
@@ -159,7 +160,15 @@ void create_renderer(const VulkanContext& ctx, Renderer& renderer, VkFormat colo
   renderer.depth_format = pick_depth_format(ctx);
   renderer.render_pass = create_render_pass(ctx.device, color_format, renderer.depth_format, final_layout);
   VkPushConstantRange range = {VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(gpu::MeshConstants)};
+  VkDescriptorSetLayoutBinding binding = {LRC_BINDING_BASE_COLOR, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+                                          VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
+  VkDescriptorSetLayoutCreateInfo set_info = {VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  set_info.bindingCount = 1;
+  set_info.pBindings = &binding;
+  VK_CHECK(vkCreateDescriptorSetLayout(ctx.device, &set_info, nullptr, &renderer.set_layout));
   VkPipelineLayoutCreateInfo layout_info = {VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  layout_info.setLayoutCount = 1;
+  layout_info.pSetLayouts = &renderer.set_layout;
   layout_info.pushConstantRangeCount = 1;
   layout_info.pPushConstantRanges = &range;
   VK_CHECK(vkCreatePipelineLayout(ctx.device, &layout_info, nullptr, &renderer.layout));
@@ -170,12 +179,101 @@ void create_renderer(const VulkanContext& ctx, Renderer& renderer, VkFormat colo
     renderer.wireframe = create_mesh_pipeline(ctx.device, renderer.render_pass, renderer.layout, vs, fs, VK_POLYGON_MODE_LINE);
   vkDestroyShaderModule(ctx.device, vs, nullptr);
   vkDestroyShaderModule(ctx.device, fs, nullptr);
+  const uint8_t white[4] = {255, 255, 255, 255};
+  create_texture(ctx, renderer, renderer.white, white, 1, 1, true, true);
+}
+
+void create_texture(const VulkanContext& ctx, const Renderer& renderer, Texture& texture, const uint8_t* rgba, uint32_t width,
+                    uint32_t height, bool repeat_u, bool repeat_v) {
+  const VkFormat format = VK_FORMAT_R8G8B8A8_SRGB;
+  create_image(ctx, texture.image, width, height, format, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+               VK_IMAGE_ASPECT_COLOR_BIT);
+  Buffer staging;
+  const VkDeviceSize bytes = VkDeviceSize(width) * height * 4;
+  create_buffer(ctx, staging, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+  std::memcpy(staging.data, rgba, size_t(bytes));
+
+  VkCommandBufferAllocateInfo alloc = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  alloc.commandPool = ctx.command_pool;
+  alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  alloc.commandBufferCount = 1;
+  VkCommandBuffer cmd = VK_NULL_HANDLE;
+  VK_CHECK(vkAllocateCommandBuffers(ctx.device, &alloc, &cmd));
+  VkCommandBufferBeginInfo begin = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
+  VkImageMemoryBarrier barrier = {VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+  barrier.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  barrier.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  barrier.image = texture.image.image;
+  barrier.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+  barrier.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  barrier.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+  barrier.dstAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0, nullptr, 1, &barrier);
+  VkBufferImageCopy region = {};
+  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  region.imageExtent = {width, height, 1};
+  vkCmdCopyBufferToImage(cmd, staging.buffer, texture.image.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+  barrier.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+  barrier.newLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+  barrier.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+  barrier.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
+  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, 0, 0, nullptr, 0, nullptr, 1,
+                       &barrier);
+  VK_CHECK(vkEndCommandBuffer(cmd));
+  VkSubmitInfo submit = {VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  submit.commandBufferCount = 1;
+  submit.pCommandBuffers = &cmd;
+  VK_CHECK(vkQueueSubmit(ctx.queue, 1, &submit, VK_NULL_HANDLE));
+  VK_CHECK(vkQueueWaitIdle(ctx.queue));
+  vkFreeCommandBuffers(ctx.device, ctx.command_pool, 1, &cmd);
+  destroy_buffer(ctx, staging);
+
+  VkSamplerCreateInfo sampler = {VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  sampler.magFilter = VK_FILTER_LINEAR;
+  sampler.minFilter = VK_FILTER_LINEAR;
+  sampler.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  sampler.addressModeU = repeat_u ? VK_SAMPLER_ADDRESS_MODE_REPEAT : VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  sampler.addressModeV = repeat_v ? VK_SAMPLER_ADDRESS_MODE_REPEAT : VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  sampler.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+  sampler.maxLod = 0.0f;
+  VK_CHECK(vkCreateSampler(ctx.device, &sampler, nullptr, &texture.sampler));
+
+  VkDescriptorPoolSize pool_size = {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1};
+  VkDescriptorPoolCreateInfo pool = {VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  pool.maxSets = 1;
+  pool.poolSizeCount = 1;
+  pool.pPoolSizes = &pool_size;
+  VK_CHECK(vkCreateDescriptorPool(ctx.device, &pool, nullptr, &texture.pool));
+  VkDescriptorSetAllocateInfo set_alloc = {VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+  set_alloc.descriptorPool = texture.pool;
+  set_alloc.descriptorSetCount = 1;
+  set_alloc.pSetLayouts = &renderer.set_layout;
+  VK_CHECK(vkAllocateDescriptorSets(ctx.device, &set_alloc, &texture.set));
+  VkDescriptorImageInfo image_info = {texture.sampler, texture.image.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+  VkWriteDescriptorSet write = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+  write.dstSet = texture.set;
+  write.dstBinding = LRC_BINDING_BASE_COLOR;
+  write.descriptorCount = 1;
+  write.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  write.pImageInfo = &image_info;
+  vkUpdateDescriptorSets(ctx.device, 1, &write, 0, nullptr);
+}
+
+void destroy_texture(const VulkanContext& ctx, Texture& texture) {
+  if (texture.pool) vkDestroyDescriptorPool(ctx.device, texture.pool, nullptr);  // frees the set
+  if (texture.sampler) vkDestroySampler(ctx.device, texture.sampler, nullptr);
+  destroy_image(ctx, texture.image);
+  texture = Texture{};
 }
 
 void destroy_renderer(const VulkanContext& ctx, Renderer& renderer) {
+  destroy_texture(ctx, renderer.white);
   if (renderer.wireframe) vkDestroyPipeline(ctx.device, renderer.wireframe, nullptr);
   if (renderer.solid) vkDestroyPipeline(ctx.device, renderer.solid, nullptr);
   if (renderer.layout) vkDestroyPipelineLayout(ctx.device, renderer.layout, nullptr);
+  if (renderer.set_layout) vkDestroyDescriptorSetLayout(ctx.device, renderer.set_layout, nullptr);
   if (renderer.render_pass) vkDestroyRenderPass(ctx.device, renderer.render_pass, nullptr);
   renderer = Renderer{};
 }
@@ -195,6 +293,7 @@ void create_mesh_buffers(const VulkanContext& ctx, MeshBuffers& mesh, const uint
 }
 
 void destroy_mesh_buffers(const VulkanContext& ctx, MeshBuffers& mesh) {
+  destroy_texture(ctx, mesh.texture);
   destroy_buffer(ctx, mesh.indices);
   destroy_buffer(ctx, mesh.surface);
   for (Buffer& b : mesh.vertices) destroy_buffer(ctx, b);
@@ -253,7 +352,9 @@ void create_ground(const VulkanContext& ctx, MeshBuffers& ground, float cx, floa
   ground.is_static = true;
 }
 
-static void draw_mesh(VkCommandBuffer cmd, const MeshBuffers& mesh, int frame) {
+static void draw_mesh(VkCommandBuffer cmd, const Renderer& renderer, const MeshBuffers& mesh, int frame) {
+  const VkDescriptorSet set = mesh.texture.set ? mesh.texture.set : renderer.white.set;
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, renderer.layout, 0, 1, &set, 0, nullptr);
   VkBuffer buffers[2] = {mesh.vertices[frame].buffer, mesh.surface.buffer};
   VkDeviceSize offsets[2] = {0, 0};
   vkCmdBindVertexBuffers(cmd, 0, 2, buffers, offsets);
@@ -283,11 +384,11 @@ void record_mesh_pass(VkCommandBuffer cmd, const Renderer& renderer, VkFramebuff
   bool wire = wireframe && renderer.wireframe;
   if (ground && ground->index_count && !wire) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, renderer.solid);
-    draw_mesh(cmd, *ground, frame);
+    draw_mesh(cmd, renderer, *ground, frame);
   }
   if (mesh.index_count) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, wire ? renderer.wireframe : renderer.solid);
-    draw_mesh(cmd, mesh, frame);
+    draw_mesh(cmd, renderer, mesh, frame);
   }
   vkCmdEndRenderPass(cmd);
 }

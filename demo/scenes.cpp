@@ -246,6 +246,7 @@ std::unique_ptr<AssetScene> AssetScene::load(const std::string& path, const std:
     scene->accent_color = glm::vec3(0.9f, 0.45f, 0.2f);
   }
   assign_motion(*scene);
+  if (!options.source.empty() && !scene->apply_material(options.source, error)) return nullptr;
   if (lrc::asset_joint_count(asset) > 0) {
     if (!scene->setup_skinning(options, error)) return nullptr;
   } else if (!options.clip.empty()) {
@@ -253,6 +254,36 @@ std::unique_ptr<AssetScene> AssetScene::load(const std::string& path, const std:
     return nullptr;
   }
   return scene;
+}
+
+// The engine's own material load (material.h): the source glTF's base colour factor,
+// and its texture sampled with the asset's UV set (per render vertex, so UV seams
+// stay as authored).
+bool AssetScene::apply_material(const std::string& source, std::string& error) {
+  if (!load_base_color(source, material, error)) return false;
+  const uint32_t render_count = lrc::asset_render_vertex_count(asset_);
+  if (material.source_vertex_count == 0 || render_count % material.source_vertex_count != 0) {
+    error = "--source " + source + ": its mesh 0 has " + std::to_string(material.source_vertex_count) +
+            " vertices, the asset " + std::to_string(render_count) + " render vertices: not the file it was baked from";
+    return false;
+  }
+  base_color = glm::vec3(material.factor);
+  if (material.width && uint32_t(material.tex_coord) >= lrc::asset_uv_set_count(asset_)) {
+    material.warnings.push_back("the asset has no UV set " + std::to_string(material.tex_coord) + ": texture not drawn");
+    material.width = material.height = 0;
+    material.rgba.clear();
+  }
+  if (material.width) {
+    const float* uv = lrc::asset_render_uvs(asset_, uint32_t(material.tex_coord));
+    for (uint32_t r = 0; r < render_count; ++r) {
+      surface[r].u = uv[2 * r];
+      surface[r].v = uv[2 * r + 1];
+      surface[r].textured = 1.0f;
+    }
+  }
+  std::printf("lrc-demo: --source %s: %s\n", source.c_str(), material.description.c_str());
+  for (const std::string& w : material.warnings) std::printf("lrc-demo: --source %s: %s\n", source.c_str(), w.c_str());
+  return true;
 }
 
 bool AssetScene::setup_skinning(const SceneOptions& options, std::string& error) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "../shaders/shared_layout.h"
+#include "material.h"
 #include "morph_scene.h"
 
 // What drives one handle: a sway (rotation about the pivot), a twist about the limb
@@ -67,6 +68,7 @@ class Scene {
   glm::vec2 footprint = glm::vec2(0.5f);         // rest xz half extents (contact shadow)
   glm::vec3 base_color = glm::vec3(0.8f);
   glm::vec3 accent_color = glm::vec3(0.9f, 0.4f, 0.2f);
+  BaseColor material;  // from --source CHAR.glb: base colour texture (width 0: none) and factor
   glm::vec3 centre = glm::vec3(0);  // framing sphere of the rest mesh (slightly enlarged)
   float radius = 1.0f;
   float camera_yaw = 0.55f, camera_pitch = 0.3f;  // initial view
@@ -104,6 +106,7 @@ enum class SkinView { both, lrc, lbs };
 struct SceneOptions {
   std::string clip;                   // skinned assets: the clip to play (empty: the first one)
   SkinView skin_view = SkinView::both;
+  std::string source;                 // the glTF the asset was baked from: its base colour (material.h)
 };
 
 // One loaded lrc asset plus gameplay-like motion of its handles. A skinned asset
@@ -136,6 +139,7 @@ class AssetScene final : public Scene {
   AssetScene() = default;
   static void read_back(HandleState& h, const gpu::DrawVertex* out);
   bool setup_skinning(const SceneOptions& options, std::string& error);
+  bool apply_material(const std::string& source, std::string& error);
   void animate_skeleton(float t);
   lrc::Asset* asset_ = nullptr;
   std::vector<lrc::HandleTransform> transforms_;  // asset order, filled by animate()

@@ -35,7 +35,7 @@ fox=()
 if [[ -f $meshes/fox.glb ]]; then
   echo "== the fox from $meshes: bake its skin (one handle per dominant joint, clips included)"
   "$build"/offline/lrc-bake "$meshes"/fox.glb --rig skin -o "$build"/fox.lrc
-  fox=("$build"/fox.lrc --clip Walk)
+  fox=("$build"/fox.lrc --clip Walk --source "$meshes"/fox.glb)  # textured as authored
 fi
 
 if [[ -n ${DISPLAY:-}${WAYLAND_DISPLAY:-} ]]; then
@@ -45,7 +45,7 @@ else
   out=${LRC_DEMO_OUT:-$build/demo-frames}
   echo "== no display: lrc-demo --headless, PNG frames into $out"
   if ((${#fox[@]})); then
-    echo "-- fox.glb's Walk clip: lrc (left) beside linear blend skinning (right)"
+    echo "-- fox.glb's Walk clip, textured: lrc (left) beside linear blend skinning (right)"
     "$build"/demo/lrc-demo --headless --frames 24 --dt 0.05 --size 800x600 --scene "${fox[@]}" --out "$out/fox-walk"
   fi
   for scene in creature cactus figure arm morph; do

@@ -7,6 +7,8 @@ layout(push_constant) uniform Push { MeshConstants pc; };
 layout(location = 0) in vec3 in_world;
 layout(location = 1) in vec3 in_normal;
 layout(location = 2) in vec4 in_surface;
+layout(location = 3) in vec3 in_uv;
+layout(set = 0, binding = LRC_BINDING_BASE_COLOR) uniform sampler2D base_color_texture;
 
 layout(location = 0) out vec4 out_color;
 
@@ -24,7 +26,10 @@ void main() {
     out_color = vec4(mix(floor_color, background, clamp(in_surface.w, 0.0, 1.0)), 1.0);
     return;
   }
-  vec3 albedo = mix(pc.base_color.rgb, pc.accent_color.rgb, clamp(in_surface.x, 0.0, 1.0));
+  // Textured (the glTF's baseColorTexture times baseColorFactor, sRGB decoded by the
+  // sampler), or the scene's colours with the handle tint.
+  vec3 albedo = in_uv.z > 0.5 ? texture(base_color_texture, in_uv.xy).rgb * pc.base_color.rgb
+                              : mix(pc.base_color.rgb, pc.accent_color.rgb, clamp(in_surface.x, 0.0, 1.0));
 
   float key = max(dot(n, l), 0.0);
   vec3 fill_dir = normalize(vec3(-l.x, 0.35, -l.z));

@@ -60,6 +60,44 @@ if(TARGET lrc-demo AND TARGET lrc-bake)
             -P ${CMAKE_CURRENT_LIST_DIR}/expect_failure.cmake)
   set_tests_properties(demo_rejects_unknown_clip PROPERTIES ENVIRONMENT "${lrc_demo_env}")
 
+  # A --source that is not the asset's glTF is refused, saying why.
+  add_test(NAME demo_rejects_missing_source
+    COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:lrc-demo>;--headless;--frames;1;--size;64x64;--scene;arm;--source;${CMAKE_CURRENT_BINARY_DIR}/no_such_character.glb;--out;${CMAKE_CURRENT_BINARY_DIR}/demo_frames/source_bad"
+            "-DEXPECT=--source [^ ]*no_such_character.glb: .*File open error" -P ${CMAKE_CURRENT_LIST_DIR}/expect_failure.cmake)
+  set_tests_properties(demo_rejects_missing_source PROPERTIES ENVIRONMENT "${lrc_demo_env}")
+
+  # fox.glb from the shared meshes (skipped when absent), baked with its skin: the
+  # Walk clip played lrc beside LBS, textured with the glTF's baseColorTexture
+  # (--source); drawn alone textured and untextured, the two differ (the texture
+  # is drawn); a --source of another character is refused.
+  set(lrc_fox_glb ${LRC_SHARED_MESHES}/fox.glb)
+  if(EXISTS ${lrc_fox_glb})
+    set(lrc_fox ${CMAKE_CURRENT_BINARY_DIR}/demo_fox.lrc)
+    add_test(NAME demo_bake_fox COMMAND lrc-bake ${lrc_fox_glb} --rig skin -o ${lrc_fox})
+    set_tests_properties(demo_bake_fox PROPERTIES FIXTURES_SETUP demo_fox_asset)
+    lrc_demo_run(fox_walk --scene ${lrc_fox} --clip Walk --source ${lrc_fox_glb})
+    lrc_demo_run(fox_textured --scene ${lrc_fox} --clip Walk --skinning lrc --source ${lrc_fox_glb})
+    lrc_demo_run(fox_plain --scene ${lrc_fox} --clip Walk --skinning lrc)
+    foreach(id fox_walk fox_textured fox_plain)
+      set_tests_properties(demo_headless_${id} PROPERTIES FIXTURES_REQUIRED demo_fox_asset)
+    endforeach()
+    add_test(NAME demo_check_fox_texture_drawn
+      COMMAND lrc_check_frames ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/fox_textured --frames ${lrc_demo_frames}
+              --differs ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/fox_plain)
+    set_tests_properties(demo_check_fox_texture_drawn PROPERTIES
+      FIXTURES_REQUIRED "demo_frames_fox_textured;demo_frames_fox_plain")
+    if(EXISTS ${LRC_SHARED_MESHES}/cesium-man.glb)
+      add_test(NAME demo_rejects_source_of_another_character
+        COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:lrc-demo>;--headless;--frames;1;--size;64x64;--scene;${lrc_fox};--source;${LRC_SHARED_MESHES}/cesium-man.glb;--out;${CMAKE_CURRENT_BINARY_DIR}/demo_frames/source_other"
+                "-DEXPECT=cesium-man.glb: its mesh 0 has [0-9]+ vertices, the asset 1728 render vertices: not the file it was baked from"
+                -P ${CMAKE_CURRENT_LIST_DIR}/expect_failure.cmake)
+      set_tests_properties(demo_rejects_source_of_another_character PROPERTIES ENVIRONMENT "${lrc_demo_env}"
+        FIXTURES_REQUIRED demo_fox_asset)
+    endif()
+  else()
+    message(STATUS "demo tests: ${lrc_fox_glb} absent, the fox tests are skipped")
+  endif()
+
   # The scripted mouse drag (--drag HANDLE --to X,Y: the same pick -> ray -> plane ->
   # translation path as the mouse) of the cactus's right arm as a position-only
   # handle, the other handles at rest (--dt 0), refined (the default) and one-shot,
