@@ -296,7 +296,8 @@ bool AssetScene::setup_skinning(const SceneOptions& options, std::string& error)
   skinned_ = true;
   view_ = options.skin_view;
   const uint32_t clip_count = lrc::asset_animation_count(asset_);
-  if (!options.clip.empty() || clip_count > 0) {
+  const bool procedural = options.clip == "none" && lrc::find_animation(asset_, "none") < 0;
+  if (!procedural && (!options.clip.empty() || clip_count > 0)) {
     clip_ = options.clip.empty() ? 0 : lrc::find_animation(asset_, options.clip.c_str());
     if (clip_ < 0) {
       std::string names;
@@ -315,6 +316,26 @@ bool AssetScene::setup_skinning(const SceneOptions& options, std::string& error)
   }
   rest_locals_.resize(joint_count);
   lrc::joint_rest_locals(asset_, rest_locals_.data(), joint_count);
+  // The procedural motion's twist axis per driving non-root joint, in its own frame:
+  // towards its first child (the child's rest translation), else along its own bone
+  // (its translation from the parent, brought into its frame); zero: not moved.
+  bone_axis_.assign(joint_count, glm::vec3(0));
+  for (uint32_t j = 0; j < joint_count; ++j) {
+    lrc::JointInfo info = {};
+    lrc::asset_joint_info(asset_, j, &info);
+    if (info.handle < 0 || info.parent < 0) continue;
+    const float* t = info.rest.translation;
+    const float* r = info.rest.rotation;
+    glm::vec3 axis = glm::inverse(glm::quat(r[3], r[0], r[1], r[2])) * glm::vec3(t[0], t[1], t[2]);
+    for (uint32_t k = j + 1; k < joint_count; ++k) {
+      lrc::JointInfo child = {};
+      lrc::asset_joint_info(asset_, k, &child);
+      if (child.parent != int32_t(j)) continue;
+      axis = glm::vec3(child.rest.translation[0], child.rest.translation[1], child.rest.translation[2]);
+      break;
+    }
+    bone_axis_[j] = glm::length(axis) > 0.0f ? glm::normalize(axis) : glm::vec3(0, 1, 0);
+  }
   locals_ = rest_locals_;
   joint_worlds_.assign(16 * size_t(joint_count), 0.0f);
   rotation_vectors_.assign(3 * size_t(joint_count), 0.0f);
@@ -406,14 +427,13 @@ void AssetScene::animate_skeleton(float t) {
     clip_time_ = t;
     const float ease = std::min(t, 1.0f);
     for (size_t j = 0; j < locals_.size(); ++j) {
-      lrc::JointInfo info = {};
-      lrc::asset_joint_info(asset_, uint32_t(j), &info);
-      if (info.handle < 0 || info.parent < 0) continue;
+      const glm::vec3 axis = bone_axis_[j];
+      if (axis == glm::vec3(0)) continue;
       const float bend = ease * 0.5f * std::sin(kTwoPi * 0.4f * t + 1.3f * float(j));
       const float twist = ease * 1.5f * std::sin(kTwoPi * 0.25f * t);
       const float* r = locals_[j].rotation;
-      const glm::quat q = glm::quat(r[3], r[0], r[1], r[2]) * glm::angleAxis(bend, glm::vec3(1, 0, 0)) *
-                          glm::angleAxis(twist, glm::vec3(0, 1, 0));
+      const glm::quat q = glm::quat(r[3], r[0], r[1], r[2]) * glm::angleAxis(bend, perpendicular(axis)) *
+                          glm::angleAxis(twist, axis);
       locals_[j].rotation[0] = q.x, locals_[j].rotation[1] = q.y, locals_[j].rotation[2] = q.z, locals_[j].rotation[3] = q.w;
     }
   }
@@ -582,7 +602,7 @@ std::string AssetScene::state_label() const {
   if (skinned_) {
     char clip[96];
     if (clip_ >= 0) std::snprintf(clip, sizeof clip, "clip %s %.2f/%.2f s", clip_name_.c_str(), double(clip_time_), double(clip_duration_));
-    else std::snprintf(clip, sizeof clip, "no clip: procedural bend + twist");
+    else std::snprintf(clip, sizeof clip, "no clip: procedural bend + twist %.2f s", double(clip_time_));
     const char* refine = iterations() > 0 ? "refine" : "one-shot";
     if (view_ == SkinView::both)
       std::snprintf(label, sizeof label, "%s | lrc (%s %u it) beside LBS (%s, %.3f ms)", clip, refine, iterations(), lbs_side_, lbs_ms_);

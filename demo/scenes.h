@@ -157,6 +157,7 @@ class AssetScene final : public Scene {
   std::string clip_name_;
   float clip_duration_ = 0.0f, clip_time_ = 0.0f;
   std::vector<lrc::JointLocal> rest_locals_, locals_;
+  std::vector<glm::vec3> bone_axis_;  // procedural motion: each moved joint's twist axis (local), else 0
   std::vector<float> joint_worlds_, rotation_vectors_;
   void* skin_workspace_ = nullptr;  // skin_workspace_size() bytes, 64-byte aligned
   size_t skin_workspace_size_ = 0;

@@ -48,6 +48,8 @@ if(TARGET lrc-demo AND TARGET lrc-bake)
   foreach(view both lrc lbs)
     lrc_demo_run(arm_${view} --scene arm --clip twist --skinning ${view})
   endforeach()
+  # --clip none: the procedural joint motion that an asset without clips plays.
+  lrc_demo_run(arm_procedural --scene arm --clip none)
   add_test(NAME demo_check_arm_lbs_differs_at_the_twist
     COMMAND lrc_check_frames ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/arm_lrc --frames ${lrc_demo_frames}
             --against ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/arm_lbs --at arm/elbow+arm/wrist --calm arm/shoulder)
