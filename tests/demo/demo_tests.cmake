@@ -20,17 +20,85 @@ if(TARGET lrc-demo AND TARGET lrc-bake)
   set(lrc_demo_env "VK_ICD_FILENAMES=${lrc_lavapipe_icd}" "VK_DRIVER_FILES=${lrc_lavapipe_icd}")
 
   set(lrc_demo_frames 8)
-  foreach(scene creature cactus figure)
-    set(out ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/${scene})
-    add_test(NAME demo_headless_${scene}
-      COMMAND lrc-demo --headless --validate --frames ${lrc_demo_frames} --size 320x240 --dt 0.25 --scene ${scene}
-              --out ${out})
-    set_tests_properties(demo_headless_${scene} PROPERTIES ENVIRONMENT "${lrc_demo_env}"
-      FIXTURES_SETUP demo_frames_${scene} TIMEOUT 300
+  # demo_headless_ID (8 frames 0.25 s apart at 320x240 into demo_frames/ID, validation
+  # clean) with the scene ARGS, and demo_check_ID (lrc_check_frames) on its frames.
+  function(lrc_demo_run id)
+    set(out ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/${id})
+    add_test(NAME demo_headless_${id}
+      COMMAND lrc-demo --headless --validate --frames ${lrc_demo_frames} --size 320x240 --dt 0.25 ${ARGN} --out ${out})
+    set_tests_properties(demo_headless_${id} PROPERTIES ENVIRONMENT "${lrc_demo_env}"
+      FIXTURES_SETUP demo_frames_${id} TIMEOUT 300
       FAIL_REGULAR_EXPRESSION "validation (WARNING|ERROR)")
-    add_test(NAME demo_check_${scene} COMMAND lrc_check_frames ${out} --frames ${lrc_demo_frames})
-    set_tests_properties(demo_check_${scene} PROPERTIES FIXTURES_REQUIRED demo_frames_${scene})
+    add_test(NAME demo_check_${id} COMMAND lrc_check_frames ${out} --frames ${lrc_demo_frames})
+    set_tests_properties(demo_check_${id} PROPERTIES FIXTURES_REQUIRED demo_frames_${id})
+  endfunction()
+  foreach(scene creature cactus figure)
+    lrc_demo_run(${scene} --scene ${scene})
   endforeach()
+
+  # The skinned arm (lrc-make-samples bakes it with its skeleton and its clips "twist"
+  # and "wave"): the "twist" clip (the wrist to 135 then 270 degrees about the
+  # forearm) played as an engine plays it, through the runtime's sampler, forward
+  # kinematics, handle transforms from joints and the PoseJob, lrc beside linear
+  # blend skinning (both), and each alone in the same place (lrc, lbs). Frames
+  # 0.25 s apart: the last (1.75 s, 236 degrees) differs from frame 0 around a
+  # handle (the stripes turn); the lrc and LBS runs draw the same rest frame, and
+  # their last frames differ between the elbow and wrist cores (the wrist's blend
+  # zone, where LBS candy-wraps) but not around the shoulder (at rest in both).
+  foreach(view both lrc lbs)
+    lrc_demo_run(arm_${view} --scene arm --clip twist --skinning ${view})
+  endforeach()
+  # --clip none: the procedural joint motion that an asset without clips plays.
+  lrc_demo_run(arm_procedural --scene arm --clip none)
+  add_test(NAME demo_check_arm_lbs_differs_at_the_twist
+    COMMAND lrc_check_frames ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/arm_lrc --frames ${lrc_demo_frames}
+            --against ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/arm_lbs --at arm/elbow+arm/wrist --calm arm/shoulder)
+  set_tests_properties(demo_check_arm_lbs_differs_at_the_twist PROPERTIES
+    FIXTURES_REQUIRED "demo_frames_arm_lrc;demo_frames_arm_lbs")
+  # A clip the asset lacks is refused, naming the clips it has.
+  add_test(NAME demo_rejects_unknown_clip
+    COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:lrc-demo>;--headless;--frames;2;--size;64x64;--scene;arm;--clip;nope;--out;${CMAKE_CURRENT_BINARY_DIR}/demo_frames/clip_bad"
+            "-DEXPECT=--clip nope: the asset has no such clip \\(it has: twist, wave\\)"
+            -P ${CMAKE_CURRENT_LIST_DIR}/expect_failure.cmake)
+  set_tests_properties(demo_rejects_unknown_clip PROPERTIES ENVIRONMENT "${lrc_demo_env}")
+
+  # A --source that is not the asset's glTF is refused, saying why.
+  add_test(NAME demo_rejects_missing_source
+    COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:lrc-demo>;--headless;--frames;1;--size;64x64;--scene;arm;--source;${CMAKE_CURRENT_BINARY_DIR}/no_such_character.glb;--out;${CMAKE_CURRENT_BINARY_DIR}/demo_frames/source_bad"
+            "-DEXPECT=--source [^ ]*no_such_character.glb: .*File open error" -P ${CMAKE_CURRENT_LIST_DIR}/expect_failure.cmake)
+  set_tests_properties(demo_rejects_missing_source PROPERTIES ENVIRONMENT "${lrc_demo_env}")
+
+  # fox.glb from the shared meshes (skipped when absent), baked with its skin: the
+  # Walk clip played lrc beside LBS, textured with the glTF's baseColorTexture
+  # (--source); drawn alone textured and untextured, the two differ (the texture
+  # is drawn); a --source of another character is refused.
+  set(lrc_fox_glb ${LRC_SHARED_MESHES}/fox.glb)
+  if(EXISTS ${lrc_fox_glb})
+    set(lrc_fox ${CMAKE_CURRENT_BINARY_DIR}/demo_fox.lrc)
+    add_test(NAME demo_bake_fox COMMAND lrc-bake ${lrc_fox_glb} --rig skin -o ${lrc_fox})
+    set_tests_properties(demo_bake_fox PROPERTIES FIXTURES_SETUP demo_fox_asset)
+    lrc_demo_run(fox_walk --scene ${lrc_fox} --clip Walk --source ${lrc_fox_glb})
+    lrc_demo_run(fox_textured --scene ${lrc_fox} --clip Walk --skinning lrc --source ${lrc_fox_glb})
+    lrc_demo_run(fox_plain --scene ${lrc_fox} --clip Walk --skinning lrc)
+    foreach(id fox_walk fox_textured fox_plain)
+      set_tests_properties(demo_headless_${id} PROPERTIES FIXTURES_REQUIRED demo_fox_asset)
+    endforeach()
+    add_test(NAME demo_check_fox_texture_drawn
+      COMMAND lrc_check_frames ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/fox_textured --frames ${lrc_demo_frames}
+              --differs ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/fox_plain)
+    set_tests_properties(demo_check_fox_texture_drawn PROPERTIES
+      FIXTURES_REQUIRED "demo_frames_fox_textured;demo_frames_fox_plain")
+    if(EXISTS ${LRC_SHARED_MESHES}/cesium-man.glb)
+      add_test(NAME demo_rejects_source_of_another_character
+        COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:lrc-demo>;--headless;--frames;1;--size;64x64;--scene;${lrc_fox};--source;${LRC_SHARED_MESHES}/cesium-man.glb;--out;${CMAKE_CURRENT_BINARY_DIR}/demo_frames/source_other"
+                "-DEXPECT=cesium-man.glb: its mesh 0 has [0-9]+ vertices, the asset 1728 render vertices: not the file it was baked from"
+                -P ${CMAKE_CURRENT_LIST_DIR}/expect_failure.cmake)
+      set_tests_properties(demo_rejects_source_of_another_character PROPERTIES ENVIRONMENT "${lrc_demo_env}"
+        FIXTURES_REQUIRED demo_fox_asset)
+    endif()
+  else()
+    message(STATUS "demo tests: ${lrc_fox_glb} absent, the fox tests are skipped")
+  endif()
 
   # The scripted mouse drag (--drag HANDLE --to X,Y: the same pick -> ray -> plane ->
   # translation path as the mouse) of the cactus's right arm as a position-only
