@@ -34,3 +34,11 @@ foreach(tool lrc-bake lrc-morph lrc-make-samples)
   add_executable(${tool} tools/${source}.cpp)
   target_link_libraries(${tool} PRIVATE lrc::offline lrc_tool_support lrc_warnings)
 endforeach()
+
+# lrc-pose (runtime/tools, built before this folder) writes a posed glTF as a copy of
+# the source glTF through lrc::offline (gltf_copy.hpp) when offline is built; the
+# runtime library itself never links it. Without it, lrc-pose refuses .glb/.gltf.
+if(TARGET lrc-pose)
+  target_link_libraries(lrc-pose PRIVATE lrc::offline)
+  target_compile_definitions(lrc-pose PRIVATE LRC_POSE_GLTF_COPY=1)
+endif()

@@ -12,6 +12,7 @@
 // values (as stored) are bitwise equal (so 0.0 and -0.0 stay apart; exporters split
 // seams by copying the vertex, which keeps the bits), numbered in the order they
 // first appear in the render vertex list.
+#include "gltf_model.hpp"
 #include "import_common.hpp"
 #include "import_formats.hpp"
 #include "lrc/offline/animation.hpp"
@@ -937,6 +938,7 @@ void place_and_weld(const tinygltf::Model& model, const GltfReader& reader, int 
 
 // One primitive's render attributes, indexed like its POSITION accessor.
 struct PrimitiveAttributes {
+  uint32_t primitive = 0, instance = 0;       // the glTF primitive, the instance (GltfRenderSource)
   size_t vertex_begin = 0, vertex_count = 0;  // in the concatenated render vertex list
   size_t face_begin = 0, face_end = 0;        // in RenderTopology::faces
   std::vector<std::vector<Eigen::Vector2f>> uv_sets;
@@ -1015,7 +1017,8 @@ struct AuthoredNormals {
 // face corner can carry its face's normal. Runs after the welding, so the welded
 // mesh is the same as without attributes; rewrites the render topology only.
 AuthoredNormals apply_primitive_attributes(const std::vector<PrimitiveAttributes>& prims, RenderTopology& render, RenderAttributes& out,
-                                           std::vector<std::string>& warnings, const std::string& name) {
+                                           std::vector<GltfRenderSource::Vertex>& sources, std::vector<std::string>& warnings,
+                                           const std::string& name) {
   size_t sets = 0;
   bool all_tangents = !prims.empty(), any_tangents = false, any_uv_missing = false;
   for (const PrimitiveAttributes& p : prims) {
@@ -1036,6 +1039,7 @@ AuthoredNormals apply_primitive_attributes(const std::vector<PrimitiveAttributes
     if (all_tangents) out.tangents.push_back(p.tangents[v]);
     authored.normals.push_back(flat ? Eigen::Vector3f::Constant(std::nanf("")) : p.normals[v]);
     authored.flat.push_back(flat);
+    sources.push_back({p.instance, p.primitive, uint32_t(v)});
     return uint32_t(new_map.size() - 1);
   };
   for (const PrimitiveAttributes& p : prims) {
@@ -1072,6 +1076,7 @@ std::vector<PrimitiveAttributes> instance_attributes(const std::vector<Primitive
         instances[k].skin >= 0 ? Eigen::Matrix3f::Identity() : Eigen::Matrix3f(instances[k].world.topLeftCorner<3, 3>().cast<float>());
     for (const PrimitiveAttributes& p : prims) {
       PrimitiveAttributes copy = p;
+      copy.instance = uint32_t(k);
       copy.vertex_begin += k * file_vertices;
       copy.face_begin += k * file_faces;
       copy.face_end += k * file_faces;
@@ -1102,8 +1107,8 @@ void skin_tangents(const Rig& rig, const RenderTopology& render, RenderAttribute
 
 }  // namespace
 
-ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string& name, const std::string& base_dir,
-                         const std::string& root, int mesh_index) {
+tinygltf::Model load_gltf_model(std::string_view bytes, bool binary, const std::string& name, const std::string& base_dir,
+                                const std::string& root, std::string& warn) {
   if (bytes.size() > UINT_MAX) throw Error(name + ": file too large for the glTF loader");
   if (binary) check_glb_bin_chunk(bytes, name);
   GltfFiles files(bytes, binary, name, base_dir, root);
@@ -1111,7 +1116,7 @@ ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string&
   loader.SetImageLoader(skip_image, nullptr);
   loader.SetFsCallbacks(files.callbacks());
   tinygltf::Model model;
-  std::string err, warn;
+  std::string err;
   bool loaded = false;
   try {
     loaded = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
@@ -1135,6 +1140,13 @@ ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string&
     if (err.empty()) err = "unknown error";
     throw Error(name + ": cannot read glTF: " + err);
   }
+  return model;
+}
+
+ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string& name, const std::string& base_dir,
+                         const std::string& root, int mesh_index) {
+  std::string warn;
+  const tinygltf::Model model = load_gltf_model(bytes, binary, name, base_dir, root, warn);
 
   if (model.meshes.empty()) throw Error(name + ": glTF file has no meshes");
   if (mesh_index < 0 || static_cast<size_t>(mesh_index) >= model.meshes.size())
@@ -1176,6 +1188,7 @@ ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string&
       render_positions.push_back(point);
     }
     PrimitiveAttributes& attributes = primitive_attributes.emplace_back(read_primitive_attributes(reader, primitive, data.count, what));
+    attributes.primitive = uint32_t(p);
     attributes.vertex_begin = offset;
     attributes.face_begin = result.render.faces.size();
     const std::vector<uint32_t> corners = primitive_indices(reader, primitive, data.count, what);
@@ -1197,7 +1210,9 @@ ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string&
 
   const AuthoredNormals authored =
       apply_primitive_attributes(instance_attributes(primitive_attributes, instances, render_positions.size(), file_faces), result.render,
-                                 result.attributes, result.warnings, name);
+                                 result.attributes, result.gltf_source.vertices, result.warnings, name);
+  result.gltf_source.mesh = mesh_index;
+  for (const MeshInstance& instance : instances) result.gltf_source.instances.push_back({instance.node, instance.skin, instance.world});
   skin_tangents(result.rig, result.render, result.attributes);
   result.attributes.normal_groups = normal_groups_from(result.render.render_to_vertex, authored.normals, authored.flat);
 

@@ -1,5 +1,6 @@
 // lrc-pose: pose a baked asset with handle transforms and write an OBJ, using
-// only the runtime (the way an engine would). --repeat N measures the per-frame job;
+// only the runtime (the way an engine would; a posed glTF copy, -o .glb/.gltf --source,
+// goes through lrc::offline when that is built). --repeat N measures the per-frame job;
 // --instances N --threads T measures a crowd of N instances posed by T threads.
 #include "atomic_file.hpp"
 #include "lrc/animation.hpp"
@@ -7,6 +8,10 @@
 #include "ply_write.hpp"
 #include "pose_crowd.hpp"
 #include "tool_cli.hpp"
+
+#if LRC_POSE_GLTF_COPY
+#include "lrc/offline/gltf_copy.hpp"  // built with the offline library: -o .glb/.gltf with --source
+#endif
 
 #include <algorithm>
 #include <chrono>
@@ -22,13 +27,17 @@ namespace {
 const char* kUsage =
     "usage: lrc-pose ASSET.lrc [--handle ROI/HANDLE (--rotate ax,ay,az,deg | --matrix m00,...,m22 | --def FILE.def)\n"
     "                [--scale s] [--translate x,y,z] [--free-rotation]]... [--blend linear|rotation]\n"
-    "                [--normalize auto|never|always] [--refine | --iterations N] -o OUT.obj|OUT.ply [--repeat N]\n"
+    "                [--normalize auto|never|always] [--refine | --iterations N] [--repeat N]\n"
+    "                -o OUT.obj|OUT.ply | --source SOURCE.glb|SOURCE.gltf -o OUT.glb|OUT.gltf\n"
     "                [--instances N [--threads T] [--batch]] [--joint NAME --rotate ax,ay,az,deg]...\n"
     "                [--skinning lrc|lbs] [--animation CLIP --time T]\n"
     "       lrc-pose --help | --version\n"
     "-o by extension: .obj (welded vertices v, per render vertex vt (UV set 0, when baked) and vn, faces\n"
     "f v/vt/vn in render topology: seams and hard edges stay split), .ply (binary little-endian, one vertex\n"
-    "per render vertex with position, normal and, when baked, u v); any other extension is refused (exit 2).\n"
+    "per render vertex with position, normal and, when baked, u v), .glb/.gltf with --source: a copy of the\n"
+    "glTF the asset was baked from with the posed positions, normals and tangents, everything else carried\n"
+    "through (.glb: one binary chunk; .gltf: the buffer as a data: URI; a source that does not match the\n"
+    "asset is refused, exit 1); any other extension is refused (exit 2).\n"
     "Each transform flag applies to the preceding --handle. --def reads a 4x4 row-major matrix M\n"
     "(column vectors: A = M's 3x3, t = M's last column, pivot 0: the handle's baked pivot is compensated).\n"
     "--free-rotation: only the handle's position is given (where its pivot goes: --translate, or the\n"
@@ -120,7 +129,7 @@ struct Edit {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string asset_path, out_path;
+  std::string asset_path, out_path, source_path;
   std::vector<Edit> edits;
   std::vector<JointEdit> joint_edits;
   bool last_is_joint = false;  // the target of the next --rotate
@@ -228,6 +237,8 @@ int main(int argc, char** argv) {
       else die("usage: --normalize must be auto, never or always");
     } else if (a == "-o") {
       out_path = value();
+    } else if (a == "--source") {
+      source_path = value();
     } else if (a == "--instances") {
       instances = std::atoi(value().c_str());
       if (instances < 1 || instances > 100000) die("usage: --instances needs a count from 1 to 100000");
@@ -255,15 +266,24 @@ int main(int argc, char** argv) {
   }
   if (asset_path.empty() || out_path.empty()) die(std::string("usage: an asset and -o OUT.obj are required\n") + kUsage);
   inputs.push_back(asset_path);
+  if (!source_path.empty()) inputs.push_back(source_path);
   for (const std::string& in : inputs)
     if (lrc::tools::same_file(in, out_path)) die("-o " + out_path + " is the input " + in + ": refusing to overwrite it");
   // The format comes from -o's extension, decided before any work
   // (after the refusal to overwrite an input, the more specific message).
   const std::string out_format = lrc::tools::lower_extension(out_path);
-  if (out_format != "obj" && out_format != "ply")
-    die("usage: -o " + out_path + ": lrc-pose writes .obj or .ply, not " +
-        (out_format.empty() ? std::string("a name without extension") : "." + out_format) +
-        (out_format == "glb" || out_format == "gltf" ? " (a posed glTF needs the source glTF, which an asset does not keep)" : ""));
+  const bool gltf_out = out_format == "glb" || out_format == "gltf";
+  if (out_format != "obj" && out_format != "ply" && !gltf_out)
+    die("usage: -o " + out_path + ": lrc-pose writes .obj, .ply, or with --source .glb or .gltf, not " +
+        (out_format.empty() ? std::string("a name without extension") : "." + out_format));
+#if LRC_POSE_GLTF_COPY
+  if (gltf_out && source_path.empty())
+    die("usage: -o " + out_path + ": a posed glTF is a copy of the glTF the asset was baked from: pass it with --source SOURCE.glb|SOURCE.gltf (without it, lrc-pose writes .obj or .ply)");
+#else
+  if (gltf_out)
+    die("usage: -o " + out_path + ": this lrc-pose was built without the offline library (LRC_BUILD_OFFLINE), which writes posed glTF copies; it writes .obj or .ply)");
+#endif
+  if (!gltf_out && !source_path.empty()) die("usage: --source is only used with -o OUT.glb or OUT.gltf");
 
   const lrc::Status st = lrc::load_asset_file(asset_path.c_str(), &asset);
   if (st != lrc::Status::ok) die(asset_path + ": " + lrc::status_message(st));
@@ -351,6 +371,9 @@ int main(int argc, char** argv) {
 
   const uint32_t render_count = lrc::asset_render_vertex_count(asset);
   std::vector<float> positions(3 * size_t(render_count)), normals(3 * size_t(render_count));
+  // Tangents only for a glTF copy of a source with TANGENT (the asset has them then).
+  const bool want_tangents = gltf_out && lrc::asset_has_tangents(asset) && !lbs;
+  std::vector<float> tangents(want_tangents ? 4 * size_t(render_count) : 0);
   const size_t ws_size = lrc::pose_workspace_size(asset);
   void* workspace = std::aligned_alloc(lrc::kWorkspaceAlignment, ws_size);  // a multiple of 64, as aligned_alloc needs
   lrc::PoseJob job;
@@ -365,6 +388,7 @@ int main(int argc, char** argv) {
   job.output.positions = positions.data();
   job.output.normals = normals.data();
   job.output.vertex_count = render_count;
+  job.output.tangents = want_tangents ? tangents.data() : nullptr;
 
   std::vector<double> times;
   const int runs = std::max(1, repeat);
@@ -398,6 +422,10 @@ int main(int argc, char** argv) {
     }
     positions = crowd.positions(0);
     normals = crowd.normals(0);
+    if (want_tangents) {  // the crowd keeps no tangents: instance 0 once more, alone
+      const lrc::Status s = job.run();
+      if (s != lrc::Status::ok) die(std::string("pose failed: ") + lrc::status_message(s));
+    }
   }
   if (repeat) {
     std::sort(times.begin(), times.end());
@@ -405,6 +433,30 @@ int main(int argc, char** argv) {
                 runs, instances, threads, batch ? ", batched" : "", render_count);
   }
 
+#if LRC_POSE_GLTF_COPY
+  if (gltf_out) {
+    const uint32_t* to_vertex = lrc::asset_render_to_vertex(asset);
+    const float* rest = lrc::asset_rest_positions(asset);
+    std::vector<float> rest_render(3 * size_t(render_count));
+    for (uint32_t r = 0; r < render_count; ++r) std::memcpy(&rest_render[3 * size_t(r)], &rest[3 * size_t(to_vertex[r])], 12);
+    lrc::offline::PosedRender posed;
+    posed.vertex_count = render_count;
+    posed.rest_positions = rest_render.data();
+    posed.positions = positions.data();
+    posed.normals = normals.data();
+    posed.tangents = want_tangents ? tangents.data() : nullptr;
+    std::vector<std::string> warnings;
+    try {
+      lrc::offline::write_posed_gltf_copy(source_path, {}, posed, out_path, warnings);
+    } catch (const std::exception& e) {
+      die(e.what());
+    }
+    for (const std::string& w : warnings) std::fprintf(stderr, "lrc-pose: warning: %s\n", w.c_str());
+    std::free(workspace);
+    lrc::destroy_asset(asset);
+    return 0;
+  }
+#endif
   if (out_format == "ply") {
     const std::string problem = lrc::tools::write_ply_file(out_path, positions.data(), normals.data(), render_count,
                                                            lrc::asset_render_indices(asset), lrc::asset_face_count(asset),

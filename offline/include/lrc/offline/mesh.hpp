@@ -64,12 +64,34 @@ struct RenderAttributes {
 std::vector<uint32_t> normal_groups_from(const std::vector<uint32_t>& render_to_vertex, const std::vector<Eigen::Vector3f>& normals,
                                          const std::vector<uint8_t>& own_group);
 
+// Where a glTF import's render vertices come from (empty for other formats), so a
+// tool can write posed geometry back into a copy of the file (gltf_copy.hpp): the
+// node instances the importer placed (instance k's render vertices follow k - 1's)
+// and, per render vertex, its instance, primitive (index in the glTF mesh's
+// primitives) and vertex (index in that primitive's attribute accessors). A flat
+// primitive's corners (no NORMAL) are render vertices of their own, so several
+// render vertices may name one file vertex.
+struct GltfRenderSource {
+  struct Instance {
+    int32_t node = -1;  // -1: no node instances the mesh (imported as stored)
+    int32_t skin = -1;  // the node's skin: the rest pose is that skin at the rest transforms
+    Eigen::Matrix4d world = Eigen::Matrix4d::Identity();  // the node's world matrix (unused when skinned)
+  };
+  struct Vertex {
+    uint32_t instance = 0, primitive = 0, vertex = 0;
+  };
+  int32_t mesh = -1;  // the imported glTF mesh
+  std::vector<Instance> instances;
+  std::vector<Vertex> vertices;  // per render vertex
+};
+
 struct ImportedMesh {
   Mesh mesh;
   RenderTopology render;
   RenderAttributes attributes;  // UVs, normal split, tangents of the render vertices
   Rig rig;  // a skinned glTF mesh's skeleton, weights and clips; empty otherwise
   std::vector<std::string> warnings;  // e.g. polygons triangulated, attributes ignored
+  GltfRenderSource gltf_source;       // glTF only: each render vertex's instance, primitive, vertex
 };
 
 double bounding_box_diagonal(const std::vector<Eigen::Vector3d>& positions);

@@ -1,0 +1,54 @@
+// A posed glTF as a copy of the glTF an asset was baked from (lrc-pose --source):
+// the source file with the posed positions, normals and tangents written into its
+// mesh, and everything else (materials, textures and images, samplers, every other
+// attribute, morph targets, skins, animations, the node tree, extras, extensions)
+// carried through as the file has it (docs/runtime.md "lrc-pose").
+//
+// The source is re-imported with the importer the bake used, which tells for every
+// render vertex its node instance, primitive and file vertex (GltfRenderSource).
+// Posed render vertices are in the importer's frame (world space; a skinned mesh at
+// its skin's rest pose), so each is carried back into the file's frame: a node's
+// local frame by the inverse of its world matrix (normals by the inverse transpose,
+// tangents by the linear part, handedness kept); a skinned vertex into bind space by
+// the inverse of its blended rest skinning matrix sum_j w_j W_j IB_j, so a viewer
+// showing the rest pose shows the posed shape. A mesh several nodes instance gets a
+// copy per instance after the first (node k's "mesh" names its copy); nodes the
+// importer did not place keep the unposed mesh. Flat-shaded primitives (no NORMAL)
+// stay without NORMAL: glTF shades them flat, one normal per face.
+#pragma once
+
+#include "lrc/offline/import.hpp"
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace lrc::offline {
+
+// Per render vertex, in the asset's render-vertex order (lrc::asset_render_* queries).
+struct PosedRender {
+  size_t vertex_count = 0;
+  const float* rest_positions = nullptr;  // xyz: the asset's rest positions, to check the source matches
+  const float* positions = nullptr;       // xyz, posed
+  const float* normals = nullptr;         // xyz, posed
+  const float* tangents = nullptr;        // xyzw, posed; null: the source's TANGENT is kept as stored (a warning)
+};
+
+// The posed copy's bytes: a GLB (one BIN chunk holding every buffer, images in
+// buffer views included) when `binary`, else glTF JSON with the one buffer as a
+// data: URI. Throws Error when the source cannot be read, is not a glTF, or does
+// not match the asset (another render vertex count, or a rest position farther
+// than kSourceTolerance of the bounding box diagonal from the source's), naming the
+// mismatch. Warnings (e.g. external image URIs kept as written) are appended.
+std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const ImportOptions& options, const PosedRender& posed,
+                                           bool binary, std::vector<std::string>& warnings);
+
+// The same, written atomically to `out_path` (.glb: binary, .gltf: JSON; any other
+// extension throws Error). Nothing is written when it throws.
+void write_posed_gltf_copy(const std::string& source_path, const ImportOptions& options, const PosedRender& posed,
+                           const std::string& out_path, std::vector<std::string>& warnings);
+
+// The rest-position tolerance of the match check, relative to the bounding box diagonal.
+constexpr double kSourceTolerance = 1e-4;
+
+}  // namespace lrc::offline

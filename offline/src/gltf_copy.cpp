@@ -1,0 +1,320 @@
+// The posed glTF copy (gltf_copy.hpp). The source's JSON is edited, not rebuilt:
+// only the imported primitives' POSITION / NORMAL / TANGENT accessors are replaced
+// (new FLOAT accessors appended), every bufferView is moved into one buffer (the
+// source buffers concatenated, the new data after them), and instanced meshes are
+// copied per node; every other property stays as the file wrote it.
+#include "lrc/offline/gltf_copy.hpp"
+
+#include "gltf_model.hpp"
+#include "import_formats.hpp"
+#include "lrc/offline/animation.hpp"
+
+#include "atomic_file.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <map>
+
+namespace lrc::offline {
+namespace {
+
+using nlohmann::json;
+
+std::string directory_of(const std::string& path) {
+  const size_t slash = path.find_last_of("/\\");
+  return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
+}
+
+// The JSON document of a .gltf, or of a GLB's first chunk (the loader has accepted the file).
+json document_of(const std::string& bytes, bool binary, const std::string& name) {
+  std::string_view text = bytes;
+  if (binary) {
+    uint32_t length = 0;
+    if (bytes.size() < 20) throw Error(name + ": GLB too short for its JSON chunk");
+    std::memcpy(&length, bytes.data() + 12, 4);
+    if (length > bytes.size() - 20) throw Error(name + ": GLB JSON chunk runs past the end of the file");
+    text = text.substr(20, length);
+  }
+  json doc = json::parse(text.begin(), text.end(), nullptr, false);
+  if (!doc.is_object()) throw Error(name + ": the glTF JSON is not an object");
+  return doc;
+}
+
+// The float elements of accessor `index` (the importer accepted it as FLOAT VECn).
+std::vector<float> float_elements(const tinygltf::Model& model, int index, size_t components, const std::string& what) {
+  const tinygltf::Accessor& a = model.accessors.at(size_t(index));
+  const tinygltf::BufferView& view = model.bufferViews.at(size_t(a.bufferView));
+  const std::vector<unsigned char>& buffer = model.buffers.at(size_t(view.buffer)).data;
+  const size_t element = 4 * components, stride = view.byteStride ? view.byteStride : element;
+  const size_t start = view.byteOffset + a.byteOffset;
+  if (a.count && (start > buffer.size() || (a.count - 1) * stride + element > buffer.size() - start))
+    throw Error(what + ": accessor " + std::to_string(index) + " runs past the end of its buffer");
+  std::vector<float> out(a.count * components);
+  for (size_t e = 0; e < a.count; ++e) std::memcpy(&out[e * components], buffer.data() + start + e * stride, element);
+  return out;
+}
+
+// The posed values of one imported primitive of one instance, in file-vertex order.
+struct PrimitiveValues {
+  std::vector<float> positions, normals, tangents;  // 3, 3, 4 per vertex; normals/tangents empty when the primitive has none
+};
+
+std::string base64(const std::vector<unsigned char>& data) {
+  static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((data.size() + 2) / 3 * 4);
+  for (size_t i = 0; i < data.size(); i += 3) {
+    const uint32_t b0 = data[i], b1 = i + 1 < data.size() ? data[i + 1] : 0, b2 = i + 2 < data.size() ? data[i + 2] : 0;
+    const uint32_t triple = (b0 << 16) | (b1 << 8) | b2;
+    out += digits[(triple >> 18) & 63];
+    out += digits[(triple >> 12) & 63];
+    out += i + 1 < data.size() ? digits[(triple >> 6) & 63] : '=';
+    out += i + 2 < data.size() ? digits[triple & 63] : '=';
+  }
+  return out;
+}
+
+void pad(std::vector<unsigned char>& data, size_t alignment, unsigned char fill = 0) {
+  while (data.size() % alignment) data.push_back(fill);
+}
+
+}  // namespace
+
+std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const ImportOptions& options, const PosedRender& posed,
+                                           bool binary, std::vector<std::string>& warnings) {
+  const MeshFormat format = mesh_format_from_path(source_path);
+  if (format != MeshFormat::gltf && format != MeshFormat::glb)
+    throw Error(source_path + ": --source must be the .glb or .gltf the asset was baked from");
+  std::ifstream in(source_path, std::ios::binary);
+  if (!in) throw Error(source_path + ": cannot open (" + std::strerror(errno) + ")");
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw Error(source_path + ": read error");
+  const bool source_binary = format == MeshFormat::glb;
+  // As import_mesh_file resolves external buffers: beside the file, inside the resource root.
+  const std::string base = directory_of(source_path);
+  const std::string root = options.resource_root.empty() ? base : options.resource_root;
+  const ImportedMesh imported = detail::import_gltf(bytes, source_binary, source_path, base, root, options.gltf_mesh);
+  std::string loader_warnings;
+  const tinygltf::Model model = detail::load_gltf_model(bytes, source_binary, source_path, base, root, loader_warnings);
+  json doc = document_of(bytes, source_binary, source_path);
+
+  // The match: same render vertices, same rest positions (within the tolerance).
+  const size_t n = imported.render.render_to_vertex.size();
+  const GltfRenderSource& source = imported.gltf_source;
+  if (source.vertices.size() != n) throw Error(source_path + ": internal error: the importer reported no source per render vertex");
+  if (posed.vertex_count != n)
+    throw Error(source_path + " does not match the asset: the source has " + std::to_string(n) + " render vertices, the asset " +
+                std::to_string(posed.vertex_count) + " (pass the file the asset was baked from)");
+  const double diagonal = bounding_box_diagonal(imported.mesh.positions);
+  for (size_t r = 0; r < n; ++r) {
+    const Eigen::Vector3d rest(posed.rest_positions[3 * r], posed.rest_positions[3 * r + 1], posed.rest_positions[3 * r + 2]);
+    const double d = (rest - imported.mesh.positions[imported.render.render_to_vertex[r]]).norm();
+    if (!(d <= kSourceTolerance * diagonal))
+      throw Error(source_path + " does not match the asset: render vertex " + std::to_string(r) + "'s rest position is " +
+                  std::to_string(d) + " from the source's (" + std::to_string(d / diagonal) + " of the bounding box diagonal " +
+                  std::to_string(diagonal) + "; the tolerance is " + std::to_string(kSourceTolerance) +
+                  "; pass the file the asset was baked from)");
+  }
+  for (size_t r = 0; r < n; ++r)
+    for (int c = 0; c < 3; ++c)
+      if (!std::isfinite(posed.positions[3 * r + size_t(c)]) || !std::isfinite(posed.normals[3 * r + size_t(c)]))
+        throw Error("posed render vertex " + std::to_string(r) + " is not finite: no glTF written");
+
+  const int mesh_index = source.mesh;
+  if (!doc.contains("meshes") || !doc["meshes"].is_array() || size_t(mesh_index) >= doc["meshes"].size())
+    throw Error(source_path + ": mesh " + std::to_string(mesh_index) + " is missing from the JSON");
+  const json original_mesh = doc["meshes"][size_t(mesh_index)];
+  const tinygltf::Mesh& gltf_mesh = model.meshes.at(size_t(mesh_index));
+
+  // Per (instance, primitive) the file's values, then the posed render vertices
+  // carried back into the file's frame over them (a flat primitive's unreferenced
+  // vertices keep their stored values).
+  std::map<std::pair<uint32_t, uint32_t>, PrimitiveValues> values;
+  for (const GltfRenderSource::Vertex& v : source.vertices) {
+    const auto key = std::make_pair(v.instance, v.primitive);
+    if (values.count(key)) continue;
+    const tinygltf::Primitive& primitive = gltf_mesh.primitives.at(v.primitive);
+    const std::string what = source_path + ": mesh " + std::to_string(mesh_index) + " primitive " + std::to_string(v.primitive);
+    PrimitiveValues& pv = values[key];
+    pv.positions = float_elements(model, primitive.attributes.at("POSITION"), 3, what + " POSITION");
+    if (primitive.attributes.count("NORMAL")) pv.normals = float_elements(model, primitive.attributes.at("NORMAL"), 3, what + " NORMAL");
+    if (primitive.attributes.count("TANGENT")) pv.tangents = float_elements(model, primitive.attributes.at("TANGENT"), 4, what + " TANGENT");
+  }
+  bool tangents_kept = false;
+  std::vector<Eigen::Matrix4d> skinning;
+  const Rig& rig = imported.rig;
+  if (!rig.empty()) skinning = skinning_matrices(rig.skeleton, rig.skeleton.rest_world());
+  for (size_t r = 0; r < n; ++r) {
+    const GltfRenderSource::Vertex& v = source.vertices[r];
+    const GltfRenderSource::Instance& instance = source.instances.at(v.instance);
+    Eigen::Matrix4d to_world = instance.world;  // file frame -> the importer's frame
+    if (instance.skin >= 0) {
+      const uint32_t w = imported.render.render_to_vertex[r];
+      to_world.setZero();
+      for (uint32_t i = rig.weights.begin[w]; i < rig.weights.begin[w + 1]; ++i)
+        to_world += rig.weights.weight[i] * skinning[rig.weights.joint[i]];
+    }
+    const Eigen::Matrix3d linear = to_world.topLeftCorner<3, 3>();
+    const Eigen::Matrix3d inverse = linear.inverse();
+    if (!inverse.allFinite())
+      throw Error(source_path + ": render vertex " + std::to_string(r) + "'s " + (instance.skin >= 0 ? "blended skinning" : "node world") +
+                  " matrix is singular: cannot carry it back into the file's frame");
+    PrimitiveValues& pv = values.at({v.instance, v.primitive});
+    const Eigen::Vector3d p(posed.positions[3 * r], posed.positions[3 * r + 1], posed.positions[3 * r + 2]);
+    const Eigen::Vector3f local = (inverse * (p - to_world.topRightCorner<3, 1>())).cast<float>();
+    std::copy(local.data(), local.data() + 3, &pv.positions[3 * size_t(v.vertex)]);
+    if (!pv.normals.empty()) {
+      const Eigen::Vector3d nw(posed.normals[3 * r], posed.normals[3 * r + 1], posed.normals[3 * r + 2]);
+      const Eigen::Vector3d nl = linear.transpose() * nw;
+      if (nl.norm() > 0) {
+        const Eigen::Vector3f unit = nl.normalized().cast<float>();
+        std::copy(unit.data(), unit.data() + 3, &pv.normals[3 * size_t(v.vertex)]);
+      }
+    }
+    if (!pv.tangents.empty()) {
+      if (!posed.tangents) {
+        tangents_kept = true;
+        continue;
+      }
+      const Eigen::Vector3d tw(posed.tangents[4 * r], posed.tangents[4 * r + 1], posed.tangents[4 * r + 2]);
+      const Eigen::Vector3d tl = inverse * tw;
+      if (tl.allFinite() && tl.norm() > 0) {
+        const Eigen::Vector3f unit = tl.normalized().cast<float>();
+        std::copy(unit.data(), unit.data() + 3, &pv.tangents[4 * size_t(v.vertex)]);
+      }
+    }
+  }
+  if (tangents_kept) warnings.push_back(source_path + ": TANGENT kept as stored (no posed tangents: the asset has none)");
+
+  // One buffer: the source buffers, each 16-aligned, then the new accessors' data.
+  std::vector<unsigned char> bin;
+  std::vector<size_t> buffer_base;
+  for (const tinygltf::Buffer& b : model.buffers) {
+    pad(bin, 16);
+    buffer_base.push_back(bin.size());
+    bin.insert(bin.end(), b.data.begin(), b.data.end());
+  }
+  if (doc.contains("bufferViews") && doc["bufferViews"].is_array())
+    for (json& view : doc["bufferViews"]) {
+      const size_t old = view.value("buffer", size_t(0));
+      if (old >= buffer_base.size()) throw Error(source_path + ": a buffer view names buffer " + std::to_string(old) + ", which does not exist");
+      view["buffer"] = 0;
+      view["byteOffset"] = buffer_base[old] + view.value("byteOffset", size_t(0));
+    }
+  else
+    doc["bufferViews"] = json::array();
+  if (!doc.contains("accessors") || !doc["accessors"].is_array()) doc["accessors"] = json::array();
+  const auto add_accessor = [&](const std::vector<float>& data, size_t components, bool bounds) {
+    pad(bin, 4);
+    json view = {{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", data.size() * 4}, {"target", 34962}};
+    const size_t offset = bin.size();
+    bin.resize(offset + data.size() * 4);
+    std::memcpy(bin.data() + offset, data.data(), data.size() * 4);
+    doc["bufferViews"].push_back(view);
+    json accessor = {{"bufferView", doc["bufferViews"].size() - 1},
+                     {"componentType", 5126},
+                     {"count", data.size() / components},
+                     {"type", components == 3 ? "VEC3" : "VEC4"}};
+    if (bounds && !data.empty()) {
+      std::vector<double> lo(components, INFINITY), hi(components, -INFINITY);
+      for (size_t e = 0; e < data.size(); ++e) {
+        lo[e % components] = std::min(lo[e % components], double(data[e]));
+        hi[e % components] = std::max(hi[e % components], double(data[e]));
+      }
+      accessor["min"] = lo;
+      accessor["max"] = hi;
+    }
+    doc["accessors"].push_back(accessor);
+    return doc["accessors"].size() - 1;
+  };
+
+  // The meshes: instance 0 in place, instances 1.. in copies; nodes the importer
+  // did not place (another skinned node, nodes outside the scene) keep the stored mesh.
+  json& meshes = doc["meshes"];
+  std::vector<size_t> instance_mesh(source.instances.size());
+  for (size_t k = 0; k < source.instances.size(); ++k) {
+    if (k == 0) {
+      instance_mesh[k] = size_t(mesh_index);
+    } else {
+      meshes.push_back(original_mesh);
+      instance_mesh[k] = meshes.size() - 1;
+      doc["nodes"][size_t(source.instances[k].node)]["mesh"] = instance_mesh[k];
+    }
+  }
+  if (doc.contains("nodes") && doc["nodes"].is_array()) {
+    size_t unplaced_mesh = SIZE_MAX;
+    for (size_t node = 0; node < doc["nodes"].size(); ++node) {
+      json& j = doc["nodes"][node];
+      if (!j.is_object() || !j.contains("mesh") || j["mesh"] != mesh_index) continue;
+      const bool placed = std::any_of(source.instances.begin(), source.instances.end(),
+                                      [&](const GltfRenderSource::Instance& i) { return i.node == int32_t(node); });
+      if (placed) continue;
+      if (unplaced_mesh == SIZE_MAX) {
+        meshes.push_back(original_mesh);
+        unplaced_mesh = meshes.size() - 1;
+      }
+      j["mesh"] = unplaced_mesh;
+    }
+  }
+  for (const auto& [key, pv] : values) {
+    json& primitive = meshes[instance_mesh[key.first]]["primitives"][key.second];
+    primitive["attributes"]["POSITION"] = add_accessor(pv.positions, 3, true);
+    if (!pv.normals.empty()) primitive["attributes"]["NORMAL"] = add_accessor(pv.normals, 3, false);
+    if (!pv.tangents.empty() && posed.tangents) primitive["attributes"]["TANGENT"] = add_accessor(pv.tangents, 4, false);
+  }
+
+  if (doc.contains("images") && doc["images"].is_array())
+    for (size_t i = 0; i < doc["images"].size(); ++i) {
+      const json& image = doc["images"][i];
+      if (image.is_object() && image.contains("uri") && image["uri"].is_string() && image["uri"].get<std::string>().rfind("data:", 0) != 0)
+        warnings.push_back(source_path + ": image " + std::to_string(i) + " URI '" + image["uri"].get<std::string>() +
+                           "' is an external file: kept as written (relative to the output's folder), not embedded");
+    }
+
+  pad(bin, 4);
+  json buffer = {{"byteLength", bin.size()}};
+  if (!binary) buffer["uri"] = "data:application/octet-stream;base64," + base64(bin);
+  doc["buffers"] = json::array({buffer});
+
+  std::string text = doc.dump(binary ? -1 : 1, ' ', false, json::error_handler_t::replace);
+  std::vector<unsigned char> out;
+  if (!binary) {
+    text += '\n';
+    return std::vector<unsigned char>(text.begin(), text.end());
+  }
+  while (text.size() % 4) text += ' ';
+  const auto put32 = [&](uint32_t value) {
+    unsigned char b[4];
+    std::memcpy(b, &value, 4);
+    out.insert(out.end(), b, b + 4);
+  };
+  const uint64_t total = 12 + 8 + uint64_t(text.size()) + 8 + bin.size();
+  if (total > UINT32_MAX) throw Error("the posed GLB would be over 4 GiB");
+  put32(0x46546C67);  // "glTF"
+  put32(2);
+  put32(uint32_t(total));
+  put32(uint32_t(text.size()));
+  put32(0x4E4F534A);  // "JSON"
+  out.insert(out.end(), text.begin(), text.end());
+  put32(uint32_t(bin.size()));
+  put32(0x004E4942);  // "BIN\0"
+  out.insert(out.end(), bin.begin(), bin.end());
+  return out;
+}
+
+void write_posed_gltf_copy(const std::string& source_path, const ImportOptions& options, const PosedRender& posed,
+                           const std::string& out_path, std::vector<std::string>& warnings) {
+  const MeshFormat format = mesh_format_from_path(out_path);
+  if (format != MeshFormat::glb && format != MeshFormat::gltf) throw Error(out_path + ": a posed glTF copy is written as .glb or .gltf");
+  const std::vector<unsigned char> bytes = posed_gltf_copy(source_path, options, posed, format == MeshFormat::glb, warnings);
+  const std::string problem = tools::write_file_atomically(out_path, bytes.data(), bytes.size());
+  if (!problem.empty()) throw Error(problem);
+}
+
+}  // namespace lrc::offline
