@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package lrc needs to build, test, fuzz, cross-build for ARM
-# (scripts/cross-arm.sh) and run the demo.
+# (scripts/cross-arm.sh) and run the demo (node and npm: the Khronos glTF validator
+# that scripts/test.sh installs into the build folder for the posed-glTF tests).
 # Idempotent: safe to run again; does nothing slow when everything is present.
 set -euo pipefail
 packages=(
@@ -15,6 +16,9 @@ missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# node and npm: Debian's, unless a node with npm is already installed (NodeSource's
+# nodejs bundles npm and conflicts with Debian's npm package).
+command -v npm > /dev/null 2>&1 || missing+=(nodejs npm)
 if ((${#missing[@]})); then
   sudo_cmd=""
   [[ $(id -u) -ne 0 ]] && sudo_cmd="sudo"

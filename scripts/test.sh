@@ -10,6 +10,11 @@ cd "$(dirname "$0")/.."
 jobs=${LRC_JOBS:-$(nproc)}
 build=${LRC_BUILD_DIR:-build}
 
+# The Khronos glTF validator (npm), which tests/offline/test_gltf_copy.cpp runs on
+# lrc-pose's posed glTF copies (through NODE_PATH=$build/npm/node_modules).
+if [[ ! -d "$build/npm/node_modules/gltf-validator" ]]; then
+  npm install --prefix "$build/npm" --no-audit --no-fund gltf-validator@2.0.0-dev.3.10
+fi
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DLRC_WARNINGS_AS_ERRORS=ON
 cmake --build "$build" -j "$jobs"
 ctest --test-dir "$build" --output-on-failure -j 1

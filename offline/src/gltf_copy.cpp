@@ -170,7 +170,16 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
     const Eigen::Vector3f local = (inverse * (p - to_world.topRightCorner<3, 1>())).cast<float>();
     std::copy(local.data(), local.data() + 3, &pv.positions[3 * size_t(v.vertex)]);
     if (!pv.normals.empty()) {
-      const Eigen::Vector3d nw(posed.normals[3 * r], posed.normals[3 * r + 1], posed.normals[3 * r + 2]);
+      // (A primitive with NORMAL has one render vertex per file vertex: the stored
+      // normal read here is the source's.)
+      Eigen::Vector3d nw(posed.normals[3 * r], posed.normals[3 * r + 1], posed.normals[3 * r + 2]);
+      if (posed.rest_normals) {
+        const Eigen::Vector3d rest(posed.rest_normals[3 * r], posed.rest_normals[3 * r + 1], posed.rest_normals[3 * r + 2]);
+        const float* stored = &pv.normals[3 * size_t(v.vertex)];
+        const Eigen::Vector3d authored = inverse.transpose() * Eigen::Vector3d(stored[0], stored[1], stored[2]);
+        if (rest.norm() > 0 && nw.norm() > 0 && authored.norm() > 0)
+          nw = Eigen::Quaterniond::FromTwoVectors(rest, nw) * authored.normalized();
+      }
       const Eigen::Vector3d nl = linear.transpose() * nw;
       if (nl.norm() > 0) {
         const Eigen::Vector3f unit = nl.normalized().cast<float>();

@@ -439,11 +439,23 @@ int main(int argc, char** argv) {
     const float* rest = lrc::asset_rest_positions(asset);
     std::vector<float> rest_render(3 * size_t(render_count));
     for (uint32_t r = 0; r < render_count; ++r) std::memcpy(&rest_render[3 * size_t(r)], &rest[3 * size_t(to_vertex[r])], 12);
+    // The runtime's normals at rest, so the copy turns the authored normals by the
+    // pose instead of replacing them (gltf_copy.hpp).
+    std::vector<float> rest_normals(3 * size_t(render_count)), scratch(3 * size_t(render_count));
+    const std::vector<lrc::HandleTransform> at_rest(transforms.size(), lrc::transform_identity());
+    lrc::PoseJob rest_job = job;
+    rest_job.handles = at_rest.data();
+    rest_job.output.positions = scratch.data();
+    rest_job.output.normals = rest_normals.data();
+    rest_job.output.tangents = nullptr;
+    const lrc::Status rs = rest_job.run();
+    if (rs != lrc::Status::ok) die(std::string("rest pose failed: ") + lrc::status_message(rs));
     lrc::offline::PosedRender posed;
     posed.vertex_count = render_count;
     posed.rest_positions = rest_render.data();
     posed.positions = positions.data();
     posed.normals = normals.data();
+    posed.rest_normals = rest_normals.data();
     posed.tangents = want_tangents ? tangents.data() : nullptr;
     std::vector<std::string> warnings;
     try {

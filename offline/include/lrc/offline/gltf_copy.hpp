@@ -31,6 +31,12 @@ struct PosedRender {
   const float* rest_positions = nullptr;  // xyz: the asset's rest positions, to check the source matches
   const float* positions = nullptr;       // xyz, posed
   const float* normals = nullptr;         // xyz, posed
+  // xyz: the runtime's normals at rest (every handle at rest). Given, a primitive
+  // with NORMAL gets its authored normal turned by the rotation taking the rest
+  // normal to the posed one (the smallest such rotation), so authored shading
+  // survives and the identity pose gives the stored normals back. Null: the posed
+  // normals are written as they are (area-weighted per normal group).
+  const float* rest_normals = nullptr;
   const float* tangents = nullptr;        // xyzw, posed; null: the source's TANGENT is kept as stored (a warning)
 };
 
