@@ -9,7 +9,7 @@
 #include "pose_crowd.hpp"
 #include "tool_cli.hpp"
 
-#if LRC_POSE_GLTF_COPY
+#if defined(LRC_POSE_GLTF_COPY)
 #include "lrc/offline/gltf_copy.hpp"  // built with the offline library: -o .glb/.gltf with --source
 #endif
 
@@ -276,7 +276,7 @@ int main(int argc, char** argv) {
   if (out_format != "obj" && out_format != "ply" && !gltf_out)
     die("usage: -o " + out_path + ": lrc-pose writes .obj, .ply, or with --source .glb or .gltf, not " +
         (out_format.empty() ? std::string("a name without extension") : "." + out_format));
-#if LRC_POSE_GLTF_COPY
+#if defined(LRC_POSE_GLTF_COPY)
   if (gltf_out && source_path.empty())
     die("usage: -o " + out_path + ": a posed glTF is a copy of the glTF the asset was baked from: pass it with --source SOURCE.glb|SOURCE.gltf (without it, lrc-pose writes .obj or .ply)");
 #else
@@ -433,7 +433,7 @@ int main(int argc, char** argv) {
                 runs, instances, threads, batch ? ", batched" : "", render_count);
   }
 
-#if LRC_POSE_GLTF_COPY
+#if defined(LRC_POSE_GLTF_COPY)
   if (gltf_out) {
     const uint32_t* to_vertex = lrc::asset_render_to_vertex(asset);
     const float* rest = lrc::asset_rest_positions(asset);
