@@ -13,7 +13,9 @@ build=${LRC_BUILD_DIR:-build}
 # The Khronos glTF validator (npm), which tests/offline/test_gltf_copy.cpp runs on
 # lrc-pose's posed glTF copies (through NODE_PATH=$build/npm/node_modules).
 if [[ ! -d "$build/npm/node_modules/gltf-validator" ]]; then
-  npm install --prefix "$build/npm" --no-audit --no-fund gltf-validator@2.0.0-dev.3.10
+  # A registry outage must not turn CI red: the validator checks then skip, loudly.
+  npm install --prefix "$build/npm" --no-audit --no-fund gltf-validator@2.0.0-dev.3.10 ||
+    echo "warning: npm could not install gltf-validator; the Khronos validator checks will be skipped" >&2
 fi
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DLRC_WARNINGS_AS_ERRORS=ON
 cmake --build "$build" -j "$jobs"
