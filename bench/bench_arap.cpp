@@ -211,7 +211,7 @@ int main(int argc, char** argv) {
                 baked.rois[0].free, baked.rois[0].fixed, baked.rois[0].handle_vertices);
     const bool is_bar = cs.name.rfind("bar", 0) == 0;
 
-    const size_t ws_size = pose_workspace_size(asset);
+    const size_t ws_size = std::max(pose_workspace_size(assets[0]), pose_workspace_size(assets[1]));  // the cotangent bake's is larger (CFAN)
     void* ws = std::aligned_alloc(64, (ws_size + 63) / 64 * 64);
     const uint32_t nr = asset_render_vertex_count(asset);
     std::vector<float> out(3 * size_t(nr)), normals(out.size());
@@ -244,7 +244,9 @@ int main(int argc, char** argv) {
         h.position_only = position_only;
         job.asset = asset;
         job.iterations = k;
-        Row row{what, {}, median_ms(frames, [&] { job.run(); }), 0};
+        Status status = Status::ok;
+        Row row{what, {}, median_ms(frames, [&] { status = job.run(); }), 0};
+        if (status != Status::ok) std::printf("(%s: %s)\n", what.c_str(), status_message(status));
         const std::vector<Eigen::Vector3d> x = welded();
         row.d = edge_distortion(topo, roles, cs.mesh.positions, x);
         std::vector<ArapHandleInput> e = in;
@@ -326,6 +328,16 @@ int main(int argc, char** argv) {
             const ArapSolution sc = cot.solve(in, o);
             print({"oracle (double, cotangent, from rest) " + std::to_string(sc.iterations) + " iterations" + (sc.converged ? ", converged" : ""),
                    edge_distortion(topo, roles, cs.mesh.positions, sc.positions), 0, 0});
+          }
+          // Constrained vertices' rotations fitted too (CGAL's energy; the runtime on CFAN bakes).
+          const ArapReference fitted(cs.mesh, topo, cs.roi, ArapWeights::cotangent, ConstrainedRotations::fitted);
+          for (int iterations : {10, 2000}) {
+            ArapOptions o;
+            o.max_iterations = iterations;
+            const ArapSolution sf = fitted.solve(in, o);
+            print({"oracle (double, cotangent, constrained rotations fitted, from rest) " + std::to_string(sf.iterations) + " iterations" +
+                       (sf.converged ? ", converged" : ""),
+                   edge_distortion(topo, roles, cs.mesh.positions, sf.positions), 0, 0});
           }
         }
       }

@@ -63,6 +63,9 @@ struct ArapReference::Impl {
   std::vector<double> weight;  // per topology edge
   std::vector<int> unknown;    // vertex -> free index or -1
   std::vector<uint32_t> free_vertices;
+  bool fit_constrained = false;                 // ConstrainedRotations::fitted
+  std::vector<int> constrained;                 // vertex -> index into constrained_vertices or -1
+  std::vector<uint32_t> constrained_vertices;   // the region's fixed and handle vertices
   std::vector<std::vector<uint32_t>> handle_vertices;
   Eigen::Vector3d fixed_centroid = Eigen::Vector3d::Zero();
   Eigen::SimplicialLDLT<Sparse> solver;
@@ -70,25 +73,32 @@ struct ArapReference::Impl {
   bool in_region(uint32_t v) const { return roles.role[v] != RoiRoles::outside; }
   double w(uint32_t entry) const { return weight[topo->ring_edge[entry]]; }
 
-  // Per-vertex rotation for the energy and the right-hand side: free from `r`, fixed I, handle from `h`.
-  const Eigen::Matrix3d& rotation_of(uint32_t v, const std::vector<Eigen::Matrix3d>& r, const std::vector<Eigen::Matrix3d>& h) const {
+  // Per-vertex rotation for the energy and the right-hand side: free from `r`; fitted
+  // constrained rotations from `rc`; else fixed I, handle from `h`.
+  const Eigen::Matrix3d& rotation_of(uint32_t v, const std::vector<Eigen::Matrix3d>& r, const std::vector<Eigen::Matrix3d>& h,
+                                     const std::vector<Eigen::Matrix3d>& rc) const {
     static const Eigen::Matrix3d identity = Eigen::Matrix3d::Identity();
     if (unknown[v] >= 0) return r[size_t(unknown[v])];
+    if (fit_constrained && constrained[v] >= 0) return rc[size_t(constrained[v])];
     if (roles.handle_of[v] >= 0) return h[size_t(roles.handle_of[v])];
     return identity;
   }
 
-  void local_step(const std::vector<Eigen::Vector3d>& x, std::vector<Eigen::Matrix3d>& r) const {
+  Eigen::Matrix3d fan_fit(uint32_t i, const std::vector<Eigen::Vector3d>& x) const {
     const auto& rest = mesh->positions;
-    for (size_t k = 0; k < free_vertices.size(); ++k) {
-      const uint32_t i = free_vertices[k];
-      Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
-      for (uint32_t e = topo->ring_begin[i]; e < topo->ring_begin[i + 1]; ++e) {
-        const uint32_t j = topo->ring[e];
-        s += w(e) * (x[j] - x[i]) * (rest[j] - rest[i]).transpose();
-      }
-      r[k] = nearest_rotation(s);
+    Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
+    for (uint32_t e = topo->ring_begin[i]; e < topo->ring_begin[i + 1]; ++e) {
+      const uint32_t j = topo->ring[e];
+      s += w(e) * (x[j] - x[i]) * (rest[j] - rest[i]).transpose();
     }
+    return nearest_rotation(s);
+  }
+
+  // Free rotations into r; with fit_constrained, the constrained ones into rc.
+  void local_step(const std::vector<Eigen::Vector3d>& x, std::vector<Eigen::Matrix3d>& r, std::vector<Eigen::Matrix3d>& rc) const {
+    for (size_t k = 0; k < free_vertices.size(); ++k) r[k] = fan_fit(free_vertices[k], x);
+    rc.resize(fit_constrained ? constrained_vertices.size() : 0);
+    for (size_t k = 0; k < rc.size(); ++k) rc[k] = fan_fit(constrained_vertices[k], x);
   }
 
   Eigen::Matrix3d ring_fit(size_t h, const std::vector<Eigen::Vector3d>& x, const Eigen::Vector3d& t) const {
@@ -101,15 +111,16 @@ struct ArapReference::Impl {
     return nearest_rotation(c);
   }
 
-  double energy(const std::vector<Eigen::Vector3d>& x, const std::vector<Eigen::Matrix3d>& r, const std::vector<Eigen::Matrix3d>& h) const {
+  double energy(const std::vector<Eigen::Vector3d>& x, const std::vector<Eigen::Matrix3d>& r, const std::vector<Eigen::Matrix3d>& h,
+                const std::vector<Eigen::Matrix3d>& rc) const {
     const auto& rest = mesh->positions;
     double total = 0;
     for (uint32_t i = 0; i < topo->vertex_count; ++i) {
       if (!in_region(i)) continue;
-      const Eigen::Matrix3d& ri = rotation_of(i, r, h);
+      const Eigen::Matrix3d& ri = rotation_of(i, r, h, rc);
       for (uint32_t e = topo->ring_begin[i]; e < topo->ring_begin[i + 1]; ++e) {
         const uint32_t j = topo->ring[e];
-        if (unknown[i] < 0 && unknown[j] < 0) continue;
+        if (!fit_constrained && unknown[i] < 0 && unknown[j] < 0) continue;
         total += w(e) * ((x[j] - x[i]) - ri * (rest[j] - rest[i])).squaredNorm();
       }
     }
@@ -123,7 +134,8 @@ struct ArapReference::Impl {
     }
   }
 
-  void global_step(const std::vector<Eigen::Matrix3d>& r, const std::vector<Eigen::Matrix3d>& h, std::vector<Eigen::Vector3d>& x) const {
+  void global_step(const std::vector<Eigen::Matrix3d>& r, const std::vector<Eigen::Matrix3d>& h, const std::vector<Eigen::Matrix3d>& rc,
+                   std::vector<Eigen::Vector3d>& x) const {
     const auto& rest = mesh->positions;
     Eigen::MatrixXd b = Eigen::MatrixXd::Zero(Eigen::Index(free_vertices.size()), 3);
     for (size_t k = 0; k < free_vertices.size(); ++k) {
@@ -132,7 +144,7 @@ struct ArapReference::Impl {
       Eigen::Vector3d bi = Eigen::Vector3d::Zero();
       for (uint32_t e = topo->ring_begin[i]; e < topo->ring_begin[i + 1]; ++e) {
         const uint32_t j = topo->ring[e];
-        bi -= 0.5 * w(e) * (ri + rotation_of(j, r, h)) * (rest[j] - rest[i]);
+        bi -= 0.5 * w(e) * (ri + rotation_of(j, r, h, rc)) * (rest[j] - rest[i]);
         if (unknown[j] < 0) bi += w(e) * x[j];
       }
       b.row(Eigen::Index(k)) = bi.transpose();
@@ -149,17 +161,22 @@ struct ArapReference::Impl {
   }
 };
 
-ArapReference::ArapReference(const Mesh& mesh, const Topology& topo, const RoiSpec& roi, ArapWeights weights) : impl_(new Impl) {
+ArapReference::ArapReference(const Mesh& mesh, const Topology& topo, const RoiSpec& roi, ArapWeights weights,
+                             ConstrainedRotations constrained)
+    : impl_(new Impl) {
   Impl& s = *impl_;
   s.mesh = &mesh;
   s.topo = &topo;
   s.roles = classify_roi(roi, mesh, topo);
   s.weight = arap_edge_weights(mesh, topo, weights);
   s.unknown.assign(topo.vertex_count, -1);
+  s.fit_constrained = constrained == ConstrainedRotations::fitted;
+  s.constrained.assign(topo.vertex_count, -1);
   s.handle_vertices.resize(s.roles.pivots.size());
   size_t fixed = 0;
   for (uint32_t v = 0; v < topo.vertex_count; ++v) {
     if (s.roles.role[v] == RoiRoles::free) s.unknown[v] = int(s.free_vertices.size()), s.free_vertices.push_back(v);
+    else if (s.roles.role[v] != RoiRoles::outside) s.constrained[v] = int(s.constrained_vertices.size()), s.constrained_vertices.push_back(v);
     if (s.roles.role[v] == RoiRoles::fixed) s.fixed_centroid += mesh.positions[v], ++fixed;
     if (s.roles.handle_of[v] >= 0) s.handle_vertices[size_t(s.roles.handle_of[v])].push_back(v);
   }
@@ -195,8 +212,8 @@ Eigen::Matrix3d ArapReference::swing_rotation(size_t handle, const Eigen::Vector
 double ArapReference::energy(const std::vector<Eigen::Vector3d>& x, const std::vector<ArapHandleInput>& in) const {
   const Impl& s = *impl_;
   if (in.size() != s.handle_vertices.size()) throw Error("ArapReference::energy: " + std::to_string(in.size()) + " handle inputs for " + std::to_string(s.handle_vertices.size()) + " handles");
-  std::vector<Eigen::Matrix3d> r(s.free_vertices.size());
-  s.local_step(x, r);
+  std::vector<Eigen::Matrix3d> r(s.free_vertices.size()), rc;
+  s.local_step(x, r, rc);
   std::vector<Eigen::Matrix3d> h = s.given_rotations(in);
   for (size_t k = 0; k < in.size(); ++k) {
     if (!in[k].position_only) continue;
@@ -205,7 +222,7 @@ double ArapReference::energy(const std::vector<Eigen::Vector3d>& x, const std::v
     for (uint32_t v : s.handle_vertices[k]) c += (x[v] - p - in[k].translation) * (s.mesh->positions[v] - p).transpose();
     h[k] = nearest_rotation(c);
   }
-  return s.energy(x, r, h);
+  return s.energy(x, r, h, rc);
 }
 
 ArapSolution ArapReference::solve(const std::vector<ArapHandleInput>& in, const ArapOptions& options,
@@ -219,19 +236,19 @@ ArapSolution ArapReference::solve(const std::vector<ArapHandleInput>& in, const 
   for (size_t k = 0; k < in.size(); ++k)
     if (in[k].position_only) h[k] = options.initial_swing ? swing_rotation(k, in[k].translation) : Eigen::Matrix3d::Identity();
   s.place_handles(in, h, out.positions);
-  std::vector<Eigen::Matrix3d> r(s.free_vertices.size());
-  s.local_step(out.positions, r);
-  out.energy.push_back(s.energy(out.positions, r, h));
+  std::vector<Eigen::Matrix3d> r(s.free_vertices.size()), rc;
+  s.local_step(out.positions, r, rc);
+  out.energy.push_back(s.energy(out.positions, r, h, rc));
   for (int it = 0; it < options.max_iterations; ++it) {
     // Local step (the free rotations r already fit the current positions; position-only
     // handles are refitted), then the global step.
     for (size_t k = 0; k < in.size(); ++k)
       if (in[k].position_only) h[k] = s.ring_fit(k, out.positions, in[k].translation);
     s.place_handles(in, h, out.positions);
-    s.global_step(r, h, out.positions);
+    s.global_step(r, h, rc, out.positions);
     ++out.iterations;
-    s.local_step(out.positions, r);
-    const double e = s.energy(out.positions, r, h);
+    s.local_step(out.positions, r, rc);
+    const double e = s.energy(out.positions, r, h, rc);
     const double before = out.energy.back();
     out.energy.push_back(e);
     if (std::fabs(before - e) <= options.tolerance * std::max(before, 1e-300)) {

@@ -30,6 +30,7 @@ struct BakedRoi {
   std::vector<uint32_t> constraint_source;  // global handle index or kNoHandle
   std::vector<uint32_t> adjacency_begin, adjacency;
   std::vector<double> edge_weights;         // parallel to adjacency (cotangent bakes only)
+  std::vector<double> constrained_fans;     // 6 per constrained vertex (CFAN; cotangent bakes only)
   std::vector<uint32_t> factor_columns, factor_rows;
   std::vector<double> factor_values;
   std::vector<double> weights;              // free x handles, row-major
@@ -170,6 +171,19 @@ BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo, c
     }
     b.adjacency_begin.push_back(uint32_t(b.adjacency.size()));
   }
+  // Weighted bakes: per constrained vertex, the rest covariance of its edges to
+  // non-free vertices (format.hpp CFAN), for the refinement's constrained rotations.
+  if (!edge_weight.empty())
+    for (size_t k = size_t(nf); k < b.region_map.size(); ++k) {
+      const uint32_t v = b.region_map[k];
+      Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+      for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e) {
+        if (local[topo.ring[e]] >= 0 && local[topo.ring[e]] < nf) continue;
+        const Eigen::Vector3d d = mesh.positions[topo.ring[e]] - mesh.positions[v];
+        c += w_of(e) * d * d.transpose();
+      }
+      for (double x : {c(0, 0), c(0, 1), c(0, 2), c(1, 1), c(1, 2), c(2, 2)}) b.constrained_fans.push_back(x);
+    }
 
   progress.report("weights", roi_index, &spec.name);
   // Harmonic weight field per handle (§4b.1): s = 1 on the handle, 0 on the fixed
@@ -281,7 +295,7 @@ struct AssetTables {
   std::vector<format::RoiRecord> roi_records;
   std::vector<format::HandleRecord> handle_records;
   std::vector<uint32_t> handle_vertices, region_map, constraint_source, adjacency_begin, adjacency, factor_columns, factor_rows;
-  std::vector<double> factor_values, weights, edge_weights;
+  std::vector<double> factor_values, weights, edge_weights, constrained_fans;
 };
 
 template <class T>
@@ -293,7 +307,7 @@ void append(std::vector<T>& to, const std::vector<T>& from) {
 size_t roi_bytes(const BakedRoi& b, size_t handle_count, size_t scalar) {
   return 4 * (b.region_map.size() + b.constraint_source.size() + b.adjacency_begin.size() + b.adjacency.size() +
               b.factor_columns.size() + b.factor_rows.size()) +
-         scalar * (b.factor_values.size() + b.weights.size() + b.edge_weights.size()) + sizeof(format::RoiRecord) + handle_count * sizeof(format::HandleRecord);
+         scalar * (b.factor_values.size() + b.weights.size() + b.edge_weights.size() + b.constrained_fans.size()) + sizeof(format::RoiRecord) + handle_count * sizeof(format::HandleRecord);
 }
 
 AssetTables assemble_tables(const Mesh& mesh, const RenderTopology& render, const std::vector<RoiSpec>& specs,
@@ -333,6 +347,7 @@ AssetTables assemble_tables(const Mesh& mesh, const RenderTopology& render, cons
     append(t.adjacency_begin, b.adjacency_begin);
     append(t.adjacency, b.adjacency);
     append(t.edge_weights, b.edge_weights);
+    append(t.constrained_fans, b.constrained_fans);
     append(t.factor_columns, b.factor_columns);
     append(t.factor_rows, b.factor_rows);
     append(t.factor_values, b.factor_values);
@@ -722,6 +737,9 @@ std::vector<uint8_t> write_asset(const Mesh& mesh, const RenderTopology& render,
       case Section::render_uvs: if (!rs.uvs.empty()) w.array(spec.tag, rs.uvs); break;
       case Section::normal_groups: if (!rs.groups.empty()) w.array(spec.tag, rs.groups); break;
       case Section::rest_tangents: if (!rs.tangents.empty()) w.array(spec.tag, rs.tangents); break;
+      case Section::constrained_fans:
+        if (!t.constrained_fans.empty()) w.scalars(spec.tag, t.constrained_fans, as_double);
+        break;
     }
     // An optional section is written only when the bake has its feature.
     const bool written = w.table.size() == written_before + 1;

@@ -47,6 +47,12 @@ struct RoiView {
   const uint32_t* adjacency;
   const T* edge_weights;                // parallel to adjacency; null: uniform (w = 1)
   const T* rest;                        // welded rest positions, xyz
+  const T* rest_edges;                  // parallel to adjacency: x_j_rest - x_k_rest, 3 each
+  // Weighted bakes with CFAN: per constrained vertex its rest fan covariance over
+  // its non-free edges (6 scalars, format.hpp), and the caller's scratch of 9 per
+  // constrained vertex for the free edges' part. Null: constrained rotations held.
+  const T* fans;
+  T* fan_scratch;
 };
 
 // Per handle of the ROI: the placement x = A (x_rest - p) + p + t. For a
@@ -208,9 +214,25 @@ void place_constrained(const RoiView<T>& roi, const RefineHandle<T>* handles, Ma
     if (position_only_only && !h.position_only) continue;
     const T* xr = roi.rest + 3 * size_t(roi.region_map[k]);
     const T r[3] = {xr[0] - h.pivot[0], xr[1] - h.pivot[1], xr[2] - h.pivot[2]};
-    m[k] = h.a;
+    if (!roi.fans) m[k] = h.a;  // with fans, m[k] is the vertex's own fitted rotation
     for (int i = 0; i < 3; ++i) dk[i] = h.a(i, 0) * r[0] + h.a(i, 1) * r[1] + h.a(i, 2) * r[2] - r[i] + h.translation[i];
     if (L == 4) dk[3] = 0;
+  }
+}
+
+// The constrained vertices' rotations from their fans (see local_step_impl):
+// S_c = fan_scratch_c + P_c K_c, fitted from m[c] (warm start: I or A at first).
+template <class T>
+void fit_constrained(const RoiView<T>& roi, const RefineHandle<T>* handles, Mat3<T>* m) {
+  for (uint32_t k = roi.free_count; k < roi.vertex_count; ++k) {
+    const uint32_t c = k - roi.free_count;
+    const T* f = roi.fans + 6 * size_t(c);
+    const Mat3<T> rest{{f[0], f[1], f[2], f[1], f[3], f[4], f[2], f[4], f[5]}};
+    const uint32_t src = roi.constraint_source[c];
+    Mat3<T> s = src == format::kNoHandle ? rest : mul(handles[src - roi.handle_begin].a, rest);
+    const T* acc = roi.fan_scratch + 9 * size_t(c);
+    for (int i = 0; i < 9; ++i) s.m[i] += acc[i];
+    fit_rotation(s, m[k], kRotationSteps);
   }
 }
 
@@ -219,10 +241,21 @@ void place_constrained(const RoiView<T>& roi, const RefineHandle<T>* handles, Ma
 // `handles` has position-only handles, their ring covariances are accumulated in
 // the same pass (each edge from a free vertex k to a vertex of the handle adds
 // (x_k - p - t)(x_k_rest - p)^T) and their rotations refitted.
+// With CFAN (roi.fans) the constrained vertices' rotations are fitted too, as CGAL's
+// ARAP does for its control vertices: S_c = sum_j w_cj (x_j - x_c) e_cj^T is, over
+// c's free neighbours k, the same term w_kc (x_c - x_k) e_kc^T that S_k gets from
+// that edge (both factors change sign), accumulated in the same pass, plus over its
+// non-free neighbours P_c K_c, K_c the baked rest covariance and P_c the rotation
+// that places c (I on the fixed set, the handle's A): exact where those neighbours
+// move rigidly with c (the fixed set, c's own handle; a constrained vertex next to
+// another handle's is approximated so).
 template <class T, int L, bool Weighted>
 void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handles, Mat3<T>* m, const T* d) {
   if (fit_handles)
     for (uint32_t h = 0; h < roi.handle_count; ++h) handles[h].covariance = Mat3<T>{{0, 0, 0, 0, 0, 0, 0, 0, 0}};
+  const bool fans = Weighted && roi.fans;
+  if (fans)
+    for (size_t i = 0; i < 9 * size_t(roi.vertex_count - roi.free_count); ++i) roi.fan_scratch[i] = 0;
   // The covariances of W vertices at a time, then their rotations in one lane-parallel
   // fit. A short last batch repeats its first vertex in the unused lanes (not written back).
   constexpr int W = kBatch<T>;
@@ -236,15 +269,21 @@ void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_h
       Mat3<T> s{{0, 0, 0, 0, 0, 0, 0, 0, 0}};
       for (uint32_t e = roi.adjacency_begin[k]; e < roi.adjacency_begin[k + 1]; ++e) {
         const uint32_t j = roi.adjacency[e];
-        const T* xj = roi.rest + 3 * size_t(roi.region_map[j]);
         const T* dj = d + L * size_t(j);
-        const T r[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+        const T* re = roi.rest_edges + 3 * size_t(e);
+        const T r[3] = {re[0], re[1], re[2]};
         T c[3] = {r[0] + dj[0] - di[0], r[1] + dj[1] - di[1], r[2] + dj[2] - di[2]};
         if constexpr (Weighted)
           for (T& ci : c) ci *= roi.edge_weights[e];
         for (int a = 0; a < 3; ++a)
           for (int b = 0; b < 3; ++b) s.m[3 * a + b] += c[a] * r[b];
-        if (!fit_handles || j < roi.free_count || l >= lanes) continue;
+        if (j < roi.free_count || l >= lanes) continue;
+        if (fans) {
+          T* sc = roi.fan_scratch + 9 * size_t(j - roi.free_count);
+          for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) sc[3 * a + b] += c[a] * r[b];
+        }
+        if (!fit_handles) continue;
         const uint32_t src = roi.constraint_source[j - roi.free_count];
         if (src == format::kNoHandle) continue;
         RefineHandle<T>& h = handles[src - roi.handle_begin];
@@ -263,6 +302,7 @@ void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_h
   if (fit_handles)
     for (uint32_t h = 0; h < roi.handle_count; ++h)
       if (handles[h].position_only) fit_rotation(handles[h].covariance, handles[h].a, kHandleRotationSteps);
+  if (fans) fit_constrained<T>(roi, handles, m);
 }
 
 template <class T, int L>

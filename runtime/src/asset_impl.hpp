@@ -1,5 +1,5 @@
-// The loaded asset: one allocation holding this struct, a copy of the file and
-// (for double assets) float rest positions. Every pointer below points into that
+// The loaded asset: one allocation holding this struct, a copy of the file,
+// (for double assets) float rest positions and the rest-edge table. Every pointer below points into that
 // allocation and was checked by load_asset() before the struct was published.
 #pragma once
 
@@ -35,6 +35,9 @@ struct Asset {
   const float* dirty_static;        // float[3 * dirty_vertex_count]
   uint32_t max_region_vertices;     // largest RoiRecord::vertex_count (workspace sizing)
   const void* edge_weights;         // scalar[adjacency_total], parallel to adjacency; null: uniform (w = 1)
+  const void* rest_edges;           // scalar[3 * adjacency_total]: per ADJI entry k -> j, x_j_rest - x_k_rest
+                                    // (derived at load, after the file copy in the one allocation)
+  const void* constrained_fans;     // scalar[6 * constrained], CFAN (needs EWGT); null: constrained rotations held
   // Optional skeleton (SKEL, SKIN): null / 0 when the bake has none.
   const format::SkeletonHeader* skeleton;
   const format::JointRecord* joints;

@@ -413,6 +413,7 @@ void bind_sections(const SectionMap& m, Asset& a) {
   a.dirty_vertices = view<Section::dirty_vertices, uint32_t>(m);
   a.dirty_static = view<Section::dirty_static, float>(m);
   a.edge_weights = view<Section::edge_weights, void>(m);  // null when absent
+  a.constrained_fans = view<Section::constrained_fans, void>(m);  // null when absent
 }
 
 // Rest data finite, render map and faces in range, dirty lists increasing, handle records.
@@ -553,6 +554,22 @@ uint64_t probe_seed(const void* bytes) {
   return x ^ (x >> 31);
 }
 
+// The constrained vertices' rest fan covariances (CFAN; parse() requires EWGT beside
+// it, which the refinement of weighted bakes reads too): every entry finite and at most
+// 1e30, each diagonal entry >= 0 (a sum of w e e^T with w > 0).
+template <class T>
+Status check_constrained_fans(const Asset& a) {
+  if (!a.constrained_fans) return Status::ok;  // (its EWGT companion is checked in parse())
+  const T* k = static_cast<const T*>(a.constrained_fans);
+  const uint64_t n = uint64_t(a.counts->region_vertex_total) - a.counts->free_total;
+  for (uint64_t c = 0; c < n; ++c, k += 6) {
+    for (int i = 0; i < 6; ++i)
+      if (!(std::fabs(k[i]) <= T(1e30))) return Status::bad_roi;
+    if (!(k[0] >= 0) || !(k[3] >= 0) || !(k[5] >= 0)) return Status::bad_roi;
+  }
+  return Status::ok;
+}
+
 // Every ROI (checked in order with a cursor), the dirty sets, then the totals must be used up exactly.
 Status check_rois(Asset& a, const Allocator& alloc, uint64_t seed) {
   const Counts& c = *a.counts;
@@ -591,9 +608,12 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc
   st = map_sections(bytes, size, h, sections, a.counts);
   if (st != Status::ok) return st;
   bind_sections(sections, a);
+  if (a.constrained_fans && !a.edge_weights) return Status::bad_section_table;  // CFAN only beside EWGT
   st = check_mesh(a);
   if (st != Status::ok) return st;
   st = check_rois(a, alloc, probe_seed(bytes));
+  if (st != Status::ok) return st;
+  st = a.is_double ? check_constrained_fans<double>(a) : check_constrained_fans<float>(a);
   if (st != Status::ok) return st;
   using format::Section;
   st = check_skeleton(a, sections.at[uint32_t(Section::skeleton)], sections.size[uint32_t(Section::skeleton)],
@@ -602,6 +622,43 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc
   st = check_animations(a, sections.at[uint32_t(Section::animations)], sections.size[uint32_t(Section::animations)]);
   if (st != Status::ok) return st;
   return check_render_attributes(a, sections, alloc);
+}
+
+// Bytes of the rest-edge table for the COUNTS section that the (unchecked) file
+// names, 0 when it names none readable; parse() validates everything afterwards.
+size_t rest_edge_bytes(const uint8_t* data, size_t size, const format::Header& h) {
+  if (size < sizeof(format::Header) || (h.scalar_size != 4 && h.scalar_size != 8) || h.section_count > format::kSectionCount) return 0;
+  if (sizeof(format::Header) + uint64_t(h.section_count) * sizeof(format::SectionEntry) > size) return 0;
+  for (uint32_t s = 0; s < h.section_count; ++s) {
+    format::SectionEntry e;
+    std::memcpy(&e, data + sizeof(format::Header) + s * sizeof e, sizeof e);
+    if (e.tag != format::kCounts || e.size != sizeof(Counts) || e.offset > size || e.size > size - e.offset) continue;
+    Counts c;
+    std::memcpy(&c, data + e.offset, sizeof c);
+    return c.adjacency_total > size ? 0 : size_t(3 * c.adjacency_total * h.scalar_size);
+  }
+  return 0;
+}
+
+// Per adjacency entry k -> j of every ROI, the rest edge x_j_rest - x_k_rest in the
+// asset's scalar, computed as the solve computed it (so the table changes no bit).
+template <class T>
+void fill_rest_edges(const Asset& a, T* out) {
+  const T* rest = static_cast<const T*>(a.rest_positions);
+  for (uint32_t r = 0; r < a.counts->roi_count; ++r) {
+    const RoiRecord& roi = a.rois[r];
+    const uint32_t* map = a.region_map + roi.region_begin;
+    const uint32_t* begin = a.adjacency_begin + roi.free_begin + r;
+    const uint32_t* adj = a.adjacency + roi.adjacency_begin;
+    T* o = out + 3 * roi.adjacency_begin;
+    for (uint32_t k = 0; k < roi.free_count; ++k) {
+      const T* xi = rest + 3 * size_t(map[k]);
+      for (uint32_t e = begin[k]; e < begin[k + 1]; ++e) {
+        const T* xj = rest + 3 * size_t(map[adj[e]]);
+        for (int i = 0; i < 3; ++i) o[3 * size_t(e) + i] = xj[i] - xi[i];
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -622,7 +679,10 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   format::Header peek{};
   if (size >= sizeof peek) std::memcpy(&peek, data, sizeof peek);
   const size_t extra = peek.scalar_size == 8 ? align_up(size / 2 + 64, 64) : 0;
-  const size_t total = head + file_part + extra;
+  // The refinement's rest-edge table (3 scalars per adjacency entry), sized from the
+  // file's own counts (parse() checks them; a table it would refuse gets nothing).
+  const size_t edges_part = align_up(rest_edge_bytes(static_cast<const uint8_t*>(data), size, peek), 64);
+  const size_t total = head + file_part + extra + edges_part;
   void* block = alloc.allocate(total, 64, alloc.user);
   if (!block) return Status::out_of_memory;
   uint8_t* base = static_cast<uint8_t*>(block);
@@ -646,6 +706,18 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   } else {
     a->rest_positions_f32 = static_cast<const float*>(a->rest_positions);
   }
+  const size_t edge_bytes = 3 * size_t(a->counts->adjacency_total) * (a->is_double ? 8 : 4);
+  if (edge_bytes > edges_part) {  // the counts parse() accepted are the ones peeked: cannot happen
+    a->~Asset();
+    alloc.deallocate(block, alloc.user);
+    return Status::bad_section_table;
+  }
+  void* edges = base + head + file_part + extra;
+  if (a->is_double)
+    fill_rest_edges<double>(*a, static_cast<double*>(edges));
+  else
+    fill_rest_edges<float>(*a, static_cast<float*>(edges));
+  a->rest_edges = edges;
   *out = a;
   return Status::ok;
 }

@@ -62,7 +62,7 @@ struct HandleFrame {
 // region vertex (the float positions and normals fit in the 36), plus the frame
 // record and the per-handle data.
 struct Layout {
-  size_t frame, handles, refine, x, m, positions, normals, group_normals, frames, total;
+  size_t frame, handles, refine, x, m, positions, normals, group_normals, frames, fans, total;
 };
 
 struct FrameRecord {
@@ -79,6 +79,11 @@ size_t x_slice_bytes(const Asset* a, uint32_t r) {
   return align64(size_t(a->is_double ? kLanes<double> : kLanes<float>) * scalar_bytes(a) * a->rois[r].vertex_count);
 }
 size_t m_slice_bytes(const Asset* a, uint32_t r) { return align64(9 * scalar_bytes(a) * a->rois[r].vertex_count); }
+// Weighted bakes with CFAN: per ROI, 9 scalars per constrained vertex (the free
+// edges' part of its fan covariance, arap_refine.hpp).
+size_t fan_slice_bytes(const Asset* a, uint32_t r) {
+  return a->constrained_fans ? align64(9 * scalar_bytes(a) * (a->rois[r].vertex_count - a->rois[r].free_count)) : 0;
+}
 
 Layout layout_for(const Asset* a) {
   const size_t n = a->counts->vertex_count, nh = a->counts->handle_count, nr = a->counts->roi_count;
@@ -99,17 +104,19 @@ Layout layout_for(const Asset* a) {
   // welded vertex, written by the solves, read by finish()) live after the rest.
   l.group_normals = l.total;
   l.frames = l.group_normals + align64(3 * size_t(a->group_count) * sizeof(float));
-  l.total = l.frames + (a->rest_tangents ? align64(9 * n * sizeof(float)) : 0);
+  l.fans = l.frames + (a->rest_tangents ? align64(9 * n * sizeof(float)) : 0);
+  l.total = l.fans;
+  for (uint32_t r = 0; r < nr; ++r) l.total += fan_slice_bytes(a, r);
   return l;
 }
 
 // ROI r's slices of x and m.
 struct RoiSlices {
-  size_t x, m;
+  size_t x, m, fans;
 };
 RoiSlices slices_for(const Asset* a, const Layout& l, uint32_t roi) {
-  RoiSlices s{l.x, l.m};
-  for (uint32_t r = 0; r < roi; ++r) s.x += x_slice_bytes(a, r), s.m += m_slice_bytes(a, r);
+  RoiSlices s{l.x, l.m, l.fans};
+  for (uint32_t r = 0; r < roi; ++r) s.x += x_slice_bytes(a, r), s.m += m_slice_bytes(a, r), s.fans += fan_slice_bytes(a, r);
   return s;
 }
 
@@ -169,7 +176,8 @@ detail::RoiView<T> roi_view(const Asset* a, uint32_t roi_index) {
           a->constraint_source + roi.constraint_begin, a->adjacency_begin + roi.free_begin + roi_index,
           a->adjacency + roi.adjacency_begin,
           a->edge_weights ? static_cast<const T*>(a->edge_weights) + roi.adjacency_begin : nullptr,
-          static_cast<const T*>(a->rest_positions)};
+          static_cast<const T*>(a->rest_positions), static_cast<const T*>(a->rest_edges) + 3 * roi.adjacency_begin,
+          a->constrained_fans ? static_cast<const T*>(a->constrained_fans) + 6 * size_t(roi.constraint_begin) : nullptr, nullptr};
 }
 
 template <class T>
@@ -249,6 +257,7 @@ struct RoiSolve {
   const uint32_t* adj_begin;
   const uint32_t* adj;
   const T* edge_w;                   // parallel to adj; null: uniform weights
+  const T* rest_edges;               // parallel to adj: x_j_rest - x_k_rest, 3 each
   Mat3<T>* m;                        // per ROI-local vertex: frame transform M
   T* x;                              // per ROI-local vertex: displacement from rest (kLanes<T> lanes)
 
@@ -260,6 +269,7 @@ struct RoiSolve {
         hf(reinterpret_cast<const HandleFrame<T>*>(static_cast<uint8_t*>(job.workspace) + layout.handles) + roi.handle_begin),
         adj_begin(job.asset->adjacency_begin + roi.free_begin + r), adj(job.asset->adjacency + roi.adjacency_begin),
         edge_w(job.asset->edge_weights ? static_cast<const T*>(job.asset->edge_weights) + roi.adjacency_begin : nullptr),
+        rest_edges(static_cast<const T*>(job.asset->rest_edges) + 3 * roi.adjacency_begin),
         m(reinterpret_cast<Mat3<T>*>(static_cast<uint8_t*>(job.workspace) + slices.m)),
         x(reinterpret_cast<T*>(static_cast<uint8_t*>(job.workspace) + slices.x)) {}
 };
@@ -363,12 +373,11 @@ void blend(const PoseJob& job, const RoiSolve<T>& s, bool normalize) {
 template <class T, bool Weighted>
 void rhs_impl(const RoiSolve<T>& s, GuardInputs<T>& g) {
   for (uint32_t k = 0; k < s.nf; ++k) {
-    const T* xi = s.rest + 3 * size_t(s.map[k]);
     T b[3] = {0, 0, 0}, sum[3] = {0, 0, 0};
     for (uint32_t e = s.adj_begin[k]; e < s.adj_begin[k + 1]; ++e) {
       const uint32_t j = s.adj[e];
-      const T* xj = s.rest + 3 * size_t(s.map[j]);
-      T d[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+      const T* re = s.rest_edges + 3 * size_t(e);  // x_j_rest - x_k_rest (the loader's table)
+      T d[3] = {re[0], re[1], re[2]};
       g.edge2 = std::max(g.edge2, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
       if constexpr (Weighted)
         for (T& di : d) di *= s.edge_w[e];
@@ -437,7 +446,9 @@ Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout
     rh[j].position_only = job.handles[s.roi.handle_begin + j].position_only != 0;
     any_position_only = any_position_only || rh[j].position_only;
   }
-  const detail::RoiView<T> view = roi_view<T>(job.asset, s.index);
+  detail::RoiView<T> view = roi_view<T>(job.asset, s.index);
+  if (view.fans)
+    view.fan_scratch = reinterpret_cast<T*>(static_cast<uint8_t*>(job.workspace) + slices_for(job.asset, layout, s.index).fans);
   detail::start_rotations<T>(view, normalize, s.m);
   for (uint32_t it = 0; it < job.iterations; ++it) {
     detail::local_step<T, kLanes<T>>(view, rh, any_position_only, s.m, s.x);

@@ -61,6 +61,16 @@ format::SectionEntry* find_entry(std::vector<uint8_t>& bytes, uint32_t tag) {
   return nullptr;
 }
 
+// The section of `tag` taken out of the table (its bytes stay, unreferenced).
+void drop_entry(std::vector<uint8_t>& bytes, uint32_t tag) {
+  auto* h = reinterpret_cast<format::Header*>(bytes.data());
+  auto* table = reinterpret_cast<format::SectionEntry*>(bytes.data() + sizeof(format::Header));
+  format::SectionEntry* e = find_entry(bytes, tag);
+  REQUIRE(e != nullptr);
+  std::memmove(e, e + 1, size_t(table + h->section_count - (e + 1)) * sizeof *e);
+  --h->section_count;
+}
+
 Status load_resealed(std::vector<uint8_t> bytes) {
   auto* h = reinterpret_cast<format::Header*>(bytes.data());
   h->checksum = format::crc32(bytes.data() + sizeof(format::Header), bytes.size() - sizeof(format::Header));
@@ -144,7 +154,12 @@ TEST_CASE("cotangent weights: a uniform bake has no EWGT section and keeps its b
     for (uint32_t v = 0; v < bar.positions.size(); ++v) entries += roles.role[v] == offline::RoiRoles::free ? cot.topology.degree(v) : 0;
     CHECK(e->size == scalar * entries);
     CHECK(hi > 1.5 * lo);
+    // CFAN beside it: 6 scalars per constrained vertex; absent from uniform bakes.
+    const format::SectionEntry* f = find_entry(cb, format::kConstrainedFans);
+    REQUIRE(f != nullptr);
+    CHECK(f->size == 6 * scalar * (roles.fixed_count + roles.handle_vertex_count));
   }
+  CHECK(find_entry(ub, format::kConstrainedFans) == nullptr);
 }
 
 TEST_CASE("cotangent weights: the runtime matches the paper's two-system reference solver with the same weights") {
@@ -173,12 +188,14 @@ TEST_CASE("cotangent weights: the runtime matches the paper's two-system referen
   }
 }
 
-TEST_CASE("cotangent weights: refinement lowers the cotangent ARAP energy and approaches the cotangent oracle's fixed point") {
+TEST_CASE("cotangent weights: refinement lowers the cotangent ARAP energy (constrained rotations fitted) and approaches that oracle's fixed point") {
   const offline::Mesh bar = jittered_bar();
   offline::RoiSpec roi = bar_bend(bar);
   roi.handles[0].pivot = Eigen::Vector3d(0, 0, 0.3);
   const Baked b = bake_weighted(bar, {roi}, offline::LaplacianWeights::cotangent, offline::Precision::double_precision);
-  const offline::ArapReference oracle(bar, b.topology, roi, offline::ArapWeights::cotangent);
+  // Cotangent bakes carry CFAN, so the runtime fits the constrained vertices'
+  // rotations as CGAL does: the oracle with ConstrainedRotations::fitted.
+  const offline::ArapReference oracle(bar, b.topology, roi, offline::ArapWeights::cotangent, offline::ConstrainedRotations::fitted);
   const float axis[3] = {1, 0, 0};
   const HandleTransform h = transform_axis_angle(axis, float(90 * M_PI / 180));
   const std::vector<offline::ArapHandleInput> in = {input_of(h)};
@@ -199,9 +216,14 @@ TEST_CASE("cotangent weights: refinement lowers the cotangent ARAP energy and ap
   }
   CHECK(previous < 0.9 * e0);
   CHECK(max_distance(refined(b.asset.get(), h, 400), fixed_point.positions) < 0.25 * max_distance(start, fixed_point.positions));
+  // Not the held oracle's fixed point: the fitted constrained rotations change the result.
+  const offline::ArapReference held(bar, b.topology, roi, offline::ArapWeights::cotangent);
+  const offline::ArapSolution held_point = held.solve(in, options, &start);
+  CHECK(max_distance(refined(b.asset.get(), h, 400), fixed_point.positions) <
+        0.25 * max_distance(held_point.positions, fixed_point.positions));
 }
 
-TEST_CASE("cotangent weights: corrupt EWGT sections are rejected (corrupt: edge weights)") {
+TEST_CASE("cotangent weights: corrupt EWGT and CFAN sections are rejected (corrupt: edge weights)") {
   const offline::Mesh bar = jittered_bar();
   for (offline::Precision precision : {offline::Precision::single, offline::Precision::double_precision}) {
     const bool dbl = precision == offline::Precision::double_precision;
@@ -215,6 +237,11 @@ TEST_CASE("cotangent weights: corrupt EWGT sections are rejected (corrupt: edge 
     auto get = [&](std::vector<uint8_t>& bytes, size_t i) {
       format::SectionEntry* e = find_entry(bytes, format::kEdgeWeights);
       return dbl ? reinterpret_cast<double*>(bytes.data() + e->offset)[i] : double(reinterpret_cast<float*>(bytes.data() + e->offset)[i]);
+    };
+    auto set_fan = [&](std::vector<uint8_t>& bytes, size_t i, double v) {
+      format::SectionEntry* e = find_entry(bytes, format::kConstrainedFans);
+      if (dbl) reinterpret_cast<double*>(bytes.data() + e->offset)[i] = v;
+      else reinterpret_cast<float*>(bytes.data() + e->offset)[i] = float(v);
     };
     struct Case {
       const char* what;
@@ -235,6 +262,14 @@ TEST_CASE("cotangent weights: corrupt EWGT sections are rejected (corrupt: edge 
            for (size_t i = 0; i < e->size / (dbl ? 8 : 4); ++i) set(m, i, get(m, i) * 1e-3);
          },
          Status::bad_factor},
+        {"a NaN constrained fan", [&](std::vector<uint8_t>& m) { set_fan(m, 7, std::nan("")); }, Status::bad_roi},
+        {"a constrained fan with a negative diagonal", [&](std::vector<uint8_t>& m) { set_fan(m, 6, -1.0); }, Status::bad_roi},
+        {"a constrained fan entry above 1e30", [&](std::vector<uint8_t>& m) { set_fan(m, 1, dbl ? 1e31 : 3e38); }, Status::bad_roi},
+        {"CFAN one element short", [&](std::vector<uint8_t>& m) { find_entry(m, format::kConstrainedFans)->size -= dbl ? 8 : 4; },
+         Status::bad_section_table},
+        {"CFAN absent (a cotangent bake from before CFAN: constrained rotations held)",
+         [&](std::vector<uint8_t>& m) { drop_entry(m, format::kConstrainedFans); }, Status::ok},
+        {"CFAN without EWGT", [&](std::vector<uint8_t>& m) { drop_entry(m, format::kEdgeWeights); }, Status::bad_section_table},
         {"EWGT one element short", [&](std::vector<uint8_t>& m) { find_entry(m, format::kEdgeWeights)->size -= dbl ? 8 : 4; },
          Status::bad_section_table},
         {"EWGT empty", [&](std::vector<uint8_t>& m) { find_entry(m, format::kEdgeWeights)->size = 0; }, Status::bad_section_table},
@@ -248,7 +283,7 @@ TEST_CASE("cotangent weights: corrupt EWGT sections are rejected (corrupt: edge 
   }
 }
 
-TEST_CASE("cotangent weights: the CesiumMan arm at the recommended k: max within CGAL ARAP x10's x1.25, mean within x1.15, far below uniform") {
+TEST_CASE("cotangent weights: the CesiumMan arm at the recommended k: max within CGAL ARAP x10's, mean within x1.06, far below uniform; CGAL's own fixed point as k grows") {
   const std::string path = shared_mesh("cesium-man.glb");
   if (path.empty()) return;
   bench::CesiumArm arm;
@@ -258,11 +293,12 @@ TEST_CASE("cotangent weights: the CesiumMan arm at the recommended k: max within
   const offline::RoiRoles roles = offline::classify_roi(arm.roi, arm.mesh, b.topology);
   // CGAL 5.5 Surface_mesh_deformation (ORIGINAL_ARAP, cotangent, 10 iterations) on the
   // same ROI and constraints: measured by lrc-bench-arap (docs/benchmarks.md), mean /
-  // max relative edge-length change. The issue's mean target (<= CGAL's) is missed
-  // by ~8%: the cotangent ARAP fixed point with the fixed boundary's rotations held
-  // at identity is 0.052 / 0.27 (30 deg) and 0.104 / 0.48 (60 deg); CGAL fits those
-  // rotations too, which gives exactly its 0.050 / 0.28 and 0.097 / 0.52 (measured
-  // with a prototype; docs/benchmarks.md). So the bound pinned here is 1.15x.
+  // max relative edge-length change. CGAL fits the control vertices' rotations too;
+  // so does the runtime on a cotangent bake (CFAN), and its fixed point is CGAL's
+  // (the fitted oracle converges to 0.050 / 0.28 and 0.097 / 0.52). Held at identity
+  // (before CFAN) the fixed point was 0.052 / 0.27 and 0.104 / 0.48: the 60 degree
+  // mean bound below (1.06 x 0.097 = 0.103) fails without the fitted rotations.
+  // At k = 5 the warm start has not quite arrived (0.052, 0.102); at k = 20 it has.
   const struct {
     double degrees, cgal_mean, cgal_max;
   } targets[] = {{30, 0.050, 0.28}, {60, 0.097, 0.52}};
@@ -273,12 +309,16 @@ TEST_CASE("cotangent weights: the CesiumMan arm at the recommended k: max within
       for (int j = 0; j < 3; ++j) h.linear[3 * i + j] = float(r(i, j));
     const auto d = offline::edge_distortion(b.topology, roles, arm.mesh.positions, refined(b.asset.get(), h, kRecommendedIterations));
     const auto du = offline::edge_distortion(u.topology, roles, arm.mesh.positions, refined(u.asset.get(), h, kRecommendedIterations));
+    const auto d20 = offline::edge_distortion(b.topology, roles, arm.mesh.positions, refined(b.asset.get(), h, 20));
     MESSAGE(t.degrees << " deg: k = " << kRecommendedIterations << ": cotangent " << d.mean << " / " << d.max << ", uniform " << du.mean
-                      << " / " << du.max << " (CGAL ARAP x10 " << t.cgal_mean << " / " << t.cgal_max << ")");
-    CHECK(d.mean <= 1.15 * t.cgal_mean);
-    CHECK(d.max <= 1.25 * t.cgal_max);
+                      << " / " << du.max << "; k = 20: " << d20.mean << " / " << d20.max << " (CGAL ARAP x10 " << t.cgal_mean << " / "
+                      << t.cgal_max << ")");
+    CHECK(d.mean <= 1.06 * t.cgal_mean);
+    CHECK(d.max <= t.cgal_max);
     CHECK(d.mean <= 0.7 * du.mean);
     CHECK(d.max <= 0.5 * du.max);
+    CHECK(d20.mean <= t.cgal_mean + 0.0015);  // CGAL's figures are rounded to 0.001
+    CHECK(d20.max <= 1.25 * t.cgal_max);
   }
 }
 

@@ -82,6 +82,9 @@ enum SectionTag : uint32_t {
   // Optional: present only in bakes with Laplacian edge weights (lrc-bake --weights cotangent).
   kEdgeWeights = fourcc('E', 'W', 'G', 'T'),     // scalar[adjacency_total]: per ADJI entry i -> j, w_ij (symmetric, > 0);
                                                  // absent: every w_ij = 1 (the paper's uniform Laplacian)
+  kConstrainedFans = fourcc('C', 'F', 'A', 'N'), // scalar[6 * constrained]: per constrained vertex c (CSRC order), the
+                                                 // rest covariance of its edges to non-free vertices, sum w_cj e_cj e_cj^T
+                                                 // (xx xy xz yy yz zz); only with EWGT (the refinement fits c's rotation)
   // Optional: the skeleton of a skinned asset (docs/format.md "Skeleton").
   kSkeleton = fourcc('S', 'K', 'E', 'L'),        // SkeletonHeader, then JointRecord[joint_count]
   kSkinWeights = fourcc('S', 'K', 'I', 'N'),     // u32[vertex_count + 1] begins, u32[influence_total] joints,
@@ -238,6 +241,7 @@ enum class Section : uint32_t {
   dirty_vertices, dirty_static,
   edge_weights, skeleton, skin_weights, animations,
   render_uvs, normal_groups, rest_tangents,  // render attributes (optional)
+  constrained_fans,                           // refinement of weighted bakes (optional)
 };
 
 // Size rule, part 1: the bytes of one element.
@@ -303,6 +307,7 @@ constexpr SectionSpec kSections[] = {
     {Section::render_uvs, kRenderUvs, Element::f32, 2, Count::declared, Presence::optional},
     {Section::normal_groups, kNormalGroups, Element::u32, 1, Count::declared, Presence::optional},
     {Section::rest_tangents, kRestTangents, Element::f32, 4, Count::render_vertex, Presence::optional},
+    {Section::constrained_fans, kConstrainedFans, Element::scalar, 6, Count::constrained, Presence::optional},
 };
 
 constexpr uint32_t kSectionCount = sizeof(kSections) / sizeof(kSections[0]);

@@ -12,6 +12,13 @@
 // handle's rotation on its vertices. For fixed R the minimizer over the free x is
 // the position system 2 L x = b of §4b.3 with M_i := R_i.
 //
+// With ConstrainedRotations::fitted (CGAL's Surface_mesh_deformation, and the
+// runtime's refinement of bakes with CFAN) the constrained vertices get rotations of
+// their own too, fitted in the local step to their whole rest fan (every mesh edge,
+// to free, constrained and outside vertices) and used in the energy and the global
+// step; their positions stay placed as above. Their terms are then counted over
+// all their edges.
+//
 // Position-only handles (their rotation is not given): each iteration their
 // rotation is the polar factor of the covariance, about the pivot, of the handle's
 // one-ring (the free vertices adjacent to a handle vertex, counted once per such
@@ -47,6 +54,11 @@ constexpr double kMaxCotangentWeight = 1e3;
 // Per-edge weights (per topology.edges entry) of the chosen kind.
 std::vector<double> arap_edge_weights(const Mesh& mesh, const Topology& topology, ArapWeights weights);
 
+enum class ConstrainedRotations {
+  held,    // identity on the fixed set, the handle's rotation on its vertices (lrc-math.md §4c)
+  fitted,  // fitted per constrained vertex to its rest fan, as CGAL does for control vertices
+};
+
 struct ArapHandleInput {
   Eigen::Matrix3d linear = Eigen::Matrix3d::Identity();  // A (its polar rotation is used as R)
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
@@ -70,7 +82,8 @@ struct ArapSolution {
 class ArapReference {
  public:
   // Same ROI classification as the baker (classify_roi). Throws Error as it does.
-  ArapReference(const Mesh& mesh, const Topology& topology, const RoiSpec& roi, ArapWeights weights = ArapWeights::uniform);
+  ArapReference(const Mesh& mesh, const Topology& topology, const RoiSpec& roi, ArapWeights weights = ArapWeights::uniform,
+                ConstrainedRotations constrained = ConstrainedRotations::held);
   ~ArapReference();
   ArapReference(ArapReference&&) noexcept;
   ArapReference& operator=(ArapReference&&) noexcept;
