@@ -222,15 +222,21 @@ void place_constrained(const RoiView<T>& roi, const RefineHandle<T>* handles, Ma
 
 // The constrained vertices' rotations from their fans (see local_step_impl):
 // S_c = fan_scratch_c + P_c K_c, fitted from m[c] (warm start: I or A at first).
+// Only a vertex with a free neighbour has a rotation that any right-hand side reads;
+// the others (a handle's interior: most of the armadillo hand's 542) have an
+// all-zero scratch and are skipped.
 template <class T>
 void fit_constrained(const RoiView<T>& roi, const RefineHandle<T>* handles, Mat3<T>* m) {
   for (uint32_t k = roi.free_count; k < roi.vertex_count; ++k) {
     const uint32_t c = k - roi.free_count;
+    const T* acc = roi.fan_scratch + 9 * size_t(c);
+    bool touched = false;
+    for (int i = 0; i < 9; ++i) touched = touched || acc[i] != T(0);
+    if (!touched) continue;
     const T* f = roi.fans + 6 * size_t(c);
     const Mat3<T> rest{{f[0], f[1], f[2], f[1], f[3], f[4], f[2], f[4], f[5]}};
     const uint32_t src = roi.constraint_source[c];
     Mat3<T> s = src == format::kNoHandle ? rest : mul(handles[src - roi.handle_begin].a, rest);
-    const T* acc = roi.fan_scratch + 9 * size_t(c);
     for (int i = 0; i < 9; ++i) s.m[i] += acc[i];
     fit_rotation(s, m[k], kRotationSteps);
   }

@@ -345,3 +345,52 @@ TEST_CASE("cotangent weights: lrc-bake --weights cotangent writes EWGT, uniform 
   CHECK(bad.err.find("--weights must be uniform or cotangent") != std::string::npos);
   CHECK(!file_exists(dir / "bad.lrc"));
 }
+
+TEST_CASE("cotangent weights: with CFAN, the split job and the batch job write the single job's bytes; iterations 0 ignores CFAN") {
+  const offline::Mesh bar = jittered_bar();
+  for (offline::Precision precision : {offline::Precision::single, offline::Precision::double_precision}) {
+    // Two ROIs (the bar's two ends), so the split job's per-ROI slices matter.
+    offline::RoiSpec top = roi_where(bar, "top", [](const Eigen::Vector3d& x) { return x.z() > 0.6; },
+                                     [](const Eigen::Vector3d& x) { return x.z() > 0.95; });
+    offline::RoiSpec bottom = roi_where(bar, "bottom", [](const Eigen::Vector3d& x) { return x.z() < 0.4; },
+                                        [](const Eigen::Vector3d& x) { return x.z() < 0.05; });
+    const Baked b = bake_weighted(bar, {top, bottom}, offline::LaplacianWeights::cotangent, precision);
+    std::vector<uint8_t> bytes = b.bytes;
+    REQUIRE(find_entry(bytes, format::kConstrainedFans) != nullptr);
+    const float axis[3] = {1, 0, 0};
+    const float shift[3] = {0.02f, 0, 0};
+    PoseBuffers single(b.asset.get()), split(b.asset.get()), batched(b.asset.get());
+    const HandleTransform h0 = transform_axis_angle(axis, float(70 * M_PI / 180)), h1 = transform_axis_angle(axis, -0.5f, 1.0f, shift);
+    single.handles = split.handles = batched.handles = {h0, h1};
+    PoseJob js = single.job(), jp = split.job(), jb = batched.job();
+    js.iterations = jp.iterations = jb.iterations = 5;
+    REQUIRE(js.run() == Status::ok);
+    REQUIRE(jp.begin() == Status::ok);
+    for (uint32_t r = asset_roi_count(b.asset.get()); r-- > 0;) REQUIRE(jp.solve_roi(r) == Status::ok);  // reverse order
+    REQUIRE(jp.finish() == Status::ok);
+    REQUIRE(jb.begin() == Status::ok);
+    for (uint32_t r = 0; r < asset_roi_count(b.asset.get()); ++r) REQUIRE(PoseJob::solve_roi_batch(&jb, 1, r) == Status::ok);
+    REQUIRE(jb.finish() == Status::ok);
+    CHECK(std::memcmp(single.positions.data(), split.positions.data(), single.positions.size() * sizeof(float)) == 0);
+    CHECK(std::memcmp(single.positions.data(), batched.positions.data(), single.positions.size() * sizeof(float)) == 0);
+    // k = 0 is the one-shot solve whether or not the asset has CFAN.
+    std::vector<uint8_t> without = b.bytes;
+    drop_entry(without, format::kConstrainedFans);
+    auto* hd = reinterpret_cast<format::Header*>(without.data());
+    hd->checksum = format::crc32(without.data() + sizeof(format::Header), without.size() - sizeof(format::Header));
+    Asset* plain = nullptr;
+    REQUIRE(load_asset(without.data(), without.size(), &plain) == Status::ok);
+    PoseBuffers a(b.asset.get()), c(plain);
+    a.handles = c.handles = {h0, h1};
+    REQUIRE(a.job().run() == Status::ok);
+    REQUIRE(c.job().run() == Status::ok);
+    CHECK(std::memcmp(a.positions.data(), c.positions.data(), a.positions.size() * sizeof(float)) == 0);
+    // With k > 0 the fitted constrained rotations change the result.
+    PoseJob ja = a.job(), jc = c.job();
+    ja.iterations = jc.iterations = 5;
+    REQUIRE(ja.run() == Status::ok);
+    REQUIRE(jc.run() == Status::ok);
+    CHECK(std::memcmp(a.positions.data(), c.positions.data(), a.positions.size() * sizeof(float)) != 0);
+    destroy_asset(plain);
+  }
+}
