@@ -95,7 +95,8 @@ class ArapReference {
 
   // The energy of given positions with every free rotation optimal (SVD), the fixed
   // set at identity and each handle's rotation as given (for a position-only handle,
-  // the fit of its ring in `positions`).
+  // the fit of its ring in `positions`); with ConstrainedRotations::fitted every
+  // constrained vertex's rotation optimal too.
   double energy(const std::vector<Eigen::Vector3d>& positions, const std::vector<ArapHandleInput>& handles) const;
 
   // The k = 0 rotation of a position-only handle: swing of (p - c_fixed) onto (p + t - c_fixed).
