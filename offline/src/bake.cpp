@@ -518,6 +518,7 @@ struct SkeletonTables {
   std::vector<uint8_t> skeleton;  // SKEL: SkeletonHeader + JointRecord[]
   std::vector<uint32_t> skin;     // SKIN: begins, joints, weights (f32 bits)
   std::vector<uint8_t> animations;  // ANIM: header, clips, channels, times, values
+  std::vector<double> bind;         // BIND: bind positions, then bind normals (3 per vertex each)
 };
 
 // The rig's clips in the asset's form (docs/format.md "Animations"); the keys are
@@ -663,6 +664,15 @@ SkeletonTables bake_skeleton(const Rig& rig, const Mesh& mesh, const std::vector
       s.skin.push_back(bits);
     }
     h.influence_total = uint32_t(sw.joint.size());
+    // The bind pose the inverse binds refer to, so the runtime's LBS is exact.
+    const std::vector<Eigen::Vector3d>& bind = rig.bind_positions;
+    if (!bind.empty()) {
+      if (bind.size() != n) throw Error("rig: bind positions for " + std::to_string(bind.size()) + " vertices, the mesh has " + std::to_string(n));
+      for (size_t v = 0; v < n; ++v)
+        if (!(bind[v].cwiseAbs().maxCoeff() <= 1e7)) throw Error("rig: vertex " + std::to_string(v) + ": bind position not finite or beyond 1e7");
+      for (const Eigen::Vector3d& p : bind) s.bind.insert(s.bind.end(), {p.x(), p.y(), p.z()});
+      for (const Eigen::Vector3d& nrm : area_weighted_normals(bind, mesh.faces)) s.bind.insert(s.bind.end(), {nrm.x(), nrm.y(), nrm.z()});
+    }
   }
   if (!rig.animations.empty()) s.animations = bake_animations(rig);
   s.skeleton.resize(sizeof h + records.size() * sizeof(format::JointRecord));
@@ -718,6 +728,9 @@ std::vector<uint8_t> write_asset(const Mesh& mesh, const RenderTopology& render,
         break;
       case Section::animations:
         if (!skeleton.animations.empty()) w.array(spec.tag, skeleton.animations);
+        break;
+      case Section::bind_pose:
+        if (!skeleton.bind.empty()) w.scalars(spec.tag, skeleton.bind, false);
         break;
       case Section::render_uvs: if (!rs.uvs.empty()) w.array(spec.tag, rs.uvs); break;
       case Section::normal_groups: if (!rs.groups.empty()) w.array(spec.tag, rs.groups); break;

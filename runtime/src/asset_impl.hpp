@@ -42,6 +42,9 @@ struct Asset {
   const uint32_t* skin_begin;       // vertex_count + 1 offsets (null without SKIN)
   const uint32_t* skin_joint;       // influence_total joint indices
   const float* skin_weight;         // influence_total weights
+  // Optional bind pose (BIND, needs SKIN): null without it (LBS then uses the rest pose).
+  const float* bind_positions;      // float[3 * vertex_count]: POSITION as the skin stores it
+  const float* bind_normals;        // float[3 * vertex_count]: unit area-weighted normals of the bind pose
   // Optional animation clips (ANIM, needs SKEL): null / 0 when the bake has none.
   const format::AnimationHeader* animation;
   const format::ClipRecord* clips;
@@ -63,6 +66,8 @@ struct Asset {
 // Checks the skeleton sections (skeleton_check.cpp) and binds them into `a`; the
 // mesh and handles must be checked first. Absent sections (null) are fine.
 Status check_skeleton(Asset& a, const uint8_t* skel, uint64_t skel_size, const uint8_t* skin, uint64_t skin_size);
+// Checks the bind-pose section (skeleton_check.cpp) after the skin and binds it.
+Status check_bind_pose(Asset& a, const uint8_t* bind, uint64_t bind_size);
 // Checks the animation section (animation.cpp) after the skeleton and binds it.
 Status check_animations(Asset& a, const uint8_t* anim, uint64_t anim_size);
 

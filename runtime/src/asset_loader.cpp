@@ -599,6 +599,8 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc
   st = check_skeleton(a, sections.at[uint32_t(Section::skeleton)], sections.size[uint32_t(Section::skeleton)],
                       sections.at[uint32_t(Section::skin_weights)], sections.size[uint32_t(Section::skin_weights)]);
   if (st != Status::ok) return st;
+  st = check_bind_pose(a, sections.at[uint32_t(Section::bind_pose)], sections.size[uint32_t(Section::bind_pose)]);
+  if (st != Status::ok) return st;
   st = check_animations(a, sections.at[uint32_t(Section::animations)], sections.size[uint32_t(Section::animations)]);
   if (st != Status::ok) return st;
   return check_render_attributes(a, sections, alloc);

@@ -11,6 +11,7 @@ uint32_t asset_roi_count(const Asset* a) { return a ? a->counts->roi_count : 0; 
 uint32_t asset_handle_count(const Asset* a) { return a ? a->counts->handle_count : 0; }
 bool asset_is_double(const Asset* a) { return a && a->is_double; }
 bool asset_has_edge_weights(const Asset* a) { return a && a->edge_weights; }
+bool asset_has_bind_pose(const Asset* a) { return a && a->bind_positions; }
 const uint32_t* asset_render_indices(const Asset* a) { return a ? a->render_faces : nullptr; }
 const uint32_t* asset_render_to_vertex(const Asset* a) { return a ? a->render_map : nullptr; }
 const float* asset_rest_positions(const Asset* a) { return a ? a->rest_positions_f32 : nullptr; }

@@ -147,6 +147,7 @@ uint32_t lrc_asset_roi_count(const lrc_asset* a) { return lrc::asset_roi_count(f
 uint32_t lrc_asset_handle_count(const lrc_asset* a) { return lrc::asset_handle_count(from_c(a)); }
 int lrc_asset_is_double(const lrc_asset* a) { return lrc::asset_is_double(from_c(a)) ? 1 : 0; }
 int lrc_asset_has_edge_weights(const lrc_asset* a) { return lrc::asset_has_edge_weights(from_c(a)) ? 1 : 0; }
+int lrc_asset_has_bind_pose(const lrc_asset* a) { return lrc::asset_has_bind_pose(from_c(a)) ? 1 : 0; }
 const uint32_t* lrc_asset_render_indices(const lrc_asset* a) { return lrc::asset_render_indices(from_c(a)); }
 const uint32_t* lrc_asset_render_to_vertex(const lrc_asset* a) { return lrc::asset_render_to_vertex(from_c(a)); }
 const float* lrc_asset_rest_positions(const lrc_asset* a) { return lrc::asset_rest_positions(from_c(a)); }

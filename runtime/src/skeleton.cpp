@@ -224,12 +224,17 @@ Status skin_linear_blend(const Asset* a, const float* worlds, size_t joint_count
   if (out.vertex_count < a->counts->render_vertex_count) return Status::output_too_small;
   for (uint32_t j = 0; j < a->joint_count; ++j)
     if (!world_ok(worlds + 16 * size_t(j))) return Status::bad_transform;
-  float* d = static_cast<float*>(workspace);  // per joint D_j, 3x4 row-major
+  // Per joint its skinning matrix, 3x4 row-major: W_j IB_j on the bind pose (BIND),
+  // else D_j = W_j W_j_rest^-1 on the rest pose (assets baked without BIND).
+  const bool bind = a->bind_positions != nullptr;
+  float* d = static_cast<float*>(workspace);
   for (uint32_t j = 0; j < a->joint_count; ++j) {
-    const Affine dj = delta(*a, j, worlds);
+    const Affine dj = bind ? detail::mul(detail::from_column_major4(worlds + 16 * size_t(j)), detail::from_row_major4(a->joints[j].inverse_bind))
+                           : delta(*a, j, worlds);
     for (int k = 0; k < 12; ++k) d[12 * size_t(j) + k] = float(dj.m[k]);
   }
-  const float* rest = a->rest_positions_f32;
+  const float* rest = bind ? a->bind_positions : a->rest_positions_f32;
+  const float* rest_normals = bind ? a->bind_normals : a->rest_normals;
   for (uint32_t r = 0; r < a->counts->render_vertex_count; ++r) {
     const uint32_t v = a->render_map[r];
     float m[12] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
@@ -242,7 +247,7 @@ Status skin_linear_blend(const Asset* a, const float* worlds, size_t joint_count
     float* p = reinterpret_cast<float*>(reinterpret_cast<char*>(out.positions) + r * out.position_stride);
     for (int i = 0; i < 3; ++i) p[i] = m[4 * i] * x[0] + m[4 * i + 1] * x[1] + m[4 * i + 2] * x[2] + m[4 * i + 3];
     if (out.normals) {
-      const float* nr = a->rest_normals + 3 * size_t(v);
+      const float* nr = rest_normals + 3 * size_t(v);
       float nn[3];
       for (int i = 0; i < 3; ++i) nn[i] = m[4 * i] * nr[0] + m[4 * i + 1] * nr[1] + m[4 * i + 2] * nr[2];
       const float len = std::sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);

@@ -120,4 +120,24 @@ Status check_skeleton(Asset& a, const uint8_t* skel, uint64_t skel_size, const u
   return Status::ok;
 }
 
+// BIND: float[3V] bind positions, then float[3V] bind normals. Needs the skin
+// (the positions are what its inverse bind matrices map); positions finite within
+// kMaxMagnitude, normals finite and unit or zero (within 1e-3).
+Status check_bind_pose(Asset& a, const uint8_t* bind, uint64_t bind_size) {
+  if (!bind) return Status::ok;
+  const uint64_t n = a.counts->vertex_count;
+  if (!a.skin_begin || bind_size != 24 * n) return Status::bad_skeleton;
+  const float* x = reinterpret_cast<const float*>(bind);
+  for (uint64_t k = 0; k < 3 * n; ++k)
+    if (!(std::fabs(x[k]) <= float(kMaxMagnitude))) return Status::bad_skeleton;
+  for (uint64_t v = 0; v < n; ++v) {
+    const float* nr = x + 3 * n + 3 * v;
+    const double len2 = double(nr[0]) * nr[0] + double(nr[1]) * nr[1] + double(nr[2]) * nr[2];
+    if (!(len2 == 0 || std::fabs(len2 - 1) <= 1e-3)) return Status::bad_skeleton;  // false for NaN too
+  }
+  a.bind_positions = x;
+  a.bind_normals = x + 3 * n;
+  return Status::ok;
+}
+
 }  // namespace lrc

@@ -37,6 +37,30 @@ inline BakedArm bake_arm(offline::Precision precision = offline::Precision::sing
   return b;
 }
 
+// A two-joint bar's ROI "bar" over every vertex: handle "a" where z < 0.1, "b"
+// where z > 1.9 (z of `at`, the bar's straight positions).
+inline offline::RoiSpec bar_roi(const std::vector<Eigen::Vector3d>& at) {
+  offline::RoiSpec roi;
+  roi.name = "bar";
+  offline::HandleSpec h0, h1;
+  h0.name = "a", h1.name = "b";
+  for (uint32_t v = 0; v < at.size(); ++v) {
+    roi.region.push_back(v);
+    if (at[v].z() < 0.1) h0.vertices.push_back(v);
+    if (at[v].z() > 1.9) h1.vertices.push_back(v);
+  }
+  roi.handles = {h0, h1};
+  return roi;
+}
+
+// load_asset's Status for `bytes` (the asset, if any, destroyed again).
+inline Status load_status(const std::vector<uint8_t>& bytes) {
+  Asset* a = nullptr;
+  const Status s = load_asset(bytes.data(), bytes.size(), &a);
+  destroy_asset(a);
+  return s;
+}
+
 inline const BakedArm& arm() {
   static const BakedArm b = bake_arm();
   return b;

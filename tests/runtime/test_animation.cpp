@@ -42,12 +42,7 @@ struct AnimEdit : AssetEdit {
   double* values() { return times() + header_().key_count; }
 };
 
-Status load(const std::vector<uint8_t>& bytes) {
-  Asset* a = nullptr;
-  const Status s = load_asset(bytes.data(), bytes.size(), &a);
-  destroy_asset(a);
-  return s;
-}
+Status load(const std::vector<uint8_t>& bytes) { return load_status(bytes); }
 
 }  // namespace
 

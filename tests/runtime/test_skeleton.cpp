@@ -258,16 +258,7 @@ TEST_CASE("skeleton: linear blend skinning checked by hand on a two-joint bar") 
     s.rig.weights.weight.insert(s.rig.weights.weight.end(), {0.5, 0.5});
   }
   s.rig.weights.begin.push_back(uint32_t(s.rig.weights.joint.size()));
-  offline::RoiSpec roi;
-  roi.name = "bar";
-  offline::HandleSpec h0, h1;
-  h0.name = "a", h1.name = "b";
-  for (uint32_t v = 0; v < s.mesh.positions.size(); ++v) {
-    roi.region.push_back(v);
-    if (s.mesh.positions[v].z() < 0.1) h0.vertices.push_back(v);
-    if (s.mesh.positions[v].z() > 1.9) h1.vertices.push_back(v);
-  }
-  roi.handles = {h0, h1};
+  const offline::RoiSpec roi = bar_roi(s.mesh.positions);
   offline::BakeOptions options;
   options.rig = &s.rig;
   const std::vector<uint8_t> bytes = offline::bake_asset(s.mesh, {}, offline::build_topology(s.mesh), {roi}, options).bytes;

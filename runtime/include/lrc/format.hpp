@@ -87,6 +87,8 @@ enum SectionTag : uint32_t {
   kSkinWeights = fourcc('S', 'K', 'I', 'N'),     // u32[vertex_count + 1] begins, u32[influence_total] joints,
                                                  // f32[influence_total] weights (needs SKEL)
   kAnimations = fourcc('A', 'N', 'I', 'M'),      // AnimationHeader, ClipRecord[], ChannelRecord[], f64 times[], f64 values[] (needs SKEL)
+  kBindPose = fourcc('B', 'I', 'N', 'D'),        // float[3 * vertex_count] bind positions, then float[3 * vertex_count] unit
+                                                 // bind normals (the skin's POSITION space, for exact LBS; needs SKIN)
   // Render attributes (optional, per render vertex; docs/format.md):
   kRenderUvs = fourcc('R', 'U', 'V', 'S'),       // float[2 * render_vertex_count * sets]: UV sets, set-major
   kNormalGroups = fourcc('N', 'G', 'R', 'P'),    // NormalGroupsHeader, then the group tables (declared size)
@@ -236,7 +238,7 @@ enum class Section : uint32_t {
   counts, rest_positions, render_map, render_faces, rois, handles, handle_vertices, region_map, constraint_source,
   adjacency_begin, adjacency, factor_columns, factor_rows, factor_values, weights, rest_normals, dirty_faces,
   dirty_vertices, dirty_static,
-  edge_weights, skeleton, skin_weights, animations,
+  edge_weights, skeleton, skin_weights, animations, bind_pose,
   render_uvs, normal_groups, rest_tangents,  // render attributes (optional)
 };
 
@@ -298,6 +300,8 @@ constexpr SectionSpec kSections[] = {
     {Section::skeleton, kSkeleton, Element::u32, 1, Count::declared, Presence::optional},
     {Section::skin_weights, kSkinWeights, Element::u32, 1, Count::declared, Presence::optional},
     {Section::animations, kAnimations, Element::u32, 1, Count::declared, Presence::optional},
+    // Bind pose of a skinned bake: positions then normals, 3 floats each per vertex.
+    {Section::bind_pose, kBindPose, Element::f32, 6, Count::vertex, Presence::optional},
     // Render attributes: UV sets (a multiple of 2 * render_vertex_count floats, checked
     // by the loader), normal groups (their own header), rest tangents.
     {Section::render_uvs, kRenderUvs, Element::f32, 2, Count::declared, Presence::optional},

@@ -107,6 +107,7 @@ uint32_t lrc_asset_roi_count(const lrc_asset* asset);
 uint32_t lrc_asset_handle_count(const lrc_asset* asset);        /* over all ROIs, in asset order */
 int lrc_asset_is_double(const lrc_asset* asset);                /* 1 when baked with --precision double, else 0 */
 int lrc_asset_has_edge_weights(const lrc_asset* asset);         /* 1 when baked with --weights cotangent, else 0 */
+int lrc_asset_has_bind_pose(const lrc_asset* asset);            /* 1 when a skinned bake kept the bind pose (BIND), else 0 */
 
 /* Arrays owned by the asset, valid until lrc_destroy_asset (null for a null asset). */
 /* 3 * lrc_asset_face_count() render-vertex indices, counter-clockwise. */

@@ -94,6 +94,7 @@ uint32_t asset_roi_count(const Asset* asset);
 uint32_t asset_handle_count(const Asset* asset);         // over all ROIs, in asset order
 bool asset_is_double(const Asset* asset);                // baked with --precision double
 bool asset_has_edge_weights(const Asset* asset);         // baked with --weights cotangent (EWGT section)
+bool asset_has_bind_pose(const Asset* asset);            // a skinned bake with its bind pose (BIND): skin_linear_blend is exact LBS
 
 // Render topology: 3 * asset_face_count() render-vertex indices, CCW.
 const uint32_t* asset_render_indices(const Asset* asset);
@@ -365,11 +366,14 @@ Status handle_transforms_from_joint_worlds(const Asset* asset, const float* join
 Status handle_transforms_from_joints(const Asset* asset, const JointLocal* locals, size_t joint_count, float* world_out,
                                      float* rotation_vectors_out, HandleTransform* handles, size_t handle_count);
 
-// Linear blend skinning of the rest positions, the engines' classic method, for
-// comparison: x = sum_j w_j D_j x_rest, n = normalize(sum_j w_j A_j n_rest), with
-// D_j = W_j W_j_rest^-1 from the joint world matrices and the skin weights of the
-// asset (SKIN). This equals glTF skinning sum_j w_j W_j IB_j v_bind when the rest
-// pose is the bind pose. Needs skin_workspace_size() bytes of 64-aligned
+// Linear blend skinning, the engines' classic method, for comparison: with the
+// asset's bind pose (BIND, written by every skinned bake; asset_has_bind_pose()),
+// exact glTF skinning x = sum_j w_j W_j IB_j x_bind, n = normalize(sum_j w_j A_j
+// n_bind) (A_j the linear part of W_j IB_j, n_bind the bind pose's normals), from
+// the joint world matrices W_j, the inverse binds IB_j and the skin weights (SKIN).
+// Without BIND (assets baked before it), of the rest positions: x = sum_j w_j D_j
+// x_rest with D_j = W_j W_j_rest^-1, which is LBS only when the rest pose is the
+// bind pose. Needs skin_workspace_size() bytes of 64-aligned
 // workspace; writes every render vertex. Status::invalid_argument when the asset
 // has no skin weights.
 size_t skin_workspace_size(const Asset* asset);
