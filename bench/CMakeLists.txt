@@ -36,6 +36,7 @@ target_link_libraries(lrc-bench-crowd PRIVATE lrc::offline lrc_tool_support lrc_
 target_include_directories(lrc-bench-crowd PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src ${PROJECT_SOURCE_DIR}/runtime/tools)
 target_compile_definitions(lrc-bench-crowd PRIVATE LRC_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
 # Skinned characters: lrc (handles from joints, Blend::rotation) beside the runtime's
-# linear blend skinning on the same frames, on the procedural skinned arm.
+# linear blend skinning on the same frames: the procedural skinned arm, fox.glb, cesium-man.glb.
 add_executable(lrc-bench-skin bench_skin.cpp)
 target_link_libraries(lrc-bench-skin PRIVATE lrc::offline lrc_warnings)
+target_compile_definitions(lrc-bench-skin PRIVATE LRC_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")

@@ -1,34 +1,49 @@
-// lrc-bench-skin: per-frame cost, one thread, of posing a skinned asset by joints
-// with lrc (forward kinematics + handle transforms from joints + PoseJob with
-// Blend::rotation, with and without refinement) beside the runtime's linear blend
-// skinning of the same frames, in the same run, on the procedural skinned arm
-// (offline/procedural.hpp make_skinned_arm). Each frame is a different pose (an
-// elbow bend and a forearm twist sweeping through 0..270 degrees).
-// Usage: lrc-bench-skin [--frames N]
+// lrc-bench-skin: per-frame cost, one thread, of posing a skinned character by
+// joints with lrc (clip sampling + forward kinematics + handle transforms from
+// joints + PoseJob with Blend::rotation, one-shot and with k refinement
+// iterations) beside the runtime's linear blend skinning of the same frames (clip
+// sampling + forward kinematics + skin_linear_blend), in the same run. Cases: the
+// procedural skinned arm (offline/procedural.hpp; an elbow bend and twist sweeping
+// 0..270 degrees), and fox.glb's Walk and cesium-man.glb's clip from
+// ../shared/meshes when present, baked as `lrc-bake --rig skin` does (frames spread
+// evenly over the clip). Times are this thread's CPU time (a shared machine's
+// descheduled time is not counted), median over the frames.
+// Usage: lrc-bench-skin [--frames N] [--iterations K] [--core-weight W] [--weights uniform|cotangent]
+#include "lrc/animation.hpp"
 #include "lrc/lrc.hpp"
 #include "lrc/offline/bake.hpp"
+#include "lrc/offline/import.hpp"
 #include "lrc/offline/procedural.hpp"
+#include "lrc/offline/rig.hpp"
+
+#include <time.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+double thread_ms() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
 
-double median_ms(int runs, const std::function<void(int)>& body) {
+// Median over `frames` calls of body(frame), after one untimed warm-up call.
+double median_ms(int frames, const std::function<void(int)>& body) {
   std::vector<double> t;
-  body(0);  // warm caches
-  for (int r = 0; r < runs; ++r) {
-    const auto t0 = Clock::now();
-    body(r);
-    t.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  body(0);
+  for (int f = 0; f < frames; ++f) {
+    const double t0 = thread_ms();
+    body(f);
+    t.push_back(thread_ms() - t0);
   }
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
@@ -44,29 +59,31 @@ void set_rotation(lrc::JointLocal& l, const lrc::JointLocal& rest, double ax, do
   l.rotation[3] = float(a[3] * r[3] - a[0] * r[0] - a[1] * r[1] - a[2] * r[2]);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Settings {
   int frames = 2000;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::max(1, std::atoi(argv[++i]));
-    else {
-      std::fprintf(stderr, "usage: lrc-bench-skin [--frames N]\n");
-      return 2;
-    }
-  }
-  const lrc::offline::SkinnedSample arm = lrc::offline::make_skinned_arm();
+  uint32_t iterations = lrc::kRecommendedIterations;
+  lrc::offline::SkinRigOptions rig;
+  lrc::offline::LaplacianWeights weights = lrc::offline::LaplacianWeights::uniform;
+};
+
+// One character: bakes it, then times the four per-frame paths on the same frames.
+// `clip`: the clip to play (-1: the procedural arm's sweep of its elbow).
+bool run_case(const char* name, const lrc::offline::Mesh& mesh, const lrc::offline::RenderTopology& render,
+              const lrc::offline::RenderAttributes& attributes, const std::vector<lrc::offline::RoiSpec>& rois,
+              const lrc::offline::Rig& rig, const char* clip_name, const Settings& s) {
   lrc::offline::BakeOptions options;
-  options.rig = &arm.rig;
-  const std::vector<uint8_t> bytes = lrc::offline::bake_asset(arm.mesh, {}, lrc::offline::build_topology(arm.mesh), arm.rois, options).bytes;
+  options.rig = &rig;
+  options.weights = s.weights;
+  const std::vector<uint8_t> bytes =
+      lrc::offline::bake_asset(mesh, render, attributes, lrc::offline::build_topology(mesh), rois, options).bytes;
   lrc::Asset* asset = nullptr;
-  if (lrc::load_asset(bytes.data(), bytes.size(), &asset) != lrc::Status::ok) return std::fprintf(stderr, "load failed\n"), 1;
-  const uint32_t joints = lrc::asset_joint_count(asset), render = lrc::asset_render_vertex_count(asset);
+  if (lrc::load_asset(bytes.data(), bytes.size(), &asset) != lrc::Status::ok) return std::fprintf(stderr, "%s: load failed\n", name), false;
+  const uint32_t joints = lrc::asset_joint_count(asset), render_count = lrc::asset_render_vertex_count(asset);
   std::vector<lrc::JointLocal> rest(joints), locals(joints);
   lrc::joint_rest_locals(asset, rest.data(), joints);
   std::vector<float> worlds(16 * size_t(joints)), vectors(3 * size_t(joints));
   std::vector<lrc::HandleTransform> handles(lrc::asset_handle_count(asset));
-  std::vector<float> positions(3 * size_t(render)), normals(3 * size_t(render));
+  std::vector<float> positions(3 * size_t(render_count)), normals(3 * size_t(render_count));
   const size_t ws = lrc::pose_workspace_size(asset), ss = lrc::skin_workspace_size(asset);
   void* workspace = std::aligned_alloc(lrc::kWorkspaceAlignment, ws);
   void* skin = std::aligned_alloc(lrc::kWorkspaceAlignment, ss);
@@ -77,31 +94,88 @@ int main(int argc, char** argv) {
   job.blend = lrc::Blend::rotation;
   job.workspace = workspace;
   job.workspace_size = ws;
-  job.output = {positions.data(), 12, normals.data(), 12, render};
+  job.output = {positions.data(), 12, normals.data(), 12, render_count};
+  const int32_t clip = clip_name ? lrc::find_animation(asset, clip_name) : -1;
+  float duration = 0;
+  if (clip_name) {
+    lrc::AnimationInfo info;
+    if (clip < 0 || lrc::asset_animation_info(asset, uint32_t(clip), &info) != lrc::Status::ok)
+      return std::fprintf(stderr, "%s: no clip %s\n", name, clip_name), false;
+    duration = info.duration;
+  }
   const int32_t elbow = lrc::find_joint(asset, "elbow");
-  auto pose_joints = [&](int frame) {
-    locals = rest;
-    const double t = double(frame % 100) / 99.0;
-    set_rotation(locals[size_t(elbow)], rest[size_t(elbow)], 1, 0, 3 * t, 270 * t);  // bend + twist
-    lrc::handle_transforms_from_joints(asset, locals.data(), joints, worlds.data(), vectors.data(), handles.data(), handles.size());
-  };
   bool ok = true;
-  const double fk = median_ms(frames, [&](int f) { pose_joints(f); });
-  const double lrc_ms = median_ms(frames, [&](int f) { pose_joints(f), ok &= job.run() == lrc::Status::ok; });
-  job.iterations = lrc::kRecommendedIterations;
-  const double refined_ms = median_ms(frames / 4 + 1, [&](int f) { pose_joints(f), ok &= job.run() == lrc::Status::ok; });
-  const double lbs_ms = median_ms(frames, [&](int f) {
-    pose_joints(f);
+  // The frame's joint locals: the clip at an evenly spread time, or the arm's sweep.
+  auto sample = [&](int frame) {
+    locals = rest;
+    if (clip >= 0) {
+      const float t = duration * float(frame % 100) / 99.0f;
+      ok &= lrc::sample_animation(asset, uint32_t(clip), t, locals.data(), joints) == lrc::Status::ok;
+    } else {
+      const double t = double(frame % 100) / 99.0;
+      set_rotation(locals[size_t(elbow)], rest[size_t(elbow)], 1, 0, 3 * t, 270 * t);  // bend + twist
+    }
+  };
+  auto to_handles = [&](int frame) {
+    sample(frame);
+    ok &= lrc::handle_transforms_from_joints(asset, locals.data(), joints, worlds.data(), vectors.data(), handles.data(), handles.size()) ==
+          lrc::Status::ok;
+  };
+  const double fk = median_ms(s.frames, to_handles);
+  job.iterations = 0;
+  const double lrc_ms = median_ms(s.frames, [&](int f) { to_handles(f), ok &= job.run() == lrc::Status::ok; });
+  job.iterations = s.iterations;
+  const double refined_ms = median_ms(s.frames, [&](int f) { to_handles(f), ok &= job.run() == lrc::Status::ok; });
+  const double lbs_ms = median_ms(s.frames, [&](int f) {
+    sample(f);
+    ok &= lrc::joint_world_matrices(asset, locals.data(), joints, worlds.data()) == lrc::Status::ok;
     ok &= lrc::skin_linear_blend(asset, worlds.data(), joints, skin, ss, job.output) == lrc::Status::ok;
   });
-  std::printf("skinned arm: %u vertices, %u joints, %zu handles; per-frame median, one thread:\n", lrc::asset_vertex_count(asset),
-              joints, handles.size());
-  std::printf("  joints -> handle transforms          %8.4f ms\n", fk);
-  std::printf("  lrc (Blend::rotation)                %8.4f ms (including the joints)\n", lrc_ms);
-  std::printf("  lrc + %u refinement iterations        %8.4f ms\n", lrc::kRecommendedIterations, refined_ms);
-  std::printf("  linear blend skinning (runtime)      %8.4f ms (including the joints)\n", lbs_ms);
+  std::printf("%s: %u vertices, %u joints, %zu handles, %s weights%s%s; per-frame median over %d frames, one thread:\n", name,
+              lrc::asset_vertex_count(asset), joints, handles.size(),
+              s.weights == lrc::offline::LaplacianWeights::cotangent ? "cotangent" : "uniform", clip_name ? ", clip " : "",
+              clip_name ? clip_name : "", s.frames);
+  std::printf("  clip + joints -> handle transforms   %8.4f ms\n", fk);
+  std::printf("  lrc one-shot (Blend::rotation)       %8.4f ms (including the joints)\n", lrc_ms);
+  std::printf("  lrc + %2u refinement iterations       %8.4f ms\n", s.iterations, refined_ms);
+  std::printf("  linear blend skinning (runtime)      %8.4f ms (including clip and FK)\n", lbs_ms);
   std::free(workspace);
   std::free(skin);
   lrc::destroy_asset(asset);
+  if (!ok) std::fprintf(stderr, "%s: a call failed\n", name);
+  return ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Settings s;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) s.frames = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--iterations") && i + 1 < argc) s.iterations = uint32_t(std::max(0, std::atoi(argv[++i])));
+    else if (!std::strcmp(argv[i], "--core-weight") && i + 1 < argc) s.rig.core_weight = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--weights") && i + 1 < argc && !std::strcmp(argv[i + 1], "cotangent")) ++i, s.weights = lrc::offline::LaplacianWeights::cotangent;
+    else if (!std::strcmp(argv[i], "--weights") && i + 1 < argc && !std::strcmp(argv[i + 1], "uniform")) ++i;
+    else {
+      std::fprintf(stderr, "usage: lrc-bench-skin [--frames N] [--iterations K] [--core-weight W] [--weights uniform|cotangent]\n");
+      return 2;
+    }
+  }
+  bool ok = true;
+  const lrc::offline::SkinnedSample arm = lrc::offline::make_skinned_arm();
+  ok &= run_case("skinned arm", arm.mesh, {}, {}, arm.rois, arm.rig, nullptr, s);
+  const std::string meshes = LRC_SHARED_MESHES;
+  const struct { const char* file; const char* clip; } characters[] = {{"fox.glb", "Walk"}, {"cesium-man.glb", "animation0"}};
+  for (const auto& c : characters) {
+    const std::string path = meshes + "/" + c.file;
+    if (!std::ifstream(path)) {
+      std::printf("(%s skipped: %s is absent)\n", c.file, path.c_str());
+      continue;
+    }
+    const lrc::offline::ImportedMesh m = lrc::offline::import_mesh_file(path);
+    const lrc::offline::Topology topo = lrc::offline::build_topology(m.mesh);
+    const lrc::offline::RoiSpec roi = lrc::offline::rig_from_skin(m.mesh, topo, m.rig, s.rig);
+    ok &= run_case(c.file, m.mesh, m.render, m.attributes, {roi}, m.rig, c.clip, s);
+  }
   return ok ? 0 : 1;
 }
