@@ -212,7 +212,9 @@ Status handle_transforms_from_joints(const Asset* a, const JointLocal* locals, s
 
 size_t skin_workspace_size(const Asset* a) {
   if (!a || !a->skin_begin) return 0;
-  return (size_t(a->joint_count) * 12 * sizeof(float) + kWorkspaceAlignment - 1) / kWorkspaceAlignment * kWorkspaceAlignment;
+  // 12 floats per joint of skinning matrix, 12 more of rest-to-pose delta for the
+  // normals of an asset with normal groups (their rest normals are rest-space).
+  return (size_t(a->joint_count) * 24 * sizeof(float) + kWorkspaceAlignment - 1) / kWorkspaceAlignment * kWorkspaceAlignment;
 }
 
 Status skin_linear_blend(const Asset* a, const float* worlds, size_t joint_count, void* workspace, size_t workspace_size,
@@ -227,29 +229,47 @@ Status skin_linear_blend(const Asset* a, const float* worlds, size_t joint_count
   // Per joint its skinning matrix, 3x4 row-major: W_j IB_j on the bind pose (BIND),
   // else D_j = W_j W_j_rest^-1 on the rest pose (assets baked without BIND).
   const bool bind = a->bind_positions != nullptr;
+  // Normal groups (hard edges, flat-shaded primitives): each render vertex turns its
+  // group's rest normal, as an engine skins an authored per-corner normal, so a flat
+  // character stays flat. Those normals are rest-space, so on the bind pose they take
+  // the blended rest-to-pose deltas D_j = W_j W_j_rest^-1 (on the rest pose, D_j is the
+  // skinning matrix itself).
+  const bool groups = a->group_count > 0;
+  const bool group_deltas = groups && bind && out.normals;
   float* d = static_cast<float*>(workspace);
+  float* dn = d + 12 * size_t(a->joint_count);
   for (uint32_t j = 0; j < a->joint_count; ++j) {
     const Affine dj = bind ? detail::mul(detail::from_column_major4(worlds + 16 * size_t(j)), detail::from_row_major4(a->joints[j].inverse_bind))
                            : delta(*a, j, worlds);
     for (int k = 0; k < 12; ++k) d[12 * size_t(j) + k] = float(dj.m[k]);
+    if (group_deltas) {
+      const Affine rj = delta(*a, j, worlds);
+      for (int k = 0; k < 12; ++k) dn[12 * size_t(j) + k] = float(rj.m[k]);
+    }
   }
   const float* rest = bind ? a->bind_positions : a->rest_positions_f32;
   const float* rest_normals = bind ? a->bind_normals : a->rest_normals;
   for (uint32_t r = 0; r < a->counts->render_vertex_count; ++r) {
     const uint32_t v = a->render_map[r];
     float m[12] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    float mn[12] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
     for (uint32_t e = a->skin_begin[v]; e < a->skin_begin[v + 1]; ++e) {
       const float w = a->skin_weight[e];
       const float* dj = d + 12 * size_t(a->skin_joint[e]);
       for (int k = 0; k < 12; ++k) m[k] += w * dj[k];
+      if (group_deltas) {
+        const float* nj = dn + 12 * size_t(a->skin_joint[e]);
+        for (int k = 0; k < 12; ++k) mn[k] += w * nj[k];
+      }
     }
     const float* x = rest + 3 * size_t(v);
     float* p = reinterpret_cast<float*>(reinterpret_cast<char*>(out.positions) + r * out.position_stride);
     for (int i = 0; i < 3; ++i) p[i] = m[4 * i] * x[0] + m[4 * i + 1] * x[1] + m[4 * i + 2] * x[2] + m[4 * i + 3];
     if (out.normals) {
-      const float* nr = rest_normals + 3 * size_t(v);
+      const float* nr = groups ? a->group_rest_normals + 3 * size_t(a->normal_group[r]) : rest_normals + 3 * size_t(v);
+      const float* mm = group_deltas ? mn : m;
       float nn[3];
-      for (int i = 0; i < 3; ++i) nn[i] = m[4 * i] * nr[0] + m[4 * i + 1] * nr[1] + m[4 * i + 2] * nr[2];
+      for (int i = 0; i < 3; ++i) nn[i] = mm[4 * i] * nr[0] + mm[4 * i + 1] * nr[1] + mm[4 * i + 2] * nr[2];
       const float len = std::sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
       const float inv = len > 0 ? 1.0f / len : 0.0f;
       float* np = reinterpret_cast<float*>(reinterpret_cast<char*>(out.normals) + r * out.normal_stride);

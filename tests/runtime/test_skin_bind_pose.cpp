@@ -41,6 +41,20 @@ std::vector<Eigen::Vector3d> reference_lbs(const offline::Rig& rig, const std::v
   return offline::linear_blend_skinning(rig.bind_positions, rig.weights, offline::skinning_matrices(rig.skeleton, world));
 }
 
+// A skinned mesh baked as `lrc-bake --rig skin` does, loaded; it has its bind pose.
+AssetPtr bake_rig(const offline::ImportedMesh& m) {
+  const offline::Topology topo = offline::build_topology(m.mesh);
+  offline::BakeOptions options;
+  options.rig = &m.rig;
+  const std::vector<uint8_t> bytes =
+      offline::bake_asset(m.mesh, m.render, m.attributes, topo, {offline::rig_from_skin(m.mesh, topo, m.rig)}, options).bytes;
+  Asset* a = nullptr;
+  REQUIRE(load_asset(bytes.data(), bytes.size(), &a) == Status::ok);
+  AssetPtr keep(a);
+  REQUIRE(asset_has_bind_pose(a));
+  return keep;
+}
+
 // A bar along z (bind pose, straight) with two joints; the rest pose bends joint
 // "b" 50 degrees about x, so rest != bind and W_j W_j_rest^-1 on the rest positions
 // is not LBS in the blend zone.
@@ -140,15 +154,8 @@ TEST_CASE("bind pose: CesiumMan's runtime LBS equals the offline LBS reference a
   const std::string path = shared_mesh("cesium-man.glb");
   if (path.empty()) return;  // skipped, with a message
   const offline::ImportedMesh m = offline::import_mesh_file(path);
-  const offline::Topology topo = offline::build_topology(m.mesh);
-  offline::BakeOptions options;
-  options.rig = &m.rig;
-  const std::vector<uint8_t> bytes =
-      offline::bake_asset(m.mesh, m.render, m.attributes, topo, {offline::rig_from_skin(m.mesh, topo, m.rig)}, options).bytes;
-  Asset* a = nullptr;
-  REQUIRE(load_asset(bytes.data(), bytes.size(), &a) == Status::ok);
-  AssetPtr keep(a);
-  REQUIRE(asset_has_bind_pose(a));
+  const AssetPtr keep = bake_rig(m);
+  const Asset* a = keep.get();
   SkeletonPose p(a);
   p.rotate("Skeleton_arm_joint_L__3_", 0.3, 1, 0.2, 150);
   p.rotate("Skeleton_arm_joint_L__4_", 1, 0, 0.4, 60);
@@ -168,6 +175,64 @@ TEST_CASE("bind pose: CesiumMan's runtime LBS equals the offline LBS reference a
   for (size_t j = 0; j < world.size(); ++j) deltas[j] = world[j] * rest_world[j].inverse();
   MESSAGE("CesiumMan posed: the rest-pose formula differs from LBS by "
           << max_distance(offline::linear_blend_skinning(m.mesh.positions, m.rig.weights, deltas), expect) / diag << " of the bbox diagonal");
+}
+
+// The fox has no NORMAL attribute (glTF: flat shading), so every render vertex has
+// its face's normal group. LBS turns that group's normal: the three corners of a face
+// keep one normal (at rest exactly the face's), where the welded vertices' normals
+// (the smooth bind normals) would give three.
+TEST_CASE("bind pose: the runtime's LBS keeps a flat-shaded character flat (fox.glb, normal groups)") {
+  const std::string path = shared_mesh("fox.glb");
+  if (path.empty()) return;  // skipped, with a message
+  const offline::ImportedMesh m = offline::import_mesh_file(path);
+  const AssetPtr keep = bake_rig(m);
+  const Asset* a = keep.get();
+  REQUIRE(asset_normal_groups(a) != nullptr);
+  const uint32_t n = asset_render_vertex_count(a), faces = asset_face_count(a);
+  const uint32_t* corners = asset_render_indices(a);
+  const size_t ws = skin_workspace_size(a);
+  void* w = std::aligned_alloc(kWorkspaceAlignment, ws);
+  REQUIRE(w != nullptr);
+  // After one LBS frame: the worst disagreement between a face's corner normals
+  // (1 - cosine), and the share of faces whose corners agree within 1e-3 (corners
+  // that blend different joints turn their normals a little apart, as in any LBS).
+  auto spread = [&](SkeletonPose& p, double& agreeing) {
+    REQUIRE(p.solve() == Status::ok);
+    std::vector<float> pos(3 * size_t(n)), nor(3 * size_t(n));
+    VertexOutput out;
+    out.positions = pos.data();
+    out.normals = nor.data();
+    out.vertex_count = n;
+    REQUIRE(skin_linear_blend(a, p.worlds.data(), p.locals.size(), w, ws, out) == Status::ok);
+    double worst = 0;
+    size_t agree = 0;
+    for (uint32_t f = 0; f < faces; ++f) {
+      double face_worst = 0;
+      for (int k = 0; k < 3; ++k) {
+        const float* u = nor.data() + 3 * size_t(corners[3 * f + k]);
+        const float* v = nor.data() + 3 * size_t(corners[3 * f + (k + 1) % 3]);
+        face_worst = std::max(face_worst, 1 - (double(u[0]) * v[0] + double(u[1]) * v[1] + double(u[2]) * v[2]));
+      }
+      worst = std::max(worst, face_worst);
+      agree += face_worst < 1e-3;
+    }
+    agreeing = double(agree) / faces;
+    return worst;
+  };
+  SkeletonPose rest(a);
+  double rest_agreeing = 0;
+  const double at_rest = spread(rest, rest_agreeing);
+  SkeletonPose posed(a);
+  posed.rotate("b_Neck_04", 1, 0, 0, 35);
+  posed.rotate("b_Tail01_012", 0, 1, 0, 40);
+  double posed_agreeing = 0;
+  const double at_pose = spread(posed, posed_agreeing);
+  std::free(w);
+  MESSAGE("fox LBS: corner normals of a face differ by 1-cos at most " << at_rest << " at rest, " << at_pose << " posed; faces whose corners agree within 1e-3: "
+                                                                       << rest_agreeing << " at rest, " << posed_agreeing << " posed");
+  CHECK(at_rest < 1e-5);  // the welded (smooth) bind normals give 3 normals per face
+  CHECK(rest_agreeing == 1.0);
+  CHECK(posed_agreeing > 0.85);  // 0.89 measured (neck 35, tail 40 degrees)
 }
 
 TEST_CASE("bind pose load: checksum-valid bad BIND sections are refused (corrupt: bind pose)") {

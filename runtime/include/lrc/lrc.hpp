@@ -373,7 +373,10 @@ Status handle_transforms_from_joints(const Asset* asset, const JointLocal* local
 // the joint world matrices W_j, the inverse binds IB_j and the skin weights (SKIN).
 // Without BIND (assets baked before it), of the rest positions: x = sum_j w_j D_j
 // x_rest with D_j = W_j W_j_rest^-1, which is LBS only when the rest pose is the
-// bind pose. Needs skin_workspace_size() bytes of 64-aligned
+// bind pose. An asset with normal groups (hard edges, flat-shaded glTF primitives)
+// gets per render vertex its group's rest normal turned by the blended
+// rest-to-pose deltas D_j, as an engine skins an authored per-corner normal, so flat
+// stays flat. Needs skin_workspace_size() bytes of 64-aligned
 // workspace; writes every render vertex. Status::invalid_argument when the asset
 // has no skin weights.
 size_t skin_workspace_size(const Asset* asset);
