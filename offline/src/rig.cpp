@@ -56,23 +56,24 @@ std::vector<uint32_t> select_by_joint(const Rig& rig, const Topology& topology, 
   return out;
 }
 
-RoiSpec rig_from_skin(const Mesh& mesh, const Topology& topology, const Rig& rig, const SkinRigOptions& options,
-                      SkinRigReport* report) {
+namespace {
+
+// Each joint's rigid core: the vertices used by a face whose strongest weight, at least
+// core_weight, is on it (ties: the lower joint index), in increasing order; cores
+// smaller than min_core_vertices are emptied (a warning in `out`). `strongest` and
+// `strength`: each vertex's strongest joint (-1: none) and its weight.
+std::vector<std::vector<uint32_t>> joint_cores(const Mesh& mesh, const Topology& topology, const Rig& rig, const SkinRigOptions& options,
+                                               SkinRigReport& out, std::vector<int32_t>& strongest, std::vector<double>& strength) {
   const size_t n = mesh.positions.size();
   check_weights(rig, n);
   if (!(options.core_weight > 0 && options.core_weight <= 1))
     throw Error("core weight " + std::to_string(options.core_weight) + " is not in (0, 1]");
-  const Skeleton& skeleton = rig.skeleton;
-  check_joint_names(skeleton);
-  const size_t joints = skeleton.joints.size();
-  SkinRigReport local;
-  SkinRigReport& out = report ? *report : local;
+  check_joint_names(rig.skeleton);
+  const size_t joints = rig.skeleton.joints.size();
   out = SkinRigReport{};
   out.joints = joints;
-
-  // Each vertex's strongest joint (ties: the lower index) and its weight.
-  std::vector<int32_t> strongest(n, -1);
-  std::vector<double> strength(n, 0);
+  strongest.assign(n, -1);
+  strength.assign(n, 0);
   for (size_t v = 0; v < n; ++v)
     for (uint32_t i = rig.weights.begin[v]; i < rig.weights.begin[v + 1]; ++i)
       if (rig.weights.weight[i] > strength[v]) strength[v] = rig.weights.weight[i], strongest[v] = int32_t(rig.weights.joint[i]);
@@ -85,6 +86,30 @@ RoiSpec rig_from_skin(const Mesh& mesh, const Topology& topology, const Rig& rig
   if (dropped)
     out.warnings.push_back(std::to_string(dropped) + " joint core(s) smaller than " + std::to_string(options.min_core_vertices) +
                            " vertices make no handle (" + std::to_string(dropped_vertices) + " vertices left free)");
+  return core;
+}
+
+// The handle of joint j's core `vertices`, named by the joint, pivoted at its rest world position.
+HandleSpec joint_handle(const Skeleton& skeleton, const std::vector<Eigen::Matrix4d>& rest_world, size_t j, std::vector<uint32_t> vertices) {
+  HandleSpec h;
+  h.name = skeleton.joints[j].name;
+  h.vertices = std::move(vertices);
+  h.pivot = Eigen::Vector3d(rest_world[j].topRightCorner<3, 1>());
+  return h;
+}
+
+}  // namespace
+
+RoiSpec rig_from_skin(const Mesh& mesh, const Topology& topology, const Rig& rig, const SkinRigOptions& options,
+                      SkinRigReport* report) {
+  const size_t n = mesh.positions.size();
+  const Skeleton& skeleton = rig.skeleton;
+  const size_t joints = skeleton.joints.size();
+  SkinRigReport local;
+  SkinRigReport& out = report ? *report : local;
+  std::vector<int32_t> strongest;
+  std::vector<double> strength;
+  std::vector<std::vector<uint32_t>> core = joint_cores(mesh, topology, rig, options, out, strongest, strength);
 
   // Components without a core vertex: anchored by their most strongly weighted vertex.
   std::vector<uint8_t> in_core(n, 0);
@@ -125,17 +150,52 @@ RoiSpec rig_from_skin(const Mesh& mesh, const Topology& topology, const Rig& rig
   const std::vector<Eigen::Matrix4d> world = skeleton.rest_world();
   for (size_t j = 0; j < joints; ++j) {
     if (core[j].empty()) continue;
-    HandleSpec h;
-    h.name = skeleton.joints[j].name;
-    h.vertices = core[j];
-    h.pivot = Eigen::Vector3d(world[j].topRightCorner<3, 1>());
-    out.handle_vertices += h.vertices.size();
-    roi.handles.push_back(std::move(h));
+    out.handle_vertices += core[j].size();
+    roi.handles.push_back(joint_handle(skeleton, world, j, core[j]));
   }
   if (roi.handles.empty()) throw Error("no joint has a core (every vertex's weights are below the core weight)");
   out.handles = roi.handles.size();
   out.free_vertices = roi.region.size() - out.handle_vertices;
   return roi;
+}
+
+std::vector<RoiSpec> rig_rois_from_skin(const Mesh& mesh, const Topology& topology, const Rig& rig, std::vector<RoiSpec> layout,
+                                        const SkinRigOptions& options, SkinRigReport* report) {
+  SkinRigReport local;
+  SkinRigReport& out = report ? *report : local;
+  std::vector<int32_t> strongest;
+  std::vector<double> strength;
+  const std::vector<std::vector<uint32_t>> core = joint_cores(mesh, topology, rig, options, out, strongest, strength);
+  const Skeleton& skeleton = rig.skeleton;
+  const std::vector<Eigen::Matrix4d> world = skeleton.rest_world();
+  std::vector<uint8_t> taken(mesh.positions.size(), 0);  // in a handle the spec lists
+  for (RoiSpec& roi : layout) {
+    std::vector<uint8_t> inside(mesh.positions.size(), 0);
+    for (uint32_t v : roi.region) inside[v] = 1;
+    for (const HandleSpec& h : roi.handles) {
+      for (uint32_t v : h.vertices) taken[v] = 1;
+      for (const Joint& joint : skeleton.joints)
+        if (h.name == joint.name)
+          throw Error("ROI \"" + roi.name + "\": handle \"" + h.name + "\" has the name of a joint, which --rig skin gives its core's handle");
+    }
+    const size_t listed = roi.handles.size();
+    for (size_t j = 0; j < core.size(); ++j) {
+      std::vector<uint32_t> part;
+      for (uint32_t v : core[j])
+        if (inside[v] && !taken[v]) part.push_back(v);
+      if (part.empty() || part.size() < options.min_core_vertices) continue;
+      out.handle_vertices += part.size();
+      roi.handles.push_back(joint_handle(skeleton, world, j, std::move(part)));
+    }
+    if (roi.handles.empty())
+      throw Error("ROI \"" + roi.name + "\": no handle (the spec lists none and no joint has a core of at least " +
+                  std::to_string(options.min_core_vertices) + " vertices weighted >= " + std::to_string(options.core_weight) + " in its region)");
+    out.handles += roi.handles.size() - listed;
+    size_t handle_vertices = 0;
+    for (const HandleSpec& h : roi.handles) handle_vertices += h.vertices.size();
+    out.free_vertices += roi.region.size() - std::min(roi.region.size(), handle_vertices);
+  }
+  return layout;
 }
 
 }  // namespace lrc::offline

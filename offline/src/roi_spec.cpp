@@ -166,7 +166,7 @@ std::string name_of(const json& j, const std::string& where) {
 }  // namespace
 
 std::vector<RoiSpec> parse_roi_spec(const std::string& text, const Mesh& mesh, const Topology& topo, const std::string& source,
-                                    const Rig* rig) {
+                                    const Rig* rig, SpecHandles handles) {
   check_nesting(text, source);
   json doc;
   try {
@@ -187,9 +187,12 @@ std::vector<RoiSpec> parse_roi_spec(const std::string& text, const Mesh& mesh, c
     if (!roi_names.insert(roi.name).second) fail(where + ".name", "duplicate ROI name \"" + roi.name + "\"");
     if (!jr.contains("region")) fail(where, "needs a \"region\" selection");
     roi.region = select(jr["region"], where + ".region", mesh, topo, rig);
-    if (!jr.contains("handles") || !jr["handles"].is_array() || jr["handles"].empty()) fail(where, "needs a non-empty \"handles\" array");
+    const bool listed = jr.contains("handles");
+    if (handles == SpecHandles::optional ? listed && !jr["handles"].is_array()
+                                         : !listed || !jr["handles"].is_array() || jr["handles"].empty())
+      fail(where, handles == SpecHandles::optional ? "\"handles\" must be an array" : "needs a non-empty \"handles\" array");
     std::set<std::string> handle_names;
-    for (size_t h = 0; h < jr["handles"].size(); ++h) {
+    for (size_t h = 0; listed && h < jr["handles"].size(); ++h) {
       const json& jh = jr["handles"][h];
       const std::string hw = where + ".handles[" + std::to_string(h) + "]";
       only_keys(jh, hw, {"name", "select", "pivot"});
@@ -219,8 +222,9 @@ std::vector<RoiSpec> parse_roi_spec(const std::string& text, const Mesh& mesh, c
   return rois;
 }
 
-std::vector<RoiSpec> read_roi_spec_file(const std::string& path, const Mesh& mesh, const Topology& topo, const Rig* rig) {
-  return parse_roi_spec(read_text(path), mesh, topo, path, rig);
+std::vector<RoiSpec> read_roi_spec_file(const std::string& path, const Mesh& mesh, const Topology& topo, const Rig* rig,
+                                        SpecHandles handles) {
+  return parse_roi_spec(read_text(path), mesh, topo, path, rig, handles);
 }
 
 RoiSpec parse_sel(const std::string& text, const Mesh& mesh, const std::string& source) {

@@ -20,7 +20,7 @@
 namespace {
 
 const char* kUsage =
-    "usage: lrc-bake MESH (--spec SPEC.json | --sel FILE.sel | --rig skin [--core-weight W]) -o ASSET.lrc\n"
+    "usage: lrc-bake MESH (--spec SPEC.json | --sel FILE.sel | --rig skin [--spec SPEC.json] [--core-weight W]) -o ASSET.lrc\n"
     "                [--precision float|double] [--weights uniform|cotangent] [--quiet]\n"
     "       lrc-bake --inspect MESH [--json]\n"
     "       lrc-bake --help | --version\n"
@@ -32,7 +32,9 @@ const char* kUsage =
     "  (cot a + cot b) / 2, clamped to [1e-3, 1e3] x the mean; better on irregular (low-poly) meshes, with\n"
     "  PoseJob::iterations (lrc-pose --refine) above all; the asset gains the EWGT section (docs/format.md).\n"
     "--rig skin: handles from a skinned glTF mesh (docs/skins.md): one per joint whose core (vertices\n"
-    "  weighted >= W on it, --core-weight, default 0.9) has at least 3 vertices, named by the joint.\n";
+    "  weighted >= W on it, --core-weight, default 0.9) has at least 3 vertices, named by the joint; one ROI\n"
+    "  \"skin\" over the mesh, or with --spec the spec's ROIs (whose \"handles\" may then be left out), each\n"
+    "  given the joints' cores inside its region after its own handles.\n";
 
 int usage_error(const std::string& message) {
   std::cerr << "lrc-bake: " << message << "\n" << kUsage;
@@ -124,8 +126,8 @@ int main(int argc, char** argv) {
       return in.bakeable() ? 0 : 1;
     }
     if (out_path.empty()) return usage_error("no output given (-o ASSET.lrc)");
-    if (int(!spec_path.empty()) + int(!sel_path.empty()) + int(!rig_mode.empty()) != 1)
-      return usage_error("give exactly one of --spec and --sel, or --rig skin (a spec can also select by joint)");
+    if (int(!spec_path.empty() || !rig_mode.empty()) + int(!sel_path.empty()) != 1)
+      return usage_error("give exactly one of --spec, --sel or --rig skin (--rig skin may take a --spec for its ROI layout)");
     // '-' is stdin, read whole here, before any work; it names no file -o could overwrite.
     std::string stdin_text;
     if (spec_path == "-" || sel_path == "-") stdin_text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
@@ -155,12 +157,18 @@ int main(int argc, char** argv) {
     std::vector<RoiSpec> rois;
     if (sel_path == "-") rois = {parse_sel(stdin_text, imported.mesh, "<stdin>")};
     else if (!sel_path.empty()) rois = {read_sel_file(sel_path, imported.mesh)};
-    else if (spec_path == "-") rois = parse_roi_spec(stdin_text, imported.mesh, topo, "<stdin>", &imported.rig);
-    else if (!spec_path.empty()) rois = read_roi_spec_file(spec_path, imported.mesh, topo, &imported.rig);
+    else if (rig_mode.empty() && spec_path == "-") rois = parse_roi_spec(stdin_text, imported.mesh, topo, "<stdin>", &imported.rig);
+    else if (rig_mode.empty()) rois = read_roi_spec_file(spec_path, imported.mesh, topo, &imported.rig);
     else {
       if (imported.rig.empty()) throw Error(mesh_path + ": --rig skin: the mesh has no skin (a skinned glTF mesh is needed)");
       SkinRigReport rig_report;
-      rois = {rig_from_skin(imported.mesh, topo, imported.rig, rig_options, &rig_report)};
+      if (spec_path.empty()) rois = {rig_from_skin(imported.mesh, topo, imported.rig, rig_options, &rig_report)};
+      else {  // the spec lays out the ROIs; the joints' cores give their handles
+        std::vector<RoiSpec> layout =
+            spec_path == "-" ? parse_roi_spec(stdin_text, imported.mesh, topo, "<stdin>", &imported.rig, SpecHandles::optional)
+                             : read_roi_spec_file(spec_path, imported.mesh, topo, &imported.rig, SpecHandles::optional);
+        rois = rig_rois_from_skin(imported.mesh, topo, imported.rig, std::move(layout), rig_options, &rig_report);
+      }
       for (const auto& w : rig_report.warnings) std::cerr << "lrc-bake: warning: " << mesh_path << ": --rig skin: " << w << "\n";
       if (!quiet)
         std::printf("rig from skin: %zu joints, %zu handles (core weight %g), %zu handle vertices, %zu free\n", rig_report.joints,

@@ -237,7 +237,7 @@ TEST_CASE("bake: usage errors exit non-zero without output") {
   } cases[] = {
       {base + " -o " + quote(dir / "out.lrc") + " --precision half", "--precision must be float or double"},
       {base, "no output given"},
-      {quote(dir / "bar.obj") + " -o " + quote(dir / "out.lrc"), "exactly one of --spec and --sel"},
+      {quote(dir / "bar.obj") + " -o " + quote(dir / "out.lrc"), "exactly one of --spec, --sel or --rig skin"},
       {base + " -o " + quote(dir / "out.lrc") + " --frobnicate", "unknown option"},
       {quote(dir / "missing.obj") + " --spec " + quote(dir / "spec.json") + " -o " + quote(dir / "out.lrc"), "cannot open"},
       {quote(dir / "bar.xyz") + " --spec " + quote(dir / "spec.json") + " -o " + quote(dir / "out.lrc"), "unknown mesh format"},

@@ -264,7 +264,7 @@ TEST_CASE("rig from skin: joint names too long for the asset, or shared by two j
   }
 }
 
-TEST_CASE("lrc-bake --rig: a mesh without a skin is an error; --rig takes only skin; --rig and --spec exclude each other") {
+TEST_CASE("lrc-bake --rig: a mesh without a skin is an error; --rig takes only skin; --rig and --sel exclude each other") {
   const std::string bake = LRC_BINARY_DIR "/offline/lrc-bake";
   lrc::test::TempDir dir;
   lrc::test::write_file(dir / "t.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
@@ -275,8 +275,82 @@ TEST_CASE("lrc-bake --rig: a mesh without a skin is an error; --rig takes only s
   run = lrc::test::run_tool(bake, dir, obj + " --rig bones" + out);
   CHECK(run.code == 2);
   CHECK(contains(run.err, "--rig must be skin, not \"bones\""));
-  run = lrc::test::run_tool(bake, dir, obj + " --rig skin --spec s.json" + out);
+  run = lrc::test::run_tool(bake, dir, obj + " --rig skin --sel s.sel" + out);
   CHECK(run.code == 2);
-  CHECK(contains(run.err, "give exactly one of --spec and --sel, or --rig skin"));
+  CHECK(contains(run.err, "give exactly one of --spec, --sel or --rig skin"));
   CHECK(!lrc::test::file_exists(dir / "t.lrc"));
+}
+
+TEST_CASE("lrc-bake --rig skin --spec on CesiumMan: the spec lays out the ROIs, the joints' cores give their handles") {
+  const std::string path = require_mesh("cesium-man.glb");
+  if (path.empty()) return;
+  const ImportedMesh imported = lrc::offline::import_mesh_file(path);
+  const lrc::offline::Topology topo = lrc::offline::build_topology(imported.mesh);
+  using lrc::offline::SpecHandles;
+  // One ROI over everything and no handle listed: the same handles as --rig skin alone.
+  const auto all = lrc::offline::parse_roi_spec(R"({"rois": [{"name": "body", "region": {"all": true}}]})", imported.mesh, topo, "s.json",
+                                                &imported.rig, SpecHandles::optional);
+  const lrc::offline::RoiSpec whole = lrc::offline::rig_from_skin(imported.mesh, topo, imported.rig);
+  const auto body = lrc::offline::rig_rois_from_skin(imported.mesh, topo, imported.rig, all);
+  REQUIRE(body.size() == 1);
+  REQUIRE(body[0].handles.size() == whole.handles.size());
+  for (size_t h = 0; h < whole.handles.size(); ++h) {
+    CHECK(body[0].handles[h].name == whole.handles[h].name);
+    CHECK(body[0].handles[h].vertices == whole.handles[h].vertices);
+  }
+  // Without SpecHandles::optional, a ROI without handles stays an error.
+  CHECK_THROWS_WITH_AS(lrc::offline::parse_roi_spec(R"({"rois": [{"name": "body", "region": {"all": true}}]})", imported.mesh, topo,
+                                                    "s.json", &imported.rig),
+                       doctest::Contains("needs a non-empty \"handles\" array"), lrc::offline::Error);
+
+  // A handle of the spec's own ("grip": the left hand's core, and more): grip first,
+  // then the joints' cores inside the region, none overlapping grip (the hand joint's
+  // core is all grip, so it makes no handle of its own).
+  const std::string arm_spec = R"({"rois": [{"name": "arm", "region": {"all": true},
+      "handles": [{"name": "grip", "select": {"joint": "Skeleton_arm_joint_L__2_", "min_weight": 0.9}}]}]})";
+  const auto layout = lrc::offline::parse_roi_spec(arm_spec, imported.mesh, topo, "s.json", &imported.rig, SpecHandles::optional);
+  lrc::offline::SkinRigReport report;
+  const auto arm = lrc::offline::rig_rois_from_skin(imported.mesh, topo, imported.rig, layout, {}, &report);
+  REQUIRE(arm.size() == 1);
+  REQUIRE(arm[0].handles.size() == whole.handles.size());  // grip + the 9 other joints' cores
+  CHECK(arm[0].handles[0].name == "grip");
+  for (const auto& h : arm[0].handles) CHECK(h.name != "Skeleton_arm_joint_L__2_");
+  CHECK(report.handles == arm[0].handles.size() - 1);
+  std::vector<uint8_t> in_region(imported.mesh.positions.size(), 0), in_grip(imported.mesh.positions.size(), 0);
+  for (uint32_t v : arm[0].region) in_region[v] = 1;
+  for (uint32_t v : arm[0].handles[0].vertices) in_grip[v] = 1;
+  for (size_t h = 1; h < arm[0].handles.size(); ++h)
+    for (uint32_t v : arm[0].handles[h].vertices) {
+      CHECK(in_region[v]);
+      CHECK(!in_grip[v]);
+    }
+  MESSAGE("CesiumMan arm ROI: " << arm[0].region.size() << " vertices, grip + " << report.handles << " joint handles");
+
+  // Through lrc-bake: the asset has both kinds of handle, and its skeleton.
+  lrc::test::TempDir dir;
+  lrc::test::write_file(dir / "arm.json", arm_spec);
+  const std::string bake = LRC_BINARY_DIR "/offline/lrc-bake", asset = dir / "arm.lrc";
+  auto run = lrc::test::run_tool(bake, dir, lrc::test::quote(path) + " --rig skin --spec " + lrc::test::quote(dir / "arm.json") + " -o " +
+                                                lrc::test::quote(asset));
+  MESSAGE(run.out << run.err);
+  REQUIRE(run.code == 0);
+  lrc::Asset* loaded = nullptr;
+  REQUIRE(lrc::load_asset_file(asset.c_str(), &loaded) == lrc::Status::ok);
+  CHECK(lrc::asset_handle_count(loaded) == arm[0].handles.size());
+  for (const auto& h : arm[0].handles) CHECK(lrc::find_handle(loaded, ("arm/" + h.name).c_str()) >= 0);
+  CHECK(lrc::asset_joint_count(loaded) == imported.rig.skeleton.joints.size());
+  lrc::destroy_asset(loaded);
+
+  // A listed handle named like a joint, and a ROI left with no handle, are errors naming them.
+  lrc::test::write_file(dir / "clash.json", R"({"rois": [{"name": "arm", "region": {"all": true},
+      "handles": [{"name": "Skeleton_arm_joint_L__2_", "select": {"indices": [0]}}]}]})");
+  run = lrc::test::run_tool(bake, dir, lrc::test::quote(path) + " --rig skin --spec " + lrc::test::quote(dir / "clash.json") + " -o " +
+                                           lrc::test::quote(dir / "clash.lrc"));
+  CHECK(run.code == 1);
+  CHECK(contains(run.err, "ROI \"arm\": handle \"Skeleton_arm_joint_L__2_\" has the name of a joint"));
+  lrc::offline::SkinRigOptions strict;
+  strict.min_core_vertices = 1000000;
+  CHECK_THROWS_WITH_AS(lrc::offline::rig_rois_from_skin(imported.mesh, topo, imported.rig, all, strict),
+                       doctest::Contains("ROI \"body\": no handle"), lrc::offline::Error);
+  CHECK(!lrc::test::file_exists(dir / "clash.lrc"));
 }

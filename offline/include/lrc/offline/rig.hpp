@@ -31,6 +31,17 @@ struct SkinRigReport {
 RoiSpec rig_from_skin(const Mesh& mesh, const Topology& topology, const Rig& rig, const SkinRigOptions& options = {},
                       SkinRigReport* report = nullptr);
 
+// `lrc-bake CHAR.glb --rig skin --spec S.json`: the spec lays out the ROIs (their
+// regions, e.g. by joint weight, and any handles of their own, which may be none);
+// each ROI then gets, after its listed handles, one handle per joint whose core
+// (as above) has at least min_core_vertices vertices inside its region and outside
+// its listed handles, named by the joint and pivoted at its rest world position. A
+// free vertex with no handle in reach is refused by the bake's checks, as for any
+// spec. Throws Error for a ROI that ends with no handle, or a listed handle named
+// like a joint; `report` sums over the ROIs (handles: the joints' only).
+std::vector<RoiSpec> rig_rois_from_skin(const Mesh& mesh, const Topology& topology, const Rig& rig, std::vector<RoiSpec> layout,
+                                        const SkinRigOptions& options = {}, SkinRigReport* report = nullptr);
+
 // The vertices (sorted, used by a face) whose weight on joint `joint` is >= min_weight.
 // Throws Error naming the joint when the rig has no such joint, or when the mesh has no skin.
 std::vector<uint32_t> select_by_joint(const Rig& rig, const Topology& topology, const std::string& joint, double min_weight,

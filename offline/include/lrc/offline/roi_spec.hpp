@@ -27,10 +27,14 @@ struct RoiSpec {
 // problem and where ("spec.json: rois[0].handles[1].select: sphere selects no vertex").
 // `rig`: the mesh's skin (ImportedMesh::rig), for {"joint": ...} selections; without
 // one (or empty) such a selection is an error naming the joint.
+// `handles`: SpecHandles::optional lets a ROI list no handle (`lrc-bake --rig skin
+// --spec`: the skin's joints give them, rig_rois_from_skin()).
+enum class SpecHandles { required, optional };
 std::vector<RoiSpec> parse_roi_spec(const std::string& json_text, const Mesh& mesh, const Topology& topology,
-                                    const std::string& source_name = "spec", const Rig* rig = nullptr);
+                                    const std::string& source_name = "spec", const Rig* rig = nullptr,
+                                    SpecHandles handles = SpecHandles::required);
 std::vector<RoiSpec> read_roi_spec_file(const std::string& path, const Mesh& mesh, const Topology& topology,
-                                        const Rig* rig = nullptr);
+                                        const Rig* rig = nullptr, SpecHandles handles = SpecHandles::required);
 
 // The survey benchmark's .sel: '#' comments, then one integer per vertex
 // (0 fixed, 1 region, 2 handle). One ROI "roi" (labels 1 and 2) with one handle
