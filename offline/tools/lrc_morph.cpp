@@ -7,6 +7,7 @@
 #include "atomic_file.hpp"
 #include "lrc/offline/encoding.hpp"
 #include "lrc/offline/export_gltf.hpp"
+#include "lrc/offline/gltf_copy.hpp"
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/morph.hpp"
 #include "lrc/offline/repair.hpp"
@@ -41,6 +42,8 @@ const char* const kUsage =
     "             instead, the first in-between as the mesh, the others as morph targets,\n"
     "             with an animation \"morph\" that plays them in order (no pattern)\n"
     "             (.gltf: the same as JSON text, the buffer embedded as a base64 data: URI).\n"
+    "             With --t and a glTF A (no --repair), .glb/.gltf is instead a copy of A with\n"
+    "             the in-between's positions and normals, everything else carried through.\n"
     "             Any other extension is refused with exit 2.\n"
     "  --seconds S  length of that animation (default 1)\n"
     "  --linear   write the linear interpolation of positions instead (for comparison)\n"
@@ -155,11 +158,38 @@ std::string output_path(const std::string& pattern, int k) {
   return pattern.substr(0, insert) + "_" + number + pattern.substr(insert);
 }
 
-Mesh import(const std::string& path) {
+Mesh import(const std::string& path, std::vector<uint32_t>* render_to_vertex = nullptr) {
   ImportedMesh im = import_mesh_file(path);
   // The importers' warnings already start with the file name: one prefix, as lrc-bake prints them.
   for (const auto& w : im.warnings) std::cerr << "lrc-morph: warning: " << w << "\n";
+  if (render_to_vertex) *render_to_vertex = std::move(im.render.render_to_vertex);
   return std::move(im.mesh);
+}
+
+// A glTF A and one in-between (--t) give a copy of A with the in-between's positions
+// and normals, everything else carried through (offline/gltf_copy.hpp); per render
+// vertex of A, from the welded in-between. Authored normals are turned by the
+// rotation from A's area-weighted normal to the in-between's.
+void write_gltf_copy(const std::string& source, const std::string& out, const std::vector<uint32_t>& render_to_vertex,
+                     const Mesh& a, const std::vector<Eigen::Vector3d>& x) {
+  const std::vector<Eigen::Vector3d> rest_n = area_weighted_normals(a.positions, a.faces), posed_n = area_weighted_normals(x, a.faces);
+  const size_t n = render_to_vertex.size();
+  std::vector<float> rest(3 * n), positions(3 * n), normals(3 * n), rest_normals(3 * n);
+  for (size_t r = 0; r < n; ++r)
+    for (int c = 0; c < 3; ++c) {
+      const uint32_t v = render_to_vertex[r];
+      rest[3 * r + size_t(c)] = float(a.positions[v][c]), positions[3 * r + size_t(c)] = float(x[v][c]);
+      rest_normals[3 * r + size_t(c)] = float(rest_n[v][c]), normals[3 * r + size_t(c)] = float(posed_n[v][c]);
+    }
+  PosedRender posed;
+  posed.vertex_count = n;
+  posed.rest_positions = rest.data();
+  posed.positions = positions.data();
+  posed.normals = normals.data();
+  posed.rest_normals = rest_normals.data();
+  std::vector<std::string> warnings;
+  write_posed_gltf_copy(source, {}, posed, out, warnings);
+  for (const auto& w : warnings) std::cerr << "lrc-morph: warning: " << w << "\n";
 }
 
 // Throws Error listing the problems unless validate_mesh() accepts `mesh`; `hint`
@@ -241,7 +271,11 @@ int main(int argc, char** argv) {
     const std::string format = lrc::tools::lower_extension(args.out);  // obj, ply, glb or gltf (checked in parse())
     const bool glb = format == "glb" || format == "gltf";  // one glTF file for all in-betweens
     refuse_output_over_inputs(args, count, glb);
-    Mesh a = import(args.a);
+    // A glTF A, one in-between, no repair: the output is a copy of A (write_gltf_copy).
+    const std::string a_format = lrc::tools::lower_extension(args.a);
+    const bool copy_of_a = glb && count == 1 && !args.repair && (a_format == "glb" || a_format == "gltf");
+    std::vector<uint32_t> a_render;
+    Mesh a = import(args.a, &a_render);
     const std::string hint =
         "\n(--repair fixes duplicated faces, inconsistent orientation and non-manifold edges and vertices, the same way in both poses)";
     if (!args.repair) check(args.a, a, hint);
@@ -272,6 +306,12 @@ int main(int argc, char** argv) {
       std::vector<Eigen::Vector3d> x = args.linear ? morph.linear(t) : morph.at(t);
       const double ms = std::chrono::duration<double, std::milli>(clock::now() - start).count();
       total_ms += ms;
+      if (copy_of_a) {
+        write_gltf_copy(args.a, args.out, a_render, a, x);
+        std::printf("in-between (t=%.3f): %.1f ms -> %s (a copy of %s with the in-between's positions and normals)\n", t, ms,
+                    args.out.c_str(), args.a.c_str());
+        return 0;
+      }
       if (glb) {
         char name[32];
         std::snprintf(name, sizeof name, "t=%.4g", t);

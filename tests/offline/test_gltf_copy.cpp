@@ -490,3 +490,44 @@ TEST_CASE("lrc-pose --source: an instanced, node-transformed glTF with TANGENT: 
   const int errors = validator_errors(dir, dir / "posed.gltf");
   if (errors >= 0) CHECK(errors == 0);
 }
+
+TEST_CASE("lrc-morph A.glb B.glb --t T -o X.glb: a copy of A with the in-between (CesiumMan and its posed copy)") {
+  const std::string path = lrc::test::shared_mesh("cesium-man.glb");
+  if (path.empty()) return;
+  TempDir dir;
+  const std::string asset = dir / "man.lrc", posed = dir / "twist.glb";
+  REQUIRE(lrc::test::run_tool(kBake, dir, quote(path) + " --rig skin -o " + quote(asset)).code == 0);
+  // B: the same man with the left forearm twisted (a posed copy, same structure).
+  REQUIRE(lrc::test::run_tool(kPose, dir, quote(asset) + " --joint Skeleton_arm_joint_L__3_ --rotate 1,0,0,120 --source " + quote(path) +
+                                              " -o " + quote(posed))
+              .code == 0);
+  const ImportedMesh a = lrc::offline::import_mesh_file(path), b = lrc::offline::import_mesh_file(posed);
+  const double diagonal = lrc::offline::bounding_box_diagonal(a.mesh.positions);
+  const tinygltf::Model src = load_model(path);
+  const std::string morph = LRC_BINARY_DIR "/offline/lrc-morph";
+  for (const char* t : {"0", "0.5"}) {
+    CAPTURE(t);
+    const std::string out = dir / (std::string("mid-") + t + ".glb");
+    const ToolRun run = lrc::test::run_tool(morph, dir, quote(path) + " " + quote(posed) + " --t " + t + " -o " + quote(out));
+    REQUIRE_MESSAGE(run.code == 0, run.err);
+    CHECK(contains(run.out, "a copy of"));
+    check_carried_through(src, load_model(out));  // materials, textures, skin, animations, nodes
+    const ImportedMesh mid = lrc::offline::import_mesh_file(out);
+    CHECK(mid.render.render_to_vertex == a.render.render_to_vertex);
+    CHECK(mid.attributes.uv_sets == a.attributes.uv_sets);
+    const double from_a = max_distance(mid.mesh.positions, a.mesh.positions), from_b = max_distance(mid.mesh.positions, b.mesh.positions);
+    MESSAGE("lrc-morph --t " << std::string(t) << ": re-imported copy " << from_a / diagonal << " from A, " << from_b / diagonal << " from B (of the bbox)");
+    if (std::string(t) == "0") {
+      CHECK(from_a <= 1e-5 * diagonal);
+    } else {
+      CHECK(from_a > 1e-3 * diagonal);
+      CHECK(from_b > 1e-3 * diagonal);
+    }
+    const int errors = validator_errors(dir, out);
+    if (errors >= 0) CHECK(errors == 0);
+  }
+  // --steps: still one new glTF with morph targets (not a copy).
+  const ToolRun steps = lrc::test::run_tool(morph, dir, quote(path) + " " + quote(posed) + " --steps 3 -o " + quote(dir / "walk.glb"));
+  REQUIRE_MESSAGE(steps.code == 0, steps.err);
+  CHECK(contains(steps.out, "3 in-betweens (2 morph targets"));
+}
