@@ -38,5 +38,5 @@ target_compile_definitions(lrc-bench-crowd PRIVATE LRC_SHARED_MESHES="${PROJECT_
 # Skinned characters: lrc (handles from joints, Blend::rotation) beside the runtime's
 # linear blend skinning on the same frames: the procedural skinned arm, fox.glb, cesium-man.glb.
 add_executable(lrc-bench-skin bench_skin.cpp)
-target_link_libraries(lrc-bench-skin PRIVATE lrc::offline lrc_warnings)
+target_link_libraries(lrc-bench-skin PRIVATE lrc::offline lrc_tool_support lrc_warnings)
 target_compile_definitions(lrc-bench-skin PRIVATE LRC_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")

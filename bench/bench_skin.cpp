@@ -9,6 +9,7 @@
 // evenly over the clip). Times are this thread's CPU time (a shared machine's
 // descheduled time is not counted), median over the frames.
 // Usage: lrc-bench-skin [--frames N] [--iterations K] [--core-weight W] [--weights uniform|cotangent]
+#include "joint_rotation.hpp"
 #include "lrc/animation.hpp"
 #include "lrc/lrc.hpp"
 #include "lrc/offline/bake.hpp"
@@ -49,14 +50,10 @@ double median_ms(int frames, const std::function<void(int)>& body) {
   return t[t.size() / 2];
 }
 
+// l's rotation = rest's * R(axis, degrees), as lrc-pose --joint --rotate poses.
 void set_rotation(lrc::JointLocal& l, const lrc::JointLocal& rest, double ax, double ay, double az, double degrees) {
-  const double n = std::sqrt(ax * ax + ay * ay + az * az), h = degrees * 3.14159265358979323846 / 360.0;
-  const double r[4] = {ax / n * std::sin(h), ay / n * std::sin(h), az / n * std::sin(h), std::cos(h)};
-  const double a[4] = {rest.rotation[0], rest.rotation[1], rest.rotation[2], rest.rotation[3]};
-  l.rotation[0] = float(a[3] * r[0] + a[0] * r[3] + a[1] * r[2] - a[2] * r[1]);
-  l.rotation[1] = float(a[3] * r[1] - a[0] * r[2] + a[1] * r[3] + a[2] * r[0]);
-  l.rotation[2] = float(a[3] * r[2] + a[0] * r[1] - a[1] * r[0] + a[2] * r[3]);
-  l.rotation[3] = float(a[3] * r[3] - a[0] * r[0] - a[1] * r[1] - a[2] * r[2]);
+  for (int k = 0; k < 4; ++k) l.rotation[k] = rest.rotation[k];
+  lrc::tools::rotate_joint_local(l, ax, ay, az, degrees);
 }
 
 struct Settings {

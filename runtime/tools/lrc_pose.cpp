@@ -5,6 +5,7 @@
 #include "atomic_file.hpp"
 #include "lrc/animation.hpp"
 #include "lrc/lrc.hpp"
+#include "joint_rotation.hpp"
 #include "ply_write.hpp"
 #include "pose_crowd.hpp"
 #include "tool_cli.hpp"
@@ -105,16 +106,6 @@ struct JointEdit {
 };
 
 // local rotation (x, y, z, w) = local * R(axis, degrees), in double.
-void apply_joint_rotation(lrc::JointLocal& local, const JointEdit& e) {
-  const double n = std::sqrt(e.axis[0] * e.axis[0] + e.axis[1] * e.axis[1] + e.axis[2] * e.axis[2]);
-  const double h = e.degrees * 3.14159265358979323846 / 360.0;
-  const double r[4] = {e.axis[0] / n * std::sin(h), e.axis[1] / n * std::sin(h), e.axis[2] / n * std::sin(h), std::cos(h)};
-  const double a[4] = {local.rotation[0], local.rotation[1], local.rotation[2], local.rotation[3]};
-  local.rotation[0] = float(a[3] * r[0] + a[0] * r[3] + a[1] * r[2] - a[2] * r[1]);
-  local.rotation[1] = float(a[3] * r[1] - a[0] * r[2] + a[1] * r[3] + a[2] * r[0]);
-  local.rotation[2] = float(a[3] * r[2] + a[0] * r[1] - a[1] * r[0] + a[2] * r[3]);
-  local.rotation[3] = float(a[3] * r[3] - a[0] * r[0] - a[1] * r[1] - a[2] * r[2]);
-}
 
 struct Edit {
   int handle = -1;
@@ -325,7 +316,7 @@ int main(int argc, char** argv) {
         }
         die("no joint \"" + e.name + "\" in " + asset_path + " (it has: " + known + ")");
       }
-      apply_joint_rotation(locals[size_t(j)], e);
+      lrc::tools::rotate_joint_local(locals[size_t(j)], e.axis[0], e.axis[1], e.axis[2], e.degrees);
     }
     const lrc::Status js = lrc::handle_transforms_from_joints(asset, locals.data(), locals.size(), joint_worlds.data(),
                                                               rotation_vectors.data(), transforms.data(), transforms.size());

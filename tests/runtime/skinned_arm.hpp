@@ -2,6 +2,7 @@
 // loaded, shared by the skeleton tests; plus the geometric measures they use.
 #pragma once
 
+#include "joint_rotation.hpp"
 #include "lrc/lrc.hpp"
 #include "lrc/offline/bake.hpp"
 #include "lrc/offline/procedural.hpp"
@@ -81,13 +82,7 @@ struct SkeletonPose {
   void rotate(const char* joint, double ax, double ay, double az, double degrees) {
     const int32_t j = find_joint(asset, joint);
     REQUIRE(j >= 0);
-    const double n = std::sqrt(ax * ax + ay * ay + az * az), h = degrees * 3.14159265358979323846 / 360.0;
-    const double r[4] = {ax / n * std::sin(h), ay / n * std::sin(h), az / n * std::sin(h), std::cos(h)};
-    float* q = locals[size_t(j)].rotation;
-    const double a[4] = {q[0], q[1], q[2], q[3]};
-    const double out[4] = {a[3] * r[0] + a[0] * r[3] + a[1] * r[2] - a[2] * r[1], a[3] * r[1] - a[0] * r[2] + a[1] * r[3] + a[2] * r[0],
-                           a[3] * r[2] + a[0] * r[1] - a[1] * r[0] + a[2] * r[3], a[3] * r[3] - a[0] * r[0] - a[1] * r[1] - a[2] * r[2]};
-    for (int k = 0; k < 4; ++k) q[k] = float(out[k]);
+    tools::rotate_joint_local(locals[size_t(j)], ax, ay, az, degrees);
   }
   Status solve() {
     return handle_transforms_from_joints(asset, locals.data(), locals.size(), worlds.data(), rotation_vectors.data(), handles.data(),
