@@ -54,6 +54,20 @@ inline offline::RoiSpec bar_roi(const std::vector<Eigen::Vector3d>& at) {
   return roi;
 }
 
+// The two-joint bar's skeleton: joint "a" at the origin, joint "b" (child of "a")
+// at z = 1 with the rest rotation `b_rest`, both with identity inverse binds.
+inline offline::Skeleton two_joint_skeleton(const Eigen::Quaterniond& b_rest) {
+  offline::Joint j0, j1;
+  j0.name = "a";
+  j1.name = "b";
+  j1.parent = 0;
+  j1.rest.translation = Eigen::Vector3d(0, 0, 1);
+  j1.rest.rotation = b_rest;
+  offline::Skeleton sk;
+  sk.joints = {j0, j1};
+  return sk;
+}
+
 // load_asset's Status for `bytes` (the asset, if any, destroyed again).
 inline Status load_status(const std::vector<uint8_t>& bytes) {
   Asset* a = nullptr;

@@ -245,13 +245,7 @@ TEST_CASE("skeleton: linear blend skinning checked by hand on a two-joint bar") 
   // 90 degrees about its local x (= world y after the rest roll):
   offline::SkinnedSample s;
   s.mesh = offline::make_bar(4, 3, 0.5, 2.0);
-  offline::Joint j0, j1;
-  j0.name = "a";
-  j1.name = "b";
-  j1.parent = 0;
-  j1.rest.translation = Eigen::Vector3d(0, 0, 1);
-  j1.rest.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ()));
-  s.rig.skeleton.joints = {j0, j1};
+  s.rig.skeleton = two_joint_skeleton(Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ())));
   for (uint32_t v = 0; v < s.mesh.positions.size(); ++v) {
     s.rig.weights.begin.push_back(uint32_t(s.rig.weights.joint.size()));
     s.rig.weights.joint.insert(s.rig.weights.joint.end(), {0, 1});

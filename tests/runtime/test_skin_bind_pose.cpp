@@ -68,14 +68,8 @@ BentBar bent_bar() {
   BentBar b;
   offline::SkinnedSample& s = b.s;
   s.mesh = offline::make_bar(4, 8, 0.5, 2.0);
-  offline::Joint j0, j1;
-  j0.name = "a";
-  j1.name = "b";
-  j1.parent = 0;
-  j1.rest.translation = Eigen::Vector3d(0, 0, 1);
-  j1.rest.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(50 * kPi / 180, Eigen::Vector3d::UnitX()));
-  j1.inverse_bind = Eigen::Affine3d(Eigen::Translation3d(0, 0, -1)).matrix();  // bound straight, at z = 1
-  s.rig.skeleton.joints = {j0, j1};
+  s.rig.skeleton = two_joint_skeleton(Eigen::Quaterniond(Eigen::AngleAxisd(50 * kPi / 180, Eigen::Vector3d::UnitX())));
+  s.rig.skeleton.joints[1].inverse_bind = Eigen::Affine3d(Eigen::Translation3d(0, 0, -1)).matrix();  // bound straight, at z = 1
   s.rig.bind_positions = s.mesh.positions;
   for (const Eigen::Vector3d& p : s.mesh.positions) {
     const double w1 = std::clamp(p.z() - 0.5, 0.0, 1.0);
