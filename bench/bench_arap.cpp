@@ -163,7 +163,7 @@ struct Row {
 };
 
 void print(const Row& r) {
-  std::printf("| %s | %.3f / %.2f | %.3f | %.4g |\n", r.what.c_str(), r.d.mean, r.d.max, r.ms, r.energy);
+  std::printf("| %s | %.4f / %.3f | %.3f | %.4g |\n", r.what.c_str(), r.d.mean, r.d.max, r.ms, r.energy);
   std::fflush(stdout);
 }
 
@@ -171,11 +171,13 @@ void print(const Row& r) {
 
 int main(int argc, char** argv) {
   int frames = 50;
-  bool quick = false;
+  bool quick = false, no_oracle = false, no_cgal = false;
   std::string only;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--quick")) quick = true;
+    else if (!std::strcmp(argv[i], "--no-oracle")) no_oracle = true;  // no oracle rows (the lrc and CGAL rows only)
+    else if (!std::strcmp(argv[i], "--no-cgal")) no_cgal = true;
     else if (!std::strcmp(argv[i], "--case") && i + 1 < argc) only = argv[++i];
   }
   std::vector<Case> cases;
@@ -260,14 +262,14 @@ int main(int argc, char** argv) {
         if (t.position_only && w == 0) measure("lrc today (translation only, A = I)" + tag, 0, false);
         measure((t.position_only ? "lrc one-shot, position-only (swing)" : "lrc one-shot") + tag, 0, t.position_only);
         for (uint32_t k : ks) {
-          if (is_bar && k != 1 && k != kRecommendedIterations && k != 10) continue;
+          if (is_bar && k != 1 && k != 2 && k != kRecommendedIterations && k != 10) continue;
           measure("lrc refined k=" + std::to_string(k) + tag, k, t.position_only);
         }
       }
       asset = assets[0];
 
 #if LRC_HAVE_CGAL
-      {
+      if (!no_cgal) {
         SurfaceMesh sm;
         std::vector<SurfaceMesh::Vertex_index> vd;
         for (const auto& p : cs.mesh.positions) vd.push_back(sm.add_vertex(Kernel::Point_3(p.x(), p.y(), p.z())));
@@ -311,7 +313,7 @@ int main(int argc, char** argv) {
         std::printf("| (CGAL preprocess, once) | | %.1f | |\n", pre_ms);
       }
 #endif
-      if (!is_bar || !quick) {
+      if ((!is_bar || !quick) && !no_oracle) {
         ArapOptions options;
         options.max_iterations = is_bar ? 200 : 2000;
         const auto t0 = Clock::now();

@@ -25,12 +25,26 @@
 
 namespace lrc::detail {
 
-// Rotation-fit steps per local step (fit_rotation): per free vertex, and per
-// position-only handle (one per handle, so it can afford to converge). Measured on
-// the armadillo arm pulled by position (docs/benchmarks.md): at k = 3, 1 / 2 / 3
-// steps reach ARAP energies 0.0233 / 0.0207 / 0.0198 (an exact polar step: 0.0188)
-// for ~14% more time from 1 to 3; 3 steps at k = 3 match 1 step at k = 5.
-constexpr int kRotationSteps = 3;
+// The local step fits each vertex's rotation with one Newton step from its warm
+// start (fit_rotations), and over-relaxes it: the rotation is turned on by
+// kOverRelaxation times that step, which over-relaxes the global step (below).
+// Measured (docs/benchmarks.md, "Refinement and position-only handles"): one Newton
+// step fits as well as three or more torque steps (cesium arm, k = 3: 0.0541 /
+// 0.0540 mean edge change with 2 / 1 Newton steps, 0.0543 with 3 torque steps) at
+// ~0.7x the iteration's time; over-relaxation 1.9 takes the cesium arm from 0.0540
+// to 0.0491 at k = 3 (the plain iteration needs k ~ 10 for that).
+//
+// Why over-relaxing the rotations over-relaxes the global step: the global step
+// x(M) = L_ff^-1 b(M) is linear in the M of the right-hand side, so x(M_warm +
+// omega (R - M_warm)) = x_warm + omega (x(R) - x_warm): the over-relaxed position
+// update of Gauss-Seidel-like alternations. With 0 < omega < 2 it still lowers the
+// energy: E(., R) is a quadratic with minimizer x(R), and x_warm + omega (x(R) -
+// x_warm) is as far from it as x_warm times |omega - 1| < 1, in its own metric. The
+// rotation R_warm turned on by omega times its step is that M to first order (the
+// second-order rest is what the monotone-energy tests bound).
+constexpr float kOverRelaxation = 1.9f;
+// Steps of the position-only handles' ring fit (fit_rotation, torque steps: one per
+// handle, so it can afford to converge).
 constexpr int kHandleRotationSteps = 16;
 // Vertices per lane-parallel rotation fit: one SSE register of floats, two of doubles.
 template <class T>
@@ -157,43 +171,60 @@ void fit_rotation(const Mat3<T>& s, Mat3<T>& r, int steps) {
   }
 }
 
-// fit_rotation on W vertices at once, structure of arrays (entry i of lane l:
-// s[i][l], row-major 3x3), written so that the compiler vectorizes over the lanes:
-// no early exit, a lane that has converged or would not improve keeps its r.
+// The local step's rotation fit on W vertices at once, structure of arrays (entry i
+// of lane l: s[i][l], row-major 3x3), written so that the compiler vectorizes over
+// the lanes (no branch: a lane that has converged or would not improve keeps its r).
+// One Newton step on tr(r^T s) along r <- Cay(w) r from the warm start r: with M =
+// s r^T, the gradient is tau = vee(M - M^T) (fit_rotation's torque) and the Hessian
+// H = tr(M) I - sym(M), so w = H^-1 tau; where H is not safely positive definite
+// (far from the fit, or a degenerate fan), fit_rotation's torque step w = tau /
+// tr(M). The step is taken only when it raises tr(r^T s) (so the plain alternation
+// stays monotone), and then over-relaxed: r <- Cay(omega w) r (kOverRelaxation;
+// omega = 1: the plain fit). Cay is the Cayley map (an exact rotation, no
+// trigonometry): Cay(2 v) = I + f (V + V^2), V = skew(v), f = 2 / (1 + |v|^2).
 template <class T, int W>
-void fit_rotations(const T (&s)[9][W], T (&r)[9][W], int steps) {
-  T trace[W];
+void fit_rotations(const T (&s)[9][W], T (&r)[9][W], T omega) {
   for (int l = 0; l < W; ++l) {
-    T t = 0;
-    for (int i = 0; i < 9; ++i) t += r[i][l] * s[i][l];  // tr(r^T s)
-    trace[l] = t;
+    T m[3][3];  // M = s r^T
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) m[i][j] = s[3 * i][l] * r[3 * j][l] + s[3 * i + 1][l] * r[3 * j + 1][l] + s[3 * i + 2][l] * r[3 * j + 2][l];
+    const T trace = m[0][0] + m[1][1] + m[2][2];  // tr(r^T s)
+    const T tau[3] = {m[2][1] - m[1][2], m[0][2] - m[2][0], m[1][0] - m[0][1]};
+    // The torque step; |w| <= 1e3 even where tr(r^T s) ~ 0, so nothing below overflows.
+    const T inv = T(0.5) / (std::fabs(trace) + T(1e-3) * (std::fabs(tau[0]) + std::fabs(tau[1]) + std::fabs(tau[2])) + T(1e-30));
+    const T h00 = trace - m[0][0], h11 = trace - m[1][1], h22 = trace - m[2][2];
+    const T h01 = T(-0.5) * (m[0][1] + m[1][0]), h02 = T(-0.5) * (m[0][2] + m[2][0]), h12 = T(-0.5) * (m[1][2] + m[2][1]);
+    const T a00 = h11 * h22 - h12 * h12, a01 = h02 * h12 - h01 * h22, a02 = h01 * h12 - h02 * h11;
+    const T a11 = h00 * h22 - h02 * h02, a12 = h01 * h02 - h00 * h12, a22 = h00 * h11 - h01 * h01;
+    const T det = h00 * a00 + h01 * a01 + h02 * a02;
+    // Positive definite (leading minors) and not near singular relative to its size.
+    // (A 0/1 blend, no branch, so that the lanes vectorize.)
+    const T nt = T((h00 > 0) & (a22 > 0) & (det > T(1e-6) * trace * trace * trace));
+    const T hi = T(0.5) * nt / (nt * det + (T(1) - nt));
+    const T ti = (T(1) - nt) * inv;
+    // v = w / 2: the Newton step H^-1 tau (adj(H) / det), else the torque step.
+    const T v0 = (a00 * tau[0] + a01 * tau[1] + a02 * tau[2]) * hi + tau[0] * ti;
+    const T v1 = (a01 * tau[0] + a11 * tau[1] + a12 * tau[2]) * hi + tau[1] * ti;
+    const T v2 = (a02 * tau[0] + a12 * tau[1] + a22 * tau[2]) * hi + tau[2] * ti;
+    const T vv = v0 * v0 + v1 * v1 + v2 * v2;
+    const T f = T(2) / (T(1) + vv);
+    // tr((Cay r)^T s) = sum_ij Cay_ij M_ij: the plain step's gain without forming Cay r.
+    const T next_trace = (T(1) + f * (v0 * v0 - vv)) * m[0][0] + f * (v0 * v1 - v2) * m[0][1] + f * (v0 * v2 + v1) * m[0][2] +
+                         f * (v1 * v0 + v2) * m[1][0] + (T(1) + f * (v1 * v1 - vv)) * m[1][1] + f * (v1 * v2 - v0) * m[1][2] +
+                         f * (v2 * v0 - v1) * m[2][0] + f * (v2 * v1 + v0) * m[2][1] + (T(1) + f * (v2 * v2 - vv)) * m[2][2];
+    // The over-relaxed step, or none (Cay(0) = I: r is kept exactly).
+    const T g = omega * T((vv > T(1e-12)) & (next_trace > trace));
+    const T u0 = g * v0, u1 = g * v1, u2 = g * v2;
+    const T uu = u0 * u0 + u1 * u1 + u2 * u2;
+    const T fu = T(2) / (T(1) + uu);
+    const T cay[9] = {T(1) + fu * (u0 * u0 - uu), fu * (u0 * u1 - u2), fu * (u0 * u2 + u1),
+                      fu * (u1 * u0 + u2), T(1) + fu * (u1 * u1 - uu), fu * (u1 * u2 - u0),
+                      fu * (u2 * u0 - u1), fu * (u2 * u1 + u0), T(1) + fu * (u2 * u2 - uu)};
+    T next[9];
+    for (int i = 0; i < 3; ++i)
+      for (int c = 0; c < 3; ++c) next[3 * i + c] = cay[3 * i] * r[c][l] + cay[3 * i + 1] * r[3 + c][l] + cay[3 * i + 2] * r[6 + c][l];
+    for (int i = 0; i < 9; ++i) r[i][l] = next[i];
   }
-  for (int step = 0; step < steps; ++step)
-    for (int l = 0; l < W; ++l) {
-      T tau[3] = {0, 0, 0};
-      for (int c = 0; c < 3; ++c) {
-        tau[0] += r[3 + c][l] * s[6 + c][l] - r[6 + c][l] * s[3 + c][l];
-        tau[1] += r[6 + c][l] * s[c][l] - r[c][l] * s[6 + c][l];
-        tau[2] += r[c][l] * s[3 + c][l] - r[3 + c][l] * s[c][l];
-      }
-      // |w| <= 1e3 even where tr(r^T s) ~ 0, so nothing below overflows (finite s in, finite r out).
-      const T inv = T(0.5) / (std::fabs(trace[l]) + T(1e-3) * (std::fabs(tau[0]) + std::fabs(tau[1]) + std::fabs(tau[2])) + T(1e-30));
-      const T v0 = tau[0] * inv, v1 = tau[1] * inv, v2 = tau[2] * inv;
-      const T vv = v0 * v0 + v1 * v1 + v2 * v2;
-      const T f = T(2) / (T(1) + vv);
-      const T cay[9] = {T(1) + f * (v0 * v0 - vv), f * (v0 * v1 - v2), f * (v0 * v2 + v1),
-                        f * (v1 * v0 + v2), T(1) + f * (v1 * v1 - vv), f * (v1 * v2 - v0),
-                        f * (v2 * v0 - v1), f * (v2 * v1 + v0), T(1) + f * (v2 * v2 - vv)};
-      T next[9];
-      for (int i = 0; i < 3; ++i)
-        for (int c = 0; c < 3; ++c) next[3 * i + c] = cay[3 * i] * r[c][l] + cay[3 * i + 1] * r[3 + c][l] + cay[3 * i + 2] * r[6 + c][l];
-      T next_trace = 0;
-      for (int i = 0; i < 9; ++i) next_trace += next[i] * s[i][l];
-      // A blend per lane (a = 0 or 1, no branch, so the lanes vectorize).
-      const T a = T((vv > T(1e-12)) & (next_trace > trace[l]));
-      for (int i = 0; i < 9; ++i) r[i][l] += a * (next[i] - r[i][l]);
-      trace[l] += a * (next_trace - trace[l]);
-    }
 }
 
 // Constrained vertices' transforms and displacements: identity and 0 on the fixed
@@ -226,7 +257,7 @@ void place_constrained(const RoiView<T>& roi, const RefineHandle<T>* handles, Ma
 // the others (a handle's interior: most of the armadillo hand's 542) have an
 // all-zero scratch and are skipped.
 template <class T>
-void fit_constrained(const RoiView<T>& roi, const RefineHandle<T>* handles, Mat3<T>* m) {
+void fit_constrained(const RoiView<T>& roi, const RefineHandle<T>* handles, Mat3<T>* m, T omega) {
   for (uint32_t k = roi.free_count; k < roi.vertex_count; ++k) {
     const uint32_t c = k - roi.free_count;
     const T* acc = roi.fan_scratch + 9 * size_t(c);
@@ -238,7 +269,10 @@ void fit_constrained(const RoiView<T>& roi, const RefineHandle<T>* handles, Mat3
     const uint32_t src = roi.constraint_source[c];
     Mat3<T> s = src == format::kNoHandle ? rest : mul(handles[src - roi.handle_begin].a, rest);
     for (int i = 0; i < 9; ++i) s.m[i] += acc[i];
-    fit_rotation(s, m[k], kRotationSteps);
+    T sl[9][1], rl[9][1];
+    for (int i = 0; i < 9; ++i) sl[i][0] = s.m[i], rl[i][0] = m[k].m[i];
+    fit_rotations<T, 1>(sl, rl, omega);
+    for (int i = 0; i < 9; ++i) m[k].m[i] = rl[i][0];
   }
 }
 
@@ -256,7 +290,7 @@ void fit_constrained(const RoiView<T>& roi, const RefineHandle<T>* handles, Mat3
 // move rigidly with c (the fixed set, c's own handle; a constrained vertex next to
 // another handle's is approximated so).
 template <class T, int L, bool Weighted>
-void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handles, Mat3<T>* m, const T* d) {
+void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handles, Mat3<T>* m, const T* d, T omega) {
   if (fit_handles)
     for (uint32_t h = 0; h < roi.handle_count; ++h) handles[h].covariance = Mat3<T>{{0, 0, 0, 0, 0, 0, 0, 0, 0}};
   const bool fans = Weighted && roi.fans;
@@ -301,22 +335,22 @@ void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_h
       }
       for (int i = 0; i < 9; ++i) sb[i][l] = s.m[i], rb[i][l] = m[k].m[i];
     }
-    fit_rotations<T, W>(sb, rb, kRotationSteps);
+    fit_rotations<T, W>(sb, rb, omega);
     for (uint32_t l = 0; l < lanes; ++l)
       for (int i = 0; i < 9; ++i) m[first + l].m[i] = rb[i][l];
   }
   if (fit_handles)
     for (uint32_t h = 0; h < roi.handle_count; ++h)
       if (handles[h].position_only) fit_rotation(handles[h].covariance, handles[h].a, kHandleRotationSteps);
-  if (fans) fit_constrained<T>(roi, handles, m);
+  if (fans) fit_constrained<T>(roi, handles, m, omega);
 }
 
 template <class T, int L>
-void local_step(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handles, Mat3<T>* m, const T* d) {
+void local_step(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handles, Mat3<T>* m, const T* d, T omega) {
   if (roi.edge_weights)
-    local_step_impl<T, L, true>(roi, handles, fit_handles, m, d);
+    local_step_impl<T, L, true>(roi, handles, fit_handles, m, d, omega);
   else
-    local_step_impl<T, L, false>(roi, handles, fit_handles, m, d);
+    local_step_impl<T, L, false>(roi, handles, fit_handles, m, d, omega);
 }
 
 // Before the first iteration: the free vertices' m must be rotations (the rotation

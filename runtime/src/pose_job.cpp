@@ -450,8 +450,9 @@ Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout
   if (view.fans)
     view.fan_scratch = reinterpret_cast<T*>(static_cast<uint8_t*>(job.workspace) + slices_for(job.asset, layout, s.index).fans);
   detail::start_rotations<T>(view, normalize, s.m);
+  const T omega = T(detail::kOverRelaxation);
   for (uint32_t it = 0; it < job.iterations; ++it) {
-    detail::local_step<T, kLanes<T>>(view, rh, any_position_only, s.m, s.x);
+    detail::local_step<T, kLanes<T>>(view, rh, any_position_only, s.m, s.x, omega);
     GuardInputs<T> g;
     if (any_position_only) detail::place_constrained<T, kLanes<T>>(view, rh, s.m, s.x, true);
     for (uint32_t k = s.nf; k < s.nv; ++k) {  // the guard's constrained inputs, as constrain() takes them

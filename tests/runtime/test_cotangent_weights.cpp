@@ -283,7 +283,7 @@ TEST_CASE("cotangent weights: corrupt EWGT and CFAN sections are rejected (corru
   }
 }
 
-TEST_CASE("cotangent weights: the CesiumMan arm at the recommended k: max within CGAL ARAP x10's, mean within x1.06, far below uniform; CGAL's own fixed point as k grows") {
+TEST_CASE("cotangent weights: the CesiumMan arm at the recommended k: mean at most CGAL ARAP x10's, max within x1.25, far below uniform; CGAL's own fixed point as k grows") {
   const std::string path = shared_mesh("cesium-man.glb");
   if (path.empty()) return;
   bench::CesiumArm arm;
@@ -295,13 +295,15 @@ TEST_CASE("cotangent weights: the CesiumMan arm at the recommended k: max within
   // same ROI and constraints: measured by lrc-bench-arap (docs/benchmarks.md), mean /
   // max relative edge-length change. CGAL fits the control vertices' rotations too;
   // so does the runtime on a cotangent bake (CFAN), and its fixed point is CGAL's
-  // (the fitted oracle converges to 0.050 / 0.28 and 0.097 / 0.52). Held at identity
-  // (before CFAN) the fixed point was 0.052 / 0.27 and 0.104 / 0.48: the 60 degree
-  // mean bound below (1.06 x 0.097 = 0.103) fails without the fitted rotations.
-  // At k = 5 the warm start has not quite arrived (0.052, 0.102); at k = 20 it has.
+  // (the fitted oracle converges to 0.0498 / 0.279 and 0.0973 / 0.517). Held at
+  // identity (before CFAN) the fixed point was 0.052 / 0.27 and 0.104 / 0.48: the
+  // mean bounds below fail without the fitted rotations. At k = 3 the over-relaxed
+  // iteration (arap_refine.hpp) gives 0.0491 / 0.289 and 0.0967 / 0.527 (the plain
+  // one 0.0540 / 0.255 and 0.1081 / 0.462: it needs k ~ 10); its max is above CGAL's
+  // own by 4% / 2%, within the issue's 1.25x. CGAL's figures to 4 digits, same run.
   const struct {
     double degrees, cgal_mean, cgal_max;
-  } targets[] = {{30, 0.050, 0.28}, {60, 0.097, 0.52}};
+  } targets[] = {{30, 0.0496, 0.279}, {60, 0.0974, 0.516}};
   for (const auto& t : targets) {
     HandleTransform h;
     const Eigen::Matrix3d r = bench::axis_angle(arm.axis, t.degrees);
@@ -313,11 +315,11 @@ TEST_CASE("cotangent weights: the CesiumMan arm at the recommended k: max within
     MESSAGE(t.degrees << " deg: k = " << kRecommendedIterations << ": cotangent " << d.mean << " / " << d.max << ", uniform " << du.mean
                       << " / " << du.max << "; k = 20: " << d20.mean << " / " << d20.max << " (CGAL ARAP x10 " << t.cgal_mean << " / "
                       << t.cgal_max << ")");
-    CHECK(d.mean <= 1.06 * t.cgal_mean);
-    CHECK(d.max <= t.cgal_max);
+    CHECK(d.mean <= t.cgal_mean);  // the issue's targets
+    CHECK(d.max <= 1.25 * t.cgal_max);
     CHECK(d.mean <= 0.7 * du.mean);
     CHECK(d.max <= 0.5 * du.max);
-    CHECK(d20.mean <= t.cgal_mean + 0.0015);  // CGAL's figures are rounded to 0.001
+    CHECK(d20.mean <= t.cgal_mean + 0.0015);  // the fixed point: 0.0498 (above CGAL's 10 iterations), 0.0973
     CHECK(d20.max <= 1.25 * t.cgal_max);
   }
 }

@@ -251,7 +251,7 @@ typedef struct lrc_pose_job {
 } lrc_pose_job;
 
 #define LRC_MAX_ITERATIONS 1000u
-#define LRC_RECOMMENDED_ITERATIONS 5u
+#define LRC_RECOMMENDED_ITERATIONS 3u
 
 /* Poses one instance: per ROI blends the handle transforms into per-vertex frames,
  * solves for positions with the ROI's Cholesky factor, then writes every render

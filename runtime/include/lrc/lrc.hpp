@@ -198,7 +198,7 @@ enum class Normalize : uint32_t {
 
 // PoseJob::iterations: at most this many; the recommended count is kRecommendedIterations.
 constexpr uint32_t kMaxIterations = 1000;
-constexpr uint32_t kRecommendedIterations = 5;
+constexpr uint32_t kRecommendedIterations = 3;
 
 // Bytes of caller workspace a PoseJob on `asset` needs (independent of the frame;
 // 0 for a null asset): per ROI vertex its displacement and frame transform (52
