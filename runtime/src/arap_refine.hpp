@@ -192,15 +192,22 @@ void fit_rotations(const T (&s)[9][W], T (&r)[9][W], T omega) {
     const T tau[3] = {m[2][1] - m[1][2], m[0][2] - m[2][0], m[1][0] - m[0][1]};
     // The torque step; |w| <= 1e3 even where tr(r^T s) ~ 0, so nothing below overflows.
     const T inv = T(0.5) / (std::fabs(trace) + T(1e-3) * (std::fabs(tau[0]) + std::fabs(tau[1]) + std::fabs(tau[2])) + T(1e-30));
-    const T h00 = trace - m[0][0], h11 = trace - m[1][1], h22 = trace - m[2][2];
-    const T h01 = T(-0.5) * (m[0][1] + m[1][0]), h02 = T(-0.5) * (m[0][2] + m[2][0]), h12 = T(-0.5) * (m[1][2] + m[2][1]);
+    // H and tau scaled by 1 / sum |M_ij| (the step is scale-free), so that the
+    // adjugate and determinant below neither overflow nor underflow: |entries| <= 3.
+    T norm = 0;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) norm += std::fabs(m[i][j]);
+    const T sc = T(1) / (norm + T(1e-30));
+    const T ts = trace * sc;
+    const T h00 = ts - m[0][0] * sc, h11 = ts - m[1][1] * sc, h22 = ts - m[2][2] * sc;
+    const T h01 = T(-0.5) * sc * (m[0][1] + m[1][0]), h02 = T(-0.5) * sc * (m[0][2] + m[2][0]), h12 = T(-0.5) * sc * (m[1][2] + m[2][1]);
     const T a00 = h11 * h22 - h12 * h12, a01 = h02 * h12 - h01 * h22, a02 = h01 * h12 - h02 * h11;
     const T a11 = h00 * h22 - h02 * h02, a12 = h01 * h02 - h00 * h12, a22 = h00 * h11 - h01 * h01;
     const T det = h00 * a00 + h01 * a01 + h02 * a02;
-    // Positive definite (leading minors) and not near singular relative to its size.
-    // (A 0/1 blend, no branch, so that the lanes vectorize.)
-    const T nt = T((h00 > 0) & (a22 > 0) & (det > T(1e-6) * trace * trace * trace));
-    const T hi = T(0.5) * nt / (nt * det + (T(1) - nt));
+    // Positive definite (leading minors) and not near singular (H's entries are at
+    // most 3 here). A 0/1 blend, no branch, so that the lanes vectorize.
+    const T nt = T((h00 > 0) & (a22 > 0) & (det > T(1e-6)));
+    const T hi = T(0.5) * sc * nt / (nt * det + (T(1) - nt));
     const T ti = (T(1) - nt) * inv;
     // v = w / 2: the Newton step H^-1 tau (adj(H) / det), else the torque step.
     const T v0 = (a00 * tau[0] + a01 * tau[1] + a02 * tau[2]) * hi + tau[0] * ti;

@@ -1,5 +1,6 @@
 // As-rigid-as-possible refinement (PoseJob::iterations) and position-only handles,
 // checked against the independent double-precision oracle (offline/arap_reference).
+#include "arap_refine.hpp"
 #include "lrc/lrc.h"
 #include "lrc/offline/arap_reference.hpp"
 #include "lrc/offline/import.hpp"
@@ -370,4 +371,109 @@ TEST_CASE("refine: lrc-pose --free-rotation --refine and --iterations pose like 
   const ToolRun bad = run_tool(tool, dir, quote(dir / "bar.lrc") + " --iterations -1 -o " + quote(dir / "out.obj"));
   CHECK(bad.code == 2);
   CHECK(bad.err.find("--iterations") != std::string::npos);
+}
+
+namespace {
+
+// One fit_rotations call on 8 float lanes: lane l gets covariance s_l and warm start r_l.
+void fit8(const std::vector<detail::Mat3<float>>& s, std::vector<detail::Mat3<float>>& r, float omega) {
+  float sb[9][8], rb[9][8];
+  for (int l = 0; l < 8; ++l)
+    for (int i = 0; i < 9; ++i) sb[i][l] = s[l].m[i], rb[i][l] = r[l].m[i];
+  detail::fit_rotations<float, 8>(sb, rb, omega);
+  for (int l = 0; l < 8; ++l)
+    for (int i = 0; i < 9; ++i) r[l].m[i] = rb[i][l];
+}
+
+detail::Mat3<float> to_mat3(const Eigen::Matrix3d& m) {
+  detail::Mat3<float> r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r(i, j) = float(m(i, j));
+  return r;
+}
+
+Eigen::Matrix3d to_eigen(const detail::Mat3<float>& m) {
+  Eigen::Matrix3d r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r(i, j) = m(i, j);
+  return r;
+}
+
+double angle_between(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return Eigen::AngleAxisd(a * b.transpose()).angle();
+}
+
+}  // namespace
+
+TEST_CASE("refine: the rotation fit's Newton step converges to the fan's rotation, over-relaxes by omega, and stays a rotation for any finite fan") {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto random_rotation = [&](double max_angle) {
+    Eigen::Vector3d axis(u(rng), u(rng), u(rng));
+    return Eigen::AngleAxisd(max_angle * std::fabs(u(rng)), axis.normalized()).toRotationMatrix();
+  };
+  // Fans S = R* P (P symmetric positive definite; flat: one eigenvalue ~0), warm
+  // starts up to 40 degrees off: the maximizer of tr(R^T S) is R*.
+  std::vector<Eigen::Matrix3d> target(8);
+  std::vector<detail::Mat3<float>> s(8), r(8), r0(8);
+  for (int l = 0; l < 8; ++l) {
+    target[l] = random_rotation(M_PI);
+    Eigen::Matrix3d q = random_rotation(M_PI);
+    const Eigen::Vector3d ev(1 + u(rng) * 0.5, 0.6 + 0.3 * u(rng), l % 2 ? 1e-4 : 0.3 + 0.2 * u(rng));
+    s[l] = to_mat3(target[l] * q * ev.asDiagonal() * q.transpose());
+    r[l] = r0[l] = to_mat3(random_rotation(40 * M_PI / 180) * target[l]);
+  }
+  // Plain steps (omega = 1): Newton's convergence, from 0.7 rad to 1e-3 in 2 steps
+  // (the torque step alone, H ~ tr(M) I, still leaves > 0.05 rad on the flat fans),
+  // then no worse: float tr(R^T S) resolves ~sqrt(eps) ~ 3e-4 rad on a flat fan's
+  // weak axes, where the step is no longer accepted.
+  double previous = 1e300;
+  for (int step = 1; step <= 3; ++step) {
+    fit8(s, r, 1.0f);
+    double worst = 0;
+    for (int l = 0; l < 8; ++l) worst = std::max(worst, angle_between(to_eigen(r[l]), target[l]));
+    MESSAGE("Newton step " << step << ": worst angle to the fan's rotation " << worst << " rad");
+    if (step == 1) CHECK(worst < 0.15);
+    if (step >= 2) CHECK(worst < 1e-3);
+    CHECK(worst <= previous);
+    previous = worst;
+  }
+  // Over-relaxed: the turn from the warm start is omega times the plain one, about the same axis.
+  std::vector<detail::Mat3<float>> plain = r0, relaxed = r0;
+  for (int l = 0; l < 8; ++l) {  // small steps (5 degrees off), where the first order holds
+    plain[l] = relaxed[l] = to_mat3(random_rotation(5 * M_PI / 180) * target[l]);
+  }
+  const std::vector<detail::Mat3<float>> warm = plain;
+  fit8(s, plain, 1.0f);
+  fit8(s, relaxed, detail::kOverRelaxation);
+  for (int l = 0; l < 8; ++l) {
+    const Eigen::AngleAxisd a(to_eigen(plain[l]) * to_eigen(warm[l]).transpose()), b(to_eigen(relaxed[l]) * to_eigen(warm[l]).transpose());
+    CHECK(b.angle() == doctest::Approx(detail::kOverRelaxation * a.angle()).epsilon(0.02));
+    CHECK(std::fabs(a.axis().dot(b.axis())) > 0.999);
+  }
+  // Any finite fan, tiny, huge, of rank 1 or 0: finite rotations out; a fan whose
+  // warm start is already its rotation keeps it bit for bit.
+  const double scales[] = {1e-30, 1e-12, 1, 1e12, 1e30};
+  for (double scale : scales) {
+    std::vector<detail::Mat3<float>> ss(8), rr(8);
+    for (int l = 0; l < 8; ++l) {
+      Eigen::Matrix3d m = to_eigen(s[l]);
+      if (l == 1) m = m.col(0) * m.col(0).transpose() / std::max(1e-30, m.col(0).norm());  // rank 1
+      if (l == 2) m.setZero();
+      if (l == 3) m = -m;  // the worst warm start: tr(R^T S) < 0
+      ss[l] = to_mat3(m * scale);
+      rr[l] = r0[l];
+    }
+    fit8(ss, rr, detail::kOverRelaxation);
+    for (int l = 0; l < 8; ++l) {
+      const Eigen::Matrix3d m = to_eigen(rr[l]);
+      CAPTURE(scale);
+      CAPTURE(l);
+      REQUIRE(m.allFinite());
+      CHECK((m.transpose() * m - Eigen::Matrix3d::Identity()).norm() < 1e-5);
+      CHECK(m.determinant() > 0.99999);
+    }
+    // The zero fan improves nothing: its lane keeps the warm start exactly.
+    CHECK(std::memcmp(rr[2].m, r0[2].m, sizeof rr[2].m) == 0);
+  }
 }
