@@ -3,14 +3,16 @@
 // local/global alternations need nothing new in the asset:
 //   local:  per free vertex, R_i <- the rotation fitting its rest edge fan to the
 //           current one, i.e. maximizing tr(R^T S_i) with the edge-fan covariance
-//           S_i = sum_j (x_j - x_i) e_ij^T, warm-started from R_i (fit_rotation);
+//           S_i = sum_j (x_j - x_i) e_ij^T: one Newton step from R_i, over-relaxed
+//           (fit_rotations, kOverRelaxation);
 //           position-only handles refit their rotation to their one-ring and are
 //           placed again;
 //   global: the position right-hand side with M_i := R_i, then the same forward
 //           and back substitution with the ROI's factor of L_ff (pose_job.cpp's
 //           rhs() and substitute(): this file has the local step only).
-// Each step lowers the ARAP energy (the rotation step only accepts improvements,
-// the global step is its exact minimizer), so refinement is monotone.
+// The plain alternation lowers the ARAP energy at each step (the rotation step only
+// accepts improvements, the global step is its exact minimizer); the over-relaxed
+// one keeps that to first order (below), and the tests check it on real meshes.
 //
 // Everything works on the runtime's solve vector: per ROI vertex k the displacement
 // d_k = x_k - x_k_rest in `L` lanes (4 for float, 3 for double), free vertices first.
@@ -30,9 +32,10 @@ namespace lrc::detail {
 // kOverRelaxation times that step, which over-relaxes the global step (below).
 // Measured (docs/benchmarks.md, "Refinement and position-only handles"): one Newton
 // step fits as well as three or more torque steps (cesium arm, k = 3: 0.0541 /
-// 0.0540 mean edge change with 2 / 1 Newton steps, 0.0543 with 3 torque steps) at
-// ~0.7x the iteration's time; over-relaxation 1.9 takes the cesium arm from 0.0540
-// to 0.0491 at k = 3 (the plain iteration needs k ~ 10 for that).
+// 0.0540 mean edge change with 2 / 1 Newton steps, 0.0543 with 3 torque steps) for
+// about the same instructions, and faster (bar-10k: 0.90 against 1.00 ms per
+// iteration); over-relaxation 1.9 takes the cesium arm from 0.0540 to 0.0491 at
+// k = 3 (the plain iteration needs k ~ 10 for that; 1.7 / 1.8 give 0.0504 / 0.0498).
 //
 // Why over-relaxing the rotations over-relaxes the global step: the global step
 // x(M) = L_ff^-1 b(M) is linear in the M of the right-hand side, so x(M_warm +

@@ -433,8 +433,10 @@ bool solution_plausible(const RoiSolve<T>& s, const GuardInputs<T>& g) {
 
 // As-rigid-as-possible refinement from the LRC solution (lrc-math.md §4c): each
 // iteration fits the free vertices' rotations (and position-only handles') to the
-// current solution (arap_refine.hpp), places the position-only handles again, then
-// the same right-hand side and substitution with M := R, and the same guard.
+// current solution (arap_refine.hpp: one Newton step each, over-relaxed by
+// kOverRelaxation, which over-relaxes the position update), places the position-only
+// handles again, then the same right-hand side and substitution with M := R, and the
+// same guard.
 template <class T>
 Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout, bool normalize) {
   detail::RefineHandle<T>* rh =
