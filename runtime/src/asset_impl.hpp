@@ -1,6 +1,7 @@
 // The loaded asset: one allocation holding this struct, a copy of the file,
-// (for double assets) float rest positions and the rest-edge table. Every pointer below points into that
-// allocation and was checked by load_asset() before the struct was published.
+// (for double assets) float rest positions, the rest-edge table and the factor's
+// supernode partition. Every pointer below points into that allocation and was
+// checked (or derived from checked data) by load_asset() before the struct was published.
 #pragma once
 
 #include "lrc/format.hpp"
@@ -28,6 +29,12 @@ struct Asset {
   const uint32_t* factor_columns;
   const uint32_t* factor_rows;
   const void* factor_values;        // scalar[factor_nonzeros]
+  // The factor's supernode partition (cholesky_solve.hpp, find_supernodes), derived at
+  // load from the checked CSC arrays, after the rest-edge table in the one allocation:
+  // ROI r's runs start at supernode_first[free_begin + r + s], s = 0 .. supernode_count[r]
+  // (the last entry is free_count), indexed like factor_columns.
+  const uint32_t* supernode_first;
+  const uint32_t* supernode_count;  // u32[roi_count]
   const void* weights;              // scalar[weight_total]
   const float* rest_normals;        // float[3 * vertex_count]
   const uint32_t* dirty_faces;

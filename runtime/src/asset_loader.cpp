@@ -2,6 +2,7 @@
 // Order: header, section table, checksum, counts, then each table's indices and
 // the factor's structure. A checksum-valid but inconsistent file is still rejected.
 #include "asset_impl.hpp"
+#include "cholesky_solve.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -626,20 +627,43 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc
   return check_render_attributes(a, sections, alloc);
 }
 
-// Bytes of the rest-edge table for the COUNTS section that the (unchecked) file
-// names, 0 when it names none readable; parse() validates everything afterwards.
-size_t rest_edge_bytes(const uint8_t* data, size_t size, const format::Header& h) {
-  if (size < sizeof(format::Header) || (h.scalar_size != 4 && h.scalar_size != 8) || h.section_count > format::kSectionCount) return 0;
-  if (sizeof(format::Header) + uint64_t(h.section_count) * sizeof(format::SectionEntry) > size) return 0;
+// The COUNTS section that the (unchecked) file names, all zero when it names none
+// readable; parse() validates everything afterwards.
+Counts peek_counts(const uint8_t* data, size_t size, const format::Header& h) {
+  Counts c{};
+  if (size < sizeof(format::Header) || (h.scalar_size != 4 && h.scalar_size != 8) || h.section_count > format::kSectionCount) return c;
+  if (sizeof(format::Header) + uint64_t(h.section_count) * sizeof(format::SectionEntry) > size) return c;
   for (uint32_t s = 0; s < h.section_count; ++s) {
     format::SectionEntry e;
     std::memcpy(&e, data + sizeof(format::Header) + s * sizeof e, sizeof e);
     if (e.tag != format::kCounts || e.size != sizeof(Counts) || e.offset > size || e.size > size - e.offset) continue;
-    Counts c;
     std::memcpy(&c, data + e.offset, sizeof c);
-    return c.adjacency_total > size ? 0 : size_t(3 * c.adjacency_total * h.scalar_size);
+    return c;
   }
-  return 0;
+  return c;
+}
+
+// Bytes of the rest-edge table for those counts (0 for counts no file of `size` can hold).
+size_t rest_edge_bytes(const Counts& c, size_t size, const format::Header& h) {
+  return c.adjacency_total > size ? 0 : size_t(3 * c.adjacency_total * h.scalar_size);
+}
+
+// Bytes of the supernode partition: per ROI free_count + 1 run starts (at worst) and
+// a run count; 0 for counts no file of `size` can hold (FCOL alone holds
+// free_total + roi_count words).
+size_t supernode_bytes(const Counts& c, size_t size) {
+  const uint64_t words = uint64_t(c.free_total) + 2 * uint64_t(c.roi_count);
+  return 4 * words > size ? 0 : size_t(4 * words);
+}
+
+// Per ROI, the supernode partition of its checked factor (find_supernodes) into
+// first[free_begin + r ..] and count[r].
+void fill_supernodes(const Asset& a, uint32_t* first, uint32_t* count) {
+  for (uint32_t r = 0; r < a.counts->roi_count; ++r) {
+    const RoiRecord& roi = a.rois[r];
+    count[r] = detail::find_supernodes(a.factor_columns + roi.free_begin + r, a.factor_rows + roi.factor_begin, roi.free_count,
+                                       detail::kMaxSupernodeWidth, first + roi.free_begin + r);
+  }
 }
 
 // Per adjacency entry k -> j of every ROI, the rest edge x_j_rest - x_k_rest in the
@@ -672,7 +696,8 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   if (size > kMaxAssetBytes) return Status::bad_header;
   const Allocator alloc = resolve(allocator);
 
-  // One allocation: [Asset | file bytes | float rest positions (double assets)].
+  // One allocation: [Asset | file bytes | float rest positions (double assets) |
+  // rest edges | supernode partition].
   const size_t head = align_up(sizeof(Asset), 64);
   const size_t file_part = align_up(size, 64);
   // Double assets get a float copy of the rest positions; its size is only known
@@ -683,8 +708,11 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   const size_t extra = peek.scalar_size == 8 ? align_up(size / 2 + 64, 64) : 0;
   // The refinement's rest-edge table (3 scalars per adjacency entry), sized from the
   // file's own counts (parse() checks them; a table it would refuse gets nothing).
-  const size_t edges_part = align_up(rest_edge_bytes(static_cast<const uint8_t*>(data), size, peek), 64);
-  const size_t total = head + file_part + extra + edges_part;
+  const Counts peeked = peek_counts(static_cast<const uint8_t*>(data), size, peek);
+  const size_t edges_part = align_up(rest_edge_bytes(peeked, size, peek), 64);
+  // The factor's supernode partition, likewise sized from the peeked counts.
+  const size_t supernode_part = align_up(supernode_bytes(peeked, size), 64);
+  const size_t total = head + file_part + extra + edges_part + supernode_part;
   void* block = alloc.allocate(total, 64, alloc.user);
   if (!block) return Status::out_of_memory;
   uint8_t* base = static_cast<uint8_t*>(block);
@@ -720,6 +748,15 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   else
     fill_rest_edges<float>(*a, static_cast<float*>(edges));
   a->rest_edges = edges;
+  if (4 * (uint64_t(a->counts->free_total) + 2 * uint64_t(a->counts->roi_count)) > supernode_part) {  // as above: cannot happen
+    a->~Asset();
+    alloc.deallocate(block, alloc.user);
+    return Status::bad_section_table;
+  }
+  uint32_t* supernodes = reinterpret_cast<uint32_t*>(base + head + file_part + extra + edges_part);
+  fill_supernodes(*a, supernodes + a->counts->roi_count, supernodes);
+  a->supernode_count = supernodes;
+  a->supernode_first = supernodes + a->counts->roi_count;
   *out = a;
   return Status::ok;
 }

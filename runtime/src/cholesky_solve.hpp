@@ -128,4 +128,186 @@ inline void cholesky_solve4(const uint32_t* col, const uint32_t* row, const floa
   }
 }
 
+// ---------------------------------------------------------------------------------
+// Supernodal form of the same substitution. A supernode is a run of consecutive
+// columns c0 .. c0+w-1 whose structures nest: column c's rows below its diagonal are
+// exactly column c+1's rows (its diagonal included). The CSC values of such a run
+// are then a dense trapezoid in column-major order: column c0+j holds its diagonal,
+// the w-1-j rows c0+j+1 .. c0+w-1 of the block, then the rows R below the block,
+// which every column of the run shares and which are the tail of the last column's
+// row list. So a supernode's substitution reads each row index of R once (not w
+// times) and loads and stores each x row of R once (not w times). The loader
+// derives the partition from the checked CSC arrays (find_supernodes below); no
+// file-format change.
+//
+// Operation order. The forward pass is cholesky_solve4's exactly: every x row gets
+// its updates in column order, one broadcast multiply and one subtract each, so it
+// gives the same bits. The back pass of a run of width w >= 2 keeps one accumulator
+// per column (w independent chains instead of cholesky_solve4's two): first the
+// rows R in increasing order, then the block's rows c0+w-1 down to c0+j+1, then the
+// multiply by the reciprocal diagonal; a width-1 run is cholesky_solve4's column
+// body (two accumulators). So the back pass rounds differently from
+// cholesky_solve4's (the last bits of a solution), alike on every target: SSE2,
+// NEON and scalar share this order through the f4_* helpers.
+
+// Widest run the kernels take: wider nested runs are cut into runs of this width
+// (a cut run still nests). Measured (docs/benchmarks.md, lrc-bench-pose --widths):
+// cuts at 2 to 4 are slower, 6 to 16 time alike within noise; at 8 a run's W rows
+// and value pointers stay in registers.
+inline constexpr uint32_t kMaxSupernodeWidth = 8;
+
+// The supernode partition of an n-column factor in the layout above (col[0..n],
+// row[0..col[n]) already checked: col increasing, the diagonal first in each
+// column, rows increasing and < n). Writes first[0] = 0 < first[1] < ... <
+// first[count] = n (room for n + 1 entries) and returns count. Runs are at most
+// `max_width` (1 .. kMaxSupernodeWidth) columns wide.
+inline uint32_t find_supernodes(const uint32_t* col, const uint32_t* row, uint32_t n, uint32_t max_width, uint32_t* first) {
+  uint32_t count = 0;
+  first[0] = 0;
+  for (uint32_t c = 1; c < n; ++c) {
+    const uint32_t len = col[c + 1] - col[c];
+    bool nested = c - first[count] < max_width && col[c] - col[c - 1] == len + 1;
+    for (uint32_t k = 0; nested && k < len; ++k) nested = row[col[c - 1] + 1 + k] == row[col[c] + k];
+    if (!nested) first[++count] = c;
+  }
+  first[++count] = n;
+  return count;
+}
+
+namespace sn {
+
+// Width 1: cholesky_solve4's column bodies.
+inline void forward4_1(const uint32_t* col, const uint32_t* row, const float* val, uint32_t c, float* x) {
+  const uint32_t begin = col[c], end = col[c + 1];
+  const F4 y = f4_mul(f4_load(x + 4 * size_t(c)), f4_set1(1.0f / val[begin]));
+  f4_store(x + 4 * size_t(c), y);
+  for (uint32_t e = begin + 1; e < end; ++e) {
+    float* xr = x + 4 * size_t(row[e]);
+    f4_store(xr, f4_sub(f4_load(xr), f4_mul(f4_set1(val[e]), y)));
+  }
+}
+
+inline void backward4_1(const uint32_t* col, const uint32_t* row, const float* val, uint32_t c, float* x) {
+  const uint32_t begin = col[c], end = col[c + 1];
+  F4 a = f4_load(x + 4 * size_t(c)), b = f4_zero();
+  uint32_t e = begin + 1;
+  for (; e + 1 < end; e += 2) {
+    a = f4_sub(a, f4_mul(f4_set1(val[e]), f4_load(x + 4 * size_t(row[e]))));
+    b = f4_sub(b, f4_mul(f4_set1(val[e + 1]), f4_load(x + 4 * size_t(row[e + 1]))));
+  }
+  if (e < end) a = f4_sub(a, f4_mul(f4_set1(val[e]), f4_load(x + 4 * size_t(row[e]))));
+  f4_store(x + 4 * size_t(c), f4_mul(f4_add(a, b), f4_set1(1.0f / val[begin])));
+}
+
+// A run c0 .. c0+W-1: its columns' values v[j] = val + col[c0 + j] (v[j][0] the
+// diagonal, v[j][i - j] the block row c0+i, v[j][W - j + t] the shared row r[t]).
+template <int W>
+struct Run {
+  const float* v[W];
+  const uint32_t* r;  // the m shared rows below the block
+  uint32_t c0, m;
+  Run(const uint32_t* col, const uint32_t* row, const float* val, uint32_t first) : c0(first) {
+    for (int j = 0; j < W; ++j) v[j] = val + col[c0 + uint32_t(j)];
+    const uint32_t t0 = col[c0 + W - 1] + 1;
+    r = row + t0, m = col[c0 + W] - t0;
+  }
+};
+
+// The dense triangle of the forward pass, column by column, y in place.
+template <int W>
+inline void forward_triangle(const Run<W>& run, F4* y) {
+  for (int j = 0; j < W; ++j) {
+    y[j] = f4_mul(y[j], f4_set1(1.0f / run.v[j][0]));
+    for (int i = j + 1; i < W; ++i) y[i] = f4_sub(y[i], f4_mul(f4_set1(run.v[j][i - j]), y[j]));
+  }
+}
+
+// The dense triangle of the back pass: a[j] holds x[c0+j] minus the shared rows'
+// terms; each a[i], once solved (i from the last down), is subtracted from every
+// a[j], j < i (so a[j] takes the block's rows in decreasing order).
+template <int W>
+inline void backward_triangle(const Run<W>& run, F4* a) {
+  for (int i = W; i-- > 0;) {
+    a[i] = f4_mul(a[i], f4_set1(1.0f / run.v[i][0]));
+    for (int j = 0; j < i; ++j) a[j] = f4_sub(a[j], f4_mul(f4_set1(run.v[j][i - j]), a[i]));
+  }
+}
+
+// Runs of width W >= 2 on 4-lane rows: per shared row one load, W broadcast
+// updates, one store (forward); W accumulators, one load per shared row (back).
+template <int W>
+inline void forward4(const Run<W>& run, float* x) {
+  F4 y[W];
+  for (int j = 0; j < W; ++j) y[j] = f4_load(x + 4 * size_t(run.c0 + uint32_t(j)));
+  forward_triangle(run, y);
+  for (int j = 0; j < W; ++j) f4_store(x + 4 * size_t(run.c0 + uint32_t(j)), y[j]);
+  for (uint32_t t = 0; t < run.m; ++t) {
+    float* xr = x + 4 * size_t(run.r[t]);
+    F4 a = f4_load(xr);
+    for (int j = 0; j < W; ++j) a = f4_sub(a, f4_mul(f4_set1(run.v[j][uint32_t(W - j) + t]), y[j]));
+    f4_store(xr, a);
+  }
+}
+
+template <int W>
+inline void backward4(const Run<W>& run, float* x) {
+  F4 a[W];
+  for (int j = 0; j < W; ++j) a[j] = f4_load(x + 4 * size_t(run.c0 + uint32_t(j)));
+  for (uint32_t t = 0; t < run.m; ++t) {
+    const F4 xr = f4_load(x + 4 * size_t(run.r[t]));
+    for (int j = 0; j < W; ++j) a[j] = f4_sub(a[j], f4_mul(f4_set1(run.v[j][uint32_t(W - j) + t]), xr));
+  }
+  backward_triangle(run, a);
+  for (int j = 0; j < W; ++j) f4_store(x + 4 * size_t(run.c0 + uint32_t(j)), a[j]);
+}
+
+template <int W>
+inline void forward_w(const uint32_t* col, const uint32_t* row, const float* val, uint32_t c0, float* x) {
+  forward4(Run<W>(col, row, val, c0), x);
+}
+
+template <int W>
+inline void backward_w(const uint32_t* col, const uint32_t* row, const float* val, uint32_t c0, float* x) {
+  backward4(Run<W>(col, row, val, c0), x);
+}
+
+}  // namespace sn
+
+// One run's forward / back substitution, by its width (1 .. kMaxSupernodeWidth).
+inline void forward_run4(const uint32_t* col, const uint32_t* row, const float* val, uint32_t c0, uint32_t width, float* x) {
+  static_assert(kMaxSupernodeWidth == 8, "the switches below cover widths 1 .. 8");
+  switch (width) {
+    case 1: sn::forward4_1(col, row, val, c0, x); break;
+    case 2: sn::forward_w<2>(col, row, val, c0, x); break;
+    case 3: sn::forward_w<3>(col, row, val, c0, x); break;
+    case 4: sn::forward_w<4>(col, row, val, c0, x); break;
+    case 5: sn::forward_w<5>(col, row, val, c0, x); break;
+    case 6: sn::forward_w<6>(col, row, val, c0, x); break;
+    case 7: sn::forward_w<7>(col, row, val, c0, x); break;
+    default: sn::forward_w<8>(col, row, val, c0, x); break;  // find_supernodes() makes no wider run
+  }
+}
+
+inline void backward_run4(const uint32_t* col, const uint32_t* row, const float* val, uint32_t c0, uint32_t width, float* x) {
+  switch (width) {
+    case 1: sn::backward4_1(col, row, val, c0, x); break;
+    case 2: sn::backward_w<2>(col, row, val, c0, x); break;
+    case 3: sn::backward_w<3>(col, row, val, c0, x); break;
+    case 4: sn::backward_w<4>(col, row, val, c0, x); break;
+    case 5: sn::backward_w<5>(col, row, val, c0, x); break;
+    case 6: sn::backward_w<6>(col, row, val, c0, x); break;
+    case 7: sn::backward_w<7>(col, row, val, c0, x); break;
+    default: sn::backward_w<8>(col, row, val, c0, x); break;
+  }
+}
+
+// The substitution by supernodes: `first[0..count]` from find_supernodes() on the
+// same col / row arrays (n = first[count]). With every column its own run (first[k]
+// = k) it runs cholesky_solve4's operations exactly.
+inline void cholesky_solve4_supernodal(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
+                                       uint32_t count, float* x) {
+  for (uint32_t s = 0; s < count; ++s) forward_run4(col, row, val, first[s], first[s + 1] - first[s], x);
+  for (uint32_t s = count; s-- > 0;) backward_run4(col, row, val, first[s], first[s + 1] - first[s], x);
+}
+
 }  // namespace lrc::detail

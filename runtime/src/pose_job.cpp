@@ -409,14 +409,16 @@ void rhs(const RoiSolve<T>& s, GuardInputs<T>& g) {
     rhs_impl<T, false>(s, g);
 }
 
-// Forward and back substitution with the ROI's Cholesky factor L L^T = L_ff.
+// Forward and back substitution with the ROI's Cholesky factor L L^T = L_ff (float:
+// by the loader's supernode partition).
 template <class T>
 void substitute(const Asset* a, const RoiSolve<T>& s) {
   const uint32_t* col = a->factor_columns + s.roi.free_begin + s.index;
   const uint32_t* row = a->factor_rows + s.roi.factor_begin;
   const T* val = static_cast<const T*>(a->factor_values) + s.roi.factor_begin;
   if constexpr (kLanes<T> == 4)
-    detail::cholesky_solve4(col, row, val, s.nf, s.x);
+    detail::cholesky_solve4_supernodal(col, row, val, a->supernode_first + s.roi.free_begin + s.index, a->supernode_count[s.index],
+                                       s.x);
   else
     detail::cholesky_solve3(col, row, val, s.nf, s.x);
 }
@@ -785,7 +787,8 @@ Status solve_roi_batch_float(const PoseJob* jobs, uint32_t count, uint32_t roi) 
       active[na++] = i;
     }
     detail::cholesky_solve4_many(a->factor_columns + rec.free_begin + roi, a->factor_rows + rec.factor_begin,
-                                 static_cast<const float*>(a->factor_values) + rec.factor_begin, rec.free_count, x, na);
+                                 static_cast<const float*>(a->factor_values) + rec.factor_begin,
+                                 a->supernode_first + rec.free_begin + roi, a->supernode_count[roi], x, na);
     for (uint32_t k = 0; k < na; ++k) {
       const PoseJob& job = jobs[active[k]];
       const RoiSolve<float> s(job, roi, layout, slices_for(a, layout, roi));
