@@ -5,9 +5,10 @@
 //      (tools::PoseCrowd, the same code as lrc-pose --instances N --threads T);
 //   2. the batched substitution (cholesky_solve_batch.hpp): B instances of one ROI
 //      substituted in one pass over the factor (3 B right-hand sides per factor
-//      entry read), each in its own vector, against B separate cholesky_solve4
-//      calls on the same factor; and in table 1, "batched" rows: the crowd posed
-//      through PoseJob::solve_roi_batch (8 instances per pass over the factor).
+//      entry read), each in its own vector, against B separate
+//      cholesky_solve4_supernodal calls on the same factor; and in table 1,
+//      "batched" rows: the crowd posed through PoseJob::solve_roi_batch (8
+//      instances per pass over the factor).
 // Cases: the 40k bar of lrc-bench-pose (8 instances), armadillo-43k (8 instances)
 // and the cactus character (5,261 vertices, its survey ROI cactus.sel: 64 instances).
 // Usage: lrc-bench-crowd [--frames N] [--threads-max T] [--quick]
@@ -53,6 +54,8 @@ void batch_row(const char* name, const Asset* asset, int frames) {
   const uint32_t* col = asset->factor_columns + roi.free_begin;
   const uint32_t* row = asset->factor_rows + roi.factor_begin;
   const float* val = static_cast<const float*>(asset->factor_values) + roi.factor_begin;
+  const uint32_t* first = asset->supernode_first + roi.free_begin;  // the loader's supernode partition
+  const uint32_t count = asset->supernode_count[0];
   std::vector<float*> separate(B), batched(B);  // each instance its own vector, as in its own workspace
   for (int b = 0; b < B; ++b) {
     separate[size_t(b)] = static_cast<float*>(std::aligned_alloc(64, (size_t(16) * n + 63) / 64 * 64));
@@ -65,9 +68,9 @@ void batch_row(const char* name, const Asset* asset, int frames) {
   // The right-hand sides are solved in place again and again: values stay finite
   // (each pass is a linear map), and both variants do the same arithmetic per lane.
   const double sep_ms = median_ms(frames, [&] {
-    for (int b = 0; b < B; ++b) detail::cholesky_solve4(col, row, val, n, separate[size_t(b)]);
+    for (int b = 0; b < B; ++b) detail::cholesky_solve4_supernodal(col, row, val, first, count, separate[size_t(b)]);
   });
-  const double bat_ms = median_ms(frames, [&] { detail::cholesky_solve4_batch<B>(col, row, val, n, batched.data()); });
+  const double bat_ms = median_ms(frames, [&] { detail::cholesky_solve4_batch<B>(col, row, val, first, count, batched.data()); });
   // Same bits? Both ran the same number of in-place solves on the same inputs.
   bool same = true;
   for (int b = 0; b < B && same; ++b)

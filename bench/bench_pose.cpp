@@ -32,6 +32,7 @@
 using namespace lrc;
 using namespace lrc::offline;
 using lrc::bench::roi_above;
+using lrc::format::RoiRecord;
 
 namespace {
 
@@ -93,6 +94,57 @@ double read_bandwidth() {
   return double(n * sizeof(float)) / (ms * 1e-3);
 }
 
+// The bytes the asset's substitution (supernodal partition as loaded) reads per pass,
+// counted as the 64-byte lines it touches: the column starts, the partition, every
+// value, and of the row indices only those it reads (all of a width-1 run's; the
+// shared rows below the block, once, of a wider run), so the gaps between the rows
+// read count only where they are shorter than a line.
+double solve_bytes(const Asset& a) {
+  const RoiRecord& roi = a.rois[0];
+  const uint32_t* col = a.factor_columns + roi.free_begin;
+  const uint32_t* first = a.supernode_first + roi.free_begin;
+  const uint32_t count = a.supernode_count[0];
+  const auto lines = [](uint64_t bytes) { return double((bytes + 63) / 64 * 64); };
+  double bytes = lines(4 * (uint64_t(roi.free_count) + 1)) + lines(4 * (uint64_t(count) + 1)) + lines(4 * uint64_t(col[roi.free_count]));
+  uint64_t last_line = ~uint64_t(0), row_lines = 0;
+  for (uint32_t s = 0; s < count; ++s) {
+    const uint32_t t0 = col[first[s + 1] - 1] + 1, t1 = col[first[s + 1]];  // rows the kernel reads
+    for (uint64_t l = uint64_t(t0) * 4 / 64; t1 > t0 && l <= (uint64_t(t1) * 4 - 1) / 64; ++l)
+      if (l != last_line) ++row_lines, last_line = l;
+  }
+  return bytes + 64 * double(row_lines);
+}
+
+// Widths of the factor's nested runs, uncut: "runs / columns / % of entries" per width class.
+std::string width_histogram(const Asset& a) {
+  const RoiRecord& roi = a.rois[0];
+  const uint32_t n = roi.free_count;
+  const uint32_t* col = a.factor_columns + roi.free_begin;
+  std::vector<uint32_t> first(size_t(n) + 1);
+  const uint32_t count = detail::find_supernodes(col, a.factor_rows + roi.factor_begin, n, n, first.data());
+  const uint32_t limits[] = {1, 2, 3, 4, 8, 16, 32, 64, ~0u};
+  const char* names[] = {"1", "2", "3", "4", "5-8", "9-16", "17-32", "33-64", ">64"};
+  uint64_t runs[9] = {}, cols[9] = {}, entries[9] = {};
+  uint32_t widest = 0;
+  for (uint32_t s = 0; s < count; ++s) {
+    const uint32_t w = first[s + 1] - first[s];
+    widest = std::max(widest, w);
+    int k = 0;
+    while (w > limits[k]) ++k;
+    ++runs[k], cols[k] += w, entries[k] += col[first[s + 1]] - col[first[s]];
+  }
+  std::string out = std::to_string(count) + " runs over " + std::to_string(n) + " columns (mean " +
+                    std::to_string(double(n) / double(count)).substr(0, 4) + ", widest " + std::to_string(widest) + "):";
+  for (int k = 0; k < 9; ++k)
+    if (runs[k]) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, " w %s: %llu / %llu / %.1f%%;", names[k], (unsigned long long)runs[k], (unsigned long long)cols[k],
+                    100.0 * double(entries[k]) / double(col[n]));
+      out += buf;
+    }
+  return out;
+}
+
 struct Case {
   std::string name;
   Mesh mesh;
@@ -102,18 +154,20 @@ struct Case {
 }  // namespace
 
 const char* const kBenchPoseUsage =
-    "usage: lrc-bench-pose [--frames N] [--quick] [--case NAME-PART] [--order amd|nd|both] [--no-eigen] | --help | --version";
+    "usage: lrc-bench-pose [--frames N] [--quick] [--case NAME-PART] [--order amd|nd|both] [--no-eigen] [--widths] | --help | --version";
 
 int main(int argc, char** argv) {
   int frames = 100;
   bool quick = false;
   std::string only_case, order = "both";
+  bool widths_sweep = false;  // --widths: the solve with the partition cut at 1, 2, ... columns, printed after the table
   bool with_eigen = true;  // --no-eigen: skip the two-factor baseline (e.g. for a quick run under a cache simulator)
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--case") && i + 1 < argc) only_case = argv[++i];
     else if (!std::strcmp(argv[i], "--order") && i + 1 < argc) order = argv[++i];
     else if (!std::strcmp(argv[i], "--no-eigen")) with_eigen = false;
+    else if (!std::strcmp(argv[i], "--widths")) widths_sweep = true;
     else if (!std::strcmp(argv[i], "--quick")) quick = true;
     else if (!std::strcmp(argv[i], "--version")) return std::fputs(lrc::tools::version_line("lrc-bench-pose").c_str(), stdout), 0;
     else if (!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help")) return std::puts(kBenchPoseUsage), 0;
@@ -152,6 +206,7 @@ int main(int argc, char** argv) {
   std::printf("single-core streaming read bandwidth: %.1f GB/s\n\n", bandwidth / 1e9);
   std::printf("| case | order | ROI vertices | free | factor nnz | asset B/ROI vertex | bake ms | lrc frame ms (1 rigid handle, linear, normalized) | lrc frame ms, no normalization | Eigen two-factor ms (no normalization) | ratio | lrc solve ms | bytes bound ms | solve / bound |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::vector<std::string> widths, sweeps;  // per case, the width histogram and the --widths sweep, printed after the table
   const float axis[3] = {1, 0, 0};
   HandleTransform h = transform_axis_angle(axis, 1.0f);
   h.translation[1] = -0.3f;
@@ -187,7 +242,9 @@ int main(int argc, char** argv) {
     // One variant per ordering, all baked first, then timed frame by frame in turn, so
     // that a change of machine load in the run falls on every variant alike.
     struct Variant {
-      const char* name;
+      std::string name;
+      bool csc = false;  // the column-by-column kernel (cholesky_solve4) in the job, for the A/B
+      std::vector<uint32_t> singletons;  // its partition: every column its own run
       BakeResult baked;
       double bake_ms = 0;
       Asset* asset = nullptr;
@@ -196,14 +253,27 @@ int main(int argc, char** argv) {
       std::vector<float> out, normals, rhs;
       PoseJob job;
     };
-    std::vector<Variant> variants(orderings.size());
-    for (size_t o = 0; o < orderings.size(); ++o) {
+    // Per ordering two variants of the same bake: the supernodal substitution the
+    // runtime uses, and the column-by-column one (every column its own run: the
+    // operations of cholesky_solve4, which the solve row of that variant times).
+    std::vector<Variant> variants(2 * orderings.size());
+    for (size_t o = 0; o < variants.size(); ++o) {
       Variant& v = variants[o];
-      v.name = orderings[o].first;
+      v.csc = o % 2 == 0;
+      v.name = std::string(orderings[o / 2].first) + (v.csc ? ", CSC" : ", supernodal");
       BakeOptions options;
-      options.ordering = orderings[o].second;
-      v.bake_ms = median_thread_ms(quick ? 1 : 3, [&] { v.baked = bake_asset(c.mesh, {}, topo, {c.roi}, options); });
+      options.ordering = orderings[o / 2].second;
+      if (v.csc)
+        v.bake_ms = median_thread_ms(quick ? 1 : 3, [&] { v.baked = bake_asset(c.mesh, {}, topo, {c.roi}, options); });
+      else
+        v.baked = variants[o - 1].baked, v.bake_ms = variants[o - 1].bake_ms;
       if (load_asset(v.baked.bytes.data(), v.baked.bytes.size(), &v.asset) != Status::ok) return 1;
+      if (v.csc) {
+        v.singletons.resize(size_t(v.asset->rois[0].free_count) + 1);
+        for (size_t k = 0; k < v.singletons.size(); ++k) v.singletons[k] = uint32_t(k);
+        v.asset->supernode_first = v.singletons.data();
+        v.asset->supernode_count = &v.asset->rois[0].free_count;
+      }
       const size_t ws_size = pose_workspace_size(v.asset);
       v.ws = std::aligned_alloc(64, ws_size);  // pose_workspace_size() is a multiple of 64
       v.out.resize(3 * size_t(asset_render_vertex_count(v.asset)));
@@ -229,17 +299,45 @@ int main(int argc, char** argv) {
     // The solve alone, on the same factor arrays the job uses.
     const std::vector<double> solve_ms = timed([](Variant& v) {
       std::memcpy(v.x, v.rhs.data(), v.rhs.size() * sizeof(float));
-      detail::cholesky_solve4(v.asset->factor_columns, v.asset->factor_rows, static_cast<const float*>(v.asset->factor_values),
-                              v.asset->rois[0].free_count, v.x);
+      const float* val = static_cast<const float*>(v.asset->factor_values);
+      if (v.csc)
+        detail::cholesky_solve4(v.asset->factor_columns, v.asset->factor_rows, val, v.asset->rois[0].free_count, v.x);
+      else
+        detail::cholesky_solve4_supernodal(v.asset->factor_columns, v.asset->factor_rows, val, v.asset->supernode_first,
+                                           v.asset->supernode_count[0], v.x);
     });
 
+    if (widths_sweep)  // the supernodal variants' solve with the runs cut at each width, timed in turns
+      for (size_t o = 1; o < variants.size(); o += 2) {
+        Variant& v = variants[o];
+        const uint32_t n = v.asset->rois[0].free_count;
+        const uint32_t caps[] = {1, 2, 3, 4, 6, 8};
+        std::vector<std::vector<uint32_t>> parts;
+        std::vector<uint32_t> counts;
+        std::vector<std::function<void()>> bodies;
+        for (uint32_t cap : caps) {
+          if (cap > detail::kMaxSupernodeWidth) break;
+          parts.emplace_back(size_t(n) + 1);
+          counts.push_back(detail::find_supernodes(v.asset->factor_columns, v.asset->factor_rows, n, cap, parts.back().data()));
+        }
+        for (size_t k = 0; k < parts.size(); ++k)
+          bodies.push_back([&v, &parts, &counts, k] {
+            std::memcpy(v.x, v.rhs.data(), v.rhs.size() * sizeof(float));
+            detail::cholesky_solve4_supernodal(v.asset->factor_columns, v.asset->factor_rows,
+                                               static_cast<const float*>(v.asset->factor_values), parts[k].data(), counts[k], v.x);
+          });
+        const std::vector<double> ms = interleaved_medians_ms(frames, bodies);
+        std::string line = c.name + ", " + orderings[o / 2].first + ": solve ms with runs cut at";
+        for (size_t k = 0; k < ms.size(); ++k) line += " " + std::to_string(caps[k]) + ": " + std::to_string(ms[k]).substr(0, 5) + ";";
+        sweeps.push_back(line);
+      }
     for (size_t o = 0; o < variants.size(); ++o) {
       Variant& v = variants[o];
       const RoiBakeStats& st = v.baked.rois[0];
-      const double factor_bytes = double(st.factor_nonzeros) * (4 + 4) + double(st.free + 1) * 4;
-      const double bound_ms = 2 * factor_bytes / bandwidth * 1e3;  // both passes stream the factor
+      const double bound_ms = 2 * solve_bytes(*v.asset) / bandwidth * 1e3;  // both passes stream the factor
+      if (!v.csc) widths.push_back(c.name + ", " + orderings[o / 2].first + ": " + width_histogram(*v.asset));
       std::printf("| %s | %s | %zu | %zu | %zu | %.0f | %.1f | %.3f | %.3f | %.2f | %.3f | %.3f | %.3f | %.2f |\n", c.name.c_str(),
-                  v.name, st.vertices, st.free, st.factor_nonzeros, double(st.bytes) / double(st.vertices), v.bake_ms, frame_ms[o],
+                  v.name.c_str(), st.vertices, st.free, st.factor_nonzeros, double(st.bytes) / double(st.vertices), v.bake_ms, frame_ms[o],
                   frame_raw_ms[o], eigen_ms, frame_raw_ms[o] / eigen_ms, solve_ms[o], bound_ms, solve_ms[o] / bound_ms);
       std::fflush(stdout);
       std::free(v.x);
@@ -248,5 +346,12 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("\nratio = lrc frame without normalization / Eigen two-factor frame without normalization.\n");
+  std::printf("CSC: each column its own run (lrc solve: cholesky_solve4); supernodal: the loader's partition, runs of at most %u "
+              "columns (cholesky_solve4_supernodal). bytes bound: the 64-byte lines of the factor arrays that kernel reads, twice.\n",
+              detail::kMaxSupernodeWidth);
+  std::printf("\nNested runs (supernodes) before the cut at %u columns, by width: runs / columns / share of factor entries\n",
+              detail::kMaxSupernodeWidth);
+  for (const std::string& w : widths) std::printf("- %s\n", w.c_str());
+  for (const std::string& w : sweeps) std::printf("- %s\n", w.c_str());
   return 0;
 }
