@@ -662,7 +662,7 @@ void fill_supernodes(const Asset& a, uint32_t* first, uint32_t* count) {
   for (uint32_t r = 0; r < a.counts->roi_count; ++r) {
     const RoiRecord& roi = a.rois[r];
     count[r] = detail::find_supernodes(a.factor_columns + roi.free_begin + r, a.factor_rows + roi.factor_begin, roi.free_count,
-                                       detail::kMaxSupernodeWidth, first + roi.free_begin + r);
+                                       detail::kMaxSupernodeWidth, first + roi.free_begin + r, detail::kMaxGroupColumns);
   }
 }
 

@@ -150,18 +150,28 @@ inline void cholesky_solve4(const uint32_t* col, const uint32_t* row, const floa
 // cholesky_solve4's (the last bits of a solution), alike on every target: SSE2,
 // NEON and scalar share this order through the f4_* helpers.
 
-// Widest run the kernels take: wider nested runs are cut into runs of this width
-// (a cut run still nests). Measured (docs/benchmarks.md, lrc-bench-pose --widths):
-// cuts at 2 to 4 are slower, 6 to 16 time alike within noise; at 8 a run's W rows
-// and value pointers stay in registers.
-inline constexpr uint32_t kMaxSupernodeWidth = 8;
+// Widest run the kernels take (forward_run4 / backward_run4), and the width at which
+// the loader cuts wider nested runs (a cut run still nests). Measured
+// (docs/benchmarks.md, lrc-bench-pose --widths): cuts at 2 to 4 are slower, 6 is
+// a few % faster than 8 in every case, 12 and 16 no faster (register pressure).
+inline constexpr uint32_t kMaxRunWidth = 8;
+inline constexpr uint32_t kMaxSupernodeWidth = 6;
 
 // The supernode partition of an n-column factor in the layout above (col[0..n],
 // row[0..col[n]) already checked: col increasing, the diagonal first in each
-// column, rows increasing and < n). Writes first[0] = 0 < first[1] < ... <
-// first[count] = n (room for n + 1 entries) and returns count. Runs are at most
-// `max_width` (1 .. kMaxSupernodeWidth) columns wide.
-inline uint32_t find_supernodes(const uint32_t* col, const uint32_t* row, uint32_t n, uint32_t max_width, uint32_t* first) {
+// column, rows increasing and < n). Writes count + 1 entries: first[s] the first
+// column of entry s (first[0] = 0, increasing, first[count] = n; room for n + 1)
+// and returns count. An entry is a run of at most `max_width` (1 ..
+// kMaxRunWidth) nested columns, or, with the flag kColumnGroup, up to
+// `max_group` consecutive columns that are each a run of their own (solved by the
+// column kernel's loop, one branch per group instead of one per column; 0: no
+// groups; n >= 2^31: no groups either, the flag being the top bit).
+inline constexpr uint32_t kColumnGroup = 0x80000000u;
+inline constexpr uint32_t kMaxGroupColumns = 32;
+inline uint32_t entry_begin(uint32_t first) { return first & ~kColumnGroup; }
+
+inline uint32_t find_supernodes(const uint32_t* col, const uint32_t* row, uint32_t n, uint32_t max_width, uint32_t* first,
+                                uint32_t max_group = 0) {
   uint32_t count = 0;
   first[0] = 0;
   for (uint32_t c = 1; c < n; ++c) {
@@ -171,7 +181,19 @@ inline uint32_t find_supernodes(const uint32_t* col, const uint32_t* row, uint32
     if (!nested) first[++count] = c;
   }
   first[++count] = n;
-  return count;
+  if (max_group == 0 || n >= kColumnGroup) return count;
+  uint32_t out = 0;  // in place: entry s is read (first[s], first[s + 1]) before index s + 1 is written
+  for (uint32_t s = 0; s < count; ++s) {
+    const uint32_t b = first[s];
+    if (first[s + 1] - b == 1) {
+      if (out > 0 && (first[out - 1] & kColumnGroup) && b - entry_begin(first[out - 1]) < max_group) continue;  // joins the group
+      first[out++] = b | kColumnGroup;
+    } else {
+      first[out++] = b;
+    }
+  }
+  first[out] = n;
+  return out;
 }
 
 namespace sn {
@@ -273,9 +295,9 @@ inline void backward_w(const uint32_t* col, const uint32_t* row, const float* va
 
 }  // namespace sn
 
-// One run's forward / back substitution, by its width (1 .. kMaxSupernodeWidth).
+// One run's forward / back substitution, by its width (1 .. kMaxRunWidth).
 inline void forward_run4(const uint32_t* col, const uint32_t* row, const float* val, uint32_t c0, uint32_t width, float* x) {
-  static_assert(kMaxSupernodeWidth == 8, "the switches below cover widths 1 .. 8");
+  static_assert(kMaxRunWidth == 8 && kMaxSupernodeWidth <= kMaxRunWidth, "the switches below cover widths 1 .. 8");
   switch (width) {
     case 1: sn::forward4_1(col, row, val, c0, x); break;
     case 2: sn::forward_w<2>(col, row, val, c0, x); break;
@@ -301,13 +323,30 @@ inline void backward_run4(const uint32_t* col, const uint32_t* row, const float*
   }
 }
 
+// Entry s of a partition (a run, or a group of width-1 runs), forward / back.
+inline void forward_entry4(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first, uint32_t s, float* x) {
+  const uint32_t c0 = entry_begin(first[s]), c1 = entry_begin(first[s + 1]);
+  if (first[s] & kColumnGroup)
+    for (uint32_t c = c0; c < c1; ++c) sn::forward4_1(col, row, val, c, x);
+  else
+    forward_run4(col, row, val, c0, c1 - c0, x);
+}
+
+inline void backward_entry4(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first, uint32_t s, float* x) {
+  const uint32_t c0 = entry_begin(first[s]), c1 = entry_begin(first[s + 1]);
+  if (first[s] & kColumnGroup)
+    for (uint32_t c = c1; c-- > c0;) sn::backward4_1(col, row, val, c, x);
+  else
+    backward_run4(col, row, val, c0, c1 - c0, x);
+}
+
 // The substitution by supernodes: `first[0..count]` from find_supernodes() on the
-// same col / row arrays (n = first[count]). With every column its own run (first[k]
-// = k) it runs cholesky_solve4's operations exactly.
+// same col / row arrays (n = entry_begin(first[count])). With every column its own
+// run it runs cholesky_solve4's operations exactly.
 inline void cholesky_solve4_supernodal(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
                                        uint32_t count, float* x) {
-  for (uint32_t s = 0; s < count; ++s) forward_run4(col, row, val, first[s], first[s + 1] - first[s], x);
-  for (uint32_t s = count; s-- > 0;) backward_run4(col, row, val, first[s], first[s + 1] - first[s], x);
+  for (uint32_t s = 0; s < count; ++s) forward_entry4(col, row, val, first, s, x);
+  for (uint32_t s = count; s-- > 0;) backward_entry4(col, row, val, first, s, x);
 }
 
 }  // namespace lrc::detail

@@ -1,9 +1,9 @@
 // The float substitution of cholesky_solve4_supernodal for several instances of one
-// ROI at once, each in its own workspace (x[b], 4-lane rows, 16-byte aligned): run
-// by run, every instance's forward (then back) substitution of that run before the
-// next run, so each run's slice of the factor (its values and shared row indices, a
-// few KB) comes from memory once per batch and from the L1 cache for the other
-// instances. Each instance runs exactly the single kernel's operations (the same
+// ROI at once, each in its own workspace (x[b], 4-lane rows, 16-byte aligned): entry
+// by entry of the partition (a run, or a group of at most 32 width-1 runs), every
+// instance's forward (then back) substitution of that entry before the next, so
+// each entry's slice of the factor (a few KB) comes from memory once per batch and
+// from the L1 cache for the other instances. Each instance runs exactly the single kernel's operations (the same
 // run bodies), so it gets exactly the bits of its own cholesky_solve4_supernodal
 // call. The factor is streamed twice per batch instead of twice per instance.
 #pragma once
@@ -17,9 +17,9 @@ template <int B>
 void cholesky_solve4_batch(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first, uint32_t count,
                            float* const* x) {
   for (uint32_t s = 0; s < count; ++s)
-    for (int b = 0; b < B; ++b) forward_run4(col, row, val, first[s], first[s + 1] - first[s], x[b]);
+    for (int b = 0; b < B; ++b) forward_entry4(col, row, val, first, s, x[b]);
   for (uint32_t s = count; s-- > 0;)
-    for (int b = 0; b < B; ++b) backward_run4(col, row, val, first[s], first[s + 1] - first[s], x[b]);
+    for (int b = 0; b < B; ++b) backward_entry4(col, row, val, first, s, x[b]);
 }
 
 // Any count: batches of 8, 4, 2 and 1.

@@ -132,6 +132,15 @@ TEST_CASE("supernodes: find_supernodes cuts a factor into maximal nested runs of
   const std::vector<uint32_t> col3 = {0, 3, 5, 6, 7}, rows3 = {0, 1, 3, 1, 2, 2, 3};
   REQUIRE(lrc::detail::find_supernodes(col3.data(), rows3.data(), 4, 8, first) == 3);
   CHECK((first[0] == 0 && first[1] == 1 && first[2] == 3 && first[3] == 4));
+  // With groups: each width-1 run flagged as (the start of) a group of columns.
+  constexpr uint32_t G = lrc::detail::kColumnGroup;
+  REQUIRE(lrc::detail::find_supernodes(col3.data(), rows3.data(), 4, 8, first, 32) == 3);
+  CHECK((first[0] == (0 | G) && first[1] == 1 && first[2] == (3 | G) && first[3] == 4));
+  // A diagonal factor: four width-1 runs, grouped by at most 3.
+  const std::vector<uint32_t> col4 = {0, 1, 2, 3, 4}, rows4 = {0, 1, 2, 3};
+  REQUIRE(lrc::detail::find_supernodes(col4.data(), rows4.data(), 4, 8, first, 3) == 2);
+  CHECK((first[0] == (0 | G) && first[1] == (3 | G) && first[2] == 4));
+  REQUIRE(lrc::detail::find_supernodes(col4.data(), rows4.data(), 4, 8, first) == 4);
 
   const Factor f = dissected_grid_factor(40);
   std::vector<uint32_t> part(f.n + 1);
@@ -150,8 +159,30 @@ TEST_CASE("supernodes: find_supernodes cuts a factor into maximal nested runs of
     // A boundary is either the cut or a column that does not nest with the next.
     if (s + 1 < count && w < lrc::detail::kMaxSupernodeWidth) CHECK(!nests(f, part[s + 1] - 1));
   }
-  MESSAGE("dissected 40x40 grid: " << count << " runs over " << f.n << " columns, " << wide_columns
-                                   << " columns in runs of width >= 2, widest " << widest);
+  // The loader's form (width-1 runs in groups of at most kMaxGroupColumns): the same runs.
+  std::vector<uint32_t> grouped(f.n + 1);
+  const uint32_t entries = lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, lrc::detail::kMaxSupernodeWidth,
+                                                        grouped.data(), lrc::detail::kMaxGroupColumns);
+  std::vector<uint32_t> expanded;  // the groups split back into their columns
+  for (uint32_t s = 0; s < entries; ++s) {
+    const uint32_t c0 = lrc::detail::entry_begin(grouped[s]), c1 = lrc::detail::entry_begin(grouped[s + 1]);
+    REQUIRE(c1 > c0);
+    if (grouped[s] & lrc::detail::kColumnGroup) {
+      CHECK(c1 - c0 <= lrc::detail::kMaxGroupColumns);
+      const bool after_open_group = s > 0 && (grouped[s - 1] & lrc::detail::kColumnGroup) &&
+                                    c0 - lrc::detail::entry_begin(grouped[s - 1]) < lrc::detail::kMaxGroupColumns;
+      CHECK(!after_open_group);  // it would have joined the group before it
+      for (uint32_t c = c0; c < c1; ++c) expanded.push_back(c);
+    } else {
+      expanded.push_back(c0);
+    }
+  }
+  expanded.push_back(f.n);
+  CHECK(grouped[entries] == f.n);
+  CHECK(expanded == std::vector<uint32_t>(part.begin(), part.begin() + count + 1));
+  CHECK(entries < count);
+  MESSAGE("dissected 40x40 grid: " << count << " runs (" << entries << " entries with groups) over " << f.n << " columns, "
+                                   << wide_columns << " columns in runs of width >= 2, widest " << widest);
   CHECK(widest == lrc::detail::kMaxSupernodeWidth);  // the separators are cut
   CHECK(wide_columns > f.n / 4);
 }
@@ -159,20 +190,26 @@ TEST_CASE("supernodes: find_supernodes cuts a factor into maximal nested runs of
 TEST_CASE("supernodes: the supernodal substitution matches a double substitution and the column kernel; the batch its bits") {
   const Factor f = dissected_grid_factor(40);
   const size_t n = f.n;
-  std::vector<uint32_t> part(n + 1), singles(n + 1);
-  const uint32_t count = lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, lrc::detail::kMaxSupernodeWidth, part.data());
+  // The loader's partition: runs of at most kMaxSupernodeWidth, width-1 runs grouped.
+  std::vector<uint32_t> part(n + 1), singles(n + 1), grouped_singles(n + 1);
+  const uint32_t count = lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, lrc::detail::kMaxSupernodeWidth, part.data(),
+                                                      lrc::detail::kMaxGroupColumns);
   for (size_t k = 0; k <= n; ++k) singles[k] = uint32_t(k);
+  const uint32_t groups = lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, 1, grouped_singles.data(),
+                                                       lrc::detail::kMaxGroupColumns);
 
-  Rows x(n), csc(n), single_runs(n);
-  fill(x, 0.0), fill(csc, 0.0), fill(single_runs, 0.0);
+  Rows x(n), csc(n), single_runs(n), grouped_runs(n);
+  fill(x, 0.0), fill(csc, 0.0), fill(single_runs, 0.0), fill(grouped_runs, 0.0);
   std::vector<double> ref(3 * n);
   for (size_t v = 0; v < n; ++v)
     for (size_t i = 0; i < 3; ++i) ref[3 * v + i] = double(x.p[4 * v + i]);
   lrc::detail::cholesky_solve4_supernodal(f.col.data(), f.row.data(), f.val.data(), part.data(), count, x.p);
   lrc::detail::cholesky_solve4(f.col.data(), f.row.data(), f.val.data(), f.n, csc.p);
   lrc::detail::cholesky_solve4_supernodal(f.col.data(), f.row.data(), f.val.data(), singles.data(), f.n, single_runs.p);
-  // Every column its own run: exactly the column kernel's operations.
+  lrc::detail::cholesky_solve4_supernodal(f.col.data(), f.row.data(), f.val.data(), grouped_singles.data(), groups, grouped_runs.p);
+  // Every column its own run (alone or in groups): exactly the column kernel's operations.
   CHECK(std::memcmp(single_runs.p, csc.p, 16 * n) == 0);
+  CHECK(std::memcmp(grouped_runs.p, csc.p, 16 * n) == 0);
 
   for (size_t c = 0; c < n; ++c) {  // the same substitutions in double on the same float entries
     for (size_t i = 0; i < 3; ++i) ref[3 * c + i] /= double(f.val[f.col[c]]);
@@ -193,12 +230,28 @@ TEST_CASE("supernodes: the supernodal substitution matches a double substitution
     }
     pad = std::max(pad, double(std::fabs(x.p[4 * v + 3])));
   }
-  MESSAGE("supernodal (" << lrc::detail::kSolveSimd << "): " << count << " runs over " << n << " columns, max |float - double| = "
+  MESSAGE("supernodal (" << lrc::detail::kSolveSimd << "): " << count << " partition entries over " << n
+                         << " columns, max |float - double| = "
                          << worst << ", max |supernodal - column kernel| = " << worst_csc << " (solution up to " << scale << ")");
   CHECK(scale > 0.1);
   CHECK(worst <= 1e-5 * scale);
   CHECK(worst_csc <= 1e-5 * scale);
   CHECK(pad == 0.0);
+
+  // Every width the kernels take (up to kMaxRunWidth, wider than the loader's cut): the same result within float rounding.
+  for (uint32_t cap = 1; cap <= lrc::detail::kMaxRunWidth; ++cap) {
+    CAPTURE(cap);
+    std::vector<uint32_t> cut(n + 1);
+    const uint32_t entries =
+        lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, cap, cut.data(), lrc::detail::kMaxGroupColumns);
+    Rows y(n);
+    fill(y, 0.0);
+    lrc::detail::cholesky_solve4_supernodal(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries, y.p);
+    double off = 0;
+    for (size_t v = 0; v < n; ++v)
+      for (size_t i = 0; i < 3; ++i) off = std::max(off, std::fabs(double(y.p[4 * v + i]) - ref[3 * v + i]));
+    CHECK(off <= 1e-5 * scale);
+  }
 
   // The batch, 11 instances (8 + 2 + 1), each its own right-hand side: each gets the bits of its single solve.
   constexpr int kInstances = 11;

@@ -61,15 +61,22 @@ uint32_t check_partition(const Asset* a) {
     const uint32_t count = a->supernode_count[r];
     REQUIRE(count >= 1);
     REQUIRE(count <= roi.free_count);
-    CHECK(first[0] == 0);
     CHECK(first[count] == roi.free_count);
+    CHECK(detail::entry_begin(first[0]) == 0);
     for (uint32_t s = 0; s < count; ++s) {
-      REQUIRE(first[s + 1] > first[s]);
-      const uint32_t w = first[s + 1] - first[s];
+      const uint32_t c0 = detail::entry_begin(first[s]), c1 = detail::entry_begin(first[s + 1]);
+      REQUIRE(c1 > c0);
+      if (first[s] & detail::kColumnGroup) {  // width-1 runs, grouped: none nests with the next column
+        CHECK(c1 - c0 <= detail::kMaxGroupColumns);
+        for (uint32_t c = c0; c < c1 && c + 1 < roi.free_count; ++c) CHECK(!nests(col, row, c));
+        continue;
+      }
+      const uint32_t w = c1 - c0;
+      CHECK(w >= 2);
       CHECK(w <= detail::kMaxSupernodeWidth);
       widest = std::max(widest, w);
-      for (uint32_t c = first[s]; c + 1 < first[s + 1]; ++c) CHECK(nests(col, row, c));
-      if (s + 1 < count && w < detail::kMaxSupernodeWidth) CHECK(!nests(col, row, first[s + 1] - 1));
+      for (uint32_t c = c0; c + 1 < c1; ++c) CHECK(nests(col, row, c));
+      if (s + 1 < count && w < detail::kMaxSupernodeWidth) CHECK(!nests(col, row, c1 - 1));
     }
   }
   return widest;
@@ -119,7 +126,8 @@ void check_solve(const Asset* a, const std::string& what) {
       scale = std::max(scale, std::fabs(ref[3 * v + i]));
       differ += x.p[4 * v + i] != csc.p[4 * v + i];
     }
-  MESSAGE(what << ": " << a->supernode_count[0] << " runs over " << n << " columns; max |supernodal - double| = " << worst
+  MESSAGE(what << ": " << a->supernode_count[0] << " partition entries (runs, groups of width-1 runs) over " << n
+               << " columns; max |supernodal - double| = " << worst
                << ", |column kernel - double| = " << worst_csc_ref << " (solution up to " << scale << "); " << differ << " of "
                << 3 * n << " coordinates differ from the column kernel's bits");
   CHECK(scale > 1.0);
@@ -158,8 +166,11 @@ TEST_CASE("supernodes: a factor corrupted inside a wide run is refused (bad_fact
   // The first run of width >= 3 with 2 or more shared rows below its block, and its first column.
   const uint32_t* first = a->supernode_first;
   uint32_t c0 = ~0u;
-  for (uint32_t s = 0; s < a->supernode_count[0] && c0 == ~0u; ++s)
-    if (first[s + 1] - first[s] >= 3 && a->factor_columns[first[s + 1]] - a->factor_columns[first[s + 1] - 1] >= 3) c0 = first[s];
+  for (uint32_t s = 0; s < a->supernode_count[0] && c0 == ~0u; ++s) {
+    if (first[s] & detail::kColumnGroup) continue;
+    const uint32_t c1 = detail::entry_begin(first[s + 1]);
+    if (c1 - first[s] >= 3 && a->factor_columns[c1] - a->factor_columns[c1 - 1] >= 3) c0 = first[s];
+  }
   REQUIRE(c0 != ~0u);
   const uint32_t n = a->rois[0].free_count;
   const uint32_t last = a->factor_columns[c0 + 1] - 1;  // column c0's last shared row
