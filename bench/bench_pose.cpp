@@ -107,10 +107,16 @@ double solve_bytes(const Asset& a) {
   const auto lines = [](uint64_t bytes) { return double((bytes + 63) / 64 * 64); };
   double bytes = lines(4 * (uint64_t(roi.free_count) + 1)) + lines(4 * (uint64_t(count) + 1)) + lines(4 * uint64_t(col[roi.free_count]));
   uint64_t last_line = ~uint64_t(0), row_lines = 0;
-  for (uint32_t s = 0; s < count; ++s) {
-    const uint32_t t0 = col[first[s + 1] - 1] + 1, t1 = col[first[s + 1]];  // rows the kernel reads
+  const auto read = [&](uint32_t t0, uint32_t t1) {  // rows [t0, t1) of the row array are read
     for (uint64_t l = uint64_t(t0) * 4 / 64; t1 > t0 && l <= (uint64_t(t1) * 4 - 1) / 64; ++l)
       if (l != last_line) ++row_lines, last_line = l;
+  };
+  for (uint32_t s = 0; s < count; ++s) {
+    const uint32_t c0 = detail::entry_begin(first[s]), c1 = detail::entry_begin(first[s + 1]);
+    if (first[s] & detail::kColumnGroup)  // width-1 runs: each column's rows below its diagonal
+      for (uint32_t c = c0; c < c1; ++c) read(col[c] + 1, col[c + 1]);
+    else  // a run: the rows shared below its block, the tail of its last column
+      read(col[c1 - 1] + 1, col[c1]);
   }
   return bytes + 64 * double(row_lines);
 }
@@ -244,7 +250,8 @@ int main(int argc, char** argv) {
     struct Variant {
       std::string name;
       bool csc = false;  // the column-by-column kernel (cholesky_solve4) in the job, for the A/B
-      std::vector<uint32_t> singletons;  // its partition: every column its own run
+      std::vector<uint32_t> singletons;  // its partition: every column its own run (in groups, as the loader makes them)
+      uint32_t singleton_count = 0;
       BakeResult baked;
       double bake_ms = 0;
       Asset* asset = nullptr;
@@ -270,9 +277,10 @@ int main(int argc, char** argv) {
       if (load_asset(v.baked.bytes.data(), v.baked.bytes.size(), &v.asset) != Status::ok) return 1;
       if (v.csc) {
         v.singletons.resize(size_t(v.asset->rois[0].free_count) + 1);
-        for (size_t k = 0; k < v.singletons.size(); ++k) v.singletons[k] = uint32_t(k);
+        v.singleton_count = detail::find_supernodes(v.asset->factor_columns, v.asset->factor_rows, v.asset->rois[0].free_count, 1,
+                                                    v.singletons.data(), detail::kMaxGroupColumns);
         v.asset->supernode_first = v.singletons.data();
-        v.asset->supernode_count = &v.asset->rois[0].free_count;
+        v.asset->supernode_count = &v.singleton_count;
       }
       const size_t ws_size = pose_workspace_size(v.asset);
       v.ws = std::aligned_alloc(64, ws_size);  // pose_workspace_size() is a multiple of 64
@@ -316,9 +324,10 @@ int main(int argc, char** argv) {
         std::vector<uint32_t> counts;
         std::vector<std::function<void()>> bodies;
         for (uint32_t cap : caps) {
-          if (cap > detail::kMaxSupernodeWidth) break;
+          if (cap > detail::kMaxRunWidth) break;
           parts.emplace_back(size_t(n) + 1);
-          counts.push_back(detail::find_supernodes(v.asset->factor_columns, v.asset->factor_rows, n, cap, parts.back().data()));
+          counts.push_back(
+              detail::find_supernodes(v.asset->factor_columns, v.asset->factor_rows, n, cap, parts.back().data(), detail::kMaxGroupColumns));
         }
         for (size_t k = 0; k < parts.size(); ++k)
           bodies.push_back([&v, &parts, &counts, k] {
