@@ -340,6 +340,153 @@ inline void backward_entry4(const uint32_t* col, const uint32_t* row, const floa
     backward_run4(col, row, val, c0, c1 - c0, x);
 }
 
+// The double (3-lane scalar) substitution by the same partition: cholesky_solve3's
+// operations run by run, in the float kernel's order (forward: cholesky_solve3's
+// bits; back: shared rows, then the block's rows from the last, then the diagonal).
+namespace sn {
+
+template <class T>
+inline void forward3_1(const uint32_t* col, const uint32_t* row, const T* val, uint32_t c, T* x) {
+  const uint32_t begin = col[c], end = col[c + 1];
+  const T inv = T(1) / val[begin];
+  const T y0 = x[3 * size_t(c)] * inv, y1 = x[3 * size_t(c) + 1] * inv, y2 = x[3 * size_t(c) + 2] * inv;
+  x[3 * size_t(c)] = y0, x[3 * size_t(c) + 1] = y1, x[3 * size_t(c) + 2] = y2;
+  for (uint32_t e = begin + 1; e < end; ++e) {
+    T* xr = x + 3 * size_t(row[e]);
+    const T l = val[e];
+    xr[0] -= l * y0, xr[1] -= l * y1, xr[2] -= l * y2;
+  }
+}
+
+template <class T>
+inline void backward3_1(const uint32_t* col, const uint32_t* row, const T* val, uint32_t c, T* x) {
+  const uint32_t begin = col[c], end = col[c + 1];
+  T a0 = x[3 * size_t(c)], a1 = x[3 * size_t(c) + 1], a2 = x[3 * size_t(c) + 2], b0 = 0, b1 = 0, b2 = 0;
+  uint32_t e = begin + 1;
+  for (; e + 1 < end; e += 2) {
+    const T* xr = x + 3 * size_t(row[e]);
+    const T* xs = x + 3 * size_t(row[e + 1]);
+    const T l = val[e], m = val[e + 1];
+    a0 -= l * xr[0], a1 -= l * xr[1], a2 -= l * xr[2];
+    b0 -= m * xs[0], b1 -= m * xs[1], b2 -= m * xs[2];
+  }
+  if (e < end) {
+    const T* xr = x + 3 * size_t(row[e]);
+    const T l = val[e];
+    a0 -= l * xr[0], a1 -= l * xr[1], a2 -= l * xr[2];
+  }
+  const T inv = T(1) / val[begin];
+  x[3 * size_t(c)] = (a0 + b0) * inv, x[3 * size_t(c) + 1] = (a1 + b1) * inv, x[3 * size_t(c) + 2] = (a2 + b2) * inv;
+}
+
+template <class T, int W>
+inline void forward3(const uint32_t* col, const uint32_t* row, const T* val, uint32_t c0, T* x) {
+  const T* v[W];
+  T y[W][3];
+  for (int j = 0; j < W; ++j) {
+    v[j] = val + col[c0 + uint32_t(j)];
+    for (int i = 0; i < 3; ++i) y[j][i] = x[3 * size_t(c0 + uint32_t(j)) + size_t(i)];
+  }
+  for (int j = 0; j < W; ++j) {
+    const T inv = T(1) / v[j][0];
+    for (int i = 0; i < 3; ++i) y[j][i] = y[j][i] * inv;
+    for (int k = j + 1; k < W; ++k) {
+      const T l = v[j][k - j];
+      for (int i = 0; i < 3; ++i) y[k][i] -= l * y[j][i];
+    }
+  }
+  for (int j = 0; j < W; ++j)
+    for (int i = 0; i < 3; ++i) x[3 * size_t(c0 + uint32_t(j)) + size_t(i)] = y[j][i];
+  const uint32_t t0 = col[c0 + W - 1] + 1, m = col[c0 + W] - t0;
+  const uint32_t* r = row + t0;
+  for (uint32_t t = 0; t < m; ++t) {
+    T* xr = x + 3 * size_t(r[t]);
+    T a0 = xr[0], a1 = xr[1], a2 = xr[2];
+    for (int j = 0; j < W; ++j) {
+      const T l = v[j][uint32_t(W - j) + t];
+      a0 -= l * y[j][0], a1 -= l * y[j][1], a2 -= l * y[j][2];
+    }
+    xr[0] = a0, xr[1] = a1, xr[2] = a2;
+  }
+}
+
+template <class T, int W>
+inline void backward3(const uint32_t* col, const uint32_t* row, const T* val, uint32_t c0, T* x) {
+  const T* v[W];
+  T a[W][3];
+  for (int j = 0; j < W; ++j) {
+    v[j] = val + col[c0 + uint32_t(j)];
+    for (int i = 0; i < 3; ++i) a[j][i] = x[3 * size_t(c0 + uint32_t(j)) + size_t(i)];
+  }
+  const uint32_t t0 = col[c0 + W - 1] + 1, m = col[c0 + W] - t0;
+  const uint32_t* r = row + t0;
+  for (uint32_t t = 0; t < m; ++t) {
+    const T* xr = x + 3 * size_t(r[t]);
+    const T x0 = xr[0], x1 = xr[1], x2 = xr[2];
+    for (int j = 0; j < W; ++j) {
+      const T l = v[j][uint32_t(W - j) + t];
+      a[j][0] -= l * x0, a[j][1] -= l * x1, a[j][2] -= l * x2;
+    }
+  }
+  for (int k = W; k-- > 0;) {
+    const T inv = T(1) / v[k][0];
+    for (int i = 0; i < 3; ++i) a[k][i] = a[k][i] * inv;
+    for (int j = 0; j < k; ++j) {
+      const T l = v[j][k - j];
+      for (int i = 0; i < 3; ++i) a[j][i] -= l * a[k][i];
+    }
+  }
+  for (int j = 0; j < W; ++j)
+    for (int i = 0; i < 3; ++i) x[3 * size_t(c0 + uint32_t(j)) + size_t(i)] = a[j][i];
+}
+
+template <class T>
+inline void forward_entry3(const uint32_t* col, const uint32_t* row, const T* val, const uint32_t* first, uint32_t s, T* x) {
+  const uint32_t c0 = entry_begin(first[s]), c1 = entry_begin(first[s + 1]);
+  if (first[s] & kColumnGroup) {
+    for (uint32_t c = c0; c < c1; ++c) forward3_1(col, row, val, c, x);
+    return;
+  }
+  switch (c1 - c0) {
+    case 1: forward3_1(col, row, val, c0, x); break;
+    case 2: forward3<T, 2>(col, row, val, c0, x); break;
+    case 3: forward3<T, 3>(col, row, val, c0, x); break;
+    case 4: forward3<T, 4>(col, row, val, c0, x); break;
+    case 5: forward3<T, 5>(col, row, val, c0, x); break;
+    case 6: forward3<T, 6>(col, row, val, c0, x); break;
+    case 7: forward3<T, 7>(col, row, val, c0, x); break;
+    default: forward3<T, 8>(col, row, val, c0, x); break;  // find_supernodes() makes no wider run
+  }
+}
+
+template <class T>
+inline void backward_entry3(const uint32_t* col, const uint32_t* row, const T* val, const uint32_t* first, uint32_t s, T* x) {
+  const uint32_t c0 = entry_begin(first[s]), c1 = entry_begin(first[s + 1]);
+  if (first[s] & kColumnGroup) {
+    for (uint32_t c = c1; c-- > c0;) backward3_1(col, row, val, c, x);
+    return;
+  }
+  switch (c1 - c0) {
+    case 1: backward3_1(col, row, val, c0, x); break;
+    case 2: backward3<T, 2>(col, row, val, c0, x); break;
+    case 3: backward3<T, 3>(col, row, val, c0, x); break;
+    case 4: backward3<T, 4>(col, row, val, c0, x); break;
+    case 5: backward3<T, 5>(col, row, val, c0, x); break;
+    case 6: backward3<T, 6>(col, row, val, c0, x); break;
+    case 7: backward3<T, 7>(col, row, val, c0, x); break;
+    default: backward3<T, 8>(col, row, val, c0, x); break;
+  }
+}
+
+}  // namespace sn
+
+template <class T>
+void cholesky_solve3_supernodal(const uint32_t* col, const uint32_t* row, const T* val, const uint32_t* first, uint32_t count,
+                                T* x) {
+  for (uint32_t s = 0; s < count; ++s) sn::forward_entry3(col, row, val, first, s, x);
+  for (uint32_t s = count; s-- > 0;) sn::backward_entry3(col, row, val, first, s, x);
+}
+
 // The substitution by supernodes: `first[0..count]` from find_supernodes() on the
 // same col / row arrays (n = entry_begin(first[count])). With every column its own
 // run it runs cholesky_solve4's operations exactly.

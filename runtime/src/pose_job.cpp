@@ -409,18 +409,18 @@ void rhs(const RoiSolve<T>& s, GuardInputs<T>& g) {
     rhs_impl<T, false>(s, g);
 }
 
-// Forward and back substitution with the ROI's Cholesky factor L L^T = L_ff (float:
-// by the loader's supernode partition).
+// Forward and back substitution with the ROI's Cholesky factor L L^T = L_ff, by the
+// loader's supernode partition.
 template <class T>
 void substitute(const Asset* a, const RoiSolve<T>& s) {
   const uint32_t* col = a->factor_columns + s.roi.free_begin + s.index;
   const uint32_t* row = a->factor_rows + s.roi.factor_begin;
   const T* val = static_cast<const T*>(a->factor_values) + s.roi.factor_begin;
+  const uint32_t* first = a->supernode_first + s.roi.free_begin + s.index;
   if constexpr (kLanes<T> == 4)
-    detail::cholesky_solve4_supernodal(col, row, val, a->supernode_first + s.roi.free_begin + s.index, a->supernode_count[s.index],
-                                       s.x);
+    detail::cholesky_solve4_supernodal(col, row, val, first, a->supernode_count[s.index], s.x);
   else
-    detail::cholesky_solve3(col, row, val, s.nf, s.x);
+    detail::cholesky_solve3_supernodal(col, row, val, first, a->supernode_count[s.index], s.x);
 }
 
 // With edge weights the guard's energy argument (solve_guard.hpp) carries a factor

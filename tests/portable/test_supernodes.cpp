@@ -270,3 +270,26 @@ TEST_CASE("supernodes: the supernodal substitution matches a double substitution
     delete single[size_t(b)];
   }
 }
+
+TEST_CASE("supernodes: the double substitution by supernodes matches cholesky_solve3 (bits with width-1 runs)") {
+  const Factor f = dissected_grid_factor(40);
+  const size_t n = f.n;
+  const std::vector<double> val(f.val.begin(), f.val.end());
+  std::vector<uint32_t> part(n + 1), singles(n + 1);
+  const uint32_t count = lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, lrc::detail::kMaxSupernodeWidth, part.data(),
+                                                      lrc::detail::kMaxGroupColumns);
+  const uint32_t groups =
+      lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, 1, singles.data(), lrc::detail::kMaxGroupColumns);
+  std::vector<double> x(3 * n), csc(3 * n), grouped(3 * n);
+  for (size_t k = 0; k < 3 * n; ++k) x[k] = csc[k] = grouped[k] = std::sin(0.37 * double(k / 3) + 1.3 * double(k % 3));
+  lrc::detail::cholesky_solve3_supernodal(f.col.data(), f.row.data(), val.data(), part.data(), count, x.data());
+  lrc::detail::cholesky_solve3(f.col.data(), f.row.data(), val.data(), f.n, csc.data());
+  lrc::detail::cholesky_solve3_supernodal(f.col.data(), f.row.data(), val.data(), singles.data(), groups, grouped.data());
+  CHECK(grouped == csc);
+  double worst = 0, scale = 0;
+  for (size_t k = 0; k < 3 * n; ++k) worst = std::max(worst, std::fabs(x[k] - csc[k])), scale = std::max(scale, std::fabs(csc[k]));
+  MESSAGE("double supernodal: max |supernodal - cholesky_solve3| = " << worst << " (solution up to " << scale << ")");
+  CHECK(scale > 0.1);
+  CHECK(worst > 0.0);  // a different back-pass order: some last bits move, so the supernodal path did run
+  CHECK(worst <= 1e-13 * scale);
+}

@@ -148,6 +148,19 @@ TEST_CASE("supernodes: the loader's partition of a procedural bar's factor nests
   const Baked d = bake_and_load(bar, {above(bar, 0.2, 0.96)}, offline::Precision::double_precision);
   CHECK(check_partition(d.asset.get()) == widest);  // derived for double assets too (same factor structure)
   CHECK(d.asset->supernode_count[0] == f.asset->supernode_count[0]);
+  // The double asset's supernodal solve (the runtime's) against cholesky_solve3.
+  const Asset* a = d.asset.get();
+  const uint32_t n = a->rois[0].free_count;
+  const double* val = static_cast<const double*>(a->factor_values);
+  std::vector<double> x(3 * size_t(n)), csc(x.size());
+  for (size_t k = 0; k < x.size(); ++k) x[k] = csc[k] = std::sin(0.013 * double(k / 3) + 1.3 * double(k % 3));
+  detail::cholesky_solve3_supernodal(a->factor_columns, a->factor_rows, val, a->supernode_first, a->supernode_count[0], x.data());
+  detail::cholesky_solve3(a->factor_columns, a->factor_rows, val, n, csc.data());
+  double worst = 0, scale = 0;
+  for (size_t k = 0; k < x.size(); ++k) worst = std::max(worst, std::fabs(x[k] - csc[k])), scale = std::max(scale, std::fabs(csc[k]));
+  MESSAGE("bar 32 x 400, double: max |supernodal - cholesky_solve3| = " << worst << " (solution up to " << scale << ")");
+  CHECK(scale > 1.0);
+  CHECK(worst <= 1e-12 * scale);
 }
 
 TEST_CASE("supernodes: on armadillo-14k the loader's partition nests and the supernodal solve matches double") {
