@@ -37,6 +37,9 @@ struct Asset {
   const void* edge_weights;         // scalar[adjacency_total], parallel to adjacency; null: uniform (w = 1)
   const void* rest_edges;           // scalar[3 * adjacency_total]: per ADJI entry k -> j, x_j_rest - x_k_rest
                                     // (derived at load, after the file copy in the one allocation)
+  // Per-frame derived tables (issue 15), memory only, after the rest-edge table:
+  const void* roi_edge2;            // scalar[roi_count]: per ROI, the longest free-vertex rest edge, squared (the guard's h^2)
+  const uint32_t* dirty_corners;    // u32[3 * dirty_face_count]: per DFCE entry, its three welded corners (via RFCE, RMAP)
   const void* constrained_fans;     // scalar[6 * constrained], CFAN (needs EWGT); null: constrained rotations held
   // Optional skeleton (SKEL, SKIN): null / 0 when the bake has none.
   const format::SkeletonHeader* skeleton;

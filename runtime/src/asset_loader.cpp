@@ -663,6 +663,61 @@ void fill_rest_edges(const Asset& a, T* out) {
   }
 }
 
+// --- Per-frame derived tables (issue 15, the frame's own part): memory only, from
+// already-checked data, after the rest-edge table in the one allocation.
+// The COUNTS record that the (unchecked) file names, false when it names none
+// readable; parse() validates everything afterwards, and the sizes reserved from it
+// are checked against the parsed counts before anything is written.
+bool peek_frame_counts(const uint8_t* data, size_t size, const format::Header& h, Counts& out) {
+  if (size < sizeof(format::Header) || (h.scalar_size != 4 && h.scalar_size != 8) || h.section_count > format::kSectionCount) return false;
+  if (sizeof(format::Header) + uint64_t(h.section_count) * sizeof(format::SectionEntry) > size) return false;
+  for (uint32_t s = 0; s < h.section_count; ++s) {
+    format::SectionEntry e;
+    std::memcpy(&e, data + sizeof(format::Header) + s * sizeof e, sizeof e);
+    if (e.tag != format::kCounts || e.size != sizeof(Counts) || e.offset > size || e.size > size - e.offset) continue;
+    std::memcpy(&out, data + e.offset, sizeof out);
+    return true;
+  }
+  return false;
+}
+
+// Bytes of the frame tables for `c`: the per-ROI guard edge (one scalar a ROI),
+// then from a 64-byte boundary the dirty faces' welded corners (3 u32 a face).
+size_t roi_edge2_bytes(const Counts& c, uint32_t scalar_size) { return align_up(size_t(c.roi_count) * scalar_size, 64); }
+size_t frame_table_bytes(const Counts& c, uint32_t scalar_size) {
+  return roi_edge2_bytes(c, scalar_size) + 3 * size_t(c.dirty_face_count) * sizeof(uint32_t);
+}
+
+// Per dirty face d, its welded corners render_map[render_faces[3 DFCE[d] + c]]: the
+// normals loop reads 12 bytes a face instead of the face index, the face's render
+// corners and their render map entries (all checked by parse(): DFCE < face_count,
+// render corners < render_vertex_count, RMAP < vertex_count).
+void fill_dirty_corners(const Asset& a, uint32_t* out) {
+  for (uint32_t d = 0; d < a.counts->dirty_face_count; ++d) {
+    const uint32_t* f = a.render_faces + 3 * size_t(a.dirty_faces[d]);
+    for (int c = 0; c < 3; ++c) out[3 * size_t(d) + c] = a.render_map[f[c]];
+  }
+}
+
+// Per ROI, the longest rest edge from a free vertex, squared: the guard's h^2
+// (solve_guard.hpp), the maximum the right-hand side took per edge, computed here
+// from the rest-edge table in the same arithmetic so that no bit changes.
+template <class T>
+void fill_roi_edge2(const Asset& a, T* out) {
+  const T* edges = static_cast<const T*>(a.rest_edges);
+  for (uint32_t r = 0; r < a.counts->roi_count; ++r) {
+    const RoiRecord& roi = a.rois[r];
+    const uint32_t* begin = a.adjacency_begin + roi.free_begin + r;
+    const T* re = edges + 3 * size_t(roi.adjacency_begin);
+    T m = 0;
+    for (uint32_t e = begin[0]; e < begin[roi.free_count]; ++e) {
+      const T* d = re + 3 * size_t(e);
+      m = std::max(m, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    }
+    out[r] = m;
+  }
+}
+
 }  // namespace
 
 Status load_asset(const void* data, size_t size, Asset** out, const Allocator* allocator) {
@@ -684,7 +739,14 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   // The refinement's rest-edge table (3 scalars per adjacency entry), sized from the
   // file's own counts (parse() checks them; a table it would refuse gets nothing).
   const size_t edges_part = align_up(rest_edge_bytes(static_cast<const uint8_t*>(data), size, peek), 64);
-  const size_t total = head + file_part + extra + edges_part;
+  Counts peeked{};
+  // A file holds 4 bytes per dirty face (DFCE) and a RoiRecord per ROI, so counts
+  // beyond its size are refused by parse(): reserve nothing for them (no huge
+  // allocation from a corrupt count).
+  const bool has_counts = peek_frame_counts(static_cast<const uint8_t*>(data), size, peek, peeked) &&
+                          peeked.dirty_face_count <= size / 4 && peeked.roi_count <= size;
+  const size_t frame_part = has_counts ? align_up(frame_table_bytes(peeked, peek.scalar_size), 64) : 0;
+  const size_t total = head + file_part + extra + edges_part + frame_part;
   void* block = alloc.allocate(total, 64, alloc.user);
   if (!block) return Status::out_of_memory;
   uint8_t* base = static_cast<uint8_t*>(block);
@@ -720,6 +782,21 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   else
     fill_rest_edges<float>(*a, static_cast<float*>(edges));
   a->rest_edges = edges;
+  // The frame tables, sized from the peeked counts: checked against the parsed ones.
+  if (frame_table_bytes(*a->counts, a->is_double ? 8 : 4) > frame_part) {
+    a->~Asset();
+    alloc.deallocate(block, alloc.user);
+    return Status::bad_section_table;
+  }
+  void* frame_tables = base + head + file_part + extra + edges_part;
+  if (a->is_double)
+    fill_roi_edge2<double>(*a, static_cast<double*>(frame_tables));
+  else
+    fill_roi_edge2<float>(*a, static_cast<float*>(frame_tables));
+  a->roi_edge2 = frame_tables;
+  uint32_t* corners = reinterpret_cast<uint32_t*>(static_cast<uint8_t*>(frame_tables) + roi_edge2_bytes(*a->counts, a->is_double ? 8 : 4));
+  fill_dirty_corners(*a, corners);
+  a->dirty_corners = corners;
   *out = a;
   return Status::ok;
 }

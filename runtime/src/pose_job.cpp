@@ -21,6 +21,13 @@
 #include <cmath>
 #include <cstring>
 
+// The welded normals' face loop in SSE2 where available (the same operations in the
+// same order as the scalar loop, so the same bits); plain C++ elsewhere.
+#if defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2)
+#include <emmintrin.h>
+#define LRC_NORMALS_SSE 1
+#endif
+
 namespace lrc {
 
 namespace {
@@ -55,10 +62,12 @@ struct HandleFrame {
 //   handles   HandleFrame per handle, refine: RefineHandle per handle (a ROI's
 //             handles are its own range);
 //   x         per ROI: displacements, kLanes<T> per region vertex (kept to finish());
-//   m         per ROI: frame transforms M, 9 per region vertex (dead after its solve).
-// finish() needs the welded positions and normals (12 bytes each per vertex) only
-// after every solve, so they alias `m`, which is sized to hold them when the ROIs
-// cover less than two thirds of the mesh. Float assets: 16 + 36 = 52 bytes per
+//   m         per ROI: frame transforms M, 9 per region vertex (dead after its solve),
+//             or the compact path's two coefficients per vertex (FrameCoef below).
+// finish() needs the welded positions (12 bytes per vertex) and normals (16: x, y,
+// z, 0, so that the face loop adds a face's product with one vector add per corner)
+// only after every solve, so they alias `m`, which is sized to hold them when the
+// ROIs cover at least 28/36 of the mesh. Float assets: 16 + 36 = 52 bytes per
 // region vertex (the float positions and normals fit in the 36), plus the frame
 // record and the per-handle data.
 struct Layout {
@@ -99,7 +108,7 @@ Layout layout_for(const Asset* a) {
   l.m = l.x + x_bytes;
   l.positions = l.m;
   l.normals = l.positions + align64(3 * n * sizeof(float));
-  l.total = l.m + std::max(m_bytes, l.normals - l.positions + align64(3 * n * sizeof(float)));
+  l.total = l.m + std::max(m_bytes, l.normals - l.positions + align64(4 * n * sizeof(float)));
   // Split normals (one per normal group) and the tangent frames (a rotation per
   // welded vertex, written by the solves, read by finish()) live after the rest.
   l.group_normals = l.total;
@@ -258,6 +267,7 @@ struct RoiSolve {
   const uint32_t* adj;
   const T* edge_w;                   // parallel to adj; null: uniform weights
   const T* rest_edges;               // parallel to adj: x_j_rest - x_k_rest, 3 each
+  T edge2;                           // the longest of them, squared (Asset::roi_edge2)
   Mat3<T>* m;                        // per ROI-local vertex: frame transform M
   T* x;                              // per ROI-local vertex: displacement from rest (kLanes<T> lanes)
 
@@ -270,6 +280,7 @@ struct RoiSolve {
         adj_begin(job.asset->adjacency_begin + roi.free_begin + r), adj(job.asset->adjacency + roi.adjacency_begin),
         edge_w(job.asset->edge_weights ? static_cast<const T*>(job.asset->edge_weights) + roi.adjacency_begin : nullptr),
         rest_edges(static_cast<const T*>(job.asset->rest_edges) + 3 * roi.adjacency_begin),
+        edge2(static_cast<const T*>(job.asset->roi_edge2)[r]),
         m(reinterpret_cast<Mat3<T>*>(static_cast<uint8_t*>(job.workspace) + slices.m)),
         x(reinterpret_cast<T*>(static_cast<uint8_t*>(job.workspace) + slices.x)) {}
 };
@@ -293,26 +304,37 @@ struct GuardInputs {
 
 // Constrained vertices: the fixed boundary keeps its rest frame and position,
 // handle vertices follow x = A (x_rest - p) + p + t with frames A F_rest.
+// Frames: write M (A or I) for each constrained vertex; without, only the
+// displacements and the guard's inputs (the compact path below keeps its own table).
 template <class T>
-void constrain(const RoiSolve<T>& s, GuardInputs<T>& g) {
+void constrain(const RoiSolve<T>& s, GuardInputs<T>& g, bool frames = true) {
   for (uint32_t k = s.nf; k < s.nv; ++k) {
     const T* xr = s.rest + 3 * size_t(s.map[k]);
     const uint32_t src = s.source[k - s.nf];
     T* xk = s.x + kLanes<T> * size_t(k);
     if (kLanes<T> == 4) xk[kLanes<T> - 1] = 0;
     if (src == format::kNoHandle) {
-      s.m[k] = Mat3<T>::identity();
+      if (frames) s.m[k] = Mat3<T>::identity();
       for (int i = 0; i < 3; ++i) xk[i] = 0;
       continue;
     }
     const HandleFrame<T>& h = s.hf[src - s.roi.handle_begin];
     const Mat3<T>& A = h.a;  // in rotation mode too: exp(w) S equals A for the handle itself
-    s.m[k] = A;
+    if (frames) s.m[k] = A;
     const T d[3] = {xr[0] - h.pivot[0], xr[1] - h.pivot[1], xr[2] - h.pivot[2]};
     for (int i = 0; i < 3; ++i)  // displacement of A (x_rest - p) + p + t from x_rest
       xk[i] = A(i, 0) * d[0] + A(i, 1) * d[1] + A(i, 2) * d[2] - d[i] + h.translation[i];
     g.displacement2 = std::max(g.displacement2, xk[0] * xk[0] + xk[1] * xk[1] + xk[2] * xk[2]);
     g.deviation2 = std::max(g.deviation2, deviation2(A));
+  }
+}
+
+// The constrained vertices' frames alone (as constrain() writes them).
+template <class T>
+void constrained_frames(const RoiSolve<T>& s) {
+  for (uint32_t k = s.nf; k < s.nv; ++k) {
+    const uint32_t src = s.source[k - s.nf];
+    s.m[k] = src == format::kNoHandle ? Mat3<T>::identity() : s.hf[src - s.roi.handle_begin].a;
   }
 }
 
@@ -370,15 +392,18 @@ void blend(const PoseJob& job, const RoiSolve<T>& s, bool normalize) {
 // -(M_k - I) sum_j e_kj - sum_j (M_j - I) e_kj: one 3x3 product per vertex, not per edge.
 // With edge weights (EWGT) every edge term is scaled by w_kj (the factor is of the
 // weighted L_ff): b_k = -sum_j w_kj (M_k + M_j - 2I) e_kj + 2 sum_c w_kc d_c.
+// The guard's edge length is the ROI's longest free-vertex rest edge, a constant
+// the loader derives (Asset::roi_edge2, from the same rest-edge table and the same
+// arithmetic as the per-edge maximum it replaces, so the guard changes no bit).
 template <class T, bool Weighted>
 void rhs_impl(const RoiSolve<T>& s, GuardInputs<T>& g) {
+  g.edge2 = std::max(g.edge2, s.edge2);
   for (uint32_t k = 0; k < s.nf; ++k) {
     T b[3] = {0, 0, 0}, sum[3] = {0, 0, 0};
     for (uint32_t e = s.adj_begin[k]; e < s.adj_begin[k + 1]; ++e) {
       const uint32_t j = s.adj[e];
       const T* re = s.rest_edges + 3 * size_t(e);  // x_j_rest - x_k_rest (the loader's table)
       T d[3] = {re[0], re[1], re[2]};
-      g.edge2 = std::max(g.edge2, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
       if constexpr (Weighted)
         for (T& di : d) di *= s.edge_w[e];
       const Mat3<T>& mj = s.m[j];
@@ -399,6 +424,177 @@ void rhs_impl(const RoiSolve<T>& s, GuardInputs<T>& g) {
     for (int i = 0; i < 3; ++i) s.x[kLanes<T> * k + i] = T(0.5) * b[i];
     if (kLanes<T> == 4) s.x[kLanes<T> * k + 3] = 0;
   }
+}
+
+// One handle in linear mode (the bench's and a rig's common case; normalized only
+// when its A is a rotation, the closed form of blend()): every frame transform of
+// the ROI is M_i = I + a_i P + b_i D with P = I - n n^T (n: A's axis) and D = A - I,
+// two scalars per vertex. Normalized, blend()'s M = n n^T + (I + w D - n n^T) / rho
+// gives a = 1/rho - 1, b = w/rho (a = 0, b = w where rho <= 1e-6, as blend()); raw,
+// a = 0, b = w; a handle vertex has (0, 1), a fixed one (0, 0). The right-hand side
+// then gathers 2 scalars per neighbour instead of M_j's 9:
+//   sum_j (M_k + M_j - 2I) e_kj = P sum_j (a_k + a_j) e_kj + D sum_j (b_k + b_j) e_kj.
+// The same M as blend() up to rounding (the bits differ, within float tolerance);
+// where the refinement or the tangents need M itself, blend() writes it after the
+// substitution (materialize_frames), exactly as before.
+template <class T>
+struct FrameCoef {
+  T a, b;
+};
+
+template <class T>
+bool compact_frames(const PoseJob& job, const RoiSolve<T>& s, bool normalize) {
+  return job.blend == Blend::linear && s.nh == 1 && (!normalize || s.hf[0].has_axis);
+}
+
+// The table lives in the ROI's m slice (8 or 16 bytes of its 36 or 72 per vertex).
+template <class T>
+FrameCoef<T>* frame_coefs(const RoiSolve<T>& s) {
+  return reinterpret_cast<FrameCoef<T>*>(s.m);
+}
+
+template <class T>
+struct CompactBasis {
+  T p[9], d[9];      // P = I - n n^T (identity when raw: unused, a = 0), D = A - I
+  T pp, pd, dd;      // <P, P>, <P, D>, <D, D> (Frobenius): |a P + b D|^2 for the guard
+};
+
+template <class T>
+CompactBasis<T> compact_basis(const RoiSolve<T>& s, bool normalize) {
+  const HandleFrame<T>& h = s.hf[0];
+  CompactBasis<T> c;
+  c.pp = c.pd = c.dd = 0;
+  for (int i = 0; i < 9; ++i) {
+    c.p[i] = normalize ? (i % 4 == 0 ? T(1) : T(0)) - h.axis_outer.m[i] : T(0);
+    c.d[i] = h.delta.m[i];
+    c.pp += c.p[i] * c.p[i], c.pd += c.p[i] * c.d[i], c.dd += c.d[i] * c.d[i];
+  }
+  return c;
+}
+
+template <class T>
+T compact_deviation2(const CompactBasis<T>& c, T a, T b) {  // |a P + b D|_F^2
+  return std::max(T(0), a * a * c.pp + T(2) * a * b * c.pd + b * b * c.dd);
+}
+
+// The coefficient table for every ROI vertex, and the guard's frame deviation.
+template <class T>
+void blend_compact(const RoiSolve<T>& s, bool normalize, const CompactBasis<T>& basis, GuardInputs<T>& g) {
+  FrameCoef<T>* coef = frame_coefs(s);
+  T dev = g.deviation2;
+  if (normalize) {
+    const HandleFrame<T>& h = s.hf[0];
+    const T c = std::cos(h.angle), sn = std::sin(h.angle);
+    for (uint32_t k = 0; k < s.nf; ++k) {
+      const T w = s.weights[k];
+      const T re = 1 - w + w * c, im = w * sn;
+      const T rho = std::sqrt(re * re + im * im);
+      FrameCoef<T> f{T(0), w};
+      if (rho > T(1e-6)) {
+        const T inv = T(1) / rho;
+        f = {inv - T(1), w * inv};
+      }
+      coef[k] = f;
+      dev = std::max(dev, compact_deviation2(basis, f.a, f.b));
+    }
+  } else {
+    for (uint32_t k = 0; k < s.nf; ++k) {
+      const T w = s.weights[k];
+      coef[k] = {T(0), w};
+      dev = std::max(dev, w * w * basis.dd);
+    }
+  }
+  for (uint32_t k = s.nf; k < s.nv; ++k) coef[k] = {T(0), s.source[k - s.nf] == format::kNoHandle ? T(0) : T(1)};
+  g.deviation2 = dev;  // the constrained vertices' deviations (|D|^2 or 0) came from constrain()
+}
+
+template <class T, bool Weighted>
+void rhs_compact_impl(const RoiSolve<T>& s, const CompactBasis<T>& c, GuardInputs<T>& g) {
+  g.edge2 = std::max(g.edge2, s.edge2);
+  const FrameCoef<T>* coef = frame_coefs(s);
+  T* x = s.x;
+  for (uint32_t k = 0; k < s.nf; ++k) {
+    const FrameCoef<T> fk = coef[k];
+    T u[3] = {0, 0, 0}, v[3] = {0, 0, 0}, b[3] = {0, 0, 0};
+    const uint32_t end = s.adj_begin[k + 1];
+    for (uint32_t e = s.adj_begin[k]; e < end; ++e) {
+      const uint32_t j = s.adj[e];
+      const T* re = s.rest_edges + 3 * size_t(e);
+      T d[3] = {re[0], re[1], re[2]};
+      if constexpr (Weighted)
+        for (T& di : d) di *= s.edge_w[e];
+      const FrameCoef<T> fj = coef[j];
+      const T a = fk.a + fj.a, bb = fk.b + fj.b;
+      for (int i = 0; i < 3; ++i) u[i] += a * d[i], v[i] += bb * d[i];
+      if (j >= s.nf) {
+        const T w2 = Weighted ? 2 * s.edge_w[e] : T(2);
+        for (int i = 0; i < 3; ++i) b[i] += w2 * x[kLanes<T> * j + i];
+      }
+    }
+    for (int i = 0; i < 3; ++i)
+      b[i] -= c.p[3 * i] * u[0] + c.p[3 * i + 1] * u[1] + c.p[3 * i + 2] * u[2] + c.d[3 * i] * v[0] + c.d[3 * i + 1] * v[1] +
+              c.d[3 * i + 2] * v[2];
+    for (int i = 0; i < 3; ++i) x[kLanes<T> * k + i] = T(0.5) * b[i];
+    if (kLanes<T> == 4) x[kLanes<T> * k + 3] = 0;
+  }
+}
+
+#if defined(LRC_NORMALS_SSE)
+// rhs_compact_impl for float ROIs in SSE2: x, y, z in the lanes of one vector, the
+// same multiplies and adds in the same order per lane as the scalar form above, so
+// the same bits (the fourth lane is dead and stored as 0).
+template <bool Weighted>
+void rhs_compact_sse(const RoiSolve<float>& s, const CompactBasis<float>& c, GuardInputs<float>& g) {
+  g.edge2 = std::max(g.edge2, s.edge2);
+  const FrameCoef<float>* coef = frame_coefs(s);
+  float* x = s.x;
+  __m128 pc[3], dc[3];  // columns of P and D
+  for (int j = 0; j < 3; ++j) pc[j] = _mm_setr_ps(c.p[j], c.p[3 + j], c.p[6 + j], 0.0f), dc[j] = _mm_setr_ps(c.d[j], c.d[3 + j], c.d[6 + j], 0.0f);
+  const __m128 half = _mm_set1_ps(0.5f);
+  const __m128 lanes3 = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0));
+  for (uint32_t k = 0; k < s.nf; ++k) {
+    const __m128 fk = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(coef + k)));  // (a_k, b_k, 0, 0)
+    __m128 u = _mm_setzero_ps(), v = _mm_setzero_ps(), b = _mm_setzero_ps();
+    const uint32_t end = s.adj_begin[k + 1];
+    for (uint32_t e = s.adj_begin[k]; e < end; ++e) {
+      const uint32_t j = s.adj[e];
+      const float* re = s.rest_edges + 3 * size_t(e);
+      __m128 d = _mm_movelh_ps(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(re))), _mm_load_ss(re + 2));
+      if constexpr (Weighted) d = _mm_mul_ps(d, _mm_set1_ps(s.edge_w[e]));
+      const __m128 f = _mm_add_ps(fk, _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(coef + j))));
+      u = _mm_add_ps(u, _mm_mul_ps(_mm_shuffle_ps(f, f, _MM_SHUFFLE(0, 0, 0, 0)), d));
+      v = _mm_add_ps(v, _mm_mul_ps(_mm_shuffle_ps(f, f, _MM_SHUFFLE(1, 1, 1, 1)), d));
+      if (j >= s.nf) {
+        const float w2 = Weighted ? 2 * s.edge_w[e] : 2.0f;
+        b = _mm_add_ps(b, _mm_mul_ps(_mm_set1_ps(w2), _mm_load_ps(x + 4 * size_t(j))));
+      }
+    }
+    __m128 t = _mm_mul_ps(pc[0], _mm_shuffle_ps(u, u, _MM_SHUFFLE(0, 0, 0, 0)));
+    t = _mm_add_ps(t, _mm_mul_ps(pc[1], _mm_shuffle_ps(u, u, _MM_SHUFFLE(1, 1, 1, 1))));
+    t = _mm_add_ps(t, _mm_mul_ps(pc[2], _mm_shuffle_ps(u, u, _MM_SHUFFLE(2, 2, 2, 2))));
+    t = _mm_add_ps(t, _mm_mul_ps(dc[0], _mm_shuffle_ps(v, v, _MM_SHUFFLE(0, 0, 0, 0))));
+    t = _mm_add_ps(t, _mm_mul_ps(dc[1], _mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 1, 1, 1))));
+    t = _mm_add_ps(t, _mm_mul_ps(dc[2], _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 2, 2, 2))));
+    _mm_store_ps(x + 4 * size_t(k), _mm_and_ps(_mm_mul_ps(half, _mm_sub_ps(b, t)), lanes3));
+  }
+}
+#endif
+
+template <class T>
+void rhs_compact(const RoiSolve<T>& s, const CompactBasis<T>& c, GuardInputs<T>& g) {
+#if defined(LRC_NORMALS_SSE)
+  if constexpr (kLanes<T> == 4) {
+    if (s.edge_w)
+      rhs_compact_sse<true>(s, c, g);
+    else
+      rhs_compact_sse<false>(s, c, g);
+    return;
+  }
+#endif
+  if (s.edge_w)
+    rhs_compact_impl<T, true>(s, c, g);
+  else
+    rhs_compact_impl<T, false>(s, c, g);
 }
 
 template <class T>
@@ -495,6 +691,13 @@ RoiSolve<T> roi_rhs(const PoseJob& job, uint32_t roi_index, const Layout& layout
   prepare_handles<T>(job, roi.handle_begin, roi.handle_begin + roi.handle_count,
                      reinterpret_cast<HandleFrame<T>*>(static_cast<uint8_t*>(job.workspace) + layout.handles));
   const RoiSolve<T> s(job, roi_index, layout, slices_for(job.asset, layout, roi_index));
+  if (compact_frames(job, s, normalize)) {
+    const CompactBasis<T> basis = compact_basis(s, normalize);
+    constrain(s, g, false);
+    blend_compact(s, normalize, basis, g);
+    rhs_compact(s, basis, g);
+    return s;
+  }
   constrain(s, g);
   blend(job, s, normalize);
   rhs(s, g);
@@ -507,6 +710,11 @@ template <class T>
 Status roi_after_substitution(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout, bool normalize,
                               const GuardInputs<T>& g) {
   if (!solution_plausible(s, g)) return Status::unstable_solve;
+  const bool need_frames = job.iterations > 0 || tangent_frames(job, layout);
+  if (need_frames && compact_frames(job, s, normalize)) {  // the compact table gave no M: blend() writes it now
+    constrained_frames(s);
+    blend(job, s, normalize);
+  }
   if (job.iterations > 0) {
     const Status st = refine_roi(job, s, layout, normalize);
     if (st != Status::ok) return st;
@@ -529,7 +737,12 @@ template <class T>
 void gather_positions(const PoseJob& job, const Layout& layout, float* positions) {
   const Asset* a = job.asset;
   const uint32_t* state = roi_states(job);
-  std::memcpy(positions, a->rest_positions_f32, 3 * size_t(a->counts->vertex_count) * sizeof(float));
+  const size_t n = a->counts->vertex_count;
+  std::memcpy(positions, a->rest_positions_f32, 3 * n * sizeof(float));
+  // The face loop loads 4 floats per corner, the last vertex's reaching one float
+  // past the positions: into the padding (written here) or else the normals (written
+  // before that loop). The fourth lane never reaches a result.
+  if (align64(3 * n * sizeof(float)) > 3 * n * sizeof(float)) positions[3 * n] = 0;
   const T* rest = static_cast<const T*>(a->rest_positions);
   for (uint32_t r = 0; r < a->counts->roi_count; ++r) {
     if (state[r] == kRoiIdle) continue;
@@ -556,31 +769,77 @@ void normalize_sum(float* s) {
   s[0] = x * inv, s[1] = y * inv, s[2] = z * inv;
 }
 
+// normalize_sum() on a welded normal (4 floats, 16-byte aligned, the fourth 0):
+// the three divisions by `big` as one vector division (the same quotients), the
+// fourth lane stays 0.
+inline void normalize_sum4(float* s) {
+#if defined(LRC_NORMALS_SSE)
+  const float big = std::max(std::fabs(s[0]), std::max(std::fabs(s[1]), std::fabs(s[2])));
+  if (!(big > 0) || !std::isfinite(big)) {
+    s[0] = s[1] = s[2] = 0;
+    return;
+  }
+  const __m128 q = _mm_div_ps(_mm_load_ps(s), _mm_set1_ps(big));
+  alignas(16) float t[4];
+  _mm_store_ps(t, q);
+  const float inv = 1.0f / std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+  _mm_store_ps(s, _mm_mul_ps(q, _mm_set1_ps(inv)));
+#else
+  normalize_sum(s);
+#endif
+}
+
 // Area-weighted normals of the deformed welded mesh, recomputed only where a
 // vertex can move: rest normals elsewhere, and for the corners of the dirty faces
 // the baked sum of their static faces plus the dirty faces' products. Each sum is
 // divided by its largest component before the length is taken, so the result is
 // the same at any mesh scale (no underflow of |n|^2 at 1e-8, no overflow at 1e8).
+//
+// `normals` holds 4 floats per welded vertex (x, y, z, 0). The face loop's vector
+// form (SSE2) subtracts, multiplies and adds lane by lane exactly as the scalar
+// form does, the fourth lane being dead (0 * garbage - 0 * garbage stays there).
 void deformed_normals(const Asset* a, const float* positions, float* normals) {
-  const uint32_t* to_vertex = a->render_map;
-  const uint32_t* faces = a->render_faces;
-  std::memcpy(normals, a->rest_normals, 3 * size_t(a->counts->vertex_count) * sizeof(float));
+  const uint32_t* corners = a->dirty_corners;  // the loader's welded corners of each dirty face
+  const uint32_t n = a->counts->vertex_count;
+  for (uint32_t v = 0; v < n; ++v) {
+    const float* r = a->rest_normals + 3 * size_t(v);
+    float* o = normals + 4 * size_t(v);
+    o[0] = r[0], o[1] = r[1], o[2] = r[2], o[3] = 0;
+  }
   const uint32_t nd = a->counts->dirty_vertex_count;
-  for (uint32_t k = 0; k < nd; ++k) std::memcpy(normals + 3 * size_t(a->dirty_vertices[k]), a->dirty_static + 3 * size_t(k), 12);
-  for (uint32_t d = 0; d < a->counts->dirty_face_count; ++d) {
-    const uint32_t f = a->dirty_faces[d];
-    const uint32_t v0 = to_vertex[faces[3 * f]], v1 = to_vertex[faces[3 * f + 1]], v2 = to_vertex[faces[3 * f + 2]];
-    const float* p0 = positions + 3 * size_t(v0);
-    const float* p1 = positions + 3 * size_t(v1);
-    const float* p2 = positions + 3 * size_t(v2);
+  for (uint32_t k = 0; k < nd; ++k) std::memcpy(normals + 4 * size_t(a->dirty_vertices[k]), a->dirty_static + 3 * size_t(k), 12);
+  const uint32_t nf = a->counts->dirty_face_count;
+#if defined(LRC_NORMALS_SSE)
+  for (uint32_t d = 0; d < nf; ++d) {
+    const uint32_t v0 = corners[3 * size_t(d)], v1 = corners[3 * size_t(d) + 1], v2 = corners[3 * size_t(d) + 2];
+    const __m128 p0 = _mm_loadu_ps(positions + 3 * size_t(v0));
+    const __m128 e1 = _mm_sub_ps(_mm_loadu_ps(positions + 3 * size_t(v1)), p0);
+    const __m128 e2 = _mm_sub_ps(_mm_loadu_ps(positions + 3 * size_t(v2)), p0);
+    // (y, z, x) and (z, x, y) of each edge: c = e1.yzx * e2.zxy - e1.zxy * e2.yzx
+    const __m128 e1_yzx = _mm_shuffle_ps(e1, e1, _MM_SHUFFLE(3, 0, 2, 1)), e1_zxy = _mm_shuffle_ps(e1, e1, _MM_SHUFFLE(3, 1, 0, 2));
+    const __m128 e2_yzx = _mm_shuffle_ps(e2, e2, _MM_SHUFFLE(3, 0, 2, 1)), e2_zxy = _mm_shuffle_ps(e2, e2, _MM_SHUFFLE(3, 1, 0, 2));
+    const __m128 c = _mm_sub_ps(_mm_mul_ps(e1_yzx, e2_zxy), _mm_mul_ps(e1_zxy, e2_yzx));
+    float* n0 = normals + 4 * size_t(v0);
+    float* n1 = normals + 4 * size_t(v1);
+    float* n2 = normals + 4 * size_t(v2);
+    _mm_store_ps(n0, _mm_add_ps(_mm_load_ps(n0), c));
+    _mm_store_ps(n1, _mm_add_ps(_mm_load_ps(n1), c));
+    _mm_store_ps(n2, _mm_add_ps(_mm_load_ps(n2), c));
+  }
+#else
+  for (uint32_t d = 0; d < nf; ++d) {
+    const uint32_t* face = corners + 3 * size_t(d);
+    const float* p0 = positions + 3 * size_t(face[0]);
+    const float* p1 = positions + 3 * size_t(face[1]);
+    const float* p2 = positions + 3 * size_t(face[2]);
     const float e1[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
     const float e2[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
     const float c[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
-    const uint32_t corners[3] = {v0, v1, v2};
-    for (uint32_t v : corners)
-      for (int i = 0; i < 3; ++i) normals[3 * size_t(v) + i] += c[i];
+    for (int corner = 0; corner < 3; ++corner)
+      for (int i = 0; i < 3; ++i) normals[4 * size_t(face[corner]) + i] += c[i];
   }
-  for (uint32_t k = 0; k < nd; ++k) normalize_sum(normals + 3 * size_t(a->dirty_vertices[k]));
+#endif
+  for (uint32_t k = 0; k < nd; ++k) normalize_sum4(normals + 4 * size_t(a->dirty_vertices[k]));
 }
 
 // Split normals (assets with a normal-group section): one area-weighted normal per
@@ -589,15 +848,15 @@ void deformed_normals(const Asset* a, const float* positions, float* normals) {
 // recomputed: their baked static sum plus the dirty faces' products, each face
 // added to the group of each of its three render corners.
 void deformed_group_normals(const Asset* a, const float* positions, float* groups) {
-  const uint32_t* to_vertex = a->render_map;
   const uint32_t* faces = a->render_faces;
   std::memcpy(groups, a->group_rest_normals, 3 * size_t(a->group_count) * sizeof(float));
   for (uint32_t k = 0; k < a->dirty_group_count; ++k) std::memcpy(groups + 3 * size_t(a->dirty_groups[k]), a->group_static + 3 * size_t(k), 12);
   for (uint32_t d = 0; d < a->counts->dirty_face_count; ++d) {
     const uint32_t* f = faces + 3 * size_t(a->dirty_faces[d]);
-    const float* p0 = positions + 3 * size_t(to_vertex[f[0]]);
-    const float* p1 = positions + 3 * size_t(to_vertex[f[1]]);
-    const float* p2 = positions + 3 * size_t(to_vertex[f[2]]);
+    const uint32_t* w = a->dirty_corners + 3 * size_t(d);  // = to_vertex[f[corner]]
+    const float* p0 = positions + 3 * size_t(w[0]);
+    const float* p1 = positions + 3 * size_t(w[1]);
+    const float* p2 = positions + 3 * size_t(w[2]);
     const float e1[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
     const float e2[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
     const float c[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
@@ -609,11 +868,12 @@ void deformed_group_normals(const Asset* a, const float* positions, float* group
   for (uint32_t k = 0; k < a->dirty_group_count; ++k) normalize_sum(groups + 3 * size_t(a->dirty_groups[k]));
 }
 
-// Where render vertex r's normal is: normals[3 * index[r]] (index: the normal
-// groups, or the render map for welded normals).
+// Where render vertex r's normal is: normals[stride * index[r]] (index: the normal
+// groups, stride 3, or the render map for welded normals, stride 4).
 struct NormalSource {
   const float* normals;
   const uint32_t* index;
+  size_t stride;
 };
 
 // Scatter to every render vertex (welded vertices split at seams share a position).
@@ -624,7 +884,7 @@ void scatter(const Asset* a, const float* positions, const NormalSource& n, cons
     float* p = reinterpret_cast<float*>(reinterpret_cast<char*>(out.positions) + r * out.position_stride);
     std::memcpy(p, positions + 3 * size_t(v), 3 * sizeof(float));
     if (out.normals)
-      std::memcpy(reinterpret_cast<char*>(out.normals) + r * out.normal_stride, n.normals + 3 * size_t(n.index[r]), 3 * sizeof(float));
+      std::memcpy(reinterpret_cast<char*>(out.normals) + r * out.normal_stride, n.normals + n.stride * n.index[r], 3 * sizeof(float));
   }
 }
 
@@ -636,7 +896,7 @@ void posed_tangents(const Asset* a, const float* frames, const NormalSource& n, 
   for (uint32_t r = 0; r < a->counts->render_vertex_count; ++r) {
     const float* t = a->rest_tangents + 4 * size_t(r);
     const float* m = frames + 9 * size_t(a->render_map[r]);
-    const float* nr = n.normals + 3 * size_t(n.index[r]);
+    const float* nr = n.normals + n.stride * n.index[r];
     float x[3] = {m[0] * t[0] + m[1] * t[1] + m[2] * t[2], m[3] * t[0] + m[4] * t[1] + m[5] * t[2], m[6] * t[0] + m[7] * t[1] + m[8] * t[2]};
     const float d = nr[0] * x[0] + nr[1] * x[1] + nr[2] * x[2];
     const float y[3] = {x[0] - d * nr[0], x[1] - d * nr[1], x[2] - d * nr[2]};
@@ -834,10 +1094,10 @@ Status PoseJob::finish() const {
   else
     gather_positions<float>(*this, layout, positions);
   float* frames = tangent_frames(*this, layout);
-  NormalSource source{normals, asset->render_map};
+  NormalSource source{normals, asset->render_map, 4};
   if (output.normals || frames) {
     if (asset->group_count) {
-      source = {reinterpret_cast<float*>(ws + layout.group_normals), asset->normal_group};
+      source = {reinterpret_cast<float*>(ws + layout.group_normals), asset->normal_group, 3};
       deformed_group_normals(asset, positions, reinterpret_cast<float*>(ws + layout.group_normals));
     } else {
       deformed_normals(asset, positions, normals);
