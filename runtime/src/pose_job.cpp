@@ -485,7 +485,32 @@ void blend_compact(const RoiSolve<T>& s, bool normalize, const CompactBasis<T>& 
   if (normalize) {
     const HandleFrame<T>& h = s.hf[0];
     const T c = std::cos(h.angle), sn = std::sin(h.angle);
-    for (uint32_t k = 0; k < s.nf; ++k) {
+    uint32_t k = 0;
+#if defined(LRC_NORMALS_SSE)
+    if constexpr (sizeof(T) == 4) {  // four vertices a step, each lane the scalar loop's operations
+      const __m128 vc = _mm_set1_ps(c), vsn = _mm_set1_ps(sn), one = _mm_set1_ps(1.0f), tiny = _mm_set1_ps(1e-6f);
+      const __m128 pp = _mm_set1_ps(basis.pp), pd = _mm_set1_ps(basis.pd), dd = _mm_set1_ps(basis.dd), two = _mm_set1_ps(2.0f);
+      __m128 vdev = _mm_set1_ps(dev);
+      for (; k + 4 <= s.nf; k += 4) {
+        const __m128 w = _mm_loadu_ps(s.weights + k);
+        const __m128 re = _mm_add_ps(_mm_sub_ps(one, w), _mm_mul_ps(w, vc)), im = _mm_mul_ps(w, vsn);
+        const __m128 rho = _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(re, re), _mm_mul_ps(im, im)));
+        const __m128 inv = _mm_div_ps(one, rho);  // masked below where rho <= 1e-6
+        const __m128 big = _mm_cmpgt_ps(rho, tiny);
+        const __m128 a = _mm_and_ps(big, _mm_sub_ps(inv, one));
+        const __m128 b = _mm_or_ps(_mm_and_ps(big, _mm_mul_ps(w, inv)), _mm_andnot_ps(big, w));
+        _mm_storeu_ps(&coef[k].a, _mm_unpacklo_ps(a, b));
+        _mm_storeu_ps(&coef[k + 2].a, _mm_unpackhi_ps(a, b));
+        const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_mul_ps(a, a), pp), _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(two, a), b), pd)),
+                                     _mm_mul_ps(_mm_mul_ps(b, b), dd));
+        vdev = _mm_max_ps(vdev, _mm_max_ps(d2, _mm_setzero_ps()));
+      }
+      vdev = _mm_max_ps(vdev, _mm_shuffle_ps(vdev, vdev, _MM_SHUFFLE(1, 0, 3, 2)));
+      vdev = _mm_max_ps(vdev, _mm_shuffle_ps(vdev, vdev, _MM_SHUFFLE(2, 3, 0, 1)));
+      dev = _mm_cvtss_f32(vdev);  // max is exact: the same value in any order (no NaN: weights are checked finite)
+    }
+#endif
+    for (; k < s.nf; ++k) {
       const T w = s.weights[k];
       const T re = 1 - w + w * c, im = w * sn;
       const T rho = std::sqrt(re * re + im * im);
