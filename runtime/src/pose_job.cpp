@@ -21,11 +21,13 @@
 #include <cmath>
 #include <cstring>
 
-// The welded normals' face loop in SSE2 where available (the same operations in the
-// same order as the scalar loop, so the same bits); plain C++ elsewhere.
+// SSE2 forms of the frame's own loops where available (the one-handle right-hand
+// side and blend, the welded normals' face loop and normalization): each does its
+// scalar form's operations in the same order lane by lane, so the same bits; plain
+// C++ elsewhere (the ARM targets run the scalar forms).
 #if defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2)
 #include <emmintrin.h>
-#define LRC_NORMALS_SSE 1
+#define LRC_FRAME_SSE 1
 #endif
 
 namespace lrc {
@@ -486,7 +488,7 @@ void blend_compact(const RoiSolve<T>& s, bool normalize, const CompactBasis<T>& 
     const HandleFrame<T>& h = s.hf[0];
     const T c = std::cos(h.angle), sn = std::sin(h.angle);
     uint32_t k = 0;
-#if defined(LRC_NORMALS_SSE)
+#if defined(LRC_FRAME_SSE)
     if constexpr (sizeof(T) == 4) {  // four vertices a step, each lane the scalar loop's operations
       const __m128 vc = _mm_set1_ps(c), vsn = _mm_set1_ps(sn), one = _mm_set1_ps(1.0f), tiny = _mm_set1_ps(1e-6f);
       const __m128 pp = _mm_set1_ps(basis.pp), pd = _mm_set1_ps(basis.pd), dd = _mm_set1_ps(basis.dd), two = _mm_set1_ps(2.0f);
@@ -564,7 +566,7 @@ void rhs_compact_impl(const RoiSolve<T>& s, const CompactBasis<T>& c, GuardInput
   }
 }
 
-#if defined(LRC_NORMALS_SSE)
+#if defined(LRC_FRAME_SSE)
 // rhs_compact_impl for float ROIs in SSE2: x, y, z in the lanes of one vector, the
 // same multiplies and adds in the same order per lane as the scalar form above, so
 // the same bits (the fourth lane is dead and stored as 0).
@@ -607,7 +609,7 @@ void rhs_compact_sse(const RoiSolve<float>& s, const CompactBasis<float>& c, Gua
 
 template <class T>
 void rhs_compact(const RoiSolve<T>& s, const CompactBasis<T>& c, GuardInputs<T>& g) {
-#if defined(LRC_NORMALS_SSE)
+#if defined(LRC_FRAME_SSE)
   if constexpr (kLanes<T> == 4) {
     if (s.edge_w)
       rhs_compact_sse<true>(s, c, g);
@@ -798,7 +800,7 @@ void normalize_sum(float* s) {
 // the three divisions by `big` as one vector division (the same quotients), the
 // fourth lane stays 0.
 inline void normalize_sum4(float* s) {
-#if defined(LRC_NORMALS_SSE)
+#if defined(LRC_FRAME_SSE)
   const float big = std::max(std::fabs(s[0]), std::max(std::fabs(s[1]), std::fabs(s[2])));
   if (!(big > 0) || !std::isfinite(big)) {
     s[0] = s[1] = s[2] = 0;
@@ -834,7 +836,7 @@ void deformed_normals(const Asset* a, const float* positions, float* normals) {
   const uint32_t nd = a->counts->dirty_vertex_count;
   for (uint32_t k = 0; k < nd; ++k) std::memcpy(normals + 4 * size_t(a->dirty_vertices[k]), a->dirty_static + 3 * size_t(k), 12);
   const uint32_t nf = a->counts->dirty_face_count;
-#if defined(LRC_NORMALS_SSE)
+#if defined(LRC_FRAME_SSE)
   for (uint32_t d = 0; d < nf; ++d) {
     const uint32_t v0 = corners[3 * size_t(d)], v1 = corners[3 * size_t(d) + 1], v2 = corners[3 * size_t(d) + 2];
     const __m128 p0 = _mm_loadu_ps(positions + 3 * size_t(v0));
