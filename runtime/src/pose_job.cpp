@@ -570,6 +570,10 @@ void rhs_compact_impl(const RoiSolve<T>& s, const CompactBasis<T>& c, GuardInput
 // rhs_compact_impl for float ROIs in SSE2: x, y, z in the lanes of one vector, the
 // same multiplies and adds in the same order per lane as the scalar form above, so
 // the same bits (the fourth lane is dead and stored as 0).
+// Two floats into the low lanes (the high ones 0), at any alignment (the rest-edge
+// rows are 12 bytes: no 8-byte load through a double pointer).
+inline __m128 load_low2(const float* p) { return _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))); }
+
 template <bool Weighted>
 void rhs_compact_sse(const RoiSolve<float>& s, const CompactBasis<float>& c, GuardInputs<float>& g) {
   g.edge2 = std::max(g.edge2, s.edge2);
@@ -580,15 +584,15 @@ void rhs_compact_sse(const RoiSolve<float>& s, const CompactBasis<float>& c, Gua
   const __m128 half = _mm_set1_ps(0.5f);
   const __m128 lanes3 = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0));
   for (uint32_t k = 0; k < s.nf; ++k) {
-    const __m128 fk = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(coef + k)));  // (a_k, b_k, 0, 0)
+    const __m128 fk = load_low2(&coef[k].a);  // (a_k, b_k, 0, 0)
     __m128 u = _mm_setzero_ps(), v = _mm_setzero_ps(), b = _mm_setzero_ps();
     const uint32_t end = s.adj_begin[k + 1];
     for (uint32_t e = s.adj_begin[k]; e < end; ++e) {
       const uint32_t j = s.adj[e];
       const float* re = s.rest_edges + 3 * size_t(e);
-      __m128 d = _mm_movelh_ps(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(re))), _mm_load_ss(re + 2));
+      __m128 d = _mm_movelh_ps(load_low2(re), _mm_load_ss(re + 2));
       if constexpr (Weighted) d = _mm_mul_ps(d, _mm_set1_ps(s.edge_w[e]));
-      const __m128 f = _mm_add_ps(fk, _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(coef + j))));
+      const __m128 f = _mm_add_ps(fk, load_low2(&coef[j].a));
       u = _mm_add_ps(u, _mm_mul_ps(_mm_shuffle_ps(f, f, _MM_SHUFFLE(0, 0, 0, 0)), d));
       v = _mm_add_ps(v, _mm_mul_ps(_mm_shuffle_ps(f, f, _MM_SHUFFLE(1, 1, 1, 1)), d));
       if (j >= s.nf) {
