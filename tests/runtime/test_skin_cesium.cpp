@@ -214,7 +214,7 @@ std::vector<double> section_angles(const Cesium& c, const std::vector<Eigen::Vec
 // Measured (defaults: core weight 0.9, uniform weights; docs/skins.md has the
 // table over core weights, cotangent weights and refinement): one-shot radius 0.976
 // (LBS 0.471), volume 0.9968 (LBS 0.9838), edges 0.074 / 0.507 (LBS 0.110 / 0.812);
-// with 5 refinement iterations 0.977, 0.9978, 0.059 / 0.394.
+// with kRecommendedIterations (3) refinement iterations 0.979, 0.9979, 0.058 / 0.402.
 TEST_CASE("CesiumMan: a forearm twisted 150 degrees keeps its elbow zone's radius and the volume; no seam (edges below LBS's)") {
   const Cesium* c = cesium();
   if (!c) return;
@@ -236,7 +236,7 @@ TEST_CASE("CesiumMan: a forearm twisted 150 degrees keeps its elbow zone's radiu
   }
 }
 
-// Measured: volume one-shot 0.9886, with 5 refinement iterations 0.9933 (LBS 0.9906).
+// Measured: volume one-shot 0.9886, with kRecommendedIterations (3) 0.9939 (LBS 0.9906).
 TEST_CASE("CesiumMan: a 120-degree elbow bend loses at most 2 % of the volume; refined, less than LBS") {
   const Cesium* c = cesium();
   if (!c) return;
