@@ -28,41 +28,52 @@
 
 namespace lrc::detail {
 
+namespace sn {
+
+// One column of cholesky_solve3 (below): L y = b column-oriented, each solved entry
+// scattered into the rows below; L^T z = y as a gather of the entries already
+// solved, with two accumulator sets (half the multiply-add latency chain). Also the
+// double supernodal kernel's width-1 runs.
+template <class T>
+inline void forward3_1(const uint32_t* col, const uint32_t* row, const T* val, uint32_t c, T* x) {
+  const uint32_t begin = col[c], end = col[c + 1];
+  const T inv = T(1) / val[begin];
+  const T y0 = x[3 * size_t(c)] * inv, y1 = x[3 * size_t(c) + 1] * inv, y2 = x[3 * size_t(c) + 2] * inv;
+  x[3 * size_t(c)] = y0, x[3 * size_t(c) + 1] = y1, x[3 * size_t(c) + 2] = y2;
+  for (uint32_t e = begin + 1; e < end; ++e) {
+    T* xr = x + 3 * size_t(row[e]);
+    const T l = val[e];
+    xr[0] -= l * y0, xr[1] -= l * y1, xr[2] -= l * y2;
+  }
+}
+
+template <class T>
+inline void backward3_1(const uint32_t* col, const uint32_t* row, const T* val, uint32_t c, T* x) {
+  const uint32_t begin = col[c], end = col[c + 1];
+  T a0 = x[3 * size_t(c)], a1 = x[3 * size_t(c) + 1], a2 = x[3 * size_t(c) + 2], b0 = 0, b1 = 0, b2 = 0;
+  uint32_t e = begin + 1;
+  for (; e + 1 < end; e += 2) {
+    const T* xr = x + 3 * size_t(row[e]);
+    const T* xs = x + 3 * size_t(row[e + 1]);
+    const T l = val[e], m = val[e + 1];
+    a0 -= l * xr[0], a1 -= l * xr[1], a2 -= l * xr[2];
+    b0 -= m * xs[0], b1 -= m * xs[1], b2 -= m * xs[2];
+  }
+  if (e < end) {
+    const T* xr = x + 3 * size_t(row[e]);
+    const T l = val[e];
+    a0 -= l * xr[0], a1 -= l * xr[1], a2 -= l * xr[2];
+  }
+  const T inv = T(1) / val[begin];
+  x[3 * size_t(c)] = (a0 + b0) * inv, x[3 * size_t(c) + 1] = (a1 + b1) * inv, x[3 * size_t(c) + 2] = (a2 + b2) * inv;
+}
+
+}  // namespace sn
+
 template <class T>
 void cholesky_solve3(const uint32_t* col, const uint32_t* row, const T* val, uint32_t n, T* x) {
-  // L y = b: column-oriented, each solved entry is scattered into the rows below.
-  for (uint32_t c = 0; c < n; ++c) {
-    const uint32_t begin = col[c], end = col[c + 1];
-    const T inv = T(1) / val[begin];
-    const T y0 = x[3 * size_t(c)] * inv, y1 = x[3 * size_t(c) + 1] * inv, y2 = x[3 * size_t(c) + 2] * inv;
-    x[3 * size_t(c)] = y0, x[3 * size_t(c) + 1] = y1, x[3 * size_t(c) + 2] = y2;
-    for (uint32_t e = begin + 1; e < end; ++e) {
-      T* xr = x + 3 * size_t(row[e]);
-      const T l = val[e];
-      xr[0] -= l * y0, xr[1] -= l * y1, xr[2] -= l * y2;
-    }
-  }
-  // L^T z = y: column c of L is row c of L^T, a gather of the entries already solved.
-  // Two accumulator sets halve the multiply-add latency chain.
-  for (uint32_t c = n; c-- > 0;) {
-    const uint32_t begin = col[c], end = col[c + 1];
-    T a0 = x[3 * size_t(c)], a1 = x[3 * size_t(c) + 1], a2 = x[3 * size_t(c) + 2], b0 = 0, b1 = 0, b2 = 0;
-    uint32_t e = begin + 1;
-    for (; e + 1 < end; e += 2) {
-      const T* xr = x + 3 * size_t(row[e]);
-      const T* xs = x + 3 * size_t(row[e + 1]);
-      const T l = val[e], m = val[e + 1];
-      a0 -= l * xr[0], a1 -= l * xr[1], a2 -= l * xr[2];
-      b0 -= m * xs[0], b1 -= m * xs[1], b2 -= m * xs[2];
-    }
-    if (e < end) {
-      const T* xr = x + 3 * size_t(row[e]);
-      const T l = val[e];
-      a0 -= l * xr[0], a1 -= l * xr[1], a2 -= l * xr[2];
-    }
-    const T inv = T(1) / val[begin];
-    x[3 * size_t(c)] = (a0 + b0) * inv, x[3 * size_t(c) + 1] = (a1 + b1) * inv, x[3 * size_t(c) + 2] = (a2 + b2) * inv;
-  }
+  for (uint32_t c = 0; c < n; ++c) sn::forward3_1(col, row, val, c, x);
+  for (uint32_t c = n; c-- > 0;) sn::backward3_1(col, row, val, c, x);
 }
 
 // The kernel's name ("sse2", "neon" or "scalar"), for tests and build checks that
@@ -101,31 +112,41 @@ inline F4 f4_sub(F4 a, F4 b) { return {{a.v[0] - b.v[0], a.v[1] - b.v[1], a.v[2]
 inline F4 f4_mul(F4 a, F4 b) { return {{a.v[0] * b.v[0], a.v[1] * b.v[1], a.v[2] * b.v[2], a.v[3] * b.v[3]}}; }
 #endif
 
+namespace sn {
+
+// One column of cholesky_solve4 (below), forward and back: also the supernodal
+// kernel's width-1 runs.
+inline void forward4_1(const uint32_t* col, const uint32_t* row, const float* val, uint32_t c, float* x) {
+  const uint32_t begin = col[c], end = col[c + 1];
+  const F4 y = f4_mul(f4_load(x + 4 * size_t(c)), f4_set1(1.0f / val[begin]));
+  f4_store(x + 4 * size_t(c), y);
+  for (uint32_t e = begin + 1; e < end; ++e) {
+    float* xr = x + 4 * size_t(row[e]);
+    f4_store(xr, f4_sub(f4_load(xr), f4_mul(f4_set1(val[e]), y)));
+  }
+}
+
+inline void backward4_1(const uint32_t* col, const uint32_t* row, const float* val, uint32_t c, float* x) {
+  const uint32_t begin = col[c], end = col[c + 1];
+  F4 a = f4_load(x + 4 * size_t(c)), b = f4_zero();
+  uint32_t e = begin + 1;
+  for (; e + 1 < end; e += 2) {
+    a = f4_sub(a, f4_mul(f4_set1(val[e]), f4_load(x + 4 * size_t(row[e]))));
+    b = f4_sub(b, f4_mul(f4_set1(val[e + 1]), f4_load(x + 4 * size_t(row[e + 1]))));
+  }
+  if (e < end) a = f4_sub(a, f4_mul(f4_set1(val[e]), f4_load(x + 4 * size_t(row[e]))));
+  f4_store(x + 4 * size_t(c), f4_mul(f4_add(a, b), f4_set1(1.0f / val[begin])));
+}
+
+}  // namespace sn
+
 // Float variant on 4-lane rows (x, y, z, 0), 16-byte aligned: each factor entry is
 // one broadcast multiply and one vector subtract, which halves the instruction count
 // of the 3-lane scalar form and brings the solve to the factor's bytes-read bound
 // (docs/benchmarks.md). One body for the SSE2, NEON and scalar helpers above.
 inline void cholesky_solve4(const uint32_t* col, const uint32_t* row, const float* val, uint32_t n, float* x) {
-  for (uint32_t c = 0; c < n; ++c) {
-    const uint32_t begin = col[c], end = col[c + 1];
-    const F4 y = f4_mul(f4_load(x + 4 * size_t(c)), f4_set1(1.0f / val[begin]));
-    f4_store(x + 4 * size_t(c), y);
-    for (uint32_t e = begin + 1; e < end; ++e) {
-      float* xr = x + 4 * size_t(row[e]);
-      f4_store(xr, f4_sub(f4_load(xr), f4_mul(f4_set1(val[e]), y)));
-    }
-  }
-  for (uint32_t c = n; c-- > 0;) {
-    const uint32_t begin = col[c], end = col[c + 1];
-    F4 a = f4_load(x + 4 * size_t(c)), b = f4_zero();
-    uint32_t e = begin + 1;
-    for (; e + 1 < end; e += 2) {
-      a = f4_sub(a, f4_mul(f4_set1(val[e]), f4_load(x + 4 * size_t(row[e]))));
-      b = f4_sub(b, f4_mul(f4_set1(val[e + 1]), f4_load(x + 4 * size_t(row[e + 1]))));
-    }
-    if (e < end) a = f4_sub(a, f4_mul(f4_set1(val[e]), f4_load(x + 4 * size_t(row[e]))));
-    f4_store(x + 4 * size_t(c), f4_mul(f4_add(a, b), f4_set1(1.0f / val[begin])));
-  }
+  for (uint32_t c = 0; c < n; ++c) sn::forward4_1(col, row, val, c, x);
+  for (uint32_t c = n; c-- > 0;) sn::backward4_1(col, row, val, c, x);
 }
 
 // ---------------------------------------------------------------------------------
@@ -197,29 +218,6 @@ inline uint32_t find_supernodes(const uint32_t* col, const uint32_t* row, uint32
 }
 
 namespace sn {
-
-// Width 1: cholesky_solve4's column bodies.
-inline void forward4_1(const uint32_t* col, const uint32_t* row, const float* val, uint32_t c, float* x) {
-  const uint32_t begin = col[c], end = col[c + 1];
-  const F4 y = f4_mul(f4_load(x + 4 * size_t(c)), f4_set1(1.0f / val[begin]));
-  f4_store(x + 4 * size_t(c), y);
-  for (uint32_t e = begin + 1; e < end; ++e) {
-    float* xr = x + 4 * size_t(row[e]);
-    f4_store(xr, f4_sub(f4_load(xr), f4_mul(f4_set1(val[e]), y)));
-  }
-}
-
-inline void backward4_1(const uint32_t* col, const uint32_t* row, const float* val, uint32_t c, float* x) {
-  const uint32_t begin = col[c], end = col[c + 1];
-  F4 a = f4_load(x + 4 * size_t(c)), b = f4_zero();
-  uint32_t e = begin + 1;
-  for (; e + 1 < end; e += 2) {
-    a = f4_sub(a, f4_mul(f4_set1(val[e]), f4_load(x + 4 * size_t(row[e]))));
-    b = f4_sub(b, f4_mul(f4_set1(val[e + 1]), f4_load(x + 4 * size_t(row[e + 1]))));
-  }
-  if (e < end) a = f4_sub(a, f4_mul(f4_set1(val[e]), f4_load(x + 4 * size_t(row[e]))));
-  f4_store(x + 4 * size_t(c), f4_mul(f4_add(a, b), f4_set1(1.0f / val[begin])));
-}
 
 // A run c0 .. c0+W-1: its columns' values v[j] = val + col[c0 + j] (v[j][0] the
 // diagonal, v[j][i - j] the block row c0+i, v[j][W - j + t] the shared row r[t]).
@@ -344,40 +342,6 @@ inline void backward_entry4(const uint32_t* col, const uint32_t* row, const floa
 // operations run by run, in the float kernel's order (forward: cholesky_solve3's
 // bits; back: shared rows, then the block's rows from the last, then the diagonal).
 namespace sn {
-
-template <class T>
-inline void forward3_1(const uint32_t* col, const uint32_t* row, const T* val, uint32_t c, T* x) {
-  const uint32_t begin = col[c], end = col[c + 1];
-  const T inv = T(1) / val[begin];
-  const T y0 = x[3 * size_t(c)] * inv, y1 = x[3 * size_t(c) + 1] * inv, y2 = x[3 * size_t(c) + 2] * inv;
-  x[3 * size_t(c)] = y0, x[3 * size_t(c) + 1] = y1, x[3 * size_t(c) + 2] = y2;
-  for (uint32_t e = begin + 1; e < end; ++e) {
-    T* xr = x + 3 * size_t(row[e]);
-    const T l = val[e];
-    xr[0] -= l * y0, xr[1] -= l * y1, xr[2] -= l * y2;
-  }
-}
-
-template <class T>
-inline void backward3_1(const uint32_t* col, const uint32_t* row, const T* val, uint32_t c, T* x) {
-  const uint32_t begin = col[c], end = col[c + 1];
-  T a0 = x[3 * size_t(c)], a1 = x[3 * size_t(c) + 1], a2 = x[3 * size_t(c) + 2], b0 = 0, b1 = 0, b2 = 0;
-  uint32_t e = begin + 1;
-  for (; e + 1 < end; e += 2) {
-    const T* xr = x + 3 * size_t(row[e]);
-    const T* xs = x + 3 * size_t(row[e + 1]);
-    const T l = val[e], m = val[e + 1];
-    a0 -= l * xr[0], a1 -= l * xr[1], a2 -= l * xr[2];
-    b0 -= m * xs[0], b1 -= m * xs[1], b2 -= m * xs[2];
-  }
-  if (e < end) {
-    const T* xr = x + 3 * size_t(row[e]);
-    const T l = val[e];
-    a0 -= l * xr[0], a1 -= l * xr[1], a2 -= l * xr[2];
-  }
-  const T inv = T(1) / val[begin];
-  x[3 * size_t(c)] = (a0 + b0) * inv, x[3 * size_t(c) + 1] = (a1 + b1) * inv, x[3 * size_t(c) + 2] = (a2 + b2) * inv;
-}
 
 template <class T, int W>
 inline void forward3(const uint32_t* col, const uint32_t* row, const T* val, uint32_t c0, T* x) {

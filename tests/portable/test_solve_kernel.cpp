@@ -4,6 +4,7 @@
 // target compiles the kernel meant for it. Runtime only: the cross builds run it
 // under qemu-user (scripts/cross-arm.sh).
 #include "cholesky_solve.hpp"
+#include "factor.hpp"
 
 #include <doctest/doctest.h>
 
@@ -14,6 +15,9 @@
 #include <vector>
 
 namespace {
+
+using lrc::test::double_substitution;
+using lrc::test::Factor;
 
 constexpr bool same(const char* a, const char* b) { return *a == *b && (*a == 0 || same(a + 1, b + 1)); }
 
@@ -27,16 +31,9 @@ static_assert(same(lrc::detail::kSolveSimd, "neon"), "AArch64 and NEON builds mu
 static_assert(same(lrc::detail::kSolveSimd, "scalar"), "targets without SSE2 or NEON use the scalar kernel");
 #endif
 
-// A lower-triangular factor in the runtime's layout (CSC, diagonal first, rows
-// increasing): the Cholesky factor of a 2D grid Laplacian plus a diagonal shift,
+// The Cholesky factor of a 2D grid Laplacian plus a diagonal shift,
 // computed densely in double and rounded to float; fill-in makes the columns long
 // enough to exercise both accumulators and the odd tail of the back substitution.
-struct Factor {
-  uint32_t n = 0;
-  std::vector<uint32_t> col, row;
-  std::vector<float> val;
-};
-
 Factor grid_factor(int side) {
   const int n = side * side;
   std::vector<double> a(size_t(n) * size_t(n), 0.0);
@@ -81,17 +78,7 @@ TEST_CASE("solve kernel: the float 4-lane substitution matches a double substitu
   for (size_t v = 0; v < n; ++v) x[4 * v + 3] = 0.0f;
 
   lrc::detail::cholesky_solve4(f.col.data(), f.row.data(), f.val.data(), f.n, x);
-  // The same substitutions in double on the same float factor entries.
-  for (size_t c = 0; c < n; ++c) {
-    for (size_t i = 0; i < 3; ++i) ref[3 * c + i] /= double(f.val[f.col[c]]);
-    for (uint32_t e = f.col[c] + 1; e < f.col[c + 1]; ++e)
-      for (size_t i = 0; i < 3; ++i) ref[3 * size_t(f.row[e]) + i] -= double(f.val[e]) * ref[3 * c + i];
-  }
-  for (size_t c = n; c-- > 0;) {
-    for (uint32_t e = f.col[c] + 1; e < f.col[c + 1]; ++e)
-      for (size_t i = 0; i < 3; ++i) ref[3 * c + i] -= double(f.val[e]) * ref[3 * size_t(f.row[e]) + i];
-    for (size_t i = 0; i < 3; ++i) ref[3 * c + i] /= double(f.val[f.col[c]]);
-  }
+  double_substitution(f, ref);  // the same substitutions in double on the same float factor entries
   double worst = 0, scale = 0, pad = 0;
   for (size_t v = 0; v < n; ++v) {
     for (size_t i = 0; i < 3; ++i) {

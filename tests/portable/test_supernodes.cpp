@@ -6,6 +6,7 @@
 // run it under qemu-user).
 #include "cholesky_solve.hpp"
 #include "cholesky_solve_batch.hpp"
+#include "factor.hpp"
 
 #include <doctest/doctest.h>
 
@@ -18,11 +19,8 @@
 
 namespace {
 
-struct Factor {
-  uint32_t n = 0;
-  std::vector<uint32_t> col, row;
-  std::vector<float> val;
-};
+using lrc::test::double_substitution;
+using lrc::test::Factor;
 
 // Nested dissection of a side x side grid by hand: each half, then the separating
 // line, so the separators' columns come out as dense nested runs (what AMD and METIS
@@ -211,16 +209,7 @@ TEST_CASE("supernodes: the supernodal substitution matches a double substitution
   CHECK(std::memcmp(single_runs.p, csc.p, 16 * n) == 0);
   CHECK(std::memcmp(grouped_runs.p, csc.p, 16 * n) == 0);
 
-  for (size_t c = 0; c < n; ++c) {  // the same substitutions in double on the same float entries
-    for (size_t i = 0; i < 3; ++i) ref[3 * c + i] /= double(f.val[f.col[c]]);
-    for (uint32_t e = f.col[c] + 1; e < f.col[c + 1]; ++e)
-      for (size_t i = 0; i < 3; ++i) ref[3 * size_t(f.row[e]) + i] -= double(f.val[e]) * ref[3 * c + i];
-  }
-  for (size_t c = n; c-- > 0;) {
-    for (uint32_t e = f.col[c] + 1; e < f.col[c + 1]; ++e)
-      for (size_t i = 0; i < 3; ++i) ref[3 * c + i] -= double(f.val[e]) * ref[3 * size_t(f.row[e]) + i];
-    for (size_t i = 0; i < 3; ++i) ref[3 * c + i] /= double(f.val[f.col[c]]);
-  }
+  double_substitution(f, ref);  // the same substitutions in double on the same float entries
   double worst = 0, worst_csc = 0, scale = 0, pad = 0;
   for (size_t v = 0; v < n; ++v) {
     for (size_t i = 0; i < 3; ++i) {
