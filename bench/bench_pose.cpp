@@ -8,6 +8,7 @@
 #include "asset_impl.hpp"
 #include "bench_util.hpp"
 #include "cholesky_solve.hpp"
+#include "solve_dispatch.hpp"
 #include "lrc/lrc.hpp"
 #include "lrc/offline/bake.hpp"
 #include "lrc/offline/encoding.hpp"
@@ -209,7 +210,8 @@ int main(int argc, char** argv) {
   }
 
   const double bandwidth = read_bandwidth();
-  std::printf("single-core streaming read bandwidth: %.1f GB/s\n\n", bandwidth / 1e9);
+  std::printf("single-core streaming read bandwidth: %.1f GB/s; supernodal substitution built for %s (CSC rows: %s)\n\n",
+              bandwidth / 1e9, detail::solve4_supernodal_name(detail::solve4_supernodal_for_cpu()), detail::kSolveSimd);
   std::printf("| case | order | ROI vertices | free | factor nnz | asset B/ROI vertex | bake ms | lrc frame ms (1 rigid handle, linear, normalized) | lrc frame ms, no normalization | Eigen two-factor ms (no normalization) | ratio | lrc solve ms | bytes bound ms | solve / bound |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<std::string> widths, sweeps;  // per case, the width histogram and the --widths sweep, printed after the table
@@ -311,8 +313,8 @@ int main(int argc, char** argv) {
       if (v.csc)
         detail::cholesky_solve4(v.asset->factor_columns, v.asset->factor_rows, val, v.asset->rois[0].free_count, v.x);
       else
-        detail::cholesky_solve4_supernodal(v.asset->factor_columns, v.asset->factor_rows, val, v.asset->supernode_first,
-                                           v.asset->supernode_count[0], v.x);
+        v.asset->solve4(v.asset->factor_columns, v.asset->factor_rows, val, v.asset->supernode_first, v.asset->supernode_count[0],
+                        v.x);  // the build the job runs (solve_dispatch.hpp)
     });
 
     if (widths_sweep)  // the supernodal variants' solve with the runs cut at each width, timed in turns
@@ -332,8 +334,8 @@ int main(int argc, char** argv) {
         for (size_t k = 0; k < parts.size(); ++k)
           bodies.push_back([&v, &parts, &counts, k] {
             std::memcpy(v.x, v.rhs.data(), v.rhs.size() * sizeof(float));
-            detail::cholesky_solve4_supernodal(v.asset->factor_columns, v.asset->factor_rows,
-                                               static_cast<const float*>(v.asset->factor_values), parts[k].data(), counts[k], v.x);
+            v.asset->solve4(v.asset->factor_columns, v.asset->factor_rows, static_cast<const float*>(v.asset->factor_values),
+                            parts[k].data(), counts[k], v.x);
           });
         const std::vector<double> ms = interleaved_medians_ms(frames, bodies);
         std::string line = c.name + ", " + orderings[o / 2].first + ": solve ms with runs cut at";

@@ -8,8 +8,9 @@
 #                       static_assert that the target compiled its intended kernel;
 #   lrc_thread_tests    concurrent jobs on one shared asset, bit-equal to one thread;
 #   c_api_test          the C99 consumer test (tests/consumer) on the golden asset.
-# It also checks the machine code: the aarch64 library's solve uses NEON vector
-# arithmetic (fmul/fmls on .4s), the armhf one none (no NEON q registers).
+# It also checks the machine code: the aarch64 library's solve (solve_dispatch.o and
+# the batch in pose_job.o) uses NEON vector arithmetic (fmul/fmls on .4s), the armhf
+# one none (no NEON q registers).
 # Packages: g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user (setup-debian.sh).
 #   scripts/cross-arm.sh [aarch64|armhf ...]      (default: both)
 # Env: LRC_CROSS_BUILD (build folder prefix, default build-cross), LRC_CROSS_JOBS (default 2),
@@ -51,20 +52,24 @@ for target in "${targets[@]}"; do
     "$root/tests/consumer/c_api_test.c" "$build/runtime/liblrc_runtime.a" -lstdc++ -lm -o "$build/c_api_test"
   t1=$SECONDS
 
-  # The machine code: the inlined solve in pose_job.o, NEON's 4-lane float multiply
-  # and subtract (aarch64: fmul/fsub/fmls on .4s; 32-bit: vmul/vsub/vmls.f32 on q
-  # registers); the scalar kernel on 32-bit ARM: no instruction names a q register.
-  dis="$build/pose_job.dis"
-  "$triple-objdump" -d --no-show-raw-insn "$build/runtime/CMakeFiles/lrc_runtime.dir/src/pose_job.cpp.o" > "$dis"
-  if [[ $kernel == neon ]]; then
-    neon=$(grep -cE '\s(fmul|fsub|fmls|fmla)\s+v[0-9]+\.4s|\sv(mul|sub|mls|mla)\.f32\s+q[0-9]' "$dis" || true)
-    ((neon > 0)) || { echo "cross-arm: $target: no NEON .4s float arithmetic in pose_job.o" >&2; exit 1; }
-    echo "machine code: $neon NEON .4s float multiply/subtract instructions in pose_job.o"
-  else
-    neon=$(grep -cE '\sq[0-9]+\b' "$dis" || true)
-    ((neon == 0)) || { echo "cross-arm: $target: $neon instructions use NEON q registers in pose_job.o" >&2; exit 1; }
-    echo "machine code: no NEON (q register) instruction in pose_job.o: the scalar kernel"
-  fi
+  # The machine code: the single job's solve (solve_dispatch.o, the baseline build
+  # of cholesky_solve4_supernodal, the only one on ARM) and the batch's (inlined in
+  # pose_job.o), NEON's 4-lane float multiply and subtract (aarch64: fmul/fsub/fmls
+  # on .4s; 32-bit: vmul/vsub/vmls.f32 on q registers); the scalar kernel on 32-bit
+  # ARM: no instruction names a q register.
+  for object in solve_dispatch pose_job; do
+    dis="$build/$object.dis"
+    "$triple-objdump" -d --no-show-raw-insn "$build/runtime/CMakeFiles/lrc_runtime.dir/src/$object.cpp.o" > "$dis"
+    if [[ $kernel == neon ]]; then
+      neon=$(grep -cE '\s(fmul|fsub|fmls|fmla)\s+v[0-9]+\.4s|\sv(mul|sub|mls|mla)\.f32\s+q[0-9]' "$dis" || true)
+      ((neon > 0)) || { echo "cross-arm: $target: no NEON .4s float arithmetic in $object.o" >&2; exit 1; }
+      echo "machine code: $neon NEON .4s float multiply/subtract instructions in $object.o"
+    else
+      neon=$(grep -cE '\sq[0-9]+\b' "$dis" || true)
+      ((neon == 0)) || { echo "cross-arm: $target: $neon instructions use NEON q registers in $object.o" >&2; exit 1; }
+      echo "machine code: no NEON (q register) instruction in $object.o: the scalar kernel"
+    fi
+  done
 
   # ctest runs each test through CMAKE_CROSSCOMPILING_EMULATOR ($qemu -L /usr/$triple).
   ctest --test-dir "$build" --output-on-failure -j 1 -R 'lrc_portable_tests|lrc_thread_tests'

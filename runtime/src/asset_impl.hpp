@@ -6,6 +6,7 @@
 
 #include "lrc/format.hpp"
 #include "lrc/lrc.hpp"
+#include "solve_dispatch.hpp"
 
 namespace lrc {
 
@@ -35,6 +36,7 @@ struct Asset {
   // (the last entry is free_count), indexed like factor_columns.
   const uint32_t* supernode_first;
   const uint32_t* supernode_count;  // u32[roi_count]
+  detail::Solve4Supernodal solve4;  // the float substitution's build for this CPU (solve_dispatch.hpp), chosen at load
   const void* weights;              // scalar[weight_total]
   const float* rest_normals;        // float[3 * vertex_count]
   const uint32_t* dirty_faces;

@@ -20,13 +20,26 @@
 // results (docs/runtime.md, "Targets").
 #if defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2)
 #include <emmintrin.h>
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
 #define LRC_SOLVE_SSE 1
 #elif defined(__ARM_NEON) || defined(__ARM_NEON__) || defined(_M_ARM64)
 #include <arm_neon.h>
 #define LRC_SOLVE_NEON 1
 #endif
 
+// Everything below is compiled twice on x86-64: here, for the build's baseline
+// (SSE2), and by solve_avx.cpp with -mavx, which names this namespace `avx` first.
+// The inline namespace keeps the two copies' inline functions apart (one name each,
+// so the linker never mixes an AVX body into the baseline path) while callers spell
+// them lrc::detail::... as before. solve_dispatch.hpp picks one per CPU.
+#ifndef LRC_SOLVE_ISA_NAMESPACE
+#define LRC_SOLVE_ISA_NAMESPACE base
+#endif
+
 namespace lrc::detail {
+inline namespace LRC_SOLVE_ISA_NAMESPACE {
 
 namespace sn {
 
@@ -76,10 +89,14 @@ void cholesky_solve3(const uint32_t* col, const uint32_t* row, const T* val, uin
   for (uint32_t c = n; c-- > 0;) sn::backward3_1(col, row, val, c, x);
 }
 
-// The kernel's name ("sse2", "neon" or "scalar"), for tests and build checks that
+// The kernel's name ("sse2", "avx", "neon" or "scalar"), for tests and build checks that
 // the intended path was compiled.
 #if defined(LRC_SOLVE_SSE)
+#if defined(__AVX__)
+inline constexpr const char kSolveSimd[] = "avx";  // the same intrinsics, VEX-encoded: one-load broadcasts, 3 operands
+#else
 inline constexpr const char kSolveSimd[] = "sse2";
+#endif
 using F4 = __m128;
 inline F4 f4_load(const float* p) { return _mm_load_ps(p); }
 inline void f4_store(float* p, F4 v) { _mm_store_ps(p, v); }
@@ -221,13 +238,18 @@ namespace sn {
 
 // A run c0 .. c0+W-1: its columns' values v[j] = val + col[c0 + j] (v[j][0] the
 // diagonal, v[j][i - j] the block row c0+i, v[j][W - j + t] the shared row r[t]).
+// tail[j] = v[j] + W - j: column j's value on shared row r[t] is tail[j][t], so the
+// row loops index every column with one 64-bit counter (no per-column 32-bit index
+// arithmetic, which the compiler must keep because unsigned sums may wrap).
 template <int W>
 struct Run {
   const float* v[W];
+  const float* tail[W];
   const uint32_t* r;  // the m shared rows below the block
-  uint32_t c0, m;
+  uint32_t c0;
+  size_t m;
   Run(const uint32_t* col, const uint32_t* row, const float* val, uint32_t first) : c0(first) {
-    for (int j = 0; j < W; ++j) v[j] = val + col[c0 + uint32_t(j)];
+    for (int j = 0; j < W; ++j) v[j] = val + col[c0 + uint32_t(j)], tail[j] = v[j] + (W - j);
     const uint32_t t0 = col[c0 + W - 1] + 1;
     r = row + t0, m = col[c0 + W] - t0;
   }
@@ -253,6 +275,96 @@ inline void backward_triangle(const Run<W>& run, F4* a) {
   }
 }
 
+#if defined(LRC_SOLVE_SSE) && defined(__AVX__)
+// The AVX build's shared-row loops on 8-lane registers, each lane doing exactly the
+// 4-lane loop's multiply and subtract in the same order (so the same bits): two
+// entries per instruction. The pair (l, l') of broadcasts is two one-load
+// broadcasts and a blend: three vector operations for two entries, not four.
+inline __m256 pair_broadcast(const float* lo, const float* hi) {
+  return _mm256_blend_ps(_mm256_broadcast_ss(lo), _mm256_broadcast_ss(hi), 0xF0);
+}
+
+// Forward: shared rows two at a time in one register, [x[r[t]] | x[r[t+1]]] (distinct
+// rows, and none of the run's own), column j's entries of both rows being adjacent.
+// From row t on; returns the rows done (m rounded down to even).
+template <int W>
+inline size_t forward_shared_pairs(const Run<W>& run, const F4* y, float* x, size_t t) {
+  __m256 y2[W];
+  for (int j = 0; j < W; ++j) y2[j] = _mm256_insertf128_ps(_mm256_castps128_ps256(y[j]), y[j], 1);
+  for (; t + 1 < run.m; t += 2) {
+    float* x0 = x + 4 * size_t(run.r[t]);
+    float* x1 = x + 4 * size_t(run.r[t + 1]);
+    __m256 a = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_load_ps(x0)), _mm_load_ps(x1), 1);
+    for (int j = 0; j < W; ++j) a = _mm256_sub_ps(a, _mm256_mul_ps(pair_broadcast(run.tail[j] + t, run.tail[j] + t + 1), y2[j]));
+    _mm_store_ps(x0, _mm256_castps256_ps128(a));
+    _mm_store_ps(x1, _mm256_extractf128_ps(a, 1));
+  }
+  return t;
+}
+
+// Forward, eight shared rows at a time with the lanes as rows (structure of arrays):
+// column j's entries of the eight rows are 8 adjacent floats, one plain load and no
+// broadcast, and each coordinate of the eight rows takes y[j]'s coordinate (held
+// broadcast): per entry a third of a load, multiply and subtract, where the row
+// loop spends a broadcast, a multiply and a subtract. The rows' x, y, z lanes get
+// the row loop's operations in its order (same bits). The pad lane is carried, not
+// updated: the row loop leaves it +0 too (the rows' pads are +0, so is every y[j]'s,
+// and +0 - l * (+-0) is +0 for the loader's finite entries).
+template <int W>
+inline size_t forward_shared_blocks(const Run<W>& run, const F4* y, float* x) {
+  alignas(16) float yj[W][4];
+  for (int j = 0; j < W; ++j) f4_store(yj[j], y[j]);
+  __m256 yb[W][3];
+  for (int j = 0; j < W; ++j)
+    for (int c = 0; c < 3; ++c) yb[j][c] = _mm256_set1_ps(yj[j][c]);
+  size_t t = 0;
+  for (; t + 8 <= run.m; t += 8) {
+    float* p[8];
+    for (int k = 0; k < 8; ++k) p[k] = x + 4 * size_t(run.r[t + size_t(k)]);
+    // Register k holds rows k and k + 4 ([x y z pad | x y z pad]); a 4 x 4 transpose
+    // in each half gives lanes = rows t .. t+3 | t+4 .. t+7.
+    __m256 r[4];
+    for (int k = 0; k < 4; ++k) r[k] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_load_ps(p[k])), _mm_load_ps(p[k + 4]), 1);
+    const __m256 lo01 = _mm256_unpacklo_ps(r[0], r[1]), hi01 = _mm256_unpackhi_ps(r[0], r[1]);
+    const __m256 lo23 = _mm256_unpacklo_ps(r[2], r[3]), hi23 = _mm256_unpackhi_ps(r[2], r[3]);
+    __m256 cx = _mm256_shuffle_ps(lo01, lo23, 0x44), cy = _mm256_shuffle_ps(lo01, lo23, 0xEE);
+    __m256 cz = _mm256_shuffle_ps(hi01, hi23, 0x44);
+    const __m256 pad = _mm256_shuffle_ps(hi01, hi23, 0xEE);
+    for (int j = 0; j < W; ++j) {
+      const __m256 l = _mm256_loadu_ps(run.tail[j] + t);
+      cx = _mm256_sub_ps(cx, _mm256_mul_ps(l, yb[j][0]));
+      cy = _mm256_sub_ps(cy, _mm256_mul_ps(l, yb[j][1]));
+      cz = _mm256_sub_ps(cz, _mm256_mul_ps(l, yb[j][2]));
+    }
+    const __m256 xy_lo = _mm256_unpacklo_ps(cx, cy), xy_hi = _mm256_unpackhi_ps(cx, cy);
+    const __m256 zp_lo = _mm256_unpacklo_ps(cz, pad), zp_hi = _mm256_unpackhi_ps(cz, pad);
+    r[0] = _mm256_shuffle_ps(xy_lo, zp_lo, 0x44), r[1] = _mm256_shuffle_ps(xy_lo, zp_lo, 0xEE);
+    r[2] = _mm256_shuffle_ps(xy_hi, zp_hi, 0x44), r[3] = _mm256_shuffle_ps(xy_hi, zp_hi, 0xEE);
+    for (int k = 0; k < 4; ++k) _mm_store_ps(p[k], _mm256_castps256_ps128(r[k])), _mm_store_ps(p[k + 4], _mm256_extractf128_ps(r[k], 1));
+  }
+  return t;
+}
+
+// Back: the accumulators two columns to a register, [a[j] | a[j+1]], against the row
+// broadcast to both halves; an odd W's last column keeps its 4-lane accumulator.
+template <int W>
+inline void backward_shared_pairs(const Run<W>& run, const float* x, F4* a) {
+  constexpr int P = W / 2;
+  __m256 acc[P];
+  for (int p = 0; p < P; ++p) acc[p] = _mm256_insertf128_ps(_mm256_castps128_ps256(a[2 * p]), a[2 * p + 1], 1);
+  F4 last = a[W - 1];
+  for (size_t t = 0; t < run.m; ++t) {
+    const float* xr = x + 4 * size_t(run.r[t]);
+    const __m256 x2 = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(xr));
+    for (int p = 0; p < P; ++p)
+      acc[p] = _mm256_sub_ps(acc[p], _mm256_mul_ps(pair_broadcast(run.tail[2 * p] + t, run.tail[2 * p + 1] + t), x2));
+    if constexpr (W % 2 == 1) last = f4_sub(last, f4_mul(f4_set1(run.tail[W - 1][t]), _mm256_castps256_ps128(x2)));
+  }
+  for (int p = 0; p < P; ++p) a[2 * p] = _mm256_castps256_ps128(acc[p]), a[2 * p + 1] = _mm256_extractf128_ps(acc[p], 1);
+  if constexpr (W % 2 == 1) a[W - 1] = last;
+}
+#endif
+
 // Runs of width W >= 2 on 4-lane rows: per shared row one load, W broadcast
 // updates, one store (forward); W accumulators, one load per shared row (back).
 template <int W>
@@ -261,10 +373,14 @@ inline void forward4(const Run<W>& run, float* x) {
   for (int j = 0; j < W; ++j) y[j] = f4_load(x + 4 * size_t(run.c0 + uint32_t(j)));
   forward_triangle(run, y);
   for (int j = 0; j < W; ++j) f4_store(x + 4 * size_t(run.c0 + uint32_t(j)), y[j]);
-  for (uint32_t t = 0; t < run.m; ++t) {
+  size_t t0 = 0;
+#if defined(LRC_SOLVE_SSE) && defined(__AVX__)
+  t0 = forward_shared_pairs(run, y, x, forward_shared_blocks(run, y, x));
+#endif
+  for (size_t t = t0; t < run.m; ++t) {
     float* xr = x + 4 * size_t(run.r[t]);
     F4 a = f4_load(xr);
-    for (int j = 0; j < W; ++j) a = f4_sub(a, f4_mul(f4_set1(run.v[j][uint32_t(W - j) + t]), y[j]));
+    for (int j = 0; j < W; ++j) a = f4_sub(a, f4_mul(f4_set1(run.tail[j][t]), y[j]));
     f4_store(xr, a);
   }
 }
@@ -273,10 +389,14 @@ template <int W>
 inline void backward4(const Run<W>& run, float* x) {
   F4 a[W];
   for (int j = 0; j < W; ++j) a[j] = f4_load(x + 4 * size_t(run.c0 + uint32_t(j)));
-  for (uint32_t t = 0; t < run.m; ++t) {
+#if defined(LRC_SOLVE_SSE) && defined(__AVX__)
+  backward_shared_pairs(run, x, a);
+#else
+  for (size_t t = 0; t < run.m; ++t) {
     const F4 xr = f4_load(x + 4 * size_t(run.r[t]));
-    for (int j = 0; j < W; ++j) a[j] = f4_sub(a[j], f4_mul(f4_set1(run.v[j][uint32_t(W - j) + t]), xr));
+    for (int j = 0; j < W; ++j) a[j] = f4_sub(a[j], f4_mul(f4_set1(run.tail[j][t]), xr));
   }
+#endif
   backward_triangle(run, a);
   for (int j = 0; j < W; ++j) f4_store(x + 4 * size_t(run.c0 + uint32_t(j)), a[j]);
 }
@@ -460,4 +580,5 @@ inline void cholesky_solve4_supernodal(const uint32_t* col, const uint32_t* row,
   for (uint32_t s = count; s-- > 0;) backward_entry4(col, row, val, first, s, x);
 }
 
+}  // namespace LRC_SOLVE_ISA_NAMESPACE
 }  // namespace lrc::detail

@@ -645,7 +645,7 @@ void substitute(const Asset* a, const RoiSolve<T>& s) {
   const T* val = static_cast<const T*>(a->factor_values) + s.roi.factor_begin;
   const uint32_t* first = a->supernode_first + s.roi.free_begin + s.index;
   if constexpr (kLanes<T> == 4)
-    detail::cholesky_solve4_supernodal(col, row, val, first, a->supernode_count[s.index], s.x);
+    a->solve4(col, row, val, first, a->supernode_count[s.index], s.x);  // cholesky_solve4_supernodal, built for this CPU
   else
     detail::cholesky_solve3_supernodal(col, row, val, first, a->supernode_count[s.index], s.x);
 }

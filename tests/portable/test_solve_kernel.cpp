@@ -24,7 +24,8 @@ constexpr bool same(const char* a, const char* b) { return *a == *b && (*a == 0 
 // The kernel each target must get; a guard in cholesky_solve.hpp that stops matching
 // its target fails the build here rather than silently falling back to scalar.
 #if defined(__x86_64__) || defined(_M_X64) || defined(__SSE2__)
-static_assert(same(lrc::detail::kSolveSimd, "sse2"), "x86 builds must use the SSE2 kernel");
+static_assert(same(lrc::detail::kSolveSimd, "sse2") || same(lrc::detail::kSolveSimd, "avx"),
+              "x86 builds must use the SSE2 kernel (VEX-encoded where the build targets AVX)");
 #elif defined(__ARM_NEON) || defined(_M_ARM64)
 static_assert(same(lrc::detail::kSolveSimd, "neon"), "AArch64 and NEON builds must use the NEON kernel");
 #else

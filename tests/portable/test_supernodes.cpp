@@ -2,11 +2,13 @@
 // cholesky_solve4_supernodal; cholesky_solve_batch.hpp) on a procedural factor with
 // wide nested runs: the partition's invariants, the solve against a double
 // substitution of the same float factor, against the column-by-column kernel, and
-// the batch against the single kernel bit for bit. Runtime only (the cross builds
+// the batch against the single kernel bit for bit, and the build picked for this CPU
+// (AVX on x86-64) against the baseline build bit for bit. Runtime only (the cross builds
 // run it under qemu-user).
 #include "cholesky_solve.hpp"
 #include "cholesky_solve_batch.hpp"
 #include "factor.hpp"
+#include "solve_dispatch.hpp"
 
 #include <doctest/doctest.h>
 
@@ -15,6 +17,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 #include <vector>
 
 namespace {
@@ -281,4 +284,35 @@ TEST_CASE("supernodes: the double substitution by supernodes matches cholesky_so
   CHECK(scale > 0.1);
   CHECK(worst > 0.0);  // a different back-pass order: some last bits move, so the supernodal path did run
   CHECK(worst <= 1e-13 * scale);
+}
+
+TEST_CASE("supernodes: the build load_asset() picks for this CPU (solve_dispatch.hpp) gives the baseline's bits") {
+  const lrc::detail::Solve4Supernodal chosen = lrc::detail::solve4_supernodal_for_cpu();
+  const std::string name = lrc::detail::solve4_supernodal_name(chosen);
+  MESSAGE("float substitution for this CPU: " << name << " (baseline " << lrc::detail::kSolveSimd << ")");
+  if (lrc::detail::cpu_runs_avx()) {
+    CHECK(name == "avx");
+  } else {
+    CHECK((chosen == &lrc::detail::solve4_supernodal_baseline));
+    CHECK(name == lrc::detail::kSolveSimd);
+  }
+  // Odd and even shared-row counts, every run width, and right-hand sides with both signs.
+  for (const int side : {17, 40}) {
+    const Factor f = dissected_grid_factor(side);
+    const size_t n = f.n;
+    for (uint32_t cap = 1; cap <= lrc::detail::kMaxRunWidth; ++cap) {
+      CAPTURE(side);
+      CAPTURE(cap);
+      std::vector<uint32_t> cut(n + 1);
+      const uint32_t entries =
+          lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, cap, cut.data(), lrc::detail::kMaxGroupColumns);
+      for (const double phase : {0.0, 2.1}) {
+        Rows base(n), mine(n);
+        fill(base, phase), fill(mine, phase);
+        lrc::detail::solve4_supernodal_baseline(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries, base.p);
+        chosen(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries, mine.p);
+        CHECK(std::memcmp(base.p, mine.p, 16 * n) == 0);
+      }
+    }
+  }
 }

@@ -1,0 +1,39 @@
+// Which build of the float substitution runs on this CPU. On x86-64 the kernel is
+// compiled twice: for the build's baseline (SSE2) and, in solve_avx.cpp, with AVX,
+// whose VEX encoding broadcasts a factor entry straight from memory (one load, no
+// shuffle) and needs no register copies: three instructions per factor entry
+// instead of four, for the same multiplies and subtracts in the same order. No FMA:
+// both builds round alike, so a frame's bits do not depend on the CPU it ran on
+// (tests/portable/test_solve_dispatch.cpp checks it bit for bit).
+#pragma once
+
+#include <cstdint>
+
+namespace lrc::detail {
+
+using Solve4Supernodal = void (*)(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
+                                  uint32_t count, float* x);
+
+// The baseline build's cholesky_solve4_supernodal (cholesky_solve.hpp).
+void solve4_supernodal_baseline(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
+                                uint32_t count, float* x);
+
+#if defined(LRC_SOLVE_AVX)
+// The AVX build of the same kernel (solve_avx.cpp); call it only where cpu_runs_avx().
+void solve4_supernodal_avx(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first, uint32_t count,
+                           float* x);
+#endif
+
+// Whether the CPU has AVX and the operating system saves its registers (CPUID's AVX
+// and OSXSAVE bits and XCR0's SSE and AVX state); false where the AVX build is absent.
+bool cpu_runs_avx();
+
+// The kernel for this CPU. CPUID is slow (a VM exit under a hypervisor) and this
+// needs no static state: load_asset() calls it once and keeps the pointer in the
+// Asset, so a frame pays one indirect call per ROI.
+Solve4Supernodal solve4_supernodal_for_cpu();
+
+// "avx", or the baseline's kSolveSimd ("sse2", "neon", "scalar").
+const char* solve4_supernodal_name(Solve4Supernodal kernel);
+
+}  // namespace lrc::detail
