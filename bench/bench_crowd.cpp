@@ -3,7 +3,8 @@
 //   1. throughput: N instances (each its own workspace and output, as an engine
 //      keeps them) posed per frame on 1, 2, ... threads sharing the asset
 //      (tools::PoseCrowd, the same code as lrc-pose --instances N --threads T);
-//   2. the batched substitution (cholesky_solve_batch.hpp): B instances of one ROI
+//   2. the batched substitution (cholesky_solve_batch.hpp, the build load_asset()
+//      chose for the CPU, as the job runs it): B instances of one ROI
 //      substituted in one pass over the factor (3 B right-hand sides per factor
 //      entry read), each in its own vector, against B separate
 //      cholesky_solve4_supernodal calls on the same factor; and in table 1,
@@ -14,7 +15,6 @@
 // Usage: lrc-bench-crowd [--frames N] [--threads-max T] [--quick]
 #include "asset_impl.hpp"
 #include "bench_util.hpp"
-#include "cholesky_solve_batch.hpp"
 #include "lrc/lrc.hpp"
 #include "lrc/offline/bake.hpp"
 #include "lrc/offline/import.hpp"
@@ -68,9 +68,10 @@ void batch_row(const char* name, const Asset* asset, int frames) {
   // The right-hand sides are solved in place again and again: values stay finite
   // (each pass is a linear map), and both variants do the same arithmetic per lane.
   const double sep_ms = median_ms(frames, [&] {
-    for (int b = 0; b < B; ++b) detail::cholesky_solve4_supernodal(col, row, val, first, count, separate[size_t(b)]);
+    for (int b = 0; b < B; ++b) asset->solve4(col, row, val, first, count, separate[size_t(b)]);
   });
-  const double bat_ms = median_ms(frames, [&] { detail::cholesky_solve4_batch<B>(col, row, val, first, count, batched.data()); });
+  // The build the job runs (solve_dispatch.hpp: AVX where the CPU has it), single and batched.
+  const double bat_ms = median_ms(frames, [&] { asset->solve4_many(col, row, val, first, count, batched.data(), uint32_t(B)); });
   // Same bits? Both ran the same number of in-place solves on the same inputs.
   bool same = true;
   for (int b = 0; b < B && same; ++b)

@@ -8,9 +8,9 @@
 #                       static_assert that the target compiled its intended kernel;
 #   lrc_thread_tests    concurrent jobs on one shared asset, bit-equal to one thread;
 #   c_api_test          the C99 consumer test (tests/consumer) on the golden asset.
-# It also checks the machine code: the aarch64 library's solve (solve_dispatch.o and
-# the batch in pose_job.o) uses NEON vector arithmetic (fmul/fmls on .4s), the armhf
-# one none (no NEON q registers).
+# It also checks the machine code: the aarch64 library's solve (solve_dispatch.o)
+# uses NEON vector arithmetic (fmul/fmls on .4s), the armhf one none (no NEON q
+# registers, in solve_dispatch.o and pose_job.o).
 # Packages: g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user (setup-debian.sh).
 #   scripts/cross-arm.sh [aarch64|armhf ...]      (default: both)
 # Env: LRC_CROSS_BUILD (build folder prefix, default build-cross), LRC_CROSS_JOBS (default 2),
@@ -52,12 +52,13 @@ for target in "${targets[@]}"; do
     "$root/tests/consumer/c_api_test.c" "$build/runtime/liblrc_runtime.a" -lstdc++ -lm -o "$build/c_api_test"
   t1=$SECONDS
 
-  # The machine code: the single job's solve (solve_dispatch.o, the baseline build
-  # of cholesky_solve4_supernodal, the only one on ARM) and the batch's (inlined in
-  # pose_job.o), NEON's 4-lane float multiply and subtract (aarch64: fmul/fsub/fmls
-  # on .4s; 32-bit: vmul/vsub/vmls.f32 on q registers); the scalar kernel on 32-bit
-  # ARM: no instruction names a q register.
+  # The machine code: the solve (solve_dispatch.o: the baseline build of
+  # cholesky_solve4_supernodal and of the batch, the only build on ARM), NEON's 4-lane
+  # float multiply and subtract (aarch64: fmul/fsub/fmls on .4s; 32-bit:
+  # vmul/vsub/vmls.f32 on q registers); the scalar kernel on 32-bit ARM: no
+  # instruction names a q register (in pose_job.o either).
   for object in solve_dispatch pose_job; do
+    [[ $object == pose_job && $kernel == neon ]] && continue
     dis="$build/$object.dis"
     "$triple-objdump" -d --no-show-raw-insn "$build/runtime/CMakeFiles/lrc_runtime.dir/src/$object.cpp.o" > "$dis"
     if [[ $kernel == neon ]]; then

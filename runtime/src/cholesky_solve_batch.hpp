@@ -11,6 +11,7 @@
 #include "cholesky_solve.hpp"
 
 namespace lrc::detail {
+inline namespace LRC_SOLVE_ISA_NAMESPACE {  // compiled per build like cholesky_solve.hpp
 
 // B instances in one pass (the batch size of PoseJob::solve_roi_batch is 8).
 template <int B>
@@ -32,4 +33,5 @@ inline void cholesky_solve4_many(const uint32_t* col, const uint32_t* row, const
   if (k < instances) cholesky_solve4_supernodal(col, row, val, first, count, x[k]);
 }
 
+}  // namespace LRC_SOLVE_ISA_NAMESPACE
 }  // namespace lrc::detail

@@ -13,7 +13,7 @@
 // Nothing here allocates; the workspace layout is fixed by pose_workspace_size().
 #include "arap_refine.hpp"
 #include "asset_impl.hpp"
-#include "cholesky_solve_batch.hpp"
+#include "cholesky_solve.hpp"
 #include "mat3.hpp"
 #include "solve_guard.hpp"
 
@@ -1080,7 +1080,7 @@ Status solve_roi_batch_float(const PoseJob* jobs, uint32_t count, uint32_t roi) 
       x[na] = roi_rhs<float>(job, roi, layout, frame_record(job)->normalize != 0, g[na]).x;
       active[na++] = i;
     }
-    detail::cholesky_solve4_many(a->factor_columns + rec.free_begin + roi, a->factor_rows + rec.factor_begin,
+    a->solve4_many(a->factor_columns + rec.free_begin + roi, a->factor_rows + rec.factor_begin,
                                  static_cast<const float*>(a->factor_values) + rec.factor_begin,
                                  a->supernode_first + rec.free_begin + roi, a->supernode_count[roi], x, na);
     for (uint32_t k = 0; k < na; ++k) {

@@ -2,6 +2,7 @@
 #include "solve_dispatch.hpp"
 
 #include "cholesky_solve.hpp"
+#include "cholesky_solve_batch.hpp"
 
 #if defined(LRC_SOLVE_AVX)
 #include <cpuid.h>
@@ -12,6 +13,11 @@ namespace lrc::detail {
 void solve4_supernodal_baseline(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
                                 uint32_t count, float* x) {
   cholesky_solve4_supernodal(col, row, val, first, count, x);
+}
+
+void solve4_many_baseline(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first, uint32_t count,
+                          float* const* x, uint32_t instances) {
+  cholesky_solve4_many(col, row, val, first, count, x, instances);
 }
 
 bool cpu_runs_avx() {
@@ -33,6 +39,13 @@ Solve4Supernodal solve4_supernodal_for_cpu() {
   if (cpu_runs_avx()) return solve4_supernodal_avx;
 #endif
   return solve4_supernodal_baseline;
+}
+
+Solve4Many solve4_many_for_cpu() {
+#if defined(LRC_SOLVE_AVX)
+  if (cpu_runs_avx()) return solve4_many_avx;
+#endif
+  return solve4_many_baseline;
 }
 
 const char* solve4_supernodal_name(Solve4Supernodal kernel) {

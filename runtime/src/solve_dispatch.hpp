@@ -14,14 +14,23 @@ namespace lrc::detail {
 using Solve4Supernodal = void (*)(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
                                   uint32_t count, float* x);
 
-// The baseline build's cholesky_solve4_supernodal (cholesky_solve.hpp).
+// cholesky_solve4_many (cholesky_solve_batch.hpp): `instances` right-hand sides of
+// one ROI, each in its own rows, the factor read once per 8.
+using Solve4Many = void (*)(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first, uint32_t count,
+                            float* const* x, uint32_t instances);
+
+// The baseline build's cholesky_solve4_supernodal (cholesky_solve.hpp) and cholesky_solve4_many.
 void solve4_supernodal_baseline(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
                                 uint32_t count, float* x);
+void solve4_many_baseline(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first, uint32_t count,
+                          float* const* x, uint32_t instances);
 
 #if defined(LRC_SOLVE_AVX)
 // The AVX build of the same kernel (solve_avx.cpp); call it only where cpu_runs_avx().
 void solve4_supernodal_avx(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first, uint32_t count,
                            float* x);
+void solve4_many_avx(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first, uint32_t count,
+                     float* const* x, uint32_t instances);
 #endif
 
 // Whether the CPU has AVX and the operating system saves its registers (CPUID's AVX
@@ -32,6 +41,7 @@ bool cpu_runs_avx();
 // needs no static state: load_asset() calls it once and keeps the pointer in the
 // Asset, so a frame pays one indirect call per ROI.
 Solve4Supernodal solve4_supernodal_for_cpu();
+Solve4Many solve4_many_for_cpu();  // the same build's batch
 
 // "avx", or the baseline's kSolveSimd ("sse2", "neon", "scalar").
 const char* solve4_supernodal_name(Solve4Supernodal kernel);

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -286,7 +287,7 @@ TEST_CASE("supernodes: the double substitution by supernodes matches cholesky_so
   CHECK(worst <= 1e-13 * scale);
 }
 
-TEST_CASE("supernodes: the build load_asset() picks for this CPU (solve_dispatch.hpp) gives the baseline's bits") {
+TEST_CASE("supernodes: the build load_asset() picks for this CPU (solve_dispatch.hpp) gives the baseline's bits, single and batched") {
   const lrc::detail::Solve4Supernodal chosen = lrc::detail::solve4_supernodal_for_cpu();
   const std::string name = lrc::detail::solve4_supernodal_name(chosen);
   MESSAGE("float substitution for this CPU: " << name << " (baseline " << lrc::detail::kSolveSimd << ")");
@@ -313,6 +314,18 @@ TEST_CASE("supernodes: the build load_asset() picks for this CPU (solve_dispatch
         chosen(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries, mine.p);
         CHECK(std::memcmp(base.p, mine.p, 16 * n) == 0);
       }
+      // The same build's batch (11 = 8 + 2 + 1 instances): the baseline batch's bits.
+      constexpr int kInstances = 11;
+      std::vector<std::unique_ptr<Rows>> base_rows, mine_rows;
+      std::vector<float*> base_x, mine_x;
+      for (int b = 0; b < kInstances; ++b) {
+        base_rows.push_back(std::make_unique<Rows>(n)), mine_rows.push_back(std::make_unique<Rows>(n));
+        fill(*base_rows.back(), 0.3 * b), fill(*mine_rows.back(), 0.3 * b);
+        base_x.push_back(base_rows.back()->p), mine_x.push_back(mine_rows.back()->p);
+      }
+      lrc::detail::solve4_many_baseline(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries, base_x.data(), kInstances);
+      lrc::detail::solve4_many_for_cpu()(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries, mine_x.data(), kInstances);
+      for (int b = 0; b < kInstances; ++b) CHECK(std::memcmp(base_x[size_t(b)], mine_x[size_t(b)], 16 * n) == 0);
     }
   }
 }
