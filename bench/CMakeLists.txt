@@ -40,3 +40,8 @@ target_compile_definitions(lrc-bench-crowd PRIVATE LRC_SHARED_MESHES="${PROJECT_
 add_executable(lrc-bench-skin bench_skin.cpp)
 target_link_libraries(lrc-bench-skin PRIVATE lrc::offline lrc_tool_support lrc_warnings)
 target_compile_definitions(lrc-bench-skin PRIVATE LRC_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+# What a width-1 factor column costs the substitution: synthetic factors of constant,
+# variable and chained column lengths (runtime/src: the kernel and its per-CPU build).
+add_executable(lrc-bench-width1 bench_width1.cpp)
+target_link_libraries(lrc-bench-width1 PRIVATE lrc::runtime lrc_tool_support lrc_warnings)
+target_include_directories(lrc-bench-width1 PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src ${PROJECT_SOURCE_DIR}/runtime/tools)

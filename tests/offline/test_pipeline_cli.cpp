@@ -42,6 +42,7 @@ const Tool kTools[] = {
     {"lrc-morph", "/offline/lrc-morph", true},        {"lrc-make-samples", "/offline/lrc-make-samples", true},
     {"lrc-demo", "/demo/lrc-demo", false},            {"lrc-bench-pose", "/bench/lrc-bench-pose", false},
     {"lrc-bench-morph", "/bench/lrc-bench-morph", false},          {"lrc-bench-crowd", "/bench/lrc-bench-crowd", false},
+    {"lrc-bench-width1", "/bench/lrc-bench-width1", false},
 };
 
 std::vector<std::string> lines(const std::string& text) {
