@@ -4,7 +4,7 @@
 // shuffle) and needs no register copies: three instructions per factor entry
 // instead of four, for the same multiplies and subtracts in the same order. No FMA:
 // both builds round alike, so a frame's bits do not depend on the CPU it ran on
-// (tests/portable/test_solve_dispatch.cpp checks it bit for bit).
+// (tests/portable/test_supernodes.cpp checks it bit for bit, single and batched).
 #pragma once
 
 #include <cstdint>
