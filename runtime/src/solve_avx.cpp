@@ -1,15 +1,16 @@
-// The float substitution (single and batched) compiled with -mavx (runtime/CMakeLists.txt adds this file
-// on x86-64 only). Its inline functions live in lrc::detail::avx, apart from the
-// baseline copies (cholesky_solve.hpp); solve_dispatch.cpp calls it only where the
-// CPU and the OS run AVX.
+// The float substitution (single and batched) compiled with -mavx: runtime/CMakeLists.txt
+// does so on x86-64 with GCC or Clang and defines LRC_SOLVE_AVX for the library.
+// Its inline functions live in lrc::detail::avx, apart from the baseline copies
+// (cholesky_solve.hpp); solve_dispatch.cpp calls it only where the CPU and the OS
+// run AVX. A build that compiles every runtime source with one set of flags (an
+// engine vendoring the sources) gets an empty object here and the baseline kernel
+// only; to get this build too, compile this file with -mavx and every runtime
+// source with -DLRC_SOLVE_AVX=1 (docs/runtime.md, "The AVX build").
+#if defined(__AVX__) && (defined(__x86_64__) || defined(_M_X64))
 #define LRC_SOLVE_ISA_NAMESPACE avx
 #include "cholesky_solve.hpp"
 #include "cholesky_solve_batch.hpp"
 #include "solve_dispatch.hpp"
-
-#if !defined(__AVX__) || !defined(LRC_SOLVE_SSE)
-#error "solve_avx.cpp must be compiled with -mavx for x86-64"
-#endif
 
 namespace lrc::detail {
 
@@ -24,3 +25,4 @@ void solve4_many_avx(const uint32_t* col, const uint32_t* row, const float* val,
 }
 
 }  // namespace lrc::detail
+#endif

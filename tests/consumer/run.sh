@@ -124,6 +124,17 @@ for source in "$root"/runtime/src/*.cpp; do
   count=$((count + 1))
 done
 pass "$count runtime sources compile with exceptions and RTTI off"
+if [[ $(uname -m) == x86_64 ]]; then
+  # The AVX build as a vendoring engine would add it (docs/runtime.md, "The AVX build"):
+  # solve_avx.cpp with -mavx, the dispatch with LRC_SOLVE_AVX.
+  run g++ -std=c++17 -fno-exceptions -fno-rtti -Wall -Wextra -Werror -I "$root/runtime/include" -mavx -DLRC_SOLVE_AVX=1 \
+    -c "$root/runtime/src/solve_avx.cpp" -o "$tmp/objects/solve_avx_mavx.o"
+  run g++ -std=c++17 -fno-exceptions -fno-rtti -Wall -Wextra -Werror -I "$root/runtime/include" -DLRC_SOLVE_AVX=1 \
+    -c "$root/runtime/src/solve_dispatch.cpp" -o "$tmp/objects/solve_dispatch_avx.o"
+  nm -C "$tmp/objects/solve_avx_mavx.o" > "$tmp/solve_avx.nm"
+  grep -q "solve4_supernodal_avx" "$tmp/solve_avx.nm" || { echo "consumer: solve_avx.cpp with -mavx defines no solve4_supernodal_avx" >&2; exit 1; }
+  pass "the AVX build compiles alone (solve_avx.cpp with -mavx, solve_dispatch.cpp with LRC_SOLVE_AVX)"
+fi
 run gcc -std=c99 -Wall -Wextra -Wpedantic -Werror -I "$root/runtime/include" -fsyntax-only -x c "$root/runtime/include/lrc/lrc.h"
 run g++ -std=c++17 -Wall -Wextra -Wpedantic -Werror -I "$root/runtime/include" -fsyntax-only -x c++ "$root/runtime/include/lrc/lrc.h"
 pass "lrc.h is valid C99 and C++17 on its own"
