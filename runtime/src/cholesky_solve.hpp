@@ -277,29 +277,11 @@ inline void backward_triangle(const Run<W>& run, F4* a) {
 
 #if defined(LRC_SOLVE_SSE) && defined(__AVX__)
 // The AVX build's shared-row loops on 8-lane registers, each lane doing exactly the
-// 4-lane loop's multiply and subtract in the same order (so the same bits): two
-// entries per instruction. The pair (l, l') of broadcasts is two one-load
-// broadcasts and a blend: three vector operations for two entries, not four.
+// 4-lane loop's multiply and subtract in the same order (so the same bits). A pair
+// (l, l') of broadcasts is two one-load broadcasts and a blend: three vector
+// operations for two entries, not four.
 inline __m256 pair_broadcast(const float* lo, const float* hi) {
   return _mm256_blend_ps(_mm256_broadcast_ss(lo), _mm256_broadcast_ss(hi), 0xF0);
-}
-
-// Forward: shared rows two at a time in one register, [x[r[t]] | x[r[t+1]]] (distinct
-// rows, and none of the run's own), column j's entries of both rows being adjacent.
-// From row t on; returns the rows done (m rounded down to even).
-template <int W>
-inline size_t forward_shared_pairs(const Run<W>& run, const F4* y, float* x, size_t t) {
-  __m256 y2[W];
-  for (int j = 0; j < W; ++j) y2[j] = _mm256_insertf128_ps(_mm256_castps128_ps256(y[j]), y[j], 1);
-  for (; t + 1 < run.m; t += 2) {
-    float* x0 = x + 4 * size_t(run.r[t]);
-    float* x1 = x + 4 * size_t(run.r[t + 1]);
-    __m256 a = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_load_ps(x0)), _mm_load_ps(x1), 1);
-    for (int j = 0; j < W; ++j) a = _mm256_sub_ps(a, _mm256_mul_ps(pair_broadcast(run.tail[j] + t, run.tail[j] + t + 1), y2[j]));
-    _mm_store_ps(x0, _mm256_castps256_ps128(a));
-    _mm_store_ps(x1, _mm256_extractf128_ps(a, 1));
-  }
-  return t;
 }
 
 // Forward, eight shared rows at a time with the lanes as rows (structure of arrays):
@@ -309,7 +291,8 @@ inline size_t forward_shared_pairs(const Run<W>& run, const F4* y, float* x, siz
 // loop spends a broadcast, a multiply and a subtract. The rows' x, y, z lanes get
 // the row loop's operations in its order (same bits). The pad lane is carried, not
 // updated: the row loop leaves it +0 too (the rows' pads are +0, so is every y[j]'s,
-// and +0 - l * (+-0) is +0 for the loader's finite entries).
+// and +0 - l * (+-0) is +0 for the loader's finite entries). Returns the rows done
+// (m rounded down to a multiple of 8).
 template <int W>
 inline size_t forward_shared_blocks(const Run<W>& run, const F4* y, float* x) {
   alignas(16) float yj[W][4];
@@ -375,7 +358,7 @@ inline void forward4(const Run<W>& run, float* x) {
   for (int j = 0; j < W; ++j) f4_store(x + 4 * size_t(run.c0 + uint32_t(j)), y[j]);
   size_t t0 = 0;
 #if defined(LRC_SOLVE_SSE) && defined(__AVX__)
-  t0 = forward_shared_pairs(run, y, x, forward_shared_blocks(run, y, x));
+  t0 = forward_shared_blocks(run, y, x);  // the last m mod 8 rows below (a pair loop there timed no faster)
 #endif
   for (size_t t = t0; t < run.m; ++t) {
     float* xr = x + 4 * size_t(run.r[t]);
