@@ -161,19 +161,21 @@ struct Case {
 }  // namespace
 
 const char* const kBenchPoseUsage =
-    "usage: lrc-bench-pose [--frames N] [--quick] [--case NAME-PART] [--order amd|nd|both] [--no-eigen] [--widths] | --help | --version";
+    "usage: lrc-bench-pose [--frames N] [--quick] [--case NAME-PART] [--order amd|nd|both] [--ungrouped] [--no-eigen] [--widths] | --help | --version";
 
 int main(int argc, char** argv) {
   int frames = 100;
   bool quick = false;
   std::string only_case, order = "both";
   bool widths_sweep = false;  // --widths: the solve with the partition cut at 1, 2, ... columns, printed after the table
+  bool ungrouped = false;  // --ungrouped: each order also baked without BakeOptions::group_columns, timed beside it
   bool with_eigen = true;  // --no-eigen: skip the two-factor baseline (e.g. for a quick run under a cache simulator)
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--case") && i + 1 < argc) only_case = argv[++i];
     else if (!std::strcmp(argv[i], "--order") && i + 1 < argc) order = argv[++i];
     else if (!std::strcmp(argv[i], "--no-eigen")) with_eigen = false;
+    else if (!std::strcmp(argv[i], "--ungrouped")) ungrouped = true;
     else if (!std::strcmp(argv[i], "--widths")) widths_sweep = true;
     else if (!std::strcmp(argv[i], "--quick")) quick = true;
     else if (!std::strcmp(argv[i], "--version")) return std::fputs(lrc::tools::version_line("lrc-bench-pose").c_str(), stdout), 0;
@@ -181,16 +183,23 @@ int main(int argc, char** argv) {
     else return std::fprintf(stderr, "lrc-bench-pose: unknown argument %s\n%s\n", argv[i], kBenchPoseUsage), 2;
   }
   // Each case baked with AMD and with METIS nested dissection (BakeOptions::ordering),
-  // both timed in the same run.
-  std::vector<std::pair<const char*, Ordering>> orderings;
-  if (order == "amd" || order == "both") orderings.emplace_back("AMD", Ordering::amd);
-  if (order == "nd" || order == "both") orderings.emplace_back("METIS ND", Ordering::nested_dissection);
+  // both timed in the same run; with --ungrouped each also without the column grouping.
+  struct Order {
+    std::string name;
+    Ordering ordering;
+    bool grouped;
+  };
+  std::vector<Order> orderings;
+  if (order == "amd" || order == "both") orderings.push_back({"AMD", Ordering::amd, true});
+  if (order == "nd" || order == "both") orderings.push_back({"METIS ND", Ordering::nested_dissection, true});
   if (orderings.empty()) return std::fprintf(stderr, "lrc-bench-pose: --order takes amd, nd or both\n%s\n", kBenchPoseUsage), 2;
-  if (orderings.back().second == Ordering::nested_dissection && !nested_dissection_available()) {
+  if (orderings.back().ordering == Ordering::nested_dissection && !nested_dissection_available()) {
     std::printf("(METIS nested dissection rows skipped: lrc::offline was built without METIS)\n");
     orderings.pop_back();
     if (orderings.empty()) return 1;
   }
+  if (ungrouped)
+    for (size_t k = 0, n = orderings.size(); k < n; ++k) orderings.push_back({orderings[k].name + " ungrouped", orderings[k].ordering, false});
   std::vector<Case> cases;
   auto bar = [&](const char* name, int segments, int rings) {
     Case c{name, make_bar(segments, rings, 0.1, 2.0), {}};
@@ -269,9 +278,10 @@ int main(int argc, char** argv) {
     for (size_t o = 0; o < variants.size(); ++o) {
       Variant& v = variants[o];
       v.csc = o % 2 == 0;
-      v.name = std::string(orderings[o / 2].first) + (v.csc ? ", CSC" : ", supernodal");
+      v.name = orderings[o / 2].name + (v.csc ? ", CSC" : ", supernodal");
       BakeOptions options;
-      options.ordering = orderings[o / 2].second;
+      options.ordering = orderings[o / 2].ordering;
+      options.group_columns = orderings[o / 2].grouped;
       if (v.csc)
         v.bake_ms = median_thread_ms(quick ? 1 : 3, [&] { v.baked = bake_asset(c.mesh, {}, topo, {c.roi}, options); });
       else
@@ -338,7 +348,7 @@ int main(int argc, char** argv) {
                             parts[k].data(), counts[k], v.x);
           });
         const std::vector<double> ms = interleaved_medians_ms(frames, bodies);
-        std::string line = c.name + ", " + orderings[o / 2].first + ": solve ms with runs cut at";
+        std::string line = c.name + ", " + orderings[o / 2].name + ": solve ms with runs cut at";
         for (size_t k = 0; k < ms.size(); ++k) line += " " + std::to_string(caps[k]) + ": " + std::to_string(ms[k]).substr(0, 5) + ";";
         sweeps.push_back(line);
       }
@@ -346,7 +356,7 @@ int main(int argc, char** argv) {
       Variant& v = variants[o];
       const RoiBakeStats& st = v.baked.rois[0];
       const double bound_ms = 2 * solve_bytes(*v.asset) / bandwidth * 1e3;  // both passes stream the factor
-      if (!v.csc) widths.push_back(c.name + ", " + orderings[o / 2].first + ": " + width_histogram(*v.asset));
+      if (!v.csc) widths.push_back(c.name + ", " + orderings[o / 2].name + ": " + width_histogram(*v.asset));
       std::printf("| %s | %s | %zu | %zu | %zu | %.0f | %.1f | %.3f | %.3f | %.2f | %.3f | %.3f | %.3f | %.2f |\n", c.name.c_str(),
                   v.name.c_str(), st.vertices, st.free, st.factor_nonzeros, double(st.bytes) / double(st.vertices), v.bake_ms, frame_ms[o],
                   frame_raw_ms[o], eigen_ms, frame_raw_ms[o] / eigen_ms, solve_ms[o], bound_ms, solve_ms[o] / bound_ms);

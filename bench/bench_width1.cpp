@@ -5,6 +5,8 @@
 //             gaps, so that no two consecutive columns nest: every column is a run
 //             of width 1, as most of a scanned mesh's leaves are);
 //   variable: 2 to 12 entries, uniformly (the same mean, 7);
+//   sorted:   2 to 12 entries, the columns in order of length (what the baker's
+//             column grouping, offline/src/column_schedule.hpp, arranges);
 //   chain:    constant 7, the first row below the diagonal being the next column
 //             (each column's parent in the elimination tree comes next, as along
 //             a postordered tree's paths).
@@ -31,7 +33,7 @@ double thread_ms() {
   return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
 }
 
-enum class Kind { constant, variable, chain };
+enum class Kind { constant, variable, sorted, chain };
 
 struct Factor {
   std::vector<uint32_t> col{0}, row;
@@ -42,7 +44,7 @@ Factor make_factor(uint32_t n, Kind kind) {
   std::mt19937 rng(1);
   Factor f;
   for (uint32_t c = 0; c < n; ++c) {
-    const int entries = kind == Kind::variable ? 2 + int(rng() % 11) : 7;
+    const int entries = kind == Kind::variable ? 2 + int(rng() % 11) : kind == Kind::sorted ? 2 + int((uint64_t(c) * 11) / n) : 7;
     f.row.push_back(c), f.val.push_back(2.0f);  // diagonal-dominant: the solution stays bounded
     uint32_t r = c;
     for (int i = 1; i < entries; ++i) {
@@ -74,7 +76,7 @@ int main(int argc, char** argv) {
               runs);
   std::printf("| factor | entries | partition entries (width-1 groups) | solve ms | ns per column per pass | ns per entry per pass |\n");
   std::printf("|---|---|---|---|---|---|\n");
-  const std::pair<const char*, Kind> kinds[] = {{"constant 7", Kind::constant}, {"variable 2-12", Kind::variable}, {"chain 7", Kind::chain}};
+  const std::pair<const char*, Kind> kinds[] = {{"constant 7", Kind::constant}, {"variable 2-12", Kind::variable}, {"sorted 2-12", Kind::sorted}, {"chain 7", Kind::chain}};
   for (const auto& [name, kind] : kinds) {
     const Factor f = make_factor(n, kind);
     std::vector<uint32_t> first(size_t(n) + 1);

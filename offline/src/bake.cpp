@@ -1,6 +1,7 @@
 #include "lrc/offline/bake.hpp"
 
 #include "atomic_file.hpp"
+#include "column_schedule.hpp"
 
 #include "lrc/format.hpp"
 #include "lrc/offline/arap_reference.hpp"
@@ -124,7 +125,8 @@ BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo, c
   Sparse lap(nf, nf);
   lap.setFromTriplets(triplets.begin(), triplets.end());
 
-  const std::vector<int> order = elimination_order(lap, ordering, spec.name);
+  std::vector<int> order = elimination_order(lap, ordering, spec.name);
+  if (progress.options.group_columns) order = group_equal_columns(lap, order);
   std::vector<int> new_of_old(nf);
   for (int k = 0; k < nf; ++k) new_of_old[order[k]] = k;
 

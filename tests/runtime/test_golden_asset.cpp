@@ -4,7 +4,9 @@
 // (tests/data/golden-bar-v1-pose.txt) is tests/portable/test_golden_pose.cpp, which
 // needs only the runtime, so cross builds run it too. This test only reads
 // tests/data. When the format changes on purpose, bump lrc::format::kVersion and run
-// the separate `build/tests/lrc_regenerate_golden`, then review the diff.
+// the separate `build/tests/lrc_regenerate_golden`, then review the diff; when only
+// the baker's choices change within the format (the vertex order, say), run it
+// without the bump: old assets stay valid.
 #include "lrc/format.hpp"
 #include "support/golden_bar.hpp"
 
@@ -23,5 +25,5 @@ TEST_CASE("golden asset: the baker writes the pinned version-1 bytes") {
   std::memcpy(&header, golden_bytes.data(), sizeof header);
   CHECK(header.version == format::kVersion);
   CHECK_MESSAGE(golden::bake_bar() == golden_bytes, "the baker's output differs from " << golden::asset_path()
-                  << ": if the format changed on purpose, bump kVersion and run lrc_regenerate_golden");
+                  << ": if the format changed on purpose, bump kVersion and run lrc_regenerate_golden (without the bump if only the baker's choices changed)");
 }
