@@ -126,7 +126,11 @@ BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo, c
   lap.setFromTriplets(triplets.begin(), triplets.end());
 
   std::vector<int> order = elimination_order(lap, ordering, spec.name);
-  if (progress.options.group_columns) order = group_equal_columns(lap, order);
+  if (progress.options.group_columns) {
+    std::vector<int> degree(static_cast<size_t>(nf));
+    for (int k = 0; k < nf; ++k) degree[size_t(k)] = int(topo.degree(free_vertices[size_t(k)]));
+    order = group_equal_columns(lap, order, degree);
+  }
   std::vector<int> new_of_old(nf);
   for (int k = 0; k < nf; ++k) new_of_old[order[k]] = k;
 

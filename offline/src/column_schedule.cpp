@@ -12,7 +12,7 @@
 
 #include <map>
 #include <set>
-#include <utility>
+#include <tuple>
 
 namespace lrc::offline {
 
@@ -43,7 +43,7 @@ void elimination_tree(const Eigen::SparseMatrix<double>& lap, const std::vector<
 
 }  // namespace
 
-std::vector<int> group_equal_columns(const Eigen::SparseMatrix<double>& lap, const std::vector<int>& order) {
+std::vector<int> group_equal_columns(const Eigen::SparseMatrix<double>& lap, const std::vector<int>& order, const std::vector<int>& degree) {
   const int n = int(order.size());
   std::vector<int> parent, below;
   elimination_tree(lap, order, parent, below);
@@ -62,13 +62,17 @@ std::vector<int> group_equal_columns(const Eigen::SparseMatrix<double>& lap, con
   begin.push_back(n);
 
   // Per unit: its parent unit, how many child units are still to be placed, and its shape
-  // (single columns and runs never share a shape: a run's width is part of its key).
-  using Shape = std::pair<int, int>;  // (width, rows below the unit's last column)
+  // (single columns and runs never share a shape: a run's width is part of its key). A
+  // single column's shape also holds its vertex's degree: the right-hand side loops over
+  // each free vertex's neighbours in this same order, and its loop exit is as
+  // unpredictable (degrees 3 to 12 on the armadillo).
+  using Shape = std::tuple<int, int, int>;  // (width, rows below the unit's last column, degree or 0)
   std::vector<int> up(size_t(units), -1), waiting(size_t(units), 0);
   std::vector<Shape> shape(static_cast<size_t>(units));
   for (int u = 0; u < units; ++u) {
     const int last = begin[size_t(u) + 1] - 1;
-    shape[size_t(u)] = {last - begin[size_t(u)] + 1, below[size_t(last)]};
+    const int width = last - begin[size_t(u)] + 1;
+    shape[size_t(u)] = {width, below[size_t(last)], width == 1 ? degree[size_t(order[size_t(last)])] : 0};
     if (parent[size_t(last)] >= 0) ++waiting[size_t(up[size_t(u)] = unit_of[size_t(parent[size_t(last)])])];
   }
 
@@ -81,12 +85,12 @@ std::vector<int> group_equal_columns(const Eigen::SparseMatrix<double>& lap, con
   const auto make_ready = [&](int u) { ready.insert(u), ready_by_shape[shape[size_t(u)]].insert(u); };
   for (int u = 0; u < units; ++u)
     if (!waiting[size_t(u)]) make_ready(u);
-  Shape last_placed[2] = {{0, -1}, {0, -1}};  // per kind: [0] single columns, [1] runs
+  Shape last_placed[2] = {{0, -1, 0}, {0, -1, 0}};  // per kind: [0] single columns, [1] runs
   std::vector<int> out;
   out.reserve(size_t(n));
   while (!ready.empty()) {
     int u = *ready.begin();
-    Shape& last = last_placed[shape[size_t(u)].first > 1];
+    Shape& last = last_placed[std::get<0>(shape[size_t(u)]) > 1];
     const auto same = ready_by_shape.find(last);
     if (same != ready_by_shape.end() && !same->second.empty()) u = *same->second.begin();
     last = shape[size_t(u)];

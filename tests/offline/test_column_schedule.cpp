@@ -4,7 +4,7 @@
 // (the same fill, the same values up to rounding), and only the order the runtime
 // meets the columns in changes. Checked here against Eigen's factor in both orders,
 // on a procedural bar and on a scanned armadillo (../shared/meshes), together with
-// what the grouping is for: consecutive single columns of equal length.
+// what the grouping is for: consecutive single columns of equal length and degree.
 #include "column_schedule.hpp"
 #include "cholesky_solve.hpp"
 
@@ -27,13 +27,16 @@ using Sparse = Eigen::SparseMatrix<double>;
 namespace {
 
 // The uniform Laplacian of the vertices that are not among the first `fixed` (so that it
-// is positive definite), in the natural order, as the baker builds L_ff.
-Sparse free_laplacian(const offline::Mesh& mesh, uint32_t fixed) {
+// is positive definite), in the natural order, as the baker builds L_ff; and each
+// vertex's degree, which is its diagonal.
+Sparse free_laplacian(const offline::Mesh& mesh, uint32_t fixed, std::vector<int>& degree) {
   const offline::Topology topo = offline::build_topology(mesh);
   const int n = int(mesh.positions.size()) - int(fixed);
   std::vector<Eigen::Triplet<double>> t;
+  degree.assign(static_cast<size_t>(n), 0);
   for (int k = 0; k < n; ++k) {
     const uint32_t v = uint32_t(k) + fixed;
+    degree[size_t(k)] = int(topo.degree(v));
     for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e)
       if (topo.ring[e] >= fixed) t.emplace_back(k, int(topo.ring[e] - fixed), -1.0);
     t.emplace_back(k, k, double(topo.degree(v)));
@@ -93,24 +96,27 @@ std::map<std::pair<uint32_t, uint32_t>, int> run_shapes(const Factor& f, std::ve
 }
 
 // Of the single-column runs that follow another single-column run, the share whose
-// length differs from the previous one's: what makes the substitution's loop exit
-// unpredictable.
-double length_changes(const Factor& f, const std::vector<uint32_t>& first) {
-  size_t pairs = 0, changes = 0;
+// length differs from the previous one's (what makes the substitution's loop exit
+// unpredictable), and the share whose vertex degree does (the right-hand side's loop).
+std::pair<double, double> changes(const Factor& f, const std::vector<uint32_t>& first, const std::vector<int>& order,
+                                  const std::vector<int>& degree) {
+  size_t pairs = 0, lengths = 0, degrees = 0;
   for (size_t s = 1; s + 1 < first.size(); ++s) {
     const uint32_t c = first[s];
     if (first[s + 1] - c != 1 || c - first[s - 1] != 1) continue;
     ++pairs;
-    changes += f.col[c + 1] - f.col[c] != f.col[c] - f.col[c - 1];
+    lengths += f.col[c + 1] - f.col[c] != f.col[c] - f.col[c - 1];
+    degrees += degree[size_t(order[c])] != degree[size_t(order[c - 1])];
   }
-  return pairs ? double(changes) / double(pairs) : 0.0;
+  return pairs ? std::pair(double(lengths) / double(pairs), double(degrees) / double(pairs)) : std::pair(0.0, 0.0);
 }
 
 void check_grouping(const std::string& name, const offline::Mesh& mesh, uint32_t fixed, double max_changes_after) {
   CAPTURE(name);
-  const Sparse lap = free_laplacian(mesh, fixed);
+  std::vector<int> degree;
+  const Sparse lap = free_laplacian(mesh, fixed, degree);
   const std::vector<int> before = amd_order(lap);
-  const std::vector<int> after = offline::group_equal_columns(lap, before);
+  const std::vector<int> after = offline::group_equal_columns(lap, before, degree);
   const size_t n = before.size();
 
   // A permutation of the same vertices.
@@ -162,13 +168,16 @@ void check_grouping(const std::string& name, const offline::Mesh& mesh, uint32_t
   const auto shapes_b = run_shapes(fb, first_b), shapes_a = run_shapes(fa, first_a);
   CHECK(shapes_a == shapes_b);
 
-  // What it is for: equal lengths after each other.
-  const double changes_b = length_changes(fb, first_b), changes_a = length_changes(fa, first_a);
+  // What it is for: equal lengths and degrees after each other.
+  const auto [lengths_b, degrees_b] = changes(fb, first_b, before, degree);
+  const auto [lengths_a, degrees_a] = changes(fa, first_a, after, degree);
   MESSAGE(name << ": " << n << " columns, " << first_b.size() - 1 << " runs; single columns whose length differs from the one before: "
-               << changes_b << " in AMD order, " << changes_a << " grouped (largest relative change of a factor entry "
-               << max_diff << ")");
-  CHECK(changes_b > 0.5);
-  CHECK(changes_a < max_changes_after);
+               << lengths_b << " in AMD order, " << lengths_a << " grouped; whose degree differs: " << degrees_b << ", " << degrees_a
+               << " (largest relative change of a factor entry " << max_diff << ")");
+  CHECK(lengths_b > 0.5);
+  CHECK(lengths_a < max_changes_after);
+  CHECK(degrees_a < max_changes_after / 5);
+  CHECK(degrees_a <= degrees_b);
 }
 
 }  // namespace
