@@ -15,6 +15,7 @@
 #include "asset_impl.hpp"
 #include "cholesky_solve.hpp"
 #include "mat3.hpp"
+#include "normal_sums.hpp"
 #include "solve_guard.hpp"
 
 #include <algorithm>
@@ -22,7 +23,8 @@
 #include <cstring>
 
 // SSE2 forms of the frame's own loops where available (the one-handle right-hand
-// side and blend, the welded normals' face loop and normalization): each does its
+// side and blend, the welded normals' face loop; their normalization is
+// normal_sums.hpp): each does its
 // scalar form's operations in the same order lane by lane, so the same bits; plain
 // C++ elsewhere (the ARM targets run the scalar forms).
 #if defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2)
@@ -35,6 +37,8 @@ namespace lrc {
 namespace {
 
 using detail::Mat3;
+using detail::normalize_sum;
+using detail::normalize_sums4;
 
 constexpr size_t align64(size_t v) { return (v + 63) / 64 * 64; }
 
@@ -792,39 +796,6 @@ void gather_positions(const PoseJob& job, const Layout& layout, float* positions
   }
 }
 
-// A normal sum divided by its largest component (so |.|^2 is in [1, 3]), then made
-// unit: the same at any mesh scale; zero for a degenerate (zero-area) neighbourhood.
-void normalize_sum(float* s) {
-  const float big = std::max(std::fabs(s[0]), std::max(std::fabs(s[1]), std::fabs(s[2])));
-  if (!(big > 0) || !std::isfinite(big)) {
-    s[0] = s[1] = s[2] = 0;
-    return;
-  }
-  const float x = s[0] / big, y = s[1] / big, z = s[2] / big;
-  const float inv = 1.0f / std::sqrt(x * x + y * y + z * z);
-  s[0] = x * inv, s[1] = y * inv, s[2] = z * inv;
-}
-
-// normalize_sum() on a welded normal (4 floats, 16-byte aligned, the fourth 0):
-// the three divisions by `big` as one vector division (the same quotients), the
-// fourth lane stays 0.
-inline void normalize_sum4(float* s) {
-#if defined(LRC_FRAME_SSE)
-  const float big = std::max(std::fabs(s[0]), std::max(std::fabs(s[1]), std::fabs(s[2])));
-  if (!(big > 0) || !std::isfinite(big)) {
-    s[0] = s[1] = s[2] = 0;
-    return;
-  }
-  const __m128 q = _mm_div_ps(_mm_load_ps(s), _mm_set1_ps(big));
-  alignas(16) float t[4];
-  _mm_store_ps(t, q);
-  const float inv = 1.0f / std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
-  _mm_store_ps(s, _mm_mul_ps(q, _mm_set1_ps(inv)));
-#else
-  normalize_sum(s);
-#endif
-}
-
 // Area-weighted normals of the deformed welded mesh, recomputed only where a
 // vertex can move: rest normals elsewhere, and for the corners of the dirty faces
 // the baked sum of their static faces plus the dirty faces' products. Each sum is
@@ -875,7 +846,7 @@ void deformed_normals(const Asset* a, const float* positions, float* normals) {
       for (int i = 0; i < 3; ++i) normals[4 * size_t(face[corner]) + i] += c[i];
   }
 #endif
-  for (uint32_t k = 0; k < nd; ++k) normalize_sum4(normals + 4 * size_t(a->dirty_vertices[k]));
+  normalize_sums4(normals, a->dirty_vertices, nd);
 }
 
 // Split normals (assets with a normal-group section): one area-weighted normal per
