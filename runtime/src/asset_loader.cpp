@@ -806,8 +806,9 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   fill_supernodes(*a, supernodes + a->counts->roi_count, supernodes);
   a->supernode_count = supernodes;
   a->supernode_first = supernodes + a->counts->roi_count;
-  a->solve4 = detail::solve4_supernodal_for_cpu();
-  a->solve4_many = detail::solve4_many_for_cpu();
+  const detail::SolveKernels kernels = detail::solve_kernels_for_cpu();  // one CPUID check per load
+  a->solve4 = kernels.single;
+  a->solve4_many = kernels.many;
   void* frame_tables = base + head + file_part + extra + edges_part + supernode_part;
   if (a->is_double)
     fill_roi_edge2<double>(*a, static_cast<double*>(frame_tables));

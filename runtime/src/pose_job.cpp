@@ -1052,8 +1052,8 @@ Status solve_roi_batch_float(const PoseJob* jobs, uint32_t count, uint32_t roi) 
       active[na++] = i;
     }
     a->solve4_many(a->factor_columns + rec.free_begin + roi, a->factor_rows + rec.factor_begin,
-                                 static_cast<const float*>(a->factor_values) + rec.factor_begin,
-                                 a->supernode_first + rec.free_begin + roi, a->supernode_count[roi], x, na);
+                   static_cast<const float*>(a->factor_values) + rec.factor_begin,
+                   a->supernode_first + rec.free_begin + roi, a->supernode_count[roi], x, na);
     for (uint32_t k = 0; k < na; ++k) {
       const PoseJob& job = jobs[active[k]];
       const RoiSolve<float> s(job, roi, layout, slices_for(a, layout, roi));

@@ -34,19 +34,16 @@ bool cpu_runs_avx() {
 #endif
 }
 
-Solve4Supernodal solve4_supernodal_for_cpu() {
+SolveKernels solve_kernels_for_cpu() {
 #if defined(LRC_SOLVE_AVX)
-  if (cpu_runs_avx()) return solve4_supernodal_avx;
+  if (cpu_runs_avx()) return {solve4_supernodal_avx, solve4_many_avx};
 #endif
-  return solve4_supernodal_baseline;
+  return {solve4_supernodal_baseline, solve4_many_baseline};
 }
 
-Solve4Many solve4_many_for_cpu() {
-#if defined(LRC_SOLVE_AVX)
-  if (cpu_runs_avx()) return solve4_many_avx;
-#endif
-  return solve4_many_baseline;
-}
+Solve4Supernodal solve4_supernodal_for_cpu() { return solve_kernels_for_cpu().single; }
+
+Solve4Many solve4_many_for_cpu() { return solve_kernels_for_cpu().many; }
 
 const char* solve4_supernodal_name(Solve4Supernodal kernel) {
 #if defined(LRC_SOLVE_AVX)

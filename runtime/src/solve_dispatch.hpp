@@ -37,11 +37,17 @@ void solve4_many_avx(const uint32_t* col, const uint32_t* row, const float* val,
 // and OSXSAVE bits and XCR0's SSE and AVX state); false where the AVX build is absent.
 bool cpu_runs_avx();
 
-// The kernel for this CPU. CPUID is slow (a VM exit under a hypervisor) and this
-// needs no static state: load_asset() calls it once and keeps the pointer in the
-// Asset, so a frame pays one indirect call per ROI.
+// The kernels for this CPU, single and batch, from one build. CPUID is slow (a VM
+// exit under a hypervisor) and this needs no static state: load_asset() calls it
+// once and keeps the pointers in the Asset, so a frame pays one indirect call per ROI.
+struct SolveKernels {
+  Solve4Supernodal single;
+  Solve4Many many;
+};
+SolveKernels solve_kernels_for_cpu();
+// Each of the two alone (benches and tests).
 Solve4Supernodal solve4_supernodal_for_cpu();
-Solve4Many solve4_many_for_cpu();  // the same build's batch
+Solve4Many solve4_many_for_cpu();
 
 // "avx", or the baseline's kSolveSimd ("sse2", "neon", "scalar").
 const char* solve4_supernodal_name(Solve4Supernodal kernel);
