@@ -23,10 +23,10 @@
 #include <cstring>
 
 // SSE2 forms of the frame's own loops where available (the one-handle right-hand
-// side and blend, the welded normals' face loop; their normalization is
-// normal_sums.hpp): each does its
-// scalar form's operations in the same order lane by lane, so the same bits; plain
-// C++ elsewhere (the ARM targets run the scalar forms).
+// side and blend, the welded normals' face loop; their normalization is in
+// normal_sums.hpp): each does its scalar form's operations in the same order lane
+// by lane, so the same bits; plain C++ elsewhere (the ARM targets run the scalar
+// forms).
 #if defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2)
 #include <emmintrin.h>
 #define LRC_FRAME_SSE 1
