@@ -644,8 +644,10 @@ Counts peek_counts(const uint8_t* data, size_t size, const format::Header& h) {
 }
 
 // Bytes of the rest-edge table for those counts (0 for counts no file of `size` can hold).
+// One scalar more than the edges: the frame's SSE2 loop loads each float edge as 16
+// bytes (its 3 floats and a dead lane), so the last edge's load stays in the table.
 size_t rest_edge_bytes(const Counts& c, size_t size, const format::Header& h) {
-  return c.adjacency_total > size ? 0 : size_t(3 * c.adjacency_total * h.scalar_size);
+  return c.adjacency_total > size ? 0 : size_t((3 * c.adjacency_total + 1) * h.scalar_size);
 }
 
 // Bytes of the supernode partition: per ROI free_count + 1 run starts (at worst) and
@@ -685,6 +687,7 @@ void fill_rest_edges(const Asset& a, T* out) {
       }
     }
   }
+  out[3 * size_t(a.counts->adjacency_total)] = 0;  // the padding scalar (rest_edge_bytes)
 }
 
 // --- Per-frame derived tables (issue 15, the frame's own part): memory only, from

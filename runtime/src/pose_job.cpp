@@ -590,11 +590,12 @@ void rhs_compact_sse(const RoiSolve<float>& s, const CompactBasis<float>& c, Gua
   for (uint32_t k = 0; k < s.nf; ++k) {
     const __m128 fk = load_low2(&coef[k].a);  // (a_k, b_k, 0, 0)
     __m128 u = _mm_setzero_ps(), v = _mm_setzero_ps(), b = _mm_setzero_ps();
-    const uint32_t end = s.adj_begin[k + 1];
-    for (uint32_t e = s.adj_begin[k]; e < end; ++e) {
+    // One neighbour's terms. The rest edge is one 16-byte load: its x, y, z and, in the
+    // dead fourth lane, the next edge's x (the loader pads the table by one scalar);
+    // u's and v's fourth lanes never reach t.
+    const auto edge = [&](uint32_t e) {
       const uint32_t j = s.adj[e];
-      const float* re = s.rest_edges + 3 * size_t(e);
-      __m128 d = _mm_movelh_ps(load_low2(re), _mm_load_ss(re + 2));
+      __m128 d = _mm_loadu_ps(s.rest_edges + 3 * size_t(e));
       if constexpr (Weighted) d = _mm_mul_ps(d, _mm_set1_ps(s.edge_w[e]));
       const __m128 f = _mm_add_ps(fk, load_low2(&coef[j].a));
       u = _mm_add_ps(u, _mm_mul_ps(_mm_shuffle_ps(f, f, _MM_SHUFFLE(0, 0, 0, 0)), d));
@@ -603,7 +604,12 @@ void rhs_compact_sse(const RoiSolve<float>& s, const CompactBasis<float>& c, Gua
         const float w2 = Weighted ? 2 * s.edge_w[e] : 2.0f;
         b = _mm_add_ps(b, _mm_mul_ps(_mm_set1_ps(w2), _mm_load_ps(x + 4 * size_t(j))));
       }
-    }
+    };
+    // Two neighbours a step (half the loop's own instructions), in order: the same sums.
+    const uint32_t end = s.adj_begin[k + 1];
+    uint32_t e = s.adj_begin[k];
+    for (; e + 2 <= end; e += 2) edge(e), edge(e + 1);
+    if (e < end) edge(e);
     __m128 t = _mm_mul_ps(pc[0], _mm_shuffle_ps(u, u, _MM_SHUFFLE(0, 0, 0, 0)));
     t = _mm_add_ps(t, _mm_mul_ps(pc[1], _mm_shuffle_ps(u, u, _MM_SHUFFLE(1, 1, 1, 1))));
     t = _mm_add_ps(t, _mm_mul_ps(pc[2], _mm_shuffle_ps(u, u, _MM_SHUFFLE(2, 2, 2, 2))));
