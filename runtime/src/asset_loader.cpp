@@ -646,8 +646,11 @@ Counts peek_counts(const uint8_t* data, size_t size, const format::Header& h) {
 // Bytes of the rest-edge table for those counts (0 for counts no file of `size` can hold).
 // One scalar more than the edges: the frame's SSE2 loop loads each float edge as 16
 // bytes (its 3 floats and a dead lane), so the last edge's load stays in the table.
+// The header is not checked yet: nothing for a scalar size parse() refuses (the fuzzer
+// found 4 GB reserved for a garbage size with no edges).
 size_t rest_edge_bytes(const Counts& c, size_t size, const format::Header& h) {
-  return c.adjacency_total > size ? 0 : size_t((3 * c.adjacency_total + 1) * h.scalar_size);
+  if (c.adjacency_total > size || (h.scalar_size != 4 && h.scalar_size != 8)) return 0;
+  return size_t((3 * uint64_t(c.adjacency_total) + 1) * h.scalar_size);
 }
 
 // Bytes of the supernode partition: per ROI free_count + 1 run starts (at worst) and
@@ -785,7 +788,7 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   } else {
     a->rest_positions_f32 = static_cast<const float*>(a->rest_positions);
   }
-  const size_t edge_bytes = 3 * size_t(a->counts->adjacency_total) * (a->is_double ? 8 : 4);
+  const size_t edge_bytes = (3 * size_t(a->counts->adjacency_total) + 1) * (a->is_double ? 8 : 4);  // with the padding scalar
   if (edge_bytes > edges_part) {  // the counts parse() accepted are the ones peeked: cannot happen
     a->~Asset();
     alloc.deallocate(block, alloc.user);

@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cmath>
 #include <cstdlib>
@@ -574,5 +575,38 @@ TEST_CASE("asset load: an accepted asset must pose to finite output (corrupt: ma
     const Status s = load(e.seal(), &a);
     if (s == Status::ok) CHECK_MESSAGE(pose_is_finite(a.get()), "accepted and poses to non-finite output: " << std::string(c.what));
     else MESSAGE(std::string(c.what) << ": rejected with " << name_of(s));
+  }
+}
+
+// Found by fuzz_asset_load (2026-12-18): the rest-edge table's padding scalar was
+// sized from the header's scalar size before parse() had checked it, so a garbage
+// scalar size reserved up to 4 GB for a 632-byte file. Whatever the header says, the
+// one allocation stays within a small multiple of the file.
+TEST_CASE("asset load: a garbage scalar size reserves nothing for it (corrupt: header)") {
+  struct Largest {
+    static void* allocate(size_t size, size_t alignment, void* user) {
+      size_t& largest = *static_cast<size_t*>(user);
+      largest = std::max(largest, size);
+      return size > (size_t(64) << 20) ? nullptr : std::aligned_alloc(alignment, (size + alignment - 1) / alignment * alignment);
+    }
+    static void deallocate(void* p, void*) { std::free(p); }
+  };
+  for (bool dbl : {false, true}) {
+    CAPTURE(kind(dbl));
+    for (uint32_t scalar : {0u, 1u, 12u, 0x7fffffffu, 0xffffffffu}) {
+      CAPTURE(scalar);
+      Edit e(baked(dbl).bytes);
+      e.header().scalar_size = scalar;
+      e.seal();
+      size_t largest = 0;
+      Allocator counting;
+      counting.allocate = Largest::allocate;
+      counting.deallocate = Largest::deallocate;
+      counting.user = &largest;
+      Asset* a = nullptr;
+      CHECK(load_asset(e.b.data(), e.b.size(), &a, &counting) == Status::bad_header);
+      CHECK(a == nullptr);
+      CHECK(largest < 4 * e.b.size() + 4096);
+    }
   }
 }
