@@ -120,7 +120,8 @@ class ObjParser {
     if (!index) fail(line, std::string("malformed ") + what + " index '" + std::string(token) + "'");
     if (*index == 0) fail(line, std::string(what) + " index 0 is invalid (OBJ indices start at 1)");
     if (*index > 0) return *index - 1;
-    if (-*index > static_cast<int64_t>(defined))
+    // Compared as index < -defined, not -index > defined: negating INT64_MIN is undefined.
+    if (*index < -static_cast<int64_t>(defined))
       fail(line, std::string(what) + " index " + std::to_string(*index) + " out of range (only " +
                      std::to_string(defined) + " defined before this line)");
     return static_cast<int64_t>(defined) + *index;

@@ -11,6 +11,8 @@
 #include "import_text.hpp"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <cstring>
 
 namespace lrc::offline::detail {
@@ -41,6 +43,15 @@ size_t type_size(Type type) {
 }
 
 bool is_integral(Type type) { return type != Type::float32 && type != Type::float64; }
+
+// An index as the file wrote it, for an error: an integer where it is one that an int64
+// holds, else the shortest decimal that reads back to it (1e+31, nan, 2.5).
+std::string describe_index(double value) {
+  if (value == std::floor(value) && std::fabs(value) < 9.2e18) return std::to_string(static_cast<int64_t>(value));
+  char text[32];
+  const std::to_chars_result written = std::to_chars(text, text + sizeof text, value);
+  return std::string(text, written.ptr);
+}
 
 struct Property {
   std::string name;
@@ -298,8 +309,11 @@ ImportedMesh read_body(Body& body, const Header& header, const Layout& layout, s
         for (size_t i = 0; i < static_cast<size_t>(count); ++i) {
           const double value = body.value(property.type);
           if (!indices) continue;
-          if (value < 0 || value >= static_cast<double>(vertex_count) || value != static_cast<double>(static_cast<int64_t>(value)))
-            throw Error(body.where() + ": face " + std::to_string(item) + " index " + std::to_string(static_cast<int64_t>(value)) +
+          // A float-typed index list may hold any double (1e31, NaN): test the range as a
+          // double before converting, since converting an out-of-range double is undefined
+          // (fuzz_import_ply in CI); !(a && b) also rejects NaN.
+          if (!(value >= 0 && value < static_cast<double>(vertex_count) && value == std::floor(value)))
+            throw Error(body.where() + ": face " + std::to_string(item) + " index " + describe_index(value) +
                         " out of range (file has " + std::to_string(vertex_count) + " vertices)");
           polygon.push_back(static_cast<uint32_t>(value));
         }

@@ -109,6 +109,10 @@ TEST_CASE("OBJ import errors name the line and the problem") {
   CHECK(contains(msg, "file.obj:5:"));
   CHECK(contains(msg, "-5 out of range"));
 
+  // The most negative int64: the range check must not negate it (undefined; UBSan in CI).
+  msg = import_error(std::string(square_vertices) + "f -9223372036854775808 1 2\n", MeshFormat::obj, "file.obj");
+  CHECK(contains(msg, "file.obj:5: face index -9223372036854775808 out of range (only 4 defined before this line)"));
+
   msg = import_error("v 0 0 0\nv 1 0 0\nv 1 nan 0\nf 1 2 3\n", MeshFormat::obj, "file.obj");
   CHECK(contains(msg, "file.obj:3: vertex 2 has a non-finite coordinate"));
 

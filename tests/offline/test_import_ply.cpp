@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstring>
 #include <limits>
+#include <utility>
 
 using lrc::offline::Face;
 using lrc::offline::MeshFormat;
@@ -199,6 +200,37 @@ TEST_CASE("PLY import errors: ASCII counts that lie, indices, numbers, headers")
 
   msg = import_error("OFF\n", MeshFormat::ply, "a.ply");
   CHECK(contains(msg, "not a PLY file"));
+}
+
+TEST_CASE("PLY import: a float index list is range-checked before it is converted (fuzz_import_ply UBSan)") {
+  // Found by fuzz_import_ply in CI: a float index of 7.68e31 was converted to int64 for
+  // the error message, which is undefined. Each bad index is named as the file holds it.
+  const std::pair<double, const char*> cases[] = {
+      {7.68184e31, "index 7.68184e+31 out of range"},
+      {std::numeric_limits<double>::quiet_NaN(), "index nan out of range"},
+      {-std::numeric_limits<double>::infinity(), "index -inf out of range"},
+      {2.5, "index 2.5 out of range"},
+      {-1.0, "index -1 out of range"},
+      {3.0, "index 3 out of range (file has 3 vertices)"},
+  };
+  for (const auto& [index, expected] : cases) {
+    CAPTURE(index);
+    std::string ply =
+        "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 1\nproperty list uchar double vertex_indices\nend_header\n";
+    for (float v : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) put<float>(ply, v);
+    put<uint8_t>(ply, 3);
+    for (double i : {0.0, 1.0, index}) put<double>(ply, i);
+    const std::string msg = import_error(ply, MeshFormat::ply, "f.ply");
+    CHECK(contains(msg, std::string("face 0 ") + expected));
+  }
+  // Integral float indices in range are accepted.
+  std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar float vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1.0 2e0\n";
+  const auto imported = import_string(ply, MeshFormat::ply);
+  REQUIRE(imported.mesh.faces.size() == 1);
+  CHECK(imported.mesh.faces[0] == Face{0, 1, 2});
 }
 
 TEST_CASE("PLY import: an element without properties is skipped whatever its count (fuzz_import_ply timeout)" *
