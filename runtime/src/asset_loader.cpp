@@ -788,8 +788,8 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   } else {
     a->rest_positions_f32 = static_cast<const float*>(a->rest_positions);
   }
-  const size_t edge_bytes = (3 * size_t(a->counts->adjacency_total) + 1) * (a->is_double ? 8 : 4);  // with the padding scalar
-  if (edge_bytes > edges_part) {  // the counts parse() accepted are the ones peeked: cannot happen
+  // parse() accepted the header peeked, and counts it checked against the file.
+  if (rest_edge_bytes(*a->counts, size, peek) > edges_part) {  // the counts parse() accepted are the ones peeked: cannot happen
     a->~Asset();
     alloc.deallocate(block, alloc.user);
     return Status::bad_section_table;
