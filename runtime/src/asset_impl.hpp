@@ -5,6 +5,7 @@
 #pragma once
 
 #include "lrc/format.hpp"
+#include "finish_order.hpp"
 #include "lrc/lrc.hpp"
 #include "solve_dispatch.hpp"
 
@@ -49,7 +50,9 @@ struct Asset {
                                     // (derived at load, after the file copy in the one allocation)
   // Per-frame derived tables (issue 15), memory only, after the rest-edge table:
   const void* roi_edge2;            // scalar[roi_count]: per ROI, the longest free-vertex rest edge, squared (the guard's h^2)
-  const uint32_t* dirty_corners;    // u32[3 * dirty_face_count]: per DFCE entry, its three welded corners (via RFCE, RMAP)
+  const uint32_t* dirty_corners;    // u32[3 * dirty_face_count]: the dirty faces' corner slots (finish_order.hpp), in
+                                    // finish.dirty_face_order: per DFCE entry, slot_of[RMAP[RFCE corner]]
+  detail::FinishOrder finish;       // finish()'s spatial order of the welded vertices, and its tables
   const void* constrained_fans;     // scalar[6 * constrained], CFAN (needs EWGT); null: constrained rotations held
   // Optional skeleton (SKEL, SKIN): null / 0 when the bake has none.
   const format::SkeletonHeader* skeleton;

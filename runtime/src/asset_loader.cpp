@@ -698,21 +698,12 @@ void fill_rest_edges(const Asset& a, T* out) {
 // The sizes reserved from peek_counts() are checked against the parsed counts
 // before anything is written.
 // Bytes of the frame tables for `c`: the per-ROI guard edge (one scalar a ROI),
-// then from a 64-byte boundary the dirty faces' welded corners (3 u32 a face).
+// then from 64-byte boundaries the dirty faces' corner slots (3 u32 a face) and
+// finish()'s order tables (finish_order.hpp).
 size_t roi_edge2_bytes(const Counts& c, uint32_t scalar_size) { return align_up(size_t(c.roi_count) * scalar_size, 64); }
+size_t dirty_corner_bytes(const Counts& c) { return align_up(3 * size_t(c.dirty_face_count) * sizeof(uint32_t), 64); }
 size_t frame_table_bytes(const Counts& c, uint32_t scalar_size) {
-  return roi_edge2_bytes(c, scalar_size) + 3 * size_t(c.dirty_face_count) * sizeof(uint32_t);
-}
-
-// Per dirty face d, its welded corners render_map[render_faces[3 DFCE[d] + c]]: the
-// normals loop reads 12 bytes a face instead of the face index, the face's render
-// corners and their render map entries (all checked by parse(): DFCE < face_count,
-// render corners < render_vertex_count, RMAP < vertex_count).
-void fill_dirty_corners(const Asset& a, uint32_t* out) {
-  for (uint32_t d = 0; d < a.counts->dirty_face_count; ++d) {
-    const uint32_t* f = a.render_faces + 3 * size_t(a.dirty_faces[d]);
-    for (int c = 0; c < 3; ++c) out[3 * size_t(d) + c] = a.render_map[f[c]];
-  }
+  return roi_edge2_bytes(c, scalar_size) + dirty_corner_bytes(c) + detail::finish_order_bytes(c);
 }
 
 // Per ROI, the longest rest edge from a free vertex, squared: the guard's h^2
@@ -762,7 +753,11 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   // The frame tables. A file holds 4 bytes per dirty face (DFCE) and a RoiRecord per
   // ROI, so counts beyond its size are refused by parse(): reserve nothing for them
   // (no huge allocation from a corrupt count).
-  const bool frame_counts_fit = peeked.dirty_face_count <= size / 4 && peeked.roi_count <= size;
+  // Likewise every count finish()'s order tables are sized by indexes a section of at
+  // least 4 bytes an item (RPOS, RMAP, RVMP, DVTX).
+  const bool frame_counts_fit = peeked.dirty_face_count <= size / 4 && peeked.roi_count <= size &&
+                                peeked.vertex_count <= size / 4 && peeked.render_vertex_count <= size / 4 &&
+                                peeked.region_vertex_total <= size / 4 && peeked.dirty_vertex_count <= size / 4;
   const size_t frame_part = frame_counts_fit ? align_up(frame_table_bytes(peeked, peek.scalar_size), 64) : 0;
   const size_t total = head + file_part + extra + edges_part + supernode_part + frame_part;
   void* block = alloc.allocate(total, 64, alloc.user);
@@ -821,9 +816,13 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   else
     fill_roi_edge2<float>(*a, static_cast<float*>(frame_tables));
   a->roi_edge2 = frame_tables;
-  uint32_t* corners = reinterpret_cast<uint32_t*>(static_cast<uint8_t*>(frame_tables) + roi_edge2_bytes(*a->counts, a->is_double ? 8 : 4));
-  fill_dirty_corners(*a, corners);
-  a->dirty_corners = corners;
+  uint8_t* corners = static_cast<uint8_t*>(frame_tables) + roi_edge2_bytes(*a->counts, a->is_double ? 8 : 4);
+  if (!detail::fill_finish_order(*a, corners + dirty_corner_bytes(*a->counts), reinterpret_cast<uint32_t*>(corners), alloc, a->finish)) {
+    a->~Asset();
+    alloc.deallocate(block, alloc.user);
+    return Status::out_of_memory;
+  }
+  a->dirty_corners = reinterpret_cast<const uint32_t*>(corners);
   *out = a;
   return Status::ok;
 }

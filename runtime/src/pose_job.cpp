@@ -778,13 +778,14 @@ Status solve_roi_typed(const PoseJob& job, uint32_t roi_index, const Layout& lay
 }
 
 // The solved ROIs' welded positions, rest + displacement, in ROI order (where
-// ROIs share a vertex, the later one's value stands, as it always has).
+// ROIs share a vertex, the later one's value stands, as it always has). Like the
+// normals below, in finish()'s slot order (finish_order.hpp), not the file's.
 template <class T>
 void gather_positions(const PoseJob& job, const Layout& layout, float* positions) {
   const Asset* a = job.asset;
   const uint32_t* state = roi_states(job);
   const size_t n = a->counts->vertex_count;
-  std::memcpy(positions, a->rest_positions_f32, 3 * n * sizeof(float));
+  std::memcpy(positions, a->finish.rest_positions, 3 * n * sizeof(float));
   // The face loop loads 4 floats per corner, the last vertex's reaching one float
   // past the positions: into the padding (written here) or else the normals (written
   // before that loop). The fourth lane never reaches a result.
@@ -794,10 +795,11 @@ void gather_positions(const PoseJob& job, const Layout& layout, float* positions
     if (state[r] == kRoiIdle) continue;
     const format::RoiRecord& roi = a->rois[r];
     const uint32_t* map = a->region_map + roi.region_begin;
+    const uint32_t* slot = a->finish.region_slots + roi.region_begin;
     const T* x = reinterpret_cast<const T*>(static_cast<const uint8_t*>(job.workspace) + slices_for(a, layout, r).x);
     for (uint32_t k = 0; k < roi.vertex_count; ++k) {
       const T* xr = rest + 3 * size_t(map[k]);
-      for (int i = 0; i < 3; ++i) positions[3 * size_t(map[k]) + i] = static_cast<float>(xr[i] + x[kLanes<T> * k + i]);
+      for (int i = 0; i < 3; ++i) positions[3 * size_t(slot[k]) + i] = static_cast<float>(xr[i] + x[kLanes<T> * k + i]);
     }
   }
 }
@@ -812,15 +814,10 @@ void gather_positions(const PoseJob& job, const Layout& layout, float* positions
 // form (SSE2) subtracts, multiplies and adds lane by lane exactly as the scalar
 // form does, the fourth lane being dead (0 * garbage - 0 * garbage stays there).
 void deformed_normals(const Asset* a, const float* positions, float* normals) {
-  const uint32_t* corners = a->dirty_corners;  // the loader's welded corners of each dirty face
-  const uint32_t n = a->counts->vertex_count;
-  for (uint32_t v = 0; v < n; ++v) {
-    const float* r = a->rest_normals + 3 * size_t(v);
-    float* o = normals + 4 * size_t(v);
-    o[0] = r[0], o[1] = r[1], o[2] = r[2], o[3] = 0;
-  }
+  const uint32_t* corners = a->dirty_corners;  // the loader's corner slots of each dirty face
+  // The rest normals, and on the dirty vertices the baked static sums: one table.
+  std::memcpy(normals, a->finish.start_normals, 16 * size_t(a->counts->vertex_count));
   const uint32_t nd = a->counts->dirty_vertex_count;
-  for (uint32_t k = 0; k < nd; ++k) std::memcpy(normals + 4 * size_t(a->dirty_vertices[k]), a->dirty_static + 3 * size_t(k), 12);
   const uint32_t nf = a->counts->dirty_face_count;
 #if defined(LRC_FRAME_SSE)
   for (uint32_t d = 0; d < nf; ++d) {
@@ -852,7 +849,7 @@ void deformed_normals(const Asset* a, const float* positions, float* normals) {
       for (int i = 0; i < 3; ++i) normals[4 * size_t(face[corner]) + i] += c[i];
   }
 #endif
-  normalize_sums4(normals, a->dirty_vertices, nd);
+  normalize_sums4(normals, a->finish.dirty_slots, nd);
 }
 
 // Split normals (assets with a normal-group section): one area-weighted normal per
@@ -865,8 +862,8 @@ void deformed_group_normals(const Asset* a, const float* positions, float* group
   std::memcpy(groups, a->group_rest_normals, 3 * size_t(a->group_count) * sizeof(float));
   for (uint32_t k = 0; k < a->dirty_group_count; ++k) std::memcpy(groups + 3 * size_t(a->dirty_groups[k]), a->group_static + 3 * size_t(k), 12);
   for (uint32_t d = 0; d < a->counts->dirty_face_count; ++d) {
-    const uint32_t* f = faces + 3 * size_t(a->dirty_faces[d]);
-    const uint32_t* w = a->dirty_corners + 3 * size_t(d);  // = to_vertex[f[corner]]
+    const uint32_t* f = faces + 3 * size_t(a->dirty_faces[a->finish.dirty_face_order[d]]);
+    const uint32_t* w = a->dirty_corners + 3 * size_t(d);  // the slots of f's corners
     const float* p0 = positions + 3 * size_t(w[0]);
     const float* p1 = positions + 3 * size_t(w[1]);
     const float* p2 = positions + 3 * size_t(w[2]);
@@ -882,7 +879,7 @@ void deformed_group_normals(const Asset* a, const float* positions, float* group
 }
 
 // Where render vertex r's normal is: normals[stride * index[r]] (index: the normal
-// groups, stride 3, or the render map for welded normals, stride 4).
+// groups, stride 3, or the render vertices' slots for welded normals, stride 4).
 struct NormalSource {
   const float* normals;
   const uint32_t* index;
@@ -891,7 +888,7 @@ struct NormalSource {
 
 // Scatter to every render vertex (welded vertices split at seams share a position).
 void scatter(const Asset* a, const float* positions, const NormalSource& n, const VertexOutput& out) {
-  const uint32_t* to_vertex = a->render_map;
+  const uint32_t* to_vertex = a->finish.render_slots;
   for (uint32_t r = 0; r < a->counts->render_vertex_count; ++r) {
     const uint32_t v = to_vertex[r];
     float* p = reinterpret_cast<float*>(reinterpret_cast<char*>(out.positions) + r * out.position_stride);
@@ -1108,7 +1105,7 @@ Status PoseJob::finish() const {
   else
     gather_positions<float>(*this, layout, positions);
   float* frames = tangent_frames(*this, layout);
-  NormalSource source{normals, asset->render_map, 4};
+  NormalSource source{normals, asset->finish.render_slots, 4};
   if (output.normals || frames) {
     if (asset->group_count) {
       source = {reinterpret_cast<float*>(ws + layout.group_normals), asset->normal_group, 3};

@@ -26,23 +26,6 @@ using namespace lrc::test;
 
 namespace {
 
-// The vertices whose height (y, as a fraction of the extent) lies above f0; the handle: above handle_from.
-offline::RoiSpec above(const offline::Mesh& mesh, double f0, double handle_from) {
-  Eigen::Vector3d lo = mesh.positions[0], hi = lo;
-  for (const Eigen::Vector3d& x : mesh.positions) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
-  offline::RoiSpec roi;
-  roi.name = "upper";
-  offline::HandleSpec h;
-  h.name = "top";
-  for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
-    const double f = (mesh.positions[v].y() - lo.y()) / (hi.y() - lo.y());
-    if (f > f0) roi.region.push_back(v);
-    if (f > handle_from) h.vertices.push_back(v);
-  }
-  roi.handles.push_back(h);
-  return roi;
-}
-
 // Column c's rows below its diagonal are column c+1's rows (diagonal included).
 bool nests(const uint32_t* col, const uint32_t* row, uint32_t c) {
   const uint32_t len = col[c + 2] - col[c + 1];
@@ -141,11 +124,11 @@ void check_solve(const Asset* a, const std::string& what) {
 
 TEST_CASE("supernodes: the loader's partition of a procedural bar's factor nests and its solve matches double") {
   const offline::Mesh bar = offline::make_bar(32, 400, 0.1, 2.0);
-  const Baked f = bake_and_load(bar, {above(bar, 0.2, 0.96)}, offline::Precision::single);
+  const Baked f = bake_and_load(bar, {roi_above(bar, 0.2, 0.96)}, offline::Precision::single);
   const uint32_t widest = check_partition(f.asset.get());
   CHECK(widest == detail::kMaxSupernodeWidth);
   check_solve(f.asset.get(), "bar 32 x 400");
-  const Baked d = bake_and_load(bar, {above(bar, 0.2, 0.96)}, offline::Precision::double_precision);
+  const Baked d = bake_and_load(bar, {roi_above(bar, 0.2, 0.96)}, offline::Precision::double_precision);
   CHECK(check_partition(d.asset.get()) == widest);  // derived for double assets too (same factor structure)
   CHECK(d.asset->supernode_count[0] == f.asset->supernode_count[0]);
   // The double asset's supernodal solve (the runtime's) against cholesky_solve3.
@@ -167,14 +150,14 @@ TEST_CASE("supernodes: on armadillo-14k the loader's partition nests and the sup
   const std::string path = shared_mesh("armadillo-14k.obj");
   if (path.empty()) return;  // recorded as skipped
   const offline::Mesh mesh = offline::import_mesh_file(path).mesh;
-  const Baked f = bake_and_load(mesh, {above(mesh, 0.05, 0.93)}, offline::Precision::single);
+  const Baked f = bake_and_load(mesh, {roi_above(mesh, 0.05, 0.93)}, offline::Precision::single);
   CHECK(check_partition(f.asset.get()) == detail::kMaxSupernodeWidth);
   check_solve(f.asset.get(), "armadillo-14k");
 }
 
 TEST_CASE("supernodes: a factor corrupted inside a wide run is refused (bad_factor), never solved") {
   const offline::Mesh bar = offline::make_bar(32, 100, 0.1, 1.0);
-  const Baked f = bake_and_load(bar, {above(bar, 0.2, 0.9)}, offline::Precision::single);
+  const Baked f = bake_and_load(bar, {roi_above(bar, 0.2, 0.9)}, offline::Precision::single);
   const Asset* a = f.asset.get();
   // The first run of width >= 3 with 2 or more shared rows below its block, and its first column.
   const uint32_t* first = a->supernode_first;

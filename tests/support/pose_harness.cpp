@@ -108,4 +108,20 @@ offline::RoiSpec roi_where(const offline::Mesh& mesh, const char* name, bool (*i
   return roi;
 }
 
+offline::RoiSpec roi_above(const offline::Mesh& mesh, double region_from, double handle_from) {
+  Eigen::Vector3d lo = mesh.positions[0], hi = lo;
+  for (const Eigen::Vector3d& x : mesh.positions) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  offline::RoiSpec roi;
+  roi.name = "upper";
+  offline::HandleSpec h;
+  h.name = "top";
+  for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
+    const double f = (mesh.positions[v].y() - lo.y()) / (hi.y() - lo.y());
+    if (f > region_from) roi.region.push_back(v);
+    if (f > handle_from) h.vertices.push_back(v);
+  }
+  roi.handles.push_back(h);
+  return roi;
+}
+
 }  // namespace lrc::test

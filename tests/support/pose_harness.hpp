@@ -44,5 +44,8 @@ double max_distance(const std::vector<Eigen::Vector3d>& a, const std::vector<Eig
 // ROI from a predicate on rest positions: region where in_region(x), handle where in_handle(x).
 offline::RoiSpec roi_where(const offline::Mesh& mesh, const char* name, bool (*in_region)(const Eigen::Vector3d&),
                            bool (*in_handle)(const Eigen::Vector3d&));
+// ROI "upper": the vertices whose height (y, as a fraction of the bounding box)
+// lies above region_from; its handle "top": those above handle_from.
+offline::RoiSpec roi_above(const offline::Mesh& mesh, double region_from, double handle_from);
 
 }  // namespace lrc::test
