@@ -158,10 +158,55 @@ struct Case {
   RoiSpec roi;
 };
 
+// --file-order: replaces the loader's finish() tables (finish_order.hpp) by the
+// identity order: welded positions and normals in the file's order, the dirty
+// faces in DFCE's, as finish() ran before the slot order. The tables the asset does
+// not hold are built into the three vectors, which must outlive the asset's use.
+void use_file_order(Asset& a, std::vector<float>& start_normals, std::vector<uint32_t>& face_order, std::vector<uint32_t>& corners) {
+  const format::Counts& c = *a.counts;
+  start_normals.assign(4 * size_t(c.vertex_count), 0.0f);
+  for (size_t v = 0; v < c.vertex_count; ++v) std::memcpy(&start_normals[4 * v], a.rest_normals + 3 * v, 12);
+  for (size_t k = 0; k < c.dirty_vertex_count; ++k) std::memcpy(&start_normals[4 * size_t(a.dirty_vertices[k])], a.dirty_static + 3 * k, 12);
+  face_order.resize(c.dirty_face_count);
+  corners.resize(3 * size_t(c.dirty_face_count));
+  for (uint32_t d = 0; d < c.dirty_face_count; ++d) {
+    face_order[d] = d;
+    for (int i = 0; i < 3; ++i) corners[3 * size_t(d) + i] = a.render_map[a.render_faces[3 * size_t(a.dirty_faces[d]) + i]];
+  }
+  a.finish = {a.region_map, a.render_map, a.rest_positions_f32, start_normals.data(), a.dirty_vertices, face_order.data()};
+  a.dirty_corners = corners.data();
+}
+
+// --spatial: the mesh with its vertices in Morton order (21 bits per axis of the
+// bounding box) and its faces sorted by their lowest corner: the data order a
+// spatially coherent internal vertex order would give the frame's per-vertex and
+// per-face passes (docs/benchmarks.md, "Vertex order and the frame's last pass").
+Mesh morton_ordered(const Mesh& mesh) {
+  Eigen::Vector3d lo = mesh.positions[0], hi = lo;
+  for (const Eigen::Vector3d& p : mesh.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const Eigen::Vector3d scale = (hi - lo).cwiseMax(1e-300).cwiseInverse() * 2097151.0;
+  const auto spread = detail::spread_bits;  // the loader's (finish_order.hpp)
+  std::vector<std::pair<uint64_t, uint32_t>> key(mesh.positions.size());
+  for (size_t v = 0; v < key.size(); ++v) {
+    const Eigen::Vector3d q = (mesh.positions[v] - lo).cwiseProduct(scale);
+    key[v] = {spread(uint64_t(q.x())) | spread(uint64_t(q.y())) << 1 | spread(uint64_t(q.z())) << 2, uint32_t(v)};
+  }
+  std::sort(key.begin(), key.end());
+  Mesh out;
+  std::vector<uint32_t> to_new(key.size());
+  for (size_t k = 0; k < key.size(); ++k) to_new[key[k].second] = uint32_t(k), out.positions.push_back(mesh.positions[key[k].second]);
+  out.faces = mesh.faces;
+  for (Face& f : out.faces)
+    for (uint32_t& i : f) i = to_new[i];
+  std::stable_sort(out.faces.begin(), out.faces.end(),
+                   [](const Face& a, const Face& b) { return std::min({a[0], a[1], a[2]}) < std::min({b[0], b[1], b[2]}); });
+  return out;
+}
+
 }  // namespace
 
 const char* const kBenchPoseUsage =
-    "usage: lrc-bench-pose [--frames N] [--quick] [--case NAME-PART] [--order amd|nd|both] [--ungrouped] [--no-eigen] [--widths] | --help | --version";
+    "usage: lrc-bench-pose [--frames N] [--quick] [--case NAME-PART] [--order amd|nd|both] [--ungrouped] [--no-eigen] [--widths] [--spatial] [--file-order] | --help | --version";
 
 int main(int argc, char** argv) {
   int frames = 100;
@@ -170,6 +215,8 @@ int main(int argc, char** argv) {
   bool widths_sweep = false;  // --widths: the solve with the partition cut at 1, 2, ... columns, printed after the table
   bool ungrouped = false;  // --ungrouped: each order also baked without BakeOptions::group_columns, timed beside it
   bool with_eigen = true;  // --no-eigen: skip the two-factor baseline (e.g. for a quick run under a cache simulator)
+  bool spatial = false;    // --spatial: every case's mesh in Morton order (morton_ordered)
+  bool file_order = false;  // --file-order: a variant with finish() in the file's welded order (use_file_order)
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--case") && i + 1 < argc) only_case = argv[++i];
@@ -177,6 +224,8 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--no-eigen")) with_eigen = false;
     else if (!std::strcmp(argv[i], "--ungrouped")) ungrouped = true;
     else if (!std::strcmp(argv[i], "--widths")) widths_sweep = true;
+    else if (!std::strcmp(argv[i], "--spatial")) spatial = true;
+    else if (!std::strcmp(argv[i], "--file-order")) file_order = true;
     else if (!std::strcmp(argv[i], "--quick")) quick = true;
     else if (!std::strcmp(argv[i], "--version")) return std::fputs(lrc::tools::version_line("lrc-bench-pose").c_str(), stdout), 0;
     else if (!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help")) return std::puts(kBenchPoseUsage), 0;
@@ -203,6 +252,7 @@ int main(int argc, char** argv) {
   std::vector<Case> cases;
   auto bar = [&](const char* name, int segments, int rings) {
     Case c{name, make_bar(segments, rings, 0.1, 2.0), {}};
+    if (spatial) c.mesh = morton_ordered(c.mesh);
     c.roi = roi_above(c.mesh, 2, 0.8, 0.04);
     cases.push_back(std::move(c));
   };
@@ -212,6 +262,7 @@ int main(int argc, char** argv) {
   const std::string armadillo = std::string(LRC_SHARED_MESHES) + "/armadillo-43k.obj";
   if (!quick && std::ifstream(armadillo)) {
     Case c{"armadillo-43k", import_mesh_file(armadillo).mesh, {}};
+    if (spatial) c.mesh = morton_ordered(c.mesh);
     c.roi = roi_above(c.mesh, 1, 0.93, 0.05);  // everything but the feet; the handle is the top (ears)
     cases.push_back(std::move(c));
   } else if (!quick) {
@@ -261,6 +312,9 @@ int main(int argc, char** argv) {
     struct Variant {
       std::string name;
       bool csc = false;  // the column-by-column kernel (cholesky_solve4) in the job, for the A/B
+      bool file_order = false;  // --file-order: finish() on the file's welded order (the loader's tables replaced)
+      std::vector<float> start_normals;  // that variant's tables (file_order_tables)
+      std::vector<uint32_t> face_order, corners;
       std::vector<uint32_t> singletons;  // its partition: every column its own run (in groups, as the loader makes them)
       uint32_t singleton_count = 0;
       BakeResult baked;
@@ -273,20 +327,25 @@ int main(int argc, char** argv) {
     };
     // Per ordering two variants of the same bake: the supernodal substitution the
     // runtime uses, and the column-by-column one (every column its own run: the
-    // operations of cholesky_solve4, which the solve row of that variant times).
-    std::vector<Variant> variants(2 * orderings.size());
+    // operations of cholesky_solve4, which the solve row of that variant times);
+    // with --file-order a third, the supernodal one with finish() in file order.
+    const size_t per = file_order ? 3 : 2;
+    std::vector<Variant> variants(per * orderings.size());
     for (size_t o = 0; o < variants.size(); ++o) {
       Variant& v = variants[o];
-      v.csc = o % 2 == 0;
-      v.name = orderings[o / 2].name + (v.csc ? ", CSC" : ", supernodal");
+      const size_t kind = o % per;
+      v.csc = kind == 0;
+      v.file_order = kind == 2;
+      v.name = orderings[o / per].name + (v.csc ? ", CSC" : v.file_order ? ", supernodal, finish in file order" : ", supernodal");
       BakeOptions options;
-      options.ordering = orderings[o / 2].ordering;
-      options.group_columns = orderings[o / 2].grouped;
+      options.ordering = orderings[o / per].ordering;
+      options.group_columns = orderings[o / per].grouped;
       if (v.csc)
         v.bake_ms = median_thread_ms(quick ? 1 : 3, [&] { v.baked = bake_asset(c.mesh, {}, topo, {c.roi}, options); });
       else
-        v.baked = variants[o - 1].baked, v.bake_ms = variants[o - 1].bake_ms;
+        v.baked = variants[o - kind].baked, v.bake_ms = variants[o - kind].bake_ms;
       if (load_asset(v.baked.bytes.data(), v.baked.bytes.size(), &v.asset) != Status::ok) return 1;
+      if (v.file_order) use_file_order(*v.asset, v.start_normals, v.face_order, v.corners);
       if (v.csc) {
         v.singletons.resize(size_t(v.asset->rois[0].free_count) + 1);
         v.singleton_count = detail::find_supernodes(v.asset->factor_columns, v.asset->factor_rows, v.asset->rois[0].free_count, 1,
@@ -328,7 +387,7 @@ int main(int argc, char** argv) {
     });
 
     if (widths_sweep)  // the supernodal variants' solve with the runs cut at each width, timed in turns
-      for (size_t o = 1; o < variants.size(); o += 2) {
+      for (size_t o = 1; o < variants.size(); o += per) {
         Variant& v = variants[o];
         const uint32_t n = v.asset->rois[0].free_count;
         const uint32_t caps[] = {1, 2, 3, 4, 6, 8};
@@ -348,7 +407,7 @@ int main(int argc, char** argv) {
                             parts[k].data(), counts[k], v.x);
           });
         const std::vector<double> ms = interleaved_medians_ms(frames, bodies);
-        std::string line = c.name + ", " + orderings[o / 2].name + ": solve ms with runs cut at";
+        std::string line = c.name + ", " + orderings[o / per].name + ": solve ms with runs cut at";
         for (size_t k = 0; k < ms.size(); ++k) line += " " + std::to_string(caps[k]) + ": " + std::to_string(ms[k]).substr(0, 5) + ";";
         sweeps.push_back(line);
       }
@@ -356,7 +415,7 @@ int main(int argc, char** argv) {
       Variant& v = variants[o];
       const RoiBakeStats& st = v.baked.rois[0];
       const double bound_ms = 2 * solve_bytes(*v.asset) / bandwidth * 1e3;  // both passes stream the factor
-      if (!v.csc) widths.push_back(c.name + ", " + orderings[o / 2].name + ": " + width_histogram(*v.asset));
+      if (o % per == 1) widths.push_back(c.name + ", " + orderings[o / per].name + ": " + width_histogram(*v.asset));
       std::printf("| %s | %s | %zu | %zu | %zu | %.0f | %.1f | %.3f | %.3f | %.2f | %.3f | %.3f | %.3f | %.2f |\n", c.name.c_str(),
                   v.name.c_str(), st.vertices, st.free, st.factor_nonzeros, double(st.bytes) / double(st.vertices), v.bake_ms, frame_ms[o],
                   frame_raw_ms[o], eigen_ms, frame_raw_ms[o] / eigen_ms, solve_ms[o], bound_ms, solve_ms[o] / bound_ms);
