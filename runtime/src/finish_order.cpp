@@ -6,13 +6,20 @@
 
 #include <algorithm>
 #include <cstring>
-#include <utility>
 
 namespace lrc::detail {
 
 namespace {
 
 constexpr size_t align64(size_t v) { return (v + 63) / 64 * 64; }
+
+// A sort key and the vertex or face it belongs to; ties keep the file's order. A
+// trivial type, so the loader's raw scratch bytes can hold an array of them.
+struct Key {
+  uint64_t key;
+  uint32_t index;
+  bool operator<(const Key& o) const { return key != o.key ? key < o.key : index < o.index; }
+};
 
 // The offsets of the six tables in finish_order_bytes()'s block.
 struct Offsets {
@@ -46,7 +53,6 @@ size_t finish_order_bytes(const format::Counts& c) { return offsets_for(c).total
 bool fill_finish_order(const Asset& a, void* tables, uint32_t* corners, const Allocator& alloc, FinishOrder& out) {
   const format::Counts& c = *a.counts;
   const size_t n = c.vertex_count, nf = c.dirty_face_count;
-  using Key = std::pair<uint64_t, uint32_t>;  // (sort key, index): ties keep the file's order
   const size_t keys_bytes = align64(sizeof(Key) * std::max(n, nf));
   uint8_t* scratch = static_cast<uint8_t*>(alloc.allocate(std::max<size_t>(64, keys_bytes + 4 * n), 64, alloc.user));
   if (!scratch) return false;
@@ -83,9 +89,9 @@ bool fill_finish_order(const Asset& a, void* tables, uint32_t* corners, const Al
   }
   std::sort(keys, keys + n);
 
-  // Per slot s (vertex keys[s].second): its rest position and its start normal.
+  // Per slot s (vertex keys[s].index): its rest position and its start normal.
   for (size_t s = 0; s < n; ++s) {
-    const uint32_t v = keys[s].second;
+    const uint32_t v = keys[s].index;
     slot_of[v] = uint32_t(s);
     std::memcpy(positions + 3 * s, p + 3 * size_t(v), 12);
     std::memcpy(normals + 4 * s, a.rest_normals + 3 * size_t(v), 12);
@@ -107,7 +113,7 @@ bool fill_finish_order(const Asset& a, void* tables, uint32_t* corners, const Al
   }
   std::sort(keys, keys + nf);
   for (size_t k = 0; k < nf; ++k) {
-    const uint32_t d = keys[k].second;
+    const uint32_t d = keys[k].index;
     const uint32_t* f = a.render_faces + 3 * size_t(a.dirty_faces[d]);
     face_order[k] = d;
     for (int i = 0; i < 3; ++i) corners[3 * k + i] = slot_of[a.render_map[f[i]]];

@@ -49,8 +49,8 @@ size_t finish_order_bytes(const format::Counts& c);
 // and the slot corners of each dirty face, in the sorted face order, at `corners`
 // (u32[3 * dirty_face_count]). Needs the parsed asset's rest_positions_f32,
 // rest_normals, dirty_* tables, render map, render faces and region map. Takes
-// 16 * max(vertex_count, dirty_face_count) bytes of scratch from `alloc` for the
-// sorts and gives them back; false if that allocation fails.
+// 16 * max(vertex_count, dirty_face_count) + 4 * vertex_count bytes of scratch from
+// `alloc` for the sorts and gives them back; false if that allocation fails.
 bool fill_finish_order(const Asset& a, void* tables, uint32_t* corners, const Allocator& alloc, FinishOrder& out);
 
 }  // namespace detail

@@ -888,9 +888,9 @@ struct NormalSource {
 
 // Scatter to every render vertex (welded vertices split at seams share a position).
 void scatter(const Asset* a, const float* positions, const NormalSource& n, const VertexOutput& out) {
-  const uint32_t* to_vertex = a->finish.render_slots;
+  const uint32_t* slot_of = a->finish.render_slots;
   for (uint32_t r = 0; r < a->counts->render_vertex_count; ++r) {
-    const uint32_t v = to_vertex[r];
+    const uint32_t v = slot_of[r];
     float* p = reinterpret_cast<float*>(reinterpret_cast<char*>(out.positions) + r * out.position_stride);
     std::memcpy(p, positions + 3 * size_t(v), 3 * sizeof(float));
     if (out.normals)
