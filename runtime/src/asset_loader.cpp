@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <new>
 #include <type_traits>
@@ -37,7 +38,10 @@ Allocator resolve(const Allocator* a) {
   return d;
 }
 
-constexpr uint64_t kMaxAssetBytes = uint64_t(1) << 40;  // 1 TiB: larger inputs are refused before any allocation
+// Larger inputs are refused before any allocation: 1 TiB, or on 32-bit targets
+// SIZE_MAX / 64 (64 MiB), since the one allocation reserves up to about 50 times the
+// file for tables sized from its counts, and that sum must not wrap in size_t.
+constexpr uint64_t kMaxAssetBytes = std::min<uint64_t>(uint64_t(1) << 40, SIZE_MAX / 64);
 
 constexpr size_t align_up(size_t v, size_t a) { return (v + a - 1) / a * a; }
 
