@@ -180,7 +180,7 @@ void use_file_order(Asset& a, std::vector<float>& start_normals, std::vector<uin
 // --spatial: the mesh with its vertices in Morton order (21 bits per axis of the
 // bounding box) and its faces sorted by their lowest corner: the data order a
 // spatially coherent internal vertex order would give the frame's per-vertex and
-// per-face passes (docs/benchmarks.md, "Vertex order and the frame's last pass").
+// per-face passes (docs/benchmarks.md, "finish() in slot order").
 Mesh morton_ordered(const Mesh& mesh) {
   Eigen::Vector3d lo = mesh.positions[0], hi = lo;
   for (const Eigen::Vector3d& p : mesh.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
@@ -313,7 +313,7 @@ int main(int argc, char** argv) {
       std::string name;
       bool csc = false;  // the column-by-column kernel (cholesky_solve4) in the job, for the A/B
       bool file_order = false;  // --file-order: finish() on the file's welded order (the loader's tables replaced)
-      std::vector<float> start_normals;  // that variant's tables (file_order_tables)
+      std::vector<float> start_normals;  // that variant's tables (use_file_order)
       std::vector<uint32_t> face_order, corners;
       std::vector<uint32_t> singletons;  // its partition: every column its own run (in groups, as the loader makes them)
       uint32_t singleton_count = 0;
