@@ -27,6 +27,7 @@
 #include <ctime>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,11 @@ double thread_ms() {
   return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
 }
 
+double median(std::vector<double> t) {
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
 double median_thread_ms(int runs, const std::function<void()>& body) {
   std::vector<double> t;
   body();  // warm caches
@@ -53,30 +59,40 @@ double median_thread_ms(int runs, const std::function<void()>& body) {
     body();
     t.push_back(thread_ms() - t0);
   }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
+  return median(std::move(t));
 }
 
-// Median of `runs` timings of each body, the bodies taking turns in blocks of 10
-// runs (the first of each block, which finds the other body's data in the caches,
-// is not timed), so that load changes during the run fall on every body alike while
-// each is timed warm, as it is frame after frame in a game.
-std::vector<double> interleaved_medians_ms(int runs, const std::vector<std::function<void()>>& bodies) {
+// Timings of each body in rounds, the bodies taking turns, so that load changes
+// during the run fall on every body alike. In each round a body runs once untimed
+// (it finds the other bodies' data in the caches) and then a block of 10 timed
+// runs, as it runs warm frame after frame in a game; the last `once` bodies, too
+// slow for that (Eigen's two-factor frame, ~40x the runtime's), run once a round,
+// timed. Returns, per body and round, that round's timings.
+std::vector<std::vector<std::vector<double>>> interleaved_rounds_ms(int runs, const std::vector<std::function<void()>>& bodies,
+                                                                    size_t once = 0) {
   constexpr int kBlock = 10;
-  std::vector<std::vector<double>> t(bodies.size());
+  std::vector<std::vector<std::vector<double>>> rounds(bodies.size());
   for (int done = 0; done < runs; done += kBlock)
     for (size_t b = 0; b < bodies.size(); ++b) {
-      bodies[b]();  // warm caches
-      for (int r = done; r < std::min(runs, done + kBlock); ++r) {
+      const bool single = b + once >= bodies.size();
+      if (!single) bodies[b]();  // warm caches
+      std::vector<double>& t = rounds[b].emplace_back();
+      for (int r = done; r < (single ? done + 1 : std::min(runs, done + kBlock)); ++r) {
         const double t0 = thread_ms();
         bodies[b]();
-        t[b].push_back(thread_ms() - t0);
+        t.push_back(thread_ms() - t0);
       }
     }
+  return rounds;
+}
+
+// Median of `runs` timings of each body, taking turns in rounds as above.
+std::vector<double> interleaved_medians_ms(int runs, const std::vector<std::function<void()>>& bodies) {
   std::vector<double> medians;
-  for (std::vector<double>& times : t) {
-    std::sort(times.begin(), times.end());
-    medians.push_back(times[times.size() / 2]);
+  for (const std::vector<std::vector<double>>& body : interleaved_rounds_ms(runs, bodies)) {
+    std::vector<double> all;
+    for (const std::vector<double>& round : body) all.insert(all.end(), round.begin(), round.end());
+    medians.push_back(median(std::move(all)));
   }
   return medians;
 }
@@ -203,10 +219,42 @@ Mesh morton_ordered(const Mesh& mesh) {
   return out;
 }
 
+// The paper's two-factor pipeline with Eigen (the offline reference solver, K_F
+// factored once for fixed transitions) posing one ROI with the bench's rigid handle:
+// per frame the constraints, both right-hand sides and both substitutions.
+struct TwoFactorFrame {
+  const Mesh& mesh;
+  const RoiRoles& roles;
+  Encoding enc;
+  ReferenceSolver solver;
+  Eigen::Matrix3d a;
+  Eigen::Vector3d pivot, t;
+  std::vector<Eigen::Matrix3d> frame_of;
+  std::vector<Eigen::Vector3d> positions;
+
+  TwoFactorFrame(const Mesh& m, const Topology& topo, const RoiRoles& r, const HandleTransform& h)
+      : mesh(m), roles(r), enc(encode(m, topo)), solver(topo, free_flags(r)), pivot(r.pivots[0]),
+        t(h.translation[0], h.translation[1], h.translation[2]), frame_of(enc.frames), positions(m.positions) {
+    solver.set_transitions(enc.transitions);
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) a(i, k) = h.linear[3 * i + k];
+  }
+  static std::vector<uint8_t> free_flags(const RoiRoles& r) {
+    std::vector<uint8_t> is_free(r.role.size());
+    for (size_t v = 0; v < is_free.size(); ++v) is_free[v] = r.role[v] == RoiRoles::free;
+    return is_free;
+  }
+  void operator()() {
+    for (size_t v = 0; v < positions.size(); ++v)
+      if (roles.role[v] == RoiRoles::handle) frame_of[v] = a * enc.frames[v], positions[v] = a * (mesh.positions[v] - pivot) + pivot + t;
+    solver.solve(enc.coords, frame_of, positions, false);
+  }
+};
+
 }  // namespace
 
 const char* const kBenchPoseUsage =
-    "usage: lrc-bench-pose [--frames N] [--quick] [--case NAME-PART] [--order amd|nd|both] [--ungrouped] [--no-eigen] [--widths] [--spatial] [--file-order] | --help | --version";
+    "usage: lrc-bench-pose [--frames N] [--quick] [--case NAME-PART] [--order amd|nd|both] [--ungrouped] [--no-eigen] [--widths] [--spatial] [--file-order] [--baseline-rhs] | --help | --version";
 
 int main(int argc, char** argv) {
   int frames = 100;
@@ -217,6 +265,7 @@ int main(int argc, char** argv) {
   bool with_eigen = true;  // --no-eigen: skip the two-factor baseline (e.g. for a quick run under a cache simulator)
   bool spatial = false;    // --spatial: every case's mesh in Morton order (morton_ordered)
   bool file_order = false;  // --file-order: a variant with finish() in the file's welded order (use_file_order)
+  bool baseline_rhs = false;  // --baseline-rhs: a variant with the compact right-hand side's baseline build (SSE2 on x86)
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--case") && i + 1 < argc) only_case = argv[++i];
@@ -226,6 +275,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--widths")) widths_sweep = true;
     else if (!std::strcmp(argv[i], "--spatial")) spatial = true;
     else if (!std::strcmp(argv[i], "--file-order")) file_order = true;
+    else if (!std::strcmp(argv[i], "--baseline-rhs")) baseline_rhs = true;
     else if (!std::strcmp(argv[i], "--quick")) quick = true;
     else if (!std::strcmp(argv[i], "--version")) return std::fputs(lrc::tools::version_line("lrc-bench-pose").c_str(), stdout), 0;
     else if (!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help")) return std::puts(kBenchPoseUsage), 0;
@@ -286,26 +336,9 @@ int main(int argc, char** argv) {
     // reference solver with K_F factored once (fixed transitions), then per frame
     // the constraints, both right-hand sides and both substitutions.
     const RoiRoles roles = classify_roi(c.roi, c.mesh, topo);
-    const auto two_factor_ms = [&] {
-      const Encoding enc = encode(c.mesh, topo);
-      std::vector<uint8_t> is_free(c.mesh.positions.size());
-      for (size_t v = 0; v < is_free.size(); ++v) is_free[v] = roles.role[v] == RoiRoles::free;
-      ReferenceSolver two_factor(topo, is_free);
-      two_factor.set_transitions(enc.transitions);
-      Eigen::Matrix3d a;
-      for (int r = 0; r < 3; ++r)
-        for (int k = 0; k < 3; ++k) a(r, k) = h.linear[3 * r + k];
-      std::vector<Eigen::Matrix3d> frame_of = enc.frames;
-      std::vector<Eigen::Vector3d> positions = c.mesh.positions;
-      const Eigen::Vector3d pivot = roles.pivots[0], t(0, -0.3, 0);
-      return median_thread_ms(std::max(5, frames / 10), [&] {
-        for (size_t v = 0; v < positions.size(); ++v)
-          if (roles.role[v] == RoiRoles::handle)
-            frame_of[v] = a * enc.frames[v], positions[v] = a * (c.mesh.positions[v] - pivot) + pivot + t;
-        two_factor.solve(enc.coords, frame_of, positions, false);
-      });
-    };
-    const double eigen_ms = with_eigen ? two_factor_ms() : std::nan("");
+    // Its frame is timed in the same rounds as the runtime's raw frame (below).
+    std::unique_ptr<TwoFactorFrame> two_factor;
+    if (with_eigen) two_factor = std::make_unique<TwoFactorFrame>(c.mesh, topo, roles, h);
 
     // One variant per ordering, all baked first, then timed frame by frame in turn, so
     // that a change of machine load in the run falls on every variant alike.
@@ -313,6 +346,7 @@ int main(int argc, char** argv) {
       std::string name;
       bool csc = false;  // the column-by-column kernel (cholesky_solve4) in the job, for the A/B
       bool file_order = false;  // --file-order: finish() on the file's welded order (the loader's tables replaced)
+      bool baseline_rhs = false;  // --baseline-rhs: the right-hand side's baseline build, not the one load_asset picked
       std::vector<float> start_normals;  // that variant's tables (use_file_order)
       std::vector<uint32_t> face_order, corners;
       std::vector<uint32_t> singletons;  // its partition: every column its own run (in groups, as the loader makes them)
@@ -328,15 +362,20 @@ int main(int argc, char** argv) {
     // Per ordering two variants of the same bake: the supernodal substitution the
     // runtime uses, and the column-by-column one (every column its own run: the
     // operations of cholesky_solve4, which the solve row of that variant times);
-    // with --file-order a third, the supernodal one with finish() in file order.
-    const size_t per = file_order ? 3 : 2;
+    // with --file-order one more, the supernodal one with finish() in file order, and
+    // with --baseline-rhs one with the right-hand side's baseline build (SSE2).
+    const size_t per = 2 + file_order + baseline_rhs;
     std::vector<Variant> variants(per * orderings.size());
     for (size_t o = 0; o < variants.size(); ++o) {
       Variant& v = variants[o];
       const size_t kind = o % per;
       v.csc = kind == 0;
-      v.file_order = kind == 2;
-      v.name = orderings[o / per].name + (v.csc ? ", CSC" : v.file_order ? ", supernodal, finish in file order" : ", supernodal");
+      v.file_order = file_order && kind == 2;
+      v.baseline_rhs = baseline_rhs && kind == per - 1;
+      v.name = orderings[o / per].name + (v.csc                ? ", CSC"
+                                          : v.file_order       ? ", supernodal, finish in file order"
+                                          : v.baseline_rhs     ? ", supernodal, baseline right-hand side"
+                                                               : ", supernodal");
       BakeOptions options;
       options.ordering = orderings[o / per].ordering;
       options.group_columns = orderings[o / per].grouped;
@@ -346,6 +385,9 @@ int main(int argc, char** argv) {
         v.baked = variants[o - kind].baked, v.bake_ms = variants[o - kind].bake_ms;
       if (load_asset(v.baked.bytes.data(), v.baked.bytes.size(), &v.asset) != Status::ok) return 1;
       if (v.file_order) use_file_order(*v.asset, v.start_normals, v.face_order, v.corners);
+#if defined(LRC_RHS_SSE)
+      if (v.baseline_rhs) v.asset->rhs_compact4 = detail::rhs_compact4_baseline;
+#endif
       if (v.csc) {
         v.singletons.resize(size_t(v.asset->rois[0].free_count) + 1);
         v.singleton_count = detail::find_supernodes(v.asset->factor_columns, v.asset->factor_rows, v.asset->rois[0].free_count, 1,
@@ -374,7 +416,29 @@ int main(int argc, char** argv) {
       return interleaved_medians_ms(frames, bodies);
     };
     const std::vector<double> frame_ms = timed([](Variant& v) { v.job.normalize = Normalize::automatic, v.job.run(); });
-    const std::vector<double> frame_raw_ms = timed([](Variant& v) { v.job.normalize = Normalize::never, v.job.run(); });
+    // The raw frame in the same rounds as Eigen's two-factor frame: each variant's ratio
+    // is the median over the rounds of its round's median / Eigen's frame in that round,
+    // so that a change of machine speed during the run cancels out of it.
+    std::vector<std::function<void()>> raw_bodies;
+    for (Variant& v : variants) raw_bodies.push_back([&v] { v.job.normalize = Normalize::never, v.job.run(); });
+    if (two_factor) raw_bodies.push_back([&] { (*two_factor)(); });
+    const auto raw_rounds = interleaved_rounds_ms(frames, raw_bodies, two_factor ? 1 : 0);
+    std::vector<double> frame_raw_ms, ratio;
+    for (size_t o = 0; o < variants.size(); ++o) {
+      std::vector<double> all, ratios;
+      for (size_t r = 0; r < raw_rounds[o].size(); ++r) {
+        all.insert(all.end(), raw_rounds[o][r].begin(), raw_rounds[o][r].end());
+        if (two_factor) ratios.push_back(median(raw_rounds[o][r]) / raw_rounds.back()[r][0]);
+      }
+      frame_raw_ms.push_back(median(std::move(all)));
+      ratio.push_back(two_factor ? median(std::move(ratios)) : std::nan(""));
+    }
+    double eigen_ms = std::nan("");
+    if (two_factor) {
+      std::vector<double> all;
+      for (const std::vector<double>& round : raw_rounds.back()) all.push_back(round[0]);
+      eigen_ms = median(std::move(all));
+    }
     // The solve alone, on the same factor arrays the job uses.
     const std::vector<double> solve_ms = timed([](Variant& v) {
       std::memcpy(v.x, v.rhs.data(), v.rhs.size() * sizeof(float));
@@ -418,14 +482,15 @@ int main(int argc, char** argv) {
       if (o % per == 1) widths.push_back(c.name + ", " + orderings[o / per].name + ": " + width_histogram(*v.asset));
       std::printf("| %s | %s | %zu | %zu | %zu | %.0f | %.1f | %.3f | %.3f | %.2f | %.3f | %.3f | %.3f | %.2f |\n", c.name.c_str(),
                   v.name.c_str(), st.vertices, st.free, st.factor_nonzeros, double(st.bytes) / double(st.vertices), v.bake_ms, frame_ms[o],
-                  frame_raw_ms[o], eigen_ms, frame_raw_ms[o] / eigen_ms, solve_ms[o], bound_ms, solve_ms[o] / bound_ms);
+                  frame_raw_ms[o], eigen_ms, ratio[o], solve_ms[o], bound_ms, solve_ms[o] / bound_ms);
       std::fflush(stdout);
       std::free(v.x);
       std::free(v.ws);
       destroy_asset(v.asset);
     }
   }
-  std::printf("\nratio = lrc frame without normalization / Eigen two-factor frame without normalization.\n");
+  std::printf("\nratio = lrc frame without normalization / Eigen two-factor frame without normalization, timed in the same "
+              "rounds (10 lrc frames, then one Eigen frame): the median over the rounds of each round's ratio.\n");
   std::printf("CSC: each column its own run (lrc solve: cholesky_solve4); supernodal: the loader's partition, runs of at most %u "
               "columns (cholesky_solve4_supernodal). bytes bound: the 64-byte lines of the factor arrays that kernel reads, twice.\n",
               detail::kMaxSupernodeWidth);

@@ -814,6 +814,7 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   const detail::SolveKernels kernels = detail::solve_kernels_for_cpu();  // one CPUID check per load
   a->solve4 = kernels.single;
   a->solve4_many = kernels.many;
+  a->rhs_compact4 = kernels.rhs_compact;
   void* frame_tables = base + head + file_part + extra + edges_part + supernode_part;
   if (a->is_double)
     fill_roi_edge2<double>(*a, static_cast<double*>(frame_tables));

@@ -570,68 +570,18 @@ void rhs_compact_impl(const RoiSolve<T>& s, const CompactBasis<T>& c, GuardInput
   }
 }
 
-#if defined(LRC_FRAME_SSE)
-// rhs_compact_impl for float ROIs in SSE2: x, y, z in the lanes of one vector, the
-// same multiplies and adds in the same order per lane as the scalar form above, so
-// the same bits (the fourth lane is dead and stored as 0).
-// Two floats into the low lanes (the high ones 0), at any alignment (the rest-edge
-// rows are 12 bytes: no 8-byte load through a double pointer).
-inline __m128 load_low2(const float* p) { return _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))); }
-
-template <bool Weighted>
-void rhs_compact_sse(const RoiSolve<float>& s, const CompactBasis<float>& c, GuardInputs<float>& g) {
-  g.edge2 = std::max(g.edge2, s.edge2);
-  const FrameCoef<float>* coef = frame_coefs(s);
-  float* x = s.x;
-  __m128 pc[3], dc[3];  // columns of P and D
-  for (int j = 0; j < 3; ++j) pc[j] = _mm_setr_ps(c.p[j], c.p[3 + j], c.p[6 + j], 0.0f), dc[j] = _mm_setr_ps(c.d[j], c.d[3 + j], c.d[6 + j], 0.0f);
-  const __m128 half = _mm_set1_ps(0.5f);
-  const __m128 lanes3 = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0));
-  for (uint32_t k = 0; k < s.nf; ++k) {
-    const __m128 fk = load_low2(&coef[k].a);  // (a_k, b_k, 0, 0)
-    __m128 u = _mm_setzero_ps(), v = _mm_setzero_ps(), b = _mm_setzero_ps();
-    // One neighbour's terms. The rest edge is one 16-byte load: its x, y, z and, in the
-    // dead fourth lane, the next edge's x (the loader pads the table by one scalar);
-    // u's and v's fourth lanes never reach t.
-    const auto edge = [&](uint32_t e) {
-      const uint32_t j = s.adj[e];
-      __m128 d = _mm_loadu_ps(s.rest_edges + 3 * size_t(e));
-      if constexpr (Weighted) d = _mm_mul_ps(d, _mm_set1_ps(s.edge_w[e]));
-      const __m128 f = _mm_add_ps(fk, load_low2(&coef[j].a));
-      u = _mm_add_ps(u, _mm_mul_ps(_mm_shuffle_ps(f, f, _MM_SHUFFLE(0, 0, 0, 0)), d));
-      v = _mm_add_ps(v, _mm_mul_ps(_mm_shuffle_ps(f, f, _MM_SHUFFLE(1, 1, 1, 1)), d));
-      if (j >= s.nf) {
-        const float w2 = Weighted ? 2 * s.edge_w[e] : 2.0f;
-        b = _mm_add_ps(b, _mm_mul_ps(_mm_set1_ps(w2), _mm_load_ps(x + 4 * size_t(j))));
-      }
-    };
-    // Two neighbours a step (half the loop's own instructions), in order: the same sums.
-    const uint32_t end = s.adj_begin[k + 1];
-    uint32_t e = s.adj_begin[k];
-    for (; e + 2 <= end; e += 2) edge(e), edge(e + 1);
-    if (e < end) edge(e);
-    __m128 t = _mm_mul_ps(pc[0], _mm_shuffle_ps(u, u, _MM_SHUFFLE(0, 0, 0, 0)));
-    t = _mm_add_ps(t, _mm_mul_ps(pc[1], _mm_shuffle_ps(u, u, _MM_SHUFFLE(1, 1, 1, 1))));
-    t = _mm_add_ps(t, _mm_mul_ps(pc[2], _mm_shuffle_ps(u, u, _MM_SHUFFLE(2, 2, 2, 2))));
-    t = _mm_add_ps(t, _mm_mul_ps(dc[0], _mm_shuffle_ps(v, v, _MM_SHUFFLE(0, 0, 0, 0))));
-    t = _mm_add_ps(t, _mm_mul_ps(dc[1], _mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 1, 1, 1))));
-    t = _mm_add_ps(t, _mm_mul_ps(dc[2], _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 2, 2, 2))));
-    _mm_store_ps(x + 4 * size_t(k), _mm_and_ps(_mm_mul_ps(half, _mm_sub_ps(b, t)), lanes3));
-  }
-}
-#endif
-
 template <class T>
-void rhs_compact(const RoiSolve<T>& s, const CompactBasis<T>& c, GuardInputs<T>& g) {
-#if defined(LRC_FRAME_SSE)
+void rhs_compact(const Asset* a, const RoiSolve<T>& s, const CompactBasis<T>& c, GuardInputs<T>& g) {
   if constexpr (kLanes<T> == 4) {
-    if (s.edge_w)
-      rhs_compact_sse<true>(s, c, g);
-    else
-      rhs_compact_sse<false>(s, c, g);
-    return;
+    if (a->rhs_compact4) {  // the x86 builds (rhs_compact_kernel.hpp): the same sums in SIMD, the same bits
+      g.edge2 = std::max(g.edge2, s.edge2);
+      detail::CompactRhsRows rows{s.nf, s.adj_begin, s.adj, s.edge_w, s.rest_edges, &frame_coefs(s)->a, {}, {}, s.x};
+      std::copy(c.p, c.p + 9, rows.p);
+      std::copy(c.d, c.d + 9, rows.d);
+      a->rhs_compact4(rows);
+      return;
+    }
   }
-#endif
   if (s.edge_w)
     rhs_compact_impl<T, true>(s, c, g);
   else
@@ -741,7 +691,7 @@ RoiSolve<T> roi_rhs(const PoseJob& job, uint32_t roi_index, const Layout& layout
     const CompactBasis<T> basis = compact_basis(s, normalize);
     constrain(s, g, false);
     blend_compact(s, normalize, basis, g);
-    rhs_compact(s, basis, g);
+    rhs_compact(job.asset, s, basis, g);
     return s;
   }
   constrain(s, g);

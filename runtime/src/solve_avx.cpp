@@ -1,4 +1,5 @@
-// The float substitution (single and batched) compiled with -mavx: runtime/CMakeLists.txt
+// The float substitution (single and batched) and the compact right-hand side
+// (rhs_compact_kernel.hpp) compiled with -mavx: runtime/CMakeLists.txt
 // does so on x86-64 with GCC or Clang and defines LRC_SOLVE_AVX for the library.
 // Its inline functions live in lrc::detail::avx, apart from the baseline copies
 // (cholesky_solve.hpp); solve_dispatch.cpp calls it only where the CPU and the OS
@@ -10,6 +11,7 @@
 #define LRC_SOLVE_ISA_NAMESPACE avx
 #include "cholesky_solve.hpp"
 #include "cholesky_solve_batch.hpp"
+#include "rhs_compact_kernel.hpp"
 #include "solve_dispatch.hpp"
 
 namespace lrc::detail {
@@ -23,6 +25,8 @@ void solve4_many_avx(const uint32_t* col, const uint32_t* row, const float* val,
                      float* const* x, uint32_t instances) {
   avx::cholesky_solve4_many(col, row, val, first, count, x, instances);
 }
+
+void rhs_compact4_avx(const CompactRhsRows& rows) { avx::rhs_compact4(rows); }
 
 }  // namespace lrc::detail
 #endif

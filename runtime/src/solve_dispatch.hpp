@@ -9,6 +9,8 @@
 
 #include <cstdint>
 
+#include "rhs_compact_kernel.hpp"
+
 namespace lrc::detail {
 
 using Solve4Supernodal = void (*)(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
@@ -25,24 +27,31 @@ void solve4_supernodal_baseline(const uint32_t* col, const uint32_t* row, const 
 void solve4_many_baseline(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first, uint32_t count,
                           float* const* x, uint32_t instances);
 
+#if defined(LRC_RHS_SSE)
+// The baseline build's rhs_compact4 (rhs_compact_kernel.hpp).
+void rhs_compact4_baseline(const CompactRhsRows& rows);
+#endif
+
 #if defined(LRC_SOLVE_AVX)
 // The AVX build of the same kernel (solve_avx.cpp); call it only where cpu_runs_avx().
 void solve4_supernodal_avx(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first, uint32_t count,
                            float* x);
 void solve4_many_avx(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first, uint32_t count,
                      float* const* x, uint32_t instances);
+void rhs_compact4_avx(const CompactRhsRows& rows);
 #endif
 
 // Whether the CPU has AVX and the operating system saves its registers (CPUID's AVX
 // and OSXSAVE bits and XCR0's SSE and AVX state); false where the AVX build is absent.
 bool cpu_runs_avx();
 
-// The kernels for this CPU, single and batch, from one build. CPUID is slow (a VM
+// The kernels for this CPU, single and batch (and the right-hand side's), from one build. CPUID is slow (a VM
 // exit under a hypervisor) and this needs no static state: load_asset() calls it
 // once and keeps the pointers in the Asset, so a frame pays one indirect call per ROI.
 struct SolveKernels {
   Solve4Supernodal single;
   Solve4Many many;
+  RhsCompact4 rhs_compact;  // the frame's compact right-hand side, from the same build; null where there is no x86 build
 };
 SolveKernels solve_kernels_for_cpu();
 // Each of the two alone (benches and tests).
