@@ -727,9 +727,11 @@ Status solve_roi_typed(const PoseJob& job, uint32_t roi_index, const Layout& lay
   return roi_after_substitution(job, s, layout, normalize, g);
 }
 
-// The solved ROIs' welded positions, rest + displacement, in ROI order (where
-// ROIs share a vertex, the later one's value stands, as it always has). Like the
-// normals below, in finish()'s slot order (finish_order.hpp), not the file's.
+// The solved ROIs' welded positions, rest + displacement. A vertex in several
+// regions is movable in one at most (the loader checks) and fixed, displacement
+// exactly 0, in the others, so it gets the movable one's value whatever the ROIs'
+// order. Like the normals below, in finish()'s slot order (finish_order.hpp), not
+// the file's.
 template <class T>
 void gather_positions(const PoseJob& job, const Layout& layout, float* positions) {
   const Asset* a = job.asset;
@@ -746,10 +748,19 @@ void gather_positions(const PoseJob& job, const Layout& layout, float* positions
     const format::RoiRecord& roi = a->rois[r];
     const uint32_t* map = a->region_map + roi.region_begin;
     const uint32_t* slot = a->finish.region_slots + roi.region_begin;
+    const uint32_t* source = a->constraint_source + roi.constraint_begin;
     const T* x = reinterpret_cast<const T*>(static_cast<const uint8_t*>(job.workspace) + slices_for(a, layout, r).x);
-    for (uint32_t k = 0; k < roi.vertex_count; ++k) {
-      const T* xr = rest + 3 * size_t(map[k]);
-      for (int i = 0; i < 3; ++i) positions[3 * size_t(slot[k]) + i] = static_cast<float>(xr[i] + x[kLanes<T> * k + i]);
+    if constexpr (sizeof(T) == 4) {
+      // The slot already holds the float rest position (the copy above): add in place,
+      // one random line per vertex where reading the file-order rest as well made two.
+      for (uint32_t k = 0; k < roi.vertex_count; ++k)
+        for (int i = 0; i < 3; ++i) positions[3 * size_t(slot[k]) + i] += x[kLanes<T> * k + i];
+    } else {  // double rest positions: the sum in double, then rounded once
+      for (uint32_t k = 0; k < roi.vertex_count; ++k) {
+        if (k >= roi.free_count && source[k - roi.free_count] == format::kNoHandle) continue;  // fixed: the rest stands
+        const T* xr = rest + 3 * size_t(map[k]);
+        for (int i = 0; i < 3; ++i) positions[3 * size_t(slot[k]) + i] = static_cast<float>(xr[i] + x[kLanes<T> * k + i]);
+      }
     }
   }
 }
