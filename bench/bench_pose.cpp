@@ -332,11 +332,9 @@ int main(int argc, char** argv) {
     if (!only_case.empty() && c.name.find(only_case) == std::string::npos) continue;
     const Topology topo = build_topology(c.mesh);
 
-    // The paper's two-factor pipeline with Eigen on the same ROI: the offline
-    // reference solver with K_F factored once (fixed transitions), then per frame
-    // the constraints, both right-hand sides and both substitutions.
+    // The paper's two-factor pipeline with Eigen on the same ROI (TwoFactorFrame),
+    // its frame timed in the same rounds as the runtime's raw frame (below).
     const RoiRoles roles = classify_roi(c.roi, c.mesh, topo);
-    // Its frame is timed in the same rounds as the runtime's raw frame (below).
     std::unique_ptr<TwoFactorFrame> two_factor;
     if (with_eigen) two_factor = std::make_unique<TwoFactorFrame>(c.mesh, topo, roles, h);
 

@@ -11,7 +11,7 @@
 // both sums, where SSE2 spends two shuffles, two multiplies and two adds (and the
 // register copies that three-operand VEX makes unnecessary). Both builds run the
 // same multiplies and adds in the same order per lane: the same bits on every x86
-// CPU (tests/runtime/test_rhs_kernel.cpp checks it).
+// CPU (tests/portable/test_rhs_kernel.cpp checks it).
 #pragma once
 
 #include <cstddef>
