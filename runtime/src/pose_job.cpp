@@ -113,12 +113,12 @@ Layout layout_for(const Asset* a) {
   l.x = l.refine + align64(nh * refine_bytes);
   l.m = l.x + x_bytes;
   l.positions = l.m;
-  l.normals = l.positions + align64(3 * n * sizeof(float));
+  l.normals = l.positions + align64((3 * n + 1) * sizeof(float));  // + the face loops' padding float
   l.total = l.m + std::max(m_bytes, l.normals - l.positions + align64(4 * n * sizeof(float)));
   // Split normals (one per normal group) and the tangent frames (a rotation per
   // welded vertex, written by the solves, read by finish()) live after the rest.
   l.group_normals = l.total;
-  l.frames = l.group_normals + align64(3 * size_t(a->group_count) * sizeof(float));
+  l.frames = l.group_normals + align64(4 * size_t(a->group_count) * sizeof(float));  // x, y, z, 0 per group
   l.fans = l.frames + (a->rest_tangents ? align64(9 * n * sizeof(float)) : 0);
   l.total = l.fans;
   for (uint32_t r = 0; r < nr; ++r) l.total += fan_slice_bytes(a, r);
@@ -738,10 +738,10 @@ void gather_positions(const PoseJob& job, const Layout& layout, float* positions
   const uint32_t* state = roi_states(job);
   const size_t n = a->counts->vertex_count;
   std::memcpy(positions, a->finish.rest_positions, 3 * n * sizeof(float));
-  // The face loop loads 4 floats per corner, the last vertex's reaching one float
-  // past the positions: into the padding (written here) or else the normals (written
-  // before that loop). The fourth lane never reaches a result.
-  if (align64(3 * n * sizeof(float)) > 3 * n * sizeof(float)) positions[3 * n] = 0;
+  // The face loops load 4 floats per corner, the last slot's reaching one float past
+  // the positions, into this padding. With finite positions the products' fourth lane
+  // is then exactly 0 (a b - a b), and it never reaches a result.
+  positions[3 * n] = 0;
   const T* rest = static_cast<const T*>(a->rest_positions);
   for (uint32_t r = 0; r < a->counts->roi_count; ++r) {
     if (state[r] == kRoiIdle) continue;
@@ -765,51 +765,61 @@ void gather_positions(const PoseJob& job, const Layout& layout, float* positions
   }
 }
 
+#if defined(LRC_FRAME_SSE)
+// A face's normal product (twice its area times its normal) from its corners'
+// positions, each a 16-byte load of a slot (its fourth lane the next slot's x or the
+// padding): c = e1.yzx * e2.zxy - e1.zxy * e2.yzx, lane by lane the scalar form's
+// operations; with finite positions the fourth lane is exactly 0 (a b - a b).
+using FaceProduct = __m128;
+inline FaceProduct face_product(const float* p0, const float* p1, const float* p2) {
+  const __m128 q0 = _mm_loadu_ps(p0);
+  const __m128 e1 = _mm_sub_ps(_mm_loadu_ps(p1), q0);
+  const __m128 e2 = _mm_sub_ps(_mm_loadu_ps(p2), q0);
+  const __m128 e1_yzx = _mm_shuffle_ps(e1, e1, _MM_SHUFFLE(3, 0, 2, 1)), e1_zxy = _mm_shuffle_ps(e1, e1, _MM_SHUFFLE(3, 1, 0, 2));
+  const __m128 e2_yzx = _mm_shuffle_ps(e2, e2, _MM_SHUFFLE(3, 0, 2, 1)), e2_zxy = _mm_shuffle_ps(e2, e2, _MM_SHUFFLE(3, 1, 0, 2));
+  return _mm_sub_ps(_mm_mul_ps(e1_yzx, e2_zxy), _mm_mul_ps(e1_zxy, e2_yzx));
+}
+
+// Adds c to a 4-float sum (x, y, z, 0), 16-byte aligned.
+inline void add_product(float* sum, FaceProduct c) { _mm_store_ps(sum, _mm_add_ps(_mm_load_ps(sum), c)); }
+#else
+// The scalar form of the same: c = e1 x e2, and the sum's x, y, z.
+struct FaceProduct {
+  float c[3];
+};
+inline FaceProduct face_product(const float* p0, const float* p1, const float* p2) {
+  const float e1[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
+  const float e2[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
+  return {{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]}};
+}
+
+inline void add_product(float* sum, const FaceProduct& p) {
+  for (int i = 0; i < 3; ++i) sum[i] += p.c[i];
+}
+#endif
+
 // Area-weighted normals of the deformed welded mesh, recomputed only where a
 // vertex can move: rest normals elsewhere, and for the corners of the dirty faces
 // the baked sum of their static faces plus the dirty faces' products. Each sum is
 // divided by its largest component before the length is taken, so the result is
 // the same at any mesh scale (no underflow of |n|^2 at 1e-8, no overflow at 1e8).
 //
-// `normals` holds 4 floats per welded vertex (x, y, z, 0). The face loop's vector
-// form (SSE2) subtracts, multiplies and adds lane by lane exactly as the scalar
-// form does, the fourth lane being dead (0 * garbage - 0 * garbage stays there).
+// `normals` holds 4 floats per welded vertex (x, y, z, 0), to which each dirty
+// face adds its product (face_product) at its three corners.
 void deformed_normals(const Asset* a, const float* positions, float* normals) {
   const uint32_t* corners = a->dirty_corners;  // the loader's corner slots of each dirty face
   // The rest normals, and on the dirty vertices the baked static sums: one table.
   std::memcpy(normals, a->finish.start_normals, 16 * size_t(a->counts->vertex_count));
   const uint32_t nd = a->counts->dirty_vertex_count;
   const uint32_t nf = a->counts->dirty_face_count;
-#if defined(LRC_FRAME_SSE)
-  for (uint32_t d = 0; d < nf; ++d) {
-    const uint32_t v0 = corners[3 * size_t(d)], v1 = corners[3 * size_t(d) + 1], v2 = corners[3 * size_t(d) + 2];
-    const __m128 p0 = _mm_loadu_ps(positions + 3 * size_t(v0));
-    const __m128 e1 = _mm_sub_ps(_mm_loadu_ps(positions + 3 * size_t(v1)), p0);
-    const __m128 e2 = _mm_sub_ps(_mm_loadu_ps(positions + 3 * size_t(v2)), p0);
-    // (y, z, x) and (z, x, y) of each edge: c = e1.yzx * e2.zxy - e1.zxy * e2.yzx
-    const __m128 e1_yzx = _mm_shuffle_ps(e1, e1, _MM_SHUFFLE(3, 0, 2, 1)), e1_zxy = _mm_shuffle_ps(e1, e1, _MM_SHUFFLE(3, 1, 0, 2));
-    const __m128 e2_yzx = _mm_shuffle_ps(e2, e2, _MM_SHUFFLE(3, 0, 2, 1)), e2_zxy = _mm_shuffle_ps(e2, e2, _MM_SHUFFLE(3, 1, 0, 2));
-    const __m128 c = _mm_sub_ps(_mm_mul_ps(e1_yzx, e2_zxy), _mm_mul_ps(e1_zxy, e2_yzx));
-    float* n0 = normals + 4 * size_t(v0);
-    float* n1 = normals + 4 * size_t(v1);
-    float* n2 = normals + 4 * size_t(v2);
-    _mm_store_ps(n0, _mm_add_ps(_mm_load_ps(n0), c));
-    _mm_store_ps(n1, _mm_add_ps(_mm_load_ps(n1), c));
-    _mm_store_ps(n2, _mm_add_ps(_mm_load_ps(n2), c));
-  }
-#else
   for (uint32_t d = 0; d < nf; ++d) {
     const uint32_t* face = corners + 3 * size_t(d);
     const float* p0 = positions + 3 * size_t(face[0]);
     const float* p1 = positions + 3 * size_t(face[1]);
     const float* p2 = positions + 3 * size_t(face[2]);
-    const float e1[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
-    const float e2[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
-    const float c[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
-    for (int corner = 0; corner < 3; ++corner)
-      for (int i = 0; i < 3; ++i) normals[4 * size_t(face[corner]) + i] += c[i];
+    const FaceProduct c = face_product(p0, p1, p2);
+    for (int corner = 0; corner < 3; ++corner) add_product(normals + 4 * size_t(face[corner]), c);
   }
-#endif
   normalize_sums4(normals, a->finish.dirty_slots, nd);
 }
 
@@ -817,30 +827,31 @@ void deformed_normals(const Asset* a, const float* positions, float* normals) {
 // group over the faces with a corner in it, so hard edges and flat faces stay so.
 // As in deformed_normals, only the groups with a corner in a dirty face are
 // recomputed: their baked static sum plus the dirty faces' products, each face
-// added to the group of each of its three render corners.
+// added to the group of each of its three render corners. `groups` holds 4 floats
+// per group (x, y, z, 0), so that the face loop adds a product with one vector add
+// per corner and the sums are made unit four at a time (normalize_sums4), with the
+// scalar form's operations in its order lane by lane: the same bits.
 void deformed_group_normals(const Asset* a, const float* positions, float* groups) {
   const uint32_t* faces = a->render_faces;
-  std::memcpy(groups, a->group_rest_normals, 3 * size_t(a->group_count) * sizeof(float));
-  for (uint32_t k = 0; k < a->dirty_group_count; ++k) std::memcpy(groups + 3 * size_t(a->dirty_groups[k]), a->group_static + 3 * size_t(k), 12);
+  for (uint32_t g = 0; g < a->group_count; ++g) {
+    std::memcpy(groups + 4 * size_t(g), a->group_rest_normals + 3 * size_t(g), 12);
+    groups[4 * size_t(g) + 3] = 0;
+  }
+  for (uint32_t k = 0; k < a->dirty_group_count; ++k) std::memcpy(groups + 4 * size_t(a->dirty_groups[k]), a->group_static + 3 * size_t(k), 12);
   for (uint32_t d = 0; d < a->counts->dirty_face_count; ++d) {
     const uint32_t* f = faces + 3 * size_t(a->dirty_faces[a->finish.dirty_face_order[d]]);
     const uint32_t* w = a->dirty_corners + 3 * size_t(d);  // the slots of f's corners
     const float* p0 = positions + 3 * size_t(w[0]);
     const float* p1 = positions + 3 * size_t(w[1]);
     const float* p2 = positions + 3 * size_t(w[2]);
-    const float e1[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
-    const float e2[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
-    const float c[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
-    for (int corner = 0; corner < 3; ++corner) {
-      float* g = groups + 3 * size_t(a->normal_group[f[corner]]);
-      for (int i = 0; i < 3; ++i) g[i] += c[i];
-    }
+    const FaceProduct c = face_product(p0, p1, p2);
+    for (int corner = 0; corner < 3; ++corner) add_product(groups + 4 * size_t(a->normal_group[f[corner]]), c);
   }
-  for (uint32_t k = 0; k < a->dirty_group_count; ++k) normalize_sum(groups + 3 * size_t(a->dirty_groups[k]));
+  normalize_sums4(groups, a->dirty_groups, a->dirty_group_count);
 }
 
 // Where render vertex r's normal is: normals[stride * index[r]] (index: the normal
-// groups, stride 3, or the render vertices' slots for welded normals, stride 4).
+// groups, or the render vertices' slots for welded normals; stride 4 for both).
 struct NormalSource {
   const float* normals;
   const uint32_t* index;
@@ -1069,7 +1080,7 @@ Status PoseJob::finish() const {
   NormalSource source{normals, asset->finish.render_slots, 4};
   if (output.normals || frames) {
     if (asset->group_count) {
-      source = {reinterpret_cast<float*>(ws + layout.group_normals), asset->normal_group, 3};
+      source = {reinterpret_cast<float*>(ws + layout.group_normals), asset->normal_group, 4};
       deformed_group_normals(asset, positions, reinterpret_cast<float*>(ws + layout.group_normals));
     } else {
       deformed_normals(asset, positions, normals);
