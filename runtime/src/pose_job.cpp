@@ -37,7 +37,6 @@ namespace lrc {
 namespace {
 
 using detail::Mat3;
-using detail::normalize_sum;
 using detail::normalize_sums4;
 
 constexpr size_t align64(size_t v) { return (v + 63) / 64 * 64; }
@@ -850,12 +849,12 @@ void deformed_group_normals(const Asset* a, const float* positions, float* group
   normalize_sums4(groups, a->dirty_groups, a->dirty_group_count);
 }
 
-// Where render vertex r's normal is: normals[stride * index[r]] (index: the normal
-// groups, or the render vertices' slots for welded normals; stride 4 for both).
+// Where render vertex r's normal is: normals[4 * index[r]] (x, y, z, 0 each; index:
+// the normal groups, or the render vertices' slots for welded normals).
 struct NormalSource {
   const float* normals;
   const uint32_t* index;
-  size_t stride;
+  const float* of(uint32_t r) const { return normals + 4 * size_t(index[r]); }
 };
 
 // Scatter to every render vertex (welded vertices split at seams share a position).
@@ -866,7 +865,7 @@ void scatter(const Asset* a, const float* positions, const NormalSource& n, cons
     float* p = reinterpret_cast<float*>(reinterpret_cast<char*>(out.positions) + r * out.position_stride);
     std::memcpy(p, positions + 3 * size_t(v), 3 * sizeof(float));
     if (out.normals)
-      std::memcpy(reinterpret_cast<char*>(out.normals) + r * out.normal_stride, n.normals + n.stride * n.index[r], 3 * sizeof(float));
+      std::memcpy(reinterpret_cast<char*>(out.normals) + r * out.normal_stride, n.of(r), 3 * sizeof(float));
   }
 }
 
@@ -878,7 +877,7 @@ void posed_tangents(const Asset* a, const float* frames, const NormalSource& n, 
   for (uint32_t r = 0; r < a->counts->render_vertex_count; ++r) {
     const float* t = a->rest_tangents + 4 * size_t(r);
     const float* m = frames + 9 * size_t(a->render_map[r]);
-    const float* nr = n.normals + n.stride * n.index[r];
+    const float* nr = n.of(r);
     float x[3] = {m[0] * t[0] + m[1] * t[1] + m[2] * t[2], m[3] * t[0] + m[4] * t[1] + m[5] * t[2], m[6] * t[0] + m[7] * t[1] + m[8] * t[2]};
     const float d = nr[0] * x[0] + nr[1] * x[1] + nr[2] * x[2];
     const float y[3] = {x[0] - d * nr[0], x[1] - d * nr[1], x[2] - d * nr[2]};
@@ -1077,10 +1076,10 @@ Status PoseJob::finish() const {
   else
     gather_positions<float>(*this, layout, positions);
   float* frames = tangent_frames(*this, layout);
-  NormalSource source{normals, asset->finish.render_slots, 4};
+  NormalSource source{normals, asset->finish.render_slots};
   if (output.normals || frames) {
     if (asset->group_count) {
-      source = {reinterpret_cast<float*>(ws + layout.group_normals), asset->normal_group, 4};
+      source = {reinterpret_cast<float*>(ws + layout.group_normals), asset->normal_group};
       deformed_group_normals(asset, positions, reinterpret_cast<float*>(ws + layout.group_normals));
     } else {
       deformed_normals(asset, positions, normals);
