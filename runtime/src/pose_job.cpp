@@ -15,6 +15,7 @@
 #include "asset_impl.hpp"
 #include "cholesky_solve.hpp"
 #include "mat3.hpp"
+#include "mat3_lanes.hpp"
 #include "normal_sums.hpp"
 #include "solve_guard.hpp"
 
@@ -343,6 +344,47 @@ void constrained_frames(const RoiSolve<T>& s) {
   }
 }
 
+#if defined(LRC_MAT3_LANES)
+// blend()'s general path for float, four free vertices a step, one per lane
+// (mat3_lanes.hpp): each lane runs the scalar loop's operations in its order, the
+// rotation vector's exp lane by lane with the scalar rotation_from_vector, so the
+// same bits. Returns how many vertices it did (a multiple of 4); the scalar loop
+// does the rest.
+uint32_t blend4(const PoseJob& job, const RoiSolve<float>& s, bool normalize) {
+  using detail::Lanes4;
+  const uint32_t nh = s.nh;
+  uint32_t k = 0;
+  for (; k + 4 <= s.nf; k += 4) {
+    const float* w = s.weights + size_t(k) * nh;
+    Mat3<Lanes4> mk = Mat3<Lanes4>::identity();
+    if (job.blend == Blend::linear) {
+      for (uint32_t j = 0; j < nh; ++j) {
+        const Lanes4 wj(_mm_setr_ps(w[j], w[nh + j], w[2 * nh + j], w[3 * nh + j]));
+        for (int i = 0; i < 9; ++i) mk.m[i] = mk.m[i] + wj * Lanes4(s.hf[j].delta.m[i]);
+      }
+    } else {
+      Lanes4 rv[3] = {0.0f, 0.0f, 0.0f};
+      for (uint32_t j = 0; j < nh; ++j) {
+        const Lanes4 wj(_mm_setr_ps(w[j], w[nh + j], w[2 * nh + j], w[3 * nh + j]));
+        for (int i = 0; i < 3; ++i) rv[i] = rv[i] + wj * Lanes4(s.hf[j].w[i]);
+        for (int i = 0; i < 9; ++i) mk.m[i] = mk.m[i] + wj * Lanes4(s.hf[j].delta.m[i]);  // the stretch
+      }
+      alignas(16) float r[3][4];
+      for (int i = 0; i < 3; ++i) _mm_store_ps(r[i], rv[i].v);
+      Mat3<float> rotation[4];
+      for (int l = 0; l < 4; ++l) {
+        const float rl[3] = {r[0][l], r[1][l], r[2][l]};
+        rotation[l] = detail::rotation_from_vector(rl);
+      }
+      mk = detail::mul(detail::gather_lanes(rotation), mk);
+    }
+    if (normalize) detail::polar_rotation4(mk);
+    detail::scatter_lanes(mk, s.m + k);
+  }
+  return k;
+}
+#endif
+
 // Free vertices' frame transforms M from the handle transforms and harmonic weights.
 template <class T>
 void blend(const PoseJob& job, const RoiSolve<T>& s, bool normalize) {
@@ -368,7 +410,11 @@ void blend(const PoseJob& job, const RoiSolve<T>& s, bool normalize) {
     return;
   }
   // General path: M_i = I + sum_k s_ik (A_k - I), or exp(sum_k s_ik w_k) times the blended stretch.
-  for (uint32_t k = 0; k < s.nf; ++k) {
+  uint32_t k = 0;
+#if defined(LRC_MAT3_LANES)
+  if constexpr (sizeof(T) == 4) k = blend4(job, s, normalize);
+#endif
+  for (; k < s.nf; ++k) {
     const T* w = s.weights + size_t(k) * s.nh;
     Mat3<T> mk;
     if (job.blend == Blend::linear) {
