@@ -30,7 +30,7 @@ Offsets offsets_for(const format::Counts& c) {
   o.region = 0;
   o.render = o.region + align64(4 * size_t(c.region_vertex_total));
   o.positions = o.render + align64(4 * size_t(c.render_vertex_count));
-  o.normals = o.positions + align64(4 * (3 * size_t(c.vertex_count) + 1));
+  o.normals = o.positions + align64(4 * 3 * size_t(c.vertex_count));
   o.dirty = o.normals + align64(16 * size_t(c.vertex_count));
   o.faces = o.dirty + align64(4 * size_t(c.dirty_vertex_count));
   o.total = o.faces + align64(4 * size_t(c.dirty_face_count));
@@ -97,7 +97,6 @@ bool fill_finish_order(const Asset& a, void* tables, uint32_t* corners, const Al
     std::memcpy(normals + 4 * s, a.rest_normals + 3 * size_t(v), 12);
     normals[4 * s + 3] = 0;
   }
-  positions[3 * n] = 0;
   for (size_t k = 0; k < c.dirty_vertex_count; ++k) {
     dirty_slots[k] = slot_of[a.dirty_vertices[k]];
     std::memcpy(normals + 4 * size_t(dirty_slots[k]), a.dirty_static + 3 * k, 12);

@@ -29,8 +29,7 @@ namespace detail {
 struct FinishOrder {
   const uint32_t* region_slots;     // u32[region_vertex_total]: per region map entry, the slot of its vertex
   const uint32_t* render_slots;     // u32[render_vertex_count]: per render vertex, the slot of its welded vertex
-  const float* rest_positions;      // float[3 * vertex_count + 1]: rest positions in slot order, then a 0 (the
-                                    // face loop's 16-byte load of the last slot)
+  const float* rest_positions;      // float[3 * vertex_count]: rest positions in slot order
   const float* start_normals;       // float[4 * vertex_count]: in slot order, (x, y, z, 0) of the rest normal, or for a
                                     // dirty vertex its static sum (DSUM): the normal sums before the dirty faces' products
   const uint32_t* dirty_slots;      // u32[dirty_vertex_count]: the dirty vertices' slots, increasing

@@ -70,7 +70,6 @@ size_t check_tables(const Asset* a, const offline::Mesh& mesh, size_t& file_gap)
     CHECK(std::memcmp(f.rest_positions + 3 * size_t(slot_of[v]), a->rest_positions_f32 + 3 * size_t(v), 12) == 0);
     CHECK(f.start_normals[4 * size_t(slot_of[v]) + 3] == 0.0f);
   }
-  CHECK(f.rest_positions[3 * size_t(n)] == 0.0f);  // the face loop's 16-byte load of the last slot
   for (uint32_t k = 0; k < c.region_vertex_total; ++k) CHECK(f.region_slots[k] == slot_of[a->region_map[k]]);
   // Start normals: the rest normal, or on a dirty vertex its static sum.
   std::vector<bool> dirty(n, false);
