@@ -58,7 +58,18 @@ struct HandleFrame {
   Mat3<T> axis_outer;  // n n^T for A's unit axis n
   T pivot[3];
   T translation[3];
+  T deviation2;     // |a - I|_F^2: the guard's frame deviation of every vertex of the handle
 };
+
+template <class T>
+T deviation2(const Mat3<T>& mk) {  // |M - I|_F^2
+  T s = 0;
+  for (int i = 0; i < 9; ++i) {
+    const T d = mk.m[i] - (i % 4 == 0 ? T(1) : T(0));
+    s += d * d;
+  }
+  return s;
+}
 
 // The workspace (fixed per asset; pose_workspace_size()). Every ROI has its own
 // slice of the solve scratch, so distinct ROIs of one instance can be solved at the
@@ -229,6 +240,7 @@ void prepare_handles(const PoseJob& job, uint32_t first, uint32_t end, HandleFra
     f.has_axis = false;
     if (job.blend == Blend::linear) {
       for (int i = 0; i < 9; ++i) f.a.m[i] = T(m.m[i]), f.delta.m[i] = T(m.m[i] - (i % 4 == 0 ? 1.0 : 0.0));
+      f.deviation2 = deviation2(f.a);
       f.w[0] = f.w[1] = f.w[2] = 0;
       if (is_rotation(h)) {
         Mat3<double> r = m;
@@ -255,6 +267,7 @@ void prepare_handles(const PoseJob& job, uint32_t first, uint32_t end, HandleFra
       detail::rotation_to_vector(r, w);
     const Mat3<double> s = detail::mul(detail::transpose(r), m);
     for (int i = 0; i < 9; ++i) f.a.m[i] = T(m.m[i]), f.delta.m[i] = T(s.m[i] - (i % 4 == 0 ? 1.0 : 0.0));
+    f.deviation2 = deviation2(f.a);
     for (int i = 0; i < 3; ++i) f.w[i] = T(w[i]);
   }
 }
@@ -291,16 +304,6 @@ struct RoiSolve {
         x(reinterpret_cast<T*>(static_cast<uint8_t*>(job.workspace) + slices.x)) {}
 };
 
-template <class T>
-T deviation2(const Mat3<T>& mk) {  // |M - I|_F^2
-  T s = 0;
-  for (int i = 0; i < 9; ++i) {
-    const T d = mk.m[i] - (i % 4 == 0 ? T(1) : T(0));
-    s += d * d;
-  }
-  return s;
-}
-
 // What the per-frame guard needs (squared): the largest handle displacement D,
 // edge length h and frame deviation sigma = max |M_i - I|_F over the ROI.
 template <class T>
@@ -331,7 +334,7 @@ void constrain(const RoiSolve<T>& s, GuardInputs<T>& g, bool frames = true) {
     for (int i = 0; i < 3; ++i)  // displacement of A (x_rest - p) + p + t from x_rest
       xk[i] = A(i, 0) * d[0] + A(i, 1) * d[1] + A(i, 2) * d[2] - d[i] + h.translation[i];
     g.displacement2 = std::max(g.displacement2, xk[0] * xk[0] + xk[1] * xk[1] + xk[2] * xk[2]);
-    g.deviation2 = std::max(g.deviation2, deviation2(A));
+    g.deviation2 = std::max(g.deviation2, h.deviation2);
   }
 }
 
