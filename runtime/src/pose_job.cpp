@@ -480,6 +480,59 @@ void rhs_impl(const RoiSolve<T>& s, GuardInputs<T>& g) {
   }
 }
 
+#if defined(LRC_FRAME_SSE)
+// rhs_impl<float> in SSE2, one lane per coordinate (the form every skinned frame and
+// every refinement iteration runs). The columns of M - I come from three unaligned
+// row loads and six shuffles, so (M - I) d is c0 d0 + c1 d1 + c2 d2, lane i exactly
+// the scalar's ((m_i0 - [i = 0]) d0 + m_i1 d1) + m_i2 d2 (subtracting 0 off the
+// diagonal changes no bit). The rest edge is one 16-byte load whose fourth lane
+// (the next edge's x; the loader pads the table by one scalar) only reaches the
+// dead fourth lanes. The same bits as the scalar loop.
+struct FrameColumns {
+  __m128 c0, c1, c2;  // columns of M - I, lane 3 unused
+  explicit FrameColumns(const Mat3<float>& mk) {
+    const float* m = mk.m;
+    const __m128 r0 = _mm_loadu_ps(m), r1 = _mm_loadu_ps(m + 3), r2 = _mm_loadu_ps(m + 5);  // m0-3, m3-6, m5-8
+    const __m128 t0 = _mm_shuffle_ps(r0, r1, _MM_SHUFFLE(3, 0, 3, 0));                     // m0 m3 m3 m6
+    const __m128 t1 = _mm_shuffle_ps(r0, r1, _MM_SHUFFLE(1, 1, 1, 1));                     // m1 m1 m4 m4
+    const __m128 t2 = _mm_shuffle_ps(r0, r2, _MM_SHUFFLE(3, 0, 2, 2));                     // m2 m2 m5 m8
+    c0 = _mm_sub_ps(_mm_shuffle_ps(t0, t0, _MM_SHUFFLE(3, 3, 1, 0)), _mm_setr_ps(1, 0, 0, 0));  // m0 m3 m6
+    c1 = _mm_sub_ps(_mm_shuffle_ps(t1, r2, _MM_SHUFFLE(2, 2, 2, 0)), _mm_setr_ps(0, 1, 0, 0));  // m1 m4 m7
+    c2 = _mm_sub_ps(_mm_shuffle_ps(t2, t2, _MM_SHUFFLE(3, 3, 2, 0)), _mm_setr_ps(0, 0, 1, 0));  // m2 m5 m8
+  }
+  __m128 times(__m128 d) const {  // (M - I) d
+    const __m128 p0 = _mm_mul_ps(c0, _mm_shuffle_ps(d, d, _MM_SHUFFLE(0, 0, 0, 0)));
+    const __m128 p1 = _mm_mul_ps(c1, _mm_shuffle_ps(d, d, _MM_SHUFFLE(1, 1, 1, 1)));
+    const __m128 p2 = _mm_mul_ps(c2, _mm_shuffle_ps(d, d, _MM_SHUFFLE(2, 2, 2, 2)));
+    return _mm_add_ps(_mm_add_ps(p0, p1), p2);
+  }
+};
+
+template <bool Weighted>
+void rhs4_impl(const RoiSolve<float>& s, GuardInputs<float>& g) {
+  g.edge2 = std::max(g.edge2, s.edge2);
+  const __m128 lanes3 = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0));
+  for (uint32_t k = 0; k < s.nf; ++k) {
+    __m128 b = _mm_setzero_ps(), sum = _mm_setzero_ps();
+    for (uint32_t e = s.adj_begin[k]; e < s.adj_begin[k + 1]; ++e) {
+      const uint32_t j = s.adj[e];
+      __m128 d = _mm_loadu_ps(s.rest_edges + 3 * size_t(e));
+      if constexpr (Weighted) d = _mm_mul_ps(d, _mm_set1_ps(s.edge_w[e]));
+      b = _mm_sub_ps(b, FrameColumns(s.m[j]).times(d));
+      sum = _mm_add_ps(sum, d);
+      if (j >= s.nf) {
+        const float w2 = Weighted ? 2 * s.edge_w[e] : 2.0f;
+        b = _mm_add_ps(b, _mm_mul_ps(_mm_set1_ps(w2), _mm_load_ps(s.x + 4 * size_t(j))));
+      }
+    }
+    const Mat3<float>& mk = s.m[k];
+    g.deviation2 = std::max(g.deviation2, deviation2(mk));
+    b = _mm_sub_ps(b, FrameColumns(mk).times(sum));
+    _mm_store_ps(s.x + 4 * size_t(k), _mm_and_ps(_mm_mul_ps(_mm_set1_ps(0.5f), b), lanes3));
+  }
+}
+#endif
+
 // One handle in linear mode (the bench's and a rig's common case; normalized only
 // when its A is a rotation, the closed form of blend()): every frame transform of
 // the ROI is M_i = I + a_i P + b_i D with P = I - n n^T (n: A's axis) and D = A - I,
@@ -638,6 +691,15 @@ void rhs_compact(const Asset* a, const RoiSolve<T>& s, const CompactBasis<T>& c,
 
 template <class T>
 void rhs(const RoiSolve<T>& s, GuardInputs<T>& g) {
+#if defined(LRC_FRAME_SSE)
+  if constexpr (sizeof(T) == 4) {
+    if (s.edge_w)
+      rhs4_impl<true>(s, g);
+    else
+      rhs4_impl<false>(s, g);
+    return;
+  }
+#endif
   if (s.edge_w)
     rhs_impl<T, true>(s, g);
   else
