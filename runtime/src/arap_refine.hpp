@@ -21,6 +21,7 @@
 
 #include "lrc/format.hpp"
 #include "mat3.hpp"
+#include "mat3_lanes.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -366,10 +367,22 @@ void local_step(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handle
 // Before the first iteration: the free vertices' m must be rotations (the rotation
 // fit's warm start). They are when the job normalized its frames; else each is
 // replaced by its polar rotation (identity where singular or mirrored).
+// Float: four at a time with polar_rotation4 (mat3_lanes.hpp), the same bits.
 template <class T>
 void start_rotations(const RoiView<T>& roi, bool rotations, Mat3<T>* m) {
   if (rotations) return;
-  for (uint32_t k = 0; k < roi.free_count; ++k)
+  uint32_t k = 0;
+#if defined(LRC_MAT3_LANES)
+  if constexpr (sizeof(T) == 4)
+    for (; k + 4 <= roi.free_count; k += 4) {
+      Mat3<Lanes4> lanes = gather_lanes(m + k);
+      const int converged = polar_rotation4(lanes);
+      scatter_lanes(lanes, m + k);
+      for (uint32_t l = 0; l < 4; ++l)
+        if (!(converged >> l & 1) || !(determinant(m[k + l]) > 0)) m[k + l] = Mat3<T>::identity();
+    }
+#endif
+  for (; k < roi.free_count; ++k)
     if (!polar_rotation(m[k]) || !(determinant(m[k]) > 0)) m[k] = Mat3<T>::identity();
 }
 

@@ -1,5 +1,6 @@
 // Four float 3x3 matrices at once, one per SSE2 lane, for blend()'s general path
-// (several handles, or rotation mode: every skinned character's frame). Lanes4 is four
+// (several handles, or rotation mode: every skinned character's frame) and the
+// refinement's start (arap_refine.hpp's start_rotations). Lanes4 is four
 // floats that the Mat3 templates (mat3.hpp) take as their scalar, so mul() and
 // cofactor() run their scalar form's operations lane by lane in the same order.
 // polar_rotation4() is polar_rotation<float> with a lane mask wherever the scalar
@@ -47,8 +48,9 @@ inline void scatter_lanes(const Mat3<Lanes4>& in, Mat3<float>* out) {
 }
 
 // polar_rotation<float>(x) for each lane; a lane where it would return false keeps
-// its input. The loop runs until every lane has stopped (at most the scalar's 16 steps).
-inline void polar_rotation4(Mat3<Lanes4>& x) {
+// its input. Returns what it would return, bit l for lane l. The loop runs until
+// every lane has stopped (at most the scalar's 16 steps).
+inline int polar_rotation4(Mat3<Lanes4>& x) {
   const __m128 near = _mm_set1_ps(3e-3f), min_det = _mm_set1_ps(1e-15f);
   Lanes4 xx = 0.0f;
   for (int k = 0; k < 9; ++k) xx = xx + x.m[k] * x.m[k];
@@ -83,6 +85,7 @@ inline void polar_rotation4(Mat3<Lanes4>& x) {
   }
   done = _mm_or_ps(done, active);  // the lanes that ran all 16 steps end with y too
   for (int k = 0; k < 9; ++k) x.m[k] = select(done, y.m[k], x.m[k]);
+  return _mm_movemask_ps(done);
 }
 
 }  // namespace lrc::detail

@@ -81,12 +81,14 @@ TEST_CASE("mat3 lanes: polar_rotation4 gives each lane polar_rotation<float>'s b
     int failed = 0, checked = 0;
     for (size_t g = 0; g < in.size(); g += 4) {
       Mat3<lrc::detail::Lanes4> lanes = lrc::detail::gather_lanes(&in[g]);
-      lrc::detail::polar_rotation4(lanes);
+      const int converged = lrc::detail::polar_rotation4(lanes);
       Mat3<float> got[4];
       lrc::detail::scatter_lanes(lanes, got);
       for (size_t l = 0; l < 4; ++l) {
         Mat3<float> want = in[g + l];
-        if (!lrc::detail::polar_rotation(want)) {
+        const bool ok = lrc::detail::polar_rotation(want);
+        CHECK_MESSAGE(bool(converged >> l & 1) == ok, "matrix " << g + l << ": the lane's result flag");
+        if (!ok) {
           ++failed;
           CHECK_MESSAGE(same_bits(got[l], in[g + l]), "a failed lane must keep its input (matrix " << g + l << ")");
         }
