@@ -318,17 +318,41 @@ void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_h
       const T* xi = roi.rest + 3 * size_t(roi.region_map[k]);
       const T* di = d + L * size_t(k);
       Mat3<T> s{{0, 0, 0, 0, 0, 0, 0, 0, 0}};
+#if defined(LRC_MAT3_LANES)
+      // Float: one row of s per register, s_a += c_a r lane by lane, as the scalar loop.
+      // The 16-byte loads' fourth lanes (the next edge's x, the padding lane of d)
+      // only reach the rows' dead fourth lanes.
+      __m128 s4[3] = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
+      const __m128 di4 = L == 4 ? _mm_load_ps(reinterpret_cast<const float*>(di)) : _mm_setzero_ps();
+#endif
       for (uint32_t e = roi.adjacency_begin[k]; e < roi.adjacency_begin[k + 1]; ++e) {
         const uint32_t j = roi.adjacency[e];
         const T* dj = d + L * size_t(j);
         const T* re = roi.rest_edges + 3 * size_t(e);
         const T r[3] = {re[0], re[1], re[2]};
-        T c[3] = {r[0] + dj[0] - di[0], r[1] + dj[1] - di[1], r[2] + dj[2] - di[2]};
-        if constexpr (Weighted)
-          for (T& ci : c) ci *= roi.edge_weights[e];
-        for (int a = 0; a < 3; ++a)
-          for (int b = 0; b < 3; ++b) s.m[3 * a + b] += c[a] * r[b];
-        if (j < roi.free_count || l >= lanes) continue;
+        T c[3];
+#if defined(LRC_MAT3_LANES)
+        if constexpr (sizeof(T) == 4 && L == 4) {
+          const __m128 r4 = _mm_loadu_ps(reinterpret_cast<const float*>(re));
+          __m128 c4 = _mm_sub_ps(_mm_add_ps(r4, _mm_load_ps(reinterpret_cast<const float*>(dj))), di4);
+          if constexpr (Weighted) c4 = _mm_mul_ps(c4, _mm_set1_ps(roi.edge_weights[e]));
+          s4[0] = _mm_add_ps(s4[0], _mm_mul_ps(_mm_shuffle_ps(c4, c4, _MM_SHUFFLE(0, 0, 0, 0)), r4));
+          s4[1] = _mm_add_ps(s4[1], _mm_mul_ps(_mm_shuffle_ps(c4, c4, _MM_SHUFFLE(1, 1, 1, 1)), r4));
+          s4[2] = _mm_add_ps(s4[2], _mm_mul_ps(_mm_shuffle_ps(c4, c4, _MM_SHUFFLE(2, 2, 2, 2)), r4));
+          if (j < roi.free_count || l >= lanes) continue;
+          alignas(16) float cv[4];
+          _mm_store_ps(cv, c4);
+          for (int i = 0; i < 3; ++i) c[i] = cv[i];
+        } else
+#endif
+        {
+          for (int i = 0; i < 3; ++i) c[i] = r[i] + dj[i] - di[i];
+          if constexpr (Weighted)
+            for (T& ci : c) ci *= roi.edge_weights[e];
+          for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) s.m[3 * a + b] += c[a] * r[b];
+          if (j < roi.free_count || l >= lanes) continue;
+        }
         if (fans) {
           T* sc = roi.fan_scratch + 9 * size_t(j - roi.free_count);
           for (int a = 0; a < 3; ++a)
@@ -344,6 +368,14 @@ void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_h
         for (int a = 0; a < 3; ++a)
           for (int b = 0; b < 3; ++b) h.covariance.m[3 * a + b] += p[a] * q[b];
       }
+#if defined(LRC_MAT3_LANES)
+      if constexpr (sizeof(T) == 4 && L == 4) {
+        alignas(16) float rows[3][4];
+        for (int a = 0; a < 3; ++a) _mm_store_ps(rows[a], s4[a]);
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b) s.m[3 * a + b] = rows[a][b];
+      }
+#endif
       for (int i = 0; i < 9; ++i) sb[i][l] = s.m[i], rb[i][l] = m[k].m[i];
     }
     fit_rotations<T, W>(sb, rb, omega);
