@@ -943,11 +943,19 @@ void deformed_normals(const Asset* a, const float* positions, float* normals) {
 // scalar form's operations in its order lane by lane: the same bits.
 void deformed_group_normals(const Asset* a, const float* positions, float* groups) {
   const uint32_t* faces = a->render_faces;
-  for (uint32_t g = 0; g < a->group_count; ++g) {
-    std::memcpy(groups + 4 * size_t(g), a->group_rest_normals + 3 * size_t(g), 12);
-    groups[4 * size_t(g) + 3] = 0;
+  // The dirty groups are listed strictly increasing below group_count (the loader
+  // checks), so as many as there are groups means all of them: a moving character
+  // has no rest normal to copy first.
+  if (a->dirty_group_count != a->group_count)
+    for (uint32_t g = 0; g < a->group_count; ++g) {
+      std::memcpy(groups + 4 * size_t(g), a->group_rest_normals + 3 * size_t(g), 12);
+      groups[4 * size_t(g) + 3] = 0;
+    }
+  for (uint32_t k = 0; k < a->dirty_group_count; ++k) {
+    float* sum = groups + 4 * size_t(a->dirty_groups[k]);
+    std::memcpy(sum, a->group_static + 3 * size_t(k), 12);
+    sum[3] = 0;
   }
-  for (uint32_t k = 0; k < a->dirty_group_count; ++k) std::memcpy(groups + 4 * size_t(a->dirty_groups[k]), a->group_static + 3 * size_t(k), 12);
   for (uint32_t d = 0; d < a->counts->dirty_face_count; ++d) {
     const uint32_t* f = faces + 3 * size_t(a->dirty_faces[a->finish.dirty_face_order[d]]);
     const uint32_t* w = a->dirty_corners + 3 * size_t(d);  // the slots of f's corners
