@@ -323,7 +323,7 @@ void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_h
       // The 16-byte loads' fourth lanes (the next edge's x, the padding lane of d)
       // only reach the rows' dead fourth lanes.
       __m128 s4[3] = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
-      const __m128 di4 = L == 4 ? _mm_load_ps(reinterpret_cast<const float*>(di)) : _mm_setzero_ps();
+      const __m128 di4 = sizeof(T) == 4 && L == 4 ? _mm_load_ps(reinterpret_cast<const float*>(di)) : _mm_setzero_ps();
 #endif
       for (uint32_t e = roi.adjacency_begin[k]; e < roi.adjacency_begin[k + 1]; ++e) {
         const uint32_t j = roi.adjacency[e];

@@ -2,9 +2,9 @@
 // stand for (mat3.hpp), bit for bit, lane by lane: polar_rotation4 on matrices that
 // converge in few or many steps, fail (zero, singular, non-finite) or run all 16
 // steps, mixed in one call so that a lane that stops early sits beside lanes that go
-// on; mul() and cofactor() through the Lanes4 scalar. pose_job.cpp's blend() runs
-// these on x86 and the scalar forms elsewhere, so this is what keeps an x86 and an
-// ARM frame of a skinned character the same up to the solve's round-off.
+// on; mul() and cofactor() through the Lanes4 scalar. pose_job.cpp's blend() and
+// arap_refine.hpp's start_rotations() run these on x86 and the scalar forms
+// elsewhere: this is what keeps x86's bits the scalar code's.
 #include "mat3_lanes.hpp"
 
 #include <doctest/doctest.h>
