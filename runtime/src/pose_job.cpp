@@ -356,30 +356,28 @@ void constrained_frames(const RoiSolve<T>& s) {
 uint32_t blend4(const PoseJob& job, const RoiSolve<float>& s, bool normalize) {
   using detail::Lanes4;
   const uint32_t nh = s.nh;
+  const bool rotation = job.blend != Blend::linear;
   uint32_t k = 0;
   for (; k + 4 <= s.nf; k += 4) {
     const float* w = s.weights + size_t(k) * nh;
+    // I + sum_j w_j delta_j: linear, M itself (delta = A - I); rotation, the stretch (S - I).
     Mat3<Lanes4> mk = Mat3<Lanes4>::identity();
-    if (job.blend == Blend::linear) {
-      for (uint32_t j = 0; j < nh; ++j) {
-        const Lanes4 wj(_mm_setr_ps(w[j], w[nh + j], w[2 * nh + j], w[3 * nh + j]));
-        for (int i = 0; i < 9; ++i) mk.m[i] = mk.m[i] + wj * Lanes4(s.hf[j].delta.m[i]);
-      }
-    } else {
-      Lanes4 rv[3] = {0.0f, 0.0f, 0.0f};
-      for (uint32_t j = 0; j < nh; ++j) {
-        const Lanes4 wj(_mm_setr_ps(w[j], w[nh + j], w[2 * nh + j], w[3 * nh + j]));
+    Lanes4 rv[3] = {0.0f, 0.0f, 0.0f};
+    for (uint32_t j = 0; j < nh; ++j) {
+      const Lanes4 wj(_mm_setr_ps(w[j], w[nh + j], w[2 * nh + j], w[3 * nh + j]));
+      if (rotation)
         for (int i = 0; i < 3; ++i) rv[i] = rv[i] + wj * Lanes4(s.hf[j].w[i]);
-        for (int i = 0; i < 9; ++i) mk.m[i] = mk.m[i] + wj * Lanes4(s.hf[j].delta.m[i]);  // the stretch
-      }
+      for (int i = 0; i < 9; ++i) mk.m[i] = mk.m[i] + wj * Lanes4(s.hf[j].delta.m[i]);
+    }
+    if (rotation) {
       alignas(16) float r[3][4];
       for (int i = 0; i < 3; ++i) _mm_store_ps(r[i], rv[i].v);
-      Mat3<float> rotation[4];
+      Mat3<float> exp_rv[4];
       for (int l = 0; l < 4; ++l) {
         const float rl[3] = {r[0][l], r[1][l], r[2][l]};
-        rotation[l] = detail::rotation_from_vector(rl);
+        exp_rv[l] = detail::rotation_from_vector(rl);
       }
-      mk = detail::mul(detail::gather_lanes(rotation), mk);
+      mk = detail::mul(detail::gather_lanes(exp_rv), mk);
     }
     if (normalize) detail::polar_rotation4(mk);
     detail::scatter_lanes(mk, s.m + k);
