@@ -861,19 +861,19 @@ void gather_positions(const PoseJob& job, const Layout& layout, float* positions
     if constexpr (sizeof(T) == 4) {
       // The slot already holds the float rest position (the copy above): add in place,
       // one random line per vertex where reading the file-order rest as well made two.
-      uint32_t k = 0;
 #if defined(LRC_FRAME_SSE)
       // 16 bytes a slot: the fourth lane (the next slot's x, or the padding) gets
       // -0.0 added, which leaves every float's bits as they were (+0 too).
       const __m128 lanes3 = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0)), minus_zero3 = _mm_setr_ps(0, 0, 0, -0.0f);
-      for (; k < roi.vertex_count; ++k) {
+      for (uint32_t k = 0; k < roi.vertex_count; ++k) {
         float* p = positions + 3 * size_t(slot[k]);
         const __m128 d = _mm_or_ps(_mm_and_ps(_mm_load_ps(x + 4 * size_t(k)), lanes3), minus_zero3);
         _mm_storeu_ps(p, _mm_add_ps(_mm_loadu_ps(p), d));
       }
-#endif
-      for (; k < roi.vertex_count; ++k)
+#else
+      for (uint32_t k = 0; k < roi.vertex_count; ++k)
         for (int i = 0; i < 3; ++i) positions[3 * size_t(slot[k]) + i] += x[kLanes<T> * k + i];
+#endif
     } else {  // double rest positions: the sum in double, then rounded once
       for (uint32_t k = 0; k < roi.vertex_count; ++k) {
         if (k >= roi.free_count && source[k - roi.free_count] == format::kNoHandle) continue;  // fixed: the rest stands
