@@ -265,7 +265,8 @@ int main(int argc, char** argv) {
   bool with_eigen = true;  // --no-eigen: skip the two-factor baseline (e.g. for a quick run under a cache simulator)
   bool spatial = false;    // --spatial: every case's mesh in Morton order (morton_ordered)
   bool file_order = false;  // --file-order: a variant with finish() in the file's welded order (use_file_order)
-  bool baseline_rhs = false;  // --baseline-rhs: a variant with the compact right-hand side's baseline build (SSE2 on x86)
+  bool baseline_rhs = false;  // --baseline-rhs: a variant with the compact right-hand side's baseline build (SSE2 on x86);
+                               // the normalized column only: the raw frame reads the loader's sums (rhs_linear)
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--case") && i + 1 < argc) only_case = argv[++i];

@@ -51,6 +51,9 @@ struct Asset {
                                     // (derived at load, after the file copy in the one allocation)
   // Per-frame derived tables (issue 15), memory only, after the rest-edge table:
   const void* roi_edge2;            // scalar[roi_count]: per ROI, the longest free-vertex rest edge, squared (the guard's h^2)
+  const void* linear_edge_sums;     // scalar[4 * free_total], 16-byte aligned: per free vertex of a one-handle ROI, its
+                                    // unnormalized linear right-hand side's neighbour sum and a constrained-neighbour flag
+                                    // (asset_loader.cpp, fill_linear_edge_sums); other ROIs' rows unwritten
   const uint32_t* dirty_corners;    // u32[3 * dirty_face_count]: the dirty faces' corner slots (finish_order.hpp), in
                                     // finish.dirty_face_order: per DFCE entry, slot_of[RMAP[RFCE corner]]
   detail::FinishOrder finish;       // finish()'s spatial order of the welded vertices, and its tables

@@ -39,7 +39,7 @@ Allocator resolve(const Allocator* a) {
 }
 
 // Larger inputs are refused before any allocation: 1 TiB, or on 32-bit targets
-// SIZE_MAX / 64 (64 MiB), since the one allocation reserves up to about 50 times the
+// SIZE_MAX / 64 (64 MiB), since the one allocation reserves up to about 57 times the
 // file for tables sized from its counts, and that sum must not wrap in size_t.
 constexpr uint64_t kMaxAssetBytes = std::min<uint64_t>(uint64_t(1) << 40, SIZE_MAX / 64);
 
@@ -705,9 +705,11 @@ void fill_rest_edges(const Asset& a, T* out) {
 // then from 64-byte boundaries the dirty faces' corner slots (3 u32 a face) and
 // finish()'s order tables (finish_order.hpp).
 size_t roi_edge2_bytes(const Counts& c, uint32_t scalar_size) { return align_up(size_t(c.roi_count) * scalar_size, 64); }
+size_t linear_edge_sum_bytes(const Counts& c, uint32_t scalar_size) { return align_up(4 * size_t(c.free_total) * scalar_size, 64); }
 size_t dirty_corner_bytes(const Counts& c) { return align_up(3 * size_t(c.dirty_face_count) * sizeof(uint32_t), 64); }
 size_t frame_table_bytes(const Counts& c, uint32_t scalar_size) {
-  return roi_edge2_bytes(c, scalar_size) + dirty_corner_bytes(c) + detail::finish_order_bytes(c);
+  return roi_edge2_bytes(c, scalar_size) + linear_edge_sum_bytes(c, scalar_size) + dirty_corner_bytes(c) +
+         detail::finish_order_bytes(c);
 }
 
 // Per ROI, the longest rest edge from a free vertex, squared: the guard's h^2
@@ -726,6 +728,50 @@ void fill_roi_edge2(const Asset& a, T* out) {
       m = std::max(m, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
     }
     out[r] = m;
+  }
+}
+
+// Per free vertex k of a one-handle ROI, the right-hand side's neighbour sum when the
+// frame transforms are M_i = I + b_i D (Blend::linear, not normalized: pose_job.cpp's
+// compact path with a = 0), s_k = sum_j (b_k + b_j) w_kj e_kj, with b the handle's
+// weight for a free vertex, 1 for a handle vertex and 0 for a fixed one. Nothing in
+// it changes from frame to frame, so the frame computes x_k = 1/2 (c_k - D s_k) from
+// it instead of gathering every neighbour (c_k: the constrained neighbours' part).
+// The same multiplies and adds in the same order as rhs_compact_kernel.hpp's loop,
+// so the frame's bits do not change. Lane 3: 1 where k has a constrained neighbour
+// (the frame then walks its row for c_k), else 0. ROIs with other handle counts
+// leave their rows unwritten: the frame never reads them.
+template <class T>
+void fill_linear_edge_sums(const Asset& a, T* out) {
+  for (uint32_t r = 0; r < a.counts->roi_count; ++r) {
+    const RoiRecord& roi = a.rois[r];
+    if (roi.handle_count != 1) continue;
+    const uint32_t nf = roi.free_count;
+    const uint32_t* begin = a.adjacency_begin + roi.free_begin + r;
+    const uint32_t* adj = a.adjacency + roi.adjacency_begin;
+    const T* ew = a.edge_weights ? static_cast<const T*>(a.edge_weights) + roi.adjacency_begin : nullptr;
+    const T* re = static_cast<const T*>(a.rest_edges) + 3 * size_t(roi.adjacency_begin);
+    const T* w = static_cast<const T*>(a.weights) + roi.weight_begin;
+    const uint32_t* source = a.constraint_source + roi.constraint_begin;
+    const auto coefficient = [&](uint32_t j) {
+      return j < nf ? w[j] : source[j - nf] == format::kNoHandle ? T(0) : T(1);
+    };
+    for (uint32_t k = 0; k < nf; ++k) {
+      T s[3] = {0, 0, 0};
+      bool constrained = false;
+      for (uint32_t e = begin[k]; e < begin[k + 1]; ++e) {
+        const uint32_t j = adj[e];
+        T d[3] = {re[3 * size_t(e)], re[3 * size_t(e) + 1], re[3 * size_t(e) + 2]};
+        if (ew)
+          for (T& di : d) di *= ew[e];
+        const T b = w[k] + coefficient(j);
+        for (int i = 0; i < 3; ++i) s[i] += b * d[i];
+        constrained = constrained || j >= nf;
+      }
+      T* o = out + 4 * (size_t(roi.free_begin) + k);
+      for (int i = 0; i < 3; ++i) o[i] = s[i];
+      o[3] = constrained ? T(1) : T(0);
+    }
   }
 }
 
@@ -761,7 +807,8 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   // least 4 bytes an item (RPOS, RMAP, RVMP, DVTX).
   const bool frame_counts_fit = peeked.dirty_face_count <= size / 4 && peeked.roi_count <= size &&
                                 peeked.vertex_count <= size / 4 && peeked.render_vertex_count <= size / 4 &&
-                                peeked.region_vertex_total <= size / 4 && peeked.dirty_vertex_count <= size / 4;
+                                peeked.region_vertex_total <= size / 4 && peeked.dirty_vertex_count <= size / 4 &&
+                                peeked.free_total <= size / 4;
   const size_t frame_part = frame_counts_fit ? align_up(frame_table_bytes(peeked, peek.scalar_size), 64) : 0;
   const size_t total = head + file_part + extra + edges_part + supernode_part + frame_part;
   void* block = alloc.allocate(total, 64, alloc.user);
@@ -816,12 +863,14 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   a->solve4_many = kernels.many;
   a->rhs_compact4 = kernels.rhs_compact;
   void* frame_tables = base + head + file_part + extra + edges_part + supernode_part;
+  void* edge_sums = static_cast<uint8_t*>(frame_tables) + roi_edge2_bytes(*a->counts, a->is_double ? 8 : 4);
   if (a->is_double)
-    fill_roi_edge2<double>(*a, static_cast<double*>(frame_tables));
+    fill_roi_edge2<double>(*a, static_cast<double*>(frame_tables)), fill_linear_edge_sums<double>(*a, static_cast<double*>(edge_sums));
   else
-    fill_roi_edge2<float>(*a, static_cast<float*>(frame_tables));
+    fill_roi_edge2<float>(*a, static_cast<float*>(frame_tables)), fill_linear_edge_sums<float>(*a, static_cast<float*>(edge_sums));
   a->roi_edge2 = frame_tables;
-  uint8_t* corners = static_cast<uint8_t*>(frame_tables) + roi_edge2_bytes(*a->counts, a->is_double ? 8 : 4);
+  a->linear_edge_sums = edge_sums;
+  uint8_t* corners = static_cast<uint8_t*>(edge_sums) + linear_edge_sum_bytes(*a->counts, a->is_double ? 8 : 4);
   if (!detail::fill_finish_order(*a, corners + dirty_corner_bytes(*a->counts), reinterpret_cast<uint32_t*>(corners), alloc, a->finish)) {
     a->~Asset();
     alloc.deallocate(block, alloc.user);

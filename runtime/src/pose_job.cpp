@@ -539,6 +539,8 @@ void rhs4_impl(const RoiSolve<float>& s, GuardInputs<float>& g) {
 // a = 0, b = w; a handle vertex has (0, 1), a fixed one (0, 0). The right-hand side
 // then gathers 2 scalars per neighbour instead of M_j's 9:
 //   sum_j (M_k + M_j - 2I) e_kj = P sum_j (a_k + a_j) e_kj + D sum_j (b_k + b_j) e_kj.
+// Raw, those sums are rest-only, and rhs_linear() reads them from the loader instead
+// (no table then); the table and rhs_compact() serve the normalized case.
 // The same M as blend() up to rounding (the bits differ, within float tolerance);
 // where the refinement or the tangents need M itself, blend() writes it after the
 // substitution (materialize_frames), exactly as before.
@@ -582,59 +584,51 @@ T compact_deviation2(const CompactBasis<T>& c, T a, T b) {  // |a P + b D|_F^2
   return std::max(T(0), a * a * c.pp + T(2) * a * b * c.pd + b * b * c.dd);
 }
 
-// The coefficient table for every ROI vertex, and the guard's frame deviation.
+// The normalized coefficient table for every ROI vertex, and the guard's frame deviation.
 template <class T>
-void blend_compact(const RoiSolve<T>& s, bool normalize, const CompactBasis<T>& basis, GuardInputs<T>& g) {
+void blend_compact(const RoiSolve<T>& s, const CompactBasis<T>& basis, GuardInputs<T>& g) {
   FrameCoef<T>* coef = frame_coefs(s);
   T dev = g.deviation2;
-  if (normalize) {
-    const HandleFrame<T>& h = s.hf[0];
-    const T c = std::cos(h.angle), sn = std::sin(h.angle);
-    uint32_t k = 0;
+  const HandleFrame<T>& h = s.hf[0];
+  const T c = std::cos(h.angle), sn = std::sin(h.angle);
+  uint32_t k = 0;
 #if defined(LRC_FRAME_SSE)
-    if constexpr (sizeof(T) == 4) {  // four vertices a step, each lane the scalar loop's operations
-      const __m128 vc = _mm_set1_ps(c), vsn = _mm_set1_ps(sn), one = _mm_set1_ps(1.0f), tiny = _mm_set1_ps(1e-6f);
-      const __m128 pp = _mm_set1_ps(basis.pp), pd = _mm_set1_ps(basis.pd), dd = _mm_set1_ps(basis.dd), two = _mm_set1_ps(2.0f);
-      __m128 vdev = _mm_set1_ps(dev);
-      for (; k + 4 <= s.nf; k += 4) {
-        const __m128 w = _mm_loadu_ps(s.weights + k);
-        const __m128 re = _mm_add_ps(_mm_sub_ps(one, w), _mm_mul_ps(w, vc)), im = _mm_mul_ps(w, vsn);
-        const __m128 rho = _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(re, re), _mm_mul_ps(im, im)));
-        const __m128 inv = _mm_div_ps(one, rho);  // masked below where rho <= 1e-6
-        const __m128 big = _mm_cmpgt_ps(rho, tiny);
-        const __m128 a = _mm_and_ps(big, _mm_sub_ps(inv, one));
-        const __m128 b = _mm_or_ps(_mm_and_ps(big, _mm_mul_ps(w, inv)), _mm_andnot_ps(big, w));
-        _mm_storeu_ps(&coef[k].a, _mm_unpacklo_ps(a, b));
-        _mm_storeu_ps(&coef[k + 2].a, _mm_unpackhi_ps(a, b));
-        const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_mul_ps(a, a), pp), _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(two, a), b), pd)),
-                                     _mm_mul_ps(_mm_mul_ps(b, b), dd));
-        vdev = _mm_max_ps(vdev, _mm_max_ps(d2, _mm_setzero_ps()));
-      }
-      vdev = _mm_max_ps(vdev, _mm_shuffle_ps(vdev, vdev, _MM_SHUFFLE(1, 0, 3, 2)));
-      vdev = _mm_max_ps(vdev, _mm_shuffle_ps(vdev, vdev, _MM_SHUFFLE(2, 3, 0, 1)));
-      dev = _mm_cvtss_f32(vdev);  // max is exact: the same value in any order (no NaN: weights are checked finite)
+  if constexpr (sizeof(T) == 4) {  // four vertices a step, each lane the scalar loop's operations
+    const __m128 vc = _mm_set1_ps(c), vsn = _mm_set1_ps(sn), one = _mm_set1_ps(1.0f), tiny = _mm_set1_ps(1e-6f);
+    const __m128 pp = _mm_set1_ps(basis.pp), pd = _mm_set1_ps(basis.pd), dd = _mm_set1_ps(basis.dd), two = _mm_set1_ps(2.0f);
+    __m128 vdev = _mm_set1_ps(dev);
+    for (; k + 4 <= s.nf; k += 4) {
+      const __m128 w = _mm_loadu_ps(s.weights + k);
+      const __m128 re = _mm_add_ps(_mm_sub_ps(one, w), _mm_mul_ps(w, vc)), im = _mm_mul_ps(w, vsn);
+      const __m128 rho = _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(re, re), _mm_mul_ps(im, im)));
+      const __m128 inv = _mm_div_ps(one, rho);  // masked below where rho <= 1e-6
+      const __m128 big = _mm_cmpgt_ps(rho, tiny);
+      const __m128 a = _mm_and_ps(big, _mm_sub_ps(inv, one));
+      const __m128 b = _mm_or_ps(_mm_and_ps(big, _mm_mul_ps(w, inv)), _mm_andnot_ps(big, w));
+      _mm_storeu_ps(&coef[k].a, _mm_unpacklo_ps(a, b));
+      _mm_storeu_ps(&coef[k + 2].a, _mm_unpackhi_ps(a, b));
+      const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_mul_ps(a, a), pp), _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(two, a), b), pd)),
+                                   _mm_mul_ps(_mm_mul_ps(b, b), dd));
+      vdev = _mm_max_ps(vdev, _mm_max_ps(d2, _mm_setzero_ps()));
     }
-#endif
-    for (; k < s.nf; ++k) {
-      const T w = s.weights[k];
-      const T re = 1 - w + w * c, im = w * sn;
-      const T rho = std::sqrt(re * re + im * im);
-      FrameCoef<T> f{T(0), w};
-      if (rho > T(1e-6)) {
-        const T inv = T(1) / rho;
-        f = {inv - T(1), w * inv};
-      }
-      coef[k] = f;
-      dev = std::max(dev, compact_deviation2(basis, f.a, f.b));
-    }
-  } else {
-    for (uint32_t k = 0; k < s.nf; ++k) {
-      const T w = s.weights[k];
-      coef[k] = {T(0), w};
-      dev = std::max(dev, w * w * basis.dd);
-    }
+    vdev = _mm_max_ps(vdev, _mm_shuffle_ps(vdev, vdev, _MM_SHUFFLE(1, 0, 3, 2)));
+    vdev = _mm_max_ps(vdev, _mm_shuffle_ps(vdev, vdev, _MM_SHUFFLE(2, 3, 0, 1)));
+    dev = _mm_cvtss_f32(vdev);  // max is exact: the same value in any order (no NaN: weights are checked finite)
   }
-  for (uint32_t k = s.nf; k < s.nv; ++k) coef[k] = {T(0), s.source[k - s.nf] == format::kNoHandle ? T(0) : T(1)};
+#endif
+  for (; k < s.nf; ++k) {
+    const T w = s.weights[k];
+    const T re = 1 - w + w * c, im = w * sn;
+    const T rho = std::sqrt(re * re + im * im);
+    FrameCoef<T> f{T(0), w};
+    if (rho > T(1e-6)) {
+      const T inv = T(1) / rho;
+      f = {inv - T(1), w * inv};
+    }
+    coef[k] = f;
+    dev = std::max(dev, compact_deviation2(basis, f.a, f.b));
+  }
+  for (k = s.nf; k < s.nv; ++k) coef[k] = {T(0), s.source[k - s.nf] == format::kNoHandle ? T(0) : T(1)};
   g.deviation2 = dev;  // the constrained vertices' deviations (|D|^2 or 0) came from constrain()
 }
 
@@ -685,6 +679,65 @@ void rhs_compact(const Asset* a, const RoiSolve<T>& s, const CompactBasis<T>& c,
     rhs_compact_impl<T, true>(s, c, g);
   else
     rhs_compact_impl<T, false>(s, c, g);
+}
+
+// One handle, linear, not normalized: every frame transform is M_i = I + b_i D with
+// b the handle's weights (a = 0 in the compact table), so rhs_compact's neighbour
+// sums v_k are rest-only: the loader's linear_edge_sums (asset_loader.cpp) holds them.
+// The frame reads v_k and walks only the rows that have a constrained neighbour:
+//   x_k = 1/2 (c_k - D v_k),  c_k = sum_{j fixed or handle} 2 w_kj x_j.
+// The same bits as rhs_compact: there u = +0 (every term (+0) e), so P u put only +0
+// ahead of D v in t, which can turn t = -0 into +0 and nothing else; and c_k - t is
+// then the same, since c_k is a sum that starts at +0 and so is never -0.
+// The guard's frame deviation is blend_compact's raw one, max w^2 <D, D>.
+template <class T>
+void rhs_linear(const Asset* a, const RoiSolve<T>& s, const CompactBasis<T>& c, GuardInputs<T>& g) {
+  g.edge2 = std::max(g.edge2, s.edge2);
+  T dev = g.deviation2;
+  for (uint32_t k = 0; k < s.nf; ++k) dev = std::max(dev, s.weights[k] * s.weights[k] * c.dd);
+  g.deviation2 = dev;
+  const T* sums = static_cast<const T*>(a->linear_edge_sums) + 4 * size_t(s.roi.free_begin);
+  T* x = s.x;
+#if defined(LRC_FRAME_SSE)
+  if constexpr (sizeof(T) == 4) {
+    __m128 dc[3];  // D's columns
+    for (int j = 0; j < 3; ++j) dc[j] = _mm_setr_ps(c.d[j], c.d[3 + j], c.d[6 + j], 0.0f);
+    const __m128 lanes3 = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0)), half = _mm_set1_ps(0.5f);
+    for (uint32_t k = 0; k < s.nf; ++k) {
+      const float* vk = sums + 4 * size_t(k);
+      __m128 b = _mm_setzero_ps();
+      if (vk[3] != 0.0f) {
+        for (uint32_t e = s.adj_begin[k]; e < s.adj_begin[k + 1]; ++e) {
+          const uint32_t j = s.adj[e];
+          if (j < s.nf) continue;
+          const float w2 = s.edge_w ? 2 * s.edge_w[e] : 2.0f;
+          b = _mm_add_ps(b, _mm_mul_ps(_mm_set1_ps(w2), _mm_load_ps(x + 4 * size_t(j))));
+        }
+      }
+      const __m128 v = _mm_load_ps(vk);
+      __m128 t = _mm_mul_ps(dc[0], _mm_shuffle_ps(v, v, _MM_SHUFFLE(0, 0, 0, 0)));
+      t = _mm_add_ps(t, _mm_mul_ps(dc[1], _mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 1, 1, 1))));
+      t = _mm_add_ps(t, _mm_mul_ps(dc[2], _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 2, 2, 2))));
+      _mm_store_ps(x + 4 * size_t(k), _mm_and_ps(_mm_mul_ps(half, _mm_sub_ps(b, t)), lanes3));
+    }
+    return;
+  }
+#endif
+  for (uint32_t k = 0; k < s.nf; ++k) {
+    const T* vk = sums + 4 * size_t(k);
+    T b[3] = {0, 0, 0};
+    if (vk[3] != T(0)) {
+      for (uint32_t e = s.adj_begin[k]; e < s.adj_begin[k + 1]; ++e) {
+        const uint32_t j = s.adj[e];
+        if (j < s.nf) continue;
+        const T w2 = s.edge_w ? 2 * s.edge_w[e] : T(2);
+        for (int i = 0; i < 3; ++i) b[i] += w2 * x[kLanes<T> * j + i];
+      }
+    }
+    for (int i = 0; i < 3; ++i) b[i] -= c.d[3 * i] * vk[0] + c.d[3 * i + 1] * vk[1] + c.d[3 * i + 2] * vk[2];
+    for (int i = 0; i < 3; ++i) x[kLanes<T> * k + i] = T(0.5) * b[i];
+    if (kLanes<T> == 4) x[kLanes<T> * k + 3] = 0;
+  }
 }
 
 template <class T>
@@ -798,7 +851,11 @@ RoiSolve<T> roi_rhs(const PoseJob& job, uint32_t roi_index, const Layout& layout
   if (compact_frames(job, s, normalize)) {
     const CompactBasis<T> basis = compact_basis(s, normalize);
     constrain(s, g, false);
-    blend_compact(s, normalize, basis, g);
+    if (!normalize) {  // the neighbour sums are the loader's (rhs_linear)
+      rhs_linear(job.asset, s, basis, g);
+      return s;
+    }
+    blend_compact(s, basis, g);
     rhs_compact(job.asset, s, basis, g);
     return s;
   }

@@ -50,6 +50,16 @@ std::vector<Case> cases() {
     out.push_back(std::move(c));
   }
   {
+    // Two ROIs on one bar, apart: the second's per-ROI tables (its factor, its rows of
+    // the loader's linear edge sums) start after the first's.
+    Case c{"bar-7k, two ROIs", offline::make_bar(16, 220, 0.1, 2.0), {}};
+    c.rois.push_back(roi_where(c.mesh, "low", [](const Eigen::Vector3d& x) { return x.z() > 0.1 && x.z() < 0.9; },
+                               [](const Eigen::Vector3d& x) { return x.z() > 0.75 && x.z() < 0.9; }));
+    c.rois.push_back(roi_where(c.mesh, "high", [](const Eigen::Vector3d& x) { return x.z() > 1.1; },
+                               [](const Eigen::Vector3d& x) { return x.z() > 1.9; }));
+    out.push_back(std::move(c));
+  }
+  {
     // An open grid (a mesh with a boundary that is not the ROI's): the ROI spans to the border.
     Case c{"open-grid", offline::make_grid(40, 40), {}};
     c.rois.push_back(roi_where(c.mesh, "sheet", [](const Eigen::Vector3d& x) { return x.x() > 0.3; },
