@@ -486,6 +486,13 @@ void rhs_impl(const RoiSolve<T>& s, GuardInputs<T>& g) {
 // diagonal changes no bit). The rest edge is one 16-byte load whose fourth lane
 // (the next edge's x; the loader pads the table by one scalar) only reaches the
 // dead fourth lanes. The same bits as the scalar loop.
+// The right-hand side's row: x_k = b / 2 in x, y and z, and 0 in the dead fourth
+// lane (the substitution reads all four).
+inline void store_half3(float* xk, __m128 b) {
+  const __m128 lanes3 = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0));
+  _mm_store_ps(xk, _mm_and_ps(_mm_mul_ps(_mm_set1_ps(0.5f), b), lanes3));
+}
+
 struct FrameColumns {
   __m128 c0, c1, c2;  // columns of M - I, lane 3 unused
   explicit FrameColumns(const Mat3<float>& mk) {
@@ -509,7 +516,6 @@ struct FrameColumns {
 template <bool Weighted>
 void rhs4_impl(const RoiSolve<float>& s, GuardInputs<float>& g) {
   g.edge2 = std::max(g.edge2, s.edge2);
-  const __m128 lanes3 = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0));
   for (uint32_t k = 0; k < s.nf; ++k) {
     __m128 b = _mm_setzero_ps(), sum = _mm_setzero_ps();
     for (uint32_t e = s.adj_begin[k]; e < s.adj_begin[k + 1]; ++e) {
@@ -525,8 +531,7 @@ void rhs4_impl(const RoiSolve<float>& s, GuardInputs<float>& g) {
     }
     const Mat3<float>& mk = s.m[k];
     g.deviation2 = std::max(g.deviation2, deviation2(mk));
-    b = _mm_sub_ps(b, FrameColumns(mk).times(sum));
-    _mm_store_ps(s.x + 4 * size_t(k), _mm_and_ps(_mm_mul_ps(_mm_set1_ps(0.5f), b), lanes3));
+    store_half3(s.x + 4 * size_t(k), _mm_sub_ps(b, FrameColumns(mk).times(sum)));
   }
 }
 #endif
@@ -702,7 +707,6 @@ void rhs_linear(const Asset* a, const RoiSolve<T>& s, const CompactBasis<T>& c, 
   if constexpr (sizeof(T) == 4) {
     __m128 dc[3];  // D's columns
     for (int j = 0; j < 3; ++j) dc[j] = _mm_setr_ps(c.d[j], c.d[3 + j], c.d[6 + j], 0.0f);
-    const __m128 lanes3 = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0)), half = _mm_set1_ps(0.5f);
     for (uint32_t k = 0; k < s.nf; ++k) {
       const float* vk = sums + 4 * size_t(k);
       __m128 b = _mm_setzero_ps();
@@ -718,7 +722,7 @@ void rhs_linear(const Asset* a, const RoiSolve<T>& s, const CompactBasis<T>& c, 
       __m128 t = _mm_mul_ps(dc[0], _mm_shuffle_ps(v, v, _MM_SHUFFLE(0, 0, 0, 0)));
       t = _mm_add_ps(t, _mm_mul_ps(dc[1], _mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 1, 1, 1))));
       t = _mm_add_ps(t, _mm_mul_ps(dc[2], _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 2, 2, 2))));
-      _mm_store_ps(x + 4 * size_t(k), _mm_and_ps(_mm_mul_ps(half, _mm_sub_ps(b, t)), lanes3));
+      store_half3(x + 4 * size_t(k), _mm_sub_ps(b, t));
     }
     return;
   }
