@@ -855,7 +855,9 @@ RoiSolve<T> roi_rhs(const PoseJob& job, uint32_t roi_index, const Layout& layout
   if (compact_frames(job, s, normalize)) {
     const CompactBasis<T> basis = compact_basis(s, normalize);
     constrain(s, g, false);
-    if (!normalize) {  // the neighbour sums are the loader's (rhs_linear)
+    // Not normalized, or A = I exactly (a translation: every M_i is I, and normalizing
+    // it changes only its rounding): the neighbour sums are the loader's (rhs_linear).
+    if (!normalize || std::all_of(basis.d, basis.d + 9, [](T d) { return d == T(0); })) {
       rhs_linear(job.asset, s, basis, g);
       return s;
     }

@@ -107,3 +107,24 @@ TEST_CASE("frame paths: one handle (compact path) poses as two handles with its 
     }
   }
 }
+
+// A translation (A = I exactly) makes every frame transform I, normalized or not:
+// with Normalize::automatic it takes the unnormalized path (the loader's edge sums),
+// so the two settings pose the same bits; and the result is the reference solver's.
+TEST_CASE("frame paths: a translated handle poses the same bits normalized or not, and as the reference") {
+  for (const offline::LaplacianWeights weights : {offline::LaplacianWeights::uniform, offline::LaplacianWeights::cotangent}) {
+    const Pair p = bake_pair(offline::Precision::single, weights);
+    const float identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, t[3] = {0.3f, -0.1f, 0.05f};
+    const std::vector<HandleTransform> shift = {transform_matrix(identity, t)};
+    std::vector<Eigen::Vector3d> n_auto, n_never;
+    const auto x_auto = pose(p.one.asset.get(), shift, Blend::linear, Normalize::automatic, &n_auto);
+    const auto x_never = pose(p.one.asset.get(), shift, Blend::linear, Normalize::never, &n_never);
+    CHECK(x_auto == x_never);
+    CHECK(n_auto == n_never);
+    const double diag = offline::bounding_box_diagonal(p.one.mesh.positions);
+    const double err = max_distance(x_auto, reference_pose(p.one, offline::encode(p.one.mesh, p.one.topology), shift, false)) / diag;
+    MESSAGE("translated handle: max |runtime - reference| = " << err << " x bbox diagonal");
+    CHECK(err <= 1e-5);
+    CHECK(max_distance(x_auto, p.one.mesh.positions) / diag > 0.05);
+  }
+}
