@@ -702,8 +702,9 @@ void fill_rest_edges(const Asset& a, T* out) {
 // The sizes reserved from peek_counts() are checked against the parsed counts
 // before anything is written.
 // Bytes of the frame tables for `c`: the per-ROI guard edge (one scalar a ROI),
-// then from 64-byte boundaries the dirty faces' corner slots (3 u32 a face) and
-// finish()'s order tables (finish_order.hpp).
+// then from 64-byte boundaries the linear edge sums (4 scalars a free vertex,
+// reserved for every ROI's, written for the one-handle ROIs'), the dirty faces'
+// corner slots (3 u32 a face) and finish()'s order tables (finish_order.hpp).
 size_t roi_edge2_bytes(const Counts& c, uint32_t scalar_size) { return align_up(size_t(c.roi_count) * scalar_size, 64); }
 size_t linear_edge_sum_bytes(const Counts& c, uint32_t scalar_size) { return align_up(4 * size_t(c.free_total) * scalar_size, 64); }
 size_t dirty_corner_bytes(const Counts& c) { return align_up(3 * size_t(c.dirty_face_count) * sizeof(uint32_t), 64); }
@@ -785,7 +786,8 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   const Allocator alloc = resolve(allocator);
 
   // One allocation: [Asset | file bytes | float rest positions (double assets) |
-  // rest edges | supernode partition | frame tables: per-ROI guard edge, dirty-face corners].
+  // rest edges | supernode partition | frame tables: per-ROI guard edge, linear edge
+  // sums, dirty-face corners, finish()'s order].
   const size_t head = align_up(sizeof(Asset), 64);
   const size_t file_part = align_up(size, 64);
   // Double assets get a float copy of the rest positions; its size is only known
@@ -804,7 +806,8 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   // ROI, so counts beyond its size are refused by parse(): reserve nothing for them
   // (no huge allocation from a corrupt count).
   // Likewise every count finish()'s order tables are sized by indexes a section of at
-  // least 4 bytes an item (RPOS, RMAP, RVMP, DVTX).
+  // least 4 bytes an item (RPOS, RMAP, RVMP, DVTX); the linear edge sums are sized
+  // by the free vertices, which have an FCOL word each.
   const bool frame_counts_fit = peeked.dirty_face_count <= size / 4 && peeked.roi_count <= size &&
                                 peeked.vertex_count <= size / 4 && peeked.render_vertex_count <= size / 4 &&
                                 peeked.region_vertex_total <= size / 4 && peeked.dirty_vertex_count <= size / 4 &&
