@@ -691,9 +691,10 @@ void rhs_compact(const Asset* a, const RoiSolve<T>& s, const CompactBasis<T>& c,
 // sums v_k are rest-only: the loader's linear_edge_sums (asset_loader.cpp) holds them.
 // The frame reads v_k and walks only the rows that have a constrained neighbour:
 //   x_k = 1/2 (c_k - D v_k),  c_k = sum_{j fixed or handle} 2 w_kj x_j.
-// The same bits as rhs_compact: there u = +0 (every term (+0) e), so P u put only +0
-// ahead of D v in t, which can turn t = -0 into +0 and nothing else; and c_k - t is
-// then the same, since c_k is a sum that starts at +0 and so is never -0.
+// The same bits as rhs_compact: there u = +0 (each of its terms is +0 times an edge),
+// so P u put only +0 ahead of D v in t, which can turn t = -0 into +0 and nothing
+// else; and c_k - t is then the same, since c_k is a sum that starts at +0 and so is
+// never -0.
 // The guard's frame deviation is blend_compact's raw one, max w^2 <D, D>.
 template <class T>
 void rhs_linear(const Asset* a, const RoiSolve<T>& s, const CompactBasis<T>& c, GuardInputs<T>& g) {
