@@ -323,8 +323,8 @@ int main(int argc, char** argv) {
   const double bandwidth = read_bandwidth();
   std::printf("single-core streaming read bandwidth: %.1f GB/s; supernodal substitution built for %s (CSC rows: %s)\n\n",
               bandwidth / 1e9, detail::solve4_supernodal_name(detail::solve4_supernodal_for_cpu()), detail::kSolveSimd);
-  std::printf("| case | order | ROI vertices | free | factor nnz | asset B/ROI vertex | bake ms | lrc frame ms (1 rigid handle, linear, normalized) | lrc frame ms, no normalization | Eigen two-factor ms (no normalization) | ratio | lrc solve ms | bytes bound ms | solve / bound |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| case | order | ROI vertices | free | factor nnz | asset B/ROI vertex | bake ms | lrc frame ms (1 rigid handle, linear, normalized) | lrc frame ms, no normalization | Eigen two-factor ms (no normalization) | ratio | ratio, normalized | lrc solve ms | bytes bound ms | solve / bound |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<std::string> widths, sweeps;  // per case, the width histogram and the --widths sweep, printed after the table
   const float axis[3] = {1, 0, 0};
   HandleTransform h = transform_axis_angle(axis, 1.0f);
@@ -414,28 +414,32 @@ int main(int argc, char** argv) {
       for (Variant& v : variants) bodies.push_back([&body, &v] { body(v); });
       return interleaved_medians_ms(frames, bodies);
     };
-    const std::vector<double> frame_ms = timed([](Variant& v) { v.job.normalize = Normalize::automatic, v.job.run(); });
-    // The raw frame in the same rounds as Eigen's two-factor frame: each variant's ratio
+    // Both frames in the same rounds as Eigen's two-factor frame: each variant's ratio
     // is the median over the rounds of its round's median / Eigen's frame in that round,
-    // so that a change of machine speed during the run cancels out of it.
-    std::vector<std::function<void()>> raw_bodies;
-    for (Variant& v : variants) raw_bodies.push_back([&v] { v.job.normalize = Normalize::never, v.job.run(); });
-    if (two_factor) raw_bodies.push_back([&] { (*two_factor)(); });
-    const auto raw_rounds = interleaved_rounds_ms(frames, raw_bodies, two_factor ? 1 : 0);
-    std::vector<double> frame_raw_ms, ratio;
-    for (size_t o = 0; o < variants.size(); ++o) {
+    // so that a change of machine speed during the run cancels out of it. The bench's
+    // ratio is the raw one (Eigen's frame does not normalize); the normalized one is
+    // printed beside it, since the raw frame's right-hand side has a shortcut
+    // (rhs_linear: its neighbour sums are the loader's) that the normalized one has not.
+    std::vector<std::function<void()>> frame_bodies;
+    for (Variant& v : variants) frame_bodies.push_back([&v] { v.job.normalize = Normalize::automatic, v.job.run(); });
+    for (Variant& v : variants) frame_bodies.push_back([&v] { v.job.normalize = Normalize::never, v.job.run(); });
+    if (two_factor) frame_bodies.push_back([&] { (*two_factor)(); });
+    const auto rounds = interleaved_rounds_ms(frames, frame_bodies, two_factor ? 1 : 0);
+    std::vector<double> frame_ms, frame_raw_ms, ratio_normalized, ratio;
+    for (size_t b = 0; b < 2 * variants.size(); ++b) {
       std::vector<double> all, ratios;
-      for (size_t r = 0; r < raw_rounds[o].size(); ++r) {
-        all.insert(all.end(), raw_rounds[o][r].begin(), raw_rounds[o][r].end());
-        if (two_factor) ratios.push_back(median(raw_rounds[o][r]) / raw_rounds.back()[r][0]);
+      for (size_t r = 0; r < rounds[b].size(); ++r) {
+        all.insert(all.end(), rounds[b][r].begin(), rounds[b][r].end());
+        if (two_factor) ratios.push_back(median(rounds[b][r]) / rounds.back()[r][0]);
       }
-      frame_raw_ms.push_back(median(std::move(all)));
-      ratio.push_back(two_factor ? median(std::move(ratios)) : std::nan(""));
+      const bool raw = b >= variants.size();
+      (raw ? frame_raw_ms : frame_ms).push_back(median(std::move(all)));
+      (raw ? ratio : ratio_normalized).push_back(two_factor ? median(std::move(ratios)) : std::nan(""));
     }
     double eigen_ms = std::nan("");
     if (two_factor) {
       std::vector<double> all;
-      for (const std::vector<double>& round : raw_rounds.back()) all.push_back(round[0]);
+      for (const std::vector<double>& round : rounds.back()) all.push_back(round[0]);
       eigen_ms = median(std::move(all));
     }
     // The solve alone, on the same factor arrays the job uses.
@@ -479,9 +483,10 @@ int main(int argc, char** argv) {
       const RoiBakeStats& st = v.baked.rois[0];
       const double bound_ms = 2 * solve_bytes(*v.asset) / bandwidth * 1e3;  // both passes stream the factor
       if (o % per == 1) widths.push_back(c.name + ", " + orderings[o / per].name + ": " + width_histogram(*v.asset));
-      std::printf("| %s | %s | %zu | %zu | %zu | %.0f | %.1f | %.3f | %.3f | %.2f | %.3f | %.3f | %.3f | %.2f |\n", c.name.c_str(),
-                  v.name.c_str(), st.vertices, st.free, st.factor_nonzeros, double(st.bytes) / double(st.vertices), v.bake_ms, frame_ms[o],
-                  frame_raw_ms[o], eigen_ms, ratio[o], solve_ms[o], bound_ms, solve_ms[o] / bound_ms);
+      std::printf("| %s | %s | %zu | %zu | %zu | %.0f | %.1f | %.3f | %.3f | %.2f | %.3f | %.3f | %.3f | %.3f | %.2f |\n",
+                  c.name.c_str(), v.name.c_str(), st.vertices, st.free, st.factor_nonzeros, double(st.bytes) / double(st.vertices),
+                  v.bake_ms, frame_ms[o], frame_raw_ms[o], eigen_ms, ratio[o], ratio_normalized[o], solve_ms[o], bound_ms,
+                  solve_ms[o] / bound_ms);
       std::fflush(stdout);
       std::free(v.x);
       std::free(v.ws);
@@ -489,7 +494,8 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("\nratio = lrc frame without normalization / Eigen two-factor frame without normalization, timed in the same "
-              "rounds (10 lrc frames, then one Eigen frame): the median over the rounds of each round's ratio.\n");
+              "rounds (10 frames of each lrc variant, normalized and not, then one Eigen frame): the median over the rounds of "
+              "each round's ratio. ratio, normalized: the normalized lrc frame over the same Eigen frame.\n");
   std::printf("CSC: each column its own run (lrc solve: cholesky_solve4); supernodal: the loader's partition, runs of at most %u "
               "columns (cholesky_solve4_supernodal). bytes bound: the 64-byte lines of the factor arrays that kernel reads, twice.\n",
               detail::kMaxSupernodeWidth);
