@@ -479,13 +479,6 @@ void rhs_impl(const RoiSolve<T>& s, GuardInputs<T>& g) {
 }
 
 #if defined(LRC_FRAME_SSE)
-// rhs_impl<float> in SSE2, one lane per coordinate (the form every skinned frame and
-// every refinement iteration runs). The columns of M - I come from three unaligned
-// row loads and six shuffles, so (M - I) d is c0 d0 + c1 d1 + c2 d2, lane i exactly
-// the scalar's ((m_i0 - [i = 0]) d0 + m_i1 d1) + m_i2 d2 (subtracting 0 off the
-// diagonal changes no bit). The rest edge is one 16-byte load whose fourth lane
-// (the next edge's x; the loader pads the table by one scalar) only reaches the
-// dead fourth lanes. The same bits as the scalar loop.
 // The right-hand side's row: x_k = b / 2 in x, y and z, and 0 in the dead fourth
 // lane (the substitution reads all four).
 inline void store_half3(float* xk, __m128 b) {
@@ -493,8 +486,16 @@ inline void store_half3(float* xk, __m128 b) {
   _mm_store_ps(xk, _mm_and_ps(_mm_mul_ps(_mm_set1_ps(0.5f), b), lanes3));
 }
 
+// rhs_impl<float> in SSE2, one lane per coordinate (the form every skinned frame and
+// every refinement iteration runs). The columns of M - I come from three unaligned
+// row loads and six shuffles, so (M - I) d is c0 d0 + c1 d1 + c2 d2, lane i exactly
+// the scalar's ((m_i0 - [i = 0]) d0 + m_i1 d1) + m_i2 d2 (subtracting 0 off the
+// diagonal changes no bit). The rest edge is one 16-byte load whose fourth lane
+// (the next edge's x; the loader pads the table by one scalar) only reaches the
+// dead fourth lanes. The same bits as the scalar loop.
 struct FrameColumns {
   __m128 c0, c1, c2;  // columns of M - I, lane 3 unused
+  FrameColumns() = default;
   explicit FrameColumns(const Mat3<float>& mk) {
     const float* m = mk.m;
     const __m128 r0 = _mm_loadu_ps(m), r1 = _mm_loadu_ps(m + 3), r2 = _mm_loadu_ps(m + 5);  // m0-3, m3-6, m5-8
@@ -505,7 +506,13 @@ struct FrameColumns {
     c1 = _mm_sub_ps(_mm_shuffle_ps(t1, r2, _MM_SHUFFLE(2, 2, 2, 0)), _mm_setr_ps(0, 1, 0, 0));  // m1 m4 m7
     c2 = _mm_sub_ps(_mm_shuffle_ps(t2, t2, _MM_SHUFFLE(3, 3, 2, 0)), _mm_setr_ps(0, 0, 1, 0));  // m2 m5 m8
   }
-  __m128 times(__m128 d) const {  // (M - I) d
+  // The columns of a row-major m itself (no I taken off): rhs_linear's D.
+  static FrameColumns of(const float m[9]) {
+    FrameColumns f;
+    f.c0 = _mm_setr_ps(m[0], m[3], m[6], 0.0f), f.c1 = _mm_setr_ps(m[1], m[4], m[7], 0.0f), f.c2 = _mm_setr_ps(m[2], m[5], m[8], 0.0f);
+    return f;
+  }
+  __m128 times(__m128 d) const {  // (M - I) d, or m d
     const __m128 p0 = _mm_mul_ps(c0, _mm_shuffle_ps(d, d, _MM_SHUFFLE(0, 0, 0, 0)));
     const __m128 p1 = _mm_mul_ps(c1, _mm_shuffle_ps(d, d, _MM_SHUFFLE(1, 1, 1, 1)));
     const __m128 p2 = _mm_mul_ps(c2, _mm_shuffle_ps(d, d, _MM_SHUFFLE(2, 2, 2, 2)));
@@ -706,8 +713,7 @@ void rhs_linear(const Asset* a, const RoiSolve<T>& s, const CompactBasis<T>& c, 
   T* x = s.x;
 #if defined(LRC_FRAME_SSE)
   if constexpr (sizeof(T) == 4) {
-    __m128 dc[3];  // D's columns
-    for (int j = 0; j < 3; ++j) dc[j] = _mm_setr_ps(c.d[j], c.d[3 + j], c.d[6 + j], 0.0f);
+    const FrameColumns d = FrameColumns::of(c.d);
     for (uint32_t k = 0; k < s.nf; ++k) {
       const float* vk = sums + 4 * size_t(k);
       __m128 b = _mm_setzero_ps();
@@ -719,11 +725,7 @@ void rhs_linear(const Asset* a, const RoiSolve<T>& s, const CompactBasis<T>& c, 
           b = _mm_add_ps(b, _mm_mul_ps(_mm_set1_ps(w2), _mm_load_ps(x + 4 * size_t(j))));
         }
       }
-      const __m128 v = _mm_load_ps(vk);
-      __m128 t = _mm_mul_ps(dc[0], _mm_shuffle_ps(v, v, _MM_SHUFFLE(0, 0, 0, 0)));
-      t = _mm_add_ps(t, _mm_mul_ps(dc[1], _mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 1, 1, 1))));
-      t = _mm_add_ps(t, _mm_mul_ps(dc[2], _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 2, 2, 2))));
-      store_half3(x + 4 * size_t(k), _mm_sub_ps(b, t));
+      store_half3(x + 4 * size_t(k), _mm_sub_ps(b, d.times(_mm_load_ps(vk))));  // D v: (d0 v0 + d1 v1) + d2 v2
     }
     return;
   }
