@@ -339,6 +339,7 @@ bool AssetScene::setup_skinning(const SceneOptions& options, std::string& error)
   locals_ = rest_locals_;
   joint_worlds_.assign(16 * size_t(joint_count), 0.0f);
   rotation_vectors_.assign(3 * size_t(joint_count), 0.0f);
+  unwrap_.assign(3 * size_t(joint_count), 0.0f);
   skin_workspace_ = ::operator new(skin_workspace_size_, std::align_val_t(lrc::kWorkspaceAlignment));
 
   // Stripes around the skinned arm's bone (along z, through the rest centroid) make
@@ -421,7 +422,9 @@ void AssetScene::animate_skeleton(float t) {
   std::copy(rest_locals_.begin(), rest_locals_.end(), locals_.begin());
   animate_status_ = lrc::Status::ok;
   if (clip_ >= 0) {
+    const float previous = clip_time_;
     clip_time_ = clip_duration_ > 0.0f ? std::fmod(t, clip_duration_) : 0.0f;
+    if (clip_time_ < previous) std::fill(unwrap_.begin(), unwrap_.end(), 0.0f);  // looped: the clip starts over
     animate_status_ = lrc::sample_animation(asset_, uint32_t(clip_), clip_time_, locals_.data(), locals_.size());
   } else {
     clip_time_ = t;
@@ -439,7 +442,8 @@ void AssetScene::animate_skeleton(float t) {
   }
   if (animate_status_ == lrc::Status::ok)
     animate_status_ = lrc::handle_transforms_from_joints(asset_, locals_.data(), locals_.size(), joint_worlds_.data(),
-                                                         rotation_vectors_.data(), transforms_.data(), transforms_.size());
+                                                         rotation_vectors_.data(), transforms_.data(), transforms_.size(),
+                                                         unwrap_.data());
   for (size_t i = 0; i < handles.size(); ++i) {
     HandleState& h = handles[i];
     if (h.dragged) {

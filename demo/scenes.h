@@ -159,6 +159,9 @@ class AssetScene final : public Scene {
   std::vector<lrc::JointLocal> rest_locals_, locals_;
   std::vector<glm::vec3> bone_axis_;  // procedural motion: each moved joint's twist axis (local), else 0
   std::vector<float> joint_worlds_, rotation_vectors_;
+  // handle_transforms_from_joints' unwrap state, carried frame to frame (zeros: rest;
+  // reset when the clip starts over), so joints turn as the motion turns them.
+  std::vector<float> unwrap_;
   void* skin_workspace_ = nullptr;  // skin_workspace_size() bytes, 64-byte aligned
   size_t skin_workspace_size_ = 0;
   lrc::Status animate_status_ = lrc::Status::ok;  // the last animate()'s runtime calls

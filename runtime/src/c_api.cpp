@@ -292,6 +292,13 @@ lrc_status lrc_handle_transforms_from_joints(const lrc_asset* a, const lrc_joint
   return to_c(lrc::handle_transforms_from_joints(from_c(a), reinterpret_cast<const lrc::JointLocal*>(locals), joint_count, world_out,
                                                  rotation_vectors_out, reinterpret_cast<lrc::HandleTransform*>(handles), handle_count));
 }
+lrc_status lrc_handle_transforms_from_joints_unwrap(const lrc_asset* a, const lrc_joint_local* locals, size_t joint_count,
+                                                    float* world_out, float* rotation_vectors_out, lrc_handle_transform* handles,
+                                                    size_t handle_count, float* unwrap) {
+  return to_c(lrc::handle_transforms_from_joints(from_c(a), reinterpret_cast<const lrc::JointLocal*>(locals), joint_count, world_out,
+                                                 rotation_vectors_out, reinterpret_cast<lrc::HandleTransform*>(handles), handle_count,
+                                                 unwrap));
+}
 uint32_t lrc_asset_animation_count(const lrc_asset* a) { return lrc::asset_animation_count(from_c(a)); }
 lrc_status lrc_asset_animation_info(const lrc_asset* a, uint32_t clip, lrc_animation_info* out) {
   return to_c(lrc::asset_animation_info(from_c(a), clip, reinterpret_cast<lrc::AnimationInfo*>(out)));
@@ -305,6 +312,11 @@ lrc_status lrc_skin_linear_blend(const lrc_asset* a, const float* worlds, size_t
                                  const lrc_vertex_output* output) {
   if (!output) return LRC_STATUS_INVALID_ARGUMENT;
   return to_c(lrc::skin_linear_blend(from_c(a), worlds, joint_count, workspace, workspace_size, to_output(*output)));
+}
+lrc_status lrc_skin_dual_quaternion(const lrc_asset* a, const float* worlds, size_t joint_count, void* workspace, size_t workspace_size,
+                                    const lrc_vertex_output* output) {
+  if (!output) return LRC_STATUS_INVALID_ARGUMENT;
+  return to_c(lrc::skin_dual_quaternion(from_c(a), worlds, joint_count, workspace, workspace_size, to_output(*output)));
 }
 
 }  // extern "C"

@@ -12,7 +12,6 @@ namespace lrc {
 namespace {
 
 using detail::Affine;
-constexpr double kTwoPi = 6.283185307179586476925;
 
 bool has_skeleton(const Asset* a) { return a && a->joint_count > 0; }
 
@@ -156,7 +155,7 @@ Status handle_transforms_from_joint_worlds(const Asset* a, const float* worlds, 
 }
 
 Status handle_transforms_from_joints(const Asset* a, const JointLocal* locals, size_t joint_count, float* world_out,
-                                     float* rotation_vectors_out, HandleTransform* handles, size_t handle_count) {
+                                     float* rotation_vectors_out, HandleTransform* handles, size_t handle_count, float* unwrap) {
   Status st = check_common(a, joint_count, handle_count, locals, handles);
   if (st != Status::ok) return st;
   if (!world_out || !rotation_vectors_out) return Status::invalid_argument;
@@ -164,16 +163,28 @@ Status handle_transforms_from_joints(const Asset* a, const JointLocal* locals, s
   if (st != Status::ok) return st;
   for (uint32_t j = 0; j < a->joint_count; ++j)
     if (!world_ok(world_out + 16 * size_t(j))) return Status::bad_transform;  // e.g. a scale chain that underflows
+  for (size_t k = 0; unwrap && k < 3 * size_t(a->joint_count); ++k)
+    if (!(std::fabs(unwrap[k]) <= 1e3f)) return Status::bad_transform;  // NaN, Inf or absurd: a corrupted state
   for (uint32_t j = 0; j < a->joint_count; ++j) {
     const format::JointRecord& rec = a->joints[j];
-    // The local delta after the rest rotation, sign kept: q_rest^-1 q, angle in [0, 2 pi).
+    // The local delta after the rest rotation, q_rest^-1 q, as the rotation vector
+    // nearest the caller's state (the rest pose without one). The quaternion's sign
+    // says nothing: a clip's keys and the node's rest rotation may sit on opposite
+    // hemispheres, so a joint 5 degrees from rest can arrive as a 355-degree delta.
     double q[4] = {locals[j].rotation[0], locals[j].rotation[1], locals[j].rotation[2], locals[j].rotation[3]};
     const double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     for (double& c : q) c /= qn;
     const double rest_inverse[4] = {-rec.rest_rotation[0], -rec.rest_rotation[1], -rec.rest_rotation[2], rec.rest_rotation[3]};
-    double dq[4], local_vector[3];
+    double dq[4], principal[3], local_vector[3], state[3] = {0, 0, 0};
     detail::quat_mul(rest_inverse, q, dq);
-    detail::quat_to_rotation_vector_unwrapped(dq, local_vector);
+    if (dq[3] < 0)
+      for (double& c : dq) c = -c;
+    detail::quat_to_rotation_vector_unwrapped(dq, principal);  // w >= 0: the principal vector, <= 180 degrees
+    if (unwrap)
+      for (int i = 0; i < 3; ++i) state[i] = unwrap[3 * size_t(j) + i];
+    detail::nearest_turn(principal, state, local_vector);
+    if (unwrap)
+      for (int i = 0; i < 3; ++i) unwrap[3 * size_t(j) + i] = float(local_vector[i]);
     // Into world axes (the rest world's rotation), carried by the parent's delta.
     double rest_r[9], estimate[3] = {0, 0, 0}, c[3];
     detail::rotation_part(rest_world(*a, j), rest_r);
@@ -188,23 +199,12 @@ Status handle_transforms_from_joints(const Asset* a, const JointLocal* locals, s
     }
     // The rotation vector of D_j's rotation nearest the estimate: (theta + 2 pi k) n.
     const Affine d = delta(*a, j, world_out);
-    double r[9], v[3];
+    double r[9], v[3], rv[3];
     detail::rotation_part(d, r);
     detail::rotation_matrix_to_vector(r, v);
-    const double theta = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    double n[3];
-    if (theta > 1e-9) {
-      for (int i = 0; i < 3; ++i) n[i] = v[i] / theta;
-    } else {  // the identity: its axis is free, take the estimate's
-      const double e = std::sqrt(estimate[0] * estimate[0] + estimate[1] * estimate[1] + estimate[2] * estimate[2]);
-      for (int i = 0; i < 3; ++i) n[i] = e > 1e-9 ? estimate[i] / e : (i == 0 ? 1.0 : 0.0);
-    }
-    const double along = estimate[0] * n[0] + estimate[1] * n[1] + estimate[2] * n[2];
-    const double k = std::round((along - theta) / kTwoPi);
-    const double angle = theta + kTwoPi * k;
+    detail::nearest_turn(v, estimate, rv);
     float* out = rotation_vectors_out + 3 * size_t(j);
-    double rv[3];
-    for (int i = 0; i < 3; ++i) rv[i] = angle * n[i], out[i] = float(rv[i]);
+    for (int i = 0; i < 3; ++i) out[i] = float(rv[i]);
     if (rec.handle != format::kNoHandle) write_handle(*a, d, rv, handles[rec.handle], rec.handle);
   }
   return Status::ok;
@@ -217,8 +217,11 @@ size_t skin_workspace_size(const Asset* a) {
   return (size_t(a->joint_count) * 24 * sizeof(float) + kWorkspaceAlignment - 1) / kWorkspaceAlignment * kWorkspaceAlignment;
 }
 
-Status skin_linear_blend(const Asset* a, const float* worlds, size_t joint_count, void* workspace, size_t workspace_size,
-                         const VertexOutput& out) {
+namespace {
+
+// The checks skin_linear_blend and skin_dual_quaternion share, in their order.
+Status check_skin_call(const Asset* a, const float* worlds, size_t joint_count, const void* workspace, size_t workspace_size,
+                       const VertexOutput& out) {
   if (!a || !a->skin_begin || !worlds || joint_count != a->joint_count || !workspace || !out.positions) return Status::invalid_argument;
   if (reinterpret_cast<uintptr_t>(workspace) % kWorkspaceAlignment || out.position_stride < 12 || (out.normals && out.normal_stride < 12))
     return Status::invalid_argument;
@@ -226,6 +229,15 @@ Status skin_linear_blend(const Asset* a, const float* worlds, size_t joint_count
   if (out.vertex_count < a->counts->render_vertex_count) return Status::output_too_small;
   for (uint32_t j = 0; j < a->joint_count; ++j)
     if (!world_ok(worlds + 16 * size_t(j))) return Status::bad_transform;
+  return Status::ok;
+}
+
+}  // namespace
+
+Status skin_linear_blend(const Asset* a, const float* worlds, size_t joint_count, void* workspace, size_t workspace_size,
+                         const VertexOutput& out) {
+  const Status st = check_skin_call(a, worlds, joint_count, workspace, workspace_size, out);
+  if (st != Status::ok) return st;
   // Per joint its skinning matrix, 3x4 row-major: W_j IB_j on the bind pose (BIND),
   // else D_j = W_j W_j_rest^-1 on the rest pose (assets baked without BIND).
   const bool bind = a->bind_positions != nullptr;
@@ -274,6 +286,109 @@ Status skin_linear_blend(const Asset* a, const float* worlds, size_t joint_count
       const float inv = len > 0 ? 1.0f / len : 0.0f;
       float* np = reinterpret_cast<float*>(reinterpret_cast<char*>(out.normals) + r * out.normal_stride);
       for (int i = 0; i < 3; ++i) np[i] = nn[i] * inv;
+    }
+  }
+  return Status::ok;
+}
+
+namespace {
+
+// A joint's skinning motion as a unit quaternion q (x, y, z, w), its dual part
+// d = 1/2 (t, 0) q, and its uniform scale, in 16 floats of the skin workspace;
+// floats 8..11 hold the quaternion of its rest-to-pose delta (normal groups).
+constexpr size_t kDqFloats = 16;
+
+void store_dual_quaternion(const Affine& m, float* out) {
+  double r[9], q[4];
+  detail::rotation_part(m, r);
+  detail::rotation_matrix_to_quat(r, q);
+  const double t[4] = {m.m[3], m.m[7], m.m[11], 0};
+  double d[4];
+  detail::quat_mul(t, q, d);
+  for (int k = 0; k < 4; ++k) out[k] = float(q[k]), out[4 + k] = float(0.5 * d[k]);
+  out[12] = float(std::cbrt(detail::linear_det(m)));
+}
+
+// v + 2 q.xyz x (q.xyz x v + q.w v): v turned by the unit quaternion q.
+void rotate_by(const float q[4], const float v[3], float out[3]) {
+  const float c[3] = {q[1] * v[2] - q[2] * v[1] + q[3] * v[0], q[2] * v[0] - q[0] * v[2] + q[3] * v[1],
+                      q[0] * v[1] - q[1] * v[0] + q[3] * v[2]};
+  out[0] = v[0] + 2 * (q[1] * c[2] - q[2] * c[1]);
+  out[1] = v[1] + 2 * (q[2] * c[0] - q[0] * c[2]);
+  out[2] = v[2] + 2 * (q[0] * c[1] - q[1] * c[0]);
+}
+
+}  // namespace
+
+Status skin_dual_quaternion(const Asset* a, const float* worlds, size_t joint_count, void* workspace, size_t workspace_size,
+                            const VertexOutput& out) {
+  const Status st = check_skin_call(a, worlds, joint_count, workspace, workspace_size, out);
+  if (st != Status::ok) return st;
+  static_assert(kDqFloats <= 24, "skin_workspace_size() holds 24 floats per joint");
+  const bool bind = a->bind_positions != nullptr;
+  const bool groups = a->group_count > 0;
+  const bool group_deltas = groups && bind && out.normals;  // rest-space group normals turn by the deltas (as in LBS)
+  float* dq = static_cast<float*>(workspace);
+  for (uint32_t j = 0; j < a->joint_count; ++j) {
+    float* e = dq + kDqFloats * j;
+    store_dual_quaternion(bind ? detail::mul(detail::from_column_major4(worlds + 16 * size_t(j)), detail::from_row_major4(a->joints[j].inverse_bind))
+                               : delta(*a, j, worlds),
+                          e);
+    if (group_deltas) {
+      float g[kDqFloats];
+      store_dual_quaternion(delta(*a, j, worlds), g);
+      for (int k = 0; k < 4; ++k) e[8 + k] = g[k];
+    }
+  }
+  const float* rest = bind ? a->bind_positions : a->rest_positions_f32;
+  const float* rest_normals = bind ? a->bind_normals : a->rest_normals;
+  for (uint32_t r = 0; r < a->counts->render_vertex_count; ++r) {
+    const uint32_t v = a->render_map[r];
+    // Antipodality (Kavan et al. 2008, Sec. 4.1): every joint's quaternion on the
+    // hemisphere of the vertex's strongest joint, so the blend takes the shorter arc.
+    uint32_t strongest = a->skin_begin[v];
+    for (uint32_t e = a->skin_begin[v] + 1; e < a->skin_begin[v + 1]; ++e)
+      if (a->skin_weight[e] > a->skin_weight[strongest]) strongest = e;
+    const float* pivot = dq + kDqFloats * a->skin_joint[strongest];
+    float b[8] = {0, 0, 0, 0, 0, 0, 0, 0}, bn[4] = {0, 0, 0, 0}, scale = 0;
+    for (uint32_t e = a->skin_begin[v]; e < a->skin_begin[v + 1]; ++e) {
+      const float* j = dq + kDqFloats * a->skin_joint[e];
+      const float w = a->skin_weight[e];
+      const float sw = j[0] * pivot[0] + j[1] * pivot[1] + j[2] * pivot[2] + j[3] * pivot[3] < 0 ? -w : w;
+      for (int k = 0; k < 8; ++k) b[k] += sw * j[k];
+      scale += w * j[12];
+      if (group_deltas) {
+        const float gw = j[8] * pivot[8] + j[9] * pivot[9] + j[10] * pivot[10] + j[11] * pivot[11] < 0 ? -w : w;
+        for (int k = 0; k < 4; ++k) bn[k] += gw * j[8 + k];
+      }
+    }
+    // |b0| >= the strongest weight > 0: every term leans towards the pivot's quaternion.
+    const float inv = 1.0f / std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2] + b[3] * b[3]);
+    for (float& c : b) c *= inv;
+    const float* x = rest + 3 * size_t(v);
+    const float xs[3] = {scale * x[0], scale * x[1], scale * x[2]};
+    float turned[3];
+    rotate_by(b, xs, turned);
+    // Translation 2 (w0 ve - we v0 + v0 x ve) of the normalized dual quaternion.
+    const float t[3] = {2 * (b[3] * b[4] - b[7] * b[0] + b[1] * b[6] - b[2] * b[5]),
+                        2 * (b[3] * b[5] - b[7] * b[1] + b[2] * b[4] - b[0] * b[6]),
+                        2 * (b[3] * b[6] - b[7] * b[2] + b[0] * b[5] - b[1] * b[4])};
+    float* p = reinterpret_cast<float*>(reinterpret_cast<char*>(out.positions) + r * out.position_stride);
+    for (int i = 0; i < 3; ++i) p[i] = turned[i] + t[i];
+    if (out.normals) {
+      const float* nr = groups ? a->group_rest_normals + 3 * size_t(a->normal_group[r]) : rest_normals + 3 * size_t(v);
+      float nn[3];
+      if (group_deltas) {
+        const float gi = 1.0f / std::sqrt(bn[0] * bn[0] + bn[1] * bn[1] + bn[2] * bn[2] + bn[3] * bn[3]);
+        for (float& c : bn) c *= gi;
+        rotate_by(bn, nr, nn);
+      } else {
+        rotate_by(b, nr, nn);
+      }
+      const float len = std::sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+      const float il = len > 0 ? 1.0f / len : 0.0f;
+      float* np = reinterpret_cast<float*>(reinterpret_cast<char*>(out.normals) + r * out.normal_stride);
+      for (int i = 0; i < 3; ++i) np[i] = nn[i] * il;
     }
   }
   return Status::ok;

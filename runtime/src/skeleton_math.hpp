@@ -106,10 +106,27 @@ inline void quat_to_rotation_vector_unwrapped(const double q[4], double out[3]) 
   for (int k = 0; k < 3; ++k) out[k] = q[k] / v * angle;
 }
 
-// Principal rotation vector (angle in [0, pi]) of a 3x3 rotation given row-major
-// as r[3 * i + j]; tolerant of slight non-orthogonality (Shepperd's method).
-inline void rotation_matrix_to_vector(const double r[9], double out[3]) {
-  double q[4];
+// Among the rotation vectors of one rotation, (theta + 2 pi k) n for the principal
+// vector v = theta n (theta in [0, pi]) and every integer k, the one nearest
+// `estimate`. For the identity (theta ~ 0) the axis is free: the estimate's.
+inline void nearest_turn(const double v[3], const double estimate[3], double out[3]) {
+  constexpr double kTwoPi = 6.283185307179586476925;
+  const double theta = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  double n[3];
+  if (theta > 1e-9) {
+    for (int i = 0; i < 3; ++i) n[i] = v[i] / theta;
+  } else {
+    const double e = std::sqrt(estimate[0] * estimate[0] + estimate[1] * estimate[1] + estimate[2] * estimate[2]);
+    for (int i = 0; i < 3; ++i) n[i] = e > 1e-9 ? estimate[i] / e : (i == 0 ? 1.0 : 0.0);
+  }
+  const double along = estimate[0] * n[0] + estimate[1] * n[1] + estimate[2] * n[2];
+  const double angle = theta + kTwoPi * std::round((along - theta) / kTwoPi);
+  for (int i = 0; i < 3; ++i) out[i] = angle * n[i];
+}
+
+// Unit quaternion (x, y, z, w), w >= 0, of a 3x3 rotation given row-major as
+// r[3 * i + j]; tolerant of slight non-orthogonality (Shepperd's method).
+inline void rotation_matrix_to_quat(const double r[9], double q[4]) {
   const double tr = r[0] + r[4] + r[8];
   if (tr > r[0] && tr > r[4] && tr > r[8]) {
     const double s = std::sqrt(1.0 + tr) * 2;
@@ -125,9 +142,15 @@ inline void rotation_matrix_to_vector(const double r[9], double out[3]) {
     q[3] = (r[3] - r[1]) / s, q[0] = (r[2] + r[6]) / s, q[1] = (r[5] + r[7]) / s, q[2] = 0.25 * s;
   }
   const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  for (double& c : q) c /= n;
+  for (int k = 0; k < 4; ++k) q[k] /= n;
   if (q[3] < 0)
-    for (double& c : q) c = -c;
+    for (int k = 0; k < 4; ++k) q[k] = -q[k];
+}
+
+// Principal rotation vector (angle in [0, pi]) of a 3x3 rotation (as above).
+inline void rotation_matrix_to_vector(const double r[9], double out[3]) {
+  double q[4];
+  rotation_matrix_to_quat(r, q);
   quat_to_rotation_vector_unwrapped(q, out);
 }
 

@@ -21,4 +21,14 @@ inline void rotate_joint_local(JointLocal& local, double ax, double ay, double a
   local.rotation[3] = float(a[3] * r[3] - a[0] * r[0] - a[1] * r[1] - a[2] * r[2]);
 }
 
+// The turn such an edit means, added to the joint's unwrap state (3 floats, the local
+// rotation vector handle_transforms_from_joints reads the joint nearest to): exact for
+// edits about one axis, and what lets one edit say 270 degrees rather than -90.
+inline void add_joint_turn(float unwrap[3], double ax, double ay, double az, double degrees) {
+  const double n = std::sqrt(ax * ax + ay * ay + az * az), angle = degrees * 3.14159265358979323846 / 180.0;
+  unwrap[0] = float(unwrap[0] + ax / n * angle);
+  unwrap[1] = float(unwrap[1] + ay / n * angle);
+  unwrap[2] = float(unwrap[2] + az / n * angle);
+}
+
 }  // namespace lrc::tools

@@ -31,7 +31,7 @@ const char* kUsage =
     "                [--normalize auto|never|always] [--refine | --iterations N] [--repeat N]\n"
     "                -o OUT.obj|OUT.ply | --source SOURCE.glb|SOURCE.gltf -o OUT.glb|OUT.gltf\n"
     "                [--instances N [--threads T] [--batch]] [--joint NAME --rotate ax,ay,az,deg]...\n"
-    "                [--skinning lrc|lbs] [--animation CLIP --time T]\n"
+    "                [--skinning lrc|lbs|dqs] [--animation CLIP --time T]\n"
     "       lrc-pose --help | --version\n"
     "-o by extension: .obj (welded vertices v, per render vertex vt (UV set 0, when baked) and vn, faces\n"
     "f v/vt/vn in render topology: seams and hard edges stay split), .ply (binary little-endian, one vertex\n"
@@ -54,8 +54,10 @@ const char* kUsage =
     "--blend defaults to rotation then). Several --joint flags compose, in order. --handle edits\n"
     "given as well override the joints' transforms for those handles. With no --handle and no --joint\n"
     "the output is the rest pose. --skinning lbs: linear blend skinning of the same joint pose (the\n"
-    "asset's skin weights) instead of lrc, for comparison. --animation CLIP --time T: the joints take\n"
-    "the baked clip's pose at T seconds (held at the ends), then the --joint edits apply on top.\n";
+    "asset's skin weights) instead of lrc, for comparison; --skinning dqs: dual quaternion skinning\n"
+    "(lrc::skin_dual_quaternion) of it. --animation CLIP --time T: the joints take the baked clip's\n"
+    "pose at T seconds (held at the ends), the clip played from its start at 60 fps so that joints are\n"
+    "read as the motion turns them; then the --joint edits apply on top.\n";
 
 [[noreturn]] void die(const std::string& message) {
   std::fprintf(stderr, "lrc-pose: %s\n", message.c_str());
@@ -124,7 +126,7 @@ int main(int argc, char** argv) {
   std::vector<Edit> edits;
   std::vector<JointEdit> joint_edits;
   bool last_is_joint = false;  // the target of the next --rotate
-  bool blend_given = false, lbs = false;
+  bool blend_given = false, lbs = false, dqs = false;  // lbs: a classic skinning (dqs: dual quaternion), not lrc
   std::string animation;
   double animation_time = std::nan("");
   lrc::Blend blend = lrc::Blend::linear;
@@ -171,9 +173,9 @@ int main(int argc, char** argv) {
       animation_time = numbers(value(), 1, "--time")[0];
     } else if (a == "--skinning") {
       const std::string k = value();
-      if (k == "lbs") lbs = true;
-      else if (k == "lrc") lbs = false;
-      else die("usage: --skinning must be lrc or lbs, not \"" + k + "\"");
+      if (k == "lbs" || k == "dqs") lbs = true, dqs = k == "dqs";
+      else if (k == "lrc") lbs = dqs = false;
+      else die("usage: --skinning must be lrc, lbs or dqs, not \"" + k + "\"");
     } else if (a == "--rotate") {
       const std::string text = value();
       const auto v = numbers(text, 4, "--rotate");
@@ -285,6 +287,7 @@ int main(int argc, char** argv) {
   const uint32_t joint_count = lrc::asset_joint_count(asset);
   std::vector<lrc::JointLocal> locals(joint_count);
   std::vector<float> joint_worlds(16 * size_t(joint_count)), rotation_vectors(3 * size_t(joint_count));
+  std::vector<float> unwrap(3 * size_t(joint_count));  // handle_transforms_from_joints' state, from rest
   if (animation.empty() != std::isnan(animation_time)) die("usage: --animation CLIP and --time T go together");
   if (!joint_edits.empty() || lbs || !animation.empty()) {
     if (joint_count == 0)
@@ -301,8 +304,24 @@ int main(int argc, char** argv) {
         }
         die("no animation \"" + animation + "\" in " + asset_path + (known.empty() ? " (it has none)" : " (it has: " + known + ")"));
       }
-      const lrc::Status as = lrc::sample_animation(asset, uint32_t(clip), float(animation_time), locals.data(), locals.size());
-      if (as != lrc::Status::ok) die(std::string("animation sampling failed: ") + lrc::status_message(as));
+      // Played from its start at 60 fps or finer up to T (held past the end), the
+      // unwrap state carried frame to frame as a game plays it, so a joint the clip
+      // turns past 180 degrees is read so and one near rest stays near rest.
+      lrc::AnimationInfo info;
+      lrc::asset_animation_info(asset, uint32_t(clip), &info);
+      const double played = std::min(animation_time, double(info.duration));
+      const uint32_t steps = played > 0 ? uint32_t(std::ceil(played * 60)) : 0;
+      std::vector<lrc::HandleTransform> scratch(transforms.size());
+      for (uint32_t k = 0; k <= steps; ++k) {
+        const double t = k == steps ? animation_time : played * k / steps;
+        lrc::joint_rest_locals(asset, locals.data(), locals.size());
+        const lrc::Status as = lrc::sample_animation(asset, uint32_t(clip), float(t), locals.data(), locals.size());
+        if (as != lrc::Status::ok) die(std::string("animation sampling failed: ") + lrc::status_message(as));
+        if (k == steps) break;
+        const lrc::Status ps = lrc::handle_transforms_from_joints(asset, locals.data(), locals.size(), joint_worlds.data(),
+                                                                  rotation_vectors.data(), scratch.data(), scratch.size(), unwrap.data());
+        if (ps != lrc::Status::ok) die(std::string("joint pose failed at t = ") + std::to_string(t) + ": " + lrc::status_message(ps));
+      }
     }
     for (const JointEdit& e : joint_edits) {
       if (!e.has_rotation) die("usage: --joint " + e.name + " needs a --rotate ax,ay,az,deg");
@@ -317,9 +336,10 @@ int main(int argc, char** argv) {
         die("no joint \"" + e.name + "\" in " + asset_path + " (it has: " + known + ")");
       }
       lrc::tools::rotate_joint_local(locals[size_t(j)], e.axis[0], e.axis[1], e.axis[2], e.degrees);
+      lrc::tools::add_joint_turn(unwrap.data() + 3 * size_t(j), e.axis[0], e.axis[1], e.axis[2], e.degrees);
     }
     const lrc::Status js = lrc::handle_transforms_from_joints(asset, locals.data(), locals.size(), joint_worlds.data(),
-                                                              rotation_vectors.data(), transforms.data(), transforms.size());
+                                                              rotation_vectors.data(), transforms.data(), transforms.size(), unwrap.data());
     if (js != lrc::Status::ok) die(std::string("joint pose failed: ") + lrc::status_message(js));
     if (!blend_given) blend = lrc::Blend::rotation;  // twists beyond 180 degrees need it
   }
@@ -391,9 +411,10 @@ int main(int argc, char** argv) {
     void* skin_workspace = std::aligned_alloc(lrc::kWorkspaceAlignment, skin_size);
     for (int r = 0; r < runs; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
-      const lrc::Status s = lrc::skin_linear_blend(asset, joint_worlds.data(), joint_count, skin_workspace, skin_size, job.output);
+      const lrc::Status s = dqs ? lrc::skin_dual_quaternion(asset, joint_worlds.data(), joint_count, skin_workspace, skin_size, job.output)
+                                : lrc::skin_linear_blend(asset, joint_worlds.data(), joint_count, skin_workspace, skin_size, job.output);
       times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-      if (s != lrc::Status::ok) die(std::string("linear blend skinning failed: ") + lrc::status_message(s));
+      if (s != lrc::Status::ok) die(std::string(dqs ? "dual quaternion" : "linear blend") + " skinning failed: " + lrc::status_message(s));
     }
     std::free(skin_workspace);
   } else if (instances == 1 && threads == 1 && !batch) {

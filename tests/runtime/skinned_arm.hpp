@@ -5,6 +5,8 @@
 #include "joint_rotation.hpp"
 #include "lrc/lrc.hpp"
 #include "lrc/offline/bake.hpp"
+#include "lrc/offline/import.hpp"
+#include "lrc/offline/rig.hpp"
 #include "lrc/offline/procedural.hpp"
 #include "support/pose_buffers.hpp"
 #include "support/pose_harness.hpp"
@@ -81,15 +83,49 @@ inline const BakedArm& arm() {
   return b;
 }
 
-// Caller-side buffers for one skeleton pose: locals, worlds, rotation vectors, handles.
+// skin_linear_blend or skin_dual_quaternion of `worlds` (16 floats per joint), per
+// welded vertex (render vertices mapped back); `normals`, when given, gets the
+// render vertices' normals.
+using SkinMethod = Status (*)(const Asset*, const float*, size_t, void*, size_t, const VertexOutput&);
+inline std::vector<Eigen::Vector3d> skinned_positions(const Asset* asset, SkinMethod method, const std::vector<float>& worlds,
+                                                      std::vector<float>* normals = nullptr) {
+  const uint32_t n = asset_render_vertex_count(asset);
+  std::vector<float> p(3 * size_t(n)), nr(3 * size_t(n));
+  const size_t ws = skin_workspace_size(asset);
+  void* w = std::aligned_alloc(kWorkspaceAlignment, ws);
+  VertexOutput out;
+  out.positions = p.data();
+  out.normals = nr.data();
+  out.vertex_count = n;
+  const Status s = method(asset, worlds.data(), asset_joint_count(asset), w, ws, out);
+  std::free(w);
+  REQUIRE(s == Status::ok);
+  if (normals) *normals = nr;
+  std::vector<Eigen::Vector3d> x(asset_vertex_count(asset));
+  const uint32_t* map = asset_render_to_vertex(asset);
+  for (uint32_t r = 0; r < n; ++r) x[map[r]] = Eigen::Vector3d(p[3 * r], p[3 * r + 1], p[3 * r + 2]);
+  return x;
+}
+
+// A skinned glTF's import baked as `lrc-bake --rig skin` bakes it (the default rig).
+inline std::vector<uint8_t> bake_skin_rig(const offline::ImportedMesh& m) {
+  const offline::Topology topo = offline::build_topology(m.mesh);
+  offline::BakeOptions options;
+  options.rig = &m.rig;
+  return offline::bake_asset(m.mesh, m.render, m.attributes, topo, {offline::rig_from_skin(m.mesh, topo, m.rig)}, options).bytes;
+}
+
+// Caller-side buffers for one skeleton pose: locals, worlds, rotation vectors, handles,
+// and the unwrap state (handle_transforms_from_joints), which rotate() seeds with the
+// turn it means, as lrc-pose's --joint does, so 270 degrees is read as 270.
 struct SkeletonPose {
   const Asset* asset;
   std::vector<JointLocal> locals;
-  std::vector<float> worlds, rotation_vectors;
+  std::vector<float> worlds, rotation_vectors, unwrap;
   std::vector<HandleTransform> handles;
   explicit SkeletonPose(const Asset* a)
       : asset(a), locals(asset_joint_count(a)), worlds(16 * locals.size()), rotation_vectors(3 * locals.size()),
-        handles(asset_handle_count(a)) {
+        unwrap(3 * locals.size()), handles(asset_handle_count(a)) {
     REQUIRE(joint_rest_locals(a, locals.data(), locals.size()) == Status::ok);
   }
   // local rotation = rest rotation * R(axis, degrees), the axis in the joint's frame.
@@ -97,10 +133,11 @@ struct SkeletonPose {
     const int32_t j = find_joint(asset, joint);
     REQUIRE(j >= 0);
     tools::rotate_joint_local(locals[size_t(j)], ax, ay, az, degrees);
+    tools::add_joint_turn(unwrap.data() + 3 * size_t(j), ax, ay, az, degrees);
   }
   Status solve() {
     return handle_transforms_from_joints(asset, locals.data(), locals.size(), worlds.data(), rotation_vectors.data(), handles.data(),
-                                         handles.size());
+                                         handles.size(), unwrap.data());
   }
   std::vector<Eigen::Vector3d> lrc(Blend blend = Blend::rotation, uint32_t iterations = 0) {
     REQUIRE(solve() == Status::ok);
@@ -115,23 +152,11 @@ struct SkeletonPose {
     for (uint32_t r = 0; r < asset_render_vertex_count(asset); ++r) x[map[r]] = Eigen::Vector3d(b.positions[3 * r], b.positions[3 * r + 1], b.positions[3 * r + 2]);
     return x;
   }
-  std::vector<Eigen::Vector3d> lbs() {
+  std::vector<Eigen::Vector3d> lbs() { return skinned(skin_linear_blend); }
+  std::vector<Eigen::Vector3d> dqs() { return skinned(skin_dual_quaternion); }
+  std::vector<Eigen::Vector3d> skinned(SkinMethod method) {
     REQUIRE(solve() == Status::ok);
-    const uint32_t n = asset_render_vertex_count(asset);
-    std::vector<float> p(3 * size_t(n)), nr(3 * size_t(n));
-    const size_t ws = skin_workspace_size(asset);
-    void* w = std::aligned_alloc(kWorkspaceAlignment, ws);
-    VertexOutput out;
-    out.positions = p.data();
-    out.normals = nr.data();
-    out.vertex_count = n;
-    const Status s = skin_linear_blend(asset, worlds.data(), locals.size(), w, ws, out);
-    std::free(w);
-    REQUIRE(s == Status::ok);
-    std::vector<Eigen::Vector3d> x(asset_vertex_count(asset));
-    const uint32_t* map = asset_render_to_vertex(asset);
-    for (uint32_t r = 0; r < n; ++r) x[map[r]] = Eigen::Vector3d(p[3 * r], p[3 * r + 1], p[3 * r + 2]);
-    return x;
+    return skinned_positions(asset, method, worlds);
   }
 };
 

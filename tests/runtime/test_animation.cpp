@@ -10,6 +10,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -73,8 +74,17 @@ TEST_CASE("animation: LINEAR rotation keys slerp, keep the sign past 180 degrees
     REQUIRE(sample_animation(a, 0, time, p.locals.data(), p.locals.size()) == Status::ok);
     CHECK((rotation_of(p.locals[2]) - rotated(rest, z, degrees)).norm() < 1e-5);
   }
-  // At 2 s the clip's pose is the pose "wrist turned 270 degrees about the bone", rotation vector included.
+  // Played to 2 s at 60 fps with the unwrap state carried, the clip's pose is the pose
+  // "wrist turned 270 degrees about the bone", rotation vector included; sampled at 2 s
+  // from rest (a fresh state) it is the rotation nearest rest, -90 degrees.
   REQUIRE(sample_animation(a, 0, 2.0f, p.locals.data(), p.locals.size()) == Status::ok);
+  REQUIRE(p.solve() == Status::ok);
+  CHECK(p.rotation_vectors[8] == doctest::Approx(-0.5 * 3.14159265358979323846).epsilon(1e-5));
+  std::fill(p.unwrap.begin(), p.unwrap.end(), 0.0f);
+  for (int frame = 0; frame <= 120; ++frame) {
+    REQUIRE(sample_animation(a, 0, float(frame) / 60.0f, p.locals.data(), p.locals.size()) == Status::ok);
+    REQUIRE(p.solve() == Status::ok);
+  }
   const std::vector<Eigen::Vector3d> clip = p.lrc();
   CHECK(p.rotation_vectors[8] == doctest::Approx(1.5 * 3.14159265358979323846).epsilon(1e-5));
   SkeletonPose q(a);

@@ -32,6 +32,8 @@ TEST_CASE("lrc-pose: --joint/--rotate poses a skinned asset by joints, --skinnin
   twist.rotate("elbow", 0, 0, 1, 150);
   CHECK(max_distance(run("--joint elbow --rotate 0,0,1,150"), twist.lrc()) < 1e-6);
   CHECK(max_distance(run("--joint elbow --rotate 0,0,1,150 --skinning lbs"), twist.lbs()) < 1e-6);
+  CHECK(max_distance(run("--joint elbow --rotate 0,0,1,150 --skinning dqs"), twist.dqs()) < 1e-6);
+  CHECK(max_distance(twist.dqs(), twist.lbs()) > 1e-3);  // the pose tells the two apart
 
   // Descendants follow and flags compose in order (two 60-degree turns are one of 120).
   SkeletonPose chain(b.asset.get());
@@ -59,7 +61,7 @@ TEST_CASE("lrc-pose: --joint/--rotate poses a skinned asset by joints, --skinnin
   fails("--joint elbow --rotate 0,0,0,10", 2, "zero length");
   fails("--joint elbow --translate 0,1,0", 2, "a --joint takes --rotate only");
   fails("--joint elbow --rotate 1,0,0,10 --rotate 1,0,0,10", 2, "two --rotate");
-  fails("--skinning dqs", 2, "--skinning must be lrc or lbs");
+  fails("--skinning dq", 2, "--skinning must be lrc, lbs or dqs");
   fails("--handle arm/elbow --rotate 1,0,0,10 --skinning lbs", 2, "--handle edits have no meaning");
 
   // An asset without a skeleton: --joint and --skinning lbs are refused by name.

@@ -331,16 +331,27 @@ lrc_status lrc_joint_world_matrices(const lrc_asset* asset, const lrc_joint_loca
 lrc_status lrc_handle_transforms_from_joint_worlds(const lrc_asset* asset, const float* joint_worlds, size_t joint_count,
                                                    lrc_handle_transform* handles, size_t handle_count);
 /* Forward kinematics plus handle transforms whose rotation vectors go beyond 180 degrees
- * (from the locals' quaternions, sign kept); 16 floats per joint into world_out, 3 into
- * rotation_vectors_out. */
+ * when the motion does; 16 floats per joint into world_out, 3 into rotation_vectors_out.
+ * Each joint is read as the rotation nearest rest (the quaternion's sign is ignored). */
 lrc_status lrc_handle_transforms_from_joints(const lrc_asset* asset, const lrc_joint_local* locals, size_t joint_count,
                                              float* world_out, float* rotation_vectors_out, lrc_handle_transform* handles,
                                              size_t handle_count);
+/* The same with a caller-owned unwrap state, 3 floats per joint (zero-filled at a clip's
+ * start; read, then overwritten each frame): each joint is read as the rotation nearest
+ * its state, so a clip that turns a joint past 180 degrees in small steps keeps turning
+ * (lrc.hpp handle_transforms_from_joints). NULL: as lrc_handle_transforms_from_joints. */
+lrc_status lrc_handle_transforms_from_joints_unwrap(const lrc_asset* asset, const lrc_joint_local* locals, size_t joint_count,
+                                                    float* world_out, float* rotation_vectors_out, lrc_handle_transform* handles,
+                                                    size_t handle_count, float* unwrap);
 /* Linear blend skinning for comparison; workspace of lrc_skin_workspace_size() bytes,
  * LRC_WORKSPACE_ALIGNMENT-aligned (0: the asset has no skin weights). */
 size_t lrc_skin_workspace_size(const lrc_asset* asset);
 lrc_status lrc_skin_linear_blend(const lrc_asset* asset, const float* joint_worlds, size_t joint_count, void* workspace,
                                  size_t workspace_size, const lrc_vertex_output* output);
+/* Dual quaternion skinning (antipodality fixed per vertex), same inputs and workspace as
+ * lrc_skin_linear_blend (lrc.hpp skin_dual_quaternion). */
+lrc_status lrc_skin_dual_quaternion(const lrc_asset* asset, const float* joint_worlds, size_t joint_count, void* workspace,
+                                    size_t workspace_size, const lrc_vertex_output* output);
 
 /* Animation clips (mirrors lrc/animation.hpp). */
 typedef struct lrc_animation_info {

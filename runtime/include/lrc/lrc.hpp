@@ -354,17 +354,28 @@ Status handle_transforms_from_joint_worlds(const Asset* asset, const float* join
 // rotation vectors that go beyond 180 degrees. Writes the joint world matrices
 // (16 floats per joint) and, per joint, the world rotation vector of its delta
 // D_j = W_j W_j_rest^-1 (3 floats per joint), then the driven handles as above.
-// The rotation vector of joint j: its local delta q_rest^-1 q (the rotation applied
-// after the rest rotation) as a rotation vector whose angle 2 atan2(|v|, w) lies in
-// [0, 360) degrees: the quaternion's sign is kept, not canonicalized, so q and -q
-// are different deltas (270 degrees is not -90). In world axes that is
-// c_j = R(W_j_rest) * local vector, carried by the parent's delta: the estimate
-// r_p + R(D_p) c_j, with r_p the parent's vector (zero above a root). The stored
-// vector is the rotation vector of D_j's rotation (so it agrees with A exactly)
-// nearest that estimate, among theta n + 2 pi k n. Exact for twists about one axis
-// along the chain; for mixed bends within 180 degrees it is the principal vector.
+// The local rotation vector of joint j: its local delta q_rest^-1 q (the rotation
+// applied after the rest rotation) as the rotation vector, among theta n + 2 pi k n,
+// nearest the joint's entry of `unwrap`; the quaternion's sign is ignored (a clip's
+// keys and the rest rotation may lie on opposite hemispheres). `unwrap` is
+// caller-owned state, 3 floats per joint (the local rotation vectors, radians, in
+// the joint's rest frame), read and then overwritten with this frame's vectors:
+// carry it from frame to frame so that a joint the motion turns past 180 degrees
+// (in steps below 180) keeps turning. Zero-filled it is the rest pose: a joint is
+// read as the rotation nearest rest. Null is the same as zeros every frame
+// (stateless: every joint within 180 degrees of rest). A caller that means a turn
+// past 180 degrees in one step writes it there (axis * angle, the axis in the
+// joint's frame, as a joint edit q_rest * R(axis, angle) means it). Reset it
+// (zeros) when a clip starts over or jumps; an entry not finite or beyond 1e3 is
+// Status::bad_transform. In world axes that is c_j = R(W_j_rest) * local vector,
+// carried by the parent's delta: the estimate r_p + R(D_p) c_j, with r_p the
+// parent's vector (zero above a root). The stored vector is the rotation vector of
+// D_j's rotation (so it agrees with A exactly) nearest that estimate, among
+// theta n + 2 pi k n. Exact for twists about one axis along the chain; for mixed
+// bends within 180 degrees it is the principal vector.
 Status handle_transforms_from_joints(const Asset* asset, const JointLocal* locals, size_t joint_count, float* world_out,
-                                     float* rotation_vectors_out, HandleTransform* handles, size_t handle_count);
+                                     float* rotation_vectors_out, HandleTransform* handles, size_t handle_count,
+                                     float* unwrap = nullptr);
 
 // Linear blend skinning, the engines' classic method, for comparison: with the
 // asset's bind pose (BIND, written by every skinned bake; asset_has_bind_pose()),
@@ -382,5 +393,23 @@ Status handle_transforms_from_joints(const Asset* asset, const JointLocal* local
 size_t skin_workspace_size(const Asset* asset);
 Status skin_linear_blend(const Asset* asset, const float* joint_worlds, size_t joint_count, void* workspace,
                          size_t workspace_size, const VertexOutput& output);
+
+// Dual quaternion skinning (Kavan et al. 2008), the engines' answer to LBS's candy
+// wrapper and a far-LOD fallback: the same inputs, contract and workspace as
+// skin_linear_blend (skin_workspace_size() bytes, 64-aligned; every render vertex
+// written; nothing written on an error). Per joint its skinning matrix (W_j IB_j on
+// the bind pose, D_j on the rest pose without BIND) as a unit dual quaternion of its
+// rotation (the linear part over the cube root of its determinant) and translation,
+// plus that uniform scale. Per vertex the joints' dual quaternions, each on the
+// hemisphere of the vertex's strongest joint (antipodality: the shorter arc), blended
+// by the skin weights and normalized; the position is that rigid motion applied to
+// the bind position scaled by the blended uniform scale, so a vertex on one joint
+// moves exactly as under LBS, and at rest or under one rigid motion of the whole
+// skeleton DQS equals LBS. Non-uniform scale and shear of a joint are not
+// represented (its rotation part is then approximate). Normals: the bind normal
+// turned by the blended rotation (normal groups: the group's rest normal turned by
+// the blend of the rest-to-pose deltas, as skin_linear_blend does).
+Status skin_dual_quaternion(const Asset* asset, const float* joint_worlds, size_t joint_count, void* workspace,
+                            size_t workspace_size, const VertexOutput& output);
 
 }  // namespace lrc
