@@ -2,7 +2,8 @@
 // joints with lrc (clip sampling + forward kinematics + handle transforms from
 // joints + PoseJob with Blend::rotation, one-shot and with k refinement
 // iterations) beside the runtime's linear blend skinning of the same frames (clip
-// sampling + forward kinematics + skin_linear_blend), in the same run. Cases: the
+// sampling + forward kinematics + skin_linear_blend) and its dual quaternion
+// skinning (skin_dual_quaternion), in the same run. Cases: the
 // procedural skinned arm (offline/procedural.hpp; an elbow bend and twist sweeping
 // 0..270 degrees), and fox.glb's Walk and cesium-man.glb's clip from
 // ../shared/meshes when present, baked as `lrc-bake --rig skin` does (frames spread
@@ -113,10 +114,13 @@ bool run_case(const char* name, const lrc::offline::Mesh& mesh, const lrc::offli
       set_rotation(locals[size_t(elbow)], rest[size_t(elbow)], 1, 0, 3 * t, 270 * t);  // bend + twist
     }
   };
+  // The unwrap state carried frame to frame, reset where the frames start over.
+  std::vector<float> unwrap(3 * size_t(joints));
   auto to_handles = [&](int frame) {
     sample(frame);
-    ok &= lrc::handle_transforms_from_joints(asset, locals.data(), joints, worlds.data(), vectors.data(), handles.data(), handles.size()) ==
-          lrc::Status::ok;
+    if (frame % 100 == 0) std::fill(unwrap.begin(), unwrap.end(), 0.0f);
+    ok &= lrc::handle_transforms_from_joints(asset, locals.data(), joints, worlds.data(), vectors.data(), handles.data(), handles.size(),
+                                             unwrap.data()) == lrc::Status::ok;
   };
   const double fk = median_ms(s.frames, to_handles);
   job.iterations = 0;
@@ -128,6 +132,11 @@ bool run_case(const char* name, const lrc::offline::Mesh& mesh, const lrc::offli
     ok &= lrc::joint_world_matrices(asset, locals.data(), joints, worlds.data()) == lrc::Status::ok;
     ok &= lrc::skin_linear_blend(asset, worlds.data(), joints, skin, ss, job.output) == lrc::Status::ok;
   });
+  const double dqs_ms = median_ms(s.frames, [&](int f) {
+    sample(f);
+    ok &= lrc::joint_world_matrices(asset, locals.data(), joints, worlds.data()) == lrc::Status::ok;
+    ok &= lrc::skin_dual_quaternion(asset, worlds.data(), joints, skin, ss, job.output) == lrc::Status::ok;
+  });
   std::printf("%s: %u vertices, %u joints, %zu handles, %s weights%s%s; per-frame median over %d frames, one thread:\n", name,
               lrc::asset_vertex_count(asset), joints, handles.size(),
               s.weights == lrc::offline::LaplacianWeights::cotangent ? "cotangent" : "uniform", clip_name ? ", clip " : "",
@@ -136,6 +145,7 @@ bool run_case(const char* name, const lrc::offline::Mesh& mesh, const lrc::offli
   std::printf("  lrc one-shot (Blend::rotation)       %8.4f ms (including the joints)\n", lrc_ms);
   std::printf("  lrc + %2u refinement iterations       %8.4f ms\n", s.iterations, refined_ms);
   std::printf("  linear blend skinning (runtime)      %8.4f ms (including clip and FK)\n", lbs_ms);
+  std::printf("  dual quaternion skinning (runtime)   %8.4f ms (including clip and FK)\n", dqs_ms);
   std::free(workspace);
   std::free(skin);
   lrc::destroy_asset(asset);
