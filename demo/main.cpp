@@ -1,9 +1,9 @@
 // lrc-demo: bendable characters driven by gameplay handles (Vulkan 1.2).
 //
 //   lrc-demo [ASSET.lrc] [--scene NAME|ASSET.lrc] [--samples DIR] [--validate] [--linear] [--iterations K]
-//            [--clip NAME] [--skinning both|lrc|lbs]
+//            [--clip NAME] [--skinning both|lrc|lbs|dqs]
 //   lrc-demo --headless --frames N --size WxH --out DIR [--scene NAME|ASSET.lrc] [--dt S] [--validate]
-//            [--iterations K] [--clip NAME] [--skinning both|lrc|lbs] [--drag HANDLE --to X,Y [--grab pivot|vertex]]
+//            [--iterations K] [--clip NAME] [--skinning both|lrc|lbs|dqs] [--drag HANDLE --to X,Y [--grab pivot|vertex]]
 //
 // Every frame: Scene::animate() fills one lrc::HandleTransform per handle, then
 // lrc::PoseJob writes positions + normals of every render vertex straight into the
@@ -69,10 +69,10 @@ constexpr float kPickPixels = 40.0f;
 void usage(std::FILE* to) {
   std::fprintf(to,
                "usage: lrc-demo [ASSET.lrc] [--scene NAME|ASSET.lrc] [--samples DIR] [--validate] [--linear]\n"
-               "                [--iterations K] [--clip NAME] [--skinning both|lrc|lbs] [--source CHAR.glb]\n"
+               "                [--iterations K] [--clip NAME] [--skinning both|lrc|lbs|dqs] [--source CHAR.glb]\n"
                "       lrc-demo --headless --frames N --size WxH --out DIR [--scene NAME|ASSET.lrc] [--dt S]\n"
                "                [--validate] [--wireframe] [--linear] [--iterations K] [--clip NAME]\n"
-               "                [--skinning both|lrc|lbs] [--source CHAR.glb] [--drag HANDLE --to X,Y [--grab pivot|vertex]]\n"
+               "                [--skinning both|lrc|lbs|dqs] [--source CHAR.glb] [--drag HANDLE --to X,Y [--grab pivot|vertex]]\n"
                "       lrc-demo --help | --version\n"
                "scenes: creature, cactus, figure, arm (skinned; baked into %s), morph (lrc-morph in-betweens in\n"
                "        %s/morph), or any ASSET.lrc, e.g. a skinned glTF baked with lrc-bake CHAR.glb --rig skin\n"
@@ -81,7 +81,8 @@ void usage(std::FILE* to) {
                "                runtime's sampler, forward kinematics and handle transforms from joints;\n"
                "                none: bend and twist the joints procedurally (also without clips)\n"
                "--skinning V    skinned asset: both (default: lrc, and linear blend skinning of the same pose\n"
-               "                beside it), lrc or lbs (one of them alone, in the same place)\n"
+               "                beside it), lrc, lbs or dqs (one of them alone, in the same place; dqs: dual\n"
+               "                quaternion skinning, lrc::skin_dual_quaternion)\n"
                "--source F      the glTF the asset was baked from: draw its material's base colour (texture\n"
                "                with the asset's UVs, baseColorFactor), as an engine loads materials itself\n"
                "--drag HANDLE --to X,Y  headless: after frame 0, press on the handle's pivot (--grab vertex:\n"
@@ -161,13 +162,14 @@ Parsed parse_options(int argc, char** argv, Options& o) {
       if (!(v = next("the .glb/.gltf the asset was baked from"))) return Parsed::usage_error;
       o.scene_options.source = v;
     } else if (a == "--skinning") {
-      if (!(v = next("both, lrc or lbs"))) return Parsed::usage_error;
+      if (!(v = next("both, lrc, lbs or dqs"))) return Parsed::usage_error;
       const std::string view = v;
       if (view == "both") o.scene_options.skin_view = SkinView::both;
       else if (view == "lrc") o.scene_options.skin_view = SkinView::lrc;
       else if (view == "lbs") o.scene_options.skin_view = SkinView::lbs;
+      else if (view == "dqs") o.scene_options.skin_view = SkinView::dqs;
       else {
-        std::fprintf(stderr, "lrc-demo: bad --skinning %s (want both, lrc or lbs)\n", v);
+        std::fprintf(stderr, "lrc-demo: bad --skinning %s (want both, lrc, lbs or dqs)\n", v);
         return Parsed::usage_error;
       }
     } else if (a == "--drag") {

@@ -509,7 +509,7 @@ bool AssetScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error)
       return false;
     }
     frame_ms = 0.0;
-    if (view_ != SkinView::lrc) {  // linear blend skinning of the same joint world matrices
+    if (view_ != SkinView::lrc) {  // linear blend (or dual quaternion) skinning of the same joint world matrices
       gpu::DrawVertex* target = lbs_vertices_.data();  // cached memory: the normals read it back
       lrc::VertexOutput output;
       output.positions = target->position;
@@ -518,11 +518,14 @@ bool AssetScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error)
       output.normal_stride = sizeof(gpu::DrawVertex);
       output.vertex_count = render_count;
       auto start = std::chrono::steady_clock::now();
-      const lrc::Status status = lrc::skin_linear_blend(asset_, joint_worlds_.data(), locals_.size(), skin_workspace_,
-                                                        skin_workspace_size_, output);
+      const bool dqs = view_ == SkinView::dqs;
+      const lrc::Status status = dqs ? lrc::skin_dual_quaternion(asset_, joint_worlds_.data(), locals_.size(), skin_workspace_,
+                                                                 skin_workspace_size_, output)
+                                     : lrc::skin_linear_blend(asset_, joint_worlds_.data(), locals_.size(), skin_workspace_,
+                                                              skin_workspace_size_, output);
       lbs_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
       if (status != lrc::Status::ok) {
-        error = std::string("skin_linear_blend failed: ") + lrc::status_message(status);
+        error = std::string(dqs ? "skin_dual_quaternion" : "skin_linear_blend") + " failed: " + lrc::status_message(status);
         return false;
       }
       const glm::vec3 offset = view_ == SkinView::both ? lbs_offset_ : glm::vec3(0);
@@ -547,7 +550,7 @@ bool AssetScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error)
         }
       }
       std::copy(lbs_vertices_.begin(), lbs_vertices_.end(), view_ == SkinView::both ? out + render_count : out);
-      if (view_ == SkinView::lbs) {
+      if (view_ == SkinView::lbs || dqs) {
         last_output_ = out;
         return true;
       }
@@ -611,7 +614,7 @@ std::string AssetScene::state_label() const {
     if (view_ == SkinView::both)
       std::snprintf(label, sizeof label, "%s | lrc (%s %u it) beside LBS (%s, %.3f ms)", clip, refine, iterations(), lbs_side_, lbs_ms_);
     else if (view_ == SkinView::lrc) std::snprintf(label, sizeof label, "%s | lrc only (%s %u it)", clip, refine, iterations());
-    else std::snprintf(label, sizeof label, "%s | LBS only (%.3f ms)", clip, lbs_ms_);
+    else std::snprintf(label, sizeof label, "%s | %s only (%.3f ms)", clip, view_ == SkinView::dqs ? "DQS" : "LBS", lbs_ms_);
     return label;
   }
   if (iterations() > 0) std::snprintf(label, sizeof label, "blend %s | refine %u it", blend_ == lrc::Blend::rotation ? "rotation" : "linear", iterations());

@@ -100,7 +100,7 @@ class Scene {
 
 // What a skinned asset (one with a skeleton and skin weights, lrc-bake --rig skin)
 // shows: lrc beside linear blend skinning of the same pose, or one of them alone.
-enum class SkinView { both, lrc, lbs };
+enum class SkinView { both, lrc, lbs, dqs };  // dqs: dual quaternion skinning alone, where the asset is
 
 // Load-time choices the command line makes.
 struct SceneOptions {

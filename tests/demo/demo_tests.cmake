@@ -45,9 +45,16 @@ if(TARGET lrc-demo AND TARGET lrc-bake)
   # handle (the stripes turn); the lrc and LBS runs draw the same rest frame, and
   # their last frames differ between the elbow and wrist cores (the wrist's blend
   # zone, where LBS candy-wraps) but not around the shoulder (at rest in both).
-  foreach(view both lrc lbs)
+  foreach(view both lrc lbs dqs)
     lrc_demo_run(arm_${view} --scene arm --clip twist --skinning ${view})
   endforeach()
+  # Dual quaternion skinning alone (dqs) keeps the wrist's blend zone where LBS
+  # candy-wraps it, and agrees with LBS around the shoulder (at rest in both).
+  add_test(NAME demo_check_arm_dqs_differs_from_lbs_at_the_twist
+    COMMAND lrc_check_frames ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/arm_dqs --frames ${lrc_demo_frames}
+            --against ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/arm_lbs --at arm/elbow+arm/wrist --calm arm/shoulder)
+  set_tests_properties(demo_check_arm_dqs_differs_from_lbs_at_the_twist PROPERTIES
+    FIXTURES_REQUIRED "demo_frames_arm_dqs;demo_frames_arm_lbs")
   # --clip none: the procedural joint motion that an asset without clips plays.
   lrc_demo_run(arm_procedural --scene arm --clip none)
   add_test(NAME demo_check_arm_lbs_differs_at_the_twist
