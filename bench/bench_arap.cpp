@@ -242,12 +242,14 @@ int main(int argc, char** argv) {
       job.output.positions = out.data();
       job.output.normals = normals.data();
       job.output.vertex_count = nr;
-      auto measure = [&](const std::string& what, uint32_t k, bool position_only) {
+      auto measure = [&](const std::string& what, uint32_t k, bool position_only, float tolerance = 0) {
         h.position_only = position_only;
         job.asset = asset;
         job.iterations = k;
+        job.tolerance = tolerance;
         Status status = Status::ok;
         Row row{what, {}, median_ms(frames, [&] { status = job.run(); }), 0};
+        if (tolerance > 0) row.what += ": " + std::to_string(job.iterations_used(0)) + " iterations";
         if (status != Status::ok) std::printf("(%s: %s)\n", what.c_str(), status_message(status));
         const std::vector<Eigen::Vector3d> x = welded();
         row.d = edge_distortion(topo, roles, cs.mesh.positions, x);
@@ -264,6 +266,12 @@ int main(int argc, char** argv) {
         for (uint32_t k : ks) {
           if (is_bar && k != 1 && k != 2 && k != kRecommendedIterations && k != 10) continue;
           measure("lrc refined k=" + std::to_string(k) + tag, k, t.position_only);
+        }
+        // Until converged (PoseJob::tolerance) under lrc-pose --refine's cap.
+        for (float tolerance : {1e-2f, 3e-3f, kRecommendedTolerance, 3e-4f}) {
+          char name[96];
+          std::snprintf(name, sizeof name, "lrc converged, tolerance %g, cap %u", double(tolerance), unsigned(kConvergeIterationCap));
+          measure(name + tag, kConvergeIterationCap, t.position_only, tolerance);
         }
       }
       asset = assets[0];

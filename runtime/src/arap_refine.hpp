@@ -300,8 +300,14 @@ void fit_constrained(const RoiView<T>& roi, const RefineHandle<T>* handles, Mat3
 // that places c (I on the fixed set, the handle's A): exact where those neighbours
 // move rigidly with c (the fixed set, c's own handle; a constrained vertex next to
 // another handle's is approximated so).
-template <class T, int L, bool Weighted>
-void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handles, Mat3<T>* m, const T* d, T omega) {
+// With `energy` (Energy), the pass also adds to *energy the free vertices' ARAP
+// energy at the current positions and the rotations they were solved with (m on
+// entry): sum_k sum_j w_kj |(x_j - x_k) - R_k e_kj|^2, each term formed directly
+// (no cancellation near rest), in double across vertices. The covariances and fits
+// are the same operations either way, so the same bits.
+template <class T, int L, bool Weighted, bool Energy>
+void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handles, Mat3<T>* m, const T* d, T omega,
+                     double* energy) {
   if (fit_handles)
     for (uint32_t h = 0; h < roi.handle_count; ++h) handles[h].covariance = Mat3<T>{{0, 0, 0, 0, 0, 0, 0, 0, 0}};
   const bool fans = Weighted && roi.fans;
@@ -318,12 +324,18 @@ void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_h
       const T* xi = roi.rest + 3 * size_t(roi.region_map[k]);
       const T* di = d + L * size_t(k);
       Mat3<T> s{{0, 0, 0, 0, 0, 0, 0, 0, 0}};
+      T vertex_energy = 0;
 #if defined(LRC_MAT3_LANES)
       // Float: one row of s per register, s_a += c_a r lane by lane, as the scalar loop.
       // The 16-byte loads' fourth lanes (the next edge's x, the padding lane of d)
       // only reach the rows' dead fourth lanes.
       __m128 s4[3] = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
       const __m128 di4 = sizeof(T) == 4 && L == 4 ? _mm_load_ps(reinterpret_cast<const float*>(di)) : _mm_setzero_ps();
+      // Energy: R_k's columns (fourth lane 0) and the per-lane sum of w |c - R_k e|^2.
+      __m128 rc4[3] = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()}, e4 = _mm_setzero_ps();
+      if constexpr (Energy && sizeof(T) == 4 && L == 4)
+        for (int col = 0; col < 3; ++col) rc4[col] = _mm_set_ps(0.0f, float(m[k](2, col)), float(m[k](1, col)), float(m[k](0, col)));
+      (void)rc4, (void)e4;
 #endif
       for (uint32_t e = roi.adjacency_begin[k]; e < roi.adjacency_begin[k + 1]; ++e) {
         const uint32_t j = roi.adjacency[e];
@@ -335,6 +347,15 @@ void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_h
         if constexpr (sizeof(T) == 4 && L == 4) {
           const __m128 r4 = _mm_loadu_ps(reinterpret_cast<const float*>(re));
           __m128 c4 = _mm_sub_ps(_mm_add_ps(r4, _mm_load_ps(reinterpret_cast<const float*>(dj))), di4);
+          if constexpr (Energy) {  // lanes 0-2: c - R_k e (lane 3: the unused load lane, never summed)
+            const __m128 re4 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(rc4[0], _mm_shuffle_ps(r4, r4, _MM_SHUFFLE(0, 0, 0, 0))),
+                                                     _mm_mul_ps(rc4[1], _mm_shuffle_ps(r4, r4, _MM_SHUFFLE(1, 1, 1, 1)))),
+                                          _mm_mul_ps(rc4[2], _mm_shuffle_ps(r4, r4, _MM_SHUFFLE(2, 2, 2, 2))));
+            __m128 u4 = _mm_sub_ps(c4, re4);
+            u4 = _mm_mul_ps(u4, u4);
+            if constexpr (Weighted) u4 = _mm_mul_ps(u4, _mm_set1_ps(roi.edge_weights[e]));
+            e4 = _mm_add_ps(e4, u4);
+          }
           if constexpr (Weighted) c4 = _mm_mul_ps(c4, _mm_set1_ps(roi.edge_weights[e]));
           s4[0] = _mm_add_ps(s4[0], _mm_mul_ps(_mm_shuffle_ps(c4, c4, _MM_SHUFFLE(0, 0, 0, 0)), r4));
           s4[1] = _mm_add_ps(s4[1], _mm_mul_ps(_mm_shuffle_ps(c4, c4, _MM_SHUFFLE(1, 1, 1, 1)), r4));
@@ -347,6 +368,16 @@ void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_h
 #endif
         {
           for (int i = 0; i < 3; ++i) c[i] = r[i] + dj[i] - di[i];
+          if constexpr (Energy) {
+            const Mat3<T>& rk = m[k];
+            T q = 0;
+            for (int i = 0; i < 3; ++i) {
+              const T u = c[i] - (rk(i, 0) * r[0] + rk(i, 1) * r[1] + rk(i, 2) * r[2]);
+              q += u * u;
+            }
+            if constexpr (Weighted) q *= roi.edge_weights[e];
+            vertex_energy += q;
+          }
           if constexpr (Weighted)
             for (T& ci : c) ci *= roi.edge_weights[e];
           for (int a = 0; a < 3; ++a)
@@ -374,9 +405,16 @@ void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_h
         for (int a = 0; a < 3; ++a) _mm_store_ps(rows[a], s4[a]);
         for (int a = 0; a < 3; ++a)
           for (int b = 0; b < 3; ++b) s.m[3 * a + b] = rows[a][b];
+        if constexpr (Energy) {
+          alignas(16) float ev[4];
+          _mm_store_ps(ev, e4);
+          vertex_energy = ev[0] + ev[1] + ev[2];
+        }
       }
 #endif
       for (int i = 0; i < 9; ++i) sb[i][l] = s.m[i], rb[i][l] = m[k].m[i];
+      if constexpr (Energy)
+        if (l < lanes) *energy += double(vertex_energy);
     }
     fit_rotations<T, W>(sb, rb, omega);
     for (uint32_t l = 0; l < lanes; ++l)
@@ -388,12 +426,20 @@ void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_h
   if (fans) fit_constrained<T>(roi, handles, m, omega);
 }
 
+// `energy` null: no energy (local_step_impl).
 template <class T, int L>
-void local_step(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handles, Mat3<T>* m, const T* d, T omega) {
-  if (roi.edge_weights)
-    local_step_impl<T, L, true>(roi, handles, fit_handles, m, d, omega);
-  else
-    local_step_impl<T, L, false>(roi, handles, fit_handles, m, d, omega);
+void local_step(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handles, Mat3<T>* m, const T* d, T omega,
+                double* energy = nullptr) {
+  if (roi.edge_weights) {
+    if (energy)
+      local_step_impl<T, L, true, true>(roi, handles, fit_handles, m, d, omega, energy);
+    else
+      local_step_impl<T, L, true, false>(roi, handles, fit_handles, m, d, omega, nullptr);
+  } else if (energy) {
+    local_step_impl<T, L, false, true>(roi, handles, fit_handles, m, d, omega, energy);
+  } else {
+    local_step_impl<T, L, false, false>(roi, handles, fit_handles, m, d, omega, nullptr);
+  }
 }
 
 // Before the first iteration: the free vertices' m must be rotations (the rotation

@@ -66,6 +66,8 @@ LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, has_rotation_vector);
 LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, position_only);
 static_assert(LRC_MAX_ITERATIONS == lrc::kMaxIterations && LRC_RECOMMENDED_ITERATIONS == lrc::kRecommendedIterations,
               "LRC_*_ITERATIONS != lrc::k*Iterations");
+static_assert(LRC_RECOMMENDED_TOLERANCE == lrc::kRecommendedTolerance && LRC_CONVERGE_ITERATION_CAP == lrc::kConvergeIterationCap,
+              "LRC_RECOMMENDED_TOLERANCE / LRC_CONVERGE_ITERATION_CAP differ from lrc::");
 
 static_assert(sizeof(lrc_vertex_output) == sizeof(lrc::VertexOutput), "lrc_vertex_output size");
 LRC_SAME_FIELD(lrc_vertex_output, lrc::VertexOutput, positions);
@@ -235,7 +237,13 @@ static bool to_job(const lrc_pose_job* c, lrc::PoseJob* job) {
   job->workspace_size = c->workspace_size;
   job->output = to_output(c->output);
   job->iterations = c->iterations;
+  job->tolerance = c->tolerance;
   return true;
+}
+
+uint32_t lrc_pose_iterations_used(const lrc_pose_job* c, uint32_t roi) {
+  lrc::PoseJob job;
+  return to_job(c, &job) ? job.iterations_used(roi) : 0;
 }
 
 lrc_status lrc_pose(const lrc_pose_job* c) {

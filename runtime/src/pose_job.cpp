@@ -94,7 +94,7 @@ struct Layout {
 struct FrameRecord {
   uint32_t mark;       // kFrameMark between begin() and a successful finish()
   uint32_t normalize;  // 0/1: the frames are polar-normalized this frame
-};                     // then one state word per ROI
+};                     // then one state word per ROI, then per ROI its refinement iterations this frame
 constexpr uint32_t kFrameMark = 0x4c524346u;  // "LRCF"
 constexpr uint32_t kRoiPending = 0xfffffffeu;  // begin() ran, solve_roi() did not yet
 constexpr uint32_t kRoiIdle = 0xfffffffdu;     // solved: all handles at rest, the rest pose stands
@@ -119,7 +119,7 @@ Layout layout_for(const Asset* a) {
   for (uint32_t r = 0; r < nr; ++r) x_bytes += x_slice_bytes(a, r), m_bytes += m_slice_bytes(a, r);
   Layout l;
   l.frame = 0;
-  l.handles = l.frame + align64(sizeof(FrameRecord) + nr * sizeof(uint32_t));
+  l.handles = l.frame + align64(sizeof(FrameRecord) + 2 * nr * sizeof(uint32_t));
   l.refine = l.handles + align64(nh * handle_bytes);
   l.x = l.refine + align64(nh * refine_bytes);
   l.m = l.x + x_bytes;
@@ -148,6 +148,7 @@ RoiSlices slices_for(const Asset* a, const Layout& l, uint32_t roi) {
 
 FrameRecord* frame_record(const PoseJob& job) { return static_cast<FrameRecord*>(job.workspace); }
 uint32_t* roi_states(const PoseJob& job) { return reinterpret_cast<uint32_t*>(static_cast<uint8_t*>(job.workspace) + sizeof(FrameRecord)); }
+uint32_t* roi_iterations(const PoseJob& job) { return roi_states(job) + job.asset->counts->roi_count; }
 
 bool finite(float v) { return std::isfinite(v); }
 
@@ -793,7 +794,10 @@ bool solution_plausible(const RoiSolve<T>& s, const GuardInputs<T>& g) {
 // current solution (arap_refine.hpp: one Newton step each, over-relaxed by
 // kOverRelaxation, which over-relaxes the position update), places the position-only
 // handles again, then the same right-hand side and substitution with M := R, and the
-// same guard.
+// same guard. With a tolerance, the local step also measures the energy that the last
+// solve reached, and the refinement stops there when it fell by less than tolerance
+// times the one before (PoseJob::tolerance); the count of completed iterations goes
+// to the workspace (PoseJob::iterations_used).
 template <class T>
 Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout, bool normalize) {
   detail::RefineHandle<T>* rh =
@@ -810,8 +814,15 @@ Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout
     view.fan_scratch = reinterpret_cast<T*>(static_cast<uint8_t*>(job.workspace) + slices_for(job.asset, layout, s.index).fans);
   detail::start_rotations<T>(view, normalize, s.m);
   const T omega = T(detail::kOverRelaxation);
+  const bool converge = job.tolerance > 0;
+  double previous = 0;
+  uint32_t& used = roi_iterations(job)[s.index];
+  used = 0;
   for (uint32_t it = 0; it < job.iterations; ++it) {
-    detail::local_step<T, kLanes<T>>(view, rh, any_position_only, s.m, s.x, omega);
+    double energy = 0;
+    detail::local_step<T, kLanes<T>>(view, rh, any_position_only, s.m, s.x, omega, converge ? &energy : nullptr);
+    if (converge && it > 0 && !(previous - energy > double(job.tolerance) * previous)) break;  // converged, or it rose (or NaN)
+    previous = energy;
     GuardInputs<T> g;
     if (any_position_only) detail::place_constrained<T, kLanes<T>>(view, rh, s.m, s.x, true);
     for (uint32_t k = s.nf; k < s.nv; ++k) {  // the guard's constrained inputs, as constrain() takes them
@@ -822,6 +833,7 @@ Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout
     rhs(s, g);
     substitute(job.asset, s);
     if (!solution_plausible(s, g)) return Status::unstable_solve;
+    used = it + 1;
   }
   return Status::ok;
 }
@@ -1125,7 +1137,7 @@ Status PoseJob::validate() const {
   if (blend != Blend::linear && blend != Blend::rotation) return Status::invalid_argument;
   if (normalize != Normalize::automatic && normalize != Normalize::never && normalize != Normalize::always)
     return Status::invalid_argument;
-  if (iterations > kMaxIterations) return Status::invalid_argument;
+  if (iterations > kMaxIterations || !(tolerance >= 0) || !std::isfinite(tolerance)) return Status::invalid_argument;
   if (reinterpret_cast<uintptr_t>(workspace) % kWorkspaceAlignment) return Status::invalid_argument;
   if (workspace_size < layout_for(asset).total) return Status::workspace_too_small;
   if (output.vertex_count < asset->counts->render_vertex_count) return Status::output_too_small;
@@ -1160,11 +1172,18 @@ Status PoseJob::begin() const {
   frame->mark = kFrameMark;
   frame->normalize = normalize_frames ? 1 : 0;
   uint32_t* state = roi_states(*this);
-  for (uint32_t r = 0; r < asset->counts->roi_count; ++r) state[r] = kRoiPending;
+  uint32_t* used = roi_iterations(*this);
+  for (uint32_t r = 0; r < asset->counts->roi_count; ++r) state[r] = kRoiPending, used[r] = 0;
   if (float* frames = tangent_frames(*this, layout_for(asset)))  // identity for every vertex a solve does not move
     for (uint32_t v = 0; v < asset->counts->vertex_count; ++v)
       for (int i = 0; i < 9; ++i) frames[9 * size_t(v) + i] = i % 4 == 0 ? 1.0f : 0.0f;
   return Status::ok;
+}
+
+uint32_t PoseJob::iterations_used(uint32_t roi) const {
+  const bool usable = asset && workspace && reinterpret_cast<uintptr_t>(workspace) % kWorkspaceAlignment == 0 &&
+                      workspace_size >= layout_for(asset).total && roi < asset->counts->roi_count;
+  return usable ? roi_iterations(*this)[roi] : 0;
 }
 
 Status PoseJob::solve_roi(uint32_t roi) const {

@@ -28,7 +28,7 @@ namespace {
 const char* kUsage =
     "usage: lrc-pose ASSET.lrc [--handle ROI/HANDLE (--rotate ax,ay,az,deg | --matrix m00,...,m22 | --def FILE.def)\n"
     "                [--scale s] [--translate x,y,z] [--free-rotation]]... [--blend linear|rotation]\n"
-    "                [--normalize auto|never|always] [--refine | --iterations N] [--repeat N]\n"
+    "                [--normalize auto|never|always] [--refine | --iterations N] [--tolerance T] [--repeat N]\n"
     "                -o OUT.obj|OUT.ply | --source SOURCE.glb|SOURCE.gltf -o OUT.glb|OUT.gltf\n"
     "                [--instances N [--threads T] [--batch]] [--joint NAME --rotate ax,ay,az,deg]...\n"
     "                [--skinning lrc|lbs] [--animation CLIP --time T]\n"
@@ -43,7 +43,9 @@ const char* kUsage =
     "(column vectors: A = M's 3x3, t = M's last column, pivot 0: the handle's baked pivot is compensated).\n"
     "--free-rotation: only the handle's position is given (where its pivot goes: --translate, or the\n"
     "--def's image of the pivot); its rotation is inferred. --refine: as-rigid-as-possible refinement\n"
-    "with the recommended iteration count; --iterations N: N iterations (0: the paper's one-shot result).\n"
+    "until converged (the recommended tolerance, at most 50 iterations); --iterations N: N iterations\n"
+    "(0: the paper's one-shot result), or at most N with --tolerance T (the relative energy decrease at\n"
+    "which a ROI stops; 0: run all N). With refinement, stdout says the iterations each ROI ran.\n"
     "--instances N --threads T: every frame poses N instances (each its own workspace and output) on\n"
     "T threads sharing the asset; the median is per frame for all N; -o gets instance 0. --batch: each\n"
     "thread solves its instances' ROIs 8 at a time in one pass over the factor (PoseJob::solve_roi_batch).\n"
@@ -133,6 +135,8 @@ int main(int argc, char** argv) {
   int instances = 1, threads = 1;
   bool batch = false;
   uint32_t iterations = 0;
+  float tolerance = 0;
+  bool iterations_given = false, tolerance_given = false;
   lrc::Asset* asset = nullptr;
   std::vector<std::string> handle_names;
   std::vector<std::string> inputs;  // every file read, which -o must not name
@@ -206,7 +210,15 @@ int main(int argc, char** argv) {
     } else if (a == "--free-rotation") {
       current().free_rotation = true;
     } else if (a == "--refine") {
-      iterations = lrc::kRecommendedIterations;
+      if (!iterations_given) iterations = lrc::kConvergeIterationCap;
+      if (!tolerance_given) tolerance = lrc::kRecommendedTolerance;
+    } else if (a == "--tolerance") {
+      const std::string v = value();
+      char* end = nullptr;
+      const double t = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end || !(t >= 0) || !std::isfinite(t)) die("usage: --tolerance needs a finite number >= 0, got \"" + v + "\"");
+      tolerance = float(t);
+      tolerance_given = true;
     } else if (a == "--iterations") {
       const std::string v = value();
       char* end = nullptr;
@@ -214,6 +226,8 @@ int main(int argc, char** argv) {
       if (v.empty() || *end || n < 0 || n > long(lrc::kMaxIterations))
         die("usage: --iterations needs a count from 0 to " + std::to_string(lrc::kMaxIterations) + ", got \"" + v + "\"");
       iterations = uint32_t(n);
+      iterations_given = true;
+      if (!tolerance_given) tolerance = 0;
     } else if (a == "--blend") {
       const std::string b = value();
       blend_given = true;
@@ -374,6 +388,7 @@ int main(int argc, char** argv) {
   job.blend = blend;
   job.normalize = normalize;
   job.iterations = iterations;
+  job.tolerance = tolerance;
   job.workspace = workspace;
   job.workspace_size = ws_size;
   job.output.positions = positions.data();
@@ -418,6 +433,13 @@ int main(int argc, char** argv) {
       if (s != lrc::Status::ok) die(std::string("pose failed: ") + lrc::status_message(s));
     }
   }
+  if (iterations > 0 && !lbs && instances == 1 && threads == 1 && !batch)
+    for (uint32_t r = 0; r < lrc::asset_roi_count(asset); ++r) {
+      lrc::RoiInfo roi;
+      lrc::asset_roi_info(asset, r, &roi);
+      std::printf("refinement: ROI %s %u iterations (cap %u, tolerance %g)\n", roi.name, unsigned(job.iterations_used(r)),
+                  unsigned(iterations), double(tolerance));
+    }
   if (repeat) {
     std::sort(times.begin(), times.end());
     std::printf("per-frame median: %.4f ms (%d runs, %d instances on %d threads%s, %u render vertices each)\n", times[times.size() / 2],

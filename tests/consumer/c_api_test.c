@@ -326,6 +326,15 @@ int main(int argc, char** argv) {
     transforms[0].translation[1] = 0.05f;
     CHECK_STATUS(lrc_pose(&job), LRC_STATUS_OK);
     CHECK(all_finite(positions, 3u * render_vertices));
+    /* To convergence within a cap: the count comes back, at most the cap. */
+    job.iterations = LRC_CONVERGE_ITERATION_CAP;
+    job.tolerance = LRC_RECOMMENDED_TOLERANCE;
+    CHECK_STATUS(lrc_pose(&job), LRC_STATUS_OK);
+    CHECK(lrc_pose_iterations_used(&job, 0) >= 1 && lrc_pose_iterations_used(&job, 0) <= LRC_CONVERGE_ITERATION_CAP);
+    job.tolerance = -1.0f;
+    CHECK_STATUS(lrc_pose(&job), LRC_STATUS_INVALID_ARGUMENT);
+    job.tolerance = 0;
+    job.iterations = LRC_RECOMMENDED_ITERATIONS;
     transforms[0].position_only = 2;
     CHECK_STATUS(lrc_pose(&job), LRC_STATUS_INVALID_ARGUMENT);
     transforms[0].position_only = 0;

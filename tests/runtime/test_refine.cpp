@@ -357,17 +357,33 @@ TEST_CASE("refine: lrc-pose --free-rotation --refine and --iterations pose like 
   HandleTransform target;
   target.translation[1] = 0.25f;
   target.position_only = true;
+  // --refine: to the recommended tolerance within kConvergeIterationCap; the job's
+  // own count is what stdout reports.
+  PoseBuffers converge(b.asset.get());
+  converge.handles = {target};
+  PoseJob job = converge.job();
+  job.iterations = kConvergeIterationCap;
+  job.tolerance = kRecommendedTolerance;
+  REQUIRE(job.run() == Status::ok);
+  const uint32_t used = job.iterations_used(0);
+  CHECK(used > kRecommendedIterations);
+  CHECK(used < kConvergeIterationCap);
   struct {
     std::string args;
     uint32_t k;
-  } runs[] = {{"--free-rotation --refine", kRecommendedIterations}, {"--free-rotation --iterations 2", 2}};
+  } runs[] = {{"--free-rotation --refine", used}, {"--free-rotation --iterations 2", 2},
+              {"--free-rotation --iterations " + std::to_string(used + 5) + " --tolerance 3e-3", used}};
   for (const auto& r : runs) {
     const ToolRun run = run_tool(tool, dir, quote(dir / "bar.lrc") + " --handle bend/tip --translate 0,0.25,0 " + r.args + " -o " + quote(dir / "out.obj"));
     REQUIRE_MESSAGE(run.code == 0, run.err);
     const std::vector<Eigen::Vector3d> got = obj_positions(read_file(dir / "out.obj"));
     REQUIRE(got.size() == bar.positions.size());
     CHECK(max_distance(got, refined(b.asset.get(), {target}, r.k)) < 1e-5);
+    CHECK_MESSAGE(run.out.find("refinement: ROI bend " + std::to_string(r.k) + " iterations") != std::string::npos, run.out);
   }
+  const ToolRun bad_tolerance = run_tool(tool, dir, quote(dir / "bar.lrc") + " --tolerance -1 -o " + quote(dir / "out.obj"));
+  CHECK(bad_tolerance.code == 2);
+  CHECK(bad_tolerance.err.find("--tolerance") != std::string::npos);
   const ToolRun bad = run_tool(tool, dir, quote(dir / "bar.lrc") + " --iterations -1 -o " + quote(dir / "out.obj"));
   CHECK(bad.code == 2);
   CHECK(bad.err.find("--iterations") != std::string::npos);

@@ -248,10 +248,22 @@ typedef struct lrc_pose_job {
    * paper's one-shot result, bit for bit; at most LRC_MAX_ITERATIONS, else
    * LRC_STATUS_INVALID_ARGUMENT). Appended to the struct: zero-initialize it. */
   uint32_t iterations;
+  /* Refinement until converged (lrc::PoseJob::tolerance): 0 runs exactly
+   * `iterations`; above 0 `iterations` is the cap and each ROI stops at the first
+   * iteration that lowered its ARAP energy by less than tolerance times its value.
+   * Finite and >= 0, else LRC_STATUS_INVALID_ARGUMENT. Appended: zero-initialize it. */
+  float tolerance;
 } lrc_pose_job;
 
 #define LRC_MAX_ITERATIONS 1000u
 #define LRC_RECOMMENDED_ITERATIONS 3u
+#define LRC_RECOMMENDED_TOLERANCE 3e-3f
+#define LRC_CONVERGE_ITERATION_CAP 50u
+
+/* The refinement iterations ROI `roi` ran this frame (lrc::PoseJob::iterations_used):
+ * valid from lrc_pose_solve_roi(job, roi) (or lrc_pose()) until the next
+ * lrc_pose_begin(); 0 for an idle ROI, a one-shot job, a null job or `roi` out of range. */
+uint32_t lrc_pose_iterations_used(const lrc_pose_job* job, uint32_t roi);
 
 /* Poses one instance: per ROI blends the handle transforms into per-vertex frames,
  * solves for positions with the ROI's Cholesky factor, then writes every render

@@ -199,6 +199,10 @@ enum class Normalize : uint32_t {
 // PoseJob::iterations: at most this many; the recommended count is kRecommendedIterations.
 constexpr uint32_t kMaxIterations = 1000;
 constexpr uint32_t kRecommendedIterations = 3;
+// Refinement to convergence (PoseJob::tolerance): the recommended tolerance, and
+// the iteration cap lrc-pose --refine runs it under (docs/runtime.md).
+constexpr float kRecommendedTolerance = 3e-3f;
+constexpr uint32_t kConvergeIterationCap = 50;
 
 // Bytes of caller workspace a PoseJob on `asset` needs (independent of the frame;
 // 0 for a null asset): per ROI vertex its displacement and frame transform (52
@@ -251,6 +255,24 @@ struct PoseJob {
   // rotation to every free vertex's edge fan, refits position-only handles,
   // rebuilds the right-hand side and substitutes again (docs/runtime.md).
   uint32_t iterations = 0;
+  // Refinement until converged: 0 (the default) runs exactly `iterations`. Above
+  // 0, `iterations` is the cap and a ROI stops refining at the first iteration
+  // that lowered its ARAP energy (lrc-math.md §4c, over the free vertices' edge
+  // fans, at the rotations that gave the positions) by less than tolerance times
+  // its value, or raised it; the positions are then those of the last completed
+  // iteration, bit for bit what `iterations` = iterations_used(roi) with tolerance
+  // 0 gives. Measuring the energy costs about a tenth of an iteration, and the
+  // stop is decided in an iteration's local step, before its solve.
+  // kRecommendedTolerance (3e-3) with a cap of kConvergeIterationCap is what
+  // `lrc-pose --refine` runs. Finite and >= 0, else Status::invalid_argument.
+  float tolerance = 0;
+
+  // The refinement iterations ROI `roi` ran in this frame (those whose solve
+  // completed: at most `iterations`), from solve_roi(roi) (or run()) until the next
+  // begin(); 0 after a successful begin() until the ROI's solve, for an idle ROI or
+  // a one-shot job; 0 for `roi` out of range or a job without a usable workspace.
+  // Before the workspace's first begin() its value is unspecified.
+  uint32_t iterations_used(uint32_t roi) const;
 
   Status validate() const;
   // The single job: begin(), solve_roi(r) for every ROI in order, finish() (the
