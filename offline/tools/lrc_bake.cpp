@@ -28,9 +28,10 @@ const char* kUsage =
     "MESH: .obj .off .ply .gltf .glb. See docs/roi-spec.md for the spec and docs/format.md for the asset.\n"
     "--resource-root DIR: a .gltf's buffer files may lie anywhere inside DIR (default: only inside the\n"
     "  .gltf's own folder); absolute paths, '..' and links leading out, and non-regular files are refused.\n"
-    "--weights uniform|cotangent: the Laplacian's edge weights (default uniform, the paper's). cotangent:\n"
-    "  (cot a + cot b) / 2, clamped to [1e-3, 1e3] x the mean; better on irregular (low-poly) meshes, with\n"
-    "  PoseJob::iterations (lrc-pose --refine) above all; the asset gains the EWGT section (docs/format.md).\n"
+    "--weights cotangent|uniform: the Laplacian's edge weights (default cotangent: (cot a + cot b) / 2,\n"
+    "  clamped to [1e-3, 1e3] x the mean; the asset gains the EWGT and CFAN sections, docs/format.md). It\n"
+    "  refines to lower distortion on every mesh measured (docs/benchmarks.md) and is far better on\n"
+    "  irregular (low-poly) meshes; uniform: the paper's weights, ~1% less one-shot distortion on regular ones.\n"
     "--rig skin: handles from a skinned glTF mesh (docs/skins.md): one per joint whose core (vertices\n"
     "  weighted >= W on it, --core-weight, default 0.9) has at least 3 vertices, named by the joint; one ROI\n"
     "  \"skin\" over the mesh, or with --spec the spec's ROIs (whose \"handles\" may then be left out), each\n"
@@ -69,6 +70,7 @@ int main(int argc, char** argv) {
   SkinRigOptions rig_options;
   bool inspect = false, json = false, quiet = false;
   BakeOptions options;
+  options.weights = LaplacianWeights::cotangent;  // the tool's default: the best measured (docs/benchmarks.md)
   ImportOptions import_options;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -184,8 +186,9 @@ int main(int argc, char** argv) {
         std::printf("ROI %-16s %7zu vertices %7zu free %6zu fixed %6zu handle (%zu handles) %9zu factor nonzeros %10zu bytes (%.0f B/vertex)\n",
                     r.name.c_str(), r.vertices, r.free, r.fixed, r.handle_vertices, r.handles, r.factor_nonzeros, r.bytes,
                     double(r.bytes) / double(r.vertices));
-      std::printf("wrote %s: %zu bytes, %zu vertices, %zu faces, %zu ROIs, baked in %.3f s\n", out_path.c_str(), result.bytes.size(),
-                  imported.mesh.positions.size(), imported.mesh.faces.size(), result.rois.size(), seconds);
+      std::printf("wrote %s: %zu bytes, %zu vertices, %zu faces, %zu ROIs, %s weights, baked in %.3f s\n", out_path.c_str(),
+                  result.bytes.size(), imported.mesh.positions.size(), imported.mesh.faces.size(), result.rois.size(),
+                  options.weights == LaplacianWeights::cotangent ? "cotangent" : "uniform", seconds);
     }
     return 0;
   } catch (const Error& e) {

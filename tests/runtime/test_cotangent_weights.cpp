@@ -324,17 +324,24 @@ TEST_CASE("cotangent weights: the CesiumMan arm at the recommended k: mean at mo
   }
 }
 
-TEST_CASE("cotangent weights: lrc-bake --weights cotangent writes EWGT, uniform (the default) keeps the bytes, others are refused") {
+TEST_CASE("cotangent weights: lrc-bake writes EWGT by default (--weights cotangent), not with --weights uniform, others are refused") {
   const std::string bake = LRC_BINARY_DIR "/offline/lrc-bake";
   const std::string cactus = shared_mesh("cactus.off"), sel = shared_mesh("cactus.sel");
-  if (cactus.empty() || sel.empty()) return;
+  if (cactus.empty() || sel.empty()) {
+    MESSAGE("skipped: cactus.off / cactus.sel are absent from the shared meshes");
+    return;
+  }
   TempDir dir;
   const std::string in = quote(cactus) + " --sel " + quote(sel) + " --quiet -o ";
   REQUIRE(run_tool(bake, dir, in + quote(dir / "default.lrc")).code == 0);
+  const ToolRun loud = run_tool(bake, dir, quote(cactus) + " --sel " + quote(sel) + " -o " + quote(dir / "loud.lrc"));
+  REQUIRE(loud.code == 0);
+  CHECK_MESSAGE(loud.out.find(", cotangent weights, ") != std::string::npos, loud.out);
   REQUIRE(run_tool(bake, dir, in + quote(dir / "uniform.lrc") + " --weights uniform").code == 0);
   REQUIRE(run_tool(bake, dir, in + quote(dir / "cot.lrc") + " --weights cotangent").code == 0);
   const std::string d = read_file(dir / "default.lrc"), u = read_file(dir / "uniform.lrc"), c = read_file(dir / "cot.lrc");
-  CHECK(d == u);
+  CHECK(d == c);
+  CHECK(d != u);
   std::vector<uint8_t> ub(u.begin(), u.end()), cb(c.begin(), c.end());
   CHECK(find_entry(ub, format::kEdgeWeights) == nullptr);
   CHECK(find_entry(cb, format::kEdgeWeights) != nullptr);
