@@ -268,12 +268,46 @@ int main(int argc, char** argv) {
           measure("lrc refined k=" + std::to_string(k) + tag, k, t.position_only);
         }
         // Until converged (PoseJob::tolerance) under lrc-pose --refine's cap.
-        for (float tolerance : {1e-2f, 3e-3f, kRecommendedTolerance, 3e-4f}) {
+        for (float tolerance : {1e-2f, kRecommendedTolerance, 1e-3f, 3e-4f}) {
           char name[96];
           std::snprintf(name, sizeof name, "lrc converged, tolerance %g, cap %u", double(tolerance), unsigned(kConvergeIterationCap));
           measure(name + tag, kConvergeIterationCap, t.position_only, tolerance);
         }
       }
+      // A 60-frame drag to this target (rotation angle and translation ramped
+      // linearly), converged each frame, cold (from the one-shot) and warm-started
+      // (PoseJob::warm_start): mean iterations and CPU ms per frame, last frame's edges.
+      for (int w = 0; w < 2; ++w)
+        for (uint32_t warm : {0u, 1u}) {
+          asset = assets[w];
+          job.asset = asset;
+          job.iterations = kConvergeIterationCap;
+          job.tolerance = kRecommendedTolerance;
+          job.warm_start = warm;
+          h.position_only = t.position_only;
+          const Eigen::AngleAxisd full(t.rotation);
+          uint64_t iterations = 0;
+          double ms = 0;
+          for (int f = 1; f <= 60; ++f) {
+            const Eigen::Matrix3d r = Eigen::AngleAxisd(full.angle() * f / 60, full.axis()).toRotationMatrix();
+            for (int i = 0; i < 3; ++i)
+              for (int k = 0; k < 3; ++k) h.linear[3 * i + k] = float(r(i, k));
+            for (int i = 0; i < 3; ++i) h.translation[i] = float(t.translation[i] * f / 60);
+            const double t0 = thread_ms();
+            const Status st = job.run();
+            ms += thread_ms() - t0;
+            if (st != Status::ok) std::printf("(drag frame %d: %s)\n", f, status_message(st));
+            iterations += job.iterations_used(0);
+          }
+          Row row{std::string("60-frame drag, ") + (warm ? "warm" : "cold") + ", tolerance " + std::to_string(kRecommendedTolerance).substr(0, 5) +
+                      " (" + weight_names[w] + "): " + std::to_string(double(iterations) / 60).substr(0, 5) + " iterations/frame",
+                  edge_distortion(topo, roles, cs.mesh.positions, welded()), ms / 60, 0};
+          print(row);
+        }
+      job.warm_start = 0;
+      job.tolerance = 0;
+      for (int i = 0; i < 9; ++i) h.linear[i] = float(t.rotation(i / 3, i % 3));
+      for (int i = 0; i < 3; ++i) h.translation[i] = float(t.translation[i]);
       asset = assets[0];
 
 #if LRC_HAVE_CGAL

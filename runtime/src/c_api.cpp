@@ -238,6 +238,7 @@ static bool to_job(const lrc_pose_job* c, lrc::PoseJob* job) {
   job->output = to_output(c->output);
   job->iterations = c->iterations;
   job->tolerance = c->tolerance;
+  job->warm_start = c->warm_start;
   return true;
 }
 

@@ -94,7 +94,8 @@ struct Layout {
 struct FrameRecord {
   uint32_t mark;       // kFrameMark between begin() and a successful finish()
   uint32_t normalize;  // 0/1: the frames are polar-normalized this frame
-};                     // then one state word per ROI, then per ROI its refinement iterations this frame
+};                     // then per ROI: a state word, its refinement iterations this frame, its warm word
+constexpr uint32_t kWarmMark = 0x4c525741u;  // "LRWA": the ROI's x and RefineHandles are its last refined solution
 constexpr uint32_t kFrameMark = 0x4c524346u;  // "LRCF"
 constexpr uint32_t kRoiPending = 0xfffffffeu;  // begin() ran, solve_roi() did not yet
 constexpr uint32_t kRoiIdle = 0xfffffffdu;     // solved: all handles at rest, the rest pose stands
@@ -119,7 +120,7 @@ Layout layout_for(const Asset* a) {
   for (uint32_t r = 0; r < nr; ++r) x_bytes += x_slice_bytes(a, r), m_bytes += m_slice_bytes(a, r);
   Layout l;
   l.frame = 0;
-  l.handles = l.frame + align64(sizeof(FrameRecord) + 2 * nr * sizeof(uint32_t));
+  l.handles = l.frame + align64(sizeof(FrameRecord) + 3 * nr * sizeof(uint32_t));
   l.refine = l.handles + align64(nh * handle_bytes);
   l.x = l.refine + align64(nh * refine_bytes);
   l.m = l.x + x_bytes;
@@ -149,6 +150,9 @@ RoiSlices slices_for(const Asset* a, const Layout& l, uint32_t roi) {
 FrameRecord* frame_record(const PoseJob& job) { return static_cast<FrameRecord*>(job.workspace); }
 uint32_t* roi_states(const PoseJob& job) { return reinterpret_cast<uint32_t*>(static_cast<uint8_t*>(job.workspace) + sizeof(FrameRecord)); }
 uint32_t* roi_iterations(const PoseJob& job) { return roi_states(job) + job.asset->counts->roi_count; }
+// Per ROI: kWarmMark once a solve refined it successfully, cleared when a solve of it
+// starts (begin() leaves it: it carries across frames, PoseJob::warm_start).
+uint32_t* roi_warm(const PoseJob& job) { return roi_states(job) + 2 * size_t(job.asset->counts->roi_count); }
 
 bool finite(float v) { return std::isfinite(v); }
 
@@ -798,13 +802,17 @@ bool solution_plausible(const RoiSolve<T>& s, const GuardInputs<T>& g) {
 // solve reached, and the refinement stops there when it fell by less than tolerance
 // times the one before (PoseJob::tolerance); the count of completed iterations goes
 // to the workspace (PoseJob::iterations_used).
+constexpr int kWarmFits = 3;  // local steps of a warm start's first iteration
+// Warm (PoseJob::warm_start): s.x holds the last refined solution, whose constrained
+// vertices are placed again here, and a position-only handle keeps its fitted rotation.
 template <class T>
-Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout, bool normalize) {
+Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout, bool normalize, bool warm = false) {
   detail::RefineHandle<T>* rh =
       reinterpret_cast<detail::RefineHandle<T>*>(static_cast<uint8_t*>(job.workspace) + layout.refine) + s.roi.handle_begin;
   bool any_position_only = false;
   for (uint32_t j = 0; j < s.nh; ++j) {
-    rh[j].a = s.hf[j].a;
+    const bool position_only = job.handles[s.roi.handle_begin + j].position_only != 0;
+    if (!(warm && position_only && rh[j].position_only)) rh[j].a = s.hf[j].a;
     for (int i = 0; i < 3; ++i) rh[j].pivot[i] = s.hf[j].pivot[i], rh[j].translation[i] = s.hf[j].translation[i];
     rh[j].position_only = job.handles[s.roi.handle_begin + j].position_only != 0;
     any_position_only = any_position_only || rh[j].position_only;
@@ -813,6 +821,7 @@ Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout
   if (view.fans)
     view.fan_scratch = reinterpret_cast<T*>(static_cast<uint8_t*>(job.workspace) + slices_for(job.asset, layout, s.index).fans);
   detail::start_rotations<T>(view, normalize, s.m);
+  if (warm) detail::place_constrained<T, kLanes<T>>(view, rh, s.m, s.x, false);
   const T omega = T(detail::kOverRelaxation);
   const bool converge = job.tolerance > 0;
   double previous = 0;
@@ -820,7 +829,11 @@ Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout
   used = 0;
   for (uint32_t it = 0; it < job.iterations; ++it) {
     double energy = 0;
-    detail::local_step<T, kLanes<T>>(view, rh, any_position_only, s.m, s.x, omega, converge ? &energy : nullptr);
+    detail::local_step<T, kLanes<T>>(view, rh, any_position_only, s.m, s.x, warm && it == 0 ? T(1) : omega, converge ? &energy : nullptr);
+    // Warm: the rotations start from this frame's blend, not from the ones that gave
+    // s.x, so the first update is not over-relaxed (that extrapolates from the
+    // rotations' own solution, kOverRelaxation's comment) and the fit gets more steps.
+    for (int f = 1; warm && it == 0 && f < kWarmFits; ++f) detail::local_step<T, kLanes<T>>(view, rh, any_position_only, s.m, s.x, T(1));
     if (converge && it > 0 && !(previous - energy > double(job.tolerance) * previous)) break;  // converged, or it rose (or NaN)
     previous = energy;
     GuardInputs<T> g;
@@ -835,6 +848,7 @@ Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout
     if (!solution_plausible(s, g)) return Status::unstable_solve;
     used = it + 1;
   }
+  if (used > 0) roi_warm(job)[s.index] = kWarmMark;
   return Status::ok;
 }
 
@@ -905,8 +919,34 @@ Status roi_after_substitution(const PoseJob& job, const RoiSolve<T>& s, const La
   return Status::ok;
 }
 
+// Whether ROI `roi` starts from the workspace's last refined solution this frame.
+bool starts_warm(const PoseJob& job, uint32_t roi) {
+  return job.warm_start && job.iterations > 0 && roi_warm(job)[roi] == kWarmMark;
+}
+
+// A warm start: no one-shot solve; the frames of this frame's blend are the rotation
+// fit's start, the last solution the positions', then the refinement as usual.
+template <class T>
+Status solve_roi_warm(const PoseJob& job, uint32_t roi_index, const Layout& layout, bool normalize) {
+  const format::RoiRecord& roi = job.asset->rois[roi_index];
+  prepare_handles<T>(job, roi.handle_begin, roi.handle_begin + roi.handle_count,
+                     reinterpret_cast<HandleFrame<T>*>(static_cast<uint8_t*>(job.workspace) + layout.handles));
+  const RoiSolve<T> s(job, roi_index, layout, slices_for(job.asset, layout, roi_index));
+  constrained_frames(s);
+  blend(job, s, normalize);
+  const Status st = refine_roi(job, s, layout, normalize, true);
+  if (st != Status::ok) return st;
+  if (float* frames = tangent_frames(job, layout)) store_frames(s, true, frames);
+  return Status::ok;
+}
+
 template <class T>
 Status solve_roi_typed(const PoseJob& job, uint32_t roi_index, const Layout& layout, bool normalize) {
+  if (starts_warm(job, roi_index)) {
+    roi_warm(job)[roi_index] = 0;  // set again only when this solve refines successfully
+    return solve_roi_warm<T>(job, roi_index, layout, normalize);
+  }
+  roi_warm(job)[roi_index] = 0;
   GuardInputs<T> g;
   const RoiSolve<T> s = roi_rhs<T>(job, roi_index, layout, normalize, g);
   substitute(job.asset, s);
@@ -1137,7 +1177,7 @@ Status PoseJob::validate() const {
   if (blend != Blend::linear && blend != Blend::rotation) return Status::invalid_argument;
   if (normalize != Normalize::automatic && normalize != Normalize::never && normalize != Normalize::always)
     return Status::invalid_argument;
-  if (iterations > kMaxIterations || !(tolerance >= 0) || !std::isfinite(tolerance)) return Status::invalid_argument;
+  if (iterations > kMaxIterations || !(tolerance >= 0) || !std::isfinite(tolerance) || warm_start > 1) return Status::invalid_argument;
   if (reinterpret_cast<uintptr_t>(workspace) % kWorkspaceAlignment) return Status::invalid_argument;
   if (workspace_size < layout_for(asset).total) return Status::workspace_too_small;
   if (output.vertex_count < asset->counts->render_vertex_count) return Status::output_too_small;
@@ -1196,6 +1236,7 @@ Status PoseJob::solve_roi(uint32_t roi) const {
   Status st = Status::ok;
   if (roi_at_rest(*this, asset->rois[roi])) {
     state[roi] = kRoiIdle;
+    roi_warm(*this)[roi] = 0;  // x was not written
     return st;
   }
   const Layout layout = layout_for(asset);
@@ -1232,8 +1273,16 @@ Status solve_roi_batch_float(const PoseJob* jobs, uint32_t count, uint32_t roi) 
       }
       if (roi_at_rest(job, rec)) {
         state[roi] = kRoiIdle;
+        roi_warm(job)[roi] = 0;
         continue;
       }
+      if (starts_warm(job, roi)) {  // no one-shot solve to batch: the job's own warm solve
+        const Status ws = solve_roi_typed<float>(job, roi, layout, frame_record(job)->normalize != 0);
+        state[roi] = static_cast<uint32_t>(ws);
+        if (first == Status::ok) first = ws;
+        continue;
+      }
+      roi_warm(job)[roi] = 0;
       state[roi] = kRoiBusy;
       x[na] = roi_rhs<float>(job, roi, layout, frame_record(job)->normalize != 0, g[na]).x;
       active[na++] = i;

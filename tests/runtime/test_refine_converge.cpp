@@ -186,3 +186,59 @@ TEST_CASE("refine converge: bad tolerances are refused, iterations_used is 0 whe
   REQUIRE(job.run() == Status::ok);
   CHECK(job.iterations_used(0) == 0);
 }
+
+TEST_CASE("refine converge: warm start over a 60-frame drag needs fewer iterations for the same quality, and batches like solve_roi") {
+  const offline::Mesh bar = offline::make_bar(10, 50, 0.1, 1.0);
+  const offline::RoiSpec roi = bar_roi(bar, 1.0);
+  for (offline::LaplacianWeights weights : {offline::LaplacianWeights::uniform, offline::LaplacianWeights::cotangent}) {
+    const Baked b = bake(bar, roi, offline::Precision::single, weights);
+    // The energy the bake's refinement lowers: uniform, or cotangent with the constrained rotations fitted (CFAN).
+    const offline::ArapReference oracle = weights == offline::LaplacianWeights::uniform
+                                              ? offline::ArapReference(bar, b.topology, roi)
+                                              : offline::ArapReference(bar, b.topology, roi, offline::ArapWeights::cotangent,
+                                                                       offline::ConstrainedRotations::fitted);
+    PoseBuffers cold(b.asset.get()), warm(b.asset.get()), batched(b.asset.get());
+    PoseJob cj = cold.job(), wj = warm.job(), bj = batched.job();
+    for (PoseJob* j : {&cj, &wj, &bj}) j->iterations = kConvergeIterationCap, j->tolerance = kRecommendedTolerance;
+    wj.warm_start = bj.warm_start = 1;
+    uint64_t cold_iterations = 0, warm_iterations = 0;
+    double worst_ratio = 0;
+    for (int f = 1; f <= 60; ++f) {
+      HandleTransform h = pull();
+      for (float& t : h.translation) t *= float(f) / 60;
+      cold.handles = warm.handles = batched.handles = {h};
+      REQUIRE(cj.run() == Status::ok);
+      REQUIRE(wj.run() == Status::ok);
+      REQUIRE(bj.begin() == Status::ok);
+      REQUIRE(PoseJob::solve_roi_batch(&bj, 1, 0) == Status::ok);
+      REQUIRE(bj.finish() == Status::ok);
+      CHECK(std::memcmp(warm.positions.data(), batched.positions.data(), warm.positions.size() * sizeof(float)) == 0);
+      if (f == 1)  // nothing to start from yet: the cold solve, bit for bit
+        CHECK(std::memcmp(warm.positions.data(), cold.positions.data(), warm.positions.size() * sizeof(float)) == 0);
+      cold_iterations += cj.iterations_used(0), warm_iterations += wj.iterations_used(0);
+      offline::ArapHandleInput in;
+      in.linear = Eigen::Matrix3d::Identity();
+      in.translation = Eigen::Vector3d(h.translation[0], h.translation[1], h.translation[2]);
+      in.position_only = true;
+      const double ec = oracle.energy(welded(b.asset.get(), cold.positions), {in});
+      const double ew = oracle.energy(welded(b.asset.get(), warm.positions), {in});
+      worst_ratio = std::max(worst_ratio, ew / ec);
+    }
+    MESSAGE(std::string(weights == offline::LaplacianWeights::uniform ? "uniform" : "cotangent") << ": mean iterations per frame cold "
+            << double(cold_iterations) / 60 << ", warm " << double(warm_iterations) / 60 << "; warm energy / cold at most " << worst_ratio);
+    // Measured: uniform 21.9 -> 9.5 iterations a frame, warm energy at most 1.039x the
+    // cold one's; cotangent 20.2 -> 13.3, at most 1.053x (both stop at the same
+    // relative decrease; the warm one starts nearer).
+    CHECK(4 * warm_iterations < 3 * cold_iterations);
+    CHECK(worst_ratio < 1.08);
+    // An idle frame drops the warm state: the next frame is the cold solve again.
+    warm.handles = cold.handles = {transform_identity()};
+    REQUIRE(wj.run() == Status::ok);
+    warm.handles = cold.handles = {pull()};
+    REQUIRE(wj.run() == Status::ok);
+    REQUIRE(cj.run() == Status::ok);
+    CHECK(std::memcmp(warm.positions.data(), cold.positions.data(), warm.positions.size() * sizeof(float)) == 0);
+    wj.warm_start = 2;
+    CHECK(wj.validate() == Status::invalid_argument);
+  }
+}

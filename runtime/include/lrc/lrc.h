@@ -253,6 +253,9 @@ typedef struct lrc_pose_job {
    * iteration that lowered its ARAP energy by less than tolerance times its value.
    * Finite and >= 0, else LRC_STATUS_INVALID_ARGUMENT. Appended: zero-initialize it. */
   float tolerance;
+  /* 0 or 1 (lrc::PoseJob::warm_start): refine from the workspace's last refined
+   * solution of each ROI instead of the one-shot solve. Appended: zero-initialize it. */
+  uint32_t warm_start;
 } lrc_pose_job;
 
 #define LRC_MAX_ITERATIONS 1000u

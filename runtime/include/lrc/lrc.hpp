@@ -266,6 +266,17 @@ struct PoseJob {
   // kRecommendedTolerance (3e-3) with a cap of kConvergeIterationCap is what
   // `lrc-pose --refine` runs. Finite and >= 0, else Status::invalid_argument.
   float tolerance = 0;
+  // Warm start across frames: 0 (the default) or 1 (else Status::invalid_argument).
+  // With 1 and iterations > 0, a ROI whose last solve on this workspace was refined
+  // successfully (same asset, same instance: the caller keeps one workspace per
+  // instance) skips the one-shot solve and refines from that solution: its positions,
+  // and a position-only handle's fitted rotation; the rotation fit starts from this
+  // frame's blended frames. A ROI without such a solve (the workspace's first frame,
+  // after an idle frame, a failed solve or a one-shot frame) is solved as with 0.
+  // For frames close to the last (a drag, an animation), this needs fewer iterations
+  // to the same tolerance (docs/benchmarks.md); the result then depends on the frames
+  // before, not only on this frame's handles.
+  uint32_t warm_start = 0;
 
   // The refinement iterations ROI `roi` ran in this frame (those whose solve
   // completed: at most `iterations`), from solve_roi(roi) (or run()) until the next
