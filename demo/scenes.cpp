@@ -556,6 +556,7 @@ bool AssetScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error)
   job.handle_count = transforms_.size();
   job.blend = blend_;
   job.iterations = iterations();
+  job.tolerance = lrc::kRecommendedTolerance;  // iterations() is the frame's cap; a ROI stops once converged
   job.workspace = workspace_;
   job.workspace_size = workspace_size_;
   job.output.positions = out->position;
@@ -571,6 +572,8 @@ bool AssetScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error)
     return false;
   }
   last_output_ = out;
+  iterations_used_ = 0;
+  for (uint32_t r = 0; r < lrc::asset_roi_count(asset_); ++r) iterations_used_ = std::max(iterations_used_, job.iterations_used(r));
   for (HandleState& h : handles)  // where a dragged handle went, for the drag's closed loop
     if (h.dragged) read_back(h, out);
   return true;
@@ -605,12 +608,15 @@ std::string AssetScene::state_label() const {
     else std::snprintf(clip, sizeof clip, "no clip: procedural bend + twist %.2f s", double(clip_time_));
     const char* refine = iterations() > 0 ? "refine" : "one-shot";
     if (view_ == SkinView::both)
-      std::snprintf(label, sizeof label, "%s | lrc (%s %u it) beside LBS (%s, %.3f ms)", clip, refine, iterations(), lbs_side_, lbs_ms_);
-    else if (view_ == SkinView::lrc) std::snprintf(label, sizeof label, "%s | lrc only (%s %u it)", clip, refine, iterations());
+      std::snprintf(label, sizeof label, "%s | lrc (%s %u/%u it) beside LBS (%s, %.3f ms)", clip, refine, iterations_used_, iterations(),
+                    lbs_side_, lbs_ms_);
+    else if (view_ == SkinView::lrc) std::snprintf(label, sizeof label, "%s | lrc only (%s %u/%u it)", clip, refine, iterations_used_, iterations());
     else std::snprintf(label, sizeof label, "%s | LBS only (%.3f ms)", clip, lbs_ms_);
     return label;
   }
-  if (iterations() > 0) std::snprintf(label, sizeof label, "blend %s | refine %u it", blend_ == lrc::Blend::rotation ? "rotation" : "linear", iterations());
+  if (iterations() > 0)
+    std::snprintf(label, sizeof label, "blend %s | refine %u/%u it", blend_ == lrc::Blend::rotation ? "rotation" : "linear", iterations_used_,
+                  iterations());
   else std::snprintf(label, sizeof label, "blend %s | one-shot", blend_ == lrc::Blend::rotation ? "rotation" : "linear");
   return label;
 }

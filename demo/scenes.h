@@ -146,7 +146,8 @@ class AssetScene final : public Scene {
   void* workspace_ = nullptr;                     // pose_workspace_size() bytes, 64-byte aligned
   size_t workspace_size_ = 0;
   lrc::Blend blend_ = lrc::Blend::rotation;
-  uint32_t iterations_ = lrc::kRecommendedIterations;  // when refinement is on
+  uint32_t iterations_ = lrc::kRecommendedIterations;  // when refinement is on: the cap
+  uint32_t iterations_used_ = 0;                        // the last frame's, most over the ROIs (PoseJob::iterations_used)
   const gpu::DrawVertex* last_output_ = nullptr;      // the last successful pose()'s vertices
   bool refine_ = true;
 
