@@ -579,6 +579,11 @@ std::vector<uint8_t> bake_animations(const Rig& rig) {
           throw Error(at + ": key " + std::to_string(t) + " time " + std::to_string(ch.times[t]) + " is not increasing and non-negative");
       for (double v : ch.values)
         if (!(std::fabs(v) <= 1e7)) throw Error(at + ": a key value is not finite (or beyond 1e7)");
+      if (ch.path == ChannelPath::scale)  // the key values (cubic: the middle third of each key), as the loader checks them
+        for (size_t t = 0; t < ch.times.size(); ++t)
+          for (size_t i = 0; i < 3; ++i)
+            if (const double v = ch.values[t * per_key + (per_key == 9 ? 3 : 0) + i]; !(v > 1e-6 && v <= 1e4))
+              throw Error(at + ": key " + std::to_string(t) + " scale " + std::to_string(v) + " is not in (1e-6, 1e4] (a zero scale collapses the joint)");
       format::ChannelRecord cr{};
       cr.joint = ch.joint;
       cr.path = uint32_t(ch.path);

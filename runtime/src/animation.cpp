@@ -3,6 +3,7 @@
 #include "lrc/animation.hpp"
 
 #include "asset_impl.hpp"
+#include "skeleton_math.hpp"
 
 #include <cmath>
 #include <cstring>
@@ -27,7 +28,10 @@ bool name_ok(const char (&name)[format::kNameCapacity]) {
 
 // One channel: on a joint, a known path and interpolation, keys and values where
 // the running cursors say, times finite, non-negative, increasing and within the
-// clip's duration, values finite within 1e7, rotation keys not near zero.
+// clip's duration, values finite within 1e7, rotation keys not near zero, scale
+// keys (the values; cubic tangents may be anything within 1e7) in the rest scales'
+// range (kMinJointScale, kMaxJointScale], so a key of 0 is refused here, not at
+// every sample.
 bool channel_ok(const Asset& a, const ChannelRecord& c, const ClipRecord& clip, uint64_t& keys, uint64_t& values) {
   const format::AnimationHeader& h = *a.animation;
   if (c.joint >= a.joint_count || c.path > 2 || c.interpolation > 2 || c.key_count == 0) return false;
@@ -40,12 +44,18 @@ bool channel_ok(const Asset& a, const ChannelRecord& c, const ClipRecord& clip, 
   const double* v = a.key_values + c.value_begin;
   for (uint64_t k = 0; k < n_values; ++k)
     if (!(std::fabs(v[k]) <= 1e7)) return false;
+  const uint32_t stride = values_per_key(c), at = c.interpolation == uint32_t(format::Interpolation::cubic_spline) ? components(c.path) : 0;
   if (c.path == uint32_t(format::ChannelPath::rotation)) {
-    const uint32_t stride = values_per_key(c), at = c.interpolation == uint32_t(format::Interpolation::cubic_spline) ? 4 : 0;
     for (uint32_t k = 0; k < c.key_count; ++k) {
       const double* q = v + size_t(k) * stride + at;
       if (!(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] > 1e-12)) return false;
     }
+  } else if (c.path == uint32_t(format::ChannelPath::scale)) {
+    for (uint32_t k = 0; k < c.key_count; ++k)
+      for (uint32_t i = 0; i < 3; ++i) {
+        const double s = v[size_t(k) * stride + at + i];
+        if (!(s > detail::kMinJointScale && s <= detail::kMaxJointScale)) return false;
+      }
   }
   keys += c.key_count;
   values += n_values;

@@ -132,7 +132,16 @@ Status joint_world_matrices(const Asset* a, const JointLocal* locals, size_t joi
   for (uint32_t j = 0; j < a->joint_count; ++j) {
     const uint32_t p = a->joints[j].parent;  // < j: already written
     const Affine parent = p == format::kNoJoint ? above : detail::from_column_major4(world_out + 16 * size_t(p));
-    detail::to_column_major4(detail::mul(parent, local_matrix(locals[j])), world_out + 16 * size_t(j));
+    float* w = world_out + 16 * size_t(j);
+    detail::to_column_major4(detail::mul(parent, local_matrix(locals[j])), w);
+    // Valid locals can still overflow float down a chain (scale 1e4 over 10 joints
+    // is 1e40): refuse, and leave no non-finite value for a GPU skinning engine.
+    for (int k = 0; k < 16; ++k)
+      if (!std::isfinite(w[k])) {
+        for (uint32_t i = 0; i < a->joint_count; ++i)
+          for (int e = 0; e < 16; ++e) world_out[16 * size_t(i) + e] = e % 5 == 0 ? 1.0f : 0.0f;
+        return Status::bad_transform;
+      }
   }
   return Status::ok;
 }

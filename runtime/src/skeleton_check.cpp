@@ -54,7 +54,7 @@ Status check_joint(const Asset& a, const SkeletonHeader& h, const JointRecord* j
                     r.rest_rotation[2] * r.rest_rotation[2] + r.rest_rotation[3] * r.rest_rotation[3];
   if (!(std::fabs(qq - 1) <= 1e-6)) return Status::bad_skeleton;
   for (double s : r.rest_scale)
-    if (!(s > 1e-6 && s <= 1e4)) return Status::bad_skeleton;
+    if (!(s > detail::kMinJointScale && s <= detail::kMaxJointScale)) return Status::bad_skeleton;
   if (!affine_ok(r.inverse_bind) || !affine_ok(r.rest_world)) return Status::bad_skeleton;
   // rest_world is what forward kinematics of the rest locals gives, to rounding.
   const detail::Affine parent = detail::from_row_major4(r.parent == format::kNoJoint ? h.above_roots : joints[r.parent].rest_world);

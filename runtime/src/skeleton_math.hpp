@@ -7,6 +7,12 @@
 
 namespace lrc::detail {
 
+// A joint's scale, rest or keyed, lies in (kMinJointScale, kMaxJointScale]: the
+// loader refuses rest scales and scale keys outside it (skeleton_check.cpp,
+// animation.cpp).
+constexpr double kMinJointScale = 1e-6;
+constexpr double kMaxJointScale = 1e4;
+
 // An affine map x -> L x + t as a 3x4 row-major matrix: m[4 * r + c], column 3 is t.
 struct Affine {
   double m[12];

@@ -325,7 +325,8 @@ uint32_t lrc_asset_joint_count(const lrc_asset* asset); /* 0 without a skeleton 
 lrc_status lrc_asset_joint_info(const lrc_asset* asset, uint32_t joint, lrc_joint_info* out);
 int32_t lrc_find_joint(const lrc_asset* asset, const char* name); /* -1 when absent */
 lrc_status lrc_joint_rest_locals(const lrc_asset* asset, lrc_joint_local* out, size_t count);
-/* Forward kinematics: 16 floats per joint into world_out. */
+/* Forward kinematics: 16 floats per joint into world_out (LRC_STATUS_BAD_TRANSFORM, and
+   identity matrices, when a world matrix overflows float). */
 lrc_status lrc_joint_world_matrices(const lrc_asset* asset, const lrc_joint_local* locals, size_t joint_count, float* world_out);
 /* D = W_j W_j_rest^-1 per driven handle; principal rotation vectors (<= 180 degrees). */
 lrc_status lrc_handle_transforms_from_joint_worlds(const lrc_asset* asset, const float* joint_worlds, size_t joint_count,

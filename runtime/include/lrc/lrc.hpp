@@ -338,7 +338,9 @@ Status joint_rest_locals(const Asset* asset, JointLocal* out, size_t count);
 // Forward kinematics: `locals` (asset_joint_count() entries) -> joint world
 // matrices, 16 floats per joint (column-major), computed in double from the
 // stored hierarchy and above_roots. Status::bad_transform for a non-finite value,
-// a zero quaternion or a scale not in (0, 1e4].
+// a zero quaternion or a scale not in (0, 1e4], and for a world matrix that
+// overflows float (a chain of large scales: 1e4 over 10 joints is 1e40); world_out
+// then holds identity matrices, never a non-finite value.
 Status joint_world_matrices(const Asset* asset, const JointLocal* locals, size_t joint_count, float* world_out);
 
 // Handle transforms from the engine's joint world matrices (16 floats per joint,
