@@ -15,6 +15,7 @@
 #include "gltf_model.hpp"
 #include "import_common.hpp"
 #include "import_formats.hpp"
+#include "json_nesting.hpp"
 #include "lrc/offline/animation.hpp"
 
 #include <tiny_gltf.h>
@@ -393,6 +394,29 @@ struct PositionBitsHash {
   }
 };
 
+// tinygltf converts its JSON recursively: extras nested 20,000 deep overflow the
+// stack inside it. glTF's own structure nests about 6 levels; this leaves room for
+// deep extras while staying far below what a 1 MB stack survives (~10,000, less
+// under ASan).
+constexpr size_t kMaxGltfJsonDepth = 256;
+
+// The JSON text of a .gltf, or of a .glb's JSON chunk (clipped to the file; a bad
+// chunk length is left to tinygltf), scanned before any parser sees it.
+void check_gltf_nesting(std::string_view bytes, bool binary, const std::string& name) {
+  std::string_view text = bytes;
+  size_t base = 0;
+  if (binary) {
+    if (bytes.size() < 20) return;  // tinygltf refuses it
+    uint32_t json_length = 0;
+    std::memcpy(&json_length, bytes.data() + 12, 4);
+    base = 20;
+    text = bytes.substr(base, std::min<size_t>(json_length, bytes.size() - base));
+  }
+  const size_t at = json_nesting_overflow(text, kMaxGltfJsonDepth);
+  if (at != std::string_view::npos)
+    throw Error(name + ": cannot read glTF: " + json_nesting_message(kMaxGltfJsonDepth, base + at));
+}
+
 // tinygltf 2.7 checks a GLB's BIN chunk as `json end + chunk length <= file length`,
 // forgetting the chunk's own 8-byte header, and then copies buffers out of it: up to
 // 8 bytes past the end of the input (found by fuzz_import_gltf's number mutator).
@@ -588,15 +612,21 @@ SkinSkeleton read_skeleton(const tinygltf::Model& model, const NodeGraph& graph,
     if (member[size_t(node)]) reader.fail(what + ": node " + std::to_string(node) + " is listed twice in joints");
     member[size_t(node)] = 1;
   }
-  for (int node : skin.joints) {  // nodes between two joints
-    std::vector<int> path;
-    for (int a = graph.parent[size_t(node)]; a >= 0; a = graph.parent[size_t(a)]) {
-      if (member[size_t(a)]) {
-        for (int p : path) member[size_t(p)] = 2;
-        break;
-      }
+  // Nodes between two joints. Each walk up from a joint stops at a member or at a
+  // node an earlier walk found to have no member above it (no_member_above), so
+  // every node is walked once: linear, where a walk to the root per joint was
+  // quadratic (60,000 joints under a 60,000-node chain took 17.5 s).
+  std::vector<uint8_t> no_member_above(n, 0);
+  std::vector<int> path;
+  for (int node : skin.joints) {
+    path.clear();
+    int a = graph.parent[size_t(node)];
+    while (a >= 0 && !member[size_t(a)] && !no_member_above[size_t(a)]) {
       path.push_back(a);
+      a = graph.parent[size_t(a)];
     }
+    const bool joins = a >= 0 && member[size_t(a)];
+    for (int p : path) (joins ? member : no_member_above)[size_t(p)] = joins ? 2 : 1;
   }
   const auto roots_of = [&] {
     std::vector<int> roots;
@@ -612,9 +642,9 @@ SkinSkeleton read_skeleton(const tinygltf::Model& model, const NodeGraph& graph,
   const bool shared = std::all_of(roots.begin(), roots.end(), [&](int r) {
     return (above(r) - above_roots).cwiseAbs().maxCoeff() <= 1e-12 * std::max(1.0, above_roots.cwiseAbs().maxCoeff());
   });
-  if (!shared) {
+  if (!shared) {  // a root's ancestors are no members; one marked by an earlier root has its own ancestors marked
     for (int r : roots)
-      for (int a = graph.parent[size_t(r)]; a >= 0; a = graph.parent[size_t(a)]) member[size_t(a)] = 2;
+      for (int a = graph.parent[size_t(r)]; a >= 0 && member[size_t(a)] != 2; a = graph.parent[size_t(a)]) member[size_t(a)] = 2;
     above_roots = Eigen::Matrix4d::Identity();
   }
   // Emission order: the skin's joints in order, each after its not yet emitted
@@ -645,6 +675,13 @@ SkinSkeleton read_skeleton(const tinygltf::Model& model, const NodeGraph& graph,
       std::memcpy(m, data.data + k * data.stride, sizeof m);
       for (int i = 0; i < 16; ++i) inverse_bind[k](i % 4, i / 4) = double(m[i]);
       if (!inverse_bind[k].allFinite()) reader.fail(ibm + ": matrix " + std::to_string(k) + " has a non-finite value");
+      // As the asset loader checks it: a singular or mirrored inverse bind cannot skin.
+      const Eigen::Matrix3d linear = inverse_bind[k].topLeftCorner<3, 3>();
+      const double norm = linear.norm();
+      if (!(norm > 1e-6 && linear.determinant() > 1e-9 * norm * norm * norm && inverse_bind[k].cwiseAbs().maxCoeff() <= 1e7))
+        reader.fail(ibm + ": matrix " + std::to_string(k) + " (joint '" + node_name(model, skin.joints[k]) + "', node " +
+                    std::to_string(skin.joints[k]) + ") is singular, mirrored or beyond 1e7 (determinant " +
+                    std::to_string(linear.determinant()) + ")");
     }
   }
   out.skin_to_joint.resize(skin.joints.size());
@@ -657,6 +694,10 @@ SkinSkeleton read_skeleton(const tinygltf::Model& model, const NodeGraph& graph,
     const int p = graph.parent[size_t(node)];
     joint.parent = p >= 0 ? out.node_to_joint[size_t(p)] : -1;
     joint.rest = node_trs(model.nodes[size_t(node)], size_t(node), reader);
+    for (int c = 0; c < 3; ++c)  // the asset's range for rest scales (a zero scale collapses the joint)
+      if (!(joint.rest.scale[c] > 1e-6 && joint.rest.scale[c] <= 1e4))
+        reader.fail(what + ": joint '" + joint.name + "' (node " + std::to_string(node) + ") has scale " +
+                    std::to_string(joint.rest.scale[c]) + " (a joint's scale must lie in (1e-6, 1e4])");
     skeleton.joints.push_back(joint);
   }
   for (size_t k = 0; k < skin.joints.size(); ++k) skeleton.joints[out.skin_to_joint[k]].inverse_bind = inverse_bind[k];
@@ -1110,6 +1151,7 @@ void skin_tangents(const Rig& rig, const RenderTopology& render, RenderAttribute
 tinygltf::Model load_gltf_model(std::string_view bytes, bool binary, const std::string& name, const std::string& base_dir,
                                 const std::string& root, std::string& warn) {
   if (bytes.size() > UINT_MAX) throw Error(name + ": file too large for the glTF loader");
+  check_gltf_nesting(bytes, binary, name);
   if (binary) check_glb_bin_chunk(bytes, name);
   GltfFiles files(bytes, binary, name, base_dir, root);
   tinygltf::TinyGLTF loader;

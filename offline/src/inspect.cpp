@@ -17,22 +17,23 @@ Inspection inspect_mesh(const Mesh& mesh) {
   try {
     const Topology topo = build_topology(mesh);
     const Encoding enc = encode(mesh, topo);
-    // One anchor per component: the smallest vertex index not reached yet.
+    // One anchor per component (the smallest vertex index not reached yet), all
+    // solved at once: a solve per component was quadratic in the component count.
     std::vector<uint8_t> done(topo.vertex_count, 0);
-    std::vector<Eigen::Vector3d> x = mesh.positions;
+    std::vector<uint32_t> anchors, stack;
     for (uint32_t v = 0; v < topo.vertex_count; ++v) {
       if (done[v] || !topo.referenced(v)) continue;
-      const std::vector<Eigen::Vector3d> solved = reconstruct_from_anchor(mesh, enc, v);
-      std::vector<uint32_t> stack = {v};
+      anchors.push_back(v);
+      stack = {v};
       done[v] = 1;
       while (!stack.empty()) {
         const uint32_t u = stack.back();
         stack.pop_back();
-        x[u] = solved[u];
         for (uint32_t e = topo.ring_begin[u]; e < topo.ring_begin[u + 1]; ++e)
           if (!done[topo.ring[e]]) done[topo.ring[e]] = 1, stack.push_back(topo.ring[e]);
       }
     }
+    const std::vector<Eigen::Vector3d> x = reconstruct_from_anchors(mesh, enc, anchors);
     double err = 0;
     for (size_t i = 0; i < x.size(); ++i) err = std::max(err, (x[i] - mesh.positions[i]).norm());
     out.reconstruction_error = err / bounding_box_diagonal(mesh.positions);

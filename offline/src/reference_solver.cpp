@@ -206,27 +206,35 @@ void solve_reference(const Topology& topo, const std::vector<Eigen::Vector3d>& c
 }
 
 std::vector<Eigen::Vector3d> reconstruct_from_anchor(const Mesh& mesh, const Encoding& enc, uint32_t anchor) {
+  return reconstruct_from_anchors(mesh, enc, {anchor});
+}
+
+std::vector<Eigen::Vector3d> reconstruct_from_anchors(const Mesh& mesh, const Encoding& enc, const std::vector<uint32_t>& anchors) {
   const Topology& topo = enc.topology;
-  if (anchor >= topo.vertex_count || !topo.referenced(anchor)) throw Error("anchor vertex " + std::to_string(anchor) + " is not on the mesh");
-  // The anchor's connected component is free; everything else is left alone.
+  // Each anchor's connected component is free; everything else is left alone.
   ReferenceProblem p;
   p.is_free.assign(topo.vertex_count, 0);
-  std::vector<uint32_t> stack = {anchor};
   std::vector<uint8_t> seen(topo.vertex_count, 0);
-  seen[anchor] = 1;
-  while (!stack.empty()) {
-    const uint32_t v = stack.back();
-    stack.pop_back();
-    p.is_free[v] = 1;
-    for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e)
-      if (!seen[topo.ring[e]]) seen[topo.ring[e]] = 1, stack.push_back(topo.ring[e]);
+  std::vector<uint32_t> stack;
+  for (const uint32_t anchor : anchors) {
+    if (anchor >= topo.vertex_count || !topo.referenced(anchor)) throw Error("anchor vertex " + std::to_string(anchor) + " is not on the mesh");
+    if (seen[anchor]) throw Error("anchor vertex " + std::to_string(anchor) + " shares its component with another anchor");
+    stack.push_back(anchor);
+    seen[anchor] = 1;
+    while (!stack.empty()) {
+      const uint32_t v = stack.back();
+      stack.pop_back();
+      p.is_free[v] = 1;
+      for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e)
+        if (!seen[topo.ring[e]]) seen[topo.ring[e]] = 1, stack.push_back(topo.ring[e]);
+    }
   }
-  p.is_free[anchor] = 0;
+  for (const uint32_t anchor : anchors) p.is_free[anchor] = 0;
   p.frames.assign(topo.vertex_count, Eigen::Matrix3d::Identity());
   p.positions = mesh.positions;
   for (size_t i = 0; i < topo.vertex_count; ++i)
     if (p.is_free[i]) p.positions[i].setZero();  // nothing of the original leaks into the unknowns
-  p.frames[anchor] = enc.frames[anchor];
+  for (const uint32_t anchor : anchors) p.frames[anchor] = enc.frames[anchor];
   solve_reference(topo, enc.coords, enc.transitions, p);
   return p.positions;
 }

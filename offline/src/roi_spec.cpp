@@ -1,5 +1,7 @@
 #include "lrc/offline/roi_spec.hpp"
 
+#include "json_nesting.hpp"
+
 #include "lrc/format.hpp"
 #include "lrc/offline/rig.hpp"
 #include "lrc/offline/validate.hpp"
@@ -51,25 +53,9 @@ Eigen::Vector3d vec3(const json& j, const std::string& where) {
 constexpr size_t kMaxJsonDepth = 64;
 constexpr int kMaxSelectionDepth = 16;
 
-// The deepest bracket nesting of `text` outside strings (stops counting past the limit).
 void check_nesting(const std::string& text, const std::string& source) {
-  size_t depth = 0;
-  bool in_string = false, escaped = false;
-  for (size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (in_string) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') in_string = false;
-    } else if (c == '"') {
-      in_string = true;
-    } else if (c == '[' || c == '{') {
-      if (++depth > kMaxJsonDepth)
-        fail(source, "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels (at byte " + std::to_string(i) + ")");
-    } else if ((c == ']' || c == '}') && depth > 0) {
-      --depth;
-    }
-  }
+  const size_t at = detail::json_nesting_overflow(text, kMaxJsonDepth);
+  if (at != std::string_view::npos) fail(source, detail::json_nesting_message(kMaxJsonDepth, at));
 }
 
 // {"joint": "NAME", "min_weight": w}: the vertices weighted at least w on the joint

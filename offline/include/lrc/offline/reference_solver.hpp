@@ -73,5 +73,10 @@ Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m);
 // position and solves for everything else in its connected component. Returns
 // positions (unreferenced vertices and other components keep `mesh`'s positions).
 std::vector<Eigen::Vector3d> reconstruct_from_anchor(const Mesh& mesh, const Encoding& encoding, uint32_t anchor);
+// The same for several components in one solve: one anchor per component (an
+// anchor sharing a component with an earlier one is an Error). The systems are
+// block diagonal over components, so this is reconstruct_from_anchor per component
+// at the cost of one factorization (lrc-bake --inspect on 20,000 components).
+std::vector<Eigen::Vector3d> reconstruct_from_anchors(const Mesh& mesh, const Encoding& encoding, const std::vector<uint32_t>& anchors);
 
 }  // namespace lrc::offline
