@@ -24,6 +24,12 @@ namespace {
 
 using Sparse = Eigen::SparseMatrix<double>;
 
+// A clip or joint name from the input as a message quotes it: at most 64 bytes and
+// the size (a glTF clip named with 1 MB was echoed whole).
+std::string shown_name(const std::string& name) {
+  return name.size() <= 64 ? name : name.substr(0, 64) + "... (" + std::to_string(name.size()) + " bytes)";
+}
+
 // One ROI's baked data in ROI-local indexing: free vertices in elimination order, then constrained.
 struct BakedRoi {
   RoiBakeStats stats;
@@ -551,7 +557,7 @@ std::vector<uint8_t> bake_animations(const Rig& rig) {
   std::vector<double> times, values;
   for (size_t c = 0; c < rig.animations.size(); ++c) {
     const Animation& a = rig.animations[c];
-    const std::string where = "rig: animation " + std::to_string(c) + " \"" + a.name + "\"";
+    const std::string where = "rig: animation " + std::to_string(c) + " \"" + shown_name(a.name) + "\"";
     if (a.name.empty() || a.name.size() >= format::kNameCapacity || a.name.find('\0') != std::string::npos)
       throw Error(where + ": a clip name must be 1 to " + std::to_string(format::kNameCapacity - 1) + " bytes without NUL");
     for (size_t k = 0; k < c; ++k)
@@ -632,7 +638,7 @@ SkeletonTables bake_skeleton(const Rig& rig, const Mesh& mesh, const std::vector
   std::vector<Eigen::Matrix4d> world(sk.joints.size());
   for (size_t j = 0; j < sk.joints.size(); ++j) {
     const Joint& joint = sk.joints[j];
-    const std::string where = "rig: joint " + std::to_string(j) + " "" + joint.name + """;
+    const std::string where = "rig: joint " + std::to_string(j) + " \"" + shown_name(joint.name) + "\"";
     if (joint.name.empty() || joint.name.size() >= format::kNameCapacity || joint.name.find('\0') != std::string::npos)
       throw Error(where + ": a joint name must be 1 to " + std::to_string(format::kNameCapacity - 1) + " bytes without NUL");
     for (size_t k = 0; k < j; ++k)

@@ -20,7 +20,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
+#include <new>
 #include <string>
+#include <system_error>
 #include <vector>
 
 namespace {
@@ -47,6 +50,8 @@ const char* kUsage =
     "--instances N --threads T: every frame poses N instances (each its own workspace and output) on\n"
     "T threads sharing the asset; the median is per frame for all N; -o gets instance 0. --batch: each\n"
     "thread solves its instances' ROIs 8 at a time in one pass over the factor (PoseJob::solve_roi_batch).\n"
+    "A crowd may take at most 4 GiB (N times an instance's workspace and outputs; the message names the\n"
+    "largest N for the asset).\n"
 
     "--joint NAME --rotate ax,ay,az,deg (a skinned asset): the joint's local rotation becomes\n"
     "rest_rotation * R(axis, deg), the axis in the joint's own frame; its descendants follow and the\n"
@@ -57,8 +62,20 @@ const char* kUsage =
     "asset's skin weights) instead of lrc, for comparison. --animation CLIP --time T: the joints take\n"
     "the baked clip's pose at T seconds (held at the ends), then the --joint edits apply on top.\n";
 
+// A name or value from the command line as a message quotes it: at most 64 bytes
+// (a 1 MB --animation name was echoed whole).
+std::string shown(const std::string& s) {
+  constexpr size_t kShown = 64;
+  return s.size() <= kShown ? s : s.substr(0, kShown) + "... (" + std::to_string(s.size()) + " bytes)";
+}
+
+// Messages are capped too (16 KB: the usage text and an asset's name lists fit).
 [[noreturn]] void die(const std::string& message) {
-  std::fprintf(stderr, "lrc-pose: %s\n", message.c_str());
+  constexpr size_t kMaxMessage = 16384;
+  const std::string text = message.size() <= kMaxMessage
+                               ? message
+                               : message.substr(0, kMaxMessage) + "... (" + std::to_string(message.size() - kMaxMessage) + " more bytes)";
+  std::fprintf(stderr, "lrc-pose: %s\n", text.c_str());
   std::exit(message.rfind("usage", 0) == 0 ? 2 : 1);
 }
 
@@ -68,7 +85,7 @@ std::vector<double> numbers(const std::string& text, size_t count, const char* f
   while (*p) {
     char* end = nullptr;
     const double v = std::strtod(p, &end);
-    if (end == p || !std::isfinite(v)) die(std::string(flag) + ": \"" + text + "\" is not a list of " + std::to_string(count) + " numbers");
+    if (end == p || !std::isfinite(v)) die(std::string(flag) + ": \"" + shown(text) + "\" is not a list of " + std::to_string(count) + " numbers");
     out.push_back(v);
     p = end;
     if (*p == ',') ++p;
@@ -97,6 +114,10 @@ std::vector<double> read_def(const std::string& path) {
   if (m.size() != 16) die(path + ": expected a 4x4 matrix (16 numbers), found " + std::to_string(m.size()));
   return m;
 }
+
+// The most a --instances crowd may allocate (workspaces and outputs together):
+// 4 GiB, 1 GiB in a 32-bit address space.
+constexpr uint64_t kMaxCrowdBytes = sizeof(void*) >= 8 ? uint64_t(4) << 30 : uint64_t(1) << 30;
 
 struct JointEdit {
   std::string name;
@@ -161,7 +182,7 @@ int main(int argc, char** argv) {
       if (!(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] > 0))
         die("usage: --rotate: the axis " + text.substr(0, text.find_last_of(',')) + " has zero length (ax,ay,az must be a nonzero direction)");
       JointEdit& e = joint_edits.back();
-      if (e.has_rotation) die("usage: --joint " + e.name + " has two --rotate (give --joint again to compose)");
+      if (e.has_rotation) die("usage: --joint " + shown(e.name) + " has two --rotate (give --joint again to compose)");
       std::copy(v.begin(), v.begin() + 3, e.axis);
       e.degrees = v[3];
       e.has_rotation = true;
@@ -173,7 +194,7 @@ int main(int argc, char** argv) {
       const std::string k = value();
       if (k == "lbs") lbs = true;
       else if (k == "lrc") lbs = false;
-      else die("usage: --skinning must be lrc or lbs, not \"" + k + "\"");
+      else die("usage: --skinning must be lrc or lbs, not \"" + shown(k) + "\"");
     } else if (a == "--rotate") {
       const std::string text = value();
       const auto v = numbers(text, 4, "--rotate");
@@ -212,7 +233,7 @@ int main(int argc, char** argv) {
       char* end = nullptr;
       const long n = std::strtol(v.c_str(), &end, 10);
       if (v.empty() || *end || n < 0 || n > long(lrc::kMaxIterations))
-        die("usage: --iterations needs a count from 0 to " + std::to_string(lrc::kMaxIterations) + ", got \"" + v + "\"");
+        die("usage: --iterations needs a count from 0 to " + std::to_string(lrc::kMaxIterations) + ", got \"" + shown(v) + "\"");
       iterations = uint32_t(n);
     } else if (a == "--blend") {
       const std::string b = value();
@@ -248,11 +269,11 @@ int main(int argc, char** argv) {
       std::fputs(lrc::tools::version_line("lrc-pose").c_str(), stdout);
       return 0;
     } else if (!a.empty() && a[0] == '-') {
-      die("usage: unknown option " + a + "\n" + kUsage);
+      die("usage: unknown option " + shown(a) + "\n" + kUsage);
     } else if (asset_path.empty()) {
       asset_path = a;
     } else {
-      die("usage: unexpected argument " + a);
+      die("usage: unexpected argument " + shown(a));
     }
   }
   if (asset_path.empty() || out_path.empty()) die(std::string("usage: an asset and -o OUT.obj are required\n") + kUsage);
@@ -299,13 +320,18 @@ int main(int argc, char** argv) {
           lrc::asset_animation_info(asset, k, &info);
           known += std::string(known.empty() ? "" : ", ") + info.name;
         }
-        die("no animation \"" + animation + "\" in " + asset_path + (known.empty() ? " (it has none)" : " (it has: " + known + ")"));
+        die("no animation \"" + shown(animation) + "\" in " + asset_path + (known.empty() ? " (it has none)" : " (it has: " + known + ")"));
       }
-      const lrc::Status as = lrc::sample_animation(asset, uint32_t(clip), float(animation_time), locals.data(), locals.size());
+      // Held at the ends: clamped to the clip in double, so --time 1e39 does not become
+      // an infinite float (which sample_animation refuses).
+      lrc::AnimationInfo info;
+      lrc::asset_animation_info(asset, uint32_t(clip), &info);
+      const float time = float(std::clamp(animation_time, 0.0, double(info.duration)));
+      const lrc::Status as = lrc::sample_animation(asset, uint32_t(clip), time, locals.data(), locals.size());
       if (as != lrc::Status::ok) die(std::string("animation sampling failed: ") + lrc::status_message(as));
     }
     for (const JointEdit& e : joint_edits) {
-      if (!e.has_rotation) die("usage: --joint " + e.name + " needs a --rotate ax,ay,az,deg");
+      if (!e.has_rotation) die("usage: --joint " + shown(e.name) + " needs a --rotate ax,ay,az,deg");
       const int32_t j = lrc::find_joint(asset, e.name.c_str());
       if (j < 0) {
         std::string known;
@@ -314,7 +340,7 @@ int main(int argc, char** argv) {
           lrc::asset_joint_info(asset, k, &info);
           known += std::string(known.empty() ? "" : ", ") + info.name;
         }
-        die("no joint \"" + e.name + "\" in " + asset_path + " (it has: " + known + ")");
+        die("no joint \"" + shown(e.name) + "\" in " + asset_path + " (it has: " + known + ")");
       }
       lrc::tools::rotate_joint_local(locals[size_t(j)], e.axis[0], e.axis[1], e.axis[2], e.degrees);
     }
@@ -335,7 +361,7 @@ int main(int argc, char** argv) {
         lrc::asset_roi_info(asset, info.roi, &roi);
         known += std::string(known.empty() ? "" : ", ") + roi.name + "/" + info.name;
       }
-      die("no handle \"" + handle_names[k] + "\" in " + asset_path + " (it has: " + known + ")");
+      die("no handle \"" + shown(handle_names[k]) + "\" in " + asset_path + " (it has: " + known + ")");
     }
     lrc::HandleInfo info;
     lrc::asset_handle_info(asset, uint32_t(e.handle), &info);
@@ -404,7 +430,23 @@ int main(int argc, char** argv) {
       if (s != lrc::Status::ok) die(std::string("pose failed: ") + lrc::status_message(s));
     }
   } else {
-    lrc::tools::PoseCrowd crowd(job, uint32_t(instances), uint32_t(threads), batch);
+    // Sized before any allocation: --instances 100000 of CesiumMan (about 245 KB an
+    // instance) would need 24 GB.
+    const uint64_t each = lrc::tools::PoseCrowd::instance_bytes(asset), total_mb = (each * uint64_t(instances)) >> 20;
+    if (each > kMaxCrowdBytes / uint64_t(instances))
+      die("usage: --instances " + std::to_string(instances) + ": each instance of " + asset_path + " needs " +
+          std::to_string((each + 1023) / 1024) + " KB, so the crowd would need " + std::to_string(total_mb) +
+          " MB; lrc-pose allocates at most " + std::to_string(kMaxCrowdBytes >> 20) + " MB for a crowd (at most " +
+          std::to_string(kMaxCrowdBytes / each) + " instances of this asset)");
+    std::unique_ptr<lrc::tools::PoseCrowd> made;
+    try {
+      made = std::make_unique<lrc::tools::PoseCrowd>(job, uint32_t(instances), uint32_t(threads), batch);
+    } catch (const std::bad_alloc&) {
+      die("--instances " + std::to_string(instances) + ": out of memory for the crowd (" + std::to_string(total_mb) + " MB)");
+    } catch (const std::system_error& e) {
+      die("--threads " + std::to_string(threads) + ": cannot start the threads (" + e.what() + ")");
+    }
+    lrc::tools::PoseCrowd& crowd = *made;
     for (int r = 0; r < runs; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
       const lrc::Status s = crowd.frame();

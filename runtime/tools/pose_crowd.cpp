@@ -1,34 +1,47 @@
 #include "pose_crowd.hpp"
 
 #include <cstdlib>
+#include <new>
 
 namespace lrc::tools {
+
+size_t PoseCrowd::instance_bytes(const Asset* asset) {
+  return sizeof(Instance) + pose_workspace_size(asset) + 2 * 3 * sizeof(float) * size_t(asset_render_vertex_count(asset));
+}
 
 PoseCrowd::PoseCrowd(const PoseJob& prototype, uint32_t instances, uint32_t threads, bool batch)
     : instances_(instances), thread_count_(threads < 1 ? 1 : threads), batch_(batch) {
   const uint32_t render_count = asset_render_vertex_count(prototype.asset);
   const size_t ws_size = pose_workspace_size(prototype.asset);  // a multiple of 64, as aligned_alloc needs
   for (Instance& in : instances_) {
-    in.workspace = std::aligned_alloc(kWorkspaceAlignment, ws_size);
+    in.workspace.reset(std::aligned_alloc(kWorkspaceAlignment, ws_size));
+    if (!in.workspace && ws_size) throw std::bad_alloc();  // instances_ frees what was allocated
     in.positions.assign(3 * size_t(render_count), 0.0f);
     in.normals.assign(3 * size_t(render_count), 0.0f);
     in.job = prototype;
-    in.job.workspace = in.workspace;
-    in.job.workspace_size = in.workspace ? ws_size : 0;
+    in.job.workspace = in.workspace.get();
+    in.job.workspace_size = ws_size;
     in.job.output = {in.positions.data(), 3 * sizeof(float), in.normals.data(), 3 * sizeof(float), render_count};
   }
-  for (uint32_t t = 1; t < thread_count_; ++t) workers_.emplace_back([this, t] { worker(t); });
+  try {
+    for (uint32_t t = 1; t < thread_count_; ++t) workers_.emplace_back([this, t] { worker(t); });
+  } catch (...) {
+    stop_workers();  // a joinable std::thread destroyed unjoined would terminate
+    throw;
+  }
 }
 
-PoseCrowd::~PoseCrowd() {
+void PoseCrowd::stop_workers() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     quit_ = true;
   }
   start_.notify_all();
   for (std::thread& w : workers_) w.join();
-  for (Instance& in : instances_) std::free(in.workspace);
+  workers_.clear();
 }
+
+PoseCrowd::~PoseCrowd() { stop_workers(); }
 
 Status PoseCrowd::run_share(uint32_t thread) {
   if (batch_) return run_share_batched(thread);

@@ -11,6 +11,8 @@
 
 #include <condition_variable>
 #include <cstdint>
+#include <cstdlib>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -20,8 +22,13 @@ namespace lrc::tools {
 class PoseCrowd {
  public:
   // `prototype` gives the asset, the transforms and the modes; its workspace and
-  // outputs are ignored: every instance gets its own.
+  // outputs are ignored: every instance gets its own. Throws std::bad_alloc when an
+  // instance's buffers cannot be allocated (nothing is leaked), std::system_error
+  // when a thread cannot be started (those started are joined first).
   PoseCrowd(const PoseJob& prototype, uint32_t instances, uint32_t threads, bool batch = false);
+  // The bytes one instance allocates: its workspace, positions and normals (what
+  // `instances` times this needs, to size a crowd before making it).
+  static size_t instance_bytes(const Asset* asset);
   ~PoseCrowd();
   PoseCrowd(const PoseCrowd&) = delete;
   PoseCrowd& operator=(const PoseCrowd&) = delete;
@@ -32,14 +39,18 @@ class PoseCrowd {
   const std::vector<float>& normals(uint32_t instance) const { return instances_[instance].normals; }
 
  private:
+  struct FreeWorkspace {
+    void operator()(void* p) const { std::free(p); }
+  };
   struct Instance {
-    void* workspace = nullptr;
+    std::unique_ptr<void, FreeWorkspace> workspace;
     std::vector<float> positions, normals;
     PoseJob job;
   };
   Status run_share(uint32_t thread);
   Status run_share_batched(uint32_t thread);
   void worker(uint32_t thread);
+  void stop_workers();
 
   std::vector<Instance> instances_;
   uint32_t thread_count_;

@@ -22,7 +22,7 @@ constexpr uint32_t kChain = 24;
 
 // The bar, every vertex on joint 0 of a 24-joint chain ("j0" .. "j23", each 1/12
 // above its parent), and one clip "grow": every joint's scale keyed to `scale`.
-std::vector<uint8_t> bake_chain(double scale) {
+std::vector<uint8_t> bake_chain(double scale, const std::string& clip_name = "grow") {
   offline::SkinnedSample s;
   s.mesh = offline::make_bar(4, 8, 0.5, 2.0);
   for (uint32_t j = 0; j < kChain; ++j) {
@@ -37,7 +37,7 @@ std::vector<uint8_t> bake_chain(double scale) {
   s.rig.weights.weight.assign(s.mesh.positions.size(), 1.0);
   s.rig.bind_positions = s.mesh.positions;
   offline::Animation clip;
-  clip.name = "grow";
+  clip.name = clip_name;
   for (uint32_t j = 0; j < kChain; ++j) {
     offline::AnimationChannel ch;
     ch.joint = j;
@@ -119,5 +119,18 @@ TEST_CASE("skeleton: scale keys outside the rest scales' range (1e-6, 1e4] are r
     FAIL("a zero scale key was baked");
   } catch (const offline::Error& e) {
     CHECK(std::string(e.what()).find("animation 0 \"grow\" channel 0: key 1 scale 0.000000 is not in (1e-6, 1e4]") != std::string::npos);
+  }
+}
+
+TEST_CASE("skeleton: the baker quotes a clip name of 1 MB by its first 64 bytes") {
+  try {
+    bake_chain(2.0, std::string(1000000, 'c'));
+    FAIL("a 1 MB clip name was baked");
+  } catch (const offline::Error& e) {
+    const std::string message = e.what();
+    CHECK(message.size() < 300);
+    CHECK_MESSAGE(message.find("rig: animation 0 \"" + std::string(64, 'c') + "... (1000000 bytes)\": a clip name must be 1 to " +
+                                   std::to_string(format::kNameCapacity - 1) + " bytes") == 0,
+                  message.substr(0, 300));
   }
 }

@@ -104,17 +104,6 @@ TEST_CASE("soak: random edits on a 10k-vertex ROI stay finite, accurate, allocat
   CHECK(failures == 0);
   CHECK(non_finite_frames == 0);
   CHECK(allocations == 0);
-#if defined(__SANITIZE_ADDRESS__)
-  constexpr bool kAsan = true;  // ASan's quarantine holds freed memory: RSS is not flat there
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-  constexpr bool kAsan = true;
-#else
-  constexpr bool kAsan = false;
-#endif
-#else
-  constexpr bool kAsan = false;
-#endif
-  if (kAsan) test::skip("AddressSanitizer build: the flat-memory check");
+  if (test::kAddressSanitizer) test::skip("AddressSanitizer build: the flat-memory check");
   else if (frames > 1000 && rss_at_1000 > 0) CHECK(rss_end < rss_at_1000 + 1024);
 }

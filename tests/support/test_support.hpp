@@ -21,4 +21,19 @@ void skip(const std::string& why);
 int skipped_count();
 std::string skipped_names();
 
+// Whether this build runs under AddressSanitizer (gcc or clang): its quarantine
+// keeps freed memory resident and its shadow needs more address space than a
+// ulimit -v, so memory checks skip there.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool kAddressSanitizer = true;
+#else
+inline constexpr bool kAddressSanitizer = false;
+#endif
+#else
+inline constexpr bool kAddressSanitizer = false;
+#endif
+
 }  // namespace lrc::test
