@@ -27,6 +27,7 @@ if(LRC_BUILD_OFFLINE)
   # The glTF target's structure-aware mutator edits the JSON (fuzz_import.cpp).
   find_package(nlohmann_json 3 REQUIRED)
   target_link_libraries(fuzz_import_gltf PRIVATE nlohmann_json::nlohmann_json)
+  target_include_directories(fuzz_import_gltf PRIVATE ${PROJECT_SOURCE_DIR}/offline/src)  # json_nesting.hpp
   lrc_fuzz_target(fuzz_roi_spec fuzz_roi_spec.cpp lrc::offline)
   # Writes the asset seeds (a tiny float and double bake) for fuzz_asset_load's corpus.
   add_executable(lrc_fuzz_make_asset_seeds make_asset_seeds.cpp)
