@@ -138,7 +138,10 @@ size_t mutate_structure(uint8_t* data, size_t size, size_t max_size, std::minstd
       deep += target.is_structured() ? "0" : dump(target);
       for (size_t k = 0; k < depth; ++k) deep += objects ? "}" : "]";
       const std::string marker = "\\u0001lrc-nest\\u0001";  // how the dump writes the placeholder
-      target = "\x01lrc-nest\x01";
+      // Into an object's "extras" (or "extensions") half the time: every glTF object
+      // may have them, and tinygltf converts them recursively; the seeds have none.
+      if (target.is_object() && rng() % 2) target[rng() % 2 ? "extras" : "extensions"] = "\x01lrc-nest\x01";
+      else target = "\x01lrc-nest\x01";
       std::string text = dump(d.doc);
       const size_t at = text.find(marker);
       if (at == std::string::npos) return 0;
