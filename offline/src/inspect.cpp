@@ -42,9 +42,23 @@ Inspection inspect_mesh(const Mesh& mesh) {
   return out;
 }
 
-Inspection inspect_mesh(const ImportedMesh& imported) {
+Inspection inspect_mesh(const ImportedMesh& imported, const SkinRigOptions& rig) {
   Inspection out = inspect_mesh(imported.mesh);
   out.report.warnings.insert(out.report.warnings.begin(), imported.warnings.begin(), imported.warnings.end());
+  if (imported.rig.empty()) return out;
+  out.skinned = true;
+  for (const Joint& j : imported.rig.skeleton.joints) out.joint_parents.push_back(j.parent);
+  for (const Animation& a : imported.rig.animations) out.clips.push_back({a.name, a.duration, a.channels.size()});
+  if (!out.report.ok()) {
+    out.rig_error = "the mesh cannot be baked";
+    return out;
+  }
+  try {
+    rig_from_skin(imported.mesh, build_topology(imported.mesh), imported.rig, rig, &out.rig);
+  } catch (const Error& e) {
+    out.rig = SkinRigReport{};
+    out.rig_error = e.what();
+  }
   return out;
 }
 
@@ -66,6 +80,31 @@ std::string inspection_json(const Inspection& in, const std::string& path) {
   else
     j["reconstruction_error"] = nullptr;
   j["bakeable"] = in.bakeable();
+  if (in.skinned) {
+    nlohmann::ordered_json skin, joints = nlohmann::ordered_json::array(), clips = nlohmann::ordered_json::array();
+    for (size_t k = 0; k < in.joint_parents.size(); ++k) {
+      nlohmann::ordered_json joint;
+      joint["parent"] = in.joint_parents[k];
+      if (k < in.rig.per_joint.size()) {
+        const JointRigReport& r = in.rig.per_joint[k];
+        joint["name"] = r.name;
+        joint["max_weight"] = r.max_weight;
+        joint["weighted_vertices"] = r.weighted_vertices;
+        joint["drive"] = joint_drive_name(r.drive);
+        joint["handle_vertices"] = r.handle_vertices;
+        joint["min_handle_weight"] = r.min_handle_weight;
+      }
+      joints.push_back(joint);
+    }
+    for (const Inspection::Clip& c : in.clips) clips.push_back({{"name", c.name}, {"duration", c.duration}, {"channels", c.channels}});
+    skin["joints"] = joints;
+    skin["clips"] = clips;
+    skin["handles"] = in.rig.handles;
+    skin["peak_handles"] = in.rig.peak_handles;
+    skin["rig_warnings"] = in.rig.warnings;
+    if (!in.rig_error.empty()) skin["rig_error"] = in.rig_error;
+    j["skin"] = skin;
+  }
   // File names (and the messages quoting them) are bytes, not necessarily UTF-8:
   // invalid sequences become U+FFFD instead of making the JSON library throw.
   return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
@@ -81,6 +120,18 @@ std::string inspection_text(const Inspection& in, const std::string& path) {
     s << "  one-frame reconstruction error: " << in.reconstruction_error << " x bbox diagonal\n";
   for (const auto& w : r.warnings) s << "  warning: " << w << "\n";
   for (const auto& p : r.problems) s << "  problem: " << p << "\n";
+  if (in.skinned) {
+    s << "  skin: " << in.joint_parents.size() << " joints, " << in.clips.size() << " clip(s)";
+    for (size_t c = 0; c < in.clips.size(); ++c)
+      s << (c ? ", " : ": ") << in.clips[c].name << " (" << in.clips[c].duration << " s, " << in.clips[c].channels << " channels)";
+    s << "\n";
+    if (!in.rig_error.empty()) s << "  --rig skin: not possible: " << in.rig_error << "\n";
+    else {
+      s << "  --rig skin: " << in.rig.handles << " handles (" << in.rig.peak_handles << " of them peaks); what drives each joint's vertices:\n"
+        << joint_rig_lines(in.rig);
+      for (const auto& w : in.rig.warnings) s << "  rig warning: " << w << "\n";
+    }
+  }
   s << (in.bakeable() ? "  OK: the mesh can be baked\n" : "  NOT BAKEABLE\n");
   return s.str();
 }

@@ -20,7 +20,8 @@
 namespace {
 
 const char* kUsage =
-    "usage: lrc-bake MESH (--spec SPEC.json | --sel FILE.sel | --rig skin [--spec SPEC.json] [--core-weight W]) -o ASSET.lrc\n"
+    "usage: lrc-bake MESH (--spec SPEC.json | --sel FILE.sel | --rig skin [--spec SPEC.json] [--core-weight W] [--peak-margin M])\n"
+    "                -o ASSET.lrc\n"
     "                [--precision float|double] [--weights uniform|cotangent] [--quiet]\n"
     "       lrc-bake --inspect MESH [--json]\n"
     "       lrc-bake --help | --version\n"
@@ -31,8 +32,10 @@ const char* kUsage =
     "--weights uniform|cotangent: the Laplacian's edge weights (default uniform, the paper's). cotangent:\n"
     "  (cot a + cot b) / 2, clamped to [1e-3, 1e3] x the mean; better on irregular (low-poly) meshes, with\n"
     "  PoseJob::iterations (lrc-pose --refine) above all; the asset gains the EWGT section (docs/format.md).\n"
-    "--rig skin: handles from a skinned glTF mesh (docs/skins.md): one per joint whose core (vertices\n"
-    "  weighted >= W on it, --core-weight, default 0.9) has at least 3 vertices, named by the joint; one ROI\n"
+    "--rig skin: handles from a skinned glTF mesh (docs/skins.md): one per weighted joint, named by the joint:\n"
+    "  its core (vertices weighted >= W on it, --core-weight, default 0.9) when that has at least 3 vertices,\n"
+    "  else its peak (where it is the strongest joint, within M of its largest weight, --peak-margin, default\n"
+    "  0.1; negative: no peaks); the bake prints what drives each joint's vertices; one ROI\n"
     "  \"skin\" over the mesh, or with --spec the spec's ROIs (whose \"handles\" may then be left out), each\n"
     "  given the joints' cores inside its region after its own handles.\n";
 
@@ -89,6 +92,17 @@ int main(int argc, char** argv) {
         rig_options.core_weight = std::strtod(w.c_str(), &end);
         if (w.empty() || *end != '\0' || !(rig_options.core_weight > 0 && rig_options.core_weight <= 1))
           return usage_error("--core-weight must be a number in (0, 1], not \"" + w + "\"");
+      } else if (a == "--peak-margin") {
+        const std::string m = value("--peak-margin");
+        char* end = nullptr;
+        rig_options.peak_margin = std::strtod(m.c_str(), &end);
+        if (m.empty() || *end != '\0' || !(rig_options.peak_margin < 1))
+          return usage_error("--peak-margin must be a number below 1 (negative: no peaks), not \"" + m + "\"");
+      } else if (a == "--peaks") {
+        const std::string p = value("--peaks");
+        if (p == "unreached") rig_options.peaks = SkinRigOptions::Peaks::unreached;
+        else if (p == "all") rig_options.peaks = SkinRigOptions::Peaks::all;
+        else return usage_error("--peaks must be unreached or all, not \"" + p + "\"");
       } else if (a == "--inspect") inspect = true;
       else if (a == "--json") json = true;
       else if (a == "--quiet") quiet = true;
@@ -121,7 +135,7 @@ int main(int argc, char** argv) {
   try {
     const ImportedMesh imported = import_mesh_file(mesh_path, import_options);
     if (inspect) {
-      const Inspection in = inspect_mesh(imported);  // with the importer's warnings, as the bake prints them
+      const Inspection in = inspect_mesh(imported, rig_options);  // with the importer's warnings, as the bake prints them
       std::cout << (json ? inspection_json(in, mesh_path) : inspection_text(in, mesh_path));
       return in.bakeable() ? 0 : 1;
     }
@@ -171,8 +185,9 @@ int main(int argc, char** argv) {
       }
       for (const auto& w : rig_report.warnings) std::cerr << "lrc-bake: warning: " << mesh_path << ": --rig skin: " << w << "\n";
       if (!quiet)
-        std::printf("rig from skin: %zu joints, %zu handles (core weight %g), %zu handle vertices, %zu free\n", rig_report.joints,
-                    rig_report.handles, rig_options.core_weight, rig_report.handle_vertices, rig_report.free_vertices);
+        std::printf("rig from skin: %zu joints, %zu handles (core weight %g; %zu peaks, margin %g), %zu handle vertices, %zu free\n%s",
+                    rig_report.joints, rig_report.handles, rig_options.core_weight, rig_report.peak_handles, rig_options.peak_margin,
+                    rig_report.handle_vertices, rig_report.free_vertices, joint_rig_lines(rig_report).c_str());
     }
     options.rig = &imported.rig;  // a skinned mesh keeps its skeleton in the asset
     const BakeResult result = bake_asset(imported.mesh, imported.render, imported.attributes, topo, rois, options);

@@ -350,6 +350,7 @@ TEST_CASE("lrc-bake --rig skin --spec on CesiumMan: the spec lays out the ROIs, 
   CHECK(contains(run.err, "ROI \"arm\": handle \"Skeleton_arm_joint_L__2_\" has the name of a joint"));
   lrc::offline::SkinRigOptions strict;
   strict.min_core_vertices = 1000000;
+  strict.peak_margin = -1;  // no peaks either
   CHECK_THROWS_WITH_AS(lrc::offline::rig_rois_from_skin(imported.mesh, topo, imported.rig, all, strict),
                        doctest::Contains("ROI \"body\": no handle"), lrc::offline::Error);
   CHECK(!lrc::test::file_exists(dir / "clash.lrc"));

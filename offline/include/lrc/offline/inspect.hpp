@@ -4,6 +4,7 @@
 
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/mesh.hpp"
+#include "lrc/offline/rig.hpp"
 #include "lrc/offline/validate.hpp"
 
 #include <string>
@@ -15,13 +16,26 @@ struct Inspection {
   // Max vertex error of the reconstruction from one fixed frame and position per
   // component, over the bounding-box diagonal; negative when not computed (invalid mesh).
   double reconstruction_error = -1;
+  // A skinned glTF's skin (docs/skins.md): the skeleton, the clips, and what `lrc-bake
+  // --rig skin` (with the given SkinRigOptions) makes drive each joint's vertices.
+  struct Clip {
+    std::string name;
+    double duration = 0;
+    size_t channels = 0;
+  };
+  bool skinned = false;
+  std::vector<int32_t> joint_parents;  // per joint (skeleton order), -1: a root
+  std::vector<Clip> clips;
+  SkinRigReport rig;                   // per_joint empty when the rig could not be made (rig_error says why)
+  std::string rig_error;
   bool bakeable() const { return report.ok() && reconstruction_error >= 0 && reconstruction_error < 1e-6; }
 };
 
 Inspection inspect_mesh(const Mesh& mesh);
 // The same for an imported file, whose report.warnings then start with the importer's
-// warnings (imported.warnings, in order): every warning lrc-bake prints before baking.
-Inspection inspect_mesh(const ImportedMesh& imported);
+// warnings (imported.warnings, in order): every warning lrc-bake prints before baking;
+// a skinned mesh also gets its skin's report (Inspection::skinned and below).
+Inspection inspect_mesh(const ImportedMesh& imported, const SkinRigOptions& rig = {});
 std::string inspection_json(const Inspection& inspection, const std::string& path);
 std::string inspection_text(const Inspection& inspection, const std::string& path);
 
