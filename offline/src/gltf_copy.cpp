@@ -99,7 +99,7 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
   // As import_mesh_file resolves external buffers: beside the file, inside the resource root.
   const std::string base = directory_of(source_path);
   const std::string root = options.resource_root.empty() ? base : options.resource_root;
-  const ImportedMesh imported = detail::import_gltf(bytes, source_binary, source_path, base, root, options.gltf_mesh);
+  const ImportedMesh imported = detail::import_gltf(bytes, source_binary, source_path, base, root, options.gltf_mesh, options.gltf_mesh_name);
   std::string loader_warnings;
   const tinygltf::Model model = detail::load_gltf_model(bytes, source_binary, source_path, base, root, loader_warnings);
   json doc = document_of(bytes, source_binary, source_path);

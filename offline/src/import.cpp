@@ -55,13 +55,20 @@ ImportedMesh import_bytes(std::string_view bytes, MeshFormat format, const std::
       // stay inside the resource root (default: that same folder).
       const std::string& base = base_dir.empty() ? options.resource_root : base_dir;
       const std::string& root = options.resource_root.empty() ? base_dir : options.resource_root;
-      return detail::import_gltf(bytes, format == MeshFormat::glb, name, base, root, options.gltf_mesh);
+      return detail::import_gltf(bytes, format == MeshFormat::glb, name, base, root, options.gltf_mesh, options.gltf_mesh_name);
     }
   }
   throw Error(name + ": unknown mesh format");
 }
 
 }  // namespace
+
+void set_gltf_mesh(ImportOptions& options, const std::string& name_or_index) {
+  const bool digits = !name_or_index.empty() && name_or_index.size() <= 9 &&
+                      std::all_of(name_or_index.begin(), name_or_index.end(), [](char c) { return c >= '0' && c <= '9'; });
+  options.gltf_mesh = digits ? std::atoi(name_or_index.c_str()) : 0;
+  options.gltf_mesh_name = digits ? std::string() : name_or_index;
+}
 
 ImportedMesh import_mesh_file(const std::string& path, const ImportOptions& options) {
   const MeshFormat format = mesh_format_from_path(path);

@@ -560,6 +560,50 @@ std::vector<MeshInstance> mesh_instances(const tinygltf::Model& model, const Nod
   return {*skinned};
 }
 
+// `--mesh NAME`: the one mesh of that name; an error lists the names when none or several have it.
+int mesh_by_name(const tinygltf::Model& model, const std::string& wanted, const std::string& name) {
+  std::vector<int> found;
+  std::string names;
+  for (size_t m = 0; m < model.meshes.size(); ++m) {
+    if (model.meshes[m].name == wanted) found.push_back(int(m));
+    if (m < 8) names += (m ? ", " : "") + std::to_string(m) + " \"" + model.meshes[m].name + "\"";
+  }
+  if (model.meshes.size() > 8) names += ", ...";
+  if (found.size() == 1) return found[0];
+  if (found.empty()) throw Error(name + ": no glTF mesh is named \"" + wanted + "\" (meshes: " + names + ")");
+  throw Error(name + ": glTF meshes " + std::to_string(found[0]) + " and " + std::to_string(found[1]) + " are both named \"" + wanted +
+              "\": choose one by index");
+}
+
+std::vector<GltfRenderSource::MeshInfo> mesh_infos(const tinygltf::Model& model, const NodeGraph& graph) {
+  std::vector<GltfRenderSource::MeshInfo> out(model.meshes.size());
+  for (size_t m = 0; m < model.meshes.size(); ++m)
+    out[m].name = model.meshes[m].name, out[m].primitives = uint32_t(model.meshes[m].primitives.size());
+  for (int v : graph.scene_order) {
+    const tinygltf::Node& node = model.nodes[size_t(v)];
+    if (node.mesh < 0 || size_t(node.mesh) >= out.size()) continue;
+    GltfRenderSource::MeshInfo& info = out[size_t(node.mesh)];
+    ++info.nodes;
+    if (info.skin < 0 && node.skin >= 0) info.skin = node.skin;
+  }
+  return out;
+}
+
+// Only one mesh is imported: a character split over several meshes on one skin
+// (body, eyes, clothes) loses the others, so they are named.
+void warn_other_meshes_on_skin(const std::vector<GltfRenderSource::MeshInfo>& meshes, int imported, int skin, const std::string& name,
+                               std::vector<std::string>& warnings) {
+  std::string others;
+  size_t count = 0;
+  for (size_t m = 0; m < meshes.size(); ++m)
+    if (int(m) != imported && meshes[m].skin == skin && count++ < 8)
+      others += (others.empty() ? "" : ", ") + std::to_string(m) + " \"" + meshes[m].name + "\"";
+  if (count)
+    warnings.push_back(name + ": " + std::to_string(count) + " other mesh(es) bound to skin " + std::to_string(skin) + " are not imported (" +
+                       others + (count > 8 ? ", ..." : "") + "): only mesh " + std::to_string(imported) + " \"" + meshes[size_t(imported)].name +
+                       "\" is; lrc-bake --mesh NAME|INDEX picks another");
+}
+
 std::string node_name(const tinygltf::Model& model, int node) {
   const std::string& n = model.nodes[size_t(node)].name;
   return n.empty() ? "joint" + std::to_string(node) : n;
@@ -1144,11 +1188,12 @@ tinygltf::Model load_gltf_model(std::string_view bytes, bool binary, const std::
 }
 
 ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string& name, const std::string& base_dir,
-                         const std::string& root, int mesh_index) {
+                         const std::string& root, int mesh_index, const std::string& mesh_name) {
   std::string warn;
   const tinygltf::Model model = load_gltf_model(bytes, binary, name, base_dir, root, warn);
 
   if (model.meshes.empty()) throw Error(name + ": glTF file has no meshes");
+  if (!mesh_name.empty()) mesh_index = mesh_by_name(model, mesh_name, name);
   if (mesh_index < 0 || static_cast<size_t>(mesh_index) >= model.meshes.size())
     throw Error(name + ": glTF mesh " + std::to_string(mesh_index) + " does not exist (file has " +
                 std::to_string(model.meshes.size()) + " meshes)");
@@ -1158,6 +1203,8 @@ ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string&
   ImportedMesh result;
   const NodeGraph graph = node_graph(model, reader);
   const std::vector<MeshInstance> instances = mesh_instances(model, graph, mesh_index, name, result.warnings);
+  result.gltf_source.meshes = mesh_infos(model, graph);
+  if (instances[0].skin >= 0) warn_other_meshes_on_skin(result.gltf_source.meshes, mesh_index, instances[0].skin, name, result.warnings);
   std::vector<PrimitiveRange> primitive_ranges;
   std::vector<Eigen::Vector3f> render_positions;
   std::vector<PrimitiveAttributes> primitive_attributes;

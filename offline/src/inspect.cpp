@@ -45,6 +45,8 @@ Inspection inspect_mesh(const Mesh& mesh) {
 Inspection inspect_mesh(const ImportedMesh& imported, const SkinRigOptions& rig) {
   Inspection out = inspect_mesh(imported.mesh);
   out.report.warnings.insert(out.report.warnings.begin(), imported.warnings.begin(), imported.warnings.end());
+  out.gltf_meshes = imported.gltf_source.meshes;
+  out.gltf_mesh = imported.gltf_source.mesh;
   if (imported.rig.empty()) return out;
   out.skinned = true;
   for (const Joint& j : imported.rig.skeleton.joints) out.joint_parents.push_back(j.parent);
@@ -80,6 +82,13 @@ std::string inspection_json(const Inspection& in, const std::string& path) {
   else
     j["reconstruction_error"] = nullptr;
   j["bakeable"] = in.bakeable();
+  if (!in.gltf_meshes.empty()) {
+    nlohmann::ordered_json meshes = nlohmann::ordered_json::array();
+    for (size_t m = 0; m < in.gltf_meshes.size(); ++m)
+      meshes.push_back({{"index", m}, {"name", in.gltf_meshes[m].name}, {"primitives", in.gltf_meshes[m].primitives},
+                        {"nodes", in.gltf_meshes[m].nodes}, {"skin", in.gltf_meshes[m].skin}, {"imported", int32_t(m) == in.gltf_mesh}});
+    j["gltf_meshes"] = meshes;
+  }
   if (in.skinned) {
     nlohmann::ordered_json skin, joints = nlohmann::ordered_json::array(), clips = nlohmann::ordered_json::array();
     for (size_t k = 0; k < in.joint_parents.size(); ++k) {
@@ -120,6 +129,16 @@ std::string inspection_text(const Inspection& in, const std::string& path) {
     s << "  one-frame reconstruction error: " << in.reconstruction_error << " x bbox diagonal\n";
   for (const auto& w : r.warnings) s << "  warning: " << w << "\n";
   for (const auto& p : r.problems) s << "  problem: " << p << "\n";
+  if (!in.gltf_meshes.empty()) {
+    s << "  glTF meshes (lrc-bake --mesh NAME|INDEX):";
+    for (size_t m = 0; m < in.gltf_meshes.size(); ++m) {
+      const GltfRenderSource::MeshInfo& info = in.gltf_meshes[m];
+      s << (m ? ", " : " ") << m << " \"" << info.name << "\" (" << info.primitives << " primitive(s), " << info.nodes << " node(s)";
+      if (info.skin >= 0) s << ", skin " << info.skin;
+      s << (int32_t(m) == in.gltf_mesh ? ", imported)" : ")");
+    }
+    s << "\n";
+  }
   if (in.skinned) {
     s << "  skin: " << in.joint_parents.size() << " joints, " << in.clips.size() << " clip(s)";
     for (size_t c = 0; c < in.clips.size(); ++c)

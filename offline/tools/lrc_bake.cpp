@@ -23,10 +23,12 @@ const char* kUsage =
     "usage: lrc-bake MESH (--spec SPEC.json | --sel FILE.sel | --rig skin [--spec SPEC.json] [--core-weight W] [--peak-margin M])\n"
     "                -o ASSET.lrc\n"
     "                [--precision float|double] [--weights uniform|cotangent] [--quiet]\n"
-    "       lrc-bake --inspect MESH [--json]\n"
+    "       lrc-bake --inspect MESH [--json] [--mesh NAME|INDEX]\n"
     "       lrc-bake --help | --version\n"
     "SPEC.json or FILE.sel '-': read from stdin (for scripts).\n"
     "MESH: .obj .off .ply .gltf .glb. See docs/roi-spec.md for the spec and docs/format.md for the asset.\n"
+    "--mesh NAME|INDEX: which glTF mesh to bake (default 0; --inspect lists them, and warns about other meshes\n"
+    "  bound to the imported mesh's skin, which are not baked).\n"
     "--resource-root DIR: a .gltf's buffer files may lie anywhere inside DIR (default: only inside the\n"
     "  .gltf's own folder); absolute paths, '..' and links leading out, and non-regular files are refused.\n"
     "--weights uniform|cotangent: the Laplacian's edge weights (default uniform, the paper's). cotangent:\n"
@@ -107,6 +109,7 @@ int main(int argc, char** argv) {
       else if (a == "--json") json = true;
       else if (a == "--quiet") quiet = true;
       else if (a == "--resource-root") import_options.resource_root = value("--resource-root");
+      else if (a == "--mesh") set_gltf_mesh(import_options, value("--mesh"));
       else if (a == "--precision") {
         const std::string p = value("--precision");
         if (p == "float") options.precision = Precision::single;

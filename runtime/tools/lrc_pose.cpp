@@ -29,7 +29,7 @@ const char* kUsage =
     "usage: lrc-pose ASSET.lrc [--handle ROI/HANDLE (--rotate ax,ay,az,deg | --matrix m00,...,m22 | --def FILE.def)\n"
     "                [--scale s] [--translate x,y,z] [--free-rotation]]... [--blend linear|rotation]\n"
     "                [--normalize auto|never|always] [--refine | --iterations N] [--repeat N]\n"
-    "                -o OUT.obj|OUT.ply | --source SOURCE.glb|SOURCE.gltf -o OUT.glb|OUT.gltf\n"
+    "                -o OUT.obj|OUT.ply | --source SOURCE.glb|SOURCE.gltf [--mesh NAME|INDEX] -o OUT.glb|OUT.gltf\n"
     "                [--instances N [--threads T] [--batch]] [--joint NAME --rotate ax,ay,az,deg]...\n"
     "                [--skinning lrc|lbs] [--animation CLIP --time T]\n"
     "       lrc-pose --help | --version\n"
@@ -38,7 +38,8 @@ const char* kUsage =
     "per render vertex with position, normal and, when baked, u v), .glb/.gltf with --source: a copy of the\n"
     "glTF the asset was baked from with the posed positions, normals and tangents, everything else carried\n"
     "through (.glb: one binary chunk; .gltf: the buffer as a data: URI; a source that does not match the\n"
-    "asset is refused, exit 1); any other extension is refused (exit 2).\n"
+    "asset is refused, exit 1; --mesh: the glTF mesh the asset was baked from, as lrc-bake's --mesh);\n"
+    "any other extension is refused (exit 2).\n"
     "Each transform flag applies to the preceding --handle. --def reads a 4x4 row-major matrix M\n"
     "(column vectors: A = M's 3x3, t = M's last column, pivot 0: the handle's baked pivot is compensated).\n"
     "--free-rotation: only the handle's position is given (where its pivot goes: --translate, or the\n"
@@ -120,7 +121,7 @@ struct Edit {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string asset_path, out_path, source_path;
+  std::string asset_path, out_path, source_path, source_mesh;
   std::vector<Edit> edits;
   std::vector<JointEdit> joint_edits;
   bool last_is_joint = false;  // the target of the next --rotate
@@ -230,6 +231,8 @@ int main(int argc, char** argv) {
       out_path = value();
     } else if (a == "--source") {
       source_path = value();
+    } else if (a == "--mesh") {
+      source_mesh = value();
     } else if (a == "--instances") {
       instances = std::atoi(value().c_str());
       if (instances < 1 || instances > 100000) die("usage: --instances needs a count from 1 to 100000");
@@ -275,6 +278,7 @@ int main(int argc, char** argv) {
     die("usage: -o " + out_path + ": this lrc-pose was built without the offline library (LRC_BUILD_OFFLINE), which writes posed glTF copies; it writes .obj or .ply)");
 #endif
   if (!gltf_out && !source_path.empty()) die("usage: --source is only used with -o OUT.glb or OUT.gltf");
+  if (!source_mesh.empty() && source_path.empty()) die("usage: --mesh is only used with --source");
 
   const lrc::Status st = lrc::load_asset_file(asset_path.c_str(), &asset);
   if (st != lrc::Status::ok) die(asset_path + ": " + lrc::status_message(st));
@@ -450,7 +454,9 @@ int main(int argc, char** argv) {
     posed.tangents = want_tangents ? tangents.data() : nullptr;
     std::vector<std::string> warnings;
     try {
-      lrc::offline::write_posed_gltf_copy(source_path, {}, posed, out_path, warnings);
+      lrc::offline::ImportOptions source_options;
+      if (!source_mesh.empty()) lrc::offline::set_gltf_mesh(source_options, source_mesh);
+      lrc::offline::write_posed_gltf_copy(source_path, source_options, posed, out_path, warnings);
     } catch (const std::exception& e) {
       die(e.what());
     }

@@ -5,6 +5,7 @@
 #include "test_import_helpers.hpp"
 
 #include "lrc/offline/animation.hpp"
+#include "support/cli_run.hpp"
 #include "support/test_support.hpp"
 
 #include <doctest/doctest.h>
@@ -491,4 +492,60 @@ TEST_CASE("linear blend skinning reference by hand: two joints, a vertex half on
   w.weight = {0.5, 0.5};
   const auto y = lrc::offline::linear_blend_skinning({{3, 0, 0}}, w, lrc::offline::skinning_matrices(skeleton, world));
   CHECK((y[0] - Eigen::Vector3d(2.5, 1.5, 0)).norm() < 1e-15);
+}
+
+TEST_CASE("glTF skin: a character split over two meshes on one skin warns naming the other; --mesh NAME|INDEX picks one") {
+  TwoJoint t;
+  t.b.model.meshes[0].name = "body";
+  tinygltf::Mesh balls = t.b.model.meshes[0];  // the same strip, weights and all, as a second mesh on the skin
+  balls.name = "balls";
+  t.b.model.meshes.push_back(balls);
+  const int balls_node = t.b.node("balls");
+  t.b.model.nodes[size_t(balls_node)].mesh = 1;
+  t.b.model.nodes[size_t(balls_node)].skin = 0;
+  t.b.model.scenes[0].nodes.push_back(balls_node);
+  const std::string glb = t.b.glb();
+
+  const ImportedMesh first = import_glb(glb, "two.glb");
+  CHECK(first.gltf_source.mesh == 0);
+  CHECK(has_warning(first, "two.glb: 1 other mesh(es) bound to skin 0 are not imported (1 \"balls\"): only mesh 0 \"body\" is; "
+                           "lrc-bake --mesh NAME|INDEX picks another"));
+  REQUIRE(first.gltf_source.meshes.size() == 2);
+  CHECK(first.gltf_source.meshes[1].name == "balls");
+  CHECK(first.gltf_source.meshes[1].skin == 0);
+  CHECK(first.gltf_source.meshes[1].nodes == 1);
+  CHECK(first.gltf_source.meshes[0].primitives == 1);
+
+  for (const char* pick : {"balls", "1"}) {
+    CAPTURE(pick);
+    lrc::offline::ImportOptions options;
+    lrc::offline::set_gltf_mesh(options, pick);
+    const ImportedMesh m = lrc::offline::import_mesh_memory(glb.data(), glb.size(), MeshFormat::glb, "two.glb", options);
+    CHECK(m.gltf_source.mesh == 1);
+    CHECK(m.gltf_source.instances.at(0).node == balls_node);
+    CHECK(has_warning(m, "(0 \"body\"): only mesh 1 \"balls\" is"));
+    CHECK(m.mesh.positions.size() == first.mesh.positions.size());
+  }
+  lrc::offline::ImportOptions missing;
+  lrc::offline::set_gltf_mesh(missing, "eyes");
+  CHECK_THROWS_WITH_AS(lrc::offline::import_mesh_memory(glb.data(), glb.size(), MeshFormat::glb, "two.glb", missing),
+                       doctest::Contains("two.glb: no glTF mesh is named \"eyes\" (meshes: 0 \"body\", 1 \"balls\")"), lrc::offline::Error);
+  t.b.model.meshes[1].name = "body";
+  const std::string same = t.b.glb();
+  lrc::offline::ImportOptions body;
+  lrc::offline::set_gltf_mesh(body, "body");
+  CHECK_THROWS_WITH_AS(lrc::offline::import_mesh_memory(same.data(), same.size(), MeshFormat::glb, "two.glb", body),
+                       doctest::Contains("two.glb: glTF meshes 0 and 1 are both named \"body\": choose one by index"), lrc::offline::Error);
+
+  // lrc-bake --inspect lists the meshes and marks the one --mesh picks.
+  lrc::test::TempDir dir;
+  lrc::test::write_file(dir / "two.glb", glb);
+  const std::string bake = LRC_BINARY_DIR "/offline/lrc-bake";
+  const auto run = lrc::test::run_tool(bake, dir, "--inspect " + lrc::test::quote(dir / "two.glb") + " --mesh balls");
+  CHECK(contains(run.out, "glTF meshes (lrc-bake --mesh NAME|INDEX): 0 \"body\" (1 primitive(s), 1 node(s), skin 0), "
+                          "1 \"balls\" (1 primitive(s), 1 node(s), skin 0, imported)"));
+  CHECK(contains(run.out, "skin: 2 joints"));
+  const auto bad = lrc::test::run_tool(bake, dir, "--inspect " + lrc::test::quote(dir / "two.glb") + " --mesh eyes");
+  CHECK(bad.code == 1);
+  CHECK(contains(bad.err, "no glTF mesh is named \"eyes\""));
 }

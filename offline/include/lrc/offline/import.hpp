@@ -18,6 +18,9 @@ enum class MeshFormat { obj, off, ply, gltf, glb };
 
 struct ImportOptions {
   int gltf_mesh = 0;  // which glTF mesh (every triangle primitive of it is imported)
+  // Non-empty: the glTF mesh of this name instead (an error names the file's meshes
+  // when none or several have it). set_gltf_mesh() reads lrc-bake's --mesh NAME|INDEX.
+  std::string gltf_mesh_name;
   // glTF external buffer URIs resolve relative to the .gltf's folder and must name a
   // regular file inside this folder (after following symbolic links); absolute
   // paths, `..` escapes and links leading out are refused, so are FIFOs, directories
@@ -25,6 +28,9 @@ struct ImportOptions {
   // read at all). Image URIs are never read (images are unused).
   std::string resource_root;
 };
+
+// `--mesh NAME|INDEX`: digits only set options.gltf_mesh, anything else gltf_mesh_name.
+void set_gltf_mesh(ImportOptions& options, const std::string& name_or_index);
 
 // Format from the extension (case-insensitive); throws Error for unknown ones.
 MeshFormat mesh_format_from_path(const std::string& path);

@@ -23,6 +23,9 @@ struct Inspection {
     double duration = 0;
     size_t channels = 0;
   };
+  // A glTF's meshes (empty for other formats) and the one imported (lrc-bake --mesh).
+  std::vector<GltfRenderSource::MeshInfo> gltf_meshes;
+  int32_t gltf_mesh = -1;
   bool skinned = false;
   std::vector<int32_t> joint_parents;  // per joint (skeleton order), -1: a root
   std::vector<Clip> clips;

@@ -81,6 +81,14 @@ struct GltfRenderSource {
     uint32_t instance = 0, primitive = 0, vertex = 0;
   };
   int32_t mesh = -1;  // the imported glTF mesh
+  // Every mesh of the file (`lrc-bake --inspect` lists them): its name, the scene
+  // nodes instancing it, and the skin of the first of them that has one (-1: none).
+  struct MeshInfo {
+    std::string name;
+    uint32_t primitives = 0, nodes = 0;
+    int32_t skin = -1;
+  };
+  std::vector<MeshInfo> meshes;
   std::vector<Instance> instances;
   std::vector<Vertex> vertices;  // per render vertex
 };
