@@ -29,6 +29,9 @@ TEST_CASE("lrc-bake --inspect CHAR.glb: joints, clips, and per joint its max wei
   const auto json = lrc::test::run_tool(bake, dir, "--inspect " + lrc::test::quote(path) + " --json --peaks all");
   REQUIRE(json.code == 0);
   const nlohmann::json j = nlohmann::json::parse(json.out);
+  REQUIRE(j["gltf_meshes"].size() == 1);
+  CHECK(j["gltf_meshes"][0]["imported"] == true);
+  CHECK(j["gltf_meshes"][0]["skin"] == 0);
   const auto& joints = j["skin"]["joints"];
   REQUIRE(joints.size() == 24);
   CHECK(j["skin"]["clips"].size() == 3);
