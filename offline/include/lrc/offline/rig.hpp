@@ -72,7 +72,8 @@ RoiSpec rig_from_skin(const Mesh& mesh, const Topology& topology, const Rig& rig
 // regions, e.g. by joint weight, and any handles of their own, which may be none);
 // each ROI then gets, after its listed handles, one handle per joint whose core
 // (as above) has at least min_core_vertices vertices inside its region and outside
-// its listed handles, named by the joint and pivoted at its rest world position. A
+// its listed handles, or whose peak (as above, decided over the whole mesh) has any,
+// named by the joint and pivoted at its rest world position. A
 // free vertex with no handle in reach is refused by the bake's checks, as for any
 // spec. Throws Error for a ROI that ends with no handle, or a listed handle named
 // like a joint; `report` sums over the ROIs (handles: the joints' only).
