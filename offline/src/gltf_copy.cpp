@@ -126,11 +126,14 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
       if (!std::isfinite(posed.positions[3 * r + size_t(c)]) || !std::isfinite(posed.normals[3 * r + size_t(c)]))
         throw Error("posed render vertex " + std::to_string(r) + " is not finite: no glTF written");
 
-  const int mesh_index = source.mesh;
-  if (!doc.contains("meshes") || !doc["meshes"].is_array() || size_t(mesh_index) >= doc["meshes"].size())
-    throw Error(source_path + ": mesh " + std::to_string(mesh_index) + " is missing from the JSON");
-  const json original_mesh = doc["meshes"][size_t(mesh_index)];
-  const tinygltf::Mesh& gltf_mesh = model.meshes.at(size_t(mesh_index));
+  // The imported meshes (one per instance; several where a character's meshes share a skin), as stored.
+  if (!doc.contains("meshes") || !doc["meshes"].is_array()) throw Error(source_path + ": the JSON has no meshes");
+  std::map<int32_t, json> original_meshes;
+  for (const GltfRenderSource::Instance& instance : source.instances) {
+    if (instance.mesh < 0 || size_t(instance.mesh) >= doc["meshes"].size())
+      throw Error(source_path + ": mesh " + std::to_string(instance.mesh) + " is missing from the JSON");
+    original_meshes.emplace(instance.mesh, doc["meshes"][size_t(instance.mesh)]);
+  }
 
   // Per (instance, primitive) the file's values, then the posed render vertices
   // carried back into the file's frame over them (a flat primitive's unreferenced
@@ -139,7 +142,8 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
   for (const GltfRenderSource::Vertex& v : source.vertices) {
     const auto key = std::make_pair(v.instance, v.primitive);
     if (values.count(key)) continue;
-    const tinygltf::Primitive& primitive = gltf_mesh.primitives.at(v.primitive);
+    const int32_t mesh_index = source.instances.at(v.instance).mesh;
+    const tinygltf::Primitive& primitive = model.meshes.at(size_t(mesh_index)).primitives.at(v.primitive);
     const std::string what = source_path + ": mesh " + std::to_string(mesh_index) + " primitive " + std::to_string(v.primitive);
     PrimitiveValues& pv = values[key];
     pv.positions = float_elements(model, primitive.attributes.at("POSITION"), 3, what + " POSITION");
@@ -243,32 +247,38 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
     return doc["accessors"].size() - 1;
   };
 
-  // The meshes: instance 0 in place, instances 1.. in copies; nodes the importer
-  // did not place (another skinned node, nodes outside the scene) keep the stored mesh.
+  // The meshes: each imported mesh's first instance in place, further instances
+  // in copies; nodes the importer did not place (another skinned node, nodes
+  // outside the scene) keep the stored mesh.
   json& meshes = doc["meshes"];
   std::vector<size_t> instance_mesh(source.instances.size());
   for (size_t k = 0; k < source.instances.size(); ++k) {
-    if (k == 0) {
+    const int32_t mesh_index = source.instances[k].mesh;
+    const bool first = std::none_of(source.instances.begin(), source.instances.begin() + std::ptrdiff_t(k),
+                                    [&](const GltfRenderSource::Instance& i) { return i.mesh == mesh_index; });
+    if (first) {
       instance_mesh[k] = size_t(mesh_index);
     } else {
-      meshes.push_back(original_mesh);
+      meshes.push_back(original_meshes.at(mesh_index));
       instance_mesh[k] = meshes.size() - 1;
       doc["nodes"][size_t(source.instances[k].node)]["mesh"] = instance_mesh[k];
     }
   }
   if (doc.contains("nodes") && doc["nodes"].is_array()) {
-    size_t unplaced_mesh = SIZE_MAX;
+    std::map<int32_t, size_t> unplaced_mesh;  // per imported mesh, its stored copy
     for (size_t node = 0; node < doc["nodes"].size(); ++node) {
       json& j = doc["nodes"][node];
-      if (!j.is_object() || !j.contains("mesh") || j["mesh"] != mesh_index) continue;
+      if (!j.is_object() || !j.contains("mesh") || !j["mesh"].is_number_integer()) continue;
+      const int32_t mesh_index = j["mesh"].get<int32_t>();
+      if (!original_meshes.count(mesh_index)) continue;
       const bool placed = std::any_of(source.instances.begin(), source.instances.end(),
                                       [&](const GltfRenderSource::Instance& i) { return i.node == int32_t(node); });
       if (placed) continue;
-      if (unplaced_mesh == SIZE_MAX) {
-        meshes.push_back(original_mesh);
-        unplaced_mesh = meshes.size() - 1;
+      if (!unplaced_mesh.count(mesh_index)) {
+        meshes.push_back(original_meshes.at(mesh_index));
+        unplaced_mesh[mesh_index] = meshes.size() - 1;
       }
-      j["mesh"] = unplaced_mesh;
+      j["mesh"] = unplaced_mesh[mesh_index];
     }
   }
   for (const auto& [key, pv] : values) {

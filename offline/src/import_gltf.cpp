@@ -6,8 +6,10 @@
 // mesh is imported, placed as a viewer displays it (docs/skins.md): once per scene
 // node instancing it, in that node's world transform; a skinned mesh once, as its
 // skin evaluated at the joints' rest transforms (and its skeleton, weights and
-// clips fill ImportedMesh::rig). Morph targets are not applied. Render vertices
-// are the glTF vertices concatenated over the primitives, instance after instance.
+// clips fill ImportedMesh::rig), and with no mesh picked every other mesh bound to
+// its skin likewise, as one character. Morph targets are not applied. Render
+// vertices are the glTF vertices concatenated over the primitives, instance after
+// instance, mesh after mesh.
 // The welded Mesh merges render vertices of one instance whose float POSITION
 // values (as stored) are bitwise equal (so 0.0 and -0.0 stay apart; exporters split
 // seams by copying the vertex, which keeps the bits), numbered in the order they
@@ -532,6 +534,7 @@ NodeGraph node_graph(const tinygltf::Model& model, const GltfReader& reader) {
 struct MeshInstance {
   int node = -1;
   int skin = -1;
+  int mesh = 0;  // the glTF mesh it places
   Eigen::Matrix4d world = Eigen::Matrix4d::Identity();
 };
 
@@ -541,7 +544,7 @@ std::vector<MeshInstance> mesh_instances(const tinygltf::Model& model, const Nod
   for (int v : graph.scene_order) {
     const tinygltf::Node& node = model.nodes[size_t(v)];
     if (node.mesh != mesh_index) continue;
-    MeshInstance instance{v, node.skin, graph.world[size_t(v)]};
+    MeshInstance instance{v, node.skin, mesh_index, graph.world[size_t(v)]};
     if (instance.skin >= 0 && size_t(instance.skin) >= model.skins.size())
       throw Error(name + ": node " + std::to_string(v) + ": skin " + std::to_string(instance.skin) + " does not exist");
     all.push_back(instance);
@@ -550,7 +553,9 @@ std::vector<MeshInstance> mesh_instances(const tinygltf::Model& model, const Nod
     if (!model.nodes.empty())
       warnings.push_back(name + ": no node of the scene instances mesh " + std::to_string(mesh_index) +
                          ": imported as stored (no node transform)");
-    return {MeshInstance{}};
+    MeshInstance stored;
+    stored.mesh = mesh_index;
+    return {stored};
   }
   const auto skinned = std::find_if(all.begin(), all.end(), [](const MeshInstance& i) { return i.skin >= 0; });
   if (skinned == all.end()) return all;
@@ -707,22 +712,22 @@ SkinSkeleton read_skeleton(const tinygltf::Model& model, const NodeGraph& graph,
   return out;
 }
 
-// Per file vertex (the mesh's primitives concatenated), its joint influences in
+// Per file vertex (the meshes' primitives concatenated), its joint influences in
 // skeleton joints, merged, sorted, zero weights dropped and renormalized.
 struct PrimitiveRange {
+  int mesh = 0;
   size_t primitive = 0, offset = 0, count = 0;
 };
 
-SkinWeights read_influences(const GltfReader& reader, const tinygltf::Mesh& mesh, int mesh_index,
-                            const std::vector<PrimitiveRange>& ranges, const SkinSkeleton& skin, const std::string& name,
-                            std::vector<std::string>& warnings) {
+SkinWeights read_influences(const tinygltf::Model& model, const GltfReader& reader, const std::vector<PrimitiveRange>& ranges,
+                            const SkinSkeleton& skin, const std::string& name, std::vector<std::string>& warnings) {
   SkinWeights out;
   out.begin.push_back(0);
   size_t off_sum = 0;
   std::string first_off_sum;
   for (const PrimitiveRange& range : ranges) {
-    const tinygltf::Primitive& primitive = mesh.primitives[range.primitive];
-    const std::string what = "mesh " + std::to_string(mesh_index) + " primitive " + std::to_string(range.primitive);
+    const tinygltf::Primitive& primitive = model.meshes[size_t(range.mesh)].primitives[range.primitive];
+    const std::string what = "mesh " + std::to_string(range.mesh) + " primitive " + std::to_string(range.primitive);
     std::vector<std::vector<std::pair<uint32_t, double>>> influences(range.count);
     for (int set = 0;; ++set) {
       const auto joints = primitive.attributes.find("JOINTS_" + std::to_string(set));
@@ -897,55 +902,80 @@ std::vector<Animation> read_animations(const tinygltf::Model& model, const GltfR
   return out;
 }
 
-// The render vertices of every instance (their faces appended after the first
-// instance's), welded per instance by POSITION bits; positions placed by the node's
-// world matrix, or for a skinned mesh by the skin at the rest pose, and the rig.
-void place_and_weld(const tinygltf::Model& model, const GltfReader& reader, int mesh_index, const std::vector<PrimitiveRange>& ranges,
-                    const std::vector<Eigen::Vector3f>& file_positions, const std::vector<MeshInstance>& instances,
-                    const NodeGraph& graph, const std::string& name, ImportedMesh& result) {
-  const size_t file_count = file_positions.size();
-  if (file_count && instances.size() > (UINT32_MAX - 1) / file_count)
-    reader.fail("mesh " + std::to_string(mesh_index) + ": more than 2^32 vertices over its " + std::to_string(instances.size()) + " instances");
-  const size_t file_faces = result.render.faces.size();
-  for (size_t k = 1; k < instances.size(); ++k)
-    for (size_t f = 0; f < file_faces; ++f) {
-      Face face = result.render.faces[f];
-      for (uint32_t& index : face) index += uint32_t(k * file_count);
+// One imported glTF mesh's file vertices and faces within the concatenation over
+// the imported meshes (each mesh read once, however many nodes instance it).
+struct MeshPart {
+  size_t file_begin = 0, file_count = 0, face_begin = 0, face_end = 0;
+};
+
+// The render vertices of every instance, instance after instance (each a copy of
+// its mesh's part; faces likewise), welded per instance by POSITION bits; positions
+// placed by the node's world matrix, or for skinned meshes by the skin at the rest
+// pose, and the rig. `result.render.faces` holds the parts' file faces on entry.
+// Skinned instances are one per mesh, in part order, so there a render vertex's
+// index is its file vertex's.
+void place_and_weld(const tinygltf::Model& model, const GltfReader& reader, const std::vector<PrimitiveRange>& ranges,
+                    const std::vector<Eigen::Vector3f>& file_positions, const std::vector<MeshPart>& parts,
+                    const std::vector<MeshInstance>& instances, const std::vector<size_t>& instance_part, const NodeGraph& graph,
+                    const std::string& name, ImportedMesh& result) {
+  size_t render_count = 0;
+  for (size_t k = 0; k < instances.size(); ++k) {
+    const size_t count = parts[instance_part[k]].file_count;
+    if (count > UINT32_MAX - 1 - render_count)
+      reader.fail("mesh " + std::to_string(instances[k].mesh) + ": more than 2^32 vertices over the " + std::to_string(instances.size()) +
+                  " instances imported");
+    render_count += count;
+  }
+  const std::vector<Face> file_faces = std::move(result.render.faces);
+  result.render.faces.clear();
+  std::unordered_map<PositionBits, uint32_t, PositionBitsHash> welded;
+  std::vector<uint32_t> first, first_file;  // per welded vertex: its first render vertex, that one's file vertex
+  std::vector<size_t> first_instance;
+  result.render.render_to_vertex.reserve(render_count);
+  for (size_t k = 0; k < instances.size(); ++k) {
+    const MeshPart& part = parts[instance_part[k]];
+    const uint32_t render_begin = uint32_t(result.render.render_to_vertex.size());
+    const uint32_t shift = render_begin - uint32_t(part.file_begin);
+    for (size_t f = part.face_begin; f < part.face_end; ++f) {
+      Face face = file_faces[f];
+      for (uint32_t& index : face) index += shift;
       result.render.faces.push_back(face);
     }
-  std::unordered_map<PositionBits, uint32_t, PositionBitsHash> welded;
-  std::vector<uint32_t> first;  // per welded vertex: its first render vertex
-  result.render.render_to_vertex.reserve(instances.size() * file_count);
-  for (size_t k = 0; k < instances.size(); ++k)
-    for (size_t r = 0; r < file_count; ++r) {
+    for (size_t r = part.file_begin; r < part.file_begin + part.file_count; ++r) {
       PositionBits key;
       std::memcpy(key.bits, file_positions[r].data(), 3 * sizeof(uint32_t));
       key.bits[3] = uint32_t(k);
       const auto [it, added] = welded.emplace(key, static_cast<uint32_t>(first.size()));
-      if (added) first.push_back(uint32_t(k * file_count + r));
+      if (added) {
+        first.push_back(uint32_t(result.render.render_to_vertex.size()));
+        first_file.push_back(uint32_t(r));
+        first_instance.push_back(k);
+      }
       result.render.render_to_vertex.push_back(it->second);
     }
+  }
   std::vector<Eigen::Vector3d>& positions = result.mesh.positions;
   const bool skinned = instances[0].skin >= 0;
   if (!skinned) {
     positions.resize(first.size());
     for (size_t v = 0; v < first.size(); ++v) {
-      const MeshInstance& instance = instances[first[v] / file_count];
-      positions[v] = (instance.world * file_positions[first[v] % file_count].cast<double>().homogeneous()).head<3>();
+      const MeshInstance& instance = instances[first_instance[v]];
+      positions[v] = (instance.world * file_positions[first_file[v]].cast<double>().homogeneous()).head<3>();
       if (!positions[v].allFinite())
-        reader.fail("node " + std::to_string(instance.node) + ": its world transform makes vertex " + std::to_string(first[v] % file_count) +
-                    " non-finite");
+        reader.fail("node " + std::to_string(instance.node) + ": its world transform makes vertex " +
+                    std::to_string(first_file[v] - parts[instance_part[first_instance[v]]].file_begin) + " non-finite");
     }
-    if (!model.animations.empty()) result.warnings.push_back(name + ": animations ignored (mesh " + std::to_string(mesh_index) + " is not skinned)");
+    if (!model.animations.empty())
+      result.warnings.push_back(name + ": animations ignored (mesh " + std::to_string(instances[0].mesh) + " is not skinned)");
     return;
   }
   const SkinSkeleton skin = read_skeleton(model, graph, instances[0].skin, reader);
-  const tinygltf::Mesh& mesh = model.meshes[size_t(mesh_index)];
-  const SkinWeights file_weights = read_influences(reader, mesh, mesh_index, ranges, skin, name, result.warnings);
+  const SkinWeights file_weights = read_influences(model, reader, ranges, skin, name, result.warnings);
+  const size_t file_count = file_positions.size();
   Rig& rig = result.rig;
   rig.skeleton = skin.skeleton;
   rig.weights.begin.push_back(0);
-  for (uint32_t r : first) {
+  for (uint32_t r : first_file) {
     for (uint32_t i = file_weights.begin[r]; i < file_weights.begin[r + 1]; ++i) {
       rig.weights.joint.push_back(file_weights.joint[i]);
       rig.weights.weight.push_back(file_weights.weight[i]);
@@ -1108,28 +1138,35 @@ AuthoredNormals apply_primitive_attributes(const std::vector<PrimitiveAttributes
   return authored;
 }
 
-// Every instance's copy of the primitives' attributes, in render-vertex order
-// (place_and_weld appends instance k's vertices and faces after instance k - 1's),
-// tangents carried into the instance's world (w kept). A skinned instance's
-// tangents are skinned afterwards (skin_tangents), as its positions are.
-std::vector<PrimitiveAttributes> instance_attributes(const std::vector<PrimitiveAttributes>& prims,
-                                                     const std::vector<MeshInstance>& instances, size_t file_vertices, size_t file_faces) {
+// Every instance's copy of its mesh's primitives' attributes (`prims`, each with its
+// part), in render-vertex order (place_and_weld appends instance k's vertices and
+// faces after instance k - 1's), tangents carried into the instance's world (w
+// kept). A skinned instance's tangents are skinned afterwards (skin_tangents), as
+// its positions are.
+std::vector<PrimitiveAttributes> instance_attributes(const std::vector<PrimitiveAttributes>& prims, const std::vector<size_t>& prim_part,
+                                                     const std::vector<MeshPart>& parts, const std::vector<MeshInstance>& instances,
+                                                     const std::vector<size_t>& instance_part) {
   std::vector<PrimitiveAttributes> all;
+  size_t render_begin = 0, face_begin = 0;
   for (size_t k = 0; k < instances.size(); ++k) {
+    const MeshPart& part = parts[instance_part[k]];
     const Eigen::Matrix3f linear =
         instances[k].skin >= 0 ? Eigen::Matrix3f::Identity() : Eigen::Matrix3f(instances[k].world.topLeftCorner<3, 3>().cast<float>());
-    for (const PrimitiveAttributes& p : prims) {
-      PrimitiveAttributes copy = p;
+    for (size_t i = 0; i < prims.size(); ++i) {
+      if (prim_part[i] != instance_part[k]) continue;
+      PrimitiveAttributes copy = prims[i];
       copy.instance = uint32_t(k);
-      copy.vertex_begin += k * file_vertices;
-      copy.face_begin += k * file_faces;
-      copy.face_end += k * file_faces;
+      copy.vertex_begin = copy.vertex_begin - part.file_begin + render_begin;
+      copy.face_begin = copy.face_begin - part.face_begin + face_begin;
+      copy.face_end = copy.face_end - part.face_begin + face_begin;
       for (Eigen::Vector4f& t : copy.tangents) {
         const Eigen::Vector3f d = linear * t.head<3>();
         if (d.norm() > 0) t.head<3>() = d.normalized();
       }
       all.push_back(std::move(copy));
     }
+    render_begin += part.file_count;
+    face_begin += part.face_end - part.face_begin;
   }
   return all;
 }
@@ -1193,73 +1230,107 @@ ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string&
   const tinygltf::Model model = load_gltf_model(bytes, binary, name, base_dir, root, warn);
 
   if (model.meshes.empty()) throw Error(name + ": glTF file has no meshes");
+  // No mesh picked: mesh 0, with every other mesh bound to its skin.
+  const bool whole_skin = mesh_index == -1 && mesh_name.empty();
+  if (whole_skin) mesh_index = 0;
   if (!mesh_name.empty()) mesh_index = mesh_by_name(model, mesh_name, name);
   if (mesh_index < 0 || static_cast<size_t>(mesh_index) >= model.meshes.size())
     throw Error(name + ": glTF mesh " + std::to_string(mesh_index) + " does not exist (file has " +
                 std::to_string(model.meshes.size()) + " meshes)");
-  const tinygltf::Mesh& gltf_mesh = model.meshes[mesh_index];
   const GltfReader reader(model, name);
 
   ImportedMesh result;
   const NodeGraph graph = node_graph(model, reader);
-  const std::vector<MeshInstance> instances = mesh_instances(model, graph, mesh_index, name, result.warnings);
+  std::vector<MeshInstance> instances = mesh_instances(model, graph, mesh_index, name, result.warnings);
   result.gltf_source.meshes = mesh_infos(model, graph);
-  if (instances[0].skin >= 0) warn_other_meshes_on_skin(result.gltf_source.meshes, mesh_index, instances[0].skin, name, result.warnings);
+  const int skin = instances[0].skin;
+  if (skin >= 0 && whole_skin) {
+    // The character: every mesh on the skin (its first skinned node), in mesh order.
+    std::vector<MeshInstance> bound;
+    for (size_t m = 0; m < model.meshes.size(); ++m) {
+      if (int(m) == mesh_index) bound.push_back(instances[0]);
+      else if (result.gltf_source.meshes[m].skin == skin) bound.push_back(mesh_instances(model, graph, int(m), name, result.warnings)[0]);
+    }
+    instances = std::move(bound);
+  } else if (skin >= 0) {
+    warn_other_meshes_on_skin(result.gltf_source.meshes, mesh_index, skin, name, result.warnings);
+  }
+  // Each mesh read once (a part), instances naming their part.
+  std::vector<MeshPart> parts;
+  std::vector<int> part_mesh;
+  std::vector<size_t> instance_part;
+  for (const MeshInstance& instance : instances) {
+    const auto found = std::find(part_mesh.begin(), part_mesh.end(), instance.mesh);
+    instance_part.push_back(size_t(found - part_mesh.begin()));
+    if (found == part_mesh.end()) part_mesh.push_back(instance.mesh);
+  }
   std::vector<PrimitiveRange> primitive_ranges;
   std::vector<Eigen::Vector3f> render_positions;
   std::vector<PrimitiveAttributes> primitive_attributes;
+  std::vector<size_t> attribute_part;
   size_t skipped = 0, with_targets = 0;
-  for (size_t p = 0; p < gltf_mesh.primitives.size(); ++p) {
-    const tinygltf::Primitive& primitive = gltf_mesh.primitives[p];
-    const std::string what = "mesh " + std::to_string(mesh_index) + " primitive " + std::to_string(p);
-    const int mode = primitive.mode < 0 ? TINYGLTF_MODE_TRIANGLES : primitive.mode;  // absent means TRIANGLES
-    if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-      ++skipped;
-      continue;
-    }
-    const auto position = primitive.attributes.find("POSITION");
-    if (position == primitive.attributes.end()) reader.fail(what + " has no POSITION attribute");
-    const tinygltf::Accessor& accessor = reader.accessor(position->second, what + " POSITION");
-    if (accessor.type != TINYGLTF_TYPE_VEC3 || accessor.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
-      reader.fail(what + ": POSITION must be VEC3 of FLOAT (quantized positions are not supported)");
-    const AccessorData data = reader.view(position->second, 3 * sizeof(float), what + " POSITION");
-    if (!primitive.targets.empty()) ++with_targets;
+  for (const int part_index : part_mesh) {
+    const tinygltf::Mesh& gltf_mesh = model.meshes[size_t(part_index)];
+    MeshPart& part = parts.emplace_back();
+    part.file_begin = render_positions.size();
+    part.face_begin = result.render.faces.size();
+    for (size_t p = 0; p < gltf_mesh.primitives.size(); ++p) {
+      const tinygltf::Primitive& primitive = gltf_mesh.primitives[p];
+      const std::string what = "mesh " + std::to_string(part_index) + " primitive " + std::to_string(p);
+      const int mode = primitive.mode < 0 ? TINYGLTF_MODE_TRIANGLES : primitive.mode;  // absent means TRIANGLES
+      if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+        ++skipped;
+        continue;
+      }
+      const auto position = primitive.attributes.find("POSITION");
+      if (position == primitive.attributes.end()) reader.fail(what + " has no POSITION attribute");
+      const tinygltf::Accessor& accessor = reader.accessor(position->second, what + " POSITION");
+      if (accessor.type != TINYGLTF_TYPE_VEC3 || accessor.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
+        reader.fail(what + ": POSITION must be VEC3 of FLOAT (quantized positions are not supported)");
+      const AccessorData data = reader.view(position->second, 3 * sizeof(float), what + " POSITION");
+      if (!primitive.targets.empty()) ++with_targets;
 
-    const size_t offset = render_positions.size();
-    if (data.count > UINT32_MAX - offset) reader.fail(what + ": more than 2^32 vertices in the mesh");
-    primitive_ranges.push_back({p, offset, data.count});
-    for (size_t v = 0; v < data.count; ++v) {
-      Eigen::Vector3f point;
-      std::memcpy(point.data(), data.data + v * data.stride, 3 * sizeof(float));
-      if (!point.allFinite()) reader.fail(what + ": vertex " + std::to_string(v) + " has a non-finite coordinate");
-      render_positions.push_back(point);
+      const size_t offset = render_positions.size();
+      if (data.count > UINT32_MAX - offset) reader.fail(what + ": more than 2^32 vertices in the mesh");
+      primitive_ranges.push_back({part_index, p, offset, data.count});
+      for (size_t v = 0; v < data.count; ++v) {
+        Eigen::Vector3f point;
+        std::memcpy(point.data(), data.data + v * data.stride, 3 * sizeof(float));
+        if (!point.allFinite()) reader.fail(what + ": vertex " + std::to_string(v) + " has a non-finite coordinate");
+        render_positions.push_back(point);
+      }
+      PrimitiveAttributes& attributes = primitive_attributes.emplace_back(read_primitive_attributes(reader, primitive, data.count, what));
+      attribute_part.push_back(parts.size() - 1);
+      attributes.primitive = uint32_t(p);
+      attributes.vertex_begin = offset;
+      attributes.face_begin = result.render.faces.size();
+      const std::vector<uint32_t> corners = primitive_indices(reader, primitive, data.count, what);
+      for (Face face : primitive_triangles(corners, mode, reader, what)) {
+        for (uint32_t& index : face) index += static_cast<uint32_t>(offset);
+        result.render.faces.push_back(face);
+      }
+      attributes.face_end = result.render.faces.size();
     }
-    PrimitiveAttributes& attributes = primitive_attributes.emplace_back(read_primitive_attributes(reader, primitive, data.count, what));
-    attributes.primitive = uint32_t(p);
-    attributes.vertex_begin = offset;
-    attributes.face_begin = result.render.faces.size();
-    const std::vector<uint32_t> corners = primitive_indices(reader, primitive, data.count, what);
-    for (Face face : primitive_triangles(corners, mode, reader, what)) {
-      for (uint32_t& index : face) index += static_cast<uint32_t>(offset);
-      result.render.faces.push_back(face);
-    }
-    attributes.face_end = result.render.faces.size();
+    part.file_count = render_positions.size() - part.file_begin;
+    part.face_end = result.render.faces.size();
   }
   if (result.render.faces.empty())
     throw Error(name + ": no faces (glTF mesh " + std::to_string(mesh_index) + " has no triangles)");
 
-  const size_t file_faces = result.render.faces.size();
-  place_and_weld(model, reader, mesh_index, primitive_ranges, render_positions, instances, graph, name, result);
+  place_and_weld(model, reader, primitive_ranges, render_positions, parts, instances, instance_part, graph, name, result);
   result.mesh.faces.reserve(result.render.faces.size());
   for (const Face& face : result.render.faces)
     result.mesh.faces.push_back({result.render.render_to_vertex[face[0]], result.render.render_to_vertex[face[1]],
                                  result.render.render_to_vertex[face[2]]});
 
   const AuthoredNormals authored =
-      apply_primitive_attributes(instance_attributes(primitive_attributes, instances, render_positions.size(), file_faces), result.render,
+      apply_primitive_attributes(instance_attributes(primitive_attributes, attribute_part, parts, instances, instance_part), result.render,
                                  result.attributes, result.gltf_source.vertices, result.warnings, name);
   result.gltf_source.mesh = mesh_index;
-  for (const MeshInstance& instance : instances) result.gltf_source.instances.push_back({instance.node, instance.skin, instance.world});
+  for (const MeshInstance& instance : instances) {
+    result.gltf_source.instances.push_back({instance.node, instance.skin, instance.mesh, instance.world});
+    result.gltf_source.meshes[size_t(instance.mesh)].imported = true;
+  }
   skin_tangents(result.rig, result.render, result.attributes);
   result.attributes.normal_groups = normal_groups_from(result.render.render_to_vertex, authored.normals, authored.flat);
 

@@ -86,7 +86,7 @@ std::string inspection_json(const Inspection& in, const std::string& path) {
     nlohmann::ordered_json meshes = nlohmann::ordered_json::array();
     for (size_t m = 0; m < in.gltf_meshes.size(); ++m)
       meshes.push_back({{"index", m}, {"name", in.gltf_meshes[m].name}, {"primitives", in.gltf_meshes[m].primitives},
-                        {"nodes", in.gltf_meshes[m].nodes}, {"skin", in.gltf_meshes[m].skin}, {"imported", int32_t(m) == in.gltf_mesh}});
+                        {"nodes", in.gltf_meshes[m].nodes}, {"skin", in.gltf_meshes[m].skin}, {"imported", in.gltf_meshes[m].imported}});
     j["gltf_meshes"] = meshes;
   }
   if (in.skinned) {
@@ -135,7 +135,7 @@ std::string inspection_text(const Inspection& in, const std::string& path) {
       const GltfRenderSource::MeshInfo& info = in.gltf_meshes[m];
       s << (m ? ", " : " ") << m << " \"" << info.name << "\" (" << info.primitives << " primitive(s), " << info.nodes << " node(s)";
       if (info.skin >= 0) s << ", skin " << info.skin;
-      s << (int32_t(m) == in.gltf_mesh ? ", imported)" : ")");
+      s << (info.imported ? ", imported)" : ")");
     }
     s << "\n";
   }

@@ -494,23 +494,68 @@ TEST_CASE("linear blend skinning reference by hand: two joints, a vertex half on
   CHECK((y[0] - Eigen::Vector3d(2.5, 1.5, 0)).norm() < 1e-15);
 }
 
-TEST_CASE("glTF skin: a character split over two meshes on one skin warns naming the other; --mesh NAME|INDEX picks one") {
+namespace {
+
+// The two-joint strip as two meshes on its skin: "body" (mesh 0, node "strip") and
+// "balls" (mesh 1, node "balls"), the same strip, weights and all.
+struct TwoMeshes {
   TwoJoint t;
-  t.b.model.meshes[0].name = "body";
-  tinygltf::Mesh balls = t.b.model.meshes[0];  // the same strip, weights and all, as a second mesh on the skin
-  balls.name = "balls";
-  t.b.model.meshes.push_back(balls);
-  const int balls_node = t.b.node("balls");
-  t.b.model.nodes[size_t(balls_node)].mesh = 1;
-  t.b.model.nodes[size_t(balls_node)].skin = 0;
-  t.b.model.scenes[0].nodes.push_back(balls_node);
+  int balls_node = 0;
+  TwoMeshes() {
+    t.b.model.meshes[0].name = "body";
+    tinygltf::Mesh balls = t.b.model.meshes[0];
+    balls.name = "balls";
+    t.b.model.meshes.push_back(balls);
+    balls_node = t.b.node("balls");
+    t.b.model.nodes[size_t(balls_node)].mesh = 1;
+    t.b.model.nodes[size_t(balls_node)].skin = 0;
+    t.b.model.scenes[0].nodes.push_back(balls_node);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("glTF skin: a character split over two meshes on one skin imports both; --mesh NAME|INDEX picks one and warns") {
+  TwoMeshes two;
+  TwoJoint& t = two.t;
+  const int balls_node = two.balls_node;
   const std::string glb = t.b.glb();
 
+  // No mesh picked: both, as one character, render vertices mesh after mesh.
   const ImportedMesh first = import_glb(glb, "two.glb");
   CHECK(first.gltf_source.mesh == 0);
-  CHECK(has_warning(first, "two.glb: 1 other mesh(es) bound to skin 0 are not imported (1 \"balls\"): only mesh 0 \"body\" is; "
-                           "lrc-bake --mesh NAME|INDEX picks another"));
+  CHECK(!has_warning(first, "other mesh(es)"));
+  REQUIRE(first.gltf_source.instances.size() == 2);
+  CHECK(first.gltf_source.instances[0].mesh == 0);
+  CHECK(first.gltf_source.instances[0].node == t.mesh_node);
+  CHECK(first.gltf_source.instances[1].mesh == 1);
+  CHECK(first.gltf_source.instances[1].node == balls_node);
+  // 6 welded vertices a mesh; flat-shaded (no NORMAL): 12 render vertices, one per corner.
+  REQUIRE(first.render.render_to_vertex.size() == 24);
+  REQUIRE(first.mesh.positions.size() == 12);
+  REQUIRE(first.render.faces.size() == 8);
+  for (size_t r = 0; r < 12; ++r) {
+    CHECK(first.gltf_source.vertices[r].instance == 0);
+    CHECK(first.gltf_source.vertices[r + 12].instance == 1);
+    CHECK(first.gltf_source.vertices[r + 12].vertex == first.gltf_source.vertices[r].vertex);
+    CHECK(first.render.render_to_vertex[r + 12] == first.render.render_to_vertex[r] + 6);
+    // The same strip and weights: the same skinned rest position and influences.
+    const uint32_t v = first.render.render_to_vertex[r];
+    CHECK(first.mesh.positions[v + 6] == first.mesh.positions[v]);
+    const auto& w = first.rig.weights;
+    REQUIRE(w.begin[v + 7] - w.begin[v + 6] == w.begin[v + 1] - w.begin[v]);
+    for (uint32_t i = 0; i < w.begin[v + 1] - w.begin[v]; ++i) {
+      CHECK(w.joint[w.begin[v + 6] + i] == w.joint[w.begin[v] + i]);
+      CHECK(w.weight[w.begin[v + 6] + i] == w.weight[w.begin[v] + i]);
+    }
+  }
+  for (size_t f = 0; f < 4; ++f)
+    for (int c = 0; c < 3; ++c) CHECK(first.render.faces[f + 4][c] == first.render.faces[f][c] + 12);
+  CHECK(first.rig.weights.begin.size() == 13);
+  CHECK(first.rig.bind_positions.size() == 12);
   REQUIRE(first.gltf_source.meshes.size() == 2);
+  CHECK(first.gltf_source.meshes[0].imported);
+  CHECK(first.gltf_source.meshes[1].imported);
   CHECK(first.gltf_source.meshes[1].name == "balls");
   CHECK(first.gltf_source.meshes[1].skin == 0);
   CHECK(first.gltf_source.meshes[1].nodes == 1);
@@ -523,9 +568,16 @@ TEST_CASE("glTF skin: a character split over two meshes on one skin warns naming
     const ImportedMesh m = lrc::offline::import_mesh_memory(glb.data(), glb.size(), MeshFormat::glb, "two.glb", options);
     CHECK(m.gltf_source.mesh == 1);
     CHECK(m.gltf_source.instances.at(0).node == balls_node);
-    CHECK(has_warning(m, "(0 \"body\"): only mesh 1 \"balls\" is"));
-    CHECK(m.mesh.positions.size() == first.mesh.positions.size());
+    CHECK(has_warning(m, "two.glb: 1 other mesh(es) bound to skin 0 are not imported (0 \"body\"): only mesh 1 \"balls\" is; "
+                         "lrc-bake --mesh NAME|INDEX picks another"));
+    CHECK(2 * m.mesh.positions.size() == first.mesh.positions.size());
+    CHECK(!m.gltf_source.meshes[0].imported);
   }
+  lrc::offline::ImportOptions zero;
+  lrc::offline::set_gltf_mesh(zero, "0");
+  const ImportedMesh body_only = lrc::offline::import_mesh_memory(glb.data(), glb.size(), MeshFormat::glb, "two.glb", zero);
+  CHECK(body_only.gltf_source.instances.size() == 1);
+  CHECK(has_warning(body_only, "(1 \"balls\"): only mesh 0 \"body\" is"));
   lrc::offline::ImportOptions missing;
   lrc::offline::set_gltf_mesh(missing, "eyes");
   CHECK_THROWS_WITH_AS(lrc::offline::import_mesh_memory(glb.data(), glb.size(), MeshFormat::glb, "two.glb", missing),
@@ -548,4 +600,87 @@ TEST_CASE("glTF skin: a character split over two meshes on one skin warns naming
   const auto bad = lrc::test::run_tool(bake, dir, "--inspect " + lrc::test::quote(dir / "two.glb") + " --mesh eyes");
   CHECK(bad.code == 1);
   CHECK(contains(bad.err, "no glTF mesh is named \"eyes\""));
+}
+
+namespace {
+
+// `v x y z` lines of an OBJ, in order.
+std::vector<Eigen::Vector3d> obj_vertices(const std::string& text) {
+  std::vector<Eigen::Vector3d> out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("v ", 0) == 0) {
+      std::istringstream l(line.substr(2));
+      Eigen::Vector3d v;
+      l >> v.x() >> v.y() >> v.z();
+      out.push_back(v);
+    }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("lrc-bake / lrc-pose --source on two meshes on one skin: both baked, both posed in the glTF copy (read back by tinygltf)") {
+  TwoMeshes two;
+  lrc::test::TempDir dir;
+  const std::string src = dir / "two.glb", asset = dir / "two.lrc";
+  lrc::test::write_file(src, two.t.b.glb());
+  const std::string bake = LRC_BINARY_DIR "/offline/lrc-bake", pose = LRC_BINARY_DIR "/runtime/lrc-pose";
+  const auto q = [](const std::string& s) { return lrc::test::quote(s); };
+  const auto baked = lrc::test::run_tool(bake, dir, q(src) + " --rig skin -o " + q(asset));
+  REQUIRE_MESSAGE(baked.code == 0, baked.err);
+  CHECK(!contains(baked.err, "other mesh(es)"));
+  const auto inspect = lrc::test::run_tool(bake, dir, "--inspect " + q(src));
+  CHECK(contains(inspect.out, "0 \"body\" (1 primitive(s), 1 node(s), skin 0, imported), 1 \"balls\" (1 primitive(s), 1 node(s), skin 0, imported)"));
+
+  const std::string bend = q(asset) + " --joint tip --rotate 0,0,1,60";
+  const auto posed_run = lrc::test::run_tool(pose, dir, bend + " --source " + q(src) + " -o " + q(dir / "posed.glb"));
+  REQUIRE_MESSAGE(posed_run.code == 0, posed_run.err);
+  const auto obj_run = lrc::test::run_tool(pose, dir, bend + " -o " + q(dir / "posed.obj"));
+  REQUIRE_MESSAGE(obj_run.code == 0, obj_run.err);
+  const std::vector<Eigen::Vector3d> runtime_pose = obj_vertices(lrc::test::read_file(dir / "posed.obj"));
+
+  // tinygltf reads the copy: both meshes' POSITION replaced, the tip's end (x = 2 in
+  // the bind pose) moved in each, and the two equal (the same strip, weights and pose).
+  tinygltf::Model copy;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  REQUIRE_MESSAGE(loader.LoadBinaryFromFile(&copy, &err, &warn, dir / "posed.glb"), err);
+  REQUIRE(copy.meshes.size() == 2);
+  std::vector<std::vector<float>> stored(2);
+  for (size_t m = 0; m < 2; ++m) {
+    const int index = copy.meshes[m].primitives.at(0).attributes.at("POSITION");
+    REQUIRE(index != two.t.b.model.meshes[m].primitives[0].attributes.at("POSITION"));
+    const tinygltf::Accessor& a = copy.accessors.at(size_t(index));
+    REQUIRE(a.count == 6);
+    REQUIRE(a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT);
+    const tinygltf::BufferView& view = copy.bufferViews.at(size_t(a.bufferView));
+    stored[m].resize(18);
+    std::memcpy(stored[m].data(), copy.buffers.at(size_t(view.buffer)).data.data() + view.byteOffset + a.byteOffset, 18 * sizeof(float));
+  }
+  double tip_moved = 0, between = 0;
+  for (size_t i = 0; i < 18; ++i) between = std::max(between, double(std::fabs(stored[0][i] - stored[1][i])));
+  for (size_t m = 0; m < 2; ++m)
+    for (size_t v : {4, 5})
+      tip_moved = std::max(tip_moved, (Eigen::Vector3d(stored[m][3 * v], stored[m][3 * v + 1], stored[m][3 * v + 2]) -
+                                       Eigen::Vector3d(kStrip[3 * v], kStrip[3 * v + 1], kStrip[3 * v + 2])).norm());
+  MESSAGE("two meshes, --joint tip --rotate 0,0,1,60: the tip's end moved " << tip_moved << " in the copy's bind frame; meshes differ by "
+                                                                            << between);
+  CHECK(tip_moved > 0.1);
+  CHECK(between <= 1e-5);
+
+  // Our importer reads the copy back as the runtime posed it, both meshes.
+  const ImportedMesh source = lrc::offline::import_mesh_file(src);
+  const ImportedMesh back = lrc::offline::import_mesh_file(dir / "posed.glb");
+  REQUIRE(back.mesh.positions.size() == 12);
+  REQUIRE(runtime_pose.size() == 12);
+  double error = 0, body_moved = 0;
+  for (size_t v = 0; v < 12; ++v) {
+    error = std::max(error, (back.mesh.positions[v] - runtime_pose[v]).norm());
+    if (v < 6) body_moved = std::max(body_moved, (back.mesh.positions[v] - source.mesh.positions[v]).norm());
+  }
+  MESSAGE("re-imported within " << error << " of the runtime's pose; the body moved up to " << body_moved);
+  CHECK(error <= 1e-5);
+  CHECK(body_moved > 0.1);
 }

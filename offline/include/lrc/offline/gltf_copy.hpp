@@ -1,6 +1,6 @@
 // A posed glTF as a copy of the glTF an asset was baked from (lrc-pose --source):
 // the source file with the posed positions, normals and tangents written into its
-// mesh, and everything else (materials, textures and images, samplers, every other
+// imported meshes (every mesh of a character's skin, as the bake imported them), and everything else (materials, textures and images, samplers, every other
 // attribute, morph targets, skins, animations, the node tree, extras, extensions)
 // carried through as the file has it (docs/runtime.md "lrc-pose").
 //

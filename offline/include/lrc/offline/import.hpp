@@ -17,7 +17,9 @@ namespace lrc::offline {
 enum class MeshFormat { obj, off, ply, gltf, glb };
 
 struct ImportOptions {
-  int gltf_mesh = 0;  // which glTF mesh (every triangle primitive of it is imported)
+  // Which glTF mesh (every triangle primitive of it is imported). -1: mesh 0, and
+  // where it is skinned every other mesh bound to its skin too (docs/skins.md).
+  int gltf_mesh = -1;
   // Non-empty: the glTF mesh of this name instead (an error names the file's meshes
   // when none or several have it). set_gltf_mesh() reads lrc-bake's --mesh NAME|INDEX.
   std::string gltf_mesh_name;

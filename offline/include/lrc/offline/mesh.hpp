@@ -67,26 +67,29 @@ std::vector<uint32_t> normal_groups_from(const std::vector<uint32_t>& render_to_
 // Where a glTF import's render vertices come from (empty for other formats), so a
 // tool can write posed geometry back into a copy of the file (gltf_copy.hpp): the
 // node instances the importer placed (instance k's render vertices follow k - 1's)
-// and, per render vertex, its instance, primitive (index in the glTF mesh's
-// primitives) and vertex (index in that primitive's attribute accessors). A flat
+// (each of its own glTF mesh: several meshes bound to one skin are imported
+// together, docs/skins.md) and, per render vertex, its instance, primitive (index
+// in that instance's mesh's primitives) and vertex (index in that primitive's attribute accessors). A flat
 // primitive's corners (no NORMAL) are render vertices of their own, so several
 // render vertices may name one file vertex.
 struct GltfRenderSource {
   struct Instance {
     int32_t node = -1;  // -1: no node instances the mesh (imported as stored)
     int32_t skin = -1;  // the node's skin: the rest pose is that skin at the rest transforms
+    int32_t mesh = 0;   // the glTF mesh it places
     Eigen::Matrix4d world = Eigen::Matrix4d::Identity();  // the node's world matrix (unused when skinned)
   };
   struct Vertex {
     uint32_t instance = 0, primitive = 0, vertex = 0;
   };
-  int32_t mesh = -1;  // the imported glTF mesh
+  int32_t mesh = -1;  // the imported glTF mesh (the first one where several are)
   // Every mesh of the file (`lrc-bake --inspect` lists them): its name, the scene
   // nodes instancing it, and the skin of the first of them that has one (-1: none).
   struct MeshInfo {
     std::string name;
     uint32_t primitives = 0, nodes = 0;
     int32_t skin = -1;
+    bool imported = false;  // an instance of it is among `instances`
   };
   std::vector<MeshInfo> meshes;
   std::vector<Instance> instances;
