@@ -578,6 +578,21 @@ TEST_CASE("glTF skin: a character split over two meshes on one skin imports both
   const ImportedMesh body_only = lrc::offline::import_mesh_memory(glb.data(), glb.size(), MeshFormat::glb, "two.glb", zero);
   CHECK(body_only.gltf_source.instances.size() == 1);
   CHECK(has_warning(body_only, "(1 \"balls\"): only mesh 0 \"body\" is"));
+  {
+    // A mesh on no skin (a prop in the scene) is not part of the character.
+    TwoMeshes props;
+    tinygltf::Mesh prop = props.t.b.model.meshes[0];
+    prop.name = "prop";
+    props.t.b.model.meshes.push_back(prop);
+    const int prop_node = props.t.b.node("prop");
+    props.t.b.model.nodes[size_t(prop_node)].mesh = 2;
+    props.t.b.model.scenes[0].nodes.push_back(prop_node);
+    const ImportedMesh character = import_glb(props.t.b.glb(), "props.glb");
+    REQUIRE(character.gltf_source.instances.size() == 2);
+    CHECK(character.gltf_source.instances[1].mesh == 1);
+    CHECK(!character.gltf_source.meshes.at(2).imported);
+    CHECK(character.mesh.positions.size() == 12);
+  }
   lrc::offline::ImportOptions missing;
   lrc::offline::set_gltf_mesh(missing, "eyes");
   CHECK_THROWS_WITH_AS(lrc::offline::import_mesh_memory(glb.data(), glb.size(), MeshFormat::glb, "two.glb", missing),
