@@ -20,20 +20,25 @@
 namespace {
 
 const char* kUsage =
-    "usage: lrc-bake MESH (--spec SPEC.json | --sel FILE.sel | --rig skin [--spec SPEC.json] [--core-weight W]) -o ASSET.lrc\n"
+    "usage: lrc-bake MESH (--spec SPEC.json | --sel FILE.sel | --rig skin [--spec SPEC.json] [--core-weight W] [--peak-margin M]\n"
+    "                [--peaks unreached|all]) -o ASSET.lrc\n"
     "                [--precision float|double] [--weights uniform|cotangent] [--quiet]\n"
-    "       lrc-bake --inspect MESH [--json]\n"
+    "       lrc-bake --inspect MESH [--json] [--mesh NAME|INDEX]\n"
     "       lrc-bake --help | --version\n"
     "SPEC.json or FILE.sel '-': read from stdin (for scripts).\n"
     "MESH: .obj .off .ply .gltf .glb. See docs/roi-spec.md for the spec and docs/format.md for the asset.\n"
+    "--mesh NAME|INDEX: which glTF mesh to bake, alone (default: mesh 0, and where it is skinned every mesh\n"
+    "  bound to its skin, as one character; --inspect lists them).\n"
     "--resource-root DIR: a .gltf's buffer files may lie anywhere inside DIR (default: only inside the\n"
     "  .gltf's own folder); absolute paths, '..' and links leading out, and non-regular files are refused.\n"
     "--weights cotangent|uniform: the Laplacian's edge weights (default cotangent: (cot a + cot b) / 2,\n"
     "  clamped to [1e-3, 1e3] x the mean; the asset gains the EWGT and CFAN sections, docs/format.md). It\n"
     "  refines to lower distortion on every mesh measured (docs/benchmarks.md) and is far better on\n"
     "  irregular (low-poly) meshes; uniform: the paper's weights, ~1% less one-shot distortion on regular ones.\n"
-    "--rig skin: handles from a skinned glTF mesh (docs/skins.md): one per joint whose core (vertices\n"
-    "  weighted >= W on it, --core-weight, default 0.9) has at least 3 vertices, named by the joint; one ROI\n"
+    "--rig skin: handles from a skinned glTF mesh (docs/skins.md): one per weighted joint, named by the joint:\n"
+    "  its core (vertices weighted >= W on it, --core-weight, default 0.9) when that has at least 3 vertices,\n"
+    "  else its peak (where it is the strongest joint, within M of its largest weight, --peak-margin, default\n"
+    "  0.1; negative: no peaks); the bake prints what drives each joint's vertices; one ROI\n"
     "  \"skin\" over the mesh, or with --spec the spec's ROIs (whose \"handles\" may then be left out), each\n"
     "  given the joints' cores inside its region after its own handles.\n";
 
@@ -91,10 +96,22 @@ int main(int argc, char** argv) {
         rig_options.core_weight = std::strtod(w.c_str(), &end);
         if (w.empty() || *end != '\0' || !(rig_options.core_weight > 0 && rig_options.core_weight <= 1))
           return usage_error("--core-weight must be a number in (0, 1], not \"" + w + "\"");
+      } else if (a == "--peak-margin") {
+        const std::string m = value("--peak-margin");
+        char* end = nullptr;
+        rig_options.peak_margin = std::strtod(m.c_str(), &end);
+        if (m.empty() || *end != '\0' || !(rig_options.peak_margin < 1))
+          return usage_error("--peak-margin must be a number below 1 (negative: no peaks), not \"" + m + "\"");
+      } else if (a == "--peaks") {
+        const std::string p = value("--peaks");
+        if (p == "unreached") rig_options.peaks = SkinRigOptions::Peaks::unreached;
+        else if (p == "all") rig_options.peaks = SkinRigOptions::Peaks::all;
+        else return usage_error("--peaks must be unreached or all, not \"" + p + "\"");
       } else if (a == "--inspect") inspect = true;
       else if (a == "--json") json = true;
       else if (a == "--quiet") quiet = true;
       else if (a == "--resource-root") import_options.resource_root = value("--resource-root");
+      else if (a == "--mesh") set_gltf_mesh(import_options, value("--mesh"));
       else if (a == "--precision") {
         const std::string p = value("--precision");
         if (p == "float") options.precision = Precision::single;
@@ -123,7 +140,7 @@ int main(int argc, char** argv) {
   try {
     const ImportedMesh imported = import_mesh_file(mesh_path, import_options);
     if (inspect) {
-      const Inspection in = inspect_mesh(imported);  // with the importer's warnings, as the bake prints them
+      const Inspection in = inspect_mesh(imported, rig_options);  // with the importer's warnings, as the bake prints them
       std::cout << (json ? inspection_json(in, mesh_path) : inspection_text(in, mesh_path));
       return in.bakeable() ? 0 : 1;
     }
@@ -173,8 +190,9 @@ int main(int argc, char** argv) {
       }
       for (const auto& w : rig_report.warnings) std::cerr << "lrc-bake: warning: " << mesh_path << ": --rig skin: " << w << "\n";
       if (!quiet)
-        std::printf("rig from skin: %zu joints, %zu handles (core weight %g), %zu handle vertices, %zu free\n", rig_report.joints,
-                    rig_report.handles, rig_options.core_weight, rig_report.handle_vertices, rig_report.free_vertices);
+        std::printf("rig from skin: %zu joints, %zu handles (core weight %g; %zu peaks, margin %g), %zu handle vertices, %zu free\n%s",
+                    rig_report.joints, rig_report.handles, rig_options.core_weight, rig_report.peak_handles, rig_options.peak_margin,
+                    rig_report.handle_vertices, rig_report.free_vertices, joint_rig_lines(rig_report).c_str());
     }
     options.rig = &imported.rig;  // a skinned mesh keeps its skeleton in the asset
     const BakeResult result = bake_asset(imported.mesh, imported.render, imported.attributes, topo, rois, options);
