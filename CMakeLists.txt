@@ -65,8 +65,9 @@ if(LRC_INSTALL)
     COMPATIBILITY SameMinorVersion)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/lrcConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/lrcConfigVersion.cmake
     DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lrc)
-  # The asset-pipeline tools, whichever were built (LRC_BUILD_OFFLINE, LRC_BUILD_TOOLS).
-  foreach(tool lrc-bake lrc-pose lrc-morph)
+  # The asset-pipeline tools and the demo, whichever were built (LRC_BUILD_OFFLINE,
+  # LRC_BUILD_TOOLS, LRC_BUILD_DEMO; the demo's samples: demo/CMakeLists.txt).
+  foreach(tool lrc-bake lrc-pose lrc-morph lrc-demo)
     if(TARGET ${tool})
       install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
     endif()

@@ -5,12 +5,10 @@ target_link_libraries(lrc-bench-pose PRIVATE lrc::offline lrc_tool_support lrc_w
 # runtime/src: the bench times the solve stages (cholesky_solve.hpp) on the asset internals
 # (asset_impl.hpp) directly; the only target that reads the runtime's private headers.
 target_include_directories(lrc-bench-pose PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
-target_compile_definitions(lrc-bench-pose PRIVATE LRC_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
 
 # Shape interpolation: Morph::at beside both systems solved from scratch with Eigen.
 add_executable(lrc-bench-morph bench_morph.cpp)
 target_link_libraries(lrc-bench-morph PRIVATE lrc::offline lrc_tool_support lrc_warnings)
-target_compile_definitions(lrc-bench-morph PRIVATE LRC_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
 
 # As-rigid-as-possible refinement beside CGAL's Surface_mesh_deformation (ARAP, 10
 # iterations) on the same ROIs. CGAL (Debian: libcgal-dev, header-only) is a
@@ -18,8 +16,7 @@ target_compile_definitions(lrc-bench-morph PRIVATE LRC_SHARED_MESHES="${PROJECT_
 find_package(TinyGLTF REQUIRED)  # the bench reads cesium-man's skin weights itself
 find_package(CGAL QUIET)
 add_executable(lrc-bench-arap bench_arap.cpp)
-target_link_libraries(lrc-bench-arap PRIVATE lrc::offline TinyGLTF::TinyGLTF lrc_warnings)
-target_compile_definitions(lrc-bench-arap PRIVATE LRC_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+target_link_libraries(lrc-bench-arap PRIVATE lrc::offline lrc_tool_support TinyGLTF::TinyGLTF lrc_warnings)
 if(CGAL_FOUND)
   target_link_libraries(lrc-bench-arap PRIVATE CGAL::CGAL)
   target_compile_definitions(lrc-bench-arap PRIVATE LRC_HAVE_CGAL=1 CGAL_EIGEN3_ENABLED=1)
@@ -34,12 +31,10 @@ find_package(Threads REQUIRED)
 add_executable(lrc-bench-crowd bench_crowd.cpp ${PROJECT_SOURCE_DIR}/runtime/tools/pose_crowd.cpp)
 target_link_libraries(lrc-bench-crowd PRIVATE lrc::offline lrc_tool_support lrc_warnings Threads::Threads)
 target_include_directories(lrc-bench-crowd PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src ${PROJECT_SOURCE_DIR}/runtime/tools)
-target_compile_definitions(lrc-bench-crowd PRIVATE LRC_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
 # Skinned characters: lrc (handles from joints, Blend::rotation) beside the runtime's
 # linear blend skinning on the same frames: the procedural skinned arm, fox.glb, cesium-man.glb.
 add_executable(lrc-bench-skin bench_skin.cpp)
 target_link_libraries(lrc-bench-skin PRIVATE lrc::offline lrc_tool_support lrc_warnings)
-target_compile_definitions(lrc-bench-skin PRIVATE LRC_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
 # What a width-1 factor column costs the substitution: synthetic factors of constant,
 # variable and chained column lengths (runtime/src: the kernel and its per-CPU build).
 add_executable(lrc-bench-width1 bench_width1.cpp)

@@ -20,7 +20,7 @@
 // control vertices (position-only handles: the handle translated, CGAL cannot
 // infer a handle's rotation). Its default weights for ARAP are cotangent weights.
 // Times are medians of this thread's CPU time (CLOCK_THREAD_CPUTIME_ID).
-// Usage: lrc-bench-arap [--frames N] [--quick] [--case NAME-PART]
+// Usage: lrc-bench-arap [--frames N] [--quick] [--case NAME-PART] [--meshes DIR]
 #include "lrc/lrc.hpp"
 #include "lrc/offline/arap_reference.hpp"
 #include "lrc/offline/bake.hpp"
@@ -28,6 +28,8 @@
 #include "lrc/offline/procedural.hpp"
 #include "lrc/offline/roi_spec.hpp"
 #include "cesium_arm.hpp"
+#include "meshes_dir.hpp"
+#include "tool_cli.hpp"
 
 #if LRC_HAVE_CGAL
 #include <CGAL/Simple_cartesian.h>
@@ -170,6 +172,9 @@ void print(const Row& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  lrc::tools::SplitFlagValues split(argc, argv);  // --flag=value as --flag value
+  argc = split.argc(), argv = split.argv();
+  const std::string shared = lrc::bench::take_meshes_dir(argc, argv);
   int frames = 50;
   bool quick = false, no_oracle = false, no_cgal = false;
   std::string only;
@@ -181,7 +186,6 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--case") && i + 1 < argc) only = argv[++i];
   }
   std::vector<Case> cases;
-  const std::string shared = LRC_SHARED_MESHES;
   Case c;
   if (cesium_case(shared + "/cesium-man.glb", c)) cases.push_back(std::move(c));
   else std::printf("(cesium-man skipped: %s/cesium-man.glb is absent)\n", shared.c_str());

@@ -12,7 +12,7 @@
 //      instances per pass over the factor).
 // Cases: the 40k bar of lrc-bench-pose (8 instances), armadillo-43k (8 instances)
 // and the cactus character (5,261 vertices, its survey ROI cactus.sel: 64 instances).
-// Usage: lrc-bench-crowd [--frames N] [--threads-max T] [--quick]
+// Usage: lrc-bench-crowd [--frames N] [--threads-max T] [--quick] [--meshes DIR]
 #include "asset_impl.hpp"
 #include "bench_util.hpp"
 #include "lrc/lrc.hpp"
@@ -21,6 +21,7 @@
 #include "lrc/offline/procedural.hpp"
 #include "lrc/offline/roi_spec.hpp"
 #include "pose_crowd.hpp"
+#include "meshes_dir.hpp"
 #include "tool_cli.hpp"
 
 #include <algorithm>
@@ -85,9 +86,12 @@ void batch_row(const char* name, const Asset* asset, int frames) {
 
 }  // namespace
 
-const char* const kUsage = "usage: lrc-bench-crowd [--frames N] [--threads-max T] [--quick] | --help | --version";
+const char* const kUsage = "usage: lrc-bench-crowd [--frames N] [--threads-max T] [--quick] [--meshes DIR] | --help | --version";
 
 int main(int argc, char** argv) {
+  lrc::tools::SplitFlagValues split(argc, argv);  // --flag=value as --flag value
+  argc = split.argc(), argv = split.argv();
+  const std::string meshes = lrc::bench::take_meshes_dir(argc, argv);
   int frames = 50;
   uint32_t threads_max = 2;
   bool quick = false;
@@ -102,7 +106,6 @@ int main(int argc, char** argv) {
   if (frames < 1 || threads_max < 1) return std::fprintf(stderr, "lrc-bench-crowd: --frames and --threads-max need counts >= 1\n"), 2;
 
   std::vector<Case> cases;
-  const std::string meshes = LRC_SHARED_MESHES;
   if (std::ifstream(meshes + "/cactus.off") && std::ifstream(meshes + "/cactus.sel")) {
     Case c{"cactus-5k", import_mesh_file(meshes + "/cactus.off").mesh, {}, 64};
     c.rois.push_back(read_sel_file(meshes + "/cactus.sel", c.mesh));

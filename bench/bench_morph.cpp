@@ -3,12 +3,13 @@
 // reused) beside the same two systems solved from scratch with Eigen for each
 // in-between (solve_reference(): AMD analysis and factorization of K_F and 2L every
 // time), measured in the same run on the same interpolated forms. One thread.
-// Pose pairs from ../shared/meshes (skipped when absent); the camel is repaired first.
-// Usage: lrc-bench-morph [--steps N] [--quick]
+// Pose pairs from ../shared/meshes, $LRC_MESHES or --meshes DIR (skipped when absent); the camel is repaired first.
+// Usage: lrc-bench-morph [--steps N] [--quick] [--meshes DIR]
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/morph.hpp"
 #include "lrc/offline/reference_solver.hpp"
 #include "lrc/offline/repair.hpp"
+#include "meshes_dir.hpp"
 #include "tool_cli.hpp"
 
 #include <algorithm>
@@ -27,8 +28,7 @@ namespace {
 
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
-void bench_pair(const std::string& name, const std::string& file_a, const std::string& file_b, bool repair, int steps) {
-  const std::string dir = LRC_SHARED_MESHES;
+void bench_pair(const std::string& dir, const std::string& name, const std::string& file_a, const std::string& file_b, bool repair, int steps) {
   if (!std::ifstream(dir + "/" + file_a) || !std::ifstream(dir + "/" + file_b)) {
     std::printf("%-8s skipped: %s/%s or %s not found\n", name.c_str(), dir.c_str(), file_a.c_str(), file_b.c_str());
     return;
@@ -80,6 +80,9 @@ void bench_pair(const std::string& name, const std::string& file_a, const std::s
 }  // namespace
 
 int main(int argc, char** argv) {
+  lrc::tools::SplitFlagValues split(argc, argv);  // --flag=value as --flag value
+  argc = split.argc(), argv = split.argv();
+  const std::string meshes_dir = lrc::bench::take_meshes_dir(argc, argv);
   int steps = 10;
   bool quick = false;
   for (int i = 1; i < argc; ++i) {
@@ -87,17 +90,17 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--quick")) quick = true;
     else if (!std::strcmp(argv[i], "--version")) return std::fputs(lrc::tools::version_line("lrc-bench-morph").c_str(), stdout), 0;
     else if (!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help"))
-      return std::puts("usage: lrc-bench-morph [--steps N] [--quick] | --help | --version"), 0;
+      return std::puts("usage: lrc-bench-morph [--steps N] [--quick] [--meshes DIR] | --help | --version"), 0;
     else {
-      std::fprintf(stderr, "usage: lrc-bench-morph [--steps N] [--quick]\n");
+      std::fprintf(stderr, "usage: lrc-bench-morph [--steps N] [--quick] [--meshes DIR]\n");
       return 2;
     }
   }
   if (quick) steps = 2;
   std::printf("lrc-bench-morph: mean over %d in-betweens, one thread (ratio < 1: Morph::at is faster)\n", steps);
-  bench_pair("finger", "finger-0.ply", "finger-1.ply", false, steps);
-  bench_pair("cactus", "cactus.off", "cactus-pose-16.ply", false, steps);
-  bench_pair("cat", "cat-reference.obj", "cat-pose-01.obj", false, steps);
-  if (!quick) bench_pair("camel", "camel-reference.obj", "camel-pose-01.obj", true, steps);
+  bench_pair(meshes_dir, "finger", "finger-0.ply", "finger-1.ply", false, steps);
+  bench_pair(meshes_dir, "cactus", "cactus.off", "cactus-pose-16.ply", false, steps);
+  bench_pair(meshes_dir, "cat", "cat-reference.obj", "cat-pose-01.obj", false, steps);
+  if (!quick) bench_pair(meshes_dir, "camel", "camel-reference.obj", "camel-pose-01.obj", true, steps);
   return 0;
 }

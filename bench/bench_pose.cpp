@@ -16,6 +16,7 @@
 #include "lrc/offline/procedural.hpp"
 #include "lrc/offline/reference_solver.hpp"
 #include "lrc/offline/roi_spec.hpp"
+#include "meshes_dir.hpp"
 #include "tool_cli.hpp"
 
 
@@ -254,9 +255,12 @@ struct TwoFactorFrame {
 }  // namespace
 
 const char* const kBenchPoseUsage =
-    "usage: lrc-bench-pose [--frames N] [--quick] [--case NAME-PART] [--order amd|nd|both] [--ungrouped] [--no-eigen] [--widths] [--spatial] [--file-order] [--baseline-rhs] | --help | --version";
+    "usage: lrc-bench-pose [--frames N] [--quick] [--case NAME-PART] [--order amd|nd|both] [--ungrouped] [--no-eigen] [--widths] [--spatial] [--file-order] [--baseline-rhs] [--meshes DIR] | --help | --version";
 
 int main(int argc, char** argv) {
+  lrc::tools::SplitFlagValues split(argc, argv);  // --flag=value as --flag value
+  argc = split.argc(), argv = split.argv();
+  const std::string meshes_dir = lrc::bench::take_meshes_dir(argc, argv);
   int frames = 100;
   bool quick = false;
   std::string only_case, order = "both";
@@ -310,7 +314,7 @@ int main(int argc, char** argv) {
   bar("bar-2k", 16, 160);
   bar("bar-10k", 32, 400);
   if (!quick) bar("bar-40k", 64, 800);
-  const std::string armadillo = std::string(LRC_SHARED_MESHES) + "/armadillo-43k.obj";
+  const std::string armadillo = meshes_dir + "/armadillo-43k.obj";
   if (!quick && std::ifstream(armadillo)) {
     Case c{"armadillo-43k", import_mesh_file(armadillo).mesh, {}};
     if (spatial) c.mesh = morton_ordered(c.mesh);

@@ -4,11 +4,15 @@
 // iterations) beside the runtime's linear blend skinning of the same frames (clip
 // sampling + forward kinematics + skin_linear_blend), in the same run. Cases: the
 // procedural skinned arm (offline/procedural.hpp; an elbow bend and twist sweeping
-// 0..270 degrees), and fox.glb's Walk and cesium-man.glb's clip from
-// ../shared/meshes when present, baked as `lrc-bake --rig skin` does (frames spread
-// evenly over the clip). Times are this thread's CPU time (a shared machine's
-// descheduled time is not counted), median over the frames.
-// Usage: lrc-bench-skin [--frames N] [--iterations K] [--core-weight W] [--weights uniform|cotangent]
+// 0..270 degrees), and fox.glb's Walk and cesium-man.glb's clip from the shared
+// meshes (--meshes DIR, $LRC_MESHES or ../shared/meshes) when present; or instead the
+// skinned glTF characters named on the command line, each playing --clip NAME, else
+// its first clip, else (no clip) every joint swept about its local x axis by 0..20
+// degrees. Characters are baked as `lrc-bake --rig skin` does (frames spread evenly
+// over the clip). Times are this thread's CPU time (a shared machine's descheduled
+// time is not counted), median over the frames.
+// Usage: lrc-bench-skin [CHAR.glb...] [--clip NAME] [--frames N] [--iterations K] [--core-weight W]
+//                       [--weights uniform|cotangent] [--meshes DIR]
 #include "joint_rotation.hpp"
 #include "lrc/animation.hpp"
 #include "lrc/lrc.hpp"
@@ -16,6 +20,8 @@
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/procedural.hpp"
 #include "lrc/offline/rig.hpp"
+#include "meshes_dir.hpp"
+#include "tool_cli.hpp"
 
 #include <time.h>
 
@@ -64,7 +70,8 @@ struct Settings {
 };
 
 // One character: bakes it, then times the four per-frame paths on the same frames.
-// `clip`: the clip to play (-1: the procedural arm's sweep of its elbow).
+// `clip_name`: the clip to play; empty: the first clip; null, or empty on an asset
+// without clips: the sweep (the procedural arm's elbow, else every joint).
 bool run_case(const char* name, const lrc::offline::Mesh& mesh, const lrc::offline::RenderTopology& render,
               const lrc::offline::RenderAttributes& attributes, const std::vector<lrc::offline::RoiSpec>& rois,
               const lrc::offline::Rig& rig, const char* clip_name, const Settings& s) {
@@ -92,6 +99,10 @@ bool run_case(const char* name, const lrc::offline::Mesh& mesh, const lrc::offli
   job.workspace = workspace;
   job.workspace_size = ws;
   job.output = {positions.data(), 12, normals.data(), 12, render_count};
+  if (clip_name && !*clip_name) {
+    lrc::AnimationInfo first{};
+    clip_name = lrc::asset_animation_count(asset) && lrc::asset_animation_info(asset, 0, &first) == lrc::Status::ok ? first.name : nullptr;
+  }
   const int32_t clip = clip_name ? lrc::find_animation(asset, clip_name) : -1;
   float duration = 0;
   if (clip_name) {
@@ -108,9 +119,12 @@ bool run_case(const char* name, const lrc::offline::Mesh& mesh, const lrc::offli
     if (clip >= 0) {
       const float t = duration * float(frame % 100) / 99.0f;
       ok &= lrc::sample_animation(asset, uint32_t(clip), t, locals.data(), joints) == lrc::Status::ok;
-    } else {
+    } else if (elbow >= 0) {
       const double t = double(frame % 100) / 99.0;
       set_rotation(locals[size_t(elbow)], rest[size_t(elbow)], 1, 0, 3 * t, 270 * t);  // bend + twist
+    } else {
+      const double t = double(frame % 100) / 99.0;
+      for (uint32_t j = 0; j < joints; ++j) set_rotation(locals[j], rest[j], 1, 0, 0, 20 * t);
     }
   };
   auto to_handles = [&](int frame) {
@@ -146,22 +160,50 @@ bool run_case(const char* name, const lrc::offline::Mesh& mesh, const lrc::offli
 }  // namespace
 
 int main(int argc, char** argv) {
+  lrc::tools::SplitFlagValues split(argc, argv);  // --flag=value as --flag value
+  argc = split.argc(), argv = split.argv();
+  const std::string meshes = lrc::bench::take_meshes_dir(argc, argv);
   Settings s;
+  std::vector<std::string> paths;
+  std::string clip;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) s.frames = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--iterations") && i + 1 < argc) s.iterations = uint32_t(std::max(0, std::atoi(argv[++i])));
     else if (!std::strcmp(argv[i], "--core-weight") && i + 1 < argc) s.rig.core_weight = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--weights") && i + 1 < argc && !std::strcmp(argv[i + 1], "cotangent")) ++i, s.weights = lrc::offline::LaplacianWeights::cotangent;
     else if (!std::strcmp(argv[i], "--weights") && i + 1 < argc && !std::strcmp(argv[i + 1], "uniform")) ++i;
+    else if (!std::strcmp(argv[i], "--clip") && i + 1 < argc) clip = argv[++i];
+    else if (argv[i][0] != '-') paths.push_back(argv[i]);
     else {
-      std::fprintf(stderr, "usage: lrc-bench-skin [--frames N] [--iterations K] [--core-weight W] [--weights uniform|cotangent]\n");
+      std::fprintf(stderr,
+                   "usage: lrc-bench-skin [CHAR.glb...] [--clip NAME] [--frames N] [--iterations K] [--core-weight W]\n"
+                   "                      [--weights uniform|cotangent] [--meshes DIR]\n");
       return 2;
     }
   }
   bool ok = true;
+  if (!paths.empty()) {  // the characters named, each from its own file
+    for (const std::string& path : paths) {
+      lrc::offline::ImportedMesh m;
+      try {
+        m = lrc::offline::import_mesh_file(path);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "lrc-bench-skin: %s\n", e.what());
+        return 1;
+      }
+      if (m.rig.empty()) {
+        std::fprintf(stderr, "lrc-bench-skin: %s has no skin (a skinned glTF mesh is needed)\n", path.c_str());
+        return 1;
+      }
+      const lrc::offline::Topology topo = lrc::offline::build_topology(m.mesh);
+      const lrc::offline::RoiSpec roi = lrc::offline::rig_from_skin(m.mesh, topo, m.rig, s.rig);
+      ok &= run_case(path.c_str(), m.mesh, m.render, m.attributes, {roi}, m.rig, clip.c_str(), s);
+    }
+    return ok ? 0 : 1;
+  }
+  if (!clip.empty()) return std::fprintf(stderr, "lrc-bench-skin: --clip needs a CHAR.glb\n"), 2;
   const lrc::offline::SkinnedSample arm = lrc::offline::make_skinned_arm();
   ok &= run_case("skinned arm", arm.mesh, {}, {}, arm.rois, arm.rig, nullptr, s);
-  const std::string meshes = LRC_SHARED_MESHES;
   const struct { const char* file; const char* clip; } characters[] = {{"fox.glb", "Walk"}, {"cesium-man.glb", "animation0"}};
   for (const auto& c : characters) {
     const std::string path = meshes + "/" + c.file;

@@ -62,6 +62,8 @@ Factor make_factor(uint32_t n, Kind kind) {
 const char* const kUsage = "usage: lrc-bench-width1 [--columns N] [--runs R] | --help | --version";
 
 int main(int argc, char** argv) {
+  lrc::tools::SplitFlagValues split(argc, argv);  // --flag=value as --flag value
+  argc = split.argc(), argv = split.argv();
   uint32_t n = 40000;
   int runs = 200;
   for (int i = 1; i < argc; ++i) {

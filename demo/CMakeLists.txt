@@ -84,6 +84,10 @@ if(TARGET lrc-morph)
   endforeach()
 endif()
 add_custom_target(lrc_samples ALL DEPENDS ${lrc_sample_outputs})
+if(LRC_INSTALL)  # beside an installed lrc-demo: PREFIX/share/lrc/samples (demo/main.cpp finds it there)
+  install(DIRECTORY ${LRC_SAMPLES_DIR}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lrc/samples
+    FILES_MATCHING PATTERN "*.lrc" PATTERN "*.obj")
+endif()
 endif()  # TARGET lrc-make-samples
 
 # tinygltf (Debian's shared library, which decodes images with libstb) for the

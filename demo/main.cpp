@@ -924,10 +924,26 @@ int run_windowed(const Options& o) {
   return exit_code ? exit_code : validation;
 }
 
+// Where the samples are unless --samples says: beside an installed lrc-demo
+// (PREFIX/bin/lrc-demo: PREFIX/share/lrc/samples, as `cmake --install` lays them out),
+// else the build's samples/ folder (LRC_SAMPLES_DIR).
+std::string default_samples_dir() {
+  std::error_code error;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const std::filesystem::path installed = exe.parent_path().parent_path() / "share" / "lrc" / "samples";
+    if (std::filesystem::is_directory(installed, error)) return installed.string();
+  }
+  return LRC_SAMPLES_DIR;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  lrc::tools::SplitFlagValues split(argc, argv);  // --flag=value as --flag value
+  argc = split.argc(), argv = split.argv();
   Options options;
+  options.samples = default_samples_dir();
   const Parsed parsed = parse_options(argc, argv, options);
   if (parsed == Parsed::answered) return 0;
   if (parsed == Parsed::usage_error) {

@@ -64,6 +64,8 @@ void write_verified_asset(const std::string& out_path, const std::vector<uint8_t
 }  // namespace
 
 int main(int argc, char** argv) {
+  lrc::tools::SplitFlagValues split(argc, argv);  // --flag=value as --flag value
+  argc = split.argc(), argv = split.argv();
   using namespace lrc::offline;
   std::string mesh_path, spec_path, sel_path, out_path, rig_mode;
   SkinRigOptions rig_options;

@@ -264,6 +264,8 @@ void write_ply(const std::string& path, const std::vector<Eigen::Vector3d>& x, c
 }  // namespace
 
 int main(int argc, char** argv) {
+  lrc::tools::SplitFlagValues split(argc, argv);  // --flag=value as --flag value
+  argc = split.argc(), argv = split.argv();
   const Args args = parse(argc, argv);
   try {
     using clock = std::chrono::steady_clock;

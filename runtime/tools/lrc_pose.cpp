@@ -120,6 +120,8 @@ struct Edit {
 }  // namespace
 
 int main(int argc, char** argv) {
+  lrc::tools::SplitFlagValues split(argc, argv);  // --flag=value as --flag value
+  argc = split.argc(), argv = split.argv();
   std::string asset_path, out_path, source_path;
   std::vector<Edit> edits;
   std::vector<JointEdit> joint_edits;
@@ -226,7 +228,7 @@ int main(int argc, char** argv) {
       else if (b == "never") normalize = lrc::Normalize::never;
       else if (b == "always") normalize = lrc::Normalize::always;
       else die("usage: --normalize must be auto, never or always");
-    } else if (a == "-o") {
+    } else if (a == "-o" || a == "--output") {
       out_path = value();
     } else if (a == "--source") {
       source_path = value();

@@ -51,15 +51,24 @@ config=$(find "$tmp/prefix" -name lrcConfig.cmake | head -n 1)
 [[ -f $(dirname "$config")/lrcTargets.cmake ]] || { echo "missing after install: lrcTargets.cmake"; exit 1; }
 pass "installed headers lrc.hpp, lrc.h and package ${config#"$tmp/prefix/"}"
 
-# The pipeline tools come with the package whenever they were built (top-level install rules).
-for tool in lrc-bake lrc-pose lrc-morph; do
-  built=$(find "$build/offline" "$build/runtime" -maxdepth 1 -name "$tool" -type f 2> /dev/null | head -n 1)
+# The pipeline tools and the demo come with the package whenever they were built (top-level install rules).
+for tool in lrc-bake lrc-pose lrc-morph lrc-demo; do
+  built=$(find "$build/offline" "$build/runtime" "$build/demo" -maxdepth 1 -name "$tool" -type f 2> /dev/null | head -n 1)
   [[ -n $built ]] || { echo "note: $tool was not built in $build: not expected in the prefix"; continue; }
   [[ -x $tmp/prefix/bin/$tool ]] || { echo "missing after install: bin/$tool"; exit 1; }
   version=$(run "$tmp/prefix/bin/$tool" --version)
   [[ $version =~ ^$tool\ [0-9]+\.[0-9]+\.[0-9]+\ \(asset\ format\ [0-9]+\)$ ]] || { echo "bin/$tool --version printed: $version"; exit 1; }
   pass "installed bin/$tool: $version"
 done
+# The installed demo plays the installed samples (PREFIX/share/lrc/samples), not the build's.
+if [[ -x $tmp/prefix/bin/lrc-demo && -f $build/samples/cactus.lrc ]]; then
+  [[ -f $tmp/prefix/share/lrc/samples/cactus.lrc ]] || { echo "missing after install: share/lrc/samples/cactus.lrc"; exit 1; }
+  demo_out=$(run "$tmp/prefix/bin/lrc-demo" --headless --frames 1 --size 32x32 --scene=cactus --out "$tmp/demo-frames") || {
+    echo "$demo_out"; exit 1; }
+  [[ $demo_out == *"($tmp/prefix/share/lrc/samples/cactus.lrc)"* ]] || { echo "installed lrc-demo did not play the installed cactus: $demo_out"; exit 1; }
+  [[ -f $tmp/demo-frames/frame_0000.png ]] || { echo "installed lrc-demo wrote no frame: $(ls "$tmp/demo-frames")"; exit 1; }
+  pass "installed bin/lrc-demo renders share/lrc/samples/cactus.lrc headless"
+fi
 
 step "(a) configure and build the find_package consumer"
 run cmake -S "$here/find_package" -B "$tmp/find_package" "${generator[@]}" "${build_type[@]}" \
