@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The main job (README's first command): build everything, bake the bundled
+# The main job (README's first command): build the libraries, the tools and the demo
+# (not the tests nor the benchmarks: scripts/test.sh builds those), bake the bundled
 # procedural characters (the build does it with offline/'s lrc-make-samples and
 # lrc-bake: build/samples/*.lrc), pose one with
 # lrc-pose, bake and pose a real mesh from ../shared/meshes when it is there (and
@@ -10,7 +11,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${LRC_BUILD_DIR:-build}
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DLRC_BUILD_TESTS=OFF -DLRC_BUILD_BENCH=OFF
 cmake --build "$build" -j "${LRC_JOBS:-$(nproc)}"
 
 echo "== bundled samples (baked at build time)"

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# The full test job (README's test command; .ci/run calls it): release build with
-# warnings as errors and the doctest/CTest suite, the runtime consumer projects,
+# The full test job (README's test command; .ci/run calls it): the packages only the
+# tests need (scripts/setup-debian.sh --tests), the release build with warnings as
+# errors and with the test suite and the benchmarks (which the main job does not
+# build), the doctest/CTest suite, the runtime consumer projects,
 # then (unless LRC_QUICK=1) the sanitizer build, the ThreadSanitizer stage
 # (concurrent jobs on one shared asset), the ARM stage (the runtime and its
 # runtime-only tests cross-built for aarch64 and armhf, run under qemu-user) and
@@ -9,6 +11,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${LRC_JOBS:-$(nproc)}
 build=${LRC_BUILD_DIR:-build}
+bash scripts/setup-debian.sh --tests
 
 # The Khronos glTF validator (npm), which tests/offline/test_gltf_copy.cpp runs on
 # lrc-pose's posed glTF copies (through NODE_PATH=$build/npm/node_modules).
@@ -17,7 +20,8 @@ if [[ ! -d "$build/npm/node_modules/gltf-validator" ]]; then
   npm install --prefix "$build/npm" --no-audit --no-fund gltf-validator@2.0.0-dev.3.10 ||
     echo "warning: npm could not install gltf-validator; the Khronos validator checks will be skipped" >&2
 fi
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DLRC_WARNINGS_AS_ERRORS=ON
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DLRC_WARNINGS_AS_ERRORS=ON \
+  -DLRC_BUILD_TESTS=ON -DLRC_BUILD_BENCH=ON
 cmake --build "$build" -j "$jobs"
 ctest --test-dir "$build" --output-on-failure -j 1
 
