@@ -34,7 +34,7 @@ endif()
 # not linked by lrc_runtime. offline/ (its tools and lrc_offline), the demo and the
 # tests link it too; an engine that builds only the runtime does not configure it.
 if(LRC_BUILD_TOOLS OR LRC_BUILD_OFFLINE OR LRC_BUILD_DEMO)
-  add_library(lrc_tool_support STATIC tools/atomic_file.cpp tools/ply_write.cpp)
+  add_library(lrc_tool_support STATIC tools/atomic_file.cpp tools/ply_write.cpp tools/gltf_write.cpp)
   target_compile_features(lrc_tool_support PUBLIC cxx_std_17)
   target_include_directories(lrc_tool_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
   target_link_libraries(lrc_tool_support PRIVATE lrc_warnings)

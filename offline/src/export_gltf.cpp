@@ -7,6 +7,8 @@
 #include "lrc/offline/bake.hpp"
 #include "lrc/offline/encoding.hpp"
 
+#include "gltf_write.hpp"  // lrc::tools::base64
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -209,20 +211,6 @@ uint32_t read_u32(const std::vector<uint8_t>& bytes, size_t at) {
   return uint32_t(bytes[at]) | uint32_t(bytes[at + 1]) << 8 | uint32_t(bytes[at + 2]) << 16 | uint32_t(bytes[at + 3]) << 24;
 }
 
-std::string base64(const uint8_t* data, size_t size) {
-  static const char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((size + 2) / 3 * 4);
-  for (size_t i = 0; i < size; i += 3) {
-    const uint32_t chunk = uint32_t(data[i]) << 16 | (i + 1 < size ? uint32_t(data[i + 1]) << 8 : 0u) | (i + 2 < size ? uint32_t(data[i + 2]) : 0u);
-    out.push_back(kDigits[chunk >> 18 & 63]);
-    out.push_back(kDigits[chunk >> 12 & 63]);
-    out.push_back(i + 1 < size ? kDigits[chunk >> 6 & 63] : '=');
-    out.push_back(i + 2 < size ? kDigits[chunk & 63] : '=');
-  }
-  return out;
-}
-
 }  // namespace
 
 std::string gltf_morph_text(const std::vector<std::vector<Eigen::Vector3d>>& poses, const std::vector<Face>& faces,
@@ -233,7 +221,7 @@ std::string gltf_morph_text(const std::vector<std::vector<Eigen::Vector3d>>& pos
   const size_t bin_at = 20 + json_size;
   const size_t bin_size = read_u32(glb, bin_at);
   json doc = json::parse(glb.begin() + 20, glb.begin() + std::ptrdiff_t(bin_at));
-  doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(glb.data() + bin_at + 8, bin_size);
+  doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + lrc::tools::base64(glb.data() + bin_at + 8, bin_size);
   return doc.dump(1, ' ') + "\n";
 }
 

@@ -3,6 +3,7 @@
 // goes through lrc::offline when that is built). --repeat N measures the per-frame job;
 // --instances N --threads T measures a crowd of N instances posed by T threads.
 #include "atomic_file.hpp"
+#include "gltf_write.hpp"
 #include "lrc/animation.hpp"
 #include "lrc/lrc.hpp"
 #include "joint_rotation.hpp"
@@ -29,13 +30,15 @@ const char* kUsage =
     "usage: lrc-pose ASSET.lrc [--handle ROI/HANDLE (--rotate ax,ay,az,deg | --matrix m00,...,m22 | --def FILE.def)\n"
     "                [--scale s] [--translate x,y,z] [--free-rotation]]... [--blend linear|rotation]\n"
     "                [--normalize auto|never|always] [--refine | --iterations N] [--repeat N]\n"
-    "                -o OUT.obj|OUT.ply | --source SOURCE.glb|SOURCE.gltf -o OUT.glb|OUT.gltf\n"
+    "                -o OUT.obj|OUT.ply|OUT.glb|OUT.gltf [--source SOURCE.glb|SOURCE.gltf]\n"
     "                [--instances N [--threads T] [--batch]] [--joint NAME --rotate ax,ay,az,deg]...\n"
     "                [--skinning lrc|lbs] [--animation CLIP --time T]\n"
     "       lrc-pose --help | --version\n"
     "-o by extension: .obj (welded vertices v, per render vertex vt (UV set 0, when baked) and vn, faces\n"
     "f v/vt/vn in render topology: seams and hard edges stay split), .ply (binary little-endian, one vertex\n"
-    "per render vertex with position, normal and, when baked, u v), .glb/.gltf with --source: a copy of the\n"
+    "per render vertex with position, normal and, when baked, u v), .glb/.gltf: without --source a glTF of\n"
+    "its own (the posed render vertices: POSITION, NORMAL, TANGENT and TEXCOORD_n when baked, indices);\n"
+    "with --source a copy of the\n"
     "glTF the asset was baked from with the posed positions, normals and tangents, everything else carried\n"
     "through (.glb: one binary chunk; .gltf: the buffer as a data: URI; a source that does not match the\n"
     "asset is refused, exit 1); any other extension is refused (exit 2).\n"
@@ -267,14 +270,11 @@ int main(int argc, char** argv) {
   const std::string out_format = lrc::tools::lower_extension(out_path);
   const bool gltf_out = out_format == "glb" || out_format == "gltf";
   if (out_format != "obj" && out_format != "ply" && !gltf_out)
-    die("usage: -o " + out_path + ": lrc-pose writes .obj, .ply, or with --source .glb or .gltf, not " +
+    die("usage: -o " + out_path + ": lrc-pose writes .obj, .ply, .glb or .gltf, not " +
         (out_format.empty() ? std::string("a name without extension") : "." + out_format));
-#if defined(LRC_POSE_GLTF_COPY)
-  if (gltf_out && source_path.empty())
-    die("usage: -o " + out_path + ": a posed glTF is a copy of the glTF the asset was baked from: pass it with --source SOURCE.glb|SOURCE.gltf (without it, lrc-pose writes .obj or .ply)");
-#else
-  if (gltf_out)
-    die("usage: -o " + out_path + ": this lrc-pose was built without the offline library (LRC_BUILD_OFFLINE), which writes posed glTF copies; it writes .obj or .ply)");
+#if !defined(LRC_POSE_GLTF_COPY)
+  if (!source_path.empty())
+    die("usage: --source: this lrc-pose was built without the offline library (LRC_BUILD_OFFLINE), which writes posed glTF copies; without --source it writes a glTF of its own");
 #endif
   if (!gltf_out && !source_path.empty()) die("usage: --source is only used with -o OUT.glb or OUT.gltf");
 
@@ -364,7 +364,7 @@ int main(int argc, char** argv) {
 
   const uint32_t render_count = lrc::asset_render_vertex_count(asset);
   std::vector<float> positions(3 * size_t(render_count)), normals(3 * size_t(render_count));
-  // Tangents only for a glTF copy of a source with TANGENT (the asset has them then).
+  // Tangents only for a glTF output of an asset baked with TANGENT.
   const bool want_tangents = gltf_out && lrc::asset_has_tangents(asset) && !lbs;
   std::vector<float> tangents(want_tangents ? 4 * size_t(render_count) : 0);
   const size_t ws_size = lrc::pose_workspace_size(asset);
@@ -427,7 +427,7 @@ int main(int argc, char** argv) {
   }
 
 #if defined(LRC_POSE_GLTF_COPY)
-  if (gltf_out) {
+  if (gltf_out && !source_path.empty()) {
     const uint32_t* to_vertex = lrc::asset_render_to_vertex(asset);
     const float* rest = lrc::asset_rest_positions(asset);
     std::vector<float> rest_render(3 * size_t(render_count));
@@ -462,6 +462,26 @@ int main(int argc, char** argv) {
     return 0;
   }
 #endif
+  if (gltf_out) {  // a glTF of its own: the posed render vertices with the asset's UV sets
+    std::vector<const float*> uv_sets;
+    for (uint32_t s = 0; s < lrc::asset_uv_set_count(asset); ++s) uv_sets.push_back(lrc::asset_render_uvs(asset, s));
+    lrc::tools::GltfMeshView mesh;
+    mesh.vertex_count = render_count;
+    mesh.positions = positions.data();
+    mesh.normals = normals.data();
+    mesh.tangents = want_tangents ? tangents.data() : nullptr;
+    mesh.uv_sets = uv_sets.data();
+    mesh.uv_set_count = uint32_t(uv_sets.size());
+    mesh.face_count = lrc::asset_face_count(asset);
+    mesh.indices = lrc::asset_render_indices(asset);
+    mesh.generator = "lrc-pose " + std::string(lrc::version_string());
+    mesh.name = "lrc-pose";
+    const std::string problem = lrc::tools::write_gltf_file(out_path, mesh, out_format == "glb");
+    if (!problem.empty()) die(problem);
+    std::free(workspace);
+    lrc::destroy_asset(asset);
+    return 0;
+  }
   if (out_format == "ply") {
     const std::string problem = lrc::tools::write_ply_file(out_path, positions.data(), normals.data(), render_count,
                                                            lrc::asset_render_indices(asset), lrc::asset_face_count(asset),

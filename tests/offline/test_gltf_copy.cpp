@@ -276,11 +276,8 @@ void check_character(const Character& c) {
     CHECK(worst <= 1e-3);
   }
 
-  // Refusals: no --source (exit 2), a source that does not match (exit 1); no file either way.
+  // Refusals: --source without a glTF output (exit 2), a source that does not match (exit 1); no file either way.
   const std::vector<std::string> before = dir.files();
-  const ToolRun no_source = lrc::test::run_tool(kPose, dir, quote(asset) + " -o " + quote(dir / "x.glb"));
-  CHECK(no_source.code == 2);
-  CHECK(contains(no_source.err, "--source"));
   const ToolRun obj_source = lrc::test::run_tool(kPose, dir, quote(asset) + " --source " + quote(path) + " -o " + quote(dir / "x.obj"));
   CHECK(obj_source.code == 2);
   CHECK(contains(obj_source.err, "--source is only used with -o OUT.glb or OUT.gltf"));
@@ -407,17 +404,24 @@ std::string instanced_bar_glb(const lrc::offline::Mesh& bar) {
   return out.str();
 }
 
-}  // namespace
-
-TEST_CASE("lrc-pose --source: an instanced, node-transformed glTF with TANGENT: per-instance meshes, local frames, tangents kept") {
-  TempDir dir;
+// instanced_bar_glb() of an 8 x 12 bar as DIR/bar.glb, baked to DIR/bar.lrc with one ROI
+// "bend" and its handle "tip" around node 0's tip at (0, 0, 2) (node 1, at x = 3, is
+// outside the ROI). Returns the bar.
+lrc::offline::Mesh bake_instanced_bar(const TempDir& dir) {
   const lrc::offline::Mesh bar = lrc::offline::make_bar(8, 12, 0.1, 1.0);
   lrc::test::write_file(dir / "bar.glb", instanced_bar_glb(bar));
-  // Node 0's tip is at (0, 0, 2); node 1 (at x = 3) is outside the ROI.
   lrc::test::write_file(dir / "spec.json", R"({"rois": [{"name": "bend", "region": {"sphere": {"center": [0, 0, 2], "radius": 1.2}},
       "handles": [{"name": "tip", "select": {"sphere": {"center": [0, 0, 2], "radius": 0.3}}}]}]})");
   const ToolRun bake = lrc::test::run_tool(kBake, dir, quote(dir / "bar.glb") + " --spec " + quote(dir / "spec.json") + " -o " + quote(dir / "bar.lrc"));
   REQUIRE_MESSAGE(bake.code == 0, bake.err);
+  return bar;
+}
+
+}  // namespace
+
+TEST_CASE("lrc-pose --source: an instanced, node-transformed glTF with TANGENT: per-instance meshes, local frames, tangents kept") {
+  TempDir dir;
+  const lrc::offline::Mesh bar = bake_instanced_bar(dir);
   const tinygltf::Model src = load_model(dir / "bar.glb");
   const ImportedMesh source = lrc::offline::import_mesh_file(dir / "bar.glb");
   const double diagonal = lrc::offline::bounding_box_diagonal(source.mesh.positions);
@@ -530,4 +534,119 @@ TEST_CASE("lrc-morph A.glb B.glb --t T -o X.glb: a copy of A with the in-between
   const ToolRun steps = lrc::test::run_tool(morph, dir, quote(path) + " " + quote(posed) + " --steps 3 -o " + quote(dir / "walk.glb"));
   REQUIRE_MESSAGE(steps.code == 0, steps.err);
   CHECK(contains(steps.out, "3 in-betweens (2 morph targets"));
+}
+
+namespace {
+
+// lrc-pose's binary PLY (ply_write.hpp): per render vertex x y z nx ny nz [u v], then the faces.
+struct Ply {
+  std::vector<float> positions, normals, uvs;
+  std::vector<uint32_t> indices;
+};
+
+Ply read_pose_ply(const std::string& bytes) {
+  Ply p;
+  const size_t end = bytes.find("end_header\n");
+  REQUIRE(end != std::string::npos);
+  const std::string header = bytes.substr(0, end);
+  size_t vertices = 0, faces = 0;
+  REQUIRE(std::sscanf(header.c_str() + header.find("element vertex"), "element vertex %zu", &vertices) == 1);
+  REQUIRE(std::sscanf(header.c_str() + header.find("element face"), "element face %zu", &faces) == 1);
+  const bool uv = header.find("property float u") != std::string::npos;
+  const char* at = bytes.data() + end + 11;
+  for (size_t v = 0; v < vertices; ++v) {
+    float f[8];
+    std::memcpy(f, at, uv ? 32 : 24);
+    at += uv ? 32 : 24;
+    p.positions.insert(p.positions.end(), f, f + 3);
+    p.normals.insert(p.normals.end(), f + 3, f + 6);
+    if (uv) p.uvs.insert(p.uvs.end(), f + 6, f + 8);
+  }
+  for (size_t k = 0; k < faces; ++k) {
+    REQUIRE(*at == 3);
+    uint32_t i[3];
+    std::memcpy(i, at + 1, 12);
+    at += 13;
+    p.indices.insert(p.indices.end(), i, i + 3);
+  }
+  return p;
+}
+
+std::vector<uint32_t> indices_u32(const tinygltf::Model& m, int index) {
+  const tinygltf::Accessor& a = m.accessors.at(size_t(index));
+  REQUIRE(a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT);
+  const tinygltf::BufferView& v = m.bufferViews.at(size_t(a.bufferView));
+  std::vector<uint32_t> out(a.count);
+  std::memcpy(out.data(), m.buffers.at(size_t(v.buffer)).data.data() + v.byteOffset + a.byteOffset, 4 * a.count);
+  return out;
+}
+
+// `pose` written as NAME.ply and as lrc-pose's own NAME.glb and NAME.gltf (no --source):
+// both glTFs hold the PLY's positions, normals, UV set 0 and faces bit for bit, TANGENT
+// exactly when `tangents`, pass the Khronos validator, and carry the same buffer.
+void check_own_gltf(const TempDir& dir, const std::string& pose, const std::string& name, bool tangents, size_t uv_sets) {
+  const ToolRun ply = lrc::test::run_tool(kPose, dir, pose + " -o " + quote(dir / (name + ".ply")));
+  REQUIRE_MESSAGE(ply.code == 0, ply.err);
+  const Ply truth = read_pose_ply(lrc::test::read_file(dir / (name + ".ply")));
+  std::vector<unsigned char> buffers[2];
+  for (int k = 0; k < 2; ++k) {
+    const std::string out = dir / (name + (k ? ".gltf" : ".glb"));
+    CAPTURE(out);
+    const ToolRun run = lrc::test::run_tool(kPose, dir, pose + " -o " + quote(out));
+    REQUIRE_MESSAGE(run.code == 0, run.err);
+    const tinygltf::Model m = load_model(out);
+    REQUIRE(m.meshes.size() == 1);
+    REQUIRE(m.meshes[0].primitives.size() == 1);
+    const tinygltf::Primitive& p = m.meshes[0].primitives[0];
+    CHECK(floats(m, p.attributes.at("POSITION")) == truth.positions);
+    CHECK(floats(m, p.attributes.at("NORMAL")) == truth.normals);
+    CHECK(indices_u32(m, p.indices) == truth.indices);
+    size_t sets = 0;
+    while (p.attributes.count("TEXCOORD_" + std::to_string(sets))) ++sets;
+    CHECK(sets == uv_sets);
+    if (uv_sets) CHECK(floats(m, p.attributes.at("TEXCOORD_0")) == truth.uvs);
+    CHECK(p.attributes.count("TANGENT") == size_t(tangents));
+    if (tangents) {
+      const std::vector<float> t = floats(m, p.attributes.at("TANGENT"));
+      REQUIRE(t.size() == truth.normals.size() / 3 * 4);
+      double worst = 0;  // unit, orthogonal to the posed normal, w = +-1
+      for (size_t v = 0; v < t.size() / 4; ++v) {
+        const Eigen::Vector3d tv(t[4 * v], t[4 * v + 1], t[4 * v + 2]);
+        const Eigen::Vector3d nv(truth.normals[3 * v], truth.normals[3 * v + 1], truth.normals[3 * v + 2]);
+        worst = std::max({worst, std::abs(tv.norm() - 1), std::abs(tv.dot(nv))});
+        CHECK(std::abs(t[4 * v + 3]) == 1.0f);
+      }
+      CHECK(worst <= 1e-3);
+    }
+    buffers[k] = m.buffers.at(0).data;
+    const int errors = validator_errors(dir, out);
+    if (errors >= 0) CHECK(errors == 0);
+  }
+  CHECK(buffers[0] == buffers[1]);
+}
+
+}  // namespace
+
+TEST_CASE("lrc-pose -o X.glb|.gltf without --source: a glTF of its own, as the PLY holds it, valid (bar with TANGENT and UVs, plain bar)") {
+  TempDir dir;
+  const lrc::offline::Mesh bar = bake_instanced_bar(dir);
+  check_own_gltf(dir, quote(dir / "bar.lrc") + " --handle bend/tip --rotate 1,0,0,50", "textured", true, 1);
+  // An OBJ bar (its tip at z = 1, no node transform): no UVs, no tangents.
+  lrc::offline::write_obj_file(dir / "plain.obj", bar.positions, bar.faces);
+  lrc::test::write_file(dir / "plain.json", R"({"rois": [{"name": "bend", "region": {"sphere": {"center": [0, 0, 1], "radius": 0.6}},
+      "handles": [{"name": "tip", "select": {"sphere": {"center": [0, 0, 1], "radius": 0.15}}}]}]})");
+  const ToolRun plain = lrc::test::run_tool(kBake, dir, quote(dir / "plain.obj") + " --spec " + quote(dir / "plain.json") + " -o " + quote(dir / "plain.lrc"));
+  REQUIRE_MESSAGE(plain.code == 0, plain.err);
+  check_own_gltf(dir, quote(dir / "plain.lrc") + " --handle bend/tip --rotate 1,0,0,50", "plain", false, 0);
+}
+
+TEST_CASE("lrc-pose -o X.glb without --source: CesiumMan posed by a joint, a glTF of its own, valid") {
+  const std::string path = lrc::test::shared_mesh("cesium-man.glb");
+  if (path.empty()) return;
+  TempDir dir;
+  const ToolRun bake = lrc::test::run_tool(kBake, dir, quote(path) + " --rig skin --quiet -o " + quote(dir / "man.lrc"));
+  REQUIRE_MESSAGE(bake.code == 0, bake.err);
+  const ImportedMesh source = lrc::offline::import_mesh_file(path);
+  check_own_gltf(dir, quote(dir / "man.lrc") + " --joint Skeleton_arm_joint_L__3_ --rotate 0,0,1,40", "man", !source.attributes.tangents.empty(),
+                 source.attributes.uv_sets.size());
 }

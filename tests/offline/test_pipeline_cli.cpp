@@ -253,7 +253,7 @@ TEST_CASE("pipeline: lrc-pose and lrc-morph refuse an unsupported -o extension w
     const std::string* args;
     const char* out;
   };
-  for (const Case& c : {Case{&kPose, &pose, "posed.glb"}, Case{&kPose, &pose, "posed.gltf"}, Case{&kPose, &pose, "posed.stl"},
+  for (const Case& c : {Case{&kPose, &pose, "posed.stl"},
                         Case{&kPose, &pose, "posed"}, Case{&kPose, &pose, "posed.obj.txt"}, Case{&kMorph, &morph, "mid.stl"}, Case{&kMorph, &morph, "mid"}, Case{&kMorph, &steps, "f_%d.off"}}) {
     CAPTURE(c.out);
     const ToolRun run = lrc::test::run_tool(*c.tool, dir, *c.args + quote(dir / c.out));
