@@ -37,7 +37,7 @@ if(LRC_BUILD_TOOLS OR LRC_BUILD_OFFLINE OR LRC_BUILD_DEMO)
   add_library(lrc_tool_support STATIC tools/atomic_file.cpp tools/ply_write.cpp tools/gltf_write.cpp)
   target_compile_features(lrc_tool_support PUBLIC cxx_std_17)
   target_include_directories(lrc_tool_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
-  target_link_libraries(lrc_tool_support PRIVATE lrc_warnings)
+  target_link_libraries(lrc_tool_support PRIVATE lrc::runtime lrc_warnings)  # tool_cli.hpp names the runtime's version
 endif()
 
 if(LRC_BUILD_TOOLS)

@@ -425,7 +425,37 @@ struct RenderSections {
   std::vector<float> uvs;         // set-major
   std::vector<uint32_t> groups;   // the whole kNormalGroups section, floats as bits
   std::vector<float> tangents;
+  std::vector<uint32_t> inputs;   // the whole INPT section (bake_inputs_section)
 };
+
+// INPT: the header with its digest, then one record per input file (its last path
+// component, cut to fit kNameCapacity).
+std::vector<uint32_t> bake_inputs_section(const std::vector<InputFile>& files, uint64_t settings_digest) {
+  if (files.size() > format::kMaxInputs) throw Error("the bake read " + std::to_string(files.size()) + " files, more than the asset records (" +
+                                                     std::to_string(format::kMaxInputs) + ")");
+  std::vector<format::InputRecord> records(files.size());
+  for (size_t k = 0; k < files.size(); ++k) {
+    format::InputRecord& r = records[k];
+    r = {};
+    const size_t slash = files[k].path.find_last_of("/\\");
+    std::string name = slash == std::string::npos ? files[k].path : files[k].path.substr(slash + 1);
+    if (name.empty()) name = "<unnamed>";
+    std::memcpy(r.name, name.data(), std::min(name.size(), size_t(format::kNameCapacity - 1)));
+    if (files[k].role < uint32_t(format::InputRole::mesh) || files[k].role > uint32_t(format::InputRole::selection))
+      throw Error("internal: input " + files[k].path + " has no role");
+    r.role = files[k].role;
+    r.size = files[k].size;
+    r.digest = files[k].digest;
+  }
+  format::InputsHeader h{};
+  h.input_count = uint32_t(records.size());
+  h.settings_digest = settings_digest;
+  h.digest = format::inputs_digest(settings_digest, records.data(), h.input_count);
+  std::vector<uint32_t> out((sizeof h + records.size() * sizeof(format::InputRecord)) / 4);
+  std::memcpy(out.data(), &h, sizeof h);
+  std::memcpy(reinterpret_cast<uint8_t*>(out.data()) + sizeof h, records.data(), records.size() * sizeof(format::InputRecord));
+  return out;
+}
 
 // The groups renumbered densely in first-appearance order; empty when every
 // welded vertex has exactly one group (the welded-vertex normals are the same thing).
@@ -759,6 +789,7 @@ std::vector<uint8_t> write_asset(const Mesh& mesh, const RenderTopology& render,
       case Section::constrained_fans:
         if (!t.constrained_fans.empty()) w.scalars(spec.tag, t.constrained_fans, as_double);
         break;
+      case Section::inputs: if (!rs.inputs.empty()) w.array(spec.tag, rs.inputs); break;
     }
     // An optional section is written only when the bake has its feature.
     const bool written = w.table.size() == written_before + 1;
@@ -820,7 +851,8 @@ BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const R
   const SkeletonTables skeleton = options.rig && !options.rig->empty()
                                       ? bake_skeleton(*options.rig, mesh, tables.handle_records, result.warnings)
                                       : SkeletonTables{};
-  const RenderSections render_sections = bake_render_sections(mesh, render, attributes, normals);
+  RenderSections render_sections = bake_render_sections(mesh, render, attributes, normals);
+  if (options.inputs && !options.inputs->empty()) render_sections.inputs = bake_inputs_section(*options.inputs, options.settings_digest);
   result.bytes = write_asset(mesh, render, tables, normals, skeleton, render_sections, as_double);
   return result;
 }

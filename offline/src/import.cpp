@@ -6,6 +6,7 @@
 #include "import_formats.hpp"
 
 #include "atomic_file.hpp"
+#include "lrc/format.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -69,7 +70,10 @@ ImportedMesh import_mesh_file(const std::string& path, const ImportOptions& opti
   if (!in) throw Error(path + ": cannot open (" + std::strerror(errno) + ")");
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw Error(path + ": read error");
-  return import_bytes(bytes, format, path, directory_of(path), options);
+  ImportedMesh imported = import_bytes(bytes, format, path, directory_of(path), options);
+  const InputFile mesh{path, uint32_t(lrc::format::InputRole::mesh), uint64_t(bytes.size()), lrc::format::fnv1a64(bytes.data(), bytes.size())};
+  imported.inputs.insert(imported.inputs.begin(), mesh);
+  return imported;
 }
 
 ImportedMesh import_mesh_memory(const void* data, size_t size, MeshFormat format, const std::string& name,

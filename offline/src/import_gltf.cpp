@@ -15,6 +15,7 @@
 #include "gltf_model.hpp"
 #include "import_common.hpp"
 #include "import_formats.hpp"
+#include "lrc/format.hpp"
 #include "lrc/offline/animation.hpp"
 
 #include <tiny_gltf.h>
@@ -104,6 +105,8 @@ class GltfFiles {
   const std::string& tinygltf_base() const { return tinygltf_base_; }
   // The first refusal, naming the buffer and its URI; empty when none.
   const std::string& error() const { return error_; }
+  // The buffer files read, in the order read.
+  const std::vector<InputFile>& read() const { return read_; }
 
  private:
   struct Buffer {
@@ -235,6 +238,7 @@ class GltfFiles {
     }
     ::close(fd);
     if (done != size) return failed("read error");
+    self.read_.push_back({path, uint32_t(lrc::format::InputRole::buffer), uint64_t(size), lrc::format::fnv1a64(out->data(), size)});
     return true;
   }
 
@@ -242,6 +246,7 @@ class GltfFiles {
 
   std::map<std::string, Buffer> buffers_;     // by decoded URI
   std::map<std::string, Resolved> resolved_;  // by resolved path
+  std::vector<InputFile> read_;
   std::filesystem::path root_, base_;
   std::string tinygltf_base_, prefix_, error_;
 };
@@ -1108,7 +1113,7 @@ void skin_tangents(const Rig& rig, const RenderTopology& render, RenderAttribute
 }  // namespace
 
 tinygltf::Model load_gltf_model(std::string_view bytes, bool binary, const std::string& name, const std::string& base_dir,
-                                const std::string& root, std::string& warn) {
+                                const std::string& root, std::string& warn, std::vector<InputFile>* read) {
   if (bytes.size() > UINT_MAX) throw Error(name + ": file too large for the glTF loader");
   if (binary) check_glb_bin_chunk(bytes, name);
   GltfFiles files(bytes, binary, name, base_dir, root);
@@ -1133,6 +1138,7 @@ tinygltf::Model load_gltf_model(std::string_view bytes, bool binary, const std::
   }
   // A refused URI: our message, not tinygltf's (which names sizes and paths).
   if (!files.error().empty()) throw Error(name + ": cannot read glTF: " + files.error());
+  if (read) *read = files.read();
   warn = without_image_warnings(warn);
   while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
   while (!warn.empty() && (warn.back() == '\n' || warn.back() == ' ')) warn.pop_back();
@@ -1146,7 +1152,8 @@ tinygltf::Model load_gltf_model(std::string_view bytes, bool binary, const std::
 ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string& name, const std::string& base_dir,
                          const std::string& root, int mesh_index) {
   std::string warn;
-  const tinygltf::Model model = load_gltf_model(bytes, binary, name, base_dir, root, warn);
+  std::vector<InputFile> buffers_read;
+  const tinygltf::Model model = load_gltf_model(bytes, binary, name, base_dir, root, warn, &buffers_read);
 
   if (model.meshes.empty()) throw Error(name + ": glTF file has no meshes");
   if (mesh_index < 0 || static_cast<size_t>(mesh_index) >= model.meshes.size())
@@ -1156,6 +1163,7 @@ ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string&
   const GltfReader reader(model, name);
 
   ImportedMesh result;
+  result.inputs = std::move(buffers_read);
   const NodeGraph graph = node_graph(model, reader);
   const std::vector<MeshInstance> instances = mesh_instances(model, graph, mesh_index, name, result.warnings);
   std::vector<PrimitiveRange> primitive_ranges;

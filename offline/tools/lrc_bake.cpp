@@ -1,5 +1,6 @@
 // lrc-bake: mesh + ROI spec -> .lrc asset; --inspect: the asset-pipeline lint.
 #include "atomic_file.hpp"
+#include "lrc/format.hpp"
 #include "lrc/lrc.hpp"
 #include "lrc/offline/bake.hpp"
 #include "lrc/offline/import.hpp"
@@ -13,6 +14,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <iostream>
 #include <iterator>
 #include <string>
@@ -21,11 +23,15 @@ namespace {
 
 const char* kUsage =
     "usage: lrc-bake MESH (--spec SPEC.json | --sel FILE.sel | --rig skin [--spec SPEC.json] [--core-weight W]) -o ASSET.lrc\n"
-    "                [--precision float|double] [--weights uniform|cotangent] [--quiet]\n"
-    "       lrc-bake --inspect MESH [--json]\n"
+    "                [--precision float|double] [--weights uniform|cotangent] [-MD DEPFILE] [--quiet]\n"
+    "       lrc-bake --inspect MESH|ASSET.lrc [--json]\n"
     "       lrc-bake --help | --version\n"
     "SPEC.json or FILE.sel '-': read from stdin (for scripts).\n"
     "MESH: .obj .off .ply .gltf .glb. See docs/roi-spec.md for the spec and docs/format.md for the asset.\n"
+    "-MD DEPFILE: also write DEPFILE, \"ASSET.lrc: \" and every file the bake read (the mesh, a .gltf's buffers,\n"
+    "  the spec or selection) in Makefile syntax, for add_custom_command(DEPFILE), Ninja's depfile, Make.\n"
+    "  The asset records those files' digests and one over them and the settings (its INPT section).\n"
+    "--inspect ASSET.lrc: the asset's counts and what it was baked from (inputs, sizes, digests).\n"
     "--resource-root DIR: a .gltf's buffer files may lie anywhere inside DIR (default: only inside the\n"
     "  .gltf's own folder); absolute paths, '..' and links leading out, and non-regular files are refused.\n"
     "--weights uniform|cotangent: the Laplacian's edge weights (default uniform, the paper's). cotangent:\n"
@@ -35,6 +41,89 @@ const char* kUsage =
     "  weighted >= W on it, --core-weight, default 0.9) has at least 3 vertices, named by the joint; one ROI\n"
     "  \"skin\" over the mesh, or with --spec the spec's ROIs (whose \"handles\" may then be left out), each\n"
     "  given the joints' cores inside its region after its own handles.\n";
+
+// One Makefile-syntax dependency line, as compilers' -MD writes it: spaces, '#' and
+// backslashes escaped with a backslash, '$' doubled.
+std::string depfile_text(const std::string& target, const std::vector<std::string>& deps) {
+  const auto escape = [](const std::string& path) {
+    std::string out;
+    for (char c : path) {
+      if (c == ' ' || c == '#' || c == '\\') out += '\\';
+      if (c == '$') out += '$';
+      out += c;
+    }
+    return out;
+  };
+  std::string text = escape(target) + ":";
+  for (const std::string& d : deps) text += " \\\n  " + escape(d);
+  return text + "\n";
+}
+
+// The settings the bake's result depends on, spelled out; the asset keeps its FNV-1a 64.
+std::string settings_text(const lrc::offline::BakeOptions& o, const std::string& rig_mode, const lrc::offline::SkinRigOptions& rig,
+                          const std::string& spec_path, const std::string& sel_path) {
+  char core[40];
+  std::snprintf(core, sizeof core, "%.17g", rig.core_weight);
+  return std::string("lrc-bake ") + lrc::version_string() + " format " + std::to_string(lrc::kFormatVersion) +
+         "; precision=" + (o.precision == lrc::offline::Precision::double_precision ? "double" : "float") +
+         "; weights=" + (o.weights == lrc::offline::LaplacianWeights::cotangent ? "cotangent" : "uniform") +
+         "; ordering=" + (o.ordering == lrc::offline::Ordering::amd ? "amd" : "nd") + "; group-columns=" + (o.group_columns ? "1" : "0") +
+         "; rig=" + (rig_mode.empty() ? std::string("none") : rig_mode + " core-weight=" + core) +
+         "; rois=" + (sel_path.empty() ? (spec_path.empty() ? "rig" : "spec") : "sel");
+}
+
+// lrc-bake --inspect ASSET.lrc: the asset's counts and its INPT records.
+int inspect_asset(const std::string& path, bool json) {
+  lrc::Asset* asset = nullptr;
+  const lrc::Status st = lrc::load_asset_file(path.c_str(), &asset);
+  if (st != lrc::Status::ok) {
+    std::cerr << "lrc-bake: " << path << ": " << lrc::status_message(st) << "\n";
+    return 1;
+  }
+  const auto hex = [](uint64_t v) {
+    char text[24];
+    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(v));
+    return std::string(text);
+  };
+  static const char* const kRoles[] = {"?", "mesh", "buffer", "spec", "selection"};
+  uint64_t digest = 0, settings = 0;
+  const bool has_inputs = lrc::asset_input_digest(asset, &digest, &settings);
+  const std::string counts[][2] = {{"vertices", std::to_string(lrc::asset_vertex_count(asset))},
+                                   {"render vertices", std::to_string(lrc::asset_render_vertex_count(asset))},
+                                   {"faces", std::to_string(lrc::asset_face_count(asset))},
+                                   {"ROIs", std::to_string(lrc::asset_roi_count(asset))},
+                                   {"handles", std::to_string(lrc::asset_handle_count(asset))},
+                                   {"joints", std::to_string(lrc::asset_joint_count(asset))}};
+  std::string out;
+  if (json) {
+    out = "{\"asset\": " + lrc::tools::json_quoted(path) + ", \"format\": " + std::to_string(lrc::kFormatVersion);
+    for (const auto& c : counts) {
+      std::string key = c[0];  // "render vertices" -> "render_vertices"
+      for (char& ch : key) ch = ch == ' ' ? '_' : char(std::tolower(static_cast<unsigned char>(ch)));
+      out += ", " + lrc::tools::json_quoted(key) + ": " + c[1];
+    }
+    if (has_inputs) out += ", \"input_digest\": \"" + hex(digest) + "\", \"settings_digest\": \"" + hex(settings) + "\"";
+    out += ", \"inputs\": [";
+  } else {
+    out = path + ": lrc asset (format " + std::to_string(lrc::kFormatVersion) + ")";
+    for (const auto& c : counts) out += ", " + c[1] + " " + c[0];
+    out += has_inputs ? "\ninput digest " + hex(digest) + " (settings digest " + hex(settings) + ")\n"
+                      : "\nno input record (baked in memory, not by lrc-bake)\n";
+  }
+  for (uint32_t k = 0; k < lrc::asset_input_count(asset); ++k) {
+    lrc::InputInfo in;
+    lrc::asset_input_info(asset, k, &in);
+    if (json)
+      out += std::string(k ? ", " : "") + "{\"role\": \"" + kRoles[in.role] + "\", \"name\": " + lrc::tools::json_quoted(in.name) +
+             ", \"size\": " + std::to_string(in.size) + ", \"digest\": \"" + hex(in.digest) + "\"}";
+    else
+      out += std::string("  ") + kRoles[in.role] + " " + in.name + ": " + std::to_string(in.size) + " bytes, digest " + hex(in.digest) + "\n";
+  }
+  if (json) out += "]}\n";
+  std::cout << out;
+  lrc::destroy_asset(asset);
+  return 0;
+}
 
 int usage_error(const std::string& message) {
   std::cerr << "lrc-bake: " << message << "\n" << kUsage;
@@ -67,7 +156,7 @@ int main(int argc, char** argv) {
   lrc::tools::SplitFlagValues split(argc, argv);  // --flag=value as --flag value
   argc = split.argc(), argv = split.argv();
   using namespace lrc::offline;
-  std::string mesh_path, spec_path, sel_path, out_path, rig_mode;
+  std::string mesh_path, spec_path, sel_path, out_path, rig_mode, depfile_path;
   SkinRigOptions rig_options;
   bool inspect = false, json = false, quiet = false;
   BakeOptions options;
@@ -91,7 +180,8 @@ int main(int argc, char** argv) {
         rig_options.core_weight = std::strtod(w.c_str(), &end);
         if (w.empty() || *end != '\0' || !(rig_options.core_weight > 0 && rig_options.core_weight <= 1))
           return usage_error("--core-weight must be a number in (0, 1], not \"" + w + "\"");
-      } else if (a == "--inspect") inspect = true;
+      } else if (a == "-MD") depfile_path = value("-MD");
+      else if (a == "--inspect") inspect = true;
       else if (a == "--json") json = true;
       else if (a == "--quiet") quiet = true;
       else if (a == "--resource-root") import_options.resource_root = value("--resource-root");
@@ -121,6 +211,7 @@ int main(int argc, char** argv) {
   if (mesh_path.empty()) return usage_error("no mesh given");
 
   try {
+    if (inspect && lrc::tools::lower_extension(mesh_path) == "lrc") return inspect_asset(mesh_path, json);
     const ImportedMesh imported = import_mesh_file(mesh_path, import_options);
     if (inspect) {
       const Inspection in = inspect_mesh(imported);  // with the importer's warnings, as the bake prints them
@@ -135,6 +226,8 @@ int main(int argc, char** argv) {
     if (spec_path == "-" || sel_path == "-") stdin_text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
     const std::string no_file;
     refuse_output_over_inputs(out_path, {&mesh_path, spec_path == "-" ? &no_file : &spec_path, sel_path == "-" ? &no_file : &sel_path});
+    if (!depfile_path.empty())
+      refuse_output_over_inputs(depfile_path, {&mesh_path, spec_path == "-" ? &no_file : &spec_path, sel_path == "-" ? &no_file : &sel_path, &out_path});
     const auto t0 = std::chrono::steady_clock::now();
     const MeshReport report = validate_mesh(imported.mesh);
     if (!report.ok()) {
@@ -177,9 +270,33 @@ int main(int argc, char** argv) {
                     rig_report.handles, rig_options.core_weight, rig_report.handle_vertices, rig_report.free_vertices);
     }
     options.rig = &imported.rig;  // a skinned mesh keeps its skeleton in the asset
+    // What the bake read, for the asset's INPT and the depfile: the importer's files,
+    // then the spec or selection (stdin by its bytes, under the name "<stdin>").
+    std::vector<InputFile> inputs = imported.inputs;
+    for (const std::string* p : {&spec_path, &sel_path}) {
+      if (p->empty()) continue;
+      const uint32_t role = uint32_t(p == &spec_path ? lrc::format::InputRole::spec : lrc::format::InputRole::selection);
+      std::string bytes = stdin_text;
+      if (*p != "-") {
+        std::ifstream in(*p, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+      }
+      inputs.push_back({*p == "-" ? "<stdin>" : *p, role, bytes.size(), lrc::format::fnv1a64(bytes.data(), bytes.size())});
+    }
+    const std::string settings = settings_text(options, rig_mode, rig_options, spec_path, sel_path);
+    options.inputs = &inputs;
+    options.settings_digest = lrc::format::fnv1a64(settings.data(), settings.size());
     const BakeResult result = bake_asset(imported.mesh, imported.render, imported.attributes, topo, rois, options);
     for (const auto& w : result.warnings) std::cerr << "lrc-bake: warning: " << w << "\n";
     write_verified_asset(out_path, result.bytes);
+    if (!depfile_path.empty()) {  // after the asset: a build system that sees the depfile sees the asset too
+      std::vector<std::string> deps;
+      for (const InputFile& in : inputs)
+        if (in.path != "<stdin>") deps.push_back(in.path);
+      const std::string text = depfile_text(out_path, deps);
+      const std::string problem = lrc::tools::write_file_atomically(depfile_path, text.data(), text.size());
+      if (!problem.empty()) throw Error(problem);
+    }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!quiet) {
       for (const auto& r : result.rois)

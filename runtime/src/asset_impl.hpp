@@ -84,6 +84,9 @@ struct Asset {
   const uint32_t* dirty_groups;     // u32[dirty_group_count], increasing
   const float* group_static;        // float[3 * dirty_group_count]
   const float* rest_tangents;       // float[4 * render_vertex_count]
+  // What the bake read (optional INPT; null when absent).
+  const format::InputsHeader* inputs_header;
+  const format::InputRecord* inputs;  // inputs_header->input_count records
 };
 
 // Checks the skeleton sections (skeleton_check.cpp) and binds them into `a`; the

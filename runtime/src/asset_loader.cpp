@@ -539,6 +539,32 @@ Status check_normal_groups(Asset& a, const SectionMap& m, const Allocator& alloc
   return Status::ok;
 }
 
+// The bake's inputs (INPT): the size its header implies, 1..kMaxInputs records,
+// reserved fields zero, known roles, names NUL-terminated and non-empty, and the
+// header's digest the one its records and settings digest give.
+Status check_inputs(Asset& a, const SectionMap& m) {
+  using namespace format;
+  const uint32_t slot = uint32_t(Section::inputs);
+  if (!m.at[slot]) return Status::ok;
+  if (m.size[slot] < sizeof(InputsHeader)) return Status::bad_section_table;
+  const auto* h = reinterpret_cast<const InputsHeader*>(m.at[slot]);
+  if (h->input_count == 0 || h->input_count > kMaxInputs || m.size[slot] != sizeof(InputsHeader) + uint64_t(h->input_count) * sizeof(InputRecord))
+    return Status::bad_section_table;
+  if (h->reserved0) return Status::bad_header;
+  for (uint64_t r : h->reserved)
+    if (r) return Status::bad_header;
+  const auto* records = reinterpret_cast<const InputRecord*>(m.at[slot] + sizeof(InputsHeader));
+  for (uint32_t k = 0; k < h->input_count; ++k) {
+    const InputRecord& r = records[k];
+    if (!name_ok(r.name) || r.reserved0 || r.reserved1 || r.role < uint32_t(InputRole::mesh) || r.role > uint32_t(InputRole::selection))
+      return Status::bad_header;
+  }
+  if (inputs_digest(h->settings_digest, records, h->input_count) != h->digest) return Status::bad_header;
+  a.inputs_header = h;
+  a.inputs = records;
+  return Status::ok;
+}
+
 Status check_render_attributes(Asset& a, const SectionMap& m, const Allocator& alloc) {
   Status st = check_render_uvs(a, m);
   if (st == Status::ok) st = check_rest_tangents(a, m);
@@ -628,7 +654,9 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc
   if (st != Status::ok) return st;
   st = check_animations(a, sections.at[uint32_t(Section::animations)], sections.size[uint32_t(Section::animations)]);
   if (st != Status::ok) return st;
-  return check_render_attributes(a, sections, alloc);
+  st = check_render_attributes(a, sections, alloc);
+  if (st != Status::ok) return st;
+  return check_inputs(a, sections);
 }
 
 // The COUNTS section that the (unchecked) file names, all zero when it names none

@@ -23,6 +23,22 @@ bool asset_has_tangents(const Asset* a) { return a && a->rest_tangents; }
 const float* asset_rest_tangents(const Asset* a) { return a ? a->rest_tangents : nullptr; }
 const uint32_t* asset_normal_groups(const Asset* a) { return a ? a->normal_group : nullptr; }
 
+bool asset_input_digest(const Asset* a, uint64_t* digest, uint64_t* settings_digest) {
+  if (!a || !a->inputs_header) return false;
+  if (digest) *digest = a->inputs_header->digest;
+  if (settings_digest) *settings_digest = a->inputs_header->settings_digest;
+  return true;
+}
+
+uint32_t asset_input_count(const Asset* a) { return a && a->inputs_header ? a->inputs_header->input_count : 0; }
+
+Status asset_input_info(const Asset* a, uint32_t input, InputInfo* out) {
+  if (!out || input >= asset_input_count(a)) return Status::invalid_argument;
+  const format::InputRecord& r = a->inputs[input];
+  *out = {r.name, r.role, r.size, r.digest};
+  return Status::ok;
+}
+
 Status asset_roi_info(const Asset* a, uint32_t roi, RoiInfo* out) {
   if (!a || !out || roi >= a->counts->roi_count) return Status::invalid_argument;
   const format::RoiRecord& r = a->rois[roi];

@@ -4,6 +4,7 @@
 #include "gltf_write.hpp"
 
 #include "atomic_file.hpp"
+#include "tool_cli.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -67,20 +68,6 @@ struct Builder {
   }
 };
 
-// JSON string literal (names come from the caller).
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\', out += c;
-    else if (static_cast<unsigned char>(c) < 0x20) {
-      char esc[8];
-      std::snprintf(esc, sizeof esc, "\\u%04x", unsigned(static_cast<unsigned char>(c)));
-      out += esc;
-    } else out += c;
-  }
-  return out + "\"";
-}
-
 std::string check(const GltfMeshView& m) {
   if (!m.positions || !m.normals || (m.face_count && !m.indices)) return "glTF: positions, normals and indices are required";
   if (m.uv_set_count && !m.uv_sets) return "glTF: uv_set_count without uv_sets";
@@ -107,8 +94,8 @@ void build(const GltfMeshView& m, std::string& json, std::string& bin) {
   for (uint32_t s = 0; s < m.uv_set_count; ++s)
     attributes += ",\"TEXCOORD_" + std::to_string(s) + "\":" + std::to_string(b.floats(m.uv_sets[s], m.vertex_count, 2, "VEC2", false));
   const int indices = b.indices(m.indices, 3 * m.face_count);
-  json = "{\"asset\":{\"version\":\"2.0\",\"generator\":" + quoted(m.generator) + "},\"scene\":0,\"scenes\":[{\"nodes\":[0]}]," +
-         "\"nodes\":[{\"mesh\":0,\"name\":" + quoted(m.name) + "}],\"meshes\":[{\"name\":" + quoted(m.name) +
+  json = "{\"asset\":{\"version\":\"2.0\",\"generator\":" + json_quoted(m.generator) + "},\"scene\":0,\"scenes\":[{\"nodes\":[0]}]," +
+         "\"nodes\":[{\"mesh\":0,\"name\":" + json_quoted(m.name) + "}],\"meshes\":[{\"name\":" + json_quoted(m.name) +
          ",\"primitives\":[{\"attributes\":{" + attributes + "},\"indices\":" + std::to_string(indices) + ",\"mode\":4}]}]," +
          "\"buffers\":[{\"byteLength\":" + std::to_string(b.bin.size()) + "@URI@}],\"bufferViews\":[" + b.views + "],\"accessors\":[" +
          b.accessors + "]}";

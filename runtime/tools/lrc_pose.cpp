@@ -5,6 +5,7 @@
 #include "atomic_file.hpp"
 #include "gltf_write.hpp"
 #include "lrc/animation.hpp"
+#include "lrc/format.hpp"
 #include "lrc/lrc.hpp"
 #include "joint_rotation.hpp"
 #include "ply_write.hpp"
@@ -121,6 +122,31 @@ struct Edit {
 };
 
 }  // namespace
+
+// --source must be the mesh file the asset was baked from, byte for byte, when the
+// asset records it (INPT, written by lrc-bake): same size and FNV-1a 64 digest.
+// Same positions with other indices or weights would otherwise pass the copy's
+// rest-position check and be written silently wrong.
+static void refuse_other_source(const lrc::Asset* asset, const std::string& asset_path, const std::string& source_path) {
+  for (uint32_t k = 0; k < lrc::asset_input_count(asset); ++k) {
+    lrc::InputInfo in;
+    if (lrc::asset_input_info(asset, k, &in) != lrc::Status::ok || in.role != uint32_t(lrc::format::InputRole::mesh)) continue;
+    std::FILE* f = std::fopen(source_path.c_str(), "rb");
+    if (!f) die("--source " + source_path + ": cannot open");
+    std::vector<unsigned char> bytes;
+    unsigned char chunk[65536];
+    for (size_t n; (n = std::fread(chunk, 1, sizeof chunk, f)) > 0;) bytes.insert(bytes.end(), chunk, chunk + n);
+    const bool read_error = std::ferror(f) != 0;
+    std::fclose(f);
+    if (read_error) die("--source " + source_path + ": read error");
+    const uint64_t digest = lrc::format::fnv1a64(bytes.data(), bytes.size());
+    if (bytes.size() == in.size && digest == in.digest) return;
+    char text[160];
+    std::snprintf(text, sizeof text, " (%zu bytes, digest %016llx; the asset records %llu bytes, digest %016llx)", bytes.size(),
+                  static_cast<unsigned long long>(digest), static_cast<unsigned long long>(in.size), static_cast<unsigned long long>(in.digest));
+    die("--source " + source_path + " is not the mesh " + asset_path + " was baked from, " + in.name + text + ": rebake, or pass that file");
+  }
+}
 
 int main(int argc, char** argv) {
   lrc::tools::SplitFlagValues split(argc, argv);  // --flag=value as --flag value
@@ -280,6 +306,7 @@ int main(int argc, char** argv) {
 
   const lrc::Status st = lrc::load_asset_file(asset_path.c_str(), &asset);
   if (st != lrc::Status::ok) die(asset_path + ": " + lrc::status_message(st));
+  if (!source_path.empty()) refuse_other_source(asset, asset_path, source_path);
 
   std::vector<lrc::HandleTransform> transforms(lrc::asset_handle_count(asset));
   // The joint pose: rest locals, each --joint's rotation applied in order; the

@@ -7,6 +7,7 @@
 #include "lrc/lrc.hpp"
 
 #include <cctype>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,20 @@ inline std::string lower_extension(const std::string& path) {
   std::string ext = path.substr(dot + 1);
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   return ext;
+}
+
+// `s` as a JSON string literal (quotes, backslashes and control characters escaped).
+inline std::string json_quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\', out += c;
+    else if (static_cast<unsigned char>(c) < 0x20) {
+      char esc[8];
+      std::snprintf(esc, sizeof esc, "\\u%04x", unsigned(static_cast<unsigned char>(c)));
+      out += esc;
+    } else out += c;
+  }
+  return out + "\"";
 }
 
 // The command line with every `--flag=value` split into `--flag` and `value` (at the

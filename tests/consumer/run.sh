@@ -2,7 +2,9 @@
 # Proves that engines can link the runtime the usual ways:
 #   (a) install BUILD_DIR, find_package(lrc) + lrc::runtime (C++ app and the C99 API test);
 #   (b) add_subdirectory(<repo> EXCLUDE_FROM_ALL) with everything but the runtime OFF;
-#   (c) every runtime/src/*.cpp compiles alone with -fno-exceptions -fno-rtti -Werror.
+#   (c) every runtime/src/*.cpp compiles alone with -fno-exceptions -fno-rtti -Werror;
+#   (d) a project baking through add_custom_command(DEPFILE) with lrc-bake -MD rebakes
+#       exactly when the .gltf's external buffer is touched.
 # Usage: tests/consumer/run.sh BUILD_DIR   (a built top-level build with LRC_INSTALL ON)
 # Environment: LRC_JOBS (parallel jobs, default 2), LRC_KEEP_TMP=1 keeps the temp dir.
 # Last line: "consumer: N passed, M failed"; exit status non-zero on any failure.
@@ -97,6 +99,29 @@ EOF
     --precision double --quiet
   assets+=("$tmp/strip.lrc" "$tmp/strip-double.lrc")
   pass "baked strip.lrc and strip-double.lrc"
+fi
+# A build that bakes through add_custom_command(DEPFILE) with lrc-bake -MD: a .gltf
+# whose buffer is an external file (lrc-pose's own .gltf of the strip, its base64
+# buffer moved into strip-src/bar.bin); touching only that file rebakes, nothing else does.
+if [[ -x $build/offline/lrc-bake && -x $build/runtime/lrc-pose ]]; then
+  step "(d) add_custom_command(DEPFILE) with lrc-bake -MD: a touched external buffer rebakes"
+  src=$tmp/strip-src
+  mkdir -p "$src"
+  run "$build/runtime/lrc-pose" "$tmp/strip.lrc" -o "$src/embedded.gltf"
+  grep -o 'base64,[^"]*' "$src/embedded.gltf" | cut -d, -f2 | base64 -d > "$src/bar.bin"
+  sed -E 's#"uri":"data:application/octet-stream;base64,[^"]*"#"uri":"bar.bin"#' "$src/embedded.gltf" > "$src/bar.gltf"
+  rm "$src/embedded.gltf"
+  cp "$tmp/strip.json" "$src/spec.json"
+  run cmake -S "$here/depfile" -B "$tmp/depfile" "${generator[@]}" -DLRC_BAKE="$build/offline/lrc-bake" \
+    -DLRC_ASSET_SOURCES="$src" > "$tmp/depfile.configure.log" || { cat "$tmp/depfile.configure.log"; exit 1; }
+  bakes() { cmake --build "$tmp/depfile" 2>&1 | grep -c "lrc-bake bar.gltf -> bar.lrc" || true; }
+  [[ $(bakes) == 1 ]] || { echo "depfile: the first build did not bake"; exit 1; }
+  grep -q "/bar.bin" "$tmp/depfile/bar.lrc.d" || { echo "depfile: bar.lrc.d does not name bar.bin:"; cat "$tmp/depfile/bar.lrc.d"; exit 1; }
+  [[ $(bakes) == 0 ]] || { echo "depfile: a second build with nothing changed baked again"; exit 1; }
+  sleep 1 && touch "$src/bar.bin"
+  [[ $(bakes) == 1 ]] || { echo "depfile: touching only bar.bin did not rebake"; exit 1; }
+  [[ $(bakes) == 0 ]] || { echo "depfile: the build after the rebake baked again"; exit 1; }
+  pass "add_custom_command(DEPFILE) rebakes after touching only the external buffer, and only then"
 fi
 if [[ ${#assets[@]} -eq 0 ]]; then
   echo "no sample asset: build the demo (samples/cactus.lrc) or the offline baker (offline/lrc-bake) in $build"

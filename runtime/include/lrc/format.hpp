@@ -96,6 +96,8 @@ enum SectionTag : uint32_t {
   kRenderUvs = fourcc('R', 'U', 'V', 'S'),       // float[2 * render_vertex_count * sets]: UV sets, set-major
   kNormalGroups = fourcc('N', 'G', 'R', 'P'),    // NormalGroupsHeader, then the group tables (declared size)
   kRestTangents = fourcc('R', 'T', 'A', 'N'),    // float[4 * render_vertex_count]: unit xyz, w = +-1 handedness
+  // Optional: what the bake read (lrc-bake writes it): InputsHeader, then InputRecord[input_count].
+  kInputs = fourcc('I', 'N', 'P', 'T'),
 };
 
 // Bounds on EWGT that the loader enforces (the baker's clamps keep well inside):
@@ -106,6 +108,33 @@ constexpr double kMaxEdgeWeightSpread = 1e7;
 
 // UV sets in one asset at most (glTF TEXCOORD_0..7).
 constexpr uint32_t kMaxUvSets = 8;
+
+// ---- The bake's inputs (optional INPT section; docs/format.md "Inputs") ----
+// Every file the bake read and a digest of the bake settings, for build systems
+// (a changed input changes `digest`) and for tools that must be handed the same
+// source again (lrc-pose --source compares the file against the mesh record).
+// Digests are FNV-1a 64 (fnv1a64()) of the file's bytes; not cryptographic.
+enum class InputRole : uint32_t { mesh = 1, buffer = 2, spec = 3, selection = 4 };
+constexpr uint32_t kMaxInputs = 1024;
+
+struct InputsHeader {
+  uint32_t input_count;      // 1..kMaxInputs; the section is 64 + input_count * sizeof(InputRecord) bytes
+  uint32_t reserved0;        // zero
+  uint64_t digest;           // inputs_digest() of the records and settings_digest, checked at load
+  uint64_t settings_digest;  // FNV-1a 64 of the bake settings as the baker spells them
+  uint64_t reserved[5];      // zero
+};
+static_assert(sizeof(InputsHeader) == 64, "inputs header layout");
+
+struct InputRecord {
+  char name[kNameCapacity];  // the file's name (its last path component, cut to 47 bytes), NUL-terminated, non-empty
+  uint32_t role;             // InputRole
+  uint32_t reserved0;        // zero
+  uint64_t size;             // bytes read
+  uint64_t digest;           // fnv1a64 of those bytes
+  uint64_t reserved1;        // zero
+};
+static_assert(sizeof(InputRecord) == 80, "input record layout");
 
 // The normal-group section (kNormalGroups): this header, then
 //   u32   group[render_vertex_count]       render vertex -> normal group
@@ -244,6 +273,7 @@ enum class Section : uint32_t {
   edge_weights, skeleton, skin_weights, animations, bind_pose,
   render_uvs, normal_groups, rest_tangents,  // render attributes (optional)
   constrained_fans,                           // refinement of weighted bakes (optional)
+  inputs,                                     // what the bake read (optional)
 };
 
 // Size rule, part 1: the bytes of one element.
@@ -312,6 +342,7 @@ constexpr SectionSpec kSections[] = {
     {Section::normal_groups, kNormalGroups, Element::u32, 1, Count::declared, Presence::optional},
     {Section::rest_tangents, kRestTangents, Element::f32, 4, Count::render_vertex, Presence::optional},
     {Section::constrained_fans, kConstrainedFans, Element::scalar, 6, Count::constrained, Presence::optional},
+    {Section::inputs, kInputs, Element::u32, 1, Count::declared, Presence::optional},
 };
 
 constexpr uint32_t kSectionCount = sizeof(kSections) / sizeof(kSections[0]);
@@ -389,5 +420,13 @@ uint32_t crc32(const void* data, size_t size, uint32_t crc = 0);
 // Fingerprint of the bake settings the runtime must agree with: format version,
 // scalar size and index size (FNV-1a 64 over those three u32 values).
 uint64_t settings_fingerprint(uint32_t scalar_size, uint32_t index_size);
+
+// FNV-1a 64 of `size` bytes, continuing `h` (the INPT digests).
+constexpr uint64_t kFnvOffset = 1469598103934665603ull;
+uint64_t fnv1a64(const void* data, size_t size, uint64_t h = kFnvOffset);
+// INPT's digest: fnv1a64 over settings_digest, then per record its role, size and
+// digest (little-endian u32, u64, u64), in record order. Names are left out, so a
+// renamed but identical file keeps the digest.
+uint64_t inputs_digest(uint64_t settings_digest, const InputRecord* records, uint32_t count);
 
 }  // namespace lrc::format

@@ -118,6 +118,21 @@ const float* asset_rest_tangents(const Asset* asset);
 // entries, or null when every welded vertex is one group (smooth shading).
 const uint32_t* asset_normal_groups(const Asset* asset);
 
+// What the bake read (the INPT section, docs/format.md "Inputs"; lrc-bake writes it):
+// every input file (the mesh, a glTF's external buffers, the spec or selection) with
+// its size and FNV-1a 64 digest (lrc::format::fnv1a64 of its bytes), and one digest
+// over all of them and the bake settings, which changes whenever an input or a
+// setting does. 0 inputs and false when the asset has no INPT (an in-memory bake).
+struct InputInfo {
+  const char* name;   // the file's last path component (at most 47 bytes); lives as long as the asset
+  uint32_t role;      // lrc::format::InputRole: 1 mesh, 2 buffer, 3 spec, 4 selection
+  uint64_t size;      // bytes
+  uint64_t digest;    // fnv1a64 of the file's bytes
+};
+bool asset_input_digest(const Asset* asset, uint64_t* digest, uint64_t* settings_digest);
+uint32_t asset_input_count(const Asset* asset);
+Status asset_input_info(const Asset* asset, uint32_t input, InputInfo* out);
+
 struct RoiInfo {
   const char* name;          // NUL-terminated, lives as long as the asset
   uint32_t vertex_count;     // region vertices (free + fixed + handle)

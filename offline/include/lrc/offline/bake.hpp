@@ -65,6 +65,12 @@ struct BakeOptions {
   // and, when the rig has weights, every welded vertex's influences (SKIN).
   // Not owned; must outlive the bake_asset() call.
   const Rig* rig = nullptr;
+  // The files the bake read and a digest of its settings (lrc-bake: the mesh, a
+  // glTF's buffers, the spec or selection; FNV-1a 64 of its settings' spelling), or
+  // null: when set and not empty, the asset gets the INPT section (docs/format.md
+  // "Inputs"); names are cut to their last path component. Not owned.
+  const std::vector<InputFile>* inputs = nullptr;
+  uint64_t settings_digest = 0;
 };
 
 struct RoiBakeStats {

@@ -85,6 +85,16 @@ struct GltfRenderSource {
   std::vector<Vertex> vertices;  // per render vertex
 };
 
+// A file an import or a bake read, for the asset's INPT section (docs/format.md
+// "Inputs"): its path as given, its role (lrc::format::InputRole: 1 mesh, 2 buffer,
+// 3 spec, 4 selection), and the size and FNV-1a 64 digest of the bytes read.
+struct InputFile {
+  std::string path;
+  uint32_t role = 0;
+  uint64_t size = 0;
+  uint64_t digest = 0;
+};
+
 struct ImportedMesh {
   Mesh mesh;
   RenderTopology render;
@@ -92,6 +102,8 @@ struct ImportedMesh {
   Rig rig;  // a skinned glTF mesh's skeleton, weights and clips; empty otherwise
   std::vector<std::string> warnings;  // e.g. polygons triangulated, attributes ignored
   GltfRenderSource gltf_source;       // glTF only: each render vertex's instance, primitive, vertex
+  // import_mesh_file() only: the files read, the mesh first, then a glTF's external buffers.
+  std::vector<InputFile> inputs;
 };
 
 double bounding_box_diagonal(const std::vector<Eigen::Vector3d>& positions);
