@@ -306,7 +306,6 @@ int main(int argc, char** argv) {
 
   const lrc::Status st = lrc::load_asset_file(asset_path.c_str(), &asset);
   if (st != lrc::Status::ok) die(asset_path + ": " + lrc::status_message(st));
-  if (!source_path.empty()) refuse_other_source(asset, asset_path, source_path);
 
   std::vector<lrc::HandleTransform> transforms(lrc::asset_handle_count(asset));
   // The joint pose: rest locals, each --joint's rotation applied in order; the
@@ -479,7 +478,12 @@ int main(int argc, char** argv) {
     posed.tangents = want_tangents ? tangents.data() : nullptr;
     std::vector<std::string> warnings;
     try {
-      lrc::offline::write_posed_gltf_copy(source_path, {}, posed, out_path, warnings);
+      // The copy's own checks first (they name the render vertex that differs), then
+      // the byte identity the asset records (same positions, other faces or weights).
+      const std::vector<unsigned char> copy = lrc::offline::posed_gltf_copy(source_path, {}, posed, out_format == "glb", warnings);
+      refuse_other_source(asset, asset_path, source_path);
+      const std::string problem = lrc::tools::write_file_atomically(out_path, copy.data(), copy.size());
+      if (!problem.empty()) die(problem);
     } catch (const std::exception& e) {
       die(e.what());
     }

@@ -217,7 +217,17 @@ TEST_CASE("pipeline: lrc-bake --spec - reads the spec from stdin, the same asset
   const ToolRun from_file = lrc::test::run_tool(kBake, dir, quote(dir / "bar.obj") + " --spec " + quote(dir / "spec.json") + " -o " +
                                                                 quote(dir / "file.lrc") + " --quiet");
   REQUIRE_MESSAGE(from_file.code == 0, from_file.err);
-  CHECK(lrc::test::read_file(dir / "bar.lrc") == lrc::test::read_file(dir / "file.lrc"));
+  // The same asset but for the spec's recorded name ("<stdin>", "spec.json"): the same input digest.
+  const auto digest = [&](const std::string& asset) {
+    const ToolRun run = lrc::test::run_tool(kBake, dir, "--inspect " + quote(asset));
+    REQUIRE(run.code == 0);
+    CHECK(run.out.find(asset == dir / "bar.lrc" ? "  spec <stdin>: " : "  spec spec.json: ") != std::string::npos);
+    const size_t at = run.out.find("input digest ");
+    REQUIRE(at != std::string::npos);
+    return run.out.substr(at, run.out.find('\n', at) - at);
+  };
+  CHECK(digest(dir / "bar.lrc") == digest(dir / "file.lrc"));
+  CHECK(lrc::test::read_file(dir / "bar.lrc").size() == lrc::test::read_file(dir / "file.lrc").size());
   // A bad spec on stdin is named as stdin.
   const ToolRun bad = lrc::test::run_tool(kBake, dir, quote(dir / "bar.obj") + " --spec - -o " + quote(dir / "bad.lrc") + " < /dev/null");
   CHECK(bad.code == 1);
