@@ -123,6 +123,7 @@ struct Edit {
 
 }  // namespace
 
+#if defined(LRC_POSE_GLTF_COPY)
 // --source must be the mesh file the asset was baked from, byte for byte, when the
 // asset records it (INPT, written by lrc-bake): same size and FNV-1a 64 digest.
 // Same positions with other indices or weights would otherwise pass the copy's
@@ -147,6 +148,7 @@ static void refuse_other_source(const lrc::Asset* asset, const std::string& asse
     die("--source " + source_path + " is not the mesh " + asset_path + " was baked from, " + in.name + text + ": rebake, or pass that file");
   }
 }
+#endif
 
 int main(int argc, char** argv) {
   lrc::tools::SplitFlagValues split(argc, argv);  // --flag=value as --flag value
