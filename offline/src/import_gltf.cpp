@@ -1142,6 +1142,9 @@ tinygltf::Model load_gltf_model(std::string_view bytes, bool binary, const std::
   warn = without_image_warnings(warn);
   while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
   while (!warn.empty() && (warn.back() == '\n' || warn.back() == ' ')) warn.pop_back();
+  // glTF 1.0 (objects where 2.0 has arrays) reads as an empty 2.0 model: name the version.
+  if (!model.asset.version.empty() && model.asset.version[0] != '2')
+    throw Error(name + ": glTF " + model.asset.version.substr(0, 16) + " is not supported (lrc reads glTF 2.0; convert the file, e.g. with a glTF 1.0 to 2.0 converter)");
   if (!loaded) {
     if (err.empty()) err = "unknown error";
     throw Error(name + ": cannot read glTF: " + err);
