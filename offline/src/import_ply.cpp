@@ -73,6 +73,7 @@ struct Header {
   std::vector<Element> elements;
   size_t body_offset = 0;
   size_t body_first_line = 0;  // line number of the body's first line (ASCII)
+  std::vector<std::string> warnings;  // header lines read past
 };
 
 Header parse_header(std::string_view bytes, const std::string& name) {
@@ -117,7 +118,12 @@ Header parse_header(std::string_view bytes, const std::string& name) {
       property.name = std::string(tokens.back());
       header.elements.back().properties.push_back(property);
     } else {
-      throw fail("unknown header line '" + std::string(line) + "'");
+      // A line with no PLY keyword before end_header, e.g. a comment written without
+      // `comment` (Wuson.ply in assimp's test models): read past with a warning, as
+      // assimp does; the elements and properties still define the body.
+      header.warnings.push_back("line " + std::to_string(lines.line_number()) + ": header line '" +
+                                std::string(line.substr(0, 60)) + (line.size() > 60 ? "...'" : "'") +
+                                " starts with no PLY keyword (a comment without 'comment'?): ignored");
     }
   }
   if (!has_format) throw Error(name + ": PLY header has no format line");
@@ -356,6 +362,7 @@ ImportedMesh import_ply(std::string_view bytes, const std::string& name) {
     BinaryBody body(bytes, header.body_offset, header.encoding == Encoding::binary_big_endian, name);
     result = read_body(body, header, layout, body_bytes.size());
   }
+  result.warnings.insert(result.warnings.begin(), header.warnings.begin(), header.warnings.end());
   for (std::string& warning : result.warnings) warning = name + ": " + warning;
   result.render = identity_render(result.mesh);
   return result;
