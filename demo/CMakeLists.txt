@@ -86,19 +86,31 @@ endif()
 add_custom_target(lrc_samples ALL DEPENDS ${lrc_sample_outputs})
 endif()  # TARGET lrc-make-samples
 
-# tinygltf (Debian's shared library, which decodes images with libstb) for the
-# engine-side material load of --source CHAR.glb (material.cpp).
-find_package(TinyGLTF REQUIRED)
-find_package(nlohmann_json REQUIRED)
+# The engine-side material load of --source CHAR.glb (material.cpp), a library of
+# its own so tests/demo/material_tests.cpp runs it without Vulkan: lrc::offline's
+# hardened glTF loader (offline/src/gltf_model.hpp) and stb_image (Debian's libstb,
+# the library tinygltf decodes with). Without lrc::offline, --source is refused.
+add_library(lrc_demo_material STATIC material.cpp)
+target_compile_features(lrc_demo_material PUBLIC cxx_std_17)
+target_include_directories(lrc_demo_material PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lrc_demo_material PRIVATE lrc_warnings)
+if(TARGET lrc_offline)
+  find_package(TinyGLTF REQUIRED)
+  find_package(nlohmann_json REQUIRED)
+  find_library(LRC_STB_LIBRARY stb REQUIRED)
+  target_include_directories(lrc_demo_material PRIVATE ${PROJECT_SOURCE_DIR}/offline/src)
+  target_compile_definitions(lrc_demo_material PRIVATE LRC_DEMO_HAVE_OFFLINE=1)
+  target_link_libraries(lrc_demo_material PRIVATE lrc::offline TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json ${LRC_STB_LIBRARY})
+endif()
 add_executable(lrc-demo main.cpp vulkan_context.cpp renderer.cpp swapchain.cpp scenes.cpp morph_scene.cpp camera.cpp drag.cpp
-  png_write.cpp material.cpp)
+  png_write.cpp)
 add_dependencies(lrc-demo lrc_shaders)
 target_compile_features(lrc-demo PRIVATE cxx_std_17)
 target_include_directories(lrc-demo PRIVATE ${lrc_shader_out} ${lrc_shader_dir})
 target_compile_definitions(lrc-demo PRIVATE GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS
   LRC_SAMPLES_DIR="${LRC_SAMPLES_DIR}")
-target_link_libraries(lrc-demo PRIVATE lrc::runtime lrc_tool_support Vulkan::Vulkan glfw PNG::PNG TinyGLTF::TinyGLTF
-  nlohmann_json::nlohmann_json lrc_warnings)
+target_link_libraries(lrc-demo PRIVATE lrc::runtime lrc_tool_support Vulkan::Vulkan glfw PNG::PNG lrc_demo_material
+  lrc_warnings)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   # Vulkan structs are initialised niagara-style: {VK_STRUCTURE_TYPE_...} zero-fills the rest.
   target_compile_options(lrc-demo PRIVATE -Wno-missing-field-initializers)

@@ -1,11 +1,21 @@
-// Debian's libtinygltf ships the implementation (and links libstb for images), so
-// only the header is included here, as offline/src/import_gltf.cpp does.
+// The demo's material load (material.h). With lrc::offline the glTF is read by its
+// hardened loader (detail::load_gltf_model) and the base-colour image decoded here
+// with stb_image (Debian's libstb); without it --source is refused.
 #include "material.h"
 
-#include <tiny_gltf.h>
+#if LRC_DEMO_HAVE_OFFLINE
+#include "gltf_model.hpp"
+
+#include <nlohmann/json.hpp>
+#include <stb/stb_image.h>
 
 #include <algorithm>
-#include <cmath>
+#include <climits>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <new>
 
 namespace {
 
@@ -16,33 +26,199 @@ bool ends_with(const std::string& s, const char* suffix) {
 
 bool repeats(int wrap) { return wrap != TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE; }
 
-}  // namespace
+// A URI or name for a message: at most 120 bytes, control bytes as '?'.
+std::string shown(const std::string& s) {
+  std::string out = s.substr(0, 120);
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return s.size() > 120 ? out + "..." : out;
+}
 
-bool load_base_color(const std::string& path, BaseColor& out, std::string& error) {
-  out = BaseColor{};
-  tinygltf::Model model;
-  tinygltf::TinyGLTF loader;
-  std::string err, warn;
-  const bool binary = ends_with(path, ".glb") || ends_with(path, ".GLB");
-  if (!binary && !ends_with(path, ".gltf") && !ends_with(path, ".GLTF")) {
-    error = "--source " + path + ": not a .glb or .gltf file";
-    return false;
+// The document's images[index].uri as written (tinygltf keeps no data: URI).
+std::string image_uri(std::string_view bytes, bool binary, size_t index) {
+  std::string_view text = bytes;
+  if (binary) {  // load_gltf_model has checked the GLB's header and JSON chunk
+    uint32_t length = 0;
+    if (bytes.size() < 20) return std::string();
+    std::memcpy(&length, bytes.data() + 12, 4);
+    if (length > bytes.size() - 20) return std::string();
+    text = bytes.substr(20, length);
   }
-  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path) : loader.LoadASCIIFromFile(&model, &err, &warn, path);
-  while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
-  if (!ok) {
-    error = "--source " + path + ": " + (err.empty() ? "cannot read the glTF" : err);
+  const nlohmann::json doc = nlohmann::json::parse(text.begin(), text.end(), nullptr, false);
+  if (!doc.is_object() || !doc.contains("images") || !doc["images"].is_array() || index >= doc["images"].size())
+    return std::string();
+  const nlohmann::json& image = doc["images"][index];
+  if (!image.is_object() || !image.contains("uri") || !image["uri"].is_string()) return std::string();
+  return image["uri"].get<std::string>();
+}
+
+// Standard base64 (RFC 4648, '=' padding optional); false on any other byte.
+bool decode_base64(std::string_view in, std::vector<unsigned char>& out) {
+  out.clear();
+  out.reserve(in.size() / 4 * 3 + 3);
+  uint32_t bits = 0;
+  int count = 0;
+  size_t end = in.size();
+  while (end > 0 && in[end - 1] == '=') --end;
+  if (in.size() - end > 2) return false;
+  for (size_t i = 0; i < end; ++i) {
+    const char c = in[i];
+    int v = -1;
+    if (c >= 'A' && c <= 'Z') v = c - 'A';
+    else if (c >= 'a' && c <= 'z') v = c - 'a' + 26;
+    else if (c >= '0' && c <= '9') v = c - '0' + 52;
+    else if (c == '+') v = 62;
+    else if (c == '/') v = 63;
+    if (v < 0) return false;
+    bits = (bits << 6) | uint32_t(v);
+    if (++count == 4) {
+      out.push_back(uint8_t(bits >> 16));
+      out.push_back(uint8_t(bits >> 8));
+      out.push_back(uint8_t(bits));
+      bits = 0, count = 0;
+    }
+  }
+  if (count == 1) return false;
+  if (count == 2) out.push_back(uint8_t(bits >> 4));
+  if (count == 3) out.push_back(uint8_t(bits >> 10)), out.push_back(uint8_t(bits >> 2));
+  return true;
+}
+
+// The encoded bytes of image `index`: its bufferView (bounds-checked) or its data:
+// URI. An external image file is never read. Empty with `why` set when refused.
+std::vector<unsigned char> encoded_image(const tinygltf::Model& model, std::string_view bytes, bool binary, size_t index,
+                                         std::string& why) {
+  const tinygltf::Image& image = model.images[index];
+  if (image.bufferView >= 0) {
+    const std::string view_name = "its bufferView " + std::to_string(image.bufferView);
+    if (size_t(image.bufferView) >= model.bufferViews.size()) return why = view_name + " does not exist", std::vector<unsigned char>();
+    const tinygltf::BufferView& view = model.bufferViews[size_t(image.bufferView)];
+    if (view.buffer < 0 || size_t(view.buffer) >= model.buffers.size())
+      return why = view_name + "'s buffer " + std::to_string(view.buffer) + " does not exist", std::vector<unsigned char>();
+    const std::vector<unsigned char>& data = model.buffers[size_t(view.buffer)].data;
+    if (view.byteOffset > data.size() || view.byteLength > data.size() - view.byteOffset)
+      return why = view_name + " (offset " + std::to_string(view.byteOffset) + ", length " + std::to_string(view.byteLength) +
+                   ") overruns its buffer's " + std::to_string(data.size()) + " bytes",
+             std::vector<unsigned char>();
+    return std::vector<unsigned char>(data.begin() + std::ptrdiff_t(view.byteOffset),
+                                      data.begin() + std::ptrdiff_t(view.byteOffset + view.byteLength));
+  }
+  const std::string uri = image_uri(bytes, binary, index);
+  if (uri.empty()) return why = "it has neither a bufferView nor a URI", std::vector<unsigned char>();
+  if (uri.rfind("data:", 0) != 0)
+    return why = "URI '" + shown(uri) + "' names an external file, which the demo never reads (embed the image in the GLB or as a data: URI)",
+           std::vector<unsigned char>();
+  const size_t comma = uri.find(',');
+  if (comma == std::string::npos || comma < 12 || uri.compare(comma - 7, 7, ";base64") != 0)
+    return why = "its data: URI is not base64", std::vector<unsigned char>();
+  std::vector<unsigned char> out;
+  if (!decode_base64(std::string_view(uri).substr(comma + 1), out)) return why = "its data: URI is not valid base64", std::vector<unsigned char>();
+  return out;
+}
+
+// Decodes a PNG or JPEG (by signature, whatever the MIME type says) of at most
+// kMaxTextureSide on a side into RGBA8; false with `why` otherwise.
+bool decode_image(const std::vector<unsigned char>& encoded, BaseColor& out, std::string& why) {
+  static const unsigned char png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  static const unsigned char jpeg[3] = {0xff, 0xd8, 0xff};
+  const bool is_png = encoded.size() >= 8 && std::memcmp(encoded.data(), png, 8) == 0;
+  const bool is_jpeg = encoded.size() >= 3 && std::memcmp(encoded.data(), jpeg, 3) == 0;
+  if (!is_png && !is_jpeg) return why = "it is neither PNG nor JPEG (by its first bytes; only those are decoded)", false;
+  if (encoded.size() > size_t(INT_MAX)) return why = "it is over 2 GB", false;
+  int w = 0, h = 0, channels = 0;
+  if (!stbi_info_from_memory(encoded.data(), int(encoded.size()), &w, &h, &channels))
+    return why = std::string("its ") + (is_png ? "PNG" : "JPEG") + " header cannot be read (" + stbi_failure_reason() + ")", false;
+  if (w <= 0 || h <= 0 || uint32_t(w) > kMaxTextureSide || uint32_t(h) > kMaxTextureSide)
+    return why = "it is " + std::to_string(w) + "x" + std::to_string(h) + ", over the " + std::to_string(kMaxTextureSide) + "x" +
+                 std::to_string(kMaxTextureSide) + " texture limit: not decoded",
+           false;
+  int dw = 0, dh = 0;
+  unsigned char* pixels = stbi_load_from_memory(encoded.data(), int(encoded.size()), &dw, &dh, &channels, 4);
+  if (!pixels) return why = std::string("it cannot be decoded (") + stbi_failure_reason() + ")", false;
+  if (dw != w || dh != h) {
+    stbi_image_free(pixels);
+    return why = "its header and its decoded size differ", false;
+  }
+  try {
+    out.rgba.assign(pixels, pixels + size_t(w) * size_t(h) * 4);
+  } catch (...) {
+    stbi_image_free(pixels);
+    throw;
+  }
+  stbi_image_free(pixels);
+  out.width = uint32_t(w);
+  out.height = uint32_t(h);
+  return true;
+}
+
+// The base-colour texture of `material` into `out`, or a warning (drawn untextured).
+void load_texture(const tinygltf::Model& model, std::string_view bytes, bool binary, const tinygltf::Material& material,
+                  BaseColor& out) {
+  const tinygltf::TextureInfo& info = material.pbrMetallicRoughness.baseColorTexture;
+  if (info.index < 0) {
+    out.description += ", baseColorFactor only";
+    return;
+  }
+  const std::string what = "baseColorTexture " + std::to_string(info.index);
+  if (size_t(info.index) >= model.textures.size()) {
+    out.warnings.push_back(what + " does not exist: drawn untextured");
+    return;
+  }
+  const tinygltf::Texture& texture = model.textures[size_t(info.index)];
+  if (texture.source < 0 || size_t(texture.source) >= model.images.size()) {
+    out.warnings.push_back(what + " has no image (source " + std::to_string(texture.source) + "): drawn untextured");
+    return;
+  }
+  const size_t image_index = size_t(texture.source);
+  const std::string image_name = "image " + std::to_string(image_index);
+  std::string why;
+  try {
+    const std::vector<unsigned char> encoded = encoded_image(model, bytes, binary, image_index, why);
+    if (why.empty() && decode_image(encoded, out, why)) {
+      out.tex_coord = info.texCoord;
+      if (texture.sampler >= 0 && size_t(texture.sampler) < model.samplers.size()) {
+        out.repeat_u = repeats(model.samplers[size_t(texture.sampler)].wrapS);
+        out.repeat_v = repeats(model.samplers[size_t(texture.sampler)].wrapT);
+      }
+      out.description += ", baseColorTexture " + image_name + " (" + std::to_string(out.width) + "x" +
+                         std::to_string(out.height) + ", TEXCOORD_" + std::to_string(info.texCoord) + ")";
+      return;
+    }
+  } catch (const std::bad_alloc&) {
+    why = "out of memory while decoding it";
+  } catch (const std::exception& e) {
+    why = std::string("decoding it failed (") + e.what() + ")";
+  }
+  out.width = out.height = 0;
+  out.rgba.clear();
+  out.rgba.shrink_to_fit();
+  out.warnings.push_back(what + " " + image_name + ": " + why + ": drawn untextured");
+}
+
+bool load(std::string_view bytes, bool binary, const std::string& name, const std::string& base_dir, BaseColor& out,
+          std::string& error) {
+  out = BaseColor{};
+  const std::string prefix = "--source " + name + ": ";
+  tinygltf::Model model;
+  try {
+    std::string warn;
+    model = lrc::offline::detail::load_gltf_model(bytes, binary, name, base_dir, base_dir, warn);
+  } catch (const std::bad_alloc&) {
+    error = prefix + "out of memory reading the glTF";
+    return false;
+  } catch (const std::exception& e) {
+    error = "--source " + std::string(e.what());  // the importer's message names the file
     return false;
   }
   if (model.meshes.empty() || model.meshes[0].primitives.empty()) {
-    error = "--source " + path + ": mesh 0 has no primitive";
+    error = prefix + "mesh 0 has no primitive";
     return false;
   }
   const tinygltf::Mesh& mesh = model.meshes[0];
   for (const tinygltf::Primitive& p : mesh.primitives) {
     const auto position = p.attributes.find("POSITION");
     if (position == p.attributes.end() || position->second < 0 || size_t(position->second) >= model.accessors.size()) {
-      error = "--source " + path + ": a primitive of mesh 0 has no POSITION accessor";
+      error = prefix + "a primitive of mesh 0 has no POSITION accessor";
       return false;
     }
     out.source_vertex_count += uint32_t(model.accessors[size_t(position->second)].count);
@@ -56,46 +232,68 @@ bool load_base_color(const std::string& path, BaseColor& out, std::string& error
   }
   const tinygltf::Material& material = model.materials[size_t(material_index)];
   const std::vector<double>& f = material.pbrMetallicRoughness.baseColorFactor;
-  if (f.size() == 4) out.factor = glm::vec4(float(f[0]), float(f[1]), float(f[2]), float(f[3]));
-  out.description = "material '" + material.name + "'";
-  const tinygltf::TextureInfo& info = material.pbrMetallicRoughness.baseColorTexture;
-  if (info.index < 0) {
-    out.description += ", baseColorFactor only";
-    return true;
-  }
-  if (size_t(info.index) >= model.textures.size()) {
-    error = "--source " + path + ": " + out.description + ": baseColorTexture " + std::to_string(info.index) + " does not exist";
-    return false;
-  }
-  const tinygltf::Texture& texture = model.textures[size_t(info.index)];
-  if (texture.source < 0 || size_t(texture.source) >= model.images.size()) {
-    error = "--source " + path + ": texture " + std::to_string(info.index) + " has no image";
-    return false;
-  }
-  const tinygltf::Image& image = model.images[size_t(texture.source)];
-  const size_t pixels = size_t(image.width) * size_t(image.height);
-  // tinygltf's loader asks stb_image for 4 channels; 16-bit images keep 2 bytes a channel.
-  if (image.width <= 0 || image.height <= 0 || image.component != 4 || (image.bits != 8 && image.bits != 16) ||
-      image.image.size() != pixels * 4 * size_t(image.bits / 8)) {
-    error = "--source " + path + ": image " + std::to_string(texture.source) + " (" + image.uri + ") was not decoded" +
-            (warn.empty() ? std::string() : ": " + warn);
-    return false;
-  }
-  out.width = uint32_t(image.width);
-  out.height = uint32_t(image.height);
-  out.rgba.resize(pixels * 4);
-  if (image.bits == 8) {
-    std::copy(image.image.begin(), image.image.end(), out.rgba.begin());
-  } else {
-    for (size_t k = 0; k < pixels * 4; ++k) out.rgba[k] = image.image[2 * k + 1];  // the high byte (little-endian)
-  }
-  out.tex_coord = info.texCoord;
-  if (texture.sampler >= 0 && size_t(texture.sampler) < model.samplers.size()) {
-    out.repeat_u = repeats(model.samplers[size_t(texture.sampler)].wrapS);
-    out.repeat_v = repeats(model.samplers[size_t(texture.sampler)].wrapT);
-  }
-  out.description += ", baseColorTexture image " + std::to_string(texture.source) + " (" +
-                     (image.uri.empty() ? image.mimeType : image.uri) + ", " + std::to_string(image.width) + "x" +
-                     std::to_string(image.height) + ", TEXCOORD_" + std::to_string(info.texCoord) + ")";
+  if (f.size() == 4 && std::all_of(f.begin(), f.end(), [](double x) { return x >= 0.0 && x <= 1.0; }))
+    out.factor = glm::vec4(float(f[0]), float(f[1]), float(f[2]), float(f[3]));
+  else if (f.size() != 4 || f != std::vector<double>{1.0, 1.0, 1.0, 1.0})
+    out.warnings.push_back("baseColorFactor is not 4 numbers in [0, 1]: white is used");
+  out.description = "material '" + shown(material.name) + "'";
+  load_texture(model, bytes, binary, material, out);
   return true;
 }
+
+}  // namespace
+
+bool load_base_color_from_memory(std::string_view bytes, bool binary, const std::string& name, BaseColor& out,
+                                 std::string& error) {
+  return load(bytes, binary, name, std::string(), out, error);
+}
+
+bool load_base_color(const std::string& path, BaseColor& out, std::string& error) {
+  out = BaseColor{};
+  const bool binary = ends_with(path, ".glb") || ends_with(path, ".GLB");
+  if (!binary && !ends_with(path, ".gltf") && !ends_with(path, ".GLTF")) {
+    error = "--source " + path + ": not a .glb or .gltf file";
+    return false;
+  }
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    error = "--source " + path + ": cannot open (not found, or not a regular file)";
+    return false;
+  }
+  std::string bytes;
+  try {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+      error = "--source " + path + ": cannot open";
+      return false;
+    }
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (in.bad()) {
+      error = "--source " + path + ": read error";
+      return false;
+    }
+  } catch (const std::exception&) {
+    error = "--source " + path + ": read error";
+    return false;
+  }
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  return load(bytes, binary, path, parent.empty() ? std::string(".") : parent.string(), out, error);
+}
+
+#else  // built without lrc::offline (LRC_BUILD_OFFLINE=OFF)
+
+namespace {
+const char* const kNoOffline = ": lrc-demo was built without lrc::offline (LRC_BUILD_OFFLINE=OFF), which reads glTF materials";
+}
+
+bool load_base_color_from_memory(std::string_view, bool, const std::string& name, BaseColor& out, std::string& error) {
+  out = BaseColor{};
+  error = "--source " + name + kNoOffline;
+  return false;
+}
+
+bool load_base_color(const std::string& path, BaseColor& out, std::string& error) {
+  return load_base_color_from_memory(std::string_view(), false, path, out, error);
+}
+
+#endif

@@ -1,16 +1,24 @@
 // The engine side of a character's look: an lrc asset keeps what deformation and
 // rendering need per render vertex (UV sets, normal groups) but no materials or
 // images, so an engine loads its materials itself. The demo reads the base colour
-// of the glTF the asset was baked from (--source CHAR.glb): mesh 0's first
-// primitive's material, pbrMetallicRoughness.baseColorFactor and, when present,
-// baseColorTexture decoded by tinygltf's image loader (stb_image, Debian's libstb).
+// of the glTF the asset was baked from (--source CHAR.glb) through lrc::offline's
+// hardened glTF loader (offline/src/gltf_model.hpp: its URI policy, GLB chunk and
+// JSON depth checks): mesh 0's first primitive's material,
+// pbrMetallicRoughness.baseColorFactor and, when present, the one image its
+// baseColorTexture uses, decoded only when it is PNG or JPEG (by its signature) and
+// at most kMaxTextureSide on a side (docs/demo.md, docs/hardening.md).
 #pragma once
 
 #include <glm/glm.hpp>
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
+
+// Vulkan's guaranteed minimum of maxImageDimension2D, so every device can sample a
+// texture within it: 4096 x 4096 = 16 Mpx, 64 MiB as RGBA8.
+constexpr uint32_t kMaxTextureSide = 4096;
 
 struct BaseColor {
   glm::vec4 factor = glm::vec4(1.0f);  // linear RGBA (glTF default: white)
@@ -20,8 +28,14 @@ struct BaseColor {
   bool repeat_u = true, repeat_v = true;  // sampler wrap: REPEAT (also MIRRORED_REPEAT), else clamp
   uint32_t source_vertex_count = 0;    // POSITION count over mesh 0's primitives (one instance)
   std::string description;             // for the log: "material 'fox_material', texture image 0 (1024x1024)"
-  std::vector<std::string> warnings;   // what the demo does not draw as authored
+  std::vector<std::string> warnings;   // what the demo does not draw as authored (a refused texture included)
 };
 
-// Reads `path` (.glb or .gltf). False with `error` naming the file and the problem.
+// Reads `path` (.glb or .gltf); external buffers only from regular files in its
+// folder. False with `error` naming the file and the problem when the glTF itself
+// cannot be read; a material or texture that cannot be used is a warning (the
+// character is drawn untextured), never an error.
 bool load_base_color(const std::string& path, BaseColor& out, std::string& error);
+// The same on a file's bytes (`name` for messages): no file is read at all.
+bool load_base_color_from_memory(std::string_view bytes, bool binary, const std::string& name, BaseColor& out,
+                                 std::string& error);

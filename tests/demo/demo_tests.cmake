@@ -65,7 +65,7 @@ if(TARGET lrc-demo AND TARGET lrc-bake)
   # A --source that is not the asset's glTF is refused, saying why.
   add_test(NAME demo_rejects_missing_source
     COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:lrc-demo>;--headless;--frames;1;--size;64x64;--scene;arm;--source;${CMAKE_CURRENT_BINARY_DIR}/no_such_character.glb;--out;${CMAKE_CURRENT_BINARY_DIR}/demo_frames/source_bad"
-            "-DEXPECT=--source [^ ]*no_such_character.glb: .*File open error" -P ${CMAKE_CURRENT_LIST_DIR}/expect_failure.cmake)
+            "-DEXPECT=--source [^ ]*no_such_character.glb: cannot open \\(not found, or not a regular file\\)" -P ${CMAKE_CURRENT_LIST_DIR}/expect_failure.cmake)
   set_tests_properties(demo_rejects_missing_source PROPERTIES ENVIRONMENT "${lrc_demo_env}")
 
   # fox.glb from the shared meshes (skipped when absent), baked with its skin: the
