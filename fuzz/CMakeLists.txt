@@ -28,6 +28,15 @@ if(LRC_BUILD_OFFLINE)
   find_package(nlohmann_json 3 REQUIRED)
   target_link_libraries(fuzz_import_gltf PRIVATE nlohmann_json::nlohmann_json)
   target_include_directories(fuzz_import_gltf PRIVATE ${PROJECT_SOURCE_DIR}/offline/src)  # json_nesting.hpp
+  # The demo's material loader (compiled here: run-fuzzers.sh builds without the demo)
+  # with the glTF target's mutator; needs GLM (a header) and Debian's libstb.
+  find_package(TinyGLTF REQUIRED)
+  find_library(LRC_STB_LIBRARY stb REQUIRED)
+  lrc_fuzz_target(fuzz_gltf_material fuzz_gltf_material.cpp lrc::offline TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
+    ${LRC_STB_LIBRARY})
+  target_sources(fuzz_gltf_material PRIVATE fuzz_import.cpp ${PROJECT_SOURCE_DIR}/demo/material.cpp)
+  target_compile_definitions(fuzz_gltf_material PRIVATE LRC_FUZZ_FORMAT_gltf LRC_FUZZ_MATERIAL LRC_DEMO_HAVE_OFFLINE=1)
+  target_include_directories(fuzz_gltf_material PRIVATE ${PROJECT_SOURCE_DIR}/offline/src ${PROJECT_SOURCE_DIR}/demo)
   lrc_fuzz_target(fuzz_roi_spec fuzz_roi_spec.cpp lrc::offline)
   # Writes the asset seeds (a tiny float and double bake) for fuzz_asset_load's corpus.
   add_executable(lrc_fuzz_make_asset_seeds make_asset_seeds.cpp)

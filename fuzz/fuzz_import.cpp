@@ -186,6 +186,9 @@ extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t max
 }
 #endif
 
+// fuzz_gltf_material reuses the glTF mutator above with its own test function
+// (fuzz_gltf_material.cpp).
+#if !defined(LRC_FUZZ_MATERIAL)
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace lrc::offline;
 #if defined(LRC_FUZZ_FORMAT_obj)
@@ -231,3 +234,4 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   return 0;
 }
+#endif  // !LRC_FUZZ_MATERIAL

@@ -12,7 +12,7 @@ shift || true
 build="${LRC_FUZZ_BUILD:-$root/build-fuzz}"
 jobs="${LRC_FUZZ_JOBS:-1}"
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_asset_load fuzz_import_obj fuzz_import_off fuzz_import_ply fuzz_import_gltf fuzz_roi_spec)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_asset_load fuzz_import_obj fuzz_import_off fuzz_import_ply fuzz_import_gltf fuzz_gltf_material fuzz_roi_spec)
 
 # Everything gets ASan + UBSan and libFuzzer's coverage instrumentation
 # (fuzzer-no-link: no libFuzzer main); only the fuzz executables add -fsanitize=fuzzer.

@@ -263,3 +263,33 @@ TEST_CASE("demo material: a broken material or texture is a warning, drawn untex
   CHECK(joined(m).find("baseColorTexture 7 does not exist") != std::string::npos);
   CHECK(m.width == 0);
 }
+
+TEST_CASE("demo material: fuzz_gltf_material's seeds each draw their texture") {
+  const std::string dir = std::string(LRC_SOURCE_DIR) + "/fuzz/corpus/fuzz_gltf_material/";
+  const struct {
+    const char* name;
+    uint32_t width, height;
+    bool repeat_u, repeat_v;
+  } seeds[] = {{"material-png-rgba8.glb", 3, 2, true, true},  {"material-png-rgb16-clamp.glb", 4, 3, false, true},
+               {"material-png-grey.gltf", 5, 4, true, true},  {"material-jpeg.glb", 16, 8, true, true},
+               {"material-jpeg-data-uri.gltf", 16, 8, true, true}};
+  for (const auto& seed : seeds) {
+    CAPTURE(seed.name);
+    BaseColor m;
+    std::string error;
+    REQUIRE_MESSAGE(load_base_color(dir + seed.name, m, error), error);
+    CHECK(joined(m).empty());
+    CHECK(m.width == seed.width);
+    CHECK(m.height == seed.height);
+    CHECK(m.repeat_u == seed.repeat_u);
+    CHECK(m.repeat_v == seed.repeat_v);
+  }
+  // The 8-bit RGBA seed's pixels as written (byte (37 x + 11 y + k) mod 256).
+  BaseColor m;
+  std::string error;
+  REQUIRE(load_base_color(dir + "material-png-rgba8.glb", m, error));
+  REQUIRE(m.rgba.size() == 3 * 2 * 4);
+  for (uint32_t y = 0; y < 2; ++y)
+    for (uint32_t x = 0; x < 3; ++x)
+      for (uint32_t k = 0; k < 4; ++k) CHECK(m.rgba[(y * 3 + x) * 4 + k] == uint8_t(x * 37 + y * 11 + k));
+}
