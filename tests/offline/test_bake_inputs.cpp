@@ -175,7 +175,8 @@ TEST_CASE("bake inputs: lrc-bake records the .gltf, its buffer and the spec; -MD
   CHECK(digest_line(inspect(dir, dir / "b.lrc")) == digest_line(a));
   CHECK(lrc::test::read_file(dir / "a.lrc") == lrc::test::read_file(dir / "b.lrc"));
   // Another setting: the settings digest and the input digest change.
-  REQUIRE(lrc::test::run_tool(kBake, dir, bake + quote(dir / "c.lrc") + " --weights cotangent").code == 0);
+  // (lrc-bake's default weights are cotangent, so uniform is the other setting.)
+  REQUIRE(lrc::test::run_tool(kBake, dir, bake + quote(dir / "c.lrc") + " --weights uniform").code == 0);
   CHECK(digest_line(inspect(dir, dir / "c.lrc")) != digest_line(a));
   // Only the external buffer changed (the same mesh: its last byte is index padding
   // or a coordinate's low bits): the input digest changes.
