@@ -270,19 +270,25 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "lrc-bake: %3.0f%% %s... (%.1f s)\n", 100 * p.fraction, p.stage, seconds);
       };
     const Topology topo = build_topology(imported.mesh);
+    // The spec or selection, read once: the text parsed is the text the asset's INPT
+    // digests ('-': stdin, read above).
+    const std::string& rois_path = sel_path.empty() ? spec_path : sel_path;
+    const std::string rois_name = rois_path == "-" ? "<stdin>" : rois_path;
+    std::string rois_text = stdin_text;
+    if (!rois_path.empty() && rois_path != "-") {
+      std::ifstream in(rois_path, std::ios::binary);
+      if (!in) throw Error(rois_path + ": cannot open");
+      rois_text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
     std::vector<RoiSpec> rois;
-    if (sel_path == "-") rois = {parse_sel(stdin_text, imported.mesh, "<stdin>")};
-    else if (!sel_path.empty()) rois = {read_sel_file(sel_path, imported.mesh)};
-    else if (rig_mode.empty() && spec_path == "-") rois = parse_roi_spec(stdin_text, imported.mesh, topo, "<stdin>", &imported.rig);
-    else if (rig_mode.empty()) rois = read_roi_spec_file(spec_path, imported.mesh, topo, &imported.rig);
+    if (!sel_path.empty()) rois = {parse_sel(rois_text, imported.mesh, rois_name)};
+    else if (rig_mode.empty()) rois = parse_roi_spec(rois_text, imported.mesh, topo, rois_name, &imported.rig);
     else {
       if (imported.rig.empty()) throw Error(mesh_path + ": --rig skin: the mesh has no skin (a skinned glTF mesh is needed)");
       SkinRigReport rig_report;
       if (spec_path.empty()) rois = {rig_from_skin(imported.mesh, topo, imported.rig, rig_options, &rig_report)};
       else {  // the spec lays out the ROIs; the joints' cores give their handles
-        std::vector<RoiSpec> layout =
-            spec_path == "-" ? parse_roi_spec(stdin_text, imported.mesh, topo, "<stdin>", &imported.rig, SpecHandles::optional)
-                             : read_roi_spec_file(spec_path, imported.mesh, topo, &imported.rig, SpecHandles::optional);
+        std::vector<RoiSpec> layout = parse_roi_spec(rois_text, imported.mesh, topo, rois_name, &imported.rig, SpecHandles::optional);
         rois = rig_rois_from_skin(imported.mesh, topo, imported.rig, std::move(layout), rig_options, &rig_report);
       }
       for (const auto& w : rig_report.warnings) std::cerr << "lrc-bake: warning: " << mesh_path << ": --rig skin: " << w << "\n";
@@ -295,15 +301,9 @@ int main(int argc, char** argv) {
     // What the bake read, for the asset's INPT and the depfile: the importer's files,
     // then the spec or selection (stdin by its bytes, under the name "<stdin>").
     std::vector<InputFile> inputs = imported.inputs;
-    for (const std::string* p : {&spec_path, &sel_path}) {
-      if (p->empty()) continue;
-      const uint32_t role = uint32_t(p == &spec_path ? lrc::format::InputRole::spec : lrc::format::InputRole::selection);
-      std::string bytes = stdin_text;
-      if (*p != "-") {
-        std::ifstream in(*p, std::ios::binary);
-        bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-      }
-      inputs.push_back({*p == "-" ? "<stdin>" : *p, role, bytes.size(), lrc::format::fnv1a64(bytes.data(), bytes.size())});
+    if (!rois_path.empty()) {
+      const auto role = sel_path.empty() ? lrc::format::InputRole::spec : lrc::format::InputRole::selection;
+      inputs.push_back({rois_name, uint32_t(role), rois_text.size(), lrc::format::fnv1a64(rois_text.data(), rois_text.size())});
     }
     const std::string settings = settings_text(options, rig_mode, rig_options, import_options, spec_path, sel_path);
     options.inputs = &inputs;
