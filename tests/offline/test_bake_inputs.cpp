@@ -81,6 +81,14 @@ std::string digest_line(const std::string& inspect_text) {
 
 }  // namespace
 
+TEST_CASE("bake inputs: fnv1a64 is FNV-1a 64 (the published test vectors)") {
+  // Independent of the code: the FNV reference's vectors, so a tool outside lrc can
+  // check an INPT digest with any FNV-1a 64.
+  CHECK(lrc::format::fnv1a64("", 0) == 0xcbf29ce484222325ull);
+  CHECK(lrc::format::fnv1a64("a", 1) == 0xaf63dc4c8601ec8cull);
+  CHECK(lrc::format::fnv1a64("foobar", 6) == 0x85944171f73967e8ull);
+}
+
 TEST_CASE("bake inputs: INPT round-trips through the loader, a bake without inputs has none, and an edited record is refused") {
   const lrc::offline::Mesh bar = lrc::offline::make_bar(4, 8, 0.1, 1.0);
   const lrc::offline::Topology topo = lrc::offline::build_topology(bar);

@@ -422,7 +422,7 @@ uint32_t crc32(const void* data, size_t size, uint32_t crc = 0);
 uint64_t settings_fingerprint(uint32_t scalar_size, uint32_t index_size);
 
 // FNV-1a 64 of `size` bytes, continuing `h` (the INPT digests).
-constexpr uint64_t kFnvOffset = 1469598103934665603ull;
+constexpr uint64_t kFnvOffset = 14695981039346656037ull;  // FNV-1a 64's offset basis
 uint64_t fnv1a64(const void* data, size_t size, uint64_t h = kFnvOffset);
 // INPT's digest: fnv1a64 over settings_digest, then per record its role, size and
 // digest (little-endian u32, u64, u64), in record order. Names are left out, so a
