@@ -99,7 +99,9 @@ bool cesium_case(const std::string& path, Case& c) {
   c.name = "cesium-man left arm";
   c.mesh = std::move(arm.mesh);
   c.roi = std::move(arm.roi);
-  for (double deg : {30.0, 60.0}) c.targets.push_back({std::to_string(int(deg)) + " deg about the shoulder", axis_angle(arm.axis, deg), Eigen::Vector3d::Zero(), false});
+  for (double deg : {30.0, 60.0})
+    c.targets.push_back({std::to_string(int(deg)) + " deg about the shoulder", axis_angle(arm.axis, deg),
+                         Eigen::Vector3d::Zero(), false});
   return true;
 }
 
@@ -125,8 +127,13 @@ bool armadillo_case(const std::string& path, Case& c) {
     if (roles.role[v] == RoiRoles::fixed) centroid += c.mesh.positions[v], ++count;
   centroid /= double(count);
   const Eigen::Vector3d p = roles.pivots[0];
-  const struct { const char* name; Eigen::Vector3d axis; double deg; } swings[] = {
-      {"45 deg up", Eigen::Vector3d::UnitZ(), -45}, {"60 deg forward", Eigen::Vector3d::UnitY(), 60}, {"90 deg up", Eigen::Vector3d::UnitZ(), -90}};
+  const struct {
+    const char* name;
+    Eigen::Vector3d axis;
+    double deg;
+  } swings[] = {{"45 deg up", Eigen::Vector3d::UnitZ(), -45},
+                {"60 deg forward", Eigen::Vector3d::UnitY(), 60},
+                {"90 deg up", Eigen::Vector3d::UnitZ(), -90}};
   for (const auto& s : swings) {
     const Eigen::Vector3d target = axis_angle(s.axis, s.deg) * (p - centroid) + centroid;
     c.targets.push_back({s.name, Eigen::Matrix3d::Identity(), target - p, true});
@@ -146,7 +153,8 @@ Case bar_case(const char* name, int segments, int rings) {
     if (f > 0.2) c.roi.region.push_back(v);
     if (f > 0.96) h.vertices.push_back(v);
   }
-  h.pivot = Eigen::Vector3d(0, 0, lo + 0.2 * (hi - lo));  // the root of the ROI: a rigid swing of the handle about it
+  h.pivot = Eigen::Vector3d(
+      0, 0, lo + 0.2 * (hi - lo));  // the root of the ROI: a rigid swing of the handle about it
   c.roi.handles.push_back(h);
   c.targets.push_back({"60 deg", axis_angle(Eigen::Vector3d::UnitX(), 60), Eigen::Vector3d::Zero(), false});
   return c;
@@ -155,7 +163,8 @@ Case bar_case(const char* name, int segments, int rings) {
 #if LRC_HAVE_CGAL
 using Kernel = CGAL::Simple_cartesian<double>;
 using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
-using Deformation = CGAL::Surface_mesh_deformation<SurfaceMesh, CGAL::Default, CGAL::Default, CGAL::ORIGINAL_ARAP>;
+using Deformation =
+    CGAL::Surface_mesh_deformation<SurfaceMesh, CGAL::Default, CGAL::Default, CGAL::ORIGINAL_ARAP>;
 #endif
 
 struct Row {
@@ -179,19 +188,28 @@ int main(int argc, char** argv) {
   bool quick = false, no_oracle = false, no_cgal = false;
   std::string only;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--quick")) quick = true;
-    else if (!std::strcmp(argv[i], "--no-oracle")) no_oracle = true;  // no oracle rows (the lrc and CGAL rows only)
-    else if (!std::strcmp(argv[i], "--no-cgal")) no_cgal = true;
-    else if (!std::strcmp(argv[i], "--case") && i + 1 < argc) only = argv[++i];
+    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc)
+      frames = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--quick"))
+      quick = true;
+    else if (!std::strcmp(argv[i], "--no-oracle"))
+      no_oracle = true;  // no oracle rows (the lrc and CGAL rows only)
+    else if (!std::strcmp(argv[i], "--no-cgal"))
+      no_cgal = true;
+    else if (!std::strcmp(argv[i], "--case") && i + 1 < argc)
+      only = argv[++i];
   }
   std::vector<Case> cases;
   Case c;
-  if (cesium_case(shared + "/cesium-man.glb", c)) cases.push_back(std::move(c));
-  else std::printf("(cesium-man skipped: %s/cesium-man.glb is absent)\n", shared.c_str());
+  if (cesium_case(shared + "/cesium-man.glb", c))
+    cases.push_back(std::move(c));
+  else
+    std::printf("(cesium-man skipped: %s/cesium-man.glb is absent)\n", shared.c_str());
   Case a;
-  if (armadillo_case(shared + "/armadillo-14k.obj", a)) cases.push_back(std::move(a));
-  else std::printf("(armadillo-14k skipped: %s/armadillo-14k.obj is absent)\n", shared.c_str());
+  if (armadillo_case(shared + "/armadillo-14k.obj", a))
+    cases.push_back(std::move(a));
+  else
+    std::printf("(armadillo-14k skipped: %s/armadillo-14k.obj is absent)\n", shared.c_str());
   cases.push_back(bar_case("bar-2k", 16, 160));
   cases.push_back(bar_case("bar-10k", 32, 400));
   if (!quick) cases.push_back(bar_case("bar-40k", 64, 800));
@@ -213,22 +231,28 @@ int main(int argc, char** argv) {
     Asset* asset = assets[0];
     const ArapReference oracle(cs.mesh, topo, cs.roi);
     const RoiRoles& roles = oracle.roles();
-    std::printf("\n### %s: ROI %zu vertices (%zu free, %zu fixed, %zu handle)\n\n", cs.name.c_str(), baked.rois[0].vertices,
-                baked.rois[0].free, baked.rois[0].fixed, baked.rois[0].handle_vertices);
+    std::printf("\n### %s: ROI %zu vertices (%zu free, %zu fixed, %zu handle)\n\n", cs.name.c_str(),
+                baked.rois[0].vertices, baked.rois[0].free, baked.rois[0].fixed,
+                baked.rois[0].handle_vertices);
     const bool is_bar = cs.name.rfind("bar", 0) == 0;
 
-    const size_t ws_size = std::max(pose_workspace_size(assets[0]), pose_workspace_size(assets[1]));  // the cotangent bake's is larger (CFAN)
+    const size_t ws_size = std::max(pose_workspace_size(assets[0]),
+                                    pose_workspace_size(assets[1]));  // the cotangent bake's is larger (CFAN)
     void* ws = std::aligned_alloc(64, (ws_size + 63) / 64 * 64);
     const uint32_t nr = asset_render_vertex_count(asset);
     std::vector<float> out(3 * size_t(nr)), normals(out.size());
     const uint32_t* to_vertex = asset_render_to_vertex(asset);
     auto welded = [&] {
       std::vector<Eigen::Vector3d> x = cs.mesh.positions;
-      for (uint32_t r = 0; r < nr; ++r) x[to_vertex[r]] = Eigen::Vector3d(out[3 * r], out[3 * r + 1], out[3 * r + 2]);
+      for (uint32_t r = 0; r < nr; ++r)
+        x[to_vertex[r]] = Eigen::Vector3d(out[3 * r], out[3 * r + 1], out[3 * r + 2]);
       return x;
     };
     for (const Target& t : cs.targets) {
-      std::printf("%s, %s:\n\n| method | edge change mean / max | frame ms | ARAP energy (uniform) |\n|---|---|---|---|\n", cs.name.c_str(), t.name.c_str());
+      std::printf(
+          "%s, %s:\n\n| method | edge change mean / max | frame ms | ARAP energy (uniform) "
+          "|\n|---|---|---|---|\n",
+          cs.name.c_str(), t.name.c_str());
       std::vector<ArapHandleInput> in(1);
       in[0].linear = t.rotation;
       in[0].translation = t.translation;
@@ -258,7 +282,8 @@ int main(int argc, char** argv) {
         const std::vector<Eigen::Vector3d> x = welded();
         row.d = edge_distortion(topo, roles, cs.mesh.positions, x);
         std::vector<ArapHandleInput> e = in;
-        if (!position_only && t.position_only) e[0].position_only = false;  // the rest orientation is the handle's rotation
+        if (!position_only && t.position_only)
+          e[0].position_only = false;  // the rest orientation is the handle's rotation
         row.energy = oracle.energy(x, e);
         print(row);
       };
@@ -266,7 +291,8 @@ int main(int argc, char** argv) {
         asset = assets[w];
         const std::string tag = std::string(" (") + weight_names[w] + ")";
         if (t.position_only && w == 0) measure("lrc today (translation only, A = I)" + tag, 0, false);
-        measure((t.position_only ? "lrc one-shot, position-only (swing)" : "lrc one-shot") + tag, 0, t.position_only);
+        measure((t.position_only ? "lrc one-shot, position-only (swing)" : "lrc one-shot") + tag, 0,
+                t.position_only);
         for (uint32_t k : ks) {
           if (is_bar && k != 1 && k != 2 && k != kRecommendedIterations && k != 10) continue;
           measure("lrc refined k=" + std::to_string(k) + tag, k, t.position_only);
@@ -274,7 +300,8 @@ int main(int argc, char** argv) {
         // Until converged (PoseJob::tolerance) under lrc-pose --refine's cap.
         for (float tolerance : {1e-2f, kRecommendedTolerance, 1e-3f, 3e-4f}) {
           char name[96];
-          std::snprintf(name, sizeof name, "lrc converged, tolerance %g, cap %u", double(tolerance), unsigned(kConvergeIterationCap));
+          std::snprintf(name, sizeof name, "lrc converged, tolerance %g, cap %u", double(tolerance),
+                        unsigned(kConvergeIterationCap));
           measure(name + tag, kConvergeIterationCap, t.position_only, tolerance);
         }
       }
@@ -293,7 +320,8 @@ int main(int argc, char** argv) {
           uint64_t iterations = 0;
           double ms = 0;
           for (int f = 1; f <= 60; ++f) {
-            const Eigen::Matrix3d r = Eigen::AngleAxisd(full.angle() * f / 60, full.axis()).toRotationMatrix();
+            const Eigen::Matrix3d r =
+                Eigen::AngleAxisd(full.angle() * f / 60, full.axis()).toRotationMatrix();
             for (int i = 0; i < 3; ++i)
               for (int k = 0; k < 3; ++k) h.linear[3 * i + k] = float(r(i, k));
             for (int i = 0; i < 3; ++i) h.translation[i] = float(t.translation[i] * f / 60);
@@ -303,8 +331,9 @@ int main(int argc, char** argv) {
             if (st != Status::ok) std::printf("(drag frame %d: %s)\n", f, status_message(st));
             iterations += job.iterations_used(0);
           }
-          Row row{std::string("60-frame drag, ") + (warm ? "warm" : "cold") + ", tolerance " + std::to_string(kRecommendedTolerance).substr(0, 5) +
-                      " (" + weight_names[w] + "): " + std::to_string(double(iterations) / 60).substr(0, 5) + " iterations/frame",
+          Row row{std::string("60-frame drag, ") + (warm ? "warm" : "cold") + ", tolerance " +
+                      std::to_string(kRecommendedTolerance).substr(0, 5) + " (" + weight_names[w] +
+                      "): " + std::to_string(double(iterations) / 60).substr(0, 5) + " iterations/frame",
                   edge_distortion(topo, roles, cs.mesh.positions, welded()), ms / 60, 0};
           print(row);
         }
@@ -318,7 +347,8 @@ int main(int argc, char** argv) {
       if (!no_cgal) {
         SurfaceMesh sm;
         std::vector<SurfaceMesh::Vertex_index> vd;
-        for (const auto& p : cs.mesh.positions) vd.push_back(sm.add_vertex(Kernel::Point_3(p.x(), p.y(), p.z())));
+        for (const auto& p : cs.mesh.positions)
+          vd.push_back(sm.add_vertex(Kernel::Point_3(p.x(), p.y(), p.z())));
         for (const Face& f : cs.mesh.faces) sm.add_face(vd[f[0]], vd[f[1]], vd[f[2]]);
         Deformation def(sm);
         std::vector<SurfaceMesh::Vertex_index> roi, control;
@@ -365,7 +395,8 @@ int main(int argc, char** argv) {
         const auto t0 = Clock::now();
         const ArapSolution sol = oracle.solve(in, options);
         const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-        Row row{"oracle (double, uniform) " + std::to_string(sol.iterations) + " iterations" + (sol.converged ? ", converged" : ""),
+        Row row{"oracle (double, uniform) " + std::to_string(sol.iterations) + " iterations" +
+                    (sol.converged ? ", converged" : ""),
                 edge_distortion(topo, roles, cs.mesh.positions, sol.positions), ms, sol.energy.back()};
         print(row);
         if (!is_bar) {
@@ -374,17 +405,19 @@ int main(int argc, char** argv) {
             ArapOptions o;
             o.max_iterations = iterations;
             const ArapSolution sc = cot.solve(in, o);
-            print({"oracle (double, cotangent, from rest) " + std::to_string(sc.iterations) + " iterations" + (sc.converged ? ", converged" : ""),
+            print({"oracle (double, cotangent, from rest) " + std::to_string(sc.iterations) + " iterations" +
+                       (sc.converged ? ", converged" : ""),
                    edge_distortion(topo, roles, cs.mesh.positions, sc.positions), 0, 0});
           }
           // Constrained vertices' rotations fitted too (CGAL's energy; the runtime on CFAN bakes).
-          const ArapReference fitted(cs.mesh, topo, cs.roi, ArapWeights::cotangent, ConstrainedRotations::fitted);
+          const ArapReference fitted(cs.mesh, topo, cs.roi, ArapWeights::cotangent,
+                                     ConstrainedRotations::fitted);
           for (int iterations : {10, 2000}) {
             ArapOptions o;
             o.max_iterations = iterations;
             const ArapSolution sf = fitted.solve(in, o);
-            print({"oracle (double, cotangent, constrained rotations fitted, from rest) " + std::to_string(sf.iterations) + " iterations" +
-                       (sf.converged ? ", converged" : ""),
+            print({"oracle (double, cotangent, constrained rotations fitted, from rest) " +
+                       std::to_string(sf.iterations) + " iterations" + (sf.converged ? ", converged" : ""),
                    edge_distortion(topo, roles, cs.mesh.positions, sf.positions), 0, 0});
           }
         }

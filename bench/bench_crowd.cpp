@@ -72,21 +72,23 @@ void batch_row(const char* name, const Asset* asset, int frames) {
     for (int b = 0; b < B; ++b) asset->solve4(col, row, val, first, count, separate[size_t(b)]);
   });
   // The build the job runs (solve_dispatch.hpp: AVX where the CPU has it), single and batched.
-  const double bat_ms = median_ms(frames, [&] { asset->solve4_many(col, row, val, first, count, batched.data(), uint32_t(B)); });
+  const double bat_ms = median_ms(
+      frames, [&] { asset->solve4_many(col, row, val, first, count, batched.data(), uint32_t(B)); });
   // Same bits? Both ran the same number of in-place solves on the same inputs.
   bool same = true;
   for (int b = 0; b < B && same; ++b)
     for (uint32_t k = 0; k < n && same; ++k)
       same = std::memcmp(&separate[size_t(b)][4 * size_t(k)], &batched[size_t(b)][4 * size_t(k)], 12) == 0;
-  std::printf("| %s | %u | %d | %.3f | %.3f | %.3f | %.2fx | %s |\n", name, n, B, sep_ms, bat_ms, bat_ms / B, sep_ms / bat_ms,
-              same ? "yes" : "NO");
+  std::printf("| %s | %u | %d | %.3f | %.3f | %.3f | %.2fx | %s |\n", name, n, B, sep_ms, bat_ms, bat_ms / B,
+              sep_ms / bat_ms, same ? "yes" : "NO");
   for (float* p : separate) std::free(p);
   for (float* p : batched) std::free(p);
 }
 
 }  // namespace
 
-const char* const kUsage = "usage: lrc-bench-crowd [--frames N] [--threads-max T] [--quick] [--meshes DIR] | --help | --version";
+const char* const kUsage =
+    "usage: lrc-bench-crowd [--frames N] [--threads-max T] [--quick] [--meshes DIR] | --help | --version";
 
 int main(int argc, char** argv) {
   lrc::tools::SplitFlagValues split(argc, argv);  // --flag=value as --flag value
@@ -96,14 +98,21 @@ int main(int argc, char** argv) {
   uint32_t threads_max = 2;
   bool quick = false;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--threads-max") && i + 1 < argc) threads_max = uint32_t(std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--quick")) quick = true;
-    else if (!std::strcmp(argv[i], "--version")) return std::fputs(lrc::tools::version_line("lrc-bench-crowd").c_str(), stdout), 0;
-    else if (!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help")) return std::puts(kUsage), 0;
-    else return std::fprintf(stderr, "lrc-bench-crowd: unknown argument %s\n%s\n", argv[i], kUsage), 2;
+    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc)
+      frames = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--threads-max") && i + 1 < argc)
+      threads_max = uint32_t(std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--quick"))
+      quick = true;
+    else if (!std::strcmp(argv[i], "--version"))
+      return std::fputs(lrc::tools::version_line("lrc-bench-crowd").c_str(), stdout), 0;
+    else if (!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help"))
+      return std::puts(kUsage), 0;
+    else
+      return std::fprintf(stderr, "lrc-bench-crowd: unknown argument %s\n%s\n", argv[i], kUsage), 2;
   }
-  if (frames < 1 || threads_max < 1) return std::fprintf(stderr, "lrc-bench-crowd: --frames and --threads-max need counts >= 1\n"), 2;
+  if (frames < 1 || threads_max < 1)
+    return std::fprintf(stderr, "lrc-bench-crowd: --frames and --threads-max need counts >= 1\n"), 2;
 
   std::vector<Case> cases;
   if (std::ifstream(meshes + "/cactus.off") && std::ifstream(meshes + "/cactus.sel")) {
@@ -125,7 +134,9 @@ int main(int argc, char** argv) {
   }
 
   std::printf("hardware threads: %u\n\n", std::thread::hardware_concurrency());
-  std::printf("| case | render vertices | ROI vertices | workspace B/ROI vertex | instances | threads | per-frame median ms (all instances) | ms per instance | speed-up vs 1 thread, unbatched |\n");
+  std::printf(
+      "| case | render vertices | ROI vertices | workspace B/ROI vertex | instances | threads | per-frame "
+      "median ms (all instances) | ms per instance | speed-up vs 1 thread, unbatched |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   std::vector<Asset*> assets;
   for (const Case& c : cases) {
@@ -155,16 +166,21 @@ int main(int argc, char** argv) {
         tools::PoseCrowd crowd(proto, c.instances, t, batch);
         Status st = Status::ok;
         const double ms = median_ms(frames, [&] { st = crowd.frame(); });
-        if (st != Status::ok) return std::fprintf(stderr, "lrc-bench-crowd: %s: %s\n", c.name.c_str(), status_message(st)), 1;
+        if (st != Status::ok)
+          return std::fprintf(stderr, "lrc-bench-crowd: %s: %s\n", c.name.c_str(), status_message(st)), 1;
         if (t == 1 && !batch) one_thread = ms;
-        std::printf("| %s | %u | %llu | %.1f | %u | %u%s | %.3f | %.4f | %.2fx |\n", c.name.c_str(), asset_render_vertex_count(asset),
-                    static_cast<unsigned long long>(roi_vertices), double(pose_workspace_size(asset)) / double(roi_vertices),
-                    c.instances, t, batch ? ", batched" : "", ms, ms / c.instances, one_thread / ms);
+        std::printf("| %s | %u | %llu | %.1f | %u | %u%s | %.3f | %.4f | %.2fx |\n", c.name.c_str(),
+                    asset_render_vertex_count(asset), static_cast<unsigned long long>(roi_vertices),
+                    double(pose_workspace_size(asset)) / double(roi_vertices), c.instances, t,
+                    batch ? ", batched" : "", ms, ms / c.instances, one_thread / ms);
       }
   }
 
-  std::printf("\nBatched substitution (prototype): B instances of ROI 0 in one pass over the factor, one thread\n\n");
-  std::printf("| case | free | B | B separate solves ms | one batched pass ms | batched ms per instance | speed-up | same bits |\n");
+  std::printf(
+      "\nBatched substitution (prototype): B instances of ROI 0 in one pass over the factor, one thread\n\n");
+  std::printf(
+      "| case | free | B | B separate solves ms | one batched pass ms | batched ms per instance | speed-up | "
+      "same bits |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   for (size_t k = 0; k < cases.size(); ++k) {
     if (asset_is_double(assets[k])) continue;

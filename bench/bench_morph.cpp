@@ -3,8 +3,8 @@
 // reused) beside the same two systems solved from scratch with Eigen for each
 // in-between (solve_reference(): AMD analysis and factorization of K_F and 2L every
 // time), measured in the same run on the same interpolated forms. One thread.
-// Pose pairs from ../shared/meshes, $LRC_MESHES or --meshes DIR (skipped when absent); the camel is repaired first.
-// Usage: lrc-bench-morph [--steps N] [--quick] [--meshes DIR]
+// Pose pairs from ../shared/meshes, $LRC_MESHES or --meshes DIR (skipped when absent); the camel is repaired
+// first. Usage: lrc-bench-morph [--steps N] [--quick] [--meshes DIR]
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/morph.hpp"
 #include "lrc/offline/reference_solver.hpp"
@@ -26,11 +26,15 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
 
-void bench_pair(const std::string& dir, const std::string& name, const std::string& file_a, const std::string& file_b, bool repair, int steps) {
+void bench_pair(const std::string& dir, const std::string& name, const std::string& file_a,
+                const std::string& file_b, bool repair, int steps) {
   if (!std::ifstream(dir + "/" + file_a) || !std::ifstream(dir + "/" + file_b)) {
-    std::printf("%-8s skipped: %s/%s or %s not found\n", name.c_str(), dir.c_str(), file_a.c_str(), file_b.c_str());
+    std::printf("%-8s skipped: %s/%s or %s not found\n", name.c_str(), dir.c_str(), file_a.c_str(),
+                file_b.c_str());
     return;
   }
   Mesh a = import_mesh_file(dir + "/" + file_a).mesh, b = import_mesh_file(dir + "/" + file_b).mesh;
@@ -73,8 +77,11 @@ void bench_pair(const std::string& dir, const std::string& name, const std::stri
   }
   ours /= steps;
   baseline /= steps;
-  std::printf("%-8s %6zu vertices  prepare %7.1f ms  per in-between %7.1f ms  from-scratch Eigen %7.1f ms  ratio %.2f  (%.2f us/vertex)\n",
-              name.c_str(), topo.vertex_count, prepare_ms, ours, baseline, ours / baseline, 1e3 * ours / topo.vertex_count);
+  std::printf(
+      "%-8s %6zu vertices  prepare %7.1f ms  per in-between %7.1f ms  from-scratch Eigen %7.1f ms  ratio "
+      "%.2f  (%.2f us/vertex)\n",
+      name.c_str(), topo.vertex_count, prepare_ms, ours, baseline, ours / baseline,
+      1e3 * ours / topo.vertex_count);
 }
 
 }  // namespace
@@ -86,9 +93,12 @@ int main(int argc, char** argv) {
   int steps = 10;
   bool quick = false;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) steps = std::max(1, std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--quick")) quick = true;
-    else if (!std::strcmp(argv[i], "--version")) return std::fputs(lrc::tools::version_line("lrc-bench-morph").c_str(), stdout), 0;
+    if (!std::strcmp(argv[i], "--steps") && i + 1 < argc)
+      steps = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--quick"))
+      quick = true;
+    else if (!std::strcmp(argv[i], "--version"))
+      return std::fputs(lrc::tools::version_line("lrc-bench-morph").c_str(), stdout), 0;
     else if (!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help"))
       return std::puts("usage: lrc-bench-morph [--steps N] [--quick] [--meshes DIR] | --help | --version"), 0;
     else {
@@ -97,7 +107,8 @@ int main(int argc, char** argv) {
     }
   }
   if (quick) steps = 2;
-  std::printf("lrc-bench-morph: mean over %d in-betweens, one thread (ratio < 1: Morph::at is faster)\n", steps);
+  std::printf("lrc-bench-morph: mean over %d in-betweens, one thread (ratio < 1: Morph::at is faster)\n",
+              steps);
   bench_pair(meshes_dir, "finger", "finger-0.ply", "finger-1.ply", false, steps);
   bench_pair(meshes_dir, "cactus", "cactus.off", "cactus-pose-16.ply", false, steps);
   bench_pair(meshes_dir, "cat", "cat-reference.obj", "cat-pose-01.obj", false, steps);

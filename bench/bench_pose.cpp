@@ -19,7 +19,6 @@
 #include "meshes_dir.hpp"
 #include "tool_cli.hpp"
 
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -69,8 +68,8 @@ double median_thread_ms(int runs, const std::function<void()>& body) {
 // runs, as it runs warm frame after frame in a game; the last `once` bodies, too
 // slow for that (Eigen's two-factor frame, ~40x the runtime's), run once a round,
 // timed. Returns, per body and round, that round's timings.
-std::vector<std::vector<std::vector<double>>> interleaved_rounds_ms(int runs, const std::vector<std::function<void()>>& bodies,
-                                                                    size_t once = 0) {
+std::vector<std::vector<std::vector<double>>> interleaved_rounds_ms(
+    int runs, const std::vector<std::function<void()>>& bodies, size_t once = 0) {
   constexpr int kBlock = 10;
   std::vector<std::vector<std::vector<double>>> rounds(bodies.size());
   for (int done = 0; done < runs; done += kBlock)
@@ -123,7 +122,8 @@ double solve_bytes(const Asset& a) {
   const uint32_t* first = a.supernode_first + roi.free_begin;
   const uint32_t count = a.supernode_count[0];
   const auto lines = [](uint64_t bytes) { return double((bytes + 63) / 64 * 64); };
-  double bytes = lines(4 * (uint64_t(roi.free_count) + 1)) + lines(4 * (uint64_t(count) + 1)) + lines(4 * uint64_t(col[roi.free_count]));
+  double bytes = lines(4 * (uint64_t(roi.free_count) + 1)) + lines(4 * (uint64_t(count) + 1)) +
+                 lines(4 * uint64_t(col[roi.free_count]));
   uint64_t last_line = ~uint64_t(0), row_lines = 0;
   const auto read = [&](uint32_t t0, uint32_t t1) {  // rows [t0, t1) of the row array are read
     for (uint64_t l = uint64_t(t0) * 4 / 64; t1 > t0 && l <= (uint64_t(t1) * 4 - 1) / 64; ++l)
@@ -158,12 +158,13 @@ std::string width_histogram(const Asset& a) {
     ++runs[k], cols[k] += w, entries[k] += col[first[s + 1]] - col[first[s]];
   }
   std::string out = std::to_string(count) + " runs over " + std::to_string(n) + " columns (mean " +
-                    std::to_string(double(n) / double(count)).substr(0, 4) + ", widest " + std::to_string(widest) + "):";
+                    std::to_string(double(n) / double(count)).substr(0, 4) + ", widest " +
+                    std::to_string(widest) + "):";
   for (int k = 0; k < 9; ++k)
     if (runs[k]) {
       char buf[96];
-      std::snprintf(buf, sizeof buf, " w %s: %llu / %llu / %.1f%%;", names[k], (unsigned long long)runs[k], (unsigned long long)cols[k],
-                    100.0 * double(entries[k]) / double(col[n]));
+      std::snprintf(buf, sizeof buf, " w %s: %llu / %llu / %.1f%%;", names[k], (unsigned long long)runs[k],
+                    (unsigned long long)cols[k], 100.0 * double(entries[k]) / double(col[n]));
       out += buf;
     }
   return out;
@@ -179,18 +180,22 @@ struct Case {
 // identity order: welded positions and normals in the file's order, the dirty
 // faces in DFCE's, as finish() ran before the slot order. The tables the asset does
 // not hold are built into the three vectors, which must outlive the asset's use.
-void use_file_order(Asset& a, std::vector<float>& start_normals, std::vector<uint32_t>& face_order, std::vector<uint32_t>& corners) {
+void use_file_order(Asset& a, std::vector<float>& start_normals, std::vector<uint32_t>& face_order,
+                    std::vector<uint32_t>& corners) {
   const format::Counts& c = *a.counts;
   start_normals.assign(4 * size_t(c.vertex_count), 0.0f);
   for (size_t v = 0; v < c.vertex_count; ++v) std::memcpy(&start_normals[4 * v], a.rest_normals + 3 * v, 12);
-  for (size_t k = 0; k < c.dirty_vertex_count; ++k) std::memcpy(&start_normals[4 * size_t(a.dirty_vertices[k])], a.dirty_static + 3 * k, 12);
+  for (size_t k = 0; k < c.dirty_vertex_count; ++k)
+    std::memcpy(&start_normals[4 * size_t(a.dirty_vertices[k])], a.dirty_static + 3 * k, 12);
   face_order.resize(c.dirty_face_count);
   corners.resize(3 * size_t(c.dirty_face_count));
   for (uint32_t d = 0; d < c.dirty_face_count; ++d) {
     face_order[d] = d;
-    for (int i = 0; i < 3; ++i) corners[3 * size_t(d) + i] = a.render_map[a.render_faces[3 * size_t(a.dirty_faces[d]) + i]];
+    for (int i = 0; i < 3; ++i)
+      corners[3 * size_t(d) + i] = a.render_map[a.render_faces[3 * size_t(a.dirty_faces[d]) + i]];
   }
-  a.finish = {a.region_map, a.render_map, a.rest_positions_f32, start_normals.data(), a.dirty_vertices, face_order.data()};
+  a.finish = {a.region_map,         a.render_map,     a.rest_positions_f32,
+              start_normals.data(), a.dirty_vertices, face_order.data()};
   a.dirty_corners = corners.data();
 }
 
@@ -206,17 +211,20 @@ Mesh morton_ordered(const Mesh& mesh) {
   std::vector<std::pair<uint64_t, uint32_t>> key(mesh.positions.size());
   for (size_t v = 0; v < key.size(); ++v) {
     const Eigen::Vector3d q = (mesh.positions[v] - lo).cwiseProduct(scale);
-    key[v] = {spread(uint64_t(q.x())) | spread(uint64_t(q.y())) << 1 | spread(uint64_t(q.z())) << 2, uint32_t(v)};
+    key[v] = {spread(uint64_t(q.x())) | spread(uint64_t(q.y())) << 1 | spread(uint64_t(q.z())) << 2,
+              uint32_t(v)};
   }
   std::sort(key.begin(), key.end());
   Mesh out;
   std::vector<uint32_t> to_new(key.size());
-  for (size_t k = 0; k < key.size(); ++k) to_new[key[k].second] = uint32_t(k), out.positions.push_back(mesh.positions[key[k].second]);
+  for (size_t k = 0; k < key.size(); ++k)
+    to_new[key[k].second] = uint32_t(k), out.positions.push_back(mesh.positions[key[k].second]);
   out.faces = mesh.faces;
   for (Face& f : out.faces)
     for (uint32_t& i : f) i = to_new[i];
-  std::stable_sort(out.faces.begin(), out.faces.end(),
-                   [](const Face& a, const Face& b) { return std::min({a[0], a[1], a[2]}) < std::min({b[0], b[1], b[2]}); });
+  std::stable_sort(out.faces.begin(), out.faces.end(), [](const Face& a, const Face& b) {
+    return std::min({a[0], a[1], a[2]}) < std::min({b[0], b[1], b[2]});
+  });
   return out;
 }
 
@@ -234,8 +242,14 @@ struct TwoFactorFrame {
   std::vector<Eigen::Vector3d> positions;
 
   TwoFactorFrame(const Mesh& m, const Topology& topo, const RoiRoles& r, const HandleTransform& h)
-      : mesh(m), roles(r), enc(encode(m, topo)), solver(topo, free_flags(r)), pivot(r.pivots[0]),
-        t(h.translation[0], h.translation[1], h.translation[2]), frame_of(enc.frames), positions(m.positions) {
+      : mesh(m),
+        roles(r),
+        enc(encode(m, topo)),
+        solver(topo, free_flags(r)),
+        pivot(r.pivots[0]),
+        t(h.translation[0], h.translation[1], h.translation[2]),
+        frame_of(enc.frames),
+        positions(m.positions) {
     solver.set_transitions(enc.transitions);
     for (int i = 0; i < 3; ++i)
       for (int k = 0; k < 3; ++k) a(i, k) = h.linear[3 * i + k];
@@ -247,7 +261,8 @@ struct TwoFactorFrame {
   }
   void operator()() {
     for (size_t v = 0; v < positions.size(); ++v)
-      if (roles.role[v] == RoiRoles::handle) frame_of[v] = a * enc.frames[v], positions[v] = a * (mesh.positions[v] - pivot) + pivot + t;
+      if (roles.role[v] == RoiRoles::handle)
+        frame_of[v] = a * enc.frames[v], positions[v] = a * (mesh.positions[v] - pivot) + pivot + t;
     solver.solve(enc.coords, frame_of, positions, false);
   }
 };
@@ -255,7 +270,8 @@ struct TwoFactorFrame {
 }  // namespace
 
 const char* const kBenchPoseUsage =
-    "usage: lrc-bench-pose [--frames N] [--quick] [--case NAME-PART] [--order amd|nd|both] [--ungrouped] [--no-eigen] [--widths] [--spatial] [--file-order] [--baseline-rhs] [--meshes DIR] | --help | --version";
+    "usage: lrc-bench-pose [--frames N] [--quick] [--case NAME-PART] [--order amd|nd|both] [--ungrouped] "
+    "[--no-eigen] [--widths] [--spatial] [--file-order] [--baseline-rhs] [--meshes DIR] | --help | --version";
 
 int main(int argc, char** argv) {
   lrc::tools::SplitFlagValues split(argc, argv);  // --flag=value as --flag value
@@ -264,27 +280,45 @@ int main(int argc, char** argv) {
   int frames = 100;
   bool quick = false;
   std::string only_case, order = "both";
-  bool widths_sweep = false;  // --widths: the solve with the partition cut at 1, 2, ... columns, printed after the table
-  bool ungrouped = false;  // --ungrouped: each order also baked without BakeOptions::group_columns, timed beside it
-  bool with_eigen = true;  // --no-eigen: skip the two-factor baseline (e.g. for a quick run under a cache simulator)
-  bool spatial = false;    // --spatial: every case's mesh in Morton order (morton_ordered)
-  bool file_order = false;  // --file-order: a variant with finish() in the file's welded order (use_file_order)
-  bool baseline_rhs = false;  // --baseline-rhs: a variant with the compact right-hand side's baseline build (SSE2 on x86);
-                               // the normalized column only: the raw frame reads the loader's sums (rhs_linear)
+  bool widths_sweep =
+      false;  // --widths: the solve with the partition cut at 1, 2, ... columns, printed after the table
+  bool ungrouped =
+      false;  // --ungrouped: each order also baked without BakeOptions::group_columns, timed beside it
+  bool with_eigen =
+      true;  // --no-eigen: skip the two-factor baseline (e.g. for a quick run under a cache simulator)
+  bool spatial = false;  // --spatial: every case's mesh in Morton order (morton_ordered)
+  bool file_order =
+      false;  // --file-order: a variant with finish() in the file's welded order (use_file_order)
+  bool baseline_rhs =
+      false;  // --baseline-rhs: a variant with the compact right-hand side's baseline build (SSE2 on x86);
+              // the normalized column only: the raw frame reads the loader's sums (rhs_linear)
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--case") && i + 1 < argc) only_case = argv[++i];
-    else if (!std::strcmp(argv[i], "--order") && i + 1 < argc) order = argv[++i];
-    else if (!std::strcmp(argv[i], "--no-eigen")) with_eigen = false;
-    else if (!std::strcmp(argv[i], "--ungrouped")) ungrouped = true;
-    else if (!std::strcmp(argv[i], "--widths")) widths_sweep = true;
-    else if (!std::strcmp(argv[i], "--spatial")) spatial = true;
-    else if (!std::strcmp(argv[i], "--file-order")) file_order = true;
-    else if (!std::strcmp(argv[i], "--baseline-rhs")) baseline_rhs = true;
-    else if (!std::strcmp(argv[i], "--quick")) quick = true;
-    else if (!std::strcmp(argv[i], "--version")) return std::fputs(lrc::tools::version_line("lrc-bench-pose").c_str(), stdout), 0;
-    else if (!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help")) return std::puts(kBenchPoseUsage), 0;
-    else return std::fprintf(stderr, "lrc-bench-pose: unknown argument %s\n%s\n", argv[i], kBenchPoseUsage), 2;
+    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc)
+      frames = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--case") && i + 1 < argc)
+      only_case = argv[++i];
+    else if (!std::strcmp(argv[i], "--order") && i + 1 < argc)
+      order = argv[++i];
+    else if (!std::strcmp(argv[i], "--no-eigen"))
+      with_eigen = false;
+    else if (!std::strcmp(argv[i], "--ungrouped"))
+      ungrouped = true;
+    else if (!std::strcmp(argv[i], "--widths"))
+      widths_sweep = true;
+    else if (!std::strcmp(argv[i], "--spatial"))
+      spatial = true;
+    else if (!std::strcmp(argv[i], "--file-order"))
+      file_order = true;
+    else if (!std::strcmp(argv[i], "--baseline-rhs"))
+      baseline_rhs = true;
+    else if (!std::strcmp(argv[i], "--quick"))
+      quick = true;
+    else if (!std::strcmp(argv[i], "--version"))
+      return std::fputs(lrc::tools::version_line("lrc-bench-pose").c_str(), stdout), 0;
+    else if (!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help"))
+      return std::puts(kBenchPoseUsage), 0;
+    else
+      return std::fprintf(stderr, "lrc-bench-pose: unknown argument %s\n%s\n", argv[i], kBenchPoseUsage), 2;
   }
   // Each case baked with AMD and with METIS nested dissection (BakeOptions::ordering),
   // both timed in the same run; with --ungrouped each also without the column grouping.
@@ -296,14 +330,16 @@ int main(int argc, char** argv) {
   std::vector<Order> orderings;
   if (order == "amd" || order == "both") orderings.push_back({"AMD", Ordering::amd, true});
   if (order == "nd" || order == "both") orderings.push_back({"METIS ND", Ordering::nested_dissection, true});
-  if (orderings.empty()) return std::fprintf(stderr, "lrc-bench-pose: --order takes amd, nd or both\n%s\n", kBenchPoseUsage), 2;
+  if (orderings.empty())
+    return std::fprintf(stderr, "lrc-bench-pose: --order takes amd, nd or both\n%s\n", kBenchPoseUsage), 2;
   if (orderings.back().ordering == Ordering::nested_dissection && !nested_dissection_available()) {
     std::printf("(METIS nested dissection rows skipped: lrc::offline was built without METIS)\n");
     orderings.pop_back();
     if (orderings.empty()) return 1;
   }
   if (ungrouped)
-    for (size_t k = 0, n = orderings.size(); k < n; ++k) orderings.push_back({orderings[k].name + " ungrouped", orderings[k].ordering, false});
+    for (size_t k = 0, n = orderings.size(); k < n; ++k)
+      orderings.push_back({orderings[k].name + " ungrouped", orderings[k].ordering, false});
   std::vector<Case> cases;
   auto bar = [&](const char* name, int segments, int rings) {
     Case c{name, make_bar(segments, rings, 0.1, 2.0), {}};
@@ -325,11 +361,18 @@ int main(int argc, char** argv) {
   }
 
   const double bandwidth = read_bandwidth();
-  std::printf("single-core streaming read bandwidth: %.1f GB/s; supernodal substitution built for %s (CSC rows: %s)\n\n",
-              bandwidth / 1e9, detail::solve4_supernodal_name(detail::solve4_supernodal_for_cpu()), detail::kSolveSimd);
-  std::printf("| case | order | ROI vertices | free | factor nnz | asset B/ROI vertex | bake ms | lrc frame ms (1 rigid handle, linear, normalized) | lrc frame ms, no normalization | Eigen two-factor ms (no normalization) | ratio | ratio, normalized | lrc solve ms | bytes bound ms | solve / bound |\n");
+  std::printf(
+      "single-core streaming read bandwidth: %.1f GB/s; supernodal substitution built for %s (CSC rows: "
+      "%s)\n\n",
+      bandwidth / 1e9, detail::solve4_supernodal_name(detail::solve4_supernodal_for_cpu()),
+      detail::kSolveSimd);
+  std::printf(
+      "| case | order | ROI vertices | free | factor nnz | asset B/ROI vertex | bake ms | lrc frame ms (1 "
+      "rigid handle, linear, normalized) | lrc frame ms, no normalization | Eigen two-factor ms (no "
+      "normalization) | ratio | ratio, normalized | lrc solve ms | bytes bound ms | solve / bound |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  std::vector<std::string> widths, sweeps;  // per case, the width histogram and the --widths sweep, printed after the table
+  std::vector<std::string> widths,
+      sweeps;  // per case, the width histogram and the --widths sweep, printed after the table
   const float axis[3] = {1, 0, 0};
   HandleTransform h = transform_axis_angle(axis, 1.0f);
   h.translation[1] = -0.3f;
@@ -348,11 +391,14 @@ int main(int argc, char** argv) {
     struct Variant {
       std::string name;
       bool csc = false;  // the column-by-column kernel (cholesky_solve4) in the job, for the A/B
-      bool file_order = false;  // --file-order: finish() on the file's welded order (the loader's tables replaced)
-      bool baseline_rhs = false;  // --baseline-rhs: the right-hand side's baseline build, not the one load_asset picked
+      bool file_order =
+          false;  // --file-order: finish() on the file's welded order (the loader's tables replaced)
+      bool baseline_rhs =
+          false;  // --baseline-rhs: the right-hand side's baseline build, not the one load_asset picked
       std::vector<float> start_normals;  // that variant's tables (use_file_order)
       std::vector<uint32_t> face_order, corners;
-      std::vector<uint32_t> singletons;  // its partition: every column its own run (in groups, as the loader makes them)
+      std::vector<uint32_t>
+          singletons;  // its partition: every column its own run (in groups, as the loader makes them)
       uint32_t singleton_count = 0;
       BakeResult baked;
       double bake_ms = 0;
@@ -375,15 +421,16 @@ int main(int argc, char** argv) {
       v.csc = kind == 0;
       v.file_order = file_order && kind == 2;
       v.baseline_rhs = baseline_rhs && kind == per - 1;
-      v.name = orderings[o / per].name + (v.csc                ? ", CSC"
-                                          : v.file_order       ? ", supernodal, finish in file order"
-                                          : v.baseline_rhs     ? ", supernodal, baseline right-hand side"
-                                                               : ", supernodal");
+      v.name = orderings[o / per].name + (v.csc            ? ", CSC"
+                                          : v.file_order   ? ", supernodal, finish in file order"
+                                          : v.baseline_rhs ? ", supernodal, baseline right-hand side"
+                                                           : ", supernodal");
       BakeOptions options;
       options.ordering = orderings[o / per].ordering;
       options.group_columns = orderings[o / per].grouped;
       if (v.csc)
-        v.bake_ms = median_thread_ms(quick ? 1 : 3, [&] { v.baked = bake_asset(c.mesh, {}, topo, {c.roi}, options); });
+        v.bake_ms = median_thread_ms(quick ? 1 : 3,
+                                     [&] { v.baked = bake_asset(c.mesh, {}, topo, {c.roi}, options); });
       else
         v.baked = variants[o - kind].baked, v.bake_ms = variants[o - kind].bake_ms;
       if (load_asset(v.baked.bytes.data(), v.baked.bytes.size(), &v.asset) != Status::ok) return 1;
@@ -393,8 +440,9 @@ int main(int argc, char** argv) {
 #endif
       if (v.csc) {
         v.singletons.resize(size_t(v.asset->rois[0].free_count) + 1);
-        v.singleton_count = detail::find_supernodes(v.asset->factor_columns, v.asset->factor_rows, v.asset->rois[0].free_count, 1,
-                                                    v.singletons.data(), detail::kMaxGroupColumns);
+        v.singleton_count = detail::find_supernodes(v.asset->factor_columns, v.asset->factor_rows,
+                                                    v.asset->rois[0].free_count, 1, v.singletons.data(),
+                                                    detail::kMaxGroupColumns);
         v.asset->supernode_first = v.singletons.data();
         v.asset->supernode_count = &v.singleton_count;
       }
@@ -425,8 +473,10 @@ int main(int argc, char** argv) {
     // printed beside it, since the raw frame's right-hand side has a shortcut
     // (rhs_linear: its neighbour sums are the loader's) that the normalized one has not.
     std::vector<std::function<void()>> frame_bodies;
-    for (Variant& v : variants) frame_bodies.push_back([&v] { v.job.normalize = Normalize::automatic, v.job.run(); });
-    for (Variant& v : variants) frame_bodies.push_back([&v] { v.job.normalize = Normalize::never, v.job.run(); });
+    for (Variant& v : variants)
+      frame_bodies.push_back([&v] { v.job.normalize = Normalize::automatic, v.job.run(); });
+    for (Variant& v : variants)
+      frame_bodies.push_back([&v] { v.job.normalize = Normalize::never, v.job.run(); });
     if (two_factor) frame_bodies.push_back([&] { (*two_factor)(); });
     const auto rounds = interleaved_rounds_ms(frames, frame_bodies, two_factor ? 1 : 0);
     std::vector<double> frame_ms, frame_raw_ms, ratio_normalized, ratio;
@@ -451,9 +501,11 @@ int main(int argc, char** argv) {
       std::memcpy(v.x, v.rhs.data(), v.rhs.size() * sizeof(float));
       const float* val = static_cast<const float*>(v.asset->factor_values);
       if (v.csc)
-        detail::cholesky_solve4(v.asset->factor_columns, v.asset->factor_rows, val, v.asset->rois[0].free_count, v.x);
+        detail::cholesky_solve4(v.asset->factor_columns, v.asset->factor_rows, val,
+                                v.asset->rois[0].free_count, v.x);
       else
-        v.asset->solve4(v.asset->factor_columns, v.asset->factor_rows, val, v.asset->supernode_first, v.asset->supernode_count[0],
+        v.asset->solve4(v.asset->factor_columns, v.asset->factor_rows, val, v.asset->supernode_first,
+                        v.asset->supernode_count[0],
                         v.x);  // the build the job runs (solve_dispatch.hpp)
     });
 
@@ -468,43 +520,56 @@ int main(int argc, char** argv) {
         for (uint32_t cap : caps) {
           if (cap > detail::kMaxRunWidth) break;
           parts.emplace_back(size_t(n) + 1);
-          counts.push_back(
-              detail::find_supernodes(v.asset->factor_columns, v.asset->factor_rows, n, cap, parts.back().data(), detail::kMaxGroupColumns));
+          counts.push_back(detail::find_supernodes(v.asset->factor_columns, v.asset->factor_rows, n, cap,
+                                                   parts.back().data(), detail::kMaxGroupColumns));
         }
         for (size_t k = 0; k < parts.size(); ++k)
           bodies.push_back([&v, &parts, &counts, k] {
             std::memcpy(v.x, v.rhs.data(), v.rhs.size() * sizeof(float));
-            v.asset->solve4(v.asset->factor_columns, v.asset->factor_rows, static_cast<const float*>(v.asset->factor_values),
-                            parts[k].data(), counts[k], v.x);
+            v.asset->solve4(v.asset->factor_columns, v.asset->factor_rows,
+                            static_cast<const float*>(v.asset->factor_values), parts[k].data(), counts[k],
+                            v.x);
           });
         const std::vector<double> ms = interleaved_medians_ms(frames, bodies);
         std::string line = c.name + ", " + orderings[o / per].name + ": solve ms with runs cut at";
-        for (size_t k = 0; k < ms.size(); ++k) line += " " + std::to_string(caps[k]) + ": " + std::to_string(ms[k]).substr(0, 5) + ";";
+        for (size_t k = 0; k < ms.size(); ++k)
+          line += " " + std::to_string(caps[k]) + ": " + std::to_string(ms[k]).substr(0, 5) + ";";
         sweeps.push_back(line);
       }
     for (size_t o = 0; o < variants.size(); ++o) {
       Variant& v = variants[o];
       const RoiBakeStats& st = v.baked.rois[0];
       const double bound_ms = 2 * solve_bytes(*v.asset) / bandwidth * 1e3;  // both passes stream the factor
-      if (o % per == 1) widths.push_back(c.name + ", " + orderings[o / per].name + ": " + width_histogram(*v.asset));
-      std::printf("| %s | %s | %zu | %zu | %zu | %.0f | %.1f | %.3f | %.3f | %.2f | %.3f | %.3f | %.3f | %.3f | %.2f |\n",
-                  c.name.c_str(), v.name.c_str(), st.vertices, st.free, st.factor_nonzeros, double(st.bytes) / double(st.vertices),
-                  v.bake_ms, frame_ms[o], frame_raw_ms[o], eigen_ms, ratio[o], ratio_normalized[o], solve_ms[o], bound_ms,
-                  solve_ms[o] / bound_ms);
+      if (o % per == 1)
+        widths.push_back(c.name + ", " + orderings[o / per].name + ": " + width_histogram(*v.asset));
+      std::printf(
+          "| %s | %s | %zu | %zu | %zu | %.0f | %.1f | %.3f | %.3f | %.2f | %.3f | %.3f | %.3f | %.3f | %.2f "
+          "|\n",
+          c.name.c_str(), v.name.c_str(), st.vertices, st.free, st.factor_nonzeros,
+          double(st.bytes) / double(st.vertices), v.bake_ms, frame_ms[o], frame_raw_ms[o], eigen_ms, ratio[o],
+          ratio_normalized[o], solve_ms[o], bound_ms, solve_ms[o] / bound_ms);
       std::fflush(stdout);
       std::free(v.x);
       std::free(v.ws);
       destroy_asset(v.asset);
     }
   }
-  std::printf("\nratio = lrc frame without normalization / Eigen two-factor frame without normalization, timed in the same "
-              "rounds (10 frames of each lrc variant, normalized and not, then one Eigen frame): the median over the rounds of "
-              "each round's ratio. ratio, normalized: the normalized lrc frame over the same Eigen frame.\n");
-  std::printf("CSC: each column its own run (lrc solve: cholesky_solve4); supernodal: the loader's partition, runs of at most %u "
-              "columns (cholesky_solve4_supernodal). bytes bound: the 64-byte lines of the factor arrays that kernel reads, twice.\n",
-              detail::kMaxSupernodeWidth);
-  std::printf("\nNested runs (supernodes) before the cut at %u columns, by width: runs / columns / share of factor entries\n",
-              detail::kMaxSupernodeWidth);
+  std::printf(
+      "\nratio = lrc frame without normalization / Eigen two-factor frame without normalization, timed in "
+      "the same "
+      "rounds (10 frames of each lrc variant, normalized and not, then one Eigen frame): the median over the "
+      "rounds of "
+      "each round's ratio. ratio, normalized: the normalized lrc frame over the same Eigen frame.\n");
+  std::printf(
+      "CSC: each column its own run (lrc solve: cholesky_solve4); supernodal: the loader's partition, runs "
+      "of at most %u "
+      "columns (cholesky_solve4_supernodal). bytes bound: the 64-byte lines of the factor arrays that kernel "
+      "reads, twice.\n",
+      detail::kMaxSupernodeWidth);
+  std::printf(
+      "\nNested runs (supernodes) before the cut at %u columns, by width: runs / columns / share of factor "
+      "entries\n",
+      detail::kMaxSupernodeWidth);
   for (const std::string& w : widths) std::printf("- %s\n", w.c_str());
   for (const std::string& w : sweeps) std::printf("- %s\n", w.c_str());
   return 0;

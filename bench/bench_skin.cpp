@@ -58,7 +58,8 @@ double median_ms(int frames, const std::function<void(int)>& body) {
 }
 
 // l's rotation = rest's * R(axis, degrees), as lrc-pose --joint --rotate poses.
-void set_rotation(lrc::JointLocal& l, const lrc::JointLocal& rest, double ax, double ay, double az, double degrees) {
+void set_rotation(lrc::JointLocal& l, const lrc::JointLocal& rest, double ax, double ay, double az,
+                  double degrees) {
   for (int k = 0; k < 4; ++k) l.rotation[k] = rest.rotation[k];
   lrc::tools::rotate_joint_local(l, ax, ay, az, degrees);
 }
@@ -74,15 +75,18 @@ struct Settings {
 // `clip_name`: the clip to play; empty: the first clip; null, or empty on an asset
 // without clips: the sweep (the procedural arm's elbow, else every joint).
 bool run_case(const char* name, const lrc::offline::Mesh& mesh, const lrc::offline::RenderTopology& render,
-              const lrc::offline::RenderAttributes& attributes, const std::vector<lrc::offline::RoiSpec>& rois,
-              const lrc::offline::Rig& rig, const char* clip_name, const Settings& s) {
+              const lrc::offline::RenderAttributes& attributes,
+              const std::vector<lrc::offline::RoiSpec>& rois, const lrc::offline::Rig& rig,
+              const char* clip_name, const Settings& s) {
   lrc::offline::BakeOptions options;
   options.rig = &rig;
   options.weights = s.weights;
   const std::vector<uint8_t> bytes =
-      lrc::offline::bake_asset(mesh, render, attributes, lrc::offline::build_topology(mesh), rois, options).bytes;
+      lrc::offline::bake_asset(mesh, render, attributes, lrc::offline::build_topology(mesh), rois, options)
+          .bytes;
   lrc::Asset* asset = nullptr;
-  if (lrc::load_asset(bytes.data(), bytes.size(), &asset) != lrc::Status::ok) return std::fprintf(stderr, "%s: load failed\n", name), false;
+  if (lrc::load_asset(bytes.data(), bytes.size(), &asset) != lrc::Status::ok)
+    return std::fprintf(stderr, "%s: load failed\n", name), false;
   const uint32_t joints = lrc::asset_joint_count(asset), render_count = lrc::asset_render_vertex_count(asset);
   std::vector<lrc::JointLocal> rest(joints), locals(joints);
   lrc::joint_rest_locals(asset, rest.data(), joints);
@@ -102,7 +106,10 @@ bool run_case(const char* name, const lrc::offline::Mesh& mesh, const lrc::offli
   job.output = {positions.data(), 12, normals.data(), 12, render_count};
   if (clip_name && !*clip_name) {
     lrc::AnimationInfo first{};
-    clip_name = lrc::asset_animation_count(asset) && lrc::asset_animation_info(asset, 0, &first) == lrc::Status::ok ? first.name : nullptr;
+    clip_name =
+        lrc::asset_animation_count(asset) && lrc::asset_animation_info(asset, 0, &first) == lrc::Status::ok
+            ? first.name
+            : nullptr;
   }
   const int32_t clip = clip_name ? lrc::find_animation(asset, clip_name) : -1;
   float duration = 0;
@@ -133,14 +140,17 @@ bool run_case(const char* name, const lrc::offline::Mesh& mesh, const lrc::offli
   auto to_handles = [&](int frame) {
     sample(frame);
     if (frame % 100 == 0) std::fill(unwrap.begin(), unwrap.end(), 0.0f);
-    ok &= lrc::handle_transforms_from_joints(asset, locals.data(), joints, worlds.data(), vectors.data(), handles.data(), handles.size(),
-                                             unwrap.data()) == lrc::Status::ok;
+    ok &=
+        lrc::handle_transforms_from_joints(asset, locals.data(), joints, worlds.data(), vectors.data(),
+                                           handles.data(), handles.size(), unwrap.data()) == lrc::Status::ok;
   };
   const double fk = median_ms(s.frames, to_handles);
   job.iterations = 0;
-  const double lrc_ms = median_ms(s.frames, [&](int f) { to_handles(f), ok &= job.run() == lrc::Status::ok; });
+  const double lrc_ms =
+      median_ms(s.frames, [&](int f) { to_handles(f), ok &= job.run() == lrc::Status::ok; });
   job.iterations = s.iterations;
-  const double refined_ms = median_ms(s.frames, [&](int f) { to_handles(f), ok &= job.run() == lrc::Status::ok; });
+  const double refined_ms =
+      median_ms(s.frames, [&](int f) { to_handles(f), ok &= job.run() == lrc::Status::ok; });
   const double lbs_ms = median_ms(s.frames, [&](int f) {
     sample(f);
     ok &= lrc::joint_world_matrices(asset, locals.data(), joints, worlds.data()) == lrc::Status::ok;
@@ -151,10 +161,12 @@ bool run_case(const char* name, const lrc::offline::Mesh& mesh, const lrc::offli
     ok &= lrc::joint_world_matrices(asset, locals.data(), joints, worlds.data()) == lrc::Status::ok;
     ok &= lrc::skin_dual_quaternion(asset, worlds.data(), joints, skin, ss, job.output) == lrc::Status::ok;
   });
-  std::printf("%s: %u vertices, %u joints, %zu handles, %s weights%s%s; per-frame median over %d frames, one thread:\n", name,
-              lrc::asset_vertex_count(asset), joints, handles.size(),
-              s.weights == lrc::offline::LaplacianWeights::cotangent ? "cotangent" : "uniform", clip_name ? ", clip " : "",
-              clip_name ? clip_name : "", s.frames);
+  std::printf(
+      "%s: %u vertices, %u joints, %zu handles, %s weights%s%s; per-frame median over %d frames, one "
+      "thread:\n",
+      name, lrc::asset_vertex_count(asset), joints, handles.size(),
+      s.weights == lrc::offline::LaplacianWeights::cotangent ? "cotangent" : "uniform",
+      clip_name ? ", clip " : "", clip_name ? clip_name : "", s.frames);
   std::printf("  clip + joints -> handle transforms   %8.4f ms\n", fk);
   std::printf("  lrc one-shot (Blend::rotation)       %8.4f ms (including the joints)\n", lrc_ms);
   std::printf("  lrc + %2u refinement iterations       %8.4f ms\n", s.iterations, refined_ms);
@@ -177,16 +189,24 @@ int main(int argc, char** argv) {
   std::vector<std::string> paths;
   std::string clip;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) s.frames = std::max(1, std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--iterations") && i + 1 < argc) s.iterations = uint32_t(std::max(0, std::atoi(argv[++i])));
-    else if (!std::strcmp(argv[i], "--core-weight") && i + 1 < argc) s.rig.core_weight = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--weights") && i + 1 < argc && !std::strcmp(argv[i + 1], "cotangent")) ++i, s.weights = lrc::offline::LaplacianWeights::cotangent;
-    else if (!std::strcmp(argv[i], "--weights") && i + 1 < argc && !std::strcmp(argv[i + 1], "uniform")) ++i;
-    else if (!std::strcmp(argv[i], "--clip") && i + 1 < argc) clip = argv[++i];
-    else if (argv[i][0] != '-') paths.push_back(argv[i]);
+    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc)
+      s.frames = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--iterations") && i + 1 < argc)
+      s.iterations = uint32_t(std::max(0, std::atoi(argv[++i])));
+    else if (!std::strcmp(argv[i], "--core-weight") && i + 1 < argc)
+      s.rig.core_weight = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--weights") && i + 1 < argc && !std::strcmp(argv[i + 1], "cotangent"))
+      ++i, s.weights = lrc::offline::LaplacianWeights::cotangent;
+    else if (!std::strcmp(argv[i], "--weights") && i + 1 < argc && !std::strcmp(argv[i + 1], "uniform"))
+      ++i;
+    else if (!std::strcmp(argv[i], "--clip") && i + 1 < argc)
+      clip = argv[++i];
+    else if (argv[i][0] != '-')
+      paths.push_back(argv[i]);
     else {
       std::fprintf(stderr,
-                   "usage: lrc-bench-skin [CHAR.glb...] [--clip NAME] [--frames N] [--iterations K] [--core-weight W]\n"
+                   "usage: lrc-bench-skin [CHAR.glb...] [--clip NAME] [--frames N] [--iterations K] "
+                   "[--core-weight W]\n"
                    "                      [--weights uniform|cotangent] [--meshes DIR]\n");
       return 2;
     }
@@ -202,7 +222,8 @@ int main(int argc, char** argv) {
         return 1;
       }
       if (m.rig.empty()) {
-        std::fprintf(stderr, "lrc-bench-skin: %s has no skin (a skinned glTF mesh is needed)\n", path.c_str());
+        std::fprintf(stderr, "lrc-bench-skin: %s has no skin (a skinned glTF mesh is needed)\n",
+                     path.c_str());
         return 1;
       }
       const lrc::offline::Topology topo = lrc::offline::build_topology(m.mesh);
@@ -214,7 +235,10 @@ int main(int argc, char** argv) {
   if (!clip.empty()) return std::fprintf(stderr, "lrc-bench-skin: --clip needs a CHAR.glb\n"), 2;
   const lrc::offline::SkinnedSample arm = lrc::offline::make_skinned_arm();
   ok &= run_case("skinned arm", arm.mesh, {}, {}, arm.rois, arm.rig, nullptr, s);
-  const struct { const char* file; const char* clip; } characters[] = {{"fox.glb", "Walk"}, {"cesium-man.glb", "animation0"}};
+  const struct {
+    const char* file;
+    const char* clip;
+  } characters[] = {{"fox.glb", "Walk"}, {"cesium-man.glb", "animation0"}};
   for (const auto& c : characters) {
     const std::string path = meshes + "/" + c.file;
     if (!std::ifstream(path)) {

@@ -28,7 +28,8 @@ inline double median_ms(int runs, const std::function<void()>& body) {
 
 // The region above 1 - region_fraction of the extent along `axis`; its top
 // handle_fraction is the handle.
-inline offline::RoiSpec roi_above(const offline::Mesh& mesh, int axis, double region_fraction, double handle_fraction) {
+inline offline::RoiSpec roi_above(const offline::Mesh& mesh, int axis, double region_fraction,
+                                  double handle_fraction) {
   double lo = 1e300, hi = -1e300;
   for (const auto& p : mesh.positions) lo = std::min(lo, p[axis]), hi = std::max(hi, p[axis]);
   offline::RoiSpec roi;

@@ -44,7 +44,9 @@ Factor make_factor(uint32_t n, Kind kind) {
   std::mt19937 rng(1);
   Factor f;
   for (uint32_t c = 0; c < n; ++c) {
-    const int entries = kind == Kind::variable ? 2 + int(rng() % 11) : kind == Kind::sorted ? 2 + int((uint64_t(c) * 11) / n) : 7;
+    const int entries = kind == Kind::variable ? 2 + int(rng() % 11)
+                        : kind == Kind::sorted ? 2 + int((uint64_t(c) * 11) / n)
+                                               : 7;
     f.row.push_back(c), f.val.push_back(2.0f);  // diagonal-dominant: the solution stays bounded
     uint32_t r = c;
     for (int i = 1; i < entries; ++i) {
@@ -67,23 +69,34 @@ int main(int argc, char** argv) {
   uint32_t n = 40000;
   int runs = 200;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--columns") && i + 1 < argc) n = uint32_t(std::max(2, std::atoi(argv[++i])));
-    else if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--version")) return std::fputs(lrc::tools::version_line("lrc-bench-width1").c_str(), stdout), 0;
-    else if (!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help")) return std::puts(kUsage), 0;
-    else return std::fprintf(stderr, "lrc-bench-width1: unknown argument %s\n%s\n", argv[i], kUsage), 2;
+    if (!std::strcmp(argv[i], "--columns") && i + 1 < argc)
+      n = uint32_t(std::max(2, std::atoi(argv[++i])));
+    else if (!std::strcmp(argv[i], "--runs") && i + 1 < argc)
+      runs = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--version"))
+      return std::fputs(lrc::tools::version_line("lrc-bench-width1").c_str(), stdout), 0;
+    else if (!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help"))
+      return std::puts(kUsage), 0;
+    else
+      return std::fprintf(stderr, "lrc-bench-width1: unknown argument %s\n%s\n", argv[i], kUsage), 2;
   }
   const lrc::detail::Solve4Supernodal solve = lrc::detail::solve4_supernodal_for_cpu();
-  std::printf("float substitution built for %s, %u columns, median of %d solves\n\n", lrc::detail::solve4_supernodal_name(solve), n,
-              runs);
-  std::printf("| factor | entries | partition entries (width-1 groups) | solve ms | ns per column per pass | ns per entry per pass |\n");
+  std::printf("float substitution built for %s, %u columns, median of %d solves\n\n",
+              lrc::detail::solve4_supernodal_name(solve), n, runs);
+  std::printf(
+      "| factor | entries | partition entries (width-1 groups) | solve ms | ns per column per pass | ns per "
+      "entry per pass |\n");
   std::printf("|---|---|---|---|---|---|\n");
-  const std::pair<const char*, Kind> kinds[] = {{"constant 7", Kind::constant}, {"variable 2-12", Kind::variable}, {"sorted 2-12", Kind::sorted}, {"chain 7", Kind::chain}};
+  const std::pair<const char*, Kind> kinds[] = {{"constant 7", Kind::constant},
+                                                {"variable 2-12", Kind::variable},
+                                                {"sorted 2-12", Kind::sorted},
+                                                {"chain 7", Kind::chain}};
   for (const auto& [name, kind] : kinds) {
     const Factor f = make_factor(n, kind);
     std::vector<uint32_t> first(size_t(n) + 1);
-    const uint32_t count = lrc::detail::find_supernodes(f.col.data(), f.row.data(), n, lrc::detail::kMaxSupernodeWidth, first.data(),
-                                                        lrc::detail::kMaxGroupColumns);
+    const uint32_t count =
+        lrc::detail::find_supernodes(f.col.data(), f.row.data(), n, lrc::detail::kMaxSupernodeWidth,
+                                     first.data(), lrc::detail::kMaxGroupColumns);
     float* x = static_cast<float*>(std::aligned_alloc(64, (size_t(16) * n + 63) / 64 * 64));
     std::vector<double> t;
     for (int r = 0; r <= runs; ++r) {
@@ -95,8 +108,8 @@ int main(int argc, char** argv) {
     std::free(x);
     std::sort(t.begin(), t.end());
     const double ms = t[t.size() / 2];
-    std::printf("| %s | %zu | %u | %.3f | %.2f | %.3f |\n", name, f.row.size(), count, ms, ms * 1e6 / (2.0 * n),
-                ms * 1e6 / (2.0 * double(f.row.size())));
+    std::printf("| %s | %zu | %u | %.3f | %.2f | %.3f |\n", name, f.row.size(), count, ms,
+                ms * 1e6 / (2.0 * n), ms * 1e6 / (2.0 * double(f.row.size())));
   }
   return 0;
 }

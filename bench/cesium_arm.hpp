@@ -35,12 +35,23 @@ inline double accessor_value(const tinygltf::Model& m, int accessor, size_t i, i
   const int comps = tinygltf::GetNumComponentsInType(uint32_t(a.type));
   const int size = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
   const size_t stride = v.byteStride ? v.byteStride : size_t(comps * size);
-  const unsigned char* p = m.buffers[size_t(v.buffer)].data.data() + v.byteOffset + a.byteOffset + i * stride + size_t(c * size);
+  const unsigned char* p =
+      m.buffers[size_t(v.buffer)].data.data() + v.byteOffset + a.byteOffset + i * stride + size_t(c * size);
   switch (a.componentType) {
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p, 4); return f; }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return a.normalized ? *p / 255.0 : *p;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t s; std::memcpy(&s, p, 2); return a.normalized ? s / 65535.0 : s; }
-    default: throw offline::Error("accessor " + std::to_string(accessor) + ": unsupported component type");
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+      float f;
+      std::memcpy(&f, p, 4);
+      return f;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return a.normalized ? *p / 255.0 : *p;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+      uint16_t s;
+      std::memcpy(&s, p, 2);
+      return a.normalized ? s / 65535.0 : s;
+    }
+    default:
+      throw offline::Error("accessor " + std::to_string(accessor) + ": unsupported component type");
   }
 }
 
@@ -69,7 +80,8 @@ inline bool cesium_arm(const std::string& path, CesiumArm& c, double arm_weight 
       if (model.nodes[size_t(skin.joints[j])].name == name) return int(j);
     throw offline::Error(path + ": no joint " + name);
   };
-  const int shoulder = joint("Skeleton_arm_joint_L__4_"), elbow = joint("Skeleton_arm_joint_L__3_"), hand = joint("Skeleton_arm_joint_L__2_");
+  const int shoulder = joint("Skeleton_arm_joint_L__4_"), elbow = joint("Skeleton_arm_joint_L__3_"),
+            hand = joint("Skeleton_arm_joint_L__2_");
   const tinygltf::Primitive& prim = model.meshes.at(0).primitives.at(0);
   const int joints = prim.attributes.at("JOINTS_0"), weights = prim.attributes.at("WEIGHTS_0");
   const size_t n = imported.mesh.positions.size();
@@ -88,20 +100,23 @@ inline bool cesium_arm(const std::string& path, CesiumArm& c, double arm_weight 
   // The shoulder's bind position: the translation of its inverse bind matrix's inverse.
   Eigen::Matrix4d ibm;
   for (int col = 0; col < 4; ++col)
-    for (int row = 0; row < 4; ++row) ibm(row, col) = accessor_value(model, skin.inverseBindMatrices, size_t(shoulder), 4 * col + row);
+    for (int row = 0; row < 4; ++row)
+      ibm(row, col) = accessor_value(model, skin.inverseBindMatrices, size_t(shoulder), 4 * col + row);
   const Eigen::Vector3d pivot = ibm.inverse().block<3, 1>(0, 3);
   // The case is set in the file's bind space (POSITION as stored, where the inverse
   // bind matrices put the shoulder), as it was measured against CGAL: the importer's
   // rest pose is the skinned scene pose (standing up), a rigid motion away.
   c.mesh = imported.mesh;
-  if (imported.rig.bind_positions.size() == c.mesh.positions.size()) c.mesh.positions = imported.rig.bind_positions;
+  if (imported.rig.bind_positions.size() == c.mesh.positions.size())
+    c.mesh.positions = imported.rig.bind_positions;
   c.roi.name = "arm";
   offline::HandleSpec h;
   h.name = "hand";
   Eigen::Vector3d hand_centroid = Eigen::Vector3d::Zero();
   for (uint32_t v = 0; v < n; ++v) {
     if (arm[v] >= arm_weight) c.roi.region.push_back(v);
-    if (arm[v] >= arm_weight && at_hand[v] >= 0.5) h.vertices.push_back(v), hand_centroid += c.mesh.positions[v];
+    if (arm[v] >= arm_weight && at_hand[v] >= 0.5)
+      h.vertices.push_back(v), hand_centroid += c.mesh.positions[v];
   }
   hand_centroid /= double(h.vertices.size());
   h.pivot = pivot;

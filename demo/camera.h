@@ -22,4 +22,5 @@ void camera_orbit(Camera& camera, float dx_pixels, float dy_pixels);
 void camera_zoom(Camera& camera, float wheel_steps);
 // World -> pixel (x right, y down) and back at a given NDC depth.
 glm::vec3 camera_project(const glm::mat4& view_projection, glm::vec3 world, float width, float height);
-glm::vec3 camera_unproject(const glm::mat4& view_projection, float px, float py, float ndc_depth, float width, float height);
+glm::vec3 camera_unproject(const glm::mat4& view_projection, float px, float py, float ndc_depth, float width,
+                           float height);

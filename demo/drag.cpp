@@ -10,8 +10,8 @@ Ray pixel_ray(const glm::mat4& view_projection, float px, float py, float width,
   return {near_point, glm::normalize(far_point - near_point)};
 }
 
-int pick_handle(const Scene& scene, const glm::mat4& view_projection, float width, float height, float px, float py,
-                float max_pixels, int* vertex) {
+int pick_handle(const Scene& scene, const glm::mat4& view_projection, float width, float height, float px,
+                float py, float max_pixels, int* vertex) {
   int best = -1, best_vertex = -1;
   float best_d = max_pixels;
   auto consider = [&](glm::vec3 world, int handle, int k) {
@@ -53,8 +53,8 @@ bool intersect(const Ray& ray, glm::vec3 point, glm::vec3 normal, glm::vec3& hit
 
 }  // namespace
 
-bool start_drag(Scene& scene, Drag& drag, const glm::mat4& view_projection, glm::vec3 view_direction, float width,
-                float height, float px, float py, float max_pixels) {
+bool start_drag(Scene& scene, Drag& drag, const glm::mat4& view_projection, glm::vec3 view_direction,
+                float width, float height, float px, float py, float max_pixels) {
   drag = Drag{};
   scene.read_back_handles();  // where the last pose put every handle
   int vertex = -1;
@@ -65,7 +65,8 @@ bool start_drag(Scene& scene, Drag& drag, const glm::mat4& view_projection, glm:
   drag.vertex = vertex;
   drag.plane_point = drag.goal = grabbed_point(scene, drag);
   drag.plane_normal = glm::normalize(view_direction);
-  if (!intersect(pixel_ray(view_projection, px, py, width, height), drag.plane_point, drag.plane_normal, drag.grab))
+  if (!intersect(pixel_ray(view_projection, px, py, width, height), drag.plane_point, drag.plane_normal,
+                 drag.grab))
     drag.grab = drag.plane_point;
   drag.start_translation = h.translation;  // the pivot stays where it is now
   h.dragged = true;
@@ -73,7 +74,8 @@ bool start_drag(Scene& scene, Drag& drag, const glm::mat4& view_projection, glm:
   return true;
 }
 
-void move_drag(Scene& scene, Drag& drag, const glm::mat4& view_projection, float width, float height, float px, float py) {
+void move_drag(Scene& scene, Drag& drag, const glm::mat4& view_projection, float width, float height,
+               float px, float py) {
   if (drag.handle < 0 || size_t(drag.handle) >= scene.handles.size()) return;
   glm::vec3 hit;
   if (intersect(pixel_ray(view_projection, px, py, width, height), drag.plane_point, drag.plane_normal, hit))

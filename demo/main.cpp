@@ -3,7 +3,8 @@
 //   lrc-demo [ASSET.lrc] [--scene NAME|ASSET.lrc] [--samples DIR] [--validate] [--linear] [--iterations K]
 //            [--clip NAME] [--skinning both|lrc|lbs|dqs]
 //   lrc-demo --headless --frames N --size WxH --out DIR [--scene NAME|ASSET.lrc] [--dt S] [--validate]
-//            [--iterations K] [--clip NAME] [--skinning both|lrc|lbs|dqs] [--drag HANDLE --to X,Y [--grab pivot|vertex]]
+//            [--iterations K] [--clip NAME] [--skinning both|lrc|lbs|dqs] [--drag HANDLE --to X,Y [--grab
+//            pivot|vertex]]
 //
 // Every frame: Scene::animate() fills one lrc::HandleTransform per handle, then
 // lrc::PoseJob writes positions + normals of every render vertex straight into the
@@ -55,11 +56,11 @@ struct Options {
   std::string scene = "creature";  // sample name or path to an .lrc
   std::string samples = LRC_SAMPLES_DIR;
   uint32_t iterations = lrc::kRecommendedIterations;  // PoseJob::iterations (0: one-shot)
-  std::string drag_handle;                             // headless scripted drag: "roi/handle"
-  glm::vec2 drag_to = glm::vec2(0);                    // ... to this pixel
+  std::string drag_handle;                            // headless scripted drag: "roi/handle"
+  glm::vec2 drag_to = glm::vec2(0);                   // ... to this pixel
   bool drag_to_given = false;
-  bool drag_vertex = false;                            // --grab vertex: press on a handle vertex, not the pivot
-  SceneOptions scene_options;                          // --clip, --skinning (skinned assets)
+  bool drag_vertex = false;    // --grab vertex: press on a handle vertex, not the pivot
+  SceneOptions scene_options;  // --clip, --skinning (skinned assets)
 };
 
 // A press picks the handle nearest to the cursor within this many (framebuffer) pixels.
@@ -67,30 +68,33 @@ constexpr float kPickPixels = 40.0f;
 
 // To stdout for --help (exit 0), to stderr after a usage error (exit 2).
 void usage(std::FILE* to) {
-  std::fprintf(to,
-               "usage: lrc-demo [ASSET.lrc] [--scene NAME|ASSET.lrc] [--samples DIR] [--validate] [--linear]\n"
-               "                [--iterations K] [--clip NAME] [--skinning both|lrc|lbs|dqs] [--source CHAR.glb]\n"
-               "       lrc-demo --headless --frames N --size WxH --out DIR [--scene NAME|ASSET.lrc] [--dt S]\n"
-               "                [--validate] [--wireframe] [--linear] [--iterations K] [--clip NAME]\n"
-               "                [--skinning both|lrc|lbs|dqs] [--source CHAR.glb] [--drag HANDLE --to X,Y [--grab pivot|vertex]]\n"
-               "       lrc-demo --help | --version\n"
-               "scenes: creature, cactus, figure, arm (skinned; baked into %s), morph (lrc-morph in-betweens in\n"
-               "        %s/morph), or any ASSET.lrc, e.g. a skinned glTF baked with lrc-bake CHAR.glb --rig skin\n"
-               "--iterations K  as-rigid-as-possible refinement iterations per frame (default %u, 0 = one-shot)\n"
-               "--clip NAME     skinned asset: play this baked clip (default: its first; looped), through the\n"
-               "                runtime's sampler, forward kinematics and handle transforms from joints;\n"
-               "                none: bend and twist the joints procedurally (also without clips)\n"
-               "--skinning V    skinned asset: both (default: lrc, and linear blend skinning of the same pose\n"
-               "                beside it), lrc, lbs or dqs (one of them alone, in the same place; dqs: dual\n"
-               "                quaternion skinning, lrc::skin_dual_quaternion)\n"
-               "--source F      the glTF the asset was baked from: draw its material's base colour (texture\n"
-               "                with the asset's UVs, baseColorFactor), as an engine loads materials itself\n"
-               "--drag HANDLE --to X,Y  headless: after frame 0, press on the handle's pivot (--grab vertex:\n"
-               "                on its vertex nearest the middle of the handle on screen) and drag it to pixel X,Y\n"
-               "                (reached at frame N/2, then held) as a position-only handle\n"
-               "keys: left-drag a handle (position only), drag elsewhere/right-drag orbit, wheel zoom,\n"
-               "      1-9/N scene, I refinement on/off, B blend, W wireframe, Space pause, R release handles, Esc quit\n",
-               LRC_SAMPLES_DIR, LRC_SAMPLES_DIR, unsigned(lrc::kRecommendedIterations));
+  std::fprintf(
+      to,
+      "usage: lrc-demo [ASSET.lrc] [--scene NAME|ASSET.lrc] [--samples DIR] [--validate] [--linear]\n"
+      "                [--iterations K] [--clip NAME] [--skinning both|lrc|lbs|dqs] [--source CHAR.glb]\n"
+      "       lrc-demo --headless --frames N --size WxH --out DIR [--scene NAME|ASSET.lrc] [--dt S]\n"
+      "                [--validate] [--wireframe] [--linear] [--iterations K] [--clip NAME]\n"
+      "                [--skinning both|lrc|lbs|dqs] [--source CHAR.glb] [--drag HANDLE --to X,Y [--grab "
+      "pivot|vertex]]\n"
+      "       lrc-demo --help | --version\n"
+      "scenes: creature, cactus, figure, arm (skinned; baked into %s), morph (lrc-morph in-betweens in\n"
+      "        %s/morph), or any ASSET.lrc, e.g. a skinned glTF baked with lrc-bake CHAR.glb --rig skin\n"
+      "--iterations K  as-rigid-as-possible refinement iterations per frame (default %u, 0 = one-shot)\n"
+      "--clip NAME     skinned asset: play this baked clip (default: its first; looped), through the\n"
+      "                runtime's sampler, forward kinematics and handle transforms from joints;\n"
+      "                none: bend and twist the joints procedurally (also without clips)\n"
+      "--skinning V    skinned asset: both (default: lrc, and linear blend skinning of the same pose\n"
+      "                beside it), lrc, lbs or dqs (one of them alone, in the same place; dqs: dual\n"
+      "                quaternion skinning, lrc::skin_dual_quaternion)\n"
+      "--source F      the glTF the asset was baked from: draw its material's base colour (texture\n"
+      "                with the asset's UVs, baseColorFactor), as an engine loads materials itself\n"
+      "--drag HANDLE --to X,Y  headless: after frame 0, press on the handle's pivot (--grab vertex:\n"
+      "                on its vertex nearest the middle of the handle on screen) and drag it to pixel X,Y\n"
+      "                (reached at frame N/2, then held) as a position-only handle\n"
+      "keys: left-drag a handle (position only), drag elsewhere/right-drag orbit, wheel zoom,\n"
+      "      1-9/N scene, I refinement on/off, B blend, W wireframe, Space pause, R release handles, Esc "
+      "quit\n",
+      LRC_SAMPLES_DIR, LRC_SAMPLES_DIR, unsigned(lrc::kRecommendedIterations));
 }
 
 bool ends_with(const std::string& s, const char* suffix) {
@@ -115,11 +119,16 @@ Parsed parse_options(int argc, char** argv, Options& o) {
       return argv[++i];
     };
     const char* v = nullptr;
-    if (a == "--headless") o.headless = true;
-    else if (a == "--validate") o.validate = true;
-    else if (a == "--wireframe") o.wireframe = true;
-    else if (a == "--linear") o.linear = true;
-    else if (a == "--inject-validation-error") o.inject_validation_error = true;
+    if (a == "--headless")
+      o.headless = true;
+    else if (a == "--validate")
+      o.validate = true;
+    else if (a == "--wireframe")
+      o.wireframe = true;
+    else if (a == "--linear")
+      o.linear = true;
+    else if (a == "--inject-validation-error")
+      o.inject_validation_error = true;
     else if (a == "--frames") {
       if (!(v = next("a count"))) return Parsed::usage_error;
       o.frames = std::atoi(v);
@@ -151,7 +160,8 @@ Parsed parse_options(int argc, char** argv, Options& o) {
       char* end = nullptr;
       const long k = std::strtol(v, &end, 10);
       if (end == v || *end || k < 0 || k > long(lrc::kMaxIterations)) {
-        std::fprintf(stderr, "lrc-demo: bad --iterations %s (want 0..%u)\n", v, unsigned(lrc::kMaxIterations));
+        std::fprintf(stderr, "lrc-demo: bad --iterations %s (want 0..%u)\n", v,
+                     unsigned(lrc::kMaxIterations));
         return Parsed::usage_error;
       }
       o.iterations = uint32_t(k);
@@ -164,10 +174,14 @@ Parsed parse_options(int argc, char** argv, Options& o) {
     } else if (a == "--skinning") {
       if (!(v = next("both, lrc, lbs or dqs"))) return Parsed::usage_error;
       const std::string view = v;
-      if (view == "both") o.scene_options.skin_view = SkinView::both;
-      else if (view == "lrc") o.scene_options.skin_view = SkinView::lrc;
-      else if (view == "lbs") o.scene_options.skin_view = SkinView::lbs;
-      else if (view == "dqs") o.scene_options.skin_view = SkinView::dqs;
+      if (view == "both")
+        o.scene_options.skin_view = SkinView::both;
+      else if (view == "lrc")
+        o.scene_options.skin_view = SkinView::lrc;
+      else if (view == "lbs")
+        o.scene_options.skin_view = SkinView::lbs;
+      else if (view == "dqs")
+        o.scene_options.skin_view = SkinView::dqs;
       else {
         std::fprintf(stderr, "lrc-demo: bad --skinning %s (want both, lrc, lbs or dqs)\n", v);
         return Parsed::usage_error;
@@ -210,7 +224,8 @@ Parsed parse_options(int argc, char** argv, Options& o) {
     return Parsed::usage_error;
   }
   if (!o.drag_handle.empty() && (!o.headless || o.frames < 2)) {
-    std::fprintf(stderr, "lrc-demo: --drag is a headless script: it needs --headless and --frames 2 or more\n");
+    std::fprintf(stderr,
+                 "lrc-demo: --drag is a headless script: it needs --headless and --frames 2 or more\n");
     return Parsed::usage_error;
   }
   return Parsed::run;
@@ -222,7 +237,8 @@ struct SceneEntry {
 
 SceneEntry resolve_scene(const Options& o, const std::string& scene) {
   if (ends_with(scene, ".lrc")) {
-    std::string base = scene.substr(scene.find_last_of('/') == std::string::npos ? 0 : scene.find_last_of('/') + 1);
+    std::string base =
+        scene.substr(scene.find_last_of('/') == std::string::npos ? 0 : scene.find_last_of('/') + 1);
     return {base.substr(0, base.size() - 4), scene};
   }
   if (scene == kMorphScene) return {scene, o.samples + "/morph"};  // a folder of in-between OBJs
@@ -254,7 +270,8 @@ void set_clear_color(Renderer& renderer) {
 int finish_validation(const VulkanContext& ctx, const ValidationStats& stats) {
   if (!ctx.validation) return 0;
   if (stats.warnings || stats.errors) {
-    std::fprintf(stderr, "lrc-demo: validation reported %d warning(s) and %d error(s)\n", stats.warnings, stats.errors);
+    std::fprintf(stderr, "lrc-demo: validation reported %d warning(s) and %d error(s)\n", stats.warnings,
+                 stats.errors);
     return 3;
   }
   std::printf("lrc-demo: validation clean (0 warnings, 0 errors)\n");
@@ -268,7 +285,8 @@ void make_invalid_vulkan_call(const VulkanContext& ctx) {
   VkBufferCreateInfo bad = {VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
   bad.usage = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT;
   VkBuffer buffer = VK_NULL_HANDLE;
-  if (vkCreateBuffer(ctx.device, &bad, nullptr, &buffer) == VK_SUCCESS && buffer) vkDestroyBuffer(ctx.device, buffer, nullptr);
+  if (vkCreateBuffer(ctx.device, &bad, nullptr, &buffer) == VK_SUCCESS && buffer)
+    vkDestroyBuffer(ctx.device, buffer, nullptr);
 }
 
 // The scripted drag's outcome, for the frame checker (lrc_check_frames --drag):
@@ -276,14 +294,15 @@ void make_invalid_vulkan_call(const VulkanContext& ctx) {
 // posed handle centroid project, how far t left the drag plane, and how rigidly
 // the PoseJob output carried the handle about the target (max over its vertices
 // of | |x - (p + t)| - |x_rest - p| |); lengths relative to the framing radius.
-bool write_drag_report(const std::string& path, const Scene& scene, const Drag& drag, glm::vec2 press, glm::vec2 target,
-                       const glm::mat4& vp, float width, float height, float radius) {
+bool write_drag_report(const std::string& path, const Scene& scene, const Drag& drag, glm::vec2 press,
+                       glm::vec2 target, const glm::mat4& vp, float width, float height, float radius) {
   const HandleState& h = scene.handles[size_t(drag.handle)];
   const glm::vec3 goal = h.pivot + h.drag_translation;
   float rigid = 0.0f;
   glm::vec3 centroid(0);
   for (size_t k = 0; k < h.posed_vertices.size(); ++k) {
-    rigid = std::max(rigid, std::fabs(glm::length(h.posed_vertices[k] - goal) - glm::length(h.rest_vertices[k] - h.pivot)));
+    rigid = std::max(rigid, std::fabs(glm::length(h.posed_vertices[k] - goal) -
+                                      glm::length(h.rest_vertices[k] - h.pivot)));
     centroid += h.posed_vertices[k] / float(h.posed_vertices.size());
   }
   const glm::vec3 pivot_px = camera_project(vp, goal, width, height);
@@ -294,22 +313,27 @@ bool write_drag_report(const std::string& path, const Scene& scene, const Drag& 
   const float depth = glm::dot(grabbed - drag.plane_point, drag.plane_normal);
   lrc::tools::AtomicFile file(path);
   if (FILE* f = file.file()) {
-    std::fprintf(f, "handle %s\npress %.2f %.2f\ntarget %.2f %.2f\npivot %.2f %.2f\ndepth %.3g\nrigid %.3g\n", h.name.c_str(),
-                 double(press.x), double(press.y), double(target.x), double(target.y), double(pivot_px.x), double(pivot_px.y),
-                 double(depth / radius), double(rigid / radius));
-    if (drag.vertex >= 0) std::fprintf(f, "grab vertex %d\n", drag.vertex);
-    else std::fprintf(f, "grab pivot\n");
+    std::fprintf(f, "handle %s\npress %.2f %.2f\ntarget %.2f %.2f\npivot %.2f %.2f\ndepth %.3g\nrigid %.3g\n",
+                 h.name.c_str(), double(press.x), double(press.y), double(target.x), double(target.y),
+                 double(pivot_px.x), double(pivot_px.y), double(depth / radius), double(rigid / radius));
+    if (drag.vertex >= 0)
+      std::fprintf(f, "grab vertex %d\n", drag.vertex);
+    else
+      std::fprintf(f, "grab pivot\n");
     std::fprintf(f, "grabbed %.2f %.2f\n", double(grabbed_px.x), double(grabbed_px.y));
-    std::fprintf(f, "rest_centroid %.2f %.2f\ncentroid %.2f %.2f\n", double(rest_px.x), double(rest_px.y), double(centroid_px.x),
-                 double(centroid_px.y));
+    std::fprintf(f, "rest_centroid %.2f %.2f\ncentroid %.2f %.2f\n", double(rest_px.x), double(rest_px.y),
+                 double(centroid_px.x), double(centroid_px.y));
   }
   const std::string problem = file.file() ? file.commit() : file.error();
   if (!problem.empty()) std::fprintf(stderr, "lrc-demo: %s\n", problem.c_str());
-  std::printf("lrc-demo: dragged %s by its %s from (%.1f, %.1f) to (%.1f, %.1f): the %s is at (%.1f, %.1f), the pivot at "
-              "(%.1f, %.1f), the centroid at (%.1f, %.1f)\n",
-              h.name.c_str(), drag.vertex >= 0 ? "vertex" : "pivot", double(press.x), double(press.y), double(target.x),
-              double(target.y), drag.vertex >= 0 ? "vertex" : "pivot", double(grabbed_px.x), double(grabbed_px.y),
-              double(pivot_px.x), double(pivot_px.y), double(centroid_px.x), double(centroid_px.y));
+  std::printf(
+      "lrc-demo: dragged %s by its %s from (%.1f, %.1f) to (%.1f, %.1f): the %s is at (%.1f, %.1f), the "
+      "pivot at "
+      "(%.1f, %.1f), the centroid at (%.1f, %.1f)\n",
+      h.name.c_str(), drag.vertex >= 0 ? "vertex" : "pivot", double(press.x), double(press.y),
+      double(target.x), double(target.y), drag.vertex >= 0 ? "vertex" : "pivot", double(grabbed_px.x),
+      double(grabbed_px.y), double(pivot_px.x), double(pivot_px.y), double(centroid_px.x),
+      double(centroid_px.y));
   return problem.empty();
 }
 
@@ -320,7 +344,8 @@ int run_headless(const Options& o) {
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
   if (!std::filesystem::is_directory(o.out)) {
-    std::fprintf(stderr, "lrc-demo: cannot create output folder %s: %s\n", o.out.c_str(), ec.message().c_str());
+    std::fprintf(stderr, "lrc-demo: cannot create output folder %s: %s\n", o.out.c_str(),
+                 ec.message().c_str());
     return 1;
   }
   SceneEntry entry = resolve_scene(o, o.scene);
@@ -341,8 +366,8 @@ int run_headless(const Options& o) {
       names += (names.empty() ? "" : ", ") + scene.handles[i].name;
     }
     if (drag_handle < 0) {
-      std::fprintf(stderr, "lrc-demo: --drag %s: scene %s has no such handle (it has: %s)\n", o.drag_handle.c_str(),
-                   entry.name.c_str(), names.empty() ? "none" : names.c_str());
+      std::fprintf(stderr, "lrc-demo: --drag %s: scene %s has no such handle (it has: %s)\n",
+                   o.drag_handle.c_str(), entry.name.c_str(), names.empty() ? "none" : names.c_str());
       return 1;
     }
   }
@@ -356,14 +381,16 @@ int run_headless(const Options& o) {
     destroy_context(ctx);
     return 2;
   }
-  std::printf("lrc-demo: headless on %s, scene %s (%s)\n", ctx.properties.deviceName, entry.name.c_str(), entry.path.c_str());
+  std::printf("lrc-demo: headless on %s, scene %s (%s)\n", ctx.properties.deviceName, entry.name.c_str(),
+              entry.path.c_str());
   if (o.inject_validation_error) make_invalid_vulkan_call(ctx);
 
   Renderer renderer;
   const VkFormat color_format = VK_FORMAT_R8G8B8A8_SRGB;  // PNG bytes are sRGB-encoded
   create_renderer(ctx, renderer, color_format, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
   set_clear_color(renderer);
-  if (o.wireframe && !renderer.wireframe) std::fprintf(stderr, "lrc-demo: fillModeNonSolid unsupported, no wireframe\n");
+  if (o.wireframe && !renderer.wireframe)
+    std::fprintf(stderr, "lrc-demo: fillModeNonSolid unsupported, no wireframe\n");
 
   uint32_t render_count = scene.vertex_count();
   MeshBuffers mesh;
@@ -371,7 +398,8 @@ int run_headless(const Options& o) {
   if (const BaseColor& m = scene.material; m.width)
     create_texture(ctx, renderer, mesh.texture, m.rgba.data(), m.width, m.height, m.repeat_u, m.repeat_v);
   MeshBuffers ground;
-  create_ground(ctx, ground, scene.centre.x, scene.centre.z, scene.radius, scene.floor_y, scene.footprint.x, scene.footprint.y);
+  create_ground(ctx, ground, scene.centre.x, scene.centre.z, scene.radius, scene.floor_y, scene.footprint.x,
+                scene.footprint.y);
 
   VkExtent2D extent = {o.width, o.height};
   struct Target {
@@ -384,11 +412,13 @@ int run_headless(const Options& o) {
   } targets[kFramesInFlight];
   for (Target& t : targets) {
     create_image(ctx, t.color, extent.width, extent.height, color_format,
-                 VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, VK_IMAGE_ASPECT_COLOR_BIT);
-    create_image(ctx, t.depth, extent.width, extent.height, renderer.depth_format, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
-                 VK_IMAGE_ASPECT_DEPTH_BIT);
+                 VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                 VK_IMAGE_ASPECT_COLOR_BIT);
+    create_image(ctx, t.depth, extent.width, extent.height, renderer.depth_format,
+                 VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
     t.framebuffer = create_framebuffer(ctx, renderer, t.color.view, t.depth.view, extent);
-    create_buffer(ctx, t.readback, VkDeviceSize(extent.width) * extent.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+    create_buffer(ctx, t.readback, VkDeviceSize(extent.width) * extent.height * 4,
+                  VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
     VkCommandBufferAllocateInfo alloc = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
     alloc.commandPool = ctx.command_pool;
     alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
@@ -412,7 +442,8 @@ int run_headless(const Options& o) {
     lrc::tools::AtomicFile handles_file(o.out + "/handles.txt");
     if (FILE* f = handles_file.file()) {
       for (const HandleState& h : scene.handles) {
-        glm::vec3 p = camera_project(constants.view_projection, h.rest_centroid, float(extent.width), float(extent.height));
+        glm::vec3 p = camera_project(constants.view_projection, h.rest_centroid, float(extent.width),
+                                     float(extent.height));
         std::fprintf(f, "%s %.1f %.1f\n", h.name.c_str(), p.x, p.y);
       }
     }
@@ -429,7 +460,8 @@ int run_headless(const Options& o) {
     VK_CHECK(vkResetFences(ctx.device, 1, &t.fence));
     char name[64];
     std::snprintf(name, sizeof name, "/frame_%04d.png", t.pending_frame);
-    if (!write_png_rgb((o.out + name).c_str(), extent.width, extent.height, static_cast<const uint8_t*>(t.readback.data)))
+    if (!write_png_rgb((o.out + name).c_str(), extent.width, extent.height,
+                       static_cast<const uint8_t*>(t.readback.data)))
       failures++;
     t.pending_frame = -1;
   };
@@ -458,10 +490,12 @@ int run_headless(const Options& o) {
         }
       }
       drag_press = glm::vec2(p.x, p.y);
-      if (!start_drag(scene, drag, constants.view_projection, view_direction, view_w, view_h, p.x, p.y, kPickPixels) ||
+      if (!start_drag(scene, drag, constants.view_projection, view_direction, view_w, view_h, p.x, p.y,
+                      kPickPixels) ||
           drag.handle != drag_handle) {
-        std::fprintf(stderr, "lrc-demo: --drag %s: a press on its pivot at (%.1f, %.1f) picks %s\n", o.drag_handle.c_str(),
-                     double(p.x), double(p.y), drag.handle < 0 ? "no handle" : scene.handles[size_t(drag.handle)].name.c_str());
+        std::fprintf(stderr, "lrc-demo: --drag %s: a press on its pivot at (%.1f, %.1f) picks %s\n",
+                     o.drag_handle.c_str(), double(p.x), double(p.y),
+                     drag.handle < 0 ? "no handle" : scene.handles[size_t(drag.handle)].name.c_str());
         failures++;
         drag_handle = -1;
         end_drag(drag);
@@ -469,7 +503,8 @@ int run_headless(const Options& o) {
     }
     if (drag_handle >= 0 && frame >= 1) {
       const int reach = std::max(1, o.frames / 2);
-      const glm::vec2 cursor = drag_press + (o.drag_to - drag_press) * (float(std::min(frame, reach)) / float(reach));
+      const glm::vec2 cursor =
+          drag_press + (o.drag_to - drag_press) * (float(std::min(frame, reach)) / float(reach));
       move_drag(scene, drag, constants.view_projection, view_w, view_h, cursor.x, cursor.y);
     }
 
@@ -489,7 +524,8 @@ int run_headless(const Options& o) {
     VkBufferImageCopy region = {};
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     region.imageExtent = {extent.width, extent.height, 1};
-    vkCmdCopyImageToBuffer(t.cmd, t.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.readback.buffer, 1, &region);
+    vkCmdCopyImageToBuffer(t.cmd, t.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.readback.buffer, 1,
+                           &region);
     VkBufferMemoryBarrier to_host = {VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER};
     to_host.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
     to_host.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
@@ -497,7 +533,8 @@ int run_headless(const Options& o) {
     to_host.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
     to_host.buffer = t.readback.buffer;
     to_host.size = VK_WHOLE_SIZE;
-    vkCmdPipelineBarrier(t.cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 0, nullptr, 1, &to_host, 0, nullptr);
+    vkCmdPipelineBarrier(t.cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 0, nullptr, 1,
+                         &to_host, 0, nullptr);
     VK_CHECK(vkEndCommandBuffer(t.cmd));
 
     VkSubmitInfo submit = {VK_STRUCTURE_TYPE_SUBMIT_INFO};
@@ -510,11 +547,13 @@ int run_headless(const Options& o) {
     Target& t = targets[(o.frames + k) % kFramesInFlight];
     if (t.pending_frame >= 0) write_frame(t);
   }
-  std::printf("lrc-demo: wrote %d frames to %s (%u render vertices, %u triangles, %u handles, mean solve %.3f ms, %s)\n",
-              o.frames, o.out.c_str(), render_count, scene.index_count() / 3, unsigned(scene.handles.size()),
-              solve_total / o.frames, scene.state_label().c_str());
-  if (drag_handle >= 0 && !write_drag_report(o.out + "/drag.txt", scene, drag, drag_press, o.drag_to, constants.view_projection,
-                                             view_w, view_h, scene.radius))
+  std::printf(
+      "lrc-demo: wrote %d frames to %s (%u render vertices, %u triangles, %u handles, mean solve %.3f ms, "
+      "%s)\n",
+      o.frames, o.out.c_str(), render_count, scene.index_count() / 3, unsigned(scene.handles.size()),
+      solve_total / o.frames, scene.state_label().c_str());
+  if (drag_handle >= 0 && !write_drag_report(o.out + "/drag.txt", scene, drag, drag_press, o.drag_to,
+                                             constants.view_projection, view_w, view_h, scene.radius))
     failures++;
 
   VK_CHECK(vkDeviceWaitIdle(ctx.device));
@@ -542,8 +581,8 @@ struct Input {
   bool resized = false;
   double mouse_x = 0, mouse_y = 0;
   bool orbiting = false;
-  Drag drag;               // the handle being dragged (drag.handle = -1: none)
-  int key_scene = -1;      // requested scene index
+  Drag drag;           // the handle being dragged (drag.handle = -1: none)
+  int key_scene = -1;  // requested scene index
   bool next_scene = false, toggle_wire = false, toggle_pause = false, toggle_blend = false, reset = false;
   bool toggle_refine = false;
   // The smoke test's scripted mouse (FrameHooks): press on handle 0's pivot, move, release.
@@ -553,7 +592,9 @@ struct Input {
   bool pressed = false, released = false;
 };
 
-void on_framebuffer_size(GLFWwindow* window, int, int) { static_cast<Input*>(glfwGetWindowUserPointer(window))->resized = true; }
+void on_framebuffer_size(GLFWwindow* window, int, int) {
+  static_cast<Input*>(glfwGetWindowUserPointer(window))->resized = true;
+}
 
 void on_key(GLFWwindow* window, int key, int, int action, int) {
   if (action != GLFW_PRESS) return;
@@ -580,7 +621,9 @@ void on_mouse_button(GLFWwindow* window, int button, int action, int) {
   }
 }
 
-void on_scroll(GLFWwindow* window, double, double dy) { static_cast<Input*>(glfwGetWindowUserPointer(window))->scroll += float(dy); }
+void on_scroll(GLFWwindow* window, double, double dy) {
+  static_cast<Input*>(glfwGetWindowUserPointer(window))->scroll += float(dy);
+}
 
 // What the windowed loop calls back; empty for an interactive run.
 struct FrameHooks {
@@ -629,13 +672,15 @@ int run_windowed(const Options& o) {
     if (o.scene == kMorphScene) current = int(entries.size()) - 1;
   }
   if (entries.empty()) {
-    std::fprintf(stderr, "lrc-demo: no scenes: pass an ASSET.lrc or build the samples into %s\n", o.samples.c_str());
+    std::fprintf(stderr, "lrc-demo: no scenes: pass an ASSET.lrc or build the samples into %s\n",
+                 o.samples.c_str());
     return 1;
   }
   if (current < 0) current = 0;
 
   if (!glfwInit()) {
-    std::fprintf(stderr, "lrc-demo: Vulkan initialisation failed: glfwInit failed (no display? try --headless)\n");
+    std::fprintf(stderr,
+                 "lrc-demo: Vulkan initialisation failed: glfwInit failed (no display? try --headless)\n");
     return 2;
   }
   if (!glfwVulkanSupported()) {
@@ -727,11 +772,12 @@ int run_windowed(const Options& o) {
     if (o.linear) scene->set_blend(lrc::Blend::linear);
     scene->set_iterations(o.iterations);
     end_drag(input.drag);
-    create_mesh_buffers(ctx, mesh, scene->indices(), scene->index_count(), scene->surface.data(), scene->vertex_count());
+    create_mesh_buffers(ctx, mesh, scene->indices(), scene->index_count(), scene->surface.data(),
+                        scene->vertex_count());
     if (const BaseColor& m = scene->material; m.width)
       create_texture(ctx, renderer, mesh.texture, m.rgba.data(), m.width, m.height, m.repeat_u, m.repeat_v);
-    create_ground(ctx, ground, scene->centre.x, scene->centre.z, scene->radius, scene->floor_y, scene->footprint.x,
-                  scene->footprint.y);
+    create_ground(ctx, ground, scene->centre.x, scene->centre.z, scene->radius, scene->floor_y,
+                  scene->footprint.x, scene->footprint.y);
     camera = Camera{};
     camera.aspect = float(swapchain.extent.width) / float(std::max(1u, swapchain.extent.height));
     camera.yaw = scene->camera_yaw;
@@ -805,12 +851,14 @@ int run_windowed(const Options& o) {
         input.orbiting = true;  // left drag on empty space orbits too
       input.pressed = false;
     }
-    if (input.released && input.script_cursor && input.drag.handle >= 0) {  // the smoke test's drag: report it
+    if (input.released && input.script_cursor &&
+        input.drag.handle >= 0) {  // the smoke test's drag: report it
       const HandleState& h = scene->handles[size_t(input.drag.handle)];
       const glm::vec3 p = camera_project(vp, handle_pivot(h), fw, fh);
       const bool landed = std::hypot(p.x - px, p.y - py) <= 1.0f;
-      std::printf("lrc-demo: windowed drag of %s %s: its pivot at (%.1f, %.1f), the cursor at (%.1f, %.1f)\n", h.name.c_str(),
-                  landed ? "landed" : "failed", double(p.x), double(p.y), double(px), double(py));
+      std::printf("lrc-demo: windowed drag of %s %s: its pivot at (%.1f, %.1f), the cursor at (%.1f, %.1f)\n",
+                  h.name.c_str(), landed ? "landed" : "failed", double(p.x), double(p.y), double(px),
+                  double(py));
     }
     if (input.released) {
       input.script_cursor = false;
@@ -843,7 +891,8 @@ int run_windowed(const Options& o) {
     int slot = int(frame_index % kFramesInFlight);
     VK_CHECK(vkWaitForFences(ctx.device, 1, &fences[slot], VK_TRUE, UINT64_MAX));
     uint32_t image_index = 0;
-    VkResult acquire = vkAcquireNextImageKHR(ctx.device, swapchain.swapchain, UINT64_MAX, acquired[slot], VK_NULL_HANDLE, &image_index);
+    VkResult acquire = vkAcquireNextImageKHR(ctx.device, swapchain.swapchain, UINT64_MAX, acquired[slot],
+                                             VK_NULL_HANDLE, &image_index);
     if (acquire == VK_ERROR_OUT_OF_DATE_KHR) {
       input.resized = true;
       continue;
@@ -854,7 +903,8 @@ int run_windowed(const Options& o) {
     // The engine part: handle transforms -> PoseJob -> this frame's vertex buffer.
     scene->animate(float(anim_time));
     std::string pose_error;
-    if (!scene->pose(static_cast<gpu::DrawVertex*>(mesh.vertices[slot].data), scene->vertex_count(), pose_error))
+    if (!scene->pose(static_cast<gpu::DrawVertex*>(mesh.vertices[slot].data), scene->vertex_count(),
+                     pose_error))
       std::fprintf(stderr, "lrc-demo: %s\n", pose_error.c_str());
     solve_accum += scene->frame_ms;
     solve_frames++;
@@ -865,8 +915,8 @@ int run_windowed(const Options& o) {
     VkCommandBufferBeginInfo begin = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
-    record_mesh_pass(cmd, renderer, swapchain.framebuffers[image_index], swapchain.extent, mesh, &ground, slot, constants,
-                     wireframe);
+    record_mesh_pass(cmd, renderer, swapchain.framebuffers[image_index], swapchain.extent, mesh, &ground,
+                     slot, constants, wireframe);
     VK_CHECK(vkEndCommandBuffer(cmd));
 
     VkPipelineStageFlags wait_stage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
@@ -886,8 +936,10 @@ int run_windowed(const Options& o) {
     present.pSwapchains = &swapchain.swapchain;
     present.pImageIndices = &image_index;
     VkResult presented = vkQueuePresentKHR(ctx.queue, &present);
-    if (presented == VK_ERROR_OUT_OF_DATE_KHR || presented == VK_SUBOPTIMAL_KHR) input.resized = true;
-    else if (presented != VK_SUCCESS) VK_CHECK(presented);
+    if (presented == VK_ERROR_OUT_OF_DATE_KHR || presented == VK_SUBOPTIMAL_KHR)
+      input.resized = true;
+    else if (presented != VK_SUCCESS)
+      VK_CHECK(presented);
     frame_index++;
     if (hooks.after_frame) hooks.after_frame(frame_index);
 
@@ -896,10 +948,10 @@ int run_windowed(const Options& o) {
       std::snprintf(title, sizeof title,
                     "lrc-demo | %s [%d/%zu] | %u verts, %u tris, %u handles | %s %.3f ms | %s%s%s | "
                     "1-5/N scenes, drag handles, I refine, W wire, B blend, Space pause, R release",
-                    scene->name.c_str(), current + 1, entries.size(), scene->vertex_count(), scene->index_count() / 3,
-                    unsigned(scene->handles.size()), scene->timing_label(), solve_frames ? solve_accum / solve_frames : 0.0,
-                    scene->state_label().c_str(), wireframe ? " | wire" : "",
-                    paused ? " | paused" : "");
+                    scene->name.c_str(), current + 1, entries.size(), scene->vertex_count(),
+                    scene->index_count() / 3, unsigned(scene->handles.size()), scene->timing_label(),
+                    solve_frames ? solve_accum / solve_frames : 0.0, scene->state_label().c_str(),
+                    wireframe ? " | wire" : "", paused ? " | paused" : "");
       glfwSetWindowTitle(window, title);
       title_time = now;
       solve_accum = 0.0;

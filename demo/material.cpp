@@ -45,7 +45,8 @@ std::string image_uri(std::string_view bytes, bool binary, size_t index) {
     text = bytes.substr(20, length);
   }
   const nlohmann::json doc = nlohmann::json::parse(text.begin(), text.end(), nullptr, false);
-  if (!doc.is_object() || !doc.contains("images") || !doc["images"].is_array() || index >= doc["images"].size())
+  if (!doc.is_object() || !doc.contains("images") || !doc["images"].is_array() ||
+      index >= doc["images"].size())
     return std::string();
   const nlohmann::json& image = doc["images"][index];
   if (!image.is_object() || !image.contains("uri") || !image["uri"].is_string()) return std::string();
@@ -64,11 +65,16 @@ bool decode_base64(std::string_view in, std::vector<unsigned char>& out) {
   for (size_t i = 0; i < end; ++i) {
     const char c = in[i];
     int v = -1;
-    if (c >= 'A' && c <= 'Z') v = c - 'A';
-    else if (c >= 'a' && c <= 'z') v = c - 'a' + 26;
-    else if (c >= '0' && c <= '9') v = c - '0' + 52;
-    else if (c == '+') v = 62;
-    else if (c == '/') v = 63;
+    if (c >= 'A' && c <= 'Z')
+      v = c - 'A';
+    else if (c >= 'a' && c <= 'z')
+      v = c - 'a' + 26;
+    else if (c >= '0' && c <= '9')
+      v = c - '0' + 52;
+    else if (c == '+')
+      v = 62;
+    else if (c == '/')
+      v = 63;
     if (v < 0) return false;
     bits = (bits << 6) | uint32_t(v);
     if (++count == 4) {
@@ -86,19 +92,22 @@ bool decode_base64(std::string_view in, std::vector<unsigned char>& out) {
 
 // The encoded bytes of image `index`: its bufferView (bounds-checked) or its data:
 // URI. An external image file is never read. Empty with `why` set when refused.
-std::vector<unsigned char> encoded_image(const tinygltf::Model& model, std::string_view bytes, bool binary, size_t index,
-                                         std::string& why) {
+std::vector<unsigned char> encoded_image(const tinygltf::Model& model, std::string_view bytes, bool binary,
+                                         size_t index, std::string& why) {
   const tinygltf::Image& image = model.images[index];
   if (image.bufferView >= 0) {
     const std::string view_name = "its bufferView " + std::to_string(image.bufferView);
-    if (size_t(image.bufferView) >= model.bufferViews.size()) return why = view_name + " does not exist", std::vector<unsigned char>();
+    if (size_t(image.bufferView) >= model.bufferViews.size())
+      return why = view_name + " does not exist", std::vector<unsigned char>();
     const tinygltf::BufferView& view = model.bufferViews[size_t(image.bufferView)];
     if (view.buffer < 0 || size_t(view.buffer) >= model.buffers.size())
-      return why = view_name + "'s buffer " + std::to_string(view.buffer) + " does not exist", std::vector<unsigned char>();
+      return why = view_name + "'s buffer " + std::to_string(view.buffer) + " does not exist",
+             std::vector<unsigned char>();
     const std::vector<unsigned char>& data = model.buffers[size_t(view.buffer)].data;
     if (view.byteOffset > data.size() || view.byteLength > data.size() - view.byteOffset)
-      return why = view_name + " (offset " + std::to_string(view.byteOffset) + ", length " + std::to_string(view.byteLength) +
-                   ") overruns its buffer's " + std::to_string(data.size()) + " bytes",
+      return why = view_name + " (offset " + std::to_string(view.byteOffset) + ", length " +
+                   std::to_string(view.byteLength) + ") overruns its buffer's " +
+                   std::to_string(data.size()) + " bytes",
              std::vector<unsigned char>();
     return std::vector<unsigned char>(data.begin() + std::ptrdiff_t(view.byteOffset),
                                       data.begin() + std::ptrdiff_t(view.byteOffset + view.byteLength));
@@ -106,13 +115,16 @@ std::vector<unsigned char> encoded_image(const tinygltf::Model& model, std::stri
   const std::string uri = image_uri(bytes, binary, index);
   if (uri.empty()) return why = "it has neither a bufferView nor a URI", std::vector<unsigned char>();
   if (uri.rfind("data:", 0) != 0)
-    return why = "URI '" + shown(uri) + "' names an external file, which the demo never reads (embed the image in the GLB or as a data: URI)",
+    return why = "URI '" + shown(uri) +
+                 "' names an external file, which the demo never reads (embed the image in the GLB or as a "
+                 "data: URI)",
            std::vector<unsigned char>();
   const size_t comma = uri.find(',');
   if (comma == std::string::npos || comma < 12 || uri.compare(comma - 7, 7, ";base64") != 0)
     return why = "its data: URI is not base64", std::vector<unsigned char>();
   std::vector<unsigned char> out;
-  if (!decode_base64(std::string_view(uri).substr(comma + 1), out)) return why = "its data: URI is not valid base64", std::vector<unsigned char>();
+  if (!decode_base64(std::string_view(uri).substr(comma + 1), out))
+    return why = "its data: URI is not valid base64", std::vector<unsigned char>();
   return out;
 }
 
@@ -123,14 +135,18 @@ bool decode_image(const std::vector<unsigned char>& encoded, BaseColor& out, std
   static const unsigned char jpeg[3] = {0xff, 0xd8, 0xff};
   const bool is_png = encoded.size() >= 8 && std::memcmp(encoded.data(), png, 8) == 0;
   const bool is_jpeg = encoded.size() >= 3 && std::memcmp(encoded.data(), jpeg, 3) == 0;
-  if (!is_png && !is_jpeg) return why = "it is neither PNG nor JPEG (by its first bytes; only those are decoded)", false;
+  if (!is_png && !is_jpeg)
+    return why = "it is neither PNG nor JPEG (by its first bytes; only those are decoded)", false;
   if (encoded.size() > size_t(INT_MAX)) return why = "it is over 2 GB", false;
   int w = 0, h = 0, channels = 0;
   if (!stbi_info_from_memory(encoded.data(), int(encoded.size()), &w, &h, &channels))
-    return why = std::string("its ") + (is_png ? "PNG" : "JPEG") + " header cannot be read (" + stbi_failure_reason() + ")", false;
+    return why = std::string("its ") + (is_png ? "PNG" : "JPEG") + " header cannot be read (" +
+                 stbi_failure_reason() + ")",
+           false;
   if (w <= 0 || h <= 0 || uint32_t(w) > kMaxTextureSide || uint32_t(h) > kMaxTextureSide)
-    return why = "it is " + std::to_string(w) + "x" + std::to_string(h) + ", over the " + std::to_string(kMaxTextureSide) + "x" +
-                 std::to_string(kMaxTextureSide) + " texture limit: not decoded",
+    return why = "it is " + std::to_string(w) + "x" + std::to_string(h) + ", over the " +
+                 std::to_string(kMaxTextureSide) + "x" + std::to_string(kMaxTextureSide) +
+                 " texture limit: not decoded",
            false;
   int dw = 0, dh = 0;
   unsigned char* pixels = stbi_load_from_memory(encoded.data(), int(encoded.size()), &dw, &dh, &channels, 4);
@@ -152,8 +168,8 @@ bool decode_image(const std::vector<unsigned char>& encoded, BaseColor& out, std
 }
 
 // The base-colour texture of `material` into `out`, or a warning (drawn untextured).
-void load_texture(const tinygltf::Model& model, std::string_view bytes, bool binary, const tinygltf::Material& material,
-                  BaseColor& out) {
+void load_texture(const tinygltf::Model& model, std::string_view bytes, bool binary,
+                  const tinygltf::Material& material, BaseColor& out) {
   const tinygltf::TextureInfo& info = material.pbrMetallicRoughness.baseColorTexture;
   if (info.index < 0) {
     out.description += ", baseColorFactor only";
@@ -166,7 +182,8 @@ void load_texture(const tinygltf::Model& model, std::string_view bytes, bool bin
   }
   const tinygltf::Texture& texture = model.textures[size_t(info.index)];
   if (texture.source < 0 || size_t(texture.source) >= model.images.size()) {
-    out.warnings.push_back(what + " has no image (source " + std::to_string(texture.source) + "): drawn untextured");
+    out.warnings.push_back(what + " has no image (source " + std::to_string(texture.source) +
+                           "): drawn untextured");
     return;
   }
   const size_t image_index = size_t(texture.source);
@@ -195,8 +212,8 @@ void load_texture(const tinygltf::Model& model, std::string_view bytes, bool bin
   out.warnings.push_back(what + " " + image_name + ": " + why + ": drawn untextured");
 }
 
-bool load(std::string_view bytes, bool binary, const std::string& name, const std::string& base_dir, BaseColor& out,
-          std::string& error) {
+bool load(std::string_view bytes, bool binary, const std::string& name, const std::string& base_dir,
+          BaseColor& out, std::string& error) {
   out = BaseColor{};
   const std::string prefix = "--source " + name + ": ";
   tinygltf::Model model;
@@ -217,13 +234,15 @@ bool load(std::string_view bytes, bool binary, const std::string& name, const st
   const tinygltf::Mesh& mesh = model.meshes[0];
   for (const tinygltf::Primitive& p : mesh.primitives) {
     const auto position = p.attributes.find("POSITION");
-    if (position == p.attributes.end() || position->second < 0 || size_t(position->second) >= model.accessors.size()) {
+    if (position == p.attributes.end() || position->second < 0 ||
+        size_t(position->second) >= model.accessors.size()) {
       error = prefix + "a primitive of mesh 0 has no POSITION accessor";
       return false;
     }
     out.source_vertex_count += uint32_t(model.accessors[size_t(position->second)].count);
     if (p.material != mesh.primitives[0].material)
-      out.warnings.push_back("mesh 0's primitives use several materials: the demo draws primitive 0's on all of them");
+      out.warnings.push_back(
+          "mesh 0's primitives use several materials: the demo draws primitive 0's on all of them");
   }
   const int material_index = mesh.primitives[0].material;
   if (material_index < 0 || size_t(material_index) >= model.materials.size()) {
@@ -283,10 +302,12 @@ bool load_base_color(const std::string& path, BaseColor& out, std::string& error
 #else  // built without lrc::offline (LRC_BUILD_OFFLINE=OFF)
 
 namespace {
-const char* const kNoOffline = ": lrc-demo was built without lrc::offline (LRC_BUILD_OFFLINE=OFF), which reads glTF materials";
+const char* const kNoOffline =
+    ": lrc-demo was built without lrc::offline (LRC_BUILD_OFFLINE=OFF), which reads glTF materials";
 }
 
-bool load_base_color_from_memory(std::string_view, bool, const std::string& name, BaseColor& out, std::string& error) {
+bool load_base_color_from_memory(std::string_view, bool, const std::string& name, BaseColor& out,
+                                 std::string& error) {
   out = BaseColor{};
   error = "--source " + name + kNoOffline;
   return false;

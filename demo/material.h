@@ -21,14 +21,14 @@
 constexpr uint32_t kMaxTextureSide = 4096;
 
 struct BaseColor {
-  glm::vec4 factor = glm::vec4(1.0f);  // linear RGBA (glTF default: white)
-  uint32_t width = 0, height = 0;      // 0: no texture
-  std::vector<uint8_t> rgba;           // width * height RGBA8, sRGB-encoded, row 0 = v 0
-  int tex_coord = 0;                   // the UV set the texture uses (TEXCOORD_n)
+  glm::vec4 factor = glm::vec4(1.0f);     // linear RGBA (glTF default: white)
+  uint32_t width = 0, height = 0;         // 0: no texture
+  std::vector<uint8_t> rgba;              // width * height RGBA8, sRGB-encoded, row 0 = v 0
+  int tex_coord = 0;                      // the UV set the texture uses (TEXCOORD_n)
   bool repeat_u = true, repeat_v = true;  // sampler wrap: REPEAT (also MIRRORED_REPEAT), else clamp
-  uint32_t source_vertex_count = 0;    // POSITION count over mesh 0's primitives (one instance)
-  std::string description;             // for the log: "material 'fox_material', texture image 0 (1024x1024)"
-  std::vector<std::string> warnings;   // what the demo does not draw as authored (a refused texture included)
+  uint32_t source_vertex_count = 0;       // POSITION count over mesh 0's primitives (one instance)
+  std::string description;            // for the log: "material 'fox_material', texture image 0 (1024x1024)"
+  std::vector<std::string> warnings;  // what the demo does not draw as authored (a refused texture included)
 };
 
 // Reads `path` (.glb or .gltf); external buffers only from regular files in its

@@ -9,7 +9,9 @@
 
 namespace {
 
-std::string location(const std::string& path, size_t line) { return path + ":" + std::to_string(line) + ": "; }
+std::string location(const std::string& path, size_t line) {
+  return path + ":" + std::to_string(line) + ": ";
+}
 
 // Splits on spaces/tabs.
 std::vector<std::string> tokens(const std::string& line) {
@@ -28,7 +30,8 @@ bool parse_float(const std::string& s, float& value) {
   errno = 0;
   char* end = nullptr;
   double v = std::strtod(s.c_str(), &end);
-  if (end == s.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(v) || std::fabs(v) > 1e30) return false;
+  if (end == s.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(v) || std::fabs(v) > 1e30)
+    return false;
   value = float(v);
   return true;
 }
@@ -42,7 +45,8 @@ bool parse_index(const std::string& s, unsigned long& value) {
 }
 
 // Area-weighted vertex normals (the face cross product is twice the area).
-void compute_normals(const std::vector<glm::vec3>& p, const std::vector<uint32_t>& indices, std::vector<glm::vec3>& n) {
+void compute_normals(const std::vector<glm::vec3>& p, const std::vector<uint32_t>& indices,
+                     std::vector<glm::vec3>& n) {
   n.assign(p.size(), glm::vec3(0));
   for (size_t f = 0; f + 2 < indices.size(); f += 3) {
     uint32_t a = indices[f], b = indices[f + 1], c = indices[f + 2];
@@ -71,8 +75,9 @@ bool file_exists(const std::string& path) {
 
 // Loads kind_000.obj ... kind_{count-1}.obj (count = 0: as many as exist), all with
 // the connectivity `indices` (filled from the first file when empty).
-bool load_sequence(const std::string& dir, const char* kind, int count, std::vector<std::vector<glm::vec3>>& frames,
-                   std::vector<uint32_t>& indices, std::string& error) {
+bool load_sequence(const std::string& dir, const char* kind, int count,
+                   std::vector<std::vector<glm::vec3>>& frames, std::vector<uint32_t>& indices,
+                   std::string& error) {
   for (int k = 0; count == 0 ? file_exists(frame_path(dir, kind, k)) : k < count; ++k) {
     std::string path = frame_path(dir, kind, k);
     std::vector<glm::vec3> positions;
@@ -80,8 +85,9 @@ bool load_sequence(const std::string& dir, const char* kind, int count, std::vec
     if (!read_obj_triangles(path, positions, faces, error)) return false;
     if (indices.empty()) indices = faces;
     if (faces != indices || (!frames.empty() && positions.size() != frames[0].size())) {
-      error = path + ": not the connectivity of " + frame_path(dir, "rotation", 0) + " (" + std::to_string(positions.size()) +
-              " vertices, " + std::to_string(faces.size() / 3) + " triangles)";
+      error = path + ": not the connectivity of " + frame_path(dir, "rotation", 0) + " (" +
+              std::to_string(positions.size()) + " vertices, " + std::to_string(faces.size() / 3) +
+              " triangles)";
       return false;
     }
     frames.push_back(std::move(positions));
@@ -91,8 +97,8 @@ bool load_sequence(const std::string& dir, const char* kind, int count, std::vec
 
 }  // namespace
 
-bool read_obj_triangles(const std::string& path, std::vector<glm::vec3>& positions, std::vector<uint32_t>& indices,
-                        std::string& error) {
+bool read_obj_triangles(const std::string& path, std::vector<glm::vec3>& positions,
+                        std::vector<uint32_t>& indices, std::string& error) {
   positions.clear();
   indices.clear();
   FILE* f = std::fopen(path.c_str(), "rb");
@@ -123,20 +129,23 @@ bool read_obj_triangles(const std::string& path, std::vector<glm::vec3>& positio
     if (t[0] == "v") {
       glm::vec3 p;
       if (t.size() != 4 || !parse_float(t[1], p.x) || !parse_float(t[2], p.y) || !parse_float(t[3], p.z)) {
-        error = location(path, line_number) + "expected 'v X Y Z' with three finite numbers, got '" + line + "'";
+        error =
+            location(path, line_number) + "expected 'v X Y Z' with three finite numbers, got '" + line + "'";
         ok = false;
       } else {
         positions.push_back(p);
       }
     } else if (t[0] == "f") {
       if (t.size() != 4) {
-        error = location(path, line_number) + "expected a triangle 'f A B C', got " + std::to_string(t.size() - 1) + " indices";
+        error = location(path, line_number) + "expected a triangle 'f A B C', got " +
+                std::to_string(t.size() - 1) + " indices";
         ok = false;
       }
       for (size_t i = 1; ok && i < 4; ++i) {
         unsigned long v = 0;
         if (!parse_index(t[i], v)) {
-          error = location(path, line_number) + "bad face index '" + t[i] + "' (want a plain positive 1-based index)";
+          error = location(path, line_number) + "bad face index '" + t[i] +
+                  "' (want a plain positive 1-based index)";
           ok = false;
         } else {
           raw.push_back(v);
@@ -144,7 +153,8 @@ bool read_obj_triangles(const std::string& path, std::vector<glm::vec3>& positio
         }
       }
     } else {
-      error = location(path, line_number) + "unsupported OBJ statement '" + t[0] + "' (this reader takes v and f only)";
+      error = location(path, line_number) + "unsupported OBJ statement '" + t[0] +
+              "' (this reader takes v and f only)";
       ok = false;
     }
   }
@@ -182,8 +192,8 @@ bool load_morph_clip(MorphClip& clip, const std::string& dir, std::string& error
   std::vector<uint32_t> indices;
   if (!load_sequence(dir, "rotation", 0, rotation, indices, error)) return false;
   if (rotation.size() < 2) {
-    error = "morph: need at least " + frame_path(dir, "rotation", 0) + " and " + frame_path(dir, "rotation", 1) +
-            " (built by lrc-morph when lrc::offline is built)";
+    error = "morph: need at least " + frame_path(dir, "rotation", 0) + " and " +
+            frame_path(dir, "rotation", 1) + " (built by lrc-morph when lrc::offline is built)";
     return false;
   }
   if (file_exists(frame_path(dir, "linear", 0)) &&

@@ -19,17 +19,18 @@
 // A triangle mesh from an OBJ file with `v x y z` and `f a b c` lines only (plus
 // comments and blank lines). Anything else, a non-finite coordinate, an index out of
 // range, a polygon or an `a/b/c` index is an error naming file and line.
-bool read_obj_triangles(const std::string& path, std::vector<glm::vec3>& positions, std::vector<uint32_t>& indices,
-                        std::string& error);
+bool read_obj_triangles(const std::string& path, std::vector<glm::vec3>& positions,
+                        std::vector<uint32_t>& indices, std::string& error);
 
 struct MorphClip {
   uint32_t copy_vertex_count = 0;  // vertices of one copy
   int copies = 0;                  // 1: rotation-aware only, 2: rotation-aware + linear
-  std::vector<uint32_t> indices;   // copy c uses vertices [c * copy_vertex_count, (c + 1) * copy_vertex_count)
-  std::vector<std::vector<gpu::DrawVertex>> frames;  // per in-between: positions (copies side by side) + normals
-  glm::vec3 lo = glm::vec3(0), hi = glm::vec3(0);    // bounds over all frames and copies
-  float period = 3.0f;  // seconds for t = 0 -> 1 (the loop is twice as long)
-  float t = 0.0f;       // this frame's morph parameter, set by morph_clip_animate
+  std::vector<uint32_t> indices;  // copy c uses vertices [c * copy_vertex_count, (c + 1) * copy_vertex_count)
+  std::vector<std::vector<gpu::DrawVertex>>
+      frames;  // per in-between: positions (copies side by side) + normals
+  glm::vec3 lo = glm::vec3(0), hi = glm::vec3(0);  // bounds over all frames and copies
+  float period = 3.0f;                             // seconds for t = 0 -> 1 (the loop is twice as long)
+  float t = 0.0f;                                  // this frame's morph parameter, set by morph_clip_animate
 };
 
 // Loads DIR/rotation_000.obj, rotation_001.obj, ... (at least 2) and, when present,

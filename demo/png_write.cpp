@@ -19,12 +19,12 @@ bool write_png_rgb(const char* path, uint32_t width, uint32_t height, const uint
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   std::vector<uint8_t> row(size_t(width) * 3);
-  volatile bool ok = png && info;  // volatile: survives the longjmp
+  volatile bool ok = png && info;                 // volatile: survives the longjmp
   if (ok && setjmp(png_jmpbuf(png))) ok = false;  // libpng reports errors by longjmp
   if (ok) {
     png_init_io(png, file);
-    png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
-                 PNG_FILTER_TYPE_DEFAULT);
+    png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_write_info(png, info);
     for (uint32_t y = 0; y < height; ++y) {
       const uint8_t* src = rgba + size_t(y) * width * 4;

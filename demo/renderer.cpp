@@ -20,7 +20,8 @@ VkFormat pick_depth_format(const VulkanContext& ctx) {
   std::exit(1);
 }
 
-static VkRenderPass create_render_pass(VkDevice device, VkFormat color_format, VkFormat depth_format, VkImageLayout final_layout) {
+static VkRenderPass create_render_pass(VkDevice device, VkFormat color_format, VkFormat depth_format,
+                                       VkImageLayout final_layout) {
   VkAttachmentDescription attachments[2] = {};
   attachments[0].format = color_format;
   attachments[0].samples = VK_SAMPLE_COUNT_1_BIT;
@@ -53,12 +54,15 @@ static VkRenderPass create_render_pass(VkDevice device, VkFormat color_format, V
   VkSubpassDependency deps[2] = {};
   deps[0].srcSubpass = VK_SUBPASS_EXTERNAL;
   deps[0].dstSubpass = 0;
-  deps[0].srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
+  deps[0].srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT |
+                         VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
                          VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
   deps[0].srcAccessMask = VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
-  deps[0].dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
+  deps[0].dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT |
+                         VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
                          VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
-  deps[0].dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
+  deps[0].dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT |
+                          VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
                           VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT;
   deps[1].srcSubpass = 0;
   deps[1].dstSubpass = VK_SUBPASS_EXTERNAL;
@@ -84,8 +88,8 @@ static VkRenderPass create_render_pass(VkDevice device, VkFormat color_format, V
   return pass;
 }
 
-static VkPipeline create_mesh_pipeline(VkDevice device, VkRenderPass pass, VkPipelineLayout layout, VkShaderModule vs,
-                                       VkShaderModule fs, VkPolygonMode polygon_mode) {
+static VkPipeline create_mesh_pipeline(VkDevice device, VkRenderPass pass, VkPipelineLayout layout,
+                                       VkShaderModule vs, VkShaderModule fs, VkPolygonMode polygon_mode) {
   VkPipelineShaderStageCreateInfo stages[2] = {};
   stages[0].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
   stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -96,39 +100,44 @@ static VkPipeline create_mesh_pipeline(VkDevice device, VkRenderPass pass, VkPip
   stages[1].module = fs;
   stages[1].pName = "main";
 
-  VkVertexInputBindingDescription bindings[2] = {{0, sizeof(gpu::DrawVertex), VK_VERTEX_INPUT_RATE_VERTEX},
-                                                 {1, sizeof(gpu::SurfaceVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
+  VkVertexInputBindingDescription bindings[2] = {
+      {0, sizeof(gpu::DrawVertex), VK_VERTEX_INPUT_RATE_VERTEX},
+      {1, sizeof(gpu::SurfaceVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
   VkVertexInputAttributeDescription attributes[4] = {
       {LRC_LOCATION_POSITION, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(gpu::DrawVertex, position)},
       {LRC_LOCATION_NORMAL, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(gpu::DrawVertex, normal)},
       {LRC_LOCATION_SURFACE, 1, VK_FORMAT_R32G32B32A32_SFLOAT, 0},
       {LRC_LOCATION_UV, 1, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(gpu::SurfaceVertex, u)}};
-  VkPipelineVertexInputStateCreateInfo vertex_input = {VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+  VkPipelineVertexInputStateCreateInfo vertex_input = {
+      VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
   vertex_input.vertexBindingDescriptionCount = 2;
   vertex_input.pVertexBindingDescriptions = bindings;
   vertex_input.vertexAttributeDescriptionCount = 4;
   vertex_input.pVertexAttributeDescriptions = attributes;
 
-  VkPipelineInputAssemblyStateCreateInfo input_assembly = {VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+  VkPipelineInputAssemblyStateCreateInfo input_assembly = {
+      VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
   input_assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
   VkPipelineViewportStateCreateInfo viewport = {VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
   viewport.viewportCount = 1;
   viewport.scissorCount = 1;
-  VkPipelineRasterizationStateCreateInfo raster = {VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+  VkPipelineRasterizationStateCreateInfo raster = {
+      VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
   raster.polygonMode = polygon_mode;
   // Assets are CCW-outward; the projection flips y for Vulkan, which keeps CCW front-facing.
   raster.cullMode = polygon_mode == VK_POLYGON_MODE_FILL ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE;
   raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
   raster.lineWidth = 1.0f;
-  VkPipelineMultisampleStateCreateInfo multisample = {VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+  VkPipelineMultisampleStateCreateInfo multisample = {
+      VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
   multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
   VkPipelineDepthStencilStateCreateInfo depth = {VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
   depth.depthTestEnable = VK_TRUE;
   depth.depthWriteEnable = VK_TRUE;
   depth.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
   VkPipelineColorBlendAttachmentState blend_attachment = {};
-  blend_attachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
-                                    VK_COLOR_COMPONENT_A_BIT;
+  blend_attachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
+                                    VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
   VkPipelineColorBlendStateCreateInfo blend = {VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
   blend.attachmentCount = 1;
   blend.pAttachments = &blend_attachment;
@@ -155,13 +164,15 @@ static VkPipeline create_mesh_pipeline(VkDevice device, VkRenderPass pass, VkPip
   return pipeline;
 }
 
-void create_renderer(const VulkanContext& ctx, Renderer& renderer, VkFormat color_format, VkImageLayout final_layout) {
+void create_renderer(const VulkanContext& ctx, Renderer& renderer, VkFormat color_format,
+                     VkImageLayout final_layout) {
   renderer.color_format = color_format;
   renderer.depth_format = pick_depth_format(ctx);
   renderer.render_pass = create_render_pass(ctx.device, color_format, renderer.depth_format, final_layout);
-  VkPushConstantRange range = {VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(gpu::MeshConstants)};
-  VkDescriptorSetLayoutBinding binding = {LRC_BINDING_BASE_COLOR, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
-                                          VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
+  VkPushConstantRange range = {VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                               sizeof(gpu::MeshConstants)};
+  VkDescriptorSetLayoutBinding binding = {LRC_BINDING_BASE_COLOR, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                                          1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
   VkDescriptorSetLayoutCreateInfo set_info = {VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
   set_info.bindingCount = 1;
   set_info.pBindings = &binding;
@@ -174,20 +185,22 @@ void create_renderer(const VulkanContext& ctx, Renderer& renderer, VkFormat colo
   VK_CHECK(vkCreatePipelineLayout(ctx.device, &layout_info, nullptr, &renderer.layout));
   VkShaderModule vs = create_shader_module(ctx.device, mesh_vert_spv, sizeof(mesh_vert_spv));
   VkShaderModule fs = create_shader_module(ctx.device, mesh_frag_spv, sizeof(mesh_frag_spv));
-  renderer.solid = create_mesh_pipeline(ctx.device, renderer.render_pass, renderer.layout, vs, fs, VK_POLYGON_MODE_FILL);
+  renderer.solid =
+      create_mesh_pipeline(ctx.device, renderer.render_pass, renderer.layout, vs, fs, VK_POLYGON_MODE_FILL);
   if (ctx.fill_mode_non_solid)
-    renderer.wireframe = create_mesh_pipeline(ctx.device, renderer.render_pass, renderer.layout, vs, fs, VK_POLYGON_MODE_LINE);
+    renderer.wireframe =
+        create_mesh_pipeline(ctx.device, renderer.render_pass, renderer.layout, vs, fs, VK_POLYGON_MODE_LINE);
   vkDestroyShaderModule(ctx.device, vs, nullptr);
   vkDestroyShaderModule(ctx.device, fs, nullptr);
   const uint8_t white[4] = {255, 255, 255, 255};
   create_texture(ctx, renderer, renderer.white, white, 1, 1, true, true);
 }
 
-void create_texture(const VulkanContext& ctx, const Renderer& renderer, Texture& texture, const uint8_t* rgba, uint32_t width,
-                    uint32_t height, bool repeat_u, bool repeat_v) {
+void create_texture(const VulkanContext& ctx, const Renderer& renderer, Texture& texture, const uint8_t* rgba,
+                    uint32_t width, uint32_t height, bool repeat_u, bool repeat_v) {
   const VkFormat format = VK_FORMAT_R8G8B8A8_SRGB;
-  create_image(ctx, texture.image, width, height, format, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
-               VK_IMAGE_ASPECT_COLOR_BIT);
+  create_image(ctx, texture.image, width, height, format,
+               VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, VK_IMAGE_ASPECT_COLOR_BIT);
   Buffer staging;
   const VkDeviceSize bytes = VkDeviceSize(width) * height * 4;
   create_buffer(ctx, staging, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
@@ -210,17 +223,19 @@ void create_texture(const VulkanContext& ctx, const Renderer& renderer, Texture&
   barrier.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
   barrier.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
   barrier.dstAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0, nullptr, 1, &barrier);
+  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr,
+                       0, nullptr, 1, &barrier);
   VkBufferImageCopy region = {};
   region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
   region.imageExtent = {width, height, 1};
-  vkCmdCopyBufferToImage(cmd, staging.buffer, texture.image.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+  vkCmdCopyBufferToImage(cmd, staging.buffer, texture.image.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
+                         &region);
   barrier.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
   barrier.newLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
   barrier.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
   barrier.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
-  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, 0, 0, nullptr, 0, nullptr, 1,
-                       &barrier);
+  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, 0, 0,
+                       nullptr, 0, nullptr, 1, &barrier);
   VK_CHECK(vkEndCommandBuffer(cmd));
   VkSubmitInfo submit = {VK_STRUCTURE_TYPE_SUBMIT_INFO};
   submit.commandBufferCount = 1;
@@ -251,7 +266,8 @@ void create_texture(const VulkanContext& ctx, const Renderer& renderer, Texture&
   set_alloc.descriptorSetCount = 1;
   set_alloc.pSetLayouts = &renderer.set_layout;
   VK_CHECK(vkAllocateDescriptorSets(ctx.device, &set_alloc, &texture.set));
-  VkDescriptorImageInfo image_info = {texture.sampler, texture.image.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+  VkDescriptorImageInfo image_info = {texture.sampler, texture.image.view,
+                                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
   VkWriteDescriptorSet write = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
   write.dstSet = texture.set;
   write.dstBinding = LRC_BINDING_BASE_COLOR;
@@ -278,13 +294,14 @@ void destroy_renderer(const VulkanContext& ctx, Renderer& renderer) {
   renderer = Renderer{};
 }
 
-void create_mesh_buffers(const VulkanContext& ctx, MeshBuffers& mesh, const uint32_t* indices, uint32_t index_count,
-                         const gpu::SurfaceVertex* surface, uint32_t vertex_count) {
+void create_mesh_buffers(const VulkanContext& ctx, MeshBuffers& mesh, const uint32_t* indices,
+                         uint32_t index_count, const gpu::SurfaceVertex* surface, uint32_t vertex_count) {
   mesh.index_count = index_count;
   mesh.vertex_count = vertex_count;
   create_buffer(ctx, mesh.indices, sizeof(uint32_t) * index_count, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
   std::memcpy(mesh.indices.data, indices, sizeof(uint32_t) * index_count);
-  create_buffer(ctx, mesh.surface, sizeof(gpu::SurfaceVertex) * vertex_count, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+  create_buffer(ctx, mesh.surface, sizeof(gpu::SurfaceVertex) * vertex_count,
+                VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
   std::memcpy(mesh.surface.data, surface, sizeof(gpu::SurfaceVertex) * vertex_count);
   for (Buffer& b : mesh.vertices) {
     create_buffer(ctx, b, sizeof(gpu::DrawVertex) * vertex_count, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
@@ -300,8 +317,8 @@ void destroy_mesh_buffers(const VulkanContext& ctx, MeshBuffers& mesh) {
   mesh = MeshBuffers{};
 }
 
-VkFramebuffer create_framebuffer(const VulkanContext& ctx, const Renderer& renderer, VkImageView color, VkImageView depth,
-                                 VkExtent2D extent) {
+VkFramebuffer create_framebuffer(const VulkanContext& ctx, const Renderer& renderer, VkImageView color,
+                                 VkImageView depth, VkExtent2D extent) {
   VkImageView views[2] = {color, depth};
   VkFramebufferCreateInfo info = {VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
   info.renderPass = renderer.render_pass;
@@ -315,8 +332,8 @@ VkFramebuffer create_framebuffer(const VulkanContext& ctx, const Renderer& rende
   return framebuffer;
 }
 
-void create_ground(const VulkanContext& ctx, MeshBuffers& ground, float cx, float cz, float radius, float floor_y, float fx,
-                   float fz) {
+void create_ground(const VulkanContext& ctx, MeshBuffers& ground, float cx, float cz, float radius,
+                   float floor_y, float fx, float fz) {
   const int rings = 24, segments = 72;
   std::vector<gpu::DrawVertex> vertices;
   std::vector<gpu::SurfaceVertex> surface;
@@ -339,16 +356,20 @@ void create_ground(const VulkanContext& ctx, MeshBuffers& ground, float cx, floa
     }
   }
   // Fan around the centre, then quads; all CCW seen from above (+y).
-  for (int s = 0; s < segments; ++s) indices.insert(indices.end(), {0u, uint32_t(1 + (s + 1) % segments), uint32_t(1 + s)});
+  for (int s = 0; s < segments; ++s)
+    indices.insert(indices.end(), {0u, uint32_t(1 + (s + 1) % segments), uint32_t(1 + s)});
   for (int r = 1; r < rings; ++r) {
     uint32_t inner = 1 + (r - 1) * segments, outer_ring = 1 + r * segments;
     for (int s = 0; s < segments; ++s) {
-      uint32_t a = inner + s, b = inner + (s + 1) % segments, c = outer_ring + (s + 1) % segments, d = outer_ring + s;
+      uint32_t a = inner + s, b = inner + (s + 1) % segments, c = outer_ring + (s + 1) % segments,
+               d = outer_ring + s;
       indices.insert(indices.end(), {a, b, c, a, c, d});
     }
   }
-  create_mesh_buffers(ctx, ground, indices.data(), uint32_t(indices.size()), surface.data(), uint32_t(vertices.size()));
-  for (Buffer& b : ground.vertices) std::memcpy(b.data, vertices.data(), sizeof(gpu::DrawVertex) * vertices.size());
+  create_mesh_buffers(ctx, ground, indices.data(), uint32_t(indices.size()), surface.data(),
+                      uint32_t(vertices.size()));
+  for (Buffer& b : ground.vertices)
+    std::memcpy(b.data, vertices.data(), sizeof(gpu::DrawVertex) * vertices.size());
   ground.is_static = true;
 }
 
@@ -362,9 +383,9 @@ static void draw_mesh(VkCommandBuffer cmd, const Renderer& renderer, const MeshB
   vkCmdDrawIndexed(cmd, mesh.index_count, 1, 0, 0, 0);
 }
 
-void record_mesh_pass(VkCommandBuffer cmd, const Renderer& renderer, VkFramebuffer framebuffer, VkExtent2D extent,
-                      const MeshBuffers& mesh, const MeshBuffers* ground, int frame, const gpu::MeshConstants& constants,
-                      bool wireframe) {
+void record_mesh_pass(VkCommandBuffer cmd, const Renderer& renderer, VkFramebuffer framebuffer,
+                      VkExtent2D extent, const MeshBuffers& mesh, const MeshBuffers* ground, int frame,
+                      const gpu::MeshConstants& constants, bool wireframe) {
   VkClearValue clears[2] = {};
   std::memcpy(clears[0].color.float32, renderer.clear_color, sizeof(renderer.clear_color));
   clears[1].depthStencil = {1.0f, 0};
@@ -379,8 +400,8 @@ void record_mesh_pass(VkCommandBuffer cmd, const Renderer& renderer, VkFramebuff
   VkRect2D scissor = {{0, 0}, extent};
   vkCmdSetViewport(cmd, 0, 1, &viewport);
   vkCmdSetScissor(cmd, 0, 1, &scissor);
-  vkCmdPushConstants(cmd, renderer.layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(constants),
-                     &constants);
+  vkCmdPushConstants(cmd, renderer.layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                     sizeof(constants), &constants);
   bool wire = wireframe && renderer.wireframe;
   if (ground && ground->index_count && !wire) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, renderer.solid);

@@ -131,7 +131,8 @@ std::unique_ptr<MorphScene> MorphScene::load(const std::string& dir, std::string
   scene->radius = 0.0f;
   for (const auto& frame : clip.frames)
     for (const gpu::DrawVertex& v : frame)
-      scene->radius = std::max(scene->radius, glm::length(glm::vec3(v.position[0], v.position[1], v.position[2]) - scene->centre));
+      scene->radius = std::max(
+          scene->radius, glm::length(glm::vec3(v.position[0], v.position[1], v.position[2]) - scene->centre));
   scene->radius = std::max(scene->radius * 1.02f, 1e-3f);
   // Accent = 1 tints the linear-interpolation copy.
   scene->surface.resize(clip.frames[0].size());
@@ -139,7 +140,7 @@ std::unique_ptr<MorphScene> MorphScene::load(const std::string& dir, std::string
     scene->surface[v] = {v < clip.copy_vertex_count ? 0.0f : 1.0f, 0.0f, 0.0f, 0.0f};
   scene->floor_y = clip.lo.y;
   scene->footprint = 0.5f * glm::vec2(clip.hi.x - clip.lo.x, clip.hi.z - clip.lo.z);
-  scene->base_color = glm::vec3(0.2f, 0.5f, 0.62f);     // rotation-aware
+  scene->base_color = glm::vec3(0.2f, 0.5f, 0.62f);      // rotation-aware
   scene->accent_color = glm::vec3(0.78f, 0.36f, 0.28f);  // linear
   scene->camera_yaw = 0.0f;
   scene->camera_pitch = 0.12f;
@@ -151,8 +152,8 @@ void MorphScene::animate(float t) { morph_clip_animate(clip_, t); }
 
 bool MorphScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error) {
   if (capacity < clip_.frames[0].size()) {
-    error = "morph playback: the vertex buffer holds " + std::to_string(capacity) + " vertices, the in-betweens have " +
-            std::to_string(clip_.frames[0].size());
+    error = "morph playback: the vertex buffer holds " + std::to_string(capacity) +
+            " vertices, the in-betweens have " + std::to_string(clip_.frames[0].size());
     return false;
   }
   auto start = std::chrono::steady_clock::now();
@@ -166,12 +167,13 @@ bool MorphScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error)
 
 std::string MorphScene::state_label() const {
   char label[96];
-  std::snprintf(label, sizeof label, "t %.2f: rotation-aware (blue)%s", double(clip_.t), clip_.copies == 2 ? " vs linear (red)" : "");
+  std::snprintf(label, sizeof label, "t %.2f: rotation-aware (blue)%s", double(clip_.t),
+                clip_.copies == 2 ? " vs linear (red)" : "");
   return label;
 }
 
-std::unique_ptr<AssetScene> AssetScene::load(const std::string& path, const std::string& motion, const SceneOptions& options,
-                                             std::string& error) {
+std::unique_ptr<AssetScene> AssetScene::load(const std::string& path, const std::string& motion,
+                                             const SceneOptions& options, std::string& error) {
   std::unique_ptr<AssetScene> scene(new AssetScene);
   lrc::Status status = lrc::load_asset_file(path.c_str(), &scene->asset_);
   if (status != lrc::Status::ok) {
@@ -193,7 +195,8 @@ std::unique_ptr<AssetScene> AssetScene::load(const std::string& path, const std:
   scene->centre = 0.5f * (lo + hi);
   scene->radius = 0.0f;
   for (uint32_t v = 0; v < vertex_count; ++v)
-    scene->radius = std::max(scene->radius, glm::length(glm::vec3(rest[3 * v], rest[3 * v + 1], rest[3 * v + 2]) - scene->centre));
+    scene->radius = std::max(
+        scene->radius, glm::length(glm::vec3(rest[3 * v], rest[3 * v + 1], rest[3 * v + 2]) - scene->centre));
   scene->radius = std::max(scene->radius * 1.08f, 1e-3f);  // room for bending
 
   std::vector<float> is_handle(vertex_count, 0.0f);
@@ -221,16 +224,19 @@ std::unique_ptr<AssetScene> AssetScene::load(const std::string& path, const std:
   std::vector<uint32_t> first_render(vertex_count, 0);
   for (uint32_t r = render_count; r-- > 0;) first_render[render_to_vertex[r]] = r;
   for (HandleState& h : scene->handles)
-    for (uint32_t k = 0; k < h.info.vertex_count; ++k) h.render_vertices.push_back(first_render[h.info.vertices[k]]);
+    for (uint32_t k = 0; k < h.info.vertex_count; ++k)
+      h.render_vertices.push_back(first_render[h.info.vertices[k]]);
   scene->surface.resize(render_count);
-  for (uint32_t r = 0; r < render_count; ++r) scene->surface[r] = {is_handle[render_to_vertex[r]], 0.0f, 0.0f, 0.0f};
+  for (uint32_t r = 0; r < render_count; ++r)
+    scene->surface[r] = {is_handle[render_to_vertex[r]], 0.0f, 0.0f, 0.0f};
   scene->floor_y = lo.y;
   scene->footprint = 0.5f * glm::vec2(hi.x - lo.x, hi.z - lo.z);
 
   scene->transforms_.assign(handle_count, lrc::transform_identity());
   scene->workspace_size_ = lrc::pose_workspace_size(asset);  // already a multiple of kWorkspaceAlignment
-  scene->workspace_ =
-      scene->workspace_size_ ? ::operator new(scene->workspace_size_, std::align_val_t(lrc::kWorkspaceAlignment)) : nullptr;
+  scene->workspace_ = scene->workspace_size_
+                          ? ::operator new(scene->workspace_size_, std::align_val_t(lrc::kWorkspaceAlignment))
+                          : nullptr;
 
   if (motion == "creature") {
     scene->base_color = glm::vec3(0.55f, 0.22f, 0.45f);
@@ -250,7 +256,8 @@ std::unique_ptr<AssetScene> AssetScene::load(const std::string& path, const std:
   if (lrc::asset_joint_count(asset) > 0) {
     if (!scene->setup_skinning(options, error)) return nullptr;
   } else if (!options.clip.empty()) {
-    error = path + " has no skeleton, so no clip " + options.clip + " (bake a skinned glTF with lrc-bake --rig skin)";
+    error = path + " has no skeleton, so no clip " + options.clip +
+            " (bake a skinned glTF with lrc-bake --rig skin)";
     return nullptr;
   }
   return scene;
@@ -264,12 +271,14 @@ bool AssetScene::apply_material(const std::string& source, std::string& error) {
   const uint32_t render_count = lrc::asset_render_vertex_count(asset_);
   if (material.source_vertex_count == 0 || render_count % material.source_vertex_count != 0) {
     error = "--source " + source + ": its mesh 0 has " + std::to_string(material.source_vertex_count) +
-            " vertices, the asset " + std::to_string(render_count) + " render vertices: not the file it was baked from";
+            " vertices, the asset " + std::to_string(render_count) +
+            " render vertices: not the file it was baked from";
     return false;
   }
   base_color = glm::vec3(material.factor);
   if (material.width && uint32_t(material.tex_coord) >= lrc::asset_uv_set_count(asset_)) {
-    material.warnings.push_back("the asset has no UV set " + std::to_string(material.tex_coord) + ": texture not drawn");
+    material.warnings.push_back("the asset has no UV set " + std::to_string(material.tex_coord) +
+                                ": texture not drawn");
     material.width = material.height = 0;
     material.rgba.clear();
   }
@@ -282,7 +291,8 @@ bool AssetScene::apply_material(const std::string& source, std::string& error) {
     }
   }
   std::printf("lrc-demo: --source %s: %s\n", source.c_str(), material.description.c_str());
-  for (const std::string& w : material.warnings) std::printf("lrc-demo: --source %s: %s\n", source.c_str(), w.c_str());
+  for (const std::string& w : material.warnings)
+    std::printf("lrc-demo: --source %s: %s\n", source.c_str(), w.c_str());
   return true;
 }
 
@@ -306,7 +316,8 @@ bool AssetScene::setup_skinning(const SceneOptions& options, std::string& error)
         lrc::asset_animation_info(asset_, c, &info);
         names += std::string(names.empty() ? "" : ", ") + info.name;
       }
-      error = "--clip " + options.clip + ": the asset has no such clip (it has: " + (names.empty() ? "none" : names) + ")";
+      error = "--clip " + options.clip +
+              ": the asset has no such clip (it has: " + (names.empty() ? "none" : names) + ")";
       return false;
     }
     lrc::AnimationInfo info = {};
@@ -348,7 +359,8 @@ bool AssetScene::setup_skinning(const SceneOptions& options, std::string& error)
     const float* rest = lrc::asset_rest_positions(asset_);
     const uint32_t* render_to_vertex = lrc::asset_render_to_vertex(asset_);
     glm::vec2 axis(0);
-    for (uint32_t v = 0; v < lrc::asset_vertex_count(asset_); ++v) axis += glm::vec2(rest[3 * v], rest[3 * v + 1]);
+    for (uint32_t v = 0; v < lrc::asset_vertex_count(asset_); ++v)
+      axis += glm::vec2(rest[3 * v], rest[3 * v + 1]);
     axis /= float(std::max(1u, lrc::asset_vertex_count(asset_)));
     for (size_t r = 0; r < surface.size(); ++r) {
       const float* p = rest + 3 * render_to_vertex[r];
@@ -365,7 +377,8 @@ bool AssetScene::setup_skinning(const SceneOptions& options, std::string& error)
     const uint32_t* group_of = groups ? groups : lrc::asset_render_to_vertex(asset_);
     normal_group_.assign(group_of, group_of + render_count);
     lbs_vertices_.resize(render_count);
-    group_normals_.assign(render_count ? *std::max_element(normal_group_.begin(), normal_group_.end()) + 1 : 0, glm::vec3(0));
+    group_normals_.assign(
+        render_count ? *std::max_element(normal_group_.begin(), normal_group_.end()) + 1 : 0, glm::vec3(0));
   }
   if (view_ != SkinView::both) return true;
 
@@ -408,8 +421,8 @@ AssetScene::~AssetScene() {
   lrc::destroy_asset(asset_);
 }
 
-std::unique_ptr<Scene> load_scene(const std::string& path, const std::string& name, const SceneOptions& options,
-                                  std::string& error) {
+std::unique_ptr<Scene> load_scene(const std::string& path, const std::string& name,
+                                  const SceneOptions& options, std::string& error) {
   if (name == kMorphScene) return MorphScene::load(path, error);
   return AssetScene::load(path, name, options, error);
 }
@@ -424,8 +437,10 @@ void AssetScene::animate_skeleton(float t) {
   if (clip_ >= 0) {
     const float previous = clip_time_;
     clip_time_ = clip_duration_ > 0.0f ? std::fmod(t, clip_duration_) : 0.0f;
-    if (clip_time_ < previous) std::fill(unwrap_.begin(), unwrap_.end(), 0.0f);  // looped: the clip starts over
-    animate_status_ = lrc::sample_animation(asset_, uint32_t(clip_), clip_time_, locals_.data(), locals_.size());
+    if (clip_time_ < previous)
+      std::fill(unwrap_.begin(), unwrap_.end(), 0.0f);  // looped: the clip starts over
+    animate_status_ =
+        lrc::sample_animation(asset_, uint32_t(clip_), clip_time_, locals_.data(), locals_.size());
   } else {
     clip_time_ = t;
     const float ease = std::min(t, 1.0f);
@@ -437,13 +452,14 @@ void AssetScene::animate_skeleton(float t) {
       const float* r = locals_[j].rotation;
       const glm::quat q = glm::quat(r[3], r[0], r[1], r[2]) * glm::angleAxis(bend, perpendicular(axis)) *
                           glm::angleAxis(twist, axis);
-      locals_[j].rotation[0] = q.x, locals_[j].rotation[1] = q.y, locals_[j].rotation[2] = q.z, locals_[j].rotation[3] = q.w;
+      locals_[j].rotation[0] = q.x, locals_[j].rotation[1] = q.y, locals_[j].rotation[2] = q.z,
+      locals_[j].rotation[3] = q.w;
     }
   }
   if (animate_status_ == lrc::Status::ok)
-    animate_status_ = lrc::handle_transforms_from_joints(asset_, locals_.data(), locals_.size(), joint_worlds_.data(),
-                                                         rotation_vectors_.data(), transforms_.data(), transforms_.size(),
-                                                         unwrap_.data());
+    animate_status_ = lrc::handle_transforms_from_joints(
+        asset_, locals_.data(), locals_.size(), joint_worlds_.data(), rotation_vectors_.data(),
+        transforms_.data(), transforms_.size(), unwrap_.data());
   for (size_t i = 0; i < handles.size(); ++i) {
     HandleState& h = handles[i];
     if (h.dragged) {
@@ -451,7 +467,8 @@ void AssetScene::animate_skeleton(float t) {
       continue;
     }
     h.rotation = glm::quat(1, 0, 0, 0);  // not needed by the demo: the joints give A
-    h.translation = glm::vec3(transforms_[i].translation[0], transforms_[i].translation[1], transforms_[i].translation[2]);
+    h.translation = glm::vec3(transforms_[i].translation[0], transforms_[i].translation[1],
+                              transforms_[i].translation[2]);
   }
 }
 
@@ -500,7 +517,8 @@ bool AssetScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error)
   const size_t render_count = lrc::asset_render_vertex_count(asset_);
   if (skinned_) {
     if (animate_status_ != lrc::Status::ok) {
-      error = std::string("clip sampling / handle transforms from joints failed: ") + lrc::status_message(animate_status_);
+      error = std::string("clip sampling / handle transforms from joints failed: ") +
+              lrc::status_message(animate_status_);
       return false;
     }
     if (capacity < copies_ * render_count) {
@@ -509,7 +527,8 @@ bool AssetScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error)
       return false;
     }
     frame_ms = 0.0;
-    if (view_ != SkinView::lrc) {  // linear blend (or dual quaternion) skinning of the same joint world matrices
+    if (view_ !=
+        SkinView::lrc) {  // linear blend (or dual quaternion) skinning of the same joint world matrices
       gpu::DrawVertex* target = lbs_vertices_.data();  // cached memory: the normals read it back
       lrc::VertexOutput output;
       output.positions = target->position;
@@ -519,13 +538,15 @@ bool AssetScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error)
       output.vertex_count = render_count;
       auto start = std::chrono::steady_clock::now();
       const bool dqs = view_ == SkinView::dqs;
-      const lrc::Status status = dqs ? lrc::skin_dual_quaternion(asset_, joint_worlds_.data(), locals_.size(), skin_workspace_,
-                                                                 skin_workspace_size_, output)
-                                     : lrc::skin_linear_blend(asset_, joint_worlds_.data(), locals_.size(), skin_workspace_,
-                                                              skin_workspace_size_, output);
+      const lrc::Status status =
+          dqs ? lrc::skin_dual_quaternion(asset_, joint_worlds_.data(), locals_.size(), skin_workspace_,
+                                          skin_workspace_size_, output)
+              : lrc::skin_linear_blend(asset_, joint_worlds_.data(), locals_.size(), skin_workspace_,
+                                       skin_workspace_size_, output);
       lbs_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
       if (status != lrc::Status::ok) {
-        error = std::string(dqs ? "skin_dual_quaternion" : "skin_linear_blend") + " failed: " + lrc::status_message(status);
+        error = std::string(dqs ? "skin_dual_quaternion" : "skin_linear_blend") +
+                " failed: " + lrc::status_message(status);
         return false;
       }
       const glm::vec3 offset = view_ == SkinView::both ? lbs_offset_ : glm::vec3(0);
@@ -549,7 +570,8 @@ bool AssetScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error)
           }
         }
       }
-      std::copy(lbs_vertices_.begin(), lbs_vertices_.end(), view_ == SkinView::both ? out + render_count : out);
+      std::copy(lbs_vertices_.begin(), lbs_vertices_.end(),
+                view_ == SkinView::both ? out + render_count : out);
       if (view_ == SkinView::lbs || dqs) {
         last_output_ = out;
         return true;
@@ -580,7 +602,8 @@ bool AssetScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error)
   }
   last_output_ = out;
   iterations_used_ = 0;
-  for (uint32_t r = 0; r < lrc::asset_roi_count(asset_); ++r) iterations_used_ = std::max(iterations_used_, job.iterations_used(r));
+  for (uint32_t r = 0; r < lrc::asset_roi_count(asset_); ++r)
+    iterations_used_ = std::max(iterations_used_, job.iterations_used(r));
   for (HandleState& h : handles)  // where a dragged handle went, for the drag's closed loop
     if (h.dragged) read_back(h, out);
   return true;
@@ -598,10 +621,14 @@ void AssetScene::read_back_handles() {
     for (HandleState& h : handles) read_back(h, last_output_);
 }
 
-const uint32_t* AssetScene::indices() const { return copies_ > 1 ? copy_indices_.data() : lrc::asset_render_indices(asset_); }
+const uint32_t* AssetScene::indices() const {
+  return copies_ > 1 ? copy_indices_.data() : lrc::asset_render_indices(asset_);
+}
 uint32_t AssetScene::index_count() const { return copies_ * 3 * lrc::asset_face_count(asset_); }
 uint32_t AssetScene::vertex_count() const { return copies_ * lrc::asset_render_vertex_count(asset_); }
-void AssetScene::toggle_blend() { blend_ = blend_ == lrc::Blend::rotation ? lrc::Blend::linear : lrc::Blend::rotation; }
+void AssetScene::toggle_blend() {
+  blend_ = blend_ == lrc::Blend::rotation ? lrc::Blend::linear : lrc::Blend::rotation;
+}
 void AssetScene::set_iterations(uint32_t iterations) {
   // 0 turns refinement off; the toggle then brings back the recommended count.
   refine_ = iterations > 0;
@@ -611,20 +638,29 @@ std::string AssetScene::state_label() const {
   char label[256];
   if (skinned_) {
     char clip[96];
-    if (clip_ >= 0) std::snprintf(clip, sizeof clip, "clip %s %.2f/%.2f s", clip_name_.c_str(), double(clip_time_), double(clip_duration_));
-    else std::snprintf(clip, sizeof clip, "no clip: procedural bend + twist %.2f s", double(clip_time_));
+    if (clip_ >= 0)
+      std::snprintf(clip, sizeof clip, "clip %s %.2f/%.2f s", clip_name_.c_str(), double(clip_time_),
+                    double(clip_duration_));
+    else
+      std::snprintf(clip, sizeof clip, "no clip: procedural bend + twist %.2f s", double(clip_time_));
     const char* refine = iterations() > 0 ? "refine" : "one-shot";
     if (view_ == SkinView::both)
-      std::snprintf(label, sizeof label, "%s | lrc (%s %u/%u it) beside LBS (%s, %.3f ms)", clip, refine, iterations_used_, iterations(),
-                    lbs_side_, lbs_ms_);
-    else if (view_ == SkinView::lrc) std::snprintf(label, sizeof label, "%s | lrc only (%s %u/%u it)", clip, refine, iterations_used_, iterations());
-    else std::snprintf(label, sizeof label, "%s | %s only (%.3f ms)", clip, view_ == SkinView::dqs ? "DQS" : "LBS", lbs_ms_);
+      std::snprintf(label, sizeof label, "%s | lrc (%s %u/%u it) beside LBS (%s, %.3f ms)", clip, refine,
+                    iterations_used_, iterations(), lbs_side_, lbs_ms_);
+    else if (view_ == SkinView::lrc)
+      std::snprintf(label, sizeof label, "%s | lrc only (%s %u/%u it)", clip, refine, iterations_used_,
+                    iterations());
+    else
+      std::snprintf(label, sizeof label, "%s | %s only (%.3f ms)", clip,
+                    view_ == SkinView::dqs ? "DQS" : "LBS", lbs_ms_);
     return label;
   }
   if (iterations() > 0)
-    std::snprintf(label, sizeof label, "blend %s | refine %u/%u it", blend_ == lrc::Blend::rotation ? "rotation" : "linear", iterations_used_,
-                  iterations());
-  else std::snprintf(label, sizeof label, "blend %s | one-shot", blend_ == lrc::Blend::rotation ? "rotation" : "linear");
+    std::snprintf(label, sizeof label, "blend %s | refine %u/%u it",
+                  blend_ == lrc::Blend::rotation ? "rotation" : "linear", iterations_used_, iterations());
+  else
+    std::snprintf(label, sizeof label, "blend %s | one-shot",
+                  blend_ == lrc::Blend::rotation ? "rotation" : "linear");
   return label;
 }
 

@@ -27,14 +27,14 @@ struct Motion {
   float phase = 0.0f;           // radians
   float twist_amplitude = 0.0f;
   float twist_frequency = 0.3f;
-  float reach_radius = 0.0f;            // > 0: reach for a target circling around reach_centre
+  float reach_radius = 0.0f;              // > 0: reach for a target circling around reach_centre
   glm::vec3 reach_centre = glm::vec3(0);  // offset from the rest tip
   glm::vec3 reach_axis = glm::vec3(0, 0, 1);
   float reach_frequency = 0.25f;
 };
 
 struct HandleState {
-  std::string name;              // "roi/handle"
+  std::string name;  // "roi/handle"
   lrc::HandleInfo info = {};
   glm::vec3 pivot = glm::vec3(0);
   glm::vec3 rest_centroid = glm::vec3(0);  // of the handle's rest vertices
@@ -62,17 +62,17 @@ class Scene {
  public:
   virtual ~Scene() = default;
   std::string name;
-  std::vector<HandleState> handles;              // draggable handles (none for the morph playback)
-  std::vector<gpu::SurfaceVertex> surface;       // per render vertex: accent = 1 on handle vertices
-  float floor_y = 0.0f;                          // lowest rest vertex: the ground height
-  glm::vec2 footprint = glm::vec2(0.5f);         // rest xz half extents (contact shadow)
+  std::vector<HandleState> handles;         // draggable handles (none for the morph playback)
+  std::vector<gpu::SurfaceVertex> surface;  // per render vertex: accent = 1 on handle vertices
+  float floor_y = 0.0f;                     // lowest rest vertex: the ground height
+  glm::vec2 footprint = glm::vec2(0.5f);    // rest xz half extents (contact shadow)
   glm::vec3 base_color = glm::vec3(0.8f);
   glm::vec3 accent_color = glm::vec3(0.9f, 0.4f, 0.2f);
-  BaseColor material;  // from --source CHAR.glb: base colour texture (width 0: none) and factor
+  BaseColor material;               // from --source CHAR.glb: base colour texture (width 0: none) and factor
   glm::vec3 centre = glm::vec3(0);  // framing sphere of the rest mesh (slightly enlarged)
   float radius = 1.0f;
   float camera_yaw = 0.55f, camera_pitch = 0.3f;  // initial view
-  double frame_ms = 0.0;  // the last pose(): the PoseJob, or the playback's blend
+  double frame_ms = 0.0;                          // the last pose(): the PoseJob, or the playback's blend
 
   // Advances the motion to time `t` seconds (t = 0 is the rest pose).
   virtual void animate(float t) = 0;
@@ -104,9 +104,9 @@ enum class SkinView { both, lrc, lbs, dqs };  // dqs: dual quaternion skinning a
 
 // Load-time choices the command line makes.
 struct SceneOptions {
-  std::string clip;                   // skinned assets: the clip to play (empty: the first one)
+  std::string clip;  // skinned assets: the clip to play (empty: the first one)
   SkinView skin_view = SkinView::both;
-  std::string source;                 // the glTF the asset was baked from: its base colour (material.h)
+  std::string source;  // the glTF the asset was baked from: its base colour (material.h)
 };
 
 // One loaded lrc asset plus gameplay-like motion of its handles. A skinned asset
@@ -118,8 +118,8 @@ struct SceneOptions {
 class AssetScene final : public Scene {
  public:
   // `motion` picks the motion set and colours (a sample name; anything else gets the default).
-  static std::unique_ptr<AssetScene> load(const std::string& path, const std::string& motion, const SceneOptions& options,
-                                          std::string& error);
+  static std::unique_ptr<AssetScene> load(const std::string& path, const std::string& motion,
+                                          const SceneOptions& options, std::string& error);
   ~AssetScene() override;
   void animate(float t) override;
   bool pose(gpu::DrawVertex* out, size_t capacity, std::string& error) override;
@@ -147,8 +147,8 @@ class AssetScene final : public Scene {
   size_t workspace_size_ = 0;
   lrc::Blend blend_ = lrc::Blend::rotation;
   uint32_t iterations_ = lrc::kRecommendedIterations;  // when refinement is on: the cap
-  uint32_t iterations_used_ = 0;                        // the last frame's, most over the ROIs (PoseJob::iterations_used)
-  const gpu::DrawVertex* last_output_ = nullptr;      // the last successful pose()'s vertices
+  uint32_t iterations_used_ = 0;  // the last frame's, most over the ROIs (PoseJob::iterations_used)
+  const gpu::DrawVertex* last_output_ = nullptr;  // the last successful pose()'s vertices
   bool refine_ = true;
 
   // Skinned playback (asset_joint_count() > 0 and skin weights).
@@ -166,8 +166,8 @@ class AssetScene final : public Scene {
   void* skin_workspace_ = nullptr;  // skin_workspace_size() bytes, 64-byte aligned
   size_t skin_workspace_size_ = 0;
   lrc::Status animate_status_ = lrc::Status::ok;  // the last animate()'s runtime calls
-  uint32_t copies_ = 1;                          // 2: lrc, then the LBS copy shifted by lbs_offset_
-  std::vector<uint32_t> copy_indices_;           // render indices of both copies
+  uint32_t copies_ = 1;                           // 2: lrc, then the LBS copy shifted by lbs_offset_
+  std::vector<uint32_t> copy_indices_;            // render indices of both copies
   glm::vec3 lbs_offset_ = glm::vec3(0);
   // The LBS copy's normals: area-weighted per normal group from its posed positions,
   // as the PoseJob computes lrc's (skin_linear_blend rotates the welded rest normals,
@@ -205,7 +205,7 @@ constexpr const char* kMorphScene = "morph";
 // `name` == kMorphScene: a MorphScene from the folder `path`; otherwise an
 // AssetScene from the asset `path` with the motion set `name`. Null with a message
 // in `error` on failure (e.g. options.clip names no clip of the asset).
-std::unique_ptr<Scene> load_scene(const std::string& path, const std::string& name, const SceneOptions& options,
-                                  std::string& error);
+std::unique_ptr<Scene> load_scene(const std::string& path, const std::string& name,
+                                  const SceneOptions& options, std::string& error);
 // Where handle h's pivot is this frame: pivot + translation (x_h = A (x_rest - p) + p + t).
 glm::vec3 handle_pivot(const HandleState& h);

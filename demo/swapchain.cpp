@@ -29,8 +29,8 @@ static void destroy_views(const VulkanContext& ctx, Swapchain& s) {
   s.images.clear();
 }
 
-void create_swapchain(const VulkanContext& ctx, const Renderer& renderer, VkSurfaceKHR surface, VkSurfaceFormatKHR format,
-                      uint32_t width, uint32_t height, Swapchain& s) {
+void create_swapchain(const VulkanContext& ctx, const Renderer& renderer, VkSurfaceKHR surface,
+                      VkSurfaceFormatKHR format, uint32_t width, uint32_t height, Swapchain& s) {
   VkSurfaceCapabilitiesKHR caps;
   VK_CHECK(vkGetPhysicalDeviceSurfaceCapabilitiesKHR(ctx.physical_device, surface, &caps));
   VkExtent2D extent = caps.currentExtent;
@@ -69,8 +69,8 @@ void create_swapchain(const VulkanContext& ctx, const Renderer& renderer, VkSurf
   VK_CHECK(vkGetSwapchainImagesKHR(ctx.device, s.swapchain, &count, nullptr));
   s.images.resize(count);
   VK_CHECK(vkGetSwapchainImagesKHR(ctx.device, s.swapchain, &count, s.images.data()));
-  create_image(ctx, s.depth, extent.width, extent.height, renderer.depth_format, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
-               VK_IMAGE_ASPECT_DEPTH_BIT);
+  create_image(ctx, s.depth, extent.width, extent.height, renderer.depth_format,
+               VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
   for (VkImage image : s.images) {
     VkImageView view = create_image_view(ctx.device, image, format.format, VK_IMAGE_ASPECT_COLOR_BIT);
     s.views.push_back(view);

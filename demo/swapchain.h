@@ -19,6 +19,6 @@ struct Swapchain {
 // Surface format the renderer must be created with (prefers an sRGB BGRA/RGBA format).
 VkSurfaceFormatKHR pick_surface_format(const VulkanContext& ctx, VkSurfaceKHR surface);
 // (Re)creates for a framebuffer of width x height pixels; the old swapchain is retired.
-void create_swapchain(const VulkanContext& ctx, const Renderer& renderer, VkSurfaceKHR surface, VkSurfaceFormatKHR format,
-                      uint32_t width, uint32_t height, Swapchain& swapchain);
+void create_swapchain(const VulkanContext& ctx, const Renderer& renderer, VkSurfaceKHR surface,
+                      VkSurfaceFormatKHR format, uint32_t width, uint32_t height, Swapchain& swapchain);
 void destroy_swapchain(const VulkanContext& ctx, Swapchain& swapchain);

@@ -33,7 +33,8 @@ const char* vk_result_string(VkResult result) {
 
 static VKAPI_ATTR VkBool32 VKAPI_CALL debug_callback(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
                                                      VkDebugUtilsMessageTypeFlagsEXT /*types*/,
-                                                     const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
+                                                     const VkDebugUtilsMessengerCallbackDataEXT* data,
+                                                     void* user) {
   ValidationStats* stats = static_cast<ValidationStats*>(user);
   const char* level = "info";
   if (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT) {
@@ -67,12 +68,13 @@ static bool has_instance_extension(const char* name) {
   return false;
 }
 
-bool create_instance(VulkanContext& ctx, const char* const* extensions, uint32_t extension_count, bool want_validation,
-                     ValidationStats* stats, char* error, size_t error_size) {
+bool create_instance(VulkanContext& ctx, const char* const* extensions, uint32_t extension_count,
+                     bool want_validation, ValidationStats* stats, char* error, size_t error_size) {
   ctx.stats = stats;
   uint32_t api = 0;
   if (vkEnumerateInstanceVersion(&api) != VK_SUCCESS || api < VK_API_VERSION_1_2) {
-    std::snprintf(error, error_size, "the Vulkan loader does not support Vulkan 1.2 (is a Vulkan driver installed?)");
+    std::snprintf(error, error_size,
+                  "the Vulkan loader does not support Vulkan 1.2 (is a Vulkan driver installed?)");
     return false;
   }
   std::vector<const char*> instance_extensions(extensions, extensions + extension_count);
@@ -85,7 +87,8 @@ bool create_instance(VulkanContext& ctx, const char* const* extensions, uint32_t
     if (has_layer(validation_layer)) {
       layers.push_back(validation_layer);
     } else if (!env_validation) {
-      std::fprintf(stderr, "lrc-demo: warning: %s not installed, running without validation\n", validation_layer);
+      std::fprintf(stderr, "lrc-demo: warning: %s not installed, running without validation\n",
+                   validation_layer);
     }
   }
   ctx.validation = !layers.empty() || env_validation;
@@ -95,9 +98,12 @@ bool create_instance(VulkanContext& ctx, const char* const* extensions, uint32_t
   VkApplicationInfo app = {VK_STRUCTURE_TYPE_APPLICATION_INFO};
   app.pApplicationName = "lrc-demo";
   app.apiVersion = VK_API_VERSION_1_2;
-  VkDebugUtilsMessengerCreateInfoEXT messenger_info = {VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
-  messenger_info.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
-  messenger_info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+  VkDebugUtilsMessengerCreateInfoEXT messenger_info = {
+      VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+  messenger_info.messageSeverity =
+      VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+  messenger_info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
+                               VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
                                VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
   messenger_info.pfnUserCallback = debug_callback;
   messenger_info.pUserData = stats;
@@ -126,7 +132,8 @@ bool create_instance(VulkanContext& ctx, const char* const* extensions, uint32_t
     return false;
   }
   if (debug_utils) {
-    auto create = (PFN_vkCreateDebugUtilsMessengerEXT)vkGetInstanceProcAddr(ctx.instance, "vkCreateDebugUtilsMessengerEXT");
+    auto create = (PFN_vkCreateDebugUtilsMessengerEXT)vkGetInstanceProcAddr(ctx.instance,
+                                                                            "vkCreateDebugUtilsMessengerEXT");
     if (create) create(ctx.instance, &messenger_info, nullptr, &ctx.messenger);
   }
   return true;
@@ -154,8 +161,9 @@ bool create_device(VulkanContext& ctx, VkSurfaceKHR surface, char* error, size_t
         vkGetPhysicalDeviceSurfaceSupportKHR(pd, f, surface, &present);
         if (!present) continue;
       }
-      int score = props.deviceType == VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU ? 3
-                  : props.deviceType == VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU ? 2 : 1;
+      int score = props.deviceType == VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU     ? 3
+                  : props.deviceType == VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU ? 2
+                                                                               : 1;
       if (score > best_score) {
         best_score = score;
         ctx.physical_device = pd;
@@ -193,7 +201,8 @@ bool create_device(VulkanContext& ctx, VkSurfaceKHR surface, char* error, size_t
   }
   VkResult result = vkCreateDevice(ctx.physical_device, &info, nullptr, &ctx.device);
   if (result != VK_SUCCESS) {
-    std::snprintf(error, error_size, "vkCreateDevice failed on %s: %s", ctx.properties.deviceName, vk_result_string(result));
+    std::snprintf(error, error_size, "vkCreateDevice failed on %s: %s", ctx.properties.deviceName,
+                  vk_result_string(result));
     ctx.device = VK_NULL_HANDLE;
     return false;
   }
@@ -212,7 +221,8 @@ void destroy_context(VulkanContext& ctx) {
     vkDestroyDevice(ctx.device, nullptr);
   }
   if (ctx.messenger) {
-    auto destroy = (PFN_vkDestroyDebugUtilsMessengerEXT)vkGetInstanceProcAddr(ctx.instance, "vkDestroyDebugUtilsMessengerEXT");
+    auto destroy = (PFN_vkDestroyDebugUtilsMessengerEXT)vkGetInstanceProcAddr(
+        ctx.instance, "vkDestroyDebugUtilsMessengerEXT");
     if (destroy) destroy(ctx.instance, ctx.messenger, nullptr);
   }
   if (ctx.instance) vkDestroyInstance(ctx.instance, nullptr);
@@ -224,13 +234,15 @@ static uint32_t find_memory_type(const VulkanContext& ctx, uint32_t type_bits, V
   for (int pass = 0; pass < 2; ++pass) {
     VkMemoryPropertyFlags want = pass == 0 ? required | preferred : required;
     for (uint32_t i = 0; i < ctx.memory_properties.memoryTypeCount; ++i)
-      if ((type_bits & (1u << i)) && (ctx.memory_properties.memoryTypes[i].propertyFlags & want) == want) return i;
+      if ((type_bits & (1u << i)) && (ctx.memory_properties.memoryTypes[i].propertyFlags & want) == want)
+        return i;
   }
   std::fprintf(stderr, "lrc-demo: no suitable Vulkan memory type\n");
   std::exit(1);
 }
 
-void create_buffer(const VulkanContext& ctx, Buffer& buffer, VkDeviceSize size, VkBufferUsageFlags usage, bool prefer_cached) {
+void create_buffer(const VulkanContext& ctx, Buffer& buffer, VkDeviceSize size, VkBufferUsageFlags usage,
+                   bool prefer_cached) {
   VkBufferCreateInfo info = {VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
   info.size = size;
   info.usage = usage;
@@ -239,9 +251,9 @@ void create_buffer(const VulkanContext& ctx, Buffer& buffer, VkDeviceSize size, 
   vkGetBufferMemoryRequirements(ctx.device, buffer.buffer, &req);
   VkMemoryAllocateInfo alloc = {VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
   alloc.allocationSize = req.size;
-  alloc.memoryTypeIndex = find_memory_type(ctx, req.memoryTypeBits,
-                                           VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
-                                           prefer_cached ? VK_MEMORY_PROPERTY_HOST_CACHED_BIT : 0);
+  alloc.memoryTypeIndex = find_memory_type(
+      ctx, req.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
+      prefer_cached ? VK_MEMORY_PROPERTY_HOST_CACHED_BIT : 0);
   VK_CHECK(vkAllocateMemory(ctx.device, &alloc, nullptr, &buffer.memory));
   VK_CHECK(vkBindBufferMemory(ctx.device, buffer.buffer, buffer.memory, 0));
   VK_CHECK(vkMapMemory(ctx.device, buffer.memory, 0, size, 0, &buffer.data));
@@ -265,8 +277,8 @@ VkImageView create_image_view(VkDevice device, VkImage image, VkFormat format, V
   return view;
 }
 
-void create_image(const VulkanContext& ctx, Image& image, uint32_t width, uint32_t height, VkFormat format, VkImageUsageFlags usage,
-                  VkImageAspectFlags aspect) {
+void create_image(const VulkanContext& ctx, Image& image, uint32_t width, uint32_t height, VkFormat format,
+                  VkImageUsageFlags usage, VkImageAspectFlags aspect) {
   VkImageCreateInfo info = {VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
   info.imageType = VK_IMAGE_TYPE_2D;
   info.format = format;

@@ -17,7 +17,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const bool binary = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
   BaseColor material;
   std::string error;
-  const bool ok = load_base_color_from_memory(std::string_view(copy.data(), copy.size()), binary, "fuzz", material, error);
+  const bool ok = load_base_color_from_memory(std::string_view(copy.data(), copy.size()), binary, "fuzz",
+                                              material, error);
   if (!ok && (error.empty() || material.width != 0)) __builtin_trap();
   if ((material.width == 0) != (material.height == 0)) __builtin_trap();
   if (material.width > kMaxTextureSide || material.height > kMaxTextureSide) __builtin_trap();

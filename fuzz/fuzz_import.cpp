@@ -29,10 +29,28 @@ extern "C" size_t LLVMFuzzerMutate(uint8_t* data, size_t size, size_t max_size);
 namespace {
 
 // Sizes that wrap a product or a sum, sit on a type's limit or are just off one.
-const uint64_t kExtremes[] = {0,           1,           3,           4,           12,          16,
-                              252,         255,         256,         65535,       65536,       0x7fffffffu,
-                              0x80000000u, 0xffffffffu, 1ull << 32,  (1ull << 60) + 1, 1ull << 62, 1ull << 63,
-                              UINT64_MAX - 4095, UINT64_MAX - 47, UINT64_MAX - 1, UINT64_MAX};
+const uint64_t kExtremes[] = {0,
+                              1,
+                              3,
+                              4,
+                              12,
+                              16,
+                              252,
+                              255,
+                              256,
+                              65535,
+                              65536,
+                              0x7fffffffu,
+                              0x80000000u,
+                              0xffffffffu,
+                              1ull << 32,
+                              (1ull << 60) + 1,
+                              1ull << 62,
+                              1ull << 63,
+                              UINT64_MAX - 4095,
+                              UINT64_MAX - 47,
+                              UINT64_MAX - 1,
+                              UINT64_MAX};
 
 void collect_numbers(nlohmann::json& j, std::vector<nlohmann::json*>& out, int depth) {
   if (j.is_number()) out.push_back(&j);
@@ -86,7 +104,9 @@ size_t emit_document(const Document& d, std::string text, uint8_t* data, size_t 
   return text.size();
 }
 
-std::string dump(const nlohmann::json& doc) { return doc.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+std::string dump(const nlohmann::json& doc) {
+  return doc.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
 
 // Sets one to three numbers of the JSON (of a .gltf, or a .glb's JSON chunk) to an
 // extreme value, a neighbour of one, or a random 64-bit value; 0 when the input has
@@ -101,11 +121,21 @@ size_t mutate_numbers(uint8_t* data, size_t size, size_t max_size, std::minstd_r
     nlohmann::json& target = *numbers[rng() % numbers.size()];
     const uint64_t extreme = kExtremes[rng() % (sizeof kExtremes / sizeof kExtremes[0])];
     switch (rng() % 6) {
-      case 0: target = extreme + 1; break;
-      case 1: target = extreme - 1; break;
-      case 2: target = (uint64_t(rng()) << 33) ^ (uint64_t(rng()) << 11) ^ rng(); break;
-      case 3: target = -1; break;
-      default: target = extreme; break;
+      case 0:
+        target = extreme + 1;
+        break;
+      case 1:
+        target = extreme - 1;
+        break;
+      case 2:
+        target = (uint64_t(rng()) << 33) ^ (uint64_t(rng()) << 11) ^ rng();
+        break;
+      case 3:
+        target = -1;
+        break;
+      default:
+        target = extreme;
+        break;
     }
   }
   return emit_document(d, dump(d.doc), data, max_size);
@@ -140,8 +170,10 @@ size_t mutate_structure(uint8_t* data, size_t size, size_t max_size, std::minstd
       const std::string marker = "\\u0001lrc-nest\\u0001";  // how the dump writes the placeholder
       // Into an object's "extras" (or "extensions") half the time: every glTF object
       // may have them, and tinygltf converts them recursively; the seeds have none.
-      if (target.is_object() && rng() % 2) target[rng() % 2 ? "extras" : "extensions"] = "\x01lrc-nest\x01";
-      else target = "\x01lrc-nest\x01";
+      if (target.is_object() && rng() % 2)
+        target[rng() % 2 ? "extras" : "extensions"] = "\x01lrc-nest\x01";
+      else
+        target = "\x01lrc-nest\x01";
       std::string text = dump(d.doc);
       const size_t at = text.find(marker);
       if (at == std::string::npos) return 0;
@@ -149,20 +181,34 @@ size_t mutate_structure(uint8_t* data, size_t size, size_t max_size, std::minstd
       return emit_document(d, std::move(text), data, max_size);
     }
     case 1: {  // another type
-      static const nlohmann::json kOthers[] = {nullptr, true, "", "x", nlohmann::json::array(), nlohmann::json::object(),
-                                               nlohmann::json::array({0}), nlohmann::json::object({{"uri", "a"}}), 0.5, -0.0};
+      static const nlohmann::json kOthers[] = {nullptr,
+                                               true,
+                                               "",
+                                               "x",
+                                               nlohmann::json::array(),
+                                               nlohmann::json::object(),
+                                               nlohmann::json::array({0}),
+                                               nlohmann::json::object({{"uri", "a"}}),
+                                               0.5,
+                                               -0.0};
       target = kOthers[rng() % (sizeof kOthers / sizeof kOthers[0])];
       break;
     }
     case 2:  // duplicate an element or member (arrays grow: counts and indices shift)
-      if (target.is_array() && !target.empty()) target.push_back(nlohmann::json(target[rng() % target.size()]));
-      else if (target.is_object() && !target.empty()) target[std::string(target.begin().key()) + "_"] = target.begin().value();
-      else return 0;
+      if (target.is_array() && !target.empty())
+        target.push_back(nlohmann::json(target[rng() % target.size()]));
+      else if (target.is_object() && !target.empty())
+        target[std::string(target.begin().key()) + "_"] = target.begin().value();
+      else
+        return 0;
       break;
     case 3:  // drop an element or member (required ones too)
-      if (target.is_array() && !target.empty()) target.erase(rng() % target.size());
-      else if (target.is_object() && !target.empty()) target.erase(target.begin());
-      else return 0;
+      if (target.is_array() && !target.empty())
+        target.erase(rng() % target.size());
+      else if (target.is_object() && !target.empty())
+        target.erase(target.begin());
+      else
+        return 0;
       break;
     default: {  // copy another subtree here (a copy of an ancestor only grows the document)
       const nlohmann::json copy = *values[rng() % values.size()];
@@ -179,7 +225,8 @@ extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t max
   std::minstd_rand rng(seed);
   const unsigned kind = rng() % 4;  // a quarter each: numbers, structure; half bytes
   if (kind < 2) {
-    const size_t mutated = kind == 0 ? mutate_numbers(data, size, max_size, rng) : mutate_structure(data, size, max_size, rng);
+    const size_t mutated =
+        kind == 0 ? mutate_numbers(data, size, max_size, rng) : mutate_structure(data, size, max_size, rng);
     if (mutated) return mutated;
   }
   return LLVMFuzzerMutate(data, size, max_size);
@@ -198,7 +245,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
 #elif defined(LRC_FUZZ_FORMAT_ply)
   const MeshFormat format = MeshFormat::ply;
 #elif defined(LRC_FUZZ_FORMAT_gltf)
-  const MeshFormat format = size >= 4 && std::memcmp(data, "glTF", 4) == 0 ? MeshFormat::glb : MeshFormat::gltf;
+  const MeshFormat format =
+      size >= 4 && std::memcmp(data, "glTF", 4) == 0 ? MeshFormat::glb : MeshFormat::gltf;
 #else
 #error "define LRC_FUZZ_FORMAT_<format>"
 #endif

@@ -14,12 +14,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const Topology topology = build_topology(mesh);
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    for (const RoiSpec& roi : parse_roi_spec(text, mesh, topology, "fuzz.json")) (void)classify_roi(roi, mesh, topology);
-  } catch (const Error&) {
-  }
+    for (const RoiSpec& roi : parse_roi_spec(text, mesh, topology, "fuzz.json"))
+      (void)classify_roi(roi, mesh, topology);
+  } catch (const Error&) {}
   try {
     (void)classify_roi(parse_sel(text, mesh, "fuzz.sel"), mesh, topology);
-  } catch (const Error&) {
-  }
+  } catch (const Error&) {}
   return 0;
 }

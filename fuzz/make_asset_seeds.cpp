@@ -25,8 +25,10 @@ int main(int argc, char** argv) {
     if (x.z() > 0.05 && x.z() < 0.65) rois[0].region.push_back(v);
     if (x.z() > 0.05 && x.z() < 0.65 && std::fabs(x.z() - 2.0 / 7.0) < 0.01) ring.vertices.push_back(v);
     if (x.z() > 0.6) rois[1].region.push_back(v);
-    if (x.z() > 0.99) tip.vertices.push_back(v);
-    else if (x.z() > 0.6 && std::fabs(x.z() - 6.0 / 7.0) < 0.01 && x.x() > 0.05) side.vertices.push_back(v);
+    if (x.z() > 0.99)
+      tip.vertices.push_back(v);
+    else if (x.z() > 0.6 && std::fabs(x.z() - 6.0 / 7.0) < 0.01 && x.x() > 0.05)
+      side.vertices.push_back(v);
   }
   rois[0].handles = {ring};
   rois[1].handles = {tip, side};
@@ -36,7 +38,8 @@ int main(int argc, char** argv) {
       BakeOptions options;
       options.precision = p;
       const BakeResult r = bake_asset(bar, {}, topo, rois, options);
-      const std::string path = std::string(argv[1]) + (p == Precision::single ? "/bar-float.lrc" : "/bar-double.lrc");
+      const std::string path =
+          std::string(argv[1]) + (p == Precision::single ? "/bar-float.lrc" : "/bar-double.lrc");
       write_file_atomically(path, r.bytes);
       std::printf("%s: %zu bytes\n", path.c_str(), r.bytes.size());
     }

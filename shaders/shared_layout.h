@@ -56,7 +56,8 @@ static_assert(offsetof(MeshConstants, base_color) == 80, "GLSL offset");
 static_assert(offsetof(MeshConstants, accent_color) == 96, "GLSL offset");
 static_assert(offsetof(MeshConstants, light_direction) == 112, "GLSL offset");
 static_assert(sizeof(DrawVertex) == 24 && offsetof(DrawVertex, normal) == 12, "vertex layout");
-static_assert(sizeof(SurfaceVertex) == 32 && offsetof(SurfaceVertex, u) == 16, "surface attributes are two vec4s");
+static_assert(sizeof(SurfaceVertex) == 32 && offsetof(SurfaceVertex, u) == 16,
+              "surface attributes are two vec4s");
 }  // namespace gpu
 #endif
 

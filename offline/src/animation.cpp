@@ -42,7 +42,8 @@ std::vector<double> sample_channel(const AnimationChannel& c, double t) {
   const size_t stride = cubic ? 3 * w : w;  // per key: (in, value, out) or value
   const size_t value_offset = cubic ? w : 0;
   if (keys == 0 || c.values.size() != keys * stride)
-    throw Error("animation channel: " + std::to_string(c.values.size()) + " values for " + std::to_string(keys) + " keys");
+    throw Error("animation channel: " + std::to_string(c.values.size()) + " values for " +
+                std::to_string(keys) + " keys");
   const auto value = [&](size_t k) { return c.values.data() + k * stride + value_offset; };
   std::vector<double> out(w);
   const auto finish = [&] {
@@ -73,14 +74,14 @@ std::vector<double> sample_channel(const AnimationChannel& c, double t) {
     }
     return finish();
   }
-  // CUBICSPLINE: p(u) = (2u^3 - 3u^2 + 1) v_k + (u^3 - 2u^2 + u) dt b_k + (-2u^3 + 3u^2) v_k+1 + (u^3 - u^2) dt a_k+1,
-  // b_k the out-tangent of key k, a_k+1 the in-tangent of key k+1.
+  // CUBICSPLINE: p(u) = (2u^3 - 3u^2 + 1) v_k + (u^3 - 2u^2 + u) dt b_k + (-2u^3 + 3u^2) v_k+1 + (u^3 - u^2)
+  // dt a_k+1, b_k the out-tangent of key k, a_k+1 the in-tangent of key k+1.
   const double u2 = u * u, u3 = u2 * u;
   const double* b = c.values.data() + k * stride + 2 * w;
   const double* a = c.values.data() + (k + 1) * stride;
   for (size_t i = 0; i < w; ++i)
-    out[i] = (2 * u3 - 3 * u2 + 1) * value(k)[i] + (u3 - 2 * u2 + u) * dt * b[i] + (-2 * u3 + 3 * u2) * value(k + 1)[i] +
-             (u3 - u2) * dt * a[i];
+    out[i] = (2 * u3 - 3 * u2 + 1) * value(k)[i] + (u3 - 2 * u2 + u) * dt * b[i] +
+             (-2 * u3 + 3 * u2) * value(k + 1)[i] + (u3 - u2) * dt * a[i];
   return finish();
 }
 
@@ -89,18 +90,22 @@ std::vector<JointTransform> sample_animation(const Skeleton& skeleton, const Ani
   for (size_t j = 0; j < locals.size(); ++j) locals[j] = skeleton.joints[j].rest;
   for (const AnimationChannel& c : animation.channels) {
     if (c.joint >= locals.size())
-      throw Error("animation \"" + animation.name + "\": channel on joint " + std::to_string(c.joint) + " (skeleton has " +
-                  std::to_string(locals.size()) + " joints)");
+      throw Error("animation \"" + animation.name + "\": channel on joint " + std::to_string(c.joint) +
+                  " (skeleton has " + std::to_string(locals.size()) + " joints)");
     const std::vector<double> v = sample_channel(c, t);
     JointTransform& local = locals[c.joint];
-    if (c.path == ChannelPath::translation) local.translation = Eigen::Vector3d(v[0], v[1], v[2]);
-    else if (c.path == ChannelPath::scale) local.scale = Eigen::Vector3d(v[0], v[1], v[2]);
-    else local.rotation = Eigen::Quaterniond(v[3], v[0], v[1], v[2]);  // Eigen: (w, x, y, z)
+    if (c.path == ChannelPath::translation)
+      local.translation = Eigen::Vector3d(v[0], v[1], v[2]);
+    else if (c.path == ChannelPath::scale)
+      local.scale = Eigen::Vector3d(v[0], v[1], v[2]);
+    else
+      local.rotation = Eigen::Quaterniond(v[3], v[0], v[1], v[2]);  // Eigen: (w, x, y, z)
   }
   return locals;
 }
 
-std::vector<Eigen::Matrix4d> joint_world_matrices(const Skeleton& skeleton, const std::vector<JointTransform>& locals) {
+std::vector<Eigen::Matrix4d> joint_world_matrices(const Skeleton& skeleton,
+                                                  const std::vector<JointTransform>& locals) {
   if (locals.size() != skeleton.joints.size())
     throw Error("joint_world_matrices: " + std::to_string(locals.size()) + " local transforms for " +
                 std::to_string(skeleton.joints.size()) + " joints");
@@ -112,7 +117,8 @@ std::vector<Eigen::Matrix4d> joint_world_matrices(const Skeleton& skeleton, cons
   return world;
 }
 
-std::vector<Eigen::Matrix4d> skinning_matrices(const Skeleton& skeleton, const std::vector<Eigen::Matrix4d>& world) {
+std::vector<Eigen::Matrix4d> skinning_matrices(const Skeleton& skeleton,
+                                               const std::vector<Eigen::Matrix4d>& world) {
   if (world.size() != skeleton.joints.size())
     throw Error("skinning_matrices: " + std::to_string(world.size()) + " world matrices for " +
                 std::to_string(skeleton.joints.size()) + " joints");
@@ -121,18 +127,21 @@ std::vector<Eigen::Matrix4d> skinning_matrices(const Skeleton& skeleton, const s
   return out;
 }
 
-std::vector<Eigen::Vector3d> linear_blend_skinning(const std::vector<Eigen::Vector3d>& bind, const SkinWeights& weights,
+std::vector<Eigen::Vector3d> linear_blend_skinning(const std::vector<Eigen::Vector3d>& bind,
+                                                   const SkinWeights& weights,
                                                    const std::vector<Eigen::Matrix4d>& skinning) {
   if (weights.begin.size() != bind.size() + 1)
-    throw Error("linear_blend_skinning: weights for " + std::to_string(weights.begin.size() ? weights.begin.size() - 1 : 0) +
-                " vertices, " + std::to_string(bind.size()) + " bind positions");
+    throw Error("linear_blend_skinning: weights for " +
+                std::to_string(weights.begin.size() ? weights.begin.size() - 1 : 0) + " vertices, " +
+                std::to_string(bind.size()) + " bind positions");
   std::vector<Eigen::Vector3d> out(bind.size());
   for (size_t v = 0; v < bind.size(); ++v) {
     Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
     for (uint32_t i = weights.begin[v]; i < weights.begin[v + 1]; ++i) {
       if (weights.joint[i] >= skinning.size())
-        throw Error("linear_blend_skinning: vertex " + std::to_string(v) + " names joint " + std::to_string(weights.joint[i]) +
-                    " (" + std::to_string(skinning.size()) + " skinning matrices)");
+        throw Error("linear_blend_skinning: vertex " + std::to_string(v) + " names joint " +
+                    std::to_string(weights.joint[i]) + " (" + std::to_string(skinning.size()) +
+                    " skinning matrices)");
       m += weights.weight[i] * skinning[weights.joint[i]];
     }
     out[v] = m.topLeftCorner<3, 3>() * bind[v] + m.topRightCorner<3, 1>();

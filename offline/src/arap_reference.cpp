@@ -41,10 +41,13 @@ std::vector<double> arap_edge_weights(const Mesh& mesh, const Topology& topo, Ar
   for (const Face& f : mesh.faces)
     for (int c = 0; c < 3; ++c) {
       const uint32_t i = f[(c + 1) % 3], j = f[(c + 2) % 3], o = f[c];
-      const Eigen::Vector3d a = mesh.positions[i] - mesh.positions[o], b = mesh.positions[j] - mesh.positions[o];
+      const Eigen::Vector3d a = mesh.positions[i] - mesh.positions[o],
+                            b = mesh.positions[j] - mesh.positions[o];
       const double cross = a.cross(b).norm();
       const uint32_t entry = topo.find_entry(i, j);
-      if (entry == UINT32_MAX) throw Error("arap_edge_weights: face edge " + std::to_string(i) + "-" + std::to_string(j) + " is not in the topology");
+      if (entry == UINT32_MAX)
+        throw Error("arap_edge_weights: face edge " + std::to_string(i) + "-" + std::to_string(j) +
+                    " is not in the topology");
       w[topo.ring_edge[entry]] += cross > 0 ? 0.5 * a.dot(b) / cross : 0.0;
     }
   double sum = 0;
@@ -63,9 +66,9 @@ struct ArapReference::Impl {
   std::vector<double> weight;  // per topology edge
   std::vector<int> unknown;    // vertex -> free index or -1
   std::vector<uint32_t> free_vertices;
-  bool fit_constrained = false;                 // ConstrainedRotations::fitted
-  std::vector<int> constrained;                 // vertex -> index into constrained_vertices or -1
-  std::vector<uint32_t> constrained_vertices;   // the region's fixed and handle vertices
+  bool fit_constrained = false;                // ConstrainedRotations::fitted
+  std::vector<int> constrained;                // vertex -> index into constrained_vertices or -1
+  std::vector<uint32_t> constrained_vertices;  // the region's fixed and handle vertices
   std::vector<std::vector<uint32_t>> handle_vertices;
   Eigen::Vector3d fixed_centroid = Eigen::Vector3d::Zero();
   Eigen::SimplicialLDLT<Sparse> solver;
@@ -75,7 +78,8 @@ struct ArapReference::Impl {
 
   // Per-vertex rotation for the energy and the right-hand side: free from `r`; fitted
   // constrained rotations from `rc`; else fixed I, handle from `h`.
-  const Eigen::Matrix3d& rotation_of(uint32_t v, const std::vector<Eigen::Matrix3d>& r, const std::vector<Eigen::Matrix3d>& h,
+  const Eigen::Matrix3d& rotation_of(uint32_t v, const std::vector<Eigen::Matrix3d>& r,
+                                     const std::vector<Eigen::Matrix3d>& h,
                                      const std::vector<Eigen::Matrix3d>& rc) const {
     static const Eigen::Matrix3d identity = Eigen::Matrix3d::Identity();
     if (unknown[v] >= 0) return r[size_t(unknown[v])];
@@ -95,7 +99,8 @@ struct ArapReference::Impl {
   }
 
   // Free rotations into r; with fit_constrained, the constrained ones into rc.
-  void local_step(const std::vector<Eigen::Vector3d>& x, std::vector<Eigen::Matrix3d>& r, std::vector<Eigen::Matrix3d>& rc) const {
+  void local_step(const std::vector<Eigen::Vector3d>& x, std::vector<Eigen::Matrix3d>& r,
+                  std::vector<Eigen::Matrix3d>& rc) const {
     for (size_t k = 0; k < free_vertices.size(); ++k) r[k] = fan_fit(free_vertices[k], x);
     rc.resize(fit_constrained ? constrained_vertices.size() : 0);
     for (size_t k = 0; k < rc.size(); ++k) rc[k] = fan_fit(constrained_vertices[k], x);
@@ -111,8 +116,8 @@ struct ArapReference::Impl {
     return nearest_rotation(c);
   }
 
-  double energy(const std::vector<Eigen::Vector3d>& x, const std::vector<Eigen::Matrix3d>& r, const std::vector<Eigen::Matrix3d>& h,
-                const std::vector<Eigen::Matrix3d>& rc) const {
+  double energy(const std::vector<Eigen::Vector3d>& x, const std::vector<Eigen::Matrix3d>& r,
+                const std::vector<Eigen::Matrix3d>& h, const std::vector<Eigen::Matrix3d>& rc) const {
     const auto& rest = mesh->positions;
     double total = 0;
     for (uint32_t i = 0; i < topo->vertex_count; ++i) {
@@ -127,15 +132,16 @@ struct ArapReference::Impl {
     return total;
   }
 
-  void place_handles(const std::vector<ArapHandleInput>& in, const std::vector<Eigen::Matrix3d>& h, std::vector<Eigen::Vector3d>& x) const {
+  void place_handles(const std::vector<ArapHandleInput>& in, const std::vector<Eigen::Matrix3d>& h,
+                     std::vector<Eigen::Vector3d>& x) const {
     for (size_t k = 0; k < handle_vertices.size(); ++k) {
       const Eigen::Vector3d& p = roles.pivots[k];
       for (uint32_t v : handle_vertices[k]) x[v] = h[k] * (mesh->positions[v] - p) + p + in[k].translation;
     }
   }
 
-  void global_step(const std::vector<Eigen::Matrix3d>& r, const std::vector<Eigen::Matrix3d>& h, const std::vector<Eigen::Matrix3d>& rc,
-                   std::vector<Eigen::Vector3d>& x) const {
+  void global_step(const std::vector<Eigen::Matrix3d>& r, const std::vector<Eigen::Matrix3d>& h,
+                   const std::vector<Eigen::Matrix3d>& rc, std::vector<Eigen::Vector3d>& x) const {
     const auto& rest = mesh->positions;
     Eigen::MatrixXd b = Eigen::MatrixXd::Zero(Eigen::Index(free_vertices.size()), 3);
     for (size_t k = 0; k < free_vertices.size(); ++k) {
@@ -150,7 +156,8 @@ struct ArapReference::Impl {
       b.row(Eigen::Index(k)) = bi.transpose();
     }
     const Eigen::MatrixXd sol = solver.solve(b);
-    for (size_t k = 0; k < free_vertices.size(); ++k) x[free_vertices[k]] = sol.row(Eigen::Index(k)).transpose();
+    for (size_t k = 0; k < free_vertices.size(); ++k)
+      x[free_vertices[k]] = sol.row(Eigen::Index(k)).transpose();
   }
 
   // The handles' rotations used for placement and in the energy.
@@ -175,8 +182,10 @@ ArapReference::ArapReference(const Mesh& mesh, const Topology& topo, const RoiSp
   s.handle_vertices.resize(s.roles.pivots.size());
   size_t fixed = 0;
   for (uint32_t v = 0; v < topo.vertex_count; ++v) {
-    if (s.roles.role[v] == RoiRoles::free) s.unknown[v] = int(s.free_vertices.size()), s.free_vertices.push_back(v);
-    else if (s.roles.role[v] != RoiRoles::outside) s.constrained[v] = int(s.constrained_vertices.size()), s.constrained_vertices.push_back(v);
+    if (s.roles.role[v] == RoiRoles::free)
+      s.unknown[v] = int(s.free_vertices.size()), s.free_vertices.push_back(v);
+    else if (s.roles.role[v] != RoiRoles::outside)
+      s.constrained[v] = int(s.constrained_vertices.size()), s.constrained_vertices.push_back(v);
     if (s.roles.role[v] == RoiRoles::fixed) s.fixed_centroid += mesh.positions[v], ++fixed;
     if (s.roles.handle_of[v] >= 0) s.handle_vertices[size_t(s.roles.handle_of[v])].push_back(v);
   }
@@ -195,7 +204,8 @@ ArapReference::ArapReference(const Mesh& mesh, const Topology& topo, const RoiSp
   Sparse l(Eigen::Index(s.free_vertices.size()), Eigen::Index(s.free_vertices.size()));
   l.setFromTriplets(t.begin(), t.end());
   s.solver.compute(l);
-  if (s.solver.info() != Eigen::Success) throw Error("ArapReference: ROI \"" + roi.name + "\": the free-vertex Laplacian is singular");
+  if (s.solver.info() != Eigen::Success)
+    throw Error("ArapReference: ROI \"" + roi.name + "\": the free-vertex Laplacian is singular");
 }
 
 ArapReference::~ArapReference() = default;
@@ -209,9 +219,12 @@ Eigen::Matrix3d ArapReference::swing_rotation(size_t handle, const Eigen::Vector
   return swing(p - impl_->fixed_centroid, p + translation - impl_->fixed_centroid);
 }
 
-double ArapReference::energy(const std::vector<Eigen::Vector3d>& x, const std::vector<ArapHandleInput>& in) const {
+double ArapReference::energy(const std::vector<Eigen::Vector3d>& x,
+                             const std::vector<ArapHandleInput>& in) const {
   const Impl& s = *impl_;
-  if (in.size() != s.handle_vertices.size()) throw Error("ArapReference::energy: " + std::to_string(in.size()) + " handle inputs for " + std::to_string(s.handle_vertices.size()) + " handles");
+  if (in.size() != s.handle_vertices.size())
+    throw Error("ArapReference::energy: " + std::to_string(in.size()) + " handle inputs for " +
+                std::to_string(s.handle_vertices.size()) + " handles");
   std::vector<Eigen::Matrix3d> r(s.free_vertices.size()), rc;
   s.local_step(x, r, rc);
   std::vector<Eigen::Matrix3d> h = s.given_rotations(in);
@@ -219,7 +232,8 @@ double ArapReference::energy(const std::vector<Eigen::Vector3d>& x, const std::v
     if (!in[k].position_only) continue;
     const Eigen::Vector3d& p = s.roles.pivots[k];
     Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
-    for (uint32_t v : s.handle_vertices[k]) c += (x[v] - p - in[k].translation) * (s.mesh->positions[v] - p).transpose();
+    for (uint32_t v : s.handle_vertices[k])
+      c += (x[v] - p - in[k].translation) * (s.mesh->positions[v] - p).transpose();
     h[k] = nearest_rotation(c);
   }
   return s.energy(x, r, h, rc);
@@ -228,13 +242,17 @@ double ArapReference::energy(const std::vector<Eigen::Vector3d>& x, const std::v
 ArapSolution ArapReference::solve(const std::vector<ArapHandleInput>& in, const ArapOptions& options,
                                   const std::vector<Eigen::Vector3d>* initial) const {
   const Impl& s = *impl_;
-  if (in.size() != s.handle_vertices.size()) throw Error("ArapReference::solve: " + std::to_string(in.size()) + " handle inputs for " + std::to_string(s.handle_vertices.size()) + " handles");
-  if (initial && initial->size() != s.mesh->positions.size()) throw Error("ArapReference::solve: initial positions of the wrong size");
+  if (in.size() != s.handle_vertices.size())
+    throw Error("ArapReference::solve: " + std::to_string(in.size()) + " handle inputs for " +
+                std::to_string(s.handle_vertices.size()) + " handles");
+  if (initial && initial->size() != s.mesh->positions.size())
+    throw Error("ArapReference::solve: initial positions of the wrong size");
   ArapSolution out;
   out.positions = initial ? *initial : s.mesh->positions;
   std::vector<Eigen::Matrix3d> h = s.given_rotations(in);
   for (size_t k = 0; k < in.size(); ++k)
-    if (in[k].position_only) h[k] = options.initial_swing ? swing_rotation(k, in[k].translation) : Eigen::Matrix3d::Identity();
+    if (in[k].position_only)
+      h[k] = options.initial_swing ? swing_rotation(k, in[k].translation) : Eigen::Matrix3d::Identity();
   s.place_handles(in, h, out.positions);
   std::vector<Eigen::Matrix3d> r(s.free_vertices.size()), rc;
   s.local_step(out.positions, r, rc);
@@ -260,7 +278,8 @@ ArapSolution ArapReference::solve(const std::vector<ArapHandleInput>& in, const 
   return out;
 }
 
-EdgeDistortion edge_distortion(const Topology& topo, const RoiRoles& roles, const std::vector<Eigen::Vector3d>& rest,
+EdgeDistortion edge_distortion(const Topology& topo, const RoiRoles& roles,
+                               const std::vector<Eigen::Vector3d>& rest,
                                const std::vector<Eigen::Vector3d>& posed) {
   EdgeDistortion d;
   double sum = 0;

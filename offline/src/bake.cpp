@@ -36,12 +36,12 @@ struct BakedRoi {
   std::vector<uint32_t> region_map;
   std::vector<uint32_t> constraint_source;  // global handle index or kNoHandle
   std::vector<uint32_t> adjacency_begin, adjacency;
-  std::vector<double> edge_weights;         // parallel to adjacency (cotangent bakes only)
-  std::vector<double> constrained_fans;     // 6 per constrained vertex (CFAN; cotangent bakes only)
+  std::vector<double> edge_weights;      // parallel to adjacency (cotangent bakes only)
+  std::vector<double> constrained_fans;  // 6 per constrained vertex (CFAN; cotangent bakes only)
   std::vector<uint32_t> factor_columns, factor_rows;
   std::vector<double> factor_values;
-  std::vector<double> weights;              // free x handles, row-major
-  std::vector<Eigen::Vector3d> pivots;      // per handle, defaults resolved
+  std::vector<double> weights;          // free x handles, row-major
+  std::vector<Eigen::Vector3d> pivots;  // per handle, defaults resolved
 };
 
 // Reports a stage to the caller's progress callback, if any.
@@ -99,9 +99,9 @@ std::vector<int> elimination_order(const Sparse& lap, Ordering ordering, const s
 
 // `edge_weight`: per topology edge w_ij, as stored in the asset (rounded to its
 // scalar), or empty for the uniform Laplacian (w = 1, no EWGT section).
-BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo, const std::vector<double>& edge_weight,
-                  uint32_t first_handle, Ordering ordering, std::vector<std::string>& warnings, const Progress& progress,
-                  size_t roi_index) {
+BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo,
+                  const std::vector<double>& edge_weight, uint32_t first_handle, Ordering ordering,
+                  std::vector<std::string>& warnings, const Progress& progress, size_t roi_index) {
   const RoiRoles roles = classify_roi(spec, mesh, topo);
   warnings.insert(warnings.end(), roles.warnings.begin(), roles.warnings.end());
   BakedRoi b;
@@ -117,7 +117,9 @@ BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo, c
 
   // L_ff: the (weighted) Laplacian on the free vertices; the diagonal counts every
   // edge, including those to constrained vertices (lrc-math.md §2).
-  const auto w_of = [&](uint32_t entry) { return edge_weight.empty() ? 1.0 : edge_weight[topo.ring_edge[entry]]; };
+  const auto w_of = [&](uint32_t entry) {
+    return edge_weight.empty() ? 1.0 : edge_weight[topo.ring_edge[entry]];
+  };
   std::vector<Eigen::Triplet<double>> triplets;
   for (int k = 0; k < nf; ++k) {
     const uint32_t v = free_vertices[k];
@@ -146,19 +148,25 @@ BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo, c
   std::vector<int64_t> local(n, -1);
   for (int k = 0; k < nf; ++k) local[b.region_map[k]] = k;
   for (uint32_t v : spec.region)
-    if (roles.role[v] == RoiRoles::fixed) local[v] = int64_t(b.region_map.size()), b.region_map.push_back(v), b.constraint_source.push_back(format::kNoHandle);
+    if (roles.role[v] == RoiRoles::fixed)
+      local[v] = int64_t(b.region_map.size()), b.region_map.push_back(v),
+      b.constraint_source.push_back(format::kNoHandle);
   for (size_t h = 0; h < spec.handles.size(); ++h)
     for (uint32_t v : spec.handles[h].vertices)
-      local[v] = int64_t(b.region_map.size()), b.region_map.push_back(v), b.constraint_source.push_back(first_handle + uint32_t(h));
+      local[v] = int64_t(b.region_map.size()), b.region_map.push_back(v),
+      b.constraint_source.push_back(first_handle + uint32_t(h));
 
   // Permuted Laplacian and its Cholesky factor L L^T (exported as flat CSC arrays).
   std::vector<Eigen::Triplet<double>> permuted;
   for (int c = 0; c < lap.outerSize(); ++c)
-    for (Sparse::InnerIterator it(lap, c); it; ++it) permuted.emplace_back(new_of_old[it.row()], new_of_old[it.col()], it.value());
+    for (Sparse::InnerIterator it(lap, c); it; ++it)
+      permuted.emplace_back(new_of_old[it.row()], new_of_old[it.col()], it.value());
   Sparse lp(nf, nf);
   lp.setFromTriplets(permuted.begin(), permuted.end());
   Eigen::SimplicialLLT<Sparse, Eigen::Lower, Eigen::NaturalOrdering<int>> llt(lp);
-  if (llt.info() != Eigen::Success) throw Error("ROI \"" + spec.name + "\": Cholesky factorization failed (the free-vertex Laplacian is not positive definite)");
+  if (llt.info() != Eigen::Success)
+    throw Error("ROI \"" + spec.name +
+                "\": Cholesky factorization failed (the free-vertex Laplacian is not positive definite)");
   const Sparse& l = llt.matrixL().nestedExpression();
   b.factor_columns.push_back(0);
   for (int c = 0; c < nf; ++c) {
@@ -168,8 +176,10 @@ BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo, c
       if (it.row() >= c) column.emplace_back(int(it.row()), it.value());
     std::sort(column.begin(), column.end());
     if (column.empty() || column[0].first != c || !(column[0].second > 0))
-      throw Error("ROI \"" + spec.name + "\": Cholesky factor has no positive diagonal in column " + std::to_string(c));
-    for (const auto& [row, value] : column) b.factor_rows.push_back(uint32_t(row)), b.factor_values.push_back(value);
+      throw Error("ROI \"" + spec.name + "\": Cholesky factor has no positive diagonal in column " +
+                  std::to_string(c));
+    for (const auto& [row, value] : column)
+      b.factor_rows.push_back(uint32_t(row)), b.factor_values.push_back(value);
     b.factor_columns.push_back(uint32_t(b.factor_rows.size()));
   }
 
@@ -210,7 +220,9 @@ BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo, c
         if (roles.handle_of[topo.ring[e]] == int32_t(h)) rhs[k] += w_of(e);
     }
     const Eigen::VectorXd s = llt.solve(rhs);
-    for (int k = 0; k < nf; ++k) b.weights[size_t(k) * nh + h] = std::min(1.0, std::max(0.0, s[k]));  // [0,1] by the maximum principle; clamp round-off
+    for (int k = 0; k < nf; ++k)
+      b.weights[size_t(k) * nh + h] =
+          std::min(1.0, std::max(0.0, s[k]));  // [0,1] by the maximum principle; clamp round-off
   }
 
   b.pivots = roles.pivots;
@@ -273,14 +285,14 @@ RenderTopology render_topology_for(const Mesh& mesh, const RenderTopology& rende
     for (uint32_t i = 0; i < render.render_to_vertex.size(); ++i) render.render_to_vertex[i] = i;
     render.faces = mesh.faces;
   }
-  if (render.faces.size() != mesh.faces.size()) throw Error("render topology has a different face count than the mesh");
+  if (render.faces.size() != mesh.faces.size())
+    throw Error("render topology has a different face count than the mesh");
   return render;
 }
 
 // Every ROI's factor and weights, in spec order; handles are numbered across ROIs.
-std::vector<BakedRoi> bake_rois(const Mesh& mesh, const Topology& topo, const std::vector<RoiSpec>& specs, Ordering ordering,
-                                Progress& progress,
-                                std::vector<std::string>& warnings) {
+std::vector<BakedRoi> bake_rois(const Mesh& mesh, const Topology& topo, const std::vector<RoiSpec>& specs,
+                                Ordering ordering, Progress& progress, std::vector<std::string>& warnings) {
   // Edge weights as the asset stores them (rounded to its scalar), so that the
   // factor, the weights and the runtime's right-hand side use the same numbers.
   std::vector<double> edge_weight;
@@ -293,7 +305,8 @@ std::vector<BakedRoi> bake_rois(const Mesh& mesh, const Topology& topo, const st
   uint32_t handle_count = 0;
   for (size_t r = 0; r < specs.size(); ++r) {
     progress.report("factoring", r, &specs[r].name);
-    baked.push_back(bake_roi(specs[r], mesh, topo, edge_weight, handle_count, ordering, warnings, progress, r));
+    baked.push_back(
+        bake_roi(specs[r], mesh, topo, edge_weight, handle_count, ordering, warnings, progress, r));
     handle_count += uint32_t(specs[r].handles.size());
     progress.done_vertices += specs[r].region.size();
   }
@@ -306,7 +319,8 @@ struct AssetTables {
   format::Counts counts{};
   std::vector<format::RoiRecord> roi_records;
   std::vector<format::HandleRecord> handle_records;
-  std::vector<uint32_t> handle_vertices, region_map, constraint_source, adjacency_begin, adjacency, factor_columns, factor_rows;
+  std::vector<uint32_t> handle_vertices, region_map, constraint_source, adjacency_begin, adjacency,
+      factor_columns, factor_rows;
   std::vector<double> factor_values, weights, edge_weights, constrained_fans;
 };
 
@@ -317,13 +331,16 @@ void append(std::vector<T>& to, const std::vector<T>& from) {
 
 // Bytes one ROI adds to the asset (its records and its share of the shared arrays).
 size_t roi_bytes(const BakedRoi& b, size_t handle_count, size_t scalar) {
-  return 4 * (b.region_map.size() + b.constraint_source.size() + b.adjacency_begin.size() + b.adjacency.size() +
-              b.factor_columns.size() + b.factor_rows.size()) +
-         scalar * (b.factor_values.size() + b.weights.size() + b.edge_weights.size() + b.constrained_fans.size()) + sizeof(format::RoiRecord) + handle_count * sizeof(format::HandleRecord);
+  return 4 * (b.region_map.size() + b.constraint_source.size() + b.adjacency_begin.size() +
+              b.adjacency.size() + b.factor_columns.size() + b.factor_rows.size()) +
+         scalar *
+             (b.factor_values.size() + b.weights.size() + b.edge_weights.size() + b.constrained_fans.size()) +
+         sizeof(format::RoiRecord) + handle_count * sizeof(format::HandleRecord);
 }
 
 AssetTables assemble_tables(const Mesh& mesh, const RenderTopology& render, const std::vector<RoiSpec>& specs,
-                            const std::vector<BakedRoi>& baked, size_t scalar, std::vector<RoiBakeStats>& stats) {
+                            const std::vector<BakedRoi>& baked, size_t scalar,
+                            std::vector<RoiBakeStats>& stats) {
   AssetTables t;
   t.counts.vertex_count = uint32_t(mesh.positions.size());
   t.counts.render_vertex_count = uint32_t(render.render_to_vertex.size());
@@ -394,7 +411,8 @@ NormalSets bake_normal_sets(const Mesh& mesh, const std::vector<BakedRoi>& baked
   std::vector<uint8_t> movable(mesh.positions.size(), 0);
   for (const BakedRoi& b : baked)
     for (size_t k = 0; k < b.region_map.size(); ++k)
-      movable[b.region_map[k]] = k < b.stats.free || b.constraint_source[k - b.stats.free] != format::kNoHandle;
+      movable[b.region_map[k]] =
+          k < b.stats.free || b.constraint_source[k - b.stats.free] != format::kNoHandle;
   std::vector<uint8_t> dirty(mesh.positions.size(), 0);
   for (uint32_t f = 0; f < mesh.faces.size(); ++f) {
     const Face& face = mesh.faces[f];
@@ -413,12 +431,14 @@ NormalSets bake_normal_sets(const Mesh& mesh, const std::vector<BakedRoi>& baked
       continue;
     }
     const Face& face = mesh.faces[f];
-    const Eigen::Vector3d c = (mesh.positions[face[1]] - mesh.positions[face[0]]).cross(mesh.positions[face[2]] - mesh.positions[face[0]]);
+    const Eigen::Vector3d c = (mesh.positions[face[1]] - mesh.positions[face[0]])
+                                  .cross(mesh.positions[face[2]] - mesh.positions[face[0]]);
     for (uint32_t v : face)
       if (dirty_index[v] >= 0)
         for (int k = 0; k < 3; ++k) n.dirty_static[3 * size_t(dirty_index[v]) + k] += c[k];
   }
-  for (const Eigen::Vector3d& nrm : area_weighted_normals(mesh.positions, mesh.faces)) n.rest_normals.insert(n.rest_normals.end(), {nrm.x(), nrm.y(), nrm.z()});
+  for (const Eigen::Vector3d& nrm : area_weighted_normals(mesh.positions, mesh.faces))
+    n.rest_normals.insert(n.rest_normals.end(), {nrm.x(), nrm.y(), nrm.z()});
   counts.dirty_face_count = uint32_t(n.dirty_faces.size());
   counts.dirty_vertex_count = uint32_t(n.dirty_vertices.size());
   return n;
@@ -428,17 +448,18 @@ NormalSets bake_normal_sets(const Mesh& mesh, const std::vector<BakedRoi>& baked
 // (only when the authored normals split a welded vertex), rest tangents
 // orthonormalized against the rest normal the runtime computes for their group.
 struct RenderSections {
-  std::vector<float> uvs;         // set-major
-  std::vector<uint32_t> groups;   // the whole kNormalGroups section, floats as bits
+  std::vector<float> uvs;        // set-major
+  std::vector<uint32_t> groups;  // the whole kNormalGroups section, floats as bits
   std::vector<float> tangents;
-  std::vector<uint32_t> inputs;   // the whole INPT section (bake_inputs_section)
+  std::vector<uint32_t> inputs;  // the whole INPT section (bake_inputs_section)
 };
 
 // INPT: the header with its digest, then one record per input file (its last path
 // component, cut to fit kNameCapacity).
 std::vector<uint32_t> bake_inputs_section(const std::vector<InputFile>& files, uint64_t settings_digest) {
-  if (files.size() > format::kMaxInputs) throw Error("the bake read " + std::to_string(files.size()) + " files, more than the asset records (" +
-                                                     std::to_string(format::kMaxInputs) + ")");
+  if (files.size() > format::kMaxInputs)
+    throw Error("the bake read " + std::to_string(files.size()) + " files, more than the asset records (" +
+                std::to_string(format::kMaxInputs) + ")");
   std::vector<format::InputRecord> records(files.size());
   for (size_t k = 0; k < files.size(); ++k) {
     format::InputRecord& r = records[k];
@@ -447,7 +468,8 @@ std::vector<uint32_t> bake_inputs_section(const std::vector<InputFile>& files, u
     std::string name = slash == std::string::npos ? files[k].path : files[k].path.substr(slash + 1);
     if (name.empty()) name = "<unnamed>";
     std::memcpy(r.name, name.data(), std::min(name.size(), size_t(format::kNameCapacity - 1)));
-    if (files[k].role < uint32_t(format::InputRole::mesh) || files[k].role > uint32_t(format::InputRole::selection))
+    if (files[k].role < uint32_t(format::InputRole::mesh) ||
+        files[k].role > uint32_t(format::InputRole::selection))
       throw Error("internal: input " + files[k].path + " has no role");
     r.role = files[k].role;
     r.size = files[k].size;
@@ -459,13 +481,15 @@ std::vector<uint32_t> bake_inputs_section(const std::vector<InputFile>& files, u
   h.digest = format::inputs_digest(settings_digest, records.data(), h.input_count);
   std::vector<uint32_t> out((sizeof h + records.size() * sizeof(format::InputRecord)) / 4);
   std::memcpy(out.data(), &h, sizeof h);
-  std::memcpy(reinterpret_cast<uint8_t*>(out.data()) + sizeof h, records.data(), records.size() * sizeof(format::InputRecord));
+  std::memcpy(reinterpret_cast<uint8_t*>(out.data()) + sizeof h, records.data(),
+              records.size() * sizeof(format::InputRecord));
   return out;
 }
 
 // The groups renumbered densely in first-appearance order; empty when every
 // welded vertex has exactly one group (the welded-vertex normals are the same thing).
-std::vector<uint32_t> compact_groups(const std::vector<uint32_t>& groups, const RenderTopology& render, size_t vertex_count) {
+std::vector<uint32_t> compact_groups(const std::vector<uint32_t>& groups, const RenderTopology& render,
+                                     size_t vertex_count) {
   std::vector<uint32_t> out(groups.size());
   std::vector<int64_t> dense;
   std::vector<int64_t> group_vertex;  // the welded vertex of each dense group
@@ -481,8 +505,8 @@ std::vector<uint32_t> compact_groups(const std::vector<uint32_t>& groups, const 
       split = split || vertex_seen[v];
       vertex_seen[v] = 1;
     } else if (group_vertex[size_t(d)] != v) {
-      throw Error("normal group " + std::to_string(groups[r]) + " spans welded vertices " + std::to_string(group_vertex[size_t(d)]) + " and " +
-                  std::to_string(v));
+      throw Error("normal group " + std::to_string(groups[r]) + " spans welded vertices " +
+                  std::to_string(group_vertex[size_t(d)]) + " and " + std::to_string(v));
     }
     out[r] = uint32_t(d);
   }
@@ -497,42 +521,52 @@ void append_bits(std::vector<uint32_t>& to, const T& value) {
   to.push_back(bits);
 }
 
-RenderSections bake_render_sections(const Mesh& mesh, const RenderTopology& render, const RenderAttributes& attributes,
-                                    const NormalSets& normals) {
+RenderSections bake_render_sections(const Mesh& mesh, const RenderTopology& render,
+                                    const RenderAttributes& attributes, const NormalSets& normals) {
   RenderSections out;
   const size_t nr = render.render_to_vertex.size();
   if (attributes.uv_sets.size() > format::kMaxUvSets)
-    throw Error(std::to_string(attributes.uv_sets.size()) + " UV sets (an asset holds at most " + std::to_string(format::kMaxUvSets) + ")");
+    throw Error(std::to_string(attributes.uv_sets.size()) + " UV sets (an asset holds at most " +
+                std::to_string(format::kMaxUvSets) + ")");
   for (size_t set = 0; set < attributes.uv_sets.size(); ++set) {
     if (attributes.uv_sets[set].size() != nr)
-      throw Error("UV set " + std::to_string(set) + " has " + std::to_string(attributes.uv_sets[set].size()) + " entries for " +
-                  std::to_string(nr) + " render vertices");
+      throw Error("UV set " + std::to_string(set) + " has " + std::to_string(attributes.uv_sets[set].size()) +
+                  " entries for " + std::to_string(nr) + " render vertices");
     for (const Eigen::Vector2f& uv : attributes.uv_sets[set]) out.uvs.insert(out.uvs.end(), {uv.x(), uv.y()});
   }
-  if (!attributes.normal_groups.empty() && attributes.normal_groups.size() != nr) throw Error("normal groups do not cover the render vertices");
-  if (!attributes.tangents.empty() && attributes.tangents.size() != nr) throw Error("tangents do not cover the render vertices");
-  const std::vector<uint32_t> group = attributes.normal_groups.empty() ? std::vector<uint32_t>()
-                                                                       : compact_groups(attributes.normal_groups, render, mesh.positions.size());
+  if (!attributes.normal_groups.empty() && attributes.normal_groups.size() != nr)
+    throw Error("normal groups do not cover the render vertices");
+  if (!attributes.tangents.empty() && attributes.tangents.size() != nr)
+    throw Error("tangents do not cover the render vertices");
+  const std::vector<uint32_t> group =
+      attributes.normal_groups.empty()
+          ? std::vector<uint32_t>()
+          : compact_groups(attributes.normal_groups, render, mesh.positions.size());
 
   // Rest normal of every group: area-weighted over the faces with a corner in it.
   std::vector<Eigen::Vector3d> rest;
   if (!group.empty()) {
     const uint32_t group_count = *std::max_element(group.begin(), group.end()) + 1;
-    std::vector<Eigen::Vector3d> sum(group_count, Eigen::Vector3d::Zero()), fixed_sum(group_count, Eigen::Vector3d::Zero());
+    std::vector<Eigen::Vector3d> sum(group_count, Eigen::Vector3d::Zero()),
+        fixed_sum(group_count, Eigen::Vector3d::Zero());
     std::vector<uint8_t> dirty(group_count, 0);
     size_t next_dirty = 0;
     for (uint32_t f = 0; f < render.faces.size(); ++f) {
       const Face& face = mesh.faces[f];
-      const Eigen::Vector3d c = (mesh.positions[face[1]] - mesh.positions[face[0]]).cross(mesh.positions[face[2]] - mesh.positions[face[0]]);
+      const Eigen::Vector3d c = (mesh.positions[face[1]] - mesh.positions[face[0]])
+                                    .cross(mesh.positions[face[2]] - mesh.positions[face[0]]);
       const bool is_dirty = next_dirty < normals.dirty_faces.size() && normals.dirty_faces[next_dirty] == f;
       next_dirty += is_dirty;
       for (uint32_t r : render.faces[f]) {
         sum[group[r]] += c;
-        if (is_dirty) dirty[group[r]] = 1;
-        else fixed_sum[group[r]] += c;
+        if (is_dirty)
+          dirty[group[r]] = 1;
+        else
+          fixed_sum[group[r]] += c;
       }
     }
-    for (const Eigen::Vector3d& g : sum) rest.push_back(g.norm() > 0 ? Eigen::Vector3d(g.normalized()) : Eigen::Vector3d::Zero());
+    for (const Eigen::Vector3d& g : sum)
+      rest.push_back(g.norm() > 0 ? Eigen::Vector3d(g.normalized()) : Eigen::Vector3d::Zero());
     format::NormalGroupsHeader h{};
     h.group_count = group_count;
     for (uint8_t d : dirty) h.dirty_group_count += d;
@@ -554,8 +588,10 @@ RenderSections bake_render_sections(const Mesh& mesh, const RenderTopology& rend
   for (size_t r = 0; r < attributes.tangents.size(); ++r) {
     const Eigen::Vector4f& t4 = attributes.tangents[r];
     const size_t v = render.render_to_vertex[r];
-    const Eigen::Vector3d n = group.empty() ? Eigen::Vector3d(normals.rest_normals[3 * v], normals.rest_normals[3 * v + 1], normals.rest_normals[3 * v + 2])
-                                            : rest[group[r]];
+    const Eigen::Vector3d n =
+        group.empty() ? Eigen::Vector3d(normals.rest_normals[3 * v], normals.rest_normals[3 * v + 1],
+                                        normals.rest_normals[3 * v + 2])
+                      : rest[group[r]];
     Eigen::Vector3d t = t4.head<3>().cast<double>();
     t -= n.dot(t) * n;
     if (!(t.norm() > 1e-6)) {
@@ -563,7 +599,8 @@ RenderSections bake_render_sections(const Mesh& mesh, const RenderTopology& rend
       if (!(n.norm() > 0)) t = Eigen::Vector3d::UnitX();
     }
     t.normalize();
-    out.tangents.insert(out.tangents.end(), {float(t.x()), float(t.y()), float(t.z()), t4.w() < 0 ? -1.0f : 1.0f});
+    out.tangents.insert(out.tangents.end(),
+                        {float(t.x()), float(t.y()), float(t.z()), t4.w() < 0 ? -1.0f : 1.0f});
   }
   return out;
 }
@@ -572,8 +609,8 @@ RenderSections bake_render_sections(const Mesh& mesh, const RenderTopology& rend
 // rule, then the header with its checksum.
 // The optional skeleton sections (docs/format.md "Skeleton"), empty without a rig.
 struct SkeletonTables {
-  std::vector<uint8_t> skeleton;  // SKEL: SkeletonHeader + JointRecord[]
-  std::vector<uint32_t> skin;     // SKIN: begins, joints, weights (f32 bits)
+  std::vector<uint8_t> skeleton;    // SKEL: SkeletonHeader + JointRecord[]
+  std::vector<uint32_t> skin;       // SKIN: begins, joints, weights (f32 bits)
   std::vector<uint8_t> animations;  // ANIM: header, clips, channels, times, values
   std::vector<double> bind;         // BIND: bind positions, then bind normals (3 per vertex each)
 };
@@ -589,9 +626,11 @@ std::vector<uint8_t> bake_animations(const Rig& rig) {
     const Animation& a = rig.animations[c];
     const std::string where = "rig: animation " + std::to_string(c) + " \"" + shown_name(a.name) + "\"";
     if (a.name.empty() || a.name.size() >= format::kNameCapacity || a.name.find('\0') != std::string::npos)
-      throw Error(where + ": a clip name must be 1 to " + std::to_string(format::kNameCapacity - 1) + " bytes without NUL");
+      throw Error(where + ": a clip name must be 1 to " + std::to_string(format::kNameCapacity - 1) +
+                  " bytes without NUL");
     for (size_t k = 0; k < c; ++k)
-      if (rig.animations[k].name == a.name) throw Error(where + ": the name is also animation " + std::to_string(k) + "'s");
+      if (rig.animations[k].name == a.name)
+        throw Error(where + ": the name is also animation " + std::to_string(k) + "'s");
     if (a.channels.empty()) throw Error(where + ": no channel");
     format::ClipRecord r{};
     copy_name(r.name, a.name);
@@ -605,21 +644,27 @@ std::vector<uint8_t> bake_animations(const Rig& rig) {
     for (size_t k = 0; k < a.channels.size(); ++k) {
       const AnimationChannel& ch = a.channels[k];
       const std::string at = where + " channel " + std::to_string(k);
-      if (ch.joint >= rig.skeleton.joints.size()) throw Error(at + ": joint " + std::to_string(ch.joint) + " out of range");
-      const size_t per_key = (ch.path == ChannelPath::rotation ? 4 : 3) * (ch.interpolation == Interpolation::cubic_spline ? 3 : 1);
+      if (ch.joint >= rig.skeleton.joints.size())
+        throw Error(at + ": joint " + std::to_string(ch.joint) + " out of range");
+      const size_t per_key = (ch.path == ChannelPath::rotation ? 4 : 3) *
+                             (ch.interpolation == Interpolation::cubic_spline ? 3 : 1);
       if (ch.times.empty() || ch.values.size() != ch.times.size() * per_key)
-        throw Error(at + ": " + std::to_string(ch.times.size()) + " keys with " + std::to_string(ch.values.size()) + " values (needs " +
-                    std::to_string(per_key) + " per key, at least one key)");
+        throw Error(at + ": " + std::to_string(ch.times.size()) + " keys with " +
+                    std::to_string(ch.values.size()) + " values (needs " + std::to_string(per_key) +
+                    " per key, at least one key)");
       for (size_t t = 0; t < ch.times.size(); ++t)
         if (!(ch.times[t] >= 0 && ch.times[t] <= 1e7) || (t && !(ch.times[t] > ch.times[t - 1])))
-          throw Error(at + ": key " + std::to_string(t) + " time " + std::to_string(ch.times[t]) + " is not increasing and non-negative");
+          throw Error(at + ": key " + std::to_string(t) + " time " + std::to_string(ch.times[t]) +
+                      " is not increasing and non-negative");
       for (double v : ch.values)
         if (!(std::fabs(v) <= 1e7)) throw Error(at + ": a key value is not finite (or beyond 1e7)");
-      if (ch.path == ChannelPath::scale)  // the key values (cubic: the middle third of each key), as the loader checks them
+      if (ch.path == ChannelPath::scale)  // the key values (cubic: the middle third of each key), as the
+                                          // loader checks them
         for (size_t t = 0; t < ch.times.size(); ++t)
           for (size_t i = 0; i < 3; ++i)
             if (const double v = ch.values[t * per_key + (per_key == 9 ? 3 : 0) + i]; !(v > 1e-6 && v <= 1e4))
-              throw Error(at + ": key " + std::to_string(t) + " scale " + std::to_string(v) + " is not in (1e-6, 1e4] (a zero scale collapses the joint)");
+              throw Error(at + ": key " + std::to_string(t) + " scale " + std::to_string(v) +
+                          " is not in (1e-6, 1e4] (a zero scale collapses the joint)");
       format::ChannelRecord cr{};
       cr.joint = ch.joint;
       cr.path = uint32_t(ch.path);
@@ -638,7 +683,9 @@ std::vector<uint8_t> bake_animations(const Rig& rig) {
   h.value_count = uint32_t(values.size());
   std::vector<uint8_t> out(sizeof h);
   std::memcpy(out.data(), &h, sizeof h);
-  auto put = [&out](const void* p, size_t n) { out.insert(out.end(), static_cast<const uint8_t*>(p), static_cast<const uint8_t*>(p) + n); };
+  auto put = [&out](const void* p, size_t n) {
+    out.insert(out.end(), static_cast<const uint8_t*>(p), static_cast<const uint8_t*>(p) + n);
+  };
   put(clips.data(), clips.size() * sizeof(format::ClipRecord));
   put(channels.data(), channels.size() * sizeof(format::ChannelRecord));
   put(times.data(), times.size() * sizeof(double));
@@ -654,11 +701,13 @@ void copy_matrix(double (&dst)[16], const Eigen::Matrix4d& m) {
 // The rig's skeleton in the asset's form, each joint linked to the first handle
 // of the same name (handle names are unique per ROI; a name in several ROIs
 // links the first and warns).
-SkeletonTables bake_skeleton(const Rig& rig, const Mesh& mesh, const std::vector<format::HandleRecord>& handles,
+SkeletonTables bake_skeleton(const Rig& rig, const Mesh& mesh,
+                             const std::vector<format::HandleRecord>& handles,
                              std::vector<std::string>& warnings) {
   SkeletonTables s;
   const Skeleton& sk = rig.skeleton;
-  if (sk.joints.size() > 4096) throw Error("rig: " + std::to_string(sk.joints.size()) + " joints (the asset holds at most 4096)");
+  if (sk.joints.size() > 4096)
+    throw Error("rig: " + std::to_string(sk.joints.size()) + " joints (the asset holds at most 4096)");
   format::SkeletonHeader h{};
   h.joint_count = uint32_t(sk.joints.size());
   Eigen::Matrix4d above = sk.above_roots;
@@ -669,11 +718,15 @@ SkeletonTables bake_skeleton(const Rig& rig, const Mesh& mesh, const std::vector
   for (size_t j = 0; j < sk.joints.size(); ++j) {
     const Joint& joint = sk.joints[j];
     const std::string where = "rig: joint " + std::to_string(j) + " \"" + shown_name(joint.name) + "\"";
-    if (joint.name.empty() || joint.name.size() >= format::kNameCapacity || joint.name.find('\0') != std::string::npos)
-      throw Error(where + ": a joint name must be 1 to " + std::to_string(format::kNameCapacity - 1) + " bytes without NUL");
+    if (joint.name.empty() || joint.name.size() >= format::kNameCapacity ||
+        joint.name.find('\0') != std::string::npos)
+      throw Error(where + ": a joint name must be 1 to " + std::to_string(format::kNameCapacity - 1) +
+                  " bytes without NUL");
     for (size_t k = 0; k < j; ++k)
-      if (sk.joints[k].name == joint.name) throw Error(where + ": the name is also joint " + std::to_string(k) + "'s (names must be unique)");
-    if (joint.parent >= int32_t(j) || joint.parent < -1) throw Error(where + ": parent " + std::to_string(joint.parent) + " does not come before it");
+      if (sk.joints[k].name == joint.name)
+        throw Error(where + ": the name is also joint " + std::to_string(k) + "'s (names must be unique)");
+    if (joint.parent >= int32_t(j) || joint.parent < -1)
+      throw Error(where + ": parent " + std::to_string(joint.parent) + " does not come before it");
     const double qn = joint.rest.rotation.norm();
     if (!(qn > 0) || !std::isfinite(qn)) throw Error(where + ": the rest rotation is not a quaternion");
     format::JointRecord& r = records[j];
@@ -682,8 +735,11 @@ SkeletonTables bake_skeleton(const Rig& rig, const Mesh& mesh, const std::vector
     r.handle = format::kNoHandle;
     for (uint32_t hi = 0; hi < handles.size(); ++hi) {
       if (std::strcmp(handles[hi].name, r.name) != 0) continue;
-      if (r.handle == format::kNoHandle) r.handle = hi;
-      else warnings.push_back(where + ": several handles have its name; it drives the first (handle " + std::to_string(r.handle) + ")");
+      if (r.handle == format::kNoHandle)
+        r.handle = hi;
+      else
+        warnings.push_back(where + ": several handles have its name; it drives the first (handle " +
+                           std::to_string(r.handle) + ")");
     }
     JointTransform rest = joint.rest;
     rest.rotation.coeffs() /= qn;
@@ -702,19 +758,22 @@ SkeletonTables bake_skeleton(const Rig& rig, const Mesh& mesh, const std::vector
   const SkinWeights& sw = rig.weights;
   if (!sw.begin.empty()) {
     const size_t n = mesh.positions.size();
-    if (sw.begin.size() != n + 1 || sw.begin[0] != 0 || sw.begin[n] != sw.joint.size() || sw.weight.size() != sw.joint.size())
-      throw Error("rig: skin weights for " + std::to_string(sw.begin.size() ? sw.begin.size() - 1 : 0) + " vertices, the mesh has " +
-                  std::to_string(n));
+    if (sw.begin.size() != n + 1 || sw.begin[0] != 0 || sw.begin[n] != sw.joint.size() ||
+        sw.weight.size() != sw.joint.size())
+      throw Error("rig: skin weights for " + std::to_string(sw.begin.size() ? sw.begin.size() - 1 : 0) +
+                  " vertices, the mesh has " + std::to_string(n));
     s.skin.assign(sw.begin.begin(), sw.begin.end());
     s.skin.insert(s.skin.end(), sw.joint.begin(), sw.joint.end());
     for (size_t v = 0; v < n; ++v) {
       double sum = 0;
       for (uint32_t e = sw.begin[v]; e < sw.begin[v + 1]; ++e) sum += sw.weight[e];
       if (sw.begin[v + 1] <= sw.begin[v] || !(std::fabs(sum - 1) <= 1e-3))
-        throw Error("rig: vertex " + std::to_string(v) + " has " + std::to_string(sw.begin[v + 1] - sw.begin[v]) +
-                    " influences summing to " + std::to_string(sum) + " (needs at least one, summing to 1)");
+        throw Error("rig: vertex " + std::to_string(v) + " has " +
+                    std::to_string(sw.begin[v + 1] - sw.begin[v]) + " influences summing to " +
+                    std::to_string(sum) + " (needs at least one, summing to 1)");
       for (uint32_t e = sw.begin[v]; e < sw.begin[v + 1]; ++e)
-        if (sw.joint[e] >= sk.joints.size() || (e > sw.begin[v] && sw.joint[e] <= sw.joint[e - 1]) || !(sw.weight[e] >= 0 && sw.weight[e] <= 1))
+        if (sw.joint[e] >= sk.joints.size() || (e > sw.begin[v] && sw.joint[e] <= sw.joint[e - 1]) ||
+            !(sw.weight[e] >= 0 && sw.weight[e] <= 1))
           throw Error("rig: vertex " + std::to_string(v) + ": influence " + std::to_string(e - sw.begin[v]) +
                       " (joint " + std::to_string(sw.joint[e]) + ", weight " + std::to_string(sw.weight[e]) +
                       ") is out of range or out of joint order");
@@ -729,11 +788,15 @@ SkeletonTables bake_skeleton(const Rig& rig, const Mesh& mesh, const std::vector
     // The bind pose the inverse binds refer to, so the runtime's LBS is exact.
     const std::vector<Eigen::Vector3d>& bind = rig.bind_positions;
     if (!bind.empty()) {
-      if (bind.size() != n) throw Error("rig: bind positions for " + std::to_string(bind.size()) + " vertices, the mesh has " + std::to_string(n));
+      if (bind.size() != n)
+        throw Error("rig: bind positions for " + std::to_string(bind.size()) + " vertices, the mesh has " +
+                    std::to_string(n));
       for (size_t v = 0; v < n; ++v)
-        if (!(bind[v].cwiseAbs().maxCoeff() <= 1e7)) throw Error("rig: vertex " + std::to_string(v) + ": bind position not finite or beyond 1e7");
+        if (!(bind[v].cwiseAbs().maxCoeff() <= 1e7))
+          throw Error("rig: vertex " + std::to_string(v) + ": bind position not finite or beyond 1e7");
       for (const Eigen::Vector3d& p : bind) s.bind.insert(s.bind.end(), {p.x(), p.y(), p.z()});
-      for (const Eigen::Vector3d& nrm : area_weighted_normals(bind, mesh.faces)) s.bind.insert(s.bind.end(), {nrm.x(), nrm.y(), nrm.z()});
+      for (const Eigen::Vector3d& nrm : area_weighted_normals(bind, mesh.faces))
+        s.bind.insert(s.bind.end(), {nrm.x(), nrm.y(), nrm.z()});
     }
   }
   if (!rig.animations.empty()) s.animations = bake_animations(rig);
@@ -743,8 +806,9 @@ SkeletonTables bake_skeleton(const Rig& rig, const Mesh& mesh, const std::vector
   return s;
 }
 
-std::vector<uint8_t> write_asset(const Mesh& mesh, const RenderTopology& render, const AssetTables& t, const NormalSets& n,
-                                 const SkeletonTables& skeleton, const RenderSections& rs, bool as_double) {
+std::vector<uint8_t> write_asset(const Mesh& mesh, const RenderTopology& render, const AssetTables& t,
+                                 const NormalSets& n, const SkeletonTables& skeleton,
+                                 const RenderSections& rs, bool as_double) {
   const uint32_t scalar = as_double ? 8 : 4;
   std::vector<double> rest(3 * mesh.positions.size());
   for (size_t i = 0; i < mesh.positions.size(); ++i)
@@ -760,25 +824,63 @@ std::vector<uint8_t> write_asset(const Mesh& mesh, const RenderTopology& render,
     using format::Section;
     const size_t written_before = w.table.size();
     switch (spec.id) {
-      case Section::counts: w.begin(spec.tag), w.raw(&t.counts, sizeof t.counts), w.end(); break;
-      case Section::rest_positions: w.scalars(spec.tag, rest, as_double); break;
-      case Section::render_map: w.array(spec.tag, render.render_to_vertex); break;
-      case Section::render_faces: w.array(spec.tag, render_faces); break;
-      case Section::rois: w.array(spec.tag, t.roi_records); break;
-      case Section::handles: w.array(spec.tag, t.handle_records); break;
-      case Section::handle_vertices: w.array(spec.tag, t.handle_vertices); break;
-      case Section::region_map: w.array(spec.tag, t.region_map); break;
-      case Section::constraint_source: w.array(spec.tag, t.constraint_source); break;
-      case Section::adjacency_begin: w.array(spec.tag, t.adjacency_begin); break;
-      case Section::adjacency: w.array(spec.tag, t.adjacency); break;
-      case Section::factor_columns: w.array(spec.tag, t.factor_columns); break;
-      case Section::factor_rows: w.array(spec.tag, t.factor_rows); break;
-      case Section::factor_values: w.scalars(spec.tag, t.factor_values, as_double); break;
-      case Section::weights: w.scalars(spec.tag, t.weights, as_double); break;
-      case Section::rest_normals: w.scalars(spec.tag, n.rest_normals, false); break;
-      case Section::dirty_faces: w.array(spec.tag, n.dirty_faces); break;
-      case Section::dirty_vertices: w.array(spec.tag, n.dirty_vertices); break;
-      case Section::dirty_static: w.scalars(spec.tag, n.dirty_static, false); break;
+      case Section::counts:
+        w.begin(spec.tag), w.raw(&t.counts, sizeof t.counts), w.end();
+        break;
+      case Section::rest_positions:
+        w.scalars(spec.tag, rest, as_double);
+        break;
+      case Section::render_map:
+        w.array(spec.tag, render.render_to_vertex);
+        break;
+      case Section::render_faces:
+        w.array(spec.tag, render_faces);
+        break;
+      case Section::rois:
+        w.array(spec.tag, t.roi_records);
+        break;
+      case Section::handles:
+        w.array(spec.tag, t.handle_records);
+        break;
+      case Section::handle_vertices:
+        w.array(spec.tag, t.handle_vertices);
+        break;
+      case Section::region_map:
+        w.array(spec.tag, t.region_map);
+        break;
+      case Section::constraint_source:
+        w.array(spec.tag, t.constraint_source);
+        break;
+      case Section::adjacency_begin:
+        w.array(spec.tag, t.adjacency_begin);
+        break;
+      case Section::adjacency:
+        w.array(spec.tag, t.adjacency);
+        break;
+      case Section::factor_columns:
+        w.array(spec.tag, t.factor_columns);
+        break;
+      case Section::factor_rows:
+        w.array(spec.tag, t.factor_rows);
+        break;
+      case Section::factor_values:
+        w.scalars(spec.tag, t.factor_values, as_double);
+        break;
+      case Section::weights:
+        w.scalars(spec.tag, t.weights, as_double);
+        break;
+      case Section::rest_normals:
+        w.scalars(spec.tag, n.rest_normals, false);
+        break;
+      case Section::dirty_faces:
+        w.array(spec.tag, n.dirty_faces);
+        break;
+      case Section::dirty_vertices:
+        w.array(spec.tag, n.dirty_vertices);
+        break;
+      case Section::dirty_static:
+        w.scalars(spec.tag, n.dirty_static, false);
+        break;
       case Section::edge_weights:
         if (!t.edge_weights.empty()) w.scalars(spec.tag, t.edge_weights, as_double);
         break;
@@ -794,27 +896,38 @@ std::vector<uint8_t> write_asset(const Mesh& mesh, const RenderTopology& render,
       case Section::bind_pose:
         if (!skeleton.bind.empty()) w.scalars(spec.tag, skeleton.bind, false);
         break;
-      case Section::render_uvs: if (!rs.uvs.empty()) w.array(spec.tag, rs.uvs); break;
-      case Section::normal_groups: if (!rs.groups.empty()) w.array(spec.tag, rs.groups); break;
-      case Section::rest_tangents: if (!rs.tangents.empty()) w.array(spec.tag, rs.tangents); break;
+      case Section::render_uvs:
+        if (!rs.uvs.empty()) w.array(spec.tag, rs.uvs);
+        break;
+      case Section::normal_groups:
+        if (!rs.groups.empty()) w.array(spec.tag, rs.groups);
+        break;
+      case Section::rest_tangents:
+        if (!rs.tangents.empty()) w.array(spec.tag, rs.tangents);
+        break;
       case Section::constrained_fans:
         if (!t.constrained_fans.empty()) w.scalars(spec.tag, t.constrained_fans, as_double);
         break;
-      case Section::inputs: if (!rs.inputs.empty()) w.array(spec.tag, rs.inputs); break;
+      case Section::inputs:
+        if (!rs.inputs.empty()) w.array(spec.tag, rs.inputs);
+        break;
     }
     // An optional section is written only when the bake has its feature.
     const bool written = w.table.size() == written_before + 1;
     if (!written && w.table.size() == written_before && spec.presence == format::Presence::optional) continue;
-    const bool size_ok = spec.count == format::Count::declared ? w.table.back().size > 0
-                                                               : w.table.back().size == format::section_size(spec, t.counts, scalar);
-    if (!written || w.table.back().tag != spec.tag || !size_ok || (w.table.back().size == 0 && spec.presence == format::Presence::optional))
-      throw Error("internal: section " + std::to_string(uint32_t(spec.id)) + " does not match the format table's size rule");
+    const bool size_ok = spec.count == format::Count::declared
+                             ? w.table.back().size > 0
+                             : w.table.back().size == format::section_size(spec, t.counts, scalar);
+    if (!written || w.table.back().tag != spec.tag || !size_ok ||
+        (w.table.back().size == 0 && spec.presence == format::Presence::optional))
+      throw Error("internal: section " + std::to_string(uint32_t(spec.id)) +
+                  " does not match the format table's size rule");
   }
   w.pad();
   if (w.table.size() < format::kRequiredSectionCount) throw Error("internal: section count mismatch");
   const size_t table_bytes = w.table.size() * sizeof(format::SectionEntry);
-  const size_t prefix = (sizeof(format::Header) + table_bytes + format::kSectionAlignment - 1) / format::kSectionAlignment *
-                        format::kSectionAlignment;
+  const size_t prefix = (sizeof(format::Header) + table_bytes + format::kSectionAlignment - 1) /
+                        format::kSectionAlignment * format::kSectionAlignment;
   for (format::SectionEntry& e : w.table) e.offset += prefix;
   w.bytes.insert(w.bytes.begin(), prefix, 0);
   std::memcpy(w.bytes.data() + sizeof(format::Header), w.table.data(), table_bytes);
@@ -838,14 +951,15 @@ std::vector<uint8_t> write_asset(const Mesh& mesh, const RenderTopology& render,
 
 bool nested_dissection_available() { return LRC_HAVE_METIS != 0; }
 
-BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const Topology& topo, const std::vector<RoiSpec>& specs,
-                      const BakeOptions& options) {
+BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const Topology& topo,
+                      const std::vector<RoiSpec>& specs, const BakeOptions& options) {
   return bake_asset(mesh, render_in, RenderAttributes{}, topo, specs, options);
 }
 
-BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const RenderAttributes& attributes, const Topology& topo,
-                      const std::vector<RoiSpec>& specs, const BakeOptions& options) {
-  static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the asset writer emits host-order (little-endian) arrays");
+BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const RenderAttributes& attributes,
+                      const Topology& topo, const std::vector<RoiSpec>& specs, const BakeOptions& options) {
+  static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
+                "the asset writer emits host-order (little-endian) arrays");
   if (specs.empty()) throw Error("no ROI to bake");
   if (mesh.positions.size() > 0xFFFFFFF0u) throw Error("mesh too large for 32-bit indices");
   const RenderTopology render = render_topology_for(mesh, render_in);
@@ -854,16 +968,19 @@ BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const R
   BakeResult result;
   Progress progress{options, specs.size(), 0};
   for (const RoiSpec& spec : specs) progress.total_vertices += spec.region.size();
-  const std::vector<BakedRoi> baked = bake_rois(mesh, topo, specs, options.ordering, progress, result.warnings);
+  const std::vector<BakedRoi> baked =
+      bake_rois(mesh, topo, specs, options.ordering, progress, result.warnings);
   AssetTables tables = assemble_tables(mesh, render, specs, baked, as_double ? 8 : 4, result.rois);
   progress.report("normals", specs.size(), nullptr);
   const NormalSets normals = bake_normal_sets(mesh, baked, tables.counts);
   progress.report("writing", specs.size(), nullptr);
-  const SkeletonTables skeleton = options.rig && !options.rig->empty()
-                                      ? bake_skeleton(*options.rig, mesh, tables.handle_records, result.warnings)
-                                      : SkeletonTables{};
+  const SkeletonTables skeleton =
+      options.rig && !options.rig->empty()
+          ? bake_skeleton(*options.rig, mesh, tables.handle_records, result.warnings)
+          : SkeletonTables{};
   RenderSections render_sections = bake_render_sections(mesh, render, attributes, normals);
-  if (options.inputs && !options.inputs->empty()) render_sections.inputs = bake_inputs_section(*options.inputs, options.settings_digest);
+  if (options.inputs && !options.inputs->empty())
+    render_sections.inputs = bake_inputs_section(*options.inputs, options.settings_digest);
   result.bytes = write_asset(mesh, render, tables, normals, skeleton, render_sections, as_double);
   return result;
 }

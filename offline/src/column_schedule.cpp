@@ -23,8 +23,8 @@ namespace {
 // row k of L is the union of the paths from each of row k's earlier neighbours up the
 // tree to k (Liu's row subtrees), so walking those paths, marking each column passed
 // with k, counts every entry once.
-void elimination_tree(const Eigen::SparseMatrix<double>& lap, const std::vector<int>& order, std::vector<int>& parent,
-                      std::vector<int>& below) {
+void elimination_tree(const Eigen::SparseMatrix<double>& lap, const std::vector<int>& order,
+                      std::vector<int>& parent, std::vector<int>& below) {
   const size_t n = order.size();
   std::vector<int> new_of_old(n), mark(n, -1);
   for (size_t k = 0; k < n; ++k) new_of_old[size_t(order[k])] = int(k);
@@ -43,7 +43,8 @@ void elimination_tree(const Eigen::SparseMatrix<double>& lap, const std::vector<
 
 }  // namespace
 
-std::vector<int> group_equal_columns(const Eigen::SparseMatrix<double>& lap, const std::vector<int>& order, const std::vector<int>& degree) {
+std::vector<int> group_equal_columns(const Eigen::SparseMatrix<double>& lap, const std::vector<int>& order,
+                                     const std::vector<int>& degree) {
   const int n = int(order.size());
   std::vector<int> parent, below;
   elimination_tree(lap, order, parent, below);
@@ -52,7 +53,9 @@ std::vector<int> group_equal_columns(const Eigen::SparseMatrix<double>& lap, con
   // when c + 1 is its parent and its structure below is c + 1's plus c + 1 itself (the
   // structure of a child minus its parent is always inside the parent's, so the counts
   // decide): find_supernodes()'s test in cholesky_solve.hpp.
-  const auto nests = [&](int c) { return parent[size_t(c)] == c + 1 && below[size_t(c)] == below[size_t(c) + 1] + 1; };
+  const auto nests = [&](int c) {
+    return parent[size_t(c)] == c + 1 && below[size_t(c)] == below[size_t(c) + 1] + 1;
+  };
   std::vector<int> unit_of(static_cast<size_t>(n)), begin;
   for (int c = 0; c < n; ++c) {
     if (c == 0 || !nests(c - 1)) begin.push_back(c);

@@ -16,6 +16,7 @@ namespace lrc::offline {
 // runtime's find_supernodes() finds them) whole, and puts columns of one shape after
 // each other wherever the tree allows: single columns with the same number of rows
 // below the diagonal and the same degree, runs of one width with the same rows below them.
-std::vector<int> group_equal_columns(const Eigen::SparseMatrix<double>& lap, const std::vector<int>& order, const std::vector<int>& degree);
+std::vector<int> group_equal_columns(const Eigen::SparseMatrix<double>& lap, const std::vector<int>& order,
+                                     const std::vector<int>& degree);
 
 }  // namespace lrc::offline

@@ -27,7 +27,8 @@ constexpr uint32_t kNone = UINT32_MAX;
 
 // Tie rule of lrc-math.md §1: a choice made by rounding would differ after a
 // rigid motion, so near-ties are decided by connectivity (smallest index).
-uint32_t choose_reference(const Topology& topo, size_t i, const std::vector<Eigen::Vector3d>& x, const Eigen::Vector3d& n) {
+uint32_t choose_reference(const Topology& topo, size_t i, const std::vector<Eigen::Vector3d>& x,
+                          const Eigen::Vector3d& n) {
   double longest = 0;
   for (uint32_t e = topo.ring_begin[i]; e < topo.ring_begin[i + 1]; ++e) {
     const Eigen::Vector3d d = x[topo.ring[e]] - x[i];
@@ -52,11 +53,14 @@ Encoding encode_with(const Mesh& mesh, Topology topo, std::vector<uint32_t> refe
   for (size_t i = 0; i < n; ++i) {
     if (!topo.referenced(i)) continue;
     const Eigen::Vector3d& normal = enc.normals[i];
-    if (normal.squaredNorm() == 0) throw Error("vertex " + std::to_string(i) + ": its face normals cancel (zero area-weighted normal)");
+    if (normal.squaredNorm() == 0)
+      throw Error("vertex " + std::to_string(i) + ": its face normals cancel (zero area-weighted normal)");
     if (choose) reference[i] = choose_reference(topo, i, x, normal);
     const Eigen::Vector3d d = x[reference[i]] - x[i];
     Eigen::Vector3d b1 = d - d.dot(normal) * normal;
-    if (b1.norm() == 0) throw Error("vertex " + std::to_string(i) + ": every edge is parallel to its normal (no tangent direction)");
+    if (b1.norm() == 0)
+      throw Error("vertex " + std::to_string(i) +
+                  ": every edge is parallel to its normal (no tangent direction)");
     b1.normalize();
     enc.frames[i].col(0) = b1;
     enc.frames[i].col(1) = normal.cross(b1);
@@ -73,7 +77,8 @@ Encoding encode_with(const Mesh& mesh, Topology topo, std::vector<uint32_t> refe
       for (uint32_t e = topo.ring_begin[i]; e < topo.ring_begin[i + 1]; ++e) {
         const uint32_t j = topo.ring[e];
         const std::array<uint32_t, 2> key = {std::min<uint32_t>(i, j), std::max<uint32_t>(i, j)};
-        topo.ring_edge[e] = static_cast<uint32_t>(std::lower_bound(topo.edges.begin(), topo.edges.end(), key) - topo.edges.begin());
+        topo.ring_edge[e] = static_cast<uint32_t>(
+            std::lower_bound(topo.edges.begin(), topo.edges.end(), key) - topo.edges.begin());
       }
   }
 
@@ -93,14 +98,15 @@ Encoding encode_with(const Mesh& mesh, Topology topo, std::vector<uint32_t> refe
 }  // namespace
 
 Encoding encode(const Mesh& mesh, const Topology& topology) {
-  if (topology.vertex_count != mesh.positions.size()) throw Error("topology and mesh have different vertex counts");
+  if (topology.vertex_count != mesh.positions.size())
+    throw Error("topology and mesh have different vertex counts");
   return encode_with(mesh, topology, {}, true);
 }
 
 Encoding encode_like(const Mesh& mesh, const Encoding& baked) {
   if (baked.topology.vertex_count != mesh.positions.size())
-    throw Error("different connectivity: " + std::to_string(mesh.positions.size()) + " vertices, the encoding has " +
-                std::to_string(baked.topology.vertex_count));
+    throw Error("different connectivity: " + std::to_string(mesh.positions.size()) +
+                " vertices, the encoding has " + std::to_string(baked.topology.vertex_count));
   return encode_with(mesh, baked.topology, baked.reference, false);
 }
 

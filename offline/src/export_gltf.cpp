@@ -22,7 +22,7 @@ namespace {
 
 using nlohmann::json;
 
-constexpr int kFloat = 5126, kUnsignedInt = 5125;              // accessor componentType
+constexpr int kFloat = 5126, kUnsignedInt = 5125;                 // accessor componentType
 constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;  // bufferView target
 
 // The binary chunk and the JSON arrays that describe it: one bufferView per accessor.
@@ -49,7 +49,8 @@ struct Builder {
     if (with_bounds) {
       float lo[3], hi[3];
       for (int k = 0; k < 3; ++k) lo[k] = std::numeric_limits<float>::infinity(), hi[k] = -lo[k];
-      for (size_t i = 0; i < xyz.size(); ++i) lo[i % 3] = std::min(lo[i % 3], xyz[i]), hi[i % 3] = std::max(hi[i % 3], xyz[i]);
+      for (size_t i = 0; i < xyz.size(); ++i)
+        lo[i % 3] = std::min(lo[i % 3], xyz[i]), hi[i % 3] = std::max(hi[i % 3], xyz[i]);
       acc["min"] = {lo[0], lo[1], lo[2]};
       acc["max"] = {hi[0], hi[1], hi[2]};
     }
@@ -114,36 +115,39 @@ uint64_t gltf_morph_size_lower_bound(uint64_t vertices, uint64_t faces, uint64_t
   // per target position and normal deltas (24 per vertex), key times (4 per pose) and
   // weights (4 per pose and target); plus the 12-byte header and two chunk headers.
   const long double targets = poses ? (long double)(poses - 1) : 0.0L;
-  const long double bytes = 12.0L * faces + 24.0L * vertices * (1.0L + targets) + 4.0L * poses * (1.0L + targets) + 28.0L;
+  const long double bytes =
+      12.0L * faces + 24.0L * vertices * (1.0L + targets) + 4.0L * poses * (1.0L + targets) + 28.0L;
   return bytes >= 18446744073709551615.0L ? UINT64_MAX : uint64_t(bytes);
 }
 
-std::vector<uint8_t> gltf_morph_bytes(const std::vector<std::vector<Eigen::Vector3d>>& poses, const std::vector<Face>& faces,
-                                      const GltfMorphOptions& options) {
+std::vector<uint8_t> gltf_morph_bytes(const std::vector<std::vector<Eigen::Vector3d>>& poses,
+                                      const std::vector<Face>& faces, const GltfMorphOptions& options) {
   if (poses.empty()) throw Error("glTF export: no pose to write");
   if (!(options.seconds > 0) || !std::isfinite(options.seconds))
     throw Error("glTF export: the animation length must be a positive number of seconds");
   const size_t n = poses[0].size();
   for (size_t k = 0; k < poses.size(); ++k) {
     if (poses[k].size() != n)
-      throw Error("glTF export: pose " + std::to_string(k) + " has " + std::to_string(poses[k].size()) + " vertices, pose 0 has " +
-                  std::to_string(n));
+      throw Error("glTF export: pose " + std::to_string(k) + " has " + std::to_string(poses[k].size()) +
+                  " vertices, pose 0 has " + std::to_string(n));
     for (size_t v = 0; v < n; ++v)
       if (!poses[k][v].allFinite())
-        throw Error("glTF export: pose " + std::to_string(k) + " vertex " + std::to_string(v) + " has a non-finite coordinate");
+        throw Error("glTF export: pose " + std::to_string(k) + " vertex " + std::to_string(v) +
+                    " has a non-finite coordinate");
   }
   for (size_t f = 0; f < faces.size(); ++f)
     for (uint32_t v : faces[f])
       if (v >= n)
-        throw Error("glTF export: face " + std::to_string(f) + " index " + std::to_string(v) + " out of range (" + std::to_string(n) +
-                    " vertices)");
+        throw Error("glTF export: face " + std::to_string(f) + " index " + std::to_string(v) +
+                    " out of range (" + std::to_string(n) + " vertices)");
 
   Builder b;
   const int index_accessor = b.indices(faces);
   const std::vector<float> base = floats(poses[0]), base_normals = unit_normals(poses[0], faces);
-  json primitive = {{"attributes", {{"POSITION", b.vec3(base, true)}, {"NORMAL", b.vec3(base_normals, false)}}},
-                    {"indices", index_accessor},
-                    {"mode", 4}};
+  json primitive = {
+      {"attributes", {{"POSITION", b.vec3(base, true)}, {"NORMAL", b.vec3(base_normals, false)}}},
+      {"indices", index_accessor},
+      {"mode", 4}};
   json mesh = {{"name", "lrc-morph"}};
   const size_t targets = poses.size() - 1;
   if (targets > 0) {
@@ -160,7 +164,8 @@ std::vector<uint8_t> gltf_morph_bytes(const std::vector<std::vector<Eigen::Vecto
   }
   mesh["primitives"] = json::array({primitive});
 
-  json doc = {{"asset", {{"version", "2.0"}, {"generator", "lrc-morph (lrc, Linear Rotation-invariant Coordinates)"}}},
+  json doc = {{"asset",
+               {{"version", "2.0"}, {"generator", "lrc-morph (lrc, Linear Rotation-invariant Coordinates)"}}},
               {"scene", 0},
               {"scenes", json::array({{{"nodes", {0}}}})},
               {"nodes", json::array({{{"mesh", 0}, {"name", "lrc-morph"}}})},
@@ -173,9 +178,10 @@ std::vector<uint8_t> gltf_morph_bytes(const std::vector<std::vector<Eigen::Vecto
       if (k > 0) weights[k * targets + (k - 1)] = 1.0f;
     }
     const int input = b.scalars(times, true), output = b.scalars(weights, false);
-    doc["animations"] = json::array({{{"name", "morph"},
-                                      {"samplers", json::array({{{"input", input}, {"output", output}, {"interpolation", "LINEAR"}}})},
-                                      {"channels", json::array({{{"sampler", 0}, {"target", {{"node", 0}, {"path", "weights"}}}}})}}});
+    doc["animations"] = json::array(
+        {{{"name", "morph"},
+          {"samplers", json::array({{{"input", input}, {"output", output}, {"interpolation", "LINEAR"}}})},
+          {"channels", json::array({{{"sampler", 0}, {"target", {{"node", 0}, {"path", "weights"}}}}})}}});
   }
   while (b.bin.size() % 4) b.bin.push_back(0);
   doc["buffers"] = json::array({{{"byteLength", b.bin.size()}}});
@@ -186,7 +192,8 @@ std::vector<uint8_t> gltf_morph_bytes(const std::vector<std::vector<Eigen::Vecto
   while (text.size() % 4) text.push_back(' ');
   std::vector<uint8_t> out;
   const size_t total = 12 + 8 + text.size() + 8 + b.bin.size();
-  if (total > std::numeric_limits<uint32_t>::max()) throw Error("glTF export: the file would exceed 4 GiB (GLB's limit)");
+  if (total > std::numeric_limits<uint32_t>::max())
+    throw Error("glTF export: the file would exceed 4 GiB (GLB's limit)");
   out.reserve(total);
   append_u32(out, 0x46546C67);  // "glTF"
   append_u32(out, 2);
@@ -208,24 +215,27 @@ void write_gltf_morph_file(const std::string& path, const std::vector<std::vecto
 namespace {
 
 uint32_t read_u32(const std::vector<uint8_t>& bytes, size_t at) {
-  return uint32_t(bytes[at]) | uint32_t(bytes[at + 1]) << 8 | uint32_t(bytes[at + 2]) << 16 | uint32_t(bytes[at + 3]) << 24;
+  return uint32_t(bytes[at]) | uint32_t(bytes[at + 1]) << 8 | uint32_t(bytes[at + 2]) << 16 |
+         uint32_t(bytes[at + 3]) << 24;
 }
 
 }  // namespace
 
-std::string gltf_morph_text(const std::vector<std::vector<Eigen::Vector3d>>& poses, const std::vector<Face>& faces,
-                            const GltfMorphOptions& options) {
+std::string gltf_morph_text(const std::vector<std::vector<Eigen::Vector3d>>& poses,
+                            const std::vector<Face>& faces, const GltfMorphOptions& options) {
   // Unpacks the GLB written just above (its layout is ours: header, JSON chunk, BIN chunk).
   const std::vector<uint8_t> glb = gltf_morph_bytes(poses, faces, options);
   const size_t json_size = read_u32(glb, 12);
   const size_t bin_at = 20 + json_size;
   const size_t bin_size = read_u32(glb, bin_at);
   json doc = json::parse(glb.begin() + 20, glb.begin() + std::ptrdiff_t(bin_at));
-  doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + lrc::tools::base64(glb.data() + bin_at + 8, bin_size);
+  doc["buffers"][0]["uri"] =
+      "data:application/octet-stream;base64," + lrc::tools::base64(glb.data() + bin_at + 8, bin_size);
   return doc.dump(1, ' ') + "\n";
 }
 
-void write_gltf_morph_text_file(const std::string& path, const std::vector<std::vector<Eigen::Vector3d>>& poses,
+void write_gltf_morph_text_file(const std::string& path,
+                                const std::vector<std::vector<Eigen::Vector3d>>& poses,
                                 const std::vector<Face>& faces, const GltfMorphOptions& options) {
   const std::string text = gltf_morph_text(poses, faces, options);
   write_file_atomically(path, std::vector<uint8_t>(text.begin(), text.end()));

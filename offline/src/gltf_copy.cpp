@@ -47,7 +47,8 @@ json document_of(const std::string& bytes, bool binary, const std::string& name)
 }
 
 // The float elements of accessor `index` (the importer accepted it as FLOAT VECn).
-std::vector<float> float_elements(const tinygltf::Model& model, int index, size_t components, const std::string& what) {
+std::vector<float> float_elements(const tinygltf::Model& model, int index, size_t components,
+                                  const std::string& what) {
   const tinygltf::Accessor& a = model.accessors.at(size_t(index));
   const tinygltf::BufferView& view = model.bufferViews.at(size_t(a.bufferView));
   const std::vector<unsigned char>& buffer = model.buffers.at(size_t(view.buffer)).data;
@@ -56,13 +57,15 @@ std::vector<float> float_elements(const tinygltf::Model& model, int index, size_
   if (a.count && (start > buffer.size() || (a.count - 1) * stride + element > buffer.size() - start))
     throw Error(what + ": accessor " + std::to_string(index) + " runs past the end of its buffer");
   std::vector<float> out(a.count * components);
-  for (size_t e = 0; e < a.count; ++e) std::memcpy(&out[e * components], buffer.data() + start + e * stride, element);
+  for (size_t e = 0; e < a.count; ++e)
+    std::memcpy(&out[e * components], buffer.data() + start + e * stride, element);
   return out;
 }
 
 // The posed values of one imported primitive of one instance, in file-vertex order.
 struct PrimitiveValues {
-  std::vector<float> positions, normals, tangents;  // 3, 3, 4 per vertex; normals/tangents empty when the primitive has none
+  std::vector<float> positions, normals,
+      tangents;  // 3, 3, 4 per vertex; normals/tangents empty when the primitive has none
 };
 
 std::string base64(const std::vector<unsigned char>& data) {
@@ -70,7 +73,8 @@ std::string base64(const std::vector<unsigned char>& data) {
   std::string out;
   out.reserve((data.size() + 2) / 3 * 4);
   for (size_t i = 0; i < data.size(); i += 3) {
-    const uint32_t b0 = data[i], b1 = i + 1 < data.size() ? data[i + 1] : 0, b2 = i + 2 < data.size() ? data[i + 2] : 0;
+    const uint32_t b0 = data[i], b1 = i + 1 < data.size() ? data[i + 1] : 0,
+                   b2 = i + 2 < data.size() ? data[i + 2] : 0;
     const uint32_t triple = (b0 << 16) | (b1 << 8) | b2;
     out += digits[(triple >> 18) & 63];
     out += digits[(triple >> 12) & 63];
@@ -86,8 +90,9 @@ void pad(std::vector<unsigned char>& data, size_t alignment, unsigned char fill 
 
 }  // namespace
 
-std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const ImportOptions& options, const PosedRender& posed,
-                                           bool binary, std::vector<std::string>& warnings) {
+std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const ImportOptions& options,
+                                           const PosedRender& posed, bool binary,
+                                           std::vector<std::string>& warnings) {
   const MeshFormat format = mesh_format_from_path(source_path);
   if (format != MeshFormat::gltf && format != MeshFormat::glb)
     throw Error(source_path + ": --source must be the .glb or .gltf the asset was baked from");
@@ -99,35 +104,43 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
   // As import_mesh_file resolves external buffers: beside the file, inside the resource root.
   const std::string base = directory_of(source_path);
   const std::string root = options.resource_root.empty() ? base : options.resource_root;
-  const ImportedMesh imported = detail::import_gltf(bytes, source_binary, source_path, base, root, options.gltf_mesh, options.gltf_mesh_name);
+  const ImportedMesh imported = detail::import_gltf(bytes, source_binary, source_path, base, root,
+                                                    options.gltf_mesh, options.gltf_mesh_name);
   std::string loader_warnings;
-  const tinygltf::Model model = detail::load_gltf_model(bytes, source_binary, source_path, base, root, loader_warnings);
+  const tinygltf::Model model =
+      detail::load_gltf_model(bytes, source_binary, source_path, base, root, loader_warnings);
   json doc = document_of(bytes, source_binary, source_path);
 
   // The match: same render vertices, same rest positions (within the tolerance).
   const size_t n = imported.render.render_to_vertex.size();
   const GltfRenderSource& source = imported.gltf_source;
-  if (source.vertices.size() != n) throw Error(source_path + ": internal error: the importer reported no source per render vertex");
+  if (source.vertices.size() != n)
+    throw Error(source_path + ": internal error: the importer reported no source per render vertex");
   if (posed.vertex_count != n)
-    throw Error(source_path + " does not match the asset: the source has " + std::to_string(n) + " render vertices, the asset " +
-                std::to_string(posed.vertex_count) + " (pass the file the asset was baked from)");
+    throw Error(source_path + " does not match the asset: the source has " + std::to_string(n) +
+                " render vertices, the asset " + std::to_string(posed.vertex_count) +
+                " (pass the file the asset was baked from)");
   const double diagonal = bounding_box_diagonal(imported.mesh.positions);
   for (size_t r = 0; r < n; ++r) {
-    const Eigen::Vector3d rest(posed.rest_positions[3 * r], posed.rest_positions[3 * r + 1], posed.rest_positions[3 * r + 2]);
+    const Eigen::Vector3d rest(posed.rest_positions[3 * r], posed.rest_positions[3 * r + 1],
+                               posed.rest_positions[3 * r + 2]);
     const double d = (rest - imported.mesh.positions[imported.render.render_to_vertex[r]]).norm();
     if (!(d <= kSourceTolerance * diagonal))
-      throw Error(source_path + " does not match the asset: render vertex " + std::to_string(r) + "'s rest position is " +
-                  std::to_string(d) + " from the source's (" + std::to_string(d / diagonal) + " of the bounding box diagonal " +
-                  std::to_string(diagonal) + "; the tolerance is " + std::to_string(kSourceTolerance) +
+      throw Error(source_path + " does not match the asset: render vertex " + std::to_string(r) +
+                  "'s rest position is " + std::to_string(d) + " from the source's (" +
+                  std::to_string(d / diagonal) + " of the bounding box diagonal " + std::to_string(diagonal) +
+                  "; the tolerance is " + std::to_string(kSourceTolerance) +
                   "; pass the file the asset was baked from)");
   }
   for (size_t r = 0; r < n; ++r)
     for (int c = 0; c < 3; ++c)
-      if (!std::isfinite(posed.positions[3 * r + size_t(c)]) || !std::isfinite(posed.normals[3 * r + size_t(c)]))
+      if (!std::isfinite(posed.positions[3 * r + size_t(c)]) ||
+          !std::isfinite(posed.normals[3 * r + size_t(c)]))
         throw Error("posed render vertex " + std::to_string(r) + " is not finite: no glTF written");
 
   // The imported meshes (one per instance; several where a character's meshes share a skin), as stored.
-  if (!doc.contains("meshes") || !doc["meshes"].is_array()) throw Error(source_path + ": the JSON has no meshes");
+  if (!doc.contains("meshes") || !doc["meshes"].is_array())
+    throw Error(source_path + ": the JSON has no meshes");
   std::map<int32_t, json> original_meshes;
   for (const GltfRenderSource::Instance& instance : source.instances) {
     if (instance.mesh < 0 || size_t(instance.mesh) >= doc["meshes"].size())
@@ -144,11 +157,14 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
     if (values.count(key)) continue;
     const int32_t mesh_index = source.instances.at(v.instance).mesh;
     const tinygltf::Primitive& primitive = model.meshes.at(size_t(mesh_index)).primitives.at(v.primitive);
-    const std::string what = source_path + ": mesh " + std::to_string(mesh_index) + " primitive " + std::to_string(v.primitive);
+    const std::string what =
+        source_path + ": mesh " + std::to_string(mesh_index) + " primitive " + std::to_string(v.primitive);
     PrimitiveValues& pv = values[key];
     pv.positions = float_elements(model, primitive.attributes.at("POSITION"), 3, what + " POSITION");
-    if (primitive.attributes.count("NORMAL")) pv.normals = float_elements(model, primitive.attributes.at("NORMAL"), 3, what + " NORMAL");
-    if (primitive.attributes.count("TANGENT")) pv.tangents = float_elements(model, primitive.attributes.at("TANGENT"), 4, what + " TANGENT");
+    if (primitive.attributes.count("NORMAL"))
+      pv.normals = float_elements(model, primitive.attributes.at("NORMAL"), 3, what + " NORMAL");
+    if (primitive.attributes.count("TANGENT"))
+      pv.tangents = float_elements(model, primitive.attributes.at("TANGENT"), 4, what + " TANGENT");
   }
   bool tangents_kept = false;
   std::vector<Eigen::Matrix4d> skinning;
@@ -167,7 +183,8 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
     const Eigen::Matrix3d linear = to_world.topLeftCorner<3, 3>();
     const Eigen::Matrix3d inverse = linear.inverse();
     if (!inverse.allFinite())
-      throw Error(source_path + ": render vertex " + std::to_string(r) + "'s " + (instance.skin >= 0 ? "blended skinning" : "node world") +
+      throw Error(source_path + ": render vertex " + std::to_string(r) + "'s " +
+                  (instance.skin >= 0 ? "blended skinning" : "node world") +
                   " matrix is singular: cannot carry it back into the file's frame");
     PrimitiveValues& pv = values.at({v.instance, v.primitive});
     const Eigen::Vector3d p(posed.positions[3 * r], posed.positions[3 * r + 1], posed.positions[3 * r + 2]);
@@ -178,9 +195,11 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
       // normal read here is the source's.)
       Eigen::Vector3d nw(posed.normals[3 * r], posed.normals[3 * r + 1], posed.normals[3 * r + 2]);
       if (posed.rest_normals) {
-        const Eigen::Vector3d rest(posed.rest_normals[3 * r], posed.rest_normals[3 * r + 1], posed.rest_normals[3 * r + 2]);
+        const Eigen::Vector3d rest(posed.rest_normals[3 * r], posed.rest_normals[3 * r + 1],
+                                   posed.rest_normals[3 * r + 2]);
         const float* stored = &pv.normals[3 * size_t(v.vertex)];
-        const Eigen::Vector3d authored = inverse.transpose() * Eigen::Vector3d(stored[0], stored[1], stored[2]);
+        const Eigen::Vector3d authored =
+            inverse.transpose() * Eigen::Vector3d(stored[0], stored[1], stored[2]);
         if (rest.norm() > 0 && nw.norm() > 0 && authored.norm() > 0)
           nw = Eigen::Quaterniond::FromTwoVectors(rest, nw) * authored.normalized();
       }
@@ -203,7 +222,8 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
       }
     }
   }
-  if (tangents_kept) warnings.push_back(source_path + ": TANGENT kept as stored (no posed tangents: the asset has none)");
+  if (tangents_kept)
+    warnings.push_back(source_path + ": TANGENT kept as stored (no posed tangents: the asset has none)");
 
   // One buffer: the source buffers, each 16-aligned, then the new accessors' data.
   std::vector<unsigned char> bin;
@@ -216,7 +236,9 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
   if (doc.contains("bufferViews") && doc["bufferViews"].is_array())
     for (json& view : doc["bufferViews"]) {
       const size_t old = view.value("buffer", size_t(0));
-      if (old >= buffer_base.size()) throw Error(source_path + ": a buffer view names buffer " + std::to_string(old) + ", which does not exist");
+      if (old >= buffer_base.size())
+        throw Error(source_path + ": a buffer view names buffer " + std::to_string(old) +
+                    ", which does not exist");
       view["buffer"] = 0;
       view["byteOffset"] = buffer_base[old] + view.value("byteOffset", size_t(0));
     }
@@ -225,7 +247,8 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
   if (!doc.contains("accessors") || !doc["accessors"].is_array()) doc["accessors"] = json::array();
   const auto add_accessor = [&](const std::vector<float>& data, size_t components, bool bounds) {
     pad(bin, 4);
-    json view = {{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", data.size() * 4}, {"target", 34962}};
+    json view = {
+        {"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", data.size() * 4}, {"target", 34962}};
     const size_t offset = bin.size();
     bin.resize(offset + data.size() * 4);
     std::memcpy(bin.data() + offset, data.data(), data.size() * 4);
@@ -254,8 +277,9 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
   std::vector<size_t> instance_mesh(source.instances.size());
   for (size_t k = 0; k < source.instances.size(); ++k) {
     const int32_t mesh_index = source.instances[k].mesh;
-    const bool first = std::none_of(source.instances.begin(), source.instances.begin() + std::ptrdiff_t(k),
-                                    [&](const GltfRenderSource::Instance& i) { return i.mesh == mesh_index; });
+    const bool first =
+        std::none_of(source.instances.begin(), source.instances.begin() + std::ptrdiff_t(k),
+                     [&](const GltfRenderSource::Instance& i) { return i.mesh == mesh_index; });
     if (first) {
       instance_mesh[k] = size_t(mesh_index);
     } else {
@@ -271,8 +295,9 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
       if (!j.is_object() || !j.contains("mesh") || !j["mesh"].is_number_integer()) continue;
       const int32_t mesh_index = j["mesh"].get<int32_t>();
       if (!original_meshes.count(mesh_index)) continue;
-      const bool placed = std::any_of(source.instances.begin(), source.instances.end(),
-                                      [&](const GltfRenderSource::Instance& i) { return i.node == int32_t(node); });
+      const bool placed =
+          std::any_of(source.instances.begin(), source.instances.end(),
+                      [&](const GltfRenderSource::Instance& i) { return i.node == int32_t(node); });
       if (placed) continue;
       if (!unplaced_mesh.count(mesh_index)) {
         meshes.push_back(original_meshes.at(mesh_index));
@@ -285,15 +310,18 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
     json& primitive = meshes[instance_mesh[key.first]]["primitives"][key.second];
     primitive["attributes"]["POSITION"] = add_accessor(pv.positions, 3, true);
     if (!pv.normals.empty()) primitive["attributes"]["NORMAL"] = add_accessor(pv.normals, 3, false);
-    if (!pv.tangents.empty() && posed.tangents) primitive["attributes"]["TANGENT"] = add_accessor(pv.tangents, 4, false);
+    if (!pv.tangents.empty() && posed.tangents)
+      primitive["attributes"]["TANGENT"] = add_accessor(pv.tangents, 4, false);
   }
 
   if (doc.contains("images") && doc["images"].is_array())
     for (size_t i = 0; i < doc["images"].size(); ++i) {
       const json& image = doc["images"][i];
-      if (image.is_object() && image.contains("uri") && image["uri"].is_string() && image["uri"].get<std::string>().rfind("data:", 0) != 0)
-        warnings.push_back(source_path + ": image " + std::to_string(i) + " URI '" + image["uri"].get<std::string>() +
-                           "' is an external file: kept as written (relative to the output's folder), not embedded");
+      if (image.is_object() && image.contains("uri") && image["uri"].is_string() &&
+          image["uri"].get<std::string>().rfind("data:", 0) != 0)
+        warnings.push_back(
+            source_path + ": image " + std::to_string(i) + " URI '" + image["uri"].get<std::string>() +
+            "' is an external file: kept as written (relative to the output's folder), not embedded");
     }
 
   pad(bin, 4);
@@ -327,11 +355,14 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
   return out;
 }
 
-void write_posed_gltf_copy(const std::string& source_path, const ImportOptions& options, const PosedRender& posed,
-                           const std::string& out_path, std::vector<std::string>& warnings) {
+void write_posed_gltf_copy(const std::string& source_path, const ImportOptions& options,
+                           const PosedRender& posed, const std::string& out_path,
+                           std::vector<std::string>& warnings) {
   const MeshFormat format = mesh_format_from_path(out_path);
-  if (format != MeshFormat::glb && format != MeshFormat::gltf) throw Error(out_path + ": a posed glTF copy is written as .glb or .gltf");
-  const std::vector<unsigned char> bytes = posed_gltf_copy(source_path, options, posed, format == MeshFormat::glb, warnings);
+  if (format != MeshFormat::glb && format != MeshFormat::gltf)
+    throw Error(out_path + ": a posed glTF copy is written as .glb or .gltf");
+  const std::vector<unsigned char> bytes =
+      posed_gltf_copy(source_path, options, posed, format == MeshFormat::glb, warnings);
   const std::string problem = tools::write_file_atomically(out_path, bytes.data(), bytes.size());
   if (!problem.empty()) throw Error(problem);
 }

@@ -15,7 +15,8 @@ namespace lrc::offline::detail {
 
 // `warn`: tinygltf's warnings (image-file notices dropped), trimmed. `read`, when
 // set, gets every external buffer file read (role buffer, its size and digest).
-tinygltf::Model load_gltf_model(std::string_view bytes, bool binary, const std::string& name, const std::string& base_dir,
-                                const std::string& root, std::string& warn, std::vector<InputFile>* read = nullptr);
+tinygltf::Model load_gltf_model(std::string_view bytes, bool binary, const std::string& name,
+                                const std::string& base_dir, const std::string& root, std::string& warn,
+                                std::vector<InputFile>* read = nullptr);
 
 }  // namespace lrc::offline::detail

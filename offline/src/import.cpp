@@ -47,16 +47,20 @@ std::string directory_of(const std::string& path) {
 ImportedMesh import_bytes(std::string_view bytes, MeshFormat format, const std::string& name,
                           const std::string& base_dir, const ImportOptions& options) {
   switch (format) {
-    case MeshFormat::obj: return detail::import_obj(bytes, name);
-    case MeshFormat::off: return detail::import_off(bytes, name);
-    case MeshFormat::ply: return detail::import_ply(bytes, name);
+    case MeshFormat::obj:
+      return detail::import_obj(bytes, name);
+    case MeshFormat::off:
+      return detail::import_off(bytes, name);
+    case MeshFormat::ply:
+      return detail::import_ply(bytes, name);
     case MeshFormat::gltf:
     case MeshFormat::glb: {
       // URIs resolve beside the file (or, from memory, in the named root) and must
       // stay inside the resource root (default: that same folder).
       const std::string& base = base_dir.empty() ? options.resource_root : base_dir;
       const std::string& root = options.resource_root.empty() ? base_dir : options.resource_root;
-      return detail::import_gltf(bytes, format == MeshFormat::glb, name, base, root, options.gltf_mesh, options.gltf_mesh_name);
+      return detail::import_gltf(bytes, format == MeshFormat::glb, name, base, root, options.gltf_mesh,
+                                 options.gltf_mesh_name);
     }
   }
   throw Error(name + ": unknown mesh format");
@@ -65,8 +69,9 @@ ImportedMesh import_bytes(std::string_view bytes, MeshFormat format, const std::
 }  // namespace
 
 void set_gltf_mesh(ImportOptions& options, const std::string& name_or_index) {
-  const bool digits = !name_or_index.empty() && name_or_index.size() <= 9 &&
-                      std::all_of(name_or_index.begin(), name_or_index.end(), [](char c) { return c >= '0' && c <= '9'; });
+  const bool digits =
+      !name_or_index.empty() && name_or_index.size() <= 9 &&
+      std::all_of(name_or_index.begin(), name_or_index.end(), [](char c) { return c >= '0' && c <= '9'; });
   options.gltf_mesh = digits ? std::atoi(name_or_index.c_str()) : 0;
   options.gltf_mesh_name = digits ? std::string() : name_or_index;
 }
@@ -78,7 +83,8 @@ ImportedMesh import_mesh_file(const std::string& path, const ImportOptions& opti
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw Error(path + ": read error");
   ImportedMesh imported = import_bytes(bytes, format, path, directory_of(path), options);
-  const InputFile mesh{path, uint32_t(lrc::format::InputRole::mesh), uint64_t(bytes.size()), lrc::format::fnv1a64(bytes.data(), bytes.size())};
+  const InputFile mesh{path, uint32_t(lrc::format::InputRole::mesh), uint64_t(bytes.size()),
+                       lrc::format::fnv1a64(bytes.data(), bytes.size())};
   imported.inputs.insert(imported.inputs.begin(), mesh);
   return imported;
 }
@@ -106,7 +112,8 @@ void write_obj_file(const std::string& path, const std::vector<Eigen::Vector3d>&
   if (!out.file()) throw Error(out.error());
   for (const auto& p : positions) std::fprintf(out.file(), "v %.17g %.17g %.17g\n", p.x(), p.y(), p.z());
   for (const auto& f : faces) std::fprintf(out.file(), "f %u %u %u\n", f[0] + 1, f[1] + 1, f[2] + 1);
-  const std::string problem = out.commit();  // a failed fprintf sets the stream's error flag, which commit() checks
+  const std::string problem =
+      out.commit();  // a failed fprintf sets the stream's error flag, which commit() checks
   if (!problem.empty()) throw Error(problem);
 }
 

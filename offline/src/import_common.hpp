@@ -57,7 +57,8 @@ inline std::string triangulation_warning(size_t polygons) {
 inline RenderTopology identity_render(const Mesh& mesh) {
   RenderTopology render;
   render.render_to_vertex.resize(mesh.positions.size());
-  for (size_t i = 0; i < render.render_to_vertex.size(); ++i) render.render_to_vertex[i] = static_cast<uint32_t>(i);
+  for (size_t i = 0; i < render.render_to_vertex.size(); ++i)
+    render.render_to_vertex[i] = static_cast<uint32_t>(i);
   render.faces = mesh.faces;
   return render;
 }

@@ -17,6 +17,7 @@ ImportedMesh import_ply(std::string_view bytes, const std::string& name);
 // they must stay inside. Both empty means the data came from memory and only data:
 // URIs (or the GLB binary chunk) are allowed.
 ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string& name,
-                         const std::string& base_dir, const std::string& root, int mesh_index, const std::string& mesh_name = {});
+                         const std::string& base_dir, const std::string& root, int mesh_index,
+                         const std::string& mesh_name = {});
 
 }  // namespace lrc::offline::detail

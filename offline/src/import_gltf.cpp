@@ -44,7 +44,8 @@ namespace lrc::offline::detail {
 namespace {
 
 // Textures are irrelevant to deformation: accept every image without decoding it.
-bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
+                void*) {
   return true;
 }
 
@@ -113,8 +114,8 @@ class GltfFiles {
 
  private:
   struct Buffer {
-    size_t index = 0;                // the first buffer with this URI
-    std::string written;             // its URI as written (before percent-decoding)
+    size_t index = 0;                  // the first buffer with this URI
+    std::string written;               // its URI as written (before percent-decoding)
     std::vector<size_t> byte_lengths;  // of every buffer with this URI
   };
   struct Resolved {
@@ -147,7 +148,8 @@ class GltfFiles {
 
   std::string refuse(const std::string& uri, const std::string& why) {
     const Buffer& buffer = buffers_.at(uri);
-    if (error_.empty()) error_ = "buffer " + std::to_string(buffer.index) + " URI '" + buffer.written + "': " + why;
+    if (error_.empty())
+      error_ = "buffer " + std::to_string(buffer.index) + " URI '" + buffer.written + "': " + why;
     return std::string();
   }
 
@@ -158,7 +160,8 @@ class GltfFiles {
     if (uri.find('\0') != std::string::npos) return refuse(uri, "contains a NUL byte");
     if (uri.find("://") != std::string::npos || uri.rfind("file:", 0) == 0)
       return refuse(uri, "is not a relative file path (only files inside the resource root are read)");
-    if (uri[0] == '/') return refuse(uri, "absolute paths are refused (name the file relative to the glTF file)");
+    if (uri[0] == '/')
+      return refuse(uri, "absolute paths are refused (name the file relative to the glTF file)");
     const fs::path full = (base_ / uri).lexically_normal();
     if (!within(full, root_)) return refuse(uri, "leads outside the resource root '" + root_.string() + "'");
     const std::string not_regular = "is not a regular file (a folder, FIFO, socket or device is never read)";
@@ -168,7 +171,8 @@ class GltfFiles {
       if (part.empty() || part == ".") continue;
       const fs::path next = current / part;
       struct stat st;
-      if (::lstat(next.c_str(), &st) != 0) return refuse(uri, "not found (or not accessible) in the resource root");
+      if (::lstat(next.c_str(), &st) != 0)
+        return refuse(uri, "not found (or not accessible) in the resource root");
       if (S_ISLNK(st.st_mode)) {
         std::error_code ec;
         const fs::path target = fs::canonical(next, ec);
@@ -190,7 +194,9 @@ class GltfFiles {
     GltfFiles& self = *static_cast<GltfFiles*>(user);
     if (self.root_.empty()) {  // memory: tinygltf's first candidate is the URI itself
       if (self.buffers_.count(path))
-        self.refuse(path, "cannot be read when importing from memory (only data: URIs and a GLB's binary chunk can be read)");
+        self.refuse(path,
+                    "cannot be read when importing from memory (only data: URIs and a GLB's binary chunk can "
+                    "be read)");
       return std::string();
     }
     // tinygltf tries BASE/URI, then ./URI (the working directory: never).
@@ -204,7 +210,8 @@ class GltfFiles {
     return static_cast<GltfFiles*>(user)->resolved_.count(path) != 0;
   }
 
-  static bool read_file(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+  static bool read_file(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                        void* user) {
     GltfFiles& self = *static_cast<GltfFiles*>(user);
     const auto found = self.resolved_.find(path);
     if (found == self.resolved_.end()) return false;
@@ -227,7 +234,8 @@ class GltfFiles {
     const size_t size = static_cast<size_t>(st.st_size);
     // (Several buffers may share a file only with one byteLength: tinygltf would name
     // the file's size in its mismatch message.)
-    if (lengths.empty() || std::find_if(lengths.begin(), lengths.end(), [&](size_t length) { return length != size; }) != lengths.end()) {
+    if (lengths.empty() || std::find_if(lengths.begin(), lengths.end(),
+                                        [&](size_t length) { return length != size; }) != lengths.end()) {
       ::close(fd);
       return failed("the file's size does not match the buffer's byteLength");
     }
@@ -241,11 +249,14 @@ class GltfFiles {
     }
     ::close(fd);
     if (done != size) return failed("read error");
-    self.read_.push_back({path, uint32_t(lrc::format::InputRole::buffer), uint64_t(size), lrc::format::fnv1a64(out->data(), size)});
+    self.read_.push_back({path, uint32_t(lrc::format::InputRole::buffer), uint64_t(size),
+                          lrc::format::fnv1a64(out->data(), size)});
     return true;
   }
 
-  static bool no_write(std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; }
+  static bool no_write(std::string*, const std::string&, const std::vector<unsigned char>&, void*) {
+    return false;
+  }
 
   std::map<std::string, Buffer> buffers_;     // by decoded URI
   std::map<std::string, Resolved> resolved_;  // by resolved path
@@ -262,7 +273,8 @@ std::string without_image_warnings(const std::string& warn) {
     size_t end = warn.find('\n', begin);
     if (end == std::string::npos) end = warn.size();
     const std::string line = warn.substr(begin, end - begin);
-    if (line.rfind("File not found : ", 0) != 0 && line.rfind("Failed to load external 'uri' for image[", 0) != 0)
+    if (line.rfind("File not found : ", 0) != 0 &&
+        line.rfind("Failed to load external 'uri' for image[", 0) != 0)
       out += line + "\n";
     begin = end + 1;
   }
@@ -292,26 +304,30 @@ class GltfReader {
     // Every bound is checked by subtraction from a size already known to fit, so no
     // sum or product can wrap (byteOffset 2^64-4096, count 2^60+1 and the like).
     const std::string view_name = "buffer view " + std::to_string(accessor.bufferView);
-    if (buffer_view.byteOffset > buffer.size() || buffer_view.byteLength > buffer.size() - buffer_view.byteOffset)
-      fail(what + ": " + view_name + " (byteOffset " + std::to_string(buffer_view.byteOffset) + ", byteLength " +
-           std::to_string(buffer_view.byteLength) + ") runs past the end of buffer " + std::to_string(buffer_view.buffer) +
-           " (" + std::to_string(buffer.size()) + " bytes; truncated file?)");
+    if (buffer_view.byteOffset > buffer.size() ||
+        buffer_view.byteLength > buffer.size() - buffer_view.byteOffset)
+      fail(what + ": " + view_name + " (byteOffset " + std::to_string(buffer_view.byteOffset) +
+           ", byteLength " + std::to_string(buffer_view.byteLength) + ") runs past the end of buffer " +
+           std::to_string(buffer_view.buffer) + " (" + std::to_string(buffer.size()) +
+           " bytes; truncated file?)");
     AccessorData result;
     result.count = accessor.count;
     result.stride = buffer_view.byteStride ? buffer_view.byteStride : element_size;
     if (result.stride < element_size)
-      fail(what + ": " + view_name + " byteStride " + std::to_string(result.stride) + " is smaller than the " +
-           std::to_string(element_size) + "-byte elements of accessor " + std::to_string(accessor_index));
+      fail(what + ": " + view_name + " byteStride " + std::to_string(result.stride) +
+           " is smaller than the " + std::to_string(element_size) + "-byte elements of accessor " +
+           std::to_string(accessor_index));
     const size_t available = buffer_view.byteLength;
-    const bool fits = accessor.byteOffset <= available &&
-                      (accessor.count == 0 ||
-                       (element_size <= available - accessor.byteOffset &&
-                        accessor.count - 1 <= (available - accessor.byteOffset - element_size) / result.stride));
+    const bool fits =
+        accessor.byteOffset <= available &&
+        (accessor.count == 0 ||
+         (element_size <= available - accessor.byteOffset &&
+          accessor.count - 1 <= (available - accessor.byteOffset - element_size) / result.stride));
     if (!fits)
       fail(what + ": accessor " + std::to_string(accessor_index) + " (" + std::to_string(accessor.count) +
-           " elements, byteOffset " + std::to_string(accessor.byteOffset) + ", stride " + std::to_string(result.stride) +
-           ") runs past the end of its " + view_name + " (byteLength " + std::to_string(buffer_view.byteLength) +
-           "; truncated file?)");
+           " elements, byteOffset " + std::to_string(accessor.byteOffset) + ", stride " +
+           std::to_string(result.stride) + ") runs past the end of its " + view_name + " (byteLength " +
+           std::to_string(buffer_view.byteLength) + "; truncated file?)");
     const size_t start = buffer_view.byteOffset + accessor.byteOffset;  // both fit: no wrap
     result.data = buffer.data() + start;
     return result;
@@ -332,9 +348,18 @@ class GltfReader {
 
 uint32_t load_index(const unsigned char* p, int component_type) {
   switch (component_type) {
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return *p;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; std::memcpy(&v, p, 2); return v; }
-    default: { uint32_t v; std::memcpy(&v, p, 4); return v; }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return *p;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+      uint16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    default: {
+      uint32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
   }
 }
 
@@ -350,10 +375,18 @@ std::vector<uint32_t> primitive_indices(const GltfReader& reader, const tinygltf
   const tinygltf::Accessor& accessor = reader.accessor(primitive.indices, what + " indices");
   size_t size = 0;
   switch (accessor.componentType) {
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: size = 1; break;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: size = 2; break;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: size = 4; break;
-    default: reader.fail(what + ": index component type " + std::to_string(accessor.componentType) + " is not an unsigned integer type");
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      size = 1;
+      break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      size = 2;
+      break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+      size = 4;
+      break;
+    default:
+      reader.fail(what + ": index component type " + std::to_string(accessor.componentType) +
+                  " is not an unsigned integer type");
   }
   if (accessor.type != TINYGLTF_TYPE_SCALAR) reader.fail(what + ": index accessor is not SCALAR");
   const AccessorData data = reader.view(primitive.indices, size, what + " indices");
@@ -369,19 +402,21 @@ std::vector<uint32_t> primitive_indices(const GltfReader& reader, const tinygltf
 
 // Triangles from the corner list, by primitive mode. Strip and fan triangles that
 // repeat a vertex are the usual strip-restart padding and are dropped.
-std::vector<Face> primitive_triangles(const std::vector<uint32_t>& corners, int mode, const GltfReader& reader,
-                                      const std::string& what) {
+std::vector<Face> primitive_triangles(const std::vector<uint32_t>& corners, int mode,
+                                      const GltfReader& reader, const std::string& what) {
   std::vector<Face> triangles;
   if (mode == TINYGLTF_MODE_TRIANGLES) {
     if (corners.size() % 3 != 0)
-      reader.fail(what + ": " + std::to_string(corners.size()) + " indices is not a multiple of 3 (truncated triangle list)");
-    for (size_t i = 0; i + 2 < corners.size(); i += 3) triangles.push_back({corners[i], corners[i + 1], corners[i + 2]});
+      reader.fail(what + ": " + std::to_string(corners.size()) +
+                  " indices is not a multiple of 3 (truncated triangle list)");
+    for (size_t i = 0; i + 2 < corners.size(); i += 3)
+      triangles.push_back({corners[i], corners[i + 1], corners[i + 2]});
     return triangles;
   }
   for (size_t i = 0; i + 2 < corners.size(); ++i) {
     Face face = mode == TINYGLTF_MODE_TRIANGLE_FAN ? Face{corners[0], corners[i + 1], corners[i + 2]}
                 : i % 2 == 0                       ? Face{corners[i], corners[i + 1], corners[i + 2]}
-                                                   : Face{corners[i + 1], corners[i], corners[i + 2]};  // keep the strip's winding
+                             : Face{corners[i + 1], corners[i], corners[i + 2]};  // keep the strip's winding
     if (face[0] != face[1] && face[1] != face[2] && face[0] != face[2]) triangles.push_back(face);
   }
   return triangles;
@@ -437,10 +472,10 @@ void check_glb_bin_chunk(std::string_view bytes, const std::string& name) {
   if (bin_header + 8 > end) return;  // no BIN chunk, or one tinygltf refuses
   std::memcpy(&bin_length, bytes.data() + bin_header, 4);
   if (bin_header + 8 + bin_length > end)
-    throw Error(name + ": cannot read glTF: the GLB binary chunk (" + std::to_string(bin_length) + " bytes at byte " +
-                std::to_string(bin_header + 8) + ") runs past the end of the file (" + std::to_string(end) + " bytes)");
+    throw Error(name + ": cannot read glTF: the GLB binary chunk (" + std::to_string(bin_length) +
+                " bytes at byte " + std::to_string(bin_header + 8) + ") runs past the end of the file (" +
+                std::to_string(end) + " bytes)");
 }
-
 
 // ---- Node hierarchy, skins and animations (docs/skins.md) -----------------------
 
@@ -450,7 +485,8 @@ JointTransform node_trs(const tinygltf::Node& node, size_t index, const GltfRead
 Eigen::Matrix4d node_matrix(const tinygltf::Node& node, size_t index, const GltfReader& reader) {
   const std::string what = "node " + std::to_string(index);
   if (node.matrix.empty()) return node_trs(node, index, reader).matrix();
-  if (node.matrix.size() != 16) reader.fail(what + ": matrix has " + std::to_string(node.matrix.size()) + " values (expected 16)");
+  if (node.matrix.size() != 16)
+    reader.fail(what + ": matrix has " + std::to_string(node.matrix.size()) + " values (expected 16)");
   Eigen::Matrix4d m;
   for (int i = 0; i < 16; ++i) m(i % 4, i / 4) = node.matrix[size_t(i)];  // column-major
   if (!m.allFinite()) reader.fail(what + ": matrix has a non-finite value");
@@ -470,7 +506,8 @@ JointTransform node_trs(const tinygltf::Node& node, size_t index, const GltfRead
     if (!(t.scale.cwiseAbs().minCoeff() > 0)) reader.fail(what + ": matrix is singular (a zero scale)");
     const Eigen::Matrix3d rotation = linear * t.scale.cwiseInverse().asDiagonal();
     if (!(rotation.transpose() * rotation).isApprox(Eigen::Matrix3d::Identity(), 1e-5))
-      reader.fail(what + ": matrix is not a translation * rotation * scale (it shears); joints need TRS transforms");
+      reader.fail(what +
+                  ": matrix is not a translation * rotation * scale (it shears); joints need TRS transforms");
     t.rotation = Eigen::Quaterniond(rotation).normalized();
     return t;
   }
@@ -481,23 +518,25 @@ JointTransform node_trs(const tinygltf::Node& node, size_t index, const GltfRead
   if (!node.rotation.empty()) {
     if (node.rotation.size() != 4) reader.fail(what + ": rotation needs 4 values (x, y, z, w)");
     t.rotation = Eigen::Quaterniond(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);
-    if (!t.rotation.coeffs().allFinite() || !(t.rotation.norm() > 0)) reader.fail(what + ": rotation is not a unit quaternion");
+    if (!t.rotation.coeffs().allFinite() || !(t.rotation.norm() > 0))
+      reader.fail(what + ": rotation is not a unit quaternion");
     t.rotation.normalize();
   }
   if (!node.scale.empty()) {
     if (node.scale.size() != 3) reader.fail(what + ": scale needs 3 values");
     t.scale = Eigen::Vector3d(node.scale[0], node.scale[1], node.scale[2]);
   }
-  if (!t.translation.allFinite() || !t.scale.allFinite()) reader.fail(what + ": non-finite translation or scale");
+  if (!t.translation.allFinite() || !t.scale.allFinite())
+    reader.fail(what + ": non-finite translation or scale");
   return t;
 }
 
 // Every node's parent and world matrix (nodes outside the scene included), and the
 // scene's nodes in depth-first order.
 struct NodeGraph {
-  std::vector<int> parent;             // -1: a root
+  std::vector<int> parent;  // -1: a root
   std::vector<Eigen::Matrix4d> world;
-  std::vector<int> scene_order;        // the scene's nodes, depth first, children in file order
+  std::vector<int> scene_order;  // the scene's nodes, depth first, children in file order
 };
 
 NodeGraph node_graph(const tinygltf::Model& model, const GltfReader& reader) {
@@ -506,10 +545,11 @@ NodeGraph node_graph(const tinygltf::Model& model, const GltfReader& reader) {
   g.parent.assign(n, -1);
   for (size_t i = 0; i < n; ++i)
     for (int c : model.nodes[i].children) {
-      if (c < 0 || size_t(c) >= n) reader.fail("node " + std::to_string(i) + ": child " + std::to_string(c) + " does not exist");
+      if (c < 0 || size_t(c) >= n)
+        reader.fail("node " + std::to_string(i) + ": child " + std::to_string(c) + " does not exist");
       if (g.parent[size_t(c)] >= 0)
-        reader.fail("node " + std::to_string(c) + " has two parents (nodes " + std::to_string(g.parent[size_t(c)]) + " and " +
-                    std::to_string(i) + ")");
+        reader.fail("node " + std::to_string(c) + " has two parents (nodes " +
+                    std::to_string(g.parent[size_t(c)]) + " and " + std::to_string(i) + ")");
       g.parent[size_t(c)] = int(i);
     }
   // Parents before children (a breadth-first walk from the roots); a node never
@@ -528,15 +568,20 @@ NodeGraph node_graph(const tinygltf::Model& model, const GltfReader& reader) {
   g.world.assign(n, Eigen::Matrix4d::Identity());
   for (int v : order) {
     const Eigen::Matrix4d local = node_matrix(model.nodes[size_t(v)], size_t(v), reader);
-    g.world[size_t(v)] = g.parent[size_t(v)] < 0 ? local : Eigen::Matrix4d(g.world[size_t(g.parent[size_t(v)])] * local);
+    g.world[size_t(v)] =
+        g.parent[size_t(v)] < 0 ? local : Eigen::Matrix4d(g.world[size_t(g.parent[size_t(v)])] * local);
   }
   // The scene: the default one, else scene 0, else every root node.
   std::vector<int> roots;
   if (!model.scenes.empty()) {
-    const size_t s = model.defaultScene >= 0 && size_t(model.defaultScene) < model.scenes.size() ? size_t(model.defaultScene) : 0;
+    const size_t s = model.defaultScene >= 0 && size_t(model.defaultScene) < model.scenes.size()
+                         ? size_t(model.defaultScene)
+                         : 0;
     for (int r : model.scenes[s].nodes) {
-      if (r < 0 || size_t(r) >= n) reader.fail("scene " + std::to_string(s) + ": node " + std::to_string(r) + " does not exist");
-      if (g.parent[size_t(r)] >= 0) reader.fail("scene " + std::to_string(s) + ": node " + std::to_string(r) + " is not a root node");
+      if (r < 0 || size_t(r) >= n)
+        reader.fail("scene " + std::to_string(s) + ": node " + std::to_string(r) + " does not exist");
+      if (g.parent[size_t(r)] >= 0)
+        reader.fail("scene " + std::to_string(s) + ": node " + std::to_string(r) + " is not a root node");
       roots.push_back(r);
     }
   } else {
@@ -575,7 +620,8 @@ std::vector<MeshInstance> mesh_instances(const tinygltf::Model& model, const Nod
     if (node.mesh != mesh_index) continue;
     MeshInstance instance{v, node.skin, mesh_index, graph.world[size_t(v)]};
     if (instance.skin >= 0 && size_t(instance.skin) >= model.skins.size())
-      throw Error(name + ": node " + std::to_string(v) + ": skin " + std::to_string(instance.skin) + " does not exist");
+      throw Error(name + ": node " + std::to_string(v) + ": skin " + std::to_string(instance.skin) +
+                  " does not exist");
     all.push_back(instance);
   }
   if (all.empty()) {
@@ -586,11 +632,13 @@ std::vector<MeshInstance> mesh_instances(const tinygltf::Model& model, const Nod
     stored.mesh = mesh_index;
     return {stored};
   }
-  const auto skinned = std::find_if(all.begin(), all.end(), [](const MeshInstance& i) { return i.skin >= 0; });
+  const auto skinned =
+      std::find_if(all.begin(), all.end(), [](const MeshInstance& i) { return i.skin >= 0; });
   if (skinned == all.end()) return all;
   if (all.size() > 1)
-    warnings.push_back(name + ": mesh " + std::to_string(mesh_index) + " is instanced by " + std::to_string(all.size()) +
-                       " nodes; only the skinned node " + std::to_string(skinned->node) + " is imported");
+    warnings.push_back(name + ": mesh " + std::to_string(mesh_index) + " is instanced by " +
+                       std::to_string(all.size()) + " nodes; only the skinned node " +
+                       std::to_string(skinned->node) + " is imported");
   return {*skinned};
 }
 
@@ -605,8 +653,8 @@ int mesh_by_name(const tinygltf::Model& model, const std::string& wanted, const 
   if (model.meshes.size() > 8) names += ", ...";
   if (found.size() == 1) return found[0];
   if (found.empty()) throw Error(name + ": no glTF mesh is named \"" + wanted + "\" (meshes: " + names + ")");
-  throw Error(name + ": glTF meshes " + std::to_string(found[0]) + " and " + std::to_string(found[1]) + " are both named \"" + wanted +
-              "\": choose one by index");
+  throw Error(name + ": glTF meshes " + std::to_string(found[0]) + " and " + std::to_string(found[1]) +
+              " are both named \"" + wanted + "\": choose one by index");
 }
 
 std::vector<GltfRenderSource::MeshInfo> mesh_infos(const tinygltf::Model& model, const NodeGraph& graph) {
@@ -625,16 +673,17 @@ std::vector<GltfRenderSource::MeshInfo> mesh_infos(const tinygltf::Model& model,
 
 // Only one mesh is imported: a character split over several meshes on one skin
 // (body, eyes, clothes) loses the others, so they are named.
-void warn_other_meshes_on_skin(const std::vector<GltfRenderSource::MeshInfo>& meshes, int imported, int skin, const std::string& name,
-                               std::vector<std::string>& warnings) {
+void warn_other_meshes_on_skin(const std::vector<GltfRenderSource::MeshInfo>& meshes, int imported, int skin,
+                               const std::string& name, std::vector<std::string>& warnings) {
   std::string others;
   size_t count = 0;
   for (size_t m = 0; m < meshes.size(); ++m)
     if (int(m) != imported && meshes[m].skin == skin && count++ < 8)
       others += (others.empty() ? "" : ", ") + std::to_string(m) + " \"" + meshes[m].name + "\"";
   if (count)
-    warnings.push_back(name + ": " + std::to_string(count) + " other mesh(es) bound to skin " + std::to_string(skin) + " are not imported (" +
-                       others + (count > 8 ? ", ..." : "") + "): only mesh " + std::to_string(imported) + " \"" + meshes[size_t(imported)].name +
+    warnings.push_back(name + ": " + std::to_string(count) + " other mesh(es) bound to skin " +
+                       std::to_string(skin) + " are not imported (" + others + (count > 8 ? ", ..." : "") +
+                       "): only mesh " + std::to_string(imported) + " \"" + meshes[size_t(imported)].name +
                        "\" is; lrc-bake --mesh NAME|INDEX picks another");
 }
 
@@ -653,7 +702,8 @@ struct SkinSkeleton {
   std::vector<int> node_to_joint;  // per node, -1: not in the skeleton
 };
 
-SkinSkeleton read_skeleton(const tinygltf::Model& model, const NodeGraph& graph, int skin_index, const GltfReader& reader) {
+SkinSkeleton read_skeleton(const tinygltf::Model& model, const NodeGraph& graph, int skin_index,
+                           const GltfReader& reader) {
   const tinygltf::Skin& skin = model.skins[size_t(skin_index)];
   const std::string what = "skin " + std::to_string(skin_index);
   const size_t n = model.nodes.size();
@@ -662,8 +712,10 @@ SkinSkeleton read_skeleton(const tinygltf::Model& model, const NodeGraph& graph,
   for (size_t k = 0; k < skin.joints.size(); ++k) {
     const int node = skin.joints[k];
     if (node < 0 || size_t(node) >= n)
-      reader.fail(what + ": joint " + std::to_string(k) + " names node " + std::to_string(node) + ", which does not exist");
-    if (member[size_t(node)]) reader.fail(what + ": node " + std::to_string(node) + " is listed twice in joints");
+      reader.fail(what + ": joint " + std::to_string(k) + " names node " + std::to_string(node) +
+                  ", which does not exist");
+    if (member[size_t(node)])
+      reader.fail(what + ": node " + std::to_string(node) + " is listed twice in joints");
     member[size_t(node)] = 1;
   }
   // Nodes between two joints. Each walk up from a joint stops at a member or at a
@@ -689,16 +741,20 @@ SkinSkeleton read_skeleton(const tinygltf::Model& model, const NodeGraph& graph,
     return roots;
   };
   const auto above = [&](int root) -> Eigen::Matrix4d {
-    return graph.parent[size_t(root)] < 0 ? Eigen::Matrix4d::Identity() : graph.world[size_t(graph.parent[size_t(root)])];
+    return graph.parent[size_t(root)] < 0 ? Eigen::Matrix4d::Identity()
+                                          : graph.world[size_t(graph.parent[size_t(root)])];
   };
   std::vector<int> roots = roots_of();
   Eigen::Matrix4d above_roots = above(roots[0]);
   const bool shared = std::all_of(roots.begin(), roots.end(), [&](int r) {
-    return (above(r) - above_roots).cwiseAbs().maxCoeff() <= 1e-12 * std::max(1.0, above_roots.cwiseAbs().maxCoeff());
+    return (above(r) - above_roots).cwiseAbs().maxCoeff() <=
+           1e-12 * std::max(1.0, above_roots.cwiseAbs().maxCoeff());
   });
-  if (!shared) {  // a root's ancestors are no members; one marked by an earlier root has its own ancestors marked
+  if (!shared) {  // a root's ancestors are no members; one marked by an earlier root has its own ancestors
+                  // marked
     for (int r : roots)
-      for (int a = graph.parent[size_t(r)]; a >= 0 && member[size_t(a)] != 2; a = graph.parent[size_t(a)]) member[size_t(a)] = 2;
+      for (int a = graph.parent[size_t(r)]; a >= 0 && member[size_t(a)] != 2; a = graph.parent[size_t(a)])
+        member[size_t(a)] = 2;
     above_roots = Eigen::Matrix4d::Identity();
   }
   // Emission order: the skin's joints in order, each after its not yet emitted
@@ -708,7 +764,9 @@ SkinSkeleton read_skeleton(const tinygltf::Model& model, const NodeGraph& graph,
   std::vector<int> order;
   for (int node : skin.joints) {
     std::vector<int> chain;
-    for (int a = node; a >= 0 && member[size_t(a)] && out.node_to_joint[size_t(a)] < 0; a = graph.parent[size_t(a)]) chain.push_back(a);
+    for (int a = node; a >= 0 && member[size_t(a)] && out.node_to_joint[size_t(a)] < 0;
+         a = graph.parent[size_t(a)])
+      chain.push_back(a);
     for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
       out.node_to_joint[size_t(*it)] = int(order.size());
       order.push_back(*it);
@@ -723,23 +781,28 @@ SkinSkeleton read_skeleton(const tinygltf::Model& model, const NodeGraph& graph,
       reader.fail(ibm + ": must be MAT4 of FLOAT");
     const AccessorData data = reader.view(skin.inverseBindMatrices, 16 * sizeof(float), ibm);
     if (data.count < skin.joints.size())
-      reader.fail(ibm + ": " + std::to_string(data.count) + " matrices for " + std::to_string(skin.joints.size()) + " joints");
+      reader.fail(ibm + ": " + std::to_string(data.count) + " matrices for " +
+                  std::to_string(skin.joints.size()) + " joints");
     for (size_t k = 0; k < skin.joints.size(); ++k) {
       float m[16];
       std::memcpy(m, data.data + k * data.stride, sizeof m);
       for (int i = 0; i < 16; ++i) inverse_bind[k](i % 4, i / 4) = double(m[i]);
-      if (!inverse_bind[k].allFinite()) reader.fail(ibm + ": matrix " + std::to_string(k) + " has a non-finite value");
+      if (!inverse_bind[k].allFinite())
+        reader.fail(ibm + ": matrix " + std::to_string(k) + " has a non-finite value");
       // As the asset loader checks it: a singular or mirrored inverse bind cannot skin.
       const Eigen::Matrix3d linear = inverse_bind[k].topLeftCorner<3, 3>();
       const double norm = linear.norm();
-      if (!(norm > 1e-6 && linear.determinant() > 1e-9 * norm * norm * norm && inverse_bind[k].cwiseAbs().maxCoeff() <= 1e7))
-        reader.fail(ibm + ": matrix " + std::to_string(k) + " (joint '" + node_name(model, skin.joints[k]) + "', node " +
-                    std::to_string(skin.joints[k]) + ") is singular, mirrored or beyond 1e7 (determinant " +
+      if (!(norm > 1e-6 && linear.determinant() > 1e-9 * norm * norm * norm &&
+            inverse_bind[k].cwiseAbs().maxCoeff() <= 1e7))
+        reader.fail(ibm + ": matrix " + std::to_string(k) + " (joint '" + node_name(model, skin.joints[k]) +
+                    "', node " + std::to_string(skin.joints[k]) +
+                    ") is singular, mirrored or beyond 1e7 (determinant " +
                     std::to_string(linear.determinant()) + ")");
     }
   }
   out.skin_to_joint.resize(skin.joints.size());
-  for (size_t k = 0; k < skin.joints.size(); ++k) out.skin_to_joint[k] = uint32_t(out.node_to_joint[size_t(skin.joints[k])]);
+  for (size_t k = 0; k < skin.joints.size(); ++k)
+    out.skin_to_joint[k] = uint32_t(out.node_to_joint[size_t(skin.joints[k])]);
   Skeleton& skeleton = out.skeleton;
   skeleton.above_roots = above_roots;
   for (int node : order) {
@@ -754,7 +817,8 @@ SkinSkeleton read_skeleton(const tinygltf::Model& model, const NodeGraph& graph,
                     std::to_string(joint.rest.scale[c]) + " (a joint's scale must lie in (1e-6, 1e4])");
     skeleton.joints.push_back(joint);
   }
-  for (size_t k = 0; k < skin.joints.size(); ++k) skeleton.joints[out.skin_to_joint[k]].inverse_bind = inverse_bind[k];
+  for (size_t k = 0; k < skin.joints.size(); ++k)
+    skeleton.joints[out.skin_to_joint[k]].inverse_bind = inverse_bind[k];
   return out;
 }
 
@@ -765,15 +829,17 @@ struct PrimitiveRange {
   size_t primitive = 0, offset = 0, count = 0;
 };
 
-SkinWeights read_influences(const tinygltf::Model& model, const GltfReader& reader, const std::vector<PrimitiveRange>& ranges,
-                            const SkinSkeleton& skin, const std::string& name, std::vector<std::string>& warnings) {
+SkinWeights read_influences(const tinygltf::Model& model, const GltfReader& reader,
+                            const std::vector<PrimitiveRange>& ranges, const SkinSkeleton& skin,
+                            const std::string& name, std::vector<std::string>& warnings) {
   SkinWeights out;
   out.begin.push_back(0);
   size_t off_sum = 0;
   std::string first_off_sum;
   for (const PrimitiveRange& range : ranges) {
     const tinygltf::Primitive& primitive = model.meshes[size_t(range.mesh)].primitives[range.primitive];
-    const std::string what = "mesh " + std::to_string(range.mesh) + " primitive " + std::to_string(range.primitive);
+    const std::string what =
+        "mesh " + std::to_string(range.mesh) + " primitive " + std::to_string(range.primitive);
     std::vector<std::vector<std::pair<uint32_t, double>>> influences(range.count);
     for (int set = 0;; ++set) {
       const auto joints = primitive.attributes.find("JOINTS_" + std::to_string(set));
@@ -782,26 +848,31 @@ SkinWeights read_influences(const tinygltf::Model& model, const GltfReader& read
         if (set == 0) reader.fail(what + ": the mesh is skinned but the primitive has no JOINTS_0/WEIGHTS_0");
         break;
       }
-      const std::string js = what + " JOINTS_" + std::to_string(set), ws = what + " WEIGHTS_" + std::to_string(set);
-      if (joints == primitive.attributes.end()) reader.fail(ws + " has no matching JOINTS_" + std::to_string(set));
-      if (weights == primitive.attributes.end()) reader.fail(js + " has no matching WEIGHTS_" + std::to_string(set));
+      const std::string js = what + " JOINTS_" + std::to_string(set),
+                        ws = what + " WEIGHTS_" + std::to_string(set);
+      if (joints == primitive.attributes.end())
+        reader.fail(ws + " has no matching JOINTS_" + std::to_string(set));
+      if (weights == primitive.attributes.end())
+        reader.fail(js + " has no matching WEIGHTS_" + std::to_string(set));
       const tinygltf::Accessor& ja = reader.accessor(joints->second, js);
       const tinygltf::Accessor& wa = reader.accessor(weights->second, ws);
       const size_t jsize = ja.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1
                            : ja.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
-                                                                                         : 0;
-      if (ja.type != TINYGLTF_TYPE_VEC4 || jsize == 0) reader.fail(js + ": must be VEC4 of UNSIGNED_BYTE or UNSIGNED_SHORT");
+                                                                                        : 0;
+      if (ja.type != TINYGLTF_TYPE_VEC4 || jsize == 0)
+        reader.fail(js + ": must be VEC4 of UNSIGNED_BYTE or UNSIGNED_SHORT");
       const size_t wsize = wa.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT                             ? 4
                            : wa.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && wa.normalized  ? 1
                            : wa.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT && wa.normalized ? 2
-                                                                                                           : 0;
+                                                                                                         : 0;
       if (wa.type != TINYGLTF_TYPE_VEC4 || wsize == 0)
         reader.fail(ws + ": must be VEC4 of FLOAT, or of normalized UNSIGNED_BYTE or UNSIGNED_SHORT");
       const AccessorData jd = reader.view(joints->second, 4 * jsize, js);
       const AccessorData wd = reader.view(weights->second, 4 * wsize, ws);
       if (jd.count != range.count || wd.count != range.count)
-        reader.fail(what + ": JOINTS_" + std::to_string(set) + "/WEIGHTS_" + std::to_string(set) + " have " + std::to_string(jd.count) +
-                    "/" + std::to_string(wd.count) + " elements for " + std::to_string(range.count) + " vertices");
+        reader.fail(what + ": JOINTS_" + std::to_string(set) + "/WEIGHTS_" + std::to_string(set) + " have " +
+                    std::to_string(jd.count) + "/" + std::to_string(wd.count) + " elements for " +
+                    std::to_string(range.count) + " vertices");
       for (size_t v = 0; v < range.count; ++v)
         for (size_t c = 0; c < 4; ++c) {
           const uint32_t joint = load_index(jd.data + v * jd.stride + c * jsize, ja.componentType);
@@ -815,11 +886,12 @@ SkinWeights read_influences(const tinygltf::Model& model, const GltfReader& read
             w = double(load_index(p, wa.componentType)) / (wsize == 1 ? 255.0 : 65535.0);
           }
           if (!std::isfinite(w) || w < 0)
-            reader.fail(ws + ": vertex " + std::to_string(v) + " has weight " + std::to_string(w) + " (weights must be finite and >= 0)");
+            reader.fail(ws + ": vertex " + std::to_string(v) + " has weight " + std::to_string(w) +
+                        " (weights must be finite and >= 0)");
           if (w == 0) continue;
           if (joint >= skin.skin_to_joint.size())
-            reader.fail(js + ": vertex " + std::to_string(v) + " names joint " + std::to_string(joint) + " (the skin has " +
-                        std::to_string(skin.skin_to_joint.size()) + " joints)");
+            reader.fail(js + ": vertex " + std::to_string(v) + " names joint " + std::to_string(joint) +
+                        " (the skin has " + std::to_string(skin.skin_to_joint.size()) + " joints)");
           influences[v].emplace_back(skin.skin_to_joint[joint], w);
         }
     }
@@ -830,11 +902,15 @@ SkinWeights read_influences(const tinygltf::Model& model, const GltfReader& read
       size_t kept = 0;
       for (size_t i = 0; i < list.size(); ++i) {
         sum += list[i].second;
-        if (kept && list[kept - 1].first == list[i].first) list[kept - 1].second += list[i].second;
-        else list[kept++] = list[i];
+        if (kept && list[kept - 1].first == list[i].first)
+          list[kept - 1].second += list[i].second;
+        else
+          list[kept++] = list[i];
       }
       list.resize(kept);
-      if (!(sum > 0)) reader.fail(what + ": vertex " + std::to_string(v) + " has all-zero skin weights (it follows no joint)");
+      if (!(sum > 0))
+        reader.fail(what + ": vertex " + std::to_string(v) +
+                    " has all-zero skin weights (it follows no joint)");
       if (std::abs(sum - 1) > 1e-3 && off_sum++ == 0)
         first_off_sum = what + " vertex " + std::to_string(v) + ": " + std::to_string(sum);
       for (const auto& [joint, w] : list) {
@@ -845,30 +921,43 @@ SkinWeights read_influences(const tinygltf::Model& model, const GltfReader& read
     }
   }
   if (off_sum)
-    warnings.push_back(name + ": " + std::to_string(off_sum) + " vertices' skin weights do not sum to 1 (first: " + first_off_sum +
+    warnings.push_back(name + ": " + std::to_string(off_sum) +
+                       " vertices' skin weights do not sum to 1 (first: " + first_off_sum +
                        "); renormalized");
   return out;
 }
 
 // Values of a float (or, where `normalized_ok`, normalized integer) accessor of
 // `width` components, as doubles.
-std::vector<double> read_values(const GltfReader& reader, int index, int type, size_t width, bool normalized_ok,
-                                const std::string& what) {
+std::vector<double> read_values(const GltfReader& reader, int index, int type, size_t width,
+                                bool normalized_ok, const std::string& what) {
   const tinygltf::Accessor& a = reader.accessor(index, what);
   size_t size = 0;
   double scale = 1;
   bool is_signed = false;
   switch (a.componentType) {
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: size = 4; break;
-    case TINYGLTF_COMPONENT_TYPE_BYTE: size = 1, scale = 127, is_signed = true; break;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: size = 1, scale = 255; break;
-    case TINYGLTF_COMPONENT_TYPE_SHORT: size = 2, scale = 32767, is_signed = true; break;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: size = 2, scale = 65535; break;
-    default: break;
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+      size = 4;
+      break;
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+      size = 1, scale = 127, is_signed = true;
+      break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      size = 1, scale = 255;
+      break;
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+      size = 2, scale = 32767, is_signed = true;
+      break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      size = 2, scale = 65535;
+      break;
+    default:
+      break;
   }
   if (a.type != type || size == 0 || (size != 4 && !(normalized_ok && a.normalized)))
-    reader.fail(what + ": accessor " + std::to_string(index) + " has the wrong type (expected " + std::to_string(width) +
-                " FLOAT components" + (normalized_ok ? ", or normalized integers" : "") + ")");
+    reader.fail(what + ": accessor " + std::to_string(index) + " has the wrong type (expected " +
+                std::to_string(width) + " FLOAT components" +
+                (normalized_ok ? ", or normalized integers" : "") + ")");
   const AccessorData data = reader.view(index, width * size, what);
   std::vector<double> out(data.count * width);
   for (size_t e = 0; e < data.count; ++e)
@@ -880,7 +969,9 @@ std::vector<double> read_values(const GltfReader& reader, int index, int type, s
         std::memcpy(&f, p, 4);
         v = double(f);
       } else if (is_signed) {
-        const int32_t raw = size == 1 ? int32_t(int8_t(*p)) : int32_t(int16_t(load_index(p, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT)));
+        const int32_t raw = size == 1
+                                ? int32_t(int8_t(*p))
+                                : int32_t(int16_t(load_index(p, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT)));
         v = std::max(double(raw) / scale, -1.0);
       } else {
         v = double(load_index(p, a.componentType)) / scale;
@@ -891,8 +982,9 @@ std::vector<double> read_values(const GltfReader& reader, int index, int type, s
   return out;
 }
 
-std::vector<Animation> read_animations(const tinygltf::Model& model, const GltfReader& reader, const std::vector<int>& node_to_joint,
-                                       const std::string& name, std::vector<std::string>& warnings) {
+std::vector<Animation> read_animations(const tinygltf::Model& model, const GltfReader& reader,
+                                       const std::vector<int>& node_to_joint, const std::string& name,
+                                       std::vector<std::string>& warnings) {
   std::vector<Animation> out;
   for (size_t a = 0; a < model.animations.size(); ++a) {
     const tinygltf::Animation& ga = model.animations[a];
@@ -906,7 +998,8 @@ std::vector<Animation> read_animations(const tinygltf::Model& model, const GltfR
         ++morph;
         continue;
       }
-      if (gc.target_node < 0 || size_t(gc.target_node) >= node_to_joint.size() || node_to_joint[size_t(gc.target_node)] < 0) {
+      if (gc.target_node < 0 || size_t(gc.target_node) >= node_to_joint.size() ||
+          node_to_joint[size_t(gc.target_node)] < 0) {
         ++off_skeleton;
         continue;
       }
@@ -914,24 +1007,34 @@ std::vector<Animation> read_animations(const tinygltf::Model& model, const GltfR
       channel.joint = uint32_t(node_to_joint[size_t(gc.target_node)]);
       size_t width = 3;
       int type = TINYGLTF_TYPE_VEC3;
-      if (gc.target_path == "translation") channel.path = ChannelPath::translation;
-      else if (gc.target_path == "scale") channel.path = ChannelPath::scale;
-      else if (gc.target_path == "rotation") channel.path = ChannelPath::rotation, width = 4, type = TINYGLTF_TYPE_VEC4;
-      else reader.fail(what + ": unknown target path \"" + gc.target_path + "\"");
+      if (gc.target_path == "translation")
+        channel.path = ChannelPath::translation;
+      else if (gc.target_path == "scale")
+        channel.path = ChannelPath::scale;
+      else if (gc.target_path == "rotation")
+        channel.path = ChannelPath::rotation, width = 4, type = TINYGLTF_TYPE_VEC4;
+      else
+        reader.fail(what + ": unknown target path \"" + gc.target_path + "\"");
       if (gc.sampler < 0 || size_t(gc.sampler) >= ga.samplers.size())
         reader.fail(what + ": sampler " + std::to_string(gc.sampler) + " does not exist");
       const tinygltf::AnimationSampler& sampler = ga.samplers[size_t(gc.sampler)];
-      if (sampler.interpolation.empty() || sampler.interpolation == "LINEAR") channel.interpolation = Interpolation::linear;
-      else if (sampler.interpolation == "STEP") channel.interpolation = Interpolation::step;
-      else if (sampler.interpolation == "CUBICSPLINE") channel.interpolation = Interpolation::cubic_spline;
-      else reader.fail(what + ": unknown interpolation \"" + sampler.interpolation + "\"");
+      if (sampler.interpolation.empty() || sampler.interpolation == "LINEAR")
+        channel.interpolation = Interpolation::linear;
+      else if (sampler.interpolation == "STEP")
+        channel.interpolation = Interpolation::step;
+      else if (sampler.interpolation == "CUBICSPLINE")
+        channel.interpolation = Interpolation::cubic_spline;
+      else
+        reader.fail(what + ": unknown interpolation \"" + sampler.interpolation + "\"");
       channel.times = read_values(reader, sampler.input, TINYGLTF_TYPE_SCALAR, 1, false, what + " input");
       if (channel.times.empty()) reader.fail(what + ": no keys");
       for (size_t k = 1; k < channel.times.size(); ++k)
         if (channel.times[k] < channel.times[k - 1])
-          reader.fail(what + ": key " + std::to_string(k) + " time " + std::to_string(channel.times[k]) + " is before key " +
-                      std::to_string(k - 1) + "'s " + std::to_string(channel.times[k - 1]) + " (times must increase)");
-      channel.values = read_values(reader, sampler.output, type, width, channel.path == ChannelPath::rotation, what + " output");
+          reader.fail(what + ": key " + std::to_string(k) + " time " + std::to_string(channel.times[k]) +
+                      " is before key " + std::to_string(k - 1) + "'s " +
+                      std::to_string(channel.times[k - 1]) + " (times must increase)");
+      channel.values = read_values(reader, sampler.output, type, width, channel.path == ChannelPath::rotation,
+                                   what + " output");
       const size_t per_key = (channel.interpolation == Interpolation::cubic_spline ? 3 : 1) * width;
       if (channel.values.size() != channel.times.size() * per_key)
         reader.fail(what + ": " + std::to_string(channel.values.size() / width) + " output values for " +
@@ -942,7 +1045,9 @@ std::vector<Animation> read_animations(const tinygltf::Model& model, const GltfR
     if (off_skeleton)
       warnings.push_back(name + ": animation \"" + animation.name + "\": " + std::to_string(off_skeleton) +
                          " channel(s) on nodes outside the skin's skeleton skipped");
-    if (morph) warnings.push_back(name + ": animation \"" + animation.name + "\": " + std::to_string(morph) + " morph-weight channel(s) skipped");
+    if (morph)
+      warnings.push_back(name + ": animation \"" + animation.name + "\": " + std::to_string(morph) +
+                         " morph-weight channel(s) skipped");
     if (!animation.channels.empty()) out.push_back(std::move(animation));
   }
   return out;
@@ -960,22 +1065,24 @@ struct MeshPart {
 // pose, and the rig. `result.render.faces` holds the parts' file faces on entry.
 // Skinned instances are one per mesh, in part order, so there a render vertex's
 // index is its file vertex's.
-void place_and_weld(const tinygltf::Model& model, const GltfReader& reader, const std::vector<PrimitiveRange>& ranges,
+void place_and_weld(const tinygltf::Model& model, const GltfReader& reader,
+                    const std::vector<PrimitiveRange>& ranges,
                     const std::vector<Eigen::Vector3f>& file_positions, const std::vector<MeshPart>& parts,
-                    const std::vector<MeshInstance>& instances, const std::vector<size_t>& instance_part, const NodeGraph& graph,
-                    const std::string& name, ImportedMesh& result) {
+                    const std::vector<MeshInstance>& instances, const std::vector<size_t>& instance_part,
+                    const NodeGraph& graph, const std::string& name, ImportedMesh& result) {
   size_t render_count = 0;
   for (size_t k = 0; k < instances.size(); ++k) {
     const size_t count = parts[instance_part[k]].file_count;
     if (count > UINT32_MAX - 1 - render_count)
-      reader.fail("mesh " + std::to_string(instances[k].mesh) + ": more than 2^32 vertices over the " + std::to_string(instances.size()) +
-                  " instances imported");
+      reader.fail("mesh " + std::to_string(instances[k].mesh) + ": more than 2^32 vertices over the " +
+                  std::to_string(instances.size()) + " instances imported");
     render_count += count;
   }
   const std::vector<Face> file_faces = std::move(result.render.faces);
   result.render.faces.clear();
   std::unordered_map<PositionBits, uint32_t, PositionBitsHash> welded;
-  std::vector<uint32_t> first, first_file;  // per welded vertex: its first render vertex, that one's file vertex
+  std::vector<uint32_t> first,
+      first_file;  // per welded vertex: its first render vertex, that one's file vertex
   std::vector<size_t> first_instance;
   result.render.render_to_vertex.reserve(render_count);
   for (size_t k = 0; k < instances.size(); ++k) {
@@ -1009,10 +1116,12 @@ void place_and_weld(const tinygltf::Model& model, const GltfReader& reader, cons
       positions[v] = (instance.world * file_positions[first_file[v]].cast<double>().homogeneous()).head<3>();
       if (!positions[v].allFinite())
         reader.fail("node " + std::to_string(instance.node) + ": its world transform makes vertex " +
-                    std::to_string(first_file[v] - parts[instance_part[first_instance[v]]].file_begin) + " non-finite");
+                    std::to_string(first_file[v] - parts[instance_part[first_instance[v]]].file_begin) +
+                    " non-finite");
     }
     if (!model.animations.empty())
-      result.warnings.push_back(name + ": animations ignored (mesh " + std::to_string(instances[0].mesh) + " is not skinned)");
+      result.warnings.push_back(name + ": animations ignored (mesh " + std::to_string(instances[0].mesh) +
+                                " is not skinned)");
     return;
   }
   const SkinSkeleton skin = read_skeleton(model, graph, instances[0].skin, reader);
@@ -1035,23 +1144,31 @@ void place_and_weld(const tinygltf::Model& model, const GltfReader& reader, cons
   for (size_t r = 0; r < file_count; ++r) {
     const uint32_t v = result.render.render_to_vertex[r], f = first[v];
     if (f == r) continue;
-    bool same = file_weights.begin[r + 1] - file_weights.begin[r] == file_weights.begin[f + 1] - file_weights.begin[f];
+    bool same = file_weights.begin[r + 1] - file_weights.begin[r] ==
+                file_weights.begin[f + 1] - file_weights.begin[f];
     for (uint32_t i = 0; same && i < file_weights.begin[r + 1] - file_weights.begin[r]; ++i)
       same = file_weights.joint[file_weights.begin[r] + i] == file_weights.joint[file_weights.begin[f] + i] &&
-             std::abs(file_weights.weight[file_weights.begin[r] + i] - file_weights.weight[file_weights.begin[f] + i]) <= 1e-4;
+             std::abs(file_weights.weight[file_weights.begin[r] + i] -
+                      file_weights.weight[file_weights.begin[f] + i]) <= 1e-4;
     if (!same && disagree++ == 0)
-      example = "render vertices " + std::to_string(f) + " and " + std::to_string(r) + " (welded vertex " + std::to_string(v) + ")";
+      example = "render vertices " + std::to_string(f) + " and " + std::to_string(r) + " (welded vertex " +
+                std::to_string(v) + ")";
   }
   if (disagree)
-    result.warnings.push_back(name + ": " + std::to_string(disagree) + " render vertices welded by position have other skin weights than " +
-                              "the first render vertex at that position (first: " + example + "); the first one's weights are used");
-  positions = linear_blend_skinning(rig.bind_positions, rig.weights, skinning_matrices(rig.skeleton, rig.skeleton.rest_world()));
+    result.warnings.push_back(name + ": " + std::to_string(disagree) +
+                              " render vertices welded by position have other skin weights than " +
+                              "the first render vertex at that position (first: " + example +
+                              "); the first one's weights are used");
+  positions = linear_blend_skinning(rig.bind_positions, rig.weights,
+                                    skinning_matrices(rig.skeleton, rig.skeleton.rest_world()));
   for (size_t v = 0; v < positions.size(); ++v)
-    if (!positions[v].allFinite()) reader.fail("skinned rest position of welded vertex " + std::to_string(v) + " is not finite");
+    if (!positions[v].allFinite())
+      reader.fail("skinned rest position of welded vertex " + std::to_string(v) + " is not finite");
   rig.animations = read_animations(model, reader, skin.node_to_joint, name, result.warnings);
   if (model.skins.size() > 1)
-    result.warnings.push_back(name + ": the file has " + std::to_string(model.skins.size()) + " skins; only skin " +
-                              std::to_string(instances[0].skin) + " (of node " + std::to_string(instances[0].node) + ") is imported");
+    result.warnings.push_back(name + ": the file has " + std::to_string(model.skins.size()) +
+                              " skins; only skin " + std::to_string(instances[0].skin) + " (of node " +
+                              std::to_string(instances[0].node) + ") is imported");
 }
 
 // ---- Render attributes, per primitive (TEXCOORD_n, NORMAL, TANGENT) ----
@@ -1068,58 +1185,76 @@ struct PrimitiveAttributes {
 
 // `components` floats per element of accessor `index`: FLOAT, or (for texture
 // coordinates, as glTF allows) normalized UNSIGNED_BYTE / UNSIGNED_SHORT.
-std::vector<float> read_floats(const GltfReader& reader, int index, int type, int components, bool allow_normalized, size_t count,
-                               const std::string& what) {
+std::vector<float> read_floats(const GltfReader& reader, int index, int type, int components,
+                               bool allow_normalized, size_t count, const std::string& what) {
   const tinygltf::Accessor& accessor = reader.accessor(index, what);
-  if (accessor.type != type) reader.fail(what + ": accessor " + std::to_string(index) + " has the wrong type (VEC" + std::to_string(components) + " expected)");
+  if (accessor.type != type)
+    reader.fail(what + ": accessor " + std::to_string(index) + " has the wrong type (VEC" +
+                std::to_string(components) + " expected)");
   size_t size = 4;
-  if (accessor.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && allow_normalized && accessor.normalized) size = 1;
-  else if (accessor.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT && allow_normalized && accessor.normalized) size = 2;
+  if (accessor.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && allow_normalized &&
+      accessor.normalized)
+    size = 1;
+  else if (accessor.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT && allow_normalized &&
+           accessor.normalized)
+    size = 2;
   else if (accessor.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
-    reader.fail(what + ": component type " + std::to_string(accessor.componentType) + " is not supported (FLOAT" +
+    reader.fail(what + ": component type " + std::to_string(accessor.componentType) +
+                " is not supported (FLOAT" +
                 (allow_normalized ? ", or normalized UNSIGNED_BYTE/UNSIGNED_SHORT)" : ")"));
   const AccessorData data = reader.view(index, size * size_t(components), what);
   if (data.count != count)
-    reader.fail(what + ": " + std::to_string(data.count) + " elements, but POSITION has " + std::to_string(count));
+    reader.fail(what + ": " + std::to_string(data.count) + " elements, but POSITION has " +
+                std::to_string(count));
   std::vector<float> out(count * size_t(components));
   for (size_t v = 0; v < count; ++v)
     for (int c = 0; c < components; ++c) {
       const unsigned char* p = data.data + v * data.stride + size_t(c) * size;
       float value = 0;
-      if (size == 4) std::memcpy(&value, p, 4);
-      else if (size == 2) { uint16_t u; std::memcpy(&u, p, 2); value = float(u) / 65535.0f; }
-      else value = float(*p) / 255.0f;
-      if (!std::isfinite(value)) reader.fail(what + ": vertex " + std::to_string(v) + " has a non-finite value");
+      if (size == 4)
+        std::memcpy(&value, p, 4);
+      else if (size == 2) {
+        uint16_t u;
+        std::memcpy(&u, p, 2);
+        value = float(u) / 65535.0f;
+      } else
+        value = float(*p) / 255.0f;
+      if (!std::isfinite(value))
+        reader.fail(what + ": vertex " + std::to_string(v) + " has a non-finite value");
       out[v * size_t(components) + size_t(c)] = value;
     }
   return out;
 }
 
-PrimitiveAttributes read_primitive_attributes(const GltfReader& reader, const tinygltf::Primitive& primitive, size_t count,
-                                              const std::string& what) {
+PrimitiveAttributes read_primitive_attributes(const GltfReader& reader, const tinygltf::Primitive& primitive,
+                                              size_t count, const std::string& what) {
   PrimitiveAttributes out;
   out.vertex_count = count;
   for (int set = 0;; ++set) {
     const auto found = primitive.attributes.find("TEXCOORD_" + std::to_string(set));
     if (found == primitive.attributes.end()) break;
-    const std::vector<float> f = read_floats(reader, found->second, TINYGLTF_TYPE_VEC2, 2, true, count, what + " TEXCOORD_" + std::to_string(set));
+    const std::vector<float> f = read_floats(reader, found->second, TINYGLTF_TYPE_VEC2, 2, true, count,
+                                             what + " TEXCOORD_" + std::to_string(set));
     std::vector<Eigen::Vector2f>& uv = out.uv_sets.emplace_back(count);
     for (size_t v = 0; v < count; ++v) uv[v] = {f[2 * v], f[2 * v + 1]};
   }
   const auto normal = primitive.attributes.find("NORMAL");
   if (normal != primitive.attributes.end()) {
-    const std::vector<float> f = read_floats(reader, normal->second, TINYGLTF_TYPE_VEC3, 3, false, count, what + " NORMAL");
+    const std::vector<float> f =
+        read_floats(reader, normal->second, TINYGLTF_TYPE_VEC3, 3, false, count, what + " NORMAL");
     out.normals.resize(count);
     for (size_t v = 0; v < count; ++v) out.normals[v] = {f[3 * v], f[3 * v + 1], f[3 * v + 2]};
   }
   const auto tangent = primitive.attributes.find("TANGENT");
   if (tangent != primitive.attributes.end()) {
-    const std::vector<float> f = read_floats(reader, tangent->second, TINYGLTF_TYPE_VEC4, 4, false, count, what + " TANGENT");
+    const std::vector<float> f =
+        read_floats(reader, tangent->second, TINYGLTF_TYPE_VEC4, 4, false, count, what + " TANGENT");
     out.tangents.resize(count);
     for (size_t v = 0; v < count; ++v) {
       out.tangents[v] = {f[4 * v], f[4 * v + 1], f[4 * v + 2], f[4 * v + 3]};
       if (std::fabs(std::fabs(f[4 * v + 3]) - 1.0f) > 1e-3f)
-        reader.fail(what + " TANGENT: vertex " + std::to_string(v) + " has handedness w = " + std::to_string(f[4 * v + 3]) + " (glTF requires +1 or -1)");
+        reader.fail(what + " TANGENT: vertex " + std::to_string(v) +
+                    " has handedness w = " + std::to_string(f[4 * v + 3]) + " (glTF requires +1 or -1)");
     }
   }
   return out;
@@ -1136,9 +1271,10 @@ struct AuthoredNormals {
 // flat-shaded primitives (no NORMAL) into render vertices of their own, so each
 // face corner can carry its face's normal. Runs after the welding, so the welded
 // mesh is the same as without attributes; rewrites the render topology only.
-AuthoredNormals apply_primitive_attributes(const std::vector<PrimitiveAttributes>& prims, RenderTopology& render, RenderAttributes& out,
-                                           std::vector<GltfRenderSource::Vertex>& sources, std::vector<std::string>& warnings,
-                                           const std::string& name) {
+AuthoredNormals apply_primitive_attributes(const std::vector<PrimitiveAttributes>& prims,
+                                           RenderTopology& render, RenderAttributes& out,
+                                           std::vector<GltfRenderSource::Vertex>& sources,
+                                           std::vector<std::string>& warnings, const std::string& name) {
   size_t sets = 0;
   bool all_tangents = !prims.empty(), any_tangents = false, any_uv_missing = false;
   for (const PrimitiveAttributes& p : prims) {
@@ -1147,15 +1283,19 @@ AuthoredNormals apply_primitive_attributes(const std::vector<PrimitiveAttributes
     any_tangents = any_tangents || !p.tangents.empty();
   }
   for (const PrimitiveAttributes& p : prims) any_uv_missing = any_uv_missing || p.uv_sets.size() < sets;
-  if (any_uv_missing) warnings.push_back(name + ": some primitives lack TEXCOORD sets others have: their texture coordinates are 0");
-  if (any_tangents && !all_tangents) warnings.push_back(name + ": TANGENT ignored (not every primitive has it)");
+  if (any_uv_missing)
+    warnings.push_back(name +
+                       ": some primitives lack TEXCOORD sets others have: their texture coordinates are 0");
+  if (any_tangents && !all_tangents)
+    warnings.push_back(name + ": TANGENT ignored (not every primitive has it)");
   std::vector<uint32_t> new_map;
   std::vector<Face> new_faces;
   AuthoredNormals authored;
   out.uv_sets.assign(sets, {});
   const auto push = [&](const PrimitiveAttributes& p, size_t v, bool flat) {
     new_map.push_back(render.render_to_vertex[p.vertex_begin + v]);
-    for (size_t s = 0; s < sets; ++s) out.uv_sets[s].push_back(s < p.uv_sets.size() ? p.uv_sets[s][v] : Eigen::Vector2f::Zero());
+    for (size_t s = 0; s < sets; ++s)
+      out.uv_sets[s].push_back(s < p.uv_sets.size() ? p.uv_sets[s][v] : Eigen::Vector2f::Zero());
     if (all_tangents) out.tangents.push_back(p.tangents[v]);
     authored.normals.push_back(flat ? Eigen::Vector3f::Constant(std::nanf("")) : p.normals[v]);
     authored.flat.push_back(flat);
@@ -1189,15 +1329,18 @@ AuthoredNormals apply_primitive_attributes(const std::vector<PrimitiveAttributes
 // faces after instance k - 1's), tangents carried into the instance's world (w
 // kept). A skinned instance's tangents are skinned afterwards (skin_tangents), as
 // its positions are.
-std::vector<PrimitiveAttributes> instance_attributes(const std::vector<PrimitiveAttributes>& prims, const std::vector<size_t>& prim_part,
-                                                     const std::vector<MeshPart>& parts, const std::vector<MeshInstance>& instances,
+std::vector<PrimitiveAttributes> instance_attributes(const std::vector<PrimitiveAttributes>& prims,
+                                                     const std::vector<size_t>& prim_part,
+                                                     const std::vector<MeshPart>& parts,
+                                                     const std::vector<MeshInstance>& instances,
                                                      const std::vector<size_t>& instance_part) {
   std::vector<PrimitiveAttributes> all;
   size_t render_begin = 0, face_begin = 0;
   for (size_t k = 0; k < instances.size(); ++k) {
     const MeshPart& part = parts[instance_part[k]];
     const Eigen::Matrix3f linear =
-        instances[k].skin >= 0 ? Eigen::Matrix3f::Identity() : Eigen::Matrix3f(instances[k].world.topLeftCorner<3, 3>().cast<float>());
+        instances[k].skin >= 0 ? Eigen::Matrix3f::Identity()
+                               : Eigen::Matrix3f(instances[k].world.topLeftCorner<3, 3>().cast<float>());
     for (size_t i = 0; i < prims.size(); ++i) {
       if (prim_part[i] != instance_part[k]) continue;
       PrimitiveAttributes copy = prims[i];
@@ -1234,8 +1377,9 @@ void skin_tangents(const Rig& rig, const RenderTopology& render, RenderAttribute
 
 }  // namespace
 
-tinygltf::Model load_gltf_model(std::string_view bytes, bool binary, const std::string& name, const std::string& base_dir,
-                                const std::string& root, std::string& warn, std::vector<InputFile>* read) {
+tinygltf::Model load_gltf_model(std::string_view bytes, bool binary, const std::string& name,
+                                const std::string& base_dir, const std::string& root, std::string& warn,
+                                std::vector<InputFile>* read) {
   if (bytes.size() > UINT_MAX) throw Error(name + ": file too large for the glTF loader");
   check_gltf_nesting(bytes, binary, name);
   if (binary) check_glb_bin_chunk(bytes, name);
@@ -1247,17 +1391,18 @@ tinygltf::Model load_gltf_model(std::string_view bytes, bool binary, const std::
   std::string err;
   bool loaded = false;
   try {
-    loaded = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
-                                                  static_cast<unsigned int>(bytes.size()), files.tinygltf_base())
-                    : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(),
-                                                 static_cast<unsigned int>(bytes.size()), files.tinygltf_base());
+    loaded = binary
+                 ? loader.LoadBinaryFromMemory(&model, &err, &warn,
+                                               reinterpret_cast<const unsigned char*>(bytes.data()),
+                                               static_cast<unsigned int>(bytes.size()), files.tinygltf_base())
+                 : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(),
+                                              static_cast<unsigned int>(bytes.size()), files.tinygltf_base());
   } catch (const std::bad_alloc&) {
     throw;
   } catch (const std::exception& e) {
     // tinygltf 2.7 throws on some malformed files instead of reporting them (a GLB
     // buffer with byteLength 0 reaches vector::at(0)); found by fuzz_import_gltf.
-    throw Error(name + ": cannot read glTF: malformed file (the glTF loader stopped with: " + e.what() +
-                ")");
+    throw Error(name + ": cannot read glTF: malformed file (the glTF loader stopped with: " + e.what() + ")");
   }
   // A refused URI: our message, not tinygltf's (which names sizes and paths).
   if (!files.error().empty()) throw Error(name + ": cannot read glTF: " + files.error());
@@ -1267,7 +1412,9 @@ tinygltf::Model load_gltf_model(std::string_view bytes, bool binary, const std::
   while (!warn.empty() && (warn.back() == '\n' || warn.back() == ' ')) warn.pop_back();
   // glTF 1.0 (objects where 2.0 has arrays) reads as an empty 2.0 model: name the version.
   if (!model.asset.version.empty() && model.asset.version[0] != '2')
-    throw Error(name + ": glTF " + model.asset.version.substr(0, 16) + " is not supported (lrc reads glTF 2.0; convert the file, e.g. with a glTF 1.0 to 2.0 converter)");
+    throw Error(
+        name + ": glTF " + model.asset.version.substr(0, 16) +
+        " is not supported (lrc reads glTF 2.0; convert the file, e.g. with a glTF 1.0 to 2.0 converter)");
   if (!loaded) {
     if (err.empty()) err = "unknown error";
     throw Error(name + ": cannot read glTF: " + err);
@@ -1275,8 +1422,9 @@ tinygltf::Model load_gltf_model(std::string_view bytes, bool binary, const std::
   return model;
 }
 
-ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string& name, const std::string& base_dir,
-                         const std::string& root, int mesh_index, const std::string& mesh_name) {
+ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string& name,
+                         const std::string& base_dir, const std::string& root, int mesh_index,
+                         const std::string& mesh_name) {
   std::string warn;
   std::vector<InputFile> buffers_read;
   const tinygltf::Model model = load_gltf_model(bytes, binary, name, base_dir, root, warn, &buffers_read);
@@ -1301,8 +1449,10 @@ ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string&
     // The character: every mesh on the skin (its first skinned node), in mesh order.
     std::vector<MeshInstance> bound;
     for (size_t m = 0; m < model.meshes.size(); ++m) {
-      if (int(m) == mesh_index) bound.push_back(instances[0]);
-      else if (result.gltf_source.meshes[m].skin == skin) bound.push_back(mesh_instances(model, graph, int(m), name, result.warnings)[0]);
+      if (int(m) == mesh_index)
+        bound.push_back(instances[0]);
+      else if (result.gltf_source.meshes[m].skin == skin)
+        bound.push_back(mesh_instances(model, graph, int(m), name, result.warnings)[0]);
     }
     instances = std::move(bound);
   } else if (skin >= 0) {
@@ -1330,8 +1480,10 @@ ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string&
     for (size_t p = 0; p < gltf_mesh.primitives.size(); ++p) {
       const tinygltf::Primitive& primitive = gltf_mesh.primitives[p];
       const std::string what = "mesh " + std::to_string(part_index) + " primitive " + std::to_string(p);
-      const int mode = primitive.mode < 0 ? TINYGLTF_MODE_TRIANGLES : primitive.mode;  // absent means TRIANGLES
-      if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+      const int mode =
+          primitive.mode < 0 ? TINYGLTF_MODE_TRIANGLES : primitive.mode;  // absent means TRIANGLES
+      if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+          mode != TINYGLTF_MODE_TRIANGLE_FAN) {
         ++skipped;
         continue;
       }
@@ -1349,10 +1501,12 @@ ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string&
       for (size_t v = 0; v < data.count; ++v) {
         Eigen::Vector3f point;
         std::memcpy(point.data(), data.data + v * data.stride, 3 * sizeof(float));
-        if (!point.allFinite()) reader.fail(what + ": vertex " + std::to_string(v) + " has a non-finite coordinate");
+        if (!point.allFinite())
+          reader.fail(what + ": vertex " + std::to_string(v) + " has a non-finite coordinate");
         render_positions.push_back(point);
       }
-      PrimitiveAttributes& attributes = primitive_attributes.emplace_back(read_primitive_attributes(reader, primitive, data.count, what));
+      PrimitiveAttributes& attributes =
+          primitive_attributes.emplace_back(read_primitive_attributes(reader, primitive, data.count, what));
       attribute_part.push_back(parts.size() - 1);
       attributes.primitive = uint32_t(p);
       attributes.vertex_begin = offset;
@@ -1370,24 +1524,28 @@ ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string&
   if (result.render.faces.empty())
     throw Error(name + ": no faces (glTF mesh " + std::to_string(mesh_index) + " has no triangles)");
 
-  place_and_weld(model, reader, primitive_ranges, render_positions, parts, instances, instance_part, graph, name, result);
+  place_and_weld(model, reader, primitive_ranges, render_positions, parts, instances, instance_part, graph,
+                 name, result);
   result.mesh.faces.reserve(result.render.faces.size());
   for (const Face& face : result.render.faces)
-    result.mesh.faces.push_back({result.render.render_to_vertex[face[0]], result.render.render_to_vertex[face[1]],
+    result.mesh.faces.push_back({result.render.render_to_vertex[face[0]],
+                                 result.render.render_to_vertex[face[1]],
                                  result.render.render_to_vertex[face[2]]});
 
-  const AuthoredNormals authored =
-      apply_primitive_attributes(instance_attributes(primitive_attributes, attribute_part, parts, instances, instance_part), result.render,
-                                 result.attributes, result.gltf_source.vertices, result.warnings, name);
+  const AuthoredNormals authored = apply_primitive_attributes(
+      instance_attributes(primitive_attributes, attribute_part, parts, instances, instance_part),
+      result.render, result.attributes, result.gltf_source.vertices, result.warnings, name);
   result.gltf_source.mesh = mesh_index;
   for (const MeshInstance& instance : instances) {
     result.gltf_source.instances.push_back({instance.node, instance.skin, instance.mesh, instance.world});
     result.gltf_source.meshes[size_t(instance.mesh)].imported = true;
   }
   skin_tangents(result.rig, result.render, result.attributes);
-  result.attributes.normal_groups = normal_groups_from(result.render.render_to_vertex, authored.normals, authored.flat);
+  result.attributes.normal_groups =
+      normal_groups_from(result.render.render_to_vertex, authored.normals, authored.flat);
 
-  if (skipped) result.warnings.push_back(name + ": " + std::to_string(skipped) + " point/line primitive(s) skipped");
+  if (skipped)
+    result.warnings.push_back(name + ": " + std::to_string(skipped) + " point/line primitive(s) skipped");
   if (with_targets) result.warnings.push_back(name + ": morph targets ignored (POSITION used as stored)");
   if (!warn.empty()) result.warnings.push_back(name + ": glTF loader: " + warn);
   return result;

@@ -74,21 +74,23 @@ class ObjParser {
       parse_vertex(tokens, line_number);
     } else if (keyword == "vt") {
       check_numbers(tokens, 1, "texture coordinate", line_number);
-      const float u = float(*parse_double(tokens[1])), v = tokens.size() > 2 ? float(*parse_double(tokens[2])) : 0.0f;
+      const float u = float(*parse_double(tokens[1])),
+                  v = tokens.size() > 2 ? float(*parse_double(tokens[2])) : 0.0f;
       if (!std::isfinite(u) || !std::isfinite(v))
         fail(line_number, "texture coordinate " + std::to_string(texcoord_count_ + 1) + " is not finite");
       texcoords_.emplace_back(u, v);
       ++texcoord_count_;
     } else if (keyword == "vn") {
       check_numbers(tokens, 3, "normal", line_number);
-      const Eigen::Vector3f n(float(*parse_double(tokens[1])), float(*parse_double(tokens[2])), float(*parse_double(tokens[3])));
+      const Eigen::Vector3f n(float(*parse_double(tokens[1])), float(*parse_double(tokens[2])),
+                              float(*parse_double(tokens[3])));
       if (!n.allFinite()) fail(line_number, "normal " + std::to_string(normal_count_ + 1) + " is not finite");
       normals_.push_back(n);
       ++normal_count_;
     } else if (keyword == "f") {
       parse_face(tokens, line_number);
-    } else if (keyword == "o" || keyword == "g" || keyword == "s" || keyword == "usemtl" || keyword == "mtllib" ||
-               keyword == "vp") {
+    } else if (keyword == "o" || keyword == "g" || keyword == "s" || keyword == "usemtl" ||
+               keyword == "mtllib" || keyword == "vp") {
       // Grouping, smoothing and material statements do not change the geometry.
     } else {
       ++ignored_[std::string(keyword)];
@@ -108,7 +110,8 @@ class ObjParser {
     // "v x y z", optionally followed by w or r g b (ignored).
     check_numbers(tokens, 3, "vertex", line);
     const Eigen::Vector3d p(*parse_double(tokens[1]), *parse_double(tokens[2]), *parse_double(tokens[3]));
-    if (!is_finite(p)) fail(line, "vertex " + std::to_string(positions_.size()) + " has a non-finite coordinate");
+    if (!is_finite(p))
+      fail(line, "vertex " + std::to_string(positions_.size()) + " has a non-finite coordinate");
     positions_.push_back(p);
   }
 
@@ -140,11 +143,15 @@ class ObjParser {
       Corner corner;
       corner.v = resolve(token.substr(0, slash1), positions_.size(), "face", line);
       if (slash1 != std::string_view::npos) {
-        const std::string_view vt = token.substr(slash1 + 1, slash2 == std::string_view::npos ? slash2 : slash2 - slash1 - 1);
-        if (!vt.empty()) corner.vt = resolve(vt, texcoord_count_, "texture coordinate", line);
-        else if (slash2 == std::string_view::npos) fail(line, "malformed face corner '" + std::string(token) + "'");
+        const std::string_view vt =
+            token.substr(slash1 + 1, slash2 == std::string_view::npos ? slash2 : slash2 - slash1 - 1);
+        if (!vt.empty())
+          corner.vt = resolve(vt, texcoord_count_, "texture coordinate", line);
+        else if (slash2 == std::string_view::npos)
+          fail(line, "malformed face corner '" + std::string(token) + "'");
       }
-      if (slash2 != std::string_view::npos) corner.vn = resolve(token.substr(slash2 + 1), normal_count_, "normal", line);
+      if (slash2 != std::string_view::npos)
+        corner.vn = resolve(token.substr(slash2 + 1), normal_count_, "normal", line);
       corners_.push_back(corner);
     }
   }
@@ -156,13 +163,17 @@ class ObjParser {
   }
 
   ImportedMesh finish() {
-    if (polygons_.empty()) throw Error(name_ + ": no faces (" + std::to_string(positions_.size()) + " vertices)");
+    if (polygons_.empty())
+      throw Error(name_ + ": no faces (" + std::to_string(positions_.size()) + " vertices)");
     if (positions_.size() > UINT32_MAX) throw Error(name_ + ": too many vertices");
     for (const Polygon& polygon : polygons_)
       for (size_t c = polygon.first_corner; c < polygon.first_corner + polygon.corner_count; ++c) {
         check_range(corners_[c].v, positions_.size(), "face", "vertices", polygon.line);
-        if (corners_[c].vt >= 0) check_range(corners_[c].vt, texcoord_count_, "texture coordinate", "texture coordinates", polygon.line);
-        if (corners_[c].vn >= 0) check_range(corners_[c].vn, normal_count_, "normal", "normals", polygon.line);
+        if (corners_[c].vt >= 0)
+          check_range(corners_[c].vt, texcoord_count_, "texture coordinate", "texture coordinates",
+                      polygon.line);
+        if (corners_[c].vn >= 0)
+          check_range(corners_[c].vn, normal_count_, "normal", "normals", polygon.line);
       }
 
     ImportedMesh result;
@@ -174,7 +185,8 @@ class ObjParser {
     bool seams = false;
     for (size_t c = 0; c < corners_.size(); ++c) {
       auto& keys = keys_of_vertex[corners_[c].v];
-      auto found = std::find_if(keys.begin(), keys.end(), [&](const auto& key) { return key.first == corners_[c]; });
+      auto found =
+          std::find_if(keys.begin(), keys.end(), [&](const auto& key) { return key.first == corners_[c]; });
       if (found == keys.end()) {
         seams = seams || !keys.empty();
         keys.emplace_back(corners_[c], static_cast<uint32_t>(result.render.render_to_vertex.size()));
@@ -204,15 +216,16 @@ class ObjParser {
 
     if (triangulated) result.warnings.push_back(name_ + ": " + triangulation_warning(triangulated));
     for (const auto& [keyword, count] : ignored_)
-      result.warnings.push_back(name_ + ": ignored " + std::to_string(count) + " '" + keyword + "' statement" +
-                                (count == 1 ? "" : "s"));
+      result.warnings.push_back(name_ + ": ignored " + std::to_string(count) + " '" + keyword +
+                                "' statement" + (count == 1 ? "" : "s"));
     return result;
   }
 
   // vt and vn of every render vertex: UVs when any corner has a vt, normal groups
   // when any corner has a vn (a corner without one is smooth over its vertex).
-  RenderAttributes render_attributes(const std::vector<std::vector<std::pair<Corner, uint32_t>>>& keys_of_vertex,
-                                     const RenderTopology& render, bool seams) const {
+  RenderAttributes render_attributes(
+      const std::vector<std::vector<std::pair<Corner, uint32_t>>>& keys_of_vertex,
+      const RenderTopology& render, bool seams) const {
     RenderAttributes out;
     const size_t count = render.render_to_vertex.size();
     std::vector<Corner> corner_of(count);
@@ -248,6 +261,8 @@ class ObjParser {
 
 }  // namespace
 
-ImportedMesh import_obj(std::string_view text, const std::string& name) { return ObjParser(text, name).parse(); }
+ImportedMesh import_obj(std::string_view text, const std::string& name) {
+  return ObjParser(text, name).parse();
+}
 
 }  // namespace lrc::offline::detail

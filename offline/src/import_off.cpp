@@ -12,7 +12,8 @@ namespace {
 
 class OffParser {
  public:
-  OffParser(std::string_view text, const std::string& name) : lines_(text), text_size_(text.size()), name_(name) {}
+  OffParser(std::string_view text, const std::string& name)
+      : lines_(text), text_size_(text.size()), name_(name) {}
 
   ImportedMesh parse() {
     std::vector<std::string_view> tokens;
@@ -38,10 +39,12 @@ class OffParser {
     if (face_count == 0) fail("no faces (header says 0)");
 
     ImportedMesh result;
-    result.mesh.positions.reserve(std::min(vertex_count, text_size_ / 6));  // a lying count must not reserve gigabytes
+    result.mesh.positions.reserve(
+        std::min(vertex_count, text_size_ / 6));  // a lying count must not reserve gigabytes
     for (size_t v = 0; v < vertex_count; ++v) {
       if (!lines_.next_tokens(tokens)) truncated(counts_line, vertex_count, "vertices", v);
-      if (tokens.size() < 3) fail("vertex " + std::to_string(v) + " needs 3 coordinates, found " + std::to_string(tokens.size()));
+      if (tokens.size() < 3)
+        fail("vertex " + std::to_string(v) + " needs 3 coordinates, found " + std::to_string(tokens.size()));
       for (std::string_view token : tokens) number(token);
       const Eigen::Vector3d p(number(tokens[0]), number(tokens[1]), number(tokens[2]));
       if (!is_finite(p)) fail("vertex " + std::to_string(v) + " has a non-finite coordinate");
@@ -53,7 +56,9 @@ class OffParser {
     for (size_t f = 0; f < face_count; ++f) {
       if (!lines_.next_tokens(tokens)) truncated(counts_line, face_count, "faces", f);
       const size_t corners = count(tokens[0], "corner");
-      if (corners < 3) fail("face " + std::to_string(f) + " has " + std::to_string(corners) + " vertices (at least 3 needed)");
+      if (corners < 3)
+        fail("face " + std::to_string(f) + " has " + std::to_string(corners) +
+             " vertices (at least 3 needed)");
       if (tokens.size() < corners + 1)
         fail("face " + std::to_string(f) + " lists " + std::to_string(tokens.size() - 1) + " of its " +
              std::to_string(corners) + " vertex indices");
@@ -62,8 +67,8 @@ class OffParser {
         const std::optional<int64_t> index = parse_int(tokens[c]);
         if (!index) fail("malformed face index '" + std::string(tokens[c]) + "'");
         if (*index < 0 || *index >= static_cast<int64_t>(vertex_count))
-          fail("face index " + std::to_string(*index) + " out of range (file has " + std::to_string(vertex_count) +
-               " vertices)");
+          fail("face index " + std::to_string(*index) + " out of range (file has " +
+               std::to_string(vertex_count) + " vertices)");
         polygon.push_back(static_cast<uint32_t>(*index));
       }
       for (size_t c = corners + 1; c < tokens.size(); ++c) number(tokens[c]);  // a face colour
@@ -82,8 +87,9 @@ class OffParser {
   }
 
   [[noreturn]] void truncated(size_t counts_line, size_t expected, const char* what, size_t found) const {
-    throw Error(name_ + ": unexpected end of file: the header (line " + std::to_string(counts_line) + ") says " +
-                std::to_string(expected) + " " + what + ", the file has " + std::to_string(found));
+    throw Error(name_ + ": unexpected end of file: the header (line " + std::to_string(counts_line) +
+                ") says " + std::to_string(expected) + " " + what + ", the file has " +
+                std::to_string(found));
   }
 
   size_t count(std::string_view token, const char* what) const {
@@ -106,6 +112,8 @@ class OffParser {
 
 }  // namespace
 
-ImportedMesh import_off(std::string_view text, const std::string& name) { return OffParser(text, name).parse(); }
+ImportedMesh import_off(std::string_view text, const std::string& name) {
+  return OffParser(text, name).parse();
+}
 
 }  // namespace lrc::offline::detail

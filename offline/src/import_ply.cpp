@@ -34,10 +34,18 @@ std::optional<Type> type_from_name(std::string_view name) {
 
 size_t type_size(Type type) {
   switch (type) {
-    case Type::int8: case Type::uint8: return 1;
-    case Type::int16: case Type::uint16: return 2;
-    case Type::int32: case Type::uint32: case Type::float32: return 4;
-    case Type::float64: return 8;
+    case Type::int8:
+    case Type::uint8:
+      return 1;
+    case Type::int16:
+    case Type::uint16:
+      return 2;
+    case Type::int32:
+    case Type::uint32:
+    case Type::float32:
+      return 4;
+    case Type::float64:
+      return 8;
   }
   return 0;
 }
@@ -47,7 +55,8 @@ bool is_integral(Type type) { return type != Type::float32 && type != Type::floa
 // An index as the file wrote it, for an error: an integer where it is one that an int64
 // holds, else the shortest decimal that reads back to it (1e+31, nan, 2.5).
 std::string describe_index(double value) {
-  if (value == std::floor(value) && std::fabs(value) < 9.2e18) return std::to_string(static_cast<int64_t>(value));
+  if (value == std::floor(value) && std::fabs(value) < 9.2e18)
+    return std::to_string(static_cast<int64_t>(value));
   char text[32];
   const std::to_chars_result written = std::to_chars(text, text + sizeof text, value);
   return std::string(text, written.ptr);
@@ -72,7 +81,7 @@ struct Header {
   Encoding encoding = Encoding::ascii;
   std::vector<Element> elements;
   size_t body_offset = 0;
-  size_t body_first_line = 0;  // line number of the body's first line (ASCII)
+  size_t body_first_line = 0;         // line number of the body's first line (ASCII)
   std::vector<std::string> warnings;  // header lines read past
 };
 
@@ -92,10 +101,14 @@ Header parse_header(std::string_view bytes, const std::string& name) {
     if (tokens[0] == "end_header") break;
     if (tokens[0] == "format") {
       if (tokens.size() < 3) throw fail("malformed format line");
-      if (tokens[1] == "ascii") header.encoding = Encoding::ascii;
-      else if (tokens[1] == "binary_little_endian") header.encoding = Encoding::binary_little_endian;
-      else if (tokens[1] == "binary_big_endian") header.encoding = Encoding::binary_big_endian;
-      else throw fail("unknown PLY format '" + std::string(tokens[1]) + "'");
+      if (tokens[1] == "ascii")
+        header.encoding = Encoding::ascii;
+      else if (tokens[1] == "binary_little_endian")
+        header.encoding = Encoding::binary_little_endian;
+      else if (tokens[1] == "binary_big_endian")
+        header.encoding = Encoding::binary_big_endian;
+      else
+        throw fail("unknown PLY format '" + std::string(tokens[1]) + "'");
       has_format = true;
     } else if (tokens[0] == "element") {
       if (tokens.size() != 3) throw fail("malformed element line");
@@ -143,8 +156,8 @@ class AsciiBody {
     std::string_view line;
     do {
       if (!lines_.next(line))
-        throw Error(name_ + ": unexpected end of file in " + element.name + " " + std::to_string(index) + " of " +
-                    std::to_string(element.count) + " (the header's count is larger than the data)");
+        throw Error(name_ + ": unexpected end of file in " + element.name + " " + std::to_string(index) +
+                    " of " + std::to_string(element.count) + " (the header's count is larger than the data)");
       tokens_ = split_whitespace(line);
     } while (tokens_.empty());
     next_ = 0;
@@ -197,22 +210,32 @@ class BinaryBody {
   double value(Type type) {
     const size_t size = type_size(type);
     if (bytes_.size() - offset_ < size)
-      throw Error(name_ + ": byte " + std::to_string(offset_) + ": truncated binary " + element_->name + " data (" +
-                  element_->name + " " + std::to_string(index_) + " of " + std::to_string(element_->count) + ")");
+      throw Error(name_ + ": byte " + std::to_string(offset_) + ": truncated binary " + element_->name +
+                  " data (" + element_->name + " " + std::to_string(index_) + " of " +
+                  std::to_string(element_->count) + ")");
     unsigned char raw[8];
     std::memcpy(raw, bytes_.data() + offset_, size);
-    if (big_endian_) std::reverse(raw, raw + size);  // PLY data is converted to the host's little-endian order
+    if (big_endian_)
+      std::reverse(raw, raw + size);  // PLY data is converted to the host's little-endian order
     value_offset_ = offset_;
     offset_ += size;
     switch (type) {
-      case Type::int8: return static_cast<int8_t>(raw[0]);
-      case Type::uint8: return raw[0];
-      case Type::int16: return load<int16_t>(raw);
-      case Type::uint16: return load<uint16_t>(raw);
-      case Type::int32: return load<int32_t>(raw);
-      case Type::uint32: return load<uint32_t>(raw);
-      case Type::float32: return load<float>(raw);
-      case Type::float64: return load<double>(raw);
+      case Type::int8:
+        return static_cast<int8_t>(raw[0]);
+      case Type::uint8:
+        return raw[0];
+      case Type::int16:
+        return load<int16_t>(raw);
+      case Type::uint16:
+        return load<uint16_t>(raw);
+      case Type::int32:
+        return load<int32_t>(raw);
+      case Type::uint32:
+        return load<uint32_t>(raw);
+      case Type::float32:
+        return load<float>(raw);
+      case Type::float64:
+        return load<double>(raw);
     }
     return 0;
   }
@@ -242,8 +265,8 @@ struct Layout {
   const Element* vertex = nullptr;
   const Element* face = nullptr;
   int x = -1, y = -1, z = -1;  // property positions within the vertex element
-  int u = -1, v = -1;           // texture coordinate (u/v, s/t or texture_u/texture_v), when present
-  int indices = -1;             // the face element's index list
+  int u = -1, v = -1;          // texture coordinate (u/v, s/t or texture_u/texture_v), when present
+  int indices = -1;            // the face element's index list
 };
 
 Layout find_layout(const Header& header, const std::string& name) {
@@ -256,22 +279,27 @@ Layout find_layout(const Header& header, const std::string& name) {
   if (!layout.face) throw Error(name + ": PLY header has no face element (point clouds are not meshes)");
   for (size_t p = 0; p < layout.vertex->properties.size(); ++p) {
     const Property& property = layout.vertex->properties[p];
-    int* slot = property.name == "x" ? &layout.x : property.name == "y" ? &layout.y : property.name == "z" ? &layout.z : nullptr;
+    int* slot = property.name == "x"   ? &layout.x
+                : property.name == "y" ? &layout.y
+                : property.name == "z" ? &layout.z
+                                       : nullptr;
     if (slot && !property.is_list) *slot = static_cast<int>(p);
     const std::string& n = property.name;
-    int* uv = n == "u" || n == "s" || n == "texture_u" || n == "texture_s" ? &layout.u
+    int* uv = n == "u" || n == "s" || n == "texture_u" || n == "texture_s"   ? &layout.u
               : n == "v" || n == "t" || n == "texture_v" || n == "texture_t" ? &layout.v
-                                                                               : nullptr;
+                                                                             : nullptr;
     if (uv && !property.is_list && *uv < 0) *uv = static_cast<int>(p);
   }
   if ((layout.u < 0) != (layout.v < 0)) layout.u = layout.v = -1;  // half a coordinate pair: not a UV
-  if (layout.x < 0 || layout.y < 0 || layout.z < 0) throw Error(name + ": PLY vertex element lacks an x, y or z property");
+  if (layout.x < 0 || layout.y < 0 || layout.z < 0)
+    throw Error(name + ": PLY vertex element lacks an x, y or z property");
   for (size_t p = 0; p < layout.face->properties.size(); ++p) {
     const Property& property = layout.face->properties[p];
     if (property.is_list && (property.name == "vertex_indices" || property.name == "vertex_index"))
       layout.indices = static_cast<int>(p);
   }
-  if (layout.indices < 0) throw Error(name + ": PLY face element has no vertex_indices (or vertex_index) list");
+  if (layout.indices < 0)
+    throw Error(name + ": PLY face element has no vertex_indices (or vertex_index) list");
   if (layout.face->count == 0) throw Error(name + ": no faces (the header's face count is 0)");
   return layout;
 }
@@ -309,7 +337,9 @@ ImportedMesh read_body(Body& body, const Header& header, const Layout& layout, s
           continue;
         }
         const double count = body.value(property.count_type);
-        if (count < 0) throw Error(body.where() + ": negative list length in " + element.name + " " + std::to_string(item));
+        if (count < 0)
+          throw Error(body.where() + ": negative list length in " + element.name + " " +
+                      std::to_string(item));
         const bool indices = is_face && position == layout.indices;
         if (indices) polygon.clear();
         for (size_t i = 0; i < static_cast<size_t>(count); ++i) {
@@ -324,17 +354,20 @@ ImportedMesh read_body(Body& body, const Header& header, const Layout& layout, s
           polygon.push_back(static_cast<uint32_t>(value));
         }
         if (indices && polygon.size() < 3)
-          throw Error(body.where() + ": face " + std::to_string(item) + " has " + std::to_string(polygon.size()) +
-                      " vertices (at least 3 needed)");
+          throw Error(body.where() + ": face " + std::to_string(item) + " has " +
+                      std::to_string(polygon.size()) + " vertices (at least 3 needed)");
       }
       body.end_item();
       if (is_vertex) {
         const Eigen::Vector3d point(xyz[0], xyz[1], xyz[2]);
-        if (!is_finite(point)) throw Error(body.where() + ": vertex " + std::to_string(item) + " has a non-finite coordinate");
+        if (!is_finite(point))
+          throw Error(body.where() + ": vertex " + std::to_string(item) + " has a non-finite coordinate");
         result.mesh.positions.push_back(point);
         if (has_uv) {
           const Eigen::Vector2f t{float(uv[0]), float(uv[1])};
-          if (!t.allFinite()) throw Error(body.where() + ": vertex " + std::to_string(item) + " has a non-finite texture coordinate");
+          if (!t.allFinite())
+            throw Error(body.where() + ": vertex " + std::to_string(item) +
+                        " has a non-finite texture coordinate");
           result.attributes.uv_sets[0].push_back(t);
         }
       }

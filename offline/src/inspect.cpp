@@ -51,7 +51,8 @@ Inspection inspect_mesh(const ImportedMesh& imported, const SkinRigOptions& rig)
   if (imported.rig.empty()) return out;
   out.skinned = true;
   for (const Joint& j : imported.rig.skeleton.joints) out.joint_parents.push_back(j.parent);
-  for (const Animation& a : imported.rig.animations) out.clips.push_back({a.name, a.duration, a.channels.size()});
+  for (const Animation& a : imported.rig.animations)
+    out.clips.push_back({a.name, a.duration, a.channels.size()});
   if (!out.report.ok()) {
     out.rig_error = "the mesh cannot be baked";
     return out;
@@ -86,12 +87,17 @@ std::string inspection_json(const Inspection& in, const std::string& path) {
   if (!in.gltf_meshes.empty()) {
     nlohmann::ordered_json meshes = nlohmann::ordered_json::array();
     for (size_t m = 0; m < in.gltf_meshes.size(); ++m)
-      meshes.push_back({{"index", m}, {"name", in.gltf_meshes[m].name}, {"primitives", in.gltf_meshes[m].primitives},
-                        {"nodes", in.gltf_meshes[m].nodes}, {"skin", in.gltf_meshes[m].skin}, {"imported", in.gltf_meshes[m].imported}});
+      meshes.push_back({{"index", m},
+                        {"name", in.gltf_meshes[m].name},
+                        {"primitives", in.gltf_meshes[m].primitives},
+                        {"nodes", in.gltf_meshes[m].nodes},
+                        {"skin", in.gltf_meshes[m].skin},
+                        {"imported", in.gltf_meshes[m].imported}});
     j["gltf_meshes"] = meshes;
   }
   if (in.skinned) {
-    nlohmann::ordered_json skin, joints = nlohmann::ordered_json::array(), clips = nlohmann::ordered_json::array();
+    nlohmann::ordered_json skin, joints = nlohmann::ordered_json::array(),
+                                 clips = nlohmann::ordered_json::array();
     for (size_t k = 0; k < in.joint_parents.size(); ++k) {
       nlohmann::ordered_json joint;
       joint["parent"] = in.joint_parents[k];
@@ -106,7 +112,8 @@ std::string inspection_json(const Inspection& in, const std::string& path) {
       }
       joints.push_back(joint);
     }
-    for (const Inspection::Clip& c : in.clips) clips.push_back({{"name", c.name}, {"duration", c.duration}, {"channels", c.channels}});
+    for (const Inspection::Clip& c : in.clips)
+      clips.push_back({{"name", c.name}, {"duration", c.duration}, {"channels", c.channels}});
     skin["joints"] = joints;
     skin["clips"] = clips;
     skin["handles"] = in.rig.handles;
@@ -123,9 +130,9 @@ std::string inspection_json(const Inspection& in, const std::string& path) {
 std::string inspection_text(const Inspection& in, const std::string& path) {
   std::ostringstream s;
   const MeshReport& r = in.report;
-  s << path << ": " << r.vertices << " vertices (" << r.referenced_vertices << " used), " << r.faces << " faces, " << r.edges
-    << " edges\n  boundary: " << r.boundary_edges << " edges in " << r.boundary_loops << " loops; components: " << r.components
-    << "; manifold: " << (r.manifold ? "yes" : "no") << "\n";
+  s << path << ": " << r.vertices << " vertices (" << r.referenced_vertices << " used), " << r.faces
+    << " faces, " << r.edges << " edges\n  boundary: " << r.boundary_edges << " edges in " << r.boundary_loops
+    << " loops; components: " << r.components << "; manifold: " << (r.manifold ? "yes" : "no") << "\n";
   if (in.reconstruction_error >= 0)
     s << "  one-frame reconstruction error: " << in.reconstruction_error << " x bbox diagonal\n";
   for (const auto& w : r.warnings) s << "  warning: " << w << "\n";
@@ -134,7 +141,8 @@ std::string inspection_text(const Inspection& in, const std::string& path) {
     s << "  glTF meshes (lrc-bake --mesh NAME|INDEX):";
     for (size_t m = 0; m < in.gltf_meshes.size(); ++m) {
       const GltfRenderSource::MeshInfo& info = in.gltf_meshes[m];
-      s << (m ? ", " : " ") << m << " \"" << info.name << "\" (" << info.primitives << " primitive(s), " << info.nodes << " node(s)";
+      s << (m ? ", " : " ") << m << " \"" << info.name << "\" (" << info.primitives << " primitive(s), "
+        << info.nodes << " node(s)";
       if (info.skin >= 0) s << ", skin " << info.skin;
       s << (info.imported ? ", imported)" : ")");
     }
@@ -143,11 +151,14 @@ std::string inspection_text(const Inspection& in, const std::string& path) {
   if (in.skinned) {
     s << "  skin: " << in.joint_parents.size() << " joints, " << in.clips.size() << " clip(s)";
     for (size_t c = 0; c < in.clips.size(); ++c)
-      s << (c ? ", " : ": ") << in.clips[c].name << " (" << in.clips[c].duration << " s, " << in.clips[c].channels << " channels)";
+      s << (c ? ", " : ": ") << in.clips[c].name << " (" << in.clips[c].duration << " s, "
+        << in.clips[c].channels << " channels)";
     s << "\n";
-    if (!in.rig_error.empty()) s << "  --rig skin: not possible: " << in.rig_error << "\n";
+    if (!in.rig_error.empty())
+      s << "  --rig skin: not possible: " << in.rig_error << "\n";
     else {
-      s << "  --rig skin: " << in.rig.handles << " handles (" << in.rig.peak_handles << " of them peaks); what drives each joint's vertices:\n"
+      s << "  --rig skin: " << in.rig.handles << " handles (" << in.rig.peak_handles
+        << " of them peaks); what drives each joint's vertices:\n"
         << joint_rig_lines(in.rig);
       for (const auto& w : in.rig.warnings) s << "  rig warning: " << w << "\n";
     }

@@ -21,7 +21,8 @@ std::string face_string(const Face& f) {
   return std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]);
 }
 
-std::vector<uint32_t> normal_groups_from(const std::vector<uint32_t>& render_to_vertex, const std::vector<Eigen::Vector3f>& normals,
+std::vector<uint32_t> normal_groups_from(const std::vector<uint32_t>& render_to_vertex,
+                                         const std::vector<Eigen::Vector3f>& normals,
                                          const std::vector<uint8_t>& own_group) {
   // Key: welded vertex, the normal's bits (-0 folded into +0; "none" is one key),
   // and a per-render-vertex tag for own groups.
@@ -35,7 +36,8 @@ std::vector<uint32_t> normal_groups_from(const std::vector<uint32_t>& render_to_
         std::memcpy(&bits[k], &v, 4);
       }
     const uint64_t own = r < own_group.size() && own_group[r] ? uint64_t(r) + 1 : 0;
-    const auto [it, added] = groups.emplace(std::make_tuple(render_to_vertex[r], bits[0], bits[1], bits[2], own), uint32_t(groups.size()));
+    const auto [it, added] = groups.emplace(
+        std::make_tuple(render_to_vertex[r], bits[0], bits[1], bits[2], own), uint32_t(groups.size()));
     out[r] = it->second;
   }
   return out;

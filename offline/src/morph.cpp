@@ -27,7 +27,6 @@ namespace lrc::offline {
 
 namespace {
 
-
 constexpr double kPi = 3.14159265358979323846;
 constexpr uint32_t kNone = UINT32_MAX;
 
@@ -52,8 +51,11 @@ Eigen::Matrix3d geodesic(const Eigen::Matrix3d& r0, const AxisAngle& log, double
 }
 
 void require_same_connectivity(const Mesh& a, const Mesh& b) {
-  const std::string why = connectivity_difference(a.positions.size(), a.faces, b.positions.size(), b.faces, "A", "B");
-  if (!why.empty()) throw Error("different connectivity: " + why + " (shape interpolation needs identical vertex counts and face lists)");
+  const std::string why =
+      connectivity_difference(a.positions.size(), a.faces, b.positions.size(), b.faces, "A", "B");
+  if (!why.empty())
+    throw Error("different connectivity: " + why +
+                " (shape interpolation needs identical vertex counts and face lists)");
 }
 
 // Per ring entry of one pose: the first discrete form as (projected length, angle
@@ -93,7 +95,8 @@ PolarForms polar_forms(const Encoding& enc) {
       uint32_t k = p, last = p;
       for (uint32_t s = 0; s < count; ++s) {
         const uint32_t next = static_cast<uint32_t>((k + d + step) % d);
-        f.angle[begin + next] = f.angle[begin + last] + std::remainder(raw[begin + next] - raw[begin + last], 2 * kPi);
+        f.angle[begin + next] =
+            f.angle[begin + last] + std::remainder(raw[begin + next] - raw[begin + last], 2 * kPi);
         if (f.length[begin + next] > 1e-12 * (f.length[begin + last] + 1e-300)) last = next;
         k = next;
       }
@@ -157,7 +160,8 @@ std::vector<double> spin_gauge(const Encoding& a, const Encoding& b) {
 // the same function of the mean theta over i's ring, both plus a floor that keeps
 // the systems well conditioned. At t = 0 and t = 1 the forms are those of a mesh, both
 // systems are consistent and any positive weights give the same exact solution.
-ReferenceWeights coherence_weights(const Topology& topo, const std::vector<AxisAngle>& transition_log, double angle) {
+ReferenceWeights coherence_weights(const Topology& topo, const std::vector<AxisAngle>& transition_log,
+                                   double angle) {
   ReferenceWeights w;
   if (!(angle > 0) || !std::isfinite(angle)) return w;  // uniform: the paper's systems
   constexpr double kFloor = 1e-3;
@@ -200,7 +204,8 @@ std::vector<int> components(const Topology& topo, int& count) {
 RigidTransform rigid_align(const std::vector<Eigen::Vector3d>& from, const std::vector<Eigen::Vector3d>& to,
                            const std::vector<uint8_t>& mask) {
   if (from.size() != to.size()) throw Error("rigid_align: point sets of different sizes");
-  if (!mask.empty() && mask.size() != from.size()) throw Error("rigid_align: mask size differs from the point count");
+  if (!mask.empty() && mask.size() != from.size())
+    throw Error("rigid_align: mask size differs from the point count");
   Eigen::Vector3d cf = Eigen::Vector3d::Zero(), ct = Eigen::Vector3d::Zero();
   size_t count = 0;
   for (size_t i = 0; i < from.size(); ++i)
@@ -213,7 +218,8 @@ RigidTransform rigid_align(const std::vector<Eigen::Vector3d>& from, const std::
     if (mask.empty() || mask[i]) h += (from[i] - cf) * (to[i] - ct).transpose();
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Matrix3d v = svd.matrixV();
-  if ((v * svd.matrixU().transpose()).determinant() < 0) v.col(2) = -v.col(2);  // a rotation, never a reflection
+  if ((v * svd.matrixU().transpose()).determinant() < 0)
+    v.col(2) = -v.col(2);  // a rotation, never a reflection
   RigidTransform r;
   r.rotation = v * svd.matrixU().transpose();
   r.translation = ct - r.rotation * cf;
@@ -304,21 +310,25 @@ Morph::Impl::Impl(const Mesh& mesh_a, const Mesh& mesh_b, const MorphOptions& op
   } else {
     anchors.assign(component_count, kNone);
     for (uint32_t v : options.anchors) {
-      if (v >= n || component[v] < 0) throw Error("anchor vertex " + std::to_string(v) + " is not on the mesh");
+      if (v >= n || component[v] < 0)
+        throw Error("anchor vertex " + std::to_string(v) + " is not on the mesh");
       if (anchors[component[v]] != kNone)
         throw Error("anchor vertices " + std::to_string(anchors[component[v]]) + " and " + std::to_string(v) +
                     " are in the same connected component (give one per component)");
       anchors[component[v]] = v;
     }
     for (int c = 0; c < component_count; ++c)
-      if (anchors[c] == kNone) throw Error("connected component " + std::to_string(c) + " has no anchor vertex");
+      if (anchors[c] == kNone)
+        throw Error("connected component " + std::to_string(c) + " has no anchor vertex");
   }
   for (uint32_t v : anchors)
-    anchor_log.push_back(rotation_log(enc_a.frames[v].transpose() * align.rotation * enc_b.frames[v] * spin_z(spin[v])));
+    anchor_log.push_back(
+        rotation_log(enc_a.frames[v].transpose() * align.rotation * enc_b.frames[v] * spin_z(spin[v])));
 
   std::vector<uint8_t> is_free = referenced;
   for (uint32_t v : anchors) is_free[v] = 0;
-  solver = std::make_unique<ReferenceSolver>(topo, is_free, coherence_weights(topo, transition_log, options.coherence_angle));
+  solver = std::make_unique<ReferenceSolver>(
+      topo, is_free, coherence_weights(topo, transition_log, options.coherence_angle));
 }
 
 std::vector<Eigen::Vector3d> Morph::Impl::coords_at(double t) const {
@@ -357,7 +367,8 @@ std::vector<Eigen::Vector3d> Morph::Impl::at(double t) {
   // the paper's two systems with the interpolated transitions and local coordinates.
   std::vector<Eigen::Matrix3d> frames(n, Eigen::Matrix3d::Identity());
   std::vector<Eigen::Vector3d> positions = blend;
-  for (size_t k = 0; k < anchors.size(); ++k) frames[anchors[k]] = geodesic(enc_a.frames[anchors[k]], anchor_log[k], t);
+  for (size_t k = 0; k < anchors.size(); ++k)
+    frames[anchors[k]] = geodesic(enc_a.frames[anchors[k]], anchor_log[k], t);
   solver->set_transitions(transitions_at(t));
   solver->solve(coords_at(t), frames, positions, normalize_frames);
 
@@ -374,7 +385,8 @@ std::vector<Eigen::Vector3d> Morph::Impl::at(double t) {
   return positions;
 }
 
-Morph::Morph(const Mesh& a, const Mesh& b, const MorphOptions& options) : impl_(std::make_unique<Impl>(a, b, options)) {}
+Morph::Morph(const Mesh& a, const Mesh& b, const MorphOptions& options)
+    : impl_(std::make_unique<Impl>(a, b, options)) {}
 Morph::~Morph() = default;
 Morph::Morph(Morph&&) noexcept = default;
 Morph& Morph::operator=(Morph&&) noexcept = default;

@@ -16,8 +16,8 @@ Mesh make_uv_sphere(int stacks, int segments, double radius) {
     const double theta = kPi * s / stacks;
     for (int k = 0; k < segments; ++k) {
       const double phi = 2 * kPi * k / segments;
-      m.positions.push_back({radius * std::sin(theta) * std::cos(phi), radius * std::sin(theta) * std::sin(phi),
-                             radius * std::cos(theta)});
+      m.positions.push_back({radius * std::sin(theta) * std::cos(phi),
+                             radius * std::sin(theta) * std::sin(phi), radius * std::cos(theta)});
     }
   }
   m.positions.push_back({0, 0, -radius});  // south pole

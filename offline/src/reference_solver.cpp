@@ -27,7 +27,8 @@ template <class Solver>
 void factor_or_throw(Solver& solver, const Sparse& m, const char* what) {
   solver.compute(m);
   if (solver.info() != Eigen::Success)
-    throw Error(std::string(what) + ": the reduced system is singular (a free component has no constrained neighbour)");
+    throw Error(std::string(what) +
+                ": the reduced system is singular (a free component has no constrained neighbour)");
 }
 
 }  // namespace
@@ -64,20 +65,23 @@ struct ReferenceSolver::Impl {
   }
 };
 
-ReferenceSolver::ReferenceSolver(const Topology& topo, const std::vector<uint8_t>& is_free, const ReferenceWeights& weights)
+ReferenceSolver::ReferenceSolver(const Topology& topo, const std::vector<uint8_t>& is_free,
+                                 const ReferenceWeights& weights)
     : impl_(new Impl) {
   Impl& s = *impl_;
   const size_t n = topo.vertex_count;
   s.topo = &topo;
   if (!weights.edge.empty() && weights.edge.size() != topo.edges.size())
-    throw Error("ReferenceSolver: " + std::to_string(weights.edge.size()) + " edge weights for " + std::to_string(topo.edges.size()) + " edges");
+    throw Error("ReferenceSolver: " + std::to_string(weights.edge.size()) + " edge weights for " +
+                std::to_string(topo.edges.size()) + " edges");
   if (!weights.entry.empty() && weights.entry.size() != topo.ring.size())
-    throw Error("ReferenceSolver: " + std::to_string(weights.entry.size()) + " ring entry weights for " + std::to_string(topo.ring.size()) + " entries");
+    throw Error("ReferenceSolver: " + std::to_string(weights.entry.size()) + " ring entry weights for " +
+                std::to_string(topo.ring.size()) + " entries");
   auto check = [](const std::vector<double>& w, const char* what) {
     for (size_t k = 0; k < w.size(); ++k)
       if (!(w[k] > 0) || !std::isfinite(w[k]))
-        throw Error("ReferenceSolver: " + std::string(what) + " weight " + std::to_string(k) + " is " + std::to_string(w[k]) +
-                    " (weights must be positive and finite)");
+        throw Error("ReferenceSolver: " + std::string(what) + " weight " + std::to_string(k) + " is " +
+                    std::to_string(w[k]) + " (weights must be positive and finite)");
   };
   check(weights.edge, "edge");
   check(weights.entry, "ring entry");
@@ -88,7 +92,8 @@ ReferenceSolver::ReferenceSolver(const Topology& topo, const std::vector<uint8_t
     if (is_free[i] && topo.referenced(i)) s.unknown[i] = s.count++;
   s.back.resize(topo.ring.size());
   for (size_t i = 0; i < n; ++i)
-    for (uint32_t e = topo.ring_begin[i]; e < topo.ring_begin[i + 1]; ++e) s.back[e] = topo.find_entry(topo.ring[e], uint32_t(i));
+    for (uint32_t e = topo.ring_begin[i]; e < topo.ring_begin[i + 1]; ++e)
+      s.back[e] = topo.find_entry(topo.ring[e], uint32_t(i));
   if (s.count == 0) return;
 
   // K_F pattern: the diagonal block of every unknown and both blocks of every edge
@@ -154,7 +159,8 @@ void ReferenceSolver::set_transitions(const std::vector<Eigen::Matrix3d>& transi
   }
   s.frame_solver.factorize(s.kmat);
   if (s.frame_solver.info() != Eigen::Success)
-    throw Error("frame system K_F: the reduced system is singular (a free component has no constrained neighbour)");
+    throw Error(
+        "frame system K_F: the reduced system is singular (a free component has no constrained neighbour)");
   s.frames_factored = true;
 }
 
@@ -209,7 +215,8 @@ std::vector<Eigen::Vector3d> reconstruct_from_anchor(const Mesh& mesh, const Enc
   return reconstruct_from_anchors(mesh, enc, {anchor});
 }
 
-std::vector<Eigen::Vector3d> reconstruct_from_anchors(const Mesh& mesh, const Encoding& enc, const std::vector<uint32_t>& anchors) {
+std::vector<Eigen::Vector3d> reconstruct_from_anchors(const Mesh& mesh, const Encoding& enc,
+                                                      const std::vector<uint32_t>& anchors) {
   const Topology& topo = enc.topology;
   // Each anchor's connected component is free; everything else is left alone.
   ReferenceProblem p;
@@ -217,8 +224,10 @@ std::vector<Eigen::Vector3d> reconstruct_from_anchors(const Mesh& mesh, const En
   std::vector<uint8_t> seen(topo.vertex_count, 0);
   std::vector<uint32_t> stack;
   for (const uint32_t anchor : anchors) {
-    if (anchor >= topo.vertex_count || !topo.referenced(anchor)) throw Error("anchor vertex " + std::to_string(anchor) + " is not on the mesh");
-    if (seen[anchor]) throw Error("anchor vertex " + std::to_string(anchor) + " shares its component with another anchor");
+    if (anchor >= topo.vertex_count || !topo.referenced(anchor))
+      throw Error("anchor vertex " + std::to_string(anchor) + " is not on the mesh");
+    if (seen[anchor])
+      throw Error("anchor vertex " + std::to_string(anchor) + " shares its component with another anchor");
     stack.push_back(anchor);
     seen[anchor] = 1;
     while (!stack.empty()) {

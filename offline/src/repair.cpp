@@ -29,7 +29,10 @@ std::string listed(const std::vector<std::string>& items) {
 // "1 face", "2 faces"; "1 vertex", "2 vertices"
 std::string plural(size_t n, const std::string& word) {
   const bool vertex = word.size() >= 6 && word.compare(word.size() - 6, 6, "vertex") == 0;
-  return std::to_string(n) + " " + (n == 1 ? word : vertex ? word.substr(0, word.size() - 2) + "ices" : word + "s");
+  return std::to_string(n) + " " +
+         (n == 1   ? word
+          : vertex ? word.substr(0, word.size() - 2) + "ices"
+                   : word + "s");
 }
 
 uint64_t edge_key(uint32_t a, uint32_t b) { return uint64_t{std::min(a, b)} << 32 | std::max(a, b); }
@@ -37,7 +40,7 @@ uint64_t edge_key(uint32_t a, uint32_t b) { return uint64_t{std::min(a, b)} << 3
 // One face's use of an undirected edge; `forward` when the face runs lo -> hi.
 struct EdgeUse {
   uint64_t key;
-  uint32_t face;  // index into the working face list
+  uint32_t face;   // index into the working face list
   uint8_t corner;  // the face's edge runs from corner `corner` to corner + 1
   bool forward;
 };
@@ -51,10 +54,9 @@ std::vector<EdgeUse> edge_uses(const std::vector<Face>& faces) {
       const uint32_t from = faces[f][k], to = faces[f][(k + 1) % 3];
       uses.push_back({edge_key(from, to), f, k, from < to});
     }
-  std::sort(uses.begin(), uses.end(),
-            [](const EdgeUse& x, const EdgeUse& y) {
-              return std::tie(x.key, x.face, x.corner) < std::tie(y.key, y.face, y.corner);
-            });
+  std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
+    return std::tie(x.key, x.face, x.corner) < std::tie(y.key, y.face, y.corner);
+  });
   return uses;
 }
 
@@ -69,7 +71,9 @@ void for_each_edge(const std::vector<EdgeUse>& uses, Visit visit) {
   }
 }
 
-std::string edge_name(uint64_t key) { return std::to_string(key >> 32) + "-" + std::to_string(key & 0xffffffffu); }
+std::string edge_name(uint64_t key) {
+  return std::to_string(key >> 32) + "-" + std::to_string(key & 0xffffffffu);
+}
 
 void flip(Face& f) { std::swap(f[1], f[2]); }
 
@@ -94,8 +98,8 @@ void drop_repeated_vertex_faces(const Mesh& mesh, Work& w, MeshRepair& plan) {
   }
   plan.repeated_vertex_faces = named.size();
   if (!named.empty())
-    plan.actions.push_back("dropped " + plural(named.size(), "face") + " naming a vertex twice (face " + listed(named) +
-                           ")");
+    plan.actions.push_back("dropped " + plural(named.size(), "face") + " naming a vertex twice (face " +
+                           listed(named) + ")");
 }
 
 // Step 2: each group of faces with the same three vertices keeps its lowest face or
@@ -159,7 +163,9 @@ void drop_duplicates(Work& w, MeshRepair& plan) {
 
   Work kept;
   for (size_t f = 0; f < w.faces.size(); ++f)
-    if (keep[f]) kept.faces.push_back(w.faces[f]), kept.source.push_back(w.source[f]), kept.flipped.push_back(w.flipped[f]);
+    if (keep[f])
+      kept.faces.push_back(w.faces[f]), kept.source.push_back(w.source[f]),
+          kept.flipped.push_back(w.flipped[f]);
   w = std::move(kept);
 
   std::string line = "dropped " + plural(plan.duplicate_faces_dropped, "duplicated face") + " in " +
@@ -167,7 +173,8 @@ void drop_duplicates(Work& w, MeshRepair& plan) {
   if (!removed.empty())
     line += "; removed entirely, their edges closing without them (" + std::to_string(removed.size()) +
             "): faces " + listed(removed);
-  if (!reduced.empty()) line += "; one face kept (" + std::to_string(reduced.size()) + "): faces " + listed(reduced);
+  if (!reduced.empty())
+    line += "; one face kept (" + std::to_string(reduced.size()) + "): faces " + listed(reduced);
   plan.actions.push_back(line);
 }
 
@@ -229,7 +236,8 @@ std::vector<uint32_t> orient(const Mesh& reference, Work& w, MeshRepair& plan) {
       double volume = 0;
       for (uint32_t f : members) {
         const Face& face = w.faces[f];
-        const double v = reference.positions[face[0]].dot(reference.positions[face[1]].cross(reference.positions[face[2]]));
+        const double v = reference.positions[face[0]].dot(
+            reference.positions[face[1]].cross(reference.positions[face[2]]));
         volume += flip_bit[f] ? -v : v;
       }
       invert = volume < 0;
@@ -245,8 +253,10 @@ std::vector<uint32_t> orient(const Mesh& reference, Work& w, MeshRepair& plan) {
   }
   plan.flipped_faces = flipped_named.size();
   if (!flipped_named.empty()) {
-    std::string line = "re-oriented " + plural(flipped_named.size(), "face") + " (face " + listed(flipped_named) + ")";
-    if (turned_closed) line += "; " + plural(turned_closed, "closed component") + " turned inside out to positive volume";
+    std::string line =
+        "re-oriented " + plural(flipped_named.size(), "face") + " (face " + listed(flipped_named) + ")";
+    if (turned_closed)
+      line += "; " + plural(turned_closed, "closed component") + " turned inside out to positive volume";
     plan.actions.push_back(line);
   }
   return component;
@@ -268,8 +278,8 @@ void split_fans(size_t vertex_count, const std::vector<uint32_t>& component, Wor
       if (uses[begin].forward != uses[begin + 1].forward)
         glue(uses[begin], uses[begin + 1]);
       else  // left inconsistent by orient(): a non-orientable component
-        cut.push_back(edge_name(uses[begin].key) + " (faces " + std::to_string(w.source[uses[begin].face]) + ", " +
-                      std::to_string(w.source[uses[begin + 1].face]) + ")");
+        cut.push_back(edge_name(uses[begin].key) + " (faces " + std::to_string(w.source[uses[begin].face]) +
+                      ", " + std::to_string(w.source[uses[begin + 1].face]) + ")");
       return;
     }
     if (end - begin < 3) return;
@@ -281,14 +291,16 @@ void split_fans(size_t vertex_count, const std::vector<uint32_t>& component, Wor
       for (size_t i = 0; i < forward.size(); ++i) {
         if (paired[i]) continue;
         for (size_t j = 0; j < backward.size(); ++j) {
-          if (used[j] || (pass == 0 && component[uses[forward[i]].face] != component[uses[backward[j]].face])) continue;
+          if (used[j] || (pass == 0 && component[uses[forward[i]].face] != component[uses[backward[j]].face]))
+            continue;
           glue(uses[forward[i]], uses[backward[j]]);
           paired[i] = used[j] = 1;
           break;
         }
       }
     std::string faces;
-    for (size_t i = begin; i < end; ++i) faces += (i > begin ? ", " : "") + std::to_string(w.source[uses[i].face]);
+    for (size_t i = begin; i < end; ++i)
+      faces += (i > begin ? ", " : "") + std::to_string(w.source[uses[i].face]);
     detached.push_back(edge_name(uses[begin].key) + " (faces " + faces + ")");
   });
   plan.detached_edges = detached.size();
@@ -325,14 +337,15 @@ void split_fans(size_t vertex_count, const std::vector<uint32_t>& component, Wor
   plan.split_vertices = splits.size();
   plan.new_vertices = plan.source_vertex.size() - vertex_count;
   if (!detached.empty())
-    plan.actions.push_back("detached the extra faces of " + plural(detached.size(), "edge") + " with 3+ faces (edge " +
-                           listed(detached) + ")");
+    plan.actions.push_back("detached the extra faces of " + plural(detached.size(), "edge") +
+                           " with 3+ faces (edge " + listed(detached) + ")");
   if (!cut.empty())
     plan.actions.push_back("cut " + plural(cut.size(), "edge") +
-                           " of a non-orientable component, whose faces run it the same way (edge " + listed(cut) + ")");
+                           " of a non-orientable component, whose faces run it the same way (edge " +
+                           listed(cut) + ")");
   if (!splits.empty())
-    plan.actions.push_back("split " + plural(splits.size(), "non-manifold vertex") +
-                           " into separate fans, " + plural(plan.new_vertices, "new vertex") + " (" + listed(splits) + ")");
+    plan.actions.push_back("split " + plural(splits.size(), "non-manifold vertex") + " into separate fans, " +
+                           plural(plan.new_vertices, "new vertex") + " (" + listed(splits) + ")");
 }
 
 }  // namespace
@@ -374,15 +387,16 @@ MeshRepair plan_repair(const Mesh& reference) {
   plan.boundary_edges = report.boundary_edges;
   plan.boundary_loops = report.boundary_loops;
   if (report.boundary_edges)
-    plan.notes.push_back(plural(report.boundary_edges, "boundary edge") + " in " + plural(report.boundary_loops, "loop") +
-                         " kept (holes are not filled)");
+    plan.notes.push_back(plural(report.boundary_edges, "boundary edge") + " in " +
+                         plural(report.boundary_loops, "loop") + " kept (holes are not filled)");
   plan.remaining = report.problems;
   return plan;
 }
 
 Mesh apply_repair(const MeshRepair& plan, const Mesh& pose) {
-  const std::string why = connectivity_difference(plan.original_vertex_count, plan.original_faces, pose.positions.size(), pose.faces,
-                                                  "the plan's mesh", "the pose");
+  const std::string why =
+      connectivity_difference(plan.original_vertex_count, plan.original_faces, pose.positions.size(),
+                              pose.faces, "the plan's mesh", "the pose");
   if (!why.empty()) throw Error("repair plan does not fit: " + why);
   Mesh out;
   out.positions.reserve(plan.source_vertex.size());

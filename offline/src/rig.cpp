@@ -23,19 +23,20 @@ void check_joint_names(const Skeleton& skeleton) {
     if (name.empty() || name.size() >= format::kNameCapacity || name.find('/') != std::string::npos ||
         name.find('\0') != std::string::npos)
       throw Error("joint " + std::to_string(j) + " \"" + name + "\": a handle name must be 1 to " +
-                  std::to_string(format::kNameCapacity - 1) + " bytes without '/' or NUL (it has " + std::to_string(name.size()) +
-                  " bytes); rename the joint in the file");
+                  std::to_string(format::kNameCapacity - 1) + " bytes without '/' or NUL (it has " +
+                  std::to_string(name.size()) + " bytes); rename the joint in the file");
     const auto [it, added] = seen.emplace(name, j);
     if (!added)
-      throw Error("joints " + std::to_string(it->second) + " and " + std::to_string(j) + " share the name \"" + name +
-                  "\" (handles are named by joint): rename one in the file");
+      throw Error("joints " + std::to_string(it->second) + " and " + std::to_string(j) +
+                  " share the name \"" + name + "\" (handles are named by joint): rename one in the file");
   }
 }
 
 void check_weights(const Rig& rig, size_t vertex_count) {
   if (rig.empty()) throw Error("the mesh has no skin (no glTF skin on the imported mesh's node)");
   if (rig.weights.begin.size() != vertex_count + 1)
-    throw Error("the skin weights cover " + std::to_string(rig.weights.begin.empty() ? 0 : rig.weights.begin.size() - 1) +
+    throw Error("the skin weights cover " +
+                std::to_string(rig.weights.begin.empty() ? 0 : rig.weights.begin.size() - 1) +
                 " vertices, the mesh has " + std::to_string(vertex_count));
 }
 
@@ -43,10 +44,14 @@ void check_weights(const Rig& rig, size_t vertex_count) {
 
 const char* joint_drive_name(JointDrive drive) {
   switch (drive) {
-    case JointDrive::core: return "core";
-    case JointDrive::peak: return "peak";
-    case JointDrive::others: return "others";
-    case JointDrive::unweighted: return "unweighted";
+    case JointDrive::core:
+      return "core";
+    case JointDrive::peak:
+      return "peak";
+    case JointDrive::others:
+      return "others";
+    case JointDrive::unweighted:
+      return "unweighted";
   }
   return "?";
 }
@@ -60,28 +65,33 @@ std::string joint_rig_lines(const SkinRigReport& report) {
       s += "no weighted vertex (moves none)\n";
       continue;
     }
-    std::snprintf(line, sizeof line, "max weight %.3f over %zu vertices; ", r.max_weight, r.weighted_vertices);
+    std::snprintf(line, sizeof line, "max weight %.3f over %zu vertices; ", r.max_weight,
+                  r.weighted_vertices);
     s += line;
     if (r.drive == JointDrive::others) {
       s += "no handle of its own: its vertices turn with the handles in its subtree and around it\n";
       continue;
     }
-    std::snprintf(line, sizeof line, "handle: its %s, %zu vertices weighted %.3f-%.3f\n", joint_drive_name(r.drive), r.handle_vertices,
-                  r.min_handle_weight, r.max_weight);
+    std::snprintf(line, sizeof line, "handle: its %s, %zu vertices weighted %.3f-%.3f\n",
+                  joint_drive_name(r.drive), r.handle_vertices, r.min_handle_weight, r.max_weight);
     s += line;
   }
   return s;
 }
 
-std::vector<uint32_t> select_by_joint(const Rig& rig, const Topology& topology, const std::string& joint, double min_weight,
-                                      const std::string& where) {
-  if (rig.empty()) throw Error(where + ": joint \"" + joint + "\": the mesh has no skin (joint selections need a skinned glTF mesh)");
+std::vector<uint32_t> select_by_joint(const Rig& rig, const Topology& topology, const std::string& joint,
+                                      double min_weight, const std::string& where) {
+  if (rig.empty())
+    throw Error(where + ": joint \"" + joint +
+                "\": the mesh has no skin (joint selections need a skinned glTF mesh)");
   const size_t n = topology.ring_begin.size() - 1;
   check_weights(rig, n);
-  const auto found = std::find_if(rig.skeleton.joints.begin(), rig.skeleton.joints.end(), [&](const Joint& j) { return j.name == joint; });
+  const auto found = std::find_if(rig.skeleton.joints.begin(), rig.skeleton.joints.end(),
+                                  [&](const Joint& j) { return j.name == joint; });
   if (found == rig.skeleton.joints.end()) {
     std::string names;
-    for (size_t j = 0; j < rig.skeleton.joints.size() && j < 8; ++j) names += (j ? ", " : "") + rig.skeleton.joints[j].name;
+    for (size_t j = 0; j < rig.skeleton.joints.size() && j < 8; ++j)
+      names += (j ? ", " : "") + rig.skeleton.joints[j].name;
     if (rig.skeleton.joints.size() > 8) names += ", ...";
     throw Error(where + ": no joint named \"" + joint + "\" in the skin (joints: " + names + ")");
   }
@@ -115,13 +125,16 @@ double min_weight_on(const Rig& rig, size_t j, const std::vector<uint32_t>& vert
 // peak (SkinRigOptions::peak_margin; empty with a negative margin). Fills `out`'s
 // per-joint report and warnings. `strongest` and `strength`: each vertex's strongest
 // joint (-1: none) and its weight.
-std::vector<std::vector<uint32_t>> joint_cores(const Mesh& mesh, const Topology& topology, const Rig& rig, const SkinRigOptions& options,
-                                               SkinRigReport& out, std::vector<int32_t>& strongest, std::vector<double>& strength) {
+std::vector<std::vector<uint32_t>> joint_cores(const Mesh& mesh, const Topology& topology, const Rig& rig,
+                                               const SkinRigOptions& options, SkinRigReport& out,
+                                               std::vector<int32_t>& strongest,
+                                               std::vector<double>& strength) {
   const size_t n = mesh.positions.size();
   check_weights(rig, n);
   if (!(options.core_weight > 0 && options.core_weight <= 1))
     throw Error("core weight " + std::to_string(options.core_weight) + " is not in (0, 1]");
-  if (!(options.peak_margin < 1)) throw Error("peak margin " + std::to_string(options.peak_margin) + " is not below 1");
+  if (!(options.peak_margin < 1))
+    throw Error("peak margin " + std::to_string(options.peak_margin) + " is not below 1");
   check_joint_names(rig.skeleton);
   const size_t joints = rig.skeleton.joints.size();
   out = SkinRigReport{};
@@ -140,7 +153,8 @@ std::vector<std::vector<uint32_t>> joint_cores(const Mesh& mesh, const Topology&
     }
   std::vector<std::vector<uint32_t>> core(joints);
   for (size_t v = 0; v < n; ++v)
-    if (topology.referenced(v) && strongest[v] >= 0 && strength[v] >= options.core_weight) core[size_t(strongest[v])].push_back(uint32_t(v));
+    if (topology.referenced(v) && strongest[v] >= 0 && strength[v] >= options.core_weight)
+      core[size_t(strongest[v])].push_back(uint32_t(v));
   // A coreless joint's vertices already turn with it when there is a handle in its
   // subtree and one outside it (the zone between them spreads the rotation): then it
   // takes no peak (Peaks::unreached). Leaves first, so a peak counts for the parents;
@@ -165,23 +179,27 @@ std::vector<std::vector<uint32_t>> joint_cores(const Mesh& mesh, const Topology&
       for (int32_t a = int32_t(j); a >= 0; a = rig.skeleton.joints[size_t(a)].parent) ++in_subtree[size_t(a)];
     }
   }
-  // Peaks where the joint is the strongest influence: disjoint from every core (a vertex has one strongest joint).
+  // Peaks where the joint is the strongest influence: disjoint from every core (a vertex has one strongest
+  // joint).
   std::vector<uint8_t> claimed(n, 0);
   for (size_t v = 0; v < n; ++v) {
     if (!topology.referenced(v) || strongest[v] < 0) continue;
     const size_t j = size_t(strongest[v]);
-    if (peaked[j] && strength[v] >= out.per_joint[j].max_weight - options.peak_margin) core[j].push_back(uint32_t(v));
+    if (peaked[j] && strength[v] >= out.per_joint[j].max_weight - options.peak_margin)
+      core[j].push_back(uint32_t(v));
   }
   for (const std::vector<uint32_t>& c : core)
     for (uint32_t v : c) claimed[v] = 1;
-  // A joint nowhere the strongest: the unclaimed vertices near its own largest weight (skeleton order decides between such joints).
+  // A joint nowhere the strongest: the unclaimed vertices near its own largest weight (skeleton order decides
+  // between such joints).
   for (size_t j = 0; j < joints; ++j) {
     if (!peaked[j] || !core[j].empty()) continue;
     const double from = out.per_joint[j].max_weight - options.peak_margin;
     for (size_t v = 0; v < n; ++v) {
       if (claimed[v] || !topology.referenced(v)) continue;
       for (uint32_t i = rig.weights.begin[v]; i < rig.weights.begin[v + 1]; ++i)
-        if (rig.weights.joint[i] == j && rig.weights.weight[i] > 0 && rig.weights.weight[i] >= from) core[j].push_back(uint32_t(v)), claimed[v] = 1;
+        if (rig.weights.joint[i] == j && rig.weights.weight[i] > 0 && rig.weights.weight[i] >= from)
+          core[j].push_back(uint32_t(v)), claimed[v] = 1;
     }
   }
   size_t peaks = 0, without = 0;
@@ -190,24 +208,31 @@ std::vector<std::vector<uint32_t>> joint_cores(const Mesh& mesh, const Topology&
     JointRigReport& r = out.per_joint[j];
     r.handle_vertices = core[j].size();
     r.min_handle_weight = min_weight_on(rig, j, core[j]);
-    if (!r.weighted_vertices) r.drive = JointDrive::unweighted;
-    else if (core[j].empty()) r.drive = JointDrive::others, example = example.empty() ? r.name : example, ++without;
-    else r.drive = peaked[j] ? JointDrive::peak : JointDrive::core;
+    if (!r.weighted_vertices)
+      r.drive = JointDrive::unweighted;
+    else if (core[j].empty())
+      r.drive = JointDrive::others, example = example.empty() ? r.name : example, ++without;
+    else
+      r.drive = peaked[j] ? JointDrive::peak : JointDrive::core;
     peaks += r.drive == JointDrive::peak;
   }
   if (peaks)
-    out.warnings.push_back(std::to_string(peaks) + " joint(s) have fewer than " + std::to_string(options.min_core_vertices) +
+    out.warnings.push_back(std::to_string(peaks) + " joint(s) have fewer than " +
+                           std::to_string(options.min_core_vertices) +
                            " vertices weighted >= " + shortest(options.core_weight) +
-                           ": their handles are their peaks (their weights within " + shortest(options.peak_margin) +
-                           " of their largest; see the per-joint lines)");
+                           ": their handles are their peaks (their weights within " +
+                           shortest(options.peak_margin) + " of their largest; see the per-joint lines)");
   if (without)
-    out.warnings.push_back(std::to_string(without) + " weighted joint(s) have no handle of their own (first: \"" + example +
-                           "\"): their vertices turn with the handles in their subtree and around it (--peaks all gives them their peaks)");
+    out.warnings.push_back(std::to_string(without) +
+                           " weighted joint(s) have no handle of their own (first: \"" + example +
+                           "\"): their vertices turn with the handles in their subtree and around it "
+                           "(--peaks all gives them their peaks)");
   return core;
 }
 
 // The handle of joint j's core `vertices`, named by the joint, pivoted at its rest world position.
-HandleSpec joint_handle(const Skeleton& skeleton, const std::vector<Eigen::Matrix4d>& rest_world, size_t j, std::vector<uint32_t> vertices) {
+HandleSpec joint_handle(const Skeleton& skeleton, const std::vector<Eigen::Matrix4d>& rest_world, size_t j,
+                        std::vector<uint32_t> vertices) {
   HandleSpec h;
   h.name = skeleton.joints[j].name;
   h.vertices = std::move(vertices);
@@ -217,8 +242,8 @@ HandleSpec joint_handle(const Skeleton& skeleton, const std::vector<Eigen::Matri
 
 }  // namespace
 
-RoiSpec rig_from_skin(const Mesh& mesh, const Topology& topology, const Rig& rig, const SkinRigOptions& options,
-                      SkinRigReport* report) {
+RoiSpec rig_from_skin(const Mesh& mesh, const Topology& topology, const Rig& rig,
+                      const SkinRigOptions& options, SkinRigReport* report) {
   const size_t n = mesh.positions.size();
   const Skeleton& skeleton = rig.skeleton;
   const size_t joints = skeleton.joints.size();
@@ -226,7 +251,8 @@ RoiSpec rig_from_skin(const Mesh& mesh, const Topology& topology, const Rig& rig
   SkinRigReport& out = report ? *report : local;
   std::vector<int32_t> strongest;
   std::vector<double> strength;
-  std::vector<std::vector<uint32_t>> core = joint_cores(mesh, topology, rig, options, out, strongest, strength);
+  std::vector<std::vector<uint32_t>> core =
+      joint_cores(mesh, topology, rig, options, out, strongest, strength);
 
   // Components without a core vertex: anchored by their most strongly weighted vertex.
   std::vector<uint8_t> in_core(n, 0);
@@ -261,7 +287,8 @@ RoiSpec rig_from_skin(const Mesh& mesh, const Topology& topology, const Rig& rig
     ++anchored;
   }
   if (anchored)
-    out.warnings.push_back(std::to_string(anchored) + " connected component(s) have no core or peak vertex: each follows its most "
+    out.warnings.push_back(std::to_string(anchored) +
+                           " connected component(s) have no core or peak vertex: each follows its most "
                            "strongly weighted vertex's joint");
 
   RoiSpec roi;
@@ -275,19 +302,24 @@ RoiSpec rig_from_skin(const Mesh& mesh, const Topology& topology, const Rig& rig
     out.peak_handles += out.per_joint[j].drive == JointDrive::peak;
     roi.handles.push_back(joint_handle(skeleton, world, j, core[j]));
   }
-  if (roi.handles.empty()) throw Error("no joint has a core or a peak (every vertex's weights are below the core weight, and peaks are off)");
+  if (roi.handles.empty())
+    throw Error(
+        "no joint has a core or a peak (every vertex's weights are below the core weight, and peaks are "
+        "off)");
   out.handles = roi.handles.size();
   out.free_vertices = roi.region.size() - out.handle_vertices;
   return roi;
 }
 
-std::vector<RoiSpec> rig_rois_from_skin(const Mesh& mesh, const Topology& topology, const Rig& rig, std::vector<RoiSpec> layout,
-                                        const SkinRigOptions& options, SkinRigReport* report) {
+std::vector<RoiSpec> rig_rois_from_skin(const Mesh& mesh, const Topology& topology, const Rig& rig,
+                                        std::vector<RoiSpec> layout, const SkinRigOptions& options,
+                                        SkinRigReport* report) {
   SkinRigReport local;
   SkinRigReport& out = report ? *report : local;
   std::vector<int32_t> strongest;
   std::vector<double> strength;
-  const std::vector<std::vector<uint32_t>> core = joint_cores(mesh, topology, rig, options, out, strongest, strength);
+  const std::vector<std::vector<uint32_t>> core =
+      joint_cores(mesh, topology, rig, options, out, strongest, strength);
   const Skeleton& skeleton = rig.skeleton;
   const std::vector<Eigen::Matrix4d> world = skeleton.rest_world();
   std::vector<uint8_t> taken(mesh.positions.size(), 0);  // in a handle the spec lists
@@ -298,7 +330,8 @@ std::vector<RoiSpec> rig_rois_from_skin(const Mesh& mesh, const Topology& topolo
       for (uint32_t v : h.vertices) taken[v] = 1;
       for (const Joint& joint : skeleton.joints)
         if (h.name == joint.name)
-          throw Error("ROI \"" + roi.name + "\": handle \"" + h.name + "\" has the name of a joint, which --rig skin gives its core's handle");
+          throw Error("ROI \"" + roi.name + "\": handle \"" + h.name +
+                      "\" has the name of a joint, which --rig skin gives its core's handle");
     }
     const size_t listed = roi.handles.size();
     for (size_t j = 0; j < core.size(); ++j) {
@@ -312,9 +345,10 @@ std::vector<RoiSpec> rig_rois_from_skin(const Mesh& mesh, const Topology& topolo
       roi.handles.push_back(joint_handle(skeleton, world, j, std::move(part)));
     }
     if (roi.handles.empty())
-      throw Error("ROI \"" + roi.name + "\": no handle (the spec lists none and no joint has a core of at least " +
-                  std::to_string(options.min_core_vertices) + " vertices weighted >= " + std::to_string(options.core_weight) +
-                  " or a peak in its region)");
+      throw Error(
+          "ROI \"" + roi.name + "\": no handle (the spec lists none and no joint has a core of at least " +
+          std::to_string(options.min_core_vertices) +
+          " vertices weighted >= " + std::to_string(options.core_weight) + " or a peak in its region)");
     out.handles += roi.handles.size() - listed;
     size_t handle_vertices = 0;
     for (const HandleSpec& h : roi.handles) handle_vertices += h.vertices.size();

@@ -27,7 +27,9 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
-[[noreturn]] void fail(const std::string& where, const std::string& what) { throw Error(where + ": " + what); }
+[[noreturn]] void fail(const std::string& where, const std::string& what) {
+  throw Error(where + ": " + what);
+}
 
 void only_keys(const json& j, const std::string& where, std::initializer_list<const char*> allowed) {
   if (!j.is_object()) fail(where, "expected an object");
@@ -40,7 +42,8 @@ void only_keys(const json& j, const std::string& where, std::initializer_list<co
 }
 
 Eigen::Vector3d vec3(const json& j, const std::string& where) {
-  if (!j.is_array() || j.size() != 3 || !std::all_of(j.begin(), j.end(), [](const json& v) { return v.is_number(); }))
+  if (!j.is_array() || j.size() != 3 ||
+      !std::all_of(j.begin(), j.end(), [](const json& v) { return v.is_number(); }))
     fail(where, "expected [x, y, z]");
   Eigen::Vector3d v(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
   if (!v.allFinite()) fail(where, "non-finite value");
@@ -60,7 +63,8 @@ void check_nesting(const std::string& text, const std::string& source) {
 
 // {"joint": "NAME", "min_weight": w}: the vertices weighted at least w on the joint
 // (docs/skins.md; min_weight defaults to the rig's default core weight).
-std::vector<uint32_t> select_joint(const json& j, const std::string& where, const Topology& topo, const Rig* rig) {
+std::vector<uint32_t> select_joint(const json& j, const std::string& where, const Topology& topo,
+                                   const Rig* rig) {
   only_keys(j, where, {"joint", "min_weight"});
   if (!j["joint"].is_string()) fail(where + ".joint", "expected a joint name string");
   const std::string joint = j["joint"].get<std::string>();
@@ -70,16 +74,19 @@ std::vector<uint32_t> select_joint(const json& j, const std::string& where, cons
     min_weight = j["min_weight"].get<double>();
     if (!(min_weight > 0 && min_weight <= 1)) fail(where + ".min_weight", "must be in (0, 1]");
   }
-  if (!rig || rig->empty()) fail(where, "joint \"" + joint + "\": the mesh has no skin (joint selections need a skinned glTF mesh)");
+  if (!rig || rig->empty())
+    fail(where, "joint \"" + joint + "\": the mesh has no skin (joint selections need a skinned glTF mesh)");
   std::vector<uint32_t> out = select_by_joint(*rig, topo, joint, min_weight, where);
-  if (out.empty()) fail(where, "joint \"" + joint + "\" has no vertex weighted >= " + std::to_string(min_weight));
+  if (out.empty())
+    fail(where, "joint \"" + joint + "\" has no vertex weighted >= " + std::to_string(min_weight));
   return out;
 }
 
-std::vector<uint32_t> select(const json& j, const std::string& where, const Mesh& mesh, const Topology& topo, const Rig* rig,
-                             int depth = 0) {
+std::vector<uint32_t> select(const json& j, const std::string& where, const Mesh& mesh, const Topology& topo,
+                             const Rig* rig, int depth = 0) {
   if (depth > kMaxSelectionDepth)
-    fail(where, "selections nested deeper than " + std::to_string(kMaxSelectionDepth) + " levels of \"rings\"");
+    fail(where,
+         "selections nested deeper than " + std::to_string(kMaxSelectionDepth) + " levels of \"rings\"");
   if (j.is_object() && j.contains("joint")) return select_joint(j, where, topo, rig);
   only_keys(j, where, {"indices", "sphere", "rings", "all"});
   if (j.size() != 1) fail(where, "a selection has exactly one of indices, sphere, rings, all, joint");
@@ -92,9 +99,11 @@ std::vector<uint32_t> select(const json& j, const std::string& where, const Mesh
       if (!list[k].is_number_integer()) fail(where + ".indices[" + std::to_string(k) + "]", "not an integer");
       const long long v = list[k].get<long long>();
       if (v < 0 || size_t(v) >= n)
-        fail(where + ".indices[" + std::to_string(k) + "]", "vertex " + std::to_string(v) + " out of range (mesh has " + std::to_string(n) + ")");
+        fail(where + ".indices[" + std::to_string(k) + "]",
+             "vertex " + std::to_string(v) + " out of range (mesh has " + std::to_string(n) + ")");
       if (!topo.referenced(size_t(v)))
-        fail(where + ".indices[" + std::to_string(k) + "]", "vertex " + std::to_string(v) + " is not used by any face");
+        fail(where + ".indices[" + std::to_string(k) + "]",
+             "vertex " + std::to_string(v) + " is not used by any face");
       out.push_back(uint32_t(v));
     }
   } else if (j.contains("sphere")) {
@@ -110,7 +119,8 @@ std::vector<uint32_t> select(const json& j, const std::string& where, const Mesh
   } else if (j.contains("rings")) {
     const json& r = j["rings"];
     only_keys(r, where + ".rings", {"around", "count"});
-    if (!r.contains("around") || !r.contains("count") || !r["count"].is_number_integer() || r["count"].get<long long>() < 0)
+    if (!r.contains("around") || !r.contains("count") || !r["count"].is_number_integer() ||
+        r["count"].get<long long>() < 0)
       fail(where + ".rings", "needs \"around\": SELECTION and \"count\": k >= 0");
     std::vector<uint8_t> in(n, 0);
     std::vector<uint32_t> front = select(r["around"], where + ".rings.around", mesh, topo, rig, depth + 1);
@@ -145,14 +155,15 @@ std::string name_of(const json& j, const std::string& where) {
   if (name.find('\0') != std::string::npos)
     fail(where + ".name", "contains a NUL character (\\u0000) at byte " + std::to_string(name.find('\0')));
   if (name.empty() || name.size() >= format::kNameCapacity || name.find('/') != std::string::npos)
-    fail(where + ".name", "\"" + name + "\" must be 1 to " + std::to_string(format::kNameCapacity - 1) + " bytes without '/'");
+    fail(where + ".name",
+         "\"" + name + "\" must be 1 to " + std::to_string(format::kNameCapacity - 1) + " bytes without '/'");
   return name;
 }
 
 }  // namespace
 
-std::vector<RoiSpec> parse_roi_spec(const std::string& text, const Mesh& mesh, const Topology& topo, const std::string& source,
-                                    const Rig* rig, SpecHandles handles) {
+std::vector<RoiSpec> parse_roi_spec(const std::string& text, const Mesh& mesh, const Topology& topo,
+                                    const std::string& source, const Rig* rig, SpecHandles handles) {
   check_nesting(text, source);
   json doc;
   try {
@@ -161,7 +172,8 @@ std::vector<RoiSpec> parse_roi_spec(const std::string& text, const Mesh& mesh, c
     fail(source, std::string("invalid JSON: ") + e.what());
   }
   only_keys(doc, source, {"rois"});
-  if (!doc.contains("rois") || !doc["rois"].is_array() || doc["rois"].empty()) fail(source, "needs a non-empty \"rois\" array");
+  if (!doc.contains("rois") || !doc["rois"].is_array() || doc["rois"].empty())
+    fail(source, "needs a non-empty \"rois\" array");
   std::vector<RoiSpec> rois;
   std::set<std::string> roi_names;
   for (size_t r = 0; r < doc["rois"].size(); ++r) {
@@ -176,7 +188,8 @@ std::vector<RoiSpec> parse_roi_spec(const std::string& text, const Mesh& mesh, c
     const bool listed = jr.contains("handles");
     if (handles == SpecHandles::optional ? listed && !jr["handles"].is_array()
                                          : !listed || !jr["handles"].is_array() || jr["handles"].empty())
-      fail(where, handles == SpecHandles::optional ? "\"handles\" must be an array" : "needs a non-empty \"handles\" array");
+      fail(where, handles == SpecHandles::optional ? "\"handles\" must be an array"
+                                                   : "needs a non-empty \"handles\" array");
     std::set<std::string> handle_names;
     for (size_t h = 0; listed && h < jr["handles"].size(); ++h) {
       const json& jh = jr["handles"][h];
@@ -184,7 +197,8 @@ std::vector<RoiSpec> parse_roi_spec(const std::string& text, const Mesh& mesh, c
       only_keys(jh, hw, {"name", "select", "pivot"});
       HandleSpec handle;
       handle.name = name_of(jh, hw);
-      if (!handle_names.insert(handle.name).second) fail(hw + ".name", "duplicate handle name \"" + handle.name + "\"");
+      if (!handle_names.insert(handle.name).second)
+        fail(hw + ".name", "duplicate handle name \"" + handle.name + "\"");
       if (!jh.contains("select")) fail(hw, "needs a \"select\" selection");
       handle.vertices = select(jh["select"], hw + ".select", mesh, topo, rig);
       if (jh.contains("pivot")) {
@@ -201,15 +215,15 @@ std::vector<RoiSpec> parse_roi_spec(const std::string& text, const Mesh& mesh, c
   for (size_t r = 0; r < rois.size(); ++r)
     for (uint32_t v : rois[r].region) {
       if (owner[v] >= 0)
-        fail(source, "ROIs \"" + rois[owner[v]].name + "\" and \"" + rois[r].name + "\" overlap (vertex " + std::to_string(v) +
-                         " is in both); overlapping ROIs are not supported");
+        fail(source, "ROIs \"" + rois[owner[v]].name + "\" and \"" + rois[r].name + "\" overlap (vertex " +
+                         std::to_string(v) + " is in both); overlapping ROIs are not supported");
       owner[v] = int(r);
     }
   return rois;
 }
 
-std::vector<RoiSpec> read_roi_spec_file(const std::string& path, const Mesh& mesh, const Topology& topo, const Rig* rig,
-                                        SpecHandles handles) {
+std::vector<RoiSpec> read_roi_spec_file(const std::string& path, const Mesh& mesh, const Topology& topo,
+                                        const Rig* rig, SpecHandles handles) {
   return parse_roi_spec(read_text(path), mesh, topo, path, rig, handles);
 }
 
@@ -230,23 +244,28 @@ RoiSpec parse_sel(const std::string& text, const Mesh& mesh, const std::string& 
     std::string word;
     while (words >> word) {
       if (word != "0" && word != "1" && word != "2")
-        fail(source + ":" + std::to_string(line_number), "label \"" + word + "\" is not 0 (fixed), 1 (region) or 2 (handle)");
+        fail(source + ":" + std::to_string(line_number),
+             "label \"" + word + "\" is not 0 (fixed), 1 (region) or 2 (handle)");
       if (vertex >= mesh.positions.size())
-        fail(source + ":" + std::to_string(line_number), "more labels than the mesh's " + std::to_string(mesh.positions.size()) + " vertices");
+        fail(source + ":" + std::to_string(line_number),
+             "more labels than the mesh's " + std::to_string(mesh.positions.size()) + " vertices");
       if (word != "0") roi.region.push_back(uint32_t(vertex));
       if (word == "2") handle.vertices.push_back(uint32_t(vertex));
       ++vertex;
     }
   }
   if (vertex != mesh.positions.size())
-    fail(source, std::to_string(vertex) + " labels for a mesh of " + std::to_string(mesh.positions.size()) + " vertices");
+    fail(source, std::to_string(vertex) + " labels for a mesh of " + std::to_string(mesh.positions.size()) +
+                     " vertices");
   if (roi.region.empty()) fail(source, "no vertex is labelled 1 or 2 (empty region)");
   if (handle.vertices.empty()) fail(source, "no vertex is labelled 2 (empty handle)");
   roi.handles.push_back(std::move(handle));
   return roi;
 }
 
-RoiSpec read_sel_file(const std::string& path, const Mesh& mesh) { return parse_sel(read_text(path), mesh, path); }
+RoiSpec read_sel_file(const std::string& path, const Mesh& mesh) {
+  return parse_sel(read_text(path), mesh, path);
+}
 
 RoiRoles classify_roi(const RoiSpec& roi, const Mesh& mesh, const Topology& topo) {
   const size_t n = mesh.positions.size();
@@ -255,7 +274,8 @@ RoiRoles classify_roi(const RoiSpec& roi, const Mesh& mesh, const Topology& topo
   out.role.assign(n, RoiRoles::outside);
   out.handle_of.assign(n, -1);
   for (uint32_t v : roi.region) {
-    if (v >= n || !topo.referenced(v)) fail(where, "region vertex " + std::to_string(v) + " is not on the mesh");
+    if (v >= n || !topo.referenced(v))
+      fail(where, "region vertex " + std::to_string(v) + " is not on the mesh");
     out.role[v] = RoiRoles::free;
   }
   for (size_t h = 0; h < roi.handles.size(); ++h) {
@@ -266,7 +286,8 @@ RoiRoles classify_roi(const RoiSpec& roi, const Mesh& mesh, const Topology& topo
       if (v >= n || out.role[v] == RoiRoles::outside)
         fail(where, "handle \"" + hs.name + "\" vertex " + std::to_string(v) + " lies outside the region");
       if (out.handle_of[v] >= 0)
-        fail(where, "vertex " + std::to_string(v) + " is in handles \"" + roi.handles[out.handle_of[v]].name + "\" and \"" + hs.name + "\"");
+        fail(where, "vertex " + std::to_string(v) + " is in handles \"" + roi.handles[out.handle_of[v]].name +
+                        "\" and \"" + hs.name + "\"");
       out.handle_of[v] = int32_t(h);
       centroid += mesh.positions[v];
     }
@@ -275,7 +296,8 @@ RoiRoles classify_roi(const RoiSpec& roi, const Mesh& mesh, const Topology& topo
   size_t fixed_handles = 0;
   for (uint32_t v : roi.region) {
     bool boundary = false;
-    for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e) boundary |= out.role[topo.ring[e]] == RoiRoles::outside;
+    for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e)
+      boundary |= out.role[topo.ring[e]] == RoiRoles::outside;
     if (out.handle_of[v] >= 0) {
       out.role[v] = RoiRoles::handle;
       ++out.handle_vertex_count;
@@ -288,7 +310,8 @@ RoiRoles classify_roi(const RoiSpec& roi, const Mesh& mesh, const Topology& topo
     }
   }
   if (fixed_handles)
-    out.warnings.push_back(where + ": " + std::to_string(fixed_handles) + " handle vertices lie on the region's fixed boundary; they follow the handle");
+    out.warnings.push_back(where + ": " + std::to_string(fixed_handles) +
+                           " handle vertices lie on the region's fixed boundary; they follow the handle");
   if (out.free_count == 0) fail(where, "has no free vertex (every region vertex is fixed or a handle)");
 
   // Every free component needs a constrained neighbour, else both systems are singular.
@@ -311,8 +334,9 @@ RoiRoles classify_roi(const RoiSpec& roi, const Mesh& mesh, const Topology& topo
       }
     }
     if (!anchored)
-      fail(where, "the free vertices connected to vertex " + std::to_string(start) +
-                      " touch no fixed or handle vertex (singular system): add a handle there or shrink the region");
+      fail(where,
+           "the free vertices connected to vertex " + std::to_string(start) +
+               " touch no fixed or handle vertex (singular system): add a handle there or shrink the region");
   }
   return out;
 }

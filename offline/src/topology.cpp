@@ -20,7 +20,8 @@ Topology build_topology(const Mesh& mesh) {
   std::vector<uint32_t> face_begin(n + 1, 0);
   for (const Face& f : mesh.faces)
     for (uint32_t v : f) {
-      if (v >= n) throw Error("face references vertex " + std::to_string(v) + " but the mesh has " + std::to_string(n));
+      if (v >= n)
+        throw Error("face references vertex " + std::to_string(v) + " but the mesh has " + std::to_string(n));
       ++face_begin[v + 1];
     }
   for (size_t i = 0; i < n; ++i) face_begin[i + 1] += face_begin[i];
@@ -49,7 +50,8 @@ Topology build_topology(const Mesh& mesh) {
     uint32_t start = wedges[0][0];
     bool open = false;
     for (const auto& w : wedges) {
-      const bool is_end = std::any_of(wedges.begin(), wedges.end(), [&](const auto& o) { return o[1] == w[0]; });
+      const bool is_end =
+          std::any_of(wedges.begin(), wedges.end(), [&](const auto& o) { return o[1] == w[0]; });
       if (!is_end) {
         start = w[0];
         open = true;
@@ -60,7 +62,8 @@ Topology build_topology(const Mesh& mesh) {
     uint32_t current = start;
     for (size_t steps = 0;; ++steps) {
       topo.ring.push_back(current);
-      if (steps > wedges.size()) throw Error("vertex " + std::to_string(i) + " is non-manifold: its faces do not form one fan");
+      if (steps > wedges.size())
+        throw Error("vertex " + std::to_string(i) + " is non-manifold: its faces do not form one fan");
       auto next = std::find_if(wedges.begin(), wedges.end(), [&](const auto& w) { return w[0] == current; });
       if (next == wedges.end()) break;  // end of an open fan
       current = (*next)[1];
@@ -85,7 +88,8 @@ Topology build_topology(const Mesh& mesh) {
       const std::array<uint32_t, 2> key = {std::min<uint32_t>(i, j), std::max<uint32_t>(i, j)};
       auto it = std::lower_bound(topo.edges.begin(), topo.edges.end(), key);
       if (it == topo.edges.end() || *it != key)
-        throw Error("edge " + std::to_string(i) + "-" + std::to_string(j) + " is seen from one side only (inconsistent orientation)");
+        throw Error("edge " + std::to_string(i) + "-" + std::to_string(j) +
+                    " is seen from one side only (inconsistent orientation)");
       topo.ring_edge[e] = static_cast<uint32_t>(it - topo.edges.begin());
     }
   return topo;
@@ -96,15 +100,18 @@ bool same_connectivity(const Mesh& a, const Mesh& b) {
 }
 
 std::string connectivity_difference(size_t a_vertices, const std::vector<Face>& a_faces, size_t b_vertices,
-                                    const std::vector<Face>& b_faces, const std::string& a_name, const std::string& b_name) {
+                                    const std::vector<Face>& b_faces, const std::string& a_name,
+                                    const std::string& b_name) {
   if (a_vertices != b_vertices)
-    return a_name + " has " + std::to_string(a_vertices) + " vertices, " + b_name + " has " + std::to_string(b_vertices);
+    return a_name + " has " + std::to_string(a_vertices) + " vertices, " + b_name + " has " +
+           std::to_string(b_vertices);
   if (a_faces.size() != b_faces.size())
-    return a_name + " has " + std::to_string(a_faces.size()) + " faces, " + b_name + " has " + std::to_string(b_faces.size());
+    return a_name + " has " + std::to_string(a_faces.size()) + " faces, " + b_name + " has " +
+           std::to_string(b_faces.size());
   for (size_t f = 0; f < a_faces.size(); ++f)
     if (a_faces[f] != b_faces[f])
-      return "face " + std::to_string(f) + " is (" + face_string(a_faces[f]) + ") in " + a_name + " but (" + face_string(b_faces[f]) +
-             ") in " + b_name;
+      return "face " + std::to_string(f) + " is (" + face_string(a_faces[f]) + ") in " + a_name + " but (" +
+             face_string(b_faces[f]) + ") in " + b_name;
   return "";
 }
 

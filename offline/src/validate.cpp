@@ -32,7 +32,8 @@ class CappedList {
   size_t count() const { return count_; }
   void append_to(std::vector<std::string>& out) const {
     out.insert(out.end(), listed_.begin(), listed_.end());
-    if (count_ > max_listed) out.push_back("... and " + std::to_string(count_ - max_listed) + " more " + kind_);
+    if (count_ > max_listed)
+      out.push_back("... and " + std::to_string(count_ - max_listed) + " more " + kind_);
   }
 
  private:
@@ -62,7 +63,8 @@ std::string face_list(const std::vector<EdgeUse>& uses, size_t begin, size_t end
 
 std::string coordinate_limit_message(double magnitude) {
   char text[96];
-  std::snprintf(text, sizeof text, "a coordinate of magnitude %.6g, beyond the %g the runtime loads", magnitude, kMaxCoordinate);
+  std::snprintf(text, sizeof text, "a coordinate of magnitude %.6g, beyond the %g the runtime loads",
+                magnitude, kMaxCoordinate);
   return text;
 }
 
@@ -81,9 +83,11 @@ MeshReport validate_mesh(const Mesh& mesh) {
 
   CappedList too_large("vertices with coordinates beyond the runtime's limit");
   for (size_t v = 0; v < vertex_count; ++v)
-    if (!detail::is_finite(mesh.positions[v])) non_finite.add("vertex " + std::to_string(v) + " has a non-finite coordinate");
+    if (!detail::is_finite(mesh.positions[v]))
+      non_finite.add("vertex " + std::to_string(v) + " has a non-finite coordinate");
     else if (mesh.positions[v].cwiseAbs().maxCoeff() > kMaxCoordinate)
-      too_large.add("vertex " + std::to_string(v) + " has " + coordinate_limit_message(mesh.positions[v].cwiseAbs().maxCoeff()));
+      too_large.add("vertex " + std::to_string(v) + " has " +
+                    coordinate_limit_message(mesh.positions[v].cwiseAbs().maxCoeff()));
 
   // Index checks first: only well-formed faces enter the topology below.
   std::vector<uint32_t> good_faces;
@@ -92,8 +96,8 @@ MeshReport validate_mesh(const Mesh& mesh) {
     bool good = true;
     for (uint32_t index : face)
       if (index >= vertex_count) {
-        out_of_range.add("face " + std::to_string(f) + " index " + std::to_string(index) + " out of range (mesh has " +
-                         std::to_string(vertex_count) + " vertices)");
+        out_of_range.add("face " + std::to_string(f) + " index " + std::to_string(index) +
+                         " out of range (mesh has " + std::to_string(vertex_count) + " vertices)");
         good = false;
       }
     if (good && (face[0] == face[1] || face[1] == face[2] || face[0] == face[2])) {
@@ -113,8 +117,8 @@ MeshReport validate_mesh(const Mesh& mesh) {
     const Eigen::Vector3d& c = mesh.positions[face[2]];
     if (!detail::is_finite(a) || !detail::is_finite(b) || !detail::is_finite(c)) continue;  // reported above
     if (0.5 * (b - a).cross(c - a).norm() <= min_area)
-      zero_area.add("face " + std::to_string(f) + " (vertices " + std::to_string(face[0]) + " " + std::to_string(face[1]) +
-                    " " + std::to_string(face[2]) + ") has zero area");
+      zero_area.add("face " + std::to_string(f) + " (vertices " + std::to_string(face[0]) + " " +
+                    std::to_string(face[1]) + " " + std::to_string(face[2]) + ") has zero area");
   }
 
   // Every face's three edges, grouped by undirected vertex pair, forward uses first.
@@ -158,11 +162,14 @@ MeshReport validate_mesh(const Mesh& mesh) {
     // direction counts on its own (a 4-face edge can be used twice each way),
     // and the edge is written in the direction both faces run it.
     if (forward_end - begin > 1)
-      inconsistent.add("faces " + std::to_string(uses[begin].face) + " and " + std::to_string(uses[begin + 1].face) +
-                       " have inconsistent orientation across edge " + std::to_string(lo) + "-" + std::to_string(hi));
+      inconsistent.add("faces " + std::to_string(uses[begin].face) + " and " +
+                       std::to_string(uses[begin + 1].face) + " have inconsistent orientation across edge " +
+                       std::to_string(lo) + "-" + std::to_string(hi));
     if (end - forward_end > 1)
-      inconsistent.add("faces " + std::to_string(uses[forward_end].face) + " and " + std::to_string(uses[forward_end + 1].face) +
-                       " have inconsistent orientation across edge " + std::to_string(hi) + "-" + std::to_string(lo));
+      inconsistent.add("faces " + std::to_string(uses[forward_end].face) + " and " +
+                       std::to_string(uses[forward_end + 1].face) +
+                       " have inconsistent orientation across edge " + std::to_string(hi) + "-" +
+                       std::to_string(lo));
     for (size_t i = begin + 1; i < end; ++i) {
       fans.unite(corner_of(uses[begin].face, lo), corner_of(uses[i].face, lo));
       fans.unite(corner_of(uses[begin].face, hi), corner_of(uses[i].face, hi));
@@ -204,20 +211,22 @@ MeshReport validate_mesh(const Mesh& mesh) {
   }
 
   if (mesh.faces.empty()) report.problems.push_back("mesh is empty: it has no faces");
-  for (const CappedList* list : {&non_finite, &too_large, &out_of_range, &repeated, &zero_area, &non_manifold_edges, &inconsistent,
-                                 &non_manifold_vertices})
+  for (const CappedList* list : {&non_finite, &too_large, &out_of_range, &repeated, &zero_area,
+                                 &non_manifold_edges, &inconsistent, &non_manifold_vertices})
     list->append_to(report.problems);
 
   if (!unreferenced.empty()) {
     std::string first;
-    for (size_t i = 0; i < std::min<size_t>(unreferenced.size(), 10); ++i) first += (i ? ", " : "") + std::to_string(unreferenced[i]);
+    for (size_t i = 0; i < std::min<size_t>(unreferenced.size(), 10); ++i)
+      first += (i ? ", " : "") + std::to_string(unreferenced[i]);
     if (unreferenced.size() > 10) first += ", ...";
-    report.warnings.push_back(std::to_string(unreferenced.size()) + " vertices are not used by any face (" + first +
-                              "); they are kept out of the deformation");
+    report.warnings.push_back(std::to_string(unreferenced.size()) + " vertices are not used by any face (" +
+                              first + "); they are kept out of the deformation");
   }
 
-  report.manifold = !mesh.faces.empty() && good_faces.size() == mesh.faces.size() && non_manifold_edges.count() == 0 &&
-                    inconsistent.count() == 0 && non_manifold_vertices.count() == 0;
+  report.manifold = !mesh.faces.empty() && good_faces.size() == mesh.faces.size() &&
+                    non_manifold_edges.count() == 0 && inconsistent.count() == 0 &&
+                    non_manifold_vertices.count() == 0;
   return report;
 }
 

@@ -22,16 +22,19 @@
 namespace {
 
 const char* kUsage =
-    "usage: lrc-bake MESH (--spec SPEC.json | --sel FILE.sel | --rig skin [--spec SPEC.json] [--core-weight W] [--peak-margin M]\n"
+    "usage: lrc-bake MESH (--spec SPEC.json | --sel FILE.sel | --rig skin [--spec SPEC.json] [--core-weight "
+    "W] [--peak-margin M]\n"
     "                [--peaks unreached|all]) -o ASSET.lrc\n"
-    "                [--precision float|double] [--weights uniform|cotangent] [--mesh NAME|INDEX] [-MD DEPFILE] [--quiet]\n"
+    "                [--precision float|double] [--weights uniform|cotangent] [--mesh NAME|INDEX] [-MD "
+    "DEPFILE] [--quiet]\n"
     "       lrc-bake --inspect MESH|ASSET.lrc [--json] [--mesh NAME|INDEX]\n"
     "       lrc-bake --help | --version\n"
     "SPEC.json or FILE.sel '-': read from stdin (for scripts).\n"
     "MESH: .obj .off .ply .gltf .glb. See docs/roi-spec.md for the spec and docs/format.md for the asset.\n"
     "--mesh NAME|INDEX: which glTF mesh to bake, alone (default: mesh 0, and where it is skinned every mesh\n"
     "  bound to its skin, as one character; --inspect lists them).\n"
-    "-MD DEPFILE: also write DEPFILE, \"ASSET.lrc: \" and every file the bake read (the mesh, a .gltf's buffers,\n"
+    "-MD DEPFILE: also write DEPFILE, \"ASSET.lrc: \" and every file the bake read (the mesh, a .gltf's "
+    "buffers,\n"
     "  the spec or selection) in Makefile syntax, for add_custom_command(DEPFILE), Ninja's depfile, Make.\n"
     "  The asset records those files' digests and one over them and the settings (its INPT section).\n"
     "--inspect ASSET.lrc: the asset's counts and what it was baked from (inputs, sizes, digests).\n"
@@ -40,12 +43,17 @@ const char* kUsage =
     "--weights cotangent|uniform: the Laplacian's edge weights (default cotangent: (cot a + cot b) / 2,\n"
     "  clamped to [1e-3, 1e3] x the mean; the asset gains the EWGT and CFAN sections, docs/format.md). It\n"
     "  refines to lower distortion on every mesh measured (docs/benchmarks.md) and is far better on\n"
-    "  irregular (low-poly) meshes; uniform: the paper's weights, ~1% less one-shot distortion on regular ones.\n"
-    "--rig skin: handles from a skinned glTF mesh (docs/skins.md): one per weighted joint, named by the joint:\n"
-    "  its core (vertices weighted >= W on it, --core-weight, default 0.9) when that has at least 3 vertices,\n"
-    "  else its peak (where it is the strongest joint, within M of its largest weight, --peak-margin, default\n"
+    "  irregular (low-poly) meshes; uniform: the paper's weights, ~1% less one-shot distortion on regular "
+    "ones.\n"
+    "--rig skin: handles from a skinned glTF mesh (docs/skins.md): one per weighted joint, named by the "
+    "joint:\n"
+    "  its core (vertices weighted >= W on it, --core-weight, default 0.9) when that has at least 3 "
+    "vertices,\n"
+    "  else its peak (where it is the strongest joint, within M of its largest weight, --peak-margin, "
+    "default\n"
     "  0.1; negative: no peaks); the bake prints what drives each joint's vertices; one ROI\n"
-    "  \"skin\" over the mesh, or with --spec the spec's ROIs (whose \"handles\" may then be left out), each\n"
+    "  \"skin\" over the mesh, or with --spec the spec's ROIs (whose \"handles\" may then be left out), "
+    "each\n"
     "  given the joints' cores inside its region after its own handles.\n";
 
 // One Makefile-syntax dependency line, as compilers' -MD writes it: spaces, '#' and
@@ -66,18 +74,21 @@ std::string depfile_text(const std::string& target, const std::vector<std::strin
 }
 
 // The settings the bake's result depends on, spelled out; the asset keeps its FNV-1a 64.
-std::string settings_text(const lrc::offline::BakeOptions& o, const std::string& rig_mode, const lrc::offline::SkinRigOptions& rig,
-                          const lrc::offline::ImportOptions& import, const std::string& spec_path, const std::string& sel_path) {
+std::string settings_text(const lrc::offline::BakeOptions& o, const std::string& rig_mode,
+                          const lrc::offline::SkinRigOptions& rig, const lrc::offline::ImportOptions& import,
+                          const std::string& spec_path, const std::string& sel_path) {
   char core[96];
   std::snprintf(core, sizeof core, "%.17g peak-margin=%.17g peaks=%s", rig.core_weight, rig.peak_margin,
                 rig.peaks == lrc::offline::SkinRigOptions::Peaks::all ? "all" : "unreached");
   return std::string("lrc-bake ") + lrc::version_string() + " format " + std::to_string(lrc::kFormatVersion) +
          "; precision=" + (o.precision == lrc::offline::Precision::double_precision ? "double" : "float") +
          "; weights=" + (o.weights == lrc::offline::LaplacianWeights::cotangent ? "cotangent" : "uniform") +
-         "; ordering=" + (o.ordering == lrc::offline::Ordering::amd ? "amd" : "nd") + "; group-columns=" + (o.group_columns ? "1" : "0") +
+         "; ordering=" + (o.ordering == lrc::offline::Ordering::amd ? "amd" : "nd") +
+         "; group-columns=" + (o.group_columns ? "1" : "0") +
          "; rig=" + (rig_mode.empty() ? std::string("none") : rig_mode + " core-weight=" + core) +
-         "; rois=" + (sel_path.empty() ? (spec_path.empty() ? "rig" : "spec") : "sel") +
-         "; mesh=" + (!import.gltf_mesh_name.empty() ? "name:" + import.gltf_mesh_name : std::to_string(import.gltf_mesh));
+         "; rois=" + (sel_path.empty() ? (spec_path.empty() ? "rig" : "spec") : "sel") + "; mesh=" +
+         (!import.gltf_mesh_name.empty() ? "name:" + import.gltf_mesh_name
+                                         : std::to_string(import.gltf_mesh));
 }
 
 // lrc-bake --inspect ASSET.lrc: the asset's counts and its INPT records.
@@ -104,13 +115,15 @@ int inspect_asset(const std::string& path, bool json) {
                                    {"joints", std::to_string(lrc::asset_joint_count(asset))}};
   std::string out;
   if (json) {
-    out = "{\"asset\": " + lrc::tools::json_quoted(path) + ", \"format\": " + std::to_string(lrc::kFormatVersion);
+    out = "{\"asset\": " + lrc::tools::json_quoted(path) +
+          ", \"format\": " + std::to_string(lrc::kFormatVersion);
     for (const auto& c : counts) {
       std::string key = c[0];  // "render vertices" -> "render_vertices"
       for (char& ch : key) ch = ch == ' ' ? '_' : char(std::tolower(static_cast<unsigned char>(ch)));
       out += ", " + lrc::tools::json_quoted(key) + ": " + c[1];
     }
-    if (has_inputs) out += ", \"input_digest\": \"" + hex(digest) + "\", \"settings_digest\": \"" + hex(settings) + "\"";
+    if (has_inputs)
+      out += ", \"input_digest\": \"" + hex(digest) + "\", \"settings_digest\": \"" + hex(settings) + "\"";
     out += ", \"inputs\": [";
   } else {
     out = path + ": lrc asset (format " + std::to_string(lrc::kFormatVersion) + ")";
@@ -122,10 +135,12 @@ int inspect_asset(const std::string& path, bool json) {
     lrc::InputInfo in;
     lrc::asset_input_info(asset, k, &in);
     if (json)
-      out += std::string(k ? ", " : "") + "{\"role\": \"" + kRoles[in.role] + "\", \"name\": " + lrc::tools::json_quoted(in.name) +
-             ", \"size\": " + std::to_string(in.size) + ", \"digest\": \"" + hex(in.digest) + "\"}";
+      out += std::string(k ? ", " : "") + "{\"role\": \"" + kRoles[in.role] +
+             "\", \"name\": " + lrc::tools::json_quoted(in.name) + ", \"size\": " + std::to_string(in.size) +
+             ", \"digest\": \"" + hex(in.digest) + "\"}";
     else
-      out += std::string("  ") + kRoles[in.role] + " " + in.name + ": " + std::to_string(in.size) + " bytes, digest " + hex(in.digest) + "\n";
+      out += std::string("  ") + kRoles[in.role] + " " + in.name + ": " + std::to_string(in.size) +
+             " bytes, digest " + hex(in.digest) + "\n";
   }
   if (json) out += "]}\n";
   std::cout << out;
@@ -139,7 +154,8 @@ int usage_error(const std::string& message) {
 }
 
 // -o must not name an input: compared by device and inode, so "./m.obj" or a link to it match too.
-void refuse_output_over_inputs(const std::string& out_path, std::initializer_list<const std::string*> inputs) {
+void refuse_output_over_inputs(const std::string& out_path,
+                               std::initializer_list<const std::string*> inputs) {
   for (const std::string* in : inputs)
     if (!in->empty() && lrc::tools::same_file(*in, out_path))
       throw lrc::offline::Error("-o " + out_path + " is the input " + *in + ": refusing to overwrite it");
@@ -148,13 +164,15 @@ void refuse_output_over_inputs(const std::string& out_path, std::initializer_lis
 // The final proof that the runtime accepts the asset: the written temporary is loaded
 // with lrc::load_asset_file before it is renamed into place; a refusal keeps the old file.
 void write_verified_asset(const std::string& out_path, const std::vector<uint8_t>& bytes) {
-  const std::string problem = lrc::tools::write_file_atomically(out_path, bytes.data(), bytes.size(), [](const std::string& temp) {
-    lrc::Asset* asset = nullptr;
-    const lrc::Status status = lrc::load_asset_file(temp.c_str(), &asset);
-    lrc::destroy_asset(asset);
-    return status == lrc::Status::ok ? std::string()
-                                     : std::string("the runtime refuses the baked asset (") + lrc::status_message(status) + ")";
-  });
+  const std::string problem =
+      lrc::tools::write_file_atomically(out_path, bytes.data(), bytes.size(), [](const std::string& temp) {
+        lrc::Asset* asset = nullptr;
+        const lrc::Status status = lrc::load_asset_file(temp.c_str(), &asset);
+        lrc::destroy_asset(asset);
+        return status == lrc::Status::ok
+                   ? std::string()
+                   : std::string("the runtime refuses the baked asset (") + lrc::status_message(status) + ")";
+      });
   if (!problem.empty()) throw lrc::offline::Error(problem);
 }
 
@@ -168,7 +186,8 @@ int main(int argc, char** argv) {
   SkinRigOptions rig_options;
   bool inspect = false, json = false, quiet = false;
   BakeOptions options;
-  options.weights = LaplacianWeights::cotangent;  // the tool's default: the best measured (docs/benchmarks.md)
+  options.weights =
+      LaplacianWeights::cotangent;  // the tool's default: the best measured (docs/benchmarks.md)
   ImportOptions import_options;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -177,9 +196,12 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     try {
-      if (a == "--spec") spec_path = value("--spec");
-      else if (a == "--sel") sel_path = value("--sel");
-      else if (a == "-o" || a == "--output") out_path = value("-o");
+      if (a == "--spec")
+        spec_path = value("--spec");
+      else if (a == "--sel")
+        sel_path = value("--sel");
+      else if (a == "-o" || a == "--output")
+        out_path = value("-o");
       else if (a == "--rig") {
         rig_mode = value("--rig");
         if (rig_mode != "skin") return usage_error("--rig must be skin, not \"" + rig_mode + "\"");
@@ -194,37 +216,56 @@ int main(int argc, char** argv) {
         char* end = nullptr;
         rig_options.peak_margin = std::strtod(m.c_str(), &end);
         if (m.empty() || *end != '\0' || !(rig_options.peak_margin < 1))
-          return usage_error("--peak-margin must be a number below 1 (negative: no peaks), not \"" + m + "\"");
+          return usage_error("--peak-margin must be a number below 1 (negative: no peaks), not \"" + m +
+                             "\"");
       } else if (a == "--peaks") {
         const std::string p = value("--peaks");
-        if (p == "unreached") rig_options.peaks = SkinRigOptions::Peaks::unreached;
-        else if (p == "all") rig_options.peaks = SkinRigOptions::Peaks::all;
-        else return usage_error("--peaks must be unreached or all, not \"" + p + "\"");
-      } else if (a == "-MD") depfile_path = value("-MD");
-      else if (a == "--inspect") inspect = true;
-      else if (a == "--json") json = true;
-      else if (a == "--quiet") quiet = true;
-      else if (a == "--resource-root") import_options.resource_root = value("--resource-root");
-      else if (a == "--mesh") set_gltf_mesh(import_options, value("--mesh"));
+        if (p == "unreached")
+          rig_options.peaks = SkinRigOptions::Peaks::unreached;
+        else if (p == "all")
+          rig_options.peaks = SkinRigOptions::Peaks::all;
+        else
+          return usage_error("--peaks must be unreached or all, not \"" + p + "\"");
+      } else if (a == "-MD")
+        depfile_path = value("-MD");
+      else if (a == "--inspect")
+        inspect = true;
+      else if (a == "--json")
+        json = true;
+      else if (a == "--quiet")
+        quiet = true;
+      else if (a == "--resource-root")
+        import_options.resource_root = value("--resource-root");
+      else if (a == "--mesh")
+        set_gltf_mesh(import_options, value("--mesh"));
       else if (a == "--precision") {
         const std::string p = value("--precision");
-        if (p == "float") options.precision = Precision::single;
-        else if (p == "double") options.precision = Precision::double_precision;
-        else return usage_error("--precision must be float or double, not \"" + p + "\"");
+        if (p == "float")
+          options.precision = Precision::single;
+        else if (p == "double")
+          options.precision = Precision::double_precision;
+        else
+          return usage_error("--precision must be float or double, not \"" + p + "\"");
       } else if (a == "--weights") {
         const std::string w = value("--weights");
-        if (w == "uniform") options.weights = LaplacianWeights::uniform;
-        else if (w == "cotangent") options.weights = LaplacianWeights::cotangent;
-        else return usage_error("--weights must be uniform or cotangent, not \"" + w + "\"");
+        if (w == "uniform")
+          options.weights = LaplacianWeights::uniform;
+        else if (w == "cotangent")
+          options.weights = LaplacianWeights::cotangent;
+        else
+          return usage_error("--weights must be uniform or cotangent, not \"" + w + "\"");
       } else if (a == "-h" || a == "--help") {
         std::cout << kUsage;
         return 0;
       } else if (a == "--version") {
         std::cout << lrc::tools::version_line("lrc-bake");
         return 0;
-      } else if (!a.empty() && a[0] == '-') return usage_error("unknown option " + a);
-      else if (mesh_path.empty()) mesh_path = a;
-      else return usage_error("unexpected argument " + a);
+      } else if (!a.empty() && a[0] == '-')
+        return usage_error("unknown option " + a);
+      else if (mesh_path.empty())
+        mesh_path = a;
+      else
+        return usage_error("unexpected argument " + a);
     } catch (const std::invalid_argument& e) {
       return usage_error(e.what());
     }
@@ -235,20 +276,26 @@ int main(int argc, char** argv) {
     if (inspect && lrc::tools::lower_extension(mesh_path) == "lrc") return inspect_asset(mesh_path, json);
     const ImportedMesh imported = import_mesh_file(mesh_path, import_options);
     if (inspect) {
-      const Inspection in = inspect_mesh(imported, rig_options);  // with the importer's warnings, as the bake prints them
+      const Inspection in =
+          inspect_mesh(imported, rig_options);  // with the importer's warnings, as the bake prints them
       std::cout << (json ? inspection_json(in, mesh_path) : inspection_text(in, mesh_path));
       return in.bakeable() ? 0 : 1;
     }
     if (out_path.empty()) return usage_error("no output given (-o ASSET.lrc)");
     if (int(!spec_path.empty() || !rig_mode.empty()) + int(!sel_path.empty()) != 1)
-      return usage_error("give exactly one of --spec, --sel or --rig skin (--rig skin may take a --spec for its ROI layout)");
+      return usage_error(
+          "give exactly one of --spec, --sel or --rig skin (--rig skin may take a --spec for its ROI "
+          "layout)");
     // '-' is stdin, read whole here, before any work; it names no file -o could overwrite.
     std::string stdin_text;
-    if (spec_path == "-" || sel_path == "-") stdin_text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
+    if (spec_path == "-" || sel_path == "-")
+      stdin_text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
     const std::string no_file;
-    refuse_output_over_inputs(out_path, {&mesh_path, spec_path == "-" ? &no_file : &spec_path, sel_path == "-" ? &no_file : &sel_path});
+    refuse_output_over_inputs(out_path, {&mesh_path, spec_path == "-" ? &no_file : &spec_path,
+                                         sel_path == "-" ? &no_file : &sel_path});
     if (!depfile_path.empty())
-      refuse_output_over_inputs(depfile_path, {&mesh_path, spec_path == "-" ? &no_file : &spec_path, sel_path == "-" ? &no_file : &sel_path, &out_path});
+      refuse_output_over_inputs(depfile_path, {&mesh_path, spec_path == "-" ? &no_file : &spec_path,
+                                               sel_path == "-" ? &no_file : &sel_path, &out_path});
     const auto t0 = std::chrono::steady_clock::now();
     const MeshReport report = validate_mesh(imported.mesh);
     if (!report.ok()) {
@@ -258,14 +305,15 @@ int main(int argc, char** argv) {
     }
     for (const auto& w : imported.warnings) std::cerr << "lrc-bake: warning: " << w << "\n";
     for (const auto& w : report.warnings) std::cerr << "lrc-bake: warning: " << w << "\n";
-    if (!quiet && imported.mesh.positions.size() > 50000) std::cerr << "lrc-bake: " << mesh_path << ": building topology...\n";
+    if (!quiet && imported.mesh.positions.size() > 50000)
+      std::cerr << "lrc-bake: " << mesh_path << ": building topology...\n";
     if (!quiet)  // progress to stderr, only once the bake has taken more than 2 s
       options.progress = [t0](const BakeProgress& p) {
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (seconds < 2.0) return;
         if (p.roi_name)
-          std::fprintf(stderr, "lrc-bake: %3.0f%% ROI %zu/%zu \"%s\": %s... (%.1f s)\n", 100 * p.fraction, p.roi + 1, p.roi_count,
-                       p.roi_name->c_str(), p.stage, seconds);
+          std::fprintf(stderr, "lrc-bake: %3.0f%% ROI %zu/%zu \"%s\": %s... (%.1f s)\n", 100 * p.fraction,
+                       p.roi + 1, p.roi_count, p.roi_name->c_str(), p.stage, seconds);
         else
           std::fprintf(stderr, "lrc-bake: %3.0f%% %s... (%.1f s)\n", 100 * p.fraction, p.stage, seconds);
       };
@@ -281,21 +329,31 @@ int main(int argc, char** argv) {
       rois_text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     }
     std::vector<RoiSpec> rois;
-    if (!sel_path.empty()) rois = {parse_sel(rois_text, imported.mesh, rois_name)};
-    else if (rig_mode.empty()) rois = parse_roi_spec(rois_text, imported.mesh, topo, rois_name, &imported.rig);
+    if (!sel_path.empty())
+      rois = {parse_sel(rois_text, imported.mesh, rois_name)};
+    else if (rig_mode.empty())
+      rois = parse_roi_spec(rois_text, imported.mesh, topo, rois_name, &imported.rig);
     else {
-      if (imported.rig.empty()) throw Error(mesh_path + ": --rig skin: the mesh has no skin (a skinned glTF mesh is needed)");
+      if (imported.rig.empty())
+        throw Error(mesh_path + ": --rig skin: the mesh has no skin (a skinned glTF mesh is needed)");
       SkinRigReport rig_report;
-      if (spec_path.empty()) rois = {rig_from_skin(imported.mesh, topo, imported.rig, rig_options, &rig_report)};
+      if (spec_path.empty())
+        rois = {rig_from_skin(imported.mesh, topo, imported.rig, rig_options, &rig_report)};
       else {  // the spec lays out the ROIs; the joints' cores give their handles
-        std::vector<RoiSpec> layout = parse_roi_spec(rois_text, imported.mesh, topo, rois_name, &imported.rig, SpecHandles::optional);
-        rois = rig_rois_from_skin(imported.mesh, topo, imported.rig, std::move(layout), rig_options, &rig_report);
+        std::vector<RoiSpec> layout =
+            parse_roi_spec(rois_text, imported.mesh, topo, rois_name, &imported.rig, SpecHandles::optional);
+        rois = rig_rois_from_skin(imported.mesh, topo, imported.rig, std::move(layout), rig_options,
+                                  &rig_report);
       }
-      for (const auto& w : rig_report.warnings) std::cerr << "lrc-bake: warning: " << mesh_path << ": --rig skin: " << w << "\n";
+      for (const auto& w : rig_report.warnings)
+        std::cerr << "lrc-bake: warning: " << mesh_path << ": --rig skin: " << w << "\n";
       if (!quiet)
-        std::printf("rig from skin: %zu joints, %zu handles (core weight %g; %zu peaks, margin %g), %zu handle vertices, %zu free\n%s",
-                    rig_report.joints, rig_report.handles, rig_options.core_weight, rig_report.peak_handles, rig_options.peak_margin,
-                    rig_report.handle_vertices, rig_report.free_vertices, joint_rig_lines(rig_report).c_str());
+        std::printf(
+            "rig from skin: %zu joints, %zu handles (core weight %g; %zu peaks, margin %g), %zu handle "
+            "vertices, %zu free\n%s",
+            rig_report.joints, rig_report.handles, rig_options.core_weight, rig_report.peak_handles,
+            rig_options.peak_margin, rig_report.handle_vertices, rig_report.free_vertices,
+            joint_rig_lines(rig_report).c_str());
     }
     options.rig = &imported.rig;  // a skinned mesh keeps its skeleton in the asset
     // What the bake read, for the asset's INPT and the depfile: the importer's files,
@@ -303,12 +361,15 @@ int main(int argc, char** argv) {
     std::vector<InputFile> inputs = imported.inputs;
     if (!rois_path.empty()) {
       const auto role = sel_path.empty() ? lrc::format::InputRole::spec : lrc::format::InputRole::selection;
-      inputs.push_back({rois_name, uint32_t(role), rois_text.size(), lrc::format::fnv1a64(rois_text.data(), rois_text.size())});
+      inputs.push_back({rois_name, uint32_t(role), rois_text.size(),
+                        lrc::format::fnv1a64(rois_text.data(), rois_text.size())});
     }
-    const std::string settings = settings_text(options, rig_mode, rig_options, import_options, spec_path, sel_path);
+    const std::string settings =
+        settings_text(options, rig_mode, rig_options, import_options, spec_path, sel_path);
     options.inputs = &inputs;
     options.settings_digest = lrc::format::fnv1a64(settings.data(), settings.size());
-    const BakeResult result = bake_asset(imported.mesh, imported.render, imported.attributes, topo, rois, options);
+    const BakeResult result =
+        bake_asset(imported.mesh, imported.render, imported.attributes, topo, rois, options);
     for (const auto& w : result.warnings) std::cerr << "lrc-bake: warning: " << w << "\n";
     write_verified_asset(out_path, result.bytes);
     if (!depfile_path.empty()) {  // after the asset: a build system that sees the depfile sees the asset too
@@ -322,11 +383,14 @@ int main(int argc, char** argv) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!quiet) {
       for (const auto& r : result.rois)
-        std::printf("ROI %-16s %7zu vertices %7zu free %6zu fixed %6zu handle (%zu handles) %9zu factor nonzeros %10zu bytes (%.0f B/vertex)\n",
-                    r.name.c_str(), r.vertices, r.free, r.fixed, r.handle_vertices, r.handles, r.factor_nonzeros, r.bytes,
-                    double(r.bytes) / double(r.vertices));
-      std::printf("wrote %s: %zu bytes, %zu vertices, %zu faces, %zu ROIs, %s weights, baked in %.3f s\n", out_path.c_str(),
-                  result.bytes.size(), imported.mesh.positions.size(), imported.mesh.faces.size(), result.rois.size(),
+        std::printf(
+            "ROI %-16s %7zu vertices %7zu free %6zu fixed %6zu handle (%zu handles) %9zu factor nonzeros "
+            "%10zu bytes (%.0f B/vertex)\n",
+            r.name.c_str(), r.vertices, r.free, r.fixed, r.handle_vertices, r.handles, r.factor_nonzeros,
+            r.bytes, double(r.bytes) / double(r.vertices));
+      std::printf("wrote %s: %zu bytes, %zu vertices, %zu faces, %zu ROIs, %s weights, baked in %.3f s\n",
+                  out_path.c_str(), result.bytes.size(), imported.mesh.positions.size(),
+                  imported.mesh.faces.size(), result.rois.size(),
                   options.weights == LaplacianWeights::cotangent ? "cotangent" : "uniform", seconds);
     }
     return 0;

@@ -61,7 +61,7 @@ struct Tube {
   uint32_t first = 0, end = 0;  // vertex range in the mesh
   std::vector<double> arc;      // arc length of each vertex (index - first)
   double length = 0;
-  std::vector<Vec3> line;       // centreline samples
+  std::vector<Vec3> line;  // centreline samples
   std::vector<double> line_arc;
   Vec3 at(double s) const {
     for (size_t i = 1; i < line.size(); ++i)
@@ -76,10 +76,10 @@ struct Tube {
 };
 
 struct TubeParams {
-  std::vector<Vec3> line;                    // centreline, dense
-  std::function<double(double u)> radius;    // u = arc / length in [0, 1], before capping
+  std::vector<Vec3> line;                  // centreline, dense
+  std::function<double(double u)> radius;  // u = arc / length in [0, 1], before capping
   int ring_size = 16;
-  int ribs = 0;            // radial ribs (cactus)
+  int ribs = 0;  // radial ribs (cactus)
   double rib_amplitude = 0;
 };
 
@@ -97,8 +97,8 @@ std::vector<Vec3> bezier(const std::vector<Vec3>& points, int samples_per_segmen
   for (size_t k = 0; k + 3 < points.size(); k += 3) {
     for (int i = (k == 0 ? 0 : 1); i <= samples_per_segment; ++i) {
       double t = double(i) / samples_per_segment, s = 1 - t;
-      out.push_back(points[k] * (s * s * s) + points[k + 1] * (3 * s * s * t) + points[k + 2] * (3 * s * t * t) +
-                    points[k + 3] * (t * t * t));
+      out.push_back(points[k] * (s * s * s) + points[k + 1] * (3 * s * s * t) +
+                    points[k + 2] * (3 * s * t * t) + points[k + 3] * (t * t * t));
     }
   }
   return out;
@@ -110,7 +110,8 @@ Tube add_tube(Mesh& mesh, const TubeParams& p) {
   Tube tube;
   tube.line = p.line;
   tube.line_arc.push_back(0);
-  for (size_t i = 1; i < p.line.size(); ++i) tube.line_arc.push_back(tube.line_arc.back() + length(p.line[i] - p.line[i - 1]));
+  for (size_t i = 1; i < p.line.size(); ++i)
+    tube.line_arc.push_back(tube.line_arc.back() + length(p.line[i] - p.line[i - 1]));
   double L = tube.length = tube.line_arc.back();
   auto base = [&](double s) { return p.radius(s / L); };
   double c0 = base(0), c1 = base(L);
@@ -133,7 +134,8 @@ Tube add_tube(Mesh& mesh, const TubeParams& p) {
     body = {0.5 * (c0 + body_end)};
   }
   rings.insert(rings.end(), body.begin(), body.end());
-  for (int i = cap_rings - 1; i >= 1; --i) rings.push_back(L - c1 * (1 - std::cos(0.5 * kPi * i / cap_rings)));
+  for (int i = cap_rings - 1; i >= 1; --i)
+    rings.push_back(L - c1 * (1 - std::cos(0.5 * kPi * i / cap_rings)));
 
   auto radius_at = [&](double a) {
     double r = base(a);
@@ -173,7 +175,8 @@ Tube add_tube(Mesh& mesh, const TubeParams& p) {
   tube.arc.push_back(L);
   tube.end = uint32_t(mesh.positions.size());
 
-  // Quad (a, b, c, d) between ring i (a, b) and ring i+1 (d, c): (b - a) x (c - b) = ring dir x tangent = outward.
+  // Quad (a, b, c, d) between ring i (a, b) and ring i+1 (d, c): (b - a) x (c - b) = ring dir x tangent =
+  // outward.
   uint32_t ring_count = uint32_t(rings.size());
   auto v = [&](uint32_t ring, int j) { return first_ring + ring * m + uint32_t((j % m + m) % m); };
   for (int j = 0; j < m; ++j) mesh.faces.push_back({start_pole, v(0, j + 1), v(0, j)});
@@ -183,7 +186,8 @@ Tube add_tube(Mesh& mesh, const TubeParams& p) {
       mesh.faces.push_back({a, b, c});
       mesh.faces.push_back({a, c, d});
     }
-  for (int j = 0; j < m; ++j) mesh.faces.push_back({v(ring_count - 1, j), v(ring_count - 1, j + 1), end_pole});
+  for (int j = 0; j < m; ++j)
+    mesh.faces.push_back({v(ring_count - 1, j), v(ring_count - 1, j + 1), end_pole});
   return tube;
 }
 
@@ -209,7 +213,8 @@ struct Roi {
 };
 
 // A limb ROI: the tube part beyond `root_arc` (outside the body), handle = the last `tip` length.
-Roi limb_roi(const std::string& name, const Tube& tube, double root_arc, double tip, const std::string& handle_name) {
+Roi limb_roi(const std::string& name, const Tube& tube, double root_arc, double tip,
+             const std::string& handle_name) {
   Roi roi;
   roi.name = name;
   Handle h;
@@ -226,8 +231,8 @@ Roi limb_roi(const std::string& name, const Tube& tube, double root_arc, double 
 
 // The part of a vertical tube above `region_y` (pivot on the axis there); the handle
 // is everything above `handle_y`.
-Roi cap_roi(const std::string& name, const std::string& handle_name, const Mesh& mesh, const Tube& tube, double region_y,
-            double handle_y) {
+Roi cap_roi(const std::string& name, const std::string& handle_name, const Mesh& mesh, const Tube& tube,
+            double region_y, double handle_y) {
   Roi roi;
   roi.name = name;
   Handle h;
@@ -243,8 +248,8 @@ Roi cap_roi(const std::string& name, const std::string& handle_name, const Mesh&
 }
 
 // First arc length where the tube's surface clears the body (signed distance > margin).
-double clear_arc(const Tube& tube, const std::function<double(double)>& radius_u, const std::function<double(Vec3)>& body_sdf,
-                 double margin) {
+double clear_arc(const Tube& tube, const std::function<double(double)>& radius_u,
+                 const std::function<double(Vec3)>& body_sdf, double margin) {
   for (double s = 0; s < tube.length; s += 0.002)
     if (body_sdf(tube.at(s)) > radius_u(s / tube.length) + margin) return s;
   return tube.length * 0.3;
@@ -293,8 +298,9 @@ Character make_creature() {
     double phi = 2 * kPi * (k + 0.5) / tentacles;
     Vec3 d{std::cos(phi), 0, std::sin(phi)};
     TubeParams t;
-    t.line = bezier({d * 0.15 + Vec3{0, 0.6, 0}, d * 0.55 + Vec3{0, 0.25, 0}, d * 0.9 + Vec3{0, 0.02, 0}, d * 1.25 + Vec3{0, 0.12, 0},
-                     d * 1.55 + Vec3{0, 0.2, 0}, d * 1.6 + Vec3{0, 0.45, 0}, d * 1.4 + Vec3{0, 0.5, 0}});
+    t.line = bezier({d * 0.15 + Vec3{0, 0.6, 0}, d * 0.55 + Vec3{0, 0.25, 0}, d * 0.9 + Vec3{0, 0.02, 0},
+                     d * 1.25 + Vec3{0, 0.12, 0}, d * 1.55 + Vec3{0, 0.2, 0}, d * 1.6 + Vec3{0, 0.45, 0},
+                     d * 1.4 + Vec3{0, 0.5, 0}});
     t.radius = [](double u) { return 0.13 - 0.085 * u; };
     t.ring_size = 16;
     Tube tube = add_tube(c.mesh, t);
@@ -369,8 +375,13 @@ Character make_figure() {
   for (int side = -1; side <= 1; side += 2) {
     double x = side;
     TubeParams arm;
-    arm.line = bezier({{0.08 * x, 1.5, 0}, {0.35 * x, 1.52, 0}, {0.5 * x, 1.35, 0.02}, {0.6 * x, 1.12, 0.06},
-                       {0.66 * x, 1.0, 0.08}, {0.7 * x, 0.9, 0.08}, {0.72 * x, 0.82, 0.08}});
+    arm.line = bezier({{0.08 * x, 1.5, 0},
+                       {0.35 * x, 1.52, 0},
+                       {0.5 * x, 1.35, 0.02},
+                       {0.6 * x, 1.12, 0.06},
+                       {0.66 * x, 1.0, 0.08},
+                       {0.7 * x, 0.9, 0.08},
+                       {0.72 * x, 0.82, 0.08}});
     arm.radius = [](double u) { return 0.07 - 0.02 * u; };
     arm.ring_size = 16;
     Tube tube = add_tube(c.mesh, arm);
@@ -380,7 +391,8 @@ Character make_figure() {
   for (int side = -1; side <= 1; side += 2) {
     double x = side;
     TubeParams leg;
-    leg.line = bezier({{0.1 * x, 0.95, 0}, {0.11 * x, 0.6, 0}, {0.12 * x, 0.35, 0.02}, {0.12 * x, 0.05, 0.0}});
+    leg.line =
+        bezier({{0.1 * x, 0.95, 0}, {0.11 * x, 0.6, 0}, {0.12 * x, 0.35, 0.02}, {0.12 * x, 0.05, 0.0}});
     leg.radius = [](double u) { return 0.09 - 0.025 * u; };
     leg.ring_size = 16;
     Tube tube = add_tube(c.mesh, leg);
@@ -394,7 +406,7 @@ Character make_figure() {
 // the floor, and the same vertices bent into a half circle in the xy plane and
 // twisted about the bar axis, both analytic (identical connectivity by construction).
 constexpr double kBarLength = 3.0, kBarRadius = 0.2;
-constexpr double kBarBend = kPi;   // total bend angle along the bar
+constexpr double kBarBend = kPi;       // total bend angle along the bar
 constexpr double kBarTwist = 2 * kPi;  // total twist angle along the bar (ends turn by +-180 degrees)
 
 Character make_bar_straight() {
@@ -419,7 +431,8 @@ Character make_bar_bent(const Character& straight_bar) {
   const double R = kBarLength / kBarBend;
   for (Vec3& p : c.mesh.positions) {
     double s = p.y(), tau = kBarTwist * s / kBarLength;
-    double x = p.x() * std::cos(tau) - p.z() * std::sin(tau), z = p.x() * std::sin(tau) + p.z() * std::cos(tau);
+    double x = p.x() * std::cos(tau) - p.z() * std::sin(tau),
+           z = p.x() * std::sin(tau) + p.z() * std::cos(tau);
     double a = s / R;
     p = {R - (R - x) * std::cos(a), (R - x) * std::sin(a), z};
   }
@@ -438,9 +451,11 @@ void stand_on_floor(Character& c) {
 std::string mesh_problem(const Character& c) {
   const lrc::offline::MeshReport report = lrc::offline::validate_mesh(c.mesh);
   if (!report.ok()) return report.problems.front();
-  if (report.boundary_edges) return std::to_string(report.boundary_edges) + " boundary edges (the sample must be closed)";
+  if (report.boundary_edges)
+    return std::to_string(report.boundary_edges) + " boundary edges (the sample must be closed)";
   double volume = 0;
-  for (const Face& f : c.mesh.faces) volume += dot(c.mesh.positions[f[0]], cross(c.mesh.positions[f[1]], c.mesh.positions[f[2]])) / 6.0;
+  for (const Face& f : c.mesh.faces)
+    volume += dot(c.mesh.positions[f[0]], cross(c.mesh.positions[f[1]], c.mesh.positions[f[2]])) / 6.0;
   if (volume <= 0) return "negative volume (inward orientation)";
   return "";
 }
@@ -450,8 +465,10 @@ std::string mesh_problem(const Character& c) {
 std::string spec_problem(const Character& c, const std::string& spec) {
   try {
     const lrc::offline::Topology topology = lrc::offline::build_topology(c.mesh);
-    for (const lrc::offline::RoiSpec& roi : lrc::offline::parse_roi_spec(spec, c.mesh, topology, c.name + ".json"))
-      if (lrc::offline::classify_roi(roi, c.mesh, topology).fixed_count == 0) return "ROI " + roi.name + " has no fixed boundary";
+    for (const lrc::offline::RoiSpec& roi :
+         lrc::offline::parse_roi_spec(spec, c.mesh, topology, c.name + ".json"))
+      if (lrc::offline::classify_roi(roi, c.mesh, topology).fixed_count == 0)
+        return "ROI " + roi.name + " has no fixed boundary";
   } catch (const lrc::offline::Error& e) {
     return e.what();
   }
@@ -483,18 +500,18 @@ std::string spec_json(const Character& c) {
   char pivot[128];
   for (size_t r = 0; r < c.rois.size(); ++r) {
     const Roi& roi = c.rois[r];
-    s += "    {\"name\": \"" + roi.name + "\",\n     \"region\": " + indices_json(roi.region) + ",\n     \"handles\": [";
+    s += "    {\"name\": \"" + roi.name + "\",\n     \"region\": " + indices_json(roi.region) +
+         ",\n     \"handles\": [";
     for (size_t h = 0; h < roi.handles.size(); ++h) {
       const Handle& hd = roi.handles[h];
       std::snprintf(pivot, sizeof pivot, "[%.6f, %.6f, %.6f]", hd.pivot.x(), hd.pivot.y(), hd.pivot.z());
-      s += std::string(h ? ", " : "") + "{\"name\": \"" + hd.name + "\", \"select\": " + indices_json(hd.vertices) +
-           ", \"pivot\": " + pivot + "}";
+      s += std::string(h ? ", " : "") + "{\"name\": \"" + hd.name +
+           "\", \"select\": " + indices_json(hd.vertices) + ", \"pivot\": " + pivot + "}";
     }
     s += std::string("]}") + (r + 1 < c.rois.size() ? "," : "") + "\n";
   }
   return s + "  ]\n}\n";
 }
-
 
 // Writes `text` to `path` atomically; false (with a message) on failure.
 bool write_text(const std::string& path, const std::string& text) {
@@ -512,8 +529,10 @@ bool refuse(const Character& c, const std::string& problem) {
 
 int main(int argc, char** argv) {
   const char* const usage = "usage: lrc-make-samples OUTDIR | --help | --version\n";
-  if (argc == 2 && (!std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "--help"))) return std::fputs(usage, stdout), 0;
-  if (argc == 2 && !std::strcmp(argv[1], "--version")) return std::fputs(lrc::tools::version_line("lrc-make-samples").c_str(), stdout), 0;
+  if (argc == 2 && (!std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "--help")))
+    return std::fputs(usage, stdout), 0;
+  if (argc == 2 && !std::strcmp(argv[1], "--version"))
+    return std::fputs(lrc::tools::version_line("lrc-make-samples").c_str(), stdout), 0;
   if (argc != 2 || argv[1][0] == '-') {
     std::fprintf(stderr, "%s", usage);
     return 2;
@@ -529,8 +548,8 @@ int main(int argc, char** argv) {
     if (!write_text(base + ".obj", obj_text(c)) || !write_text(base + ".json", spec)) return 1;
     size_t handles = 0;
     for (const Roi& r : c.rois) handles += r.handles.size();
-    std::printf("%s: %zu vertices, %zu triangles, %zu ROIs, %zu handles\n", c.name.c_str(), c.mesh.positions.size(),
-                c.mesh.faces.size(), c.rois.size(), handles);
+    std::printf("%s: %zu vertices, %zu triangles, %zu ROIs, %zu handles\n", c.name.c_str(),
+                c.mesh.positions.size(), c.mesh.faces.size(), c.rois.size(), handles);
   }
   // The morph pair: OBJ only (no ROI spec), same vertex order and faces.
   Character bar_straight = make_bar_straight();
@@ -541,7 +560,8 @@ int main(int argc, char** argv) {
     const std::string problem = mesh_problem(*c);
     if (!problem.empty()) return refuse(*c, problem), 1;
     if (!write_text(dir + "/" + c->name + ".obj", obj_text(*c))) return 1;
-    std::printf("%s: %zu vertices, %zu triangles (morph pose)\n", c->name.c_str(), c->mesh.positions.size(), c->mesh.faces.size());
+    std::printf("%s: %zu vertices, %zu triangles (morph pose)\n", c->name.c_str(), c->mesh.positions.size(),
+                c->mesh.faces.size());
   }
   // The skinned sample, baked with its rig (the runtime's skeleton API drives it).
   try {
@@ -556,10 +576,12 @@ int main(int argc, char** argv) {
     const lrc::offline::BakeResult baked =
         lrc::offline::bake_asset(arm.mesh, {}, lrc::offline::build_topology(arm.mesh), arm.rois, options);
     if (!write_text(dir + "/arm.obj", obj_text(arm_character))) return 1;
-    const std::string written = lrc::tools::write_file_atomically(dir + "/arm.lrc", baked.bytes.data(), baked.bytes.size());
+    const std::string written =
+        lrc::tools::write_file_atomically(dir + "/arm.lrc", baked.bytes.data(), baked.bytes.size());
     if (!written.empty()) return refuse(arm_character, written), 1;
-    std::printf("arm: %zu vertices, %zu triangles, %zu joints, %zu handles (skinned, arm.lrc)\n", arm.mesh.positions.size(),
-                arm.mesh.faces.size(), arm.rig.skeleton.joints.size(), arm.rois[0].handles.size());
+    std::printf("arm: %zu vertices, %zu triangles, %zu joints, %zu handles (skinned, arm.lrc)\n",
+                arm.mesh.positions.size(), arm.mesh.faces.size(), arm.rig.skeleton.joints.size(),
+                arm.rois[0].handles.size());
   } catch (const lrc::offline::Error& e) {
     std::fprintf(stderr, "lrc-make-samples: arm: %s\n", e.what());
     return 1;

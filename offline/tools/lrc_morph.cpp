@@ -76,7 +76,8 @@ struct Args {
 double parse_double(const std::string& flag, const std::string& s) {
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0' || !std::isfinite(v)) usage_error(flag + " expects a finite number, got '" + s + "'");
+  if (s.empty() || *end != '\0' || !std::isfinite(v))
+    usage_error(flag + " expects a finite number, got '" + s + "'");
   return v;
 }
 
@@ -130,7 +131,8 @@ Args parse(int argc, char** argv) {
       positional.push_back(s);
     }
   }
-  if (positional.size() != 2) usage_error("expected two input meshes A and B, got " + std::to_string(positional.size()));
+  if (positional.size() != 2)
+    usage_error("expected two input meshes A and B, got " + std::to_string(positional.size()));
   if (args.has_t == (args.steps > 0)) usage_error("give exactly one of --t T and --steps N");
   if (args.out.empty()) usage_error("missing -o OUT");
   // The output format comes from OUT's extension (case-insensitive), decided before any work.
@@ -154,7 +156,8 @@ std::string output_path(const std::string& pattern, int k) {
   }
   const size_t slash = pattern.find_last_of("/\\");
   const size_t dot = pattern.find_last_of('.');
-  const size_t insert = dot != std::string::npos && (slash == std::string::npos || dot > slash) ? dot : pattern.size();
+  const size_t insert =
+      dot != std::string::npos && (slash == std::string::npos || dot > slash) ? dot : pattern.size();
   return pattern.substr(0, insert) + "_" + number + pattern.substr(insert);
 }
 
@@ -170,16 +173,19 @@ Mesh import(const std::string& path, std::vector<uint32_t>* render_to_vertex = n
 // and normals, everything else carried through (offline/gltf_copy.hpp); per render
 // vertex of A, from the welded in-between. Authored normals are turned by the
 // rotation from A's area-weighted normal to the in-between's.
-void write_gltf_copy(const std::string& source, const std::string& out, const std::vector<uint32_t>& render_to_vertex,
-                     const Mesh& a, const std::vector<Eigen::Vector3d>& x) {
-  const std::vector<Eigen::Vector3d> rest_n = area_weighted_normals(a.positions, a.faces), posed_n = area_weighted_normals(x, a.faces);
+void write_gltf_copy(const std::string& source, const std::string& out,
+                     const std::vector<uint32_t>& render_to_vertex, const Mesh& a,
+                     const std::vector<Eigen::Vector3d>& x) {
+  const std::vector<Eigen::Vector3d> rest_n = area_weighted_normals(a.positions, a.faces),
+                                     posed_n = area_weighted_normals(x, a.faces);
   const size_t n = render_to_vertex.size();
   std::vector<float> rest(3 * n), positions(3 * n), normals(3 * n), rest_normals(3 * n);
   for (size_t r = 0; r < n; ++r)
     for (int c = 0; c < 3; ++c) {
       const uint32_t v = render_to_vertex[r];
       rest[3 * r + size_t(c)] = float(a.positions[v][c]), positions[3 * r + size_t(c)] = float(x[v][c]);
-      rest_normals[3 * r + size_t(c)] = float(rest_n[v][c]), normals[3 * r + size_t(c)] = float(posed_n[v][c]);
+      rest_normals[3 * r + size_t(c)] = float(rest_n[v][c]),
+                           normals[3 * r + size_t(c)] = float(posed_n[v][c]);
     }
   PosedRender posed;
   posed.vertex_count = n;
@@ -198,8 +204,8 @@ void check(const std::string& path, const Mesh& mesh, const std::string& hint = 
   const MeshReport report = validate_mesh(mesh);
   for (const auto& w : report.warnings) std::cerr << "lrc-morph: " << path << ": warning: " << w << "\n";
   if (!report.ok()) {
-    std::string message = path + " cannot be interpolated (" + std::to_string(report.problems.size()) + " problem" +
-                          (report.problems.size() == 1 ? "" : "s") + "):";
+    std::string message = path + " cannot be interpolated (" + std::to_string(report.problems.size()) +
+                          " problem" + (report.problems.size() == 1 ? "" : "s") + "):";
     for (const auto& p : report.problems) message += "\n  " + p;
     throw Error(message + hint);
   }
@@ -214,12 +220,13 @@ void repair(const Args& args, Mesh& a, Mesh& b) {
   } catch (const Error& e) {
     throw Error(args.a + ": " + e.what());
   }
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   for (const auto& line : plan.actions) std::cerr << "lrc-morph: repair: " << line << "\n";
   for (const auto& line : plan.notes) std::cerr << "lrc-morph: repair: note: " << line << "\n";
   std::fprintf(stderr, "lrc-morph: repair: %s%zu -> %zu vertices, %zu -> %zu faces (planned in %.1f ms)\n",
-               plan.changed() ? "" : "nothing to repair; ", a.positions.size(), plan.source_vertex.size(), a.faces.size(),
-               plan.faces.size(), ms);
+               plan.changed() ? "" : "nothing to repair; ", a.positions.size(), plan.source_vertex.size(),
+               a.faces.size(), plan.faces.size(), ms);
   try {
     b = apply_repair(plan, b);
   } catch (const Error& e) {
@@ -234,7 +241,8 @@ void refuse_output_over_inputs(const Args& args, int count, bool glb) {
   for (int k = 0; k < (glb ? 1 : count); ++k) {
     const std::string path = args.steps > 0 && !glb ? output_path(args.out, k) : args.out;
     for (const std::string* in : {&args.a, &args.b})
-      if (lrc::tools::same_file(*in, path)) throw Error("-o " + path + " is the input " + *in + ": refusing to overwrite it");
+      if (lrc::tools::same_file(*in, path))
+        throw Error("-o " + path + " is the input " + *in + ": refusing to overwrite it");
   }
 }
 
@@ -243,21 +251,25 @@ void refuse_output_over_inputs(const Args& args, int count, bool glb) {
 void refuse_oversized_glb(const Args& args, const Mesh& a, int count) {
   const uint64_t bytes = gltf_morph_size_lower_bound(a.positions.size(), a.faces.size(), uint64_t(count));
   if (bytes > 0xFFFFFFFFull)
-    throw Error(args.out + ": " + std::to_string(count) + " in-betweens of " + std::to_string(a.positions.size()) +
-                " vertices would make a GLB of at least " + std::to_string(bytes) +
+    throw Error(args.out + ": " + std::to_string(count) + " in-betweens of " +
+                std::to_string(a.positions.size()) + " vertices would make a GLB of at least " +
+                std::to_string(bytes) +
                 " bytes, over the format's 4 GiB limit; use fewer --steps or OBJ output");
 }
 
 // One in-between as PLY: float positions, area-weighted unit normals (lrc-bake's rule), faces.
-void write_ply(const std::string& path, const std::vector<Eigen::Vector3d>& x, const std::vector<Face>& faces) {
+void write_ply(const std::string& path, const std::vector<Eigen::Vector3d>& x,
+               const std::vector<Face>& faces) {
   const std::vector<Eigen::Vector3d> n = area_weighted_normals(x, faces);
   std::vector<float> positions(3 * x.size()), normals(3 * x.size());
   for (size_t v = 0; v < x.size(); ++v)
-    for (int c = 0; c < 3; ++c) positions[3 * v + size_t(c)] = float(x[v][c]), normals[3 * v + size_t(c)] = float(n[v][c]);
+    for (int c = 0; c < 3; ++c)
+      positions[3 * v + size_t(c)] = float(x[v][c]), normals[3 * v + size_t(c)] = float(n[v][c]);
   std::vector<uint32_t> indices;
   indices.reserve(3 * faces.size());
   for (const Face& f : faces) indices.insert(indices.end(), f.begin(), f.end());
-  const std::string problem = lrc::tools::write_ply_file(path, positions.data(), normals.data(), x.size(), indices.data(), faces.size());
+  const std::string problem = lrc::tools::write_ply_file(path, positions.data(), normals.data(), x.size(),
+                                                         indices.data(), faces.size());
   if (!problem.empty()) throw Error(problem);
 }
 
@@ -270,7 +282,8 @@ int main(int argc, char** argv) {
   try {
     using clock = std::chrono::steady_clock;
     const int count = args.steps > 0 ? args.steps : 1;
-    const std::string format = lrc::tools::lower_extension(args.out);  // obj, ply, glb or gltf (checked in parse())
+    const std::string format =
+        lrc::tools::lower_extension(args.out);             // obj, ply, glb or gltf (checked in parse())
     const bool glb = format == "glb" || format == "gltf";  // one glTF file for all in-betweens
     refuse_output_over_inputs(args, count, glb);
     // A glTF A, one in-between, no repair: the output is a copy of A (write_gltf_copy).
@@ -279,7 +292,8 @@ int main(int argc, char** argv) {
     std::vector<uint32_t> a_render;
     Mesh a = import(args.a, &a_render);
     const std::string hint =
-        "\n(--repair fixes duplicated faces, inconsistent orientation and non-manifold edges and vertices, the same way in both poses)";
+        "\n(--repair fixes duplicated faces, inconsistent orientation and non-manifold edges and vertices, "
+        "the same way in both poses)";
     if (!args.repair) check(args.a, a, hint);
     Mesh b = import(args.b);
     if (args.repair) {
@@ -294,9 +308,10 @@ int main(int argc, char** argv) {
     const auto prepare_start = clock::now();
     Morph morph(a, b, options);
     const double prepare_ms = std::chrono::duration<double, std::milli>(clock::now() - prepare_start).count();
-    std::printf("prepared %zu vertices, %zu faces in %.1f ms (anchor vertex %u)\n", a.positions.size(), a.faces.size(),
-                prepare_ms, morph.anchors().empty() ? 0u : morph.anchors()[0]);
-    if (args.has_t && (args.t < 0 || args.t > 1)) std::fprintf(stderr, "lrc-morph: note: t = %g extrapolates beyond A and B\n", args.t);
+    std::printf("prepared %zu vertices, %zu faces in %.1f ms (anchor vertex %u)\n", a.positions.size(),
+                a.faces.size(), prepare_ms, morph.anchors().empty() ? 0u : morph.anchors()[0]);
+    if (args.has_t && (args.t < 0 || args.t > 1))
+      std::fprintf(stderr, "lrc-morph: note: t = %g extrapolates beyond A and B\n", args.t);
 
     std::vector<std::vector<Eigen::Vector3d>> poses;  // .glb: every in-between, written at the end
     GltfMorphOptions gltf;
@@ -310,8 +325,9 @@ int main(int argc, char** argv) {
       total_ms += ms;
       if (copy_of_a) {
         write_gltf_copy(args.a, args.out, a_render, a, x);
-        std::printf("in-between (t=%.3f): %.1f ms -> %s (a copy of %s with the in-between's positions and normals)\n", t, ms,
-                    args.out.c_str(), args.a.c_str());
+        std::printf(
+            "in-between (t=%.3f): %.1f ms -> %s (a copy of %s with the in-between's positions and normals)\n",
+            t, ms, args.out.c_str(), args.a.c_str());
         return 0;
       }
       if (glb) {
@@ -337,8 +353,8 @@ int main(int argc, char** argv) {
       if (count == 1)
         std::printf("wrote %s: one in-between (a plain mesh)\n", args.out.c_str());
       else
-        std::printf("wrote %s: %d in-betweens (%d morph target%s, animation \"morph\" of %.3g s)\n", args.out.c_str(), count,
-                    count - 1, count == 2 ? "" : "s", args.seconds);
+        std::printf("wrote %s: %d in-betweens (%d morph target%s, animation \"morph\" of %.3g s)\n",
+                    args.out.c_str(), count, count - 1, count == 2 ? "" : "s", args.seconds);
     }
     if (count > 1) std::printf("mean %.1f ms per in-between\n", total_ms / count);
     return 0;

@@ -32,7 +32,8 @@ bool name_ok(const char (&name)[format::kNameCapacity]) {
 // keys (the values; cubic tangents may be anything within 1e7) in the rest scales'
 // range (kMinJointScale, kMaxJointScale], so a key of 0 is refused here, not at
 // every sample.
-bool channel_ok(const Asset& a, const ChannelRecord& c, const ClipRecord& clip, uint64_t& keys, uint64_t& values) {
+bool channel_ok(const Asset& a, const ChannelRecord& c, const ClipRecord& clip, uint64_t& keys,
+                uint64_t& values) {
   const format::AnimationHeader& h = *a.animation;
   if (c.joint >= a.joint_count || c.path > 2 || c.interpolation > 2 || c.key_count == 0) return false;
   if (c.key_begin != keys || c.value_begin != values) return false;
@@ -44,7 +45,9 @@ bool channel_ok(const Asset& a, const ChannelRecord& c, const ClipRecord& clip, 
   const double* v = a.key_values + c.value_begin;
   for (uint64_t k = 0; k < n_values; ++k)
     if (!(std::fabs(v[k]) <= 1e7)) return false;
-  const uint32_t stride = values_per_key(c), at = c.interpolation == uint32_t(format::Interpolation::cubic_spline) ? components(c.path) : 0;
+  const uint32_t stride = values_per_key(c),
+                 at = c.interpolation == uint32_t(format::Interpolation::cubic_spline) ? components(c.path)
+                                                                                       : 0;
   if (c.path == uint32_t(format::ChannelPath::rotation)) {
     for (uint32_t k = 0; k < c.key_count; ++k) {
       const double* q = v + size_t(k) * stride + at;
@@ -96,12 +99,13 @@ void sample_channel(const Asset& a, const ChannelRecord& c, double t, JointLocal
   if (u == 0 || c.interpolation == uint32_t(format::Interpolation::step)) {
     for (uint32_t i = 0; i < m; ++i) r[i] = p0[i];
   } else if (cubic) {
-    const double* b0 = p0 + m;                        // out-tangent of key k
-    const double* a1 = v + size_t(k + 1) * stride;    // in-tangent of key k + 1
+    const double* b0 = p0 + m;                      // out-tangent of key k
+    const double* a1 = v + size_t(k + 1) * stride;  // in-tangent of key k + 1
     const double* p1 = a1 + m;
     const double u2 = u * u, u3 = u2 * u;
     for (uint32_t i = 0; i < m; ++i)
-      r[i] = (2 * u3 - 3 * u2 + 1) * p0[i] + dt * (u3 - 2 * u2 + u) * b0[i] + (-2 * u3 + 3 * u2) * p1[i] + dt * (u3 - u2) * a1[i];
+      r[i] = (2 * u3 - 3 * u2 + 1) * p0[i] + dt * (u3 - 2 * u2 + u) * b0[i] + (-2 * u3 + 3 * u2) * p1[i] +
+             dt * (u3 - u2) * a1[i];
   } else {
     const double* p1 = v + size_t(k + 1) * stride;
     if (m == 4) {  // slerp along the shorter arc, keeping p0's sign
@@ -135,11 +139,14 @@ void sample_channel(const Asset& a, const ChannelRecord& c, double t, JointLocal
 
 Status check_animations(Asset& a, const uint8_t* anim, uint64_t size) {
   if (!anim) return Status::ok;
-  if (!a.joint_count || size < sizeof(format::AnimationHeader)) return Status::bad_skeleton;  // clips animate joints
+  if (!a.joint_count || size < sizeof(format::AnimationHeader))
+    return Status::bad_skeleton;  // clips animate joints
   const auto& h = *reinterpret_cast<const format::AnimationHeader*>(anim);
-  if (h.clip_count == 0 || h.clip_count > kMaxClips || h.channel_count < h.clip_count || h.key_count < h.channel_count)
+  if (h.clip_count == 0 || h.clip_count > kMaxClips || h.channel_count < h.clip_count ||
+      h.key_count < h.channel_count)
     return Status::bad_skeleton;
-  const uint64_t expect = sizeof h + uint64_t(h.clip_count) * sizeof(ClipRecord) + uint64_t(h.channel_count) * sizeof(ChannelRecord) +
+  const uint64_t expect = sizeof h + uint64_t(h.clip_count) * sizeof(ClipRecord) +
+                          uint64_t(h.channel_count) * sizeof(ChannelRecord) +
                           8 * (uint64_t(h.key_count) + h.value_count);
   if (size != expect) return Status::bad_skeleton;
   a.animation = &h;
@@ -154,12 +161,14 @@ Status check_animations(Asset& a, const uint8_t* anim, uint64_t size) {
     ok = name_ok(clip.name) && clip.channel_begin == channels && clip.channel_count > 0 &&
          channels + clip.channel_count <= h.channel_count && clip.duration >= 0 && clip.duration <= 1e7;
     for (uint32_t k = 0; k < c && ok; ++k) ok = std::strcmp(a.clips[k].name, clip.name) != 0;
-    for (uint32_t k = 0; k < clip.channel_count && ok; ++k) ok = channel_ok(a, a.channels[clip.channel_begin + k], clip, keys, values);
+    for (uint32_t k = 0; k < clip.channel_count && ok; ++k)
+      ok = channel_ok(a, a.channels[clip.channel_begin + k], clip, keys, values);
     channels += clip.channel_count;
   }
   ok = ok && channels == h.channel_count && keys == h.key_count && values == h.value_count;
   if (!ok) {
-    a.animation = nullptr, a.clips = nullptr, a.channels = nullptr, a.key_times = nullptr, a.key_values = nullptr;
+    a.animation = nullptr, a.clips = nullptr, a.channels = nullptr, a.key_times = nullptr,
+    a.key_values = nullptr;
     return Status::bad_skeleton;
   }
   return Status::ok;
@@ -184,7 +193,8 @@ int32_t find_animation(const Asset* a, const char* name) {
 }
 
 Status sample_animation(const Asset* a, uint32_t clip, float time, JointLocal* locals, size_t joint_count) {
-  if (!locals || clip >= asset_animation_count(a) || joint_count != a->joint_count) return Status::invalid_argument;
+  if (!locals || clip >= asset_animation_count(a) || joint_count != a->joint_count)
+    return Status::invalid_argument;
   if (!std::isfinite(time)) return Status::bad_transform;
   const ClipRecord& r = a->clips[clip];
   for (uint32_t k = 0; k < r.channel_count; ++k) {

@@ -63,9 +63,9 @@ struct RoiView {
   const uint32_t* constraint_source;    // per constrained vertex: global handle index or kNoHandle
   const uint32_t* adjacency_begin;      // free_count + 1 entries
   const uint32_t* adjacency;
-  const T* edge_weights;                // parallel to adjacency; null: uniform (w = 1)
-  const T* rest;                        // welded rest positions, xyz
-  const T* rest_edges;                  // parallel to adjacency: x_j_rest - x_k_rest, 3 each
+  const T* edge_weights;  // parallel to adjacency; null: uniform (w = 1)
+  const T* rest;          // welded rest positions, xyz
+  const T* rest_edges;    // parallel to adjacency: x_j_rest - x_k_rest, 3 each
   // Weighted bakes with CFAN: per constrained vertex its rest fan covariance over
   // its non-free edges (6 scalars, format.hpp), and the caller's scratch of 9 per
   // constrained vertex for the free edges' part. Null: constrained rotations held.
@@ -92,7 +92,8 @@ Mat3<T> swing_rotation(const T from[3], const T to[3]) {
   const T b2 = to[0] * to[0] + to[1] * to[1] + to[2] * to[2];
   if (!(a2 > T(1e-30)) || !(b2 > T(1e-30))) return Mat3<T>::identity();
   const T inv = T(1) / std::sqrt(a2 * b2);
-  const T c[3] = {from[1] * to[2] - from[2] * to[1], from[2] * to[0] - from[0] * to[2], from[0] * to[1] - from[1] * to[0]};
+  const T c[3] = {from[1] * to[2] - from[2] * to[1], from[2] * to[0] - from[0] * to[2],
+                  from[0] * to[1] - from[1] * to[0]};
   const T sn = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]) * inv;
   const T cs = (from[0] * to[0] + from[1] * to[1] + from[2] * to[2]) * inv;
   const T angle = std::atan2(sn, cs);
@@ -102,7 +103,8 @@ Mat3<T> swing_rotation(const T from[3], const T to[3]) {
     const int k = std::fabs(from[0]) < std::fabs(from[1]) ? 0 : 1;
     T e[3] = {0, 0, 0};
     e[k] = 1;
-    T p[3] = {from[1] * e[2] - from[2] * e[1], from[2] * e[0] - from[0] * e[2], from[0] * e[1] - from[1] * e[0]};
+    T p[3] = {from[1] * e[2] - from[2] * e[1], from[2] * e[0] - from[0] * e[2],
+              from[0] * e[1] - from[1] * e[0]};
     const T pn = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
     for (T& v : p) v *= angle / pn;
     return rotation_from_vector(p);
@@ -158,7 +160,8 @@ void fit_rotation(const Mat3<T>& s, Mat3<T>& r, int steps) {
       tau[1] += r(2, c) * s(0, c) - r(0, c) * s(2, c);
       tau[2] += r(0, c) * s(1, c) - r(1, c) * s(0, c);
     }
-    const T inv = T(0.5) / (std::fabs(trace) + T(1e-3) * (std::fabs(tau[0]) + std::fabs(tau[1]) + std::fabs(tau[2])) + T(1e-30));
+    const T inv = T(0.5) / (std::fabs(trace) +
+                            T(1e-3) * (std::fabs(tau[0]) + std::fabs(tau[1]) + std::fabs(tau[2])) + T(1e-30));
     const T v[3] = {tau[0] * inv, tau[1] * inv, tau[2] * inv};  // half the step: Cay(w) with w = 2 v
     const T vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
     if (!(vv > T(1e-12))) return;  // converged to ~1e-6 rad (or NaN: keep r)
@@ -169,7 +172,8 @@ void fit_rotation(const Mat3<T>& s, Mat3<T>& r, int steps) {
                        f * (v[2] * v[0] - v[1]), f * (v[2] * v[1] + v[0]), T(1) + f * (v[2] * v[2] - vv)}};
     const Mat3<T> next = mul(cay, r);
     T next_trace = 0;
-    for (int c = 0; c < 3; ++c) next_trace += next(0, c) * s(0, c) + next(1, c) * s(1, c) + next(2, c) * s(2, c);
+    for (int c = 0; c < 3; ++c)
+      next_trace += next(0, c) * s(0, c) + next(1, c) * s(1, c) + next(2, c) * s(2, c);
     if (!(next_trace > trace)) return;
     r = next, trace = next_trace;
   }
@@ -191,11 +195,14 @@ void fit_rotations(const T (&s)[9][W], T (&r)[9][W], T omega) {
   for (int l = 0; l < W; ++l) {
     T m[3][3];  // M = s r^T
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) m[i][j] = s[3 * i][l] * r[3 * j][l] + s[3 * i + 1][l] * r[3 * j + 1][l] + s[3 * i + 2][l] * r[3 * j + 2][l];
+      for (int j = 0; j < 3; ++j)
+        m[i][j] =
+            s[3 * i][l] * r[3 * j][l] + s[3 * i + 1][l] * r[3 * j + 1][l] + s[3 * i + 2][l] * r[3 * j + 2][l];
     const T trace = m[0][0] + m[1][1] + m[2][2];  // tr(r^T s)
     const T tau[3] = {m[2][1] - m[1][2], m[0][2] - m[2][0], m[1][0] - m[0][1]};
     // The torque step; |w| <= 1e3 even where tr(r^T s) ~ 0, so nothing below overflows.
-    const T inv = T(0.5) / (std::fabs(trace) + T(1e-3) * (std::fabs(tau[0]) + std::fabs(tau[1]) + std::fabs(tau[2])) + T(1e-30));
+    const T inv = T(0.5) / (std::fabs(trace) +
+                            T(1e-3) * (std::fabs(tau[0]) + std::fabs(tau[1]) + std::fabs(tau[2])) + T(1e-30));
     // H and tau scaled by 1 / sum |M_ij| (the step is scale-free), so that the
     // adjugate and determinant below neither overflow nor underflow: |entries| <= 3.
     T norm = 0;
@@ -204,7 +211,8 @@ void fit_rotations(const T (&s)[9][W], T (&r)[9][W], T omega) {
     const T sc = T(1) / (norm + T(1e-30));
     const T ts = trace * sc;
     const T h00 = ts - m[0][0] * sc, h11 = ts - m[1][1] * sc, h22 = ts - m[2][2] * sc;
-    const T h01 = T(-0.5) * sc * (m[0][1] + m[1][0]), h02 = T(-0.5) * sc * (m[0][2] + m[2][0]), h12 = T(-0.5) * sc * (m[1][2] + m[2][1]);
+    const T h01 = T(-0.5) * sc * (m[0][1] + m[1][0]), h02 = T(-0.5) * sc * (m[0][2] + m[2][0]),
+            h12 = T(-0.5) * sc * (m[1][2] + m[2][1]);
     const T a00 = h11 * h22 - h12 * h12, a01 = h02 * h12 - h01 * h22, a02 = h01 * h12 - h02 * h11;
     const T a11 = h00 * h22 - h02 * h02, a12 = h01 * h02 - h00 * h12, a22 = h00 * h11 - h01 * h01;
     const T det = h00 * a00 + h01 * a01 + h02 * a02;
@@ -220,20 +228,22 @@ void fit_rotations(const T (&s)[9][W], T (&r)[9][W], T omega) {
     const T vv = v0 * v0 + v1 * v1 + v2 * v2;
     const T f = T(2) / (T(1) + vv);
     // tr((Cay r)^T s) = sum_ij Cay_ij M_ij: the plain step's gain without forming Cay r.
-    const T next_trace = (T(1) + f * (v0 * v0 - vv)) * m[0][0] + f * (v0 * v1 - v2) * m[0][1] + f * (v0 * v2 + v1) * m[0][2] +
-                         f * (v1 * v0 + v2) * m[1][0] + (T(1) + f * (v1 * v1 - vv)) * m[1][1] + f * (v1 * v2 - v0) * m[1][2] +
-                         f * (v2 * v0 - v1) * m[2][0] + f * (v2 * v1 + v0) * m[2][1] + (T(1) + f * (v2 * v2 - vv)) * m[2][2];
+    const T next_trace =
+        (T(1) + f * (v0 * v0 - vv)) * m[0][0] + f * (v0 * v1 - v2) * m[0][1] + f * (v0 * v2 + v1) * m[0][2] +
+        f * (v1 * v0 + v2) * m[1][0] + (T(1) + f * (v1 * v1 - vv)) * m[1][1] + f * (v1 * v2 - v0) * m[1][2] +
+        f * (v2 * v0 - v1) * m[2][0] + f * (v2 * v1 + v0) * m[2][1] + (T(1) + f * (v2 * v2 - vv)) * m[2][2];
     // The over-relaxed step, or none (Cay(0) = I: r is kept exactly).
     const T g = omega * T((vv > T(1e-12)) & (next_trace > trace));
     const T u0 = g * v0, u1 = g * v1, u2 = g * v2;
     const T uu = u0 * u0 + u1 * u1 + u2 * u2;
     const T fu = T(2) / (T(1) + uu);
-    const T cay[9] = {T(1) + fu * (u0 * u0 - uu), fu * (u0 * u1 - u2), fu * (u0 * u2 + u1),
-                      fu * (u1 * u0 + u2), T(1) + fu * (u1 * u1 - uu), fu * (u1 * u2 - u0),
-                      fu * (u2 * u0 - u1), fu * (u2 * u1 + u0), T(1) + fu * (u2 * u2 - uu)};
+    const T cay[9] = {T(1) + fu * (u0 * u0 - uu), fu * (u0 * u1 - u2),        fu * (u0 * u2 + u1),
+                      fu * (u1 * u0 + u2),        T(1) + fu * (u1 * u1 - uu), fu * (u1 * u2 - u0),
+                      fu * (u2 * u0 - u1),        fu * (u2 * u1 + u0),        T(1) + fu * (u2 * u2 - uu)};
     T next[9];
     for (int i = 0; i < 3; ++i)
-      for (int c = 0; c < 3; ++c) next[3 * i + c] = cay[3 * i] * r[c][l] + cay[3 * i + 1] * r[3 + c][l] + cay[3 * i + 2] * r[6 + c][l];
+      for (int c = 0; c < 3; ++c)
+        next[3 * i + c] = cay[3 * i] * r[c][l] + cay[3 * i + 1] * r[3 + c][l] + cay[3 * i + 2] * r[6 + c][l];
     for (int i = 0; i < 9; ++i) r[i][l] = next[i];
   }
 }
@@ -242,7 +252,8 @@ void fit_rotations(const T (&s)[9][W], T (&r)[9][W], T omega) {
 // set, A and A (x_rest - p) + p + t - x_rest on a handle's vertices. With
 // `position_only_only`, only the vertices of position-only handles are rewritten.
 template <class T, int L>
-void place_constrained(const RoiView<T>& roi, const RefineHandle<T>* handles, Mat3<T>* m, T* d, bool position_only_only) {
+void place_constrained(const RoiView<T>& roi, const RefineHandle<T>* handles, Mat3<T>* m, T* d,
+                       bool position_only_only) {
   for (uint32_t k = roi.free_count; k < roi.vertex_count; ++k) {
     const uint32_t s = roi.constraint_source[k - roi.free_count];
     T* dk = d + L * size_t(k);
@@ -257,7 +268,8 @@ void place_constrained(const RoiView<T>& roi, const RefineHandle<T>* handles, Ma
     const T* xr = roi.rest + 3 * size_t(roi.region_map[k]);
     const T r[3] = {xr[0] - h.pivot[0], xr[1] - h.pivot[1], xr[2] - h.pivot[2]};
     if (!roi.fans) m[k] = h.a;  // with fans, m[k] is the vertex's own fitted rotation
-    for (int i = 0; i < 3; ++i) dk[i] = h.a(i, 0) * r[0] + h.a(i, 1) * r[1] + h.a(i, 2) * r[2] - r[i] + h.translation[i];
+    for (int i = 0; i < 3; ++i)
+      dk[i] = h.a(i, 0) * r[0] + h.a(i, 1) * r[1] + h.a(i, 2) * r[2] - r[i] + h.translation[i];
     if (L == 4) dk[3] = 0;
   }
 }
@@ -306,10 +318,11 @@ void fit_constrained(const RoiView<T>& roi, const RefineHandle<T>* handles, Mat3
 // (no cancellation near rest), in double across vertices. The covariances and fits
 // are the same operations either way, so the same bits.
 template <class T, int L, bool Weighted, bool Energy>
-void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handles, Mat3<T>* m, const T* d, T omega,
-                     double* energy) {
+void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handles, Mat3<T>* m,
+                     const T* d, T omega, double* energy) {
   if (fit_handles)
-    for (uint32_t h = 0; h < roi.handle_count; ++h) handles[h].covariance = Mat3<T>{{0, 0, 0, 0, 0, 0, 0, 0, 0}};
+    for (uint32_t h = 0; h < roi.handle_count; ++h)
+      handles[h].covariance = Mat3<T>{{0, 0, 0, 0, 0, 0, 0, 0, 0}};
   const bool fans = Weighted && roi.fans;
   if (fans)
     for (size_t i = 0; i < 9 * size_t(roi.vertex_count - roi.free_count); ++i) roi.fan_scratch[i] = 0;
@@ -330,11 +343,13 @@ void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_h
       // The 16-byte loads' fourth lanes (the next edge's x, the padding lane of d)
       // only reach the rows' dead fourth lanes.
       __m128 s4[3] = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
-      const __m128 di4 = sizeof(T) == 4 && L == 4 ? _mm_load_ps(reinterpret_cast<const float*>(di)) : _mm_setzero_ps();
+      const __m128 di4 =
+          sizeof(T) == 4 && L == 4 ? _mm_load_ps(reinterpret_cast<const float*>(di)) : _mm_setzero_ps();
       // Energy: R_k's columns (fourth lane 0) and the per-lane sum of w |c - R_k e|^2.
       __m128 rc4[3] = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()}, e4 = _mm_setzero_ps();
       if constexpr (Energy && sizeof(T) == 4 && L == 4)
-        for (int col = 0; col < 3; ++col) rc4[col] = _mm_set_ps(0.0f, float(m[k](2, col)), float(m[k](1, col)), float(m[k](0, col)));
+        for (int col = 0; col < 3; ++col)
+          rc4[col] = _mm_set_ps(0.0f, float(m[k](2, col)), float(m[k](1, col)), float(m[k](0, col)));
       (void)rc4, (void)e4;
 #endif
       for (uint32_t e = roi.adjacency_begin[k]; e < roi.adjacency_begin[k + 1]; ++e) {
@@ -348,9 +363,10 @@ void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_h
           const __m128 r4 = _mm_loadu_ps(reinterpret_cast<const float*>(re));
           __m128 c4 = _mm_sub_ps(_mm_add_ps(r4, _mm_load_ps(reinterpret_cast<const float*>(dj))), di4);
           if constexpr (Energy) {  // lanes 0-2: c - R_k e (lane 3: the unused load lane, never summed)
-            const __m128 re4 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(rc4[0], _mm_shuffle_ps(r4, r4, _MM_SHUFFLE(0, 0, 0, 0))),
-                                                     _mm_mul_ps(rc4[1], _mm_shuffle_ps(r4, r4, _MM_SHUFFLE(1, 1, 1, 1)))),
-                                          _mm_mul_ps(rc4[2], _mm_shuffle_ps(r4, r4, _MM_SHUFFLE(2, 2, 2, 2))));
+            const __m128 re4 =
+                _mm_add_ps(_mm_add_ps(_mm_mul_ps(rc4[0], _mm_shuffle_ps(r4, r4, _MM_SHUFFLE(0, 0, 0, 0))),
+                                      _mm_mul_ps(rc4[1], _mm_shuffle_ps(r4, r4, _MM_SHUFFLE(1, 1, 1, 1)))),
+                           _mm_mul_ps(rc4[2], _mm_shuffle_ps(r4, r4, _MM_SHUFFLE(2, 2, 2, 2))));
             __m128 u4 = _mm_sub_ps(c4, re4);
             u4 = _mm_mul_ps(u4, u4);
             if constexpr (Weighted) u4 = _mm_mul_ps(u4, _mm_set1_ps(roi.edge_weights[e]));
@@ -395,7 +411,8 @@ void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_h
         RefineHandle<T>& h = handles[src - roi.handle_begin];
         if (!h.position_only) continue;
         const T q[3] = {xi[0] - h.pivot[0], xi[1] - h.pivot[1], xi[2] - h.pivot[2]};
-        const T p[3] = {q[0] + di[0] - h.translation[0], q[1] + di[1] - h.translation[1], q[2] + di[2] - h.translation[2]};
+        const T p[3] = {q[0] + di[0] - h.translation[0], q[1] + di[1] - h.translation[1],
+                        q[2] + di[2] - h.translation[2]};
         for (int a = 0; a < 3; ++a)
           for (int b = 0; b < 3; ++b) h.covariance.m[3 * a + b] += p[a] * q[b];
       }
@@ -428,8 +445,8 @@ void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_h
 
 // `energy` null: no energy (local_step_impl).
 template <class T, int L>
-void local_step(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handles, Mat3<T>* m, const T* d, T omega,
-                double* energy = nullptr) {
+void local_step(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handles, Mat3<T>* m, const T* d,
+                T omega, double* energy = nullptr) {
   if (roi.edge_weights) {
     if (energy)
       local_step_impl<T, L, true, true>(roi, handles, fit_handles, m, d, omega, energy);

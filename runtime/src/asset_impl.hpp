@@ -30,44 +30,50 @@ struct Asset {
   const uint32_t* adjacency;
   const uint32_t* factor_columns;
   const uint32_t* factor_rows;
-  const void* factor_values;        // scalar[factor_nonzeros]
+  const void* factor_values;  // scalar[factor_nonzeros]
   // The factor's supernode partition (cholesky_solve.hpp, find_supernodes), derived at
   // load from the checked CSC arrays, after the rest-edge table in the one allocation:
   // ROI r's runs start at supernode_first[free_begin + r + s], s = 0 .. supernode_count[r]
   // (the last entry is free_count), indexed like factor_columns.
   const uint32_t* supernode_first;
   const uint32_t* supernode_count;  // u32[roi_count]
-  detail::Solve4Supernodal solve4;  // the float substitution's build for this CPU (solve_dispatch.hpp), chosen at load
-  detail::Solve4Many solve4_many;   // its batch (the same build)
-  detail::RhsCompact4 rhs_compact4; // the compact right-hand side's build for this CPU (the same build); null off x86
-  const void* weights;              // scalar[weight_total]
-  const float* rest_normals;        // float[3 * vertex_count]
+  detail::Solve4Supernodal
+      solve4;  // the float substitution's build for this CPU (solve_dispatch.hpp), chosen at load
+  detail::Solve4Many solve4_many;  // its batch (the same build)
+  detail::RhsCompact4
+      rhs_compact4;     // the compact right-hand side's build for this CPU (the same build); null off x86
+  const void* weights;  // scalar[weight_total]
+  const float* rest_normals;  // float[3 * vertex_count]
   const uint32_t* dirty_faces;
   const uint32_t* dirty_vertices;
-  const float* dirty_static;        // float[3 * dirty_vertex_count]
-  uint32_t max_region_vertices;     // largest RoiRecord::vertex_count (workspace sizing)
-  const void* edge_weights;         // scalar[adjacency_total], parallel to adjacency; null: uniform (w = 1)
-  const void* rest_edges;           // scalar[3 * adjacency_total]: per ADJI entry k -> j, x_j_rest - x_k_rest
-                                    // (derived at load, after the file copy in the one allocation)
+  const float* dirty_static;     // float[3 * dirty_vertex_count]
+  uint32_t max_region_vertices;  // largest RoiRecord::vertex_count (workspace sizing)
+  const void* edge_weights;      // scalar[adjacency_total], parallel to adjacency; null: uniform (w = 1)
+  const void* rest_edges;        // scalar[3 * adjacency_total]: per ADJI entry k -> j, x_j_rest - x_k_rest
+                                 // (derived at load, after the file copy in the one allocation)
   // Per-frame derived tables (issue 15), memory only, after the rest-edge table:
-  const void* roi_edge2;            // scalar[roi_count]: per ROI, the longest free-vertex rest edge, squared (the guard's h^2)
-  const void* linear_edge_sums;     // scalar[4 * free_total], 16-byte aligned: per free vertex of a one-handle ROI, its
-                                    // unnormalized linear right-hand side's neighbour sum and a constrained-neighbour flag
-                                    // (asset_loader.cpp, fill_linear_edge_sums); other ROIs' rows unwritten
-  const uint32_t* dirty_corners;    // u32[3 * dirty_face_count]: the dirty faces' corner slots (finish_order.hpp), in
-                                    // finish.dirty_face_order: per DFCE entry, slot_of[RMAP[RFCE corner]]
-  detail::FinishOrder finish;       // finish()'s spatial order of the welded vertices, and its tables
-  const void* constrained_fans;     // scalar[6 * constrained], CFAN (needs EWGT); null: constrained rotations held
+  const void*
+      roi_edge2;  // scalar[roi_count]: per ROI, the longest free-vertex rest edge, squared (the guard's h^2)
+  const void*
+      linear_edge_sums;  // scalar[4 * free_total], 16-byte aligned: per free vertex of a one-handle ROI, its
+                         // unnormalized linear right-hand side's neighbour sum and a constrained-neighbour
+                         // flag (asset_loader.cpp, fill_linear_edge_sums); other ROIs' rows unwritten
+  const uint32_t*
+      dirty_corners;  // u32[3 * dirty_face_count]: the dirty faces' corner slots (finish_order.hpp), in
+                      // finish.dirty_face_order: per DFCE entry, slot_of[RMAP[RFCE corner]]
+  detail::FinishOrder finish;  // finish()'s spatial order of the welded vertices, and its tables
+  const void*
+      constrained_fans;  // scalar[6 * constrained], CFAN (needs EWGT); null: constrained rotations held
   // Optional skeleton (SKEL, SKIN): null / 0 when the bake has none.
   const format::SkeletonHeader* skeleton;
   const format::JointRecord* joints;
   uint32_t joint_count;
-  const uint32_t* skin_begin;       // vertex_count + 1 offsets (null without SKIN)
-  const uint32_t* skin_joint;       // influence_total joint indices
-  const float* skin_weight;         // influence_total weights
+  const uint32_t* skin_begin;  // vertex_count + 1 offsets (null without SKIN)
+  const uint32_t* skin_joint;  // influence_total joint indices
+  const float* skin_weight;    // influence_total weights
   // Optional bind pose (BIND, needs SKIN): null without it (LBS then uses the rest pose).
-  const float* bind_positions;      // float[3 * vertex_count]: POSITION as the skin stores it
-  const float* bind_normals;        // float[3 * vertex_count]: unit area-weighted normals of the bind pose
+  const float* bind_positions;  // float[3 * vertex_count]: POSITION as the skin stores it
+  const float* bind_normals;    // float[3 * vertex_count]: unit area-weighted normals of the bind pose
   // Optional animation clips (ANIM, needs SKEL): null / 0 when the bake has none.
   const format::AnimationHeader* animation;
   const format::ClipRecord* clips;
@@ -76,8 +82,8 @@ struct Asset {
   const double* key_values;
   // Render attributes (optional sections; null / 0 when absent).
   uint32_t uv_set_count;
-  const float* render_uvs;          // float[2 * render_vertex_count * uv_set_count], set-major
-  uint32_t group_count;             // normal groups (0: one per welded vertex, the rest_normals/dirty_* path)
+  const float* render_uvs;  // float[2 * render_vertex_count * uv_set_count], set-major
+  uint32_t group_count;     // normal groups (0: one per welded vertex, the rest_normals/dirty_* path)
   uint32_t dirty_group_count;
   const uint32_t* normal_group;     // u32[render_vertex_count]
   const float* group_rest_normals;  // float[3 * group_count]
@@ -91,7 +97,8 @@ struct Asset {
 
 // Checks the skeleton sections (skeleton_check.cpp) and binds them into `a`; the
 // mesh and handles must be checked first. Absent sections (null) are fine.
-Status check_skeleton(Asset& a, const uint8_t* skel, uint64_t skel_size, const uint8_t* skin, uint64_t skin_size);
+Status check_skeleton(Asset& a, const uint8_t* skel, uint64_t skel_size, const uint8_t* skin,
+                      uint64_t skin_size);
 // Checks the bind-pose section (skeleton_check.cpp) after the skin and binds it.
 Status check_bind_pose(Asset& a, const uint8_t* bind, uint64_t bind_size);
 // Checks the animation section (animation.cpp) after the skeleton and binds it.

@@ -26,7 +26,8 @@ using format::RoiRecord;
 // deallocation, which is not told the alignment, always matches the allocation.
 constexpr size_t kDefaultAlignment = 64;
 void* default_allocate(size_t size, size_t alignment, void*) {
-  return ::operator new(size, std::align_val_t(alignment > kDefaultAlignment ? alignment : kDefaultAlignment), std::nothrow);
+  return ::operator new(size, std::align_val_t(alignment > kDefaultAlignment ? alignment : kDefaultAlignment),
+                        std::nothrow);
 }
 void default_deallocate(void* p, void*) { ::operator delete(p, std::align_val_t(kDefaultAlignment)); }
 
@@ -67,7 +68,8 @@ bool all_finite(const void* data, uint64_t count, T limit = T(1e15)) {
 constexpr int kProbes = 3;
 
 template <class T>
-bool factor_matches_laplacian(const Asset& a, const RoiRecord& roi, uint32_t roi_index, uint64_t seed, double* scratch) {
+bool factor_matches_laplacian(const Asset& a, const RoiRecord& roi, uint32_t roi_index, uint64_t seed,
+                              double* scratch) {
   const uint32_t n = roi.free_count;
   const uint32_t* cols = a.factor_columns + roi.free_begin + roi_index;
   const uint32_t* rows = a.factor_rows + roi.factor_begin;
@@ -82,7 +84,8 @@ bool factor_matches_laplacian(const Asset& a, const RoiRecord& roi, uint32_t roi
   for (int probe = 0; probe < kProbes; ++probe) {
     for (uint32_t k = 0; k < n; ++k) {
       state ^= state << 13, state ^= state >> 7, state ^= state << 17;
-      v[k] = double(int64_t(state >> 11) - (int64_t(1) << 52)) / double(int64_t(1) << 52);  // uniform in [-1, 1)
+      v[k] =
+          double(int64_t(state >> 11) - (int64_t(1) << 52)) / double(int64_t(1) << 52);  // uniform in [-1, 1)
       u[k] = 0;
     }
     for (uint32_t c = 0; c < n; ++c) {  // w = L^T v: column c of L dotted with v
@@ -190,7 +193,8 @@ Status check_roi_slices(const Asset& a, const RoiRecord& roi, const RoiCursor& a
     return Status::bad_roi;
   const uint64_t constrained = roi.vertex_count - roi.free_count;
   if (at.region + roi.vertex_count > c.region_vertex_total || at.free + roi.free_count > c.free_total ||
-      at.handle + uint64_t(roi.handle_count) > c.handle_count || at.constraint + constrained > c.region_vertex_total - c.free_total)
+      at.handle + uint64_t(roi.handle_count) > c.handle_count ||
+      at.constraint + constrained > c.region_vertex_total - c.free_total)
     return Status::bad_roi;
   if (roi.handle_count == 0 || constrained == 0) return Status::bad_roi;
   return Status::ok;
@@ -204,7 +208,8 @@ Status check_roi_graph(const Asset& a, const RoiRecord& roi, uint32_t r, const R
     if (a.region_map[roi.region_begin + k] >= c.vertex_count) return Status::bad_roi;
   for (uint64_t k = 0; k < constrained; ++k) {
     const uint32_t s = a.constraint_source[roi.constraint_begin + k];
-    if (s != format::kNoHandle && (s < roi.handle_begin || s >= roi.handle_begin + roi.handle_count)) return Status::bad_roi;
+    if (s != format::kNoHandle && (s < roi.handle_begin || s >= roi.handle_begin + roi.handle_count))
+      return Status::bad_roi;
   }
   for (uint32_t h = roi.handle_begin; h < roi.handle_begin + roi.handle_count; ++h)
     if (a.handles[h].roi != r) return Status::bad_roi;
@@ -225,7 +230,8 @@ Status check_roi_graph(const Asset& a, const RoiRecord& roi, uint32_t r, const R
 // Cholesky factor: CSC, a leading diagonal entry per column then strictly
 // increasing rows below it, in range; finite values; pivots within the bounds a
 // Laplacian factor obeys; L L^T = L_ff on random probes.
-Status check_roi_factor(const Asset& a, const RoiRecord& roi, uint32_t r, const RoiCursor& at, uint64_t seed, double* scratch) {
+Status check_roi_factor(const Asset& a, const RoiRecord& roi, uint32_t r, const RoiCursor& at, uint64_t seed,
+                        double* scratch) {
   const uint32_t* cols = a.factor_columns + roi.free_begin + r;
   if (cols[0] != 0) return Status::bad_factor;
   for (uint32_t k = 0; k < roi.free_count; ++k)
@@ -238,15 +244,18 @@ Status check_roi_factor(const Asset& a, const RoiRecord& roi, uint32_t r, const 
     for (uint32_t e = cols[k] + 1; e < cols[k + 1]; ++e)
       if (rows[e] <= rows[e - 1] || rows[e] >= roi.free_count) return Status::bad_factor;
   }
-  const bool values_ok = a.is_double ? all_finite<double>(static_cast<const double*>(a.factor_values) + roi.factor_begin, nnz, 1e4)
-                                     : all_finite<float>(static_cast<const float*>(a.factor_values) + roi.factor_begin, nnz, 1e4f);
+  const bool values_ok =
+      a.is_double
+          ? all_finite<double>(static_cast<const double*>(a.factor_values) + roi.factor_begin, nnz, 1e4)
+          : all_finite<float>(static_cast<const float*>(a.factor_values) + roi.factor_begin, nnz, 1e4f);
   if (!values_ok) return Status::bad_factor;
   double w_min = 1;
   const uint64_t adjacency_count = a.adjacency_begin[roi.free_begin + r + roi.free_count];
   const bool weights = a.is_double ? edge_weights_ok<double>(a, roi, adjacency_count, w_min)
                                    : edge_weights_ok<float>(a, roi, adjacency_count, w_min);
   if (!weights) return Status::bad_factor;
-  const bool pivots = a.is_double ? pivots_within_bounds<double>(a, roi, r, w_min) : pivots_within_bounds<float>(a, roi, r, w_min);
+  const bool pivots = a.is_double ? pivots_within_bounds<double>(a, roi, r, w_min)
+                                  : pivots_within_bounds<float>(a, roi, r, w_min);
   if (!pivots) return Status::bad_factor;
   const bool consistent = a.is_double ? factor_matches_laplacian<double>(a, roi, r, seed, scratch)
                                       : factor_matches_laplacian<float>(a, roi, r, seed, scratch);
@@ -290,7 +299,7 @@ Status check_dirty_sets(const Asset& a, uint8_t* mark, size_t mark_bytes) {
     for (uint32_t k = 0; k < roi.vertex_count; ++k) {
       if (k >= roi.free_count && source[k - roi.free_count] == format::kNoHandle) continue;
       if (!(mark[map[k]] & kDirty)) return Status::bad_mesh;  // a movable vertex is always a dirty corner
-      if (mark[map[k]] & kMovable) return Status::bad_mesh;   // movable in two ROIs: two solves would write it
+      if (mark[map[k]] & kMovable) return Status::bad_mesh;  // movable in two ROIs: two solves would write it
       mark[map[k]] |= kMovable;
     }
   }
@@ -315,16 +324,19 @@ Status check_header(const uint8_t* bytes, size_t size, format::Header& h) {
   if (size < sizeof(Header)) return Status::truncated;
   std::memcpy(&h, bytes, sizeof h);
   if (std::memcmp(h.magic, kMagic, sizeof kMagic) != 0) return Status::bad_magic;
-  if (h.byte_order != kByteOrderMark) return h.byte_order == 0x04030201u ? Status::bad_byte_order : Status::bad_header;
+  if (h.byte_order != kByteOrderMark)
+    return h.byte_order == 0x04030201u ? Status::bad_byte_order : Status::bad_header;
   if (h.version != kVersion) return Status::unsupported_version;
-  if (h.header_size != sizeof(Header) || h.index_size != 4 || (h.scalar_size != 4 && h.scalar_size != 8) || h.flags != 0)
+  if (h.header_size != sizeof(Header) || h.index_size != 4 || (h.scalar_size != 4 && h.scalar_size != 8) ||
+      h.flags != 0)
     return Status::bad_header;
   for (uint8_t b : h.reserved)
     if (b) return Status::bad_header;
   if (h.settings_fingerprint != settings_fingerprint(h.scalar_size, h.index_size)) return Status::bad_header;
   if (h.file_size > size) return Status::truncated;
   if (h.file_size < size) return Status::bad_header;  // trailing bytes: not what the baker wrote
-  if (h.section_count < kRequiredSectionCount || h.section_count > kSectionCount) return Status::bad_section_table;
+  if (h.section_count < kRequiredSectionCount || h.section_count > kSectionCount)
+    return Status::bad_section_table;
   if (sizeof(Header) + uint64_t(h.section_count) * sizeof(SectionEntry) > size) return Status::truncated;
   if (crc32(bytes + sizeof(Header), size - sizeof(Header)) != h.checksum) return Status::checksum_mismatch;
   return Status::ok;
@@ -337,7 +349,8 @@ struct SectionMap {
   uint64_t size[format::kSectionCount] = {};
 };
 
-Status map_sections(const uint8_t* bytes, size_t size, const format::Header& h, SectionMap& m, const Counts*& counts) {
+Status map_sections(const uint8_t* bytes, size_t size, const format::Header& h, SectionMap& m,
+                    const Counts*& counts) {
   using namespace format;
   const uint64_t table_end = sizeof(Header) + uint64_t(h.section_count) * sizeof(SectionEntry);
   for (uint32_t s = 0; s < h.section_count; ++s) {
@@ -361,12 +374,14 @@ Status map_sections(const uint8_t* bytes, size_t size, const format::Header& h, 
   if (m.size[counts_slot] != sizeof(Counts)) return Status::bad_section_table;
   counts = reinterpret_cast<const Counts*>(m.at[counts_slot]);
   const Counts& c = *counts;
-  if (c.vertex_count == 0 || c.face_count == 0 || c.render_vertex_count < c.vertex_count) return Status::bad_header;
+  if (c.vertex_count == 0 || c.face_count == 0 || c.render_vertex_count < c.vertex_count)
+    return Status::bad_header;
   if (c.dirty_face_count > c.face_count || c.dirty_vertex_count > c.vertex_count) return Status::bad_header;
   if (c.free_total > c.region_vertex_total || c.handle_count < c.roi_count) return Status::bad_header;
   // Every counted element takes at least one byte: larger counts are lies, and
   // rejecting them here keeps the size products from overflowing.
-  if (c.adjacency_total > size || c.factor_nonzeros > size || c.weight_total > size) return Status::bad_section_table;
+  if (c.adjacency_total > size || c.factor_nonzeros > size || c.weight_total > size)
+    return Status::bad_section_table;
   for (const SectionSpec& spec : kSections) {
     const uint32_t slot = uint32_t(spec.id);
     if (!m.at[slot]) {
@@ -392,7 +407,8 @@ const T* view(const SectionMap& m) {
   if constexpr (std::is_void_v<T>) {
     static_assert(e == format::Element::scalar, "void views are for scalar sections");
   } else {
-    static_assert(e != format::Element::scalar && sizeof(T) == format::element_bytes(e, 0), "element type differs from the format table");
+    static_assert(e != format::Element::scalar && sizeof(T) == format::element_bytes(e, 0),
+                  "element type differs from the format table");
   }
   return reinterpret_cast<const T*>(m.at[uint32_t(S)]);
 }
@@ -417,7 +433,7 @@ void bind_sections(const SectionMap& m, Asset& a) {
   a.dirty_faces = view<Section::dirty_faces, uint32_t>(m);
   a.dirty_vertices = view<Section::dirty_vertices, uint32_t>(m);
   a.dirty_static = view<Section::dirty_static, float>(m);
-  a.edge_weights = view<Section::edge_weights, void>(m);  // null when absent
+  a.edge_weights = view<Section::edge_weights, void>(m);          // null when absent
   a.constrained_fans = view<Section::constrained_fans, void>(m);  // null when absent
 }
 
@@ -431,18 +447,21 @@ Status check_mesh(const Asset& a) {
     if (a.render_map[r] >= c.vertex_count) return Status::bad_mesh;
   for (uint64_t k = 0; k < 3ull * c.face_count; ++k)
     if (a.render_faces[k] >= c.render_vertex_count) return Status::bad_mesh;
-  if (!all_finite<float>(a.rest_normals, 3ull * c.vertex_count, 1.5f) || !all_finite<float>(a.dirty_static, 3ull * c.dirty_vertex_count, 1e30f))
+  if (!all_finite<float>(a.rest_normals, 3ull * c.vertex_count, 1.5f) ||
+      !all_finite<float>(a.dirty_static, 3ull * c.dirty_vertex_count, 1e30f))
     return Status::bad_mesh;
   for (uint32_t k = 0; k < c.dirty_face_count; ++k)
-    if (a.dirty_faces[k] >= c.face_count || (k && a.dirty_faces[k] <= a.dirty_faces[k - 1])) return Status::bad_mesh;
+    if (a.dirty_faces[k] >= c.face_count || (k && a.dirty_faces[k] <= a.dirty_faces[k - 1]))
+      return Status::bad_mesh;
   for (uint32_t k = 0; k < c.dirty_vertex_count; ++k)
-    if (a.dirty_vertices[k] >= c.vertex_count || (k && a.dirty_vertices[k] <= a.dirty_vertices[k - 1])) return Status::bad_mesh;
+    if (a.dirty_vertices[k] >= c.vertex_count || (k && a.dirty_vertices[k] <= a.dirty_vertices[k - 1]))
+      return Status::bad_mesh;
 
   uint64_t handle_vertices_seen = 0;
   for (uint32_t k = 0; k < c.handle_count; ++k) {
     const HandleRecord& hr = a.handles[k];
-    if (!name_ok(hr.name) || hr.roi >= c.roi_count || hr.vertex_count == 0 || hr.vertex_begin != handle_vertices_seen ||
-        hr.reserved || hr.reserved1)
+    if (!name_ok(hr.name) || hr.roi >= c.roi_count || hr.vertex_count == 0 ||
+        hr.vertex_begin != handle_vertices_seen || hr.reserved || hr.reserved1)
       return Status::bad_roi;
     for (double p : hr.pivot)
       if (!(std::fabs(p) <= 1e15)) return Status::bad_roi;
@@ -466,7 +485,9 @@ Status check_render_uvs(Asset& a, const SectionMap& m) {
   if (m.size[slot] % per_set || m.size[slot] / per_set > format::kMaxUvSets) return Status::bad_section_table;
   a.uv_set_count = uint32_t(m.size[slot] / per_set);
   a.render_uvs = reinterpret_cast<const float*>(m.at[slot]);
-  return all_finite<float>(a.render_uvs, 2ull * a.counts->render_vertex_count * a.uv_set_count, 1e7f) ? Status::ok : Status::bad_mesh;
+  return all_finite<float>(a.render_uvs, 2ull * a.counts->render_vertex_count * a.uv_set_count, 1e7f)
+             ? Status::ok
+             : Status::bad_mesh;
 }
 
 // Rest tangents: unit xyz (within 1e-3) and w exactly +1 or -1.
@@ -496,27 +517,34 @@ Status check_normal_groups(Asset& a, const SectionMap& m, const Allocator& alloc
   std::memcpy(&h, m.at[slot], sizeof h);
   for (uint32_t r : h.reserved)
     if (r) return Status::bad_mesh;
-  if (h.group_count == 0 || h.group_count > c.render_vertex_count || h.dirty_group_count > h.group_count) return Status::bad_mesh;
-  const uint64_t expected = sizeof h + 4ull * c.render_vertex_count + 12ull * h.group_count + 16ull * h.dirty_group_count;
+  if (h.group_count == 0 || h.group_count > c.render_vertex_count || h.dirty_group_count > h.group_count)
+    return Status::bad_mesh;
+  const uint64_t expected =
+      sizeof h + 4ull * c.render_vertex_count + 12ull * h.group_count + 16ull * h.dirty_group_count;
   if (m.size[slot] != expected) return Status::bad_section_table;
   const uint32_t* group = reinterpret_cast<const uint32_t*>(m.at[slot] + sizeof h);
   const float* rest = reinterpret_cast<const float*>(group + c.render_vertex_count);
   const uint32_t* dirty = reinterpret_cast<const uint32_t*>(rest + 3ull * h.group_count);
   const float* fixed_sum = reinterpret_cast<const float*>(dirty + h.dirty_group_count);
-  if (!all_finite<float>(rest, 3ull * h.group_count, 1.5f) || !all_finite<float>(fixed_sum, 3ull * h.dirty_group_count, 1e30f))
+  if (!all_finite<float>(rest, 3ull * h.group_count, 1.5f) ||
+      !all_finite<float>(fixed_sum, 3ull * h.dirty_group_count, 1e30f))
     return Status::bad_mesh;
   for (uint32_t k = 0; k < h.dirty_group_count; ++k)
     if (dirty[k] >= h.group_count || (k && dirty[k] <= dirty[k - 1])) return Status::bad_mesh;
-  constexpr uint32_t kUnseen = 0xFFFFFFFFu;  // the render map is checked to be below vertex_count <= 0xFFFFFFF0
+  constexpr uint32_t kUnseen =
+      0xFFFFFFFFu;  // the render map is checked to be below vertex_count <= 0xFFFFFFF0
   uint32_t* owner = static_cast<uint32_t*>(alloc.allocate(4 * size_t(h.group_count), 64, alloc.user));
   if (!owner) return Status::out_of_memory;
   Status st = Status::ok;
   for (uint32_t g = 0; g < h.group_count; ++g) owner[g] = kUnseen;
   for (uint32_t r = 0; r < c.render_vertex_count && st == Status::ok; ++r) {
     const uint32_t g = group[r];
-    if (g >= h.group_count) st = Status::bad_mesh;
-    else if (owner[g] == kUnseen) owner[g] = a.render_map[r];
-    else if (owner[g] != a.render_map[r]) st = Status::bad_mesh;  // a group spans two welded vertices
+    if (g >= h.group_count)
+      st = Status::bad_mesh;
+    else if (owner[g] == kUnseen)
+      owner[g] = a.render_map[r];
+    else if (owner[g] != a.render_map[r])
+      st = Status::bad_mesh;  // a group spans two welded vertices
   }
   for (uint32_t g = 0; g < h.group_count && st == Status::ok; ++g)
     if (owner[g] == kUnseen) st = Status::bad_mesh;  // an empty group
@@ -548,7 +576,8 @@ Status check_inputs(Asset& a, const SectionMap& m) {
   if (!m.at[slot]) return Status::ok;
   if (m.size[slot] < sizeof(InputsHeader)) return Status::bad_section_table;
   const auto* h = reinterpret_cast<const InputsHeader*>(m.at[slot]);
-  if (h->input_count == 0 || h->input_count > kMaxInputs || m.size[slot] != sizeof(InputsHeader) + uint64_t(h->input_count) * sizeof(InputRecord))
+  if (h->input_count == 0 || h->input_count > kMaxInputs ||
+      m.size[slot] != sizeof(InputsHeader) + uint64_t(h->input_count) * sizeof(InputRecord))
     return Status::bad_section_table;
   if (h->reserved0) return Status::bad_header;
   for (uint64_t r : h->reserved)
@@ -556,7 +585,8 @@ Status check_inputs(Asset& a, const SectionMap& m) {
   const auto* records = reinterpret_cast<const InputRecord*>(m.at[slot] + sizeof(InputsHeader));
   for (uint32_t k = 0; k < h->input_count; ++k) {
     const InputRecord& r = records[k];
-    if (!name_ok(r.name) || r.reserved0 || r.reserved1 || r.role < uint32_t(InputRole::mesh) || r.role > uint32_t(InputRole::selection))
+    if (!name_ok(r.name) || r.reserved0 || r.reserved1 || r.role < uint32_t(InputRole::mesh) ||
+        r.role > uint32_t(InputRole::selection))
       return Status::bad_header;
   }
   if (inputs_digest(h->settings_digest, records, h->input_count) != h->digest) return Status::bad_header;
@@ -610,7 +640,8 @@ Status check_rois(Asset& a, const Allocator& alloc, uint64_t seed) {
   if (max_free > c.free_total) return Status::bad_roi;
   // Scratch for the factor probes and the dirty marks, freed before returning
   // (the asset itself stays one allocation).
-  const size_t scratch_bytes = std::max(3 * sizeof(double) * (size_t(max_free) + 1), size_t(c.vertex_count) + 64);
+  const size_t scratch_bytes =
+      std::max(3 * sizeof(double) * (size_t(max_free) + 1), size_t(c.vertex_count) + 64);
   double* scratch = static_cast<double*>(alloc.allocate(scratch_bytes, 64, alloc.user));
   if (!scratch) return Status::out_of_memory;
   RoiCursor at;
@@ -625,7 +656,8 @@ Status check_rois(Asset& a, const Allocator& alloc, uint64_t seed) {
   if (at.free != c.free_total || at.region != c.region_vertex_total || at.adjacency != c.adjacency_total ||
       at.factor != c.factor_nonzeros || at.weight != c.weight_total || at.handle != c.handle_count)
     return Status::bad_roi;
-  const bool weights_in_range = a.is_double ? weights_ok<double>(a.weights, c.weight_total) : weights_ok<float>(a.weights, c.weight_total);
+  const bool weights_in_range = a.is_double ? weights_ok<double>(a.weights, c.weight_total)
+                                            : weights_ok<float>(a.weights, c.weight_total);
   return weights_in_range ? Status::ok : Status::bad_roi;
 }
 
@@ -648,11 +680,14 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc
   if (st != Status::ok) return st;
   using format::Section;
   st = check_skeleton(a, sections.at[uint32_t(Section::skeleton)], sections.size[uint32_t(Section::skeleton)],
-                      sections.at[uint32_t(Section::skin_weights)], sections.size[uint32_t(Section::skin_weights)]);
+                      sections.at[uint32_t(Section::skin_weights)],
+                      sections.size[uint32_t(Section::skin_weights)]);
   if (st != Status::ok) return st;
-  st = check_bind_pose(a, sections.at[uint32_t(Section::bind_pose)], sections.size[uint32_t(Section::bind_pose)]);
+  st = check_bind_pose(a, sections.at[uint32_t(Section::bind_pose)],
+                       sections.size[uint32_t(Section::bind_pose)]);
   if (st != Status::ok) return st;
-  st = check_animations(a, sections.at[uint32_t(Section::animations)], sections.size[uint32_t(Section::animations)]);
+  st = check_animations(a, sections.at[uint32_t(Section::animations)],
+                        sections.size[uint32_t(Section::animations)]);
   if (st != Status::ok) return st;
   st = check_render_attributes(a, sections, alloc);
   if (st != Status::ok) return st;
@@ -663,12 +698,15 @@ Status parse(const uint8_t* bytes, size_t size, Asset& a, const Allocator& alloc
 // readable; parse() validates everything afterwards.
 Counts peek_counts(const uint8_t* data, size_t size, const format::Header& h) {
   Counts c{};
-  if (size < sizeof(format::Header) || (h.scalar_size != 4 && h.scalar_size != 8) || h.section_count > format::kSectionCount) return c;
+  if (size < sizeof(format::Header) || (h.scalar_size != 4 && h.scalar_size != 8) ||
+      h.section_count > format::kSectionCount)
+    return c;
   if (sizeof(format::Header) + uint64_t(h.section_count) * sizeof(format::SectionEntry) > size) return c;
   for (uint32_t s = 0; s < h.section_count; ++s) {
     format::SectionEntry e;
     std::memcpy(&e, data + sizeof(format::Header) + s * sizeof e, sizeof e);
-    if (e.tag != format::kCounts || e.size != sizeof(Counts) || e.offset > size || e.size > size - e.offset) continue;
+    if (e.tag != format::kCounts || e.size != sizeof(Counts) || e.offset > size || e.size > size - e.offset)
+      continue;
     std::memcpy(&c, data + e.offset, sizeof c);
     return c;
   }
@@ -698,8 +736,9 @@ size_t supernode_bytes(const Counts& c, size_t size) {
 void fill_supernodes(const Asset& a, uint32_t* first, uint32_t* count) {
   for (uint32_t r = 0; r < a.counts->roi_count; ++r) {
     const RoiRecord& roi = a.rois[r];
-    count[r] = detail::find_supernodes(a.factor_columns + roi.free_begin + r, a.factor_rows + roi.factor_begin, roi.free_count,
-                                       detail::kMaxSupernodeWidth, first + roi.free_begin + r, detail::kMaxGroupColumns);
+    count[r] = detail::find_supernodes(
+        a.factor_columns + roi.free_begin + r, a.factor_rows + roi.factor_begin, roi.free_count,
+        detail::kMaxSupernodeWidth, first + roi.free_begin + r, detail::kMaxGroupColumns);
   }
 }
 
@@ -733,9 +772,15 @@ void fill_rest_edges(const Asset& a, T* out) {
 // then from 64-byte boundaries the linear edge sums (4 scalars a free vertex,
 // reserved for every ROI's, written for the one-handle ROIs'), the dirty faces'
 // corner slots (3 u32 a face) and finish()'s order tables (finish_order.hpp).
-size_t roi_edge2_bytes(const Counts& c, uint32_t scalar_size) { return align_up(size_t(c.roi_count) * scalar_size, 64); }
-size_t linear_edge_sum_bytes(const Counts& c, uint32_t scalar_size) { return align_up(4 * size_t(c.free_total) * scalar_size, 64); }
-size_t dirty_corner_bytes(const Counts& c) { return align_up(3 * size_t(c.dirty_face_count) * sizeof(uint32_t), 64); }
+size_t roi_edge2_bytes(const Counts& c, uint32_t scalar_size) {
+  return align_up(size_t(c.roi_count) * scalar_size, 64);
+}
+size_t linear_edge_sum_bytes(const Counts& c, uint32_t scalar_size) {
+  return align_up(4 * size_t(c.free_total) * scalar_size, 64);
+}
+size_t dirty_corner_bytes(const Counts& c) {
+  return align_up(3 * size_t(c.dirty_face_count) * sizeof(uint32_t), 64);
+}
 size_t frame_table_bytes(const Counts& c, uint32_t scalar_size) {
   return roi_edge2_bytes(c, scalar_size) + linear_edge_sum_bytes(c, scalar_size) + dirty_corner_bytes(c) +
          detail::finish_order_bytes(c);
@@ -838,8 +883,8 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   // by the free vertices, which have an FCOL word each.
   const bool frame_counts_fit = peeked.dirty_face_count <= size / 4 && peeked.roi_count <= size &&
                                 peeked.vertex_count <= size / 4 && peeked.render_vertex_count <= size / 4 &&
-                                peeked.region_vertex_total <= size / 4 && peeked.dirty_vertex_count <= size / 4 &&
-                                peeked.free_total <= size / 4;
+                                peeked.region_vertex_total <= size / 4 &&
+                                peeked.dirty_vertex_count <= size / 4 && peeked.free_total <= size / 4;
   const size_t frame_part = frame_counts_fit ? align_up(frame_table_bytes(peeked, peek.scalar_size), 64) : 0;
   const size_t total = head + file_part + extra + edges_part + supernode_part + frame_part;
   void* block = alloc.allocate(total, 64, alloc.user);
@@ -866,7 +911,8 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
     a->rest_positions_f32 = static_cast<const float*>(a->rest_positions);
   }
   // parse() accepted the header peeked, and counts it checked against the file.
-  if (rest_edge_bytes(*a->counts, size, peek) > edges_part) {  // the counts parse() accepted are the ones peeked: cannot happen
+  if (rest_edge_bytes(*a->counts, size, peek) >
+      edges_part) {  // the counts parse() accepted are the ones peeked: cannot happen
     a->~Asset();
     alloc.deallocate(block, alloc.user);
     return Status::bad_section_table;
@@ -896,13 +942,17 @@ Status load_asset(const void* data, size_t size, Asset** out, const Allocator* a
   void* frame_tables = base + head + file_part + extra + edges_part + supernode_part;
   void* edge_sums = static_cast<uint8_t*>(frame_tables) + roi_edge2_bytes(*a->counts, a->is_double ? 8 : 4);
   if (a->is_double)
-    fill_roi_edge2<double>(*a, static_cast<double*>(frame_tables)), fill_linear_edge_sums<double>(*a, static_cast<double*>(edge_sums));
+    fill_roi_edge2<double>(*a, static_cast<double*>(frame_tables)),
+        fill_linear_edge_sums<double>(*a, static_cast<double*>(edge_sums));
   else
-    fill_roi_edge2<float>(*a, static_cast<float*>(frame_tables)), fill_linear_edge_sums<float>(*a, static_cast<float*>(edge_sums));
+    fill_roi_edge2<float>(*a, static_cast<float*>(frame_tables)),
+        fill_linear_edge_sums<float>(*a, static_cast<float*>(edge_sums));
   a->roi_edge2 = frame_tables;
   a->linear_edge_sums = edge_sums;
-  uint8_t* corners = static_cast<uint8_t*>(edge_sums) + linear_edge_sum_bytes(*a->counts, a->is_double ? 8 : 4);
-  if (!detail::fill_finish_order(*a, corners + dirty_corner_bytes(*a->counts), reinterpret_cast<uint32_t*>(corners), alloc, a->finish)) {
+  uint8_t* corners =
+      static_cast<uint8_t*>(edge_sums) + linear_edge_sum_bytes(*a->counts, a->is_double ? 8 : 4);
+  if (!detail::fill_finish_order(*a, corners + dirty_corner_bytes(*a->counts),
+                                 reinterpret_cast<uint32_t*>(corners), alloc, a->finish)) {
     a->~Asset();
     alloc.deallocate(block, alloc.user);
     return Status::out_of_memory;
@@ -934,7 +984,8 @@ Status load_asset_file(const char* path, Asset** out, const Allocator* allocator
       if (!buffer) {
         st = Status::out_of_memory;
       } else {
-        if (std::fread(buffer, 1, size_t(length), f) == size_t(length)) st = load_asset(buffer, size_t(length), out, &alloc);
+        if (std::fread(buffer, 1, size_t(length), f) == size_t(length))
+          st = load_asset(buffer, size_t(length), out, &alloc);
         alloc.deallocate(buffer, alloc.user);
       }
     }
@@ -952,4 +1003,3 @@ void destroy_asset(Asset* asset) {
 }
 
 }  // namespace lrc
-

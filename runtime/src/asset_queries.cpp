@@ -17,7 +17,8 @@ const uint32_t* asset_render_to_vertex(const Asset* a) { return a ? a->render_ma
 const float* asset_rest_positions(const Asset* a) { return a ? a->rest_positions_f32 : nullptr; }
 uint32_t asset_uv_set_count(const Asset* a) { return a ? a->uv_set_count : 0; }
 const float* asset_render_uvs(const Asset* a, uint32_t set) {
-  return a && set < a->uv_set_count ? a->render_uvs + 2 * size_t(a->counts->render_vertex_count) * set : nullptr;
+  return a && set < a->uv_set_count ? a->render_uvs + 2 * size_t(a->counts->render_vertex_count) * set
+                                    : nullptr;
 }
 bool asset_has_tangents(const Asset* a) { return a && a->rest_tangents; }
 const float* asset_rest_tangents(const Asset* a) { return a ? a->rest_tangents : nullptr; }
@@ -30,7 +31,9 @@ bool asset_input_digest(const Asset* a, uint64_t* digest, uint64_t* settings_dig
   return true;
 }
 
-uint32_t asset_input_count(const Asset* a) { return a && a->inputs_header ? a->inputs_header->input_count : 0; }
+uint32_t asset_input_count(const Asset* a) {
+  return a && a->inputs_header ? a->inputs_header->input_count : 0;
+}
 
 Status asset_input_info(const Asset* a, uint32_t input, InputInfo* out) {
   if (!out || input >= asset_input_count(a)) return Status::invalid_argument;

@@ -1,8 +1,8 @@
 // The C interface (lrc/lrc.h): a thin, allocation-free shim over lrc.hpp.
 // Types are converted field by field, except the opaque asset handle and the
 // handle-transform array, which has the C++ struct's exact layout (fixed-width
-// fields, checked below) and is passed through. The static_asserts below pin the C enums and structs to the C++
-// ones so the two headers cannot drift apart silently.
+// fields, checked below) and is passed through. The static_asserts below pin the C enums and structs to the
+// C++ ones so the two headers cannot drift apart silently.
 #include "lrc/lrc.h"
 #include "lrc/animation.hpp"
 #include "lrc/lrc.hpp"
@@ -39,7 +39,8 @@ LRC_SAME_STATUS(LRC_STATUS_BAD_SKELETON, bad_skeleton);
 // unstable_solve is the last lrc::Status; a new one is appended (never inserted) here and in lrc.h.
 static_assert(sizeof(lrc_status) == sizeof(Status), "lrc_status must be 32-bit like lrc::Status");
 
-static_assert(int(LRC_BLEND_LINEAR) == int(lrc::Blend::linear) && int(LRC_BLEND_ROTATION) == int(lrc::Blend::rotation),
+static_assert(int(LRC_BLEND_LINEAR) == int(lrc::Blend::linear) &&
+                  int(LRC_BLEND_ROTATION) == int(lrc::Blend::rotation),
               "lrc_blend != lrc::Blend");
 static_assert(int(LRC_NORMALIZE_AUTOMATIC) == int(lrc::Normalize::automatic) &&
                   int(LRC_NORMALIZE_NEVER) == int(lrc::Normalize::never) &&
@@ -47,26 +48,31 @@ static_assert(int(LRC_NORMALIZE_AUTOMATIC) == int(lrc::Normalize::automatic) &&
               "lrc_normalize != lrc::Normalize");
 static_assert(sizeof(lrc_blend) == 4 && sizeof(lrc_normalize) == 4, "C enums are 32-bit on supported ABIs");
 static_assert(LRC_FORMAT_VERSION == lrc::kFormatVersion, "LRC_FORMAT_VERSION != lrc::kFormatVersion");
-static_assert(LRC_WORKSPACE_ALIGNMENT == lrc::kWorkspaceAlignment, "LRC_WORKSPACE_ALIGNMENT != lrc::kWorkspaceAlignment");
+static_assert(LRC_WORKSPACE_ALIGNMENT == lrc::kWorkspaceAlignment,
+              "LRC_WORKSPACE_ALIGNMENT != lrc::kWorkspaceAlignment");
 
-#define LRC_SAME_FIELD(c, cpp, field)                                                      \
-  static_assert(offsetof(c, field) == offsetof(cpp, field) &&                              \
+#define LRC_SAME_FIELD(c, cpp, field)                                                                     \
+  static_assert(offsetof(c, field) == offsetof(cpp, field) &&                                             \
                     sizeof(static_cast<c*>(nullptr)->field) == sizeof(static_cast<cpp*>(nullptr)->field), \
                 #c "." #field " differs from " #cpp)
-static_assert(std::is_standard_layout_v<lrc_handle_transform> && std::is_standard_layout_v<lrc::HandleTransform> &&
+static_assert(std::is_standard_layout_v<lrc_handle_transform> &&
+                  std::is_standard_layout_v<lrc::HandleTransform> &&
                   std::is_trivially_copyable_v<lrc::HandleTransform>,
               "lrc_handle_transform is passed to PoseJob as lrc::HandleTransform");
 static_assert(sizeof(lrc_handle_transform) == sizeof(lrc::HandleTransform), "lrc_handle_transform size");
-static_assert(alignof(lrc_handle_transform) == alignof(lrc::HandleTransform), "lrc_handle_transform alignment");
+static_assert(alignof(lrc_handle_transform) == alignof(lrc::HandleTransform),
+              "lrc_handle_transform alignment");
 LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, linear);
 LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, translation);
 LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, rotation_vector);
 LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, scale);
 LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, has_rotation_vector);
 LRC_SAME_FIELD(lrc_handle_transform, lrc::HandleTransform, position_only);
-static_assert(LRC_MAX_ITERATIONS == lrc::kMaxIterations && LRC_RECOMMENDED_ITERATIONS == lrc::kRecommendedIterations,
+static_assert(LRC_MAX_ITERATIONS == lrc::kMaxIterations &&
+                  LRC_RECOMMENDED_ITERATIONS == lrc::kRecommendedIterations,
               "LRC_*_ITERATIONS != lrc::k*Iterations");
-static_assert(LRC_RECOMMENDED_TOLERANCE == lrc::kRecommendedTolerance && LRC_CONVERGE_ITERATION_CAP == lrc::kConvergeIterationCap,
+static_assert(LRC_RECOMMENDED_TOLERANCE == lrc::kRecommendedTolerance &&
+                  LRC_CONVERGE_ITERATION_CAP == lrc::kConvergeIterationCap,
               "LRC_RECOMMENDED_TOLERANCE / LRC_CONVERGE_ITERATION_CAP differ from lrc::");
 
 static_assert(sizeof(lrc_vertex_output) == sizeof(lrc::VertexOutput), "lrc_vertex_output size");
@@ -143,7 +149,9 @@ lrc_status lrc_load_asset_file(const char* path, lrc_asset** out, const lrc_allo
 void lrc_destroy_asset(lrc_asset* asset) { lrc::destroy_asset(reinterpret_cast<lrc::Asset*>(asset)); }
 
 uint32_t lrc_asset_vertex_count(const lrc_asset* a) { return lrc::asset_vertex_count(from_c(a)); }
-uint32_t lrc_asset_render_vertex_count(const lrc_asset* a) { return lrc::asset_render_vertex_count(from_c(a)); }
+uint32_t lrc_asset_render_vertex_count(const lrc_asset* a) {
+  return lrc::asset_render_vertex_count(from_c(a));
+}
 uint32_t lrc_asset_face_count(const lrc_asset* a) { return lrc::asset_face_count(from_c(a)); }
 uint32_t lrc_asset_roi_count(const lrc_asset* a) { return lrc::asset_roi_count(from_c(a)); }
 uint32_t lrc_asset_handle_count(const lrc_asset* a) { return lrc::asset_handle_count(from_c(a)); }
@@ -151,10 +159,14 @@ int lrc_asset_is_double(const lrc_asset* a) { return lrc::asset_is_double(from_c
 int lrc_asset_has_edge_weights(const lrc_asset* a) { return lrc::asset_has_edge_weights(from_c(a)) ? 1 : 0; }
 int lrc_asset_has_bind_pose(const lrc_asset* a) { return lrc::asset_has_bind_pose(from_c(a)) ? 1 : 0; }
 const uint32_t* lrc_asset_render_indices(const lrc_asset* a) { return lrc::asset_render_indices(from_c(a)); }
-const uint32_t* lrc_asset_render_to_vertex(const lrc_asset* a) { return lrc::asset_render_to_vertex(from_c(a)); }
+const uint32_t* lrc_asset_render_to_vertex(const lrc_asset* a) {
+  return lrc::asset_render_to_vertex(from_c(a));
+}
 const float* lrc_asset_rest_positions(const lrc_asset* a) { return lrc::asset_rest_positions(from_c(a)); }
 uint32_t lrc_asset_uv_set_count(const lrc_asset* a) { return lrc::asset_uv_set_count(from_c(a)); }
-const float* lrc_asset_render_uvs(const lrc_asset* a, uint32_t set) { return lrc::asset_render_uvs(from_c(a), set); }
+const float* lrc_asset_render_uvs(const lrc_asset* a, uint32_t set) {
+  return lrc::asset_render_uvs(from_c(a), set);
+}
 int lrc_asset_has_tangents(const lrc_asset* a) { return lrc::asset_has_tangents(from_c(a)) ? 1 : 0; }
 const float* lrc_asset_rest_tangents(const lrc_asset* a) { return lrc::asset_rest_tangents(from_c(a)); }
 const uint32_t* lrc_asset_normal_groups(const lrc_asset* a) { return lrc::asset_normal_groups(from_c(a)); }
@@ -270,8 +282,10 @@ lrc_status lrc_pose_solve_roi_batch(const lrc_pose_job* c, uint32_t count, uint3
     lrc::PoseJob jobs[8];
     uint32_t n = 0;
     for (uint32_t i = base; i < count && i < base + 8; ++i)
-      if (to_job(c + i, &jobs[n])) ++n;
-      else if (first == LRC_STATUS_OK) first = LRC_STATUS_INVALID_ARGUMENT;
+      if (to_job(c + i, &jobs[n]))
+        ++n;
+      else if (first == LRC_STATUS_OK)
+        first = LRC_STATUS_INVALID_ARGUMENT;
     const lrc_status s = to_c(lrc::PoseJob::solve_roi_batch(jobs, n, roi));
     if (first == LRC_STATUS_OK) first = s;
   }
@@ -288,44 +302,58 @@ lrc_status lrc_asset_joint_info(const lrc_asset* a, uint32_t joint, lrc_joint_in
 lrc_status lrc_joint_rest_locals(const lrc_asset* a, lrc_joint_local* out, size_t count) {
   return to_c(lrc::joint_rest_locals(from_c(a), reinterpret_cast<lrc::JointLocal*>(out), count));
 }
-lrc_status lrc_joint_world_matrices(const lrc_asset* a, const lrc_joint_local* locals, size_t joint_count, float* world_out) {
-  return to_c(lrc::joint_world_matrices(from_c(a), reinterpret_cast<const lrc::JointLocal*>(locals), joint_count, world_out));
+lrc_status lrc_joint_world_matrices(const lrc_asset* a, const lrc_joint_local* locals, size_t joint_count,
+                                    float* world_out) {
+  return to_c(lrc::joint_world_matrices(from_c(a), reinterpret_cast<const lrc::JointLocal*>(locals),
+                                        joint_count, world_out));
 }
-lrc_status lrc_handle_transforms_from_joint_worlds(const lrc_asset* a, const float* worlds, size_t joint_count,
-                                                   lrc_handle_transform* handles, size_t handle_count) {
-  return to_c(lrc::handle_transforms_from_joint_worlds(from_c(a), worlds, joint_count, reinterpret_cast<lrc::HandleTransform*>(handles),
-                                                       handle_count));
+lrc_status lrc_handle_transforms_from_joint_worlds(const lrc_asset* a, const float* worlds,
+                                                   size_t joint_count, lrc_handle_transform* handles,
+                                                   size_t handle_count) {
+  return to_c(lrc::handle_transforms_from_joint_worlds(
+      from_c(a), worlds, joint_count, reinterpret_cast<lrc::HandleTransform*>(handles), handle_count));
 }
-lrc_status lrc_handle_transforms_from_joints(const lrc_asset* a, const lrc_joint_local* locals, size_t joint_count, float* world_out,
-                                             float* rotation_vectors_out, lrc_handle_transform* handles, size_t handle_count) {
-  return to_c(lrc::handle_transforms_from_joints(from_c(a), reinterpret_cast<const lrc::JointLocal*>(locals), joint_count, world_out,
-                                                 rotation_vectors_out, reinterpret_cast<lrc::HandleTransform*>(handles), handle_count));
+lrc_status lrc_handle_transforms_from_joints(const lrc_asset* a, const lrc_joint_local* locals,
+                                             size_t joint_count, float* world_out,
+                                             float* rotation_vectors_out, lrc_handle_transform* handles,
+                                             size_t handle_count) {
+  return to_c(lrc::handle_transforms_from_joints(
+      from_c(a), reinterpret_cast<const lrc::JointLocal*>(locals), joint_count, world_out,
+      rotation_vectors_out, reinterpret_cast<lrc::HandleTransform*>(handles), handle_count));
 }
-lrc_status lrc_handle_transforms_from_joints_unwrap(const lrc_asset* a, const lrc_joint_local* locals, size_t joint_count,
-                                                    float* world_out, float* rotation_vectors_out, lrc_handle_transform* handles,
-                                                    size_t handle_count, float* unwrap) {
-  return to_c(lrc::handle_transforms_from_joints(from_c(a), reinterpret_cast<const lrc::JointLocal*>(locals), joint_count, world_out,
-                                                 rotation_vectors_out, reinterpret_cast<lrc::HandleTransform*>(handles), handle_count,
-                                                 unwrap));
+lrc_status lrc_handle_transforms_from_joints_unwrap(const lrc_asset* a, const lrc_joint_local* locals,
+                                                    size_t joint_count, float* world_out,
+                                                    float* rotation_vectors_out,
+                                                    lrc_handle_transform* handles, size_t handle_count,
+                                                    float* unwrap) {
+  return to_c(lrc::handle_transforms_from_joints(
+      from_c(a), reinterpret_cast<const lrc::JointLocal*>(locals), joint_count, world_out,
+      rotation_vectors_out, reinterpret_cast<lrc::HandleTransform*>(handles), handle_count, unwrap));
 }
 uint32_t lrc_asset_animation_count(const lrc_asset* a) { return lrc::asset_animation_count(from_c(a)); }
 lrc_status lrc_asset_animation_info(const lrc_asset* a, uint32_t clip, lrc_animation_info* out) {
   return to_c(lrc::asset_animation_info(from_c(a), clip, reinterpret_cast<lrc::AnimationInfo*>(out)));
 }
-int32_t lrc_find_animation(const lrc_asset* a, const char* name) { return lrc::find_animation(from_c(a), name); }
-lrc_status lrc_sample_animation(const lrc_asset* a, uint32_t clip, float time, lrc_joint_local* locals, size_t joint_count) {
-  return to_c(lrc::sample_animation(from_c(a), clip, time, reinterpret_cast<lrc::JointLocal*>(locals), joint_count));
+int32_t lrc_find_animation(const lrc_asset* a, const char* name) {
+  return lrc::find_animation(from_c(a), name);
+}
+lrc_status lrc_sample_animation(const lrc_asset* a, uint32_t clip, float time, lrc_joint_local* locals,
+                                size_t joint_count) {
+  return to_c(
+      lrc::sample_animation(from_c(a), clip, time, reinterpret_cast<lrc::JointLocal*>(locals), joint_count));
 }
 size_t lrc_skin_workspace_size(const lrc_asset* a) { return lrc::skin_workspace_size(from_c(a)); }
-lrc_status lrc_skin_linear_blend(const lrc_asset* a, const float* worlds, size_t joint_count, void* workspace, size_t workspace_size,
-                                 const lrc_vertex_output* output) {
+lrc_status lrc_skin_linear_blend(const lrc_asset* a, const float* worlds, size_t joint_count, void* workspace,
+                                 size_t workspace_size, const lrc_vertex_output* output) {
   if (!output) return LRC_STATUS_INVALID_ARGUMENT;
-  return to_c(lrc::skin_linear_blend(from_c(a), worlds, joint_count, workspace, workspace_size, to_output(*output)));
+  return to_c(
+      lrc::skin_linear_blend(from_c(a), worlds, joint_count, workspace, workspace_size, to_output(*output)));
 }
-lrc_status lrc_skin_dual_quaternion(const lrc_asset* a, const float* worlds, size_t joint_count, void* workspace, size_t workspace_size,
-                                    const lrc_vertex_output* output) {
+lrc_status lrc_skin_dual_quaternion(const lrc_asset* a, const float* worlds, size_t joint_count,
+                                    void* workspace, size_t workspace_size, const lrc_vertex_output* output) {
   if (!output) return LRC_STATUS_INVALID_ARGUMENT;
-  return to_c(lrc::skin_dual_quaternion(from_c(a), worlds, joint_count, workspace, workspace_size, to_output(*output)));
+  return to_c(lrc::skin_dual_quaternion(from_c(a), worlds, joint_count, workspace, workspace_size,
+                                        to_output(*output)));
 }
 
 }  // extern "C"

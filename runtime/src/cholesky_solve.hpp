@@ -78,7 +78,8 @@ inline void backward3_1(const uint32_t* col, const uint32_t* row, const T* val, 
     a0 -= l * xr[0], a1 -= l * xr[1], a2 -= l * xr[2];
   }
   const T inv = T(1) / val[begin];
-  x[3 * size_t(c)] = (a0 + b0) * inv, x[3 * size_t(c) + 1] = (a1 + b1) * inv, x[3 * size_t(c) + 2] = (a2 + b2) * inv;
+  x[3 * size_t(c)] = (a0 + b0) * inv, x[3 * size_t(c) + 1] = (a1 + b1) * inv,
+        x[3 * size_t(c) + 2] = (a2 + b2) * inv;
 }
 
 }  // namespace sn
@@ -93,7 +94,8 @@ void cholesky_solve3(const uint32_t* col, const uint32_t* row, const T* val, uin
 // the intended path was compiled.
 #if defined(LRC_SOLVE_SSE)
 #if defined(__AVX__)
-inline constexpr const char kSolveSimd[] = "avx";  // the same intrinsics, VEX-encoded: one-load broadcasts, 3 operands
+inline constexpr const char kSolveSimd[] =
+    "avx";  // the same intrinsics, VEX-encoded: one-load broadcasts, 3 operands
 #else
 inline constexpr const char kSolveSimd[] = "sse2";
 #endif
@@ -124,9 +126,15 @@ inline F4 f4_load(const float* p) { return {{p[0], p[1], p[2], p[3]}}; }
 inline void f4_store(float* p, F4 a) { p[0] = a.v[0], p[1] = a.v[1], p[2] = a.v[2], p[3] = a.v[3]; }
 inline F4 f4_set1(float s) { return {{s, s, s, s}}; }
 inline F4 f4_zero() { return f4_set1(0.0f); }
-inline F4 f4_add(F4 a, F4 b) { return {{a.v[0] + b.v[0], a.v[1] + b.v[1], a.v[2] + b.v[2], a.v[3] + b.v[3]}}; }
-inline F4 f4_sub(F4 a, F4 b) { return {{a.v[0] - b.v[0], a.v[1] - b.v[1], a.v[2] - b.v[2], a.v[3] - b.v[3]}}; }
-inline F4 f4_mul(F4 a, F4 b) { return {{a.v[0] * b.v[0], a.v[1] * b.v[1], a.v[2] * b.v[2], a.v[3] * b.v[3]}}; }
+inline F4 f4_add(F4 a, F4 b) {
+  return {{a.v[0] + b.v[0], a.v[1] + b.v[1], a.v[2] + b.v[2], a.v[3] + b.v[3]}};
+}
+inline F4 f4_sub(F4 a, F4 b) {
+  return {{a.v[0] - b.v[0], a.v[1] - b.v[1], a.v[2] - b.v[2], a.v[3] - b.v[3]}};
+}
+inline F4 f4_mul(F4 a, F4 b) {
+  return {{a.v[0] * b.v[0], a.v[1] * b.v[1], a.v[2] * b.v[2], a.v[3] * b.v[3]}};
+}
 #endif
 
 namespace sn {
@@ -161,7 +169,8 @@ inline void backward4_1(const uint32_t* col, const uint32_t* row, const float* v
 // one broadcast multiply and one vector subtract, which halves the instruction count
 // of the 3-lane scalar form and brings the solve to the factor's bytes-read bound
 // (docs/benchmarks.md). One body for the SSE2, NEON and scalar helpers above.
-inline void cholesky_solve4(const uint32_t* col, const uint32_t* row, const float* val, uint32_t n, float* x) {
+inline void cholesky_solve4(const uint32_t* col, const uint32_t* row, const float* val, uint32_t n,
+                            float* x) {
   for (uint32_t c = 0; c < n; ++c) sn::forward4_1(col, row, val, c, x);
   for (uint32_t c = n; c-- > 0;) sn::backward4_1(col, row, val, c, x);
 }
@@ -208,8 +217,8 @@ inline constexpr uint32_t kColumnGroup = 0x80000000u;
 inline constexpr uint32_t kMaxGroupColumns = 32;
 inline uint32_t entry_begin(uint32_t first) { return first & ~kColumnGroup; }
 
-inline uint32_t find_supernodes(const uint32_t* col, const uint32_t* row, uint32_t n, uint32_t max_width, uint32_t* first,
-                                uint32_t max_group = 0) {
+inline uint32_t find_supernodes(const uint32_t* col, const uint32_t* row, uint32_t n, uint32_t max_width,
+                                uint32_t* first, uint32_t max_group = 0) {
   uint32_t count = 0;
   first[0] = 0;
   for (uint32_t c = 1; c < n; ++c) {
@@ -224,7 +233,8 @@ inline uint32_t find_supernodes(const uint32_t* col, const uint32_t* row, uint32
   for (uint32_t s = 0; s < count; ++s) {
     const uint32_t b = first[s];
     if (first[s + 1] - b == 1) {
-      if (out > 0 && (first[out - 1] & kColumnGroup) && b - entry_begin(first[out - 1]) < max_group) continue;  // joins the group
+      if (out > 0 && (first[out - 1] & kColumnGroup) && b - entry_begin(first[out - 1]) < max_group)
+        continue;  // joins the group
       first[out++] = b | kColumnGroup;
     } else {
       first[out++] = b;
@@ -307,7 +317,8 @@ inline size_t forward_shared_blocks(const Run<W>& run, const F4* y, float* x) {
     // Register k holds rows k and k + 4 ([x y z pad | x y z pad]); a 4 x 4 transpose
     // in each half gives lanes = rows t .. t+3 | t+4 .. t+7.
     __m256 r[4];
-    for (int k = 0; k < 4; ++k) r[k] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_load_ps(p[k])), _mm_load_ps(p[k + 4]), 1);
+    for (int k = 0; k < 4; ++k)
+      r[k] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_load_ps(p[k])), _mm_load_ps(p[k + 4]), 1);
     const __m256 lo01 = _mm256_unpacklo_ps(r[0], r[1]), hi01 = _mm256_unpackhi_ps(r[0], r[1]);
     const __m256 lo23 = _mm256_unpacklo_ps(r[2], r[3]), hi23 = _mm256_unpackhi_ps(r[2], r[3]);
     __m256 cx = _mm256_shuffle_ps(lo01, lo23, 0x44), cy = _mm256_shuffle_ps(lo01, lo23, 0xEE);
@@ -323,7 +334,9 @@ inline size_t forward_shared_blocks(const Run<W>& run, const F4* y, float* x) {
     const __m256 zp_lo = _mm256_unpacklo_ps(cz, pad), zp_hi = _mm256_unpackhi_ps(cz, pad);
     r[0] = _mm256_shuffle_ps(xy_lo, zp_lo, 0x44), r[1] = _mm256_shuffle_ps(xy_lo, zp_lo, 0xEE);
     r[2] = _mm256_shuffle_ps(xy_hi, zp_hi, 0x44), r[3] = _mm256_shuffle_ps(xy_hi, zp_hi, 0xEE);
-    for (int k = 0; k < 4; ++k) _mm_store_ps(p[k], _mm256_castps256_ps128(r[k])), _mm_store_ps(p[k + 4], _mm256_extractf128_ps(r[k], 1));
+    for (int k = 0; k < 4; ++k)
+      _mm_store_ps(p[k], _mm256_castps256_ps128(r[k])),
+          _mm_store_ps(p[k + 4], _mm256_extractf128_ps(r[k], 1));
   }
   return t;
 }
@@ -334,16 +347,20 @@ template <int W>
 inline void backward_shared_pairs(const Run<W>& run, const float* x, F4* a) {
   constexpr int P = W / 2;
   __m256 acc[P];
-  for (int p = 0; p < P; ++p) acc[p] = _mm256_insertf128_ps(_mm256_castps128_ps256(a[2 * p]), a[2 * p + 1], 1);
+  for (int p = 0; p < P; ++p)
+    acc[p] = _mm256_insertf128_ps(_mm256_castps128_ps256(a[2 * p]), a[2 * p + 1], 1);
   F4 last = a[W - 1];
   for (size_t t = 0; t < run.m; ++t) {
     const float* xr = x + 4 * size_t(run.r[t]);
     const __m256 x2 = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(xr));
     for (int p = 0; p < P; ++p)
-      acc[p] = _mm256_sub_ps(acc[p], _mm256_mul_ps(pair_broadcast(run.tail[2 * p] + t, run.tail[2 * p + 1] + t), x2));
-    if constexpr (W % 2 == 1) last = f4_sub(last, f4_mul(f4_set1(run.tail[W - 1][t]), _mm256_castps256_ps128(x2)));
+      acc[p] = _mm256_sub_ps(acc[p],
+                             _mm256_mul_ps(pair_broadcast(run.tail[2 * p] + t, run.tail[2 * p + 1] + t), x2));
+    if constexpr (W % 2 == 1)
+      last = f4_sub(last, f4_mul(f4_set1(run.tail[W - 1][t]), _mm256_castps256_ps128(x2)));
   }
-  for (int p = 0; p < P; ++p) a[2 * p] = _mm256_castps256_ps128(acc[p]), a[2 * p + 1] = _mm256_extractf128_ps(acc[p], 1);
+  for (int p = 0; p < P; ++p)
+    a[2 * p] = _mm256_castps256_ps128(acc[p]), a[2 * p + 1] = _mm256_extractf128_ps(acc[p], 1);
   if constexpr (W % 2 == 1) a[W - 1] = last;
 }
 #endif
@@ -397,35 +414,71 @@ inline void backward_w(const uint32_t* col, const uint32_t* row, const float* va
 }  // namespace sn
 
 // One run's forward / back substitution, by its width (1 .. kMaxRunWidth).
-inline void forward_run4(const uint32_t* col, const uint32_t* row, const float* val, uint32_t c0, uint32_t width, float* x) {
-  static_assert(kMaxRunWidth == 8 && kMaxSupernodeWidth <= kMaxRunWidth, "the switches below cover widths 1 .. 8");
+inline void forward_run4(const uint32_t* col, const uint32_t* row, const float* val, uint32_t c0,
+                         uint32_t width, float* x) {
+  static_assert(kMaxRunWidth == 8 && kMaxSupernodeWidth <= kMaxRunWidth,
+                "the switches below cover widths 1 .. 8");
   switch (width) {
-    case 1: sn::forward4_1(col, row, val, c0, x); break;
-    case 2: sn::forward_w<2>(col, row, val, c0, x); break;
-    case 3: sn::forward_w<3>(col, row, val, c0, x); break;
-    case 4: sn::forward_w<4>(col, row, val, c0, x); break;
-    case 5: sn::forward_w<5>(col, row, val, c0, x); break;
-    case 6: sn::forward_w<6>(col, row, val, c0, x); break;
-    case 7: sn::forward_w<7>(col, row, val, c0, x); break;
-    default: sn::forward_w<8>(col, row, val, c0, x); break;  // find_supernodes() makes no wider run
+    case 1:
+      sn::forward4_1(col, row, val, c0, x);
+      break;
+    case 2:
+      sn::forward_w<2>(col, row, val, c0, x);
+      break;
+    case 3:
+      sn::forward_w<3>(col, row, val, c0, x);
+      break;
+    case 4:
+      sn::forward_w<4>(col, row, val, c0, x);
+      break;
+    case 5:
+      sn::forward_w<5>(col, row, val, c0, x);
+      break;
+    case 6:
+      sn::forward_w<6>(col, row, val, c0, x);
+      break;
+    case 7:
+      sn::forward_w<7>(col, row, val, c0, x);
+      break;
+    default:
+      sn::forward_w<8>(col, row, val, c0, x);
+      break;  // find_supernodes() makes no wider run
   }
 }
 
-inline void backward_run4(const uint32_t* col, const uint32_t* row, const float* val, uint32_t c0, uint32_t width, float* x) {
+inline void backward_run4(const uint32_t* col, const uint32_t* row, const float* val, uint32_t c0,
+                          uint32_t width, float* x) {
   switch (width) {
-    case 1: sn::backward4_1(col, row, val, c0, x); break;
-    case 2: sn::backward_w<2>(col, row, val, c0, x); break;
-    case 3: sn::backward_w<3>(col, row, val, c0, x); break;
-    case 4: sn::backward_w<4>(col, row, val, c0, x); break;
-    case 5: sn::backward_w<5>(col, row, val, c0, x); break;
-    case 6: sn::backward_w<6>(col, row, val, c0, x); break;
-    case 7: sn::backward_w<7>(col, row, val, c0, x); break;
-    default: sn::backward_w<8>(col, row, val, c0, x); break;
+    case 1:
+      sn::backward4_1(col, row, val, c0, x);
+      break;
+    case 2:
+      sn::backward_w<2>(col, row, val, c0, x);
+      break;
+    case 3:
+      sn::backward_w<3>(col, row, val, c0, x);
+      break;
+    case 4:
+      sn::backward_w<4>(col, row, val, c0, x);
+      break;
+    case 5:
+      sn::backward_w<5>(col, row, val, c0, x);
+      break;
+    case 6:
+      sn::backward_w<6>(col, row, val, c0, x);
+      break;
+    case 7:
+      sn::backward_w<7>(col, row, val, c0, x);
+      break;
+    default:
+      sn::backward_w<8>(col, row, val, c0, x);
+      break;
   }
 }
 
 // Entry s of a partition (a run, or a group of width-1 runs), forward / back.
-inline void forward_entry4(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first, uint32_t s, float* x) {
+inline void forward_entry4(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
+                           uint32_t s, float* x) {
   const uint32_t c0 = entry_begin(first[s]), c1 = entry_begin(first[s + 1]);
   if (first[s] & kColumnGroup)
     for (uint32_t c = c0; c < c1; ++c) sn::forward4_1(col, row, val, c, x);
@@ -433,7 +486,8 @@ inline void forward_entry4(const uint32_t* col, const uint32_t* row, const float
     forward_run4(col, row, val, c0, c1 - c0, x);
 }
 
-inline void backward_entry4(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first, uint32_t s, float* x) {
+inline void backward_entry4(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
+                            uint32_t s, float* x) {
   const uint32_t c0 = entry_begin(first[s]), c1 = entry_begin(first[s + 1]);
   if (first[s] & kColumnGroup)
     for (uint32_t c = c1; c-- > c0;) sn::backward4_1(col, row, val, c, x);
@@ -508,48 +562,82 @@ inline void backward3(const uint32_t* col, const uint32_t* row, const T* val, ui
 }
 
 template <class T>
-inline void forward_entry3(const uint32_t* col, const uint32_t* row, const T* val, const uint32_t* first, uint32_t s, T* x) {
+inline void forward_entry3(const uint32_t* col, const uint32_t* row, const T* val, const uint32_t* first,
+                           uint32_t s, T* x) {
   const uint32_t c0 = entry_begin(first[s]), c1 = entry_begin(first[s + 1]);
   if (first[s] & kColumnGroup) {
     for (uint32_t c = c0; c < c1; ++c) forward3_1(col, row, val, c, x);
     return;
   }
   switch (c1 - c0) {
-    case 1: forward3_1(col, row, val, c0, x); break;
-    case 2: forward3<T, 2>(col, row, val, c0, x); break;
-    case 3: forward3<T, 3>(col, row, val, c0, x); break;
-    case 4: forward3<T, 4>(col, row, val, c0, x); break;
-    case 5: forward3<T, 5>(col, row, val, c0, x); break;
-    case 6: forward3<T, 6>(col, row, val, c0, x); break;
-    case 7: forward3<T, 7>(col, row, val, c0, x); break;
-    default: forward3<T, 8>(col, row, val, c0, x); break;  // find_supernodes() makes no wider run
+    case 1:
+      forward3_1(col, row, val, c0, x);
+      break;
+    case 2:
+      forward3<T, 2>(col, row, val, c0, x);
+      break;
+    case 3:
+      forward3<T, 3>(col, row, val, c0, x);
+      break;
+    case 4:
+      forward3<T, 4>(col, row, val, c0, x);
+      break;
+    case 5:
+      forward3<T, 5>(col, row, val, c0, x);
+      break;
+    case 6:
+      forward3<T, 6>(col, row, val, c0, x);
+      break;
+    case 7:
+      forward3<T, 7>(col, row, val, c0, x);
+      break;
+    default:
+      forward3<T, 8>(col, row, val, c0, x);
+      break;  // find_supernodes() makes no wider run
   }
 }
 
 template <class T>
-inline void backward_entry3(const uint32_t* col, const uint32_t* row, const T* val, const uint32_t* first, uint32_t s, T* x) {
+inline void backward_entry3(const uint32_t* col, const uint32_t* row, const T* val, const uint32_t* first,
+                            uint32_t s, T* x) {
   const uint32_t c0 = entry_begin(first[s]), c1 = entry_begin(first[s + 1]);
   if (first[s] & kColumnGroup) {
     for (uint32_t c = c1; c-- > c0;) backward3_1(col, row, val, c, x);
     return;
   }
   switch (c1 - c0) {
-    case 1: backward3_1(col, row, val, c0, x); break;
-    case 2: backward3<T, 2>(col, row, val, c0, x); break;
-    case 3: backward3<T, 3>(col, row, val, c0, x); break;
-    case 4: backward3<T, 4>(col, row, val, c0, x); break;
-    case 5: backward3<T, 5>(col, row, val, c0, x); break;
-    case 6: backward3<T, 6>(col, row, val, c0, x); break;
-    case 7: backward3<T, 7>(col, row, val, c0, x); break;
-    default: backward3<T, 8>(col, row, val, c0, x); break;
+    case 1:
+      backward3_1(col, row, val, c0, x);
+      break;
+    case 2:
+      backward3<T, 2>(col, row, val, c0, x);
+      break;
+    case 3:
+      backward3<T, 3>(col, row, val, c0, x);
+      break;
+    case 4:
+      backward3<T, 4>(col, row, val, c0, x);
+      break;
+    case 5:
+      backward3<T, 5>(col, row, val, c0, x);
+      break;
+    case 6:
+      backward3<T, 6>(col, row, val, c0, x);
+      break;
+    case 7:
+      backward3<T, 7>(col, row, val, c0, x);
+      break;
+    default:
+      backward3<T, 8>(col, row, val, c0, x);
+      break;
   }
 }
 
 }  // namespace sn
 
 template <class T>
-void cholesky_solve3_supernodal(const uint32_t* col, const uint32_t* row, const T* val, const uint32_t* first, uint32_t count,
-                                T* x) {
+void cholesky_solve3_supernodal(const uint32_t* col, const uint32_t* row, const T* val, const uint32_t* first,
+                                uint32_t count, T* x) {
   for (uint32_t s = 0; s < count; ++s) sn::forward_entry3(col, row, val, first, s, x);
   for (uint32_t s = count; s-- > 0;) sn::backward_entry3(col, row, val, first, s, x);
 }
@@ -557,8 +645,8 @@ void cholesky_solve3_supernodal(const uint32_t* col, const uint32_t* row, const 
 // The substitution by supernodes: `first[0..count]` from find_supernodes() on the
 // same col / row arrays (n = entry_begin(first[count])). With every column its own
 // run it runs cholesky_solve4's operations exactly.
-inline void cholesky_solve4_supernodal(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
-                                       uint32_t count, float* x) {
+inline void cholesky_solve4_supernodal(const uint32_t* col, const uint32_t* row, const float* val,
+                                       const uint32_t* first, uint32_t count, float* x) {
   for (uint32_t s = 0; s < count; ++s) forward_entry4(col, row, val, first, s, x);
   for (uint32_t s = count; s-- > 0;) backward_entry4(col, row, val, first, s, x);
 }

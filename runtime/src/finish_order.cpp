@@ -50,11 +50,13 @@ uint64_t spread_bits(uint64_t v) {
 
 size_t finish_order_bytes(const format::Counts& c) { return offsets_for(c).total; }
 
-bool fill_finish_order(const Asset& a, void* tables, uint32_t* corners, const Allocator& alloc, FinishOrder& out) {
+bool fill_finish_order(const Asset& a, void* tables, uint32_t* corners, const Allocator& alloc,
+                       FinishOrder& out) {
   const format::Counts& c = *a.counts;
   const size_t n = c.vertex_count, nf = c.dirty_face_count;
   const size_t keys_bytes = align64(sizeof(Key) * std::max(n, nf));
-  uint8_t* scratch = static_cast<uint8_t*>(alloc.allocate(std::max<size_t>(64, keys_bytes + 4 * n), 64, alloc.user));
+  uint8_t* scratch =
+      static_cast<uint8_t*>(alloc.allocate(std::max<size_t>(64, keys_bytes + 4 * n), 64, alloc.user));
   if (!scratch) return false;
   Key* keys = reinterpret_cast<Key*>(scratch);
   uint32_t* slot_of = reinterpret_cast<uint32_t*>(scratch + keys_bytes);  // welded vertex -> slot
@@ -108,7 +110,9 @@ bool fill_finish_order(const Asset& a, void* tables, uint32_t* corners, const Al
   // The dirty faces by their lowest corner slot, each with its three slots.
   for (size_t d = 0; d < nf; ++d) {
     const uint32_t* f = a.render_faces + 3 * size_t(a.dirty_faces[d]);
-    keys[d] = {std::min({slot_of[a.render_map[f[0]]], slot_of[a.render_map[f[1]]], slot_of[a.render_map[f[2]]]}), uint32_t(d)};
+    keys[d] = {
+        std::min({slot_of[a.render_map[f[0]]], slot_of[a.render_map[f[1]]], slot_of[a.render_map[f[2]]]}),
+        uint32_t(d)};
   }
   std::sort(keys, keys + nf);
   for (size_t k = 0; k < nf; ++k) {

@@ -27,13 +27,15 @@ namespace detail {
 
 // The tables, in the asset's one allocation, after the other frame tables.
 struct FinishOrder {
-  const uint32_t* region_slots;     // u32[region_vertex_total]: per region map entry, the slot of its vertex
-  const uint32_t* render_slots;     // u32[render_vertex_count]: per render vertex, the slot of its welded vertex
-  const float* rest_positions;      // float[3 * vertex_count]: rest positions in slot order
-  const float* start_normals;       // float[4 * vertex_count]: in slot order, (x, y, z, 0) of the rest normal, or for a
-                                    // dirty vertex its static sum (DSUM): the normal sums before the dirty faces' products
-  const uint32_t* dirty_slots;      // u32[dirty_vertex_count]: the dirty vertices' slots, increasing
-  const uint32_t* dirty_face_order; // u32[dirty_face_count]: DFCE entries in the order of Asset::dirty_corners
+  const uint32_t* region_slots;  // u32[region_vertex_total]: per region map entry, the slot of its vertex
+  const uint32_t* render_slots;  // u32[render_vertex_count]: per render vertex, the slot of its welded vertex
+  const float* rest_positions;   // float[3 * vertex_count]: rest positions in slot order
+  const float*
+      start_normals;  // float[4 * vertex_count]: in slot order, (x, y, z, 0) of the rest normal, or for a
+                      // dirty vertex its static sum (DSUM): the normal sums before the dirty faces' products
+  const uint32_t* dirty_slots;  // u32[dirty_vertex_count]: the dirty vertices' slots, increasing
+  const uint32_t*
+      dirty_face_order;  // u32[dirty_face_count]: DFCE entries in the order of Asset::dirty_corners
 };
 
 // Bit i of v's low 21 bits to bit 3i: one axis of a 63-bit Morton code.
@@ -50,7 +52,8 @@ size_t finish_order_bytes(const format::Counts& c);
 // rest_normals, dirty_* tables, render map, render faces and region map. Takes
 // 16 * max(vertex_count, dirty_face_count) + 4 * vertex_count bytes of scratch from
 // `alloc` for the sorts and gives them back; false if that allocation fails.
-bool fill_finish_order(const Asset& a, void* tables, uint32_t* corners, const Allocator& alloc, FinishOrder& out);
+bool fill_finish_order(const Asset& a, void* tables, uint32_t* corners, const Allocator& alloc,
+                       FinishOrder& out);
 
 }  // namespace detail
 }  // namespace lrc

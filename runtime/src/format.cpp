@@ -36,7 +36,8 @@ uint64_t inputs_digest(uint64_t settings_digest, const InputRecord* records, uin
     return h;
   };
   uint64_t h = mix(kFnvOffset, settings_digest, 8);
-  for (uint32_t k = 0; k < count; ++k) h = mix(mix(mix(h, records[k].role, 4), records[k].size, 8), records[k].digest, 8);
+  for (uint32_t k = 0; k < count; ++k)
+    h = mix(mix(mix(h, records[k].role, 4), records[k].size, 8), records[k].digest, 8);
   return h;
 }
 

@@ -15,10 +15,13 @@ void set_translation(HandleTransform& h, const float t[3]) {
 
 HandleTransform transform_identity() { return HandleTransform(); }
 
-HandleTransform transform_axis_angle(const float axis[3], float angle_radians, float scale, const float translation[3]) {
+HandleTransform transform_axis_angle(const float axis[3], float angle_radians, float scale,
+                                     const float translation[3]) {
   HandleTransform h;
   // Length in double: a tiny (1e-20) or huge (1e30) axis still has a direction.
-  const double len = axis ? std::sqrt(double(axis[0]) * axis[0] + double(axis[1]) * axis[1] + double(axis[2]) * axis[2]) : 0.0;
+  const double len =
+      axis ? std::sqrt(double(axis[0]) * axis[0] + double(axis[1]) * axis[1] + double(axis[2]) * axis[2])
+           : 0.0;
   // A zero, null or non-finite axis leaves the rotation undefined: propagate NaN so
   // PoseJob reports bad_transform (Status has no finer value for it).
   const float inv = len > 0 && std::isfinite(len) ? float(angle_radians / len) : std::nanf("");
@@ -40,7 +43,8 @@ HandleTransform transform_quaternion(const float q[4], float scale, const float 
   // A null, zero, NaN or Inf quaternion has no rotation: NaN fields, so PoseJob
   // reports bad_transform (never a silent identity). Normalized in double, so
   // tiny and huge (finite) quaternions work.
-  const double n2 = q ? double(q[0]) * q[0] + double(q[1]) * q[1] + double(q[2]) * q[2] + double(q[3]) * q[3] : 0.0;
+  const double n2 =
+      q ? double(q[0]) * q[0] + double(q[1]) * q[1] + double(q[2]) * q[2] + double(q[3]) * q[3] : 0.0;
   if (!(n2 > 0) || !std::isfinite(n2)) {
     HandleTransform bad;
     for (float& v : bad.linear) v = std::nanf("");

@@ -30,14 +30,17 @@ Mat3<T> transpose(const Mat3<T>& a) {
 // Cofactor matrix: cof(A) = det(A) A^{-T}.
 template <class T>
 Mat3<T> cofactor(const Mat3<T>& a) {
-  return {{a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1), a(1, 2) * a(2, 0) - a(1, 0) * a(2, 2), a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0),
-           a(0, 2) * a(2, 1) - a(0, 1) * a(2, 2), a(0, 0) * a(2, 2) - a(0, 2) * a(2, 0), a(0, 1) * a(2, 0) - a(0, 0) * a(2, 1),
-           a(0, 1) * a(1, 2) - a(0, 2) * a(1, 1), a(0, 2) * a(1, 0) - a(0, 0) * a(1, 2), a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0)}};
+  return {{a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1), a(1, 2) * a(2, 0) - a(1, 0) * a(2, 2),
+           a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0), a(0, 2) * a(2, 1) - a(0, 1) * a(2, 2),
+           a(0, 0) * a(2, 2) - a(0, 2) * a(2, 0), a(0, 1) * a(2, 0) - a(0, 0) * a(2, 1),
+           a(0, 1) * a(1, 2) - a(0, 2) * a(1, 1), a(0, 2) * a(1, 0) - a(0, 0) * a(1, 2),
+           a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0)}};
 }
 
 template <class T>
 T determinant(const Mat3<T>& a) {
-  return a(0, 0) * (a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1)) - a(0, 1) * (a(1, 0) * a(2, 2) - a(1, 2) * a(2, 0)) +
+  return a(0, 0) * (a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1)) -
+         a(0, 1) * (a(1, 0) * a(2, 2) - a(1, 2) * a(2, 0)) +
          a(0, 2) * (a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0));
 }
 
@@ -108,9 +111,9 @@ Mat3<T> rotation_from_vector(const T w[3]) {
     c = (T(1) - std::cos(t)) / t2;
   }
   const T x = w[0], y = w[1], z = w[2];
-  return {{T(1) - c * (y * y + z * z), c * x * y - s * z, c * x * z + s * y,
-           c * x * y + s * z, T(1) - c * (x * x + z * z), c * y * z - s * x,
-           c * x * z - s * y, c * y * z + s * x, T(1) - c * (x * x + y * y)}};
+  return {{T(1) - c * (y * y + z * z), c * x * y - s * z, c * x * z + s * y, c * x * y + s * z,
+           T(1) - c * (x * x + z * z), c * y * z - s * x, c * x * z - s * y, c * y * z + s * x,
+           T(1) - c * (x * x + y * y)}};
 }
 
 // log of a rotation matrix as a rotation vector (angle in [0, pi]), via the
@@ -121,16 +124,20 @@ void rotation_to_vector(const Mat3<T>& r, T w_out[3]) {
   T q[4];  // x, y, z, w
   if (tr > r(0, 0) && tr > r(1, 1) && tr > r(2, 2)) {
     const T s = std::sqrt(T(1) + tr) * 2;
-    q[3] = s / 4, q[0] = (r(2, 1) - r(1, 2)) / s, q[1] = (r(0, 2) - r(2, 0)) / s, q[2] = (r(1, 0) - r(0, 1)) / s;
+    q[3] = s / 4, q[0] = (r(2, 1) - r(1, 2)) / s, q[1] = (r(0, 2) - r(2, 0)) / s,
+    q[2] = (r(1, 0) - r(0, 1)) / s;
   } else if (r(0, 0) > r(1, 1) && r(0, 0) > r(2, 2)) {
     const T s = std::sqrt(T(1) + r(0, 0) - r(1, 1) - r(2, 2)) * 2;
-    q[3] = (r(2, 1) - r(1, 2)) / s, q[0] = s / 4, q[1] = (r(0, 1) + r(1, 0)) / s, q[2] = (r(0, 2) + r(2, 0)) / s;
+    q[3] = (r(2, 1) - r(1, 2)) / s, q[0] = s / 4, q[1] = (r(0, 1) + r(1, 0)) / s,
+    q[2] = (r(0, 2) + r(2, 0)) / s;
   } else if (r(1, 1) > r(2, 2)) {
     const T s = std::sqrt(T(1) + r(1, 1) - r(0, 0) - r(2, 2)) * 2;
-    q[3] = (r(0, 2) - r(2, 0)) / s, q[0] = (r(0, 1) + r(1, 0)) / s, q[1] = s / 4, q[2] = (r(1, 2) + r(2, 1)) / s;
+    q[3] = (r(0, 2) - r(2, 0)) / s, q[0] = (r(0, 1) + r(1, 0)) / s, q[1] = s / 4,
+    q[2] = (r(1, 2) + r(2, 1)) / s;
   } else {
     const T s = std::sqrt(T(1) + r(2, 2) - r(0, 0) - r(1, 1)) * 2;
-    q[3] = (r(1, 0) - r(0, 1)) / s, q[0] = (r(0, 2) + r(2, 0)) / s, q[1] = (r(1, 2) + r(2, 1)) / s, q[2] = s / 4;
+    q[3] = (r(1, 0) - r(0, 1)) / s, q[0] = (r(0, 2) + r(2, 0)) / s, q[1] = (r(1, 2) + r(2, 1)) / s,
+    q[2] = s / 4;
   }
   if (q[3] < 0)
     for (T& v : q) v = -v;

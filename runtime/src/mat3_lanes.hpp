@@ -32,7 +32,9 @@ inline Lanes4 operator/(Lanes4 a, Lanes4 b) { return Lanes4(_mm_div_ps(a.v, b.v)
 inline Lanes4 sqrt4(Lanes4 a) { return Lanes4(_mm_sqrt_ps(a.v)); }
 inline Lanes4 abs4(Lanes4 a) { return Lanes4(_mm_andnot_ps(_mm_set1_ps(-0.0f), a.v)); }
 // Per lane: mask ? a : b (mask lanes all ones or all zeros).
-inline Lanes4 select(__m128 mask, Lanes4 a, Lanes4 b) { return Lanes4(_mm_or_ps(_mm_and_ps(mask, a.v), _mm_andnot_ps(mask, b.v))); }
+inline Lanes4 select(__m128 mask, Lanes4 a, Lanes4 b) {
+  return Lanes4(_mm_or_ps(_mm_and_ps(mask, a.v), _mm_andnot_ps(mask, b.v)));
+}
 
 // Lane l of `out[i]` from matrix `in[l]`, and back.
 inline Mat3<Lanes4> gather_lanes(const Mat3<float>* in) {
@@ -71,7 +73,8 @@ inline int polar_rotation4(Mat3<Lanes4>& x) {
     }
     Lanes4 cc = 0.0f;
     for (int k = 0; k < 9; ++k) cc = cc + c.m[k] * c.m[k];
-    const Lanes4 g = select(last, Lanes4(1.0f), sqrt4(sqrt4(cc / xx) / abs4(det)));  // the scalar's g = 1 on its last step
+    const Lanes4 g =
+        select(last, Lanes4(1.0f), sqrt4(sqrt4(cc / xx) / abs4(det)));  // the scalar's g = 1 on its last step
     const Lanes4 a = Lanes4(0.5f) * g, b = Lanes4(0.5f) / (g * det);
     Lanes4 change = 0.0f;
     for (int k = 0; k < 9; ++k) {

@@ -68,12 +68,15 @@ inline void normalize_sums4(float* normals, const uint32_t* which, uint32_t coun
     for (int i = 0; i < 4; ++i) n[i] = normals + 4 * size_t(which[k + size_t(i)]);
     __m128 x = _mm_load_ps(n[0]), y = _mm_load_ps(n[1]), z = _mm_load_ps(n[2]), w = _mm_load_ps(n[3]);
     _MM_TRANSPOSE4_PS(x, y, z, w);  // x, y, z: one vertex per lane; w: the fourth components, 0
-    const __m128 big = _mm_max_ps(_mm_max_ps(_mm_and_ps(z, abs_mask), _mm_and_ps(y, abs_mask)), _mm_and_ps(x, abs_mask));
+    const __m128 big =
+        _mm_max_ps(_mm_max_ps(_mm_and_ps(z, abs_mask), _mm_and_ps(y, abs_mask)), _mm_and_ps(x, abs_mask));
     // !(big > 0) || !isfinite(big) gives 0 in normalize_sum4 (big is never negative).
     const __m128 ok = _mm_and_ps(_mm_cmpgt_ps(big, _mm_setzero_ps()), _mm_cmple_ps(big, largest));
     const __m128 qx = _mm_div_ps(x, big), qy = _mm_div_ps(y, big), qz = _mm_div_ps(z, big);
-    const __m128 inv = _mm_div_ps(one, _mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(qx, qx), _mm_mul_ps(qy, qy)), _mm_mul_ps(qz, qz))));
-    x = _mm_and_ps(ok, _mm_mul_ps(qx, inv)), y = _mm_and_ps(ok, _mm_mul_ps(qy, inv)), z = _mm_and_ps(ok, _mm_mul_ps(qz, inv));
+    const __m128 inv = _mm_div_ps(
+        one, _mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(qx, qx), _mm_mul_ps(qy, qy)), _mm_mul_ps(qz, qz))));
+    x = _mm_and_ps(ok, _mm_mul_ps(qx, inv)), y = _mm_and_ps(ok, _mm_mul_ps(qy, inv)),
+    z = _mm_and_ps(ok, _mm_mul_ps(qz, inv));
     w = _mm_setzero_ps();
     _MM_TRANSPOSE4_PS(x, y, z, w);
     _mm_store_ps(n[0], x), _mm_store_ps(n[1], y), _mm_store_ps(n[2], z), _mm_store_ps(n[3], w);

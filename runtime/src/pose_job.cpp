@@ -50,15 +50,15 @@ constexpr int kLanes = sizeof(T) == 4 ? 4 : 3;
 // Per-handle data derived once per frame.
 template <class T>
 struct HandleFrame {
-  Mat3<T> a;        // the frame transform of the handle's vertices (A, or exp(w) S in rotation mode)
-  Mat3<T> delta;    // linear: A - I; rotation: S - I (stretch)
-  T w[3];           // rotation vector (rotation mode)
-  bool has_axis;    // linear mode, A a rotation: its axis and angle below are set
-  T angle;          // rotation angle of A in [0, pi]
+  Mat3<T> a;           // the frame transform of the handle's vertices (A, or exp(w) S in rotation mode)
+  Mat3<T> delta;       // linear: A - I; rotation: S - I (stretch)
+  T w[3];              // rotation vector (rotation mode)
+  bool has_axis;       // linear mode, A a rotation: its axis and angle below are set
+  T angle;             // rotation angle of A in [0, pi]
   Mat3<T> axis_outer;  // n n^T for A's unit axis n
   T pivot[3];
   T translation[3];
-  T deviation2;     // |a - I|_F^2: the guard's frame deviation of every vertex of the handle
+  T deviation2;  // |a - I|_F^2: the guard's frame deviation of every vertex of the handle
 };
 
 template <class T>
@@ -95,27 +95,34 @@ struct FrameRecord {
   uint32_t mark;       // kFrameMark between begin() and a successful finish()
   uint32_t normalize;  // 0/1: the frames are polar-normalized this frame
 };                     // then per ROI: a state word, its refinement iterations this frame, its warm word
-constexpr uint32_t kWarmMark = 0x4c525741u;  // "LRWA": the ROI's x and RefineHandles are its last refined solution
-constexpr uint32_t kFrameMark = 0x4c524346u;  // "LRCF"
+constexpr uint32_t kWarmMark =
+    0x4c525741u;  // "LRWA": the ROI's x and RefineHandles are its last refined solution
+constexpr uint32_t kFrameMark = 0x4c524346u;   // "LRCF"
 constexpr uint32_t kRoiPending = 0xfffffffeu;  // begin() ran, solve_roi() did not yet
 constexpr uint32_t kRoiIdle = 0xfffffffdu;     // solved: all handles at rest, the rest pose stands
 constexpr uint32_t kRoiBusy = 0xfffffffcu;     // inside solve_roi_batch()
 
 size_t scalar_bytes(const Asset* a) { return a->is_double ? 8 : 4; }
 size_t x_slice_bytes(const Asset* a, uint32_t r) {
-  return align64(size_t(a->is_double ? kLanes<double> : kLanes<float>) * scalar_bytes(a) * a->rois[r].vertex_count);
+  return align64(size_t(a->is_double ? kLanes<double> : kLanes<float>) * scalar_bytes(a) *
+                 a->rois[r].vertex_count);
 }
-size_t m_slice_bytes(const Asset* a, uint32_t r) { return align64(9 * scalar_bytes(a) * a->rois[r].vertex_count); }
+size_t m_slice_bytes(const Asset* a, uint32_t r) {
+  return align64(9 * scalar_bytes(a) * a->rois[r].vertex_count);
+}
 // Weighted bakes with CFAN: per ROI, 9 scalars per constrained vertex (the free
 // edges' part of its fan covariance, arap_refine.hpp).
 size_t fan_slice_bytes(const Asset* a, uint32_t r) {
-  return a->constrained_fans ? align64(9 * scalar_bytes(a) * (a->rois[r].vertex_count - a->rois[r].free_count)) : 0;
+  return a->constrained_fans
+             ? align64(9 * scalar_bytes(a) * (a->rois[r].vertex_count - a->rois[r].free_count))
+             : 0;
 }
 
 Layout layout_for(const Asset* a) {
   const size_t n = a->counts->vertex_count, nh = a->counts->handle_count, nr = a->counts->roi_count;
   const size_t handle_bytes = a->is_double ? sizeof(HandleFrame<double>) : sizeof(HandleFrame<float>);
-  const size_t refine_bytes = a->is_double ? sizeof(detail::RefineHandle<double>) : sizeof(detail::RefineHandle<float>);
+  const size_t refine_bytes =
+      a->is_double ? sizeof(detail::RefineHandle<double>) : sizeof(detail::RefineHandle<float>);
   size_t x_bytes = 0, m_bytes = 0;
   for (uint32_t r = 0; r < nr; ++r) x_bytes += x_slice_bytes(a, r), m_bytes += m_slice_bytes(a, r);
   Layout l;
@@ -143,12 +150,15 @@ struct RoiSlices {
 };
 RoiSlices slices_for(const Asset* a, const Layout& l, uint32_t roi) {
   RoiSlices s{l.x, l.m, l.fans};
-  for (uint32_t r = 0; r < roi; ++r) s.x += x_slice_bytes(a, r), s.m += m_slice_bytes(a, r), s.fans += fan_slice_bytes(a, r);
+  for (uint32_t r = 0; r < roi; ++r)
+    s.x += x_slice_bytes(a, r), s.m += m_slice_bytes(a, r), s.fans += fan_slice_bytes(a, r);
   return s;
 }
 
 FrameRecord* frame_record(const PoseJob& job) { return static_cast<FrameRecord*>(job.workspace); }
-uint32_t* roi_states(const PoseJob& job) { return reinterpret_cast<uint32_t*>(static_cast<uint8_t*>(job.workspace) + sizeof(FrameRecord)); }
+uint32_t* roi_states(const PoseJob& job) {
+  return reinterpret_cast<uint32_t*>(static_cast<uint8_t*>(job.workspace) + sizeof(FrameRecord));
+}
 uint32_t* roi_iterations(const PoseJob& job) { return roi_states(job) + job.asset->counts->roi_count; }
 // Per ROI: kWarmMark once a solve refined it successfully, cleared when a solve of it
 // starts (begin() leaves it: it carries across frames, PoseJob::warm_start).
@@ -203,19 +213,28 @@ bool is_rotation(const HandleTransform& h) {
 template <class T>
 detail::RoiView<T> roi_view(const Asset* a, uint32_t roi_index) {
   const format::RoiRecord& roi = a->rois[roi_index];
-  return {roi.free_count, roi.vertex_count, roi.handle_begin, roi.handle_count, a->region_map + roi.region_begin,
-          a->constraint_source + roi.constraint_begin, a->adjacency_begin + roi.free_begin + roi_index,
+  return {roi.free_count,
+          roi.vertex_count,
+          roi.handle_begin,
+          roi.handle_count,
+          a->region_map + roi.region_begin,
+          a->constraint_source + roi.constraint_begin,
+          a->adjacency_begin + roi.free_begin + roi_index,
           a->adjacency + roi.adjacency_begin,
           a->edge_weights ? static_cast<const T*>(a->edge_weights) + roi.adjacency_begin : nullptr,
-          static_cast<const T*>(a->rest_positions), static_cast<const T*>(a->rest_edges) + 3 * roi.adjacency_begin,
-          a->constrained_fans ? static_cast<const T*>(a->constrained_fans) + 6 * size_t(roi.constraint_begin) : nullptr, nullptr};
+          static_cast<const T*>(a->rest_positions),
+          static_cast<const T*>(a->rest_edges) + 3 * roi.adjacency_begin,
+          a->constrained_fans ? static_cast<const T*>(a->constrained_fans) + 6 * size_t(roi.constraint_begin)
+                              : nullptr,
+          nullptr};
 }
 
 template <class T>
 Mat3<double> swing_of(const Asset* a, const format::HandleRecord& rec, const HandleTransform& h) {
   T c[3];
   if (!detail::fixed_centroid(roi_view<T>(a, rec.roi), c)) return Mat3<double>::identity();
-  const double centroid[3] = {c[0], c[1], c[2]}, t[3] = {h.translation[0], h.translation[1], h.translation[2]};
+  const double centroid[3] = {c[0], c[1], c[2]},
+               t[3] = {h.translation[0], h.translation[1], h.translation[2]};
   return detail::initial_swing(centroid, rec.pivot, t);
 }
 
@@ -225,7 +244,8 @@ Mat3<double> swing_of(const Asset* a, const format::HandleRecord& rec, const Han
 HandleTransform position_only_transform(const Asset* a, uint32_t k, const HandleTransform& h) {
   HandleTransform out = h;
   out.has_rotation_vector = 0;
-  const Mat3<double> r = a->is_double ? swing_of<double>(a, a->handles[k], h) : swing_of<float>(a, a->handles[k], h);
+  const Mat3<double> r =
+      a->is_double ? swing_of<double>(a, a->handles[k], h) : swing_of<float>(a, a->handles[k], h);
   for (int i = 0; i < 9; ++i) out.linear[i] = float(r.m[i]);
   return out;
 }
@@ -234,7 +254,8 @@ template <class T>
 void prepare_handles(const PoseJob& job, uint32_t first, uint32_t end, HandleFrame<T>* out) {
   const Asset* a = job.asset;
   for (uint32_t k = first; k < end; ++k) {
-    const HandleTransform h = job.handles[k].position_only ? position_only_transform(a, k, job.handles[k]) : job.handles[k];
+    const HandleTransform h =
+        job.handles[k].position_only ? position_only_transform(a, k, job.handles[k]) : job.handles[k];
     HandleFrame<T>& f = out[k];
     Mat3<double> m;
     for (int i = 0; i < 9; ++i) m.m[i] = h.linear[i];
@@ -253,7 +274,8 @@ void prepare_handles(const PoseJob& job, uint32_t first, uint32_t end, HandleFra
         double w[3];
         detail::rotation_to_vector(r, w);
         const double angle = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-        const double n[3] = {angle > 0 ? w[0] / angle : 1.0, angle > 0 ? w[1] / angle : 0.0, angle > 0 ? w[2] / angle : 0.0};
+        const double n[3] = {angle > 0 ? w[0] / angle : 1.0, angle > 0 ? w[1] / angle : 0.0,
+                             angle > 0 ? w[2] / angle : 0.0};
         f.has_axis = true;
         f.angle = T(angle);
         for (int i = 0; i < 3; ++i)
@@ -282,27 +304,35 @@ template <class T>
 struct RoiSolve {
   const format::RoiRecord& roi;
   uint32_t index, nf, nv, nh;
-  const uint32_t* map;               // ROI-local -> welded vertex
-  const uint32_t* source;            // per constrained vertex: kNoHandle or handle index
-  const T* rest;                     // welded rest positions
-  const T* weights;                  // free_count x handle_count
-  const HandleFrame<T>* hf;          // this ROI's handles
+  const uint32_t* map;       // ROI-local -> welded vertex
+  const uint32_t* source;    // per constrained vertex: kNoHandle or handle index
+  const T* rest;             // welded rest positions
+  const T* weights;          // free_count x handle_count
+  const HandleFrame<T>* hf;  // this ROI's handles
   const uint32_t* adj_begin;
   const uint32_t* adj;
-  const T* edge_w;                   // parallel to adj; null: uniform weights
-  const T* rest_edges;               // parallel to adj: x_j_rest - x_k_rest, 3 each
-  T edge2;                           // the longest of them, squared (Asset::roi_edge2)
-  Mat3<T>* m;                        // per ROI-local vertex: frame transform M
-  T* x;                              // per ROI-local vertex: displacement from rest (kLanes<T> lanes)
+  const T* edge_w;      // parallel to adj; null: uniform weights
+  const T* rest_edges;  // parallel to adj: x_j_rest - x_k_rest, 3 each
+  T edge2;              // the longest of them, squared (Asset::roi_edge2)
+  Mat3<T>* m;           // per ROI-local vertex: frame transform M
+  T* x;                 // per ROI-local vertex: displacement from rest (kLanes<T> lanes)
 
   RoiSolve(const PoseJob& job, uint32_t r, const Layout& layout, const RoiSlices& slices)
-      : roi(job.asset->rois[r]), index(r), nf(roi.free_count), nv(roi.vertex_count), nh(roi.handle_count),
-        map(job.asset->region_map + roi.region_begin), source(job.asset->constraint_source + roi.constraint_begin),
+      : roi(job.asset->rois[r]),
+        index(r),
+        nf(roi.free_count),
+        nv(roi.vertex_count),
+        nh(roi.handle_count),
+        map(job.asset->region_map + roi.region_begin),
+        source(job.asset->constraint_source + roi.constraint_begin),
         rest(static_cast<const T*>(job.asset->rest_positions)),
         weights(static_cast<const T*>(job.asset->weights) + roi.weight_begin),
-        hf(reinterpret_cast<const HandleFrame<T>*>(static_cast<uint8_t*>(job.workspace) + layout.handles) + roi.handle_begin),
-        adj_begin(job.asset->adjacency_begin + roi.free_begin + r), adj(job.asset->adjacency + roi.adjacency_begin),
-        edge_w(job.asset->edge_weights ? static_cast<const T*>(job.asset->edge_weights) + roi.adjacency_begin : nullptr),
+        hf(reinterpret_cast<const HandleFrame<T>*>(static_cast<uint8_t*>(job.workspace) + layout.handles) +
+           roi.handle_begin),
+        adj_begin(job.asset->adjacency_begin + roi.free_begin + r),
+        adj(job.asset->adjacency + roi.adjacency_begin),
+        edge_w(job.asset->edge_weights ? static_cast<const T*>(job.asset->edge_weights) + roi.adjacency_begin
+                                       : nullptr),
         rest_edges(static_cast<const T*>(job.asset->rest_edges) + 3 * roi.adjacency_begin),
         edge2(static_cast<const T*>(job.asset->roi_edge2)[r]),
         m(reinterpret_cast<Mat3<T>*>(static_cast<uint8_t*>(job.workspace) + slices.m)),
@@ -503,10 +533,11 @@ struct FrameColumns {
   FrameColumns() = default;
   explicit FrameColumns(const Mat3<float>& mk) {
     const float* m = mk.m;
-    const __m128 r0 = _mm_loadu_ps(m), r1 = _mm_loadu_ps(m + 3), r2 = _mm_loadu_ps(m + 5);  // m0-3, m3-6, m5-8
-    const __m128 t0 = _mm_shuffle_ps(r0, r1, _MM_SHUFFLE(3, 0, 3, 0));                     // m0 m3 m3 m6
-    const __m128 t1 = _mm_shuffle_ps(r0, r1, _MM_SHUFFLE(1, 1, 1, 1));                     // m1 m1 m4 m4
-    const __m128 t2 = _mm_shuffle_ps(r0, r2, _MM_SHUFFLE(3, 0, 2, 2));                     // m2 m2 m5 m8
+    const __m128 r0 = _mm_loadu_ps(m), r1 = _mm_loadu_ps(m + 3),
+                 r2 = _mm_loadu_ps(m + 5);                              // m0-3, m3-6, m5-8
+    const __m128 t0 = _mm_shuffle_ps(r0, r1, _MM_SHUFFLE(3, 0, 3, 0));  // m0 m3 m3 m6
+    const __m128 t1 = _mm_shuffle_ps(r0, r1, _MM_SHUFFLE(1, 1, 1, 1));  // m1 m1 m4 m4
+    const __m128 t2 = _mm_shuffle_ps(r0, r2, _MM_SHUFFLE(3, 0, 2, 2));  // m2 m2 m5 m8
     c0 = _mm_sub_ps(_mm_shuffle_ps(t0, t0, _MM_SHUFFLE(3, 3, 1, 0)), _mm_setr_ps(1, 0, 0, 0));  // m0 m3 m6
     c1 = _mm_sub_ps(_mm_shuffle_ps(t1, r2, _MM_SHUFFLE(2, 2, 2, 0)), _mm_setr_ps(0, 1, 0, 0));  // m1 m4 m7
     c2 = _mm_sub_ps(_mm_shuffle_ps(t2, t2, _MM_SHUFFLE(3, 3, 2, 0)), _mm_setr_ps(0, 0, 1, 0));  // m2 m5 m8
@@ -514,7 +545,8 @@ struct FrameColumns {
   // The columns of a row-major m itself (no I taken off): rhs_linear's D.
   static FrameColumns of(const float m[9]) {
     FrameColumns f;
-    f.c0 = _mm_setr_ps(m[0], m[3], m[6], 0.0f), f.c1 = _mm_setr_ps(m[1], m[4], m[7], 0.0f), f.c2 = _mm_setr_ps(m[2], m[5], m[8], 0.0f);
+    f.c0 = _mm_setr_ps(m[0], m[3], m[6], 0.0f), f.c1 = _mm_setr_ps(m[1], m[4], m[7], 0.0f),
+    f.c2 = _mm_setr_ps(m[2], m[5], m[8], 0.0f);
     return f;
   }
   __m128 times(__m128 d) const {  // (M - I) d, or m d
@@ -579,8 +611,8 @@ FrameCoef<T>* frame_coefs(const RoiSolve<T>& s) {
 
 template <class T>
 struct CompactBasis {
-  T p[9], d[9];      // P = I - n n^T (identity when raw: unused, a = 0), D = A - I
-  T pp, pd, dd;      // <P, P>, <P, D>, <D, D> (Frobenius): |a P + b D|^2 for the guard
+  T p[9], d[9];  // P = I - n n^T (identity when raw: unused, a = 0), D = A - I
+  T pp, pd, dd;  // <P, P>, <P, D>, <D, D> (Frobenius): |a P + b D|^2 for the guard
 };
 
 template <class T>
@@ -611,8 +643,10 @@ void blend_compact(const RoiSolve<T>& s, const CompactBasis<T>& basis, GuardInpu
   uint32_t k = 0;
 #if defined(LRC_FRAME_SSE)
   if constexpr (sizeof(T) == 4) {  // four vertices a step, each lane the scalar loop's operations
-    const __m128 vc = _mm_set1_ps(c), vsn = _mm_set1_ps(sn), one = _mm_set1_ps(1.0f), tiny = _mm_set1_ps(1e-6f);
-    const __m128 pp = _mm_set1_ps(basis.pp), pd = _mm_set1_ps(basis.pd), dd = _mm_set1_ps(basis.dd), two = _mm_set1_ps(2.0f);
+    const __m128 vc = _mm_set1_ps(c), vsn = _mm_set1_ps(sn), one = _mm_set1_ps(1.0f),
+                 tiny = _mm_set1_ps(1e-6f);
+    const __m128 pp = _mm_set1_ps(basis.pp), pd = _mm_set1_ps(basis.pd), dd = _mm_set1_ps(basis.dd),
+                 two = _mm_set1_ps(2.0f);
     __m128 vdev = _mm_set1_ps(dev);
     for (; k + 4 <= s.nf; k += 4) {
       const __m128 w = _mm_loadu_ps(s.weights + k);
@@ -624,13 +658,15 @@ void blend_compact(const RoiSolve<T>& s, const CompactBasis<T>& basis, GuardInpu
       const __m128 b = _mm_or_ps(_mm_and_ps(big, _mm_mul_ps(w, inv)), _mm_andnot_ps(big, w));
       _mm_storeu_ps(&coef[k].a, _mm_unpacklo_ps(a, b));
       _mm_storeu_ps(&coef[k + 2].a, _mm_unpackhi_ps(a, b));
-      const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_mul_ps(a, a), pp), _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(two, a), b), pd)),
-                                   _mm_mul_ps(_mm_mul_ps(b, b), dd));
+      const __m128 d2 = _mm_add_ps(
+          _mm_add_ps(_mm_mul_ps(_mm_mul_ps(a, a), pp), _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(two, a), b), pd)),
+          _mm_mul_ps(_mm_mul_ps(b, b), dd));
       vdev = _mm_max_ps(vdev, _mm_max_ps(d2, _mm_setzero_ps()));
     }
     vdev = _mm_max_ps(vdev, _mm_shuffle_ps(vdev, vdev, _MM_SHUFFLE(1, 0, 3, 2)));
     vdev = _mm_max_ps(vdev, _mm_shuffle_ps(vdev, vdev, _MM_SHUFFLE(2, 3, 0, 1)));
-    dev = _mm_cvtss_f32(vdev);  // max is exact: the same value in any order (no NaN: weights are checked finite)
+    dev = _mm_cvtss_f32(
+        vdev);  // max is exact: the same value in any order (no NaN: weights are checked finite)
   }
 #endif
   for (; k < s.nf; ++k) {
@@ -673,8 +709,8 @@ void rhs_compact_impl(const RoiSolve<T>& s, const CompactBasis<T>& c, GuardInput
       }
     }
     for (int i = 0; i < 3; ++i)
-      b[i] -= c.p[3 * i] * u[0] + c.p[3 * i + 1] * u[1] + c.p[3 * i + 2] * u[2] + c.d[3 * i] * v[0] + c.d[3 * i + 1] * v[1] +
-              c.d[3 * i + 2] * v[2];
+      b[i] -= c.p[3 * i] * u[0] + c.p[3 * i + 1] * u[1] + c.p[3 * i + 2] * u[2] + c.d[3 * i] * v[0] +
+              c.d[3 * i + 1] * v[1] + c.d[3 * i + 2] * v[2];
     for (int i = 0; i < 3; ++i) x[kLanes<T> * k + i] = T(0.5) * b[i];
     if (kLanes<T> == 4) x[kLanes<T> * k + 3] = 0;
   }
@@ -685,7 +721,8 @@ void rhs_compact(const Asset* a, const RoiSolve<T>& s, const CompactBasis<T>& c,
   if constexpr (kLanes<T> == 4) {
     if (a->rhs_compact4) {  // the x86 builds (rhs_compact_kernel.hpp): the same sums in SIMD, the same bits
       g.edge2 = std::max(g.edge2, s.edge2);
-      detail::CompactRhsRows rows{s.nf, s.adj_begin, s.adj, s.edge_w, s.rest_edges, &frame_coefs(s)->a, {}, {}, s.x};
+      detail::CompactRhsRows rows{s.nf, s.adj_begin, s.adj, s.edge_w, s.rest_edges, &frame_coefs(s)->a,
+                                  {},   {},          s.x};
       std::copy(c.p, c.p + 9, rows.p);
       std::copy(c.d, c.d + 9, rows.d);
       a->rhs_compact4(rows);
@@ -730,7 +767,8 @@ void rhs_linear(const Asset* a, const RoiSolve<T>& s, const CompactBasis<T>& c, 
           b = _mm_add_ps(b, _mm_mul_ps(_mm_set1_ps(w2), _mm_load_ps(x + 4 * size_t(j))));
         }
       }
-      store_half3(x + 4 * size_t(k), _mm_sub_ps(b, d.times(_mm_load_ps(vk))));  // D v: (d0 v0 + d1 v1) + d2 v2
+      store_half3(x + 4 * size_t(k),
+                  _mm_sub_ps(b, d.times(_mm_load_ps(vk))));  // D v: (d0 v0 + d1 v1) + d2 v2
     }
     return;
   }
@@ -778,7 +816,8 @@ void substitute(const Asset* a, const RoiSolve<T>& s) {
   const T* val = static_cast<const T*>(a->factor_values) + s.roi.factor_begin;
   const uint32_t* first = a->supernode_first + s.roi.free_begin + s.index;
   if constexpr (kLanes<T> == 4)
-    a->solve4(col, row, val, first, a->supernode_count[s.index], s.x);  // cholesky_solve4_supernodal, built for this CPU
+    a->solve4(col, row, val, first, a->supernode_count[s.index],
+              s.x);  // cholesky_solve4_supernodal, built for this CPU
   else
     detail::cholesky_solve3_supernodal(col, row, val, first, a->supernode_count[s.index], s.x);
 }
@@ -789,8 +828,8 @@ template <class T>
 bool solution_plausible(const RoiSolve<T>& s, const GuardInputs<T>& g) {
   const uint64_t entries = s.adj_begin[s.nf];
   const uint64_t effective = s.edge_w ? entries * uint64_t(format::kMaxEdgeWeightSpread) : entries;
-  return detail::displacements_plausible(s.x, kLanes<T>, s.nf, effective, double(g.displacement2), double(g.edge2),
-                                         double(g.deviation2));
+  return detail::displacements_plausible(s.x, kLanes<T>, s.nf, effective, double(g.displacement2),
+                                         double(g.edge2), double(g.deviation2));
 }
 
 // As-rigid-as-possible refinement from the LRC solution (lrc-math.md §4c): each
@@ -806,20 +845,24 @@ constexpr int kWarmFits = 3;  // local steps of a warm start's first iteration
 // Warm (PoseJob::warm_start): s.x holds the last refined solution, whose constrained
 // vertices are placed again here, and a position-only handle keeps its fitted rotation.
 template <class T>
-Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout, bool normalize, bool warm = false) {
+Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout, bool normalize,
+                  bool warm = false) {
   detail::RefineHandle<T>* rh =
-      reinterpret_cast<detail::RefineHandle<T>*>(static_cast<uint8_t*>(job.workspace) + layout.refine) + s.roi.handle_begin;
+      reinterpret_cast<detail::RefineHandle<T>*>(static_cast<uint8_t*>(job.workspace) + layout.refine) +
+      s.roi.handle_begin;
   bool any_position_only = false;
   for (uint32_t j = 0; j < s.nh; ++j) {
     const bool position_only = job.handles[s.roi.handle_begin + j].position_only != 0;
     if (!(warm && position_only && rh[j].position_only)) rh[j].a = s.hf[j].a;
-    for (int i = 0; i < 3; ++i) rh[j].pivot[i] = s.hf[j].pivot[i], rh[j].translation[i] = s.hf[j].translation[i];
+    for (int i = 0; i < 3; ++i)
+      rh[j].pivot[i] = s.hf[j].pivot[i], rh[j].translation[i] = s.hf[j].translation[i];
     rh[j].position_only = job.handles[s.roi.handle_begin + j].position_only != 0;
     any_position_only = any_position_only || rh[j].position_only;
   }
   detail::RoiView<T> view = roi_view<T>(job.asset, s.index);
   if (view.fans)
-    view.fan_scratch = reinterpret_cast<T*>(static_cast<uint8_t*>(job.workspace) + slices_for(job.asset, layout, s.index).fans);
+    view.fan_scratch = reinterpret_cast<T*>(static_cast<uint8_t*>(job.workspace) +
+                                            slices_for(job.asset, layout, s.index).fans);
   detail::start_rotations<T>(view, normalize, s.m);
   if (warm) detail::place_constrained<T, kLanes<T>>(view, rh, s.m, s.x, false);
   const T omega = T(detail::kOverRelaxation);
@@ -829,12 +872,15 @@ Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout
   used = 0;
   for (uint32_t it = 0; it < job.iterations; ++it) {
     double energy = 0;
-    detail::local_step<T, kLanes<T>>(view, rh, any_position_only, s.m, s.x, warm && it == 0 ? T(1) : omega, converge ? &energy : nullptr);
+    detail::local_step<T, kLanes<T>>(view, rh, any_position_only, s.m, s.x, warm && it == 0 ? T(1) : omega,
+                                     converge ? &energy : nullptr);
     // Warm: the rotations start from this frame's blend, not from the ones that gave
     // s.x, so the first update is not over-relaxed (that extrapolates from the
     // rotations' own solution, kOverRelaxation's comment) and the fit gets more steps.
-    for (int f = 1; warm && it == 0 && f < kWarmFits; ++f) detail::local_step<T, kLanes<T>>(view, rh, any_position_only, s.m, s.x, T(1));
-    if (converge && it > 0 && !(previous - energy > double(job.tolerance) * previous)) break;  // converged, or it rose (or NaN)
+    for (int f = 1; warm && it == 0 && f < kWarmFits; ++f)
+      detail::local_step<T, kLanes<T>>(view, rh, any_position_only, s.m, s.x, T(1));
+    if (converge && it > 0 && !(previous - energy > double(job.tolerance) * previous))
+      break;  // converged, or it rose (or NaN)
     previous = energy;
     GuardInputs<T> g;
     if (any_position_only) detail::place_constrained<T, kLanes<T>>(view, rh, s.m, s.x, true);
@@ -876,10 +922,12 @@ float* tangent_frames(const PoseJob& job, const Layout& layout) {
 // right-hand side (in the ROI's x slice). Nothing outside the ROI's slices and
 // handle range is written.
 template <class T>
-RoiSolve<T> roi_rhs(const PoseJob& job, uint32_t roi_index, const Layout& layout, bool normalize, GuardInputs<T>& g) {
+RoiSolve<T> roi_rhs(const PoseJob& job, uint32_t roi_index, const Layout& layout, bool normalize,
+                    GuardInputs<T>& g) {
   const format::RoiRecord& roi = job.asset->rois[roi_index];
-  prepare_handles<T>(job, roi.handle_begin, roi.handle_begin + roi.handle_count,
-                     reinterpret_cast<HandleFrame<T>*>(static_cast<uint8_t*>(job.workspace) + layout.handles));
+  prepare_handles<T>(
+      job, roi.handle_begin, roi.handle_begin + roi.handle_count,
+      reinterpret_cast<HandleFrame<T>*>(static_cast<uint8_t*>(job.workspace) + layout.handles));
   const RoiSolve<T> s(job, roi_index, layout, slices_for(job.asset, layout, roi_index));
   if (compact_frames(job, s, normalize)) {
     const CompactBasis<T> basis = compact_basis(s, normalize);
@@ -907,7 +955,8 @@ Status roi_after_substitution(const PoseJob& job, const RoiSolve<T>& s, const La
                               const GuardInputs<T>& g) {
   if (!solution_plausible(s, g)) return Status::unstable_solve;
   const bool need_frames = job.iterations > 0 || tangent_frames(job, layout);
-  if (need_frames && compact_frames(job, s, normalize)) {  // the compact table gave no M: blend() writes it now
+  if (need_frames &&
+      compact_frames(job, s, normalize)) {  // the compact table gave no M: blend() writes it now
     constrained_frames(s);
     blend(job, s, normalize);
   }
@@ -929,8 +978,9 @@ bool starts_warm(const PoseJob& job, uint32_t roi) {
 template <class T>
 Status solve_roi_warm(const PoseJob& job, uint32_t roi_index, const Layout& layout, bool normalize) {
   const format::RoiRecord& roi = job.asset->rois[roi_index];
-  prepare_handles<T>(job, roi.handle_begin, roi.handle_begin + roi.handle_count,
-                     reinterpret_cast<HandleFrame<T>*>(static_cast<uint8_t*>(job.workspace) + layout.handles));
+  prepare_handles<T>(
+      job, roi.handle_begin, roi.handle_begin + roi.handle_count,
+      reinterpret_cast<HandleFrame<T>*>(static_cast<uint8_t*>(job.workspace) + layout.handles));
   const RoiSolve<T> s(job, roi_index, layout, slices_for(job.asset, layout, roi_index));
   constrained_frames(s);
   blend(job, s, normalize);
@@ -975,14 +1025,16 @@ void gather_positions(const PoseJob& job, const Layout& layout, float* positions
     const uint32_t* map = a->region_map + roi.region_begin;
     const uint32_t* slot = a->finish.region_slots + roi.region_begin;
     const uint32_t* source = a->constraint_source + roi.constraint_begin;
-    const T* x = reinterpret_cast<const T*>(static_cast<const uint8_t*>(job.workspace) + slices_for(a, layout, r).x);
+    const T* x =
+        reinterpret_cast<const T*>(static_cast<const uint8_t*>(job.workspace) + slices_for(a, layout, r).x);
     if constexpr (sizeof(T) == 4) {
       // The slot already holds the float rest position (the copy above): add in place,
       // one random line per vertex where reading the file-order rest as well made two.
 #if defined(LRC_FRAME_SSE)
       // 16 bytes a slot: the fourth lane (the next slot's x, or the padding) gets
       // -0.0 added, which leaves every float's bits as they were (+0 too).
-      const __m128 lanes3 = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0)), minus_zero3 = _mm_setr_ps(0, 0, 0, -0.0f);
+      const __m128 lanes3 = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0)),
+                   minus_zero3 = _mm_setr_ps(0, 0, 0, -0.0f);
       for (uint32_t k = 0; k < roi.vertex_count; ++k) {
         float* p = positions + 3 * size_t(slot[k]);
         const __m128 d = _mm_or_ps(_mm_and_ps(_mm_load_ps(x + 4 * size_t(k)), lanes3), minus_zero3);
@@ -994,9 +1046,11 @@ void gather_positions(const PoseJob& job, const Layout& layout, float* positions
 #endif
     } else {  // double rest positions: the sum in double, then rounded once
       for (uint32_t k = 0; k < roi.vertex_count; ++k) {
-        if (k >= roi.free_count && source[k - roi.free_count] == format::kNoHandle) continue;  // fixed: the rest stands
+        if (k >= roi.free_count && source[k - roi.free_count] == format::kNoHandle)
+          continue;  // fixed: the rest stands
         const T* xr = rest + 3 * size_t(map[k]);
-        for (int i = 0; i < 3; ++i) positions[3 * size_t(slot[k]) + i] = static_cast<float>(xr[i] + x[kLanes<T> * k + i]);
+        for (int i = 0; i < 3; ++i)
+          positions[3 * size_t(slot[k]) + i] = static_cast<float>(xr[i] + x[kLanes<T> * k + i]);
       }
     }
   }
@@ -1012,8 +1066,10 @@ inline FaceProduct face_product(const float* p0, const float* p1, const float* p
   const __m128 q0 = _mm_loadu_ps(p0);
   const __m128 e1 = _mm_sub_ps(_mm_loadu_ps(p1), q0);
   const __m128 e2 = _mm_sub_ps(_mm_loadu_ps(p2), q0);
-  const __m128 e1_yzx = _mm_shuffle_ps(e1, e1, _MM_SHUFFLE(3, 0, 2, 1)), e1_zxy = _mm_shuffle_ps(e1, e1, _MM_SHUFFLE(3, 1, 0, 2));
-  const __m128 e2_yzx = _mm_shuffle_ps(e2, e2, _MM_SHUFFLE(3, 0, 2, 1)), e2_zxy = _mm_shuffle_ps(e2, e2, _MM_SHUFFLE(3, 1, 0, 2));
+  const __m128 e1_yzx = _mm_shuffle_ps(e1, e1, _MM_SHUFFLE(3, 0, 2, 1)),
+               e1_zxy = _mm_shuffle_ps(e1, e1, _MM_SHUFFLE(3, 1, 0, 2));
+  const __m128 e2_yzx = _mm_shuffle_ps(e2, e2, _MM_SHUFFLE(3, 0, 2, 1)),
+               e2_zxy = _mm_shuffle_ps(e2, e2, _MM_SHUFFLE(3, 1, 0, 2));
   return _mm_sub_ps(_mm_mul_ps(e1_yzx, e2_zxy), _mm_mul_ps(e1_zxy, e2_yzx));
 }
 
@@ -1090,7 +1146,8 @@ void deformed_group_normals(const Asset* a, const float* positions, float* group
     const float* p1 = positions + 3 * size_t(w[1]);
     const float* p2 = positions + 3 * size_t(w[2]);
     const FaceProduct c = face_product(p0, p1, p2);
-    for (int corner = 0; corner < 3; ++corner) add_product(groups + 4 * size_t(a->normal_group[f[corner]]), c);
+    for (int corner = 0; corner < 3; ++corner)
+      add_product(groups + 4 * size_t(a->normal_group[f[corner]]), c);
   }
   normalize_sums4(groups, a->dirty_groups, a->dirty_group_count);
 }
@@ -1124,7 +1181,8 @@ void posed_tangents(const Asset* a, const float* frames, const NormalSource& n, 
     const float* t = a->rest_tangents + 4 * size_t(r);
     const float* m = frames + 9 * size_t(a->render_map[r]);
     const float* nr = n.of(r);
-    float x[3] = {m[0] * t[0] + m[1] * t[1] + m[2] * t[2], m[3] * t[0] + m[4] * t[1] + m[5] * t[2], m[6] * t[0] + m[7] * t[1] + m[8] * t[2]};
+    float x[3] = {m[0] * t[0] + m[1] * t[1] + m[2] * t[2], m[3] * t[0] + m[4] * t[1] + m[5] * t[2],
+                  m[6] * t[0] + m[7] * t[1] + m[8] * t[2]};
     const float d = nr[0] * x[0] + nr[1] * x[1] + nr[2] * x[2];
     const float y[3] = {x[0] - d * nr[0], x[1] - d * nr[1], x[2] - d * nr[2]};
     const float len2 = y[0] * y[0] + y[1] * y[1] + y[2] * y[2];
@@ -1163,7 +1221,8 @@ Status check_frame(const PoseJob& job) {
   if (!job.asset || !job.workspace) return Status::invalid_argument;
   if (reinterpret_cast<uintptr_t>(job.workspace) % kWorkspaceAlignment) return Status::invalid_argument;
   if (job.workspace_size < layout_for(job.asset).total) return Status::workspace_too_small;
-  if (frame_record(job)->mark != kFrameMark) return Status::invalid_argument;  // no begin() since the last finish()
+  if (frame_record(job)->mark != kFrameMark)
+    return Status::invalid_argument;  // no begin() since the last finish()
   return Status::ok;
 }
 
@@ -1173,17 +1232,21 @@ size_t pose_workspace_size(const Asset* asset) { return asset ? layout_for(asset
 
 Status PoseJob::validate() const {
   if (!asset || !workspace || !output.positions) return Status::invalid_argument;
-  if (handle_count != asset->counts->handle_count || (handle_count && !handles)) return Status::invalid_argument;
+  if (handle_count != asset->counts->handle_count || (handle_count && !handles))
+    return Status::invalid_argument;
   if (blend != Blend::linear && blend != Blend::rotation) return Status::invalid_argument;
   if (normalize != Normalize::automatic && normalize != Normalize::never && normalize != Normalize::always)
     return Status::invalid_argument;
-  if (iterations > kMaxIterations || !(tolerance >= 0) || !std::isfinite(tolerance) || warm_start > 1) return Status::invalid_argument;
+  if (iterations > kMaxIterations || !(tolerance >= 0) || !std::isfinite(tolerance) || warm_start > 1)
+    return Status::invalid_argument;
   if (reinterpret_cast<uintptr_t>(workspace) % kWorkspaceAlignment) return Status::invalid_argument;
   if (workspace_size < layout_for(asset).total) return Status::workspace_too_small;
   if (output.vertex_count < asset->counts->render_vertex_count) return Status::output_too_small;
-  if (output.position_stride < 3 * sizeof(float) || (output.normals && output.normal_stride < 3 * sizeof(float)))
+  if (output.position_stride < 3 * sizeof(float) ||
+      (output.normals && output.normal_stride < 3 * sizeof(float)))
     return Status::invalid_argument;
-  if (output.tangents && (!asset->rest_tangents || output.tangent_stride < 4 * sizeof(float))) return Status::invalid_argument;
+  if (output.tangents && (!asset->rest_tangents || output.tangent_stride < 4 * sizeof(float)))
+    return Status::invalid_argument;
   for (size_t k = 0; k < handle_count; ++k)
     if (handles[k].has_rotation_vector > 1 || handles[k].position_only > 1) return Status::invalid_argument;
   for (size_t k = 0; k < handle_count; ++k) {
@@ -1195,7 +1258,8 @@ Status PoseJob::validate() const {
 
 Status PoseJob::begin() const {
   const Status s = validate();
-  const bool workspace_usable = asset && workspace && reinterpret_cast<uintptr_t>(workspace) % kWorkspaceAlignment == 0 &&
+  const bool workspace_usable = asset && workspace &&
+                                reinterpret_cast<uintptr_t>(workspace) % kWorkspaceAlignment == 0 &&
                                 workspace_size >= layout_for(asset).total;
   if (!workspace_usable) return s;
   FrameRecord* frame = frame_record(*this);
@@ -1214,14 +1278,16 @@ Status PoseJob::begin() const {
   uint32_t* state = roi_states(*this);
   uint32_t* used = roi_iterations(*this);
   for (uint32_t r = 0; r < asset->counts->roi_count; ++r) state[r] = kRoiPending, used[r] = 0;
-  if (float* frames = tangent_frames(*this, layout_for(asset)))  // identity for every vertex a solve does not move
+  if (float* frames =
+          tangent_frames(*this, layout_for(asset)))  // identity for every vertex a solve does not move
     for (uint32_t v = 0; v < asset->counts->vertex_count; ++v)
       for (int i = 0; i < 9; ++i) frames[9 * size_t(v) + i] = i % 4 == 0 ? 1.0f : 0.0f;
   return Status::ok;
 }
 
 uint32_t PoseJob::iterations_used(uint32_t roi) const {
-  const bool usable = asset && workspace && reinterpret_cast<uintptr_t>(workspace) % kWorkspaceAlignment == 0 &&
+  const bool usable = asset && workspace &&
+                      reinterpret_cast<uintptr_t>(workspace) % kWorkspaceAlignment == 0 &&
                       workspace_size >= layout_for(asset).total && roi < asset->counts->roi_count;
   return usable ? roi_iterations(*this)[roi] : 0;
 }
@@ -1266,7 +1332,8 @@ Status solve_roi_batch_float(const PoseJob* jobs, uint32_t count, uint32_t roi) 
       const PoseJob& job = jobs[i];
       uint32_t* state = roi_states(job);
       Status s = job.asset != a ? Status::invalid_argument : check_frame(job);
-      if (s == Status::ok && state[roi] != kRoiPending) s = Status::invalid_argument;  // solved twice, or a workspace twice in the batch
+      if (s == Status::ok && state[roi] != kRoiPending)
+        s = Status::invalid_argument;  // solved twice, or a workspace twice in the batch
       if (s != Status::ok) {
         if (first == Status::ok) first = s;
         continue;
@@ -1320,9 +1387,11 @@ Status PoseJob::finish() const {
   const Status s = check_frame(*this);
   if (s != Status::ok) return s;
   if (output.vertex_count < asset->counts->render_vertex_count) return Status::output_too_small;
-  if (!output.positions || output.position_stride < 3 * sizeof(float) || (output.normals && output.normal_stride < 3 * sizeof(float)))
+  if (!output.positions || output.position_stride < 3 * sizeof(float) ||
+      (output.normals && output.normal_stride < 3 * sizeof(float)))
     return Status::invalid_argument;
-  if (output.tangents && (!asset->rest_tangents || output.tangent_stride < 4 * sizeof(float))) return Status::invalid_argument;
+  if (output.tangents && (!asset->rest_tangents || output.tangent_stride < 4 * sizeof(float)))
+    return Status::invalid_argument;
   const uint32_t* state = roi_states(*this);
   for (uint32_t r = 0; r < asset->counts->roi_count; ++r) {
     if (state[r] == kRoiPending) return Status::invalid_argument;  // a ROI was not solved this frame

@@ -24,11 +24,11 @@ struct CompactRhsRows {
   uint32_t free_count;
   const uint32_t* adj_begin;  // per free vertex, into adj: its neighbours (ROI-local)
   const uint32_t* adj;
-  const float* edge_w;        // parallel to adj; null: uniform weights
-  const float* rest_edges;    // parallel to adj: 3 each, padded by one scalar (the loader's)
-  const float* coef;          // (a, b) per ROI-local vertex, 8-byte aligned
-  float p[9], d[9];           // P and D, row-major
-  float* x;                   // 4 lanes per ROI-local vertex, 16-byte aligned: the constrained rows in, the free rows out
+  const float* edge_w;      // parallel to adj; null: uniform weights
+  const float* rest_edges;  // parallel to adj: 3 each, padded by one scalar (the loader's)
+  const float* coef;        // (a, b) per ROI-local vertex, 8-byte aligned
+  float p[9], d[9];         // P and D, row-major
+  float* x;  // 4 lanes per ROI-local vertex, 16-byte aligned: the constrained rows in, the free rows out
 };
 
 using RhsCompact4 = void (*)(const CompactRhsRows& rows);
@@ -53,7 +53,9 @@ namespace rhs {
 
 // Two floats into the low lanes (the high ones 0), at any alignment (the rest-edge
 // rows are 12 bytes: no 8-byte load through a double pointer).
-inline __m128 load_low2(const float* p) { return _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))); }
+inline __m128 load_low2(const float* p) {
+  return _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)));
+}
 
 // x_k from the sums: t = P u + D v, the columns of P and D times u's and v's lanes in
 // this order, then half of b - t, the dead fourth lane stored as 0.
@@ -61,7 +63,8 @@ struct Finish {
   __m128 pc[3], dc[3];  // columns of P and D
   Finish(const CompactRhsRows& r) {
     for (int j = 0; j < 3; ++j)
-      pc[j] = _mm_setr_ps(r.p[j], r.p[3 + j], r.p[6 + j], 0.0f), dc[j] = _mm_setr_ps(r.d[j], r.d[3 + j], r.d[6 + j], 0.0f);
+      pc[j] = _mm_setr_ps(r.p[j], r.p[3 + j], r.p[6 + j], 0.0f),
+      dc[j] = _mm_setr_ps(r.d[j], r.d[3 + j], r.d[6 + j], 0.0f);
   }
   void store(__m128 u, __m128 v, __m128 b, float* xk) const {
     __m128 t = _mm_mul_ps(pc[0], _mm_shuffle_ps(u, u, _MM_SHUFFLE(0, 0, 0, 0)));
@@ -95,13 +98,15 @@ inline void compact4(const CompactRhsRows& r) {
     // and, in the dead fourth lane, the next edge's x (the loader pads the table by
     // one scalar); u's and v's fourth lanes never reach t.
     const __m256i halves = _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1);  // a, then b, in each half
-    const __m256 fk = _mm256_castpd_ps(_mm256_broadcast_sd(reinterpret_cast<const double*>(coef + 2 * size_t(k))));
+    const __m256 fk =
+        _mm256_castpd_ps(_mm256_broadcast_sd(reinterpret_cast<const double*>(coef + 2 * size_t(k))));
     __m256 uv = _mm256_setzero_ps();
     const auto edge = [&](uint32_t i) {
       const uint32_t j = r.adj[i];
       __m256 dd = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(r.rest_edges + 3 * size_t(i)));
       if constexpr (Weighted) dd = _mm256_mul_ps(dd, _mm256_set1_ps(r.edge_w[i]));
-      const __m256 f = _mm256_add_ps(fk, _mm256_castpd_ps(_mm256_broadcast_sd(reinterpret_cast<const double*>(coef + 2 * size_t(j)))));
+      const __m256 f = _mm256_add_ps(
+          fk, _mm256_castpd_ps(_mm256_broadcast_sd(reinterpret_cast<const double*>(coef + 2 * size_t(j)))));
       uv = _mm256_add_ps(uv, _mm256_mul_ps(_mm256_permutevar_ps(f, halves), dd));
       if (j >= nf) constrained(i, j);
     };
@@ -123,7 +128,8 @@ inline void compact4(const CompactRhsRows& r) {
       v = _mm_add_ps(v, _mm_mul_ps(_mm_shuffle_ps(f, f, _MM_SHUFFLE(1, 1, 1, 1)), d));
       if (j >= nf) constrained(i, j);
     };
-    for (; e + 2 <= end; e += 2) edge(e), edge(e + 1);  // two neighbours a step (half the loop's own instructions), in order
+    for (; e + 2 <= end; e += 2)
+      edge(e), edge(e + 1);  // two neighbours a step (half the loop's own instructions), in order
     if (e < end) edge(e);
     finish.store(u, v, b, r.x + 4 * size_t(k));
 #endif

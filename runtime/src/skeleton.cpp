@@ -54,13 +54,15 @@ Affine delta(const Asset& a, uint32_t j, const float* worlds) {
   return detail::mul(detail::from_column_major4(worlds + 16 * size_t(j)), detail::inverse(rest_world(a, j)));
 }
 
-void write_handle(const Asset& a, const Affine& d, const double rotation_vector[3], HandleTransform& h, uint32_t handle) {
+void write_handle(const Asset& a, const Affine& d, const double rotation_vector[3], HandleTransform& h,
+                  uint32_t handle) {
   const double* p = a.handles[handle].pivot;
   HandleTransform t;
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) t.linear[3 * r + c] = float(d.m[4 * r + c]);
     // translation = D(p) - p
-    t.translation[r] = float(d.m[4 * r] * p[0] + d.m[4 * r + 1] * p[1] + d.m[4 * r + 2] * p[2] + d.m[4 * r + 3] - p[r]);
+    t.translation[r] =
+        float(d.m[4 * r] * p[0] + d.m[4 * r + 1] * p[1] + d.m[4 * r + 2] * p[2] + d.m[4 * r + 3] - p[r]);
     t.rotation_vector[r] = float(rotation_vector[r]);
   }
   const double det = detail::linear_det(d);
@@ -71,7 +73,8 @@ void write_handle(const Asset& a, const Affine& d, const double rotation_vector[
 
 Status check_common(const Asset* a, size_t joint_count, size_t handle_count, const void* p, const void* q) {
   if (!has_skeleton(a) || !p || !q) return Status::invalid_argument;
-  if (joint_count != a->joint_count || handle_count != a->counts->handle_count) return Status::invalid_argument;
+  if (joint_count != a->joint_count || handle_count != a->counts->handle_count)
+    return Status::invalid_argument;
   return Status::ok;
 }
 
@@ -124,13 +127,15 @@ Status joint_rest_locals(const Asset* a, JointLocal* out, size_t count) {
 }
 
 Status joint_world_matrices(const Asset* a, const JointLocal* locals, size_t joint_count, float* world_out) {
-  if (!has_skeleton(a) || !locals || !world_out || joint_count != a->joint_count) return Status::invalid_argument;
+  if (!has_skeleton(a) || !locals || !world_out || joint_count != a->joint_count)
+    return Status::invalid_argument;
   for (size_t j = 0; j < joint_count; ++j)
     if (!local_ok(locals[j])) return Status::bad_transform;
   const Affine above = detail::from_row_major4(a->skeleton->above_roots);
   for (uint32_t j = 0; j < a->joint_count; ++j) {
     const uint32_t p = a->joints[j].parent;  // < j: already written
-    const Affine parent = p == format::kNoJoint ? above : detail::from_column_major4(world_out + 16 * size_t(p));
+    const Affine parent =
+        p == format::kNoJoint ? above : detail::from_column_major4(world_out + 16 * size_t(p));
     float* w = world_out + 16 * size_t(j);
     detail::to_column_major4(detail::mul(parent, local_matrix(locals[j])), w);
     // Valid locals can still overflow float down a chain (scale 1e4 over 10 joints
@@ -145,12 +150,13 @@ Status joint_world_matrices(const Asset* a, const JointLocal* locals, size_t joi
   return Status::ok;
 }
 
-Status handle_transforms_from_joint_worlds(const Asset* a, const float* worlds, size_t joint_count, HandleTransform* handles,
-                                           size_t handle_count) {
+Status handle_transforms_from_joint_worlds(const Asset* a, const float* worlds, size_t joint_count,
+                                           HandleTransform* handles, size_t handle_count) {
   Status st = check_common(a, joint_count, handle_count, worlds, handles);
   if (st != Status::ok) return st;
   for (uint32_t j = 0; j < a->joint_count; ++j)
-    if (a->joints[j].handle != format::kNoHandle && !world_ok(worlds + 16 * size_t(j))) return Status::bad_transform;
+    if (a->joints[j].handle != format::kNoHandle && !world_ok(worlds + 16 * size_t(j)))
+      return Status::bad_transform;
   for (uint32_t j = 0; j < a->joint_count; ++j) {
     const uint32_t h = a->joints[j].handle;
     if (h == format::kNoHandle) continue;
@@ -163,27 +169,32 @@ Status handle_transforms_from_joint_worlds(const Asset* a, const float* worlds, 
   return Status::ok;
 }
 
-Status handle_transforms_from_joints(const Asset* a, const JointLocal* locals, size_t joint_count, float* world_out,
-                                     float* rotation_vectors_out, HandleTransform* handles, size_t handle_count, float* unwrap) {
+Status handle_transforms_from_joints(const Asset* a, const JointLocal* locals, size_t joint_count,
+                                     float* world_out, float* rotation_vectors_out, HandleTransform* handles,
+                                     size_t handle_count, float* unwrap) {
   Status st = check_common(a, joint_count, handle_count, locals, handles);
   if (st != Status::ok) return st;
   if (!world_out || !rotation_vectors_out) return Status::invalid_argument;
   st = joint_world_matrices(a, locals, joint_count, world_out);
   if (st != Status::ok) return st;
   for (uint32_t j = 0; j < a->joint_count; ++j)
-    if (!world_ok(world_out + 16 * size_t(j))) return Status::bad_transform;  // e.g. a scale chain that underflows
+    if (!world_ok(world_out + 16 * size_t(j)))
+      return Status::bad_transform;  // e.g. a scale chain that underflows
   for (size_t k = 0; unwrap && k < 3 * size_t(a->joint_count); ++k)
-    if (!(std::fabs(unwrap[k]) <= 1e3f)) return Status::bad_transform;  // NaN, Inf or absurd: a corrupted state
+    if (!(std::fabs(unwrap[k]) <= 1e3f))
+      return Status::bad_transform;  // NaN, Inf or absurd: a corrupted state
   for (uint32_t j = 0; j < a->joint_count; ++j) {
     const format::JointRecord& rec = a->joints[j];
     // The local delta after the rest rotation, q_rest^-1 q, as the rotation vector
     // nearest the caller's state (the rest pose without one). The quaternion's sign
     // says nothing: a clip's keys and the node's rest rotation may sit on opposite
     // hemispheres, so a joint 5 degrees from rest can arrive as a 355-degree delta.
-    double q[4] = {locals[j].rotation[0], locals[j].rotation[1], locals[j].rotation[2], locals[j].rotation[3]};
+    double q[4] = {locals[j].rotation[0], locals[j].rotation[1], locals[j].rotation[2],
+                   locals[j].rotation[3]};
     const double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     for (double& c : q) c /= qn;
-    const double rest_inverse[4] = {-rec.rest_rotation[0], -rec.rest_rotation[1], -rec.rest_rotation[2], rec.rest_rotation[3]};
+    const double rest_inverse[4] = {-rec.rest_rotation[0], -rec.rest_rotation[1], -rec.rest_rotation[2],
+                                    rec.rest_rotation[3]};
     double dq[4], principal[3], local_vector[3], state[3] = {0, 0, 0};
     detail::quat_mul(rest_inverse, q, dq);
     if (dq[3] < 0)
@@ -197,12 +208,16 @@ Status handle_transforms_from_joints(const Asset* a, const JointLocal* locals, s
     // Into world axes (the rest world's rotation), carried by the parent's delta.
     double rest_r[9], estimate[3] = {0, 0, 0}, c[3];
     detail::rotation_part(rest_world(*a, j), rest_r);
-    for (int i = 0; i < 3; ++i) c[i] = rest_r[3 * i] * local_vector[0] + rest_r[3 * i + 1] * local_vector[1] + rest_r[3 * i + 2] * local_vector[2];
+    for (int i = 0; i < 3; ++i)
+      c[i] = rest_r[3 * i] * local_vector[0] + rest_r[3 * i + 1] * local_vector[1] +
+             rest_r[3 * i + 2] * local_vector[2];
     if (rec.parent != format::kNoJoint) {
       double parent_r[9];
       detail::rotation_part(delta(*a, rec.parent, world_out), parent_r);
       const float* rp = rotation_vectors_out + 3 * size_t(rec.parent);
-      for (int i = 0; i < 3; ++i) estimate[i] = rp[i] + parent_r[3 * i] * c[0] + parent_r[3 * i + 1] * c[1] + parent_r[3 * i + 2] * c[2];
+      for (int i = 0; i < 3; ++i)
+        estimate[i] =
+            rp[i] + parent_r[3 * i] * c[0] + parent_r[3 * i + 1] * c[1] + parent_r[3 * i + 2] * c[2];
     } else {
       for (int i = 0; i < 3; ++i) estimate[i] = c[i];
     }
@@ -223,16 +238,19 @@ size_t skin_workspace_size(const Asset* a) {
   if (!a || !a->skin_begin) return 0;
   // 12 floats per joint of skinning matrix, 12 more of rest-to-pose delta for the
   // normals of an asset with normal groups (their rest normals are rest-space).
-  return (size_t(a->joint_count) * 24 * sizeof(float) + kWorkspaceAlignment - 1) / kWorkspaceAlignment * kWorkspaceAlignment;
+  return (size_t(a->joint_count) * 24 * sizeof(float) + kWorkspaceAlignment - 1) / kWorkspaceAlignment *
+         kWorkspaceAlignment;
 }
 
 namespace {
 
 // The checks skin_linear_blend and skin_dual_quaternion share, in their order.
-Status check_skin_call(const Asset* a, const float* worlds, size_t joint_count, const void* workspace, size_t workspace_size,
-                       const VertexOutput& out) {
-  if (!a || !a->skin_begin || !worlds || joint_count != a->joint_count || !workspace || !out.positions) return Status::invalid_argument;
-  if (reinterpret_cast<uintptr_t>(workspace) % kWorkspaceAlignment || out.position_stride < 12 || (out.normals && out.normal_stride < 12))
+Status check_skin_call(const Asset* a, const float* worlds, size_t joint_count, const void* workspace,
+                       size_t workspace_size, const VertexOutput& out) {
+  if (!a || !a->skin_begin || !worlds || joint_count != a->joint_count || !workspace || !out.positions)
+    return Status::invalid_argument;
+  if (reinterpret_cast<uintptr_t>(workspace) % kWorkspaceAlignment || out.position_stride < 12 ||
+      (out.normals && out.normal_stride < 12))
     return Status::invalid_argument;
   if (workspace_size < skin_workspace_size(a)) return Status::workspace_too_small;
   if (out.vertex_count < a->counts->render_vertex_count) return Status::output_too_small;
@@ -243,8 +261,8 @@ Status check_skin_call(const Asset* a, const float* worlds, size_t joint_count, 
 
 }  // namespace
 
-Status skin_linear_blend(const Asset* a, const float* worlds, size_t joint_count, void* workspace, size_t workspace_size,
-                         const VertexOutput& out) {
+Status skin_linear_blend(const Asset* a, const float* worlds, size_t joint_count, void* workspace,
+                         size_t workspace_size, const VertexOutput& out) {
   const Status st = check_skin_call(a, worlds, joint_count, workspace, workspace_size, out);
   if (st != Status::ok) return st;
   // Per joint its skinning matrix, 3x4 row-major: W_j IB_j on the bind pose (BIND),
@@ -260,7 +278,8 @@ Status skin_linear_blend(const Asset* a, const float* worlds, size_t joint_count
   float* d = static_cast<float*>(workspace);
   float* dn = d + 12 * size_t(a->joint_count);
   for (uint32_t j = 0; j < a->joint_count; ++j) {
-    const Affine dj = bind ? detail::mul(detail::from_column_major4(worlds + 16 * size_t(j)), detail::from_row_major4(a->joints[j].inverse_bind))
+    const Affine dj = bind ? detail::mul(detail::from_column_major4(worlds + 16 * size_t(j)),
+                                         detail::from_row_major4(a->joints[j].inverse_bind))
                            : delta(*a, j, worlds);
     for (int k = 0; k < 12; ++k) d[12 * size_t(j) + k] = float(dj.m[k]);
     if (group_deltas) {
@@ -285,9 +304,11 @@ Status skin_linear_blend(const Asset* a, const float* worlds, size_t joint_count
     }
     const float* x = rest + 3 * size_t(v);
     float* p = reinterpret_cast<float*>(reinterpret_cast<char*>(out.positions) + r * out.position_stride);
-    for (int i = 0; i < 3; ++i) p[i] = m[4 * i] * x[0] + m[4 * i + 1] * x[1] + m[4 * i + 2] * x[2] + m[4 * i + 3];
+    for (int i = 0; i < 3; ++i)
+      p[i] = m[4 * i] * x[0] + m[4 * i + 1] * x[1] + m[4 * i + 2] * x[2] + m[4 * i + 3];
     if (out.normals) {
-      const float* nr = groups ? a->group_rest_normals + 3 * size_t(a->normal_group[r]) : rest_normals + 3 * size_t(v);
+      const float* nr =
+          groups ? a->group_rest_normals + 3 * size_t(a->normal_group[r]) : rest_normals + 3 * size_t(v);
       const float* mm = group_deltas ? mn : m;
       float nn[3];
       for (int i = 0; i < 3; ++i) nn[i] = mm[4 * i] * nr[0] + mm[4 * i + 1] * nr[1] + mm[4 * i + 2] * nr[2];
@@ -329,18 +350,20 @@ void rotate_by(const float q[4], const float v[3], float out[3]) {
 
 }  // namespace
 
-Status skin_dual_quaternion(const Asset* a, const float* worlds, size_t joint_count, void* workspace, size_t workspace_size,
-                            const VertexOutput& out) {
+Status skin_dual_quaternion(const Asset* a, const float* worlds, size_t joint_count, void* workspace,
+                            size_t workspace_size, const VertexOutput& out) {
   const Status st = check_skin_call(a, worlds, joint_count, workspace, workspace_size, out);
   if (st != Status::ok) return st;
   static_assert(kDqFloats <= 24, "skin_workspace_size() holds 24 floats per joint");
   const bool bind = a->bind_positions != nullptr;
   const bool groups = a->group_count > 0;
-  const bool group_deltas = groups && bind && out.normals;  // rest-space group normals turn by the deltas (as in LBS)
+  const bool group_deltas =
+      groups && bind && out.normals;  // rest-space group normals turn by the deltas (as in LBS)
   float* dq = static_cast<float*>(workspace);
   for (uint32_t j = 0; j < a->joint_count; ++j) {
     float* e = dq + kDqFloats * j;
-    store_dual_quaternion(bind ? detail::mul(detail::from_column_major4(worlds + 16 * size_t(j)), detail::from_row_major4(a->joints[j].inverse_bind))
+    store_dual_quaternion(bind ? detail::mul(detail::from_column_major4(worlds + 16 * size_t(j)),
+                                             detail::from_row_major4(a->joints[j].inverse_bind))
                                : delta(*a, j, worlds),
                           e);
     if (group_deltas) {
@@ -367,7 +390,8 @@ Status skin_dual_quaternion(const Asset* a, const float* worlds, size_t joint_co
       for (int k = 0; k < 8; ++k) b[k] += sw * j[k];
       scale += w * j[12];
       if (group_deltas) {
-        const float gw = j[8] * pivot[8] + j[9] * pivot[9] + j[10] * pivot[10] + j[11] * pivot[11] < 0 ? -w : w;
+        const float gw =
+            j[8] * pivot[8] + j[9] * pivot[9] + j[10] * pivot[10] + j[11] * pivot[11] < 0 ? -w : w;
         for (int k = 0; k < 4; ++k) bn[k] += gw * j[8 + k];
       }
     }
@@ -385,7 +409,8 @@ Status skin_dual_quaternion(const Asset* a, const float* worlds, size_t joint_co
     float* p = reinterpret_cast<float*>(reinterpret_cast<char*>(out.positions) + r * out.position_stride);
     for (int i = 0; i < 3; ++i) p[i] = turned[i] + t[i];
     if (out.normals) {
-      const float* nr = groups ? a->group_rest_normals + 3 * size_t(a->normal_group[r]) : rest_normals + 3 * size_t(v);
+      const float* nr =
+          groups ? a->group_rest_normals + 3 * size_t(a->normal_group[r]) : rest_normals + 3 * size_t(v);
       float nn[3];
       if (group_deltas) {
         const float gi = 1.0f / std::sqrt(bn[0] * bn[0] + bn[1] * bn[1] + bn[2] * bn[2] + bn[3] * bn[3]);

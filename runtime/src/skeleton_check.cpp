@@ -17,7 +17,8 @@ using format::SkeletonHeader;
 // hostile file cannot make loading quadratic in its size (characters have a few
 // hundred joints).
 constexpr uint32_t kMaxJoints = 4096;
-constexpr double kMaxMagnitude = 1e7;  // translations and matrix entries, as HandleTransform's translation limit
+constexpr double kMaxMagnitude =
+    1e7;  // translations and matrix entries, as HandleTransform's translation limit
 
 bool finite_within(const double* v, int n, double limit) {
   for (int k = 0; k < n; ++k)
@@ -28,7 +29,8 @@ bool finite_within(const double* v, int n, double limit) {
 // Finite, bounded, affine (last row exactly 0 0 0 1), with a positive, not
 // vanishing determinant (no mirror: D = W W_rest^-1 must be a valid handle map).
 bool affine_ok(const double m[16]) {
-  if (!finite_within(m, 16, kMaxMagnitude) || m[12] != 0 || m[13] != 0 || m[14] != 0 || m[15] != 1) return false;
+  if (!finite_within(m, 16, kMaxMagnitude) || m[12] != 0 || m[13] != 0 || m[14] != 0 || m[15] != 1)
+    return false;
   const detail::Affine a = detail::from_row_major4(m);
   const double n = detail::linear_norm(a);
   return detail::linear_det(a) > 1e-9 * n * n * n && n > 1e-6;
@@ -49,7 +51,8 @@ Status check_joint(const Asset& a, const SkeletonHeader& h, const JointRecord* j
     for (uint32_t k = 0; k < j; ++k)
       if (joints[k].handle == r.handle) return Status::bad_skeleton;  // one joint per handle
   }
-  if (!finite_within(r.rest_translation, 3, kMaxMagnitude) || !finite_within(r.rest_rotation, 4, 1.001)) return Status::bad_skeleton;
+  if (!finite_within(r.rest_translation, 3, kMaxMagnitude) || !finite_within(r.rest_rotation, 4, 1.001))
+    return Status::bad_skeleton;
   const double qq = r.rest_rotation[0] * r.rest_rotation[0] + r.rest_rotation[1] * r.rest_rotation[1] +
                     r.rest_rotation[2] * r.rest_rotation[2] + r.rest_rotation[3] * r.rest_rotation[3];
   if (!(std::fabs(qq - 1) <= 1e-6)) return Status::bad_skeleton;
@@ -57,8 +60,10 @@ Status check_joint(const Asset& a, const SkeletonHeader& h, const JointRecord* j
     if (!(s > detail::kMinJointScale && s <= detail::kMaxJointScale)) return Status::bad_skeleton;
   if (!affine_ok(r.inverse_bind) || !affine_ok(r.rest_world)) return Status::bad_skeleton;
   // rest_world is what forward kinematics of the rest locals gives, to rounding.
-  const detail::Affine parent = detail::from_row_major4(r.parent == format::kNoJoint ? h.above_roots : joints[r.parent].rest_world);
-  const detail::Affine expect = detail::mul(parent, detail::from_trs(r.rest_translation, r.rest_rotation, r.rest_scale));
+  const detail::Affine parent =
+      detail::from_row_major4(r.parent == format::kNoJoint ? h.above_roots : joints[r.parent].rest_world);
+  const detail::Affine expect =
+      detail::mul(parent, detail::from_trs(r.rest_translation, r.rest_rotation, r.rest_scale));
   double scale = 1;
   for (double v : expect.m) scale = std::fmax(scale, std::fabs(v));
   for (int k = 0; k < 12; ++k)
@@ -81,7 +86,8 @@ Status check_skin(Asset& a, const SkeletonHeader& h, const uint8_t* skin, uint64
     if (begin[v + 1] <= begin[v] || begin[v + 1] > total) return Status::bad_skeleton;
     double sum = 0;
     for (uint32_t e = begin[v]; e < begin[v + 1]; ++e) {
-      if (joint[e] >= a.joint_count || (e > begin[v] && joint[e] <= joint[e - 1])) return Status::bad_skeleton;
+      if (joint[e] >= a.joint_count || (e > begin[v] && joint[e] <= joint[e - 1]))
+        return Status::bad_skeleton;
       if (!(weight[e] >= 0.0f && weight[e] <= 1.0f)) return Status::bad_skeleton;
       sum += double(weight[e]);
     }
@@ -95,12 +101,15 @@ Status check_skin(Asset& a, const SkeletonHeader& h, const uint8_t* skin, uint64
 
 }  // namespace
 
-Status check_skeleton(Asset& a, const uint8_t* skel, uint64_t skel_size, const uint8_t* skin, uint64_t skin_size) {
+Status check_skeleton(Asset& a, const uint8_t* skel, uint64_t skel_size, const uint8_t* skin,
+                      uint64_t skin_size) {
   if (!skel) return skin ? Status::bad_skeleton : Status::ok;  // weights without a skeleton name no joints
   if (skel_size < sizeof(SkeletonHeader)) return Status::bad_skeleton;
   const SkeletonHeader& h = *reinterpret_cast<const SkeletonHeader*>(skel);
-  if (h.joint_count == 0 || h.joint_count > kMaxJoints || h.reserved[0] || h.reserved[1]) return Status::bad_skeleton;
-  if (skel_size != sizeof(SkeletonHeader) + uint64_t(h.joint_count) * sizeof(JointRecord)) return Status::bad_skeleton;
+  if (h.joint_count == 0 || h.joint_count > kMaxJoints || h.reserved[0] || h.reserved[1])
+    return Status::bad_skeleton;
+  if (skel_size != sizeof(SkeletonHeader) + uint64_t(h.joint_count) * sizeof(JointRecord))
+    return Status::bad_skeleton;
   if (!affine_ok(h.above_roots) || (h.influence_total == 0) != (skin == nullptr)) return Status::bad_skeleton;
   const JointRecord* joints = reinterpret_cast<const JointRecord*>(skel + sizeof(SkeletonHeader));
   for (uint32_t j = 0; j < h.joint_count; ++j) {

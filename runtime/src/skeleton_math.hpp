@@ -31,7 +31,8 @@ inline Affine mul(const Affine& a, const Affine& b) {
 
 inline double linear_det(const Affine& a) {
   const double* m = a.m;
-  return m[0] * (m[5] * m[10] - m[6] * m[9]) - m[1] * (m[4] * m[10] - m[6] * m[8]) + m[2] * (m[4] * m[9] - m[5] * m[8]);
+  return m[0] * (m[5] * m[10] - m[6] * m[9]) - m[1] * (m[4] * m[10] - m[6] * m[8]) +
+         m[2] * (m[4] * m[9] - m[5] * m[8]);
 }
 
 inline double linear_norm(const Affine& a) {
@@ -55,7 +56,8 @@ inline Affine inverse(const Affine& a) {
   r.m[8] = (m[4] * m[9] - m[5] * m[8]) * inv_det;
   r.m[9] = (m[1] * m[8] - m[0] * m[9]) * inv_det;
   r.m[10] = (m[0] * m[5] - m[1] * m[4]) * inv_det;
-  for (int i = 0; i < 3; ++i) r.m[4 * i + 3] = -(r.m[4 * i] * m[3] + r.m[4 * i + 1] * m[7] + r.m[4 * i + 2] * m[11]);
+  for (int i = 0; i < 3; ++i)
+    r.m[4 * i + 3] = -(r.m[4 * i] * m[3] + r.m[4 * i + 1] * m[7] + r.m[4 * i + 2] * m[11]);
   return r;
 }
 
@@ -122,7 +124,8 @@ inline void nearest_turn(const double v[3], const double estimate[3], double out
   if (theta > 1e-9) {
     for (int i = 0; i < 3; ++i) n[i] = v[i] / theta;
   } else {
-    const double e = std::sqrt(estimate[0] * estimate[0] + estimate[1] * estimate[1] + estimate[2] * estimate[2]);
+    const double e =
+        std::sqrt(estimate[0] * estimate[0] + estimate[1] * estimate[1] + estimate[2] * estimate[2]);
     for (int i = 0; i < 3; ++i) n[i] = e > 1e-9 ? estimate[i] / e : (i == 0 ? 1.0 : 0.0);
   }
   const double along = estimate[0] * n[0] + estimate[1] * n[1] + estimate[2] * n[2];

@@ -16,13 +16,13 @@
 
 namespace lrc::detail {
 
-void solve4_supernodal_avx(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first, uint32_t count,
-                           float* x) {
+void solve4_supernodal_avx(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
+                           uint32_t count, float* x) {
   avx::cholesky_solve4_supernodal(col, row, val, first, count, x);
 }
 
-void solve4_many_avx(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first, uint32_t count,
-                     float* const* x, uint32_t instances) {
+void solve4_many_avx(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
+                     uint32_t count, float* const* x, uint32_t instances) {
   avx::cholesky_solve4_many(col, row, val, first, count, x, instances);
 }
 

@@ -10,13 +10,13 @@
 
 namespace lrc::detail {
 
-void solve4_supernodal_baseline(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
-                                uint32_t count, float* x) {
+void solve4_supernodal_baseline(const uint32_t* col, const uint32_t* row, const float* val,
+                                const uint32_t* first, uint32_t count, float* x) {
   cholesky_solve4_supernodal(col, row, val, first, count, x);
 }
 
-void solve4_many_baseline(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first, uint32_t count,
-                          float* const* x, uint32_t instances) {
+void solve4_many_baseline(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
+                          uint32_t count, float* const* x, uint32_t instances) {
   cholesky_solve4_many(col, row, val, first, count, x, instances);
 }
 
@@ -31,7 +31,9 @@ bool cpu_runs_avx() {
   const bool avx = ecx & (1u << 28), osxsave = ecx & (1u << 27);
   if (!avx || !osxsave) return false;
   uint32_t xcr0_low = 0, xcr0_high = 0;
-  __asm__ volatile("xgetbv" : "=a"(xcr0_low), "=d"(xcr0_high) : "c"(0));  // XGETBV is allowed wherever OSXSAVE is set
+  __asm__ volatile("xgetbv"
+                   : "=a"(xcr0_low), "=d"(xcr0_high)
+                   : "c"(0));        // XGETBV is allowed wherever OSXSAVE is set
   return (xcr0_low & 0x6u) == 0x6u;  // XMM and YMM state enabled by the OS
 #else
   return false;

@@ -13,19 +13,19 @@
 
 namespace lrc::detail {
 
-using Solve4Supernodal = void (*)(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
-                                  uint32_t count, float* x);
+using Solve4Supernodal = void (*)(const uint32_t* col, const uint32_t* row, const float* val,
+                                  const uint32_t* first, uint32_t count, float* x);
 
 // cholesky_solve4_many (cholesky_solve_batch.hpp): `instances` right-hand sides of
 // one ROI, each in its own rows, the factor read once per 8.
-using Solve4Many = void (*)(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first, uint32_t count,
-                            float* const* x, uint32_t instances);
+using Solve4Many = void (*)(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
+                            uint32_t count, float* const* x, uint32_t instances);
 
 // The baseline build's cholesky_solve4_supernodal (cholesky_solve.hpp) and cholesky_solve4_many.
-void solve4_supernodal_baseline(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
-                                uint32_t count, float* x);
-void solve4_many_baseline(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first, uint32_t count,
-                          float* const* x, uint32_t instances);
+void solve4_supernodal_baseline(const uint32_t* col, const uint32_t* row, const float* val,
+                                const uint32_t* first, uint32_t count, float* x);
+void solve4_many_baseline(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
+                          uint32_t count, float* const* x, uint32_t instances);
 
 #if defined(LRC_RHS_SSE)
 // The baseline build's rhs_compact4 (rhs_compact_kernel.hpp).
@@ -34,10 +34,10 @@ void rhs_compact4_baseline(const CompactRhsRows& rows);
 
 #if defined(LRC_SOLVE_AVX)
 // The AVX build of the same kernel (solve_avx.cpp); call it only where cpu_runs_avx().
-void solve4_supernodal_avx(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first, uint32_t count,
-                           float* x);
-void solve4_many_avx(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first, uint32_t count,
-                     float* const* x, uint32_t instances);
+void solve4_supernodal_avx(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
+                           uint32_t count, float* x);
+void solve4_many_avx(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
+                     uint32_t count, float* const* x, uint32_t instances);
 void rhs_compact4_avx(const CompactRhsRows& rows);
 #endif
 
@@ -51,7 +51,8 @@ bool cpu_runs_avx();
 struct SolveKernels {
   Solve4Supernodal single;
   Solve4Many many;
-  RhsCompact4 rhs_compact;  // the frame's compact right-hand side, from the same build; null where there is no x86 build
+  RhsCompact4 rhs_compact;  // the frame's compact right-hand side, from the same build; null where there is
+                            // no x86 build
 };
 SolveKernels solve_kernels_for_cpu();
 // Each of the two alone (benches and tests).

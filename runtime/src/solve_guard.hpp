@@ -21,10 +21,11 @@ namespace lrc::detail {
 
 // x: nf rows of `lanes` values (x, y, z[, pad]); the squared inputs as named above.
 template <class T>
-bool displacements_plausible(const T* x, int lanes, uint32_t nf, uint64_t adjacency_entries, double displacement2, double edge2,
-                             double deviation2) {
+bool displacements_plausible(const T* x, int lanes, uint32_t nf, uint64_t adjacency_entries,
+                             double displacement2, double edge2, double deviation2) {
   const double h = std::sqrt(edge2), D = std::sqrt(displacement2), sigma = std::sqrt(deviation2);
-  const double bound = 4 * (D + 2 * std::sqrt(double(nf) * double(adjacency_entries)) * (sigma * h + D)) + 1e-6 * h;
+  const double bound =
+      4 * (D + 2 * std::sqrt(double(nf) * double(adjacency_entries)) * (sigma * h + D)) + 1e-6 * h;
   const double bound2 = bound * bound;
   const T limit2 = bound2 < 1e30 ? T(bound2) : T(1e30);  // finite in float too
   for (uint32_t k = 0; k < nf; ++k) {

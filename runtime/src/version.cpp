@@ -11,12 +11,17 @@
 
 namespace lrc {
 
-static_assert(LRC_VERSION_MINOR < 100 && LRC_VERSION_PATCH < 100, "the packed version has two decimal digits for minor and patch");
+static_assert(LRC_VERSION_MINOR < 100 && LRC_VERSION_PATCH < 100,
+              "the packed version has two decimal digits for minor and patch");
 
-uint32_t version() { return uint32_t(LRC_VERSION_MAJOR) * 10000u + uint32_t(LRC_VERSION_MINOR) * 100u + uint32_t(LRC_VERSION_PATCH); }
+uint32_t version() {
+  return uint32_t(LRC_VERSION_MAJOR) * 10000u + uint32_t(LRC_VERSION_MINOR) * 100u +
+         uint32_t(LRC_VERSION_PATCH);
+}
 
 const char* version_string() {
-  return LRC_STRINGIFY(LRC_VERSION_MAJOR) "." LRC_STRINGIFY(LRC_VERSION_MINOR) "." LRC_STRINGIFY(LRC_VERSION_PATCH);
+  return LRC_STRINGIFY(LRC_VERSION_MAJOR) "." LRC_STRINGIFY(LRC_VERSION_MINOR) "." LRC_STRINGIFY(
+      LRC_VERSION_PATCH);
 }
 
 }  // namespace lrc

@@ -21,7 +21,7 @@ namespace {
 constexpr int kSlots = 8;
 constexpr size_t kPathCapacity = 4096;
 char g_paths[kSlots][kPathCapacity];
-std::atomic<int> g_used[kSlots];  // 0 free, 1 being filled, 2 holds a path
+std::atomic<int> g_used[kSlots];                   // 0 free, 1 being filled, 2 holds a path
 struct sigaction g_previous_int, g_previous_term;  // restored by the handler before it re-raises
 std::mutex g_handlers_mutex;
 int g_handler_users = 0;  // AtomicFiles alive: the handler is installed while this is > 0
@@ -84,7 +84,8 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
     error_ = "\"" + path_ + "\" is not a file name";
     return;
   }
-  std::string pattern = path_ + ".tmp-XXXXXX";  // in the destination's folder, so the rename stays on one file system
+  std::string pattern =
+      path_ + ".tmp-XXXXXX";  // in the destination's folder, so the rename stays on one file system
   // SIGINT and SIGTERM wait while the file is created and registered, so that no
   // moment has a temporary the handler does not know.
   sigset_t block, previous;
@@ -102,7 +103,8 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   }
   ::pthread_sigmask(SIG_SETMASK, &previous, nullptr);
   if (fd < 0) {
-    error_ = path_ + ": cannot create temporary file in " + folder_of(path_) + " (" + std::strerror(saved_errno) + ")";
+    error_ = path_ + ": cannot create temporary file in " + folder_of(path_) + " (" +
+             std::strerror(saved_errno) + ")";
     return;
   }
   // mkstemp makes the file 0600; give the result the mode a plain fopen would have.
@@ -136,13 +138,15 @@ std::string AtomicFile::commit(const std::function<std::string(const std::string
   const bool closed = std::fclose(file_) == 0;
   file_ = nullptr;
   std::string problem;
-  if (!flushed || !closed) problem = path_ + ": write failed (" + std::strerror(errno) + "); nothing was written";
+  if (!flushed || !closed)
+    problem = path_ + ": write failed (" + std::strerror(errno) + "); nothing was written";
   if (problem.empty() && check) {
     const std::string refused = check(temp_);
     if (!refused.empty()) problem = path_ + ": " + refused + "; nothing was written";
   }
   if (problem.empty() && std::rename(temp_.c_str(), path_.c_str()) != 0)
-    problem = path_ + ": cannot rename " + temp_ + " into place (" + std::strerror(errno) + "); nothing was written";
+    problem = path_ + ": cannot rename " + temp_ + " into place (" + std::strerror(errno) +
+              "); nothing was written";
   if (problem.empty()) {
     temp_.clear();  // renamed: nothing left to remove
     const int dir = ::open(folder_of(path_).c_str(), O_RDONLY);
@@ -159,7 +163,8 @@ std::string write_file_atomically(const std::string& path, const void* data, siz
                                   const std::function<std::string(const std::string&)>& check) {
   AtomicFile out(path);
   if (!out.file()) return out.error();
-  if (size && std::fwrite(data, 1, size, out.file()) != size) return path + ": write failed (" + std::strerror(errno) + "); nothing was written";
+  if (size && std::fwrite(data, 1, size, out.file()) != size)
+    return path + ": write failed (" + std::strerror(errno) + "); nothing was written";
   return out.commit(check);
 }
 

@@ -15,7 +15,8 @@ namespace lrc::tools {
 namespace {
 
 void put_u32(std::string& out, uint32_t v) {
-  const char bytes[4] = {char(v & 0xFF), char((v >> 8) & 0xFF), char((v >> 16) & 0xFF), char((v >> 24) & 0xFF)};
+  const char bytes[4] = {char(v & 0xFF), char((v >> 8) & 0xFF), char((v >> 16) & 0xFF),
+                         char((v >> 24) & 0xFF)};
   out.append(bytes, 4);
 }
 
@@ -43,7 +44,9 @@ struct Builder {
       std::string lo = "[", hi = "[";
       for (int c = 0; c < components; ++c) {
         float mn = std::numeric_limits<float>::max(), mx = -mn;
-        for (size_t e = 0; e < elements; ++e) mn = std::fmin(mn, data[e * size_t(components) + size_t(c)]), mx = std::fmax(mx, data[e * size_t(components) + size_t(c)]);
+        for (size_t e = 0; e < elements; ++e)
+          mn = std::fmin(mn, data[e * size_t(components) + size_t(c)]),
+          mx = std::fmax(mx, data[e * size_t(components) + size_t(c)]);
         lo += (c ? "," : "") + number(mn);
         hi += (c ? "," : "") + number(mx);
       }
@@ -58,28 +61,35 @@ struct Builder {
     return add(at, count_, 5125, "SCALAR", 34963, "");
   }
 
-  int add(size_t at, size_t elements, int component_type, const char* type, int target, const std::string& minmax) {
+  int add(size_t at, size_t elements, int component_type, const char* type, int target,
+          const std::string& minmax) {
     const std::string sep = count ? "," : "";
-    views += sep + "{\"buffer\":0,\"byteOffset\":" + std::to_string(at) + ",\"byteLength\":" + std::to_string(bin.size() - at) +
-             ",\"target\":" + std::to_string(target) + "}";
-    accessors += sep + "{\"bufferView\":" + std::to_string(count) + ",\"componentType\":" + std::to_string(component_type) +
+    views += sep + "{\"buffer\":0,\"byteOffset\":" + std::to_string(at) +
+             ",\"byteLength\":" + std::to_string(bin.size() - at) + ",\"target\":" + std::to_string(target) +
+             "}";
+    accessors += sep + "{\"bufferView\":" + std::to_string(count) +
+                 ",\"componentType\":" + std::to_string(component_type) +
                  ",\"count\":" + std::to_string(elements) + ",\"type\":\"" + type + "\"" + minmax + "}";
     return count++;
   }
 };
 
 std::string check(const GltfMeshView& m) {
-  if (!m.positions || !m.normals || (m.face_count && !m.indices)) return "glTF: positions, normals and indices are required";
+  if (!m.positions || !m.normals || (m.face_count && !m.indices))
+    return "glTF: positions, normals and indices are required";
   if (m.uv_set_count && !m.uv_sets) return "glTF: uv_set_count without uv_sets";
   for (size_t i = 0; i < 3 * m.face_count; ++i)
     if (m.indices[i] >= m.vertex_count)
-      return "glTF: face " + std::to_string(i / 3) + " names vertex " + std::to_string(m.indices[i]) + " of " + std::to_string(m.vertex_count);
+      return "glTF: face " + std::to_string(i / 3) + " names vertex " + std::to_string(m.indices[i]) +
+             " of " + std::to_string(m.vertex_count);
   for (size_t v = 0; v < m.vertex_count; ++v) {
     bool finite = true;
-    for (int c = 0; c < 3; ++c) finite &= std::isfinite(m.positions[3 * v + size_t(c)]) && std::isfinite(m.normals[3 * v + size_t(c)]);
+    for (int c = 0; c < 3; ++c)
+      finite &= std::isfinite(m.positions[3 * v + size_t(c)]) && std::isfinite(m.normals[3 * v + size_t(c)]);
     if (m.tangents)
       for (int c = 0; c < 4; ++c) finite &= std::isfinite(m.tangents[4 * v + size_t(c)]);
-    for (uint32_t s = 0; s < m.uv_set_count; ++s) finite &= std::isfinite(m.uv_sets[s][2 * v]) && std::isfinite(m.uv_sets[s][2 * v + 1]);
+    for (uint32_t s = 0; s < m.uv_set_count; ++s)
+      finite &= std::isfinite(m.uv_sets[s][2 * v]) && std::isfinite(m.uv_sets[s][2 * v + 1]);
     if (!finite) return "glTF: vertex " + std::to_string(v) + " has a non-finite value";
   }
   return {};
@@ -88,17 +98,22 @@ std::string check(const GltfMeshView& m) {
 // The JSON (without the buffer's uri) and the binary chunk.
 void build(const GltfMeshView& m, std::string& json, std::string& bin) {
   Builder b;
-  std::string attributes = "\"POSITION\":" + std::to_string(b.floats(m.positions, m.vertex_count, 3, "VEC3", true));
+  std::string attributes =
+      "\"POSITION\":" + std::to_string(b.floats(m.positions, m.vertex_count, 3, "VEC3", true));
   attributes += ",\"NORMAL\":" + std::to_string(b.floats(m.normals, m.vertex_count, 3, "VEC3", false));
-  if (m.tangents) attributes += ",\"TANGENT\":" + std::to_string(b.floats(m.tangents, m.vertex_count, 4, "VEC4", false));
+  if (m.tangents)
+    attributes += ",\"TANGENT\":" + std::to_string(b.floats(m.tangents, m.vertex_count, 4, "VEC4", false));
   for (uint32_t s = 0; s < m.uv_set_count; ++s)
-    attributes += ",\"TEXCOORD_" + std::to_string(s) + "\":" + std::to_string(b.floats(m.uv_sets[s], m.vertex_count, 2, "VEC2", false));
+    attributes += ",\"TEXCOORD_" + std::to_string(s) +
+                  "\":" + std::to_string(b.floats(m.uv_sets[s], m.vertex_count, 2, "VEC2", false));
   const int indices = b.indices(m.indices, 3 * m.face_count);
-  json = "{\"asset\":{\"version\":\"2.0\",\"generator\":" + json_quoted(m.generator) + "},\"scene\":0,\"scenes\":[{\"nodes\":[0]}]," +
-         "\"nodes\":[{\"mesh\":0,\"name\":" + json_quoted(m.name) + "}],\"meshes\":[{\"name\":" + json_quoted(m.name) +
-         ",\"primitives\":[{\"attributes\":{" + attributes + "},\"indices\":" + std::to_string(indices) + ",\"mode\":4}]}]," +
-         "\"buffers\":[{\"byteLength\":" + std::to_string(b.bin.size()) + "@URI@}],\"bufferViews\":[" + b.views + "],\"accessors\":[" +
-         b.accessors + "]}";
+  json = "{\"asset\":{\"version\":\"2.0\",\"generator\":" + json_quoted(m.generator) +
+         "},\"scene\":0,\"scenes\":[{\"nodes\":[0]}]," +
+         "\"nodes\":[{\"mesh\":0,\"name\":" + json_quoted(m.name) +
+         "}],\"meshes\":[{\"name\":" + json_quoted(m.name) + ",\"primitives\":[{\"attributes\":{" +
+         attributes + "},\"indices\":" + std::to_string(indices) + ",\"mode\":4}]}]," +
+         "\"buffers\":[{\"byteLength\":" + std::to_string(b.bin.size()) + "@URI@}],\"bufferViews\":[" +
+         b.views + "],\"accessors\":[" + b.accessors + "]}";
   bin = std::move(b.bin);
 }
 
@@ -114,7 +129,8 @@ std::string base64(const uint8_t* data, size_t size) {
   std::string out;
   out.reserve((size + 2) / 3 * 4);
   for (size_t i = 0; i < size; i += 3) {
-    const uint32_t chunk = uint32_t(data[i]) << 16 | (i + 1 < size ? uint32_t(data[i + 1]) << 8 : 0u) | (i + 2 < size ? uint32_t(data[i + 2]) : 0u);
+    const uint32_t chunk = uint32_t(data[i]) << 16 | (i + 1 < size ? uint32_t(data[i + 1]) << 8 : 0u) |
+                           (i + 2 < size ? uint32_t(data[i + 2]) : 0u);
     out.push_back(kDigits[chunk >> 18 & 63]);
     out.push_back(kDigits[chunk >> 12 & 63]);
     out.push_back(i + 1 < size ? kDigits[chunk >> 6 & 63] : '=');
@@ -155,7 +171,8 @@ std::string gltf_text(const GltfMeshView& mesh, std::string* error) {
   std::string json, bin;
   build(mesh, json, bin);
   return with_uri(json, ",\"uri\":\"data:application/octet-stream;base64," +
-                            base64(reinterpret_cast<const uint8_t*>(bin.data()), bin.size()) + "\"") + "\n";
+                            base64(reinterpret_cast<const uint8_t*>(bin.data()), bin.size()) + "\"") +
+         "\n";
 }
 
 std::string write_gltf_file(const std::string& path, const GltfMeshView& mesh, bool binary) {

@@ -14,9 +14,9 @@ namespace lrc::tools {
 
 struct GltfMeshView {
   size_t vertex_count = 0;
-  const float* positions = nullptr;   // 3 floats a vertex
-  const float* normals = nullptr;     // 3 floats a vertex, unit length
-  const float* tangents = nullptr;    // 4 floats a vertex (xyz unit, w = +-1), or null: no TANGENT
+  const float* positions = nullptr;       // 3 floats a vertex
+  const float* normals = nullptr;         // 3 floats a vertex, unit length
+  const float* tangents = nullptr;        // 4 floats a vertex (xyz unit, w = +-1), or null: no TANGENT
   const float* const* uv_sets = nullptr;  // uv_set_count pointers, 2 floats a vertex each, written as given
   uint32_t uv_set_count = 0;
   size_t face_count = 0;

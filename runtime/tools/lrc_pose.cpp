@@ -31,10 +31,13 @@
 namespace {
 
 const char* kUsage =
-    "usage: lrc-pose ASSET.lrc [--handle ROI/HANDLE (--rotate ax,ay,az,deg | --matrix m00,...,m22 | --def FILE.def)\n"
+    "usage: lrc-pose ASSET.lrc [--handle ROI/HANDLE (--rotate ax,ay,az,deg | --matrix m00,...,m22 | --def "
+    "FILE.def)\n"
     "                [--scale s] [--translate x,y,z] [--free-rotation]]... [--blend linear|rotation]\n"
-    "                [--normalize auto|never|always] [--refine | --iterations N] [--tolerance T] [--repeat N]\n"
-    "                -o OUT.obj|OUT.ply|OUT.glb|OUT.gltf [--source SOURCE.glb|SOURCE.gltf [--mesh NAME|INDEX]]\n"
+    "                [--normalize auto|never|always] [--refine | --iterations N] [--tolerance T] [--repeat "
+    "N]\n"
+    "                -o OUT.obj|OUT.ply|OUT.glb|OUT.gltf [--source SOURCE.glb|SOURCE.gltf [--mesh "
+    "NAME|INDEX]]\n"
     "                [--instances N [--threads T] [--batch]] [--joint NAME --rotate ax,ay,az,deg]...\n"
     "                [--skinning lrc|lbs|dqs] [--animation CLIP --time T]\n"
     "       lrc-pose --help | --version\n"
@@ -83,7 +86,8 @@ std::string shown(const std::string& s) {
   constexpr size_t kMaxMessage = 16384;
   const std::string text = message.size() <= kMaxMessage
                                ? message
-                               : message.substr(0, kMaxMessage) + "... (" + std::to_string(message.size() - kMaxMessage) + " more bytes)";
+                               : message.substr(0, kMaxMessage) + "... (" +
+                                     std::to_string(message.size() - kMaxMessage) + " more bytes)";
   std::fprintf(stderr, "lrc-pose: %s\n", text.c_str());
   std::exit(message.rfind("usage", 0) == 0 ? 2 : 1);
 }
@@ -94,12 +98,16 @@ std::vector<double> numbers(const std::string& text, size_t count, const char* f
   while (*p) {
     char* end = nullptr;
     const double v = std::strtod(p, &end);
-    if (end == p || !std::isfinite(v)) die(std::string(flag) + ": \"" + shown(text) + "\" is not a list of " + std::to_string(count) + " numbers");
+    if (end == p || !std::isfinite(v))
+      die(std::string(flag) + ": \"" + shown(text) + "\" is not a list of " + std::to_string(count) +
+          " numbers");
     out.push_back(v);
     p = end;
     if (*p == ',') ++p;
   }
-  if (out.size() != count) die(std::string(flag) + ": expected " + std::to_string(count) + " comma-separated numbers, got " + std::to_string(out.size()));
+  if (out.size() != count)
+    die(std::string(flag) + ": expected " + std::to_string(count) + " comma-separated numbers, got " +
+        std::to_string(out.size()));
   return out;
 }
 
@@ -154,24 +162,31 @@ struct Edit {
 // asset records it (INPT, written by lrc-bake): same size and FNV-1a 64 digest.
 // Same positions with other indices or weights would otherwise pass the copy's
 // rest-position check and be written silently wrong.
-static void refuse_other_source(const lrc::Asset* asset, const std::string& asset_path, const std::string& source_path) {
+static void refuse_other_source(const lrc::Asset* asset, const std::string& asset_path,
+                                const std::string& source_path) {
   for (uint32_t k = 0; k < lrc::asset_input_count(asset); ++k) {
     lrc::InputInfo in;
-    if (lrc::asset_input_info(asset, k, &in) != lrc::Status::ok || in.role != uint32_t(lrc::format::InputRole::mesh)) continue;
+    if (lrc::asset_input_info(asset, k, &in) != lrc::Status::ok ||
+        in.role != uint32_t(lrc::format::InputRole::mesh))
+      continue;
     std::FILE* f = std::fopen(source_path.c_str(), "rb");
     if (!f) die("--source " + source_path + ": cannot open");
     std::vector<unsigned char> bytes;
     unsigned char chunk[65536];
-    for (size_t n; (n = std::fread(chunk, 1, sizeof chunk, f)) > 0;) bytes.insert(bytes.end(), chunk, chunk + n);
+    for (size_t n; (n = std::fread(chunk, 1, sizeof chunk, f)) > 0;)
+      bytes.insert(bytes.end(), chunk, chunk + n);
     const bool read_error = std::ferror(f) != 0;
     std::fclose(f);
     if (read_error) die("--source " + source_path + ": read error");
     const uint64_t digest = lrc::format::fnv1a64(bytes.data(), bytes.size());
     if (bytes.size() == in.size && digest == in.digest) return;
     char text[160];
-    std::snprintf(text, sizeof text, " (%zu bytes, digest %016llx; the asset records %llu bytes, digest %016llx)", bytes.size(),
-                  static_cast<unsigned long long>(digest), static_cast<unsigned long long>(in.size), static_cast<unsigned long long>(in.digest));
-    die("--source " + source_path + " is not the mesh " + asset_path + " was baked from, " + in.name + text + ": rebake, or pass that file");
+    std::snprintf(text, sizeof text,
+                  " (%zu bytes, digest %016llx; the asset records %llu bytes, digest %016llx)", bytes.size(),
+                  static_cast<unsigned long long>(digest), static_cast<unsigned long long>(in.size),
+                  static_cast<unsigned long long>(in.digest));
+    die("--source " + source_path + " is not the mesh " + asset_path + " was baked from, " + in.name + text +
+        ": rebake, or pass that file");
   }
 }
 #endif
@@ -183,7 +198,8 @@ int main(int argc, char** argv) {
   std::vector<Edit> edits;
   std::vector<JointEdit> joint_edits;
   bool last_is_joint = false;  // the target of the next --rotate
-  bool blend_given = false, lbs = false, dqs = false;  // lbs: a classic skinning (dqs: dual quaternion), not lrc
+  bool blend_given = false, lbs = false,
+       dqs = false;  // lbs: a classic skinning (dqs: dual quaternion), not lrc
   std::string animation;
   double animation_time = std::nan("");
   lrc::Blend blend = lrc::Blend::linear;
@@ -205,7 +221,9 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     auto current = [&]() -> Edit& {
-      if (edits.empty() || last_is_joint) die("usage: " + a + " must follow a --handle" + (last_is_joint ? " (a --joint takes --rotate only)" : ""));
+      if (edits.empty() || last_is_joint)
+        die("usage: " + a + " must follow a --handle" +
+            (last_is_joint ? " (a --joint takes --rotate only)" : ""));
       return edits.back();
     };
     if (a == "--handle") {
@@ -220,9 +238,11 @@ int main(int argc, char** argv) {
       const std::string text = value();
       const auto v = numbers(text, 4, "--rotate");
       if (!(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] > 0))
-        die("usage: --rotate: the axis " + text.substr(0, text.find_last_of(',')) + " has zero length (ax,ay,az must be a nonzero direction)");
+        die("usage: --rotate: the axis " + text.substr(0, text.find_last_of(',')) +
+            " has zero length (ax,ay,az must be a nonzero direction)");
       JointEdit& e = joint_edits.back();
-      if (e.has_rotation) die("usage: --joint " + shown(e.name) + " has two --rotate (give --joint again to compose)");
+      if (e.has_rotation)
+        die("usage: --joint " + shown(e.name) + " has two --rotate (give --joint again to compose)");
       std::copy(v.begin(), v.begin() + 3, e.axis);
       e.degrees = v[3];
       e.has_rotation = true;
@@ -232,9 +252,12 @@ int main(int argc, char** argv) {
       animation_time = numbers(value(), 1, "--time")[0];
     } else if (a == "--skinning") {
       const std::string k = value();
-      if (k == "lbs" || k == "dqs") lbs = true, dqs = k == "dqs";
-      else if (k == "lrc") lbs = dqs = false;
-      else die("usage: --skinning must be lrc, lbs or dqs, not \"" + shown(k) + "\"");
+      if (k == "lbs" || k == "dqs")
+        lbs = true, dqs = k == "dqs";
+      else if (k == "lrc")
+        lbs = dqs = false;
+      else
+        die("usage: --skinning must be lrc, lbs or dqs, not \"" + shown(k) + "\"");
     } else if (a == "--rotate") {
       const std::string text = value();
       const auto v = numbers(text, 4, "--rotate");
@@ -243,7 +266,8 @@ int main(int argc, char** argv) {
       const float length_squared = axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2];
       if (!(length_squared > 0) || !std::isfinite(length_squared))
         die("usage: --rotate: the axis " + text.substr(0, text.find_last_of(',')) + " has " +
-            (length_squared > 0 ? "an overflowing length" : "zero length") + " (ax,ay,az must be a nonzero direction)");
+            (length_squared > 0 ? "an overflowing length" : "zero length") +
+            " (ax,ay,az must be a nonzero direction)");
       Edit& e = current();
       e.axis_angle = true;
       std::copy(v.begin(), v.begin() + 3, e.axis);
@@ -273,7 +297,8 @@ int main(int argc, char** argv) {
       const std::string v = value();
       char* end = nullptr;
       const double t = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end || !(t >= 0) || !std::isfinite(t)) die("usage: --tolerance needs a finite number >= 0, got \"" + v + "\"");
+      if (v.empty() || *end || !(t >= 0) || !std::isfinite(t))
+        die("usage: --tolerance needs a finite number >= 0, got \"" + v + "\"");
       tolerance = float(t);
       tolerance_given = true;
     } else if (a == "--iterations") {
@@ -281,22 +306,30 @@ int main(int argc, char** argv) {
       char* end = nullptr;
       const long n = std::strtol(v.c_str(), &end, 10);
       if (v.empty() || *end || n < 0 || n > long(lrc::kMaxIterations))
-        die("usage: --iterations needs a count from 0 to " + std::to_string(lrc::kMaxIterations) + ", got \"" + shown(v) + "\"");
+        die("usage: --iterations needs a count from 0 to " + std::to_string(lrc::kMaxIterations) +
+            ", got \"" + shown(v) + "\"");
       iterations = uint32_t(n);
       iterations_given = true;
       if (!tolerance_given) tolerance = 0;
     } else if (a == "--blend") {
       const std::string b = value();
       blend_given = true;
-      if (b == "linear") blend = lrc::Blend::linear;
-      else if (b == "rotation") blend = lrc::Blend::rotation;
-      else die("usage: --blend must be linear or rotation");
+      if (b == "linear")
+        blend = lrc::Blend::linear;
+      else if (b == "rotation")
+        blend = lrc::Blend::rotation;
+      else
+        die("usage: --blend must be linear or rotation");
     } else if (a == "--normalize") {
       const std::string b = value();
-      if (b == "auto") normalize = lrc::Normalize::automatic;
-      else if (b == "never") normalize = lrc::Normalize::never;
-      else if (b == "always") normalize = lrc::Normalize::always;
-      else die("usage: --normalize must be auto, never or always");
+      if (b == "auto")
+        normalize = lrc::Normalize::automatic;
+      else if (b == "never")
+        normalize = lrc::Normalize::never;
+      else if (b == "always")
+        normalize = lrc::Normalize::always;
+      else
+        die("usage: --normalize must be auto, never or always");
     } else if (a == "-o" || a == "--output") {
       out_path = value();
     } else if (a == "--source") {
@@ -328,11 +361,13 @@ int main(int argc, char** argv) {
       die("usage: unexpected argument " + shown(a));
     }
   }
-  if (asset_path.empty() || out_path.empty()) die(std::string("usage: an asset and -o OUT.obj are required\n") + kUsage);
+  if (asset_path.empty() || out_path.empty())
+    die(std::string("usage: an asset and -o OUT.obj are required\n") + kUsage);
   inputs.push_back(asset_path);
   if (!source_path.empty()) inputs.push_back(source_path);
   for (const std::string& in : inputs)
-    if (lrc::tools::same_file(in, out_path)) die("-o " + out_path + " is the input " + in + ": refusing to overwrite it");
+    if (lrc::tools::same_file(in, out_path))
+      die("-o " + out_path + " is the input " + in + ": refusing to overwrite it");
   // The format comes from -o's extension, decided before any work
   // (after the refusal to overwrite an input, the more specific message).
   const std::string out_format = lrc::tools::lower_extension(out_path);
@@ -342,7 +377,8 @@ int main(int argc, char** argv) {
         (out_format.empty() ? std::string("a name without extension") : "." + out_format));
 #if !defined(LRC_POSE_GLTF_COPY)
   if (!source_path.empty())
-    die("usage: --source: this lrc-pose was built without the offline library (LRC_BUILD_OFFLINE), which writes posed glTF copies; without --source it writes a glTF of its own");
+    die("usage: --source: this lrc-pose was built without the offline library (LRC_BUILD_OFFLINE), which "
+        "writes posed glTF copies; without --source it writes a glTF of its own");
 #endif
   if (!gltf_out && !source_path.empty()) die("usage: --source is only used with -o OUT.glb or OUT.gltf");
   if (!source_mesh.empty() && source_path.empty()) die("usage: --mesh is only used with --source");
@@ -357,10 +393,12 @@ int main(int argc, char** argv) {
   std::vector<lrc::JointLocal> locals(joint_count);
   std::vector<float> joint_worlds(16 * size_t(joint_count)), rotation_vectors(3 * size_t(joint_count));
   std::vector<float> unwrap(3 * size_t(joint_count));  // handle_transforms_from_joints' state, from rest
-  if (animation.empty() != std::isnan(animation_time)) die("usage: --animation CLIP and --time T go together");
+  if (animation.empty() != std::isnan(animation_time))
+    die("usage: --animation CLIP and --time T go together");
   if (!joint_edits.empty() || lbs || !animation.empty()) {
     if (joint_count == 0)
-      die(asset_path + ": the asset has no skeleton (bake a skinned mesh to use --joint, --animation or --skinning lbs)");
+      die(asset_path +
+          ": the asset has no skeleton (bake a skinned mesh to use --joint, --animation or --skinning lbs)");
     lrc::joint_rest_locals(asset, locals.data(), locals.size());
     if (!animation.empty()) {
       const int32_t clip = lrc::find_animation(asset, animation.c_str());
@@ -371,7 +409,8 @@ int main(int argc, char** argv) {
           lrc::asset_animation_info(asset, k, &info);
           known += std::string(known.empty() ? "" : ", ") + info.name;
         }
-        die("no animation \"" + shown(animation) + "\" in " + asset_path + (known.empty() ? " (it has none)" : " (it has: " + known + ")"));
+        die("no animation \"" + shown(animation) + "\" in " + asset_path +
+            (known.empty() ? " (it has none)" : " (it has: " + known + ")"));
       }
       // Played from its start at 60 fps or finer up to T, the unwrap state carried
       // frame to frame as a game plays it, so a joint the clip turns past 180 degrees
@@ -386,12 +425,15 @@ int main(int argc, char** argv) {
       for (uint32_t k = 0; k <= steps; ++k) {
         const double t = k == steps ? played : played * k / steps;
         lrc::joint_rest_locals(asset, locals.data(), locals.size());
-        const lrc::Status as = lrc::sample_animation(asset, uint32_t(clip), float(t), locals.data(), locals.size());
+        const lrc::Status as =
+            lrc::sample_animation(asset, uint32_t(clip), float(t), locals.data(), locals.size());
         if (as != lrc::Status::ok) die(std::string("animation sampling failed: ") + lrc::status_message(as));
         if (k == steps) break;
-        const lrc::Status ps = lrc::handle_transforms_from_joints(asset, locals.data(), locals.size(), joint_worlds.data(),
-                                                                  rotation_vectors.data(), scratch.data(), scratch.size(), unwrap.data());
-        if (ps != lrc::Status::ok) die(std::string("joint pose failed at t = ") + std::to_string(t) + ": " + lrc::status_message(ps));
+        const lrc::Status ps = lrc::handle_transforms_from_joints(
+            asset, locals.data(), locals.size(), joint_worlds.data(), rotation_vectors.data(), scratch.data(),
+            scratch.size(), unwrap.data());
+        if (ps != lrc::Status::ok)
+          die(std::string("joint pose failed at t = ") + std::to_string(t) + ": " + lrc::status_message(ps));
       }
     }
     for (const JointEdit& e : joint_edits) {
@@ -409,8 +451,9 @@ int main(int argc, char** argv) {
       lrc::tools::rotate_joint_local(locals[size_t(j)], e.axis[0], e.axis[1], e.axis[2], e.degrees);
       lrc::tools::add_joint_turn(unwrap.data() + 3 * size_t(j), e.axis[0], e.axis[1], e.axis[2], e.degrees);
     }
-    const lrc::Status js = lrc::handle_transforms_from_joints(asset, locals.data(), locals.size(), joint_worlds.data(),
-                                                              rotation_vectors.data(), transforms.data(), transforms.size(), unwrap.data());
+    const lrc::Status js = lrc::handle_transforms_from_joints(
+        asset, locals.data(), locals.size(), joint_worlds.data(), rotation_vectors.data(), transforms.data(),
+        transforms.size(), unwrap.data());
     if (js != lrc::Status::ok) die(std::string("joint pose failed: ") + lrc::status_message(js));
     if (!blend_given) blend = lrc::Blend::rotation;  // twists beyond 180 degrees need it
   }
@@ -457,7 +500,8 @@ int main(int argc, char** argv) {
   const bool want_tangents = gltf_out && lrc::asset_has_tangents(asset) && !lbs;
   std::vector<float> tangents(want_tangents ? 4 * size_t(render_count) : 0);
   const size_t ws_size = lrc::pose_workspace_size(asset);
-  void* workspace = std::aligned_alloc(lrc::kWorkspaceAlignment, ws_size);  // a multiple of 64, as aligned_alloc needs
+  void* workspace =
+      std::aligned_alloc(lrc::kWorkspaceAlignment, ws_size);  // a multiple of 64, as aligned_alloc needs
   lrc::PoseJob job;
   job.asset = asset;
   job.handles = transforms.data();
@@ -476,40 +520,50 @@ int main(int argc, char** argv) {
   std::vector<double> times;
   const int runs = std::max(1, repeat);
   if (lbs) {
-    if (instances != 1 || threads != 1 || batch) die("usage: --skinning lbs poses one instance (no --instances/--threads/--batch)");
+    if (instances != 1 || threads != 1 || batch)
+      die("usage: --skinning lbs poses one instance (no --instances/--threads/--batch)");
     if (!edits.empty()) die("usage: --skinning lbs poses the joints: --handle edits have no meaning there");
     const size_t skin_size = lrc::skin_workspace_size(asset);
-    if (skin_size == 0) die(asset_path + ": the asset has a skeleton but no skin weights (--skinning lbs needs them)");
+    if (skin_size == 0)
+      die(asset_path + ": the asset has a skeleton but no skin weights (--skinning lbs needs them)");
     void* skin_workspace = std::aligned_alloc(lrc::kWorkspaceAlignment, skin_size);
     for (int r = 0; r < runs; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
-      const lrc::Status s = dqs ? lrc::skin_dual_quaternion(asset, joint_worlds.data(), joint_count, skin_workspace, skin_size, job.output)
-                                : lrc::skin_linear_blend(asset, joint_worlds.data(), joint_count, skin_workspace, skin_size, job.output);
-      times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-      if (s != lrc::Status::ok) die(std::string(dqs ? "dual quaternion" : "linear blend") + " skinning failed: " + lrc::status_message(s));
+      const lrc::Status s = dqs ? lrc::skin_dual_quaternion(asset, joint_worlds.data(), joint_count,
+                                                            skin_workspace, skin_size, job.output)
+                                : lrc::skin_linear_blend(asset, joint_worlds.data(), joint_count,
+                                                         skin_workspace, skin_size, job.output);
+      times.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      if (s != lrc::Status::ok)
+        die(std::string(dqs ? "dual quaternion" : "linear blend") +
+            " skinning failed: " + lrc::status_message(s));
     }
     std::free(skin_workspace);
   } else if (instances == 1 && threads == 1 && !batch) {
     for (int r = 0; r < runs; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
       const lrc::Status s = job.run();
-      times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      times.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       if (s != lrc::Status::ok) die(std::string("pose failed: ") + lrc::status_message(s));
     }
   } else {
     // Sized before any allocation: --instances 100000 of CesiumMan (about 245 KB an
     // instance) would need 24 GB.
-    const uint64_t each = lrc::tools::PoseCrowd::instance_bytes(asset), total_mb = (each * uint64_t(instances)) >> 20;
+    const uint64_t each = lrc::tools::PoseCrowd::instance_bytes(asset),
+                   total_mb = (each * uint64_t(instances)) >> 20;
     if (each > kMaxCrowdBytes / uint64_t(instances))
       die("usage: --instances " + std::to_string(instances) + ": each instance of " + asset_path + " needs " +
           std::to_string((each + 1023) / 1024) + " KB, so the crowd would need " + std::to_string(total_mb) +
-          " MB; lrc-pose allocates at most " + std::to_string(kMaxCrowdBytes >> 20) + " MB for a crowd (at most " +
-          std::to_string(kMaxCrowdBytes / each) + " instances of this asset)");
+          " MB; lrc-pose allocates at most " + std::to_string(kMaxCrowdBytes >> 20) +
+          " MB for a crowd (at most " + std::to_string(kMaxCrowdBytes / each) + " instances of this asset)");
     std::unique_ptr<lrc::tools::PoseCrowd> made;
     try {
       made = std::make_unique<lrc::tools::PoseCrowd>(job, uint32_t(instances), uint32_t(threads), batch);
     } catch (const std::bad_alloc&) {
-      die("--instances " + std::to_string(instances) + ": out of memory for the crowd (" + std::to_string(total_mb) + " MB)");
+      die("--instances " + std::to_string(instances) + ": out of memory for the crowd (" +
+          std::to_string(total_mb) + " MB)");
     } catch (const std::system_error& e) {
       die("--threads " + std::to_string(threads) + ": cannot start the threads (" + e.what() + ")");
     }
@@ -517,7 +571,8 @@ int main(int argc, char** argv) {
     for (int r = 0; r < runs; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
       const lrc::Status s = crowd.frame();
-      times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      times.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       if (s != lrc::Status::ok) die(std::string("pose failed: ") + lrc::status_message(s));
     }
     positions = crowd.positions(0);
@@ -531,13 +586,14 @@ int main(int argc, char** argv) {
     for (uint32_t r = 0; r < lrc::asset_roi_count(asset); ++r) {
       lrc::RoiInfo roi;
       lrc::asset_roi_info(asset, r, &roi);
-      std::printf("refinement: ROI %s %u iterations (cap %u, tolerance %g)\n", roi.name, unsigned(job.iterations_used(r)),
-                  unsigned(iterations), double(tolerance));
+      std::printf("refinement: ROI %s %u iterations (cap %u, tolerance %g)\n", roi.name,
+                  unsigned(job.iterations_used(r)), unsigned(iterations), double(tolerance));
     }
   if (repeat) {
     std::sort(times.begin(), times.end());
-    std::printf("per-frame median: %.4f ms (%d runs, %d instances on %d threads%s, %u render vertices each)\n", times[times.size() / 2],
-                runs, instances, threads, batch ? ", batched" : "", render_count);
+    std::printf(
+        "per-frame median: %.4f ms (%d runs, %d instances on %d threads%s, %u render vertices each)\n",
+        times[times.size() / 2], runs, instances, threads, batch ? ", batched" : "", render_count);
   }
 
 #if defined(LRC_POSE_GLTF_COPY)
@@ -545,7 +601,8 @@ int main(int argc, char** argv) {
     const uint32_t* to_vertex = lrc::asset_render_to_vertex(asset);
     const float* rest = lrc::asset_rest_positions(asset);
     std::vector<float> rest_render(3 * size_t(render_count));
-    for (uint32_t r = 0; r < render_count; ++r) std::memcpy(&rest_render[3 * size_t(r)], &rest[3 * size_t(to_vertex[r])], 12);
+    for (uint32_t r = 0; r < render_count; ++r)
+      std::memcpy(&rest_render[3 * size_t(r)], &rest[3 * size_t(to_vertex[r])], 12);
     // The runtime's normals at rest, so the copy turns the authored normals by the
     // pose instead of replacing them (gltf_copy.hpp).
     std::vector<float> rest_normals(3 * size_t(render_count)), scratch(3 * size_t(render_count));
@@ -570,7 +627,8 @@ int main(int argc, char** argv) {
       // the byte identity the asset records (same positions, other faces or weights).
       lrc::offline::ImportOptions source_options;
       if (!source_mesh.empty()) lrc::offline::set_gltf_mesh(source_options, source_mesh);
-      const std::vector<unsigned char> copy = lrc::offline::posed_gltf_copy(source_path, source_options, posed, out_format == "glb", warnings);
+      const std::vector<unsigned char> copy =
+          lrc::offline::posed_gltf_copy(source_path, source_options, posed, out_format == "glb", warnings);
       refuse_other_source(asset, asset_path, source_path);
       const std::string problem = lrc::tools::write_file_atomically(out_path, copy.data(), copy.size());
       if (!problem.empty()) die(problem);
@@ -585,7 +643,8 @@ int main(int argc, char** argv) {
 #endif
   if (gltf_out) {  // a glTF of its own: the posed render vertices with the asset's UV sets
     std::vector<const float*> uv_sets;
-    for (uint32_t s = 0; s < lrc::asset_uv_set_count(asset); ++s) uv_sets.push_back(lrc::asset_render_uvs(asset, s));
+    for (uint32_t s = 0; s < lrc::asset_uv_set_count(asset); ++s)
+      uv_sets.push_back(lrc::asset_render_uvs(asset, s));
     lrc::tools::GltfMeshView mesh;
     mesh.vertex_count = render_count;
     mesh.positions = positions.data();
@@ -604,9 +663,9 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (out_format == "ply") {
-    const std::string problem = lrc::tools::write_ply_file(out_path, positions.data(), normals.data(), render_count,
-                                                           lrc::asset_render_indices(asset), lrc::asset_face_count(asset),
-                                                           lrc::asset_render_uvs(asset, 0));
+    const std::string problem = lrc::tools::write_ply_file(
+        out_path, positions.data(), normals.data(), render_count, lrc::asset_render_indices(asset),
+        lrc::asset_face_count(asset), lrc::asset_render_uvs(asset, 0));
     if (!problem.empty()) die(problem);
     std::free(workspace);
     lrc::destroy_asset(asset);
@@ -620,22 +679,28 @@ int main(int argc, char** argv) {
   const uint32_t n = lrc::asset_vertex_count(asset);
   std::vector<float> welded(3 * size_t(n));
   const uint32_t* to_vertex = lrc::asset_render_to_vertex(asset);
-  for (uint32_t r = 0; r < render_count; ++r) std::memcpy(&welded[3 * size_t(to_vertex[r])], &positions[3 * size_t(r)], 12);
+  for (uint32_t r = 0; r < render_count; ++r)
+    std::memcpy(&welded[3 * size_t(to_vertex[r])], &positions[3 * size_t(r)], 12);
   lrc::tools::AtomicFile out(out_path);
   if (!out.file()) die(out.error());
-  for (uint32_t i = 0; i < n; ++i) std::fprintf(out.file(), "v %.9g %.9g %.9g\n", welded[3 * i], welded[3 * i + 1], welded[3 * i + 2]);
+  for (uint32_t i = 0; i < n; ++i)
+    std::fprintf(out.file(), "v %.9g %.9g %.9g\n", welded[3 * i], welded[3 * i + 1], welded[3 * i + 2]);
   const float* uv = lrc::asset_render_uvs(asset, 0);
   if (uv)
-    for (uint32_t r = 0; r < render_count; ++r) std::fprintf(out.file(), "vt %.9g %.9g\n", uv[2 * r], uv[2 * r + 1]);
+    for (uint32_t r = 0; r < render_count; ++r)
+      std::fprintf(out.file(), "vt %.9g %.9g\n", uv[2 * r], uv[2 * r + 1]);
   for (uint32_t r = 0; r < render_count; ++r)
-    std::fprintf(out.file(), "vn %.9g %.9g %.9g\n", normals[3 * size_t(r)], normals[3 * size_t(r) + 1], normals[3 * size_t(r) + 2]);
+    std::fprintf(out.file(), "vn %.9g %.9g %.9g\n", normals[3 * size_t(r)], normals[3 * size_t(r) + 1],
+                 normals[3 * size_t(r) + 2]);
   const uint32_t* idx = lrc::asset_render_indices(asset);
   for (uint32_t t = 0; t < lrc::asset_face_count(asset); ++t) {
     std::fputc('f', out.file());
     for (int c = 0; c < 3; ++c) {
       const uint32_t r = idx[3 * t + c];
-      if (uv) std::fprintf(out.file(), " %u/%u/%u", to_vertex[r] + 1, r + 1, r + 1);
-      else std::fprintf(out.file(), " %u//%u", to_vertex[r] + 1, r + 1);
+      if (uv)
+        std::fprintf(out.file(), " %u/%u/%u", to_vertex[r] + 1, r + 1, r + 1);
+      else
+        std::fprintf(out.file(), " %u//%u", to_vertex[r] + 1, r + 1);
     }
     std::fputc('\n', out.file());
   }

@@ -8,7 +8,8 @@ namespace lrc::tools {
 namespace {
 
 void put_u32(std::string& out, uint32_t v) {
-  const char bytes[4] = {char(v & 0xFF), char((v >> 8) & 0xFF), char((v >> 16) & 0xFF), char((v >> 24) & 0xFF)};
+  const char bytes[4] = {char(v & 0xFF), char((v >> 8) & 0xFF), char((v >> 16) & 0xFF),
+                         char((v >> 24) & 0xFF)};
   out.append(bytes, 4);
 }
 
@@ -20,13 +21,14 @@ void put_float(std::string& out, float f) {
 
 }  // namespace
 
-std::string ply_bytes(const float* positions, const float* normals, size_t vertex_count, const uint32_t* indices,
-                      size_t face_count, const float* uvs) {
-  std::string out = "ply\nformat binary_little_endian 1.0\ncomment written by lrc\nelement vertex " + std::to_string(vertex_count) +
-                    "\nproperty float x\nproperty float y\nproperty float z\n";
+std::string ply_bytes(const float* positions, const float* normals, size_t vertex_count,
+                      const uint32_t* indices, size_t face_count, const float* uvs) {
+  std::string out = "ply\nformat binary_little_endian 1.0\ncomment written by lrc\nelement vertex " +
+                    std::to_string(vertex_count) + "\nproperty float x\nproperty float y\nproperty float z\n";
   if (normals) out += "property float nx\nproperty float ny\nproperty float nz\n";
   if (uvs) out += "property float u\nproperty float v\n";
-  out += "element face " + std::to_string(face_count) + "\nproperty list uchar uint vertex_indices\nend_header\n";
+  out += "element face " + std::to_string(face_count) +
+         "\nproperty list uchar uint vertex_indices\nend_header\n";
   out.reserve(out.size() + vertex_count * (normals ? 24 : 12) + face_count * 13);
   for (size_t v = 0; v < vertex_count; ++v) {
     for (int c = 0; c < 3; ++c) put_float(out, positions[3 * v + size_t(c)]);
@@ -42,8 +44,9 @@ std::string ply_bytes(const float* positions, const float* normals, size_t verte
   return out;
 }
 
-std::string write_ply_file(const std::string& path, const float* positions, const float* normals, size_t vertex_count,
-                           const uint32_t* indices, size_t face_count, const float* uvs) {
+std::string write_ply_file(const std::string& path, const float* positions, const float* normals,
+                           size_t vertex_count, const uint32_t* indices, size_t face_count,
+                           const float* uvs) {
   const std::string bytes = ply_bytes(positions, normals, vertex_count, indices, face_count, uvs);
   return write_file_atomically(path, bytes.data(), bytes.size());
 }

@@ -6,7 +6,8 @@
 namespace lrc::tools {
 
 size_t PoseCrowd::instance_bytes(const Asset* asset) {
-  return sizeof(Instance) + pose_workspace_size(asset) + 2 * 3 * sizeof(float) * size_t(asset_render_vertex_count(asset));
+  return sizeof(Instance) + pose_workspace_size(asset) +
+         2 * 3 * sizeof(float) * size_t(asset_render_vertex_count(asset));
 }
 
 PoseCrowd::PoseCrowd(const PoseJob& prototype, uint32_t instances, uint32_t threads, bool batch)
@@ -21,7 +22,8 @@ PoseCrowd::PoseCrowd(const PoseJob& prototype, uint32_t instances, uint32_t thre
     in.job = prototype;
     in.job.workspace = in.workspace.get();
     in.job.workspace_size = ws_size;
-    in.job.output = {in.positions.data(), 3 * sizeof(float), in.normals.data(), 3 * sizeof(float), render_count};
+    in.job.output = {in.positions.data(), 3 * sizeof(float), in.normals.data(), 3 * sizeof(float),
+                     render_count};
   }
   try {
     for (uint32_t t = 1; t < thread_count_; ++t) workers_.emplace_back([this, t] { worker(t); });
@@ -63,7 +65,8 @@ Status PoseCrowd::run_share_batched(uint32_t thread) {
   for (size_t i0 = thread; i0 < instances_.size(); i0 += kGroup * thread_count_) {
     PoseJob group[kGroup];
     uint32_t n = 0;
-    for (size_t i = i0; i < instances_.size() && n < kGroup; i += thread_count_) group[n++] = instances_[i].job;
+    for (size_t i = i0; i < instances_.size() && n < kGroup; i += thread_count_)
+      group[n++] = instances_[i].job;
     for (uint32_t k = 0; k < n; ++k) note(group[k].begin());
     for (uint32_t r = 0; r < rois; ++r) note(PoseJob::solve_roi_batch(group, n, r));
     for (uint32_t k = 0; k < n; ++k) note(group[k].finish());

@@ -32,12 +32,14 @@ inline std::string lower_extension(const std::string& path) {
 inline std::string json_quoted(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\', out += c;
+    if (c == '"' || c == '\\')
+      out += '\\', out += c;
     else if (static_cast<unsigned char>(c) < 0x20) {
       char esc[8];
       std::snprintf(esc, sizeof esc, "\\u%04x", unsigned(static_cast<unsigned char>(c)));
       out += esc;
-    } else out += c;
+    } else
+      out += c;
   }
   return out + "\"";
 }

@@ -18,12 +18,12 @@ static void check(int ok, const char* what, int line) {
   }
 }
 #define CHECK(cond) check((cond) != 0, #cond, __LINE__)
-#define CHECK_STATUS(expr, expected)                                                                  \
-  do {                                                                                                \
-    lrc_status got_ = (expr);                                                                         \
-    if (got_ != (expected))                                                                           \
+#define CHECK_STATUS(expr, expected)                                                                         \
+  do {                                                                                                       \
+    lrc_status got_ = (expr);                                                                                \
+    if (got_ != (expected))                                                                                  \
       printf("  %s -> %d (%s), expected %d\n", #expr, (int)got_, lrc_status_message(got_), (int)(expected)); \
-    check(got_ == (expected), #expr " == " #expected, __LINE__);                                     \
+    check(got_ == (expected), #expr " == " #expected, __LINE__);                                             \
   } while (0)
 
 /* A counting allocator with manual alignment (C99 has no aligned_alloc). */
@@ -169,7 +169,8 @@ int main(int argc, char** argv) {
   printf("asset %s: %u vertices, %u render vertices, %u faces, %u ROIs, %u handles, %s\n", path, vertices,
          render_vertices, faces, rois, handles, lrc_asset_is_double(asset) ? "double" : "float");
   CHECK(vertices > 0 && render_vertices >= vertices && faces > 0 && rois > 0 && handles >= rois);
-  CHECK(lrc_asset_vertex_count(NULL) == 0 && lrc_asset_handle_count(NULL) == 0 && lrc_asset_is_double(NULL) == 0);
+  CHECK(lrc_asset_vertex_count(NULL) == 0 && lrc_asset_handle_count(NULL) == 0 &&
+        lrc_asset_is_double(NULL) == 0);
   CHECK(lrc_asset_render_indices(NULL) == NULL && lrc_asset_rest_positions(NULL) == NULL);
   {
     const uint32_t* indices = lrc_asset_render_indices(asset);
@@ -178,13 +179,15 @@ int main(int argc, char** argv) {
     for (k = 0; in_range && k < 3u * (size_t)faces; ++k) in_range = indices[k] < render_vertices;
     for (k = 0; in_range && k < render_vertices; ++k) in_range = to_vertex[k] < vertices;
     CHECK(in_range);
-    CHECK(lrc_asset_rest_positions(asset) && all_finite(lrc_asset_rest_positions(asset), 3u * (size_t)vertices));
+    CHECK(lrc_asset_rest_positions(asset) &&
+          all_finite(lrc_asset_rest_positions(asset), 3u * (size_t)vertices));
   }
   for (r = 0; r < rois; ++r) {
     lrc_roi_info info;
     CHECK_STATUS(lrc_asset_roi_info(asset, r, &info), LRC_STATUS_OK);
     CHECK(info.name && info.name[0] && info.free_count > 0 && info.free_count <= info.vertex_count);
-    CHECK(info.handle_count > 0 && info.handle_begin + info.handle_count <= handles && info.factor_nonzeros >= info.free_count);
+    CHECK(info.handle_count > 0 && info.handle_begin + info.handle_count <= handles &&
+          info.factor_nonzeros >= info.free_count);
     for (h = info.handle_begin; h < info.handle_begin + info.handle_count; ++h) {
       lrc_handle_info hi;
       char name[128];
@@ -214,7 +217,8 @@ int main(int argc, char** argv) {
     CHECK(lrc_asset_joint_count(asset) == 0 && lrc_find_joint(asset, "elbow") == -1);
     CHECK_STATUS(lrc_asset_joint_info(asset, 0, &ji), LRC_STATUS_INVALID_ARGUMENT);
     CHECK_STATUS(lrc_joint_world_matrices(asset, &jl, 1, world), LRC_STATUS_INVALID_ARGUMENT);
-    CHECK(lrc_skin_workspace_size(asset) == 0 && lrc_asset_animation_count(asset) == 0 && lrc_find_animation(asset, "Walk") == -1);
+    CHECK(lrc_skin_workspace_size(asset) == 0 && lrc_asset_animation_count(asset) == 0 &&
+          lrc_find_animation(asset, "Walk") == -1);
   }
 
   /* Transform helpers. */
@@ -228,7 +232,8 @@ int main(int argc, char** argv) {
     CHECK(id.linear[0] == 1 && id.linear[1] == 0 && id.linear[4] == 1 && id.linear[8] == 1 && id.scale == 1 &&
           id.translation[0] == 0 && id.has_rotation_vector == 0);
     CHECK(fabsf(a.linear[0]) < 1e-6f && fabsf(a.linear[1] + 1) < 1e-6f && fabsf(a.linear[3] - 1) < 1e-6f);
-    CHECK(a.has_rotation_vector == 1 && fabsf(a.rotation_vector[2] - 1.5707963f) < 1e-6f && a.translation[2] == 3);
+    CHECK(a.has_rotation_vector == 1 && fabsf(a.rotation_vector[2] - 1.5707963f) < 1e-6f &&
+          a.translation[2] == 3);
     for (k = 0; k < 9; ++k) close = close && fabsf(a.linear[k] - b.linear[k]) < 1e-5f;
     CHECK(close);
     CHECK(c.linear[0] == 2 && c.linear[8] == 2 && c.translation[0] == 0 && c.has_rotation_vector == 0);
@@ -238,7 +243,8 @@ int main(int argc, char** argv) {
   workspace_size = lrc_pose_workspace_size(asset);
   CHECK(workspace_size > 0 && lrc_pose_workspace_size(NULL) == 0);
   workspace_block = (unsigned char*)malloc(workspace_size + LRC_WORKSPACE_ALIGNMENT + 1);
-  workspace = (void*)(((size_t)workspace_block + LRC_WORKSPACE_ALIGNMENT - 1) / LRC_WORKSPACE_ALIGNMENT * LRC_WORKSPACE_ALIGNMENT);
+  workspace = (void*)(((size_t)workspace_block + LRC_WORKSPACE_ALIGNMENT - 1) / LRC_WORKSPACE_ALIGNMENT *
+                      LRC_WORKSPACE_ALIGNMENT);
   transforms = (lrc_handle_transform*)malloc(sizeof(lrc_handle_transform) * handles);
   positions = (float*)malloc(sizeof(float) * 3 * render_vertices);
   normals = (float*)malloc(sizeof(float) * 3 * render_vertices);
@@ -284,7 +290,8 @@ int main(int argc, char** argv) {
     int unit_normals = 1;
     lrc_asset_handle_info(asset, 0, &hi);
     transforms[0] = lrc_transform_axis_angle(axis, 0.6f, 1.0f, NULL);
-    for (job.blend = LRC_BLEND_LINEAR; job.blend <= LRC_BLEND_ROTATION; job.blend = (lrc_blend)(job.blend + 1)) {
+    for (job.blend = LRC_BLEND_LINEAR; job.blend <= LRC_BLEND_ROTATION;
+         job.blend = (lrc_blend)(job.blend + 1)) {
       CHECK_STATUS(lrc_pose(&job), LRC_STATUS_OK);
       CHECK(all_finite(positions, 3u * render_vertices) && all_finite(normals, 3u * render_vertices));
     }
@@ -300,11 +307,13 @@ int main(int argc, char** argv) {
       CHECK_STATUS(lrc_pose_solve_roi(&job, rois), LRC_STATUS_INVALID_ARGUMENT);
       CHECK_STATUS(lrc_pose_finish(&job), LRC_STATUS_OK);
       CHECK(memcmp(expect, positions, sizeof(float) * 3 * render_vertices) == 0);
-      CHECK_STATUS(lrc_pose_finish(&job), LRC_STATUS_INVALID_ARGUMENT); /* a frame starts with lrc_pose_begin */
+      CHECK_STATUS(lrc_pose_finish(&job),
+                   LRC_STATUS_INVALID_ARGUMENT); /* a frame starts with lrc_pose_begin */
       free(expect);
     }
     for (k = 0; k < render_vertices; ++k) {
-      float n = sqrtf(normals[3 * k] * normals[3 * k] + normals[3 * k + 1] * normals[3 * k + 1] + normals[3 * k + 2] * normals[3 * k + 2]);
+      float n = sqrtf(normals[3 * k] * normals[3 * k] + normals[3 * k + 1] * normals[3 * k + 1] +
+                      normals[3 * k + 2] * normals[3 * k + 2]);
       unit_normals = unit_normals && fabsf(n - 1) < 1e-3f;
     }
     CHECK(unit_normals);
@@ -330,7 +339,8 @@ int main(int argc, char** argv) {
     job.iterations = LRC_CONVERGE_ITERATION_CAP;
     job.tolerance = LRC_RECOMMENDED_TOLERANCE;
     CHECK_STATUS(lrc_pose(&job), LRC_STATUS_OK);
-    CHECK(lrc_pose_iterations_used(&job, 0) >= 1 && lrc_pose_iterations_used(&job, 0) <= LRC_CONVERGE_ITERATION_CAP);
+    CHECK(lrc_pose_iterations_used(&job, 0) >= 1 &&
+          lrc_pose_iterations_used(&job, 0) <= LRC_CONVERGE_ITERATION_CAP);
     job.tolerance = -1.0f;
     CHECK_STATUS(lrc_pose(&job), LRC_STATUS_INVALID_ARGUMENT);
     job.tolerance = 0;
@@ -410,7 +420,8 @@ int main(int argc, char** argv) {
       j.output.position_stride = j.output.normal_stride = 6 * sizeof(float);
       CHECK_STATUS(lrc_pose(&j), LRC_STATUS_OK);
       for (k = 0; same && k < render_vertices; ++k)
-        same = memcmp(interleaved + 6 * k, positions + 3 * k, 12) == 0 && memcmp(interleaved + 6 * k + 3, normals + 3 * k, 12) == 0;
+        same = memcmp(interleaved + 6 * k, positions + 3 * k, 12) == 0 &&
+               memcmp(interleaved + 6 * k + 3, normals + 3 * k, 12) == 0;
       free(interleaved);
     }
     CHECK(same);

@@ -60,7 +60,9 @@ bool read_png(const std::string& path, Picture& pic) {
   return true;
 }
 
-int difference(const uint8_t* a, const uint8_t* b) { return std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]); }
+int difference(const uint8_t* a, const uint8_t* b) {
+  return std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]);
+}
 
 std::string frame_path(const std::string& dir, int i) {
   char name[64];
@@ -87,7 +89,8 @@ struct HandleMark {
 };
 
 // DIR/drag.txt: "key value..." lines; the numbers of each key.
-bool read_drag(const std::string& path, std::string& handle, std::map<std::string, std::vector<float>>& values) {
+bool read_drag(const std::string& path, std::string& handle,
+               std::map<std::string, std::vector<float>>& values) {
   FILE* f = std::fopen(path.c_str(), "r");
   if (!f) {
     std::fprintf(stderr, "check_frames: %s missing\n", path.c_str());
@@ -112,8 +115,8 @@ bool read_drag(const std::string& path, std::string& handle, std::map<std::strin
 }
 
 // The --drag checks (see the top of the file); the number of failures.
-int check_drag(const std::string& dir, const Picture& rest, const Picture& last, const std::vector<HandleMark>& marks,
-               int radius) {
+int check_drag(const std::string& dir, const Picture& rest, const Picture& last,
+               const std::vector<HandleMark>& marks, int radius) {
   std::string handle;
   std::map<std::string, std::vector<float>> v;
   if (!read_drag(dir + "/drag.txt", handle, v)) return 1;
@@ -129,34 +132,39 @@ int check_drag(const std::string& dir, const Picture& rest, const Picture& last,
     }
   int failures = 0;
   const float miss = std::hypot(v["grabbed"][0] - v["target"][0], v["grabbed"][1] - v["target"][1]);
-  std::printf("drag %s: the grabbed point is %.2f px from the cursor, depth %.2g, rigid %.2g\n", handle.c_str(), double(miss),
-              double(v["depth"][0]), double(v["rigid"][0]));
+  std::printf("drag %s: the grabbed point is %.2f px from the cursor, depth %.2g, rigid %.2g\n",
+              handle.c_str(), double(miss), double(v["depth"][0]), double(v["rigid"][0]));
   if (!(miss <= 1.0f)) {
     std::fprintf(stderr, "check_frames: the grabbed point is %.2f px from the cursor\n", double(miss));
     failures++;
   }
   if (!(std::fabs(v["depth"][0]) <= 1e-4f)) {
-    std::fprintf(stderr, "check_frames: the drag left the plane facing the camera (depth %g)\n", double(v["depth"][0]));
+    std::fprintf(stderr, "check_frames: the drag left the plane facing the camera (depth %g)\n",
+                 double(v["depth"][0]));
     failures++;
   }
   if (!(v["rigid"][0] <= 1e-4f)) {
-    std::fprintf(stderr, "check_frames: the posed handle is not rigid about its target pivot (%g)\n", double(v["rigid"][0]));
+    std::fprintf(stderr, "check_frames: the posed handle is not rigid about its target pivot (%g)\n",
+                 double(v["rigid"][0]));
     failures++;
   }
-  const float moved = std::hypot(v["centroid"][0] - v["rest_centroid"][0], v["centroid"][1] - v["rest_centroid"][1]);
+  const float moved =
+      std::hypot(v["centroid"][0] - v["rest_centroid"][0], v["centroid"][1] - v["rest_centroid"][1]);
   std::printf("drag %s: centroid moved %.1f px\n", handle.c_str(), double(moved));
   if (!(moved >= 5.0f)) {
     std::fprintf(stderr, "check_frames: the dragged handle moved only %.1f px\n", double(moved));
     failures++;
   }
-  const float spots[2][2] = {{v["rest_centroid"][0], v["rest_centroid"][1]}, {v["centroid"][0], v["centroid"][1]}};
+  const float spots[2][2] = {{v["rest_centroid"][0], v["rest_centroid"][1]},
+                             {v["centroid"][0], v["centroid"][1]}};
   for (const auto& spot : spots) {
     size_t window = 0;
     const size_t changed = changed_around(rest, last, spot[0], spot[1], radius, window);
-    std::printf("drag %s: around (%.0f, %.0f) %zu of %zu pixels changed\n", handle.c_str(), double(spot[0]), double(spot[1]),
-                changed, window);
+    std::printf("drag %s: around (%.0f, %.0f) %zu of %zu pixels changed\n", handle.c_str(), double(spot[0]),
+                double(spot[1]), changed, window);
     if (!(window && changed >= std::max<size_t>(8, window / 20))) {
-      std::fprintf(stderr, "check_frames: the last frame hardly differs from the rest frame around (%.0f, %.0f)\n",
+      std::fprintf(stderr,
+                   "check_frames: the last frame hardly differs from the rest frame around (%.0f, %.0f)\n",
                    double(spot[0]), double(spot[1]));
       failures++;
     }
@@ -166,15 +174,17 @@ int check_drag(const std::string& dir, const Picture& rest, const Picture& last,
   for (const HandleMark& m : marks) {
     if (m.name == handle) continue;
     bool near_drag = false;
-    for (const auto& spot : spots) near_drag = near_drag || std::hypot(m.x - spot[0], m.y - spot[1]) < 3.0f * radius;
+    for (const auto& spot : spots)
+      near_drag = near_drag || std::hypot(m.x - spot[0], m.y - spot[1]) < 3.0f * radius;
     near_drag = near_drag || std::hypot(m.x - v["target"][0], m.y - v["target"][1]) < 3.0f * radius;
     if (near_drag) continue;
     size_t window = 0;
     const size_t changed = changed_around(rest, last, m.x, m.y, radius, window);
-    std::printf("drag %s: other handle %s at (%.0f, %.0f): %zu of %zu pixels changed\n", handle.c_str(), m.name.c_str(),
-                double(m.x), double(m.y), changed, window);
+    std::printf("drag %s: other handle %s at (%.0f, %.0f): %zu of %zu pixels changed\n", handle.c_str(),
+                m.name.c_str(), double(m.x), double(m.y), changed, window);
     if (changed > window / 100) {
-      std::fprintf(stderr, "check_frames: the drag of %s changed the frame around %s\n", handle.c_str(), m.name.c_str());
+      std::fprintf(stderr, "check_frames: the drag of %s changed the frame around %s\n", handle.c_str(),
+                   m.name.c_str());
       failures++;
     }
   }
@@ -197,12 +207,13 @@ const HandleMark* find_mark(const std::vector<HandleMark>& marks, const std::str
 }
 
 // The --against checks (see the top of the file); the number of failures.
-int check_against(const std::string& other, const std::string& at, const std::string& calm, const std::vector<Picture>& pics,
-                  const std::vector<HandleMark>& marks, int radius) {
+int check_against(const std::string& other, const std::string& at, const std::string& calm,
+                  const std::vector<Picture>& pics, const std::vector<HandleMark>& marks, int radius) {
   Picture rest, last;
   const int frames = int(pics.size());
   if (!read_png(frame_path(other, 0), rest) || !read_png(frame_path(other, frames - 1), last)) return 1;
-  if (rest.width != pics[0].width || rest.height != pics[0].height || last.width != rest.width || last.height != rest.height) {
+  if (rest.width != pics[0].width || rest.height != pics[0].height || last.width != rest.width ||
+      last.height != rest.height) {
     std::fprintf(stderr, "check_frames: %s has another frame size\n", other.c_str());
     return 1;
   }
@@ -220,21 +231,23 @@ int check_against(const std::string& other, const std::string& at, const std::st
   size_t window = 0;
   const float mx = 0.5f * (a->x + b->x), my = 0.5f * (a->y + b->y);
   const size_t changed = changed_around(pics[frames - 1], last, mx, my, radius, window);
-  std::printf("against %s: between %s and %s, around (%.0f, %.0f), %zu of %zu pixels differ in the last frame\n", other.c_str(),
-              a->name.c_str(), b->name.c_str(), double(mx), double(my), changed, window);
+  std::printf(
+      "against %s: between %s and %s, around (%.0f, %.0f), %zu of %zu pixels differ in the last frame\n",
+      other.c_str(), a->name.c_str(), b->name.c_str(), double(mx), double(my), changed, window);
   if (!(window && changed >= window / 20)) {
-    std::fprintf(stderr, "check_frames: the last frame hardly differs from %s's between %s and %s\n", other.c_str(),
-                 a->name.c_str(), b->name.c_str());
+    std::fprintf(stderr, "check_frames: the last frame hardly differs from %s's between %s and %s\n",
+                 other.c_str(), a->name.c_str(), b->name.c_str());
     failures++;
   }
   if (!calm.empty()) {
     const HandleMark* c = find_mark(marks, calm);
     if (!c) return failures + 1;
     const size_t calm_changed = changed_around(pics[frames - 1], last, c->x, c->y, radius, window);
-    std::printf("against %s: around %s, %zu of %zu pixels differ in the last frame\n", other.c_str(), c->name.c_str(),
-                calm_changed, window);
+    std::printf("against %s: around %s, %zu of %zu pixels differ in the last frame\n", other.c_str(),
+                c->name.c_str(), calm_changed, window);
     if (calm_changed > window / 100) {
-      std::fprintf(stderr, "check_frames: the last frame differs from %s's around %s too\n", other.c_str(), c->name.c_str());
+      std::fprintf(stderr, "check_frames: the last frame differs from %s's around %s too\n", other.c_str(),
+                   c->name.c_str());
       failures++;
     }
   }
@@ -249,13 +262,20 @@ int main(int argc, char** argv) {
   bool usage_error = argc < 4 || std::string(argv[2]) != "--frames";
   for (int i = 4; i < argc && !usage_error; ++i) {
     const std::string a = argv[i];
-    if (a == "--changed") changed_mode = true;
-    else if (a == "--drag") drag_mode = true;
-    else if (a == "--differs" && i + 1 < argc) other = argv[++i];
-    else if (a == "--against" && i + 1 < argc) against = argv[++i];
-    else if (a == "--at" && i + 1 < argc) at = argv[++i];
-    else if (a == "--calm" && i + 1 < argc) calm = argv[++i];
-    else usage_error = true;
+    if (a == "--changed")
+      changed_mode = true;
+    else if (a == "--drag")
+      drag_mode = true;
+    else if (a == "--differs" && i + 1 < argc)
+      other = argv[++i];
+    else if (a == "--against" && i + 1 < argc)
+      against = argv[++i];
+    else if (a == "--at" && i + 1 < argc)
+      at = argv[++i];
+    else if (a == "--calm" && i + 1 < argc)
+      calm = argv[++i];
+    else
+      usage_error = true;
   }
   if (against.empty() != at.empty() || (against.empty() && !calm.empty())) usage_error = true;
   if (usage_error) {
@@ -355,13 +375,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "check_frames: no handles listed\n");
     failures++;
   } else if (moved == 0) {
-    std::fprintf(stderr, "check_frames: the last frame does not differ from the rest frame around any handle\n");
+    std::fprintf(stderr,
+                 "check_frames: the last frame does not differ from the rest frame around any handle\n");
     failures++;
   }
   if (drag_mode) failures += check_drag(dir, rest, bent, marks, radius);
   if (!against.empty()) failures += check_against(against, at, calm, pics, marks, radius);
   if (failures) return 1;
   std::printf("check_frames: %d frames ok, %d of %d handles visibly moved%s%s\n", frames, moved, handles,
-              drag_mode ? ", the drag landed" : "", against.empty() ? "" : ", the two ways differ where they should");
+              drag_mode ? ", the drag landed" : "",
+              against.empty() ? "" : ", the two ways differ where they should");
   return 0;
 }

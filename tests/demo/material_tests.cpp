@@ -45,16 +45,19 @@ std::string document(const std::string& image_json, const std::string& buffer_js
          R"(}],"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}],)"
          R"("meshes":[{"primitives":[{"attributes":{"POSITION":0},"material":0}]}],"nodes":[{"mesh":0}],"scenes":[{"nodes":[0]}],)"
          R"("materials":[{"name":"skin","pbrMetallicRoughness":{"baseColorFactor":[0.5,0.25,1,1],"baseColorTexture":{"index":0}}}],)"
-         R"("textures":[{"source":0}],"images":[)" + image_json + "]}";
+         R"("textures":[{"source":0}],"images":[)" +
+         image_json + "]}";
 }
 
 // A GLB: the JSON chunk (space-padded) and buffer 0 = positions + `image`.
-std::string glb_with_image(const Bytes& image, const std::string& image_json = R"({"bufferView":1,"mimeType":"image/png"})") {
+std::string glb_with_image(const Bytes& image,
+                           const std::string& image_json = R"({"bufferView":1,"mimeType":"image/png"})") {
   Bytes bin = triangle_positions();
   append(bin, image.data(), image.size());
   const size_t image_length = image.size();
   while (bin.size() % 4) bin.push_back(0);
-  std::string json = document(image_json, R"({"byteLength":)" + std::to_string(bin.size()) + "}", image_length);
+  std::string json =
+      document(image_json, R"({"byteLength":)" + std::to_string(bin.size()) + "}", image_length);
   while (json.size() % 4) json += ' ';
   Bytes out;
   append(out, "glTF", 4);
@@ -73,7 +76,8 @@ std::string base64(const Bytes& in) {
   static const char* const digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
   for (size_t i = 0; i < in.size(); i += 3) {
-    const uint32_t n = uint32_t(in[i]) << 16 | (i + 1 < in.size() ? uint32_t(in[i + 1]) << 8 : 0) | (i + 2 < in.size() ? in[i + 2] : 0);
+    const uint32_t n = uint32_t(in[i]) << 16 | (i + 1 < in.size() ? uint32_t(in[i + 1]) << 8 : 0) |
+                       (i + 2 < in.size() ? in[i + 2] : 0);
     out += digits[n >> 18 & 63];
     out += digits[n >> 12 & 63];
     out += i + 1 < in.size() ? digits[n >> 6 & 63] : '=';
@@ -85,15 +89,18 @@ std::string base64(const Bytes& in) {
 // A .gltf whose buffer is a data: URI (positions only) and whose image is `image_json`.
 std::string gltf_text(const std::string& image_json, const std::string& buffer_uri = std::string()) {
   const Bytes bin = triangle_positions();
-  const std::string uri = buffer_uri.empty() ? "data:application/octet-stream;base64," + base64(bin) : buffer_uri;
+  const std::string uri =
+      buffer_uri.empty() ? "data:application/octet-stream;base64," + base64(bin) : buffer_uri;
   return document(image_json, R"({"byteLength":36,"uri":")" + uri + R"("})", 0);
 }
 
-void write_to(void* context, void* data, int size) { append(*static_cast<Bytes*>(context), data, size_t(size)); }
+void write_to(void* context, void* data, int size) {
+  append(*static_cast<Bytes*>(context), data, size_t(size));
+}
 
 // 3 x 2 RGBA pixels, all different, and their PNG (stb_image_write).
-const unsigned char kPixels[3 * 2 * 4] = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255,
-                                          10, 20, 30, 40, 50, 60, 70, 80, 90, 100, 110, 120};
+const unsigned char kPixels[3 * 2 * 4] = {255, 0,  0,  255, 0,  255, 0,  255, 0,  0,   255, 255,
+                                          10,  20, 30, 40,  50, 60,  70, 80,  90, 100, 110, 120};
 Bytes png_of_pixels() {
   Bytes out;
   REQUIRE(stbi_write_png_to_func(write_to, &out, 3, 2, 4, kPixels, 3 * 4));
@@ -140,7 +147,8 @@ struct TempDir {
 TEST_CASE("demo material: a PNG in the GLB's buffer view decodes to exactly its pixels") {
   BaseColor m;
   std::string error;
-  REQUIRE_MESSAGE(load_base_color_from_memory(glb_with_image(png_of_pixels()), true, "t.glb", m, error), error);
+  REQUIRE_MESSAGE(load_base_color_from_memory(glb_with_image(png_of_pixels()), true, "t.glb", m, error),
+                  error);
   CHECK(m.warnings.empty());
   CHECK(m.width == 3);
   CHECK(m.height == 2);
@@ -174,7 +182,9 @@ TEST_CASE("demo material: a 16384 x 16384 PNG is refused before decoding, untext
   BaseColor m;
   std::string error;
   const auto start = std::chrono::steady_clock::now();
-  REQUIRE_MESSAGE(load_base_color_from_memory(glb_with_image(png_header(16384, 16384)), true, "big.glb", m, error), error);
+  REQUIRE_MESSAGE(
+      load_base_color_from_memory(glb_with_image(png_header(16384, 16384)), true, "big.glb", m, error),
+      error);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   CHECK(seconds < 1.0);
   CHECK(m.width == 0);
@@ -190,8 +200,9 @@ TEST_CASE("demo material: a 16384 x 16384 PNG is refused before decoding, untext
 }
 
 TEST_CASE("demo material: BMP, GIF, TGA and HDR images are refused by signature, whatever the MIME type") {
-  for (const std::string& header : {std::string("BM\x36\0\0\0\0\0\0\0\x36\0\0\0", 14), std::string("GIF89a\x01\0\x01\0\0\0\0", 13),
-                                   std::string("\0\0\x02\0\0\0\0\0\0\0\0\0\x01\0\x01\0\x20\0", 18), std::string("#?RADIANCE\n")}) {
+  for (const std::string& header :
+       {std::string("BM\x36\0\0\0\0\0\0\0\x36\0\0\0", 14), std::string("GIF89a\x01\0\x01\0\0\0\0", 13),
+        std::string("\0\0\x02\0\0\0\0\0\0\0\0\0\x01\0\x01\0\x20\0", 18), std::string("#?RADIANCE\n")}) {
     CAPTURE(header.substr(0, 3));
     Bytes image(header.begin(), header.end());
     image.resize(64, 0);
@@ -203,12 +214,15 @@ TEST_CASE("demo material: BMP, GIF, TGA and HDR images are refused by signature,
   }
 }
 
-TEST_CASE("demo material: external image files are never read: /etc/shadow, a missing file and a FIFO answer alike") {
+TEST_CASE(
+    "demo material: external image files are never read: /etc/shadow, a missing file and a FIFO answer "
+    "alike") {
   TempDir dir;
   REQUIRE(::mkfifo((dir.path / "fifo.png").c_str(), 0600) == 0);
   std::vector<std::string> answers;
   for (const std::string uri : {"/etc/shadow", "missing.png", "fifo.png", "../../../../etc/shadow"}) {
-    const std::string path = dir.write("t.gltf", gltf_text(R"({"uri":")" + uri + R"(","mimeType":"image/png"})"));
+    const std::string path =
+        dir.write("t.gltf", gltf_text(R"({"uri":")" + uri + R"(","mimeType":"image/png"})"));
     BaseColor m;
     std::string error;
     REQUIRE_MESSAGE(load_base_color(path, m, error), error);  // returns: the FIFO is never opened
@@ -225,7 +239,8 @@ TEST_CASE("demo material: external image files are never read: /etc/shadow, a mi
 TEST_CASE("demo material: buffer URIs outside the glTF's folder are refused without reading them") {
   TempDir dir;
   for (const std::string uri : {"../../../../etc/passwd", "/etc/hostname"}) {
-    const std::string path = dir.write("t.gltf", gltf_text(R"({"uri":"data:image/png;base64,)" + base64(png_of_pixels()) + R"("})", uri));
+    const std::string path = dir.write(
+        "t.gltf", gltf_text(R"({"uri":"data:image/png;base64,)" + base64(png_of_pixels()) + R"("})", uri));
     BaseColor m;
     std::string error;
     CHECK_FALSE(load_base_color(path, m, error));
@@ -252,10 +267,14 @@ TEST_CASE("demo material: a broken material or texture is a warning, drawn untex
   BaseColor m;
   std::string error;
   // An image bufferView past its buffer (byteLength 4000 of a 36-byte buffer).
-  const std::string doc = document(R"({"bufferView":1,"mimeType":"image/png"})", R"({"byteLength":36,"uri":"data:application/octet-stream;base64,)" + base64(triangle_positions()) + R"("})", 4000);
+  const std::string doc = document(R"({"bufferView":1,"mimeType":"image/png"})",
+                                   R"({"byteLength":36,"uri":"data:application/octet-stream;base64,)" +
+                                       base64(triangle_positions()) + R"("})",
+                                   4000);
   REQUIRE(load_base_color_from_memory(doc, false, "t.gltf", m, error));
   CHECK(m.width == 0);
-  CHECK(joined(m).find("image 0: its bufferView 1 (offset 36, length 4000) overruns its buffer's 36 bytes") != std::string::npos);
+  CHECK(joined(m).find("image 0: its bufferView 1 (offset 36, length 4000) overruns its buffer's 36 bytes") !=
+        std::string::npos);
   // A texture index that does not exist.
   std::string missing = gltf_text(R"({"uri":"x.png"})");
   missing.replace(missing.find(R"("baseColorTexture":{"index":0})"), 30, R"("baseColorTexture":{"index":7})");
@@ -270,8 +289,10 @@ TEST_CASE("demo material: fuzz_gltf_material's seeds each draw their texture") {
     const char* name;
     uint32_t width, height;
     bool repeat_u, repeat_v;
-  } seeds[] = {{"material-png-rgba8.glb", 3, 2, true, true},  {"material-png-rgb16-clamp.glb", 4, 3, false, true},
-               {"material-png-grey.gltf", 5, 4, true, true},  {"material-jpeg.glb", 16, 8, true, true},
+  } seeds[] = {{"material-png-rgba8.glb", 3, 2, true, true},
+               {"material-png-rgb16-clamp.glb", 4, 3, false, true},
+               {"material-png-grey.gltf", 5, 4, true, true},
+               {"material-jpeg.glb", 16, 8, true, true},
                {"material-jpeg-data-uri.gltf", 16, 8, true, true}};
   for (const auto& seed : seeds) {
     CAPTURE(seed.name);

@@ -68,16 +68,20 @@ TEST_CASE("ARAP oracle: rest is a fixed point with zero energy; the fixed set an
     const ArapSolution s = oracle.solve({in});
     CHECK(s.energy.front() < 1e-20);
     double moved = 0;
-    for (size_t v = 0; v < s.positions.size(); ++v) moved = std::max(moved, (s.positions[v] - bar.mesh.positions[v]).norm());
+    for (size_t v = 0; v < s.positions.size(); ++v)
+      moved = std::max(moved, (s.positions[v] - bar.mesh.positions[v]).norm());
     CHECK(moved < 1e-12);
   }
   const ArapSolution bent = oracle.solve({rotation(60)});
   const RoiRoles& roles = oracle.roles();
   for (size_t v = 0; v < bent.positions.size(); ++v)
-    if (roles.role[v] == RoiRoles::outside || roles.role[v] == RoiRoles::fixed) REQUIRE(bent.positions[v] == bar.mesh.positions[v]);
+    if (roles.role[v] == RoiRoles::outside || roles.role[v] == RoiRoles::fixed)
+      REQUIRE(bent.positions[v] == bar.mesh.positions[v]);
 }
 
-TEST_CASE("ARAP oracle: a position-only handle swings to a reachable target and fits its rotation to its one-ring") {
+TEST_CASE(
+    "ARAP oracle: a position-only handle swings to a reachable target and fits its rotation to its "
+    "one-ring") {
   Bar bar;
   bar.roi.handles[0].pivot = Eigen::Vector3d(0, 0, 1.0);  // on the bar's axis, at its top
   const ArapReference oracle(bar.mesh, bar.topo, bar.roi);
@@ -107,7 +111,8 @@ TEST_CASE("ARAP oracle: a position-only handle swings to a reachable target and 
   CHECK(fitted.angle() * 180 / M_PI < 100);
   for (size_t v = 0; v < s.positions.size(); ++v)
     if (oracle.roles().role[v] == RoiRoles::handle)
-      CHECK((s.positions[v] - (s.handle_rotations[0] * (bar.mesh.positions[v] - p) + p + in.translation)).norm() < 1e-12);
+      CHECK((s.positions[v] - (s.handle_rotations[0] * (bar.mesh.positions[v] - p) + p + in.translation))
+                .norm() < 1e-12);
   // Without the initial swing it starts unrotated and still gets there.
   options.initial_swing = false;
   const ArapSolution t = oracle.solve({in}, options);

@@ -54,10 +54,16 @@ struct Loaded {
 void write_gltf_bar(const TempDir& dir) {
   const lrc::offline::Mesh bar = lrc::offline::make_bar(4, 8, 0.1, 1.0);
   lrc::offline::write_obj_file(dir / "seed.obj", bar.positions, bar.faces);
-  lrc::test::write_file(dir / "spec.json", R"({"rois": [{"name": "bend", "region": {"sphere": {"center": [0, 0, 1], "radius": 0.6}},
+  lrc::test::write_file(
+      dir / "spec.json",
+      R"({"rois": [{"name": "bend", "region": {"sphere": {"center": [0, 0, 1], "radius": 0.6}},
       "handles": [{"name": "tip", "select": {"sphere": {"center": [0, 0, 1], "radius": 0.15}}}]}]})");
-  REQUIRE(lrc::test::run_tool(kBake, dir, quote(dir / "seed.obj") + " --spec " + quote(dir / "spec.json") + " --quiet -o " + quote(dir / "seed.lrc")).code == 0);
-  REQUIRE(lrc::test::run_tool(kPose, dir, quote(dir / "seed.lrc") + " -o " + quote(dir / "seed.glb")).code == 0);
+  REQUIRE(lrc::test::run_tool(kBake, dir,
+                              quote(dir / "seed.obj") + " --spec " + quote(dir / "spec.json") +
+                                  " --quiet -o " + quote(dir / "seed.lrc"))
+              .code == 0);
+  REQUIRE(lrc::test::run_tool(kPose, dir, quote(dir / "seed.lrc") + " -o " + quote(dir / "seed.glb")).code ==
+          0);
   tinygltf::Model m;
   tinygltf::TinyGLTF io;
   std::string err, warn;
@@ -89,7 +95,9 @@ TEST_CASE("bake inputs: fnv1a64 is FNV-1a 64 (the published test vectors)") {
   CHECK(lrc::format::fnv1a64("foobar", 6) == 0x85944171f73967e8ull);
 }
 
-TEST_CASE("bake inputs: INPT round-trips through the loader, a bake without inputs has none, and an edited record is refused") {
+TEST_CASE(
+    "bake inputs: INPT round-trips through the loader, a bake without inputs has none, and an edited record "
+    "is refused") {
   const lrc::offline::Mesh bar = lrc::offline::make_bar(4, 8, 0.1, 1.0);
   const lrc::offline::Topology topo = lrc::offline::build_topology(bar);
   const std::vector<lrc::offline::RoiSpec> rois = {tip_roi(bar)};
@@ -143,22 +151,28 @@ TEST_CASE("bake inputs: INPT round-trips through the loader, a bake without inpu
     return l.status;
   };
   const size_t record0 = sizeof(lrc::format::InputsHeader);
-  CHECK(edited(record0 + offsetof(lrc::format::InputRecord, digest), 1) == lrc::Status::bad_header);  // a file's digest: the header's no longer matches
+  CHECK(edited(record0 + offsetof(lrc::format::InputRecord, digest), 1) ==
+        lrc::Status::bad_header);  // a file's digest: the header's no longer matches
   CHECK(edited(record0 + offsetof(lrc::format::InputRecord, size), 1) == lrc::Status::bad_header);
-  CHECK(edited(record0 + offsetof(lrc::format::InputRecord, role), 7) == lrc::Status::bad_header);   // role 6: unknown
-  CHECK(edited(record0, 'b') == lrc::Status::bad_header);                                              // name "\0ar.obj": empty
-  CHECK(edited(offsetof(lrc::format::InputsHeader, input_count), 1) == lrc::Status::bad_section_table);  // 3 records declared, 2 there
+  CHECK(edited(record0 + offsetof(lrc::format::InputRecord, role), 7) ==
+        lrc::Status::bad_header);                          // role 6: unknown
+  CHECK(edited(record0, 'b') == lrc::Status::bad_header);  // name "\0ar.obj": empty
+  CHECK(edited(offsetof(lrc::format::InputsHeader, input_count), 1) ==
+        lrc::Status::bad_section_table);  // 3 records declared, 2 there
   CHECK(edited(offsetof(lrc::format::InputsHeader, settings_digest), 1) == lrc::Status::bad_header);
   CHECK(edited(offsetof(lrc::format::InputsHeader, reserved), 1) == lrc::Status::bad_header);
   CHECK(edited(0, 0) == lrc::Status::ok);  // the unedited copy loads
 }
 
-TEST_CASE("bake inputs: lrc-bake records the .gltf, its buffer and the spec; -MD names them; the digest follows inputs and settings") {
+TEST_CASE(
+    "bake inputs: lrc-bake records the .gltf, its buffer and the spec; -MD names them; the digest follows "
+    "inputs and settings") {
   REQUIRE(lrc::test::file_exists(kBake));
   TempDir dir;
   write_gltf_bar(dir);
   const std::string bake = quote(dir / "bar.gltf") + " --spec " + quote(dir / "spec.json") + " --quiet -o ";
-  const ToolRun first = lrc::test::run_tool(kBake, dir, bake + quote(dir / "a.lrc") + " -MD " + quote(dir / "a.lrc.d"));
+  const ToolRun first =
+      lrc::test::run_tool(kBake, dir, bake + quote(dir / "a.lrc") + " -MD " + quote(dir / "a.lrc.d"));
   REQUIRE_MESSAGE(first.code == 0, first.err);
   // The depfile: Makefile syntax, the target, then every file read.
   const std::string dep = lrc::test::read_file(dir / "a.lrc.d");
@@ -174,8 +188,10 @@ TEST_CASE("bake inputs: lrc-bake records the .gltf, its buffer and the spec; -MD
   CHECK(a.find("  buffer bar.bin: " + bin_size + " bytes, digest ") != std::string::npos);
   CHECK(a.find("  spec spec.json: ") != std::string::npos);
   char mesh_digest[40];
-  std::snprintf(mesh_digest, sizeof mesh_digest, "digest %016llx",
-                static_cast<unsigned long long>(lrc::format::fnv1a64(lrc::test::read_file(dir / "bar.gltf").data(), lrc::test::read_file(dir / "bar.gltf").size())));
+  std::snprintf(
+      mesh_digest, sizeof mesh_digest, "digest %016llx",
+      static_cast<unsigned long long>(lrc::format::fnv1a64(lrc::test::read_file(dir / "bar.gltf").data(),
+                                                           lrc::test::read_file(dir / "bar.gltf").size())));
   CHECK(a.find(mesh_digest) != std::string::npos);  // an independent digest of the file matches the record
 
   // Same inputs, same settings: the same digest (and the same asset).
@@ -194,20 +210,28 @@ TEST_CASE("bake inputs: lrc-bake records the .gltf, its buffer and the spec; -MD
   REQUIRE(lrc::test::run_tool(kBake, dir, bake + quote(dir / "d.lrc")).code == 0);
   const std::string d = inspect(dir, dir / "d.lrc");
   CHECK(digest_line(d) != digest_line(a));
-  CHECK(d.find("  mesh bar.gltf: " + gltf_size + " bytes, " + std::string(mesh_digest)) != std::string::npos);  // the .gltf itself did not change
+  CHECK(d.find("  mesh bar.gltf: " + gltf_size + " bytes, " + std::string(mesh_digest)) !=
+        std::string::npos);  // the .gltf itself did not change
   // --json carries the same records.
   const ToolRun json = lrc::test::run_tool(kBake, dir, "--inspect " + quote(dir / "a.lrc") + " --json");
   REQUIRE(json.code == 0);
-  CHECK(json.out.find("\"role\": \"buffer\", \"name\": \"bar.bin\", \"size\": " + bin_size) != std::string::npos);
+  CHECK(json.out.find("\"role\": \"buffer\", \"name\": \"bar.bin\", \"size\": " + bin_size) !=
+        std::string::npos);
   CHECK(json.out.find("\"render_vertices\": ") != std::string::npos);
 }
 
-TEST_CASE("bake inputs: lrc-pose --source refuses a file other than the baked one by name (same positions, other faces), exit 1, no output") {
+TEST_CASE(
+    "bake inputs: lrc-pose --source refuses a file other than the baked one by name (same positions, other "
+    "faces), exit 1, no output") {
   TempDir dir;
   write_gltf_bar(dir);
-  const ToolRun baked = lrc::test::run_tool(kBake, dir, quote(dir / "bar.gltf") + " --spec " + quote(dir / "spec.json") + " --quiet -o " + quote(dir / "bar.lrc"));
+  const ToolRun baked = lrc::test::run_tool(kBake, dir,
+                                            quote(dir / "bar.gltf") + " --spec " + quote(dir / "spec.json") +
+                                                " --quiet -o " + quote(dir / "bar.lrc"));
   REQUIRE_MESSAGE(baked.code == 0, baked.err);
-  const ToolRun same = lrc::test::run_tool(kPose, dir, quote(dir / "bar.lrc") + " --source " + quote(dir / "bar.gltf") + " -o " + quote(dir / "ok.glb"));
+  const ToolRun same = lrc::test::run_tool(
+      kPose, dir,
+      quote(dir / "bar.lrc") + " --source " + quote(dir / "bar.gltf") + " -o " + quote(dir / "ok.glb"));
   CHECK_MESSAGE(same.code == 0, same.err);
   // The same file with two indices of one triangle swapped (positions untouched).
   tinygltf::Model m;
@@ -220,8 +244,11 @@ TEST_CASE("bake inputs: lrc-pose --source refuses a file other than the baked on
   std::swap(idx[0], idx[1]);
   m.buffers[0].uri = "other.bin";
   REQUIRE(io.WriteGltfSceneToFile(&m, dir / "other.gltf", false, false, true, false));
-  const ToolRun other = lrc::test::run_tool(kPose, dir, quote(dir / "bar.lrc") + " --source " + quote(dir / "other.gltf") + " -o " + quote(dir / "bad.glb"));
+  const ToolRun other = lrc::test::run_tool(
+      kPose, dir,
+      quote(dir / "bar.lrc") + " --source " + quote(dir / "other.gltf") + " -o " + quote(dir / "bad.glb"));
   CHECK(other.code == 1);
-  CHECK(other.err.find("--source " + dir / "other.gltf" + " is not the mesh " + dir / "bar.lrc" + " was baked from, bar.gltf (") != std::string::npos);
+  CHECK(other.err.find("--source " + dir / "other.gltf" + " is not the mesh " + dir / "bar.lrc" +
+                       " was baked from, bar.gltf (") != std::string::npos);
   CHECK_FALSE(lrc::test::file_exists(dir / "bad.glb"));
 }

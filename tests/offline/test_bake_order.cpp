@@ -33,8 +33,10 @@ std::vector<offline::RoiSpec> bar_rois(const offline::Mesh& m) {
     }
     if (x.z() > 0.5) {
       rois[1].region.push_back(v);
-      if (x.z() > 0.98) tip.vertices.push_back(v);
-      else if (std::fabs(x.z() - 0.75) < 0.01) ring.vertices.push_back(v);
+      if (x.z() > 0.98)
+        tip.vertices.push_back(v);
+      else if (std::fabs(x.z() - 0.75) < 0.01)
+        ring.vertices.push_back(v);
     }
   }
   rois[0].handles = {side};
@@ -42,8 +44,8 @@ std::vector<offline::RoiSpec> bar_rois(const offline::Mesh& m) {
   return rois;
 }
 
-Baked bake_ordered(const offline::Mesh& mesh, const std::vector<offline::RoiSpec>& rois, offline::Ordering ordering,
-                   offline::Precision precision = offline::Precision::single) {
+Baked bake_ordered(const offline::Mesh& mesh, const std::vector<offline::RoiSpec>& rois,
+                   offline::Ordering ordering, offline::Precision precision = offline::Precision::single) {
   offline::BakeOptions options;
   options.ordering = ordering;
   options.precision = precision;
@@ -64,8 +66,10 @@ uint32_t factor_nonzeros(const Asset* a, uint32_t roi) {
 
 }  // namespace
 
-TEST_CASE("bake order: AMD and METIS nested dissection bakes pose the same, and both match the reference solver") {
-  if (!offline::nested_dissection_available()) return skip("lrc::offline was built without METIS (libmetis-dev)");
+TEST_CASE(
+    "bake order: AMD and METIS nested dissection bakes pose the same, and both match the reference solver") {
+  if (!offline::nested_dissection_available())
+    return skip("lrc::offline was built without METIS (libmetis-dev)");
   const offline::Mesh bar = offline::make_bar(16, 200, 0.1, 1.0);
   const std::vector<offline::RoiSpec> rois = bar_rois(bar);
   for (offline::Precision precision : {offline::Precision::single, offline::Precision::double_precision}) {
@@ -79,8 +83,9 @@ TEST_CASE("bake order: AMD and METIS nested dissection bakes pose the same, and 
       RoiInfo info;
       REQUIRE(asset_roi_info(nd.asset.get(), r, &info) == Status::ok);
       REQUIRE(info.free_count > 1000);
-      MESSAGE("ROI " << r << ": " << info.free_count << " free, factor nonzeros AMD " << factor_nonzeros(amd.asset.get(), r)
-                     << ", nested dissection " << factor_nonzeros(nd.asset.get(), r));
+      MESSAGE("ROI " << r << ": " << info.free_count << " free, factor nonzeros AMD "
+                     << factor_nonzeros(amd.asset.get(), r) << ", nested dissection "
+                     << factor_nonzeros(nd.asset.get(), r));
     }
 
     const double diag = offline::bounding_box_diagonal(bar.positions);
@@ -94,14 +99,23 @@ TEST_CASE("bake order: AMD and METIS nested dissection bakes pose the same, and 
       Normalize normalize;
     };
     const Edit edits[] = {
-        {"three rigid handles, normalized", {rigid({0, 1, 0}, 30, {0.02f, 0, 0}), rigid({1, 0.2f, 0}, 60, {0, 0.05f, 0}), rigid({0, 0, 1}, 20, {0, 0, 0})},
-         Blend::linear, Normalize::automatic},
-        {"rigid, not normalized", {rigid({0, 1, 0}, 30, {0.02f, 0, 0}), rigid({1, 0.2f, 0}, 60, {0, 0.05f, 0}), transform_identity()},
-         Blend::linear, Normalize::never},
-        {"shear (never normalized)", {transform_matrix(shear, shift), transform_matrix(shear), transform_identity()}, Blend::linear,
+        {"three rigid handles, normalized",
+         {rigid({0, 1, 0}, 30, {0.02f, 0, 0}), rigid({1, 0.2f, 0}, 60, {0, 0.05f, 0}),
+          rigid({0, 0, 1}, 20, {0, 0, 0})},
+         Blend::linear,
          Normalize::automatic},
-        {"rotation blend, 170 degrees", {rigid({0, 1, 0}, 10, {0, 0, 0}), rigid({0, 0, 1}, 170, {0, 0.02f, 0}), transform_identity()},
-         Blend::rotation, Normalize::automatic},
+        {"rigid, not normalized",
+         {rigid({0, 1, 0}, 30, {0.02f, 0, 0}), rigid({1, 0.2f, 0}, 60, {0, 0.05f, 0}), transform_identity()},
+         Blend::linear,
+         Normalize::never},
+        {"shear (never normalized)",
+         {transform_matrix(shear, shift), transform_matrix(shear), transform_identity()},
+         Blend::linear,
+         Normalize::automatic},
+        {"rotation blend, 170 degrees",
+         {rigid({0, 1, 0}, 10, {0, 0, 0}), rigid({0, 0, 1}, 170, {0, 0.02f, 0}), transform_identity()},
+         Blend::rotation,
+         Normalize::automatic},
     };
     for (const Edit& e : edits) {
       const std::string what = e.what;
@@ -113,8 +127,9 @@ TEST_CASE("bake order: AMD and METIS nested dissection bakes pose the same, and 
       REQUIRE(moved > 0.01);  // the edit moves the bar: the orders are compared on a deformation
       const double between = max_distance(by_amd, by_nd) / diag;
       const double normals_between = max_distance(amd_normals, nd_normals);
-      MESSAGE(std::string(e.what) << (dbl ? " (double)" : " (float)") << ": max |AMD - ND| = " << between << " x bbox diagonal, normals "
-                     << normals_between << " (max displacement " << moved << ")");
+      MESSAGE(std::string(e.what) << (dbl ? " (double)" : " (float)") << ": max |AMD - ND| = " << between
+                                  << " x bbox diagonal, normals " << normals_between << " (max displacement "
+                                  << moved << ")");
       CHECK(between <= (dbl ? 1e-10 : 1e-5));
       CHECK(normals_between <= (dbl ? 1e-6 : 1e-4));
     }
@@ -132,7 +147,8 @@ TEST_CASE("bake order: the default is AMD; nested dissection bakes are determini
   const offline::Topology topology = offline::build_topology(bar);
   const std::vector<uint8_t> by_default = offline::bake_asset(bar, {}, topology, rois).bytes;
   CHECK(by_default == bake_ordered(bar, rois, offline::Ordering::amd).bytes);
-  if (!offline::nested_dissection_available()) return skip("lrc::offline was built without METIS (libmetis-dev)");
+  if (!offline::nested_dissection_available())
+    return skip("lrc::offline was built without METIS (libmetis-dev)");
   const std::vector<uint8_t> nd = bake_ordered(bar, rois, offline::Ordering::nested_dissection).bytes;
   CHECK(nd != by_default);
   CHECK(nd == bake_ordered(bar, rois, offline::Ordering::nested_dissection).bytes);

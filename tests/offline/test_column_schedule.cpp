@@ -66,7 +66,8 @@ Factor factor_in(const Sparse& lap, const std::vector<int>& order) {
   for (int k = 0; k < n; ++k) new_of_old[size_t(order[size_t(k)])] = k;
   std::vector<Eigen::Triplet<double>> t;
   for (int c = 0; c < n; ++c)
-    for (Sparse::InnerIterator it(lap, c); it; ++it) t.emplace_back(new_of_old[size_t(it.row())], new_of_old[size_t(c)], it.value());
+    for (Sparse::InnerIterator it(lap, c); it; ++it)
+      t.emplace_back(new_of_old[size_t(it.row())], new_of_old[size_t(c)], it.value());
   Sparse p(n, n);
   p.setFromTriplets(t.begin(), t.end());
   Eigen::SimplicialLLT<Sparse, Eigen::Lower, Eigen::NaturalOrdering<int>> llt(p);
@@ -74,7 +75,8 @@ Factor factor_in(const Sparse& lap, const std::vector<int>& order) {
   const Sparse& l = llt.matrixL().nestedExpression();
   Factor f;
   for (int c = 0; c < n; ++c) {
-    for (Sparse::InnerIterator it(l, c); it; ++it) f.row.push_back(uint32_t(it.row())), f.val.push_back(it.value());
+    for (Sparse::InnerIterator it(l, c); it; ++it)
+      f.row.push_back(uint32_t(it.row())), f.val.push_back(it.value());
     f.col.push_back(uint32_t(f.row.size()));
   }
   return f;
@@ -98,8 +100,8 @@ std::map<std::pair<uint32_t, uint32_t>, int> run_shapes(const Factor& f, std::ve
 // Of the single-column runs that follow another single-column run, the share whose
 // length differs from the previous one's (what makes the substitution's loop exit
 // unpredictable), and the share whose vertex degree does (the right-hand side's loop).
-std::pair<double, double> changes(const Factor& f, const std::vector<uint32_t>& first, const std::vector<int>& order,
-                                  const std::vector<int>& degree) {
+std::pair<double, double> changes(const Factor& f, const std::vector<uint32_t>& first,
+                                  const std::vector<int>& order, const std::vector<int>& degree) {
   size_t pairs = 0, lengths = 0, degrees = 0;
   for (size_t s = 1; s + 1 < first.size(); ++s) {
     const uint32_t c = first[s];
@@ -108,10 +110,12 @@ std::pair<double, double> changes(const Factor& f, const std::vector<uint32_t>& 
     lengths += f.col[c + 1] - f.col[c] != f.col[c] - f.col[c - 1];
     degrees += degree[size_t(order[c])] != degree[size_t(order[c - 1])];
   }
-  return pairs ? std::pair(double(lengths) / double(pairs), double(degrees) / double(pairs)) : std::pair(0.0, 0.0);
+  return pairs ? std::pair(double(lengths) / double(pairs), double(degrees) / double(pairs))
+               : std::pair(0.0, 0.0);
 }
 
-void check_grouping(const std::string& name, const offline::Mesh& mesh, uint32_t fixed, double max_changes_after) {
+void check_grouping(const std::string& name, const offline::Mesh& mesh, uint32_t fixed,
+                    double max_changes_after) {
   CAPTURE(name);
   std::vector<int> degree;
   const Sparse lap = free_laplacian(mesh, fixed, degree);
@@ -171,9 +175,10 @@ void check_grouping(const std::string& name, const offline::Mesh& mesh, uint32_t
   // What it is for: equal lengths and degrees after each other.
   const auto [lengths_b, degrees_b] = changes(fb, first_b, before, degree);
   const auto [lengths_a, degrees_a] = changes(fa, first_a, after, degree);
-  MESSAGE(name << ": " << n << " columns, " << first_b.size() - 1 << " runs; single columns whose length differs from the one before: "
-               << lengths_b << " in AMD order, " << lengths_a << " grouped; whose degree differs: " << degrees_b << ", " << degrees_a
-               << " (largest relative change of a factor entry " << max_diff << ")");
+  MESSAGE(name << ": " << n << " columns, " << first_b.size() - 1
+               << " runs; single columns whose length differs from the one before: " << lengths_b
+               << " in AMD order, " << lengths_a << " grouped; whose degree differs: " << degrees_b << ", "
+               << degrees_a << " (largest relative change of a factor entry " << max_diff << ")");
   CHECK(lengths_b > 0.5);
   CHECK(lengths_a < max_changes_after);
   CHECK(degrees_a < max_changes_after / 5);
@@ -182,7 +187,8 @@ void check_grouping(const std::string& name, const offline::Mesh& mesh, uint32_t
 
 }  // namespace
 
-TEST_CASE("column grouping: the same elimination tree, factor and supernodes, equal lengths after each other") {
+TEST_CASE(
+    "column grouping: the same elimination tree, factor and supernodes, equal lengths after each other") {
   check_grouping("bar", offline::make_bar(16, 120, 0.1, 1.0), 32, 0.05);
   const std::string path = test::shared_mesh("armadillo-14k.obj");
   if (path.empty()) return;

@@ -51,7 +51,8 @@ TEST_CASE("topology: rings are closed fans inside and open fans on the boundary"
 }
 
 TEST_CASE("encoding: coordinates and transitions are invariant under rigid motions (ยง6 check 1)") {
-  const Eigen::Matrix3d r = Eigen::AngleAxisd(1.234, Eigen::Vector3d(0.3, -0.7, 0.5).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d r =
+      Eigen::AngleAxisd(1.234, Eigen::Vector3d(0.3, -0.7, 0.5).normalized()).toRotationMatrix();
   const Eigen::Vector3d t(3.5, -2.0, 10.25);
   for (const auto& [name, mesh] : procedural_meshes()) {
     const Encoding a = encode(mesh, build_topology(mesh));
@@ -92,7 +93,8 @@ TEST_CASE("reference solver: exact reconstruction from one frame and position (ย
     for (uint32_t anchor : {0u, static_cast<uint32_t>(mesh.positions.size() / 2)}) {
       const auto x = reconstruct_from_anchor(mesh, enc, anchor);
       const double err = max_distance(x, mesh.positions) / diag;
-      MESSAGE(name << " (" << mesh.positions.size() << " vertices, anchor " << anchor << "): max error / bbox diagonal = " << err);
+      MESSAGE(name << " (" << mesh.positions.size() << " vertices, anchor " << anchor
+                   << "): max error / bbox diagonal = " << err);
       CHECK(err <= 1e-9);
     }
   }
@@ -104,7 +106,8 @@ TEST_CASE("reference solver: a ROI edit never moves vertices outside the ROI or 
   const Topology& topo = enc.topology;
   // ROI: z > 0.4; handle: z > 0.95; fixed: ROI vertices with a neighbour outside.
   std::vector<uint8_t> roi(topo.vertex_count), handle(topo.vertex_count);
-  for (size_t i = 0; i < topo.vertex_count; ++i) roi[i] = bar.positions[i].z() > 0.4, handle[i] = bar.positions[i].z() > 0.95;
+  for (size_t i = 0; i < topo.vertex_count; ++i)
+    roi[i] = bar.positions[i].z() > 0.4, handle[i] = bar.positions[i].z() > 0.95;
   ReferenceProblem p;
   p.is_free.assign(topo.vertex_count, 0);
   p.frames = enc.frames;
@@ -191,15 +194,21 @@ TEST_CASE("reference solver: weighted systems are the weighted least-squares sol
     const uint32_t i = topo.edges[e][0], j = topo.edges[e][1];
     const double s = std::sqrt(weights.edge[e]);
     const Eigen::Matrix3d rt = transitions[e].transpose();
-    if (unknown[j] >= 0) a.block<3, 3>(3 * e, 3 * unknown[j]) += s * Eigen::Matrix3d::Identity();
-    else b.block<3, 3>(3 * e, 0) -= s * frames[j].transpose();
-    if (unknown[i] >= 0) a.block<3, 3>(3 * e, 3 * unknown[i]) -= s * rt;
-    else b.block<3, 3>(3 * e, 0) += s * rt * frames[i].transpose();
+    if (unknown[j] >= 0)
+      a.block<3, 3>(3 * e, 3 * unknown[j]) += s * Eigen::Matrix3d::Identity();
+    else
+      b.block<3, 3>(3 * e, 0) -= s * frames[j].transpose();
+    if (unknown[i] >= 0)
+      a.block<3, 3>(3 * e, 3 * unknown[i]) -= s * rt;
+    else
+      b.block<3, 3>(3 * e, 0) += s * rt * frames[i].transpose();
   }
   const Eigen::MatrixXd u = a.householderQr().solve(b);
   double frame_error = 0;
   for (size_t i = 0; i < n; ++i)
-    if (unknown[i] >= 0) frame_error = std::max(frame_error, (u.block<3, 3>(3 * unknown[i], 0).transpose() - solved_frames[i]).norm());
+    if (unknown[i] >= 0)
+      frame_error =
+          std::max(frame_error, (u.block<3, 3>(3 * unknown[i], 0).transpose() - solved_frames[i]).norm());
 
   // Positions, with the solver's frames: residual sqrt(w_ij) (x_j - x_i - F_i c_ij).
   Eigen::MatrixXd ax = Eigen::MatrixXd::Zero(topo.ring.size(), count);
@@ -209,16 +218,23 @@ TEST_CASE("reference solver: weighted systems are the weighted least-squares sol
       const uint32_t j = topo.ring[e];
       const double s = std::sqrt(weights.entry[e]);
       bx.row(e) = s * (solved_frames[i] * coords[e]).transpose();
-      if (unknown[j] >= 0) ax(e, unknown[j]) += s;
-      else bx.row(e) -= s * positions[j].transpose();
-      if (unknown[i] >= 0) ax(e, unknown[i]) -= s;
-      else bx.row(e) += s * positions[i].transpose();
+      if (unknown[j] >= 0)
+        ax(e, unknown[j]) += s;
+      else
+        bx.row(e) -= s * positions[j].transpose();
+      if (unknown[i] >= 0)
+        ax(e, unknown[i]) -= s;
+      else
+        bx.row(e) += s * positions[i].transpose();
     }
   const Eigen::MatrixXd xs = ax.householderQr().solve(bx);
   double position_error = 0;
   for (size_t i = 0; i < n; ++i)
-    if (unknown[i] >= 0) position_error = std::max(position_error, (xs.row(unknown[i]).transpose() - solved_positions[i]).norm());
-  MESSAGE("weighted solve vs dense least squares: frames " << frame_error << ", positions " << position_error);
+    if (unknown[i] >= 0)
+      position_error =
+          std::max(position_error, (xs.row(unknown[i]).transpose() - solved_positions[i]).norm());
+  MESSAGE("weighted solve vs dense least squares: frames " << frame_error << ", positions "
+                                                           << position_error);
   CHECK(frame_error <= 1e-10);
   CHECK(position_error <= 1e-10);
 

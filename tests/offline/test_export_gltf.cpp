@@ -26,7 +26,8 @@ std::vector<float> read_floats(const tinygltf::Model& m, int accessor) {
   const size_t components = a.type == TINYGLTF_TYPE_VEC3 ? 3 : 1;
   std::vector<float> out(a.count * components);
   REQUIRE(v.byteOffset + a.byteOffset + out.size() * sizeof(float) <= m.buffers.at(v.buffer).data.size());
-  std::memcpy(out.data(), m.buffers.at(v.buffer).data.data() + v.byteOffset + a.byteOffset, out.size() * sizeof(float));
+  std::memcpy(out.data(), m.buffers.at(v.buffer).data.data() + v.byteOffset + a.byteOffset,
+              out.size() * sizeof(float));
   return out;
 }
 
@@ -41,7 +42,8 @@ tinygltf::Model load(const std::vector<uint8_t>& bytes) {
   tinygltf::TinyGLTF loader;
   tinygltf::Model model;
   std::string err, warn;
-  const bool ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()));
+  const bool ok =
+      loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()));
   INFO(err << warn);
   REQUIRE(ok);
   CHECK(err.empty());
@@ -50,7 +52,8 @@ tinygltf::Model load(const std::vector<uint8_t>& bytes) {
 }
 
 // In-betweens at `ts` of `a` and `a` twisted about z by `angle` per unit of z.
-std::vector<std::vector<Eigen::Vector3d>> twisted_in_betweens(const Mesh& a, double angle, std::initializer_list<double> ts) {
+std::vector<std::vector<Eigen::Vector3d>> twisted_in_betweens(const Mesh& a, double angle,
+                                                              std::initializer_list<double> ts) {
   Mesh b = a;
   for (auto& p : b.positions) p = Eigen::AngleAxisd(angle * p.z(), Eigen::Vector3d::UnitZ()) * p;
   Morph morph(a, b);
@@ -128,7 +131,8 @@ TEST_CASE("glTF export: in-betweens become morph targets with an animation that 
   const ImportedMesh back = import_mesh_memory(bytes.data(), bytes.size(), MeshFormat::glb, "morph.glb");
   CHECK(back.mesh.faces == a.faces);
   std::vector<float> back_positions;
-  for (const auto& p : back.mesh.positions) back_positions.insert(back_positions.end(), {float(p.x()), float(p.y()), float(p.z())});
+  for (const auto& p : back.mesh.positions)
+    back_positions.insert(back_positions.end(), {float(p.x()), float(p.y()), float(p.z())});
   CHECK(max_difference(back_positions, poses[0]) <= 1e-6 * scale);
 }
 
@@ -138,8 +142,8 @@ TEST_CASE("glTF export: one pose is a plain mesh; bad input is an Error that nam
   CHECK(m.meshes.at(0).primitives.at(0).targets.empty());
   CHECK(m.animations.empty());
 
-  auto message_of = [&](const std::vector<std::vector<Eigen::Vector3d>>& poses, const std::vector<Face>& faces,
-                        double seconds) -> std::string {
+  auto message_of = [&](const std::vector<std::vector<Eigen::Vector3d>>& poses,
+                        const std::vector<Face>& faces, double seconds) -> std::string {
     try {
       GltfMorphOptions o;
       o.seconds = seconds;
@@ -165,7 +169,8 @@ TEST_CASE("glTF export: one pose is a plain mesh; bad input is an Error that nam
 TEST_CASE("glTF export: the .gltf text variant is the GLB's JSON with the buffer embedded as base64") {
   const Mesh a = make_bar(4, 6, 0.1, 1.0);
   // 4 poses: the buffer size exercises base64 padding
-  const std::vector<std::vector<Eigen::Vector3d>> poses = twisted_in_betweens(a, 1.0, {0.0, 1.0 / 3, 2.0 / 3, 1.0});
+  const std::vector<std::vector<Eigen::Vector3d>> poses =
+      twisted_in_betweens(a, 1.0, {0.0, 1.0 / 3, 2.0 / 3, 1.0});
   const std::vector<uint8_t> glb = gltf_morph_bytes(poses, a.faces);
   const std::string text = gltf_morph_text(poses, a.faces);
   CHECK(text == gltf_morph_text(poses, a.faces));  // deterministic
@@ -173,7 +178,8 @@ TEST_CASE("glTF export: the .gltf text variant is the GLB's JSON with the buffer
   tinygltf::TinyGLTF loader;
   tinygltf::Model from_text;
   std::string err, warn;
-  const bool ok = loader.LoadASCIIFromString(&from_text, &err, &warn, text.data(), static_cast<unsigned>(text.size()), "");
+  const bool ok = loader.LoadASCIIFromString(&from_text, &err, &warn, text.data(),
+                                             static_cast<unsigned>(text.size()), "");
   INFO(err << warn);
   REQUIRE(ok);
   const tinygltf::Model from_glb = load(glb);
@@ -186,6 +192,7 @@ TEST_CASE("glTF export: the .gltf text variant is the GLB's JSON with the buffer
   const ImportedMesh imported = import_mesh_memory(text.data(), text.size(), MeshFormat::gltf, "morph.gltf");
   REQUIRE(imported.mesh.positions.size() == a.positions.size());
   double d = 0;
-  for (size_t v = 0; v < a.positions.size(); ++v) d = std::max(d, (imported.mesh.positions[v] - poses[0][v]).norm());
+  for (size_t v = 0; v < a.positions.size(); ++v)
+    d = std::max(d, (imported.mesh.positions[v] - poses[0][v]).norm());
   CHECK(d < 1e-6);
 }

@@ -35,7 +35,10 @@ namespace {
 const std::string kBake = LRC_BINARY_DIR "/offline/lrc-bake";
 const std::string kPose = LRC_BINARY_DIR "/runtime/lrc-pose";
 
-bool no_images(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) { return true; }
+bool no_images(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
+               void*) {
+  return true;
+}
 
 tinygltf::Model load_model(const std::string& path) {
   tinygltf::Model m;
@@ -43,7 +46,8 @@ tinygltf::Model load_model(const std::string& path) {
   loader.SetImageLoader(no_images, nullptr);
   std::string err, warn;
   const bool binary = path.size() > 4 && path.substr(path.size() - 4) == ".glb";
-  const bool ok = binary ? loader.LoadBinaryFromFile(&m, &err, &warn, path) : loader.LoadASCIIFromFile(&m, &err, &warn, path);
+  const bool ok = binary ? loader.LoadBinaryFromFile(&m, &err, &warn, path)
+                         : loader.LoadASCIIFromFile(&m, &err, &warn, path);
   REQUIRE_MESSAGE(ok, path << ": " << err);
   return m;
 }
@@ -57,14 +61,17 @@ std::vector<float> floats(const tinygltf::Model& m, int index) {
   const size_t stride = v.byteStride ? v.byteStride : 4 * width;
   std::vector<float> out(a.count * width);
   for (size_t e = 0; e < a.count; ++e)
-    std::memcpy(&out[e * width], m.buffers.at(size_t(v.buffer)).data.data() + v.byteOffset + a.byteOffset + e * stride, 4 * width);
+    std::memcpy(&out[e * width],
+                m.buffers.at(size_t(v.buffer)).data.data() + v.byteOffset + a.byteOffset + e * stride,
+                4 * width);
   return out;
 }
 
 std::vector<unsigned char> view_bytes(const tinygltf::Model& m, int view) {
   const tinygltf::BufferView& v = m.bufferViews.at(size_t(view));
   const auto& data = m.buffers.at(size_t(v.buffer)).data;
-  return std::vector<unsigned char>(data.begin() + long(v.byteOffset), data.begin() + long(v.byteOffset + v.byteLength));
+  return std::vector<unsigned char>(data.begin() + long(v.byteOffset),
+                                    data.begin() + long(v.byteOffset + v.byteLength));
 }
 
 std::set<std::string> attribute_names(const tinygltf::Primitive& p) {
@@ -122,11 +129,14 @@ int validator_errors(const TempDir& dir, const std::string& file) {
     return -1;
   }
   const std::string js = std::string(LRC_TEST_DATA) + "/../tools/gltf_validate.js";
-  const ToolRun run = lrc::test::run_tool("env", dir, quote("NODE_PATH=" + std::string(LRC_BINARY_DIR) + "/npm/node_modules") + " node " +
-                                                          quote(js) + " " + quote(file));
+  const ToolRun run =
+      lrc::test::run_tool("env", dir,
+                          quote("NODE_PATH=" + std::string(LRC_BINARY_DIR) + "/npm/node_modules") + " node " +
+                              quote(js) + " " + quote(file));
   if (run.code == 3) {
-    lrc::test::skip("the Khronos glTF validator is not installed (npm install --prefix build/npm gltf-validator): " + file +
-                    " was not validated");
+    lrc::test::skip(
+        "the Khronos glTF validator is not installed (npm install --prefix build/npm gltf-validator): " +
+        file + " was not validated");
     return -1;
   }
   REQUIRE_MESSAGE(run.code == 0, run.out << run.err);
@@ -177,7 +187,8 @@ double max_distance(const std::vector<Eigen::Vector3d>& a, const std::vector<Eig
 }
 
 // Byte offset in `glb` of float component `component` of element `element` of accessor `accessor`.
-size_t glb_float_offset(const std::string& glb, const tinygltf::Model& m, int accessor, size_t element, size_t component) {
+size_t glb_float_offset(const std::string& glb, const tinygltf::Model& m, int accessor, size_t element,
+                        size_t component) {
   uint32_t json_length = 0;
   std::memcpy(&json_length, glb.data() + 12, 4);
   const tinygltf::Accessor& a = m.accessors.at(size_t(accessor));
@@ -208,21 +219,27 @@ void check_character(const Character& c) {
   for (const std::string out_name : {"id.glb", "id.gltf"}) {
     CAPTURE(out_name);
     const std::string out = dir / out_name;
-    const ToolRun pose = lrc::test::run_tool(kPose, dir, quote(asset) + " --source " + quote(path) + " -o " + quote(out));
+    const ToolRun pose =
+        lrc::test::run_tool(kPose, dir, quote(asset) + " --source " + quote(path) + " -o " + quote(out));
     REQUIRE_MESSAGE(pose.code == 0, pose.err);
     const tinygltf::Model copy = load_model(out);
     check_carried_through(src, copy);
     double position_error = 0, normal_error = 0;
     for (size_t p = 0; p < src.meshes[0].primitives.size(); ++p) {
       const tinygltf::Primitive &a = src.meshes[0].primitives[p], &b = copy.meshes[0].primitives[p];
-      const std::vector<float> pa = floats(src, a.attributes.at("POSITION")), pb = floats(copy, b.attributes.at("POSITION"));
+      const std::vector<float> pa = floats(src, a.attributes.at("POSITION")),
+                               pb = floats(copy, b.attributes.at("POSITION"));
       REQUIRE(pa.size() == pb.size());
-      for (size_t i = 0; i < pa.size(); ++i) position_error = std::max(position_error, double(std::fabs(pa[i] - pb[i])));
+      for (size_t i = 0; i < pa.size(); ++i)
+        position_error = std::max(position_error, double(std::fabs(pa[i] - pb[i])));
       if (!a.attributes.count("NORMAL")) continue;
-      const std::vector<float> na = floats(src, a.attributes.at("NORMAL")), nb = floats(copy, b.attributes.at("NORMAL"));
+      const std::vector<float> na = floats(src, a.attributes.at("NORMAL")),
+                               nb = floats(copy, b.attributes.at("NORMAL"));
       REQUIRE(na.size() == nb.size());
       for (size_t i = 0; i < na.size(); i += 3)
-        normal_error = std::max(normal_error, (Eigen::Vector3d(na[i], na[i + 1], na[i + 2]) - Eigen::Vector3d(nb[i], nb[i + 1], nb[i + 2])).norm());
+        normal_error = std::max(normal_error, (Eigen::Vector3d(na[i], na[i + 1], na[i + 2]) -
+                                               Eigen::Vector3d(nb[i], nb[i + 1], nb[i + 2]))
+                                                  .norm());
     }
     MESSAGE(c.file << " at identity -> " << out_name << ": POSITION within " << position_error / diagonal
                    << " of the bbox diagonal, NORMAL within " << normal_error);
@@ -241,13 +258,15 @@ void check_character(const Character& c) {
 
   // A bent joint: the copy changes, stays finite, and re-imports as the runtime's pose.
   const std::string bend = quote(asset) + " --joint " + c.joint + " --rotate " + c.rotate;
-  const ToolRun posed_run = lrc::test::run_tool(kPose, dir, bend + " --source " + quote(path) + " -o " + quote(dir / "posed.glb"));
+  const ToolRun posed_run =
+      lrc::test::run_tool(kPose, dir, bend + " --source " + quote(path) + " -o " + quote(dir / "posed.glb"));
   REQUIRE_MESSAGE(posed_run.code == 0, posed_run.err);
   REQUIRE(lrc::test::run_tool(kPose, dir, bend + " -o " + quote(dir / "posed.obj")).code == 0);
   const Obj obj = read_obj(lrc::test::read_file(dir / "posed.obj"));
   const ImportedMesh posed = lrc::offline::import_mesh_file(dir / "posed.glb");
   REQUIRE(posed.render.render_to_vertex == source.render.render_to_vertex);
-  CHECK(posed.attributes.normal_groups == source.attributes.normal_groups);  // hard edges stay hard, seams smooth
+  CHECK(posed.attributes.normal_groups ==
+        source.attributes.normal_groups);  // hard edges stay hard, seams smooth
   for (const Eigen::Vector3d& x : posed.mesh.positions) REQUIRE(x.allFinite());
   const double moved = max_distance(posed.mesh.positions, source.mesh.positions);
   const double error = max_distance(posed.mesh.positions, obj.v);
@@ -262,34 +281,43 @@ void check_character(const Character& c) {
   // with its face normal: the runtime's normals there are one per face, that normal.
   const tinygltf::Model posed_model = load_model(dir / "posed.glb");
   bool any_flat = false;
-  for (const tinygltf::Primitive& p : src.meshes[0].primitives) any_flat = any_flat || !p.attributes.count("NORMAL");
+  for (const tinygltf::Primitive& p : src.meshes[0].primitives)
+    any_flat = any_flat || !p.attributes.count("NORMAL");
   if (any_flat) {
-    for (const tinygltf::Primitive& p : posed_model.meshes[0].primitives) CHECK(p.attributes.count("NORMAL") == 0);
+    for (const tinygltf::Primitive& p : posed_model.meshes[0].primitives)
+      CHECK(p.attributes.count("NORMAL") == 0);
     double worst = 0;
     for (size_t f = 0; f < obj.face_v.size(); ++f) {
       const auto& fv = obj.face_v[f];
-      const Eigen::Vector3d face = (posed.mesh.positions[fv[1]] - posed.mesh.positions[fv[0]]).cross(posed.mesh.positions[fv[2]] - posed.mesh.positions[fv[0]]);
+      const Eigen::Vector3d face = (posed.mesh.positions[fv[1]] - posed.mesh.positions[fv[0]])
+                                       .cross(posed.mesh.positions[fv[2]] - posed.mesh.positions[fv[0]]);
       if (!(face.norm() > 0)) continue;
-      for (uint32_t corner : obj.face_vn[f]) worst = std::max(worst, (obj.vn[corner] - face.normalized()).norm());
+      for (uint32_t corner : obj.face_vn[f])
+        worst = std::max(worst, (obj.vn[corner] - face.normalized()).norm());
     }
     MESSAGE(c.file << ": flat corners' posed normals within " << worst << " of their face's normal");
     CHECK(worst <= 1e-3);
   }
 
-  // Refusals: --source without a glTF output (exit 2), a source that does not match (exit 1); no file either way.
+  // Refusals: --source without a glTF output (exit 2), a source that does not match (exit 1); no file either
+  // way.
   const std::vector<std::string> before = dir.files();
-  const ToolRun obj_source = lrc::test::run_tool(kPose, dir, quote(asset) + " --source " + quote(path) + " -o " + quote(dir / "x.obj"));
+  const ToolRun obj_source = lrc::test::run_tool(
+      kPose, dir, quote(asset) + " --source " + quote(path) + " -o " + quote(dir / "x.obj"));
   CHECK(obj_source.code == 2);
   CHECK(contains(obj_source.err, "--source is only used with -o OUT.glb or OUT.gltf"));
   // The same file with one POSITION moved by a tenth of the bbox diagonal.
   std::string moved_glb = lrc::test::read_file(path);
-  const size_t at = glb_float_offset(moved_glb, src, src.meshes[0].primitives[0].attributes.at("POSITION"), 0, 0);
+  const size_t at =
+      glb_float_offset(moved_glb, src, src.meshes[0].primitives[0].attributes.at("POSITION"), 0, 0);
   float x = 0;
   std::memcpy(&x, moved_glb.data() + at, 4);
-  x += float(0.1 * diagonal);  // (bind space is not rest space, but the offset shows in both for these characters)
+  x += float(0.1 *
+             diagonal);  // (bind space is not rest space, but the offset shows in both for these characters)
   std::memcpy(&moved_glb[at], &x, 4);
   lrc::test::write_file(dir / "moved.glb", moved_glb);
-  const ToolRun moved_run = lrc::test::run_tool(kPose, dir, quote(asset) + " --source " + quote(dir / "moved.glb") + " -o " + quote(dir / "x.glb"));
+  const ToolRun moved_run = lrc::test::run_tool(
+      kPose, dir, quote(asset) + " --source " + quote(dir / "moved.glb") + " -o " + quote(dir / "x.glb"));
   CHECK(moved_run.code == 1);
   CHECK(contains(moved_run.err, "does not match the asset: render vertex "));
   CHECK(contains(moved_run.err, "rest position"));
@@ -301,20 +329,27 @@ void check_character(const Character& c) {
 
 }  // namespace
 
-TEST_CASE("lrc-pose --source fox.glb -o X.glb|.gltf: a copy of the fox (skinned, flat), posed, valid, re-importing as posed") {
+TEST_CASE(
+    "lrc-pose --source fox.glb -o X.glb|.gltf: a copy of the fox (skinned, flat), posed, valid, re-importing "
+    "as posed") {
   check_character({"fox.glb", "b_Neck_04", "1,0,0,35"});
 }
 
-TEST_CASE("lrc-pose --source cesium-man.glb -o X.glb|.gltf: a copy of CesiumMan (skinned, textured, normals), posed, valid") {
+TEST_CASE(
+    "lrc-pose --source cesium-man.glb -o X.glb|.gltf: a copy of CesiumMan (skinned, textured, normals), "
+    "posed, valid") {
   check_character({"cesium-man.glb", "Skeleton_arm_joint_L__3_", "0,0,1,40"});
 }
 
-TEST_CASE("lrc-pose --source: a source with another render vertex count is refused with exit 1, naming the counts") {
+TEST_CASE(
+    "lrc-pose --source: a source with another render vertex count is refused with exit 1, naming the "
+    "counts") {
   const std::string fox = lrc::test::shared_mesh("fox.glb"), man = lrc::test::shared_mesh("cesium-man.glb");
   if (fox.empty() || man.empty()) return;
   TempDir dir;
   REQUIRE(lrc::test::run_tool(kBake, dir, quote(fox) + " --rig skin -o " + quote(dir / "fox.lrc")).code == 0);
-  const ToolRun run = lrc::test::run_tool(kPose, dir, quote(dir / "fox.lrc") + " --source " + quote(man) + " -o " + quote(dir / "x.glb"));
+  const ToolRun run = lrc::test::run_tool(
+      kPose, dir, quote(dir / "fox.lrc") + " --source " + quote(man) + " -o " + quote(dir / "x.glb"));
   CHECK(run.code == 1);
   CHECK(contains(run.err, "does not match the asset: the source has "));
   CHECK(contains(run.err, "render vertices, the asset "));
@@ -330,14 +365,16 @@ std::string instanced_bar_glb(const lrc::offline::Mesh& bar) {
   tinygltf::Model m;
   m.asset.version = "2.0";
   m.buffers.emplace_back();
-  const auto add = [&](const std::vector<float>& values, int type, size_t width, int component = TINYGLTF_COMPONENT_TYPE_FLOAT,
-                       const void* raw = nullptr, size_t raw_size = 0) {
+  const auto add = [&](const std::vector<float>& values, int type, size_t width,
+                       int component = TINYGLTF_COMPONENT_TYPE_FLOAT, const void* raw = nullptr,
+                       size_t raw_size = 0) {
     std::vector<unsigned char>& data = m.buffers[0].data;
     while (data.size() % 4) data.push_back(0);
     tinygltf::BufferView view;
     view.buffer = 0;
     view.byteOffset = data.size();
-    const auto* bytes = raw ? static_cast<const unsigned char*>(raw) : reinterpret_cast<const unsigned char*>(values.data());
+    const auto* bytes =
+        raw ? static_cast<const unsigned char*>(raw) : reinterpret_cast<const unsigned char*>(values.data());
     view.byteLength = raw ? raw_size : values.size() * 4;
     data.insert(data.end(), bytes, bytes + view.byteLength);
     m.bufferViews.push_back(view);
@@ -360,14 +397,16 @@ std::string instanced_bar_glb(const lrc::offline::Mesh& bar) {
   const size_t n = bar.positions.size();
   std::vector<Eigen::Vector3d> normal(n, Eigen::Vector3d::Zero());
   for (const auto& f : bar.faces) {
-    const Eigen::Vector3d c = (bar.positions[f[1]] - bar.positions[f[0]]).cross(bar.positions[f[2]] - bar.positions[f[0]]);
+    const Eigen::Vector3d c =
+        (bar.positions[f[1]] - bar.positions[f[0]]).cross(bar.positions[f[2]] - bar.positions[f[0]]);
     for (uint32_t v : f) normal[v] += c;
   }
   std::vector<float> positions, normals, tangents, uvs;
   for (size_t v = 0; v < n; ++v) {
     const Eigen::Vector3d x = bar.positions[v], nv = normal[v].normalized();
     Eigen::Vector3d t = nv.cross(Eigen::Vector3d(0.3, 1, 0.2)).normalized();
-    for (int c = 0; c < 3; ++c) positions.push_back(float(x[c])), normals.push_back(float(nv[c])), tangents.push_back(float(t[c]));
+    for (int c = 0; c < 3; ++c)
+      positions.push_back(float(x[c])), normals.push_back(float(nv[c])), tangents.push_back(float(t[c]));
     tangents.push_back(v % 2 ? -1.0f : 1.0f);
     uvs.push_back(float(x.z())), uvs.push_back(float(std::atan2(x.y(), x.x())));
   }
@@ -379,7 +418,8 @@ std::string instanced_bar_glb(const lrc::offline::Mesh& bar) {
   m.accessors.back().minValues.clear(), m.accessors.back().maxValues.clear();
   p.attributes["TANGENT"] = add(tangents, TINYGLTF_TYPE_VEC4, 4);
   p.attributes["TEXCOORD_0"] = add(uvs, TINYGLTF_TYPE_VEC2, 2);
-  p.indices = add({}, TINYGLTF_TYPE_SCALAR, 1, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, indices.data(), indices.size() * 4);
+  p.indices = add({}, TINYGLTF_TYPE_SCALAR, 1, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, indices.data(),
+                  indices.size() * 4);
   p.mode = TINYGLTF_MODE_TRIANGLES;
   tinygltf::Mesh mesh;
   mesh.name = "bar";
@@ -410,16 +450,22 @@ std::string instanced_bar_glb(const lrc::offline::Mesh& bar) {
 lrc::offline::Mesh bake_instanced_bar(const TempDir& dir) {
   const lrc::offline::Mesh bar = lrc::offline::make_bar(8, 12, 0.1, 1.0);
   lrc::test::write_file(dir / "bar.glb", instanced_bar_glb(bar));
-  lrc::test::write_file(dir / "spec.json", R"({"rois": [{"name": "bend", "region": {"sphere": {"center": [0, 0, 2], "radius": 1.2}},
+  lrc::test::write_file(
+      dir / "spec.json",
+      R"({"rois": [{"name": "bend", "region": {"sphere": {"center": [0, 0, 2], "radius": 1.2}},
       "handles": [{"name": "tip", "select": {"sphere": {"center": [0, 0, 2], "radius": 0.3}}}]}]})");
-  const ToolRun bake = lrc::test::run_tool(kBake, dir, quote(dir / "bar.glb") + " --spec " + quote(dir / "spec.json") + " -o " + quote(dir / "bar.lrc"));
+  const ToolRun bake = lrc::test::run_tool(
+      kBake, dir,
+      quote(dir / "bar.glb") + " --spec " + quote(dir / "spec.json") + " -o " + quote(dir / "bar.lrc"));
   REQUIRE_MESSAGE(bake.code == 0, bake.err);
   return bar;
 }
 
 }  // namespace
 
-TEST_CASE("lrc-pose --source: an instanced, node-transformed glTF with TANGENT: per-instance meshes, local frames, tangents kept") {
+TEST_CASE(
+    "lrc-pose --source: an instanced, node-transformed glTF with TANGENT: per-instance meshes, local frames, "
+    "tangents kept") {
   TempDir dir;
   const lrc::offline::Mesh bar = bake_instanced_bar(dir);
   const tinygltf::Model src = load_model(dir / "bar.glb");
@@ -427,7 +473,10 @@ TEST_CASE("lrc-pose --source: an instanced, node-transformed glTF with TANGENT: 
   const double diagonal = lrc::offline::bounding_box_diagonal(source.mesh.positions);
 
   // Identity: both nodes' meshes give back the stored positions, normals and tangents.
-  REQUIRE(lrc::test::run_tool(kPose, dir, quote(dir / "bar.lrc") + " --source " + quote(dir / "bar.glb") + " -o " + quote(dir / "id.glb")).code == 0);
+  REQUIRE(lrc::test::run_tool(
+              kPose, dir,
+              quote(dir / "bar.lrc") + " --source " + quote(dir / "bar.glb") + " -o " + quote(dir / "id.glb"))
+              .code == 0);
   const tinygltf::Model id = load_model(dir / "id.glb");
   REQUIRE(id.meshes.size() == 2);  // node 1 got its own copy
   CHECK(id.nodes[0].mesh == 0);
@@ -439,7 +488,8 @@ TEST_CASE("lrc-pose --source: an instanced, node-transformed glTF with TANGENT: 
     const tinygltf::Primitive& copy = id.meshes[size_t(mesh)].primitives[0];
     CHECK(attribute_names(copy) == attribute_names(stored));
     const auto compare = [&](const char* name, size_t width, double& worst) {
-      const std::vector<float> a = floats(src, stored.attributes.at(name)), b = floats(id, copy.attributes.at(name));
+      const std::vector<float> a = floats(src, stored.attributes.at(name)),
+                               b = floats(id, copy.attributes.at(name));
       REQUIRE(a.size() == b.size());
       for (size_t i = 0; i < a.size(); i += width) {
         for (size_t c = 0; c < 3; ++c) worst = std::max(worst, double(std::fabs(a[i + c] - b[i + c])));
@@ -450,8 +500,9 @@ TEST_CASE("lrc-pose --source: an instanced, node-transformed glTF with TANGENT: 
     compare("NORMAL", 3, normal_error);
     compare("TANGENT", 4, tangent_error);
   }
-  MESSAGE("instanced bar at identity: POSITION within " << position_error / diagonal << " of the bbox, NORMAL within " << normal_error
-                                                          << ", TANGENT within " << tangent_error);
+  MESSAGE("instanced bar at identity: POSITION within " << position_error / diagonal
+                                                        << " of the bbox, NORMAL within " << normal_error
+                                                        << ", TANGENT within " << tangent_error);
   CHECK(position_error <= 1e-5 * diagonal);
   CHECK(normal_error <= 1e-3);
   CHECK(tangent_error <= 1e-3);
@@ -462,7 +513,9 @@ TEST_CASE("lrc-pose --source: an instanced, node-transformed glTF with TANGENT: 
   // A bent tip: node 0's mesh follows the runtime's pose (through its node transform),
   // node 1's copy stays at rest; tangents stay unit with their handedness.
   const std::string bend = quote(dir / "bar.lrc") + " --handle bend/tip --rotate 1,0,0,40";
-  REQUIRE(lrc::test::run_tool(kPose, dir, bend + " --source " + quote(dir / "bar.glb") + " -o " + quote(dir / "posed.gltf")).code == 0);
+  REQUIRE(lrc::test::run_tool(
+              kPose, dir, bend + " --source " + quote(dir / "bar.glb") + " -o " + quote(dir / "posed.gltf"))
+              .code == 0);
   REQUIRE(lrc::test::run_tool(kPose, dir, bend + " -o " + quote(dir / "posed.obj")).code == 0);
   const Obj obj = read_obj(lrc::test::read_file(dir / "posed.obj"));
   const ImportedMesh back = lrc::offline::import_mesh_file(dir / "posed.gltf");  // mesh 0: node 0 only now
@@ -472,8 +525,9 @@ TEST_CASE("lrc-pose --source: an instanced, node-transformed glTF with TANGENT: 
     error = std::max(error, (back.mesh.positions[v] - obj.v[v]).norm());
     moved = std::max(moved, (back.mesh.positions[v] - source.mesh.positions[v]).norm());
   }
-  MESSAGE("instanced bar, tip bent 40 degrees: node 0 moved up to " << moved / diagonal << " of the bbox, re-imported within "
-                                                                     << error / diagonal << " of the runtime's pose");
+  MESSAGE("instanced bar, tip bent 40 degrees: node 0 moved up to "
+          << moved / diagonal << " of the bbox, re-imported within " << error / diagonal
+          << " of the runtime's pose");
   CHECK(moved > 1e-2 * diagonal);
   CHECK(error <= 1e-5 * diagonal);
   const tinygltf::Model posed = load_model(dir / "posed.gltf");
@@ -481,7 +535,8 @@ TEST_CASE("lrc-pose --source: an instanced, node-transformed glTF with TANGENT: 
   const std::vector<float> posed_b = floats(posed, posed.meshes[1].primitives[0].attributes.at("POSITION"));
   REQUIRE(rest_b.size() == posed_b.size());
   double b_moved = 0;
-  for (size_t i = 0; i < rest_b.size(); ++i) b_moved = std::max(b_moved, double(std::fabs(rest_b[i] - posed_b[i])));
+  for (size_t i = 0; i < rest_b.size(); ++i)
+    b_moved = std::max(b_moved, double(std::fabs(rest_b[i] - posed_b[i])));
   CHECK(b_moved <= 1e-6 * diagonal);
   const std::vector<float> t = floats(posed, posed.meshes[0].primitives[0].attributes.at("TANGENT"));
   const std::vector<float> t_rest = floats(src, stored.attributes.at("TANGENT"));
@@ -495,15 +550,18 @@ TEST_CASE("lrc-pose --source: an instanced, node-transformed glTF with TANGENT: 
   if (errors >= 0) CHECK(errors == 0);
 }
 
-TEST_CASE("lrc-morph A.glb B.glb --t T -o X.glb: a copy of A with the in-between (CesiumMan and its posed copy)") {
+TEST_CASE(
+    "lrc-morph A.glb B.glb --t T -o X.glb: a copy of A with the in-between (CesiumMan and its posed copy)") {
   const std::string path = lrc::test::shared_mesh("cesium-man.glb");
   if (path.empty()) return;
   TempDir dir;
   const std::string asset = dir / "man.lrc", posed = dir / "twist.glb";
   REQUIRE(lrc::test::run_tool(kBake, dir, quote(path) + " --rig skin -o " + quote(asset)).code == 0);
   // B: the same man with the left forearm twisted (a posed copy, same structure).
-  REQUIRE(lrc::test::run_tool(kPose, dir, quote(asset) + " --joint Skeleton_arm_joint_L__3_ --rotate 1,0,0,120 --source " + quote(path) +
-                                              " -o " + quote(posed))
+  REQUIRE(lrc::test::run_tool(kPose, dir,
+                              quote(asset) +
+                                  " --joint Skeleton_arm_joint_L__3_ --rotate 1,0,0,120 --source " +
+                                  quote(path) + " -o " + quote(posed))
               .code == 0);
   const ImportedMesh a = lrc::offline::import_mesh_file(path), b = lrc::offline::import_mesh_file(posed);
   const double diagonal = lrc::offline::bounding_box_diagonal(a.mesh.positions);
@@ -512,15 +570,18 @@ TEST_CASE("lrc-morph A.glb B.glb --t T -o X.glb: a copy of A with the in-between
   for (const char* t : {"0", "0.5"}) {
     CAPTURE(t);
     const std::string out = dir / (std::string("mid-") + t + ".glb");
-    const ToolRun run = lrc::test::run_tool(morph, dir, quote(path) + " " + quote(posed) + " --t " + t + " -o " + quote(out));
+    const ToolRun run =
+        lrc::test::run_tool(morph, dir, quote(path) + " " + quote(posed) + " --t " + t + " -o " + quote(out));
     REQUIRE_MESSAGE(run.code == 0, run.err);
     CHECK(contains(run.out, "a copy of"));
     check_carried_through(src, load_model(out));  // materials, textures, skin, animations, nodes
     const ImportedMesh mid = lrc::offline::import_mesh_file(out);
     CHECK(mid.render.render_to_vertex == a.render.render_to_vertex);
     CHECK(mid.attributes.uv_sets == a.attributes.uv_sets);
-    const double from_a = max_distance(mid.mesh.positions, a.mesh.positions), from_b = max_distance(mid.mesh.positions, b.mesh.positions);
-    MESSAGE("lrc-morph --t " << std::string(t) << ": re-imported copy " << from_a / diagonal << " from A, " << from_b / diagonal << " from B (of the bbox)");
+    const double from_a = max_distance(mid.mesh.positions, a.mesh.positions),
+                 from_b = max_distance(mid.mesh.positions, b.mesh.positions);
+    MESSAGE("lrc-morph --t " << std::string(t) << ": re-imported copy " << from_a / diagonal << " from A, "
+                             << from_b / diagonal << " from B (of the bbox)");
     if (std::string(t) == "0") {
       CHECK(from_a <= 1e-5 * diagonal);
     } else {
@@ -531,7 +592,8 @@ TEST_CASE("lrc-morph A.glb B.glb --t T -o X.glb: a copy of A with the in-between
     if (errors >= 0) CHECK(errors == 0);
   }
   // --steps: still one new glTF with morph targets (not a copy).
-  const ToolRun steps = lrc::test::run_tool(morph, dir, quote(path) + " " + quote(posed) + " --steps 3 -o " + quote(dir / "walk.glb"));
+  const ToolRun steps = lrc::test::run_tool(
+      morph, dir, quote(path) + " " + quote(posed) + " --steps 3 -o " + quote(dir / "walk.glb"));
   REQUIRE_MESSAGE(steps.code == 0, steps.err);
   CHECK(contains(steps.out, "3 in-betweens (2 morph targets"));
 }
@@ -577,14 +639,16 @@ std::vector<uint32_t> indices_u32(const tinygltf::Model& m, int index) {
   REQUIRE(a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT);
   const tinygltf::BufferView& v = m.bufferViews.at(size_t(a.bufferView));
   std::vector<uint32_t> out(a.count);
-  std::memcpy(out.data(), m.buffers.at(size_t(v.buffer)).data.data() + v.byteOffset + a.byteOffset, 4 * a.count);
+  std::memcpy(out.data(), m.buffers.at(size_t(v.buffer)).data.data() + v.byteOffset + a.byteOffset,
+              4 * a.count);
   return out;
 }
 
 // `pose` written as NAME.ply and as lrc-pose's own NAME.glb and NAME.gltf (no --source):
 // both glTFs hold the PLY's positions, normals, UV set 0 and faces bit for bit, TANGENT
 // exactly when `tangents`, pass the Khronos validator, and carry the same buffer.
-void check_own_gltf(const TempDir& dir, const std::string& pose, const std::string& name, bool tangents, size_t uv_sets) {
+void check_own_gltf(const TempDir& dir, const std::string& pose, const std::string& name, bool tangents,
+                    size_t uv_sets) {
   const ToolRun ply = lrc::test::run_tool(kPose, dir, pose + " -o " + quote(dir / (name + ".ply")));
   REQUIRE_MESSAGE(ply.code == 0, ply.err);
   const Ply truth = read_pose_ply(lrc::test::read_file(dir / (name + ".ply")));
@@ -627,15 +691,21 @@ void check_own_gltf(const TempDir& dir, const std::string& pose, const std::stri
 
 }  // namespace
 
-TEST_CASE("lrc-pose -o X.glb|.gltf without --source: a glTF of its own, as the PLY holds it, valid (bar with TANGENT and UVs, plain bar)") {
+TEST_CASE(
+    "lrc-pose -o X.glb|.gltf without --source: a glTF of its own, as the PLY holds it, valid (bar with "
+    "TANGENT and UVs, plain bar)") {
   TempDir dir;
   const lrc::offline::Mesh bar = bake_instanced_bar(dir);
   check_own_gltf(dir, quote(dir / "bar.lrc") + " --handle bend/tip --rotate 1,0,0,50", "textured", true, 1);
   // An OBJ bar (its tip at z = 1, no node transform): no UVs, no tangents.
   lrc::offline::write_obj_file(dir / "plain.obj", bar.positions, bar.faces);
-  lrc::test::write_file(dir / "plain.json", R"({"rois": [{"name": "bend", "region": {"sphere": {"center": [0, 0, 1], "radius": 0.6}},
+  lrc::test::write_file(
+      dir / "plain.json",
+      R"({"rois": [{"name": "bend", "region": {"sphere": {"center": [0, 0, 1], "radius": 0.6}},
       "handles": [{"name": "tip", "select": {"sphere": {"center": [0, 0, 1], "radius": 0.15}}}]}]})");
-  const ToolRun plain = lrc::test::run_tool(kBake, dir, quote(dir / "plain.obj") + " --spec " + quote(dir / "plain.json") + " -o " + quote(dir / "plain.lrc"));
+  const ToolRun plain = lrc::test::run_tool(
+      kBake, dir,
+      quote(dir / "plain.obj") + " --spec " + quote(dir / "plain.json") + " -o " + quote(dir / "plain.lrc"));
   REQUIRE_MESSAGE(plain.code == 0, plain.err);
   check_own_gltf(dir, quote(dir / "plain.lrc") + " --handle bend/tip --rotate 1,0,0,50", "plain", false, 0);
 }
@@ -644,9 +714,10 @@ TEST_CASE("lrc-pose -o X.glb without --source: CesiumMan posed by a joint, a glT
   const std::string path = lrc::test::shared_mesh("cesium-man.glb");
   if (path.empty()) return;
   TempDir dir;
-  const ToolRun bake = lrc::test::run_tool(kBake, dir, quote(path) + " --rig skin --quiet -o " + quote(dir / "man.lrc"));
+  const ToolRun bake =
+      lrc::test::run_tool(kBake, dir, quote(path) + " --rig skin --quiet -o " + quote(dir / "man.lrc"));
   REQUIRE_MESSAGE(bake.code == 0, bake.err);
   const ImportedMesh source = lrc::offline::import_mesh_file(path);
-  check_own_gltf(dir, quote(dir / "man.lrc") + " --joint Skeleton_arm_joint_L__3_ --rotate 0,0,1,40", "man", !source.attributes.tangents.empty(),
-                 source.attributes.uv_sets.size());
+  check_own_gltf(dir, quote(dir / "man.lrc") + " --joint Skeleton_arm_joint_L__3_ --rotate 0,0,1,40", "man",
+                 !source.attributes.tangents.empty(), source.attributes.uv_sets.size());
 }

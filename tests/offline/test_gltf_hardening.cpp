@@ -122,7 +122,8 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 std::string joints_under_chain(size_t chain, size_t joints) {
   json doc = tetra_doc(true);
   json& nodes = doc["nodes"];
-  for (size_t k = 0; k < chain; ++k) nodes.push_back(k + 1 < chain ? json{{"children", {k + 1}}} : json::object());
+  for (size_t k = 0; k < chain; ++k)
+    nodes.push_back(k + 1 < chain ? json{{"children", {k + 1}}} : json::object());
   json skin_joints = json::array();
   for (size_t k = 0; k < joints; ++k) {
     nodes[chain - 1]["children"].push_back(chain + k);
@@ -154,9 +155,11 @@ TEST_CASE("glTF hardening: JSON nested 20,000 deep is refused before tinygltf pa
   for (const bool objects : {false, true}) {
     const std::string path = write_gltf(dir, "deep.gltf", deep_extras(20000, objects));
     const std::string error = import_error_of(path);
-    CHECK_MESSAGE(contains(error, "deep.gltf: cannot read glTF: JSON nested deeper than 256 levels (at byte "), error);
+    CHECK_MESSAGE(
+        contains(error, "deep.gltf: cannot read glTF: JSON nested deeper than 256 levels (at byte "), error);
     // 256 levels is a valid document, and its extras do not change the mesh.
-    const lrc::offline::ImportedMesh ok = lrc::offline::import_mesh_file(write_gltf(dir, "ok.gltf", deep_extras(255, objects)));
+    const lrc::offline::ImportedMesh ok =
+        lrc::offline::import_mesh_file(write_gltf(dir, "ok.gltf", deep_extras(255, objects)));
     CHECK(ok.mesh.faces.size() == 4);
   }
   // Brackets inside strings do not count.
@@ -166,7 +169,8 @@ TEST_CASE("glTF hardening: JSON nested 20,000 deep is refused before tinygltf pa
   // The GLB's JSON chunk, from memory: the offset names the byte in the file.
   const std::string glb = glb_of(tetra_doc(false));
   const std::string error = lrc::test::import_error(glb, lrc::offline::MeshFormat::glb, "deep.glb");
-  CHECK_MESSAGE(contains(error, "deep.glb: cannot read glTF: JSON nested deeper than 256 levels (at byte "), error);
+  CHECK_MESSAGE(contains(error, "deep.glb: cannot read glTF: JSON nested deeper than 256 levels (at byte "),
+                error);
   const size_t at = std::stoul(error.substr(error.find("(at byte ") + 9));
   CHECK(glb[at] == '[');
   // lrc-bake --inspect exits 1 with the message (it died with SIGSEGV).
@@ -200,7 +204,8 @@ TEST_CASE("glTF hardening: inspecting many components solves once, not once per 
       const uint32_t b = uint32_t(4 * k);
       const double x = 2.0 * double(k);
       m.positions.insert(m.positions.end(), {{x, 0, 0}, {x + 1, 0, 0}, {x, 1, 0}, {x, 0, 1}});
-      m.faces.insert(m.faces.end(), {{b, b + 2, b + 1}, {b, b + 1, b + 3}, {b + 1, b + 2, b + 3}, {b + 2, b, b + 3}});
+      m.faces.insert(m.faces.end(),
+                     {{b, b + 2, b + 1}, {b, b + 1, b + 3}, {b + 1, b + 2, b + 3}, {b + 2, b, b + 3}});
     }
     return m;
   };
@@ -242,10 +247,13 @@ TEST_CASE("glTF hardening: inspecting many components solves once, not once per 
 TEST_CASE("glTF hardening: a joint scale of 0 and a singular inverse bind are named at import") {
   TempDir dir;
   json doc = tetra_doc(true);
-  doc["nodes"] = {{{"name", "hip"}, {"children", {1}}}, {{"name", "knee"}, {"translation", {0, 1, 0}}}, {{"mesh", 0}, {"skin", 0}}};
+  doc["nodes"] = {{{"name", "hip"}, {"children", {1}}},
+                  {{"name", "knee"}, {"translation", {0, 1, 0}}},
+                  {{"mesh", 0}, {"skin", 0}}};
   doc["skins"] = {{{"joints", {0, 1}}}};
   doc["scenes"] = {{{"nodes", {0, 2}}}};
-  REQUIRE(lrc::offline::import_mesh_file(write_gltf(dir, "ok.gltf", doc.dump())).rig.skeleton.joints.size() == 2);
+  REQUIRE(lrc::offline::import_mesh_file(write_gltf(dir, "ok.gltf", doc.dump())).rig.skeleton.joints.size() ==
+          2);
   for (const json& scale : {json{1, 0, 1}, json{1, 1, -2}, json{2e4, 1, 1}}) {
     doc["nodes"][1]["scale"] = scale;
     const std::string error = import_error_of(write_gltf(dir, "scale.gltf", doc.dump()));
@@ -263,7 +271,11 @@ TEST_CASE("glTF hardening: a joint scale of 0 and a singular inverse bind are na
   doc["accessors"].push_back({{"bufferView", 4}, {"componentType", 5126}, {"count", 2}, {"type", "MAT4"}});
   doc["skins"][0]["inverseBindMatrices"] = 4;
   const std::string error = import_error_of(write_gltf(dir, "ibm.gltf", doc.dump()));
-  CHECK_MESSAGE(contains(error, "skin 0 inverseBindMatrices: matrix 1 (joint 'knee', node 1) is singular, mirrored or beyond 1e7"), error);
+  CHECK_MESSAGE(
+      contains(
+          error,
+          "skin 0 inverseBindMatrices: matrix 1 (joint 'knee', node 1) is singular, mirrored or beyond 1e7"),
+      error);
   ibm[16 + 10] = -1;  // mirrored
   lrc::test::write_file(dir / "ibm.bin", std::string(reinterpret_cast<const char*>(ibm), sizeof ibm));
   CHECK(contains(import_error_of(dir / "ibm.gltf"), "matrix 1 (joint 'knee', node 1) is singular, mirrored"));

@@ -41,8 +41,10 @@ TEST_CASE("import: mesh format from the path's extension, case-insensitive") {
   CHECK(mesh_format_from_path("x.Ply") == MeshFormat::ply);
   CHECK(mesh_format_from_path("x.gltf") == MeshFormat::gltf);
   CHECK(mesh_format_from_path("dir.v2/x.glb") == MeshFormat::glb);
-  CHECK_THROWS_WITH_AS(mesh_format_from_path("x.stl"), doctest::Contains("unknown mesh format '.stl'"), lrc::offline::Error);
-  CHECK_THROWS_WITH_AS(mesh_format_from_path("dir.v2/mesh"), doctest::Contains("no file extension"), lrc::offline::Error);
+  CHECK_THROWS_WITH_AS(mesh_format_from_path("x.stl"), doctest::Contains("unknown mesh format '.stl'"),
+                       lrc::offline::Error);
+  CHECK_THROWS_WITH_AS(mesh_format_from_path("dir.v2/mesh"), doctest::Contains("no file extension"),
+                       lrc::offline::Error);
 }
 
 TEST_CASE("import: files are read whole; missing files and unknown formats are errors") {
@@ -80,7 +82,8 @@ TEST_CASE("import: write_obj_file refuses bad input and reports unwritable paths
   const std::vector<Eigen::Vector3d> positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   CHECK_THROWS_WITH_AS(lrc::offline::write_obj_file(dir.file("a.obj"), positions, {{0, 1, 3}}),
                        doctest::Contains("face 0 index 3 out of range"), lrc::offline::Error);
-  CHECK_THROWS_WITH_AS(lrc::offline::write_obj_file(dir.file("a.obj"), {{0, 0, 0}, {1, 0, std::nan("")}, {0, 1, 0}}, {{0, 1, 2}}),
+  CHECK_THROWS_WITH_AS(lrc::offline::write_obj_file(
+                           dir.file("a.obj"), {{0, 0, 0}, {1, 0, std::nan("")}, {0, 1, 0}}, {{0, 1, 2}}),
                        doctest::Contains("vertex 1 has a non-finite coordinate"), lrc::offline::Error);
   CHECK_THROWS_WITH_AS(lrc::offline::write_obj_file(dir.file("no/such/dir/a.obj"), positions, {{0, 1, 2}}),
                        doctest::Contains("cannot create temporary file"), lrc::offline::Error);

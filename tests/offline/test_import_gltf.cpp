@@ -68,8 +68,11 @@ class GltfBuilder {
   }
 
   int accessor(int view_index, int component_type, size_t count, const char* type, size_t byte_offset = 0) {
-    doc_["accessors"].push_back(
-        {{"bufferView", view_index}, {"componentType", component_type}, {"count", count}, {"type", type}, {"byteOffset", byte_offset}});
+    doc_["accessors"].push_back({{"bufferView", view_index},
+                                 {"componentType", component_type},
+                                 {"count", count},
+                                 {"type", type},
+                                 {"byteOffset", byte_offset}});
     return static_cast<int>(doc_["accessors"].size()) - 1;
   }
 
@@ -90,7 +93,8 @@ class GltfBuilder {
 
   std::string gltf() {
     json doc = doc_;
-    doc["buffers"] = json::array({{{"byteLength", bin_.size()}, {"uri", "data:application/octet-stream;base64," + base64(bin_)}}});
+    doc["buffers"] = json::array(
+        {{{"byteLength", bin_.size()}, {"uri", "data:application/octet-stream;base64," + base64(bin_)}}});
     return doc.dump();
   }
 
@@ -116,7 +120,10 @@ class GltfBuilder {
   }
 
  private:
-  json doc_ = {{"asset", {{"version", "2.0"}}}, {"bufferViews", json::array()}, {"accessors", json::array()}, {"meshes", json::array()}};
+  json doc_ = {{"asset", {{"version", "2.0"}}},
+               {"bufferViews", json::array()},
+               {"accessors", json::array()},
+               {"meshes", json::array()}};
   std::string bin_;
 };
 
@@ -185,7 +192,8 @@ TEST_CASE("glTF import: non-indexed tetrahedron (3 vertices per triangle) welds 
 
 TEST_CASE("glTF import: bitwise welding keeps 0.0 and -0.0 and nearly equal positions apart") {
   GltfBuilder builder;
-  const int positions = builder.positions({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-0.0f, 0, 0}, {1, 0, 0}, {0, std::nextafter(1.0f, 2.0f), 0}});
+  const int positions = builder.positions(
+      {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-0.0f, 0, 0}, {1, 0, 0}, {0, std::nextafter(1.0f, 2.0f), 0}});
   builder.mesh(json::array({{{"attributes", {{"POSITION", positions}}}}}));
   const auto imported = import_string(builder.glb(), MeshFormat::glb);
   CHECK(imported.render.render_to_vertex == std::vector<uint32_t>{0, 1, 2, 3, 1, 4});
@@ -211,7 +219,8 @@ TEST_CASE("glTF import: uint8 and uint32 indices, interleaved stride, strips and
   const std::string glb = b.glb();
 
   auto imported = import_string(glb, MeshFormat::glb);
-  CHECK(imported.render.faces == std::vector<Face>{{0, 1, 2}, {3, 4, 5}});  // no NORMAL: one render vertex per corner
+  CHECK(imported.render.faces ==
+        std::vector<Face>{{0, 1, 2}, {3, 4, 5}});  // no NORMAL: one render vertex per corner
   CHECK(imported.mesh.faces == std::vector<Face>{{0, 1, 2}, {0, 2, 3}});
   CHECK(imported.mesh.positions.size() == 4);
 
@@ -224,7 +233,8 @@ TEST_CASE("glTF import: uint8 and uint32 indices, interleaved stride, strips and
   CHECK(contains(imported.warnings[0], "1 point/line primitive(s) skipped"));
 
   options.gltf_mesh = 2;
-  CHECK(contains(import_error_with(glb, MeshFormat::glb, "s.glb", options), "s.glb: glTF mesh 2 does not exist (file has 2 meshes)"));
+  CHECK(contains(import_error_with(glb, MeshFormat::glb, "s.glb", options),
+                 "s.glb: glTF mesh 2 does not exist (file has 2 meshes)"));
 }
 
 TEST_CASE("glTF import: a .gltf file's external buffer is read beside it") {
@@ -261,7 +271,8 @@ TEST_CASE("glTF import errors name the primitive, the vertex or the index") {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     const int positions = b.positions({{0, 0, 0}, {1, nan, 0}, {0, 1, 0}});
     b.mesh(json::array({{{"attributes", {{"POSITION", positions}}}}}));
-    CHECK(contains(import_error(b.glb(), MeshFormat::glb, "e.glb"), "e.glb: mesh 0 primitive 0: vertex 1 has a non-finite coordinate"));
+    CHECK(contains(import_error(b.glb(), MeshFormat::glb, "e.glb"),
+                   "e.glb: mesh 0 primitive 0: vertex 1 has a non-finite coordinate"));
   }
   {
     GltfBuilder b;
@@ -290,14 +301,16 @@ TEST_CASE("glTF import errors name the primitive, the vertex or the index") {
   {
     GltfBuilder b = two_primitives();
     const std::string glb = b.glb();
-    CHECK(contains(import_error(glb.substr(0, glb.size() - 10), MeshFormat::glb, "e.glb"), "e.glb: cannot read glTF"));
+    CHECK(contains(import_error(glb.substr(0, glb.size() - 10), MeshFormat::glb, "e.glb"),
+                   "e.glb: cannot read glTF"));
     CHECK(contains(import_error("{ not json", MeshFormat::gltf, "e.gltf"), "e.gltf: cannot read glTF"));
   }
   {
     // tinygltf 2.7 throws std::out_of_range on a GLB buffer of byteLength 0 (spec:
     // at least 1) rather than reporting it; found by fuzz_import_gltf.
     GltfBuilder b = two_primitives();
-    CHECK(contains(import_error(b.glb(0), MeshFormat::glb, "e.glb"), "e.glb: cannot read glTF: malformed file"));
+    CHECK(contains(import_error(b.glb(0), MeshFormat::glb, "e.glb"),
+                   "e.glb: cannot read glTF: malformed file"));
   }
   {
     // tinygltf 2.7 forgets the BIN chunk's 8-byte header when it checks the chunk
@@ -312,12 +325,15 @@ TEST_CASE("glTF import errors name the primitive, the vertex or the index") {
     uint32_t json_length;
     std::memcpy(&json_length, &glb[12], 4);
     CHECK(import_error(glb, MeshFormat::glb, "e.glb") ==
-          "e.glb: cannot read glTF: the GLB binary chunk (" + std::to_string(b.bin().size()) + " bytes at byte " +
-              std::to_string(28 + json_length) + ") runs past the end of the file (" + std::to_string(total) + " bytes)");
+          "e.glb: cannot read glTF: the GLB binary chunk (" + std::to_string(b.bin().size()) +
+              " bytes at byte " + std::to_string(28 + json_length) + ") runs past the end of the file (" +
+              std::to_string(total) + " bytes)");
   }
 }
 
-TEST_CASE("glTF import: extreme bufferView and accessor offsets, counts and strides are errors, never reads out of bounds") {
+TEST_CASE(
+    "glTF import: extreme bufferView and accessor offsets, counts and strides are errors, never reads out of "
+    "bounds") {
   // issue 10 item 1: the bounds checks wrapped (offset + length, stride * (count - 1),
   // accessor offset + needed), so these read heap memory before or after the buffer.
   constexpr uint64_t max = std::numeric_limits<uint64_t>::max();
@@ -329,23 +345,41 @@ TEST_CASE("glTF import: extreme bufferView and accessor offsets, counts and stri
   const std::vector<Case> cases = {
       {"view byteOffset 2^64-4096, byteLength 4096+48: the sum wraps to 48",
        {{"/bufferViews/0/byteOffset", max - 4095}, {"/bufferViews/0/byteLength", 4096 + 48}},
-       "mesh 0 primitive 0 POSITION: buffer view 0 (byteOffset 18446744073709547520, byteLength 4144) runs past the end of buffer 0"},
-      {"view byteOffset 2^64-1, byteLength 1", {{"/bufferViews/0/byteOffset", max}, {"/bufferViews/0/byteLength", 1}},
+       "mesh 0 primitive 0 POSITION: buffer view 0 (byteOffset 18446744073709547520, byteLength 4144) runs "
+       "past the end of buffer 0"},
+      {"view byteOffset 2^64-1, byteLength 1",
+       {{"/bufferViews/0/byteOffset", max}, {"/bufferViews/0/byteLength", 1}},
        "buffer view 0 (byteOffset 18446744073709551615, byteLength 1) runs past the end of buffer 0"},
-      {"view byteLength 2^64-1", {{"/bufferViews/0/byteLength", max}}, "buffer view 0 (byteOffset 0, byteLength 18446744073709551615) runs past"},
+      {"view byteLength 2^64-1",
+       {{"/bufferViews/0/byteLength", max}},
+       "buffer view 0 (byteOffset 0, byteLength 18446744073709551615) runs past"},
       {"count 2^60+1 with byteStride 16: 16 * 2^60 wraps to 0",
        {{"/bufferViews/0/byteStride", 16}, {"/accessors/0/count", (uint64_t(1) << 60) + 1}},
-       "mesh 0 primitive 0 POSITION: accessor 0 (1152921504606846977 elements, byteOffset 0, stride 16) runs past the end of its buffer view 0 (byteLength 48"},
-      {"count 2^64-1", {{"/accessors/0/count", max}}, "accessor 0 (18446744073709551615 elements, byteOffset 0, stride 12) runs past"},
-      {"accessor byteOffset 2^64-48: offset + 48 wraps to 0", {{"/accessors/0/byteOffset", max - 47}},
-       "accessor 0 (4 elements, byteOffset 18446744073709551568, stride 12) runs past the end of its buffer view 0"},
-      {"accessor byteOffset 2^64-1", {{"/accessors/0/byteOffset", max}}, "accessor 0 (4 elements, byteOffset 18446744073709551615"},
-      {"accessor byteOffset 4: one float short", {{"/accessors/0/byteOffset", 4}}, "accessor 0 (4 elements, byteOffset 4, stride 12) runs past"},
-      {"index accessor count 2^63 + byteOffset", {{"/accessors/1/count", uint64_t(1) << 63}, {"/accessors/1/byteOffset", max - 1}},
-       "mesh 0 primitive 0 indices: accessor 1 (9223372036854775808 elements, byteOffset 18446744073709551614"},
-      {"index view byteOffset 2^64-8", {{"/bufferViews/1/byteOffset", max - 7}, {"/bufferViews/1/byteLength", 20}},
-       "mesh 0 primitive 0 indices: buffer view 1 (byteOffset 18446744073709551608, byteLength 20) runs past the end of buffer 0"},
-      {"byteStride 4, smaller than a VEC3 of FLOAT", {{"/bufferViews/0/byteStride", 4}},
+       "mesh 0 primitive 0 POSITION: accessor 0 (1152921504606846977 elements, byteOffset 0, stride 16) runs "
+       "past the end of its buffer view 0 (byteLength 48"},
+      {"count 2^64-1",
+       {{"/accessors/0/count", max}},
+       "accessor 0 (18446744073709551615 elements, byteOffset 0, stride 12) runs past"},
+      {"accessor byteOffset 2^64-48: offset + 48 wraps to 0",
+       {{"/accessors/0/byteOffset", max - 47}},
+       "accessor 0 (4 elements, byteOffset 18446744073709551568, stride 12) runs past the end of its buffer "
+       "view 0"},
+      {"accessor byteOffset 2^64-1",
+       {{"/accessors/0/byteOffset", max}},
+       "accessor 0 (4 elements, byteOffset 18446744073709551615"},
+      {"accessor byteOffset 4: one float short",
+       {{"/accessors/0/byteOffset", 4}},
+       "accessor 0 (4 elements, byteOffset 4, stride 12) runs past"},
+      {"index accessor count 2^63 + byteOffset",
+       {{"/accessors/1/count", uint64_t(1) << 63}, {"/accessors/1/byteOffset", max - 1}},
+       "mesh 0 primitive 0 indices: accessor 1 (9223372036854775808 elements, byteOffset "
+       "18446744073709551614"},
+      {"index view byteOffset 2^64-8",
+       {{"/bufferViews/1/byteOffset", max - 7}, {"/bufferViews/1/byteLength", 20}},
+       "mesh 0 primitive 0 indices: buffer view 1 (byteOffset 18446744073709551608, byteLength 20) runs past "
+       "the end of buffer 0"},
+      {"byteStride 4, smaller than a VEC3 of FLOAT",
+       {{"/bufferViews/0/byteStride", 4}},
        "buffer view 0 byteStride 4 is smaller than the 12-byte elements of accessor 0"},
   };
   for (const Case& c : cases) {
@@ -365,7 +399,8 @@ TEST_CASE("glTF import: extreme bufferView and accessor offsets, counts and stri
   GltfBuilder b;
   const std::string padded = std::string(4, '\0') + bytes_of(square);
   const int positions = b.accessor(b.view(padded), 5126, 4, "VEC3", 4);
-  b.mesh(json::array({{{"attributes", {{"POSITION", positions}}}, {"indices", b.indices(std::vector<uint16_t>{0, 1, 2})}}}));
+  b.mesh(json::array(
+      {{{"attributes", {{"POSITION", positions}}}, {"indices", b.indices(std::vector<uint16_t>{0, 1, 2})}}}));
   const auto imported = import_string(b.glb(), MeshFormat::glb);
   REQUIRE(imported.mesh.positions.size() == 4);
   CHECK(imported.mesh.positions[2] == Eigen::Vector3d(1, 1, 0));
@@ -456,15 +491,16 @@ std::string refused(const UriTree& tree, const std::string& uri, const std::stri
 
 }  // namespace
 
-TEST_CASE("glTF URIs: buffers resolve only inside the glTF's folder; the message names the URI, never a size") {
+TEST_CASE(
+    "glTF URIs: buffers resolve only inside the glTF's folder; the message names the URI, never a size") {
   UriTree tree;
   const std::string outside = "leads outside the resource root '" + tree.models.string() + "'";
   const std::string link = "is a symbolic link that does not lead to a file inside the resource root";
   const std::string not_regular = "is not a regular file (a folder, FIFO, socket or device is never read)";
-  fs::create_symlink(tree.root / "secret.bin", tree.models / "link.bin");        // to an existing file outside
-  fs::create_symlink("../missing.bin", tree.models / "dangling.bin");            // to nothing, outside
-  fs::create_symlink(tree.root, tree.models / "up");                             // a folder link leading out
-  fs::create_symlink("square.bin", tree.models / "alias.bin");                   // inside: followed
+  fs::create_symlink(tree.root / "secret.bin", tree.models / "link.bin");  // to an existing file outside
+  fs::create_symlink("../missing.bin", tree.models / "dangling.bin");      // to nothing, outside
+  fs::create_symlink(tree.root, tree.models / "up");                       // a folder link leading out
+  fs::create_symlink("square.bin", tree.models / "alias.bin");             // inside: followed
   fs::create_directories(tree.models / "sub");
   fs::create_directories(tree.models / "folder.bin");
   REQUIRE(::mkfifo((tree.models / "fifo.bin").c_str(), 0600) == 0);
@@ -484,7 +520,8 @@ TEST_CASE("glTF URIs: buffers resolve only inside the glTF's folder; the message
       {"../../../../../../../../etc/passwd", outside},
       {"%2e%2e/secret.bin", outside},
       {"sub/../../secret.bin", outside},
-      {(tree.root / "secret.bin").string(), "absolute paths are refused (name the file relative to the glTF file)"},
+      {(tree.root / "secret.bin").string(),
+       "absolute paths are refused (name the file relative to the glTF file)"},
       {"/etc/passwd", "absolute paths are refused (name the file relative to the glTF file)"},
       {"file:///etc/passwd", "is not a relative file path (only files inside the resource root are read)"},
       {"link.bin", link},
@@ -519,8 +556,11 @@ TEST_CASE("glTF URIs: image URIs are never read (a FIFO, a folder, a missing fil
   UriTree tree;
   REQUIRE(::mkfifo((tree.models / "fifo.png").c_str(), 0600) == 0);
   fs::create_directories(tree.models / "folder.png");
-  const json images = json::array({{{"uri", "fifo.png"}}, {{"uri", "folder.png"}}, {{"uri", "missing.png"}},
-                                   {{"uri", "../../../../etc/passwd"}}, {{"uri", "/dev/zero"}}});
+  const json images = json::array({{{"uri", "fifo.png"}},
+                                   {{"uri", "folder.png"}},
+                                   {{"uri", "missing.png"}},
+                                   {{"uri", "../../../../etc/passwd"}},
+                                   {{"uri", "/dev/zero"}}});
   const Outcome out = import_guarded(tree.write("square.bin", images), {}, {tree.models / "fifo.png"});
   CHECK(out.error == "<no error>");
   CHECK(out.faces == 3);
@@ -538,23 +578,28 @@ TEST_CASE("glTF URIs: ImportOptions::resource_root widens the folder; from memor
   UriTree tree;
   const std::string path = tree.write("../buffers/square.bin");
   CHECK(import_guarded(path).error ==
-        refused(tree, "../buffers/square.bin", "leads outside the resource root '" + tree.models.string() + "'"));
+        refused(tree, "../buffers/square.bin",
+                "leads outside the resource root '" + tree.models.string() + "'"));
   lrc::offline::ImportOptions options;
   options.resource_root = tree.root.string();
   CHECK(import_guarded(path, options).error == "<no error>");
   CHECK(import_guarded(path, options).faces == 3);
   // Still no way out of the wider root.
-  CHECK(contains(import_guarded(tree.write("../../etc/passwd"), options).error,
-                 "buffer 0 URI '../../etc/passwd': leads outside the resource root '" + tree.root.string() + "'"));
+  CHECK(contains(
+      import_guarded(tree.write("../../etc/passwd"), options).error,
+      "buffer 0 URI '../../etc/passwd': leads outside the resource root '" + tree.root.string() + "'"));
   options.resource_root = (tree.root / "nothere").string();
-  CHECK(contains(import_guarded(path, options).error, "resource root '" + options.resource_root + "' is not an existing folder"));
+  CHECK(contains(import_guarded(path, options).error,
+                 "resource root '" + options.resource_root + "' is not an existing folder"));
 
   // From memory, with a resource root: URIs resolve inside it, and stay inside it.
   options.resource_root = tree.models.string();
   const std::string doc = tree.document("square.bin");
-  CHECK(lrc::offline::import_mesh_memory(doc.data(), doc.size(), MeshFormat::gltf, "mem.gltf", options).mesh.faces.size() == 3);
-  CHECK(contains(import_error_with(tree.document("../secret.bin"), MeshFormat::gltf, "mem.gltf", options),
-                 "mem.gltf: cannot read glTF: buffer 0 URI '../secret.bin': leads outside the resource root"));
+  CHECK(lrc::offline::import_mesh_memory(doc.data(), doc.size(), MeshFormat::gltf, "mem.gltf", options)
+            .mesh.faces.size() == 3);
+  CHECK(
+      contains(import_error_with(tree.document("../secret.bin"), MeshFormat::gltf, "mem.gltf", options),
+               "mem.gltf: cannot read glTF: buffer 0 URI '../secret.bin': leads outside the resource root"));
 }
 
 TEST_CASE("glTF URIs: lrc-bake --resource-root") {
@@ -566,28 +611,39 @@ TEST_CASE("glTF URIs: lrc-bake --resource-root") {
   auto run = lrc::test::run_tool(bake, scratch, "--inspect " + lrc::test::quote(path));
   CHECK(run.code == 1);
   CHECK(contains(run.err, "buffer 0 URI '../buffers/square.bin': leads outside the resource root"));
-  run = lrc::test::run_tool(bake, scratch, "--inspect " + lrc::test::quote(path) + " --resource-root " + lrc::test::quote(tree.root.string()));
+  run = lrc::test::run_tool(
+      bake, scratch,
+      "--inspect " + lrc::test::quote(path) + " --resource-root " + lrc::test::quote(tree.root.string()));
   CHECK_MESSAGE(contains(run.out, ": 5 vertices (5 used), 3 faces"), run.out << run.err);
   run = lrc::test::run_tool(bake, scratch, "--help");
   CHECK(contains(run.out, "--resource-root DIR"));
 }
 
-TEST_CASE("glTF import: NORMAL, TEXCOORD_0/1 and TANGENT per render vertex; a split normal is its own group") {
+TEST_CASE(
+    "glTF import: NORMAL, TEXCOORD_0/1 and TANGENT per render vertex; a split normal is its own group") {
   GltfBuilder b;
   // A square as two triangles; vertices 2 and 4 share a position but not a normal (a hard edge).
   const int positions = b.positions({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {1, 1, 0}});
   const int normals = b.positions({{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 1, 0}});
   const std::vector<float> uv0 = {0, 0, 1, 0, 1, 1, 0, 1, 0.5f, 0.5f}, uv1 = {0, 0, 2, 0, 2, 2, 0, 2, 1, 1};
   const std::vector<float> tangents = {1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, -1, 1, 0, 0, 1, 1, 0, 0, 1};
-  const auto bytes = [](const std::vector<float>& v) { return std::string(reinterpret_cast<const char*>(v.data()), v.size() * 4); };
+  const auto bytes = [](const std::vector<float>& v) {
+    return std::string(reinterpret_cast<const char*>(v.data()), v.size() * 4);
+  };
   const int t0 = b.accessor(b.view(bytes(uv0)), 5126, 5, "VEC2");
   const int t1 = b.accessor(b.view(bytes(uv1)), 5126, 5, "VEC2");
   const int tan = b.accessor(b.view(bytes(tangents)), 5126, 5, "VEC4");
   const int indices = b.indices(std::vector<uint16_t>{0, 1, 2, 0, 4, 3});
-  b.mesh(json::array({{{"attributes", {{"POSITION", positions}, {"NORMAL", normals}, {"TEXCOORD_0", t0}, {"TEXCOORD_1", t1}, {"TANGENT", tan}}},
+  b.mesh(json::array({{{"attributes",
+                        {{"POSITION", positions},
+                         {"NORMAL", normals},
+                         {"TEXCOORD_0", t0},
+                         {"TEXCOORD_1", t1},
+                         {"TANGENT", tan}}},
                        {"indices", indices}}}));
   const auto imported = import_string(b.gltf(), MeshFormat::gltf, "t.gltf");
-  CHECK(imported.render.render_to_vertex == std::vector<uint32_t>{0, 1, 2, 3, 2});  // indexed as stored: NORMAL present
+  CHECK(imported.render.render_to_vertex ==
+        std::vector<uint32_t>{0, 1, 2, 3, 2});  // indexed as stored: NORMAL present
   REQUIRE(imported.attributes.uv_sets.size() == 2);
   CHECK(imported.attributes.uv_sets[0][4] == Eigen::Vector2f(0.5f, 0.5f));
   CHECK(imported.attributes.uv_sets[1][2] == Eigen::Vector2f(2, 2));

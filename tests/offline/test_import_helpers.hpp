@@ -13,7 +13,8 @@ inline offline::ImportedMesh import_string(const std::string& bytes, offline::Me
 }
 
 // The Error's message, or "<no error>" when the import succeeds.
-inline std::string import_error(const std::string& bytes, offline::MeshFormat format, const std::string& name = "test") {
+inline std::string import_error(const std::string& bytes, offline::MeshFormat format,
+                                const std::string& name = "test") {
   try {
     import_string(bytes, format, name);
   } catch (const offline::Error& e) {
@@ -22,6 +23,8 @@ inline std::string import_error(const std::string& bytes, offline::MeshFormat fo
   return "<no error>";
 }
 
-inline bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+inline bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 }  // namespace lrc::test

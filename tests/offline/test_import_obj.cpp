@@ -52,7 +52,8 @@ TEST_CASE("OBJ import: v/vt, v//vn and v/vt/vn corners, CRLF, groups and materia
 }
 
 TEST_CASE("OBJ import: negative indices are relative to the vertices defined so far") {
-  const auto imported = import_string(std::string(square_vertices) + "f -4 -3 -2\nv 5 5 5\nf -5 -3 -1\n", MeshFormat::obj);
+  const auto imported =
+      import_string(std::string(square_vertices) + "f -4 -3 -2\nv 5 5 5\nf -5 -3 -1\n", MeshFormat::obj);
   REQUIRE(imported.mesh.faces.size() == 2);
   CHECK(imported.mesh.faces[0] == Face{0, 1, 2});
   CHECK(imported.mesh.faces[1] == Face{0, 2, 4});
@@ -77,8 +78,9 @@ TEST_CASE("OBJ import: seams give render vertices per distinct (v, vt, vn) in fi
 }
 
 TEST_CASE("OBJ import: quads and pentagons are fan-triangulated with one warning, in file order") {
-  const auto imported = import_string(std::string(square_vertices) + "v 0.5 2 0\nf 1 2 3 4\nf 4 3 5\nf 1 2 3 5 4\n",
-                                      MeshFormat::obj, "poly.obj");
+  const auto imported =
+      import_string(std::string(square_vertices) + "v 0.5 2 0\nf 1 2 3 4\nf 4 3 5\nf 1 2 3 5 4\n",
+                    MeshFormat::obj, "poly.obj");
   REQUIRE(imported.mesh.faces.size() == 2 + 1 + 3);
   CHECK(imported.mesh.faces[0] == Face{0, 1, 2});
   CHECK(imported.mesh.faces[1] == Face{0, 2, 3});
@@ -91,7 +93,8 @@ TEST_CASE("OBJ import: quads and pentagons are fan-triangulated with one warning
 }
 
 TEST_CASE("OBJ import: line statements, backslash continuation and unknown keywords") {
-  const auto imported = import_string(std::string(square_vertices) + "l 1 2\nf 1 2 \\\n 3\ncstype bezier\n", MeshFormat::obj);
+  const auto imported =
+      import_string(std::string(square_vertices) + "l 1 2\nf 1 2 \\\n 3\ncstype bezier\n", MeshFormat::obj);
   REQUIRE(imported.mesh.faces.size() == 1);
   CHECK(imported.mesh.faces[0] == Face{0, 1, 2});
   CHECK(imported.warnings.size() == 2);
@@ -110,8 +113,10 @@ TEST_CASE("OBJ import errors name the line and the problem") {
   CHECK(contains(msg, "-5 out of range"));
 
   // The most negative int64: the range check must not negate it (undefined; UBSan in CI).
-  msg = import_error(std::string(square_vertices) + "f -9223372036854775808 1 2\n", MeshFormat::obj, "file.obj");
-  CHECK(contains(msg, "file.obj:5: face index -9223372036854775808 out of range (only 4 defined before this line)"));
+  msg = import_error(std::string(square_vertices) + "f -9223372036854775808 1 2\n", MeshFormat::obj,
+                     "file.obj");
+  CHECK(contains(
+      msg, "file.obj:5: face index -9223372036854775808 out of range (only 4 defined before this line)"));
 
   msg = import_error("v 0 0 0\nv 1 0 0\nv 1 nan 0\nf 1 2 3\n", MeshFormat::obj, "file.obj");
   CHECK(contains(msg, "file.obj:3: vertex 2 has a non-finite coordinate"));
@@ -138,7 +143,8 @@ TEST_CASE("OBJ import errors name the line and the problem") {
   CHECK(contains(msg, "file.obj:5: malformed face index 'a'"));
 
   msg = import_error(std::string(square_vertices) + "vt 0 0\nf 1/1 2/2 3/1\n", MeshFormat::obj, "file.obj");
-  CHECK(contains(msg, "file.obj:6: texture coordinate index 2 out of range (file has 1 texture coordinates)"));
+  CHECK(
+      contains(msg, "file.obj:6: texture coordinate index 2 out of range (file has 1 texture coordinates)"));
 
   msg = import_error(std::string(square_vertices) + "f 1//1 2//1 3//1\n", MeshFormat::obj, "file.obj");
   CHECK(contains(msg, "file.obj:5: normal index 1 out of range (file has 0 normals)"));

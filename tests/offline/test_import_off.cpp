@@ -11,7 +11,8 @@ using lrc::test::import_string;
 
 TEST_CASE("OFF import: tetrahedron with comments, exact values, identity render map") {
   const auto imported = import_string(
-      "OFF\n# a comment\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 0.125\n\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n", MeshFormat::off);
+      "OFF\n# a comment\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 0.125\n\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n",
+      MeshFormat::off);
   REQUIRE(imported.mesh.positions.size() == 4);
   CHECK(imported.mesh.positions[3] == Eigen::Vector3d(0, 0, 0.125));
   REQUIRE(imported.mesh.faces.size() == 4);
@@ -23,14 +24,16 @@ TEST_CASE("OFF import: tetrahedron with comments, exact values, identity render 
 }
 
 TEST_CASE("OFF import: counts on the OFF line, COFF colours, quads, no header keyword") {
-  auto imported = import_string("OFF 4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3 255 0 0\n", MeshFormat::off);
+  auto imported =
+      import_string("OFF 4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3 255 0 0\n", MeshFormat::off);
   REQUIRE(imported.mesh.faces.size() == 2);
   CHECK(imported.mesh.faces[0] == Face{0, 1, 2});
   CHECK(imported.mesh.faces[1] == Face{0, 2, 3});
   REQUIRE(imported.warnings.size() == 1);
   CHECK(contains(imported.warnings[0], "1 polygon with more than 3 corners"));
 
-  imported = import_string("COFF\n3 1 0\n0 0 0 1 1 1 1\n1 0 0 1 1 1 1\n0 1 0 1 1 1 1\n3 0 1 2\n", MeshFormat::off);
+  imported =
+      import_string("COFF\n3 1 0\n0 0 0 1 1 1 1\n1 0 0 1 1 1 1\n0 1 0 1 1 1 1\n3 0 1 2\n", MeshFormat::off);
   CHECK(imported.mesh.positions[1] == Eigen::Vector3d(1, 0, 0));
 
   imported = import_string("3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", MeshFormat::off);
@@ -40,9 +43,11 @@ TEST_CASE("OFF import: counts on the OFF line, COFF colours, quads, no header ke
 TEST_CASE("OFF import errors: counts that lie, bad indices, bad numbers, empty meshes") {
   const std::string header = "OFF\n3 1 0\n";
   std::string msg = import_error("OFF\n100 1 0\n0 0 0\n1 0 0\n", MeshFormat::off, "m.off");
-  CHECK(contains(msg, "m.off: unexpected end of file: the header (line 2) says 100 vertices, the file has 2"));
+  CHECK(
+      contains(msg, "m.off: unexpected end of file: the header (line 2) says 100 vertices, the file has 2"));
 
-  msg = import_error("OFF\n4000000000 1 0\n0 0 0\n", MeshFormat::off, "m.off");  // must not try to allocate it
+  msg =
+      import_error("OFF\n4000000000 1 0\n0 0 0\n", MeshFormat::off, "m.off");  // must not try to allocate it
   CHECK(contains(msg, "says 4000000000 vertices, the file has 1"));
 
   msg = import_error("OFF\n3 5 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", MeshFormat::off, "m.off");

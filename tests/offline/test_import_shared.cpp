@@ -57,10 +57,11 @@ TEST_CASE("shared meshes import and validate with the README's counts") {
     const lrc::offline::ImportedMesh imported = lrc::offline::import_mesh_file(path);
     const lrc::offline::MeshReport report = lrc::offline::validate_mesh(imported.mesh);
     MESSAGE(name << ": V " << report.vertices << " (" << report.referenced_vertices << " used), render V "
-                          << imported.render.render_to_vertex.size() << ", F " << report.faces << ", E " << report.edges
-                          << ", boundary " << report.boundary_edges << " edges / " << report.boundary_loops
-                          << " loops, components " << report.components << ", manifold " << report.manifold << ", "
-                          << report.problems.size() << " problem lines, " << report.warnings.size() << " warnings");
+                 << imported.render.render_to_vertex.size() << ", F " << report.faces << ", E "
+                 << report.edges << ", boundary " << report.boundary_edges << " edges / "
+                 << report.boundary_loops << " loops, components " << report.components << ", manifold "
+                 << report.manifold << ", " << report.problems.size() << " problem lines, "
+                 << report.warnings.size() << " warnings");
     CHECK(report.vertices == expected.vertices);
     CHECK(report.faces == expected.faces);
     CHECK(report.boundary_loops == expected.boundary_loops);
@@ -92,8 +93,8 @@ TEST_CASE("shared meshes import: spot.obj (f v/vt) has seams, so render vertices
   const std::string path = lrc::test::shared_mesh("spot.obj");
   if (path.empty()) return;
   const auto imported = lrc::offline::import_mesh_file(path);
-  MESSAGE("spot.obj: " << imported.mesh.positions.size() << " vertices, " << imported.render.render_to_vertex.size()
-                       << " render vertices");
+  MESSAGE("spot.obj: " << imported.mesh.positions.size() << " vertices, "
+                       << imported.render.render_to_vertex.size() << " render vertices");
   CHECK(imported.render.render_to_vertex.size() > imported.mesh.positions.size());
   for (size_t f = 0; f < imported.mesh.faces.size(); ++f)
     for (int k = 0; k < 3; ++k)
@@ -110,15 +111,17 @@ TEST_CASE("shared meshes import: camel-reference.obj is reported non-manifold, e
   CHECK(report.boundary_edges == 5);
   CHECK(report.boundary_loops == 2);
   CHECK(count_starting(report.problems, "edge ") == 20);  // 26 listed as 20 + "... and 6 more"
-  CHECK(std::find(report.problems.begin(), report.problems.end(), "... and 6 more non-manifold edges") != report.problems.end());
+  CHECK(std::find(report.problems.begin(), report.problems.end(), "... and 6 more non-manifold edges") !=
+        report.problems.end());
   CHECK(count_starting(report.problems, "vertex ") == 3);
   // README: 51 edges with inconsistent orientation, counted per direction (25 of
   // the 4-face edges are used twice in each direction, one edge twice in one).
   CHECK(count_starting(report.problems, "faces ") == 20);
-  CHECK(std::find(report.problems.begin(), report.problems.end(), "... and 31 more inconsistently oriented edges") !=
-        report.problems.end());
   CHECK(std::find(report.problems.begin(), report.problems.end(),
-                  "edge 6393-6416 is shared by 4 faces: 12579, 12580, 12584, 12585") != report.problems.end());
+                  "... and 31 more inconsistently oriented edges") != report.problems.end());
+  CHECK(std::find(report.problems.begin(), report.problems.end(),
+                  "edge 6393-6416 is shared by 4 faces: 12579, 12580, 12584, 12585") !=
+        report.problems.end());
 }
 
 TEST_CASE("shared meshes import: bunny-scan-35k.ply warns about its 1,113 unreferenced vertices") {

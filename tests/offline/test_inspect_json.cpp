@@ -20,8 +20,12 @@ const std::string kReplacement = "\xEF\xBF\xBD";  // U+FFFD in UTF-8
 TEST_CASE("inspect: inspection_json replaces invalid UTF-8 in the file name and the messages") {
   lrc::offline::Inspection in = lrc::offline::inspect_mesh(lrc::offline::make_bar(4, 6, 0.1, 1.0));
   REQUIRE(in.bakeable());
-  in.report.warnings.push_back("bad\xFF" "name.obj: a warning quoting the name");
-  const std::string name = "bad\xFF\xFE" "name.obj";
+  in.report.warnings.push_back(
+      "bad\xFF"
+      "name.obj: a warning quoting the name");
+  const std::string name =
+      "bad\xFF\xFE"
+      "name.obj";
   std::string text;
   REQUIRE_NOTHROW(text = lrc::offline::inspection_json(in, name));
   const nlohmann::json j = nlohmann::json::parse(text);
@@ -29,7 +33,8 @@ TEST_CASE("inspect: inspection_json replaces invalid UTF-8 in the file name and 
   CHECK(j["warnings"].back() == "bad" + kReplacement + "name.obj: a warning quoting the name");
   CHECK(j["bakeable"] == true);
   // Valid UTF-8 is kept as it is.
-  CHECK(nlohmann::json::parse(lrc::offline::inspection_json(in, "caf\xC3\xA9.obj"))["file"] == "caf\xC3\xA9.obj");
+  CHECK(nlohmann::json::parse(lrc::offline::inspection_json(in, "caf\xC3\xA9.obj"))["file"] ==
+        "caf\xC3\xA9.obj");
 }
 
 TEST_CASE("inspect: lrc-bake --inspect --json on a file whose name is not UTF-8") {
@@ -39,7 +44,8 @@ TEST_CASE("inspect: lrc-bake --inspect --json on a file whose name is not UTF-8"
   const lrc::offline::Mesh bar = lrc::offline::make_bar(4, 6, 0.1, 1.0);
   const std::string path = dir / "m\xFF.obj";
   lrc::offline::write_obj_file(path, bar.positions, bar.faces);
-  const lrc::test::ToolRun run = lrc::test::run_tool(bake, dir, "--inspect " + lrc::test::quote(path) + " --json");
+  const lrc::test::ToolRun run =
+      lrc::test::run_tool(bake, dir, "--inspect " + lrc::test::quote(path) + " --json");
   CHECK_MESSAGE(run.code == 0, run.err);
   nlohmann::json j;
   REQUIRE_NOTHROW(j = nlohmann::json::parse(run.out));

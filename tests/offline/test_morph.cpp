@@ -25,7 +25,8 @@ constexpr double kPi = 3.14159265358979323846;
 // The bar twisted about its axis (z) by an angle growing linearly with z.
 Mesh twisted(const Mesh& bar, double total_angle, double length) {
   Mesh out = bar;
-  for (auto& p : out.positions) p = Eigen::AngleAxisd(total_angle * p.z() / length, Eigen::Vector3d::UnitZ()) * p;
+  for (auto& p : out.positions)
+    p = Eigen::AngleAxisd(total_angle * p.z() / length, Eigen::Vector3d::UnitZ()) * p;
   return out;
 }
 
@@ -53,7 +54,8 @@ std::vector<double> edge_lengths(const Topology& topo, const std::vector<Eigen::
 struct Deviation {
   double mean = 0, max = 0;
 };
-Deviation length_deviation(const std::vector<double>& l, const std::vector<double>& la, const std::vector<double>& lb) {
+Deviation length_deviation(const std::vector<double>& l, const std::vector<double>& la,
+                           const std::vector<double>& lb) {
   Deviation d;
   for (size_t e = 0; e < l.size(); ++e) {
     const double ref = 0.5 * (la[e] + lb[e]);
@@ -100,7 +102,8 @@ Mesh load(const std::string& path) {
 }  // namespace
 
 TEST_CASE("morph: t = 0 and t = 1 reproduce the inputs up to a rigid motion (procedural pairs)") {
-  const Eigen::Matrix3d rot = Eigen::AngleAxisd(2.1, Eigen::Vector3d(0.2, 1, -0.4).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d rot =
+      Eigen::AngleAxisd(2.1, Eigen::Vector3d(0.2, 1, -0.4).normalized()).toRotationMatrix();
   const Eigen::Vector3d shift(1.5, -3, 0.25);
   struct Pair {
     std::string name;
@@ -170,7 +173,8 @@ TEST_CASE("morph: interpolated forms keep each interior fan's angles summing to 
       double sum = 0;
       for (uint32_t e = topo.ring_begin[i]; e < topo.ring_begin[i + 1]; ++e) {
         const uint32_t next = e + 1 < topo.ring_begin[i + 1] ? e + 1 : topo.ring_begin[i];
-        sum += std::atan2(c[e].x() * c[next].y() - c[e].y() * c[next].x(), c[e].x() * c[next].x() + c[e].y() * c[next].y());
+        sum += std::atan2(c[e].x() * c[next].y() - c[e].y() * c[next].x(),
+                          c[e].x() * c[next].x() + c[e].y() * c[next].y());
       }
       worst = std::max(worst, std::abs(sum - 2 * kPi));
     }
@@ -178,7 +182,8 @@ TEST_CASE("morph: interpolated forms keep each interior fan's angles summing to 
   }
 }
 
-TEST_CASE("morph: a bar twisted 0 and 180 degrees is twisted 90 at t = 0.5, without shrinking (paper Fig. 11)") {
+TEST_CASE(
+    "morph: a bar twisted 0 and 180 degrees is twisted 90 at t = 0.5, without shrinking (paper Fig. 11)") {
   const int segments = 16, rings = 41;
   const double radius = 0.1, length = 2.0;
   const Mesh a = make_bar(segments, rings, radius, length);
@@ -191,13 +196,15 @@ TEST_CASE("morph: a bar twisted 0 and 180 degrees is twisted 90 at t = 0.5, with
   const Deviation lrc = length_deviation(edge_lengths(topo, x), la, lb);
   const Deviation linear = length_deviation(edge_lengths(topo, lin), la, lb);
   const double twist = end_twist_degrees(x, segments, rings);
-  const double end_radius = ring_radius(x, segments, rings - 1), linear_end_radius = ring_radius(lin, segments, rings - 1);
-  const double mid_radius = ring_radius(x, segments, rings / 2), linear_mid_radius = ring_radius(lin, segments, rings / 2);
+  const double end_radius = ring_radius(x, segments, rings - 1),
+               linear_end_radius = ring_radius(lin, segments, rings - 1);
+  const double mid_radius = ring_radius(x, segments, rings / 2),
+               linear_mid_radius = ring_radius(lin, segments, rings / 2);
   MESSAGE("LRC: end twist " << twist << " deg, edge length deviation mean " << lrc.mean << " max " << lrc.max
                             << ", end ring radius " << end_radius << ", middle ring radius " << mid_radius);
-  MESSAGE("linear: edge length deviation mean " << linear.mean << " max " << linear.max << ", end ring radius "
-                                                << linear_end_radius << ", middle ring radius " << linear_mid_radius
-                                                << " (inputs: " << radius << ")");
+  MESSAGE("linear: edge length deviation mean "
+          << linear.mean << " max " << linear.max << ", end ring radius " << linear_end_radius
+          << ", middle ring radius " << linear_mid_radius << " (inputs: " << radius << ")");
   CHECK(std::abs(twist - 90) <= 2);
   CHECK(lrc.max <= 0.02);
   CHECK(std::abs(end_radius - radius) <= 0.02 * radius);
@@ -210,8 +217,8 @@ TEST_CASE("morph: a bar twisted 0 and 180 degrees is twisted 90 at t = 0.5, with
   std::vector<Eigen::Vector3d> unaligned(a.positions.size());
   for (size_t i = 0; i < unaligned.size(); ++i) unaligned[i] = 0.5 * (a.positions[i] + b.positions[i]);
   const double unaligned_end_radius = ring_radius(unaligned, segments, rings - 1);
-  MESSAGE("linear: first ring radius " << first_radius << "; without the rigid alignment the end ring radius is "
-                                       << unaligned_end_radius);
+  MESSAGE("linear: first ring radius "
+          << first_radius << "; without the rigid alignment the end ring radius is " << unaligned_end_radius);
   CHECK(linear_end_radius <= 0.75 * radius);
   CHECK(first_radius <= 0.75 * radius);
   CHECK(unaligned_end_radius <= 1e-9);
@@ -222,8 +229,8 @@ TEST_CASE("morph: real pose pairs keep edge lengths and volume better than linea
   struct Pair {
     std::string a, b;
   };
-  for (const Pair& pair : {Pair{"cat-reference.obj", "cat-pose-01.obj"}, Pair{"cactus.off", "cactus-pose-16.ply"},
-                           Pair{"finger-0.ply", "finger-1.ply"}}) {
+  for (const Pair& pair : {Pair{"cat-reference.obj", "cat-pose-01.obj"},
+                           Pair{"cactus.off", "cactus-pose-16.ply"}, Pair{"finger-0.ply", "finger-1.ply"}}) {
     const std::string path_a = lrc::test::shared_mesh(pair.a), path_b = lrc::test::shared_mesh(pair.b);
     if (path_a.empty() || path_b.empty()) continue;
     const Mesh a = load(path_a), b = load(path_b);
@@ -242,10 +249,11 @@ TEST_CASE("morph: real pose pairs keep edge lengths and volume better than linea
     const double va = volume(a.positions, a.faces), vb = volume(b.positions, b.faces);
     const double v_ref = 0.5 * (va + vb);
     const double v_lrc = volume(x, a.faces) / v_ref - 1, v_linear = volume(lin, a.faces) / v_ref - 1;
-    MESSAGE(pair.a << " -> " << pair.b << " (" << a.positions.size() << " vertices): t=0/1 error " << e0 << " / " << e1
-                   << "; at t = 0.5 edge length deviation mean LRC " << lrc.mean << " vs linear " << linear.mean
-                   << " (max " << lrc.max << " vs " << linear.max << "); volume vs inputs' average LRC " << v_lrc * 100
-                   << "% vs linear " << v_linear * 100 << "%");
+    MESSAGE(pair.a << " -> " << pair.b << " (" << a.positions.size() << " vertices): t=0/1 error " << e0
+                   << " / " << e1 << "; at t = 0.5 edge length deviation mean LRC " << lrc.mean
+                   << " vs linear " << linear.mean << " (max " << lrc.max << " vs " << linear.max
+                   << "); volume vs inputs' average LRC " << v_lrc * 100 << "% vs linear " << v_linear * 100
+                   << "%");
     CHECK(lrc.mean <= 0.5 * linear.mean);
     CHECK(std::abs(v_lrc) <= 0.03);
   }
@@ -256,7 +264,8 @@ TEST_CASE("morph: coherence weights keep a crumpled pose from inflating the in-b
   // body. With the paper's uniform least squares the disagreeing transitions there
   // bend the smooth parts and the in-between grows by about 8% in volume; with the
   // coherence weights (the default) the volume stays near the inputs' at every t.
-  const std::string path_a = lrc::test::shared_mesh("cat-reference.obj"), path_b = lrc::test::shared_mesh("cat-pose-01.obj");
+  const std::string path_a = lrc::test::shared_mesh("cat-reference.obj"),
+                    path_b = lrc::test::shared_mesh("cat-pose-01.obj");
   if (path_a.empty() || path_b.empty()) return;
   const Mesh a = load(path_a), b = load(path_b);
   const double va = volume(a.positions, a.faces), vb = volume(b.positions, b.faces);
@@ -269,8 +278,8 @@ TEST_CASE("morph: coherence weights keep a crumpled pose from inflating the in-b
     worst_weighted = std::max(worst_weighted, std::abs(volume(weighted_morph.at(t), a.faces) / v_ref - 1));
     worst_uniform = std::max(worst_uniform, std::abs(volume(uniform_morph.at(t), a.faces) / v_ref - 1));
   }
-  MESSAGE("cat: worst volume change over t = 0.25, 0.5, 0.75: weighted " << worst_weighted * 100 << "%, uniform "
-                                                                         << worst_uniform * 100 << "%");
+  MESSAGE("cat: worst volume change over t = 0.25, 0.5, 0.75: weighted "
+          << worst_weighted * 100 << "%, uniform " << worst_uniform * 100 << "%");
   CHECK(worst_weighted <= 0.03);
   CHECK(worst_uniform > 0.05);  // the weights are what fixes it
   CHECK(rigid_error(uniform_morph.at(1), b.positions) <= 1e-8);
@@ -304,7 +313,9 @@ TEST_CASE("morph: multiple components each get an anchor and follow the linear b
   for (const auto& p : second.positions) a.positions.push_back(p + Eigen::Vector3d(2, 0, 0));
   for (const Face& f : second.faces) a.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
   Mesh b = a;
-  for (size_t i = 0; i < offset; ++i) b.positions[i] = Eigen::AngleAxisd(kPi / 2 * b.positions[i].z(), Eigen::Vector3d::UnitZ()) * b.positions[i];
+  for (size_t i = 0; i < offset; ++i)
+    b.positions[i] =
+        Eigen::AngleAxisd(kPi / 2 * b.positions[i].z(), Eigen::Vector3d::UnitZ()) * b.positions[i];
   Morph morph(a, b);
   CHECK(morph.anchors().size() == 2);
   CHECK(rigid_error(morph.at(0), a.positions) <= 1e-8);
@@ -313,7 +324,8 @@ TEST_CASE("morph: multiple components each get an anchor and follow the linear b
   const auto lin = morph.linear(0.5);
   // The sphere does not change shape (the global alignment only moves it rigidly),
   // so its in-between is the sphere itself up to a rigid motion.
-  std::vector<Eigen::Vector3d> sphere_x(x.begin() + offset, x.end()), sphere_a(a.positions.begin() + offset, a.positions.end());
+  std::vector<Eigen::Vector3d> sphere_x(x.begin() + offset, x.end()),
+      sphere_a(a.positions.begin() + offset, a.positions.end());
   CHECK(rigid_error(sphere_x, sphere_a) <= 1e-9);
   // Each component is placed onto the linear blend: the sphere's centroid matches it.
   Eigen::Vector3d cx = Eigen::Vector3d::Zero(), cl = Eigen::Vector3d::Zero();

@@ -26,7 +26,9 @@ namespace {
 
 const std::string kMorph = LRC_BINARY_DIR "/offline/lrc-morph";
 
-lrc::test::ToolRun morph_tool(const TempDir& dir, const std::string& args) { return lrc::test::run_tool(kMorph, dir, args); }
+lrc::test::ToolRun morph_tool(const TempDir& dir, const std::string& args) {
+  return lrc::test::run_tool(kMorph, dir, args);
+}
 
 // The bar twisted about its axis (z) by `angle` in total, growing linearly with z.
 Mesh twisted_bar(double angle) {
@@ -86,11 +88,13 @@ TEST_CASE("lrc-morph: a pair of different connectivity or a defective mesh exits
   write_obj_file(dir / "a.obj", a.positions, a.faces);
   write_obj_file(dir / "other.obj", other.positions, other.faces);
   write_obj_file(dir / "fin.obj", fin.positions, fin.faces);
-  const auto different = morph_tool(dir, quote(dir / "a.obj") + " " + quote(dir / "other.obj") + " --t 0.5 -o " + quote(dir / "out.obj"));
+  const auto different = morph_tool(
+      dir, quote(dir / "a.obj") + " " + quote(dir / "other.obj") + " --t 0.5 -o " + quote(dir / "out.obj"));
   INFO(different.err);
   CHECK(different.code == 1);
   CHECK(different.err.find("different connectivity") != std::string::npos);
-  const auto defective = morph_tool(dir, quote(dir / "fin.obj") + " " + quote(dir / "fin.obj") + " --t 0.5 -o " + quote(dir / "out.obj"));
+  const auto defective = morph_tool(
+      dir, quote(dir / "fin.obj") + " " + quote(dir / "fin.obj") + " --t 0.5 -o " + quote(dir / "out.obj"));
   INFO(defective.err);
   CHECK(defective.code == 1);
   CHECK(defective.err.find("cannot be interpolated") != std::string::npos);
@@ -107,7 +111,8 @@ TEST_CASE("lrc-morph: --steps writes every in-between, t = 0 and 1 are the input
   REQUIRE(r.code == 0);
   CHECK(r.out.find("mean") != std::string::npos);
   CHECK(dir.files() == std::vector<std::string>{"a.obj", "b.obj", "m_000.obj", "m_001.obj", "m_002.obj"});
-  const Mesh first = import_mesh_file(dir / "m_000.obj").mesh, last = import_mesh_file(dir / "m_002.obj").mesh;
+  const Mesh first = import_mesh_file(dir / "m_000.obj").mesh,
+             last = import_mesh_file(dir / "m_002.obj").mesh;
   const Mesh middle = import_mesh_file(dir / "m_001.obj").mesh;
   CHECK(first.faces == a.faces);
   CHECK(max_distance(first.positions, a.positions) <= 1e-12);  // OBJ text keeps 17 digits
@@ -118,7 +123,8 @@ TEST_CASE("lrc-morph: --steps writes every in-between, t = 0 and 1 are the input
   // --coherence-angle reaches the solver: 0 (uniform weights) gives another in-between.
   MorphOptions uniform;
   uniform.coherence_angle = 0;
-  const auto u = morph_tool(dir, quote(dir / "a.obj") + " " + quote(dir / "b.obj") + " --t 0.5 --coherence-angle 0 -o " + quote(dir / "u.obj"));
+  const auto u = morph_tool(dir, quote(dir / "a.obj") + " " + quote(dir / "b.obj") +
+                                     " --t 0.5 --coherence-angle 0 -o " + quote(dir / "u.obj"));
   REQUIRE(u.code == 0);
   const Mesh uniform_middle = import_mesh_file(dir / "u.obj").mesh;
   CHECK(max_distance(uniform_middle.positions, Morph(a, b, uniform).at(0.5)) <= 1e-12);
@@ -135,7 +141,7 @@ TEST_CASE("lrc-morph: --repair plans on A, applies to both and morphs") {
   CHECK(r.err.find("repair: dropped 2 duplicated faces") != std::string::npos);
   Mesh m = import_mesh_file(dir / "m.obj").mesh;
   const Mesh clean = twisted_bar(0);
-  CHECK(m.faces == clean.faces);  // the fin is gone, the bar's faces are untouched
+  CHECK(m.faces == clean.faces);                      // the fin is gone, the bar's faces are untouched
   REQUIRE(m.positions.size() == a.positions.size());  // the fin's tip stays (unreferenced)
   m.positions.pop_back();
   CHECK(max_distance(m.positions, clean.positions) <= 1e-12);
@@ -171,11 +177,14 @@ TEST_CASE("lrc-morph: -o naming A or B is refused, compared by file identity (is
   REQUIRE(lrc::test::file_exists(kMorph));
   TempDir dir("lrc-morph-cli");
   const std::string pair = write_pair(dir, twisted_bar(0), twisted_bar(1));
-  const std::string a_before = lrc::test::read_file(dir / "a.obj"), b_before = lrc::test::read_file(dir / "b.obj");
-  // ./b.obj is B by inode, not by string; p_001.obj, a link to B, is the second output of the pattern p_%d.obj.
+  const std::string a_before = lrc::test::read_file(dir / "a.obj"),
+                    b_before = lrc::test::read_file(dir / "b.obj");
+  // ./b.obj is B by inode, not by string; p_001.obj, a link to B, is the second output of the pattern
+  // p_%d.obj.
   REQUIRE(std::system(("ln -s b.obj " + quote(dir / "p_001.obj")).c_str()) == 0);
-  for (const std::string& args : {" --t 0.5 -o " + quote(dir / "a.obj"), " --t 0.5 -o " + quote(dir.path + "/./b.obj"),
-                                  " --steps 3 -o " + quote(dir / "p_%d.obj")}) {
+  for (const std::string& args :
+       {" --t 0.5 -o " + quote(dir / "a.obj"), " --t 0.5 -o " + quote(dir.path + "/./b.obj"),
+        " --steps 3 -o " + quote(dir / "p_%d.obj")}) {
     const auto r = morph_tool(dir, pair + args);
     INFO(args << "\n" << r.err);
     CHECK(r.code == 1);
@@ -183,7 +192,8 @@ TEST_CASE("lrc-morph: -o naming A or B is refused, compared by file identity (is
   }
   CHECK(lrc::test::read_file(dir / "a.obj") == a_before);
   CHECK(lrc::test::read_file(dir / "b.obj") == b_before);
-  CHECK(dir.files() == std::vector<std::string>{"a.obj", "b.obj", "p_001.obj"});  // checked before p_000.obj was written
+  CHECK(dir.files() ==
+        std::vector<std::string>{"a.obj", "b.obj", "p_001.obj"});  // checked before p_000.obj was written
 }
 
 TEST_CASE("lrc-morph: a .glb over 4 GiB is refused before any in-between is computed (issue 10 item 8)") {
@@ -197,7 +207,7 @@ TEST_CASE("lrc-morph: a .glb over 4 GiB is refused before any in-between is comp
   CHECK(r.code == 1);
   CHECK(r.err.find("over the format's 4 GiB limit") != std::string::npos);
   CHECK(r.out.find("in-between") == std::string::npos);  // no pose was computed
-  CHECK(seconds < 10);  // it used to compute 100,000 poses first
+  CHECK(seconds < 10);                                   // it used to compute 100,000 poses first
   CHECK(dir.files() == std::vector<std::string>{"a.obj", "b.obj"});
   // The bound is what gltf_morph_bytes() writes without its JSON chunk.
   const Mesh a = twisted_bar(0), b = twisted_bar(1);

@@ -38,10 +38,14 @@ struct Tool {
 };
 
 const Tool kTools[] = {
-    {"lrc-bake", "/offline/lrc-bake", true},          {"lrc-pose", "/runtime/lrc-pose", true},
-    {"lrc-morph", "/offline/lrc-morph", true},        {"lrc-make-samples", "/offline/lrc-make-samples", true},
-    {"lrc-demo", "/demo/lrc-demo", false},            {"lrc-bench-pose", "/bench/lrc-bench-pose", false},
-    {"lrc-bench-morph", "/bench/lrc-bench-morph", false},          {"lrc-bench-crowd", "/bench/lrc-bench-crowd", false},
+    {"lrc-bake", "/offline/lrc-bake", true},
+    {"lrc-pose", "/runtime/lrc-pose", true},
+    {"lrc-morph", "/offline/lrc-morph", true},
+    {"lrc-make-samples", "/offline/lrc-make-samples", true},
+    {"lrc-demo", "/demo/lrc-demo", false},
+    {"lrc-bench-pose", "/bench/lrc-bench-pose", false},
+    {"lrc-bench-morph", "/bench/lrc-bench-morph", false},
+    {"lrc-bench-crowd", "/bench/lrc-bench-crowd", false},
     {"lrc-bench-width1", "/bench/lrc-bench-width1", false},
 };
 
@@ -64,7 +68,9 @@ void write_warning_bar(const TempDir& dir) {
   const lrc::offline::Mesh bar = lrc::offline::make_bar(4, 8, 0.1, 1.0);
   lrc::offline::write_obj_file(dir / "bar.obj", bar.positions, bar.faces);
   lrc::test::write_file(dir / "bar.obj", lrc::test::read_file(dir / "bar.obj") + "l 1 2\nv 5 5 5\n");
-  lrc::test::write_file(dir / "spec.json", R"({"rois": [{"name": "bend", "region": {"sphere": {"center": [0, 0, 1], "radius": 0.6}},
+  lrc::test::write_file(
+      dir / "spec.json",
+      R"({"rois": [{"name": "bend", "region": {"sphere": {"center": [0, 0, 1], "radius": 0.6}},
       "handles": [{"name": "tip", "select": {"sphere": {"center": [0, 0, 1], "radius": 0.15}}}]}]})");
 }
 
@@ -79,9 +85,12 @@ std::vector<std::string> bake_warnings(const std::string& err) {
 
 }  // namespace
 
-TEST_CASE("pipeline: every tool answers --version and --help with exit 0 on stdout, and a usage error with exit 2 on stderr") {
+TEST_CASE(
+    "pipeline: every tool answers --version and --help with exit 0 on stdout, and a usage error with exit 2 "
+    "on stderr") {
   TempDir dir;
-  const std::string expected_version = std::string(" ") + lrc::version_string() + " (asset format " + std::to_string(lrc::kFormatVersion) + ")\n";
+  const std::string expected_version = std::string(" ") + lrc::version_string() + " (asset format " +
+                                       std::to_string(lrc::kFormatVersion) + ")\n";
   for (const Tool& tool : kTools) {
     CAPTURE(tool.name);
     const std::string path = LRC_BINARY_DIR + std::string(tool.path);
@@ -126,8 +135,9 @@ TEST_CASE("pipeline: lrc-bake --inspect (text and --json) reports every warning 
   REQUIRE(lrc::test::file_exists(kBake));
   TempDir dir;
   write_warning_bar(dir);
-  const ToolRun bake = lrc::test::run_tool(kBake, dir, quote(dir / "bar.obj") + " --spec " + quote(dir / "spec.json") + " -o " +
-                                                           quote(dir / "bar.lrc") + " --quiet");
+  const ToolRun bake = lrc::test::run_tool(kBake, dir,
+                                           quote(dir / "bar.obj") + " --spec " + quote(dir / "spec.json") +
+                                               " -o " + quote(dir / "bar.lrc") + " --quiet");
   REQUIRE_MESSAGE(bake.code == 0, bake.err);
   const std::vector<std::string> warned = bake_warnings(bake.err);
   REQUIRE(warned.size() == 2);  // the ignored 'l' statement (importer), the unused vertex (validation)
@@ -152,11 +162,13 @@ TEST_CASE("pipeline: lrc-bake --inspect fox.glb reports the importer warnings th
   // so the list must be reported exactly: the same count, each warning once.)
   const ToolRun json = lrc::test::run_tool(kBake, dir, "--inspect " + quote(fox) + " --json");
   REQUIRE_MESSAGE(json.code == 0, json.err);
-  const std::vector<std::string> reported = nlohmann::json::parse(json.out)["warnings"].get<std::vector<std::string>>();
+  const std::vector<std::string> reported =
+      nlohmann::json::parse(json.out)["warnings"].get<std::vector<std::string>>();
   CHECK(reported.size() == imported.warnings.size());
   for (const std::string& w : imported.warnings) CHECK(std::count(reported.begin(), reported.end(), w) == 1);
   const ToolRun text = lrc::test::run_tool(kBake, dir, "--inspect " + quote(fox));
-  for (const std::string& w : imported.warnings) CHECK(text.out.find("  warning: " + w + "\n") != std::string::npos);
+  for (const std::string& w : imported.warnings)
+    CHECK(text.out.find("  warning: " + w + "\n") != std::string::npos);
 }
 
 TEST_CASE("pipeline: one prefix per message in the tools' warnings and errors") {
@@ -164,14 +176,20 @@ TEST_CASE("pipeline: one prefix per message in the tools' warnings and errors") 
   TempDir dir;
   write_warning_bar(dir);
   // lrc-morph printed "lrc-morph: PATH: warning: PATH: ..." for the importer's warnings.
-  const ToolRun morph = lrc::test::run_tool(kMorph, dir, quote(dir / "bar.obj") + " " + quote(dir / "bar.obj") + " --t 0.5 -o " + quote(dir / "mid.obj"));
+  const ToolRun morph = lrc::test::run_tool(
+      kMorph, dir,
+      quote(dir / "bar.obj") + " " + quote(dir / "bar.obj") + " --t 0.5 -o " + quote(dir / "mid.obj"));
   REQUIRE_MESSAGE(morph.code == 0, morph.err);
-  const ToolRun bake = lrc::test::run_tool(kBake, dir, quote(dir / "bar.obj") + " --spec " + quote(dir / "spec.json") + " -o " +
-                                                           quote(dir / "bar.lrc") + " --quiet");
+  const ToolRun bake = lrc::test::run_tool(kBake, dir,
+                                           quote(dir / "bar.obj") + " --spec " + quote(dir / "spec.json") +
+                                               " -o " + quote(dir / "bar.lrc") + " --quiet");
   REQUIRE_MESSAGE(bake.code == 0, bake.err);
-  const ToolRun pose = lrc::test::run_tool(kPose, dir, quote(dir / "bar.lrc") + " --handle bend/nope -o " + quote(dir / "p.obj"));
+  const ToolRun pose = lrc::test::run_tool(
+      kPose, dir, quote(dir / "bar.lrc") + " --handle bend/nope -o " + quote(dir / "p.obj"));
   CHECK(pose.code == 1);
-  const ToolRun missing = lrc::test::run_tool(kBake, dir, quote(dir / "missing.obj") + " --spec " + quote(dir / "spec.json") + " -o " + quote(dir / "x.lrc"));
+  const ToolRun missing = lrc::test::run_tool(
+      kBake, dir,
+      quote(dir / "missing.obj") + " --spec " + quote(dir / "spec.json") + " -o " + quote(dir / "x.lrc"));
   CHECK(missing.code == 1);
   struct Case {
     const ToolRun* run;
@@ -179,8 +197,8 @@ TEST_CASE("pipeline: one prefix per message in the tools' warnings and errors") 
     size_t warnings;  // lines with "warning:"
   };
   // The morph imports and validates A and B: one importer and one validation warning each.
-  for (const Case& c : {Case{&morph, "lrc-morph: ", 4}, Case{&bake, "lrc-bake: ", 2}, Case{&pose, "lrc-pose: ", 0},
-                        Case{&missing, "lrc-bake: ", 0}}) {
+  for (const Case& c : {Case{&morph, "lrc-morph: ", 4}, Case{&bake, "lrc-bake: ", 2},
+                        Case{&pose, "lrc-pose: ", 0}, Case{&missing, "lrc-bake: ", 0}}) {
     size_t warning_lines = 0;
     for (const std::string& line : lines(c.run->err)) {
       CAPTURE(line);
@@ -202,10 +220,14 @@ void bake_bar_from_stdin(const TempDir& dir) {
   REQUIRE(lrc::test::file_exists(kBake));
   const lrc::offline::Mesh bar = lrc::offline::make_bar(4, 8, 0.1, 1.0);
   lrc::offline::write_obj_file(dir / "bar.obj", bar.positions, bar.faces);
-  lrc::test::write_file(dir / "spec.json", R"({"rois": [{"name": "bend", "region": {"sphere": {"center": [0, 0, 1], "radius": 0.6}},
+  lrc::test::write_file(
+      dir / "spec.json",
+      R"({"rois": [{"name": "bend", "region": {"sphere": {"center": [0, 0, 1], "radius": 0.6}},
       "handles": [{"name": "tip", "select": {"sphere": {"center": [0, 0, 1], "radius": 0.15}}}]}]})");
-  const ToolRun baked = lrc::test::run_tool(kBake, dir, quote(dir / "bar.obj") + " --spec - -o " + quote(dir / "bar.lrc") + " --quiet < " +
-                                                            quote(dir / "spec.json"));
+  const ToolRun baked =
+      lrc::test::run_tool(kBake, dir,
+                          quote(dir / "bar.obj") + " --spec - -o " + quote(dir / "bar.lrc") + " --quiet < " +
+                              quote(dir / "spec.json"));
   REQUIRE_MESSAGE(baked.code == 0, baked.err);
 }
 
@@ -214,14 +236,17 @@ void bake_bar_from_stdin(const TempDir& dir) {
 TEST_CASE("pipeline: lrc-bake --spec - reads the spec from stdin, the same asset as from the file") {
   TempDir dir;
   bake_bar_from_stdin(dir);
-  const ToolRun from_file = lrc::test::run_tool(kBake, dir, quote(dir / "bar.obj") + " --spec " + quote(dir / "spec.json") + " -o " +
-                                                                quote(dir / "file.lrc") + " --quiet");
+  const ToolRun from_file =
+      lrc::test::run_tool(kBake, dir,
+                          quote(dir / "bar.obj") + " --spec " + quote(dir / "spec.json") + " -o " +
+                              quote(dir / "file.lrc") + " --quiet");
   REQUIRE_MESSAGE(from_file.code == 0, from_file.err);
   // The same asset but for the spec's recorded name ("<stdin>", "spec.json"): the same input digest.
   const auto digest = [&](const std::string& asset) {
     const ToolRun run = lrc::test::run_tool(kBake, dir, "--inspect " + quote(asset));
     REQUIRE(run.code == 0);
-    CHECK(run.out.find(asset == dir / "bar.lrc" ? "  spec <stdin>: " : "  spec spec.json: ") != std::string::npos);
+    CHECK(run.out.find(asset == dir / "bar.lrc" ? "  spec <stdin>: " : "  spec spec.json: ") !=
+          std::string::npos);
     const size_t at = run.out.find("input digest ");
     REQUIRE(at != std::string::npos);
     return run.out.substr(at, run.out.find('\n', at) - at);
@@ -229,7 +254,8 @@ TEST_CASE("pipeline: lrc-bake --spec - reads the spec from stdin, the same asset
   CHECK(digest(dir / "bar.lrc") == digest(dir / "file.lrc"));
   CHECK(lrc::test::read_file(dir / "bar.lrc").size() == lrc::test::read_file(dir / "file.lrc").size());
   // A bad spec on stdin is named as stdin.
-  const ToolRun bad = lrc::test::run_tool(kBake, dir, quote(dir / "bar.obj") + " --spec - -o " + quote(dir / "bad.lrc") + " < /dev/null");
+  const ToolRun bad = lrc::test::run_tool(
+      kBake, dir, quote(dir / "bar.obj") + " --spec - -o " + quote(dir / "bad.lrc") + " < /dev/null");
   CHECK(bad.code == 1);
   CHECK(bad.err.find("<stdin>") != std::string::npos);
   CHECK_FALSE(lrc::test::file_exists(dir / "bad.lrc"));
@@ -240,18 +266,23 @@ TEST_CASE("pipeline: lrc-pose names a zero rotation axis instead of a generic ba
   bake_bar_from_stdin(dir);
   for (const char* axis : {"0,0,0,30", "0,0,0,0", "-0,0,0,90"}) {
     CAPTURE(axis);
-    const ToolRun run = lrc::test::run_tool(kPose, dir, quote(dir / "bar.lrc") + " --handle bend/tip --rotate " + axis + " -o " + quote(dir / "p.obj"));
+    const ToolRun run = lrc::test::run_tool(
+        kPose, dir,
+        quote(dir / "bar.lrc") + " --handle bend/tip --rotate " + axis + " -o " + quote(dir / "p.obj"));
     CHECK(run.code == 2);
     CHECK(run.err.find("--rotate: the axis ") != std::string::npos);
     CHECK(run.err.find("has zero length") != std::string::npos);
     CHECK(run.err.find("bad transform") == std::string::npos);
     CHECK_FALSE(lrc::test::file_exists(dir / "p.obj"));
   }
-  const ToolRun ok = lrc::test::run_tool(kPose, dir, quote(dir / "bar.lrc") + " --handle bend/tip --rotate 0,0,1e-3,30 -o " + quote(dir / "p.obj"));
+  const ToolRun ok = lrc::test::run_tool(
+      kPose, dir,
+      quote(dir / "bar.lrc") + " --handle bend/tip --rotate 0,0,1e-3,30 -o " + quote(dir / "p.obj"));
   CHECK_MESSAGE(ok.code == 0, ok.err);
 }
 
-TEST_CASE("pipeline: lrc-pose and lrc-morph refuse an unsupported -o extension with exit 2 and write nothing") {
+TEST_CASE(
+    "pipeline: lrc-pose and lrc-morph refuse an unsupported -o extension with exit 2 and write nothing") {
   TempDir dir;
   bake_bar_from_stdin(dir);
   const std::vector<std::string> before = dir.files();
@@ -263,12 +294,13 @@ TEST_CASE("pipeline: lrc-pose and lrc-morph refuse an unsupported -o extension w
     const std::string* args;
     const char* out;
   };
-  for (const Case& c : {Case{&kPose, &pose, "posed.stl"},
-                        Case{&kPose, &pose, "posed"}, Case{&kPose, &pose, "posed.obj.txt"}, Case{&kMorph, &morph, "mid.stl"}, Case{&kMorph, &morph, "mid"}, Case{&kMorph, &steps, "f_%d.off"}}) {
+  for (const Case& c :
+       {Case{&kPose, &pose, "posed.stl"}, Case{&kPose, &pose, "posed"}, Case{&kPose, &pose, "posed.obj.txt"},
+        Case{&kMorph, &morph, "mid.stl"}, Case{&kMorph, &morph, "mid"}, Case{&kMorph, &steps, "f_%d.off"}}) {
     CAPTURE(c.out);
     const ToolRun run = lrc::test::run_tool(*c.tool, dir, *c.args + quote(dir / c.out));
     CHECK(run.code == 2);
-    CHECK(run.out.empty());  // refused before any work: nothing prepared or posed
+    CHECK(run.out.empty());                            // refused before any work: nothing prepared or posed
     CHECK(run.err.find(".obj") != std::string::npos);  // says which extensions are supported
     CHECK(run.err.find(".ply") != std::string::npos);
     CHECK(dir.files() == before);
@@ -281,7 +313,8 @@ TEST_CASE("pipeline: lrc-pose and lrc-morph refuse an unsupported -o extension w
 TEST_CASE("pipeline: -o NAME.ply writes a binary PLY with positions, normals and faces that reads back") {
   TempDir dir;
   bake_bar_from_stdin(dir);
-  const std::string pose = quote(dir / "bar.lrc") + " --handle bend/tip --rotate 1,0,0,40 --translate 0,0.1,0 -o ";
+  const std::string pose =
+      quote(dir / "bar.lrc") + " --handle bend/tip --rotate 1,0,0,40 --translate 0,0.1,0 -o ";
   REQUIRE(lrc::test::run_tool(kPose, dir, pose + quote(dir / "p.obj")).code == 0);
   const ToolRun ply_run = lrc::test::run_tool(kPose, dir, pose + quote(dir / "p.ply"));
   REQUIRE_MESSAGE(ply_run.code == 0, ply_run.err);
@@ -294,7 +327,8 @@ TEST_CASE("pipeline: -o NAME.ply writes a binary PLY with positions, normals and
   REQUIRE(ply.mesh.positions.size() == obj.mesh.positions.size());
   CHECK(ply.mesh.faces == obj.mesh.faces);
   double worst = 0;
-  for (size_t v = 0; v < obj.mesh.positions.size(); ++v) worst = std::max(worst, (ply.mesh.positions[v] - obj.mesh.positions[v]).norm());
+  for (size_t v = 0; v < obj.mesh.positions.size(); ++v)
+    worst = std::max(worst, (ply.mesh.positions[v] - obj.mesh.positions[v]).norm());
   CHECK(worst < 1e-6);  // float in both; the OBJ prints 9 digits
   // Normals are unit length: the header's order puts them at bytes 12..23 of each vertex record.
   const size_t body = bytes.find("end_header\n") + 11;
@@ -314,7 +348,8 @@ TEST_CASE("pipeline: -o NAME.ply writes a binary PLY with positions, normals and
     REQUIRE(a.mesh.positions.size() == b.mesh.positions.size());
     CHECK(a.mesh.faces == b.mesh.faces);
     double d = 0;
-    for (size_t v = 0; v < a.mesh.positions.size(); ++v) d = std::max(d, (a.mesh.positions[v] - b.mesh.positions[v]).norm());
+    for (size_t v = 0; v < a.mesh.positions.size(); ++v)
+      d = std::max(d, (a.mesh.positions[v] - b.mesh.positions[v]).norm());
     CHECK(d < 1e-6);
   }
 }

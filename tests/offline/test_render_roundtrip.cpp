@@ -22,7 +22,9 @@ lrc::offline::ImportedMesh import_text(const std::string& text, lrc::offline::Me
 
 }  // namespace
 
-TEST_CASE("render attributes: OBJ vt and vn: UVs per render vertex, a different vn is a hard edge, a UV seam stays smooth") {
+TEST_CASE(
+    "render attributes: OBJ vt and vn: UVs per render vertex, a different vn is a hard edge, a UV seam stays "
+    "smooth") {
   // Two triangles sharing the edge 1-2: vertex 1 has two UVs (a seam) with one
   // normal, vertex 2 has one UV with two normals (a hard edge).
   const std::string obj =
@@ -46,8 +48,10 @@ TEST_CASE("render attributes: OBJ vt and vn: UVs per render vertex, a different 
 
 TEST_CASE("render attributes: PLY u, v") {
   const std::string ply =
-      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nproperty float s\nproperty float t\n"
-      "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0 0.25 0.5\n1 0 0 1 0\n0 1 0 0 1\n3 0 1 2\n";
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float "
+      "z\nproperty float s\nproperty float t\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0 0.25 0.5\n1 0 0 1 0\n0 1 0 "
+      "0 1\n3 0 1 2\n";
   const lrc::offline::ImportedMesh m = import_text(ply, lrc::offline::MeshFormat::ply);
   REQUIRE(m.attributes.uv_sets.size() == 1);
   CHECK(m.attributes.uv_sets[0][0] == Eigen::Vector2f(0.25f, 0.5f));
@@ -66,22 +70,29 @@ TEST_CASE("render attributes: fox.glb has no NORMAL: every face corner is a norm
     for (int c = 0; c < 3; ++c) CHECK(m.render.render_to_vertex[m.render.faces[f][c]] == m.mesh.faces[f][c]);
 }
 
-TEST_CASE("render attributes: spot.obj through lrc-bake and lrc-pose at identity gives back positions, UVs and seams") {
+TEST_CASE(
+    "render attributes: spot.obj through lrc-bake and lrc-pose at identity gives back positions, UVs and "
+    "seams") {
   const std::string spot = lrc::test::shared_mesh("spot.obj");
   if (spot.empty()) return;
   TempDir dir;
-  lrc::test::write_file(dir / "spec.json", R"({"rois": [{"name": "head", "region": {"sphere": {"center": [0.313132, -0.399051, 0.881192], "radius": 0.3}},
+  lrc::test::write_file(
+      dir / "spec.json",
+      R"({"rois": [{"name": "head", "region": {"sphere": {"center": [0.313132, -0.399051, 0.881192], "radius": 0.3}},
       "handles": [{"name": "top", "select": {"sphere": {"center": [0.313132, -0.399051, 0.881192], "radius": 0.08}}}]}]})");
-  const lrc::test::ToolRun bake = lrc::test::run_tool(LRC_BINARY_DIR "/offline/lrc-bake", dir,
-                                                      quote(spot) + " --spec " + quote(dir / "spec.json") + " -o " + quote(dir / "spot.lrc"));
+  const lrc::test::ToolRun bake = lrc::test::run_tool(
+      LRC_BINARY_DIR "/offline/lrc-bake", dir,
+      quote(spot) + " --spec " + quote(dir / "spec.json") + " -o " + quote(dir / "spot.lrc"));
   REQUIRE_MESSAGE(bake.code == 0, bake.err);
-  const lrc::test::ToolRun pose = lrc::test::run_tool(LRC_BINARY_DIR "/runtime/lrc-pose", dir, quote(dir / "spot.lrc") + " -o " + quote(dir / "posed.obj"));
+  const lrc::test::ToolRun pose = lrc::test::run_tool(
+      LRC_BINARY_DIR "/runtime/lrc-pose", dir, quote(dir / "spot.lrc") + " -o " + quote(dir / "posed.obj"));
   REQUIRE_MESSAGE(pose.code == 0, pose.err);
   const lrc::offline::ImportedMesh a = lrc::offline::import_mesh_file(spot);
   const lrc::offline::ImportedMesh b = lrc::offline::import_mesh_file(dir / "posed.obj");
   REQUIRE(a.mesh.positions.size() == b.mesh.positions.size());
   double worst = 0;
-  for (size_t v = 0; v < a.mesh.positions.size(); ++v) worst = std::max(worst, (a.mesh.positions[v] - b.mesh.positions[v]).norm());
+  for (size_t v = 0; v < a.mesh.positions.size(); ++v)
+    worst = std::max(worst, (a.mesh.positions[v] - b.mesh.positions[v]).norm());
   CHECK(worst < 1e-6);
   CHECK(a.mesh.faces == b.mesh.faces);
   CHECK(a.render.render_to_vertex == b.render.render_to_vertex);  // the seam structure
@@ -89,7 +100,8 @@ TEST_CASE("render attributes: spot.obj through lrc-bake and lrc-pose at identity
   REQUIRE(b.attributes.uv_sets.size() == 1);
   CHECK(a.attributes.uv_sets[0] == b.attributes.uv_sets[0]);
   // .ply: one vertex per render vertex with normal and u, v.
-  const lrc::test::ToolRun ply = lrc::test::run_tool(LRC_BINARY_DIR "/runtime/lrc-pose", dir, quote(dir / "spot.lrc") + " -o " + quote(dir / "posed.ply"));
+  const lrc::test::ToolRun ply = lrc::test::run_tool(
+      LRC_BINARY_DIR "/runtime/lrc-pose", dir, quote(dir / "spot.lrc") + " -o " + quote(dir / "posed.ply"));
   REQUIRE_MESSAGE(ply.code == 0, ply.err);
   const lrc::offline::ImportedMesh c = lrc::offline::import_mesh_file(dir / "posed.ply");
   REQUIRE(c.attributes.uv_sets.size() == 1);

@@ -88,14 +88,16 @@ Mesh moebius(int segments) {
   for (int k = 0; k < segments; ++k) {
     const double theta = 2 * kPi * k / segments;
     const Eigen::Vector3d radial(std::cos(theta), std::sin(theta), 0);
-    const Eigen::Vector3d across = std::cos(theta / 2) * radial + std::sin(theta / 2) * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d across =
+        std::cos(theta / 2) * radial + std::sin(theta / 2) * Eigen::Vector3d::UnitZ();
     m.positions.push_back(2 * radial + 0.3 * across);  // top k: 2k
     m.positions.push_back(2 * radial - 0.3 * across);  // bottom k: 2k + 1
   }
   for (int k = 0; k < segments; ++k) {
     const uint32_t top = 2 * k, bottom = 2 * k + 1;
     // The last quad closes the strip with top and bottom swapped (the half twist).
-    const uint32_t next_top = k + 1 < segments ? 2 * (k + 1) : 1, next_bottom = k + 1 < segments ? 2 * (k + 1) + 1 : 0;
+    const uint32_t next_top = k + 1 < segments ? 2 * (k + 1) : 1,
+                   next_bottom = k + 1 < segments ? 2 * (k + 1) + 1 : 0;
     m.faces.push_back({bottom, next_bottom, next_top});
     m.faces.push_back({bottom, next_top, top});
   }
@@ -291,7 +293,8 @@ TEST_CASE("repair: the plan applies identically to another pose and rejects a di
   CHECK(validate_mesh(b2).ok());
   CHECK(same_connectivity(a2, b2));
   REQUIRE(b2.positions.size() == plan.source_vertex.size());
-  for (size_t v = 0; v < b2.positions.size(); ++v) CHECK(b2.positions[v] == b.positions[plan.source_vertex[v]]);
+  for (size_t v = 0; v < b2.positions.size(); ++v)
+    CHECK(b2.positions[v] == b.positions[plan.source_vertex[v]]);
   CHECK(b2.positions.back() == b.positions[0]);
 
   const MeshRepair again = plan_repair(a);  // deterministic

@@ -26,7 +26,8 @@ std::vector<std::string> shared_mesh_files() {
     while (dirent* e = readdir(d)) {
       const std::string name = e->d_name;
       for (const char* ext : {".obj", ".off", ".ply", ".glb", ".gltf"})
-        if (name.size() > 4 && name.compare(name.size() - std::strlen(ext), std::strlen(ext), ext) == 0) out.push_back(name);
+        if (name.size() > 4 && name.compare(name.size() - std::strlen(ext), std::strlen(ext), ext) == 0)
+          out.push_back(name);
     }
     closedir(d);
   }
@@ -43,14 +44,16 @@ TEST_CASE("shared meshes: invariance, exact reconstruction and seam on every val
     return;
   }
   size_t tested = 0;
-  const Eigen::Matrix3d q = Eigen::AngleAxisd(2.1, Eigen::Vector3d(-0.2, 0.9, 0.4).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d q =
+      Eigen::AngleAxisd(2.1, Eigen::Vector3d(-0.2, 0.9, 0.4).normalized()).toRotationMatrix();
   const Eigen::Vector3d shift(12.5, -3.0, 0.75);
   for (const std::string& file : files) {
     CAPTURE(file);
     const Mesh mesh = import_mesh_file(test::shared_meshes_dir() + "/" + file).mesh;
     const MeshReport report = validate_mesh(mesh);
     if (!report.ok()) {
-      MESSAGE(file << ": not bakeable, skipped (" << report.problems.size() << " problems, first: " << report.problems[0] << ")");
+      MESSAGE(file << ": not bakeable, skipped (" << report.problems.size()
+                   << " problems, first: " << report.problems[0] << ")");
       continue;
     }
     ++tested;
@@ -68,8 +71,10 @@ TEST_CASE("shared meshes: invariance, exact reconstruction and seam on every val
     const Encoding b = encode(moved, build_topology(moved));
     CHECK(a.reference == b.reference);
     double scale = 0, dc = 0, dr = 0;
-    for (size_t e = 0; e < a.coords.size(); ++e) scale = std::max(scale, a.coords[e].norm()), dc = std::max(dc, (a.coords[e] - b.coords[e]).norm());
-    for (size_t e = 0; e < a.transitions.size(); ++e) dr = std::max(dr, (a.transitions[e] - b.transitions[e]).norm());
+    for (size_t e = 0; e < a.coords.size(); ++e)
+      scale = std::max(scale, a.coords[e].norm()), dc = std::max(dc, (a.coords[e] - b.coords[e]).norm());
+    for (size_t e = 0; e < a.transitions.size(); ++e)
+      dr = std::max(dr, (a.transitions[e] - b.transitions[e]).norm());
     // Relative to the largest local coordinate. Transitions are products of frames;
     // on a few ill-conditioned vertices of real scans (folded fans whose face normals
     // nearly cancel, e.g. in cat-pose-01) the normal itself amplifies the rounding of
@@ -86,11 +91,13 @@ TEST_CASE("shared meshes: invariance, exact reconstruction and seam on every val
     RoiSpec roi;
     roi.name = "roi";
     for (uint32_t v = 0; v < mesh.positions.size(); ++v)
-      if (topo.referenced(v) && (mesh.positions[v] - mesh.positions[seed]).norm() < 0.3 * diag) roi.region.push_back(v);
+      if (topo.referenced(v) && (mesh.positions[v] - mesh.positions[seed]).norm() < 0.3 * diag)
+        roi.region.push_back(v);
     HandleSpec h;
     h.name = "handle";
     h.vertices = {seed};
-    for (uint32_t e = topo.ring_begin[seed]; e < topo.ring_begin[seed + 1]; ++e) h.vertices.push_back(topo.ring[e]);
+    for (uint32_t e = topo.ring_begin[seed]; e < topo.ring_begin[seed + 1]; ++e)
+      h.vertices.push_back(topo.ring[e]);
     std::sort(h.vertices.begin(), h.vertices.end());
     roi.handles.push_back(h);
     std::string seam = "ok";
@@ -102,16 +109,19 @@ TEST_CASE("shared meshes: invariance, exact reconstruction and seam on every val
       size_t moved_outside = 0, moved_inside = 0;
       for (size_t v = 0; v < x.size(); ++v) {
         const bool still = x[v] == mesh.positions[v].cast<float>().cast<double>();
-        if (roles.role[v] == RoiRoles::outside || roles.role[v] == RoiRoles::fixed) moved_outside += !still;
-        else moved_inside += !still;
+        if (roles.role[v] == RoiRoles::outside || roles.role[v] == RoiRoles::fixed)
+          moved_outside += !still;
+        else
+          moved_inside += !still;
       }
       CHECK(moved_outside == 0);
       CHECK(moved_inside > 0);
     } catch (const Error& e) {
       seam = std::string("not run: ") + e.what();  // e.g. a ROI covering a whole small component
     }
-    MESSAGE(file << ": " << mesh.positions.size() << " vertices; reconstruction error " << in.reconstruction_error
-                 << " x bbox; invariance |dc|/|c| " << dc / scale << ", |dR| " << dr << "; seam " << seam);
+    MESSAGE(file << ": " << mesh.positions.size() << " vertices; reconstruction error "
+                 << in.reconstruction_error << " x bbox; invariance |dc|/|c| " << dc / scale << ", |dR| "
+                 << dr << "; seam " << seam);
   }
   CHECK(tested >= 10);
 }

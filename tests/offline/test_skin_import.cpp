@@ -34,7 +34,8 @@ struct ModelBuilder {
     model.buffers.emplace_back();
   }
   template <class T>
-  int accessor(const std::vector<T>& values, int component_type, int type, size_t count, bool normalized = false) {
+  int accessor(const std::vector<T>& values, int component_type, int type, size_t count,
+               bool normalized = false) {
     std::vector<unsigned char>& data = model.buffers[0].data;
     while (data.size() % 4) data.push_back(0);
     tinygltf::BufferView view;
@@ -79,7 +80,8 @@ int strip_mesh(ModelBuilder& b, std::map<std::string, int> extra = {}) {
   tinygltf::Primitive p;
   p.attributes["POSITION"] = b.floats(kStrip, TINYGLTF_TYPE_VEC3, 3);
   for (const auto& [k, v] : extra) p.attributes[k] = v;
-  p.indices = b.accessor(kStripFaces, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR, kStripFaces.size());
+  p.indices = b.accessor(kStripFaces, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR,
+                         kStripFaces.size());
   p.mode = TINYGLTF_MODE_TRIANGLES;
   tinygltf::Mesh m;
   m.primitives.push_back(p);
@@ -120,14 +122,20 @@ struct TwoJoint {
     b.model.nodes[size_t(tip)].translation = {1, 0, 0};
     b.model.nodes[size_t(tip)].rotation = quat_xyzw(axis_angle(90, Eigen::Vector3d::UnitZ()));
     // skin joint 0 = tip, 1 = root
-    const std::vector<uint8_t> joints0 = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-    const std::vector<uint8_t> weights0 = {255, 0, 0, 0, 255, 0, 0, 0, 128, 127, 0, 0, 128, 127, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-    const std::vector<uint16_t> joints1 = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-    const std::vector<float> weights1 = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
-    const int m = strip_mesh(b, {{"JOINTS_0", b.accessor(joints0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, 6)},
-                                 {"WEIGHTS_0", b.accessor(weights0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, 6, true)},
-                                 {"JOINTS_1", b.accessor(joints1, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, 6)},
-                                 {"WEIGHTS_1", b.floats(weights1, TINYGLTF_TYPE_VEC4, 4)}});
+    const std::vector<uint8_t> joints0 = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0,
+                                          1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    const std::vector<uint8_t> weights0 = {255, 0,   0, 0, 255, 0, 0, 0, 128, 127, 0, 0,
+                                           128, 127, 0, 0, 0,   0, 0, 0, 0,   0,   0, 0};
+    const std::vector<uint16_t> joints1 = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+                                           0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    const std::vector<float> weights1 = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+                                         0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+    const int m = strip_mesh(
+        b, {{"JOINTS_0", b.accessor(joints0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, 6)},
+            {"WEIGHTS_0",
+             b.accessor(weights0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, 6, true)},
+            {"JOINTS_1", b.accessor(joints1, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, 6)},
+            {"WEIGHTS_1", b.floats(weights1, TINYGLTF_TYPE_VEC4, 4)}});
     // Inverse bind matrices, column-major: tip's is a translation by -1 in x.
     std::vector<float> ibm(32, 0);
     for (int k = 0; k < 2; ++k)
@@ -148,10 +156,13 @@ struct TwoJoint {
   }
   // The bytes of the strip's attribute (e.g. "WEIGHTS_1"), to edit before writing.
   unsigned char* attribute(const std::string& name) {
-    const tinygltf::Accessor& a = b.model.accessors[size_t(b.model.meshes[0].primitives[0].attributes.at(name))];
+    const tinygltf::Accessor& a =
+        b.model.accessors[size_t(b.model.meshes[0].primitives[0].attributes.at(name))];
     return b.model.buffers[0].data.data() + b.model.bufferViews[size_t(a.bufferView)].byteOffset;
   }
-  void set_weight(const std::string& name, size_t index, float value) { std::memcpy(attribute(name) + 4 * index, &value, 4); }
+  void set_weight(const std::string& name, size_t index, float value) {
+    std::memcpy(attribute(name) + 4 * index, &value, 4);
+  }
 };
 
 }  // namespace
@@ -179,19 +190,25 @@ TEST_CASE("glTF nodes: an unskinned mesh is imported in the world transform of e
   REQUIRE(m.render.render_to_vertex.size() == 12);
   CHECK(m.render.faces.size() == 8);
   CHECK(m.rig.empty());
-  // Instance 0 (scene order: parent's child first): world = S(2) * T(0,0,3) * Rz(90): (x, y, 0) -> (-2y, 2x, 6).
+  // Instance 0 (scene order: parent's child first): world = S(2) * T(0,0,3) * Rz(90): (x, y, 0) -> (-2y, 2x,
+  // 6).
   for (size_t v = 0; v < 6; ++v) {
     const Eigen::Vector3d p(kStrip[3 * v], kStrip[3 * v + 1], kStrip[3 * v + 2]);
     CAPTURE(v);
-    CHECK((m.mesh.positions[m.render.render_to_vertex[v]] - Eigen::Vector3d(-2 * p.y(), 2 * p.x(), 6)).norm() < 1e-12);
-    CHECK((m.mesh.positions[m.render.render_to_vertex[6 + v]] - (p + Eigen::Vector3d(10, 0, 0))).norm() < 1e-12);
+    CHECK(
+        (m.mesh.positions[m.render.render_to_vertex[v]] - Eigen::Vector3d(-2 * p.y(), 2 * p.x(), 6)).norm() <
+        1e-12);
+    CHECK((m.mesh.positions[m.render.render_to_vertex[6 + v]] - (p + Eigen::Vector3d(10, 0, 0))).norm() <
+          1e-12);
   }
   // The second instance's faces follow the first's, in its own render vertices.
   CHECK(m.render.faces[4] == lrc::offline::Face{6 + 0, 6 + 2, 6 + 1});
   CHECK(!has_warning(m, "skin"));
 }
 
-TEST_CASE("glTF nodes: hierarchy errors name the node; a mesh no node places is imported as stored, with a warning") {
+TEST_CASE(
+    "glTF nodes: hierarchy errors name the node; a mesh no node places is imported as stored, with a "
+    "warning") {
   {
     ModelBuilder b;
     strip_mesh(b);
@@ -199,7 +216,8 @@ TEST_CASE("glTF nodes: hierarchy errors name the node; a mesh no node places is 
     const int c = b.node("c", {a});
     b.model.nodes[size_t(a)].children = {c};
     b.node("root");
-    CHECK(contains(lrc::test::import_error(b.glb(), MeshFormat::glb, "c.glb"), "c.glb: the node hierarchy has a cycle through node 0"));
+    CHECK(contains(lrc::test::import_error(b.glb(), MeshFormat::glb, "c.glb"),
+                   "c.glb: the node hierarchy has a cycle through node 0"));
   }
   {
     ModelBuilder b;
@@ -207,7 +225,8 @@ TEST_CASE("glTF nodes: hierarchy errors name the node; a mesh no node places is 
     const int a = b.node("a");
     b.node("p", {a});
     b.node("q", {a});
-    CHECK(contains(lrc::test::import_error(b.glb(), MeshFormat::glb, "c.glb"), "c.glb: node 0 has two parents (nodes 1 and 2)"));
+    CHECK(contains(lrc::test::import_error(b.glb(), MeshFormat::glb, "c.glb"),
+                   "c.glb: node 0 has two parents (nodes 1 and 2)"));
   }
   {
     ModelBuilder b;
@@ -219,7 +238,9 @@ TEST_CASE("glTF nodes: hierarchy errors name the node; a mesh no node places is 
   }
 }
 
-TEST_CASE("glTF skin: rest pose = skin at the rest transforms; joints reordered parents first; every weight set read") {
+TEST_CASE(
+    "glTF skin: rest pose = skin at the rest transforms; joints reordered parents first; every weight set "
+    "read") {
   TwoJoint t;
   const ImportedMesh m = import_glb(t.b.glb());
   REQUIRE(!m.rig.empty());
@@ -257,8 +278,9 @@ TEST_CASE("glTF skin: rest pose = skin at the rest transforms; joints reordered 
   const auto tip = [](double x, double y) { return Eigen::Vector3d(1 - y, x - 1, 5); };
   const auto root = [](double x, double y) { return Eigen::Vector3d(x, y, 5); };
   const double a = 127.0 / 255, c = 128.0 / 255;
-  const std::vector<Eigen::Vector3d> expected = {root(0, 0), root(0, 1), c * root(1, 0) + a * tip(1, 0), c * root(1, 1) + a * tip(1, 1),
-                                                 tip(2, 0), tip(2, 1)};
+  const std::vector<Eigen::Vector3d> expected = {
+      root(0, 0), root(0, 1), c * root(1, 0) + a * tip(1, 0), c * root(1, 1) + a * tip(1, 1),
+      tip(2, 0),  tip(2, 1)};
   REQUIRE(m.mesh.positions.size() == 6);
   for (size_t v = 0; v < 6; ++v) {
     CAPTURE(v);
@@ -268,12 +290,15 @@ TEST_CASE("glTF skin: rest pose = skin at the rest transforms; joints reordered 
   CHECK(!has_warning(m, "skin ignored"));
 }
 
-TEST_CASE("glTF skin: weights that do not sum to 1 warn and are renormalized; all-zero weights and bad joints are errors naming the vertex") {
+TEST_CASE(
+    "glTF skin: weights that do not sum to 1 warn and are renormalized; all-zero weights and bad joints are "
+    "errors naming the vertex") {
   {
     TwoJoint t;  // vertex 0: 255/255 on root plus 0.5 more from set 1 -> sum 1.5
     t.set_weight("WEIGHTS_1", 0, 0.5f);
     const ImportedMesh m = import_glb(t.b.glb());
-    CHECK(has_warning(m, "1 vertices' skin weights do not sum to 1 (first: mesh 0 primitive 0 vertex 0: 1.5"));
+    CHECK(
+        has_warning(m, "1 vertices' skin weights do not sum to 1 (first: mesh 0 primitive 0 vertex 0: 1.5"));
     const auto& w = m.rig.weights;
     REQUIRE(w.begin[1] - w.begin[0] == 2);  // root 1/1.5 and tip 0.5/1.5 (set 1's joint 0 = tip)
     CHECK(w.weight[0] == doctest::Approx(2.0 / 3));
@@ -294,7 +319,9 @@ TEST_CASE("glTF skin: weights that do not sum to 1 warn and are renormalized; al
   }
 }
 
-TEST_CASE("glTF skin: a non-joint node between two joints joins the skeleton; a second instance of a skinned mesh is dropped") {
+TEST_CASE(
+    "glTF skin: a non-joint node between two joints joins the skeleton; a second instance of a skinned mesh "
+    "is dropped") {
   TwoJoint t;
   tinygltf::Model& model = t.b.model;
   const int mid = t.b.node("mid", {t.tip});
@@ -314,12 +341,15 @@ TEST_CASE("glTF skin: a non-joint node between two joints joins the skeleton; a 
   CHECK(joints[2].name == "tip");
   CHECK(joints[2].parent == 1);
   CHECK(m.mesh.positions.size() == 6);
-  CHECK(has_warning(m, "mesh 0 is instanced by 2 nodes; only the skinned node " + std::to_string(t.mesh_node) + " is imported"));
+  CHECK(has_warning(m, "mesh 0 is instanced by 2 nodes; only the skinned node " +
+                           std::to_string(t.mesh_node) + " is imported"));
   // The tip's rest world moved up by 1 in z: a vertex fully on tip follows.
   CHECK((m.mesh.positions[4] - Eigen::Vector3d(1, 1, 6)).norm() < 1e-12);
 }
 
-TEST_CASE("glTF skin: render vertices welded by position with other weights warn; the first one's weights are used") {
+TEST_CASE(
+    "glTF skin: render vertices welded by position with other weights warn; the first one's weights are "
+    "used") {
   TwoJoint t;
   tinygltf::Model& model = t.b.model;
   // Vertex 6: a copy of vertex 2 (x = 1, y = 0), weighted on root only, used by face 2.
@@ -338,15 +368,20 @@ TEST_CASE("glTF skin: render vertices welded by position with other weights warn
   std::vector<uint16_t> joints1(28, 0);
   std::vector<float> weights1(28, 0);
   std::memcpy(weights1.data(), t.attribute("WEIGHTS_1"), 24 * sizeof(float));
-  p.attributes["JOINTS_0"] = t.b.accessor(joints0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, 7);
-  p.attributes["WEIGHTS_0"] = t.b.accessor(weights0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, 7, true);
-  p.attributes["JOINTS_1"] = t.b.accessor(joints1, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, 7);
+  p.attributes["JOINTS_0"] =
+      t.b.accessor(joints0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, 7);
+  p.attributes["WEIGHTS_0"] =
+      t.b.accessor(weights0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, 7, true);
+  p.attributes["JOINTS_1"] =
+      t.b.accessor(joints1, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, 7);
   p.attributes["WEIGHTS_1"] = t.b.floats(weights1, TINYGLTF_TYPE_VEC4, 4);
   const ImportedMesh m = import_glb(t.b.glb());
   REQUIRE(m.mesh.positions.size() == 6);
   CHECK(m.render.render_to_vertex[6] == 2);
-  CHECK(has_warning(m, "1 render vertices welded by position have other skin weights than the first render vertex at that position "
-                       "(first: render vertices 2 and 6 (welded vertex 2))"));
+  CHECK(has_warning(m,
+                    "1 render vertices welded by position have other skin weights than the first render "
+                    "vertex at that position "
+                    "(first: render vertices 2 and 6 (welded vertex 2))"));
   CHECK(m.rig.weights.begin[3] - m.rig.weights.begin[2] == 2);  // vertex 2's own two influences
 }
 
@@ -358,9 +393,12 @@ TEST_CASE("glTF skin: animations on joints are read as stored; other channels wa
   const int times = t.b.floats({0, 1, 2}, TINYGLTF_TYPE_SCALAR, 1);
   const int two_times = t.b.floats({0, 4}, TINYGLTF_TYPE_SCALAR, 1);
   const Eigen::Quaterniond q = axis_angle(30, Eigen::Vector3d::UnitX());
-  const int rotations = t.b.floats({0, 0, 0, 1, float(q.x()), float(q.y()), float(q.z()), float(q.w()), 0, 0, 0, 1}, TINYGLTF_TYPE_VEC4, 4);
+  const int rotations =
+      t.b.floats({0, 0, 0, 1, float(q.x()), float(q.y()), float(q.z()), float(q.w()), 0, 0, 0, 1},
+                 TINYGLTF_TYPE_VEC4, 4);
   const int steps = t.b.floats({1, 1, 1, 2, 2, 2, 3, 3, 3}, TINYGLTF_TYPE_VEC3, 3);
-  const int cubic = t.b.floats({0, 0, 0, 1, 2, 3, 0, 0, 1, /**/ 0, 0, 1, 4, 5, 6, 0, 0, 0}, TINYGLTF_TYPE_VEC3, 3);
+  const int cubic =
+      t.b.floats({0, 0, 0, 1, 2, 3, 0, 0, 1, /**/ 0, 0, 1, 4, 5, 6, 0, 0, 0}, TINYGLTF_TYPE_VEC3, 3);
   const auto sampler = [&](int input, int output, const char* interpolation) {
     tinygltf::AnimationSampler s;
     s.input = input;
@@ -380,7 +418,7 @@ TEST_CASE("glTF skin: animations on joints are read as stored; other channels wa
   channel(sampler(times, steps, "STEP"), t.root, "scale");
   channel(sampler(two_times, cubic, "CUBICSPLINE"), t.root, "translation");
   channel(sampler(times, steps, "LINEAR"), t.offset, "translation");  // not a joint
-  channel(sampler(times, steps, "LINEAR"), t.mesh_node, "weights");  // morph
+  channel(sampler(times, steps, "LINEAR"), t.mesh_node, "weights");   // morph
   model.animations.push_back(anim);
   const ImportedMesh m = import_glb(t.b.glb());
   REQUIRE(m.rig.animations.size() == 1);
@@ -455,7 +493,8 @@ TEST_CASE("animation sampling by hand: LINEAR (lerp, shortest-path slerp), STEP,
   sr.times = {0, 1};
   sr.values = {0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, /**/ 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0};
   const std::vector<double> qs = lrc::offline::sample_channel(sr, 0.5);
-  CHECK(std::sqrt(qs[0] * qs[0] + qs[1] * qs[1] + qs[2] * qs[2] + qs[3] * qs[3]) == doctest::Approx(1).epsilon(1e-14));
+  CHECK(std::sqrt(qs[0] * qs[0] + qs[1] * qs[1] + qs[2] * qs[2] + qs[3] * qs[3]) ==
+        doctest::Approx(1).epsilon(1e-14));
   CHECK(qs[2] == doctest::Approx(std::sqrt(0.5)));
 }
 
@@ -479,7 +518,8 @@ TEST_CASE("linear blend skinning reference by hand: two joints, a vertex half on
   w.joint = {0, 0, 1, 1};
   w.weight = {1, 0.5, 0.5, 1};
   const std::vector<Eigen::Vector3d> bind = {{1, 0, 0}, {2, 0, 0}, {3, 0, 0}};
-  const auto x = lrc::offline::linear_blend_skinning(bind, w, lrc::offline::skinning_matrices(skeleton, world));
+  const auto x =
+      lrc::offline::linear_blend_skinning(bind, w, lrc::offline::skinning_matrices(skeleton, world));
   // Vertex 0 on a: (1, 1, 0). Vertex 2 on b: 1 along b's x, rotated to +y: (2, 2, 0).
   // Vertex 1 half/half: a gives (2, 1, 0), b gives (2, 1, 0) (it sits on b's origin).
   CHECK((x[0] - Eigen::Vector3d(1, 1, 0)).norm() < 1e-15);
@@ -490,7 +530,8 @@ TEST_CASE("linear blend skinning reference by hand: two joints, a vertex half on
   w.begin = {0, 2};
   w.joint = {0, 1};
   w.weight = {0.5, 0.5};
-  const auto y = lrc::offline::linear_blend_skinning({{3, 0, 0}}, w, lrc::offline::skinning_matrices(skeleton, world));
+  const auto y =
+      lrc::offline::linear_blend_skinning({{3, 0, 0}}, w, lrc::offline::skinning_matrices(skeleton, world));
   CHECK((y[0] - Eigen::Vector3d(2.5, 1.5, 0)).norm() < 1e-15);
 }
 
@@ -515,7 +556,9 @@ struct TwoMeshes {
 
 }  // namespace
 
-TEST_CASE("glTF skin: a character split over two meshes on one skin imports both; --mesh NAME|INDEX picks one and warns") {
+TEST_CASE(
+    "glTF skin: a character split over two meshes on one skin imports both; --mesh NAME|INDEX picks one and "
+    "warns") {
   TwoMeshes two;
   TwoJoint& t = two.t;
   const int balls_node = two.balls_node;
@@ -565,17 +608,21 @@ TEST_CASE("glTF skin: a character split over two meshes on one skin imports both
     CAPTURE(pick);
     lrc::offline::ImportOptions options;
     lrc::offline::set_gltf_mesh(options, pick);
-    const ImportedMesh m = lrc::offline::import_mesh_memory(glb.data(), glb.size(), MeshFormat::glb, "two.glb", options);
+    const ImportedMesh m =
+        lrc::offline::import_mesh_memory(glb.data(), glb.size(), MeshFormat::glb, "two.glb", options);
     CHECK(m.gltf_source.mesh == 1);
     CHECK(m.gltf_source.instances.at(0).node == balls_node);
-    CHECK(has_warning(m, "two.glb: 1 other mesh(es) bound to skin 0 are not imported (0 \"body\"): only mesh 1 \"balls\" is; "
-                         "lrc-bake --mesh NAME|INDEX picks another"));
+    CHECK(has_warning(
+        m,
+        "two.glb: 1 other mesh(es) bound to skin 0 are not imported (0 \"body\"): only mesh 1 \"balls\" is; "
+        "lrc-bake --mesh NAME|INDEX picks another"));
     CHECK(2 * m.mesh.positions.size() == first.mesh.positions.size());
     CHECK(!m.gltf_source.meshes[0].imported);
   }
   lrc::offline::ImportOptions zero;
   lrc::offline::set_gltf_mesh(zero, "0");
-  const ImportedMesh body_only = lrc::offline::import_mesh_memory(glb.data(), glb.size(), MeshFormat::glb, "two.glb", zero);
+  const ImportedMesh body_only =
+      lrc::offline::import_mesh_memory(glb.data(), glb.size(), MeshFormat::glb, "two.glb", zero);
   CHECK(body_only.gltf_source.instances.size() == 1);
   CHECK(has_warning(body_only, "(1 \"balls\"): only mesh 0 \"body\" is"));
   {
@@ -595,24 +642,31 @@ TEST_CASE("glTF skin: a character split over two meshes on one skin imports both
   }
   lrc::offline::ImportOptions missing;
   lrc::offline::set_gltf_mesh(missing, "eyes");
-  CHECK_THROWS_WITH_AS(lrc::offline::import_mesh_memory(glb.data(), glb.size(), MeshFormat::glb, "two.glb", missing),
-                       doctest::Contains("two.glb: no glTF mesh is named \"eyes\" (meshes: 0 \"body\", 1 \"balls\")"), lrc::offline::Error);
+  CHECK_THROWS_WITH_AS(
+      lrc::offline::import_mesh_memory(glb.data(), glb.size(), MeshFormat::glb, "two.glb", missing),
+      doctest::Contains("two.glb: no glTF mesh is named \"eyes\" (meshes: 0 \"body\", 1 \"balls\")"),
+      lrc::offline::Error);
   t.b.model.meshes[1].name = "body";
   const std::string same = t.b.glb();
   lrc::offline::ImportOptions body;
   lrc::offline::set_gltf_mesh(body, "body");
-  CHECK_THROWS_WITH_AS(lrc::offline::import_mesh_memory(same.data(), same.size(), MeshFormat::glb, "two.glb", body),
-                       doctest::Contains("two.glb: glTF meshes 0 and 1 are both named \"body\": choose one by index"), lrc::offline::Error);
+  CHECK_THROWS_WITH_AS(
+      lrc::offline::import_mesh_memory(same.data(), same.size(), MeshFormat::glb, "two.glb", body),
+      doctest::Contains("two.glb: glTF meshes 0 and 1 are both named \"body\": choose one by index"),
+      lrc::offline::Error);
 
   // lrc-bake --inspect lists the meshes and marks the one --mesh picks.
   lrc::test::TempDir dir;
   lrc::test::write_file(dir / "two.glb", glb);
   const std::string bake = LRC_BINARY_DIR "/offline/lrc-bake";
-  const auto run = lrc::test::run_tool(bake, dir, "--inspect " + lrc::test::quote(dir / "two.glb") + " --mesh balls");
-  CHECK(contains(run.out, "glTF meshes (lrc-bake --mesh NAME|INDEX): 0 \"body\" (1 primitive(s), 1 node(s), skin 0), "
-                          "1 \"balls\" (1 primitive(s), 1 node(s), skin 0, imported)"));
+  const auto run =
+      lrc::test::run_tool(bake, dir, "--inspect " + lrc::test::quote(dir / "two.glb") + " --mesh balls");
+  CHECK(contains(run.out,
+                 "glTF meshes (lrc-bake --mesh NAME|INDEX): 0 \"body\" (1 primitive(s), 1 node(s), skin 0), "
+                 "1 \"balls\" (1 primitive(s), 1 node(s), skin 0, imported)"));
   CHECK(contains(run.out, "skin: 2 joints"));
-  const auto bad = lrc::test::run_tool(bake, dir, "--inspect " + lrc::test::quote(dir / "two.glb") + " --mesh eyes");
+  const auto bad =
+      lrc::test::run_tool(bake, dir, "--inspect " + lrc::test::quote(dir / "two.glb") + " --mesh eyes");
   CHECK(bad.code == 1);
   CHECK(contains(bad.err, "no glTF mesh is named \"eyes\""));
 }
@@ -636,7 +690,9 @@ std::vector<Eigen::Vector3d> obj_vertices(const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("lrc-bake / lrc-pose --source on two meshes on one skin: both baked, both posed in the glTF copy (read back by tinygltf)") {
+TEST_CASE(
+    "lrc-bake / lrc-pose --source on two meshes on one skin: both baked, both posed in the glTF copy (read "
+    "back by tinygltf)") {
   TwoMeshes two;
   lrc::test::TempDir dir;
   const std::string src = dir / "two.glb", asset = dir / "two.lrc";
@@ -647,10 +703,13 @@ TEST_CASE("lrc-bake / lrc-pose --source on two meshes on one skin: both baked, b
   REQUIRE_MESSAGE(baked.code == 0, baked.err);
   CHECK(!contains(baked.err, "other mesh(es)"));
   const auto inspect = lrc::test::run_tool(bake, dir, "--inspect " + q(src));
-  CHECK(contains(inspect.out, "0 \"body\" (1 primitive(s), 1 node(s), skin 0, imported), 1 \"balls\" (1 primitive(s), 1 node(s), skin 0, imported)"));
+  CHECK(contains(inspect.out,
+                 "0 \"body\" (1 primitive(s), 1 node(s), skin 0, imported), 1 \"balls\" (1 primitive(s), 1 "
+                 "node(s), skin 0, imported)"));
 
   const std::string bend = q(asset) + " --joint tip --rotate 0,0,1,60";
-  const auto posed_run = lrc::test::run_tool(pose, dir, bend + " --source " + q(src) + " -o " + q(dir / "posed.glb"));
+  const auto posed_run =
+      lrc::test::run_tool(pose, dir, bend + " --source " + q(src) + " -o " + q(dir / "posed.glb"));
   REQUIRE_MESSAGE(posed_run.code == 0, posed_run.err);
   const auto obj_run = lrc::test::run_tool(pose, dir, bend + " -o " + q(dir / "posed.obj"));
   REQUIRE_MESSAGE(obj_run.code == 0, obj_run.err);
@@ -672,16 +731,20 @@ TEST_CASE("lrc-bake / lrc-pose --source on two meshes on one skin: both baked, b
     REQUIRE(a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT);
     const tinygltf::BufferView& view = copy.bufferViews.at(size_t(a.bufferView));
     stored[m].resize(18);
-    std::memcpy(stored[m].data(), copy.buffers.at(size_t(view.buffer)).data.data() + view.byteOffset + a.byteOffset, 18 * sizeof(float));
+    std::memcpy(stored[m].data(),
+                copy.buffers.at(size_t(view.buffer)).data.data() + view.byteOffset + a.byteOffset,
+                18 * sizeof(float));
   }
   double tip_moved = 0, between = 0;
   for (size_t i = 0; i < 18; ++i) between = std::max(between, double(std::fabs(stored[0][i] - stored[1][i])));
   for (size_t m = 0; m < 2; ++m)
     for (size_t v : {4, 5})
-      tip_moved = std::max(tip_moved, (Eigen::Vector3d(stored[m][3 * v], stored[m][3 * v + 1], stored[m][3 * v + 2]) -
-                                       Eigen::Vector3d(kStrip[3 * v], kStrip[3 * v + 1], kStrip[3 * v + 2])).norm());
-  MESSAGE("two meshes, --joint tip --rotate 0,0,1,60: the tip's end moved " << tip_moved << " in the copy's bind frame; meshes differ by "
-                                                                            << between);
+      tip_moved =
+          std::max(tip_moved, (Eigen::Vector3d(stored[m][3 * v], stored[m][3 * v + 1], stored[m][3 * v + 2]) -
+                               Eigen::Vector3d(kStrip[3 * v], kStrip[3 * v + 1], kStrip[3 * v + 2]))
+                                  .norm());
+  MESSAGE("two meshes, --joint tip --rotate 0,0,1,60: the tip's end moved "
+          << tip_moved << " in the copy's bind frame; meshes differ by " << between);
   CHECK(tip_moved > 0.1);
   CHECK(between <= 1e-5);
 

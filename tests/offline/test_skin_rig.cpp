@@ -21,7 +21,10 @@ using lrc::test::contains;
 
 namespace {
 
-bool no_images(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) { return true; }
+bool no_images(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
+               void*) {
+  return true;
+}
 
 Eigen::Matrix4d local_matrix(const tinygltf::Node& n) {
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
@@ -30,8 +33,10 @@ Eigen::Matrix4d local_matrix(const tinygltf::Node& n) {
     return m;
   }
   Eigen::Affine3d a = Eigen::Affine3d::Identity();
-  if (n.translation.size() == 3) a.translate(Eigen::Vector3d(n.translation[0], n.translation[1], n.translation[2]));
-  if (n.rotation.size() == 4) a.rotate(Eigen::Quaterniond(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]).normalized());
+  if (n.translation.size() == 3)
+    a.translate(Eigen::Vector3d(n.translation[0], n.translation[1], n.translation[2]));
+  if (n.rotation.size() == 4)
+    a.rotate(Eigen::Quaterniond(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]).normalized());
   if (n.scale.size() == 3) a.scale(Eigen::Vector3d(n.scale[0], n.scale[1], n.scale[2]));
   return a.matrix();
 }
@@ -42,7 +47,10 @@ T element(const tinygltf::Model& m, int accessor, size_t index, size_t component
   const tinygltf::BufferView& v = m.bufferViews[size_t(a.bufferView)];
   const size_t stride = a.ByteStride(v);
   T out;
-  std::memcpy(&out, m.buffers[size_t(v.buffer)].data.data() + v.byteOffset + a.byteOffset + index * stride + component * sizeof(T), sizeof(T));
+  std::memcpy(&out,
+              m.buffers[size_t(v.buffer)].data.data() + v.byteOffset + a.byteOffset + index * stride +
+                  component * sizeof(T),
+              sizeof(T));
   return out;
 }
 
@@ -69,24 +77,30 @@ std::vector<Eigen::Vector3d> independent_skinned_rest(const std::string& path) {
   std::vector<Eigen::Matrix4d> joint_matrix(skin.joints.size());
   for (size_t j = 0; j < skin.joints.size(); ++j) {
     Eigen::Matrix4d ibm;
-    for (int i = 0; i < 16; ++i) ibm(i % 4, i / 4) = element<float>(m, skin.inverseBindMatrices, j, size_t(i));
+    for (int i = 0; i < 16; ++i)
+      ibm(i % 4, i / 4) = element<float>(m, skin.inverseBindMatrices, j, size_t(i));
     joint_matrix[j] = world[size_t(skin.joints[j])] * ibm;
   }
   std::vector<Eigen::Vector3d> out;
   for (const tinygltf::Primitive& p : m.meshes[0].primitives) {
-    const int pos = p.attributes.at("POSITION"), joints = p.attributes.at("JOINTS_0"), weights = p.attributes.at("WEIGHTS_0");
+    const int pos = p.attributes.at("POSITION"), joints = p.attributes.at("JOINTS_0"),
+              weights = p.attributes.at("WEIGHTS_0");
     const tinygltf::Accessor& ja = m.accessors[size_t(joints)];
     const tinygltf::Accessor& wa = m.accessors[size_t(weights)];
     for (size_t v = 0; v < m.accessors[size_t(pos)].count; ++v) {
-      const Eigen::Vector4d x(element<float>(m, pos, v, 0), element<float>(m, pos, v, 1), element<float>(m, pos, v, 2), 1);
+      const Eigen::Vector4d x(element<float>(m, pos, v, 0), element<float>(m, pos, v, 1),
+                              element<float>(m, pos, v, 2), 1);
       Eigen::Vector4d y = Eigen::Vector4d::Zero();
       double sum = 0;
       for (size_t c = 0; c < 4; ++c) {
-        const size_t j = ja.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? element<uint8_t>(m, joints, v, c)
-                                                                                   : element<uint16_t>(m, joints, v, c);
-        const double w = wa.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT           ? double(element<float>(m, weights, v, c))
-                         : wa.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? element<uint8_t>(m, weights, v, c) / 255.0
-                                                                                     : element<uint16_t>(m, weights, v, c) / 65535.0;
+        const size_t j = ja.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE
+                             ? element<uint8_t>(m, joints, v, c)
+                             : element<uint16_t>(m, joints, v, c);
+        const double w = wa.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT
+                             ? double(element<float>(m, weights, v, c))
+                         : wa.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE
+                             ? element<uint8_t>(m, weights, v, c) / 255.0
+                             : element<uint16_t>(m, weights, v, c) / 65535.0;
         if (w == 0) continue;
         y += w * (joint_matrix[j] * x);
         sum += w;
@@ -111,7 +125,8 @@ void check_skinned_rest(const std::string& file, int up_axis) {
   const double diag = lrc::offline::bounding_box_diagonal(expected);
   double worst = 0;
   for (size_t r = 0; r < expected.size(); ++r)
-    worst = std::max(worst, (imported.mesh.positions[imported.render.render_to_vertex[r]] - expected[r]).norm());
+    worst =
+        std::max(worst, (imported.mesh.positions[imported.render.render_to_vertex[r]] - expected[r]).norm());
   MESSAGE(file << ": " << imported.rig.skeleton.joints.size() << " joints, " << imported.mesh.positions.size()
                << " welded vertices, rest error " << worst / diag << " of the bbox diagonal");
   CHECK(worst <= 1e-5 * diag);
@@ -130,7 +145,9 @@ std::string require_mesh(const std::string& file) { return lrc::test::shared_mes
 
 }  // namespace
 
-TEST_CASE("glTF skin: CesiumMan's imported rest is its skinned rest (within 1e-5 of the bbox) and stands up along +Y") {
+TEST_CASE(
+    "glTF skin: CesiumMan's imported rest is its skinned rest (within 1e-5 of the bbox) and stands up along "
+    "+Y") {
   check_skinned_rest("cesium-man.glb", 1);
 }
 
@@ -144,14 +161,17 @@ TEST_CASE("lrc-bake --rig skin on CesiumMan: handles named by joints; the asset 
   const ImportedMesh imported = lrc::offline::import_mesh_file(path);
   const lrc::offline::Topology topo = lrc::offline::build_topology(imported.mesh);
   lrc::offline::SkinRigReport report;
-  const lrc::offline::RoiSpec roi = lrc::offline::rig_from_skin(imported.mesh, topo, imported.rig, {}, &report);
+  const lrc::offline::RoiSpec roi =
+      lrc::offline::rig_from_skin(imported.mesh, topo, imported.rig, {}, &report);
   MESSAGE("CesiumMan at core weight 0.9: " << report.joints << " joints, " << report.handles << " handles, "
-                                           << report.handle_vertices << " handle vertices, " << report.free_vertices << " free");
+                                           << report.handle_vertices << " handle vertices, "
+                                           << report.free_vertices << " free");
   CHECK(report.handles >= 10);
   CHECK(report.free_vertices > 0);
   for (const auto& h : roi.handles) {
     const auto& joints = imported.rig.skeleton.joints;
-    const auto joint = std::find_if(joints.begin(), joints.end(), [&](const auto& j) { return j.name == h.name; });
+    const auto joint =
+        std::find_if(joints.begin(), joints.end(), [&](const auto& j) { return j.name == h.name; });
     REQUIRE(joint != joints.end());
     // Core: every handle vertex is weighted >= 0.9 on its joint (no component needed an anchor here).
     const uint32_t index = uint32_t(joint - joints.begin());
@@ -172,17 +192,20 @@ TEST_CASE("lrc-bake --rig skin on CesiumMan: handles named by joints; the asset 
   lrc::test::TempDir dir;
   const std::string asset = dir / "man.lrc";
   const std::string bake = LRC_BINARY_DIR "/offline/lrc-bake";
-  const auto run = lrc::test::run_tool(bake, dir, lrc::test::quote(path) + " --rig skin -o " + lrc::test::quote(asset));
+  const auto run =
+      lrc::test::run_tool(bake, dir, lrc::test::quote(path) + " --rig skin -o " + lrc::test::quote(asset));
   MESSAGE(run.out << run.err);
   REQUIRE(run.code == 0);
-  CHECK(contains(run.out, "rig from skin: " + std::to_string(report.joints) + " joints, " + std::to_string(report.handles) + " handles"));
+  CHECK(contains(run.out, "rig from skin: " + std::to_string(report.joints) + " joints, " +
+                              std::to_string(report.handles) + " handles"));
   lrc::Asset* loaded = nullptr;
   REQUIRE(lrc::load_asset_file(asset.c_str(), &loaded) == lrc::Status::ok);
   CHECK(lrc::asset_handle_count(loaded) == report.handles);
   for (const auto& h : roi.handles) CHECK(lrc::find_handle(loaded, ("skin/" + h.name).c_str()) >= 0);
   lrc::destroy_asset(loaded);
 
-  const auto bad = lrc::test::run_tool(bake, dir, lrc::test::quote(path) + " --rig skin --core-weight 1.5 -o " + lrc::test::quote(asset));
+  const auto bad = lrc::test::run_tool(
+      bake, dir, lrc::test::quote(path) + " --rig skin --core-weight 1.5 -o " + lrc::test::quote(asset));
   CHECK(bad.code == 2);
   CHECK(contains(bad.err, "--core-weight must be a number in (0, 1]"));
 }
@@ -193,14 +216,17 @@ TEST_CASE("spec joint selections: {\"joint\": NAME, \"min_weight\": w}; errors n
   const ImportedMesh imported = lrc::offline::import_mesh_file(path);
   const lrc::offline::Topology topo = lrc::offline::build_topology(imported.mesh);
   const std::string arm = "Skeleton_arm_joint_L__2_";
-  const std::string spec = R"({"rois": [{"name": "arm", "region": {"joint": "Skeleton_arm_joint_L__3_", "min_weight": 0.01},
-      "handles": [{"name": "hand", "select": {"joint": ")" + arm + R"(", "min_weight": 0.9}}]}]})";
+  const std::string spec =
+      R"({"rois": [{"name": "arm", "region": {"joint": "Skeleton_arm_joint_L__3_", "min_weight": 0.01},
+      "handles": [{"name": "hand", "select": {"joint": ")" +
+      arm + R"(", "min_weight": 0.9}}]}]})";
   const auto rois = lrc::offline::parse_roi_spec(spec, imported.mesh, topo, "s.json", &imported.rig);
   REQUIRE(rois.size() == 1);
   const std::vector<uint32_t> expected = lrc::offline::select_by_joint(imported.rig, topo, arm, 0.9, "x");
   CHECK(!expected.empty());
   CHECK(rois[0].handles[0].vertices == expected);
-  const std::string missing = R"({"rois": [{"name": "a", "region": {"all": true}, "handles": [{"name": "h", "select": {"joint": "nobody"}}]}]})";
+  const std::string missing =
+      R"({"rois": [{"name": "a", "region": {"all": true}, "handles": [{"name": "h", "select": {"joint": "nobody"}}]}]})";
   try {
     lrc::offline::parse_roi_spec(missing, imported.mesh, topo, "s.json", &imported.rig);
     FAIL("no error");
@@ -213,7 +239,8 @@ TEST_CASE("spec joint selections: {\"joint\": NAME, \"min_weight\": w}; errors n
   } catch (const lrc::offline::Error& e) {
     CHECK(contains(e.what(), "s.json: rois[0].handles[0].select: joint \"nobody\": the mesh has no skin"));
   }
-  const std::string bad_weight = R"({"rois": [{"name": "a", "region": {"all": true}, "handles": [{"name": "h", "select": {"joint": "x", "min_weight": 2}}]}]})";
+  const std::string bad_weight =
+      R"({"rois": [{"name": "a", "region": {"all": true}, "handles": [{"name": "h", "select": {"joint": "x", "min_weight": 2}}]}]})";
   try {
     lrc::offline::parse_roi_spec(bad_weight, imported.mesh, topo, "s.json", &imported.rig);
     FAIL("no error");
@@ -222,7 +249,8 @@ TEST_CASE("spec joint selections: {\"joint\": NAME, \"min_weight\": w}; errors n
   }
 }
 
-TEST_CASE("rig from skin: joint names too long for the asset, or shared by two joints, are errors naming them") {
+TEST_CASE(
+    "rig from skin: joint names too long for the asset, or shared by two joints, are errors naming them") {
   // A tetrahedron, every vertex on joint 0.
   lrc::offline::Mesh mesh;
   mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
@@ -264,10 +292,13 @@ TEST_CASE("rig from skin: joint names too long for the asset, or shared by two j
   }
 }
 
-TEST_CASE("lrc-bake --rig: a mesh without a skin is an error; --rig takes only skin; --rig and --sel exclude each other") {
+TEST_CASE(
+    "lrc-bake --rig: a mesh without a skin is an error; --rig takes only skin; --rig and --sel exclude each "
+    "other") {
   const std::string bake = LRC_BINARY_DIR "/offline/lrc-bake";
   lrc::test::TempDir dir;
-  lrc::test::write_file(dir / "t.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  lrc::test::write_file(dir / "t.obj",
+                        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
   const std::string obj = lrc::test::quote(dir / "t.obj"), out = " -o " + lrc::test::quote(dir / "t.lrc");
   auto run = lrc::test::run_tool(bake, dir, obj + " --rig skin" + out);
   CHECK(run.code == 1);
@@ -281,15 +312,18 @@ TEST_CASE("lrc-bake --rig: a mesh without a skin is an error; --rig takes only s
   CHECK(!lrc::test::file_exists(dir / "t.lrc"));
 }
 
-TEST_CASE("lrc-bake --rig skin --spec on CesiumMan: the spec lays out the ROIs, the joints' cores give their handles") {
+TEST_CASE(
+    "lrc-bake --rig skin --spec on CesiumMan: the spec lays out the ROIs, the joints' cores give their "
+    "handles") {
   const std::string path = require_mesh("cesium-man.glb");
   if (path.empty()) return;
   const ImportedMesh imported = lrc::offline::import_mesh_file(path);
   const lrc::offline::Topology topo = lrc::offline::build_topology(imported.mesh);
   using lrc::offline::SpecHandles;
   // One ROI over everything and no handle listed: the same handles as --rig skin alone.
-  const auto all = lrc::offline::parse_roi_spec(R"({"rois": [{"name": "body", "region": {"all": true}}]})", imported.mesh, topo, "s.json",
-                                                &imported.rig, SpecHandles::optional);
+  const auto all =
+      lrc::offline::parse_roi_spec(R"({"rois": [{"name": "body", "region": {"all": true}}]})", imported.mesh,
+                                   topo, "s.json", &imported.rig, SpecHandles::optional);
   const lrc::offline::RoiSpec whole = lrc::offline::rig_from_skin(imported.mesh, topo, imported.rig);
   const auto body = lrc::offline::rig_rois_from_skin(imported.mesh, topo, imported.rig, all);
   REQUIRE(body.size() == 1);
@@ -299,16 +333,18 @@ TEST_CASE("lrc-bake --rig skin --spec on CesiumMan: the spec lays out the ROIs, 
     CHECK(body[0].handles[h].vertices == whole.handles[h].vertices);
   }
   // Without SpecHandles::optional, a ROI without handles stays an error.
-  CHECK_THROWS_WITH_AS(lrc::offline::parse_roi_spec(R"({"rois": [{"name": "body", "region": {"all": true}}]})", imported.mesh, topo,
-                                                    "s.json", &imported.rig),
-                       doctest::Contains("needs a non-empty \"handles\" array"), lrc::offline::Error);
+  CHECK_THROWS_WITH_AS(
+      lrc::offline::parse_roi_spec(R"({"rois": [{"name": "body", "region": {"all": true}}]})", imported.mesh,
+                                   topo, "s.json", &imported.rig),
+      doctest::Contains("needs a non-empty \"handles\" array"), lrc::offline::Error);
 
   // A handle of the spec's own ("grip": the left hand's core, and more): grip first,
   // then the joints' cores inside the region, none overlapping grip (the hand joint's
   // core is all grip, so it makes no handle of its own).
   const std::string arm_spec = R"({"rois": [{"name": "arm", "region": {"all": true},
       "handles": [{"name": "grip", "select": {"joint": "Skeleton_arm_joint_L__2_", "min_weight": 0.9}}]}]})";
-  const auto layout = lrc::offline::parse_roi_spec(arm_spec, imported.mesh, topo, "s.json", &imported.rig, SpecHandles::optional);
+  const auto layout = lrc::offline::parse_roi_spec(arm_spec, imported.mesh, topo, "s.json", &imported.rig,
+                                                   SpecHandles::optional);
   lrc::offline::SkinRigReport report;
   const auto arm = lrc::offline::rig_rois_from_skin(imported.mesh, topo, imported.rig, layout, {}, &report);
   REQUIRE(arm.size() == 1);
@@ -316,7 +352,8 @@ TEST_CASE("lrc-bake --rig skin --spec on CesiumMan: the spec lays out the ROIs, 
   CHECK(arm[0].handles[0].name == "grip");
   for (const auto& h : arm[0].handles) CHECK(h.name != "Skeleton_arm_joint_L__2_");
   CHECK(report.handles == arm[0].handles.size() - 1);
-  std::vector<uint8_t> in_region(imported.mesh.positions.size(), 0), in_grip(imported.mesh.positions.size(), 0);
+  std::vector<uint8_t> in_region(imported.mesh.positions.size(), 0),
+      in_grip(imported.mesh.positions.size(), 0);
   for (uint32_t v : arm[0].region) in_region[v] = 1;
   for (uint32_t v : arm[0].handles[0].vertices) in_grip[v] = 1;
   for (size_t h = 1; h < arm[0].handles.size(); ++h)
@@ -324,14 +361,16 @@ TEST_CASE("lrc-bake --rig skin --spec on CesiumMan: the spec lays out the ROIs, 
       CHECK(in_region[v]);
       CHECK(!in_grip[v]);
     }
-  MESSAGE("CesiumMan arm ROI: " << arm[0].region.size() << " vertices, grip + " << report.handles << " joint handles");
+  MESSAGE("CesiumMan arm ROI: " << arm[0].region.size() << " vertices, grip + " << report.handles
+                                << " joint handles");
 
   // Through lrc-bake: the asset has both kinds of handle, and its skeleton.
   lrc::test::TempDir dir;
   lrc::test::write_file(dir / "arm.json", arm_spec);
   const std::string bake = LRC_BINARY_DIR "/offline/lrc-bake", asset = dir / "arm.lrc";
-  auto run = lrc::test::run_tool(bake, dir, lrc::test::quote(path) + " --rig skin --spec " + lrc::test::quote(dir / "arm.json") + " -o " +
-                                                lrc::test::quote(asset));
+  auto run = lrc::test::run_tool(bake, dir,
+                                 lrc::test::quote(path) + " --rig skin --spec " +
+                                     lrc::test::quote(dir / "arm.json") + " -o " + lrc::test::quote(asset));
   MESSAGE(run.out << run.err);
   REQUIRE(run.code == 0);
   lrc::Asset* loaded = nullptr;
@@ -344,8 +383,10 @@ TEST_CASE("lrc-bake --rig skin --spec on CesiumMan: the spec lays out the ROIs, 
   // A listed handle named like a joint, and a ROI left with no handle, are errors naming them.
   lrc::test::write_file(dir / "clash.json", R"({"rois": [{"name": "arm", "region": {"all": true},
       "handles": [{"name": "Skeleton_arm_joint_L__2_", "select": {"indices": [0]}}]}]})");
-  run = lrc::test::run_tool(bake, dir, lrc::test::quote(path) + " --rig skin --spec " + lrc::test::quote(dir / "clash.json") + " -o " +
-                                           lrc::test::quote(dir / "clash.lrc"));
+  run = lrc::test::run_tool(bake, dir,
+                            lrc::test::quote(path) + " --rig skin --spec " +
+                                lrc::test::quote(dir / "clash.json") + " -o " +
+                                lrc::test::quote(dir / "clash.lrc"));
   CHECK(run.code == 1);
   CHECK(contains(run.err, "ROI \"arm\": handle \"Skeleton_arm_joint_L__2_\" has the name of a joint"));
   lrc::offline::SkinRigOptions strict;

@@ -22,7 +22,8 @@ TEST_CASE("skin types: local matrix is T*R*S and rest world composes parents fir
   s.joints = {root, child};
 
   const Eigen::Matrix4d m = child.rest.matrix();
-  CHECK((m * Eigen::Vector4d(1, 0, 0, 1) - Eigen::Vector4d(1, 1, 0, 1)).norm() < 1e-12);  // R z90: x -> y, then +1 x
+  CHECK((m * Eigen::Vector4d(1, 0, 0, 1) - Eigen::Vector4d(1, 1, 0, 1)).norm() <
+        1e-12);  // R z90: x -> y, then +1 x
 
   const std::vector<Eigen::Matrix4d> w = s.rest_world();
   REQUIRE(w.size() == 2);

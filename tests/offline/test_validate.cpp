@@ -26,7 +26,8 @@ Mesh tetrahedron() {
 Mesh cube() {
   Mesh mesh;
   for (int i = 0; i < 8; ++i) mesh.positions.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
-  const uint32_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  const uint32_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   for (const auto& q : quads) {
     mesh.faces.push_back({q[0], q[1], q[2]});
     mesh.faces.push_back({q[0], q[2], q[3]});
@@ -41,8 +42,10 @@ Mesh octahedron() {
     for (uint32_t sy = 0; sy < 2; ++sy)
       for (uint32_t sz = 0; sz < 2; ++sz) {
         const uint32_t x = sx, y = 2 + sy, z = 4 + sz;
-        if ((sx + sy + sz) % 2 == 0) mesh.faces.push_back({x, y, z});
-        else mesh.faces.push_back({x, z, y});
+        if ((sx + sy + sz) % 2 == 0)
+          mesh.faces.push_back({x, y, z});
+        else
+          mesh.faces.push_back({x, z, y});
       }
   return mesh;
 }
@@ -108,7 +111,8 @@ TEST_CASE("validate: components and boundary loops are counted separately per pi
   const Mesh tet = tetrahedron();
   const uint32_t tet_offset = static_cast<uint32_t>(mesh.positions.size());
   for (const auto& p : tet.positions) mesh.positions.push_back(p + Eigen::Vector3d(9, 0, 0));
-  for (const Face& f : tet.faces) mesh.faces.push_back({f[0] + tet_offset, f[1] + tet_offset, f[2] + tet_offset});
+  for (const Face& f : tet.faces)
+    mesh.faces.push_back({f[0] + tet_offset, f[1] + tet_offset, f[2] + tet_offset});
   const MeshReport report = validate_mesh(mesh);
   CHECK(report.components == 3);
   CHECK(report.boundary_loops == 2);
@@ -129,7 +133,8 @@ TEST_CASE("validate: inconsistent orientation names both faces and the edge") {
 }
 
 TEST_CASE("validate: an edge shared by 3 faces is non-manifold, named by vertex pair and faces") {
-  const Mesh mesh{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}}, {{0, 1, 2}, {1, 0, 3}, {1, 0, 4}}};
+  const Mesh mesh{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}},
+                  {{0, 1, 2}, {1, 0, 3}, {1, 0, 4}}};
   const MeshReport report = validate_mesh(mesh);
   CHECK(!report.manifold);
   CHECK(has(report.problems, "edge 0-1 is shared by 3 faces: 0, 1, 2"));
@@ -142,7 +147,8 @@ TEST_CASE("validate: a bowtie vertex is non-manifold (2 separate fans)") {
   const Mesh mesh{{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}}, {{0, 1, 2}, {0, 3, 4}}};
   const MeshReport report = validate_mesh(mesh);
   CHECK(!report.manifold);
-  CHECK(report.problems == std::vector<std::string>{"vertex 0 is non-manifold: its faces form 2 separate fans"});
+  CHECK(report.problems ==
+        std::vector<std::string>{"vertex 0 is non-manifold: its faces form 2 separate fans"});
   CHECK(report.components == 1);  // connected through the shared vertex
 }
 
@@ -194,7 +200,8 @@ TEST_CASE("validate: empty meshes and unreferenced vertices") {
   CHECK(report.components == 1);
   REQUIRE(report.warnings.size() == 1);
   CHECK(report.warnings[0] ==
-        "14 vertices are not used by any face (4, 5, 6, 7, 8, 9, 10, 11, 12, 13, ...); they are kept out of the deformation");
+        "14 vertices are not used by any face (4, 5, 6, 7, 8, 9, 10, 11, 12, 13, ...); they are kept out of "
+        "the deformation");
 }
 
 TEST_CASE("validate: each problem list is capped at 20 entries plus a count of the rest") {

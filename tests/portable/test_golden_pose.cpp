@@ -29,7 +29,8 @@ TEST_CASE("golden asset: the runtime poses the committed asset to the pinned x86
   REQUIRE_MESSAGE(!text.empty(), golden::pose_path() << " is missing");
   std::vector<float> pinned;
   std::string error;
-  REQUIRE_MESSAGE(golden::parse_pose(std::string(text.begin(), text.end()), &pinned, &error), golden::pose_path() << ": " << error);
+  REQUIRE_MESSAGE(golden::parse_pose(std::string(text.begin(), text.end()), &pinned, &error),
+                  golden::pose_path() << ": " << error);
   REQUIRE(pinned.size() == posed.size());
   REQUIRE(pinned.size() == 3 * size_t(asset_render_vertex_count(asset)));
   // Float round-off of the same factor may differ in the last bits between builds
@@ -44,9 +45,9 @@ TEST_CASE("golden asset: the runtime poses the committed asset to the pinned x86
     differing += posed[k] != pinned[k];
     moved = std::max(moved, double(std::fabs(pinned[k] - rest[3 * size_t(to_vertex[k / 3]) + k % 3])));
   }
-  MESSAGE("golden pose: max |runtime - pinned| = " << worst << " over " << posed.size() / 3 << " vertices ("
-                                                   << differing << " of " << posed.size()
-                                                   << " coordinates not bit-equal; the pinned pose moves up to " << moved << ")");
+  MESSAGE("golden pose: max |runtime - pinned| = "
+          << worst << " over " << posed.size() / 3 << " vertices (" << differing << " of " << posed.size()
+          << " coordinates not bit-equal; the pinned pose moves up to " << moved << ")");
   CHECK(moved > 0.02);  // the pinned pose is a real edit (the tip moves 0.043), not the rest pose
   CHECK(worst <= 1e-6);
 }

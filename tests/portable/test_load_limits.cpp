@@ -11,8 +11,10 @@
 
 using namespace lrc;
 
-TEST_CASE("asset load: a size whose tables this target's size_t cannot hold is refused before any byte is read") {
-  const uint64_t limit = std::min<uint64_t>(uint64_t(1) << 40, SIZE_MAX / 64);  // 64 MiB on 32-bit, 1 TiB on 64-bit
+TEST_CASE(
+    "asset load: a size whose tables this target's size_t cannot hold is refused before any byte is read") {
+  const uint64_t limit =
+      std::min<uint64_t>(uint64_t(1) << 40, SIZE_MAX / 64);  // 64 MiB on 32-bit, 1 TiB on 64-bit
   MESSAGE("size_t is " << 8 * sizeof(size_t) << " bits: assets over " << limit << " bytes are refused");
   const uint8_t one_byte = 0;  // the claimed size is not readable: the loader must not touch it
   Asset* asset = nullptr;

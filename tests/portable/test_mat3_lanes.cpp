@@ -48,7 +48,8 @@ std::vector<Mat3<float>> sample_matrices(uint32_t seed) {
   for (int c = 0; c < 3; ++c) singular(2, c) = 0;  // rank 2, det exactly 0
   out.push_back(singular);
   Mat3<float> rank2 = random(0.3f);
-  for (int c = 0; c < 3; ++c) rank2(2, c) = rank2(0, c) + rank2(1, c);  // rank 2 up to rounding: may or may not fail
+  for (int c = 0; c < 3; ++c)
+    rank2(2, c) = rank2(0, c) + rank2(1, c);  // rank 2 up to rounding: may or may not fail
   out.push_back(rank2);
   Mat3<float> flat{};
   flat(0, 0) = 1, flat(1, 1) = 1, flat(2, 2) = 1e-20f;  // det below the float floor
@@ -74,7 +75,8 @@ std::vector<Mat3<float>> sample_matrices(uint32_t seed) {
 
 }  // namespace
 
-TEST_CASE("mat3 lanes: polar_rotation4 gives each lane polar_rotation<float>'s bits, including its failures") {
+TEST_CASE(
+    "mat3 lanes: polar_rotation4 gives each lane polar_rotation<float>'s bits, including its failures") {
   for (uint32_t seed : {1u, 2u, 3u}) {
     std::vector<Mat3<float>> in = sample_matrices(seed);
     while (in.size() % 4) in.push_back(Mat3<float>::identity());
@@ -90,7 +92,8 @@ TEST_CASE("mat3 lanes: polar_rotation4 gives each lane polar_rotation<float>'s b
         CHECK_MESSAGE(bool(converged >> l & 1) == ok, "matrix " << g + l << ": the lane's result flag");
         if (!ok) {
           ++failed;
-          CHECK_MESSAGE(same_bits(got[l], in[g + l]), "a failed lane must keep its input (matrix " << g + l << ")");
+          CHECK_MESSAGE(same_bits(got[l], in[g + l]),
+                        "a failed lane must keep its input (matrix " << g + l << ")");
         }
         CHECK_MESSAGE(same_bits(got[l], want), "matrix " << g + l << ", lane " << l);
         ++checked;
@@ -108,7 +111,8 @@ TEST_CASE("mat3 lanes: mul and cofactor through Lanes4 give the scalar forms' bi
   for (int l = 0; l < 4; ++l)
     for (int i = 0; i < 9; ++i) a[l].m[i] = unit(rng), b[l].m[i] = unit(rng);
   Mat3<float> product[4], cof[4];
-  lrc::detail::scatter_lanes(lrc::detail::mul(lrc::detail::gather_lanes(a), lrc::detail::gather_lanes(b)), product);
+  lrc::detail::scatter_lanes(lrc::detail::mul(lrc::detail::gather_lanes(a), lrc::detail::gather_lanes(b)),
+                             product);
   lrc::detail::scatter_lanes(lrc::detail::cofactor(lrc::detail::gather_lanes(a)), cof);
   for (int l = 0; l < 4; ++l) {
     CHECK(same_bits(product[l], lrc::detail::mul(a[l], b[l])));

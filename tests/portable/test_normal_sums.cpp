@@ -22,7 +22,9 @@ namespace {
 
 // Equal bits, or both NaN (a NaN's payload may depend on which operand the compiler
 // put first in a commutative scalar operation).
-bool same_float(float a, float b) { return (std::isnan(a) && std::isnan(b)) || std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_float(float a, float b) {
+  return (std::isnan(a) && std::isnan(b)) || std::memcmp(&a, &b, sizeof a) == 0;
+}
 
 }  // namespace
 
@@ -39,7 +41,8 @@ TEST_CASE("normal sums: normalize_sums4 gives normalize_sum's bits, four sums at
     for (int i = 0; i < 3; ++i) sums[4 * size_t(v) + size_t(i)] = unit(rng) * scale;
     sums[4 * size_t(v) + 3] = 0;
     if (v % 7 == 3) sums[4 * size_t(v) + size_t(v % 3)] = special[(v / 7) % 9];  // one special component
-    if (v % 53 == 0) sums[4 * size_t(v)] = sums[4 * size_t(v) + 1] = sums[4 * size_t(v) + 2] = 0;  // a zero-area fan
+    if (v % 53 == 0)
+      sums[4 * size_t(v)] = sums[4 * size_t(v) + 1] = sums[4 * size_t(v) + 2] = 0;  // a zero-area fan
   }
   // Every other vertex, then a few more: scattered indices, and a count that is not a multiple of 4.
   std::vector<uint32_t> which;
@@ -53,7 +56,8 @@ TEST_CASE("normal sums: normalize_sums4 gives normalize_sum's bits, four sums at
   normalize_sums4(got.data(), which.data(), uint32_t(which.size()));
   size_t differ = 0, unit_length = 0, zeros = 0;
   for (uint32_t v = 0; v < vertices; ++v)
-    for (int i = 0; i < 4; ++i) differ += !same_float(got[4 * size_t(v) + size_t(i)], expected[4 * size_t(v) + size_t(i)]);
+    for (int i = 0; i < 4; ++i)
+      differ += !same_float(got[4 * size_t(v) + size_t(i)], expected[4 * size_t(v) + size_t(i)]);
   for (uint32_t v : which) {
     const float* n = &got[4 * size_t(v)];
     const double len = std::sqrt(double(n[0]) * n[0] + double(n[1]) * n[1] + double(n[2]) * n[2]);

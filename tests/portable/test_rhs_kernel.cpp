@@ -21,7 +21,8 @@ struct RhsCase {
   uint32_t nf = 0, nv = 0;
   std::vector<uint32_t> adj_begin, adj;
   std::vector<float> edge_w, rest_edges, coef, p, d;
-  std::vector<float> x_in;  // 4 lanes per vertex: the constrained rows' x, y, z set (their fourth lane and the free rows NaN)
+  std::vector<float> x_in;  // 4 lanes per vertex: the constrained rows' x, y, z set (their fourth lane and
+                            // the free rows NaN)
 
   RhsCase(uint32_t free_count, uint32_t vertex_count, uint32_t seed) : nf(free_count), nv(vertex_count) {
     std::mt19937 rng(seed);
@@ -37,7 +38,8 @@ struct RhsCase {
       adj_begin.push_back(uint32_t(adj.size()));
     }
     for (size_t e = 0; e < adj.size(); ++e) edge_w.push_back(positive(rng));
-    for (size_t i = 0; i < 3 * adj.size() + 1; ++i) rest_edges.push_back(unit(rng));  // padded by one scalar, as loaded
+    for (size_t i = 0; i < 3 * adj.size() + 1; ++i)
+      rest_edges.push_back(unit(rng));  // padded by one scalar, as loaded
     for (uint32_t v = 0; v < nv; ++v) coef.push_back(unit(rng)), coef.push_back(unit(rng));
     for (int i = 0; i < 9; ++i) p.push_back(unit(rng)), d.push_back(unit(rng));
     x_in.assign(4 * size_t(nv), std::numeric_limits<float>::quiet_NaN());
@@ -46,8 +48,15 @@ struct RhsCase {
   }
 
   lrc::detail::CompactRhsRows rows(bool weighted, float* x) const {
-    lrc::detail::CompactRhsRows r{nf, adj_begin.data(), adj.data(), weighted ? edge_w.data() : nullptr, rest_edges.data(), coef.data(),
-                                  {}, {}, x};
+    lrc::detail::CompactRhsRows r{nf,
+                                  adj_begin.data(),
+                                  adj.data(),
+                                  weighted ? edge_w.data() : nullptr,
+                                  rest_edges.data(),
+                                  coef.data(),
+                                  {},
+                                  {},
+                                  x};
     for (int i = 0; i < 9; ++i) r.p[i] = p[size_t(i)], r.d[i] = d[size_t(i)];
     return r;
   }
@@ -70,7 +79,8 @@ struct RhsCase {
         }
       }
       for (int i = 0; i < 3; ++i)
-        b[i] -= p[3 * i] * u[0] + p[3 * i + 1] * u[1] + p[3 * i + 2] * u[2] + d[3 * i] * v[0] + d[3 * i + 1] * v[1] + d[3 * i + 2] * v[2];
+        b[i] -= p[3 * i] * u[0] + p[3 * i + 1] * u[1] + p[3 * i + 2] * u[2] + d[3 * i] * v[0] +
+                d[3 * i + 1] * v[1] + d[3 * i + 2] * v[2];
       for (int i = 0; i < 3; ++i) x[4 * size_t(k) + size_t(i)] = 0.5f * b[i];
       x[4 * size_t(k) + 3] = 0;
     }
@@ -101,10 +111,12 @@ TEST_CASE("the compact right-hand side's x86 builds give the scalar loop's bits"
   for (bool weighted : {false, true}) {
     CAPTURE(weighted);
     const std::vector<float> want = c.scalar(weighted);
-    for (size_t i = 0; i < 4 * size_t(c.nf); ++i) REQUIRE(std::isfinite(want[i]));  // every free row written, no NaN read
+    for (size_t i = 0; i < 4 * size_t(c.nf); ++i)
+      REQUIRE(std::isfinite(want[i]));  // every free row written, no NaN read
     CHECK(same_bits(c.kernel(lrc::detail::rhs_compact4_baseline, weighted), want));
     CHECK(same_bits(c.kernel(picked, weighted), want));
-    if (lrc::detail::cpu_runs_avx())  // x86-64 built with GCC or Clang, on an AVX CPU: the AVX build was the one picked
+    if (lrc::detail::cpu_runs_avx())  // x86-64 built with GCC or Clang, on an AVX CPU: the AVX build was the
+                                      // one picked
       CHECK(bool(picked != lrc::detail::rhs_compact4_baseline));
     else
       MESSAGE("no AVX build on this CPU or compiler: only the baseline build checked");

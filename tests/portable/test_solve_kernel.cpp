@@ -57,7 +57,8 @@ Factor grid_factor(int side) {
   f.col.push_back(0);
   for (int j = 0; j < n; ++j) {
     for (int i = j; i < n; ++i)
-      if (i == j || std::fabs(at(i, j)) > 1e-12) f.row.push_back(uint32_t(i)), f.val.push_back(float(at(i, j)));
+      if (i == j || std::fabs(at(i, j)) > 1e-12)
+        f.row.push_back(uint32_t(i)), f.val.push_back(float(at(i, j)));
     f.col.push_back(uint32_t(f.row.size()));
   }
   return f;
@@ -90,7 +91,8 @@ TEST_CASE("solve kernel: the float 4-lane substitution matches a double substitu
   }
   std::free(x);
   MESSAGE("solve kernel: " << lrc::detail::kSolveSimd << ", " << n << " columns, " << f.row.size()
-                           << " factor entries, max |float - double| = " << worst << " (solution up to " << scale << ")");
+                           << " factor entries, max |float - double| = " << worst << " (solution up to "
+                           << scale << ")");
   CHECK(scale > 0.1);
   CHECK(worst <= 1e-5 * scale);
   CHECK(pad == 0.0);  // the padding lane stays zero

@@ -79,7 +79,8 @@ Factor dissected_grid_factor(int side) {
     for (int k = j + 1; k < n; ++k) {
       if (!nz[size_t(k) * size_t(n) + size_t(j)]) continue;
       for (int i = k; i < n; ++i)
-        if (nz[size_t(i) * size_t(n) + size_t(j)]) at(i, k) -= at(i, j) * at(k, j), nz[size_t(i) * size_t(n) + size_t(k)] = 1;
+        if (nz[size_t(i) * size_t(n) + size_t(j)])
+          at(i, k) -= at(i, j) * at(k, j), nz[size_t(i) * size_t(n) + size_t(k)] = 1;
     }
   }
   Factor f;
@@ -87,7 +88,8 @@ Factor dissected_grid_factor(int side) {
   f.col.push_back(0);
   for (int j = 0; j < n; ++j) {
     for (int i = j; i < n; ++i)
-      if (nz[size_t(i) * size_t(n) + size_t(j)]) f.row.push_back(uint32_t(i)), f.val.push_back(float(at(i, j)));
+      if (nz[size_t(i) * size_t(n) + size_t(j)])
+        f.row.push_back(uint32_t(i)), f.val.push_back(float(at(i, j)));
     f.col.push_back(uint32_t(f.row.size()));
   }
   return f;
@@ -110,7 +112,8 @@ struct Rows {  // 4-lane rows, 16-byte aligned
 
 void fill(Rows& x, double phase) {
   for (size_t v = 0; v < x.n; ++v) {
-    for (size_t i = 0; i < 3; ++i) x.p[4 * v + i] = float(std::sin(0.37 * double(v) + 1.3 * double(i) + phase));
+    for (size_t i = 0; i < 3; ++i)
+      x.p[4 * v + i] = float(std::sin(0.37 * double(v) + 1.3 * double(i) + phase));
     x.p[4 * v + 3] = 0.0f;
   }
 }
@@ -146,7 +149,8 @@ TEST_CASE("supernodes: find_supernodes cuts a factor into maximal nested runs of
 
   const Factor f = dissected_grid_factor(40);
   std::vector<uint32_t> part(f.n + 1);
-  const uint32_t count = lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, lrc::detail::kMaxSupernodeWidth, part.data());
+  const uint32_t count = lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n,
+                                                      lrc::detail::kMaxSupernodeWidth, part.data());
   REQUIRE(count >= 1);
   REQUIRE(part[0] == 0);
   REQUIRE(part[count] == f.n);
@@ -163,16 +167,18 @@ TEST_CASE("supernodes: find_supernodes cuts a factor into maximal nested runs of
   }
   // The loader's form (width-1 runs in groups of at most kMaxGroupColumns): the same runs.
   std::vector<uint32_t> grouped(f.n + 1);
-  const uint32_t entries = lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, lrc::detail::kMaxSupernodeWidth,
-                                                        grouped.data(), lrc::detail::kMaxGroupColumns);
+  const uint32_t entries =
+      lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, lrc::detail::kMaxSupernodeWidth,
+                                   grouped.data(), lrc::detail::kMaxGroupColumns);
   std::vector<uint32_t> expanded;  // the groups split back into their columns
   for (uint32_t s = 0; s < entries; ++s) {
     const uint32_t c0 = lrc::detail::entry_begin(grouped[s]), c1 = lrc::detail::entry_begin(grouped[s + 1]);
     REQUIRE(c1 > c0);
     if (grouped[s] & lrc::detail::kColumnGroup) {
       CHECK(c1 - c0 <= lrc::detail::kMaxGroupColumns);
-      const bool after_open_group = s > 0 && (grouped[s - 1] & lrc::detail::kColumnGroup) &&
-                                    c0 - lrc::detail::entry_begin(grouped[s - 1]) < lrc::detail::kMaxGroupColumns;
+      const bool after_open_group =
+          s > 0 && (grouped[s - 1] & lrc::detail::kColumnGroup) &&
+          c0 - lrc::detail::entry_begin(grouped[s - 1]) < lrc::detail::kMaxGroupColumns;
       CHECK(!after_open_group);  // it would have joined the group before it
       for (uint32_t c = c0; c < c1; ++c) expanded.push_back(c);
     } else {
@@ -183,22 +189,26 @@ TEST_CASE("supernodes: find_supernodes cuts a factor into maximal nested runs of
   CHECK(grouped[entries] == f.n);
   CHECK(expanded == std::vector<uint32_t>(part.begin(), part.begin() + count + 1));
   CHECK(entries < count);
-  MESSAGE("dissected 40x40 grid: " << count << " runs (" << entries << " entries with groups) over " << f.n << " columns, "
-                                   << wide_columns << " columns in runs of width >= 2, widest " << widest);
+  MESSAGE("dissected 40x40 grid: " << count << " runs (" << entries << " entries with groups) over " << f.n
+                                   << " columns, " << wide_columns
+                                   << " columns in runs of width >= 2, widest " << widest);
   CHECK(widest == lrc::detail::kMaxSupernodeWidth);  // the separators are cut
   CHECK(wide_columns > f.n / 4);
 }
 
-TEST_CASE("supernodes: the supernodal substitution matches a double substitution and the column kernel; the batch its bits") {
+TEST_CASE(
+    "supernodes: the supernodal substitution matches a double substitution and the column kernel; the batch "
+    "its bits") {
   const Factor f = dissected_grid_factor(40);
   const size_t n = f.n;
   // The loader's partition: runs of at most kMaxSupernodeWidth, width-1 runs grouped.
   std::vector<uint32_t> part(n + 1), singles(n + 1), grouped_singles(n + 1);
-  const uint32_t count = lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, lrc::detail::kMaxSupernodeWidth, part.data(),
-                                                      lrc::detail::kMaxGroupColumns);
+  const uint32_t count =
+      lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, lrc::detail::kMaxSupernodeWidth,
+                                   part.data(), lrc::detail::kMaxGroupColumns);
   for (size_t k = 0; k <= n; ++k) singles[k] = uint32_t(k);
-  const uint32_t groups = lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, 1, grouped_singles.data(),
-                                                       lrc::detail::kMaxGroupColumns);
+  const uint32_t groups = lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, 1,
+                                                       grouped_singles.data(), lrc::detail::kMaxGroupColumns);
 
   Rows x(n), csc(n), single_runs(n), grouped_runs(n);
   fill(x, 0.0), fill(csc, 0.0), fill(single_runs, 0.0), fill(grouped_runs, 0.0);
@@ -207,8 +217,10 @@ TEST_CASE("supernodes: the supernodal substitution matches a double substitution
     for (size_t i = 0; i < 3; ++i) ref[3 * v + i] = double(x.p[4 * v + i]);
   lrc::detail::cholesky_solve4_supernodal(f.col.data(), f.row.data(), f.val.data(), part.data(), count, x.p);
   lrc::detail::cholesky_solve4(f.col.data(), f.row.data(), f.val.data(), f.n, csc.p);
-  lrc::detail::cholesky_solve4_supernodal(f.col.data(), f.row.data(), f.val.data(), singles.data(), f.n, single_runs.p);
-  lrc::detail::cholesky_solve4_supernodal(f.col.data(), f.row.data(), f.val.data(), grouped_singles.data(), groups, grouped_runs.p);
+  lrc::detail::cholesky_solve4_supernodal(f.col.data(), f.row.data(), f.val.data(), singles.data(), f.n,
+                                          single_runs.p);
+  lrc::detail::cholesky_solve4_supernodal(f.col.data(), f.row.data(), f.val.data(), grouped_singles.data(),
+                                          groups, grouped_runs.p);
   // Every column its own run (alone or in groups): exactly the column kernel's operations.
   CHECK(std::memcmp(single_runs.p, csc.p, 16 * n) == 0);
   CHECK(std::memcmp(grouped_runs.p, csc.p, 16 * n) == 0);
@@ -224,29 +236,33 @@ TEST_CASE("supernodes: the supernodal substitution matches a double substitution
     pad = std::max(pad, double(std::fabs(x.p[4 * v + 3])));
   }
   MESSAGE("supernodal (" << lrc::detail::kSolveSimd << "): " << count << " partition entries over " << n
-                         << " columns, max |float - double| = "
-                         << worst << ", max |supernodal - column kernel| = " << worst_csc << " (solution up to " << scale << ")");
+                         << " columns, max |float - double| = " << worst
+                         << ", max |supernodal - column kernel| = " << worst_csc << " (solution up to "
+                         << scale << ")");
   CHECK(scale > 0.1);
   CHECK(worst <= 1e-5 * scale);
   CHECK(worst_csc <= 1e-5 * scale);
   CHECK(pad == 0.0);
 
-  // Every width the kernels take (up to kMaxRunWidth, wider than the loader's cut): the same result within float rounding.
+  // Every width the kernels take (up to kMaxRunWidth, wider than the loader's cut): the same result within
+  // float rounding.
   for (uint32_t cap = 1; cap <= lrc::detail::kMaxRunWidth; ++cap) {
     CAPTURE(cap);
     std::vector<uint32_t> cut(n + 1);
-    const uint32_t entries =
-        lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, cap, cut.data(), lrc::detail::kMaxGroupColumns);
+    const uint32_t entries = lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, cap, cut.data(),
+                                                          lrc::detail::kMaxGroupColumns);
     Rows y(n);
     fill(y, 0.0);
-    lrc::detail::cholesky_solve4_supernodal(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries, y.p);
+    lrc::detail::cholesky_solve4_supernodal(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
+                                            y.p);
     double off = 0;
     for (size_t v = 0; v < n; ++v)
       for (size_t i = 0; i < 3; ++i) off = std::max(off, std::fabs(double(y.p[4 * v + i]) - ref[3 * v + i]));
     CHECK(off <= 1e-5 * scale);
   }
 
-  // The batch, 11 instances (8 + 2 + 1), each its own right-hand side: each gets the bits of its single solve.
+  // The batch, 11 instances (8 + 2 + 1), each its own right-hand side: each gets the bits of its single
+  // solve.
   constexpr int kInstances = 11;
   std::vector<Rows*> batch, single;
   std::vector<float*> xs;
@@ -254,9 +270,11 @@ TEST_CASE("supernodes: the supernodal substitution matches a double substitution
     batch.push_back(new Rows(n)), single.push_back(new Rows(n));
     fill(*batch.back(), 0.5 * b), fill(*single.back(), 0.5 * b);
     xs.push_back(batch.back()->p);
-    lrc::detail::cholesky_solve4_supernodal(f.col.data(), f.row.data(), f.val.data(), part.data(), count, single.back()->p);
+    lrc::detail::cholesky_solve4_supernodal(f.col.data(), f.row.data(), f.val.data(), part.data(), count,
+                                            single.back()->p);
   }
-  lrc::detail::cholesky_solve4_many(f.col.data(), f.row.data(), f.val.data(), part.data(), count, xs.data(), kInstances);
+  lrc::detail::cholesky_solve4_many(f.col.data(), f.row.data(), f.val.data(), part.data(), count, xs.data(),
+                                    kInstances);
   for (int b = 0; b < kInstances; ++b) {
     CHECK(std::memcmp(batch[size_t(b)]->p, single[size_t(b)]->p, 16 * n) == 0);
     delete batch[size_t(b)];
@@ -264,30 +282,39 @@ TEST_CASE("supernodes: the supernodal substitution matches a double substitution
   }
 }
 
-TEST_CASE("supernodes: the double substitution by supernodes matches cholesky_solve3 (bits with width-1 runs)") {
+TEST_CASE(
+    "supernodes: the double substitution by supernodes matches cholesky_solve3 (bits with width-1 runs)") {
   const Factor f = dissected_grid_factor(40);
   const size_t n = f.n;
   const std::vector<double> val(f.val.begin(), f.val.end());
   std::vector<uint32_t> part(n + 1), singles(n + 1);
-  const uint32_t count = lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, lrc::detail::kMaxSupernodeWidth, part.data(),
-                                                      lrc::detail::kMaxGroupColumns);
-  const uint32_t groups =
-      lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, 1, singles.data(), lrc::detail::kMaxGroupColumns);
+  const uint32_t count =
+      lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, lrc::detail::kMaxSupernodeWidth,
+                                   part.data(), lrc::detail::kMaxGroupColumns);
+  const uint32_t groups = lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, 1, singles.data(),
+                                                       lrc::detail::kMaxGroupColumns);
   std::vector<double> x(3 * n), csc(3 * n), grouped(3 * n);
-  for (size_t k = 0; k < 3 * n; ++k) x[k] = csc[k] = grouped[k] = std::sin(0.37 * double(k / 3) + 1.3 * double(k % 3));
-  lrc::detail::cholesky_solve3_supernodal(f.col.data(), f.row.data(), val.data(), part.data(), count, x.data());
+  for (size_t k = 0; k < 3 * n; ++k)
+    x[k] = csc[k] = grouped[k] = std::sin(0.37 * double(k / 3) + 1.3 * double(k % 3));
+  lrc::detail::cholesky_solve3_supernodal(f.col.data(), f.row.data(), val.data(), part.data(), count,
+                                          x.data());
   lrc::detail::cholesky_solve3(f.col.data(), f.row.data(), val.data(), f.n, csc.data());
-  lrc::detail::cholesky_solve3_supernodal(f.col.data(), f.row.data(), val.data(), singles.data(), groups, grouped.data());
+  lrc::detail::cholesky_solve3_supernodal(f.col.data(), f.row.data(), val.data(), singles.data(), groups,
+                                          grouped.data());
   CHECK(grouped == csc);
   double worst = 0, scale = 0;
-  for (size_t k = 0; k < 3 * n; ++k) worst = std::max(worst, std::fabs(x[k] - csc[k])), scale = std::max(scale, std::fabs(csc[k]));
-  MESSAGE("double supernodal: max |supernodal - cholesky_solve3| = " << worst << " (solution up to " << scale << ")");
+  for (size_t k = 0; k < 3 * n; ++k)
+    worst = std::max(worst, std::fabs(x[k] - csc[k])), scale = std::max(scale, std::fabs(csc[k]));
+  MESSAGE("double supernodal: max |supernodal - cholesky_solve3| = " << worst << " (solution up to " << scale
+                                                                     << ")");
   CHECK(scale > 0.1);
   CHECK(worst > 0.0);  // a different back-pass order: some last bits move, so the supernodal path did run
   CHECK(worst <= 1e-13 * scale);
 }
 
-TEST_CASE("supernodes: the build load_asset() picks for this CPU (solve_dispatch.hpp) gives the baseline's bits, single and batched") {
+TEST_CASE(
+    "supernodes: the build load_asset() picks for this CPU (solve_dispatch.hpp) gives the baseline's bits, "
+    "single and batched") {
   const lrc::detail::Solve4Supernodal chosen = lrc::detail::solve4_supernodal_for_cpu();
   const std::string name = lrc::detail::solve4_supernodal_name(chosen);
   MESSAGE("float substitution for this CPU: " << name << " (baseline " << lrc::detail::kSolveSimd << ")");
@@ -305,12 +332,13 @@ TEST_CASE("supernodes: the build load_asset() picks for this CPU (solve_dispatch
       CAPTURE(side);
       CAPTURE(cap);
       std::vector<uint32_t> cut(n + 1);
-      const uint32_t entries =
-          lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, cap, cut.data(), lrc::detail::kMaxGroupColumns);
+      const uint32_t entries = lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, cap, cut.data(),
+                                                            lrc::detail::kMaxGroupColumns);
       for (const double phase : {0.0, 2.1}) {
         Rows base(n), mine(n);
         fill(base, phase), fill(mine, phase);
-        lrc::detail::solve4_supernodal_baseline(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries, base.p);
+        lrc::detail::solve4_supernodal_baseline(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
+                                                base.p);
         chosen(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries, mine.p);
         CHECK(std::memcmp(base.p, mine.p, 16 * n) == 0);
       }
@@ -323,9 +351,12 @@ TEST_CASE("supernodes: the build load_asset() picks for this CPU (solve_dispatch
         fill(*base_rows.back(), 0.3 * b), fill(*mine_rows.back(), 0.3 * b);
         base_x.push_back(base_rows.back()->p), mine_x.push_back(mine_rows.back()->p);
       }
-      lrc::detail::solve4_many_baseline(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries, base_x.data(), kInstances);
-      lrc::detail::solve4_many_for_cpu()(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries, mine_x.data(), kInstances);
-      for (int b = 0; b < kInstances; ++b) CHECK(std::memcmp(base_x[size_t(b)], mine_x[size_t(b)], 16 * n) == 0);
+      lrc::detail::solve4_many_baseline(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
+                                        base_x.data(), kInstances);
+      lrc::detail::solve4_many_for_cpu()(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
+                                         mine_x.data(), kInstances);
+      for (int b = 0; b < kInstances; ++b)
+        CHECK(std::memcmp(base_x[size_t(b)], mine_x[size_t(b)], 16 * n) == 0);
     }
   }
 }

@@ -33,7 +33,9 @@ inline BakedArm bake_arm(offline::Precision precision = offline::Precision::sing
   offline::BakeOptions options;
   options.precision = precision;
   options.rig = &b.sample.rig;
-  b.bytes = offline::bake_asset(b.sample.mesh, {}, offline::build_topology(b.sample.mesh), b.sample.rois, options).bytes;
+  b.bytes =
+      offline::bake_asset(b.sample.mesh, {}, offline::build_topology(b.sample.mesh), b.sample.rois, options)
+          .bytes;
   Asset* a = nullptr;
   REQUIRE(load_asset(b.bytes.data(), b.bytes.size(), &a) == Status::ok);
   b.asset.reset(a);
@@ -87,7 +89,8 @@ inline const BakedArm& arm() {
 // welded vertex (render vertices mapped back); `normals`, when given, gets the
 // render vertices' normals.
 using SkinMethod = Status (*)(const Asset*, const float*, size_t, void*, size_t, const VertexOutput&);
-inline std::vector<Eigen::Vector3d> skinned_positions(const Asset* asset, SkinMethod method, const std::vector<float>& worlds,
+inline std::vector<Eigen::Vector3d> skinned_positions(const Asset* asset, SkinMethod method,
+                                                      const std::vector<float>& worlds,
                                                       std::vector<float>* normals = nullptr) {
   const uint32_t n = asset_render_vertex_count(asset);
   std::vector<float> p(3 * size_t(n)), nr(3 * size_t(n));
@@ -112,7 +115,9 @@ inline std::vector<uint8_t> bake_skin_rig(const offline::ImportedMesh& m) {
   const offline::Topology topo = offline::build_topology(m.mesh);
   offline::BakeOptions options;
   options.rig = &m.rig;
-  return offline::bake_asset(m.mesh, m.render, m.attributes, topo, {offline::rig_from_skin(m.mesh, topo, m.rig)}, options).bytes;
+  return offline::bake_asset(m.mesh, m.render, m.attributes, topo,
+                             {offline::rig_from_skin(m.mesh, topo, m.rig)}, options)
+      .bytes;
 }
 
 // Caller-side buffers for one skeleton pose: locals, worlds, rotation vectors, handles,
@@ -124,8 +129,12 @@ struct SkeletonPose {
   std::vector<float> worlds, rotation_vectors, unwrap;
   std::vector<HandleTransform> handles;
   explicit SkeletonPose(const Asset* a)
-      : asset(a), locals(asset_joint_count(a)), worlds(16 * locals.size()), rotation_vectors(3 * locals.size()),
-        unwrap(3 * locals.size()), handles(asset_handle_count(a)) {
+      : asset(a),
+        locals(asset_joint_count(a)),
+        worlds(16 * locals.size()),
+        rotation_vectors(3 * locals.size()),
+        unwrap(3 * locals.size()),
+        handles(asset_handle_count(a)) {
     REQUIRE(joint_rest_locals(a, locals.data(), locals.size()) == Status::ok);
   }
   // local rotation = rest rotation * R(axis, degrees), the axis in the joint's frame.
@@ -136,8 +145,9 @@ struct SkeletonPose {
     tools::add_joint_turn(unwrap.data() + 3 * size_t(j), ax, ay, az, degrees);
   }
   Status solve() {
-    return handle_transforms_from_joints(asset, locals.data(), locals.size(), worlds.data(), rotation_vectors.data(), handles.data(),
-                                         handles.size(), unwrap.data());
+    return handle_transforms_from_joints(asset, locals.data(), locals.size(), worlds.data(),
+                                         rotation_vectors.data(), handles.data(), handles.size(),
+                                         unwrap.data());
   }
   std::vector<Eigen::Vector3d> lrc(Blend blend = Blend::rotation, uint32_t iterations = 0) {
     REQUIRE(solve() == Status::ok);
@@ -149,7 +159,8 @@ struct SkeletonPose {
     REQUIRE(job.run() == Status::ok);
     std::vector<Eigen::Vector3d> x(asset_vertex_count(asset));
     const uint32_t* map = asset_render_to_vertex(asset);
-    for (uint32_t r = 0; r < asset_render_vertex_count(asset); ++r) x[map[r]] = Eigen::Vector3d(b.positions[3 * r], b.positions[3 * r + 1], b.positions[3 * r + 2]);
+    for (uint32_t r = 0; r < asset_render_vertex_count(asset); ++r)
+      x[map[r]] = Eigen::Vector3d(b.positions[3 * r], b.positions[3 * r + 1], b.positions[3 * r + 2]);
     return x;
   }
   std::vector<Eigen::Vector3d> lbs() { return skinned(skin_linear_blend); }

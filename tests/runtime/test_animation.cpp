@@ -23,18 +23,24 @@ namespace {
 
 // q = rest * R(axis, degrees), as floats (x, y, z, w).
 Eigen::Vector4d rotated(const JointLocal& rest, const Eigen::Vector3d& axis, double degrees) {
-  const Eigen::Quaterniond r(double(rest.rotation[3]), double(rest.rotation[0]), double(rest.rotation[1]), double(rest.rotation[2]));
-  const Eigen::Quaterniond q = r * Eigen::Quaterniond(Eigen::AngleAxisd(degrees * 3.14159265358979323846 / 180, axis.normalized()));
+  const Eigen::Quaterniond r(double(rest.rotation[3]), double(rest.rotation[0]), double(rest.rotation[1]),
+                             double(rest.rotation[2]));
+  const Eigen::Quaterniond q =
+      r * Eigen::Quaterniond(Eigen::AngleAxisd(degrees * 3.14159265358979323846 / 180, axis.normalized()));
   return q.coeffs();
 }
 
-Eigen::Vector4d rotation_of(const JointLocal& l) { return {l.rotation[0], l.rotation[1], l.rotation[2], l.rotation[3]}; }
+Eigen::Vector4d rotation_of(const JointLocal& l) {
+  return {l.rotation[0], l.rotation[1], l.rotation[2], l.rotation[3]};
+}
 
 struct AnimEdit : AssetEdit {
   using AssetEdit::AssetEdit;
   uint8_t* section() { return b.data() + entry(format::kAnimations).offset; }
   format::AnimationHeader& header_() { return *reinterpret_cast<format::AnimationHeader*>(section()); }
-  format::ClipRecord& clip(size_t c) { return reinterpret_cast<format::ClipRecord*>(section() + sizeof(format::AnimationHeader))[c]; }
+  format::ClipRecord& clip(size_t c) {
+    return reinterpret_cast<format::ClipRecord*>(section() + sizeof(format::AnimationHeader))[c];
+  }
   format::ChannelRecord& channel(size_t c) {
     return reinterpret_cast<format::ChannelRecord*>(section() + sizeof(format::AnimationHeader) +
                                                     header_().clip_count * sizeof(format::ClipRecord))[c];
@@ -69,7 +75,8 @@ TEST_CASE("animation: LINEAR rotation keys slerp, keep the sign past 180 degrees
   SkeletonPose p(a);
   const JointLocal rest = p.locals[2];
   const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
-  for (const auto& [time, degrees] : std::vector<std::pair<float, double>>{{0.f, 0}, {0.5f, 67.5}, {1.f, 135}, {1.5f, 202.5}, {2.f, 270}, {-1.f, 0}, {9.f, 270}}) {
+  for (const auto& [time, degrees] : std::vector<std::pair<float, double>>{
+           {0.f, 0}, {0.5f, 67.5}, {1.f, 135}, {1.5f, 202.5}, {2.f, 270}, {-1.f, 0}, {9.f, 270}}) {
     CAPTURE(time);
     REQUIRE(sample_animation(a, 0, time, p.locals.data(), p.locals.size()) == Status::ok);
     CHECK((rotation_of(p.locals[2]) - rotated(rest, z, degrees)).norm() < 1e-5);
@@ -109,7 +116,8 @@ TEST_CASE("animation: CUBICSPLINE and STEP channels; joints no channel animates 
   CHECK(p.locals[2].translation[2] == wrist.translation[2]);
   // Hermite with zero tangents eases: at a quarter the angle is below a quarter of 40.
   REQUIRE(sample_animation(a, 1, 0.25f, p.locals.data(), p.locals.size()) == Status::ok);
-  const double eased = 2 * std::acos(std::fabs(rotation_of(p.locals[0]).dot(rotated(shoulder, x, 0)))) * 180 / 3.14159265358979323846;
+  const double eased = 2 * std::acos(std::fabs(rotation_of(p.locals[0]).dot(rotated(shoulder, x, 0)))) * 180 /
+                       3.14159265358979323846;
   CHECK(eased == doctest::Approx(40 * (3 * 0.0625 - 2 * 0.015625)).epsilon(0.02));
 }
 
@@ -187,15 +195,19 @@ TEST_CASE("lrc-pose: --animation CLIP --time T poses from the baked clip") {
   TempDir dir("lrc-anim-cli");
   write_file(dir / "arm.lrc", std::string(b.bytes.begin(), b.bytes.end()));
   const std::string asset = quote(dir / "arm.lrc");
-  const ToolRun clip = run_tool(tool, dir, asset + " --animation twist --time 2 -o " + quote(dir / "clip.obj"));
+  const ToolRun clip =
+      run_tool(tool, dir, asset + " --animation twist --time 2 -o " + quote(dir / "clip.obj"));
   REQUIRE_MESSAGE(clip.code == 0, clip.err);
-  const ToolRun joint = run_tool(tool, dir, asset + " --joint wrist --rotate 0,0,1,270 -o " + quote(dir / "joint.obj"));
+  const ToolRun joint =
+      run_tool(tool, dir, asset + " --joint wrist --rotate 0,0,1,270 -o " + quote(dir / "joint.obj"));
   REQUIRE_MESSAGE(joint.code == 0, joint.err);
   // Same pose up to float rounding of the quaternions.
-  const std::vector<Eigen::Vector3d> c = obj_positions(read_file(dir / "clip.obj")), j = obj_positions(read_file(dir / "joint.obj"));
+  const std::vector<Eigen::Vector3d> c = obj_positions(read_file(dir / "clip.obj")),
+                                     j = obj_positions(read_file(dir / "joint.obj"));
   REQUIRE(c.size() == b.sample.mesh.positions.size());
   CHECK(max_distance(c, j) < 1e-5);
-  const ToolRun missing = run_tool(tool, dir, asset + " --animation run --time 1 -o " + quote(dir / "bad.obj"));
+  const ToolRun missing =
+      run_tool(tool, dir, asset + " --animation run --time 1 -o " + quote(dir / "bad.obj"));
   CHECK(missing.code == 1);
   CHECK(missing.err.find("no animation \"run\"") != std::string::npos);
   CHECK(missing.err.find("(it has: twist, wave)") != std::string::npos);

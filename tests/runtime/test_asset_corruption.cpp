@@ -47,8 +47,10 @@ std::vector<offline::RoiSpec> two_rois(const offline::Mesh& m) {
     }
     if (x.z() > 0.6) {
       rois[1].region.push_back(v);
-      if (x.z() > 0.97) tip.vertices.push_back(v);
-      else if (std::fabs(x.z() - 0.8) < 0.03 && x.x() > 0.05) side.vertices.push_back(v);
+      if (x.z() > 0.97)
+        tip.vertices.push_back(v);
+      else if (std::fabs(x.z() - 0.8) < 0.03 && x.x() > 0.05)
+        side.vertices.push_back(v);
     }
   }
   rois[0].handles = {left, right};
@@ -71,8 +73,10 @@ Status load(const std::vector<uint8_t>& bytes, AssetPtr* keep = nullptr) {
     return s;
   }
   REQUIRE(a != nullptr);
-  if (keep) keep->reset(a);
-  else destroy_asset(a);
+  if (keep)
+    keep->reset(a);
+  else
+    destroy_asset(a);
   return s;
 }
 
@@ -82,14 +86,17 @@ bool pose_is_finite(const Asset* a) {
   const float axis[3] = {1, 0.3f, 0.1f}, t[3] = {0.02f, 0.01f, 0};
   for (HandleTransform& h : b.handles) h = transform_axis_angle(axis, 0.7f, 1.0f, t);
   bool finite = b.job().run() == Status::ok && b.job(Blend::rotation).run() == Status::ok;
-  for (size_t k = 0; k < b.positions.size(); ++k) finite = finite && std::isfinite(b.positions[k]) && std::isfinite(b.normals[k]);
+  for (size_t k = 0; k < b.positions.size(); ++k)
+    finite = finite && std::isfinite(b.positions[k]) && std::isfinite(b.normals[k]);
   return finite;
 }
 
 // A mutable view of an asset's header, section table and sections.
 struct Edit : AssetEdit {
   using AssetEdit::AssetEdit;
-  int entry_index(uint32_t tag) { return int(&entry(tag) - reinterpret_cast<format::SectionEntry*>(b.data() + sizeof(format::Header))); }
+  int entry_index(uint32_t tag) {
+    return int(&entry(tag) - reinterpret_cast<format::SectionEntry*>(b.data() + sizeof(format::Header)));
+  }
   template <class T>
   T* at(uint32_t tag) {
     return reinterpret_cast<T*>(b.data() + entry(tag).offset);
@@ -103,15 +110,18 @@ struct Edit : AssetEdit {
   format::HandleRecord& handle(size_t h) { return at<format::HandleRecord>(format::kHandles)[h]; }
   bool is_double() { return header().scalar_size == 8; }
   void set_scalar(uint32_t tag, size_t index, double v) {
-    if (is_double()) at<double>(tag)[index] = v;
-    else at<float>(tag)[index] = float(v);
+    if (is_double())
+      at<double>(tag)[index] = v;
+    else
+      at<float>(tag)[index] = float(v);
   }
-  double scalar(uint32_t tag, size_t index) { return is_double() ? at<double>(tag)[index] : at<float>(tag)[index]; }
+  double scalar(uint32_t tag, size_t index) {
+    return is_double() ? at<double>(tag)[index] : at<float>(tag)[index];
+  }
 };
 
 std::string name_of(Status s) { return status_message(s); }
 std::string kind(bool dbl) { return dbl ? "double" : "float"; }
-
 
 TEST_CASE("asset load: the unmodified float and double assets load, pose, and sealing is a no-op") {
   for (bool dbl : {false, true}) {
@@ -138,8 +148,10 @@ TEST_CASE("asset load: every truncated prefix is rejected (corrupt: truncation)"
       Asset* a = reinterpret_cast<Asset*>(uintptr_t(1));
       const Status s = load_asset(n ? prefix.data() : nullptr, n, &a);
       if (s != Status::ok && a == nullptr) ++rejected;
-      if (n == 0) CHECK(s == Status::invalid_argument);
-      else if (s != Status::truncated) CHECK_MESSAGE(s == Status::truncated, "prefix of " << n << " bytes: " << name_of(s));
+      if (n == 0)
+        CHECK(s == Status::invalid_argument);
+      else if (s != Status::truncated)
+        CHECK_MESSAGE(s == Status::truncated, "prefix of " << n << " bytes: " << name_of(s));
       if (s == Status::ok) destroy_asset(a);
     }
     CHECK(rejected == bytes.size());
@@ -153,7 +165,8 @@ std::string region_of(const std::vector<uint8_t>& bytes, size_t at) {
   if (at < sizeof(format::Header) + sections * sizeof(format::SectionEntry)) return "section table";
   const auto* t = reinterpret_cast<const format::SectionEntry*>(bytes.data() + sizeof(format::Header));
   for (uint32_t s = 0; s < sections; ++s)
-    if (at >= t[s].offset && at < t[s].offset + t[s].size) return std::string(reinterpret_cast<const char*>(&t[s].tag), 4);
+    if (at >= t[s].offset && at < t[s].offset + t[s].size)
+      return std::string(reinterpret_cast<const char*>(&t[s].tag), 4);
   return "padding";
 }
 
@@ -178,7 +191,9 @@ bool poses_finite_or_refuses(const Asset* a) {
 
 }  // namespace
 
-TEST_CASE("asset load: 10,000 random byte and bit corruptions, resealed, are rejected or pose finitely (corrupt: random)") {
+TEST_CASE(
+    "asset load: 10,000 random byte and bit corruptions, resealed, are rejected or pose finitely (corrupt: "
+    "random)") {
   // Each mutation is resealed (the checksum recomputed, as fuzz/fuzz_asset_load.cpp
   // does), so the structural checks behind the checksum are what is tested; only a
   // mutation of the checksum field itself is left unsealed. Mutations are spread
@@ -193,10 +208,11 @@ TEST_CASE("asset load: 10,000 random byte and bit corruptions, resealed, are rej
     const std::vector<uint8_t>& bytes = baked(dbl).bytes;
     // Byte ranges to mutate: [0] the header, [1] the table, then each section.
     const uint32_t sections = reinterpret_cast<const format::Header*>(bytes.data())->section_count;
-    std::vector<std::pair<size_t, size_t>> ranges = {{0, sizeof(format::Header)},
-                                                     {sizeof(format::Header), sections * sizeof(format::SectionEntry)}};
+    std::vector<std::pair<size_t, size_t>> ranges = {
+        {0, sizeof(format::Header)}, {sizeof(format::Header), sections * sizeof(format::SectionEntry)}};
     const auto* table = reinterpret_cast<const format::SectionEntry*>(bytes.data() + sizeof(format::Header));
-    for (uint32_t s = 0; s < sections; ++s) ranges.emplace_back(size_t(table[s].offset), size_t(table[s].size));
+    for (uint32_t s = 0; s < sections; ++s)
+      ranges.emplace_back(size_t(table[s].offset), size_t(table[s].size));
     std::vector<uint8_t> m = bytes;
     std::map<Status, int> by_status;
     std::map<std::string, std::map<Status, int>> by_region;
@@ -205,16 +221,21 @@ TEST_CASE("asset load: 10,000 random byte and bit corruptions, resealed, are rej
       const auto& range = ranges[size_t(trial) % ranges.size()];
       const size_t at = range.first + size_t(rng() % range.second);
       const uint8_t old = m[at];
-      if (trial % 2) m[at] = uint8_t(old ^ (1u << (rng() % 8)));  // one bit
-      else while (m[at] == old) m[at] = uint8_t(rng());            // one byte, changed
+      if (trial % 2)
+        m[at] = uint8_t(old ^ (1u << (rng() % 8)));  // one bit
+      else
+        while (m[at] == old) m[at] = uint8_t(rng());  // one byte, changed
       const bool in_checksum = at >= kChecksumAt && at < kChecksumAt + 4;
       checksum_trials += in_checksum;
-      if (!in_checksum) reinterpret_cast<format::Header*>(m.data())->checksum = format::crc32(m.data() + sizeof(format::Header), m.size() - sizeof(format::Header));
+      if (!in_checksum)
+        reinterpret_cast<format::Header*>(m.data())->checksum =
+            format::crc32(m.data() + sizeof(format::Header), m.size() - sizeof(format::Header));
       AssetPtr a;
       const Status s = load(m, &a);
       ++by_status[s];
       ++by_region[region_of(bytes, at)][s];
-      if (in_checksum) CHECK_MESSAGE(s == Status::checksum_mismatch, "checksum byte " << at << " changed: " << name_of(s));
+      if (in_checksum)
+        CHECK_MESSAGE(s == Status::checksum_mismatch, "checksum byte " << at << " changed: " << name_of(s));
       if (s == Status::ok && !poses_finite_or_refuses(a.get())) {
         ++bad_pose;
         FAIL_CHECK(kind(dbl) << ": resealed corruption of byte " << at << " (" << region_of(bytes, at)
@@ -226,7 +247,9 @@ TEST_CASE("asset load: 10,000 random byte and bit corruptions, resealed, are rej
     REQUIRE(m == bytes);
     std::ostringstream report;
     report << kind(dbl) << ": " << kTrials << " resealed corruptions:";
-    const auto short_name = [](Status s) { return s == Status::ok ? std::string("accepted") : name_of(s).substr(0, name_of(s).find(':')); };
+    const auto short_name = [](Status s) {
+      return s == Status::ok ? std::string("accepted") : name_of(s).substr(0, name_of(s).find(':'));
+    };
     for (const auto& [s, n] : by_status) report << " " << n << " " << short_name(s) << ",";
     for (const auto& [region, counts] : by_region) {
       report << "\n  " << region << ":";
@@ -236,15 +259,17 @@ TEST_CASE("asset load: 10,000 random byte and bit corruptions, resealed, are rej
     CHECK(bad_pose == 0);
     // The test can fail: every structural check must have caught some corruption
     // (without the reseal only the header's own checks and checksum_mismatch are reached).
-    for (Status s : {Status::bad_magic, Status::unsupported_version, Status::bad_header, Status::bad_section_table,
-                     Status::truncated, Status::bad_mesh, Status::bad_roi, Status::bad_factor, Status::checksum_mismatch})
+    for (Status s : {Status::bad_magic, Status::unsupported_version, Status::bad_header,
+                     Status::bad_section_table, Status::truncated, Status::bad_mesh, Status::bad_roi,
+                     Status::bad_factor, Status::checksum_mismatch})
       CHECK_MESSAGE(by_status[s] > 0, kind(dbl) << ": no corruption reached \"" << name_of(s) << "\"");
     // Mutations outside the checksum field never fail the (recomputed) checksum.
     CHECK(by_status[Status::checksum_mismatch] == checksum_trials);
   }
 }
 
-TEST_CASE("asset load: checksum-valid structural corruptions give the documented status (corrupt: structure)") {
+TEST_CASE(
+    "asset load: checksum-valid structural corruptions give the documented status (corrupt: structure)") {
   using namespace format;
   for (bool dbl : {false, true}) {
     const Baked& b = baked(dbl);
@@ -262,14 +287,16 @@ TEST_CASE("asset load: checksum-valid structural corruptions give the documented
         {"bad magic", [](Edit& e) { e.header().magic[3] = 'X'; }, Status::bad_magic},
         {"version 0", [](Edit& e) { e.header().version = 0; }, Status::unsupported_version},
         {"version 2", [](Edit& e) { e.header().version = kVersion + 1; }, Status::unsupported_version},
-        {"swapped byte order mark", [](Edit& e) { e.header().byte_order = 0x04030201u; }, Status::bad_byte_order},
+        {"swapped byte order mark", [](Edit& e) { e.header().byte_order = 0x04030201u; },
+         Status::bad_byte_order},
         {"garbage byte order mark", [](Edit& e) { e.header().byte_order = 0x01020305u; }, Status::bad_header},
         {"header_size 63", [](Edit& e) { e.header().header_size = 63; }, Status::bad_header},
         {"index_size 2", [](Edit& e) { e.header().index_size = 2; }, Status::bad_header},
         {"scalar_size 2", [](Edit& e) { e.header().scalar_size = 2; }, Status::bad_header},
         {"flags 1", [](Edit& e) { e.header().flags = 1; }, Status::bad_header},
         {"reserved byte", [](Edit& e) { e.header().reserved[7] = 1; }, Status::bad_header},
-        {"wrong settings fingerprint", [](Edit& e) { e.header().settings_fingerprint ^= 1; }, Status::bad_header},
+        {"wrong settings fingerprint", [](Edit& e) { e.header().settings_fingerprint ^= 1; },
+         Status::bad_header},
         {"other scalar size with its fingerprint",
          [](Edit& e) {
            e.header().scalar_size = e.is_double() ? 4 : 8;
@@ -279,49 +306,73 @@ TEST_CASE("asset load: checksum-valid structural corruptions give the documented
         {"file_size larger than the buffer", [](Edit& e) { e.header().file_size += 64; }, Status::truncated},
         {"file_size smaller than the buffer", [](Edit& e) { e.header().file_size -= 1; }, Status::bad_header},
         {"trailing bytes", [](Edit& e) { e.b.resize(e.b.size() + 64, 0); }, Status::bad_header},
-        {"section_count below the required sections", [](Edit& e) { e.header().section_count = kRequiredSectionCount - 1; }, Status::bad_section_table},
-        {"section_count above every known section", [](Edit& e) { e.header().section_count = kSectionCount + 1; }, Status::bad_section_table},
-        {"section_count one more than written", [](Edit& e) { e.header().section_count += 1; }, Status::bad_section_table},
-        {"a required section's entry renamed to an unknown tag", [](Edit& e) { e.entry(kWeights).tag = fourcc('Z', 'Z', 'Z', 'Z'); }, Status::bad_section_table},
+        {"section_count below the required sections",
+         [](Edit& e) { e.header().section_count = kRequiredSectionCount - 1; }, Status::bad_section_table},
+        {"section_count above every known section",
+         [](Edit& e) { e.header().section_count = kSectionCount + 1; }, Status::bad_section_table},
+        {"section_count one more than written", [](Edit& e) { e.header().section_count += 1; },
+         Status::bad_section_table},
+        {"a required section's entry renamed to an unknown tag",
+         [](Edit& e) { e.entry(kWeights).tag = fourcc('Z', 'Z', 'Z', 'Z'); }, Status::bad_section_table},
         // Section table.
-        {"misaligned section offset", [](Edit& e) { e.entry(kRenderMap).offset += 4; }, Status::bad_section_table},
-        {"section offset past the end", [](Edit& e) { e.entry(kWeights).offset = e.b.size() + 64; }, Status::bad_section_table},
-        {"section offset inside the table", [](Edit& e) { e.entry(kCounts).offset = 0; }, Status::bad_section_table},
-        {"section size past the end", [](Edit& e) { e.entry(kRenderFaces).size = e.b.size(); }, Status::bad_section_table},
-        {"huge section size", [](Edit& e) { e.entry(kAdjacency).size = ~uint64_t(0); }, Status::bad_section_table},
+        {"misaligned section offset", [](Edit& e) { e.entry(kRenderMap).offset += 4; },
+         Status::bad_section_table},
+        {"section offset past the end", [](Edit& e) { e.entry(kWeights).offset = e.b.size() + 64; },
+         Status::bad_section_table},
+        {"section offset inside the table", [](Edit& e) { e.entry(kCounts).offset = 0; },
+         Status::bad_section_table},
+        {"section size past the end", [](Edit& e) { e.entry(kRenderFaces).size = e.b.size(); },
+         Status::bad_section_table},
+        {"huge section size", [](Edit& e) { e.entry(kAdjacency).size = ~uint64_t(0); },
+         Status::bad_section_table},
         {"section size + 4", [](Edit& e) { e.entry(kRegionMap).size += 4; }, Status::bad_section_table},
         {"section size - 4", [](Edit& e) { e.entry(kFactorRows).size -= 4; }, Status::bad_section_table},
-        {"section alignment 32", [](Edit& e) { e.entry(kHandles).alignment = 32; }, Status::bad_section_table},
-        {"unknown tag", [](Edit& e) { e.entry(kWeights).tag = fourcc('X', 'X', 'X', 'X'); }, Status::bad_section_table},
+        {"section alignment 32", [](Edit& e) { e.entry(kHandles).alignment = 32; },
+         Status::bad_section_table},
+        {"unknown tag", [](Edit& e) { e.entry(kWeights).tag = fourcc('X', 'X', 'X', 'X'); },
+         Status::bad_section_table},
         {"duplicated tag", [](Edit& e) { e.entry(kWeights).tag = kFactorValues; }, Status::bad_section_table},
         {"overlapping sections",
-         [](Edit& e) { e.entry(kHandleVertices).offset = e.entry(kRegionMap).offset; }, Status::bad_section_table},
+         [](Edit& e) { e.entry(kHandleVertices).offset = e.entry(kRegionMap).offset; },
+         Status::bad_section_table},
         {"counts section size 0", [](Edit& e) { e.entry(kCounts).size = 0; }, Status::bad_section_table},
         // Counts.
-        {"vertex_count + 1", [](Edit& e) { e.counts().vertex_count += 1, e.counts().render_vertex_count += 1; }, Status::bad_section_table},
+        {"vertex_count + 1",
+         [](Edit& e) { e.counts().vertex_count += 1, e.counts().render_vertex_count += 1; },
+         Status::bad_section_table},
         {"vertex_count 0", [](Edit& e) { e.counts().vertex_count = 0; }, Status::bad_header},
         {"face_count 0", [](Edit& e) { e.counts().face_count = 0; }, Status::bad_header},
-        {"render_vertex_count < vertex_count", [](Edit& e) { e.counts().render_vertex_count = e.counts().vertex_count - 1; }, Status::bad_header},
-        {"dirty_face_count > face_count", [](Edit& e) { e.counts().dirty_face_count = e.counts().face_count + 1; }, Status::bad_header},
-        {"dirty_vertex_count + 1", [](Edit& e) { e.counts().dirty_vertex_count += 1; }, Status::bad_section_table},
-        {"free_total > region_vertex_total", [](Edit& e) { e.counts().free_total = e.counts().region_vertex_total + 1; }, Status::bad_header},
+        {"render_vertex_count < vertex_count",
+         [](Edit& e) { e.counts().render_vertex_count = e.counts().vertex_count - 1; }, Status::bad_header},
+        {"dirty_face_count > face_count",
+         [](Edit& e) { e.counts().dirty_face_count = e.counts().face_count + 1; }, Status::bad_header},
+        {"dirty_vertex_count + 1", [](Edit& e) { e.counts().dirty_vertex_count += 1; },
+         Status::bad_section_table},
+        {"free_total > region_vertex_total",
+         [](Edit& e) { e.counts().free_total = e.counts().region_vertex_total + 1; }, Status::bad_header},
         {"handle_count < roi_count", [](Edit& e) { e.counts().handle_count = 1; }, Status::bad_header},
         {"roi_count + 1", [](Edit& e) { e.counts().roi_count += 1; }, Status::bad_section_table},
         {"factor_nonzeros + 1", [](Edit& e) { e.counts().factor_nonzeros += 1; }, Status::bad_section_table},
         {"adjacency_total + 2^62 (size overflows to the same bytes)",
          [](Edit& e) { e.counts().adjacency_total += uint64_t(1) << 62; }, Status::bad_section_table},
         {"factor_nonzeros + 2^62 (float) / 2^61 (double): sizes overflow to the same bytes",
-         [](Edit& e) { e.counts().factor_nonzeros += uint64_t(1) << (e.is_double() ? 61 : 62); }, Status::bad_section_table},
+         [](Edit& e) { e.counts().factor_nonzeros += uint64_t(1) << (e.is_double() ? 61 : 62); },
+         Status::bad_section_table},
         {"weight_total + 2^62 (float: size overflows to the same bytes)",
          [](Edit& e) { e.counts().weight_total += uint64_t(1) << 62; }, Status::bad_section_table},
         // Mesh sections.
-        {"NaN rest position", [](Edit& e) { e.set_scalar(kRestPositions, 7, std::nan("")); }, Status::bad_mesh},
+        {"NaN rest position", [](Edit& e) { e.set_scalar(kRestPositions, 7, std::nan("")); },
+         Status::bad_mesh},
         {"Inf rest position", [](Edit& e) { e.set_scalar(kRestPositions, 0, HUGE_VAL); }, Status::bad_mesh},
-        {"render map index out of range", [](Edit& e) { e.at<uint32_t>(kRenderMap)[3] = e.counts().vertex_count; }, Status::bad_mesh},
-        {"render face index out of range", [](Edit& e) { e.at<uint32_t>(kRenderFaces)[5] = e.counts().render_vertex_count; }, Status::bad_mesh},
-        {"render face index 0xffffffff", [](Edit& e) { e.at<uint32_t>(kRenderFaces)[0] = 0xffffffffu; }, Status::bad_mesh},
+        {"render map index out of range",
+         [](Edit& e) { e.at<uint32_t>(kRenderMap)[3] = e.counts().vertex_count; }, Status::bad_mesh},
+        {"render face index out of range",
+         [](Edit& e) { e.at<uint32_t>(kRenderFaces)[5] = e.counts().render_vertex_count; }, Status::bad_mesh},
+        {"render face index 0xffffffff", [](Edit& e) { e.at<uint32_t>(kRenderFaces)[0] = 0xffffffffu; },
+         Status::bad_mesh},
         // Handles.
-        {"handle name without NUL", [](Edit& e) { std::memset(e.handle(1).name, 'x', kNameCapacity); }, Status::bad_roi},
+        {"handle name without NUL", [](Edit& e) { std::memset(e.handle(1).name, 'x', kNameCapacity); },
+         Status::bad_roi},
         {"empty handle name", [](Edit& e) { e.handle(0).name[0] = 0; }, Status::bad_roi},
         {"handle roi out of range", [](Edit& e) { e.handle(0).roi = 2; }, Status::bad_roi},
         {"handle owned by the other ROI", [](Edit& e) { e.handle(3).roi = 0; }, Status::bad_roi},
@@ -330,14 +381,18 @@ TEST_CASE("asset load: checksum-valid structural corruptions give the documented
         {"handle vertex_count + 1", [](Edit& e) { e.handle(3).vertex_count += 1; }, Status::bad_roi},
         {"NaN pivot", [](Edit& e) { e.handle(1).pivot[2] = std::nan(""); }, Status::bad_roi},
         {"handle reserved", [](Edit& e) { e.handle(0).reserved = 1; }, Status::bad_roi},
-        {"handle vertex index out of range", [](Edit& e) { e.at<uint32_t>(kHandleVertices)[2] = e.counts().vertex_count; }, Status::bad_roi},
+        {"handle vertex index out of range",
+         [](Edit& e) { e.at<uint32_t>(kHandleVertices)[2] = e.counts().vertex_count; }, Status::bad_roi},
         // ROI records.
-        {"ROI name without NUL", [](Edit& e) { std::memset(e.roi(0).name, 'y', kNameCapacity); }, Status::bad_roi},
+        {"ROI name without NUL", [](Edit& e) { std::memset(e.roi(0).name, 'y', kNameCapacity); },
+         Status::bad_roi},
         {"ROI reserved0", [](Edit& e) { e.roi(1).reserved0 = 1; }, Status::bad_roi},
         {"ROI reserved1", [](Edit& e) { e.roi(0).reserved1 = 1; }, Status::bad_roi},
         {"ROI free_count 0", [](Edit& e) { e.roi(0).free_count = 0; }, Status::bad_roi},
-        {"ROI free_count > vertex_count", [](Edit& e) { e.roi(1).free_count = e.roi(1).vertex_count + 1; }, Status::bad_roi},
-        {"ROI free_count = vertex_count (no constraint)", [](Edit& e) { e.roi(1).free_count = e.roi(1).vertex_count; }, Status::bad_roi},
+        {"ROI free_count > vertex_count", [](Edit& e) { e.roi(1).free_count = e.roi(1).vertex_count + 1; },
+         Status::bad_roi},
+        {"ROI free_count = vertex_count (no constraint)",
+         [](Edit& e) { e.roi(1).free_count = e.roi(1).vertex_count; }, Status::bad_roi},
         {"ROI vertex_count + 1", [](Edit& e) { e.roi(1).vertex_count += 1; }, Status::bad_roi},
         {"ROI region_begin shifted", [](Edit& e) { e.roi(1).region_begin += 1; }, Status::bad_roi},
         {"ROI constraint_begin shifted", [](Edit& e) { e.roi(1).constraint_begin -= 1; }, Status::bad_roi},
@@ -348,14 +403,13 @@ TEST_CASE("asset load: checksum-valid structural corruptions give the documented
         {"ROI handle_begin shifted", [](Edit& e) { e.roi(0).handle_begin = 1; }, Status::bad_roi},
         {"ROI handle_count 0", [](Edit& e) { e.roi(0).handle_count = 0; }, Status::bad_roi},
         {"ROI handle_count + 1", [](Edit& e) { e.roi(1).handle_count += 1; }, Status::bad_roi},
-        {"ROIs swapped",
-         [](Edit& e) {
-           std::swap(e.roi(0), e.roi(1));
-         },
-         Status::bad_roi},
+        {"ROIs swapped", [](Edit& e) { std::swap(e.roi(0), e.roi(1)); }, Status::bad_roi},
         // Region map and constraint sources.
-        {"region map index out of range", [](Edit& e) { e.at<uint32_t>(kRegionMap)[10] = e.counts().vertex_count; }, Status::bad_roi},
-        {"region map index 0xffffffff", [](Edit& e) { e.at<uint32_t>(kRegionMap)[e.counts().region_vertex_total - 1] = 0xffffffffu; }, Status::bad_roi},
+        {"region map index out of range",
+         [](Edit& e) { e.at<uint32_t>(kRegionMap)[10] = e.counts().vertex_count; }, Status::bad_roi},
+        {"region map index 0xffffffff",
+         [](Edit& e) { e.at<uint32_t>(kRegionMap)[e.counts().region_vertex_total - 1] = 0xffffffffu; },
+         Status::bad_roi},
         {"constraint source out of range",
          [](Edit& e) { e.at<uint32_t>(kConstraintSource)[0] = e.counts().handle_count; }, Status::bad_roi},
         {"constraint source: a handle of the other ROI",
@@ -371,24 +425,47 @@ TEST_CASE("asset load: checksum-valid structural corruptions give the documented
          Status::bad_roi},
         // Adjacency.
         {"adjacency begin not 0", [](Edit& e) { e.at<uint32_t>(kAdjacencyBegin)[0] = 1; }, Status::bad_roi},
-        {"adjacency begin decreasing", [](Edit& e) { std::swap(e.at<uint32_t>(kAdjacencyBegin)[3], e.at<uint32_t>(kAdjacencyBegin)[4]); }, Status::bad_roi},
-        {"adjacency begin: a free vertex without neighbours", [](Edit& e) { e.at<uint32_t>(kAdjacencyBegin)[2] = e.at<uint32_t>(kAdjacencyBegin)[1]; }, Status::bad_roi},
+        {"adjacency begin decreasing",
+         [](Edit& e) { std::swap(e.at<uint32_t>(kAdjacencyBegin)[3], e.at<uint32_t>(kAdjacencyBegin)[4]); },
+         Status::bad_roi},
+        {"adjacency begin: a free vertex without neighbours",
+         [](Edit& e) { e.at<uint32_t>(kAdjacencyBegin)[2] = e.at<uint32_t>(kAdjacencyBegin)[1]; },
+         Status::bad_roi},
         {"adjacency: last end too large",
-         [](Edit& e) { e.at<uint32_t>(kAdjacencyBegin)[e.roi(1).free_begin + 1 + e.roi(1).free_count] += 1; }, Status::bad_roi},
-        {"adjacency index out of range (ROI-local)", [](Edit& e) { e.at<uint32_t>(kAdjacency)[5] = e.roi(0).vertex_count; }, Status::bad_roi},
-        {"adjacency index 0xffffffff", [](Edit& e) { e.at<uint32_t>(kAdjacency)[e.count<uint32_t>(kAdjacency) - 1] = 0xffffffffu; }, Status::bad_roi},
+         [](Edit& e) { e.at<uint32_t>(kAdjacencyBegin)[e.roi(1).free_begin + 1 + e.roi(1).free_count] += 1; },
+         Status::bad_roi},
+        {"adjacency index out of range (ROI-local)",
+         [](Edit& e) { e.at<uint32_t>(kAdjacency)[5] = e.roi(0).vertex_count; }, Status::bad_roi},
+        {"adjacency index 0xffffffff",
+         [](Edit& e) { e.at<uint32_t>(kAdjacency)[e.count<uint32_t>(kAdjacency) - 1] = 0xffffffffu; },
+         Status::bad_roi},
         {"adjacency self loop", [](Edit& e) { e.at<uint32_t>(kAdjacency)[0] = 0; }, Status::bad_roi},
         // Factor structure.
-        {"factor column start not 0", [](Edit& e) { e.at<uint32_t>(kFactorColumns)[0] = 1; }, Status::bad_factor},
+        {"factor column start not 0", [](Edit& e) { e.at<uint32_t>(kFactorColumns)[0] = 1; },
+         Status::bad_factor},
         {"factor column starts not increasing",
-         [](Edit& e) { uint32_t* c = e.at<uint32_t>(kFactorColumns); c[2] = c[1]; }, Status::bad_factor},
+         [](Edit& e) {
+           uint32_t* c = e.at<uint32_t>(kFactorColumns);
+           c[2] = c[1];
+         },
+         Status::bad_factor},
         {"factor column starts decreasing",
-         [](Edit& e) { uint32_t* c = e.at<uint32_t>(kFactorColumns); c[5] = c[3]; }, Status::bad_factor},
+         [](Edit& e) {
+           uint32_t* c = e.at<uint32_t>(kFactorColumns);
+           c[5] = c[3];
+         },
+         Status::bad_factor},
         {"factor last column start too large",
-         [](Edit& e) { e.at<uint32_t>(kFactorColumns)[e.count<uint32_t>(kFactorColumns) - 1] += 1; }, Status::bad_factor},
-        {"factor column start huge", [](Edit& e) { e.at<uint32_t>(kFactorColumns)[3] = 0x7fffffffu; }, Status::bad_factor},
+         [](Edit& e) { e.at<uint32_t>(kFactorColumns)[e.count<uint32_t>(kFactorColumns) - 1] += 1; },
+         Status::bad_factor},
+        {"factor column start huge", [](Edit& e) { e.at<uint32_t>(kFactorColumns)[3] = 0x7fffffffu; },
+         Status::bad_factor},
         {"factor diagonal row wrong",
-         [](Edit& e) { uint32_t* c = e.at<uint32_t>(kFactorColumns); e.at<uint32_t>(kFactorRows)[c[4]] = 5; }, Status::bad_factor},
+         [](Edit& e) {
+           uint32_t* c = e.at<uint32_t>(kFactorColumns);
+           e.at<uint32_t>(kFactorRows)[c[4]] = 5;
+         },
+         Status::bad_factor},
         {"factor row index out of range (= free_count)",
          [](Edit& e) {
            uint32_t* c = e.at<uint32_t>(kFactorColumns);
@@ -423,23 +500,42 @@ TEST_CASE("asset load: checksum-valid structural corruptions give the documented
          },
          Status::bad_factor},
         {"factor zero diagonal",
-         [](Edit& e) { e.set_scalar(kFactorValues, e.at<uint32_t>(kFactorColumns)[6], 0.0); }, Status::bad_factor},
+         [](Edit& e) { e.set_scalar(kFactorValues, e.at<uint32_t>(kFactorColumns)[6], 0.0); },
+         Status::bad_factor},
         {"factor negative diagonal",
-         [](Edit& e) { e.set_scalar(kFactorValues, e.at<uint32_t>(kFactorColumns)[0], -1.0); }, Status::bad_factor},
+         [](Edit& e) { e.set_scalar(kFactorValues, e.at<uint32_t>(kFactorColumns)[0], -1.0); },
+         Status::bad_factor},
         {"factor NaN diagonal",
-         [](Edit& e) { e.set_scalar(kFactorValues, e.at<uint32_t>(kFactorColumns)[1], std::nan("")); }, Status::bad_factor},
-        {"factor NaN off-diagonal", [](Edit& e) { e.set_scalar(kFactorValues, 1, std::nan("")); }, Status::bad_factor},
+         [](Edit& e) { e.set_scalar(kFactorValues, e.at<uint32_t>(kFactorColumns)[1], std::nan("")); },
+         Status::bad_factor},
+        {"factor NaN off-diagonal", [](Edit& e) { e.set_scalar(kFactorValues, 1, std::nan("")); },
+         Status::bad_factor},
         {"factor Inf value",
-         [](Edit& e) { e.set_scalar(kFactorValues, e.count<uint32_t>(kFactorRows) - 1, -HUGE_VAL); }, Status::bad_factor},
+         [](Edit& e) { e.set_scalar(kFactorValues, e.count<uint32_t>(kFactorRows) - 1, -HUGE_VAL); },
+         Status::bad_factor},
         // Normals: baked rest normals and the dirty sets.
         {"rest normal of length 2", [](Edit& e) { e.at<float>(kRestNormals)[0] = 2.0f; }, Status::bad_mesh},
         {"rest normal NaN", [](Edit& e) { e.at<float>(kRestNormals)[4] = std::nanf(""); }, Status::bad_mesh},
-        {"dirty face out of range", [](Edit& e) { e.at<uint32_t>(kDirtyFaces)[e.counts().dirty_face_count - 1] = e.counts().face_count; }, Status::bad_mesh},
-        {"dirty faces not increasing", [](Edit& e) { std::swap(e.at<uint32_t>(kDirtyFaces)[0], e.at<uint32_t>(kDirtyFaces)[1]); }, Status::bad_mesh},
-        {"dirty face replaced by a static one", [](Edit& e) { e.at<uint32_t>(kDirtyFaces)[0] = 0; }, Status::bad_mesh},
-        {"dirty vertex out of range", [](Edit& e) { e.at<uint32_t>(kDirtyVertices)[e.counts().dirty_vertex_count - 1] = e.counts().vertex_count; }, Status::bad_mesh},
-        {"smallest dirty vertex replaced by its predecessor (a corner left unset)", [](Edit& e) { e.at<uint32_t>(kDirtyVertices)[0] -= 1; }, Status::bad_mesh},
-        {"dirty static sum Inf", [](Edit& e) { e.at<float>(kDirtyStatic)[0] = std::numeric_limits<float>::infinity(); }, Status::bad_mesh},
+        {"dirty face out of range",
+         [](Edit& e) {
+           e.at<uint32_t>(kDirtyFaces)[e.counts().dirty_face_count - 1] = e.counts().face_count;
+         },
+         Status::bad_mesh},
+        {"dirty faces not increasing",
+         [](Edit& e) { std::swap(e.at<uint32_t>(kDirtyFaces)[0], e.at<uint32_t>(kDirtyFaces)[1]); },
+         Status::bad_mesh},
+        {"dirty face replaced by a static one", [](Edit& e) { e.at<uint32_t>(kDirtyFaces)[0] = 0; },
+         Status::bad_mesh},
+        {"dirty vertex out of range",
+         [](Edit& e) {
+           e.at<uint32_t>(kDirtyVertices)[e.counts().dirty_vertex_count - 1] = e.counts().vertex_count;
+         },
+         Status::bad_mesh},
+        {"smallest dirty vertex replaced by its predecessor (a corner left unset)",
+         [](Edit& e) { e.at<uint32_t>(kDirtyVertices)[0] -= 1; }, Status::bad_mesh},
+        {"dirty static sum Inf",
+         [](Edit& e) { e.at<float>(kDirtyStatic)[0] = std::numeric_limits<float>::infinity(); },
+         Status::bad_mesh},
         // Weights: in [0, 1] by the maximum principle (bad_roi, as lrc.hpp documents).
         {"weight 1.5", [](Edit& e) { e.set_scalar(kWeights, 3, 1.5); }, Status::bad_roi},
         {"weight -0.5", [](Edit& e) { e.set_scalar(kWeights, 0, -0.5); }, Status::bad_roi},
@@ -452,8 +548,8 @@ TEST_CASE("asset load: checksum-valid structural corruptions give the documented
       REQUIRE_MESSAGE(m != bytes, std::string(c.what));
       AssetPtr a;
       const Status s = load(m, &a);
-      CHECK_MESSAGE(s == c.expect, kind(dbl) << ": " << std::string(c.what) << ": got \"" << name_of(s) << "\", expected \""
-                                                     << name_of(c.expect) << "\"");
+      CHECK_MESSAGE(s == c.expect, kind(dbl) << ": " << std::string(c.what) << ": got \"" << name_of(s)
+                                             << "\", expected \"" << name_of(c.expect) << "\"");
       if (s == Status::ok) CHECK_MESSAGE(pose_is_finite(a.get()), std::string(c.what));
     }
     // The unsealed checksum itself.
@@ -493,7 +589,8 @@ struct GuardedAllocator {
     const size_t page = size_t(sysconf(_SC_PAGESIZE));
     const size_t rounded = (size + alignment - 1) / alignment * alignment;
     const size_t pages = (rounded + page - 1) / page + 1;
-    uint8_t* base = static_cast<uint8_t*>(mmap(nullptr, pages * page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0));
+    uint8_t* base = static_cast<uint8_t*>(
+        mmap(nullptr, pages * page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0));
     if (base == MAP_FAILED) return nullptr;
     mprotect(base + (pages - 1) * page, page, PROT_NONE);
     return base + (pages - 1) * page - rounded;  // rounded is a multiple of 64, the page end is too
@@ -516,7 +613,9 @@ int in_child(const std::function<int()>& fn) {
 
 }  // namespace
 
-TEST_CASE("asset load: overflowing count products must not let validation read past the sections (corrupt: overflow)") {
+TEST_CASE(
+    "asset load: overflowing count products must not let validation read past the sections (corrupt: "
+    "overflow)") {
   // Counts::adjacency_total = real + 2^62 makes 4 * adjacency_total wrap to the
   // real ADJI size, so (without a bound on the counts) the section-size check passes and check_roi's bound
   // `adjacency_seen + adjacency_count > c.adjacency_total` no longer bounds the
@@ -531,7 +630,8 @@ TEST_CASE("asset load: overflowing count products must not let validation read p
   begin[last.free_count] = 0x7fffffffu;
   // Move ADJI to the end of the file so that nothing but the (zero) tail follows it.
   SectionEntry& adj = e.entry(kAdjacency);
-  std::vector<uint8_t> moved(e.b.begin() + std::ptrdiff_t(adj.offset), e.b.begin() + std::ptrdiff_t(adj.offset + adj.size));
+  std::vector<uint8_t> moved(e.b.begin() + std::ptrdiff_t(adj.offset),
+                             e.b.begin() + std::ptrdiff_t(adj.offset + adj.size));
   while (e.b.size() % kSectionAlignment) e.b.push_back(0);
   const uint64_t offset = e.b.size();
   e.b.insert(e.b.end(), moved.begin(), moved.end());
@@ -546,8 +646,9 @@ TEST_CASE("asset load: overflowing count products must not let validation read p
     const Status s = load_asset(m.data(), m.size(), &a, &guarded);
     return s == Status::ok ? 1 : 0;
   });
-  CHECK_MESSAGE(code == 0, "load_asset on the overflowing-count asset ended with code " << code
-                                << " (>= 128: killed by signal " << code - 128 << ", read past its allocation)");
+  CHECK_MESSAGE(code == 0, "load_asset on the overflowing-count asset ended with code "
+                               << code << " (>= 128: killed by signal " << code - 128
+                               << ", read past its allocation)");
 }
 
 TEST_CASE("asset load: an accepted asset must pose to finite output (corrupt: magnitudes)") {
@@ -560,8 +661,10 @@ TEST_CASE("asset load: an accepted asset must pose to finite output (corrupt: ma
     std::function<void(Edit&)> edit;
   };
   const std::vector<Case> cases = {
-      {"double rest position 1e300 (float copy is Inf)", true, [](Edit& e) { e.at<double>(kRestPositions)[4] = 1e300; }},
-      {"float rest position 1e30 (normals overflow)", false, [](Edit& e) { e.at<float>(kRestPositions)[4] = 1e30f; }},
+      {"double rest position 1e300 (float copy is Inf)", true,
+       [](Edit& e) { e.at<double>(kRestPositions)[4] = 1e300; }},
+      {"float rest position 1e30 (normals overflow)", false,
+       [](Edit& e) { e.at<float>(kRestPositions)[4] = 1e30f; }},
       {"pivot 1e300 (float asset: Inf pivot)", false, [](Edit& e) { e.handle(0).pivot[0] = 1e300; }},
       {"factor diagonal 1e-40 (denormal, 1/d = Inf)", false,
        [](Edit& e) { e.at<float>(kFactorValues)[e.at<uint32_t>(kFactorColumns)[3]] = 1e-40f; }},
@@ -573,8 +676,11 @@ TEST_CASE("asset load: an accepted asset must pose to finite output (corrupt: ma
     c.edit(e);
     AssetPtr a;
     const Status s = load(e.seal(), &a);
-    if (s == Status::ok) CHECK_MESSAGE(pose_is_finite(a.get()), "accepted and poses to non-finite output: " << std::string(c.what));
-    else MESSAGE(std::string(c.what) << ": rejected with " << name_of(s));
+    if (s == Status::ok)
+      CHECK_MESSAGE(pose_is_finite(a.get()),
+                    "accepted and poses to non-finite output: " << std::string(c.what));
+    else
+      MESSAGE(std::string(c.what) << ": rejected with " << name_of(s));
   }
 }
 
@@ -587,7 +693,9 @@ TEST_CASE("asset load: a garbage scalar size reserves nothing for it (corrupt: h
     static void* allocate(size_t size, size_t alignment, void* user) {
       size_t& largest = *static_cast<size_t*>(user);
       largest = std::max(largest, size);
-      return size > (size_t(64) << 20) ? nullptr : std::aligned_alloc(alignment, (size + alignment - 1) / alignment * alignment);
+      return size > (size_t(64) << 20)
+                 ? nullptr
+                 : std::aligned_alloc(alignment, (size + alignment - 1) / alignment * alignment);
     }
     static void deallocate(void* p, void*) { std::free(p); }
   };

@@ -34,7 +34,9 @@ void negate(JointLocal& l) {
   for (float& c : l.rotation) c = -c;
 }
 
-double angle_of(const float* v) { return std::sqrt(double(v[0]) * v[0] + double(v[1]) * v[1] + double(v[2]) * v[2]); }
+double angle_of(const float* v) {
+  return std::sqrt(double(v[0]) * v[0] + double(v[1]) * v[1] + double(v[2]) * v[2]);
+}
 
 // Per render vertex positions of one pose.
 using Frame = std::vector<Eigen::Vector3d>;
@@ -85,7 +87,10 @@ struct ClipPlayer {
   std::vector<float> lbs_positions;
   void* skin;
   explicit ClipPlayer(const Asset* asset)
-      : a(asset), pose(asset), lrc_out(asset), lbs_positions(3 * size_t(asset_render_vertex_count(asset))),
+      : a(asset),
+        pose(asset),
+        lrc_out(asset),
+        lbs_positions(3 * size_t(asset_render_vertex_count(asset))),
         skin(std::aligned_alloc(kWorkspaceAlignment, skin_workspace_size(asset))) {}
   ~ClipPlayer() { std::free(skin); }
   ClipPlayer(const ClipPlayer&) = delete;
@@ -93,14 +98,16 @@ struct ClipPlayer {
 
   // Joints already in pose.locals; `unwrap` false: the stateless call.
   void run(Blend blend, bool unwrap, Frame& x, Frame& l) {
-    REQUIRE(handle_transforms_from_joints(a, pose.locals.data(), pose.locals.size(), pose.worlds.data(), pose.rotation_vectors.data(),
-                                          lrc_out.handles.data(), lrc_out.handles.size(), unwrap ? pose.unwrap.data() : nullptr) ==
-            Status::ok);
+    REQUIRE(handle_transforms_from_joints(a, pose.locals.data(), pose.locals.size(), pose.worlds.data(),
+                                          pose.rotation_vectors.data(), lrc_out.handles.data(),
+                                          lrc_out.handles.size(),
+                                          unwrap ? pose.unwrap.data() : nullptr) == Status::ok);
     REQUIRE(lrc_out.job(blend).run() == Status::ok);
     VertexOutput o;
     o.positions = lbs_positions.data();
     o.vertex_count = asset_render_vertex_count(a);
-    REQUIRE(skin_linear_blend(a, pose.worlds.data(), pose.locals.size(), skin, skin_workspace_size(a), o) == Status::ok);
+    REQUIRE(skin_linear_blend(a, pose.worlds.data(), pose.locals.size(), skin, skin_workspace_size(a), o) ==
+            Status::ok);
     x = render_positions(lrc_out.positions);
     l = render_positions(lbs_positions);
   }
@@ -125,25 +132,30 @@ TEST_CASE("clip unwrap: a joint 5 degrees from rest on the other hemisphere is r
   SkeletonPose same(a), flipped(a);
   same.rotate("elbow", 1, 0, 0, -5);
   flipped.rotate("elbow", 1, 0, 0, -5);
-  negate(flipped.locals[size_t(elbow)]);  // the same rotation, the quaternion's other sign (w < 0 against rest)
+  negate(
+      flipped.locals[size_t(elbow)]);  // the same rotation, the quaternion's other sign (w < 0 against rest)
   std::fill(flipped.unwrap.begin(), flipped.unwrap.end(), 0.0f);  // a clip's first frame: the state at rest
   const Frame x = same.lrc(), y = flipped.lrc();
   const double deg = angle_of(flipped.rotation_vectors.data() + 3 * size_t(elbow)) * 180 / kPi;
-  MESSAGE("elbow -5 degrees, quaternion negated: read as " << deg << " degrees; max distance to the same rotation with its own sign "
-                                                            << max_distance(x, y));
+  MESSAGE("elbow -5 degrees, quaternion negated: read as "
+          << deg << " degrees; max distance to the same rotation with its own sign " << max_distance(x, y));
   CHECK(deg == doctest::Approx(5.0).epsilon(1e-4));
   CHECK(max_distance(x, y) < 1e-6);
   // Stateless (no unwrap array) reads it the same way.
   SkeletonPose stateless(a);
   stateless.locals = flipped.locals;
-  REQUIRE(handle_transforms_from_joints(a, stateless.locals.data(), stateless.locals.size(), stateless.worlds.data(),
-                                        stateless.rotation_vectors.data(), stateless.handles.data(), stateless.handles.size()) == Status::ok);
-  CHECK(angle_of(stateless.rotation_vectors.data() + 3 * size_t(elbow)) * 180 / kPi == doctest::Approx(5.0).epsilon(1e-4));
+  REQUIRE(handle_transforms_from_joints(a, stateless.locals.data(), stateless.locals.size(),
+                                        stateless.worlds.data(), stateless.rotation_vectors.data(),
+                                        stateless.handles.data(), stateless.handles.size()) == Status::ok);
+  CHECK(angle_of(stateless.rotation_vectors.data() + 3 * size_t(elbow)) * 180 / kPi ==
+        doctest::Approx(5.0).epsilon(1e-4));
   // The state was updated to the joint's local vector: -5 degrees about its x axis.
   CHECK(flipped.unwrap[3 * size_t(elbow)] == doctest::Approx(-5 * kPi / 180).epsilon(1e-5));
 }
 
-TEST_CASE("clip unwrap: a 270-degree twist played at 60 fps with random quaternion signs turns to 270, one jump reads -90") {
+TEST_CASE(
+    "clip unwrap: a 270-degree twist played at 60 fps with random quaternion signs turns to 270, one jump "
+    "reads -90") {
   const Asset* a = arm().asset.get();
   const int32_t wrist = find_joint(a, "wrist");
   REQUIRE(wrist >= 0);
@@ -180,10 +192,13 @@ TEST_CASE("clip unwrap: a corrupted unwrap state is bad_transform and writes no 
   CHECK(p.solve() == Status::bad_transform);
   p.unwrap[4] = 2e3f;
   CHECK(p.solve() == Status::bad_transform);
-  for (size_t h = 0; h < before.size(); ++h) CHECK(std::memcmp(&before[h], &p.handles[h], sizeof(HandleTransform)) == 0);
+  for (size_t h = 0; h < before.size(); ++h)
+    CHECK(std::memcmp(&before[h], &p.handles[h], sizeof(HandleTransform)) == 0);
 }
 
-TEST_CASE("clip unwrap: the arm's wave, every quaternion on the other hemisphere, at 60 fps: as fast and as flat as LBS") {
+TEST_CASE(
+    "clip unwrap: the arm's wave, every quaternion on the other hemisphere, at 60 fps: as fast and as flat "
+    "as LBS") {
   const Asset* a = arm().asset.get();
   const int32_t wave = find_animation(a, "wave");
   REQUIRE(wave >= 0);
@@ -196,19 +211,23 @@ TEST_CASE("clip unwrap: the arm's wave, every quaternion on the other hemisphere
   Frame x, l;
   for (int frame = 0; frame <= int(std::ceil(info.duration * 60)); ++frame) {
     player.pose.locals = rest;
-    REQUIRE(sample_animation(a, uint32_t(wave), float(frame) / 60.0f, player.pose.locals.data(), player.pose.locals.size()) == Status::ok);
+    REQUIRE(sample_animation(a, uint32_t(wave), float(frame) / 60.0f, player.pose.locals.data(),
+                             player.pose.locals.size()) == Status::ok);
     for (JointLocal& j : player.pose.locals) negate(j);
     player.run(Blend::rotation, true, x, l);
     stats.add(a, frame / 60.0, x, l, diag);
   }
-  MESSAGE("arm wave, negated quaternions: largest step lrc " << stats.lrc_step << ", LBS " << stats.lbs_step << " of the diagonal; "
-                                                             << stats.flipped << " faces flipped against LBS; " << stats.off_lbs << " off LBS");
+  MESSAGE("arm wave, negated quaternions: largest step lrc "
+          << stats.lrc_step << ", LBS " << stats.lbs_step << " of the diagonal; " << stats.flipped
+          << " faces flipped against LBS; " << stats.off_lbs << " off LBS");
   CHECK(stats.lbs_step > 0);
   CHECK(stats.lrc_step <= 1.5 * stats.lbs_step);
   CHECK(stats.flipped <= 5);
 }
 
-TEST_CASE("clip unwrap: fox.glb's Walk at 60 fps: per-frame step <= 1.5x LBS's, at most 6 faces flipped against LBS") {
+TEST_CASE(
+    "clip unwrap: fox.glb's Walk at 60 fps: per-frame step <= 1.5x LBS's, at most 6 faces flipped against "
+    "LBS") {
   const std::string path = test::shared_mesh("fox.glb");
   if (path.empty()) return;  // skipped, with a message
   const std::vector<uint8_t> bytes = bake_skin_rig(offline::import_mesh_file(path));
@@ -231,15 +250,20 @@ TEST_CASE("clip unwrap: fox.glb's Walk at 60 fps: per-frame step <= 1.5x LBS's, 
     const int frames = int(std::ceil(info.duration * 60));
     for (int frame = 0; frame <= frames; ++frame) {
       player.pose.locals = rest;
-      REQUIRE(sample_animation(a, uint32_t(walk), float(frame) / 60.0f, player.pose.locals.data(), player.pose.locals.size()) == Status::ok);
+      REQUIRE(sample_animation(a, uint32_t(walk), float(frame) / 60.0f, player.pose.locals.data(),
+                               player.pose.locals.size()) == Status::ok);
       player.run(blend, true, x, l);
-      for (size_t j = 0; j < player.pose.locals.size(); ++j) widest = std::max(widest, angle_of(player.pose.rotation_vectors.data() + 3 * j));
+      for (size_t j = 0; j < player.pose.locals.size(); ++j)
+        widest = std::max(widest, angle_of(player.pose.rotation_vectors.data() + 3 * j));
       stats.add(a, frame / 60.0, x, l, diag);
     }
-    MESSAGE("fox Walk, " << frames + 1 << " frames, Blend::" << std::string(blend == Blend::rotation ? "rotation" : "linear") << ": largest step lrc "
-                         << stats.lrc_step << " (t = " << stats.step_time << " s), LBS " << stats.lbs_step << " of the diagonal; "
-                         << stats.flipped << " faces flipped against LBS (t = " << stats.flipped_time << " s); at most " << stats.off_lbs
-                         << " off LBS; widest joint rotation vector " << widest * 180 / kPi << " degrees");
+    MESSAGE("fox Walk, " << frames + 1 << " frames, Blend::"
+                         << std::string(blend == Blend::rotation ? "rotation" : "linear")
+                         << ": largest step lrc " << stats.lrc_step << " (t = " << stats.step_time
+                         << " s), LBS " << stats.lbs_step << " of the diagonal; " << stats.flipped
+                         << " faces flipped against LBS (t = " << stats.flipped_time << " s); at most "
+                         << stats.off_lbs << " off LBS; widest joint rotation vector " << widest * 180 / kPi
+                         << " degrees");
     CHECK(widest < kPi);  // nothing in the Walk turns past 180 degrees
     CHECK(stats.lrc_step <= 1.5 * stats.lbs_step);
     // Issue 26's target is at most 5. Blend::rotation flips 6 (linear 5, both 2 at

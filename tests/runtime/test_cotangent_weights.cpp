@@ -26,7 +26,8 @@ using namespace lrc::test;
 
 namespace {
 
-Baked bake_weighted(const offline::Mesh& mesh, std::vector<offline::RoiSpec> rois, offline::LaplacianWeights weights,
+Baked bake_weighted(const offline::Mesh& mesh, std::vector<offline::RoiSpec> rois,
+                    offline::LaplacianWeights weights,
                     offline::Precision precision = offline::Precision::single) {
   offline::BakeOptions options;
   options.precision = precision;
@@ -35,7 +36,9 @@ Baked bake_weighted(const offline::Mesh& mesh, std::vector<offline::RoiSpec> roi
 }
 
 offline::RoiSpec bar_bend(const offline::Mesh& bar) {
-  return roi_where(bar, "bend", [](const Eigen::Vector3d& x) { return x.z() > 0.3; }, [](const Eigen::Vector3d& x) { return x.z() > 0.95; });
+  return roi_where(
+      bar, "bend", [](const Eigen::Vector3d& x) { return x.z() > 0.3; },
+      [](const Eigen::Vector3d& x) { return x.z() > 0.95; });
 }
 
 // An irregular bar: the procedural bar with its vertices jittered, so that the
@@ -82,7 +85,8 @@ Status load_resealed(std::vector<uint8_t> bytes) {
 
 // The paper's two systems (K_F frames, then positions) with the asset's edge
 // weights: w_ij on every frame equation and on both position equations of an edge.
-std::vector<Eigen::Vector3d> weighted_reference(const Baked& b, const HandleTransform& t, bool normalize, bool single,
+std::vector<Eigen::Vector3d> weighted_reference(const Baked& b, const HandleTransform& t, bool normalize,
+                                                bool single,
                                                 offline::ArapWeights kind = offline::ArapWeights::cotangent) {
   const offline::Encoding enc = offline::encode(b.mesh, b.topology);
   const offline::Topology& topo = enc.topology;  // the solver's edge and ring numbering
@@ -106,7 +110,8 @@ std::vector<Eigen::Vector3d> weighted_reference(const Baked& b, const HandleTran
     if (roles.role[v] != offline::RoiRoles::handle) continue;
     const Eigen::Vector3d pivot = roles.pivots[size_t(roles.handle_of[v])];
     p.frames[v] = a * enc.frames[v];
-    p.positions[v] = a * (b.mesh.positions[v] - pivot) + pivot + Eigen::Vector3d(t.translation[0], t.translation[1], t.translation[2]);
+    p.positions[v] = a * (b.mesh.positions[v] - pivot) + pivot +
+                     Eigen::Vector3d(t.translation[0], t.translation[1], t.translation[2]);
   }
   offline::ReferenceSolver solver(enc.topology, p.is_free, rw);
   solver.set_transitions(enc.transitions);
@@ -114,7 +119,9 @@ std::vector<Eigen::Vector3d> weighted_reference(const Baked& b, const HandleTran
   return p.positions;
 }
 
-std::vector<Eigen::Vector3d> refined(const Asset* a, const HandleTransform& h, uint32_t k) { return pose_refined(a, {h}, k); }
+std::vector<Eigen::Vector3d> refined(const Asset* a, const HandleTransform& h, uint32_t k) {
+  return pose_refined(a, {h}, k);
+}
 
 offline::ArapHandleInput input_of(const HandleTransform& h) {
   offline::ArapHandleInput in;
@@ -126,7 +133,9 @@ offline::ArapHandleInput input_of(const HandleTransform& h) {
 
 }  // namespace
 
-TEST_CASE("cotangent weights: a uniform bake has no EWGT section and keeps its bytes; a cotangent bake stores w per adjacency entry") {
+TEST_CASE(
+    "cotangent weights: a uniform bake has no EWGT section and keeps its bytes; a cotangent bake stores w "
+    "per adjacency entry") {
   const offline::Mesh bar = jittered_bar();
   const Baked uniform = bake_weighted(bar, {bar_bend(bar)}, offline::LaplacianWeights::uniform);
   const Baked plain = bake_and_load(bar, {bar_bend(bar)});  // BakeOptions' default
@@ -145,13 +154,16 @@ TEST_CASE("cotangent weights: a uniform bake has no EWGT section and keeps its b
     CHECK(lrc_asset_has_edge_weights(nullptr) == 0);
     const size_t scalar = precision == offline::Precision::single ? 4 : 8;
     // One weight per adjacency entry, and the weights really differ from 1.
-    const std::vector<double> w = offline::arap_edge_weights(bar, cot.topology, offline::ArapWeights::cotangent);
+    const std::vector<double> w =
+        offline::arap_edge_weights(bar, cot.topology, offline::ArapWeights::cotangent);
     double lo = 1e300, hi = 0;
     for (double v : w) lo = std::min(lo, v), hi = std::max(hi, v);
-    MESSAGE("cotangent weights on the jittered bar: " << lo << " .. " << hi << ", EWGT " << e->size << " bytes");
+    MESSAGE("cotangent weights on the jittered bar: " << lo << " .. " << hi << ", EWGT " << e->size
+                                                      << " bytes");
     const offline::RoiRoles roles = offline::classify_roi(cot.rois[0], bar, cot.topology);
     size_t entries = 0;  // ADJI: every neighbour of every free vertex
-    for (uint32_t v = 0; v < bar.positions.size(); ++v) entries += roles.role[v] == offline::RoiRoles::free ? cot.topology.degree(v) : 0;
+    for (uint32_t v = 0; v < bar.positions.size(); ++v)
+      entries += roles.role[v] == offline::RoiRoles::free ? cot.topology.degree(v) : 0;
     CHECK(e->size == scalar * entries);
     CHECK(hi > 1.5 * lo);
     // CFAN beside it: 6 scalars per constrained vertex; absent from uniform bakes.
@@ -162,7 +174,8 @@ TEST_CASE("cotangent weights: a uniform bake has no EWGT section and keeps its b
   CHECK(find_entry(ub, format::kConstrainedFans) == nullptr);
 }
 
-TEST_CASE("cotangent weights: the runtime matches the paper's two-system reference solver with the same weights") {
+TEST_CASE(
+    "cotangent weights: the runtime matches the paper's two-system reference solver with the same weights") {
   const offline::Mesh bar = jittered_bar();
   for (offline::Precision precision : {offline::Precision::single, offline::Precision::double_precision}) {
     const bool single = precision == offline::Precision::single;
@@ -177,10 +190,12 @@ TEST_CASE("cotangent weights: the runtime matches the paper's two-system referen
       const auto reference = weighted_reference(b, t, normalize, single);
       const double err = max_distance(runtime, reference);
       const double differs = max_distance(runtime, pose(u.asset.get(), {t}));
-      MESSAGE(std::string(single ? "float" : "double") << (normalize ? ", rigid" : ", shear") << ": max |runtime - weighted reference| = " << err
-                                            << ", cotangent vs uniform bake " << differs);
+      MESSAGE(std::string(single ? "float" : "double")
+              << (normalize ? ", rigid" : ", shear") << ": max |runtime - weighted reference| = " << err
+              << ", cotangent vs uniform bake " << differs);
       // The same reference with unit weights is the uniform bake's (the paper's) result.
-      CHECK(max_distance(pose(u.asset.get(), {t}), weighted_reference(u, t, normalize, single, offline::ArapWeights::uniform)) <=
+      CHECK(max_distance(pose(u.asset.get(), {t}),
+                         weighted_reference(u, t, normalize, single, offline::ArapWeights::uniform)) <=
             (single ? 1e-5 : 1e-6));
       CHECK(err <= (single ? 1e-5 : 1e-6));
       CHECK(differs > 100 * err);  // the weights matter: the check is not vacuous
@@ -188,14 +203,18 @@ TEST_CASE("cotangent weights: the runtime matches the paper's two-system referen
   }
 }
 
-TEST_CASE("cotangent weights: refinement lowers the cotangent ARAP energy (constrained rotations fitted) and approaches that oracle's fixed point") {
+TEST_CASE(
+    "cotangent weights: refinement lowers the cotangent ARAP energy (constrained rotations fitted) and "
+    "approaches that oracle's fixed point") {
   const offline::Mesh bar = jittered_bar();
   offline::RoiSpec roi = bar_bend(bar);
   roi.handles[0].pivot = Eigen::Vector3d(0, 0, 0.3);
-  const Baked b = bake_weighted(bar, {roi}, offline::LaplacianWeights::cotangent, offline::Precision::double_precision);
+  const Baked b =
+      bake_weighted(bar, {roi}, offline::LaplacianWeights::cotangent, offline::Precision::double_precision);
   // Cotangent bakes carry CFAN, so the runtime fits the constrained vertices'
   // rotations as CGAL does: the oracle with ConstrainedRotations::fitted.
-  const offline::ArapReference oracle(bar, b.topology, roi, offline::ArapWeights::cotangent, offline::ConstrainedRotations::fitted);
+  const offline::ArapReference oracle(bar, b.topology, roi, offline::ArapWeights::cotangent,
+                                      offline::ConstrainedRotations::fitted);
   const float axis[3] = {1, 0, 0};
   const HandleTransform h = transform_axis_angle(axis, float(90 * M_PI / 180));
   const std::vector<offline::ArapHandleInput> in = {input_of(h)};
@@ -209,13 +228,14 @@ TEST_CASE("cotangent weights: refinement lowers the cotangent ARAP energy (const
   for (uint32_t k : {0u, 1u, 2u, 5u, 20u, 100u, 400u}) {
     const auto x = refined(b.asset.get(), h, k);
     const double e = oracle.energy(x, in);
-    MESSAGE("k = " << k << ": cotangent energy " << e << " (fixed point " << fixed_point.energy.back() << "), distance "
-                   << max_distance(x, fixed_point.positions));
+    MESSAGE("k = " << k << ": cotangent energy " << e << " (fixed point " << fixed_point.energy.back()
+                   << "), distance " << max_distance(x, fixed_point.positions));
     CHECK(e <= previous + 1e-6 * e0);
     previous = e;
   }
   CHECK(previous < 0.9 * e0);
-  CHECK(max_distance(refined(b.asset.get(), h, 400), fixed_point.positions) < 0.25 * max_distance(start, fixed_point.positions));
+  CHECK(max_distance(refined(b.asset.get(), h, 400), fixed_point.positions) <
+        0.25 * max_distance(start, fixed_point.positions));
   // Not the held oracle's fixed point: the fitted constrained rotations change the result.
   const offline::ArapReference held(bar, b.topology, roi, offline::ArapWeights::cotangent);
   const offline::ArapSolution held_point = held.solve(in, options, &start);
@@ -231,17 +251,22 @@ TEST_CASE("cotangent weights: corrupt EWGT and CFAN sections are rejected (corru
     CHECK(load_resealed(b.bytes) == Status::ok);
     auto set = [&](std::vector<uint8_t>& bytes, size_t i, double v) {
       format::SectionEntry* e = find_entry(bytes, format::kEdgeWeights);
-      if (dbl) reinterpret_cast<double*>(bytes.data() + e->offset)[i] = v;
-      else reinterpret_cast<float*>(bytes.data() + e->offset)[i] = float(v);
+      if (dbl)
+        reinterpret_cast<double*>(bytes.data() + e->offset)[i] = v;
+      else
+        reinterpret_cast<float*>(bytes.data() + e->offset)[i] = float(v);
     };
     auto get = [&](std::vector<uint8_t>& bytes, size_t i) {
       format::SectionEntry* e = find_entry(bytes, format::kEdgeWeights);
-      return dbl ? reinterpret_cast<double*>(bytes.data() + e->offset)[i] : double(reinterpret_cast<float*>(bytes.data() + e->offset)[i]);
+      return dbl ? reinterpret_cast<double*>(bytes.data() + e->offset)[i]
+                 : double(reinterpret_cast<float*>(bytes.data() + e->offset)[i]);
     };
     auto set_fan = [&](std::vector<uint8_t>& bytes, size_t i, double v) {
       format::SectionEntry* e = find_entry(bytes, format::kConstrainedFans);
-      if (dbl) reinterpret_cast<double*>(bytes.data() + e->offset)[i] = v;
-      else reinterpret_cast<float*>(bytes.data() + e->offset)[i] = float(v);
+      if (dbl)
+        reinterpret_cast<double*>(bytes.data() + e->offset)[i] = v;
+      else
+        reinterpret_cast<float*>(bytes.data() + e->offset)[i] = float(v);
     };
     struct Case {
       const char* what;
@@ -252,27 +277,36 @@ TEST_CASE("cotangent weights: corrupt EWGT and CFAN sections are rejected (corru
         {"a NaN weight", [&](std::vector<uint8_t>& m) { set(m, 3, std::nan("")); }, Status::bad_factor},
         {"a zero weight", [&](std::vector<uint8_t>& m) { set(m, 3, 0.0); }, Status::bad_factor},
         {"a negative weight", [&](std::vector<uint8_t>& m) { set(m, 3, -get(m, 3)); }, Status::bad_factor},
-        {"a weight above kMaxEdgeWeight", [&](std::vector<uint8_t>& m) { set(m, 3, 2 * format::kMaxEdgeWeight); }, Status::bad_factor},
-        {"a spread above kMaxEdgeWeightSpread", [&](std::vector<uint8_t>& m) { set(m, 3, get(m, 3) * 1e-8); }, Status::bad_factor},
-        {"one weight changed (the factor no longer matches: the probes)", [&](std::vector<uint8_t>& m) { set(m, 3, get(m, 3) * 1.5); },
+        {"a weight above kMaxEdgeWeight",
+         [&](std::vector<uint8_t>& m) { set(m, 3, 2 * format::kMaxEdgeWeight); }, Status::bad_factor},
+        {"a spread above kMaxEdgeWeightSpread", [&](std::vector<uint8_t>& m) { set(m, 3, get(m, 3) * 1e-8); },
          Status::bad_factor},
+        {"one weight changed (the factor no longer matches: the probes)",
+         [&](std::vector<uint8_t>& m) { set(m, 3, get(m, 3) * 1.5); }, Status::bad_factor},
         {"every weight scaled by 1e-3 (the factor of another Laplacian: the pivot bound)",
          [&](std::vector<uint8_t>& m) {
            const format::SectionEntry* e = find_entry(m, format::kEdgeWeights);
            for (size_t i = 0; i < e->size / (dbl ? 8 : 4); ++i) set(m, i, get(m, i) * 1e-3);
          },
          Status::bad_factor},
-        {"a NaN constrained fan", [&](std::vector<uint8_t>& m) { set_fan(m, 7, std::nan("")); }, Status::bad_roi},
-        {"a constrained fan with a negative diagonal", [&](std::vector<uint8_t>& m) { set_fan(m, 6, -1.0); }, Status::bad_roi},
-        {"a constrained fan entry above 1e30", [&](std::vector<uint8_t>& m) { set_fan(m, 1, dbl ? 1e31 : 3e38); }, Status::bad_roi},
-        {"CFAN one element short", [&](std::vector<uint8_t>& m) { find_entry(m, format::kConstrainedFans)->size -= dbl ? 8 : 4; },
+        {"a NaN constrained fan", [&](std::vector<uint8_t>& m) { set_fan(m, 7, std::nan("")); },
+         Status::bad_roi},
+        {"a constrained fan with a negative diagonal", [&](std::vector<uint8_t>& m) { set_fan(m, 6, -1.0); },
+         Status::bad_roi},
+        {"a constrained fan entry above 1e30",
+         [&](std::vector<uint8_t>& m) { set_fan(m, 1, dbl ? 1e31 : 3e38); }, Status::bad_roi},
+        {"CFAN one element short",
+         [&](std::vector<uint8_t>& m) { find_entry(m, format::kConstrainedFans)->size -= dbl ? 8 : 4; },
          Status::bad_section_table},
         {"CFAN absent (a cotangent bake from before CFAN: constrained rotations held)",
          [&](std::vector<uint8_t>& m) { drop_entry(m, format::kConstrainedFans); }, Status::ok},
-        {"CFAN without EWGT", [&](std::vector<uint8_t>& m) { drop_entry(m, format::kEdgeWeights); }, Status::bad_section_table},
-        {"EWGT one element short", [&](std::vector<uint8_t>& m) { find_entry(m, format::kEdgeWeights)->size -= dbl ? 8 : 4; },
+        {"CFAN without EWGT", [&](std::vector<uint8_t>& m) { drop_entry(m, format::kEdgeWeights); },
          Status::bad_section_table},
-        {"EWGT empty", [&](std::vector<uint8_t>& m) { find_entry(m, format::kEdgeWeights)->size = 0; }, Status::bad_section_table},
+        {"EWGT one element short",
+         [&](std::vector<uint8_t>& m) { find_entry(m, format::kEdgeWeights)->size -= dbl ? 8 : 4; },
+         Status::bad_section_table},
+        {"EWGT empty", [&](std::vector<uint8_t>& m) { find_entry(m, format::kEdgeWeights)->size = 0; },
+         Status::bad_section_table},
     };
     for (const Case& c : cases) {
       std::vector<uint8_t> m = b.bytes;
@@ -283,7 +317,9 @@ TEST_CASE("cotangent weights: corrupt EWGT and CFAN sections are rejected (corru
   }
 }
 
-TEST_CASE("cotangent weights: the CesiumMan arm at the recommended k: mean at most CGAL ARAP x10's, max within x1.25, far below uniform; CGAL's own fixed point as k grows") {
+TEST_CASE(
+    "cotangent weights: the CesiumMan arm at the recommended k: mean at most CGAL ARAP x10's, max within "
+    "x1.25, far below uniform; CGAL's own fixed point as k grows") {
   const std::string path = shared_mesh("cesium-man.glb");
   if (path.empty()) return;
   bench::CesiumArm arm;
@@ -309,12 +345,15 @@ TEST_CASE("cotangent weights: the CesiumMan arm at the recommended k: mean at mo
     const Eigen::Matrix3d r = bench::axis_angle(arm.axis, t.degrees);
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) h.linear[3 * i + j] = float(r(i, j));
-    const auto d = offline::edge_distortion(b.topology, roles, arm.mesh.positions, refined(b.asset.get(), h, kRecommendedIterations));
-    const auto du = offline::edge_distortion(u.topology, roles, arm.mesh.positions, refined(u.asset.get(), h, kRecommendedIterations));
-    const auto d20 = offline::edge_distortion(b.topology, roles, arm.mesh.positions, refined(b.asset.get(), h, 20));
-    MESSAGE(t.degrees << " deg: k = " << kRecommendedIterations << ": cotangent " << d.mean << " / " << d.max << ", uniform " << du.mean
-                      << " / " << du.max << "; k = 20: " << d20.mean << " / " << d20.max << " (CGAL ARAP x10 " << t.cgal_mean << " / "
-                      << t.cgal_max << ")");
+    const auto d = offline::edge_distortion(b.topology, roles, arm.mesh.positions,
+                                            refined(b.asset.get(), h, kRecommendedIterations));
+    const auto du = offline::edge_distortion(u.topology, roles, arm.mesh.positions,
+                                             refined(u.asset.get(), h, kRecommendedIterations));
+    const auto d20 =
+        offline::edge_distortion(b.topology, roles, arm.mesh.positions, refined(b.asset.get(), h, 20));
+    MESSAGE(t.degrees << " deg: k = " << kRecommendedIterations << ": cotangent " << d.mean << " / " << d.max
+                      << ", uniform " << du.mean << " / " << du.max << "; k = 20: " << d20.mean << " / "
+                      << d20.max << " (CGAL ARAP x10 " << t.cgal_mean << " / " << t.cgal_max << ")");
     CHECK(d.mean <= t.cgal_mean);  // the issue's targets
     CHECK(d.max <= 1.25 * t.cgal_max);
     CHECK(d.mean <= 0.7 * du.mean);
@@ -324,7 +363,9 @@ TEST_CASE("cotangent weights: the CesiumMan arm at the recommended k: mean at mo
   }
 }
 
-TEST_CASE("cotangent weights: lrc-bake writes EWGT by default (--weights cotangent), not with --weights uniform, others are refused") {
+TEST_CASE(
+    "cotangent weights: lrc-bake writes EWGT by default (--weights cotangent), not with --weights uniform, "
+    "others are refused") {
   const std::string bake = LRC_BINARY_DIR "/offline/lrc-bake";
   const std::string cactus = shared_mesh("cactus.off"), sel = shared_mesh("cactus.sel");
   if (cactus.empty() || sel.empty()) {
@@ -334,12 +375,14 @@ TEST_CASE("cotangent weights: lrc-bake writes EWGT by default (--weights cotange
   TempDir dir;
   const std::string in = quote(cactus) + " --sel " + quote(sel) + " --quiet -o ";
   REQUIRE(run_tool(bake, dir, in + quote(dir / "default.lrc")).code == 0);
-  const ToolRun loud = run_tool(bake, dir, quote(cactus) + " --sel " + quote(sel) + " -o " + quote(dir / "loud.lrc"));
+  const ToolRun loud =
+      run_tool(bake, dir, quote(cactus) + " --sel " + quote(sel) + " -o " + quote(dir / "loud.lrc"));
   REQUIRE(loud.code == 0);
   CHECK_MESSAGE(loud.out.find(", cotangent weights, ") != std::string::npos, loud.out);
   REQUIRE(run_tool(bake, dir, in + quote(dir / "uniform.lrc") + " --weights uniform").code == 0);
   REQUIRE(run_tool(bake, dir, in + quote(dir / "cot.lrc") + " --weights cotangent").code == 0);
-  const std::string d = read_file(dir / "default.lrc"), u = read_file(dir / "uniform.lrc"), c = read_file(dir / "cot.lrc");
+  const std::string d = read_file(dir / "default.lrc"), u = read_file(dir / "uniform.lrc"),
+                    c = read_file(dir / "cot.lrc");
   CHECK(d == c);
   CHECK(d != u);
   std::vector<uint8_t> ub(u.begin(), u.end()), cb(c.begin(), c.end());
@@ -355,38 +398,48 @@ TEST_CASE("cotangent weights: lrc-bake writes EWGT by default (--weights cotange
   CHECK(!file_exists(dir / "bad.lrc"));
 }
 
-TEST_CASE("cotangent weights: with CFAN, the split job and the batch job write the single job's bytes; iterations 0 ignores CFAN") {
+TEST_CASE(
+    "cotangent weights: with CFAN, the split job and the batch job write the single job's bytes; iterations "
+    "0 ignores CFAN") {
   const offline::Mesh bar = jittered_bar();
   for (offline::Precision precision : {offline::Precision::single, offline::Precision::double_precision}) {
     // Two ROIs (the bar's two ends), so the split job's per-ROI slices matter.
-    offline::RoiSpec top = roi_where(bar, "top", [](const Eigen::Vector3d& x) { return x.z() > 0.6; },
-                                     [](const Eigen::Vector3d& x) { return x.z() > 0.95; });
-    offline::RoiSpec bottom = roi_where(bar, "bottom", [](const Eigen::Vector3d& x) { return x.z() < 0.4; },
-                                        [](const Eigen::Vector3d& x) { return x.z() < 0.05; });
+    offline::RoiSpec top = roi_where(
+        bar, "top", [](const Eigen::Vector3d& x) { return x.z() > 0.6; },
+        [](const Eigen::Vector3d& x) { return x.z() > 0.95; });
+    offline::RoiSpec bottom = roi_where(
+        bar, "bottom", [](const Eigen::Vector3d& x) { return x.z() < 0.4; },
+        [](const Eigen::Vector3d& x) { return x.z() < 0.05; });
     const Baked b = bake_weighted(bar, {top, bottom}, offline::LaplacianWeights::cotangent, precision);
     std::vector<uint8_t> bytes = b.bytes;
     REQUIRE(find_entry(bytes, format::kConstrainedFans) != nullptr);
     const float axis[3] = {1, 0, 0};
     const float shift[3] = {0.02f, 0, 0};
     PoseBuffers single(b.asset.get()), split(b.asset.get()), batched(b.asset.get());
-    const HandleTransform h0 = transform_axis_angle(axis, float(70 * M_PI / 180)), h1 = transform_axis_angle(axis, -0.5f, 1.0f, shift);
+    const HandleTransform h0 = transform_axis_angle(axis, float(70 * M_PI / 180)),
+                          h1 = transform_axis_angle(axis, -0.5f, 1.0f, shift);
     single.handles = split.handles = batched.handles = {h0, h1};
     PoseJob js = single.job(), jp = split.job(), jb = batched.job();
     js.iterations = jp.iterations = jb.iterations = 5;
     REQUIRE(js.run() == Status::ok);
     REQUIRE(jp.begin() == Status::ok);
-    for (uint32_t r = asset_roi_count(b.asset.get()); r-- > 0;) REQUIRE(jp.solve_roi(r) == Status::ok);  // reverse order
+    for (uint32_t r = asset_roi_count(b.asset.get()); r-- > 0;)
+      REQUIRE(jp.solve_roi(r) == Status::ok);  // reverse order
     REQUIRE(jp.finish() == Status::ok);
     REQUIRE(jb.begin() == Status::ok);
-    for (uint32_t r = 0; r < asset_roi_count(b.asset.get()); ++r) REQUIRE(PoseJob::solve_roi_batch(&jb, 1, r) == Status::ok);
+    for (uint32_t r = 0; r < asset_roi_count(b.asset.get()); ++r)
+      REQUIRE(PoseJob::solve_roi_batch(&jb, 1, r) == Status::ok);
     REQUIRE(jb.finish() == Status::ok);
-    CHECK(std::memcmp(single.positions.data(), split.positions.data(), single.positions.size() * sizeof(float)) == 0);
-    CHECK(std::memcmp(single.positions.data(), batched.positions.data(), single.positions.size() * sizeof(float)) == 0);
+    CHECK(std::memcmp(single.positions.data(), split.positions.data(),
+                      single.positions.size() * sizeof(float)) == 0);
+    CHECK(std::memcmp(single.positions.data(), batched.positions.data(),
+                      single.positions.size() * sizeof(float)) == 0);
     // k = 0 is the one-shot solve whether or not the asset has CFAN.
     std::vector<uint8_t> without = b.bytes;
     drop_entry(without, format::kConstrainedFans);
     auto* hd = reinterpret_cast<format::Header*>(without.data());
-    hd->checksum = format::crc32(without.data() + sizeof(format::Header), without.size() - sizeof(format::Header));
+    hd->checksum =
+        format::crc32(without.data() + sizeof(format::Header), without.size() - sizeof(format::Header));
     Asset* plain = nullptr;
     REQUIRE(load_asset(without.data(), without.size(), &plain) == Status::ok);
     PoseBuffers a(b.asset.get()), c(plain);

@@ -67,7 +67,8 @@ size_t check_tables(const Asset* a, const offline::Mesh& mesh, size_t& file_gap)
     vertex_in[slot_of[v]] = v;
   }
   for (uint32_t v = 0; v < n; ++v) {
-    CHECK(std::memcmp(f.rest_positions + 3 * size_t(slot_of[v]), a->rest_positions_f32 + 3 * size_t(v), 12) == 0);
+    CHECK(std::memcmp(f.rest_positions + 3 * size_t(slot_of[v]), a->rest_positions_f32 + 3 * size_t(v), 12) ==
+          0);
     CHECK(f.start_normals[4 * size_t(slot_of[v]) + 3] == 0.0f);
   }
   for (uint32_t k = 0; k < c.region_vertex_total; ++k) CHECK(f.region_slots[k] == slot_of[a->region_map[k]]);
@@ -79,7 +80,8 @@ size_t check_tables(const Asset* a, const offline::Mesh& mesh, size_t& file_gap)
     CHECK(std::memcmp(f.start_normals + 4 * size_t(slot_of[v]), a->dirty_static + 3 * size_t(k), 12) == 0);
   }
   for (uint32_t v = 0; v < n; ++v)
-    if (!dirty[v]) CHECK(std::memcmp(f.start_normals + 4 * size_t(slot_of[v]), a->rest_normals + 3 * size_t(v), 12) == 0);
+    if (!dirty[v])
+      CHECK(std::memcmp(f.start_normals + 4 * size_t(slot_of[v]), a->rest_normals + 3 * size_t(v), 12) == 0);
   std::vector<uint32_t> expected_dirty;
   for (uint32_t k = 0; k < c.dirty_vertex_count; ++k) expected_dirty.push_back(slot_of[a->dirty_vertices[k]]);
   std::sort(expected_dirty.begin(), expected_dirty.end());
@@ -94,7 +96,8 @@ size_t check_tables(const Asset* a, const offline::Mesh& mesh, size_t& file_gap)
     seen[d] = true;
     const uint32_t* rf = a->render_faces + 3 * size_t(a->dirty_faces[d]);
     for (int i = 0; i < 3; ++i) CHECK(a->dirty_corners[3 * size_t(k) + i] == slot_of[a->render_map[rf[i]]]);
-    const uint32_t low = std::min({a->dirty_corners[3 * size_t(k)], a->dirty_corners[3 * size_t(k) + 1], a->dirty_corners[3 * size_t(k) + 2]});
+    const uint32_t low = std::min({a->dirty_corners[3 * size_t(k)], a->dirty_corners[3 * size_t(k) + 1],
+                                   a->dirty_corners[3 * size_t(k) + 2]});
     CHECK(low >= last_low);
     last_low = low;
   }
@@ -114,30 +117,35 @@ size_t check_tables(const Asset* a, const offline::Mesh& mesh, size_t& file_gap)
 
 }  // namespace
 
-TEST_CASE("finish order: the loader's slot tables are one spatial permutation, applied to every table finish() reads") {
+TEST_CASE(
+    "finish order: the loader's slot tables are one spatial permutation, applied to every table finish() "
+    "reads") {
   const offline::Mesh bar = offline::make_bar(24, 160, 0.1, 1.0);
   const offline::Mesh shuffled = renumbered(bar, shuffled_indices(bar.positions.size(), 7));
   const auto region = [](const Eigen::Vector3d& x) { return x.z() > 0.3; };
   const auto handle = [](const Eigen::Vector3d& x) { return x.z() > 0.95; };
-  for (const offline::Precision precision : {offline::Precision::single, offline::Precision::double_precision}) {
+  for (const offline::Precision precision :
+       {offline::Precision::single, offline::Precision::double_precision}) {
     CAPTURE(int(precision));
     const Baked b = bake_and_load(shuffled, {roi_where(shuffled, "bend", region, handle)}, precision);
     size_t file_gap = 0;
     const size_t slot_gap = check_tables(b.asset.get(), shuffled, file_gap);
-    MESSAGE("shuffled bar, " << shuffled.positions.size() << " vertices: median index gap along an edge " << file_gap
-                             << " in the file, " << slot_gap << " in slots");
+    MESSAGE("shuffled bar, " << shuffled.positions.size() << " vertices: median index gap along an edge "
+                             << file_gap << " in the file, " << slot_gap << " in slots");
     CHECK(slot_gap * 20 < file_gap);
   }
 }
 
-TEST_CASE("finish order: on armadillo-14k (scan order) the slots bring an edge's ends nearer than the file does") {
+TEST_CASE(
+    "finish order: on armadillo-14k (scan order) the slots bring an edge's ends nearer than the file does") {
   const std::string path = shared_mesh("armadillo-14k.obj");
   if (path.empty()) return;  // recorded as skipped
   const offline::Mesh mesh = offline::import_mesh_file(path).mesh;
   const Baked b = bake_and_load(mesh, {roi_above(mesh, 0.05, 0.93)});
   size_t file_gap = 0;
   const size_t slot_gap = check_tables(b.asset.get(), mesh, file_gap);
-  MESSAGE("armadillo-14k: median index gap along an edge " << file_gap << " in the file, " << slot_gap << " in slots");
+  MESSAGE("armadillo-14k: median index gap along an edge " << file_gap << " in the file, " << slot_gap
+                                                           << " in slots");
   CHECK(slot_gap * 10 < file_gap);
 }
 
@@ -154,8 +162,10 @@ TEST_CASE("finish order: a pose does not depend on the order of the file's verti
   const float axis[3] = {1, 0, 0}, move[3] = {0.2f, 0.0f, -0.1f};
   const std::vector<HandleTransform> t = {transform_axis_angle(axis, 1.2f, 1.0f, move)};
   std::vector<Eigen::Vector3d> plain_normals, mixed_normals;
-  const std::vector<Eigen::Vector3d> p = pose(plain.asset.get(), t, Blend::linear, Normalize::automatic, &plain_normals);
-  const std::vector<Eigen::Vector3d> q = pose(mixed.asset.get(), t, Blend::linear, Normalize::automatic, &mixed_normals);
+  const std::vector<Eigen::Vector3d> p =
+      pose(plain.asset.get(), t, Blend::linear, Normalize::automatic, &plain_normals);
+  const std::vector<Eigen::Vector3d> q =
+      pose(mixed.asset.get(), t, Blend::linear, Normalize::automatic, &mixed_normals);
   REQUIRE(p.size() == bar.positions.size());
   REQUIRE(q.size() == p.size());
   double worst = 0, worst_normal = 0, moved = 0;
@@ -164,8 +174,8 @@ TEST_CASE("finish order: a pose does not depend on the order of the file's verti
     worst_normal = std::max(worst_normal, (plain_normals[v] - mixed_normals[to_new[v]]).norm());
     moved = std::max(moved, (p[v] - bar.positions[v]).norm());
   }
-  MESSAGE("bar posed in file order and shuffled: max position difference " << worst << ", normal " << worst_normal
-                                                                            << " (largest move " << moved << ")");
+  MESSAGE("bar posed in file order and shuffled: max position difference "
+          << worst << ", normal " << worst_normal << " (largest move " << moved << ")");
   CHECK(moved > 0.1);
   CHECK(worst < 1e-5);
   CHECK(worst_normal < 1e-4);

@@ -61,7 +61,8 @@ std::vector<HandleTransform> edit(const Asset* asset, double degrees) {
     REQUIRE(asset_handle_info(asset, h, &info) == Status::ok);
     HandleTransform x = transform_axis_angle(axis, float(degrees * M_PI / 180), 1.0f, t);
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) x.translation[i] += (x.linear[3 * i + j] - (i == j ? 1.0f : 0.0f)) * (info.pivot[j] - c[j]);
+      for (int j = 0; j < 3; ++j)
+        x.translation[i] += (x.linear[3 * i + j] - (i == j ? 1.0f : 0.0f)) * (info.pivot[j] - c[j]);
     out.push_back(x);
   }
   return out;
@@ -69,9 +70,12 @@ std::vector<HandleTransform> edit(const Asset* asset, double degrees) {
 
 }  // namespace
 
-TEST_CASE("frame paths: one handle (compact path) poses as two handles with its union's weights (general path)") {
-  for (const offline::Precision precision : {offline::Precision::single, offline::Precision::double_precision}) {
-    for (const offline::LaplacianWeights weights : {offline::LaplacianWeights::uniform, offline::LaplacianWeights::cotangent}) {
+TEST_CASE(
+    "frame paths: one handle (compact path) poses as two handles with its union's weights (general path)") {
+  for (const offline::Precision precision :
+       {offline::Precision::single, offline::Precision::double_precision}) {
+    for (const offline::LaplacianWeights weights :
+         {offline::LaplacianWeights::uniform, offline::LaplacianWeights::cotangent}) {
       const Pair p = bake_pair(precision, weights);
       const double diag = offline::bounding_box_diagonal(p.one.mesh.positions);
       // The handle transforms are float in both precisions (1.2e-7 here), the solves
@@ -79,23 +83,27 @@ TEST_CASE("frame paths: one handle (compact path) poses as two handles with its 
       // polar against Newton's) and the two bakes' weights differ by rounding.
       const double tolerance = precision == offline::Precision::single ? 1e-5 : 1e-6;
       for (const double degrees : {60.0, 170.0}) {
-        const std::vector<HandleTransform> t1 = edit(p.one.asset.get(), degrees), t2 = edit(p.two.asset.get(), degrees);
+        const std::vector<HandleTransform> t1 = edit(p.one.asset.get(), degrees),
+                                           t2 = edit(p.two.asset.get(), degrees);
         REQUIRE(t1.size() == 1);
         REQUIRE(t2.size() == 2);
         for (const Normalize normalize : {Normalize::automatic, Normalize::never}) {
           std::vector<Eigen::Vector3d> n1, n2;
           const auto x1 = pose(p.one.asset.get(), t1, Blend::linear, normalize, &n1);
           const auto x2 = pose(p.two.asset.get(), t2, Blend::linear, normalize, &n2);
-          const double err = max_distance(x1, x2) / diag, moved = max_distance(x1, p.one.mesh.positions) / diag;
+          const double err = max_distance(x1, x2) / diag,
+                       moved = max_distance(x1, p.one.mesh.positions) / diag;
           const double normal_err = max_distance(n1, n2);
-          const std::string what = std::string(precision == offline::Precision::single ? "float" : "double") + ", " +
-                                   (weights == offline::LaplacianWeights::uniform ? "uniform" : "cotangent") + ", " +
-                                   (normalize == Normalize::never ? "raw" : "normalized");
-          MESSAGE(what << ", " << degrees << " deg: max |one - two| = " << err << " x bbox diagonal (moved " << moved << "), normals "
-                       << normal_err);
+          const std::string what = std::string(precision == offline::Precision::single ? "float" : "double") +
+                                   ", " +
+                                   (weights == offline::LaplacianWeights::uniform ? "uniform" : "cotangent") +
+                                   ", " + (normalize == Normalize::never ? "raw" : "normalized");
+          MESSAGE(what << ", " << degrees << " deg: max |one - two| = " << err << " x bbox diagonal (moved "
+                       << moved << "), normals " << normal_err);
           CHECK(moved > 0.05);
           CHECK(err <= tolerance);
-          CHECK(normal_err <= 1e-3);  // unit normals of small faces amplify position rounding (170 degrees: 3e-4)
+          CHECK(normal_err <=
+                1e-3);  // unit normals of small faces amplify position rounding (170 degrees: 3e-4)
         }
         // The refinement starts from the frames M that the compact path materializes.
         const auto r1 = pose_refined(p.one.asset.get(), t1, 3);
@@ -112,7 +120,8 @@ TEST_CASE("frame paths: one handle (compact path) poses as two handles with its 
 // with Normalize::automatic it takes the unnormalized path (the loader's edge sums),
 // so the two settings pose the same bits; and the result is the reference solver's.
 TEST_CASE("frame paths: a translated handle poses the same bits normalized or not, and as the reference") {
-  for (const offline::LaplacianWeights weights : {offline::LaplacianWeights::uniform, offline::LaplacianWeights::cotangent}) {
+  for (const offline::LaplacianWeights weights :
+       {offline::LaplacianWeights::uniform, offline::LaplacianWeights::cotangent}) {
     const Pair p = bake_pair(offline::Precision::single, weights);
     const float identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, t[3] = {0.3f, -0.1f, 0.05f};
     const std::vector<HandleTransform> shift = {transform_matrix(identity, t)};
@@ -122,7 +131,9 @@ TEST_CASE("frame paths: a translated handle poses the same bits normalized or no
     CHECK(x_auto == x_never);
     CHECK(n_auto == n_never);
     const double diag = offline::bounding_box_diagonal(p.one.mesh.positions);
-    const double err = max_distance(x_auto, reference_pose(p.one, offline::encode(p.one.mesh, p.one.topology), shift, false)) / diag;
+    const double err = max_distance(x_auto, reference_pose(p.one, offline::encode(p.one.mesh, p.one.topology),
+                                                           shift, false)) /
+                       diag;
     MESSAGE("translated handle: max |runtime - reference| = " << err << " x bbox diagonal");
     CHECK(err <= 1e-5);
     CHECK(max_distance(x_auto, p.one.mesh.positions) / diag > 0.05);

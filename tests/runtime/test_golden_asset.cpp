@@ -24,6 +24,9 @@ TEST_CASE("golden asset: the baker writes the pinned version-1 bytes") {
   REQUIRE(golden_bytes.size() >= sizeof header);
   std::memcpy(&header, golden_bytes.data(), sizeof header);
   CHECK(header.version == format::kVersion);
-  CHECK_MESSAGE(golden::bake_bar() == golden_bytes, "the baker's output differs from " << golden::asset_path()
-                  << ": if the format changed on purpose, bump kVersion and run lrc_regenerate_golden (without the bump if only the baker's choices changed)");
+  CHECK_MESSAGE(golden::bake_bar() == golden_bytes,
+                "the baker's output differs from "
+                    << golden::asset_path()
+                    << ": if the format changed on purpose, bump kVersion and run lrc_regenerate_golden "
+                       "(without the bump if only the baker's choices changed)");
 }

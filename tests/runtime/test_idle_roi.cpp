@@ -16,10 +16,12 @@ namespace {
 
 Baked two_roi_bar() {
   const offline::Mesh bar = offline::make_bar(16, 120, 0.1, 2.0);
-  offline::RoiSpec top = roi_where(bar, "top", [](const Eigen::Vector3d& x) { return x.z() > 1.2; },
-                                   [](const Eigen::Vector3d& x) { return x.z() > 1.9; });
-  offline::RoiSpec bottom = roi_where(bar, "bottom", [](const Eigen::Vector3d& x) { return x.z() < 0.8; },
-                                      [](const Eigen::Vector3d& x) { return x.z() < 0.1; });
+  offline::RoiSpec top = roi_where(
+      bar, "top", [](const Eigen::Vector3d& x) { return x.z() > 1.2; },
+      [](const Eigen::Vector3d& x) { return x.z() > 1.9; });
+  offline::RoiSpec bottom = roi_where(
+      bar, "bottom", [](const Eigen::Vector3d& x) { return x.z() < 0.8; },
+      [](const Eigen::Vector3d& x) { return x.z() < 0.1; });
   return bake_and_load(bar, {top, bottom});
 }
 
@@ -47,8 +49,9 @@ TEST_CASE("pose: an idle ROI keeps its rest positions bit for bit in every mode"
     uint32_t iterations;
     bool position_only;
   };
-  for (const Mode m : {Mode{Blend::linear, 0, false}, Mode{Blend::rotation, 0, false}, Mode{Blend::linear, 5, false},
-                       Mode{Blend::linear, 5, true}, Mode{Blend::rotation, 3, true}}) {
+  for (const Mode m :
+       {Mode{Blend::linear, 0, false}, Mode{Blend::rotation, 0, false}, Mode{Blend::linear, 5, false},
+        Mode{Blend::linear, 5, true}, Mode{Blend::rotation, 3, true}}) {
     CAPTURE(int(m.blend));
     CAPTURE(m.iterations);
     CAPTURE(m.position_only);
@@ -80,7 +83,8 @@ TEST_CASE("pose: skipping an idle ROI leaves the moving ROI's result unchanged")
     REQUIRE(j1.run() == Status::ok);
     REQUIRE(j2.run() == Status::ok);
     for (uint32_t v : b.rois[0].region)
-      CHECK(std::memcmp(&idle.positions[3 * size_t(v)], &solved.positions[3 * size_t(v)], 3 * sizeof(float)) == 0);
+      CHECK(std::memcmp(&idle.positions[3 * size_t(v)], &solved.positions[3 * size_t(v)],
+                        3 * sizeof(float)) == 0);
     CHECK_FALSE(is_rest(a, solved.positions, b.rois[1].region));  // the nearly idle ROI was solved
   }
 }

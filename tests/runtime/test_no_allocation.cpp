@@ -25,8 +25,9 @@ std::vector<offline::RoiSpec> rois_for(const offline::Mesh& bar) {
   low.name = "low";
   offline::HandleSpec ring;
   ring.name = "ring";
-  offline::RoiSpec high = roi_where(bar, "high", [](const Eigen::Vector3d& x) { return x.z() > 0.6; },
-                                    [](const Eigen::Vector3d& x) { return x.z() > 0.97; });
+  offline::RoiSpec high = roi_where(
+      bar, "high", [](const Eigen::Vector3d& x) { return x.z() > 0.6; },
+      [](const Eigen::Vector3d& x) { return x.z() > 0.97; });
   offline::HandleSpec side;
   side.name = "side";
   for (uint32_t v = 0; v < bar.positions.size(); ++v) {
@@ -117,7 +118,8 @@ TEST_CASE("no allocation: PoseJob::run() allocates nothing over 100 frames") {
     // Every frame's transforms prepared up front: nothing but run() in the scope.
     std::vector<std::vector<HandleTransform>> frames(100);
     for (size_t f = 0; f < frames.size(); ++f)
-      for (uint32_t h = 0; h < asset_handle_count(a); ++h) frames[f].push_back(random_transform(rng, f % 3 != 0));
+      for (uint32_t h = 0; h < asset_handle_count(a); ++h)
+        frames[f].push_back(random_transform(rng, f % 3 != 0));
     for (Blend blend : {Blend::linear, Blend::rotation})
       for (Normalize normalize : {Normalize::automatic, Normalize::never, Normalize::always}) {
         PoseJob job;
@@ -143,9 +145,10 @@ TEST_CASE("no allocation: PoseJob::run() allocates nothing over 100 frames") {
           counts = scope.counts();
         }
         CHECK(failures == 0);
-        CHECK_MESSAGE(counts.allocations == 0, std::string(dbl ? "double" : "float") << " blend " << int(blend) << " normalize "
-                                                                          << int(normalize) << ": " << counts.allocations
-                                                                          << " allocations, " << counts.bytes << " bytes");
+        CHECK_MESSAGE(counts.allocations == 0, std::string(dbl ? "double" : "float")
+                                                   << " blend " << int(blend) << " normalize "
+                                                   << int(normalize) << ": " << counts.allocations
+                                                   << " allocations, " << counts.bytes << " bytes");
         CHECK(counts.deallocations == 0);
       }
     // Failing validation allocates nothing either.
@@ -166,7 +169,9 @@ TEST_CASE("no allocation: PoseJob::run() allocates nothing over 100 frames") {
   }
 }
 
-TEST_CASE("no allocation: load_asset leaves exactly one allocation through the Allocator hook, and uses nothing else") {
+TEST_CASE(
+    "no allocation: load_asset leaves exactly one allocation through the Allocator hook, and uses nothing "
+    "else") {
   for (bool dbl : {false, true}) {
     const std::vector<uint8_t>& bytes = asset(dbl).bytes;
     CountingHooks hooks;
@@ -184,7 +189,8 @@ TEST_CASE("no allocation: load_asset leaves exactly one allocation through the A
     CHECK(hooks.live == 1);
     CHECK(hooks.allocations >= 1);
     CHECK(hooks.deallocations == hooks.allocations - 1);
-    MESSAGE("load_asset: " << hooks.allocations << " hook allocation(s), " << hooks.deallocations << " freed before returning");
+    MESSAGE("load_asset: " << hooks.allocations << " hook allocation(s), " << hooks.deallocations
+                           << " freed before returning");
     const int allocations_after_load = hooks.allocations;
     CHECK(asset_vertex_count(a) > 0);
     destroy_asset(a);

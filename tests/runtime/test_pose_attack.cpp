@@ -26,8 +26,9 @@ namespace {
 const Baked& bar_asset(bool dbl) {
   static const offline::Mesh bar = offline::make_bar(6, 16, 0.1, 1.0);
   auto rois = [] {
-    return std::vector<offline::RoiSpec>{roi_where(bar, "bend", [](const Eigen::Vector3d& x) { return x.z() > 0.3; },
-                                                   [](const Eigen::Vector3d& x) { return x.z() > 0.95; })};
+    return std::vector<offline::RoiSpec>{roi_where(
+        bar, "bend", [](const Eigen::Vector3d& x) { return x.z() > 0.3; },
+        [](const Eigen::Vector3d& x) { return x.z() > 0.95; })};
   };
   static const Baked f = bake_and_load(bar, rois(), offline::Precision::single);
   static const Baked d = bake_and_load(bar, rois(), offline::Precision::double_precision);
@@ -116,9 +117,15 @@ void require_refused(const std::vector<uint8_t>& bytes, Status expected_load) {
 
 }  // namespace
 
-TEST_CASE("pose attack: the issue-10 factor (L_ff - x x^T/g, x orthogonal to the old probe, last pivot 1e-30) is refused") {
-  SUBCASE("float, last pivot 1e-30") { require_refused(attack<float>(bar_asset(false).bytes, 1e-30), Status::bad_factor); }
-  SUBCASE("double, last pivot 1e-100") { require_refused(attack<double>(bar_asset(true).bytes, 1e-100), Status::bad_factor); }
+TEST_CASE(
+    "pose attack: the issue-10 factor (L_ff - x x^T/g, x orthogonal to the old probe, last pivot 1e-30) is "
+    "refused") {
+  SUBCASE("float, last pivot 1e-30") {
+    require_refused(attack<float>(bar_asset(false).bytes, 1e-30), Status::bad_factor);
+  }
+  SUBCASE("double, last pivot 1e-100") {
+    require_refused(attack<double>(bar_asset(true).bytes, 1e-100), Status::bad_factor);
+  }
   SUBCASE("the unmodified assets still load (the attack, not the resealing, is what is refused)") {
     for (bool dbl : {false, true}) {
       std::vector<uint8_t> b = bar_asset(dbl).bytes;
@@ -140,12 +147,14 @@ TEST_CASE("pose attack: a pivot that satisfies the pivot bound still fails the r
     const uint32_t n = section<format::RoiRecord>(copy, format::kRois)[0].free_count;
     const double pivot = std::sqrt(1.0 / n);
     const std::vector<uint8_t> b = dbl ? attack<double>(original, pivot) : attack<float>(original, pivot);
-    for (int repeat = 0; repeat < 20; ++repeat) require_refused(b, Status::bad_factor);  // fresh probes each load
+    for (int repeat = 0; repeat < 20; ++repeat)
+      require_refused(b, Status::bad_factor);  // fresh probes each load
   }
 }
 
 TEST_CASE("pose guard: non-finite or absurd displacements are refused, genuine ones pass") {
-  // 4 free vertices, 4 lanes; D = 0.1, h = 0.05, sigma = 1: bound = 4 (0.1 + 2 sqrt(4 * 16) (0.05 + 0.1)) + 5e-8 ~ 10.
+  // 4 free vertices, 4 lanes; D = 0.1, h = 0.05, sigma = 1: bound = 4 (0.1 + 2 sqrt(4 * 16) (0.05 + 0.1)) +
+  // 5e-8 ~ 10.
   std::vector<float> x(16, 0.0f);
   const double D2 = 0.01, h2 = 0.0025, s2 = 1.0;
   CHECK(detail::displacements_plausible(x.data(), 4, 4, 16, D2, h2, s2));
@@ -173,7 +182,8 @@ TEST_CASE("pose guard: genuine extreme edits on a genuine asset pass the guard")
   // both blends and precisions: ok (the guard must not refuse what a genuine factor solves).
   for (bool dbl : {false, true}) {
     const Asset* a = bar_asset(dbl).asset.get();
-    const float big[9] = {1e4f, 0, 0, 0, 1e4f, 0, 0, 0, 1e4f}, tiny[9] = {1e-6f, 0, 0, 0, 1e-6f, 0, 0, 0, 1e-6f};
+    const float big[9] = {1e4f, 0, 0, 0, 1e4f, 0, 0, 0, 1e4f},
+                tiny[9] = {1e-6f, 0, 0, 0, 1e-6f, 0, 0, 0, 1e-6f};
     const float shear[9] = {1, 1e2f, 0, 0, 1, 0, 0, 0, 1}, t[3] = {1e7f, -1e7f, 1e7f};
     for (const float* m : {big, tiny, shear})
       for (Blend blend : {Blend::linear, Blend::rotation})
@@ -192,9 +202,12 @@ TEST_CASE("asset load: a vertex movable in two ROIs is refused (bad_mesh)") {
   // Two solves would both write it. ROI 1's first free vertex is remapped onto
   // ROI 0's first free vertex (a dirty vertex, so only this check can see it).
   static const offline::Mesh bar = offline::make_bar(6, 16, 0.1, 1.0);
-  const Baked b = bake_and_load(
-      bar, {roi_where(bar, "low", [](const Eigen::Vector3d& x) { return x.z() < 0.3; }, [](const Eigen::Vector3d& x) { return x.z() < 0.05; }),
-            roi_where(bar, "high", [](const Eigen::Vector3d& x) { return x.z() > 0.6; }, [](const Eigen::Vector3d& x) { return x.z() > 0.95; })});
+  const Baked b = bake_and_load(bar, {roi_where(
+                                          bar, "low", [](const Eigen::Vector3d& x) { return x.z() < 0.3; },
+                                          [](const Eigen::Vector3d& x) { return x.z() < 0.05; }),
+                                      roi_where(
+                                          bar, "high", [](const Eigen::Vector3d& x) { return x.z() > 0.6; },
+                                          [](const Eigen::Vector3d& x) { return x.z() > 0.95; })});
   for (bool edit : {false, true}) {
     std::vector<uint8_t> bytes = b.bytes;
     const auto* rois = section<format::RoiRecord>(bytes, format::kRois);
@@ -207,7 +220,8 @@ TEST_CASE("asset load: a vertex movable in two ROIs is refused (bad_mesh)") {
       uint32_t pick = rois[1].free_count;
       for (uint32_t k = 0; k < rois[1].free_count && pick == rois[1].free_count; ++k) {
         bool interior = true;
-        for (uint32_t e = adj_begin[k]; e < adj_begin[k + 1]; ++e) interior = interior && adj[e] < rois[1].free_count;
+        for (uint32_t e = adj_begin[k]; e < adj_begin[k + 1]; ++e)
+          interior = interior && adj[e] < rois[1].free_count;
         if (interior) pick = k;
       }
       REQUIRE(pick < rois[1].free_count);

@@ -26,8 +26,9 @@ const std::string kTool = LRC_BINARY_DIR "/runtime/lrc-pose";
 TEST_CASE("lrc-pose: --instances is sized by the instance; an allocation failure is an error, not an abort") {
   REQUIRE(file_exists(kTool));
   const offline::Mesh bar = offline::make_bar(12, 60, 0.1, 1.0);
-  const Baked b = bake_and_load(bar, {roi_where(bar, "bend", [](const Eigen::Vector3d& x) { return x.z() > 0.2; },
-                                                [](const Eigen::Vector3d& x) { return x.z() > 0.95; })});
+  const Baked b = bake_and_load(bar, {roi_where(
+                                         bar, "bend", [](const Eigen::Vector3d& x) { return x.z() > 0.2; },
+                                         [](const Eigen::Vector3d& x) { return x.z() > 0.95; })});
   TempDir dir("lrc-pose-limits");
   write_file(dir / "bar.lrc", std::string(b.bytes.begin(), b.bytes.end()));
   const std::string edit = quote(dir / "bar.lrc") + " --handle bend/tip --rotate 1,0,0,50";
@@ -45,7 +46,8 @@ TEST_CASE("lrc-pose: --instances is sized by the instance; an allocation failure
   CHECK(most > 1000);
   CHECK(most < 100000);
   // The instance's own arithmetic: a 64-aligned workspace and 2 x 3 floats per render vertex.
-  CHECK(kb * 1024 >= pose_workspace_size(b.asset.get()) + 24 * size_t(asset_render_vertex_count(b.asset.get())));
+  CHECK(kb * 1024 >=
+        pose_workspace_size(b.asset.get()) + 24 * size_t(asset_render_vertex_count(b.asset.get())));
   // The message rounds the instance up to whole KB: each is in ((kb - 1) KB, kb KB].
   CHECK(double(most) * double(kb - 1) * 1024 < 4294967296.0);
   CHECK(double(most + 1) * double(kb) * 1024 > 4294967296.0);
@@ -57,10 +59,12 @@ TEST_CASE("lrc-pose: --instances is sized by the instance; an allocation failure
   // reported (it was an uncaught std::bad_alloc, SIGABRT).
   const size_t instances = std::min<size_t>(most, 512 * 1024 / kb + 1);
   const ToolRun limited =
-      run_tool("/bin/sh", dir, "-c " + quote("ulimit -v 262144; exec " + quote(kTool) + " " + edit + " --instances " +
-                                             std::to_string(instances) + " -o " + quote(dir / "crowd.obj")));
+      run_tool("/bin/sh", dir,
+               "-c " + quote("ulimit -v 262144; exec " + quote(kTool) + " " + edit + " --instances " +
+                             std::to_string(instances) + " -o " + quote(dir / "crowd.obj")));
   CHECK_MESSAGE(limited.code == 1, limited.err);
-  CHECK_MESSAGE(limited.err.find("lrc-pose: --instances " + std::to_string(instances) + ": out of memory for the crowd (") == 0,
+  CHECK_MESSAGE(limited.err.find("lrc-pose: --instances " + std::to_string(instances) +
+                                 ": out of memory for the crowd (") == 0,
                 limited.err);
   CHECK_FALSE(file_exists(dir / "crowd.obj"));
 }
@@ -72,13 +76,16 @@ TEST_CASE("lrc-pose: --time beyond the clip is held at its ends; echoed names ar
   write_file(dir / "arm.lrc", std::string(b.bytes.begin(), b.bytes.end()));
   const std::string asset = quote(dir / "arm.lrc");
   AnimationInfo info;
-  REQUIRE(asset_animation_info(b.asset.get(), uint32_t(find_animation(b.asset.get(), "twist")), &info) == Status::ok);
+  REQUIRE(asset_animation_info(b.asset.get(), uint32_t(find_animation(b.asset.get(), "twist")), &info) ==
+          Status::ok);
   const auto pose_at = [&](const std::string& time, const std::string& out) {
-    const ToolRun run = run_tool(kTool, dir, asset + " --animation twist --time " + time + " -o " + quote(dir / out));
+    const ToolRun run =
+        run_tool(kTool, dir, asset + " --animation twist --time " + time + " -o " + quote(dir / out));
     CHECK_MESSAGE(run.code == 0, std::string(time + ": " + run.err));
     return read_file(dir / out);
   };
-  const std::string end = pose_at(std::to_string(double(info.duration)), "end.obj"), start = pose_at("0", "start.obj");
+  const std::string end = pose_at(std::to_string(double(info.duration)), "end.obj"),
+                    start = pose_at("0", "start.obj");
   REQUIRE(end != start);
   CHECK(pose_at("1e39", "far.obj") == end);  // was "bad handle transform": 1e39 is an infinite float
   CHECK(pose_at("1e300", "far.obj") == end);
@@ -87,14 +94,16 @@ TEST_CASE("lrc-pose: --time beyond the clip is held at its ends; echoed names ar
   // A long name is quoted by its first 64 bytes and its size (it was echoed whole;
   // 100 KB: Linux passes at most 128 KB in one argument).
   const std::string name(100000, 'n');
-  for (const std::string& args : {"--animation " + name + " --time 1", "--joint " + name + " --rotate 0,0,1,30",
-                                  "--handle " + name + " --rotate 0,0,1,30", "--skinning " + name, "--" + name}) {
+  for (const std::string& args :
+       {"--animation " + name + " --time 1", "--joint " + name + " --rotate 0,0,1,30",
+        "--handle " + name + " --rotate 0,0,1,30", "--skinning " + name, "--" + name}) {
     const ToolRun run = run_tool(kTool, dir, asset + " " + args + " -o " + quote(dir / "bad.obj"));
     CHECK(run.code != 0);
     CHECK(run.code < 128);
     CHECK_MESSAGE(run.err.size() < 20000, run.err.substr(0, 200));  // an unknown option adds the usage text
     CHECK_MESSAGE(run.err.find(std::string(65, 'n')) == std::string::npos, run.err.substr(0, 200));
-    CHECK_MESSAGE(run.err.find("nnn... (1000") != std::string::npos, run.err.substr(0, 200));  // 100000 or 100002 bytes
+    CHECK_MESSAGE(run.err.find("nnn... (1000") != std::string::npos,
+                  run.err.substr(0, 200));  // 100000 or 100002 bytes
     CHECK_FALSE(file_exists(dir / "bad.obj"));
   }
 }

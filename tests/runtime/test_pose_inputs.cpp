@@ -20,8 +20,9 @@ namespace {
 const Baked& small_asset(bool dbl) {
   static const offline::Mesh bar = offline::make_bar(8, 20, 0.1, 1.0);
   auto rois = [] {
-    offline::RoiSpec roi = roi_where(bar, "bend", [](const Eigen::Vector3d& x) { return x.z() > 0.3; },
-                                     [](const Eigen::Vector3d& x) { return x.z() > 0.95; });
+    offline::RoiSpec roi = roi_where(
+        bar, "bend", [](const Eigen::Vector3d& x) { return x.z() > 0.3; },
+        [](const Eigen::Vector3d& x) { return x.z() > 0.95; });
     offline::HandleSpec mid;
     mid.name = "mid";
     for (uint32_t v : roi.region)
@@ -44,8 +45,11 @@ struct Frame {
   std::vector<uint8_t> positions, normals;
   std::vector<HandleTransform> handles;
   explicit Frame(const Asset* a)
-      : asset(a), ws_size(pose_workspace_size(a)), ws(std::aligned_alloc(kWorkspaceAlignment, ws_size + 64)),
-        positions(12 * size_t(asset_render_vertex_count(a)) + 64, kSentinel), normals(positions.size(), kSentinel),
+      : asset(a),
+        ws_size(pose_workspace_size(a)),
+        ws(std::aligned_alloc(kWorkspaceAlignment, ws_size + 64)),
+        positions(12 * size_t(asset_render_vertex_count(a)) + 64, kSentinel),
+        normals(positions.size(), kSentinel),
         handles(asset_handle_count(a)) {}
   ~Frame() { std::free(ws); }
   PoseJob job() {
@@ -106,7 +110,8 @@ TEST_CASE("pose inputs: bad handle transforms give bad_transform and leave the o
   cases.push_back({"all-zero A", with_linear({0, 0, 0, 0, 0, 0, 0, 0, 0})});
   cases.push_back({"rank-1 A", with_linear({1, 2, 3, 2, 4, 6, -1, -2, -3})});
   cases.push_back({"rank-2 A", with_linear({1, 0, 0, 0, 1, 0, 0, 0, 0})});
-  cases.push_back({"nearly singular A (1e-10 scale on one axis)", with_linear({1, 0, 0, 0, 1, 0, 0, 0, 1e-10f})});
+  cases.push_back(
+      {"nearly singular A (1e-10 scale on one axis)", with_linear({1, 0, 0, 0, 1, 0, 0, 0, 1e-10f})});
   cases.push_back({"mirror A (det -1)", with_linear({-1, 0, 0, 0, 1, 0, 0, 0, 1})});
   cases.push_back({"point reflection A (det -1)", with_linear({-1, 0, 0, 0, -1, 0, 0, 0, -1})});
   cases.push_back({"scaled mirror A (det -8)", with_linear({0, 2, 0, 2, 0, 0, 0, 0, 2})});
@@ -122,8 +127,10 @@ TEST_CASE("pose inputs: bad handle transforms give bad_transform and leave the o
     // The scale reaches the job only through A (HandleTransform::scale is not read).
     cases.push_back({"NaN scale through transform_axis_angle", transform_axis_angle(axis, 0.5f, nan)});
     cases.push_back({"zero scale through transform_axis_angle", transform_axis_angle(axis, 0.5f, 0.0f)});
-    cases.push_back({"1e-8 scale through transform_axis_angle (below the one scale floor)", transform_axis_angle(axis, 0.5f, 1e-8f)});
-    cases.push_back({"1e-8 scale through transform_matrix (the same floor)", with_linear({1e-8f, 0, 0, 0, 1e-8f, 0, 0, 0, 1e-8f})});
+    cases.push_back({"1e-8 scale through transform_axis_angle (below the one scale floor)",
+                     transform_axis_angle(axis, 0.5f, 1e-8f)});
+    cases.push_back({"1e-8 scale through transform_matrix (the same floor)",
+                     with_linear({1e-8f, 0, 0, 0, 1e-8f, 0, 0, 0, 1e-8f})});
   }
   for (bool dbl : {false, true}) {
     const Asset* a = small_asset(dbl).asset.get();
@@ -164,11 +171,15 @@ TEST_CASE("pose inputs: bad job setups give the documented status and leave the 
         {"handle_count 0", [](PoseJob& j) { j.handle_count = 0; }, Status::invalid_argument},
         {"bad blend", [](PoseJob& j) { j.blend = Blend(7); }, Status::invalid_argument},
         {"bad normalize", [](PoseJob& j) { j.normalize = Normalize(9); }, Status::invalid_argument},
-        {"misaligned workspace (+8)", [](PoseJob& j) { j.workspace = static_cast<char*>(j.workspace) + 8; }, Status::invalid_argument},
-        {"misaligned workspace (+32)", [](PoseJob& j) { j.workspace = static_cast<char*>(j.workspace) + 32; }, Status::invalid_argument},
-        {"workspace one byte too small", [](PoseJob& j) { j.workspace_size -= 1; }, Status::workspace_too_small},
+        {"misaligned workspace (+8)", [](PoseJob& j) { j.workspace = static_cast<char*>(j.workspace) + 8; },
+         Status::invalid_argument},
+        {"misaligned workspace (+32)", [](PoseJob& j) { j.workspace = static_cast<char*>(j.workspace) + 32; },
+         Status::invalid_argument},
+        {"workspace one byte too small", [](PoseJob& j) { j.workspace_size -= 1; },
+         Status::workspace_too_small},
         {"workspace size 0", [](PoseJob& j) { j.workspace_size = 0; }, Status::workspace_too_small},
-        {"output one vertex too small", [](PoseJob& j) { j.output.vertex_count -= 1; }, Status::output_too_small},
+        {"output one vertex too small", [](PoseJob& j) { j.output.vertex_count -= 1; },
+         Status::output_too_small},
         {"output vertex_count 0", [](PoseJob& j) { j.output.vertex_count = 0; }, Status::output_too_small},
         {"position stride 8", [](PoseJob& j) { j.output.position_stride = 8; }, Status::invalid_argument},
         {"normal stride 0", [](PoseJob& j) { j.output.normal_stride = 0; }, Status::invalid_argument},
@@ -178,7 +189,8 @@ TEST_CASE("pose inputs: bad job setups give the documented status and leave the 
       PoseJob job = f.job();
       c.edit(job);
       CHECK_MESSAGE(job.validate() == c.expect, std::string(c.what));
-      CHECK_MESSAGE(job.run() == c.expect, std::string(c.what) << ": " << std::string(status_message(job.run())));
+      CHECK_MESSAGE(job.run() == c.expect, std::string(c.what)
+                                               << ": " << std::string(status_message(job.run())));
       CHECK_MESSAGE(f.untouched(), std::string(c.what) << ": outputs were written");
     }
     // Null normals are allowed (stride ignored), a larger output and a bigger workspace too.

@@ -11,7 +11,6 @@
 using namespace lrc;
 using namespace lrc::test;
 
-
 TEST_CASE("lrc-pose: --joint/--rotate poses a skinned asset by joints, --skinning lbs for comparison") {
   const std::string tool = LRC_BINARY_DIR "/runtime/lrc-pose";
   REQUIRE(file_exists(tool));
@@ -39,7 +38,8 @@ TEST_CASE("lrc-pose: --joint/--rotate poses a skinned asset by joints, --skinnin
   SkeletonPose chain(b.asset.get());
   chain.rotate("shoulder", 0, 1, 0, 30);
   chain.rotate("elbow", 1, 0, 0, 120);
-  const std::vector<Eigen::Vector3d> composed = run("--joint shoulder --rotate 0,1,0,30 --joint elbow --rotate 1,0,0,60 --joint elbow --rotate 1,0,0,60");
+  const std::vector<Eigen::Vector3d> composed = run(
+      "--joint shoulder --rotate 0,1,0,30 --joint elbow --rotate 1,0,0,60 --joint elbow --rotate 1,0,0,60");
   CHECK(max_distance(composed, chain.lrc()) < 1e-5);
   // The axis is in the joint's local frame: the elbow's local x is the world y, so
   // the wrist's tip moves in the x-z plane only (its y stays 1 up to the radius).
@@ -66,9 +66,12 @@ TEST_CASE("lrc-pose: --joint/--rotate poses a skinned asset by joints, --skinnin
 
   // An asset without a skeleton: --joint and --skinning lbs are refused by name.
   offline::BakeOptions plain;
-  const std::vector<uint8_t> no_rig = offline::bake_asset(b.sample.mesh, {}, offline::build_topology(b.sample.mesh), b.sample.rois, plain).bytes;
+  const std::vector<uint8_t> no_rig =
+      offline::bake_asset(b.sample.mesh, {}, offline::build_topology(b.sample.mesh), b.sample.rois, plain)
+          .bytes;
   write_file(dir / "plain.lrc", std::string(no_rig.begin(), no_rig.end()));
-  const ToolRun r = run_tool(tool, dir, quote(dir / "plain.lrc") + " --skinning lbs -o " + quote(dir / "bad.obj"));
+  const ToolRun r =
+      run_tool(tool, dir, quote(dir / "plain.lrc") + " --skinning lbs -o " + quote(dir / "bad.obj"));
   CHECK(r.code == 1);
   CHECK(r.err.find("has no skeleton") != std::string::npos);
 }

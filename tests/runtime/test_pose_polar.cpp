@@ -39,14 +39,15 @@ Baked ring_handle_bar(double scale, offline::Precision precision, uint32_t* cent
     if (bar.positions[v].z() / scale > 0.3) roi.region.push_back(v);
   offline::HandleSpec h;
   h.name = "ring";
-  for (uint32_t e = topo.ring_begin[centre]; e < topo.ring_begin[centre + 1]; ++e) h.vertices.push_back(topo.ring[e]);
+  for (uint32_t e = topo.ring_begin[centre]; e < topo.ring_begin[centre + 1]; ++e)
+    h.vertices.push_back(topo.ring[e]);
   roi.handles.push_back(h);
   if (centre_out) *centre_out = centre;
   return bake_and_load(bar, {roi}, precision);
 }
 
-Status pose_once(const Asset* a, const HandleTransform& t, Normalize nz, Blend blend, std::vector<float>* positions = nullptr,
-                 std::vector<float>* normals = nullptr) {
+Status pose_once(const Asset* a, const HandleTransform& t, Normalize nz, Blend blend,
+                 std::vector<float>* positions = nullptr, std::vector<float>* normals = nullptr) {
   PoseBuffers p(a, 7.0f);
   p.handles[0] = t;
   const Status s = p.job(blend, nz).run();
@@ -57,7 +58,9 @@ Status pose_once(const Asset* a, const HandleTransform& t, Normalize nz, Blend b
 
 }  // namespace
 
-TEST_CASE("polar: the issue-10 case (1e-6 scale matrix, normalize always, a weight-1 vertex) gives finite positions") {
+TEST_CASE(
+    "polar: the issue-10 case (1e-6 scale matrix, normalize always, a weight-1 vertex) gives finite "
+    "positions") {
   for (auto precision : {offline::Precision::single, offline::Precision::double_precision}) {
     uint32_t centre = 0;
     const Baked b = ring_handle_bar(1.0, precision, &centre);
@@ -76,7 +79,8 @@ TEST_CASE("polar: scale-invariant and finite from 1e-7 to 1e4, in float and doub
   const double scales[] = {1e-7, 1e-6, 1e-3, 1, 1e3, 1e4};
   for (double s : scales) {
     CAPTURE(s);
-    detail::Mat3<float> f{{float(s) * 0.9f, float(s) * 0.1f, 0, -float(s) * 0.2f, float(s) * 1.1f, 0, 0, 0, float(s)}};
+    detail::Mat3<float> f{
+        {float(s) * 0.9f, float(s) * 0.1f, 0, -float(s) * 0.2f, float(s) * 1.1f, 0, 0, 0, float(s)}};
     detail::Mat3<double> d{{s * 0.9, s * 0.1, 0, -s * 0.2, s * 1.1, 0, 0, 0, s}};
     REQUIRE(detail::polar_rotation(f));
     REQUIRE(detail::polar_rotation(d));
@@ -102,7 +106,8 @@ TEST_CASE("transform validation: one rule for matrix, axis-angle, quaternion and
     const Status via_matrix = pose_once(a, transform_matrix(m), Normalize::always, Blend::linear);
     CHECK(via_matrix == (s >= 1e-6f ? Status::ok : Status::bad_transform));
     CHECK(pose_once(a, transform_axis_angle(axis, 0.0f, s), Normalize::always, Blend::linear) == via_matrix);
-    CHECK(pose_once(a, transform_axis_angle(axis, 0.5f, s), Normalize::always, Blend::rotation) == via_matrix);
+    CHECK(pose_once(a, transform_axis_angle(axis, 0.5f, s), Normalize::always, Blend::rotation) ==
+          via_matrix);
     CHECK(pose_once(a, transform_quaternion(q_identity, s), Normalize::always, Blend::linear) == via_matrix);
     const lrc_handle_transform c = lrc_transform_matrix(m, nullptr);
     HandleTransform viac;
@@ -117,7 +122,8 @@ TEST_CASE("transform_quaternion: NaN, Inf, zero and null quaternions are reporte
   const float bad[][4] = {{0, 0, 0, 0}, {nan, 0, 0, 1}, {0, 0, 0, nan}, {inf, 0, 0, 1}, {0, -inf, 0, 0}};
   for (const auto& q : bad) {
     for (Blend blend : {Blend::linear, Blend::rotation}) {
-      CHECK(pose_once(b.asset.get(), transform_quaternion(q), Normalize::automatic, blend) == Status::bad_transform);
+      CHECK(pose_once(b.asset.get(), transform_quaternion(q), Normalize::automatic, blend) ==
+            Status::bad_transform);
       const lrc_handle_transform c = lrc_transform_quaternion(q, 1.0f, nullptr);
       CHECK(std::isnan(c.linear[0]));
     }
@@ -131,8 +137,10 @@ TEST_CASE("transform_quaternion: NaN, Inf, zero and null quaternions are reporte
   CHECK(pose_once(b.asset.get(), t, Normalize::automatic, Blend::linear) == Status::ok);
   // A zero axis: NaN fields too (bad_transform; Status has no finer value for it).
   const float zero_axis[3] = {0, 0, 0}, tiny_axis[3] = {0, 0, 1e-25f};
-  CHECK(pose_once(b.asset.get(), transform_axis_angle(zero_axis, 0.5f), Normalize::automatic, Blend::linear) == Status::bad_transform);
-  CHECK(pose_once(b.asset.get(), transform_axis_angle(tiny_axis, 0.5f), Normalize::automatic, Blend::linear) == Status::ok);
+  CHECK(pose_once(b.asset.get(), transform_axis_angle(zero_axis, 0.5f), Normalize::automatic,
+                  Blend::linear) == Status::bad_transform);
+  CHECK(pose_once(b.asset.get(), transform_axis_angle(tiny_axis, 0.5f), Normalize::automatic,
+                  Blend::linear) == Status::ok);
 }
 
 TEST_CASE("lrc_pose: out-of-range blend and normalize values fail as integers (no UB), outputs untouched") {
@@ -182,9 +190,11 @@ TEST_CASE("normals: unit length at tiny (1e-8) and huge (1e8, 1e12) mesh scales"
     const Baked b = ring_handle_bar(scale, offline::Precision::single);
     const float axis[3] = {1, 0, 0};
     std::vector<float> pos, nrm;
-    REQUIRE(pose_once(b.asset.get(), transform_axis_angle(axis, 0.6f), Normalize::automatic, Blend::linear, &pos, &nrm) == Status::ok);
+    REQUIRE(pose_once(b.asset.get(), transform_axis_angle(axis, 0.6f), Normalize::automatic, Blend::linear,
+                      &pos, &nrm) == Status::ok);
     for (size_t v = 0; v < nrm.size() / 3; ++v) {
-      const double len = std::sqrt(double(nrm[3 * v]) * nrm[3 * v] + double(nrm[3 * v + 1]) * nrm[3 * v + 1] + double(nrm[3 * v + 2]) * nrm[3 * v + 2]);
+      const double len = std::sqrt(double(nrm[3 * v]) * nrm[3 * v] + double(nrm[3 * v + 1]) * nrm[3 * v + 1] +
+                                   double(nrm[3 * v + 2]) * nrm[3 * v + 2]);
       CAPTURE(v);
       REQUIRE(std::fabs(len - 1.0) < 1e-5);
     }

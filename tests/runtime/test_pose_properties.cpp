@@ -27,7 +27,8 @@ Baked bar_asset(int segments = 16, int rings = 200) {
   return bake_and_load(bar, {roi_where(bar, "bend", above_04, above_19)});
 }
 
-HandleTransform rotation(const Eigen::Vector3d& axis, double radians, const Eigen::Vector3d& t = Eigen::Vector3d::Zero()) {
+HandleTransform rotation(const Eigen::Vector3d& axis, double radians,
+                         const Eigen::Vector3d& t = Eigen::Vector3d::Zero()) {
   const float a[3] = {float(axis.x()), float(axis.y()), float(axis.z())};
   const float tt[3] = {float(t.x()), float(t.y()), float(t.z())};
   return transform_axis_angle(a, float(radians), 1.0f, tt);
@@ -44,8 +45,8 @@ HandleTransform affine(const Eigen::Matrix3d& a, const Eigen::Vector3d& t) {
 struct EdgeChange {
   double max = 0, mean = 0;
 };
-EdgeChange edge_change(const offline::Topology& topo, const std::vector<Eigen::Vector3d>& rest, const std::vector<Eigen::Vector3d>& posed,
-                       const std::vector<uint8_t>& touch) {
+EdgeChange edge_change(const offline::Topology& topo, const std::vector<Eigen::Vector3d>& rest,
+                       const std::vector<Eigen::Vector3d>& posed, const std::vector<uint8_t>& touch) {
   EdgeChange c;
   size_t count = 0;
   for (const auto& e : topo.edges) {
@@ -73,7 +74,8 @@ TEST_CASE("pose: the identity edit leaves every vertex exactly at rest (§6 chec
   for (Blend blend : {Blend::linear, Blend::rotation}) {
     const auto x = pose(b.asset.get(), {transform_identity()}, blend);
     double err = 0;
-    for (size_t i = 0; i < x.size(); ++i) err = std::max(err, (x[i] - b.mesh.positions[i].cast<float>().cast<double>()).norm());
+    for (size_t i = 0; i < x.size(); ++i)
+      err = std::max(err, (x[i] - b.mesh.positions[i].cast<float>().cast<double>()).norm());
     CHECK(err == 0.0);
   }
 }
@@ -92,7 +94,8 @@ TEST_CASE("pose: rotating the mesh and all constraints rotates the result (§6 c
     const auto xb = pose(b.asset.get(), {rotation(q * axis, 1.2, q * t)}, blend);
     double err = 0;
     for (size_t i = 0; i < xa.size(); ++i) err = std::max(err, (q * xa[i] - xb[i]).norm());
-    MESSAGE("equivariance (" << std::string(blend == Blend::linear ? "linear" : "rotation") << "): max |Q x - x'| = " << err / diag << " x bbox diagonal");
+    MESSAGE("equivariance (" << std::string(blend == Blend::linear ? "linear" : "rotation")
+                             << "): max |Q x - x'| = " << err / diag << " x bbox diagonal");
     CHECK(err <= 1e-5 * diag);
   }
 }
@@ -114,7 +117,8 @@ TEST_CASE("pose: without normalization the result is linear in the handle parame
     err = std::max(err, ((r12[i] - x0) - (r1[i] - x0) - (r2[i] - x0)).norm());
     size = std::max(size, (r12[i] - x0).norm());
   }
-  MESSAGE("superposition: max defect " << err / diag << " x bbox diagonal (max displacement " << size / diag << ")");
+  MESSAGE("superposition: max defect " << err / diag << " x bbox diagonal (max displacement " << size / diag
+                                       << ")");
   CHECK(size > 0.05 * diag);
   CHECK(err <= 1e-5 * diag);
 }
@@ -137,15 +141,18 @@ TEST_CASE("pose: vertices outside the ROI and on its fixed boundary never move (
 
 TEST_CASE("pose: several handles in one ROI and several ROIs match the reference") {
   const offline::Mesh bar = offline::make_bar(16, 200, 0.1, 2.0);
-  offline::RoiSpec top = roi_where(bar, "top", [](const Eigen::Vector3d& x) { return x.z() > 1.2; },
-                                   [](const Eigen::Vector3d& x) { return x.z() > 1.9; });
+  offline::RoiSpec top = roi_where(
+      bar, "top", [](const Eigen::Vector3d& x) { return x.z() > 1.2; },
+      [](const Eigen::Vector3d& x) { return x.z() > 1.9; });
   offline::HandleSpec side;  // a second handle in the middle of the top ROI, on one side
   side.name = "side";
   for (uint32_t v : top.region)
-    if (std::fabs(bar.positions[v].z() - 1.6) < 0.03 && bar.positions[v].x() > 0.05) side.vertices.push_back(v);
+    if (std::fabs(bar.positions[v].z() - 1.6) < 0.03 && bar.positions[v].x() > 0.05)
+      side.vertices.push_back(v);
   top.handles.push_back(side);
-  offline::RoiSpec bottom = roi_where(bar, "bottom", [](const Eigen::Vector3d& x) { return x.z() < 0.8; },
-                                      [](const Eigen::Vector3d& x) { return x.z() < 0.1; });
+  offline::RoiSpec bottom = roi_where(
+      bar, "bottom", [](const Eigen::Vector3d& x) { return x.z() < 0.8; },
+      [](const Eigen::Vector3d& x) { return x.z() < 0.1; });
   const Baked b = bake_and_load(bar, {top, bottom});
   REQUIRE(asset_roi_count(b.asset.get()) == 2);
   REQUIRE(asset_handle_count(b.asset.get()) == 3);
@@ -154,7 +161,8 @@ TEST_CASE("pose: several handles in one ROI and several ROIs match the reference
   CHECK(find_handle(b.asset.get(), "bottom/side") == -1);
   const offline::Encoding enc = offline::encode(b.mesh, b.topology);
   const double diag = offline::bounding_box_diagonal(bar.positions);
-  const std::vector<HandleTransform> t = {rotation({1, 0, 0}, 0.7, {0, -0.2, 0}), rotation({0, 0, 1}, 0.3, {0.05, 0, 0}),
+  const std::vector<HandleTransform> t = {rotation({1, 0, 0}, 0.7, {0, -0.2, 0}),
+                                          rotation({0, 0, 1}, 0.3, {0.05, 0, 0}),
                                           rotation({0, 1, 0}, -0.5, {0.1, 0, 0.05})};
   const auto runtime = pose(b.asset.get(), t, Blend::linear);
   const auto reference = reference_pose(b, enc, t, true);
@@ -167,10 +175,13 @@ TEST_CASE("pose: several handles in one ROI and several ROIs match the reference
 TEST_CASE("pose: normals are the area-weighted normals of the posed mesh, also outside the ROI") {
   // The ROI covers the middle of the bar only, so most faces keep their baked normals.
   const offline::Mesh bar = offline::make_bar(16, 120, 0.1, 2.0);
-  const Baked b = bake_and_load(bar, {roi_where(bar, "mid", [](const Eigen::Vector3d& x) { return x.z() > 0.6 && x.z() < 1.4; },
-                                                [](const Eigen::Vector3d& x) { return x.z() > 1.3; })});
+  const Baked b =
+      bake_and_load(bar, {roi_where(
+                             bar, "mid", [](const Eigen::Vector3d& x) { return x.z() > 0.6 && x.z() < 1.4; },
+                             [](const Eigen::Vector3d& x) { return x.z() > 1.3; })});
   std::vector<Eigen::Vector3d> normals;
-  const auto x = pose(b.asset.get(), {rotation({1, 0, 0}, 0.9, {0, 0.2, 0})}, Blend::linear, Normalize::automatic, &normals);
+  const auto x = pose(b.asset.get(), {rotation({1, 0, 0}, 0.9, {0, 0.2, 0})}, Blend::linear,
+                      Normalize::automatic, &normals);
   const auto expected = offline::area_weighted_normals(x, bar.faces);
   double worst = 0;
   for (size_t i = 0; i < x.size(); ++i) worst = std::max(worst, (normals[i] - expected[i]).norm());
@@ -187,8 +198,8 @@ TEST_CASE("pose: the survey cactus benchmark (cactus.sel / cactus.def) beats lin
   // .def; label 0, outside the region, at rest): that also proves the .def is read
   // the way the survey meant it. (Our fixed ring, the region's label-1 vertices next
   // to label 0, is free in the survey's solve, so it is not compared.)
-  const std::string mesh_path = shared_mesh("cactus.off"), sel = shared_mesh("cactus.sel"), def = shared_mesh("cactus.def"),
-                    bent = shared_mesh("cactus-bent.off");
+  const std::string mesh_path = shared_mesh("cactus.off"), sel = shared_mesh("cactus.sel"),
+                    def = shared_mesh("cactus.def"), bent = shared_mesh("cactus-bent.off");
   if (mesh_path.empty() || sel.empty() || def.empty() || bent.empty()) return;
   const offline::Mesh cactus = offline::import_mesh_file(mesh_path).mesh;
   const Baked b = bake_and_load(cactus, {offline::read_sel_file(sel, cactus)});
@@ -219,17 +230,21 @@ TEST_CASE("pose: the survey cactus benchmark (cactus.sel / cactus.def) beats lin
     if (roles.role[i] == offline::RoiRoles::handle) handle_err = std::max(handle_err, (x[i] - target).norm());
     if (roles.role[i] == offline::RoiRoles::fixed || roles.role[i] == offline::RoiRoles::outside)
       fixed_moved = std::max(fixed_moved, (x[i] - cactus.positions[i]).norm());
-    if (roles.role[i] == offline::RoiRoles::handle || roles.role[i] == offline::RoiRoles::outside) constrained_vs_survey = std::max(constrained_vs_survey, (x[i] - survey_x[i]).norm());
+    if (roles.role[i] == offline::RoiRoles::handle || roles.role[i] == offline::RoiRoles::outside)
+      constrained_vs_survey = std::max(constrained_vs_survey, (x[i] - survey_x[i]).norm());
   }
   const offline::Encoding enc = offline::encode(b.mesh, b.topology);
   const double vs_reference = max_distance(x, reference_pose(b, enc, {edit}, true)) / diag;
   // Edges touching the .sel's region (label 1: our free and fixed vertices).
   std::vector<uint8_t> touch(x.size(), 0);
-  for (size_t i = 0; i < x.size(); ++i) touch[i] = roles.role[i] == offline::RoiRoles::free || roles.role[i] == offline::RoiRoles::fixed;
+  for (size_t i = 0; i < x.size(); ++i)
+    touch[i] = roles.role[i] == offline::RoiRoles::free || roles.role[i] == offline::RoiRoles::fixed;
   const EdgeChange ours = edge_change(b.topology, cactus.positions, x, touch);
   const EdgeChange survey = edge_change(b.topology, cactus.positions, survey_x, touch);
-  MESSAGE("cactus: handle error " << handle_err / diag << " x bbox, fixed moved " << fixed_moved << ", max |lrc - reference solver| "
-                                  << vs_reference << " x bbox, constrained vertices vs the survey's " << constrained_vs_survey / diag
+  MESSAGE("cactus: handle error " << handle_err / diag << " x bbox, fixed moved " << fixed_moved
+                                  << ", max |lrc - reference solver| " << vs_reference
+                                  << " x bbox, constrained vertices vs the survey's "
+                                  << constrained_vs_survey / diag
                                   << " x bbox, mean relative edge-length change " << ours.mean
                                   << " (survey's linear editing: " << survey.mean << ")");
   CHECK(handle_err <= 1e-5 * diag);
@@ -251,10 +266,12 @@ TEST_CASE("pose: rotation blend bends a bar 170 degrees without the linear blend
   const Eigen::Vector3d t = end - Eigen::Vector3d(info.pivot[0], info.pivot[1], info.pivot[2]);
   const HandleTransform h = rotation({1, 0, 0}, theta, t);
   const std::vector<uint8_t> touch = region_mask(b);
-  const EdgeChange lin = edge_change(b.topology, b.mesh.positions, pose(b.asset.get(), {h}, Blend::linear), touch);
-  const EdgeChange rot = edge_change(b.topology, b.mesh.positions, pose(b.asset.get(), {h}, Blend::rotation), touch);
-  MESSAGE("170 degree bend: max relative edge-length change linear " << lin.max << ", rotation " << rot.max << " (means " << lin.mean
-                                                                     << ", " << rot.mean << ")");
+  const EdgeChange lin =
+      edge_change(b.topology, b.mesh.positions, pose(b.asset.get(), {h}, Blend::linear), touch);
+  const EdgeChange rot =
+      edge_change(b.topology, b.mesh.positions, pose(b.asset.get(), {h}, Blend::rotation), touch);
+  MESSAGE("170 degree bend: max relative edge-length change linear "
+          << lin.max << ", rotation " << rot.max << " (means " << lin.mean << ", " << rot.mean << ")");
   CHECK(rot.max <= 0.5 * lin.max);
 }
 

@@ -48,8 +48,9 @@ offline::ArapHandleInput oracle_input(const HandleTransform& h) {
 
 // A bar whose ROI is its upper 70% with the top as handle, pivot at the ROI's root.
 offline::RoiSpec bar_roi(const offline::Mesh& bar, double pivot_z) {
-  offline::RoiSpec roi = roi_where(bar, "bend", [](const Eigen::Vector3d& x) { return x.z() > 0.3; },
-                                   [](const Eigen::Vector3d& x) { return x.z() > 0.95; });
+  offline::RoiSpec roi = roi_where(
+      bar, "bend", [](const Eigen::Vector3d& x) { return x.z() > 0.3; },
+      [](const Eigen::Vector3d& x) { return x.z() > 0.95; });
   roi.handles[0].pivot = Eigen::Vector3d(0, 0, pivot_z);
   return roi;
 }
@@ -79,7 +80,8 @@ offline::RoiSpec armadillo_arm(const offline::Mesh& m) {
 
 }  // namespace
 
-TEST_CASE("refine: iterations = 0 is today's one-shot result bit for bit, whatever ran before in the workspace") {
+TEST_CASE(
+    "refine: iterations = 0 is today's one-shot result bit for bit, whatever ran before in the workspace") {
   const offline::Mesh bar = offline::make_bar(10, 40, 0.1, 1.0);
   for (offline::Precision precision : {offline::Precision::single, offline::Precision::double_precision}) {
     const Baked b = bake_and_load(bar, {bar_roi(bar, 0.3)}, precision);
@@ -97,8 +99,10 @@ TEST_CASE("refine: iterations = 0 is today's one-shot result bit for bit, whatev
         dirty.iterations = 4;
         REQUIRE(dirty.run() == Status::ok);
         REQUIRE(reused.job(blend).run() == Status::ok);  // iterations = 0 by default
-        CHECK(std::memcmp(fresh.positions.data(), reused.positions.data(), fresh.positions.size() * sizeof(float)) == 0);
-        CHECK(std::memcmp(fresh.normals.data(), reused.normals.data(), fresh.normals.size() * sizeof(float)) == 0);
+        CHECK(std::memcmp(fresh.positions.data(), reused.positions.data(),
+                          fresh.positions.size() * sizeof(float)) == 0);
+        CHECK(std::memcmp(fresh.normals.data(), reused.normals.data(),
+                          fresh.normals.size() * sizeof(float)) == 0);
         // The paper's reference still holds for k = 0 (same call as the reference tests).
         CHECK(max_distance(pose(b.asset.get(), {h}, blend), refined(b.asset.get(), {h}, 0, blend)) == 0.0);
       }
@@ -106,7 +110,8 @@ TEST_CASE("refine: iterations = 0 is today's one-shot result bit for bit, whatev
   }
 }
 
-TEST_CASE("refine: each iteration lowers the oracle's ARAP energy and the result approaches its fixed point") {
+TEST_CASE(
+    "refine: each iteration lowers the oracle's ARAP energy and the result approaches its fixed point") {
   struct Case {
     std::string name;
     offline::Mesh mesh;
@@ -125,7 +130,8 @@ TEST_CASE("refine: each iteration lowers the oracle's ARAP energy and the result
     const offline::RoiRoles roles = offline::classify_roi(roi, m, offline::build_topology(m));
     roi.handles[0].pivot = fixed_centroid(roles, m);  // the shoulder
     const float axis[3] = {0, 0, 1};
-    cases.push_back({"armadillo-14k arm 60 deg", m, roi, transform_axis_angle(axis, float(-60 * M_PI / 180))});
+    cases.push_back(
+        {"armadillo-14k arm 60 deg", m, roi, transform_axis_angle(axis, float(-60 * M_PI / 180))});
   }
   for (const Case& c : cases) {
     for (offline::Precision precision : {offline::Precision::single, offline::Precision::double_precision}) {
@@ -145,8 +151,8 @@ TEST_CASE("refine: each iteration lowers the oracle's ARAP energy and the result
         const std::vector<Eigen::Vector3d> x = refined(b.asset.get(), {c.h}, k);
         const double e = oracle.energy(x, in);
         const double d = max_distance(x, converged.positions) / scale;
-        MESSAGE(label << ": k = " << k << ": energy "
-                       << e << " (converged " << converged.energy.back() << "), max distance to the fixed point " << d << " x bbox");
+        MESSAGE(label << ": k = " << k << ": energy " << e << " (converged " << converged.energy.back()
+                      << "), max distance to the fixed point " << d << " x bbox");
         // Monotone up to float round-off of the positions (relative 1e-6 of the one-shot energy).
         CHECK(e <= previous_energy + 1e-6 * e0);
         CHECK(e >= converged.energy.back() * (1 - 1e-6) - 1e-9 * e0);
@@ -180,7 +186,8 @@ TEST_CASE("refine: a reachable position-only target bends like the rigid swing")
   const offline::RoiRoles roles = offline::classify_roi(roi, bar, b.topology);
   const Eigen::Vector3d c = fixed_centroid(roles, bar), p = roles.pivots[0];
   for (double degrees : {45.0, 90.0}) {
-    const Eigen::Matrix3d r = Eigen::AngleAxisd(degrees * M_PI / 180, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    const Eigen::Matrix3d r =
+        Eigen::AngleAxisd(degrees * M_PI / 180, Eigen::Vector3d::UnitX()).toRotationMatrix();
     const Eigen::Vector3d t = r * (p - c) + c - p;
     const float tt[3] = {float(t.x()), float(t.y()), float(t.z())};
     const float axis[3] = {1, 0, 0};
@@ -191,10 +198,12 @@ TEST_CASE("refine: a reachable position-only target bends like the rigid swing")
     // k = 0: the inferred rotation is that swing, so the one-shot result is the rigid swing's.
     CHECK(max_distance(refined(b.asset.get(), {target}, 0), refined(b.asset.get(), {swing}, 0)) < 1e-4);
     for (uint32_t k : {kRecommendedIterations, 10u}) {
-      const auto d_target = offline::edge_distortion(b.topology, roles, bar.positions, refined(b.asset.get(), {target}, k));
-      const auto d_swing = offline::edge_distortion(b.topology, roles, bar.positions, refined(b.asset.get(), {swing}, k));
-      MESSAGE(degrees << " deg, k = " << k << ": position-only " << d_target.mean << " / " << d_target.max << ", rigid swing "
-                      << d_swing.mean << " / " << d_swing.max);
+      const auto d_target =
+          offline::edge_distortion(b.topology, roles, bar.positions, refined(b.asset.get(), {target}, k));
+      const auto d_swing =
+          offline::edge_distortion(b.topology, roles, bar.positions, refined(b.asset.get(), {swing}, k));
+      MESSAGE(degrees << " deg, k = " << k << ": position-only " << d_target.mean << " / " << d_target.max
+                      << ", rigid swing " << d_swing.mean << " / " << d_swing.max);
       CHECK(d_target.mean <= 1.25 * d_swing.mean + 1e-4);
       CHECK(d_target.max <= 1.25 * d_swing.max + 1e-3);
     }
@@ -202,14 +211,15 @@ TEST_CASE("refine: a reachable position-only target bends like the rigid swing")
 }
 
 TEST_CASE("refine: the survey cactus refined is not worse than one-shot") {
-  const std::string off = shared_mesh("cactus.off"), sel = shared_mesh("cactus.sel"), def = shared_mesh("cactus.def");
+  const std::string off = shared_mesh("cactus.off"), sel = shared_mesh("cactus.sel"),
+                    def = shared_mesh("cactus.def");
   if (off.empty() || sel.empty() || def.empty()) return;
   const offline::Mesh m = offline::import_mesh_file(off).mesh;
   const offline::RoiSpec roi = offline::read_sel_file(sel, m);
   const Baked b = bake_and_load(m, {roi});
   // cactus.def: the benchmark's 4x4 handle matrix (rotation about the origin + translation).
-  const double matrix[12] = {0.999641, 0.021031, 0.016579, -0.019322, -0.022776, 0.342021, 0.939416, -0.134331,
-                             0.014087, -0.939457, 0.342378, 0.821073};
+  const double matrix[12] = {0.999641, 0.021031,  0.016579, -0.019322, -0.022776, 0.342021,
+                             0.939416, -0.134331, 0.014087, -0.939457, 0.342378,  0.821073};
   HandleTransform h;
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) h.linear[3 * r + c] = float(matrix[4 * r + c]);
@@ -224,8 +234,8 @@ TEST_CASE("refine: the survey cactus refined is not worse than one-shot") {
     const auto x = refined(b.asset.get(), {h}, k);
     const auto d = offline::edge_distortion(b.topology, roles, m.positions, x);
     const double e = oracle.energy(x, {oracle_input(h)});
-    MESSAGE("cactus k = " << k << ": edge change " << d.mean << " / " << d.max << " (one-shot " << d0.mean << " / " << d0.max
-                          << "), energy " << e << " (one-shot " << e0 << ")");
+    MESSAGE("cactus k = " << k << ": edge change " << d.mean << " / " << d.max << " (one-shot " << d0.mean
+                          << " / " << d0.max << "), energy " << e << " (one-shot " << e0 << ")");
     CHECK(e <= e0);
     CHECK(d.mean <= d0.mean * 1.02);
   }
@@ -258,7 +268,8 @@ TEST_CASE("refine: PoseJob with iterations and position-only handles allocates n
   }
 }
 
-TEST_CASE("refine: bad iteration counts are rejected; the C API passes iterations and position_only through") {
+TEST_CASE(
+    "refine: bad iteration counts are rejected; the C API passes iterations and position_only through") {
   const offline::Mesh bar = offline::make_bar(8, 30, 0.1, 1.0);
   const Baked b = bake_and_load(bar, {bar_roi(bar, 1.0)});
   PoseBuffers cpp(b.asset.get());
@@ -302,7 +313,9 @@ TEST_CASE("refine: bad iteration counts are rejected; the C API passes iteration
   std::free(ws);
 }
 
-TEST_CASE("refine: an armadillo arm pulled by position only, at the recommended k, is at most as distorted as CGAL ARAP x10") {
+TEST_CASE(
+    "refine: an armadillo arm pulled by position only, at the recommended k, is at most as distorted as CGAL "
+    "ARAP x10") {
   const std::string path = shared_mesh("armadillo-14k.obj");
   if (path.empty()) return;
   const offline::Mesh m = offline::import_mesh_file(path).mesh;
@@ -325,9 +338,10 @@ TEST_CASE("refine: an armadillo arm pulled by position only, at the recommended 
     HandleTransform h;
     for (int i = 0; i < 3; ++i) h.translation[i] = float(target[i] - p[i]);
     h.position_only = true;
-    const auto d = offline::edge_distortion(b.topology, roles, m.positions, refined(b.asset.get(), {h}, kRecommendedIterations));
-    MESSAGE(std::string(t.name) << ": k = " << kRecommendedIterations << ": " << d.mean << " / " << d.max << " (CGAL ARAP x10 " << t.cgal_mean
-                   << " / " << t.cgal_max << ")");
+    const auto d = offline::edge_distortion(b.topology, roles, m.positions,
+                                            refined(b.asset.get(), {h}, kRecommendedIterations));
+    MESSAGE(std::string(t.name) << ": k = " << kRecommendedIterations << ": " << d.mean << " / " << d.max
+                                << " (CGAL ARAP x10 " << t.cgal_mean << " / " << t.cgal_max << ")");
     CHECK(d.mean <= t.cgal_mean);
     CHECK(d.max <= 1.25 * t.cgal_max);
   }
@@ -371,20 +385,27 @@ TEST_CASE("refine: lrc-pose --free-rotation --refine and --iterations pose like 
   struct {
     std::string args;
     uint32_t k;
-  } runs[] = {{"--free-rotation --refine", used}, {"--free-rotation --iterations 2", 2},
+  } runs[] = {{"--free-rotation --refine", used},
+              {"--free-rotation --iterations 2", 2},
               {"--free-rotation --iterations " + std::to_string(used + 5) + " --tolerance 3e-3", used}};
   for (const auto& r : runs) {
-    const ToolRun run = run_tool(tool, dir, quote(dir / "bar.lrc") + " --handle bend/tip --translate 0,0.25,0 " + r.args + " -o " + quote(dir / "out.obj"));
+    const ToolRun run = run_tool(tool, dir,
+                                 quote(dir / "bar.lrc") + " --handle bend/tip --translate 0,0.25,0 " +
+                                     r.args + " -o " + quote(dir / "out.obj"));
     REQUIRE_MESSAGE(run.code == 0, run.err);
     const std::vector<Eigen::Vector3d> got = obj_positions(read_file(dir / "out.obj"));
     REQUIRE(got.size() == bar.positions.size());
     CHECK(max_distance(got, refined(b.asset.get(), {target}, r.k)) < 1e-5);
-    CHECK_MESSAGE(run.out.find("refinement: ROI bend " + std::to_string(r.k) + " iterations") != std::string::npos, run.out);
+    CHECK_MESSAGE(
+        run.out.find("refinement: ROI bend " + std::to_string(r.k) + " iterations") != std::string::npos,
+        run.out);
   }
-  const ToolRun bad_tolerance = run_tool(tool, dir, quote(dir / "bar.lrc") + " --tolerance -1 -o " + quote(dir / "out.obj"));
+  const ToolRun bad_tolerance =
+      run_tool(tool, dir, quote(dir / "bar.lrc") + " --tolerance -1 -o " + quote(dir / "out.obj"));
   CHECK(bad_tolerance.code == 2);
   CHECK(bad_tolerance.err.find("--tolerance") != std::string::npos);
-  const ToolRun bad = run_tool(tool, dir, quote(dir / "bar.lrc") + " --iterations -1 -o " + quote(dir / "out.obj"));
+  const ToolRun bad =
+      run_tool(tool, dir, quote(dir / "bar.lrc") + " --iterations -1 -o " + quote(dir / "out.obj"));
   CHECK(bad.code == 2);
   CHECK(bad.err.find("--iterations") != std::string::npos);
 }
@@ -421,7 +442,9 @@ double angle_between(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
 
 }  // namespace
 
-TEST_CASE("refine: the rotation fit's Newton step converges to the fan's rotation, over-relaxes by omega, and stays a rotation for any finite fan") {
+TEST_CASE(
+    "refine: the rotation fit's Newton step converges to the fan's rotation, over-relaxes by omega, and "
+    "stays a rotation for any finite fan") {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1, 1);
   auto random_rotation = [&](double max_angle) {
@@ -463,7 +486,8 @@ TEST_CASE("refine: the rotation fit's Newton step converges to the fan's rotatio
   fit8(s, plain, 1.0f);
   fit8(s, relaxed, detail::kOverRelaxation);
   for (int l = 0; l < 8; ++l) {
-    const Eigen::AngleAxisd a(to_eigen(plain[l]) * to_eigen(warm[l]).transpose()), b(to_eigen(relaxed[l]) * to_eigen(warm[l]).transpose());
+    const Eigen::AngleAxisd a(to_eigen(plain[l]) * to_eigen(warm[l]).transpose()),
+        b(to_eigen(relaxed[l]) * to_eigen(warm[l]).transpose());
     CHECK(b.angle() == doctest::Approx(detail::kOverRelaxation * a.angle()).epsilon(0.02));
     CHECK(std::fabs(a.axis().dot(b.axis())) > 0.999);
   }

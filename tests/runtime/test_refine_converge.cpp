@@ -22,13 +22,15 @@ using namespace lrc::test;
 namespace {
 
 offline::RoiSpec bar_roi(const offline::Mesh& bar, double pivot_z) {
-  offline::RoiSpec roi = roi_where(bar, "bend", [](const Eigen::Vector3d& x) { return x.z() > 0.3; },
-                                   [](const Eigen::Vector3d& x) { return x.z() > 0.95; });
+  offline::RoiSpec roi = roi_where(
+      bar, "bend", [](const Eigen::Vector3d& x) { return x.z() > 0.3; },
+      [](const Eigen::Vector3d& x) { return x.z() > 0.95; });
   roi.handles[0].pivot = Eigen::Vector3d(0, 0, pivot_z);
   return roi;
 }
 
-Baked bake(const offline::Mesh& mesh, const offline::RoiSpec& roi, offline::Precision precision, offline::LaplacianWeights weights) {
+Baked bake(const offline::Mesh& mesh, const offline::RoiSpec& roi, offline::Precision precision,
+           offline::LaplacianWeights weights) {
   offline::BakeOptions options;
   options.precision = precision;
   options.weights = weights;
@@ -71,19 +73,23 @@ HandleTransform pull() {
 
 }  // namespace
 
-TEST_CASE("refine converge: the stop is a prefix of the fixed-count run, bit for bit, and the count is reported") {
+TEST_CASE(
+    "refine converge: the stop is a prefix of the fixed-count run, bit for bit, and the count is reported") {
   const offline::Mesh bar = offline::make_bar(10, 50, 0.1, 1.0);
   int stopped_early = 0;
   for (offline::Precision precision : {offline::Precision::single, offline::Precision::double_precision}) {
-    for (offline::LaplacianWeights weights : {offline::LaplacianWeights::uniform, offline::LaplacianWeights::cotangent}) {
+    for (offline::LaplacianWeights weights :
+         {offline::LaplacianWeights::uniform, offline::LaplacianWeights::cotangent}) {
       const Baked b = bake(bar, bar_roi(bar, 0.3), precision, weights);
       const float axis[3] = {1, 0, 0};
       const float t[3] = {0, 0.1f, 0};
       for (const HandleTransform& h : {transform_axis_angle(axis, float(M_PI / 2), 1.0f, t), pull()}) {
         const Run converged = run(b.asset.get(), h, 200, kRecommendedTolerance);
-        MESSAGE(std::string(precision == offline::Precision::single ? "float" : "double") << ", "
+        MESSAGE(std::string(precision == offline::Precision::single ? "float" : "double")
+                << ", "
                 << std::string(weights == offline::LaplacianWeights::uniform ? "uniform" : "cotangent")
-                << std::string(h.position_only ? ", pull" : ", 90 deg") << ": stopped after " << converged.used << " iterations");
+                << std::string(h.position_only ? ", pull" : ", 90 deg") << ": stopped after "
+                << converged.used << " iterations");
         CHECK(converged.used >= 2);
         // Measured at 3e-3: 21 / 29 (uniform, 90 deg / pull), 27 / 23 (cotangent),
         // float and double alike; at 1e-3 the uniform pull still lowers its energy by
@@ -91,12 +97,14 @@ TEST_CASE("refine converge: the stop is a prefix of the fixed-count run, bit for
         if (converged.used < 200) ++stopped_early;
         const Run fixed = run(b.asset.get(), h, converged.used, 0);
         CHECK(fixed.used == converged.used);  // tolerance 0: every iteration runs
-        CHECK(std::memcmp(fixed.positions.data(), converged.positions.data(), fixed.positions.size() * sizeof(float)) == 0);
+        CHECK(std::memcmp(fixed.positions.data(), converged.positions.data(),
+                          fixed.positions.size() * sizeof(float)) == 0);
         // A cap below the stop: the cap wins, and the result is the cap's fixed-count one.
         const Run capped = run(b.asset.get(), h, converged.used - 1, kRecommendedTolerance);
         CHECK(capped.used == converged.used - 1);
         const Run fixed_capped = run(b.asset.get(), h, converged.used - 1, 0);
-        CHECK(std::memcmp(fixed_capped.positions.data(), capped.positions.data(), capped.positions.size() * sizeof(float)) == 0);
+        CHECK(std::memcmp(fixed_capped.positions.data(), capped.positions.data(),
+                          capped.positions.size() * sizeof(float)) == 0);
       }
     }
   }
@@ -120,10 +128,12 @@ TEST_CASE("refine converge: a smaller tolerance runs longer and ends nearer the 
   // The fixed point: the runtime's own iteration run to kMaxIterations (the oracle's
   // plain alternation creeps, and its tolerance stops it above that), its energy
   // measured by the oracle and checked against the oracle's own run.
-  const double e_fixed_point = oracle.energy(welded(b.asset.get(), run(b.asset.get(), h, kMaxIterations, 0).positions), {in});
+  const double e_fixed_point =
+      oracle.energy(welded(b.asset.get(), run(b.asset.get(), h, kMaxIterations, 0).positions), {in});
   const double e_oracle = oracle.solve({in}, options, &start).energy.back();
   const double e0 = oracle.energy(start, {in});
-  MESSAGE("energy: one-shot " << e0 << ", oracle's run " << e_oracle << ", runtime's 1000 iterations " << e_fixed_point);
+  MESSAGE("energy: one-shot " << e0 << ", oracle's run " << e_oracle << ", runtime's 1000 iterations "
+                              << e_fixed_point);
   CHECK(e_fixed_point <= e_oracle * (1 + 1e-6));
   // Measured: 1e-2: 17 iterations, 1.1e-3 of the one-shot's excess energy left; 1e-3
   // and below: 28 / 37 / 45 iterations, within 2e-4 of the fixed point (below it by
@@ -132,7 +142,8 @@ TEST_CASE("refine converge: a smaller tolerance runs longer and ends nearer the 
   uint32_t previous_used = 0;
   for (float tolerance : {1e-2f, 1e-3f, 1e-4f, 1e-5f}) {
     const Run r = run(b.asset.get(), h, kMaxIterations, tolerance);
-    const double gap = (oracle.energy(welded(b.asset.get(), r.positions), {in}) - e_fixed_point) / (e0 - e_fixed_point);
+    const double gap =
+        (oracle.energy(welded(b.asset.get(), r.positions), {in}) - e_fixed_point) / (e0 - e_fixed_point);
     MESSAGE("tolerance " << tolerance << ": " << r.used << " iterations, energy above the fixed point " << gap
                          << " of the one-shot's excess");
     CHECK(r.used > previous_used);
@@ -142,14 +153,16 @@ TEST_CASE("refine converge: a smaller tolerance runs longer and ends nearer the 
   }
 }
 
-TEST_CASE("refine converge: bad tolerances are refused, iterations_used is 0 where nothing refined (C++ and C)") {
+TEST_CASE(
+    "refine converge: bad tolerances are refused, iterations_used is 0 where nothing refined (C++ and C)") {
   const offline::Mesh bar = offline::make_bar(6, 20, 0.1, 1.0);
   const Baked b = bake_and_load(bar, {bar_roi(bar, 0.3)});
   PoseBuffers buf(b.asset.get());
   buf.handles = {pull()};
   PoseJob job = buf.job();
   job.iterations = 20;
-  for (float bad : {-1e-3f, std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
+  for (float bad :
+       {-1e-3f, std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
     job.tolerance = bad;
     CHECK(job.validate() == Status::invalid_argument);
     CHECK(job.run() == Status::invalid_argument);
@@ -187,19 +200,25 @@ TEST_CASE("refine converge: bad tolerances are refused, iterations_used is 0 whe
   CHECK(job.iterations_used(0) == 0);
 }
 
-TEST_CASE("refine converge: warm start over a 60-frame drag needs fewer iterations for the same quality, and batches like solve_roi") {
+TEST_CASE(
+    "refine converge: warm start over a 60-frame drag needs fewer iterations for the same quality, and "
+    "batches like solve_roi") {
   const offline::Mesh bar = offline::make_bar(10, 50, 0.1, 1.0);
   const offline::RoiSpec roi = bar_roi(bar, 1.0);
-  for (offline::LaplacianWeights weights : {offline::LaplacianWeights::uniform, offline::LaplacianWeights::cotangent}) {
+  for (offline::LaplacianWeights weights :
+       {offline::LaplacianWeights::uniform, offline::LaplacianWeights::cotangent}) {
     const Baked b = bake(bar, roi, offline::Precision::single, weights);
-    // The energy the bake's refinement lowers: uniform, or cotangent with the constrained rotations fitted (CFAN).
-    const offline::ArapReference oracle = weights == offline::LaplacianWeights::uniform
-                                              ? offline::ArapReference(bar, b.topology, roi)
-                                              : offline::ArapReference(bar, b.topology, roi, offline::ArapWeights::cotangent,
-                                                                       offline::ConstrainedRotations::fitted);
+    // The energy the bake's refinement lowers: uniform, or cotangent with the constrained rotations fitted
+    // (CFAN).
+    const offline::ArapReference oracle =
+        weights == offline::LaplacianWeights::uniform
+            ? offline::ArapReference(bar, b.topology, roi)
+            : offline::ArapReference(bar, b.topology, roi, offline::ArapWeights::cotangent,
+                                     offline::ConstrainedRotations::fitted);
     PoseBuffers cold(b.asset.get()), warm(b.asset.get()), batched(b.asset.get());
     PoseJob cj = cold.job(), wj = warm.job(), bj = batched.job();
-    for (PoseJob* j : {&cj, &wj, &bj}) j->iterations = kConvergeIterationCap, j->tolerance = kRecommendedTolerance;
+    for (PoseJob* j : {&cj, &wj, &bj})
+      j->iterations = kConvergeIterationCap, j->tolerance = kRecommendedTolerance;
     wj.warm_start = bj.warm_start = 1;
     uint64_t cold_iterations = 0, warm_iterations = 0;
     double worst_ratio = 0;
@@ -212,9 +231,11 @@ TEST_CASE("refine converge: warm start over a 60-frame drag needs fewer iteratio
       REQUIRE(bj.begin() == Status::ok);
       REQUIRE(PoseJob::solve_roi_batch(&bj, 1, 0) == Status::ok);
       REQUIRE(bj.finish() == Status::ok);
-      CHECK(std::memcmp(warm.positions.data(), batched.positions.data(), warm.positions.size() * sizeof(float)) == 0);
+      CHECK(std::memcmp(warm.positions.data(), batched.positions.data(),
+                        warm.positions.size() * sizeof(float)) == 0);
       if (f == 1)  // nothing to start from yet: the cold solve, bit for bit
-        CHECK(std::memcmp(warm.positions.data(), cold.positions.data(), warm.positions.size() * sizeof(float)) == 0);
+        CHECK(std::memcmp(warm.positions.data(), cold.positions.data(),
+                          warm.positions.size() * sizeof(float)) == 0);
       cold_iterations += cj.iterations_used(0), warm_iterations += wj.iterations_used(0);
       offline::ArapHandleInput in;
       in.linear = Eigen::Matrix3d::Identity();
@@ -224,8 +245,9 @@ TEST_CASE("refine converge: warm start over a 60-frame drag needs fewer iteratio
       const double ew = oracle.energy(welded(b.asset.get(), warm.positions), {in});
       worst_ratio = std::max(worst_ratio, ew / ec);
     }
-    MESSAGE(std::string(weights == offline::LaplacianWeights::uniform ? "uniform" : "cotangent") << ": mean iterations per frame cold "
-            << double(cold_iterations) / 60 << ", warm " << double(warm_iterations) / 60 << "; warm energy / cold at most " << worst_ratio);
+    MESSAGE(std::string(weights == offline::LaplacianWeights::uniform ? "uniform" : "cotangent")
+            << ": mean iterations per frame cold " << double(cold_iterations) / 60 << ", warm "
+            << double(warm_iterations) / 60 << "; warm energy / cold at most " << worst_ratio);
     // Measured: uniform 21.9 -> 9.5 iterations a frame, warm energy at most 1.039x the
     // cold one's; cotangent 20.2 -> 13.3, at most 1.053x (both stop at the same
     // relative decrease; the warm one starts nearer).
@@ -237,7 +259,8 @@ TEST_CASE("refine converge: warm start over a 60-frame drag needs fewer iteratio
     warm.handles = cold.handles = {pull()};
     REQUIRE(wj.run() == Status::ok);
     REQUIRE(cj.run() == Status::ok);
-    CHECK(std::memcmp(warm.positions.data(), cold.positions.data(), warm.positions.size() * sizeof(float)) == 0);
+    CHECK(std::memcmp(warm.positions.data(), cold.positions.data(), warm.positions.size() * sizeof(float)) ==
+          0);
     wj.warm_start = 2;
     CHECK(wj.validate() == Status::invalid_argument);
   }

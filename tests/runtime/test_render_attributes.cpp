@@ -56,8 +56,8 @@ struct Loaded {
   AssetPtr asset;
 };
 
-Loaded bake_with(const offline::Mesh& mesh, const offline::RenderTopology& render, const offline::RenderAttributes& attributes,
-                 const std::vector<offline::RoiSpec>& rois) {
+Loaded bake_with(const offline::Mesh& mesh, const offline::RenderTopology& render,
+                 const offline::RenderAttributes& attributes, const std::vector<offline::RoiSpec>& rois) {
   Loaded l;
   l.bytes = offline::bake_asset(mesh, render, attributes, offline::build_topology(mesh), rois).bytes;
   Asset* a = nullptr;
@@ -68,7 +68,9 @@ Loaded bake_with(const offline::Mesh& mesh, const offline::RenderTopology& rende
 
 // The bar's top half bends; its tip is the handle.
 offline::RoiSpec bend_roi(const offline::Mesh& bar) {
-  return roi_where(bar, "bend", [](const Eigen::Vector3d& x) { return x.z() > 0.4; }, [](const Eigen::Vector3d& x) { return x.z() > 0.95; });
+  return roi_where(
+      bar, "bend", [](const Eigen::Vector3d& x) { return x.z() > 0.4; },
+      [](const Eigen::Vector3d& x) { return x.z() > 0.95; });
 }
 
 HandleTransform bend() {
@@ -102,7 +104,8 @@ std::vector<Eigen::Vector3d> reference_group_normals(const Asset* a, const std::
   std::vector<Eigen::Vector3d> sum(nr, Eigen::Vector3d::Zero());
   for (uint32_t f = 0; f < asset_face_count(a); ++f) {
     const uint32_t* c = faces + 3 * size_t(f);
-    const Eigen::Vector3d n = (at3(positions, c[1]) - at3(positions, c[0])).cross(at3(positions, c[2]) - at3(positions, c[0]));
+    const Eigen::Vector3d n =
+        (at3(positions, c[1]) - at3(positions, c[0])).cross(at3(positions, c[2]) - at3(positions, c[0]));
     for (int k = 0; k < 3; ++k) sum[groups ? groups[c[k]] : c[k]] += n;
   }
   std::vector<Eigen::Vector3d> out(nr);
@@ -113,9 +116,11 @@ std::vector<Eigen::Vector3d> reference_group_normals(const Asset* a, const std::
 }  // namespace
 
 TEST_CASE("render attributes: a hard edge stays hard under a bend (box bar with split normals)") {
-  const offline::Mesh bar = offline::make_bar(4, 20, 0.1, 1.0);  // square cross-section: 4 flat sides and 2 caps
+  const offline::Mesh bar =
+      offline::make_bar(4, 20, 0.1, 1.0);  // square cross-section: 4 flat sides and 2 caps
   const uint32_t side_faces = 2 * 4 * 19;
-  const Split split = split_by_class(bar, [&](uint32_t f) { return f < side_faces ? (f / 2) % 4 : 4 + (f - side_faces) % 2; });
+  const Split split = split_by_class(
+      bar, [&](uint32_t f) { return f < side_faces ? (f / 2) % 4 : 4 + (f - side_faces) % 2; });
   const Loaded l = bake_with(bar, split.render, split.attributes, {bend_roi(bar)});
   REQUIRE(asset_normal_groups(l.asset.get()) != nullptr);
   const Posed p = run_pose(l.asset.get(), bend(), false);
@@ -132,8 +137,11 @@ TEST_CASE("render attributes: a hard edge stays hard under a bend (box bar with 
   for (const auto& [v, rs] : by_vertex)
     for (size_t i = 0; i + 1 < rs.size(); ++i)
       if (split.class_of_render[rs[i]] < 4 && split.class_of_render[rs[i + 1]] < 4)
-        smallest_crease = std::min(smallest_crease, std::acos(std::clamp(at3(p.normals, rs[i]).dot(at3(p.normals, rs[i + 1])), -1.0, 1.0)));
-  MESSAGE("hard edge: smallest angle between the split normals of a side corner " << smallest_crease * 180 / kPi << " deg");
+        smallest_crease =
+            std::min(smallest_crease,
+                     std::acos(std::clamp(at3(p.normals, rs[i]).dot(at3(p.normals, rs[i + 1])), -1.0, 1.0)));
+  MESSAGE("hard edge: smallest angle between the split normals of a side corner "
+          << smallest_crease * 180 / kPi << " deg");
   CHECK(smallest_crease > 80 * kPi / 180);
 }
 
@@ -147,14 +155,17 @@ TEST_CASE("render attributes: flat-shaded faces: every corner's posed normal is 
     double worst = 0;
     for (uint32_t f = 0; f < asset_face_count(l.asset.get()); ++f) {
       const uint32_t* c = faces + 3 * size_t(f);
-      const Eigen::Vector3d n = (at3(p.positions, c[1]) - at3(p.positions, c[0])).cross(at3(p.positions, c[2]) - at3(p.positions, c[0])).normalized();
+      const Eigen::Vector3d n = (at3(p.positions, c[1]) - at3(p.positions, c[0]))
+                                    .cross(at3(p.positions, c[2]) - at3(p.positions, c[0]))
+                                    .normalized();
       for (int k = 0; k < 3; ++k) worst = std::max(worst, (at3(p.normals, c[k]) - n).norm());
     }
     CHECK(worst < 1e-4);
   }
 }
 
-TEST_CASE("render attributes: without normal groups the bytes are the plain bake's; smooth groups are dropped") {
+TEST_CASE(
+    "render attributes: without normal groups the bytes are the plain bake's; smooth groups are dropped") {
   const offline::Mesh bar = offline::make_bar(8, 12, 0.1, 1.0);
   const offline::Topology topo = offline::build_topology(bar);
   const std::vector<uint8_t> plain = offline::bake_asset(bar, {}, topo, {bend_roi(bar)}).bytes;
@@ -177,7 +188,8 @@ struct TangentBar {
       const Eigen::Vector3d& x = mesh.positions[v];
       const double phi = std::atan2(x.y(), x.x());
       const bool axis = std::hypot(x.x(), x.y()) < 1e-9;  // cap centres
-      attributes.tangents.emplace_back(axis ? 1.0f : float(-std::sin(phi)), axis ? 0.0f : float(std::cos(phi)), 0.0f, v % 2 ? -1.0f : 1.0f);
+      attributes.tangents.emplace_back(axis ? 1.0f : float(-std::sin(phi)),
+                                       axis ? 0.0f : float(std::cos(phi)), 0.0f, v % 2 ? -1.0f : 1.0f);
       attributes.uv_sets[0].emplace_back(float(phi / (2 * kPi)), float(x.z()));
     }
   }
@@ -209,7 +221,8 @@ TEST_CASE("render attributes: tangents: rest at identity, orthonormal to the pos
   const Posed idle = run_pose(a, transform_identity(), true);
   double worst_rest = 0;
   for (uint32_t r = 0; r < asset_render_vertex_count(a); ++r)
-    for (int k = 0; k < 4; ++k) worst_rest = std::max(worst_rest, double(std::fabs(idle.tangents[4 * r + k] - rest[4 * r + k])));
+    for (int k = 0; k < 4; ++k)
+      worst_rest = std::max(worst_rest, double(std::fabs(idle.tangents[4 * r + k] - rest[4 * r + k])));
   CHECK(worst_rest < 1e-5);
   for (uint32_t iterations : {0u, 5u}) {
     const Posed p = run_pose(a, bend(), true, iterations);
@@ -242,7 +255,8 @@ namespace {
 // Tangents recomputed from the UVs of the posed mesh (per face dP/du from the UV
 // gradient, area-weighted per vertex, Gram-Schmidt against the normal): the
 // alternative to rotating the rest tangents, for the agreement and cost figures.
-void tangents_from_uvs(const Asset* a, const float* positions, const float* normals, const float* uv, float* out, std::vector<float>& acc) {
+void tangents_from_uvs(const Asset* a, const float* positions, const float* normals, const float* uv,
+                       float* out, std::vector<float>& acc) {
   const uint32_t nr = asset_render_vertex_count(a);
   const uint32_t* faces = asset_render_indices(a);
   acc.assign(3 * size_t(nr), 0.0f);
@@ -254,7 +268,8 @@ void tangents_from_uvs(const Asset* a, const float* positions, const float* norm
     const float du1 = uv[2 * c[1]] - uv[2 * c[0]], dv1 = uv[2 * c[1] + 1] - uv[2 * c[0] + 1];
     const float du2 = uv[2 * c[2]] - uv[2 * c[0]], dv2 = uv[2 * c[2] + 1] - uv[2 * c[0] + 1];
     const float det = du1 * dv2 - du2 * dv1;
-    if (std::fabs(det) < 1e-12f || std::fabs(du1) > 0.5f || std::fabs(du2) > 0.5f) continue;  // degenerate or across the UV seam
+    if (std::fabs(det) < 1e-12f || std::fabs(du1) > 0.5f || std::fabs(du2) > 0.5f)
+      continue;                                // degenerate or across the UV seam
     const float s = (det > 0 ? 1.0f : -1.0f);  // dP/du scaled by |det|: area weighting
     for (int k = 0; k < 3; ++k) {
       const float t = s * ((p1[k] - p0[k]) * dv2 - (p2[k] - p0[k]) * dv1);
@@ -295,8 +310,8 @@ TEST_CASE("render attributes: rotated tangents agree with tangents recomputed fr
     worst = std::max(worst, angle), mean += angle, ++counted;
   }
   mean /= counted;
-  MESSAGE("rotated vs recomputed-from-UV tangents under the bend: mean " << mean * 180 / kPi << " deg, max " << worst * 180 / kPi << " deg over "
-                                                                          << counted << " vertices");
+  MESSAGE("rotated vs recomputed-from-UV tangents under the bend: mean "
+          << mean * 180 / kPi << " deg, max " << worst * 180 / kPi << " deg over " << counted << " vertices");
   CHECK(worst < 10 * kPi / 180);  // two different estimates of one field: close, not equal
 
   // Cost: the pose job without and with tangents, and the recomputation alone.
@@ -317,9 +332,10 @@ TEST_CASE("render attributes: rotated tangents agree with tangents recomputed fr
   std::vector<float> t(4 * size_t(nr));
   job.output.tangents = t.data();
   const double with = time_ms([&] { CHECK(job.run() == Status::ok); });
-  const double recompute = time_ms([&] { tangents_from_uvs(a, p.positions.data(), p.normals.data(), uv, recomputed.data(), acc); });
-  MESSAGE("pose " << nr << " render vertices: " << without << " ms without tangents, " << with << " ms with rotated tangents; recomputing from UVs alone "
-                  << recompute << " ms");
+  const double recompute = time_ms(
+      [&] { tangents_from_uvs(a, p.positions.data(), p.normals.data(), uv, recomputed.data(), acc); });
+  MESSAGE("pose " << nr << " render vertices: " << without << " ms without tangents, " << with
+                  << " ms with rotated tangents; recomputing from UVs alone " << recompute << " ms");
 }
 
 TEST_CASE("render attributes: corrupted attribute sections are rejected") {
@@ -348,7 +364,8 @@ TEST_CASE("render attributes: corrupted attribute sections are rejected") {
     format::Header h;
     std::memcpy(&h, bytes.data(), sizeof h);
     for (uint32_t s = 0; s < h.section_count; ++s) {
-      auto* e = reinterpret_cast<format::SectionEntry*>(bytes.data() + sizeof h + s * sizeof(format::SectionEntry));
+      auto* e =
+          reinterpret_cast<format::SectionEntry*>(bytes.data() + sizeof h + s * sizeof(format::SectionEntry));
       if (e->tag == tag) return e;
     }
     return nullptr;
@@ -376,20 +393,29 @@ TEST_CASE("render attributes: corrupted attribute sections are rejected") {
   const uint32_t out_of_range = 0xFFFFFFF0u, other_group = 5;
   CHECK(mutate(format::kRenderUvs, 12, &nan, 4) == Status::bad_mesh);
   CHECK(mutate(format::kRenderUvs, 8 * size_t(nr) + 4, &big, 4) == Status::bad_mesh);
-  CHECK(mutate(format::kRestTangents, 16 * 7 + 12, &half, 4) == Status::bad_mesh);   // w not +-1
-  CHECK(mutate(format::kRestTangents, 16 * 7 + 4, &two, 4) == Status::bad_mesh);     // not unit
+  CHECK(mutate(format::kRestTangents, 16 * 7 + 12, &half, 4) == Status::bad_mesh);  // w not +-1
+  CHECK(mutate(format::kRestTangents, 16 * 7 + 4, &two, 4) == Status::bad_mesh);    // not unit
   CHECK(mutate(format::kNormalGroups, 64 + 4 * 3, &out_of_range, 4) == Status::bad_mesh);
-  CHECK(mutate(format::kNormalGroups, 64 + 4 * 300, &other_group, 4) == Status::bad_mesh);  // a group spanning two welded vertices
+  CHECK(mutate(format::kNormalGroups, 64 + 4 * 300, &other_group, 4) ==
+        Status::bad_mesh);  // a group spanning two welded vertices
   format::NormalGroupsHeader h{};
-  std::memcpy(&h, l.bytes.data() + section(const_cast<std::vector<uint8_t>&>(l.bytes), format::kNormalGroups)->offset, sizeof h);
+  std::memcpy(
+      &h, l.bytes.data() + section(const_cast<std::vector<uint8_t>&>(l.bytes), format::kNormalGroups)->offset,
+      sizeof h);
   const uint32_t one_fewer = h.group_count - 1, fewer_dirty = h.dirty_group_count - 1, reserved = 1;
-  CHECK(mutate(format::kNormalGroups, 0, &one_fewer, 4) == Status::bad_section_table);  // sizes no longer add up
+  CHECK(mutate(format::kNormalGroups, 0, &one_fewer, 4) ==
+        Status::bad_section_table);  // sizes no longer add up
   CHECK(mutate(format::kNormalGroups, 4, &fewer_dirty, 4) == Status::bad_section_table);
   CHECK(mutate(format::kNormalGroups, 8, &reserved, 4) == Status::bad_mesh);
-  // A dirty group dropped from the list (its slot given to its successor): a dirty face's corner is then not listed.
+  // A dirty group dropped from the list (its slot given to its successor): a dirty face's corner is then not
+  // listed.
   const size_t dirty_at = 64 + 4 * size_t(nr) + 12 * size_t(h.group_count);
   uint32_t first_two[2];
-  std::memcpy(first_two, l.bytes.data() + section(const_cast<std::vector<uint8_t>&>(l.bytes), format::kNormalGroups)->offset + dirty_at, 8);
+  std::memcpy(first_two,
+              l.bytes.data() +
+                  section(const_cast<std::vector<uint8_t>&>(l.bytes), format::kNormalGroups)->offset +
+                  dirty_at,
+              8);
   CHECK(mutate(format::kNormalGroups, dirty_at, &first_two[1], 4) == Status::bad_mesh);  // not increasing
   // A UV section that is not a whole number of sets.
   std::vector<uint8_t> b = l.bytes;

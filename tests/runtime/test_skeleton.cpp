@@ -31,7 +31,8 @@ double wrist_zone_radius(const std::vector<Eigen::Vector3d>& x, const std::vecto
   int n = 0;
   for (size_t v = 0; v < x.size(); ++v) {
     const double z = rest[v].z();
-    if (z <= offline::kArmWrist - offline::kArmWristZone || z >= offline::kArmWrist + offline::kArmWristZone) continue;
+    if (z <= offline::kArmWrist - offline::kArmWristZone || z >= offline::kArmWrist + offline::kArmWristZone)
+      continue;
     sum += std::hypot(x[v].x(), x[v].y() - 1.0);
     ++n;
   }
@@ -48,7 +49,8 @@ Eigen::Matrix4d column_major(const float* m) {
 
 }  // namespace
 
-TEST_CASE("skeleton: the bake keeps the rig's joints, hierarchy, rest transforms, inverse binds and handle links") {
+TEST_CASE(
+    "skeleton: the bake keeps the rig's joints, hierarchy, rest transforms, inverse binds and handle links") {
   const BakedArm& b = arm();
   const Asset* a = b.asset.get();
   const offline::Skeleton& sk = b.sample.rig.skeleton;
@@ -65,7 +67,8 @@ TEST_CASE("skeleton: the bake keeps the rig's joints, hierarchy, rest transforms
     HandleInfo h;
     REQUIRE(asset_handle_info(a, uint32_t(info.handle), &h) == Status::ok);
     CHECK(std::string(h.name) == info.name);
-    for (int k = 0; k < 3; ++k) CHECK(info.rest.translation[k] == doctest::Approx(sk.joints[j].rest.translation[k]));
+    for (int k = 0; k < 3; ++k)
+      CHECK(info.rest.translation[k] == doctest::Approx(sk.joints[j].rest.translation[k]));
     const Eigen::Vector4d q = sk.joints[j].rest.rotation.coeffs();
     for (int k = 0; k < 4; ++k) CHECK(info.rest.rotation[k] == doctest::Approx(q[k]));
     CHECK((column_major(info.rest_world) - rest_world[j]).cwiseAbs().maxCoeff() < 1e-6);
@@ -85,7 +88,8 @@ TEST_CASE("skeleton: an asset baked without a rig has no skeleton sections and n
   const BakedArm& b = arm();
   offline::BakeOptions options;  // no rig
   const std::vector<uint8_t> bytes =
-      offline::bake_asset(b.sample.mesh, {}, offline::build_topology(b.sample.mesh), b.sample.rois, options).bytes;
+      offline::bake_asset(b.sample.mesh, {}, offline::build_topology(b.sample.mesh), b.sample.rois, options)
+          .bytes;
   const auto* h = reinterpret_cast<const format::Header*>(bytes.data());
   CHECK(h->section_count == format::kRequiredSectionCount);
   const auto* hs = reinterpret_cast<const format::Header*>(b.bytes.data());
@@ -103,14 +107,16 @@ TEST_CASE("skeleton: an asset baked without a rig has no skeleton sections and n
   CHECK(bytes.size() < b.bytes.size());
 }
 
-TEST_CASE("skeleton: forward kinematics of the rest locals gives the rest world matrices; a hand-computed bend") {
+TEST_CASE(
+    "skeleton: forward kinematics of the rest locals gives the rest world matrices; a hand-computed bend") {
   const Asset* a = arm().asset.get();
   SkeletonPose p(a);
   REQUIRE(joint_world_matrices(a, p.locals.data(), 3, p.worlds.data()) == Status::ok);
   for (uint32_t j = 0; j < 3; ++j) {
     JointInfo info;
     REQUIRE(asset_joint_info(a, j, &info) == Status::ok);
-    for (int k = 0; k < 16; ++k) CHECK(p.worlds[16 * j + k] == doctest::Approx(info.rest_world[k]).epsilon(1e-6));
+    for (int k = 0; k < 16; ++k)
+      CHECK(p.worlds[16 * j + k] == doctest::Approx(info.rest_world[k]).epsilon(1e-6));
   }
   // Shoulder bent 90 degrees about x: the elbow goes from (0, 1, 1.6) to (0, 1 - 1.6, 0).
   p.rotate("shoulder", 1, 0, 0, 90);
@@ -174,7 +180,8 @@ TEST_CASE("skeleton: a forearm twisted 150 degrees keeps its blend zone's radius
   const double r_lrc = wrist_zone_radius(x, rest) / r0, r_lbs = wrist_zone_radius(l, rest) / r0;
   const double v0 = volume(rest, b.sample.mesh.faces);
   const double v_lrc = volume(x, b.sample.mesh.faces) / v0, v_lbs = volume(l, b.sample.mesh.faces) / v0;
-  MESSAGE("150-degree twist: blend-zone radius lrc " << r_lrc << " LBS " << r_lbs << "; volume lrc " << v_lrc << " LBS " << v_lbs);
+  MESSAGE("150-degree twist: blend-zone radius lrc " << r_lrc << " LBS " << r_lbs << "; volume lrc " << v_lrc
+                                                     << " LBS " << v_lbs);
   CHECK(r_lrc >= 0.95);
   CHECK(r_lbs < 0.75);
   // Measured 0.976 (LBS 0.863): the issue's 1 % is not reached on this sample,
@@ -191,7 +198,8 @@ TEST_CASE("skeleton: a 120-degree elbow bend loses at most 2.5 % of the volume (
   const double v0 = volume(b.sample.mesh.positions, b.sample.mesh.faces);
   const double v_lrc = volume(x, b.sample.mesh.faces) / v0, v_lbs = volume(p.lbs(), b.sample.mesh.faces) / v0;
   const double v_one_shot = volume(p.lrc(), b.sample.mesh.faces) / v0;
-  MESSAGE("120-degree bend: volume lrc refined " << v_lrc << ", one-shot " << v_one_shot << ", LBS " << v_lbs);
+  MESSAGE("120-degree bend: volume lrc refined " << v_lrc << ", one-shot " << v_one_shot << ", LBS "
+                                                 << v_lbs);
   // Measured 0.980 refined (LBS 0.982): on a bend lrc does not beat LBS's volume here.
   CHECK(v_lrc >= 0.975);
   CHECK(v_lrc <= 1.02);
@@ -207,7 +215,8 @@ TEST_CASE("skeleton: a 120-degree elbow bend loses at most 2.5 % of the volume (
   }
 }
 
-TEST_CASE("skeleton: a 270-degree twist spreads monotonically along the forearm (rotation vectors beyond 180)") {
+TEST_CASE(
+    "skeleton: a 270-degree twist spreads monotonically along the forearm (rotation vectors beyond 180)") {
   const BakedArm& b = arm();
   SkeletonPose p(b.asset.get());
   p.rotate("wrist", 0, 0, 1, 270);
@@ -245,7 +254,8 @@ TEST_CASE("skeleton: linear blend skinning checked by hand on a two-joint bar") 
   // 90 degrees about its local x (= world y after the rest roll):
   offline::SkinnedSample s;
   s.mesh = offline::make_bar(4, 3, 0.5, 2.0);
-  s.rig.skeleton = two_joint_skeleton(Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ())));
+  s.rig.skeleton =
+      two_joint_skeleton(Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ())));
   for (uint32_t v = 0; v < s.mesh.positions.size(); ++v) {
     s.rig.weights.begin.push_back(uint32_t(s.rig.weights.joint.size()));
     s.rig.weights.joint.insert(s.rig.weights.joint.end(), {0, 1});
@@ -255,7 +265,8 @@ TEST_CASE("skeleton: linear blend skinning checked by hand on a two-joint bar") 
   const offline::RoiSpec roi = bar_roi(s.mesh.positions);
   offline::BakeOptions options;
   options.rig = &s.rig;
-  const std::vector<uint8_t> bytes = offline::bake_asset(s.mesh, {}, offline::build_topology(s.mesh), {roi}, options).bytes;
+  const std::vector<uint8_t> bytes =
+      offline::bake_asset(s.mesh, {}, offline::build_topology(s.mesh), {roi}, options).bytes;
   Asset* a = nullptr;
   REQUIRE(load_asset(bytes.data(), bytes.size(), &a) == Status::ok);
   AssetPtr keep(a);
@@ -273,10 +284,12 @@ TEST_CASE("skeleton: linear blend skinning checked by hand on a two-joint bar") 
   }
   // The vertex (0.5, 0, 2): 0.5 (0.5, 0, 2) + 0.5 (1, 0, 0.5) = (0.75, 0, 1.25).
   for (size_t v = 0; v < x.size(); ++v)
-    if ((s.mesh.positions[v] - Eigen::Vector3d(0.5, 0, 2)).norm() < 1e-12) CHECK((x[v] - Eigen::Vector3d(0.75, 0, 1.25)).norm() < 1e-6);
+    if ((s.mesh.positions[v] - Eigen::Vector3d(0.5, 0, 2)).norm() < 1e-12)
+      CHECK((x[v] - Eigen::Vector3d(0.75, 0, 1.25)).norm() < 1e-6);
 }
 
-TEST_CASE("skeleton: handle transforms from joint world matrices agree with those from locals within 180 degrees") {
+TEST_CASE(
+    "skeleton: handle transforms from joint world matrices agree with those from locals within 180 degrees") {
   const BakedArm& b = arm();
   SkeletonPose p(b.asset.get());
   p.rotate("shoulder", 0, 1, 0, 40);
@@ -284,12 +297,15 @@ TEST_CASE("skeleton: handle transforms from joint world matrices agree with thos
   p.rotate("wrist", 0, 0, 1, 20);  // every composed rotation stays below 180 degrees
   REQUIRE(p.solve() == Status::ok);
   std::vector<HandleTransform> from_worlds(p.handles.size());
-  REQUIRE(handle_transforms_from_joint_worlds(b.asset.get(), p.worlds.data(), 3, from_worlds.data(), from_worlds.size()) == Status::ok);
+  REQUIRE(handle_transforms_from_joint_worlds(b.asset.get(), p.worlds.data(), 3, from_worlds.data(),
+                                              from_worlds.size()) == Status::ok);
   for (size_t h = 0; h < p.handles.size(); ++h) {
-    for (int k = 0; k < 9; ++k) CHECK(from_worlds[h].linear[k] == doctest::Approx(p.handles[h].linear[k]).epsilon(1e-6));
+    for (int k = 0; k < 9; ++k)
+      CHECK(from_worlds[h].linear[k] == doctest::Approx(p.handles[h].linear[k]).epsilon(1e-6));
     for (int k = 0; k < 3; ++k) {
       CHECK(from_worlds[h].translation[k] == doctest::Approx(p.handles[h].translation[k]).epsilon(1e-5));
-      CHECK(from_worlds[h].rotation_vector[k] == doctest::Approx(p.handles[h].rotation_vector[k]).epsilon(1e-5));
+      CHECK(from_worlds[h].rotation_vector[k] ==
+            doctest::Approx(p.handles[h].rotation_vector[k]).epsilon(1e-5));
     }
   }
 }
@@ -299,10 +315,10 @@ TEST_CASE("skeleton: bad inputs are refused with nothing written") {
   const Asset* a = b.asset.get();
   SkeletonPose p(a);
   const std::vector<HandleTransform> before = p.handles;
-  CHECK(handle_transforms_from_joints(a, p.locals.data(), 2, p.worlds.data(), p.rotation_vectors.data(), p.handles.data(),
-                                      p.handles.size()) == Status::invalid_argument);
-  CHECK(handle_transforms_from_joints(a, p.locals.data(), 3, p.worlds.data(), p.rotation_vectors.data(), p.handles.data(), 1) ==
-        Status::invalid_argument);
+  CHECK(handle_transforms_from_joints(a, p.locals.data(), 2, p.worlds.data(), p.rotation_vectors.data(),
+                                      p.handles.data(), p.handles.size()) == Status::invalid_argument);
+  CHECK(handle_transforms_from_joints(a, p.locals.data(), 3, p.worlds.data(), p.rotation_vectors.data(),
+                                      p.handles.data(), 1) == Status::invalid_argument);
   std::vector<float> worlds_before = p.worlds;
   p.locals[1].rotation[0] = std::nanf("");
   CHECK(p.solve() == Status::bad_transform);

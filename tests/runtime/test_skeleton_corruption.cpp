@@ -21,15 +21,20 @@ namespace {
 
 struct SkelEdit : AssetEdit {
   using AssetEdit::AssetEdit;
-  format::SkeletonHeader& skeleton() { return *reinterpret_cast<format::SkeletonHeader*>(b.data() + entry(format::kSkeleton).offset); }
+  format::SkeletonHeader& skeleton() {
+    return *reinterpret_cast<format::SkeletonHeader*>(b.data() + entry(format::kSkeleton).offset);
+  }
   format::JointRecord& joint(size_t j) {
-    return reinterpret_cast<format::JointRecord*>(b.data() + entry(format::kSkeleton).offset + sizeof(format::SkeletonHeader))[j];
+    return reinterpret_cast<format::JointRecord*>(b.data() + entry(format::kSkeleton).offset +
+                                                  sizeof(format::SkeletonHeader))[j];
   }
   uint32_t* skin() { return reinterpret_cast<uint32_t*>(b.data() + entry(format::kSkinWeights).offset); }
   uint32_t vertex_count() {
     return reinterpret_cast<const format::Counts*>(b.data() + entry(format::kCounts).offset)->vertex_count;
   }
-  float* weights() { return reinterpret_cast<float*>(skin() + vertex_count() + 1 + skeleton().influence_total); }
+  float* weights() {
+    return reinterpret_cast<float*>(skin() + vertex_count() + 1 + skeleton().influence_total);
+  }
 };
 
 Status load(const std::vector<uint8_t>& bytes) {
@@ -42,7 +47,8 @@ Status load(const std::vector<uint8_t>& bytes) {
 
 }  // namespace
 
-TEST_CASE("skeleton load: checksum-valid inconsistent joints and influences are bad_skeleton (corrupt: skeleton)") {
+TEST_CASE(
+    "skeleton load: checksum-valid inconsistent joints and influences are bad_skeleton (corrupt: skeleton)") {
   const std::vector<uint8_t>& bytes = arm().bytes;
   REQUIRE(load(bytes) == Status::ok);
   const std::vector<std::pair<const char*, std::function<void(SkelEdit&)>>> cases = {
@@ -58,7 +64,8 @@ TEST_CASE("skeleton load: checksum-valid inconsistent joints and influences are 
       {"zero rest scale", [](SkelEdit& e) { e.joint(0).rest_scale[2] = 0; }},
       {"huge rest translation", [](SkelEdit& e) { e.joint(0).rest_translation[0] = 1e300; }},
       {"rest world disagrees with the rest locals", [](SkelEdit& e) { e.joint(2).rest_world[3] += 1e-3; }},
-      {"singular rest world", [](SkelEdit& e) { std::memset(e.joint(0).rest_world, 0, 12 * sizeof(double)); }},
+      {"singular rest world",
+       [](SkelEdit& e) { std::memset(e.joint(0).rest_world, 0, 12 * sizeof(double)); }},
       {"inverse bind not affine", [](SkelEdit& e) { e.joint(1).inverse_bind[14] = 0.5; }},
       {"NaN above_roots", [](SkelEdit& e) { e.skeleton().above_roots[5] = std::nan(""); }},
       {"mirrored above_roots", [](SkelEdit& e) { e.skeleton().above_roots[0] = -1; }},
@@ -91,19 +98,24 @@ TEST_CASE("skeleton load: checksum-valid inconsistent joints and influences are 
   CHECK(load(f.seal()) == Status::bad_section_table);
 }
 
-TEST_CASE("skeleton load: resealed random corruptions of the skeleton sections are refused or pose finitely (corrupt: skeleton random)") {
+TEST_CASE(
+    "skeleton load: resealed random corruptions of the skeleton sections are refused or pose finitely "
+    "(corrupt: skeleton random)") {
   const std::vector<uint8_t>& bytes = arm().bytes;
   SkelEdit base(bytes);
   const size_t skel_at = base.entry(format::kSkeleton).offset, skel_size = base.entry(format::kSkeleton).size;
-  const size_t skin_at = base.entry(format::kSkinWeights).offset, skin_size = base.entry(format::kSkinWeights).size;
+  const size_t skin_at = base.entry(format::kSkinWeights).offset,
+               skin_size = base.entry(format::kSkinWeights).size;
   std::mt19937 rng(14);
   int accepted = 0, refused = 0;
   for (int trial = 0; trial < 1000; ++trial) {
     SkelEdit e(bytes);
     const bool in_skel = trial % 2 == 0;
     const size_t at = in_skel ? skel_at + rng() % skel_size : skin_at + rng() % skin_size;
-    if (rng() % 2) e.b[at] ^= uint8_t(1u << (rng() % 8));
-    else e.b[at] = uint8_t(rng());
+    if (rng() % 2)
+      e.b[at] ^= uint8_t(1u << (rng() % 8));
+    else
+      e.b[at] = uint8_t(rng());
     Asset* a = nullptr;
     const Status s = load_asset(e.seal().data(), e.b.size(), &a);
     if (s != Status::ok) {

@@ -27,13 +27,15 @@ TEST_CASE("skeleton: the per-frame skeleton helpers make no allocation") {
     CountingScope scope;  // no doctest macro inside: only the helpers are counted
     s[0] = sample_animation(a, 0, 1.3f, p.locals.data(), p.locals.size());
     s[1] = joint_world_matrices(a, p.locals.data(), p.locals.size(), p.worlds.data());
-    s[2] = handle_transforms_from_joints(a, p.locals.data(), p.locals.size(), p.worlds.data(), p.rotation_vectors.data(),
-                                         p.handles.data(), p.handles.size());
-    s[3] = handle_transforms_from_joint_worlds(a, p.worlds.data(), p.locals.size(), p.handles.data(), p.handles.size());
+    s[2] = handle_transforms_from_joints(a, p.locals.data(), p.locals.size(), p.worlds.data(),
+                                         p.rotation_vectors.data(), p.handles.data(), p.handles.size());
+    s[3] = handle_transforms_from_joint_worlds(a, p.worlds.data(), p.locals.size(), p.handles.data(),
+                                               p.handles.size());
     s[4] = skin_linear_blend(a, p.worlds.data(), p.locals.size(), w, ws, o);
     s[5] = skin_dual_quaternion(a, p.worlds.data(), p.locals.size(), w, ws, o);
-    s[6] = handle_transforms_from_joints(a, p.locals.data(), p.locals.size(), p.worlds.data(), p.rotation_vectors.data(),
-                                         p.handles.data(), p.handles.size(), p.unwrap.data());
+    s[6] = handle_transforms_from_joints(a, p.locals.data(), p.locals.size(), p.worlds.data(),
+                                         p.rotation_vectors.data(), p.handles.data(), p.handles.size(),
+                                         p.unwrap.data());
     counts = scope.counts();
   }
   std::free(w);

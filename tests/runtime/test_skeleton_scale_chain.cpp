@@ -67,7 +67,9 @@ struct ScaleKeys : AssetEdit {
 
 }  // namespace
 
-TEST_CASE("skeleton: scale keys of 1e4 along a 24-joint chain: joint_world_matrices refuses the overflow, no non-finite value") {
+TEST_CASE(
+    "skeleton: scale keys of 1e4 along a 24-joint chain: joint_world_matrices refuses the overflow, no "
+    "non-finite value") {
   const std::vector<uint8_t> bytes = bake_chain(1e4);
   Asset* raw = nullptr;
   REQUIRE(load_asset(bytes.data(), bytes.size(), &raw) == Status::ok);
@@ -81,7 +83,8 @@ TEST_CASE("skeleton: scale keys of 1e4 along a 24-joint chain: joint_world_matri
   REQUIRE(sample_animation(raw, 0, 1.0f, p.locals.data(), p.locals.size()) == Status::ok);
   CHECK(p.locals[kChain - 1].scale[0] == 1e4f);
   std::fill(p.worlds.begin(), p.worlds.end(), 7.0f);
-  CHECK(joint_world_matrices(raw, p.locals.data(), p.locals.size(), p.worlds.data()) == Status::bad_transform);
+  CHECK(joint_world_matrices(raw, p.locals.data(), p.locals.size(), p.worlds.data()) ==
+        Status::bad_transform);
   size_t non_finite = 0, not_identity = 0;
   for (size_t k = 0; k < p.worlds.size(); ++k) {
     non_finite += !std::isfinite(p.worlds[k]);
@@ -89,12 +92,14 @@ TEST_CASE("skeleton: scale keys of 1e4 along a 24-joint chain: joint_world_matri
   }
   CHECK(non_finite == 0);
   CHECK(not_identity == 0);
-  CHECK(lrc_joint_world_matrices(reinterpret_cast<const lrc_asset*>(raw), reinterpret_cast<const lrc_joint_local*>(p.locals.data()),
-                                 p.locals.size(), p.worlds.data()) == LRC_STATUS_BAD_TRANSFORM);
+  CHECK(lrc_joint_world_matrices(reinterpret_cast<const lrc_asset*>(raw),
+                                 reinterpret_cast<const lrc_joint_local*>(p.locals.data()), p.locals.size(),
+                                 p.worlds.data()) == LRC_STATUS_BAD_TRANSFORM);
   CHECK(p.solve() == Status::bad_transform);
   // Halfway (scale ~5000 each: 5000^24 ~ 6e88) overflows too; at 1.5 per joint it does not.
   REQUIRE(sample_animation(raw, 0, 0.5f, p.locals.data(), p.locals.size()) == Status::ok);
-  CHECK(joint_world_matrices(raw, p.locals.data(), p.locals.size(), p.worlds.data()) == Status::bad_transform);
+  CHECK(joint_world_matrices(raw, p.locals.data(), p.locals.size(), p.worlds.data()) ==
+        Status::bad_transform);
   for (JointLocal& l : p.locals) l.scale[0] = l.scale[1] = l.scale[2] = 1.5f;
   REQUIRE(joint_world_matrices(raw, p.locals.data(), p.locals.size(), p.worlds.data()) == Status::ok);
   CHECK(p.worlds[16 * (kChain - 1)] == doctest::Approx(std::pow(1.5, double(kChain))).epsilon(1e-5));
@@ -118,7 +123,9 @@ TEST_CASE("skeleton: scale keys outside the rest scales' range (1e-6, 1e4] are r
     bake_chain(0.0);
     FAIL("a zero scale key was baked");
   } catch (const offline::Error& e) {
-    CHECK(std::string(e.what()).find("animation 0 \"grow\" channel 0: key 1 scale 0.000000 is not in (1e-6, 1e4]") != std::string::npos);
+    CHECK(std::string(e.what()).find(
+              "animation 0 \"grow\" channel 0: key 1 scale 0.000000 is not in (1e-6, 1e4]") !=
+          std::string::npos);
   }
 }
 
@@ -129,8 +136,9 @@ TEST_CASE("skeleton: the baker quotes a clip name of 1 MB by its first 64 bytes"
   } catch (const offline::Error& e) {
     const std::string message = e.what();
     CHECK(message.size() < 300);
-    CHECK_MESSAGE(message.find("rig: animation 0 \"" + std::string(64, 'c') + "... (1000000 bytes)\": a clip name must be 1 to " +
-                                   std::to_string(format::kNameCapacity - 1) + " bytes") == 0,
+    CHECK_MESSAGE(message.find("rig: animation 0 \"" + std::string(64, 'c') +
+                               "... (1000000 bytes)\": a clip name must be 1 to " +
+                               std::to_string(format::kNameCapacity - 1) + " bytes") == 0,
                   message.substr(0, 300));
   }
 }

@@ -37,12 +37,15 @@ struct Cesium {
   AssetPtr asset;
   // Per welded vertex its weight on the upper arm, forearm and hand joints.
   std::vector<double> w_upper, w_fore, w_hand;
-  Eigen::Vector3d elbow, bone;  // the forearm joint's rest world origin and unit bone direction (to the hand joint)
+  Eigen::Vector3d elbow,
+      bone;  // the forearm joint's rest world origin and unit bone direction (to the hand joint)
   std::vector<std::pair<uint32_t, uint32_t>> edges;  // unique mesh edges
 };
 
-// CesiumMan baked with --rig skin at `core_weight` (docs/skins.md) and `weights`; null when the mesh is absent.
-const Cesium* cesium(double core_weight = 0.9, offline::LaplacianWeights weights = offline::LaplacianWeights::uniform) {
+// CesiumMan baked with --rig skin at `core_weight` (docs/skins.md) and `weights`; null when the mesh is
+// absent.
+const Cesium* cesium(double core_weight = 0.9,
+                     offline::LaplacianWeights weights = offline::LaplacianWeights::uniform) {
   static std::map<std::pair<double, int>, std::unique_ptr<Cesium>> cache;
   const std::pair<double, int> key(core_weight, int(weights));
   if (cache.count(key)) return cache[key].get();
@@ -56,8 +59,8 @@ const Cesium* cesium(double core_weight = 0.9, offline::LaplacianWeights weights
   offline::BakeOptions options;
   options.rig = &c->m.rig;
   options.weights = weights;
-  c->bytes = offline::bake_asset(c->m.mesh, c->m.render, c->m.attributes, topo, {offline::rig_from_skin(c->m.mesh, topo, c->m.rig, rig)},
-                                 options)
+  c->bytes = offline::bake_asset(c->m.mesh, c->m.render, c->m.attributes, topo,
+                                 {offline::rig_from_skin(c->m.mesh, topo, c->m.rig, rig)}, options)
                  .bytes;
   Asset* a = nullptr;
   REQUIRE(load_asset(c->bytes.data(), c->bytes.size(), &a) == Status::ok);
@@ -72,7 +75,8 @@ const Cesium* cesium(double core_weight = 0.9, offline::LaplacianWeights weights
   REQUIRE(fi.parent == upper);
   REQUIRE(hi.parent == fore);
   c->elbow = Eigen::Vector3d(fi.rest_world[12], fi.rest_world[13], fi.rest_world[14]);
-  c->bone = (Eigen::Vector3d(hi.rest_world[12], hi.rest_world[13], hi.rest_world[14]) - c->elbow).normalized();
+  c->bone =
+      (Eigen::Vector3d(hi.rest_world[12], hi.rest_world[13], hi.rest_world[14]) - c->elbow).normalized();
   const offline::SkinWeights& sw = c->m.rig.weights;
   const size_t n = c->m.mesh.positions.size();
   c->w_upper.assign(n, 0), c->w_fore.assign(n, 0), c->w_hand.assign(n, 0);
@@ -102,9 +106,10 @@ double axis_distance(const Cesium& c, const Eigen::Vector3d& x) {
 }
 
 struct Measures {
-  double radius = 0;     // the elbow zone's mean distance to the forearm bone's axis, over rest
-  double volume = 0;     // the whole mesh's signed volume, over rest
-  double edge_mean = 0;  // |l / l_rest - 1| over the edges touching the forearm's blend zones (0.01 <= w_fore <= 0.99)
+  double radius = 0;  // the elbow zone's mean distance to the forearm bone's axis, over rest
+  double volume = 0;  // the whole mesh's signed volume, over rest
+  double edge_mean =
+      0;  // |l / l_rest - 1| over the edges touching the forearm's blend zones (0.01 <= w_fore <= 0.99)
   double edge_max = 0;
 };
 
@@ -215,7 +220,9 @@ std::vector<double> section_angles(const Cesium& c, const std::vector<Eigen::Vec
 // table over core weights, cotangent weights and refinement): one-shot radius 0.976
 // (LBS 0.471), volume 0.9968 (LBS 0.9838), edges 0.074 / 0.507 (LBS 0.110 / 0.812);
 // with kRecommendedIterations (3) refinement iterations 0.979, 0.9979, 0.058 / 0.402.
-TEST_CASE("CesiumMan: a forearm twisted 150 degrees keeps its elbow zone's radius and the volume; no seam (edges below LBS's)") {
+TEST_CASE(
+    "CesiumMan: a forearm twisted 150 degrees keeps its elbow zone's radius and the volume; no seam (edges "
+    "below LBS's)") {
   const Cesium* c = cesium();
   if (!c) return;
   for (uint32_t iterations : {0u, kRecommendedIterations}) {
@@ -223,11 +230,12 @@ TEST_CASE("CesiumMan: a forearm twisted 150 degrees keeps its elbow zone's radiu
     SkeletonPose p(c->asset.get());
     twist(p, 150);
     const Measures l = measure(*c, p.lrc(Blend::rotation, iterations)), s = measure(*c, p.lbs());
-    MESSAGE("150-degree twist, k = " << iterations << ": radius lrc " << l.radius << " LBS " << s.radius << "; volume lrc " << l.volume
-                                     << " LBS " << s.volume << "; edges mean/max lrc " << l.edge_mean << " / " << l.edge_max << " LBS "
-                                     << s.edge_mean << " / " << s.edge_max);
-    CHECK(l.radius >= 0.97);  // the issue's target: 0.95
-    CHECK(s.radius < 0.5);    // LBS candy-wraps
+    MESSAGE("150-degree twist, k = " << iterations << ": radius lrc " << l.radius << " LBS " << s.radius
+                                     << "; volume lrc " << l.volume << " LBS " << s.volume
+                                     << "; edges mean/max lrc " << l.edge_mean << " / " << l.edge_max
+                                     << " LBS " << s.edge_mean << " / " << s.edge_max);
+    CHECK(l.radius >= 0.97);                  // the issue's target: 0.95
+    CHECK(s.radius < 0.5);                    // LBS candy-wraps
     CHECK(std::fabs(l.volume - 1) <= 0.005);  // the issue's target: 1 %
     CHECK(l.edge_mean <= 0.08);
     CHECK(l.edge_max <= 0.55);
@@ -242,9 +250,11 @@ TEST_CASE("CesiumMan: a 120-degree elbow bend loses at most 2 % of the volume; r
   if (!c) return;
   SkeletonPose p(c->asset.get());
   bend(p, 120);
-  const double one_shot = measure(*c, p.lrc()).volume, refined = measure(*c, p.lrc(Blend::rotation, kRecommendedIterations)).volume;
+  const double one_shot = measure(*c, p.lrc()).volume,
+               refined = measure(*c, p.lrc(Blend::rotation, kRecommendedIterations)).volume;
   const double lbs = measure(*c, p.lbs()).volume;
-  MESSAGE("120-degree bend: volume lrc one-shot " << one_shot << ", refined (k = " << kRecommendedIterations << ") " << refined << ", LBS " << lbs);
+  MESSAGE("120-degree bend: volume lrc one-shot " << one_shot << ", refined (k = " << kRecommendedIterations
+                                                  << ") " << refined << ", LBS " << lbs);
   CHECK(one_shot >= 0.98);  // the issue's target
   CHECK(one_shot <= 1.02);
   CHECK(refined >= 0.99);
@@ -255,20 +265,24 @@ TEST_CASE("CesiumMan: a 120-degree elbow bend loses at most 2 % of the volume; r
   REQUIRE(asset_joint_info(c->asset.get(), uint32_t(find_joint(c->asset.get(), kHand)), &hand) == Status::ok);
   REQUIRE(hand.handle >= 0);
   Eigen::Matrix4d world, rest;
-  for (int k = 0; k < 16; ++k) world(k % 4, k / 4) = p.worlds[16 * size_t(find_joint(c->asset.get(), kHand)) + size_t(k)], rest(k % 4, k / 4) = hand.rest_world[k];
+  for (int k = 0; k < 16; ++k)
+    world(k % 4, k / 4) = p.worlds[16 * size_t(find_joint(c->asset.get(), kHand)) + size_t(k)],
+                     rest(k % 4, k / 4) = hand.rest_world[k];
   const Eigen::Matrix4d d = world * rest.inverse();
   HandleInfo h;
   REQUIRE(asset_handle_info(c->asset.get(), uint32_t(hand.handle), &h) == Status::ok);
   const std::vector<Eigen::Vector3d> x = p.lrc();
   double worst = 0;
   for (uint32_t k = 0; k < h.vertex_count; ++k)
-    worst = std::max(worst, (x[h.vertices[k]] - (d * c->m.mesh.positions[h.vertices[k]].homogeneous()).head<3>()).norm());
+    worst = std::max(
+        worst, (x[h.vertices[k]] - (d * c->m.mesh.positions[h.vertices[k]].homogeneous()).head<3>()).norm());
   CHECK(worst < 1e-5);
 }
 
 // Measured (16 sections, 11 with 3 or more vertices): lrc 75 81 110 129 155 208 247
 // 263 270 270 270 degrees; LBS -44 ... -90 (the matrix blend takes 270 as -90).
-TEST_CASE("CesiumMan: a 270-degree forearm twist spreads monotonically along the arm; LBS turns the other way") {
+TEST_CASE(
+    "CesiumMan: a 270-degree forearm twist spreads monotonically along the arm; LBS turns the other way") {
   const Cesium* c = cesium();
   if (!c) return;
   SkeletonPose p(c->asset.get());
@@ -276,10 +290,11 @@ TEST_CASE("CesiumMan: a 270-degree forearm twist spreads monotonically along the
   const std::vector<double> a = section_angles(*c, p.lrc(), 16), l = section_angles(*c, p.lbs(), 16);
   std::ostringstream text;
   for (double v : a) text << int(std::lround(v * 180 / kPi)) << " ";
-  MESSAGE("270-degree twist, section angles (degrees, upper arm to hand): " << text.str() << "; LBS ends at " << l.back() * 180 / kPi);
+  MESSAGE("270-degree twist, section angles (degrees, upper arm to hand): " << text.str() << "; LBS ends at "
+                                                                            << l.back() * 180 / kPi);
   REQUIRE(a.size() >= 8);
   for (size_t k = 1; k < a.size(); ++k) CHECK(a[k] >= a[k - 1] - 1e-3);  // monotonic
-  CHECK(a.back() == doctest::Approx(1.5 * kPi).epsilon(0.01));  // the hand's core: 270 degrees
+  CHECK(a.back() == doctest::Approx(1.5 * kPi).epsilon(0.01));           // the hand's core: 270 degrees
   CHECK(a.front() < 0.5 * kPi);
   CHECK(l.back() == doctest::Approx(-0.5 * kPi).epsilon(0.02));  // LBS: -90
 }

@@ -68,7 +68,8 @@ const Skinned* procedural_arm() {
 
 const Asset* asset_of(const Skinned* s) { return s->asset ? s->asset.get() : arm().asset.get(); }
 
-std::vector<Eigen::Vector3d> skin(const Asset* a, SkinMethod method, const std::vector<float>& worlds, std::vector<float>* normals = nullptr) {
+std::vector<Eigen::Vector3d> skin(const Asset* a, SkinMethod method, const std::vector<float>& worlds,
+                                  std::vector<float>* normals = nullptr) {
   return skinned_positions(a, method, worlds, normals);
 }
 
@@ -131,7 +132,9 @@ double diagonal(const std::vector<Eigen::Vector3d>& x) {
 
 }  // namespace
 
-TEST_CASE("DQS: at rest and under one rigid motion of the whole skeleton it is that motion of the rest pose, as LBS is") {
+TEST_CASE(
+    "DQS: at rest and under one rigid motion of the whole skeleton it is that motion of the rest pose, as "
+    "LBS is") {
   for (const Skinned* s : {procedural_arm(), cesium_man()}) {
     if (!s) continue;  // CesiumMan absent: skipped, with a message
     const Asset* a = asset_of(s);
@@ -144,7 +147,8 @@ TEST_CASE("DQS: at rest and under one rigid motion of the whole skeleton it is t
     CHECK(max_distance(dqs, s->rest) / diag < 1e-6);
     CHECK(max_distance(dqs, lbs) / diag < 1e-6);
     double normal_gap = 0;
-    for (size_t k = 0; k < lbs_normals.size(); ++k) normal_gap = std::max(normal_gap, double(std::fabs(lbs_normals[k] - dqs_normals[k])));
+    for (size_t k = 0; k < lbs_normals.size(); ++k)
+      normal_gap = std::max(normal_gap, double(std::fabs(lbs_normals[k] - dqs_normals[k])));
     CHECK(normal_gap < 1e-5);
     // G W_j for every joint: a rigid motion of the whole character.
     const Eigen::Affine3d g = Eigen::Translation3d(0.3 * diag, -0.1 * diag, 0.2 * diag) *
@@ -158,7 +162,8 @@ TEST_CASE("DQS: at rest and under one rigid motion of the whole skeleton it is t
     std::vector<Eigen::Vector3d> truth(s->rest.size());
     for (size_t v = 0; v < truth.size(); ++v) truth[v] = g * s->rest[v];
     const double err = max_distance(skin(a, skin_dual_quaternion, moved), truth) / diag;
-    MESSAGE(std::string(s->asset ? "CesiumMan" : "procedural arm") << ": DQS under a rigid motion of the skeleton, " << err << " of the diagonal off it");
+    MESSAGE(std::string(s->asset ? "CesiumMan" : "procedural arm")
+            << ": DQS under a rigid motion of the skeleton, " << err << " of the diagonal off it");
     CHECK(err < 1e-5);
   }
 }
@@ -172,27 +177,36 @@ TEST_CASE("DQS: posed arm and CesiumMan equal a double-precision DQS written fro
   std::vector<Case> cases = {{procedural_arm(), "arm", {{"wrist", {0, 0, 1, 150}}, {"elbow", {1, 0, 0, 60}}}},
                              {procedural_arm(), "arm 200 twist", {{"wrist", {0, 0, 1, 200}}}}};
   if (cesium_man())
-    cases.push_back({cesium_man(), "CesiumMan", {{"Skeleton_arm_joint_L__3_", {0.3, 1, 0.2, 150}}, {"Skeleton_arm_joint_L__4_", {0, 0, 1, 70}}, {"Skeleton_neck_joint_1", {0, 1, 0, 80}}}});
+    cases.push_back({cesium_man(),
+                     "CesiumMan",
+                     {{"Skeleton_arm_joint_L__3_", {0.3, 1, 0.2, 150}},
+                      {"Skeleton_arm_joint_L__4_", {0, 0, 1, 70}},
+                      {"Skeleton_neck_joint_1", {0, 1, 0, 80}}}});
   for (const Case& c : cases) {
     CAPTURE(std::string(c.name));
     const Asset* a = asset_of(c.s);
     SkeletonPose p(a);
     for (const auto& [joint, e] : c.edits) {
-      if (find_joint(a, joint.c_str()) < 0) continue;  // a joint name this file lacks: the others still pose it
+      if (find_joint(a, joint.c_str()) < 0)
+        continue;  // a joint name this file lacks: the others still pose it
       p.rotate(joint.c_str(), e.x(), e.y(), e.z(), e.w());
     }
     REQUIRE(p.solve() == Status::ok);
     const double diag = diagonal(c.s->rest);
-    const std::vector<Eigen::Vector3d> dqs = skin(a, skin_dual_quaternion, p.worlds), ref = reference_dqs(*c.s, p.worlds);
+    const std::vector<Eigen::Vector3d> dqs = skin(a, skin_dual_quaternion, p.worlds),
+                                       ref = reference_dqs(*c.s, p.worlds);
     const std::vector<Eigen::Vector3d> lbs = skin(a, skin_linear_blend, p.worlds);
     const double err = max_distance(dqs, ref) / diag, apart = max_distance(lbs, ref) / diag;
-    MESSAGE(std::string(c.name) << ": runtime DQS " << err << " of the diagonal from the double reference (LBS " << apart << " from it)");
+    MESSAGE(std::string(c.name) << ": runtime DQS " << err
+                                << " of the diagonal from the double reference (LBS " << apart
+                                << " from it)");
     CHECK(err < 1e-5);
     CHECK(apart > 100 * err);  // the pose is one where DQS and LBS differ
   }
 }
 
-TEST_CASE("DQS: a 200-degree twist blends along the shorter arc (antipodality): the closed form about the bone") {
+TEST_CASE(
+    "DQS: a 200-degree twist blends along the shorter arc (antipodality): the closed form about the bone") {
   const Asset* a = arm().asset.get();
   const offline::SkinWeights& w = arm().sample.rig.weights;
   const int32_t elbow = find_joint(a, "elbow"), wrist = find_joint(a, "wrist");
@@ -201,7 +215,8 @@ TEST_CASE("DQS: a 200-degree twist blends along the shorter arc (antipodality): 
   JointInfo info;
   REQUIRE(asset_joint_info(a, uint32_t(wrist), &info) == Status::ok);
   const Eigen::Matrix4d rest_world = Eigen::Map<const Eigen::Matrix4f>(info.rest_world).cast<double>();
-  const Eigen::Vector3d centre = rest_world.block<3, 1>(0, 3), axis = rest_world.block<3, 1>(0, 2).normalized();
+  const Eigen::Vector3d centre = rest_world.block<3, 1>(0, 3),
+                        axis = rest_world.block<3, 1>(0, 2).normalized();
   const std::vector<Eigen::Vector3d>& rest = arm().sample.mesh.positions;
   const double diag = diagonal(rest);
   for (const double degrees : {160.0, 200.0, 300.0}) {
@@ -211,7 +226,8 @@ TEST_CASE("DQS: a 200-degree twist blends along the shorter arc (antipodality): 
     REQUIRE(p.solve() == Status::ok);
     const std::vector<Eigen::Vector3d> x = skin(a, skin_dual_quaternion, p.worlds);
     // On the shorter arc the wrist's turn is theta - 360 beyond 180 degrees.
-    const double theta = (degrees > 180 ? degrees - 360 : degrees) * kPi / 180, long_theta = degrees * kPi / 180;
+    const double theta = (degrees > 180 ? degrees - 360 : degrees) * kPi / 180,
+                 long_theta = degrees * kPi / 180;
     double worst = 0, unfixed = 0;
     size_t checked = 0;
     for (size_t v = 0; v < rest.size(); ++v) {
@@ -224,7 +240,8 @@ TEST_CASE("DQS: a 200-degree twist blends along the shorter arc (antipodality): 
       if (we <= 0 || ww <= 0 || we + ww < 1 - 1e-9) continue;
       // normalize(we + ww q(theta)) turns by phi about the same line.
       const double phi = 2 * std::atan2(ww * std::sin(theta / 2), we + ww * std::cos(theta / 2));
-      const double phi_long = 2 * std::atan2(ww * std::sin(long_theta / 2), we + ww * std::cos(long_theta / 2));
+      const double phi_long =
+          2 * std::atan2(ww * std::sin(long_theta / 2), we + ww * std::cos(long_theta / 2));
       const Eigen::Vector3d expected = centre + Eigen::AngleAxisd(phi, axis) * (rest[v] - centre);
       const Eigen::Vector3d long_way = centre + Eigen::AngleAxisd(phi_long, axis) * (rest[v] - centre);
       worst = std::max(worst, (x[v] - expected).norm() / diag);
@@ -232,14 +249,16 @@ TEST_CASE("DQS: a 200-degree twist blends along the shorter arc (antipodality): 
       ++checked;
     }
     MESSAGE(degrees << " degrees: " << checked << " vertices on the elbow and wrist only, worst " << worst
-                    << " of the diagonal from the closed form (blending the long way round: " << unfixed << ")");
+                    << " of the diagonal from the closed form (blending the long way round: " << unfixed
+                    << ")");
     CHECK(checked >= 20);
     CHECK(worst < 1e-5);
     if (degrees > 180) CHECK(unfixed > 0.01);  // the long way round is visibly elsewhere
   }
 }
 
-TEST_CASE("DQS: the contract of skin_linear_blend (errors leave the output untouched) and the C API's same bits") {
+TEST_CASE(
+    "DQS: the contract of skin_linear_blend (errors leave the output untouched) and the C API's same bits") {
   const Asset* a = arm().asset.get();
   SkeletonPose p(a);
   p.rotate("wrist", 0, 0, 1, 120);
@@ -254,9 +273,11 @@ TEST_CASE("DQS: the contract of skin_linear_blend (errors leave the output untou
   std::vector<float> bad = p.worlds;
   bad[5] = std::nanf("");
   CHECK(skin_dual_quaternion(a, bad.data(), p.locals.size(), w, ws, o) == Status::bad_transform);
-  CHECK(skin_dual_quaternion(a, p.worlds.data(), p.locals.size(), w, ws - 64, o) == Status::workspace_too_small);
+  CHECK(skin_dual_quaternion(a, p.worlds.data(), p.locals.size(), w, ws - 64, o) ==
+        Status::workspace_too_small);
   CHECK(skin_dual_quaternion(a, p.worlds.data(), p.locals.size() - 1, w, ws, o) == Status::invalid_argument);
-  CHECK(skin_dual_quaternion(a, p.worlds.data(), p.locals.size(), static_cast<char*>(w) + 4, ws, o) == Status::invalid_argument);
+  CHECK(skin_dual_quaternion(a, p.worlds.data(), p.locals.size(), static_cast<char*>(w) + 4, ws, o) ==
+        Status::invalid_argument);
   o.vertex_count = n - 1;
   CHECK(skin_dual_quaternion(a, p.worlds.data(), p.locals.size(), w, ws, o) == Status::output_too_small);
   CHECK(std::all_of(pos.begin(), pos.end(), [](float v) { return v == 7.0f; }));
@@ -267,7 +288,8 @@ TEST_CASE("DQS: the contract of skin_linear_blend (errors leave the output untou
   co.positions = c_pos.data();
   co.position_stride = 12;
   co.vertex_count = n;
-  REQUIRE(lrc_skin_dual_quaternion(reinterpret_cast<const lrc_asset*>(a), p.worlds.data(), p.locals.size(), w, ws, &co) == LRC_STATUS_OK);
+  REQUIRE(lrc_skin_dual_quaternion(reinterpret_cast<const lrc_asset*>(a), p.worlds.data(), p.locals.size(), w,
+                                   ws, &co) == LRC_STATUS_OK);
   CHECK(std::memcmp(pos.data(), c_pos.data(), pos.size() * sizeof(float)) == 0);
   std::free(w);
 }

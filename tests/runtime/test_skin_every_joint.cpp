@@ -36,8 +36,10 @@ struct Character {
 };
 
 // `mesh` and `rig` rigged with rig_from_skin(options), baked with the rig, loaded.
-std::unique_ptr<Character> rig_and_bake(offline::Mesh mesh, offline::Rig rig, const offline::RenderTopology& render,
-                                        const offline::RenderAttributes& attributes, const offline::SkinRigOptions& options) {
+std::unique_ptr<Character> rig_and_bake(offline::Mesh mesh, offline::Rig rig,
+                                        const offline::RenderTopology& render,
+                                        const offline::RenderAttributes& attributes,
+                                        const offline::SkinRigOptions& options) {
   auto c = std::make_unique<Character>();
   c->mesh = std::move(mesh);
   c->rig = std::move(rig);
@@ -52,7 +54,8 @@ std::unique_ptr<Character> rig_and_bake(offline::Mesh mesh, offline::Rig rig, co
   return c;
 }
 
-std::unique_ptr<Character> shared_character(const std::string& file, const offline::SkinRigOptions& options = {}) {
+std::unique_ptr<Character> shared_character(const std::string& file,
+                                            const offline::SkinRigOptions& options = {}) {
   const std::string path = shared_mesh(file);
   if (path.empty()) return nullptr;  // skipped, with a message
   offline::ImportedMesh m = offline::import_mesh_file(path);
@@ -96,7 +99,8 @@ std::vector<double> weights_on(const offline::Rig& rig, uint32_t j) {
   return w;
 }
 
-// The joint's bone in its own frame: its farthest child's rest translation; a leaf: its own translation from its parent.
+// The joint's bone in its own frame: its farthest child's rest translation; a leaf: its own translation from
+// its parent.
 Eigen::Vector3d bone_local(const Asset* a, uint32_t j) {
   Eigen::Vector3d best = Eigen::Vector3d::Zero();
   for (uint32_t k = 0; k < asset_joint_count(a); ++k) {
@@ -112,7 +116,8 @@ Eigen::Vector3d bone_local(const Asset* a, uint32_t j) {
   return t.norm() > 0 ? t.normalized() : Eigen::Vector3d::UnitX();
 }
 
-double weighted_move(const std::vector<double>& w, const std::vector<Eigen::Vector3d>& x, const std::vector<Eigen::Vector3d>& rest) {
+double weighted_move(const std::vector<double>& w, const std::vector<Eigen::Vector3d>& x,
+                     const std::vector<Eigen::Vector3d>& rest) {
   double d = 0;
   for (size_t v = 0; v < rest.size(); ++v) d += w[v] * (x[v] - rest[v]).norm();
   return d;
@@ -137,7 +142,8 @@ Moves moves(const Character& c, const std::string& name, double degrees) {
     const Eigen::Vector3d axis = twist ? b : across;
     SkeletonPose p(c.asset.get());
     p.rotate(name.c_str(), axis.x(), axis.y(), axis.z(), degrees);
-    const double lrc_move = weighted_move(w, p.lrc(), c.mesh.positions), lbs_move = weighted_move(w, p.lbs(), c.mesh.positions);
+    const double lrc_move = weighted_move(w, p.lrc(), c.mesh.positions),
+                 lbs_move = weighted_move(w, p.lbs(), c.mesh.positions);
     REQUIRE(lbs_move > 0);
     (twist ? m.twist : m.bend) = lrc_move / lbs_move;
   }
@@ -146,14 +152,16 @@ Moves moves(const Character& c, const std::string& name, double degrees) {
 
 // Every weighted joint without a core of 3 vertices at 0.9: rotated 60 degrees across
 // its bone and about it, its vertices move at least `bend` and `twist` times as far as under LBS.
-void check_coreless(const Character& c, const std::string& what, size_t expected_coreless, double bend, double twist) {
+void check_coreless(const Character& c, const std::string& what, size_t expected_coreless, double bend,
+                    double twist) {
   size_t coreless = 0;
   for (const offline::JointRigReport& r : c.report.per_joint) {
     if (r.drive == offline::JointDrive::unweighted || r.drive == offline::JointDrive::core) continue;
     ++coreless;
     const Moves m = moves(c, r.name, 60);
-    MESSAGE(what << " " << r.name << " (max weight " << r.max_weight << ", " << std::string(offline::joint_drive_name(r.drive))
-                 << "): 60-degree bend moves its vertices " << m.bend << "x LBS, twist " << m.twist << "x");
+    MESSAGE(what << " " << r.name << " (max weight " << r.max_weight << ", "
+                 << std::string(offline::joint_drive_name(r.drive)) << "): 60-degree bend moves its vertices "
+                 << m.bend << "x LBS, twist " << m.twist << "x");
     CHECK(m.bend >= bend);
     CHECK(m.twist >= twist);
   }
@@ -170,7 +178,9 @@ offline::SkinRigOptions every_peak() {
 
 // Measured (60 degrees): bends 1.00 / 0.99 / 0.94 / 0.69x LBS, twists 1.00 / 1.16 / 1.08 / 0.96x. The
 // tip joint's bend falls short of 0.9x: its vertices behind its pivot lie in the free zone between two peaks.
-TEST_CASE("every joint: a smooth-weighted chain with no vertex near 1 gets a peak handle per joint; each moves its vertices") {
+TEST_CASE(
+    "every joint: a smooth-weighted chain with no vertex near 1 gets a peak handle per joint; each moves its "
+    "vertices") {
   const auto c = smooth_chain({});
   REQUIRE(c->report.per_joint.size() == 4);
   CHECK(c->report.handles == 4);
@@ -185,11 +195,13 @@ TEST_CASE("every joint: a smooth-weighted chain with no vertex near 1 gets a pea
   CHECK(largest < 0.8);  // no vertex near 1
   for (int j = 0; j < 4; ++j) {
     const Moves m = moves(*c, "j" + std::to_string(j), 60);
-    MESSAGE("chain j" << j << ": 60-degree bend moves its vertices " << m.bend << "x LBS, twist " << m.twist << "x");
+    MESSAGE("chain j" << j << ": 60-degree bend moves its vertices " << m.bend << "x LBS, twist " << m.twist
+                      << "x");
     CHECK(m.bend >= (j == 3 ? 0.65 : 0.9));
     CHECK(m.twist >= 0.9);
   }
-  // Without peaks only the one anchor of the coreless component is a handle: the middle joints move (almost) nothing.
+  // Without peaks only the one anchor of the coreless component is a handle: the middle joints move (almost)
+  // nothing.
   offline::SkinRigOptions none;
   none.peak_margin = -1;
   const auto bare = smooth_chain(none);
@@ -204,7 +216,9 @@ TEST_CASE("every joint: a smooth-weighted chain with no vertex near 1 gets a pea
 // handles in its subtree and outside it): bends 0.93-1.29x LBS, twists 0.51-1.23x (a twist spreads
 // down to the next handle, LBS's candy wrap moves the joint's own vertices more). --peaks all: bends
 // 0.94-1.24x, twists 0.80-1.23x.
-TEST_CASE("every joint: CesiumMan's 9 joints without a core move their vertices with the joint (60-degree bend and twist)") {
+TEST_CASE(
+    "every joint: CesiumMan's 9 joints without a core move their vertices with the joint (60-degree bend and "
+    "twist)") {
   const auto c = shared_character("cesium-man.glb");
   if (!c) return;
   check_coreless(*c, "CesiumMan", 9, 0.9, 0.5);
@@ -215,7 +229,9 @@ TEST_CASE("every joint: CesiumMan's 9 joints without a core move their vertices 
 
 // Measured (60 degrees): at the defaults (no peak) bends 0.82-1.18x LBS, twists 0.51-0.93x; --peaks
 // all (one-vertex peaks on the fox's 0.5-weighted legs): bends 0.88-1.05x, twists 0.62-1.09x.
-TEST_CASE("every joint: the fox's 6 joints without a core move their vertices with the joint (60-degree bend and twist)") {
+TEST_CASE(
+    "every joint: the fox's 6 joints without a core move their vertices with the joint (60-degree bend and "
+    "twist)") {
   const auto c = shared_character("fox.glb");
   if (!c) return;
   check_coreless(*c, "fox", 6, 0.8, 0.5);

@@ -22,7 +22,9 @@
 
 using namespace lrc;
 
-TEST_CASE("skinned clip: every frame of fox.glb's Walk puts the handle vertices on their joints (runtime vs offline sampler)") {
+TEST_CASE(
+    "skinned clip: every frame of fox.glb's Walk puts the handle vertices on their joints (runtime vs "
+    "offline sampler)") {
   const std::string path = test::shared_mesh("fox.glb");
   if (path.empty()) return;  // skipped, with a message
   const offline::ImportedMesh imported = offline::import_mesh_file(path);
@@ -31,7 +33,8 @@ TEST_CASE("skinned clip: every frame of fox.glb's Walk puts the handle vertices 
   const offline::RoiSpec roi = offline::rig_from_skin(imported.mesh, topo, imported.rig);
   offline::BakeOptions options;
   options.rig = &imported.rig;
-  const std::vector<uint8_t> bytes = offline::bake_asset(imported.mesh, imported.render, imported.attributes, topo, {roi}, options).bytes;
+  const std::vector<uint8_t> bytes =
+      offline::bake_asset(imported.mesh, imported.render, imported.attributes, topo, {roi}, options).bytes;
   Asset* asset = nullptr;
   REQUIRE(load_asset(bytes.data(), bytes.size(), &asset) == Status::ok);
 
@@ -46,7 +49,8 @@ TEST_CASE("skinned clip: every frame of fox.glb's Walk puts the handle vertices 
 
   // Every key time of the clip, the midpoints between them, and times beyond both ends.
   std::vector<double> times = {-0.1, clip->duration + 0.1};
-  for (const offline::AnimationChannel& c : clip->channels) times.insert(times.end(), c.times.begin(), c.times.end());
+  for (const offline::AnimationChannel& c : clip->channels)
+    times.insert(times.end(), c.times.begin(), c.times.end());
   std::sort(times.begin(), times.end());
   times.erase(std::unique(times.begin(), times.end()), times.end());
   for (size_t k = times.size() - 1; k-- > 0;) times.push_back(0.5 * (times[k] + times[k + 1]));
@@ -59,15 +63,17 @@ TEST_CASE("skinned clip: every frame of fox.glb's Walk puts the handle vertices 
   std::vector<float> worlds(16 * nj), rotation_vectors(3 * nj), positions(3 * size_t(nr));
   std::vector<HandleTransform> handles(asset_handle_count(asset));
   std::vector<uint8_t> workspace_bytes(pose_workspace_size(asset) + kWorkspaceAlignment);
-  void* workspace = workspace_bytes.data() + (kWorkspaceAlignment - reinterpret_cast<uintptr_t>(workspace_bytes.data()) % kWorkspaceAlignment);
+  void* workspace =
+      workspace_bytes.data() +
+      (kWorkspaceAlignment - reinterpret_cast<uintptr_t>(workspace_bytes.data()) % kWorkspaceAlignment);
   double worst = 0;
   size_t checked_handles = 0;
   for (double t : times) {
     CAPTURE(t);
     REQUIRE(joint_rest_locals(asset, locals.data(), nj) == Status::ok);
     REQUIRE(sample_animation(asset, uint32_t(runtime_clip), float(t), locals.data(), nj) == Status::ok);
-    REQUIRE(handle_transforms_from_joints(asset, locals.data(), nj, worlds.data(), rotation_vectors.data(), handles.data(),
-                                          handles.size()) == Status::ok);
+    REQUIRE(handle_transforms_from_joints(asset, locals.data(), nj, worlds.data(), rotation_vectors.data(),
+                                          handles.data(), handles.size()) == Status::ok);
     PoseJob job;
     job.asset = asset;
     job.handles = handles.data();
@@ -80,9 +86,11 @@ TEST_CASE("skinned clip: every frame of fox.glb's Walk puts the handle vertices 
     REQUIRE(job.run() == Status::ok);
     std::vector<Eigen::Vector3d> posed(nv);
     for (uint32_t r = 0; r < nr; ++r)
-      posed[asset_render_to_vertex(asset)[r]] = Eigen::Vector3d(positions[3 * r], positions[3 * r + 1], positions[3 * r + 2]);
+      posed[asset_render_to_vertex(asset)[r]] =
+          Eigen::Vector3d(positions[3 * r], positions[3 * r + 1], positions[3 * r + 2]);
 
-    const std::vector<Eigen::Matrix4d> world = offline::joint_world_matrices(skeleton, offline::sample_animation(skeleton, *clip, t));
+    const std::vector<Eigen::Matrix4d> world =
+        offline::joint_world_matrices(skeleton, offline::sample_animation(skeleton, *clip, t));
     for (size_t j = 0; j < nj; ++j) {
       JointInfo info;
       REQUIRE(asset_joint_info(asset, uint32_t(j), &info) == Status::ok);

@@ -50,8 +50,9 @@ TEST_CASE("soak: random edits on a 10k-vertex ROI stay finite, accurate, allocat
   const size_t frames = soak_frames();
   const offline::Mesh bar = offline::make_bar(32, 400, 0.1, 2.0);
   const double diag = offline::bounding_box_diagonal(bar.positions);
-  std::vector<offline::RoiSpec> rois = {roi_where(bar, "bend", [](const Eigen::Vector3d& x) { return x.z() > 0.4; },
-                                                  [](const Eigen::Vector3d& x) { return x.z() > 1.9; })};
+  std::vector<offline::RoiSpec> rois = {roi_where(
+      bar, "bend", [](const Eigen::Vector3d& x) { return x.z() > 0.4; },
+      [](const Eigen::Vector3d& x) { return x.z() > 1.9; })};
   const Baked baked = bake_and_load(bar, rois);
   const Asset* a = baked.asset.get();
   RoiInfo info;
@@ -80,7 +81,8 @@ TEST_CASE("soak: random edits on a 10k-vertex ROI stay finite, accurate, allocat
     }
     pose_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     bool finite = true;
-    for (size_t k = 0; k < positions.size(); ++k) finite = finite && std::isfinite(positions[k]) && std::isfinite(normals[k]);
+    for (size_t k = 0; k < positions.size(); ++k)
+      finite = finite && std::isfinite(positions[k]) && std::isfinite(normals[k]);
     non_finite_frames += !finite;
     // Memory is sampled after the frame's run() and before the (allocating) reference check.
     if (f + 1 == frames) rss_end = resident_kib();
@@ -92,18 +94,22 @@ TEST_CASE("soak: random edits on a 10k-vertex ROI stay finite, accurate, allocat
       const double err = max_distance(runtime, reference_pose(baked, enc, handles, true)) / diag;
       worst = std::max(worst, err);
       ++compared;
-      CHECK_MESSAGE(err <= 1e-4, "frame " << f << ": max |runtime - reference| = " << err << " x bbox diagonal");
+      CHECK_MESSAGE(err <= 1e-4,
+                    "frame " << f << ": max |runtime - reference| = " << err << " x bbox diagonal");
     }
     if (f + 1 == 1000) rss_at_1000 = resident_kib();
   }
-  MESSAGE("soak: " << frames << " frames on a ROI of " << info.vertex_count << " vertices (" << info.free_count << " free, "
-                   << info.factor_nonzeros << " factor nonzeros): " << 1e3 * pose_seconds / double(frames)
-                   << " ms/frame, worst error " << worst << " x diagonal over " << compared << " comparisons, RSS "
-                   << rss_at_1000 << " KiB at frame 1000, " << rss_end << " KiB at the end");
+  MESSAGE("soak: " << frames << " frames on a ROI of " << info.vertex_count << " vertices ("
+                   << info.free_count << " free, " << info.factor_nonzeros << " factor nonzeros): "
+                   << 1e3 * pose_seconds / double(frames) << " ms/frame, worst error " << worst
+                   << " x diagonal over " << compared << " comparisons, RSS " << rss_at_1000
+                   << " KiB at frame 1000, " << rss_end << " KiB at the end");
   CHECK(info.vertex_count > 10000);
   CHECK(failures == 0);
   CHECK(non_finite_frames == 0);
   CHECK(allocations == 0);
-  if (test::kAddressSanitizer) test::skip("AddressSanitizer build: the flat-memory check");
-  else if (frames > 1000 && rss_at_1000 > 0) CHECK(rss_end < rss_at_1000 + 1024);
+  if (test::kAddressSanitizer)
+    test::skip("AddressSanitizer build: the flat-memory check");
+  else if (frames > 1000 && rss_at_1000 > 0)
+    CHECK(rss_end < rss_at_1000 + 1024);
 }

@@ -27,12 +27,15 @@ namespace {
 // handles (the general blend path).
 Baked three_roi_bar(offline::Precision precision = offline::Precision::single) {
   const offline::Mesh bar = offline::make_bar(12, 90, 0.1, 3.0);
-  offline::RoiSpec top = roi_where(bar, "top", [](const Eigen::Vector3d& x) { return x.z() > 2.2; },
-                                   [](const Eigen::Vector3d& x) { return x.z() > 2.9; });
-  offline::RoiSpec bottom = roi_where(bar, "bottom", [](const Eigen::Vector3d& x) { return x.z() < 0.8; },
-                                      [](const Eigen::Vector3d& x) { return x.z() < 0.1; });
-  offline::RoiSpec middle = roi_where(bar, "middle", [](const Eigen::Vector3d& x) { return x.z() > 1.1 && x.z() < 1.9; },
-                                      [](const Eigen::Vector3d& x) { return x.z() > 1.45 && x.z() < 1.55; });
+  offline::RoiSpec top = roi_where(
+      bar, "top", [](const Eigen::Vector3d& x) { return x.z() > 2.2; },
+      [](const Eigen::Vector3d& x) { return x.z() > 2.9; });
+  offline::RoiSpec bottom = roi_where(
+      bar, "bottom", [](const Eigen::Vector3d& x) { return x.z() < 0.8; },
+      [](const Eigen::Vector3d& x) { return x.z() < 0.1; });
+  offline::RoiSpec middle = roi_where(
+      bar, "middle", [](const Eigen::Vector3d& x) { return x.z() > 1.1 && x.z() < 1.9; },
+      [](const Eigen::Vector3d& x) { return x.z() > 1.45 && x.z() < 1.55; });
   offline::HandleSpec upper;
   upper.name = "upper";
   for (uint32_t v = 0; v < bar.positions.size(); ++v) {
@@ -57,8 +60,11 @@ struct Mode {
   uint32_t iterations;
   bool position_only;
 };
-constexpr Mode kModes[] = {{Blend::linear, 0, false}, {Blend::rotation, 0, false}, {Blend::linear, 5, false},
-                           {Blend::linear, 4, true}, {Blend::rotation, 3, true}};
+constexpr Mode kModes[] = {{Blend::linear, 0, false},
+                           {Blend::rotation, 0, false},
+                           {Blend::linear, 5, false},
+                           {Blend::linear, 4, true},
+                           {Blend::rotation, 3, true}};
 
 // run() and the split job (ROIs in reverse order) on the same edit: same bytes.
 void check_split_matches_run(const Asset* a, int variant, const Mode& m) {
@@ -71,13 +77,15 @@ void check_split_matches_run(const Asset* a, int variant, const Mode& m) {
   REQUIRE(j2.begin() == Status::ok);
   for (uint32_t r = asset_roi_count(a); r-- > 0;) REQUIRE(j2.solve_roi(r) == Status::ok);
   REQUIRE(j2.finish() == Status::ok);
-  CHECK(std::memcmp(single.positions.data(), split.positions.data(), single.positions.size() * sizeof(float)) == 0);
+  CHECK(std::memcmp(single.positions.data(), split.positions.data(),
+                    single.positions.size() * sizeof(float)) == 0);
   CHECK(std::memcmp(single.normals.data(), split.normals.data(), single.normals.size() * sizeof(float)) == 0);
 }
 
 // The vertices whose height (y, as a fraction of the extent) lies in (f0, f1); the
 // handle: those above handle_from.
-offline::RoiSpec height_slab(const offline::Mesh& mesh, const std::string& name, double f0, double f1, double handle_from) {
+offline::RoiSpec height_slab(const offline::Mesh& mesh, const std::string& name, double f0, double f1,
+                             double handle_from) {
   Eigen::Vector3d lo = mesh.positions[0], hi = lo;
   for (const Eigen::Vector3d& x : mesh.positions) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
   offline::RoiSpec roi;
@@ -101,8 +109,11 @@ bool untouched(const std::vector<float>& v, float fill) {
 
 }  // namespace
 
-TEST_CASE("split job: begin + solve_roi (any order) + finish writes run()'s bytes, multi-ROI, every mode, float and double") {
-  for (const offline::Precision precision : {offline::Precision::single, offline::Precision::double_precision}) {
+TEST_CASE(
+    "split job: begin + solve_roi (any order) + finish writes run()'s bytes, multi-ROI, every mode, float "
+    "and double") {
+  for (const offline::Precision precision :
+       {offline::Precision::single, offline::Precision::double_precision}) {
     const Baked b = three_roi_bar(precision);
     const Asset* a = b.asset.get();
     REQUIRE(asset_roi_count(a) == 3);
@@ -132,7 +143,8 @@ TEST_CASE("split job: an idle ROI in the split job is the rest pose, the others 
   REQUIRE(j.finish() == Status::ok);
   CHECK(split.positions == single.positions);
   const float* rest = asset_rest_positions(a);
-  for (uint32_t v : b.rois[1].region) CHECK(std::memcmp(&split.positions[3 * size_t(v)], &rest[3 * size_t(v)], 12) == 0);
+  for (uint32_t v : b.rois[1].region)
+    CHECK(std::memcmp(&split.positions[3 * size_t(v)], &rest[3 * size_t(v)], 12) == 0);
 }
 
 TEST_CASE("split job: frames in a row on one workspace, each matching run()") {
@@ -145,14 +157,17 @@ TEST_CASE("split job: frames in a row on one workspace, each matching run()") {
     REQUIRE(single.job().run() == Status::ok);
     const PoseJob j = split.job();
     REQUIRE(j.begin() == Status::ok);
-    for (uint32_t r = 0; r < asset_roi_count(a); ++r) REQUIRE(j.solve_roi((r + uint32_t(frame)) % 3) == Status::ok);
+    for (uint32_t r = 0; r < asset_roi_count(a); ++r)
+      REQUIRE(j.solve_roi((r + uint32_t(frame)) % 3) == Status::ok);
     REQUIRE(j.finish() == Status::ok);
     CHECK(split.positions == single.positions);
     CHECK(split.normals == single.normals);
   }
 }
 
-TEST_CASE("split job: a missing, repeated, out-of-range or failed ROI makes finish() refuse with the outputs untouched") {
+TEST_CASE(
+    "split job: a missing, repeated, out-of-range or failed ROI makes finish() refuse with the outputs "
+    "untouched") {
   const Baked b = three_roi_bar();
   const Asset* a = b.asset.get();
   PoseBuffers p(a, -3.0f);
@@ -203,7 +218,9 @@ TEST_CASE("split job: a missing, repeated, out-of-range or failed ROI makes fini
   CHECK(untouched(p.normals, -3.0f));
 }
 
-TEST_CASE("split job: the C mirror (lrc_pose_begin / lrc_pose_solve_roi / lrc_pose_finish) writes lrc_pose's bytes") {
+TEST_CASE(
+    "split job: the C mirror (lrc_pose_begin / lrc_pose_solve_roi / lrc_pose_finish) writes lrc_pose's "
+    "bytes") {
   const Baked b = three_roi_bar();
   const Asset* a = b.asset.get();
   PoseBuffers single(a), split(a);
@@ -263,8 +280,9 @@ TEST_CASE("workspace: under 60 bytes per ROI vertex on armadillo-43k (one whole-
   RoiInfo info{};
   REQUIRE(asset_roi_info(a, 0, &info) == Status::ok);
   const double per_vertex = double(pose_workspace_size(a)) / double(info.vertex_count);
-  MESSAGE("armadillo-43k: " << pose_workspace_size(a) << " workspace bytes, " << info.vertex_count << " ROI vertices ("
-                            << asset_vertex_count(a) << " in the mesh): " << per_vertex << " bytes per ROI vertex");
+  MESSAGE("armadillo-43k: " << pose_workspace_size(a) << " workspace bytes, " << info.vertex_count
+                            << " ROI vertices (" << asset_vertex_count(a) << " in the mesh): " << per_vertex
+                            << " bytes per ROI vertex");
   CHECK(per_vertex < 60.0);
   CHECK(pose_workspace_size(a) < 60 * size_t(asset_vertex_count(a)));
   PoseBuffers p(a);  // and it poses in that workspace
@@ -272,8 +290,11 @@ TEST_CASE("workspace: under 60 bytes per ROI vertex on armadillo-43k (one whole-
   CHECK(p.job().run() == Status::ok);
 }
 
-TEST_CASE("batch job: solve_roi_batch over 11 instances (modes, iterations and an idle one mixed) writes each run()'s bytes") {
-  for (const offline::Precision precision : {offline::Precision::single, offline::Precision::double_precision}) {
+TEST_CASE(
+    "batch job: solve_roi_batch over 11 instances (modes, iterations and an idle one mixed) writes each "
+    "run()'s bytes") {
+  for (const offline::Precision precision :
+       {offline::Precision::single, offline::Precision::double_precision}) {
     const Baked b = three_roi_bar(precision);
     const Asset* a = b.asset.get();
     CAPTURE(asset_is_double(a));
@@ -284,7 +305,8 @@ TEST_CASE("batch job: solve_roi_batch over 11 instances (modes, iterations and a
       single.push_back(std::make_unique<PoseBuffers>(a));
       batch.push_back(std::make_unique<PoseBuffers>(a, -5.0f));
       set_edit(*single.back(), i, i % 3 == 2);
-      if (i == 4) single.back()->handles[2] = transform_identity();  // ROI "middle" (handles 2, 3) partly at rest
+      if (i == 4)
+        single.back()->handles[2] = transform_identity();  // ROI "middle" (handles 2, 3) partly at rest
       if (i == 6) single.back()->handles[0] = transform_identity();  // ROI "top" idle for instance 6
       batch.back()->handles = single.back()->handles;
       const Blend blend = i % 2 ? Blend::rotation : Blend::linear;
@@ -295,7 +317,8 @@ TEST_CASE("batch job: solve_roi_batch over 11 instances (modes, iterations and a
       jobs.back().iterations = j1.iterations;
       REQUIRE(jobs.back().begin() == Status::ok);
     }
-    for (uint32_t r = 0; r < asset_roi_count(a); ++r) REQUIRE(PoseJob::solve_roi_batch(jobs.data(), kInstances, r) == Status::ok);
+    for (uint32_t r = 0; r < asset_roi_count(a); ++r)
+      REQUIRE(PoseJob::solve_roi_batch(jobs.data(), kInstances, r) == Status::ok);
     for (int i = 0; i < kInstances; ++i) {
       CAPTURE(i);
       REQUIRE(jobs[size_t(i)].finish() == Status::ok);
@@ -305,7 +328,9 @@ TEST_CASE("batch job: solve_roi_batch over 11 instances (modes, iterations and a
   }
 }
 
-TEST_CASE("batch job: a job of another asset, a workspace twice, a ROI already solved: that job refused, the others solved") {
+TEST_CASE(
+    "batch job: a job of another asset, a workspace twice, a ROI already solved: that job refused, the "
+    "others solved") {
   const Baked b = three_roi_bar(), other = three_roi_bar();
   const Asset* a = b.asset.get();
   PoseBuffers p0(a), p1(a), p2(other.asset.get()), expect(a);
@@ -315,7 +340,8 @@ TEST_CASE("batch job: a job of another asset, a workspace twice, a ROI already s
   for (const PoseJob& j : {j0, j1, j2}) REQUIRE(j.begin() == Status::ok);
   REQUIRE(j1.solve_roi(0) == Status::ok);
   const PoseJob batch[] = {j0, j0, j1, j2};
-  CHECK(PoseJob::solve_roi_batch(batch, 4, 0) == Status::invalid_argument);  // j0 twice, j1 solved, j2 another asset
+  CHECK(PoseJob::solve_roi_batch(batch, 4, 0) ==
+        Status::invalid_argument);       // j0 twice, j1 solved, j2 another asset
   CHECK(j2.solve_roi(0) == Status::ok);  // j2's state was left pending
   CHECK(PoseJob::solve_roi_batch(batch, 4, 3) == Status::invalid_argument);  // ROI out of range
   CHECK(PoseJob::solve_roi_batch(nullptr, 1, 0) == Status::invalid_argument);
@@ -346,7 +372,9 @@ TEST_CASE("batch job: a job of another asset, a workspace twice, a ROI already s
   CHECK(p1.positions == expect.positions);
 }
 
-TEST_CASE("split job: the creature and figure samples (lrc-make-samples) split give run()'s bytes, with and without refinement") {
+TEST_CASE(
+    "split job: the creature and figure samples (lrc-make-samples) split give run()'s bytes, with and "
+    "without refinement") {
   for (const char* name : {"creature", "figure"}) {
     CAPTURE(name);
     const std::string path = std::string(LRC_BINARY_DIR) + "/samples/" + name + ".lrc";

@@ -84,11 +84,13 @@ void check_solve(const Asset* a, const std::string& what) {
   Rows x(n), csc(n);
   std::vector<double> ref(3 * n);
   for (size_t v = 0; v < n; ++v) {
-    for (size_t i = 0; i < 3; ++i) x.p[4 * v + i] = csc.p[4 * v + i] = float(std::sin(0.013 * double(v) + 1.3 * double(i)));
+    for (size_t i = 0; i < 3; ++i)
+      x.p[4 * v + i] = csc.p[4 * v + i] = float(std::sin(0.013 * double(v) + 1.3 * double(i)));
     x.p[4 * v + 3] = csc.p[4 * v + 3] = 0.0f;
     for (size_t i = 0; i < 3; ++i) ref[3 * v + i] = double(x.p[4 * v + i]);
   }
-  detail::cholesky_solve4_supernodal(col, row, val, a->supernode_first + roi.free_begin, a->supernode_count[0], x.p);
+  detail::cholesky_solve4_supernodal(col, row, val, a->supernode_first + roi.free_begin,
+                                     a->supernode_count[0], x.p);
   detail::cholesky_solve4(col, row, val, uint32_t(n), csc.p);
   for (size_t c = 0; c < n; ++c) {
     for (size_t i = 0; i < 3; ++i) ref[3 * c + i] /= double(val[col[c]]);
@@ -109,10 +111,10 @@ void check_solve(const Asset* a, const std::string& what) {
       scale = std::max(scale, std::fabs(ref[3 * v + i]));
       differ += x.p[4 * v + i] != csc.p[4 * v + i];
     }
-  MESSAGE(what << ": " << a->supernode_count[0] << " partition entries (runs, groups of width-1 runs) over " << n
-               << " columns; max |supernodal - double| = " << worst
-               << ", |column kernel - double| = " << worst_csc_ref << " (solution up to " << scale << "); " << differ << " of "
-               << 3 * n << " coordinates differ from the column kernel's bits");
+  MESSAGE(what << ": " << a->supernode_count[0] << " partition entries (runs, groups of width-1 runs) over "
+               << n << " columns; max |supernodal - double| = " << worst
+               << ", |column kernel - double| = " << worst_csc_ref << " (solution up to " << scale << "); "
+               << differ << " of " << 3 * n << " coordinates differ from the column kernel's bits");
   CHECK(scale > 1.0);
   // Both float kernels are within the same float tolerance of the double substitution.
   CHECK(worst <= 2e-6 * scale);
@@ -122,7 +124,8 @@ void check_solve(const Asset* a, const std::string& what) {
 
 }  // namespace
 
-TEST_CASE("supernodes: the loader's partition of a procedural bar's factor nests and its solve matches double") {
+TEST_CASE(
+    "supernodes: the loader's partition of a procedural bar's factor nests and its solve matches double") {
   const offline::Mesh bar = offline::make_bar(32, 400, 0.1, 2.0);
   const Baked f = bake_and_load(bar, {roi_above(bar, 0.2, 0.96)}, offline::Precision::single);
   const uint32_t widest = check_partition(f.asset.get());
@@ -137,16 +140,20 @@ TEST_CASE("supernodes: the loader's partition of a procedural bar's factor nests
   const double* val = static_cast<const double*>(a->factor_values);
   std::vector<double> x(3 * size_t(n)), csc(x.size());
   for (size_t k = 0; k < x.size(); ++k) x[k] = csc[k] = std::sin(0.013 * double(k / 3) + 1.3 * double(k % 3));
-  detail::cholesky_solve3_supernodal(a->factor_columns, a->factor_rows, val, a->supernode_first, a->supernode_count[0], x.data());
+  detail::cholesky_solve3_supernodal(a->factor_columns, a->factor_rows, val, a->supernode_first,
+                                     a->supernode_count[0], x.data());
   detail::cholesky_solve3(a->factor_columns, a->factor_rows, val, n, csc.data());
   double worst = 0, scale = 0;
-  for (size_t k = 0; k < x.size(); ++k) worst = std::max(worst, std::fabs(x[k] - csc[k])), scale = std::max(scale, std::fabs(csc[k]));
-  MESSAGE("bar 32 x 400, double: max |supernodal - cholesky_solve3| = " << worst << " (solution up to " << scale << ")");
+  for (size_t k = 0; k < x.size(); ++k)
+    worst = std::max(worst, std::fabs(x[k] - csc[k])), scale = std::max(scale, std::fabs(csc[k]));
+  MESSAGE("bar 32 x 400, double: max |supernodal - cholesky_solve3| = " << worst << " (solution up to "
+                                                                        << scale << ")");
   CHECK(scale > 1.0);
   CHECK(worst <= 1e-12 * scale);
 }
 
-TEST_CASE("supernodes: on armadillo-14k the loader's partition nests and the supernodal solve matches double") {
+TEST_CASE(
+    "supernodes: on armadillo-14k the loader's partition nests and the supernodal solve matches double") {
   const std::string path = shared_mesh("armadillo-14k.obj");
   if (path.empty()) return;  // recorded as skipped
   const offline::Mesh mesh = offline::import_mesh_file(path).mesh;
@@ -177,7 +184,8 @@ TEST_CASE("supernodes: a factor corrupted inside a wide run is refused (bad_fact
     const char* what;
     uint32_t value;
   };
-  for (const Case& k : {Case{"row out of range", n}, Case{"row repeated", prev}, Case{"row moved (still increasing)", moved}}) {
+  for (const Case& k : {Case{"row out of range", n}, Case{"row repeated", prev},
+                        Case{"row moved (still increasing)", moved}}) {
     CAPTURE(k.what);
     AssetEdit e(f.bytes);
     uint32_t* rows = reinterpret_cast<uint32_t*>(e.b.data() + e.entry(format::kFactorRows).offset);

@@ -43,7 +43,8 @@ TempDir::TempDir(const std::string& prefix) {
 TempDir::~TempDir() {
   if (DIR* d = opendir(path.c_str())) {
     while (dirent* e = readdir(d))
-      if (std::string(e->d_name) != "." && std::string(e->d_name) != "..") std::remove((path + "/" + e->d_name).c_str());
+      if (std::string(e->d_name) != "." && std::string(e->d_name) != "..")
+        std::remove((path + "/" + e->d_name).c_str());
     closedir(d);
   }
   rmdir(path.c_str());

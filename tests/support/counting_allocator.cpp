@@ -40,8 +40,12 @@ void* operator new(size_t n, const std::nothrow_t&) noexcept { return allocate(n
 void* operator new[](size_t n, const std::nothrow_t&) noexcept { return allocate(n, 0, true); }
 void* operator new(size_t n, std::align_val_t a) { return allocate(n, size_t(a), false); }
 void* operator new[](size_t n, std::align_val_t a) { return allocate(n, size_t(a), false); }
-void* operator new(size_t n, std::align_val_t a, const std::nothrow_t&) noexcept { return allocate(n, size_t(a), true); }
-void* operator new[](size_t n, std::align_val_t a, const std::nothrow_t&) noexcept { return allocate(n, size_t(a), true); }
+void* operator new(size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  return allocate(n, size_t(a), true);
+}
+void* operator new[](size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  return allocate(n, size_t(a), true);
+}
 
 void operator delete(void* p) noexcept { release(p); }
 void operator delete[](void* p) noexcept { release(p); }
@@ -58,12 +62,15 @@ void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcep
 
 namespace lrc::test {
 
-CountingScope::CountingScope() : start_(thread_allocation_totals()), was_enabled_(t_enabled) { t_enabled = true; }
+CountingScope::CountingScope() : start_(thread_allocation_totals()), was_enabled_(t_enabled) {
+  t_enabled = true;
+}
 CountingScope::~CountingScope() { t_enabled = was_enabled_; }
 
 AllocationCounts CountingScope::counts() const {
   const AllocationCounts now = thread_allocation_totals();
-  return {now.allocations - start_.allocations, now.deallocations - start_.deallocations, now.bytes - start_.bytes};
+  return {now.allocations - start_.allocations, now.deallocations - start_.deallocations,
+          now.bytes - start_.bytes};
 }
 
 AllocationCounts thread_allocation_totals() { return {t_allocations, t_deallocations, t_bytes}; }

@@ -27,7 +27,8 @@ std::string format_pose(const std::vector<float>& positions) {
       "# One line per render vertex. Written by lrc_regenerate_golden, never by a test.\n";
   char line[128];
   for (size_t k = 0; k + 2 < positions.size(); k += 3) {
-    std::snprintf(line, sizeof line, "%.9g %.9g %.9g\n", double(positions[k]), double(positions[k + 1]), double(positions[k + 2]));
+    std::snprintf(line, sizeof line, "%.9g %.9g %.9g\n", double(positions[k]), double(positions[k + 1]),
+                  double(positions[k + 2]));
     out += line;
   }
   return out;

@@ -6,16 +6,17 @@
 
 #include <doctest/doctest.h>
 
-
 namespace lrc::test {
 
-Baked bake_and_load(const offline::Mesh& mesh, std::vector<offline::RoiSpec> rois, offline::Precision precision) {
+Baked bake_and_load(const offline::Mesh& mesh, std::vector<offline::RoiSpec> rois,
+                    offline::Precision precision) {
   offline::BakeOptions options;
   options.precision = precision;
   return bake_and_load(mesh, std::move(rois), options);
 }
 
-Baked bake_and_load(const offline::Mesh& mesh, std::vector<offline::RoiSpec> rois, const offline::BakeOptions& options) {
+Baked bake_and_load(const offline::Mesh& mesh, std::vector<offline::RoiSpec> rois,
+                    const offline::BakeOptions& options) {
   Baked b;
   b.mesh = mesh;
   b.topology = offline::build_topology(mesh);
@@ -28,8 +29,9 @@ Baked bake_and_load(const offline::Mesh& mesh, std::vector<offline::RoiSpec> roi
   return b;
 }
 
-std::vector<Eigen::Vector3d> pose(const Asset* asset, const std::vector<HandleTransform>& transforms, Blend blend,
-                                  Normalize normalize, std::vector<Eigen::Vector3d>* normals_out) {
+std::vector<Eigen::Vector3d> pose(const Asset* asset, const std::vector<HandleTransform>& transforms,
+                                  Blend blend, Normalize normalize,
+                                  std::vector<Eigen::Vector3d>* normals_out) {
   PoseBuffers buffers(asset);
   buffers.handles = transforms;
   const Status s = buffers.job(blend, normalize).run();
@@ -46,7 +48,8 @@ std::vector<Eigen::Vector3d> pose(const Asset* asset, const std::vector<HandleTr
   return out;
 }
 
-std::vector<Eigen::Vector3d> pose_refined(const Asset* a, const std::vector<HandleTransform>& handles, uint32_t iterations, Blend blend) {
+std::vector<Eigen::Vector3d> pose_refined(const Asset* a, const std::vector<HandleTransform>& handles,
+                                          uint32_t iterations, Blend blend) {
   PoseBuffers b(a);
   b.handles = handles;
   PoseJob job = b.job(blend);
@@ -80,7 +83,8 @@ std::vector<Eigen::Vector3d> reference_pose(const Baked& baked, const offline::E
         for (int c = 0; c < 3; ++c) a(r, c) = t.linear[3 * r + c];
       const Eigen::Vector3d pivot = roles.pivots[size_t(roles.handle_of[v])];
       p.frames[v] = a * enc.frames[v];
-      p.positions[v] = a * (baked.mesh.positions[v] - pivot) + pivot + Eigen::Vector3d(t.translation[0], t.translation[1], t.translation[2]);
+      p.positions[v] = a * (baked.mesh.positions[v] - pivot) + pivot +
+                       Eigen::Vector3d(t.translation[0], t.translation[1], t.translation[2]);
     }
     first_handle += roi.handles.size();
   }
@@ -94,7 +98,8 @@ double max_distance(const std::vector<Eigen::Vector3d>& a, const std::vector<Eig
   return d;
 }
 
-offline::RoiSpec roi_where(const offline::Mesh& mesh, const char* name, bool (*in_region)(const Eigen::Vector3d&),
+offline::RoiSpec roi_where(const offline::Mesh& mesh, const char* name,
+                           bool (*in_region)(const Eigen::Vector3d&),
                            bool (*in_handle)(const Eigen::Vector3d&)) {
   offline::RoiSpec roi;
   roi.name = name;

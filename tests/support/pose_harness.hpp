@@ -28,7 +28,8 @@ struct Baked {
 
 Baked bake_and_load(const offline::Mesh& mesh, std::vector<offline::RoiSpec> rois,
                     offline::Precision precision = offline::Precision::single);
-Baked bake_and_load(const offline::Mesh& mesh, std::vector<offline::RoiSpec> rois, const offline::BakeOptions& options);
+Baked bake_and_load(const offline::Mesh& mesh, std::vector<offline::RoiSpec> rois,
+                    const offline::BakeOptions& options);
 
 // Runs one PoseJob and returns the welded positions (double) in vertex order.
 std::vector<Eigen::Vector3d> pose(const Asset* asset, const std::vector<HandleTransform>& transforms,
@@ -42,7 +43,8 @@ std::vector<Eigen::Vector3d> reference_pose(const Baked& baked, const offline::E
 double max_distance(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b);
 
 // ROI from a predicate on rest positions: region where in_region(x), handle where in_handle(x).
-offline::RoiSpec roi_where(const offline::Mesh& mesh, const char* name, bool (*in_region)(const Eigen::Vector3d&),
+offline::RoiSpec roi_where(const offline::Mesh& mesh, const char* name,
+                           bool (*in_region)(const Eigen::Vector3d&),
                            bool (*in_handle)(const Eigen::Vector3d&));
 // ROI "upper": the vertices whose height (y, as a fraction of the bounding box)
 // lies above region_from; its handle "top": those above handle_from.

@@ -21,7 +21,9 @@ struct CurrentCase : doctest::IReporter {
   void report_query(const doctest::QueryData&) override {}
   void test_run_start() override {}
   void test_run_end(const doctest::TestRunStats&) override {}
-  void test_case_start(const doctest::TestCaseData& t) override { lrc::test::set_current_test_case(t.m_name); }
+  void test_case_start(const doctest::TestCaseData& t) override {
+    lrc::test::set_current_test_case(t.m_name);
+  }
   void test_case_reenter(const doctest::TestCaseData&) override {}
   void test_case_end(const doctest::CurrentTestCaseStats&) override {}
   void test_case_exception(const doctest::TestCaseException&) override {}
@@ -42,7 +44,10 @@ int main(int argc, char** argv) {
   if (context.shouldExit()) return result;
   const int skipped = lrc::test::skipped_count();
   std::printf("%s", lrc::test::skipped_names().c_str());
-  std::printf("%s: %d test case%s skipped all or part of their checks at run time (see their \"skipped:\" messages)\n",
-              argc > 0 ? std::strrchr(argv[0], '/') ? std::strrchr(argv[0], '/') + 1 : argv[0] : "tests", skipped, skipped == 1 ? "" : "s");
+  std::printf(
+      "%s: %d test case%s skipped all or part of their checks at run time (see their \"skipped:\" "
+      "messages)\n",
+      argc > 0 ? std::strrchr(argv[0], '/') ? std::strrchr(argv[0], '/') + 1 : argv[0] : "tests", skipped,
+      skipped == 1 ? "" : "s");
   return result;
 }

@@ -24,8 +24,8 @@ using namespace lrc::test;
 namespace {
 
 constexpr int kThreads = 4;
-constexpr int kFrames = 2000;       // per thread
-constexpr int kInputsPerThread = 3; // distinct edits each thread cycles through
+constexpr int kFrames = 2000;        // per thread
+constexpr int kInputsPerThread = 3;  // distinct edits each thread cycles through
 
 struct Edit {
   HandleTransform transform;
@@ -47,7 +47,9 @@ Status run(PoseBuffers& b, const Edit& edit) {
 
 }  // namespace
 
-TEST_CASE("concurrent jobs: several threads pose one shared asset, each with its own workspace, and get the single-threaded bytes") {
+TEST_CASE(
+    "concurrent jobs: several threads pose one shared asset, each with its own workspace, and get the "
+    "single-threaded bytes") {
   const std::string path = std::string(LRC_TEST_DATA) + "/golden-bar-v1.lrc";
   std::ifstream in(path, std::ios::binary);
   const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -104,7 +104,9 @@ TEST_CASE("split job threads: one instance's ROIs solved concurrently in one wor
   CHECK(mismatches == 0);
 }
 
-TEST_CASE("split job threads: several instances, each split over threads (per ROI, or batched per ROI), on one shared asset") {
+TEST_CASE(
+    "split job threads: several instances, each split over threads (per ROI, or batched per ROI), on one "
+    "shared asset") {
   const Loaded loaded;
   const Asset* asset = loaded.asset;
   const uint32_t rois = asset_roi_count(asset);
@@ -153,7 +155,8 @@ TEST_CASE("split job threads: several instances, each split over threads (per RO
       PoseJob j = single[size_t(i)]->job();
       j.iterations = 2;
       REQUIRE(j.run() == Status::ok);
-      if (split[size_t(i)]->positions != single[size_t(i)]->positions || split[size_t(i)]->normals != single[size_t(i)]->normals)
+      if (split[size_t(i)]->positions != single[size_t(i)]->positions ||
+          split[size_t(i)]->normals != single[size_t(i)]->normals)
         ++mismatches;
     }
   }

@@ -2,8 +2,8 @@
 // the runtime-only thread tests (tests/threads/test_split_threads.cpp: one instance's
 // ROIs solved on several threads). A 6 x 40 bar, 2 long: ROIs "bottom" (z < 0.5,
 // handle: the ring at z = 0), "middle" (0.75 < z < 1.25, handles: the rings at
-// 0.95..1.05 and at 1.15..1.2) and "top" (z > 1.5, handle: the ring at z = 2). A fixture, not a golden file: no test
-// compares it with today's baker, so rerun this only to change the fixture.
+// 0.95..1.05 and at 1.15..1.2) and "top" (z > 1.5, handle: the ring at z = 2). A fixture, not a golden file:
+// no test compares it with today's baker, so rerun this only to change the fixture.
 #include "lrc/offline/bake.hpp"
 #include "lrc/offline/procedural.hpp"
 

@@ -14,7 +14,8 @@ int main() {
   const std::vector<uint8_t> bytes = golden::bake_bar();
   lrc::Asset* asset = nullptr;
   if (const lrc::Status s = lrc::load_asset(bytes.data(), bytes.size(), &asset); s != lrc::Status::ok) {
-    std::fprintf(stderr, "lrc_regenerate_golden: the runtime refuses today's bake: %s\n", lrc::status_message(s));
+    std::fprintf(stderr, "lrc_regenerate_golden: the runtime refuses today's bake: %s\n",
+                 lrc::status_message(s));
     return 1;
   }
   std::vector<float> positions;

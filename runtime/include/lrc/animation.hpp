@@ -30,6 +30,7 @@ int32_t find_animation(const Asset* asset, const char* name);
 // tangents scaled by the key interval; rotations normalized). Status::invalid_argument
 // for a bad clip index, count or null pointer; Status::bad_transform for a
 // non-finite time.
-Status sample_animation(const Asset* asset, uint32_t clip, float time, JointLocal* locals, size_t joint_count);
+Status sample_animation(const Asset* asset, uint32_t clip, float time, JointLocal* locals,
+                        size_t joint_count);
 
 }  // namespace lrc

@@ -20,25 +20,26 @@
 namespace lrc::format {
 
 constexpr char kMagic[8] = {'L', 'R', 'C', 'A', 'S', 'S', 'E', 'T'};
-constexpr uint32_t kVersion = lrc::kFormatVersion;  // one number: the runtime reads what this header describes
+constexpr uint32_t kVersion =
+    lrc::kFormatVersion;  // one number: the runtime reads what this header describes
 constexpr uint32_t kByteOrderMark = 0x01020304u;
 constexpr uint32_t kSectionAlignment = 64;
-constexpr uint32_t kNameCapacity = 48;  // bytes, NUL-terminated within
+constexpr uint32_t kNameCapacity = 48;       // bytes, NUL-terminated within
 constexpr uint32_t kNoHandle = 0xFFFFFFFFu;  // constraint source of a fixed vertex
 
 struct Header {
   char magic[8];
   uint32_t version;
   uint32_t byte_order;
-  uint32_t header_size;    // sizeof(Header)
+  uint32_t header_size;  // sizeof(Header)
   uint32_t section_count;
   uint64_t file_size;
-  uint32_t scalar_size;    // 4: float, 8: double (factor values, weights, rest positions, pivots)
-  uint32_t index_size;     // 4
-  uint32_t flags;          // 0
-  uint32_t checksum;       // CRC-32 of bytes [sizeof(Header), file_size)
+  uint32_t scalar_size;           // 4: float, 8: double (factor values, weights, rest positions, pivots)
+  uint32_t index_size;            // 4
+  uint32_t flags;                 // 0
+  uint32_t checksum;              // CRC-32 of bytes [sizeof(Header), file_size)
   uint64_t settings_fingerprint;  // FNV-1a of the bake settings (see settings_fingerprint())
-  uint8_t reserved[8];     // zero
+  uint8_t reserved[8];            // zero
 };
 static_assert(sizeof(Header) == 64, "header layout");
 
@@ -51,7 +52,8 @@ struct SectionEntry {
 static_assert(sizeof(SectionEntry) == 24, "section entry layout");
 
 constexpr uint32_t fourcc(char a, char b, char c, char d) {
-  return uint32_t(uint8_t(a)) | uint32_t(uint8_t(b)) << 8 | uint32_t(uint8_t(c)) << 16 | uint32_t(uint8_t(d)) << 24;
+  return uint32_t(uint8_t(a)) | uint32_t(uint8_t(b)) << 8 | uint32_t(uint8_t(c)) << 16 |
+         uint32_t(uint8_t(d)) << 24;
 }
 
 // A required section appears exactly once; an optional one (Presence::optional in
@@ -66,36 +68,47 @@ enum SectionTag : uint32_t {
   kHandles = fourcc('H', 'N', 'D', 'L'),         // HandleRecord[handle_count]
   kHandleVertices = fourcc('H', 'V', 'T', 'X'),  // u32[handle_vertex_total]: welded indices, per handle
   kRegionMap = fourcc('R', 'V', 'M', 'P'),       // u32[region_vertex_total]: ROI-local -> welded vertex
-  kConstraintSource = fourcc('C', 'S', 'R', 'C'),// u32[region_vertex_total - free_total]: kNoHandle or handle index
-  kAdjacencyBegin = fourcc('A', 'D', 'J', 'P'),  // u32[free_total + roi_count]: per ROI, free_count + 1 offsets
-  kAdjacency = fourcc('A', 'D', 'J', 'I'),       // u32[adjacency_total]: ROI-local neighbour indices
-  kFactorColumns = fourcc('F', 'C', 'O', 'L'),   // u32[free_total + roi_count]: per ROI, free_count + 1 column starts
-  kFactorRows = fourcc('F', 'R', 'O', 'W'),      // u32[factor_nonzeros]: row indices (ROI-local free index)
-  kFactorValues = fourcc('F', 'V', 'A', 'L'),    // scalar[factor_nonzeros]
-  kWeights = fourcc('W', 'G', 'H', 'T'),         // scalar[weight_total]: per ROI, free_count x handle_count, row-major
+  kConstraintSource =
+      fourcc('C', 'S', 'R', 'C'),  // u32[region_vertex_total - free_total]: kNoHandle or handle index
+  kAdjacencyBegin =
+      fourcc('A', 'D', 'J', 'P'),           // u32[free_total + roi_count]: per ROI, free_count + 1 offsets
+  kAdjacency = fourcc('A', 'D', 'J', 'I'),  // u32[adjacency_total]: ROI-local neighbour indices
+  kFactorColumns =
+      fourcc('F', 'C', 'O', 'L'),  // u32[free_total + roi_count]: per ROI, free_count + 1 column starts
+  kFactorRows = fourcc('F', 'R', 'O', 'W'),    // u32[factor_nonzeros]: row indices (ROI-local free index)
+  kFactorValues = fourcc('F', 'V', 'A', 'L'),  // scalar[factor_nonzeros]
+  kWeights =
+      fourcc('W', 'G', 'H', 'T'),  // scalar[weight_total]: per ROI, free_count x handle_count, row-major
   // Normals are recomputed per frame only where vertices can move:
-  kRestNormals = fourcc('R', 'N', 'R', 'M'),     // float[3 * vertex_count]: unit area-weighted rest normals
-  kDirtyFaces = fourcc('D', 'F', 'C', 'E'),      // u32[dirty_face_count]: faces with a free or handle corner, increasing
-  kDirtyVertices = fourcc('D', 'V', 'T', 'X'),   // u32[dirty_vertex_count]: the corners of those faces, increasing
-  kDirtyStatic = fourcc('D', 'S', 'U', 'M'),     // float[3 * dirty_vertex_count]: per dirty vertex, the (unnormalized)
-                                                 // normal sum of its faces that never move
+  kRestNormals = fourcc('R', 'N', 'R', 'M'),  // float[3 * vertex_count]: unit area-weighted rest normals
+  kDirtyFaces =
+      fourcc('D', 'F', 'C', 'E'),  // u32[dirty_face_count]: faces with a free or handle corner, increasing
+  kDirtyVertices =
+      fourcc('D', 'V', 'T', 'X'),  // u32[dirty_vertex_count]: the corners of those faces, increasing
+  kDirtyStatic = fourcc('D', 'S', 'U', 'M'),  // float[3 * dirty_vertex_count]: per dirty vertex, the
+                                              // (unnormalized) normal sum of its faces that never move
   // Optional: present only in bakes with Laplacian edge weights (lrc-bake --weights cotangent).
-  kEdgeWeights = fourcc('E', 'W', 'G', 'T'),     // scalar[adjacency_total]: per ADJI entry i -> j, w_ij (symmetric, > 0);
-                                                 // absent: every w_ij = 1 (the paper's uniform Laplacian)
-  kConstrainedFans = fourcc('C', 'F', 'A', 'N'), // scalar[6 * constrained]: per constrained vertex c (CSRC order), the
-                                                 // rest covariance of its edges to non-free vertices, sum w_cj e_cj e_cj^T
-                                                 // (xx xy xz yy yz zz); only with EWGT (the refinement fits c's rotation)
+  kEdgeWeights =
+      fourcc('E', 'W', 'G', 'T'),  // scalar[adjacency_total]: per ADJI entry i -> j, w_ij (symmetric, > 0);
+                                   // absent: every w_ij = 1 (the paper's uniform Laplacian)
+  kConstrainedFans =
+      fourcc('C', 'F', 'A', 'N'),  // scalar[6 * constrained]: per constrained vertex c (CSRC order), the
+                                   // rest covariance of its edges to non-free vertices, sum w_cj e_cj e_cj^T
+                                   // (xx xy xz yy yz zz); only with EWGT (the refinement fits c's rotation)
   // Optional: the skeleton of a skinned asset (docs/format.md "Skeleton").
-  kSkeleton = fourcc('S', 'K', 'E', 'L'),        // SkeletonHeader, then JointRecord[joint_count]
-  kSkinWeights = fourcc('S', 'K', 'I', 'N'),     // u32[vertex_count + 1] begins, u32[influence_total] joints,
-                                                 // f32[influence_total] weights (needs SKEL)
-  kAnimations = fourcc('A', 'N', 'I', 'M'),      // AnimationHeader, ClipRecord[], ChannelRecord[], f64 times[], f64 values[] (needs SKEL)
-  kBindPose = fourcc('B', 'I', 'N', 'D'),        // float[3 * vertex_count] bind positions, then float[3 * vertex_count] unit
-                                                 // bind normals (the skin's POSITION space, for exact LBS; needs SKIN)
+  kSkeleton = fourcc('S', 'K', 'E', 'L'),     // SkeletonHeader, then JointRecord[joint_count]
+  kSkinWeights = fourcc('S', 'K', 'I', 'N'),  // u32[vertex_count + 1] begins, u32[influence_total] joints,
+                                              // f32[influence_total] weights (needs SKEL)
+  kAnimations =
+      fourcc('A', 'N', 'I',
+             'M'),  // AnimationHeader, ClipRecord[], ChannelRecord[], f64 times[], f64 values[] (needs SKEL)
+  kBindPose =
+      fourcc('B', 'I', 'N', 'D'),  // float[3 * vertex_count] bind positions, then float[3 * vertex_count]
+                                   // unit bind normals (the skin's POSITION space, for exact LBS; needs SKIN)
   // Render attributes (optional, per render vertex; docs/format.md):
-  kRenderUvs = fourcc('R', 'U', 'V', 'S'),       // float[2 * render_vertex_count * sets]: UV sets, set-major
-  kNormalGroups = fourcc('N', 'G', 'R', 'P'),    // NormalGroupsHeader, then the group tables (declared size)
-  kRestTangents = fourcc('R', 'T', 'A', 'N'),    // float[4 * render_vertex_count]: unit xyz, w = +-1 handedness
+  kRenderUvs = fourcc('R', 'U', 'V', 'S'),     // float[2 * render_vertex_count * sets]: UV sets, set-major
+  kNormalGroups = fourcc('N', 'G', 'R', 'P'),  // NormalGroupsHeader, then the group tables (declared size)
+  kRestTangents = fourcc('R', 'T', 'A', 'N'),  // float[4 * render_vertex_count]: unit xyz, w = +-1 handedness
   // Optional: what the bake read (lrc-bake writes it): InputsHeader, then InputRecord[input_count].
   kInputs = fourcc('I', 'N', 'P', 'T'),
 };
@@ -127,7 +140,8 @@ struct InputsHeader {
 static_assert(sizeof(InputsHeader) == 64, "inputs header layout");
 
 struct InputRecord {
-  char name[kNameCapacity];  // the file's name (its last path component, cut to 47 bytes), NUL-terminated, non-empty
+  char name[kNameCapacity];  // the file's name (its last path component, cut to 47 bytes), NUL-terminated,
+                             // non-empty
   uint32_t role;             // InputRole
   uint32_t reserved0;        // zero
   uint64_t size;             // bytes read
@@ -140,7 +154,8 @@ static_assert(sizeof(InputRecord) == 80, "input record layout");
 //   u32   group[render_vertex_count]       render vertex -> normal group
 //   float rest[3 * group_count]            unit area-weighted rest normal of each group
 //   u32   dirty[dirty_group_count]         increasing: the groups with a corner in a dirty face
-//   float dirty_static[3 * dirty_group_count]  per dirty group, the unnormalized normal sum of its faces that never move
+//   float dirty_static[3 * dirty_group_count]  per dirty group, the unnormalized normal sum of its faces that
+//   never move
 // A group's faces are the faces with a corner in one of its render vertices; all
 // render vertices of a group map to one welded vertex.
 struct NormalGroupsHeader {
@@ -151,7 +166,7 @@ struct NormalGroupsHeader {
 static_assert(sizeof(NormalGroupsHeader) == 64, "normal groups header layout");
 
 struct Counts {
-  uint32_t vertex_count;         // welded vertices
+  uint32_t vertex_count;  // welded vertices
   uint32_t render_vertex_count;
   uint32_t face_count;
   uint32_t roi_count;
@@ -161,9 +176,9 @@ struct Counts {
   uint32_t free_total;           // sum over ROIs of RoiRecord::free_count
   uint64_t adjacency_total;
   uint64_t factor_nonzeros;
-  uint64_t weight_total;         // sum over ROIs of free_count * handle_count
-  uint32_t dirty_face_count;     // faces touching a vertex that can move
-  uint32_t dirty_vertex_count;   // vertices of those faces
+  uint64_t weight_total;        // sum over ROIs of free_count * handle_count
+  uint32_t dirty_face_count;    // faces touching a vertex that can move
+  uint32_t dirty_vertex_count;  // vertices of those faces
 };
 static_assert(sizeof(Counts) == 64, "counts layout");
 
@@ -180,11 +195,12 @@ struct RoiRecord {
   uint32_t constraint_begin;  // into kConstraintSource (vertex_count - free_count entries)
   uint32_t handle_begin;      // into kHandles
   uint32_t handle_count;
-  uint32_t free_begin;        // sum of free_count of earlier ROIs (kAdjacencyBegin/kFactorColumns start at free_begin + roi index)
+  uint32_t free_begin;  // sum of free_count of earlier ROIs (kAdjacencyBegin/kFactorColumns start at
+                        // free_begin + roi index)
   uint32_t reserved0;
-  uint64_t adjacency_begin;   // into kAdjacency (kAdjacencyBegin values are relative to it)
-  uint64_t factor_begin;      // into kFactorRows/kFactorValues (kFactorColumns values are relative to it)
-  uint64_t weight_begin;      // into kWeights
+  uint64_t adjacency_begin;  // into kAdjacency (kAdjacencyBegin values are relative to it)
+  uint64_t factor_begin;     // into kFactorRows/kFactorValues (kFactorColumns values are relative to it)
+  uint64_t weight_begin;     // into kWeights
   uint64_t reserved1;
 };
 static_assert(sizeof(RoiRecord) == 112, "ROI record layout");
@@ -195,7 +211,7 @@ struct HandleRecord {
   uint32_t vertex_begin;  // into kHandleVertices
   uint32_t vertex_count;
   uint32_t reserved;
-  double pivot[3];        // always double, whatever the scalar size
+  double pivot[3];  // always double, whatever the scalar size
   uint64_t reserved1;
 };
 static_assert(sizeof(HandleRecord) == 96, "handle record layout");
@@ -207,10 +223,12 @@ static_assert(sizeof(HandleRecord) == 96, "handle record layout");
 constexpr uint32_t kNoJoint = 0xFFFFFFFFu;  // parent of a root joint
 
 struct SkeletonHeader {
-  uint32_t joint_count;      // >= 1; the section is sizeof(SkeletonHeader) + joint_count * sizeof(JointRecord) bytes
+  uint32_t
+      joint_count;  // >= 1; the section is sizeof(SkeletonHeader) + joint_count * sizeof(JointRecord) bytes
   uint32_t influence_total;  // entries of SKIN (0 exactly when SKIN is absent)
   uint32_t reserved[2];      // zero
-  double above_roots[16];    // fixed world transform above the roots: rest world of a root = above_roots * local
+  double
+      above_roots[16];  // fixed world transform above the roots: rest world of a root = above_roots * local
 };
 static_assert(sizeof(SkeletonHeader) == 144, "skeleton header layout");
 
@@ -219,10 +237,11 @@ struct JointRecord {
   uint32_t parent;           // kNoJoint (a root) or a smaller joint index: parents before children
   uint32_t handle;           // the handle this joint drives (global index), or kNoHandle
   double rest_translation[3];
-  double rest_rotation[4];   // unit quaternion x, y, z, w
-  double rest_scale[3];      // positive
-  double inverse_bind[16];   // the skin's inverse bind matrix (kept for the engine; the runtime does not use it)
-  double rest_world[16];     // parent's rest_world (above_roots for a root) * T * R * S, checked at load
+  double rest_rotation[4];  // unit quaternion x, y, z, w
+  double rest_scale[3];     // positive
+  double
+      inverse_bind[16];   // the skin's inverse bind matrix (kept for the engine; the runtime does not use it)
+  double rest_world[16];  // parent's rest_world (above_roots for a root) * T * R * S, checked at load
 };
 static_assert(sizeof(JointRecord) == 392, "joint record layout");
 
@@ -267,13 +286,35 @@ static_assert(sizeof(ChannelRecord) == 24, "channel record layout");
 // this name (never by position in the file), the writer emits the array of the
 // same name; kSections[s].id == s.
 enum class Section : uint32_t {
-  counts, rest_positions, render_map, render_faces, rois, handles, handle_vertices, region_map, constraint_source,
-  adjacency_begin, adjacency, factor_columns, factor_rows, factor_values, weights, rest_normals, dirty_faces,
-  dirty_vertices, dirty_static,
-  edge_weights, skeleton, skin_weights, animations, bind_pose,
-  render_uvs, normal_groups, rest_tangents,  // render attributes (optional)
-  constrained_fans,                           // refinement of weighted bakes (optional)
-  inputs,                                     // what the bake read (optional)
+  counts,
+  rest_positions,
+  render_map,
+  render_faces,
+  rois,
+  handles,
+  handle_vertices,
+  region_map,
+  constraint_source,
+  adjacency_begin,
+  adjacency,
+  factor_columns,
+  factor_rows,
+  factor_values,
+  weights,
+  rest_normals,
+  dirty_faces,
+  dirty_vertices,
+  dirty_static,
+  edge_weights,
+  skeleton,
+  skin_weights,
+  animations,
+  bind_pose,
+  render_uvs,
+  normal_groups,
+  rest_tangents,     // render attributes (optional)
+  constrained_fans,  // refinement of weighted bakes (optional)
+  inputs,            // what the bake read (optional)
 };
 
 // Size rule, part 1: the bytes of one element.
@@ -287,10 +328,21 @@ enum class Element : uint32_t {
 };
 // Size rule, part 2: how many elements, from the COUNTS section.
 enum class Count : uint32_t {
-  one, vertex, render_vertex, face, roi, handle, handle_vertex, region_vertex,
+  one,
+  vertex,
+  render_vertex,
+  face,
+  roi,
+  handle,
+  handle_vertex,
+  region_vertex,
   constrained,     // region_vertex_total - free_total
   free_plus_rois,  // free_total + roi_count (per ROI, free_count + 1 offsets)
-  adjacency, factor_nonzero, weight, dirty_face, dirty_vertex,
+  adjacency,
+  factor_nonzero,
+  weight,
+  dirty_face,
+  dirty_vertex,
   // The section describes its own size (e.g. it starts with its own header); the
   // loader only checks that it is a non-empty multiple of the element size, and
   // the feature's own check validates the contents before anything uses them.
@@ -375,34 +427,57 @@ constexpr int section_index(uint32_t tag) {
 
 constexpr uint64_t element_bytes(Element e, uint32_t scalar_size) {
   switch (e) {
-    case Element::u32: return 4;
-    case Element::f32: return 4;
-    case Element::scalar: return scalar_size;
-    case Element::counts: return sizeof(Counts);
-    case Element::roi_record: return sizeof(RoiRecord);
-    case Element::handle_record: return sizeof(HandleRecord);
+    case Element::u32:
+      return 4;
+    case Element::f32:
+      return 4;
+    case Element::scalar:
+      return scalar_size;
+    case Element::counts:
+      return sizeof(Counts);
+    case Element::roi_record:
+      return sizeof(RoiRecord);
+    case Element::handle_record:
+      return sizeof(HandleRecord);
   }
   return 0;
 }
 
 constexpr uint64_t item_count(Count n, const Counts& c) {
   switch (n) {
-    case Count::one: return 1;
-    case Count::vertex: return c.vertex_count;
-    case Count::render_vertex: return c.render_vertex_count;
-    case Count::face: return c.face_count;
-    case Count::roi: return c.roi_count;
-    case Count::handle: return c.handle_count;
-    case Count::handle_vertex: return c.handle_vertex_total;
-    case Count::region_vertex: return c.region_vertex_total;
-    case Count::constrained: return uint64_t(c.region_vertex_total) - c.free_total;  // free_total <= region_vertex_total checked first
-    case Count::free_plus_rois: return uint64_t(c.free_total) + c.roi_count;
-    case Count::adjacency: return c.adjacency_total;
-    case Count::factor_nonzero: return c.factor_nonzeros;
-    case Count::weight: return c.weight_total;
-    case Count::dirty_face: return c.dirty_face_count;
-    case Count::dirty_vertex: return c.dirty_vertex_count;
-    case Count::declared: return 0;  // not a rule: see Count::declared
+    case Count::one:
+      return 1;
+    case Count::vertex:
+      return c.vertex_count;
+    case Count::render_vertex:
+      return c.render_vertex_count;
+    case Count::face:
+      return c.face_count;
+    case Count::roi:
+      return c.roi_count;
+    case Count::handle:
+      return c.handle_count;
+    case Count::handle_vertex:
+      return c.handle_vertex_total;
+    case Count::region_vertex:
+      return c.region_vertex_total;
+    case Count::constrained:
+      return uint64_t(c.region_vertex_total) -
+             c.free_total;  // free_total <= region_vertex_total checked first
+    case Count::free_plus_rois:
+      return uint64_t(c.free_total) + c.roi_count;
+    case Count::adjacency:
+      return c.adjacency_total;
+    case Count::factor_nonzero:
+      return c.factor_nonzeros;
+    case Count::weight:
+      return c.weight_total;
+    case Count::dirty_face:
+      return c.dirty_face_count;
+    case Count::dirty_vertex:
+      return c.dirty_vertex_count;
+    case Count::declared:
+      return 0;  // not a rule: see Count::declared
   }
   return 0;
 }

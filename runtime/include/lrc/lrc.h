@@ -43,15 +43,16 @@ const char* lrc_version_string(void);
 /* Mirrors lrc::Status value for value (checked at compile time in c_api.cpp). */
 typedef enum lrc_status {
   LRC_STATUS_OK = 0,
-  LRC_STATUS_INVALID_ARGUMENT = 1,     /* null pointer, zero size, count mismatch, bad enum value, misaligned workspace */
-  LRC_STATUS_OUT_OF_MEMORY = 2,        /* the allocator returned null */
-  LRC_STATUS_IO_ERROR = 3,             /* lrc_load_asset_file: file missing or unreadable */
-  LRC_STATUS_TRUNCATED = 4,            /* the buffer ends before the header or a section does */
-  LRC_STATUS_BAD_MAGIC = 5,            /* not an lrc asset */
-  LRC_STATUS_UNSUPPORTED_VERSION = 6,  /* format version differs from LRC_FORMAT_VERSION: rebake */
-  LRC_STATUS_BAD_BYTE_ORDER = 7,       /* written on a machine of the other byte order */
-  LRC_STATUS_BAD_HEADER = 8,           /* header fields inconsistent (sizes, flags, settings) */
-  LRC_STATUS_BAD_SECTION_TABLE = 9,    /* section missing, duplicated, misaligned, overlapping or out of range */
+  LRC_STATUS_INVALID_ARGUMENT =
+      1, /* null pointer, zero size, count mismatch, bad enum value, misaligned workspace */
+  LRC_STATUS_OUT_OF_MEMORY = 2,       /* the allocator returned null */
+  LRC_STATUS_IO_ERROR = 3,            /* lrc_load_asset_file: file missing or unreadable */
+  LRC_STATUS_TRUNCATED = 4,           /* the buffer ends before the header or a section does */
+  LRC_STATUS_BAD_MAGIC = 5,           /* not an lrc asset */
+  LRC_STATUS_UNSUPPORTED_VERSION = 6, /* format version differs from LRC_FORMAT_VERSION: rebake */
+  LRC_STATUS_BAD_BYTE_ORDER = 7,      /* written on a machine of the other byte order */
+  LRC_STATUS_BAD_HEADER = 8,          /* header fields inconsistent (sizes, flags, settings) */
+  LRC_STATUS_BAD_SECTION_TABLE = 9, /* section missing, duplicated, misaligned, overlapping or out of range */
   LRC_STATUS_CHECKSUM_MISMATCH = 10,   /* bytes changed after baking */
   LRC_STATUS_BAD_MESH = 11,            /* face or render-map index out of range, non-finite rest data */
   LRC_STATUS_BAD_ROI = 12,             /* ROI tables inconsistent */
@@ -59,9 +60,9 @@ typedef enum lrc_status {
   LRC_STATUS_WORKSPACE_TOO_SMALL = 14, /* lrc_pose: workspace_size < lrc_pose_workspace_size() */
   LRC_STATUS_OUTPUT_TOO_SMALL = 15,    /* lrc_pose: output.vertex_count < lrc_asset_render_vertex_count() */
   LRC_STATUS_BAD_TRANSFORM = 16,       /* lrc_pose: NaN/Inf, singular, mirrored or absurd handle transform */
-  LRC_STATUS_UNSTABLE_SOLVE = 17,      /* lrc_pose: a ROI's solve gave a non-finite or implausibly large result */
-  LRC_STATUS_BAD_SKELETON = 18,        /* skeleton or skin-weight sections inconsistent */
-  LRC_STATUS_MAX_ENUM = 0x7fffffff     /* not a status: keeps the enum 32-bit (as in Vulkan) */
+  LRC_STATUS_UNSTABLE_SOLVE = 17,  /* lrc_pose: a ROI's solve gave a non-finite or implausibly large result */
+  LRC_STATUS_BAD_SKELETON = 18,    /* skeleton or skin-weight sections inconsistent */
+  LRC_STATUS_MAX_ENUM = 0x7fffffff /* not a status: keeps the enum 32-bit (as in Vulkan) */
 } lrc_status;
 
 /* A short, static English description of a status; never null (unknown values
@@ -100,14 +101,16 @@ lrc_status lrc_load_asset_file(const char* path, lrc_asset** out, const lrc_allo
 void lrc_destroy_asset(lrc_asset* asset);
 
 /* Counts (0 for a null asset). */
-uint32_t lrc_asset_vertex_count(const lrc_asset* asset);        /* welded (topological) vertices */
-uint32_t lrc_asset_render_vertex_count(const lrc_asset* asset); /* render vertices (>= welded when split at seams) */
-uint32_t lrc_asset_face_count(const lrc_asset* asset);          /* triangles */
+uint32_t lrc_asset_vertex_count(const lrc_asset* asset); /* welded (topological) vertices */
+uint32_t lrc_asset_render_vertex_count(
+    const lrc_asset* asset);                           /* render vertices (>= welded when split at seams) */
+uint32_t lrc_asset_face_count(const lrc_asset* asset); /* triangles */
 uint32_t lrc_asset_roi_count(const lrc_asset* asset);
-uint32_t lrc_asset_handle_count(const lrc_asset* asset);        /* over all ROIs, in asset order */
-int lrc_asset_is_double(const lrc_asset* asset);                /* 1 when baked with --precision double, else 0 */
-int lrc_asset_has_edge_weights(const lrc_asset* asset);         /* 1 when baked with --weights cotangent, else 0 */
-int lrc_asset_has_bind_pose(const lrc_asset* asset);            /* 1 when a skinned bake kept the bind pose (BIND), else 0 */
+uint32_t lrc_asset_handle_count(const lrc_asset* asset); /* over all ROIs, in asset order */
+int lrc_asset_is_double(const lrc_asset* asset);         /* 1 when baked with --precision double, else 0 */
+int lrc_asset_has_edge_weights(const lrc_asset* asset);  /* 1 when baked with --weights cotangent, else 0 */
+int lrc_asset_has_bind_pose(
+    const lrc_asset* asset); /* 1 when a skinned bake kept the bind pose (BIND), else 0 */
 
 /* Arrays owned by the asset, valid until lrc_destroy_asset (null for a null asset). */
 /* 3 * lrc_asset_face_count() render-vertex indices, counter-clockwise. */
@@ -128,20 +131,20 @@ const float* lrc_asset_rest_tangents(const lrc_asset* asset);
 const uint32_t* lrc_asset_normal_groups(const lrc_asset* asset);
 
 typedef struct lrc_roi_info {
-  const char* name;         /* NUL-terminated, lives as long as the asset */
-  uint32_t vertex_count;    /* region vertices (free + fixed + handle) */
-  uint32_t free_count;      /* unknowns of the solve */
-  uint32_t handle_begin;    /* first handle of this ROI in asset order */
+  const char* name;      /* NUL-terminated, lives as long as the asset */
+  uint32_t vertex_count; /* region vertices (free + fixed + handle) */
+  uint32_t free_count;   /* unknowns of the solve */
+  uint32_t handle_begin; /* first handle of this ROI in asset order */
   uint32_t handle_count;
   uint64_t factor_nonzeros;
 } lrc_roi_info;
 
 typedef struct lrc_handle_info {
-  const char* name;          /* NUL-terminated, lives as long as the asset */
-  uint32_t roi;              /* owning ROI */
+  const char* name; /* NUL-terminated, lives as long as the asset */
+  uint32_t roi;     /* owning ROI */
   uint32_t vertex_count;
-  float pivot[3];            /* p in x_h = A (x_h_rest - p) + p + t */
-  const uint32_t* vertices;  /* vertex_count welded vertex indices, owned by the asset */
+  float pivot[3];           /* p in x_h = A (x_h_rest - p) + p + t */
+  const uint32_t* vertices; /* vertex_count welded vertex indices, owned by the asset */
 } lrc_handle_info;
 
 /* Fill *out for ROI `roi` < lrc_asset_roi_count() / handle `handle` <
@@ -161,11 +164,12 @@ int32_t lrc_find_handle(const lrc_asset* asset, const char* roi_slash_handle);
  * degrees. Prefer the helpers below, which keep linear, rotation_vector and scale
  * consistent; a zero-filled struct is NOT the identity (A = 0 is singular). */
 typedef struct lrc_handle_transform {
-  float linear[9];          /* A, row-major */
+  float linear[9]; /* A, row-major */
   float translation[3];
   float rotation_vector[3];
-  float scale;              /* informational: the uniform scale the helpers folded into A; lrc_pose never reads it */
-  uint8_t has_rotation_vector; /* 0 or 1; any other value makes lrc_pose() fail with LRC_STATUS_INVALID_ARGUMENT */
+  float scale; /* informational: the uniform scale the helpers folded into A; lrc_pose never reads it */
+  uint8_t has_rotation_vector; /* 0 or 1; any other value makes lrc_pose() fail with
+                                  LRC_STATUS_INVALID_ARGUMENT */
   /* 0 or 1 (other values: LRC_STATUS_INVALID_ARGUMENT). 1: only the position is
    * given (linear and rotation_vector ignored); the handle keeps its rest shape,
    * its pivot goes to pivot + translation and its rotation is inferred (see
@@ -202,9 +206,9 @@ typedef enum lrc_blend {
 } lrc_blend;
 
 typedef enum lrc_normalize {
-  LRC_NORMALIZE_AUTOMATIC = 0, /* polar-normalize in LRC_BLEND_LINEAR when every A is a rotation */
-  LRC_NORMALIZE_NEVER = 1,     /* keep the raw linear frames */
-  LRC_NORMALIZE_ALWAYS = 2,    /* polar-normalize every vertex transform */
+  LRC_NORMALIZE_AUTOMATIC = 0,        /* polar-normalize in LRC_BLEND_LINEAR when every A is a rotation */
+  LRC_NORMALIZE_NEVER = 1,            /* keep the raw linear frames */
+  LRC_NORMALIZE_ALWAYS = 2,           /* polar-normalize every vertex transform */
   LRC_NORMALIZE_MAX_ENUM = 0x7fffffff /* not a mode: keeps the enum 32-bit; any other value fails */
 } lrc_normalize;
 
@@ -236,13 +240,14 @@ typedef struct lrc_vertex_output {
 
 /* The per-frame job (mirrors lrc::PoseJob). */
 typedef struct lrc_pose_job {
-  const lrc_asset* asset;              /* non-null */
-  const lrc_handle_transform* handles; /* handle_count entries, asset order; may be null only when handle_count is 0 */
-  size_t handle_count;                 /* must equal lrc_asset_handle_count() */
+  const lrc_asset* asset; /* non-null */
+  const lrc_handle_transform*
+      handles;         /* handle_count entries, asset order; may be null only when handle_count is 0 */
+  size_t handle_count; /* must equal lrc_asset_handle_count() */
   lrc_blend blend;
   lrc_normalize normalize;
-  void* workspace;                     /* LRC_WORKSPACE_ALIGNMENT-aligned, caller-owned scratch; contents on return unspecified */
-  size_t workspace_size;               /* >= lrc_pose_workspace_size(asset) */
+  void* workspace; /* LRC_WORKSPACE_ALIGNMENT-aligned, caller-owned scratch; contents on return unspecified */
+  size_t workspace_size; /* >= lrc_pose_workspace_size(asset) */
   lrc_vertex_output output;
   /* As-rigid-as-possible refinement iterations after the LRC solve (0: the
    * paper's one-shot result, bit for bit; at most LRC_MAX_ITERATIONS, else
@@ -342,32 +347,37 @@ int32_t lrc_find_joint(const lrc_asset* asset, const char* name); /* -1 when abs
 lrc_status lrc_joint_rest_locals(const lrc_asset* asset, lrc_joint_local* out, size_t count);
 /* Forward kinematics: 16 floats per joint into world_out (LRC_STATUS_BAD_TRANSFORM, and
    identity matrices, when a world matrix overflows float). */
-lrc_status lrc_joint_world_matrices(const lrc_asset* asset, const lrc_joint_local* locals, size_t joint_count, float* world_out);
+lrc_status lrc_joint_world_matrices(const lrc_asset* asset, const lrc_joint_local* locals, size_t joint_count,
+                                    float* world_out);
 /* D = W_j W_j_rest^-1 per driven handle; principal rotation vectors (<= 180 degrees). */
-lrc_status lrc_handle_transforms_from_joint_worlds(const lrc_asset* asset, const float* joint_worlds, size_t joint_count,
-                                                   lrc_handle_transform* handles, size_t handle_count);
+lrc_status lrc_handle_transforms_from_joint_worlds(const lrc_asset* asset, const float* joint_worlds,
+                                                   size_t joint_count, lrc_handle_transform* handles,
+                                                   size_t handle_count);
 /* Forward kinematics plus handle transforms whose rotation vectors go beyond 180 degrees
  * when the motion does; 16 floats per joint into world_out, 3 into rotation_vectors_out.
  * Each joint is read as the rotation nearest rest (the quaternion's sign is ignored). */
-lrc_status lrc_handle_transforms_from_joints(const lrc_asset* asset, const lrc_joint_local* locals, size_t joint_count,
-                                             float* world_out, float* rotation_vectors_out, lrc_handle_transform* handles,
+lrc_status lrc_handle_transforms_from_joints(const lrc_asset* asset, const lrc_joint_local* locals,
+                                             size_t joint_count, float* world_out,
+                                             float* rotation_vectors_out, lrc_handle_transform* handles,
                                              size_t handle_count);
 /* The same with a caller-owned unwrap state, 3 floats per joint (zero-filled at a clip's
  * start; read, then overwritten each frame): each joint is read as the rotation nearest
  * its state, so a clip that turns a joint past 180 degrees in small steps keeps turning
  * (lrc.hpp handle_transforms_from_joints). NULL: as lrc_handle_transforms_from_joints. */
-lrc_status lrc_handle_transforms_from_joints_unwrap(const lrc_asset* asset, const lrc_joint_local* locals, size_t joint_count,
-                                                    float* world_out, float* rotation_vectors_out, lrc_handle_transform* handles,
-                                                    size_t handle_count, float* unwrap);
+lrc_status lrc_handle_transforms_from_joints_unwrap(const lrc_asset* asset, const lrc_joint_local* locals,
+                                                    size_t joint_count, float* world_out,
+                                                    float* rotation_vectors_out,
+                                                    lrc_handle_transform* handles, size_t handle_count,
+                                                    float* unwrap);
 /* Linear blend skinning for comparison; workspace of lrc_skin_workspace_size() bytes,
  * LRC_WORKSPACE_ALIGNMENT-aligned (0: the asset has no skin weights). */
 size_t lrc_skin_workspace_size(const lrc_asset* asset);
-lrc_status lrc_skin_linear_blend(const lrc_asset* asset, const float* joint_worlds, size_t joint_count, void* workspace,
-                                 size_t workspace_size, const lrc_vertex_output* output);
+lrc_status lrc_skin_linear_blend(const lrc_asset* asset, const float* joint_worlds, size_t joint_count,
+                                 void* workspace, size_t workspace_size, const lrc_vertex_output* output);
 /* Dual quaternion skinning (antipodality fixed per vertex), same inputs and workspace as
  * lrc_skin_linear_blend (lrc.hpp skin_dual_quaternion). */
-lrc_status lrc_skin_dual_quaternion(const lrc_asset* asset, const float* joint_worlds, size_t joint_count, void* workspace,
-                                    size_t workspace_size, const lrc_vertex_output* output);
+lrc_status lrc_skin_dual_quaternion(const lrc_asset* asset, const float* joint_worlds, size_t joint_count,
+                                    void* workspace, size_t workspace_size, const lrc_vertex_output* output);
 
 /* Animation clips (mirrors lrc/animation.hpp). */
 typedef struct lrc_animation_info {
@@ -379,7 +389,8 @@ uint32_t lrc_asset_animation_count(const lrc_asset* asset);
 lrc_status lrc_asset_animation_info(const lrc_asset* asset, uint32_t clip, lrc_animation_info* out);
 int32_t lrc_find_animation(const lrc_asset* asset, const char* name);
 /* Overwrites the clip's animated channels of locals (lrc_asset_joint_count() entries) at time seconds. */
-lrc_status lrc_sample_animation(const lrc_asset* asset, uint32_t clip, float time, lrc_joint_local* locals, size_t joint_count);
+lrc_status lrc_sample_animation(const lrc_asset* asset, uint32_t clip, float time, lrc_joint_local* locals,
+                                size_t joint_count);
 
 #ifdef __cplusplus
 } /* extern "C" */

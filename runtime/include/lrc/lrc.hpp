@@ -41,24 +41,25 @@ const char* version_string();
 
 enum class Status : int32_t {
   ok = 0,
-  invalid_argument,      // null pointer, zero size, count mismatch in a call
-  out_of_memory,         // the Allocator returned null
-  io_error,              // load_asset_file: file missing or unreadable
-  truncated,             // the buffer ends before the header or a section does
-  bad_magic,             // not an lrc asset
-  unsupported_version,   // format version differs from kFormatVersion: rebake
-  bad_byte_order,        // written on a machine of the other byte order
-  bad_header,            // header fields inconsistent (sizes, flags, settings)
-  bad_section_table,     // section missing, duplicated, misaligned, overlapping or out of range
-  checksum_mismatch,     // bytes changed after baking
-  bad_mesh,              // face or render-map index out of range, non-finite rest data
-  bad_roi,               // ROI tables inconsistent (vertex maps, adjacency, handles, weights)
-  bad_factor,            // Cholesky factor not strictly lower triangular with positive diagonal, or indices out of range
-  workspace_too_small,   // PoseJob: workspace smaller than pose_workspace_size()
-  output_too_small,      // PoseJob: output vertex count below asset_render_vertex_count()
-  bad_transform,         // PoseJob: NaN/Inf or singular/absurd handle transform; outputs untouched
-  unstable_solve,        // PoseJob: a ROI's solve gave a non-finite or implausibly large result; outputs untouched
-  bad_skeleton,          // skeleton or skin-weight sections inconsistent (names, parents, transforms, influences)
+  invalid_argument,     // null pointer, zero size, count mismatch in a call
+  out_of_memory,        // the Allocator returned null
+  io_error,             // load_asset_file: file missing or unreadable
+  truncated,            // the buffer ends before the header or a section does
+  bad_magic,            // not an lrc asset
+  unsupported_version,  // format version differs from kFormatVersion: rebake
+  bad_byte_order,       // written on a machine of the other byte order
+  bad_header,           // header fields inconsistent (sizes, flags, settings)
+  bad_section_table,    // section missing, duplicated, misaligned, overlapping or out of range
+  checksum_mismatch,    // bytes changed after baking
+  bad_mesh,             // face or render-map index out of range, non-finite rest data
+  bad_roi,              // ROI tables inconsistent (vertex maps, adjacency, handles, weights)
+  bad_factor,  // Cholesky factor not strictly lower triangular with positive diagonal, or indices out of
+               // range
+  workspace_too_small,  // PoseJob: workspace smaller than pose_workspace_size()
+  output_too_small,     // PoseJob: output vertex count below asset_render_vertex_count()
+  bad_transform,        // PoseJob: NaN/Inf or singular/absurd handle transform; outputs untouched
+  unstable_solve,  // PoseJob: a ROI's solve gave a non-finite or implausibly large result; outputs untouched
+  bad_skeleton,    // skeleton or skin-weight sections inconsistent (names, parents, transforms, influences)
 };
 
 // A short English description of a status ("checksum mismatch: ...").
@@ -87,14 +88,16 @@ Status load_asset_file(const char* path, Asset** out, const Allocator* allocator
 void destroy_asset(Asset* asset);  // null is fine
 
 // Asset queries. A null asset gives 0 (counts), false or null (arrays), as in lrc.h.
-uint32_t asset_vertex_count(const Asset* asset);         // welded (topological) vertices
-uint32_t asset_render_vertex_count(const Asset* asset);  // vertices of the render mesh (>= welded when split at seams)
-uint32_t asset_face_count(const Asset* asset);           // triangles
+uint32_t asset_vertex_count(const Asset* asset);  // welded (topological) vertices
+uint32_t asset_render_vertex_count(
+    const Asset* asset);                        // vertices of the render mesh (>= welded when split at seams)
+uint32_t asset_face_count(const Asset* asset);  // triangles
 uint32_t asset_roi_count(const Asset* asset);
-uint32_t asset_handle_count(const Asset* asset);         // over all ROIs, in asset order
-bool asset_is_double(const Asset* asset);                // baked with --precision double
-bool asset_has_edge_weights(const Asset* asset);         // baked with --weights cotangent (EWGT section)
-bool asset_has_bind_pose(const Asset* asset);            // a skinned bake with its bind pose (BIND): skin_linear_blend is exact LBS
+uint32_t asset_handle_count(const Asset* asset);  // over all ROIs, in asset order
+bool asset_is_double(const Asset* asset);         // baked with --precision double
+bool asset_has_edge_weights(const Asset* asset);  // baked with --weights cotangent (EWGT section)
+bool asset_has_bind_pose(
+    const Asset* asset);  // a skinned bake with its bind pose (BIND): skin_linear_blend is exact LBS
 
 // Render topology: 3 * asset_face_count() render-vertex indices, CCW.
 const uint32_t* asset_render_indices(const Asset* asset);
@@ -124,26 +127,26 @@ const uint32_t* asset_normal_groups(const Asset* asset);
 // over all of them and the bake settings, which changes whenever an input or a
 // setting does. 0 inputs and false when the asset has no INPT (an in-memory bake).
 struct InputInfo {
-  const char* name;   // the file's last path component (at most 47 bytes); lives as long as the asset
-  uint32_t role;      // lrc::format::InputRole: 1 mesh, 2 buffer, 3 spec, 4 selection
-  uint64_t size;      // bytes
-  uint64_t digest;    // fnv1a64 of the file's bytes
+  const char* name;  // the file's last path component (at most 47 bytes); lives as long as the asset
+  uint32_t role;     // lrc::format::InputRole: 1 mesh, 2 buffer, 3 spec, 4 selection
+  uint64_t size;     // bytes
+  uint64_t digest;   // fnv1a64 of the file's bytes
 };
 bool asset_input_digest(const Asset* asset, uint64_t* digest, uint64_t* settings_digest);
 uint32_t asset_input_count(const Asset* asset);
 Status asset_input_info(const Asset* asset, uint32_t input, InputInfo* out);
 
 struct RoiInfo {
-  const char* name;          // NUL-terminated, lives as long as the asset
-  uint32_t vertex_count;     // region vertices (free + fixed + handle)
-  uint32_t free_count;       // unknowns of the solve
-  uint32_t handle_begin;     // first handle of this ROI in asset order
+  const char* name;       // NUL-terminated, lives as long as the asset
+  uint32_t vertex_count;  // region vertices (free + fixed + handle)
+  uint32_t free_count;    // unknowns of the solve
+  uint32_t handle_begin;  // first handle of this ROI in asset order
   uint32_t handle_count;
   uint64_t factor_nonzeros;
 };
 struct HandleInfo {
-  const char* name;          // NUL-terminated
-  uint32_t roi;              // owning ROI
+  const char* name;  // NUL-terminated
+  uint32_t roi;      // owning ROI
   uint32_t vertex_count;
   float pivot[3];            // p in x_h = A (x_h_rest - p) + p + t
   const uint32_t* vertices;  // welded vertex indices of the handle
@@ -171,8 +174,8 @@ struct HandleTransform {
   float linear[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // A, row-major
   float translation[3] = {0, 0, 0};
   float rotation_vector[3] = {0, 0, 0};
-  float scale = 1.0f;                // informational: the uniform scale the helpers folded into A; never read
-  uint8_t has_rotation_vector = 0;   // 0 or 1 (fixed width: the C struct is the same)
+  float scale = 1.0f;               // informational: the uniform scale the helpers folded into A; never read
+  uint8_t has_rotation_vector = 0;  // 0 or 1 (fixed width: the C struct is the same)
   // 0 or 1 (else Status::invalid_argument). 1: only the position is given:
   // `linear` and `rotation_vector` are ignored (and not checked), the handle keeps
   // its rest shape rigidly and its pivot goes to pivot + translation. Its rotation
@@ -222,8 +225,8 @@ constexpr uint32_t kConvergeIterationCap = 50;
 // Bytes of caller workspace a PoseJob on `asset` needs (independent of the frame;
 // 0 for a null asset): per ROI vertex its displacement and frame transform (52
 // bytes for float assets, 96 for double; the welded positions and normals that
-// finish() needs reuse the transforms' bytes), plus a little per handle and ROI. Already a multiple of kWorkspaceAlignment: pass it to an
-// aligned allocator as is, no rounding needed.
+// finish() needs reuse the transforms' bytes), plus a little per handle and ROI. Already a multiple of
+// kWorkspaceAlignment: pass it to an aligned allocator as is, no rounding needed.
 size_t pose_workspace_size(const Asset* asset);
 constexpr size_t kWorkspaceAlignment = 64;
 
@@ -261,7 +264,7 @@ struct PoseJob {
   size_t handle_count = 0;
   Blend blend = Blend::linear;
   Normalize normalize = Normalize::automatic;
-  void* workspace = nullptr;                 // kWorkspaceAlignment-aligned
+  void* workspace = nullptr;  // kWorkspaceAlignment-aligned
   size_t workspace_size = 0;
   VertexOutput output;
   // As-rigid-as-possible refinement (lrc-math.md §4c): after the LRC solve, this
@@ -364,12 +367,12 @@ struct JointLocal {
 };
 
 struct JointInfo {
-  const char* name;         // NUL-terminated, lives as long as the asset
-  int32_t parent;           // -1 for a root; always smaller than the joint's own index
-  int32_t handle;           // the handle the joint drives (asset order), -1 when none
-  JointLocal rest;          // the rest local transform
-  float inverse_bind[16];   // the skin's inverse bind matrix (column-major), for the engine's own skinning
-  float rest_world[16];     // rest world matrix (column-major)
+  const char* name;        // NUL-terminated, lives as long as the asset
+  int32_t parent;          // -1 for a root; always smaller than the joint's own index
+  int32_t handle;          // the handle the joint drives (asset order), -1 when none
+  JointLocal rest;         // the rest local transform
+  float inverse_bind[16];  // the skin's inverse bind matrix (column-major), for the engine's own skinning
+  float rest_world[16];    // rest world matrix (column-major)
 };
 
 // Joint count (0 for an asset without skeleton or a null asset).
@@ -389,7 +392,8 @@ Status joint_rest_locals(const Asset* asset, JointLocal* out, size_t count);
 // a zero quaternion or a scale not in (0, 1e4], and for a world matrix that
 // overflows float (a chain of large scales: 1e4 over 10 joints is 1e40); world_out
 // then holds identity matrices, never a non-finite value.
-Status joint_world_matrices(const Asset* asset, const JointLocal* locals, size_t joint_count, float* world_out);
+Status joint_world_matrices(const Asset* asset, const JointLocal* locals, size_t joint_count,
+                            float* world_out);
 
 // Handle transforms from the engine's joint world matrices (16 floats per joint,
 // column-major): for each handle driven by joint j, D = W_j * W_j_rest^-1,
@@ -423,9 +427,9 @@ Status handle_transforms_from_joint_worlds(const Asset* asset, const float* join
 // D_j's rotation (so it agrees with A exactly) nearest that estimate, among
 // theta n + 2 pi k n. Exact for twists about one axis along the chain; for mixed
 // bends within 180 degrees it is the principal vector.
-Status handle_transforms_from_joints(const Asset* asset, const JointLocal* locals, size_t joint_count, float* world_out,
-                                     float* rotation_vectors_out, HandleTransform* handles, size_t handle_count,
-                                     float* unwrap = nullptr);
+Status handle_transforms_from_joints(const Asset* asset, const JointLocal* locals, size_t joint_count,
+                                     float* world_out, float* rotation_vectors_out, HandleTransform* handles,
+                                     size_t handle_count, float* unwrap = nullptr);
 
 // Linear blend skinning, the engines' classic method, for comparison: with the
 // asset's bind pose (BIND, written by every skinned bake; asset_has_bind_pose()),
@@ -459,7 +463,7 @@ Status skin_linear_blend(const Asset* asset, const float* joint_worlds, size_t j
 // represented (its rotation part is then approximate). Normals: the bind normal
 // turned by the blended rotation (normal groups: the group's rest normal turned by
 // the blend of the rest-to-pose deltas, as skin_linear_blend does).
-Status skin_dual_quaternion(const Asset* asset, const float* joint_worlds, size_t joint_count, void* workspace,
-                            size_t workspace_size, const VertexOutput& output);
+Status skin_dual_quaternion(const Asset* asset, const float* joint_worlds, size_t joint_count,
+                            void* workspace, size_t workspace_size, const VertexOutput& output);
 
 }  // namespace lrc

@@ -22,14 +22,17 @@ std::vector<double> sample_channel(const AnimationChannel& channel, double t);
 std::vector<JointTransform> sample_animation(const Skeleton& skeleton, const Animation& animation, double t);
 
 // Forward kinematics: joint world matrices (above_roots * ... * local) from local transforms.
-std::vector<Eigen::Matrix4d> joint_world_matrices(const Skeleton& skeleton, const std::vector<JointTransform>& locals);
+std::vector<Eigen::Matrix4d> joint_world_matrices(const Skeleton& skeleton,
+                                                  const std::vector<JointTransform>& locals);
 
 // world[j] * inverse_bind[j]: what linear blend skinning applies to bind positions.
-std::vector<Eigen::Matrix4d> skinning_matrices(const Skeleton& skeleton, const std::vector<Eigen::Matrix4d>& world);
+std::vector<Eigen::Matrix4d> skinning_matrices(const Skeleton& skeleton,
+                                               const std::vector<Eigen::Matrix4d>& world);
 
 // Linear blend skinning: x_v = sum_j w_vj * skinning[j] * bind_v, per vertex of `weights`.
 // `bind` are the positions the inverse bind matrices refer to (Rig::bind_positions).
-std::vector<Eigen::Vector3d> linear_blend_skinning(const std::vector<Eigen::Vector3d>& bind, const SkinWeights& weights,
+std::vector<Eigen::Vector3d> linear_blend_skinning(const std::vector<Eigen::Vector3d>& bind,
+                                                   const SkinWeights& weights,
                                                    const std::vector<Eigen::Matrix4d>& skinning);
 
 }  // namespace lrc::offline

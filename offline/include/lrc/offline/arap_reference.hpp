@@ -40,7 +40,8 @@ namespace lrc::offline {
 
 enum class ArapWeights {
   uniform,    // w_ij = 1: the paper's Laplacian, the factor the runtime bakes
-  cotangent,  // w_ij = (cot a + cot b) / 2 of the angles opposite the edge, clamped to [kMin, kMax]CotangentWeight
+  cotangent,  // w_ij = (cot a + cot b) / 2 of the angles opposite the edge, clamped to [kMin,
+              // kMax]CotangentWeight
 };
 // Clamp of the cotangent weights (times the mean positive weight): obtuse angles
 // make them negative or zero, which would break the energy's convexity and the
@@ -62,18 +63,18 @@ enum class ConstrainedRotations {
 struct ArapHandleInput {
   Eigen::Matrix3d linear = Eigen::Matrix3d::Identity();  // A (its polar rotation is used as R)
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
-  bool position_only = false;                            // R inferred (see above); `linear` ignored
+  bool position_only = false;  // R inferred (see above); `linear` ignored
 };
 
 struct ArapOptions {
   int max_iterations = 2000;
-  double tolerance = 1e-12;    // stop when the relative energy decrease of an iteration is below this
-  bool initial_swing = true;   // position-only handles start at the swing rotation (else at identity)
+  double tolerance = 1e-12;   // stop when the relative energy decrease of an iteration is below this
+  bool initial_swing = true;  // position-only handles start at the swing rotation (else at identity)
 };
 
 struct ArapSolution {
-  std::vector<Eigen::Vector3d> positions;         // whole mesh
-  std::vector<double> energy;                     // energy[k]: after k iterations (energy[0]: the initial positions)
+  std::vector<Eigen::Vector3d> positions;  // whole mesh
+  std::vector<double> energy;              // energy[k]: after k iterations (energy[0]: the initial positions)
   std::vector<Eigen::Matrix3d> handle_rotations;  // per handle of the ROI, at the end
   int iterations = 0;
   bool converged = false;
@@ -82,7 +83,8 @@ struct ArapSolution {
 class ArapReference {
  public:
   // Same ROI classification as the baker (classify_roi). Throws Error as it does.
-  ArapReference(const Mesh& mesh, const Topology& topology, const RoiSpec& roi, ArapWeights weights = ArapWeights::uniform,
+  ArapReference(const Mesh& mesh, const Topology& topology, const RoiSpec& roi,
+                ArapWeights weights = ArapWeights::uniform,
                 ConstrainedRotations constrained = ConstrainedRotations::held);
   ~ArapReference();
   ArapReference(ArapReference&&) noexcept;
@@ -97,7 +99,8 @@ class ArapReference {
   // set at identity and each handle's rotation as given (for a position-only handle,
   // the fit of its ring in `positions`); with ConstrainedRotations::fitted every
   // constrained vertex's rotation optimal too.
-  double energy(const std::vector<Eigen::Vector3d>& positions, const std::vector<ArapHandleInput>& handles) const;
+  double energy(const std::vector<Eigen::Vector3d>& positions,
+                const std::vector<ArapHandleInput>& handles) const;
 
   // The k = 0 rotation of a position-only handle: swing of (p - c_fixed) onto (p + t - c_fixed).
   Eigen::Matrix3d swing_rotation(size_t handle, const Eigen::Vector3d& translation) const;
@@ -115,7 +118,8 @@ struct EdgeDistortion {
   double mean = 0, max = 0;
   size_t edges = 0;
 };
-EdgeDistortion edge_distortion(const Topology& topology, const RoiRoles& roles, const std::vector<Eigen::Vector3d>& rest,
+EdgeDistortion edge_distortion(const Topology& topology, const RoiRoles& roles,
+                               const std::vector<Eigen::Vector3d>& rest,
                                const std::vector<Eigen::Vector3d>& posed);
 
 }  // namespace lrc::offline

@@ -30,7 +30,7 @@ enum class LaplacianWeights { uniform, cotangent };
 // (0 at the first report, nondecreasing).
 struct BakeProgress {
   const char* stage;
-  size_t roi;               // ROI index; roi_count for the whole-asset stages
+  size_t roi;  // ROI index; roi_count for the whole-asset stages
   size_t roi_count;
   const std::string* roi_name;  // null for the whole-asset stages
   double fraction;
@@ -93,8 +93,9 @@ BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render, const Topo
 // The same with render attributes (UV sets, normal groups, tangents; each empty
 // or one entry per render vertex): the asset gets their optional sections. With
 // empty attributes the bytes are exactly the overload's above.
-BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render, const RenderAttributes& attributes, const Topology& topology,
-                      const std::vector<RoiSpec>& rois, const BakeOptions& options = {});
+BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render, const RenderAttributes& attributes,
+                      const Topology& topology, const std::vector<RoiSpec>& rois,
+                      const BakeOptions& options = {});
 
 // Writes `bytes` to `path` through a temporary file in the same folder and a
 // rename, so readers never see a partial file and a failure leaves nothing behind.

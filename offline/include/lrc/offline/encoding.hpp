@@ -16,10 +16,11 @@ struct Encoding {
   // Rings as in Topology, with every interior ring rotated to start at its
   // reference neighbour. Baked data: re-encodings of the same connectivity reuse it.
   Topology topology;
-  std::vector<uint32_t> reference;       // per vertex: the neighbour whose edge defines b1 (UINT32_MAX if unreferenced)
-  std::vector<Eigen::Vector3d> normals;  // N_i
-  std::vector<Eigen::Matrix3d> frames;   // F_i = [b1 b2 N] (columns)
-  std::vector<Eigen::Vector3d> coords;   // per ring entry: c_ik = F_i^T e_ik = (a, b, L)
+  std::vector<uint32_t>
+      reference;  // per vertex: the neighbour whose edge defines b1 (UINT32_MAX if unreferenced)
+  std::vector<Eigen::Vector3d> normals;      // N_i
+  std::vector<Eigen::Matrix3d> frames;       // F_i = [b1 b2 N] (columns)
+  std::vector<Eigen::Vector3d> coords;       // per ring entry: c_ik = F_i^T e_ik = (a, b, L)
   std::vector<Eigen::Matrix3d> transitions;  // per topology.edges[e] = {i, j}: R_ij = F_i^T F_j
 };
 

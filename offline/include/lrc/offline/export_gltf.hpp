@@ -18,8 +18,8 @@
 namespace lrc::offline {
 
 struct GltfMorphOptions {
-  double seconds = 1.0;             // animation length: key k at k / (poses - 1) * seconds
-  std::vector<std::string> names;   // optional per pose (mesh.extras.targetNames for poses 1..)
+  double seconds = 1.0;            // animation length: key k at k / (poses - 1) * seconds
+  std::vector<std::string> names;  // optional per pose (mesh.extras.targetNames for poses 1..)
 };
 
 // The .glb bytes. Float32 positions and area-weighted unit normals (a vertex used
@@ -27,8 +27,8 @@ struct GltfMorphOptions {
 // no animation. Throws Error for no pose, poses of different sizes, a face index out
 // of range, a non-finite coordinate or a non-positive or non-finite `seconds`.
 // Deterministic: the same input gives the same bytes.
-std::vector<uint8_t> gltf_morph_bytes(const std::vector<std::vector<Eigen::Vector3d>>& poses, const std::vector<Face>& faces,
-                                      const GltfMorphOptions& options = {});
+std::vector<uint8_t> gltf_morph_bytes(const std::vector<std::vector<Eigen::Vector3d>>& poses,
+                                      const std::vector<Face>& faces, const GltfMorphOptions& options = {});
 
 // The size in bytes of gltf_morph_bytes()' headers and binary chunk for `poses` poses
 // of `vertices` vertices and `faces` faces: a lower bound on the file (the JSON chunk
@@ -43,11 +43,12 @@ void write_gltf_morph_file(const std::string& path, const std::vector<std::vecto
 // The same glTF as text (.gltf): gltf_morph_bytes()' JSON with its one buffer embedded
 // as a base64 data: URI ("data:application/octet-stream;base64,..."), so the file
 // stands alone. Same checks and errors as gltf_morph_bytes(); deterministic.
-std::string gltf_morph_text(const std::vector<std::vector<Eigen::Vector3d>>& poses, const std::vector<Face>& faces,
-                            const GltfMorphOptions& options = {});
+std::string gltf_morph_text(const std::vector<std::vector<Eigen::Vector3d>>& poses,
+                            const std::vector<Face>& faces, const GltfMorphOptions& options = {});
 
 // gltf_morph_text() written atomically.
-void write_gltf_morph_text_file(const std::string& path, const std::vector<std::vector<Eigen::Vector3d>>& poses,
+void write_gltf_morph_text_file(const std::string& path,
+                                const std::vector<std::vector<Eigen::Vector3d>>& poses,
                                 const std::vector<Face>& faces, const GltfMorphOptions& options = {});
 
 }  // namespace lrc::offline

@@ -1,8 +1,8 @@
 // A posed glTF as a copy of the glTF an asset was baked from (lrc-pose --source):
 // the source file with the posed positions, normals and tangents written into its
-// imported meshes (every mesh of a character's skin, as the bake imported them), and everything else (materials, textures and images, samplers, every other
-// attribute, morph targets, skins, animations, the node tree, extras, extensions)
-// carried through as the file has it (docs/runtime.md "lrc-pose").
+// imported meshes (every mesh of a character's skin, as the bake imported them), and everything else
+// (materials, textures and images, samplers, every other attribute, morph targets, skins, animations, the
+// node tree, extras, extensions) carried through as the file has it (docs/runtime.md "lrc-pose").
 //
 // The source is re-imported with the importer the bake used, which tells for every
 // render vertex its node instance, primitive and file vertex (GltfRenderSource).
@@ -37,7 +37,7 @@ struct PosedRender {
   // survives and the identity pose gives the stored normals back. Null: the posed
   // normals are written as they are (area-weighted per normal group).
   const float* rest_normals = nullptr;
-  const float* tangents = nullptr;        // xyzw, posed; null: the source's TANGENT is kept as stored (a warning)
+  const float* tangents = nullptr;  // xyzw, posed; null: the source's TANGENT is kept as stored (a warning)
 };
 
 // The posed copy's bytes: a GLB (one BIN chunk holding every buffer, images in
@@ -46,13 +46,15 @@ struct PosedRender {
 // not match the asset (another render vertex count, or a rest position farther
 // than kSourceTolerance of the bounding box diagonal from the source's), naming the
 // mismatch. Warnings (e.g. external image URIs kept as written) are appended.
-std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const ImportOptions& options, const PosedRender& posed,
-                                           bool binary, std::vector<std::string>& warnings);
+std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const ImportOptions& options,
+                                           const PosedRender& posed, bool binary,
+                                           std::vector<std::string>& warnings);
 
 // The same, written atomically to `out_path` (.glb: binary, .gltf: JSON; any other
 // extension throws Error). Nothing is written when it throws.
-void write_posed_gltf_copy(const std::string& source_path, const ImportOptions& options, const PosedRender& posed,
-                           const std::string& out_path, std::vector<std::string>& warnings);
+void write_posed_gltf_copy(const std::string& source_path, const ImportOptions& options,
+                           const PosedRender& posed, const std::string& out_path,
+                           std::vector<std::string>& warnings);
 
 // The rest-position tolerance of the match check, relative to the bounding box diagonal.
 constexpr double kSourceTolerance = 1e-4;

@@ -29,7 +29,7 @@ struct Inspection {
   bool skinned = false;
   std::vector<int32_t> joint_parents;  // per joint (skeleton order), -1: a root
   std::vector<Clip> clips;
-  SkinRigReport rig;                   // per_joint empty when the rig could not be made (rig_error says why)
+  SkinRigReport rig;  // per_joint empty when the rig could not be made (rig_error says why)
   std::string rig_error;
   bool bakeable() const { return report.ok() && reconstruction_error >= 0 && reconstruction_error < 1e-6; }
 };

@@ -61,7 +61,8 @@ struct RenderAttributes {
 // render vertex its authored normal, or NaN in x for "none" (smooth), and
 // `own_group` (may be empty) marks render vertices that get a group of their own
 // (flat-shaded corners). Groups are numbered in first-appearance order.
-std::vector<uint32_t> normal_groups_from(const std::vector<uint32_t>& render_to_vertex, const std::vector<Eigen::Vector3f>& normals,
+std::vector<uint32_t> normal_groups_from(const std::vector<uint32_t>& render_to_vertex,
+                                         const std::vector<Eigen::Vector3f>& normals,
                                          const std::vector<uint8_t>& own_group);
 
 // Where a glTF import's render vertices come from (empty for other formats), so a
@@ -109,8 +110,8 @@ struct InputFile {
 struct ImportedMesh {
   Mesh mesh;
   RenderTopology render;
-  RenderAttributes attributes;  // UVs, normal split, tangents of the render vertices
-  Rig rig;  // a skinned glTF mesh's skeleton, weights and clips; empty otherwise
+  RenderAttributes attributes;        // UVs, normal split, tangents of the render vertices
+  Rig rig;                            // a skinned glTF mesh's skeleton, weights and clips; empty otherwise
   std::vector<std::string> warnings;  // e.g. polygons triangulated, attributes ignored
   GltfRenderSource gltf_source;       // glTF only: each render vertex's instance, primitive, vertex
   // import_mesh_file() only: the files read, the mesh first, then a glTF's external buffers.

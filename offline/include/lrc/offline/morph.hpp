@@ -85,7 +85,7 @@ class Morph {
 
   const std::vector<Face>& faces() const;
   const Encoding& encoding_a() const;
-  const Encoding& encoding_b() const;   // of B as given (the encoding is rotation invariant)
+  const Encoding& encoding_b() const;       // of B as given (the encoding is rotation invariant)
   const RigidTransform& alignment() const;  // B -> A
   const std::vector<uint32_t>& anchors() const;
 

@@ -18,8 +18,9 @@ struct ReferenceProblem {
   // Per vertex: 1 = unknown. Every other vertex adjacent to an unknown one is a
   // constraint whose frame and position are read from `frames` / `positions`.
   std::vector<uint8_t> is_free;
-  std::vector<Eigen::Matrix3d> frames;     // in: constrained frames; out: solved frames of free vertices
-  std::vector<Eigen::Vector3d> positions;  // in: constrained positions; out: solved positions of free vertices
+  std::vector<Eigen::Matrix3d> frames;  // in: constrained frames; out: solved frames of free vertices
+  std::vector<Eigen::Vector3d>
+      positions;  // in: constrained positions; out: solved positions of free vertices
   // Replace each solved frame by its nearest rotation before the position step
   // (paper Sec. 4: needed for rotations beyond a few tens of degrees).
   bool normalize_frames = false;
@@ -42,7 +43,8 @@ class ReferenceSolver {
  public:
   // Throws Error when a free component has no constrained neighbour (singular).
   // Throws Error for weights of the wrong count or not positive and finite.
-  ReferenceSolver(const Topology& topology, const std::vector<uint8_t>& is_free, const ReferenceWeights& weights = {});
+  ReferenceSolver(const Topology& topology, const std::vector<uint8_t>& is_free,
+                  const ReferenceWeights& weights = {});
   ~ReferenceSolver();
   ReferenceSolver(ReferenceSolver&&) noexcept;
   ReferenceSolver& operator=(ReferenceSolver&&) noexcept;
@@ -72,11 +74,13 @@ Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m);
 // Exact reconstruction (paper Theorems 3.2/3.3): fixes vertex `anchor`'s frame and
 // position and solves for everything else in its connected component. Returns
 // positions (unreferenced vertices and other components keep `mesh`'s positions).
-std::vector<Eigen::Vector3d> reconstruct_from_anchor(const Mesh& mesh, const Encoding& encoding, uint32_t anchor);
+std::vector<Eigen::Vector3d> reconstruct_from_anchor(const Mesh& mesh, const Encoding& encoding,
+                                                     uint32_t anchor);
 // The same for several components in one solve: one anchor per component (an
 // anchor sharing a component with an earlier one is an Error). The systems are
 // block diagonal over components, so this is reconstruct_from_anchor per component
 // at the cost of one factorization (lrc-bake --inspect on 20,000 components).
-std::vector<Eigen::Vector3d> reconstruct_from_anchors(const Mesh& mesh, const Encoding& encoding, const std::vector<uint32_t>& anchors);
+std::vector<Eigen::Vector3d> reconstruct_from_anchors(const Mesh& mesh, const Encoding& encoding,
+                                                      const std::vector<uint32_t>& anchors);
 
 }  // namespace lrc::offline

@@ -13,13 +13,13 @@ namespace lrc::offline {
 
 struct HandleSpec {
   std::string name;
-  std::vector<uint32_t> vertices;         // sorted, unique
-  std::optional<Eigen::Vector3d> pivot;   // default: centroid of the handle's rest positions
+  std::vector<uint32_t> vertices;        // sorted, unique
+  std::optional<Eigen::Vector3d> pivot;  // default: centroid of the handle's rest positions
 };
 
 struct RoiSpec {
   std::string name;
-  std::vector<uint32_t> region;           // sorted, unique: the vertices that may move (handles included)
+  std::vector<uint32_t> region;  // sorted, unique: the vertices that may move (handles included)
   std::vector<HandleSpec> handles;
 };
 
@@ -34,7 +34,8 @@ std::vector<RoiSpec> parse_roi_spec(const std::string& json_text, const Mesh& me
                                     const std::string& source_name = "spec", const Rig* rig = nullptr,
                                     SpecHandles handles = SpecHandles::required);
 std::vector<RoiSpec> read_roi_spec_file(const std::string& path, const Mesh& mesh, const Topology& topology,
-                                        const Rig* rig = nullptr, SpecHandles handles = SpecHandles::required);
+                                        const Rig* rig = nullptr,
+                                        SpecHandles handles = SpecHandles::required);
 
 // The survey benchmark's .sel: '#' comments, then one integer per vertex
 // (0 fixed, 1 region, 2 handle). One ROI "roi" (labels 1 and 2) with one handle
@@ -45,10 +46,10 @@ RoiSpec read_sel_file(const std::string& path, const Mesh& mesh);
 // What every vertex of the mesh is for one ROI (lrc-math.md §4).
 struct RoiRoles {
   enum Role : uint8_t { outside = 0, free = 1, fixed = 2, handle = 3 };
-  std::vector<uint8_t> role;             // per mesh vertex
-  std::vector<int32_t> handle_of;        // per mesh vertex: handle index within the ROI, or -1
-  std::vector<Eigen::Vector3d> pivots;   // per handle (defaults resolved)
-  std::vector<std::string> warnings;     // e.g. a handle vertex on the fixed boundary
+  std::vector<uint8_t> role;            // per mesh vertex
+  std::vector<int32_t> handle_of;       // per mesh vertex: handle index within the ROI, or -1
+  std::vector<Eigen::Vector3d> pivots;  // per handle (defaults resolved)
+  std::vector<std::string> warnings;    // e.g. a handle vertex on the fixed boundary
   size_t free_count = 0, fixed_count = 0, handle_vertex_count = 0;
 };
 

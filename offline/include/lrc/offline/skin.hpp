@@ -23,9 +23,9 @@ struct JointTransform {
 };
 
 struct Joint {
-  std::string name;    // the glTF node's name; "joint<N>" (N: glTF node index) when unnamed
-  int32_t parent = -1; // index into Skeleton::joints (always smaller than this joint's), -1: a root
-  JointTransform rest; // the node's local transform as the file stores it (the rest pose)
+  std::string name;     // the glTF node's name; "joint<N>" (N: glTF node index) when unnamed
+  int32_t parent = -1;  // index into Skeleton::joints (always smaller than this joint's), -1: a root
+  JointTransform rest;  // the node's local transform as the file stores it (the rest pose)
   Eigen::Matrix4d inverse_bind = Eigen::Matrix4d::Identity();  // the skin's inverseBindMatrices entry
 };
 
@@ -54,7 +54,7 @@ struct AnimationChannel {
   uint32_t joint = 0;
   ChannelPath path = ChannelPath::translation;
   Interpolation interpolation = Interpolation::linear;
-  std::vector<double> times;   // seconds, increasing
+  std::vector<double> times;  // seconds, increasing
   // Per key: 3 (translation, scale) or 4 (rotation, xyzw) values; cubic_spline keys
   // hold in-tangent, value, out-tangent (3x as many), as glTF stores them.
   std::vector<double> values;

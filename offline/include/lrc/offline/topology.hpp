@@ -40,6 +40,7 @@ bool same_connectivity(const Mesh& a, const Mesh& b);
 // "face 3 is (0 1 2) in A but (0 2 1) in B", with `a_name` / `b_name` for A and B.
 // Both morph (pose A vs pose B) and repair (the plan vs a pose) report through it.
 std::string connectivity_difference(size_t a_vertices, const std::vector<Face>& a_faces, size_t b_vertices,
-                                    const std::vector<Face>& b_faces, const std::string& a_name, const std::string& b_name);
+                                    const std::vector<Face>& b_faces, const std::string& a_name,
+                                    const std::string& b_name);
 
 }  // namespace lrc::offline

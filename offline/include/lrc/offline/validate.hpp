@@ -24,22 +24,20 @@ struct MeshReport {
   size_t edges = 0;
   size_t boundary_edges = 0;
   size_t boundary_loops = 0;
-  size_t components = 0;           // over referenced vertices, connected through faces
-  bool manifold = false;           // no non-manifold edge or vertex and consistently oriented
+  size_t components = 0;              // over referenced vertices, connected through faces
+  bool manifold = false;              // no non-manifold edge or vertex and consistently oriented
   std::vector<std::string> problems;  // each makes the mesh unbakeable
   std::vector<std::string> warnings;  // e.g. unreferenced vertices (kept out of the deformation)
   bool ok() const { return problems.empty(); }
 };
 
 // Checks: empty mesh; face indices out of range or repeated within a face;
-// NaN/Inf coordinates or coordinates beyond kMaxCoordinate; zero-area faces; non-manifold edges (3+ faces, or the same
-// directed edge twice); inconsistent orientation between neighbouring faces;
-// non-manifold (bowtie) vertices whose faces form more than one fan. Lists are
-// capped (first 20 of each kind, then "... and N more").
-// Orientation is checked per directed edge: each directed edge used by two or more
-// faces is one problem (a 4-face edge can count twice, once per direction).
-// A face is zero-area when its area <= 1e-14 * bounding_box_diagonal^2.
-// Faces with bad indices are left out of the edge, fan and component statistics.
+// NaN/Inf coordinates or coordinates beyond kMaxCoordinate; zero-area faces; non-manifold edges (3+ faces, or
+// the same directed edge twice); inconsistent orientation between neighbouring faces; non-manifold (bowtie)
+// vertices whose faces form more than one fan. Lists are capped (first 20 of each kind, then "... and N
+// more"). Orientation is checked per directed edge: each directed edge used by two or more faces is one
+// problem (a 4-face edge can count twice, once per direction). A face is zero-area when its area <= 1e-14 *
+// bounding_box_diagonal^2. Faces with bad indices are left out of the edge, fan and component statistics.
 MeshReport validate_mesh(const Mesh& mesh);
 
 }  // namespace lrc::offline
