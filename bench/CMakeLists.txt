@@ -25,8 +25,8 @@ else()
   target_compile_definitions(lrc-bench-arap PRIVATE LRC_HAVE_CGAL=0)
 endif()
 
-# Crowds (issue 15): N instances on 1..T threads (tools::PoseCrowd, as lrc-pose
-# --instances/--threads), and the batched multi-instance substitution prototype.
+# Crowds: N instances on 1..T threads (tools::PoseCrowd, as lrc-pose
+# --instances/--threads), and the batched multi-instance substitution.
 find_package(Threads REQUIRED)
 add_executable(lrc-bench-crowd bench_crowd.cpp ${PROJECT_SOURCE_DIR}/runtime/tools/pose_crowd.cpp)
 target_link_libraries(lrc-bench-crowd PRIVATE lrc::offline lrc_tool_support lrc_warnings Threads::Threads)

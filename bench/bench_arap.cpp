@@ -20,7 +20,8 @@
 // control vertices (position-only handles: the handle translated, CGAL cannot
 // infer a handle's rotation). Its default weights for ARAP are cotangent weights.
 // Times are medians of this thread's CPU time (CLOCK_THREAD_CPUTIME_ID).
-// Usage: lrc-bench-arap [--frames N] [--quick] [--case NAME-PART] [--meshes DIR]
+// Usage: lrc-bench-arap [--frames N] [--quick] [--case NAME-PART] [--no-oracle] [--no-cgal]
+//                       [--meshes DIR]
 #include "lrc/lrc.hpp"
 #include "lrc/offline/arap_reference.hpp"
 #include "lrc/offline/bake.hpp"

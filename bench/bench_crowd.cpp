@@ -1,5 +1,5 @@
-// lrc-bench-crowd: many instances of one asset (issue 15, "parallel, batched and
-// crowds"), in one run:
+// lrc-bench-crowd: many instances of one asset (parallel, batched and crowds), in
+// one run:
 //   1. throughput: N instances (each its own workspace and output, as an engine
 //      keeps them) posed per frame on 1, 2, ... threads sharing the asset
 //      (tools::PoseCrowd, the same code as lrc-pose --instances N --threads T);

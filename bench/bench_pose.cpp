@@ -178,7 +178,7 @@ struct Case {
 
 // --file-order: replaces the loader's finish() tables (finish_order.hpp) by the
 // identity order: welded positions and normals in the file's order, the dirty
-// faces in DFCE's, as finish() ran before the slot order. The tables the asset does
+// faces in DFCE's: finish() without the slot order. The tables the asset does
 // not hold are built into the three vectors, which must outlive the asset's use.
 void use_file_order(Asset& a, std::vector<float>& start_normals, std::vector<uint32_t>& face_order,
                     std::vector<uint32_t>& corners) {

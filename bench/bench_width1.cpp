@@ -1,6 +1,6 @@
 // lrc-bench-width1: what a width-1 column of the factor costs the substitution, on
 // synthetic factors with the same number of columns and entries that differ in one
-// property each (docs/benchmarks.md, "The AVX build of the substitution"):
+// property each (docs/benchmarks.md, "Width-1 factor columns"):
 //   constant: every column 7 entries (the diagonal and 6 rows below it, at random
 //             gaps, so that no two consecutive columns nest: every column is a run
 //             of width 1, as most of a scanned mesh's leaves are);

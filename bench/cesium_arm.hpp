@@ -104,7 +104,7 @@ inline bool cesium_arm(const std::string& path, CesiumArm& c, double arm_weight 
       ibm(row, col) = accessor_value(model, skin.inverseBindMatrices, size_t(shoulder), 4 * col + row);
   const Eigen::Vector3d pivot = ibm.inverse().block<3, 1>(0, 3);
   // The case is set in the file's bind space (POSITION as stored, where the inverse
-  // bind matrices put the shoulder), as it was measured against CGAL: the importer's
+  // bind matrices put the shoulder), the space the CGAL comparison uses: the importer's
   // rest pose is the skinned scene pose (standing up), a rigid motion away.
   c.mesh = imported.mesh;
   if (imported.rig.bind_positions.size() == c.mesh.positions.size())

@@ -5,7 +5,7 @@
 // Built once per format: LRC_FUZZ_FORMAT_{obj,off,ply,gltf} (gltf: .glb when
 // the input starts with the binary glTF magic). The glTF target also has a
 // structure-aware mutator: byte mutations almost never turn a count or an offset
-// into 2^64-4096, which is what wrapped the importer's bounds checks (issue 10).
+// into 2^64-4096, the kind of value that wraps a bounds check computed as a sum.
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/repair.hpp"
 #include "lrc/offline/topology.hpp"
@@ -148,8 +148,8 @@ void collect_values(nlohmann::json& j, std::vector<nlohmann::json*>& out, int de
 }
 
 // Structural edits, which byte and number mutations almost never make: a value
-// nested hundreds to tens of thousands of arrays or objects deep (the stack overflow
-// of issue 27: tinygltf converts JSON recursively), a value of another type, an
+// nested hundreds to tens of thousands of arrays or objects deep (a stack overflow
+// unless the nesting is limited: tinygltf converts JSON recursively), a value of another type, an
 // array element or object member duplicated or dropped, one subtree copied over
 // another. 0 when the input has no parsable JSON.
 size_t mutate_structure(uint8_t* data, size_t size, size_t max_size, std::minstd_rand& rng) {

@@ -109,8 +109,8 @@ TEST_CASE(
     "atomic file: concurrent lrc-pose runs with the same -o leave one complete output (issue 10 item 6)") {
   REQUIRE(lrc::test::file_exists(kPose));
   TempDir dir;
-  bake_bar(dir, 32, 200);  // ~6,400 vertices: each write takes long enough that the old fixed OUT.tmp was
-                           // corrupt in ~40% of trials
+  bake_bar(dir, 32, 200);  // ~6,400 vertices: each write takes long enough that a fixed OUT.tmp name
+                           // is corrupt in ~40% of trials
   // Each writer poses differently, so the final file must equal exactly one writer's output.
   constexpr int kWriters = 12;
   auto args = [&](int k, const std::string& out) {

@@ -283,7 +283,7 @@ TEST_CASE("bake: bad ROI specs are rejected with a message naming the problem an
                     R"({"name": "tip2", "select": {"sphere": {"center": [0, 0, 1], "radius": 0.15}}})")),
        {"is in handles"}},
       {"ROI name with a slash", "", "", "s.json", spec(roi("a/b", region, tip)), {"must be 1 to 47 bytes"}},
-      // issue 10 item 7: what the runtime's loader refuses is refused here, naming the place.
+      // What the runtime's loader refuses is refused here, naming the place.
       {"handle named \\u0000",
        "",
        "",

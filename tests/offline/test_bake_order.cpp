@@ -1,6 +1,6 @@
 // The ROI-local order (the elimination order, which is also the order the runtime
 // stores and sweeps a ROI's vertices in) changes the asset's bytes and the factor's
-// fill, never the posed result beyond float round-off (issue 15 item 1): AMD and
+// fill, never the posed result beyond float round-off: AMD and
 // METIS nested dissection bakes of the same ROIs pose alike, and both match the
 // paper's two-system reference solver to the reference tests' 1e-5 of the bounding box.
 #include "lrc/offline/bake.hpp"

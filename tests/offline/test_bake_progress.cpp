@@ -1,4 +1,4 @@
-// The bake's progress callback (issue 11): every stage is reported in order, per
+// The bake's progress callback: every stage is reported in order, per
 // ROI then for the whole asset, with a nondecreasing fraction, and the callback
 // does not change the bytes.
 #include "lrc/offline/bake.hpp"

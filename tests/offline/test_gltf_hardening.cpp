@@ -1,4 +1,4 @@
-// glTF inputs of the third attack round (issue 27): JSON nested deeper than
+// Hostile glTF inputs: JSON nested deeper than
 // tinygltf's recursive conversion survives, skeletons and instance counts whose
 // import or inspection was quadratic, and joints the asset would refuse, named at
 // import. Files are written with an external buffer into a scratch folder.
@@ -183,9 +183,9 @@ TEST_CASE("glTF hardening: JSON nested 20,000 deep is refused before tinygltf pa
 
 TEST_CASE("glTF hardening: a skin of many joints under a long node chain imports in linear time") {
   TempDir dir;
-  // The attack's size: the ancestor walk per joint took 17.5 s here (n^2), the
-  // import now about 0.4 s in a release build; the bound leaves room for
-  // sanitizers and a loaded machine.
+  // The attack's size: an ancestor walk per joint (n^2) takes 17.5 s here, the
+  // import about 0.4 s in a release build; the bound leaves room for sanitizers
+  // and a loaded machine.
   const size_t n = 60000;
   const std::string path = write_gltf(dir, "chain.gltf", joints_under_chain(n, n));
   const auto start = std::chrono::steady_clock::now();
@@ -209,9 +209,9 @@ TEST_CASE("glTF hardening: inspecting many components solves once, not once per 
     }
     return m;
   };
-  // The attack's sizes: 20,000 disjoint tetrahedra ran past 60 s (a whole-mesh
-  // solve per component), one tetrahedron instanced by 20,000 nodes past 100 s;
-  // now about 0.5 s and 2 s in a release build.
+  // The attack's sizes: 20,000 disjoint tetrahedra run past 60 s with a whole-mesh
+  // solve per component, one tetrahedron instanced by 20,000 nodes past 100 s; with
+  // one solve for all components about 0.5 s and 2 s in a release build.
   {
     const lrc::offline::Mesh m = disjoint(20000);
     const auto start = std::chrono::steady_clock::now();

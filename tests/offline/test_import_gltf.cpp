@@ -334,8 +334,9 @@ TEST_CASE("glTF import errors name the primitive, the vertex or the index") {
 TEST_CASE(
     "glTF import: extreme bufferView and accessor offsets, counts and strides are errors, never reads out of "
     "bounds") {
-  // issue 10 item 1: the bounds checks wrapped (offset + length, stride * (count - 1),
-  // accessor offset + needed), so these read heap memory before or after the buffer.
+  // Bounds computed as sums and products (offset + length, stride * (count - 1),
+  // accessor offset + needed) wrap, and these would read heap memory before or after
+  // the buffer.
   constexpr uint64_t max = std::numeric_limits<uint64_t>::max();
   struct Case {
     const char* what;

@@ -1,4 +1,4 @@
-// glTF 1.0 files (issue 30 item 4: assimp's test models have several) are refused as
+// glTF 1.0 files (assimp's test models have several) are refused as
 // glTF 1.0, not as "glTF file has no meshes": their collections are JSON objects where
 // glTF 2.0 has arrays, so the 2.0 reader sees an empty model.
 #include "lrc/offline/import.hpp"

@@ -1,4 +1,4 @@
-// A PLY header line without a keyword (issue 30 item 4: Wuson.ply in assimp's test
+// A PLY header line without a keyword (Wuson.ply in assimp's test
 // models has a comment written without `comment`) is read past with a warning naming
 // the line, as assimp does, instead of refusing the file.
 #include "lrc/offline/import.hpp"

@@ -1,5 +1,5 @@
-// `lrc-bake --inspect --json` with names that are not UTF-8 (issue 10 item 8): the
-// JSON library threw on them; invalid bytes now become U+FFFD.
+// `lrc-bake --inspect --json` with names that are not UTF-8: the JSON library throws
+// on them unless told otherwise; invalid bytes become U+FFFD.
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/inspect.hpp"
 #include "lrc/offline/procedural.hpp"

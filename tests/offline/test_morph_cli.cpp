@@ -207,7 +207,7 @@ TEST_CASE("lrc-morph: a .glb over 4 GiB is refused before any in-between is comp
   CHECK(r.code == 1);
   CHECK(r.err.find("over the format's 4 GiB limit") != std::string::npos);
   CHECK(r.out.find("in-between") == std::string::npos);  // no pose was computed
-  CHECK(seconds < 10);                                   // it used to compute 100,000 poses first
+  CHECK(seconds < 10);                                   // refused before 100,000 poses are computed
   CHECK(dir.files() == std::vector<std::string>{"a.obj", "b.obj"});
   // The bound is what gltf_morph_bytes() writes without its JSON chunk.
   const Mesh a = twisted_bar(0), b = twisted_bar(1);

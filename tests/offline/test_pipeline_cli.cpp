@@ -1,4 +1,4 @@
-// The tools as a pipeline script calls them (issue 12 item 3, and item 2 in part):
+// The tools as a pipeline script calls them:
 // --version and --help exit 0 on stdout, a usage error exits 2 on stderr; --inspect
 // reports every warning the bake prints; one prefix per message; a zero rotation axis
 // is named; --spec - reads stdin; -o decides the format by extension or refuses
@@ -158,8 +158,8 @@ TEST_CASE("pipeline: lrc-bake --inspect fox.glb reports the importer warnings th
   REQUIRE(lrc::test::file_exists(kBake));
   TempDir dir;
   const lrc::offline::ImportedMesh imported = lrc::offline::import_mesh_file(fox);
-  // (Before issue 14 the fox warned "skin ignored"; it now imports without warnings,
-  // so the list must be reported exactly: the same count, each warning once.)
+  // (The fox imports without warnings, so the list must be reported exactly: the
+  // same count, each warning once.)
   const ToolRun json = lrc::test::run_tool(kBake, dir, "--inspect " + quote(fox) + " --json");
   REQUIRE_MESSAGE(json.code == 0, json.err);
   const std::vector<std::string> reported =

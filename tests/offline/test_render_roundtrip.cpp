@@ -1,4 +1,4 @@
-// Render attributes from the files (issue 12 items 1 and 2): OBJ vt/vn, glTF
+// Render attributes from the files: OBJ vt/vn, glTF
 // NORMAL (a primitive without it is flat-shaded), PLY u/v; and spot.obj through
 // lrc-bake and lrc-pose at identity gives back its positions, UVs and seams.
 #include "lrc/offline/import.hpp"

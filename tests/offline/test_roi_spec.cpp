@@ -76,7 +76,7 @@ TEST_CASE("roi spec: a huge ring count stops when the front is empty (issue 10 i
       "region": {"rings": {"around": {"indices": [0]}, "count": 9223372036854775807}},
       "handles": [{"name": "h", "select": {"indices": [24]}}]}]})",
                                    grid, topo);
-  CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5));  // it used to spin forever
+  CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5));  // no spinning on an empty front
   REQUIRE(rois.size() == 1);
   CHECK(rois[0].region.size() ==
         grid.positions.size());  // the grid is connected: the rings reach every vertex

@@ -1,4 +1,4 @@
-// Command lines as the rest of a pipeline writes them (issue 30 item 2): `--flag=value`
+// Command lines as the rest of a pipeline writes them: `--flag=value`
 // wherever `--flag value` works (tools::SplitFlagValues, which every tool's main()
 // runs first), and the benches' mesh folder from `--meshes DIR` or $LRC_MESHES.
 #include "lrc/offline/import.hpp"

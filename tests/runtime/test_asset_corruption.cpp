@@ -577,8 +577,8 @@ TEST_CASE("asset load: invalid arguments") {
 
 // ---------------------------------------------------------------------------
 // Regression tests for loader weaknesses found while hardening (docs/hardening.md,
-// "Findings"): both failed against the loader of commit 72bab1a and pass since the
-// count bounds and magnitude checks of 9b70e8f.
+// "Findings"): overflowing count products, which the loader's count bounds refuse,
+// and finite but absurd values, which its magnitude checks refuse.
 
 namespace {
 
@@ -618,7 +618,7 @@ TEST_CASE(
     "overflow)") {
   // Counts::adjacency_total = real + 2^62 makes 4 * adjacency_total wrap to the
   // real ADJI size, so (without a bound on the counts) the section-size check passes and check_roi's bound
-  // `adjacency_seen + adjacency_count > c.adjacency_total` no longer bounds the
+  // `adjacency_seen + adjacency_count > c.adjacency_total` does not bound the
   // reads by the section. The last ROI then claims 2^31 adjacency entries and
   // the loader scans a.adjacency far beyond the file (zero bytes there pass the
   // `>= roi.vertex_count` test), into the guard page.
@@ -684,10 +684,10 @@ TEST_CASE("asset load: an accepted asset must pose to finite output (corrupt: ma
   }
 }
 
-// Found by fuzz_asset_load (2026-12-18): the rest-edge table's padding scalar was
-// sized from the header's scalar size before parse() had checked it, so a garbage
-// scalar size reserved up to 4 GB for a 632-byte file. Whatever the header says, the
-// one allocation stays within a small multiple of the file.
+// Found by fuzz_asset_load: the rest-edge table's padding scalar is sized from the
+// header's scalar size before parse() checks it, so a garbage scalar size could
+// reserve up to 4 GB for a 632-byte file. Whatever the header says, the one
+// allocation stays within a small multiple of the file.
 TEST_CASE("asset load: a garbage scalar size reserves nothing for it (corrupt: header)") {
   struct Largest {
     static void* allocate(size_t size, size_t alignment, void* user) {

@@ -1,10 +1,10 @@
 // Joints read as the rotation nearest rest, and clips played continuously
-// (handle_transforms_from_joints' unwrap state, issue 26): a joint a few degrees from
+// (handle_transforms_from_joints' unwrap state): a joint a few degrees from
 // rest whose quaternion sits on the other hemisphere from its rest rotation is read
 // as those few degrees, not as nearly a full turn; a clip played frame by frame keeps
 // a turn past 180 degrees whatever the signs of its quaternions; and fox.glb's Walk,
 // sampled at 60 fps, moves no faster than linear blend skinning and flips about as
-// few faces against it as the issue asks.
+// few faces against it (at most 6 a frame).
 #include "skinned_arm.hpp"
 
 #include "lrc/animation.hpp"
@@ -266,7 +266,7 @@ TEST_CASE(
                          << " degrees");
     CHECK(widest < kPi);  // nothing in the Walk turns past 180 degrees
     CHECK(stats.lrc_step <= 1.5 * stats.lbs_step);
-    // Issue 26's target is at most 5. Blend::rotation flips 6 (linear 5, both 2 at
+    // The target is at most 5. Blend::rotation flips 6 (linear 5, both 2 at
     // t = 0): small faces beside the fox's joints without a core, which LBS moves and
     // the rig does not drive; refinement (k = 1, 3) flips 7-8. Pinned, not met.
     CHECK(stats.flipped <= 6);

@@ -331,12 +331,12 @@ TEST_CASE(
   // same ROI and constraints: measured by lrc-bench-arap (docs/benchmarks.md), mean /
   // max relative edge-length change. CGAL fits the control vertices' rotations too;
   // so does the runtime on a cotangent bake (CFAN), and its fixed point is CGAL's
-  // (the fitted oracle converges to 0.0498 / 0.279 and 0.0973 / 0.517). Held at
-  // identity (before CFAN) the fixed point was 0.052 / 0.27 and 0.104 / 0.48: the
-  // mean bounds below fail without the fitted rotations. At k = 3 the over-relaxed
+  // (the fitted oracle converges to 0.0498 / 0.279 and 0.0973 / 0.517). With the
+  // control rotations held at identity (no CFAN) the fixed point is 0.052 / 0.27 and
+  // 0.104 / 0.48: the mean bounds below fail without the fitted rotations. At k = 3 the over-relaxed
   // iteration (arap_refine.hpp) gives 0.0491 / 0.289 and 0.0967 / 0.527 (the plain
   // one 0.0540 / 0.255 and 0.1081 / 0.462: it needs k ~ 10); its max is above CGAL's
-  // own by 4% / 2%, within the 1.25x. CGAL's figures to 4 digits, same run.
+  // own by 4% / 2%, within the target's 1.25x. CGAL's figures to 4 digits, same run.
   const struct {
     double degrees, cgal_mean, cgal_max;
   } targets[] = {{30, 0.0496, 0.279}, {60, 0.0974, 0.516}};
@@ -354,7 +354,7 @@ TEST_CASE(
     MESSAGE(t.degrees << " deg: k = " << kRecommendedIterations << ": cotangent " << d.mean << " / " << d.max
                       << ", uniform " << du.mean << " / " << du.max << "; k = 20: " << d20.mean << " / "
                       << d20.max << " (CGAL ARAP x10 " << t.cgal_mean << " / " << t.cgal_max << ")");
-    CHECK(d.mean <= t.cgal_mean);  // the targets
+    CHECK(d.mean <= t.cgal_mean);  // the targets: mean at most CGAL's, max within 1.25x
     CHECK(d.max <= 1.25 * t.cgal_max);
     CHECK(d.mean <= 0.7 * du.mean);
     CHECK(d.max <= 0.5 * du.max);

@@ -1,4 +1,4 @@
-// The per-frame job's two frame paths against each other (issue 15). A ROI with one
+// The per-frame job's two frame paths against each other. A ROI with one
 // handle in linear mode takes the compact path (pose_job.cpp: M_i = I + a_i P + b_i D,
 // two scalars per vertex gathered by the right-hand side, M materialized only for
 // the refinement); a ROI with several handles takes the general one (nine scalars

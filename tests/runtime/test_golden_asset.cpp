@@ -1,12 +1,12 @@
 // A small golden asset pins format version 1 (style.md: "small golden assets in
-// tests/data pin the format"): today's baker must write exactly these bytes. That
+// tests/data pin the format"): the baker must write exactly these bytes. That
 // the runtime loads them and poses them to the pinned positions
 // (tests/data/golden-bar-v1-pose.txt) is tests/portable/test_golden_pose.cpp, which
 // needs only the runtime, so cross builds run it too. This test only reads
 // tests/data. When the format changes on purpose, bump lrc::format::kVersion and run
 // the separate `build/tests/lrc_regenerate_golden`, then review the diff; when only
 // the baker's choices change within the format (the vertex order, say), run it
-// without the bump: old assets stay valid.
+// without the bump: existing assets stay valid.
 #include "lrc/format.hpp"
 #include "support/golden_bar.hpp"
 

@@ -1,10 +1,11 @@
-// Issue 10 item 2: a checksum-valid asset whose factor is not the Cholesky factor
-// of the ROI's free-vertex Laplacian. The attack: replace the factor by that of
-// L_ff - x x^T / g, with x orthogonal to the loader's old fixed probe vector and g
-// chosen so that the last pivot vanishes (set to 1e-30 in float, 1e-100 in
-// double), then reseal the checksum. Before the fix it loaded and posed to NaN
-// (float) / Inf (double). Now it must be refused at load (bad_factor) or the pose
-// refused with a Status, never NaN output. Also: the per-frame guard itself.
+// A checksum-valid asset whose factor is not the Cholesky factor of the ROI's
+// free-vertex Laplacian. The attack: replace the factor by that of L_ff - x x^T / g,
+// with x orthogonal to a fixed probe vector (one a loader could use if its probe did
+// not change between loads) and g chosen so that the last pivot vanishes (set to
+// 1e-30 in float, 1e-100 in double), then reseal the checksum. A loader that checks
+// only that one probe accepts it, and the pose is NaN (float) / Inf (double). It must
+// be refused at load (bad_factor) or the pose refused with a Status, never NaN
+// output. Also: the per-frame guard itself.
 #include "lrc/format.hpp"
 #include "lrc/offline/procedural.hpp"
 #include "solve_guard.hpp"
@@ -49,7 +50,7 @@ void reseal(std::vector<uint8_t>& b) {
   h->checksum = format::crc32(b.data() + sizeof(format::Header), b.size() - sizeof(format::Header));
 }
 
-// The loader's probe before the fix: v_k = 0.5 + (LCG state >> 8) / 2^24.
+// A fixed probe, the same at every load: v_k = 0.5 + (LCG state >> 8) / 2^24.
 std::vector<double> old_fixed_probe(uint32_t n) {
   std::vector<double> v(n);
   uint32_t state = 0x9E3779B9u;
@@ -61,7 +62,7 @@ std::vector<double> old_fixed_probe(uint32_t n) {
 }
 
 // Rewrites the trailing 2x2 block of ROI 0's factor: L' L'^T = L L^T - x x^T / g with
-// x = (v_n, -v_{n-1}) on the last two rows (orthogonal to the old probe v) and g making
+// x = (v_n, -v_{n-1}) on the last two rows (orthogonal to the fixed probe v) and g making
 // the updated block singular; the last pivot is then set to `last_pivot`. The
 // sparsity pattern is unchanged (the trailing block of a factor is dense).
 template <class T>

@@ -1,4 +1,4 @@
-// lrc-pose's limits (issue 27 items 5 and 6): a --instances crowd sized by the
+// lrc-pose's limits: a --instances crowd sized by the
 // instance before anything is allocated, an allocation failure reported instead
 // of an uncaught bad_alloc, --time held at the clip's ends however far out, and
 // names from the command line echoed at most 64 bytes long (the baker's clip and

@@ -1,4 +1,4 @@
-// Issue 10 items 5 and 8 (runtime): one validation rule for every way a handle
+// One validation rule for every way a handle
 // transform enters, a polar that is robust for every matrix it accepts, quaternion
 // and enum reporting, load_asset_file on a directory, normals at extreme scales.
 #include "lrc/lrc.h"

@@ -465,7 +465,7 @@ TEST_CASE(
   // Plain steps (omega = 1): Newton's convergence, from 0.7 rad to 1e-3 in 2 steps
   // (the torque step alone, H ~ tr(M) I, still leaves > 0.05 rad on the flat fans),
   // then no worse: float tr(R^T S) resolves ~sqrt(eps) ~ 3e-4 rad on a flat fan's
-  // weak axes, where the step is no longer accepted.
+  // weak axes, where the step stops being accepted.
   double previous = 1e300;
   for (int step = 1; step <= 3; ++step) {
     fit8(s, r, 1.0f);

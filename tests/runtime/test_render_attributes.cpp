@@ -1,4 +1,4 @@
-// Render attributes through bake, load and pose (issue 12 item 1): split normals
+// Render attributes through bake, load and pose: split normals
 // per normal group (hard edges stay hard, flat faces stay flat), tangents rotated
 // by the solved frames and orthonormal to the posed normal, UVs queryable; an asset
 // without attributes keeps its bytes; corrupted attribute sections are rejected.
@@ -404,7 +404,7 @@ TEST_CASE("render attributes: corrupted attribute sections are rejected") {
       sizeof h);
   const uint32_t one_fewer = h.group_count - 1, fewer_dirty = h.dirty_group_count - 1, reserved = 1;
   CHECK(mutate(format::kNormalGroups, 0, &one_fewer, 4) ==
-        Status::bad_section_table);  // sizes no longer add up
+        Status::bad_section_table);  // the sizes do not add up
   CHECK(mutate(format::kNormalGroups, 4, &fewer_dirty, 4) == Status::bad_section_table);
   CHECK(mutate(format::kNormalGroups, 8, &reserved, 4) == Status::bad_mesh);
   // A dirty group dropped from the list (its slot given to its successor): a dirty face's corner is then not

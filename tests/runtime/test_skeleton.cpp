@@ -184,7 +184,7 @@ TEST_CASE("skeleton: a forearm twisted 150 degrees keeps its blend zone's radius
                                                      << " LBS " << v_lbs);
   CHECK(r_lrc >= 0.95);
   CHECK(r_lbs < 0.75);
-  // Measured 0.976 (LBS 0.863): the issue's 1 % is not reached on this sample,
+  // Measured 0.976 (LBS 0.863): a 1 % target is not reached on this sample,
   // whose twist zone is a large part of the mesh; lrc loses less than a fifth of LBS's volume.
   CHECK(v_lrc >= 0.97);
   CHECK(1 - v_lrc < 0.2 * (1 - v_lbs));

@@ -1,5 +1,5 @@
 // Forward kinematics of valid locals that overflow float down a chain, and the
-// load-time range of scale keys (issue 27 item 3): a bar rigged with a 24-joint
+// load-time range of scale keys: a bar rigged with a 24-joint
 // chain and a clip that scales every joint by 1e4.
 #include "skinned_arm.hpp"
 

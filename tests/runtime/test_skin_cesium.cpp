@@ -1,6 +1,6 @@
-// lrc against linear blend skinning on a real character (issue 14 "Tests"):
+// lrc against linear blend skinning on a real character:
 // CesiumMan (../shared/meshes/cesium-man.glb; skipped with a message when absent),
-// baked with `lrc-bake --rig skin`, posed by joints through the runtime's path
+// baked as `lrc-bake --rig skin --weights uniform` does, posed by joints through the runtime's path
 // (handle_transforms_from_joints, Blend::rotation, PoseJob) beside the runtime's
 // LBS (exact LBS of the bind pose, test_skin_bind_pose.cpp). The left forearm
 // (Skeleton_arm_joint_L__3_, child of the upper arm L__4_, parent of the hand
@@ -216,7 +216,7 @@ std::vector<double> section_angles(const Cesium& c, const std::vector<Eigen::Vec
 
 }  // namespace
 
-// Measured (defaults: core weight 0.9, uniform weights; docs/skins.md has the
+// Measured (core weight 0.9, uniform weights; docs/skins.md has the
 // table over core weights, cotangent weights and refinement): one-shot radius 0.976
 // (LBS 0.471), volume 0.9968 (LBS 0.9838), edges 0.074 / 0.507 (LBS 0.110 / 0.812);
 // with kRecommendedIterations (3) refinement iterations 0.979, 0.9979, 0.058 / 0.402.
@@ -234,9 +234,9 @@ TEST_CASE(
                                      << "; volume lrc " << l.volume << " LBS " << s.volume
                                      << "; edges mean/max lrc " << l.edge_mean << " / " << l.edge_max
                                      << " LBS " << s.edge_mean << " / " << s.edge_max);
-    CHECK(l.radius >= 0.97);                  // the issue's target: 0.95
+    CHECK(l.radius >= 0.97);                  // the target: 0.95
     CHECK(s.radius < 0.5);                    // LBS candy-wraps
-    CHECK(std::fabs(l.volume - 1) <= 0.005);  // the issue's target: 1 %
+    CHECK(std::fabs(l.volume - 1) <= 0.005);  // the target: 1 %
     CHECK(l.edge_mean <= 0.08);
     CHECK(l.edge_max <= 0.55);
     CHECK(l.edge_mean < s.edge_mean);  // no seam: below LBS's, mean and max
@@ -255,7 +255,7 @@ TEST_CASE("CesiumMan: a 120-degree elbow bend loses at most 2 % of the volume; r
   const double lbs = measure(*c, p.lbs()).volume;
   MESSAGE("120-degree bend: volume lrc one-shot " << one_shot << ", refined (k = " << kRecommendedIterations
                                                   << ") " << refined << ", LBS " << lbs);
-  CHECK(one_shot >= 0.98);  // the issue's target
+  CHECK(one_shot >= 0.98);  // the target: at most 2 % lost
   CHECK(one_shot <= 1.02);
   CHECK(refined >= 0.99);
   CHECK(refined <= 1.01);

@@ -1,5 +1,4 @@
-// Every weighted joint moves its vertices (issue 26, "a rig in which every weighted
-// joint moves its vertices"): a joint whose weights never reach the core weight (smooth
+// Every weighted joint moves its vertices: a joint whose weights never reach the core weight (smooth
 // artist weights) takes its peak as its handle, or turns its vertices through the
 // handles of its subtree and around it (docs/skins.md "Rig from the skin"). Measured
 // against the runtime's linear blend skinning: rotating one joint, the skin-weighted

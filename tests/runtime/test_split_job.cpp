@@ -204,7 +204,7 @@ TEST_CASE(
     REQUIRE(j.begin() == Status::ok);
     p.handles[0].linear[0] = std::nanf("");
     CHECK(j.begin() == Status::bad_transform);
-    p.handles[0] = transform_identity();  // now valid, but no begin() since the refusal
+    p.handles[0] = transform_identity();  // valid again, but no begin() since the refusal
     CHECK(j.solve_roi(0) == Status::invalid_argument);
     CHECK(j.finish() == Status::invalid_argument);
   }

@@ -1,4 +1,4 @@
-// lrc::version() / lrc_version() (issue 12 item 3): the CMake project version, packed
+// lrc::version() / lrc_version(): the CMake project version, packed
 // and as text, the same through both APIs.
 #include "lrc/lrc.h"
 #include "lrc/lrc.hpp"

@@ -11,7 +11,7 @@
 
 namespace lrc::test::golden {
 
-// Today's baker on the golden bar.
+// The current baker's output for the golden bar.
 std::vector<uint8_t> bake_bar();
 
 }  // namespace lrc::test::golden

@@ -3,7 +3,7 @@
 // ROIs solved on several threads). A 6 x 40 bar, 2 long: ROIs "bottom" (z < 0.5,
 // handle: the ring at z = 0), "middle" (0.75 < z < 1.25, handles: the rings at
 // 0.95..1.05 and at 1.15..1.2) and "top" (z > 1.5, handle: the ring at z = 2). A fixture, not a golden file:
-// no test compares it with today's baker, so rerun this only to change the fixture.
+// no test compares it with the baker's current output, so rerun this only to change the fixture.
 #include "lrc/offline/bake.hpp"
 #include "lrc/offline/procedural.hpp"
 

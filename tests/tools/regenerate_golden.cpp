@@ -1,5 +1,5 @@
 // lrc_regenerate_golden: rewrites tests/data/golden-bar-v1.lrc and its pinned pose
-// from today's baker and runtime. Run it only when the format changed on purpose
+// from the current baker and runtime. Run it only when the format changed on purpose
 // (after bumping lrc::format::kVersion) or the baker's output did within the format
 // (e.g. another vertex order), and review the diff; the golden test never
 // writes these files, so regenerating cannot make a test pass by itself.
