@@ -5,6 +5,7 @@
 #include "lrc/offline/bake.hpp"
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/inspect.hpp"
+#include "lrc/offline/repair.hpp"
 #include "lrc/offline/rig.hpp"
 #include "lrc/offline/roi_spec.hpp"
 #include "lrc/offline/topology.hpp"
@@ -27,7 +28,8 @@ const char* kUsage =
     "                [--peaks unreached|all]) -o ASSET.lrc\n"
     "                [--precision float|double] [--weights uniform|cotangent] [--mesh NAME|INDEX] [-MD "
     "DEPFILE] [--quiet]\n"
-    "       lrc-bake --inspect MESH|ASSET.lrc [--json] [--mesh NAME|INDEX]\n"
+    "                [--repair]\n"
+    "       lrc-bake --inspect MESH|ASSET.lrc [--json] [--mesh NAME|INDEX] [--repair]\n"
     "       lrc-bake --help | --version\n"
     "SPEC.json or FILE.sel '-': read from stdin (for scripts).\n"
     "MESH: .obj .off .ply .gltf .glb. See docs/roi-spec.md for the spec and docs/format.md for the asset.\n"
@@ -37,6 +39,12 @@ const char* kUsage =
     "buffers,\n"
     "  the spec or selection) in Makefile syntax, for add_custom_command(DEPFILE), Ninja's depfile, Make.\n"
     "  The asset records those files' digests and one over them and the settings (its INPT section).\n"
+    "--repair: repair the mesh's topology first (docs/morph.md \"Repair\"): weld vertices at exactly the "
+    "same\n"
+    "  position (and skin), drop faces naming a vertex twice, zero-area and duplicated faces, orient faces\n"
+    "  consistently, split non-manifold vertices and edges into their fans (new vertices appended, with the\n"
+    "  old one's skin weights); one line per kind of fix to stderr. --inspect --repair: inspects the\n"
+    "  repaired mesh.\n"
     "--inspect ASSET.lrc: the asset's counts and what it was baked from (inputs, sizes, digests).\n"
     "--resource-root DIR: a .gltf's buffer files may lie anywhere inside DIR (default: only inside the\n"
     "  .gltf's own folder); absolute paths, '..' and links leading out, and non-regular files are refused.\n"
@@ -148,6 +156,22 @@ int inspect_asset(const std::string& path, bool json) {
   return 0;
 }
 
+// --repair: one plan from the imported mesh, applied to the whole import (render
+// vertices, attributes, skin); what it did goes to stderr.
+lrc::offline::ImportedMesh repaired(const lrc::offline::ImportedMesh& imported) {
+  using namespace lrc::offline;
+  RepairOptions options;
+  options.weld_exact_duplicates = options.drop_zero_area_faces = true;
+  options.rig = &imported.rig;
+  const MeshRepair plan = plan_repair(imported.mesh, options);
+  for (const auto& line : plan.actions) std::cerr << "lrc-bake: repair: " << line << "\n";
+  for (const auto& line : plan.notes) std::cerr << "lrc-bake: repair: note: " << line << "\n";
+  std::fprintf(stderr, "lrc-bake: repair: %s%zu -> %zu vertices, %zu -> %zu faces\n",
+               plan.changed() ? "" : "nothing to repair; ", imported.mesh.positions.size(),
+               plan.source_vertex.size(), imported.mesh.faces.size(), plan.faces.size());
+  return apply_repair(plan, imported);
+}
+
 int usage_error(const std::string& message) {
   std::cerr << "lrc-bake: " << message << "\n" << kUsage;
   return 2;
@@ -184,7 +208,7 @@ int main(int argc, char** argv) {
   using namespace lrc::offline;
   std::string mesh_path, spec_path, sel_path, out_path, rig_mode, depfile_path;
   SkinRigOptions rig_options;
-  bool inspect = false, json = false, quiet = false;
+  bool inspect = false, json = false, quiet = false, repair = false;
   BakeOptions options;
   options.weights =
       LaplacianWeights::cotangent;  // the tool's default: the best measured (docs/benchmarks.md)
@@ -234,6 +258,8 @@ int main(int argc, char** argv) {
         json = true;
       else if (a == "--quiet")
         quiet = true;
+      else if (a == "--repair")
+        repair = true;
       else if (a == "--resource-root")
         import_options.resource_root = value("--resource-root");
       else if (a == "--mesh")
@@ -274,7 +300,8 @@ int main(int argc, char** argv) {
 
   try {
     if (inspect && lrc::tools::lower_extension(mesh_path) == "lrc") return inspect_asset(mesh_path, json);
-    const ImportedMesh imported = import_mesh_file(mesh_path, import_options);
+    ImportedMesh imported = import_mesh_file(mesh_path, import_options);
+    if (repair) imported = repaired(imported);
     if (inspect) {
       const Inspection in =
           inspect_mesh(imported, rig_options);  // with the importer's warnings, as the bake prints them
@@ -301,6 +328,10 @@ int main(int argc, char** argv) {
     if (!report.ok()) {
       std::cerr << "lrc-bake: " << mesh_path << " cannot be baked:\n";
       for (const auto& p : report.problems) std::cerr << "  " << p << "\n";
+      if (!repair)
+        std::cerr
+            << "lrc-bake: --repair welds exact duplicate vertices, drops repeated-vertex, zero-area and "
+               "duplicated faces, re-orients faces and splits non-manifold vertices and edges\n";
       return 1;
     }
     for (const auto& w : imported.warnings) std::cerr << "lrc-bake: warning: " << w << "\n";

@@ -7,7 +7,11 @@
 //   Mesh b2 = apply_repair(plan, b);            // throws Error unless B has A's faces
 //
 // The plan never moves a vertex and never adds a triangle. In order:
-//   1. drops faces with a repeated vertex index (zero area by construction);
+//   0. with RepairOptions::weld_exact_duplicates, welds each used vertex whose position
+//      (and, given a rig, skin influences and bind position) is bit-identical to a
+//      lower one's onto the lowest such vertex; the welded vertex stays, unused;
+//   1. drops faces with a repeated vertex index (zero area by construction), and with
+//      RepairOptions::drop_zero_area_faces those validate_mesh() finds of zero area;
 //   2. duplicates (faces with the same three vertices): each group keeps one face or
 //      none, whichever leaves its three edges with fewer edges of 3+ faces, then
 //      fewer boundary edges, counting the edges' faces outside every duplicate
@@ -42,6 +46,16 @@
 
 namespace lrc::offline {
 
+// What plan_repair() may do beyond its default steps (lrc-morph uses the defaults;
+// lrc-bake --repair turns both on).
+struct RepairOptions {
+  bool weld_exact_duplicates = false;
+  bool drop_zero_area_faces = false;
+  // With weld_exact_duplicates: a skinned mesh's rig (may be null); vertices weld
+  // only when their influences and bind positions are identical too.
+  const Rig* rig = nullptr;
+};
+
 struct MeshRepair {
   // What the plan was made for; apply_repair() checks a pose against these.
   size_t original_vertex_count = 0;
@@ -58,7 +72,9 @@ struct MeshRepair {
   std::vector<uint8_t> flipped;
 
   // Counts of what was done.
-  size_t repeated_vertex_faces = 0;  // dropped: a face naming one vertex twice
+  size_t welded_vertices = 0;        // vertices welded onto a lower exact duplicate
+  size_t repeated_vertex_faces = 0;  // dropped: a face naming one vertex twice (after welding)
+  size_t zero_area_faces = 0;        // dropped: zero area by validate_mesh()'s rule
   size_t duplicate_groups = 0;       // groups of 2+ faces with the same three vertices
   size_t duplicate_faces_dropped = 0;
   size_t flipped_faces = 0;          // re-oriented (including whole closed components)
@@ -84,13 +100,21 @@ struct MeshRepair {
 };
 
 // Plans the repair of `reference`. Uses its face list, and its positions only for
-// the sign of a closed component's volume. Throws Error naming the face when a face
-// index is out of range.
-MeshRepair plan_repair(const Mesh& reference);
+// the sign of a closed component's volume (and, with the options, for welding and
+// face areas). Throws Error naming the face when a face index is out of range.
+MeshRepair plan_repair(const Mesh& reference, const RepairOptions& options = {});
 
 // The repaired pose: positions copied through source_vertex, faces = plan.faces.
 // Throws Error when the pose's vertex count or face list differs from the one the
 // plan was made for (naming the first differing face).
 Mesh apply_repair(const MeshRepair& plan, const Mesh& pose);
+
+// The plan applied to a whole import (the reference it was planned from): the mesh
+// as above; render faces follow their mesh faces (dropped, flipped alike); a render
+// vertex whose corners now lie on different repaired vertices is split, the copies
+// appended with its UVs, tangent and glTF source; normal groups are renumbered so
+// that none spans two repaired vertices; a split vertex's copies get its skin
+// influences and bind position. Every render vertex maps to a repaired vertex.
+ImportedMesh apply_repair(const MeshRepair& plan, const ImportedMesh& imported);
 
 }  // namespace lrc::offline
