@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the test suite with AddressSanitizer + UndefinedBehaviorSanitizer (gcc or
-# clang, RelWithDebInfo at -O1) in build-asan and runs ctest there.
+# clang, RelWithDebInfo at -O1) in build-asan and runs ctest there (with it the
+# assimp importer corpus, lrc_assimp_corpus, through the sanitized lrc-bake).
 #   scripts/sanitize.sh [ctest args...]
 # Env: LRC_ASAN_JOBS (ninja -j, default 2), LRC_ASAN_BUILD (default build-asan),
 #      LRC_SOAK_FRAMES (default here 3000: the soak test is slow under ASan).

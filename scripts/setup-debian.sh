@@ -9,7 +9,8 @@
 #                                      layers and Xvfb for the demo tests, the ARM cross
 #                                      compilers and qemu-user (scripts/cross-arm.sh) and
 #                                      node with npm (the Khronos glTF validator that test.sh
-#                                      installs into the build folder).
+#                                      installs into the build folder), assimp's test models
+#                                      (tests/corpus/assimp_corpus.sh).
 # Idempotent: safe to run again; does nothing slow when everything is present.
 set -euo pipefail
 packages=(
@@ -28,6 +29,7 @@ if ((tests)); then
     doctest-dev clang libclang-rt-14-dev llvm libcgal-dev
     vulkan-validationlayers vulkan-tools xvfb xauth
     g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user
+    assimp-testmodels
   )
 fi
 missing=()

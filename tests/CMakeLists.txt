@@ -45,6 +45,10 @@ if(LRC_BUILD_OFFLINE)
   target_include_directories(lrc_tests PRIVATE ${PROJECT_SOURCE_DIR}/offline/src ${PROJECT_SOURCE_DIR}/runtime/src)
   add_test(NAME lrc_tests COMMAND lrc_tests --no-intro=true --force-colors=false)
   set_tests_properties(lrc_tests PROPERTIES ENVIRONMENT "LRC_BUILD_DIR=${PROJECT_BINARY_DIR}")
+  # The assimp test models as an importer corpus (tests/corpus/assimp_corpus.sh); skipped without them.
+  add_test(NAME lrc_assimp_corpus COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/corpus/assimp_corpus.sh
+    $<TARGET_FILE:lrc-bake> ${CMAKE_CURRENT_SOURCE_DIR}/corpus/assimp-corpus.txt)
+  set_tests_properties(lrc_assimp_corpus PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
 
 # Tests that need only the runtime and tests/data, so every build runs them, the
