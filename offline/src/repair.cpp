@@ -253,69 +253,96 @@ void drop_duplicates(Work& w, MeshRepair& plan) {
   plan.actions.push_back(line);
 }
 
-// Step 3: consistent orientation per component of faces joined by 2-face edges.
-// Returns each face's component.
-std::vector<uint32_t> orient(const Mesh& reference, Work& w, MeshRepair& plan) {
+// Across each of a face's edges: the other face when the edge has exactly two, and
+// whether it runs the edge the same way (then one of them must flip).
+struct Neighbours {
+  static constexpr uint32_t none = UINT32_MAX;
+  std::vector<std::array<uint32_t, 3>> face;
+  std::vector<std::array<uint8_t, 3>> same;
+};
+
+Neighbours two_face_neighbours(const Work& w) {
   const size_t m = w.faces.size();
-  constexpr uint32_t none = UINT32_MAX;
-  // Across each of a face's edges: the other face when the edge has exactly two,
-  // and whether it runs the edge the same way (then one of them must flip).
-  std::vector<std::array<uint32_t, 3>> neighbour(m, {none, none, none});
-  std::vector<std::array<uint8_t, 3>> same(m, {0, 0, 0});
+  Neighbours nb{
+      std::vector<std::array<uint32_t, 3>>(m, {Neighbours::none, Neighbours::none, Neighbours::none}),
+      std::vector<std::array<uint8_t, 3>>(m, {0, 0, 0})};
   const std::vector<EdgeUse> uses = edge_uses(w.faces);
   for_each_edge(uses, [&](size_t begin, size_t end) {
     if (end - begin != 2) return;
     const EdgeUse& x = uses[begin];
     const EdgeUse& y = uses[begin + 1];
-    neighbour[x.face][x.corner] = y.face;
-    neighbour[y.face][y.corner] = x.face;
-    same[x.face][x.corner] = same[y.face][y.corner] = x.forward == y.forward;
+    nb.face[x.face][x.corner] = y.face;
+    nb.face[y.face][y.corner] = x.face;
+    nb.same[x.face][x.corner] = nb.same[y.face][y.corner] = x.forward == y.forward;
   });
+  return nb;
+}
 
-  std::vector<uint32_t> component(m, none);
+// Breadth-first from `seed`: the component's faces (into `members`), each face's
+// flip relative to the seed, and whether the component is closed and orientable.
+struct Walk {
+  bool closed = true, conflict = false;
+};
+Walk walk_component(uint32_t seed, uint32_t id, const Neighbours& nb, std::vector<uint32_t>& component,
+                    std::vector<uint8_t>& flip_bit, std::vector<uint32_t>& members) {
+  Walk walk;
+  members.assign(1, seed);
+  component[seed] = id;
+  for (size_t head = 0; head < members.size(); ++head) {
+    const uint32_t f = members[head];
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t g = nb.face[f][k];
+      if (g == Neighbours::none) {
+        walk.closed = false;
+        continue;
+      }
+      const uint8_t wanted = flip_bit[f] ^ nb.same[f][k];
+      if (component[g] == Neighbours::none) {
+        component[g] = id;
+        flip_bit[g] = wanted;
+        members.push_back(g);
+      } else if (flip_bit[g] != wanted) {
+        walk.conflict = true;  // non-orientable: step 4 cuts the edge
+      }
+    }
+  }
+  return walk;
+}
+
+// Signed volume (x 6) of `members` in the reference pose, each face as it will be
+// after its flip_bit.
+double signed_volume(const Mesh& reference, const Work& w, const std::vector<uint32_t>& members,
+                     const std::vector<uint8_t>& flip_bit) {
+  double volume = 0;
+  for (uint32_t f : members) {
+    const Face& face = w.faces[f];
+    const double v =
+        reference.positions[face[0]].dot(reference.positions[face[1]].cross(reference.positions[face[2]]));
+    volume += flip_bit[f] ? -v : v;
+  }
+  return volume;
+}
+
+// Step 3: consistent orientation per component of faces joined by 2-face edges.
+// Returns each face's component.
+std::vector<uint32_t> orient(const Mesh& reference, Work& w, MeshRepair& plan) {
+  const size_t m = w.faces.size();
+  const Neighbours nb = two_face_neighbours(w);
+  std::vector<uint32_t> component(m, Neighbours::none);
   std::vector<uint8_t> flip_bit(m, 0);
-  std::vector<uint32_t> members, queue;
+  std::vector<uint32_t> members;
   std::vector<std::string> flipped_named;
   size_t turned_closed = 0, components = 0;
   for (uint32_t seed = 0; seed < m; ++seed) {
-    if (component[seed] != none) continue;
-    const uint32_t id = static_cast<uint32_t>(components++);
-    members.clear();
-    queue.assign(1, seed);
-    component[seed] = id;
-    bool closed = true, conflict = false;
-    for (size_t head = 0; head < queue.size(); ++head) {
-      const uint32_t f = queue[head];
-      members.push_back(f);
-      for (int k = 0; k < 3; ++k) {
-        const uint32_t g = neighbour[f][k];
-        if (g == none) {
-          closed = false;
-          continue;
-        }
-        const uint8_t wanted = flip_bit[f] ^ same[f][k];
-        if (component[g] == none) {
-          component[g] = id;
-          flip_bit[g] = wanted;
-          queue.push_back(g);
-        } else if (flip_bit[g] != wanted) {
-          conflict = true;  // non-orientable: step 4 cuts the edge
-        }
-      }
-    }
+    if (component[seed] != Neighbours::none) continue;
+    const Walk walk =
+        walk_component(seed, static_cast<uint32_t>(components++), nb, component, flip_bit, members);
     size_t flips = 0;
     for (uint32_t f : members) flips += flip_bit[f];
     bool invert = 2 * flips > members.size();  // open: keep most faces as they are
-    if (closed && !conflict) {
+    if (walk.closed && !walk.conflict) {
       // Closed: outward means positive signed volume in the reference pose.
-      double volume = 0;
-      for (uint32_t f : members) {
-        const Face& face = w.faces[f];
-        const double v = reference.positions[face[0]].dot(
-            reference.positions[face[1]].cross(reference.positions[face[2]]));
-        volume += flip_bit[f] ? -v : v;
-      }
-      invert = volume < 0;
+      invert = signed_volume(reference, w, members, flip_bit) < 0;
       const size_t final_flips = invert ? members.size() - flips : flips;
       turned_closed += 2 * final_flips > members.size();  // it was inside out
     }
