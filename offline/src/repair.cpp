@@ -100,8 +100,8 @@ std::vector<uint32_t> weld_targets(const Mesh& mesh, const RepairOptions& option
     return std::make_tuple(p.x(), p.y(), p.z());
   };
   std::vector<uint32_t> order;
-  for (uint32_t v = 0; v < n; ++v)
-    if (used[v]) order.push_back(v);
+  for (uint32_t v = 0; v < n; ++v)  // a non-finite position welds nothing (and would break the sort)
+    if (used[v] && mesh.positions[v].allFinite()) order.push_back(v);
   std::stable_sort(order.begin(), order.end(),
                    [&](uint32_t x, uint32_t y) { return position(x) < position(y); });
   const Rig* rig = options.rig && !options.rig->empty() ? options.rig : nullptr;
@@ -498,6 +498,13 @@ void report_remaining(const Mesh& reference, MeshRepair& plan) {
 }
 
 }  // namespace
+
+RepairOptions bake_repair_options(const ImportedMesh& imported) {
+  RepairOptions options;
+  options.weld_exact_duplicates = options.drop_zero_area_faces = true;
+  options.rig = &imported.rig;
+  return options;
+}
 
 MeshRepair plan_repair(const Mesh& reference, const RepairOptions& options) {
   const size_t n = reference.positions.size();

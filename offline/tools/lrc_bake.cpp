@@ -156,14 +156,21 @@ int inspect_asset(const std::string& path, bool json) {
   return 0;
 }
 
+// Whether --repair would make the mesh bakeable (for the hint after a refusal).
+bool repair_would_fix(const lrc::offline::ImportedMesh& imported) {
+  try {
+    return lrc::offline::plan_repair(imported.mesh, lrc::offline::bake_repair_options(imported))
+        .remaining.empty();
+  } catch (const lrc::offline::Error&) {
+    return false;  // e.g. an out-of-range index: nothing to plan
+  }
+}
+
 // --repair: one plan from the imported mesh, applied to the whole import (render
 // vertices, attributes, skin); what it did goes to stderr.
 lrc::offline::ImportedMesh repaired(const lrc::offline::ImportedMesh& imported) {
   using namespace lrc::offline;
-  RepairOptions options;
-  options.weld_exact_duplicates = options.drop_zero_area_faces = true;
-  options.rig = &imported.rig;
-  const MeshRepair plan = plan_repair(imported.mesh, options);
+  const MeshRepair plan = plan_repair(imported.mesh, bake_repair_options(imported));
   for (const auto& line : plan.actions) std::cerr << "lrc-bake: repair: " << line << "\n";
   for (const auto& line : plan.notes) std::cerr << "lrc-bake: repair: note: " << line << "\n";
   std::fprintf(stderr, "lrc-bake: repair: %s%zu -> %zu vertices, %zu -> %zu faces\n",
@@ -328,10 +335,10 @@ int main(int argc, char** argv) {
     if (!report.ok()) {
       std::cerr << "lrc-bake: " << mesh_path << " cannot be baked:\n";
       for (const auto& p : report.problems) std::cerr << "  " << p << "\n";
-      if (!repair)
+      if (!repair && repair_would_fix(imported))
         std::cerr
-            << "lrc-bake: --repair welds exact duplicate vertices, drops repeated-vertex, zero-area and "
-               "duplicated faces, re-orients faces and splits non-manifold vertices and edges\n";
+            << "lrc-bake: --repair fixes this (it welds exact duplicate vertices, drops repeated-vertex, "
+               "zero-area and duplicated faces, re-orients faces and splits non-manifold vertices)\n";
       return 1;
     }
     for (const auto& w : imported.warnings) std::cerr << "lrc-bake: warning: " << w << "\n";

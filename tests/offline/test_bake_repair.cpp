@@ -31,13 +31,6 @@ namespace {
 const std::string kBake = LRC_BINARY_DIR "/offline/lrc-bake";
 const std::string kAssimpModels = "/usr/share/assimp/models";
 
-RepairOptions bake_repair_options(const ImportedMesh& imported) {
-  RepairOptions options;  // what lrc-bake --repair uses
-  options.weld_exact_duplicates = options.drop_zero_area_faces = true;
-  options.rig = &imported.rig;
-  return options;
-}
-
 // The lowest vertex of each connected component of the mesh's faces.
 std::vector<uint32_t> component_anchors(const Mesh& mesh) {
   UnionFind components(mesh.positions.size());

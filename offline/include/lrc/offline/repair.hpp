@@ -56,6 +56,9 @@ struct RepairOptions {
   const Rig* rig = nullptr;
 };
 
+// lrc-bake --repair's options: both steps on, welding through the import's rig.
+RepairOptions bake_repair_options(const ImportedMesh& imported);
+
 struct MeshRepair {
   // What the plan was made for; apply_repair() checks a pose against these.
   size_t original_vertex_count = 0;
