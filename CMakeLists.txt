@@ -33,6 +33,9 @@ endif()
 
 include(GNUInstallDirs)  # before runtime/: its install interface uses CMAKE_INSTALL_INCLUDEDIR
 add_subdirectory(runtime)
+if(LRC_BUILD_TOOLS OR LRC_BUILD_OFFLINE OR LRC_BUILD_DEMO)
+  add_subdirectory(tools)
+endif()
 if(LRC_BUILD_OFFLINE)
   add_subdirectory(offline)
 endif()
@@ -67,7 +70,7 @@ if(LRC_INSTALL)
     DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lrc)
   # The asset-pipeline tools and the demo, whichever were built (LRC_BUILD_OFFLINE,
   # LRC_BUILD_TOOLS, LRC_BUILD_DEMO; the demo's samples: demo/CMakeLists.txt).
-  foreach(tool lrc-bake lrc-pose lrc-morph lrc-demo)
+  foreach(tool lrc-bake lrc-pose lrc-pose-gltf lrc-morph lrc-demo)
     if(TARGET ${tool})
       install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
     endif()

@@ -28,9 +28,9 @@ endif()
 # Crowds (issue 15): N instances on 1..T threads (tools::PoseCrowd, as lrc-pose
 # --instances/--threads), and the batched multi-instance substitution prototype.
 find_package(Threads REQUIRED)
-add_executable(lrc-bench-crowd bench_crowd.cpp ${PROJECT_SOURCE_DIR}/runtime/tools/pose_crowd.cpp)
+add_executable(lrc-bench-crowd bench_crowd.cpp)
 target_link_libraries(lrc-bench-crowd PRIVATE lrc::offline lrc_tool_support lrc_warnings Threads::Threads)
-target_include_directories(lrc-bench-crowd PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src ${PROJECT_SOURCE_DIR}/runtime/tools)
+target_include_directories(lrc-bench-crowd PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
 # Skinned characters: lrc (handles from joints, Blend::rotation) beside the runtime's
 # linear blend skinning on the same frames: the procedural skinned arm, fox.glb, cesium-man.glb.
 add_executable(lrc-bench-skin bench_skin.cpp)
@@ -39,4 +39,4 @@ target_link_libraries(lrc-bench-skin PRIVATE lrc::offline lrc_tool_support lrc_w
 # variable and chained column lengths (runtime/src: the kernel and its per-CPU build).
 add_executable(lrc-bench-width1 bench_width1.cpp)
 target_link_libraries(lrc-bench-width1 PRIVATE lrc::runtime lrc_tool_support lrc_warnings)
-target_include_directories(lrc-bench-width1 PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src ${PROJECT_SOURCE_DIR}/runtime/tools)
+target_include_directories(lrc-bench-width1 PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)

@@ -40,5 +40,5 @@ if(LRC_BUILD_OFFLINE)
   lrc_fuzz_target(fuzz_roi_spec fuzz_roi_spec.cpp lrc::offline)
   # Writes the asset seeds (a tiny float and double bake) for fuzz_asset_load's corpus.
   add_executable(lrc_fuzz_make_asset_seeds make_asset_seeds.cpp)
-  target_link_libraries(lrc_fuzz_make_asset_seeds PRIVATE lrc::offline lrc_warnings)
+  target_link_libraries(lrc_fuzz_make_asset_seeds PRIVATE lrc::offline lrc_tool_support lrc_warnings)
 endif()

@@ -3,6 +3,7 @@
 // fuzz_asset_load: make_asset_seeds OUTPUT_DIR.
 #include "lrc/offline/bake.hpp"
 #include "lrc/offline/procedural.hpp"
+#include "offline_files.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -40,7 +41,7 @@ int main(int argc, char** argv) {
       const BakeResult r = bake_asset(bar, {}, topo, rois, options);
       const std::string path =
           std::string(argv[1]) + (p == Precision::single ? "/bar-float.lrc" : "/bar-double.lrc");
-      write_file_atomically(path, r.bytes);
+      lrc::tools::write_file_or_throw(path, r.bytes);
       std::printf("%s: %zu bytes\n", path.c_str(), r.bytes.size());
     }
     // With render attributes (UVs, flat-shaded normal groups, tangents): the
@@ -62,7 +63,7 @@ int main(int argc, char** argv) {
     }
     const BakeResult r = bake_asset(bar, render, attributes, topo, rois);
     const std::string path = std::string(argv[1]) + "/bar-attributes.lrc";
-    write_file_atomically(path, r.bytes);
+    lrc::tools::write_file_or_throw(path, r.bytes);
     std::printf("%s: %zu bytes\n", path.c_str(), r.bytes.size());
   } catch (const Error& e) {
     std::fprintf(stderr, "make_asset_seeds: %s\n", e.what());

@@ -26,19 +26,12 @@ if(lrc_have_metis)
   target_link_libraries(lrc_offline PRIVATE ${METIS_LIBRARY})
 endif()
 target_link_libraries(lrc_offline PUBLIC lrc::runtime Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF lrc_tool_support lrc_warnings)
+  PRIVATE nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF lrc_warnings)
 
 # lrc-make-samples: the project's procedural sample characters (demo/ bakes them at build time).
-foreach(tool lrc-bake lrc-morph lrc-make-samples)
+# lrc-pose-gltf: lrc-pose's pose written as a copy of the source glTF (lrc::offline's gltf_copy).
+foreach(tool lrc-bake lrc-morph lrc-make-samples lrc-pose-gltf)
   string(REPLACE "-" "_" source ${tool})
   add_executable(${tool} tools/${source}.cpp)
   target_link_libraries(${tool} PRIVATE lrc::offline lrc_tool_support lrc_warnings)
 endforeach()
-
-# lrc-pose (runtime/tools, built before this folder) writes a posed glTF as a copy of
-# the source glTF through lrc::offline (gltf_copy.hpp) when offline is built; the
-# runtime library itself never links it. Without it, lrc-pose refuses .glb/.gltf.
-if(TARGET lrc-pose)
-  target_link_libraries(lrc-pose PRIVATE lrc::offline)
-  target_compile_definitions(lrc-pose PRIVATE LRC_POSE_GLTF_COPY=1)
-endif()

@@ -30,18 +30,8 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(lrc_runtime PRIVATE -fno-exceptions -fno-rtti)
 endif()
 
-# What every command-line tool shares (the atomic file writer); not installed, and
-# not linked by lrc_runtime. offline/ (its tools and lrc_offline), the demo and the
-# tests link it too; an engine that builds only the runtime does not configure it.
-if(LRC_BUILD_TOOLS OR LRC_BUILD_OFFLINE OR LRC_BUILD_DEMO)
-  add_library(lrc_tool_support STATIC tools/atomic_file.cpp tools/ply_write.cpp tools/gltf_write.cpp)
-  target_compile_features(lrc_tool_support PUBLIC cxx_std_17)
-  target_include_directories(lrc_tool_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
-  target_link_libraries(lrc_tool_support PRIVATE lrc::runtime lrc_warnings)  # tool_cli.hpp names the runtime's version
-endif()
-
 if(LRC_BUILD_TOOLS)
-  add_executable(lrc-pose tools/lrc_pose.cpp tools/pose_crowd.cpp)
-  find_package(Threads REQUIRED)
-  target_link_libraries(lrc-pose PRIVATE lrc::runtime lrc_tool_support lrc_warnings Threads::Threads)
+  # lrc-pose uses only the runtime (the way an engine would) and the tool support library (tools/).
+  add_executable(lrc-pose tools/lrc_pose.cpp)
+  target_link_libraries(lrc-pose PRIVATE lrc::runtime lrc_tool_support lrc_warnings)
 endif()

@@ -31,10 +31,10 @@ if(LRC_BUILD_OFFLINE)
   target_link_libraries(lrc_golden_bar PUBLIC lrc_golden_pose lrc::offline lrc::runtime lrc_warnings)
   target_compile_definitions(lrc_golden_bar PUBLIC LRC_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_executable(lrc_regenerate_golden tools/regenerate_golden.cpp)
-  target_link_libraries(lrc_regenerate_golden PRIVATE lrc_golden_bar)
+  target_link_libraries(lrc_regenerate_golden PRIVATE lrc_golden_bar lrc_tool_support)
   # Writes tests/data/split-bar-v1.lrc, the thread tests' three-ROI fixture (never run by ctest).
   add_executable(lrc_make_split_bar tools/make_split_bar.cpp)
-  target_link_libraries(lrc_make_split_bar PRIVATE lrc_golden_bar)
+  target_link_libraries(lrc_make_split_bar PRIVATE lrc_golden_bar lrc_tool_support)
 
   add_executable(lrc_tests ${runtime_tests} ${offline_tests})
   find_package(TinyGLTF REQUIRED)  # an independent reader for the glTF export's tests

@@ -1,6 +1,5 @@
 #include "lrc/offline/bake.hpp"
 
-#include "atomic_file.hpp"
 #include "column_schedule.hpp"
 
 #include "lrc/format.hpp"
@@ -983,11 +982,6 @@ BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const R
     render_sections.inputs = bake_inputs_section(*options.inputs, options.settings_digest);
   result.bytes = write_asset(mesh, render, tables, normals, skeleton, render_sections, as_double);
   return result;
-}
-
-void write_file_atomically(const std::string& path, const std::vector<uint8_t>& bytes) {
-  const std::string problem = tools::write_file_atomically(path, bytes.data(), bytes.size());
-  if (!problem.empty()) throw Error(problem);
 }
 
 }  // namespace lrc::offline

@@ -1,5 +1,5 @@
-// gltf_morph_bytes / write_gltf_morph_file (export_gltf.hpp). The file is written
-// by hand (JSON with nlohmann, then the GLB container) rather than with tinygltf's
+// gltf_morph_bytes / gltf_morph_text (export_gltf.hpp). The file is written by
+// hand (JSON with nlohmann, then the GLB container) rather than with tinygltf's
 // writer so the bytes are deterministic and every accessor gets exactly the fields
 // the glTF 2.0 spec requires (min/max on POSITION and on animation input).
 #include "lrc/offline/export_gltf.hpp"
@@ -7,7 +7,7 @@
 #include "lrc/offline/bake.hpp"
 #include "lrc/offline/encoding.hpp"
 
-#include "gltf_write.hpp"  // lrc::tools::base64
+#include "gltf_container.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -104,10 +104,6 @@ std::vector<float> minus(const std::vector<float>& a, const std::vector<float>& 
   return d;
 }
 
-void append_u32(std::vector<uint8_t>& out, uint32_t v) {
-  for (int k = 0; k < 4; ++k) out.push_back(uint8_t(v >> (8 * k)));
-}
-
 }  // namespace
 
 uint64_t gltf_morph_size_lower_bound(uint64_t vertices, uint64_t faces, uint64_t poses) {
@@ -188,28 +184,7 @@ std::vector<uint8_t> gltf_morph_bytes(const std::vector<std::vector<Eigen::Vecto
   doc["bufferViews"] = b.views;
   doc["accessors"] = b.accessors;
 
-  std::string text = doc.dump();
-  while (text.size() % 4) text.push_back(' ');
-  std::vector<uint8_t> out;
-  const size_t total = 12 + 8 + text.size() + 8 + b.bin.size();
-  if (total > std::numeric_limits<uint32_t>::max())
-    throw Error("glTF export: the file would exceed 4 GiB (GLB's limit)");
-  out.reserve(total);
-  append_u32(out, 0x46546C67);  // "glTF"
-  append_u32(out, 2);
-  append_u32(out, uint32_t(total));
-  append_u32(out, uint32_t(text.size()));
-  append_u32(out, 0x4E4F534A);  // "JSON"
-  out.insert(out.end(), text.begin(), text.end());
-  append_u32(out, uint32_t(b.bin.size()));
-  append_u32(out, 0x004E4942);  // "BIN\0"
-  out.insert(out.end(), b.bin.begin(), b.bin.end());
-  return out;
-}
-
-void write_gltf_morph_file(const std::string& path, const std::vector<std::vector<Eigen::Vector3d>>& poses,
-                           const std::vector<Face>& faces, const GltfMorphOptions& options) {
-  write_file_atomically(path, gltf_morph_bytes(poses, faces, options));
+  return detail::glb_container(doc.dump(), b.bin, "glTF export: the file would exceed 4 GiB (GLB's limit)");
 }
 
 namespace {
@@ -230,15 +205,8 @@ std::string gltf_morph_text(const std::vector<std::vector<Eigen::Vector3d>>& pos
   const size_t bin_size = read_u32(glb, bin_at);
   json doc = json::parse(glb.begin() + 20, glb.begin() + std::ptrdiff_t(bin_at));
   doc["buffers"][0]["uri"] =
-      "data:application/octet-stream;base64," + lrc::tools::base64(glb.data() + bin_at + 8, bin_size);
+      "data:application/octet-stream;base64," + detail::base64(glb.data() + bin_at + 8, bin_size);
   return doc.dump(1, ' ') + "\n";
-}
-
-void write_gltf_morph_text_file(const std::string& path,
-                                const std::vector<std::vector<Eigen::Vector3d>>& poses,
-                                const std::vector<Face>& faces, const GltfMorphOptions& options) {
-  const std::string text = gltf_morph_text(poses, faces, options);
-  write_file_atomically(path, std::vector<uint8_t>(text.begin(), text.end()));
 }
 
 }  // namespace lrc::offline

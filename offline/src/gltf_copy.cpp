@@ -5,31 +5,23 @@
 // copied per node; every other property stays as the file wrote it.
 #include "lrc/offline/gltf_copy.hpp"
 
+#include "gltf_container.hpp"
 #include "gltf_model.hpp"
 #include "import_formats.hpp"
+#include "lrc/format.hpp"
 #include "lrc/offline/animation.hpp"
-
-#include "atomic_file.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <map>
 
 namespace lrc::offline {
 namespace {
 
 using nlohmann::json;
-
-std::string directory_of(const std::string& path) {
-  const size_t slash = path.find_last_of("/\\");
-  return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
-}
 
 // The JSON document of a .gltf, or of a GLB's first chunk (the loader has accepted the file).
 json document_of(const std::string& bytes, bool binary, const std::string& name) {
@@ -67,54 +59,44 @@ struct PrimitiveValues {
   std::vector<float> positions, normals,
       tangents;  // 3, 3, 4 per vertex; normals/tangents empty when the primitive has none
 };
-
-std::string base64(const std::vector<unsigned char>& data) {
-  static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((data.size() + 2) / 3 * 4);
-  for (size_t i = 0; i < data.size(); i += 3) {
-    const uint32_t b0 = data[i], b1 = i + 1 < data.size() ? data[i + 1] : 0,
-                   b2 = i + 2 < data.size() ? data[i + 2] : 0;
-    const uint32_t triple = (b0 << 16) | (b1 << 8) | b2;
-    out += digits[(triple >> 18) & 63];
-    out += digits[(triple >> 12) & 63];
-    out += i + 1 < data.size() ? digits[(triple >> 6) & 63] : '=';
-    out += i + 2 < data.size() ? digits[triple & 63] : '=';
-  }
-  return out;
-}
+using PrimitiveKey = std::pair<uint32_t, uint32_t>;  // (instance, primitive)
 
 void pad(std::vector<unsigned char>& data, size_t alignment, unsigned char fill = 0) {
   while (data.size() % alignment) data.push_back(fill);
 }
 
-}  // namespace
+// The source as the bake read it: its bytes, the importer's view (render vertices,
+// their instances and primitives), tinygltf's model (the stored accessors) and the
+// JSON document the copy edits.
+struct Source {
+  std::string bytes;
+  ImportedMesh imported;
+  tinygltf::Model model;
+  json doc;
+};
 
-std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const ImportOptions& options,
-                                           const PosedRender& posed, bool binary,
-                                           std::vector<std::string>& warnings) {
+Source read_source(const std::string& source_path, const ImportOptions& options) {
   const MeshFormat format = mesh_format_from_path(source_path);
   if (format != MeshFormat::gltf && format != MeshFormat::glb)
     throw Error(source_path + ": --source must be the .glb or .gltf the asset was baked from");
-  std::ifstream in(source_path, std::ios::binary);
-  if (!in) throw Error(source_path + ": cannot open (" + std::strerror(errno) + ")");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw Error(source_path + ": read error");
-  const bool source_binary = format == MeshFormat::glb;
+  Source s;
+  s.bytes = detail::read_file(source_path);
+  const bool binary = format == MeshFormat::glb;
   // As import_mesh_file resolves external buffers: beside the file, inside the resource root.
-  const std::string base = directory_of(source_path);
+  const std::string base = detail::directory_of(source_path);
   const std::string root = options.resource_root.empty() ? base : options.resource_root;
-  const ImportedMesh imported = detail::import_gltf(bytes, source_binary, source_path, base, root,
-                                                    options.gltf_mesh, options.gltf_mesh_name);
+  s.imported = detail::import_gltf(s.bytes, binary, source_path, base, root, options.gltf_mesh,
+                                   options.gltf_mesh_name);
   std::string loader_warnings;
-  const tinygltf::Model model =
-      detail::load_gltf_model(bytes, source_binary, source_path, base, root, loader_warnings);
-  json doc = document_of(bytes, source_binary, source_path);
+  s.model = detail::load_gltf_model(s.bytes, binary, source_path, base, root, loader_warnings);
+  s.doc = document_of(s.bytes, binary, source_path);
+  return s;
+}
 
-  // The match: same render vertices, same rest positions (within the tolerance).
+// The match: same render vertices, same rest positions (within the tolerance); posed values finite.
+void check_match(const std::string& source_path, const ImportedMesh& imported, const PosedRender& posed) {
   const size_t n = imported.render.render_to_vertex.size();
-  const GltfRenderSource& source = imported.gltf_source;
-  if (source.vertices.size() != n)
+  if (imported.gltf_source.vertices.size() != n)
     throw Error(source_path + ": internal error: the importer reported no source per render vertex");
   if (posed.vertex_count != n)
     throw Error(source_path + " does not match the asset: the source has " + std::to_string(n) +
@@ -137,8 +119,11 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
       if (!std::isfinite(posed.positions[3 * r + size_t(c)]) ||
           !std::isfinite(posed.normals[3 * r + size_t(c)]))
         throw Error("posed render vertex " + std::to_string(r) + " is not finite: no glTF written");
+}
 
-  // The imported meshes (one per instance; several where a character's meshes share a skin), as stored.
+// The imported meshes (one per instance; several where a character's meshes share a skin), as stored.
+std::map<int32_t, json> stored_meshes(const std::string& source_path, const GltfRenderSource& source,
+                                      json& doc) {
   if (!doc.contains("meshes") || !doc["meshes"].is_array())
     throw Error(source_path + ": the JSON has no meshes");
   std::map<int32_t, json> original_meshes;
@@ -147,11 +132,14 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
       throw Error(source_path + ": mesh " + std::to_string(instance.mesh) + " is missing from the JSON");
     original_meshes.emplace(instance.mesh, doc["meshes"][size_t(instance.mesh)]);
   }
+  return original_meshes;
+}
 
-  // Per (instance, primitive) the file's values, then the posed render vertices
-  // carried back into the file's frame over them (a flat primitive's unreferenced
-  // vertices keep their stored values).
-  std::map<std::pair<uint32_t, uint32_t>, PrimitiveValues> values;
+// Per (instance, primitive) the file's stored values.
+std::map<PrimitiveKey, PrimitiveValues> stored_values(const std::string& source_path,
+                                                      const GltfRenderSource& source,
+                                                      const tinygltf::Model& model) {
+  std::map<PrimitiveKey, PrimitiveValues> values;
   for (const GltfRenderSource::Vertex& v : source.vertices) {
     const auto key = std::make_pair(v.instance, v.primitive);
     if (values.count(key)) continue;
@@ -166,11 +154,43 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
     if (primitive.attributes.count("TANGENT"))
       pv.tangents = float_elements(model, primitive.attributes.at("TANGENT"), 4, what + " TANGENT");
   }
+  return values;
+}
+
+// Render vertex r's posed normal in the file's frame (`linear`: file frame -> the
+// importer's, `inverse` its inverse), written over `stored` when it has a direction.
+// With rest normals, the authored normal turned by the rotation taking the rest
+// normal to the posed one (gltf_copy.hpp).
+void carry_normal(const PosedRender& posed, size_t r, const Eigen::Matrix3d& linear,
+                  const Eigen::Matrix3d& inverse, float* stored) {
+  // (A primitive with NORMAL has one render vertex per file vertex: the stored
+  // normal read here is the source's.)
+  Eigen::Vector3d nw(posed.normals[3 * r], posed.normals[3 * r + 1], posed.normals[3 * r + 2]);
+  if (posed.rest_normals) {
+    const Eigen::Vector3d rest(posed.rest_normals[3 * r], posed.rest_normals[3 * r + 1],
+                               posed.rest_normals[3 * r + 2]);
+    const Eigen::Vector3d authored = inverse.transpose() * Eigen::Vector3d(stored[0], stored[1], stored[2]);
+    if (rest.norm() > 0 && nw.norm() > 0 && authored.norm() > 0)
+      nw = Eigen::Quaterniond::FromTwoVectors(rest, nw) * authored.normalized();
+  }
+  const Eigen::Vector3d nl = linear.transpose() * nw;
+  if (nl.norm() > 0) {
+    const Eigen::Vector3f unit = nl.normalized().cast<float>();
+    std::copy(unit.data(), unit.data() + 3, stored);
+  }
+}
+
+// The posed render vertices carried back into the file's frame over the stored
+// values (a flat primitive's unreferenced vertices keep theirs). True when a
+// primitive's TANGENT stays as stored (no posed tangents).
+bool carry_back(const std::string& source_path, const ImportedMesh& imported, const PosedRender& posed,
+                std::map<PrimitiveKey, PrimitiveValues>& values) {
   bool tangents_kept = false;
+  const GltfRenderSource& source = imported.gltf_source;
   std::vector<Eigen::Matrix4d> skinning;
   const Rig& rig = imported.rig;
   if (!rig.empty()) skinning = skinning_matrices(rig.skeleton, rig.skeleton.rest_world());
-  for (size_t r = 0; r < n; ++r) {
+  for (size_t r = 0; r < source.vertices.size(); ++r) {
     const GltfRenderSource::Vertex& v = source.vertices[r];
     const GltfRenderSource::Instance& instance = source.instances.at(v.instance);
     Eigen::Matrix4d to_world = instance.world;  // file frame -> the importer's frame
@@ -190,62 +210,52 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
     const Eigen::Vector3d p(posed.positions[3 * r], posed.positions[3 * r + 1], posed.positions[3 * r + 2]);
     const Eigen::Vector3f local = (inverse * (p - to_world.topRightCorner<3, 1>())).cast<float>();
     std::copy(local.data(), local.data() + 3, &pv.positions[3 * size_t(v.vertex)]);
-    if (!pv.normals.empty()) {
-      // (A primitive with NORMAL has one render vertex per file vertex: the stored
-      // normal read here is the source's.)
-      Eigen::Vector3d nw(posed.normals[3 * r], posed.normals[3 * r + 1], posed.normals[3 * r + 2]);
-      if (posed.rest_normals) {
-        const Eigen::Vector3d rest(posed.rest_normals[3 * r], posed.rest_normals[3 * r + 1],
-                                   posed.rest_normals[3 * r + 2]);
-        const float* stored = &pv.normals[3 * size_t(v.vertex)];
-        const Eigen::Vector3d authored =
-            inverse.transpose() * Eigen::Vector3d(stored[0], stored[1], stored[2]);
-        if (rest.norm() > 0 && nw.norm() > 0 && authored.norm() > 0)
-          nw = Eigen::Quaterniond::FromTwoVectors(rest, nw) * authored.normalized();
-      }
-      const Eigen::Vector3d nl = linear.transpose() * nw;
-      if (nl.norm() > 0) {
-        const Eigen::Vector3f unit = nl.normalized().cast<float>();
-        std::copy(unit.data(), unit.data() + 3, &pv.normals[3 * size_t(v.vertex)]);
-      }
+    if (!pv.normals.empty()) carry_normal(posed, r, linear, inverse, &pv.normals[3 * size_t(v.vertex)]);
+    if (pv.tangents.empty()) continue;
+    if (!posed.tangents) {
+      tangents_kept = true;
+      continue;
     }
-    if (!pv.tangents.empty()) {
-      if (!posed.tangents) {
-        tangents_kept = true;
-        continue;
-      }
-      const Eigen::Vector3d tw(posed.tangents[4 * r], posed.tangents[4 * r + 1], posed.tangents[4 * r + 2]);
-      const Eigen::Vector3d tl = inverse * tw;
-      if (tl.allFinite() && tl.norm() > 0) {
-        const Eigen::Vector3f unit = tl.normalized().cast<float>();
-        std::copy(unit.data(), unit.data() + 3, &pv.tangents[4 * size_t(v.vertex)]);
-      }
+    const Eigen::Vector3d tw(posed.tangents[4 * r], posed.tangents[4 * r + 1], posed.tangents[4 * r + 2]);
+    const Eigen::Vector3d tl = inverse * tw;
+    if (tl.allFinite() && tl.norm() > 0) {
+      const Eigen::Vector3f unit = tl.normalized().cast<float>();
+      std::copy(unit.data(), unit.data() + 3, &pv.tangents[4 * size_t(v.vertex)]);
     }
   }
-  if (tangents_kept)
-    warnings.push_back(source_path + ": TANGENT kept as stored (no posed tangents: the asset has none)");
+  return tangents_kept;
+}
 
-  // One buffer: the source buffers, each 16-aligned, then the new accessors' data.
+// The edited document and its one buffer: the source buffers, each 16-aligned, then
+// the new accessors' data.
+struct Output {
+  json& doc;
   std::vector<unsigned char> bin;
-  std::vector<size_t> buffer_base;
-  for (const tinygltf::Buffer& b : model.buffers) {
-    pad(bin, 16);
-    buffer_base.push_back(bin.size());
-    bin.insert(bin.end(), b.data.begin(), b.data.end());
-  }
-  if (doc.contains("bufferViews") && doc["bufferViews"].is_array())
-    for (json& view : doc["bufferViews"]) {
-      const size_t old = view.value("buffer", size_t(0));
-      if (old >= buffer_base.size())
-        throw Error(source_path + ": a buffer view names buffer " + std::to_string(old) +
-                    ", which does not exist");
-      view["buffer"] = 0;
-      view["byteOffset"] = buffer_base[old] + view.value("byteOffset", size_t(0));
+
+  // Every buffer view moved into buffer 0, the source buffers concatenated.
+  void merge_buffers(const std::string& source_path, const tinygltf::Model& model) {
+    std::vector<size_t> buffer_base;
+    for (const tinygltf::Buffer& b : model.buffers) {
+      pad(bin, 16);
+      buffer_base.push_back(bin.size());
+      bin.insert(bin.end(), b.data.begin(), b.data.end());
     }
-  else
-    doc["bufferViews"] = json::array();
-  if (!doc.contains("accessors") || !doc["accessors"].is_array()) doc["accessors"] = json::array();
-  const auto add_accessor = [&](const std::vector<float>& data, size_t components, bool bounds) {
+    if (doc.contains("bufferViews") && doc["bufferViews"].is_array())
+      for (json& view : doc["bufferViews"]) {
+        const size_t old = view.value("buffer", size_t(0));
+        if (old >= buffer_base.size())
+          throw Error(source_path + ": a buffer view names buffer " + std::to_string(old) +
+                      ", which does not exist");
+        view["buffer"] = 0;
+        view["byteOffset"] = buffer_base[old] + view.value("byteOffset", size_t(0));
+      }
+    else
+      doc["bufferViews"] = json::array();
+    if (!doc.contains("accessors") || !doc["accessors"].is_array()) doc["accessors"] = json::array();
+  }
+
+  // A FLOAT VEC3/VEC4 accessor of `data` in a new buffer view; its index.
+  size_t add_accessor(const std::vector<float>& data, size_t components, bool bounds) {
     pad(bin, 4);
     json view = {
         {"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", data.size() * 4}, {"target", 34962}};
@@ -268,11 +278,14 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
     }
     doc["accessors"].push_back(accessor);
     return doc["accessors"].size() - 1;
-  };
+  }
+};
 
-  // The meshes: each imported mesh's first instance in place, further instances
-  // in copies; nodes the importer did not place (another skinned node, nodes
-  // outside the scene) keep the stored mesh.
+// The meshes: each imported mesh's first instance in place, further instances in
+// copies; nodes the importer did not place (another skinned node, nodes outside the
+// scene) keep the stored mesh. Per instance, the mesh it now names.
+std::vector<size_t> place_meshes(const GltfRenderSource& source,
+                                 const std::map<int32_t, json>& original_meshes, json& doc) {
   json& meshes = doc["meshes"];
   std::vector<size_t> instance_mesh(source.instances.size());
   for (size_t k = 0; k < source.instances.size(); ++k) {
@@ -288,83 +301,83 @@ std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const
       doc["nodes"][size_t(source.instances[k].node)]["mesh"] = instance_mesh[k];
     }
   }
-  if (doc.contains("nodes") && doc["nodes"].is_array()) {
-    std::map<int32_t, size_t> unplaced_mesh;  // per imported mesh, its stored copy
-    for (size_t node = 0; node < doc["nodes"].size(); ++node) {
-      json& j = doc["nodes"][node];
-      if (!j.is_object() || !j.contains("mesh") || !j["mesh"].is_number_integer()) continue;
-      const int32_t mesh_index = j["mesh"].get<int32_t>();
-      if (!original_meshes.count(mesh_index)) continue;
-      const bool placed =
-          std::any_of(source.instances.begin(), source.instances.end(),
-                      [&](const GltfRenderSource::Instance& i) { return i.node == int32_t(node); });
-      if (placed) continue;
-      if (!unplaced_mesh.count(mesh_index)) {
-        meshes.push_back(original_meshes.at(mesh_index));
-        unplaced_mesh[mesh_index] = meshes.size() - 1;
-      }
-      j["mesh"] = unplaced_mesh[mesh_index];
+  if (!doc.contains("nodes") || !doc["nodes"].is_array()) return instance_mesh;
+  std::map<int32_t, size_t> unplaced_mesh;  // per imported mesh, its stored copy
+  for (size_t node = 0; node < doc["nodes"].size(); ++node) {
+    json& j = doc["nodes"][node];
+    if (!j.is_object() || !j.contains("mesh") || !j["mesh"].is_number_integer()) continue;
+    const int32_t mesh_index = j["mesh"].get<int32_t>();
+    if (!original_meshes.count(mesh_index)) continue;
+    const bool placed =
+        std::any_of(source.instances.begin(), source.instances.end(),
+                    [&](const GltfRenderSource::Instance& i) { return i.node == int32_t(node); });
+    if (placed) continue;
+    if (!unplaced_mesh.count(mesh_index)) {
+      meshes.push_back(original_meshes.at(mesh_index));
+      unplaced_mesh[mesh_index] = meshes.size() - 1;
     }
+    j["mesh"] = unplaced_mesh[mesh_index];
   }
-  for (const auto& [key, pv] : values) {
-    json& primitive = meshes[instance_mesh[key.first]]["primitives"][key.second];
-    primitive["attributes"]["POSITION"] = add_accessor(pv.positions, 3, true);
-    if (!pv.normals.empty()) primitive["attributes"]["NORMAL"] = add_accessor(pv.normals, 3, false);
-    if (!pv.tangents.empty() && posed.tangents)
-      primitive["attributes"]["TANGENT"] = add_accessor(pv.tangents, 4, false);
+  return instance_mesh;
+}
+
+void warn_external_images(const std::string& source_path, const json& doc,
+                          std::vector<std::string>& warnings) {
+  if (!doc.contains("images") || !doc["images"].is_array()) return;
+  for (size_t i = 0; i < doc["images"].size(); ++i) {
+    const json& image = doc["images"][i];
+    if (image.is_object() && image.contains("uri") && image["uri"].is_string() &&
+        image["uri"].get<std::string>().rfind("data:", 0) != 0)
+      warnings.push_back(
+          source_path + ": image " + std::to_string(i) + " URI '" + image["uri"].get<std::string>() +
+          "' is an external file: kept as written (relative to the output's folder), not embedded");
   }
+}
 
-  if (doc.contains("images") && doc["images"].is_array())
-    for (size_t i = 0; i < doc["images"].size(); ++i) {
-      const json& image = doc["images"][i];
-      if (image.is_object() && image.contains("uri") && image["uri"].is_string() &&
-          image["uri"].get<std::string>().rfind("data:", 0) != 0)
-        warnings.push_back(
-            source_path + ": image " + std::to_string(i) + " URI '" + image["uri"].get<std::string>() +
-            "' is an external file: kept as written (relative to the output's folder), not embedded");
-    }
-
+// The file: a GLB with the one buffer as its BIN chunk, or the JSON with it as a data: URI.
+std::vector<unsigned char> container(json& doc, std::vector<unsigned char>& bin, bool binary) {
   pad(bin, 4);
   json buffer = {{"byteLength", bin.size()}};
-  if (!binary) buffer["uri"] = "data:application/octet-stream;base64," + base64(bin);
+  if (!binary)
+    buffer["uri"] = "data:application/octet-stream;base64," + detail::base64(bin.data(), bin.size());
   doc["buffers"] = json::array({buffer});
-
   std::string text = doc.dump(binary ? -1 : 1, ' ', false, json::error_handler_t::replace);
-  std::vector<unsigned char> out;
   if (!binary) {
     text += '\n';
     return std::vector<unsigned char>(text.begin(), text.end());
   }
-  while (text.size() % 4) text += ' ';
-  const auto put32 = [&](uint32_t value) {
-    unsigned char b[4];
-    std::memcpy(b, &value, 4);
-    out.insert(out.end(), b, b + 4);
-  };
-  const uint64_t total = 12 + 8 + uint64_t(text.size()) + 8 + bin.size();
-  if (total > UINT32_MAX) throw Error("the posed GLB would be over 4 GiB");
-  put32(0x46546C67);  // "glTF"
-  put32(2);
-  put32(uint32_t(total));
-  put32(uint32_t(text.size()));
-  put32(0x4E4F534A);  // "JSON"
-  out.insert(out.end(), text.begin(), text.end());
-  put32(uint32_t(bin.size()));
-  put32(0x004E4942);  // "BIN\0"
-  out.insert(out.end(), bin.begin(), bin.end());
-  return out;
+  return detail::glb_container(std::move(text), bin, "the posed GLB would be over 4 GiB");
 }
 
-void write_posed_gltf_copy(const std::string& source_path, const ImportOptions& options,
-                           const PosedRender& posed, const std::string& out_path,
-                           std::vector<std::string>& warnings) {
-  const MeshFormat format = mesh_format_from_path(out_path);
-  if (format != MeshFormat::glb && format != MeshFormat::gltf)
-    throw Error(out_path + ": a posed glTF copy is written as .glb or .gltf");
-  const std::vector<unsigned char> bytes =
-      posed_gltf_copy(source_path, options, posed, format == MeshFormat::glb, warnings);
-  const std::string problem = tools::write_file_atomically(out_path, bytes.data(), bytes.size());
-  if (!problem.empty()) throw Error(problem);
+}  // namespace
+
+PosedGltfCopy posed_gltf_copy(const std::string& source_path, const ImportOptions& options,
+                              const PosedRender& posed, bool binary, std::vector<std::string>& warnings) {
+  Source s = read_source(source_path, options);
+  const GltfRenderSource& source = s.imported.gltf_source;
+  check_match(source_path, s.imported, posed);
+  const std::map<int32_t, json> original_meshes = stored_meshes(source_path, source, s.doc);
+  std::map<PrimitiveKey, PrimitiveValues> values = stored_values(source_path, source, s.model);
+  if (carry_back(source_path, s.imported, posed, values))
+    warnings.push_back(source_path + ": TANGENT kept as stored (no posed tangents: the asset has none)");
+
+  Output out{s.doc, {}};
+  out.merge_buffers(source_path, s.model);
+  const std::vector<size_t> instance_mesh = place_meshes(source, original_meshes, s.doc);
+  for (const auto& [key, pv] : values) {
+    json& primitive = s.doc["meshes"][instance_mesh[key.first]]["primitives"][key.second];
+    primitive["attributes"]["POSITION"] = out.add_accessor(pv.positions, 3, true);
+    if (!pv.normals.empty()) primitive["attributes"]["NORMAL"] = out.add_accessor(pv.normals, 3, false);
+    if (!pv.tangents.empty() && posed.tangents)
+      primitive["attributes"]["TANGENT"] = out.add_accessor(pv.tangents, 4, false);
+  }
+  warn_external_images(source_path, s.doc, warnings);
+
+  PosedGltfCopy copy;
+  copy.bytes = container(s.doc, out.bin, binary);
+  copy.source_size = s.bytes.size();
+  copy.source_digest = lrc::format::fnv1a64(s.bytes.data(), s.bytes.size());
+  return copy;
 }
 
 }  // namespace lrc::offline

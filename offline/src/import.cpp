@@ -1,11 +1,11 @@
-// Import dispatch (format from the extension, whole-file reading) and the atomic
-// OBJ writer. The parsers themselves live in import_obj/off/ply/gltf.cpp.
+// Import dispatch (format from the extension, whole-file reading) and the OBJ
+// writer's text. The parsers themselves live in import_obj/off/ply/gltf.cpp.
 #include "lrc/offline/import.hpp"
 
+#include "gltf_container.hpp"
 #include "import_common.hpp"
 #include "import_formats.hpp"
 
-#include "atomic_file.hpp"
 #include "lrc/format.hpp"
 
 #include <algorithm>
@@ -38,11 +38,6 @@ MeshFormat mesh_format_from_path(const std::string& path) {
 }
 
 namespace {
-
-std::string directory_of(const std::string& path) {
-  const size_t slash = path.find_last_of("/\\");
-  return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
-}
 
 ImportedMesh import_bytes(std::string_view bytes, MeshFormat format, const std::string& name,
                           const std::string& base_dir, const ImportOptions& options) {
@@ -78,11 +73,8 @@ void set_gltf_mesh(ImportOptions& options, const std::string& name_or_index) {
 
 ImportedMesh import_mesh_file(const std::string& path, const ImportOptions& options) {
   const MeshFormat format = mesh_format_from_path(path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open (" + std::strerror(errno) + ")");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw Error(path + ": read error");
-  ImportedMesh imported = import_bytes(bytes, format, path, directory_of(path), options);
+  const std::string bytes = detail::read_file(path);
+  ImportedMesh imported = import_bytes(bytes, format, path, detail::directory_of(path), options);
   const InputFile mesh{path, uint32_t(lrc::format::InputRole::mesh), uint64_t(bytes.size()),
                        lrc::format::fnv1a64(bytes.data(), bytes.size())};
   imported.inputs.insert(imported.inputs.begin(), mesh);
@@ -95,26 +87,25 @@ ImportedMesh import_mesh_memory(const void* data, size_t size, MeshFormat format
   return import_bytes(bytes, format, name, std::string(), options);
 }
 
-void write_obj_file(const std::string& path, const std::vector<Eigen::Vector3d>& positions,
-                    const std::vector<Face>& faces) {
+std::string obj_text(const std::vector<Eigen::Vector3d>& positions, const std::vector<Face>& faces,
+                     const std::string& name) {
   // Refuse to write a file that could not be read back.
   for (size_t v = 0; v < positions.size(); ++v)
     if (!detail::is_finite(positions[v]))
-      throw Error(path + ": cannot write: vertex " + std::to_string(v) + " has a non-finite coordinate");
+      throw Error(name + ": cannot write: vertex " + std::to_string(v) + " has a non-finite coordinate");
   for (size_t f = 0; f < faces.size(); ++f)
     for (uint32_t index : faces[f])
       if (index >= positions.size())
-        throw Error(path + ": cannot write: face " + std::to_string(f) + " index " + std::to_string(index) +
+        throw Error(name + ": cannot write: face " + std::to_string(f) + " index " + std::to_string(index) +
                     " out of range (" + std::to_string(positions.size()) + " vertices)");
 
-  // The one atomic writer (runtime/tools/atomic_file.hpp): readers never see a half-written file.
-  tools::AtomicFile out(path);
-  if (!out.file()) throw Error(out.error());
-  for (const auto& p : positions) std::fprintf(out.file(), "v %.17g %.17g %.17g\n", p.x(), p.y(), p.z());
-  for (const auto& f : faces) std::fprintf(out.file(), "f %u %u %u\n", f[0] + 1, f[1] + 1, f[2] + 1);
-  const std::string problem =
-      out.commit();  // a failed fprintf sets the stream's error flag, which commit() checks
-  if (!problem.empty()) throw Error(problem);
+  std::string text;
+  char line[96];  // "v " and three %.17g (at most 24 characters each)
+  for (const auto& p : positions)
+    text.append(line, size_t(std::snprintf(line, sizeof line, "v %.17g %.17g %.17g\n", p.x(), p.y(), p.z())));
+  for (const auto& f : faces)
+    text.append(line, size_t(std::snprintf(line, sizeof line, "f %u %u %u\n", f[0] + 1, f[1] + 1, f[2] + 1)));
+  return text;
 }
 
 }  // namespace lrc::offline

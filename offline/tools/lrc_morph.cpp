@@ -12,6 +12,7 @@
 #include "lrc/offline/morph.hpp"
 #include "lrc/offline/repair.hpp"
 #include "lrc/offline/validate.hpp"
+#include "offline_files.hpp"
 #include "ply_write.hpp"
 #include "tool_cli.hpp"
 
@@ -194,7 +195,8 @@ void write_gltf_copy(const std::string& source, const std::string& out,
   posed.normals = normals.data();
   posed.rest_normals = rest_normals.data();
   std::vector<std::string> warnings;
-  write_posed_gltf_copy(source, {}, posed, out, warnings);
+  const bool binary = lrc::tools::lower_extension(out) == "glb";  // else .gltf (parse() checked)
+  lrc::tools::write_file_or_throw(out, posed_gltf_copy(source, {}, posed, binary, warnings).bytes);
   for (const auto& w : warnings) std::cerr << "lrc-morph: warning: " << w << "\n";
 }
 
@@ -342,14 +344,14 @@ int main(int argc, char** argv) {
       if (format == "ply")
         write_ply(path, x, morph.faces());
       else
-        write_obj_file(path, x, morph.faces());
+        lrc::tools::write_obj_file(path, x, morph.faces());
       std::printf("in-between %d/%d (t=%.3f): %.1f ms -> %s\n", k + 1, count, t, ms, path.c_str());
     }
     if (glb) {
       if (format == "gltf")
-        write_gltf_morph_text_file(args.out, poses, morph.faces(), gltf);
+        lrc::tools::write_file_or_throw(args.out, gltf_morph_text(poses, morph.faces(), gltf));
       else
-        write_gltf_morph_file(args.out, poses, morph.faces(), gltf);
+        lrc::tools::write_file_or_throw(args.out, gltf_morph_bytes(poses, morph.faces(), gltf));
       if (count == 1)
         std::printf("wrote %s: one in-between (a plain mesh)\n", args.out.c_str());
       else

@@ -1,4 +1,4 @@
-// The one atomic writer every tool uses (runtime/tools/atomic_file.hpp): unique
+// The one atomic writer every tool uses (tools/atomic_file.hpp): unique
 // temporaries, nothing left behind on failure or on SIGTERM, a refused check keeps
 // the old file, and concurrent lrc-pose runs with the same -o leave one complete output.
 #include "atomic_file.hpp"
@@ -6,6 +6,7 @@
 #include "lrc/offline/bake.hpp"
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/procedural.hpp"
+#include "offline_files.hpp"
 
 #include "support/cli_run.hpp"
 
@@ -32,7 +33,7 @@ const std::string kPose = LRC_BINARY_DIR "/runtime/lrc-pose";
 void bake_bar(const TempDir& dir, int segments, int rings) {
   REQUIRE(lrc::test::file_exists(kBake));
   const lrc::offline::Mesh bar = lrc::offline::make_bar(segments, rings, 0.1, 1.0);
-  lrc::offline::write_obj_file(dir / "bar.obj", bar.positions, bar.faces);
+  lrc::tools::write_obj_file(dir / "bar.obj", bar.positions, bar.faces);
   lrc::test::write_file(
       dir / "spec.json",
       R"({"rois": [{"name": "bend", "region": {"sphere": {"center": [0, 0, 1], "radius": 0.6}},

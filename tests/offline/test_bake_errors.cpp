@@ -2,6 +2,7 @@
 // file (and an existing one left byte-identical). And deterministic bakes.
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/procedural.hpp"
+#include "offline_files.hpp"
 
 #include "support/cli_run.hpp"
 
@@ -36,7 +37,7 @@ std::string obj(const std::vector<std::string>& lines) {
 // The valid mesh every spec case uses: a closed bar along +z, z in [0, 1].
 void write_bar(const TempDir& dir, const std::string& name) {
   const lrc::offline::Mesh bar = lrc::offline::make_bar(8, 12, 0.1, 1.0);
-  lrc::offline::write_obj_file(dir / name, bar.positions, bar.faces);
+  lrc::tools::write_obj_file(dir / name, bar.positions, bar.faces);
 }
 
 // A spec ROI: region above z0 (sphere selection), handle near the top.
@@ -192,7 +193,7 @@ TEST_CASE("bake: bad ROI specs are rejected with a message naming the problem an
     const uint32_t n = uint32_t(p.size());
     for (const auto& x : bar.positions) p.push_back(x + Eigen::Vector3d(1, 0, 0));
     for (const auto& face : bar.faces) f.push_back({face[0] + n, face[1] + n, face[2] + n});
-    lrc::offline::write_obj_file(dir / "two.obj", p, f);
+    lrc::tools::write_obj_file(dir / "two.obj", p, f);
   }
   const std::vector<Case> cases = {
       {"unknown ROI key",

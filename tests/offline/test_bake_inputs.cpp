@@ -1,12 +1,13 @@
 // What the bake read (issue 30 item 2, issue 27 item 6): the INPT section (every input
 // file's size and FNV-1a 64 digest, and one digest over them and the bake settings),
 // its load checks, `lrc-bake --inspect ASSET`, `lrc-bake -MD DEPFILE`, and lrc-pose
-// --source refusing a source that is not the baked file.
+// lrc-pose-gltf refusing a source that is not the baked file.
 #include "lrc/format.hpp"
 #include "lrc/lrc.hpp"
 #include "lrc/offline/bake.hpp"
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/procedural.hpp"
+#include "offline_files.hpp"
 #include "lrc/offline/topology.hpp"
 
 #include "support/asset_edit.hpp"
@@ -28,6 +29,7 @@ namespace {
 
 const std::string kBake = LRC_BINARY_DIR "/offline/lrc-bake";
 const std::string kPose = LRC_BINARY_DIR "/runtime/lrc-pose";
+const std::string kPoseGltf = LRC_BINARY_DIR "/offline/lrc-pose-gltf";
 
 lrc::offline::RoiSpec tip_roi(const lrc::offline::Mesh& bar) {
   lrc::offline::RoiSpec roi;
@@ -53,7 +55,7 @@ struct Loaded {
 // lrc-pose's own .glb of a bake of it, rewritten by tinygltf with an external buffer.
 void write_gltf_bar(const TempDir& dir) {
   const lrc::offline::Mesh bar = lrc::offline::make_bar(4, 8, 0.1, 1.0);
-  lrc::offline::write_obj_file(dir / "seed.obj", bar.positions, bar.faces);
+  lrc::tools::write_obj_file(dir / "seed.obj", bar.positions, bar.faces);
   lrc::test::write_file(
       dir / "spec.json",
       R"({"rois": [{"name": "bend", "region": {"sphere": {"center": [0, 0, 1], "radius": 0.6}},
@@ -221,7 +223,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "bake inputs: lrc-pose --source refuses a file other than the baked one by name (same positions, other "
+    "bake inputs: lrc-pose-gltf refuses a file other than the baked one by name (same positions, other "
     "faces), exit 1, no output") {
   TempDir dir;
   write_gltf_bar(dir);
@@ -230,7 +232,7 @@ TEST_CASE(
                                                 " --quiet -o " + quote(dir / "bar.lrc"));
   REQUIRE_MESSAGE(baked.code == 0, baked.err);
   const ToolRun same = lrc::test::run_tool(
-      kPose, dir,
+      kPoseGltf, dir,
       quote(dir / "bar.lrc") + " --source " + quote(dir / "bar.gltf") + " -o " + quote(dir / "ok.glb"));
   CHECK_MESSAGE(same.code == 0, same.err);
   // The same file with two indices of one triangle swapped (positions untouched).
@@ -245,7 +247,7 @@ TEST_CASE(
   m.buffers[0].uri = "other.bin";
   REQUIRE(io.WriteGltfSceneToFile(&m, dir / "other.gltf", false, false, true, false));
   const ToolRun other = lrc::test::run_tool(
-      kPose, dir,
+      kPoseGltf, dir,
       quote(dir / "bar.lrc") + " --source " + quote(dir / "other.gltf") + " -o " + quote(dir / "bad.glb"));
   CHECK(other.code == 1);
   CHECK(other.err.find("--source " + dir / "other.gltf" + " is not the mesh " + dir / "bar.lrc" +

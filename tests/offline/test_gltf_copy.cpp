@@ -1,4 +1,4 @@
-// lrc-pose ASSET --source CHAR.glb -o posed.glb|.gltf (offline/include/lrc/offline/gltf_copy.hpp):
+// lrc-pose-gltf ASSET --source CHAR.glb -o posed.glb|.gltf (offline/include/lrc/offline/gltf_copy.hpp):
 // the posed glTF is a copy of the source, checked on the shared fox (skinned, flat,
 // no NORMAL) and CesiumMan (skinned, textured, node tree) with three readers: our
 // importer, tinygltf (counts, attribute sets, raw accessors, image bytes) and the
@@ -11,6 +11,7 @@
 
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/procedural.hpp"
+#include "offline_files.hpp"
 
 #include <doctest/doctest.h>
 #include <tiny_gltf.h>
@@ -34,6 +35,7 @@ namespace {
 
 const std::string kBake = LRC_BINARY_DIR "/offline/lrc-bake";
 const std::string kPose = LRC_BINARY_DIR "/runtime/lrc-pose";
+const std::string kPoseGltf = LRC_BINARY_DIR "/offline/lrc-pose-gltf";
 
 bool no_images(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
                void*) {
@@ -220,7 +222,7 @@ void check_character(const Character& c) {
     CAPTURE(out_name);
     const std::string out = dir / out_name;
     const ToolRun pose =
-        lrc::test::run_tool(kPose, dir, quote(asset) + " --source " + quote(path) + " -o " + quote(out));
+        lrc::test::run_tool(kPoseGltf, dir, quote(asset) + " --source " + quote(path) + " -o " + quote(out));
     REQUIRE_MESSAGE(pose.code == 0, pose.err);
     const tinygltf::Model copy = load_model(out);
     check_carried_through(src, copy);
@@ -258,8 +260,8 @@ void check_character(const Character& c) {
 
   // A bent joint: the copy changes, stays finite, and re-imports as the runtime's pose.
   const std::string bend = quote(asset) + " --joint " + c.joint + " --rotate " + c.rotate;
-  const ToolRun posed_run =
-      lrc::test::run_tool(kPose, dir, bend + " --source " + quote(path) + " -o " + quote(dir / "posed.glb"));
+  const ToolRun posed_run = lrc::test::run_tool(
+      kPoseGltf, dir, bend + " --source " + quote(path) + " -o " + quote(dir / "posed.glb"));
   REQUIRE_MESSAGE(posed_run.code == 0, posed_run.err);
   REQUIRE(lrc::test::run_tool(kPose, dir, bend + " -o " + quote(dir / "posed.obj")).code == 0);
   const Obj obj = read_obj(lrc::test::read_file(dir / "posed.obj"));
@@ -299,13 +301,20 @@ void check_character(const Character& c) {
     CHECK(worst <= 1e-3);
   }
 
-  // Refusals: --source without a glTF output (exit 2), a source that does not match (exit 1); no file either
-  // way.
+  // Refusals: a copy to anything but .glb/.gltf (exit 2), lrc-pose given --source (exit 2, naming
+  // lrc-pose-gltf), a source that does not match (exit 1); no file either way.
   const std::vector<std::string> before = dir.files();
   const ToolRun obj_source = lrc::test::run_tool(
-      kPose, dir, quote(asset) + " --source " + quote(path) + " -o " + quote(dir / "x.obj"));
+      kPoseGltf, dir, quote(asset) + " --source " + quote(path) + " -o " + quote(dir / "x.obj"));
   CHECK(obj_source.code == 2);
-  CHECK(contains(obj_source.err, "--source is only used with -o OUT.glb or OUT.gltf"));
+  CHECK(contains(obj_source.err, "lrc-pose-gltf writes .glb or .gltf, not .obj"));
+  const ToolRun pose_source = lrc::test::run_tool(
+      kPose, dir, quote(asset) + " --source " + quote(path) + " -o " + quote(dir / "x.glb"));
+  CHECK(pose_source.code == 2);
+  CHECK(contains(pose_source.err, "lrc-pose-gltf"));
+  const ToolRun no_source = lrc::test::run_tool(kPoseGltf, dir, quote(asset) + " -o " + quote(dir / "x.glb"));
+  CHECK(no_source.code == 2);
+  CHECK(contains(no_source.err, "--source SOURCE.glb|SOURCE.gltf is required"));
   // The same file with one POSITION moved by a tenth of the bbox diagonal.
   std::string moved_glb = lrc::test::read_file(path);
   const size_t at =
@@ -317,7 +326,7 @@ void check_character(const Character& c) {
   std::memcpy(&moved_glb[at], &x, 4);
   lrc::test::write_file(dir / "moved.glb", moved_glb);
   const ToolRun moved_run = lrc::test::run_tool(
-      kPose, dir, quote(asset) + " --source " + quote(dir / "moved.glb") + " -o " + quote(dir / "x.glb"));
+      kPoseGltf, dir, quote(asset) + " --source " + quote(dir / "moved.glb") + " -o " + quote(dir / "x.glb"));
   CHECK(moved_run.code == 1);
   CHECK(contains(moved_run.err, "does not match the asset: render vertex "));
   CHECK(contains(moved_run.err, "rest position"));
@@ -330,26 +339,27 @@ void check_character(const Character& c) {
 }  // namespace
 
 TEST_CASE(
-    "lrc-pose --source fox.glb -o X.glb|.gltf: a copy of the fox (skinned, flat), posed, valid, re-importing "
+    "lrc-pose-gltf --source fox.glb -o X.glb|.gltf: a copy of the fox (skinned, flat), posed, valid, "
+    "re-importing "
     "as posed") {
   check_character({"fox.glb", "b_Neck_04", "1,0,0,35"});
 }
 
 TEST_CASE(
-    "lrc-pose --source cesium-man.glb -o X.glb|.gltf: a copy of CesiumMan (skinned, textured, normals), "
+    "lrc-pose-gltf --source cesium-man.glb -o X.glb|.gltf: a copy of CesiumMan (skinned, textured, normals), "
     "posed, valid") {
   check_character({"cesium-man.glb", "Skeleton_arm_joint_L__3_", "0,0,1,40"});
 }
 
 TEST_CASE(
-    "lrc-pose --source: a source with another render vertex count is refused with exit 1, naming the "
+    "lrc-pose-gltf: a source with another render vertex count is refused with exit 1, naming the "
     "counts") {
   const std::string fox = lrc::test::shared_mesh("fox.glb"), man = lrc::test::shared_mesh("cesium-man.glb");
   if (fox.empty() || man.empty()) return;
   TempDir dir;
   REQUIRE(lrc::test::run_tool(kBake, dir, quote(fox) + " --rig skin -o " + quote(dir / "fox.lrc")).code == 0);
   const ToolRun run = lrc::test::run_tool(
-      kPose, dir, quote(dir / "fox.lrc") + " --source " + quote(man) + " -o " + quote(dir / "x.glb"));
+      kPoseGltf, dir, quote(dir / "fox.lrc") + " --source " + quote(man) + " -o " + quote(dir / "x.glb"));
   CHECK(run.code == 1);
   CHECK(contains(run.err, "does not match the asset: the source has "));
   CHECK(contains(run.err, "render vertices, the asset "));
@@ -464,7 +474,7 @@ lrc::offline::Mesh bake_instanced_bar(const TempDir& dir) {
 }  // namespace
 
 TEST_CASE(
-    "lrc-pose --source: an instanced, node-transformed glTF with TANGENT: per-instance meshes, local frames, "
+    "lrc-pose-gltf: an instanced, node-transformed glTF with TANGENT: per-instance meshes, local frames, "
     "tangents kept") {
   TempDir dir;
   const lrc::offline::Mesh bar = bake_instanced_bar(dir);
@@ -474,7 +484,7 @@ TEST_CASE(
 
   // Identity: both nodes' meshes give back the stored positions, normals and tangents.
   REQUIRE(lrc::test::run_tool(
-              kPose, dir,
+              kPoseGltf, dir,
               quote(dir / "bar.lrc") + " --source " + quote(dir / "bar.glb") + " -o " + quote(dir / "id.glb"))
               .code == 0);
   const tinygltf::Model id = load_model(dir / "id.glb");
@@ -513,9 +523,10 @@ TEST_CASE(
   // A bent tip: node 0's mesh follows the runtime's pose (through its node transform),
   // node 1's copy stays at rest; tangents stay unit with their handedness.
   const std::string bend = quote(dir / "bar.lrc") + " --handle bend/tip --rotate 1,0,0,40";
-  REQUIRE(lrc::test::run_tool(
-              kPose, dir, bend + " --source " + quote(dir / "bar.glb") + " -o " + quote(dir / "posed.gltf"))
-              .code == 0);
+  REQUIRE(
+      lrc::test::run_tool(kPoseGltf, dir,
+                          bend + " --source " + quote(dir / "bar.glb") + " -o " + quote(dir / "posed.gltf"))
+          .code == 0);
   REQUIRE(lrc::test::run_tool(kPose, dir, bend + " -o " + quote(dir / "posed.obj")).code == 0);
   const Obj obj = read_obj(lrc::test::read_file(dir / "posed.obj"));
   const ImportedMesh back = lrc::offline::import_mesh_file(dir / "posed.gltf");  // mesh 0: node 0 only now
@@ -558,7 +569,7 @@ TEST_CASE(
   const std::string asset = dir / "man.lrc", posed = dir / "twist.glb";
   REQUIRE(lrc::test::run_tool(kBake, dir, quote(path) + " --rig skin -o " + quote(asset)).code == 0);
   // B: the same man with the left forearm twisted (a posed copy, same structure).
-  REQUIRE(lrc::test::run_tool(kPose, dir,
+  REQUIRE(lrc::test::run_tool(kPoseGltf, dir,
                               quote(asset) +
                                   " --joint Skeleton_arm_joint_L__3_ --rotate 1,0,0,120 --source " +
                                   quote(path) + " -o " + quote(posed))
@@ -698,7 +709,7 @@ TEST_CASE(
   const lrc::offline::Mesh bar = bake_instanced_bar(dir);
   check_own_gltf(dir, quote(dir / "bar.lrc") + " --handle bend/tip --rotate 1,0,0,50", "textured", true, 1);
   // An OBJ bar (its tip at z = 1, no node transform): no UVs, no tangents.
-  lrc::offline::write_obj_file(dir / "plain.obj", bar.positions, bar.faces);
+  lrc::tools::write_obj_file(dir / "plain.obj", bar.positions, bar.faces);
   lrc::test::write_file(
       dir / "plain.json",
       R"({"rois": [{"name": "bend", "region": {"sphere": {"center": [0, 0, 1], "radius": 0.6}},

@@ -1,4 +1,5 @@
 // Import from files: format from the extension, missing files, write_obj_file round trips.
+#include "offline_files.hpp"
 #include "test_import_helpers.hpp"
 
 #include <doctest/doctest.h>
@@ -64,7 +65,7 @@ TEST_CASE("import: write_obj_file round-trips exact doubles and leaves no temp f
   const std::vector<Eigen::Vector3d> positions = {{0.1, 1.0 / 3.0, -2e-300}, {1, 0, 0}, {0, 1, 1e300}};
   const std::vector<Face> faces = {{0, 1, 2}, {2, 1, 0}};
   const std::string path = dir.file("out.obj");
-  lrc::offline::write_obj_file(path, positions, faces);
+  lrc::tools::write_obj_file(path, positions, faces);
   const auto imported = lrc::offline::import_mesh_file(path);
   CHECK(imported.mesh.positions == positions);  // %.17g is exact for doubles
   CHECK(imported.mesh.faces == faces);
@@ -73,23 +74,23 @@ TEST_CASE("import: write_obj_file round-trips exact doubles and leaves no temp f
   CHECK(files == 1);
 
   // Overwrites in place.
-  lrc::offline::write_obj_file(path, positions, {{0, 1, 2}});
+  lrc::tools::write_obj_file(path, positions, {{0, 1, 2}});
   CHECK(lrc::offline::import_mesh_file(path).mesh.faces.size() == 1);
 }
 
 TEST_CASE("import: write_obj_file refuses bad input and reports unwritable paths") {
   TempDir dir;
   const std::vector<Eigen::Vector3d> positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
-  CHECK_THROWS_WITH_AS(lrc::offline::write_obj_file(dir.file("a.obj"), positions, {{0, 1, 3}}),
+  CHECK_THROWS_WITH_AS(lrc::tools::write_obj_file(dir.file("a.obj"), positions, {{0, 1, 3}}),
                        doctest::Contains("face 0 index 3 out of range"), lrc::offline::Error);
-  CHECK_THROWS_WITH_AS(lrc::offline::write_obj_file(
-                           dir.file("a.obj"), {{0, 0, 0}, {1, 0, std::nan("")}, {0, 1, 0}}, {{0, 1, 2}}),
+  CHECK_THROWS_WITH_AS(lrc::tools::write_obj_file(dir.file("a.obj"),
+                                                  {{0, 0, 0}, {1, 0, std::nan("")}, {0, 1, 0}}, {{0, 1, 2}}),
                        doctest::Contains("vertex 1 has a non-finite coordinate"), lrc::offline::Error);
-  CHECK_THROWS_WITH_AS(lrc::offline::write_obj_file(dir.file("no/such/dir/a.obj"), positions, {{0, 1, 2}}),
+  CHECK_THROWS_WITH_AS(lrc::tools::write_obj_file(dir.file("no/such/dir/a.obj"), positions, {{0, 1, 2}}),
                        doctest::Contains("cannot create temporary file"), lrc::offline::Error);
   // Renaming onto a directory fails: the temp file must be gone afterwards.
   std::filesystem::create_directories(dir.path / "taken.obj" / "x");
-  CHECK_THROWS_WITH_AS(lrc::offline::write_obj_file(dir.file("taken.obj"), positions, {{0, 1, 2}}),
+  CHECK_THROWS_WITH_AS(lrc::tools::write_obj_file(dir.file("taken.obj"), positions, {{0, 1, 2}}),
                        doctest::Contains("cannot rename"), lrc::offline::Error);
   size_t files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir.path)) files += entry.is_regular_file();

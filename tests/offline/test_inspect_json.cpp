@@ -3,6 +3,7 @@
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/inspect.hpp"
 #include "lrc/offline/procedural.hpp"
+#include "offline_files.hpp"
 
 #include "support/cli_run.hpp"
 
@@ -43,7 +44,7 @@ TEST_CASE("inspect: lrc-bake --inspect --json on a file whose name is not UTF-8"
   lrc::test::TempDir dir;
   const lrc::offline::Mesh bar = lrc::offline::make_bar(4, 6, 0.1, 1.0);
   const std::string path = dir / "m\xFF.obj";
-  lrc::offline::write_obj_file(path, bar.positions, bar.faces);
+  lrc::tools::write_obj_file(path, bar.positions, bar.faces);
   const lrc::test::ToolRun run =
       lrc::test::run_tool(bake, dir, "--inspect " + lrc::test::quote(path) + " --json");
   CHECK_MESSAGE(run.code == 0, run.err);

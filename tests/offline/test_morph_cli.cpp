@@ -5,6 +5,7 @@
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/morph.hpp"
 #include "lrc/offline/procedural.hpp"
+#include "offline_files.hpp"
 #include "support/cli_run.hpp"
 #include "support/pose_harness.hpp"
 
@@ -50,8 +51,8 @@ Mesh with_fin(Mesh m, size_t face) {
 
 // Meshes a and b as a.obj and b.obj in `dir`; returns the pair as lrc-morph's first two arguments.
 std::string write_pair(const TempDir& dir, const Mesh& a, const Mesh& b) {
-  write_obj_file(dir / "a.obj", a.positions, a.faces);
-  write_obj_file(dir / "b.obj", b.positions, b.faces);
+  lrc::tools::write_obj_file(dir / "a.obj", a.positions, a.faces);
+  lrc::tools::write_obj_file(dir / "b.obj", b.positions, b.faces);
   return quote(dir / "a.obj") + " " + quote(dir / "b.obj");
 }
 
@@ -61,7 +62,7 @@ TEST_CASE("lrc-morph: usage errors exit 2 and write nothing") {
   REQUIRE_MESSAGE(lrc::test::file_exists(kMorph), "lrc-morph not built at " << kMorph);
   TempDir dir("lrc-morph-cli");
   const Mesh a = twisted_bar(0);
-  write_obj_file(dir / "a.obj", a.positions, a.faces);
+  lrc::tools::write_obj_file(dir / "a.obj", a.positions, a.faces);
   const std::string pair = quote(dir / "a.obj") + " " + quote(dir / "a.obj");
   const std::string out = " -o " + quote(dir / "out.obj");
   struct Case {
@@ -85,9 +86,9 @@ TEST_CASE("lrc-morph: a pair of different connectivity or a defective mesh exits
   const Mesh a = twisted_bar(0);
   const Mesh other = make_bar(8, 17, 0.1, 1.0);
   const Mesh fin = with_fin(a, 20);
-  write_obj_file(dir / "a.obj", a.positions, a.faces);
-  write_obj_file(dir / "other.obj", other.positions, other.faces);
-  write_obj_file(dir / "fin.obj", fin.positions, fin.faces);
+  lrc::tools::write_obj_file(dir / "a.obj", a.positions, a.faces);
+  lrc::tools::write_obj_file(dir / "other.obj", other.positions, other.faces);
+  lrc::tools::write_obj_file(dir / "fin.obj", fin.positions, fin.faces);
   const auto different = morph_tool(
       dir, quote(dir / "a.obj") + " " + quote(dir / "other.obj") + " --t 0.5 -o " + quote(dir / "out.obj"));
   INFO(different.err);

@@ -7,6 +7,7 @@
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/inspect.hpp"
 #include "lrc/offline/procedural.hpp"
+#include "offline_files.hpp"
 
 #include "support/cli_run.hpp"
 #include "support/test_support.hpp"
@@ -40,6 +41,7 @@ struct Tool {
 const Tool kTools[] = {
     {"lrc-bake", "/offline/lrc-bake", true},
     {"lrc-pose", "/runtime/lrc-pose", true},
+    {"lrc-pose-gltf", "/offline/lrc-pose-gltf", true},
     {"lrc-morph", "/offline/lrc-morph", true},
     {"lrc-make-samples", "/offline/lrc-make-samples", true},
     {"lrc-demo", "/demo/lrc-demo", false},
@@ -66,7 +68,7 @@ size_t count(const std::string& text, const std::string& what) {
 // validation warn (a vertex no face uses), with a one-ROI spec.
 void write_warning_bar(const TempDir& dir) {
   const lrc::offline::Mesh bar = lrc::offline::make_bar(4, 8, 0.1, 1.0);
-  lrc::offline::write_obj_file(dir / "bar.obj", bar.positions, bar.faces);
+  lrc::tools::write_obj_file(dir / "bar.obj", bar.positions, bar.faces);
   lrc::test::write_file(dir / "bar.obj", lrc::test::read_file(dir / "bar.obj") + "l 1 2\nv 5 5 5\n");
   lrc::test::write_file(
       dir / "spec.json",
@@ -219,7 +221,7 @@ namespace {
 void bake_bar_from_stdin(const TempDir& dir) {
   REQUIRE(lrc::test::file_exists(kBake));
   const lrc::offline::Mesh bar = lrc::offline::make_bar(4, 8, 0.1, 1.0);
-  lrc::offline::write_obj_file(dir / "bar.obj", bar.positions, bar.faces);
+  lrc::tools::write_obj_file(dir / "bar.obj", bar.positions, bar.faces);
   lrc::test::write_file(
       dir / "spec.json",
       R"({"rois": [{"name": "bend", "region": {"sphere": {"center": [0, 0, 1], "radius": 0.6}},

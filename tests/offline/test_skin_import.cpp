@@ -691,13 +691,14 @@ std::vector<Eigen::Vector3d> obj_vertices(const std::string& text) {
 }  // namespace
 
 TEST_CASE(
-    "lrc-bake / lrc-pose --source on two meshes on one skin: both baked, both posed in the glTF copy (read "
+    "lrc-bake / lrc-pose-gltf on two meshes on one skin: both baked, both posed in the glTF copy (read "
     "back by tinygltf)") {
   TwoMeshes two;
   lrc::test::TempDir dir;
   const std::string src = dir / "two.glb", asset = dir / "two.lrc";
   lrc::test::write_file(src, two.t.b.glb());
-  const std::string bake = LRC_BINARY_DIR "/offline/lrc-bake", pose = LRC_BINARY_DIR "/runtime/lrc-pose";
+  const std::string bake = LRC_BINARY_DIR "/offline/lrc-bake", pose = LRC_BINARY_DIR "/runtime/lrc-pose",
+                    pose_gltf = LRC_BINARY_DIR "/offline/lrc-pose-gltf";
   const auto q = [](const std::string& s) { return lrc::test::quote(s); };
   const auto baked = lrc::test::run_tool(bake, dir, q(src) + " --rig skin -o " + q(asset));
   REQUIRE_MESSAGE(baked.code == 0, baked.err);
@@ -709,7 +710,7 @@ TEST_CASE(
 
   const std::string bend = q(asset) + " --joint tip --rotate 0,0,1,60";
   const auto posed_run =
-      lrc::test::run_tool(pose, dir, bend + " --source " + q(src) + " -o " + q(dir / "posed.glb"));
+      lrc::test::run_tool(pose_gltf, dir, bend + " --source " + q(src) + " -o " + q(dir / "posed.glb"));
   REQUIRE_MESSAGE(posed_run.code == 0, posed_run.err);
   const auto obj_run = lrc::test::run_tool(pose, dir, bend + " -o " + q(dir / "posed.obj"));
   REQUIRE_MESSAGE(obj_run.code == 0, obj_run.err);

@@ -3,6 +3,7 @@
 // runs first), and the benches' mesh folder from `--meshes DIR` or $LRC_MESHES.
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/procedural.hpp"
+#include "offline_files.hpp"
 
 #include "support/cli_run.hpp"
 #include "support/test_support.hpp"
@@ -33,7 +34,7 @@ std::vector<std::string> split_words(std::vector<std::string> words) {
 
 void write_bar(const TempDir& dir) {
   const lrc::offline::Mesh bar = lrc::offline::make_bar(4, 8, 0.1, 1.0);
-  lrc::offline::write_obj_file(dir / "bar.obj", bar.positions, bar.faces);
+  lrc::tools::write_obj_file(dir / "bar.obj", bar.positions, bar.faces);
   lrc::test::write_file(
       dir / "spec.json",
       R"({"rois": [{"name": "bend", "region": {"sphere": {"center": [0, 0, 1], "radius": 0.6}},

@@ -6,6 +6,7 @@
 // no test compares it with today's baker, so rerun this only to change the fixture.
 #include "lrc/offline/bake.hpp"
 #include "lrc/offline/procedural.hpp"
+#include "offline_files.hpp"
 
 #include <cstdio>
 #include <string>
@@ -39,7 +40,7 @@ int main() {
                                      slab(bar, "top", 1.5, 3, {{1.99, 3}})};
   const std::vector<uint8_t> bytes = bake_asset(bar, {}, build_topology(bar), rois).bytes;
   const std::string path = std::string(LRC_TEST_DATA) + "/split-bar-v1.lrc";
-  write_file_atomically(path, bytes);
+  lrc::tools::write_file_or_throw(path, bytes);
   std::printf("wrote %s (%zu bytes)\n", path.c_str(), bytes.size());
   return 0;
 }

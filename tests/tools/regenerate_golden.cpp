@@ -4,6 +4,7 @@
 // (e.g. another vertex order), and review the diff; the golden test never
 // writes these files, so regenerating cannot make a test pass by itself.
 #include "lrc/offline/bake.hpp"
+#include "offline_files.hpp"
 #include "support/golden_bar.hpp"
 
 #include <cstdio>
@@ -26,8 +27,8 @@ int main() {
     return 1;
   }
   const std::string pose = golden::format_pose(positions);
-  lrc::offline::write_file_atomically(golden::asset_path(), bytes);
-  lrc::offline::write_file_atomically(golden::pose_path(), std::vector<uint8_t>(pose.begin(), pose.end()));
+  lrc::tools::write_file_or_throw(golden::asset_path(), bytes);
+  lrc::tools::write_file_or_throw(golden::pose_path(), pose);
   std::printf("wrote %s (%zu bytes) and %s (%zu vertices)\n", golden::asset_path().c_str(), bytes.size(),
               golden::pose_path().c_str(), positions.size() / 3);
   return 0;

@@ -97,8 +97,4 @@ BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render, const Rend
                       const Topology& topology, const std::vector<RoiSpec>& rois,
                       const BakeOptions& options = {});
 
-// Writes `bytes` to `path` through a temporary file in the same folder and a
-// rename, so readers never see a partial file and a failure leaves nothing behind.
-void write_file_atomically(const std::string& path, const std::vector<uint8_t>& bytes);
-
 }  // namespace lrc::offline

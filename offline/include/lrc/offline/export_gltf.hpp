@@ -36,19 +36,10 @@ std::vector<uint8_t> gltf_morph_bytes(const std::vector<std::vector<Eigen::Vecto
 // against the GLB limit (UINT32_MAX) before computing the poses.
 uint64_t gltf_morph_size_lower_bound(uint64_t vertices, uint64_t faces, uint64_t poses);
 
-// gltf_morph_bytes() written atomically (temp file + rename).
-void write_gltf_morph_file(const std::string& path, const std::vector<std::vector<Eigen::Vector3d>>& poses,
-                           const std::vector<Face>& faces, const GltfMorphOptions& options = {});
-
 // The same glTF as text (.gltf): gltf_morph_bytes()' JSON with its one buffer embedded
 // as a base64 data: URI ("data:application/octet-stream;base64,..."), so the file
 // stands alone. Same checks and errors as gltf_morph_bytes(); deterministic.
 std::string gltf_morph_text(const std::vector<std::vector<Eigen::Vector3d>>& poses,
                             const std::vector<Face>& faces, const GltfMorphOptions& options = {});
-
-// gltf_morph_text() written atomically.
-void write_gltf_morph_text_file(const std::string& path,
-                                const std::vector<std::vector<Eigen::Vector3d>>& poses,
-                                const std::vector<Face>& faces, const GltfMorphOptions& options = {});
 
 }  // namespace lrc::offline

@@ -1,8 +1,8 @@
-// A posed glTF as a copy of the glTF an asset was baked from (lrc-pose --source):
+// A posed glTF as a copy of the glTF an asset was baked from (lrc-pose-gltf):
 // the source file with the posed positions, normals and tangents written into its
 // imported meshes (every mesh of a character's skin, as the bake imported them), and everything else
 // (materials, textures and images, samplers, every other attribute, morph targets, skins, animations, the
-// node tree, extras, extensions) carried through as the file has it (docs/runtime.md "lrc-pose").
+// node tree, extras, extensions) carried through as the file has it (docs/skins.md "A posed glTF").
 //
 // The source is re-imported with the importer the bake used, which tells for every
 // render vertex its node instance, primitive and file vertex (GltfRenderSource).
@@ -20,6 +20,7 @@
 #include "lrc/offline/import.hpp"
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -40,21 +41,21 @@ struct PosedRender {
   const float* tangents = nullptr;  // xyzw, posed; null: the source's TANGENT is kept as stored (a warning)
 };
 
-// The posed copy's bytes: a GLB (one BIN chunk holding every buffer, images in
-// buffer views included) when `binary`, else glTF JSON with the one buffer as a
-// data: URI. Throws Error when the source cannot be read, is not a glTF, or does
-// not match the asset (another render vertex count, or a rest position farther
-// than kSourceTolerance of the bounding box diagonal from the source's), naming the
-// mismatch. Warnings (e.g. external image URIs kept as written) are appended.
-std::vector<unsigned char> posed_gltf_copy(const std::string& source_path, const ImportOptions& options,
-                                           const PosedRender& posed, bool binary,
-                                           std::vector<std::string>& warnings);
+struct PosedGltfCopy {
+  std::vector<unsigned char> bytes;  // the file to write (the caller writes it; tools/offline_files.hpp)
+  // The source file as read: its size and FNV-1a 64 digest, what an asset's INPT
+  // section records of the mesh it was baked from (lrc::asset_input_info).
+  uint64_t source_size = 0, source_digest = 0;
+};
 
-// The same, written atomically to `out_path` (.glb: binary, .gltf: JSON; any other
-// extension throws Error). Nothing is written when it throws.
-void write_posed_gltf_copy(const std::string& source_path, const ImportOptions& options,
-                           const PosedRender& posed, const std::string& out_path,
-                           std::vector<std::string>& warnings);
+// The posed copy: a GLB (one BIN chunk holding every buffer, images in buffer views
+// included) when `binary`, else glTF JSON with the one buffer as a data: URI; the
+// source is read once. Throws Error when the source cannot be read, is not a glTF,
+// or does not match the asset (another render vertex count, or a rest position
+// farther than kSourceTolerance of the bounding box diagonal from the source's),
+// naming the mismatch. Warnings (e.g. external image URIs kept as written) are appended.
+PosedGltfCopy posed_gltf_copy(const std::string& source_path, const ImportOptions& options,
+                              const PosedRender& posed, bool binary, std::vector<std::string>& warnings);
 
 // The rest-position tolerance of the match check, relative to the bounding box diagonal.
 constexpr double kSourceTolerance = 1e-4;

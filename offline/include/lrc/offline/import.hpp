@@ -44,8 +44,10 @@ ImportedMesh import_mesh_file(const std::string& path, const ImportOptions& opti
 ImportedMesh import_mesh_memory(const void* data, size_t size, MeshFormat format,
                                 const std::string& name = "<memory>", const ImportOptions& options = {});
 
-// Writes an OBJ (v and f lines, 1-based), atomically (temp file + rename).
-void write_obj_file(const std::string& path, const std::vector<Eigen::Vector3d>& positions,
-                    const std::vector<Face>& faces);
+// An OBJ's text: v lines (%.17g, exact for doubles), then f lines (1-based). Throws
+// Error, `name` first, for a non-finite coordinate or a face index out of range (a
+// file that could not be read back). The tools write it atomically (tools/offline_files.hpp).
+std::string obj_text(const std::vector<Eigen::Vector3d>& positions, const std::vector<Face>& faces,
+                     const std::string& name = "<obj>");
 
 }  // namespace lrc::offline

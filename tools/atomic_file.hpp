@@ -1,6 +1,6 @@
 // Atomic file replacement for every lrc tool (lrc-pose, lrc-bake, lrc-morph,
 // lrc-make-samples, the demo). Not part of the installed runtime: the static
-// library lrc_tool_support, which runtime/tools, offline/ and demo/ all link.
+// library lrc_tool_support (tools/), which the runtime/ and offline/ tools and the demo link.
 //
 // Contract: the destination either keeps its old content or gets the complete new
 // content, never a mix, even with several processes writing the same path at once
