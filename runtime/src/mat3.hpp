@@ -2,6 +2,8 @@
 // allocation, no dependency. Templated on the asset's scalar type.
 #pragma once
 
+#include "rotation.hpp"
+
 #include <cmath>
 
 namespace lrc::detail {
@@ -116,29 +118,12 @@ Mat3<T> rotation_from_vector(const T w[3]) {
            T(1) - c * (x * x + y * y)}};
 }
 
-// log of a rotation matrix as a rotation vector (angle in [0, pi]), via the
-// quaternion (Shepperd's method: stable near 180 degrees, unlike acos of the trace).
+// log of a rotation matrix as a rotation vector (angle in [0, pi]), via its
+// quaternion (rotation.hpp, Shepperd's method) with w >= 0.
 template <class T>
 void rotation_to_vector(const Mat3<T>& r, T w_out[3]) {
-  const T tr = r(0, 0) + r(1, 1) + r(2, 2);
   T q[4];  // x, y, z, w
-  if (tr > r(0, 0) && tr > r(1, 1) && tr > r(2, 2)) {
-    const T s = std::sqrt(T(1) + tr) * 2;
-    q[3] = s / 4, q[0] = (r(2, 1) - r(1, 2)) / s, q[1] = (r(0, 2) - r(2, 0)) / s,
-    q[2] = (r(1, 0) - r(0, 1)) / s;
-  } else if (r(0, 0) > r(1, 1) && r(0, 0) > r(2, 2)) {
-    const T s = std::sqrt(T(1) + r(0, 0) - r(1, 1) - r(2, 2)) * 2;
-    q[3] = (r(2, 1) - r(1, 2)) / s, q[0] = s / 4, q[1] = (r(0, 1) + r(1, 0)) / s,
-    q[2] = (r(0, 2) + r(2, 0)) / s;
-  } else if (r(1, 1) > r(2, 2)) {
-    const T s = std::sqrt(T(1) + r(1, 1) - r(0, 0) - r(2, 2)) * 2;
-    q[3] = (r(0, 2) - r(2, 0)) / s, q[0] = (r(0, 1) + r(1, 0)) / s, q[1] = s / 4,
-    q[2] = (r(1, 2) + r(2, 1)) / s;
-  } else {
-    const T s = std::sqrt(T(1) + r(2, 2) - r(0, 0) - r(1, 1)) * 2;
-    q[3] = (r(1, 0) - r(0, 1)) / s, q[0] = (r(0, 2) + r(2, 0)) / s, q[1] = (r(1, 2) + r(2, 1)) / s,
-    q[2] = s / 4;
-  }
+  shepperd_quaternion(r, q);
   if (q[3] < 0)
     for (T& v : q) v = -v;
   const T vn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);

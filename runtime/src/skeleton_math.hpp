@@ -3,6 +3,8 @@
 // allocation, no dependency.
 #pragma once
 
+#include "rotation.hpp"
+
 #include <cmath>
 
 namespace lrc::detail {
@@ -94,14 +96,6 @@ inline Affine from_column_major4(const float m[16]) {
   return a;
 }
 
-inline void quat_mul(const double a[4], const double b[4], double out[4]) {
-  const double x = a[3] * b[0] + a[0] * b[3] + a[1] * b[2] - a[2] * b[1];
-  const double y = a[3] * b[1] - a[0] * b[2] + a[1] * b[3] + a[2] * b[0];
-  const double z = a[3] * b[2] + a[0] * b[1] - a[1] * b[0] + a[2] * b[3];
-  const double w = a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2];
-  out[0] = x, out[1] = y, out[2] = z, out[3] = w;
-}
-
 // Rotation vector of a unit quaternion with the sign kept: angle 2 atan2(|v|, w)
 // in [0, 2 pi), so q and -q give angles theta and 2 pi - theta about opposite axes.
 inline void quat_to_rotation_vector_unwrapped(const double q[4], double out[3]) {
@@ -134,22 +128,10 @@ inline void nearest_turn(const double v[3], const double estimate[3], double out
 }
 
 // Unit quaternion (x, y, z, w), w >= 0, of a 3x3 rotation given row-major as
-// r[3 * i + j]; tolerant of slight non-orthogonality (Shepperd's method).
+// r[3 * i + j]; tolerant of slight non-orthogonality (Shepperd's method, rotation.hpp,
+// then normalized).
 inline void rotation_matrix_to_quat(const double r[9], double q[4]) {
-  const double tr = r[0] + r[4] + r[8];
-  if (tr > r[0] && tr > r[4] && tr > r[8]) {
-    const double s = std::sqrt(1.0 + tr) * 2;
-    q[3] = 0.25 * s, q[0] = (r[7] - r[5]) / s, q[1] = (r[2] - r[6]) / s, q[2] = (r[3] - r[1]) / s;
-  } else if (r[0] >= r[4] && r[0] >= r[8]) {
-    const double s = std::sqrt(std::fmax(1.0 + r[0] - r[4] - r[8], 1e-300)) * 2;
-    q[3] = (r[7] - r[5]) / s, q[0] = 0.25 * s, q[1] = (r[1] + r[3]) / s, q[2] = (r[2] + r[6]) / s;
-  } else if (r[4] >= r[8]) {
-    const double s = std::sqrt(std::fmax(1.0 + r[4] - r[0] - r[8], 1e-300)) * 2;
-    q[3] = (r[2] - r[6]) / s, q[0] = (r[1] + r[3]) / s, q[1] = 0.25 * s, q[2] = (r[5] + r[7]) / s;
-  } else {
-    const double s = std::sqrt(std::fmax(1.0 + r[8] - r[0] - r[4], 1e-300)) * 2;
-    q[3] = (r[3] - r[1]) / s, q[0] = (r[2] + r[6]) / s, q[1] = (r[5] + r[7]) / s, q[2] = 0.25 * s;
-  }
+  shepperd_quaternion([r](int i, int j) { return r[3 * i + j]; }, q);
   const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
   for (int k = 0; k < 4; ++k) q[k] /= n;
   if (q[3] < 0)
