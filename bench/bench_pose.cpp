@@ -435,9 +435,7 @@ int main(int argc, char** argv) {
         v.baked = variants[o - kind].baked, v.bake_ms = variants[o - kind].bake_ms;
       if (load_asset(v.baked.bytes.data(), v.baked.bytes.size(), &v.asset) != Status::ok) return 1;
       if (v.file_order) use_file_order(*v.asset, v.start_normals, v.face_order, v.corners);
-#if defined(LRC_RHS_SSE)
       if (v.baseline_rhs) v.asset->rhs_compact4 = detail::rhs_compact4_baseline;
-#endif
       if (v.csc) {
         v.singletons.resize(size_t(v.asset->rois[0].free_count) + 1);
         v.singleton_count = detail::find_supernodes(v.asset->factor_columns, v.asset->factor_rows,

@@ -338,7 +338,7 @@ void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_h
       const T* di = d + L * size_t(k);
       Mat3<T> s{{0, 0, 0, 0, 0, 0, 0, 0, 0}};
       T vertex_energy = 0;
-#if defined(LRC_MAT3_LANES)
+#if defined(LRC_SIMD_SSE2)
       // Float: one row of s per register, s_a += c_a r lane by lane, as the scalar loop.
       // The 16-byte loads' fourth lanes (the next edge's x, the padding lane of d)
       // only reach the rows' dead fourth lanes.
@@ -358,7 +358,7 @@ void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_h
         const T* re = roi.rest_edges + 3 * size_t(e);
         const T r[3] = {re[0], re[1], re[2]};
         T c[3];
-#if defined(LRC_MAT3_LANES)
+#if defined(LRC_SIMD_SSE2)
         if constexpr (sizeof(T) == 4 && L == 4) {
           const __m128 r4 = _mm_loadu_ps(reinterpret_cast<const float*>(re));
           __m128 c4 = _mm_sub_ps(_mm_add_ps(r4, _mm_load_ps(reinterpret_cast<const float*>(dj))), di4);
@@ -416,7 +416,7 @@ void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_h
         for (int a = 0; a < 3; ++a)
           for (int b = 0; b < 3; ++b) h.covariance.m[3 * a + b] += p[a] * q[b];
       }
-#if defined(LRC_MAT3_LANES)
+#if defined(LRC_SIMD_SSE2)
       if constexpr (sizeof(T) == 4 && L == 4) {
         alignas(16) float rows[3][4];
         for (int a = 0; a < 3; ++a) _mm_store_ps(rows[a], s4[a]);
@@ -467,7 +467,7 @@ template <class T>
 void start_rotations(const RoiView<T>& roi, bool rotations, Mat3<T>* m) {
   if (rotations) return;
   uint32_t k = 0;
-#if defined(LRC_MAT3_LANES)
+#if defined(LRC_SIMD_SSE2)
   if constexpr (sizeof(T) == 4)
     for (; k + 4 <= roi.free_count; k += 4) {
       Mat3<Lanes4> lanes = gather_lanes(m + k);

@@ -41,7 +41,7 @@ struct Asset {
       solve4;  // the float substitution's build for this CPU (solve_dispatch.hpp), chosen at load
   detail::Solve4Many solve4_many;  // its batch (the same build)
   detail::RhsCompact4
-      rhs_compact4;     // the compact right-hand side's build for this CPU (the same build); null off x86
+      rhs_compact4;     // the compact right-hand side's build for this CPU (the same build; scalar: no SIMD)
   const void* weights;  // scalar[weight_total]
   const float* rest_normals;  // float[3 * vertex_count]
   const uint32_t* dirty_faces;

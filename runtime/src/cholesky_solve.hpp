@@ -8,35 +8,15 @@
 #include <cstddef>
 #include <cstdint>
 
-// The float kernel's vector unit: SSE2 on x86-64 (and x86 built with SSE2); NEON on
-// AArch64 (compilers define __ARM_NEON there unless built +nosimd) and on 32-bit ARM
-// built with -mfpu=neon; plain C++ elsewhere (armhf's default -mfpu=vfpv3-d16,
-// RISC-V, ...). All three run the same operations in the same order through the
-// f4_* helpers below (one broadcast multiply, then one subtract, per factor entry;
-// two accumulators in the back substitution), so they round alike: the scalar and
-// the 32-bit NEON kernels reproduce x86's bits. AArch64 compilers contract the
-// multiply and subtract into one fused fmls under their default -ffp-contract (and
-// the rest of the job's arithmetic likewise), which moves the last bit of some
+// The float kernel is written against simd.hpp's F4: SSE2 on x86, NEON on ARM with a
+// vector unit, the plain struct elsewhere and under LRC_NO_SIMD. All three run the
+// same operations in the same order (one broadcast multiply, then one subtract, per
+// factor entry; two accumulators in the back substitution), so they round alike: the
+// scalar and the 32-bit NEON kernels reproduce x86's bits. AArch64 compilers contract
+// the multiply and subtract into one fused fmls under their default -ffp-contract
+// (and the rest of the job's arithmetic likewise), which moves the last bit of some
 // results (docs/runtime.md, "Targets").
-#if defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2)
-#include <emmintrin.h>
-#if defined(__AVX__)
-#include <immintrin.h>
-#endif
-#define LRC_SOLVE_SSE 1
-#elif defined(__ARM_NEON) || defined(__ARM_NEON__) || defined(_M_ARM64)
-#include <arm_neon.h>
-#define LRC_SOLVE_NEON 1
-#endif
-
-// Everything below is compiled twice on x86-64: here, for the build's baseline
-// (SSE2), and by solve_avx.cpp with -mavx, which names this namespace `avx` first.
-// The inline namespace keeps the two copies' inline functions apart (one name each,
-// so the linker never mixes an AVX body into the baseline path) while callers spell
-// them lrc::detail::... as before. solve_dispatch.hpp picks one per CPU.
-#ifndef LRC_SOLVE_ISA_NAMESPACE
-#define LRC_SOLVE_ISA_NAMESPACE base
-#endif
+#include "simd.hpp"
 
 namespace lrc::detail {
 inline namespace LRC_SOLVE_ISA_NAMESPACE {
@@ -92,49 +72,14 @@ void cholesky_solve3(const uint32_t* col, const uint32_t* row, const T* val, uin
 
 // The kernel's name ("sse2", "avx", "neon" or "scalar"), for tests and build checks that
 // the intended path was compiled.
-#if defined(LRC_SOLVE_SSE)
-#if defined(__AVX__)
-inline constexpr const char kSolveSimd[] =
-    "avx";  // the same intrinsics, VEX-encoded: one-load broadcasts, 3 operands
-#else
+#if defined(LRC_SIMD_SSE2) && defined(__AVX__)
+inline constexpr const char kSolveSimd[] = "avx";  // the same intrinsics, VEX-encoded: one-load broadcasts
+#elif defined(LRC_SIMD_SSE2)
 inline constexpr const char kSolveSimd[] = "sse2";
-#endif
-using F4 = __m128;
-inline F4 f4_load(const float* p) { return _mm_load_ps(p); }
-inline void f4_store(float* p, F4 v) { _mm_store_ps(p, v); }
-inline F4 f4_set1(float s) { return _mm_set1_ps(s); }
-inline F4 f4_zero() { return _mm_setzero_ps(); }
-inline F4 f4_add(F4 a, F4 b) { return _mm_add_ps(a, b); }
-inline F4 f4_sub(F4 a, F4 b) { return _mm_sub_ps(a, b); }
-inline F4 f4_mul(F4 a, F4 b) { return _mm_mul_ps(a, b); }
-#elif defined(LRC_SOLVE_NEON)
+#elif defined(LRC_SIMD_NEON)
 inline constexpr const char kSolveSimd[] = "neon";
-using F4 = float32x4_t;
-inline F4 f4_load(const float* p) { return vld1q_f32(p); }
-inline void f4_store(float* p, F4 v) { vst1q_f32(p, v); }
-inline F4 f4_set1(float s) { return vdupq_n_f32(s); }
-inline F4 f4_zero() { return vdupq_n_f32(0.0f); }
-inline F4 f4_add(F4 a, F4 b) { return vaddq_f32(a, b); }
-inline F4 f4_sub(F4 a, F4 b) { return vsubq_f32(a, b); }
-inline F4 f4_mul(F4 a, F4 b) { return vmulq_f32(a, b); }
 #else
 inline constexpr const char kSolveSimd[] = "scalar";
-struct F4 {
-  float v[4];
-};
-inline F4 f4_load(const float* p) { return {{p[0], p[1], p[2], p[3]}}; }
-inline void f4_store(float* p, F4 a) { p[0] = a.v[0], p[1] = a.v[1], p[2] = a.v[2], p[3] = a.v[3]; }
-inline F4 f4_set1(float s) { return {{s, s, s, s}}; }
-inline F4 f4_zero() { return f4_set1(0.0f); }
-inline F4 f4_add(F4 a, F4 b) {
-  return {{a.v[0] + b.v[0], a.v[1] + b.v[1], a.v[2] + b.v[2], a.v[3] + b.v[3]}};
-}
-inline F4 f4_sub(F4 a, F4 b) {
-  return {{a.v[0] - b.v[0], a.v[1] - b.v[1], a.v[2] - b.v[2], a.v[3] - b.v[3]}};
-}
-inline F4 f4_mul(F4 a, F4 b) {
-  return {{a.v[0] * b.v[0], a.v[1] * b.v[1], a.v[2] * b.v[2], a.v[3] * b.v[3]}};
-}
 #endif
 
 namespace sn {
@@ -285,7 +230,7 @@ inline void backward_triangle(const Run<W>& run, F4* a) {
   }
 }
 
-#if defined(LRC_SOLVE_SSE) && defined(__AVX__)
+#if defined(LRC_SIMD_SSE2) && defined(__AVX__)
 // The AVX build's shared-row loops on 8-lane registers, each lane doing exactly the
 // 4-lane loop's multiply and subtract in the same order (so the same bits). A pair
 // (l, l') of broadcasts is two one-load broadcasts and a blend: three vector
@@ -374,7 +319,7 @@ inline void forward4(const Run<W>& run, float* x) {
   forward_triangle(run, y);
   for (int j = 0; j < W; ++j) f4_store(x + 4 * size_t(run.c0 + uint32_t(j)), y[j]);
   size_t t0 = 0;
-#if defined(LRC_SOLVE_SSE) && defined(__AVX__)
+#if defined(LRC_SIMD_SSE2) && defined(__AVX__)
   t0 = forward_shared_blocks(run, y, x);  // the last m mod 8 rows below (a pair loop there timed no faster)
 #endif
   for (size_t t = t0; t < run.m; ++t) {
@@ -389,7 +334,7 @@ template <int W>
 inline void backward4(const Run<W>& run, float* x) {
   F4 a[W];
   for (int j = 0; j < W; ++j) a[j] = f4_load(x + 4 * size_t(run.c0 + uint32_t(j)));
-#if defined(LRC_SOLVE_SSE) && defined(__AVX__)
+#if defined(LRC_SIMD_SSE2) && defined(__AVX__)
   backward_shared_pairs(run, x, a);
 #else
   for (size_t t = 0; t < run.m; ++t) {

@@ -12,10 +12,9 @@
 #pragma once
 
 #include "mat3.hpp"
+#include "simd.hpp"
 
-#if defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2)
-#include <emmintrin.h>
-#define LRC_MAT3_LANES 1
+#if defined(LRC_SIMD_SSE2)
 
 namespace lrc::detail {
 

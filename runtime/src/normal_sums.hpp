@@ -9,11 +9,7 @@
 #include <cstdint>
 #include <limits>
 
-#if defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2)
-#include <emmintrin.h>
-#include <xmmintrin.h>
-#define LRC_NORMALS_SSE 1
-#endif
+#include "simd.hpp"
 
 namespace lrc::detail {
 
@@ -34,7 +30,7 @@ inline void normalize_sum(float* s) {
 // the three divisions by `big` as one vector division (the same quotients), the
 // fourth lane stays 0.
 inline void normalize_sum4(float* s) {
-#if defined(LRC_NORMALS_SSE)
+#if defined(LRC_SIMD_SSE2)
   const float big = std::max(std::fabs(s[0]), std::max(std::fabs(s[1]), std::fabs(s[2])));
   if (!(big > 0) || !std::isfinite(big)) {
     s[0] = s[1] = s[2] = 0;
@@ -59,7 +55,7 @@ inline void normalize_sum4(float* s) {
 // bound the per-vertex loop (0.13 ms of a 43k-vertex frame before).
 inline void normalize_sums4(float* normals, const uint32_t* which, uint32_t count) {
   uint32_t k = 0;
-#if defined(LRC_NORMALS_SSE)
+#if defined(LRC_SIMD_SSE2)
   const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
   const __m128 largest = _mm_set1_ps(std::numeric_limits<float>::max());
   const __m128 one = _mm_set1_ps(1.0f);

@@ -17,21 +17,13 @@
 #include "mat3.hpp"
 #include "mat3_lanes.hpp"
 #include "normal_sums.hpp"
+#include "rhs_compact_kernel.hpp"
+#include "simd.hpp"
 #include "solve_guard.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-
-// SSE2 forms of the frame's own loops where available (the one-handle right-hand
-// side and blend, the welded normals' face loop; their normalization is in
-// normal_sums.hpp): each does its scalar form's operations in the same order lane
-// by lane, so the same bits; plain C++ elsewhere (the ARM targets run the scalar
-// forms).
-#if defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2)
-#include <emmintrin.h>
-#define LRC_FRAME_SSE 1
-#endif
 
 namespace lrc {
 
@@ -382,7 +374,7 @@ void constrained_frames(const RoiSolve<T>& s) {
   }
 }
 
-#if defined(LRC_MAT3_LANES)
+#if defined(LRC_SIMD_SSE2)
 // blend()'s general path for float, four free vertices a step, one per lane
 // (mat3_lanes.hpp): each lane runs the scalar loop's operations in its order, the
 // rotation vector's exp lane by lane with the scalar rotation_from_vector, so the
@@ -447,7 +439,7 @@ void blend(const PoseJob& job, const RoiSolve<T>& s, bool normalize) {
   }
   // General path: M_i = I + sum_k s_ik (A_k - I), or exp(sum_k s_ik w_k) times the blended stretch.
   uint32_t k = 0;
-#if defined(LRC_MAT3_LANES)
+#if defined(LRC_SIMD_SSE2)
   if constexpr (sizeof(T) == 4) k = blend4(job, s, normalize);
 #endif
   for (; k < s.nf; ++k) {
@@ -513,7 +505,7 @@ void rhs_impl(const RoiSolve<T>& s, GuardInputs<T>& g) {
   }
 }
 
-#if defined(LRC_FRAME_SSE)
+#if defined(LRC_SIMD_SSE2)
 // The right-hand side's row: x_k = b / 2 in x, y and z, and 0 in the dead fourth
 // lane (the substitution reads all four).
 inline void store_half3(float* xk, __m128 b) {
@@ -641,7 +633,7 @@ void blend_compact(const RoiSolve<T>& s, const CompactBasis<T>& basis, GuardInpu
   const HandleFrame<T>& h = s.hf[0];
   const T c = std::cos(h.angle), sn = std::sin(h.angle);
   uint32_t k = 0;
-#if defined(LRC_FRAME_SSE)
+#if defined(LRC_SIMD_SSE2)
   if constexpr (sizeof(T) == 4) {  // four vertices a step, each lane the scalar loop's operations
     const __m128 vc = _mm_set1_ps(c), vsn = _mm_set1_ps(sn), one = _mm_set1_ps(1.0f),
                  tiny = _mm_set1_ps(1e-6f);
@@ -685,54 +677,17 @@ void blend_compact(const RoiSolve<T>& s, const CompactBasis<T>& basis, GuardInpu
   g.deviation2 = dev;  // the constrained vertices' deviations (|D|^2 or 0) came from constrain()
 }
 
-template <class T, bool Weighted>
-void rhs_compact_impl(const RoiSolve<T>& s, const CompactBasis<T>& c, GuardInputs<T>& g) {
-  g.edge2 = std::max(g.edge2, s.edge2);
-  const FrameCoef<T>* coef = frame_coefs(s);
-  T* x = s.x;
-  for (uint32_t k = 0; k < s.nf; ++k) {
-    const FrameCoef<T> fk = coef[k];
-    T u[3] = {0, 0, 0}, v[3] = {0, 0, 0}, b[3] = {0, 0, 0};
-    const uint32_t end = s.adj_begin[k + 1];
-    for (uint32_t e = s.adj_begin[k]; e < end; ++e) {
-      const uint32_t j = s.adj[e];
-      const T* re = s.rest_edges + 3 * size_t(e);
-      T d[3] = {re[0], re[1], re[2]};
-      if constexpr (Weighted)
-        for (T& di : d) di *= s.edge_w[e];
-      const FrameCoef<T> fj = coef[j];
-      const T a = fk.a + fj.a, bb = fk.b + fj.b;
-      for (int i = 0; i < 3; ++i) u[i] += a * d[i], v[i] += bb * d[i];
-      if (j >= s.nf) {
-        const T w2 = Weighted ? 2 * s.edge_w[e] : T(2);
-        for (int i = 0; i < 3; ++i) b[i] += w2 * x[kLanes<T> * j + i];
-      }
-    }
-    for (int i = 0; i < 3; ++i)
-      b[i] -= c.p[3 * i] * u[0] + c.p[3 * i + 1] * u[1] + c.p[3 * i + 2] * u[2] + c.d[3 * i] * v[0] +
-              c.d[3 * i + 1] * v[1] + c.d[3 * i + 2] * v[2];
-    for (int i = 0; i < 3; ++i) x[kLanes<T> * k + i] = T(0.5) * b[i];
-    if (kLanes<T> == 4) x[kLanes<T> * k + 3] = 0;
-  }
-}
-
 template <class T>
 void rhs_compact(const Asset* a, const RoiSolve<T>& s, const CompactBasis<T>& c, GuardInputs<T>& g) {
-  if constexpr (kLanes<T> == 4) {
-    if (a->rhs_compact4) {  // the x86 builds (rhs_compact_kernel.hpp): the same sums in SIMD, the same bits
-      g.edge2 = std::max(g.edge2, s.edge2);
-      detail::CompactRhsRows rows{s.nf, s.adj_begin, s.adj, s.edge_w, s.rest_edges, &frame_coefs(s)->a,
-                                  {},   {},          s.x};
-      std::copy(c.p, c.p + 9, rows.p);
-      std::copy(c.d, c.d + 9, rows.d);
-      a->rhs_compact4(rows);
-      return;
-    }
-  }
-  if (s.edge_w)
-    rhs_compact_impl<T, true>(s, c, g);
+  g.edge2 = std::max(g.edge2, s.edge2);
+  detail::CompactRhs<T> rows{s.nf, s.adj_begin, s.adj, s.edge_w, s.rest_edges, &frame_coefs(s)->a,
+                             {},   {},          s.x};
+  std::copy(c.p, c.p + 9, rows.p);
+  std::copy(c.d, c.d + 9, rows.d);
+  if constexpr (kLanes<T> == 4)
+    a->rhs_compact4(rows);  // rhs_compact_kernel.hpp's build for this CPU
   else
-    rhs_compact_impl<T, false>(s, c, g);
+    detail::rhs_compact_scalar<T, kLanes<T>>(rows);
 }
 
 // One handle, linear, not normalized: every frame transform is M_i = I + b_i D with
@@ -753,7 +708,7 @@ void rhs_linear(const Asset* a, const RoiSolve<T>& s, const CompactBasis<T>& c, 
   g.deviation2 = dev;
   const T* sums = static_cast<const T*>(a->linear_edge_sums) + 4 * size_t(s.roi.free_begin);
   T* x = s.x;
-#if defined(LRC_FRAME_SSE)
+#if defined(LRC_SIMD_SSE2)
   if constexpr (sizeof(T) == 4) {
     const FrameColumns d = FrameColumns::of(c.d);
     for (uint32_t k = 0; k < s.nf; ++k) {
@@ -792,7 +747,7 @@ void rhs_linear(const Asset* a, const RoiSolve<T>& s, const CompactBasis<T>& c, 
 
 template <class T>
 void rhs(const RoiSolve<T>& s, GuardInputs<T>& g) {
-#if defined(LRC_FRAME_SSE)
+#if defined(LRC_SIMD_SSE2)
   if constexpr (sizeof(T) == 4) {
     if (s.edge_w)
       rhs4_impl<true>(s, g);
@@ -1030,7 +985,7 @@ void gather_positions(const PoseJob& job, const Layout& layout, float* positions
     if constexpr (sizeof(T) == 4) {
       // The slot already holds the float rest position (the copy above): add in place,
       // one random line per vertex where reading the file-order rest as well made two.
-#if defined(LRC_FRAME_SSE)
+#if defined(LRC_SIMD_SSE2)
       // 16 bytes a slot: the fourth lane (the next slot's x, or the padding) gets
       // -0.0 added, which leaves every float's bits as they were (+0 too).
       const __m128 lanes3 = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0)),
@@ -1056,7 +1011,7 @@ void gather_positions(const PoseJob& job, const Layout& layout, float* positions
   }
 }
 
-#if defined(LRC_FRAME_SSE)
+#if defined(LRC_SIMD_SSE2)
 // A face's normal product (twice its area times its normal) from its corners'
 // positions, each a 16-byte load of a slot (its fourth lane the next slot's x or the
 // padding): c = e1.yzx * e2.zxy - e1.zxy * e2.yzx, lane by lane the scalar form's

@@ -1,54 +1,83 @@
-// The right-hand side of a float ROI on the compact path (one handle, linear
-// blend: pose_job.cpp's FrameCoef), the x86 builds (elsewhere pose_job.cpp's
-// scalar loop computes it): per free vertex k
+// The right-hand side of a ROI on the compact path (one handle, linear blend:
+// pose_job.cpp's FrameCoef): per free vertex k
 //   x_k = 1/2 (sum_{j fixed or handle} 2 w_kj x_j - P u_k - D v_k),
 //   u_k = sum_j (a_k + a_j) w_kj e_kj,  v_k = sum_j (b_k + b_j) w_kj e_kj,
-// with e_kj the rest edge and w_kj 1 where the bake is uniform. Compiled twice, like
-// the substitution (cholesky_solve.hpp): for the build's baseline, SSE2, with u, v
-// and the edge in three registers; and by solve_avx.cpp with -mavx, with u and v
-// in the halves of one 8-lane register, so that a neighbour costs one broadcast
-// load of its coefficients, one add, one permute, one multiply and one add for
-// both sums, where SSE2 spends two shuffles, two multiplies and two adds (and the
-// register copies that three-operand VEX makes unnecessary). Both builds run the
-// same multiplies and adds in the same order per lane: the same bits on every x86
-// CPU (tests/portable/test_rhs_kernel.cpp checks it).
+// with e_kj the rest edge and w_kj 1 where the bake is uniform.
+// rhs_compact_scalar is the reference (float and double rows); rhs_compact4_simd the
+// form on 4-lane float rows on x86, compiled twice like the substitution (cholesky_solve.hpp): for
+// the build's baseline, SSE2, with u, v and the edge in three registers; and by
+// solve_avx.cpp with -mavx, with u and v in the halves of one 8-lane register, so
+// that a neighbour costs one broadcast load of its coefficients, one add, one
+// permute, one multiply and one add for both sums, where SSE2 spends two shuffles,
+// two multiplies and two adds. Every form runs the same multiplies and adds in the
+// same order per lane: the same bits (tests/portable/test_rhs_kernel.cpp checks it).
+// rhs_compact4() is the build's form; solve_dispatch.hpp picks the ISA build at load.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 
+#include "simd.hpp"
+
 namespace lrc::detail {
 
-// One float ROI's inputs, as pose_job.cpp's RoiSolve holds them.
-struct CompactRhsRows {
+// One ROI's inputs, as pose_job.cpp's RoiSolve holds them.
+template <class T>
+struct CompactRhs {
   uint32_t free_count;
   const uint32_t* adj_begin;  // per free vertex, into adj: its neighbours (ROI-local)
   const uint32_t* adj;
-  const float* edge_w;      // parallel to adj; null: uniform weights
-  const float* rest_edges;  // parallel to adj: 3 each, padded by one scalar (the loader's)
-  const float* coef;        // (a, b) per ROI-local vertex, 8-byte aligned
-  float p[9], d[9];         // P and D, row-major
-  float* x;  // 4 lanes per ROI-local vertex, 16-byte aligned: the constrained rows in, the free rows out
+  const T* edge_w;      // parallel to adj; null: uniform weights
+  const T* rest_edges;  // parallel to adj: 3 each, padded by one scalar (the loader's)
+  const T* coef;        // (a, b) per ROI-local vertex, 8-byte aligned for float
+  T p[9], d[9];         // P and D, row-major
+  T* x;  // kLanes per ROI-local vertex (float: 4, 16-byte aligned): the constrained rows in, the free rows
+         // out
 };
+using CompactRhsRows = CompactRhs<float>;
 
 using RhsCompact4 = void (*)(const CompactRhsRows& rows);
 
-}  // namespace lrc::detail
-
-#if defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2)
-#include <emmintrin.h>
-#if defined(__AVX__)
-#include <immintrin.h>
-#endif
-#define LRC_RHS_SSE 1
-
-#ifndef LRC_SOLVE_ISA_NAMESPACE
-#define LRC_SOLVE_ISA_NAMESPACE base
-#endif
-
-namespace lrc::detail {
 inline namespace LRC_SOLVE_ISA_NAMESPACE {
 
+// The reference form, L lanes per row of x (4 for float rows, 3 for double).
+template <class T, int L, bool Weighted>
+void rhs_compact_scalar_impl(const CompactRhs<T>& r) {
+  const uint32_t nf = r.free_count;
+  for (uint32_t k = 0; k < nf; ++k) {
+    const T ak = r.coef[2 * size_t(k)], bk = r.coef[2 * size_t(k) + 1];
+    T u[3] = {0, 0, 0}, v[3] = {0, 0, 0}, b[3] = {0, 0, 0};
+    const uint32_t end = r.adj_begin[k + 1];
+    for (uint32_t e = r.adj_begin[k]; e < end; ++e) {
+      const uint32_t j = r.adj[e];
+      const T* re = r.rest_edges + 3 * size_t(e);
+      T d[3] = {re[0], re[1], re[2]};
+      if constexpr (Weighted)
+        for (T& di : d) di *= r.edge_w[e];
+      const T a = ak + r.coef[2 * size_t(j)], bb = bk + r.coef[2 * size_t(j) + 1];
+      for (int i = 0; i < 3; ++i) u[i] += a * d[i], v[i] += bb * d[i];
+      if (j >= nf) {
+        const T w2 = Weighted ? 2 * r.edge_w[e] : T(2);
+        for (int i = 0; i < 3; ++i) b[i] += w2 * r.x[L * size_t(j) + size_t(i)];
+      }
+    }
+    for (int i = 0; i < 3; ++i)
+      b[i] -= r.p[3 * i] * u[0] + r.p[3 * i + 1] * u[1] + r.p[3 * i + 2] * u[2] + r.d[3 * i] * v[0] +
+              r.d[3 * i + 1] * v[1] + r.d[3 * i + 2] * v[2];
+    for (int i = 0; i < 3; ++i) r.x[L * size_t(k) + size_t(i)] = T(0.5) * b[i];
+    if (L == 4) r.x[L * size_t(k) + 3] = 0;
+  }
+}
+
+template <class T, int L>
+void rhs_compact_scalar(const CompactRhs<T>& rows) {
+  if (rows.edge_w)
+    rhs_compact_scalar_impl<T, L, true>(rows);
+  else
+    rhs_compact_scalar_impl<T, L, false>(rows);
+}
+
+#if defined(LRC_SIMD_SSE2)
 namespace rhs {
 
 // Two floats into the low lanes (the high ones 0), at any alignment (the rest-edge
@@ -79,7 +108,7 @@ struct Finish {
 };
 
 template <bool Weighted>
-inline void compact4(const CompactRhsRows& r) {
+inline void compact_simd(const CompactRhsRows& r) {
   const Finish finish(r);
   const uint32_t nf = r.free_count;
   const float* coef = r.coef;
@@ -138,13 +167,22 @@ inline void compact4(const CompactRhsRows& r) {
 
 }  // namespace rhs
 
-inline void rhs_compact4(const CompactRhsRows& rows) {
+inline void rhs_compact4_simd(const CompactRhsRows& rows) {
   if (rows.edge_w)
-    rhs::compact4<true>(rows);
+    rhs::compact_simd<true>(rows);
   else
-    rhs::compact4<false>(rows);
+    rhs::compact_simd<false>(rows);
+}
+#endif
+
+// The build's form on 4-lane float rows.
+inline void rhs_compact4(const CompactRhsRows& rows) {
+#if defined(LRC_SIMD_SSE2)
+  rhs_compact4_simd(rows);
+#else
+  rhs_compact_scalar<float, 4>(rows);
+#endif
 }
 
 }  // namespace LRC_SOLVE_ISA_NAMESPACE
 }  // namespace lrc::detail
-#endif

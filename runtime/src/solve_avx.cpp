@@ -7,7 +7,7 @@
 // engine vendoring the sources) gets an empty object here and the baseline kernel
 // only; to get this build too, compile this file with -mavx and every runtime
 // source with -DLRC_SOLVE_AVX=1 (docs/runtime.md, "The AVX build").
-#if defined(__AVX__) && (defined(__x86_64__) || defined(_M_X64))
+#if defined(__AVX__) && (defined(__x86_64__) || defined(_M_X64)) && !defined(LRC_NO_SIMD)
 #define LRC_SOLVE_ISA_NAMESPACE avx
 #include "cholesky_solve.hpp"
 #include "cholesky_solve_batch.hpp"
@@ -26,7 +26,7 @@ void solve4_many_avx(const uint32_t* col, const uint32_t* row, const float* val,
   avx::cholesky_solve4_many(col, row, val, first, count, x, instances);
 }
 
-void rhs_compact4_avx(const CompactRhsRows& rows) { avx::rhs_compact4(rows); }
+void rhs_compact4_avx(const CompactRhsRows& rows) { avx::rhs_compact4_simd(rows); }
 
 }  // namespace lrc::detail
 #endif

@@ -20,9 +20,7 @@ void solve4_many_baseline(const uint32_t* col, const uint32_t* row, const float*
   cholesky_solve4_many(col, row, val, first, count, x, instances);
 }
 
-#if defined(LRC_RHS_SSE)
 void rhs_compact4_baseline(const CompactRhsRows& rows) { rhs_compact4(rows); }
-#endif
 
 bool cpu_runs_avx() {
 #if defined(LRC_SOLVE_AVX)
@@ -44,11 +42,7 @@ SolveKernels solve_kernels_for_cpu() {
 #if defined(LRC_SOLVE_AVX)
   if (cpu_runs_avx()) return {solve4_supernodal_avx, solve4_many_avx, rhs_compact4_avx};
 #endif
-#if defined(LRC_RHS_SSE)
   return {solve4_supernodal_baseline, solve4_many_baseline, rhs_compact4_baseline};
-#else
-  return {solve4_supernodal_baseline, solve4_many_baseline, nullptr};
-#endif
 }
 
 Solve4Supernodal solve4_supernodal_for_cpu() { return solve_kernels_for_cpu().single; }

@@ -27,10 +27,8 @@ void solve4_supernodal_baseline(const uint32_t* col, const uint32_t* row, const 
 void solve4_many_baseline(const uint32_t* col, const uint32_t* row, const float* val, const uint32_t* first,
                           uint32_t count, float* const* x, uint32_t instances);
 
-#if defined(LRC_RHS_SSE)
-// The baseline build's rhs_compact4 (rhs_compact_kernel.hpp).
+// The baseline build's rhs_compact (rhs_compact_kernel.hpp: SSE2 on x86, else the scalar form).
 void rhs_compact4_baseline(const CompactRhsRows& rows);
-#endif
 
 #if defined(LRC_SOLVE_AVX)
 // The AVX build of the same kernel (solve_avx.cpp); call it only where cpu_runs_avx().
@@ -51,8 +49,7 @@ bool cpu_runs_avx();
 struct SolveKernels {
   Solve4Supernodal single;
   Solve4Many many;
-  RhsCompact4 rhs_compact;  // the frame's compact right-hand side, from the same build; null where there is
-                            // no x86 build
+  RhsCompact4 rhs_compact;  // the frame's compact right-hand side (float rows), from the same build
 };
 SolveKernels solve_kernels_for_cpu();
 // Each of the two alone (benches and tests).

@@ -17,7 +17,7 @@
 #include <random>
 #include <vector>
 
-#if defined(LRC_MAT3_LANES)
+#if defined(LRC_SIMD_SSE2)
 namespace {
 
 using lrc::detail::Mat3;
@@ -118,5 +118,9 @@ TEST_CASE("mat3 lanes: mul and cofactor through Lanes4 give the scalar forms' bi
     CHECK(same_bits(product[l], lrc::detail::mul(a[l], b[l])));
     CHECK(same_bits(cof[l], lrc::detail::cofactor(a[l])));
   }
+}
+#else
+TEST_CASE("mat3 lanes: no SIMD form in this build") {
+  MESSAGE("skipped: no Lanes4 (LRC_NO_SIMD, or no SSE2): blend and start_rotations run the scalar forms");
 }
 #endif

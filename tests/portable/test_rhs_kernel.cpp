@@ -1,8 +1,8 @@
-// The compact right-hand side's x86 builds (rhs_compact_kernel.hpp), baseline SSE2
-// and AVX, against a scalar loop that runs pose_job.cpp's rhs_compact_impl
-// operations in its order: bit for bit, uniform and weighted, on a random graph
-// whose free vertices have constrained neighbours too. Off x86 no build is picked
-// and pose_job.cpp runs that scalar loop itself.
+// The compact right-hand side (rhs_compact_kernel.hpp): its SIMD forms (the x86
+// baseline build, SSE2, and the AVX build where the CPU runs it) against its scalar
+// form, bit for bit, uniform and weighted, on a random graph whose free vertices have
+// constrained neighbours too. The build picked at load is the baseline's or the AVX
+// one; without SIMD (LRC_NO_SIMD, or no SSE2) it is the scalar form.
 #include "solve_dispatch.hpp"
 
 #include <doctest/doctest.h>
@@ -14,7 +14,6 @@
 #include <random>
 #include <vector>
 
-#if defined(LRC_RHS_SSE)
 namespace {
 
 struct RhsCase {
@@ -61,29 +60,9 @@ struct RhsCase {
     return r;
   }
 
-  // pose_job.cpp's rhs_compact_impl<float>, operation for operation.
   std::vector<float> scalar(bool weighted) const {
     std::vector<float> x = x_in;
-    for (uint32_t k = 0; k < nf; ++k) {
-      float u[3] = {0, 0, 0}, v[3] = {0, 0, 0}, b[3] = {0, 0, 0};
-      for (uint32_t e = adj_begin[k]; e < adj_begin[k + 1]; ++e) {
-        const uint32_t j = adj[e];
-        float dv[3] = {rest_edges[3 * e], rest_edges[3 * e + 1], rest_edges[3 * e + 2]};
-        if (weighted)
-          for (float& di : dv) di *= edge_w[e];
-        const float a = coef[2 * k] + coef[2 * j], bb = coef[2 * k + 1] + coef[2 * j + 1];
-        for (int i = 0; i < 3; ++i) u[i] += a * dv[i], v[i] += bb * dv[i];
-        if (j >= nf) {
-          const float w2 = weighted ? 2 * edge_w[e] : 2.0f;
-          for (int i = 0; i < 3; ++i) b[i] += w2 * x[4 * size_t(j) + size_t(i)];
-        }
-      }
-      for (int i = 0; i < 3; ++i)
-        b[i] -= p[3 * i] * u[0] + p[3 * i + 1] * u[1] + p[3 * i + 2] * u[2] + d[3 * i] * v[0] +
-                d[3 * i + 1] * v[1] + d[3 * i + 2] * v[2];
-      for (int i = 0; i < 3; ++i) x[4 * size_t(k) + size_t(i)] = 0.5f * b[i];
-      x[4 * size_t(k) + 3] = 0;
-    }
+    lrc::detail::rhs_compact_scalar<float, 4>(rows(weighted, x.data()));
     return x;
   }
 
@@ -101,10 +80,8 @@ bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
 }
 
 }  // namespace
-#endif
 
-TEST_CASE("the compact right-hand side's x86 builds give the scalar loop's bits") {
-#if defined(LRC_RHS_SSE)
+TEST_CASE("the compact right-hand side's SIMD forms give its scalar form's bits") {
   const RhsCase c(1500, 2000, 7);
   const lrc::detail::RhsCompact4 picked = lrc::detail::solve_kernels_for_cpu().rhs_compact;
   REQUIRE(bool(picked));
@@ -115,13 +92,15 @@ TEST_CASE("the compact right-hand side's x86 builds give the scalar loop's bits"
       REQUIRE(std::isfinite(want[i]));  // every free row written, no NaN read
     CHECK(same_bits(c.kernel(lrc::detail::rhs_compact4_baseline, weighted), want));
     CHECK(same_bits(c.kernel(picked, weighted), want));
-    if (lrc::detail::cpu_runs_avx())  // x86-64 built with GCC or Clang, on an AVX CPU: the AVX build was the
-                                      // one picked
+#if defined(LRC_SIMD_SSE2)
+    CHECK(same_bits(c.kernel(lrc::detail::rhs_compact4_simd, weighted), want));
+#else
+    MESSAGE("no SIMD form in this build: the scalar form alone");
+#endif
+    if (lrc::detail::cpu_runs_avx())  // x86-64 built with GCC or Clang, on an AVX CPU: the AVX build was
+                                      // picked
       CHECK(bool(picked != lrc::detail::rhs_compact4_baseline));
     else
       MESSAGE("no AVX build on this CPU or compiler: only the baseline build checked");
   }
-#else
-  CHECK(!lrc::detail::solve_kernels_for_cpu().rhs_compact);  // off x86: pose_job.cpp's scalar loop
-#endif
 }

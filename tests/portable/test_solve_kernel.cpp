@@ -23,7 +23,9 @@ constexpr bool same(const char* a, const char* b) { return *a == *b && (*a == 0 
 
 // The kernel each target must get; a guard in cholesky_solve.hpp that stops matching
 // its target fails the build here rather than silently falling back to scalar.
-#if defined(__x86_64__) || defined(_M_X64) || defined(__SSE2__)
+#if defined(LRC_NO_SIMD)
+static_assert(same(lrc::detail::kSolveSimd, "scalar"), "LRC_NO_SIMD builds use the scalar kernel");
+#elif defined(__x86_64__) || defined(_M_X64) || defined(__SSE2__)
 static_assert(same(lrc::detail::kSolveSimd, "sse2") || same(lrc::detail::kSolveSimd, "avx"),
               "x86 builds must use the SSE2 kernel (VEX-encoded where the build targets AVX)");
 #elif defined(__ARM_NEON) || defined(_M_ARM64)
