@@ -31,6 +31,7 @@ stages=$((stages + 1))
 if [[ ${LRC_QUICK:-0} != 1 ]]; then
   bash scripts/sanitize.sh
   bash scripts/tsan.sh
+  bash scripts/no-simd.sh "$build"; stages=$((stages + 1))  # the scalar build's poses, byte-compared
   bash scripts/cross-arm.sh
   bash scripts/run-fuzzers.sh "${LRC_FUZZ_SECONDS:-60}"
   stages=$((stages + 4))
