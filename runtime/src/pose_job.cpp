@@ -14,10 +14,12 @@
 #include "arap_refine.hpp"
 #include "asset_impl.hpp"
 #include "cholesky_solve.hpp"
+#include "gather_kernel.hpp"
 #include "mat3.hpp"
 #include "mat3_lanes.hpp"
 #include "normal_sums.hpp"
 #include "rhs_compact_kernel.hpp"
+#include "rhs_kernel.hpp"
 #include "simd.hpp"
 #include "solve_guard.hpp"
 
@@ -52,16 +54,6 @@ struct HandleFrame {
   T translation[3];
   T deviation2;  // |a - I|_F^2: the guard's frame deviation of every vertex of the handle
 };
-
-template <class T>
-T deviation2(const Mat3<T>& mk) {  // |M - I|_F^2
-  T s = 0;
-  for (int i = 0; i < 9; ++i) {
-    const T d = mk.m[i] - (i % 4 == 0 ? T(1) : T(0));
-    s += d * d;
-  }
-  return s;
-}
 
 // The workspace (fixed per asset; pose_workspace_size()). Every ROI has its own
 // slice of the solve scratch, so distinct ROIs of one instance can be solved at the
@@ -258,7 +250,7 @@ void prepare_handles(const PoseJob& job, uint32_t first, uint32_t end, HandleFra
     f.has_axis = false;
     if (job.blend == Blend::linear) {
       for (int i = 0; i < 9; ++i) f.a.m[i] = T(m.m[i]), f.delta.m[i] = T(m.m[i] - (i % 4 == 0 ? 1.0 : 0.0));
-      f.deviation2 = deviation2(f.a);
+      f.deviation2 = detail::frame_deviation2(f.a);
       f.w[0] = f.w[1] = f.w[2] = 0;
       if (is_rotation(h)) {
         Mat3<double> r = m;
@@ -286,7 +278,7 @@ void prepare_handles(const PoseJob& job, uint32_t first, uint32_t end, HandleFra
       detail::rotation_to_vector(r, w);
     const Mat3<double> s = detail::mul(detail::transpose(r), m);
     for (int i = 0; i < 9; ++i) f.a.m[i] = T(m.m[i]), f.delta.m[i] = T(s.m[i] - (i % 4 == 0 ? 1.0 : 0.0));
-    f.deviation2 = deviation2(f.a);
+    f.deviation2 = detail::frame_deviation2(f.a);
     for (int i = 0; i < 3; ++i) f.w[i] = T(w[i]);
   }
 }
@@ -474,103 +466,15 @@ void blend(const PoseJob& job, const RoiSolve<T>& s, bool normalize) {
 // The guard's edge length is the ROI's longest free-vertex rest edge, a constant
 // the loader derives (Asset::roi_edge2, from the same rest-edge table and the same
 // arithmetic as the per-edge maximum it replaces, so the guard changes no bit).
-template <class T, bool Weighted>
-void rhs_impl(const RoiSolve<T>& s, GuardInputs<T>& g) {
+template <class T>
+void rhs(const RoiSolve<T>& s, GuardInputs<T>& g) {
   g.edge2 = std::max(g.edge2, s.edge2);
-  for (uint32_t k = 0; k < s.nf; ++k) {
-    T b[3] = {0, 0, 0}, sum[3] = {0, 0, 0};
-    for (uint32_t e = s.adj_begin[k]; e < s.adj_begin[k + 1]; ++e) {
-      const uint32_t j = s.adj[e];
-      const T* re = s.rest_edges + 3 * size_t(e);  // x_j_rest - x_k_rest (the loader's table)
-      T d[3] = {re[0], re[1], re[2]};
-      if constexpr (Weighted)
-        for (T& di : d) di *= s.edge_w[e];
-      const Mat3<T>& mj = s.m[j];
-      b[0] -= (mj.m[0] - 1) * d[0] + mj.m[1] * d[1] + mj.m[2] * d[2];
-      b[1] -= mj.m[3] * d[0] + (mj.m[4] - 1) * d[1] + mj.m[5] * d[2];
-      b[2] -= mj.m[6] * d[0] + mj.m[7] * d[1] + (mj.m[8] - 1) * d[2];
-      for (int i = 0; i < 3; ++i) sum[i] += d[i];
-      if (j >= s.nf) {
-        const T w2 = Weighted ? 2 * s.edge_w[e] : T(2);
-        for (int i = 0; i < 3; ++i) b[i] += w2 * s.x[kLanes<T> * j + i];
-      }
-    }
-    const Mat3<T>& mk = s.m[k];
-    g.deviation2 = std::max(g.deviation2, deviation2(mk));
-    b[0] -= (mk.m[0] - 1) * sum[0] + mk.m[1] * sum[1] + mk.m[2] * sum[2];
-    b[1] -= mk.m[3] * sum[0] + (mk.m[4] - 1) * sum[1] + mk.m[5] * sum[2];
-    b[2] -= mk.m[6] * sum[0] + mk.m[7] * sum[1] + (mk.m[8] - 1) * sum[2];
-    for (int i = 0; i < 3; ++i) s.x[kLanes<T> * k + i] = T(0.5) * b[i];
-    if (kLanes<T> == 4) s.x[kLanes<T> * k + 3] = 0;
-  }
+  const detail::FrameRhs<T> rows{s.nf, s.adj_begin, s.adj, s.edge_w, s.rest_edges, s.m, s.x};
+  if constexpr (kLanes<T> == 4)
+    g.deviation2 = detail::rhs_frames4(rows, g.deviation2);
+  else
+    g.deviation2 = detail::rhs_frames_scalar<T, kLanes<T>>(rows, g.deviation2);
 }
-
-#if defined(LRC_SIMD_SSE2)
-// The right-hand side's row: x_k = b / 2 in x, y and z, and 0 in the dead fourth
-// lane (the substitution reads all four).
-inline void store_half3(float* xk, __m128 b) {
-  const __m128 lanes3 = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0));
-  _mm_store_ps(xk, _mm_and_ps(_mm_mul_ps(_mm_set1_ps(0.5f), b), lanes3));
-}
-
-// rhs_impl<float> in SSE2, one lane per coordinate (the form every skinned frame and
-// every refinement iteration runs). The columns of M - I come from three unaligned
-// row loads and six shuffles, so (M - I) d is c0 d0 + c1 d1 + c2 d2, lane i exactly
-// the scalar's ((m_i0 - [i = 0]) d0 + m_i1 d1) + m_i2 d2 (subtracting 0 off the
-// diagonal changes no bit). The rest edge is one 16-byte load whose fourth lane
-// (the next edge's x; the loader pads the table by one scalar) only reaches the
-// dead fourth lanes. The same bits as the scalar loop.
-struct FrameColumns {
-  __m128 c0, c1, c2;  // columns of M - I, lane 3 unused
-  FrameColumns() = default;
-  explicit FrameColumns(const Mat3<float>& mk) {
-    const float* m = mk.m;
-    const __m128 r0 = _mm_loadu_ps(m), r1 = _mm_loadu_ps(m + 3),
-                 r2 = _mm_loadu_ps(m + 5);                              // m0-3, m3-6, m5-8
-    const __m128 t0 = _mm_shuffle_ps(r0, r1, _MM_SHUFFLE(3, 0, 3, 0));  // m0 m3 m3 m6
-    const __m128 t1 = _mm_shuffle_ps(r0, r1, _MM_SHUFFLE(1, 1, 1, 1));  // m1 m1 m4 m4
-    const __m128 t2 = _mm_shuffle_ps(r0, r2, _MM_SHUFFLE(3, 0, 2, 2));  // m2 m2 m5 m8
-    c0 = _mm_sub_ps(_mm_shuffle_ps(t0, t0, _MM_SHUFFLE(3, 3, 1, 0)), _mm_setr_ps(1, 0, 0, 0));  // m0 m3 m6
-    c1 = _mm_sub_ps(_mm_shuffle_ps(t1, r2, _MM_SHUFFLE(2, 2, 2, 0)), _mm_setr_ps(0, 1, 0, 0));  // m1 m4 m7
-    c2 = _mm_sub_ps(_mm_shuffle_ps(t2, t2, _MM_SHUFFLE(3, 3, 2, 0)), _mm_setr_ps(0, 0, 1, 0));  // m2 m5 m8
-  }
-  // The columns of a row-major m itself (no I taken off): rhs_linear's D.
-  static FrameColumns of(const float m[9]) {
-    FrameColumns f;
-    f.c0 = _mm_setr_ps(m[0], m[3], m[6], 0.0f), f.c1 = _mm_setr_ps(m[1], m[4], m[7], 0.0f),
-    f.c2 = _mm_setr_ps(m[2], m[5], m[8], 0.0f);
-    return f;
-  }
-  __m128 times(__m128 d) const {  // (M - I) d, or m d
-    const __m128 p0 = _mm_mul_ps(c0, _mm_shuffle_ps(d, d, _MM_SHUFFLE(0, 0, 0, 0)));
-    const __m128 p1 = _mm_mul_ps(c1, _mm_shuffle_ps(d, d, _MM_SHUFFLE(1, 1, 1, 1)));
-    const __m128 p2 = _mm_mul_ps(c2, _mm_shuffle_ps(d, d, _MM_SHUFFLE(2, 2, 2, 2)));
-    return _mm_add_ps(_mm_add_ps(p0, p1), p2);
-  }
-};
-
-template <bool Weighted>
-void rhs4_impl(const RoiSolve<float>& s, GuardInputs<float>& g) {
-  g.edge2 = std::max(g.edge2, s.edge2);
-  for (uint32_t k = 0; k < s.nf; ++k) {
-    __m128 b = _mm_setzero_ps(), sum = _mm_setzero_ps();
-    for (uint32_t e = s.adj_begin[k]; e < s.adj_begin[k + 1]; ++e) {
-      const uint32_t j = s.adj[e];
-      __m128 d = _mm_loadu_ps(s.rest_edges + 3 * size_t(e));
-      if constexpr (Weighted) d = _mm_mul_ps(d, _mm_set1_ps(s.edge_w[e]));
-      b = _mm_sub_ps(b, FrameColumns(s.m[j]).times(d));
-      sum = _mm_add_ps(sum, d);
-      if (j >= s.nf) {
-        const float w2 = Weighted ? 2 * s.edge_w[e] : 2.0f;
-        b = _mm_add_ps(b, _mm_mul_ps(_mm_set1_ps(w2), _mm_load_ps(s.x + 4 * size_t(j))));
-      }
-    }
-    const Mat3<float>& mk = s.m[k];
-    g.deviation2 = std::max(g.deviation2, deviation2(mk));
-    store_half3(s.x + 4 * size_t(k), _mm_sub_ps(b, FrameColumns(mk).times(sum)));
-  }
-}
-#endif
 
 // One handle in linear mode (the bench's and a rig's common case; normalized only
 // when its A is a rotation, the closed form of blend()): every frame transform of
@@ -706,60 +610,18 @@ void rhs_linear(const Asset* a, const RoiSolve<T>& s, const CompactBasis<T>& c, 
   T dev = g.deviation2;
   for (uint32_t k = 0; k < s.nf; ++k) dev = std::max(dev, s.weights[k] * s.weights[k] * c.dd);
   g.deviation2 = dev;
-  const T* sums = static_cast<const T*>(a->linear_edge_sums) + 4 * size_t(s.roi.free_begin);
-  T* x = s.x;
-#if defined(LRC_SIMD_SSE2)
-  if constexpr (sizeof(T) == 4) {
-    const FrameColumns d = FrameColumns::of(c.d);
-    for (uint32_t k = 0; k < s.nf; ++k) {
-      const float* vk = sums + 4 * size_t(k);
-      __m128 b = _mm_setzero_ps();
-      if (vk[3] != 0.0f) {
-        for (uint32_t e = s.adj_begin[k]; e < s.adj_begin[k + 1]; ++e) {
-          const uint32_t j = s.adj[e];
-          if (j < s.nf) continue;
-          const float w2 = s.edge_w ? 2 * s.edge_w[e] : 2.0f;
-          b = _mm_add_ps(b, _mm_mul_ps(_mm_set1_ps(w2), _mm_load_ps(x + 4 * size_t(j))));
-        }
-      }
-      store_half3(x + 4 * size_t(k),
-                  _mm_sub_ps(b, d.times(_mm_load_ps(vk))));  // D v: (d0 v0 + d1 v1) + d2 v2
-    }
-    return;
-  }
-#endif
-  for (uint32_t k = 0; k < s.nf; ++k) {
-    const T* vk = sums + 4 * size_t(k);
-    T b[3] = {0, 0, 0};
-    if (vk[3] != T(0)) {
-      for (uint32_t e = s.adj_begin[k]; e < s.adj_begin[k + 1]; ++e) {
-        const uint32_t j = s.adj[e];
-        if (j < s.nf) continue;
-        const T w2 = s.edge_w ? 2 * s.edge_w[e] : T(2);
-        for (int i = 0; i < 3; ++i) b[i] += w2 * x[kLanes<T> * j + i];
-      }
-    }
-    for (int i = 0; i < 3; ++i) b[i] -= c.d[3 * i] * vk[0] + c.d[3 * i + 1] * vk[1] + c.d[3 * i + 2] * vk[2];
-    for (int i = 0; i < 3; ++i) x[kLanes<T> * k + i] = T(0.5) * b[i];
-    if (kLanes<T> == 4) x[kLanes<T> * k + 3] = 0;
-  }
-}
-
-template <class T>
-void rhs(const RoiSolve<T>& s, GuardInputs<T>& g) {
-#if defined(LRC_SIMD_SSE2)
-  if constexpr (sizeof(T) == 4) {
-    if (s.edge_w)
-      rhs4_impl<true>(s, g);
-    else
-      rhs4_impl<false>(s, g);
-    return;
-  }
-#endif
-  if (s.edge_w)
-    rhs_impl<T, true>(s, g);
+  detail::LinearRhs<T> rows{s.nf,
+                            s.adj_begin,
+                            s.adj,
+                            s.edge_w,
+                            static_cast<const T*>(a->linear_edge_sums) + 4 * size_t(s.roi.free_begin),
+                            {},
+                            s.x};
+  std::copy(c.d, c.d + 9, rows.d);
+  if constexpr (kLanes<T> == 4)
+    detail::rhs_linear4(rows);
   else
-    rhs_impl<T, false>(s, g);
+    detail::rhs_linear_scalar<T, kLanes<T>>(rows);
 }
 
 // Forward and back substitution with the ROI's Cholesky factor L L^T = L_ff, by the
@@ -842,7 +704,7 @@ Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout
     for (uint32_t k = s.nf; k < s.nv; ++k) {  // the guard's constrained inputs, as constrain() takes them
       const T* xk = s.x + kLanes<T> * size_t(k);
       g.displacement2 = std::max(g.displacement2, xk[0] * xk[0] + xk[1] * xk[1] + xk[2] * xk[2]);
-      g.deviation2 = std::max(g.deviation2, deviation2(s.m[k]));
+      g.deviation2 = std::max(g.deviation2, detail::frame_deviation2(s.m[k]));
     }
     rhs(s, g);
     substitute(job.asset, s);
@@ -985,20 +847,7 @@ void gather_positions(const PoseJob& job, const Layout& layout, float* positions
     if constexpr (sizeof(T) == 4) {
       // The slot already holds the float rest position (the copy above): add in place,
       // one random line per vertex where reading the file-order rest as well made two.
-#if defined(LRC_SIMD_SSE2)
-      // 16 bytes a slot: the fourth lane (the next slot's x, or the padding) gets
-      // -0.0 added, which leaves every float's bits as they were (+0 too).
-      const __m128 lanes3 = _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0)),
-                   minus_zero3 = _mm_setr_ps(0, 0, 0, -0.0f);
-      for (uint32_t k = 0; k < roi.vertex_count; ++k) {
-        float* p = positions + 3 * size_t(slot[k]);
-        const __m128 d = _mm_or_ps(_mm_and_ps(_mm_load_ps(x + 4 * size_t(k)), lanes3), minus_zero3);
-        _mm_storeu_ps(p, _mm_add_ps(_mm_loadu_ps(p), d));
-      }
-#else
-      for (uint32_t k = 0; k < roi.vertex_count; ++k)
-        for (int i = 0; i < 3; ++i) positions[3 * size_t(slot[k]) + i] += x[kLanes<T> * k + i];
-#endif
+      detail::add_displacements4(positions, slot, x, roi.vertex_count);
     } else {  // double rest positions: the sum in double, then rounded once
       for (uint32_t k = 0; k < roi.vertex_count; ++k) {
         if (k >= roi.free_count && source[k - roi.free_count] == format::kNoHandle)
@@ -1011,41 +860,6 @@ void gather_positions(const PoseJob& job, const Layout& layout, float* positions
   }
 }
 
-#if defined(LRC_SIMD_SSE2)
-// A face's normal product (twice its area times its normal) from its corners'
-// positions, each a 16-byte load of a slot (its fourth lane the next slot's x or the
-// padding): c = e1.yzx * e2.zxy - e1.zxy * e2.yzx, lane by lane the scalar form's
-// operations; with finite positions the fourth lane is exactly 0 (a b - a b).
-using FaceProduct = __m128;
-inline FaceProduct face_product(const float* p0, const float* p1, const float* p2) {
-  const __m128 q0 = _mm_loadu_ps(p0);
-  const __m128 e1 = _mm_sub_ps(_mm_loadu_ps(p1), q0);
-  const __m128 e2 = _mm_sub_ps(_mm_loadu_ps(p2), q0);
-  const __m128 e1_yzx = _mm_shuffle_ps(e1, e1, _MM_SHUFFLE(3, 0, 2, 1)),
-               e1_zxy = _mm_shuffle_ps(e1, e1, _MM_SHUFFLE(3, 1, 0, 2));
-  const __m128 e2_yzx = _mm_shuffle_ps(e2, e2, _MM_SHUFFLE(3, 0, 2, 1)),
-               e2_zxy = _mm_shuffle_ps(e2, e2, _MM_SHUFFLE(3, 1, 0, 2));
-  return _mm_sub_ps(_mm_mul_ps(e1_yzx, e2_zxy), _mm_mul_ps(e1_zxy, e2_yzx));
-}
-
-// Adds c to a 4-float sum (x, y, z, 0), 16-byte aligned.
-inline void add_product(float* sum, FaceProduct c) { _mm_store_ps(sum, _mm_add_ps(_mm_load_ps(sum), c)); }
-#else
-// The scalar form of the same: c = e1 x e2, and the sum's x, y, z.
-struct FaceProduct {
-  float c[3];
-};
-inline FaceProduct face_product(const float* p0, const float* p1, const float* p2) {
-  const float e1[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
-  const float e2[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
-  return {{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]}};
-}
-
-inline void add_product(float* sum, const FaceProduct& p) {
-  for (int i = 0; i < 3; ++i) sum[i] += p.c[i];
-}
-#endif
-
 // Area-weighted normals of the deformed welded mesh, recomputed only where a
 // vertex can move: rest normals elsewhere, and for the corners of the dirty faces
 // the baked sum of their static faces plus the dirty faces' products. Each sum is
@@ -1053,7 +867,7 @@ inline void add_product(float* sum, const FaceProduct& p) {
 // the same at any mesh scale (no underflow of |n|^2 at 1e-8, no overflow at 1e8).
 //
 // `normals` holds 4 floats per welded vertex (x, y, z, 0), to which each dirty
-// face adds its product (face_product) at its three corners.
+// face adds its product at its three corners (normal_sums.hpp).
 void deformed_normals(const Asset* a, const float* positions, float* normals) {
   const uint32_t* corners = a->dirty_corners;  // the loader's corner slots of each dirty face
   // The rest normals, and on the dirty vertices the baked static sums: one table.
@@ -1065,8 +879,8 @@ void deformed_normals(const Asset* a, const float* positions, float* normals) {
     const float* p0 = positions + 3 * size_t(face[0]);
     const float* p1 = positions + 3 * size_t(face[1]);
     const float* p2 = positions + 3 * size_t(face[2]);
-    const FaceProduct c = face_product(p0, p1, p2);
-    for (int corner = 0; corner < 3; ++corner) add_product(normals + 4 * size_t(face[corner]), c);
+    detail::add_face_product4(p0, p1, p2, normals + 4 * size_t(face[0]), normals + 4 * size_t(face[1]),
+                              normals + 4 * size_t(face[2]));
   }
   normalize_sums4(normals, a->finish.dirty_slots, nd);
 }
@@ -1100,9 +914,9 @@ void deformed_group_normals(const Asset* a, const float* positions, float* group
     const float* p0 = positions + 3 * size_t(w[0]);
     const float* p1 = positions + 3 * size_t(w[1]);
     const float* p2 = positions + 3 * size_t(w[2]);
-    const FaceProduct c = face_product(p0, p1, p2);
-    for (int corner = 0; corner < 3; ++corner)
-      add_product(groups + 4 * size_t(a->normal_group[f[corner]]), c);
+    detail::add_face_product4(p0, p1, p2, groups + 4 * size_t(a->normal_group[f[0]]),
+                              groups + 4 * size_t(a->normal_group[f[1]]),
+                              groups + 4 * size_t(a->normal_group[f[2]]));
   }
   normalize_sums4(groups, a->dirty_groups, a->dirty_group_count);
 }
