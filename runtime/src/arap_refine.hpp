@@ -20,6 +20,7 @@
 #pragma once
 
 #include "lrc/format.hpp"
+#include "covariance_kernel.hpp"
 #include "mat3.hpp"
 #include "mat3_lanes.hpp"
 
@@ -336,99 +337,33 @@ void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_h
       const uint32_t k = first + (l < lanes ? l : 0);
       const T* xi = roi.rest + 3 * size_t(roi.region_map[k]);
       const T* di = d + L * size_t(k);
-      Mat3<T> s{{0, 0, 0, 0, 0, 0, 0, 0, 0}};
-      T vertex_energy = 0;
-#if defined(LRC_SIMD_SSE2)
-      // Float: one row of s per register, s_a += c_a r lane by lane, as the scalar loop.
-      // The 16-byte loads' fourth lanes (the next edge's x, the padding lane of d)
-      // only reach the rows' dead fourth lanes.
-      __m128 s4[3] = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
-      const __m128 di4 =
-          sizeof(T) == 4 && L == 4 ? _mm_load_ps(reinterpret_cast<const float*>(di)) : _mm_setzero_ps();
-      // Energy: R_k's columns (fourth lane 0) and the per-lane sum of w |c - R_k e|^2.
-      __m128 rc4[3] = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()}, e4 = _mm_setzero_ps();
-      if constexpr (Energy && sizeof(T) == 4 && L == 4)
-        for (int col = 0; col < 3; ++col)
-          rc4[col] = _mm_set_ps(0.0f, float(m[k](2, col)), float(m[k](1, col)), float(m[k](0, col)));
-      (void)rc4, (void)e4;
-#endif
-      for (uint32_t e = roi.adjacency_begin[k]; e < roi.adjacency_begin[k + 1]; ++e) {
-        const uint32_t j = roi.adjacency[e];
-        const T* dj = d + L * size_t(j);
-        const T* re = roi.rest_edges + 3 * size_t(e);
-        const T r[3] = {re[0], re[1], re[2]};
-        T c[3];
-#if defined(LRC_SIMD_SSE2)
-        if constexpr (sizeof(T) == 4 && L == 4) {
-          const __m128 r4 = _mm_loadu_ps(reinterpret_cast<const float*>(re));
-          __m128 c4 = _mm_sub_ps(_mm_add_ps(r4, _mm_load_ps(reinterpret_cast<const float*>(dj))), di4);
-          if constexpr (Energy) {  // lanes 0-2: c - R_k e (lane 3: the unused load lane, never summed)
-            const __m128 re4 =
-                _mm_add_ps(_mm_add_ps(_mm_mul_ps(rc4[0], _mm_shuffle_ps(r4, r4, _MM_SHUFFLE(0, 0, 0, 0))),
-                                      _mm_mul_ps(rc4[1], _mm_shuffle_ps(r4, r4, _MM_SHUFFLE(1, 1, 1, 1)))),
-                           _mm_mul_ps(rc4[2], _mm_shuffle_ps(r4, r4, _MM_SHUFFLE(2, 2, 2, 2))));
-            __m128 u4 = _mm_sub_ps(c4, re4);
-            u4 = _mm_mul_ps(u4, u4);
-            if constexpr (Weighted) u4 = _mm_mul_ps(u4, _mm_set1_ps(roi.edge_weights[e]));
-            e4 = _mm_add_ps(e4, u4);
-          }
-          if constexpr (Weighted) c4 = _mm_mul_ps(c4, _mm_set1_ps(roi.edge_weights[e]));
-          s4[0] = _mm_add_ps(s4[0], _mm_mul_ps(_mm_shuffle_ps(c4, c4, _MM_SHUFFLE(0, 0, 0, 0)), r4));
-          s4[1] = _mm_add_ps(s4[1], _mm_mul_ps(_mm_shuffle_ps(c4, c4, _MM_SHUFFLE(1, 1, 1, 1)), r4));
-          s4[2] = _mm_add_ps(s4[2], _mm_mul_ps(_mm_shuffle_ps(c4, c4, _MM_SHUFFLE(2, 2, 2, 2)), r4));
-          if (j < roi.free_count || l >= lanes) continue;
-          alignas(16) float cv[4];
-          _mm_store_ps(cv, c4);
-          for (int i = 0; i < 3; ++i) c[i] = cv[i];
-        } else
-#endif
-        {
-          for (int i = 0; i < 3; ++i) c[i] = r[i] + dj[i] - di[i];
-          if constexpr (Energy) {
-            const Mat3<T>& rk = m[k];
-            T q = 0;
-            for (int i = 0; i < 3; ++i) {
-              const T u = c[i] - (rk(i, 0) * r[0] + rk(i, 1) * r[1] + rk(i, 2) * r[2]);
-              q += u * u;
-            }
-            if constexpr (Weighted) q *= roi.edge_weights[e];
-            vertex_energy += q;
-          }
-          if constexpr (Weighted)
-            for (T& ci : c) ci *= roi.edge_weights[e];
-          for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b) s.m[3 * a + b] += c[a] * r[b];
-          if (j < roi.free_count || l >= lanes) continue;
-        }
+      // The edge k-j to a constrained j: its part of j's fan, and of a position-only
+      // handle's ring (x_k - p - t)(x_k_rest - p)^T.
+      const auto constrained = [&](uint32_t e, uint32_t j, const T* c) {
+        if (l >= lanes) return;  // a repeated vertex
+        const T* r = roi.rest_edges + 3 * size_t(e);
         if (fans) {
           T* sc = roi.fan_scratch + 9 * size_t(j - roi.free_count);
           for (int a = 0; a < 3; ++a)
             for (int b = 0; b < 3; ++b) sc[3 * a + b] += c[a] * r[b];
         }
-        if (!fit_handles) continue;
+        if (!fit_handles) return;
         const uint32_t src = roi.constraint_source[j - roi.free_count];
-        if (src == format::kNoHandle) continue;
+        if (src == format::kNoHandle) return;
         RefineHandle<T>& h = handles[src - roi.handle_begin];
-        if (!h.position_only) continue;
+        if (!h.position_only) return;
         const T q[3] = {xi[0] - h.pivot[0], xi[1] - h.pivot[1], xi[2] - h.pivot[2]};
         const T p[3] = {q[0] + di[0] - h.translation[0], q[1] + di[1] - h.translation[1],
                         q[2] + di[2] - h.translation[2]};
         for (int a = 0; a < 3; ++a)
           for (int b = 0; b < 3; ++b) h.covariance.m[3 * a + b] += p[a] * q[b];
-      }
-#if defined(LRC_SIMD_SSE2)
-      if constexpr (sizeof(T) == 4 && L == 4) {
-        alignas(16) float rows[3][4];
-        for (int a = 0; a < 3; ++a) _mm_store_ps(rows[a], s4[a]);
-        for (int a = 0; a < 3; ++a)
-          for (int b = 0; b < 3; ++b) s.m[3 * a + b] = rows[a][b];
-        if constexpr (Energy) {
-          alignas(16) float ev[4];
-          _mm_store_ps(ev, e4);
-          vertex_energy = ev[0] + ev[1] + ev[2];
-        }
-      }
-#endif
+      };
+      Mat3<T> s;
+      T vertex_energy = 0;
+      if constexpr (L == 4)
+        fan_covariance4<Weighted, Energy>(roi, m, d, k, s, vertex_energy, constrained);
+      else
+        fan_covariance_scalar<T, L, Weighted, Energy>(roi, m, d, k, s, vertex_energy, constrained);
       for (int i = 0; i < 9; ++i) sb[i][l] = s.m[i], rb[i][l] = m[k].m[i];
       if constexpr (Energy)
         if (l < lanes) *energy += double(vertex_energy);
