@@ -7,6 +7,8 @@
 
 #include <doctest/doctest.h>
 
+#include "edge_graph.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -18,29 +20,14 @@ namespace {
 
 using lrc::detail::Mat3;
 
-struct FanCase {
-  uint32_t nf = 0, nv = 0;
-  std::vector<uint32_t> adj_begin, adj;
-  std::vector<float> edge_w, rest_edges;
+struct FanCase : lrc::test::EdgeGraph {
   std::vector<Mat3<float>> m;
   std::vector<float> d_storage;
   float* d = nullptr;  // 4 lanes per vertex, 16-byte aligned
 
-  FanCase(uint32_t free_count, uint32_t vertex_count, uint32_t seed) : nf(free_count), nv(vertex_count) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> unit(-1.0f, 1.0f), positive(0.05f, 2.0f);
-    std::uniform_int_distribution<uint32_t> degree(1, 9), vertex(0, nv - 1);
-    adj_begin.push_back(0);
-    for (uint32_t k = 0; k < nf; ++k) {
-      for (uint32_t n = degree(rng); n > 0; --n) {
-        uint32_t j = vertex(rng);
-        if (j == k) j = (j + 1) % nv;
-        adj.push_back(j);
-      }
-      adj_begin.push_back(uint32_t(adj.size()));
-    }
-    for (size_t e = 0; e < adj.size(); ++e) edge_w.push_back(positive(rng));
-    for (size_t i = 0; i < 3 * adj.size() + 1; ++i) rest_edges.push_back(unit(rng));  // padded, as loaded
+  FanCase(uint32_t free_count, uint32_t vertex_count, std::mt19937&& rng)
+      : EdgeGraph(free_count, vertex_count, rng) {
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
     for (uint32_t v = 0; v < nv; ++v) {
       Mat3<float> r = Mat3<float>::identity();
       for (float& x : r.m) x += (v % 2 ? 0.1f : 1.2f) * unit(rng);
@@ -109,7 +96,7 @@ void compare(const FanCase& c) {
 }  // namespace
 
 TEST_CASE("covariances: fan_covariance4_simd gives the scalar form's bits") {
-  const FanCase c(700, 1000, 3);
+  const FanCase c(700, 1000, std::mt19937(3));
   compare<false, false>(c);
   compare<false, true>(c);
   compare<true, false>(c);

@@ -8,6 +8,8 @@
 
 #include <doctest/doctest.h>
 
+#include "edge_graph.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -17,31 +19,16 @@
 
 namespace {
 
-struct RhsCase {
-  uint32_t nf = 0, nv = 0;
-  std::vector<uint32_t> adj_begin, adj;
-  std::vector<float> edge_w, rest_edges, coef, p, d;
+struct RhsCase : lrc::test::EdgeGraph {
+  std::vector<float> coef, p, d;
   std::vector<lrc::detail::Mat3<float>> frames;
   std::vector<float> sums;
   std::vector<float> x_in;  // 4 lanes per vertex: the constrained rows' x, y, z set (their fourth lane and
                             // the free rows NaN)
 
-  RhsCase(uint32_t free_count, uint32_t vertex_count, uint32_t seed) : nf(free_count), nv(vertex_count) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> unit(-1.0f, 1.0f), positive(0.05f, 2.0f);
-    std::uniform_int_distribution<uint32_t> degree(1, 9), vertex(0, nv - 1);
-    adj_begin.push_back(0);
-    for (uint32_t k = 0; k < nf; ++k) {
-      for (uint32_t n = degree(rng); n > 0; --n) {
-        uint32_t j = vertex(rng);
-        if (j == k) j = (j + 1) % nv;
-        adj.push_back(j);
-      }
-      adj_begin.push_back(uint32_t(adj.size()));
-    }
-    for (size_t e = 0; e < adj.size(); ++e) edge_w.push_back(positive(rng));
-    for (size_t i = 0; i < 3 * adj.size() + 1; ++i)
-      rest_edges.push_back(unit(rng));  // padded by one scalar, as loaded
+  RhsCase(uint32_t free_count, uint32_t vertex_count, std::mt19937&& rng)
+      : EdgeGraph(free_count, vertex_count, rng) {
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
     for (uint32_t v = 0; v < nv; ++v) coef.push_back(unit(rng)), coef.push_back(unit(rng));
     for (int i = 0; i < 9; ++i) p.push_back(unit(rng)), d.push_back(unit(rng));
     for (uint32_t v = 0; v < nv; ++v) {  // frames near and far from I, one exactly I
@@ -123,7 +110,7 @@ bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
 }  // namespace
 
 TEST_CASE("the compact right-hand side's SIMD forms give its scalar form's bits") {
-  const RhsCase c(1500, 2000, 7);
+  const RhsCase c(1500, 2000, std::mt19937(7));
   const lrc::detail::RhsCompact4 picked = lrc::detail::solve_kernels_for_cpu().rhs_compact;
   REQUIRE(bool(picked));
   for (bool weighted : {false, true}) {
@@ -147,7 +134,7 @@ TEST_CASE("the compact right-hand side's SIMD forms give its scalar form's bits"
 }
 
 TEST_CASE("the frames and linear right-hand sides' SIMD forms give their scalar forms' bits") {
-  const RhsCase c(1500, 2000, 9);
+  const RhsCase c(1500, 2000, std::mt19937(9));
   for (bool weighted : {false, true}) {
     CAPTURE(weighted);
     float dev_scalar = 0.25f, dev_simd = 0.25f;
