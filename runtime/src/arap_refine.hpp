@@ -396,24 +396,14 @@ void local_step(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handle
 
 // Before the first iteration: the free vertices' m must be rotations (the rotation
 // fit's warm start). They are when the job normalized its frames; else each is
-// replaced by its polar rotation (identity where singular or mirrored).
-// Float: four at a time with polar_rotation4 (mat3_lanes.hpp), the same bits.
+// replaced by its polar rotation (identity where singular or mirrored: polar_rotations).
 template <class T>
 void start_rotations(const RoiView<T>& roi, bool rotations, Mat3<T>* m) {
   if (rotations) return;
-  uint32_t k = 0;
-#if defined(LRC_SIMD_SSE2)
   if constexpr (sizeof(T) == 4)
-    for (; k + 4 <= roi.free_count; k += 4) {
-      Mat3<Lanes4> lanes = gather_lanes(m + k);
-      const int converged = polar_rotation4(lanes);
-      scatter_lanes(lanes, m + k);
-      for (uint32_t l = 0; l < 4; ++l)
-        if (!(converged >> l & 1) || !(determinant(m[k + l]) > 0)) m[k + l] = Mat3<T>::identity();
-    }
-#endif
-  for (; k < roi.free_count; ++k)
-    if (!polar_rotation(m[k]) || !(determinant(m[k]) > 0)) m[k] = Mat3<T>::identity();
+    polar_rotations(m, roi.free_count);
+  else
+    polar_rotations_scalar(m, 0, roi.free_count);
 }
 
 }  // namespace lrc::detail

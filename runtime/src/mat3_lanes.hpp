@@ -1,15 +1,17 @@
-// Four float 3x3 matrices at once, one per SSE2 lane, for blend()'s general path
-// (several handles, or rotation mode: every skinned character's frame) and the
-// refinement's start (arap_refine.hpp's start_rotations). Lanes4 is four
+// Four float 3x3 matrices at once, one per SSE2 lane, for the general blend
+// (blend_kernel.hpp: several handles, or rotation mode: every skinned character's
+// frame) and the refinement's start (polar_rotations below). Lanes4 is four
 // floats that the Mat3 templates (mat3.hpp) take as their scalar, so mul() and
 // cofactor() run their scalar form's operations lane by lane in the same order.
-// polar_rotation4() is polar_rotation<float> with a lane mask wherever the scalar
+// polar_rotation_lanes() is polar_rotation<float> with a lane mask wherever the scalar
 // form branches: a lane that has failed, or has taken its last step, is frozen while
 // the others go on. Each lane therefore gets the bits the scalar code gives its
 // vertex (IEEE adds, multiplies, divides and square roots are correctly rounded in
 // both forms, and nothing here may be fused or reassociated):
 // tests/portable/test_mat3_lanes.cpp checks it.
 #pragma once
+
+#include <cstdint>
 
 #include "mat3.hpp"
 #include "simd.hpp"
@@ -51,7 +53,7 @@ inline void scatter_lanes(const Mat3<Lanes4>& in, Mat3<float>* out) {
 // polar_rotation<float>(x) for each lane; a lane where it would return false keeps
 // its input. Returns what it would return, bit l for lane l. The loop runs until
 // every lane has stopped (at most the scalar's 16 steps).
-inline int polar_rotation4(Mat3<Lanes4>& x) {
+inline int polar_rotation_lanes(Mat3<Lanes4>& x) {
   const __m128 near = _mm_set1_ps(3e-3f), min_det = _mm_set1_ps(1e-15f);
   Lanes4 xx = 0.0f;
   for (int k = 0; k < 9; ++k) xx = xx + x.m[k] * x.m[k];
@@ -92,3 +94,40 @@ inline int polar_rotation4(Mat3<Lanes4>& x) {
 
 }  // namespace lrc::detail
 #endif
+
+namespace lrc::detail {
+
+// m[k] <- its nearest rotation for k = first .. n - 1, the identity where the polar
+// iteration fails or the result is not a rotation (det <= 0): the refinement's warm
+// start (arap_refine.hpp). The SIMD form takes four matrices a step with
+// polar_rotation_lanes (the same bits per lane), the scalar form the rest; the plain
+// name is the build's form for float.
+template <class T>
+void polar_rotations_scalar(Mat3<T>* m, uint32_t first, uint32_t n) {
+  for (uint32_t k = first; k < n; ++k)
+    if (!polar_rotation(m[k]) || !(determinant(m[k]) > 0)) m[k] = Mat3<T>::identity();
+}
+
+#if defined(LRC_SIMD_SSE2)
+inline void polar_rotations_simd(Mat3<float>* m, uint32_t n) {
+  uint32_t k = 0;
+  for (; k + 4 <= n; k += 4) {
+    Mat3<Lanes4> lanes = gather_lanes(m + k);
+    const int converged = polar_rotation_lanes(lanes);
+    scatter_lanes(lanes, m + k);
+    for (uint32_t l = 0; l < 4; ++l)
+      if (!(converged >> l & 1) || !(determinant(m[k + l]) > 0)) m[k + l] = Mat3<float>::identity();
+  }
+  polar_rotations_scalar(m, k, n);
+}
+#endif
+
+inline void polar_rotations(Mat3<float>* m, uint32_t n) {
+#if defined(LRC_SIMD_SSE2)
+  polar_rotations_simd(m, n);
+#else
+  polar_rotations_scalar(m, 0, n);
+#endif
+}
+
+}  // namespace lrc::detail

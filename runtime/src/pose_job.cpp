@@ -13,14 +13,13 @@
 // Nothing here allocates; the workspace layout is fixed by pose_workspace_size().
 #include "arap_refine.hpp"
 #include "asset_impl.hpp"
+#include "blend_kernel.hpp"
 #include "cholesky_solve.hpp"
 #include "gather_kernel.hpp"
 #include "mat3.hpp"
-#include "mat3_lanes.hpp"
 #include "normal_sums.hpp"
 #include "rhs_compact_kernel.hpp"
 #include "rhs_kernel.hpp"
-#include "simd.hpp"
 #include "solve_guard.hpp"
 
 #include <algorithm>
@@ -366,45 +365,6 @@ void constrained_frames(const RoiSolve<T>& s) {
   }
 }
 
-#if defined(LRC_SIMD_SSE2)
-// blend()'s general path for float, four free vertices a step, one per lane
-// (mat3_lanes.hpp): each lane runs the scalar loop's operations in its order, the
-// rotation vector's exp lane by lane with the scalar rotation_from_vector, so the
-// same bits. Returns how many vertices it did (a multiple of 4); the scalar loop
-// does the rest.
-uint32_t blend4(const PoseJob& job, const RoiSolve<float>& s, bool normalize) {
-  using detail::Lanes4;
-  const uint32_t nh = s.nh;
-  const bool rotation = job.blend != Blend::linear;
-  uint32_t k = 0;
-  for (; k + 4 <= s.nf; k += 4) {
-    const float* w = s.weights + size_t(k) * nh;
-    // I + sum_j w_j delta_j: linear, M itself (delta = A - I); rotation, the stretch (S - I).
-    Mat3<Lanes4> mk = Mat3<Lanes4>::identity();
-    Lanes4 rv[3] = {0.0f, 0.0f, 0.0f};
-    for (uint32_t j = 0; j < nh; ++j) {
-      const Lanes4 wj(_mm_setr_ps(w[j], w[nh + j], w[2 * nh + j], w[3 * nh + j]));
-      if (rotation)
-        for (int i = 0; i < 3; ++i) rv[i] = rv[i] + wj * Lanes4(s.hf[j].w[i]);
-      for (int i = 0; i < 9; ++i) mk.m[i] = mk.m[i] + wj * Lanes4(s.hf[j].delta.m[i]);
-    }
-    if (rotation) {
-      alignas(16) float r[3][4];
-      for (int i = 0; i < 3; ++i) _mm_store_ps(r[i], rv[i].v);
-      Mat3<float> exp_rv[4];
-      for (int l = 0; l < 4; ++l) {
-        const float rl[3] = {r[0][l], r[1][l], r[2][l]};
-        exp_rv[l] = detail::rotation_from_vector(rl);
-      }
-      mk = detail::mul(detail::gather_lanes(exp_rv), mk);
-    }
-    if (normalize) detail::polar_rotation4(mk);
-    detail::scatter_lanes(mk, s.m + k);
-  }
-  return k;
-}
-#endif
-
 // Free vertices' frame transforms M from the handle transforms and harmonic weights.
 template <class T>
 void blend(const PoseJob& job, const RoiSolve<T>& s, bool normalize) {
@@ -430,29 +390,11 @@ void blend(const PoseJob& job, const RoiSolve<T>& s, bool normalize) {
     return;
   }
   // General path: M_i = I + sum_k s_ik (A_k - I), or exp(sum_k s_ik w_k) times the blended stretch.
-  uint32_t k = 0;
-#if defined(LRC_SIMD_SSE2)
-  if constexpr (sizeof(T) == 4) k = blend4(job, s, normalize);
-#endif
-  for (; k < s.nf; ++k) {
-    const T* w = s.weights + size_t(k) * s.nh;
-    Mat3<T> mk;
-    if (job.blend == Blend::linear) {
-      mk = Mat3<T>::identity();
-      for (uint32_t j = 0; j < s.nh; ++j)
-        for (int i = 0; i < 9; ++i) mk.m[i] += w[j] * s.hf[j].delta.m[i];
-    } else {
-      T rv[3] = {0, 0, 0};
-      Mat3<T> stretch = Mat3<T>::identity();
-      for (uint32_t j = 0; j < s.nh; ++j) {
-        for (int i = 0; i < 3; ++i) rv[i] += w[j] * s.hf[j].w[i];
-        for (int i = 0; i < 9; ++i) stretch.m[i] += w[j] * s.hf[j].delta.m[i];
-      }
-      mk = detail::mul(detail::rotation_from_vector(rv), stretch);
-    }
-    if (normalize) detail::polar_rotation(mk);  // commutes with F_rest
-    s.m[k] = mk;
-  }
+  const bool rotation = job.blend != Blend::linear;
+  if constexpr (sizeof(T) == 4)
+    detail::blend_frames(s.weights, s.nf, s.nh, s.hf, rotation, normalize, s.m);
+  else
+    detail::blend_frames_scalar(s.weights, 0, s.nf, s.nh, s.hf, rotation, normalize, s.m);
 }
 
 // Right-hand side of L_ff x_f = b / 2 (the factor is of L, the matrix of Eq. 5 is 2L),
@@ -524,11 +466,6 @@ CompactBasis<T> compact_basis(const RoiSolve<T>& s, bool normalize) {
   return c;
 }
 
-template <class T>
-T compact_deviation2(const CompactBasis<T>& c, T a, T b) {  // |a P + b D|_F^2
-  return std::max(T(0), a * a * c.pp + T(2) * a * b * c.pd + b * b * c.dd);
-}
-
 // The normalized coefficient table for every ROI vertex, and the guard's frame deviation.
 template <class T>
 void blend_compact(const RoiSolve<T>& s, const CompactBasis<T>& basis, GuardInputs<T>& g) {
@@ -536,48 +473,13 @@ void blend_compact(const RoiSolve<T>& s, const CompactBasis<T>& basis, GuardInpu
   T dev = g.deviation2;
   const HandleFrame<T>& h = s.hf[0];
   const T c = std::cos(h.angle), sn = std::sin(h.angle);
-  uint32_t k = 0;
-#if defined(LRC_SIMD_SSE2)
-  if constexpr (sizeof(T) == 4) {  // four vertices a step, each lane the scalar loop's operations
-    const __m128 vc = _mm_set1_ps(c), vsn = _mm_set1_ps(sn), one = _mm_set1_ps(1.0f),
-                 tiny = _mm_set1_ps(1e-6f);
-    const __m128 pp = _mm_set1_ps(basis.pp), pd = _mm_set1_ps(basis.pd), dd = _mm_set1_ps(basis.dd),
-                 two = _mm_set1_ps(2.0f);
-    __m128 vdev = _mm_set1_ps(dev);
-    for (; k + 4 <= s.nf; k += 4) {
-      const __m128 w = _mm_loadu_ps(s.weights + k);
-      const __m128 re = _mm_add_ps(_mm_sub_ps(one, w), _mm_mul_ps(w, vc)), im = _mm_mul_ps(w, vsn);
-      const __m128 rho = _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(re, re), _mm_mul_ps(im, im)));
-      const __m128 inv = _mm_div_ps(one, rho);  // masked below where rho <= 1e-6
-      const __m128 big = _mm_cmpgt_ps(rho, tiny);
-      const __m128 a = _mm_and_ps(big, _mm_sub_ps(inv, one));
-      const __m128 b = _mm_or_ps(_mm_and_ps(big, _mm_mul_ps(w, inv)), _mm_andnot_ps(big, w));
-      _mm_storeu_ps(&coef[k].a, _mm_unpacklo_ps(a, b));
-      _mm_storeu_ps(&coef[k + 2].a, _mm_unpackhi_ps(a, b));
-      const __m128 d2 = _mm_add_ps(
-          _mm_add_ps(_mm_mul_ps(_mm_mul_ps(a, a), pp), _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(two, a), b), pd)),
-          _mm_mul_ps(_mm_mul_ps(b, b), dd));
-      vdev = _mm_max_ps(vdev, _mm_max_ps(d2, _mm_setzero_ps()));
-    }
-    vdev = _mm_max_ps(vdev, _mm_shuffle_ps(vdev, vdev, _MM_SHUFFLE(1, 0, 3, 2)));
-    vdev = _mm_max_ps(vdev, _mm_shuffle_ps(vdev, vdev, _MM_SHUFFLE(2, 3, 0, 1)));
-    dev = _mm_cvtss_f32(
-        vdev);  // max is exact: the same value in any order (no NaN: weights are checked finite)
-  }
-#endif
-  for (; k < s.nf; ++k) {
-    const T w = s.weights[k];
-    const T re = 1 - w + w * c, im = w * sn;
-    const T rho = std::sqrt(re * re + im * im);
-    FrameCoef<T> f{T(0), w};
-    if (rho > T(1e-6)) {
-      const T inv = T(1) / rho;
-      f = {inv - T(1), w * inv};
-    }
-    coef[k] = f;
-    dev = std::max(dev, compact_deviation2(basis, f.a, f.b));
-  }
-  for (k = s.nf; k < s.nv; ++k) coef[k] = {T(0), s.source[k - s.nf] == format::kNoHandle ? T(0) : T(1)};
+  T* ab = &coef->a;  // (a, b) per vertex
+  if constexpr (sizeof(T) == 4)
+    dev = detail::compact_coefs(s.weights, s.nf, c, sn, basis.pp, basis.pd, basis.dd, ab, dev);
+  else
+    dev = detail::compact_coefs_scalar(s.weights, 0, s.nf, c, sn, basis.pp, basis.pd, basis.dd, ab, dev);
+  for (uint32_t k = s.nf; k < s.nv; ++k)
+    coef[k] = {T(0), s.source[k - s.nf] == format::kNoHandle ? T(0) : T(1)};
   g.deviation2 = dev;  // the constrained vertices' deviations (|D|^2 or 0) came from constrain()
 }
 

@@ -1,5 +1,5 @@
 // The four-lane 3x3 float matrices (mat3_lanes.hpp) against the scalar forms they
-// stand for (mat3.hpp), bit for bit, lane by lane: polar_rotation4 on matrices that
+// stand for (mat3.hpp), bit for bit, lane by lane: polar_rotation_lanes on matrices that
 // converge in few or many steps, fail (zero, singular, non-finite) or run all 16
 // steps, mixed in one call so that a lane that stops early sits beside lanes that go
 // on; mul() and cofactor() through the Lanes4 scalar. pose_job.cpp's blend() and
@@ -76,14 +76,14 @@ std::vector<Mat3<float>> sample_matrices(uint32_t seed) {
 }  // namespace
 
 TEST_CASE(
-    "mat3 lanes: polar_rotation4 gives each lane polar_rotation<float>'s bits, including its failures") {
+    "mat3 lanes: polar_rotation_lanes gives each lane polar_rotation<float>'s bits, including its failures") {
   for (uint32_t seed : {1u, 2u, 3u}) {
     std::vector<Mat3<float>> in = sample_matrices(seed);
     while (in.size() % 4) in.push_back(Mat3<float>::identity());
     int failed = 0, checked = 0;
     for (size_t g = 0; g < in.size(); g += 4) {
       Mat3<lrc::detail::Lanes4> lanes = lrc::detail::gather_lanes(&in[g]);
-      const int converged = lrc::detail::polar_rotation4(lanes);
+      const int converged = lrc::detail::polar_rotation_lanes(lanes);
       Mat3<float> got[4];
       lrc::detail::scatter_lanes(lanes, got);
       for (size_t l = 0; l < 4; ++l) {
@@ -118,6 +118,18 @@ TEST_CASE("mat3 lanes: mul and cofactor through Lanes4 give the scalar forms' bi
     CHECK(same_bits(product[l], lrc::detail::mul(a[l], b[l])));
     CHECK(same_bits(cof[l], lrc::detail::cofactor(a[l])));
   }
+}
+
+TEST_CASE("mat3 lanes: polar_rotations_simd gives the scalar form's bits") {
+  std::vector<Mat3<float>> in = sample_matrices(23);
+  in.resize(in.size() - in.size() % 4 + 3);  // a tail for the scalar form
+  std::vector<Mat3<float>> scalar = in, simd = in;
+  lrc::detail::polar_rotations_scalar(scalar.data(), 0, uint32_t(scalar.size()));
+  lrc::detail::polar_rotations_simd(simd.data(), uint32_t(simd.size()));
+  CHECK(std::memcmp(scalar.data(), simd.data(), scalar.size() * sizeof(Mat3<float>)) == 0);
+  int identities = 0;
+  for (const Mat3<float>& m : scalar) identities += same_bits(m, Mat3<float>::identity());
+  CHECK(identities >= 6);  // the failing matrices fell back to I
 }
 #else
 TEST_CASE("mat3 lanes: no SIMD form in this build") {
