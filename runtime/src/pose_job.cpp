@@ -11,6 +11,9 @@
 //      same factor (lrc-math.md §4c; arap_refine.hpp), guarded like the first solve;
 // then area-weighted normals and the scatter to every render vertex.
 // Nothing here allocates; the workspace layout is fixed by pose_workspace_size().
+// The frame's kernels (blend, right-hand sides, substitution, gather, normals, the
+// refinement's covariances) live in their own headers, each with its scalar and
+// SIMD forms (docs/runtime.md, "SIMD: where it lives"); this file is the job.
 #include "arap_refine.hpp"
 #include "asset_impl.hpp"
 #include "blend_kernel.hpp"
@@ -430,7 +433,7 @@ void rhs(const RoiSolve<T>& s, GuardInputs<T>& g) {
 // (no table then); the table and rhs_compact() serve the normalized case.
 // The same M as blend() up to rounding (the bits differ, within float tolerance);
 // where the refinement or the tangents need M itself, blend() writes it after the
-// substitution (materialize_frames), exactly as before.
+// substitution (roi_after_substitution).
 template <class T>
 struct FrameCoef {
   T a, b;
