@@ -7,6 +7,8 @@
 
 #include <doctest/doctest.h>
 
+#include "support/test_support.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -45,7 +47,7 @@ TEST_CASE("blend: blend_frames_simd gives the scalar form's bits") {
       lrc::detail::blend_frames_simd(weights.data(), nf, nh, hf, rotation, normalize, simd.data());
       CHECK(std::memcmp(scalar.data(), simd.data(), nf * sizeof(Mat3<float>)) == 0);
 #else
-      MESSAGE("skipped: no SIMD form in this build");
+      lrc::test::skip("no SIMD form in this build");
 #endif
       if (normalize)  // the outcomes are rotations
         CHECK(std::fabs(lrc::detail::determinant(scalar[nf - 1]) - 1.0f) < 1e-4f);
@@ -72,7 +74,7 @@ TEST_CASE("blend: compact_coefs_simd gives the scalar form's bits and deviation"
     CHECK(std::memcmp(scalar.data(), simd.data(), scalar.size() * sizeof(float)) == 0);
     CHECK(std::memcmp(&dev_scalar, &dev_simd, sizeof dev_simd) == 0);
 #else
-    MESSAGE("skipped: no SIMD form in this build");
+    lrc::test::skip("no SIMD form in this build");
 #endif
   }
 }

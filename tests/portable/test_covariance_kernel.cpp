@@ -7,6 +7,8 @@
 
 #include <doctest/doctest.h>
 
+#include "support/test_support.hpp"
+
 #include "edge_graph.hpp"
 
 #include <cmath>
@@ -89,7 +91,7 @@ void compare(const FanCase& c) {
   REQUIRE(simd.size() == scalar.size());
   CHECK(std::memcmp(simd.data(), scalar.data(), scalar.size() * sizeof(float)) == 0);
 #else
-  MESSAGE("skipped: no SIMD form in this build");
+  lrc::test::skip("no SIMD form in this build");
 #endif
 }
 

@@ -7,6 +7,8 @@
 
 #include <doctest/doctest.h>
 
+#include "support/test_support.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -44,6 +46,6 @@ TEST_CASE("gather: add_displacements4_simd gives the scalar form's bits") {
   CHECK(scalar != positions);  // something moved
   CHECK(std::none_of(simd.begin(), simd.end(), [](float v) { return std::isnan(v); }));
 #else
-  MESSAGE("skipped: no SIMD form in this build");
+  lrc::test::skip("no SIMD form in this build");
 #endif
 }

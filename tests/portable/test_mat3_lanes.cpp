@@ -9,6 +9,8 @@
 
 #include <doctest/doctest.h>
 
+#include "support/test_support.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -133,6 +135,6 @@ TEST_CASE("mat3 lanes: polar_rotations_simd gives the scalar form's bits") {
 }
 #else
 TEST_CASE("mat3 lanes: no SIMD form in this build") {
-  MESSAGE("skipped: no Lanes4 (LRC_NO_SIMD, or no SSE2): blend and start_rotations run the scalar forms");
+  lrc::test::skip("no Lanes4 (LRC_NO_SIMD, or no SSE2): the blend and polar_rotations run the scalar forms");
 }
 #endif

@@ -8,6 +8,8 @@
 
 #include <doctest/doctest.h>
 
+#include "support/test_support.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -55,7 +57,7 @@ TEST_CASE(
 #if defined(LRC_SIMD_SSE2)
   lrc::detail::normalize_sums4_simd(got.data(), which.data(), uint32_t(which.size()));
 #else
-  MESSAGE("skipped: no SIMD form in this build; the scalar form's outcomes alone");
+  lrc::test::skip("no SIMD form in this build; the scalar form's outcomes alone");
   got = expected;
 #endif
   size_t differ = 0, unit_length = 0, zeros = 0;
@@ -112,6 +114,6 @@ TEST_CASE("normal sums: add_face_product4_simd gives the scalar form's bits") {
   }
   CHECK(nonzero == sums);
 #else
-  MESSAGE("skipped: no SIMD form in this build");
+  lrc::test::skip("no SIMD form in this build");
 #endif
 }

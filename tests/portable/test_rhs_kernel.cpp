@@ -8,6 +8,8 @@
 
 #include <doctest/doctest.h>
 
+#include "support/test_support.hpp"
+
 #include "edge_graph.hpp"
 
 #include <cmath>
@@ -123,7 +125,7 @@ TEST_CASE("the compact right-hand side's SIMD forms give its scalar form's bits"
 #if defined(LRC_SIMD_SSE2)
     CHECK(same_bits(c.kernel(lrc::detail::rhs_compact4_simd, weighted), want));
 #else
-    MESSAGE("no SIMD form in this build: the scalar form alone");
+    lrc::test::skip("no SIMD form in this build: the scalar form alone");
 #endif
     if (lrc::detail::cpu_runs_avx())  // x86-64 built with GCC or Clang, on an AVX CPU: the AVX build was
                                       // picked
@@ -157,7 +159,7 @@ TEST_CASE("the frames and linear right-hand sides' SIMD forms give their scalar 
     CHECK(std::memcmp(&dev_simd, &dev_scalar, sizeof dev_simd) == 0);
 #else
     (void)dev_simd;
-    MESSAGE("skipped: no SIMD form in this build");
+    lrc::test::skip("no SIMD form in this build");
 #endif
   }
 }
