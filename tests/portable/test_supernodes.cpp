@@ -9,6 +9,7 @@
 #include "cholesky_solve_batch.hpp"
 #include "factor.hpp"
 #include "solve_dispatch.hpp"
+#include "solve_reference.hpp"
 
 #include <doctest/doctest.h>
 
@@ -357,6 +358,57 @@ TEST_CASE(
                                          mine_x.data(), kInstances);
       for (int b = 0; b < kInstances; ++b)
         CHECK(std::memcmp(base_x[size_t(b)], mine_x[size_t(b)], 16 * n) == 0);
+    }
+  }
+}
+
+TEST_CASE("supernodes: the build's substitution gives the reference lane type's bits, single and batched") {
+  // x86 (SSE2) and 32-bit NEON round as the reference; AArch64 compilers fuse the
+  // multiply and subtract in both (docs/runtime.md, "Targets"), so there the two
+  // agree to rounding only.
+#if defined(__aarch64__) || defined(_M_ARM64)
+  const bool bitwise = false;
+#else
+  const bool bitwise = true;
+#endif
+  MESSAGE("the build's substitution: " << lrc::detail::kSolveSimd << ", against the reference lane type");
+  for (const int side : {17, 40}) {
+    const Factor f = dissected_grid_factor(side);
+    const size_t n = f.n;
+    for (uint32_t cap = 1; cap <= lrc::detail::kMaxRunWidth; ++cap) {
+      CAPTURE(side);
+      CAPTURE(cap);
+      std::vector<uint32_t> cut(n + 1);
+      const uint32_t entries = lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, cap, cut.data(),
+                                                            lrc::detail::kMaxGroupColumns);
+      constexpr int kInstances = 11;  // 8 + 2 + 1
+      std::vector<std::unique_ptr<Rows>> build_rows, reference_rows;
+      std::vector<float*> build_x, reference_x;
+      for (int b = 0; b < kInstances; ++b) {
+        build_rows.push_back(std::make_unique<Rows>(n)), reference_rows.push_back(std::make_unique<Rows>(n));
+        fill(*build_rows.back(), 0.3 * b), fill(*reference_rows.back(), 0.3 * b);
+        build_x.push_back(build_rows.back()->p), reference_x.push_back(reference_rows.back()->p);
+      }
+      lrc::detail::cholesky_solve4_supernodal(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
+                                              build_x[0]);
+      lrc::test::solve4_supernodal_reference(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
+                                             reference_x[0]);
+      lrc::detail::cholesky_solve4_many(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
+                                        build_x.data() + 1, kInstances - 1);
+      lrc::test::solve4_many_reference(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
+                                       reference_x.data() + 1, kInstances - 1);
+      for (int b = 0; b < kInstances; ++b) {
+        const float* got = build_x[size_t(b)];
+        const float* want = reference_x[size_t(b)];
+        if (bitwise) {
+          CHECK(std::memcmp(got, want, 16 * n) == 0);
+          continue;
+        }
+        float worst = 0, scale = 0;
+        for (size_t i = 0; i < 4 * n; ++i)
+          worst = std::max(worst, std::fabs(got[i] - want[i])), scale = std::max(scale, std::fabs(want[i]));
+        CHECK(worst <= 1e-5f * scale);
+      }
     }
   }
 }
