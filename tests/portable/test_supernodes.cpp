@@ -313,6 +313,40 @@ TEST_CASE(
   CHECK(worst <= 1e-13 * scale);
 }
 
+namespace {
+
+// Every run width up to kMaxRunWidth on two grids (odd and even shared-row counts):
+// f(factor, partition, entries).
+template <class F>
+void for_each_partition(F f) {
+  for (const int side : {17, 40}) {
+    const Factor factor = dissected_grid_factor(side);
+    for (uint32_t cap = 1; cap <= lrc::detail::kMaxRunWidth; ++cap) {
+      CAPTURE(side);
+      CAPTURE(cap);
+      std::vector<uint32_t> cut(factor.n + 1);
+      const uint32_t entries = lrc::detail::find_supernodes(factor.col.data(), factor.row.data(), factor.n,
+                                                            cap, cut.data(), lrc::detail::kMaxGroupColumns);
+      f(factor, cut, entries);
+    }
+  }
+}
+
+// `count` right-hand sides of n rows (instance b filled with phase 0.3 b).
+struct Batch {
+  std::vector<std::unique_ptr<Rows>> rows;
+  std::vector<float*> x;
+  Batch(size_t n, int count) {
+    for (int b = 0; b < count; ++b) {
+      rows.push_back(std::make_unique<Rows>(n));
+      fill(*rows.back(), 0.3 * b);
+      x.push_back(rows.back()->p);
+    }
+  }
+};
+
+}  // namespace
+
 TEST_CASE(
     "supernodes: the build load_asset() picks for this CPU (solve_dispatch.hpp) gives the baseline's bits, "
     "single and batched") {
@@ -326,40 +360,26 @@ TEST_CASE(
     CHECK(name == lrc::detail::kSolveSimd);
   }
   // Odd and even shared-row counts, every run width, and right-hand sides with both signs.
-  for (const int side : {17, 40}) {
-    const Factor f = dissected_grid_factor(side);
+  for_each_partition([&](const Factor& f, const std::vector<uint32_t>& cut, uint32_t entries) {
     const size_t n = f.n;
-    for (uint32_t cap = 1; cap <= lrc::detail::kMaxRunWidth; ++cap) {
-      CAPTURE(side);
-      CAPTURE(cap);
-      std::vector<uint32_t> cut(n + 1);
-      const uint32_t entries = lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, cap, cut.data(),
-                                                            lrc::detail::kMaxGroupColumns);
-      for (const double phase : {0.0, 2.1}) {
-        Rows base(n), mine(n);
-        fill(base, phase), fill(mine, phase);
-        lrc::detail::solve4_supernodal_baseline(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
-                                                base.p);
-        chosen(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries, mine.p);
-        CHECK(std::memcmp(base.p, mine.p, 16 * n) == 0);
-      }
-      // The same build's batch (11 = 8 + 2 + 1 instances): the baseline batch's bits.
-      constexpr int kInstances = 11;
-      std::vector<std::unique_ptr<Rows>> base_rows, mine_rows;
-      std::vector<float*> base_x, mine_x;
-      for (int b = 0; b < kInstances; ++b) {
-        base_rows.push_back(std::make_unique<Rows>(n)), mine_rows.push_back(std::make_unique<Rows>(n));
-        fill(*base_rows.back(), 0.3 * b), fill(*mine_rows.back(), 0.3 * b);
-        base_x.push_back(base_rows.back()->p), mine_x.push_back(mine_rows.back()->p);
-      }
-      lrc::detail::solve4_many_baseline(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
-                                        base_x.data(), kInstances);
-      lrc::detail::solve4_many_for_cpu()(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
-                                         mine_x.data(), kInstances);
-      for (int b = 0; b < kInstances; ++b)
-        CHECK(std::memcmp(base_x[size_t(b)], mine_x[size_t(b)], 16 * n) == 0);
+    for (const double phase : {0.0, 2.1}) {
+      Rows base(n), mine(n);
+      fill(base, phase), fill(mine, phase);
+      lrc::detail::solve4_supernodal_baseline(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
+                                              base.p);
+      chosen(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries, mine.p);
+      CHECK(std::memcmp(base.p, mine.p, 16 * n) == 0);
     }
-  }
+    // The same build's batch (11 = 8 + 2 + 1 instances): the baseline batch's bits.
+    constexpr int kInstances = 11;
+    Batch base(n, kInstances), mine(n, kInstances);
+    lrc::detail::solve4_many_baseline(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
+                                      base.x.data(), kInstances);
+    lrc::detail::solve4_many_for_cpu()(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
+                                       mine.x.data(), kInstances);
+    for (int b = 0; b < kInstances; ++b)
+      CHECK(std::memcmp(base.x[size_t(b)], mine.x[size_t(b)], 16 * n) == 0);
+  });
 }
 
 TEST_CASE("supernodes: the build's substitution gives the reference lane type's bits, single and batched") {
@@ -372,43 +392,29 @@ TEST_CASE("supernodes: the build's substitution gives the reference lane type's 
   const bool bitwise = true;
 #endif
   MESSAGE("the build's substitution: " << lrc::detail::kSolveSimd << ", against the reference lane type");
-  for (const int side : {17, 40}) {
-    const Factor f = dissected_grid_factor(side);
+  for_each_partition([&](const Factor& f, const std::vector<uint32_t>& cut, uint32_t entries) {
     const size_t n = f.n;
-    for (uint32_t cap = 1; cap <= lrc::detail::kMaxRunWidth; ++cap) {
-      CAPTURE(side);
-      CAPTURE(cap);
-      std::vector<uint32_t> cut(n + 1);
-      const uint32_t entries = lrc::detail::find_supernodes(f.col.data(), f.row.data(), f.n, cap, cut.data(),
-                                                            lrc::detail::kMaxGroupColumns);
-      constexpr int kInstances = 11;  // 8 + 2 + 1
-      std::vector<std::unique_ptr<Rows>> build_rows, reference_rows;
-      std::vector<float*> build_x, reference_x;
-      for (int b = 0; b < kInstances; ++b) {
-        build_rows.push_back(std::make_unique<Rows>(n)), reference_rows.push_back(std::make_unique<Rows>(n));
-        fill(*build_rows.back(), 0.3 * b), fill(*reference_rows.back(), 0.3 * b);
-        build_x.push_back(build_rows.back()->p), reference_x.push_back(reference_rows.back()->p);
+    constexpr int kInstances = 11;  // one single solve, then a batch of 10 = 8 + 2
+    Batch build(n, kInstances), reference(n, kInstances);
+    lrc::detail::cholesky_solve4_supernodal(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
+                                            build.x[0]);
+    lrc::test::solve4_supernodal_reference(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
+                                           reference.x[0]);
+    lrc::detail::cholesky_solve4_many(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
+                                      build.x.data() + 1, kInstances - 1);
+    lrc::test::solve4_many_reference(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
+                                     reference.x.data() + 1, kInstances - 1);
+    for (int b = 0; b < kInstances; ++b) {
+      const float* got = build.x[size_t(b)];
+      const float* want = reference.x[size_t(b)];
+      if (bitwise) {
+        CHECK(std::memcmp(got, want, 16 * n) == 0);
+        continue;
       }
-      lrc::detail::cholesky_solve4_supernodal(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
-                                              build_x[0]);
-      lrc::test::solve4_supernodal_reference(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
-                                             reference_x[0]);
-      lrc::detail::cholesky_solve4_many(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
-                                        build_x.data() + 1, kInstances - 1);
-      lrc::test::solve4_many_reference(f.col.data(), f.row.data(), f.val.data(), cut.data(), entries,
-                                       reference_x.data() + 1, kInstances - 1);
-      for (int b = 0; b < kInstances; ++b) {
-        const float* got = build_x[size_t(b)];
-        const float* want = reference_x[size_t(b)];
-        if (bitwise) {
-          CHECK(std::memcmp(got, want, 16 * n) == 0);
-          continue;
-        }
-        float worst = 0, scale = 0;
-        for (size_t i = 0; i < 4 * n; ++i)
-          worst = std::max(worst, std::fabs(got[i] - want[i])), scale = std::max(scale, std::fabs(want[i]));
-        CHECK(worst <= 1e-5f * scale);
-      }
+      float worst = 0, scale = 0;
+      for (size_t i = 0; i < 4 * n; ++i)
+        worst = std::max(worst, std::fabs(got[i] - want[i])), scale = std::max(scale, std::fabs(want[i]));
+      CHECK(worst <= 1e-5f * scale);
     }
-  }
+  });
 }
