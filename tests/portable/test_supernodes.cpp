@@ -13,6 +13,8 @@
 
 #include <doctest/doctest.h>
 
+#include "support/test_support.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -392,6 +394,10 @@ TEST_CASE("supernodes: the build's substitution gives the reference lane type's 
   const bool bitwise = true;
 #endif
   MESSAGE("the build's substitution: " << lrc::detail::kSolveSimd << ", against the reference lane type");
+#if !defined(LRC_SIMD_SSE2) && !defined(LRC_SIMD_NEON)
+  lrc::test::skip("no SIMD form in this build: the build's substitution is the reference");
+  return;
+#endif
   for_each_partition([&](const Factor& f, const std::vector<uint32_t>& cut, uint32_t entries) {
     const size_t n = f.n;
     constexpr int kInstances = 11;  // one single solve, then a batch of 10 = 8 + 2
