@@ -41,7 +41,7 @@ mkdir -p "$out/samples" "$out/simd" "$out/scalar"
 "$samples" "$out/samples" > /dev/null
 "$scalar/tests/lrc_portable_tests" --no-intro=true --force-colors=false > "$out/portable.log" ||
   { cat "$out/portable.log"; echo "no-simd: the portable tests failed in the scalar build" >&2; exit 1; }
-tail -3 "$out/portable.log"
+grep -E "^\[doctest\] test cases|skipped all or part" "$out/portable.log"
 
 # NAME ASSET ARGS...: one pose by both builds (OBJ: positions and normals as text; the
 # crowd and refinement cases also go through the batched and the refined paths).
