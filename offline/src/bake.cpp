@@ -25,7 +25,7 @@ namespace {
 using Sparse = Eigen::SparseMatrix<double>;
 
 // A clip or joint name from the input as a message quotes it: at most 64 bytes and
-// the size (a glTF clip named with 1 MB was echoed whole).
+// the size, so that a name of megabytes is not echoed whole.
 std::string shown_name(const std::string& name) {
   return name.size() <= 64 ? name : name.substr(0, 64) + "... (" + std::to_string(name.size()) + " bytes)";
 }
@@ -97,56 +97,59 @@ std::vector<int> elimination_order(const Sparse& lap, Ordering ordering, const s
   return std::vector<int>(perm.indices().data(), perm.indices().data() + perm.size());
 }
 
-// `edge_weight`: per topology edge w_ij, as stored in the asset (rounded to its
-// scalar), or empty for the uniform Laplacian (w = 1, no EWGT section).
-BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo,
-                  const std::vector<double>& edge_weight, uint32_t first_handle, Ordering ordering,
-                  std::vector<std::string>& warnings, const Progress& progress, size_t roi_index) {
-  const RoiRoles roles = classify_roi(spec, mesh, topo);
-  warnings.insert(warnings.end(), roles.warnings.begin(), roles.warnings.end());
-  BakedRoi b;
-  const size_t n = mesh.positions.size();
+// The weight w_ij of topology ring entry `entry`: `edge_weight` is per topology edge,
+// as stored in the asset (rounded to its scalar), or empty for the uniform
+// Laplacian (w = 1, no EWGT section).
+double ring_weight(const std::vector<double>& edge_weight, const Topology& topo, uint32_t entry) {
+  return edge_weight.empty() ? 1.0 : edge_weight[topo.ring_edge[entry]];
+}
 
-  // Free vertices (natural order first), then the fill-reducing order.
-  std::vector<uint32_t> free_vertices;
-  for (uint32_t v : spec.region)
-    if (roles.role[v] == RoiRoles::free) free_vertices.push_back(v);
+// L_ff: the (weighted) Laplacian on the free vertices in their natural order; the
+// diagonal counts every edge, including those to constrained vertices (lrc-math.md §2).
+Sparse free_laplacian(const std::vector<uint32_t>& free_vertices, const Topology& topo,
+                      const std::vector<double>& edge_weight, size_t vertex_count) {
   const int nf = int(free_vertices.size());
-  std::vector<int> natural_index(n, -1);
+  std::vector<int> natural_index(vertex_count, -1);
   for (int k = 0; k < nf; ++k) natural_index[free_vertices[k]] = k;
-
-  // L_ff: the (weighted) Laplacian on the free vertices; the diagonal counts every
-  // edge, including those to constrained vertices (lrc-math.md §2).
-  const auto w_of = [&](uint32_t entry) {
-    return edge_weight.empty() ? 1.0 : edge_weight[topo.ring_edge[entry]];
-  };
   std::vector<Eigen::Triplet<double>> triplets;
   for (int k = 0; k < nf; ++k) {
     const uint32_t v = free_vertices[k];
     double diagonal = 0;
     for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e) {
-      diagonal += w_of(e);
-      if (natural_index[topo.ring[e]] >= 0) triplets.emplace_back(k, natural_index[topo.ring[e]], -w_of(e));
+      diagonal += ring_weight(edge_weight, topo, e);
+      if (natural_index[topo.ring[e]] >= 0)
+        triplets.emplace_back(k, natural_index[topo.ring[e]], -ring_weight(edge_weight, topo, e));
     }
     triplets.emplace_back(k, k, edge_weight.empty() ? double(topo.degree(v)) : diagonal);
   }
   Sparse lap(nf, nf);
   lap.setFromTriplets(triplets.begin(), triplets.end());
+  return lap;
+}
 
-  std::vector<int> order = elimination_order(lap, ordering, spec.name);
-  if (progress.options.group_columns) {
-    std::vector<int> degree(static_cast<size_t>(nf));
-    for (int k = 0; k < nf; ++k) degree[size_t(k)] = int(topo.degree(free_vertices[size_t(k)]));
-    order = group_equal_columns(lap, order, degree);
-  }
-  std::vector<int> new_of_old(nf);
-  for (int k = 0; k < nf; ++k) new_of_old[order[k]] = k;
+// The free vertices' elimination order (order[new] = natural), columns of equal
+// structure grouped when the options ask for it.
+std::vector<int> free_order(const Sparse& lap, const std::vector<uint32_t>& free_vertices,
+                            const Topology& topo, Ordering ordering, bool group_columns,
+                            const std::string& roi_name) {
+  std::vector<int> order = elimination_order(lap, ordering, roi_name);
+  if (!group_columns) return order;
+  std::vector<int> degree(free_vertices.size());
+  for (size_t k = 0; k < free_vertices.size(); ++k) degree[k] = int(topo.degree(free_vertices[k]));
+  return group_equal_columns(lap, order, degree);
+}
 
-  // ROI-local indexing: free in elimination order, then fixed, then handle vertices.
+// ROI-local indexing into b.region_map and b.constraint_source: free in
+// elimination order, then fixed, then handle vertices. Returns per mesh vertex its
+// local index (-1: outside the ROI).
+std::vector<int64_t> local_indexing(const RoiSpec& spec, const RoiRoles& roles,
+                                    const std::vector<uint32_t>& free_vertices, const std::vector<int>& order,
+                                    uint32_t first_handle, size_t vertex_count, BakedRoi& b) {
+  const size_t nf = free_vertices.size();
   b.region_map.resize(nf);
-  for (int k = 0; k < nf; ++k) b.region_map[k] = free_vertices[order[k]];
-  std::vector<int64_t> local(n, -1);
-  for (int k = 0; k < nf; ++k) local[b.region_map[k]] = k;
+  for (size_t k = 0; k < nf; ++k) b.region_map[k] = free_vertices[order[k]];
+  std::vector<int64_t> local(vertex_count, -1);
+  for (size_t k = 0; k < nf; ++k) local[b.region_map[k]] = int64_t(k);
   for (uint32_t v : spec.region)
     if (roles.role[v] == RoiRoles::fixed)
       local[v] = int64_t(b.region_map.size()), b.region_map.push_back(v),
@@ -155,76 +158,128 @@ BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo,
     for (uint32_t v : spec.handles[h].vertices)
       local[v] = int64_t(b.region_map.size()), b.region_map.push_back(v),
       b.constraint_source.push_back(first_handle + uint32_t(h));
+  return local;
+}
 
-  // Permuted Laplacian and its Cholesky factor L L^T (exported as flat CSC arrays).
+// The Laplacian with rows and columns renumbered by new_of_old.
+Sparse permuted_laplacian(const Sparse& lap, const std::vector<int>& new_of_old) {
   std::vector<Eigen::Triplet<double>> permuted;
   for (int c = 0; c < lap.outerSize(); ++c)
     for (Sparse::InnerIterator it(lap, c); it; ++it)
       permuted.emplace_back(new_of_old[it.row()], new_of_old[it.col()], it.value());
-  Sparse lp(nf, nf);
+  Sparse lp(lap.rows(), lap.cols());
   lp.setFromTriplets(permuted.begin(), permuted.end());
-  Eigen::SimplicialLLT<Sparse, Eigen::Lower, Eigen::NaturalOrdering<int>> llt(lp);
-  if (llt.info() != Eigen::Success)
-    throw Error("ROI \"" + spec.name +
-                "\": Cholesky factorization failed (the free-vertex Laplacian is not positive definite)");
+  return lp;
+}
+
+using Factor = Eigen::SimplicialLLT<Sparse, Eigen::Lower, Eigen::NaturalOrdering<int>>;
+
+// The Cholesky factor L as flat CSC arrays: per column the diagonal first, then
+// strictly increasing rows below it (the runtime's contract).
+void export_factor(const Factor& llt, int nf, const std::string& roi_name, BakedRoi& b) {
   const Sparse& l = llt.matrixL().nestedExpression();
   b.factor_columns.push_back(0);
   for (int c = 0; c < nf; ++c) {
-    // Diagonal first, then strictly increasing rows below it: the runtime's contract.
     std::vector<std::pair<int, double>> column;
     for (Sparse::InnerIterator it(l, c); it; ++it)
       if (it.row() >= c) column.emplace_back(int(it.row()), it.value());
     std::sort(column.begin(), column.end());
     if (column.empty() || column[0].first != c || !(column[0].second > 0))
-      throw Error("ROI \"" + spec.name + "\": Cholesky factor has no positive diagonal in column " +
+      throw Error("ROI \"" + roi_name + "\": Cholesky factor has no positive diagonal in column " +
                   std::to_string(c));
     for (const auto& [row, value] : column)
       b.factor_rows.push_back(uint32_t(row)), b.factor_values.push_back(value);
     b.factor_columns.push_back(uint32_t(b.factor_rows.size()));
   }
+}
 
-  // Adjacency of the free vertices in local indices (every neighbour is in the region).
+// Adjacency of the free vertices in local indices (every neighbour is in the
+// region), with the edges' weights for weighted bakes.
+void free_adjacency(const Topology& topo, const std::vector<double>& edge_weight,
+                    const std::vector<int64_t>& local, int nf, BakedRoi& b) {
   b.adjacency_begin.push_back(0);
   for (int k = 0; k < nf; ++k) {
     const uint32_t v = b.region_map[k];
     for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e) {
       b.adjacency.push_back(uint32_t(local[topo.ring[e]]));
-      if (!edge_weight.empty()) b.edge_weights.push_back(w_of(e));
+      if (!edge_weight.empty()) b.edge_weights.push_back(ring_weight(edge_weight, topo, e));
     }
     b.adjacency_begin.push_back(uint32_t(b.adjacency.size()));
   }
-  // Weighted bakes: per constrained vertex, the rest covariance of its edges to
-  // non-free vertices (format.hpp CFAN), for the refinement's constrained rotations.
-  if (!edge_weight.empty())
-    for (size_t k = size_t(nf); k < b.region_map.size(); ++k) {
-      const uint32_t v = b.region_map[k];
-      Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
-      for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e) {
-        if (local[topo.ring[e]] >= 0 && local[topo.ring[e]] < nf) continue;
-        const Eigen::Vector3d d = mesh.positions[topo.ring[e]] - mesh.positions[v];
-        c += w_of(e) * d * d.transpose();
-      }
-      for (double x : {c(0, 0), c(0, 1), c(0, 2), c(1, 1), c(1, 2), c(2, 2)}) b.constrained_fans.push_back(x);
-    }
+}
 
-  progress.report("weights", roi_index, &spec.name);
-  // Harmonic weight field per handle (§4b.1): s = 1 on the handle, 0 on the fixed
-  // set and the other handles: L_ff s = (weight of the edges into the handle).
-  const size_t nh = spec.handles.size();
-  b.weights.assign(size_t(nf) * nh, 0.0);
+// Weighted bakes: per constrained vertex, the rest covariance of its edges to
+// non-free vertices (format.hpp CFAN), for the refinement's constrained rotations.
+void constrained_fans(const Mesh& mesh, const Topology& topo, const std::vector<double>& edge_weight,
+                      const std::vector<int64_t>& local, int nf, BakedRoi& b) {
+  if (edge_weight.empty()) return;
+  for (size_t k = size_t(nf); k < b.region_map.size(); ++k) {
+    const uint32_t v = b.region_map[k];
+    Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+    for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e) {
+      if (local[topo.ring[e]] >= 0 && local[topo.ring[e]] < nf) continue;
+      const Eigen::Vector3d d = mesh.positions[topo.ring[e]] - mesh.positions[v];
+      c += ring_weight(edge_weight, topo, e) * d * d.transpose();
+    }
+    for (double x : {c(0, 0), c(0, 1), c(0, 2), c(1, 1), c(1, 2), c(2, 2)}) b.constrained_fans.push_back(x);
+  }
+}
+
+// Harmonic weight field per handle (§4b.1), free x handles row-major: s = 1 on the
+// handle, 0 on the fixed set and the other handles: L_ff s = (weight of the edges
+// into the handle).
+std::vector<double> harmonic_weights(const Factor& llt, const Topology& topo, const RoiRoles& roles,
+                                     const std::vector<double>& edge_weight,
+                                     const std::vector<uint32_t>& region_map, int nf, size_t nh) {
+  std::vector<double> weights(size_t(nf) * nh, 0.0);
   for (size_t h = 0; h < nh; ++h) {
     Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nf);
     for (int k = 0; k < nf; ++k) {
-      const uint32_t v = b.region_map[k];
+      const uint32_t v = region_map[k];
       for (uint32_t e = topo.ring_begin[v]; e < topo.ring_begin[v + 1]; ++e)
-        if (roles.handle_of[topo.ring[e]] == int32_t(h)) rhs[k] += w_of(e);
+        if (roles.handle_of[topo.ring[e]] == int32_t(h)) rhs[k] += ring_weight(edge_weight, topo, e);
     }
     const Eigen::VectorXd s = llt.solve(rhs);
     for (int k = 0; k < nf; ++k)
-      b.weights[size_t(k) * nh + h] =
+      weights[size_t(k) * nh + h] =
           std::min(1.0, std::max(0.0, s[k]));  // [0,1] by the maximum principle; clamp round-off
   }
+  return weights;
+}
 
+// One ROI: its free-vertex Laplacian factored in a fill-reducing order, its local
+// indexing and adjacency, and its handles' harmonic weights. `edge_weight` as
+// ring_weight reads it.
+BakedRoi bake_roi(const RoiSpec& spec, const Mesh& mesh, const Topology& topo,
+                  const std::vector<double>& edge_weight, uint32_t first_handle, Ordering ordering,
+                  std::vector<std::string>& warnings, const Progress& progress, size_t roi_index) {
+  const RoiRoles roles = classify_roi(spec, mesh, topo);
+  warnings.insert(warnings.end(), roles.warnings.begin(), roles.warnings.end());
+  BakedRoi b;
+  const size_t n = mesh.positions.size();
+  std::vector<uint32_t> free_vertices;  // natural order
+  for (uint32_t v : spec.region)
+    if (roles.role[v] == RoiRoles::free) free_vertices.push_back(v);
+  const int nf = int(free_vertices.size());
+  const Sparse lap = free_laplacian(free_vertices, topo, edge_weight, n);
+  const std::vector<int> order =
+      free_order(lap, free_vertices, topo, ordering, progress.options.group_columns, spec.name);
+  std::vector<int> new_of_old(nf);
+  for (int k = 0; k < nf; ++k) new_of_old[order[k]] = k;
+  const std::vector<int64_t> local = local_indexing(spec, roles, free_vertices, order, first_handle, n, b);
+
+  const Sparse lp = permuted_laplacian(lap, new_of_old);
+  const Factor llt(lp);
+  if (llt.info() != Eigen::Success)
+    throw Error("ROI \"" + spec.name +
+                "\": Cholesky factorization failed (the free-vertex Laplacian is not positive definite)");
+  export_factor(llt, nf, spec.name, b);
+  free_adjacency(topo, edge_weight, local, nf, b);
+  constrained_fans(mesh, topo, edge_weight, local, nf, b);
+
+  progress.report("weights", roi_index, &spec.name);
+  const size_t nh = spec.handles.size();
+  b.weights = harmonic_weights(llt, topo, roles, edge_weight, b.region_map, nf, nh);
   b.pivots = roles.pivots;
   b.stats.name = spec.name;
   b.stats.vertices = b.region_map.size();
@@ -252,11 +307,19 @@ struct Writer {
     table.push_back({tag, format::kSectionAlignment, bytes.size(), 0});
   }
   void end() { table.back().size = bytes.size() - table.back().offset; }
+  void raw_section(uint32_t tag, const void* p, size_t n) { begin(tag), raw(p, n), end(); }
   template <class T>
   void array(uint32_t tag, const std::vector<T>& v) {
     begin(tag);
     raw(v.data(), v.size() * sizeof(T));
     end();
+  }
+  template <class T>
+  void array_if_any(uint32_t tag, const std::vector<T>& v) {
+    if (!v.empty()) array(tag, v);
+  }
+  void scalars_if_any(uint32_t tag, const std::vector<double>& v, bool as_double) {
+    if (!v.empty()) scalars(tag, v, as_double);
   }
   void scalars(uint32_t tag, const std::vector<double>& v, bool as_double) {
     begin(tag);
@@ -521,70 +584,71 @@ void append_bits(std::vector<uint32_t>& to, const T& value) {
   to.push_back(bits);
 }
 
-RenderSections bake_render_sections(const Mesh& mesh, const RenderTopology& render,
-                                    const RenderAttributes& attributes, const NormalSets& normals) {
-  RenderSections out;
-  const size_t nr = render.render_to_vertex.size();
+// The UV sets, set-major, each with one entry per render vertex.
+std::vector<float> uv_section(const RenderAttributes& attributes, size_t nr) {
   if (attributes.uv_sets.size() > format::kMaxUvSets)
     throw Error(std::to_string(attributes.uv_sets.size()) + " UV sets (an asset holds at most " +
                 std::to_string(format::kMaxUvSets) + ")");
+  std::vector<float> uvs;
   for (size_t set = 0; set < attributes.uv_sets.size(); ++set) {
     if (attributes.uv_sets[set].size() != nr)
       throw Error("UV set " + std::to_string(set) + " has " + std::to_string(attributes.uv_sets[set].size()) +
                   " entries for " + std::to_string(nr) + " render vertices");
-    for (const Eigen::Vector2f& uv : attributes.uv_sets[set]) out.uvs.insert(out.uvs.end(), {uv.x(), uv.y()});
+    for (const Eigen::Vector2f& uv : attributes.uv_sets[set]) uvs.insert(uvs.end(), {uv.x(), uv.y()});
   }
-  if (!attributes.normal_groups.empty() && attributes.normal_groups.size() != nr)
-    throw Error("normal groups do not cover the render vertices");
-  if (!attributes.tangents.empty() && attributes.tangents.size() != nr)
-    throw Error("tangents do not cover the render vertices");
-  const std::vector<uint32_t> group =
-      attributes.normal_groups.empty()
-          ? std::vector<uint32_t>()
-          : compact_groups(attributes.normal_groups, render, mesh.positions.size());
+  return uvs;
+}
 
-  // Rest normal of every group: area-weighted over the faces with a corner in it.
-  std::vector<Eigen::Vector3d> rest;
-  if (!group.empty()) {
-    const uint32_t group_count = *std::max_element(group.begin(), group.end()) + 1;
-    std::vector<Eigen::Vector3d> sum(group_count, Eigen::Vector3d::Zero()),
-        fixed_sum(group_count, Eigen::Vector3d::Zero());
-    std::vector<uint8_t> dirty(group_count, 0);
-    size_t next_dirty = 0;
-    for (uint32_t f = 0; f < render.faces.size(); ++f) {
-      const Face& face = mesh.faces[f];
-      const Eigen::Vector3d c = (mesh.positions[face[1]] - mesh.positions[face[0]])
-                                    .cross(mesh.positions[face[2]] - mesh.positions[face[0]]);
-      const bool is_dirty = next_dirty < normals.dirty_faces.size() && normals.dirty_faces[next_dirty] == f;
-      next_dirty += is_dirty;
-      for (uint32_t r : render.faces[f]) {
-        sum[group[r]] += c;
-        if (is_dirty)
-          dirty[group[r]] = 1;
-        else
-          fixed_sum[group[r]] += c;
-      }
+// The normal groups section for the dense `group` numbering: the header, the groups,
+// every group's rest normal (area-weighted over the faces with a corner in it, in
+// `rest`), the dirty groups and their sums over the faces that stay fixed.
+std::vector<uint32_t> normal_groups_section(const Mesh& mesh, const RenderTopology& render,
+                                            const std::vector<uint32_t>& group, const NormalSets& normals,
+                                            std::vector<Eigen::Vector3d>& rest) {
+  const uint32_t group_count = *std::max_element(group.begin(), group.end()) + 1;
+  std::vector<Eigen::Vector3d> sum(group_count, Eigen::Vector3d::Zero()),
+      fixed_sum(group_count, Eigen::Vector3d::Zero());
+  std::vector<uint8_t> dirty(group_count, 0);
+  size_t next_dirty = 0;
+  for (uint32_t f = 0; f < render.faces.size(); ++f) {
+    const Face& face = mesh.faces[f];
+    const Eigen::Vector3d c = (mesh.positions[face[1]] - mesh.positions[face[0]])
+                                  .cross(mesh.positions[face[2]] - mesh.positions[face[0]]);
+    const bool is_dirty = next_dirty < normals.dirty_faces.size() && normals.dirty_faces[next_dirty] == f;
+    next_dirty += is_dirty;
+    for (uint32_t r : render.faces[f]) {
+      sum[group[r]] += c;
+      if (is_dirty)
+        dirty[group[r]] = 1;
+      else
+        fixed_sum[group[r]] += c;
     }
-    for (const Eigen::Vector3d& g : sum)
-      rest.push_back(g.norm() > 0 ? Eigen::Vector3d(g.normalized()) : Eigen::Vector3d::Zero());
-    format::NormalGroupsHeader h{};
-    h.group_count = group_count;
-    for (uint8_t d : dirty) h.dirty_group_count += d;
-    out.groups.resize(sizeof h / 4);
-    std::memcpy(out.groups.data(), &h, sizeof h);
-    out.groups.insert(out.groups.end(), group.begin(), group.end());
-    for (const Eigen::Vector3d& g : rest)
-      for (int k = 0; k < 3; ++k) append_bits(out.groups, float(g[k]));
-    for (uint32_t g = 0; g < group_count; ++g)
-      if (dirty[g]) out.groups.push_back(g);
-    for (uint32_t g = 0; g < group_count; ++g)
-      if (dirty[g])
-        for (int k = 0; k < 3; ++k) append_bits(out.groups, float(fixed_sum[g][k]));
   }
+  for (const Eigen::Vector3d& g : sum)
+    rest.push_back(g.norm() > 0 ? Eigen::Vector3d(g.normalized()) : Eigen::Vector3d::Zero());
+  format::NormalGroupsHeader h{};
+  h.group_count = group_count;
+  for (uint8_t d : dirty) h.dirty_group_count += d;
+  std::vector<uint32_t> out(sizeof h / 4);
+  std::memcpy(out.data(), &h, sizeof h);
+  out.insert(out.end(), group.begin(), group.end());
+  for (const Eigen::Vector3d& g : rest)
+    for (int k = 0; k < 3; ++k) append_bits(out, float(g[k]));
+  for (uint32_t g = 0; g < group_count; ++g)
+    if (dirty[g]) out.push_back(g);
+  for (uint32_t g = 0; g < group_count; ++g)
+    if (dirty[g])
+      for (int k = 0; k < 3; ++k) append_bits(out, float(fixed_sum[g][k]));
+  return out;
+}
 
-  // Tangents: Gram-Schmidt against the group's (or welded vertex's) rest normal, so
-  // that an undeformed pose gives them back; a degenerate one becomes any unit
-  // vector perpendicular to the normal.
+// Tangents: Gram-Schmidt against the group's (or welded vertex's) rest normal, so
+// that an undeformed pose gives them back; a degenerate one becomes any unit
+// vector perpendicular to the normal. Four floats per render vertex, w +-1.
+std::vector<float> tangent_section(const RenderTopology& render, const RenderAttributes& attributes,
+                                   const std::vector<uint32_t>& group,
+                                   const std::vector<Eigen::Vector3d>& rest, const NormalSets& normals) {
+  std::vector<float> out;
   for (size_t r = 0; r < attributes.tangents.size(); ++r) {
     const Eigen::Vector4f& t4 = attributes.tangents[r];
     const size_t v = render.render_to_vertex[r];
@@ -599,14 +663,30 @@ RenderSections bake_render_sections(const Mesh& mesh, const RenderTopology& rend
       if (!(n.norm() > 0)) t = Eigen::Vector3d::UnitX();
     }
     t.normalize();
-    out.tangents.insert(out.tangents.end(),
-                        {float(t.x()), float(t.y()), float(t.z()), t4.w() < 0 ? -1.0f : 1.0f});
+    out.insert(out.end(), {float(t.x()), float(t.y()), float(t.z()), t4.w() < 0 ? -1.0f : 1.0f});
   }
   return out;
 }
 
-// Every section in format::kSections order, each checked against the table's size
-// rule, then the header with its checksum.
+RenderSections bake_render_sections(const Mesh& mesh, const RenderTopology& render,
+                                    const RenderAttributes& attributes, const NormalSets& normals) {
+  RenderSections out;
+  const size_t nr = render.render_to_vertex.size();
+  out.uvs = uv_section(attributes, nr);
+  if (!attributes.normal_groups.empty() && attributes.normal_groups.size() != nr)
+    throw Error("normal groups do not cover the render vertices");
+  if (!attributes.tangents.empty() && attributes.tangents.size() != nr)
+    throw Error("tangents do not cover the render vertices");
+  const std::vector<uint32_t> group =
+      attributes.normal_groups.empty()
+          ? std::vector<uint32_t>()
+          : compact_groups(attributes.normal_groups, render, mesh.positions.size());
+  std::vector<Eigen::Vector3d> rest;  // per group, its rest normal
+  if (!group.empty()) out.groups = normal_groups_section(mesh, render, group, normals, rest);
+  out.tangents = tangent_section(render, attributes, group, rest, normals);
+  return out;
+}
+
 // The optional skeleton sections (docs/format.md "Skeleton"), empty without a rig.
 struct SkeletonTables {
   std::vector<uint8_t> skeleton;    // SKEL: SkeletonHeader + JointRecord[]
@@ -698,6 +778,118 @@ void copy_matrix(double (&dst)[16], const Eigen::Matrix4d& m) {
     for (int c = 0; c < 4; ++c) dst[4 * r + c] = m(r, c);
 }
 
+// Joint j's name (1 to kNameCapacity - 1 bytes, no NUL, unique), parent (before
+// it) and rest rotation (a nonzero quaternion); returns the rotation's norm.
+double check_joint(const Skeleton& sk, size_t j, const std::string& where) {
+  const Joint& joint = sk.joints[j];
+  if (joint.name.empty() || joint.name.size() >= format::kNameCapacity ||
+      joint.name.find('\0') != std::string::npos)
+    throw Error(where + ": a joint name must be 1 to " + std::to_string(format::kNameCapacity - 1) +
+                " bytes without NUL");
+  for (size_t k = 0; k < j; ++k)
+    if (sk.joints[k].name == joint.name)
+      throw Error(where + ": the name is also joint " + std::to_string(k) + "'s (names must be unique)");
+  if (joint.parent >= int32_t(j) || joint.parent < -1)
+    throw Error(where + ": parent " + std::to_string(joint.parent) + " does not come before it");
+  const double qn = joint.rest.rotation.norm();
+  if (!(qn > 0) || !std::isfinite(qn)) throw Error(where + ": the rest rotation is not a quaternion");
+  return qn;
+}
+
+// The first handle named like the joint record (kNoHandle: none); a warning when several are.
+uint32_t joint_handle(const format::JointRecord& r, const std::vector<format::HandleRecord>& handles,
+                      const std::string& where, std::vector<std::string>& warnings) {
+  uint32_t handle = format::kNoHandle;
+  for (uint32_t hi = 0; hi < handles.size(); ++hi) {
+    if (std::strcmp(handles[hi].name, r.name) != 0) continue;
+    if (handle == format::kNoHandle)
+      handle = hi;
+    else
+      warnings.push_back(where + ": several handles have its name; it drives the first (handle " +
+                         std::to_string(handle) + ")");
+  }
+  return handle;
+}
+
+// Joint j's record; `world` holds the rest world matrices of the joints before it
+// and gets joint j's.
+format::JointRecord joint_record(const Skeleton& sk, size_t j, const Eigen::Matrix4d& above,
+                                 const std::vector<format::HandleRecord>& handles,
+                                 std::vector<Eigen::Matrix4d>& world, std::vector<std::string>& warnings) {
+  const Joint& joint = sk.joints[j];
+  const std::string where = "rig: joint " + std::to_string(j) + " \"" + shown_name(joint.name) + "\"";
+  const double qn = check_joint(sk, j, where);
+  format::JointRecord r{};
+  copy_name(r.name, joint.name);
+  r.parent = joint.parent < 0 ? format::kNoJoint : uint32_t(joint.parent);
+  r.handle = joint_handle(r, handles, where, warnings);
+  JointTransform rest = joint.rest;
+  rest.rotation.coeffs() /= qn;
+  for (int k = 0; k < 3; ++k) {
+    r.rest_translation[k] = rest.translation[k];
+    r.rest_scale[k] = rest.scale[k];
+  }
+  const Eigen::Vector4d q = rest.rotation.coeffs();  // x, y, z, w
+  for (int k = 0; k < 4; ++k) r.rest_rotation[k] = q[k];
+  Eigen::Matrix4d ib = joint.inverse_bind;
+  ib.row(3) << 0, 0, 0, 1;
+  copy_matrix(r.inverse_bind, ib);
+  world[j] = (joint.parent < 0 ? above : world[size_t(joint.parent)]) * rest.matrix();
+  copy_matrix(r.rest_world, world[j]);
+  return r;
+}
+
+// SKIN: the weights' begins and joints, then the weights as f32 bits. Each vertex
+// needs at least one influence, in increasing joint order, weights in [0, 1]
+// summing to 1.
+std::vector<uint32_t> skin_section(const SkinWeights& sw, size_t n, size_t joint_count) {
+  if (sw.begin.size() != n + 1 || sw.begin[0] != 0 || sw.begin[n] != sw.joint.size() ||
+      sw.weight.size() != sw.joint.size())
+    throw Error("rig: skin weights for " + std::to_string(sw.begin.size() ? sw.begin.size() - 1 : 0) +
+                " vertices, the mesh has " + std::to_string(n));
+  std::vector<uint32_t> skin(sw.begin.begin(), sw.begin.end());
+  skin.insert(skin.end(), sw.joint.begin(), sw.joint.end());
+  for (size_t v = 0; v < n; ++v) {
+    double sum = 0;
+    for (uint32_t e = sw.begin[v]; e < sw.begin[v + 1]; ++e) sum += sw.weight[e];
+    if (sw.begin[v + 1] <= sw.begin[v] || !(std::fabs(sum - 1) <= 1e-3))
+      throw Error("rig: vertex " + std::to_string(v) + " has " +
+                  std::to_string(sw.begin[v + 1] - sw.begin[v]) + " influences summing to " +
+                  std::to_string(sum) + " (needs at least one, summing to 1)");
+    for (uint32_t e = sw.begin[v]; e < sw.begin[v + 1]; ++e)
+      if (sw.joint[e] >= joint_count || (e > sw.begin[v] && sw.joint[e] <= sw.joint[e - 1]) ||
+          !(sw.weight[e] >= 0 && sw.weight[e] <= 1))
+        throw Error("rig: vertex " + std::to_string(v) + ": influence " + std::to_string(e - sw.begin[v]) +
+                    " (joint " + std::to_string(sw.joint[e]) + ", weight " + std::to_string(sw.weight[e]) +
+                    ") is out of range or out of joint order");
+  }
+  for (double w : sw.weight) {
+    uint32_t bits;
+    const float f = float(w);
+    std::memcpy(&bits, &f, sizeof bits);
+    skin.push_back(bits);
+  }
+  return skin;
+}
+
+// BIND: the bind pose the inverse binds refer to (so the runtime's LBS is exact):
+// positions, then their area-weighted normals; empty without bind positions.
+std::vector<double> bind_section(const std::vector<Eigen::Vector3d>& bind, const Mesh& mesh) {
+  std::vector<double> out;
+  if (bind.empty()) return out;
+  const size_t n = mesh.positions.size();
+  if (bind.size() != n)
+    throw Error("rig: bind positions for " + std::to_string(bind.size()) + " vertices, the mesh has " +
+                std::to_string(n));
+  for (size_t v = 0; v < n; ++v)
+    if (!(bind[v].cwiseAbs().maxCoeff() <= 1e7))
+      throw Error("rig: vertex " + std::to_string(v) + ": bind position not finite or beyond 1e7");
+  for (const Eigen::Vector3d& p : bind) out.insert(out.end(), {p.x(), p.y(), p.z()});
+  for (const Eigen::Vector3d& nrm : area_weighted_normals(bind, mesh.faces))
+    out.insert(out.end(), {nrm.x(), nrm.y(), nrm.z()});
+  return out;
+}
+
 // The rig's skeleton in the asset's form, each joint linked to the first handle
 // of the same name (handle names are unique per ROI; a name in several ROIs
 // links the first and warns).
@@ -715,89 +907,12 @@ SkeletonTables bake_skeleton(const Rig& rig, const Mesh& mesh,
   copy_matrix(h.above_roots, above);
   std::vector<format::JointRecord> records(sk.joints.size());
   std::vector<Eigen::Matrix4d> world(sk.joints.size());
-  for (size_t j = 0; j < sk.joints.size(); ++j) {
-    const Joint& joint = sk.joints[j];
-    const std::string where = "rig: joint " + std::to_string(j) + " \"" + shown_name(joint.name) + "\"";
-    if (joint.name.empty() || joint.name.size() >= format::kNameCapacity ||
-        joint.name.find('\0') != std::string::npos)
-      throw Error(where + ": a joint name must be 1 to " + std::to_string(format::kNameCapacity - 1) +
-                  " bytes without NUL");
-    for (size_t k = 0; k < j; ++k)
-      if (sk.joints[k].name == joint.name)
-        throw Error(where + ": the name is also joint " + std::to_string(k) + "'s (names must be unique)");
-    if (joint.parent >= int32_t(j) || joint.parent < -1)
-      throw Error(where + ": parent " + std::to_string(joint.parent) + " does not come before it");
-    const double qn = joint.rest.rotation.norm();
-    if (!(qn > 0) || !std::isfinite(qn)) throw Error(where + ": the rest rotation is not a quaternion");
-    format::JointRecord& r = records[j];
-    copy_name(r.name, joint.name);
-    r.parent = joint.parent < 0 ? format::kNoJoint : uint32_t(joint.parent);
-    r.handle = format::kNoHandle;
-    for (uint32_t hi = 0; hi < handles.size(); ++hi) {
-      if (std::strcmp(handles[hi].name, r.name) != 0) continue;
-      if (r.handle == format::kNoHandle)
-        r.handle = hi;
-      else
-        warnings.push_back(where + ": several handles have its name; it drives the first (handle " +
-                           std::to_string(r.handle) + ")");
-    }
-    JointTransform rest = joint.rest;
-    rest.rotation.coeffs() /= qn;
-    for (int k = 0; k < 3; ++k) {
-      r.rest_translation[k] = rest.translation[k];
-      r.rest_scale[k] = rest.scale[k];
-    }
-    const Eigen::Vector4d q = rest.rotation.coeffs();  // x, y, z, w
-    for (int k = 0; k < 4; ++k) r.rest_rotation[k] = q[k];
-    Eigen::Matrix4d ib = joint.inverse_bind;
-    ib.row(3) << 0, 0, 0, 1;
-    copy_matrix(r.inverse_bind, ib);
-    world[j] = (joint.parent < 0 ? above : world[size_t(joint.parent)]) * rest.matrix();
-    copy_matrix(r.rest_world, world[j]);
-  }
-  const SkinWeights& sw = rig.weights;
-  if (!sw.begin.empty()) {
-    const size_t n = mesh.positions.size();
-    if (sw.begin.size() != n + 1 || sw.begin[0] != 0 || sw.begin[n] != sw.joint.size() ||
-        sw.weight.size() != sw.joint.size())
-      throw Error("rig: skin weights for " + std::to_string(sw.begin.size() ? sw.begin.size() - 1 : 0) +
-                  " vertices, the mesh has " + std::to_string(n));
-    s.skin.assign(sw.begin.begin(), sw.begin.end());
-    s.skin.insert(s.skin.end(), sw.joint.begin(), sw.joint.end());
-    for (size_t v = 0; v < n; ++v) {
-      double sum = 0;
-      for (uint32_t e = sw.begin[v]; e < sw.begin[v + 1]; ++e) sum += sw.weight[e];
-      if (sw.begin[v + 1] <= sw.begin[v] || !(std::fabs(sum - 1) <= 1e-3))
-        throw Error("rig: vertex " + std::to_string(v) + " has " +
-                    std::to_string(sw.begin[v + 1] - sw.begin[v]) + " influences summing to " +
-                    std::to_string(sum) + " (needs at least one, summing to 1)");
-      for (uint32_t e = sw.begin[v]; e < sw.begin[v + 1]; ++e)
-        if (sw.joint[e] >= sk.joints.size() || (e > sw.begin[v] && sw.joint[e] <= sw.joint[e - 1]) ||
-            !(sw.weight[e] >= 0 && sw.weight[e] <= 1))
-          throw Error("rig: vertex " + std::to_string(v) + ": influence " + std::to_string(e - sw.begin[v]) +
-                      " (joint " + std::to_string(sw.joint[e]) + ", weight " + std::to_string(sw.weight[e]) +
-                      ") is out of range or out of joint order");
-    }
-    for (double w : sw.weight) {
-      uint32_t bits;
-      const float f = float(w);
-      std::memcpy(&bits, &f, sizeof bits);
-      s.skin.push_back(bits);
-    }
-    h.influence_total = uint32_t(sw.joint.size());
-    // The bind pose the inverse binds refer to, so the runtime's LBS is exact.
-    const std::vector<Eigen::Vector3d>& bind = rig.bind_positions;
-    if (!bind.empty()) {
-      if (bind.size() != n)
-        throw Error("rig: bind positions for " + std::to_string(bind.size()) + " vertices, the mesh has " +
-                    std::to_string(n));
-      for (size_t v = 0; v < n; ++v)
-        if (!(bind[v].cwiseAbs().maxCoeff() <= 1e7))
-          throw Error("rig: vertex " + std::to_string(v) + ": bind position not finite or beyond 1e7");
-      for (const Eigen::Vector3d& p : bind) s.bind.insert(s.bind.end(), {p.x(), p.y(), p.z()});
-      for (const Eigen::Vector3d& nrm : area_weighted_normals(bind, mesh.faces))
-        s.bind.insert(s.bind.end(), {nrm.x(), nrm.y(), nrm.z()});
-    }
+  for (size_t j = 0; j < sk.joints.size(); ++j)
+    records[j] = joint_record(sk, j, above, handles, world, warnings);
+  if (!rig.weights.begin.empty()) {
+    s.skin = skin_section(rig.weights, mesh.positions.size(), sk.joints.size());
+    h.influence_total = uint32_t(rig.weights.joint.size());
+    s.bind = bind_section(rig.bind_positions, mesh);
   }
   if (!rig.animations.empty()) s.animations = bake_animations(rig);
   s.skeleton.resize(sizeof h + records.size() * sizeof(format::JointRecord));
@@ -806,6 +921,90 @@ SkeletonTables bake_skeleton(const Rig& rig, const Mesh& mesh,
   return s;
 }
 
+// What write_section reads: the asset's tables and the flat arrays of the mesh.
+struct SectionSources {
+  const RenderTopology& render;
+  const std::vector<double>& rest;            // rest positions, 3 per vertex
+  const std::vector<uint32_t>& render_faces;  // 3 render vertices per face
+  const AssetTables& tables;
+  const NormalSets& normals;
+  const SkeletonTables& skeleton;
+  const RenderSections& render_sections;
+  bool as_double;
+};
+
+// Writes section `spec` of the asset; an optional one only when the bake has its
+// feature (its table is not empty).
+void write_section(Writer& w, const format::SectionSpec& spec, const SectionSources& a) {
+  using format::Section;
+  const AssetTables& t = a.tables;
+  const NormalSets& n = a.normals;
+  const SkeletonTables& skeleton = a.skeleton;
+  const RenderSections& rs = a.render_sections;
+  switch (spec.id) {
+    case Section::counts:
+      return w.raw_section(spec.tag, &t.counts, sizeof t.counts);
+    case Section::rest_positions:
+      return w.scalars(spec.tag, a.rest, a.as_double);
+    case Section::render_map:
+      return w.array(spec.tag, a.render.render_to_vertex);
+    case Section::render_faces:
+      return w.array(spec.tag, a.render_faces);
+    case Section::rois:
+      return w.array(spec.tag, t.roi_records);
+    case Section::handles:
+      return w.array(spec.tag, t.handle_records);
+    case Section::handle_vertices:
+      return w.array(spec.tag, t.handle_vertices);
+    case Section::region_map:
+      return w.array(spec.tag, t.region_map);
+    case Section::constraint_source:
+      return w.array(spec.tag, t.constraint_source);
+    case Section::adjacency_begin:
+      return w.array(spec.tag, t.adjacency_begin);
+    case Section::adjacency:
+      return w.array(spec.tag, t.adjacency);
+    case Section::factor_columns:
+      return w.array(spec.tag, t.factor_columns);
+    case Section::factor_rows:
+      return w.array(spec.tag, t.factor_rows);
+    case Section::factor_values:
+      return w.scalars(spec.tag, t.factor_values, a.as_double);
+    case Section::weights:
+      return w.scalars(spec.tag, t.weights, a.as_double);
+    case Section::rest_normals:
+      return w.scalars(spec.tag, n.rest_normals, false);
+    case Section::dirty_faces:
+      return w.array(spec.tag, n.dirty_faces);
+    case Section::dirty_vertices:
+      return w.array(spec.tag, n.dirty_vertices);
+    case Section::dirty_static:
+      return w.scalars(spec.tag, n.dirty_static, false);
+    case Section::edge_weights:
+      return w.scalars_if_any(spec.tag, t.edge_weights, a.as_double);
+    case Section::skeleton:
+      return w.array_if_any(spec.tag, skeleton.skeleton);
+    case Section::skin_weights:
+      return w.array_if_any(spec.tag, skeleton.skin);
+    case Section::animations:
+      return w.array_if_any(spec.tag, skeleton.animations);
+    case Section::bind_pose:
+      return w.scalars_if_any(spec.tag, skeleton.bind, false);
+    case Section::render_uvs:
+      return w.array_if_any(spec.tag, rs.uvs);
+    case Section::normal_groups:
+      return w.array_if_any(spec.tag, rs.groups);
+    case Section::rest_tangents:
+      return w.array_if_any(spec.tag, rs.tangents);
+    case Section::constrained_fans:
+      return w.scalars_if_any(spec.tag, t.constrained_fans, a.as_double);
+    case Section::inputs:
+      return w.array_if_any(spec.tag, rs.inputs);
+  }
+}
+
+// Every section in format::kSections order, each checked against the table's size
+// rule, then the header with its checksum.
 std::vector<uint8_t> write_asset(const Mesh& mesh, const RenderTopology& render, const AssetTables& t,
                                  const NormalSets& n, const SkeletonTables& skeleton,
                                  const RenderSections& rs, bool as_double) {
@@ -815,103 +1014,15 @@ std::vector<uint8_t> write_asset(const Mesh& mesh, const RenderTopology& render,
     for (int k = 0; k < 3; ++k) rest[3 * i + k] = mesh.positions[i][k];
   std::vector<uint32_t> render_faces;
   for (const Face& f : render.faces) render_faces.insert(render_faces.end(), f.begin(), f.end());
+  const SectionSources sources{render, rest, render_faces, t, n, skeleton, rs, as_double};
 
   // Sections are written from offset 0, then moved behind the header and the
   // table once the number of sections (required + the optional ones this bake
   // has) is known: the table takes exactly the entries written.
   Writer w;
   for (const format::SectionSpec& spec : format::kSections) {
-    using format::Section;
     const size_t written_before = w.table.size();
-    switch (spec.id) {
-      case Section::counts:
-        w.begin(spec.tag), w.raw(&t.counts, sizeof t.counts), w.end();
-        break;
-      case Section::rest_positions:
-        w.scalars(spec.tag, rest, as_double);
-        break;
-      case Section::render_map:
-        w.array(spec.tag, render.render_to_vertex);
-        break;
-      case Section::render_faces:
-        w.array(spec.tag, render_faces);
-        break;
-      case Section::rois:
-        w.array(spec.tag, t.roi_records);
-        break;
-      case Section::handles:
-        w.array(spec.tag, t.handle_records);
-        break;
-      case Section::handle_vertices:
-        w.array(spec.tag, t.handle_vertices);
-        break;
-      case Section::region_map:
-        w.array(spec.tag, t.region_map);
-        break;
-      case Section::constraint_source:
-        w.array(spec.tag, t.constraint_source);
-        break;
-      case Section::adjacency_begin:
-        w.array(spec.tag, t.adjacency_begin);
-        break;
-      case Section::adjacency:
-        w.array(spec.tag, t.adjacency);
-        break;
-      case Section::factor_columns:
-        w.array(spec.tag, t.factor_columns);
-        break;
-      case Section::factor_rows:
-        w.array(spec.tag, t.factor_rows);
-        break;
-      case Section::factor_values:
-        w.scalars(spec.tag, t.factor_values, as_double);
-        break;
-      case Section::weights:
-        w.scalars(spec.tag, t.weights, as_double);
-        break;
-      case Section::rest_normals:
-        w.scalars(spec.tag, n.rest_normals, false);
-        break;
-      case Section::dirty_faces:
-        w.array(spec.tag, n.dirty_faces);
-        break;
-      case Section::dirty_vertices:
-        w.array(spec.tag, n.dirty_vertices);
-        break;
-      case Section::dirty_static:
-        w.scalars(spec.tag, n.dirty_static, false);
-        break;
-      case Section::edge_weights:
-        if (!t.edge_weights.empty()) w.scalars(spec.tag, t.edge_weights, as_double);
-        break;
-      case Section::skeleton:
-        if (!skeleton.skeleton.empty()) w.array(spec.tag, skeleton.skeleton);
-        break;
-      case Section::skin_weights:
-        if (!skeleton.skin.empty()) w.array(spec.tag, skeleton.skin);
-        break;
-      case Section::animations:
-        if (!skeleton.animations.empty()) w.array(spec.tag, skeleton.animations);
-        break;
-      case Section::bind_pose:
-        if (!skeleton.bind.empty()) w.scalars(spec.tag, skeleton.bind, false);
-        break;
-      case Section::render_uvs:
-        if (!rs.uvs.empty()) w.array(spec.tag, rs.uvs);
-        break;
-      case Section::normal_groups:
-        if (!rs.groups.empty()) w.array(spec.tag, rs.groups);
-        break;
-      case Section::rest_tangents:
-        if (!rs.tangents.empty()) w.array(spec.tag, rs.tangents);
-        break;
-      case Section::constrained_fans:
-        if (!t.constrained_fans.empty()) w.scalars(spec.tag, t.constrained_fans, as_double);
-        break;
-      case Section::inputs:
-        if (!rs.inputs.empty()) w.array(spec.tag, rs.inputs);
-        break;
-    }
+    write_section(w, spec, sources);
     // An optional section is written only when the bake has its feature.
     const bool written = w.table.size() == written_before + 1;
     if (!written && w.table.size() == written_before && spec.presence == format::Presence::optional) continue;
