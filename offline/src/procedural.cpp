@@ -97,16 +97,11 @@ double smoothstep(double a, double b, double x) {
   const double t = std::fmin(1.0, std::fmax(0.0, (x - a) / (b - a)));
   return t * t * (3 - 2 * t);
 }
-}  // namespace
 
-SkinnedSample make_skinned_arm() {
-  SkinnedSample s;
-  const int rings = int(std::lround(kArmLength / kArmRingStep)) + 1;
-  s.mesh = make_bar(24, rings, kArmRadius, kArmLength);
-  const Eigen::Vector3d lift(0, 1, 0);
-  for (Eigen::Vector3d& p : s.mesh.positions) p += lift;
-
-  Skeleton& sk = s.rig.skeleton;
+// Shoulder, elbow and wrist along z, lifted by `lift`; the elbow's and the wrist's
+// rest rotations turn a quarter about the bone and back, so their frames differ.
+Skeleton arm_skeleton(const Eigen::Vector3d& lift) {
+  Skeleton sk;
   sk.above_roots = Eigen::Matrix4d::Identity();
   sk.above_roots.topRightCorner<3, 1>() = lift;
   const Eigen::Vector3d bone = Eigen::Vector3d::UnitZ();
@@ -123,13 +118,17 @@ SkinnedSample make_skinned_arm() {
   sk.joints = {shoulder, elbow, wrist};
   const std::vector<Eigen::Matrix4d> world = sk.rest_world();
   for (size_t j = 0; j < sk.joints.size(); ++j) sk.joints[j].inverse_bind = world[j].inverse();
+  return sk;
+}
 
-  // Weights by the height z along the bone (the cap centres included).
-  SkinWeights& w = s.rig.weights;
+// Weights by the height z along the bone (the cap centres included); per joint, the
+// vertices it weighs at least kArmCoreWeight (its handle's core) into `core`.
+SkinWeights arm_weights(const Mesh& mesh, std::vector<std::vector<uint32_t>>& core) {
+  SkinWeights w;
   w.begin.push_back(0);
-  std::vector<std::vector<uint32_t>> core(3);
-  for (uint32_t v = 0; v < s.mesh.positions.size(); ++v) {
-    const double z = s.mesh.positions[v].z();
+  core.assign(3, {});
+  for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
+    const double z = mesh.positions[v].z();
     const double to_elbow = smoothstep(kArmElbow - kArmElbowZone, kArmElbow + kArmElbowZone, z);
     const double to_wrist = smoothstep(kArmWrist - kArmWristZone, kArmWrist + kArmWristZone, z);
     const double weights[3] = {1 - to_elbow, to_elbow * (1 - to_wrist), to_wrist};
@@ -139,14 +138,19 @@ SkinnedSample make_skinned_arm() {
     }
     w.begin.push_back(uint32_t(w.joint.size()));
   }
-  // Two clips. "twist": the wrist twists about the forearm's bone to 135 then 270 degrees
-  // (LINEAR, keys at 0, 1, 2 s). "wave": the shoulder swings about x (CUBICSPLINE,
-  // zero tangents, keys at 0, 1, 2 s: 0, 40, 0 degrees) and the wrist's translation
-  // steps out by 0.1 along the bone at 1 s (STEP).
-  auto rotation_key = [](const Eigen::Quaterniond& rest, const Eigen::Vector3d& axis, double degrees) {
-    const Eigen::Quaterniond q = rest * Eigen::Quaterniond(Eigen::AngleAxisd(degrees * kPi / 180, axis));
-    return std::vector<double>{q.x(), q.y(), q.z(), q.w()};
-  };
+  return w;
+}
+
+// The rotation key `rest` turned by `degrees` about `axis`, as x, y, z, w.
+std::vector<double> rotation_key(const Eigen::Quaterniond& rest, const Eigen::Vector3d& axis,
+                                 double degrees) {
+  const Eigen::Quaterniond q = rest * Eigen::Quaterniond(Eigen::AngleAxisd(degrees * kPi / 180, axis));
+  return std::vector<double>{q.x(), q.y(), q.z(), q.w()};
+}
+
+// "twist": the wrist twists about the forearm's bone to 135 then 270 degrees
+// (LINEAR, keys at 0, 1, 2 s).
+Animation arm_twist(const Skeleton& sk) {
   Animation twist;
   twist.name = "twist";
   AnimationChannel turn;
@@ -154,11 +158,18 @@ SkinnedSample make_skinned_arm() {
   turn.path = ChannelPath::rotation;
   turn.times = {0, 1, 2};
   for (double deg : {0.0, 135.0, 270.0}) {
-    const std::vector<double> q = rotation_key(sk.joints[2].rest.rotation, bone, deg);
+    const std::vector<double> q = rotation_key(sk.joints[2].rest.rotation, Eigen::Vector3d::UnitZ(), deg);
     turn.values.insert(turn.values.end(), q.begin(), q.end());
   }
   twist.channels = {turn};
   twist.duration = 2;
+  return twist;
+}
+
+// "wave": the shoulder swings about x (CUBICSPLINE, zero tangents, keys at 0, 1,
+// 2 s: 0, 40, 0 degrees) and the wrist's translation steps out by 0.1 along the
+// bone at 1 s (STEP).
+Animation arm_wave(const Skeleton& sk) {
   Animation wave;
   wave.name = "wave";
   AnimationChannel swing;
@@ -177,12 +188,28 @@ SkinnedSample make_skinned_arm() {
   reach.path = ChannelPath::translation;
   reach.interpolation = Interpolation::step;
   reach.times = {0, 1};
-  const Eigen::Vector3d t0 = sk.joints[2].rest.translation, t1 = t0 + 0.1 * bone;
+  const Eigen::Vector3d t0 = sk.joints[2].rest.translation, t1 = t0 + 0.1 * Eigen::Vector3d::UnitZ();
   reach.values = {t0.x(), t0.y(), t0.z(), t1.x(), t1.y(), t1.z()};
   wave.channels = {swing, reach};
   wave.duration = 2;
-  s.rig.animations = {twist, wave};
+  return wave;
+}
+}  // namespace
 
+SkinnedSample make_skinned_arm() {
+  SkinnedSample s;
+  const int rings = int(std::lround(kArmLength / kArmRingStep)) + 1;
+  s.mesh = make_bar(24, rings, kArmRadius, kArmLength);
+  const Eigen::Vector3d lift(0, 1, 0);
+  for (Eigen::Vector3d& p : s.mesh.positions) p += lift;
+  s.rig.skeleton = arm_skeleton(lift);
+  const Skeleton& sk = s.rig.skeleton;
+  std::vector<std::vector<uint32_t>> core;
+  s.rig.weights = arm_weights(s.mesh, core);
+  s.rig.animations = {arm_twist(sk), arm_wave(sk)};
+
+  // One ROI over the whole arm, a handle per joint on its core, pivoted at the joint.
+  const std::vector<Eigen::Matrix4d> world = sk.rest_world();
   RoiSpec roi;
   roi.name = "arm";
   for (uint32_t v = 0; v < s.mesh.positions.size(); ++v) roi.region.push_back(v);
