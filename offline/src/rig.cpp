@@ -119,23 +119,10 @@ double min_weight_on(const Rig& rig, size_t j, const std::vector<uint32_t>& vert
   return lowest;
 }
 
-// Each joint's handle vertices, in increasing order: its rigid core (the vertices
-// used by a face whose strongest weight, at least core_weight, is on it; ties: the
-// lower joint index) or, when that has fewer than min_core_vertices vertices, its
-// peak (SkinRigOptions::peak_margin; empty with a negative margin). Fills `out`'s
-// per-joint report and warnings. `strongest` and `strength`: each vertex's strongest
-// joint (-1: none) and its weight.
-std::vector<std::vector<uint32_t>> joint_cores(const Mesh& mesh, const Topology& topology, const Rig& rig,
-                                               const SkinRigOptions& options, SkinRigReport& out,
-                                               std::vector<int32_t>& strongest,
-                                               std::vector<double>& strength) {
-  const size_t n = mesh.positions.size();
-  check_weights(rig, n);
-  if (!(options.core_weight > 0 && options.core_weight <= 1))
-    throw Error("core weight " + std::to_string(options.core_weight) + " is not in (0, 1]");
-  if (!(options.peak_margin < 1))
-    throw Error("peak margin " + std::to_string(options.peak_margin) + " is not below 1");
-  check_joint_names(rig.skeleton);
+// Starts `out`'s report (per joint its name, largest weight and weighted vertices)
+// and finds each vertex's strongest joint (-1: none) and its weight.
+void weigh_joints(const Rig& rig, const Topology& topology, size_t n, SkinRigReport& out,
+                  std::vector<int32_t>& strongest, std::vector<double>& strength) {
   const size_t joints = rig.skeleton.joints.size();
   out = SkinRigReport{};
   out.joints = joints;
@@ -151,24 +138,38 @@ std::vector<std::vector<uint32_t>> joint_cores(const Mesh& mesh, const Topology&
       JointRigReport& r = out.per_joint[rig.weights.joint[i]];
       r.max_weight = std::max(r.max_weight, w), ++r.weighted_vertices;
     }
+}
+
+// Per joint its rigid core: the referenced vertices whose strongest weight, at
+// least core_weight, is on it; empty when fewer than min_core_vertices.
+std::vector<std::vector<uint32_t>> rigid_cores(const Topology& topology,
+                                               const std::vector<int32_t>& strongest,
+                                               const std::vector<double>& strength, size_t joints,
+                                               const SkinRigOptions& options) {
   std::vector<std::vector<uint32_t>> core(joints);
-  for (size_t v = 0; v < n; ++v)
+  for (size_t v = 0; v < strongest.size(); ++v)
     if (topology.referenced(v) && strongest[v] >= 0 && strength[v] >= options.core_weight)
       core[size_t(strongest[v])].push_back(uint32_t(v));
-  // A coreless joint's vertices already turn with it when there is a handle in its
-  // subtree and one outside it (the zone between them spreads the rotation): then it
-  // takes no peak (Peaks::unreached). Leaves first, so a peak counts for the parents;
-  // then the roots down, for the handles outside.
+  for (std::vector<uint32_t>& c : core)
+    if (c.size() < options.min_core_vertices) c.clear();
+  return core;
+}
+
+// The coreless weighted joints that take a peak (all of them with Peaks::all). A
+// coreless joint's vertices already turn with it when there is a handle in its
+// subtree and one outside it (the zone between them spreads the rotation): then it
+// takes no peak (Peaks::unreached). Leaves first, so a peak counts for the parents;
+// then the roots down, for the handles outside.
+std::vector<uint8_t> peaked_joints(const Skeleton& skeleton, const std::vector<std::vector<uint32_t>>& core,
+                                   const SkinRigReport& out, const SkinRigOptions& options) {
+  const size_t joints = skeleton.joints.size();
   std::vector<uint8_t> peaked(joints, 0);
   size_t handles_total = 0;
-  for (size_t j = 0; j < joints; ++j) {
-    if (core[j].size() < options.min_core_vertices) core[j].clear();
-    handles_total += !core[j].empty();
-  }
+  for (size_t j = 0; j < joints; ++j) handles_total += !core[j].empty();
   std::vector<size_t> in_subtree(joints, 0);  // handles in the joint's subtree
   for (size_t j = joints; j-- > 0;) {
     in_subtree[j] += !core[j].empty();
-    const int32_t parent = rig.skeleton.joints[j].parent;
+    const int32_t parent = skeleton.joints[j].parent;
     if (parent >= 0) in_subtree[size_t(parent)] += in_subtree[j];
   }
   for (size_t j = joints; j-- > 0;) {
@@ -176,23 +177,32 @@ std::vector<std::vector<uint32_t>> joint_cores(const Mesh& mesh, const Topology&
     const bool spread = in_subtree[j] > 0 && handles_total > in_subtree[j];
     if (wanted && (options.peaks == SkinRigOptions::Peaks::all || !spread)) {
       peaked[j] = 1, ++handles_total;
-      for (int32_t a = int32_t(j); a >= 0; a = rig.skeleton.joints[size_t(a)].parent) ++in_subtree[size_t(a)];
+      for (int32_t a = int32_t(j); a >= 0; a = skeleton.joints[size_t(a)].parent) ++in_subtree[size_t(a)];
     }
   }
-  // Peaks where the joint is the strongest influence: disjoint from every core (a vertex has one strongest
-  // joint).
-  std::vector<uint8_t> claimed(n, 0);
+  return peaked;
+}
+
+// The peaked joints' handle vertices, added to `core`: where the joint is the
+// strongest influence, within peak_margin of its largest weight (disjoint from
+// every core: a vertex has one strongest joint); for a joint nowhere the strongest,
+// the unclaimed vertices near its own largest weight (skeleton order decides
+// between such joints).
+void add_peaks(const Rig& rig, const Topology& topology, const std::vector<int32_t>& strongest,
+               const std::vector<double>& strength, const std::vector<uint8_t>& peaked,
+               const SkinRigReport& out, const SkinRigOptions& options,
+               std::vector<std::vector<uint32_t>>& core) {
+  const size_t n = strongest.size();
   for (size_t v = 0; v < n; ++v) {
     if (!topology.referenced(v) || strongest[v] < 0) continue;
     const size_t j = size_t(strongest[v]);
     if (peaked[j] && strength[v] >= out.per_joint[j].max_weight - options.peak_margin)
       core[j].push_back(uint32_t(v));
   }
+  std::vector<uint8_t> claimed(n, 0);
   for (const std::vector<uint32_t>& c : core)
     for (uint32_t v : c) claimed[v] = 1;
-  // A joint nowhere the strongest: the unclaimed vertices near its own largest weight (skeleton order decides
-  // between such joints).
-  for (size_t j = 0; j < joints; ++j) {
+  for (size_t j = 0; j < core.size(); ++j) {
     if (!peaked[j] || !core[j].empty()) continue;
     const double from = out.per_joint[j].max_weight - options.peak_margin;
     for (size_t v = 0; v < n; ++v) {
@@ -202,9 +212,15 @@ std::vector<std::vector<uint32_t>> joint_cores(const Mesh& mesh, const Topology&
           core[j].push_back(uint32_t(v)), claimed[v] = 1;
     }
   }
+}
+
+// Per joint, how its handle drives it, in `out`'s report, with warnings for the
+// joints driven by their peaks and for the weighted joints without a handle.
+void report_drives(const Rig& rig, const std::vector<std::vector<uint32_t>>& core,
+                   const std::vector<uint8_t>& peaked, const SkinRigOptions& options, SkinRigReport& out) {
   size_t peaks = 0, without = 0;
   std::string example;
-  for (size_t j = 0; j < joints; ++j) {
+  for (size_t j = 0; j < core.size(); ++j) {
     JointRigReport& r = out.per_joint[j];
     r.handle_vertices = core[j].size();
     r.min_handle_weight = min_weight_on(rig, j, core[j]);
@@ -227,6 +243,31 @@ std::vector<std::vector<uint32_t>> joint_cores(const Mesh& mesh, const Topology&
                            " weighted joint(s) have no handle of their own (first: \"" + example +
                            "\"): their vertices turn with the handles in their subtree and around it "
                            "(--peaks all gives them their peaks)");
+}
+
+// Each joint's handle vertices, in increasing order: its rigid core (the vertices
+// used by a face whose strongest weight, at least core_weight, is on it; ties: the
+// lower joint index) or, when that has fewer than min_core_vertices vertices, its
+// peak (SkinRigOptions::peak_margin; empty with a negative margin). Fills `out`'s
+// per-joint report and warnings. `strongest` and `strength`: each vertex's strongest
+// joint (-1: none) and its weight.
+std::vector<std::vector<uint32_t>> joint_cores(const Mesh& mesh, const Topology& topology, const Rig& rig,
+                                               const SkinRigOptions& options, SkinRigReport& out,
+                                               std::vector<int32_t>& strongest,
+                                               std::vector<double>& strength) {
+  const size_t n = mesh.positions.size();
+  check_weights(rig, n);
+  if (!(options.core_weight > 0 && options.core_weight <= 1))
+    throw Error("core weight " + std::to_string(options.core_weight) + " is not in (0, 1]");
+  if (!(options.peak_margin < 1))
+    throw Error("peak margin " + std::to_string(options.peak_margin) + " is not below 1");
+  check_joint_names(rig.skeleton);
+  weigh_joints(rig, topology, n, out, strongest, strength);
+  std::vector<std::vector<uint32_t>> core =
+      rigid_cores(topology, strongest, strength, rig.skeleton.joints.size(), options);
+  const std::vector<uint8_t> peaked = peaked_joints(rig.skeleton, core, out, options);
+  add_peaks(rig, topology, strongest, strength, peaked, out, options, core);
+  report_drives(rig, core, peaked, options, out);
   return core;
 }
 
