@@ -289,7 +289,7 @@ void check_gltf_nesting(std::string_view bytes, bool binary, const std::string& 
 
 // tinygltf 2.7 checks a GLB's BIN chunk as `json end + chunk length <= file length`,
 // forgetting the chunk's own 8-byte header, and then copies buffers out of it: up to
-// 8 bytes past the end of the input (found by fuzz_import_gltf's number mutator).
+// 8 bytes past the end of the input.
 void check_glb_bin_chunk(std::string_view bytes, const std::string& name) {
   if (bytes.size() < 20) return;  // tinygltf refuses it
   uint32_t length = 0, json_length = 0, bin_length = 0;
@@ -331,7 +331,7 @@ tinygltf::Model load_gltf_model(std::string_view bytes, bool binary, const std::
     throw;
   } catch (const std::exception& e) {
     // tinygltf 2.7 throws on some malformed files instead of reporting them (a GLB
-    // buffer with byteLength 0 reaches vector::at(0)); found by fuzz_import_gltf.
+    // buffer with byteLength 0 reaches vector::at(0)).
     throw Error(name + ": cannot read glTF: malformed file (the glTF loader stopped with: " + e.what() + ")");
   }
   // A refused URI: our message, not tinygltf's (which names sizes and paths).

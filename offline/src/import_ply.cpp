@@ -320,7 +320,7 @@ ImportedMesh read_body(Body& body, const Header& header, const Layout& layout, s
     const bool is_face = &element == layout.face;
     // An element without properties holds no data (binary: zero bytes per item; ASCII:
     // nothing on its lines, which are blank and skipped). Walking its count would
-    // only spin: a 4-billion count took 11 s (found by fuzz_import_ply in CI).
+    // only spin, for seconds at a count of 4 billion.
     if (element.properties.empty()) continue;
     for (size_t item = 0; item < element.count; ++item) {
       body.begin_item(element, item);

@@ -18,7 +18,7 @@ Inspection inspect_mesh(const Mesh& mesh) {
     const Topology topo = build_topology(mesh);
     const Encoding enc = encode(mesh, topo);
     // One anchor per component (the smallest vertex index not reached yet), all
-    // solved at once: a solve per component was quadratic in the component count.
+    // solved at once (a solve per component would be quadratic in the component count).
     std::vector<uint8_t> done(topo.vertex_count, 0);
     std::vector<uint32_t> anchors, stack;
     for (uint32_t v = 0; v < topo.vertex_count; ++v) {

@@ -51,9 +51,8 @@ struct BakeOptions {
   Ordering ordering = Ordering::amd;
   // Refine the ordering so that factor columns of equal shape are adjacent (the same
   // elimination tree and fill, another topological order of it): the runtime's
-  // substitution loops then end at predictable counts. On the scanned armadillo-43k
-  // it makes the substitution about 1.5x faster; off only to measure that
-  // (docs/benchmarks.md, "Columns grouped by shape").
+  // substitution loops then end at predictable counts, which makes the substitution
+  // faster (docs/benchmarks.md, "Columns grouped by shape"); off only to measure that.
   bool group_columns = true;
   LaplacianWeights weights = LaplacianWeights::uniform;
   // Called at the start of every stage when set (lrc-bake prints them to stderr

@@ -49,8 +49,8 @@ struct MorphOptions {
   // vertex's position equations by the same of its ring's mean theta (plus a floor
   // of 1e-3). Smooth deformations change transitions by a few degrees per edge and
   // keep weights near 1; crumpled regions of a pose (deformation-transfer output,
-  // scans) no longer bend the rest of the in-between. Exact at t = 0 and 1 whatever
-  // the value. 0 (or not finite): uniform weights, the paper's systems as written.
+  // scans) do not bend the rest of the in-between as they do with uniform weights. Exact at t = 0 and 1
+  // whatever the value. 0 (or not finite): uniform weights, the paper's systems as written.
   double coherence_angle = 0.3;
   // Anchor vertex per connected component: its frame and position are prescribed
   // (interpolated between the rigidly aligned inputs). Empty: for each component the
