@@ -14,12 +14,15 @@
 
 namespace lrc::offline::detail {
 
+// A view of an accessor's elements: element i starts at data + i * stride.
 struct AccessorData {
   const unsigned char* data = nullptr;
   size_t stride = 0;
   size_t count = 0;
 };
 
+// The model's accessors as the import reads them; the file's `name` prefixes every
+// error. Both must outlive the reader.
 class GltfReader {
  public:
   GltfReader(const tinygltf::Model& model, const std::string& name) : model_(model), name_(name) {}
