@@ -105,107 +105,152 @@ bool ends_with(const std::string& s, const char* suffix) {
 // What parse_options() found: options to run with, a usage error, or --help/--version answered.
 enum class Parsed { run, usage_error, answered };
 
+// A flag without a value (--headless, --validate, ...): true when `a` is one, set in `o`.
+bool parse_flag(const std::string& a, Options& o) {
+  if (a == "--headless")
+    o.headless = true;
+  else if (a == "--validate")
+    o.validate = true;
+  else if (a == "--wireframe")
+    o.wireframe = true;
+  else if (a == "--linear")
+    o.linear = true;
+  else if (a == "--inject-validation-error")
+    o.inject_validation_error = true;
+  else
+    return false;
+  return true;
+}
+
+// What an option that takes a value needs, for "--x needs ..." (null: not such an option).
+const char* value_wanted(const std::string& a) {
+  static const char* const kWanted[][2] = {
+      {"--frames", "a count"},
+      {"--size", "WxH"},
+      {"--out", "a folder"},
+      {"--scene", "a scene name or .lrc path"},
+      {"--samples", "a folder"},
+      {"--dt", "seconds"},
+      {"--iterations", "a count"},
+      {"--clip", "a clip name"},
+      {"--source", "the .glb/.gltf the asset was baked from"},
+      {"--skinning", "both, lrc, lbs or dqs"},
+      {"--drag", "a handle name (ROI/HANDLE)"},
+      {"--to", "X,Y pixels"},
+      {"--grab", "pivot or vertex"},
+  };
+  for (const auto& w : kWanted)
+    if (a == w[0]) return w[1];
+  return nullptr;
+}
+
+bool parse_size(const char* v, Options& o) {
+  unsigned w = 0, h = 0;
+  if (std::sscanf(v, "%ux%u", &w, &h) != 2 || w < 16 || h < 16 || w > 8192 || h > 8192) {
+    std::fprintf(stderr, "lrc-demo: bad --size %s (want WxH, 16..8192)\n", v);
+    return false;
+  }
+  o.width = w;
+  o.height = h;
+  return true;
+}
+
+bool parse_iterations(const char* v, Options& o) {
+  char* end = nullptr;
+  const long k = std::strtol(v, &end, 10);
+  if (end == v || *end || k < 0 || k > long(lrc::kMaxIterations)) {
+    std::fprintf(stderr, "lrc-demo: bad --iterations %s (want 0..%u)\n", v, unsigned(lrc::kMaxIterations));
+    return false;
+  }
+  o.iterations = uint32_t(k);
+  return true;
+}
+
+bool parse_skinning(const char* v, Options& o) {
+  static const struct {
+    const char* name;
+    SkinView view;
+  } kViews[] = {
+      {"both", SkinView::both}, {"lrc", SkinView::lrc}, {"lbs", SkinView::lbs}, {"dqs", SkinView::dqs}};
+  for (const auto& k : kViews)
+    if (std::strcmp(v, k.name) == 0) {
+      o.scene_options.skin_view = k.view;
+      return true;
+    }
+  std::fprintf(stderr, "lrc-demo: bad --skinning %s (want both, lrc, lbs or dqs)\n", v);
+  return false;
+}
+
+bool parse_drag_to(const char* v, Options& o) {
+  float x = 0, y = 0;
+  char tail = 0;
+  if (std::sscanf(v, "%f,%f%c", &x, &y, &tail) != 2 || !std::isfinite(x) || !std::isfinite(y)) {
+    std::fprintf(stderr, "lrc-demo: bad --to %s (want X,Y in pixels)\n", v);
+    return false;
+  }
+  o.drag_to = glm::vec2(x, y);
+  o.drag_to_given = true;
+  return true;
+}
+
+bool parse_grab(const char* v, Options& o) {
+  if (std::strcmp(v, "pivot") != 0 && std::strcmp(v, "vertex") != 0) {
+    std::fprintf(stderr, "lrc-demo: bad --grab %s (want pivot or vertex)\n", v);
+    return false;
+  }
+  o.drag_vertex = std::strcmp(v, "vertex") == 0;
+  return true;
+}
+
+// Option `a` with its value `v` (value_wanted(a) is not null); false after a usage error.
+bool parse_value(const std::string& a, const char* v, Options& o) {
+  if (a == "--frames") {
+    o.frames = std::atoi(v);
+    o.frames_given = true;
+    return o.frames >= 1;
+  }
+  if (a == "--size") return parse_size(v, o);
+  if (a == "--iterations") return parse_iterations(v, o);
+  if (a == "--skinning") return parse_skinning(v, o);
+  if (a == "--to") return parse_drag_to(v, o);
+  if (a == "--grab") return parse_grab(v, o);
+  if (a == "--dt") o.dt = float(std::atof(v));
+  if (a == "--out") o.out = v;
+  if (a == "--scene") o.scene = v;
+  if (a == "--samples") o.samples = v;
+  if (a == "--clip") o.scene_options.clip = v;
+  if (a == "--source") o.scene_options.source = v;
+  if (a == "--drag") o.drag_handle = v;
+  return true;
+}
+
+// The checks across options, once all are read.
+bool options_agree(const Options& o) {
+  if (!o.drag_handle.empty() != o.drag_to_given) {
+    std::fprintf(stderr, "lrc-demo: --drag HANDLE and --to X,Y go together\n");
+    return false;
+  }
+  if (!o.drag_handle.empty() && (!o.headless || o.frames < 2)) {
+    std::fprintf(stderr,
+                 "lrc-demo: --drag is a headless script: it needs --headless and --frames 2 or more\n");
+    return false;
+  }
+  return true;
+}
+
 Parsed parse_options(int argc, char** argv, Options& o) {
 #ifndef NDEBUG
   o.validate = true;  // validation on in debug builds
 #endif
   for (int i = 1; i < argc; ++i) {
-    std::string a = argv[i];
-    auto next = [&](const char* what) -> const char* {
+    const std::string a = argv[i];
+    if (parse_flag(a, o)) continue;
+    if (const char* wanted = value_wanted(a)) {
       if (i + 1 >= argc) {
-        std::fprintf(stderr, "lrc-demo: %s needs %s\n", a.c_str(), what);
-        return nullptr;
-      }
-      return argv[++i];
-    };
-    const char* v = nullptr;
-    if (a == "--headless")
-      o.headless = true;
-    else if (a == "--validate")
-      o.validate = true;
-    else if (a == "--wireframe")
-      o.wireframe = true;
-    else if (a == "--linear")
-      o.linear = true;
-    else if (a == "--inject-validation-error")
-      o.inject_validation_error = true;
-    else if (a == "--frames") {
-      if (!(v = next("a count"))) return Parsed::usage_error;
-      o.frames = std::atoi(v);
-      o.frames_given = true;
-      if (o.frames < 1) return Parsed::usage_error;
-    } else if (a == "--size") {
-      if (!(v = next("WxH"))) return Parsed::usage_error;
-      unsigned w = 0, h = 0;
-      if (std::sscanf(v, "%ux%u", &w, &h) != 2 || w < 16 || h < 16 || w > 8192 || h > 8192) {
-        std::fprintf(stderr, "lrc-demo: bad --size %s (want WxH, 16..8192)\n", v);
+        std::fprintf(stderr, "lrc-demo: %s needs %s\n", a.c_str(), wanted);
         return Parsed::usage_error;
       }
-      o.width = w;
-      o.height = h;
-    } else if (a == "--out") {
-      if (!(v = next("a folder"))) return Parsed::usage_error;
-      o.out = v;
-    } else if (a == "--scene") {
-      if (!(v = next("a scene name or .lrc path"))) return Parsed::usage_error;
-      o.scene = v;
-    } else if (a == "--samples") {
-      if (!(v = next("a folder"))) return Parsed::usage_error;
-      o.samples = v;
-    } else if (a == "--dt") {
-      if (!(v = next("seconds"))) return Parsed::usage_error;
-      o.dt = float(std::atof(v));
-    } else if (a == "--iterations") {
-      if (!(v = next("a count"))) return Parsed::usage_error;
-      char* end = nullptr;
-      const long k = std::strtol(v, &end, 10);
-      if (end == v || *end || k < 0 || k > long(lrc::kMaxIterations)) {
-        std::fprintf(stderr, "lrc-demo: bad --iterations %s (want 0..%u)\n", v,
-                     unsigned(lrc::kMaxIterations));
-        return Parsed::usage_error;
-      }
-      o.iterations = uint32_t(k);
-    } else if (a == "--clip") {
-      if (!(v = next("a clip name"))) return Parsed::usage_error;
-      o.scene_options.clip = v;
-    } else if (a == "--source") {
-      if (!(v = next("the .glb/.gltf the asset was baked from"))) return Parsed::usage_error;
-      o.scene_options.source = v;
-    } else if (a == "--skinning") {
-      if (!(v = next("both, lrc, lbs or dqs"))) return Parsed::usage_error;
-      const std::string view = v;
-      if (view == "both")
-        o.scene_options.skin_view = SkinView::both;
-      else if (view == "lrc")
-        o.scene_options.skin_view = SkinView::lrc;
-      else if (view == "lbs")
-        o.scene_options.skin_view = SkinView::lbs;
-      else if (view == "dqs")
-        o.scene_options.skin_view = SkinView::dqs;
-      else {
-        std::fprintf(stderr, "lrc-demo: bad --skinning %s (want both, lrc, lbs or dqs)\n", v);
-        return Parsed::usage_error;
-      }
-    } else if (a == "--drag") {
-      if (!(v = next("a handle name (ROI/HANDLE)"))) return Parsed::usage_error;
-      o.drag_handle = v;
-    } else if (a == "--to") {
-      if (!(v = next("X,Y pixels"))) return Parsed::usage_error;
-      float x = 0, y = 0;
-      char tail = 0;
-      if (std::sscanf(v, "%f,%f%c", &x, &y, &tail) != 2 || !std::isfinite(x) || !std::isfinite(y)) {
-        std::fprintf(stderr, "lrc-demo: bad --to %s (want X,Y in pixels)\n", v);
-        return Parsed::usage_error;
-      }
-      o.drag_to = glm::vec2(x, y);
-      o.drag_to_given = true;
-    } else if (a == "--grab") {
-      if (!(v = next("pivot or vertex"))) return Parsed::usage_error;
-      if (std::strcmp(v, "pivot") != 0 && std::strcmp(v, "vertex") != 0) {
-        std::fprintf(stderr, "lrc-demo: bad --grab %s (want pivot or vertex)\n", v);
-        return Parsed::usage_error;
-      }
-      o.drag_vertex = std::strcmp(v, "vertex") == 0;
+      if (!parse_value(a, argv[++i], o)) return Parsed::usage_error;
     } else if (a == "-h" || a == "--help") {
       usage(stdout);
       return Parsed::answered;
@@ -219,16 +264,7 @@ Parsed parse_options(int argc, char** argv, Options& o) {
       return Parsed::usage_error;
     }
   }
-  if (!o.drag_handle.empty() != o.drag_to_given) {
-    std::fprintf(stderr, "lrc-demo: --drag HANDLE and --to X,Y go together\n");
-    return Parsed::usage_error;
-  }
-  if (!o.drag_handle.empty() && (!o.headless || o.frames < 2)) {
-    std::fprintf(stderr,
-                 "lrc-demo: --drag is a headless script: it needs --headless and --frames 2 or more\n");
-    return Parsed::usage_error;
-  }
-  return Parsed::run;
+  return options_agree(o) ? Parsed::run : Parsed::usage_error;
 }
 
 struct SceneEntry {
@@ -338,8 +374,291 @@ bool write_drag_report(const std::string& path, const Scene& scene, const Drag& 
 }
 
 // ---------------------------------------------------------------------------
+// What both loops share: the scene, its GPU buffers, its camera, a frame's pose.
+// ---------------------------------------------------------------------------
+
+// One scene on the GPU: its vertex buffers (one per frame in flight), index buffer,
+// surface attributes and texture, the ground disc under it, and the camera framing it.
+struct Stage {
+  std::unique_ptr<Scene> scene;
+  MeshBuffers mesh, ground;
+  Camera camera;
+};
+
+// The scene `entry` with the command line's blend and refinement; null after
+// printing why it cannot be loaded.
+std::unique_ptr<Scene> load_configured_scene(const Options& o, const SceneEntry& entry,
+                                             const SceneOptions& options) {
+  std::string error;
+  std::unique_ptr<Scene> scene = load_scene(entry.path, entry.name, options, error);
+  if (!scene) {
+    std::fprintf(stderr, "lrc-demo: %s\n", error.c_str());
+    return nullptr;
+  }
+  if (o.linear) scene->set_blend(lrc::Blend::linear);
+  scene->set_iterations(o.iterations);
+  return scene;
+}
+
+// Uploads the stage's scene (indices, surface attributes, texture, ground) and
+// frames it with a fresh camera for a view of this aspect ratio.
+void upload_stage(const VulkanContext& ctx, const Renderer& renderer, Stage& stage, float aspect) {
+  const Scene& scene = *stage.scene;
+  create_mesh_buffers(ctx, stage.mesh, scene.indices(), scene.index_count(), scene.surface.data(),
+                      scene.vertex_count());
+  if (const BaseColor& m = scene.material; m.width)
+    create_texture(ctx, renderer, stage.mesh.texture, m.rgba.data(), m.width, m.height, m.repeat_u,
+                   m.repeat_v);
+  create_ground(ctx, stage.ground, scene.centre.x, scene.centre.z, scene.radius, scene.floor_y,
+                scene.footprint.x, scene.footprint.y);
+  stage.camera = Camera{};
+  stage.camera.aspect = aspect;
+  stage.camera.yaw = scene.camera_yaw;
+  stage.camera.pitch = scene.camera_pitch;
+  camera_frame(stage.camera, scene.centre, scene.radius);
+}
+
+// Frees the GPU buffers and the scene (the device must be idle).
+void destroy_stage(const VulkanContext& ctx, Stage& stage) {
+  destroy_mesh_buffers(ctx, stage.mesh);
+  destroy_mesh_buffers(ctx, stage.ground);
+  stage.scene.reset();
+}
+
+// The engine part of a frame: the scene's motion at time t, then its vertices
+// (PoseJob, skinning or playback) straight into frame slot `slot`'s host-visible
+// vertex buffer. False with `error` naming the problem.
+bool pose_frame(Stage& stage, int slot, float t, std::string& error) {
+  stage.scene->animate(t);
+  return stage.scene->pose(static_cast<gpu::DrawVertex*>(stage.mesh.vertices[slot].data),
+                           stage.scene->vertex_count(), error);
+}
+
+// Resets `cmd`, begins it and records the stage's mesh pass into `framebuffer`
+// (the caller adds what follows the pass and ends the buffer).
+void record_stage(VkCommandBuffer cmd, const Renderer& renderer, VkFramebuffer framebuffer, VkExtent2D extent,
+                  const Stage& stage, int slot, bool wireframe) {
+  const gpu::MeshConstants constants = make_constants(*stage.scene, stage.camera);
+  VK_CHECK(vkResetCommandBuffer(cmd, 0));
+  VkCommandBufferBeginInfo begin = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
+  record_mesh_pass(cmd, renderer, framebuffer, extent, stage.mesh, &stage.ground, slot, constants, wireframe);
+}
+
+// ---------------------------------------------------------------------------
 // Headless: offscreen VkImage render targets, copy to a host buffer, PNG frames.
 // ---------------------------------------------------------------------------
+
+// One frame in flight offscreen: colour + depth images, the host buffer its
+// colour is copied into, and the frame it holds until written (-1: none).
+struct Target {
+  Image color, depth;
+  VkFramebuffer framebuffer = VK_NULL_HANDLE;
+  Buffer readback;
+  VkCommandBuffer cmd = VK_NULL_HANDLE;
+  VkFence fence = VK_NULL_HANDLE;
+  int pending_frame = -1;
+};
+
+constexpr VkFormat kHeadlessColorFormat = VK_FORMAT_R8G8B8A8_SRGB;  // PNG bytes are sRGB-encoded
+
+void create_target(const VulkanContext& ctx, const Renderer& renderer, VkExtent2D extent, Target& t) {
+  create_image(ctx, t.color, extent.width, extent.height, kHeadlessColorFormat,
+               VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+               VK_IMAGE_ASPECT_COLOR_BIT);
+  create_image(ctx, t.depth, extent.width, extent.height, renderer.depth_format,
+               VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
+  t.framebuffer = create_framebuffer(ctx, renderer, t.color.view, t.depth.view, extent);
+  create_buffer(ctx, t.readback, VkDeviceSize(extent.width) * extent.height * 4,
+                VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+  VkCommandBufferAllocateInfo alloc = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  alloc.commandPool = ctx.command_pool;
+  alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  alloc.commandBufferCount = 1;
+  VK_CHECK(vkAllocateCommandBuffers(ctx.device, &alloc, &t.cmd));
+  VkFenceCreateInfo fence_info = {VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  VK_CHECK(vkCreateFence(ctx.device, &fence_info, nullptr, &t.fence));
+}
+
+void destroy_target(const VulkanContext& ctx, Target& t) {
+  vkDestroyFence(ctx.device, t.fence, nullptr);
+  vkFreeCommandBuffers(ctx.device, ctx.command_pool, 1, &t.cmd);
+  destroy_buffer(ctx, t.readback);
+  vkDestroyFramebuffer(ctx.device, t.framebuffer, nullptr);
+  destroy_image(ctx, t.depth);
+  destroy_image(ctx, t.color);
+}
+
+// Records the stage into the target and the copy of its colour into the host
+// buffer, and submits it (signalling the target's fence).
+void submit_target(const VulkanContext& ctx, const Renderer& renderer, VkExtent2D extent, const Stage& stage,
+                   int slot, bool wireframe, Target& t) {
+  record_stage(t.cmd, renderer, t.framebuffer, extent, stage, slot, wireframe);
+  // The render pass left the image in TRANSFER_SRC_OPTIMAL after a colour->transfer dependency.
+  VkBufferImageCopy region = {};
+  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  region.imageExtent = {extent.width, extent.height, 1};
+  vkCmdCopyImageToBuffer(t.cmd, t.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.readback.buffer, 1,
+                         &region);
+  VkBufferMemoryBarrier to_host = {VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER};
+  to_host.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+  to_host.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+  to_host.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  to_host.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  to_host.buffer = t.readback.buffer;
+  to_host.size = VK_WHOLE_SIZE;
+  vkCmdPipelineBarrier(t.cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 0, nullptr, 1,
+                       &to_host, 0, nullptr);
+  VK_CHECK(vkEndCommandBuffer(t.cmd));
+  VkSubmitInfo submit = {VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  submit.commandBufferCount = 1;
+  submit.pCommandBuffers = &t.cmd;
+  VK_CHECK(vkQueueSubmit(ctx.queue, 1, &submit, t.fence));
+}
+
+// Waits for the target's frame and writes it as OUT/frame_NNNN.png; false if the write failed.
+bool write_target(const VulkanContext& ctx, const std::string& out, VkExtent2D extent, Target& t) {
+  VK_CHECK(vkWaitForFences(ctx.device, 1, &t.fence, VK_TRUE, UINT64_MAX));
+  VK_CHECK(vkResetFences(ctx.device, 1, &t.fence));
+  char name[64];
+  std::snprintf(name, sizeof name, "/frame_%04d.png", t.pending_frame);
+  t.pending_frame = -1;
+  return write_png_rgb((out + name).c_str(), extent.width, extent.height,
+                       static_cast<const uint8_t*>(t.readback.data));
+}
+
+// Where each handle sits in the rest frame, in pixels (OUT/handles.txt, for the frame checker).
+void write_handles_file(const std::string& path, const Scene& scene, const glm::mat4& vp, VkExtent2D extent) {
+  lrc::tools::AtomicFile handles_file(path);
+  if (FILE* f = handles_file.file()) {
+    for (const HandleState& h : scene.handles) {
+      glm::vec3 p = camera_project(vp, h.rest_centroid, float(extent.width), float(extent.height));
+      std::fprintf(f, "%s %.1f %.1f\n", h.name.c_str(), p.x, p.y);
+    }
+  }
+  const std::string problem = handles_file.file() ? handles_file.commit() : handles_file.error();
+  if (!problem.empty()) std::fprintf(stderr, "lrc-demo: %s\n", problem.c_str());
+}
+
+// The index of the handle --drag names, or -1 after printing the scene's handles.
+int find_drag_handle(const Options& o, const Scene& scene, const std::string& scene_name) {
+  std::string names;
+  int found = -1;
+  for (size_t i = 0; i < scene.handles.size(); ++i) {
+    if (scene.handles[i].name == o.drag_handle) found = int(i);
+    names += (names.empty() ? "" : ", ") + scene.handles[i].name;
+  }
+  if (found < 0)
+    std::fprintf(stderr, "lrc-demo: --drag %s: scene %s has no such handle (it has: %s)\n",
+                 o.drag_handle.c_str(), scene_name.c_str(), names.empty() ? "none" : names.c_str());
+  return found;
+}
+
+// The headless scripted drag (--drag HANDLE --to X,Y), through the same calls as
+// the mouse: pressed after frame 0 on the handle's pivot (or its vertex nearest
+// the handle's middle on screen), then the cursor moves straight to --to,
+// reached at frame N/2 and held there.
+struct ScriptedDrag {
+  int handle = -1;  // -1: no drag (none asked for, or the press missed)
+  Drag drag;
+  glm::vec2 press = glm::vec2(0);
+};
+
+// Where the press lands: the handle's pivot, or with --grab vertex its posed vertex
+// nearest the middle of its vertices on screen.
+glm::vec2 drag_press_pixel(const Options& o, const HandleState& h, const glm::mat4& vp, float w, float hgt) {
+  glm::vec3 p = camera_project(vp, handle_pivot(h), w, hgt);
+  if (o.drag_vertex && !h.posed_vertices.empty()) {
+    glm::vec3 middle(0);
+    for (const glm::vec3& x : h.posed_vertices) middle += x / float(h.posed_vertices.size());
+    const glm::vec3 m = camera_project(vp, middle, w, hgt);
+    float best = 1e30f;
+    for (const glm::vec3& x : h.posed_vertices) {
+      const glm::vec3 q = camera_project(vp, x, w, hgt);
+      const float d = std::hypot(q.x - m.x, q.y - m.y);
+      if (d < best) best = d, p = q;
+    }
+  }
+  return glm::vec2(p.x, p.y);
+}
+
+// Before posing frame `frame`: the press at frame 1, then the cursor's move.
+// False when the press picks another handle (or none): the drag is then dropped.
+bool step_scripted_drag(const Options& o, Stage& stage, int frame, ScriptedDrag& s) {
+  if (s.handle < 0 || frame < 1) return true;
+  Scene& scene = *stage.scene;
+  const glm::mat4 vp = camera_projection(stage.camera) * camera_view(stage.camera);
+  const float w = float(o.width), h = float(o.height);
+  if (frame == 1) {
+    scene.read_back_handles();
+    s.press = drag_press_pixel(o, scene.handles[size_t(s.handle)], vp, w, h);
+    const glm::vec3 view_direction = glm::normalize(stage.camera.target - camera_eye(stage.camera));
+    if (!start_drag(scene, s.drag, vp, view_direction, w, h, s.press.x, s.press.y, kPickPixels) ||
+        s.drag.handle != s.handle) {
+      std::fprintf(stderr, "lrc-demo: --drag %s: a press on its pivot at (%.1f, %.1f) picks %s\n",
+                   o.drag_handle.c_str(), double(s.press.x), double(s.press.y),
+                   s.drag.handle < 0 ? "no handle" : scene.handles[size_t(s.drag.handle)].name.c_str());
+      s.handle = -1;
+      end_drag(s.drag);
+      return false;
+    }
+  }
+  const int reach = std::max(1, o.frames / 2);
+  const glm::vec2 cursor = s.press + (o.drag_to - s.press) * (float(std::min(frame, reach)) / float(reach));
+  move_drag(scene, s.drag, vp, w, h, cursor.x, cursor.y);
+  return true;
+}
+
+// Headless Vulkan (no surface); false after printing why.
+bool init_headless_vulkan(const Options& o, VulkanContext& ctx, ValidationStats& stats) {
+  char message[512];
+  if (!create_instance(ctx, nullptr, 0, o.validate, &stats, message, sizeof message) ||
+      !create_device(ctx, VK_NULL_HANDLE, message, sizeof message)) {
+    std::fprintf(stderr, "lrc-demo: Vulkan initialisation failed: %s\n", message);
+    destroy_context(ctx);
+    return false;
+  }
+  return true;
+}
+
+// Renders o.frames frames of the stage offscreen into PNGs; the number of failures.
+int render_headless_frames(const Options& o, const VulkanContext& ctx, const Renderer& renderer, Stage& stage,
+                           ScriptedDrag& drag) {
+  const VkExtent2D extent = {o.width, o.height};
+  Target targets[kFramesInFlight];
+  for (Target& t : targets) create_target(ctx, renderer, extent, t);
+  int failures = 0;
+  double solve_total = 0.0;
+  std::string error;
+  for (int frame = 0; frame < o.frames; ++frame) {
+    const int slot = frame % kFramesInFlight;
+    Target& t = targets[slot];
+    if (t.pending_frame >= 0 && !write_target(ctx, o.out, extent, t)) failures++;  // the GPU is done with it
+    if (!step_scripted_drag(o, stage, frame, drag)) failures++;
+    if (!pose_frame(stage, slot, frame * o.dt, error)) {
+      std::fprintf(stderr, "lrc-demo: frame %d: %s\n", frame, error.c_str());
+      failures++;
+    }
+    solve_total += stage.scene->frame_ms;
+    submit_target(ctx, renderer, extent, stage, slot, o.wireframe, t);
+    t.pending_frame = frame;
+  }
+  for (int k = 0; k < kFramesInFlight; ++k) {
+    Target& t = targets[(o.frames + k) % kFramesInFlight];
+    if (t.pending_frame >= 0 && !write_target(ctx, o.out, extent, t)) failures++;
+  }
+  const Scene& scene = *stage.scene;
+  std::printf(
+      "lrc-demo: wrote %d frames to %s (%u render vertices, %u triangles, %u handles, mean solve %.3f ms, "
+      "%s)\n",
+      o.frames, o.out.c_str(), scene.vertex_count(), scene.index_count() / 3, unsigned(scene.handles.size()),
+      solve_total / o.frames, scene.state_label().c_str());
+  VK_CHECK(vkDeviceWaitIdle(ctx.device));
+  for (Target& t : targets) destroy_target(ctx, t);
+  return failures;
+}
+
 int run_headless(const Options& o) {
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
@@ -348,232 +667,39 @@ int run_headless(const Options& o) {
                  ec.message().c_str());
     return 1;
   }
-  SceneEntry entry = resolve_scene(o, o.scene);
-  std::string error;
-  std::unique_ptr<Scene> loaded = load_scene(entry.path, entry.name, o.scene_options, error);
-  if (!loaded) {
-    std::fprintf(stderr, "lrc-demo: %s\n", error.c_str());
-    return 1;
-  }
-  Scene& scene = *loaded;
-  if (o.linear) scene.set_blend(lrc::Blend::linear);
-  scene.set_iterations(o.iterations);
-  int drag_handle = -1;  // the scripted drag's handle
-  if (!o.drag_handle.empty()) {
-    std::string names;
-    for (size_t i = 0; i < scene.handles.size(); ++i) {
-      if (scene.handles[i].name == o.drag_handle) drag_handle = int(i);
-      names += (names.empty() ? "" : ", ") + scene.handles[i].name;
-    }
-    if (drag_handle < 0) {
-      std::fprintf(stderr, "lrc-demo: --drag %s: scene %s has no such handle (it has: %s)\n",
-                   o.drag_handle.c_str(), entry.name.c_str(), names.empty() ? "none" : names.c_str());
-      return 1;
-    }
-  }
+  const SceneEntry entry = resolve_scene(o, o.scene);
+  Stage stage;
+  if (!(stage.scene = load_configured_scene(o, entry, o.scene_options))) return 1;
+  ScriptedDrag drag;
+  if (!o.drag_handle.empty() && (drag.handle = find_drag_handle(o, *stage.scene, entry.name)) < 0) return 1;
 
   ValidationStats stats;
   VulkanContext ctx;
-  char message[512];
-  if (!create_instance(ctx, nullptr, 0, o.validate, &stats, message, sizeof message) ||
-      !create_device(ctx, VK_NULL_HANDLE, message, sizeof message)) {
-    std::fprintf(stderr, "lrc-demo: Vulkan initialisation failed: %s\n", message);
-    destroy_context(ctx);
-    return 2;
-  }
+  Renderer renderer;
+  if (!init_headless_vulkan(o, ctx, stats)) return 2;
   std::printf("lrc-demo: headless on %s, scene %s (%s)\n", ctx.properties.deviceName, entry.name.c_str(),
               entry.path.c_str());
   if (o.inject_validation_error) make_invalid_vulkan_call(ctx);
-
-  Renderer renderer;
-  const VkFormat color_format = VK_FORMAT_R8G8B8A8_SRGB;  // PNG bytes are sRGB-encoded
-  create_renderer(ctx, renderer, color_format, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+  create_renderer(ctx, renderer, kHeadlessColorFormat, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
   set_clear_color(renderer);
   if (o.wireframe && !renderer.wireframe)
     std::fprintf(stderr, "lrc-demo: fillModeNonSolid unsupported, no wireframe\n");
+  upload_stage(ctx, renderer, stage, float(o.width) / float(o.height));
+  const glm::mat4 vp = camera_projection(stage.camera) * camera_view(stage.camera);
+  write_handles_file(o.out + "/handles.txt", *stage.scene, vp, {o.width, o.height});
 
-  uint32_t render_count = scene.vertex_count();
-  MeshBuffers mesh;
-  create_mesh_buffers(ctx, mesh, scene.indices(), scene.index_count(), scene.surface.data(), render_count);
-  if (const BaseColor& m = scene.material; m.width)
-    create_texture(ctx, renderer, mesh.texture, m.rgba.data(), m.width, m.height, m.repeat_u, m.repeat_v);
-  MeshBuffers ground;
-  create_ground(ctx, ground, scene.centre.x, scene.centre.z, scene.radius, scene.floor_y, scene.footprint.x,
-                scene.footprint.y);
-
-  VkExtent2D extent = {o.width, o.height};
-  struct Target {
-    Image color, depth;
-    VkFramebuffer framebuffer = VK_NULL_HANDLE;
-    Buffer readback;
-    VkCommandBuffer cmd = VK_NULL_HANDLE;
-    VkFence fence = VK_NULL_HANDLE;
-    int pending_frame = -1;
-  } targets[kFramesInFlight];
-  for (Target& t : targets) {
-    create_image(ctx, t.color, extent.width, extent.height, color_format,
-                 VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
-                 VK_IMAGE_ASPECT_COLOR_BIT);
-    create_image(ctx, t.depth, extent.width, extent.height, renderer.depth_format,
-                 VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
-    t.framebuffer = create_framebuffer(ctx, renderer, t.color.view, t.depth.view, extent);
-    create_buffer(ctx, t.readback, VkDeviceSize(extent.width) * extent.height * 4,
-                  VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
-    VkCommandBufferAllocateInfo alloc = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    alloc.commandPool = ctx.command_pool;
-    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    alloc.commandBufferCount = 1;
-    VK_CHECK(vkAllocateCommandBuffers(ctx.device, &alloc, &t.cmd));
-    VkFenceCreateInfo fence_info = {VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-    VK_CHECK(vkCreateFence(ctx.device, &fence_info, nullptr, &t.fence));
-  }
-
-  Camera camera;
-  camera.aspect = float(extent.width) / float(extent.height);
-  camera.yaw = scene.camera_yaw;
-  camera.pitch = scene.camera_pitch;
-  camera_frame(camera, scene.centre, scene.radius);
-  gpu::MeshConstants constants = make_constants(scene, camera);
-  const glm::vec3 view_direction = glm::normalize(camera.target - camera_eye(camera));
-  const float view_w = float(extent.width), view_h = float(extent.height);
-
-  // Where each handle sits in the rest frame (for the frame checker).
-  {
-    lrc::tools::AtomicFile handles_file(o.out + "/handles.txt");
-    if (FILE* f = handles_file.file()) {
-      for (const HandleState& h : scene.handles) {
-        glm::vec3 p = camera_project(constants.view_projection, h.rest_centroid, float(extent.width),
-                                     float(extent.height));
-        std::fprintf(f, "%s %.1f %.1f\n", h.name.c_str(), p.x, p.y);
-      }
-    }
-    const std::string problem = handles_file.file() ? handles_file.commit() : handles_file.error();
-    if (!problem.empty()) std::fprintf(stderr, "lrc-demo: %s\n", problem.c_str());
-  }
-
-  int failures = 0;
-  double solve_total = 0.0;
-  Drag drag;
-  glm::vec2 drag_press(0);
-  auto write_frame = [&](Target& t) {
-    VK_CHECK(vkWaitForFences(ctx.device, 1, &t.fence, VK_TRUE, UINT64_MAX));
-    VK_CHECK(vkResetFences(ctx.device, 1, &t.fence));
-    char name[64];
-    std::snprintf(name, sizeof name, "/frame_%04d.png", t.pending_frame);
-    if (!write_png_rgb((o.out + name).c_str(), extent.width, extent.height,
-                       static_cast<const uint8_t*>(t.readback.data)))
-      failures++;
-    t.pending_frame = -1;
-  };
-
-  for (int frame = 0; frame < o.frames; ++frame) {
-    int slot = frame % kFramesInFlight;
-    Target& t = targets[slot];
-    if (t.pending_frame >= 0) write_frame(t);  // the GPU is done with this slot's buffers
-
-    // The scripted drag, through the same calls as the mouse: pressed after frame 0
-    // on the handle's pivot (or its vertex nearest the handle's middle on screen),
-    // then the cursor moves straight to --to, reached at frame N/2 and held there.
-    if (drag_handle >= 0 && frame == 1) {
-      scene.read_back_handles();
-      const HandleState& h = scene.handles[size_t(drag_handle)];
-      glm::vec3 p = camera_project(constants.view_projection, handle_pivot(h), view_w, view_h);
-      if (o.drag_vertex && !h.posed_vertices.empty()) {
-        glm::vec3 middle(0);
-        for (const glm::vec3& x : h.posed_vertices) middle += x / float(h.posed_vertices.size());
-        const glm::vec3 m = camera_project(constants.view_projection, middle, view_w, view_h);
-        float best = 1e30f;
-        for (const glm::vec3& x : h.posed_vertices) {
-          const glm::vec3 q = camera_project(constants.view_projection, x, view_w, view_h);
-          const float d = std::hypot(q.x - m.x, q.y - m.y);
-          if (d < best) best = d, p = q;
-        }
-      }
-      drag_press = glm::vec2(p.x, p.y);
-      if (!start_drag(scene, drag, constants.view_projection, view_direction, view_w, view_h, p.x, p.y,
-                      kPickPixels) ||
-          drag.handle != drag_handle) {
-        std::fprintf(stderr, "lrc-demo: --drag %s: a press on its pivot at (%.1f, %.1f) picks %s\n",
-                     o.drag_handle.c_str(), double(p.x), double(p.y),
-                     drag.handle < 0 ? "no handle" : scene.handles[size_t(drag.handle)].name.c_str());
-        failures++;
-        drag_handle = -1;
-        end_drag(drag);
-      }
-    }
-    if (drag_handle >= 0 && frame >= 1) {
-      const int reach = std::max(1, o.frames / 2);
-      const glm::vec2 cursor =
-          drag_press + (o.drag_to - drag_press) * (float(std::min(frame, reach)) / float(reach));
-      move_drag(scene, drag, constants.view_projection, view_w, view_h, cursor.x, cursor.y);
-    }
-
-    scene.animate(frame * o.dt);
-    if (!scene.pose(static_cast<gpu::DrawVertex*>(mesh.vertices[slot].data), render_count, error)) {
-      std::fprintf(stderr, "lrc-demo: frame %d: %s\n", frame, error.c_str());
-      failures++;
-    }
-    solve_total += scene.frame_ms;
-
-    VK_CHECK(vkResetCommandBuffer(t.cmd, 0));
-    VkCommandBufferBeginInfo begin = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    VK_CHECK(vkBeginCommandBuffer(t.cmd, &begin));
-    record_mesh_pass(t.cmd, renderer, t.framebuffer, extent, mesh, &ground, slot, constants, o.wireframe);
-    // The render pass left the image in TRANSFER_SRC_OPTIMAL after a colour->transfer dependency.
-    VkBufferImageCopy region = {};
-    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    region.imageExtent = {extent.width, extent.height, 1};
-    vkCmdCopyImageToBuffer(t.cmd, t.color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, t.readback.buffer, 1,
-                           &region);
-    VkBufferMemoryBarrier to_host = {VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER};
-    to_host.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-    to_host.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-    to_host.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    to_host.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    to_host.buffer = t.readback.buffer;
-    to_host.size = VK_WHOLE_SIZE;
-    vkCmdPipelineBarrier(t.cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 0, nullptr, 1,
-                         &to_host, 0, nullptr);
-    VK_CHECK(vkEndCommandBuffer(t.cmd));
-
-    VkSubmitInfo submit = {VK_STRUCTURE_TYPE_SUBMIT_INFO};
-    submit.commandBufferCount = 1;
-    submit.pCommandBuffers = &t.cmd;
-    VK_CHECK(vkQueueSubmit(ctx.queue, 1, &submit, t.fence));
-    t.pending_frame = frame;
-  }
-  for (int k = 0; k < kFramesInFlight; ++k) {
-    Target& t = targets[(o.frames + k) % kFramesInFlight];
-    if (t.pending_frame >= 0) write_frame(t);
-  }
-  std::printf(
-      "lrc-demo: wrote %d frames to %s (%u render vertices, %u triangles, %u handles, mean solve %.3f ms, "
-      "%s)\n",
-      o.frames, o.out.c_str(), render_count, scene.index_count() / 3, unsigned(scene.handles.size()),
-      solve_total / o.frames, scene.state_label().c_str());
-  if (drag_handle >= 0 && !write_drag_report(o.out + "/drag.txt", scene, drag, drag_press, o.drag_to,
-                                             constants.view_projection, view_w, view_h, scene.radius))
+  int failures = render_headless_frames(o, ctx, renderer, stage, drag);
+  if (drag.handle >= 0 &&
+      !write_drag_report(o.out + "/drag.txt", *stage.scene, drag.drag, drag.press, o.drag_to, vp,
+                         float(o.width), float(o.height), stage.scene->radius))
     failures++;
-
   VK_CHECK(vkDeviceWaitIdle(ctx.device));
-  for (Target& t : targets) {
-    vkDestroyFence(ctx.device, t.fence, nullptr);
-    vkFreeCommandBuffers(ctx.device, ctx.command_pool, 1, &t.cmd);
-    destroy_buffer(ctx, t.readback);
-    vkDestroyFramebuffer(ctx.device, t.framebuffer, nullptr);
-    destroy_image(ctx, t.depth);
-    destroy_image(ctx, t.color);
-  }
-  destroy_mesh_buffers(ctx, ground);
-  destroy_mesh_buffers(ctx, mesh);
+  destroy_stage(ctx, stage);
   destroy_renderer(ctx, renderer);
-  int validation = finish_validation(ctx, stats);
+  const int validation = finish_validation(ctx, stats);
   destroy_context(ctx);
-  if (failures) return 1;
-  return validation;
+  return failures ? 1 : validation;
 }
-
 // ---------------------------------------------------------------------------
 // Windowed: GLFW + swapchain, interactive handles.
 // ---------------------------------------------------------------------------
@@ -655,326 +781,370 @@ FrameHooks smoke_test_hooks(const Options& o, GLFWwindow* window, Input& input) 
   return hooks;
 }
 
-int run_windowed(const Options& o) {
+// The windowed demo: the window and its input, Vulkan with a surface, the
+// swapchain and per-frame sync, the scene list (keys 1-9, N) and the stage shown.
+struct Windowed {
+  GLFWwindow* window = nullptr;
+  Input input;
+  ValidationStats stats;
+  VulkanContext ctx;
+  VkSurfaceKHR surface = VK_NULL_HANDLE;
+  VkSurfaceFormatKHR surface_format = {};
+  Renderer renderer;
+  Swapchain swapchain;
+  VkCommandBuffer cmds[kFramesInFlight] = {};
+  VkFence fences[kFramesInFlight] = {};
+  VkSemaphore acquired[kFramesInFlight] = {};
   std::vector<SceneEntry> entries;
   int current = 0;
-  if (ends_with(o.scene, ".lrc")) entries.push_back(resolve_scene(o, o.scene));
+  Stage stage;
+  bool wireframe = false, paused = false;
+  double title_time = 0.0, solve_accum = 0.0;
+  int solve_frames = 0;
+  uint64_t frame_index = 0;
+};
+
+// The scenes keys 1-9 and N switch between: the asset asked for, the samples
+// present, the morph scene when lrc-morph made its in-betweens.
+bool list_scenes(const Options& o, Windowed& w) {
+  int current = -1;
+  if (ends_with(o.scene, ".lrc")) w.entries.push_back(resolve_scene(o, o.scene));
   for (const char* name : kSampleScenes) {
     SceneEntry e = resolve_scene(o, name);
     struct stat st;
-    if (stat(e.path.c_str(), &st) == 0) entries.push_back(e);
-    if (!ends_with(o.scene, ".lrc") && o.scene == name) current = int(entries.size()) - 1;
+    if (stat(e.path.c_str(), &st) == 0) w.entries.push_back(e);
+    if (!ends_with(o.scene, ".lrc") && o.scene == name) current = int(w.entries.size()) - 1;
   }
-  {  // the morph scene, when lrc-morph made its in-betweens
+  {
     SceneEntry e = resolve_scene(o, kMorphScene);
     struct stat st;
-    if (stat((e.path + "/rotation_000.obj").c_str(), &st) == 0) entries.push_back(e);
-    if (o.scene == kMorphScene) current = int(entries.size()) - 1;
+    if (stat((e.path + "/rotation_000.obj").c_str(), &st) == 0) w.entries.push_back(e);
+    if (o.scene == kMorphScene) current = int(w.entries.size()) - 1;
   }
-  if (entries.empty()) {
+  if (w.entries.empty()) {
     std::fprintf(stderr, "lrc-demo: no scenes: pass an ASSET.lrc or build the samples into %s\n",
                  o.samples.c_str());
-    return 1;
+    return false;
   }
-  if (current < 0) current = 0;
+  w.current = current < 0 ? 0 : current;
+  return true;
+}
 
+bool open_window(const Options& o, Windowed& w) {
   if (!glfwInit()) {
     std::fprintf(stderr,
                  "lrc-demo: Vulkan initialisation failed: glfwInit failed (no display? try --headless)\n");
-    return 2;
+    return false;
   }
   if (!glfwVulkanSupported()) {
     std::fprintf(stderr, "lrc-demo: Vulkan initialisation failed: GLFW found no Vulkan loader/ICD\n");
     glfwTerminate();
-    return 2;
+    return false;
   }
   glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
-  GLFWwindow* window = glfwCreateWindow(int(o.width), int(o.height), "lrc-demo", nullptr, nullptr);
-  if (!window) {
+  w.window = glfwCreateWindow(int(o.width), int(o.height), "lrc-demo", nullptr, nullptr);
+  if (!w.window) {
     std::fprintf(stderr, "lrc-demo: Vulkan initialisation failed: cannot create a window\n");
     glfwTerminate();
-    return 2;
+    return false;
   }
-  Input input;
-  glfwSetWindowUserPointer(window, &input);
-  glfwSetFramebufferSizeCallback(window, on_framebuffer_size);
-  glfwSetKeyCallback(window, on_key);
-  glfwSetMouseButtonCallback(window, on_mouse_button);
-  glfwSetScrollCallback(window, on_scroll);
+  glfwSetWindowUserPointer(w.window, &w.input);
+  glfwSetFramebufferSizeCallback(w.window, on_framebuffer_size);
+  glfwSetKeyCallback(w.window, on_key);
+  glfwSetMouseButtonCallback(w.window, on_mouse_button);
+  glfwSetScrollCallback(w.window, on_scroll);
+  return true;
+}
 
-  ValidationStats stats;
-  VulkanContext ctx;
+// Instance, window surface and device; false after printing why (and closing the window).
+bool init_windowed_vulkan(const Options& o, Windowed& w) {
   char message[512];
   uint32_t ext_count = 0;
   const char** exts = glfwGetRequiredInstanceExtensions(&ext_count);
-  VkSurfaceKHR surface = VK_NULL_HANDLE;
-  bool ok = create_instance(ctx, exts, ext_count, o.validate, &stats, message, sizeof message);
+  bool ok = create_instance(w.ctx, exts, ext_count, o.validate, &w.stats, message, sizeof message);
   if (ok) {
-    VkResult r = glfwCreateWindowSurface(ctx.instance, window, nullptr, &surface);
+    VkResult r = glfwCreateWindowSurface(w.ctx.instance, w.window, nullptr, &w.surface);
     if (r != VK_SUCCESS) {
       std::snprintf(message, sizeof message, "glfwCreateWindowSurface failed: %s", vk_result_string(r));
       ok = false;
     }
   }
-  if (ok) ok = create_device(ctx, surface, message, sizeof message);
-  if (!ok) {
-    std::fprintf(stderr, "lrc-demo: Vulkan initialisation failed: %s\n", message);
-    if (surface) vkDestroySurfaceKHR(ctx.instance, surface, nullptr);
-    destroy_context(ctx);
-    glfwDestroyWindow(window);
-    glfwTerminate();
-    return 2;
-  }
-
-  VkSurfaceFormatKHR surface_format = pick_surface_format(ctx, surface);
-  Renderer renderer;
-  create_renderer(ctx, renderer, surface_format.format, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
-  set_clear_color(renderer);
-  Swapchain swapchain;
-  int fb_w = 0, fb_h = 0;
-  glfwGetFramebufferSize(window, &fb_w, &fb_h);
-  create_swapchain(ctx, renderer, surface, surface_format, uint32_t(fb_w), uint32_t(fb_h), swapchain);
-
-  VkCommandBuffer cmds[kFramesInFlight];
-  VkFence fences[kFramesInFlight];
-  VkSemaphore acquired[kFramesInFlight];
-  {
-    VkCommandBufferAllocateInfo alloc = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    alloc.commandPool = ctx.command_pool;
-    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    alloc.commandBufferCount = kFramesInFlight;
-    VK_CHECK(vkAllocateCommandBuffers(ctx.device, &alloc, cmds));
-    for (int i = 0; i < kFramesInFlight; ++i) {
-      VkFenceCreateInfo fence_info = {VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-      fence_info.flags = VK_FENCE_CREATE_SIGNALED_BIT;
-      VK_CHECK(vkCreateFence(ctx.device, &fence_info, nullptr, &fences[i]));
-      VkSemaphoreCreateInfo sem_info = {VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-      VK_CHECK(vkCreateSemaphore(ctx.device, &sem_info, nullptr, &acquired[i]));
-    }
-  }
-
-  std::unique_ptr<Scene> scene;
-  MeshBuffers mesh, ground;
-  Camera camera;
-  auto load = [&](int index) -> bool {
-    VK_CHECK(vkDeviceWaitIdle(ctx.device));
-    destroy_mesh_buffers(ctx, mesh);
-    destroy_mesh_buffers(ctx, ground);
-    scene.reset();
-    std::string error;
-    // --clip and --source belong to the scene asked for; the other scenes play their defaults.
-    SceneOptions options = o.scene_options;
-    if (entries[index].path != resolve_scene(o, o.scene).path) options.clip.clear(), options.source.clear();
-    if (!(scene = load_scene(entries[index].path, entries[index].name, options, error))) {
-      std::fprintf(stderr, "lrc-demo: %s\n", error.c_str());
-      return false;
-    }
-    if (o.linear) scene->set_blend(lrc::Blend::linear);
-    scene->set_iterations(o.iterations);
-    end_drag(input.drag);
-    create_mesh_buffers(ctx, mesh, scene->indices(), scene->index_count(), scene->surface.data(),
-                        scene->vertex_count());
-    if (const BaseColor& m = scene->material; m.width)
-      create_texture(ctx, renderer, mesh.texture, m.rgba.data(), m.width, m.height, m.repeat_u, m.repeat_v);
-    create_ground(ctx, ground, scene->centre.x, scene->centre.z, scene->radius, scene->floor_y,
-                  scene->footprint.x, scene->footprint.y);
-    camera = Camera{};
-    camera.aspect = float(swapchain.extent.width) / float(std::max(1u, swapchain.extent.height));
-    camera.yaw = scene->camera_yaw;
-    camera.pitch = scene->camera_pitch;
-    camera_frame(camera, scene->centre, scene->radius);
-    current = index;
-    return true;
-  };
-  int exit_code = 0;
-  if (!load(current)) exit_code = 1;
-  const FrameHooks hooks = o.frames_given ? smoke_test_hooks(o, window, input) : FrameHooks{};
-
-  bool wireframe = o.wireframe, paused = false;
-  double anim_time = 0.0, last = glfwGetTime(), title_time = 0.0, solve_accum = 0.0;
-  int solve_frames = 0;
-  uint64_t frame_index = 0;
-  while (exit_code == 0 && !glfwWindowShouldClose(window)) {
-    glfwPollEvents();
-    double now = glfwGetTime(), dt = now - last;
-    last = now;
-    if (!paused) anim_time += dt;
-
-    // Input.
-    if (input.key_scene >= 0 && input.key_scene < int(entries.size())) {
-      if (!load(input.key_scene)) exit_code = 1;
-      anim_time = 0.0;
-    }
-    if (input.next_scene) {
-      if (!load((current + 1) % int(entries.size()))) exit_code = 1;
-      anim_time = 0.0;
-    }
-    if (exit_code) break;
-    input.key_scene = -1;
-    input.next_scene = false;
-    if (input.toggle_wire) wireframe = !wireframe && renderer.wireframe;
-    if (input.toggle_pause) paused = !paused;
-    if (input.toggle_blend) scene->toggle_blend();
-    if (input.toggle_refine) scene->toggle_refinement();
-    if (input.reset) {
-      for (HandleState& h : scene->handles) h.dragged = false;
-      end_drag(input.drag);
-      camera_frame(camera, scene->centre, scene->radius);
-    }
-    input.toggle_wire = input.toggle_pause = input.toggle_blend = input.reset = input.toggle_refine = false;
-    if (input.scroll != 0.0f) camera_zoom(camera, input.scroll);
-    input.scroll = 0.0f;
-
-    double mx, my;
-    glfwGetCursorPos(window, &mx, &my);
-    int win_w, win_h;
-    glfwGetWindowSize(window, &win_w, &win_h);
-    float sx = win_w ? float(swapchain.extent.width) / float(win_w) : 1.0f;  // window -> framebuffer pixels
-    float sy = win_h ? float(swapchain.extent.height) / float(win_h) : 1.0f;
-    glm::mat4 vp = camera_projection(camera) * camera_view(camera);
-    float fw = float(swapchain.extent.width), fh = float(swapchain.extent.height);
-    if (input.script_press && !scene->handles.empty()) {  // the smoke test's press on handle 0's pivot
-      const glm::vec3 p = camera_project(vp, handle_pivot(scene->handles[0]), fw, fh);
-      input.script_x = double(p.x / sx);
-      input.script_y = double(p.y / sy);
-      input.script_cursor = input.pressed = true;
-    }
-    input.script_press = false;
-    if (input.script_cursor) {
-      mx = input.script_x;
-      my = input.script_y;
-    }
-    float px = float(mx) * sx, py = float(my) * sy;
-    if (input.pressed) {
-      const glm::vec3 view_direction = glm::normalize(camera.target - camera_eye(camera));
-      if (!start_drag(*scene, input.drag, vp, view_direction, fw, fh, px, py, kPickPixels * sx))
-        input.orbiting = true;  // left drag on empty space orbits too
-      input.pressed = false;
-    }
-    if (input.released && input.script_cursor &&
-        input.drag.handle >= 0) {  // the smoke test's drag: report it
-      const HandleState& h = scene->handles[size_t(input.drag.handle)];
-      const glm::vec3 p = camera_project(vp, handle_pivot(h), fw, fh);
-      const bool landed = std::hypot(p.x - px, p.y - py) <= 1.0f;
-      std::printf("lrc-demo: windowed drag of %s %s: its pivot at (%.1f, %.1f), the cursor at (%.1f, %.1f)\n",
-                  h.name.c_str(), landed ? "landed" : "failed", double(p.x), double(p.y), double(px),
-                  double(py));
-    }
-    if (input.released) {
-      input.script_cursor = false;
-      end_drag(input.drag);  // the handle stays where it was left
-      input.orbiting = false;
-      input.released = false;
-    }
-    if (input.drag.handle >= 0) {
-      move_drag(*scene, input.drag, vp, fw, fh, px, py);
-    } else if (input.orbiting) {
-      camera_orbit(camera, float(mx - input.mouse_x), float(my - input.mouse_y));
-    }
-    input.mouse_x = mx;
-    input.mouse_y = my;
-
-    // Resize / minimise.
-    if (input.resized) {
-      glfwGetFramebufferSize(window, &fb_w, &fb_h);
-      while ((fb_w == 0 || fb_h == 0) && !glfwWindowShouldClose(window)) {
-        glfwWaitEvents();
-        glfwGetFramebufferSize(window, &fb_w, &fb_h);
-      }
-      VK_CHECK(vkDeviceWaitIdle(ctx.device));
-      create_swapchain(ctx, renderer, surface, surface_format, uint32_t(fb_w), uint32_t(fb_h), swapchain);
-      camera.aspect = float(swapchain.extent.width) / float(std::max(1u, swapchain.extent.height));
-      input.resized = false;
-      if (hooks.swapchain_recreated) hooks.swapchain_recreated(swapchain.extent);
-    }
-
-    int slot = int(frame_index % kFramesInFlight);
-    VK_CHECK(vkWaitForFences(ctx.device, 1, &fences[slot], VK_TRUE, UINT64_MAX));
-    uint32_t image_index = 0;
-    VkResult acquire = vkAcquireNextImageKHR(ctx.device, swapchain.swapchain, UINT64_MAX, acquired[slot],
-                                             VK_NULL_HANDLE, &image_index);
-    if (acquire == VK_ERROR_OUT_OF_DATE_KHR) {
-      input.resized = true;
-      continue;
-    }
-    if (acquire != VK_SUCCESS && acquire != VK_SUBOPTIMAL_KHR) VK_CHECK(acquire);
-    VK_CHECK(vkResetFences(ctx.device, 1, &fences[slot]));
-
-    // The engine part: handle transforms -> PoseJob -> this frame's vertex buffer.
-    scene->animate(float(anim_time));
-    std::string pose_error;
-    if (!scene->pose(static_cast<gpu::DrawVertex*>(mesh.vertices[slot].data), scene->vertex_count(),
-                     pose_error))
-      std::fprintf(stderr, "lrc-demo: %s\n", pose_error.c_str());
-    solve_accum += scene->frame_ms;
-    solve_frames++;
-
-    gpu::MeshConstants constants = make_constants(*scene, camera);
-    VkCommandBuffer cmd = cmds[slot];
-    VK_CHECK(vkResetCommandBuffer(cmd, 0));
-    VkCommandBufferBeginInfo begin = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
-    record_mesh_pass(cmd, renderer, swapchain.framebuffers[image_index], swapchain.extent, mesh, &ground,
-                     slot, constants, wireframe);
-    VK_CHECK(vkEndCommandBuffer(cmd));
-
-    VkPipelineStageFlags wait_stage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
-    VkSubmitInfo submit = {VK_STRUCTURE_TYPE_SUBMIT_INFO};
-    submit.waitSemaphoreCount = 1;
-    submit.pWaitSemaphores = &acquired[slot];
-    submit.pWaitDstStageMask = &wait_stage;
-    submit.commandBufferCount = 1;
-    submit.pCommandBuffers = &cmd;
-    submit.signalSemaphoreCount = 1;
-    submit.pSignalSemaphores = &swapchain.render_done[image_index];
-    VK_CHECK(vkQueueSubmit(ctx.queue, 1, &submit, fences[slot]));
-    VkPresentInfoKHR present = {VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
-    present.waitSemaphoreCount = 1;
-    present.pWaitSemaphores = &swapchain.render_done[image_index];
-    present.swapchainCount = 1;
-    present.pSwapchains = &swapchain.swapchain;
-    present.pImageIndices = &image_index;
-    VkResult presented = vkQueuePresentKHR(ctx.queue, &present);
-    if (presented == VK_ERROR_OUT_OF_DATE_KHR || presented == VK_SUBOPTIMAL_KHR)
-      input.resized = true;
-    else if (presented != VK_SUCCESS)
-      VK_CHECK(presented);
-    frame_index++;
-    if (hooks.after_frame) hooks.after_frame(frame_index);
-
-    if (now - title_time > 0.25) {
-      char title[320];
-      std::snprintf(title, sizeof title,
-                    "lrc-demo | %s [%d/%zu] | %u verts, %u tris, %u handles | %s %.3f ms | %s%s%s | "
-                    "1-5/N scenes, drag handles, I refine, W wire, B blend, Space pause, R release",
-                    scene->name.c_str(), current + 1, entries.size(), scene->vertex_count(),
-                    scene->index_count() / 3, unsigned(scene->handles.size()), scene->timing_label(),
-                    solve_frames ? solve_accum / solve_frames : 0.0, scene->state_label().c_str(),
-                    wireframe ? " | wire" : "", paused ? " | paused" : "");
-      glfwSetWindowTitle(window, title);
-      title_time = now;
-      solve_accum = 0.0;
-      solve_frames = 0;
-    }
-  }
-
-  VK_CHECK(vkDeviceWaitIdle(ctx.device));
-  destroy_mesh_buffers(ctx, mesh);
-  destroy_mesh_buffers(ctx, ground);
-  scene.reset();
-  for (int i = 0; i < kFramesInFlight; ++i) {
-    vkDestroyFence(ctx.device, fences[i], nullptr);
-    vkDestroySemaphore(ctx.device, acquired[i], nullptr);
-  }
-  vkFreeCommandBuffers(ctx.device, ctx.command_pool, kFramesInFlight, cmds);
-  destroy_swapchain(ctx, swapchain);
-  destroy_renderer(ctx, renderer);
-  vkDestroySurfaceKHR(ctx.instance, surface, nullptr);
-  int validation = finish_validation(ctx, stats);
-  destroy_context(ctx);
-  glfwDestroyWindow(window);
+  if (ok) ok = create_device(w.ctx, w.surface, message, sizeof message);
+  if (ok) return true;
+  std::fprintf(stderr, "lrc-demo: Vulkan initialisation failed: %s\n", message);
+  if (w.surface) vkDestroySurfaceKHR(w.ctx.instance, w.surface, nullptr);
+  destroy_context(w.ctx);
+  glfwDestroyWindow(w.window);
   glfwTerminate();
+  return false;
+}
+
+// The renderer for the surface's format, the swapchain and each frame in flight's
+// command buffer, fence and image-acquired semaphore.
+void create_presentation(Windowed& w) {
+  w.surface_format = pick_surface_format(w.ctx, w.surface);
+  create_renderer(w.ctx, w.renderer, w.surface_format.format, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
+  set_clear_color(w.renderer);
+  int fb_w = 0, fb_h = 0;
+  glfwGetFramebufferSize(w.window, &fb_w, &fb_h);
+  create_swapchain(w.ctx, w.renderer, w.surface, w.surface_format, uint32_t(fb_w), uint32_t(fb_h),
+                   w.swapchain);
+  VkCommandBufferAllocateInfo alloc = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  alloc.commandPool = w.ctx.command_pool;
+  alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  alloc.commandBufferCount = kFramesInFlight;
+  VK_CHECK(vkAllocateCommandBuffers(w.ctx.device, &alloc, w.cmds));
+  for (int i = 0; i < kFramesInFlight; ++i) {
+    VkFenceCreateInfo fence_info = {VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    fence_info.flags = VK_FENCE_CREATE_SIGNALED_BIT;
+    VK_CHECK(vkCreateFence(w.ctx.device, &fence_info, nullptr, &w.fences[i]));
+    VkSemaphoreCreateInfo sem_info = {VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+    VK_CHECK(vkCreateSemaphore(w.ctx.device, &sem_info, nullptr, &w.acquired[i]));
+  }
+}
+
+// Everything after the window and device, in reverse order; the run's validation verdict.
+int destroy_windowed(Windowed& w) {
+  VK_CHECK(vkDeviceWaitIdle(w.ctx.device));
+  destroy_stage(w.ctx, w.stage);
+  for (int i = 0; i < kFramesInFlight; ++i) {
+    vkDestroyFence(w.ctx.device, w.fences[i], nullptr);
+    vkDestroySemaphore(w.ctx.device, w.acquired[i], nullptr);
+  }
+  vkFreeCommandBuffers(w.ctx.device, w.ctx.command_pool, kFramesInFlight, w.cmds);
+  destroy_swapchain(w.ctx, w.swapchain);
+  destroy_renderer(w.ctx, w.renderer);
+  vkDestroySurfaceKHR(w.ctx.instance, w.surface, nullptr);
+  const int validation = finish_validation(w.ctx, w.stats);
+  destroy_context(w.ctx);
+  glfwDestroyWindow(w.window);
+  glfwTerminate();
+  return validation;
+}
+
+// Switches the stage to scene `index` of the list; false after printing why it failed.
+bool load_windowed_scene(const Options& o, Windowed& w, int index) {
+  VK_CHECK(vkDeviceWaitIdle(w.ctx.device));
+  destroy_stage(w.ctx, w.stage);
+  // --clip and --source belong to the scene asked for; the other scenes play their defaults.
+  SceneOptions options = o.scene_options;
+  if (w.entries[size_t(index)].path != resolve_scene(o, o.scene).path)
+    options.clip.clear(), options.source.clear();
+  if (!(w.stage.scene = load_configured_scene(o, w.entries[size_t(index)], options))) return false;
+  end_drag(w.input.drag);
+  const VkExtent2D extent = w.swapchain.extent;
+  upload_stage(w.ctx, w.renderer, w.stage, float(extent.width) / float(std::max(1u, extent.height)));
+  w.current = index;
+  return true;
+}
+
+// The keys since the last frame: scene switches (restarting the motion), toggles,
+// R (release the handles, reframe), the wheel. False when a scene fails to load.
+bool apply_keys(const Options& o, Windowed& w, double& anim_time) {
+  Input& input = w.input;
+  int next = -1;
+  if (input.key_scene >= 0 && input.key_scene < int(w.entries.size())) next = input.key_scene;
+  if (next >= 0 && !load_windowed_scene(o, w, next)) return false;
+  if (next >= 0) anim_time = 0.0;
+  if (input.next_scene && !load_windowed_scene(o, w, (w.current + 1) % int(w.entries.size()))) return false;
+  if (input.next_scene) anim_time = 0.0;
+  input.key_scene = -1;
+  input.next_scene = false;
+  Scene& scene = *w.stage.scene;
+  if (input.toggle_wire) w.wireframe = !w.wireframe && w.renderer.wireframe;
+  if (input.toggle_pause) w.paused = !w.paused;
+  if (input.toggle_blend) scene.toggle_blend();
+  if (input.toggle_refine) scene.toggle_refinement();
+  if (input.reset) {
+    for (HandleState& h : scene.handles) h.dragged = false;
+    end_drag(input.drag);
+    camera_frame(w.stage.camera, scene.centre, scene.radius);
+  }
+  input.toggle_wire = input.toggle_pause = input.toggle_blend = input.reset = input.toggle_refine = false;
+  if (input.scroll != 0.0f) camera_zoom(w.stage.camera, input.scroll);
+  input.scroll = 0.0f;
+  return true;
+}
+
+// The smoke test's scripted press on handle 0's pivot (sx, sy: window -> framebuffer pixels).
+void script_press(Windowed& w, const glm::mat4& vp, float sx, float sy) {
+  Input& input = w.input;
+  const Scene& scene = *w.stage.scene;
+  if (input.script_press && !scene.handles.empty()) {
+    const glm::vec3 p = camera_project(vp, handle_pivot(scene.handles[0]), float(w.swapchain.extent.width),
+                                       float(w.swapchain.extent.height));
+    input.script_x = double(p.x / sx);
+    input.script_y = double(p.y / sy);
+    input.script_cursor = input.pressed = true;
+  }
+  input.script_press = false;
+}
+
+// At the smoke test's scripted release: where the dragged pivot landed against the
+// cursor (px, py), in framebuffer pixels.
+void report_scripted_release(const Windowed& w, const glm::mat4& vp, float px, float py) {
+  const Input& input = w.input;
+  if (!input.script_cursor || input.drag.handle < 0) return;
+  const HandleState& h = w.stage.scene->handles[size_t(input.drag.handle)];
+  const glm::vec3 p =
+      camera_project(vp, handle_pivot(h), float(w.swapchain.extent.width), float(w.swapchain.extent.height));
+  const bool landed = std::hypot(p.x - px, p.y - py) <= 1.0f;
+  std::printf("lrc-demo: windowed drag of %s %s: its pivot at (%.1f, %.1f), the cursor at (%.1f, %.1f)\n",
+              h.name.c_str(), landed ? "landed" : "failed", double(p.x), double(p.y), double(px), double(py));
+}
+
+// The mouse (or the smoke test's scripted cursor): a press picks a handle or
+// starts an orbit, a move drags or orbits, a release ends either.
+void apply_pointer(Windowed& w) {
+  Input& input = w.input;
+  Scene& scene = *w.stage.scene;
+  Camera& camera = w.stage.camera;
+  double mx, my;
+  glfwGetCursorPos(w.window, &mx, &my);
+  int win_w, win_h;
+  glfwGetWindowSize(w.window, &win_w, &win_h);
+  const float sx = win_w ? float(w.swapchain.extent.width) / float(win_w) : 1.0f;  // window -> framebuffer
+  const float sy = win_h ? float(w.swapchain.extent.height) / float(win_h) : 1.0f;
+  const glm::mat4 vp = camera_projection(camera) * camera_view(camera);
+  const float fw = float(w.swapchain.extent.width), fh = float(w.swapchain.extent.height);
+  script_press(w, vp, sx, sy);
+  if (input.script_cursor) mx = input.script_x, my = input.script_y;
+  const float px = float(mx) * sx, py = float(my) * sy;
+  if (input.pressed) {
+    const glm::vec3 view_direction = glm::normalize(camera.target - camera_eye(camera));
+    if (!start_drag(scene, input.drag, vp, view_direction, fw, fh, px, py, kPickPixels * sx))
+      input.orbiting = true;  // left drag on empty space orbits too
+    input.pressed = false;
+  }
+  if (input.released) {
+    report_scripted_release(w, vp, px, py);
+    input.script_cursor = false;
+    end_drag(input.drag);  // the handle stays where it was left
+    input.orbiting = false;
+    input.released = false;
+  }
+  if (input.drag.handle >= 0)
+    move_drag(scene, input.drag, vp, fw, fh, px, py);
+  else if (input.orbiting)
+    camera_orbit(camera, float(mx - input.mouse_x), float(my - input.mouse_y));
+  input.mouse_x = mx;
+  input.mouse_y = my;
+}
+
+// After a resize (or an out-of-date swapchain): waits while minimised, then
+// rebuilds the swapchain at the framebuffer's size.
+void recreate_swapchain_if_resized(Windowed& w, const FrameHooks& hooks) {
+  if (!w.input.resized) return;
+  int fb_w = 0, fb_h = 0;
+  glfwGetFramebufferSize(w.window, &fb_w, &fb_h);
+  while ((fb_w == 0 || fb_h == 0) && !glfwWindowShouldClose(w.window)) {
+    glfwWaitEvents();
+    glfwGetFramebufferSize(w.window, &fb_w, &fb_h);
+  }
+  VK_CHECK(vkDeviceWaitIdle(w.ctx.device));
+  create_swapchain(w.ctx, w.renderer, w.surface, w.surface_format, uint32_t(fb_w), uint32_t(fb_h),
+                   w.swapchain);
+  w.stage.camera.aspect = float(w.swapchain.extent.width) / float(std::max(1u, w.swapchain.extent.height));
+  w.input.resized = false;
+  if (hooks.swapchain_recreated) hooks.swapchain_recreated(w.swapchain.extent);
+}
+
+// One frame: acquire a swapchain image, pose the scene at anim_time into this
+// slot's vertex buffer, record, submit and present. False when the swapchain is
+// out of date (input.resized is then set and nothing was drawn).
+bool draw_frame(Windowed& w, double anim_time) {
+  const int slot = int(w.frame_index % kFramesInFlight);
+  VK_CHECK(vkWaitForFences(w.ctx.device, 1, &w.fences[slot], VK_TRUE, UINT64_MAX));
+  uint32_t image_index = 0;
+  VkResult acquire = vkAcquireNextImageKHR(w.ctx.device, w.swapchain.swapchain, UINT64_MAX, w.acquired[slot],
+                                           VK_NULL_HANDLE, &image_index);
+  if (acquire == VK_ERROR_OUT_OF_DATE_KHR) {
+    w.input.resized = true;
+    return false;
+  }
+  if (acquire != VK_SUCCESS && acquire != VK_SUBOPTIMAL_KHR) VK_CHECK(acquire);
+  VK_CHECK(vkResetFences(w.ctx.device, 1, &w.fences[slot]));
+
+  std::string pose_error;
+  if (!pose_frame(w.stage, slot, float(anim_time), pose_error))
+    std::fprintf(stderr, "lrc-demo: %s\n", pose_error.c_str());
+  w.solve_accum += w.stage.scene->frame_ms;
+  w.solve_frames++;
+
+  VkCommandBuffer cmd = w.cmds[slot];
+  record_stage(cmd, w.renderer, w.swapchain.framebuffers[image_index], w.swapchain.extent, w.stage, slot,
+               w.wireframe);
+  VK_CHECK(vkEndCommandBuffer(cmd));
+  VkPipelineStageFlags wait_stage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+  VkSubmitInfo submit = {VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  submit.waitSemaphoreCount = 1;
+  submit.pWaitSemaphores = &w.acquired[slot];
+  submit.pWaitDstStageMask = &wait_stage;
+  submit.commandBufferCount = 1;
+  submit.pCommandBuffers = &cmd;
+  submit.signalSemaphoreCount = 1;
+  submit.pSignalSemaphores = &w.swapchain.render_done[image_index];
+  VK_CHECK(vkQueueSubmit(w.ctx.queue, 1, &submit, w.fences[slot]));
+  VkPresentInfoKHR present = {VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
+  present.waitSemaphoreCount = 1;
+  present.pWaitSemaphores = &w.swapchain.render_done[image_index];
+  present.swapchainCount = 1;
+  present.pSwapchains = &w.swapchain.swapchain;
+  present.pImageIndices = &image_index;
+  VkResult presented = vkQueuePresentKHR(w.ctx.queue, &present);
+  if (presented == VK_ERROR_OUT_OF_DATE_KHR || presented == VK_SUBOPTIMAL_KHR)
+    w.input.resized = true;
+  else if (presented != VK_SUCCESS)
+    VK_CHECK(presented);
+  w.frame_index++;
+  return true;
+}
+
+// The title bar, every quarter second: the scene, its counts, the mean time per
+// frame since the last update and what is shown.
+void update_title(Windowed& w, double now) {
+  if (now - w.title_time <= 0.25) return;
+  const Scene& scene = *w.stage.scene;
+  char title[320];
+  std::snprintf(title, sizeof title,
+                "lrc-demo | %s [%d/%zu] | %u verts, %u tris, %u handles | %s %.3f ms | %s%s%s | "
+                "1-5/N scenes, drag handles, I refine, W wire, B blend, Space pause, R release",
+                scene.name.c_str(), w.current + 1, w.entries.size(), scene.vertex_count(),
+                scene.index_count() / 3, unsigned(scene.handles.size()), scene.timing_label(),
+                w.solve_frames ? w.solve_accum / w.solve_frames : 0.0, scene.state_label().c_str(),
+                w.wireframe ? " | wire" : "", w.paused ? " | paused" : "");
+  glfwSetWindowTitle(w.window, title);
+  w.title_time = now;
+  w.solve_accum = 0.0;
+  w.solve_frames = 0;
+}
+
+int run_windowed(const Options& o) {
+  Windowed w;
+  if (!list_scenes(o, w)) return 1;
+  if (!open_window(o, w)) return 2;
+  if (!init_windowed_vulkan(o, w)) return 2;
+  create_presentation(w);
+  int exit_code = load_windowed_scene(o, w, w.current) ? 0 : 1;
+  const FrameHooks hooks = o.frames_given ? smoke_test_hooks(o, w.window, w.input) : FrameHooks{};
+  w.wireframe = o.wireframe;
+  double anim_time = 0.0, last = glfwGetTime();
+  while (exit_code == 0 && !glfwWindowShouldClose(w.window)) {
+    glfwPollEvents();
+    const double now = glfwGetTime();
+    if (!w.paused) anim_time += now - last;
+    last = now;
+    if (!apply_keys(o, w, anim_time)) {
+      exit_code = 1;
+      break;
+    }
+    apply_pointer(w);
+    recreate_swapchain_if_resized(w, hooks);
+    if (!draw_frame(w, anim_time)) continue;
+    if (hooks.after_frame) hooks.after_frame(w.frame_index);
+    update_title(w, now);
+  }
+  const int validation = destroy_windowed(w);
   return exit_code ? exit_code : validation;
 }
 
