@@ -1,9 +1,9 @@
 // lrc-demo: bendable characters driven by gameplay handles (Vulkan 1.2).
 //
 //   lrc-demo [ASSET.lrc] [--scene NAME|ASSET.lrc] [--samples DIR] [--validate] [--linear] [--iterations K]
-//            [--clip NAME] [--skinning both|lrc|lbs|dqs]
+//            [--clip NAME] [--skinning all|both|lrc|lbs|dqs]
 //   lrc-demo --headless --frames N --size WxH --out DIR [--scene NAME|ASSET.lrc] [--dt S] [--validate]
-//            [--iterations K] [--clip NAME] [--skinning both|lrc|lbs|dqs] [--drag HANDLE --to X,Y [--grab
+//            [--iterations K] [--clip NAME] [--skinning all|both|lrc|lbs|dqs] [--drag HANDLE --to X,Y [--grab
 //            pivot|vertex]]
 //
 // Every frame: Scene::animate() fills one lrc::HandleTransform per handle, then
@@ -71,10 +71,10 @@ void usage(std::FILE* to) {
   std::fprintf(
       to,
       "usage: lrc-demo [ASSET.lrc] [--scene NAME|ASSET.lrc] [--samples DIR] [--validate] [--linear]\n"
-      "                [--iterations K] [--clip NAME] [--skinning both|lrc|lbs|dqs] [--source CHAR.glb]\n"
+      "                [--iterations K] [--clip NAME] [--skinning all|both|lrc|lbs|dqs] [--source CHAR.glb]\n"
       "       lrc-demo --headless --frames N --size WxH --out DIR [--scene NAME|ASSET.lrc] [--dt S]\n"
       "                [--validate] [--wireframe] [--linear] [--iterations K] [--clip NAME]\n"
-      "                [--skinning both|lrc|lbs|dqs] [--source CHAR.glb] [--drag HANDLE --to X,Y [--grab "
+      "                [--skinning all|both|lrc|lbs|dqs] [--source CHAR.glb] [--drag HANDLE --to X,Y [--grab "
       "pivot|vertex]]\n"
       "       lrc-demo --help | --version\n"
       "scenes: creature, cactus, figure, arm (skinned; baked into %s), morph (lrc-morph in-betweens in\n"
@@ -84,7 +84,8 @@ void usage(std::FILE* to) {
       "                runtime's sampler, forward kinematics and handle transforms from joints;\n"
       "                none: bend and twist the joints procedurally (also without clips)\n"
       "--skinning V    skinned asset: both (default: lrc, and linear blend skinning of the same pose\n"
-      "                beside it), lrc, lbs or dqs (one of them alone, in the same place; dqs: dual\n"
+      "                beside it), all (lrc, dual quaternion and linear blend skinning side by side,\n"
+      "                each labelled), lrc, lbs or dqs (one of them alone, in the same place; dqs: dual\n"
       "                quaternion skinning, lrc::skin_dual_quaternion)\n"
       "--source F      the glTF the asset was baked from: draw its material's base colour (texture\n"
       "                with the asset's UVs, baseColorFactor), as an engine loads materials itself\n"
@@ -92,8 +93,8 @@ void usage(std::FILE* to) {
       "                on its vertex nearest the middle of the handle on screen) and drag it to pixel X,Y\n"
       "                (reached at frame N/2, then held) as a position-only handle\n"
       "keys: left-drag a handle (position only), drag elsewhere/right-drag orbit, wheel zoom,\n"
-      "      1-9/N scene, I refinement on/off, B blend, W wireframe, Space pause, R release handles, Esc "
-      "quit\n",
+      "      1-9/N scene, I refinement on/off, B blend, S skinned view (both, all, lrc, dqs, lbs),\n"
+      "      W wireframe, Space pause, R release handles, Esc quit\n",
       LRC_SAMPLES_DIR, LRC_SAMPLES_DIR, unsigned(lrc::kRecommendedIterations));
 }
 
@@ -134,7 +135,7 @@ const char* value_wanted(const std::string& a) {
       {"--iterations", "a count"},
       {"--clip", "a clip name"},
       {"--source", "the .glb/.gltf the asset was baked from"},
-      {"--skinning", "both, lrc, lbs or dqs"},
+      {"--skinning", "all, both, lrc, lbs or dqs"},
       {"--drag", "a handle name (ROI/HANDLE)"},
       {"--to", "X,Y pixels"},
       {"--grab", "pivot or vertex"},
@@ -166,18 +167,24 @@ bool parse_iterations(const char* v, Options& o) {
   return true;
 }
 
+// --skinning's words, in the order key S cycles through them.
+constexpr struct {
+  const char* name;
+  SkinView view;
+} kSkinViews[] = {{"both", SkinView::both},
+                  {"all", SkinView::all},
+                  {"lrc", SkinView::lrc},
+                  {"dqs", SkinView::dqs},
+                  {"lbs", SkinView::lbs}};
+constexpr size_t kSkinViewCount = sizeof kSkinViews / sizeof kSkinViews[0];
+
 bool parse_skinning(const char* v, Options& o) {
-  static const struct {
-    const char* name;
-    SkinView view;
-  } kViews[] = {
-      {"both", SkinView::both}, {"lrc", SkinView::lrc}, {"lbs", SkinView::lbs}, {"dqs", SkinView::dqs}};
-  for (const auto& k : kViews)
+  for (const auto& k : kSkinViews)
     if (std::strcmp(v, k.name) == 0) {
       o.scene_options.skin_view = k.view;
       return true;
     }
-  std::fprintf(stderr, "lrc-demo: bad --skinning %s (want both, lrc, lbs or dqs)\n", v);
+  std::fprintf(stderr, "lrc-demo: bad --skinning %s (want all, both, lrc, lbs or dqs)\n", v);
   return false;
 }
 
@@ -528,13 +535,18 @@ bool write_target(const VulkanContext& ctx, const std::string& out, VkExtent2D e
                        static_cast<const uint8_t*>(t.readback.data));
 }
 
-// Where each handle sits in the rest frame, in pixels (OUT/handles.txt, for the frame checker).
+// Where each handle (and each of Scene::marks) sits in the rest frame, in pixels
+// (OUT/handles.txt, for the frame checker).
 void write_handles_file(const std::string& path, const Scene& scene, const glm::mat4& vp, VkExtent2D extent) {
   lrc::tools::AtomicFile handles_file(path);
   if (FILE* f = handles_file.file()) {
     for (const HandleState& h : scene.handles) {
       glm::vec3 p = camera_project(vp, h.rest_centroid, float(extent.width), float(extent.height));
       std::fprintf(f, "%s %.1f %.1f\n", h.name.c_str(), p.x, p.y);
+    }
+    for (const auto& [name, point] : scene.marks) {
+      const glm::vec3 p = camera_project(vp, point, float(extent.width), float(extent.height));
+      std::fprintf(f, "%s %.1f %.1f\n", name.c_str(), p.x, p.y);
     }
   }
   const std::string problem = handles_file.file() ? handles_file.commit() : handles_file.error();
@@ -710,7 +722,7 @@ struct Input {
   Drag drag;           // the handle being dragged (drag.handle = -1: none)
   int key_scene = -1;  // requested scene index
   bool next_scene = false, toggle_wire = false, toggle_pause = false, toggle_blend = false, reset = false;
-  bool toggle_refine = false;
+  bool toggle_refine = false, next_skin_view = false;
   // The smoke test's scripted mouse (FrameHooks): press on handle 0's pivot, move, release.
   bool script_press = false, script_cursor = false;
   double script_x = 0, script_y = 0;
@@ -731,6 +743,7 @@ void on_key(GLFWwindow* window, int key, int, int action, int) {
   if (key == GLFW_KEY_SPACE) in->toggle_pause = true;
   if (key == GLFW_KEY_B) in->toggle_blend = true;
   if (key == GLFW_KEY_I) in->toggle_refine = true;
+  if (key == GLFW_KEY_S) in->next_skin_view = true;
   if (key == GLFW_KEY_R) in->reset = true;
   if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(window, GLFW_TRUE);
 }
@@ -761,8 +774,8 @@ struct FrameHooks {
 // refinement at N/6 (and back at N/2), press the (scripted) mouse on handle 0's
 // pivot at N/4, move it 3 window pixels right per frame for 10 frames and release
 // it (the loop reports where the pivot landed), resize the window once at N/3,
-// switch to the next scene at 2N/3, quit after N frames, and say when the swapchain
-// was recreated.
+// press S (the next skinned view, the scene reloaded) at 7N/12, switch to the next
+// scene at 2N/3, quit after N frames, and say when the swapchain was recreated.
 FrameHooks smoke_test_hooks(const Options& o, GLFWwindow* window, Input& input) {
   FrameHooks hooks;
   const uint64_t frames = uint64_t(o.frames);
@@ -773,6 +786,7 @@ FrameHooks smoke_test_hooks(const Options& o, GLFWwindow* window, Input& input) 
     if (input.script_cursor && done == frames / 4 + 12) input.released = true;
     if (done == frames / 3) glfwSetWindowSize(window, int(o.width) * 3 / 4, int(o.height) * 2 / 3);
     if (done == frames * 2 / 3) input.next_scene = true;
+    if (done == frames * 7 / 12) input.next_skin_view = true;
     if (done >= frames) glfwSetWindowShouldClose(window, GLFW_TRUE);
   };
   hooks.swapchain_recreated = [](VkExtent2D extent) {
@@ -798,6 +812,7 @@ struct Windowed {
   std::vector<SceneEntry> entries;
   int current = 0;
   Stage stage;
+  SkinView skin_view = SkinView::both;  // what a skinned scene shows (S cycles it)
   bool wireframe = false, paused = false;
   double title_time = 0.0, solve_accum = 0.0;
   int solve_frames = 0;
@@ -928,6 +943,7 @@ bool load_windowed_scene(const Options& o, Windowed& w, int index) {
   destroy_stage(w.ctx, w.stage);
   // --clip and --source belong to the scene asked for; the other scenes play their defaults.
   SceneOptions options = o.scene_options;
+  options.skin_view = w.skin_view;
   if (w.entries[size_t(index)].path != resolve_scene(o, o.scene).path)
     options.clip.clear(), options.source.clear();
   if (!(w.stage.scene = load_configured_scene(o, w.entries[size_t(index)], options))) return false;
@@ -936,6 +952,13 @@ bool load_windowed_scene(const Options& o, Windowed& w, int index) {
   upload_stage(w.ctx, w.renderer, w.stage, float(extent.width) / float(std::max(1u, extent.height)));
   w.current = index;
   return true;
+}
+
+// Key S: the view after `v` in kSkinViews, cyclically.
+size_t next_skin_view(SkinView v) {
+  for (size_t k = 0; k < kSkinViewCount; ++k)
+    if (kSkinViews[k].view == v) return (k + 1) % kSkinViewCount;
+  return 0;
 }
 
 // The keys since the last frame: scene switches (restarting the motion), toggles,
@@ -948,8 +971,14 @@ bool apply_keys(const Options& o, Windowed& w, double& anim_time) {
   if (next >= 0) anim_time = 0.0;
   if (input.next_scene && !load_windowed_scene(o, w, (w.current + 1) % int(w.entries.size()))) return false;
   if (input.next_scene) anim_time = 0.0;
+  if (input.next_skin_view) {  // the scene reloaded with the next view
+    const size_t view = next_skin_view(w.skin_view);
+    w.skin_view = kSkinViews[view].view;
+    std::printf("lrc-demo: skinned view %s\n", kSkinViews[view].name);
+    if (!load_windowed_scene(o, w, w.current)) return false;
+  }
   input.key_scene = -1;
-  input.next_scene = false;
+  input.next_scene = input.next_skin_view = false;
   Scene& scene = *w.stage.scene;
   if (input.toggle_wire) w.wireframe = !w.wireframe && w.renderer.wireframe;
   if (input.toggle_pause) w.paused = !w.paused;
@@ -1108,7 +1137,7 @@ void update_title(Windowed& w, double now) {
   char title[320];
   std::snprintf(title, sizeof title,
                 "lrc-demo | %s [%d/%zu] | %u verts, %u tris, %u handles | %s %.3f ms | %s%s%s | "
-                "1-5/N scenes, drag handles, I refine, W wire, B blend, Space pause, R release",
+                "1-5/N scenes, drag handles, I refine, W wire, B blend, S skinning, Space pause, R release",
                 scene.name.c_str(), w.current + 1, w.entries.size(), scene.vertex_count(),
                 scene.index_count() / 3, unsigned(scene.handles.size()), scene.timing_label(),
                 w.solve_frames ? w.solve_accum / w.solve_frames : 0.0, scene.state_label().c_str(),
@@ -1121,6 +1150,7 @@ void update_title(Windowed& w, double now) {
 
 int run_windowed(const Options& o) {
   Windowed w;
+  w.skin_view = o.scene_options.skin_view;
   if (!list_scenes(o, w)) return 1;
   if (!open_window(o, w)) return 2;
   if (!init_windowed_vulkan(o, w)) return 2;

@@ -296,40 +296,36 @@ bool AssetScene::apply_material(const std::string& source, std::string& error) {
   return true;
 }
 
-bool AssetScene::setup_skinning(const SceneOptions& options, std::string& error) {
-  const uint32_t joint_count = lrc::asset_joint_count(asset_);
-  skin_workspace_size_ = lrc::skin_workspace_size(asset_);
-  if (skin_workspace_size_ == 0) {
-    error = "the asset has a skeleton but no skin weights (SKIN section): rebake it with lrc-bake --rig skin";
+// The clip --clip names (empty: the first; "none", unless a clip is so named: the
+// procedural motion); false when the asset has no such clip, naming those it has.
+bool AssetScene::pick_clip(const std::string& clip, std::string& error) {
+  const uint32_t clip_count = lrc::asset_animation_count(asset_);
+  const bool procedural = clip == "none" && lrc::find_animation(asset_, "none") < 0;
+  if (procedural || (clip.empty() && clip_count == 0)) return true;
+  clip_ = clip.empty() ? 0 : lrc::find_animation(asset_, clip.c_str());
+  if (clip_ < 0) {
+    std::string names;
+    for (uint32_t c = 0; c < clip_count; ++c) {
+      lrc::AnimationInfo info = {};
+      lrc::asset_animation_info(asset_, c, &info);
+      names += std::string(names.empty() ? "" : ", ") + info.name;
+    }
+    error =
+        "--clip " + clip + ": the asset has no such clip (it has: " + (names.empty() ? "none" : names) + ")";
     return false;
   }
-  skinned_ = true;
-  view_ = options.skin_view;
-  const uint32_t clip_count = lrc::asset_animation_count(asset_);
-  const bool procedural = options.clip == "none" && lrc::find_animation(asset_, "none") < 0;
-  if (!procedural && (!options.clip.empty() || clip_count > 0)) {
-    clip_ = options.clip.empty() ? 0 : lrc::find_animation(asset_, options.clip.c_str());
-    if (clip_ < 0) {
-      std::string names;
-      for (uint32_t c = 0; c < clip_count; ++c) {
-        lrc::AnimationInfo info = {};
-        lrc::asset_animation_info(asset_, c, &info);
-        names += std::string(names.empty() ? "" : ", ") + info.name;
-      }
-      error = "--clip " + options.clip +
-              ": the asset has no such clip (it has: " + (names.empty() ? "none" : names) + ")";
-      return false;
-    }
-    lrc::AnimationInfo info = {};
-    lrc::asset_animation_info(asset_, uint32_t(clip_), &info);
-    clip_name_ = info.name;
-    clip_duration_ = info.duration;
-  }
-  rest_locals_.resize(joint_count);
-  lrc::joint_rest_locals(asset_, rest_locals_.data(), joint_count);
-  // The procedural motion's twist axis per driving non-root joint, in its own frame:
-  // towards its first child (the child's rest translation), else along its own bone
-  // (its translation from the parent, brought into its frame); zero: not moved.
+  lrc::AnimationInfo info = {};
+  lrc::asset_animation_info(asset_, uint32_t(clip_), &info);
+  clip_name_ = info.name;
+  clip_duration_ = info.duration;
+  return true;
+}
+
+// The procedural motion's twist axis per driving non-root joint, in its own frame:
+// towards its first child (the child's rest translation), else along its own bone
+// (its translation from the parent, brought into its frame); zero: not moved.
+void AssetScene::find_bone_axes() {
+  const uint32_t joint_count = lrc::asset_joint_count(asset_);
   bone_axis_.assign(joint_count, glm::vec3(0));
   for (uint32_t j = 0; j < joint_count; ++j) {
     lrc::JointInfo info = {};
@@ -347,43 +343,63 @@ bool AssetScene::setup_skinning(const SceneOptions& options, std::string& error)
     }
     bone_axis_[j] = glm::length(axis) > 0.0f ? glm::normalize(axis) : glm::vec3(0, 1, 0);
   }
+}
+
+// Stripes around the skinned arm's bone (along z, through the rest centroid) make
+// its twist visible; other characters keep the handle tint.
+void AssetScene::paint_arm_stripes() {
+  const float* rest = lrc::asset_rest_positions(asset_);
+  const uint32_t* render_to_vertex = lrc::asset_render_to_vertex(asset_);
+  glm::vec2 axis(0);
+  for (uint32_t v = 0; v < lrc::asset_vertex_count(asset_); ++v)
+    axis += glm::vec2(rest[3 * v], rest[3 * v + 1]);
+  axis /= float(std::max(1u, lrc::asset_vertex_count(asset_)));
+  for (size_t r = 0; r < surface.size(); ++r) {
+    const float* p = rest + 3 * render_to_vertex[r];
+    const float angle = std::atan2(p[1] - axis.y, p[0] - axis.x);
+    surface[r].accent = std::fmod(angle / kTwoPi * 6.0f + 6.5f, 2.0f) < 1.0f ? 1.0f : 0.0f;
+  }
+  base_color = glm::vec3(0.72f, 0.62f, 0.5f);
+  accent_color = glm::vec3(0.25f, 0.35f, 0.6f);
+  camera_yaw = 1.5707963f;
+}
+
+bool AssetScene::setup_skinning(const SceneOptions& options, std::string& error) {
+  const uint32_t joint_count = lrc::asset_joint_count(asset_);
+  skin_workspace_size_ = lrc::skin_workspace_size(asset_);
+  if (skin_workspace_size_ == 0) {
+    error = "the asset has a skeleton but no skin weights (SKIN section): rebake it with lrc-bake --rig skin";
+    return false;
+  }
+  skinned_ = true;
+  view_ = options.skin_view;
+  if (!pick_clip(options.clip, error)) return false;
+  rest_locals_.resize(joint_count);
+  lrc::joint_rest_locals(asset_, rest_locals_.data(), joint_count);
+  find_bone_axes();
   locals_ = rest_locals_;
   joint_worlds_.assign(16 * size_t(joint_count), 0.0f);
   rotation_vectors_.assign(3 * size_t(joint_count), 0.0f);
   unwrap_.assign(3 * size_t(joint_count), 0.0f);
   skin_workspace_ = ::operator new(skin_workspace_size_, std::align_val_t(lrc::kWorkspaceAlignment));
-
-  // Stripes around the skinned arm's bone (along z, through the rest centroid) make
-  // its twist visible; other characters keep the handle tint.
-  if (name == "arm") {
-    const float* rest = lrc::asset_rest_positions(asset_);
-    const uint32_t* render_to_vertex = lrc::asset_render_to_vertex(asset_);
-    glm::vec2 axis(0);
-    for (uint32_t v = 0; v < lrc::asset_vertex_count(asset_); ++v)
-      axis += glm::vec2(rest[3 * v], rest[3 * v + 1]);
-    axis /= float(std::max(1u, lrc::asset_vertex_count(asset_)));
-    for (size_t r = 0; r < surface.size(); ++r) {
-      const float* p = rest + 3 * render_to_vertex[r];
-      const float angle = std::atan2(p[1] - axis.y, p[0] - axis.x);
-      surface[r].accent = std::fmod(angle / kTwoPi * 6.0f + 6.5f, 2.0f) < 1.0f ? 1.0f : 0.0f;
-    }
-    base_color = glm::vec3(0.72f, 0.62f, 0.5f);
-    accent_color = glm::vec3(0.25f, 0.35f, 0.6f);
-    camera_yaw = 1.5707963f;
-  }
-  {  // the LBS copy's normal groups (render vertex -> group)
+  if (name == "arm") paint_arm_stripes();
+  {  // the skinned copies' normal groups (render vertex -> group)
     const uint32_t render_count = lrc::asset_render_vertex_count(asset_);
     const uint32_t* groups = lrc::asset_normal_groups(asset_);
     const uint32_t* group_of = groups ? groups : lrc::asset_render_to_vertex(asset_);
     normal_group_.assign(group_of, group_of + render_count);
-    lbs_vertices_.resize(render_count);
+    skinned_vertices_.resize(render_count);
     group_normals_.assign(
         render_count ? *std::max_element(normal_group_.begin(), normal_group_.end()) + 1 : 0, glm::vec3(0));
   }
-  if (view_ != SkinView::both) return true;
+  if (view_ == SkinView::both || view_ == SkinView::all) lay_out_copies();
+  return true;
+}
 
-  // Both: the lrc result where the asset is, its linear-blend-skinning copy beside
-  // it along the screen's right (or, for a long horizontal mesh, above it).
+// Both or all: the lrc result where the asset is, the skinned copies beside it
+// along the screen's right (or, for a long horizontal mesh, above it), each
+// copy_offset_ further; the framing, footprint and index buffer cover them all.
+void AssetScene::lay_out_copies() {
   const glm::vec3 right(std::cos(camera_yaw), 0.0f, -std::sin(camera_yaw));
   const float* rest = lrc::asset_rest_positions(asset_);
   float lo_r = 1e30f, hi_r = -1e30f, lo_y = 1e30f, hi_y = -1e30f;
@@ -396,23 +412,98 @@ bool AssetScene::setup_skinning(const SceneOptions& options, std::string& error)
   }
   const float width = hi_r - lo_r, height = hi_y - lo_y;
   if (width <= 2.5f * height) {
-    lbs_offset_ = right * (1.25f * width + 0.1f * height);
+    copy_offset_ = right * (1.25f * width + 0.1f * height);
   } else {
-    lbs_offset_ = glm::vec3(0, 1.6f * height + 0.05f * width, 0);
+    copy_offset_ = glm::vec3(0, 1.6f * height + 0.05f * width, 0);
     lbs_side_ = "above";
   }
-  centre += 0.5f * lbs_offset_;
-  radius += 0.5f * glm::length(lbs_offset_);
-  copies_ = 2;
+  copies_ = view_ == SkinView::all ? 3 : 2;
+  const float half_span = 0.5f * float(copies_ - 1);
+  centre += half_span * copy_offset_;
+  radius += half_span * glm::length(copy_offset_);
   const uint32_t render_count = lrc::asset_render_vertex_count(asset_);
   const uint32_t* indices = lrc::asset_render_indices(asset_);
   const uint32_t index_count = 3 * lrc::asset_face_count(asset_);
-  copy_indices_.assign(indices, indices + index_count);
-  for (uint32_t k = 0; k < index_count; ++k) copy_indices_.push_back(indices[k] + render_count);
-  surface.resize(2 * size_t(render_count));
-  std::copy(surface.begin(), surface.begin() + render_count, surface.begin() + render_count);
-  if (lbs_offset_.y == 0.0f) footprint.x += 0.5f * glm::length(lbs_offset_);
-  return true;
+  copy_indices_.clear();
+  for (uint32_t c = 0; c < copies_; ++c)
+    for (uint32_t k = 0; k < index_count; ++k) copy_indices_.push_back(indices[k] + c * render_count);
+  surface.resize(copies_ * size_t(render_count));
+  for (uint32_t c = 1; c < copies_; ++c)
+    std::copy(surface.begin(), surface.begin() + render_count, surface.begin() + c * size_t(render_count));
+  if (copy_offset_.y == 0.0f) footprint.x += half_span * glm::length(copy_offset_);
+  if (view_ != SkinView::all) return;
+  for (uint32_t c = 1; c < copies_; ++c)
+    for (const HandleState& h : handles)
+      marks.emplace_back(std::string(c == 1 ? "dqs@" : "lbs@") + h.name,
+                         h.rest_centroid + float(c) * copy_offset_);
+  add_labels(right, lo_r, hi_r, lo_y, hi_y);
+}
+
+namespace {
+
+// 5x7 block letters for the labels, rows from the top, bit 4 = the left column.
+struct Glyph {
+  char letter;
+  uint8_t rows[7];
+};
+constexpr Glyph kGlyphs[] = {
+    {'B', {0x1e, 0x11, 0x11, 0x1e, 0x11, 0x11, 0x1e}}, {'C', {0x0e, 0x11, 0x10, 0x10, 0x10, 0x11, 0x0e}},
+    {'D', {0x1e, 0x11, 0x11, 0x11, 0x11, 0x11, 0x1e}}, {'L', {0x10, 0x10, 0x10, 0x10, 0x10, 0x10, 0x1f}},
+    {'Q', {0x0e, 0x11, 0x11, 0x11, 0x15, 0x12, 0x0d}}, {'R', {0x1e, 0x11, 0x11, 0x1e, 0x14, 0x12, 0x11}},
+    {'S', {0x0f, 0x10, 0x10, 0x0e, 0x01, 0x01, 0x1e}},
+};
+constexpr const char* kCopyLabels[] = {"LRC", "DQS", "LBS"};  // copy order: lrc, then DQS, then LBS
+constexpr float kGlyphCells = 6.0f;                           // 5 columns and a gap
+
+const Glyph* find_glyph(char c) {
+  for (const Glyph& g : kGlyphs)
+    if (g.letter == c) return &g;
+  return nullptr;
+}
+
+}  // namespace
+
+// One block-letter label per copy (all): in the plane facing the first camera
+// (screen right and up), above each copy, or left of it when the copies are
+// stacked; each lit cell a double-sided quad in the accent colour.
+void AssetScene::add_labels(const glm::vec3& right, float lo_r, float hi_r, float lo_y, float hi_y) {
+  const float height = hi_y - lo_y;
+  const bool stacked = copy_offset_.y != 0.0f;
+  const float letter = stacked ? 1.2f * height : 0.12f * height;  // letter height
+  const float cell = letter / 7.0f, label_width = 3.0f * kGlyphCells * cell;
+  const glm::vec3 up(0, 1, 0), facing = glm::cross(right, up);
+  const glm::vec3 base = centre - 0.5f * float(copies_ - 1) * copy_offset_;  // the rest mesh's framing centre
+  const float left = stacked ? lo_r - label_width - 0.3f * letter : 0.5f * (lo_r + hi_r) - 0.5f * label_width;
+  const float bottom = stacked ? 0.5f * (lo_y + hi_y) - 0.5f * letter : hi_y + 0.1f * height;
+  const glm::vec3 origin = base + right * (left - glm::dot(base, right)) + up * (bottom - base.y);
+  const uint32_t first = copies_ * lrc::asset_render_vertex_count(asset_);
+  for (uint32_t c = 0; c < copies_; ++c) {
+    const char* text = kCopyLabels[c];
+    marks.emplace_back(
+        std::string("label@") + text,
+        origin + float(c) * copy_offset_ + right * (0.5f * label_width - 0.5f * cell) + up * (0.5f * letter));
+    for (int k = 0; text[k]; ++k) {
+      const Glyph* g = find_glyph(text[k]);
+      for (int row = 0; g && row < 7; ++row)
+        for (int col = 0; col < 5; ++col) {
+          if (!(g->rows[row] >> (4 - col) & 1)) continue;
+          const glm::vec3 corner = origin + float(c) * copy_offset_ +
+                                   right * (cell * (kGlyphCells * float(k) + float(col))) +
+                                   up * (cell * float(6 - row));
+          const uint32_t v = first + uint32_t(label_vertices_.size());
+          for (int q = 0; q < 4; ++q) {
+            const glm::vec3 p =
+                corner + right * (cell * float(q == 1 || q == 2)) + up * (cell * float(q >= 2));
+            label_vertices_.push_back({{p.x, p.y, p.z}, {facing.x, facing.y, facing.z}});
+          }
+          for (uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u, 0u, 2u, 1u, 0u, 3u, 2u}) copy_indices_.push_back(v + i);
+        }
+    }
+  }
+  gpu::SurfaceVertex flat = {0.0f, 0.0f, 0.0f, 0.0f};
+  flat.label = 1.0f;
+  surface.resize(surface.size() + label_vertices_.size(), flat);
+  radius += stacked ? label_width : letter + 0.1f * height;
 }
 
 AssetScene::~AssetScene() {
@@ -513,72 +604,54 @@ void AssetScene::animate(float t) {
   }
 }
 
-bool AssetScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error) {
+// Linear blend (dqs: dual quaternion) skinning of this frame's joint world matrices
+// into `dest`, shifted by `offset`, with normals per normal group from the skinned
+// positions; its time in `ms`.
+bool AssetScene::skin_copy(bool dqs, const glm::vec3& offset, gpu::DrawVertex* dest, double& ms,
+                           std::string& error) {
   const size_t render_count = lrc::asset_render_vertex_count(asset_);
-  if (skinned_) {
-    if (animate_status_ != lrc::Status::ok) {
-      error = std::string("clip sampling / handle transforms from joints failed: ") +
-              lrc::status_message(animate_status_);
-      return false;
-    }
-    if (capacity < copies_ * render_count) {
-      error = "the vertex buffer holds " + std::to_string(capacity) + " vertices, the scene draws " +
-              std::to_string(copies_ * render_count);
-      return false;
-    }
-    frame_ms = 0.0;
-    if (view_ !=
-        SkinView::lrc) {  // linear blend (or dual quaternion) skinning of the same joint world matrices
-      gpu::DrawVertex* target = lbs_vertices_.data();  // cached memory: the normals read it back
-      lrc::VertexOutput output;
-      output.positions = target->position;
-      output.position_stride = sizeof(gpu::DrawVertex);
-      output.normals = nullptr;  // per normal group from the skinned positions, below
-      output.normal_stride = sizeof(gpu::DrawVertex);
-      output.vertex_count = render_count;
-      auto start = std::chrono::steady_clock::now();
-      const bool dqs = view_ == SkinView::dqs;
-      const lrc::Status status =
-          dqs ? lrc::skin_dual_quaternion(asset_, joint_worlds_.data(), locals_.size(), skin_workspace_,
-                                          skin_workspace_size_, output)
-              : lrc::skin_linear_blend(asset_, joint_worlds_.data(), locals_.size(), skin_workspace_,
-                                       skin_workspace_size_, output);
-      lbs_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-      if (status != lrc::Status::ok) {
-        error = std::string(dqs ? "skin_dual_quaternion" : "skin_linear_blend") +
-                " failed: " + lrc::status_message(status);
-        return false;
-      }
-      const glm::vec3 offset = view_ == SkinView::both ? lbs_offset_ : glm::vec3(0);
-      {
-        std::fill(group_normals_.begin(), group_normals_.end(), glm::vec3(0));
-        const uint32_t* tri = lrc::asset_render_indices(asset_);
-        for (uint32_t f = 0; f < lrc::asset_face_count(asset_); ++f, tri += 3) {
-          const float* a = target[tri[0]].position;
-          const float* b = target[tri[1]].position;
-          const float* c = target[tri[2]].position;
-          const glm::vec3 pa(a[0], a[1], a[2]);
-          const glm::vec3 n = glm::cross(glm::vec3(b[0], b[1], b[2]) - pa, glm::vec3(c[0], c[1], c[2]) - pa);
-          for (int k = 0; k < 3; ++k) group_normals_[normal_group_[tri[k]]] += n;
-        }
-        for (size_t r = 0; r < render_count; ++r) {
-          const glm::vec3 n = group_normals_[normal_group_[r]];
-          const float length = glm::length(n);
-          for (int c = 0; c < 3; ++c) {
-            target[r].position[c] += offset[c];
-            target[r].normal[c] = length > 0.0f ? n[c] / length : 0.0f;
-          }
-        }
-      }
-      std::copy(lbs_vertices_.begin(), lbs_vertices_.end(),
-                view_ == SkinView::both ? out + render_count : out);
-      if (view_ == SkinView::lbs || dqs) {
-        last_output_ = out;
-        return true;
-      }
-    }
-    capacity = render_count;
+  gpu::DrawVertex* target = skinned_vertices_.data();  // cached memory: the normals read it back
+  lrc::VertexOutput output;
+  output.positions = target->position;
+  output.position_stride = sizeof(gpu::DrawVertex);
+  output.normals = nullptr;  // per normal group from the skinned positions, below
+  output.normal_stride = sizeof(gpu::DrawVertex);
+  output.vertex_count = render_count;
+  auto start = std::chrono::steady_clock::now();
+  const lrc::Status status = dqs ? lrc::skin_dual_quaternion(asset_, joint_worlds_.data(), locals_.size(),
+                                                             skin_workspace_, skin_workspace_size_, output)
+                                 : lrc::skin_linear_blend(asset_, joint_worlds_.data(), locals_.size(),
+                                                          skin_workspace_, skin_workspace_size_, output);
+  ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (status != lrc::Status::ok) {
+    error = std::string(dqs ? "skin_dual_quaternion" : "skin_linear_blend") +
+            " failed: " + lrc::status_message(status);
+    return false;
   }
+  std::fill(group_normals_.begin(), group_normals_.end(), glm::vec3(0));
+  const uint32_t* tri = lrc::asset_render_indices(asset_);
+  for (uint32_t f = 0; f < lrc::asset_face_count(asset_); ++f, tri += 3) {
+    const float* a = target[tri[0]].position;
+    const float* b = target[tri[1]].position;
+    const float* c = target[tri[2]].position;
+    const glm::vec3 pa(a[0], a[1], a[2]);
+    const glm::vec3 n = glm::cross(glm::vec3(b[0], b[1], b[2]) - pa, glm::vec3(c[0], c[1], c[2]) - pa);
+    for (int k = 0; k < 3; ++k) group_normals_[normal_group_[tri[k]]] += n;
+  }
+  for (size_t r = 0; r < render_count; ++r) {
+    const glm::vec3 n = group_normals_[normal_group_[r]];
+    const float length = glm::length(n);
+    for (int c = 0; c < 3; ++c) {
+      target[r].position[c] += offset[c];
+      target[r].normal[c] = length > 0.0f ? n[c] / length : 0.0f;
+    }
+  }
+  std::copy(skinned_vertices_.begin(), skinned_vertices_.end(), dest);
+  return true;
+}
+
+// The PoseJob into the first `capacity` vertices of `out`, timed in frame_ms.
+bool AssetScene::run_pose_job(gpu::DrawVertex* out, size_t capacity, std::string& error) {
   lrc::PoseJob job;
   job.asset = asset_;
   job.handles = transforms_.data();
@@ -609,6 +682,43 @@ bool AssetScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error)
   return true;
 }
 
+bool AssetScene::pose(gpu::DrawVertex* out, size_t capacity, std::string& error) {
+  if (!skinned_) return run_pose_job(out, capacity, error);
+  if (animate_status_ != lrc::Status::ok) {
+    error = std::string("clip sampling / handle transforms from joints failed: ") +
+            lrc::status_message(animate_status_);
+    return false;
+  }
+  if (capacity < vertex_count()) {
+    error = "the vertex buffer holds " + std::to_string(capacity) + " vertices, the scene draws " +
+            std::to_string(vertex_count());
+    return false;
+  }
+  frame_ms = 0.0;
+  const size_t render_count = lrc::asset_render_vertex_count(asset_);
+  switch (view_) {
+    case SkinView::lbs:
+    case SkinView::dqs:
+      if (!skin_copy(view_ == SkinView::dqs, glm::vec3(0), out, view_ == SkinView::dqs ? dqs_ms_ : lbs_ms_,
+                     error))
+        return false;
+      last_output_ = out;
+      return true;
+    case SkinView::both:
+      if (!skin_copy(false, copy_offset_, out + render_count, lbs_ms_, error)) return false;
+      break;
+    case SkinView::all:
+      if (!skin_copy(true, copy_offset_, out + render_count, dqs_ms_, error) ||
+          !skin_copy(false, 2.0f * copy_offset_, out + 2 * render_count, lbs_ms_, error))
+        return false;
+      std::copy(label_vertices_.begin(), label_vertices_.end(), out + 3 * render_count);
+      break;
+    case SkinView::lrc:
+      break;
+  }
+  return run_pose_job(out, render_count, error);
+}
+
 void AssetScene::read_back(HandleState& h, const gpu::DrawVertex* out) {
   for (size_t k = 0; k < h.render_vertices.size(); ++k) {
     const float* p = out[h.render_vertices[k]].position;
@@ -624,8 +734,12 @@ void AssetScene::read_back_handles() {
 const uint32_t* AssetScene::indices() const {
   return copies_ > 1 ? copy_indices_.data() : lrc::asset_render_indices(asset_);
 }
-uint32_t AssetScene::index_count() const { return copies_ * 3 * lrc::asset_face_count(asset_); }
-uint32_t AssetScene::vertex_count() const { return copies_ * lrc::asset_render_vertex_count(asset_); }
+uint32_t AssetScene::index_count() const {
+  return copies_ > 1 ? uint32_t(copy_indices_.size()) : 3 * lrc::asset_face_count(asset_);
+}
+uint32_t AssetScene::vertex_count() const {
+  return copies_ * lrc::asset_render_vertex_count(asset_) + uint32_t(label_vertices_.size());
+}
 void AssetScene::toggle_blend() {
   blend_ = blend_ == lrc::Blend::rotation ? lrc::Blend::linear : lrc::Blend::rotation;
 }
@@ -647,12 +761,16 @@ std::string AssetScene::state_label() const {
     if (view_ == SkinView::both)
       std::snprintf(label, sizeof label, "%s | lrc (%s %u/%u it) beside LBS (%s, %.3f ms)", clip, refine,
                     iterations_used_, iterations(), lbs_side_, lbs_ms_);
+    else if (view_ == SkinView::all)
+      std::snprintf(label, sizeof label, "%s | %s: lrc %.3f ms (%s %u/%u it) | DQS %.3f ms | LBS %.3f ms",
+                    clip, copy_offset_.y == 0.0f ? "left to right" : "bottom to top", frame_ms, refine,
+                    iterations_used_, iterations(), dqs_ms_, lbs_ms_);
     else if (view_ == SkinView::lrc)
       std::snprintf(label, sizeof label, "%s | lrc only (%s %u/%u it)", clip, refine, iterations_used_,
                     iterations());
     else
       std::snprintf(label, sizeof label, "%s | %s only (%.3f ms)", clip,
-                    view_ == SkinView::dqs ? "DQS" : "LBS", lbs_ms_);
+                    view_ == SkinView::dqs ? "DQS" : "LBS", view_ == SkinView::dqs ? dqs_ms_ : lbs_ms_);
     return label;
   }
   if (iterations() > 0)

@@ -12,6 +12,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../shaders/shared_layout.h"
@@ -64,8 +65,12 @@ class Scene {
   std::string name;
   std::vector<HandleState> handles;         // draggable handles (none for the morph playback)
   std::vector<gpu::SurfaceVertex> surface;  // per render vertex: accent = 1 on handle vertices
-  float floor_y = 0.0f;                     // lowest rest vertex: the ground height
-  glm::vec2 footprint = glm::vec2(0.5f);    // rest xz half extents (contact shadow)
+  // Points the frame checker looks at beside the handles (handles.txt): with
+  // --skinning all, each handle of the DQS and LBS copies ("dqs@roi/handle") and the
+  // middle of each label ("label@DQS"), rest positions.
+  std::vector<std::pair<std::string, glm::vec3>> marks;
+  float floor_y = 0.0f;                   // lowest rest vertex: the ground height
+  glm::vec2 footprint = glm::vec2(0.5f);  // rest xz half extents (contact shadow)
   glm::vec3 base_color = glm::vec3(0.8f);
   glm::vec3 accent_color = glm::vec3(0.9f, 0.4f, 0.2f);
   BaseColor material;               // from --source CHAR.glb: base colour texture (width 0: none) and factor
@@ -99,8 +104,10 @@ class Scene {
 };
 
 // What a skinned asset (one with a skeleton and skin weights, lrc-bake --rig skin)
-// shows: lrc beside linear blend skinning of the same pose, or one of them alone.
-enum class SkinView { both, lrc, lbs, dqs };  // dqs: dual quaternion skinning alone, where the asset is
+// shows: lrc beside linear blend skinning of the same pose (both); lrc, dual
+// quaternion skinning and linear blend skinning side by side, each labelled (all);
+// or one of them alone, where the asset is.
+enum class SkinView { both, lrc, lbs, dqs, all };
 
 // Load-time choices the command line makes.
 struct SceneOptions {
@@ -139,6 +146,13 @@ class AssetScene final : public Scene {
   AssetScene() = default;
   static void read_back(HandleState& h, const gpu::DrawVertex* out);
   bool setup_skinning(const SceneOptions& options, std::string& error);
+  bool pick_clip(const std::string& clip, std::string& error);
+  void find_bone_axes();
+  void paint_arm_stripes();
+  void lay_out_copies();
+  void add_labels(const glm::vec3& right, float lo_r, float hi_r, float lo_y, float hi_y);
+  bool skin_copy(bool dqs, const glm::vec3& offset, gpu::DrawVertex* dest, double& ms, std::string& error);
+  bool run_pose_job(gpu::DrawVertex* out, size_t capacity, std::string& error);
   bool apply_material(const std::string& source, std::string& error);
   void animate_skeleton(float t);
   lrc::Asset* asset_ = nullptr;
@@ -166,16 +180,22 @@ class AssetScene final : public Scene {
   void* skin_workspace_ = nullptr;  // skin_workspace_size() bytes, 64-byte aligned
   size_t skin_workspace_size_ = 0;
   lrc::Status animate_status_ = lrc::Status::ok;  // the last animate()'s runtime calls
-  uint32_t copies_ = 1;                           // 2: lrc, then the LBS copy shifted by lbs_offset_
-  std::vector<uint32_t> copy_indices_;            // render indices of both copies
-  glm::vec3 lbs_offset_ = glm::vec3(0);
-  // The LBS copy's normals: area-weighted per normal group from its posed positions,
-  // as the PoseJob computes lrc's (skin_linear_blend rotates the welded rest normals,
-  // which would smooth a flat-shaded character).
+  // The copies drawn side by side: 1; 2 (both: lrc, then LBS shifted by copy_offset_);
+  // 3 (all: lrc, DQS shifted by copy_offset_, LBS by twice it), each with its label.
+  uint32_t copies_ = 1;
+  std::vector<uint32_t> copy_indices_;  // render indices of every copy, then the labels'
+  glm::vec3 copy_offset_ = glm::vec3(0);
+  // The copies' labels (all): block letters facing the first camera, the same
+  // every frame, drawn after the copies.
+  std::vector<gpu::DrawVertex> label_vertices_;
+  // The skinned copies' normals: area-weighted per normal group from their posed
+  // positions, as the PoseJob computes lrc's (the skinning functions rotate the
+  // welded rest normals, which would smooth a flat-shaded character).
   std::vector<uint32_t> normal_group_;  // per render vertex
   std::vector<glm::vec3> group_normals_;
-  std::vector<gpu::DrawVertex> lbs_vertices_;  // skinned here, then copied into the vertex buffer
+  std::vector<gpu::DrawVertex> skinned_vertices_;  // skinned here, then copied into the vertex buffer
   const char* lbs_side_ = "right";
+  double dqs_ms_ = 0.0;
   double lbs_ms_ = 0.0;
 };
 

@@ -7,7 +7,7 @@ layout(push_constant) uniform Push { MeshConstants pc; };
 layout(location = 0) in vec3 in_world;
 layout(location = 1) in vec3 in_normal;
 layout(location = 2) in vec4 in_surface;
-layout(location = 3) in vec3 in_uv;
+layout(location = 3) in vec4 in_uv;
 layout(set = 0, binding = LRC_BINDING_BASE_COLOR) uniform sampler2D base_color_texture;
 
 layout(location = 0) out vec4 out_color;
@@ -24,6 +24,10 @@ void main() {
     float lit = 0.55 + 0.45 * max(dot(vec3(0.0, 1.0, 0.0), l), 0.0);
     vec3 floor_color = vec3(0.28, 0.285, 0.30) * lit * (1.0 - 0.6 * clamp(in_surface.z, 0.0, 1.0));
     out_color = vec4(mix(floor_color, background, clamp(in_surface.w, 0.0, 1.0)), 1.0);
+    return;
+  }
+  if (in_uv.w > 0.5) {  // a label: flat light grey, legible on any character and the background
+    out_color = vec4(vec3(0.75) * (1.0 - pc.accent_color.a), 1.0);
     return;
   }
   // Textured (the glTF's baseColorTexture times baseColorFactor, sRGB decoded by the

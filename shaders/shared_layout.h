@@ -17,7 +17,8 @@ using vec4 = glm::vec4;
 // attributes per vertex: a vec4, x = accent mix (1 on handle vertices), y = 1 on the
 // ground, z = ground contact shadow, w = ground edge fade into the background; and
 // a vec4 of texturing, xy = the asset's UV (set 0 or the material's set, as the
-// file stores it: v down), z = 1 where the base-colour texture applies.
+// file stores it: v down), z = 1 where the base-colour texture applies, w = 1 on
+// a label (drawn flat, unlit).
 #define LRC_LOCATION_POSITION 0
 #define LRC_LOCATION_NORMAL 1
 #define LRC_LOCATION_SURFACE 2
@@ -48,7 +49,7 @@ struct DrawVertex {
 };
 struct SurfaceVertex {
   float accent, ground, shadow, fade;
-  float u = 0.0f, v = 0.0f, textured = 0.0f, unused = 0.0f;
+  float u = 0.0f, v = 0.0f, textured = 0.0f, label = 0.0f;
 };
 static_assert(sizeof(MeshConstants) == 128, "push constants must match GLSL");
 static_assert(offsetof(MeshConstants, camera_position) == 64, "GLSL offset");

@@ -1,5 +1,5 @@
 // lrc_check_frames DIR --frames N [--changed] [--drag] [--differs OTHER_DIR]
-//                  [--against OTHER_DIR --at A+B [--calm C]]: checks
+//                  [--against OTHER_DIR --at A+B [--calm C]] [--copies]: checks
 // lrc-demo's headless output.
 //   * every frame_XXXX.png exists, and is not blank: at least 2% of its pixels
 //     differ from the background (the corner pixel) and some pixel is lit
@@ -23,7 +23,12 @@
 //     (the rest pose) of both is the same picture (at most 0.2% of the pixels
 //     differ), the last frames differ in at least 5% of a window around the midpoint
 //     of handles A and B (DIR/handles.txt: where the twist is), and, with --calm,
-//     in at most 1% of the window around handle C (where both are at rest).
+//     in at most 1% of the window around handle C (where both are at rest);
+//   * with --copies (lrc-demo --skinning all: lrc, DQS and LBS side by side): each
+//     copy's label (handles.txt "label@LRC", "label@DQS", "label@LBS") is drawn in
+//     frame 0 (at least 5% of the window around it in the labels' flat grey), and
+//     the last frame differs from frame 0 around a handle of each copy ("ROI/HANDLE",
+//     "dqs@ROI/HANDLE", "lbs@ROI/HANDLE"): every copy is drawn and posed.
 #include <png.h>
 
 #include <algorithm>
@@ -254,10 +259,58 @@ int check_against(const std::string& other, const std::string& at, const std::st
   return failures;
 }
 
+// A pixel of a label: lrc-demo draws them flat in linear 0.75 grey, sRGB 225.
+bool label_pixel(const uint8_t* c) {
+  return std::abs(c[0] - 225) <= 6 && std::abs(c[1] - 225) <= 6 && std::abs(c[2] - 225) <= 6;
+}
+
+// The --copies checks (see the top of the file); the number of failures.
+int check_copies(const Picture& rest, const Picture& last, const std::vector<HandleMark>& marks, int radius) {
+  int failures = 0;
+  for (const char* label : {"label@LRC", "label@DQS", "label@LBS"}) {
+    const HandleMark* m = find_mark(marks, label);
+    if (!m) {
+      failures++;
+      continue;
+    }
+    size_t window = 0, grey = 0;
+    for (int y = int(m->y) - radius; y <= int(m->y) + radius; ++y)
+      for (int x = int(m->x) - radius; x <= int(m->x) + radius; ++x) {
+        if (x < 0 || y < 0 || x >= int(rest.width) || y >= int(rest.height)) continue;
+        window++;
+        if (label_pixel(rest.at(x, y))) grey++;
+      }
+    std::printf("copies: %s at (%.0f, %.0f): %zu of %zu pixels in the label grey\n", label, double(m->x),
+                double(m->y), grey, window);
+    if (!(window && grey >= window / 20)) {
+      std::fprintf(stderr, "check_frames: no label %s drawn\n", label);
+      failures++;
+    }
+  }
+  for (const std::string prefix : {"", "dqs@", "lbs@"}) {
+    double most = 0.0;  // the largest changed fraction of a window around one of the copy's handles
+    for (const HandleMark& m : marks) {
+      const bool prefixed = m.name.find('@') != std::string::npos;
+      if (prefix.empty() ? prefixed : m.name.compare(0, prefix.size(), prefix) != 0) continue;
+      size_t window = 0;
+      const size_t changed = changed_around(rest, last, m.x, m.y, radius, window);
+      if (window) most = std::max(most, double(changed) / double(window));
+    }
+    const char* copy = prefix.empty() ? "lrc" : prefix == "dqs@" ? "DQS" : "LBS";
+    std::printf("copies: the %s copy: up to %.1f%% of the window around a handle changed\n", copy,
+                100 * most);
+    if (!(most >= 0.05)) {
+      std::fprintf(stderr, "check_frames: the %s copy does not move around any handle\n", copy);
+      failures++;
+    }
+  }
+  return failures;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool changed_mode = false, drag_mode = false;
+  bool changed_mode = false, drag_mode = false, copies_mode = false;
   std::string other, against, at, calm;
   bool usage_error = argc < 4 || std::string(argv[2]) != "--frames";
   for (int i = 4; i < argc && !usage_error; ++i) {
@@ -266,6 +319,8 @@ int main(int argc, char** argv) {
       changed_mode = true;
     else if (a == "--drag")
       drag_mode = true;
+    else if (a == "--copies")
+      copies_mode = true;
     else if (a == "--differs" && i + 1 < argc)
       other = argv[++i];
     else if (a == "--against" && i + 1 < argc)
@@ -281,7 +336,7 @@ int main(int argc, char** argv) {
   if (usage_error) {
     std::fprintf(stderr,
                  "usage: lrc_check_frames DIR --frames N [--changed] [--drag] [--differs OTHER_DIR]\n"
-                 "                        [--against OTHER_DIR --at A+B [--calm C]]\n");
+                 "                        [--against OTHER_DIR --at A+B [--calm C]] [--copies]\n");
     return 2;
   }
   std::string dir = argv[1];
@@ -381,9 +436,11 @@ int main(int argc, char** argv) {
   }
   if (drag_mode) failures += check_drag(dir, rest, bent, marks, radius);
   if (!against.empty()) failures += check_against(against, at, calm, pics, marks, radius);
+  if (copies_mode) failures += check_copies(rest, bent, marks, radius);
   if (failures) return 1;
-  std::printf("check_frames: %d frames ok, %d of %d handles visibly moved%s%s\n", frames, moved, handles,
+  std::printf("check_frames: %d frames ok, %d of %d handles visibly moved%s%s%s\n", frames, moved, handles,
               drag_mode ? ", the drag landed" : "",
-              against.empty() ? "" : ", the two ways differ where they should");
+              against.empty() ? "" : ", the two ways differ where they should",
+              copies_mode ? ", each copy labelled and posed" : "");
   return 0;
 }

@@ -55,6 +55,14 @@ if(TARGET lrc-demo AND TARGET lrc-bake)
             --against ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/arm_lbs --at arm/elbow+arm/wrist --calm arm/shoulder)
   set_tests_properties(demo_check_arm_dqs_differs_from_lbs_at_the_twist PROPERTIES
     FIXTURES_REQUIRED "demo_frames_arm_dqs;demo_frames_arm_lbs")
+  # All three side by side (lrc, DQS above it, LBS above that: the arm is long),
+  # each labelled: every label is drawn and every copy moves around a handle.
+  lrc_demo_run(arm_all --scene arm --clip twist --skinning all)
+  add_test(NAME demo_check_arm_all_copies
+    COMMAND lrc_check_frames ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/arm_all --frames ${lrc_demo_frames} --copies)
+  set_tests_properties(demo_check_arm_all_copies PROPERTIES FIXTURES_REQUIRED demo_frames_arm_all)
+  set_tests_properties(demo_headless_arm_all PROPERTIES
+    PASS_REGULAR_EXPRESSION "lrc [0-9.]+ ms \\(refine [0-9]+/[0-9]+ it\\) \\| DQS [0-9.]+ ms \\| LBS [0-9.]+ ms")
   # --clip none: the procedural joint motion that an asset without clips plays.
   lrc_demo_run(arm_procedural --scene arm --clip none)
   add_test(NAME demo_check_arm_lbs_differs_at_the_twist
@@ -198,6 +206,13 @@ if(TARGET lrc-demo AND TARGET lrc-bake)
               --scene cactus)
     set_tests_properties(demo_windowed_smoke PROPERTIES ENVIRONMENT "${lrc_demo_env}" TIMEOUT 120
       PASS_REGULAR_EXPRESSION "windowed drag of top/crown landed.*validation clean"
+      FAIL_REGULAR_EXPRESSION "validation (WARNING|ERROR)|failed")
+    # The skinned arm drawn three ways in a window, then S (the next view: lrc alone).
+    add_test(NAME demo_windowed_smoke_skinning_all
+      COMMAND ${LRC_XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:lrc-demo> --validate --frames 60 --size 640x400
+              --scene arm --skinning all)
+    set_tests_properties(demo_windowed_smoke_skinning_all PROPERTIES ENVIRONMENT "${lrc_demo_env}" TIMEOUT 120
+      PASS_REGULAR_EXPRESSION "windowed drag of arm/shoulder landed.*skinned view lrc.*validation clean"
       FAIL_REGULAR_EXPRESSION "validation (WARNING|ERROR)|failed")
     if(TARGET lrc-morph)  # the morph playback in a window, then the switch to the next scene
       add_test(NAME demo_windowed_smoke_morph
