@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <cmath>
 
-void camera_frame(Camera& camera, glm::vec3 centre, float radius) {
+void camera_frame(Camera& camera, glm::vec3 centre, float radius, float half_height) {
   camera.target = centre;
   float half = 0.5f * camera.fov_y;
   float half_x = std::atan(std::tan(half) * camera.aspect);
   float fit = std::min(half, half_x);
   camera.distance = radius / std::sin(fit);
+  if (half_height > 0.0f)
+    camera.distance = std::max(radius / std::sin(half_x), std::min(half_height, radius) / std::sin(half));
 }
 
 glm::vec3 camera_eye(const Camera& camera) {

@@ -13,7 +13,9 @@ struct Camera {
 };
 
 // Places the camera so a sphere (centre, radius) fills the view for this aspect.
-void camera_frame(Camera& camera, glm::vec3 centre, float radius);
+// half_height > 0: what is framed is a row only that tall (up and down from the
+// centre) and the sphere's width across, so a wide view can come closer.
+void camera_frame(Camera& camera, glm::vec3 centre, float radius, float half_height = 0.0f);
 glm::vec3 camera_eye(const Camera& camera);
 glm::mat4 camera_view(const Camera& camera);
 glm::mat4 camera_projection(const Camera& camera);  // near/far from distance

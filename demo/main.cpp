@@ -422,7 +422,7 @@ void upload_stage(const VulkanContext& ctx, const Renderer& renderer, Stage& sta
   stage.camera.aspect = aspect;
   stage.camera.yaw = scene.camera_yaw;
   stage.camera.pitch = scene.camera_pitch;
-  camera_frame(stage.camera, scene.centre, scene.radius);
+  camera_frame(stage.camera, scene.centre, scene.radius, scene.frame_half_height);
 }
 
 // Frees the GPU buffers and the scene (the device must be idle).
@@ -987,7 +987,7 @@ bool apply_keys(const Options& o, Windowed& w, double& anim_time) {
   if (input.reset) {
     for (HandleState& h : scene.handles) h.dragged = false;
     end_drag(input.drag);
-    camera_frame(w.stage.camera, scene.centre, scene.radius);
+    camera_frame(w.stage.camera, scene.centre, scene.radius, scene.frame_half_height);
   }
   input.toggle_wire = input.toggle_pause = input.toggle_blend = input.reset = input.toggle_refine = false;
   if (input.scroll != 0.0f) camera_zoom(w.stage.camera, input.scroll);

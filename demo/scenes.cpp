@@ -503,6 +503,9 @@ void AssetScene::add_labels(const glm::vec3& right, float lo_r, float hi_r, floa
   gpu::SurfaceVertex flat = {0.0f, 0.0f, 0.0f, 0.0f};
   flat.label = 1.0f;
   surface.resize(surface.size() + label_vertices_.size(), flat);
+  if (!stacked)  // a row: one copy's framing radius up and down, the labels above it
+    frame_half_height =
+        radius - 0.5f * float(copies_ - 1) * glm::length(copy_offset_) + letter + 0.1f * height;
   radius += stacked ? label_width : letter + 0.1f * height;
 }
 

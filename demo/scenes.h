@@ -76,6 +76,7 @@ class Scene {
   BaseColor material;               // from --source CHAR.glb: base colour texture (width 0: none) and factor
   glm::vec3 centre = glm::vec3(0);  // framing sphere of the rest mesh (slightly enlarged)
   float radius = 1.0f;
+  float frame_half_height = 0.0f;  // > 0: a row of copies this tall about the centre (camera_frame)
   float camera_yaw = 0.55f, camera_pitch = 0.3f;  // initial view
   double frame_ms = 0.0;                          // the last pose(): the PoseJob, or the playback's blend
 
