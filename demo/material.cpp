@@ -5,6 +5,7 @@
 
 #if LRC_DEMO_HAVE_OFFLINE
 #include "gltf_model.hpp"
+#include "lrc/offline/import.hpp"
 
 #include <nlohmann/json.hpp>
 #include <stb/stb_image.h>
@@ -212,6 +213,60 @@ void load_texture(const tinygltf::Model& model, std::string_view bytes, bool bin
   out.warnings.push_back(what + " " + image_name + ": " + why + ": drawn untextured");
 }
 
+// The image and UV set `material`'s baseColorTexture samples ({-1, 0}: none, or not usable).
+std::pair<int, int> base_color_image(const tinygltf::Model& model, int material) {
+  if (material < 0 || size_t(material) >= model.materials.size()) return {-1, 0};
+  const tinygltf::TextureInfo& info = model.materials[size_t(material)].pbrMetallicRoughness.baseColorTexture;
+  if (info.index < 0 || size_t(info.index) >= model.textures.size()) return {-1, 0};
+  return {model.textures[size_t(info.index)].source, info.texCoord};
+}
+
+std::string material_name(const tinygltf::Model& model, int material) {
+  if (material < 0 || size_t(material) >= model.materials.size()) return "the default material";
+  return "material '" + shown(model.materials[size_t(material)].name) + "'";
+}
+
+// The character lrc-bake bakes from this file by default (mesh 0 and, where it is
+// skinned, every other mesh bound to its skin), imported by lrc::offline as the
+// bake imports it, so its render vertices are the asset's: per render vertex
+// whether the drawn material (mesh 0's primitive 0's) applies there (the same
+// material, or one sampling the same image with the same UV set), and a warning
+// per primitive drawn untextured in that material's factor instead. Nothing when
+// the file does not import (the asset cannot have been baked from it).
+void map_character(std::string_view bytes, bool binary, const std::string& name, const std::string& base_dir,
+                   const tinygltf::Model& model, BaseColor& out) {
+  lrc::offline::ImportedMesh character;
+  try {
+    lrc::offline::ImportOptions options;
+    options.resource_root = base_dir;
+    character = lrc::offline::import_mesh_memory(
+        bytes.data(), bytes.size(), binary ? lrc::offline::MeshFormat::glb : lrc::offline::MeshFormat::gltf,
+        name, options);
+  } catch (const std::exception&) {
+    return;
+  }
+  const lrc::offline::GltfRenderSource& source = character.gltf_source;
+  const int drawn = model.meshes[0].primitives[0].material;
+  const std::pair<int, int> drawn_image = base_color_image(model, drawn);
+  std::vector<std::pair<int32_t, uint32_t>> warned;  // (mesh, primitive)
+  out.character_textured.assign(source.vertices.size(), 0);
+  for (size_t r = 0; r < source.vertices.size(); ++r) {
+    const lrc::offline::GltfRenderSource::Vertex& v = source.vertices[r];
+    const int32_t mesh = source.instances[v.instance].mesh;
+    const int material = model.meshes[size_t(mesh)].primitives[v.primitive].material;
+    const bool maps =
+        material == drawn || (drawn_image.first >= 0 && base_color_image(model, material) == drawn_image);
+    out.character_textured[r] = maps ? 1 : 0;
+    if (maps || std::find(warned.begin(), warned.end(), std::make_pair(mesh, v.primitive)) != warned.end())
+      continue;
+    warned.emplace_back(mesh, v.primitive);
+    out.warnings.push_back("mesh " + std::to_string(mesh) + " '" + shown(model.meshes[size_t(mesh)].name) +
+                           "' primitive " + std::to_string(v.primitive) + ": " +
+                           material_name(model, material) + " is drawn untextured in " +
+                           material_name(model, drawn) + "'s base colour");
+  }
+}
+
 bool load(std::string_view bytes, bool binary, const std::string& name, const std::string& base_dir,
           BaseColor& out, std::string& error) {
   out = BaseColor{};
@@ -240,13 +295,11 @@ bool load(std::string_view bytes, bool binary, const std::string& name, const st
       return false;
     }
     out.source_vertex_count += uint32_t(model.accessors[size_t(position->second)].count);
-    if (p.material != mesh.primitives[0].material)
-      out.warnings.push_back(
-          "mesh 0's primitives use several materials: the demo draws primitive 0's on all of them");
   }
   const int material_index = mesh.primitives[0].material;
   if (material_index < 0 || size_t(material_index) >= model.materials.size()) {
     out.description = "no material (glTF default: white)";
+    map_character(bytes, binary, name, base_dir, model, out);
     return true;
   }
   const tinygltf::Material& material = model.materials[size_t(material_index)];
@@ -257,6 +310,7 @@ bool load(std::string_view bytes, bool binary, const std::string& name, const st
     out.warnings.push_back("baseColorFactor is not 4 numbers in [0, 1]: white is used");
   out.description = "material '" + shown(material.name) + "'";
   load_texture(model, bytes, binary, material, out);
+  map_character(bytes, binary, name, base_dir, model, out);
   return true;
 }
 

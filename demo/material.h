@@ -6,7 +6,9 @@
 // JSON depth checks): mesh 0's first primitive's material,
 // pbrMetallicRoughness.baseColorFactor and, when present, the one image its
 // baseColorTexture uses, decoded only when it is PNG or JPEG (by its signature) and
-// at most kMaxTextureSide on a side (docs/demo.md, docs/hardening.md).
+// at most kMaxTextureSide on a side (docs/demo.md, docs/hardening.md). A character
+// split over several meshes on one skin is imported as lrc-bake imports it, and
+// the texture drawn where each mesh's material samples that image.
 #pragma once
 
 #include <glm/glm.hpp>
@@ -27,6 +29,11 @@ struct BaseColor {
   int tex_coord = 0;                      // the UV set the texture uses (TEXCOORD_n)
   bool repeat_u = true, repeat_v = true;  // sampler wrap: REPEAT (also MIRRORED_REPEAT), else clamp
   uint32_t source_vertex_count = 0;       // POSITION count over mesh 0's primitives (one instance)
+  // Per render vertex of the character lrc-bake bakes from the file by default (mesh 0
+  // and every other mesh bound to its skin, in the asset's order): 1 where the texture
+  // applies (that vertex's material samples the same image with the same UV set).
+  // Empty when the file does not import as lrc-bake reads it.
+  std::vector<uint8_t> character_textured;
   std::string description;            // for the log: "material 'fox_material', texture image 0 (1024x1024)"
   std::vector<std::string> warnings;  // what the demo does not draw as authored (a refused texture included)
 };

@@ -172,41 +172,39 @@ std::string MorphScene::state_label() const {
   return label;
 }
 
-std::unique_ptr<AssetScene> AssetScene::load(const std::string& path, const std::string& motion,
-                                             const SceneOptions& options, std::string& error) {
-  std::unique_ptr<AssetScene> scene(new AssetScene);
-  lrc::Status status = lrc::load_asset_file(path.c_str(), &scene->asset_);
-  if (status != lrc::Status::ok) {
-    error = "cannot load " + path + ": " + lrc::status_message(status);
-    return nullptr;
-  }
-  scene->name = motion;
-  const lrc::Asset* asset = scene->asset_;
-  uint32_t vertex_count = lrc::asset_vertex_count(asset);
-  uint32_t render_count = lrc::asset_render_vertex_count(asset);
-  const float* rest = lrc::asset_rest_positions(asset);
-
+// The framing of the rest mesh: bounding-box centre, the radius around it (with
+// room for bending), the floor under it and its footprint.
+void AssetScene::frame_rest_mesh() {
+  const uint32_t vertex_count = lrc::asset_vertex_count(asset_);
+  const float* rest = lrc::asset_rest_positions(asset_);
   glm::vec3 lo(1e30f), hi(-1e30f);
   for (uint32_t v = 0; v < vertex_count; ++v) {
     glm::vec3 p(rest[3 * v], rest[3 * v + 1], rest[3 * v + 2]);
     lo = glm::min(lo, p);
     hi = glm::max(hi, p);
   }
-  scene->centre = 0.5f * (lo + hi);
-  scene->radius = 0.0f;
+  centre = 0.5f * (lo + hi);
+  radius = 0.0f;
   for (uint32_t v = 0; v < vertex_count; ++v)
-    scene->radius = std::max(
-        scene->radius, glm::length(glm::vec3(rest[3 * v], rest[3 * v + 1], rest[3 * v + 2]) - scene->centre));
-  scene->radius = std::max(scene->radius * 1.08f, 1e-3f);  // room for bending
+    radius = std::max(radius, glm::length(glm::vec3(rest[3 * v], rest[3 * v + 1], rest[3 * v + 2]) - centre));
+  radius = std::max(radius * 1.08f, 1e-3f);  // room for bending
+  floor_y = lo.y;
+  footprint = 0.5f * glm::vec2(hi.x - lo.x, hi.z - lo.z);
+}
 
+// Each handle's name, pivot and rest vertices (one render vertex each, to read them
+// back), and the surface attributes: accent = 1 on handle vertices.
+void AssetScene::read_handles() {
+  const uint32_t vertex_count = lrc::asset_vertex_count(asset_);
+  const uint32_t render_count = lrc::asset_render_vertex_count(asset_);
+  const float* rest = lrc::asset_rest_positions(asset_);
   std::vector<float> is_handle(vertex_count, 0.0f);
-  uint32_t handle_count = lrc::asset_handle_count(asset);
-  scene->handles.resize(handle_count);
-  for (uint32_t i = 0; i < handle_count; ++i) {
-    HandleState& h = scene->handles[i];
-    lrc::asset_handle_info(asset, i, &h.info);
+  handles.resize(lrc::asset_handle_count(asset_));
+  for (uint32_t i = 0; i < handles.size(); ++i) {
+    HandleState& h = handles[i];
+    lrc::asset_handle_info(asset_, i, &h.info);
     lrc::RoiInfo roi = {};
-    lrc::asset_roi_info(asset, h.info.roi, &roi);
+    lrc::asset_roi_info(asset_, h.info.roi, &roi);
     h.name = std::string(roi.name ? roi.name : "?") + "/" + (h.info.name ? h.info.name : "?");
     h.pivot = glm::vec3(h.info.pivot[0], h.info.pivot[1], h.info.pivot[2]);
     glm::vec3 sum(0);
@@ -219,41 +217,55 @@ std::unique_ptr<AssetScene> AssetScene::load(const std::string& path, const std:
     h.rest_centroid = h.info.vertex_count ? sum / float(h.info.vertex_count) : h.pivot;
     h.posed_vertices = h.rest_vertices;
   }
-  const uint32_t* render_to_vertex = lrc::asset_render_to_vertex(asset);
+  const uint32_t* render_to_vertex = lrc::asset_render_to_vertex(asset_);
   // One render vertex per welded vertex (the first one), to read handle vertices back.
   std::vector<uint32_t> first_render(vertex_count, 0);
   for (uint32_t r = render_count; r-- > 0;) first_render[render_to_vertex[r]] = r;
-  for (HandleState& h : scene->handles)
+  for (HandleState& h : handles)
     for (uint32_t k = 0; k < h.info.vertex_count; ++k)
       h.render_vertices.push_back(first_render[h.info.vertices[k]]);
-  scene->surface.resize(render_count);
-  for (uint32_t r = 0; r < render_count; ++r)
-    scene->surface[r] = {is_handle[render_to_vertex[r]], 0.0f, 0.0f, 0.0f};
-  scene->floor_y = lo.y;
-  scene->footprint = 0.5f * glm::vec2(hi.x - lo.x, hi.z - lo.z);
+  surface.resize(render_count);
+  for (uint32_t r = 0; r < render_count; ++r) surface[r] = {is_handle[render_to_vertex[r]], 0.0f, 0.0f, 0.0f};
+}
 
-  scene->transforms_.assign(handle_count, lrc::transform_identity());
-  scene->workspace_size_ = lrc::pose_workspace_size(asset);  // already a multiple of kWorkspaceAlignment
+// The sample characters' colours; any other asset gets a neutral grey.
+void AssetScene::pick_colours(const std::string& motion) {
+  if (motion == "creature") {
+    base_color = glm::vec3(0.55f, 0.22f, 0.45f);
+    accent_color = glm::vec3(0.95f, 0.65f, 0.2f);
+  } else if (motion == "cactus") {
+    base_color = glm::vec3(0.16f, 0.42f, 0.14f);
+    accent_color = glm::vec3(0.85f, 0.35f, 0.5f);
+  } else if (motion == "figure") {
+    base_color = glm::vec3(0.25f, 0.4f, 0.7f);
+    accent_color = glm::vec3(0.95f, 0.55f, 0.25f);
+  } else {
+    base_color = glm::vec3(0.6f, 0.6f, 0.62f);
+    accent_color = glm::vec3(0.9f, 0.45f, 0.2f);
+  }
+}
+
+std::unique_ptr<AssetScene> AssetScene::load(const std::string& path, const std::string& motion,
+                                             const SceneOptions& options, std::string& error) {
+  std::unique_ptr<AssetScene> scene(new AssetScene);
+  lrc::Status status = lrc::load_asset_file(path.c_str(), &scene->asset_);
+  if (status != lrc::Status::ok) {
+    error = "cannot load " + path + ": " + lrc::status_message(status);
+    return nullptr;
+  }
+  scene->name = motion;
+  scene->frame_rest_mesh();
+  scene->read_handles();
+  scene->transforms_.assign(scene->handles.size(), lrc::transform_identity());
+  scene->workspace_size_ =
+      lrc::pose_workspace_size(scene->asset_);  // already a multiple of kWorkspaceAlignment
   scene->workspace_ = scene->workspace_size_
                           ? ::operator new(scene->workspace_size_, std::align_val_t(lrc::kWorkspaceAlignment))
                           : nullptr;
-
-  if (motion == "creature") {
-    scene->base_color = glm::vec3(0.55f, 0.22f, 0.45f);
-    scene->accent_color = glm::vec3(0.95f, 0.65f, 0.2f);
-  } else if (motion == "cactus") {
-    scene->base_color = glm::vec3(0.16f, 0.42f, 0.14f);
-    scene->accent_color = glm::vec3(0.85f, 0.35f, 0.5f);
-  } else if (motion == "figure") {
-    scene->base_color = glm::vec3(0.25f, 0.4f, 0.7f);
-    scene->accent_color = glm::vec3(0.95f, 0.55f, 0.25f);
-  } else {
-    scene->base_color = glm::vec3(0.6f, 0.6f, 0.62f);
-    scene->accent_color = glm::vec3(0.9f, 0.45f, 0.2f);
-  }
+  scene->pick_colours(motion);
   assign_motion(*scene);
   if (!options.source.empty() && !scene->apply_material(options.source, error)) return nullptr;
-  if (lrc::asset_joint_count(asset) > 0) {
+  if (lrc::asset_joint_count(scene->asset_) > 0) {
     if (!scene->setup_skinning(options, error)) return nullptr;
   } else if (!options.clip.empty()) {
     error = path + " has no skeleton, so no clip " + options.clip +
@@ -269,10 +281,16 @@ std::unique_ptr<AssetScene> AssetScene::load(const std::string& path, const std:
 bool AssetScene::apply_material(const std::string& source, std::string& error) {
   if (!load_base_color(source, material, error)) return false;
   const uint32_t render_count = lrc::asset_render_vertex_count(asset_);
-  if (material.source_vertex_count == 0 || render_count % material.source_vertex_count != 0) {
+  // The whole character as lrc-bake bakes it (mesh 0 and the meshes on its skin), or
+  // mesh 0 alone (once per node instancing it), every vertex textured.
+  const bool character = material.character_textured.size() == render_count;
+  if (!character && (material.source_vertex_count == 0 || render_count % material.source_vertex_count != 0)) {
     error = "--source " + source + ": its mesh 0 has " + std::to_string(material.source_vertex_count) +
             " vertices, the asset " + std::to_string(render_count) +
             " render vertices: not the file it was baked from";
+    if (!material.character_textured.empty())
+      error +=
+          " (the character on mesh 0's skin has " + std::to_string(material.character_textured.size()) + ")";
     return false;
   }
   base_color = glm::vec3(material.factor);
@@ -287,7 +305,7 @@ bool AssetScene::apply_material(const std::string& source, std::string& error) {
     for (uint32_t r = 0; r < render_count; ++r) {
       surface[r].u = uv[2 * r];
       surface[r].v = uv[2 * r + 1];
-      surface[r].textured = 1.0f;
+      surface[r].textured = !character || material.character_textured[r] ? 1.0f : 0.0f;
     }
   }
   std::printf("lrc-demo: --source %s: %s\n", source.c_str(), material.description.c_str());

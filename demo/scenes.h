@@ -146,6 +146,9 @@ class AssetScene final : public Scene {
  private:
   AssetScene() = default;
   static void read_back(HandleState& h, const gpu::DrawVertex* out);
+  void frame_rest_mesh();
+  void read_handles();
+  void pick_colours(const std::string& motion);
   bool setup_skinning(const SceneOptions& options, std::string& error);
   bool pick_clip(const std::string& clip, std::string& error);
   void find_bone_axes();

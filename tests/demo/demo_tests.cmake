@@ -115,6 +115,28 @@ if(TARGET lrc-demo AND TARGET lrc-bake)
     message(STATUS "demo tests: ${lrc_fox_glb} absent, the fox tests are skipped")
   endif()
 
+  # A character over three meshes on one skin (lrc_material_tests writes it): lrc-bake
+  # bakes all three, and --source accepts it and textures the two meshes whose
+  # material samples the texture (the third is reported and drawn in the factor).
+  if(TARGET lrc_demo_material AND TARGET lrc_offline)
+    set(lrc_three_glb ${CMAKE_CURRENT_BINARY_DIR}/demo_three_meshes.glb)
+    set(lrc_three ${CMAKE_CURRENT_BINARY_DIR}/demo_three_meshes.lrc)
+    add_test(NAME demo_bake_three_meshes COMMAND lrc-bake ${lrc_three_glb} --rig skin -o ${lrc_three})
+    set_tests_properties(demo_bake_three_meshes PROPERTIES
+      FIXTURES_REQUIRED demo_three_meshes_glb FIXTURES_SETUP demo_three_meshes_asset)
+    lrc_demo_run(three_meshes_source --scene ${lrc_three} --clip none --skinning lrc --dt 0.05 --source ${lrc_three_glb})
+    lrc_demo_run(three_meshes_plain --scene ${lrc_three} --clip none --skinning lrc --dt 0.05)
+    set_tests_properties(demo_headless_three_meshes_source demo_headless_three_meshes_plain PROPERTIES
+      FIXTURES_REQUIRED demo_three_meshes_asset)
+    set_tests_properties(demo_headless_three_meshes_source PROPERTIES
+      PASS_REGULAR_EXPRESSION "mesh 2 'eyes' primitive 0: material 'eyes' is drawn untextured.*wrote 8 frames")
+    add_test(NAME demo_check_three_meshes_texture_drawn
+      COMMAND lrc_check_frames ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/three_meshes_source --frames ${lrc_demo_frames}
+              --differs ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/three_meshes_plain)
+    set_tests_properties(demo_check_three_meshes_texture_drawn PROPERTIES
+      FIXTURES_REQUIRED "demo_frames_three_meshes_source;demo_frames_three_meshes_plain")
+  endif()
+
   # The scripted mouse drag (--drag HANDLE --to X,Y: the same pick -> ray -> plane ->
   # translation path as the mouse) of the cactus's right arm as a position-only
   # handle, the other handles at rest (--dt 0), refined (the default) and one-shot,

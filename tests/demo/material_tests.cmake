@@ -8,4 +8,8 @@ if(TARGET lrc_demo_material AND TARGET lrc_offline)
   target_compile_definitions(lrc_material_tests PRIVATE LRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(lrc_material_tests PRIVATE lrc_demo_material doctest::doctest ${LRC_STB_LIBRARY} lrc_warnings)
   add_test(NAME lrc_material_tests COMMAND lrc_material_tests --no-intro=true --force-colors=false)
+  # Also writes the three-mesh character for the demo's --source test (demo_tests.cmake).
+  set_tests_properties(lrc_material_tests PROPERTIES
+    ENVIRONMENT "LRC_THREE_MESH_GLB=${CMAKE_CURRENT_BINARY_DIR}/demo_three_meshes.glb"
+    FIXTURES_SETUP demo_three_meshes_glb)
 endif()

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -49,15 +50,8 @@ std::string document(const std::string& image_json, const std::string& buffer_js
          image_json + "]}";
 }
 
-// A GLB: the JSON chunk (space-padded) and buffer 0 = positions + `image`.
-std::string glb_with_image(const Bytes& image,
-                           const std::string& image_json = R"({"bufferView":1,"mimeType":"image/png"})") {
-  Bytes bin = triangle_positions();
-  append(bin, image.data(), image.size());
-  const size_t image_length = image.size();
-  while (bin.size() % 4) bin.push_back(0);
-  std::string json =
-      document(image_json, R"({"byteLength":)" + std::to_string(bin.size()) + "}", image_length);
+// A GLB of `json` (space-padded) and the BIN chunk `bin` (4-byte aligned).
+std::string glb_container(std::string json, const Bytes& bin) {
   while (json.size() % 4) json += ' ';
   Bytes out;
   append(out, "glTF", 4);
@@ -70,6 +64,17 @@ std::string glb_with_image(const Bytes& image,
   append(out, "BIN\0", 4);
   append(out, bin.data(), bin.size());
   return std::string(out.begin(), out.end());
+}
+
+// A GLB: the JSON chunk and buffer 0 = positions + `image`.
+std::string glb_with_image(const Bytes& image,
+                           const std::string& image_json = R"({"bufferView":1,"mimeType":"image/png"})") {
+  Bytes bin = triangle_positions();
+  append(bin, image.data(), image.size());
+  const size_t image_length = image.size();
+  while (bin.size() % 4) bin.push_back(0);
+  return glb_container(
+      document(image_json, R"({"byteLength":)" + std::to_string(bin.size()) + "}", image_length), bin);
 }
 
 std::string base64(const Bytes& in) {
@@ -116,6 +121,89 @@ Bytes png_header(uint32_t width, uint32_t height) {
   for (int k = 0; k < 4; ++k) out.push_back(0);  // CRC (stb_image does not check it)
   out.resize(out.size() + 1000, 0);
   return out;
+}
+
+// A character split over three meshes on one skin, as lrc-bake bakes it (mesh 0 and
+// every mesh bound to its skin): a strip of 5 x 2 vertices per mesh (x = 0..4, rows
+// s = 1.5 m + 0, 1 for mesh m at (x, 0.3 s, -s): a ramp facing up, which the demo's
+// light reaches; UVs x/4, 0 or 1) weighted to joint "root" (x <= 1),
+// "tip" (x >= 3; the joint at x = 2) and half on each at x = 2, in meshes "body"
+// (material "body": texture 0 of image 0), "balls" (material "balls": texture 1,
+// also of image 0) and "eyes" (material "eyes": a dark factor, no texture), each
+// drawn by its own node on skin 0.
+std::string three_mesh_character() {
+  Bytes bin;
+  for (int m = 0; m < 3; ++m)  // buffer view 0: positions, 120 bytes a mesh
+    for (int y = 0; y < 2; ++y)
+      for (int x = 0; x < 5; ++x) {
+        const float row = 1.5f * float(m) + float(y);
+        const float p[3] = {float(x), 0.3f * row, -row};
+        append(bin, p, sizeof p);
+      }
+  for (int y = 0; y < 2; ++y)  // 1: UVs
+    for (int x = 0; x < 5; ++x) {
+      const float uv[2] = {float(x) / 4.0f, float(y)};
+      append(bin, uv, sizeof uv);
+    }
+  for (int k = 0; k < 10; ++k) {  // 2: joints
+    const uint8_t joints[4] = {0, 1, 0, 0};
+    append(bin, joints, sizeof joints);
+  }
+  for (int y = 0; y < 2; ++y)  // 3: weights
+    for (int x = 0; x < 5; ++x) {
+      const float tip = x <= 1 ? 0.0f : x == 2 ? 0.5f : 1.0f;
+      const float w[4] = {1.0f - tip, tip, 0.0f, 0.0f};
+      append(bin, w, sizeof w);
+    }
+  for (uint16_t i = 0; i < 4; ++i) {  // 4: 8 triangles
+    const uint16_t f[6] = {i, uint16_t(i + 1), uint16_t(i + 6), i, uint16_t(i + 6), uint16_t(i + 5)};
+    append(bin, f, sizeof f);
+  }
+  float ibm[32] = {};  // 5: inverse bind matrices, column-major
+  for (int k = 0; k < 2; ++k)
+    for (int i = 0; i < 4; ++i) ibm[16 * k + 5 * i] = 1.0f;
+  ibm[16 + 12] = -2.0f;  // tip's: the joint sits at x = 2
+  append(bin, ibm, sizeof ibm);
+  const size_t view_bytes[6] = {360, 80, 40, 160, 48, 128};
+  const Bytes png = png_of_pixels();  // 6: the image
+  const size_t image_offset = bin.size();
+  append(bin, png.data(), png.size());
+  while (bin.size() % 4) bin.push_back(0);
+
+  std::string json = R"({"asset":{"version":"2.0"},"buffers":[{"byteLength":)" + std::to_string(bin.size()) +
+                     R"(}],"bufferViews":[)";
+  size_t offset = 0;
+  for (size_t v = 0; v < 6; offset += view_bytes[v++])
+    json += R"({"buffer":0,"byteOffset":)" + std::to_string(offset) + R"(,"byteLength":)" +
+            std::to_string(view_bytes[v]) + "},";
+  json += R"({"buffer":0,"byteOffset":)" + std::to_string(image_offset) + R"(,"byteLength":)" +
+          std::to_string(png.size()) + "}],";
+  json += R"("accessors":[{"bufferView":1,"componentType":5126,"count":10,"type":"VEC2"},)"
+          R"({"bufferView":2,"componentType":5121,"count":10,"type":"VEC4"},)"
+          R"({"bufferView":3,"componentType":5126,"count":10,"type":"VEC4"},)"
+          R"({"bufferView":4,"componentType":5123,"count":24,"type":"SCALAR"},)"
+          R"({"bufferView":5,"componentType":5126,"count":2,"type":"MAT4"})";
+  for (int m = 0; m < 3; ++m)  // accessors 5, 6, 7: mesh m's positions
+    json += R"(,{"bufferView":0,"byteOffset":)" + std::to_string(120 * m) +
+            R"(,"componentType":5126,"count":10,"type":"VEC3","min":[0,)" + std::to_string(0.45 * m) + "," +
+            std::to_string(-1.5 * m - 1) + R"(],"max":[4,)" + std::to_string(0.45 * m + 0.3) + "," +
+            std::to_string(-1.5 * m) + "]}";
+  json += R"(],"meshes":[)";
+  const char* const names[3] = {"body", "balls", "eyes"};
+  for (int m = 0; m < 3; ++m)
+    json += std::string(m ? "," : "") + R"({"name":")" + names[m] +
+            R"(","primitives":[{"attributes":{"POSITION":)" + std::to_string(5 + m) +
+            R"(,"TEXCOORD_0":0,"JOINTS_0":1,"WEIGHTS_0":2},"indices":3,"material":)" + std::to_string(m) +
+            "}]}";
+  json +=
+      R"(],"nodes":[{"name":"root","children":[1]},{"name":"tip","translation":[2,0,0]},)"
+      R"({"name":"body","mesh":0,"skin":0},{"name":"balls","mesh":1,"skin":0},{"name":"eyes","mesh":2,"skin":0}],)"
+      R"("skins":[{"joints":[0,1],"inverseBindMatrices":4}],"scenes":[{"nodes":[0,2,3,4]}],"scene":0,)"
+      R"("materials":[{"name":"body","pbrMetallicRoughness":{"baseColorTexture":{"index":0}}},)"
+      R"({"name":"balls","pbrMetallicRoughness":{"baseColorTexture":{"index":1}}},)"
+      R"({"name":"eyes","pbrMetallicRoughness":{"baseColorFactor":[0.1,0.1,0.1,1]}}],)"
+      R"("textures":[{"source":0},{"source":0}],"images":[{"bufferView":6,"mimeType":"image/png"}]})";
+  return glb_container(json, bin);
 }
 
 std::string joined(const BaseColor& m) {
@@ -313,4 +401,24 @@ TEST_CASE("demo material: fuzz_gltf_material's seeds each draw their texture") {
   for (uint32_t y = 0; y < 2; ++y)
     for (uint32_t x = 0; x < 3; ++x)
       for (uint32_t k = 0; k < 4; ++k) CHECK(m.rgba[(y * 3 + x) * 4 + k] == uint8_t(x * 37 + y * 11 + k));
+}
+
+TEST_CASE("demo material: a character over three meshes on one skin maps the texture mesh by mesh") {
+  const std::string glb = three_mesh_character();
+  BaseColor m;
+  std::string error;
+  REQUIRE_MESSAGE(load_base_color_from_memory(glb, true, "three.glb", m, error), error);
+  CHECK(m.width == 3);
+  CHECK(m.source_vertex_count == 10);  // mesh 0 alone
+  // The character as lrc-bake imports it: 3 meshes, each strip flat-shaded (no
+  // NORMAL): 24 render vertices, one per corner of its 8 triangles.
+  REQUIRE(m.character_textured.size() == 72);
+  for (size_t r = 0; r < 72; ++r) {
+    CAPTURE(r);
+    CHECK(m.character_textured[r] == (r < 48 ? 1 : 0));  // body and balls sample image 0; eyes do not
+  }
+  CHECK(joined(m) ==
+        "mesh 2 'eyes' primitive 0: material 'eyes' is drawn untextured in material 'body''s base colour\n");
+  // LRC_THREE_MESH_GLB: the file for the demo's end-to-end test (bake, then --source).
+  if (const char* path = std::getenv("LRC_THREE_MESH_GLB")) std::ofstream(path, std::ios::binary) << glb;
 }
