@@ -121,8 +121,8 @@ struct SceneOptions {
 // plays its baked clips instead, as an engine's animation system drives it: per
 // frame the runtime's sampler (sample_animation) gives the joint locals, then
 // handle_transforms_from_joints (forward kinematics + handle transforms with
-// rotation vectors), the PoseJob, and skin_linear_blend of the same joint world
-// matrices for the linear-blend-skinning copy drawn beside it (docs/demo.md).
+// rotation vectors), the PoseJob, and skin_linear_blend / skin_dual_quaternion of
+// the same joint world matrices for the skinned copies drawn beside it (docs/demo.md).
 class AssetScene final : public Scene {
  public:
   // `motion` picks the motion set and colours (a sample name; anything else gets the default).

@@ -1,7 +1,8 @@
-// demo/material.cpp through crafted glTFs: the issue 27 item 1 reproducers (BIN
-// chunk overrun, byteLength 0, buffer URIs outside the folder, image files at
-// /etc/shadow vs missing, a FIFO image, a 16384 x 16384 PNG, BMP/GIF images) and
-// the textures it does draw, compared with the pixels that were encoded.
+// demo/material.cpp through crafted glTFs: hostile inputs (a BIN chunk overrun,
+// byteLength 0, buffer URIs outside the folder, image files at /etc/shadow vs
+// missing, a FIFO image, a 16384 x 16384 PNG, BMP/GIF images), the textures it does
+// draw, compared with the pixels that were encoded, and a character over several
+// meshes mapped mesh by mesh.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
@@ -339,7 +340,7 @@ TEST_CASE("demo material: buffer URIs outside the glTF's folder are refused with
   }
 }
 
-TEST_CASE("demo material: the round-two GLB reproducers give a clear error") {
+TEST_CASE("demo material: fuzz_import_gltf's malformed GLB corpus files give a clear error") {
   for (const char* name : {"regression-glb-bin-chunk-overrun.glb", "regression-glb-zero-bytelength.glb"}) {
     const std::string path = std::string(LRC_SOURCE_DIR) + "/fuzz/corpus/fuzz_import_gltf/" + name;
     BaseColor m;
