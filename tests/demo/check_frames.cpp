@@ -307,38 +307,111 @@ int check_copies(const Picture& rest, const Picture& last, const std::vector<Han
   return failures;
 }
 
+// Frame i is not blank: at least 2% of its pixels differ from the background (the
+// corner pixel) and some are lit (brighter than it). 1 if it is blank.
+int check_not_blank(const Picture& p, int i) {
+  const uint8_t* background = p.at(0, 0);
+  int bg_luma = background[0] + background[1] + background[2];
+  size_t covered = 0, lit = 0;
+  for (uint32_t y = 0; y < p.height; ++y)
+    for (uint32_t x = 0; x < p.width; ++x) {
+      const uint8_t* c = p.at(x, y);
+      if (difference(c, background) > 12) covered++;
+      if (c[0] + c[1] + c[2] > bg_luma + 60) lit++;
+    }
+  double coverage = double(covered) / (double(p.width) * p.height);
+  std::printf("frame %d: %.1f%% covered, %zu lit pixels\n", i, 100 * coverage, lit);
+  if (coverage < 0.02 || lit < 20) {
+    std::fprintf(stderr, "check_frames: frame %d is blank (coverage %.3f, lit %zu)\n", i, coverage, lit);
+    return 1;
+  }
+  return 0;
+}
+
+// The --differs check: the last frame (`last`, `ours`) differs from OTHER_DIR's in
+// at least 0.2% of the pixels; 1 if not.
+int check_differs(const std::string& other, int last, const Picture& ours) {
+  Picture theirs;
+  if (!read_png(frame_path(other, last), theirs)) return 1;
+  if (theirs.width != ours.width || theirs.height != ours.height) {
+    std::fprintf(stderr, "check_frames: %s has another frame size\n", other.c_str());
+    return 1;
+  }
+  const size_t changed = changed_pixels(ours, theirs);
+  const double fraction = double(changed) / (double(ours.width) * ours.height);
+  std::printf("last frame: %.2f%% of the pixels differ from %s's\n", 100 * fraction, other.c_str());
+  if (fraction < 0.002) {
+    std::fprintf(stderr, "check_frames: the last frame does not differ from %s's\n", other.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+// The command line after DIR --frames N.
+struct Args {
+  bool changed = false, drag = false, copies = false;
+  std::string other, against, at, calm;
+};
+
+bool parse_args(int argc, char** argv, Args& o) {
+  if (argc < 4 || std::string(argv[2]) != "--frames") return false;
+  for (int i = 4; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--changed")
+      o.changed = true;
+    else if (a == "--drag")
+      o.drag = true;
+    else if (a == "--copies")
+      o.copies = true;
+    else if (a == "--differs" && i + 1 < argc)
+      o.other = argv[++i];
+    else if (a == "--against" && i + 1 < argc)
+      o.against = argv[++i];
+    else if (a == "--at" && i + 1 < argc)
+      o.at = argv[++i];
+    else if (a == "--calm" && i + 1 < argc)
+      o.calm = argv[++i];
+    else
+      return false;
+  }
+  return o.against.empty() == o.at.empty() && (!o.against.empty() || o.calm.empty());
+}
+
+// DIR/handles.txt: each mark and how many of them (`handles`) changed visibly
+// (`moved`) between the rest and the bent frame; false when the file is missing.
+bool read_handles(const std::string& dir, const Picture& rest, const Picture& bent, int radius,
+                  std::vector<HandleMark>& marks, int& handles, int& moved) {
+  FILE* f = std::fopen((dir + "/handles.txt").c_str(), "r");
+  if (!f) {
+    std::fprintf(stderr, "check_frames: %s/handles.txt missing\n", dir.c_str());
+    return false;
+  }
+  char name[256];
+  float hx, hy;
+  while (std::fscanf(f, "%255s %f %f", name, &hx, &hy) == 3) {
+    handles++;
+    marks.push_back({name, hx, hy});
+    size_t window = 0;
+    const size_t changed = changed_around(rest, bent, hx, hy, radius, window);
+    std::printf("handle %s at (%.0f, %.0f): %zu of %zu pixels changed\n", name, hx, hy, changed, window);
+    if (window && changed >= std::max<size_t>(8, window / 50)) moved++;
+  }
+  std::fclose(f);
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool changed_mode = false, drag_mode = false, copies_mode = false;
-  std::string other, against, at, calm;
-  bool usage_error = argc < 4 || std::string(argv[2]) != "--frames";
-  for (int i = 4; i < argc && !usage_error; ++i) {
-    const std::string a = argv[i];
-    if (a == "--changed")
-      changed_mode = true;
-    else if (a == "--drag")
-      drag_mode = true;
-    else if (a == "--copies")
-      copies_mode = true;
-    else if (a == "--differs" && i + 1 < argc)
-      other = argv[++i];
-    else if (a == "--against" && i + 1 < argc)
-      against = argv[++i];
-    else if (a == "--at" && i + 1 < argc)
-      at = argv[++i];
-    else if (a == "--calm" && i + 1 < argc)
-      calm = argv[++i];
-    else
-      usage_error = true;
-  }
-  if (against.empty() != at.empty() || (against.empty() && !calm.empty())) usage_error = true;
-  if (usage_error) {
+  Args args;
+  if (!parse_args(argc, argv, args)) {
     std::fprintf(stderr,
                  "usage: lrc_check_frames DIR --frames N [--changed] [--drag] [--differs OTHER_DIR]\n"
                  "                        [--against OTHER_DIR --at A+B [--calm C]] [--copies]\n");
     return 2;
   }
+  const bool changed_mode = args.changed, drag_mode = args.drag, copies_mode = args.copies;
+  const std::string &other = args.other, &against = args.against, &at = args.at, &calm = args.calm;
   std::string dir = argv[1];
   int frames = std::atoi(argv[3]);
   if (frames < 2) {
@@ -354,39 +427,10 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "check_frames: frame %d has another size\n", i);
       return 1;
     }
-    const uint8_t* background = p.at(0, 0);
-    int bg_luma = background[0] + background[1] + background[2];
-    size_t covered = 0, lit = 0;
-    for (uint32_t y = 0; y < p.height; ++y)
-      for (uint32_t x = 0; x < p.width; ++x) {
-        const uint8_t* c = p.at(x, y);
-        if (difference(c, background) > 12) covered++;
-        if (c[0] + c[1] + c[2] > bg_luma + 60) lit++;
-      }
-    double coverage = double(covered) / (double(p.width) * p.height);
-    std::printf("frame %d: %.1f%% covered, %zu lit pixels\n", i, 100 * coverage, lit);
-    if (coverage < 0.02 || lit < 20) {
-      std::fprintf(stderr, "check_frames: frame %d is blank (coverage %.3f, lit %zu)\n", i, coverage, lit);
-      failures++;
-    }
+    failures += check_not_blank(p, i);
   }
 
-  if (!other.empty()) {
-    Picture theirs;
-    if (!read_png(frame_path(other, frames - 1), theirs)) return 1;
-    const Picture& ours = pics[frames - 1];
-    if (theirs.width != ours.width || theirs.height != ours.height) {
-      std::fprintf(stderr, "check_frames: %s has another frame size\n", other.c_str());
-      return 1;
-    }
-    const size_t changed = changed_pixels(ours, theirs);
-    const double fraction = double(changed) / (double(ours.width) * ours.height);
-    std::printf("last frame: %.2f%% of the pixels differ from %s's\n", 100 * fraction, other.c_str());
-    if (fraction < 0.002) {
-      std::fprintf(stderr, "check_frames: the last frame does not differ from %s's\n", other.c_str());
-      failures++;
-    }
-  }
+  if (!other.empty()) failures += check_differs(other, frames - 1, pics[frames - 1]);
 
   if (changed_mode) {
     const Picture& first = pics[0];
@@ -403,29 +447,12 @@ int main(int argc, char** argv) {
     return 0;
   }
 
-  FILE* f = std::fopen((dir + "/handles.txt").c_str(), "r");
-  if (!f) {
-    std::fprintf(stderr, "check_frames: %s/handles.txt missing\n", dir.c_str());
-    return 1;
-  }
   const Picture& rest = pics[0];
   const Picture& bent = pics[frames - 1];
-  int radius = std::max(10, int(0.05 * std::min(rest.width, rest.height)));
-  char name[256];
-  float hx, hy;
-  int handles = 0, moved = 0;
-  size_t total_changed = 0;
+  const int radius = std::max(10, int(0.05 * std::min(rest.width, rest.height)));
   std::vector<HandleMark> marks;
-  while (std::fscanf(f, "%255s %f %f", name, &hx, &hy) == 3) {
-    handles++;
-    marks.push_back({name, hx, hy});
-    size_t window = 0;
-    const size_t changed = changed_around(rest, bent, hx, hy, radius, window);
-    std::printf("handle %s at (%.0f, %.0f): %zu of %zu pixels changed\n", name, hx, hy, changed, window);
-    total_changed += changed;
-    if (window && changed >= std::max<size_t>(8, window / 50)) moved++;
-  }
-  std::fclose(f);
+  int handles = 0, moved = 0;
+  if (!read_handles(dir, rest, bent, radius, marks, handles, moved)) return 1;
   if (handles == 0) {
     std::fprintf(stderr, "check_frames: no handles listed\n");
     failures++;
