@@ -55,6 +55,14 @@ if(TARGET lrc-demo AND TARGET lrc-bake)
             --against ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/arm_lbs --at arm/elbow+arm/wrist --calm arm/shoulder)
   set_tests_properties(demo_check_arm_dqs_differs_from_lbs_at_the_twist PROPERTIES
     FIXTURES_REQUIRED "demo_frames_arm_dqs;demo_frames_arm_lbs")
+  # All three side by side (lrc, DQS above it, LBS above that: the arm is long),
+  # each labelled: every label is drawn and every copy moves around a handle.
+  lrc_demo_run(arm_all --scene arm --clip twist --skinning all)
+  add_test(NAME demo_check_arm_all_copies
+    COMMAND lrc_check_frames ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/arm_all --frames ${lrc_demo_frames} --copies)
+  set_tests_properties(demo_check_arm_all_copies PROPERTIES FIXTURES_REQUIRED demo_frames_arm_all)
+  set_tests_properties(demo_headless_arm_all PROPERTIES
+    PASS_REGULAR_EXPRESSION "lrc [0-9.]+ ms \\(refine [0-9]+/[0-9]+ it\\) \\| DQS [0-9.]+ ms \\| LBS [0-9.]+ ms")
   # --clip none: the procedural joint motion that an asset without clips plays.
   lrc_demo_run(arm_procedural --scene arm --clip none)
   add_test(NAME demo_check_arm_lbs_differs_at_the_twist
@@ -105,6 +113,28 @@ if(TARGET lrc-demo AND TARGET lrc-bake)
     endif()
   else()
     message(STATUS "demo tests: ${lrc_fox_glb} absent, the fox tests are skipped")
+  endif()
+
+  # A character over three meshes on one skin (lrc_material_tests writes it): lrc-bake
+  # bakes all three, and --source accepts it and textures the two meshes whose
+  # material samples the texture (the third is reported and drawn in the factor).
+  if(TARGET lrc_demo_material AND TARGET lrc_offline)
+    set(lrc_three_glb ${CMAKE_CURRENT_BINARY_DIR}/demo_three_meshes.glb)
+    set(lrc_three ${CMAKE_CURRENT_BINARY_DIR}/demo_three_meshes.lrc)
+    add_test(NAME demo_bake_three_meshes COMMAND lrc-bake ${lrc_three_glb} --rig skin -o ${lrc_three})
+    set_tests_properties(demo_bake_three_meshes PROPERTIES
+      FIXTURES_REQUIRED demo_three_meshes_glb FIXTURES_SETUP demo_three_meshes_asset)
+    lrc_demo_run(three_meshes_source --scene ${lrc_three} --clip none --skinning lrc --dt 0.05 --source ${lrc_three_glb})
+    lrc_demo_run(three_meshes_plain --scene ${lrc_three} --clip none --skinning lrc --dt 0.05)
+    set_tests_properties(demo_headless_three_meshes_source demo_headless_three_meshes_plain PROPERTIES
+      FIXTURES_REQUIRED demo_three_meshes_asset)
+    set_tests_properties(demo_headless_three_meshes_source PROPERTIES
+      PASS_REGULAR_EXPRESSION "mesh 2 'eyes' primitive 0: material 'eyes' is drawn untextured.*wrote 8 frames")
+    add_test(NAME demo_check_three_meshes_texture_drawn
+      COMMAND lrc_check_frames ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/three_meshes_source --frames ${lrc_demo_frames}
+              --differs ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/three_meshes_plain)
+    set_tests_properties(demo_check_three_meshes_texture_drawn PROPERTIES
+      FIXTURES_REQUIRED "demo_frames_three_meshes_source;demo_frames_three_meshes_plain")
   endif()
 
   # The scripted mouse drag (--drag HANDLE --to X,Y: the same pick -> ray -> plane ->
@@ -198,6 +228,13 @@ if(TARGET lrc-demo AND TARGET lrc-bake)
               --scene cactus)
     set_tests_properties(demo_windowed_smoke PROPERTIES ENVIRONMENT "${lrc_demo_env}" TIMEOUT 120
       PASS_REGULAR_EXPRESSION "windowed drag of top/crown landed.*validation clean"
+      FAIL_REGULAR_EXPRESSION "validation (WARNING|ERROR)|failed")
+    # The skinned arm drawn three ways in a window, then S (the next view: lrc alone).
+    add_test(NAME demo_windowed_smoke_skinning_all
+      COMMAND ${LRC_XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:lrc-demo> --validate --frames 60 --size 640x400
+              --scene arm --skinning all)
+    set_tests_properties(demo_windowed_smoke_skinning_all PROPERTIES ENVIRONMENT "${lrc_demo_env}" TIMEOUT 120
+      PASS_REGULAR_EXPRESSION "windowed drag of arm/shoulder landed.*skinned view lrc.*validation clean"
       FAIL_REGULAR_EXPRESSION "validation (WARNING|ERROR)|failed")
     if(TARGET lrc-morph)  # the morph playback in a window, then the switch to the next scene
       add_test(NAME demo_windowed_smoke_morph
