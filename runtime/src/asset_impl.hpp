@@ -1,7 +1,9 @@
-// The loaded asset: one allocation holding this struct, a copy of the file,
-// (for double assets) float rest positions, the rest-edge table and the factor's
-// supernode partition. Every pointer below points into that allocation and was
-// checked (or derived from checked data) by load_asset() before the struct was published.
+// The loaded asset: one allocation holding this struct, a copy of the file and the
+// tables derived from it at load (derived_tables.hpp: float rest positions for
+// double assets, rest edges, supernode partition, guard edges, linear edge sums,
+// finish()'s order). Every pointer below points into that allocation and was
+// checked (asset_checks.cpp) or derived from checked data before the struct was
+// published.
 #pragma once
 
 #include "lrc/format.hpp"
@@ -32,9 +34,8 @@ struct Asset {
   const uint32_t* factor_rows;
   const void* factor_values;  // scalar[factor_nonzeros]
   // The factor's supernode partition (cholesky_solve.hpp, find_supernodes), derived at
-  // load from the checked CSC arrays, after the rest-edge table in the one allocation:
-  // ROI r's runs start at supernode_first[free_begin + r + s], s = 0 .. supernode_count[r]
-  // (the last entry is free_count), indexed like factor_columns.
+  // load from the checked CSC arrays: ROI r's runs start at supernode_first[free_begin + r + s], s = 0 ..
+  // supernode_count[r] (the last entry is free_count), indexed like factor_columns.
   const uint32_t* supernode_first;
   const uint32_t* supernode_count;  // u32[roi_count]
   detail::Solve4Supernodal
@@ -49,15 +50,15 @@ struct Asset {
   const float* dirty_static;     // float[3 * dirty_vertex_count]
   uint32_t max_region_vertices;  // largest RoiRecord::vertex_count (workspace sizing)
   const void* edge_weights;      // scalar[adjacency_total], parallel to adjacency; null: uniform (w = 1)
-  const void* rest_edges;        // scalar[3 * adjacency_total]: per ADJI entry k -> j, x_j_rest - x_k_rest
-                                 // (derived at load, after the file copy in the one allocation)
-  // Per-frame derived tables (issue 15), memory only, after the rest-edge table:
+  const void* rest_edges;  // scalar[3 * adjacency_total + 1]: per ADJI entry k -> j, x_j_rest - x_k_rest
+                           // (derived at load), then a zero pad scalar
+  // The frame's own derived tables:
   const void*
       roi_edge2;  // scalar[roi_count]: per ROI, the longest free-vertex rest edge, squared (the guard's h^2)
   const void*
       linear_edge_sums;  // scalar[4 * free_total], 16-byte aligned: per free vertex of a one-handle ROI, its
                          // unnormalized linear right-hand side's neighbour sum and a constrained-neighbour
-                         // flag (asset_loader.cpp, fill_linear_edge_sums); other ROIs' rows unwritten
+                         // flag (derived_tables.cpp, fill_linear_edge_sums_as); other ROIs' rows unwritten
   const uint32_t*
       dirty_corners;  // u32[3 * dirty_face_count]: the dirty faces' corner slots (finish_order.hpp), in
                       // finish.dirty_face_order: per DFCE entry, slot_of[RMAP[RFCE corner]]
