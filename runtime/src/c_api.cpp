@@ -254,6 +254,25 @@ static bool to_job(const lrc_pose_job* c, lrc::PoseJob* job) {
   return true;
 }
 
+// From lrc::PoseJob's own defaults, so the two cannot drift apart.
+lrc_pose_job lrc_pose_job_default(void) {
+  const lrc::PoseJob d;
+  lrc_pose_job c;
+  std::memset(&c, 0, sizeof c);  // the pointers null, and no indeterminate padding
+  c.handle_count = d.handle_count;
+  c.blend = static_cast<lrc_blend>(d.blend);
+  c.normalize = static_cast<lrc_normalize>(d.normalize);
+  c.workspace_size = d.workspace_size;
+  c.output.position_stride = d.output.position_stride;
+  c.output.normal_stride = d.output.normal_stride;
+  c.output.vertex_count = d.output.vertex_count;
+  c.output.tangent_stride = d.output.tangent_stride;
+  c.iterations = d.iterations;
+  c.tolerance = d.tolerance;
+  c.warm_start = d.warm_start;
+  return c;
+}
+
 uint32_t lrc_pose_iterations_used(const lrc_pose_job* c, uint32_t roi) {
   lrc::PoseJob job;
   return to_job(c, &job) ? job.iterations_used(roi) : 0;

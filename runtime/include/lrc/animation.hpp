@@ -1,7 +1,10 @@
 // lrc runtime: the animation clips a skinned bake keeps (the optional ANIM section,
 // docs/format.md "Animations"), sampled into joint local transforms for the
 // skeleton helpers of lrc.hpp (handle_transforms_from_joints, skin_linear_blend).
-// Allocation-free, no exceptions; on an error nothing is written.
+// load_asset() checks the section with the skeleton's (a bad ANIM section fails the
+// load with Status::bad_skeleton, as a bad SKEL or SKIN does). Every call here is
+// allocation-free, throws nothing, reads the asset only (any threads at once) and
+// writes nothing on an error.
 #pragma once
 
 #include "lrc/lrc.hpp"
@@ -16,8 +19,10 @@ struct AnimationInfo {
 
 // Clip count (0 without clips or for a null asset).
 uint32_t asset_animation_count(const Asset* asset);
+// Fills *out for clip `clip` < asset_animation_count(). Returns ok, or
+// invalid_argument (out untouched) for a null asset or `out`, or `clip` out of range.
 Status asset_animation_info(const Asset* asset, uint32_t clip, AnimationInfo* out);
-// Clip index by name, or -1 when absent.
+// Clip index by (exact) name, or -1 when absent or for a null asset or name.
 int32_t find_animation(const Asset* asset, const char* name);
 
 // Writes the clip's channels at `time` seconds into `locals` (asset_joint_count()
@@ -27,9 +32,10 @@ int32_t find_animation(const Asset* asset, const char* name);
 // (no looping: pass fmod(time, duration) to loop). Interpolation as glTF: LINEAR
 // (lerp; rotations slerp along the shorter arc, keeping the first key's sign),
 // STEP (the key at or before the time) and CUBICSPLINE (Hermite with the stored
-// tangents scaled by the key interval; rotations normalized). Status::invalid_argument
-// for a bad clip index, count or null pointer; Status::bad_transform for a
-// non-finite time.
+// tangents scaled by the key interval; rotations normalized). Returns ok;
+// invalid_argument for a null asset or `locals`, `clip` out of range or
+// `joint_count` other than asset_joint_count(); bad_transform for a non-finite
+// time.
 Status sample_animation(const Asset* asset, uint32_t clip, float time, JointLocal* locals,
                         size_t joint_count);
 

@@ -350,7 +350,8 @@ enum class Count : uint32_t {
 };
 
 // Optional sections carry features a bake may not have (skeletons, render
-// attributes, edge weights): absent, the runtime behaves as before the feature.
+// attributes, edge weights): absent, the runtime goes without the feature (the
+// uniform Laplacian, no skeleton, no UVs, ...).
 enum class Presence : uint32_t { required, optional };
 
 struct SectionSpec {
@@ -489,11 +490,15 @@ constexpr uint64_t section_size(const SectionSpec& s, const Counts& c, uint32_t 
   return element_bytes(s.element, scalar_size) * s.per_item * item_count(s.count, c);
 }
 
+// The functions below are pure (any thread, no allocation); `data` may be null
+// only when `size` is 0.
 // CRC-32 (IEEE 802.3, reflected, as zlib's crc32) of `size` bytes, continuing `crc`.
 uint32_t crc32(const void* data, size_t size, uint32_t crc = 0);
 
 // Fingerprint of the bake settings the runtime must agree with: format version,
-// scalar size and index size (FNV-1a 64 over those three u32 values).
+// scalar size and index size, hashed as FNV-1a 64 over those three u32 values
+// (little-endian bytes) but from the basis 1469598103934665603, not kFnvOffset:
+// that is the value every version-1 asset carries in Header::settings_fingerprint.
 uint64_t settings_fingerprint(uint32_t scalar_size, uint32_t index_size);
 
 // FNV-1a 64 of `size` bytes, continuing `h` (the INPT digests).

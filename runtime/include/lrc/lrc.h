@@ -19,6 +19,14 @@
  *
  * Unless a function says otherwise, an lrc_asset* argument must be a loaded,
  * non-null asset; queries given null return 0 / NULL / -1 and never crash.
+ *
+ * As in lrc.hpp, for every function unless its text says otherwise: only
+ * lrc_load_asset(), lrc_load_asset_file() and lrc_destroy_asset() allocate or free
+ * (through the lrc_allocator); everything else allocates nothing and takes no
+ * lock. A loaded asset is read-only: calls on one asset may run on any threads at
+ * once, as long as the caller memory each one writes (outputs, workspaces, handle
+ * arrays) is its own. A call returning a status other than LRC_STATUS_OK leaves
+ * its outputs as they were. Pointers a query returns live until lrc_destroy_asset().
  */
 #ifndef LRC_LRC_H
 #define LRC_LRC_H
@@ -88,13 +96,18 @@ typedef struct lrc_asset lrc_asset; /* opaque, immutable after load */
  * null and nothing is leaked. `data` may be freed right after the call and
  * needs no particular alignment. Safe on untrusted bytes: any corruption gives a
  * status, never a crash.
+ * The one allocation also holds the tables derived from the file (about 57 times
+ * its size at most); besides it the call makes two temporary allocations, three
+ * for an asset with normal groups, freed before it returns (lrc.hpp load_asset).
  * Returns LRC_STATUS_INVALID_ARGUMENT when out is null (nothing written), data
  * is null or size is 0; LRC_STATUS_OUT_OF_MEMORY; or a format error
- * (LRC_STATUS_TRUNCATED ... LRC_STATUS_BAD_FACTOR). */
+ * (LRC_STATUS_TRUNCATED ... LRC_STATUS_BAD_FACTOR, LRC_STATUS_BAD_SKELETON for the
+ * skeleton, skin, bind-pose and animation sections). */
 lrc_status lrc_load_asset(const void* data, size_t size, lrc_asset** out, const lrc_allocator* allocator);
 /* Reads the whole file at `path` (NUL-terminated, fopen encoding) and calls
  * lrc_load_asset(). The temporary file buffer also goes through `allocator`.
- * Adds LRC_STATUS_IO_ERROR (missing/unreadable) and LRC_STATUS_TRUNCATED (empty file). */
+ * Adds LRC_STATUS_IO_ERROR (missing, unreadable, a directory) and
+ * LRC_STATUS_TRUNCATED (empty file); LRC_STATUS_INVALID_ARGUMENT for a null path. */
 lrc_status lrc_load_asset_file(const char* path, lrc_asset** out, const lrc_allocator* allocator);
 /* Releases an asset through the allocator it was loaded with. Null is fine. No
  * lrc_pose() on it may be running. */
@@ -162,23 +175,31 @@ int32_t lrc_find_handle(const lrc_asset* asset, const char* roi_slash_handle);
  * rotation_vector (axis * angle, radians) is read only by LRC_BLEND_ROTATION and
  * only when has_rotation_vector is 1: it lets one step rotate by more than 180
  * degrees. Prefer the helpers below, which keep linear, rotation_vector and scale
- * consistent; a zero-filled struct is NOT the identity (A = 0 is singular). */
+ * consistent; a zero-filled struct is NOT the identity (A = 0 is singular): start
+ * from lrc_transform_identity(). */
 typedef struct lrc_handle_transform {
-  float linear[9]; /* A, row-major */
+  /* A, 3x3 row-major: linear[3 * row + column]. The 4x4 joint matrices of the
+   * skeleton calls below are column-major (m[4 * column + row]); the joint helpers
+   * write A row-major from them. */
+  float linear[9];
   float translation[3];
   float rotation_vector[3];
-  float scale; /* informational: the uniform scale the helpers folded into A; lrc_pose never reads it */
+  /* Informational, never read by lrc_pose (A alone is the transform): the uniform
+   * scale the helpers folded into A (the `scale` argument; the cube root of det(A)
+   * from the joint helpers; 1 from lrc_transform_identity and lrc_transform_matrix).
+   * Kept so that the struct's size and offsets, the C ABI, stay as they are. */
+  float scale;
   uint8_t has_rotation_vector; /* 0 or 1; any other value makes lrc_pose() fail with
                                   LRC_STATUS_INVALID_ARGUMENT */
   /* 0 or 1 (other values: LRC_STATUS_INVALID_ARGUMENT). 1: only the position is
    * given (linear and rotation_vector ignored); the handle keeps its rest shape,
    * its pivot goes to pivot + translation and its rotation is inferred (see
-   * lrc::HandleTransform::position_only). Added after has_rotation_vector in the
-   * struct's former padding: the size is unchanged and the helpers set it to 0. */
+   * lrc::HandleTransform::position_only). The helpers set it to 0. */
   uint8_t position_only;
 } lrc_handle_transform;
 
-/* A = I, no translation. */
+/* A = I, no translation, scale 1, no rotation vector. The helpers are pure
+ * functions of their arguments (any thread, no allocation). */
 lrc_handle_transform lrc_transform_identity(void);
 /* A = scale * R(axis, angle); axis need not be unit length. A zero, null or
  * non-finite axis yields NaN fields, so lrc_pose() reports LRC_STATUS_BAD_TRANSFORM
@@ -238,7 +259,9 @@ typedef struct lrc_vertex_output {
   size_t tangent_stride;
 } lrc_vertex_output;
 
-/* The per-frame job (mirrors lrc::PoseJob). */
+/* The per-frame job (mirrors lrc::PoseJob). A zero-filled job is not a usable
+ * starting point (its output strides are 0, which lrc_pose refuses): start from
+ * lrc_pose_job_default(), then set the asset, handles, workspace and outputs. */
 typedef struct lrc_pose_job {
   const lrc_asset* asset; /* non-null */
   const lrc_handle_transform*
@@ -251,17 +274,23 @@ typedef struct lrc_pose_job {
   lrc_vertex_output output;
   /* As-rigid-as-possible refinement iterations after the LRC solve (0: the
    * paper's one-shot result, bit for bit; at most LRC_MAX_ITERATIONS, else
-   * LRC_STATUS_INVALID_ARGUMENT). Appended to the struct: zero-initialize it. */
+   * LRC_STATUS_INVALID_ARGUMENT). Default 0. */
   uint32_t iterations;
   /* Refinement until converged (lrc::PoseJob::tolerance): 0 runs exactly
    * `iterations`; above 0 `iterations` is the cap and each ROI stops at the first
    * iteration that lowered its ARAP energy by less than tolerance times its value.
-   * Finite and >= 0, else LRC_STATUS_INVALID_ARGUMENT. Appended: zero-initialize it. */
+   * Finite and >= 0, else LRC_STATUS_INVALID_ARGUMENT. Default 0. */
   float tolerance;
   /* 0 or 1 (lrc::PoseJob::warm_start): refine from the workspace's last refined
-   * solution of each ROI instead of the one-shot solve. Appended: zero-initialize it. */
+   * solution of each ROI instead of the one-shot solve. Default 0. */
   uint32_t warm_start;
 } lrc_pose_job;
+
+/* A job with lrc::PoseJob's defaults: null asset, handles, workspace and output
+ * pointers, counts and sizes 0, LRC_BLEND_LINEAR, LRC_NORMALIZE_AUTOMATIC, output
+ * strides 12 (positions, normals) and 16 (tangents), iterations, tolerance and
+ * warm_start 0. */
+lrc_pose_job lrc_pose_job_default(void);
 
 #define LRC_MAX_ITERATIONS 1000u
 #define LRC_RECOMMENDED_ITERATIONS 3u

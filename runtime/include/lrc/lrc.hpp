@@ -10,8 +10,9 @@
 //      interest (ROI) the Cholesky factor of its free-vertex Laplacian and one
 //      harmonic weight field per gameplay handle (docs/format.md).
 //   2. load_asset() checks every byte of it (header, section table, checksum,
-//      counts, factor structure) and copies it into ONE allocation made through
-//      the caller's Allocator. After a successful load every job can trust it.
+//      counts, factor structure) and copies it, with the tables derived from it,
+//      into ONE allocation made through the caller's Allocator. After a
+//      successful load every job can trust it.
 //      A loaded Asset is immutable: share it between any number of instances
 //      and threads.
 //   3. Each frame, per instance: fill one HandleTransform per handle of the asset
@@ -22,6 +23,20 @@
 // Failure tiers: bad data and bad per-frame input return a Status (never a
 // crash); misuse that no data can cause (e.g. a null Asset where the contract
 // says non-null) is also reported as Status::invalid_argument.
+//
+// What holds for every function below unless its own text says otherwise:
+//   * Allocation: only load_asset(), load_asset_file() and destroy_asset()
+//     allocate or free memory (through the Allocator). Every other function
+//     allocates nothing, throws nothing and takes no lock.
+//   * Threads: a loaded Asset is read-only, so any number of calls that take a
+//     const Asset* may run at the same time on any threads. Caller memory a call
+//     writes (outputs, workspaces, handle arrays, unwrap state) must not be read
+//     or written by another call meanwhile.
+//   * Errors: a call that returns a Status other than ok leaves its outputs as
+//     they were. A null asset makes a query return 0, false, null or -1, and a
+//     call that returns a Status returns Status::invalid_argument.
+//   * Lifetime: pointers a query returns (names, arrays) point into the asset and
+//     stay valid until destroy_asset().
 #pragma once
 
 #include <cstddef>
@@ -59,15 +74,19 @@ enum class Status : int32_t {
   output_too_small,     // PoseJob: output vertex count below asset_render_vertex_count()
   bad_transform,        // PoseJob: NaN/Inf or singular/absurd handle transform; outputs untouched
   unstable_solve,  // PoseJob: a ROI's solve gave a non-finite or implausibly large result; outputs untouched
-  bad_skeleton,    // skeleton or skin-weight sections inconsistent (names, parents, transforms, influences)
+  bad_skeleton,    // skeleton, skin-weight, bind-pose or animation sections inconsistent (names, parents,
+                   // transforms, influences, clips, channels, keys); the one load status of all four
 };
 
-// A short English description of a status ("checksum mismatch: ...").
+// A short, static English description of a status ("checksum mismatch: ..."); never
+// null ("unknown status" for a value outside the enum).
 const char* status_message(Status status);
 
 // Optional allocator hook for load_asset(). allocate must return memory aligned
-// to at least `alignment` (a power of two <= 64) or null. When no allocator is
-// given, aligned operator new/delete are used.
+// to at least `alignment` (a power of two <= 64) or null; deallocate(pointer, user)
+// releases it. Called only by load_asset(), load_asset_file() and destroy_asset(),
+// on the calling thread (the asset keeps a copy of this struct). When no allocator
+// is given, or either function is null, aligned operator new/delete are used.
 struct Allocator {
   void* (*allocate)(size_t size, size_t alignment, void* user) = nullptr;
   void (*deallocate)(void* pointer, void* user) = nullptr;
@@ -76,16 +95,33 @@ struct Allocator {
 
 struct Asset;  // opaque, immutable after load
 
-// Validates `data[0, size)` and copies it into one allocation. On success *out
-// owns the asset (release with destroy_asset); on failure *out is null and
-// nothing is leaked. `data` may be freed right after the call. Validation also
-// makes one temporary allocation (the factor check's scratch, about 24 bytes per
-// free vertex of the largest ROI), freed before the call returns.
+// Validates `data[0, size)` and copies it into one allocation, which also holds
+// the tables derived from it (about 57 times the file at most, sized from its
+// counts). On success *out owns the asset (release with destroy_asset); on failure
+// *out is null and nothing is leaked. `data` needs no alignment and may be freed
+// right after the call. Safe on untrusted bytes: any corruption gives a Status,
+// never a crash or a read outside `data`.
+// Besides the asset, the call makes two temporary allocations, three for an asset
+// with normal groups, each freed before it returns: the factor check's and dirty
+// marks' scratch (max(24 * (largest free_count + 1), vertex_count + 64) bytes), the
+// normal groups' check (4 bytes a group), and the sorts of finish()'s vertex order
+// (16 * max(vertex_count, dirty_face_count) + 4 * vertex_count bytes).
+// Returns ok; invalid_argument when `out` is null (nothing written), `data` is null
+// or `size` is 0; out_of_memory when the allocator returns null; bad_header for a
+// size over the loader's limit (1 TiB; SIZE_MAX / 64 on 32-bit targets) or bad
+// header fields; else the first failed check: truncated, bad_magic,
+// unsupported_version, bad_byte_order, bad_section_table, checksum_mismatch,
+// bad_mesh, bad_roi, bad_factor, bad_skeleton (docs/format.md, "What the loader
+// checks"). Thread-safe: loads on distinct threads share nothing but the allocator.
 Status load_asset(const void* data, size_t size, Asset** out, const Allocator* allocator = nullptr);
-// Reads a whole file and calls load_asset(). Uses the allocator for the
-// temporary file buffer as well.
+// Reads the whole file at `path` (NUL-terminated, as fopen takes it) into a
+// temporary buffer from the allocator and calls load_asset() on it. Adds io_error
+// (missing, unreadable, a directory) and truncated (an empty file) to
+// load_asset()'s statuses; invalid_argument for a null `path` or `out`.
 Status load_asset_file(const char* path, Asset** out, const Allocator* allocator = nullptr);
-void destroy_asset(Asset* asset);  // null is fine
+// Releases the asset through the allocator it was loaded with. Null is fine. No
+// job, query or skinning call on the asset may be running or run after it.
+void destroy_asset(Asset* asset);
 
 // Asset queries. A null asset gives 0 (counts), false or null (arrays), as in lrc.h.
 uint32_t asset_vertex_count(const Asset* asset);  // welded (topological) vertices
@@ -132,8 +168,12 @@ struct InputInfo {
   uint64_t size;     // bytes
   uint64_t digest;   // fnv1a64 of the file's bytes
 };
+// The asset's input digest and settings digest: true, each written where its
+// pointer is non-null; false (nothing written) without INPT or for a null asset.
 bool asset_input_digest(const Asset* asset, uint64_t* digest, uint64_t* settings_digest);
-uint32_t asset_input_count(const Asset* asset);
+uint32_t asset_input_count(const Asset* asset);  // 0 without INPT
+// Fills *out for input `input` < asset_input_count(); invalid_argument (out
+// untouched) for a null asset or `out`, or `input` out of range.
 Status asset_input_info(const Asset* asset, uint32_t input, InputInfo* out);
 
 struct RoiInfo {
@@ -145,15 +185,23 @@ struct RoiInfo {
   uint64_t factor_nonzeros;
 };
 struct HandleInfo {
-  const char* name;  // NUL-terminated
+  const char* name;  // NUL-terminated, lives as long as the asset
   uint32_t roi;      // owning ROI
   uint32_t vertex_count;
   float pivot[3];            // p in x_h = A (x_h_rest - p) + p + t
-  const uint32_t* vertices;  // welded vertex indices of the handle
+  const uint32_t* vertices;  // vertex_count welded vertex indices of the handle, owned by the asset
 };
+// Fills *out for ROI `roi` < asset_roi_count() (its handles are handle_begin ..
+// handle_begin + handle_count - 1 in asset order). Returns ok, or invalid_argument
+// (out untouched) for a null asset or `out`, or `roi` out of range.
 Status asset_roi_info(const Asset* asset, uint32_t roi, RoiInfo* out);
+// Fills *out for handle `handle` < asset_handle_count(); the pivot is rounded to
+// float from the file's double. Returns ok, or invalid_argument (out untouched) for
+// a null asset or `out`, or `handle` out of range.
 Status asset_handle_info(const Asset* asset, uint32_t handle, HandleInfo* out);
-// "roi/handle" -> handle index in asset order, or -1 when absent.
+// "roi/handle" -> handle index in asset order, or -1 when absent, without a slash,
+// or for a null asset or name. Linear in the handle count: look names up once at
+// load time, not per frame.
 int32_t find_handle(const Asset* asset, const char* roi_slash_handle);
 
 // One gameplay handle's transform for this frame.
@@ -170,11 +218,21 @@ int32_t find_handle(const Asset* asset, const char* roi_slash_handle);
 // det(A) > 1e-9 |A|_F^3 (no mirror, not near-singular for its size); and the
 // uniform scale |A|_F / sqrt(3) >= 1e-7. has_rotation_vector other than 0 or 1 is
 // Status::invalid_argument.
+// The default value is the identity (A = I, no translation, no rotation vector).
 struct HandleTransform {
-  float linear[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // A, row-major
+  // A, 3x3 row-major: linear[3 * row + column]. Unlike the 4x4 joint matrices of
+  // the skeleton API below, which are column-major (m[4 * column + row]); the
+  // joint helpers (handle_transforms_from_joint_worlds ...) write A row-major.
+  float linear[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   float translation[3] = {0, 0, 0};
   float rotation_vector[3] = {0, 0, 0};
-  float scale = 1.0f;               // informational: the uniform scale the helpers folded into A; never read
+  // Informational, never read: PoseJob takes the transform from `linear` alone.
+  // The helpers record the uniform scale they folded into A (transform_axis_angle's
+  // and transform_quaternion's `scale`, the cube root of det(A) from the joint
+  // helpers; 1 from transform_identity and transform_matrix) for a caller that
+  // wants it back without a decomposition. It stays because removing it would
+  // change the size and offsets of the C lrc_handle_transform (the C ABI).
+  float scale = 1.0f;
   uint8_t has_rotation_vector = 0;  // 0 or 1 (fixed width: the C struct is the same)
   // 0 or 1 (else Status::invalid_argument). 1: only the position is given:
   // `linear` and `rotation_vector` are ignored (and not checked), the handle keeps
@@ -186,17 +244,22 @@ struct HandleTransform {
   uint8_t position_only = 0;
 };
 
-HandleTransform transform_identity();
+// The helpers are pure functions of their arguments (any thread, no allocation).
+HandleTransform transform_identity();  // A = I, no translation: HandleTransform()
 // A = scale * R(axis, angle); axis need not be unit length. A zero, null or
 // non-finite axis gives NaN fields, so PoseJob reports bad_transform (Status has
 // no finer value: check the axis before the call to tell the cases apart).
+// Sets the rotation vector (has_rotation_vector = 1); translation may be null (zero).
 HandleTransform transform_axis_angle(const float axis[3], float angle_radians, float scale = 1.0f,
                                      const float translation[3] = nullptr);
 // Quaternion (x, y, z, w), normalized inside. A null, zero, NaN or Inf quaternion
 // gives NaN fields, so PoseJob reports bad_transform (never a silent identity).
+// As transform_axis_angle of its axis and angle, taken the shorter way round.
 HandleTransform transform_quaternion(const float quaternion_xyzw[4], float scale = 1.0f,
                                      const float translation[3] = nullptr);
-// Any 3x3 linear map, row-major; Blend::rotation takes its polar rotation (<= 180 degrees).
+// Any 3x3 linear map, row-major (non-null), copied into A; translation may be null
+// (zero). Blend::rotation takes its polar rotation (<= 180 degrees). Whether PoseJob
+// accepts it is the rule above.
 HandleTransform transform_matrix(const float linear_row_major[9], const float translation[3] = nullptr);
 
 enum class Blend : uint32_t {
@@ -267,7 +330,7 @@ struct PoseJob {
   void* workspace = nullptr;  // kWorkspaceAlignment-aligned
   size_t workspace_size = 0;
   VertexOutput output;
-  // As-rigid-as-possible refinement (lrc-math.md §4c): after the LRC solve, this
+  // As-rigid-as-possible refinement (docs/math-notes.md, "Refinement"): after the LRC solve, this
   // many local/global iterations on the ROI's baked factor (0: the paper's
   // one-shot result, bit for bit; at most kMaxIterations). Each iteration fits a
   // rotation to every free vertex's edge fan, refits position-only handles,
@@ -275,7 +338,7 @@ struct PoseJob {
   uint32_t iterations = 0;
   // Refinement until converged: 0 (the default) runs exactly `iterations`. Above
   // 0, `iterations` is the cap and a ROI stops refining at the first iteration
-  // that lowered its ARAP energy (lrc-math.md §4c, over the free vertices' edge
+  // that lowered its ARAP energy (docs/math-notes.md, "Refinement"; over the free vertices' edge
   // fans, at the rotations that gave the positions) by less than tolerance times
   // its value, or raised it; the positions are then those of the last completed
   // iteration, bit for bit what `iterations` = iterations_used(roi) with tolerance
@@ -356,8 +419,12 @@ struct PoseJob {
 // the skin weights of every welded vertex (SKIN). World space is the space of the
 // rest positions (what a viewer displays); joint world matrices live in it.
 // Matrices in this API are 4x4, column-major as glTF and most engines store them
-// (m[4 * column + row]; the translation is m[12..14]), affine.
-// All calls below are allocation-free and write nothing on an error.
+// (m[4 * column + row]; the translation is m[12..14]), affine; HandleTransform's
+// 3x3 `linear` is row-major.
+// Every call below takes a loaded asset; on an asset without a skeleton the
+// queries give 0 or -1 and the other calls Status::invalid_argument. All are
+// allocation-free and thread-safe on one asset (see the top of this header); on an
+// error they write nothing, except where a call says what it leaves in world_out.
 
 // A joint's local transform: world = parent_world * T * R * S (glTF node order).
 struct JointLocal {
@@ -375,32 +442,51 @@ struct JointInfo {
   float rest_world[16];    // rest world matrix (column-major)
 };
 
-// Joint count (0 for an asset without skeleton or a null asset).
+// Joint count (0 for an asset without skeleton or a null asset). Joints are in
+// parent-before-child order.
 uint32_t asset_joint_count(const Asset* asset);
+// Fills *out for joint `joint` < asset_joint_count(): name, parent, driven handle,
+// rest local transform (rounded to float from the file's double) and the inverse
+// bind and rest world matrices (column-major). Returns ok, or invalid_argument (out
+// untouched) for a null asset or `out`, an asset without skeleton, or `joint` out
+// of range.
 Status asset_joint_info(const Asset* asset, uint32_t joint, JointInfo* out);
-// Joint index by name, or -1 when absent.
+// Joint index by (exact, case-sensitive) name, or -1 when absent, for a null asset
+// or name, or an asset without skeleton. Linear in the joint count.
 int32_t find_joint(const Asset* asset, const char* name);
 // The fixed world matrix above the skeleton's roots (column-major; identity when
-// the skin has no non-joint ancestors). Status::invalid_argument without skeleton.
+// the skin has no non-joint ancestors) into out[0..15]. Returns ok, or
+// invalid_argument (out untouched) for a null asset or `out`, or an asset without
+// skeleton.
 Status asset_skeleton_above_roots(const Asset* asset, float out[16]);
-// The rest local transforms of every joint (count must be asset_joint_count()).
+// The rest local transform of every joint into out[0, count) (rounded to float):
+// the starting point for sample_animation() or for joint edits. Returns ok, or
+// invalid_argument (out untouched) for a null asset or `out`, an asset without
+// skeleton, or `count` other than asset_joint_count().
 Status joint_rest_locals(const Asset* asset, JointLocal* out, size_t count);
 
 // Forward kinematics: `locals` (asset_joint_count() entries) -> joint world
 // matrices, 16 floats per joint (column-major), computed in double from the
-// stored hierarchy and above_roots. Status::bad_transform for a non-finite value,
-// a zero quaternion or a scale not in (0, 1e4], and for a world matrix that
-// overflows float (a chain of large scales: 1e4 over 10 joints is 1e40); world_out
-// then holds identity matrices, never a non-finite value.
+// stored hierarchy and above_roots. Returns invalid_argument for a null pointer,
+// an asset without skeleton or `joint_count` other than asset_joint_count();
+// bad_transform (world_out untouched) for a local with a non-finite value, a zero
+// quaternion or a scale not in (0, 1e4]; and bad_transform for a world matrix that
+// overflows float (a chain of large scales: 1e4 over 10 joints is 1e40), world_out
+// then holding identity matrices, never a non-finite value.
 Status joint_world_matrices(const Asset* asset, const JointLocal* locals, size_t joint_count,
                             float* world_out);
 
 // Handle transforms from the engine's joint world matrices (16 floats per joint,
 // column-major): for each handle driven by joint j, D = W_j * W_j_rest^-1,
 // A = D's linear part, translation = D(pivot) - pivot, and the rotation vector of
-// D's rotation with angle in [0, 180] degrees (has_rotation_vector = 1). Handles no
-// joint drives are left as they are. A matrix cannot tell 270 degrees from -90:
-// for twists beyond 180 use handle_transforms_from_joints.
+// D's rotation with angle in [0, 180] degrees (has_rotation_vector = 1), and
+// `scale` the cube root of det(A). Handles no joint drives are left as they are.
+// A matrix cannot tell 270 degrees from -90: for twists beyond 180 use
+// handle_transforms_from_joints. Returns invalid_argument for a null pointer, an
+// asset without skeleton, `joint_count` other than asset_joint_count() or
+// `handle_count` other than asset_handle_count(); bad_transform for a driving
+// joint's matrix with a value not finite or beyond 1e7, or mirrored or singular
+// (handles untouched).
 Status handle_transforms_from_joint_worlds(const Asset* asset, const float* joint_worlds, size_t joint_count,
                                            HandleTransform* handles, size_t handle_count);
 
@@ -427,6 +513,12 @@ Status handle_transforms_from_joint_worlds(const Asset* asset, const float* join
 // D_j's rotation (so it agrees with A exactly) nearest that estimate, among
 // theta n + 2 pi k n. Exact for twists about one axis along the chain; for mixed
 // bends within 180 degrees it is the principal vector.
+// Returns invalid_argument for a null asset, locals, handles, world_out or
+// rotation_vectors_out, an asset without skeleton, or a count other than the
+// asset's; bad_transform as joint_world_matrices() for the locals (world_out as it
+// says), and for a world matrix handle_transforms_from_joint_worlds() would refuse
+// or an `unwrap` entry not finite or beyond 1e3 (world_out then holds the forward
+// kinematics). On every error the handles and `unwrap` are untouched.
 Status handle_transforms_from_joints(const Asset* asset, const JointLocal* locals, size_t joint_count,
                                      float* world_out, float* rotation_vectors_out, HandleTransform* handles,
                                      size_t handle_count, float* unwrap = nullptr);
@@ -436,14 +528,20 @@ Status handle_transforms_from_joints(const Asset* asset, const JointLocal* local
 // exact glTF skinning x = sum_j w_j W_j IB_j x_bind, n = normalize(sum_j w_j A_j
 // n_bind) (A_j the linear part of W_j IB_j, n_bind the bind pose's normals), from
 // the joint world matrices W_j, the inverse binds IB_j and the skin weights (SKIN).
-// Without BIND (assets baked before it), of the rest positions: x = sum_j w_j D_j
-// x_rest with D_j = W_j W_j_rest^-1, which is LBS only when the rest pose is the
-// bind pose. An asset with normal groups (hard edges, flat-shaded glTF primitives)
+// Without BIND (a skinned asset may lack it), of the rest positions: x = sum_j w_j
+// D_j x_rest with D_j = W_j W_j_rest^-1, which is LBS only when the rest pose is
+// the bind pose. An asset with normal groups (hard edges, flat-shaded glTF primitives)
 // gets per render vertex its group's rest normal turned by the blended
 // rest-to-pose deltas D_j, as an engine skins an authored per-corner normal, so flat
 // stays flat. Needs skin_workspace_size() bytes of 64-aligned
-// workspace; writes every render vertex. Status::invalid_argument when the asset
-// has no skin weights.
+// workspace; writes every render vertex. Returns invalid_argument when the asset
+// has no skin weights, for a null asset, joint_worlds, workspace or
+// output.positions, a misaligned workspace, a stride below 12 or `joint_count`
+// other than asset_joint_count(); workspace_too_small; output_too_small (the
+// output's vertex_count below asset_render_vertex_count()); bad_transform for a
+// joint matrix with a value not finite or beyond 1e7, or mirrored or singular.
+// Outputs untouched on every error. skin_workspace_size(): the bytes it needs, a
+// multiple of kWorkspaceAlignment (0 for a null asset or one without skin weights).
 size_t skin_workspace_size(const Asset* asset);
 Status skin_linear_blend(const Asset* asset, const float* joint_worlds, size_t joint_count, void* workspace,
                          size_t workspace_size, const VertexOutput& output);
