@@ -370,9 +370,14 @@ typedef struct lrc_joint_info {
   float rest_world[16];   /* column-major */
 } lrc_joint_info;
 
-uint32_t lrc_asset_joint_count(const lrc_asset* asset); /* 0 without a skeleton */
+/* On an asset without a skeleton the queries give 0 or -1 and the other calls
+ * LRC_STATUS_INVALID_ARGUMENT; null pointers and a count other than the asset's
+ * (joints, handles) are LRC_STATUS_INVALID_ARGUMENT too. */
+uint32_t lrc_asset_joint_count(const lrc_asset* asset); /* 0 without a skeleton; parents before children */
+/* Fills *out for joint < lrc_asset_joint_count() (out untouched on an error). */
 lrc_status lrc_asset_joint_info(const lrc_asset* asset, uint32_t joint, lrc_joint_info* out);
-int32_t lrc_find_joint(const lrc_asset* asset, const char* name); /* -1 when absent */
+int32_t lrc_find_joint(const lrc_asset* asset, const char* name); /* exact name; -1 when absent */
+/* Every joint's rest local transform into out[0, count); count must be the joint count. */
 lrc_status lrc_joint_rest_locals(const lrc_asset* asset, lrc_joint_local* out, size_t count);
 /* Forward kinematics: 16 floats per joint into world_out (LRC_STATUS_BAD_TRANSFORM, and
    identity matrices, when a world matrix overflows float). */
@@ -408,7 +413,11 @@ lrc_status lrc_skin_linear_blend(const lrc_asset* asset, const float* joint_worl
 lrc_status lrc_skin_dual_quaternion(const lrc_asset* asset, const float* joint_worlds, size_t joint_count,
                                     void* workspace, size_t workspace_size, const lrc_vertex_output* output);
 
-/* Animation clips (mirrors lrc/animation.hpp). */
+/* Animation clips (mirrors lrc/animation.hpp). A bad ANIM section fails the load
+ * with LRC_STATUS_BAD_SKELETON. lrc_asset_animation_info: LRC_STATUS_INVALID_ARGUMENT
+ * for a clip out of range or a null out; lrc_find_animation: -1 when absent;
+ * lrc_sample_animation: LRC_STATUS_INVALID_ARGUMENT for a bad clip, count or null
+ * pointer, LRC_STATUS_BAD_TRANSFORM for a non-finite time. */
 typedef struct lrc_animation_info {
   const char* name;
   float duration; /* seconds */
