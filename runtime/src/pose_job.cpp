@@ -501,7 +501,7 @@ void rhs_compact(const Asset* a, const RoiSolve<T>& s, const CompactBasis<T>& c,
 
 // One handle, linear, not normalized: every frame transform is M_i = I + b_i D with
 // b the handle's weights (a = 0 in the compact table), so rhs_compact's neighbour
-// sums v_k are rest-only: the loader's linear_edge_sums (asset_loader.cpp) holds them.
+// sums v_k are rest-only: the loader's linear_edge_sums (derived_tables.cpp) holds them.
 // The frame reads v_k and walks only the rows that have a constrained neighbour:
 //   x_k = 1/2 (c_k - D v_k),  c_k = sum_{j fixed or handle} 2 w_kj x_j.
 // The same bits as rhs_compact: there u = +0 (each of its terms is +0 times an edge),
