@@ -4,21 +4,15 @@
 #include "gltf_write.hpp"
 
 #include "atomic_file.hpp"
+#include "little_endian.hpp"
 #include "tool_cli.hpp"
 
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <limits>
 
 namespace lrc::tools {
 namespace {
-
-void put_u32(std::string& out, uint32_t v) {
-  const char bytes[4] = {char(v & 0xFF), char((v >> 8) & 0xFF), char((v >> 16) & 0xFF),
-                         char((v >> 24) & 0xFF)};
-  out.append(bytes, 4);
-}
 
 std::string number(double v) {
   char text[32];
@@ -34,11 +28,7 @@ struct Builder {
   // `components` floats per element, `elements` elements (little-endian IEEE-754 bits).
   int floats(const float* data, size_t elements, int components, const char* type, bool bounds) {
     const size_t at = bin.size();
-    for (size_t i = 0; i < elements * size_t(components); ++i) {
-      uint32_t bits = 0;
-      std::memcpy(&bits, &data[i], 4);
-      put_u32(bin, bits);
-    }
+    for (size_t i = 0; i < elements * size_t(components); ++i) put_f32(bin, data[i]);
     std::string minmax;
     if (bounds) {
       std::string lo = "[", hi = "[";

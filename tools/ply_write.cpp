@@ -1,25 +1,9 @@
 #include "ply_write.hpp"
 
 #include "atomic_file.hpp"
-
-#include <cstring>
+#include "little_endian.hpp"
 
 namespace lrc::tools {
-namespace {
-
-void put_u32(std::string& out, uint32_t v) {
-  const char bytes[4] = {char(v & 0xFF), char((v >> 8) & 0xFF), char((v >> 16) & 0xFF),
-                         char((v >> 24) & 0xFF)};
-  out.append(bytes, 4);
-}
-
-void put_float(std::string& out, float f) {
-  uint32_t bits = 0;
-  std::memcpy(&bits, &f, 4);
-  put_u32(out, bits);  // IEEE-754 bits in little-endian order, independent of the host's byte order
-}
-
-}  // namespace
 
 std::string ply_bytes(const float* positions, const float* normals, size_t vertex_count,
                       const uint32_t* indices, size_t face_count, const float* uvs) {
@@ -31,11 +15,11 @@ std::string ply_bytes(const float* positions, const float* normals, size_t verte
          "\nproperty list uchar uint vertex_indices\nend_header\n";
   out.reserve(out.size() + vertex_count * (normals ? 24 : 12) + face_count * 13);
   for (size_t v = 0; v < vertex_count; ++v) {
-    for (int c = 0; c < 3; ++c) put_float(out, positions[3 * v + size_t(c)]);
+    for (int c = 0; c < 3; ++c) put_f32(out, positions[3 * v + size_t(c)]);
     if (normals)
-      for (int c = 0; c < 3; ++c) put_float(out, normals[3 * v + size_t(c)]);
+      for (int c = 0; c < 3; ++c) put_f32(out, normals[3 * v + size_t(c)]);
     if (uvs)
-      for (int c = 0; c < 2; ++c) put_float(out, uvs[2 * v + size_t(c)]);
+      for (int c = 0; c < 2; ++c) put_f32(out, uvs[2 * v + size_t(c)]);
   }
   for (size_t f = 0; f < face_count; ++f) {
     out.push_back(char(3));
