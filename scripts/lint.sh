@@ -26,11 +26,12 @@ mapfile -t libraries < <(git ls-files 'runtime/src/*.cpp' 'offline/src/*.cpp')
 config='{CheckOptions: [{key: readability-function-size.LineThreshold, value: 79}]}'
 long=$(printf '%s\n' "${libraries[@]}" |
   xargs -P "${LRC_JOBS:-$(nproc)}" -n 4 clang-tidy -p "$build" --quiet \
+    --extra-arg=-std=c++17 --extra-arg=-Wno-unknown-warning-option \
     --header-filter="$PWD/(runtime|offline)/.*" --checks='-*,readability-function-size' \
     --config="$config" 2> /dev/null |
-  grep 'warning: function' | sed "s|$PWD/||" | sort -u || true)
+  grep -E 'warning: function|error:' | sed "s|$PWD/||" | sort -u || true)
 if [[ -n $long ]]; then
-  echo "lint: functions of 80 lines or more in the libraries:"
+  echo "lint: functions of 80 lines or more in the libraries (or files clang-tidy cannot parse):"
   echo "$long"
   status=1
 fi

@@ -4,7 +4,8 @@
 #                                      libraries, the tools, the demo (Vulkan, GLFW,
 #                                      glslang, mesa's lavapipe) and its baked samples;
 #   scripts/setup-debian.sh --tests    that, and what scripts/test.sh adds (test.sh runs
-#                                      it itself): doctest, clang and its sanitizer
+#                                      it itself): doctest, clang (with clang-format and
+#                                      clang-tidy for scripts/lint.sh) and its sanitizer
 #                                      runtimes, CGAL (lrc-bench-arap), the validation
 #                                      layers and Xvfb for the demo tests, the ARM cross
 #                                      compilers and qemu-user (scripts/cross-arm.sh) and
@@ -26,7 +27,7 @@ case "${1:-}" in
 esac
 if ((tests)); then
   packages+=(
-    doctest-dev clang libclang-rt-14-dev llvm libcgal-dev
+    doctest-dev clang clang-format clang-tidy libclang-rt-14-dev llvm libcgal-dev
     vulkan-validationlayers vulkan-tools xvfb xauth
     g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user
     assimp-testmodels
