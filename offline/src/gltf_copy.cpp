@@ -2,7 +2,9 @@
 // only the imported primitives' POSITION / NORMAL / TANGENT accessors are replaced
 // (new FLOAT accessors appended), every bufferView is moved into one buffer (the
 // source buffers concatenated, the new data after them), and instanced meshes are
-// copied per node; every other property stays as the file wrote it.
+// copied per node; SkinCopy::pose rewrites the skeleton nodes' transforms and
+// SkinCopy::none drops the imported nodes' skin and primitives' JOINTS_n / WEIGHTS_n;
+// every other property stays as the file wrote it.
 #include "lrc/offline/gltf_copy.hpp"
 
 #include "gltf_container.hpp"
@@ -184,17 +186,17 @@ void carry_normal(const PosedRender& posed, size_t r, const Eigen::Matrix3d& lin
 // values (a flat primitive's unreferenced vertices keep theirs). True when a
 // primitive's TANGENT stays as stored (no posed tangents).
 bool carry_back(const std::string& source_path, const ImportedMesh& imported, const PosedRender& posed,
+                const std::vector<Eigen::Matrix4d>& skinning,
                 std::map<PrimitiveKey, PrimitiveValues>& values) {
   bool tangents_kept = false;
   const GltfRenderSource& source = imported.gltf_source;
-  std::vector<Eigen::Matrix4d> skinning;
   const Rig& rig = imported.rig;
-  if (!rig.empty()) skinning = skinning_matrices(rig.skeleton, rig.skeleton.rest_world());
   for (size_t r = 0; r < source.vertices.size(); ++r) {
     const GltfRenderSource::Vertex& v = source.vertices[r];
     const GltfRenderSource::Instance& instance = source.instances.at(v.instance);
     Eigen::Matrix4d to_world = instance.world;  // file frame -> the importer's frame
-    if (instance.skin >= 0) {
+    const bool skinned = instance.skin >= 0 && !skinning.empty();
+    if (skinned) {
       const uint32_t w = imported.render.render_to_vertex[r];
       to_world.setZero();
       for (uint32_t i = rig.weights.begin[w]; i < rig.weights.begin[w + 1]; ++i)
@@ -204,8 +206,9 @@ bool carry_back(const std::string& source_path, const ImportedMesh& imported, co
     const Eigen::Matrix3d inverse = linear.inverse();
     if (!inverse.allFinite())
       throw Error(source_path + ": render vertex " + std::to_string(r) + "'s " +
-                  (instance.skin >= 0 ? "blended skinning" : "node world") +
-                  " matrix is singular: cannot carry it back into the file's frame");
+                  (skinned ? "blended skinning" : "node world") +
+                  " matrix is singular: cannot carry it back into the file's frame" +
+                  (skinned ? " (--skin none writes it without the skin)" : ""));
     PrimitiveValues& pv = values.at({v.instance, v.primitive});
     const Eigen::Vector3d p(posed.positions[3 * r], posed.positions[3 * r + 1], posed.positions[3 * r + 2]);
     const Eigen::Vector3f local = (inverse * (p - to_world.topRightCorner<3, 1>())).cast<float>();
@@ -224,6 +227,136 @@ bool carry_back(const std::string& source_path, const ImportedMesh& imported, co
     }
   }
   return tangents_kept;
+}
+
+// A node's name as the importer names skeleton joints: "joint<N>" when unnamed.
+std::string joint_name_of(const tinygltf::Model& model, size_t node) {
+  const std::string& n = model.nodes[node].name;
+  return n.empty() ? "joint" + std::to_string(node) : n;
+}
+
+// Per skeleton joint, its glTF node: the node of the joint's name whose parent is the
+// joint's parent's node (a root's parent is no joint), parents before children as
+// the skeleton lists them. Throws Error when a joint has no such node, or several.
+std::vector<size_t> skeleton_nodes(const std::string& source_path, const tinygltf::Model& model,
+                                   const Skeleton& skeleton) {
+  const size_t n = model.nodes.size();
+  std::vector<int> parent(n, -1), joint_of(n, -1);
+  for (size_t p = 0; p < n; ++p)
+    for (int c : model.nodes[p].children)
+      if (c >= 0 && size_t(c) < n) parent[size_t(c)] = int(p);
+  std::vector<size_t> node_of(skeleton.joints.size());
+  for (size_t j = 0; j < skeleton.joints.size(); ++j) {
+    const Joint& joint = skeleton.joints[j];
+    int found = -1;
+    for (size_t v = 0; v < n; ++v) {
+      if (joint_of[v] >= 0 || joint_name_of(model, v) != joint.name) continue;
+      const int p = parent[v];
+      const bool same_parent =
+          joint.parent >= 0 ? p == int(node_of[size_t(joint.parent)]) : p < 0 || joint_of[size_t(p)] < 0;
+      if (!same_parent) continue;
+      if (found >= 0)
+        throw Error(source_path + ": skeleton joint '" + joint.name + "' matches nodes " +
+                    std::to_string(found) + " and " + std::to_string(v) +
+                    ": cannot write the pose to its node");
+      found = int(v);
+    }
+    if (found < 0)
+      throw Error(source_path + ": skeleton joint '" + joint.name + "' names no node of the file");
+    node_of[j] = size_t(found);
+    joint_of[size_t(found)] = int(j);
+  }
+  return node_of;
+}
+
+// A local matrix as translation, rotation and scale; false when it is none (a
+// shear, a mirror, a zero scale), as glTF node TRS cannot hold those.
+bool as_trs(const Eigen::Matrix4d& m, JointTransform& t) {
+  t.translation = m.topRightCorner<3, 1>();
+  Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
+  for (int c = 0; c < 3; ++c) {
+    t.scale[c] = r.col(c).norm();
+    if (!(t.scale[c] > 0)) return false;
+    r.col(c) /= t.scale[c];
+  }
+  if (!(r.determinant() > 0)) return false;
+  t.rotation = Eigen::Quaterniond(r).normalized();
+  const double size = std::max(1.0, m.cwiseAbs().maxCoeff());
+  return (t.matrix() - m).cwiseAbs().maxCoeff() <= 1e-4 * size;
+}
+
+// The skeleton's local transforms at the pose: W_parent^-1 W_j (above_roots^-1 W_j
+// for a root) from the given joint worlds, as TRS.
+std::vector<JointTransform> pose_locals(const std::string& source_path, const Skeleton& skeleton,
+                                        const PosedRender& posed) {
+  const size_t count = skeleton.joints.size();
+  if (posed.joint_count != count)
+    throw Error(source_path + " does not match the asset: the pose has " + std::to_string(posed.joint_count) +
+                " joints, the source's skeleton " + std::to_string(count));
+  std::vector<Eigen::Matrix4d> world(count);
+  for (size_t j = 0; j < count; ++j)
+    for (int i = 0; i < 16; ++i) world[j](i % 4, i / 4) = double(posed.joint_worlds[16 * j + size_t(i)]);
+  std::vector<JointTransform> locals(count);
+  for (size_t j = 0; j < count; ++j) {
+    const int32_t p = skeleton.joints[j].parent;
+    const Eigen::Matrix4d local = (p >= 0 ? world[size_t(p)] : skeleton.above_roots).inverse() * world[j];
+    if (!local.allFinite() || !as_trs(local, locals[j]))
+      throw Error("joint '" + skeleton.joints[j].name +
+                  "': its posed local transform is no translation, rotation and scale (a shear, mirror or "
+                  "zero scale): --skin pose cannot write it (--skin rest or none can)");
+  }
+  return locals;
+}
+
+// How the skinned vertices are written: the skinning matrices W_j IB_j their bind
+// positions are for (empty: SkinCopy::none, or an unskinned source) and, for
+// SkinCopy::pose with joint worlds, the skeleton's pose locals to write to its nodes.
+struct WrittenSkin {
+  std::vector<Eigen::Matrix4d> skinning;
+  std::vector<JointTransform> pose_locals;
+};
+
+WrittenSkin written_skin(const std::string& source_path, const Rig& rig, const PosedRender& posed) {
+  WrittenSkin w;
+  if (rig.empty() || posed.skin == SkinCopy::none) return w;
+  if (posed.skin == SkinCopy::pose && posed.joint_worlds) {
+    w.pose_locals = pose_locals(source_path, rig.skeleton, posed);
+    w.skinning = skinning_matrices(rig.skeleton, joint_world_matrices(rig.skeleton, w.pose_locals));
+  } else {
+    w.skinning = skinning_matrices(rig.skeleton, rig.skeleton.rest_world());
+  }
+  return w;
+}
+
+// SkinCopy::pose: each skeleton node's transform the pose's TRS (a "matrix" dropped).
+void write_joint_pose(const std::string& source_path, const tinygltf::Model& model, const Skeleton& skeleton,
+                      const std::vector<JointTransform>& locals, json& doc) {
+  const std::vector<size_t> nodes = skeleton_nodes(source_path, model, skeleton);
+  for (size_t j = 0; j < nodes.size(); ++j) {
+    json& node = doc["nodes"][nodes[j]];
+    const JointTransform& t = locals[j];
+    node.erase("matrix");
+    node["translation"] = {t.translation.x(), t.translation.y(), t.translation.z()};
+    node["rotation"] = {t.rotation.x(), t.rotation.y(), t.rotation.z(), t.rotation.w()};
+    node["scale"] = {t.scale.x(), t.scale.y(), t.scale.z()};
+  }
+}
+
+// SkinCopy::none: the skinned instances' nodes lose "skin", the meshes they now name
+// their primitives' JOINTS_n / WEIGHTS_n (unplaced nodes keep the stored mesh and skin).
+void take_skin_off(const GltfRenderSource& source, const std::vector<size_t>& instance_mesh, json& doc) {
+  for (size_t k = 0; k < source.instances.size(); ++k) {
+    if (source.instances[k].skin < 0) continue;
+    if (source.instances[k].node >= 0) doc["nodes"][size_t(source.instances[k].node)].erase("skin");
+    for (json& primitive : doc["meshes"][instance_mesh[k]]["primitives"]) {
+      json& attributes = primitive["attributes"];
+      std::vector<std::string> skin_sets;
+      for (const auto& item : attributes.items())
+        if (item.key().rfind("JOINTS_", 0) == 0 || item.key().rfind("WEIGHTS_", 0) == 0)
+          skin_sets.push_back(item.key());
+      for (const std::string& key : skin_sets) attributes.erase(key);
+    }
+  }
 }
 
 // The edited document and its one buffer: the source buffers, each 16-aligned, then
@@ -358,12 +491,16 @@ PosedGltfCopy posed_gltf_copy(const std::string& source_path, const ImportOption
   check_match(source_path, s.imported, posed);
   const std::map<int32_t, json> original_meshes = stored_meshes(source_path, source, s.doc);
   std::map<PrimitiveKey, PrimitiveValues> values = stored_values(source_path, source, s.model);
-  if (carry_back(source_path, s.imported, posed, values))
+  const WrittenSkin skin = written_skin(source_path, s.imported.rig, posed);
+  if (carry_back(source_path, s.imported, posed, skin.skinning, values))
     warnings.push_back(source_path + ": TANGENT kept as stored (no posed tangents: the asset has none)");
 
   Output out{s.doc, {}};
   out.merge_buffers(source_path, s.model);
   const std::vector<size_t> instance_mesh = place_meshes(source, original_meshes, s.doc);
+  if (!skin.pose_locals.empty())
+    write_joint_pose(source_path, s.model, s.imported.rig.skeleton, skin.pose_locals, s.doc);
+  if (posed.skin == SkinCopy::none) take_skin_off(source, instance_mesh, s.doc);
   for (const auto& [key, pv] : values) {
     json& primitive = s.doc["meshes"][instance_mesh[key.first]]["primitives"][key.second];
     primitive["attributes"]["POSITION"] = out.add_accessor(pv.positions, 3, true);

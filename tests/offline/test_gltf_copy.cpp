@@ -3,12 +3,15 @@
 // no NORMAL) and CesiumMan (skinned, textured, node tree) with three readers: our
 // importer, tinygltf (counts, attribute sets, raw accessors, image bytes) and the
 // Khronos glTF validator (tests/tools/gltf_validate.js, through node; skipped with
-// a message when node or the validator is absent).
+// a message when node or the validator is absent). --skin rest|pose|none on those
+// and a synthetic skinned bar: each copy skinned at its written node pose (or, with
+// no skin left, as stored) is lrc-pose's pose.
 #include "test_import_helpers.hpp"
 
 #include "support/cli_run.hpp"
 #include "support/test_support.hpp"
 
+#include "lrc/offline/animation.hpp"
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/procedural.hpp"
 #include "offline_files.hpp"
@@ -22,6 +25,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -731,4 +735,208 @@ TEST_CASE("lrc-pose -o X.glb without --source: CesiumMan posed by a joint, a glT
   const ImportedMesh source = lrc::offline::import_mesh_file(path);
   check_own_gltf(dir, quote(dir / "man.lrc") + " --joint Skeleton_arm_joint_L__3_ --rotate 0,0,1,40", "man",
                  !source.attributes.tangents.empty(), source.attributes.uv_sets.size());
+}
+
+namespace {
+
+// A skinned bar (make_bar, 2 long on +z) as a glTF: joints "root" (at the bar's
+// base) and its child "knee" (translation (0, 0, 1)), under a non-joint node
+// "armature" (translation (0, 0.5, 0), 30 degrees about x). Bind pose = the bar as
+// stored; smooth weights (the knee's a smoothstep over z in [0.7, 1.3]). Written by tinygltf.
+std::string skinned_bar_glb() {
+  const lrc::offline::Mesh bar = lrc::offline::make_bar(8, 25, 0.1, 2.0);
+  tinygltf::Model m;
+  m.asset.version = "2.0";
+  m.buffers.emplace_back();
+  const auto add = [&](const void* data, size_t bytes, int component, int type, size_t count) {
+    std::vector<unsigned char>& buffer = m.buffers[0].data;
+    while (buffer.size() % 4) buffer.push_back(0);
+    tinygltf::BufferView view;
+    view.buffer = 0;
+    view.byteOffset = buffer.size();
+    view.byteLength = bytes;
+    buffer.insert(buffer.end(), static_cast<const unsigned char*>(data),
+                  static_cast<const unsigned char*>(data) + bytes);
+    m.bufferViews.push_back(view);
+    tinygltf::Accessor a;
+    a.bufferView = int(m.bufferViews.size()) - 1;
+    a.componentType = component;
+    a.type = type;
+    a.count = count;
+    m.accessors.push_back(a);
+    return int(m.accessors.size()) - 1;
+  };
+  const size_t n = bar.positions.size();
+  std::vector<float> positions, weights;
+  std::vector<uint8_t> joints;
+  for (const Eigen::Vector3d& x : bar.positions) {
+    for (int c = 0; c < 3; ++c) positions.push_back(float(x[c]));
+    const double u = std::clamp((x.z() - 0.7) / 0.6, 0.0, 1.0), knee = u * u * (3 - 2 * u);
+    if (knee == 1) {  // the knee alone (a zero weight on a used joint is a validator warning)
+      weights.insert(weights.end(), {1, 0, 0, 0});
+      joints.insert(joints.end(), {1, 0, 0, 0});
+    } else {
+      weights.insert(weights.end(), {float(1 - knee), float(knee), 0, 0});
+      joints.insert(joints.end(), {0, uint8_t(knee > 0), 0, 0});
+    }
+  }
+  std::vector<uint32_t> indices;
+  for (const auto& f : bar.faces) indices.insert(indices.end(), f.begin(), f.end());
+  tinygltf::Primitive p;
+  p.attributes["POSITION"] =
+      add(positions.data(), 4 * positions.size(), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
+  m.accessors.back().minValues = {-0.1, -0.1, 0}, m.accessors.back().maxValues = {0.1, 0.1, 2};
+  p.attributes["JOINTS_0"] =
+      add(joints.data(), joints.size(), TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, n);
+  p.attributes["WEIGHTS_0"] =
+      add(weights.data(), 4 * weights.size(), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, n);
+  p.indices = add(indices.data(), 4 * indices.size(), TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
+                  TINYGLTF_TYPE_SCALAR, indices.size());
+  p.mode = TINYGLTF_MODE_TRIANGLES;
+  m.meshes.emplace_back();
+  m.meshes[0].name = "bar";
+  m.meshes[0].primitives.push_back(p);
+  // Inverse binds: the inverse of each joint's bind world (armature * root [* knee]).
+  const Eigen::Affine3d armature =
+      Eigen::Translation3d(0, 0.5, 0) * Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitX());
+  const Eigen::Matrix4d binds[2] = {armature.matrix().inverse(),
+                                    (armature * Eigen::Translation3d(0, 0, 1)).matrix().inverse()};
+  std::vector<float> ibm;
+  for (const Eigen::Matrix4d& b : binds)
+    for (int i = 0; i < 16; ++i) ibm.push_back(float(b(i % 4, i / 4)));
+  m.nodes.resize(4);
+  m.nodes[0].name = "armature";
+  m.nodes[0].translation = {0, 0.5, 0};
+  m.nodes[0].rotation = {std::sin(M_PI / 12), 0, 0, std::cos(M_PI / 12)};
+  m.nodes[0].children = {1};
+  m.nodes[1].name = "root";
+  m.nodes[1].children = {2};
+  m.nodes[2].name = "knee";
+  m.nodes[2].translation = {0, 0, 1};
+  m.nodes[3].name = "bar";
+  m.nodes[3].mesh = 0;
+  m.nodes[3].skin = 0;
+  tinygltf::Skin skin;
+  skin.joints = {1, 2};
+  skin.inverseBindMatrices =
+      add(ibm.data(), 4 * ibm.size(), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, 2);
+  m.skins.push_back(skin);
+  m.scenes.emplace_back();
+  m.scenes[0].nodes = {0, 3};
+  m.defaultScene = 0;
+  std::ostringstream out;
+  tinygltf::TinyGLTF writer;
+  REQUIRE(writer.WriteGltfSceneToStream(&m, out, false, true));
+  return out.str();
+}
+
+// The copy's skinned positions: its bind positions skinned with the project's LBS
+// reference at the joints' transforms as written (the file's node pose).
+std::vector<Eigen::Vector3d> skinned_at_written_pose(const ImportedMesh& copy) {
+  const lrc::offline::Skeleton& skeleton = copy.rig.skeleton;
+  return lrc::offline::linear_blend_skinning(
+      copy.rig.bind_positions, copy.rig.weights,
+      lrc::offline::skinning_matrices(skeleton, skeleton.rest_world()));
+}
+
+// `flags` pose ASSET; SOURCE copied with --skin rest, pose and none, each read back
+// against lrc-pose's own output of the same pose (within 1e-5 of the bbox): rest and
+// pose skinned at their written node pose, none (no skin left) as stored. The rest
+// copy skinned at the pose copy's joint transforms is the pose applied twice.
+void check_skin_copies(const TempDir& dir, const std::string& asset, const std::string& source_path,
+                       const std::string& flags) {
+  const std::string pose = quote(asset) + " " + flags;
+  REQUIRE(lrc::test::run_tool(kPose, dir, pose + " -o " + quote(dir / "truth.obj")).code == 0);
+  const Obj truth = read_obj(lrc::test::read_file(dir / "truth.obj"));
+  const ImportedMesh source = lrc::offline::import_mesh_file(source_path);
+  const double diagonal = lrc::offline::bounding_box_diagonal(source.mesh.positions);
+  const tinygltf::Model src = load_model(source_path);
+  std::map<std::string, ImportedMesh> back;
+  for (const std::string mode : {"default", "rest", "pose", "none"}) {
+    CAPTURE(mode);
+    const std::string out = dir / ("copy-" + mode + ".glb");
+    const ToolRun run =
+        lrc::test::run_tool(kPoseGltf, dir,
+                            pose + " --source " + quote(source_path) +
+                                (mode == "default" ? "" : " --skin " + mode) + " -o " + quote(out));
+    REQUIRE_MESSAGE(run.code == 0, run.err);
+    back[mode] = lrc::offline::import_mesh_file(out);
+    const ImportedMesh& copy = back[mode];
+    REQUIRE(copy.render.render_to_vertex == source.render.render_to_vertex);
+    CHECK(copy.render.faces == source.render.faces);
+    const tinygltf::Model model = load_model(out);
+    int mesh_node = -1;  // the source's first skinned node
+    for (size_t k = src.nodes.size(); k-- > 0;)
+      if (src.nodes[k].skin >= 0) mesh_node = int(k);
+    REQUIRE(mesh_node >= 0);
+    double error = 0;
+    if (mode == "none") {
+      CHECK(copy.rig.empty());
+      CHECK(model.nodes[size_t(mesh_node)].skin == -1);
+      for (const tinygltf::Primitive& p :
+           model.meshes[size_t(model.nodes[size_t(mesh_node)].mesh)].primitives) {
+        CHECK(p.attributes.count("JOINTS_0") == 0);
+        CHECK(p.attributes.count("WEIGHTS_0") == 0);
+      }
+      CHECK(model.skins.size() == src.skins.size());  // kept, unused
+      CHECK(model.animations.size() == src.animations.size());
+      error = max_distance(copy.mesh.positions, truth.v);
+    } else {
+      REQUIRE_FALSE(copy.rig.empty());
+      CHECK(model.nodes[size_t(mesh_node)].skin == src.nodes[size_t(mesh_node)].skin);
+      error = std::max(max_distance(skinned_at_written_pose(copy), truth.v),
+                       max_distance(copy.mesh.positions, truth.v));
+    }
+    MESSAGE(source_path << " " << flags << " --skin " << mode << ": read back within " << error / diagonal
+                        << " of lrc-pose's pose (of the bbox)");
+    CHECK(error <= 1e-5 * diagonal);
+    const int errors = validator_errors(dir, out);
+    if (errors >= 0) CHECK(errors == 0);
+  }
+  CHECK(lrc::test::read_file(dir / "copy-default.glb") == lrc::test::read_file(dir / "copy-rest.glb"));
+  // Rest keeps the file's joint transforms; pose writes the posed ones, which skin the
+  // rest copy's bind positions a second time (what a viewer playing the clip shows).
+  const ImportedMesh &rest = back["rest"], &posed = back["pose"];
+  CHECK(max_distance(rest.rig.bind_positions, posed.rig.bind_positions) > 1e-3 * diagonal);
+  const std::vector<Eigen::Vector3d> twice = lrc::offline::linear_blend_skinning(
+      rest.rig.bind_positions, rest.rig.weights,
+      lrc::offline::skinning_matrices(rest.rig.skeleton, posed.rig.skeleton.rest_world()));
+  const double double_skinned = max_distance(twice, truth.v);
+  MESSAGE(source_path << " " << flags << ": the rest copy skinned at the pose is "
+                      << double_skinned / diagonal << " of the bbox off");
+  CHECK(double_skinned > 1e-3 * diagonal);
+}
+
+}  // namespace
+
+TEST_CASE(
+    "lrc-pose-gltf --skin rest|pose|none: a procedural skinned bar, read back and skinned as lrc posed it") {
+  TempDir dir;
+  lrc::test::write_file(dir / "bar.glb", skinned_bar_glb());
+  const ToolRun bake =
+      lrc::test::run_tool(kBake, dir, quote(dir / "bar.glb") + " --rig skin -o " + quote(dir / "bar.lrc"));
+  REQUIRE_MESSAGE(bake.code == 0, bake.err);
+  check_skin_copies(dir, dir / "bar.lrc", dir / "bar.glb", "--joint knee --rotate 1,0,0,60");
+  const ToolRun bad = lrc::test::run_tool(kPoseGltf, dir,
+                                          quote(dir / "bar.lrc") + " --source " + quote(dir / "bar.glb") +
+                                              " --skin bent -o " + quote(dir / "x.glb"));
+  CHECK(bad.code == 2);
+  CHECK(contains(bad.err, "--skin takes rest, pose or none, not 'bent'"));
+}
+
+TEST_CASE(
+    "lrc-pose-gltf --skin rest|pose|none: CesiumMan and the fox, read back and skinned as lrc posed them") {
+  for (const auto& [file, flags] :
+       {std::pair<std::string, std::string>{"cesium-man.glb",
+                                            "--joint Skeleton_arm_joint_L__3_ --rotate 0,0,1,40"},
+        {"fox.glb", "--animation Walk --time 0.3"}}) {
+    CAPTURE(file);
+    const std::string path = lrc::test::shared_mesh(file);
+    if (path.empty()) continue;
+    TempDir dir;
+    const ToolRun bake =
+        lrc::test::run_tool(kBake, dir, quote(path) + " --rig skin --quiet -o " + quote(dir / "c.lrc"));
+    REQUIRE_MESSAGE(bake.code == 0, bake.err);
+    check_skin_copies(dir, dir / "c.lrc", path, flags);
+  }
 }

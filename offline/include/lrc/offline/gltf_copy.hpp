@@ -9,12 +9,13 @@
 // Posed render vertices are in the importer's frame (world space; a skinned mesh at
 // its skin's rest pose), so each is carried back into the file's frame: a node's
 // local frame by the inverse of its world matrix (normals by the inverse transpose,
-// tangents by the linear part, handedness kept); a skinned vertex into bind space by
-// the inverse of its blended rest skinning matrix sum_j w_j W_j IB_j, so a viewer
-// showing the rest pose shows the posed shape. A mesh several nodes instance gets a
-// copy per instance after the first (node k's "mesh" names its copy); nodes the
-// importer did not place keep the unposed mesh. Flat-shaded primitives (no NORMAL)
-// stay without NORMAL: glTF shades them flat, one normal per face.
+// tangents by the linear part, handedness kept); a skinned vertex, as SkinCopy says,
+// into bind space by the inverse of its blended skinning matrix sum_j w_j W_j IB_j
+// (W_j at the file's rest transforms or at the pose), or into its node's frame with
+// the skin taken off. A mesh several nodes instance gets a copy per instance after
+// the first (node k's "mesh" names its copy); nodes the importer did not place keep
+// the unposed mesh. Flat-shaded primitives (no NORMAL) stay without NORMAL: glTF
+// shades them flat, one normal per face.
 #pragma once
 
 #include "lrc/offline/import.hpp"
@@ -26,7 +27,28 @@
 
 namespace lrc::offline {
 
-// Per render vertex, in the asset's render-vertex order (lrc::asset_render_* queries).
+// What a copy of a skinned source does with the skin (lrc-pose-gltf --skin). An
+// unskinned source is written the same way by all three.
+enum class SkinCopy {
+  // The skin, its joints' transforms and the clips kept as stored; each vertex in
+  // bind space such that skinning at the file's rest transforms gives the pose. A
+  // viewer that shows the file unanimated shows the pose; one that plays a clip
+  // skins the posed shape a second time.
+  rest,
+  // The skin and clips kept; the skeleton's nodes carry the pose (translation,
+  // rotation, scale from PosedRender::joint_worlds), each vertex in bind space such
+  // that skinning with the file's weights and inverse binds at that pose gives the
+  // pose: for an engine that re-skins the character at that pose, and what hangs on
+  // a joint's node follows it.
+  pose,
+  // No skin: the posed mesh in its node's frame; the node loses "skin" and the
+  // imported primitives JOINTS_n / WEIGHTS_n (the skins, their joints and the clips
+  // stay in the file, moving the joint nodes only): for a DCC tool or viewer that
+  // shows the frame as a static mesh.
+  none,
+};
+
+// The pose to write. Per render vertex, in the asset's render-vertex order (lrc::asset_render_* queries).
 struct PosedRender {
   size_t vertex_count = 0;
   const float* rest_positions = nullptr;  // xyz: the asset's rest positions, to check the source matches
@@ -39,6 +61,13 @@ struct PosedRender {
   // normals are written as they are (area-weighted per normal group).
   const float* rest_normals = nullptr;
   const float* tangents = nullptr;  // xyzw, posed; null: the source's TANGENT is kept as stored (a warning)
+  SkinCopy skin = SkinCopy::rest;
+  // SkinCopy::pose: per skeleton joint (the asset's joint order, lrc::asset_joint_*),
+  // its world matrix at the pose (16 floats, column-major, the importer's frame:
+  // lrc::tools::Pose::joint_worlds); joint_count must be the skeleton's. Null: the
+  // joints at rest (the same file as SkinCopy::rest).
+  const float* joint_worlds = nullptr;
+  size_t joint_count = 0;
 };
 
 struct PosedGltfCopy {
@@ -53,7 +82,10 @@ struct PosedGltfCopy {
 // source is read once. Throws Error when the source cannot be read, is not a glTF,
 // or does not match the asset (another render vertex count, or a rest position
 // farther than kSourceTolerance of the bounding box diagonal from the source's),
-// naming the mismatch. Warnings (e.g. external image URIs kept as written) are appended.
+// naming the mismatch. A skinned vertex whose blended skinning matrix is singular
+// (so no bind-space position skins to the pose: SkinCopy::rest and pose) throws
+// Error naming it; SkinCopy::none has no such case. Warnings (e.g. external image
+// URIs kept as written) are appended.
 PosedGltfCopy posed_gltf_copy(const std::string& source_path, const ImportOptions& options,
                               const PosedRender& posed, bool binary, std::vector<std::string>& warnings);
 
