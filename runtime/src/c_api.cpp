@@ -198,6 +198,22 @@ lrc_status lrc_asset_handle_info(const lrc_asset* a, uint32_t handle, lrc_handle
   return to_c(s);
 }
 
+int lrc_asset_input_digest(const lrc_asset* a, uint64_t* digest, uint64_t* settings_digest) {
+  return lrc::asset_input_digest(from_c(a), digest, settings_digest) ? 1 : 0;
+}
+uint32_t lrc_asset_input_count(const lrc_asset* a) { return lrc::asset_input_count(from_c(a)); }
+lrc_status lrc_asset_input_info(const lrc_asset* a, uint32_t input, lrc_input_info* out) {
+  lrc::InputInfo info{};
+  const Status s = lrc::asset_input_info(from_c(a), input, out ? &info : nullptr);
+  if (s == Status::ok) {
+    out->name = info.name;
+    out->role = info.role;
+    out->size = info.size;
+    out->digest = info.digest;
+  }
+  return to_c(s);
+}
+
 int32_t lrc_find_handle(const lrc_asset* a, const char* roi_slash_handle) {
   return lrc::find_handle(from_c(a), roi_slash_handle);
 }

@@ -126,6 +126,24 @@ int main(int argc, char** argv) {
     return 1;
   }
 
+  /* What the bake read (INPT): lrc-bake records the mesh first, then the spec. */
+  {
+    const uint32_t inputs = lrc_asset_input_count(asset);
+    uint64_t digest = 0, settings = 0;
+    lrc_input_info info;
+    uint32_t i;
+    CHECK(lrc_asset_input_digest(asset, &digest, &settings) == (inputs > 0 ? 1 : 0));
+    for (i = 0; i < inputs; ++i) {
+      CHECK_STATUS(lrc_asset_input_info(asset, i, &info), LRC_STATUS_OK);
+      CHECK(info.name != NULL && info.name[0] != '\0');
+      CHECK(info.role >= 1 && info.role <= 4);
+      if (i == 0) CHECK(info.role == 1);
+    }
+    CHECK_STATUS(lrc_asset_input_info(asset, inputs, &info), LRC_STATUS_INVALID_ARGUMENT);
+    CHECK_STATUS(lrc_asset_input_info(asset, 0, NULL), LRC_STATUS_INVALID_ARGUMENT);
+    CHECK(lrc_asset_input_count(NULL) == 0);
+  }
+
   /* Loading from memory through a counting allocator; bad buffers. */
   bytes = read_file(path, &size);
   CHECK(bytes != NULL && size > 64);

@@ -3,6 +3,7 @@
 // its load checks, `lrc-bake --inspect ASSET`, `lrc-bake -MD DEPFILE`, and lrc-pose
 // lrc-pose-gltf refusing a source that is not the baked file.
 #include "lrc/format.hpp"
+#include "lrc/lrc.h"
 #include "lrc/lrc.hpp"
 #include "lrc/offline/bake.hpp"
 #include "lrc/offline/import.hpp"
@@ -164,6 +165,61 @@ TEST_CASE(
   CHECK(edited(offsetof(lrc::format::InputsHeader, settings_digest), 1) == lrc::Status::bad_header);
   CHECK(edited(offsetof(lrc::format::InputsHeader, reserved), 1) == lrc::Status::bad_header);
   CHECK(edited(0, 0) == lrc::Status::ok);  // the unedited copy loads
+}
+
+TEST_CASE("bake inputs: the C API reports the inputs as the C++ one does") {
+  const lrc::offline::Mesh bar = lrc::offline::make_bar(4, 8, 0.1, 1.0);
+  const lrc::offline::Topology topo = lrc::offline::build_topology(bar);
+  const std::vector<lrc::offline::RoiSpec> rois = {tip_roi(bar)};
+  const std::vector<lrc::offline::InputFile> files = {{"dir/bar.gltf", 1, 900, 0x0102030405060708ull},
+                                                      {"bar.bin", 2, 4096, 0x1112131415161718ull},
+                                                      {"spec.json", 3, 77, 0x2122232425262728ull}};
+  lrc::offline::BakeOptions options;
+  options.inputs = &files;
+  options.settings_digest = 0x3132333435363738ull;
+  const std::vector<uint8_t> plain = lrc::offline::bake_asset(bar, {}, topo, rois).bytes;
+  const std::vector<uint8_t> with = lrc::offline::bake_asset(bar, {}, topo, rois, options).bytes;
+
+  lrc_asset* none = nullptr;
+  REQUIRE(lrc_load_asset(plain.data(), plain.size(), &none, nullptr) == LRC_STATUS_OK);
+  CHECK(lrc_asset_input_count(none) == 0);
+  uint64_t untouched = 7;
+  CHECK(lrc_asset_input_digest(none, &untouched, &untouched) == 0);
+  CHECK(untouched == 7);
+  lrc_input_info info = {"x", 9, 9, 9};
+  CHECK(lrc_asset_input_info(none, 0, &info) == LRC_STATUS_INVALID_ARGUMENT);
+  CHECK(std::string(info.name) == "x");  // out untouched
+  lrc_destroy_asset(none);
+  CHECK(lrc_asset_input_count(nullptr) == 0);
+  CHECK(lrc_asset_input_digest(nullptr, nullptr, nullptr) == 0);
+  CHECK(lrc_asset_input_info(nullptr, 0, &info) == LRC_STATUS_INVALID_ARGUMENT);
+
+  lrc_asset* c = nullptr;
+  REQUIRE(lrc_load_asset(with.data(), with.size(), &c, nullptr) == LRC_STATUS_OK);
+  Loaded cpp(with);
+  REQUIRE(cpp.status == lrc::Status::ok);
+  REQUIRE(lrc_asset_input_count(c) == 3);
+  CHECK(lrc_asset_input_count(c) == lrc::asset_input_count(cpp.asset));
+  for (uint32_t k = 0; k < 3; ++k) {
+    lrc_input_info in;
+    lrc::InputInfo expected;
+    REQUIRE(lrc_asset_input_info(c, k, &in) == LRC_STATUS_OK);
+    REQUIRE(lrc::asset_input_info(cpp.asset, k, &expected) == lrc::Status::ok);
+    CHECK(std::string(in.name) == expected.name);
+    CHECK(in.role == files[k].role);
+    CHECK(in.size == files[k].size);
+    CHECK(in.digest == files[k].digest);
+  }
+  lrc_input_info in;
+  CHECK(lrc_asset_input_info(c, 3, &in) == LRC_STATUS_INVALID_ARGUMENT);
+  CHECK(lrc_asset_input_info(c, 0, nullptr) == LRC_STATUS_INVALID_ARGUMENT);
+  uint64_t digest = 0, settings = 0, cpp_digest = 1;
+  REQUIRE(lrc_asset_input_digest(c, &digest, &settings) == 1);
+  REQUIRE(lrc::asset_input_digest(cpp.asset, &cpp_digest, nullptr));
+  CHECK(digest == cpp_digest);
+  CHECK(settings == 0x3132333435363738ull);
+  CHECK(lrc_asset_input_digest(c, nullptr, nullptr) == 1);
+  lrc_destroy_asset(c);
 }
 
 TEST_CASE(

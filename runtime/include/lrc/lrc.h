@@ -169,6 +169,25 @@ lrc_status lrc_asset_handle_info(const lrc_asset* asset, uint32_t handle, lrc_ha
  * argument is null). Linear in the handle count: look names up once, not per frame. */
 int32_t lrc_find_handle(const lrc_asset* asset, const char* roi_slash_handle);
 
+/* What the bake read (the INPT section, docs/format.md "Inputs"; mirrors
+ * lrc::asset_input_digest, asset_input_count and asset_input_info): every input
+ * file with its size and FNV-1a 64 digest, and one digest over all of them and the
+ * bake settings. An asset baked in memory has no INPT: 0 inputs, and
+ * lrc_asset_input_digest returns 0. */
+typedef struct lrc_input_info {
+  const char* name; /* the file's last path component (at most 47 bytes); lives as long as the asset */
+  uint32_t role;    /* 1 mesh, 2 buffer (a .gltf's external buffer), 3 spec, 4 selection */
+  uint64_t size;    /* bytes */
+  uint64_t digest;  /* FNV-1a 64 of the file's bytes */
+} lrc_input_info;
+/* 1 and each digest written where its pointer is non-null; 0 (nothing written)
+ * without INPT or for a null asset. */
+int lrc_asset_input_digest(const lrc_asset* asset, uint64_t* digest, uint64_t* settings_digest);
+uint32_t lrc_asset_input_count(const lrc_asset* asset); /* 0 without INPT or for a null asset */
+/* Fills *out for input `input` < lrc_asset_input_count(); LRC_STATUS_INVALID_ARGUMENT
+ * (out untouched) for a null asset or out, or `input` out of range. */
+lrc_status lrc_asset_input_info(const lrc_asset* asset, uint32_t input, lrc_input_info* out);
+
 /* One handle's transform for this frame. Same size and field offsets as
  * lrc::HandleTransform (checked in c_api.cpp).
  * Frames: F_h = A F_h_rest. Positions: x_h = A (x_h_rest - pivot) + pivot + translation.
