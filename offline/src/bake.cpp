@@ -513,7 +513,8 @@ struct RenderSections {
   std::vector<float> uvs;        // set-major
   std::vector<uint32_t> groups;  // the whole kNormalGroups section, floats as bits
   std::vector<float> tangents;
-  std::vector<uint32_t> inputs;  // the whole INPT section (bake_inputs_section)
+  std::vector<uint32_t> inputs;         // the whole INPT section (bake_inputs_section)
+  std::vector<float> authored_normals;  // ANRM: 3 per render vertex (empty: none authored)
 };
 
 // INPT: the header with its digest, then one record per input file (its last path
@@ -692,6 +693,7 @@ struct SkeletonTables {
   std::vector<uint32_t> skin;       // SKIN: begins, joints, weights (f32 bits)
   std::vector<uint8_t> animations;  // ANIM: header, clips, channels, times, values
   std::vector<double> bind;         // BIND: bind positions, then bind normals (3 per vertex each)
+  std::vector<uint32_t> twist;      // TWST: TwistHeader and its tables (empty: no twist fields)
 };
 
 // The rig's clips in the asset's form (docs/format.md "Animations"); the keys are
@@ -999,6 +1001,10 @@ void write_section(Writer& w, const format::SectionSpec& spec, const SectionSour
       return w.scalars_if_any(spec.tag, t.constrained_fans, a.as_double);
     case Section::inputs:
       return w.array_if_any(spec.tag, rs.inputs);
+    case Section::twist:
+      return w.array_if_any(spec.tag, skeleton.twist);
+    case Section::authored_normals:
+      return w.array_if_any(spec.tag, rs.authored_normals);
   }
 }
 

@@ -91,6 +91,13 @@ struct Asset {
   const uint32_t* dirty_groups;     // u32[dirty_group_count], increasing
   const float* group_static;        // float[3 * dirty_group_count]
   const float* rest_tangents;       // float[4 * render_vertex_count]
+  const float* authored_normals;    // float[3 * render_vertex_count] (ANRM): unit, or 0 where none
+  // Optional twist fields (TWST, needs SKEL and SKIN; format.hpp TwistHeader): null when absent.
+  const format::TwistHeader* twist;
+  const uint32_t* twist_child;              // u32[joint_count]: c(j) or kNoJoint
+  const uint32_t* twist_base;               // u32[vertex_count]: deepest wholly twisted joint or kNoJoint
+  const uint32_t* twist_begin;              // u32[vertex_count + 1]: offsets into twist_entries
+  const format::TwistEntry* twist_entries;  // twist->entry_total entries
   // What the bake read (optional INPT; null when absent).
   const format::InputsHeader* inputs_header;
   const format::InputRecord* inputs;  // inputs_header->input_count records

@@ -111,6 +111,13 @@ enum SectionTag : uint32_t {
   kRestTangents = fourcc('R', 'T', 'A', 'N'),  // float[4 * render_vertex_count]: unit xyz, w = +-1 handedness
   // Optional: what the bake read (lrc-bake writes it): InputsHeader, then InputRecord[input_count].
   kInputs = fourcc('I', 'N', 'P', 'T'),
+  // Optional: per welded vertex, how much of each joint's twist about its bone the
+  // vertex takes after the solve (docs/format.md "Twist"; needs SKEL and SKIN):
+  // TwistHeader, then the tables it describes.
+  kTwist = fourcc('T', 'W', 'S', 'T'),
+  // Optional: float[3 * render_vertex_count], the authored unit normals in RPOS's
+  // space, or exactly (0, 0, 0) where the input had none (docs/format.md).
+  kAuthoredNormals = fourcc('A', 'N', 'R', 'M'),
 };
 
 // Bounds on EWGT that the loader enforces (the baker's clamps keep well inside):
@@ -149,6 +156,30 @@ struct InputRecord {
   uint64_t reserved1;        // zero
 };
 static_assert(sizeof(InputRecord) == 80, "input record layout");
+
+// ---- Twist fields (optional TWST section; docs/format.md "Twist") ----
+// A split joint j (one with a twist child c(j)) turns about its bone, the line from
+// j towards c(j), by its twist angle; the solve sees only the swing, and after it each
+// welded vertex v takes the twists: first the whole twist of every joint on the chain
+// from a root to base[v], then, in increasing joint order, the fraction g of each entry's
+// joint. The section is this header, then
+//   u32 twist_child[joint_count]      c(j), a child of j, or kNoJoint (j is not split)
+//   u32 base[vertex_count]            the deepest joint whose whole twist v takes, or kNoJoint
+//   u32 entry_begin[vertex_count + 1] v's entries are [entry_begin[v], entry_begin[v + 1])
+//   TwistEntry entries[entry_total]   per vertex, joints strictly increasing, each a split
+//                                     strict descendant of base[v] (any split joint without one)
+struct TwistHeader {
+  uint32_t joint_count;  // SKEL's joint_count
+  uint32_t entry_total;
+  uint32_t reserved[14];  // zero
+};
+static_assert(sizeof(TwistHeader) == 64, "twist header layout");
+
+struct TwistEntry {
+  uint32_t joint;  // a split joint
+  float fraction;  // g in (0, 1): the share of the joint's twist angle
+};
+static_assert(sizeof(TwistEntry) == 8, "twist entry layout");
 
 // The normal-group section (kNormalGroups): this header, then
 //   u32   group[render_vertex_count]       render vertex -> normal group
@@ -315,6 +346,8 @@ enum class Section : uint32_t {
   rest_tangents,     // render attributes (optional)
   constrained_fans,  // refinement of weighted bakes (optional)
   inputs,            // what the bake read (optional)
+  twist,             // twist fields of a skinned bake (optional)
+  authored_normals,  // authored render-vertex normals (optional)
 };
 
 // Size rule, part 1: the bytes of one element.
@@ -396,6 +429,8 @@ constexpr SectionSpec kSections[] = {
     {Section::rest_tangents, kRestTangents, Element::f32, 4, Count::render_vertex, Presence::optional},
     {Section::constrained_fans, kConstrainedFans, Element::scalar, 6, Count::constrained, Presence::optional},
     {Section::inputs, kInputs, Element::u32, 1, Count::declared, Presence::optional},
+    {Section::twist, kTwist, Element::u32, 1, Count::declared, Presence::optional},
+    {Section::authored_normals, kAuthoredNormals, Element::f32, 3, Count::render_vertex, Presence::optional},
 };
 
 constexpr uint32_t kSectionCount = sizeof(kSections) / sizeof(kSections[0]);
