@@ -2,6 +2,7 @@
 #include "lrc/offline/arap_reference.hpp"
 
 #include "lrc/offline/reference_solver.hpp"
+#include "lrc/format.hpp"
 
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
@@ -55,7 +56,14 @@ std::vector<double> arap_edge_weights(const Mesh& mesh, const Topology& topo, Ar
   for (double v : w)
     if (v > 0) sum += v, ++count;
   const double mean = count ? sum / double(count) : 1.0;
-  for (double& v : w) v = std::min(std::max(v, kMinCotangentWeight * mean), kMaxCotangentWeight * mean);
+  // Cotangents are scale-free: about 0.6 on average over well-shaped triangles, but a
+  // mesh of slivers can push the mean past 1e3, where the cap would exceed the loader's
+  // absolute bound (format::kMaxEdgeWeight). There the weights are divided by the mean:
+  // every solve is unchanged (the Laplacian and its right-hand sides scale together)
+  // and they lie in [kMinCotangentWeight, kMaxCotangentWeight].
+  const double scale = kMaxCotangentWeight * mean > format::kMaxEdgeWeight ? 1.0 / mean : 1.0;
+  for (double& v : w)
+    v = scale * std::min(std::max(v, kMinCotangentWeight * mean), kMaxCotangentWeight * mean);
   return w;
 }
 

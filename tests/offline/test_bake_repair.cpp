@@ -278,9 +278,6 @@ TEST_CASE("bake repair: the assimp test models refused for their topology bake w
                             "glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"}) {
     const std::string name = model;
     CAPTURE(name);
-    // regr01's cotangent factor is refused by the runtime's loader (its check of the
-    // factor's diagonal, in float): the bake says so and writes nothing; uniform bakes.
-    const std::string weights = name == "OBJ/regr01.obj" ? " --weights uniform" : "";
     const std::string path = kAssimpModels + "/" + model;
     const ToolRun refused = lrc::test::run_tool(kBake, dir, "--inspect " + quote(path));
     CHECK(refused.code == 1);
@@ -304,7 +301,7 @@ TEST_CASE("bake repair: the assimp test models refused for their topology bake w
     CHECK(unrepaired.err.find("lrc-bake: --repair ") != std::string::npos);
     const ToolRun baked = lrc::test::run_tool(kBake, dir,
                                               quote(path) + " --repair --spec " + quote(dir / "spec.json") +
-                                                  " -o " + quote(dir / "m.lrc") + " --quiet" + weights);
+                                                  " -o " + quote(dir / "m.lrc") + " --quiet");
     CHECK_MESSAGE(baked.code == 0, baked.err);
     lrc::Asset* asset = nullptr;
     REQUIRE(lrc::load_asset_file((dir / "m.lrc").c_str(), &asset) == lrc::Status::ok);

@@ -318,6 +318,39 @@ TEST_CASE("cotangent weights: corrupt EWGT and CFAN sections are rejected (corru
 }
 
 TEST_CASE(
+    "cotangent weights: a mesh of slivers (a bent grid squashed to 1e-7 of its width) bakes within the "
+    "loader's "
+    "weight bound and poses as its weights say") {
+  // Every cell is a sliver: its short edges are opposite angles of ~1e-7 rad, cotangent
+  // weights up to 1.2e7 and a mean positive weight of 5e6, so the clamp's cap 1e3 x the
+  // mean lies above the loader's kMaxEdgeWeight (1e6) and weights beyond it would be
+  // refused: arap_edge_weights() divides by the mean there (as on assimp's regr01, whose
+  // slivers give a mean of 3.5e4 and weights up to 1.5e7).
+  offline::Mesh grid = offline::make_grid(12, 12);
+  for (Eigen::Vector3d& p : grid.positions) p.y() *= 1e-7, p.z() = 0.2 * std::sin(M_PI * p.x());
+  const offline::RoiSpec roi = roi_where(
+      grid, "strip", [](const Eigen::Vector3d& x) { return x.x() > 0.2; },
+      [](const Eigen::Vector3d& x) { return x.x() > 0.9; });
+  const offline::Topology topo = offline::build_topology(grid);
+  const std::vector<double> w = offline::arap_edge_weights(grid, topo, offline::ArapWeights::cotangent);
+  double lo = 1e300, hi = 0;
+  for (double v : w) lo = std::min(lo, v), hi = std::max(hi, v);
+  MESSAGE("sliver grid: cotangent weights " << lo << " .. " << hi);
+  CHECK(hi <= format::kMaxEdgeWeight);
+  CHECK(hi >= 1e3 * lo);  // the slivers still weigh far more than the rest: no flattening
+  for (offline::Precision precision : {offline::Precision::single, offline::Precision::double_precision}) {
+    const bool single = precision == offline::Precision::single;
+    const Baked b = bake_weighted(grid, {roi}, offline::LaplacianWeights::cotangent, precision);
+    CHECK(max_distance(pose(b.asset.get(), {transform_identity()}), grid.positions) <= 1e-6);
+    const float axis[3] = {0, 1, 0}, shift[3] = {0, 0, 0.05f};
+    const HandleTransform t = transform_axis_angle(axis, float(30 * M_PI / 180), 1.0f, shift);
+    const double err = max_distance(pose(b.asset.get(), {t}), weighted_reference(b, t, true, single));
+    MESSAGE(std::string(single ? "float" : "double") << ": max |runtime - weighted reference| = " << err);
+    CHECK(err <= (single ? 1e-5 : 1e-6));
+  }
+}
+
+TEST_CASE(
     "cotangent weights: the CesiumMan arm at the recommended k: mean at most CGAL ARAP x10's, max within "
     "x1.25, far below uniform; CGAL's own fixed point as k grows") {
   const std::string path = shared_mesh("cesium-man.glb");

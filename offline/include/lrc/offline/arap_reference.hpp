@@ -48,7 +48,10 @@ enum class ArapWeights {
 // Laplacian's positive definiteness (the baked factor must stay SPD, an M-matrix);
 // sliver triangles make them huge (cot of a ~0 angle), which would wreck its
 // conditioning. The spread max/min <= 1e6 stays inside the loader's bound
-// (format::kMaxEdgeWeightSpread).
+// (format::kMaxEdgeWeightSpread). Where the mean exceeds 1e3 (a mesh of slivers:
+// over well-shaped triangles it is about 0.6) the clamped weights are divided by the
+// mean, so the largest stays within format::kMaxEdgeWeight too; a common factor on
+// every weight changes no solve (the Laplacian and its right-hand sides scale together).
 constexpr double kMinCotangentWeight = 1e-3;
 constexpr double kMaxCotangentWeight = 1e3;
 
