@@ -5,6 +5,7 @@
 
 #if LRC_DEMO_HAVE_OFFLINE
 #include "gltf_model.hpp"
+#include "lrc/offline/gltf_copy.hpp"
 #include "lrc/offline/import.hpp"
 
 #include <nlohmann/json.hpp>
@@ -226,27 +227,94 @@ std::string material_name(const tinygltf::Model& model, int material) {
   return "material '" + shown(model.materials[size_t(material)].name) + "'";
 }
 
-// The character lrc-bake bakes from this file by default (mesh 0 and, where it is
-// skinned, every other mesh bound to its skin), imported by lrc::offline as the
-// bake imports it, so its render vertices are the asset's: per render vertex
-// whether the drawn material (mesh 0's primitive 0's) applies there (the same
-// material, or one sampling the same image with the same UV set), and a warning
-// per primitive drawn untextured in that material's factor instead. Nothing when
-// the file does not import (the asset cannot have been baked from it).
-void map_character(std::string_view bytes, bool binary, const std::string& name, const std::string& base_dir,
-                   const tinygltf::Model& model, BaseColor& out) {
-  lrc::offline::ImportedMesh character;
+// One way lrc-bake may have imported the file: `mesh` -1 for its default (mesh 0 and,
+// where it is skinned, every other mesh bound to its skin), else that mesh alone
+// (lrc-bake --mesh N). False when the importer refuses it (no asset can come from it).
+bool import_choice(std::string_view bytes, bool binary, const std::string& name, const std::string& base_dir,
+                   int32_t mesh, lrc::offline::ImportedMesh& out) {
   try {
     lrc::offline::ImportOptions options;
     options.resource_root = base_dir;
-    character = lrc::offline::import_mesh_memory(
+    options.gltf_mesh = mesh;
+    out = lrc::offline::import_mesh_memory(
         bytes.data(), bytes.size(), binary ? lrc::offline::MeshFormat::glb : lrc::offline::MeshFormat::gltf,
         name, options);
+    return true;
   } catch (const std::exception&) {
-    return;
+    return false;
   }
+}
+
+// Whether `imported` has the asset's render vertices: as many, each at its rest
+// position (within lrc-pose-gltf's tolerance, gltf_copy.hpp).
+bool same_render_vertices(const lrc::offline::ImportedMesh& imported, const std::vector<float>& asset_rest) {
+  const std::vector<uint32_t>& map = imported.render.render_to_vertex;
+  if (map.size() * 3 != asset_rest.size()) return false;
+  const double tolerance =
+      lrc::offline::kSourceTolerance * lrc::offline::bounding_box_diagonal(imported.mesh.positions);
+  for (size_t r = 0; r < map.size(); ++r) {
+    const Eigen::Vector3d rest(asset_rest[3 * r], asset_rest[3 * r + 1], asset_rest[3 * r + 2]);
+    if (!((rest - imported.mesh.positions[map[r]]).norm() <= tolerance)) return false;
+  }
+  return true;
+}
+
+std::string mesh_label(const tinygltf::Model& model, int32_t mesh) {
+  return "mesh " + std::to_string(mesh) + " '" + shown(model.meshes[size_t(mesh)].name) + "'";
+}
+
+// Per render vertex of `imported`, the material of its primitive.
+std::vector<int> render_materials(const tinygltf::Model& model, const lrc::offline::ImportedMesh& imported) {
+  const lrc::offline::GltfRenderSource& source = imported.gltf_source;
+  std::vector<int> out;
+  out.reserve(source.vertices.size());
+  for (const lrc::offline::GltfRenderSource::Vertex& v : source.vertices)
+    out.push_back(model.meshes[size_t(source.instances[v.instance].mesh)].primitives[v.primitive].material);
+  return out;
+}
+
+// The import the asset was baked from (material.h, load_base_color_from_memory):
+// lrc-bake's default when it matches `asset_rest` (or when `asset_rest` is empty),
+// else the one mesh alone that does. Writes `mesh` (-1: the default; -2: none
+// matched, the file may still match as mesh 0 per instance) and `character`. False
+// with `error` when several meshes match with different materials (per render
+// vertex), since the asset does not say which one it was baked from.
+bool find_baked_import(std::string_view bytes, bool binary, const std::string& name,
+                       const std::string& base_dir, const tinygltf::Model& model,
+                       const std::vector<float>& asset_rest, int32_t& mesh,
+                       lrc::offline::ImportedMesh& character, std::string& error) {
+  mesh = -1;
+  if (import_choice(bytes, binary, name, base_dir, -1, character) &&
+      (asset_rest.empty() || same_render_vertices(character, asset_rest)))
+    return true;
+  mesh = -2;
+  character = lrc::offline::ImportedMesh{};
+  if (asset_rest.empty()) return true;
+  for (int32_t m = 0; m < int32_t(model.meshes.size()); ++m) {
+    lrc::offline::ImportedMesh alone;
+    if (!import_choice(bytes, binary, name, base_dir, m, alone) || !same_render_vertices(alone, asset_rest))
+      continue;
+    if (mesh < 0) {
+      mesh = m, character = std::move(alone);
+      continue;
+    }
+    if (render_materials(model, alone) != render_materials(model, character)) {
+      error = "--source " + name + ": " + mesh_label(model, mesh) + " and " + mesh_label(model, m) +
+              " both have the asset's render vertices, in different materials: the asset does not say "
+              "which it was baked from";
+      return false;
+    }
+  }
+  return true;
+}
+
+// Per render vertex of `character` (the import the asset was baked from) whether
+// the drawn material `drawn` applies there (the same material, or one sampling the
+// same image with the same UV set), and a warning per primitive drawn untextured in
+// that material's factor instead.
+void map_character(const tinygltf::Model& model, const lrc::offline::ImportedMesh& character, int drawn,
+                   BaseColor& out) {
   const lrc::offline::GltfRenderSource& source = character.gltf_source;
-  const int drawn = model.meshes[0].primitives[0].material;
   const std::pair<int, int> drawn_image = base_color_image(model, drawn);
   std::vector<std::pair<int32_t, uint32_t>> warned;  // (mesh, primitive)
   out.character_textured.assign(source.vertices.size(), 0);
@@ -260,15 +328,30 @@ void map_character(std::string_view bytes, bool binary, const std::string& name,
     if (maps || std::find(warned.begin(), warned.end(), std::make_pair(mesh, v.primitive)) != warned.end())
       continue;
     warned.emplace_back(mesh, v.primitive);
-    out.warnings.push_back("mesh " + std::to_string(mesh) + " '" + shown(model.meshes[size_t(mesh)].name) +
-                           "' primitive " + std::to_string(v.primitive) + ": " +
+    out.warnings.push_back(mesh_label(model, mesh) + " primitive " + std::to_string(v.primitive) + ": " +
                            material_name(model, material) + " is drawn untextured in " +
                            material_name(model, drawn) + "'s base colour");
   }
 }
 
+// The drawn mesh's POSITION count over its primitives; false with `error` when a
+// primitive has no POSITION accessor.
+bool count_source_vertices(const tinygltf::Model& model, int32_t mesh, const std::string& prefix,
+                           BaseColor& out, std::string& error) {
+  for (const tinygltf::Primitive& p : model.meshes[size_t(mesh)].primitives) {
+    const auto position = p.attributes.find("POSITION");
+    if (position == p.attributes.end() || position->second < 0 ||
+        size_t(position->second) >= model.accessors.size()) {
+      error = prefix + "a primitive of mesh " + std::to_string(mesh) + " has no POSITION accessor";
+      return false;
+    }
+    out.source_vertex_count += uint32_t(model.accessors[size_t(position->second)].count);
+  }
+  return true;
+}
+
 bool load(std::string_view bytes, bool binary, const std::string& name, const std::string& base_dir,
-          BaseColor& out, std::string& error) {
+          const std::vector<float>& asset_rest, BaseColor& out, std::string& error) {
   out = BaseColor{};
   const std::string prefix = "--source " + name + ": ";
   tinygltf::Model model;
@@ -286,42 +369,38 @@ bool load(std::string_view bytes, bool binary, const std::string& name, const st
     error = prefix + "mesh 0 has no primitive";
     return false;
   }
-  const tinygltf::Mesh& mesh = model.meshes[0];
-  for (const tinygltf::Primitive& p : mesh.primitives) {
-    const auto position = p.attributes.find("POSITION");
-    if (position == p.attributes.end() || position->second < 0 ||
-        size_t(position->second) >= model.accessors.size()) {
-      error = prefix + "a primitive of mesh 0 has no POSITION accessor";
-      return false;
-    }
-    out.source_vertex_count += uint32_t(model.accessors[size_t(position->second)].count);
-  }
-  const int material_index = mesh.primitives[0].material;
+  lrc::offline::ImportedMesh character;
+  if (!find_baked_import(bytes, binary, name, base_dir, model, asset_rest, out.mesh, character, error))
+    return false;
+  const int32_t drawn_mesh = std::max(out.mesh, 0);  // an importable mesh has a primitive
+  if (!count_source_vertices(model, drawn_mesh, prefix, out, error)) return false;
+  const int material_index = model.meshes[size_t(drawn_mesh)].primitives[0].material;
   if (material_index < 0 || size_t(material_index) >= model.materials.size()) {
     out.description = "no material (glTF default: white)";
-    map_character(bytes, binary, name, base_dir, model, out);
-    return true;
+  } else {
+    const tinygltf::Material& material = model.materials[size_t(material_index)];
+    const std::vector<double>& f = material.pbrMetallicRoughness.baseColorFactor;
+    if (f.size() == 4 && std::all_of(f.begin(), f.end(), [](double x) { return x >= 0.0 && x <= 1.0; }))
+      out.factor = glm::vec4(float(f[0]), float(f[1]), float(f[2]), float(f[3]));
+    else if (f.size() != 4 || f != std::vector<double>{1.0, 1.0, 1.0, 1.0})
+      out.warnings.push_back("baseColorFactor is not 4 numbers in [0, 1]: white is used");
+    out.description = "material '" + shown(material.name) + "'";
+    load_texture(model, bytes, binary, material, out);
   }
-  const tinygltf::Material& material = model.materials[size_t(material_index)];
-  const std::vector<double>& f = material.pbrMetallicRoughness.baseColorFactor;
-  if (f.size() == 4 && std::all_of(f.begin(), f.end(), [](double x) { return x >= 0.0 && x <= 1.0; }))
-    out.factor = glm::vec4(float(f[0]), float(f[1]), float(f[2]), float(f[3]));
-  else if (f.size() != 4 || f != std::vector<double>{1.0, 1.0, 1.0, 1.0})
-    out.warnings.push_back("baseColorFactor is not 4 numbers in [0, 1]: white is used");
-  out.description = "material '" + shown(material.name) + "'";
-  load_texture(model, bytes, binary, material, out);
-  map_character(bytes, binary, name, base_dir, model, out);
+  if (out.mesh >= 0) out.description = mesh_label(model, out.mesh) + " alone, " + out.description;
+  if (out.mesh != -2) map_character(model, character, material_index, out);
   return true;
 }
 
 }  // namespace
 
 bool load_base_color_from_memory(std::string_view bytes, bool binary, const std::string& name, BaseColor& out,
-                                 std::string& error) {
-  return load(bytes, binary, name, std::string(), out, error);
+                                 std::string& error, const std::vector<float>& asset_rest) {
+  return load(bytes, binary, name, std::string(), asset_rest, out, error);
 }
 
-bool load_base_color(const std::string& path, BaseColor& out, std::string& error) {
+bool load_base_color(const std::string& path, BaseColor& out, std::string& error,
+                     const std::vector<float>& asset_rest) {
   out = BaseColor{};
   const bool binary = ends_with(path, ".glb") || ends_with(path, ".GLB");
   if (!binary && !ends_with(path, ".gltf") && !ends_with(path, ".GLTF")) {
@@ -350,7 +429,8 @@ bool load_base_color(const std::string& path, BaseColor& out, std::string& error
     return false;
   }
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  return load(bytes, binary, path, parent.empty() ? std::string(".") : parent.string(), out, error);
+  return load(bytes, binary, path, parent.empty() ? std::string(".") : parent.string(), asset_rest, out,
+              error);
 }
 
 #else  // built without lrc::offline (LRC_BUILD_OFFLINE=OFF)
@@ -361,14 +441,15 @@ const char* const kNoOffline =
 }
 
 bool load_base_color_from_memory(std::string_view, bool, const std::string& name, BaseColor& out,
-                                 std::string& error) {
+                                 std::string& error, const std::vector<float>&) {
   out = BaseColor{};
   error = "--source " + name + kNoOffline;
   return false;
 }
 
-bool load_base_color(const std::string& path, BaseColor& out, std::string& error) {
-  return load_base_color_from_memory(std::string_view(), false, path, out, error);
+bool load_base_color(const std::string& path, BaseColor& out, std::string& error,
+                     const std::vector<float>& asset_rest) {
+  return load_base_color_from_memory(std::string_view(), false, path, out, error, asset_rest);
 }
 
 #endif

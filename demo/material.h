@@ -3,12 +3,14 @@
 // images, so an engine loads its materials itself. The demo reads the base colour
 // of the glTF the asset was baked from (--source CHAR.glb) through lrc::offline's
 // hardened glTF loader (offline/src/gltf_model.hpp: its URI policy, GLB chunk and
-// JSON depth checks): mesh 0's first primitive's material,
+// JSON depth checks): the drawn mesh's first primitive's material,
 // pbrMetallicRoughness.baseColorFactor and, when present, the one image its
 // baseColorTexture uses, decoded only when it is PNG or JPEG (by its signature) and
-// at most kMaxTextureSide on a side (docs/demo.md, docs/hardening.md). A character
-// split over several meshes on one skin is imported as lrc-bake imports it, and
-// the texture drawn where each mesh's material samples that image.
+// at most kMaxTextureSide on a side (docs/demo.md, docs/hardening.md). The file is
+// imported as lrc-bake imported it for the asset: by default mesh 0 and every mesh
+// on its skin, or the one mesh (lrc-bake --mesh N) whose render vertices lie at the
+// asset's rest positions; the texture is drawn where each mesh's material samples
+// that image.
 #pragma once
 
 #include <glm/glm.hpp>
@@ -28,21 +30,29 @@ struct BaseColor {
   std::vector<uint8_t> rgba;              // width * height RGBA8, sRGB-encoded, row 0 = v 0
   int tex_coord = 0;                      // the UV set the texture uses (TEXCOORD_n)
   bool repeat_u = true, repeat_v = true;  // sampler wrap: REPEAT (also MIRRORED_REPEAT), else clamp
-  uint32_t source_vertex_count = 0;       // POSITION count over mesh 0's primitives (one instance)
-  // Per render vertex of the character lrc-bake bakes from the file by default (mesh 0
-  // and every other mesh bound to its skin, in the asset's order): 1 where the texture
+  // The import the asset was baked from: -1 lrc-bake's default (mesh 0 and every
+  // other mesh bound to its skin), N >= 0 mesh N alone (lrc-bake --mesh N), -2 none
+  // (the file does not import, or no import has the asset's render vertices).
+  int32_t mesh = -1;
+  uint32_t source_vertex_count = 0;  // POSITION count over the drawn mesh's primitives (one instance)
+  // Per render vertex of that import (in the asset's order): 1 where the texture
   // applies (that vertex's material samples the same image with the same UV set).
-  // Empty when the file does not import as lrc-bake reads it.
+  // Empty when `mesh` is -2.
   std::vector<uint8_t> character_textured;
   std::string description;            // for the log: "material 'fox_material', texture image 0 (1024x1024)"
   std::vector<std::string> warnings;  // what the demo does not draw as authored (a refused texture included)
 };
 
 // Reads `path` (.glb or .gltf); external buffers only from regular files in its
-// folder. False with `error` naming the file and the problem when the glTF itself
-// cannot be read; a material or texture that cannot be used is a warning (the
-// character is drawn untextured), never an error.
-bool load_base_color(const std::string& path, BaseColor& out, std::string& error);
+// folder. `asset_rest`: the asset's rest position per render vertex (xyz), which
+// tells which import it was baked from (lrc-bake's default, else the one mesh alone
+// that has them); empty: lrc-bake's default. False with `error` naming the file and
+// the problem when the glTF itself cannot be read, or when several meshes have the
+// asset's render vertices in different materials (the asset does not say which it
+// came from); a material or texture that cannot be used is a warning (the character
+// is drawn untextured), never an error.
+bool load_base_color(const std::string& path, BaseColor& out, std::string& error,
+                     const std::vector<float>& asset_rest = {});
 // The same on a file's bytes (`name` for messages): no file is read at all.
 bool load_base_color_from_memory(std::string_view bytes, bool binary, const std::string& name, BaseColor& out,
-                                 std::string& error);
+                                 std::string& error, const std::vector<float>& asset_rest = {});

@@ -279,18 +279,22 @@ std::unique_ptr<AssetScene> AssetScene::load(const std::string& path, const std:
 // and its texture sampled with the asset's UV set (per render vertex, so UV seams
 // stay as authored).
 bool AssetScene::apply_material(const std::string& source, std::string& error) {
-  if (!load_base_color(source, material, error)) return false;
   const uint32_t render_count = lrc::asset_render_vertex_count(asset_);
-  // The whole character as lrc-bake bakes it (mesh 0 and the meshes on its skin), or
-  // mesh 0 alone (once per node instancing it), every vertex textured.
-  const bool character = material.character_textured.size() == render_count;
+  std::vector<float> rest(3 * size_t(render_count));
+  const uint32_t* to_vertex = lrc::asset_render_to_vertex(asset_);
+  const float* welded = lrc::asset_rest_positions(asset_);
+  for (uint32_t r = 0; r < render_count; ++r)
+    for (int c = 0; c < 3; ++c) rest[3 * r + c] = welded[3 * to_vertex[r] + c];
+  if (!load_base_color(source, material, error, rest)) return false;
+  // The import the asset was baked from (lrc-bake's default: mesh 0 and the meshes on
+  // its skin, or one mesh alone, --mesh N), else mesh 0 alone per node instancing it,
+  // every vertex textured.
+  const bool character = material.mesh != -2;
   if (!character && (material.source_vertex_count == 0 || render_count % material.source_vertex_count != 0)) {
     error = "--source " + source + ": its mesh 0 has " + std::to_string(material.source_vertex_count) +
             " vertices, the asset " + std::to_string(render_count) +
-            " render vertices: not the file it was baked from";
-    if (!material.character_textured.empty())
-      error +=
-          " (the character on mesh 0's skin has " + std::to_string(material.character_textured.size()) + ")";
+            " render vertices: not the file it was baked from (no import of it, by default or one mesh "
+            "alone, has the asset's render vertices at its rest positions)";
     return false;
   }
   base_color = glm::vec3(material.factor);

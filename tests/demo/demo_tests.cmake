@@ -135,6 +135,18 @@ if(TARGET lrc-demo AND TARGET lrc-bake)
               --differs ${CMAKE_CURRENT_BINARY_DIR}/demo_frames/three_meshes_plain)
     set_tests_properties(demo_check_three_meshes_texture_drawn PROPERTIES
       FIXTURES_REQUIRED "demo_frames_three_meshes_source;demo_frames_three_meshes_plain")
+    # The same file baked with --mesh 1 (the balls alone): --source finds that mesh from
+    # the asset's rest positions and draws it in its own material.
+    set(lrc_three_balls ${CMAKE_CURRENT_BINARY_DIR}/demo_three_meshes_balls.lrc)
+    add_test(NAME demo_bake_three_meshes_balls
+      COMMAND lrc-bake ${lrc_three_glb} --rig skin --mesh 1 -o ${lrc_three_balls})
+    set_tests_properties(demo_bake_three_meshes_balls PROPERTIES
+      FIXTURES_REQUIRED demo_three_meshes_glb FIXTURES_SETUP demo_three_meshes_balls_asset)
+    lrc_demo_run(three_meshes_balls_source --scene ${lrc_three_balls} --clip none --skinning lrc --dt 0.05
+      --source ${lrc_three_glb})
+    set_tests_properties(demo_headless_three_meshes_balls_source PROPERTIES
+      FIXTURES_REQUIRED demo_three_meshes_balls_asset
+      PASS_REGULAR_EXPRESSION "demo_three_meshes.glb: mesh 1 'balls' alone, material 'balls', baseColorTexture image 0.*wrote 8 frames")
   endif()
 
   # The scripted mouse drag (--drag HANDLE --to X,Y: the same pick -> ray -> plane ->

@@ -6,7 +6,8 @@ if(TARGET lrc_demo_material AND TARGET lrc_offline)
   add_executable(lrc_material_tests ${CMAKE_CURRENT_LIST_DIR}/material_tests.cpp)
   target_compile_features(lrc_material_tests PRIVATE cxx_std_17)
   target_compile_definitions(lrc_material_tests PRIVATE LRC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(lrc_material_tests PRIVATE lrc_demo_material doctest::doctest ${LRC_STB_LIBRARY} lrc_warnings)
+  target_link_libraries(lrc_material_tests PRIVATE lrc_demo_material lrc::offline doctest::doctest ${LRC_STB_LIBRARY}
+    lrc_warnings)
   add_test(NAME lrc_material_tests COMMAND lrc_material_tests --no-intro=true --force-colors=false)
   # Also writes the three-mesh character for the demo's --source test (demo_tests.cmake).
   set_tests_properties(lrc_material_tests PROPERTIES

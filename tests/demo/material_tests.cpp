@@ -2,10 +2,12 @@
 // byteLength 0, buffer URIs outside the folder, image files at /etc/shadow vs
 // missing, a FIFO image, a 16384 x 16384 PNG, BMP/GIF images), the textures it does
 // draw, compared with the pixels that were encoded, and a character over several
-// meshes mapped mesh by mesh.
+// meshes mapped mesh by mesh, and the one mesh an asset was baked from (--mesh N)
+// found from its rest positions.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
+#include "lrc/offline/import.hpp"
 #include "material.h"
 
 #include <stb/stb_image_write.h>
@@ -131,8 +133,9 @@ Bytes png_header(uint32_t width, uint32_t height) {
 // "tip" (x >= 3; the joint at x = 2) and half on each at x = 2, in meshes "body"
 // (material "body": texture 0 of image 0), "balls" (material "balls": texture 1,
 // also of image 0) and "eyes" (material "eyes": a dark factor, no texture), each
-// drawn by its own node on skin 0.
-std::string three_mesh_character() {
+// drawn by its own node on skin 0. `eyes_on_balls`: the eyes' strip lies where the
+// balls' does (mesh 2 reads mesh 1's positions).
+std::string three_mesh_character(bool eyes_on_balls = false) {
   Bytes bin;
   for (int m = 0; m < 3; ++m)  // buffer view 0: positions, 120 bytes a mesh
     for (int y = 0; y < 2; ++y)
@@ -193,7 +196,8 @@ std::string three_mesh_character() {
   const char* const names[3] = {"body", "balls", "eyes"};
   for (int m = 0; m < 3; ++m)
     json += std::string(m ? "," : "") + R"({"name":")" + names[m] +
-            R"(","primitives":[{"attributes":{"POSITION":)" + std::to_string(5 + m) +
+            R"(","primitives":[{"attributes":{"POSITION":)" +
+            std::to_string(eyes_on_balls && m == 2 ? 6 : 5 + m) +
             R"(,"TEXCOORD_0":0,"JOINTS_0":1,"WEIGHTS_0":2},"indices":3,"material":)" + std::to_string(m) +
             "}]}";
   json +=
@@ -422,4 +426,60 @@ TEST_CASE("demo material: a character over three meshes on one skin maps the tex
         "mesh 2 'eyes' primitive 0: material 'eyes' is drawn untextured in material 'body''s base colour\n");
   // LRC_THREE_MESH_GLB: the file for the demo's end-to-end test (bake, then --source).
   if (const char* path = std::getenv("LRC_THREE_MESH_GLB")) std::ofstream(path, std::ios::binary) << glb;
+}
+
+// The rest position per render vertex of the file imported as lrc-bake --mesh `mesh`
+// imports it (-1: no --mesh): what the asset baked that way holds.
+std::vector<float> baked_rest(const std::string& glb, int mesh) {
+  lrc::offline::ImportOptions options;
+  options.gltf_mesh = mesh;
+  const lrc::offline::ImportedMesh imported = lrc::offline::import_mesh_memory(
+      glb.data(), glb.size(), lrc::offline::MeshFormat::glb, "three.glb", options);
+  std::vector<float> rest;
+  for (uint32_t v : imported.render.render_to_vertex)
+    for (int c = 0; c < 3; ++c) rest.push_back(float(imported.mesh.positions[v][c]));
+  return rest;
+}
+
+TEST_CASE("demo material: the import an asset was baked from is found from its rest positions (--mesh N)") {
+  const std::string glb = three_mesh_character();
+  std::string error;
+  BaseColor whole;
+  REQUIRE_MESSAGE(load_base_color_from_memory(glb, true, "three.glb", whole, error, baked_rest(glb, -1)),
+                  error);
+  CHECK(whole.mesh == -1);
+  CHECK(whole.character_textured.size() == 72);
+  // lrc-bake --mesh 1: the balls alone, in their own material (texture 1 of image 0).
+  BaseColor balls;
+  REQUIRE_MESSAGE(load_base_color_from_memory(glb, true, "three.glb", balls, error, baked_rest(glb, 1)),
+                  error);
+  CHECK(balls.mesh == 1);
+  CHECK(balls.width == 3);
+  CHECK(balls.description.rfind("mesh 1 'balls' alone, material 'balls', baseColorTexture image 0", 0) == 0);
+  REQUIRE(balls.character_textured.size() == 24);
+  for (uint8_t t : balls.character_textured) CHECK(t == 1);
+  CHECK(balls.warnings.empty());
+  // lrc-bake --mesh 2: the eyes alone, in their dark factor, no texture.
+  BaseColor eyes;
+  REQUIRE_MESSAGE(load_base_color_from_memory(glb, true, "three.glb", eyes, error, baked_rest(glb, 2)),
+                  error);
+  CHECK(eyes.mesh == 2);
+  CHECK(eyes.width == 0);
+  CHECK(eyes.factor.x == doctest::Approx(0.1));
+  CHECK(eyes.character_textured == std::vector<uint8_t>(24, 1));
+  // Rest positions no import has: none found (the caller's mesh 0 check decides).
+  std::vector<float> moved = baked_rest(glb, 1);
+  moved[4] += 0.5f;
+  BaseColor none;
+  REQUIRE_MESSAGE(load_base_color_from_memory(glb, true, "three.glb", none, error, moved), error);
+  CHECK(none.mesh == -2);
+  CHECK(none.character_textured.empty());
+  CHECK(none.source_vertex_count == 10);
+  // Two meshes at the same rest positions in different materials: the asset cannot tell.
+  const std::string stacked = three_mesh_character(true);
+  BaseColor ambiguous;
+  CHECK(!load_base_color_from_memory(stacked, true, "three.glb", ambiguous, error, baked_rest(stacked, 1)));
+  CHECK(error ==
+        "--source three.glb: mesh 1 'balls' and mesh 2 'eyes' both have the asset's render vertices, "
+        "in different materials: the asset does not say which it was baked from");
 }
