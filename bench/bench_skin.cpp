@@ -9,11 +9,12 @@
 // meshes (--meshes DIR, $LRC_MESHES or ../shared/meshes) when present; or instead the
 // skinned glTF characters named on the command line, each playing --clip NAME, else
 // its first clip, else (no clip) every joint swept about its local x axis by 0..20
-// degrees. Characters are baked as `lrc-bake --rig skin` does (frames spread evenly
+// degrees; or with --creature only the procedural 16k-vertex, 66-joint creature
+// (make_skinned_creature, swept so). Characters are baked as `lrc-bake --rig skin` does (frames spread evenly
 // over the clip). Times are this thread's CPU time (a shared machine's descheduled
 // time is not counted), median over the frames.
 // Usage: lrc-bench-skin [CHAR.glb...] [--clip NAME] [--frames N] [--iterations K] [--core-weight W]
-//                       [--weights uniform|cotangent] [--meshes DIR]
+//                       [--weights uniform|cotangent] [--meshes DIR] [--creature]
 #include "joint_rotation.hpp"
 #include "lrc/animation.hpp"
 #include "lrc/lrc.hpp"
@@ -188,6 +189,7 @@ int main(int argc, char** argv) {
   Settings s;
   std::vector<std::string> paths;
   std::string clip;
+  bool creature = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--frames") && i + 1 < argc)
       s.frames = std::max(1, std::atoi(argv[++i]));
@@ -201,13 +203,15 @@ int main(int argc, char** argv) {
       ++i;
     else if (!std::strcmp(argv[i], "--clip") && i + 1 < argc)
       clip = argv[++i];
+    else if (!std::strcmp(argv[i], "--creature"))
+      creature = true;
     else if (argv[i][0] != '-')
       paths.push_back(argv[i]);
     else {
       std::fprintf(stderr,
                    "usage: lrc-bench-skin [CHAR.glb...] [--clip NAME] [--frames N] [--iterations K] "
                    "[--core-weight W]\n"
-                   "                      [--weights uniform|cotangent] [--meshes DIR]\n");
+                   "                      [--weights uniform|cotangent] [--meshes DIR] [--creature]\n");
       return 2;
     }
   }
@@ -233,6 +237,10 @@ int main(int argc, char** argv) {
     return ok ? 0 : 1;
   }
   if (!clip.empty()) return std::fprintf(stderr, "lrc-bench-skin: --clip needs a CHAR.glb\n"), 2;
+  if (creature) {
+    const lrc::offline::SkinnedSample c = lrc::offline::make_skinned_creature();
+    return run_case("procedural creature", c.mesh, {}, {}, c.rois, c.rig, nullptr, s) ? 0 : 1;
+  }
   const lrc::offline::SkinnedSample arm = lrc::offline::make_skinned_arm();
   ok &= run_case("skinned arm", arm.mesh, {}, {}, arm.rois, arm.rig, nullptr, s);
   const struct {

@@ -1,6 +1,12 @@
 #include "lrc/offline/procedural.hpp"
 
+#include "lrc/offline/rig.hpp"
+#include "lrc/offline/topology.hpp"
+
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <utility>
 
 namespace lrc::offline {
 
@@ -221,6 +227,104 @@ SkinnedSample make_skinned_arm() {
     roi.handles.push_back(h);
   }
   s.rois.push_back(roi);
+  return s;
+}
+
+namespace {
+
+// One chain of the creature: a capped tube from `start` along the unit `dir`, on
+// `joints` joints spaced evenly from `start`, the first parented to `parent` (-1: a
+// root). `blend`: the half width of each bone's weight, in bones.
+struct Limb {
+  std::string name;
+  Eigen::Vector3d start, dir;
+  double length, radius, blend;
+  int around, rings, joints;
+  int32_t parent;
+};
+
+// The body and its eight legs (make_skinned_creature, procedural.hpp).
+std::vector<Limb> creature_limbs() {
+  std::vector<Limb> limbs;
+  limbs.push_back(
+      {"spine", Eigen::Vector3d(0, 0, 1.2), Eigen::Vector3d::UnitX(), 6.0, 0.5, 1.6, 24, 112, 10, -1});
+  for (int k = 0; k < 4; ++k)
+    for (int side : {1, -1}) {
+      const double x = 0.9 + 1.2 * k;
+      const std::string name = "leg" + std::to_string(k) + (side > 0 ? "L" : "R");
+      limbs.push_back({name, Eigen::Vector3d(x, 0.35 * side, 1.0),
+                       Eigen::Vector3d(0, side, -0.7).normalized(), 3.5, 0.12, 1.15, 16, 104, 7,
+                       int32_t(std::floor(x / 0.6))});
+    }
+  return limbs;
+}
+
+std::string creature_joint_name(const Limb& limb, int j) {
+  if (limb.parent >= 0) return limb.name + "_" + std::to_string(j);
+  return j < 8 ? "spine" + std::to_string(j) : j == 8 ? "neck" : "head";
+}
+
+// Appends the limb's joints, their rest world positions to `at` (identity rest
+// rotations: a local translation is the offset from the parent's position), and
+// returns the index of its first.
+uint32_t add_creature_joints(const Limb& limb, Skeleton& sk, std::vector<Eigen::Vector3d>& at) {
+  const uint32_t first = uint32_t(sk.joints.size());
+  for (int j = 0; j < limb.joints; ++j) {
+    Joint joint;
+    joint.name = creature_joint_name(limb, j);
+    joint.parent = j == 0 ? limb.parent : int32_t(first) + j - 1;
+    at.push_back(limb.start + limb.length / limb.joints * j * limb.dir);
+    joint.rest.translation =
+        joint.parent < 0 ? at.back() : Eigen::Vector3d(at.back() - at[size_t(joint.parent)]);
+    joint.inverse_bind.topRightCorner<3, 1>() = -at.back();
+    sk.joints.push_back(joint);
+  }
+  return first;
+}
+
+// A vertex at `t` bones along the limb: each bone b (b = -1: the parent joint's)
+// weighs cos^2(pi u / (2 blend)) at u = t - (b + 1/2) bones from its middle, within
+// `blend`; the four largest kept, normalised, sorted by joint.
+void add_creature_weights(const Limb& limb, uint32_t first, double t, SkinWeights& w) {
+  std::vector<std::pair<uint32_t, double>> in;
+  for (int b = limb.parent >= 0 ? -1 : 0; b < limb.joints; ++b) {
+    const double u = t - (b + 0.5);
+    if (std::fabs(u) >= limb.blend) continue;
+    const double c = std::cos(kPi * u / (2 * limb.blend));
+    in.emplace_back(b < 0 ? uint32_t(limb.parent) : first + uint32_t(b), c * c);
+  }
+  std::sort(in.begin(), in.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  if (in.size() > 4) in.resize(4);
+  std::sort(in.begin(), in.end());
+  double sum = 0;
+  for (const auto& e : in) sum += e.second;
+  for (const auto& e : in) w.joint.push_back(e.first), w.weight.push_back(e.second / sum);
+  w.begin.push_back(uint32_t(w.joint.size()));
+}
+
+// Appends the limb's tube to `mesh` and its vertices' weights to `w`.
+void add_creature_tube(const Limb& limb, uint32_t first, Mesh& mesh, SkinWeights& w) {
+  const Mesh tube = make_bar(limb.around, limb.rings, limb.radius, limb.length);
+  const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), limb.dir);
+  const uint32_t offset = uint32_t(mesh.positions.size());
+  for (const Eigen::Vector3d& p : tube.positions) {
+    mesh.positions.push_back(limb.start + turn * p);
+    add_creature_weights(limb, first, p.z() / (limb.length / limb.joints), w);
+  }
+  for (const Face& f : tube.faces) mesh.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
+}
+
+}  // namespace
+
+SkinnedSample make_skinned_creature() {
+  SkinnedSample s;
+  s.rig.weights.begin.push_back(0);
+  std::vector<Eigen::Vector3d> at;
+  for (const Limb& limb : creature_limbs()) {
+    const uint32_t first = add_creature_joints(limb, s.rig.skeleton, at);
+    add_creature_tube(limb, first, s.mesh, s.rig.weights);
+  }
+  s.rois.push_back(rig_from_skin(s.mesh, build_topology(s.mesh), s.rig));
   return s;
 }
 

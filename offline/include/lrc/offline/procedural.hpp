@@ -43,4 +43,19 @@ constexpr double kArmRadius = 0.15, kArmElbow = 1.6, kArmWrist = 3.0, kArmLength
 constexpr double kArmElbowZone = 0.2, kArmWristZone = 0.6, kArmCoreWeight = 0.95;
 SkinnedSample make_skinned_arm();
 
+// A skinned many-limbed creature at a game character's density, for the skinning
+// benchmark (lrc-bench-skin --creature): 16,018 vertices, 66 joints. A body tube
+// along +x (radius 0.5, length 6, 24 around, 112 rings) on a chain of 10 joints
+// (spine0..spine7, neck, head) and eight legs (two rows of four, "leg0L".."leg3R",
+// each a tube of radius 0.12 and length 3.5, 16 around, 104 rings, pointing out
+// and down) on chains of 7 joints ("leg0L_0".."leg0L_6"), each leg's first joint
+// parented to the spine joint above it. The legs are closed tubes of their own whose
+// roots sit inside the body (not stitched to it), as separate parts often are. Rest
+// rotations are the identity, bind pose = rest pose. Smooth weights over 2-4
+// joints per vertex, falling off along each chain: the body's wide (no vertex
+// reaches 0.9, so its joints get peak handles, as on artists' spines), the legs'
+// narrower (cores of >= 0.9 mid-bone), a leg's root shared with its spine joint. The
+// ROI is the one lrc-bake --rig skin makes (rig_from_skin with default options).
+SkinnedSample make_skinned_creature();
+
 }  // namespace lrc::offline
