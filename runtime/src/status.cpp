@@ -31,8 +31,8 @@ const char* status_message(Status status) {
     case Status::bad_roi:
       return "bad ROI data: vertex maps, adjacency, handles or weights are inconsistent";
     case Status::bad_factor:
-      return "bad Cholesky factor: not strictly lower triangular with a positive diagonal, or indices out of "
-             "range";
+      return "bad Cholesky factor or edge weights: not strictly lower triangular, indices out of range, a "
+             "pivot outside its proved bounds, or an edge weight outside (0, 1e6] or spread past 1e7";
     case Status::workspace_too_small:
       return "workspace too small: see pose_workspace_size()";
     case Status::output_too_small:
