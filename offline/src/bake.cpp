@@ -507,8 +507,9 @@ NormalSets bake_normal_sets(const Mesh& mesh, const std::vector<BakedRoi>& baked
 }
 
 // The optional render-attribute sections (docs/format.md): UV sets, normal groups
-// (only when the authored normals split a welded vertex), rest tangents
-// orthonormalized against the rest normal the runtime computes for their group.
+// (only when the authored normals split a welded vertex), the authored normals,
+// rest tangents orthonormalized against the authored normal (or, where none, the
+// rest normal the runtime computes for their group).
 struct RenderSections {
   std::vector<float> uvs;        // set-major
   std::vector<uint32_t> groups;  // the whole kNormalGroups section, floats as bits
@@ -642,20 +643,43 @@ std::vector<uint32_t> normal_groups_section(const Mesh& mesh, const RenderTopolo
   return out;
 }
 
-// Tangents: Gram-Schmidt against the group's (or welded vertex's) rest normal, so
-// that an undeformed pose gives them back; a degenerate one becomes any unit
-// vector perpendicular to the normal. Four floats per render vertex, w +-1.
+// ANRM: per render vertex its authored normal made unit, or (0, 0, 0) where none was
+// authored (NaN, zero or non-finite); empty when no render vertex has one.
+std::vector<float> authored_normal_section(const RenderAttributes& attributes, size_t nr) {
+  if (attributes.normals.empty()) return {};
+  if (attributes.normals.size() != nr) throw Error("authored normals do not cover the render vertices");
+  std::vector<float> out(3 * nr, 0.0f);
+  bool any = false;
+  for (size_t r = 0; r < nr; ++r) {
+    const Eigen::Vector3d n = attributes.normals[r].cast<double>();
+    if (!n.allFinite() || !(n.norm() > 1e-12)) continue;
+    const Eigen::Vector3d u = n.normalized();
+    for (int k = 0; k < 3; ++k) out[3 * r + size_t(k)] = float(u[k]);
+    any = true;
+  }
+  return any ? out : std::vector<float>();
+}
+
+// Tangents: Gram-Schmidt against the render vertex's authored normal (ANRM), or
+// where it has none its group's (or welded vertex's) rest normal, so that an
+// undeformed pose gives them back; a degenerate one becomes any unit vector
+// perpendicular to the normal. Four floats per render vertex, w +-1.
 std::vector<float> tangent_section(const RenderTopology& render, const RenderAttributes& attributes,
                                    const std::vector<uint32_t>& group,
-                                   const std::vector<Eigen::Vector3d>& rest, const NormalSets& normals) {
+                                   const std::vector<Eigen::Vector3d>& rest, const NormalSets& normals,
+                                   const std::vector<float>& authored) {
   std::vector<float> out;
   for (size_t r = 0; r < attributes.tangents.size(); ++r) {
     const Eigen::Vector4f& t4 = attributes.tangents[r];
     const size_t v = render.render_to_vertex[r];
+    const Eigen::Vector3d a =
+        authored.empty() ? Eigen::Vector3d::Zero()
+                         : Eigen::Vector3d(authored[3 * r], authored[3 * r + 1], authored[3 * r + 2]);
     const Eigen::Vector3d n =
-        group.empty() ? Eigen::Vector3d(normals.rest_normals[3 * v], normals.rest_normals[3 * v + 1],
-                                        normals.rest_normals[3 * v + 2])
-                      : rest[group[r]];
+        a != Eigen::Vector3d::Zero() ? a
+        : group.empty() ? Eigen::Vector3d(normals.rest_normals[3 * v], normals.rest_normals[3 * v + 1],
+                                          normals.rest_normals[3 * v + 2])
+                        : rest[group[r]];
     Eigen::Vector3d t = t4.head<3>().cast<double>();
     t -= n.dot(t) * n;
     if (!(t.norm() > 1e-6)) {
@@ -683,7 +707,8 @@ RenderSections bake_render_sections(const Mesh& mesh, const RenderTopology& rend
           : compact_groups(attributes.normal_groups, render, mesh.positions.size());
   std::vector<Eigen::Vector3d> rest;  // per group, its rest normal
   if (!group.empty()) out.groups = normal_groups_section(mesh, render, group, normals, rest);
-  out.tangents = tangent_section(render, attributes, group, rest, normals);
+  out.authored_normals = authored_normal_section(attributes, nr);
+  out.tangents = tangent_section(render, attributes, group, rest, normals, out.authored_normals);
   return out;
 }
 

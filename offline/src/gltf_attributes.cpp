@@ -92,6 +92,21 @@ AuthoredNormals apply_primitive_attributes(const std::vector<PrimitiveAttributes
   return authored;
 }
 
+namespace {
+
+// Normals carried by a linear map: by its inverse transpose, normalized. The
+// identity keeps their bits (the normal groups compare them exactly).
+void world_normals(const Eigen::Matrix3f& linear, std::vector<Eigen::Vector3f>& normals) {
+  if (linear == Eigen::Matrix3f::Identity()) return;
+  const Eigen::Matrix3d cof = linear.cast<double>().inverse().transpose();
+  for (Eigen::Vector3f& n : normals) {
+    const Eigen::Vector3d d = cof * n.cast<double>();
+    if (d.norm() > 0) n = d.normalized().cast<float>();
+  }
+}
+
+}  // namespace
+
 std::vector<PrimitiveAttributes> instance_attributes(const std::vector<PrimitiveAttributes>& prims,
                                                      const std::vector<size_t>& prim_part,
                                                      const std::vector<MeshPart>& parts,
@@ -115,6 +130,7 @@ std::vector<PrimitiveAttributes> instance_attributes(const std::vector<Primitive
         const Eigen::Vector3f d = linear * t.head<3>();
         if (d.norm() > 0) t.head<3>() = d.normalized();
       }
+      world_normals(linear, copy.normals);
       all.push_back(std::move(copy));
     }
     render_begin += part.file_count;

@@ -49,9 +49,9 @@ AuthoredNormals apply_primitive_attributes(const std::vector<PrimitiveAttributes
 
 // Every instance's copy of its mesh's primitives' attributes (`prims`, each with its
 // part), in render-vertex order (place_and_weld appends instance k's vertices and
-// faces after instance k - 1's), tangents carried into the instance's world (w
-// kept). A skinned instance's tangents are skinned afterwards (skin_tangents), as
-// its positions are.
+// faces after instance k - 1's), tangents (w kept) and normals (by the inverse
+// transpose) carried into the instance's world. A skinned instance's tangents and
+// normals are skinned afterwards (skin_tangents, skin_normals), as its positions are.
 std::vector<PrimitiveAttributes> instance_attributes(const std::vector<PrimitiveAttributes>& prims,
                                                      const std::vector<size_t>& prim_part,
                                                      const std::vector<MeshPart>& parts,

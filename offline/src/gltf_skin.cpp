@@ -306,16 +306,38 @@ SkinWeights read_influences(const tinygltf::Model& model, const GltfReader& read
   return out;
 }
 
+namespace {
+
+// Welded vertex v's blended rest skinning matrix (its linear part).
+Eigen::Matrix3d blended_linear(const Rig& rig, const std::vector<Eigen::Matrix4d>& skinning, uint32_t v) {
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  for (uint32_t i = rig.weights.begin[v]; i < rig.weights.begin[v + 1]; ++i)
+    m += rig.weights.weight[i] * skinning[rig.weights.joint[i]].topLeftCorner<3, 3>();
+  return m;
+}
+
+}  // namespace
+
 void skin_tangents(const Rig& rig, const RenderTopology& render, RenderAttributes& attributes) {
   if (rig.empty() || attributes.tangents.empty()) return;
   const std::vector<Eigen::Matrix4d> skinning = skinning_matrices(rig.skeleton, rig.skeleton.rest_world());
   for (size_t r = 0; r < attributes.tangents.size(); ++r) {
-    const uint32_t v = render.render_to_vertex[r];
-    Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
-    for (uint32_t i = rig.weights.begin[v]; i < rig.weights.begin[v + 1]; ++i)
-      m += rig.weights.weight[i] * skinning[rig.weights.joint[i]].topLeftCorner<3, 3>();
+    const Eigen::Matrix3d m = blended_linear(rig, skinning, render.render_to_vertex[r]);
     const Eigen::Vector3d d = m * attributes.tangents[r].head<3>().cast<double>();
     if (d.norm() > 0) attributes.tangents[r].head<3>() = d.normalized().cast<float>();
+  }
+}
+
+void skin_normals(const Rig& rig, const RenderTopology& render, RenderAttributes& attributes) {
+  if (rig.empty() || attributes.normals.empty()) return;
+  const std::vector<Eigen::Matrix4d> skinning = skinning_matrices(rig.skeleton, rig.skeleton.rest_world());
+  for (size_t r = 0; r < attributes.normals.size(); ++r) {
+    Eigen::Vector3f& n = attributes.normals[r];
+    if (std::isnan(n.x())) continue;  // none authored
+    const Eigen::Matrix3d m = blended_linear(rig, skinning, render.render_to_vertex[r]);
+    if (!(std::fabs(m.determinant()) > 0)) continue;
+    const Eigen::Vector3d d = m.inverse().transpose() * n.cast<double>();
+    if (d.norm() > 0) n = d.normalized().cast<float>();
   }
 }
 

@@ -44,5 +44,8 @@ SkinWeights read_influences(const tinygltf::Model& model, const GltfReader& read
 // A skinned mesh's tangents in its rest pose: each carried by its welded vertex's
 // blended skinning matrix (the same blend that placed the vertex), w kept.
 void skin_tangents(const Rig& rig, const RenderTopology& render, RenderAttributes& attributes);
+// Its authored normals in the rest pose: each by the inverse transpose of the same
+// blended matrix (NaN entries, none authored, stay).
+void skin_normals(const Rig& rig, const RenderTopology& render, RenderAttributes& attributes);
 
 }  // namespace lrc::offline::detail

@@ -428,6 +428,8 @@ ImportedMesh import_gltf(std::string_view bytes, bool binary, const std::string&
   skin_tangents(result.rig, result.render, result.attributes);
   result.attributes.normal_groups =
       normal_groups_from(result.render.render_to_vertex, authored.normals, authored.flat);
+  result.attributes.normals = authored.normals;
+  skin_normals(result.rig, result.render, result.attributes);
 
   if (file.skipped)
     result.warnings.push_back(name + ": " + std::to_string(file.skipped) +

@@ -222,7 +222,8 @@ class ObjParser {
   }
 
   // vt and vn of every render vertex: UVs when any corner has a vt, normal groups
-  // when any corner has a vn (a corner without one is smooth over its vertex).
+  // and authored normals when any corner has a vn (a corner without one is smooth
+  // over its vertex, its normal recomputed).
   RenderAttributes render_attributes(
       const std::vector<std::vector<std::pair<Corner, uint32_t>>>& keys_of_vertex,
       const RenderTopology& render, bool seams) const {
@@ -243,6 +244,7 @@ class ObjParser {
       for (size_t r = 0; r < count; ++r)
         if (corner_of[r].vn >= 0) normals[r] = normals_[size_t(corner_of[r].vn)];
       out.normal_groups = normal_groups_from(render.render_to_vertex, normals, {});
+      out.normals = std::move(normals);
     }
     return out;
   }

@@ -1,7 +1,7 @@
 // PLY parser: ASCII, binary little-endian and binary big-endian bodies.
 //
 // The vertex element needs x, y, z (any scalar type, any position among other
-// properties, which are ignored); the face element needs a list property named
+// properties; u/v and nx/ny/nz are kept, the rest ignored); the face element needs a list property named
 // vertex_indices or vertex_index (any count and index types). Other elements
 // (edges, materials, ...) are read past. ASCII bodies are read one element item
 // per line, as every PLY writer emits them, so errors name the line; binary
@@ -264,9 +264,10 @@ class BinaryBody {
 struct Layout {
   const Element* vertex = nullptr;
   const Element* face = nullptr;
-  int x = -1, y = -1, z = -1;  // property positions within the vertex element
-  int u = -1, v = -1;          // texture coordinate (u/v, s/t or texture_u/texture_v), when present
-  int indices = -1;            // the face element's index list
+  int x = -1, y = -1, z = -1;     // property positions within the vertex element
+  int u = -1, v = -1;             // texture coordinate (u/v, s/t or texture_u/texture_v), when present
+  int nx = -1, ny = -1, nz = -1;  // the authored normal, when all three are present
+  int indices = -1;               // the face element's index list
 };
 
 Layout find_layout(const Header& header, const std::string& name) {
@@ -279,10 +280,13 @@ Layout find_layout(const Header& header, const std::string& name) {
   if (!layout.face) throw Error(name + ": PLY header has no face element (point clouds are not meshes)");
   for (size_t p = 0; p < layout.vertex->properties.size(); ++p) {
     const Property& property = layout.vertex->properties[p];
-    int* slot = property.name == "x"   ? &layout.x
-                : property.name == "y" ? &layout.y
-                : property.name == "z" ? &layout.z
-                                       : nullptr;
+    int* slot = property.name == "x"    ? &layout.x
+                : property.name == "y"  ? &layout.y
+                : property.name == "z"  ? &layout.z
+                : property.name == "nx" ? &layout.nx
+                : property.name == "ny" ? &layout.ny
+                : property.name == "nz" ? &layout.nz
+                                        : nullptr;
     if (slot && !property.is_list) *slot = static_cast<int>(p);
     const std::string& n = property.name;
     int* uv = n == "u" || n == "s" || n == "texture_u" || n == "texture_s"   ? &layout.u
@@ -291,6 +295,7 @@ Layout find_layout(const Header& header, const std::string& name) {
     if (uv && !property.is_list && *uv < 0) *uv = static_cast<int>(p);
   }
   if ((layout.u < 0) != (layout.v < 0)) layout.u = layout.v = -1;  // half a coordinate pair: not a UV
+  if (layout.nx < 0 || layout.ny < 0 || layout.nz < 0) layout.nx = layout.ny = layout.nz = -1;
   if (layout.x < 0 || layout.y < 0 || layout.z < 0)
     throw Error(name + ": PLY vertex element lacks an x, y or z property");
   for (size_t p = 0; p < layout.face->properties.size(); ++p) {
@@ -312,7 +317,7 @@ ImportedMesh read_body(Body& body, const Header& header, const Layout& layout, s
   const size_t vertex_count = layout.vertex->count;
   size_t triangulated = 0;
   std::vector<uint32_t> polygon;
-  double xyz[3] = {0, 0, 0}, uv[2] = {0, 0};
+  double xyz[3] = {0, 0, 0}, uv[2] = {0, 0}, normal[3] = {0, 0, 0};
   const bool has_uv = layout.u >= 0;
   if (has_uv) result.attributes.uv_sets.emplace_back();
   for (const Element& element : header.elements) {
@@ -334,6 +339,9 @@ ImportedMesh read_body(Body& body, const Header& header, const Layout& layout, s
           if (is_vertex && position == layout.z) xyz[2] = value;
           if (is_vertex && position == layout.u) uv[0] = value;
           if (is_vertex && position == layout.v) uv[1] = value;
+          if (is_vertex && position == layout.nx) normal[0] = value;
+          if (is_vertex && position == layout.ny) normal[1] = value;
+          if (is_vertex && position == layout.nz) normal[2] = value;
           continue;
         }
         const double count = body.value(property.count_type);
@@ -363,6 +371,8 @@ ImportedMesh read_body(Body& body, const Header& header, const Layout& layout, s
         if (!is_finite(point))
           throw Error(body.where() + ": vertex " + std::to_string(item) + " has a non-finite coordinate");
         result.mesh.positions.push_back(point);
+        if (layout.nx >= 0)  // any values: the bake keeps the finite, nonzero ones (ANRM)
+          result.attributes.normals.emplace_back(float(normal[0]), float(normal[1]), float(normal[2]));
         if (has_uv) {
           const Eigen::Vector2f t{float(uv[0]), float(uv[1])};
           if (!t.allFinite())

@@ -655,12 +655,14 @@ ImportedMesh apply_repair(const MeshRepair& plan, const ImportedMesh& imported) 
     RenderAttributes& a = out.attributes;
     bool fits = a.normal_groups.empty() || a.normal_groups.size() == nr;
     fits = fits && (a.tangents.empty() || a.tangents.size() == nr);
+    fits = fits && (a.normals.empty() || a.normals.size() == nr);
     for (const auto& set : a.uv_sets) fits = fits && set.size() == nr;
     if (!fits) throw Error("repair: the render attributes do not cover the render vertices");
     std::vector<uint32_t> copy_of;
     out.render = repaired_render(plan, imported.render, copy_of);
     for (auto& set : a.uv_sets) set = copied(set, copy_of);
     a.tangents = copied(a.tangents, copy_of);
+    a.normals = copied(a.normals, copy_of);
     if (!a.normal_groups.empty())
       a.normal_groups = regrouped(a.normal_groups, copy_of, out.render.render_to_vertex);
     out.gltf_source.vertices = copied(imported.gltf_source.vertices, copy_of);

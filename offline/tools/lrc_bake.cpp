@@ -28,7 +28,7 @@ const char* kUsage =
     "                [--peaks unreached|all]) -o ASSET.lrc\n"
     "                [--precision float|double] [--weights uniform|cotangent] [--mesh NAME|INDEX] [-MD "
     "DEPFILE] [--quiet]\n"
-    "                [--repair]\n"
+    "                [--repair] [--normals authored|recomputed]\n"
     "       lrc-bake --inspect MESH|ASSET.lrc [--json] [--mesh NAME|INDEX] [--repair]\n"
     "       lrc-bake --help | --version\n"
     "SPEC.json or FILE.sel '-': read from stdin (for scripts).\n"
@@ -45,6 +45,9 @@ const char* kUsage =
     "  consistently, split non-manifold vertices and edges into their fans (new vertices appended, with the\n"
     "  old one's skin weights); one line per kind of fix to stderr. --inspect --repair: inspects the\n"
     "  repaired mesh.\n"
+    "--normals authored|recomputed: authored (default) keeps the mesh's normals (glTF NORMAL, OBJ vn, PLY\n"
+    "  nx/ny/nz) in the asset, and the runtime turns them with the deformation (docs/format.md ANRM);\n"
+    "  recomputed: none kept, the runtime writes area-weighted normals of the posed mesh.\n"
     "--inspect ASSET.lrc: the asset's counts and what it was baked from (inputs, sizes, digests).\n"
     "--resource-root DIR: a .gltf's buffer files may lie anywhere inside DIR (default: only inside the\n"
     "  .gltf's own folder); absolute paths, '..' and links leading out, and non-regular files are refused.\n"
@@ -215,7 +218,7 @@ int main(int argc, char** argv) {
   using namespace lrc::offline;
   std::string mesh_path, spec_path, sel_path, out_path, rig_mode, depfile_path;
   SkinRigOptions rig_options;
-  bool inspect = false, json = false, quiet = false, repair = false;
+  bool inspect = false, json = false, quiet = false, repair = false, recomputed_normals = false;
   BakeOptions options;
   options.weights =
       LaplacianWeights::cotangent;  // the tool's default: the best measured (docs/benchmarks.md)
@@ -287,6 +290,11 @@ int main(int argc, char** argv) {
           options.weights = LaplacianWeights::cotangent;
         else
           return usage_error("--weights must be uniform or cotangent, not \"" + w + "\"");
+      } else if (a == "--normals") {
+        const std::string n = value("--normals");
+        if (n != "authored" && n != "recomputed")
+          return usage_error("--normals must be authored or recomputed, not \"" + n + "\"");
+        recomputed_normals = n == "recomputed";
       } else if (a == "-h" || a == "--help") {
         std::cout << kUsage;
         return 0;
@@ -402,8 +410,11 @@ int main(int argc, char** argv) {
       inputs.push_back({rois_name, uint32_t(role), rois_text.size(),
                         lrc::format::fnv1a64(rois_text.data(), rois_text.size())});
     }
+    // The default (authored) is not spelled, so bakes of meshes without normals keep their digest.
     const std::string settings =
-        settings_text(options, rig_mode, rig_options, import_options, spec_path, sel_path);
+        settings_text(options, rig_mode, rig_options, import_options, spec_path, sel_path) +
+        (recomputed_normals ? "; normals=recomputed" : "");
+    if (recomputed_normals) imported.attributes.normals.clear();
     options.inputs = &inputs;
     options.settings_digest = lrc::format::fnv1a64(settings.data(), settings.size());
     const BakeResult result =

@@ -571,10 +571,49 @@ Status check_inputs(Asset& a, const SectionMap& m) {
   return Status::ok;
 }
 
+// Authored normals (after the tangents and the groups): each unit (|n|^2 within
+// 2e-3 of 1) or exactly (0, 0, 0); with tangents, every tangent orthogonal to its
+// nonzero authored normal (|t . n| <= 1e-3); with normal groups, one entry per
+// group (groups are made of equal authored normals). `alloc` gives the scratch
+// (4 bytes per group: the group's first render vertex).
+Status check_authored_normals(Asset& a, const SectionMap& m, const Allocator& alloc) {
+  const uint32_t slot = uint32_t(format::Section::authored_normals);
+  if (!m.at[slot]) return Status::ok;
+  const uint32_t nr = a.counts->render_vertex_count;
+  const float* n = reinterpret_cast<const float*>(m.at[slot]);
+  for (uint32_t r = 0; r < nr; ++r) {
+    const float* v = n + 3 * size_t(r);
+    if (v[0] == 0.0f && v[1] == 0.0f && v[2] == 0.0f) continue;  // none authored
+    if (!(std::fabs(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] - 1.0f) <= 2e-3f)) return Status::bad_mesh;
+    if (const float* t = a.rest_tangents ? a.rest_tangents + 4 * size_t(r) : nullptr)
+      if (!(std::fabs(t[0] * v[0] + t[1] * v[1] + t[2] * v[2]) <= 1e-3f)) return Status::bad_mesh;
+  }
+  if (a.group_count) {
+    constexpr uint32_t kUnseen = 0xFFFFFFFFu;  // render vertex indices are below render_vertex_count
+    uint32_t* first = static_cast<uint32_t*>(alloc.allocate(4 * size_t(a.group_count), 64, alloc.user));
+    if (!first) return Status::out_of_memory;
+    for (uint32_t g = 0; g < a.group_count; ++g) first[g] = kUnseen;
+    Status st = Status::ok;
+    for (uint32_t r = 0; r < nr && st == Status::ok; ++r) {
+      uint32_t& f = first[a.normal_group[r]];
+      if (f == kUnseen)
+        f = r;
+      else if (n[3 * size_t(f)] != n[3 * size_t(r)] || n[3 * size_t(f) + 1] != n[3 * size_t(r) + 1] ||
+               n[3 * size_t(f) + 2] != n[3 * size_t(r) + 2])
+        st = Status::bad_mesh;  // one group, two authored normals
+    }
+    alloc.deallocate(first, alloc.user);
+    if (st != Status::ok) return st;
+  }
+  a.authored_normals = n;
+  return Status::ok;
+}
+
 Status check_render_attributes(Asset& a, const SectionMap& m, const Allocator& alloc) {
   Status st = check_render_uvs(a, m);
   if (st == Status::ok) st = check_rest_tangents(a, m);
   if (st == Status::ok) st = check_normal_groups(a, m, alloc);
+  if (st == Status::ok) st = check_authored_normals(a, m, alloc);
   return st;
 }
 

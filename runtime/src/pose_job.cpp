@@ -120,11 +120,12 @@ Layout layout_for(const Asset* a) {
   l.positions = l.m;
   l.normals = l.positions + align64((3 * n + 1) * sizeof(float));  // + the face loops' padding float
   l.total = l.m + std::max(m_bytes, l.normals - l.positions + align64(4 * n * sizeof(float)));
-  // Split normals (one per normal group) and the tangent frames (a rotation per
-  // welded vertex, written by the solves, read by finish()) live after the rest.
+  // Split normals (one per normal group) and the frames (a rotation per welded
+  // vertex, written by the solves, read by finish() for the tangents and the
+  // authored normals) live after the rest.
   l.group_normals = l.total;
   l.frames = l.group_normals + align64(4 * size_t(a->group_count) * sizeof(float));  // x, y, z, 0 per group
-  l.fans = l.frames + (a->rest_tangents ? align64(9 * n * sizeof(float)) : 0);
+  l.fans = l.frames + (a->rest_tangents || a->authored_normals ? align64(9 * n * sizeof(float)) : 0);
   l.total = l.fans;
   for (uint32_t r = 0; r < nr; ++r) l.total += fan_slice_bytes(a, r);
   return l;
@@ -622,7 +623,8 @@ Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout
 
 // The rotation of every movable vertex of the ROI (free: its solved frame
 // transform M_i, or the refinement's rotation; handle: A), polar-normalized, for
-// the tangent output. Fixed vertices keep the identity written before the solves.
+// the tangents and authored normals. Fixed vertices keep the identity written
+// before the solves.
 template <class T>
 void store_frames(const RoiSolve<T>& s, bool normalized, float* frames) {
   for (uint32_t k = 0; k < s.nv; ++k) {
@@ -634,9 +636,12 @@ void store_frames(const RoiSolve<T>& s, bool normalized, float* frames) {
   }
 }
 
-// The tangent frames of the workspace when this job writes tangents, else null.
-float* tangent_frames(const PoseJob& job, const Layout& layout) {
-  if (!job.output.tangents || !job.asset->rest_tangents) return nullptr;
+// The frames of the workspace when this job writes tangents, or normals of an asset
+// with authored ones (both turn by them), else null.
+float* render_frames(const PoseJob& job, const Layout& layout) {
+  const bool tangents = job.output.tangents && job.asset->rest_tangents;
+  const bool authored = job.output.normals && job.asset->authored_normals;
+  if (!tangents && !authored) return nullptr;
   return reinterpret_cast<float*>(static_cast<uint8_t*>(job.workspace) + layout.frames);
 }
 
@@ -676,7 +681,7 @@ template <class T>
 Status roi_after_substitution(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout, bool normalize,
                               const GuardInputs<T>& g) {
   if (!solution_plausible(s, g)) return Status::unstable_solve;
-  const bool need_frames = job.iterations > 0 || tangent_frames(job, layout);
+  const bool need_frames = job.iterations > 0 || render_frames(job, layout);
   if (need_frames &&
       compact_frames(job, s, normalize)) {  // the compact table gave no M: blend() writes it now
     constrained_frames(s);
@@ -686,7 +691,7 @@ Status roi_after_substitution(const PoseJob& job, const RoiSolve<T>& s, const La
     const Status st = refine_roi(job, s, layout, normalize);
     if (st != Status::ok) return st;
   }
-  if (float* frames = tangent_frames(job, layout)) store_frames(s, normalize || job.iterations > 0, frames);
+  if (float* frames = render_frames(job, layout)) store_frames(s, normalize || job.iterations > 0, frames);
   return Status::ok;
 }
 
@@ -708,7 +713,7 @@ Status solve_roi_warm(const PoseJob& job, uint32_t roi_index, const Layout& layo
   blend(job, s, normalize);
   const Status st = refine_roi(job, s, layout, normalize, true);
   if (st != Status::ok) return st;
-  if (float* frames = tangent_frames(job, layout)) store_frames(s, true, frames);
+  if (float* frames = render_frames(job, layout)) store_frames(s, true, frames);
   return Status::ok;
 }
 
@@ -850,22 +855,89 @@ void scatter(const Asset* a, const float* positions, const NormalSource& n, cons
 // made orthogonal to the posed normal (Gram-Schmidt) and unit; w is kept. A
 // tangent parallel to the normal (possible only under extreme deformation) falls
 // back to the rotated tangent unprojected.
+// Render vertex r's posed tangent: x (its rest tangent turned) made orthogonal to
+// the unit normal nr and unit, w kept.
+void write_tangent(const VertexOutput& out, uint32_t r, float x[3], const float* nr, float w) {
+  const float d = nr[0] * x[0] + nr[1] * x[1] + nr[2] * x[2];
+  const float y[3] = {x[0] - d * nr[0], x[1] - d * nr[1], x[2] - d * nr[2]};
+  const float len2 = y[0] * y[0] + y[1] * y[1] + y[2] * y[2];
+  if (len2 > 1e-12f) {
+    const float inv = 1.0f / std::sqrt(len2);
+    for (int i = 0; i < 3; ++i) x[i] = y[i] * inv;
+  }
+  float* o = reinterpret_cast<float*>(reinterpret_cast<char*>(out.tangents) + r * out.tangent_stride);
+  o[0] = x[0], o[1] = x[1], o[2] = x[2], o[3] = w;
+}
+
+// m v, m a row-major 3x3.
+void turn(const float* m, const float* v, float out[3]) {
+  for (int i = 0; i < 3; ++i) out[i] = m[3 * i] * v[0] + m[3 * i + 1] * v[1] + m[3 * i + 2] * v[2];
+}
+
 void posed_tangents(const Asset* a, const float* frames, const NormalSource& n, const VertexOutput& out) {
   for (uint32_t r = 0; r < a->counts->render_vertex_count; ++r) {
     const float* t = a->rest_tangents + 4 * size_t(r);
-    const float* m = frames + 9 * size_t(a->render_map[r]);
-    const float* nr = n.of(r);
-    float x[3] = {m[0] * t[0] + m[1] * t[1] + m[2] * t[2], m[3] * t[0] + m[4] * t[1] + m[5] * t[2],
-                  m[6] * t[0] + m[7] * t[1] + m[8] * t[2]};
-    const float d = nr[0] * x[0] + nr[1] * x[1] + nr[2] * x[2];
-    const float y[3] = {x[0] - d * nr[0], x[1] - d * nr[1], x[2] - d * nr[2]};
-    const float len2 = y[0] * y[0] + y[1] * y[1] + y[2] * y[2];
-    if (len2 > 1e-12f) {
-      const float inv = 1.0f / std::sqrt(len2);
-      for (int i = 0; i < 3; ++i) x[i] = y[i] * inv;
+    float x[3];
+    turn(frames + 9 * size_t(a->render_map[r]), t, x);
+    write_tangent(out, r, x, n.of(r), t[3]);
+  }
+}
+
+// The smallest rotation c taking the direction of u onto the direction of w, as
+// its axis-times-sine k = u x w and cosine d of the unit vectors; false (c = I)
+// when either is zero or they are nearly opposite (the axis is then ill-defined).
+struct MinArc {
+  float k[3] = {0, 0, 0}, d = 1;
+  bool make(const float* u, const float* w) {
+    const float lu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2], lw = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+    if (!(lu > 0 && lw > 0)) return false;
+    const float s = 1.0f / std::sqrt(lu * lw);
+    d = (u[0] * w[0] + u[1] * w[1] + u[2] * w[2]) * s;
+    k[0] = (u[1] * w[2] - u[2] * w[1]) * s, k[1] = (u[2] * w[0] - u[0] * w[2]) * s;
+    k[2] = (u[0] * w[1] - u[1] * w[0]) * s;
+    return d > -0.99f;
+  }
+  // Rodrigues with sin = |k|, cos = d: x d + k x x + k (k . x) / (1 + d).
+  void apply(float x[3]) const {
+    const float kx = (k[0] * x[0] + k[1] * x[1] + k[2] * x[2]) / (1 + d);
+    const float c[3] = {k[1] * x[2] - k[2] * x[1], k[2] * x[0] - k[0] * x[2], k[0] * x[1] - k[1] * x[0]};
+    for (int i = 0; i < 3; ++i) x[i] = x[i] * d + c[i] + k[i] * kx;
+  }
+};
+
+// Posed authored normals (assets with ANRM): n = c Q a, Q the welded vertex's
+// frame rotation, c the smallest rotation taking Q n0 onto n1 (n0, n1 the rest and
+// posed recomputed normal of r's group or welded vertex): Q keeps the turn about
+// the normal, c what the positions add to the frames (blend zones, the one-shot
+// solve). Both are exact at rest and on rigid parts. Tangents turn by the same
+// c Q, then are made orthogonal to n. Render vertices without an authored normal
+// keep the recomputed one (scatter() wrote it) and the plain tangent path.
+void posed_authored(const Asset* a, const float* frames, const NormalSource& n, const VertexOutput& out) {
+  for (uint32_t r = 0; r < a->counts->render_vertex_count; ++r) {
+    const float* an = a->authored_normals + 3 * size_t(r);
+    const float* q = frames + 9 * size_t(a->render_map[r]);
+    const float* t = a->rest_tangents ? a->rest_tangents + 4 * size_t(r) : nullptr;
+    float x[3];
+    if (an[0] == 0.0f && an[1] == 0.0f && an[2] == 0.0f) {
+      if (t && out.tangents) turn(q, t, x), write_tangent(out, r, x, n.of(r), t[3]);
+      continue;
     }
-    float* o = reinterpret_cast<float*>(reinterpret_cast<char*>(out.tangents) + r * out.tangent_stride);
-    o[0] = x[0], o[1] = x[1], o[2] = x[2], o[3] = t[3];
+    const float* n0 = a->group_count ? a->group_rest_normals + 3 * size_t(a->normal_group[r])
+                                     : a->rest_normals + 3 * size_t(a->render_map[r]);
+    float qn0[3], y[3];
+    turn(q, n0, qn0);
+    MinArc c;
+    const bool correct = c.make(qn0, n.of(r));
+    turn(q, an, y);
+    if (correct) c.apply(y);
+    const float len = std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
+    const float inv = len > 0 ? 1.0f / len : 0.0f;
+    for (float& v : y) v *= inv;
+    if (out.normals) std::memcpy(reinterpret_cast<char*>(out.normals) + r * out.normal_stride, y, 12);
+    if (!t || !out.tangents) continue;
+    turn(q, t, x);
+    if (correct) c.apply(x);
+    write_tangent(out, r, x, y, t[3]);
   }
 }
 
@@ -953,7 +1025,7 @@ Status PoseJob::begin() const {
   uint32_t* used = roi_iterations(*this);
   for (uint32_t r = 0; r < asset->counts->roi_count; ++r) state[r] = kRoiPending, used[r] = 0;
   if (float* frames =
-          tangent_frames(*this, layout_for(asset)))  // identity for every vertex a solve does not move
+          render_frames(*this, layout_for(asset)))  // identity for every vertex a solve does not move
     for (uint32_t v = 0; v < asset->counts->vertex_count; ++v)
       for (int i = 0; i < 9; ++i) frames[9 * size_t(v) + i] = i % 4 == 0 ? 1.0f : 0.0f;
   return Status::ok;
@@ -1080,7 +1152,7 @@ Status PoseJob::finish() const {
     gather_positions<double>(*this, layout, positions);
   else
     gather_positions<float>(*this, layout, positions);
-  float* frames = tangent_frames(*this, layout);
+  float* frames = render_frames(*this, layout);
   NormalSource source{normals, asset->finish.render_slots};
   if (output.normals || frames) {
     if (asset->group_count) {
@@ -1091,7 +1163,10 @@ Status PoseJob::finish() const {
     }
   }
   scatter(asset, positions, source, output);
-  if (frames) posed_tangents(asset, frames, source, output);
+  if (frames && asset->authored_normals)
+    posed_authored(asset, frames, source, output);
+  else if (frames)
+    posed_tangents(asset, frames, source, output);
   frame_record(*this)->mark = 0;  // consumed: the next frame starts with begin()
   return Status::ok;
 }

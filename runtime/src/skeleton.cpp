@@ -259,6 +259,19 @@ Status check_skin_call(const Asset* a, const float* worlds, size_t joint_count, 
   return Status::ok;
 }
 
+// The rest normal render vertex r's skinned normal turns: its authored normal
+// (ANRM), else its group's rest normal, else `welded` (its welded vertex's, of the
+// pose the skinning matrices start from). `rest_space`: it is one of the first two,
+// in the rest pose's space, so on the bind pose it takes the rest-to-pose deltas.
+const float* skin_rest_normal(const Asset* a, uint32_t r, const float* welded, bool& rest_space) {
+  const float* an = a->authored_normals ? a->authored_normals + 3 * size_t(r) : nullptr;
+  rest_space = true;
+  if (an && (an[0] != 0.0f || an[1] != 0.0f || an[2] != 0.0f)) return an;
+  if (a->group_count) return a->group_rest_normals + 3 * size_t(a->normal_group[r]);
+  rest_space = false;
+  return welded;
+}
+
 }  // namespace
 
 Status skin_linear_blend(const Asset* a, const float* worlds, size_t joint_count, void* workspace,
@@ -268,13 +281,12 @@ Status skin_linear_blend(const Asset* a, const float* worlds, size_t joint_count
   // Per joint its skinning matrix, 3x4 row-major: W_j IB_j on the bind pose (BIND),
   // else D_j = W_j W_j_rest^-1 on the rest pose (assets baked without BIND).
   const bool bind = a->bind_positions != nullptr;
-  // Normal groups (hard edges, flat-shaded primitives): each render vertex turns its
-  // group's rest normal, as an engine skins an authored per-corner normal, so a flat
-  // character stays flat. Those normals are rest-space, so on the bind pose they take
-  // the blended rest-to-pose deltas D_j = W_j W_j_rest^-1 (on the rest pose, D_j is the
-  // skinning matrix itself).
-  const bool groups = a->group_count > 0;
-  const bool group_deltas = groups && bind && out.normals;
+  // Authored normals, else normal groups (hard edges, flat-shaded primitives): each
+  // render vertex turns its authored normal or its group's rest normal, as an engine
+  // skins an authored per-corner normal, so a flat character stays flat. Those
+  // normals are rest-space, so on the bind pose they take the blended rest-to-pose
+  // deltas D_j = W_j W_j_rest^-1 (on the rest pose, D_j is the skinning matrix itself).
+  const bool group_deltas = (a->group_count > 0 || a->authored_normals) && bind && out.normals;
   float* d = static_cast<float*>(workspace);
   float* dn = d + 12 * size_t(a->joint_count);
   for (uint32_t j = 0; j < a->joint_count; ++j) {
@@ -307,9 +319,9 @@ Status skin_linear_blend(const Asset* a, const float* worlds, size_t joint_count
     for (int i = 0; i < 3; ++i)
       p[i] = m[4 * i] * x[0] + m[4 * i + 1] * x[1] + m[4 * i + 2] * x[2] + m[4 * i + 3];
     if (out.normals) {
-      const float* nr =
-          groups ? a->group_rest_normals + 3 * size_t(a->normal_group[r]) : rest_normals + 3 * size_t(v);
-      const float* mm = group_deltas ? mn : m;
+      bool rest_space;
+      const float* nr = skin_rest_normal(a, r, rest_normals + 3 * size_t(v), rest_space);
+      const float* mm = group_deltas && rest_space ? mn : m;
       float nn[3];
       for (int i = 0; i < 3; ++i) nn[i] = mm[4 * i] * nr[0] + mm[4 * i + 1] * nr[1] + mm[4 * i + 2] * nr[2];
       const float len = std::sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
@@ -356,9 +368,8 @@ Status skin_dual_quaternion(const Asset* a, const float* worlds, size_t joint_co
   if (st != Status::ok) return st;
   static_assert(kDqFloats <= 24, "skin_workspace_size() holds 24 floats per joint");
   const bool bind = a->bind_positions != nullptr;
-  const bool groups = a->group_count > 0;
-  const bool group_deltas =
-      groups && bind && out.normals;  // rest-space group normals turn by the deltas (as in LBS)
+  // Rest-space (authored or group) normals turn by the deltas, as in LBS.
+  const bool group_deltas = (a->group_count > 0 || a->authored_normals) && bind && out.normals;
   float* dq = static_cast<float*>(workspace);
   for (uint32_t j = 0; j < a->joint_count; ++j) {
     float* e = dq + kDqFloats * j;
@@ -409,10 +420,10 @@ Status skin_dual_quaternion(const Asset* a, const float* worlds, size_t joint_co
     float* p = reinterpret_cast<float*>(reinterpret_cast<char*>(out.positions) + r * out.position_stride);
     for (int i = 0; i < 3; ++i) p[i] = turned[i] + t[i];
     if (out.normals) {
-      const float* nr =
-          groups ? a->group_rest_normals + 3 * size_t(a->normal_group[r]) : rest_normals + 3 * size_t(v);
+      bool rest_space;
+      const float* nr = skin_rest_normal(a, r, rest_normals + 3 * size_t(v), rest_space);
       float nn[3];
-      if (group_deltas) {
+      if (group_deltas && rest_space) {
         const float gi = 1.0f / std::sqrt(bn[0] * bn[0] + bn[1] * bn[1] + bn[2] * bn[2] + bn[3] * bn[3]);
         for (float& c : bn) c *= gi;
         rotate_by(bn, nr, nn);

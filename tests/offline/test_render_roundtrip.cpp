@@ -1,7 +1,11 @@
 // Render attributes from the files: OBJ vt/vn, glTF
-// NORMAL (a primitive without it is flat-shaded), PLY u/v; and spot.obj through
-// lrc-bake and lrc-pose at identity gives back its positions, UVs and seams.
+// NORMAL (a primitive without it is flat-shaded), PLY u/v and nx/ny/nz; spot.obj
+// through lrc-bake and lrc-pose at identity gives back its positions, UVs and
+// seams; lrc-bake --normals keeps or drops the authored normals.
 #include "lrc/offline/import.hpp"
+#include "lrc/offline/procedural.hpp"
+
+#include "asset_impl.hpp"
 
 #include "support/cli_run.hpp"
 #include "support/test_support.hpp"
@@ -107,4 +111,71 @@ TEST_CASE(
   REQUIRE(c.attributes.uv_sets.size() == 1);
   REQUIRE(c.mesh.positions.size() == a.render.render_to_vertex.size());
   CHECK(c.attributes.uv_sets[0] == a.attributes.uv_sets[0]);
+}
+
+TEST_CASE("render attributes: OBJ vn and PLY nx, ny, nz are the authored normals, as stored") {
+  const std::string obj =
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n"
+      "vn 0 0 2\nvn 0 1 0\n"
+      "f 1//1 2//1 3//1\nf 2//1 4//2 3//2\n";
+  const lrc::offline::ImportedMesh m = import_text(obj, lrc::offline::MeshFormat::obj);
+  const auto& n = m.attributes.normals;
+  REQUIRE(n.size() == m.render.render_to_vertex.size());
+  CHECK(n[0] == Eigen::Vector3f(0, 0, 2));  // the bake makes them unit
+  CHECK(n.back() == Eigen::Vector3f(0, 1, 0));
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "property float nx\nproperty float ny\nproperty float nz\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0 0 0 1\n1 0 0 0 0.6 0.8\n0 1 "
+      "0 "
+      "0 0 0\n3 0 1 2\n";
+  const lrc::offline::ImportedMesh p = import_text(ply, lrc::offline::MeshFormat::ply);
+  REQUIRE(p.attributes.normals.size() == 3);
+  CHECK(p.attributes.normals[1] == Eigen::Vector3f(0, 0.6f, 0.8f));
+  CHECK(p.attributes.normals[2] == Eigen::Vector3f(0, 0, 0));  // the bake keeps none for it
+  // Two of the three normal properties: no normals.
+  std::string half = ply;
+  half.replace(half.find("property float nz\n"), 18, "");
+  half.replace(half.find("0 0 0 0 0 1\n"), 12, "0 0 0 0 0\n");
+  half.replace(half.find("1 0 0 0 0.6 0.8\n"), 16, "1 0 0 0 0.6\n");
+  half.replace(half.find("0 1 0 0 0 0\n"), 12, "0 1 0 0 0\n");
+  CHECK(import_text(half, lrc::offline::MeshFormat::ply).attributes.normals.empty());
+}
+
+TEST_CASE("render attributes: lrc-bake --normals authored keeps ANRM, recomputed drops it") {
+  const lrc::offline::Mesh bar = lrc::offline::make_bar(12, 12, 0.2, 2.0);
+  std::string obj;
+  for (const Eigen::Vector3d& x : bar.positions)
+    obj += "v " + std::to_string(x.x()) + " " + std::to_string(x.y()) + " " + std::to_string(x.z()) +
+           "\nvn 0 0 1\n";
+  for (const lrc::offline::Face& f : bar.faces) {
+    obj += "f";
+    for (uint32_t v : f) obj += " " + std::to_string(v + 1) + "//" + std::to_string(v + 1);
+    obj += "\n";
+  }
+  TempDir dir;
+  lrc::test::write_file(dir / "bar.obj", obj);
+  lrc::test::write_file(dir / "spec.json", R"({"rois": [{"name": "bar", "region": {"all": true},
+      "handles": [{"name": "base", "select": {"sphere": {"center": [0, 0, 0], "radius": 0.3}}},
+                  {"name": "tip", "select": {"sphere": {"center": [0, 0, 2], "radius": 0.3}}}]}]})");
+  const auto bake = [&](const std::string& flags, const std::string& out) {
+    return lrc::test::run_tool(
+        LRC_BINARY_DIR "/offline/lrc-bake", dir,
+        quote(dir / "bar.obj") + " --spec " + quote(dir / "spec.json") + flags + " -o " + quote(dir / out));
+  };
+  const auto has_anrm = [&](const std::string& file) {
+    lrc::Asset* a = nullptr;
+    REQUIRE(lrc::load_asset_file((dir / file).c_str(), &a) == lrc::Status::ok);
+    const bool has = a->authored_normals != nullptr;
+    lrc::destroy_asset(a);
+    return has;
+  };
+  const lrc::test::ToolRun authored = bake("", "a.lrc"), recomputed = bake(" --normals recomputed", "r.lrc");
+  REQUIRE_MESSAGE(authored.code == 0, authored.err);
+  REQUIRE_MESSAGE(recomputed.code == 0, recomputed.err);
+  CHECK(has_anrm("a.lrc"));
+  CHECK(!has_anrm("r.lrc"));
+  const lrc::test::ToolRun bad = bake(" --normals some", "x.lrc");
+  CHECK(bad.code == 2);
+  CHECK(bad.err.find("--normals must be authored or recomputed") != std::string::npos);
 }

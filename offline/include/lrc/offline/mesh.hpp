@@ -53,8 +53,15 @@ struct RenderAttributes {
   std::vector<uint32_t> normal_groups;
   // Rest tangents (glTF TANGENT): xyz and w = handedness (+1 or -1).
   std::vector<Eigen::Vector4f> tangents;
+  // Authored normals (glTF NORMAL, OBJ vn, PLY nx/ny/nz) in the rest pose's space
+  // (a glTF instance's world, a skinned mesh's rest skin): NaN in x where none was
+  // authored (a flat primitive's corners, OBJ corners without vn). Not necessarily
+  // unit; the bake normalizes them (ANRM section).
+  std::vector<Eigen::Vector3f> normals;
 
-  bool empty() const { return uv_sets.empty() && normal_groups.empty() && tangents.empty(); }
+  bool empty() const {
+    return uv_sets.empty() && normal_groups.empty() && tangents.empty() && normals.empty();
+  }
 };
 
 // Groups render vertices by (welded vertex, authored normal): `normals` holds per
