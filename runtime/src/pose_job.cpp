@@ -621,16 +621,43 @@ Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout
   return Status::ok;
 }
 
+// Whether M^T M = I within 1e-5 entry by entry.
+template <class T>
+bool near_rotation(const Mat3<T>& m) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j) {
+      const T d = m(0, i) * m(0, j) + m(1, i) * m(1, j) + m(2, i) * m(2, j) - (i == j ? T(1) : T(0));
+      if (!(std::fabs(d) <= T(1e-5))) return false;
+    }
+  return true;
+}
+
 // The rotation of every movable vertex of the ROI (free: its solved frame
 // transform M_i, or the refinement's rotation; handle: A), polar-normalized, for
 // the tangents and authored normals. Fixed vertices keep the identity written
-// before the solves.
+// before the solves. A handle's vertices mostly share one M (its A): the polar of
+// the previous vertex's M is reused while M is bitwise the same (the same bits).
+// `keep_near`: a free vertex's M that is a rotation within 1e-5 (Blend::rotation of
+// rigid handles) is stored as it is, without the polar; only where the frames turn
+// authored normals and no tangents (whose contract is the polar rotation), since
+// posed_authored() corrects the normal's direction anyway.
 template <class T>
-void store_frames(const RoiSolve<T>& s, bool normalized, float* frames) {
+void store_frames(const RoiSolve<T>& s, bool normalized, bool keep_near, float* frames) {
+  Mat3<T> last_m, last_r;
+  bool have_last = false;
   for (uint32_t k = 0; k < s.nv; ++k) {
     if (k >= s.nf && s.source[k - s.nf] == format::kNoHandle) continue;
     Mat3<T> r = s.m[k];
-    if (!normalized || k >= s.nf) detail::polar_rotation(r);
+    if (k >= s.nf && have_last && std::memcmp(last_m.m, r.m, sizeof r.m) == 0) {
+      r = last_r;
+    } else if (k < s.nf && !normalized && keep_near && near_rotation(r)) {
+      // r stands
+    } else if (!normalized || k >= s.nf) {
+      last_m = r;
+      detail::polar_rotation(r);
+      last_r = r;
+      have_last = k >= s.nf;
+    }
     float* f = frames + 9 * size_t(s.map[k]);
     for (int i = 0; i < 9; ++i) f[i] = float(r.m[i]);
   }
@@ -644,6 +671,9 @@ float* render_frames(const PoseJob& job, const Layout& layout) {
   if (!tangents && !authored) return nullptr;
   return reinterpret_cast<float*>(static_cast<uint8_t*>(job.workspace) + layout.frames);
 }
+
+// store_frames' keep_near: the frames turn authored normals only (no tangents).
+bool keep_near_frames(const PoseJob& job) { return job.asset->authored_normals && !job.output.tangents; }
 
 // One ROI, before the substitution: its handles' frames, constrain, blend, the
 // right-hand side (in the ROI's x slice). Nothing outside the ROI's slices and
@@ -691,7 +721,8 @@ Status roi_after_substitution(const PoseJob& job, const RoiSolve<T>& s, const La
     const Status st = refine_roi(job, s, layout, normalize);
     if (st != Status::ok) return st;
   }
-  if (float* frames = render_frames(job, layout)) store_frames(s, normalize || job.iterations > 0, frames);
+  if (float* frames = render_frames(job, layout))
+    store_frames(s, normalize || job.iterations > 0, keep_near_frames(job), frames);
   return Status::ok;
 }
 
@@ -713,7 +744,7 @@ Status solve_roi_warm(const PoseJob& job, uint32_t roi_index, const Layout& layo
   blend(job, s, normalize);
   const Status st = refine_roi(job, s, layout, normalize, true);
   if (st != Status::ok) return st;
-  if (float* frames = render_frames(job, layout)) store_frames(s, true, frames);
+  if (float* frames = render_frames(job, layout)) store_frames(s, true, keep_near_frames(job), frames);
   return Status::ok;
 }
 

@@ -8,6 +8,7 @@
 
 #include "asset_impl.hpp"
 #include "support/asset_edit.hpp"
+#include "support/counting_allocator.hpp"
 #include "support/pose_buffers.hpp"
 #include "support/test_support.hpp"
 
@@ -25,6 +26,7 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <set>
 
 using namespace lrc;
@@ -435,4 +437,46 @@ TEST_CASE("authored normals: the loader refuses a non-unit entry, a tangent off 
   const float none[3] = {0, 0, 0};
   CHECK(load_status(edited(none, other)) == Status::bad_mesh);
   CHECK(load_status(AssetEdit(bar.bytes).seal()) == Status::ok);
+}
+
+TEST_CASE("authored normals: a batched solve and a counting allocator give run()'s bits, no allocation") {
+  const AuthoredBar bar = authored_bar();
+  const AssetPtr a = load(bar.bytes);
+  const BarPose single = pose_bar(a.get(), 60);
+  for (bool tangents : {true, false}) {
+    CAPTURE(tangents);
+    std::vector<std::unique_ptr<PoseBuffers>> buffers;
+    std::vector<std::vector<float>> out_tangents(3, std::vector<float>(single.tangents.size()));
+    std::vector<PoseJob> jobs;
+    for (int i = 0; i < 3; ++i) {
+      buffers.push_back(std::make_unique<PoseBuffers>(a.get()));
+      buffers.back()->handles = single.handles;
+      jobs.push_back(buffers.back()->job(Blend::rotation));
+      if (tangents) jobs.back().output.tangents = out_tangents[size_t(i)].data();
+      REQUIRE(jobs.back().begin() == Status::ok);
+    }
+    {
+      CountingScope scope;
+      Status st = Status::ok;
+      for (uint32_t r = 0; r < asset_roi_count(a.get()); ++r)
+        if (st == Status::ok) st = PoseJob::solve_roi_batch(jobs.data(), uint32_t(jobs.size()), r);
+      for (const PoseJob& j : jobs)
+        if (st == Status::ok) st = j.finish();
+      const AllocationCounts c = scope.counts();
+      REQUIRE(st == Status::ok);
+      CHECK(c.allocations == 0);
+    }
+    for (int i = 0; i < 3; ++i) {
+      if (tangents) {
+        CHECK(buffers[size_t(i)]->normals == single.normals);
+        CHECK(out_tangents[size_t(i)] == single.tangents);
+      } else {  // without tangents the free frames may skip the polar: within 1e-5 of it
+        double worst = 0;
+        for (size_t r = 0; r < single.normals.size() / 3; ++r)
+          worst =
+              std::max(worst, degrees_between(at3(buffers[size_t(i)]->normals, r), at3(single.normals, r)));
+        CHECK(worst <= 0.01);
+      }
+    }
+  }
 }
