@@ -13,7 +13,8 @@
 // over the clip). Times are this thread's CPU time (a shared machine's descheduled
 // time is not counted), median over the frames.
 // Usage: lrc-bench-skin [CHAR.glb...] [--clip NAME] [--frames N] [--iterations K] [--core-weight W]
-//                       [--weights uniform|cotangent] [--meshes DIR]
+//                       [--weights uniform|cotangent] [--normals authored|recomputed] [--meshes DIR]
+// --normals: bake with the mesh's authored normals (the default, as lrc-bake) or without.
 #include "joint_rotation.hpp"
 #include "lrc/animation.hpp"
 #include "lrc/lrc.hpp"
@@ -69,6 +70,7 @@ struct Settings {
   uint32_t iterations = lrc::kRecommendedIterations;
   lrc::offline::SkinRigOptions rig;
   lrc::offline::LaplacianWeights weights = lrc::offline::LaplacianWeights::uniform;
+  bool recomputed_normals = false;  // --normals recomputed: bake without the authored normals
 };
 
 // One character: bakes it, then times the four per-frame paths on the same frames.
@@ -81,9 +83,12 @@ bool run_case(const char* name, const lrc::offline::Mesh& mesh, const lrc::offli
   lrc::offline::BakeOptions options;
   options.rig = &rig;
   options.weights = s.weights;
+  lrc::offline::RenderAttributes baked = attributes;
+  if (s.recomputed_normals) baked.normals.clear();
+  const bool authored = std::any_of(baked.normals.begin(), baked.normals.end(),
+                                    [](const Eigen::Vector3f& n) { return !std::isnan(n.x()); });
   const std::vector<uint8_t> bytes =
-      lrc::offline::bake_asset(mesh, render, attributes, lrc::offline::build_topology(mesh), rois, options)
-          .bytes;
+      lrc::offline::bake_asset(mesh, render, baked, lrc::offline::build_topology(mesh), rois, options).bytes;
   lrc::Asset* asset = nullptr;
   if (lrc::load_asset(bytes.data(), bytes.size(), &asset) != lrc::Status::ok)
     return std::fprintf(stderr, "%s: load failed\n", name), false;
@@ -162,11 +167,11 @@ bool run_case(const char* name, const lrc::offline::Mesh& mesh, const lrc::offli
     ok &= lrc::skin_dual_quaternion(asset, worlds.data(), joints, skin, ss, job.output) == lrc::Status::ok;
   });
   std::printf(
-      "%s: %u vertices, %u joints, %zu handles, %s weights%s%s; per-frame median over %d frames, one "
-      "thread:\n",
+      "%s: %u vertices, %u joints, %zu handles, %s weights, %s normals%s%s; per-frame median over %d "
+      "frames, one thread:\n",
       name, lrc::asset_vertex_count(asset), joints, handles.size(),
       s.weights == lrc::offline::LaplacianWeights::cotangent ? "cotangent" : "uniform",
-      clip_name ? ", clip " : "", clip_name ? clip_name : "", s.frames);
+      authored ? "authored" : "recomputed", clip_name ? ", clip " : "", clip_name ? clip_name : "", s.frames);
   std::printf("  clip + joints -> handle transforms   %8.4f ms\n", fk);
   std::printf("  lrc one-shot (Blend::rotation)       %8.4f ms (including the joints)\n", lrc_ms);
   std::printf("  lrc + %2u refinement iterations       %8.4f ms\n", s.iterations, refined_ms);
@@ -201,13 +206,17 @@ int main(int argc, char** argv) {
       ++i;
     else if (!std::strcmp(argv[i], "--clip") && i + 1 < argc)
       clip = argv[++i];
+    else if (!std::strcmp(argv[i], "--normals") && i + 1 < argc &&
+             (!std::strcmp(argv[i + 1], "authored") || !std::strcmp(argv[i + 1], "recomputed")))
+      s.recomputed_normals = !std::strcmp(argv[++i], "recomputed");
     else if (argv[i][0] != '-')
       paths.push_back(argv[i]);
     else {
       std::fprintf(stderr,
                    "usage: lrc-bench-skin [CHAR.glb...] [--clip NAME] [--frames N] [--iterations K] "
                    "[--core-weight W]\n"
-                   "                      [--weights uniform|cotangent] [--meshes DIR]\n");
+                   "                      [--weights uniform|cotangent] [--normals authored|recomputed] "
+                   "[--meshes DIR]\n");
       return 2;
     }
   }
