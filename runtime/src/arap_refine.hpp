@@ -249,6 +249,19 @@ void fit_rotations(const T (&s)[9][W], T (&r)[9][W], T omega) {
   }
 }
 
+// The fit's gain over the first `lanes` lanes: sum tr(r'^T s) - tr(r^T s), r' the
+// fitted rotations (local_step_impl's gain), as sum_ij (r' - r)_ij s_ij per lane in
+// T (it vectorizes, and needs no difference of two large traces), summed in double.
+template <class T, int W>
+double fit_gain(const T (&s)[9][W], const T (&before)[9][W], const T (&after)[9][W], uint32_t lanes) {
+  T lane[W] = {};
+  for (int i = 0; i < 9; ++i)
+    for (int l = 0; l < W; ++l) lane[l] += (after[i][l] - before[i][l]) * s[i][l];
+  double sum = 0;
+  for (uint32_t l = 0; l < lanes; ++l) sum += double(lane[l]);
+  return sum;
+}
+
 // Constrained vertices' transforms and displacements: identity and 0 on the fixed
 // set, A and A (x_rest - p) + p + t - x_rest on a handle's vertices. With
 // `position_only_only`, only the vertices of position-only handles are rewritten.
@@ -317,10 +330,13 @@ void fit_constrained(const RoiView<T>& roi, const RefineHandle<T>* handles, Mat3
 // energy at the current positions and the rotations they were solved with (m on
 // entry): sum_k sum_j w_kj |(x_j - x_k) - R_k e_kj|^2, each term formed directly
 // (no cancellation near rest), in double across vertices. The covariances and fits
-// are the same operations either way, so the same bits.
+// are the same operations either way, so the same bits. With `gain` too, it adds
+// the free rotations' fit gain sum_k tr(R_k'^T S_k) - tr(R_k^T S_k) (R' the fitted
+// rotation; fit_gain): the energy at the fitted rotations is *energy - 2 *gain,
+// since E_k(R) = sum_j w_kj (|x_j - x_k|^2 + |e_kj|^2) - 2 tr(R^T S_k).
 template <class T, int L, bool Weighted, bool Energy>
 void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handles, Mat3<T>* m,
-                     const T* d, T omega, double* energy) {
+                     const T* d, T omega, double* energy, double* gain) {
   if (fit_handles)
     for (uint32_t h = 0; h < roi.handle_count; ++h)
       handles[h].covariance = Mat3<T>{{0, 0, 0, 0, 0, 0, 0, 0, 0}};
@@ -368,7 +384,14 @@ void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_h
       if constexpr (Energy)
         if (l < lanes) *energy += double(vertex_energy);
     }
+    T before[9][W];
+    if constexpr (Energy)
+      if (gain)
+        for (int i = 0; i < 9; ++i)
+          for (int l = 0; l < W; ++l) before[i][l] = rb[i][l];
     fit_rotations<T, W>(sb, rb, omega);
+    if constexpr (Energy)
+      if (gain) *gain += fit_gain<T, W>(sb, before, rb, lanes);
     for (uint32_t l = 0; l < lanes; ++l)
       for (int i = 0; i < 9; ++i) m[first + l].m[i] = rb[i][l];
   }
@@ -378,20 +401,143 @@ void local_step_impl(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_h
   if (fans) fit_constrained<T>(roi, handles, m, omega);
 }
 
-// `energy` null: no energy (local_step_impl).
+// `energy` null: no energy; `gain` (only with `energy`) null: no fit gain (local_step_impl).
 template <class T, int L>
 void local_step(const RoiView<T>& roi, RefineHandle<T>* handles, bool fit_handles, Mat3<T>* m, const T* d,
-                T omega, double* energy = nullptr) {
+                T omega, double* energy = nullptr, double* gain = nullptr) {
   if (roi.edge_weights) {
     if (energy)
-      local_step_impl<T, L, true, true>(roi, handles, fit_handles, m, d, omega, energy);
+      local_step_impl<T, L, true, true>(roi, handles, fit_handles, m, d, omega, energy, gain);
     else
-      local_step_impl<T, L, true, false>(roi, handles, fit_handles, m, d, omega, nullptr);
+      local_step_impl<T, L, true, false>(roi, handles, fit_handles, m, d, omega, nullptr, nullptr);
   } else if (energy) {
-    local_step_impl<T, L, false, true>(roi, handles, fit_handles, m, d, omega, energy);
+    local_step_impl<T, L, false, true>(roi, handles, fit_handles, m, d, omega, energy, gain);
   } else {
-    local_step_impl<T, L, false, false>(roi, handles, fit_handles, m, d, omega, nullptr);
+    local_step_impl<T, L, false, false>(roi, handles, fit_handles, m, d, omega, nullptr, nullptr);
   }
+}
+
+// Anderson acceleration of the plain alternation (omega = 1), type II (Walker and
+// Ni 2011) with an energy safeguard (Peng et al. 2018, pose_job.cpp's refinement):
+// the alternation is a fixed-point map x -> G(x) on the free vertices' rows of the
+// solve vector; with the residual f = G(x) - x and the last `count` differences
+// dF_j = f_j+1 - f_j, dG_j = G(x_j+1) - G(x_j) (ring buffers of `depth` columns of n
+// scalars), the next iterate is G(x) - dG gamma, gamma the least-squares fit of f by
+// dF: (dF^T dF + lambda I) gamma = dF^T f, lambda = 1e-10 tr(dF^T dF) (Tikhonov, so
+// that near-parallel columns do not blow gamma up), in double (float round-off in
+// dF^T dF), Cholesky on the stack. dF^T dF and dF^T f are kept from step to step:
+// a step adds one column, so it forms one row of dF^T dF, and dF^T f gains that
+// row (f_new = f_old + the new column), so a step reads each history column once.
+constexpr uint32_t kMaxAndersonDepth = 8;
+template <class T>
+struct AndersonHistory {
+  T* df;          // depth columns of n
+  T* dg;          // depth columns of n
+  T* f_prev;      // the last residual G(x) - x
+  T* g_prev;      // the last G(x): the iterate a rejected mix falls back to
+  T* x_in;        // the iterate the running step started from
+  double* gram;   // depth x depth: dF^T dF by ring slot
+  double* dot_f;  // depth: dF^T f_prev by ring slot
+  size_t n;
+  uint32_t depth, count, next;
+  bool primed;  // f_prev and g_prev hold a step
+};
+
+// gamma from the kept dF^T dF and dF^T f (ring slots 0..count-1, the fit does not
+// depend on their order); false when the system is singular or not finite.
+template <class T>
+bool anderson_coefficients(const AndersonHistory<T>& h, double* gamma) {
+  double a[kMaxAndersonDepth][kMaxAndersonDepth], b[kMaxAndersonDepth];
+  const uint32_t c = h.count;
+  double trace = 0;
+  for (uint32_t i = 0; i < c; ++i) {
+    for (uint32_t j = 0; j < c; ++j) a[i][j] = h.gram[h.depth * i + j];
+    b[i] = h.dot_f[i];
+    trace += a[i][i];
+  }
+  if (!(trace > 0) || !std::isfinite(trace)) return false;
+  for (uint32_t i = 0; i < c; ++i) a[i][i] += 1e-10 * trace;
+  for (uint32_t j = 0; j < c; ++j) {  // a = L L^T in place (lower triangle)
+    for (uint32_t k = 0; k < j; ++k) a[j][j] -= a[j][k] * a[j][k];
+    if (!(a[j][j] > 0)) return false;
+    a[j][j] = std::sqrt(a[j][j]);
+    for (uint32_t i = j + 1; i < c; ++i) {
+      for (uint32_t k = 0; k < j; ++k) a[i][j] -= a[i][k] * a[j][k];
+      a[i][j] /= a[j][j];
+    }
+  }
+  for (uint32_t i = 0; i < c; ++i) {  // L y = b, then L^T gamma = y
+    for (uint32_t k = 0; k < i; ++k) b[i] -= a[i][k] * b[k];
+    b[i] /= a[i][i];
+  }
+  for (uint32_t i = c; i-- > 0;) {
+    for (uint32_t k = i + 1; k < c; ++k) b[i] -= a[k][i] * b[k];
+    b[i] /= a[i][i];
+  }
+  for (uint32_t i = 0; i < c; ++i) gamma[i] = b[i];
+  return std::isfinite(trace);
+}
+
+// a^T b over n scalars in double, in 4 partial sums (so that it vectorizes).
+template <class T>
+double dot_double(const T* a, const T* b, size_t n) {
+  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  size_t r = 0;
+  for (; r + 4 <= n; r += 4) {
+    s0 += double(a[r]) * double(b[r]), s1 += double(a[r + 1]) * double(b[r + 1]);
+    s2 += double(a[r + 2]) * double(b[r + 2]), s3 += double(a[r + 3]) * double(b[r + 3]);
+  }
+  for (; r < n; ++r) s0 += double(a[r]) * double(b[r]);
+  return (s0 + s1) + (s2 + s3);
+}
+
+// The new column (slot `slot`) of dF and dG from the step x_in -> g, f_prev and
+// g_prev moved on (f_prev is then f), and the column's products with the `kept`
+// columns in use and with f.
+template <class T>
+void anderson_column(AndersonHistory<T>& h, const T* g, uint32_t slot, uint32_t kept, double* products,
+                     double& with_f) {
+  T* df = h.df + h.n * slot;
+  T* dg = h.dg + h.n * slot;
+  for (size_t r = 0; r < h.n; ++r) {
+    const T f = g[r] - h.x_in[r];
+    df[r] = f - h.f_prev[r];
+    dg[r] = g[r] - h.g_prev[r];
+    h.f_prev[r] = f, h.g_prev[r] = g[r];
+  }
+  for (uint32_t j = 0; j < kept; ++j) products[j] = dot_double(df, h.df + h.n * j, h.n);
+  with_f = dot_double(df, h.f_prev, h.n);
+}
+
+// After a step x_in -> g (g: the free rows of the solve vector, overwritten): the new
+// differences into the history, then g <- g - dG gamma. True when g was mixed (a
+// history to mix with and a regular system), false when it is left as G(x_in).
+template <class T>
+bool anderson_mix(AndersonHistory<T>& h, T* g) {
+  if (!h.primed) {
+    for (size_t r = 0; r < h.n; ++r) h.f_prev[r] = g[r] - h.x_in[r], h.g_prev[r] = g[r];
+    h.primed = true;
+    return false;
+  }
+  const uint32_t slot = h.next;
+  const uint32_t kept = h.count < h.depth ? h.count + 1 : h.depth;  // slots in use after this step
+  double products[kMaxAndersonDepth], with_f = 0;
+  anderson_column(h, g, slot, kept, products, with_f);
+  // dF_j^T f_new = dF_j^T f_old + dF_j^T dF_new for the older columns; the new one's directly.
+  for (uint32_t j = 0; j < kept; ++j) {
+    h.gram[h.depth * slot + j] = h.gram[h.depth * j + slot] = products[j];
+    h.dot_f[j] = j == slot ? with_f : h.dot_f[j] + products[j];
+  }
+  h.next = (h.next + 1) % h.depth;
+  h.count = kept;
+  double gamma[kMaxAndersonDepth];
+  if (!anderson_coefficients(h, gamma)) return false;
+  for (uint32_t j = 0; j < h.count; ++j) {  // column by column, in T (it vectorizes)
+    const T c = T(gamma[j]);
+    const T* dg = h.dg + h.n * j;
+    for (size_t r = 0; r < h.n; ++r) g[r] -= c * dg[r];
+  }
+  return true;
 }
 
 // Before the first iteration: the free vertices' m must be rotations (the rotation

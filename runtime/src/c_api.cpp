@@ -74,6 +74,9 @@ static_assert(LRC_MAX_ITERATIONS == lrc::kMaxIterations &&
 static_assert(LRC_RECOMMENDED_TOLERANCE == lrc::kRecommendedTolerance &&
                   LRC_CONVERGE_ITERATION_CAP == lrc::kConvergeIterationCap,
               "LRC_RECOMMENDED_TOLERANCE / LRC_CONVERGE_ITERATION_CAP differ from lrc::");
+static_assert(LRC_MAX_ACCELERATION == lrc::kMaxAcceleration &&
+                  LRC_RECOMMENDED_ACCELERATION == lrc::kRecommendedAcceleration,
+              "LRC_*_ACCELERATION != lrc::k*Acceleration");
 
 static_assert(sizeof(lrc_vertex_output) == sizeof(lrc::VertexOutput), "lrc_vertex_output size");
 LRC_SAME_FIELD(lrc_vertex_output, lrc::VertexOutput, positions);
@@ -231,6 +234,9 @@ lrc_handle_transform lrc_transform_matrix(const float linear[9], const float tra
 }
 
 size_t lrc_pose_workspace_size(const lrc_asset* a) { return lrc::pose_workspace_size(from_c(a)); }
+size_t lrc_pose_workspace_size_accelerated(const lrc_asset* a, uint32_t acceleration) {
+  return lrc::pose_workspace_size(from_c(a), acceleration);
+}
 
 // The C job as a PoseJob; false when an enum holds a value that names no mode.
 // The C vertex output as the C++ one (every field, tangents included).
@@ -267,6 +273,7 @@ static bool to_job(const lrc_pose_job* c, lrc::PoseJob* job) {
   job->iterations = c->iterations;
   job->tolerance = c->tolerance;
   job->warm_start = c->warm_start;
+  job->acceleration = c->acceleration;
   return true;
 }
 
@@ -286,6 +293,7 @@ lrc_pose_job lrc_pose_job_default(void) {
   c.iterations = d.iterations;
   c.tolerance = d.tolerance;
   c.warm_start = d.warm_start;
+  c.acceleration = d.acceleration;
   return c;
 }
 

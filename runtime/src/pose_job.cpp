@@ -31,6 +31,8 @@
 
 namespace lrc {
 
+static_assert(kMaxAcceleration == detail::kMaxAndersonDepth, "one bound on the history");
+
 namespace {
 
 using detail::Mat3;
@@ -139,6 +141,27 @@ RoiSlices slices_for(const Asset* a, const Layout& l, uint32_t roi) {
   for (uint32_t r = 0; r < roi; ++r)
     s.x += x_slice_bytes(a, r), s.m += m_slice_bytes(a, r), s.fans += fan_slice_bytes(a, r);
   return s;
+}
+
+// PoseJob::acceleration = depth: per ROI a slice after the whole plain layout
+// (arap_refine.hpp's AndersonHistory): 2 depth + 3 rows of kLanes per free vertex,
+// then the state a rejected mix restores, the frame transforms of every ROI vertex
+// and a rotation per handle.
+size_t accel_rows_bytes(const Asset* a, uint32_t r, uint32_t depth) {
+  return align64((2 * size_t(depth) + 3) * (a->is_double ? kLanes<double> : kLanes<float>)*scalar_bytes(a) *
+                 a->rois[r].free_count);
+}
+size_t accel_slice_bytes(const Asset* a, uint32_t r, uint32_t depth) {
+  if (!depth) return 0;
+  return accel_rows_bytes(a, r, depth) + align64(9 * scalar_bytes(a) * a->rois[r].vertex_count) +
+         align64(9 * scalar_bytes(a) * a->rois[r].handle_count) +
+         align64((depth + 1) * depth * sizeof(double));
+}
+// The workspace a job needs: the plain layout, and the acceleration's slices.
+size_t workspace_needed(const Asset* a, uint32_t depth) {
+  size_t total = layout_for(a).total;
+  for (uint32_t r = 0; depth && r < a->counts->roi_count; ++r) total += accel_slice_bytes(a, r, depth);
+  return total;
 }
 
 FrameRecord* frame_record(const PoseJob& job) { return static_cast<FrameRecord*>(job.workspace); }
@@ -554,6 +577,134 @@ bool solution_plausible(const RoiSolve<T>& s, const GuardInputs<T>& g) {
                                          double(g.edge2), double(g.deviation2));
 }
 
+constexpr int kWarmFits = 3;  // local steps of a warm start's first iteration
+
+// The global step of a refinement iteration: the position-only handles placed
+// again, the guard's constrained inputs (as constrain() takes them), the
+// right-hand side with M := R and the substitution; false when the guard rejects.
+template <class T>
+bool refine_solve(const PoseJob& job, const RoiSolve<T>& s, const detail::RoiView<T>& view,
+                  const detail::RefineHandle<T>* rh, bool any_position_only) {
+  GuardInputs<T> g;
+  if (any_position_only) detail::place_constrained<T, kLanes<T>>(view, rh, s.m, s.x, true);
+  for (uint32_t k = s.nf; k < s.nv; ++k) {
+    const T* xk = s.x + kLanes<T> * size_t(k);
+    g.displacement2 = std::max(g.displacement2, xk[0] * xk[0] + xk[1] * xk[1] + xk[2] * xk[2]);
+    g.deviation2 = std::max(g.deviation2, detail::frame_deviation2(s.m[k]));
+  }
+  rhs(s, g);
+  substitute(job.asset, s);
+  return solution_plausible(s, g);
+}
+
+// ROI s's slice of the acceleration (accel_slice_bytes): its history, and the
+// frame transforms and handle rotations a rejected mix restores.
+template <class T>
+struct AccelSlice {
+  detail::AndersonHistory<T> history;
+  Mat3<T>* m;
+  Mat3<T>* handles;
+};
+template <class T>
+AccelSlice<T> accel_slice(const PoseJob& job, const Layout& layout, const RoiSolve<T>& s) {
+  size_t at = layout.total;  // workspace_needed(): the slices follow the plain layout
+  for (uint32_t r = 0; r < s.index; ++r) at += accel_slice_bytes(job.asset, r, job.acceleration);
+  uint8_t* base = static_cast<uint8_t*>(job.workspace) + at;
+  const size_t n = kLanes<T> * size_t(s.nf);
+  T* rows = reinterpret_cast<T*>(base);
+  AccelSlice<T> a;
+  const uint32_t depth = job.acceleration;
+  a.history = {rows,
+               rows + n * depth,
+               rows + 2 * n * depth,
+               rows + (2 * depth + 1) * n,
+               rows + (2 * depth + 2) * n,
+               nullptr,
+               nullptr,
+               n,
+               depth,
+               0,
+               0,
+               false};
+  a.m = reinterpret_cast<Mat3<T>*>(base + accel_rows_bytes(job.asset, s.index, depth));
+  a.handles = reinterpret_cast<Mat3<T>*>(reinterpret_cast<uint8_t*>(a.m) + align64(sizeof(Mat3<T>) * s.nv));
+  a.history.gram =
+      reinterpret_cast<double*>(reinterpret_cast<uint8_t*>(a.handles) + align64(sizeof(Mat3<T>) * s.nh));
+  a.history.dot_f = a.history.gram + depth * depth;
+  return a;
+}
+
+// The local step of the accelerated refinement (omega = 1, the plain alternation,
+// which is what Anderson mixing extrapolates: on the over-relaxed one the safeguard
+// rejects nearly every mix). Returns the free vertices' ARAP energy at the current
+// positions and the rotations just fitted to them (local_step_impl's gain): the
+// energy of the positions themselves, which a mix must lower. The energy at the
+// rotations that gave the positions (the plain stop's) is no test for a mix: the
+// plain iterate minimizes it, so a mix is never below it.
+template <class T>
+double accelerated_local_step(const detail::RoiView<T>& view, detail::RefineHandle<T>* rh,
+                              bool any_position_only, const RoiSolve<T>& s, bool warm_first) {
+  double energy = 0, gain = 0;
+  for (int f = 1; warm_first && f < kWarmFits; ++f)
+    detail::local_step<T, kLanes<T>>(view, rh, any_position_only, s.m, s.x, T(1));
+  detail::local_step<T, kLanes<T>>(view, rh, any_position_only, s.m, s.x, T(1), &energy, &gain);
+  return energy - 2 * gain;
+}
+
+// The rotations a mixed iterate's local step starts from, saved (save) or put back.
+template <class T>
+void accel_state(const RoiSolve<T>& s, detail::RefineHandle<T>* rh, const AccelSlice<T>& a, bool save) {
+  if (save) {
+    std::copy(s.m, s.m + s.nv, a.m);
+    for (uint32_t j = 0; j < s.nh; ++j) a.handles[j] = rh[j].a;
+  } else {
+    std::copy(a.m, a.m + s.nv, s.m);
+    for (uint32_t j = 0; j < s.nh; ++j) rh[j].a = a.handles[j];
+  }
+}
+
+// PoseJob::acceleration: Anderson acceleration of the plain alternation
+// (arap_refine.hpp's anderson_mix), with the energy safeguard of Peng et al. 2018:
+// the local step after a mix measures the mix's energy at the rotations fitted to
+// it; where that is not below the last accepted energy, or (with a tolerance) below
+// it by less than the tolerance, the mix is refused: the positions go back to the
+// plain iterate it came from, the rotations to those that gave it, the history is
+// cleared, and the local step runs again there (one extra local step). So the
+// accepted energies do not rise, the tolerance stop is decided on a plain step, and
+// a stop after k iterations leaves the positions a cap of k gives. No mix after the
+// last iteration.
+template <class T>
+Status refine_accelerated(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout,
+                          const detail::RoiView<T>& view, detail::RefineHandle<T>* rh, bool any_position_only,
+                          bool warm) {
+  AccelSlice<T> a = accel_slice(job, layout, s);
+  detail::AndersonHistory<T>& h = a.history;
+  const bool converge = job.tolerance > 0;
+  double accepted = 0;
+  bool mixed = false;
+  uint32_t& used = roi_iterations(job)[s.index];
+  used = 0;
+  for (uint32_t it = 0; it < job.iterations; ++it) {
+    if (mixed) accel_state(s, rh, a, true);
+    double energy = accelerated_local_step(view, rh, any_position_only, s, warm && it == 0);
+    const bool small = converge && !(accepted - energy > double(job.tolerance) * accepted);
+    if (mixed && (small || !(energy <= accepted))) {  // the mix is refused: back to the plain iterate
+      std::copy(h.g_prev, h.g_prev + h.n, s.x);
+      accel_state(s, rh, a, false);
+      h.count = h.next = 0, h.primed = false;
+      energy = accelerated_local_step(view, rh, any_position_only, s, false);
+    }
+    if (converge && it > 0 && !(accepted - energy > double(job.tolerance) * accepted)) break;
+    accepted = energy;
+    std::copy(s.x, s.x + h.n, h.x_in);
+    if (!refine_solve(job, s, view, rh, any_position_only)) return Status::unstable_solve;
+    used = it + 1;
+    mixed = it + 1 < job.iterations && detail::anderson_mix(h, s.x);
+  }
+  if (used > 0) roi_warm(job)[s.index] = kWarmMark;
+  return Status::ok;
+}
+
 // As-rigid-as-possible refinement from the LRC solution (lrc-math.md §4c): each
 // iteration fits the free vertices' rotations (and position-only handles') to the
 // current solution (arap_refine.hpp: one Newton step each, over-relaxed by
@@ -562,8 +713,8 @@ bool solution_plausible(const RoiSolve<T>& s, const GuardInputs<T>& g) {
 // same guard. With a tolerance, the local step also measures the energy that the last
 // solve reached, and the refinement stops there when it fell by less than tolerance
 // times the one before (PoseJob::tolerance); the count of completed iterations goes
-// to the workspace (PoseJob::iterations_used).
-constexpr int kWarmFits = 3;  // local steps of a warm start's first iteration
+// to the workspace (PoseJob::iterations_used). With PoseJob::acceleration, the
+// accelerated iteration instead (refine_accelerated).
 // Warm (PoseJob::warm_start): s.x holds the last refined solution, whose constrained
 // vertices are placed again here, and a position-only handle keeps its fitted rotation.
 template <class T>
@@ -587,6 +738,7 @@ Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout
                                             slices_for(job.asset, layout, s.index).fans);
   detail::start_rotations<T>(view, normalize, s.m);
   if (warm) detail::place_constrained<T, kLanes<T>>(view, rh, s.m, s.x, false);
+  if (job.acceleration) return refine_accelerated(job, s, layout, view, rh, any_position_only, warm);
   const T omega = T(detail::kOverRelaxation);
   const bool converge = job.tolerance > 0;
   double previous = 0;
@@ -604,16 +756,7 @@ Status refine_roi(const PoseJob& job, const RoiSolve<T>& s, const Layout& layout
     if (converge && it > 0 && !(previous - energy > double(job.tolerance) * previous))
       break;  // converged, or it rose (or NaN)
     previous = energy;
-    GuardInputs<T> g;
-    if (any_position_only) detail::place_constrained<T, kLanes<T>>(view, rh, s.m, s.x, true);
-    for (uint32_t k = s.nf; k < s.nv; ++k) {  // the guard's constrained inputs, as constrain() takes them
-      const T* xk = s.x + kLanes<T> * size_t(k);
-      g.displacement2 = std::max(g.displacement2, xk[0] * xk[0] + xk[1] * xk[1] + xk[2] * xk[2]);
-      g.deviation2 = std::max(g.deviation2, detail::frame_deviation2(s.m[k]));
-    }
-    rhs(s, g);
-    substitute(job.asset, s);
-    if (!solution_plausible(s, g)) return Status::unstable_solve;
+    if (!refine_solve(job, s, view, rh, any_position_only)) return Status::unstable_solve;
     used = it + 1;
   }
   if (used > 0) roi_warm(job)[s.index] = kWarmMark;
@@ -895,6 +1038,9 @@ Status check_frame(const PoseJob& job) {
   if (!job.asset || !job.workspace) return Status::invalid_argument;
   if (reinterpret_cast<uintptr_t>(job.workspace) % kWorkspaceAlignment) return Status::invalid_argument;
   if (job.workspace_size < layout_for(job.asset).total) return Status::workspace_too_small;
+  if (job.acceleration > kMaxAcceleration) return Status::invalid_argument;
+  if (job.acceleration && job.workspace_size < workspace_needed(job.asset, job.acceleration))
+    return Status::workspace_too_small;
   if (frame_record(job)->mark != kFrameMark)
     return Status::invalid_argument;  // no begin() since the last finish()
   return Status::ok;
@@ -903,6 +1049,9 @@ Status check_frame(const PoseJob& job) {
 }  // namespace
 
 size_t pose_workspace_size(const Asset* asset) { return asset ? layout_for(asset).total : 0; }
+size_t pose_workspace_size(const Asset* asset, uint32_t acceleration) {
+  return asset && acceleration <= kMaxAcceleration ? workspace_needed(asset, acceleration) : 0;
+}
 
 Status PoseJob::validate() const {
   if (!asset || !workspace || !output.positions) return Status::invalid_argument;
@@ -911,10 +1060,11 @@ Status PoseJob::validate() const {
   if (blend != Blend::linear && blend != Blend::rotation) return Status::invalid_argument;
   if (normalize != Normalize::automatic && normalize != Normalize::never && normalize != Normalize::always)
     return Status::invalid_argument;
-  if (iterations > kMaxIterations || !(tolerance >= 0) || !std::isfinite(tolerance) || warm_start > 1)
+  if (iterations > kMaxIterations || !(tolerance >= 0) || !std::isfinite(tolerance) || warm_start > 1 ||
+      acceleration > kMaxAcceleration)
     return Status::invalid_argument;
   if (reinterpret_cast<uintptr_t>(workspace) % kWorkspaceAlignment) return Status::invalid_argument;
-  if (workspace_size < layout_for(asset).total) return Status::workspace_too_small;
+  if (workspace_size < workspace_needed(asset, acceleration)) return Status::workspace_too_small;
   if (output.vertex_count < asset->counts->render_vertex_count) return Status::output_too_small;
   if (output.position_stride < 3 * sizeof(float) ||
       (output.normals && output.normal_stride < 3 * sizeof(float)))

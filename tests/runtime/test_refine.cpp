@@ -10,6 +10,7 @@
 #include "support/pose_buffers.hpp"
 #include "support/pose_harness.hpp"
 #include "support/pose_refined.hpp"
+#include "support/refine_cases.hpp"
 #include "support/test_support.hpp"
 
 #include <doctest/doctest.h>
@@ -44,38 +45,6 @@ offline::ArapHandleInput oracle_input(const HandleTransform& h) {
   in.translation = Eigen::Vector3d(h.translation[0], h.translation[1], h.translation[2]);
   in.position_only = h.position_only;
   return in;
-}
-
-// A bar whose ROI is its upper 70% with the top as handle, pivot at the ROI's root.
-offline::RoiSpec bar_roi(const offline::Mesh& bar, double pivot_z) {
-  offline::RoiSpec roi = roi_where(
-      bar, "bend", [](const Eigen::Vector3d& x) { return x.z() > 0.3; },
-      [](const Eigen::Vector3d& x) { return x.z() > 0.95; });
-  roi.handles[0].pivot = Eigen::Vector3d(0, 0, pivot_z);
-  return roi;
-}
-
-Eigen::Vector3d fixed_centroid(const offline::RoiRoles& roles, const offline::Mesh& mesh) {
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  size_t n = 0;
-  for (size_t v = 0; v < mesh.positions.size(); ++v)
-    if (roles.role[v] == offline::RoiRoles::fixed) c += mesh.positions[v], ++n;
-  return c / double(n);
-}
-
-// The armadillo-14k's left arm (x < -0.17 above the legs), the hand as handle.
-offline::RoiSpec armadillo_arm(const offline::Mesh& m) {
-  offline::RoiSpec roi;
-  roi.name = "arm";
-  offline::HandleSpec h;
-  h.name = "hand";
-  for (uint32_t v = 0; v < m.positions.size(); ++v) {
-    const Eigen::Vector3d& p = m.positions[v];
-    if (p.x() < -0.17 && p.y() > -0.1) roi.region.push_back(v);
-    if (p.x() < -0.37 && p.y() > -0.1) h.vertices.push_back(v);
-  }
-  roi.handles.push_back(h);
-  return roi;
 }
 
 }  // namespace
@@ -322,22 +291,8 @@ TEST_CASE(
   const offline::RoiSpec roi = armadillo_arm(m);
   const Baked b = bake_and_load(m, {roi});
   const offline::RoiRoles roles = offline::classify_roi(roi, m, b.topology);
-  const Eigen::Vector3d c = fixed_centroid(roles, m), p = roles.pivots[0];
-  // CGAL 5.5 Surface_mesh_deformation (ORIGINAL_ARAP, cotangent, 10 iterations) on the
-  // same ROI and constraints, the hand translated: measured by lrc-bench-arap
-  // (docs/benchmarks.md), mean / max relative edge-length change.
-  const struct {
-    const char* name;
-    Eigen::Vector3d axis;
-    double degrees, cgal_mean, cgal_max;
-  } targets[] = {{"45 deg up", Eigen::Vector3d::UnitZ(), -45, 0.077, 0.43},
-                 {"60 deg forward", Eigen::Vector3d::UnitY(), 60, 0.075, 0.85},
-                 {"90 deg up", Eigen::Vector3d::UnitZ(), -90, 0.096, 0.65}};
-  for (const auto& t : targets) {
-    const Eigen::Vector3d target = Eigen::AngleAxisd(t.degrees * M_PI / 180, t.axis) * (p - c) + c;
-    HandleTransform h;
-    for (int i = 0; i < 3; ++i) h.translation[i] = float(target[i] - p[i]);
-    h.position_only = true;
+  for (const ArmadilloPull& t : armadillo_pulls()) {
+    const HandleTransform h = armadillo_pull(t, roles, m);
     const auto d = offline::edge_distortion(b.topology, roles, m.positions,
                                             refined(b.asset.get(), {h}, kRecommendedIterations));
     MESSAGE(std::string(t.name) << ": k = " << kRecommendedIterations << ": " << d.mean << " / " << d.max

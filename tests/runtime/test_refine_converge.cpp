@@ -8,6 +8,7 @@
 #include "support/pose_buffers.hpp"
 #include "support/pose_harness.hpp"
 #include "support/pose_refined.hpp"
+#include "support/refine_cases.hpp"
 #include "support/test_support.hpp"
 
 #include <doctest/doctest.h>
@@ -20,14 +21,6 @@ using namespace lrc;
 using namespace lrc::test;
 
 namespace {
-
-offline::RoiSpec bar_roi(const offline::Mesh& bar, double pivot_z) {
-  offline::RoiSpec roi = roi_where(
-      bar, "bend", [](const Eigen::Vector3d& x) { return x.z() > 0.3; },
-      [](const Eigen::Vector3d& x) { return x.z() > 0.95; });
-  roi.handles[0].pivot = Eigen::Vector3d(0, 0, pivot_z);
-  return roi;
-}
 
 Baked bake(const offline::Mesh& mesh, const offline::RoiSpec& roi, offline::Precision precision,
            offline::LaplacianWeights weights) {
@@ -51,14 +44,6 @@ Run run(const Asset* a, const HandleTransform& h, uint32_t iterations, float tol
   const Status s = job.run();
   REQUIRE_MESSAGE(s == Status::ok, status_message(s));
   return {b.positions, job.iterations_used(0)};
-}
-
-std::vector<Eigen::Vector3d> welded(const Asset* a, const std::vector<float>& render) {
-  std::vector<Eigen::Vector3d> out(asset_vertex_count(a));
-  const uint32_t* map = asset_render_to_vertex(a);
-  for (uint32_t r = 0; r < asset_render_vertex_count(a); ++r)
-    out[map[r]] = Eigen::Vector3d(render[3 * r], render[3 * r + 1], render[3 * r + 2]);
-  return out;
 }
 
 // A position-only pull of the bar's tip sideways by 0.5 (about a 60-degree swing

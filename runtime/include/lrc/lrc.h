@@ -257,6 +257,10 @@ typedef enum lrc_normalize {
  * lrc::pose_workspace_size() and already a multiple of LRC_WORKSPACE_ALIGNMENT
  * (no rounding needed before an aligned allocation). */
 size_t lrc_pose_workspace_size(const lrc_asset* asset);
+/* The workspace of a job with acceleration m (lrc::pose_workspace_size(asset, m)):
+ * m = 0 gives lrc_pose_workspace_size(asset); 0 for a null asset or
+ * m > LRC_MAX_ACCELERATION. */
+size_t lrc_pose_workspace_size_accelerated(const lrc_asset* asset, uint32_t acceleration);
 
 /* Output vertex buffer, interleaved or separate. Render vertex r's position goes
  * to (char*)positions + r * position_stride (3 floats); same for normals (unit
@@ -303,18 +307,25 @@ typedef struct lrc_pose_job {
   /* 0 or 1 (lrc::PoseJob::warm_start): refine from the workspace's last refined
    * solution of each ROI instead of the one-shot solve. Default 0. */
   uint32_t warm_start;
+  /* Anderson acceleration of the refinement (lrc::PoseJob::acceleration): 0 or a
+   * history of 1 to LRC_MAX_ACCELERATION iterations (else
+   * LRC_STATUS_INVALID_ARGUMENT); above 0 the workspace must hold
+   * lrc_pose_workspace_size_accelerated(asset, acceleration). Default 0. */
+  uint32_t acceleration;
 } lrc_pose_job;
 
 /* A job with lrc::PoseJob's defaults: null asset, handles, workspace and output
  * pointers, counts and sizes 0, LRC_BLEND_LINEAR, LRC_NORMALIZE_AUTOMATIC, output
- * strides 12 (positions, normals) and 16 (tangents), iterations, tolerance and
- * warm_start 0. */
+ * strides 12 (positions, normals) and 16 (tangents), iterations, tolerance,
+ * warm_start and acceleration 0. */
 lrc_pose_job lrc_pose_job_default(void);
 
 #define LRC_MAX_ITERATIONS 1000u
 #define LRC_RECOMMENDED_ITERATIONS 3u
 #define LRC_RECOMMENDED_TOLERANCE 3e-3f
 #define LRC_CONVERGE_ITERATION_CAP 50u
+#define LRC_MAX_ACCELERATION 8u
+#define LRC_RECOMMENDED_ACCELERATION 5u
 
 /* The refinement iterations ROI `roi` ran this frame (lrc::PoseJob::iterations_used):
  * valid from lrc_pose_solve_roi(job, roi) (or lrc_pose()) until the next

@@ -284,6 +284,9 @@ constexpr uint32_t kRecommendedIterations = 3;
 // the iteration cap lrc-pose --refine runs it under (docs/runtime.md).
 constexpr float kRecommendedTolerance = 3e-3f;
 constexpr uint32_t kConvergeIterationCap = 50;
+// PoseJob::acceleration: the largest history, and the one measured (benchmarks.md).
+constexpr uint32_t kMaxAcceleration = 8;
+constexpr uint32_t kRecommendedAcceleration = 5;
 
 // Bytes of caller workspace a PoseJob on `asset` needs (independent of the frame;
 // 0 for a null asset): per ROI vertex its displacement and frame transform (52
@@ -291,6 +294,12 @@ constexpr uint32_t kConvergeIterationCap = 50;
 // finish() needs reuse the transforms' bytes), plus a little per handle and ROI. Already a multiple of
 // kWorkspaceAlignment: pass it to an aligned allocator as is, no rounding needed.
 size_t pose_workspace_size(const Asset* asset);
+// The same with PoseJob::acceleration = m (m = 0: the size above): per ROI also
+// (2 m + 3) displacement rows of its free vertices, the frame transforms of all its
+// vertices, a rotation per handle and (m + 1) m doubles (float: 16 (2 m + 3) bytes
+// per free vertex and 36 per ROI vertex; m = 5: 244 a vertex against 52). 0 for a
+// null asset or m > kMaxAcceleration.
+size_t pose_workspace_size(const Asset* asset, uint32_t acceleration);
 constexpr size_t kWorkspaceAlignment = 64;
 
 // Output vertex buffer: interleaved or separate, `stride` in bytes (>= 12).
@@ -358,6 +367,17 @@ struct PoseJob {
   // to the same tolerance (docs/benchmarks.md); the result then depends on the frames
   // before, not only on this frame's handles.
   uint32_t warm_start = 0;
+  // Anderson acceleration of the refinement: 0 (the default) runs the over-relaxed
+  // alternation above, bit for bit. m in 1..kMaxAcceleration runs AA(m) on the plain
+  // one (docs/runtime.md, math-notes.md): the free positions are mixed with the last
+  // m iterations' to the least residual; a mix whose energy (at rotations fitted to
+  // it) is not below the last accepted one, or with a tolerance not by that fraction,
+  // is replaced by the plain iterate (one more local step), so the accepted energies
+  // do not rise and the tolerance stop is read there. Opt-in: fewer iterations to a
+  // tolerance, about equal time at a fixed count (docs/benchmarks.md). Needs the
+  // workspace of pose_workspace_size(asset, m), else Status::workspace_too_small;
+  // above kMaxAcceleration, Status::invalid_argument.
+  uint32_t acceleration = 0;
 
   // The refinement iterations ROI `roi` ran in this frame (those whose solve
   // completed: at most `iterations`), from solve_roi(roi) (or run()) until the next
