@@ -20,8 +20,10 @@
 // control vertices (position-only handles: the handle translated, CGAL cannot
 // infer a handle's rotation). Its default weights for ARAP are cotangent weights.
 // Times are medians of this thread's CPU time (CLOCK_THREAD_CPUTIME_ID).
+// The converged rows and the drag also run with PoseJob::acceleration = M (Anderson
+// acceleration, "AA<M>" rows; --accelerate 0: none).
 // Usage: lrc-bench-arap [--frames N] [--quick] [--case NAME-PART] [--no-oracle] [--no-cgal]
-//                       [--meshes DIR]
+//                       [--accelerate M] [--meshes DIR]
 #include "lrc/lrc.hpp"
 #include "lrc/offline/arap_reference.hpp"
 #include "lrc/offline/bake.hpp"
@@ -187,6 +189,7 @@ int main(int argc, char** argv) {
   const std::string shared = lrc::bench::take_meshes_dir(argc, argv);
   int frames = 50;
   bool quick = false, no_oracle = false, no_cgal = false;
+  uint32_t accelerate = kRecommendedAcceleration;
   std::string only;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--frames") && i + 1 < argc)
@@ -197,6 +200,8 @@ int main(int argc, char** argv) {
       no_oracle = true;  // no oracle rows (the lrc and CGAL rows only)
     else if (!std::strcmp(argv[i], "--no-cgal"))
       no_cgal = true;
+    else if (!std::strcmp(argv[i], "--accelerate") && i + 1 < argc)
+      accelerate = uint32_t(std::min(std::atoi(argv[++i]), int(kMaxAcceleration)));
     else if (!std::strcmp(argv[i], "--case") && i + 1 < argc)
       only = argv[++i];
   }
@@ -214,7 +219,7 @@ int main(int argc, char** argv) {
   cases.push_back(bar_case("bar-2k", 16, 160));
   cases.push_back(bar_case("bar-10k", 32, 400));
   if (!quick) cases.push_back(bar_case("bar-40k", 64, 800));
-  const std::vector<uint32_t> ks = {1, 2, 3, 5, 10};
+  const std::vector<uint32_t> ks = {1, 2, 3, 5, 10, 12, 15, 20};
 
   for (const Case& cs : cases) {
     if (!only.empty() && cs.name.find(only) == std::string::npos) continue;
@@ -237,8 +242,9 @@ int main(int argc, char** argv) {
                 baked.rois[0].handle_vertices);
     const bool is_bar = cs.name.rfind("bar", 0) == 0;
 
-    const size_t ws_size = std::max(pose_workspace_size(assets[0]),
-                                    pose_workspace_size(assets[1]));  // the cotangent bake's is larger (CFAN)
+    const size_t ws_size =
+        std::max(pose_workspace_size(assets[0], accelerate),
+                 pose_workspace_size(assets[1], accelerate));  // the cotangent bake's is larger (CFAN)
     void* ws = std::aligned_alloc(64, (ws_size + 63) / 64 * 64);
     const uint32_t nr = asset_render_vertex_count(asset);
     std::vector<float> out(3 * size_t(nr)), normals(out.size());
@@ -271,11 +277,13 @@ int main(int argc, char** argv) {
       job.output.positions = out.data();
       job.output.normals = normals.data();
       job.output.vertex_count = nr;
-      auto measure = [&](const std::string& what, uint32_t k, bool position_only, float tolerance = 0) {
+      auto measure = [&](const std::string& what, uint32_t k, bool position_only, float tolerance = 0,
+                         uint32_t acceleration = 0) {
         h.position_only = position_only;
         job.asset = asset;
         job.iterations = k;
         job.tolerance = tolerance;
+        job.acceleration = acceleration;
         Status status = Status::ok;
         Row row{what, {}, median_ms(frames, [&] { status = job.run(); }), 0};
         if (tolerance > 0) row.what += ": " + std::to_string(job.iterations_used(0)) + " iterations";
@@ -297,6 +305,9 @@ int main(int argc, char** argv) {
         for (uint32_t k : ks) {
           if (is_bar && k != 1 && k != 2 && k != kRecommendedIterations && k != 10) continue;
           measure("lrc refined k=" + std::to_string(k) + tag, k, t.position_only);
+          if (accelerate && !is_bar)
+            measure("AA" + std::to_string(accelerate) + " refined k=" + std::to_string(k) + tag, k,
+                    t.position_only, 0, accelerate);
         }
         // Until converged (PoseJob::tolerance) under lrc-pose --refine's cap.
         for (float tolerance : {1e-2f, kRecommendedTolerance, 1e-3f, 3e-4f}) {
@@ -304,13 +315,20 @@ int main(int argc, char** argv) {
           std::snprintf(name, sizeof name, "lrc converged, tolerance %g, cap %u", double(tolerance),
                         unsigned(kConvergeIterationCap));
           measure(name + tag, kConvergeIterationCap, t.position_only, tolerance);
+          if (accelerate)
+            measure("AA" + std::to_string(accelerate) + " " + name + tag, kConvergeIterationCap,
+                    t.position_only, tolerance, accelerate);
         }
+        job.acceleration = 0;
       }
       // A 60-frame drag to this target (rotation angle and translation ramped
       // linearly), converged each frame, cold (from the one-shot) and warm-started
       // (PoseJob::warm_start): mean iterations and CPU ms per frame, last frame's edges.
-      for (int w = 0; w < 2; ++w)
+      for (int wa = 0; wa < (accelerate ? 4 : 2); ++wa)  // weights x (plain, AA)
         for (uint32_t warm : {0u, 1u}) {
+          const int w = wa % 2;
+          const uint32_t accel = wa / 2 ? accelerate : 0;
+          job.acceleration = accel;
           asset = assets[w];
           job.asset = asset;
           job.iterations = kConvergeIterationCap;
@@ -332,7 +350,8 @@ int main(int argc, char** argv) {
             if (st != Status::ok) std::printf("(drag frame %d: %s)\n", f, status_message(st));
             iterations += job.iterations_used(0);
           }
-          Row row{std::string("60-frame drag, ") + (warm ? "warm" : "cold") + ", tolerance " +
+          Row row{(accel ? "AA" + std::to_string(accel) + " " : std::string()) + "60-frame drag, " +
+                      (warm ? "warm" : "cold") + ", tolerance " +
                       std::to_string(kRecommendedTolerance).substr(0, 5) + " (" + weight_names[w] +
                       "): " + std::to_string(double(iterations) / 60).substr(0, 5) + " iterations/frame",
                   edge_distortion(topo, roles, cs.mesh.positions, welded()), ms / 60, 0};
@@ -340,6 +359,7 @@ int main(int argc, char** argv) {
         }
       job.warm_start = 0;
       job.tolerance = 0;
+      job.acceleration = 0;
       for (int i = 0; i < 9; ++i) h.linear[i] = float(t.rotation(i / 3, i % 3));
       for (int i = 0; i < 3; ++i) h.translation[i] = float(t.translation[i]);
       asset = assets[0];
