@@ -474,8 +474,9 @@ bool anderson_coefficients(const AndersonHistory<T>& h, double* gamma) {
     for (uint32_t k = i + 1; k < c; ++k) b[i] -= a[k][i] * b[k];
     b[i] /= a[i][i];
   }
-  for (uint32_t i = 0; i < c; ++i) gamma[i] = b[i];
-  return std::isfinite(trace);
+  bool finite = true;
+  for (uint32_t i = 0; i < c; ++i) gamma[i] = b[i], finite = finite && std::isfinite(b[i]);
+  return finite;
 }
 
 // a^T b over n scalars in double, in 4 partial sums (so that it vectorizes).

@@ -635,12 +635,12 @@ AccelSlice<T> accel_slice(const PoseJob& job, const Layout& layout, const RoiSol
 }
 
 // The local step of the accelerated refinement (omega = 1, the plain alternation,
-// which is what Anderson mixing extrapolates: on the over-relaxed one the safeguard
-// rejects nearly every mix). Returns the free vertices' ARAP energy at the current
-// positions and the rotations just fitted to them (local_step_impl's gain): the
-// energy of the positions themselves, which a mix must lower. The energy at the
-// rotations that gave the positions (the plain stop's) is no test for a mix: the
-// plain iterate minimizes it, so a mix is never below it.
+// which is what Anderson mixing extrapolates: on the over-relaxed one a numpy
+// study of the armadillo pull saw the safeguard refuse every mix). Returns the free
+// vertices' ARAP energy at the current positions and the rotations just fitted to
+// them (local_step_impl's gain): the energy of the positions themselves, which a mix
+// must lower. The energy at the rotations that gave the positions (the plain stop's)
+// is no test for a mix: the plain iterate minimizes it, so a mix is never below it.
 template <class T>
 double accelerated_local_step(const detail::RoiView<T>& view, detail::RefineHandle<T>* rh,
                               bool any_position_only, const RoiSolve<T>& s, bool warm_first) {
