@@ -1090,10 +1090,13 @@ BakeResult bake_asset(const Mesh& mesh, const RenderTopology& render_in, const R
   progress.report("normals", specs.size(), nullptr);
   const NormalSets normals = bake_normal_sets(mesh, baked, tables.counts);
   progress.report("writing", specs.size(), nullptr);
-  const SkeletonTables skeleton =
-      options.rig && !options.rig->empty()
-          ? bake_skeleton(*options.rig, mesh, tables.handle_records, result.warnings)
-          : SkeletonTables{};
+  SkeletonTables skeleton = options.rig && !options.rig->empty()
+                                ? bake_skeleton(*options.rig, mesh, tables.handle_records, result.warnings)
+                                : SkeletonTables{};
+  if (!skeleton.skin.empty() && options.twist_fields) {
+    const TwistTables twist = bake_twist_tables(mesh, topo, *options.rig, specs);
+    if (twist.split_joints()) skeleton.twist = twist_section(twist), result.twist = twist_summary(twist);
+  }
   RenderSections render_sections = bake_render_sections(mesh, render, attributes, normals);
   if (options.inputs && !options.inputs->empty())
     render_sections.inputs = bake_inputs_section(*options.inputs, options.settings_digest);

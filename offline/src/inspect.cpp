@@ -1,11 +1,14 @@
 #include "lrc/offline/inspect.hpp"
 
+#include "lrc/format.hpp"
+
 #include "lrc/offline/encoding.hpp"
 #include "lrc/offline/reference_solver.hpp"
 #include "lrc/offline/topology.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <cstring>
 #include <sstream>
 
 namespace lrc::offline {
@@ -165,6 +168,38 @@ std::string inspection_text(const Inspection& in, const std::string& path) {
   }
   s << (in.bakeable() ? "  OK: the mesh can be baked\n" : "  NOT BAKEABLE\n");
   return s.str();
+}
+
+TwistSummary asset_twist_summary(const std::vector<uint8_t>& bytes) {
+  TwistSummary out;
+  format::Header h;
+  if (bytes.size() < sizeof h) return out;
+  std::memcpy(&h, bytes.data(), sizeof h);
+  if (uint64_t(h.section_count) * sizeof(format::SectionEntry) > bytes.size() - sizeof h) return out;
+  uint64_t at = 0, size = 0, counts_at = 0;
+  for (uint32_t s = 0; s < h.section_count; ++s) {
+    format::SectionEntry e;
+    std::memcpy(&e, bytes.data() + sizeof h + s * sizeof e, sizeof e);
+    if (e.offset > bytes.size() || e.size > bytes.size() - e.offset) return out;
+    if (e.tag == format::kTwist) at = e.offset, size = e.size;
+    if (e.tag == format::kCounts && e.size == sizeof(format::Counts)) counts_at = e.offset;
+  }
+  if (!size || !counts_at || size < sizeof(format::TwistHeader)) return out;
+  format::Counts c;
+  format::TwistHeader th;
+  std::memcpy(&c, bytes.data() + counts_at, sizeof c);
+  std::memcpy(&th, bytes.data() + at, sizeof th);
+  const uint64_t n = c.vertex_count, j = th.joint_count;
+  if (size != sizeof th + 4 * (j + 2 * n + 1) + 8 * uint64_t(th.entry_total)) return out;
+  std::vector<uint32_t> words(size_t(j + 2 * n + 1));
+  std::memcpy(words.data(), bytes.data() + at + sizeof th, 4 * words.size());
+  const uint32_t* begin = words.data() + j + n;
+  out.present = true;
+  out.child.assign(words.begin(), words.begin() + std::ptrdiff_t(j));
+  out.entries = th.entry_total;
+  for (uint64_t v = 0; v < n; ++v)
+    if (begin[v + 1] > begin[v]) ++out.blended_vertices;
+  return out;
 }
 
 }  // namespace lrc::offline

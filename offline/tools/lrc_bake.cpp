@@ -25,7 +25,7 @@ namespace {
 const char* kUsage =
     "usage: lrc-bake MESH (--spec SPEC.json | --sel FILE.sel | --rig skin [--spec SPEC.json] [--core-weight "
     "W] [--peak-margin M]\n"
-    "                [--peaks unreached|all]) -o ASSET.lrc\n"
+    "                [--peaks unreached|all] [--twist on|off]) -o ASSET.lrc\n"
     "                [--precision float|double] [--weights uniform|cotangent] [--mesh NAME|INDEX] [-MD "
     "DEPFILE] [--quiet]\n"
     "                [--repair]\n"
@@ -62,7 +62,9 @@ const char* kUsage =
     "  0.1; negative: no peaks); the bake prints what drives each joint's vertices; one ROI\n"
     "  \"skin\" over the mesh, or with --spec the spec's ROIs (whose \"handles\" may then be left out), "
     "each\n"
-    "  given the joints' cores inside its region after its own handles.\n";
+    "  given the joints' cores inside its region after its own handles.\n"
+    "--twist on|off: with --rig skin, bake the twist fields (default on; docs/skins.md): per vertex how\n"
+    "  much of each joint's twist about its bone it takes after the solve; off: no TWST section.\n";
 
 // One Makefile-syntax dependency line, as compilers' -MD writes it: spaces, '#' and
 // backslashes escaped with a backslash, '$' doubled.
@@ -85,6 +87,7 @@ std::string depfile_text(const std::string& target, const std::vector<std::strin
 std::string settings_text(const lrc::offline::BakeOptions& o, const std::string& rig_mode,
                           const lrc::offline::SkinRigOptions& rig, const lrc::offline::ImportOptions& import,
                           const std::string& spec_path, const std::string& sel_path) {
+  const std::string twist = o.twist_fields ? " twist=on" : " twist=off";
   char core[96];
   std::snprintf(core, sizeof core, "%.17g peak-margin=%.17g peaks=%s", rig.core_weight, rig.peak_margin,
                 rig.peaks == lrc::offline::SkinRigOptions::Peaks::all ? "all" : "unreached");
@@ -93,10 +96,32 @@ std::string settings_text(const lrc::offline::BakeOptions& o, const std::string&
          "; weights=" + (o.weights == lrc::offline::LaplacianWeights::cotangent ? "cotangent" : "uniform") +
          "; ordering=" + (o.ordering == lrc::offline::Ordering::amd ? "amd" : "nd") +
          "; group-columns=" + (o.group_columns ? "1" : "0") +
-         "; rig=" + (rig_mode.empty() ? std::string("none") : rig_mode + " core-weight=" + core) +
+         "; rig=" + (rig_mode.empty() ? std::string("none") : rig_mode + " core-weight=" + core + twist) +
          "; rois=" + (sel_path.empty() ? (spec_path.empty() ? "rig" : "spec") : "sel") + "; mesh=" +
          (!import.gltf_mesh_name.empty() ? "name:" + import.gltf_mesh_name
                                          : std::to_string(import.gltf_mesh));
+}
+
+// What --inspect ASSET.lrc says of its twist fields: nothing when it has none.
+std::string twist_text(const std::string& path, const lrc::Asset* asset, bool json) {
+  std::ifstream in(path, std::ios::binary);
+  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const lrc::offline::TwistSummary twist = lrc::offline::asset_twist_summary(bytes);
+  if (!twist.present) return "";
+  std::vector<std::string> names(lrc::asset_joint_count(asset));
+  for (uint32_t j = 0; j < names.size(); ++j) {
+    lrc::JointInfo info;
+    if (lrc::asset_joint_info(asset, j, &info) == lrc::Status::ok) names[j] = info.name;
+  }
+  if (!json) return lrc::offline::twist_summary_text(twist, names);
+  std::string out = ", \"twist\": {\"split_joints\": [";
+  size_t split = 0;
+  for (size_t j = 0; j < twist.child.size(); ++j)
+    if (twist.child[j] != lrc::format::kNoJoint)
+      out += std::string(split++ ? ", " : "") + "{\"joint\": " + lrc::tools::json_quoted(names[j]) +
+             ", \"child\": " + lrc::tools::json_quoted(names[twist.child[j]]) + "}";
+  return out + "], \"entries\": " + std::to_string(twist.entries) +
+         ", \"blended_vertices\": " + std::to_string(twist.blended_vertices) + "}";
 }
 
 // lrc-bake --inspect ASSET.lrc: the asset's counts and its INPT records.
@@ -150,7 +175,9 @@ int inspect_asset(const std::string& path, bool json) {
       out += std::string("  ") + kRoles[in.role] + " " + in.name + ": " + std::to_string(in.size) +
              " bytes, digest " + hex(in.digest) + "\n";
   }
-  if (json) out += "]}\n";
+  if (json) out += "]";
+  out += twist_text(path, asset, json);
+  if (json) out += "}\n";
   std::cout << out;
   lrc::destroy_asset(asset);
   return 0;
@@ -215,7 +242,7 @@ int main(int argc, char** argv) {
   using namespace lrc::offline;
   std::string mesh_path, spec_path, sel_path, out_path, rig_mode, depfile_path;
   SkinRigOptions rig_options;
-  bool inspect = false, json = false, quiet = false, repair = false;
+  bool inspect = false, json = false, quiet = false, repair = false, twist = true, twist_given = false;
   BakeOptions options;
   options.weights =
       LaplacianWeights::cotangent;  // the tool's default: the best measured (docs/benchmarks.md)
@@ -257,6 +284,10 @@ int main(int argc, char** argv) {
           rig_options.peaks = SkinRigOptions::Peaks::all;
         else
           return usage_error("--peaks must be unreached or all, not \"" + p + "\"");
+      } else if (a == "--twist") {
+        const std::string t = value("--twist");
+        if (t != "on" && t != "off") return usage_error("--twist must be on or off, not \"" + t + "\"");
+        twist = t == "on", twist_given = true;
       } else if (a == "-MD")
         depfile_path = value("-MD");
       else if (a == "--inspect")
@@ -320,6 +351,8 @@ int main(int argc, char** argv) {
       return usage_error(
           "give exactly one of --spec, --sel or --rig skin (--rig skin may take a --spec for its ROI "
           "layout)");
+    if (twist_given && rig_mode.empty()) return usage_error("--twist applies to --rig skin bakes only");
+    options.twist_fields = twist && !rig_mode.empty();
     // '-' is stdin, read whole here, before any work; it names no file -o could overwrite.
     std::string stdin_text;
     if (spec_path == "-" || sel_path == "-")
@@ -430,6 +463,11 @@ int main(int argc, char** argv) {
                   out_path.c_str(), result.bytes.size(), imported.mesh.positions.size(),
                   imported.mesh.faces.size(), result.rois.size(),
                   options.weights == LaplacianWeights::cotangent ? "cotangent" : "uniform", seconds);
+      if (result.twist.present) {
+        std::vector<std::string> names;
+        for (const Joint& j : imported.rig.skeleton.joints) names.push_back(j.name);
+        std::printf("%s", twist_summary_text(result.twist, names).c_str());
+      }
     }
     return 0;
   } catch (const Error& e) {

@@ -664,6 +664,8 @@ Status parse_asset(const uint8_t* bytes, size_t size, Asset& a, const Allocator&
   st = check_bind_pose(a, sections.at[uint32_t(Section::bind_pose)],
                        sections.size[uint32_t(Section::bind_pose)]);
   if (st != Status::ok) return st;
+  st = check_twist(a, sections.at[uint32_t(Section::twist)], sections.size[uint32_t(Section::twist)], alloc);
+  if (st != Status::ok) return st;
   st = check_animations(a, sections.at[uint32_t(Section::animations)],
                         sections.size[uint32_t(Section::animations)]);
   if (st != Status::ok) return st;

@@ -109,6 +109,8 @@ Status check_skeleton(Asset& a, const uint8_t* skel, uint64_t skel_size, const u
                       uint64_t skin_size);
 // Checks the bind-pose section (skeleton_check.cpp) after the skin and binds it.
 Status check_bind_pose(Asset& a, const uint8_t* bind, uint64_t bind_size);
+// Checks the twist section (skeleton_check.cpp) after the skin and binds it.
+Status check_twist(Asset& a, const uint8_t* twist, uint64_t twist_size, const Allocator& alloc);
 // Checks the animation section (animation.cpp) after the skeleton and binds it.
 Status check_animations(Asset& a, const uint8_t* anim, uint64_t anim_size);
 

@@ -1,5 +1,5 @@
-// Load-time checks of the optional skeleton sections (SKEL, SKIN; docs/format.md
-// "Skeleton"): every byte is checked before a helper may use it.
+// Load-time checks of the optional skeleton sections (SKEL, SKIN, BIND, TWST;
+// docs/format.md "Skeleton"): every byte is checked before a helper may use it.
 #include "asset_impl.hpp"
 #include "skeleton_math.hpp"
 
@@ -146,6 +146,99 @@ Status check_bind_pose(Asset& a, const uint8_t* bind, uint64_t bind_size) {
   }
   a.bind_positions = x;
   a.bind_normals = x + 3 * n;
+  return Status::ok;
+}
+
+namespace {
+
+// Pre-order intervals of the joint forest: k is a strict descendant of b exactly when
+// start[b] < start[k] < start[b] + size[b]. Parents precede children, so subtree
+// sizes come from one backward pass and starts from one forward pass (`next[p]`: where
+// p's next child starts). The three arrays hold joint_count entries each.
+void joint_intervals(const format::JointRecord* joints, uint32_t n, uint32_t* start, uint32_t* size,
+                     uint32_t* next) {
+  for (uint32_t j = 0; j < n; ++j) size[j] = 1;
+  for (uint32_t j = n; j-- > 0;)
+    if (joints[j].parent != format::kNoJoint) size[joints[j].parent] += size[j];
+  uint32_t roots = 0;
+  for (uint32_t j = 0; j < n; ++j) {
+    const uint32_t p = joints[j].parent;
+    start[j] = p == format::kNoJoint ? roots : next[p];
+    if (p == format::kNoJoint)
+      roots += size[j];
+    else
+      next[p] += size[j];
+    next[j] = start[j] + 1;
+  }
+}
+
+struct TwistTables {
+  uint32_t entry_total;
+  const uint32_t* child;
+  const uint32_t* base;
+  const uint32_t* begin;
+  const format::TwistEntry* entries;
+};
+
+// Per vertex: the base in range; entry begins non-decreasing up to the total; the
+// entries' joints strictly increasing, split and strictly below the base; fractions
+// in (0, 1) (false for NaN too).
+Status check_twist_vertices(const Asset& a, const TwistTables& t, const uint32_t* start,
+                            const uint32_t* size) {
+  const uint32_t n = a.counts->vertex_count;
+  for (uint32_t v = 0; v < n; ++v) {
+    const uint32_t b = t.base[v];
+    if (b != format::kNoJoint && b >= a.joint_count) return Status::bad_skeleton;
+    if (t.begin[v + 1] < t.begin[v] || t.begin[v + 1] > t.entry_total) return Status::bad_skeleton;
+    for (uint32_t e = t.begin[v]; e < t.begin[v + 1]; ++e) {
+      const format::TwistEntry& x = t.entries[e];
+      if (x.joint >= a.joint_count || t.child[x.joint] == format::kNoJoint) return Status::bad_skeleton;
+      if (e > t.begin[v] && x.joint <= t.entries[e - 1].joint) return Status::bad_skeleton;
+      if (b != format::kNoJoint && !(start[b] < start[x.joint] && start[x.joint] < start[b] + size[b]))
+        return Status::bad_skeleton;
+      if (!(x.fraction > 0.0f && x.fraction < 1.0f)) return Status::bad_skeleton;
+    }
+  }
+  return Status::ok;
+}
+
+}  // namespace
+
+// TWST (format.hpp TwistHeader): needs SKEL and SKIN; its size is exactly what its
+// header and the counts give; twist children are children; the per-vertex tables
+// as check_twist_vertices() says. The joint intervals live in a scratch from `alloc`.
+Status check_twist(Asset& a, const uint8_t* twist, uint64_t twist_size, const Allocator& alloc) {
+  if (!twist) return Status::ok;
+  if (!a.skeleton || !a.skin_begin || twist_size < sizeof(format::TwistHeader))
+    return Status::bad_section_table;
+  const format::TwistHeader& h = *reinterpret_cast<const format::TwistHeader*>(twist);
+  for (uint32_t r : h.reserved)
+    if (r) return Status::bad_section_table;
+  const uint64_t n = a.counts->vertex_count, j = a.joint_count;
+  if (h.joint_count != a.joint_count ||
+      twist_size != sizeof h + 4 * j + 4 * n + 4 * (n + 1) + 8 * uint64_t(h.entry_total))
+    return Status::bad_section_table;
+  TwistTables t;
+  t.entry_total = h.entry_total;
+  t.child = reinterpret_cast<const uint32_t*>(twist + sizeof h);
+  t.base = t.child + j;
+  t.begin = t.base + n;
+  t.entries = reinterpret_cast<const format::TwistEntry*>(t.begin + n + 1);
+  for (uint32_t k = 0; k < a.joint_count; ++k)
+    if (t.child[k] != format::kNoJoint && (t.child[k] >= a.joint_count || a.joints[t.child[k]].parent != k))
+      return Status::bad_skeleton;
+  if (t.begin[0] != 0 || t.begin[n] != h.entry_total) return Status::bad_skeleton;
+  uint32_t* scratch = static_cast<uint32_t*>(alloc.allocate(12 * size_t(j), 64, alloc.user));
+  if (!scratch) return Status::out_of_memory;
+  joint_intervals(a.joints, a.joint_count, scratch, scratch + j, scratch + 2 * j);
+  const Status st = check_twist_vertices(a, t, scratch, scratch + j);
+  alloc.deallocate(scratch, alloc.user);
+  if (st != Status::ok) return st;
+  a.twist = &h;
+  a.twist_child = t.child;
+  a.twist_base = t.base;
+  a.twist_begin = t.begin;
+  a.twist_entries = t.entries;
   return Status::ok;
 }
 

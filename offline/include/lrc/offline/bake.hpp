@@ -6,6 +6,7 @@
 #include "lrc/offline/roi_spec.hpp"
 #include "lrc/offline/skin.hpp"
 #include "lrc/offline/topology.hpp"
+#include "lrc/offline/twist.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -64,6 +65,11 @@ struct BakeOptions {
   // and, when the rig has weights, every welded vertex's influences (SKIN).
   // Not owned; must outlive the bake_asset() call.
   const Rig* rig = nullptr;
+  // With a rig that has weights: the twist fields (TWST, twist.hpp; docs/format.md
+  // "Twist"), how much of each joint's twist about its bone every welded vertex takes
+  // after the solve. Written when the skeleton has a joint with children. lrc-bake
+  // sets it for --rig skin bakes (--twist off clears it), not for --spec or --sel ones.
+  bool twist_fields = false;
   // The files the bake read and a digest of its settings (lrc-bake: the mesh, a
   // glTF's buffers, the spec or selection; FNV-1a 64 of its settings' spelling), or
   // null: when set and not empty, the asset gets the INPT section (docs/format.md
@@ -83,6 +89,7 @@ struct BakeResult {
   std::vector<uint8_t> bytes;  // the complete asset
   std::vector<RoiBakeStats> rois;
   std::vector<std::string> warnings;
+  TwistSummary twist;  // present: the asset has the TWST section
 };
 
 // Bakes every ROI. `render` may be empty (then render vertex i = vertex i and the

@@ -5,6 +5,7 @@
 #include "lrc/offline/import.hpp"
 #include "lrc/offline/mesh.hpp"
 #include "lrc/offline/rig.hpp"
+#include "lrc/offline/twist.hpp"
 #include "lrc/offline/validate.hpp"
 
 #include <string>
@@ -41,5 +42,11 @@ Inspection inspect_mesh(const Mesh& mesh);
 Inspection inspect_mesh(const ImportedMesh& imported, const SkinRigOptions& rig = {});
 std::string inspection_json(const Inspection& inspection, const std::string& path);
 std::string inspection_text(const Inspection& inspection, const std::string& path);
+
+// The twist fields of an asset file's bytes (its TWST section, docs/format.md
+// "Twist"), for `lrc-bake --inspect ASSET.lrc`; `present` false when the asset has
+// none. Read the bytes only after the runtime has accepted them (load_asset): this
+// reads the section without checking it again (out-of-range tables read as absent).
+TwistSummary asset_twist_summary(const std::vector<uint8_t>& asset_bytes);
 
 }  // namespace lrc::offline
