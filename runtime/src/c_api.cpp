@@ -94,6 +94,10 @@ static_assert(sizeof(lrc_allocator) == sizeof(lrc::Allocator), "lrc_allocator si
 static_assert(sizeof(lrc_joint_local) == sizeof(lrc::JointLocal), "lrc_joint_local size");
 LRC_SAME_FIELD(lrc_joint_local, lrc::JointLocal, rotation);
 LRC_SAME_FIELD(lrc_joint_local, lrc::JointLocal, scale);
+static_assert(sizeof(lrc_joint_twist) == sizeof(lrc::JointTwist), "lrc_joint_twist size");
+LRC_SAME_FIELD(lrc_joint_twist, lrc::JointTwist, frame);
+LRC_SAME_FIELD(lrc_joint_twist, lrc::JointTwist, inverse);
+LRC_SAME_FIELD(lrc_joint_twist, lrc::JointTwist, angle);
 static_assert(sizeof(lrc_joint_info) == sizeof(lrc::JointInfo), "lrc_joint_info size");
 LRC_SAME_FIELD(lrc_joint_info, lrc::JointInfo, handle);
 LRC_SAME_FIELD(lrc_joint_info, lrc::JointInfo, rest);
@@ -267,6 +271,8 @@ static bool to_job(const lrc_pose_job* c, lrc::PoseJob* job) {
   job->iterations = c->iterations;
   job->tolerance = c->tolerance;
   job->warm_start = c->warm_start;
+  job->twists = reinterpret_cast<const lrc::JointTwist*>(c->twists);  // the same layout (checked above)
+  job->twist_count = c->twist_count;
   return true;
 }
 
@@ -286,6 +292,7 @@ lrc_pose_job lrc_pose_job_default(void) {
   c.iterations = d.iterations;
   c.tolerance = d.tolerance;
   c.warm_start = d.warm_start;
+  c.twist_count = d.twist_count;
   return c;
 }
 
@@ -364,6 +371,18 @@ lrc_status lrc_handle_transforms_from_joints_unwrap(const lrc_asset* a, const lr
   return to_c(lrc::handle_transforms_from_joints(
       from_c(a), reinterpret_cast<const lrc::JointLocal*>(locals), joint_count, world_out,
       rotation_vectors_out, reinterpret_cast<lrc::HandleTransform*>(handles), handle_count, unwrap));
+}
+int lrc_asset_has_twist(const lrc_asset* a) { return lrc::asset_has_twist(from_c(a)) ? 1 : 0; }
+lrc_status lrc_handle_transforms_and_twists_from_joints(const lrc_asset* a, const lrc_joint_local* locals,
+                                                        size_t joint_count, float* world_out,
+                                                        float* rotation_vectors_out,
+                                                        lrc_handle_transform* handles, size_t handle_count,
+                                                        lrc_joint_twist* twists_out, size_t twist_count,
+                                                        float* unwrap) {
+  return to_c(lrc::handle_transforms_and_twists_from_joints(
+      from_c(a), reinterpret_cast<const lrc::JointLocal*>(locals), joint_count, world_out,
+      rotation_vectors_out, reinterpret_cast<lrc::HandleTransform*>(handles), handle_count,
+      reinterpret_cast<lrc::JointTwist*>(twists_out), twist_count, unwrap));
 }
 uint32_t lrc_asset_animation_count(const lrc_asset* a) { return lrc::asset_animation_count(from_c(a)); }
 lrc_status lrc_asset_animation_info(const lrc_asset* a, uint32_t clip, lrc_animation_info* out) {

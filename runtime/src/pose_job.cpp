@@ -24,6 +24,7 @@
 #include "rhs_compact_kernel.hpp"
 #include "rhs_kernel.hpp"
 #include "solve_guard.hpp"
+#include "twist_kernel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -75,6 +76,7 @@ struct HandleFrame {
 // record and the per-handle data.
 struct Layout {
   size_t frame, handles, refine, x, m, positions, normals, group_normals, frames, fans, total;
+  size_t twist_slots;  // assets with twist fields: u32[vertex_count] of finish()'s scratch (twist_kernel.hpp)
 };
 
 struct FrameRecord {
@@ -127,6 +129,8 @@ Layout layout_for(const Asset* a) {
   l.fans = l.frames + (a->rest_tangents ? align64(9 * n * sizeof(float)) : 0);
   l.total = l.fans;
   for (uint32_t r = 0; r < nr; ++r) l.total += fan_slice_bytes(a, r);
+  l.twist_slots = l.total;
+  if (a->twist) l.total += align64(n * sizeof(uint32_t));
   return l;
 }
 
@@ -900,6 +904,17 @@ Status check_frame(const PoseJob& job) {
   return Status::ok;
 }
 
+// PoseJob::twists: null with a count of 0, or one checked record per joint.
+Status check_twists(const PoseJob& job) {
+  if (!job.twists) return job.twist_count == 0 ? Status::ok : Status::invalid_argument;
+  if (job.twist_count != job.asset->joint_count) return Status::invalid_argument;
+  for (size_t j = 0; j < job.twist_count; ++j) {
+    const Status s = detail::check_twist(job.twists[j]);
+    if (s != Status::ok) return s;
+  }
+  return Status::ok;
+}
+
 }  // namespace
 
 size_t pose_workspace_size(const Asset* asset) { return asset ? layout_for(asset).total : 0; }
@@ -927,7 +942,7 @@ Status PoseJob::validate() const {
     const Status s = check_transform(handles[k]);
     if (s != Status::ok) return s;
   }
-  return Status::ok;
+  return check_twists(*this);
 }
 
 Status PoseJob::begin() const {
@@ -1081,6 +1096,9 @@ Status PoseJob::finish() const {
   else
     gather_positions<float>(*this, layout, positions);
   float* frames = tangent_frames(*this, layout);
+  if (twists && asset->twist)
+    detail::apply_twists(*asset, twists, reinterpret_cast<uint32_t*>(ws + layout.twist_slots), positions,
+                         frames);
   NormalSource source{normals, asset->finish.render_slots};
   if (output.normals || frames) {
     if (asset->group_count) {

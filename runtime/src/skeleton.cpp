@@ -126,18 +126,19 @@ Status joint_rest_locals(const Asset* a, JointLocal* out, size_t count) {
   return Status::ok;
 }
 
-Status joint_world_matrices(const Asset* a, const JointLocal* locals, size_t joint_count, float* world_out) {
-  if (!has_skeleton(a) || !locals || !world_out || joint_count != a->joint_count)
-    return Status::invalid_argument;
-  for (size_t j = 0; j < joint_count; ++j)
-    if (!local_ok(locals[j])) return Status::bad_transform;
+namespace {
+
+// Forward kinematics of the local matrices local_of(j) into world_out (16 floats per
+// joint); bad_transform, world_out then identity matrices, when a world overflows float.
+template <class LocalOf>
+Status forward_kinematics(const Asset* a, const LocalOf& local_of, float* world_out) {
   const Affine above = detail::from_row_major4(a->skeleton->above_roots);
   for (uint32_t j = 0; j < a->joint_count; ++j) {
     const uint32_t p = a->joints[j].parent;  // < j: already written
     const Affine parent =
         p == format::kNoJoint ? above : detail::from_column_major4(world_out + 16 * size_t(p));
     float* w = world_out + 16 * size_t(j);
-    detail::to_column_major4(detail::mul(parent, local_matrix(locals[j])), w);
+    detail::to_column_major4(detail::mul(parent, local_of(j)), w);
     // Valid locals can still overflow float down a chain (scale 1e4 over 10 joints
     // is 1e40): refuse, and leave no non-finite value for a GPU skinning engine.
     for (int k = 0; k < 16; ++k)
@@ -148,6 +149,17 @@ Status joint_world_matrices(const Asset* a, const JointLocal* locals, size_t joi
       }
   }
   return Status::ok;
+}
+
+}  // namespace
+
+Status joint_world_matrices(const Asset* a, const JointLocal* locals, size_t joint_count, float* world_out) {
+  if (!has_skeleton(a) || !locals || !world_out || joint_count != a->joint_count)
+    return Status::invalid_argument;
+  for (size_t j = 0; j < joint_count; ++j)
+    if (!local_ok(locals[j])) return Status::bad_transform;
+  return forward_kinematics(
+      a, [locals](uint32_t j) { return local_matrix(locals[j]); }, world_out);
 }
 
 Status handle_transforms_from_joint_worlds(const Asset* a, const float* worlds, size_t joint_count,
@@ -169,9 +181,65 @@ Status handle_transforms_from_joint_worlds(const Asset* a, const float* worlds, 
   return Status::ok;
 }
 
-Status handle_transforms_from_joints(const Asset* a, const JointLocal* locals, size_t joint_count,
-                                     float* world_out, float* rotation_vectors_out, HandleTransform* handles,
-                                     size_t handle_count, float* unwrap) {
+namespace {
+
+// The local delta of `local` after its rest rotation, q_rest^-1 q, as the rotation
+// vector nearest `state` (the rest pose's zeros without one). The quaternion's sign
+// says nothing: a clip's keys and the node's rest rotation may sit on opposite
+// hemispheres, so a joint 5 degrees from rest can arrive as a 355-degree delta.
+void unwrapped_local_vector(const format::JointRecord& rec, const JointLocal& local, const double state[3],
+                            double local_vector[3]) {
+  double q[4] = {local.rotation[0], local.rotation[1], local.rotation[2], local.rotation[3]};
+  const double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  for (double& c : q) c /= qn;
+  const double rest_inverse[4] = {-rec.rest_rotation[0], -rec.rest_rotation[1], -rec.rest_rotation[2],
+                                  rec.rest_rotation[3]};
+  double dq[4], principal[3];
+  detail::quat_mul(rest_inverse, q, dq);
+  if (dq[3] < 0)
+    for (double& c : dq) c = -c;
+  detail::quat_to_rotation_vector_unwrapped(dq, principal);  // w >= 0: the principal vector, <= 180 degrees
+  detail::nearest_turn(principal, state, local_vector);
+}
+
+// Joint j's world rotation vector and driven handle from its local rotation vector
+// and the joint world matrices (parents' rotation vectors already written): the
+// local vector into world axes (the rest world's rotation), carried by the parent's
+// delta, is the estimate; the stored vector is the rotation vector of D_j's
+// rotation nearest it.
+void joint_rotation_vector(const Asset& a, uint32_t j, const double local_vector[3], const float* worlds,
+                           float* rotation_vectors_out, HandleTransform* handles) {
+  const format::JointRecord& rec = a.joints[j];
+  double rest_r[9], estimate[3] = {0, 0, 0}, c[3];
+  detail::rotation_part(rest_world(a, j), rest_r);
+  for (int i = 0; i < 3; ++i)
+    c[i] = rest_r[3 * i] * local_vector[0] + rest_r[3 * i + 1] * local_vector[1] +
+           rest_r[3 * i + 2] * local_vector[2];
+  if (rec.parent != format::kNoJoint) {
+    double parent_r[9];
+    detail::rotation_part(delta(a, rec.parent, worlds), parent_r);
+    const float* rp = rotation_vectors_out + 3 * size_t(rec.parent);
+    for (int i = 0; i < 3; ++i)
+      estimate[i] = rp[i] + parent_r[3 * i] * c[0] + parent_r[3 * i + 1] * c[1] + parent_r[3 * i + 2] * c[2];
+  } else {
+    for (int i = 0; i < 3; ++i) estimate[i] = c[i];
+  }
+  // The rotation vector of D_j's rotation nearest the estimate: (theta + 2 pi k) n.
+  const Affine d = delta(a, j, worlds);
+  double r[9], v[3], rv[3];
+  detail::rotation_part(d, r);
+  detail::rotation_matrix_to_vector(r, v);
+  detail::nearest_turn(v, estimate, rv);
+  float* out = rotation_vectors_out + 3 * size_t(j);
+  for (int i = 0; i < 3; ++i) out[i] = float(rv[i]);
+  if (rec.handle != format::kNoHandle) write_handle(a, d, rv, handles[rec.handle], rec.handle);
+}
+
+// The checks handle_transforms_from_joints and its twist form share, in their order:
+// the call, the forward kinematics (into world_out) and the unwrap state.
+Status joints_call_checks(const Asset* a, const JointLocal* locals, size_t joint_count, float* world_out,
+                          const float* rotation_vectors_out, const HandleTransform* handles,
+                          size_t handle_count, const float* unwrap) {
   Status st = check_common(a, joint_count, handle_count, locals, handles);
   if (st != Status::ok) return st;
   if (!world_out || !rotation_vectors_out) return Status::invalid_argument;
@@ -183,53 +251,212 @@ Status handle_transforms_from_joints(const Asset* a, const JointLocal* locals, s
   for (size_t k = 0; unwrap && k < 3 * size_t(a->joint_count); ++k)
     if (!(std::fabs(unwrap[k]) <= 1e3f))
       return Status::bad_transform;  // NaN, Inf or absurd: a corrupted state
+  return Status::ok;
+}
+
+void state_of(const float* unwrap, uint32_t j, double state[3]) {
+  for (int i = 0; i < 3; ++i) state[i] = unwrap ? unwrap[3 * size_t(j) + i] : 0.0;
+}
+
+}  // namespace
+
+Status handle_transforms_from_joints(const Asset* a, const JointLocal* locals, size_t joint_count,
+                                     float* world_out, float* rotation_vectors_out, HandleTransform* handles,
+                                     size_t handle_count, float* unwrap) {
+  const Status st = joints_call_checks(a, locals, joint_count, world_out, rotation_vectors_out, handles,
+                                       handle_count, unwrap);
+  if (st != Status::ok) return st;
   for (uint32_t j = 0; j < a->joint_count; ++j) {
-    const format::JointRecord& rec = a->joints[j];
-    // The local delta after the rest rotation, q_rest^-1 q, as the rotation vector
-    // nearest the caller's state (the rest pose without one). The quaternion's sign
-    // says nothing: a clip's keys and the node's rest rotation may sit on opposite
-    // hemispheres, so a joint 5 degrees from rest can arrive as a 355-degree delta.
-    double q[4] = {locals[j].rotation[0], locals[j].rotation[1], locals[j].rotation[2],
-                   locals[j].rotation[3]};
-    const double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    for (double& c : q) c /= qn;
-    const double rest_inverse[4] = {-rec.rest_rotation[0], -rec.rest_rotation[1], -rec.rest_rotation[2],
-                                    rec.rest_rotation[3]};
-    double dq[4], principal[3], local_vector[3], state[3] = {0, 0, 0};
-    detail::quat_mul(rest_inverse, q, dq);
-    if (dq[3] < 0)
-      for (double& c : dq) c = -c;
-    detail::quat_to_rotation_vector_unwrapped(dq, principal);  // w >= 0: the principal vector, <= 180 degrees
-    if (unwrap)
-      for (int i = 0; i < 3; ++i) state[i] = unwrap[3 * size_t(j) + i];
-    detail::nearest_turn(principal, state, local_vector);
+    double state[3], local_vector[3];
+    state_of(unwrap, j, state);
+    unwrapped_local_vector(a->joints[j], locals[j], state, local_vector);
     if (unwrap)
       for (int i = 0; i < 3; ++i) unwrap[3 * size_t(j) + i] = float(local_vector[i]);
-    // Into world axes (the rest world's rotation), carried by the parent's delta.
-    double rest_r[9], estimate[3] = {0, 0, 0}, c[3];
-    detail::rotation_part(rest_world(*a, j), rest_r);
-    for (int i = 0; i < 3; ++i)
-      c[i] = rest_r[3 * i] * local_vector[0] + rest_r[3 * i + 1] * local_vector[1] +
-             rest_r[3 * i + 2] * local_vector[2];
-    if (rec.parent != format::kNoJoint) {
-      double parent_r[9];
-      detail::rotation_part(delta(*a, rec.parent, world_out), parent_r);
-      const float* rp = rotation_vectors_out + 3 * size_t(rec.parent);
-      for (int i = 0; i < 3; ++i)
-        estimate[i] =
-            rp[i] + parent_r[3 * i] * c[0] + parent_r[3 * i + 1] * c[1] + parent_r[3 * i + 2] * c[2];
-    } else {
-      for (int i = 0; i < 3; ++i) estimate[i] = c[i];
+    joint_rotation_vector(*a, j, local_vector, world_out, rotation_vectors_out, handles);
+  }
+  return Status::ok;
+}
+
+bool asset_has_twist(const Asset* a) { return a && a->twist && a->twist_child; }
+
+namespace {
+
+// Joint j's rotation split into swing and twist about its bone (docs/skins.md "Twist").
+struct JointSplit {
+  double local_vector[3];  // the unwrapped local delta d_j (what `unwrap` holds)
+  double swing[4];         // s_j, w >= 0 (d_j itself for a joint without a twist)
+  double axis[3];          // u_j, in the local delta's frame
+  double angle;            // theta_j
+  bool split;              // j has a twist child and a bone of nonzero length
+};
+
+constexpr double kFourPi = 12.566370614359172953850;
+
+JointSplit split_joint(const Asset& a, const JointLocal* locals, uint32_t j, const float* unwrap) {
+  JointSplit s{};
+  double state[3];
+  state_of(unwrap, j, state);
+  unwrapped_local_vector(a.joints[j], locals[j], state, s.local_vector);
+  const double* v = s.local_vector;
+  const double turn = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  // The double cover of v: past 360 degrees w turns negative, so the twist angle
+  // below keeps its turns.
+  double qv[4] = {0, 0, 0, 1};
+  if (turn > 1e-300) {
+    const double k = std::sin(0.5 * turn) / turn;
+    qv[0] = k * v[0], qv[1] = k * v[1], qv[2] = k * v[2], qv[3] = std::cos(0.5 * turn);
+  }
+  const uint32_t c = a.twist_child[j];
+  double b[3] = {0, 0, 0};
+  if (c != format::kNoJoint && c < a.joint_count)
+    for (int i = 0; i < 3; ++i) b[i] = double(locals[j].scale[i]) * locals[c].translation[i];
+  const double bl = std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+  s.split = bl > 1e-30;
+  for (int i = 0; i < 4; ++i) s.swing[i] = qv[i];
+  if (!s.split) {
+    if (s.swing[3] < 0)
+      for (double& q : s.swing) q = -q;
+    return s;
+  }
+  for (int i = 0; i < 3; ++i) s.axis[i] = b[i] / bl;
+  const double* u = s.axis;
+  const double along = qv[0] * u[0] + qv[1] * u[1] + qv[2] * u[2];
+  s.angle = 2.0 * std::atan2(along, qv[3]);
+  s.angle += kFourPi * std::round((v[0] * u[0] + v[1] * u[1] + v[2] * u[2] - s.angle) / kFourPi);
+  const double h = std::sin(0.5 * s.angle),
+               twist_inverse[4] = {-h * u[0], -h * u[1], -h * u[2], std::cos(0.5 * s.angle)};
+  detail::quat_mul(qv, twist_inverse, s.swing);
+  if (s.swing[3] < 0)
+    for (double& q : s.swing) q = -q;
+  return s;
+}
+
+// q_rest s_j, normalized.
+void swing_rotation(const format::JointRecord& rec, const JointSplit& s, double q[4]) {
+  detail::quat_mul(rec.rest_rotation, s.swing, q);
+  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  for (int k = 0; k < 4; ++k) q[k] /= n;
+}
+
+Affine swing_local_matrix(const Asset& a, const JointLocal* locals, uint32_t j, const float* unwrap) {
+  const JointLocal& l = locals[j];
+  const double t[3] = {l.translation[0], l.translation[1], l.translation[2]};
+  const double sc[3] = {l.scale[0], l.scale[1], l.scale[2]};
+  double q[4];
+  swing_rotation(a.joints[j], split_joint(a, locals, j, unwrap), q);
+  return detail::from_trs(t, q, sc);
+}
+
+void store_3x4(const Affine& m, float out[12]) {
+  for (int k = 0; k < 12; ++k) out[k] = float(m.m[k]);
+}
+Affine load_3x4(const float m[12]) {
+  Affine a;
+  for (int k = 0; k < 12; ++k) a.m[k] = m[k];
+  return a;
+}
+
+JointTwist identity_twist() {
+  JointTwist t;
+  store_3x4(Affine::identity(), t.whole);
+  store_3x4(Affine::identity(), t.frame);
+  store_3x4(Affine::identity(), t.inverse);
+  t.angle = 0;
+  return t;
+}
+
+// An orthonormal basis (columns) whose third axis is the unit vector u.
+Affine basis_along(const double u[3]) {
+  // The coordinate axis least aligned with u, crossed with u, is the first axis.
+  int m = 0;
+  for (int i = 1; i < 3; ++i)
+    if (std::fabs(u[i]) < std::fabs(u[m])) m = i;
+  double e[3] = {0, 0, 0};
+  e[m] = 1;
+  double x[3] = {e[1] * u[2] - e[2] * u[1], e[2] * u[0] - e[0] * u[2], e[0] * u[1] - e[1] * u[0]};
+  const double xl = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+  for (double& c : x) c /= xl;
+  const double y[3] = {u[1] * x[2] - u[2] * x[1], u[2] * x[0] - u[0] * x[2], u[0] * x[1] - u[1] * x[0]};
+  Affine b = Affine::identity();
+  for (int r = 0; r < 3; ++r) b.m[4 * r] = x[r], b.m[4 * r + 1] = y[r], b.m[4 * r + 2] = u[r];
+  return b;
+}
+
+// Every joint's twist record from the full pose's worlds (world_out), parents first.
+void joint_twists(const Asset& a, const JointLocal* locals, const float* worlds, const float* unwrap,
+                  JointTwist* twists) {
+  const Affine above = detail::from_row_major4(a.skeleton->above_roots);
+  for (uint32_t j = 0; j < a.joint_count; ++j) {
+    const uint32_t p = a.joints[j].parent;
+    const Affine c_parent = p == format::kNoJoint ? Affine::identity() : load_3x4(twists[p].whole);
+    const JointSplit s = split_joint(a, locals, j, unwrap);
+    JointTwist t = identity_twist();
+    store_3x4(c_parent, t.whole);
+    if (s.split) {
+      const Affine w_parent =
+          p == format::kNoJoint ? above : detail::from_column_major4(worlds + 16 * size_t(p));
+      const JointLocal& l = locals[j];
+      const double tr[3] = {l.translation[0], l.translation[1], l.translation[2]}, one[3] = {1, 1, 1};
+      double q[4];
+      swing_rotation(a.joints[j], s, q);
+      const Affine z = detail::mul(detail::mul(w_parent, detail::from_trs(tr, q, one)), basis_along(s.axis));
+      const Affine zi = detail::inverse(z);
+      Affine rz = Affine::identity();
+      rz.m[0] = rz.m[5] = std::cos(s.angle);
+      rz.m[4] = std::sin(s.angle);
+      rz.m[1] = -rz.m[4];
+      store_3x4(detail::mul(detail::mul(detail::mul(z, rz), zi), c_parent), t.whole);
+      store_3x4(z, t.frame);
+      store_3x4(zi, t.inverse);
+      t.angle = float(s.angle);
     }
-    // The rotation vector of D_j's rotation nearest the estimate: (theta + 2 pi k) n.
-    const Affine d = delta(*a, j, world_out);
-    double r[9], v[3], rv[3];
-    detail::rotation_part(d, r);
-    detail::rotation_matrix_to_vector(r, v);
-    detail::nearest_turn(v, estimate, rv);
-    float* out = rotation_vectors_out + 3 * size_t(j);
-    for (int i = 0; i < 3; ++i) out[i] = float(rv[i]);
-    if (rec.handle != format::kNoHandle) write_handle(*a, d, rv, handles[rec.handle], rec.handle);
+    twists[j] = t;
+  }
+}
+
+}  // namespace
+
+Status handle_transforms_and_twists_from_joints(const Asset* a, const JointLocal* locals, size_t joint_count,
+                                                float* world_out, float* rotation_vectors_out,
+                                                HandleTransform* handles, size_t handle_count,
+                                                JointTwist* twists_out, size_t twist_count, float* unwrap) {
+  if (!has_skeleton(a) || !twists_out || twist_count != a->joint_count) return Status::invalid_argument;
+  if (!asset_has_twist(a)) {
+    const Status st = handle_transforms_from_joints(a, locals, joint_count, world_out, rotation_vectors_out,
+                                                    handles, handle_count, unwrap);
+    for (uint32_t j = 0; j < a->joint_count && st != Status::invalid_argument; ++j)
+      twists_out[j] = identity_twist();
+    return st;
+  }
+  Status st = joints_call_checks(a, locals, joint_count, world_out, rotation_vectors_out, handles,
+                                 handle_count, unwrap);
+  if (st != Status::ok) {
+    for (uint32_t j = 0; j < a->joint_count && st != Status::invalid_argument; ++j)
+      twists_out[j] = identity_twist();
+    return st;
+  }
+  joint_twists(*a, locals, world_out, unwrap, twists_out);
+  // The handles from the swing-only skeleton, then world_out back to the full pose.
+  st = forward_kinematics(
+      a, [&](uint32_t j) { return swing_local_matrix(*a, locals, j, unwrap); }, world_out);
+  for (uint32_t j = 0; st == Status::ok && j < a->joint_count; ++j)
+    if (!world_ok(world_out + 16 * size_t(j))) st = Status::bad_transform;
+  if (st == Status::ok)
+    for (uint32_t j = 0; j < a->joint_count; ++j) {
+      const JointSplit s = split_joint(*a, locals, j, unwrap);
+      double swing_vector[3];
+      detail::quat_to_rotation_vector_unwrapped(s.swing, swing_vector);
+      joint_rotation_vector(*a, j, s.split ? swing_vector : s.local_vector, world_out, rotation_vectors_out,
+                            handles);
+    }
+  joint_world_matrices(a, locals, joint_count, world_out);  // succeeded above: the same bits again
+  if (st != Status::ok) {
+    for (uint32_t j = 0; j < a->joint_count; ++j) twists_out[j] = identity_twist();
+    return st;
+  }
+  for (uint32_t j = 0; unwrap && j < a->joint_count; ++j) {
+    const JointSplit s = split_joint(*a, locals, j, unwrap);
+    for (int i = 0; i < 3; ++i) unwrap[3 * size_t(j) + i] = float(s.local_vector[i]);
   }
   return Status::ok;
 }

@@ -152,10 +152,16 @@ struct SkeletonPose {
   std::vector<Eigen::Vector3d> lrc(Blend blend = Blend::rotation, uint32_t iterations = 0) {
     REQUIRE(solve() == Status::ok);
     if (iterations == 0) return pose(asset, handles, blend);
+    return job_positions(blend, iterations);
+  }
+  // A PoseJob of this pose's handles (and `twists`, when given): its welded positions.
+  std::vector<Eigen::Vector3d> job_positions(Blend blend, uint32_t iterations,
+                                             const std::vector<JointTwist>* twists = nullptr) {
     PoseBuffers b(asset);
     b.handles = handles;
     PoseJob job = b.job(blend);
     job.iterations = iterations;
+    if (twists) job.twists = twists->data(), job.twist_count = twists->size();
     REQUIRE(job.run() == Status::ok);
     std::vector<Eigen::Vector3d> x(asset_vertex_count(asset));
     const uint32_t* map = asset_render_to_vertex(asset);

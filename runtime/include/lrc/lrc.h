@@ -281,6 +281,16 @@ typedef struct lrc_vertex_output {
 /* The per-frame job (mirrors lrc::PoseJob). A zero-filled job is not a usable
  * starting point (its output strides are 0, which lrc_pose refuses): start from
  * lrc_pose_job_default(), then set the asset, handles, workspace and outputs. */
+/* One joint's twist (mirrors lrc::JointTwist; docs/skins.md "Twist"): 3x4 row-major
+ * affine maps. Written by lrc_handle_transforms_and_twists_from_joints, applied by
+ * lrc_pose_finish after the solve on an asset with twist fields. */
+typedef struct lrc_joint_twist {
+  float whole[12];   /* C_j: the whole twists of the joint's chain */
+  float frame[12];   /* Z_j: the bone frame, z along the bone */
+  float inverse[12]; /* Z_j^-1 */
+  float angle;       /* theta_j, radians, |angle| <= 1e3 */
+} lrc_joint_twist;
+
 typedef struct lrc_pose_job {
   const lrc_asset* asset; /* non-null */
   const lrc_handle_transform*
@@ -303,6 +313,12 @@ typedef struct lrc_pose_job {
   /* 0 or 1 (lrc::PoseJob::warm_start): refine from the workspace's last refined
    * solution of each ROI instead of the one-shot solve. Default 0. */
   uint32_t warm_start;
+  /* Per-joint twists applied after the solve (lrc::PoseJob::twists): NULL (the
+   * default, twist_count 0) or lrc_asset_joint_count() records, each checked
+   * (LRC_STATUS_BAD_TRANSFORM for a value not finite, an entry beyond 1e18, a
+   * determinant <= 0 or |angle| > 1e3). Ignored on an asset without twist fields. */
+  const lrc_joint_twist* twists;
+  size_t twist_count;
 } lrc_pose_job;
 
 /* A job with lrc::PoseJob's defaults: null asset, handles, workspace and output
@@ -422,6 +438,19 @@ lrc_status lrc_handle_transforms_from_joints_unwrap(const lrc_asset* asset, cons
                                                     float* rotation_vectors_out,
                                                     lrc_handle_transform* handles, size_t handle_count,
                                                     float* unwrap);
+/* 1 when the asset has twist fields (TWST): use the call below and lrc_pose_job.twists. */
+int lrc_asset_has_twist(const lrc_asset* asset);
+/* lrc_handle_transforms_from_joints_unwrap with each joint's twist about its bone split
+ * off (lrc.hpp handle_transforms_and_twists_from_joints): the handles from the swing-only
+ * skeleton, world_out the full pose, twist_count (= the joint count) records into
+ * twists_out. Without twist fields: the handles of lrc_handle_transforms_from_joints_unwrap
+ * and identity twists. unwrap may be NULL. */
+lrc_status lrc_handle_transforms_and_twists_from_joints(const lrc_asset* asset, const lrc_joint_local* locals,
+                                                        size_t joint_count, float* world_out,
+                                                        float* rotation_vectors_out,
+                                                        lrc_handle_transform* handles, size_t handle_count,
+                                                        lrc_joint_twist* twists_out, size_t twist_count,
+                                                        float* unwrap);
 /* Linear blend skinning for comparison; workspace of lrc_skin_workspace_size() bytes,
  * LRC_WORKSPACE_ALIGNMENT-aligned (0: the asset has no skin weights). */
 size_t lrc_skin_workspace_size(const lrc_asset* asset);

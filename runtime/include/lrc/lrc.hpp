@@ -312,6 +312,19 @@ struct VertexOutput {
   size_t tangent_stride = 4 * sizeof(float);
 };
 
+// One joint's twist for PoseJob::twists (handle_transforms_and_twists_from_joints()
+// writes them; lrc.hpp "Skeleton" and docs/skins.md "Twist"). 3x4 matrices are
+// row-major affine maps (m[4 * row + column], column 3 the translation). For an
+// asset with twist fields (asset_has_twist()), finish() moves each welded vertex v
+// after the solve by `whole` of its base joint, then by the fraction g of each of
+// its entries' joints (k increasing): p = frame R_z(g angle) inverse p.
+struct JointTwist {
+  float whole[12];    // C_j: the whole twists of j's chain, so that W_j = C_j W'_j (W' the swing-only pose)
+  float frame[12];    // Z_j: the bone frame in world space, its z axis along the bone (identity: no twist)
+  float inverse[12];  // Z_j^-1
+  float angle;        // theta_j, radians: the twist about the bone, continuous past 180 degrees
+};
+
 // The per-frame job: const inputs, mutable outputs, caller-owned workspace.
 // run() validates (validate()), then per ROI blends the handle transforms into
 // per-vertex transforms M_i = I + sum_k s_ik (A_k - I) (s: the baked harmonic
@@ -358,6 +371,16 @@ struct PoseJob {
   // to the same tolerance (docs/benchmarks.md); the result then depends on the frames
   // before, not only on this frame's handles.
   uint32_t warm_start = 0;
+  // Twists after the solve (docs/skins.md "Twist"): null (the default) gives the
+  // solve's positions as they are, bit for bit. Else twist_count records, one per
+  // joint (asset_joint_count(), else Status::invalid_argument; null needs 0), as
+  // handle_transforms_and_twists_from_joints() writes them beside the swing-only
+  // handles. On an asset with twist fields (asset_has_twist()) finish() applies them
+  // to the welded positions before the normals are made; without, they are checked
+  // and ignored. Each record: every value finite, matrix entries within 1e18,
+  // the 3x3 parts' determinants > 0 and |angle| <= 1e3, else Status::bad_transform.
+  const JointTwist* twists = nullptr;
+  size_t twist_count = 0;
 
   // The refinement iterations ROI `roi` ran in this frame (those whose solve
   // completed: at most `iterations`), from solve_roi(roi) (or run()) until the next
@@ -522,6 +545,38 @@ Status handle_transforms_from_joint_worlds(const Asset* asset, const float* join
 Status handle_transforms_from_joints(const Asset* asset, const JointLocal* locals, size_t joint_count,
                                      float* world_out, float* rotation_vectors_out, HandleTransform* handles,
                                      size_t handle_count, float* unwrap = nullptr);
+
+// True when the asset carries twist fields (the optional TWST section, written by
+// a skinned bake): its joints' twists about their bones are applied after the solve
+// (PoseJob::twists) instead of through it. False for a null asset.
+bool asset_has_twist(const Asset* asset);
+
+// handle_transforms_from_joints() with each joint's rotation split into swing and
+// twist (docs/skins.md "Twist"), for an asset with twist fields: per split joint j
+// (one with a twist child c), u_j = S_j t_c normalized (S_j its local scale, t_c
+// the child's local translation), the twist angle theta_j of its unwrapped local
+// delta about u_j (continuous past 360 degrees: the unwrap state carries it), and
+// the swing s_j = d_j R(u_j, theta_j)^-1. The handles and rotation_vectors_out are
+// those of the swing-only skeleton (local rotations q_rest s_j; translations and
+// scales as given); world_out is the full pose's forward kinematics (what LBS, DQS
+// and the engine's own skinning need), bit for bit joint_world_matrices(). `unwrap`
+// as handle_transforms_from_joints() (it holds the full local vectors). twists_out
+// (twist_count = asset_joint_count() records) gets per joint Y_j = W_parent T_j
+// R(q_rest s_j), the twist map Tw_j = Y_j R(u_j, theta_j) Y_j^-1, C_j = Tw_j
+// C_parent (identity above a root) and Z_j = Y_j B_j (B_j orthonormal, z = u_j);
+// records of unsplit joints have the identity frame and angle 0. On an asset
+// without twist fields it is handle_transforms_from_joints() (the same bits) and
+// every record is the identity (twists that do nothing). Errors: as
+// handle_transforms_from_joints(), plus invalid_argument for a null twists_out or
+// a twist_count other than the joint count, and bad_transform when the swing-only
+// skeleton's forward kinematics fails (world_out then holds the full pose); on
+// every error handles and `unwrap` are untouched and twists_out holds identity
+// records (untouched on invalid_argument).
+Status handle_transforms_and_twists_from_joints(const Asset* asset, const JointLocal* locals,
+                                                size_t joint_count, float* world_out,
+                                                float* rotation_vectors_out, HandleTransform* handles,
+                                                size_t handle_count, JointTwist* twists_out,
+                                                size_t twist_count, float* unwrap = nullptr);
 
 // Linear blend skinning, the engines' classic method, for comparison: with the
 // asset's bind pose (BIND, written by every skinned bake; asset_has_bind_pose()),
