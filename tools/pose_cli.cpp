@@ -123,6 +123,10 @@ bool Parser::joint_flag(int& i, const std::string& a) {
   } else if (a == "--time") {
     o.animation_time = numbers(value(i, a), 1, "--time")[0];
     o.time_given = true;
+  } else if (a == "--twist") {
+    const std::string k = value(i, a);
+    if (k != "on" && k != "off") fail("usage: --twist must be on or off, not \"" + shown(k) + "\"");
+    o.twist = k == "on";
   } else if (a == "--skinning") {
     const std::string k = value(i, a);
     if (k == "lbs" || k == "dqs")
@@ -299,16 +303,24 @@ std::string name_list(uint32_t count, NameOf name_of) {
 }
 
 // The joints' handle-driving state while a pose is built: rest locals, each joint's
-// world matrix and rotation vector, and handle_transforms_from_joints' unwrap state.
+// world matrix and rotation vector, and handle_transforms_from_joints' unwrap state;
+// with the twist stage (an asset with twist fields, --twist on) the joints' twists,
+// the handles then the swing-only skeleton's.
 struct JointPose {
   std::vector<JointLocal> locals;
   std::vector<float> worlds, rotation_vectors, unwrap;
-  explicit JointPose(uint32_t joints)
-      : locals(joints),
-        worlds(16 * size_t(joints)),
-        rotation_vectors(3 * size_t(joints)),
-        unwrap(3 * size_t(joints)) {}
+  std::vector<JointTwist> twists;  // empty without the twist stage
+  JointPose(const Asset* asset, bool twist)
+      : locals(asset_joint_count(asset)),
+        worlds(16 * locals.size()),
+        rotation_vectors(3 * locals.size()),
+        unwrap(3 * locals.size()),
+        twists(twist && asset_has_twist(asset) ? locals.size() : 0) {}
   Status drive(const Asset* asset, HandleTransform* transforms, size_t count) {
+    if (!twists.empty())
+      return handle_transforms_and_twists_from_joints(asset, locals.data(), locals.size(), worlds.data(),
+                                                      rotation_vectors.data(), transforms, count,
+                                                      twists.data(), twists.size(), unwrap.data());
     return handle_transforms_from_joints(asset, locals.data(), locals.size(), worlds.data(),
                                          rotation_vectors.data(), transforms, count, unwrap.data());
   }
@@ -351,7 +363,7 @@ void play_animation(const Asset* asset, const PoseOptions& o, size_t handle_coun
 // order; the driven handles' transforms from it.
 void joint_pose(const Asset* asset, const PoseOptions& o, Pose& pose) {
   const uint32_t joint_count = asset_joint_count(asset);
-  JointPose j(joint_count);
+  JointPose j(asset, o.twist && !o.lbs);
   if (joint_count == 0)
     fail(o.asset_path +
          ": the asset has no skeleton (bake a skinned mesh to use --joint, --animation or --skinning lbs)");
@@ -376,6 +388,7 @@ void joint_pose(const Asset* asset, const PoseOptions& o, Pose& pose) {
   if (js != Status::ok) fail(std::string("joint pose failed: ") + status_message(js));
   if (!o.blend_given) pose.blend = Blend::rotation;  // twists beyond 180 degrees need it
   pose.joint_worlds = std::move(j.worlds);
+  pose.twists = std::move(j.twists);
 }
 
 // One --handle edit's transform (it overrides what the joints gave that handle).
@@ -516,6 +529,8 @@ void prepare_job(const Asset* asset, const PoseOptions& o, const Pose& pose, boo
   job.normalize = o.normalize;
   job.iterations = o.iterations;
   job.tolerance = o.tolerance;
+  job.twists = pose.twists.empty() ? nullptr : pose.twists.data();
+  job.twist_count = pose.twists.size();
   job.workspace = posed.workspace.get();
   job.workspace_size = ws_size;
   job.output.positions = posed.positions.data();

@@ -47,6 +47,7 @@ struct PoseOptions {
   std::vector<JointEdit> joint_edits;
   bool blend_given = false;
   bool lbs = false, dqs = false;  // a classic skinning (dqs: dual quaternion), not lrc
+  bool twist = true;              // --twist on|off: the twist stage on an asset with twist fields
   std::string animation;
   double animation_time = 0;
   bool time_given = false;
@@ -81,6 +82,7 @@ struct Pose {
   std::vector<HandleTransform> transforms;
   std::vector<float> joint_worlds;  // 16 a joint, column-major
   Blend blend = Blend::linear;      // o.blend, or rotation when joints drive the handles
+  std::vector<JointTwist> twists;   // one a joint with the twist stage (PoseJob::twists), else empty
 };
 Pose build_pose(const Asset* asset, const PoseOptions& o);
 

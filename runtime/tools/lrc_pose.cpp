@@ -25,7 +25,7 @@ const char* kUsage =
     "N]\n"
     "                -o OUT.obj|OUT.ply|OUT.glb|OUT.gltf\n"
     "                [--instances N [--threads T] [--batch]] [--joint NAME --rotate ax,ay,az,deg]...\n"
-    "                [--skinning lrc|lbs|dqs] [--animation CLIP --time T]\n"
+    "                [--skinning lrc|lbs|dqs] [--twist on|off] [--animation CLIP --time T]\n"
     "       lrc-pose --help | --version\n"
     "-o by extension: .obj (welded vertices v, per render vertex vt (UV set 0, when baked) and vn, faces\n"
     "f v/vt/vn in render topology: seams and hard edges stay split), .ply (binary little-endian, one vertex\n"
@@ -55,7 +55,9 @@ const char* kUsage =
     "asset's skin weights) instead of lrc, for comparison; --skinning dqs: dual quaternion skinning\n"
     "(lrc::skin_dual_quaternion) of it. --animation CLIP --time T: the joints take the baked clip's\n"
     "pose at T seconds (held at the ends), the clip played from its start at 60 fps so that joints are\n"
-    "read as the motion turns them; then the --joint edits apply on top.\n";
+    "read as the motion turns them; then the --joint edits apply on top. --twist on (the default): on\n"
+    "an asset with twist fields, each joint's twist about its bone is applied after the solve\n"
+    "(lrc::handle_transforms_and_twists_from_joints, PoseJob::twists); off: through the solve.\n";
 
 // The format from -o's extension, decided before any work (after the refusal to
 // overwrite an input, the more specific message); --source is lrc-pose-gltf's.
