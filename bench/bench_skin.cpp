@@ -148,6 +148,22 @@ bool run_case(const char* name, const lrc::offline::Mesh& mesh, const lrc::offli
   job.iterations = 0;
   const double lrc_ms =
       median_ms(s.frames, [&](int f) { to_handles(f), ok &= job.run() == lrc::Status::ok; });
+  // The twist stage (an asset with twist fields): swing-only handles, twists after the solve.
+  std::vector<lrc::JointTwist> twists(joints);
+  double twist_ms = -1;
+  if (lrc::asset_has_twist(asset)) {
+    lrc::PoseJob twisted = job;
+    twisted.twists = twists.data();
+    twisted.twist_count = twists.size();
+    twist_ms = median_ms(s.frames, [&](int f) {
+      sample(f);
+      if (f % 100 == 0) std::fill(unwrap.begin(), unwrap.end(), 0.0f);
+      ok &= lrc::handle_transforms_and_twists_from_joints(
+                asset, locals.data(), joints, worlds.data(), vectors.data(), handles.data(), handles.size(),
+                twists.data(), twists.size(), unwrap.data()) == lrc::Status::ok;
+      ok &= twisted.run() == lrc::Status::ok;
+    });
+  }
   job.iterations = s.iterations;
   const double refined_ms =
       median_ms(s.frames, [&](int f) { to_handles(f), ok &= job.run() == lrc::Status::ok; });
@@ -169,6 +185,10 @@ bool run_case(const char* name, const lrc::offline::Mesh& mesh, const lrc::offli
       clip_name ? ", clip " : "", clip_name ? clip_name : "", s.frames);
   std::printf("  clip + joints -> handle transforms   %8.4f ms\n", fk);
   std::printf("  lrc one-shot (Blend::rotation)       %8.4f ms (including the joints)\n", lrc_ms);
+  if (twist_ms >= 0)
+    std::printf("  lrc + twist stage (one-shot)         %8.4f ms (including the joints)\n", twist_ms);
+  else
+    std::printf("  lrc + twist stage                    (the asset has no twist fields)\n");
   std::printf("  lrc + %2u refinement iterations       %8.4f ms\n", s.iterations, refined_ms);
   std::printf("  linear blend skinning (runtime)      %8.4f ms (including clip and FK)\n", lbs_ms);
   std::printf("  dual quaternion skinning (runtime)   %8.4f ms (including clip and FK)\n", dqs_ms);

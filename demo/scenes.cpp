@@ -399,6 +399,7 @@ bool AssetScene::setup_skinning(const SceneOptions& options, std::string& error)
   joint_worlds_.assign(16 * size_t(joint_count), 0.0f);
   rotation_vectors_.assign(3 * size_t(joint_count), 0.0f);
   unwrap_.assign(3 * size_t(joint_count), 0.0f);
+  twists_.assign(lrc::asset_has_twist(asset_) ? size_t(joint_count) : 0, lrc::JointTwist{});
   skin_workspace_ = ::operator new(skin_workspace_size_, std::align_val_t(lrc::kWorkspaceAlignment));
   if (name == "arm") paint_arm_stripes();
   {  // the skinned copies' normal groups (render vertex -> group)
@@ -568,7 +569,11 @@ void AssetScene::animate_skeleton(float t) {
       locals_[j].rotation[3] = q.w;
     }
   }
-  if (animate_status_ == lrc::Status::ok)
+  if (animate_status_ == lrc::Status::ok && !twists_.empty())
+    animate_status_ = lrc::handle_transforms_and_twists_from_joints(
+        asset_, locals_.data(), locals_.size(), joint_worlds_.data(), rotation_vectors_.data(),
+        transforms_.data(), transforms_.size(), twists_.data(), twists_.size(), unwrap_.data());
+  else if (animate_status_ == lrc::Status::ok)
     animate_status_ = lrc::handle_transforms_from_joints(
         asset_, locals_.data(), locals_.size(), joint_worlds_.data(), rotation_vectors_.data(),
         transforms_.data(), transforms_.size(), unwrap_.data());
@@ -687,6 +692,7 @@ bool AssetScene::run_pose_job(gpu::DrawVertex* out, size_t capacity, std::string
   job.output.normals = out->normal;
   job.output.normal_stride = sizeof(gpu::DrawVertex);
   job.output.vertex_count = capacity;
+  if (skinned_ && !twists_.empty()) job.twists = twists_.data(), job.twist_count = twists_.size();
   auto start = std::chrono::steady_clock::now();
   lrc::Status status = job.run();
   frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

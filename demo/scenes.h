@@ -181,6 +181,9 @@ class AssetScene final : public Scene {
   // handle_transforms_from_joints' unwrap state, carried frame to frame (zeros: rest;
   // reset when the clip starts over), so joints turn as the motion turns them.
   std::vector<float> unwrap_;
+  // Per joint its twist about its bone, applied after the solve (an asset with twist
+  // fields; empty otherwise): handle_transforms_and_twists_from_joints -> PoseJob::twists.
+  std::vector<lrc::JointTwist> twists_;
   void* skin_workspace_ = nullptr;  // skin_workspace_size() bytes, 64-byte aligned
   size_t skin_workspace_size_ = 0;
   lrc::Status animate_status_ = lrc::Status::ok;  // the last animate()'s runtime calls

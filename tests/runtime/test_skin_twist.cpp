@@ -10,6 +10,7 @@
 
 #include "asset_impl.hpp"
 #include "lrc/lrc.h"
+#include "support/cli_run.hpp"
 #include "support/counting_allocator.hpp"
 
 #include <doctest/doctest.h>
@@ -537,4 +538,24 @@ TEST_CASE("twist: split job, batch and C API give run()'s bits, without allocati
               a, p.locals.data(), p.locals.size(), p.worlds.data(), p.rotation_vectors.data(),
               p.handles.data(), p.handles.size(), nullptr, p.twists.size()) == Status::invalid_argument);
   }
+}
+
+TEST_CASE("lrc-pose --twist on|off: the flag, and the plain path on an asset without twist fields") {
+  const std::string tool = LRC_BINARY_DIR "/runtime/lrc-pose";
+  REQUIRE(file_exists(tool));
+  const BakedArm& b = arm();
+  TempDir dir("lrc-twist-cli");
+  write_file(dir / "arm.lrc", std::string(b.bytes.begin(), b.bytes.end()));
+  auto run = [&](const std::string& args) {
+    return run_tool(tool, dir,
+                    quote(dir / "arm.lrc") + " --joint elbow --rotate 0,0,1,150 " + args + " -o " +
+                        quote(dir / "out.obj"));
+  };
+  const ToolRun bad = run("--twist maybe");
+  CHECK(bad.code == 2);
+  CHECK_MESSAGE(bad.err.find("--twist must be on or off") != std::string::npos, bad.err);
+  REQUIRE(run("--twist off").code == 0);
+  const std::string off = read_file(dir / "out.obj");
+  REQUIRE(run("").code == 0);
+  CHECK(read_file(dir / "out.obj") == off);
 }
