@@ -81,6 +81,7 @@ bool run_case(const char* name, const lrc::offline::Mesh& mesh, const lrc::offli
   lrc::offline::BakeOptions options;
   options.rig = &rig;
   options.weights = s.weights;
+  options.twist_fields = true;  // as lrc-bake --rig skin bakes: the twist row needs them
   const std::vector<uint8_t> bytes =
       lrc::offline::bake_asset(mesh, render, attributes, lrc::offline::build_topology(mesh), rois, options)
           .bytes;

@@ -110,11 +110,13 @@ inline std::vector<Eigen::Vector3d> skinned_positions(const Asset* asset, SkinMe
   return x;
 }
 
-// A skinned glTF's import baked as `lrc-bake --rig skin` bakes it (the default rig).
-inline std::vector<uint8_t> bake_skin_rig(const offline::ImportedMesh& m) {
+// A skinned glTF's import baked as `lrc-bake --rig skin` bakes it (the default rig;
+// its twist fields only with `twist_fields`).
+inline std::vector<uint8_t> bake_skin_rig(const offline::ImportedMesh& m, bool twist_fields = false) {
   const offline::Topology topo = offline::build_topology(m.mesh);
   offline::BakeOptions options;
   options.rig = &m.rig;
+  options.twist_fields = twist_fields;
   return offline::bake_asset(m.mesh, m.render, m.attributes, topo,
                              {offline::rig_from_skin(m.mesh, topo, m.rig)}, options)
       .bytes;

@@ -12,6 +12,7 @@
 #include "lrc/lrc.h"
 #include "support/cli_run.hpp"
 #include "support/counting_allocator.hpp"
+#include "support/test_support.hpp"
 
 #include <doctest/doctest.h>
 
@@ -20,7 +21,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
+#include <memory>
 #include <random>
+#include <set>
+#include <string>
+#include <utility>
 #include <vector>
 
 using namespace lrc;
@@ -558,4 +564,151 @@ TEST_CASE("lrc-pose --twist on|off: the flag, and the plain path on an asset wit
   const std::string off = read_file(dir / "out.obj");
   REQUIRE(run("").code == 0);
   CHECK(read_file(dir / "out.obj") == off);
+}
+
+namespace {
+
+// A shared character baked with twist fields, as `lrc-bake CHAR.glb --rig skin` bakes it.
+struct Character {
+  AssetPtr asset;
+  std::vector<Eigen::Vector3d> rest;  // welded rest positions
+  std::vector<std::pair<uint32_t, uint32_t>> edges;
+};
+
+const Character* character(const char* file) {
+  static std::map<std::string, std::unique_ptr<Character>> cache;
+  if (cache.count(file)) return cache[file].get();
+  const std::string path = shared_mesh(file);
+  if (path.empty()) return nullptr;  // skipped, with a message
+  const offline::ImportedMesh m = offline::import_mesh_file(path);
+  auto c = std::make_unique<Character>();
+  const std::vector<uint8_t> bytes = bake_skin_rig(m, true);
+  Asset* a = nullptr;
+  REQUIRE(load_asset(bytes.data(), bytes.size(), &a) == Status::ok);
+  c->asset.reset(a);
+  REQUIRE(asset_has_twist(a));
+  for (uint32_t v = 0; v < a->counts->vertex_count; ++v)
+    c->rest.emplace_back(a->rest_positions_f32[3 * v], a->rest_positions_f32[3 * v + 1],
+                         a->rest_positions_f32[3 * v + 2]);
+  std::set<std::pair<uint32_t, uint32_t>> edges;
+  for (uint32_t f = 0; f < a->counts->face_count; ++f)
+    for (int k = 0; k < 3; ++k)
+      edges.insert(std::minmax(a->render_map[a->render_faces[3 * f + k]],
+                               a->render_map[a->render_faces[3 * f + (k + 1) % 3]]));
+  for (const auto& e : edges)
+    if (e.first != e.second) c->edges.push_back(e);
+  cache[file] = std::move(c);
+  return cache[file].get();
+}
+
+double own_weight(const Asset* a, uint32_t v, uint32_t j) {
+  for (uint32_t e = a->skin_begin[v]; e < a->skin_begin[v + 1]; ++e)
+    if (a->skin_joint[e] == j) return a->skin_weight[e];
+  return 0;
+}
+
+// The issue's metrics for joint j (parent p, twist child c): the blend zone's
+// radius about the posed bone over rest, and the edge max over the joint's blend.
+struct ZoneMeasures {
+  double radius, edge_max;
+};
+ZoneMeasures zone_measures(const Character& ch, uint32_t j, const std::vector<Eigen::Vector3d>& x,
+                           const std::vector<float>& worlds) {
+  const Asset* a = ch.asset.get();
+  const uint32_t p = a->joints[j].parent, c = a->twist_child[j];
+  REQUIRE(c != format::kNoJoint);
+  const Line posed = posed_bone(worlds, j, c);
+  auto rest_origin = [&](uint32_t k) {
+    return Eigen::Vector3d(a->joints[k].rest_world[3], a->joints[k].rest_world[7],
+                           a->joints[k].rest_world[11]);
+  };
+  const Line rest{rest_origin(j), (rest_origin(c) - rest_origin(j)).normalized()};
+  double r0 = 0, r1 = 0;
+  int n = 0;
+  for (uint32_t v = 0; v < x.size(); ++v) {
+    const double wj = own_weight(a, v, j), wp = own_weight(a, v, p);
+    if (wj < 0.05 || wp < 0.05 || wj + wp < 0.95) continue;
+    r0 += rest.distance(ch.rest[v]), r1 += posed.distance(x[v]), ++n;
+  }
+  REQUIRE(n > 5);
+  auto blend = [&](uint32_t v) {
+    const double wj = own_weight(a, v, j), wp = own_weight(a, v, p);
+    return (wj >= 0.02 && wj <= 0.98) || (wp >= 0.02 && wp <= 0.98);
+  };
+  double worst = 0;
+  for (const auto& [u, v] : ch.edges)
+    if (blend(u) || blend(v))
+      worst = std::max(worst, std::fabs((x[u] - x[v]).norm() / (ch.rest[u] - ch.rest[v]).norm() - 1));
+  return {r1 / r0, worst};
+}
+
+// The shared characters and their left forearm joints (issue 26's twist joints).
+constexpr std::pair<const char*, const char*> kForearms[] = {{"cesium-man.glb", "Skeleton_arm_joint_L__3_"},
+                                                             {"fox.glb", "b_LeftForeArm_010"}};
+
+// A rotation of `joint` about its bone (the twist child's rest translation, in its frame).
+void twist_about_bone(TwistPose& p, uint32_t j, double degrees) {
+  const JointLocal& c = p.locals[p.asset->twist_child[j]];
+  p.rotate(p.asset->joints[j].name, c.translation[0], c.translation[1], c.translation[2], degrees);
+}
+
+}  // namespace
+
+TEST_CASE("twist: CesiumMan and the fox, forearm twist 150 against DQS; rigid vertices on LBS") {
+  for (const auto& [file, forearm] : kForearms) {
+    const Character* ch = character(file);
+    if (!ch) continue;
+    CAPTURE(std::string(file));
+    const Asset* a = ch->asset.get();
+    const int32_t j = find_joint(a, forearm);
+    REQUIRE(j >= 0);
+    TwistPose p(a);
+    twist_about_bone(p, uint32_t(j), 150);
+    const std::vector<Eigen::Vector3d> x = p.lrc();
+    const ZoneMeasures m = zone_measures(*ch, uint32_t(j), x, p.worlds);
+    SkeletonPose plain(a);
+    plain.locals = p.locals;
+    plain.unwrap = p.unwrap;
+    const ZoneMeasures solved = zone_measures(*ch, uint32_t(j), plain.lrc(), p.worlds);
+    const ZoneMeasures dqs = zone_measures(*ch, uint32_t(j), p.dqs(), p.worlds);
+    MESSAGE(std::string(file) << " twist 150: radius " << m.radius << " edge max " << m.edge_max
+                              << " (through the solve " << solved.radius << " / " << solved.edge_max
+                              << "; DQS " << dqs.radius << " / " << dqs.edge_max << ")");
+    CHECK(m.radius >= 0.97);
+    CHECK(m.edge_max <= 0.8 * dqs.edge_max);
+  }
+}
+
+TEST_CASE("twist: CesiumMan and the fox, vertices weighted >= 0.999 on one joint stay on LBS") {
+  for (const auto& [file, forearm] : kForearms) {
+    const Character* ch = character(file);
+    if (!ch) continue;
+    CAPTURE(std::string(file));
+    const Asset* a = ch->asset.get();
+    const uint32_t fore = uint32_t(find_joint(a, forearm));
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> angle(-60, 60), axis(-1, 1);
+    std::uniform_int_distribution<uint32_t> joint(0, a->joint_count - 1);
+    double worst_all = 0;
+    for (int trial = 0; trial < 22; ++trial) {
+      TwistPose p(a);
+      if (trial == 0) {
+        twist_about_bone(p, fore, 150);
+      } else if (trial == 1) {
+        p.rotate(a->joints[fore].name, 1, 0, 0, 150);  // a bend (about the frame's x)
+      } else {
+        for (int k = 0; k < 4; ++k)
+          p.rotate(a->joints[joint(rng)].name, axis(rng), axis(rng), axis(rng), angle(rng));
+      }
+      const std::vector<Eigen::Vector3d> x = p.lrc(), l = p.lbs();
+      double worst = 0;
+      for (uint32_t v = 0; v < x.size(); ++v)
+        if (max_weight(a, v) >= 0.999) worst = std::max(worst, (x[v] - l[v]).norm());
+      CAPTURE(trial);
+      worst_all = std::max(worst_all, worst / bbox_diagonal(l));
+      CHECK(worst <= 1e-5 * bbox_diagonal(l));
+    }
+    MESSAGE(std::string(file) << ": rigid vertices at most " << worst_all
+                              << " of the diagonal off LBS over 22 poses");
+  }
 }
