@@ -234,7 +234,7 @@ Line posed_bone(const std::vector<float>& worlds, uint32_t j, uint32_t c) {
   return {o, (e - o).normalized()};
 }
 
-// The issue's blend-zone radius: over the elbow zone's ring vertices (weight on the
+// The blend-zone radius (skin-quality's metric): over the elbow zone's ring vertices (weight on the
 // elbow's subtree in (0.02, 0.98)), mean posed distance to the posed bone over the
 // rest distance to the rest bone.
 double zone_radius(const TwistArm& t, const std::vector<Eigen::Vector3d>& x,
@@ -607,7 +607,7 @@ double own_weight(const Asset* a, uint32_t v, uint32_t j) {
   return 0;
 }
 
-// The issue's metrics for joint j (parent p, twist child c): the blend zone's
+// The skin-quality metrics for joint j (parent p, twist child c): the blend zone's
 // radius about the posed bone over rest, and the edge max over the joint's blend.
 struct ZoneMeasures {
   double radius, edge_max;
@@ -642,7 +642,7 @@ ZoneMeasures zone_measures(const Character& ch, uint32_t j, const std::vector<Ei
   return {r1 / r0, worst};
 }
 
-// The shared characters and their left forearm joints (issue 26's twist joints).
+// The shared characters and their left forearm joints.
 constexpr std::pair<const char*, const char*> kForearms[] = {{"cesium-man.glb", "Skeleton_arm_joint_L__3_"},
                                                              {"fox.glb", "b_LeftForeArm_010"}};
 
