@@ -399,7 +399,9 @@ bool AssetScene::setup_skinning(const SceneOptions& options, std::string& error)
   joint_worlds_.assign(16 * size_t(joint_count), 0.0f);
   rotation_vectors_.assign(3 * size_t(joint_count), 0.0f);
   unwrap_.assign(3 * size_t(joint_count), 0.0f);
-  twists_.assign(lrc::asset_has_twist(asset_) ? size_t(joint_count) : 0, lrc::JointTwist{});
+  lrc::JointTwist none{};  // the identity: twists that do nothing until the first animate()
+  for (int k = 0; k < 12; k += 5) none.whole[k] = none.frame[k] = none.inverse[k] = 1.0f;
+  twists_.assign(lrc::asset_has_twist(asset_) ? size_t(joint_count) : 0, none);
   skin_workspace_ = ::operator new(skin_workspace_size_, std::align_val_t(lrc::kWorkspaceAlignment));
   if (name == "arm") paint_arm_stripes();
   {  // the skinned copies' normal groups (render vertex -> group)
