@@ -27,11 +27,13 @@ struct BakedArm {
   AssetPtr asset;
 };
 
-inline BakedArm bake_arm(offline::Precision precision = offline::Precision::single) {
+inline BakedArm bake_arm(offline::Precision precision = offline::Precision::single,
+                         bool twist_fields = false) {
   BakedArm b;
   b.sample = offline::make_skinned_arm();
   offline::BakeOptions options;
   options.precision = precision;
+  options.twist_fields = twist_fields;
   options.rig = &b.sample.rig;
   b.bytes =
       offline::bake_asset(b.sample.mesh, {}, offline::build_topology(b.sample.mesh), b.sample.rois, options)

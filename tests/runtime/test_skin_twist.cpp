@@ -546,7 +546,7 @@ TEST_CASE("twist: split job, batch and C API give run()'s bits, without allocati
   }
 }
 
-TEST_CASE("lrc-pose --twist on|off: the flag, and the plain path on an asset without twist fields") {
+TEST_CASE("lrc-pose --twist on|off: the flag; without twist fields one path, with them the twist stage") {
   const std::string tool = LRC_BINARY_DIR "/runtime/lrc-pose";
   REQUIRE(file_exists(tool));
   const BakedArm& b = arm();
@@ -564,6 +564,21 @@ TEST_CASE("lrc-pose --twist on|off: the flag, and the plain path on an asset wit
   const std::string off = read_file(dir / "out.obj");
   REQUIRE(run("").code == 0);
   CHECK(read_file(dir / "out.obj") == off);
+  // The arm baked with its twist fields (TWST): on is the twist stage, off the solve alone.
+  const BakedArm tw = bake_arm(offline::Precision::single, true);
+  REQUIRE(asset_has_twist(tw.asset.get()));
+  write_file(dir / "arm.lrc", std::string(tw.bytes.begin(), tw.bytes.end()));
+  TwistPose on(tw.asset.get());
+  SkeletonPose plain(tw.asset.get());
+  on.rotate("elbow", 0, 0, 1, 150);
+  plain.rotate("elbow", 0, 0, 1, 150);
+  REQUIRE(run("").code == 0);
+  const std::vector<Eigen::Vector3d> twisted = obj_positions(read_file(dir / "out.obj"));
+  REQUIRE(run("--twist off").code == 0);
+  const std::vector<Eigen::Vector3d> solved = obj_positions(read_file(dir / "out.obj"));
+  CHECK(max_distance(twisted, on.lrc()) < 1e-5);
+  CHECK(max_distance(solved, plain.lrc()) < 1e-5);
+  CHECK(max_distance(twisted, solved) > 1e-2);  // the two paths differ at this pose
 }
 
 namespace {
