@@ -25,6 +25,7 @@
 #include <memory>
 #include <random>
 #include <set>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -726,4 +727,51 @@ TEST_CASE("twist: CesiumMan and the fox, vertices weighted >= 0.999 on one joint
     MESSAGE(std::string(file) << ": rigid vertices at most " << worst_all
                               << " of the diagonal off LBS over 22 poses");
   }
+}
+
+TEST_CASE("twist: CesiumMan's 270-degree forearm twist spreads monotonically along the forearm") {
+  const Character* ch = character("cesium-man.glb");
+  if (!ch) return;
+  const Asset* a = ch->asset.get();
+  const uint32_t fore = uint32_t(find_joint(a, kForearms[0].second));
+  const uint32_t upper = a->joints[fore].parent, hand = a->twist_child[fore];
+  TwistPose p(a);
+  twist_about_bone(p, fore, 270);
+  const std::vector<Eigen::Vector3d> x = p.lrc();
+  const Line bone = posed_bone(p.worlds, fore, hand);  // a twist leaves the bone where it was
+  const double length = (from_cm4(p.worlds.data() + 16 * hand).topRightCorner<3, 1>() - bone.o).norm();
+  // Per section of the forearm (rest position along the bone), the circular mean of the
+  // turn about the bone, unwrapped section by section from the elbow.
+  constexpr int kBins = 12;
+  std::vector<Eigen::Vector2d> sums(kBins, Eigen::Vector2d::Zero());
+  for (uint32_t v = 0; v < x.size(); ++v) {
+    if (own_weight(a, v, upper) + own_weight(a, v, fore) + own_weight(a, v, hand) < 0.99) continue;
+    const Eigen::Vector3d r = ch->rest[v] - bone.o, q = x[v] - bone.o;
+    const double t = r.dot(bone.d) / length;
+    if (t < 0 || t >= 1) continue;
+    const Eigen::Vector3d rp = r - r.dot(bone.d) * bone.d, qp = q - q.dot(bone.d) * bone.d;
+    if (rp.norm() < 1e-6) continue;
+    sums[size_t(t * kBins)] += Eigen::Vector2d(rp.dot(qp), rp.cross(qp).dot(bone.d)) / rp.norm();
+  }
+  std::vector<double> angles;
+  double previous = 0;
+  for (const Eigen::Vector2d& s : sums) {
+    if (s.norm() == 0) continue;
+    double angle = std::atan2(s.y(), s.x()) * 180 / kPi;
+    while (angle - previous > 180) angle -= 360;
+    while (angle - previous < -180) angle += 360;
+    angles.push_back(previous = angle);
+  }
+  std::ostringstream text;
+  for (double d : angles) text << " " << std::lround(d);
+  MESSAGE("CesiumMan 270-degree twist with the twist stage, section angles elbow to wrist:" << text.str());
+  REQUIRE(angles.size() >= 6);
+  // Measured: 117 129 144 152 184 196 240 237 265 270. With a pure twist the solve is
+  // idle and each section's turn is 270 times its mean fraction g (the bake's harmonic
+  // field), which falls back 3 degrees in one section where the elbow's inner side
+  // shares it: allowed up to 5; the solve alone (test_skin_cesium.cpp) and LBS (which
+  // ends at -90) are what this separates from.
+  for (size_t k = 1; k < angles.size(); ++k) CHECK(angles[k] >= angles[k - 1] - 5);
+  CHECK(std::fabs(angles.back() - 270) < 1);
+  CHECK(angles.back() - angles.front() > 90);
 }
