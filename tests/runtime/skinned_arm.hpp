@@ -27,11 +27,13 @@ struct BakedArm {
   AssetPtr asset;
 };
 
-inline BakedArm bake_arm(offline::Precision precision = offline::Precision::single) {
+inline BakedArm bake_arm(offline::Precision precision = offline::Precision::single,
+                         bool twist_fields = false) {
   BakedArm b;
   b.sample = offline::make_skinned_arm();
   offline::BakeOptions options;
   options.precision = precision;
+  options.twist_fields = twist_fields;
   options.rig = &b.sample.rig;
   b.bytes =
       offline::bake_asset(b.sample.mesh, {}, offline::build_topology(b.sample.mesh), b.sample.rois, options)
@@ -110,11 +112,13 @@ inline std::vector<Eigen::Vector3d> skinned_positions(const Asset* asset, SkinMe
   return x;
 }
 
-// A skinned glTF's import baked as `lrc-bake --rig skin` bakes it (the default rig).
-inline std::vector<uint8_t> bake_skin_rig(const offline::ImportedMesh& m) {
+// A skinned glTF's import baked as `lrc-bake --rig skin` bakes it (the default rig;
+// its twist fields only with `twist_fields`).
+inline std::vector<uint8_t> bake_skin_rig(const offline::ImportedMesh& m, bool twist_fields = false) {
   const offline::Topology topo = offline::build_topology(m.mesh);
   offline::BakeOptions options;
   options.rig = &m.rig;
+  options.twist_fields = twist_fields;
   return offline::bake_asset(m.mesh, m.render, m.attributes, topo,
                              {offline::rig_from_skin(m.mesh, topo, m.rig)}, options)
       .bytes;
@@ -152,10 +156,16 @@ struct SkeletonPose {
   std::vector<Eigen::Vector3d> lrc(Blend blend = Blend::rotation, uint32_t iterations = 0) {
     REQUIRE(solve() == Status::ok);
     if (iterations == 0) return pose(asset, handles, blend);
+    return job_positions(blend, iterations);
+  }
+  // A PoseJob of this pose's handles (and `twists`, when given): its welded positions.
+  std::vector<Eigen::Vector3d> job_positions(Blend blend, uint32_t iterations,
+                                             const std::vector<JointTwist>* twists = nullptr) {
     PoseBuffers b(asset);
     b.handles = handles;
     PoseJob job = b.job(blend);
     job.iterations = iterations;
+    if (twists) job.twists = twists->data(), job.twist_count = twists->size();
     REQUIRE(job.run() == Status::ok);
     std::vector<Eigen::Vector3d> x(asset_vertex_count(asset));
     const uint32_t* map = asset_render_to_vertex(asset);
