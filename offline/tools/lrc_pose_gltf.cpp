@@ -20,7 +20,8 @@ namespace {
 const char* kUsage =
     "usage: lrc-pose-gltf ASSET.lrc --source SOURCE.glb|SOURCE.gltf [--mesh NAME|INDEX] -o OUT.glb|OUT.gltf\n"
     "                [--skin rest|pose|none]\n"
-    "                [pose flags: those of lrc-pose, --handle/--joint/--animation/--skinning/--refine...]\n"
+    "                [pose flags: those of lrc-pose, "
+    "--handle/--joint/--animation/--skinning/--twist/--refine...]\n"
     "       lrc-pose-gltf --help | --version\n"
     "Poses ASSET.lrc as lrc-pose does with the same flags (lrc-pose --help) and writes a copy of the glTF\n"
     "the asset was baked from with the posed positions, normals and tangents, everything else carried\n"

@@ -305,7 +305,9 @@ constexpr size_t kWorkspaceAlignment = 64;
 // Output vertex buffer: interleaved or separate, `stride` in bytes (>= 12).
 // Render vertex r's position goes to (char*)positions + r * position_stride.
 // normals may be null (then normal_stride is ignored). Normals are area-weighted
-// per normal group: hard edges and flat-shaded faces of the source stay so.
+// per normal group: hard edges and flat-shaded faces of the source stay so; an
+// asset with authored normals (ANRM) gets them instead, turned by the deformation
+// (docs/runtime.md "Authored normals"), recomputed ones only where none was authored.
 // tangents (opt-in, null by default: then nothing is computed for them) takes 4
 // floats per render vertex (xyz, w = the rest handedness), stride >= 16; only for
 // an asset with tangents (asset_has_tangents(), else Status::invalid_argument).
@@ -608,7 +610,8 @@ Status handle_transforms_and_twists_from_joints(const Asset* asset, const JointL
 // the bind pose. An asset with normal groups (hard edges, flat-shaded glTF primitives)
 // gets per render vertex its group's rest normal turned by the blended
 // rest-to-pose deltas D_j, as an engine skins an authored per-corner normal, so flat
-// stays flat. Needs skin_workspace_size() bytes of 64-aligned
+// stays flat; where the asset has an authored normal (ANRM) that normal takes the
+// group's place. Needs skin_workspace_size() bytes of 64-aligned
 // workspace; writes every render vertex. Returns invalid_argument when the asset
 // has no skin weights, for a null asset, joint_worlds, workspace or
 // output.positions, a misaligned workspace, a stride below 12 or `joint_count`
@@ -635,7 +638,8 @@ Status skin_linear_blend(const Asset* asset, const float* joint_worlds, size_t j
 // skeleton DQS equals LBS. Non-uniform scale and shear of a joint are not
 // represented (its rotation part is then approximate). Normals: the bind normal
 // turned by the blended rotation (normal groups: the group's rest normal turned by
-// the blend of the rest-to-pose deltas, as skin_linear_blend does).
+// the blend of the rest-to-pose deltas, as skin_linear_blend does; an authored
+// normal in the group's place where the asset has one).
 Status skin_dual_quaternion(const Asset* asset, const float* joint_worlds, size_t joint_count,
                             void* workspace, size_t workspace_size, const VertexOutput& output);
 
