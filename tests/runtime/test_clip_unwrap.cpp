@@ -96,13 +96,23 @@ struct ClipPlayer {
   ClipPlayer(const ClipPlayer&) = delete;
   ClipPlayer& operator=(const ClipPlayer&) = delete;
 
-  // Joints already in pose.locals; `unwrap` false: the stateless call.
-  void run(Blend blend, bool unwrap, Frame& x, Frame& l) {
-    REQUIRE(handle_transforms_from_joints(a, pose.locals.data(), pose.locals.size(), pose.worlds.data(),
-                                          pose.rotation_vectors.data(), lrc_out.handles.data(),
-                                          lrc_out.handles.size(),
-                                          unwrap ? pose.unwrap.data() : nullptr) == Status::ok);
-    REQUIRE(lrc_out.job(blend).run() == Status::ok);
+  // Joints already in pose.locals; `unwrap` false: the stateless call. `twist`: the
+  // swing-only handles and the twist stage (the asset's twist fields).
+  void run(Blend blend, bool unwrap, Frame& x, Frame& l, bool twist = false) {
+    std::vector<JointTwist> twists(twist ? pose.locals.size() : 0);
+    if (twist)
+      REQUIRE(handle_transforms_and_twists_from_joints(
+                  a, pose.locals.data(), pose.locals.size(), pose.worlds.data(), pose.rotation_vectors.data(),
+                  lrc_out.handles.data(), lrc_out.handles.size(), twists.data(), twists.size(),
+                  unwrap ? pose.unwrap.data() : nullptr) == Status::ok);
+    else
+      REQUIRE(handle_transforms_from_joints(a, pose.locals.data(), pose.locals.size(), pose.worlds.data(),
+                                            pose.rotation_vectors.data(), lrc_out.handles.data(),
+                                            lrc_out.handles.size(),
+                                            unwrap ? pose.unwrap.data() : nullptr) == Status::ok);
+    PoseJob job = lrc_out.job(blend);
+    if (twist) job.twists = twists.data(), job.twist_count = twists.size();
+    REQUIRE(job.run() == Status::ok);
     VertexOutput o;
     o.positions = lbs_positions.data();
     o.vertex_count = asset_render_vertex_count(a);
@@ -272,4 +282,39 @@ TEST_CASE(
     CHECK(stats.flipped <= 6);
     WARN(stats.flipped <= 5);
   }
+}
+
+TEST_CASE("clip unwrap: fox.glb's Walk at 60 fps through the twist stage: step and flips against LBS") {
+  const std::string path = test::shared_mesh("fox.glb");
+  if (path.empty()) return;  // skipped, with a message
+  const std::vector<uint8_t> bytes = bake_skin_rig(offline::import_mesh_file(path), true);
+  Asset* raw = nullptr;
+  REQUIRE(load_asset(bytes.data(), bytes.size(), &raw) == Status::ok);
+  const AssetPtr asset(raw);
+  const Asset* a = asset.get();
+  REQUIRE(asset_has_twist(a));
+  const int32_t walk = find_animation(a, "Walk");
+  REQUIRE(walk >= 0);
+  AnimationInfo info;
+  REQUIRE(asset_animation_info(a, uint32_t(walk), &info) == Status::ok);
+  const double diag = render_diagonal(a);
+  ClipPlayer player(a);
+  const std::vector<JointLocal> rest = player.pose.locals;
+  ClipStats stats;
+  Frame x, l;
+  const int frames = int(std::ceil(info.duration * 60));
+  for (int frame = 0; frame <= frames; ++frame) {
+    player.pose.locals = rest;
+    REQUIRE(sample_animation(a, uint32_t(walk), float(frame) / 60.0f, player.pose.locals.data(),
+                             player.pose.locals.size()) == Status::ok);
+    player.run(Blend::rotation, true, x, l, true);
+    stats.add(a, frame / 60.0, x, l, diag);
+  }
+  MESSAGE("fox Walk, twist stage, Blend::rotation: largest step lrc "
+          << stats.lrc_step << " (t = " << stats.step_time << " s), LBS " << stats.lbs_step << "; "
+          << stats.flipped << " faces flipped against LBS (t = " << stats.flipped_time << " s); at most "
+          << stats.off_lbs << " off LBS");
+  CHECK(stats.lrc_step <= 1.5 * stats.lbs_step);
+  CHECK(stats.flipped <= 6);
+  WARN(stats.flipped <= 5);
 }
