@@ -1058,24 +1058,33 @@ void posed_tangents(const Asset* a, const float* frames, const NormalSource& n, 
 }
 
 // The smallest rotation c taking the direction of u onto the direction of w, as
-// its axis-times-sine k = u x w and cosine d of the unit vectors; false (c = I)
-// when either is zero or they are nearly opposite (the axis is then ill-defined).
+// the quaternion p = (|u||w| + u . w, u x w) left unnormalized (|p|^2 = 2 |u||w| s,
+// s its scalar part); false (c = I) when either is zero or they are nearly opposite
+// (the axis is then ill-defined).
 struct MinArc {
-  float k[3] = {0, 0, 0}, d = 1;
+  float v[3] = {0, 0, 0}, s = 1, a = 1;  // a = s^2 - v . v
   bool make(const float* u, const float* w) {
     const float lu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2], lw = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
     if (!(lu > 0 && lw > 0)) return false;
-    const float s = 1.0f / std::sqrt(lu * lw);
-    d = (u[0] * w[0] + u[1] * w[1] + u[2] * w[2]) * s;
-    k[0] = (u[1] * w[2] - u[2] * w[1]) * s, k[1] = (u[2] * w[0] - u[0] * w[2]) * s;
-    k[2] = (u[0] * w[1] - u[1] * w[0]) * s;
-    return d > -0.99f;
+    const float l = std::sqrt(lu * lw), d = u[0] * w[0] + u[1] * w[1] + u[2] * w[2];
+    if (!(d > -0.99f * l)) return false;
+    v[0] = u[1] * w[2] - u[2] * w[1], v[1] = u[2] * w[0] - u[0] * w[2], v[2] = u[0] * w[1] - u[1] * w[0];
+    s = l + d;
+    a = s * s - (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    return true;
   }
-  // Rodrigues with sin = |k|, cos = d: x d + k x x + k (k . x) / (1 + d).
+  // |p|^2 c x = x (s^2 - v . v) + 2 s v x x + 2 v (v . x): the direction of c x,
+  // without the division by |p|^2 (posed_authored() normalizes the normal).
+  void apply_scaled(float x[3]) const {
+    const float vx = 2 * (v[0] * x[0] + v[1] * x[1] + v[2] * x[2]), s2 = 2 * s;
+    const float c[3] = {v[1] * x[2] - v[2] * x[1], v[2] * x[0] - v[0] * x[2], v[0] * x[1] - v[1] * x[0]};
+    for (int i = 0; i < 3; ++i) x[i] = x[i] * a + c[i] * s2 + v[i] * vx;
+  }
+  // c x itself (the tangent, whose length write_tangent()'s fallback keeps).
   void apply(float x[3]) const {
-    const float kx = (k[0] * x[0] + k[1] * x[1] + k[2] * x[2]) / (1 + d);
-    const float c[3] = {k[1] * x[2] - k[2] * x[1], k[2] * x[0] - k[0] * x[2], k[0] * x[1] - k[1] * x[0]};
-    for (int i = 0; i < 3; ++i) x[i] = x[i] * d + c[i] + k[i] * kx;
+    apply_scaled(x);
+    const float inv = 1.0f / (s * s + v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (int i = 0; i < 3; ++i) x[i] *= inv;
   }
 };
 
@@ -1103,7 +1112,7 @@ void posed_authored(const Asset* a, const float* frames, const NormalSource& n, 
     MinArc c;
     const bool correct = c.make(qn0, n.of(r));
     turn(q, an, y);
-    if (correct) c.apply(y);
+    if (correct) c.apply_scaled(y);
     const float len = std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
     const float inv = len > 0 ? 1.0f / len : 0.0f;
     for (float& v : y) v *= inv;
