@@ -16,6 +16,7 @@
 // SIMD forms (docs/runtime.md, "SIMD: where it lives"); this file is the job.
 #include "arap_refine.hpp"
 #include "asset_impl.hpp"
+#include "authored_normal_kernel.hpp"
 #include "blend_kernel.hpp"
 #include "cholesky_solve.hpp"
 #include "gather_kernel.hpp"
@@ -1057,67 +1058,56 @@ void posed_tangents(const Asset* a, const float* frames, const NormalSource& n, 
   }
 }
 
-// The smallest rotation c taking the direction of u onto the direction of w, as
-// the quaternion p = (|u||w| + u . w, u x w) left unnormalized (|p|^2 = 2 |u||w| s,
-// s its scalar part); false (c = I) when either is zero or they are nearly opposite
-// (the axis is then ill-defined).
-struct MinArc {
-  float v[3] = {0, 0, 0}, s = 1, a = 1;  // a = s^2 - v . v
-  bool make(const float* u, const float* w) {
-    const float lu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2], lw = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
-    if (!(lu > 0 && lw > 0)) return false;
-    const float l = std::sqrt(lu * lw), d = u[0] * w[0] + u[1] * w[1] + u[2] * w[2];
-    if (!(d > -0.99f * l)) return false;
-    v[0] = u[1] * w[2] - u[2] * w[1], v[1] = u[2] * w[0] - u[0] * w[2], v[2] = u[0] * w[1] - u[1] * w[0];
-    s = l + d;
-    a = s * s - (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    return true;
-  }
-  // |p|^2 c x = x (s^2 - v . v) + 2 s v x x + 2 v (v . x): the direction of c x,
-  // without the division by |p|^2 (posed_authored() normalizes the normal).
-  void apply_scaled(float x[3]) const {
-    const float vx = 2 * (v[0] * x[0] + v[1] * x[1] + v[2] * x[2]), s2 = 2 * s;
-    const float c[3] = {v[1] * x[2] - v[2] * x[1], v[2] * x[0] - v[0] * x[2], v[0] * x[1] - v[1] * x[0]};
-    for (int i = 0; i < 3; ++i) x[i] = x[i] * a + c[i] * s2 + v[i] * vx;
-  }
-  // c x itself (the tangent, whose length write_tangent()'s fallback keeps).
-  void apply(float x[3]) const {
-    apply_scaled(x);
-    const float inv = 1.0f / (s * s + v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    for (int i = 0; i < 3; ++i) x[i] *= inv;
-  }
-};
+// Render vertex r's rest normal n0: its group's, else its welded vertex's.
+const float* rest_normal_of(const Asset* a, uint32_t r) {
+  return a->group_count ? a->group_rest_normals + 3 * size_t(a->normal_group[r])
+                        : a->rest_normals + 3 * size_t(a->render_map[r]);
+}
 
-// Posed authored normals (assets with ANRM): n = c Q a, Q the welded vertex's
-// frame rotation, c the smallest rotation taking Q n0 onto n1 (n0, n1 the rest and
-// posed recomputed normal of r's group or welded vertex): Q keeps the turn about
-// the normal, c what the positions add to the frames (blend zones, the one-shot
-// solve). Both are exact at rest and on rigid parts. Tangents turn by the same
-// c Q, then are made orthogonal to n. Render vertices without an authored normal
-// keep the recomputed one (scatter() wrote it) and the plain tangent path.
+bool has_authored(const float* an) { return an[0] != 0.0f || an[1] != 0.0f || an[2] != 0.0f; }
+
+// The normals only (no tangents): the render vertices with an authored normal four
+// at a time (authored_normal_kernel.hpp), the last few one by one.
+void posed_authored_normals(const Asset* a, const float* frames, const NormalSource& n,
+                            const VertexOutput& out) {
+  detail::AuthoredLanes lanes;
+  int k = 0;
+  for (uint32_t r = 0; r < a->counts->render_vertex_count; ++r) {
+    const float* an = a->authored_normals + 3 * size_t(r);
+    if (!has_authored(an)) continue;
+    lanes.q[k] = frames + 9 * size_t(a->render_map[r]), lanes.n0[k] = rest_normal_of(a, r);
+    lanes.n1[k] = n.of(r), lanes.an[k] = an;
+    lanes.y[k] = reinterpret_cast<char*>(out.normals) + r * out.normal_stride;
+    if (++k == 4) detail::authored_normals4(lanes), k = 0;
+  }
+  for (int j = 0; j < k; ++j) detail::authored_lane_scalar(lanes, j);
+}
+
+// Posed authored normals (assets with ANRM): n = c Q a (authored_normal_kernel.hpp),
+// Q the welded vertex's frame rotation, c the smallest rotation taking Q n0 onto n1
+// (n0, n1 the rest and posed recomputed normal of r's group or welded vertex): Q
+// keeps the turn about the normal, c what the positions add to the frames (blend
+// zones, the one-shot solve). Both are exact at rest and on rigid parts. Tangents
+// turn by the same c Q, then are made orthogonal to n. Render vertices without an
+// authored normal keep the recomputed one (scatter() wrote it) and the plain
+// tangent path.
 void posed_authored(const Asset* a, const float* frames, const NormalSource& n, const VertexOutput& out) {
+  if (!a->rest_tangents || !out.tangents) {
+    if (out.normals) posed_authored_normals(a, frames, n, out);
+    return;
+  }
   for (uint32_t r = 0; r < a->counts->render_vertex_count; ++r) {
     const float* an = a->authored_normals + 3 * size_t(r);
     const float* q = frames + 9 * size_t(a->render_map[r]);
-    const float* t = a->rest_tangents ? a->rest_tangents + 4 * size_t(r) : nullptr;
-    float x[3];
-    if (an[0] == 0.0f && an[1] == 0.0f && an[2] == 0.0f) {
-      if (t && out.tangents) turn(q, t, x), write_tangent(out, r, x, n.of(r), t[3]);
+    const float* t = a->rest_tangents + 4 * size_t(r);
+    float x[3], y[3];
+    if (!has_authored(an)) {
+      turn(q, t, x), write_tangent(out, r, x, n.of(r), t[3]);
       continue;
     }
-    const float* n0 = a->group_count ? a->group_rest_normals + 3 * size_t(a->normal_group[r])
-                                     : a->rest_normals + 3 * size_t(a->render_map[r]);
-    float qn0[3], y[3];
-    turn(q, n0, qn0);
-    MinArc c;
-    const bool correct = c.make(qn0, n.of(r));
-    turn(q, an, y);
-    if (correct) c.apply_scaled(y);
-    const float len = std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
-    const float inv = len > 0 ? 1.0f / len : 0.0f;
-    for (float& v : y) v *= inv;
+    detail::MinArc c;
+    const bool correct = detail::authored_normal_scalar(q, rest_normal_of(a, r), n.of(r), an, y, c);
     if (out.normals) std::memcpy(reinterpret_cast<char*>(out.normals) + r * out.normal_stride, y, 12);
-    if (!t || !out.tangents) continue;
     turn(q, t, x);
     if (correct) c.apply(x);
     write_tangent(out, r, x, y, t[3]);
