@@ -407,7 +407,7 @@ TEST_CASE("authored normals: a bar at rest and posed; tangents orthogonal, hande
 TEST_CASE("authored normals: the loader refuses a non-unit entry, a tangent off it, a split group") {
   const AuthoredBar bar = authored_bar();
   const AssetPtr a = load(bar.bytes);
-  const format::SectionEntry& e = AssetEdit(bar.bytes).entry(format::kAuthoredNormals);
+  const format::SectionEntry e = AssetEdit(bar.bytes).entry(format::kAuthoredNormals);
   const size_t at = size_t(e.offset);
   uint32_t side = 0, other = 0;  // a side render vertex, and another of its group
   for (uint32_t r = 0; r < a->counts->render_vertex_count && !other; ++r)
